@@ -1,0 +1,106 @@
+"""Time per trajectory: gravturn's series methods against scipy DOP853 (and heyoka if installed).
+
+Run:  python benchmarks/bench_single.py [--tol 1e-12] [--repeat 200]
+
+Every figure is measured in this one run and printed as a ratio to the DOP853 baseline measured
+in the same process, at equal accuracy: the DOP853 rtol is the loosest of a scan whose burn-out
+error does not exceed gravturn's.  Errors are against the 30-digit burn-out state of the
+paper-regular case (shared/reference/vectors.json, case_A: heyoka quad precision + mpmath).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+
+import gravturn as gt
+
+REF = np.array([130546.852481893017725965195965, 71753.6983086151548534795844297,
+                2328.92531230849741625536371932, 777.415310518491126942893028537])
+
+
+def rel_err(y):
+    return float(np.max(np.abs(np.asarray(y) - REF) / np.maximum(np.abs(REF), 1.0)))
+
+
+def best_time(fn, repeat):
+    fn()  # warm-up (compilation, caches)
+    best = math.inf
+    for _ in range(5):
+        t = time.perf_counter()
+        for _ in range(repeat):
+            fn()
+        best = min(best, (time.perf_counter() - t) / repeat)
+    return best
+
+
+def heyoka_runner(case, tol):
+    try:
+        import heyoka as hy
+    except ImportError:
+        return None
+    v, e, la = case.vehicle, case.environment, case.launch
+    x, z, u, w = hy.make_vars("x", "z", "u", "w")
+    A, B = v.aero_AB
+    ca, sa = v.thrust_cos_sin
+    sp = hy.sqrt(u * u + w * w)
+    m = v.m0 - v.mass_flow * (hy.time - la.t0)
+    k = 0.5 * e.rho0 * v.area * hy.exp(-(z - la.z0) / e.scale_height) * sp
+    sys_ = [(x, u), (z, w),
+            (u, (v.thrust * (ca * u - sa * w) / sp - k * (A * u + B * w)) / m),
+            (w, (v.thrust * (sa * u + ca * w) / sp - k * (A * w - B * u)) / m - e.g)]
+    y0 = [la.x0, la.z0, la.u0, la.w0]
+    ta = hy.taylor_adaptive(sys_, y0, time=la.t0, tol=tol)
+
+    def run():
+        ta.time = la.t0
+        ta.state[:] = y0
+        ta.propagate_until(case.t1)
+        return ta.state
+    return run
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--tol", type=float, default=1e-12)
+    ap.add_argument("--repeat", type=int, default=200)
+    args = ap.parse_args()
+    case = gt.preset("paper-regular")
+    tol = args.tol
+
+    print(f"paper-regular to burn-out, tol {tol:g}; best of 5 x {args.repeat} runs")
+    # DOP853 at equal accuracy (baseline)
+    gt_err = rel_err(gt.simulate(case, "III", tol=tol).burnout.as_array())
+    rtol = None
+    for r in np.logspace(-6, math.log10(2.3e-14), 40):
+        if rel_err(gt.simulate(case, "numeric", tol=float(r)).end.as_array()) <= gt_err:
+            rtol = float(r)
+            break
+    if rtol is None:
+        rtol = 2.3e-14
+    dop = lambda: gt.simulate(case, "numeric", tol=rtol)  # noqa: E731
+    t_dop = best_time(dop, max(3, args.repeat // 50))
+    e_dop = rel_err(dop().end.as_array())
+    rows = [("scipy DOP853 (baseline)", f"rtol {rtol:.2e}", t_dop, e_dop)]
+    for m in ("III", "I", "II"):
+        f = lambda m=m: gt.simulate(case, m, tol=tol)  # noqa: E731
+        rows.append((f"gravturn method {m}", f"tol {tol:g}", best_time(f, args.repeat),
+                     rel_err(f().burnout.as_array())))
+    hy_run = heyoka_runner(case, tol)
+    if hy_run is not None:
+        rows.append(("heyoka taylor_adaptive", f"tol {tol:g}", best_time(hy_run, args.repeat),
+                     rel_err(hy_run())))
+    print(f"{'integrator':28s} {'setting':16s} {'time/traj':>12s} {'burn-out err':>13s} "
+          f"{'DOP853/this':>12s}")
+    for name, setting, t, e in rows:
+        print(f"{name:28s} {setting:16s} {t * 1e6:10.1f} us {e:13.2e} {t_dop / t:11.1f}x")
+    if hy_run is not None:
+        t_hy = rows[-1][2]
+        print(f"gravturn III / heyoka time ratio: {rows[1][2] / t_hy:.2f}")
+
+
+if __name__ == "__main__":
+    main()

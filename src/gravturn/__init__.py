@@ -1,0 +1,34 @@
+"""gravturn: rocket gravity-turn ascent trajectories by analytic power-series methods.
+
+Quick start::
+
+    import gravturn as gt
+    case = gt.preset("paper-regular")          # or gt.load_case("vehicle.toml")
+    traj = gt.simulate(case, method="III", tol=1e-12)
+    traj.status, traj.burnout.u, traj(60.0).z
+
+Methods: ``"III"`` Taylor series in time, ``"I"`` series in the burned-mass fraction tau,
+``"II"`` series in the residual-mass fraction mu (all continued step by step), and
+``"numeric"`` (scipy DOP853, the reference).
+"""
+
+from __future__ import annotations
+
+from . import errors
+from .caseio import case_from_dict, case_to_dict, dumps_toml, load_case, loads_case, preset, preset_names
+from .errors import CaseFileError, GravturnError, InputError, IntegrationError, LaunchError
+from .model import Case, Environment, Launch, Vehicle
+from .simulate import METHODS, simulate
+from .trajectory import Segment, State, Status, Trajectory
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "Case", "Environment", "Vehicle", "Launch",
+    "load_case", "loads_case", "preset", "preset_names", "case_from_dict", "case_to_dict",
+    "dumps_toml",
+    "simulate", "METHODS",
+    "Trajectory", "State", "Segment", "Status",
+    "errors", "GravturnError", "InputError", "CaseFileError", "LaunchError", "IntegrationError",
+    "__version__",
+]

@@ -1,0 +1,83 @@
+"""The numerical reference: eq (1) integrated by scipy's DOP853, behind one private facade.
+
+Used as ``method="numeric"`` and as the independent check of the series methods.  Events are
+scipy event functions built by :mod:`gravturn.events` (ground impact, speed zero, the user's).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from .dynamics import pack
+
+__all__ = ["integrate", "ReferenceResult"]
+
+
+@dataclass(frozen=True)
+class ReferenceResult:
+    """Outcome of a reference integration (times in s, states (x, z, u, w) in SI)."""
+
+    status: str           # "done" | "event" (a terminal event) | "failed"
+    t_end: float
+    y_end: np.ndarray
+    sol: Any              # scipy OdeSolution (dense output), or None
+    t_steps: np.ndarray
+    message: str
+    nfev: int
+    t_events: list
+
+
+def _make_rhs(prm: np.ndarray):
+    T, c, m0, t0, kA, A, B, ca, sa, g, ell, z0 = (float(prm[i]) for i in range(12))
+    exp, sqrt = math.exp, math.sqrt
+
+    def f(t: float, y: np.ndarray) -> np.ndarray:
+        u = y[2]
+        w = y[3]
+        v = sqrt(u * u + w * w)
+        if v == 0.0:
+            return np.full(4, np.nan)
+        m = m0 - c * (t - t0)
+        k = kA * exp(-(y[1] - z0) / ell) * v
+        return np.array([u, w,
+                         (T * (ca * u - sa * w) / v - k * (A * u + B * w)) / m,
+                         (T * (sa * u + ca * w) / v - k * (A * w - B * u)) / m - g])
+    return f
+
+
+def integrate(case, *, t0: float, y0: np.ndarray, t_end: float, rtol: float,
+              atol: np.ndarray | float, events: list | None = None,
+              max_step: float = math.inf) -> ReferenceResult:
+    """Integrate eq (1) from ``(t0, y0)`` to ``t_end`` (either direction) with DOP853.
+
+    Parameters
+    ----------
+    case : gravturn.Case
+    t0, y0 : float, ndarray (4,)
+        Initial time (s) and state (x, z, u, w).
+    t_end : float
+        Final time (s).
+    rtol, atol : float
+        Tolerances passed to scipy.
+    events : list of callables, optional
+        scipy event functions ``g(t, y)`` with ``terminal`` and ``direction`` attributes.
+    """
+    from scipy.integrate import solve_ivp
+
+    f = _make_rhs(pack(case))
+    with np.errstate(all="ignore"):
+        sol = solve_ivp(f, (t0, t_end), np.asarray(y0, dtype=float), method="DOP853",
+                        rtol=rtol, atol=atol, dense_output=True, events=events or None,
+                        max_step=max_step)
+    y_end = sol.y[:, -1]
+    t_events = list(sol.t_events) if sol.t_events is not None else []
+    if sol.status == -1 or not np.all(np.isfinite(y_end)):
+        return ReferenceResult("failed", float(sol.t[-1]), y_end, sol.sol, sol.t, sol.message,
+                               sol.nfev, t_events)
+    status = "event" if sol.status == 1 else "done"
+    return ReferenceResult(status, float(sol.t[-1]), y_end, sol.sol, sol.t, sol.message,
+                           sol.nfev, t_events)

@@ -1,0 +1,224 @@
+"""Case files (TOML), built-in presets and ``--set`` overrides.
+
+A case file has three tables, SI units, angles in degrees::
+
+    [environment]
+    g = 9.81
+    rho0 = 1.225          # kg/m^3 at the launch altitude z0
+    scale_height = 2.6e4  # m
+    [vehicle]
+    m0 = 7.77e5
+    thrust = 1.555e7
+    mass_flow = 2.029e3
+    propellant_mass = 2.841e5
+    area = 37.6
+    cd = 0.15
+    cl = 0.10
+    alpha_deg = 2.0
+    eps_deg = 0.0
+    [launch]
+    t0 = 0.0
+    x0 = 0.0
+    z0 = 0.0
+    speed = 50.0          # m/s; alternatively u0 and w0
+    gamma_deg = 80.0      # flight path angle at t0
+
+An optional top-level ``name`` (a string) labels the case.  Unknown tables or keys are errors.
+Missing keys take the defaults listed in :data:`SCHEMA` (``None`` marks a required key).
+"""
+
+from __future__ import annotations
+
+import math
+import tomllib
+from pathlib import Path
+from typing import Any, Iterable
+
+from .errors import CaseFileError, InputError
+from .model import Case, Environment, Launch, Vehicle
+from .presets import PRESETS, preset_dict
+
+__all__ = ["load_case", "preset", "case_from_dict", "case_to_dict", "dumps_toml",
+           "apply_overrides", "parse_override", "SCHEMA", "preset_names"]
+
+REQUIRED = None
+#: Allowed keys of each table with their defaults (``REQUIRED`` marks a key that must be given).
+SCHEMA: dict[str, dict[str, Any]] = {
+    "environment": {"g": 9.81, "rho0": 1.225, "scale_height": 2.6e4},
+    "vehicle": {"m0": REQUIRED, "thrust": REQUIRED, "mass_flow": REQUIRED,
+                "propellant_mass": REQUIRED, "area": REQUIRED, "cd": 0.0, "cl": 0.0,
+                "alpha_deg": 0.0, "eps_deg": 0.0},
+    "launch": {"t0": 0.0, "x0": 0.0, "z0": 0.0, "speed": None, "gamma_deg": None,
+               "u0": None, "w0": None},
+}
+_TOP_LEVEL = {"name"}
+
+
+def preset_names() -> tuple[str, ...]:
+    """Names of the built-in presets."""
+    return tuple(PRESETS)
+
+
+def preset(name: str, overrides: Iterable[str] = ()) -> Case:
+    """A built-in case by name (see :mod:`gravturn.presets`), with optional ``--set`` overrides."""
+    if name not in PRESETS:
+        raise InputError("preset", name, "one of " + ", ".join(PRESETS))
+    d = preset_dict(name)
+    return case_from_dict(apply_overrides(d, overrides), source=f"preset {name}")
+
+
+def load_case(path: str | Path, overrides: Iterable[str] = ()) -> Case:
+    """Read a TOML case file, apply ``section.key=value`` overrides, validate, return a Case."""
+    p = Path(path)
+    try:
+        text = p.read_bytes().decode("utf-8")
+    except FileNotFoundError:
+        raise CaseFileError(str(p), "no such file") from None
+    except IsADirectoryError:
+        raise CaseFileError(str(p), "is a directory, not a case file") from None
+    except UnicodeDecodeError as e:
+        raise CaseFileError(str(p), f"not UTF-8 text ({e.reason} at byte {e.start})") from None
+    except OSError as e:
+        raise CaseFileError(str(p), e.strerror or str(e)) from None
+    return loads_case(text, overrides, source=str(p))
+
+
+def loads_case(text: str, overrides: Iterable[str] = (), *, source: str = "<string>") -> Case:
+    """Parse TOML text as a case (see :func:`load_case`)."""
+    try:
+        d = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as e:
+        raise CaseFileError(source, f"invalid TOML: {e}") from None
+    return case_from_dict(apply_overrides(d, overrides), source=source)
+
+
+def parse_override(item: str) -> tuple[str, str, Any]:
+    """Split ``section.key=value`` into (section, key, value); the value is read as TOML."""
+    if not isinstance(item, str) or "=" not in item or "." not in item.split("=", 1)[0]:
+        raise InputError("--set", item, "section.key=VALUE, e.g. vehicle.cd=0.2")
+    lhs, raw = item.split("=", 1)
+    section, key = (part.strip() for part in lhs.split(".", 1))
+    raw = raw.strip()
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        raise InputError(f"--set {section}.{key}", raw,
+                         "a TOML value: a number (1.5, 2e3), true/false or a quoted string") from None
+    return section, key, value
+
+
+def apply_overrides(d: dict[str, Any], overrides: Iterable[str]) -> dict[str, Any]:
+    """Apply ``section.key=value`` strings to a raw case dict (in place) and return it."""
+    for item in overrides:
+        section, key, value = parse_override(item)
+        if section not in SCHEMA:
+            raise InputError(f"--set {section}.{key}", value,
+                             "a key of one of the tables " + ", ".join(SCHEMA))
+        table = d.setdefault(section, {})
+        if not isinstance(table, dict):
+            raise InputError(section, table, "a TOML table")
+        table[key] = value
+    return d
+
+
+def _table(d: dict[str, Any], section: str) -> dict[str, Any]:
+    t = d.get(section, {})
+    if not isinstance(t, dict):
+        raise InputError(section, t, f"a table [{section}]")
+    allowed = SCHEMA[section]
+    for key in t:
+        if key not in allowed:
+            raise InputError(f"{section}.{key}", t[key], "one of the keys " + ", ".join(allowed),
+                             "unknown key")
+    out = {}
+    for key, default in allowed.items():
+        if key in t:
+            out[key] = t[key]
+        elif default is REQUIRED and section == "vehicle":
+            raise InputError(f"{section}.{key}", None, "a value must be given (required key)")
+        elif default is not None:
+            out[key] = default
+    return out
+
+
+def case_from_dict(d: dict[str, Any], *, source: str = "<dict>") -> Case:
+    """Validate a raw case dict (as read from TOML) and build the Case."""
+    if not isinstance(d, dict):
+        raise InputError("case", type(d).__name__, "a table of tables")
+    for key in d:
+        if key not in SCHEMA and key not in _TOP_LEVEL:
+            raise InputError(key, d[key], "the tables " + ", ".join(SCHEMA) + " and the key name",
+                             "unknown table or top-level key")
+    name = d.get("name", "")
+    if not isinstance(name, str):
+        raise InputError("name", name, "a string")
+    env = Environment(**_table(d, "environment"))
+    veh = Vehicle(**_table(d, "vehicle"))
+    launch = _launch(_table(d, "launch"))
+    return Case(environment=env, vehicle=veh, launch=launch, name=name or Path(source).stem)
+
+
+def _launch(t: dict[str, Any]) -> Launch:
+    has_polar = "speed" in t or "gamma_deg" in t
+    has_comp = "u0" in t or "w0" in t
+    common = {k: t[k] for k in ("t0", "x0", "z0")}
+    if has_polar and has_comp:
+        given = [k for k in ("speed", "gamma_deg", "u0", "w0") if k in t]
+        raise InputError("launch." + "/".join(given), [t[k] for k in given],
+                         "either speed (and gamma_deg) or u0 and w0, not both")
+    if has_comp:
+        for k in ("u0", "w0"):
+            if k not in t:
+                raise InputError(f"launch.{k}", None, "u0 and w0 given together (m/s)")
+        return Launch(u0=t["u0"], w0=t["w0"], gamma_deg=None, **common)
+    if "speed" not in t:
+        raise InputError("launch.speed", None, "0 <= speed < inf (m/s), or u0 and w0",
+                         "the launch velocity must be given")
+    return Launch.from_speed(speed=t["speed"], gamma_deg=t.get("gamma_deg"), **common)
+
+
+def case_to_dict(case: Case) -> dict[str, Any]:
+    """The raw dict of a case, the inverse of :func:`case_from_dict` (round-trips)."""
+    e, v, l = case.environment, case.vehicle, case.launch
+    launch: dict[str, Any] = {"t0": l.t0, "x0": l.x0, "z0": l.z0}
+    if l.speed > 0.0:
+        polar = Launch.from_speed(speed=l.speed, gamma_deg=l.gamma_deg)
+        if (polar.u0, polar.w0) == (l.u0, l.w0):
+            launch.update(speed=l.speed, gamma_deg=l.gamma_deg)
+        else:
+            launch.update(u0=l.u0, w0=l.w0)
+    else:
+        launch["speed"] = 0.0
+        if l.gamma_deg is not None:
+            launch["gamma_deg"] = l.gamma_deg
+    return {
+        "name": case.name,
+        "environment": {"g": e.g, "rho0": e.rho0, "scale_height": e.scale_height},
+        "vehicle": {"m0": v.m0, "thrust": v.thrust, "mass_flow": v.mass_flow,
+                    "propellant_mass": v.propellant_mass, "area": v.area, "cd": v.cd,
+                    "cl": v.cl, "alpha_deg": v.alpha_deg, "eps_deg": v.eps_deg},
+        "launch": launch,
+    }
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        f = float(v)
+        if not math.isfinite(f):
+            raise InputError("value", v, "a finite number")
+        return repr(f)
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    raise TypeError(f"cannot write {type(v).__name__} to TOML")
+
+
+def dumps_toml(case: Case) -> str:
+    """The case as TOML text that :func:`loads_case` reads back to an equal case."""
+    d = case_to_dict(case)
+    lines = [f"name = {_toml_value(d.pop('name'))}"]
+    for section, table in d.items():
+        lines.append(f"\n[{section}]")
+        lines.extend(f"{k} = {_toml_value(v)}" for k, v in table.items())
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,149 @@
+"""The ``gravturn`` command line: a thin layer over the public API.
+
+Exit codes (also printed by ``gravturn --help``)::
+
+    0  success
+    1  internal error (a bug: please report it; --debug shows the traceback)
+    2  bad input: a case file, option or value that is not accepted (the message names it)
+    3  the flight ended early: ground impact, non-finite value, step collapse, step budget
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import traceback
+from pathlib import Path
+from typing import Sequence
+
+from . import __version__
+from .errors import GravturnError, InputError
+
+__all__ = ["main", "EXIT_OK", "EXIT_INTERNAL", "EXIT_INPUT", "EXIT_EARLY_END"]
+
+EXIT_OK = 0
+EXIT_INTERNAL = 1
+EXIT_INPUT = 2
+EXIT_EARLY_END = 3
+
+EXIT_CODES_TEXT = """exit codes:
+  0  success
+  1  internal error (a bug; --debug shows the traceback)
+  2  bad input (case file, option or value not accepted; the message names it)
+  3  the flight ended early (ground impact, non-finite value, step collapse, step budget)
+"""
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse that reports usage errors as one line and exit code 2."""
+
+    def error(self, message: str) -> None:  # type: ignore[override]
+        self.print_usage(sys.stderr)
+        sys.stderr.write(f"gravturn: error: {message}\n")
+        raise SystemExit(EXIT_INPUT)
+
+
+def _add_case_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("case", nargs="?", metavar="CASE", help="TOML case file")
+    p.add_argument("--preset", metavar="NAME", help="built-in case: paper, paper-regular")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="SECTION.KEY=VALUE",
+                   help="override a case value (repeatable), e.g. --set vehicle.cd=0.2")
+    p.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                   help="show tracebacks of errors")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = _Parser(prog="gravturn",
+                     description="Rocket gravity-turn trajectories by analytic power-series methods.",
+                     epilog=EXIT_CODES_TEXT, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--version", action="version", version=f"gravturn {__version__}")
+    parser.add_argument("--debug", action="store_true", help="show tracebacks of errors")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    sim = sub.add_parser("simulate", help="trajectory from launch to burn-out",
+                         description="Integrate one case from launch to burn-out and report the "
+                                     "burn-out state.", epilog=EXIT_CODES_TEXT,
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
+    _add_case_args(sim)
+    sim.add_argument("--method", default="III", choices=["III", "I", "II", "numeric"],
+                     help="series method (III: Taylor in t; I: in tau; II: in mu) or the "
+                          "numerical reference (default III)")
+    sim.add_argument("--tol", type=float, default=1e-12, help="tolerance (default 1e-12)")
+    sim.add_argument("--max-steps", type=int, default=100_000, help="step budget (default 100000)")
+    sim.add_argument("--t-end", type=float, default=None, metavar="T",
+                     help="engine cut-off time before burn-out, s")
+    sim.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    sim.add_argument("--csv", metavar="PATH", help="write the time history as CSV")
+    return parser
+
+
+def _load(args: argparse.Namespace):
+    from .caseio import load_case, preset
+    if args.case and args.preset:
+        raise InputError("CASE/--preset", f"{args.case} and --preset {args.preset}",
+                         "a case file or --preset NAME, not both")
+    if args.preset:
+        return preset(args.preset, args.overrides)
+    if not args.case:
+        raise InputError("CASE", None, "a TOML case file or --preset NAME")
+    return load_case(args.case, args.overrides)
+
+
+def _cmd_simulate(args: argparse.Namespace) -> int:
+    from .report import simulate_report, to_json, trajectory_csv
+    from .simulate import simulate
+    from .caseio import case_to_dict
+
+    case = _load(args)
+    traj = simulate(case, args.method, tol=args.tol, max_steps=args.max_steps, t_end=args.t_end)
+    if args.csv:
+        try:
+            Path(args.csv).write_text(trajectory_csv(traj))
+        except OSError as e:
+            raise InputError("--csv", args.csv, "a writable file path", e.strerror) from None
+    if args.json:
+        d = traj.to_dict()
+        d["case"] = case_to_dict(case)
+        print(to_json(d))
+    else:
+        print(simulate_report(traj))
+    for w in traj.warnings:
+        print(f"gravturn: warning: {w}", file=sys.stderr)
+    return EXIT_OK if traj.status.reached_end else EXIT_EARLY_END
+
+
+_COMMANDS = {"simulate": _cmd_simulate}
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``gravturn`` console script; returns the exit code."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not args.command:
+        parser.print_help()
+        return EXIT_INPUT
+    try:
+        return _COMMANDS[args.command](args)
+    except InputError as e:
+        if args.debug:
+            traceback.print_exc()
+        print(f"gravturn: error: {e}", file=sys.stderr)
+        return EXIT_INPUT
+    except GravturnError as e:
+        if args.debug:
+            traceback.print_exc()
+        print(f"gravturn: error: {e}", file=sys.stderr)
+        return EXIT_EARLY_END
+    except KeyboardInterrupt:
+        print("gravturn: interrupted", file=sys.stderr)
+        return 130
+    except Exception as e:  # noqa: BLE001 - the last line of defence: one line, exit 1
+        if args.debug:
+            traceback.print_exc()
+        print(f"gravturn: internal error: {type(e).__name__}: {e} (run with --debug for the "
+              f"traceback)", file=sys.stderr)
+        return EXIT_INTERNAL
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,401 @@
+"""The gravity-turn model of the paper, eqs (1)-(4), and the derived parameters of its Table 1.
+
+Three frozen, keyword-only configuration objects describe a case, in SI units with angles in
+degrees:
+
+* :class:`Environment` -- uniform gravity ``g`` and the isothermal exponential atmosphere
+  ``rho(z) = rho0 exp(-(z - z0)/scale_height)`` (eq 4b); ``rho0`` is the density at the launch
+  altitude ``z0``.
+* :class:`Vehicle` -- lift-off mass, constant thrust and propellant flow (eq 2), propellant mass,
+  reference area, drag and lift coefficients, angle of attack ``alpha`` and thrust-vector angle
+  ``eps`` (eq 3).
+* :class:`Launch` -- initial time, position and velocity (eq 5).
+
+:class:`Case` bundles them and exposes the derived parameters of the paper's Table 1 under the
+paper's names (``m_star``, ``a``, ``b``, ``f``, ``t_star``, ``v_star``, ``b_ij``, ``f_ij``,
+``burn_time``, ``mu1``).
+
+Conventions (eq 1, 3): the state is (x, z, u, w) in an earth-fixed frame, x downrange, z up against
+gravity.  The thrust acts along ``R(alpha + eps) vhat`` where ``R`` is the counter-clockwise
+rotation; the aerodynamic force is ``-(1/2) rho S v^2 F vhat`` with ``F = [[A, B], [-B, A]]``,
+``A = CD cos(alpha) + CL sin(alpha)`` (effective drag, along ``-vhat``) and
+``B = CL cos(alpha) - CD sin(alpha)`` (effective lift, on the counter-clockwise normal of vhat).
+Positive alpha and positive lift both turn the velocity counter-clockwise.
+
+Every constructor validates its fields and raises :class:`gravturn.errors.InputError` naming the
+field, its value and the allowed range.  Nothing else runs in a constructor.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields
+from typing import Any
+
+from .errors import InputError
+
+__all__ = ["Environment", "Vehicle", "Launch", "Case", "cos_sin_deg"]
+
+
+# --------------------------------------------------------------------------------------------
+# validation helpers
+
+
+def _check(section: str, name: str, value: Any, lo: float | None, hi: float | None,
+           lo_open: bool, hi_open: bool, unit: str) -> float:
+    """Return ``value`` as a float in the given range or raise an InputError naming it."""
+    allowed = _range_text(name, lo, hi, lo_open, hi_open, unit)
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise InputError(f"{section}.{name}", value, f"a finite number, {allowed}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise InputError(f"{section}.{name}", value, f"a finite number, {allowed}")
+    lo_ok = lo is None or (v > lo if lo_open else v >= lo)
+    hi_ok = hi is None or (v < hi if hi_open else v <= hi)
+    if not (lo_ok and hi_ok):
+        raise InputError(f"{section}.{name}", value, allowed)
+    return v
+
+
+def _range_text(name: str, lo: float | None, hi: float | None, lo_open: bool, hi_open: bool,
+                unit: str) -> str:
+    u = f" ({unit})" if unit else ""
+    if lo is None and hi is None:
+        return f"any finite {name}{u}"
+    left = "-inf <" if lo is None else f"{lo:g} {'<' if lo_open else '<='}"
+    right = "< inf" if hi is None else f"{'<' if hi_open else '<='} {hi:g}"
+    return f"{left} {name} {right}{u}"
+
+
+def cos_sin_deg(angle_deg: float) -> tuple[float, float]:
+    """Cosine and sine of an angle in degrees, exact at multiples of 90 degrees."""
+    q, r = divmod(angle_deg, 90.0)
+    if r == 0.0:
+        return ((1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0))[int(q) % 4]
+    a = math.radians(angle_deg)
+    return math.cos(a), math.sin(a)
+
+
+# A field's allowed range: (lo, hi, lo_open, hi_open, unit).
+_Range = tuple[float | None, float | None, bool, bool, str]
+
+
+def _validate(obj: Any, section: str, ranges: dict[str, _Range]) -> None:
+    for f in fields(obj):
+        value = getattr(obj, f.name)
+        if f.name in ranges:
+            if value is None and f.default is None:
+                continue
+            lo, hi, lo_open, hi_open, unit = ranges[f.name]
+            object.__setattr__(obj, f.name,
+                               _check(section, f.name, value, lo, hi, lo_open, hi_open, unit))
+
+
+# --------------------------------------------------------------------------------------------
+# configuration objects
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class Environment:
+    """Uniform gravity and an isothermal exponential atmosphere (eq 4).
+
+    Parameters
+    ----------
+    g : float
+        Acceleration of gravity, m/s^2 (uniform; the paper's Table 1 prints the unit as m/s).
+    rho0 : float
+        Atmospheric density at the launch altitude ``z0``, kg/m^3 (0 for vacuum).
+    scale_height : float
+        Density scale height ``ell`` of eq (4), m.
+    """
+
+    g: float = 9.81
+    rho0: float = 1.225
+    scale_height: float = 2.6e4
+
+    def __post_init__(self) -> None:
+        _validate(self, "environment", _ENV_RANGES)
+
+    def density(self, z: float, z0: float = 0.0) -> float:
+        """Density at altitude ``z`` for a launch altitude ``z0``, eq (4b), kg/m^3."""
+        return self.rho0 * math.exp(-(z - z0) / self.scale_height)
+
+
+_ENV_RANGES: dict[str, _Range] = {
+    "g": (0.0, 1.0e3, False, False, "m/s^2"),
+    "rho0": (0.0, 1.0e3, False, False, "kg/m^3"),
+    "scale_height": (0.0, None, True, True, "m"),
+}
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class Vehicle:
+    """A single powered stage with constant thrust, flow and attitude angles (eqs 2, 3).
+
+    Parameters
+    ----------
+    m0 : float
+        Mass at ignition (the paper's lift-off mass), kg.
+    thrust : float
+        Thrust ``T``, N.
+    mass_flow : float
+        Propellant flow ``c = -dm/dt`` (eq 2a), kg/s.
+    propellant_mass : float
+        Propellant burned to burn-out, ``m0 - m1``, kg; must be less than ``m0``.
+    area : float
+        Reference (cross-sectional) area ``S``, m^2.
+    cd, cl : float
+        Drag and lift coefficients (eq 3b).
+    alpha_deg : float
+        Angle of attack, degrees, ``|alpha| < 90``.
+    eps_deg : float
+        Angle of the thrust with the rocket axis, degrees, ``|eps| < 90``.
+    """
+
+    m0: float
+    thrust: float
+    mass_flow: float
+    propellant_mass: float
+    area: float
+    cd: float = 0.0
+    cl: float = 0.0
+    alpha_deg: float = 0.0
+    eps_deg: float = 0.0
+
+    def __post_init__(self) -> None:
+        _validate(self, "vehicle", _VEH_RANGES)
+        if not self.propellant_mass < self.m0:
+            raise InputError("vehicle.propellant_mass", self.propellant_mass,
+                             f"0 < propellant_mass < m0 = {self.m0:g} (kg)",
+                             "the burn-out mass m1 = m0 - propellant_mass must be positive")
+
+    # eq (2b)
+    def mass(self, t_since_ignition: float) -> float:
+        """Mass ``m0 - c (t - t0)``, eq (2b), kg."""
+        return self.m0 - self.mass_flow * t_since_ignition
+
+    @property
+    def burn_time(self) -> float:
+        """Burn time ``t1 - t0 = (m0 - m1)/c``, s."""
+        return self.propellant_mass / self.mass_flow
+
+    @property
+    def m1(self) -> float:
+        """Burn-out mass ``m0 - propellant_mass``, kg."""
+        return self.m0 - self.propellant_mass
+
+    @property
+    def exhaust_velocity(self) -> float:
+        """Effective exhaust velocity ``T/c``, m/s."""
+        return self.thrust / self.mass_flow
+
+    @property
+    def aero_AB(self) -> tuple[float, float]:
+        """Effective drag and lift coefficients (A, B) of ``F = [[A, B], [-B, A]]``, eq (3b)."""
+        ca, sa = cos_sin_deg(self.alpha_deg)
+        return self.cd * ca + self.cl * sa, self.cl * ca - self.cd * sa
+
+    @property
+    def thrust_cos_sin(self) -> tuple[float, float]:
+        """``cos(alpha + eps)``, ``sin(alpha + eps)`` of the thrust matrix, eq (3a)."""
+        return cos_sin_deg(self.alpha_deg + self.eps_deg)
+
+
+_VEH_RANGES: dict[str, _Range] = {
+    "m0": (0.0, None, True, True, "kg"),
+    "thrust": (0.0, None, True, True, "N"),
+    "mass_flow": (0.0, None, True, True, "kg/s"),
+    "propellant_mass": (0.0, None, True, True, "kg"),
+    "area": (0.0, None, True, True, "m^2"),
+    "cd": (0.0, None, False, True, ""),
+    "cl": (None, None, True, True, ""),
+    "alpha_deg": (-90.0, 90.0, True, True, "deg"),
+    "eps_deg": (-90.0, 90.0, True, True, "deg"),
+}
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class Launch:
+    """Initial conditions at ``t0`` (eq 5).
+
+    The velocity is stored as components ``(u0, w0)``; :meth:`from_speed` builds it from the speed
+    and the flight path angle (eq 6).  ``gamma_deg`` is the flight path angle at ``t0``: it is
+    derived from (u0, w0) when the speed is positive and must be given (or left to the lift-off
+    rules) when the vehicle starts from rest.
+
+    Parameters
+    ----------
+    t0 : float
+        Initial time, s.
+    x0, z0 : float
+        Initial downrange and altitude, m; ``z0 >= 0`` (the ground is z = 0).
+    u0, w0 : float
+        Initial horizontal and vertical velocity, m/s.
+    gamma_deg : float or None
+        Flight path angle at t0, degrees, in (-180, 180].
+    """
+
+    t0: float = 0.0
+    x0: float = 0.0
+    z0: float = 0.0
+    u0: float = 0.0
+    w0: float = 0.0
+    gamma_deg: float | None = None
+
+    def __post_init__(self) -> None:
+        _validate(self, "launch", _LAUNCH_RANGES)
+        if self.speed > 0.0:
+            g = math.degrees(math.atan2(self.w0, self.u0))
+            if self.gamma_deg is None:
+                object.__setattr__(self, "gamma_deg", g)
+            elif abs(_wrap_deg(self.gamma_deg - g)) > 1e-9:
+                raise InputError("launch.gamma_deg", self.gamma_deg,
+                                 f"the direction of (u0, w0), {g:.12g} deg",
+                                 "gamma_deg contradicts the velocity components")
+
+    @classmethod
+    def from_speed(cls, *, speed: float, gamma_deg: float | None, t0: float = 0.0,
+                   x0: float = 0.0, z0: float = 0.0) -> "Launch":
+        """Launch state from the speed and flight path angle, eq (6)."""
+        s = _check("launch", "speed", speed, 0.0, None, False, True, "m/s")
+        if gamma_deg is None:
+            if s > 0.0:
+                raise InputError("launch.gamma_deg", None, "-180 < gamma_deg <= 180 (deg)",
+                                 "a launch with positive speed needs its flight path angle")
+            return cls(t0=t0, x0=x0, z0=z0, u0=0.0, w0=0.0, gamma_deg=None)
+        gd = _check("launch", "gamma_deg", gamma_deg, -180.0, 180.0, True, False, "deg")
+        c, sn = cos_sin_deg(gd)
+        return cls(t0=t0, x0=x0, z0=z0, u0=s * c, w0=s * sn, gamma_deg=gd)
+
+    @property
+    def speed(self) -> float:
+        """Initial speed ``v0``, eq (6a), m/s."""
+        return math.hypot(self.u0, self.w0)
+
+    @property
+    def gamma(self) -> float | None:
+        """Initial flight path angle in radians (None from rest without a direction)."""
+        return None if self.gamma_deg is None else math.radians(self.gamma_deg)
+
+
+def _wrap_deg(d: float) -> float:
+    return (d + 180.0) % 360.0 - 180.0
+
+
+_LAUNCH_RANGES: dict[str, _Range] = {
+    "t0": (None, None, True, True, "s"),
+    "x0": (None, None, True, True, "m"),
+    "z0": (0.0, None, False, True, "m"),
+    "u0": (None, None, True, True, "m/s"),
+    "w0": (None, None, True, True, "m/s"),
+    "gamma_deg": (-180.0, 180.0, True, False, "deg"),
+}
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class Case:
+    """One gravity-turn problem: environment, vehicle and launch state.
+
+    The properties are the derived parameters of the paper's Table 1, with the paper's names.
+    """
+
+    environment: Environment = field(default_factory=Environment)
+    vehicle: Vehicle
+    launch: Launch = field(default_factory=Launch)
+    name: str = ""
+    # kernel parameter vector, packed once on first use (see gravturn.dynamics.pack)
+    _packed: Any = field(default=None, init=False, repr=False, compare=False, hash=False)
+
+    def __post_init__(self) -> None:
+        for fname, typ in (("environment", Environment), ("vehicle", Vehicle), ("launch", Launch)):
+            if not isinstance(getattr(self, fname), typ):
+                raise InputError(fname, type(getattr(self, fname)).__name__,
+                                 f"a gravturn.{typ.__name__}")
+
+    # --- Table 1, calculated parameters -------------------------------------------------------
+    @property
+    def m_star(self) -> float:
+        """Reference mass ``m* = rho0 S ell``, eq (14b), kg."""
+        return self.environment.rho0 * self.vehicle.area * self.environment.scale_height
+
+    @property
+    def a(self) -> float:
+        """Weight parameter ``a = m0^2 g / (c^2 ell)``, eq (12a)."""
+        v, e = self.vehicle, self.environment
+        return v.m0 ** 2 * e.g / (v.mass_flow ** 2 * e.scale_height)
+
+    @property
+    def b(self) -> float:
+        """Thrust parameter ``b = m0 T / (c^2 ell)``, eq (13b)."""
+        v, e = self.vehicle, self.environment
+        return v.m0 * v.thrust / (v.mass_flow ** 2 * e.scale_height)
+
+    @property
+    def f(self) -> float:
+        """Aerodynamic parameter ``f = m* / (2 m0)``, eq (14c)."""
+        return self.m_star / (2.0 * self.vehicle.m0)
+
+    @property
+    def t_star(self) -> float:
+        """Reference time ``t* - t0 = m0/c`` (burn time if all mass were propellant), s."""
+        return self.vehicle.m0 / self.vehicle.mass_flow
+
+    @property
+    def v_star(self) -> float:
+        """Reference velocity ``v* = c ell / m0``, eq (18a), m/s."""
+        return self.vehicle.mass_flow * self.environment.scale_height / self.vehicle.m0
+
+    @property
+    def b_ij(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """Dimensionless thrust matrix ``b R(alpha + eps)``, eq (13a)."""
+        c, s = self.vehicle.thrust_cos_sin
+        b = self.b
+        return ((b * c, -b * s), (b * s, b * c))
+
+    @property
+    def f_ij(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        """Dimensionless aerodynamic matrix ``f F_ij``, eq (14a)."""
+        A, B = self.vehicle.aero_AB
+        f = self.f
+        return ((f * A, f * B), (-f * B, f * A))
+
+    @property
+    def burn_time(self) -> float:
+        """Burn time ``t1 - t0``, s."""
+        return self.vehicle.burn_time
+
+    @property
+    def t1(self) -> float:
+        """Burn-out (propellant exhausted) time ``t0 + burn_time``, s."""
+        return self.launch.t0 + self.vehicle.burn_time
+
+    @property
+    def mu1(self) -> float:
+        """Residual mass fraction at burn-out ``m1/m0``, eq (23)."""
+        return self.vehicle.m1 / self.vehicle.m0
+
+    @property
+    def tau1(self) -> float:
+        """Burned mass fraction at burn-out ``1 - m1/m0``, eq (11a)."""
+        return self.vehicle.propellant_mass / self.vehicle.m0
+
+    @property
+    def ideal_delta_v(self) -> float:
+        """Ideal velocity increment ``(T/c) ln(m0/m1)`` (rocket equation), m/s."""
+        return self.vehicle.exhaust_velocity * math.log(self.vehicle.m0 / self.vehicle.m1)
+
+    def table1(self) -> dict[str, float]:
+        """The calculated parameters of Table 1 as a flat dict keyed by the paper's symbols."""
+        (b11, b12), (b21, b22) = self.b_ij
+        (f11, f12), (f21, f22) = self.f_ij
+        return {
+            "m_star": self.m_star, "a": self.a, "b": self.b, "f": self.f,
+            "t_star": self.t_star, "v_star": self.v_star, "burn_time": self.burn_time,
+            "mu1": self.mu1, "b11": b11, "b12": b12, "b21": b21, "b22": b22,
+            "f11": f11, "f12": f12, "f21": f21, "f22": f22,
+        }
+
+    def replace(self, **sections: Any) -> "Case":
+        """A copy with whole sections replaced (``environment=``, ``vehicle=``, ``launch=``)."""
+        import dataclasses
+        return dataclasses.replace(self, **sections)

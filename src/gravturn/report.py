@@ -1,0 +1,94 @@
+"""Plain-text reports of results (the CLI prints these; rich formatting is layered on top)."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+from typing import Any
+
+from .trajectory import State, Trajectory
+
+__all__ = ["simulate_report", "trajectory_csv", "to_json", "jsonable"]
+
+
+def jsonable(obj: Any) -> Any:
+    """Replace non-finite floats by None (JSON has no NaN) and numpy scalars by Python ones."""
+    if isinstance(obj, dict):
+        return {str(k): jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [jsonable(v) for v in obj]
+    if hasattr(obj, "item") and not isinstance(obj, (str, bytes)):
+        try:
+            obj = obj.item()
+        except (ValueError, AttributeError):
+            obj = obj.tolist()
+            return jsonable(obj)
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def to_json(obj: Any) -> str:
+    """One JSON document, strict (no NaN or Infinity)."""
+    return json.dumps(jsonable(obj), allow_nan=False, indent=2)
+
+
+def _state_lines(s: State) -> list[str]:
+    return [
+        f"  time                    t = {s.t:14.6f} s",
+        f"  downrange               x = {s.x:14.3f} m",
+        f"  altitude                z = {s.z:14.3f} m",
+        f"  horizontal velocity     u = {s.u:14.6f} m/s",
+        f"  vertical velocity       w = {s.w:14.6f} m/s",
+        f"  speed                   v = {s.speed:14.6f} m/s",
+        f"  flight path angle   gamma = {s.gamma_deg:14.6f} deg",
+        f"  mass                    m = {s.mass:14.3f} kg",
+    ]
+
+
+def simulate_report(traj: Trajectory, *, max_segments: int = 40) -> str:
+    """Readable burn-out report of one trajectory."""
+    case = traj.case
+    l = case.launch
+    lines = [f"gravturn simulate: {case.name or 'case'}  (method {traj.method}, tol {traj.tol:g})", ""]
+    lines.append("Launch")
+    g = "-" if l.gamma_deg is None else f"{l.gamma_deg:.6f} deg"
+    lines.append(f"  t0 = {l.t0:g} s, x0 = {l.x0:g} m, z0 = {l.z0:g} m, "
+                 f"speed = {l.speed:g} m/s, gamma = {g}, mass = {case.vehicle.m0:g} kg")
+    lines.append(f"  burn time {case.burn_time:.6f} s, ideal delta-v {case.ideal_delta_v:.3f} m/s")
+    lines.append("")
+    lines.append("Burn-out" if traj.burnout is not None else f"End of flight: {traj.status.value}")
+    lines.extend(_state_lines(traj.end))
+    lines.append(f"  {traj.message}")
+    lines.append("")
+    lines.append("Integration")
+    est = "-" if traj.error_estimate is None else f"{traj.error_estimate:.2e} (relative, summed over steps)"
+    lines.append(f"  steps {traj.n_steps}, order {traj.order}, error estimate {est}")
+    segs = traj.segments
+    if traj.method != "numeric" and segs:
+        lines.append("     #      t_start        t_end   order   error est.   radius est. (s)")
+        show = segs if len(segs) <= max_segments else segs[: max_segments // 2] + segs[-max_segments // 2:]
+        for k, s in enumerate(show):
+            idx = k if len(segs) <= max_segments or k < max_segments // 2 else len(segs) - len(show) + k
+            lines.append(f"  {idx:4d} {s.t_start:12.6f} {s.t_end:12.6f} {s.order:7d} "
+                         f"{s.error_estimate:12.2e} {s.radius_estimate:13.4g}")
+    for w in traj.warnings:
+        lines.append(f"warning: {w}")
+    return "\n".join(lines)
+
+
+CSV_HEADER = ["t [s]", "x [m]", "z [m]", "u [m/s]", "w [m/s]", "speed [m/s]",
+              "gamma [deg]", "mass [kg]"]
+
+
+def trajectory_csv(traj: Trajectory, n: int = 701) -> str:
+    """Time history as CSV, time first, units in the header."""
+    s = traj.sample(n, include_segment_ends=True)
+    buf = io.StringIO()
+    wr = csv.writer(buf, lineterminator="\n")
+    wr.writerow(CSV_HEADER)
+    for row in zip(s.t, s.x, s.z, s.u, s.w, s.speed, s.gamma_deg, s.mass):
+        wr.writerow([repr(float(v)) for v in row])
+    return buf.getvalue()

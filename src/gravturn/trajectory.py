@@ -1,0 +1,262 @@
+"""The result of a simulation: one trajectory type for every method, with a status.
+
+:class:`Trajectory` holds the status, the end (and burn-out) state, the list of series segments
+(order, step, error and radius estimates) and the dense output: ``traj(t)`` gives the state at any
+time of the flight from the stored coefficients.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Callable
+
+import numpy as np
+
+if TYPE_CHECKING:  # pragma: no cover
+    from .model import Case
+
+__all__ = ["Status", "State", "Segment", "Trajectory"]
+
+
+class Status(enum.Enum):
+    """How a trajectory ended.  The value is the message a user reads."""
+
+    BURNOUT = "burn-out: the propellant is exhausted"
+    CUTOFF = "engine cut-off at the requested end time"
+    GROUND_IMPACT = "ground impact before burn-out"
+    SPEED_ZERO = ("the speed fell to zero: the gravity-turn model is singular there (thrust and "
+                  "drag follow the velocity direction)")
+    EVENT = "a terminal event ended the flight"
+    NONFINITE = "a non-finite value appeared (the speed reached zero or a value overflowed)"
+    STEP_COLLAPSE = "the step size collapsed (a singularity of the solution, e.g. speed near zero)"
+    MAX_STEPS = "the step budget (max_steps) was spent before the end"
+    INTEGRATOR_FAILED = "the numerical integrator failed"
+
+    @property
+    def code(self) -> str:
+        """Short machine-readable name, e.g. ``"burnout"``."""
+        return self.name.lower()
+
+    @property
+    def reached_end(self) -> bool:
+        """True when the flight reached the requested end (burn-out or cut-off)."""
+        return self in (Status.BURNOUT, Status.CUTOFF)
+
+    @property
+    def ended_early(self) -> bool:
+        """True for a flight that stopped before the requested end for any reason."""
+        return not self.reached_end
+
+
+@dataclass(frozen=True, slots=True)
+class State:
+    """A state of the flight (scalars, or arrays of equal length for several times).
+
+    Attributes
+    ----------
+    t : time, s
+    x, z : downrange and altitude, m
+    u, w : horizontal and vertical velocity, m/s
+    mass : vehicle mass ``m0 - c (t - t0)``, kg
+    """
+
+    t: Any
+    x: Any
+    z: Any
+    u: Any
+    w: Any
+    mass: Any
+
+    @property
+    def speed(self) -> Any:
+        """Speed ``sqrt(u^2 + w^2)``, m/s."""
+        return np.hypot(self.u, self.w) if isinstance(self.u, np.ndarray) else math.hypot(self.u, self.w)
+
+    @property
+    def gamma(self) -> Any:
+        """Flight path angle ``atan2(w, u)``, rad."""
+        return np.arctan2(self.w, self.u) if isinstance(self.u, np.ndarray) else math.atan2(self.w, self.u)
+
+    @property
+    def gamma_deg(self) -> Any:
+        """Flight path angle, degrees."""
+        return np.degrees(self.gamma) if isinstance(self.u, np.ndarray) else math.degrees(self.gamma)
+
+    def as_array(self) -> np.ndarray:
+        """``(x, z, u, w)`` as a float array (shape (4,) or (4, n))."""
+        return np.array([self.x, self.z, self.u, self.w], dtype=float)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict: t, x, z, u, w, speed, gamma_deg, mass."""
+        conv = (lambda a: a.tolist()) if isinstance(self.u, np.ndarray) else float
+        return {"t": conv(self.t), "x": conv(self.x), "z": conv(self.z), "u": conv(self.u),
+                "w": conv(self.w), "speed": conv(self.speed), "gamma_deg": conv(self.gamma_deg),
+                "mass": conv(self.mass)}
+
+
+@dataclass(frozen=True, slots=True)
+class Segment:
+    """One piece of a piecewise solution.
+
+    Attributes
+    ----------
+    t_start, t_end : float
+        Time span of the segment, s.
+    order : int
+        Series order (8 for the DOP853 reference).
+    step : float
+        Step in the method's own independent variable (t in s, tau or mu).
+    error_estimate : float or None
+        Relative size of the last retained term (None for the numerical reference).
+    radius_estimate : float or None
+        Root-test estimate of the radius of convergence about ``t_start``, in seconds.
+    """
+
+    t_start: float
+    t_end: float
+    order: int
+    step: float
+    error_estimate: float | None
+    radius_estimate: float | None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"t_start": self.t_start, "t_end": self.t_end, "order": self.order,
+                "step": self.step, "error_estimate": self.error_estimate,
+                "radius_estimate": self.radius_estimate}
+
+
+class Trajectory:
+    """A computed flight: status, end state, segments and dense output.
+
+    Call it with a time (or an array of times) in ``[t_start, t_end]`` to get a :class:`State`.
+    Instances are made by :func:`gravturn.simulate`; treat them as read-only.
+    """
+
+    __slots__ = ("case", "method", "tol", "status", "_message", "end", "error_estimate",
+                 "_segments", "_segment_factory", "_evaluator", "t_start", "n_steps", "order",
+                 "warnings", "_series", "_events", "_event_factory")
+
+    def __init__(self, *, case: "Case", method: str, tol: float, status: Status,
+                 message: str | Callable[[], str],
+                 end: State, t_start: float, n_steps: int, order: int,
+                 evaluator: Callable[[np.ndarray], np.ndarray],
+                 segment_factory: Callable[[], tuple[Segment, ...]],
+                 error_estimate: float | None, series: Any = None,
+                 warnings: tuple[str, ...] = (),
+                 event_factory: Callable[[], tuple[Any, ...]] | None = None):
+        self.case = case
+        self.method = method
+        self.tol = tol
+        self.status = status
+        self._message = message
+        self.end = end
+        self.t_start = t_start
+        self.n_steps = n_steps
+        self.order = order
+        self.error_estimate = error_estimate
+        self.warnings = warnings
+        self._evaluator = evaluator
+        self._segment_factory = segment_factory
+        self._segments: tuple[Segment, ...] | None = None
+        self._series = series
+        self._event_factory = event_factory
+        self._events: tuple[Any, ...] | None = None
+
+    # --- results --------------------------------------------------------------------------
+    @property
+    def message(self) -> str:
+        """What happened, with the numbers (time and state at the end)."""
+        if callable(self._message):
+            self._message = self._message()
+        return self._message
+
+    @property
+    def burnout(self) -> State | None:
+        """The burn-out state, or None if the flight ended before burn-out."""
+        return self.end if self.status is Status.BURNOUT else None
+
+    @property
+    def t_end(self) -> float:
+        """Time at which the trajectory ends, s."""
+        return float(self.end.t)
+
+    @property
+    def segments(self) -> tuple[Segment, ...]:
+        """The pieces of the solution, in time order."""
+        if self._segments is None:
+            self._segments = self._segment_factory()
+        return self._segments
+
+    @property
+    def events(self) -> tuple[Any, ...]:
+        """Located events (:class:`gravturn.EventRecord`), in time order."""
+        if self._events is None:
+            self._events = self._event_factory() if self._event_factory else ()
+        return self._events
+
+    @property
+    def series(self) -> Any:
+        """The raw series data (method code, starts, steps, coefficients), or None."""
+        return self._series
+
+    def __call__(self, t: Any) -> State:
+        """State at time(s) ``t`` (s) from the dense output."""
+        scalar = np.ndim(t) == 0
+        ts = np.atleast_1d(np.asarray(t, dtype=float))
+        lo, hi = sorted((self.t_start, self.t_end))
+        span = hi - lo
+        if np.any(~np.isfinite(ts)) or np.any(ts < lo - 1e-12 * max(span, 1.0)) \
+                or np.any(ts > hi + 1e-12 * max(span, 1.0)):
+            from .errors import InputError
+            bad = ts[~((ts >= lo - 1e-12 * span) & (ts <= hi + 1e-12 * span))]
+            raise InputError("t", float(bad[0]) if bad.size else float("nan"),
+                             f"{lo:.15g} <= t <= {hi:.15g} (s), the span of this trajectory")
+        ts = np.clip(ts, lo, hi)
+        Y = self._evaluator(ts)
+        v = self.case.vehicle
+        mass = v.m0 - v.mass_flow * (ts - self.case.launch.t0)
+        if scalar:
+            return State(float(ts[0]), float(Y[0, 0]), float(Y[0, 1]), float(Y[0, 2]),
+                         float(Y[0, 3]), float(mass[0]))
+        return State(ts, Y[:, 0].copy(), Y[:, 1].copy(), Y[:, 2].copy(), Y[:, 3].copy(), mass)
+
+    def sample(self, n: int = 201, *, include_segment_ends: bool = False) -> State:
+        """States at ``n`` evenly spaced times over the flight (optionally plus segment ends)."""
+        ts = np.linspace(self.t_start, self.t_end, max(int(n), 2))
+        if include_segment_ends:
+            ends = [s.t_end for s in self.segments]
+            ts = np.unique(np.concatenate([ts, ends]))
+        return self(ts)
+
+    def to_dict(self, *, include_segments: bool = True) -> dict[str, Any]:
+        """JSON-ready summary: status, method, tol, segments and the end or burn-out state."""
+        d: dict[str, Any] = {
+            "status": self.status.code,
+            "status_message": self.status.value,
+            "message": self.message,
+            "method": self.method,
+            "tol": self.tol,
+            "order": self.order,
+            "steps": self.n_steps,
+            "error_estimate": self.error_estimate,
+            "t_start": self.t_start,
+        }
+        if self.status is Status.BURNOUT:
+            d["burnout"] = self.end.to_dict()
+        else:
+            d["end"] = self.end.to_dict()
+        if include_segments:
+            d["segments"] = [s.to_dict() for s in self.segments]
+        else:
+            d["segments"] = len(self.segments)
+        d["events"] = [e.to_dict() for e in self.events]
+        d["warnings"] = list(self.warnings)
+        return d
+
+    def __repr__(self) -> str:
+        e = self.end
+        return (f"<Trajectory method={self.method} status={self.status.code} t_end={e.t:.6g} s "
+                f"x={e.x:.6g} m z={e.z:.6g} m u={e.u:.6g} m/s w={e.w:.6g} m/s "
+                f"steps={self.n_steps}>")

@@ -1,0 +1,106 @@
+"""The command line, run in-process."""
+
+import csv
+import json
+
+import pytest
+
+import gravturn as gt
+from gravturn.cli import main
+
+import truth
+from vehicles import IMPACT
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_simulate_report(capsys):
+    code, out, err = run(capsys, "simulate", "--preset", "paper-regular")
+    assert code == 0 and err == ""
+    assert "Burn-out" in out and "130546.852" in out and "2328.925312" in out
+
+
+def test_simulate_json_is_one_object(capsys):
+    code, out, _ = run(capsys, "simulate", "--preset", "paper-regular", "--json", "--method", "I")
+    assert code == 0
+    d = json.loads(out)
+    assert d["status"] == "burnout" and d["method"] == "I" and d["tol"] == 1e-12
+    assert isinstance(d["segments"], list) and d["segments"]
+    b = d["burnout"]
+    assert truth.rel_err([b["x"], b["z"], b["u"], b["w"]], truth.CASE_A["burnout"]) < 1e-11
+    # the case in the JSON re-creates the same case
+    assert gt.case_from_dict(d["case"]) == gt.preset("paper-regular")
+
+
+def test_ground_impact_exit_code_and_end(capsys, tmp_path):
+    p = tmp_path / "impact.toml"
+    case = gt.case_from_dict(IMPACT["low_thrust_30deg"])
+    p.write_text(gt.dumps_toml(case))
+    code, out, _ = run(capsys, "simulate", str(p), "--json")
+    assert code == 3
+    d = json.loads(out)
+    assert d["status"] == "ground_impact" and "end" in d and "burnout" not in d
+    t_ref = truth.integrate(IMPACT["low_thrust_30deg"])[0]
+    assert abs(d["end"]["t"] - t_ref) < 1e-9
+
+
+def test_csv(capsys, tmp_path):
+    p = tmp_path / "out.csv"
+    code, _, _ = run(capsys, "simulate", "--preset", "paper-regular", "--csv", str(p))
+    assert code == 0
+    rows = list(csv.reader(p.open()))
+    assert rows[0][0] == "t [s]" and rows[0][1] == "x [m]" and rows[0][3] == "u [m/s]"
+    ts = [float(r[0]) for r in rows[1:]]
+    assert ts[0] == 0.0 and ts == sorted(ts) and ts[-1] == pytest.approx(140.01971414489896)
+    last = [float(v) for v in rows[-1][1:5]]
+    assert truth.rel_err(last, truth.CASE_A["burnout"]) < 1e-11
+
+
+def test_set_override(capsys):
+    code, out, _ = run(capsys, "simulate", "--preset", "paper-regular", "--set", "launch.gamma_deg=85",
+                       "--set", "vehicle.alpha_deg=0", "--set", "vehicle.cl=0", "--json")
+    assert code == 0
+    b = json.loads(out)["burnout"]
+    assert truth.rel_err([b["x"], b["z"], b["u"], b["w"]], truth.CASE_B["burnout"]) < 1e-11
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["simulate", "--preset", "paper-regular", "--set", "vehicle.m0=-1"], "vehicle.m0"),
+    (["simulate", "--preset", "paper-regular", "--set", "vehicle.foo=1"], "vehicle.foo"),
+    (["simulate", "--preset", "nope"], "preset"),
+    (["simulate", "/no/such/file.toml"], "no such file"),
+    (["simulate"], "CASE"),
+    (["simulate", "--preset", "paper-regular", "--tol", "0"], "tol"),
+    (["simulate", "--preset", "paper-regular", "--tol", "abc"], "--tol"),
+    (["simulate", "--preset", "paper-regular", "--method", "IV"], "--method"),
+    (["simulate", "--preset", "paper"], "launch.speed"),
+    (["simulate", "--preset", "paper-regular", "--t-end", "999"], "t_end"),
+    (["frobnicate"], "invalid choice"),
+])
+def test_bad_input_exit_2_one_line(capsys, argv, needle):
+    try:
+        code = main(argv)
+    except SystemExit as e:  # argparse usage errors
+        code = e.code
+    err = capsys.readouterr().err
+    assert code == 2
+    assert needle in err and "Traceback" not in err
+    assert len([ln for ln in err.splitlines() if ln.startswith("gravturn: error")]) == 1
+
+
+def test_debug_shows_traceback(capsys):
+    code = main(["--debug", "simulate", "--preset", "paper-regular", "--set", "vehicle.m0=-1"])
+    err = capsys.readouterr().err
+    assert code == 2 and "Traceback" in err
+
+
+def test_help_lists_exit_codes(capsys):
+    with pytest.raises(SystemExit) as ei:
+        main(["simulate", "--help"])
+    assert ei.value.code == 0
+    out = capsys.readouterr().out
+    assert "exit codes" in out and "3  the flight ended early" in out

@@ -1,0 +1,128 @@
+"""Every method against an independent tight integration of eq (1), and the reference vectors."""
+
+import math
+
+import numpy as np
+import pytest
+
+import gravturn as gt
+
+import truth
+from vehicles import IMPACT, REGULAR
+
+SERIES = ("III", "I", "II")
+
+
+@pytest.mark.parametrize("method", SERIES + ("numeric",))
+@pytest.mark.parametrize("name", REGULAR)
+def test_burnout_matches_independent_integration(name, method):
+    d = REGULAR[name]
+    t_ref, y_ref, impacted, _ = truth.integrate(d)
+    assert not impacted
+    traj = gt.simulate(gt.case_from_dict(d), method, tol=1e-12)
+    assert traj.status is gt.Status.BURNOUT
+    assert traj.burnout is not None
+    assert traj.burnout.t == pytest.approx(t_ref, rel=1e-15)
+    assert truth.rel_err(traj.burnout.as_array(), y_ref) <= 1e-10
+
+
+@pytest.mark.parametrize("method", SERIES)
+@pytest.mark.parametrize("ref", [truth.CASE_A, truth.CASE_B])
+def test_burnout_matches_30_digit_reference(ref, method):
+    kw = {k: v for k, v in ref.items() if k != "burnout"}
+    traj = gt.simulate(gt.case_from_dict(truth.case_dict(**kw)), method, tol=1e-12)
+    assert truth.rel_err(traj.burnout.as_array(), ref["burnout"]) <= 1e-11
+
+
+@pytest.mark.parametrize("method", SERIES + ("numeric",))
+@pytest.mark.parametrize("name", IMPACT)
+def test_ground_impact_time_and_state(name, method):
+    d = IMPACT[name]
+    t_ref, y_ref, impacted, _ = truth.integrate(d)
+    assert impacted
+    traj = gt.simulate(gt.case_from_dict(d), method, tol=1e-12)
+    assert traj.status is gt.Status.GROUND_IMPACT
+    assert traj.burnout is None
+    assert abs(traj.end.t - t_ref) <= 1e-10 * max(t_ref, 1.0)
+    assert truth.rel_err(traj.end.as_array(), y_ref) <= 1e-10
+    assert abs(traj.end.z) < 1e-6
+
+
+@pytest.mark.parametrize("method", SERIES + ("numeric",))
+def test_dense_output_matches_integration(method):
+    d = REGULAR["lift_negative_alpha"]
+    _, _, _, sol = truth.integrate(d)
+    traj = gt.simulate(gt.case_from_dict(d), method, tol=1e-12)
+    ts = np.linspace(0.0, traj.t_end, 57)
+    s = traj(ts)
+    want = sol(ts)
+    for k in range(len(ts)):
+        assert truth.rel_err([s.x[k], s.z[k], s.u[k], s.w[k]], want[:, k]) <= 1e-9
+    one = traj(33.3)
+    assert isinstance(one.x, float) and one.mass == pytest.approx(d["vehicle"]["m0"] - 33.3 * d["vehicle"]["mass_flow"])
+    with pytest.raises(gt.InputError, match=r"t = 1000.0 .*span"):
+        traj(1000.0)
+
+
+def test_cutoff_time():
+    d = REGULAR["table1_alpha2"]
+    _, y_ref, _, _ = truth.integrate(d, t_end=77.0)
+    for method in SERIES + ("numeric",):
+        traj = gt.simulate(gt.case_from_dict(d), method, t_end=77.0)
+        assert traj.status is gt.Status.CUTOFF and traj.end.t == 77.0
+        assert truth.rel_err(traj.end.as_array(), y_ref) <= 1e-10
+
+
+def test_segments_report():
+    traj = gt.simulate(gt.preset("paper-regular"), "III", tol=1e-12)
+    segs = traj.segments
+    assert len(segs) == traj.n_steps > 5
+    assert segs[0].t_start == 0.0 and segs[-1].t_end == pytest.approx(traj.t_end, rel=1e-15)
+    for a, b in zip(segs, segs[1:]):
+        assert a.t_end == pytest.approx(b.t_start, rel=1e-15)
+    assert all(s.order == 15 for s in segs)
+    # the first segment's radius estimate is the distance to the singularity at t = -4.93 s
+    assert segs[0].radius_estimate == pytest.approx(truth.RADIUS_CASE_A, rel=1e-3)
+    assert all(s.step < s.radius_estimate for s in segs)
+
+
+def test_speed_zero_is_a_clear_error():
+    with pytest.raises(gt.LaunchError, match=r"launch\.speed = 0\.0.*from rest"):
+        gt.simulate(gt.preset("paper"))
+
+
+@pytest.mark.parametrize("kw,field", [
+    (dict(method="IV"), "method"), (dict(tol=0.0), "tol"), (dict(tol=1.0), "tol"),
+    (dict(tol=float("nan")), "tol"), (dict(max_steps=0), "max_steps"),
+    (dict(t_end=500.0), "t_end"), (dict(t_end=-1.0), "t_end"),
+])
+def test_simulate_argument_errors(kw, field):
+    with pytest.raises(gt.InputError) as ei:
+        gt.simulate(gt.preset("paper-regular"), **kw)
+    assert ei.value.field == field
+
+
+def test_max_steps_status():
+    traj = gt.simulate(gt.preset("paper-regular"), "III", max_steps=3)
+    assert traj.status is gt.Status.MAX_STEPS and traj.n_steps == 3
+    assert "stopped after 3 steps" in traj.message
+    with pytest.raises(gt.IntegrationError, match="step budget"):
+        gt.simulate(gt.preset("paper-regular"), "III", max_steps=3, throw=True)
+
+
+def test_step_collapse_when_speed_vanishes():
+    # thrust below weight, straight up: the rocket stops (v -> 0) before burn-out
+    d = truth.case_dict(thrust=5.0e6, gamma_deg=90.0, speed=50.0, cl=0.0, cd=0.0)
+    for method in SERIES:
+        traj = gt.simulate(gt.case_from_dict(d), method)
+        assert traj.status is gt.Status.SPEED_ZERO, traj.status
+        assert traj.end.speed < 1.0 and all(math.isfinite(v) for v in traj.end.as_array())
+        assert "speed" in traj.message
+
+
+def test_to_dict_is_complete():
+    d = gt.simulate(gt.preset("paper-regular")).to_dict()
+    assert {"status", "method", "tol", "segments", "burnout"} <= set(d)
+    assert set(d["burnout"]) >= {"t", "x", "z", "u", "w"}
+    e = gt.simulate(gt.case_from_dict(IMPACT["low_thrust_30deg"])).to_dict()
+    assert e["status"] == "ground_impact" and "end" in e and "burnout" not in e
