@@ -77,7 +77,7 @@ def test_set_override(capsys):
     (["simulate", "--preset", "paper-regular", "--tol", "0"], "tol"),
     (["simulate", "--preset", "paper-regular", "--tol", "abc"], "--tol"),
     (["simulate", "--preset", "paper-regular", "--method", "IV"], "--method"),
-    (["simulate", "--preset", "paper"], "launch.speed"),
+    (["simulate", "--preset", "paper", "--set", "launch.gamma_deg=45"], "launch.gamma_deg"),
     (["simulate", "--preset", "paper-regular", "--t-end", "999"], "t_end"),
     (["frobnicate"], "invalid choice"),
 ])

@@ -86,11 +86,6 @@ def test_segments_report():
     assert all(s.step < s.radius_estimate for s in segs)
 
 
-def test_speed_zero_is_a_clear_error():
-    with pytest.raises(gt.LaunchError, match=r"launch\.speed = 0\.0.*from rest"):
-        gt.simulate(gt.preset("paper"))
-
-
 @pytest.mark.parametrize("kw,field", [
     (dict(method="IV"), "method"), (dict(tol=0.0), "tol"), (dict(tol=1.0), "tol"),
     (dict(tol=float("nan")), "tol"), (dict(max_steps=0), "max_steps"),

@@ -109,3 +109,42 @@ def rel_err(a, b, floor=1.0):
     """Largest component error relative to |b| with an absolute floor (1 m, 1 m/s)."""
     a, b = np.asarray(a, float), np.asarray(b, float)
     return float(np.max(np.abs(a - b) / np.maximum(np.abs(b), floor)))
+
+
+# --- independent pieces for the lift-off / staging tests --------------------------------------
+
+def arc_rhs(env, veh, t0, m_at_t0, z_ref, rail_gamma_deg=None, thrust=None, flow=None,
+            alpha_deg=None, eps_deg=None):
+    """RHS of eq (1) for one arc (optionally constrained to a rail at rail_gamma_deg)."""
+    T = veh["thrust"] if thrust is None else thrust
+    c = veh["mass_flow"] if flow is None else flow
+    al = math.radians(veh["alpha_deg"] if alpha_deg is None else alpha_deg)
+    ep = math.radians(veh["eps_deg"] if eps_deg is None else eps_deg)
+    ae = al + ep
+    Tij = T * np.array([[math.cos(ae), -math.sin(ae)], [math.sin(ae), math.cos(ae)]])
+    Fij = np.array([[math.cos(al), math.sin(al)], [math.sin(al), -math.cos(al)]]) @ \
+        np.array([[veh["cd"], veh["cl"]], [veh["cl"], -veh["cd"]]])
+    S, g, rho0, ell = veh["area"], env["g"], env["rho0"], env["scale_height"]
+    if rail_gamma_deg is not None:
+        e = np.array([math.cos(math.radians(rail_gamma_deg)), math.sin(math.radians(rail_gamma_deg))])
+
+    def f(t, y):
+        m = m_at_t0 - c * (t - t0)
+        rho = rho0 * math.exp(-(y[1] - z_ref) / ell)
+        if rail_gamma_deg is not None:
+            v = y[2] * e[0] + y[3] * e[1]
+            force = Tij @ e - 0.5 * rho * S * v * v * (Fij @ e)
+            a = force @ e / m - g * e[1]
+            return np.array([v * e[0], v * e[1], a * e[0], a * e[1]])
+        vel = y[2:]
+        sp = math.hypot(vel[0], vel[1])
+        acc = (Tij @ vel / sp - 0.5 * rho * S * sp * (Fij @ vel)) / m
+        return np.array([vel[0], vel[1], acc[0], acc[1] - g])
+    return f
+
+
+def solve(f, t0, y0, t1, events=None, rtol=2.5e-14, atol=1e-12):
+    sol = solve_ivp(f, (t0, t1), np.asarray(y0, float), method="DOP853", rtol=rtol, atol=atol,
+                    events=events, dense_output=True)
+    assert sol.status >= 0, sol.message
+    return sol

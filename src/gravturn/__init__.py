@@ -17,18 +17,19 @@ from __future__ import annotations
 from . import errors
 from .caseio import case_from_dict, case_to_dict, dumps_toml, load_case, loads_case, preset, preset_names
 from .errors import CaseFileError, GravturnError, InputError, IntegrationError, LaunchError
-from .model import Case, Environment, Launch, Vehicle
+from .events import Event, EventRecord
+from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
 from .simulate import METHODS, simulate
-from .trajectory import Segment, State, Status, Trajectory
+from .trajectory import Phase, Segment, State, Status, Trajectory
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "Case", "Environment", "Vehicle", "Launch",
+    "Case", "Environment", "Vehicle", "Launch", "Stage", "ScheduleEntry", "Event", "EventRecord",
     "load_case", "loads_case", "preset", "preset_names", "case_from_dict", "case_to_dict",
     "dumps_toml",
     "simulate", "METHODS",
-    "Trajectory", "State", "Segment", "Status",
+    "Trajectory", "State", "Segment", "Phase", "Status",
     "errors", "GravturnError", "InputError", "CaseFileError", "LaunchError", "IntegrationError",
     "__version__",
 ]

@@ -49,6 +49,61 @@ def _make_rhs(prm: np.ndarray):
     return f
 
 
+def _make_rail_rhs(prm: np.ndarray):
+    """Constrained motion along e(gamma0) = (prm[RCOS], prm[RSIN]): the rate of the speed is the
+    component along the rail of eq (1) with vhat = e(gamma0)."""
+    from .dynamics import I_RCOS, I_RSIN
+    T, c, m0, t0, kA, A, B, ca, sa, g, ell, z0 = (float(prm[i]) for i in range(12))
+    cr, sr = float(prm[I_RCOS]), float(prm[I_RSIN])
+    exp = math.exp
+
+    def f(t: float, y: np.ndarray) -> np.ndarray:
+        v = y[2] * cr + y[3] * sr
+        m = m0 - c * (t - t0)
+        a = (T * ca - kA * exp(-(y[1] - z0) / ell) * A * v * v) / m - g * sr
+        return np.array([v * cr, v * sr, a * cr, a * sr])
+    return f
+
+
+def rail_event(etype: int, level: float, direction: float, prm: np.ndarray):
+    """scipy event function for a rail release (speed or distance) or a kick speed."""
+    from .dynamics import I_RCOS, I_RSIN, I_RX, I_RZ
+    from .series.continuation import EV_SPEED
+    cr, sr, x0, z0 = (float(prm[i]) for i in (I_RCOS, I_RSIN, I_RX, I_RZ))
+    if etype == EV_SPEED:
+        def f(t, y):
+            return math.hypot(y[2], y[3]) - level
+    else:
+        def f(t, y):
+            return (y[0] - x0) * cr + (y[1] - z0) * sr - level
+    f.terminal = True
+    f.direction = direction
+    return f
+
+
+def integrate_arc(prm: np.ndarray, *, t0: float, y0: np.ndarray, t_end: float, rtol: float,
+                  atol: float, events: list | None = None, rail: bool = False) -> ReferenceResult:
+    """Integrate one arc with packed parameters ``prm`` (free flight or on a rail)."""
+    from scipy.integrate import solve_ivp
+
+    f = _make_rail_rhs(prm) if rail else _make_rhs(prm)
+    with np.errstate(all="ignore"):
+        sol = solve_ivp(f, (t0, t_end), np.asarray(y0, dtype=float), method="DOP853",
+                        rtol=rtol, atol=atol, dense_output=True, events=events or None)
+    return _result(sol)
+
+
+def _result(sol) -> ReferenceResult:
+    y_end = sol.y[:, -1]
+    t_events = list(sol.t_events) if sol.t_events is not None else []
+    if sol.status == -1 or not np.all(np.isfinite(y_end)):
+        return ReferenceResult("failed", float(sol.t[-1]), y_end, sol.sol, sol.t, sol.message,
+                               sol.nfev, t_events)
+    status = "event" if sol.status == 1 else "done"
+    return ReferenceResult(status, float(sol.t[-1]), y_end, sol.sol, sol.t, sol.message,
+                           sol.nfev, t_events)
+
+
 def integrate(case, *, t0: float, y0: np.ndarray, t_end: float, rtol: float,
               atol: np.ndarray | float, events: list | None = None,
               max_step: float = math.inf) -> ReferenceResult:
@@ -73,11 +128,4 @@ def integrate(case, *, t0: float, y0: np.ndarray, t_end: float, rtol: float,
         sol = solve_ivp(f, (t0, t_end), np.asarray(y0, dtype=float), method="DOP853",
                         rtol=rtol, atol=atol, dense_output=True, events=events or None,
                         max_step=max_step)
-    y_end = sol.y[:, -1]
-    t_events = list(sol.t_events) if sol.t_events is not None else []
-    if sol.status == -1 or not np.all(np.isfinite(y_end)):
-        return ReferenceResult("failed", float(sol.t[-1]), y_end, sol.sol, sol.t, sol.message,
-                               sol.nfev, t_events)
-    status = "event" if sol.status == 1 else "done"
-    return ReferenceResult(status, float(sol.t[-1]), y_end, sol.sol, sol.t, sol.message,
-                           sol.nfev, t_events)
+    return _result(sol)

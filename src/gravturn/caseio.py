@@ -25,6 +25,14 @@ A case file has three tables, SI units, angles in degrees::
 
 An optional top-level ``name`` (a string) labels the case.  Unknown tables or keys are errors.
 Missing keys take the defaults listed in :data:`SCHEMA` (``None`` marks a required key).
+
+Lift-off (``[launch]``): ``rail_length`` or ``rail_release_speed`` with ``gamma_deg`` for a launch
+rail; ``kick_time`` or ``kick_speed`` with ``kick_deg`` for a vertical rise from rest and a
+pitch-over kick; ``speed = 0`` without ``gamma_deg`` for the analytic start from rest at gamma*.
+
+Several stages replace ``[vehicle]`` by ``[[stage]]`` tables (the vehicle keys, ``m0`` optional
+after the first, plus ``jettison_mass``, ``coast_time`` and ``[[stage.schedule]]`` entries with
+``t`` (s after ignition) and any of ``thrust``, ``mass_flow``, ``alpha_deg``, ``eps_deg``).
 """
 
 from __future__ import annotations
@@ -35,7 +43,7 @@ from pathlib import Path
 from typing import Any, Iterable
 
 from .errors import CaseFileError, InputError
-from .model import Case, Environment, Launch, Vehicle
+from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
 from .presets import PRESETS, preset_dict
 
 __all__ = ["load_case", "preset", "case_from_dict", "case_to_dict", "dumps_toml",
@@ -49,9 +57,15 @@ SCHEMA: dict[str, dict[str, Any]] = {
                 "propellant_mass": REQUIRED, "area": REQUIRED, "cd": 0.0, "cl": 0.0,
                 "alpha_deg": 0.0, "eps_deg": 0.0},
     "launch": {"t0": 0.0, "x0": 0.0, "z0": 0.0, "speed": None, "gamma_deg": None,
-               "u0": None, "w0": None},
+               "u0": None, "w0": None, "rail_length": None, "rail_release_speed": None,
+               "kick_time": None, "kick_speed": None, "kick_deg": None},
 }
-_TOP_LEVEL = {"name"}
+#: Keys of a ``[[stage]]`` table: the vehicle's plus staging ones (``m0`` may be omitted after
+#: the first stage: it is the previous stage's burn-out mass less its jettisoned mass).
+STAGE_KEYS: dict[str, Any] = dict(SCHEMA["vehicle"], jettison_mass=0.0, coast_time=0.0,
+                                  schedule=None)
+SCHEDULE_KEYS = ("t", "thrust", "mass_flow", "alpha_deg", "eps_deg")
+_TOP_LEVEL = {"name", "stage"}
 
 
 def preset_names() -> tuple[str, ...]:
@@ -153,15 +167,69 @@ def case_from_dict(d: dict[str, Any], *, source: str = "<dict>") -> Case:
     if not isinstance(name, str):
         raise InputError("name", name, "a string")
     env = Environment(**_table(d, "environment"))
-    veh = Vehicle(**_table(d, "vehicle"))
     launch = _launch(_table(d, "launch"))
+    if "stage" in d:
+        if "vehicle" in d:
+            raise InputError("vehicle/stage", "both given",
+                             "either a [vehicle] table or [[stage]] tables, not both")
+        stages = _stages(d["stage"])
+        return Case(environment=env, stages=stages, launch=launch, name=name or Path(source).stem)
+    veh = Vehicle(**_table(d, "vehicle"))
     return Case(environment=env, vehicle=veh, launch=launch, name=name or Path(source).stem)
+
+
+def _stages(raw: Any) -> tuple[Stage, ...]:
+    if not isinstance(raw, list) or not raw or not all(isinstance(t, dict) for t in raw):
+        raise InputError("stage", raw, "one or more [[stage]] tables")
+    stages: list[Stage] = []
+    for k, t in enumerate(raw):
+        label = f"stage[{k + 1}]"
+        for key in t:
+            if key not in STAGE_KEYS:
+                raise InputError(f"{label}.{key}", t[key], "one of the keys " + ", ".join(STAGE_KEYS),
+                                 "unknown key")
+        vk = {key: t[key] for key in SCHEMA["vehicle"] if key in t}
+        if "m0" not in vk and stages:
+            prev = stages[-1]
+            vk["m0"] = prev.vehicle.m1 - prev.jettison_mass
+        for key, default in SCHEMA["vehicle"].items():
+            if key not in vk:
+                if default is REQUIRED:
+                    raise InputError(f"{label}.{key}", None, "a value must be given (required key)")
+                vk[key] = default
+        try:
+            veh = Vehicle(**vk)
+        except InputError as e:
+            raise InputError(e.field.replace("vehicle.", f"{label}.", 1), e.value, e.allowed,
+                             e.reason) from None
+        sched = []
+        for j, entry in enumerate(t.get("schedule") or []):
+            if not isinstance(entry, dict):
+                raise InputError(f"{label}.schedule[{j + 1}]", entry,
+                                 "a table with t and any of thrust, mass_flow, alpha_deg, eps_deg")
+            for key in entry:
+                if key not in SCHEDULE_KEYS:
+                    raise InputError(f"{label}.schedule[{j + 1}].{key}", entry[key],
+                                     "one of the keys " + ", ".join(SCHEDULE_KEYS), "unknown key")
+            if "t" not in entry:
+                raise InputError(f"{label}.schedule[{j + 1}].t", None,
+                                 "the time after ignition, s (required)")
+            sched.append(ScheduleEntry(**entry))
+        stages.append(Stage(vehicle=veh, schedule=tuple(sched),
+                            jettison_mass=t.get("jettison_mass", 0.0),
+                            coast_time=t.get("coast_time", 0.0)))
+    return tuple(stages)
 
 
 def _launch(t: dict[str, Any]) -> Launch:
     has_polar = "speed" in t or "gamma_deg" in t
     has_comp = "u0" in t or "w0" in t
     common = {k: t[k] for k in ("t0", "x0", "z0")}
+    common.update({k: t[k] for k in ("rail_length", "rail_release_speed", "kick_time",
+                                     "kick_speed", "kick_deg") if k in t})
+    if "kick_deg" in t and not has_polar and not has_comp:
+        t = dict(t, speed=0.0)
+        has_polar = True
     if has_polar and has_comp:
         given = [k for k in ("speed", "gamma_deg", "u0", "w0") if k in t]
         raise InputError("launch." + "/".join(given), [t[k] for k in given],
@@ -171,16 +239,27 @@ def _launch(t: dict[str, Any]) -> Launch:
             if k not in t:
                 raise InputError(f"launch.{k}", None, "u0 and w0 given together (m/s)")
         return Launch(u0=t["u0"], w0=t["w0"], gamma_deg=None, **common)
+    if "speed" not in t and ("rail_length" in t or "rail_release_speed" in t):
+        t = dict(t, speed=0.0)
     if "speed" not in t:
         raise InputError("launch.speed", None, "0 <= speed < inf (m/s), or u0 and w0",
                          "the launch velocity must be given")
     return Launch.from_speed(speed=t["speed"], gamma_deg=t.get("gamma_deg"), **common)
 
 
+def _vehicle_dict(v: Vehicle) -> dict[str, Any]:
+    return {"m0": v.m0, "thrust": v.thrust, "mass_flow": v.mass_flow,
+            "propellant_mass": v.propellant_mass, "area": v.area, "cd": v.cd, "cl": v.cl,
+            "alpha_deg": v.alpha_deg, "eps_deg": v.eps_deg}
+
+
 def case_to_dict(case: Case) -> dict[str, Any]:
     """The raw dict of a case, the inverse of :func:`case_from_dict` (round-trips)."""
     e, v, l = case.environment, case.vehicle, case.launch
     launch: dict[str, Any] = {"t0": l.t0, "x0": l.x0, "z0": l.z0}
+    for k in ("rail_length", "rail_release_speed", "kick_time", "kick_speed", "kick_deg"):
+        if getattr(l, k) is not None:
+            launch[k] = getattr(l, k)
     if l.speed > 0.0:
         polar = Launch.from_speed(speed=l.speed, gamma_deg=l.gamma_deg)
         if (polar.u0, polar.w0) == (l.u0, l.w0):
@@ -189,16 +268,28 @@ def case_to_dict(case: Case) -> dict[str, Any]:
             launch.update(u0=l.u0, w0=l.w0)
     else:
         launch["speed"] = 0.0
-        if l.gamma_deg is not None:
+        if l.gamma_deg is not None and l.kick_deg is None:
             launch["gamma_deg"] = l.gamma_deg
-    return {
+    d: dict[str, Any] = {
         "name": case.name,
         "environment": {"g": e.g, "rho0": e.rho0, "scale_height": e.scale_height},
-        "vehicle": {"m0": v.m0, "thrust": v.thrust, "mass_flow": v.mass_flow,
-                    "propellant_mass": v.propellant_mass, "area": v.area, "cd": v.cd,
-                    "cl": v.cl, "alpha_deg": v.alpha_deg, "eps_deg": v.eps_deg},
         "launch": launch,
     }
+    st = case.stages
+    if len(st) == 1 and not st[0].schedule and not st[0].jettison_mass and not st[0].coast_time:
+        d["vehicle"] = _vehicle_dict(v)
+    else:
+        stages = []
+        for s_ in st:
+            t = _vehicle_dict(s_.vehicle)
+            t["jettison_mass"] = s_.jettison_mass
+            t["coast_time"] = s_.coast_time
+            if s_.schedule:
+                t["schedule"] = [{k: getattr(en, k) for k in SCHEDULE_KEYS
+                                  if getattr(en, k) is not None} for en in s_.schedule]
+            stages.append(t)
+        d["stage"] = stages
+    return d
 
 
 def _toml_value(v: Any) -> str:
@@ -218,7 +309,15 @@ def dumps_toml(case: Case) -> str:
     """The case as TOML text that :func:`loads_case` reads back to an equal case."""
     d = case_to_dict(case)
     lines = [f"name = {_toml_value(d.pop('name'))}"]
+    stages = d.pop("stage", None)
     for section, table in d.items():
         lines.append(f"\n[{section}]")
         lines.extend(f"{k} = {_toml_value(v)}" for k, v in table.items())
+    for t in stages or ():
+        lines.append("\n[[stage]]")
+        sched = t.pop("schedule", None)
+        lines.extend(f"{k} = {_toml_value(v)}" for k, v in t.items())
+        for en in sched or ():
+            lines.append("[[stage.schedule]]")
+            lines.extend(f"{k} = {_toml_value(v)}" for k, v in en.items())
     return "\n".join(lines) + "\n"

@@ -17,15 +17,17 @@ import math
 import numpy as np
 
 from ._jit import kernel
-from .model import Case
+from .model import Case, cos_sin_deg
 
-__all__ = ["pack", "rhs", "P"]
+__all__ = ["pack", "pack_arc", "rhs", "P"]
 
 # Indices into the packed parameter vector shared by every kernel (module constants, so that the
 # compiled kernels see them as literals).
 I_T, I_C, I_M0, I_T0, I_KA, I_A, I_B, I_CAE, I_SAE, I_G, I_ELL, I_Z0, I_X0, I_VSTAR, I_AW = range(15)
 I_B11, I_B12, I_B21, I_B22, I_F11, I_F12, I_F21, I_F22 = range(15, 23)
-N_PARAMS = 23
+# lift-off phases: gamma* of the start from rest; rail direction and rail start point
+I_GSTAR, I_RCOS, I_RSIN, I_RX, I_RZ = range(23, 28)
+N_PARAMS = 28
 
 
 class P:
@@ -33,6 +35,7 @@ class P:
 
     T, C, M0, T0, KA, A, B, CAE, SAE, G, ELL, Z0, X0, VSTAR, AW = range(15)
     B11, B12, B21, B22, F11, F12, F21, F22 = range(15, 23)
+    GSTAR, RCOS, RSIN, RX, RZ = range(23, 28)
     SIZE = N_PARAMS
 
 
@@ -50,29 +53,47 @@ def pack(case: Case) -> np.ndarray:
 
 
 def _pack(case: Case) -> np.ndarray:
-    env, veh, lau = case.environment, case.vehicle, case.launch
-    A, B = veh.aero_AB
-    cae, sae = veh.thrust_cos_sin
-    (b11, b12), (b21, b22) = case.b_ij
-    (f11, f12), (f21, f22) = case.f_ij
-    p = np.empty(P.SIZE)
-    p[P.T] = veh.thrust
-    p[P.C] = veh.mass_flow
-    p[P.M0] = veh.m0
-    p[P.T0] = lau.t0
-    p[P.KA] = 0.5 * env.rho0 * veh.area
-    p[P.A] = A
-    p[P.B] = B
-    p[P.CAE] = cae
-    p[P.SAE] = sae
-    p[P.G] = env.g
-    p[P.ELL] = env.scale_height
-    p[P.Z0] = lau.z0
-    p[P.X0] = lau.x0
-    p[P.VSTAR] = case.v_star
-    p[P.AW] = case.a
-    p[P.B11], p[P.B12], p[P.B21], p[P.B22] = b11, b12, b21, b22
-    p[P.F11], p[P.F12], p[P.F21], p[P.F22] = f11, f12, f21, f22
+    v, la = case.vehicle, case.launch
+    return pack_arc(case.environment, thrust=v.thrust, mass_flow=v.mass_flow, m_start=v.m0,
+                    t_start=la.t0, area=v.area, cd=v.cd, cl=v.cl, alpha_deg=v.alpha_deg,
+                    eps_deg=v.eps_deg, x_ref=la.x0, z_ref=la.z0)
+
+
+def pack_arc(env, *, thrust: float, mass_flow: float, m_start: float, t_start: float,
+             area: float, cd: float, cl: float, alpha_deg: float, eps_deg: float,
+             x_ref: float, z_ref: float) -> np.ndarray:
+    """Parameters of one arc with constant engine and attitude, starting at ``t_start`` with
+    mass ``m_start``.
+
+    The dimensionless parameters of methods I and II (a, b_ij, f_ij, v*; eqs 12a, 13, 14, 18a)
+    are formed with ``m_start`` in place of m0, so that ``tau = c (t - t_start)/m_start`` is the
+    burned fraction of the arc.  ``z_ref`` is the altitude where the density is ``env.rho0``.
+    """
+    ca, sa = cos_sin_deg(alpha_deg)
+    A, B = cd * ca + cl * sa, cl * ca - cd * sa
+    cae, sae = cos_sin_deg(alpha_deg + eps_deg)
+    ell = env.scale_height
+    p = np.zeros(N_PARAMS)
+    p[I_T] = thrust
+    p[I_C] = mass_flow
+    p[I_M0] = m_start
+    p[I_T0] = t_start
+    p[I_KA] = 0.5 * env.rho0 * area
+    p[I_A] = A
+    p[I_B] = B
+    p[I_CAE] = cae
+    p[I_SAE] = sae
+    p[I_G] = env.g
+    p[I_ELL] = ell
+    p[I_Z0] = z_ref
+    p[I_X0] = x_ref
+    if mass_flow > 0.0:
+        b = m_start * thrust / (mass_flow ** 2 * ell)
+        f = env.rho0 * area * ell / (2.0 * m_start)
+        p[I_VSTAR] = mass_flow * ell / m_start
+        p[I_AW] = m_start ** 2 * env.g / (mass_flow ** 2 * ell)
+        p[I_B11], p[I_B12], p[I_B21], p[I_B22] = b * cae, -b * sae, b * sae, b * cae
+        p[I_F11], p[I_F12], p[I_F21], p[I_F22] = f * A, f * B, -f * B, f * A
     return p
 
 

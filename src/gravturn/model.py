@@ -34,7 +34,7 @@ from typing import Any
 
 from .errors import InputError
 
-__all__ = ["Environment", "Vehicle", "Launch", "Case", "cos_sin_deg"]
+__all__ = ["Environment", "Vehicle", "Launch", "Stage", "ScheduleEntry", "Case", "cos_sin_deg"]
 
 
 # --------------------------------------------------------------------------------------------
@@ -241,9 +241,49 @@ class Launch:
     u0: float = 0.0
     w0: float = 0.0
     gamma_deg: float | None = None
+    rail_length: float | None = None
+    rail_release_speed: float | None = None
+    kick_time: float | None = None
+    kick_speed: float | None = None
+    kick_deg: float | None = None
 
     def __post_init__(self) -> None:
         _validate(self, "launch", _LAUNCH_RANGES)
+        rail = self.rail_length is not None or self.rail_release_speed is not None
+        kick = self.kick_time is not None or self.kick_speed is not None or self.kick_deg is not None
+        if rail and kick:
+            raise InputError("launch.rail_*/kick_*", "both given",
+                             "either a launch rail (rail_length or rail_release_speed) or a "
+                             "vertical rise with a pitch-over kick (kick_time or kick_speed, "
+                             "kick_deg), not both")
+        if self.rail_length is not None and self.rail_release_speed is not None:
+            raise InputError("launch.rail_length/rail_release_speed",
+                             [self.rail_length, self.rail_release_speed],
+                             "one of rail_length or rail_release_speed, not both")
+        if rail:
+            if self.gamma_deg is None:
+                raise InputError("launch.gamma_deg", None, "0 < gamma_deg < 180 (deg)",
+                                 "a launch rail needs its angle")
+            if not 0.0 < self.gamma_deg < 180.0:
+                raise InputError("launch.gamma_deg", self.gamma_deg, "0 < gamma_deg < 180 (deg)",
+                                 "the rail angle")
+            if self.rail_release_speed is not None and self.rail_release_speed <= self.speed:
+                raise InputError("launch.rail_release_speed", self.rail_release_speed,
+                                 f"rail_release_speed > speed = {self.speed:g} (m/s)")
+        if kick:
+            if (self.kick_time is None) == (self.kick_speed is None):
+                raise InputError("launch.kick_time/kick_speed", [self.kick_time, self.kick_speed],
+                                 "exactly one of kick_time (s after t0) or kick_speed (m/s)")
+            if self.kick_deg is None:
+                raise InputError("launch.kick_deg", None, "-90 < kick_deg < 90 (deg)",
+                                 "the pitch-over kick angle must be given")
+            if self.speed != 0.0:
+                raise InputError("launch.speed", self.speed, "0 (m/s) with a pitch-over kick",
+                                 "the vertical rise starts from rest")
+            if self.gamma_deg is not None and self.gamma_deg != 90.0:
+                raise InputError("launch.gamma_deg", self.gamma_deg, "90 (deg) or absent",
+                                 "the rise before the kick is vertical")
+            object.__setattr__(self, "gamma_deg", 90.0)
         if self.speed > 0.0:
             g = math.degrees(math.atan2(self.w0, self.u0))
             if self.gamma_deg is None:
@@ -255,17 +295,31 @@ class Launch:
 
     @classmethod
     def from_speed(cls, *, speed: float, gamma_deg: float | None, t0: float = 0.0,
-                   x0: float = 0.0, z0: float = 0.0) -> "Launch":
-        """Launch state from the speed and flight path angle, eq (6)."""
+                   x0: float = 0.0, z0: float = 0.0, **lift_off: Any) -> "Launch":
+        """Launch state from the speed and flight path angle, eq (6).
+
+        ``lift_off`` takes the rail and kick keys (``rail_length``, ``rail_release_speed``,
+        ``kick_time``, ``kick_speed``, ``kick_deg``).
+        """
         s = _check("launch", "speed", speed, 0.0, None, False, True, "m/s")
         if gamma_deg is None:
             if s > 0.0:
                 raise InputError("launch.gamma_deg", None, "-180 < gamma_deg <= 180 (deg)",
                                  "a launch with positive speed needs its flight path angle")
-            return cls(t0=t0, x0=x0, z0=z0, u0=0.0, w0=0.0, gamma_deg=None)
+            return cls(t0=t0, x0=x0, z0=z0, u0=0.0, w0=0.0, gamma_deg=None, **lift_off)
         gd = _check("launch", "gamma_deg", gamma_deg, -180.0, 180.0, True, False, "deg")
         c, sn = cos_sin_deg(gd)
-        return cls(t0=t0, x0=x0, z0=z0, u0=s * c, w0=s * sn, gamma_deg=gd)
+        return cls(t0=t0, x0=x0, z0=z0, u0=s * c, w0=s * sn, gamma_deg=gd, **lift_off)
+
+    @property
+    def mode(self) -> str:
+        """Lift-off mode: ``"regular"`` (speed > 0, free flight), ``"rest"`` (from rest, the
+        analytic start at gamma*), ``"rail"`` or ``"kick"`` (vertical rise and pitch-over)."""
+        if self.rail_length is not None or self.rail_release_speed is not None:
+            return "rail"
+        if self.kick_deg is not None:
+            return "kick"
+        return "regular" if self.speed > 0.0 else "rest"
 
     @property
     def speed(self) -> float:
@@ -289,6 +343,134 @@ _LAUNCH_RANGES: dict[str, _Range] = {
     "u0": (None, None, True, True, "m/s"),
     "w0": (None, None, True, True, "m/s"),
     "gamma_deg": (-180.0, 180.0, True, False, "deg"),
+    "rail_length": (0.0, None, True, True, "m"),
+    "rail_release_speed": (0.0, None, True, True, "m/s"),
+    "kick_time": (0.0, None, True, True, "s after t0"),
+    "kick_speed": (0.0, None, True, True, "m/s"),
+    "kick_deg": (-90.0, 90.0, True, True, "deg"),
+}
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class ScheduleEntry:
+    """A step change of the engine or attitude within a stage (piecewise-constant schedules).
+
+    From ``t`` seconds after the stage's ignition on, the given values replace the vehicle's
+    (the paper's "step-by-step variation" after eq (10)).  Series segments never straddle a change.
+
+    Parameters
+    ----------
+    t : float
+        Time after ignition, s (> 0, before the propellant is exhausted).
+    thrust, mass_flow : float, optional
+        New thrust (N) and propellant flow (kg/s), e.g. throttling.
+    alpha_deg, eps_deg : float, optional
+        New angle of attack and thrust-vector angle, degrees.
+    """
+
+    t: float
+    thrust: float | None = None
+    mass_flow: float | None = None
+    alpha_deg: float | None = None
+    eps_deg: float | None = None
+
+    def __post_init__(self) -> None:
+        _validate(self, "schedule", _SCHED_RANGES)
+        if all(getattr(self, k) is None for k in ("thrust", "mass_flow", "alpha_deg", "eps_deg")):
+            raise InputError("schedule", f"t = {self.t:g}",
+                             "at least one of thrust, mass_flow, alpha_deg, eps_deg")
+
+
+_SCHED_RANGES: dict[str, _Range] = {
+    "t": (0.0, None, True, True, "s after ignition"),
+    "thrust": (0.0, None, False, True, "N"),
+    "mass_flow": (0.0, None, True, True, "kg/s"),
+    "alpha_deg": (-90.0, 90.0, True, True, "deg"),
+    "eps_deg": (-90.0, 90.0, True, True, "deg"),
+}
+
+
+@dataclass(frozen=True, kw_only=True, slots=True)
+class Stage:
+    """One powered stage flown in sequence (the paper's "any subsequent powered upper stage").
+
+    Parameters
+    ----------
+    vehicle : Vehicle
+        The stage's mass at ignition (``m0``), engine, propellant and aerodynamics.
+    schedule : tuple of ScheduleEntry
+        Piecewise-constant changes of thrust, flow, alpha, eps (times after ignition).
+    jettison_mass : float
+        Mass dropped at this stage's burn-out (its dry mass), kg.
+    coast_time : float
+        Unpowered flight after burn-out (and jettison) before the next stage ignites, s.
+    """
+
+    vehicle: Vehicle
+    schedule: tuple[ScheduleEntry, ...] = ()
+    jettison_mass: float = 0.0
+    coast_time: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.vehicle, Vehicle):
+            raise InputError("stage.vehicle", type(self.vehicle).__name__, "a gravturn.Vehicle")
+        object.__setattr__(self, "schedule", tuple(self.schedule))
+        _validate(self, "stage", _STAGE_RANGES)
+        prev = 0.0
+        for e in self.schedule:
+            if not isinstance(e, ScheduleEntry):
+                raise InputError("stage.schedule", type(e).__name__, "ScheduleEntry items")
+            if e.t <= prev:
+                raise InputError("schedule.t", e.t, f"t > {prev:g} (s), entries in increasing time")
+            prev = e.t
+        t_exh = self.exhaust_time
+        if self.schedule and self.schedule[-1].t >= t_exh:
+            raise InputError("schedule.t", self.schedule[-1].t,
+                             f"0 < t < {t_exh:.6g} (s), before the propellant is exhausted")
+        if self.jettison_mass >= self.vehicle.m1:
+            raise InputError("stage.jettison_mass", self.jettison_mass,
+                             f"0 <= jettison_mass < m1 = {self.vehicle.m1:g} (kg)")
+
+    def intervals(self) -> list[tuple[float, float, dict[str, float]]]:
+        """Constant-parameter intervals ``(t_from, t_to, params)`` in s after ignition, up to
+        the exhaustion of the propellant."""
+        v = self.vehicle
+        cur = {"thrust": v.thrust, "mass_flow": v.mass_flow, "alpha_deg": v.alpha_deg,
+               "eps_deg": v.eps_deg}
+        out = []
+        t = 0.0
+        left = v.propellant_mass
+        for e in self.schedule:
+            out.append((t, e.t, dict(cur)))
+            left -= cur["mass_flow"] * (e.t - t)
+            t = e.t
+            for k in cur:
+                if getattr(e, k) is not None:
+                    cur[k] = getattr(e, k)
+        out.append((t, t + left / cur["mass_flow"], dict(cur)))
+        return out
+
+    @property
+    def exhaust_time(self) -> float:
+        """Time after ignition when the propellant is exhausted (with the schedule), s."""
+        v = self.vehicle
+        t = 0.0
+        flow = v.mass_flow
+        left = v.propellant_mass
+        for e in self.schedule:
+            used = flow * (e.t - t)
+            if used >= left:
+                return t + left / flow
+            left -= used
+            t = e.t
+            if e.mass_flow is not None:
+                flow = e.mass_flow
+        return t + left / flow
+
+
+_STAGE_RANGES: dict[str, _Range] = {
+    "jettison_mass": (0.0, None, False, True, "kg"),
+    "coast_time": (0.0, None, False, True, "s"),
 }
 
 
@@ -300,17 +482,41 @@ class Case:
     """
 
     environment: Environment = field(default_factory=Environment)
-    vehicle: Vehicle
+    vehicle: Vehicle | None = None
     launch: Launch = field(default_factory=Launch)
+    stages: tuple[Stage, ...] = ()
     name: str = ""
     # kernel parameter vector, packed once on first use (see gravturn.dynamics.pack)
     _packed: Any = field(default=None, init=False, repr=False, compare=False, hash=False)
 
     def __post_init__(self) -> None:
-        for fname, typ in (("environment", Environment), ("vehicle", Vehicle), ("launch", Launch)):
+        for fname, typ in (("environment", Environment), ("launch", Launch)):
             if not isinstance(getattr(self, fname), typ):
                 raise InputError(fname, type(getattr(self, fname)).__name__,
                                  f"a gravturn.{typ.__name__}")
+        stages = tuple(self.stages)
+        if self.vehicle is not None and stages:
+            if stages[0].vehicle != self.vehicle:
+                raise InputError("vehicle/stages", "both given",
+                                 "a single vehicle or a list of stages, not both")
+        elif self.vehicle is not None:
+            if not isinstance(self.vehicle, Vehicle):
+                raise InputError("vehicle", type(self.vehicle).__name__, "a gravturn.Vehicle")
+            stages = (Stage(vehicle=self.vehicle),)
+        elif not stages:
+            raise InputError("vehicle", None, "a gravturn.Vehicle (or stages)")
+        for k, st in enumerate(stages):
+            if not isinstance(st, Stage):
+                raise InputError(f"stage[{k + 1}]", type(st).__name__, "a gravturn.Stage")
+            if k > 0:
+                prev = stages[k - 1]
+                avail = prev.vehicle.m1 - prev.jettison_mass
+                if abs(st.vehicle.m0 - avail) > 1e-9 * avail:
+                    raise InputError(f"stage[{k + 1}].m0", st.vehicle.m0,
+                                     f"m1 - jettison_mass of stage {k} = {avail:.10g} (kg)",
+                                     "the mass at ignition follows from the previous stage")
+        object.__setattr__(self, "stages", stages)
+        object.__setattr__(self, "vehicle", stages[0].vehicle)
 
     # --- Table 1, calculated parameters -------------------------------------------------------
     @property
@@ -361,13 +567,30 @@ class Case:
 
     @property
     def burn_time(self) -> float:
-        """Burn time ``t1 - t0``, s."""
-        return self.vehicle.burn_time
+        """Burn time ``t1 - t0`` of the first stage (with its schedule), s."""
+        return self.stages[0].exhaust_time
 
     @property
     def t1(self) -> float:
-        """Burn-out (propellant exhausted) time ``t0 + burn_time``, s."""
-        return self.launch.t0 + self.vehicle.burn_time
+        """Burn-out (propellant exhausted) time of the first stage, s."""
+        return self.launch.t0 + self.burn_time
+
+    @property
+    def t_final(self) -> float:
+        """End of the flight plan: the last stage's burn-out plus its coast, if every stage
+        ignites on time, s."""
+        t = self.launch.t0
+        for k, st in enumerate(self.stages):
+            t += st.exhaust_time
+            if k < len(self.stages) - 1 or st.coast_time:
+                t += st.coast_time
+        return t
+
+    @property
+    def single_stage(self) -> bool:
+        """True for one stage with no schedule and no coast (the paper's setting)."""
+        st = self.stages
+        return len(st) == 1 and not st[0].schedule and st[0].coast_time == 0.0
 
     @property
     def mu1(self) -> float:

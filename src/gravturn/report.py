@@ -53,16 +53,49 @@ def simulate_report(traj: Trajectory, *, max_segments: int = 40) -> str:
     case = traj.case
     l = case.launch
     lines = [f"gravturn simulate: {case.name or 'case'}  (method {traj.method}, tol {traj.tol:g})", ""]
+    if len(case.stages) > 1:
+        lines.append(f"{len(case.stages)} stages")
     lines.append("Launch")
     g = "-" if l.gamma_deg is None else f"{l.gamma_deg:.6f} deg"
     lines.append(f"  t0 = {l.t0:g} s, x0 = {l.x0:g} m, z0 = {l.z0:g} m, "
                  f"speed = {l.speed:g} m/s, gamma = {g}, mass = {case.vehicle.m0:g} kg")
-    lines.append(f"  burn time {case.burn_time:.6f} s, ideal delta-v {case.ideal_delta_v:.3f} m/s")
+    lines.append(f"  burn time {case.burn_time:.6f} s (stage 1), ideal delta-v {case.ideal_delta_v:.3f} m/s")
     lines.append("")
-    lines.append("Burn-out" if traj.burnout is not None else f"End of flight: {traj.status.value}")
-    lines.extend(_state_lines(traj.end))
+    mode = {"regular": "regular start", "rest": "analytic start from rest at gamma*",
+            "rail": "launch rail", "kick": "vertical rise and pitch-over kick"}[l.mode]
+    lines.append(f"  lift-off: {mode}")
+    if "gamma_star_deg" in traj.info:
+        lines.append(f"  gamma* = {traj.info['gamma_star_deg']:.6f} deg, lambda = "
+                     f"{traj.info.get('lambda', float('nan')):.6f}, radius of the series from rest "
+                     f"~ {traj.info.get('rest_radius_s', float('nan')):.4g} s")
+    lines.append("")
+    if traj.burnout is not None:
+        lines.append("Burn-out")
+        lines.extend(_state_lines(traj.burnout))
+        if traj.end.t != traj.burnout.t:
+            lines.append("End of flight (after the final coast)")
+            lines.extend(_state_lines(traj.end))
+    else:
+        lines.append(f"End of flight: {traj.status.value}")
+        lines.extend(_state_lines(traj.end))
     lines.append(f"  {traj.message}")
     lines.append("")
+    if len(traj.phases) > 1:
+        lines.append("Phases")
+        lines.append("  phase                    t_start        t_end           z_end         "
+                     "u_end         w_end    steps")
+        for ph in traj.phases:
+            e = ph.end
+            lines.append(f"  {ph.name:20s} {ph.start.t:12.6f} {e.t:12.6f} {e.z:15.3f} "
+                         f"{e.u:13.6f} {e.w:13.6f} {ph.steps:8d}")
+        lines.append("")
+    if traj.events:
+        lines.append("Events")
+        for e in traj.events:
+            st = e.state
+            lines.append(f"  {e.name:22s} t = {e.t:12.6f} s  x = {st.x:12.3f} m  z = {st.z:12.3f} m"
+                         f"  gamma = {st.gamma_deg:10.4f} deg{'  (terminal)' if e.terminal else ''}")
+        lines.append("")
     lines.append("Integration")
     est = "-" if traj.error_estimate is None else f"{traj.error_estimate:.2e} (relative, summed over steps)"
     lines.append(f"  steps {traj.n_steps}, order {traj.order}, error estimate {est}")

@@ -17,7 +17,7 @@ import numpy as np
 if TYPE_CHECKING:  # pragma: no cover
     from .model import Case
 
-__all__ = ["Status", "State", "Segment", "Trajectory"]
+__all__ = ["Status", "State", "Segment", "Phase", "Trajectory"]
 
 
 class Status(enum.Enum):
@@ -127,25 +127,47 @@ class Segment:
                 "radius_estimate": self.radius_estimate}
 
 
-class Trajectory:
-    """A computed flight: status, end state, segments and dense output.
+@dataclass(frozen=True, slots=True)
+class Phase:
+    """A named part of the flight (lift-off from rest, launch rail, vertical rise, a stage's
+    burn, a coast) with its start and end states."""
 
-    Call it with a time (or an array of times) in ``[t_start, t_end]`` to get a :class:`State`.
+    name: str
+    kind: str
+    method: str
+    start: State
+    end: State
+    steps: int
+
+    @property
+    def t_start(self) -> float:
+        return self.start.t
+
+    @property
+    def t_end(self) -> float:
+        return self.end.t
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"name": self.name, "kind": self.kind, "method": self.method,
+                "steps": self.steps, "start": self.start.to_dict(), "end": self.end.to_dict()}
+
+
+class Trajectory:
+    """A computed flight: status, end state, phases, segments, events and dense output.
+
+    Call it with a time (or an array of times) in the flight to get a :class:`State`.
     Instances are made by :func:`gravturn.simulate`; treat them as read-only.
     """
 
     __slots__ = ("case", "method", "tol", "status", "_message", "end", "error_estimate",
-                 "_segments", "_segment_factory", "_evaluator", "t_start", "n_steps", "order",
-                 "warnings", "_series", "_events", "_event_factory")
+                 "t_start", "n_steps", "order", "warnings", "pieces", "phases", "info",
+                 "_burnout", "_segments", "_events", "_raw_events")
 
     def __init__(self, *, case: "Case", method: str, tol: float, status: Status,
-                 message: str | Callable[[], str],
-                 end: State, t_start: float, n_steps: int, order: int,
-                 evaluator: Callable[[np.ndarray], np.ndarray],
-                 segment_factory: Callable[[], tuple[Segment, ...]],
-                 error_estimate: float | None, series: Any = None,
-                 warnings: tuple[str, ...] = (),
-                 event_factory: Callable[[], tuple[Any, ...]] | None = None):
+                 message: str | Callable[[], str], end: State, t_start: float, n_steps: int,
+                 order: int, pieces: list, phases: tuple = (), raw_events: list = (),
+                 error_estimate: float | None = None, burnout: State | None = None,
+                 info: dict | None = None, warnings: tuple[str, ...] = ()):
         self.case = case
         self.method = method
         self.tol = tol
@@ -155,13 +177,14 @@ class Trajectory:
         self.t_start = t_start
         self.n_steps = n_steps
         self.order = order
+        self.pieces = pieces
+        self.phases = tuple(phases)
         self.error_estimate = error_estimate
+        self.info = info or {}
         self.warnings = warnings
-        self._evaluator = evaluator
-        self._segment_factory = segment_factory
+        self._burnout = burnout
+        self._raw_events = list(raw_events)
         self._segments: tuple[Segment, ...] | None = None
-        self._series = series
-        self._event_factory = event_factory
         self._events: tuple[Any, ...] | None = None
 
     # --- results --------------------------------------------------------------------------
@@ -174,8 +197,8 @@ class Trajectory:
 
     @property
     def burnout(self) -> State | None:
-        """The burn-out state, or None if the flight ended before burn-out."""
-        return self.end if self.status is Status.BURNOUT else None
+        """The (last stage's) burn-out state, or None if the flight ended before burn-out."""
+        return self._burnout
 
     @property
     def t_end(self) -> float:
@@ -186,37 +209,54 @@ class Trajectory:
     def segments(self) -> tuple[Segment, ...]:
         """The pieces of the solution, in time order."""
         if self._segments is None:
-            self._segments = self._segment_factory()
+            from .series import radius
+            segs = []
+            for pc in self.pieces:
+                for ta, tb, order, step, err, rad in pc.segments:
+                    r = None if rad is None else float(radius.estimate(rad[0]) * rad[1])
+                    segs.append(Segment(ta, tb, order, step, err, r))
+            self._segments = tuple(segs)
         return self._segments
 
     @property
     def events(self) -> tuple[Any, ...]:
         """Located events (:class:`gravturn.EventRecord`), in time order."""
         if self._events is None:
-            self._events = self._event_factory() if self._event_factory else ()
+            from .events import EventRecord
+            out = []
+            for te, name, term in self._raw_events:
+                st = self.end if (term and te == self.end.t) else self(te)
+                out.append(EventRecord(name, float(te), st, bool(term)))
+            self._events = tuple(out)
         return self._events
 
-    @property
-    def series(self) -> Any:
-        """The raw series data (method code, starts, steps, coefficients), or None."""
-        return self._series
+    def _piece_index(self, ts: np.ndarray) -> np.ndarray:
+        starts = np.array([min(p.t_a, p.t_b) for p in self.pieces])
+        return np.clip(np.searchsorted(starts, ts, side="right") - 1, 0, len(self.pieces) - 1)
 
     def __call__(self, t: Any) -> State:
         """State at time(s) ``t`` (s) from the dense output."""
         scalar = np.ndim(t) == 0
         ts = np.atleast_1d(np.asarray(t, dtype=float))
         lo, hi = sorted((self.t_start, self.t_end))
-        span = hi - lo
-        if np.any(~np.isfinite(ts)) or np.any(ts < lo - 1e-12 * max(span, 1.0)) \
-                or np.any(ts > hi + 1e-12 * max(span, 1.0)):
+        tol = 1e-12 * max(hi - lo, 1.0)
+        bad = ~np.isfinite(ts) | (ts < lo - tol) | (ts > hi + tol)
+        if np.any(bad):
             from .errors import InputError
-            bad = ts[~((ts >= lo - 1e-12 * span) & (ts <= hi + 1e-12 * span))]
-            raise InputError("t", float(bad[0]) if bad.size else float("nan"),
+            raise InputError("t", float(ts[bad][0]),
                              f"{lo:.15g} <= t <= {hi:.15g} (s), the span of this trajectory")
         ts = np.clip(ts, lo, hi)
-        Y = self._evaluator(ts)
-        v = self.case.vehicle
-        mass = v.m0 - v.mass_flow * (ts - self.case.launch.t0)
+        Y = np.empty((ts.shape[0], 4))
+        mass = np.empty(ts.shape[0])
+        if len(self.pieces) == 1:
+            Y[:] = self.pieces[0].evaluate(ts)
+            mass[:] = self.pieces[0].mass(ts)
+        else:
+            idx = self._piece_index(ts)
+            for k in np.unique(idx):
+                sel = idx == k
+                Y[sel] = self.pieces[k].evaluate(ts[sel])
+                mass[sel] = self.pieces[k].mass(ts[sel])
         if scalar:
             return State(float(ts[0]), float(Y[0, 0]), float(Y[0, 1]), float(Y[0, 2]),
                          float(Y[0, 3]), float(mass[0]))
@@ -231,7 +271,8 @@ class Trajectory:
         return self(ts)
 
     def to_dict(self, *, include_segments: bool = True) -> dict[str, Any]:
-        """JSON-ready summary: status, method, tol, segments and the end or burn-out state."""
+        """JSON-ready summary: status, method, tol, segments, phases, events and the end or
+        burn-out state."""
         d: dict[str, Any] = {
             "status": self.status.code,
             "status_message": self.status.value,
@@ -244,14 +285,23 @@ class Trajectory:
             "t_start": self.t_start,
         }
         if self.status is Status.BURNOUT:
-            d["burnout"] = self.end.to_dict()
+            d["burnout"] = self.burnout.to_dict()
         else:
             d["end"] = self.end.to_dict()
+        d["final"] = self.end.to_dict()
+        d["phases"] = [p.to_dict() for p in self.phases]
+        d["events"] = [e.to_dict() for e in self.events]
         if include_segments:
             d["segments"] = [s.to_dict() for s in self.segments]
         else:
             d["segments"] = len(self.segments)
-        d["events"] = [e.to_dict() for e in self.events]
+        info = {}
+        for k, v in self.info.items():
+            if k == "stage_burnouts":
+                info[k] = [b.to_dict() for b in v]
+            else:
+                info[k] = v
+        d["info"] = info
         d["warnings"] = list(self.warnings)
         return d
 

@@ -29,17 +29,17 @@ import math
 import numpy as np
 
 from .._jit import kernel
-from . import method1, method2, method3
-from ..dynamics import I_ELL, I_VSTAR, I_Z0
+from . import liftoff, method1, method2, method3
+from ..dynamics import I_ELL, I_RCOS, I_RSIN, I_RX, I_RZ, I_VSTAR, I_Z0
 from .arithmetic import horner
 
 __all__ = ["propagate", "order_for_tol", "DONE", "EVENT", "NONFINITE", "COLLAPSE", "MAX_STEPS",
-           "METHOD_I", "METHOD_II", "METHOD_III", "NWORK", "EV_ALTITUDE", "EV_VERTICAL_SPEED",
-           "EV_PATH_ANGLE", "EV_SPEED_SIGN"]
+           "METHOD_I", "METHOD_II", "METHOD_III", "RAIL", "REST", "NWORK", "EV_ALTITUDE",
+           "EV_VERTICAL_SPEED", "EV_PATH_ANGLE", "EV_SPEED_SIGN", "EV_SPEED", "EV_RAIL_DISTANCE"]
 
 DONE, EVENT, NONFINITE, COLLAPSE, MAX_STEPS = 0, 1, 2, 3, 4
-METHOD_I, METHOD_II, METHOD_III = 1, 2, 3
-NWORK = max(method1.NWORK, method2.NWORK, method3.NWORK)
+METHOD_I, METHOD_II, METHOD_III, RAIL, REST = 1, 2, 3, 4, 5
+NWORK = max(method1.NWORK, method2.NWORK, method3.NWORK, liftoff.NWORK_REST, liftoff.NWORK_RAIL)
 
 # Local tolerance as a fraction of the requested one: the global error at burn-out is the sum of
 # some tens of local errors, each smaller than its estimate (the last retained term bounds the
@@ -59,14 +59,18 @@ def _coefficients(method, s, y, order, prm, C, W):
         method3.coefficients(s, y, order, prm, C, W)
     elif method == 1:
         method1.coefficients(s, y, order, prm, C, W)
-    else:
+    elif method == 2:
         method2.coefficients(s, y, order, prm, C, W)
+    elif method == 4:
+        liftoff.rail_coefficients(s, y, order, prm, C, W)
+    else:
+        liftoff.rest_coefficients(s, y, order, prm, C, W)
 
 
 @kernel
 def _scales(method, y, floors, out):
     """Per-component error scales ``max(|y_i|, floor_i)`` in the method's variables."""
-    if method == 3:
+    if method >= 3:
         for i in range(4):
             out[i] = max(abs(y[i]), floors[i])
     else:
@@ -79,7 +83,7 @@ def _scales(method, y, floors, out):
 
 
 # Event types (the value function whose sign change is the event)
-EV_ALTITUDE, EV_VERTICAL_SPEED, EV_PATH_ANGLE, EV_SPEED_SIGN = 0, 1, 2, 3
+EV_ALTITUDE, EV_VERTICAL_SPEED, EV_PATH_ANGLE, EV_SPEED_SIGN, EV_SPEED, EV_RAIL_DISTANCE = range(6)
 
 
 @kernel
@@ -94,8 +98,11 @@ def _event_value(etype, level, method, C, W, order, h, prm):
     if etype == EV_SPEED_SIGN:
         return horner(W[2], order - 1, h)
     y1 = horner(C[1], order, h)
+    if etype == EV_RAIL_DISTANCE:
+        return ((horner(C[0], order, h) - prm[I_RX]) * prm[I_RCOS]
+                + (y1 - prm[I_RZ]) * prm[I_RSIN] - level)
     if etype == EV_ALTITUDE:
-        if method == 3:
+        if method >= 3:
             z = y1
         elif method == 1:
             z = prm[I_Z0] + prm[I_ELL] * math.log(y1)
@@ -103,7 +110,7 @@ def _event_value(etype, level, method, C, W, order, h, prm):
             z = prm[I_Z0] - prm[I_ELL] * math.log(y1)
         return z - level
     dy1 = horner(C[3], order, h)
-    if method == 3:
+    if method >= 3:
         u = horner(C[2], order, h)
         w = dy1
     else:
@@ -113,6 +120,8 @@ def _event_value(etype, level, method, C, W, order, h, prm):
         w = prm[I_VSTAR] * dy1 / y1
     if etype == EV_VERTICAL_SPEED:
         return w - level
+    if etype == EV_SPEED:
+        return math.sqrt(u * u + w * w) - level
     return w * math.cos(level) - u * math.sin(level)
 
 
@@ -122,7 +131,7 @@ def _accept(etype, level, method, C, order, h, prm):
     if etype != EV_PATH_ANGLE:
         return True
     y1 = horner(C[1], order, h)
-    if method == 3:
+    if method >= 3:
         u = horner(C[2], order, h)
         w = horner(C[3], order, h)
     else:

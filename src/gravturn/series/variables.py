@@ -8,7 +8,7 @@ I          tau = c (t - t0)/m0   (chi, eta, chi', eta'); chi = (x-x0)/ell, eta =
 II         mu = 1 - tau          (beta, xi, beta', xi'); beta = chi, xi = exp(-(z-z0)/ell)
 =========  ====================  ==========================================================
 
-Velocities (eqs 17c, 52, 53): method I ``u = v* chi'``, ``w = v* eta'/eta``; method II
+Codes 4 (rail) and 5 (start from rest) use the physical variables of method III.  Velocities (eqs 17c, 52, 53): method I ``u = v* chi'``, ``w = v* eta'/eta``; method II
 ``u = -v* beta'``, ``w = v* xi'/xi``.  Also the dense-output evaluation of stored segments.
 """
 
@@ -28,7 +28,7 @@ __all__ = ["to_series", "to_physical", "time_of", "s_of", "evaluate", "floors", 
 @kernel
 def s_of(method, t, prm):
     """Independent variable of ``method`` at time ``t``."""
-    if method == 3:
+    if method >= 3:
         return t
     tau = prm[I_C] * (t - prm[I_T0]) / prm[I_M0]
     if method == 1:
@@ -39,7 +39,7 @@ def s_of(method, t, prm):
 @kernel
 def time_of(method, s, prm):
     """Time at the independent variable ``s`` of ``method``."""
-    if method == 3:
+    if method >= 3:
         return s
     if method == 1:
         return prm[I_T0] + s * prm[I_M0] / prm[I_C]
@@ -49,7 +49,7 @@ def time_of(method, s, prm):
 @kernel
 def to_series(method, phys, prm, out):
     """Physical (x, z, u, w) to the method's (y0, y1, y0', y1'), written into ``out``."""
-    if method == 3:
+    if method >= 3:
         for i in range(4):
             out[i] = phys[i]
         return
@@ -74,7 +74,7 @@ def to_series(method, phys, prm, out):
 @kernel
 def to_physical(method, y, prm, out):
     """The method's (y0, y1, y0', y1') to physical (x, z, u, w), written into ``out``."""
-    if method == 3:
+    if method >= 3:
         for i in range(4):
             out[i] = y[i]
         return
@@ -92,7 +92,7 @@ def to_physical(method, y, prm, out):
 
 def floors(method: int, prm: np.ndarray) -> np.ndarray:
     """Absolute floors of the error scales (1 m, 1 m, 1 m/s, 1 m/s) in the method's variables."""
-    if method == 3:
+    if method >= 3:
         return np.ones(4)
     ell, vs = prm[I_ELL], prm[I_VSTAR]
     return np.array([1.0 / ell, 0.0, 1.0 / vs, 1.0 / vs])
@@ -100,7 +100,7 @@ def floors(method: int, prm: np.ndarray) -> np.ndarray:
 
 def ground(method: int, prm: np.ndarray, z_ground: float = 0.0) -> tuple[float, float]:
     """(sign, level) of the ground event ``sign * (y1 - level) < 0`` for altitude ``z_ground``."""
-    if method == 3:
+    if method >= 3:
         return 1.0, z_ground
     zeta = (z_ground - prm[I_Z0]) / prm[I_ELL]
     if method == 1:

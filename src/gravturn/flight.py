@@ -1,0 +1,457 @@
+"""The flight plan: lift-off, stages, schedules and coasts flown as a sequence of arcs.
+
+An *arc* is a stretch of flight with constant engine and attitude parameters and one kind of
+motion: ``rest`` (the analytic start from rest along gamma*, one series segment), ``rail``
+(constrained along the launch rail or the vertical rise before a kick), ``burn`` (powered gravity
+turn by the chosen method) or ``coast`` (unpowered).  Arcs never straddle a schedule change,
+a staging or a release, so no series segment does either.  Each arc becomes a *piece* of the
+trajectory's dense output; the arcs of one stage or lift-off mode form a *phase* of the report.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from . import events as ev
+from .dynamics import I_C, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ, I_T0, pack_arc
+from .errors import LaunchError
+from .model import Case, cos_sin_deg
+from .series import continuation as cont
+from .series import liftoff
+from .series import radius
+from .series import variables as var
+from .trajectory import Phase, Segment, State, Status
+
+__all__ = ["fly", "Piece", "run_arc", "GAMMA_STAR_TOL_DEG"]
+
+#: A launch angle given for a start from rest is accepted if within this of gamma* (deg).
+GAMMA_STAR_TOL_DEG = 1e-3
+
+_CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
+_KERNEL_STATUS = {cont.NONFINITE: Status.NONFINITE, cont.COLLAPSE: Status.STEP_COLLAPSE,
+                  cont.MAX_STEPS: Status.MAX_STEPS}
+_SCIPY_MIN_RTOL = 2.3e-14
+
+
+@dataclass
+class Piece:
+    """Dense output of one arc over ``[t_a, t_b]`` (either order of the two)."""
+
+    t_a: float
+    t_b: float
+    kind: str                      # "series" | "numeric"
+    prm: np.ndarray
+    code: int = 3
+    S: Any = None
+    H: Any = None
+    COEF: Any = None
+    order: int = 0
+    sol: Any = None
+    y_a: Any = None
+    rail: bool = False
+    segments: list = field(default_factory=list)
+
+    def evaluate(self, ts: np.ndarray) -> np.ndarray:
+        out = np.empty((ts.shape[0], 4))
+        if self.kind == "series":
+            if self.S.shape[0] == 0:
+                out[:] = self.y_a
+            else:
+                var.evaluate(self.code, self.S, self.H, self.COEF, self.order, self.prm, ts, out)
+            return out
+        if self.sol is None:
+            out[:] = self.y_a
+            return out
+        return np.asarray(self.sol(ts)).T.reshape(ts.shape[0], 4)
+
+    def mass(self, ts: np.ndarray) -> np.ndarray:
+        return self.prm[I_M0] - self.prm[I_C] * (ts - self.prm[I_T0])
+
+
+@dataclass
+class ArcResult:
+    status: Status | None       # None: reached the arc's end
+    stop_event: str              # name of the terminal event, if any
+    t: float
+    y: np.ndarray
+    piece: Piece
+    n_steps: int
+    err: float
+    events: list                 # (t, name, terminal)
+
+
+def _arc_segments(code: int, S, H, ERR, COEF, order, prm) -> list[Segment]:
+    dtds = 1.0 if code >= 3 else float(prm[I_M0] / prm[I_C]) * (1.0 if code == 1 else -1.0)
+    segs = []
+    for k in range(S.shape[0]):
+        ta = float(var.time_of(code, S[k], prm))
+        tb = float(var.time_of(code, S[k] + H[k], prm))
+        segs.append((ta, tb, order, float(H[k]), float(ERR[k]), (COEF[k], abs(dtds))))
+    return segs
+
+
+def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: float, *,
+            tol: float, max_steps: int, user_events: tuple = (), extra: tuple = (),
+            ground: bool = True, code: int | None = None, end_at: float | None = None) -> ArcResult:
+    """Integrate one arc from ``(t0, y0)`` (physical) towards ``t_stop``.
+
+    ``method`` is "I", "II", "III" or "numeric"; ``code`` overrides the series kernel (rail,
+    rest); ``extra`` holds arc-specific terminal events ``(name, type, level, direction)``.
+    ``end_at`` is the exact end in the method's own variable (burn-out landing).
+    """
+    if method == "numeric" and code != cont.REST:
+        return _numeric_arc(prm, t0, y0, t_stop, tol, user_events, extra, ground,
+                            rail=code == cont.RAIL)
+    if code is None:
+        code = _CODE[method]
+        if code != cont.METHOD_III and prm[I_C] == 0.0:
+            code = cont.METHOD_III  # tau and mu need a propellant flow: coasts use method III
+    order = cont.order_for_tol(tol)
+    names, terminal, et, el, ed, eterm = ev.build(user_events, series=True)
+    for name, etype, level, direction in extra:
+        names.append(name)
+        terminal.append(True)
+        et = np.append(et, etype)
+        el = np.append(el, level)
+        ed = np.append(ed, direction)
+        eterm = np.append(eterm, True)
+    if not ground:
+        el[0] = -math.inf
+        eterm[0] = False
+    ys = np.empty(4)
+    var.to_series(code, y0, prm, ys)
+    s0 = var.s_of(code, t0, prm)
+    s1 = end_at if end_at is not None else var.s_of(code, t_stop, prm)
+    steps = 1 if code == cont.REST else max_steps
+    with np.errstate(all="ignore"):
+        (st, n, S, H, ERR, RHO, COEF, ye_s, s_end, n_ev, EV_IDX, EV_S) = cont.propagate(
+            code, ys, s0, s1, prm, tol, order, steps, var.floors(code, prm), et, el, ed, eterm, 8)
+    y_end = np.empty(4)
+    var.to_physical(code, ye_s, prm, y_end)
+    t_end = t_stop if st == cont.DONE else float(var.time_of(code, s_end, prm))
+    status: Status | None = None
+    stop = ""
+    if st == cont.EVENT:
+        stop = names[int(EV_IDX[n_ev - 1])]
+        if stop == ev.GROUND:
+            status = Status.GROUND_IMPACT
+        elif stop == ev.SPEED_ZERO:
+            status = Status.SPEED_ZERO
+            y_end[2:] = 0.0
+        elif stop in [x[0] for x in extra]:
+            status = None  # an arc-specific end (release, kick)
+        else:
+            status = Status.EVENT
+    elif st != cont.DONE and not (code == cont.REST and st == cont.MAX_STEPS):
+        status = _KERNEL_STATUS[st]
+    if code == cont.REST and st == cont.MAX_STEPS:
+        t_end = float(var.time_of(code, s_end, prm))
+    piece = Piece(t0, t_end, "series", prm, code=code, S=S, H=H, COEF=COEF, order=order,
+                  y_a=y0.copy(), rail=code == cont.RAIL,
+                  segments=_arc_segments(code, S, H, ERR, COEF, order, prm))
+    recs = [(float(var.time_of(code, EV_S[q], prm)), names[int(EV_IDX[q])],
+             bool(terminal[int(EV_IDX[q])])) for q in range(n_ev)]
+    recs = [r for r in recs if r[1] not in [x[0] for x in extra]]
+    return ArcResult(status, stop, t_end, y_end, piece, int(n), float(ERR.sum()), recs)
+
+
+def _numeric_arc(prm, t0, y0, t_stop, tol, user_events, extra, ground, rail) -> ArcResult:
+    from . import _reference
+
+    rtol = max(tol, _SCIPY_MIN_RTOL)
+    v_min = 1e-9 * max(1.0, float(np.hypot(y0[2], y0[3])))
+    fns = ev.scipy_functions(user_events, v_min)
+    if not ground:
+        fns[0] = _never
+    if rail:
+        fns[-1] = _never  # the rail starts from rest: no speed-zero guard
+    names_extra = []
+    for name, etype, level, direction in extra:
+        fns.append(_reference.rail_event(etype, level, direction, prm))
+        names_extra.append(name)
+    res = _reference.integrate_arc(prm, t0=t0, y0=y0, t_end=t_stop, rtol=rtol, atol=tol,
+                                   events=fns, rail=rail)
+    sol = res.sol
+    n_user = len(user_events)
+    recs: list[tuple[float, str, bool]] = []
+    for j, times in enumerate(res.t_events):
+        for te in times:
+            if j == 0:
+                name, term = ev.GROUND, True
+            elif j <= n_user:
+                e = user_events[j - 1]
+                if e.kind == "path_angle":
+                    yy = sol(te)
+                    if yy[2] * math.cos(e.level) + yy[3] * math.sin(e.level) <= 0.0:
+                        continue
+                name, term = e.name, e.terminal
+            elif j == n_user + 1:
+                name, term = ev.SPEED_ZERO, True
+            else:
+                name, term = names_extra[j - n_user - 2], True
+            recs.append((float(te), name, term))
+    recs.sort()
+    kept = []
+    stop = None
+    for r in recs:
+        kept.append(r)
+        if r[2]:
+            stop = r
+            break
+    status: Status | None = None
+    stop_name = ""
+    if stop is not None:
+        t_end = stop[0]
+        y_end = np.asarray(sol(t_end), dtype=float)
+        stop_name = stop[1]
+        if stop[1] == ev.GROUND:
+            status = Status.GROUND_IMPACT
+            y_end[1] = 0.0
+        elif stop[1] == ev.SPEED_ZERO:
+            status = Status.SPEED_ZERO
+        elif stop[1] in names_extra:
+            status = None
+        else:
+            status = Status.EVENT
+    elif res.status == "done":
+        t_end, y_end = t_stop, np.asarray(res.y_end, dtype=float)
+    else:
+        t_end, y_end = res.t_end, np.asarray(res.y_end, dtype=float)
+        status = Status.NONFINITE if not np.all(np.isfinite(y_end)) else Status.INTEGRATOR_FAILED
+    ts = res.t_steps
+    ts = ts[(ts - t_end) * np.sign(t_stop - t0 or 1.0) <= 0]
+    if ts.size == 0 or ts[-1] != t_end:
+        ts = np.append(ts, t_end)
+    segs = [(float(ts[k]), float(ts[k + 1]), 8, float(ts[k + 1] - ts[k]), None, None)
+            for k in range(len(ts) - 1)]
+    piece = Piece(t0, t_end, "numeric", prm, sol=sol, y_a=y0.copy(), rail=rail, segments=segs)
+    kept = [r for r in kept if r[1] not in names_extra]
+    return ArcResult(status, stop_name, t_end, y_end, piece, len(ts) - 1, 0.0, kept)
+
+
+def _never(t, y):
+    return 1.0
+
+
+# --------------------------------------------------------------------------------------------
+
+
+def rest_direction(case: Case, thrust: float, alpha_deg: float, eps_deg: float) -> float:
+    """gamma* (rad) for a start from rest, or raise :class:`LaunchError` explaining why not."""
+    la, m0, g = case.launch, case.vehicle.m0, case.environment.g
+    cae, sae = cos_sin_deg(alpha_deg + eps_deg)
+    alternatives = ("start with a speed > 0 and its flight path angle, a launch rail "
+                    "([launch] gamma_deg with rail_length or rail_release_speed), or a vertical "
+                    "rise with a pitch-over kick ([launch] kick_time or kick_speed, kick_deg)")
+    if g == 0.0 and sae == 0.0:
+        if la.gamma_deg is None:
+            raise LaunchError("launch.gamma_deg", None, "-180 < gamma_deg <= 180 (deg)",
+                              "without gravity and with the thrust on the axis every direction "
+                              "from rest is consistent: give one")
+        return math.radians(la.gamma_deg)
+    gs = liftoff.gamma_star(thrust, m0, g, cae, sae)
+    if gs is None:
+        raise LaunchError(
+            "launch.speed", 0.0, "a start from rest with T sin(alpha+eps) <= m0 g and "
+            "T cos(alpha+eps) > m0 g sin(gamma*)",
+            f"no launch direction from rest is consistent for T = {thrust:g} N, m0 = {m0:g} kg, "
+            f"alpha+eps = {alpha_deg + eps_deg:g} deg; {alternatives}")
+    gstar, lam, a0 = gs
+    if la.gamma_deg is not None and abs(la.gamma_deg - math.degrees(gstar)) > GAMMA_STAR_TOL_DEG:
+        raise LaunchError(
+            "launch.gamma_deg", la.gamma_deg,
+            f"gamma* = {math.degrees(gstar):.6f} deg (within {GAMMA_STAR_TOL_DEG:g} deg) or absent "
+            "for a start from rest",
+            f"from rest the velocity direction must satisfy cos(gamma*) = T sin(alpha+eps)/(m0 g); "
+            f"any other direction has no unique trajectory (gamma* repels neighbouring solutions "
+            f"as t^{lam:.4f}); {alternatives}")
+    return gstar
+
+
+def _rail_prm(prm: np.ndarray, gamma_deg: float, x: float, z: float) -> np.ndarray:
+    prm = prm.copy()
+    c_r, s_r = cos_sin_deg(gamma_deg)
+    prm[I_RCOS], prm[I_RSIN], prm[I_RX], prm[I_RZ] = c_r, s_r, x, z
+    return prm
+
+
+def _check_rail(p: dict, m: float, g: float, gamma_deg: float, v_along: float) -> None:
+    """Refuse a rail on which the vehicle starting at rest cannot accelerate."""
+    thrust_along = p["thrust"] * cos_sin_deg(p["alpha_deg"] + p["eps_deg"])[0]
+    weight_along = m * g * cos_sin_deg(gamma_deg)[1]
+    if v_along == 0.0 and thrust_along <= weight_along:
+        raise LaunchError("launch.gamma_deg", gamma_deg,
+                          "a rail angle with T cos(alpha+eps) > m g sin(gamma0)",
+                          f"the vehicle cannot accelerate on the rail: thrust along it "
+                          f"{thrust_along:.6g} N <= weight along it {weight_along:.6g} N")
+
+
+def _turned(y: np.ndarray, gamma_deg: float) -> np.ndarray:
+    sp = math.hypot(y[2], y[3])
+    c, s = cos_sin_deg(gamma_deg)
+    return np.array([y[0], y[1], sp * c, sp * s])
+
+
+def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | None,
+        user_events: tuple) -> dict:
+    """Fly the whole flight plan of ``case``; returns the parts of a :class:`Trajectory`."""
+    env, la = case.environment, case.launch
+    t = la.t0
+    y = np.array([la.x0, la.z0, la.u0, la.w0], dtype=float)
+    t_limit = math.inf if t_end is None else t_end
+    pieces: list[Piece] = []
+    phases: list[Phase] = []
+    recs: list[tuple[float, str, bool]] = []
+    info: dict[str, Any] = {"stage_burnouts": []}
+    acc = {"steps": 0, "err": 0.0, "left": max_steps}
+    status: Status | None = None
+    stop_name = ""
+    mode = la.mode
+    burnout_state: State | None = None
+    kick_at = la.t0 + la.kick_time if la.kick_time is not None else math.inf
+
+    def state(tt, yy, prm):
+        return State(float(tt), float(yy[0]), float(yy[1]), float(yy[2]), float(yy[3]),
+                     float(prm[I_M0] - prm[I_C] * (tt - prm[I_T0])))
+
+    def run(*args, **kw):
+        arc = run_arc(*args, tol=tol, max_steps=acc["left"], user_events=user_events, **kw)
+        pieces.append(arc.piece)
+        acc["steps"] += arc.n_steps
+        acc["left"] -= arc.n_steps
+        acc["err"] += arc.err
+        recs.extend(arc.events)
+        return arc
+
+    for k, stage in enumerate(case.stages):
+        t_ign = t
+        veh = stage.vehicle
+        phase_name = f"stage {k + 1} burn" if len(case.stages) > 1 else "powered flight"
+        phase_start: State | None = None
+        phase_steps0 = acc["steps"]
+        for (ta, tb, p) in stage.intervals():
+            t_to = t_ign + tb
+            prm = pack_arc(env, thrust=p["thrust"], mass_flow=p["mass_flow"],
+                           m_start=_mass_at(stage, ta), t_start=t_ign + ta, area=veh.area,
+                           cd=veh.cd, cl=veh.cl, alpha_deg=p["alpha_deg"], eps_deg=p["eps_deg"],
+                           x_ref=la.x0, z_ref=la.z0)
+            while t < min(t_to, t_limit) and status is None:
+                stop_at = min(t_to, t_limit)
+                m_now = float(prm[I_M0] - prm[I_C] * (t - prm[I_T0]))
+                start = state(t, y, prm)
+                if mode in ("rail", "kick"):
+                    gdeg = la.gamma_deg if mode == "rail" else 90.0
+                    _check_rail(p, m_now, env.g, gdeg, float(math.hypot(y[2], y[3])))
+                    rprm = _rail_prm(prm, gdeg, la.x0, la.z0)
+                    if mode == "rail" and la.rail_release_speed is not None:
+                        extra = (("rail release", cont.EV_SPEED, la.rail_release_speed, 1.0),)
+                    elif mode == "rail":
+                        extra = (("rail release", cont.EV_RAIL_DISTANCE, la.rail_length, 1.0),)
+                    elif la.kick_speed is not None:
+                        extra = (("pitch-over kick", cont.EV_SPEED, la.kick_speed, 1.0),)
+                    else:
+                        extra = ()
+                        stop_at = min(stop_at, kick_at)
+                    arc = run(method, rprm, t, y, stop_at, extra=extra, code=cont.RAIL)
+                    t, y = arc.t, arc.y
+                    if arc.status is not None:
+                        status, stop_name = arc.status, arc.stop_event
+                        break
+                    if arc.stop_event or (mode == "kick" and t >= kick_at):
+                        label = "launch rail" if mode == "rail" else "vertical rise"
+                        phases.append(Phase(label, mode, method, start, state(t, y, prm),
+                                            arc.n_steps))
+                        if mode == "kick":
+                            y = _turned(y, 90.0 - la.kick_deg)
+                        name = "rail release" if mode == "rail" else "pitch-over kick"
+                        recs.append((t, name, False))
+                        info[name.replace(" ", "_").replace("-", "_") + "_time"] = t
+                        mode = "regular"
+                        phase_start = state(t, y, prm)
+                        phase_steps0 = acc["steps"]
+                    continue
+                if mode == "rest":
+                    rprm = prm.copy()
+                    rprm[I_GSTAR] = rest_direction(case, p["thrust"], p["alpha_deg"], p["eps_deg"])
+                    gs = liftoff.gamma_star(p["thrust"], m_now, env.g,
+                                            *cos_sin_deg(p["alpha_deg"] + p["eps_deg"]))
+                    info["gamma_star_deg"] = math.degrees(rprm[I_GSTAR])
+                    if gs is not None:
+                        info["lambda"] = gs[1]
+                    arc = run("III", rprm, t, y, stop_at, code=cont.REST)
+                    if arc.piece.S.shape[0]:
+                        info["rest_radius_s"] = float(radius.estimate(arc.piece.COEF[0]))
+                    t, y = arc.t, arc.y
+                    phases.append(Phase("lift-off from rest", "rest", "series", start,
+                                        state(t, y, prm), arc.n_steps))
+                    phase_steps0 = acc["steps"]
+                    mode = "regular"
+                    if arc.status is not None:
+                        status, stop_name = arc.status, arc.stop_event
+                        break
+                    continue
+                if phase_start is None:
+                    phase_start = start
+                exact = None
+                if stop_at == t_to and tb == stage.exhaust_time and method in ("I", "II") \
+                        and p["mass_flow"] > 0.0:
+                    exact = {"I": 1.0 - _mass_at(stage, tb) / float(prm[I_M0]),
+                             "II": _mass_at(stage, tb) / float(prm[I_M0])}[method]
+                arc = run(method, prm, t, y, stop_at, end_at=exact)
+                t, y = arc.t, arc.y
+                if arc.status is not None:
+                    status, stop_name = arc.status, arc.stop_event
+                    break
+                if acc["left"] <= 0 and t < stop_at:
+                    status = Status.MAX_STEPS
+                    break
+            if status is not None or t >= t_limit:
+                break
+        end_prm = pieces[-1].prm
+        if phase_start is not None:
+            phases.append(Phase(phase_name, "burn", method, phase_start, state(t, y, end_prm),
+                                acc["steps"] - phase_steps0))
+        if status is not None or t >= t_limit:
+            break
+        burnout_state = state(t, y, end_prm)
+        info["stage_burnouts"].append(burnout_state)
+        if stage.coast_time > 0.0:
+            prm = pack_arc(env, thrust=0.0, mass_flow=0.0, m_start=veh.m1 - stage.jettison_mass,
+                           t_start=t, area=veh.area, cd=veh.cd, cl=veh.cl,
+                           alpha_deg=veh.alpha_deg, eps_deg=veh.eps_deg, x_ref=la.x0, z_ref=la.z0)
+            start = state(t, y, prm)
+            arc = run(method, prm, t, y, min(t + stage.coast_time, t_limit))
+            t, y = arc.t, arc.y
+            phases.append(Phase(f"coast {k + 1}", "coast", "numeric" if method == "numeric" else "III",
+                                start, state(t, y, prm), arc.n_steps))
+            if arc.status is not None:
+                status, stop_name = arc.status, arc.stop_event
+                break
+            if t >= t_limit:
+                break
+    if status is None:
+        status = Status.CUTOFF if (t_end is not None and t < case.t_final) else Status.BURNOUT
+    recs.sort()
+    return dict(status=status, stop_name=stop_name, t=t, y=y, pieces=pieces, phases=phases,
+                events=recs, n_steps=acc["steps"], error_estimate=acc["err"], info=info,
+                burnout=burnout_state if status is Status.BURNOUT else None)
+
+
+def _mass_at(stage, t_after_ignition: float) -> float:
+    """Mass of ``stage`` at ``t_after_ignition`` with its flow schedule."""
+    v = stage.vehicle
+    m = v.m0
+    t = 0.0
+    flow = v.mass_flow
+    for e in stage.schedule:
+        if e.t >= t_after_ignition:
+            break
+        m -= flow * (e.t - t)
+        t = e.t
+        if e.mass_flow is not None:
+            flow = e.mass_flow
+    return m - flow * (t_after_ignition - t)
