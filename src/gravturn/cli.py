@@ -75,6 +75,32 @@ def build_parser() -> argparse.ArgumentParser:
                      help="engine cut-off time before burn-out, s")
     sim.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     sim.add_argument("--csv", metavar="PATH", help="write the time history as CSV")
+    sim.add_argument("--plot", metavar="PATH", help="save z(x) and the time histories "
+                     "(PATH and PATH with -histories before the extension; needs matplotlib)")
+
+    pap = sub.add_parser("paper", help="the paper's Tables 1-3 and errata, from its formulas",
+                         description="Reproduce Tables 1-3 of the paper from its own formulas "
+                                     "(gamma0 = pi/4, simplified (75), I3 = J3 = u1/v*), with the "
+                                     "corrected values beside them, and list the errata with the "
+                                     "numbers that show each.", epilog=EXIT_CODES_TEXT,
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
+    pap.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    pap.add_argument("--debug", action="store_true", default=argparse.SUPPRESS,
+                     help="show tracebacks of errors")
+
+    cmp_ = sub.add_parser("compare", help="every method vs the numerical reference",
+                          description="Run methods I, II, III and the DOP853 reference on one case; "
+                                      "report errors, steps, orders and times, and the error of "
+                                      "each method's global series vs time and order N.",
+                          epilog=EXIT_CODES_TEXT, formatter_class=argparse.RawDescriptionHelpFormatter)
+    _add_case_args(cmp_)
+    cmp_.add_argument("--tol", type=float, default=1e-12, help="tolerance (default 1e-12)")
+    cmp_.add_argument("--orders", default="5,10,20,40", metavar="N,N,...",
+                      help="truncation orders of the global series (default 5,10,20,40)")
+    cmp_.add_argument("--times", type=int, default=12, metavar="K",
+                      help="evenly spaced times over the flight (plus some near the radius)")
+    cmp_.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    cmp_.add_argument("--plot", metavar="PATH", help="save the error-vs-time figure (matplotlib)")
     return parser
 
 
@@ -102,6 +128,11 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
             Path(args.csv).write_text(trajectory_csv(traj))
         except OSError as e:
             raise InputError("--csv", args.csv, "a writable file path", e.strerror) from None
+    if args.plot:
+        from . import plots
+        root, ext = os.path.splitext(args.plot)
+        plots.save(plots.plot_trajectory(traj), args.plot)
+        plots.save(plots.plot_histories(traj), f"{root}-histories{ext or '.png'}")
     if args.json:
         d = traj.to_dict()
         d["case"] = case_to_dict(case)
@@ -113,7 +144,36 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     return EXIT_OK if traj.status.reached_end else EXIT_EARLY_END
 
 
-_COMMANDS = {"simulate": _cmd_simulate}
+def _cmd_paper(args: argparse.Namespace) -> int:
+    from . import paper
+    from .report import paper_report, to_json
+    d = paper.reproduce()
+    print(to_json(d) if args.json else paper_report(d))
+    return EXIT_OK
+
+
+def _cmd_compare(args: argparse.Namespace) -> int:
+    from .compare import compare
+    from .report import to_json
+    try:
+        orders = tuple(int(v) for v in args.orders.split(","))
+    except ValueError:
+        raise InputError("--orders", args.orders, "comma-separated integers, e.g. 5,10,20") from None
+    case = _load(args)
+    res = compare(case, tol=args.tol, orders=orders, n_times=args.times)
+    if args.plot:
+        from . import plots
+        plots.save(plots.plot_convergence(res), args.plot)
+    if args.json:
+        print(to_json(res.to_dict()))
+    else:
+        print(res.report())
+    for w in res.warnings:
+        print(f"gravturn: warning: {w}", file=sys.stderr)
+    return EXIT_OK
+
+
+_COMMANDS = {"simulate": _cmd_simulate, "paper": _cmd_paper, "compare": _cmd_compare}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -10,7 +10,7 @@ from typing import Any
 
 from .trajectory import State, Trajectory
 
-__all__ = ["simulate_report", "trajectory_csv", "to_json", "jsonable"]
+__all__ = ["simulate_report", "trajectory_csv", "to_json", "jsonable", "paper_report"]
 
 
 def jsonable(obj: Any) -> Any:
@@ -125,3 +125,38 @@ def trajectory_csv(traj: Trajectory, n: int = 701) -> str:
     for row in zip(s.t, s.x, s.z, s.u, s.w, s.speed, s.gamma_deg, s.mass):
         wr.writerow([repr(float(v)) for v in row])
     return buf.getvalue()
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return "-"
+    if isinstance(v, float):
+        return f"{v:.6g}"
+    return str(v)
+
+
+def paper_report(d: dict[str, Any]) -> str:
+    """Text form of :func:`gravturn.paper.reproduce`."""
+    lines = ["gravturn paper: Tables 1-3 of 'The Two-Point Boundary-Value Problem for Rocket "
+             "Trajectories' from the paper's own formulas", ""]
+    lines.append("Table 1 (inputs and calculated parameters)")
+    lines.append(f"  {'symbol':16s} {'paper':>12s} {'computed':>16s}  eq")
+    for k, v in d["table1"].items():
+        lines.append(f"  {k:16s} {_fmt(v['paper']):>12s} {_fmt(v['computed']):>16s}  {v['equation']}")
+    for name, title in (("table2", "Table 2 (I + II and III + II; gamma0 = pi/4, simplified (75), "
+                                   "I3 = u1/v*, u1 = 5350 m/s)"),
+                        ("table3", "Table 3 (I + III; J3 = u1/v*)")):
+        lines.append("")
+        lines.append(title)
+        lines.append(f"  {'symbol':16s} {'paper':>10s} {'computed':>14s} {'corrected':>14s}  "
+                     f"{'eq':11s} meaning")
+        for k, v in d[name].items():
+            lines.append(f"  {k:16s} {_fmt(v['paper']):>10s} {_fmt(v['computed']):>14s} "
+                         f"{_fmt(v['corrected']):>14s}  {v['equation']:11s} {v['meaning']}")
+    lines.append("")
+    lines.append("Errata (where the paper and the equations of motion disagree, the equations win)")
+    for e in d["errata"]:
+        lines.append(f"  {e['equation']}: {e['what']}")
+        for k, v in e["evidence"].items():
+            lines.append(f"      {k} = {_fmt(v) if not isinstance(v, (list, dict)) else v}")
+    return "\n".join(lines)

@@ -1,0 +1,183 @@
+"""Every method against the numerical reference on one case, and the global series honestly.
+
+:func:`compare` runs methods I, II, III (continued step by step) and the DOP853 reference at its
+tightest tolerance, and reports per method the burn-out error, steps, order and wall time.  It
+also evaluates the paper's single global expansion of each method about launch at several
+truncation orders N and times, against the reference: inside the radius of convergence the error
+falls with N; beyond it the series diverges at any N (the paper's claim that "both series
+converge" over the burn does not hold).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+import warnings
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .errors import InputError
+from .model import Case
+from .simulate import simulate
+from .trajectory import Trajectory
+
+__all__ = ["compare", "Comparison", "MethodResult", "GlobalResult", "rel_error"]
+
+REFERENCE_TOL = 2.3e-14
+
+
+def rel_error(a: np.ndarray, b: np.ndarray) -> float:
+    """Largest component error of (x, z, u, w) relative to ``b`` with floors 1 m, 1 m/s."""
+    a, b = np.asarray(a, float), np.asarray(b, float)
+    with np.errstate(all="ignore"):
+        e = np.abs(a - b) / np.maximum(np.abs(b), 1.0)
+    return float(np.max(e)) if np.all(np.isfinite(e)) else math.inf
+
+
+@dataclass
+class MethodResult:
+    method: str
+    status: str
+    end_error: float
+    steps: int
+    order: int
+    time_s: float
+    error_estimate: float | None
+    max_error_over_flight: float
+
+    def to_dict(self) -> dict[str, Any]:
+        return dict(self.__dict__)
+
+
+@dataclass
+class GlobalResult:
+    method: str
+    radius_s: float
+    orders: list[int]
+    times: list[float]
+    errors: list[list[float]]      # [order][time]; inf where the series overflowed
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"method": self.method, "radius_s": self.radius_s, "orders": self.orders,
+                "times": self.times,
+                "errors": [[e if math.isfinite(e) else None for e in row] for row in self.errors],
+                "diverged": [[not math.isfinite(e) for e in row] for row in self.errors]}
+
+
+@dataclass
+class Comparison:
+    case: Case
+    tol: float
+    reference: Trajectory
+    methods: list[MethodResult]
+    global_series: list[GlobalResult]
+    warnings: list[str] = field(default_factory=list)
+
+    def to_dict(self) -> dict[str, Any]:
+        ref = self.reference
+        return {"case": self.case.name, "tol": self.tol,
+                "reference": {"method": "numeric (DOP853)", "tol": REFERENCE_TOL,
+                              "status": ref.status.code, "end": ref.end.to_dict()},
+                "methods": [m.to_dict() for m in self.methods],
+                "global_series": [g.to_dict() for g in self.global_series],
+                "warnings": self.warnings}
+
+    def report(self) -> str:
+        lines = [f"gravturn compare: {self.case.name or 'case'}  (tol {self.tol:g}; reference "
+                 f"DOP853 at rtol {REFERENCE_TOL:g})", "",
+                 "Step-by-step solutions: error at the end of the flight vs the reference",
+                 "  method   status       end error   max error   steps  order   time/run"]
+        for m in self.methods:
+            lines.append(f"  {m.method:8s} {m.status:12s} {m.end_error:10.2e} "
+                         f"{m.max_error_over_flight:10.2e} {m.steps:7d} {m.order:6d} "
+                         f"{m.time_s * 1e6:9.1f} us")
+        lines.append("")
+        lines.append("Global single series about launch (the paper's form): error vs the "
+                     "reference by time (columns, s) and truncation order N (rows)")
+        for g in self.global_series:
+            lines.append(f"  method {g.method}: estimated radius of convergence {g.radius_s:.4g} s")
+            head = "      N " + "".join(f"{t:10.3g}" for t in g.times)
+            lines.append(head)
+            for N, row in zip(g.orders, g.errors):
+                cells = "".join(f"{e:10.1e}" if math.isfinite(e) else "  diverged" for e in row)
+                lines.append(f"  {N:5d} {cells}")
+            inside = [t for t in g.times if abs(t - self.case.launch.t0) <= g.radius_s]
+            lines.append(f"    inside the radius (t <= {self.case.launch.t0 + g.radius_s:.3g} s, "
+                         f"{len(inside)} of {len(g.times)} times) the error falls with N; beyond "
+                         f"it the series diverges at every N")
+        return "\n".join(lines)
+
+
+def _best_time(fn, repeat: int) -> float:
+    best = math.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t)
+    return best
+
+
+def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10, 20, 40),
+            n_times: int = 12, repeat: int = 3) -> Comparison:
+    """Compare methods I, II, III with the numerical reference on ``case`` (see module doc)."""
+    from .paper import BeyondRadiusWarning, global_series
+    if not orders or any((not isinstance(n, (int, np.integer))) or n < 1 or n > 200 for n in orders):
+        raise InputError("orders", orders, "integers 1 <= N <= 200")
+    if not isinstance(n_times, (int, np.integer)) or not 2 <= n_times <= 1000:
+        raise InputError("n_times", n_times, "an integer 2 <= n_times <= 1000")
+    ref = simulate(case, "numeric", tol=REFERENCE_TOL)
+    t0, t_end = case.launch.t0, ref.t_end
+    ts_flight = np.linspace(t0, t_end, 41)
+    y_ref_flight = ref(ts_flight).as_array()
+    methods = []
+    for m in ("III", "I", "II"):
+        traj = simulate(case, m, tol=tol)
+        dt = _best_time(lambda: simulate(case, m, tol=tol), repeat)
+        end_err = rel_error(traj.end.as_array(), ref.end.as_array()) \
+            if abs(traj.end.t - ref.end.t) <= 1e-9 * max(1.0, abs(ref.end.t)) else math.inf
+        tt = ts_flight[ts_flight <= min(traj.t_end, t_end)]
+        flight_err = max(rel_error(traj(t).as_array(), y_ref_flight[:, k])
+                         for k, t in enumerate(tt))
+        methods.append(MethodResult(m, traj.status.code, end_err, traj.n_steps, traj.order, dt,
+                                    traj.error_estimate, flight_err))
+    dt_ref = _best_time(lambda: simulate(case, "numeric", tol=tol), repeat)
+    rn = simulate(case, "numeric", tol=tol)
+    methods.append(MethodResult("numeric", rn.status.code,
+                                rel_error(rn.end.as_array(), ref.end.as_array()), rn.n_steps, 8,
+                                dt_ref, None,
+                                max(rel_error(rn(t).as_array(), y_ref_flight[:, k])
+                                    for k, t in enumerate(ts_flight[ts_flight <= rn.t_end]))))
+    globals_ = []
+    notes: list[str] = []
+    max_order = max(orders)
+    for m in ("III", "I", "II"):
+        if case.launch.speed == 0.0 and m != "III":
+            notes.append(f"global series of method {m} skipped: a start from rest has no series "
+                         f"in tau or mu (use method III)")
+            continue
+        try:
+            gs = global_series(case, m, max_order)
+        except InputError as e:
+            notes.append(f"global series of method {m} skipped: {e}")
+            continue
+        r = gs.radius_s
+        fr = np.array([0.1, 0.25, 0.5, 0.75, 0.9, 1.1, 1.5, 2.0])
+        times = np.unique(np.concatenate([t0 + r * fr, np.linspace(t0, t_end, n_times)[1:]]))
+        times = times[(times > t0) & (times <= t_end)]
+        y_ref = ref(times).as_array()
+        errs = []
+        for N in orders:
+            g = gs.truncated(int(N))
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", BeyondRadiusWarning)
+                with np.errstate(all="ignore"):
+                    s = g(times)
+            Y = s.as_array()
+            errs.append([rel_error(Y[:, k], y_ref[:, k]) for k in range(times.size)])
+        globals_.append(GlobalResult(m, r, [int(n) for n in orders], times.tolist(), errs))
+        notes.append(f"global method {m} series evaluated up to t = {times.max():.4g} s, beyond "
+                     f"its radius of convergence {r:.4g} s (deliberately: the paper uses it over "
+                     f"the whole burn)")
+    return Comparison(case, tol, ref, methods, globals_, notes)

@@ -1,0 +1,127 @@
+"""Figures (matplotlib, the optional ``[plot]`` extra; never imported by the core).
+
+Every function accepts ``ax=`` (or ``axes=``) to draw into existing axes and returns the figure.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from .errors import GravturnError
+
+__all__ = ["plot_convergence", "plot_trajectory", "plot_histories", "save"]
+
+
+def _plt():
+    try:
+        import matplotlib
+        if matplotlib.get_backend().lower() not in ("agg", "pdf", "svg", "ps", "cairo") \
+                and not _interactive():
+            matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError as e:  # pragma: no cover - depends on the environment
+        raise GravturnError("plots need matplotlib: pip install 'gravturn[plot]'") from e
+    return plt
+
+
+def _interactive() -> bool:
+    import sys
+    return hasattr(sys, "ps1") or "ipykernel" in sys.modules
+
+
+def save(fig: Any, path: str) -> None:
+    """Save a figure; the format follows the file extension."""
+    fig.savefig(path, dpi=130, bbox_inches="tight")
+
+
+def plot_convergence(comparison: Any, axes: Any = None) -> Any:
+    """Error of the global series vs time for several orders N, one panel per method, with the
+    radius of convergence marked and the step-by-step solution's error for contrast."""
+    plt = _plt()
+    gl = comparison.global_series
+    if axes is None:
+        fig, axes = plt.subplots(1, len(gl), figsize=(4.6 * len(gl), 3.8), squeeze=False,
+                                 sharey=True)
+        axes = axes[0]
+    else:
+        axes = np.atleast_1d(axes)
+        fig = axes[0].figure
+    t0 = comparison.case.launch.t0
+    for ax, g in zip(axes, gl):
+        times = np.array(g.times)
+        for N, row in zip(g.orders, g.errors):
+            e = np.array([v if math.isfinite(v) else np.nan for v in row])
+            e = np.clip(e, 1e-17, 1e17)
+            ax.semilogy(times, e, marker="o", ms=3, label=f"N = {N}")
+        ax.axvline(t0 + g.radius_s, color="k", ls="--", lw=1)
+        ax.text(t0 + g.radius_s, 1e-15, f"  radius {g.radius_s:.3g} s", fontsize=8)
+        ax.set_title(f"method {g.method}: one series about launch")
+        ax.set_xlabel("t [s]")
+        ax.grid(True, which="both", alpha=0.3)
+    axes[0].set_ylabel("relative error vs reference")
+    axes[0].legend(fontsize=8, loc="upper left")
+    for m in comparison.methods:
+        if m.method == "III" and len(axes):
+            axes[-1].axhline(m.max_error_over_flight, color="g", lw=1)
+            axes[-1].text(times[0], m.max_error_over_flight * 3,
+                          "step-by-step III, whole flight", color="g", fontsize=8)
+    fig.suptitle(f"{comparison.case.name or 'case'}: the global series diverge beyond their radius")
+    fig.tight_layout()
+    return fig
+
+
+def plot_trajectory(traj: Any, ax: Any = None, *, n: int = 400) -> Any:
+    """Altitude vs downrange, with burn-out, phase boundaries and events marked."""
+    plt = _plt()
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    else:
+        fig = ax.figure
+    s = traj.sample(n, include_segment_ends=True)
+    ax.plot(s.x / 1e3, s.z / 1e3, lw=1.8, label=f"method {traj.method}")
+    for ph in traj.phases[:-1]:
+        ax.plot(ph.end.x / 1e3, ph.end.z / 1e3, "s", ms=5, label=f"end of {ph.name}")
+    if traj.burnout is not None:
+        b = traj.burnout
+        ax.plot(b.x / 1e3, b.z / 1e3, "r*", ms=12, label="burn-out")
+    elif traj.end is not None:
+        ax.plot(traj.end.x / 1e3, traj.end.z / 1e3, "kx", ms=10, label=traj.status.code)
+    for e in traj.events:
+        if e.name not in ("rail release", "pitch-over kick"):
+            ax.plot(e.state.x / 1e3, e.state.z / 1e3, "o", mfc="none", ms=7, label=e.name)
+    ax.set_xlabel("downrange x [km]")
+    ax.set_ylabel("altitude z [km]")
+    ax.set_title(f"{traj.case.name or 'trajectory'}: {traj.status.value}", fontsize=9)
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def plot_histories(traj: Any, axes: Any = None, *, n: int = 400) -> Any:
+    """u, w, speed, flight path angle, mass and dynamic pressure vs time."""
+    plt = _plt()
+    if axes is None:
+        fig, axes = plt.subplots(2, 3, figsize=(12, 6), sharex=True)
+    else:
+        fig = np.atleast_1d(axes).ravel()[0].figure
+    axes = np.atleast_1d(axes).ravel()
+    s = traj.sample(n, include_segment_ends=True)
+    env, z0 = traj.case.environment, traj.case.launch.z0
+    q = 0.5 * env.rho0 * np.exp(-(s.z - z0) / env.scale_height) * s.speed ** 2
+    panels = [(s.u, "u [m/s]"), (s.w, "w [m/s]"), (s.speed, "speed [m/s]"),
+              (s.gamma_deg, "flight path angle [deg]"), (s.mass / 1e3, "mass [t]"),
+              (q / 1e3, "dynamic pressure [kPa]")]
+    for ax, (y, lab) in zip(axes, panels):
+        ax.plot(s.t, y, lw=1.5)
+        ax.set_ylabel(lab)
+        ax.grid(True, alpha=0.3)
+        for ph in traj.phases[:-1]:
+            ax.axvline(ph.end.t, color="0.6", lw=0.8, ls=":")
+    for ax in axes[-3:]:
+        ax.set_xlabel("t [s]")
+    fig.suptitle(f"{traj.case.name or 'trajectory'} (method {traj.method})")
+    fig.tight_layout()
+    return fig
