@@ -20,11 +20,10 @@ METHODS = ["III", "I", "II", "numeric"]
 
 
 def _from_rest_series(order=8):
-    from gravturn.dynamics import I_GSTAR, pack
+    from gravturn.dynamics import pack, with_gamma_star
     from gravturn.series import liftoff
     case = gt.preset("paper")
-    prm = pack(case).copy()
-    prm[I_GSTAR] = math.radians(GAMMA_STAR_DEG)
+    prm = with_gamma_star(pack(case), math.radians(GAMMA_STAR_DEG))
     return case, liftoff.rest_series(prm, 0.0, 0.0, order)
 
 

@@ -86,7 +86,7 @@ def test_method1_coefficients_are_method3_rescaled_at_every_order(name):
     C3 = np.zeros((4, N + 1))
     C1 = np.zeros((4, N + 1))
     W = np.zeros((cont.NWORK, N + 2))
-    method3.coefficients(la.t0, np.array([la.x0, la.z0, la.u0, la.w0]), N, pack(case), C3, W)
+    method3.coefficients(0.0, np.array([la.x0, la.z0, la.u0, la.w0]), N, pack(case), C3, W)
     vs = case.v_star
     method1.coefficients(0.0, np.array([0.0, 1.0, la.u0 / vs, la.w0 / vs]), N, pack(case), C1, W)
     ell, k = case.environment.scale_height, case.t_star

@@ -5,18 +5,62 @@ By default they are compiled by numba in nopython mode and cached on disk (``cac
 machine pays the compilation once.  Set the environment variable ``GRAVTURN_NO_JIT=1`` before
 importing gravturn to run every kernel as plain Python (for debugging and for the uncompiled test
 path); :data:`JIT_ENABLED` tells which mode is active.
+
+numba invalidates a cached kernel when *its own* source file changes, but not when a kernel it
+calls (in another module) changes, which would silently run stale machine code.  The cache
+directory is therefore keyed by a hash of every kernel source file of the package
+(``<cache>/gravturn/numba-<hash>``; ``NUMBA_CACHE_DIR`` or ``GRAVTURN_CACHE_DIR`` override the
+base).  :data:`CACHE_DIR` tells where it is.
 """
 
 from __future__ import annotations
 
+import hashlib
 import os
+import tempfile
+from pathlib import Path
 
-__all__ = ["kernel", "inline_kernel", "JIT_ENABLED"]
+__all__ = ["kernel", "inline_kernel", "JIT_ENABLED", "CACHE_DIR"]
 
 JIT_ENABLED: bool = os.environ.get("GRAVTURN_NO_JIT", "").strip().lower() in ("", "0", "false", "no")
 
+_HERE = Path(__file__).resolve().parent
+_KERNEL_SOURCES = ("_jit.py", "dynamics.py", "series/*.py", "batch*.py")
+
+
+def _source_hash() -> str:
+    h = hashlib.sha256()
+    for pattern in _KERNEL_SOURCES:
+        for p in sorted(_HERE.glob(pattern)):
+            h.update(p.name.encode())
+            h.update(p.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def _cache_dir() -> str:
+    base = os.environ.get("GRAVTURN_CACHE_DIR") or os.environ.get("NUMBA_CACHE_DIR")
+    if not base:
+        xdg = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+        base = os.path.join(xdg, "gravturn")
+    path = os.path.join(base, f"numba-{_source_hash()}")
+    try:
+        os.makedirs(path, exist_ok=True)
+        with tempfile.NamedTemporaryFile(dir=path):
+            pass
+    except OSError:
+        path = os.path.join(tempfile.gettempdir(), f"gravturn-numba-{_source_hash()}")
+        os.makedirs(path, exist_ok=True)
+    return path
+
+
+CACHE_DIR: str | None = None
+
 if JIT_ENABLED:
     import numba
+    import numba.core.config
+
+    CACHE_DIR = _cache_dir()
+    numba.core.config.CACHE_DIR = CACHE_DIR
 
     def kernel(fn):
         """Compile ``fn`` with numba (nopython, disk cache, numpy error model)."""

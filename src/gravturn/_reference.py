@@ -86,22 +86,50 @@ def integrate_arc(prm: np.ndarray, *, t0: float, y0: np.ndarray, t_end: float, r
     """Integrate one arc with packed parameters ``prm`` (free flight or on a rail)."""
     from scipy.integrate import solve_ivp
 
-    f = _make_rail_rhs(prm) if rail else _make_rhs(prm)
+    # integrate in time local to the arc start prm[T0]: full precision at any epoch
+    ta = float(prm[3])
+    loc = prm.copy()
+    loc[3] = 0.0
+    f = _make_rail_rhs(loc) if rail else _make_rhs(loc)
+    ev = [_shifted(e, ta) for e in events] if events else None
     with np.errstate(all="ignore"):
-        sol = solve_ivp(f, (t0, t_end), np.asarray(y0, dtype=float), method="DOP853",
-                        rtol=rtol, atol=atol, dense_output=True, events=events or None)
-    return _result(sol)
+        sol = solve_ivp(f, (t0 - ta, t_end - ta), np.asarray(y0, dtype=float), method="DOP853",
+                        rtol=rtol, atol=atol, dense_output=True, events=ev)
+    return _result(sol, ta)
 
 
-def _result(sol) -> ReferenceResult:
+def _shifted(fn, ta: float):
+    def g(t, y):
+        return fn(t + ta, y)
+    g.terminal = getattr(fn, "terminal", False)
+    g.direction = getattr(fn, "direction", 0.0)
+    return g
+
+
+class _ShiftedSolution:
+    """Dense output of a local-time solution, called with absolute times."""
+
+    def __init__(self, sol, ta: float):
+        self.sol = sol
+        self.ta = ta
+
+    def __call__(self, t):
+        return self.sol(np.asarray(t, dtype=float) - self.ta)
+
+
+def _result(sol, ta: float = 0.0) -> ReferenceResult:
     y_end = sol.y[:, -1]
-    t_events = list(sol.t_events) if sol.t_events is not None else []
+    t_events = [np.asarray(te) + ta for te in sol.t_events] if sol.t_events is not None else []
+    # no interpolant without a completed step
+    dense = None if sol.sol is None or len(sol.t) < 2 else \
+        (sol.sol if ta == 0.0 else _ShiftedSolution(sol.sol, ta))
+    ts = sol.t + ta
     if sol.status == -1 or not np.all(np.isfinite(y_end)):
-        return ReferenceResult("failed", float(sol.t[-1]), y_end, sol.sol, sol.t, sol.message,
+        return ReferenceResult("failed", float(ts[-1]), y_end, dense, ts, sol.message,
                                sol.nfev, t_events)
     status = "event" if sol.status == 1 else "done"
-    return ReferenceResult(status, float(sol.t[-1]), y_end, sol.sol, sol.t, sol.message,
-                           sol.nfev, t_events)
+    return ReferenceResult(status, float(ts[-1]), y_end, dense, ts, sol.message, sol.nfev,
+                           t_events)
 
 
 def integrate(case, *, t0: float, y0: np.ndarray, t_end: float, rtol: float,

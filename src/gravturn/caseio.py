@@ -106,13 +106,22 @@ def loads_case(text: str, overrides: Iterable[str] = (), *, source: str = "<stri
     return case_from_dict(apply_overrides(d, overrides), source=source)
 
 
+_REMOVE = object()
+
+
 def parse_override(item: str) -> tuple[str, str, Any]:
-    """Split ``section.key=value`` into (section, key, value); the value is read as TOML."""
+    """Split ``section.key=value`` into (section, key, value); the value is read as TOML.
+
+    ``stage.N.key=value`` addresses the N-th ``[[stage]]`` table (section ``"stage.N"``); an
+    empty value (``launch.gamma_deg=``) removes the key.
+    """
     if not isinstance(item, str) or "=" not in item or "." not in item.split("=", 1)[0]:
         raise InputError("--set", item, "section.key=VALUE, e.g. vehicle.cd=0.2")
     lhs, raw = item.split("=", 1)
-    section, key = (part.strip() for part in lhs.split(".", 1))
+    section, key = (part.strip() for part in lhs.rsplit(".", 1))
     raw = raw.strip()
+    if raw == "":
+        return section, key, _REMOVE
     try:
         value = tomllib.loads(f"v = {raw}")["v"]
     except tomllib.TOMLDecodeError:
@@ -125,13 +134,25 @@ def apply_overrides(d: dict[str, Any], overrides: Iterable[str]) -> dict[str, An
     """Apply ``section.key=value`` strings to a raw case dict (in place) and return it."""
     for item in overrides:
         section, key, value = parse_override(item)
-        if section not in SCHEMA:
-            raise InputError(f"--set {section}.{key}", value,
-                             "a key of one of the tables " + ", ".join(SCHEMA))
-        table = d.setdefault(section, {})
+        if section.startswith("stage."):
+            stages = d.get("stage")
+            idx = section.split(".", 1)[1]
+            if not isinstance(stages, list) or not idx.isdigit() or not 1 <= int(idx) <= len(stages):
+                n = len(stages) if isinstance(stages, list) else 0
+                raise InputError(f"--set {section}.{key}", value if value is not _REMOVE else "",
+                                 f"stage.N.key with 1 <= N <= {n} (the [[stage]] tables)")
+            table = stages[int(idx) - 1]
+        elif section not in SCHEMA:
+            raise InputError(f"--set {section}.{key}", value if value is not _REMOVE else "",
+                             "a key of one of the tables " + ", ".join(SCHEMA) + " or stage.N")
+        else:
+            table = d.setdefault(section, {})
         if not isinstance(table, dict):
             raise InputError(section, table, "a TOML table")
-        table[key] = value
+        if value is _REMOVE:
+            table.pop(key, None)
+        else:
+            table[key] = value
     return d
 
 
@@ -203,7 +224,10 @@ def _stages(raw: Any) -> tuple[Stage, ...]:
             raise InputError(e.field.replace("vehicle.", f"{label}.", 1), e.value, e.allowed,
                              e.reason) from None
         sched = []
-        for j, entry in enumerate(t.get("schedule") or []):
+        raw_sched = t.get("schedule") or []
+        if not isinstance(raw_sched, list):
+            raise InputError(f"{label}.schedule", raw_sched, "a list of [[stage.schedule]] tables")
+        for j, entry in enumerate(raw_sched):
             if not isinstance(entry, dict):
                 raise InputError(f"{label}.schedule[{j + 1}]", entry,
                                  "a table with t and any of thrust, mass_flow, alpha_deg, eps_deg")

@@ -6,6 +6,8 @@ Exit codes (also printed by ``gravturn --help``)::
     1  internal error (a bug: please report it; --debug shows the traceback)
     2  bad input: a case file, option or value that is not accepted (the message names it)
     3  the flight ended early: ground impact, non-finite value, step collapse, step budget
+    4  two-point problem infeasible: the target is outside the achievable range
+    5  two-point problem not converged: a root was bracketed but not solved
 """
 
 from __future__ import annotations
@@ -20,18 +22,23 @@ from typing import Sequence
 from . import __version__
 from .errors import GravturnError, InputError
 
-__all__ = ["main", "EXIT_OK", "EXIT_INTERNAL", "EXIT_INPUT", "EXIT_EARLY_END"]
+__all__ = ["main", "EXIT_OK", "EXIT_INTERNAL", "EXIT_INPUT", "EXIT_EARLY_END", "EXIT_INFEASIBLE",
+           "EXIT_NOT_CONVERGED"]
 
 EXIT_OK = 0
 EXIT_INTERNAL = 1
 EXIT_INPUT = 2
 EXIT_EARLY_END = 3
+EXIT_INFEASIBLE = 4
+EXIT_NOT_CONVERGED = 5
 
 EXIT_CODES_TEXT = """exit codes:
   0  success
   1  internal error (a bug; --debug shows the traceback)
   2  bad input (case file, option or value not accepted; the message names it)
   3  the flight ended early (ground impact, non-finite value, step collapse, step budget)
+  4  two-point problem infeasible (the target is outside the achievable range)
+  5  two-point problem not converged (a root was bracketed but not solved)
 """
 
 
@@ -101,6 +108,43 @@ def build_parser() -> argparse.ArgumentParser:
                       help="evenly spaced times over the flight (plus some near the radius)")
     cmp_.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     cmp_.add_argument("--plot", metavar="PATH", help="save the error-vs-time figure (matplotlib)")
+
+    sol = sub.add_parser("solve", help="two-point problem: reach a burn-out condition",
+                         description="From the case's launch, reach the target burn-out "
+                                     "condition(s) by varying the free parameter(s): feasibility, "
+                                     "every solution with its trajectory, the envelope and a "
+                                     "physical bound.", epilog=EXIT_CODES_TEXT,
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
+    _add_case_args(sol)
+    sol.add_argument("--target", action="append", required=True, metavar="QUANTITY=VALUE",
+                     help="burn-out condition: x1, z1 (m), u1, w1, v1 (m/s), gamma1 (deg); repeatable")
+    sol.add_argument("--free", action="append", required=True, metavar="NAME[=LO:HI]",
+                     help="free parameter: cutoff, launch_angle, kick_deg, alpha_deg, eps_deg "
+                          "(one per target)")
+    sol.add_argument("--pair", default="III+II", help="ascending+descending methods: I+II, II+I, "
+                     "III+II, II+III, I+III, III+I (default III+II)")
+    sol.add_argument("--tol", type=float, default=1e-12, help="series tolerance (default 1e-12)")
+    sol.add_argument("--points", type=int, default=121, help="envelope scan points (default 121)")
+    sol.add_argument("--t2", type=float, default=0.5, metavar="FRAC",
+                     help="matching time as a fraction of the last powered arc (default 0.5)")
+    sol.add_argument("--recipe", choices=["paper", "series"],
+                     help="also print the paper's low-order recipe with these choices")
+    sol.add_argument("--order", type=int, default=1, help="recipe polynomial degree N (default 1)")
+    sol.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    sol.add_argument("--plot", metavar="PATH", help="save the envelope and the matched series")
+
+    env = sub.add_parser("envelope", help="range of a burn-out quantity over a free parameter",
+                         description="Scan a free parameter and refine the extremes of a burn-out "
+                                     "quantity (the performance envelope).", epilog=EXIT_CODES_TEXT,
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
+    _add_case_args(env)
+    env.add_argument("--free", required=True, metavar="NAME[=LO:HI]", help="free parameter")
+    env.add_argument("--quantity", required=True, help="x1, z1, u1, w1, v1 or gamma1")
+    env.add_argument("--points", type=int, default=200, help="scan points (default 200)")
+    env.add_argument("--method", default="III", choices=["III", "I", "II", "numeric"])
+    env.add_argument("--tol", type=float, default=1e-12)
+    env.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    env.add_argument("--plot", metavar="PATH", help="save the envelope figure")
     return parser
 
 
@@ -114,6 +158,15 @@ def _load(args: argparse.Namespace):
     if not args.case:
         raise InputError("CASE", None, "a TOML case file or --preset NAME")
     return load_case(args.case, args.overrides)
+
+
+def _save(plots, fig, path: str) -> None:
+    try:
+        plots.save(fig, path)
+    except OSError as e:
+        raise InputError("--plot", path, "a writable file path", e.strerror) from None
+    except ValueError as e:  # unknown image format
+        raise InputError("--plot", path, "a path ending in .png, .pdf or .svg", str(e)) from None
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
@@ -131,8 +184,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     if args.plot:
         from . import plots
         root, ext = os.path.splitext(args.plot)
-        plots.save(plots.plot_trajectory(traj), args.plot)
-        plots.save(plots.plot_histories(traj), f"{root}-histories{ext or '.png'}")
+        _save(plots, plots.plot_trajectory(traj), args.plot)
+        _save(plots, plots.plot_histories(traj), f"{root}-histories{ext or '.png'}")
     if args.json:
         d = traj.to_dict()
         d["case"] = case_to_dict(case)
@@ -163,7 +216,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     res = compare(case, tol=args.tol, orders=orders, n_times=args.times)
     if args.plot:
         from . import plots
-        plots.save(plots.plot_convergence(res), args.plot)
+        _save(plots, plots.plot_convergence(res), args.plot)
     if args.json:
         print(to_json(res.to_dict()))
     else:
@@ -173,7 +226,45 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-_COMMANDS = {"simulate": _cmd_simulate, "paper": _cmd_paper, "compare": _cmd_compare}
+def _cmd_solve(args: argparse.Namespace) -> int:
+    from . import tpbvp
+    from .report import solve_report, to_json
+    from .tpbvp.solver import TPBVPStatus
+    case = _load(args)
+    recipe = {"order": args.order, "choices": args.recipe} if args.recipe else None
+    res = tpbvp.solve(case, args.target, args.free, pair=args.pair, tol=args.tol,
+                      points=args.points, t2_frac=args.t2, recipe=recipe)
+    if args.plot:
+        from . import plots
+        _save(plots, plots.plot_solve(res), args.plot)
+    if args.json:
+        print(to_json(res.to_dict()))
+    else:
+        print(solve_report(res))
+    return {TPBVPStatus.SOLVED: EXIT_OK, TPBVPStatus.INFEASIBLE: EXIT_INFEASIBLE,
+            TPBVPStatus.NOT_CONVERGED: EXIT_NOT_CONVERGED}[res.status]
+
+
+def _cmd_envelope(args: argparse.Namespace) -> int:
+    from . import tpbvp
+    from .report import envelope_report, to_json
+    case = _load(args)
+    env = tpbvp.envelope(case, args.free, args.quantity, method=args.method, tol=args.tol,
+                         points=args.points)
+    if args.plot:
+        from . import plots
+        _save(plots, plots.plot_envelope(env), args.plot)
+    if args.json:
+        d = env.to_dict(samples=True)
+        d["bound"] = tpbvp.physical_bound(case, args.quantity, env.free)
+        print(to_json(d))
+    else:
+        print(envelope_report(env, tpbvp.physical_bound(case, args.quantity, env.free)))
+    return EXIT_OK
+
+
+_COMMANDS = {"simulate": _cmd_simulate, "paper": _cmd_paper, "compare": _cmd_compare,
+             "solve": _cmd_solve, "envelope": _cmd_envelope}
 
 
 def main(argv: Sequence[str] | None = None) -> int:

@@ -19,15 +19,15 @@ import numpy as np
 from ._jit import kernel
 from .model import Case, cos_sin_deg
 
-__all__ = ["pack", "pack_arc", "rhs", "P"]
+__all__ = ["pack", "pack_arc", "with_gamma_star", "rhs", "P"]
 
 # Indices into the packed parameter vector shared by every kernel (module constants, so that the
 # compiled kernels see them as literals).
 I_T, I_C, I_M0, I_T0, I_KA, I_A, I_B, I_CAE, I_SAE, I_G, I_ELL, I_Z0, I_X0, I_VSTAR, I_AW = range(15)
 I_B11, I_B12, I_B21, I_B22, I_F11, I_F12, I_F21, I_F22 = range(15, 23)
 # lift-off phases: gamma* of the start from rest; rail direction and rail start point
-I_GSTAR, I_RCOS, I_RSIN, I_RX, I_RZ = range(23, 28)
-N_PARAMS = 28
+I_GSTAR, I_RCOS, I_RSIN, I_RX, I_RZ, I_GCOS, I_GSIN = range(23, 30)
+N_PARAMS = 30
 
 
 class P:
@@ -35,7 +35,7 @@ class P:
 
     T, C, M0, T0, KA, A, B, CAE, SAE, G, ELL, Z0, X0, VSTAR, AW = range(15)
     B11, B12, B21, B22, F11, F12, F21, F22 = range(15, 23)
-    GSTAR, RCOS, RSIN, RX, RZ = range(23, 28)
+    GSTAR, RCOS, RSIN, RX, RZ, GCOS, GSIN = range(23, 30)
     SIZE = N_PARAMS
 
 
@@ -94,6 +94,16 @@ def pack_arc(env, *, thrust: float, mass_flow: float, m_start: float, t_start: f
         p[I_AW] = m_start ** 2 * env.g / (mass_flow ** 2 * ell)
         p[I_B11], p[I_B12], p[I_B21], p[I_B22] = b * cae, -b * sae, b * sae, b * cae
         p[I_F11], p[I_F12], p[I_F21], p[I_F22] = f * A, f * B, -f * B, f * A
+    return p
+
+
+def with_gamma_star(prm: np.ndarray, gamma_star: float) -> np.ndarray:
+    """A copy of ``prm`` with the direction of the start from rest (rad); exact at 90 deg."""
+    p = prm.copy()
+    c, s = math.cos(gamma_star), math.sin(gamma_star)
+    if abs(c) < 1e-15:  # vertical: keep u identically zero
+        c, s = 0.0, math.copysign(1.0, s)
+    p[I_GSTAR], p[I_GCOS], p[I_GSIN] = gamma_star, c, s
     return p
 
 

@@ -75,6 +75,9 @@ class Event:
             raise InputError("event.direction", self.direction, "one of " + ", ".join(_DIRECTIONS))
         if not isinstance(self.terminal, bool):
             raise InputError("event.terminal", self.terminal, "true or false")
+        if self.kind == "apogee" and self.direction == "rising":
+            raise InputError("event.apogee.direction", self.direction, "falling or both",
+                             "an apogee is where w falls through 0")
         if not self.name:
             label = self.kind if self.kind == "apogee" else f"{self.kind}={self.value:g}"
             object.__setattr__(self, "name", label)
@@ -175,7 +178,9 @@ def scipy_functions(user: Iterable[Event], v_min: float) -> list:
 
             def f(t, y, cl=cl, sl=sl):
                 return y[3] * cl - y[2] * sl
-        f.terminal = e.terminal
+        # a path-angle function also vanishes at level + 180 deg: scipy must not stop there;
+        # the caller filters the roots and applies terminality
+        f.terminal = e.terminal and e.kind != "path_angle"
         f.direction = e.sign
         fns.append(f)
 

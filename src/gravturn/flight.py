@@ -17,7 +17,8 @@ from typing import Any
 import numpy as np
 
 from . import events as ev
-from .dynamics import I_C, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ, I_T0, pack_arc
+from .dynamics import (I_C, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ, I_T0, pack_arc,
+                       with_gamma_star)
 from .errors import LaunchError
 from .model import Case, cos_sin_deg
 from .series import continuation as cont
@@ -26,7 +27,7 @@ from .series import radius
 from .series import variables as var
 from .trajectory import Phase, Segment, State, Status
 
-__all__ = ["fly", "Piece", "run_arc", "GAMMA_STAR_TOL_DEG"]
+__all__ = ["fly", "Piece", "run_arc", "last_arc", "GAMMA_STAR_TOL_DEG"]
 
 #: A launch angle given for a start from rest is accepted if within this of gamma* (deg).
 GAMMA_STAR_TOL_DEG = 1e-3
@@ -96,7 +97,8 @@ def _arc_segments(code: int, S, H, ERR, COEF, order, prm) -> list[Segment]:
 
 def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: float, *,
             tol: float, max_steps: int, user_events: tuple = (), extra: tuple = (),
-            ground: bool = True, code: int | None = None, end_at: float | None = None) -> ArcResult:
+            ground: bool = True, code: int | None = None, end_at: float | None = None,
+            first_arc: bool = True) -> ArcResult:
     """Integrate one arc from ``(t0, y0)`` (physical) towards ``t_stop``.
 
     ``method`` is "I", "II", "III" or "numeric"; ``code`` overrides the series kernel (rail,
@@ -129,7 +131,8 @@ def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: flo
     steps = 1 if code == cont.REST else max_steps
     with np.errstate(all="ignore"):
         (st, n, S, H, ERR, RHO, COEF, ye_s, s_end, n_ev, EV_IDX, EV_S) = cont.propagate(
-            code, ys, s0, s1, prm, tol, order, steps, var.floors(code, prm), et, el, ed, eterm, 8)
+            code, ys, s0, s1, prm, tol, order, steps, var.floors(code, prm), et, el, ed, eterm, 8,
+            first_arc)
     y_end = np.empty(4)
     var.to_physical(code, ye_s, prm, y_end)
     t_end = t_stop if st == cont.DONE else float(var.time_of(code, s_end, prm))
@@ -261,6 +264,13 @@ def rest_direction(case: Case, thrust: float, alpha_deg: float, eps_deg: float) 
             f"no launch direction from rest is consistent for T = {thrust:g} N, m0 = {m0:g} kg, "
             f"alpha+eps = {alpha_deg + eps_deg:g} deg; {alternatives}")
     gstar, lam, a0 = gs
+    n_res = round(lam)
+    if n_res >= 1 and abs(lam - n_res) < 1e-9 and sae != 0.0:
+        raise LaunchError(
+            "launch.speed", 0.0, "a start from rest whose exponent lambda is not an integer",
+            f"lambda = g sin(gamma*) / [(T/m0) cos(alpha+eps) - g sin(gamma*)] = {lam:.12g} is "
+            f"resonant: the solution from rest has t^{n_res} log(t) terms and no power series; "
+            f"change T, m0 or alpha+eps slightly, or {alternatives}")
     if la.gamma_deg is not None and abs(la.gamma_deg - math.degrees(gstar)) > GAMMA_STAR_TOL_DEG:
         raise LaunchError(
             "launch.gamma_deg", la.gamma_deg,
@@ -319,7 +329,8 @@ def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | N
                      float(prm[I_M0] - prm[I_C] * (tt - prm[I_T0])))
 
     def run(*args, **kw):
-        arc = run_arc(*args, tol=tol, max_steps=acc["left"], user_events=user_events, **kw)
+        arc = run_arc(*args, tol=tol, max_steps=acc["left"], user_events=user_events,
+                      first_arc=not pieces, **kw)
         pieces.append(arc.piece)
         acc["steps"] += arc.n_steps
         acc["left"] -= arc.n_steps
@@ -375,8 +386,8 @@ def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | N
                         phase_steps0 = acc["steps"]
                     continue
                 if mode == "rest":
-                    rprm = prm.copy()
-                    rprm[I_GSTAR] = rest_direction(case, p["thrust"], p["alpha_deg"], p["eps_deg"])
+                    rprm = with_gamma_star(prm, rest_direction(case, p["thrust"], p["alpha_deg"],
+                                                               p["eps_deg"]))
                     gs = liftoff.gamma_star(p["thrust"], m_now, env.g,
                                             *cos_sin_deg(p["alpha_deg"] + p["eps_deg"]))
                     info["gamma_star_deg"] = math.degrees(rprm[I_GSTAR])
@@ -433,12 +444,28 @@ def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | N
                 break
             if t >= t_limit:
                 break
+    warnings: list[str] = []
+    if mode in ("rail", "kick") and pieces:
+        what = "launch rail" if mode == "rail" else "vertical rise"
+        until = (f"rail_release_speed = {la.rail_release_speed:g} m/s" if la.rail_release_speed
+                 else f"rail_length = {la.rail_length:g} m" if la.rail_length
+                 else f"kick_speed = {la.kick_speed:g} m/s" if la.kick_speed
+                 else f"kick_time = {la.kick_time:g} s")
+        warnings.append(f"the {what} was never left ({until} not reached): the flight was "
+                        f"constrained to gamma0 until t = {t:.6f} s")
+        first = pieces[0]
+        phases.insert(0, Phase(what, mode, method, state(la.t0, first.y_a, first.prm),
+                               state(t, y, pieces[-1].prm), acc["steps"]))
+    if la.mode == "regular" and 0.0 < la.speed < 1.0:
+        warnings.append(f"the start speed {la.speed:g} m/s is nearly rest: the trajectory is very "
+                        f"sensitive to the initial direction (solutions depart from gamma* as "
+                        f"t^lambda); consider the analytic start from rest (speed = 0)")
     if status is None:
         status = Status.CUTOFF if (t_end is not None and t < case.t_final) else Status.BURNOUT
     recs.sort()
     return dict(status=status, stop_name=stop_name, t=t, y=y, pieces=pieces, phases=phases,
                 events=recs, n_steps=acc["steps"], error_estimate=acc["err"], info=info,
-                burnout=burnout_state if status is Status.BURNOUT else None)
+                burnout=burnout_state if status is Status.BURNOUT else None, warnings=warnings)
 
 
 def _mass_at(stage, t_after_ignition: float) -> float:
@@ -455,3 +482,22 @@ def _mass_at(stage, t_after_ignition: float) -> float:
         if e.mass_flow is not None:
             flow = e.mass_flow
     return m - flow * (t_after_ignition - t)
+
+
+def last_arc(case: Case) -> tuple[np.ndarray, float, float]:
+    """Packed parameters, start and end time of the last powered constant-parameter arc of the
+    flight plan (the last schedule interval of the last stage), assuming every stage ignites on
+    time; the descending solutions of the two-point problem live there."""
+    env, la = case.environment, case.launch
+    t = la.t0
+    for k, st in enumerate(case.stages):
+        if k == len(case.stages) - 1:
+            ta, tb, p = st.intervals()[-1]
+            veh = st.vehicle
+            prm = pack_arc(env, thrust=p["thrust"], mass_flow=p["mass_flow"],
+                           m_start=_mass_at(st, ta), t_start=t + ta, area=veh.area, cd=veh.cd,
+                           cl=veh.cl, alpha_deg=p["alpha_deg"], eps_deg=p["eps_deg"],
+                           x_ref=la.x0, z_ref=la.z0)
+            return prm, t + ta, t + tb
+        t += st.exhaust_time + st.coast_time
+    raise AssertionError("a case has at least one stage")

@@ -47,7 +47,10 @@ def _check(section: str, name: str, value: Any, lo: float | None, hi: float | No
     allowed = _range_text(name, lo, hi, lo_open, hi_open, unit)
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise InputError(f"{section}.{name}", value, f"a finite number, {allowed}")
-    v = float(value)
+    try:
+        v = float(value)
+    except OverflowError:
+        raise InputError(f"{section}.{name}", f"{str(value)[:20]}...", allowed) from None
     if not math.isfinite(v):
         raise InputError(f"{section}.{name}", value, f"a finite number, {allowed}")
     lo_ok = lo is None or (v > lo if lo_open else v >= lo)
@@ -286,6 +289,8 @@ class Launch:
             object.__setattr__(self, "gamma_deg", 90.0)
         if self.speed > 0.0:
             g = math.degrees(math.atan2(self.w0, self.u0))
+            if g == -180.0:  # atan2(-0.0, u < 0): the same direction as +180
+                g = 180.0
             if self.gamma_deg is None:
                 object.__setattr__(self, "gamma_deg", g)
             elif abs(_wrap_deg(self.gamma_deg - g)) > 1e-9:
@@ -301,7 +306,7 @@ class Launch:
         ``lift_off`` takes the rail and kick keys (``rail_length``, ``rail_release_speed``,
         ``kick_time``, ``kick_speed``, ``kick_deg``).
         """
-        s = _check("launch", "speed", speed, 0.0, None, False, True, "m/s")
+        s = _check("launch", "speed", speed, 0.0, 1.0e5, False, False, "m/s")
         if gamma_deg is None:
             if s > 0.0:
                 raise InputError("launch.gamma_deg", None, "-180 < gamma_deg <= 180 (deg)",
@@ -336,12 +341,15 @@ def _wrap_deg(d: float) -> float:
     return (d + 180.0) % 360.0 - 180.0
 
 
+# Absolute times, positions and speeds are bounded so that double precision keeps the results
+# to ~1e-12: use mission-elapsed time (an epoch of 1e9 s leaves only ~1e-7 s resolution), and
+# the flat-earth, uniform-gravity model below 1000 km.
 _LAUNCH_RANGES: dict[str, _Range] = {
-    "t0": (None, None, True, True, "s"),
-    "x0": (None, None, True, True, "m"),
-    "z0": (0.0, None, False, True, "m"),
-    "u0": (None, None, True, True, "m/s"),
-    "w0": (None, None, True, True, "m/s"),
+    "t0": (-1.0e6, 1.0e6, False, False, "s, mission-elapsed"),
+    "x0": (-1.0e8, 1.0e8, False, False, "m"),
+    "z0": (0.0, 1.0e6, False, False, "m"),
+    "u0": (-1.0e5, 1.0e5, False, False, "m/s"),
+    "w0": (-1.0e5, 1.0e5, False, False, "m/s"),
     "gamma_deg": (-180.0, 180.0, True, False, "deg"),
     "rail_length": (0.0, None, True, True, "m"),
     "rail_release_speed": (0.0, None, True, True, "m/s"),

@@ -436,7 +436,7 @@ def global_series(case: Case, method: str = "III", order: int = 30) -> GlobalSer
     """The single expansion about launch of method III (in t), I (in tau) or II (in mu, the
     corrected (25)), to ``order``, with its estimated radius of convergence (Domb-Sykes or root
     test; see :mod:`gravturn.series.radius`).  A start from rest uses the analytic series."""
-    from .dynamics import I_GSTAR, pack
+    from .dynamics import I_GSTAR, pack, with_gamma_star
     from .flight import rest_direction
     from .series import continuation as cont
     from .series import radius as rad
@@ -456,10 +456,10 @@ def global_series(case: Case, method: str = "III", order: int = 30) -> GlobalSer
             raise InputError("method", method, "'III' for a start from rest",
                              "the series in tau and mu about a start from rest is not analytic "
                              "in eta'/eta; use method III")
-        prm[I_GSTAR] = rest_direction(case, case.vehicle.thrust, case.vehicle.alpha_deg,
-                                      case.vehicle.eps_deg)
+        prm = with_gamma_star(prm, rest_direction(case, case.vehicle.thrust,
+                                                  case.vehicle.alpha_deg, case.vehicle.eps_deg))
         code = cont.REST
-        cont._coefficients(code, la.t0, np.array([la.x0, la.z0, 0.0, 0.0]), order, prm, C, W)
+        cont._coefficients(code, 0.0, np.array([la.x0, la.z0, 0.0, 0.0]), order, prm, C, W)
         code_eval = cont.METHOD_III
     else:
         y = np.empty(4)
@@ -582,12 +582,12 @@ _MEANING3 = {
 
 
 def _true_from_rest(case: Case) -> dict[str, float]:
-    from .dynamics import I_GSTAR, pack
+    from .dynamics import I_GSTAR, pack, with_gamma_star
     from .flight import rest_direction
     from .series import liftoff
     prm = pack(case).copy()
     v = case.vehicle
-    prm[I_GSTAR] = rest_direction(case, v.thrust, v.alpha_deg, v.eps_deg)
+    prm = with_gamma_star(prm, rest_direction(case, v.thrust, v.alpha_deg, v.eps_deg))
     C = liftoff.rest_series(prm, case.launch.x0, case.launch.z0, 4)
     return {"R2": C[0, 2], "S2": C[1, 2], "R3": C[0, 3], "S3": C[1, 3],
             "gamma_star_deg": math.degrees(prm[I_GSTAR])}
@@ -758,7 +758,7 @@ def _s3_recurrence(case: Case) -> float:
     C = np.zeros((4, 5))
     W = np.zeros((cont.NWORK, 6))
     la = case.launch
-    method3.coefficients(la.t0, np.array([la.x0, la.z0, la.u0, la.w0]), 4, pack(case), C, W)
+    method3.coefficients(0.0, np.array([la.x0, la.z0, la.u0, la.w0]), 4, pack(case), C, W)
     return float(C[1, 3])
 
 

@@ -12,7 +12,8 @@ import numpy as np
 
 from .errors import GravturnError
 
-__all__ = ["plot_convergence", "plot_trajectory", "plot_histories", "save"]
+__all__ = ["plot_convergence", "plot_trajectory", "plot_histories", "plot_envelope",
+           "plot_matching", "plot_solve", "save"]
 
 
 def _plt():
@@ -123,5 +124,89 @@ def plot_histories(traj: Any, axes: Any = None, *, n: int = 400) -> Any:
     for ax in axes[-3:]:
         ax.set_xlabel("t [s]")
     fig.suptitle(f"{traj.case.name or 'trajectory'} (method {traj.method})")
+    fig.tight_layout()
+    return fig
+
+
+def plot_envelope(env: Any, ax: Any = None, *, target: float | None = None,
+                  solutions: Any = ()) -> Any:
+    """A burn-out quantity over the free parameter, with the extremes, the target line and the
+    solutions."""
+    plt = _plt()
+    from .tpbvp.problem import QUANTITIES
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    else:
+        fig = ax.figure
+    f = env.free
+    ax.plot(env.p, env.q, lw=1.6, label=f"burn-out {env.quantity}")
+    if env.max is not None:
+        ax.plot([env.argmax], [env.max], "^", color="C2", label=f"max {env.max:.5g}")
+        ax.plot([env.argmin], [env.min], "v", color="C3", label=f"min {env.min:.5g}")
+    if target is not None:
+        ax.axhline(target, color="k", ls="--", lw=1, label=f"target {target:g}")
+    for s in solutions:
+        v = s.free[f.name]
+        from .tpbvp.problem import quantity
+        ax.plot([v], [quantity(env.quantity, s.burnout.as_array())], "o", mfc="none", ms=10,
+                color="k")
+    if solutions:
+        ax.plot([], [], "o", mfc="none", color="k", label=f"{len(solutions)} solution(s)")
+    ax.set_xlabel(f"{f.name} [{f.unit}]")
+    ax.set_ylabel(f"{env.quantity} [{QUANTITIES[env.quantity]}]")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title(f"performance envelope over {f}", fontsize=9)
+    return fig
+
+
+def plot_matching(solution: Any, axes: Any = None) -> Any:
+    """The ascending and descending series of one solution meeting at t2: z(x) and u(t)."""
+    plt = _plt()
+    if axes is None:
+        fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    else:
+        fig = np.atleast_1d(axes)[0].figure
+    traj = solution.trajectory
+    t2 = solution.t2
+    asc_t = np.linspace(traj.t_start, t2, 200)
+    desc_t = np.linspace(t2, traj.t_end, 200)
+    a, d = traj(asc_t), traj(desc_t)
+    axes[0].plot(a.x / 1e3, a.z / 1e3, lw=2, label="ascending (from launch)")
+    axes[0].plot(d.x / 1e3, d.z / 1e3, lw=2, ls="--", label="descending (from burn-out)")
+    m = traj(t2)
+    axes[0].plot(m.x / 1e3, m.z / 1e3, "ko", label=f"match at t2 = {t2:.2f} s")
+    axes[0].set_xlabel("x [km]")
+    axes[0].set_ylabel("z [km]")
+    axes[1].plot(a.t, a.u, lw=2, label="u ascending")
+    axes[1].plot(d.t, d.u, lw=2, ls="--", label="u descending")
+    axes[1].plot(a.t, a.w, lw=1.2, label="w ascending")
+    axes[1].plot(d.t, d.w, lw=1.2, ls="--", label="w descending")
+    axes[1].axvline(t2, color="k", lw=0.8)
+    axes[1].set_xlabel("t [s]")
+    axes[1].set_ylabel("velocity [m/s]")
+    for ax in axes:
+        ax.grid(True, alpha=0.3)
+        ax.legend(fontsize=8)
+    fig.suptitle(f"{solution.pairing}: " + ", ".join(f"{k} = {v:.6g}" for k, v in solution.free.items()))
+    fig.tight_layout()
+    return fig
+
+
+def plot_solve(res: Any) -> Any:
+    """Envelope (with the target and solutions) and the first solution's matched series."""
+    plt = _plt()
+    has_sol = bool(res.solutions)
+    fig, axes = plt.subplots(1, 3 if has_sol else 1, figsize=(16 if has_sol else 6.4, 4.2),
+                             squeeze=False)
+    axes = axes[0]
+    if res.envelope is not None:
+        plot_envelope(res.envelope, axes[0], target=res.targets[0].value, solutions=res.solutions)
+    else:
+        axes[0].text(0.5, 0.5, "no envelope (several free parameters)", ha="center",
+                     transform=axes[0].transAxes)
+    axes[0].set_title(res.verdict, fontsize=9)
+    if has_sol:
+        plot_matching(res.solutions[0], axes[1:])
     fig.tight_layout()
     return fig

@@ -10,7 +10,8 @@ from typing import Any
 
 from .trajectory import State, Trajectory
 
-__all__ = ["simulate_report", "trajectory_csv", "to_json", "jsonable", "paper_report"]
+__all__ = ["simulate_report", "trajectory_csv", "to_json", "jsonable", "paper_report",
+           "solve_report", "envelope_report"]
 
 
 def jsonable(obj: Any) -> Any:
@@ -159,4 +160,68 @@ def paper_report(d: dict[str, Any]) -> str:
         lines.append(f"  {e['equation']}: {e['what']}")
         for k, v in e["evidence"].items():
             lines.append(f"      {k} = {_fmt(v) if not isinstance(v, (list, dict)) else v}")
+    return "\n".join(lines)
+
+
+def envelope_report(env: Any, bound: dict[str, Any] | None = None) -> str:
+    """Text form of an :class:`gravturn.tpbvp.Envelope`."""
+    from .tpbvp.problem import QUANTITIES
+    u = QUANTITIES[env.quantity]
+    f = env.free
+    lines = [f"envelope of {env.quantity} over {f} ({env.p.size} points, {env.admissible} with a "
+             f"trajectory to burn-out)"]
+    if env.min is None:
+        lines.append("  no admissible trajectory")
+    else:
+        lines.append(f"  min {env.quantity} = {env.min:.10g} {u} at {f.name} = {env.argmin:.10g} {f.unit}")
+        lines.append(f"  max {env.quantity} = {env.max:.10g} {u} at {f.name} = {env.argmax:.10g} {f.unit}")
+    if bound is not None:
+        lim = bound.get("max_abs", bound.get("max_abs_change"))
+        lines.append(f"  physical bound: |{env.quantity}| {'- ref ' if 'reference' in bound else ''}"
+                     f"<= {lim:.6g} {u} ({bound['formula']})")
+    for n in env.notes:
+        lines.append(f"  note: {n}")
+    return "\n".join(lines)
+
+
+def solve_report(res: Any) -> str:
+    """Text form of a :class:`gravturn.tpbvp.TPBVPResult`: the verdict first, then details."""
+    lines = [res.verdict, ""]
+    lines.append("targets: " + ", ".join(str(t) for t in res.targets) + "; free: " +
+                 ", ".join(str(f) for f in res.free) + f"; pairing {res.pairing}")
+    for k, s in enumerate(res.solutions, 1):
+        fr = ", ".join(f"{n} = {v:.12g}" for n, v in s.free.items())
+        lines.append(f"solution {k}: {fr}")
+        b = s.burnout
+        lines.append(f"  burn-out t = {b.t:.6f} s, x = {b.x:.3f} m, z = {b.z:.3f} m, "
+                     f"u = {b.u:.6f} m/s, w = {b.w:.6f} m/s, gamma = {b.gamma_deg:.6f} deg")
+        lines.append(f"  matched at t2 = {s.t2:.6f} s by {s.pairing} in {s.iterations} Newton "
+                     f"iteration(s), residual {s.matching_residual:.2e}")
+        if s.reference_free:
+            dif = max(abs(s.free[n] - v) / max(abs(v), 1.0) for n, v in s.reference_free.items())
+            lines.append("  reference (shooting with DOP853): " +
+                         ", ".join(f"{n} = {v:.12g}" for n, v in s.reference_free.items()) +
+                         f"  (relative difference {dif:.1e})")
+    for f_ in res.failures:
+        lines.append(f"unsolved bracket: {f_}")
+    if res.envelope is not None:
+        lines.append("")
+        lines.append(envelope_report(res.envelope, res.bound))
+    elif res.bound is not None:
+        lim = res.bound.get("max_abs", res.bound.get("max_abs_change"))
+        lines.append(f"physical bound: {lim:.6g} ({res.bound['formula']})")
+    for n in res.notes:
+        if res.envelope is None or n not in res.envelope.notes:
+            lines.append(f"note: {n}")
+    if res.recipe is not None:
+        r = res.recipe
+        lines.append("")
+        lines.append(f"the paper's recipe {r.equations}: {r.verdict}")
+        lines.append("  extremes: " + ", ".join(f"{k} = {v:.6g}" for k, v in r.extremes.items()))
+        lines.append("  roots tau2: " + ", ".join(
+            f"{x['tau2'] if not isinstance(x['tau2'], float) else round(x['tau2'], 6)} ({x['class']})"
+            for x in r.roots))
+        if res.envelope is not None and res.envelope.max is not None:
+            lines.append(f"  true range over {res.free[0]}: {res.envelope.min:.6g} .. "
+                         f"{res.envelope.max:.6g} {res.targets[0].unit}")
     return "\n".join(lines)

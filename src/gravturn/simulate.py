@@ -28,7 +28,7 @@ __all__ = ["simulate", "METHODS", "propagate_state", "TOL_RANGE"]
 METHODS = ("III", "I", "II", "numeric")
 
 #: Accepted tolerances.
-TOL_RANGE = (1e-16, 1e-3)
+TOL_RANGE = (1e-15, 1e-3)
 _SCIPY_MIN_RTOL = 2.3e-14
 
 
@@ -99,9 +99,9 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
     last = pieces[-1]
     end = State(float(t_reached), *(float(v) for v in y_end),
                 float(last.mass(np.array([t_reached]))[0]))
-    warnings: tuple[str, ...] = ()
+    warnings: tuple[str, ...] = tuple(out["warnings"])
     if method == "numeric" and tol < _SCIPY_MIN_RTOL:
-        warnings = (f"numeric: DOP853 cannot take rtol = {tol:g}; used {_SCIPY_MIN_RTOL:g}",)
+        warnings += (f"numeric: DOP853 cannot take rtol = {tol:g}; used {_SCIPY_MIN_RTOL:g}",)
     n_steps = out["n_steps"]
     stop_name = out["stop_name"]
 

@@ -111,7 +111,8 @@ class Segment:
     error_estimate : float or None
         Relative size of the last retained term (None for the numerical reference).
     radius_estimate : float or None
-        Root-test estimate of the radius of convergence about ``t_start``, in seconds.
+        Estimate of the radius of convergence about ``t_start`` (Domb-Sykes, or the root test
+        where it does not apply; see :mod:`gravturn.series.radius`), in seconds.
     """
 
     t_start: float
@@ -215,6 +216,7 @@ class Trajectory:
                 for ta, tb, order, step, err, rad in pc.segments:
                     r = None if rad is None else float(radius.estimate(rad[0]) * rad[1])
                     segs.append(Segment(ta, tb, order, step, err, r))
+            segs.sort(key=lambda g: min(g.t_start, g.t_end))  # time order, also for backward arcs
             self._segments = tuple(segs)
         return self._segments
 

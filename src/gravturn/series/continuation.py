@@ -104,10 +104,10 @@ def _event_value(etype, level, method, C, W, order, h, prm):
     if etype == EV_ALTITUDE:
         if method >= 3:
             z = y1
-        elif method == 1:
-            z = prm[I_Z0] + prm[I_ELL] * math.log(y1)
         else:
-            z = prm[I_Z0] - prm[I_ELL] * math.log(y1)
+            # eta or xi = 1 + d near the reference altitude: log1p keeps d's digits
+            d = (C[1, 0] - 1.0) + h * horner(C[1, 1:], order - 1, h)
+            z = prm[I_Z0] + (prm[I_ELL] if method == 1 else -prm[I_ELL]) * math.log1p(d)
         return z - level
     dy1 = horner(C[3], order, h)
     if method >= 3:
@@ -142,10 +142,15 @@ def _accept(etype, level, method, C, order, h, prm):
 
 @kernel
 def _crossed(g_a, g_b, direction, first):
-    """True if the sign change from g_a to g_b is an event of the given direction."""
-    if direction <= 0.0 and (g_a > 0.0 or (first and g_a == 0.0)) and g_b <= 0.0:
+    """True if the sign change from g_a to g_b is an event of the given direction.
+
+    At the very start of a flight (``first``) a function that starts at exactly zero counts only
+    if it then moves strictly to the event side (a launch from the ground that climbs is not an
+    impact).
+    """
+    if direction <= 0.0 and ((g_a > 0.0 and g_b <= 0.0) or (first and g_a == 0.0 and g_b < 0.0)):
         return True
-    if direction >= 0.0 and (g_a < 0.0 or (first and g_a == 0.0)) and g_b >= 0.0:
+    if direction >= 0.0 and ((g_a < 0.0 and g_b >= 0.0) or (first and g_a == 0.0 and g_b > 0.0)):
         return True
     return False
 
@@ -171,7 +176,7 @@ def _locate(etype, level, method, C, W, order, prm, lo, hi):
 
 @kernel
 def propagate(method, y0, s0, s_end, prm, tol, order, max_steps, floors, ev_type, ev_level,
-              ev_dir, ev_terminal, n_samples):
+              ev_dir, ev_terminal, n_samples, first_arc):
     """Continue a series solution from ``s0`` to ``s_end`` (either direction).
 
     Parameters
@@ -197,6 +202,9 @@ def propagate(method, y0, s0, s_end, prm, tol, order, max_steps, floors, ev_type
         -1 falling, 0 both) and whether the event ends the integration.
     n_samples : int
         Points per step at which the event functions are sampled before bisection.
+    first_arc : bool
+        True for the first arc of a flight (an event function starting at zero may fire at its
+        first sample; on later arcs it was already seen at the end of the previous one).
 
     Returns
     -------
@@ -289,10 +297,10 @@ def propagate(method, y0, s0, s_end, prm, tol, order, max_steps, floors, ev_type
             a = 0.0
             for j in range(1, n_samples + 1):
                 b = hs * j / n_samples
-                if impact and abs(b) > abs(h_stop):
-                    break
+                if impact and abs(b) >= abs(h_stop):
+                    b = h_stop  # sample up to the terminal event itself, then stop
                 g_b = _event_value(ev_type[e], ev_level[e], method, C, W, order, b, prm)
-                if _crossed(g_a, g_b, ev_dir[e], k == 0 and j == 1):
+                if _crossed(g_a, g_b, ev_dir[e], first_arc and k == 0 and j == 1):
                     he = _locate(ev_type[e], ev_level[e], method, C, W, order, prm, a, b)
                     if not _accept(ev_type[e], ev_level[e], method, C, order, he, prm):
                         g_a = g_b
@@ -316,6 +324,8 @@ def propagate(method, y0, s0, s_end, prm, tol, order, max_steps, floors, ev_type
                     n_ev += 1
                 g_a = g_b
                 a = b
+                if impact and b == h_stop:
+                    break
         if impact:
             # drop recorded events beyond the terminal one (they belong to the same step)
             keep = 0

@@ -36,8 +36,8 @@ import math
 import numpy as np
 
 from .._jit import kernel
-from ..dynamics import (I_A, I_B, I_C, I_CAE, I_ELL, I_G, I_GSTAR, I_KA, I_M0, I_RCOS,
-                        I_RSIN, I_SAE, I_T, I_T0, I_Z0)
+from ..dynamics import (I_A, I_B, I_C, I_CAE, I_ELL, I_G, I_GCOS, I_GSIN, I_KA, I_M0, I_RCOS,
+                        I_RSIN, I_SAE, I_T, I_Z0)
 from .arithmetic import exp, mul, power, square
 
 __all__ = ["gamma_star", "rest_coefficients", "rail_coefficients", "rest_series", "NWORK_REST",
@@ -75,7 +75,7 @@ def gamma_star(thrust: float, m0: float, g: float, cos_ae: float, sin_ae: float)
 def rest_coefficients(t_k, y, order, prm, C, W):
     """Taylor coefficients of (x, z, u, w) about a start from rest at ``t_k`` (method code 5).
 
-    ``y = (x0, z0, 0, 0)``; the direction is gamma* from ``prm[I_GSTAR]``.  Same contract as
+    ``y = (x0, z0, 0, 0)``; the direction is gamma* from ``prm[I_GCOS], prm[I_GSIN]``.  Same contract as
     :func:`gravturn.series.method3.coefficients`; ``W[2]`` holds ``|W|`` (speed / s > 0).  A
     resonant order (singular 2x2 system) leaves non-finite coefficients.
     """
@@ -93,7 +93,7 @@ def rest_coefficients(t_k, y, order, prm, C, W):
     dw = W[11]   # D Ww
     T = prm[I_T]
     c = prm[I_C]
-    m0 = prm[I_M0] - c * (t_k - prm[I_T0])
+    m0 = prm[I_M0] - c * t_k  # t_k: time since the arc start (local)
     kA = prm[I_KA]
     A = prm[I_A]
     B = prm[I_B]
@@ -101,10 +101,9 @@ def rest_coefficients(t_k, y, order, prm, C, W):
     sa = prm[I_SAE]
     g = prm[I_G]
     ell = prm[I_ELL]
-    gs = prm[I_GSTAR]
-    a0 = T / m0 * ca - g * math.sin(gs)
-    e0u = math.cos(gs)
-    e0w = math.sin(gs)
+    e0u = prm[I_GCOS]
+    e0w = prm[I_GSIN]
+    a0 = T / m0 * ca - g * e0w
     Wu[0] = a0 * e0u
     Ww[0] = a0 * e0w
     C[0, 0] = y[0]
@@ -143,9 +142,21 @@ def rest_coefficients(t_k, y, order, prm, C, W):
             m22 = m0 * (n + 1) - T * r22
             det = m11 * m22 - m12 * m21
             if abs(det) <= 1e-12 * (m0 * (n + 1)) ** 2:
-                det = math.nan  # resonant order: no power series
-            Wu[n] = (ru * m22 - m12 * rw) / det
-            Ww[n] = (m11 * rw - m21 * ru) / det
+                # resonant order (lambda = n): a power series exists only if the system is
+                # consistent (e.g. the vertical start, whose horizontal equation is 0 = 0); take
+                # its minimum-norm solution (the t^lambda branch set to zero), else give up
+                fro = m11 * m11 + m12 * m12 + m21 * m21 + m22 * m22
+                xu = (m11 * ru + m21 * rw) / fro
+                xw = (m12 * ru + m22 * rw) / fro
+                miss = abs(m11 * xu + m12 * xw - ru) + abs(m21 * xu + m22 * xw - rw)
+                if miss > 1e-9 * (abs(ru) + abs(rw)) + 1e-300:
+                    xu = math.nan
+                    xw = math.nan
+                Wu[n] = xu
+                Ww[n] = xw
+            else:
+                Wu[n] = (ru * m22 - m12 * rw) / det
+                Ww[n] = (m11 * rw - m21 * ru) / det
         Q[n] = square(Wu, n) + square(Ww, n)
         iv[n] = power(Q, iv, n, -0.5)
         eu[n] = mul(Wu, iv, n)
@@ -187,7 +198,7 @@ def rail_coefficients(t_k, y, order, prm, C, W):
     ell = prm[I_ELL]
     cr = prm[I_RCOS]
     sr = prm[I_RSIN]
-    m_k = prm[I_M0] - c * (t_k - prm[I_T0])
+    m_k = prm[I_M0] - c * t_k  # t_k: time since the arc start (local)
     sd[0] = 0.0
     v[0] = y[2] * cr + y[3] * sr
     ea[0] = -(y[1] - prm[I_Z0]) / ell
@@ -217,5 +228,5 @@ def rest_series(prm: np.ndarray, x0: float, z0: float, order: int) -> np.ndarray
     """Coefficient block (4, order + 1) of the start from rest (gamma* in ``prm``)."""
     C = np.zeros((4, order + 1))
     W = np.zeros((NWORK_REST, order + 2))
-    rest_coefficients(prm[3], np.array([x0, z0, 0.0, 0.0]), order, prm, C, W)
+    rest_coefficients(0.0, np.array([x0, z0, 0.0, 0.0]), order, prm, C, W)
     return C

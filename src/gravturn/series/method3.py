@@ -8,7 +8,7 @@ recurrences applied to eq (1):
     (m_k - c s) du/ds = T [cos(ae) u - sin(ae) w] iv - k E v (A u + B w)
     (m_k - c s) dw/ds = T [sin(ae) u + cos(ae) w] iv - k E v (A w - B u) - (m_k - c s) g
 
-with ``s = t - t_k``.  The mass factor is linear in s and is handled exactly:
+with ``s = t - t_k`` (times local to the arc, ``t - prm[I_T0]``).  The mass factor is linear in s and is handled exactly:
 coefficient n of ``(m_k - c s) u'`` is ``m_k (n+1) u_{n+1} - c n u_n``, so no series of 1/m is
 needed.  The point must be regular (v > 0); at v = 0 the coefficients are not finite.
 """
@@ -16,7 +16,7 @@ needed.  The point must be regular (v > 0); at v = 0 the coefficients are not fi
 from __future__ import annotations
 
 from .._jit import kernel
-from ..dynamics import (I_A, I_B, I_C, I_CAE, I_ELL, I_G, I_KA, I_M0, I_SAE, I_T, I_T0, I_Z0)
+from ..dynamics import I_A, I_B, I_C, I_CAE, I_ELL, I_G, I_KA, I_M0, I_SAE, I_T, I_Z0
 from .arithmetic import exp, mul, power, square
 
 __all__ = ["coefficients", "NWORK"]
@@ -32,7 +32,8 @@ def coefficients(t_k, y, order, prm, C, W):
     Parameters
     ----------
     t_k : float
-        Expansion time, s.
+        Expansion time, s, counted from the arc start ``prm[I_T0]`` (local time keeps full
+        precision whatever the absolute epoch).
     y : ndarray, shape (4,)
         State (x, z, u, w) at ``t_k`` in m and m/s; the speed must be positive.
     order : int
@@ -67,7 +68,7 @@ def coefficients(t_k, y, order, prm, C, W):
     sa = prm[I_SAE]
     g = prm[I_G]
     ell = prm[I_ELL]
-    m_k = prm[I_M0] - c * (t_k - prm[I_T0])
+    m_k = prm[I_M0] - c * t_k
     x[0] = y[0]
     z[0] = y[1]
     u[0] = y[2]

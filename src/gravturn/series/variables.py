@@ -3,7 +3,7 @@
 =========  ====================  ==========================================================
 method     independent variable  dependent variables ``y = (y0, y1, y0', y1')``
 =========  ====================  ==========================================================
-III        t                     (x, z, u, w)
+III        t - t_arc             (x, z, u, w)
 I          tau = c (t - t0)/m0   (chi, eta, chi', eta'); chi = (x-x0)/ell, eta = exp((z-z0)/ell)
 II         mu = 1 - tau          (beta, xi, beta', xi'); beta = chi, xi = exp(-(z-z0)/ell)
 =========  ====================  ==========================================================
@@ -29,7 +29,7 @@ __all__ = ["to_series", "to_physical", "time_of", "s_of", "evaluate", "floors", 
 def s_of(method, t, prm):
     """Independent variable of ``method`` at time ``t``."""
     if method >= 3:
-        return t
+        return t - prm[I_T0]  # local time of the arc (full precision at any epoch)
     tau = prm[I_C] * (t - prm[I_T0]) / prm[I_M0]
     if method == 1:
         return tau
@@ -40,7 +40,7 @@ def s_of(method, t, prm):
 def time_of(method, s, prm):
     """Time at the independent variable ``s`` of ``method``."""
     if method >= 3:
-        return s
+        return prm[I_T0] + s
     if method == 1:
         return prm[I_T0] + s * prm[I_M0] / prm[I_C]
     return prm[I_T0] + (1.0 - s) * prm[I_M0] / prm[I_C]

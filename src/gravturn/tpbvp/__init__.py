@@ -1,0 +1,91 @@
+"""The two-point boundary-value problem (paper sections 3-7): feasibility, trajectory, envelope.
+
+``gt.solve(case, target="u1=2000", free="launch_angle=76:89", pair="III+II")`` answers the
+paper's three questions: is the burn-out condition reachable (status SOLVED or INFEASIBLE, with
+the envelope and a physical bound), what are the trajectories (every root in range, each solved
+by matching an ascending and a descending piecewise series at t2 and cross-checked by shooting
+with the numerical integrator), and what range of burn-out values is achievable
+(``gt.envelope``).  The paper's own low-order recipe is in :mod:`gravturn.tpbvp.recipe`.
+"""
+
+from __future__ import annotations
+
+from typing import Iterable, Sequence
+
+from ..errors import InputError
+from ..model import Case
+from .problem import (FREE_NAMES, QUANTITIES, FreeParameter, Target, parse_free, parse_target,
+                      physical_bound)
+from .solver import PAIRINGS, Envelope, Solution, TPBVPResult, TPBVPStatus
+from .solver import envelope as _envelope
+from .solver import solve as _solve
+
+__all__ = ["solve", "envelope", "Target", "FreeParameter", "TPBVPResult", "TPBVPStatus",
+           "Solution", "Envelope", "PAIRINGS", "QUANTITIES", "FREE_NAMES", "physical_bound"]
+
+
+def _targets(case: Case, target) -> tuple[Target, ...]:
+    items = [target] if isinstance(target, (str, Target)) else list(target)
+    return tuple(t if isinstance(t, Target) else parse_target(t) for t in items)
+
+
+def _frees(case: Case, free) -> tuple[FreeParameter, ...]:
+    items = [free] if isinstance(free, (str, FreeParameter)) else list(free)
+    return tuple(f if isinstance(f, FreeParameter) else parse_free(f, case) for f in items)
+
+
+def solve(case: Case, target: str | Target | Sequence, free: str | FreeParameter | Sequence, *,
+          pair: str = "III+II", tol: float = 1e-12, points: int = 121, t2_frac: float = 0.5,
+          check: bool = True, recipe: dict | None = None) -> TPBVPResult:
+    """Solve the two-point problem: from the case's launch, reach the target(s) at burn-out.
+
+    Parameters
+    ----------
+    case : Case
+    target : str, Target or a sequence of them
+        ``"u1=2000"``: a burn-out quantity (x1, z1, u1, w1, v1, gamma1) and its value (SI, deg).
+    free : str, FreeParameter or a sequence of them
+        ``"launch_angle=76:89"``, ``"cutoff"`` (natural range), ``"alpha_deg=-5:5"`` ...; as many
+        as targets.
+    pair : str
+        Ascending+descending series methods: one of I+II, II+I, III+II, II+III, I+III, III+I.
+    tol : float
+        Tolerance of every series integration.
+    points : int
+        Scan points of the envelope (one free parameter).
+    t2_frac : float
+        Matching time as a fraction of the last powered arc (after lift-off); the answer does not
+        depend on it.
+    check : bool
+        Cross-check every root by shooting with the numerical integrator.
+    recipe : dict, optional
+        Also run the paper's low-order recipe (``{"order": 1, "choices": "paper"}``).
+
+    Returns
+    -------
+    TPBVPResult
+        ``status`` SOLVED / INFEASIBLE / NOT_CONVERGED, ``solutions`` (each with its free values,
+        burn-out state and matched trajectory), ``envelope`` and ``bound``.
+    """
+    if not isinstance(case, Case):
+        raise InputError("case", type(case).__name__, "a gravturn.Case")
+    res = _solve(case, _targets(case, target), _frees(case, free), pair=pair, tol=tol,
+                 points=points, t2_frac=t2_frac, check=check)
+    if recipe is not None:
+        from .recipe import recipe as _recipe
+        try:
+            res.recipe = _recipe(case, res.targets[0], pair=pair, **recipe)
+        except InputError as e:
+            res.notes.append(f"the paper's recipe is not available here: {e}")
+    return res
+
+
+def envelope(case: Case, free: str | FreeParameter, quantity: str, *, method: str = "III",
+             tol: float = 1e-12, points: int = 200) -> Envelope:
+    """Range of a burn-out quantity over one free parameter (scan, then bounded refinement)."""
+    if not isinstance(case, Case):
+        raise InputError("case", type(case).__name__, "a gravturn.Case")
+    if quantity not in QUANTITIES:
+        raise InputError("quantity", quantity, "one of " + ", ".join(QUANTITIES))
+    (fp,) = _frees(case, free)
+    return _envelope(case, fp, quantity, method=method, tol=tol, points=points)

@@ -1,0 +1,251 @@
+"""Targets, free parameters and the burn-out map of the two-point boundary-value problem.
+
+The paper's TPBVP (section 3): from fixed launch conditions, reach ONE specified condition at
+burn-out, ``N(x1, z1, u1, w1) = target`` (45).  With every parameter of the case fixed, the ODE
+fixes the burn-out state, so the problem needs a free parameter ``p`` with an allowed range; gravturn
+makes it explicit (DESIGN.md section 5):
+
+=============  ==========================================================================
+free           meaning
+=============  ==========================================================================
+cutoff         engine cut-off time t1 in (t0, t_exhaust] (the paper's reading: where along
+               the burn the condition is met)
+launch_angle   the launch flight path angle (with a rail or an initial speed), deg
+kick_deg       the pitch-over kick angle (with a vertical rise), deg
+alpha_deg      the angle of attack, deg (every stage)
+eps_deg        the thrust-vector angle, deg (every stage)
+=============  ==========================================================================
+
+Targets: ``x1``, ``z1`` (m), ``u1``, ``w1``, ``v1`` (m/s), ``gamma1`` (deg) equal to a value.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from ..errors import InputError
+from ..model import Case, Launch, Stage
+
+__all__ = ["Target", "FreeParameter", "QUANTITIES", "FREE_NAMES", "parse_target", "parse_free",
+           "quantity", "apply_free", "physical_bound", "default_range"]
+
+#: Burn-out quantities that can be targeted (name: unit).
+QUANTITIES = {"x1": "m", "z1": "m", "u1": "m/s", "w1": "m/s", "v1": "m/s", "gamma1": "deg"}
+#: Free parameters (name: unit).
+FREE_NAMES = {"cutoff": "s", "launch_angle": "deg", "kick_deg": "deg", "alpha_deg": "deg",
+              "eps_deg": "deg"}
+
+
+@dataclass(frozen=True)
+class Target:
+    """A burn-out condition ``quantity = value``."""
+
+    quantity: str
+    value: float
+
+    def __post_init__(self) -> None:
+        if self.quantity not in QUANTITIES:
+            raise InputError("target", self.quantity, "one of " + ", ".join(QUANTITIES))
+        if isinstance(self.value, bool) or not isinstance(self.value, (int, float)) \
+                or not math.isfinite(self.value):
+            raise InputError(f"target {self.quantity}", self.value, "a finite number")
+        if self.quantity == "gamma1" and not -180.0 < self.value <= 180.0:
+            raise InputError("target gamma1", self.value, "-180 < gamma1 <= 180 (deg)")
+
+    @property
+    def unit(self) -> str:
+        return QUANTITIES[self.quantity]
+
+    def __str__(self) -> str:
+        return f"{self.quantity} = {self.value:g} {self.unit}"
+
+
+@dataclass(frozen=True)
+class FreeParameter:
+    """A free parameter with its allowed range ``[lo, hi]``."""
+
+    name: str
+    lo: float
+    hi: float
+
+    def __post_init__(self) -> None:
+        if self.name not in FREE_NAMES:
+            raise InputError("free", self.name, "one of " + ", ".join(FREE_NAMES))
+        for v in (self.lo, self.hi):
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+                raise InputError(f"free {self.name} range", (self.lo, self.hi), "finite numbers lo:hi")
+        if not self.lo < self.hi:
+            raise InputError(f"free {self.name} range", f"{self.lo:g}:{self.hi:g}", "lo < hi")
+
+    @property
+    def unit(self) -> str:
+        return FREE_NAMES[self.name]
+
+    @property
+    def width(self) -> float:
+        return self.hi - self.lo
+
+    def __str__(self) -> str:
+        return f"{self.name} {self.lo:g}..{self.hi:g} {self.unit}"
+
+
+def parse_target(text: str) -> Target:
+    """``"u1=2000"`` -> Target("u1", 2000.0)."""
+    if not isinstance(text, str) or "=" not in text:
+        raise InputError("--target", text, "QUANTITY=VALUE with QUANTITY one of " + ", ".join(QUANTITIES))
+    name, raw = (s.strip() for s in text.split("=", 1))
+    try:
+        value = float(raw)
+    except ValueError:
+        raise InputError(f"--target {name}", raw, "a number") from None
+    return Target(name, value)
+
+
+def default_range(case: Case, name: str) -> tuple[float, float]:
+    """The natural range of a free parameter when none is given."""
+    la = case.launch
+    if name == "cutoff":
+        t_end = _powered_end(case)
+        return la.t0 + 1e-6 * (t_end - la.t0), t_end
+    if name == "launch_angle":
+        return (1.0, 179.0) if la.mode == "rail" else (-89.0, 179.0)
+    if name == "kick_deg":
+        return -45.0, 45.0
+    return -45.0, 45.0
+
+
+def parse_free(text: str, case: Case) -> FreeParameter:
+    """``"launch_angle=76:89"`` (or just ``"cutoff"``: its natural range) -> FreeParameter."""
+    if not isinstance(text, str):
+        raise InputError("--free", text, "NAME[=LO:HI]")
+    name, _, rng = text.partition("=")
+    name = name.strip()
+    if name not in FREE_NAMES:
+        raise InputError("--free", name, "one of " + ", ".join(FREE_NAMES))
+    if not rng:
+        lo, hi = default_range(case, name)
+    else:
+        try:
+            lo, hi = (float(v) for v in rng.split(":"))
+        except ValueError:
+            raise InputError(f"--free {name}", rng, "LO:HI, two numbers") from None
+    return FreeParameter(name, lo, hi)
+
+
+def _powered_end(case: Case) -> float:
+    """End of the powered flight (the last stage's burn-out, coasts between stages included)."""
+    t = case.launch.t0
+    for k, st in enumerate(case.stages):
+        t += st.exhaust_time
+        if k < len(case.stages) - 1:
+            t += st.coast_time
+    return t
+
+
+def quantity(name: str, state: np.ndarray) -> float:
+    """Value of a burn-out quantity from the state (x, z, u, w)."""
+    x, z, u, w = state
+    if name == "x1":
+        return float(x)
+    if name == "z1":
+        return float(z)
+    if name == "u1":
+        return float(u)
+    if name == "w1":
+        return float(w)
+    if name == "v1":
+        return float(math.hypot(u, w))
+    return float(math.degrees(math.atan2(w, u)))
+
+
+def apply_free(case: Case, name: str, value: float) -> Case:
+    """The case with the free parameter set (``cutoff`` is not a case change: returns ``case``)."""
+    if name == "cutoff":
+        return case
+    la = case.launch
+    if name == "launch_angle":
+        if la.mode == "rail" or la.speed == 0.0:
+            new = dataclasses.replace(la, gamma_deg=float(value))
+        else:
+            new = Launch.from_speed(speed=la.speed, gamma_deg=float(value), t0=la.t0, x0=la.x0,
+                                    z0=la.z0)
+        return Case(environment=case.environment, stages=case.stages, launch=new, name=case.name)
+    if name == "kick_deg":
+        new = dataclasses.replace(la, kick_deg=float(value))
+        return Case(environment=case.environment, stages=case.stages, launch=new, name=case.name)
+    stages = tuple(Stage(vehicle=dataclasses.replace(st.vehicle, **{name: float(value)}),
+                         schedule=st.schedule, jettison_mass=st.jettison_mass,
+                         coast_time=st.coast_time) for st in case.stages)
+    return Case(environment=case.environment, stages=stages, launch=case.launch, name=case.name)
+
+
+def physical_bound(case: Case, name: str, free: FreeParameter | None = None) -> dict[str, Any] | None:
+    """A bound on a burn-out quantity that no steering can beat (rocket equation plus gravity).
+
+    ``|v1| <= v0 + sum over stages [(T/c) cos(alpha+eps) ln(m0/m1) + g t_burn] + g t_coast``
+    bounds the speed and so |u1|, |w1|; integrating it over the flight bounds |x1 - x0| and
+    |z1 - z0|.  With alpha or eps free, cos(alpha+eps) takes its largest value over the range.
+    No bound is given for gamma1.
+    """
+    if name == "gamma1":
+        return None
+    g = case.environment.g
+    v = case.launch.speed
+    dist = 0.0
+    terms = []
+    for k, st in enumerate(case.stages):
+        veh = st.vehicle
+        cos_ae = math.cos(math.radians(veh.alpha_deg + veh.eps_deg))
+        if free is not None and free.name in ("alpha_deg", "eps_deg"):
+            other = veh.eps_deg if free.name == "alpha_deg" else veh.alpha_deg
+            lo, hi = free.lo + other, free.hi + other
+            cos_ae = 1.0 if lo <= 0.0 <= hi else max(math.cos(math.radians(lo)), math.cos(math.radians(hi)))
+        # with a schedule the thrust and flow vary: bound each interval separately
+        for (ta, tb, p) in st.intervals():
+            dt = tb - ta
+            c = p["mass_flow"]
+            m_a = veh.m0 - _burned(st, ta)
+            m_b = m_a - c * dt
+            ce = p["thrust"] / c * (cos_ae if free is not None and free.name in ("alpha_deg", "eps_deg")
+                                    else math.cos(math.radians(p["alpha_deg"] + p["eps_deg"])))
+            dv = ce * math.log(m_a / m_b) + g * dt
+            # distance: integral of the speed bound over the interval (closed form)
+            dist += v * dt + ce * (dt - (m_b / c) * math.log(m_a / m_b)) + 0.5 * g * dt * dt
+            v += dv
+            terms.append(dv)
+        if k < len(case.stages) - 1 and st.coast_time:
+            dist += v * st.coast_time + 0.5 * g * st.coast_time ** 2
+            v += g * st.coast_time
+    if name in ("v1", "u1", "w1"):
+        return {"quantity": name, "max_abs": v, "unit": "m/s",
+                "formula": "|v1| <= v0 + sum (T/c) cos(alpha+eps) ln(m0/m1) + g (t1 - t0)"}
+    ref = case.launch.x0 if name == "x1" else case.launch.z0
+    return {"quantity": name, "max_abs_change": dist, "reference": ref, "unit": "m",
+            "formula": "|q1 - q0| <= integral of the speed bound over the flight"}
+
+
+def _burned(stage, t_after: float) -> float:
+    v = stage.vehicle
+    t, flow, used = 0.0, v.mass_flow, 0.0
+    for e in stage.schedule:
+        if e.t >= t_after:
+            break
+        used += flow * (e.t - t)
+        t = e.t
+        if e.mass_flow is not None:
+            flow = e.mass_flow
+    return used + flow * (t_after - t)
+
+
+def outside_bound(bound: dict[str, Any] | None, target: Target) -> bool:
+    """True if the target value cannot be reached by any steering."""
+    if bound is None:
+        return False
+    if "max_abs" in bound:
+        return abs(target.value) > bound["max_abs"]
+    return abs(target.value - bound["reference"]) > bound["max_abs_change"]

@@ -1,0 +1,672 @@
+"""Solving the two-point problem: envelope, roots, matching (the paper's eq 42) and shooting.
+
+* :class:`BurnoutMap` -- the burn-out state as a function of the free parameter(s), by any method.
+* :func:`envelope` -- the range of a burn-out quantity over one free parameter: a scan, then each
+  extremum refined by a bounded optimiser (scipy ``minimize_scalar``).
+* :func:`solve` -- all roots in range: brackets from the scan, Brent for each, then every root
+  solved *by matching* an ascending and a descending piecewise series at t2 (Newton on the free
+  burn-out components and p) and cross-checked by shooting with the numerical integrator.
+  k targets with k free parameters: a coarse grid for starting points, then damped Newton.
+
+An unconverged iterate is never returned as a solution: it is a ``NOT_CONVERGED`` status with
+its numbers.
+"""
+
+from __future__ import annotations
+
+import enum
+import math
+from dataclasses import dataclass, field
+from typing import Any, Sequence
+
+import numpy as np
+
+from ..errors import InputError, LaunchError
+from ..flight import last_arc, run_arc
+from ..model import Case
+from ..simulate import simulate
+from ..trajectory import Phase, State, Status, Trajectory
+from .problem import (FreeParameter, Target, _powered_end, apply_free, outside_bound,
+                      physical_bound, quantity)
+
+__all__ = ["BurnoutMap", "Envelope", "envelope", "solve", "Solution", "TPBVPResult",
+           "TPBVPStatus", "PAIRINGS", "match"]
+
+#: The paper's six pairings "ascending+descending".
+PAIRINGS = ("I+II", "II+I", "III+II", "II+III", "I+III", "III+I")
+
+
+class TPBVPStatus(enum.Enum):
+    """Outcome of a two-point problem; the value is the message."""
+
+    SOLVED = "solved: the target is reached"
+    INFEASIBLE = "infeasible: the target is outside the range achievable over the free parameter"
+    NOT_CONVERGED = "not converged: a root was bracketed but the solver did not converge"
+
+    @property
+    def code(self) -> str:
+        return self.name.lower()
+
+
+# ------------------------------------------------------------------------------------------
+
+
+class BurnoutMap:
+    """Burn-out (or cut-off) state as a function of the free parameters.
+
+    ``state(p)`` returns (x, z, u, w) at the end of the powered flight, or None where the
+    parameter admits no trajectory (a refused launch) or the flight ends early (ground impact,
+    speed zero ...).  With ``cutoff`` free, one trajectory serves every p through its dense
+    output.
+    """
+
+    def __init__(self, case: Case, free: Sequence[FreeParameter], *, method: str = "III",
+                 tol: float = 1e-12):
+        self.case = case
+        self.free = tuple(free)
+        self.method = method
+        self.tol = tol
+        self.t_powered = _powered_end(case)
+        self._cut_traj: dict[tuple, Trajectory | None] = {}
+        self.notes: list[str] = []
+
+    def case_for(self, p: Sequence[float]) -> Case:
+        c = self.case
+        for fp, v in zip(self.free, p):
+            if fp.name != "cutoff":
+                c = apply_free(c, fp.name, v)
+        return c
+
+    def t_cut(self, p: Sequence[float]) -> float:
+        for fp, v in zip(self.free, p):
+            if fp.name == "cutoff":
+                return float(v)
+        return self.t_powered
+
+    def trajectory(self, p: Sequence[float], *, full: bool = False) -> Trajectory | None:
+        """The flight for parameters ``p`` (to the cut-off, or the whole powered flight)."""
+        try:
+            c = self.case_for(p)
+        except InputError:
+            return None
+        t_end = self.t_powered if full else self.t_cut(p)
+        key = tuple(v for fp, v in zip(self.free, p) if fp.name != "cutoff") + (t_end,)
+        if key in self._cut_traj:
+            return self._cut_traj[key]
+        try:
+            traj = simulate(c, self.method, tol=self.tol,
+                            t_end=None if t_end >= c.t_final else t_end)
+        except (LaunchError, InputError) as e:
+            if not self.notes or str(e) not in self.notes[-1]:
+                self.notes.append(f"no trajectory for {_pstr(self.free, p)}: {e}")
+            traj = None
+        if len(self._cut_traj) > 4096:
+            self._cut_traj.clear()
+        self._cut_traj[key] = traj
+        return traj
+
+    def state(self, p: Sequence[float]) -> np.ndarray | None:
+        t_cut = self.t_cut(p)
+        has_cut = any(fp.name == "cutoff" for fp in self.free)
+        traj = self.trajectory(p, full=has_cut)
+        if traj is None:
+            return None
+        if has_cut:
+            if traj.status.reached_end or t_cut < traj.t_end:
+                if t_cut <= traj.t_end:
+                    return traj(t_cut).as_array()
+            return None
+        if not traj.status.reached_end:
+            return None
+        return traj.end.as_array()
+
+    def value(self, p: Sequence[float], name: str) -> float:
+        s = self.state(p)
+        return math.nan if s is None else quantity(name, s)
+
+
+def _pstr(free, p) -> str:
+    return ", ".join(f"{fp.name} = {v:.10g} {fp.unit}" for fp, v in zip(free, p))
+
+
+# ------------------------------------------------------------------------------------------
+
+
+@dataclass
+class Envelope:
+    """Range of a burn-out quantity over one free parameter."""
+
+    quantity: str
+    free: FreeParameter
+    min: float | None
+    max: float | None
+    argmin: float | None
+    argmax: float | None
+    p: np.ndarray
+    q: np.ndarray
+    notes: list[str] = field(default_factory=list)
+
+    @property
+    def admissible(self) -> int:
+        return int(np.sum(np.isfinite(self.q)))
+
+    def contains(self, value: float) -> bool:
+        return self.min is not None and self.min <= value <= self.max
+
+    def to_dict(self, *, samples: bool = False) -> dict[str, Any]:
+        d = {"quantity": self.quantity, "free": self.free.name, "range": [self.free.lo, self.free.hi],
+             "min": self.min, "max": self.max, "argmin": self.argmin, "argmax": self.argmax,
+             "points": int(self.p.size), "admissible_points": self.admissible, "notes": self.notes}
+        if samples:
+            d["samples"] = {"p": self.p.tolist(),
+                            "q": [None if not math.isfinite(v) else v for v in self.q]}
+        return d
+
+
+def _wrap(d: float) -> float:
+    return (d + 180.0) % 360.0 - 180.0
+
+
+def envelope(case: Case, free: FreeParameter, name: str, *, method: str = "III",
+             tol: float = 1e-12, points: int = 200, bmap: BurnoutMap | None = None) -> Envelope:
+    """The range of burn-out quantity ``name`` over ``free`` (scan + bounded refinement)."""
+    from scipy.optimize import minimize_scalar
+
+    if not isinstance(points, (int, np.integer)) or not 3 <= points <= 100_000:
+        raise InputError("points", points, "an integer 3 <= points <= 100000")
+    bmap = bmap or BurnoutMap(case, [free], method=method, tol=tol)
+    ps = np.linspace(free.lo, free.hi, int(points))
+    qs = np.array([bmap.value([p], name) for p in ps])
+    notes = list(dict.fromkeys(bmap.notes))[:5]
+    ok = np.isfinite(qs)
+    if not ok.any():
+        return Envelope(name, free, None, None, None, None, ps, qs,
+                        notes + [f"no admissible trajectory reaches the end of the powered flight "
+                                 f"over {free}"])
+    if free.name == "launch_angle" and case.launch.mode == "rest":
+        notes.append("a start from rest admits only gamma*; other launch angles need a rail "
+                     "([launch] rail_length or rail_release_speed) or a kick")
+    res = {}
+    for sense in (1.0, -1.0):
+        masked = np.where(ok, sense * qs, np.inf)
+        i = int(np.argmin(masked))
+        best_p, best_q = ps[i], qs[i]
+        lo_i, hi_i = max(i - 1, 0), min(i + 1, ps.size - 1)
+        if hi_i > lo_i and ok[lo_i] and ok[hi_i]:
+            def f(p, s=sense):
+                v = bmap.value([p], name)
+                return s * v if math.isfinite(v) else math.inf
+            r = minimize_scalar(f, bounds=(ps[lo_i], ps[hi_i]), method="bounded",
+                                options={"xatol": 1e-12 * max(free.width, 1.0), "maxiter": 200})
+            if math.isfinite(r.fun) and r.fun < sense * best_q:
+                best_p, best_q = float(r.x), float(sense * r.fun)
+        res[sense] = (float(best_p), float(best_q))
+    return Envelope(name, free, res[1.0][1], res[-1.0][1], res[1.0][0], res[-1.0][0], ps, qs, notes)
+
+
+# ------------------------------------------------------------------------------------------
+
+
+@dataclass
+class Solution:
+    """One solution of the two-point problem."""
+
+    free: dict[str, float]
+    burnout: State
+    trajectory: Trajectory
+    t2: float | None
+    pairing: str
+    iterations: int
+    matching_residual: float
+    reference_free: dict[str, float] | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"free": self.free, "burnout": self.burnout.to_dict(), "t2": self.t2,
+                "pairing": self.pairing, "iterations": self.iterations,
+                "matching_residual": self.matching_residual,
+                "reference_free": self.reference_free}
+
+
+@dataclass
+class TPBVPResult:
+    """Outcome of :func:`gravturn.solve`: a status, the solutions, the envelope and the bound."""
+
+    status: TPBVPStatus
+    targets: tuple[Target, ...]
+    free: tuple[FreeParameter, ...]
+    solutions: list[Solution]
+    envelope: Envelope | None
+    bound: dict[str, Any] | None
+    pairing: str
+    message: str
+    failures: list[dict[str, Any]] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    recipe: Any = None
+
+    @property
+    def verdict(self) -> str:
+        """The answer in one sentence."""
+        t = self.targets[0]
+        if self.status is TPBVPStatus.SOLVED:
+            n = len(self.solutions)
+            return f"feasible: {n} solution{'s' if n != 1 else ''}"
+        if self.status is TPBVPStatus.NOT_CONVERGED:
+            return f"not converged: {self.message}"
+        return f"infeasible: {self.message}"
+
+    def to_dict(self) -> dict[str, Any]:
+        env = self.envelope.to_dict() if self.envelope is not None else None
+        return {"status": self.status.code, "verdict": self.verdict, "message": self.message,
+                "targets": [{"quantity": t.quantity, "value": t.value} for t in self.targets],
+                "free": [{"name": f.name, "range": [f.lo, f.hi]} for f in self.free],
+                "pairing": self.pairing,
+                "solutions": [s.to_dict() for s in self.solutions],
+                "envelope": env, "bound": self.bound, "failures": self.failures,
+                "notes": self.notes,
+                "recipe": self.recipe.to_dict() if self.recipe is not None else None}
+
+
+# ------------------------------------------------------------------------------------------
+# matching (eq 42)
+
+
+def _scale(y: np.ndarray) -> np.ndarray:
+    return np.maximum(np.abs(y), 1.0)
+
+
+def _t2_for(bmap: BurnoutMap, p, t1: float, frac: float) -> float:
+    """A matching time in the last powered arc, after the lift-off phases."""
+    prm, ta, tb = last_arc(bmap.case_for(p))
+    traj = bmap.trajectory(p, full=True)
+    t_lift = bmap.case.launch.t0
+    if traj is not None:
+        for ph in traj.phases:
+            if ph.kind in ("rest", "rail", "kick"):
+                t_lift = max(t_lift, ph.end.t)
+    lo = max(ta, t_lift)
+    return lo + frac * (t1 - lo)
+
+
+def match(bmap_asc: BurnoutMap, desc_method: str, targets: Sequence[Target], p0: Sequence[float],
+          *, t2_frac: float = 0.5, tol: float = 1e-12, max_iter: int = 40,
+          rtol: float = 1e-11) -> dict[str, Any]:
+    """Solve the matching conditions (42) plus the targets by Newton.
+
+    Unknowns: the burn-out state Y1 (4) and the free parameters p (k); equations: ascending minus
+    descending state at t2 (4) and the k targets.  Returns a dict with ``converged``, ``p``,
+    ``y1``, ``t2``, ``iterations``, ``residual`` and the pieces of the two series.
+    """
+    free = bmap_asc.free
+    k = len(free)
+    p = np.array(p0, dtype=float)
+    traj0 = bmap_asc.trajectory(p, full=True)
+    s0 = bmap_asc.state(p)
+    if traj0 is None or s0 is None:
+        return {"converged": False, "reason": "no trajectory at the starting point", "p": p}
+    y1 = s0.copy()
+
+    def t1_of(pp):
+        return bmap_asc.t_cut(pp)
+
+    def asc_state(pp, t2):
+        c = bmap_asc.case_for(pp)
+        tr = simulate(c, bmap_asc.method, tol=tol, t_end=t2)
+        if tr.status is not Status.CUTOFF:
+            return None, tr
+        return tr.end.as_array(), tr
+
+    def desc(pp, yy, t2):
+        prm, ta, tb = last_arc(bmap_asc.case_for(pp))
+        arc = run_arc(desc_method, prm, t1_of(pp), yy, t2, tol=tol, max_steps=100_000,
+                      ground=False)
+        if arc.status is not None:
+            return None, arc
+        return arc.y, arc
+
+    def residual(pp, yy):
+        t1 = t1_of(pp)
+        t2 = _t2_for(bmap_asc, pp, t1, t2_frac)
+        a, _ = asc_state(pp, t2)
+        d, _ = desc(pp, yy, t2)
+        if a is None or d is None:
+            return None, t2
+        r_match = (a - d) / _scale(d)
+        r_tgt = []
+        for tg in targets:
+            q = quantity(tg.quantity, yy)
+            if tg.quantity == "gamma1":
+                r_tgt.append(_wrap(q - tg.value) / 180.0)
+            else:
+                r_tgt.append((q - tg.value) / max(abs(tg.value), 1.0))
+        return np.concatenate([r_match, r_tgt]), t2
+
+    r, t2 = residual(p, y1)
+    if r is None:
+        return {"converged": False, "reason": "the series failed at the starting point", "p": p}
+    it = 0
+    for it in range(1, max_iter + 1):
+        n = 4 + k
+        J = np.empty((n, n))
+        hy = 1e-7 * _scale(y1)
+        hp = np.array([1e-7 * max(fp.width, 1e-3) for fp in free])
+        for j in range(4):
+            yj = y1.copy()
+            yj[j] += hy[j]
+            rj, _ = residual(p, yj)
+            if rj is None:
+                return {"converged": False, "reason": "the series failed in a derivative", "p": p}
+            J[:, j] = (rj - r) / hy[j]
+        for j in range(k):
+            pj = p.copy()
+            step = hp[j] if pj[j] + hp[j] <= free[j].hi else -hp[j]
+            pj[j] += step
+            rj, _ = residual(pj, y1)
+            if rj is None:
+                return {"converged": False, "reason": "the series failed in a derivative", "p": p}
+            J[:, 4 + j] = (rj - r) / step
+        try:
+            delta = np.linalg.lstsq(J, -r, rcond=None)[0]
+        except np.linalg.LinAlgError:
+            return {"converged": False, "reason": "singular Jacobian", "p": p, "iterations": it}
+        lam = 1.0
+        norm0 = float(np.max(np.abs(r)))
+        accepted = False
+        for _ in range(30):
+            y_new = y1 + lam * delta[:4]
+            p_new = np.clip(p + lam * delta[4:], [f.lo for f in free], [f.hi for f in free])
+            r_new, t2_new = residual(p_new, y_new)
+            if r_new is not None and float(np.max(np.abs(r_new))) < norm0 * (1 - 1e-4 * lam) \
+                    or (r_new is not None and norm0 < 1e-300):
+                accepted = True
+                break
+            lam *= 0.5
+        if not accepted:
+            return {"converged": False, "reason": "the line search stalled", "p": p, "y1": y1,
+                    "iterations": it, "residual": norm0, "t2": t2}
+        y1, p, r, t2 = y_new, p_new, r_new, t2_new
+        if float(np.max(np.abs(r))) <= rtol and float(np.max(np.abs(lam * delta[4:]))) <= \
+                1e-9 * max(max(f.width for f in free), 1.0):
+            break
+    res = float(np.max(np.abs(r)))
+    converged = res <= max(rtol * 10, 1e-10)
+    out = {"converged": converged, "p": p, "y1": y1, "t2": t2, "iterations": it, "residual": res,
+           "reason": "" if converged else f"residual {res:.3g} after {it} iterations"}
+    if converged:
+        a, tr_asc = asc_state(p, t2)
+        d, arc = desc(p, y1, t2)
+        out["ascending"] = tr_asc
+        out["descending"] = arc
+    return out
+
+
+def _combined(case: Case, asc: Trajectory, arc, t1: float, y1: np.ndarray, desc_method: str,
+              t2: float) -> Trajectory:
+    """Ascending trajectory (t0..t2) plus the descending arc (t2..t1) as one trajectory."""
+    piece = arc.piece
+    end = State(float(t1), *(float(v) for v in y1), float(piece.mass(np.array([t1]))[0]))
+    start = State(float(t2), *(float(v) for v in arc.y), float(piece.mass(np.array([t2]))[0]))
+    phases = list(asc.phases) + [Phase(f"descending series (method {desc_method})", "descending",
+                                       desc_method, start, end, arc.n_steps)]
+    return Trajectory(case=case, method=f"{asc.method}+{desc_method}", tol=asc.tol,
+                      status=Status.BURNOUT if t1 >= _powered_end(case) - 1e-9 else Status.CUTOFF,
+                      message=f"matched at t2 = {t2:.6f} s", end=end, t_start=asc.t_start,
+                      n_steps=asc.n_steps + arc.n_steps, order=asc.order,
+                      pieces=list(asc.pieces) + [piece], phases=phases,
+                      raw_events=[e for e in asc._raw_events if e[0] <= t2],
+                      error_estimate=(asc.error_estimate or 0.0) + arc.err, burnout=end,
+                      info=dict(asc.info), warnings=asc.warnings)
+
+
+# ------------------------------------------------------------------------------------------
+# the reference: shooting with the numerical integrator
+
+
+def _shoot_1d(bmap_num: BurnoutMap, target: Target, a: float, b: float) -> float | None:
+    from scipy.optimize import brentq
+
+    def f(p):
+        v = bmap_num.value([p], target.quantity)
+        if not math.isfinite(v):
+            raise ValueError
+        return _wrap(v - target.value) if target.quantity == "gamma1" else v - target.value
+    try:
+        fa, fb = f(a), f(b)
+        if fa == 0.0:
+            return a
+        if fb == 0.0:
+            return b
+        if (fa > 0) == (fb > 0):
+            return None
+        return float(brentq(f, a, b, xtol=1e-13 * max(abs(a), abs(b), 1.0), rtol=1e-15,
+                            maxiter=200))
+    except ValueError:
+        return None
+
+
+def _brackets(ps: np.ndarray, fs: np.ndarray, gamma: bool) -> list[tuple[float, float]]:
+    out = []
+    for i in range(ps.size - 1):
+        fa, fb = fs[i], fs[i + 1]
+        if not (math.isfinite(fa) and math.isfinite(fb)):
+            continue
+        if fa == 0.0:
+            out.append((ps[i], ps[i]))
+        elif (fa < 0) != (fb < 0) and fb != 0.0:
+            if gamma and abs(fa) + abs(fb) > 180.0:
+                continue  # the +-180 deg wrap, not a root
+            out.append((ps[i], ps[i + 1]))
+    if ps.size and math.isfinite(fs[-1]) and fs[-1] == 0.0:
+        out.append((ps[-1], ps[-1]))
+    return out
+
+
+def _newton_shoot(bmap: BurnoutMap, targets, p0, max_iter=50) -> tuple[np.ndarray | None, float]:
+    """Damped Newton on the targets alone (k targets, k parameters) with FD Jacobian."""
+    free = bmap.free
+    k = len(free)
+    lo = np.array([f.lo for f in free])
+    hi = np.array([f.hi for f in free])
+
+    def F(p):
+        s = bmap.state(p)
+        if s is None:
+            return None
+        out = []
+        for tg in targets:
+            q = quantity(tg.quantity, s)
+            out.append((_wrap(q - tg.value) / 180.0) if tg.quantity == "gamma1"
+                       else (q - tg.value) / max(abs(tg.value), 1.0))
+        return np.array(out)
+    p = np.array(p0, float)
+    r = F(p)
+    if r is None:
+        return None, math.inf
+    for _ in range(max_iter):
+        if np.max(np.abs(r)) < 1e-13:
+            break
+        J = np.empty((k, k))
+        for j in range(k):
+            h = 1e-7 * max(free[j].width, 1e-3)
+            pj = p.copy()
+            pj[j] = pj[j] + h if pj[j] + h <= hi[j] else pj[j] - h
+            rj = F(pj)
+            if rj is None:
+                return None, math.inf
+            J[:, j] = (rj - r) / (pj[j] - p[j])
+        try:
+            d = np.linalg.solve(J, -r)
+        except np.linalg.LinAlgError:
+            return None, math.inf
+        lam, ok = 1.0, False
+        for _ in range(30):
+            pn = np.clip(p + lam * d, lo, hi)
+            rn = F(pn)
+            if rn is not None and np.max(np.abs(rn)) < np.max(np.abs(r)):
+                ok = True
+                break
+            lam *= 0.5
+        if not ok:
+            break
+        p, r = pn, rn
+    return p, float(np.max(np.abs(r)))
+
+
+# ------------------------------------------------------------------------------------------
+
+
+def solve(case: Case, targets: Sequence[Target], free: Sequence[FreeParameter], *,
+          pair: str = "III+II", tol: float = 1e-12, points: int = 121, t2_frac: float = 0.5,
+          check: bool = True, grid: int = 9) -> TPBVPResult:
+    """Solve the two-point problem (see :func:`gravturn.solve`)."""
+    targets = tuple(targets)
+    free = tuple(free)
+    if pair not in PAIRINGS:
+        raise InputError("pair", pair, "one of " + ", ".join(PAIRINGS))
+    if len(targets) != len(free) or not targets:
+        raise InputError("targets/free", f"{len(targets)} targets, {len(free)} free parameters",
+                         "as many free parameters as targets (k >= 1)")
+    if len({f.name for f in free}) != len(free):
+        raise InputError("free", [f.name for f in free], "distinct free parameters")
+    if not 0.0 < t2_frac < 1.0:
+        raise InputError("t2_frac", t2_frac, "0 < t2_frac < 1 (fraction of the last arc)")
+    asc_m, desc_m = pair.split("+")
+    bmap = BurnoutMap(case, free, method=asc_m, tol=tol)
+    bmap_num = BurnoutMap(case, free, method="numeric", tol=2.3e-14)
+    bounds = {t.quantity: physical_bound(case, t.quantity, free[0] if len(free) == 1 else None)
+              for t in targets}
+    bound = bounds[targets[0].quantity]
+    env = None
+    notes: list[str] = []
+    if len(free) == 1:
+        env = envelope(case, free[0], targets[0].quantity, tol=tol, points=points, bmap=bmap)
+        notes.extend(env.notes)
+    out_of_reach = [t for t in targets if outside_bound(bounds[t.quantity], t)]
+    if out_of_reach:
+        t = out_of_reach[0]
+        b = bounds[t.quantity]
+        lim = b.get("max_abs", b.get("max_abs_change"))
+        extra = ""
+        if env is not None and env.max is not None:
+            extra = (f"; over {free[0]} the burn-out {t.quantity} ranges from {env.min:.6g} to "
+                     f"{env.max:.6g} {t.unit}")
+        msg = (f"{t} exceeds the bound {lim:.6g} {t.unit} reachable with any steering "
+               f"(rocket equation plus gravity){extra}")
+        return TPBVPResult(TPBVPStatus.INFEASIBLE, targets, free, [], env, bound, pair, msg,
+                           notes=notes)
+    if len(free) == 1:
+        return _solve_1d(case, targets[0], free[0], bmap, bmap_num, env, bound, pair, desc_m,
+                         tol, t2_frac, check, notes)
+    return _solve_kd(case, targets, free, bmap, bmap_num, bound, pair, desc_m, tol, t2_frac,
+                     check, grid, notes)
+
+
+def _solution(case, bmap, m, desc_m, pair, ref_p) -> Solution:
+    free = bmap.free
+    p = m["p"]
+    t1 = bmap.t_cut(p)
+    tr = _combined(bmap.case_for(p), m["ascending"], m["descending"], t1, m["y1"], desc_m,
+                   m["t2"])
+    return Solution({f.name: float(v) for f, v in zip(free, p)}, tr.end, tr, float(m["t2"]), pair,
+                    int(m["iterations"]), float(m["residual"]),
+                    None if ref_p is None else {f.name: float(v) for f, v in zip(free, ref_p)})
+
+
+def _solve_1d(case, target, fp, bmap, bmap_num, env, bound, pair, desc_m, tol, t2_frac, check,
+              notes) -> TPBVPResult:
+    from scipy.optimize import brentq
+    gamma = target.quantity == "gamma1"
+    fs = np.array([(_wrap(q - target.value) if gamma else q - target.value) if math.isfinite(q)
+                   else math.nan for q in env.q])
+    brackets = _brackets(env.p, fs, gamma)
+    # a target at an extremum of the envelope is a tangential (double) root: no sign change
+    for ext, arg in ((env.max, env.argmax), (env.min, env.argmin)):
+        if ext is not None and abs(ext - target.value) <= 1e-10 * max(abs(target.value), 1.0) \
+                and not any(a <= arg <= b for a, b in brackets):
+            brackets.append((arg, arg))
+    if not brackets:
+        if env.max is None:
+            msg = f"no trajectory over {fp} reaches the end of the powered flight"
+        elif target.value > env.max:
+            msg = (f"{target} exceeds the maximum {env.max:.6g} {target.unit} reachable over "
+                   f"{fp} (at {fp.name} = {env.argmax:.6g} {fp.unit})")
+        elif target.value < env.min:
+            msg = (f"{target} is below the minimum {env.min:.6g} {target.unit} reachable over "
+                   f"{fp} (at {fp.name} = {env.argmin:.6g} {fp.unit})")
+        else:
+            msg = (f"{target} lies inside the range {env.min:.6g}..{env.max:.6g} {target.unit} "
+                   f"but only across gaps without an admissible trajectory")
+        return TPBVPResult(TPBVPStatus.INFEASIBLE, (target,), (fp,), [], env, bound, pair, msg,
+                           notes=notes)
+
+    def f(p):
+        v = bmap.value([p], target.quantity)
+        return _wrap(v - target.value) if gamma else v - target.value
+
+    sols: list[Solution] = []
+    failures: list[dict[str, Any]] = []
+    for a, b in brackets:
+        p0 = a if a == b else float(brentq(f, a, b, xtol=1e-13 * max(abs(a), abs(b), 1.0),
+                                           rtol=1e-15, maxiter=200))
+        m = match(bmap, desc_m, [target], [p0], t2_frac=t2_frac, tol=tol)
+        ref = _shoot_1d(bmap_num, target, a, b) if check and a != b else None
+        if not m["converged"]:
+            failures.append({"bracket": [a, b], "start": p0, "reason": m.get("reason", ""),
+                             "residual": m.get("residual")})
+            continue
+        sols.append(_solution(case, bmap, m, desc_m, pair, None if ref is None else [ref]))
+    if not sols:
+        return TPBVPResult(TPBVPStatus.NOT_CONVERGED, (target,), (fp,), [], env, bound, pair,
+                           f"{len(failures)} bracketed root(s) of {target} over {fp}; the matching "
+                           f"solver ({pair}) did not converge: " +
+                           "; ".join(f"{x['reason']}" for x in failures), failures, notes)
+    return TPBVPResult(TPBVPStatus.SOLVED, (target,), (fp,), sols, env, bound, pair,
+                       f"{len(sols)} solution(s) of {target} over {fp}", failures, notes)
+
+
+def _solve_kd(case, targets, free, bmap, bmap_num, bound, pair, desc_m, tol, t2_frac, check,
+              grid, notes) -> TPBVPResult:
+    import itertools
+    axes = [np.linspace(f.lo, f.hi, grid) for f in free]
+    cands = []
+    for pt in itertools.product(*axes):
+        s = bmap.state(pt)
+        if s is None:
+            continue
+        r = [((_wrap(quantity(t.quantity, s) - t.value) / 180.0) if t.quantity == "gamma1" else
+              (quantity(t.quantity, s) - t.value) / max(abs(t.value), 1.0)) for t in targets]
+        cands.append((float(np.max(np.abs(r))), pt))
+    cands.sort(key=lambda c: c[0])
+    found: list[np.ndarray] = []
+    failures: list[dict[str, Any]] = []
+    for _, pt in cands[: max(4, 2 * len(free) + 2)]:
+        p, res = _newton_shoot(bmap, targets, pt)
+        if p is None or res > 1e-10:
+            continue
+        if any(np.all(np.abs(p - q) <= 1e-6 * np.array([f.width for f in free])) for q in found):
+            continue
+        found.append(p)
+    sols: list[Solution] = []
+    for p in found:
+        m = match(bmap, desc_m, targets, p, t2_frac=t2_frac, tol=tol)
+        if not m["converged"]:
+            failures.append({"start": p.tolist(), "reason": m.get("reason", "")})
+            continue
+        ref = None
+        if check:
+            ref, rres = _newton_shoot(bmap_num, targets, m["p"])
+            if ref is None or rres > 1e-10:
+                ref = None
+        sols.append(_solution(case, bmap, m, desc_m, pair, ref))
+    names = ", ".join(str(t) for t in targets)
+    if sols:
+        return TPBVPResult(TPBVPStatus.SOLVED, targets, free, sols, None, bound, pair,
+                           f"{len(sols)} solution(s) of {names}", failures, notes)
+    if failures:
+        return TPBVPResult(TPBVPStatus.NOT_CONVERGED, targets, free, [], None, bound, pair,
+                           f"Newton from the best grid points did not converge for {names}",
+                           failures, notes)
+    best = cands[0][0] if cands else math.inf
+    return TPBVPResult(TPBVPStatus.INFEASIBLE, targets, free, [], None, bound, pair,
+                       f"{names}: no solution found over " + ", ".join(str(f) for f in free) +
+                       f" (smallest normalised target miss on a {grid}^{len(free)} grid: "
+                       f"{best:.3g})", failures, notes)

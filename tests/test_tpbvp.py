@@ -1,0 +1,262 @@
+"""The two-point boundary-value problem: feasibility, solutions, envelope, the paper's recipe."""
+
+import copy
+import json
+import math
+
+import numpy as np
+import pytest
+
+import gravturn as gt
+from gravturn import tpbvp
+from gravturn.cli import main
+from gravturn.tpbvp import solver as tsolver
+from gravturn.tpbvp.problem import Target
+
+import truth
+from vehicles import REGULAR, SOUNDING
+
+# DESIGN.md section 5: |v1| <= 4859.6 m/s for the paper's vehicle (rocket equation + gravity)
+PAPER_BOUND = 4859.6
+# with alpha or eps free over a range containing alpha + eps = 0, cos(alpha+eps) -> 1:
+# ideal delta-v 3488.09 m/s (vectors.json dv_ideal) + g t1 = 9.81 * 140.0197 m/s
+PAPER_BOUND_FREE_ATTITUDE = 3488.0898324325794 + 9.81 * 140.01971414489896
+
+
+def _rail_case(release=30.0, gamma=80.0):
+    d = truth.case_dict(alpha_deg=2.0, speed=0.0, gamma_deg=gamma)
+    d["launch"]["rail_release_speed"] = release
+    return d
+
+
+def _truth_burnout(d):
+    """Independent integration (tests/truth.py) of a regular or rail launch to burn-out."""
+    la = d["launch"]
+    if "rail_release_speed" not in la:
+        return truth.integrate(d)[1]
+    env, veh = d["environment"], d["vehicle"]
+    g = la["gamma_deg"]
+    e = (math.cos(math.radians(g)), math.sin(math.radians(g)))
+    f_rail = truth.arc_rhs(env, veh, 0.0, veh["m0"], 0.0, rail_gamma_deg=g)
+
+    def rel(t, y):
+        return math.hypot(y[2], y[3]) - la["rail_release_speed"]
+    rel.terminal = True
+    rel.direction = 1
+    s1 = truth.solve(f_rail, 0.0, [0.0, 0.0, 0.0, 0.0], truth.burn_time(d), events=[rel])
+    s2 = truth.solve(truth.arc_rhs(env, veh, 0.0, veh["m0"], 0.0), s1.t_events[0][0],
+                     s1.y_events[0][0], truth.burn_time(d))
+    return s2.y[:, -1]
+
+
+# ---------------------------------------------------------------- the paper's headline case
+
+@pytest.mark.parametrize("free", ["cutoff", "launch_angle=76:89", "kick_deg=0:30",
+                                  "alpha_deg=-5:5", "eps_deg=-5:5"])
+def test_paper_target_is_infeasible_for_every_free_parameter(free, capsys):
+    res = tpbvp.solve(gt.preset("paper"), "u1=5350", free)
+    assert res.status is tsolver.TPBVPStatus.INFEASIBLE and not res.solutions
+    bound = PAPER_BOUND_FREE_ATTITUDE if free.startswith(("alpha", "eps")) else PAPER_BOUND
+    assert res.bound["max_abs"] == pytest.approx(bound, abs=0.05)
+    assert res.verdict.startswith("infeasible: u1 = 5350 m/s exceeds")
+    code = main(["solve", "--preset", "paper", "--target", "u1=5350", "--free", free, "--json"])
+    d = json.loads(capsys.readouterr().out)
+    assert code == 4
+    assert d["status"] == "infeasible" and d["solutions"] == []
+    assert d["bound"]["max_abs"] == pytest.approx(bound, abs=0.05)
+    assert "envelope" in d
+
+
+def test_paper_target_infeasible_with_rail_too():
+    res = tpbvp.solve(gt.case_from_dict(_rail_case()), "u1=5350", "launch_angle=76:89")
+    assert res.status is tsolver.TPBVPStatus.INFEASIBLE
+    # DESIGN.md: the best above-ground forward burn-out velocity is ~2.39 km/s near 80.4 deg
+    assert res.envelope.max == pytest.approx(2390.0, abs=10.0)
+    assert res.envelope.argmax == pytest.approx(80.4, abs=0.1)
+
+
+def test_paper_cutoff_envelope_from_rest():
+    env = tpbvp.envelope(gt.preset("paper"), "cutoff", "u1", points=100)
+    # from rest at gamma* with alpha = 2 deg the paper's vehicle turns past the vertical
+    assert env.max < 10.0 and env.min < -1000.0
+
+
+# ---------------------------------------------------------------- feasible cases
+
+FEASIBLE = [
+    ("rail u1", _rail_case(), "u1=2000", "launch_angle=76:89"),
+    ("regular z1 cutoff", REGULAR["table1_alpha2"], "z1=30000", "cutoff"),
+    ("alpha gamma1", REGULAR["no_lift_85deg"] | {"vehicle": dict(REGULAR["no_lift_85deg"]["vehicle"], cl=0.1)},
+     "gamma1=25", "alpha_deg=-3:3"),
+    ("eps w1", REGULAR["thrust_vector_eps"], "w1=900", "eps_deg=-1:4"),
+    ("sounding v1 cutoff", SOUNDING, "v1=1200", "cutoff"),
+]
+
+
+@pytest.mark.parametrize("name,d,target,free", FEASIBLE, ids=[f[0] for f in FEASIBLE])
+def test_feasible_solutions_meet_the_target_on_independent_integration(name, d, target, free):
+    case = gt.case_from_dict(copy.deepcopy(d))
+    res = tpbvp.solve(case, target, free, pair="III+II")
+    assert res.status is tsolver.TPBVPStatus.SOLVED and res.solutions
+    tg = tpbvp.problem.parse_target(target)
+    fp = res.free[0]
+    for s in res.solutions:
+        p = s.free[fp.name]
+        # shooting with DOP853 agrees
+        assert s.reference_free is not None
+        assert s.reference_free[fp.name] == pytest.approx(p, rel=1e-8, abs=1e-8 * fp.width)
+        # independent re-integration with the solved parameter
+        dd = copy.deepcopy(d)
+        if fp.name == "cutoff":
+            y = truth.integrate(dd, t_end=p)[1]
+        elif fp.name == "launch_angle":
+            dd["launch"]["gamma_deg"] = p
+            y = _truth_burnout(dd)
+        else:
+            dd["vehicle"][fp.name] = p
+            y = _truth_burnout(dd)
+        q = tpbvp.problem.quantity(tg.quantity, y)
+        assert abs(q - tg.value) <= 1e-8 * max(abs(tg.value), 1.0), (q, tg.value)
+        # the returned trajectory ends at the burn-out state it reports, and meets the target
+        assert truth.rel_err(s.trajectory(s.burnout.t).as_array(), y) <= 1e-8
+
+
+@pytest.mark.parametrize("pair", tpbvp.PAIRINGS)
+def test_six_pairings_agree(pair):
+    case = gt.case_from_dict(_rail_case())
+    res = tpbvp.solve(case, "u1=2000", "launch_angle=76:89", pair=pair, check=False)
+    ref = tpbvp.solve(case, "u1=2000", "launch_angle=76:89", pair="III+II", check=True)
+    got = sorted(s.free["launch_angle"] for s in res.solutions)
+    want = sorted(s.reference_free["launch_angle"] for s in ref.solutions)
+    assert len(got) == len(want) == 2
+    assert got == pytest.approx(want, rel=1e-8)
+    for s in res.solutions:
+        assert s.pairing == pair and s.burnout.u == pytest.approx(2000.0, rel=1e-9)
+
+
+@pytest.mark.parametrize("frac", [0.15, 0.5, 0.85])
+def test_answer_does_not_depend_on_t2(frac):
+    case = gt.case_from_dict(copy.deepcopy(REGULAR["thrust_vector_eps"]))
+    res = tpbvp.solve(case, "w1=900", "eps_deg=-1:4", pair="I+II", t2_frac=frac, check=False)
+    base = tpbvp.solve(case, "w1=900", "eps_deg=-1:4", pair="I+II", t2_frac=0.5, check=False)
+    assert [s.free["eps_deg"] for s in res.solutions] == \
+        pytest.approx([s.free["eps_deg"] for s in base.solutions], rel=1e-10)
+    assert len({round(s.t2, 6) for s in res.solutions + base.solutions}) >= 2 or frac == 0.5
+
+
+def test_matching_newton_converges_from_a_perturbed_start():
+    case = gt.case_from_dict(_rail_case())
+    fp = tpbvp.problem.parse_free("launch_angle=76:89", case)
+    bmap = tsolver.BurnoutMap(case, [fp])
+    res = tpbvp.solve(case, "u1=2000", fp, check=False)
+    root = res.solutions[1].free["launch_angle"]
+    m = tsolver.match(bmap, "II", [Target("u1", 2000.0)], [root + 0.4])
+    assert m["converged"] and m["iterations"] >= 2
+    assert m["p"][0] == pytest.approx(root, rel=1e-10)
+    bad = tsolver.match(bmap, "II", [Target("u1", 2000.0)], [root + 0.4], max_iter=1)
+    assert not bad["converged"]
+
+
+def test_two_targets_two_free_parameters():
+    d = copy.deepcopy(REGULAR["table1_alpha2"])
+    case = gt.case_from_dict(d)
+    res = tpbvp.solve(case, ["z1=40000", "gamma1=25"], ["launch_angle=75:85", "cutoff=60:140"])
+    assert res.status is tsolver.TPBVPStatus.SOLVED and res.solutions
+    for s in res.solutions:
+        assert s.burnout.z == pytest.approx(40000.0, rel=1e-9)
+        assert s.burnout.gamma_deg == pytest.approx(25.0, abs=1e-8)
+        dd = copy.deepcopy(d)
+        dd["launch"]["gamma_deg"] = s.free["launch_angle"]
+        y = truth.integrate(dd, t_end=s.free["cutoff"])[1]
+        assert y[1] == pytest.approx(40000.0, rel=1e-8)
+        assert math.degrees(math.atan2(y[3], y[2])) == pytest.approx(25.0, abs=1e-7)
+        assert s.reference_free["launch_angle"] == pytest.approx(s.free["launch_angle"], rel=1e-8)
+
+
+def test_unconverged_iterate_is_never_a_solution(monkeypatch, capsys):
+    def fail(*a, **k):
+        return {"converged": False, "reason": "forced for the test", "p": np.array([80.0]),
+                "residual": 1e-3}
+    monkeypatch.setattr(tsolver, "match", fail)
+    res = tpbvp.solve(gt.case_from_dict(_rail_case()), "u1=2000", "launch_angle=76:89")
+    assert res.status is tsolver.TPBVPStatus.NOT_CONVERGED and res.solutions == []
+    assert len(res.failures) == 2 and "forced for the test" in res.message
+    p = truth  # noqa: F841
+    code = main(["solve", "--preset", "paper", "--set", "launch.gamma_deg=80", "--set",
+                 "launch.rail_release_speed=30", "--target", "u1=2000", "--free",
+                 "launch_angle=76:89", "--json"])
+    d = json.loads(capsys.readouterr().out)
+    assert code == 5 and d["status"] == "not_converged" and d["solutions"] == []
+
+
+# ---------------------------------------------------------------- envelope
+
+def test_envelope_extremes_match_a_dense_numeric_scan():
+    case = gt.case_from_dict(_rail_case())
+    env = tpbvp.envelope(case, "launch_angle=78:84", "u1", points=60)
+    fp = tpbvp.problem.parse_free("launch_angle=78:84", case)
+    bm = tsolver.BurnoutMap(case, [fp], method="numeric", tol=1e-13)
+    ps = np.linspace(78.0, 84.0, 2401)
+    qs = np.array([bm.value([p], "u1") for p in ps])
+    assert env.max == pytest.approx(qs.max(), rel=1e-6)
+    assert env.max >= qs.max() - 1e-6 * abs(qs.max())
+    assert env.min == pytest.approx(qs.min(), rel=1e-6)
+    assert env.argmax == pytest.approx(ps[np.argmax(qs)], abs=6.0 / 2400)
+
+
+def test_envelope_cli(capsys, tmp_path):
+    png = tmp_path / "env.png"
+    code = main(["envelope", "--preset", "paper", "--set", "launch.gamma_deg=80", "--set",
+                 "launch.rail_release_speed=30", "--free", "launch_angle=76:89", "--quantity", "u1",
+                 "--points", "40", "--json", "--plot", str(png)])
+    d = json.loads(capsys.readouterr().out)
+    assert code == 0 and {"min", "max", "argmin", "argmax"} <= set(d)
+    assert d["bound"]["max_abs"] == pytest.approx(PAPER_BOUND, abs=0.05)
+    assert png.stat().st_size > 10_000
+
+
+# ---------------------------------------------------------------- the paper's recipe
+
+def test_recipe_with_the_papers_choices_reproduces_tables_2_and_3():
+    case = gt.preset("paper")
+    from gravturn.tpbvp.recipe import recipe
+    t = Target("u1", 5350.0)
+    r12 = recipe(case, t, pair="I+II")
+    r34 = recipe(case, t, pair="III+II")
+    r56 = recipe(case, t, pair="I+III")
+    # Table 2 (printed): u11 = u13 = -1.88e4, u12 = u14 = -7.98e3; Table 3: u15 = u16 = 5.35e3
+    assert float(f"{r12.extremes['u11']:.2e}") == -1.88e4
+    assert float(f"{r12.extremes['u12']:.2e}") == -7.98e3
+    assert float(f"{r34.extremes['u13']:.2e}") == -1.88e4
+    assert float(f"{r34.extremes['u14']:.2e}") == -7.98e3
+    assert r56.extremes["u15"] == pytest.approx(5350.0) and r56.extremes["u16"] == pytest.approx(5350.0)
+    assert not r12.feasible_roots and r12.roots[0]["class"] == "beyond burn-out"
+    # the circular J3: I + III "solves" any u1 at an indeterminate matching time
+    assert recipe(case, Target("u1", 1234.0), pair="I+III").roots[0]["class"] == "indeterminate"
+
+
+def test_recipe_series_choices_and_cli(capsys):
+    case = gt.preset("paper")
+    from gravturn.tpbvp.recipe import recipe
+    r = recipe(case, Target("u1", 2000.0), pair="I+III", order=1, choices="series")
+    assert r.extremes["u15"] == pytest.approx(r.inputs["J3"] * case.v_star)
+    code = main(["solve", "--preset", "paper", "--target", "u1=5350", "--free", "cutoff",
+                 "--recipe", "paper"])
+    out = capsys.readouterr().out
+    assert code == 4 and "recipe" in out and "u13" in out
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["--target", "u9=1"], "u9"), (["--target", "u1=abc"], "u1"), (["--free", "mass=1:2"], "mass"),
+    (["--free", "cutoff=5:1"], "lo < hi"), (["--pair", "IV+II"], "pair"),
+    (["--target", "u1=1", "--target", "z1=2"], "as many free parameters"),
+])
+def test_solve_bad_input(argv, needle, capsys):
+    base = ["solve", "--preset", "paper-regular"]
+    if "--target" not in argv:
+        base += ["--target", "u1=1000"]
+    if "--free" not in argv:
+        base += ["--free", "cutoff"]
+    code = main(base + argv)
+    err = capsys.readouterr().err
+    assert code == 2 and needle in err and "Traceback" not in err
