@@ -110,11 +110,10 @@ class EventRecord:
                 "state": self.state.to_dict()}
 
 
-def build(user: Iterable[Event], *, series: bool) -> tuple[list[str], list[bool], np.ndarray,
-                                                          np.ndarray, np.ndarray, np.ndarray]:
-    """Kernel arrays for the always-on events plus the user's.
+def build(user: Iterable[Event], *, series: bool) -> tuple[list[str], list[bool], np.ndarray]:
+    """Kernel event table for the always-on events plus the user's.
 
-    Returns names, terminal flags and the arrays (type, level, direction, terminal) of
+    Returns names, terminal flags and the (n, 4) table (type, level, direction, terminal) of
     :func:`gravturn.series.continuation.propagate`.
     """
     events = tuple(user)
@@ -122,8 +121,8 @@ def build(user: Iterable[Event], *, series: bool) -> tuple[list[str], list[bool]
         cached = _DEFAULTS.get(series)
         if cached is None:
             cached = _DEFAULTS[series] = _build((), series)
-        names, term, *arrays = cached
-        return (list(names), list(term), *(a.copy() for a in arrays))
+        names, term, arr = cached
+        return list(names), list(term), arr.copy()
     return _build(events, series)
 
 
@@ -151,8 +150,8 @@ def _build(events: tuple, series: bool):
         levels.append(e.level)
         dirs.append(e.sign)
         term.append(e.terminal)
-    return (names, term, np.array(types, np.int64), np.array(levels, float),
-            np.array(dirs, float), np.array(term, np.bool_))
+    return names, term, np.column_stack([np.array(types, float), levels, dirs,
+                                         np.array(term, float)])
 
 
 def scipy_functions(user: Iterable[Event], v_min: float) -> list:

@@ -11,7 +11,7 @@ trajectory's dense output; the arcs of one stage or lift-off mode form a *phase*
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -21,6 +21,7 @@ from .dynamics import (I_C, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ, I_T0, pac
                        with_gamma_star)
 from .errors import LaunchError
 from .model import Case, cos_sin_deg
+from .series import codegen
 from .series import continuation as cont
 from .series import liftoff
 from .series import radius
@@ -38,31 +39,68 @@ _KERNEL_STATUS = {cont.NONFINITE: Status.NONFINITE, cont.COLLAPSE: Status.STEP_C
 _SCIPY_MIN_RTOL = 2.3e-14
 
 
-@dataclass
 class Piece:
-    """Dense output of one arc over ``[t_a, t_b]`` (either order of the two)."""
+    """Dense output of one arc over ``[t_a, t_b]`` (either order of the two).
 
-    t_a: float
-    t_b: float
-    kind: str                      # "series" | "numeric"
-    prm: np.ndarray
-    code: int = 3
-    S: Any = None
-    H: Any = None
-    COEF: Any = None
-    order: int = 0
-    sol: Any = None
-    y_a: Any = None
-    rail: bool = False
-    segments: list = field(default_factory=list)
+    ``kind`` is "series" (segments ``SEG`` and coefficient blocks ``COEF`` of method ``code``)
+    or "numeric" (a DOP853 interpolant ``sol`` and its step times).
+    """
+
+    __slots__ = ("t_a", "t_b", "kind", "prm", "code", "BLOCK", "order", "sol", "y_a",
+                 "rail", "_steps")
+
+    def __init__(self, t_a, t_b, kind, prm, *, code=3, BLOCK=None, order=0, sol=None,
+                 y_a=None, rail=False, steps=None):
+        self.t_a = t_a
+        self.t_b = t_b
+        self.kind = kind
+        self.prm = prm
+        self.code = code
+        self.BLOCK = BLOCK
+        self.order = order
+        self.sol = sol
+        self.y_a = y_a
+        self.rail = rail
+        self._steps = steps
+
+    @property
+    def SEG(self):
+        """(start, signed step, error estimate, radius estimate) of each segment."""
+        return self.BLOCK[:, 4, :4]
+
+    @property
+    def COEF(self):
+        """Coefficient blocks (segments, 4, order + 1)."""
+        return self.BLOCK[:, :4, :]
+
+    @property
+    def S(self):
+        return self.BLOCK[:, 4, 0]
+
+    @property
+    def segments(self) -> list:
+        """(t_start, t_end, order, step, error estimate, (coefficients, dt/ds) | None)."""
+        if self.kind == "numeric":
+            ts = self._steps
+            return [(float(ts[k]), float(ts[k + 1]), 8, float(ts[k + 1] - ts[k]), None, None)
+                    for k in range(len(ts) - 1)]
+        code, prm = self.code, self.prm
+        dtds = 1.0 if code >= 3 else float(prm[I_M0] / prm[I_C]) * (1.0 if code == 1 else -1.0)
+        out = []
+        B = self.BLOCK
+        for k in range(B.shape[0]):
+            sk, hk, ek = B[k, 4, 0], B[k, 4, 1], B[k, 4, 2]
+            out.append((float(var.time_of(code, sk, prm)), float(var.time_of(code, sk + hk, prm)),
+                        self.order, float(hk), float(ek), (B[k, :4], abs(dtds))))
+        return out
 
     def evaluate(self, ts: np.ndarray) -> np.ndarray:
         out = np.empty((ts.shape[0], 4))
         if self.kind == "series":
-            if self.S.shape[0] == 0:
+            if self.BLOCK.shape[0] == 0:
                 out[:] = self.y_a
             else:
-                var.evaluate(self.code, self.S, self.H, self.COEF, self.order, self.prm, ts, out)
+                var.evaluate(self.code, self.BLOCK, self.order, self.prm, ts, out)
             return out
         if self.sol is None:
             out[:] = self.y_a
@@ -85,16 +123,6 @@ class ArcResult:
     events: list                 # (t, name, terminal)
 
 
-def _arc_segments(code: int, S, H, ERR, COEF, order, prm) -> list[Segment]:
-    dtds = 1.0 if code >= 3 else float(prm[I_M0] / prm[I_C]) * (1.0 if code == 1 else -1.0)
-    segs = []
-    for k in range(S.shape[0]):
-        ta = float(var.time_of(code, S[k], prm))
-        tb = float(var.time_of(code, S[k] + H[k], prm))
-        segs.append((ta, tb, order, float(H[k]), float(ERR[k]), (COEF[k], abs(dtds))))
-    return segs
-
-
 def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: float, *,
             tol: float, max_steps: int, user_events: tuple = (), extra: tuple = (),
             ground: bool = True, code: int | None = None, end_at: float | None = None,
@@ -113,26 +141,28 @@ def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: flo
         if code != cont.METHOD_III and prm[I_C] == 0.0:
             code = cont.METHOD_III  # tau and mu need a propellant flow: coasts use method III
     order = cont.order_for_tol(tol)
-    names, terminal, et, el, ed, eterm = ev.build(user_events, series=True)
+    names, terminal, evt = ev.build(user_events, series=True)
     for name, etype, level, direction in extra:
         names.append(name)
         terminal.append(True)
-        et = np.append(et, etype)
-        el = np.append(el, level)
-        ed = np.append(ed, direction)
-        eterm = np.append(eterm, True)
-    if not ground:
-        el[0] = -math.inf
-        eterm[0] = False
+        evt = np.vstack([evt, [etype, level, direction, 1.0]])
+    if not ground:  # the descending solutions of the two-point problem fly below nothing
+        names, terminal, evt = names[1:], terminal[1:], evt[1:]
     ys = np.empty(4)
     var.to_series(code, y0, prm, ys)
     s0 = var.s_of(code, t0, prm)
     s1 = end_at if end_at is not None else var.s_of(code, t_stop, prm)
     steps = 1 if code == cont.REST else max_steps
+    prop = codegen.generated_propagate(code, order) or cont.propagate
+    job = cont.make_job(s0, s1, tol, order, steps, var.floors(code, prm), 8, first_arc)
+    evt = cont.linearize_events(evt, code, prm)
     with np.errstate(all="ignore"):
-        (st, n, S, H, ERR, RHO, COEF, ye_s, s_end, n_ev, EV_IDX, EV_S) = cont.propagate(
-            code, ys, s0, s1, prm, tol, order, steps, var.floors(code, prm), et, el, ed, eterm, 8,
-            first_arc)
+        st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = prop(code, ys, prm, job, evt)
+    ye_s = np.array([q0, q1, q2, q3])
+    ERR = BLOCK[:, 4, 2]
+    n_ev = EVR.shape[0]
+    EV_IDX = EVR[:, 0].astype(np.int64)
+    EV_S = EVR[:, 1]
     y_end = np.empty(4)
     var.to_physical(code, ye_s, prm, y_end)
     t_end = t_stop if st == cont.DONE else float(var.time_of(code, s_end, prm))
@@ -153,9 +183,8 @@ def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: flo
         status = _KERNEL_STATUS[st]
     if code == cont.REST and st == cont.MAX_STEPS:
         t_end = float(var.time_of(code, s_end, prm))
-    piece = Piece(t0, t_end, "series", prm, code=code, S=S, H=H, COEF=COEF, order=order,
-                  y_a=y0.copy(), rail=code == cont.RAIL,
-                  segments=_arc_segments(code, S, H, ERR, COEF, order, prm))
+    piece = Piece(t0, t_end, "series", prm, code=code, BLOCK=BLOCK, order=order,
+                  y_a=y0.copy(), rail=code == cont.RAIL)
     recs = [(float(var.time_of(code, EV_S[q], prm)), names[int(EV_IDX[q])],
              bool(terminal[int(EV_IDX[q])])) for q in range(n_ev)]
     recs = [r for r in recs if r[1] not in [x[0] for x in extra]]
@@ -229,9 +258,7 @@ def _numeric_arc(prm, t0, y0, t_stop, tol, user_events, extra, ground, rail) -> 
     ts = ts[(ts - t_end) * np.sign(t_stop - t0 or 1.0) <= 0]
     if ts.size == 0 or ts[-1] != t_end:
         ts = np.append(ts, t_end)
-    segs = [(float(ts[k]), float(ts[k + 1]), 8, float(ts[k + 1] - ts[k]), None, None)
-            for k in range(len(ts) - 1)]
-    piece = Piece(t0, t_end, "numeric", prm, sol=sol, y_a=y0.copy(), rail=rail, segments=segs)
+    piece = Piece(t0, t_end, "numeric", prm, sol=sol, y_a=y0.copy(), rail=rail, steps=ts)
     kept = [r for r in kept if r[1] not in names_extra]
     return ArcResult(status, stop_name, t_end, y_end, piece, len(ts) - 1, 0.0, kept)
 

@@ -494,8 +494,10 @@ class Case:
     launch: Launch = field(default_factory=Launch)
     stages: tuple[Stage, ...] = ()
     name: str = ""
-    # kernel parameter vector, packed once on first use (see gravturn.dynamics.pack)
+    # kernel parameter vector, packed once on first use (see gravturn.dynamics.pack), and the
+    # prepared kernel inputs of simulate's fast path, by (method, tol, max_steps)
     _packed: Any = field(default=None, init=False, repr=False, compare=False, hash=False)
+    _fast: dict = field(default_factory=dict, init=False, repr=False, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         for fname, typ in (("environment", Environment), ("launch", Launch)):

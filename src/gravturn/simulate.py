@@ -29,11 +29,15 @@ METHODS = ("III", "I", "II", "numeric")
 
 #: Accepted tolerances.
 TOL_RANGE = (1e-15, 1e-3)
+_CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
 _SCIPY_MIN_RTOL = 2.3e-14
 
 
 def _check_args(case: Any, method: Any, tol: Any, max_steps: Any,
                 t_end: Any) -> tuple[str, float, int, float | None]:
+    if t_end is None and type(case) is Case and type(tol) is float and type(max_steps) is int \
+            and method in _CODE and TOL_RANGE[0] <= tol <= TOL_RANGE[1] and max_steps >= 1:
+        return method, tol, max_steps, None  # the common, valid call
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case or gt.preset)")
     if method not in METHODS:
@@ -87,6 +91,11 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
     Trajectory
     """
     method, tol, max_steps, t_end = _check_args(case, method, tol, max_steps, t_end)
+    if t_end is None and not events and method != "numeric" and case.launch.mode == "regular" \
+            and case.single_stage:
+        traj = _fast_path(case, method, tol, max_steps)
+        if traj is not None:
+            return traj
     user = tuple(events)
     for e in user:
         if not isinstance(e, ev.Event):
@@ -117,6 +126,55 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
     if throw and not status.reached_end:
         raise IntegrationError(f"{status.value}: {traj.message}", traj)
     return traj
+
+
+def _prepare(case: Case, method: str, tol: float, max_steps: int):
+    from .series import codegen
+    from .series import variables as var
+    code = _CODE[method]
+    prm = pack(case)
+    order = cont.order_for_tol(tol)
+    la = case.launch
+    ys = np.empty(4)
+    var.to_series(code, np.array([la.x0, la.z0, la.u0, la.w0]), prm, ys)
+    s1 = {cont.METHOD_III: case.burn_time, cont.METHOD_I: case.tau1, cont.METHOD_II: case.mu1}[code]
+    s0 = 1.0 if code == cont.METHOD_II else 0.0
+    job = cont.make_job(s0, s1, tol, order, max_steps, var.floors(code, prm), 8, True)
+    _, _, evt = ev.build((), series=True)
+    evt = cont.linearize_events(evt, code, prm)
+    prop = codegen.generated_propagate(code, order) or cont.propagate
+    return code, prop, ys, prm, job, evt, order, np.array([la.x0, la.z0, la.u0, la.w0])
+
+
+def _fast_path(case: Case, method: str, tol: float, max_steps: int) -> Trajectory | None:
+    """One stage, no schedule or coast, a regular start, no user events, to burn-out: one kernel
+    call and a lean result (the common case of sweeps).  Returns None when the flight does not
+    reach burn-out, so that the general path reports it with all its details (same kernel, same
+    numbers)."""
+    key = (method, tol, max_steps)
+    prep = case._fast.get(key)
+    if prep is None:
+        prep = case._fast[key] = _prepare(case, method, tol, max_steps)
+    code, prop, ys, prm, job, evt, order, y_a = prep
+    # (compiled kernels use numba's numpy error model: no floating-point exceptions to silence)
+    st, n, BLOCK, s_end, x, z, u, w, EVR = prop(code, ys, prm, job, evt)
+    if st != cont.DONE:
+        return None
+    if code != cont.METHOD_III:
+        ell, vs = prm[10], prm[13]
+        q0, q1, q2, q3 = x, z, u, w
+        x = prm[12] + ell * q0
+        z = prm[11] + (ell if code == cont.METHOD_I else -ell) * math.log(q1)
+        u = vs * q2 if code == cont.METHOD_I else -vs * q2
+        w = vs * q3 / q1
+    v = case.vehicle
+    end = State(case.t1, float(x), float(z), float(u), float(w), v.m0 - v.propellant_mass)
+    la = case.launch
+    piece = Piece(la.t0, case.t1, "series", prm, code=code, BLOCK=BLOCK, order=order, y_a=y_a)
+    return Trajectory(case=case, method=method, tol=tol, status=Status.BURNOUT,
+                      message=lambda: f"burn-out at t = {end.t:.6f} s after {n} steps", end=end,
+                      t_start=la.t0, n_steps=n, order=order, pieces=[piece],
+                      error_estimate=lambda: float(BLOCK[:, 4, 2].sum()), burnout=end)
 
 
 def propagate_state(case: Case, method: str, t0: float, y0: np.ndarray, t_end: float, *,

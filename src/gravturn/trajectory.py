@@ -10,7 +10,7 @@ from __future__ import annotations
 import enum
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Callable
+from typing import TYPE_CHECKING, Any, Callable, NamedTuple
 
 import numpy as np
 
@@ -50,9 +50,10 @@ class Status(enum.Enum):
         return not self.reached_end
 
 
-@dataclass(frozen=True, slots=True)
-class State:
+class State(NamedTuple):
     """A state of the flight (scalars, or arrays of equal length for several times).
+
+    An immutable named tuple (cheap to make: a sweep creates millions).
 
     Attributes
     ----------
@@ -160,14 +161,15 @@ class Trajectory:
     Instances are made by :func:`gravturn.simulate`; treat them as read-only.
     """
 
-    __slots__ = ("case", "method", "tol", "status", "_message", "end", "error_estimate",
+    __slots__ = ("case", "method", "tol", "status", "_message", "end", "_error_estimate",
                  "t_start", "n_steps", "order", "warnings", "pieces", "phases", "info",
                  "_burnout", "_segments", "_events", "_raw_events")
 
     def __init__(self, *, case: "Case", method: str, tol: float, status: Status,
                  message: str | Callable[[], str], end: State, t_start: float, n_steps: int,
                  order: int, pieces: list, phases: tuple = (), raw_events: list = (),
-                 error_estimate: float | None = None, burnout: State | None = None,
+                 error_estimate: float | None | Callable[[], float] = None,
+                 burnout: State | None = None,
                  info: dict | None = None, warnings: tuple[str, ...] = ()):
         self.case = case
         self.method = method
@@ -180,7 +182,7 @@ class Trajectory:
         self.order = order
         self.pieces = pieces
         self.phases = tuple(phases)
-        self.error_estimate = error_estimate
+        self._error_estimate = error_estimate
         self.info = info or {}
         self.warnings = warnings
         self._burnout = burnout
@@ -195,6 +197,14 @@ class Trajectory:
         if callable(self._message):
             self._message = self._message()
         return self._message
+
+    @property
+    def error_estimate(self) -> float | None:
+        """Sum over steps of the relative size of the last retained term (None for the numerical
+        reference)."""
+        if callable(self._error_estimate):
+            self._error_estimate = self._error_estimate()
+        return self._error_estimate
 
     @property
     def burnout(self) -> State | None:

@@ -28,12 +28,12 @@ import math
 
 import numpy as np
 
-from .._jit import kernel
+from .._jit import inline_kernel, kernel
 from . import liftoff, method1, method2, method3
 from ..dynamics import I_ELL, I_RCOS, I_RSIN, I_RX, I_RZ, I_VSTAR, I_Z0
 from .arithmetic import horner
 
-__all__ = ["propagate", "order_for_tol", "DONE", "EVENT", "NONFINITE", "COLLAPSE", "MAX_STEPS",
+__all__ = ["propagate", "order_for_tol", "make_job", "DONE", "EVENT", "NONFINITE", "COLLAPSE", "MAX_STEPS",
            "METHOD_I", "METHOD_II", "METHOD_III", "RAIL", "REST", "NWORK", "EV_ALTITUDE",
            "EV_VERTICAL_SPEED", "EV_PATH_ANGLE", "EV_SPEED_SIGN", "EV_SPEED", "EV_RAIL_DISTANCE"]
 
@@ -46,6 +46,16 @@ NWORK = max(method1.NWORK, method2.NWORK, method3.NWORK, liftoff.NWORK_REST, lif
 # neglected tail).  Calibrated so that the true burn-out error is close to, and not above, tol
 # (see tests/test_error_estimate.py).
 LOCAL_FRACTION = 1.0
+
+
+def make_job(s0: float, s1: float, tol: float, order: int, max_steps: int, floors,
+             n_samples: int = 8, first_arc: bool = True) -> np.ndarray:
+    """The ``job`` vector of :func:`propagate`."""
+    job = np.empty(JOB_SIZE)
+    job[J_S0], job[J_S1], job[J_TOL], job[J_ORDER] = s0, s1, tol, order
+    job[J_MAX_STEPS], job[J_SAMPLES], job[J_FIRST] = max_steps, n_samples, 1.0 if first_arc else 0.0
+    job[J_FLOOR:J_FLOOR + 4] = floors
+    return job
 
 
 def order_for_tol(tol: float) -> int:
@@ -126,6 +136,102 @@ def _event_value(etype, level, method, C, W, order, h, prm):
 
 
 @kernel
+def _event_poly(etype, level, method, C, W, order, prm, out):
+    """Fill ``out[0..order]`` with a polynomial in the local step whose sign is the event
+    function's (where it is a linear combination of the series rows); False if it is not."""
+    if etype == EV_SPEED_SIGN:
+        for n in range(order):
+            out[n] = W[2, n]
+        out[order] = 0.0
+        return True
+    if etype == EV_ALTITUDE:
+        if method >= 3:
+            sg = 1.0
+            lv = level
+        elif method == 1:
+            sg = 1.0
+            lv = math.exp((level - prm[I_Z0]) / prm[I_ELL])
+        else:
+            sg = -1.0
+            lv = math.exp(-(level - prm[I_Z0]) / prm[I_ELL])
+        for n in range(order + 1):
+            out[n] = sg * C[1, n]
+        out[0] -= sg * lv
+        return True
+    if etype == EV_VERTICAL_SPEED:
+        if method >= 3:
+            for n in range(order + 1):
+                out[n] = C[3, n]
+            out[0] -= level
+        else:  # w - level has the sign of y1' - (level/v*) y1 (y1 = eta or xi > 0)
+            r = level / prm[I_VSTAR]
+            for n in range(order + 1):
+                out[n] = C[3, n] - r * C[1, n]
+        return True
+    if etype == EV_RAIL_DISTANCE:
+        cr = prm[I_RCOS]
+        sr = prm[I_RSIN]
+        for n in range(order + 1):
+            out[n] = cr * C[0, n] + sr * C[1, n]
+        out[0] -= cr * prm[I_RX] + sr * prm[I_RZ] + level
+        return True
+    if etype == EV_SPEED and method == 4:  # on the rail the speed is the velocity along it
+        cr = prm[I_RCOS]
+        sr = prm[I_RSIN]
+        for n in range(order + 1):
+            out[n] = cr * C[2, n] + sr * C[3, n]
+        out[0] -= level
+        return True
+    if etype == EV_PATH_ANGLE and method >= 3:
+        cl = math.cos(level)
+        sl = math.sin(level)
+        for n in range(order + 1):
+            out[n] = cl * C[3, n] - sl * C[2, n]
+        return True
+    return False
+
+
+@kernel
+def _no_root(g, order, h):
+    """True if ``sum g_n s^n`` cannot vanish for |s| <= |h|: |g_0| > sum_{n>=1} |g_n| |h|^n."""
+    bound = 0.0
+    hp = 1.0
+    ah = abs(h)
+    for n in range(1, order + 1):
+        hp *= ah
+        bound += abs(g[n]) * hp
+    return abs(g[0]) > bound
+
+
+@kernel
+def _no_root_hp(g, order, hp):
+    """:func:`_no_root` with the powers ``hp[n] = h^n`` precomputed for the step."""
+    bound = 0.0
+    for n in range(1, order + 1):
+        bound += abs(g[n] * hp[n])
+    return abs(g[0]) > bound
+
+
+@kernel
+def _locate_poly(g, order, lo, hi):
+    """Bisection for the zero of the polynomial ``g`` between local steps lo and hi."""
+    f_lo = horner(g, order, lo)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid == lo or mid == hi:
+            break
+        f_mid = horner(g, order, mid)
+        if f_mid == 0.0:
+            return mid
+        if (f_mid < 0.0) == (f_lo < 0.0):
+            lo = mid
+            f_lo = f_mid
+        else:
+            hi = mid
+    return hi
+
+
+@kernel
 def _accept(etype, level, method, C, order, h, prm):
     """A path-angle zero is at gamma = level or at level + 180 deg; keep the first only."""
     if etype != EV_PATH_ANGLE:
@@ -174,67 +280,117 @@ def _locate(etype, level, method, C, W, order, prm, lo, hi):
     return hi
 
 
+# Columns of the event table given to :func:`propagate`: the event, and, for events whose
+# function is a linear functional of the series rows (sign-equivalent to the event function),
+# its weights on rows 0..3, on the speed row W[2] and a constant: g = sum a_i C[i] + aw W[2] + c.
+E_TYPE, E_LEVEL, E_DIR, E_TERM, E_A0, E_A1, E_A2, E_A3, E_AW, E_C, E_POLY = range(11)
+EV_COLUMNS = 11
+
+
+def linearize_events(table: np.ndarray, method: int, prm: np.ndarray) -> np.ndarray:
+    """Extend an event table (type, level, direction, terminal) with the linear form of each
+    event in ``method``'s variables (see :data:`E_POLY`); events without one are sampled."""
+    n = table.shape[0]
+    out = np.zeros((n, EV_COLUMNS))
+    out[:, :4] = table[:, :4]
+    for e in range(n):
+        t, lv = int(table[e, 0]), table[e, 1]
+        a = out[e, E_A0:E_C + 1]  # a0..a3, aw, c (a view)
+        poly = True
+        if t == EV_SPEED_SIGN:
+            a[4] = 1.0
+        elif t == EV_ALTITUDE:
+            if method >= 3:
+                a[1], a[5] = 1.0, -lv
+            elif method == 1:
+                a[1], a[5] = 1.0, -math.exp((lv - prm[I_Z0]) / prm[I_ELL])
+            else:
+                a[1], a[5] = -1.0, math.exp(-(lv - prm[I_Z0]) / prm[I_ELL])
+        elif t == EV_VERTICAL_SPEED:
+            if method >= 3:
+                a[3], a[5] = 1.0, -lv
+            else:  # w - level has the sign of y1' - (level/v*) y1 (y1 = eta or xi > 0)
+                a[3], a[1] = 1.0, -lv / prm[I_VSTAR]
+        elif t == EV_RAIL_DISTANCE:
+            a[0], a[1] = prm[I_RCOS], prm[I_RSIN]
+            a[5] = -(prm[I_RCOS] * prm[I_RX] + prm[I_RSIN] * prm[I_RZ] + lv)
+        elif t == EV_SPEED and method == 4:  # on the rail the speed is the velocity along it
+            a[2], a[3], a[5] = prm[I_RCOS], prm[I_RSIN], -lv
+        elif t == EV_PATH_ANGLE and method >= 3:
+            a[2], a[3] = -math.sin(lv), math.cos(lv)
+        else:
+            poly = False
+        out[e, E_POLY] = 1.0 if poly else 0.0
+    return out
+
+
+# Layout of the ``job`` vector of :func:`propagate` (few arguments: numba's dispatch cost grows
+# with each array argument, and one trajectory takes only microseconds).
+J_S0, J_S1, J_TOL, J_ORDER, J_MAX_STEPS, J_SAMPLES, J_FIRST, J_FLOOR = range(8)
+JOB_SIZE = J_FLOOR + 4
+
+
 @kernel
-def propagate(method, y0, s0, s_end, prm, tol, order, max_steps, floors, ev_type, ev_level,
-              ev_dir, ev_terminal, n_samples, first_arc):
+def propagate(method, y0, prm, job, ev):
     """Continue a series solution from ``s0`` to ``s_end`` (either direction).
 
     Parameters
     ----------
     method : int
-        1, 2 or 3 (methods I, II, III).
+        1, 2 or 3 (methods I, II, III), 4 (rail), 5 (start from rest).
     y0 : ndarray, shape (4,)
         Initial state in the method's variables.
-    s0, s_end : float
-        Independent variable at the start and the end (t, tau or mu).
     prm : ndarray
-        Packed parameters.
-    tol : float
-        Requested tolerance (relative, with absolute floors).
-    order : int
-        Series order.
-    max_steps : int
-        Step budget.
-    floors : ndarray, shape (4,)
-        Absolute floors of the error scales, in the method's variables.
-    ev_type, ev_level, ev_dir, ev_terminal : ndarray
+        Packed parameters (:mod:`gravturn.dynamics`).
+    job : ndarray, shape (JOB_SIZE,)
+        ``s0, s_end`` (independent variable at the start and the end: local t, tau or mu),
+        ``tol`` (relative, with absolute floors), the series ``order``, the step budget, the
+        number of event samples per step, whether this is the first arc of a flight (an event
+        function starting at zero may fire at its first sample; on later arcs it was seen at the
+        end of the previous one), and the 4 absolute floors of the error scales.
+    ev : ndarray, shape (n_events, EV_COLUMNS)
         Events: type (EV_*), level (physical units, angles in rad), direction (+1 rising,
-        -1 falling, 0 both) and whether the event ends the integration.
-    n_samples : int
-        Points per step at which the event functions are sampled before bisection.
-    first_arc : bool
-        True for the first arc of a flight (an event function starting at zero may fire at its
-        first sample; on later arcs it was already seen at the end of the previous one).
+        -1 falling, 0 both), terminal (1) or recorded (0), and the linear form of the event
+        function (:func:`linearize_events`).
 
     Returns
     -------
-    status, n, S, H, ERR, RHO, COEF, y_end, s_reached, n_ev, EV_IDX, EV_S
-        Status code (``EVENT`` when a terminal event ended it: the last recorded event), number
-        of segments, and per segment its start, signed step, error estimate, radius estimate and
-        coefficient block ``COEF[k] (4, order + 1)``; the final state and independent variable;
-        the recorded events (index into the event arrays, independent variable).
+    status, n, BLOCK, s_reached, y0, y1, y2, y3, EV
+        Status code (``EVENT`` when a terminal event ended it: the last recorded event); number
+        of segments; ``BLOCK[k]`` (5, order + 1): rows 0..3 the coefficients of the segment, row
+        4 starting with (start, signed step, error estimate, radius estimate); the independent
+        variable and the state reached; the recorded events ``EV[q] = (event index, s)``.
+        (Few returned arrays: numba boxes each one at a cost of ~0.3 us.)
     """
+    s0 = job[J_S0]
+    s_end = job[J_S1]
+    tol = job[J_TOL]
+    order = int(job[J_ORDER])
+    max_steps = int(job[J_MAX_STEPS])
+    n_samples = int(job[J_SAMPLES])
+    first_arc = job[J_FIRST] != 0.0
+    floors = job[J_FLOOR:J_FLOOR + 4]
     direction = 1.0 if s_end >= s0 else -1.0
     span = abs(s_end - s0)
-    cap = 64
-    S = np.empty(cap)
-    H = np.empty(cap)
-    ERR = np.empty(cap)
-    RHO = np.empty(cap)
-    COEF = np.empty((cap, 4, order + 1))
+    cap = 32
+    # one block per segment: rows 0..3 the coefficients, row 4 (start, step, error, radius)
+    BLOCK = np.empty((cap, 5, order + 1))
     W = np.empty((NWORK, order + 1))
     scale = np.empty(4)
     y = y0.copy()
     y_new = np.empty(4)
-    n_ev_types = ev_type.shape[0]
-    ev_cap = 16
-    EV_IDX = np.empty(ev_cap, np.int64)
-    EV_S = np.empty(ev_cap)
+    gpoly = np.empty(order + 1)
+    hp = np.empty(order + 1)
+    n_ev_types = ev.shape[0]
+    ev_cap = 8
+    EV = np.empty((ev_cap, 2))
     n_ev = 0
     s = s0
     k = 0
     status = DONE
     tol_loc = tol * LOCAL_FRACTION
+    tol_root_0 = tol_loc ** (1.0 / order)
+    tol_root_1 = tol_loc ** (1.0 / (order - 1))
     h_min = 1e-13 * span
     while True:
         if span == 0.0:
@@ -243,42 +399,39 @@ def propagate(method, y0, s0, s_end, prm, tol, order, max_steps, floors, ev_type
             status = MAX_STEPS
             break
         if k == cap:
-            cap2 = 2 * cap
-            S2 = np.empty(cap2)
-            H2 = np.empty(cap2)
-            E2 = np.empty(cap2)
-            R2 = np.empty(cap2)
-            C2 = np.empty((cap2, 4, order + 1))
-            S2[:cap] = S
-            H2[:cap] = H
-            E2[:cap] = ERR
-            R2[:cap] = RHO
-            C2[:cap] = COEF
-            S, H, ERR, RHO, COEF, cap = S2, H2, E2, R2, C2, cap2
-        C = COEF[k]
+            B2 = np.empty((2 * cap, 5, order + 1))
+            B2[:cap] = BLOCK
+            BLOCK, cap = B2, 2 * cap
+        C = BLOCK[k]
         n_ev_before = n_ev
         _coefficients(method, s, y, order, prm, C, W)
+        # a non-finite value anywhere in the recurrence reaches the top orders; the state itself
+        # is column 0
         finite = True
         for i in range(4):
-            for n in range(order + 1):
-                if not math.isfinite(C[i, n]):
-                    finite = False
+            if not (math.isfinite(C[i, 0]) and math.isfinite(C[i, 1]) and
+                    math.isfinite(C[i, order - 1]) and math.isfinite(C[i, order])):
+                finite = False
         if not finite:
             status = NONFINITE
             break
         _scales(method, y, floors, scale)
+        # min over components i of (tol scale_i / |c_ij|)^(1/j) is (tol / max_i |c_ij|/scale_i)^(1/j)
         h = math.inf
         rho = math.inf
-        for i in range(4):
-            for j in range(order - 1, order + 1):
-                a = abs(C[i, j])
-                if a > 0.0:
-                    r = (scale[i] / a) ** (1.0 / j)
-                    if r < rho:
-                        rho = r
-                    hij = r * tol_loc ** (1.0 / j)
-                    if hij < h:
-                        h = hij
+        for j in range(order - 1, order + 1):
+            amax = 0.0
+            for i in range(4):
+                a = abs(C[i, j]) / scale[i]
+                if a > amax:
+                    amax = a
+            if amax > 0.0:
+                r = amax ** (-1.0 / j)
+                if r < rho:
+                    rho = r
+                hj = r * (tol_root_1 if j == order - 1 else tol_root_0)
+                if hj < h:
+                    h = hj
         remaining = abs(s_end - s)
         last = False
         if h >= remaining:
@@ -288,39 +441,78 @@ def propagate(method, y0, s0, s_end, prm, tol, order, max_steps, floors, ev_type
             status = COLLAPSE
             break
         hs = direction * h
-        # events: sample every event function over the step, locate sign changes by bisection
+        hp[0] = 1.0  # signed powers of the step
+        for n in range(1, order + 1):
+            hp[n] = hp[n - 1] * hs
+        # events: a polynomial whose variation over the step is below its value has no root in
+        # it; otherwise sample the step and locate the sign change by bisection
         impact = False
         h_stop = hs
         i_stop = -1
         for e in range(n_ev_types):
-            g_a = _event_value(ev_type[e], ev_level[e], method, C, W, order, 0.0, prm)
+            etype = int(ev[e, E_TYPE])
+            level = ev[e, E_LEVEL]
+            edir = ev[e, E_DIR]
+            poly = ev[e, E_POLY] != 0.0
+            if poly:
+                a0 = ev[e, E_A0]
+                a1 = ev[e, E_A1]
+                a2 = ev[e, E_A2]
+                a3 = ev[e, E_A3]
+                aw = ev[e, E_AW]
+                g0 = a0 * C[0, 0] + a1 * C[1, 0] + a2 * C[2, 0] + a3 * C[3, 0] + \
+                    aw * W[2, 0] + ev[e, E_C]
+                if not impact:
+                    # proven no root: the variation over the step is below |g(0)|
+                    bound = 0.0
+                    for n in range(1, order):
+                        bound += abs((a0 * C[0, n] + a1 * C[1, n] + a2 * C[2, n] +
+                                      a3 * C[3, n] + aw * W[2, n]) * hp[n])
+                    bound += abs((a0 * C[0, order] + a1 * C[1, order] + a2 * C[2, order] +
+                                  a3 * C[3, order]) * hp[order])
+                    if abs(g0) > bound:
+                        continue
+                for n in range(order + 1):
+                    gpoly[n] = a0 * C[0, n] + a1 * C[1, n] + a2 * C[2, n] + a3 * C[3, n]
+                for n in range(order):
+                    gpoly[n] += aw * W[2, n]
+                gpoly[0] += ev[e, E_C]
+                if impact and _no_root(gpoly, order, h_stop):
+                    continue
+            if poly:
+                g_a = gpoly[0]
+            else:
+                g_a = _event_value(etype, level, method, C, W, order, 0.0, prm)
             a = 0.0
             for j in range(1, n_samples + 1):
                 b = hs * j / n_samples
                 if impact and abs(b) >= abs(h_stop):
                     b = h_stop  # sample up to the terminal event itself, then stop
-                g_b = _event_value(ev_type[e], ev_level[e], method, C, W, order, b, prm)
-                if _crossed(g_a, g_b, ev_dir[e], first_arc and k == 0 and j == 1):
-                    he = _locate(ev_type[e], ev_level[e], method, C, W, order, prm, a, b)
-                    if not _accept(ev_type[e], ev_level[e], method, C, order, he, prm):
+                if poly:
+                    g_b = horner(gpoly, order, b)
+                else:
+                    g_b = _event_value(etype, level, method, C, W, order, b, prm)
+                if _crossed(g_a, g_b, edir, first_arc and k == 0 and j == 1):
+                    if poly:
+                        he = _locate_poly(gpoly, order, a, b)
+                    else:
+                        he = _locate(etype, level, method, C, W, order, prm, a, b)
+                    if not _accept(etype, level, method, C, order, he, prm):
                         g_a = g_b
                         a = b
                         continue
-                    if ev_terminal[e]:
+                    if ev[e, E_TERM] != 0.0:
                         if not impact or abs(he) < abs(h_stop):
                             impact = True
                             h_stop = he
                             i_stop = e
                         break
                     if n_ev == ev_cap:
-                        ev_cap2 = 2 * ev_cap
-                        EI2 = np.empty(ev_cap2, np.int64)
-                        ES2 = np.empty(ev_cap2)
-                        EI2[:ev_cap] = EV_IDX
-                        ES2[:ev_cap] = EV_S
-                        EV_IDX, EV_S, ev_cap = EI2, ES2, ev_cap2
-                    EV_IDX[n_ev] = e
-                    EV_S[n_ev] = s + he
+                        EV2 = np.empty((2 * ev_cap, 2))
+                        EV2[:ev_cap] = EV
+                        EV, ev_cap = EV2, 2 * ev_cap
+                    EV[n_ev, 0] = e
+                    EV[n_ev, 1] = s + he
                     n_ev += 1
                 g_a = g_b
                 a = b
@@ -330,32 +522,39 @@ def propagate(method, y0, s0, s_end, prm, tol, order, max_steps, floors, ev_type
             # drop recorded events beyond the terminal one (they belong to the same step)
             keep = 0
             for q in range(n_ev):
-                if q < n_ev_before or direction * (EV_S[q] - (s + h_stop)) <= 0.0:
-                    EV_IDX[keep] = EV_IDX[q]
-                    EV_S[keep] = EV_S[q]
+                if q < n_ev_before or direction * (EV[q, 1] - (s + h_stop)) <= 0.0:
+                    EV[keep, 0] = EV[q, 0]
+                    EV[keep, 1] = EV[q, 1]
                     keep += 1
             n_ev = keep
             if n_ev == ev_cap:
-                EI2 = np.empty(2 * ev_cap, np.int64)
-                ES2 = np.empty(2 * ev_cap)
-                EI2[:ev_cap] = EV_IDX
-                ES2[:ev_cap] = EV_S
-                EV_IDX, EV_S, ev_cap = EI2, ES2, 2 * ev_cap
-            EV_IDX[n_ev] = i_stop
-            EV_S[n_ev] = s + h_stop
+                EV2 = np.empty((2 * ev_cap, 2))
+                EV2[:ev_cap] = EV
+                EV, ev_cap = EV2, 2 * ev_cap
+            EV[n_ev, 0] = i_stop
+            EV[n_ev, 1] = s + h_stop
             n_ev += 1
             hs = h_stop
-        for i in range(4):
-            y_new[i] = horner(C[i], order, hs)
+        if impact:
+            for i in range(4):
+                y_new[i] = horner(C[i], order, hs)
+            ahp = abs(hs) ** order
+        else:
+            for i in range(4):
+                acc = C[i, 0]
+                for n in range(1, order + 1):
+                    acc += C[i, n] * hp[n]
+                y_new[i] = acc
+            ahp = abs(hp[order])
         err = 0.0
         for i in range(4):
-            e = abs(C[i, order]) * abs(hs) ** order / scale[i]
-            if e > err:
-                err = e
-        S[k] = s
-        H[k] = hs
-        ERR[k] = err
-        RHO[k] = rho
+            e_i = abs(C[i, order]) * ahp / scale[i]
+            if e_i > err:
+                err = e_i
+        C[4, 0] = s
+        C[4, 1] = hs
+        C[4, 2] = err
+        C[4, 3] = rho
         k += 1
         for i in range(4):
             y[i] = y_new[i]
@@ -367,5 +566,4 @@ def propagate(method, y0, s0, s_end, prm, tol, order, max_steps, floors, ev_type
             s = s_end
             break
         s = s + hs
-    return status, k, S[:k].copy(), H[:k].copy(), ERR[:k].copy(), RHO[:k].copy(), \
-        COEF[:k].copy(), y, s, n_ev, EV_IDX[:n_ev].copy(), EV_S[:n_ev].copy()
+    return status, k, BLOCK[:k], s, y[0], y[1], y[2], y[3], EV[:n_ev]

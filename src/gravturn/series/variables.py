@@ -109,14 +109,15 @@ def ground(method: int, prm: np.ndarray, z_ground: float = 0.0) -> tuple[float, 
 
 
 @kernel
-def evaluate(method, S, H, COEF, order, prm, t_query, out):
+def evaluate(method, BLOCK, order, prm, t_query, out):
     """Dense output: physical state at times ``t_query`` from stored segments.
 
-    ``out`` has shape (len(t_query), 4).  Each time is evaluated on the segment that contains it
-    (segments are ordered along the direction of integration); times outside the covered span
-    are clamped by the caller.
+    ``BLOCK[k]`` is a segment as returned by :func:`gravturn.series.continuation.propagate`
+    (rows 0..3 coefficients, row 4 start and step).  ``out`` has shape (len(t_query), 4).  Each
+    time is evaluated on the segment that contains it (segments are ordered along the direction
+    of integration); times outside the covered span are clamped by the caller.
     """
-    n_seg = S.shape[0]
+    n_seg = BLOCK.shape[0]
     y = np.empty(4)
     ph = np.empty(4)
     for q in range(t_query.shape[0]):
@@ -124,16 +125,16 @@ def evaluate(method, S, H, COEF, order, prm, t_query, out):
         # binary search for the last segment whose start precedes s (along the direction)
         lo = 0
         hi = n_seg - 1
-        direction = 1.0 if H[0] >= 0.0 else -1.0
+        direction = 1.0 if BLOCK[0, 4, 1] >= 0.0 else -1.0
         while lo < hi:
             mid = (lo + hi + 1) // 2
-            if direction * (s - S[mid]) >= 0.0:
+            if direction * (s - BLOCK[mid, 4, 0]) >= 0.0:
                 lo = mid
             else:
                 hi = mid - 1
-        h = s - S[lo]
+        h = s - BLOCK[lo, 4, 0]
         for i in range(4):
-            y[i] = horner(COEF[lo, i], order, h)
+            y[i] = horner(BLOCK[lo, i], order, h)
         to_physical(method, y, prm, ph)
         for i in range(4):
             out[q, i] = ph[i]

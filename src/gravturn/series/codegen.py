@@ -1,0 +1,282 @@
+"""Generated, order-specialised series kernels (the fast path).
+
+The loop kernels of :mod:`method1`, :mod:`method2`, :mod:`method3` handle any order.  For the
+orders the tolerances use, this module writes straight-line Python source -- every Cauchy sum
+unrolled, every index a constant -- for the coefficient recurrence of a method at a fixed order,
+together with a copy of the step loop :func:`gravturn.series.continuation.propagate` that calls
+it, into a module file in the kernel cache directory (:data:`gravturn._jit.CACHE_DIR`), and imports
+it; numba compiles it once per machine and caches it on disk like every other kernel.  The
+recurrences are the same as the loop kernels' (tested to agree to rounding).
+
+Set ``GRAVTURN_NO_CODEGEN=1`` to use the loop kernels only.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import inspect
+import os
+import sys
+import textwrap
+import time
+from typing import Callable
+
+from .. import _jit
+
+__all__ = ["generated_propagate", "source", "ENABLED", "compile_seconds", "MAX_ORDER"]
+
+ENABLED = _jit.JIT_ENABLED and os.environ.get("GRAVTURN_NO_CODEGEN", "").strip() in ("", "0")
+#: Orders above this use the loop kernels (the unrolled source grows as order^2).
+MAX_ORDER = 24
+_CACHE: dict[tuple[int, int], Callable] = {}
+#: Wall time spent generating and compiling (first use on a machine) or loading (later), by key.
+compile_seconds: dict[tuple[int, int], float] = {}
+
+
+# ------------------------------------------------------------------------------------------
+# unrolled series arithmetic as source text
+
+
+def _mul(a: str, b: str, n: int) -> str:
+    return " + ".join(f"{a}{j}*{b}{n - j}" for j in range(n + 1))
+
+
+def _square(a: str, n: int) -> str:
+    terms = [f"{a}{j}*{a}{n - j}" for j in range((n + 1) // 2)]
+    s = f"2.0*({' + '.join(terms)})" if terms else ""
+    if n % 2 == 0:
+        s = (s + " + " if s else "") + f"{a}{n // 2}*{a}{n // 2}"
+    return s
+
+
+def _power_m_half(a: str, y: str, n: int) -> str:
+    # n a0 y_n = sum_{k=1}^{n} ((alpha+1) k - n) a_k y_{n-k},  alpha = -1/2
+    return "(" + " + ".join(f"{0.5 * k - n!r}*{a}{k}*{y}{n - k}" for k in range(1, n + 1)) + \
+        f") / ({n}.0*{a}0)"
+
+
+def _sqrt(a: str, s: str, n: int) -> str:
+    rest = " + ".join(f"{s}{j}*{s}{n - j}" for j in range(1, n))
+    return f"({a}{n}" + (f" - ({rest})" if rest else "") + f") / (2.0*{s}0)"
+
+
+def _recip(a: str, r: str, n: int) -> str:
+    return "-(" + " + ".join(f"{a}{j}*{r}{n - j}" for j in range(1, n + 1)) + f") * {r}0"
+
+
+def _exp_neg_over(z: str, e: str, n: int, scale: str) -> str:
+    # e = exp(-(z - z0)/scale): n e_n = sum k a_k e_{n-k}, a_k = -z_k/scale
+    return "-(" + " + ".join(f"{k}.0*{z}{k}*{e}{n - k}" for k in range(1, n + 1)) + \
+        f") / ({n}.0*{scale})"
+
+
+def _div_acc(num: str, den: str, q: str, n: int) -> str:
+    rest = " + ".join(f"{den}{j}*{q}{n - j}" for j in range(1, n + 1))
+    return f"({num}" + (f" - ({rest})" if rest else "") + f") / {den}0"
+
+
+# ------------------------------------------------------------------------------------------
+# the three methods
+
+
+def _method3(p: int) -> list[str]:
+    """Method III with 7.5 series products per order (the loop kernel uses 9): v by sqrt and
+    1/v by reciprocal; the force ``(alpha u + beta w, -beta u + alpha w)`` with
+    ``alpha = T cos(ae)/v - k E v A``, ``beta = -T sin(ae)/v - k E v B`` is a complex product
+    ``(alpha - i beta)(u + i w)``, done with Gauss's three real products."""
+    L = ["    T = prm[I_T]", "    c = prm[I_C]", "    kA = prm[I_KA]", "    A = prm[I_A]",
+         "    B = prm[I_B]", "    ca = prm[I_CAE]", "    sa = prm[I_SAE]", "    g = prm[I_G]",
+         "    ell = prm[I_ELL]", "    m_k = prm[I_M0] - c * s_k", "    im = 1.0 / m_k",
+         "    Tca = T * ca", "    Tsa = T * sa", "    kAA = kA * A", "    kAB = kA * B",
+         "    x0 = y[0]", "    z0 = y[1]", "    u0 = y[2]", "    w0 = y[3]"]
+    for n in range(p):
+        L.append(f"    V{n} = {_square('u', n)} + {_square('w', n)}")
+        if n == 0:
+            L.append("    v0 = math.sqrt(V0)")
+            L.append("    i0 = 1.0 / v0")
+            L.append("    E0 = math.exp(-(z0 - prm[I_Z0]) / ell)")
+        else:
+            L.append(f"    v{n} = {_sqrt('V', 'v', n)}")
+            L.append(f"    i{n} = {_recip('v', 'i', n)}")
+            L.append(f"    E{n} = {_exp_neg_over('z', 'E', n, 'ell')}")
+        L.append(f"    D{n} = {_mul('E', 'v', n)}")
+        L.append(f"    al{n} = Tca * i{n} - kAA * D{n}")     # alpha
+        L.append(f"    bt{n} = Tsa * i{n} + kAB * D{n}")     # b = -beta
+        L.append(f"    ab{n} = al{n} + bt{n}")
+        L.append(f"    dm{n} = w{n} - u{n}")
+        L.append(f"    cp{n} = u{n} + w{n}")
+        L.append(f"    k1 = {_mul('u', 'ab', n)}")
+        L.append(f"    k2 = {_mul('al', 'dm', n)}")
+        L.append(f"    k3 = {_mul('bt', 'cp', n)}")
+        grav = " - m_k * g" if n == 0 else (" + c * g" if n == 1 else "")
+        L.append("    fx = k1 - k3")
+        L.append(f"    fz = k1 + k2{grav}")
+        L.append(f"    u{n + 1} = (fx + c * {n}.0 * u{n}) * im / {n + 1}.0")
+        L.append(f"    w{n + 1} = (fz + c * {n}.0 * w{n}) * im / {n + 1}.0")
+        L.append(f"    x{n + 1} = u{n} / {n + 1}.0")
+        L.append(f"    z{n + 1} = w{n} / {n + 1}.0")
+    for n in range(p + 1):
+        L.append(f"    C[0, {n}] = x{n}")
+        L.append(f"    C[1, {n}] = z{n}")
+        L.append(f"    C[2, {n}] = u{n}")
+        L.append(f"    C[3, {n}] = w{n}")
+    for n in range(p):
+        L.append(f"    W[2, {n}] = v{n}")
+    return L
+
+
+def _method12(p: int, which: int) -> list[str]:
+    """Method I (which = 1: chi, eta in tau) or II (which = 2: beta, xi in mu)."""
+    L = ["    a = prm[I_AW]", "    b11 = prm[I_B11]", "    b12 = prm[I_B12]", "    b21 = prm[I_B21]",
+         "    b22 = prm[I_B22]", "    f11 = prm[I_F11]", "    f12 = prm[I_F12]",
+         "    f21 = prm[I_F21]", "    f22 = prm[I_F22]",
+         "    K0 = 1.0 - s_k" if which == 1 else "    K0 = s_k",
+         "    X0 = y[0]", "    Y0 = y[1]", "    P0 = y[2]", "    Q0 = y[3]"]
+    for n in range(p):
+        L.append(f"    E{n} = {_mul('Y', 'P', n)}")
+        L.append(f"    Qq{n} = {_square('Q', n)}")
+        L.append(f"    G{n} = Qq{n} + {_square('E', n)}")
+        if n == 0:
+            L.append("    sG0 = math.sqrt(G0)")
+            L.append("    iG0 = 1.0 / sG0")
+        else:
+            L.append(f"    sG{n} = {_sqrt('G', 'sG', n)}")
+            L.append(f"    iG{n} = {_recip('sG', 'iG', n)}")
+        L.append(f"    e2{n} = {_square('Y', n)}")
+        if which == 1:
+            L.append(f"    e3{n} = {_mul('e2', 'Y', n)}")
+            L.append(f"    th{n} = {_mul('e3', 'iG', n)}")
+            L.append(f"    thE{n} = {_mul('th', 'E', n)}")
+            L.append(f"    thQ{n} = {_mul('th', 'Q', n)}")
+            L.append(f"    sE{n} = {_mul('sG', 'E', n)}")
+            L.append(f"    sQ{n} = {_mul('sG', 'Q', n)}")
+            L.append(f"    eQ{n} = {_mul('Y', 'Qq', n)}")
+            L.append(f"    R1 = b11 * thE{n} + b12 * thQ{n} - f11 * sE{n} - f12 * sQ{n}")
+            L.append(f"    R2 = b21 * thE{n} + b22 * thQ{n} - f21 * sE{n} - f22 * sQ{n}")
+            r2 = f"R2 + K0 * (eQ{n} - a * e3{n})"
+            if n:
+                r2 += f" - (eQ{n - 1} - a * e3{n - 1})"
+            L.append(f"    r2 = {r2}")
+            L.append(f"    dA{n} = K0 * e3{n}" + (f" - e3{n - 1}" if n else ""))
+            L.append(f"    dB{n} = K0 * e2{n}" + (f" - e2{n - 1}" if n else ""))
+            L.append(f"    d1{n} = {_div_acc('R1', 'dA', 'd1', n)}")
+            L.append(f"    d2{n} = {_div_acc('r2', 'dB', 'd2', n)}")
+        else:
+            L.append(f"    th{n} = {_mul('e2', 'iG', n)}")
+            L.append(f"    xs{n} = {_mul('Y', 'sG', n)}")
+            L.append(f"    thE{n} = {_mul('th', 'E', n)}")
+            L.append(f"    thQ{n} = {_mul('th', 'Q', n)}")
+            L.append(f"    xE{n} = {_mul('xs', 'E', n)}")
+            L.append(f"    xQ{n} = {_mul('xs', 'Q', n)}")
+            L.append(f"    R1 = -b11 * thE{n} + b12 * thQ{n} + f11 * xE{n} - f12 * xQ{n}")
+            L.append(f"    R2 = -b21 * thE{n} + b22 * thQ{n} + f21 * xE{n} - f22 * xQ{n}")
+            r2 = f"K0 * (Qq{n} + a * e2{n}) - R2"
+            if n:
+                r2 += f" + Qq{n - 1} + a * e2{n - 1}"
+            L.append(f"    r2 = {r2}")
+            L.append(f"    dA{n} = K0 * e2{n}" + (f" + e2{n - 1}" if n else ""))
+            L.append(f"    dB{n} = K0 * Y{n}" + (f" + Y{n - 1}" if n else ""))
+            L.append(f"    d1{n} = {_div_acc('R1', 'dA', 'd1', n)}")
+            L.append(f"    d2{n} = {_div_acc('r2', 'dB', 'd2', n)}")
+        L.append(f"    P{n + 1} = d1{n} / {n + 1}.0")
+        L.append(f"    Q{n + 1} = d2{n} / {n + 1}.0")
+        L.append(f"    X{n + 1} = P{n} / {n + 1}.0")
+        L.append(f"    Y{n + 1} = Q{n} / {n + 1}.0")
+    for n in range(p + 1):
+        L.append(f"    C[0, {n}] = X{n}")
+        L.append(f"    C[1, {n}] = Y{n}")
+        L.append(f"    C[2, {n}] = P{n}")
+        L.append(f"    C[3, {n}] = Q{n}")
+    for n in range(p):
+        L.append(f"    W[2, {n}] = sG{n}")
+    return L
+
+
+_HEADER = '''"""Generated by gravturn.series.codegen: method {method}, order {order}. Do not edit."""
+import math
+
+import numba
+import numpy as np
+
+from gravturn.dynamics import (I_A, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, I_CAE, I_ELL,
+                               I_F11, I_F12, I_F21, I_F22, I_G, I_KA, I_M0, I_SAE, I_T, I_Z0)
+from gravturn.series.arithmetic import horner
+from gravturn.series.continuation import (COLLAPSE, DONE, E_A0, E_A1, E_A2, E_A3, E_AW, E_C,
+                                          E_DIR, E_LEVEL, E_POLY, E_TERM, E_TYPE, EVENT,
+                                          J_FIRST, J_FLOOR,
+                                          J_MAX_STEPS, J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL,
+                                          LOCAL_FRACTION, MAX_STEPS, NONFINITE, NWORK, _accept,
+                                          _crossed, _event_poly, _event_value, _locate,
+                                          _locate_poly, _no_root, _no_root_hp, _scales)
+
+_jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+
+
+@_jit
+def coefficients(s_k, y, prm, C, W):
+'''
+
+
+def source(method: int, order: int) -> str:
+    """Python source of the generated module for ``method`` (1, 2, 3) and ``order``."""
+    from . import continuation
+    body = _method3(order) if method == 3 else _method12(order, method)
+    prop = inspect.getsource(continuation.propagate.py_func
+                             if hasattr(continuation.propagate, "py_func") else continuation.propagate)
+    prop = textwrap.dedent(prop)
+    lines = prop.splitlines()
+    start = next(i for i, ln in enumerate(lines) if ln.startswith("def propagate"))
+    prop = "\n".join(lines[start:])
+    call = "_coefficients(method, s, y, order, prm, C, W)"
+    if call not in prop:
+        raise RuntimeError("codegen: the step loop no longer calls _coefficients as expected")
+    prop = prop.replace(call, "coefficients(s, y, prm, C, W)")
+    return (_HEADER.format(method=method, order=order) + "\n".join(body) + "\n\n\n@_jit\n" +
+            prop + "\n")
+
+
+def generated_propagate(method: int, order: int) -> Callable | None:
+    """The compiled step loop specialised for ``method`` and ``order`` (None if unavailable)."""
+    key = (method, order)
+    if key in _CACHE:
+        return _CACHE[key]
+    if not (ENABLED and _jit.JIT_ENABLED) or method not in (1, 2, 3) or not 4 <= order <= MAX_ORDER:
+        return None
+    t = time.perf_counter()
+    name = f"gravturn_generated_m{method}_p{order}"
+    path = os.path.join(_jit.CACHE_DIR, name + ".py")
+    src = source(method, order)
+    try:
+        old = open(path).read() if os.path.exists(path) else None
+        if old != src:
+            tmp = path + f".{os.getpid()}.tmp"
+            with open(tmp, "w") as fh:
+                fh.write(src)
+            os.replace(tmp, path)  # atomic: concurrent processes see a whole file
+        spec = importlib.util.spec_from_file_location(name, path)
+        mod = importlib.util.module_from_spec(spec)
+        sys.modules[name] = mod
+        spec.loader.exec_module(mod)
+    except OSError:
+        return None
+    fn = mod.propagate
+    _warm_up(fn, method, order)  # compile (first use on the machine) or load from the disk cache
+    _CACHE[key] = fn
+    compile_seconds[key] = time.perf_counter() - t
+    return fn
+
+
+def _warm_up(fn: Callable, method: int, order: int) -> None:
+    """Call ``fn`` once on a small valid problem with the argument types of real calls."""
+    import numpy as np
+    from ..dynamics import N_PARAMS
+    prm = np.zeros(N_PARAMS)
+    prm[0], prm[1], prm[2], prm[10], prm[13], prm[14] = 1.0, 1.0, 10.0, 1.0, 1.0, 1.0
+    prm[15] = prm[18] = 1.0
+    from .continuation import make_job
+    y = np.array([0.0, 1.0, 0.5, 0.5])
+    s0, s1 = (0.0, 0.1) if method != 2 else (1.0, 0.9)
+    from .continuation import linearize_events
+    ev = linearize_events(np.array([[3.0, 0.0, -1.0, 0.0]]), method, prm)  # speed sign, recorded
+    with np.errstate(all="ignore"):
+        fn(method, y, prm, make_job(s0, s1, 1e-6, order, 3, np.ones(4)), ev)

@@ -1,0 +1,55 @@
+"""The generated, order-specialised kernels agree with the loop kernels."""
+
+import numpy as np
+import pytest
+
+import gravturn as gt
+from gravturn import _jit
+from gravturn.series import codegen
+
+import truth
+from vehicles import REGULAR
+
+pytestmark = pytest.mark.skipif(not _jit.JIT_ENABLED, reason="code generation needs numba")
+
+
+@pytest.fixture
+def generated(monkeypatch):
+    monkeypatch.setattr(codegen, "ENABLED", True)
+    yield
+    codegen._CACHE.clear()
+
+
+def _run(case, method, tol):
+    return gt.simulate(case, method, tol=tol)
+
+
+@pytest.mark.parametrize("method", ["III", "I", "II"])
+def test_generated_equals_loop_kernels(method, monkeypatch):
+    case_loop = gt.case_from_dict(REGULAR["lift_negative_alpha"])
+    loop = _run(case_loop, method, 1e-12)
+    monkeypatch.setattr(codegen, "ENABLED", True)
+    case_gen = gt.case_from_dict(REGULAR["lift_negative_alpha"])
+    gen = _run(case_gen, method, 1e-12)
+    assert codegen._CACHE, "the generated kernel was not used"
+    assert gen.n_steps == loop.n_steps
+    assert truth.rel_err(gen.burnout.as_array(), loop.burnout.as_array()) <= 1e-12
+    # the coefficients agree to rounding where they matter: each term c_n h^n of each step
+    # (an accidentally small coefficient is judged against the size of the state)
+    p1, p2 = loop.pieces[0], gen.pieces[0]
+    B1, B2 = p1.COEF, p2.COEF
+    h = np.abs(p1.SEG[:, 1])
+    n = np.arange(B1.shape[2])
+    terms1 = B1 * h[:, None, None] ** n
+    terms2 = B2 * h[:, None, None] ** n
+    size = np.maximum(np.abs(B1[:, :, :1]), 1e-3)
+    assert np.all(np.abs(terms1 - terms2) <= 1e-11 * size)  # rounding, accumulated over steps
+    ts = np.linspace(0.0, loop.t_end, 17)
+    assert np.allclose(gen(ts).as_array(), loop(ts).as_array(), rtol=1e-12, atol=1e-9)
+    codegen._CACHE.clear()
+
+
+def test_generated_source_is_plain_python():
+    src = codegen.source(3, 6)
+    compile(src, "<generated>", "exec")
+    assert "def coefficients(s_k, y, prm, C, W):" in src and "def propagate(" in src
