@@ -260,3 +260,117 @@ def test_solve_bad_input(argv, needle, capsys):
     code = main(base + argv)
     err = capsys.readouterr().err
     assert code == 2 and needle in err and "Traceback" not in err
+
+
+# ---------------------------------------------------------------- regressions from review
+
+def test_cutoff_in_the_first_stage_of_two():
+    import test_stages
+    d = copy.deepcopy(test_stages.TWO_STAGE)
+    case = gt.case_from_dict(d)
+    res = tpbvp.solve(case, "z1=30000", "cutoff=1:139")
+    assert res.status is tsolver.TPBVPStatus.SOLVED
+    (s,) = res.solutions
+    assert s.reference_free["cutoff"] == pytest.approx(s.free["cutoff"], rel=1e-9)
+    y = truth.integrate(_first_stage_dict(d), t_end=s.free["cutoff"])[1]
+    assert y[1] == pytest.approx(30000.0, rel=1e-8)
+
+
+def _first_stage_dict(d):
+    st = d["stage"][0]
+    veh = {k: st[k] for k in ("m0", "thrust", "mass_flow", "propellant_mass", "area", "cd", "cl",
+                              "alpha_deg", "eps_deg")}
+    return {"environment": d["environment"], "vehicle": veh, "launch": d["launch"]}
+
+
+@pytest.mark.parametrize("launch,target,free,t_truth", [
+    ({"speed": 0.0, "gamma_deg": 80.0, "rail_length": 500.0}, "z1=100", "cutoff=0.5:30", None),
+    ({"speed": 0.0, "kick_time": 8.0, "kick_deg": 4.0}, "z1=50", "cutoff=0.5:30", None),
+])
+def test_cutoff_during_a_constrained_lift_off(launch, target, free, t_truth):
+    d = truth.case_dict(alpha_deg=2.0)
+    d["launch"] = dict(t0=0.0, x0=0.0, z0=0.0, **launch)
+    case = gt.case_from_dict(d)
+    res = tpbvp.solve(case, target, free)
+    assert res.status is tsolver.TPBVPStatus.SOLVED
+    (s,) = res.solutions
+    # on the rail (or the vertical rise) the altitude obeys the constrained equation
+    g = launch.get("gamma_deg", 90.0)
+    f_rail = truth.arc_rhs(d["environment"], d["vehicle"], 0.0, d["vehicle"]["m0"], 0.0,
+                           rail_gamma_deg=g)
+    y = truth.solve(f_rail, 0.0, [0, 0, 0, 0], s.free["cutoff"]).y[:, -1]
+    assert y[1] == pytest.approx(float(target.split("=")[1]), rel=1e-9)
+
+
+@pytest.mark.parametrize("below", [1e-6, 1e-3, 0.1])
+def test_targets_just_inside_the_maximum_have_two_roots(below):
+    case = gt.case_from_dict(_rail_case())
+    env = tpbvp.envelope(case, "launch_angle=76:89", "u1")
+    res = tpbvp.solve(case, f"u1={env.max - below!r}", "launch_angle=76:89")
+    assert res.status is tsolver.TPBVPStatus.SOLVED and len(res.solutions) == 2
+    a, b = sorted(s.free["launch_angle"] for s in res.solutions)
+    assert a < env.argmax < b
+
+
+def test_envelope_reaches_the_edge_of_admissibility():
+    d = copy.deepcopy(SOUNDING)
+    case = gt.case_from_dict(d)
+    env = tpbvp.envelope(case, "launch_angle=5:89", "z1", points=41)
+    # below some launch angle the rocket hits the ground before burn-out: the minimum burn-out
+    # altitude is approached at that edge (grazing), found by bisection, not at a scan point
+    assert env.min < 1.0
+    res = tpbvp.solve(case, "z1=100", "launch_angle=5:89", points=41)
+    assert res.status is tsolver.TPBVPStatus.SOLVED
+    dd = copy.deepcopy(d)
+    dd["launch"]["gamma_deg"] = res.solutions[0].free["launch_angle"]
+    assert truth.integrate(dd)[1][1] == pytest.approx(100.0, rel=1e-8)
+
+
+def test_bound_uses_every_free_attitude_parameter():
+    case = gt.case_from_dict(truth.case_dict(alpha_deg=40.0, cd=0.0, cl=0.0, rho0=0.0))
+    one = tpbvp.problem.physical_bound(case, "v1", [tpbvp.problem.parse_free("alpha_deg=-5:5", case)])
+    two = tpbvp.problem.physical_bound(case, "v1", [tpbvp.problem.parse_free("cutoff", case),
+                                                    tpbvp.problem.parse_free("alpha_deg=-5:5", case)])
+    # v0 + (T/c) ln(m0/m1) + g t1 with cos(alpha + eps) = 1 inside the range
+    assert one["max_abs"] == pytest.approx(two["max_abs"]) == pytest.approx(
+        50.0 + (1.555e7 / 2029.0) * math.log(777000.0 / (777000.0 - 284100.0))
+        + 9.81 * 284100.0 / 2029.0)
+
+
+@pytest.mark.parametrize("argv,needle", [
+    (["--tol", "0"], "tol"), (["--tol", "nan"], "tol"),
+    (["--free", "kick_deg=0:10"], "kick_deg"),
+    (["--free", "alpha_deg=-100:100"], "-90 < lo"),
+    (["--free", "cutoff=0:1000"], "within the powered flight"),
+    (["--recipe", "paper", "--order", "2"], "recipe order"),
+])
+def test_solve_refuses_bad_setups_with_exit_2(argv, needle, capsys):
+    base = ["solve", "--preset", "paper-regular", "--target", "u1=1000"]
+    if "--free" not in argv:
+        base += ["--free", "cutoff"]
+    code = main(base + argv)
+    err = capsys.readouterr().err
+    assert code == 2 and needle in err
+
+
+def test_unflyable_launch_is_bad_input_not_infeasible(capsys):
+    code = main(["solve", "--preset", "paper", "--set", "launch.gamma_deg=45", "--target",
+                 "u1=100", "--free", "cutoff"])
+    assert code == 2 and "gamma*" in capsys.readouterr().err
+
+
+def test_gamma1_minus_180_is_180():
+    assert Target("gamma1", -180.0).value == 180.0
+
+
+def test_launch_angle_from_rest_envelope_is_gamma_star():
+    env = tpbvp.envelope(gt.preset("paper"), "launch_angle=76:89", "u1")
+    assert env.argmax == pytest.approx(85.91727854491666, abs=1e-9)
+    assert env.min == env.max == pytest.approx(-1191.244622, rel=1e-6)
+
+
+def test_envelope_json_has_nested_envelope(capsys):
+    main(["envelope", "--preset", "paper-regular", "--free", "cutoff", "--quantity", "z1",
+          "--points", "20", "--json"])
+    d = json.loads(capsys.readouterr().out)
+    assert d["status"] == "ok" and set(d["envelope"]) == {"min", "max", "argmin", "argmax"}

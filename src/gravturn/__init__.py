@@ -1,6 +1,6 @@
 """gravturn: rocket gravity-turn ascent trajectories by analytic power-series methods.
 
-Quick start::
+Quick start:
 
     import gravturn as gt
     case = gt.preset("paper-regular")          # or gt.load_case("vehicle.toml")
@@ -9,7 +9,8 @@ Quick start::
 
 Methods: ``"III"`` Taylor series in time, ``"I"`` series in the burned-mass fraction tau,
 ``"II"`` series in the residual-mass fraction mu (all continued step by step), and
-``"numeric"`` (scipy DOP853, the reference).
+``"numeric"`` (scipy DOP853, the reference).  The two-point problem: ``gt.solve``,
+``gt.envelope`` (see :mod:`gravturn.tpbvp`); the paper's own formulas: :mod:`gravturn.paper`.
 """
 
 from __future__ import annotations
@@ -20,6 +21,7 @@ from .errors import CaseFileError, GravturnError, InputError, IntegrationError, 
 from .events import Event, EventRecord
 from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
 from .simulate import METHODS, simulate
+from .tpbvp import envelope, solve
 from .trajectory import Phase, Segment, State, Status, Trajectory
 
 __version__ = "0.1.0"
@@ -28,7 +30,7 @@ __all__ = [
     "Case", "Environment", "Vehicle", "Launch", "Stage", "ScheduleEntry", "Event", "EventRecord",
     "load_case", "loads_case", "preset", "preset_names", "case_from_dict", "case_to_dict",
     "dumps_toml",
-    "simulate", "METHODS",
+    "simulate", "METHODS", "solve", "envelope",
     "Trajectory", "State", "Segment", "Phase", "Status",
     "errors", "GravturnError", "InputError", "CaseFileError", "LaunchError", "IntegrationError",
     "__version__",

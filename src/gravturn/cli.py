@@ -124,7 +124,7 @@ def build_parser() -> argparse.ArgumentParser:
     sol.add_argument("--pair", default="III+II", help="ascending+descending methods: I+II, II+I, "
                      "III+II, II+III, I+III, III+I (default III+II)")
     sol.add_argument("--tol", type=float, default=1e-12, help="series tolerance (default 1e-12)")
-    sol.add_argument("--points", type=int, default=121, help="envelope scan points (default 121)")
+    sol.add_argument("--points", type=int, default=201, help="envelope scan points (default 201)")
     sol.add_argument("--t2", type=float, default=0.5, metavar="FRAC",
                      help="matching time as a fraction of the last powered arc (default 0.5)")
     sol.add_argument("--recipe", choices=["paper", "series"],
@@ -140,9 +140,10 @@ def build_parser() -> argparse.ArgumentParser:
     _add_case_args(env)
     env.add_argument("--free", required=True, metavar="NAME[=LO:HI]", help="free parameter")
     env.add_argument("--quantity", required=True, help="x1, z1, u1, w1, v1 or gamma1")
-    env.add_argument("--points", type=int, default=200, help="scan points (default 200)")
-    env.add_argument("--method", default="III", choices=["III", "I", "II", "numeric"])
-    env.add_argument("--tol", type=float, default=1e-12)
+    env.add_argument("--points", type=int, default=201, help="scan points (default 201)")
+    env.add_argument("--method", default="III", choices=["III", "I", "II", "numeric"],
+                     help="method of the scan (default III)")
+    env.add_argument("--tol", type=float, default=1e-12, help="tolerance (default 1e-12)")
     env.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     env.add_argument("--plot", metavar="PATH", help="save the envelope figure")
     return parser
@@ -257,6 +258,8 @@ def _cmd_envelope(args: argparse.Namespace) -> int:
     if args.json:
         d = env.to_dict(samples=True)
         d["bound"] = tpbvp.physical_bound(case, args.quantity, env.free)
+        d["status"] = "ok" if env.min is not None else "no_admissible_trajectory"
+        d["envelope"] = {k: d[k] for k in ("min", "max", "argmin", "argmax")}
         print(to_json(d))
     else:
         print(envelope_report(env, tpbvp.physical_bound(case, args.quantity, env.free)))

@@ -38,6 +38,10 @@ def rel_error(a: np.ndarray, b: np.ndarray) -> float:
 
 @dataclass
 class MethodResult:
+    """One step-by-step method on the case: end status, error at the end of the flight and
+    largest error along it (relative, floors 1 m, 1 m/s) against the reference, steps, order,
+    best wall time of one run (s) and the method's own error estimate."""
+
     method: str
     status: str
     end_error: float
@@ -53,6 +57,9 @@ class MethodResult:
 
 @dataclass
 class GlobalResult:
+    """The global series of one method about launch: its estimated radius of convergence (s)
+    and its error against the reference at each time (s) for each truncation order N."""
+
     method: str
     radius_s: float
     orders: list[int]
@@ -68,6 +75,8 @@ class GlobalResult:
 
 @dataclass
 class Comparison:
+    """Outcome of :func:`compare`: per-method results, the global-series errors and notes."""
+
     case: Case
     tol: float
     reference: Trajectory
@@ -121,7 +130,24 @@ def _best_time(fn, repeat: int) -> float:
 
 def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10, 20, 40),
             n_times: int = 12, repeat: int = 3) -> Comparison:
-    """Compare methods I, II, III with the numerical reference on ``case`` (see module doc)."""
+    """Compare methods I, II, III with the numerical reference on ``case`` (see module doc).
+
+    Parameters
+    ----------
+    case : Case
+    tol : float
+        Tolerance of the step-by-step solutions.
+    orders : tuple of int
+        Truncation orders N of the global series.
+    n_times : int
+        Evenly spaced evaluation times over the flight (plus times around the radius).
+    repeat : int
+        Runs per method for the best wall time.
+
+    Returns
+    -------
+    Comparison
+    """
     from .paper import BeyondRadiusWarning, global_series
     if not orders or any((not isinstance(n, (int, np.integer))) or n < 1 or n > 200 for n in orders):
         raise InputError("orders", orders, "integers 1 <= N <= 200")

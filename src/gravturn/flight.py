@@ -309,6 +309,11 @@ def rest_direction(case: Case, thrust: float, alpha_deg: float, eps_deg: float) 
     return gstar
 
 
+def _rest_radius(prm: np.ndarray, y0: np.ndarray, order: int = 60) -> float:
+    C = liftoff.rest_series(prm, float(y0[0]), float(y0[1]), order)
+    return float(radius.estimate(C))
+
+
 def _rail_prm(prm: np.ndarray, gamma_deg: float, x: float, z: float) -> np.ndarray:
     prm = prm.copy()
     c_r, s_r = cos_sin_deg(gamma_deg)
@@ -421,8 +426,9 @@ def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | N
                     if gs is not None:
                         info["lambda"] = gs[1]
                     arc = run("III", rprm, t, y, stop_at, code=cont.REST)
-                    if arc.piece.S.shape[0]:
-                        info["rest_radius_s"] = float(radius.estimate(arc.piece.COEF[0]))
+                    # the radius of the series from rest, estimated at a high order (the step's
+                    # own order gives a rough value): ~102 s for the paper's vehicle
+                    info["rest_radius_s"] = _rest_radius(rprm, y)
                     t, y = arc.t, arc.y
                     phases.append(Phase("lift-off from rest", "rest", "series", start,
                                         state(t, y, prm), arc.n_steps))

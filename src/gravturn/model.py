@@ -224,7 +224,9 @@ class Launch:
     The velocity is stored as components ``(u0, w0)``; :meth:`from_speed` builds it from the speed
     and the flight path angle (eq 6).  ``gamma_deg`` is the flight path angle at ``t0``: it is
     derived from (u0, w0) when the speed is positive and must be given (or left to the lift-off
-    rules) when the vehicle starts from rest.
+    rules) when the vehicle starts from rest.  With speed 0 and neither a rail nor a kick the
+    start from rest is the analytic one along gamma*, ``cos(gamma*) = T sin(alpha+eps)/(m0 g)``
+    (see :mod:`gravturn.series.liftoff`).
 
     Parameters
     ----------
@@ -235,7 +237,15 @@ class Launch:
     u0, w0 : float
         Initial horizontal and vertical velocity, m/s.
     gamma_deg : float or None
-        Flight path angle at t0, degrees, in (-180, 180].
+        Flight path angle at t0, degrees, in (-180, 180] (the rail angle with a rail).
+    rail_length, rail_release_speed : float, optional
+        A launch rail (or tower) at ``gamma_deg``: the velocity stays along it until the
+        distance travelled along it reaches ``rail_length`` (m) or the speed reaches
+        ``rail_release_speed`` (m/s); then free flight.  One of the two.
+    kick_time, kick_speed, kick_deg : float, optional
+        A vertical rise from rest until ``kick_time`` (s after t0) or ``kick_speed`` (m/s), then
+        an instantaneous turn of the velocity by ``kick_deg`` towards +x (gamma = 90 - kick_deg),
+        then the gravity turn.
     """
 
     t0: float = 0.0

@@ -681,7 +681,7 @@ def errata(case: Case | None = None) -> list[dict[str, Any]]:
     for u1 in (1000.0, PAPER_U1, 9000.0):
         p = _recipe_values(paper_case, simplified=True, i3=u1 / paper_case.v_star,
                            j3=u1 / paper_case.v_star)
-        u1s[str(u1)] = {"u15": p["u15"], "u16": p["u16"]}
+        u1s[str(u1)] = {"u15": float(p["u15"]), "u16": float(p["u16"])}
     return [
         {"equation": "(9)", "what": "second row counts u0^2 z''0 twice; (80) is right",
          "evidence": {"case": "paper-regular", "S3_printed_9": c3["S3_printed"],

@@ -129,6 +129,7 @@ def trajectory_csv(traj: Trajectory, n: int = 701) -> str:
 
 
 def _fmt(v: Any) -> str:
+    v = jsonable(v)
     if v is None:
         return "-"
     if isinstance(v, float):
@@ -177,8 +178,9 @@ def envelope_report(env: Any, bound: dict[str, Any] | None = None) -> str:
         lines.append(f"  max {env.quantity} = {env.max:.10g} {u} at {f.name} = {env.argmax:.10g} {f.unit}")
     if bound is not None:
         lim = bound.get("max_abs", bound.get("max_abs_change"))
-        lines.append(f"  physical bound: |{env.quantity}| {'- ref ' if 'reference' in bound else ''}"
-                     f"<= {lim:.6g} {u} ({bound['formula']})")
+        q = env.quantity
+        lhs = f"|{q}|" if "reference" not in bound else f"|{q} - {q[0]}0|"
+        lines.append(f"  physical bound: {lhs} <= {lim:.6g} {u} ({bound['formula']})")
     for n in env.notes:
         lines.append(f"  note: {n}")
     return "\n".join(lines)

@@ -20,7 +20,7 @@ from .errors import InputError, IntegrationError
 from .flight import Piece, fly, run_arc
 from .model import Case
 from .series import continuation as cont
-from .trajectory import State, Status, Trajectory
+from .trajectory import Phase, State, Status, Trajectory
 
 __all__ = ["simulate", "METHODS", "propagate_state", "TOL_RANGE"]
 
@@ -171,9 +171,14 @@ def _fast_path(case: Case, method: str, tol: float, max_steps: int) -> Trajector
     end = State(case.t1, float(x), float(z), float(u), float(w), v.m0 - v.propellant_mass)
     la = case.launch
     piece = Piece(la.t0, case.t1, "series", prm, code=code, BLOCK=BLOCK, order=order, y_a=y_a)
+    def phases():
+        start = State(la.t0, la.x0, la.z0, la.u0, la.w0, v.m0)
+        return (Phase("powered flight", "burn", method, start, end, n),)
+
     return Trajectory(case=case, method=method, tol=tol, status=Status.BURNOUT,
                       message=lambda: f"burn-out at t = {end.t:.6f} s after {n} steps", end=end,
-                      t_start=la.t0, n_steps=n, order=order, pieces=[piece],
+                      t_start=la.t0, n_steps=n, order=order, pieces=[piece], phases=phases,
+                      info=lambda: {"stage_burnouts": [end]},
                       error_estimate=lambda: float(BLOCK[:, 4, 2].sum()), burnout=end)
 
 

@@ -162,15 +162,17 @@ class Trajectory:
     """
 
     __slots__ = ("case", "method", "tol", "status", "_message", "end", "_error_estimate",
-                 "t_start", "n_steps", "order", "warnings", "pieces", "phases", "info",
+                 "t_start", "n_steps", "order", "warnings", "pieces", "_phases", "_info",
                  "_burnout", "_segments", "_events", "_raw_events")
 
     def __init__(self, *, case: "Case", method: str, tol: float, status: Status,
                  message: str | Callable[[], str], end: State, t_start: float, n_steps: int,
-                 order: int, pieces: list, phases: tuple = (), raw_events: list = (),
+                 order: int, pieces: list, phases: tuple | Callable[[], tuple] = (),
+                 raw_events: list = (),
                  error_estimate: float | None | Callable[[], float] = None,
                  burnout: State | None = None,
-                 info: dict | None = None, warnings: tuple[str, ...] = ()):
+                 info: dict | Callable[[], dict] | None = None,
+                 warnings: tuple[str, ...] = ()):
         self.case = case
         self.method = method
         self.tol = tol
@@ -181,9 +183,9 @@ class Trajectory:
         self.n_steps = n_steps
         self.order = order
         self.pieces = pieces
-        self.phases = tuple(phases)
+        self._phases = phases if callable(phases) else tuple(phases)
         self._error_estimate = error_estimate
-        self.info = info or {}
+        self._info = info if info is not None else {}
         self.warnings = warnings
         self._burnout = burnout
         self._raw_events = list(raw_events)
@@ -191,6 +193,21 @@ class Trajectory:
         self._events: tuple[Any, ...] | None = None
 
     # --- results --------------------------------------------------------------------------
+    @property
+    def phases(self) -> tuple[Phase, ...]:
+        """The named parts of the flight (lift-off, stage burns, coasts), with start/end states."""
+        if callable(self._phases):
+            self._phases = tuple(self._phases())
+        return self._phases
+
+    @property
+    def info(self) -> dict:
+        """Extra results: gamma*, lambda and the radius of the start from rest, the burn-out state
+        of every stage, rail release and kick times."""
+        if callable(self._info):
+            self._info = self._info()
+        return self._info
+
     @property
     def message(self) -> str:
         """What happened, with the numbers (time and state at the end)."""

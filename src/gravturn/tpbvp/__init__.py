@@ -35,7 +35,7 @@ def _frees(case: Case, free) -> tuple[FreeParameter, ...]:
 
 
 def solve(case: Case, target: str | Target | Sequence, free: str | FreeParameter | Sequence, *,
-          pair: str = "III+II", tol: float = 1e-12, points: int = 121, t2_frac: float = 0.5,
+          pair: str = "III+II", tol: float = 1e-12, points: int = 201, t2_frac: float = 0.5,
           check: bool = True, recipe: dict | None = None) -> TPBVPResult:
     """Solve the two-point problem: from the case's launch, reach the target(s) at burn-out.
 
@@ -69,23 +69,33 @@ def solve(case: Case, target: str | Target | Sequence, free: str | FreeParameter
     """
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case")
-    res = _solve(case, _targets(case, target), _frees(case, free), pair=pair, tol=tol,
-                 points=points, t2_frac=t2_frac, check=check)
+    targets = _targets(case, target)
     if recipe is not None:
         from .recipe import recipe as _recipe
-        try:
-            res.recipe = _recipe(case, res.targets[0], pair=pair, **recipe)
-        except InputError as e:
-            res.notes.append(f"the paper's recipe is not available here: {e}")
+        _recipe(case, targets[0], pair=pair, **recipe)  # refuse bad recipe options first
+    res = _solve(case, targets, _frees(case, free), pair=pair, tol=tol, points=points,
+                 t2_frac=t2_frac, check=check)
+    if recipe is not None:
+        res.recipe = _recipe(case, res.targets[0], pair=pair, **recipe)
     return res
 
 
 def envelope(case: Case, free: str | FreeParameter, quantity: str, *, method: str = "III",
-             tol: float = 1e-12, points: int = 200) -> Envelope:
+             tol: float = 1e-12, points: int = 201) -> Envelope:
     """Range of a burn-out quantity over one free parameter (scan, then bounded refinement)."""
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case")
     if quantity not in QUANTITIES:
         raise InputError("quantity", quantity, "one of " + ", ".join(QUANTITIES))
     (fp,) = _frees(case, free)
+    from ..simulate import METHODS, TOL_RANGE
+    if method not in METHODS:
+        raise InputError("method", method, "one of " + ", ".join(METHODS))
+    if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not TOL_RANGE[0] <= tol <= TOL_RANGE[1]:
+        raise InputError("tol", tol, f"{TOL_RANGE[0]:g} <= tol <= {TOL_RANGE[1]:g}")
+    from .solver import _applicable, _check_free_ranges
+    why = _applicable(case, fp)
+    if why:
+        raise InputError("--free", fp.name, "a free parameter that acts on this case", why)
+    _check_free_ranges(case, (fp,))
     return _envelope(case, fp, quantity, method=method, tol=tol, points=points)

@@ -24,7 +24,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 
@@ -54,8 +54,11 @@ class Target:
         if isinstance(self.value, bool) or not isinstance(self.value, (int, float)) \
                 or not math.isfinite(self.value):
             raise InputError(f"target {self.quantity}", self.value, "a finite number")
-        if self.quantity == "gamma1" and not -180.0 < self.value <= 180.0:
-            raise InputError("target gamma1", self.value, "-180 < gamma1 <= 180 (deg)")
+        if self.quantity == "gamma1":
+            if not -180.0 <= self.value <= 180.0:
+                raise InputError("target gamma1", self.value, "-180 <= gamma1 <= 180 (deg)")
+            if self.value == -180.0:
+                object.__setattr__(self, "value", 180.0)  # the same direction
 
     @property
     def unit(self) -> str:
@@ -184,7 +187,8 @@ def apply_free(case: Case, name: str, value: float) -> Case:
     return Case(environment=case.environment, stages=stages, launch=case.launch, name=case.name)
 
 
-def physical_bound(case: Case, name: str, free: FreeParameter | None = None) -> dict[str, Any] | None:
+def physical_bound(case: Case, name: str, free: "FreeParameter | Sequence[FreeParameter] | None" = None
+                   ) -> dict[str, Any] | None:
     """A bound on a burn-out quantity that no steering can beat (rocket equation plus gravity).
 
     ``|v1| <= v0 + sum over stages [(T/c) cos(alpha+eps) ln(m0/m1) + g t_burn] + g t_coast``
@@ -194,25 +198,30 @@ def physical_bound(case: Case, name: str, free: FreeParameter | None = None) -> 
     """
     if name == "gamma1":
         return None
+    frees = () if free is None else ((free,) if isinstance(free, FreeParameter) else tuple(free))
+    att = {f.name: f for f in frees if f.name in ("alpha_deg", "eps_deg")}
     g = case.environment.g
     v = case.launch.speed
     dist = 0.0
     terms = []
     for k, st in enumerate(case.stages):
         veh = st.vehicle
-        cos_ae = math.cos(math.radians(veh.alpha_deg + veh.eps_deg))
-        if free is not None and free.name in ("alpha_deg", "eps_deg"):
-            other = veh.eps_deg if free.name == "alpha_deg" else veh.alpha_deg
-            lo, hi = free.lo + other, free.hi + other
-            cos_ae = 1.0 if lo <= 0.0 <= hi else max(math.cos(math.radians(lo)), math.cos(math.radians(hi)))
         # with a schedule the thrust and flow vary: bound each interval separately
         for (ta, tb, p) in st.intervals():
             dt = tb - ta
             c = p["mass_flow"]
             m_a = veh.m0 - _burned(st, ta)
             m_b = m_a - c * dt
-            ce = p["thrust"] / c * (cos_ae if free is not None and free.name in ("alpha_deg", "eps_deg")
-                                    else math.cos(math.radians(p["alpha_deg"] + p["eps_deg"])))
+            a_lo = a_hi = p["alpha_deg"]
+            e_lo = e_hi = p["eps_deg"]
+            if "alpha_deg" in att:
+                a_lo, a_hi = att["alpha_deg"].lo, att["alpha_deg"].hi
+            if "eps_deg" in att:
+                e_lo, e_hi = att["eps_deg"].lo, att["eps_deg"].hi
+            lo, hi = a_lo + e_lo, a_hi + e_hi  # the range of alpha + eps
+            cos_ae = 1.0 if lo <= 0.0 <= hi else max(math.cos(math.radians(lo)),
+                                                     math.cos(math.radians(hi)))
+            ce = p["thrust"] / c * cos_ae
             dv = ce * math.log(m_a / m_b) + g * dt
             # distance: integral of the speed bound over the interval (closed form)
             dist += v * dt + ce * (dt - (m_b / c) * math.log(m_a / m_b)) + 0.5 * g * dt * dt

@@ -22,7 +22,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..errors import InputError, LaunchError
-from ..flight import last_arc, run_arc
+from ..flight import run_arc
 from ..model import Case
 from ..simulate import simulate
 from ..trajectory import Phase, State, Status, Trajectory
@@ -124,6 +124,22 @@ class BurnoutMap:
         s = self.state(p)
         return math.nan if s is None else quantity(name, s)
 
+    def arc_at(self, p: Sequence[float], t1: float):
+        """(parameters, kernel override, start time) of the arc of the flight that contains the
+        burn-out (or cut-off) time ``t1``: where the descending solution lives."""
+        from ..series import continuation as cont
+        traj = self.trajectory(p, full=True)
+        if traj is None:
+            return None
+        best = None
+        for pc in traj.pieces:
+            lo = min(pc.t_a, pc.t_b)
+            if lo < t1:
+                best = pc
+        if best is None:
+            return None
+        return best.prm, (cont.RAIL if best.rail else None), min(best.t_a, best.t_b)
+
 
 def _pstr(free, p) -> str:
     return ", ".join(f"{fp.name} = {v:.10g} {fp.unit}" for fp, v in zip(free, p))
@@ -167,41 +183,145 @@ def _wrap(d: float) -> float:
     return (d + 180.0) % 360.0 - 180.0
 
 
-def envelope(case: Case, free: FreeParameter, name: str, *, method: str = "III",
-             tol: float = 1e-12, points: int = 200, bmap: BurnoutMap | None = None) -> Envelope:
-    """The range of burn-out quantity ``name`` over ``free`` (scan + bounded refinement)."""
+@dataclass
+class _Scan:
+    """Samples of a burn-out quantity over a free parameter, with the admissible edges found
+    by bisection and the local extrema refined (``q`` is NaN where no trajectory reaches the
+    end; path angles are unwrapped along each admissible run)."""
+
+    p: np.ndarray
+    q: np.ndarray
+    extrema: list          # (p, q, "min" | "max") refined interior local extrema
+    notes: list
+
+
+def _scan(bmap: BurnoutMap, fp: FreeParameter, name: str, points: int) -> _Scan:
     from scipy.optimize import minimize_scalar
 
+    notes: list[str] = []
+    ps = list(np.linspace(fp.lo, fp.hi, int(points)))
+    case = bmap.case
+    if fp.name == "launch_angle" and case.launch.mode == "rest":
+        from ..flight import rest_direction
+        v = case.vehicle
+        try:
+            gs = math.degrees(rest_direction(_rest_probe(case), v.thrust, v.alpha_deg, v.eps_deg))
+        except (LaunchError, InputError):
+            gs = None
+        if gs is not None and fp.lo <= gs <= fp.hi:
+            ps.append(gs)
+            notes.append(f"a start from rest admits only gamma* = {gs:.6f} deg; other launch "
+                         f"angles need a rail ([launch] rail_length or rail_release_speed)")
+        else:
+            notes.append("a start from rest admits only gamma*, which is outside the range")
+    ps = np.array(sorted(set(ps)))
+    qs = np.array([bmap.value([p], name) for p in ps])
+    # admissible/inadmissible transitions: bisect to the edge and keep its admissible end
+    extra_p, extra_q = [], []
+    width = fp.width
+    for i in range(ps.size - 1):
+        ok_a, ok_b = math.isfinite(qs[i]), math.isfinite(qs[i + 1])
+        if ok_a == ok_b or (fp.name == "launch_angle" and case.launch.mode == "rest"):
+            continue
+        good, bad = (ps[i], ps[i + 1]) if ok_a else (ps[i + 1], ps[i])
+        for _ in range(60):
+            if abs(good - bad) <= 1e-12 * max(width, 1.0):
+                break
+            mid = 0.5 * (good + bad)
+            if math.isfinite(bmap.value([mid], name)):
+                good = mid
+            else:
+                bad = mid
+        extra_p.append(good)
+        extra_q.append(bmap.value([good], name))
+    if extra_p:
+        ps = np.concatenate([ps, extra_p])
+        qs = np.concatenate([qs, extra_q])
+        order = np.argsort(ps)
+        ps, qs = ps[order], qs[order]
+        notes.append(f"{len(extra_p)} edge(s) of the admissible range located by bisection "
+                     f"(beyond them the flight does not reach the end of the powered flight)")
+    if name == "gamma1":
+        qs = _unwrap_runs(qs)
+    # refine interior local extrema of each admissible run
+    extrema = []
+    ok = np.isfinite(qs)
+    for i in range(1, ps.size - 1):
+        if not (ok[i - 1] and ok[i] and ok[i + 1]):
+            continue
+        for kind, sense in (("max", -1.0), ("min", 1.0)):
+            if sense * qs[i] <= sense * qs[i - 1] and sense * qs[i] <= sense * qs[i + 1] and \
+                    not (qs[i] == qs[i - 1] == qs[i + 1]):
+                ref_q = qs[i]
+
+                def f(p, s=sense):
+                    v = bmap.value([p], name)
+                    if not math.isfinite(v):
+                        return math.inf
+                    if name == "gamma1":
+                        v = ref_q + _wrap(v - ref_q)
+                    return s * v
+                r = minimize_scalar(f, bounds=(ps[i - 1], ps[i + 1]), method="bounded",
+                                    options={"xatol": 1e-12 * max(width, 1.0), "maxiter": 300})
+                if math.isfinite(r.fun) and r.fun < sense * qs[i]:
+                    extrema.append((float(r.x), float(sense * r.fun), kind))
+                else:
+                    extrema.append((float(ps[i]), float(qs[i]), kind))
+    return _Scan(ps, qs, extrema, notes)
+
+
+def _unwrap_runs(q: np.ndarray) -> np.ndarray:
+    out = q.copy()
+    i = 0
+    while i < q.size:
+        if not math.isfinite(q[i]):
+            i += 1
+            continue
+        j = i
+        while j + 1 < q.size and math.isfinite(q[j + 1]):
+            j += 1
+        out[i:j + 1] = np.degrees(np.unwrap(np.radians(q[i:j + 1])))
+        i = j + 1
+    return out
+
+
+def _rest_probe(case: Case) -> Case:
+    """The case with no launch angle (gamma* is then computed, not checked)."""
+    import dataclasses
+    la = dataclasses.replace(case.launch, gamma_deg=None)
+    return Case(environment=case.environment, stages=case.stages, launch=la, name=case.name)
+
+
+def _envelope_from(scan: _Scan, fp: FreeParameter, name: str) -> Envelope:
+    ok = np.isfinite(scan.q)
+    notes = list(scan.notes)
+    if not ok.any():
+        return Envelope(name, fp, None, None, None, None, scan.p, scan.q,
+                        notes + [f"no admissible trajectory reaches the end of the powered flight "
+                                 f"over {fp}"])
+    cand_p = list(scan.p[ok]) + [e[0] for e in scan.extrema]
+    cand_q = list(scan.q[ok]) + [e[1] for e in scan.extrema]
+    i_min, i_max = int(np.argmin(cand_q)), int(np.argmax(cand_q))
+    if name == "gamma1" and (cand_q[i_max] > 180.0 or cand_q[i_min] <= -180.0):
+        notes.append("gamma1 is unwrapped along the scan (continuous through +-180 deg): the "
+                     "achievable arc runs from min to max")
+    return Envelope(name, fp, float(cand_q[i_min]), float(cand_q[i_max]), float(cand_p[i_min]),
+                    float(cand_p[i_max]), scan.p, scan.q, notes)
+
+
+def envelope(case: Case, free: FreeParameter, name: str, *, method: str = "III",
+             tol: float = 1e-12, points: int = 201, bmap: BurnoutMap | None = None) -> Envelope:
+    """The range of burn-out quantity ``name`` over ``free``: a scan of ``points`` values, the
+    edges of the admissible range located by bisection and every local extremum refined by a
+    bounded optimiser."""
     if not isinstance(points, (int, np.integer)) or not 3 <= points <= 100_000:
         raise InputError("points", points, "an integer 3 <= points <= 100000")
     bmap = bmap or BurnoutMap(case, [free], method=method, tol=tol)
-    ps = np.linspace(free.lo, free.hi, int(points))
-    qs = np.array([bmap.value([p], name) for p in ps])
-    notes = list(dict.fromkeys(bmap.notes))[:5]
-    ok = np.isfinite(qs)
-    if not ok.any():
-        return Envelope(name, free, None, None, None, None, ps, qs,
-                        notes + [f"no admissible trajectory reaches the end of the powered flight "
-                                 f"over {free}"])
-    if free.name == "launch_angle" and case.launch.mode == "rest":
-        notes.append("a start from rest admits only gamma*; other launch angles need a rail "
-                     "([launch] rail_length or rail_release_speed) or a kick")
-    res = {}
-    for sense in (1.0, -1.0):
-        masked = np.where(ok, sense * qs, np.inf)
-        i = int(np.argmin(masked))
-        best_p, best_q = ps[i], qs[i]
-        lo_i, hi_i = max(i - 1, 0), min(i + 1, ps.size - 1)
-        if hi_i > lo_i and ok[lo_i] and ok[hi_i]:
-            def f(p, s=sense):
-                v = bmap.value([p], name)
-                return s * v if math.isfinite(v) else math.inf
-            r = minimize_scalar(f, bounds=(ps[lo_i], ps[hi_i]), method="bounded",
-                                options={"xatol": 1e-12 * max(free.width, 1.0), "maxiter": 200})
-            if math.isfinite(r.fun) and r.fun < sense * best_q:
-                best_p, best_q = float(r.x), float(sense * r.fun)
-        res[sense] = (float(best_p), float(best_q))
-    return Envelope(name, free, res[1.0][1], res[-1.0][1], res[1.0][0], res[-1.0][0], ps, qs, notes)
+    scan = _scan(bmap, free, name, points)
+    env = _envelope_from(scan, free, name)
+    env.notes = list(dict.fromkeys(env.notes + bmap.notes[:3]))
+    env._scan = scan  # type: ignore[attr-defined]
+    return env
 
 
 # ------------------------------------------------------------------------------------------
@@ -275,15 +395,9 @@ def _scale(y: np.ndarray) -> np.ndarray:
 
 
 def _t2_for(bmap: BurnoutMap, p, t1: float, frac: float) -> float:
-    """A matching time in the last powered arc, after the lift-off phases."""
-    prm, ta, tb = last_arc(bmap.case_for(p))
-    traj = bmap.trajectory(p, full=True)
-    t_lift = bmap.case.launch.t0
-    if traj is not None:
-        for ph in traj.phases:
-            if ph.kind in ("rest", "rail", "kick"):
-                t_lift = max(t_lift, ph.end.t)
-    lo = max(ta, t_lift)
+    """A matching time inside the arc that contains t1 (after any lift-off constraint change)."""
+    arc = bmap.arc_at(p, t1)
+    lo = bmap.case.launch.t0 if arc is None else arc[2]
     return lo + frac * (t1 - lo)
 
 
@@ -316,9 +430,12 @@ def match(bmap_asc: BurnoutMap, desc_method: str, targets: Sequence[Target], p0:
         return tr.end.as_array(), tr
 
     def desc(pp, yy, t2):
-        prm, ta, tb = last_arc(bmap_asc.case_for(pp))
+        where = bmap_asc.arc_at(pp, t1_of(pp))
+        if where is None:
+            return None, None
+        prm, code, _ = where
         arc = run_arc(desc_method, prm, t1_of(pp), yy, t2, tol=tol, max_steps=100_000,
-                      ground=False)
+                      ground=False, code=code)
         if arc.status is not None:
             return None, arc
         return arc.y, arc
@@ -345,6 +462,8 @@ def match(bmap_asc: BurnoutMap, desc_method: str, targets: Sequence[Target], p0:
         return {"converged": False, "reason": "the series failed at the starting point", "p": p}
     it = 0
     for it in range(1, max_iter + 1):
+        if float(np.max(np.abs(r))) <= rtol and it > 1:
+            break
         n = 4 + k
         J = np.empty((n, n))
         hy = 1e-7 * _scale(y1)
@@ -381,6 +500,8 @@ def match(bmap_asc: BurnoutMap, desc_method: str, targets: Sequence[Target], p0:
                 break
             lam *= 0.5
         if not accepted:
+            if norm0 <= rtol:  # already converged: rounding prevents any further decrease
+                break
             return {"converged": False, "reason": "the line search stalled", "p": p, "y1": y1,
                     "iterations": it, "residual": norm0, "t2": t2}
         y1, p, r, t2 = y_new, p_new, r_new, t2_new
@@ -443,21 +564,39 @@ def _shoot_1d(bmap_num: BurnoutMap, target: Target, a: float, b: float) -> float
         return None
 
 
-def _brackets(ps: np.ndarray, fs: np.ndarray, gamma: bool) -> list[tuple[float, float]]:
-    out = []
-    for i in range(ps.size - 1):
-        fa, fb = fs[i], fs[i + 1]
-        if not (math.isfinite(fa) and math.isfinite(fb)):
+def _brackets(scan: _Scan, target: Target) -> list[tuple[float, float]]:
+    """Intervals of the free parameter holding a root: sign changes of q - target between
+    neighbouring admissible samples, with the refined local extrema inserted (so that a target
+    just inside an extremum is bracketed on both sides of it), and tangential roots."""
+    gamma = target.quantity == "gamma1"
+    pts = [(p, q) for p, q in zip(scan.p, scan.q)] + [(e[0], e[1]) for e in scan.extrema]
+    pts.sort(key=lambda pq: pq[0])
+    out: list[tuple[float, float]] = []
+    tiny = 1e-12 * max(abs(target.value), 1.0)
+
+    def f(q):
+        return _wrap(q - target.value) if gamma else q - target.value
+    for e in scan.extrema:
+        if abs(f(e[1])) <= tiny:
+            out.append((e[0], e[0]))
+    for (pa, qa), (pb, qb) in zip(pts, pts[1:]):
+        if not (math.isfinite(qa) and math.isfinite(qb)) or pa == pb:
             continue
+        fa, fb = f(qa), f(qb)
         if fa == 0.0:
-            out.append((ps[i], ps[i]))
+            out.append((pa, pa))
         elif (fa < 0) != (fb < 0) and fb != 0.0:
             if gamma and abs(fa) + abs(fb) > 180.0:
                 continue  # the +-180 deg wrap, not a root
-            out.append((ps[i], ps[i + 1]))
-    if ps.size and math.isfinite(fs[-1]) and fs[-1] == 0.0:
-        out.append((ps[-1], ps[-1]))
-    return out
+            out.append((pa, pb))
+    if pts and math.isfinite(pts[-1][1]) and f(pts[-1][1]) == 0.0:
+        out.append((pts[-1][0], pts[-1][0]))
+    dedup = []
+    for a, b in sorted(set(out)):
+        if dedup and a == b and dedup[-1][0] <= a <= dedup[-1][1]:
+            continue
+        dedup.append((a, b))
+    return dedup
 
 
 def _newton_shoot(bmap: BurnoutMap, targets, p0, max_iter=50) -> tuple[np.ndarray | None, float]:
@@ -514,8 +653,43 @@ def _newton_shoot(bmap: BurnoutMap, targets, p0, max_iter=50) -> tuple[np.ndarra
 # ------------------------------------------------------------------------------------------
 
 
+def _applicable(case: Case, fp: FreeParameter) -> str:
+    """Why the free parameter does not act on this case ('' if it does)."""
+    mode = case.launch.mode
+    if fp.name == "kick_deg" and mode != "kick":
+        return ("kick_deg needs a vertical rise with a pitch-over kick ([launch] kick_time or "
+                "kick_speed); this case has none")
+    if fp.name == "launch_angle" and mode == "kick":
+        return "launch_angle does not act on a vertical rise with a kick: free kick_deg instead"
+    return ""
+
+
+def _check_free_ranges(case: Case, free: Sequence[FreeParameter]) -> None:
+    la = case.launch
+    t_pow = _powered_end(case)
+    for fp in free:
+        if fp.name == "cutoff" and not (la.t0 <= fp.lo and fp.hi <= t_pow):
+            raise InputError("--free cutoff", f"{fp.lo:g}:{fp.hi:g}",
+                             f"{la.t0:g} <= lo < hi <= {t_pow:.10g} (s), within the powered flight")
+        if fp.name in ("alpha_deg", "eps_deg", "kick_deg") and not (-90.0 < fp.lo and fp.hi < 90.0):
+            raise InputError(f"--free {fp.name}", f"{fp.lo:g}:{fp.hi:g}", "-90 < lo < hi < 90 (deg)")
+        if fp.name == "launch_angle":
+            lo, hi = (0.0, 180.0) if la.mode == "rail" else (-180.0, 180.0)
+            if not (lo < fp.lo and fp.hi <= hi) or (la.mode == "rail" and fp.hi >= 180.0):
+                raise InputError("--free launch_angle", f"{fp.lo:g}:{fp.hi:g}",
+                                 f"{lo:g} < lo < hi {'<' if la.mode == 'rail' else '<='} {hi:g} (deg)")
+
+
+def _check_base_flight(case: Case, free: Sequence[FreeParameter], method: str, tol: float) -> None:
+    """A launch that cannot be flown whatever p is (e.g. from rest at an inconsistent angle with
+    only the cut-off free) is bad input, not an infeasible target."""
+    if any(f.name in ("launch_angle", "alpha_deg", "eps_deg", "kick_deg") for f in free):
+        return  # the launch is refused or accepted depending on p
+    simulate(case, method, tol=tol)  # raises LaunchError / InputError
+
+
 def solve(case: Case, targets: Sequence[Target], free: Sequence[FreeParameter], *,
-          pair: str = "III+II", tol: float = 1e-12, points: int = 121, t2_frac: float = 0.5,
+          pair: str = "III+II", tol: float = 1e-12, points: int = 201, t2_frac: float = 0.5,
           check: bool = True, grid: int = 9) -> TPBVPResult:
     """Solve the two-point problem (see :func:`gravturn.solve`)."""
     targets = tuple(targets)
@@ -529,18 +703,32 @@ def solve(case: Case, targets: Sequence[Target], free: Sequence[FreeParameter], 
         raise InputError("free", [f.name for f in free], "distinct free parameters")
     if not 0.0 < t2_frac < 1.0:
         raise InputError("t2_frac", t2_frac, "0 < t2_frac < 1 (fraction of the last arc)")
+    from ..simulate import TOL_RANGE
+    if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not math.isfinite(tol) \
+            or not TOL_RANGE[0] <= tol <= TOL_RANGE[1]:
+        raise InputError("tol", tol, f"{TOL_RANGE[0]:g} <= tol <= {TOL_RANGE[1]:g}")
+    if not isinstance(points, (int, np.integer)) or not 3 <= points <= 100_000:
+        raise InputError("points", points, "an integer 3 <= points <= 100000")
     asc_m, desc_m = pair.split("+")
+    bounds = {t.quantity: physical_bound(case, t.quantity, free) for t in targets}
+    bound = bounds[targets[0].quantity]
+    out_of_reach = [t for t in targets if outside_bound(bounds[t.quantity], t)]
+    inapplicable = [msg for msg in (_applicable(case, f) for f in free) if msg]
+    notes: list[str] = []
+    if inapplicable:
+        if not out_of_reach:
+            raise InputError("--free", ", ".join(f.name for f in free), "a free parameter that "
+                             "acts on this case", "; ".join(inapplicable))
+        notes.extend(inapplicable)
+    else:
+        _check_free_ranges(case, free)
+        _check_base_flight(case, free, asc_m, tol)
     bmap = BurnoutMap(case, free, method=asc_m, tol=tol)
     bmap_num = BurnoutMap(case, free, method="numeric", tol=2.3e-14)
-    bounds = {t.quantity: physical_bound(case, t.quantity, free[0] if len(free) == 1 else None)
-              for t in targets}
-    bound = bounds[targets[0].quantity]
     env = None
-    notes: list[str] = []
-    if len(free) == 1:
+    if len(free) == 1 and not inapplicable:
         env = envelope(case, free[0], targets[0].quantity, tol=tol, points=points, bmap=bmap)
         notes.extend(env.notes)
-    out_of_reach = [t for t in targets if outside_bound(bounds[t.quantity], t)]
     if out_of_reach:
         t = out_of_reach[0]
         b = bounds[t.quantity]
@@ -571,30 +759,31 @@ def _solution(case, bmap, m, desc_m, pair, ref_p) -> Solution:
                     None if ref_p is None else {f.name: float(v) for f, v in zip(free, ref_p)})
 
 
+def _agrees(p, ref, free) -> bool:
+    return all(abs(a - b) <= 1e-8 * max(abs(a), 1.0) for a, b in zip(p, ref))
+
+
 def _solve_1d(case, target, fp, bmap, bmap_num, env, bound, pair, desc_m, tol, t2_frac, check,
               notes) -> TPBVPResult:
     from scipy.optimize import brentq
     gamma = target.quantity == "gamma1"
-    fs = np.array([(_wrap(q - target.value) if gamma else q - target.value) if math.isfinite(q)
-                   else math.nan for q in env.q])
-    brackets = _brackets(env.p, fs, gamma)
-    # a target at an extremum of the envelope is a tangential (double) root: no sign change
-    for ext, arg in ((env.max, env.argmax), (env.min, env.argmin)):
-        if ext is not None and abs(ext - target.value) <= 1e-10 * max(abs(target.value), 1.0) \
-                and not any(a <= arg <= b for a, b in brackets):
-            brackets.append((arg, arg))
+    scan = env._scan
+    brackets = _brackets(scan, target)
     if not brackets:
         if env.max is None:
             msg = f"no trajectory over {fp} reaches the end of the powered flight"
-        elif target.value > env.max:
+        elif not gamma and target.value > env.max:
             msg = (f"{target} exceeds the maximum {env.max:.6g} {target.unit} reachable over "
                    f"{fp} (at {fp.name} = {env.argmax:.6g} {fp.unit})")
-        elif target.value < env.min:
+        elif not gamma and target.value < env.min:
             msg = (f"{target} is below the minimum {env.min:.6g} {target.unit} reachable over "
                    f"{fp} (at {fp.name} = {env.argmin:.6g} {fp.unit})")
+        elif gamma:
+            msg = (f"{target} is outside the arc of burn-out path angles {env.min:.6g}..{env.max:.6g} "
+                   f"deg (unwrapped) reachable over {fp}")
         else:
-            msg = (f"{target} lies inside the range {env.min:.6g}..{env.max:.6g} {target.unit} "
-                   f"but only across gaps without an admissible trajectory")
+            msg = (f"{target} lies inside {env.min:.6g}..{env.max:.6g} {target.unit} but only "
+                   f"across parts of {fp} where the flight does not reach the end")
         return TPBVPResult(TPBVPStatus.INFEASIBLE, (target,), (fp,), [], env, bound, pair, msg,
                            notes=notes)
 
@@ -605,22 +794,52 @@ def _solve_1d(case, target, fp, bmap, bmap_num, env, bound, pair, desc_m, tol, t
     sols: list[Solution] = []
     failures: list[dict[str, Any]] = []
     for a, b in brackets:
-        p0 = a if a == b else float(brentq(f, a, b, xtol=1e-13 * max(abs(a), abs(b), 1.0),
-                                           rtol=1e-15, maxiter=200))
+        try:
+            p0 = a if a == b else float(brentq(f, a, b, xtol=1e-13 * max(abs(a), abs(b), 1.0),
+                                               rtol=1e-15, maxiter=200))
+        except ValueError as e:
+            failures.append({"bracket": [a, b], "reason": f"Brent failed: {e}"})
+            continue
         m = match(bmap, desc_m, [target], [p0], t2_frac=t2_frac, tol=tol)
-        ref = _shoot_1d(bmap_num, target, a, b) if check and a != b else None
         if not m["converged"]:
             failures.append({"bracket": [a, b], "start": p0, "reason": m.get("reason", ""),
                              "residual": m.get("residual")})
             continue
+        ref = None
+        if check:
+            lo_b, hi_b = (a, b) if a != b else (max(fp.lo, a - 1e-6 * fp.width),
+                                                min(fp.hi, a + 1e-6 * fp.width))
+            ref = _shoot_1d(bmap_num, target, lo_b, hi_b) if a != b else \
+                _refine_tangent(bmap_num, target, m["p"][0], lo_b, hi_b)
+            if ref is None or not _agrees(m["p"], [ref], (fp,)):
+                failures.append({"bracket": [a, b], "start": p0, "matching": float(m["p"][0]),
+                                 "shooting": ref,
+                                 "reason": "the matching solution and the DOP853 shooting "
+                                           "reference disagree" if ref is not None else
+                                           "the DOP853 shooting reference found no root"})
+                continue
         sols.append(_solution(case, bmap, m, desc_m, pair, None if ref is None else [ref]))
-    if not sols:
-        return TPBVPResult(TPBVPStatus.NOT_CONVERGED, (target,), (fp,), [], env, bound, pair,
-                           f"{len(failures)} bracketed root(s) of {target} over {fp}; the matching "
-                           f"solver ({pair}) did not converge: " +
+    if failures and (not sols or check):
+        return TPBVPResult(TPBVPStatus.NOT_CONVERGED, (target,), (fp,), sols, env, bound, pair,
+                           f"{len(failures)} of {len(brackets)} bracketed root(s) of {target} "
+                           f"over {fp} not confirmed: " +
                            "; ".join(f"{x['reason']}" for x in failures), failures, notes)
     return TPBVPResult(TPBVPStatus.SOLVED, (target,), (fp,), sols, env, bound, pair,
                        f"{len(sols)} solution(s) of {target} over {fp}", failures, notes)
+
+
+def _refine_tangent(bmap_num, target, p0, lo, hi) -> float | None:
+    """A double root (target at an extremum): the extremum of the reference near p0."""
+    from scipy.optimize import minimize_scalar
+    v0 = bmap_num.value([p0], target.quantity)
+    if not math.isfinite(v0):
+        return None
+    sense = 1.0 if v0 >= target.value else -1.0
+    r = minimize_scalar(lambda p: sense * bmap_num.value([p], target.quantity), bounds=(lo, hi),
+                        method="bounded", options={"xatol": 1e-13 * max(abs(p0), 1.0)})
+    if abs(sense * r.fun - target.value) <= 1e-9 * max(abs(target.value), 1.0):
+        return float(r.x)
+    return None
 
 
 def _solve_kd(case, targets, free, bmap, bmap_num, bound, pair, desc_m, tol, t2_frac, check,
@@ -654,17 +873,21 @@ def _solve_kd(case, targets, free, bmap, bmap_num, bound, pair, desc_m, tol, t2_
         ref = None
         if check:
             ref, rres = _newton_shoot(bmap_num, targets, m["p"])
-            if ref is None or rres > 1e-10:
-                ref = None
+            if ref is None or rres > 1e-10 or not _agrees(m["p"], ref, free):
+                failures.append({"start": p.tolist(), "matching": m["p"].tolist(),
+                                 "shooting": None if ref is None else ref.tolist(),
+                                 "reason": "the matching solution and the DOP853 shooting "
+                                           "reference disagree"})
+                continue
         sols.append(_solution(case, bmap, m, desc_m, pair, ref))
     names = ", ".join(str(t) for t in targets)
+    if failures and (not sols or check):
+        return TPBVPResult(TPBVPStatus.NOT_CONVERGED, targets, free, sols, None, bound, pair,
+                           f"{len(failures)} candidate solution(s) of {names} not confirmed: " +
+                           "; ".join(x["reason"] for x in failures), failures, notes)
     if sols:
         return TPBVPResult(TPBVPStatus.SOLVED, targets, free, sols, None, bound, pair,
                            f"{len(sols)} solution(s) of {names}", failures, notes)
-    if failures:
-        return TPBVPResult(TPBVPStatus.NOT_CONVERGED, targets, free, [], None, bound, pair,
-                           f"Newton from the best grid points did not converge for {names}",
-                           failures, notes)
     best = cands[0][0] if cands else math.inf
     return TPBVPResult(TPBVPStatus.INFEASIBLE, targets, free, [], None, bound, pair,
                        f"{names}: no solution found over " + ", ".join(str(f) for f in free) +
