@@ -1,6 +1,9 @@
 """Time per trajectory: gravturn's series methods against scipy DOP853 (and heyoka if installed).
 
-Run:  python benchmarks/bench_single.py [--tol 1e-12] [--repeat 200]
+Run:  python benchmarks/bench_single.py [--tol 1e-9,1e-12,1e-15] [--repeat 200]
+
+At tol 1e-15 DOP853 cannot reach the series' accuracy (its rtol floor is 2.3e-14); it is then
+run at that floor and its (larger) error is shown beside its time.
 
 Every figure is measured in this one run and printed as a ratio to the DOP853 baseline measured
 in the same process, at equal accuracy: the DOP853 rtol is the loosest of a scan whose burn-out
@@ -17,6 +20,8 @@ import time
 import numpy as np
 
 import gravturn as gt
+
+import _heyoka
 
 REF = np.array([130546.852481893017725965195965, 71753.6983086151548534795844297,
                 2328.92531230849741625536371932, 777.415310518491126942893028537])
@@ -38,20 +43,11 @@ def best_time(fn, repeat):
 
 
 def heyoka_runner(case, tol):
-    try:
-        import heyoka as hy
-    except ImportError:
+    sys_ = _heyoka.system(case)
+    if sys_ is None:
         return None
-    v, e, la = case.vehicle, case.environment, case.launch
-    x, z, u, w = hy.make_vars("x", "z", "u", "w")
-    A, B = v.aero_AB
-    ca, sa = v.thrust_cos_sin
-    sp = hy.sqrt(u * u + w * w)
-    m = v.m0 - v.mass_flow * (hy.time - la.t0)
-    k = 0.5 * e.rho0 * v.area * hy.exp(-(z - la.z0) / e.scale_height) * sp
-    sys_ = [(x, u), (z, w),
-            (u, (v.thrust * (ca * u - sa * w) / sp - k * (A * u + B * w)) / m),
-            (w, (v.thrust * (sa * u + ca * w) / sp - k * (A * w - B * u)) / m - e.g)]
+    import heyoka as hy
+    la = case.launch
     y0 = [la.x0, la.z0, la.u0, la.w0]
     ta = hy.taylor_adaptive(sys_, y0, time=la.t0, tol=tol)
 
@@ -65,11 +61,16 @@ def heyoka_runner(case, tol):
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--tol", type=float, default=1e-12)
+    ap.add_argument("--tol", default="1e-9,1e-12,1e-15", help="comma-separated tolerances")
     ap.add_argument("--repeat", type=int, default=200)
     args = ap.parse_args()
     case = gt.preset("paper-regular")
-    tol = args.tol
+    for tol in (float(t) for t in args.tol.split(",")):
+        one_tolerance(case, tol, args)
+        print()
+
+
+def one_tolerance(case, tol, args):
 
     print(f"paper-regular to burn-out, tol {tol:g}; best of 5 x {args.repeat} runs")
     # DOP853 at equal accuracy (baseline)

@@ -21,6 +21,7 @@ from .errors import CaseFileError, GravturnError, InputError, IntegrationError, 
 from .events import Event, EventRecord
 from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
 from .simulate import METHODS, simulate
+from .sweep import SweepResult, monte_carlo, sweep
 from .tpbvp import envelope, solve
 from .trajectory import Phase, Segment, State, Status, Trajectory
 
@@ -30,7 +31,7 @@ __all__ = [
     "Case", "Environment", "Vehicle", "Launch", "Stage", "ScheduleEntry", "Event", "EventRecord",
     "load_case", "loads_case", "preset", "preset_names", "case_from_dict", "case_to_dict",
     "dumps_toml",
-    "simulate", "METHODS", "solve", "envelope",
+    "simulate", "METHODS", "solve", "envelope", "sweep", "monte_carlo", "SweepResult",
     "Trajectory", "State", "Segment", "Phase", "Status",
     "errors", "GravturnError", "InputError", "CaseFileError", "LaunchError", "IntegrationError",
     "__version__",

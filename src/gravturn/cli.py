@@ -146,6 +146,48 @@ def build_parser() -> argparse.ArgumentParser:
     env.add_argument("--tol", type=float, default=1e-12, help="tolerance (default 1e-12)")
     env.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     env.add_argument("--plot", metavar="PATH", help="save the envelope figure")
+
+    swp = sub.add_parser("sweep", help="many trajectories: a grid, zipped values or Monte Carlo",
+                         description="Run the case to burn-out over a grid (or zipped lists) of "
+                                     "values, or over sampled dispersions (Monte Carlo), on all "
+                                     "cores or a Dask cluster; write every point as CSV, JSON or "
+                                     "netCDF and print the statistics of the end state.",
+                         epilog=EXIT_CODES_TEXT + "\nA sweep that runs exits 0 whatever its points "
+                         "did; the status of each point is in the output.\n",
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
+    _add_case_args(swp)
+    swp.add_argument("--param", action="append", default=[], metavar="KEY=SPEC",
+                     help="swept key and values: LO:HI:N (N values, ends included), a,b,c or one "
+                          "value; KEY as for --set, e.g. launch.gamma_deg=70:89:20 (repeatable)")
+    swp.add_argument("--zip", action="store_true",
+                     help="zip the --param lists (equal lengths) instead of the full grid")
+    swp.add_argument("--samples", type=int, metavar="N", help="Monte Carlo: number of samples")
+    swp.add_argument("--seed", type=int, default=0, metavar="S",
+                     help="Monte Carlo: random seed (default 0)")
+    swp.add_argument("--disperse", action="append", default=[], metavar="KEY=DIST",
+                     help="Monte Carlo dispersion: normal:SIGMA (about the nominal), "
+                          "normal:MEAN:SIGMA or uniform:LOW:HIGH (repeatable)")
+    swp.add_argument("--method", default="III", choices=["III", "I", "II", "numeric"],
+                     help="method (default III)")
+    swp.add_argument("--tol", type=float, default=1e-12, help="tolerance (default 1e-12)")
+    swp.add_argument("--max-steps", type=int, default=100_000, help="step budget per trajectory")
+    swp.add_argument("--out", metavar="PATH", help="write every point: .csv, .json or .nc "
+                     "(netCDF, needs the netcdf extra)")
+    swp.add_argument("--workers", type=int, default=None, metavar="N",
+                     help="threads (default: all CPUs)")
+    swp.add_argument("--chunk-size", type=int, default=None, metavar="N",
+                     help="points per chunk (default: automatic)")
+    swp.add_argument("--resume", metavar="DIR", help="write finished chunks to DIR and skip the "
+                     "chunks already there (a killed sweep resumes)")
+    swp.add_argument("--scheduler", metavar="ADDRESS",
+                     help="run on this Dask scheduler (tcp://host:8786; needs the dask extra)")
+    swp.add_argument("--invalid", choices=["raise", "mark"], default=None,
+                     help="a point the validation rejects: stop with exit 2 (raise; default for "
+                          "grids) or mark it invalid_input and go on (mark; default for Monte "
+                          "Carlo)")
+    swp.add_argument("--json", action="store_true",
+                     help="print the summary as one JSON object (no progress bar)")
+    swp.add_argument("--no-progress", action="store_true", help="no progress bar")
     return parser
 
 
@@ -266,7 +308,95 @@ def _cmd_envelope(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-_COMMANDS = {"simulate": _cmd_simulate, "paper": _cmd_paper, "compare": _cmd_compare,
+def _cmd_sweep(args: argparse.Namespace) -> int:
+    import importlib
+    sw = importlib.import_module("gravturn.sweep")  # the module (the package exports the function)
+    from .report import to_json
+    case = _load(args)
+    params = {}
+    for item in args.param:
+        if "=" not in item:
+            raise InputError("--param", item, "KEY=SPEC, e.g. launch.gamma_deg=70:89:20")
+        k, spec = item.split("=", 1)
+        k = k.strip()
+        if k in params:
+            raise InputError("--param", item, "each key once")
+        params[k] = sw.parse_values(spec, f"--param {k}")
+    disp = {}
+    for item in args.disperse:
+        if "=" not in item:
+            raise InputError("--disperse", item, "KEY=DIST, e.g. vehicle.thrust=normal:2000")
+        k, spec = item.split("=", 1)
+        disp[k.strip()] = spec.strip()
+    if args.samples is None and disp:
+        raise InputError("--samples", None, "an integer >= 1 with --disperse (Monte Carlo)")
+    if args.samples is not None and not disp:
+        raise InputError("--disperse", None, "at least one KEY=DIST with --samples")
+    if disp and params:
+        raise InputError("--param/--disperse", "both given",
+                         "either a sweep (--param) or a Monte Carlo run (--disperse), not both")
+    if not disp and not params:
+        raise InputError("--param", None, "at least one KEY=SPEC (or --disperse with --samples)")
+    out = args.out
+    if out is not None:
+        ext = os.path.splitext(out)[1].lower()
+        if ext not in (".csv", ".json", ".nc"):
+            raise InputError("--out", out, "a path ending in .csv, .json or .nc")
+        if ext == ".nc":
+            try:
+                import xarray  # noqa: F401
+            except ImportError:
+                raise InputError("--out", out, "a .csv or .json path, or install the netcdf "
+                                 "extra (pip install 'gravturn[netcdf]') for .nc") from None
+    client = None
+    if args.scheduler:
+        try:
+            from distributed import Client
+        except ImportError:
+            raise InputError("--scheduler", args.scheduler,
+                             "install the dask extra (pip install 'gravturn[dask]')") from None
+        try:
+            client = Client(args.scheduler, timeout=10)
+        except (OSError, TimeoutError, ValueError) as e:
+            raise InputError("--scheduler", args.scheduler, "the address of a running Dask "
+                             "scheduler, e.g. tcp://127.0.0.1:8786", str(e)) from None
+    progress = False if (args.json or args.no_progress) else None
+    kw = dict(tol=args.tol, method=args.method, max_steps=args.max_steps, workers=args.workers,
+              chunk_size=args.chunk_size, progress=progress, client=client,
+              resume_dir=args.resume)
+    try:
+        if disp:
+            res = sw.monte_carlo(case, disp, samples=args.samples, seed=args.seed,
+                                 invalid=args.invalid or "mark", **kw)
+        else:
+            res = sw.sweep(case, params, grid=not args.zip, invalid=args.invalid or "raise", **kw)
+    finally:
+        if client is not None:
+            client.close()
+    if out is not None:
+        try:
+            ext = os.path.splitext(out)[1].lower()
+            if ext == ".csv":
+                res.to_csv(out)
+            elif ext == ".json":
+                res.to_json(out)
+            else:
+                res.to_netcdf(out)
+        except OSError as e:
+            raise InputError("--out", out, "a writable file path", e.strerror) from None
+    if args.json:
+        d = res.summary()
+        d.update(method=res.method, tol=res.tol, names=list(res.names), timing=res.timing,
+                 seed=res.seed, dispersions=res.dispersions, out=out)
+        print(to_json(d))
+    else:
+        print(res.report())
+        if out is not None:
+            print(f"wrote {len(res)} points to {out}")
+    return EXIT_OK
+
+
+_COMMANDS = {"sweep": _cmd_sweep, "simulate": _cmd_simulate, "paper": _cmd_paper, "compare": _cmd_compare,
              "solve": _cmd_solve, "envelope": _cmd_envelope}
 
 

@@ -179,7 +179,15 @@ def _fast_path(case: Case, method: str, tol: float, max_steps: int) -> Trajector
                       message=lambda: f"burn-out at t = {end.t:.6f} s after {n} steps", end=end,
                       t_start=la.t0, n_steps=n, order=order, pieces=[piece], phases=phases,
                       info=lambda: {"stage_burnouts": [end]},
-                      error_estimate=lambda: float(BLOCK[:, 4, 2].sum()), burnout=end)
+                      error_estimate=lambda: _summed_error(BLOCK), burnout=end)
+
+
+def _summed_error(BLOCK: np.ndarray) -> float:
+    """Sum of the per-step error estimates, left to right (as the batch kernel sums them)."""
+    err = 0.0
+    for e in BLOCK[:, 4, 2].tolist():
+        err += e
+    return err
 
 
 def propagate_state(case: Case, method: str, t0: float, y0: np.ndarray, t_end: float, *,

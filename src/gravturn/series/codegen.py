@@ -23,12 +23,13 @@ from typing import Callable
 
 from .. import _jit
 
-__all__ = ["generated_propagate", "source", "ENABLED", "compile_seconds", "MAX_ORDER"]
+__all__ = ["generated_propagate", "generated_batch", "source", "ENABLED", "compile_seconds", "MAX_ORDER"]
 
 ENABLED = _jit.JIT_ENABLED and os.environ.get("GRAVTURN_NO_CODEGEN", "").strip() in ("", "0")
 #: Orders above this use the loop kernels (the unrolled source grows as order^2).
 MAX_ORDER = 24
 _CACHE: dict[tuple[int, int], Callable] = {}
+_BATCH: dict[tuple[int, int], Callable] = {}
 #: Wall time spent generating and compiling (first use on a machine) or loading (later), by key.
 compile_seconds: dict[tuple[int, int], float] = {}
 
@@ -199,9 +200,12 @@ import numba
 import numpy as np
 
 from gravturn.dynamics import (I_A, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, I_CAE, I_ELL,
-                               I_F11, I_F12, I_F21, I_F22, I_G, I_KA, I_M0, I_SAE, I_T, I_Z0)
+                               I_F11, I_F12, I_F21, I_F22, I_G, I_KA, I_M0, I_SAE, I_T, I_VSTAR,
+                               I_X0, I_Z0)
 from gravturn.series.arithmetic import horner
-from gravturn.series.continuation import (COLLAPSE, DONE, E_A0, E_A1, E_A2, E_A3, E_AW, E_C,
+from gravturn.series.variables import to_series
+from gravturn.series.continuation import (cos_sin_deg, B_ERR, B_S, B_STATUS, B_STEPS, B_U, B_W, B_X, B_Z,
+                                          METHOD_I, METHOD_III, COLLAPSE, DONE, E_A0, E_A1, E_A2, E_A3, E_AW, E_C,
                                           E_DIR, E_LEVEL, E_POLY, E_TERM, E_TYPE, EVENT,
                                           J_FIRST, J_FLOOR,
                                           J_MAX_STEPS, J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL,
@@ -217,22 +221,28 @@ def coefficients(s_k, y, prm, C, W):
 '''
 
 
+def _function_source(fn, name: str) -> str:
+    src = textwrap.dedent(inspect.getsource(fn.py_func if hasattr(fn, "py_func") else fn))
+    lines = src.splitlines()
+    start = next(i for i, ln in enumerate(lines) if ln.startswith(f"def {name}("))
+    return "\n".join(lines[start:])
+
+
 def source(method: int, order: int) -> str:
-    """Python source of the generated module for ``method`` (1, 2, 3) and ``order``."""
+    """Python source of the generated module for ``method`` (1, 2, 3) and ``order``: the
+    unrolled recurrences, the step loop :func:`~gravturn.series.continuation.propagate` calling
+    them, and the batch loop :func:`~gravturn.series.continuation.propagate_batch` calling that
+    (copied from their source, so that they cannot drift apart)."""
     from . import continuation
     body = _method3(order) if method == 3 else _method12(order, method)
-    prop = inspect.getsource(continuation.propagate.py_func
-                             if hasattr(continuation.propagate, "py_func") else continuation.propagate)
-    prop = textwrap.dedent(prop)
-    lines = prop.splitlines()
-    start = next(i for i, ln in enumerate(lines) if ln.startswith("def propagate"))
-    prop = "\n".join(lines[start:])
+    prop = _function_source(continuation.propagate, "propagate")
+    batch = _function_source(continuation.propagate_batch, "propagate_batch")
     call = "_coefficients(method, s, y, order, prm, C, W)"
     if call not in prop:
         raise RuntimeError("codegen: the step loop no longer calls _coefficients as expected")
     prop = prop.replace(call, "coefficients(s, y, prm, C, W)")
     return (_HEADER.format(method=method, order=order) + "\n".join(body) + "\n\n\n@_jit\n" +
-            prop + "\n")
+            prop + "\n\n\n@_jit\n" + batch + "\n")
 
 
 def generated_propagate(method: int, order: int) -> Callable | None:
@@ -262,8 +272,18 @@ def generated_propagate(method: int, order: int) -> Callable | None:
     fn = mod.propagate
     _warm_up(fn, method, order)  # compile (first use on the machine) or load from the disk cache
     _CACHE[key] = fn
+    _BATCH[key] = mod.propagate_batch
     compile_seconds[key] = time.perf_counter() - t
     return fn
+
+
+def generated_batch(method: int, order: int) -> Callable | None:
+    """The batch loop of the generated module for ``method`` and ``order`` (None if
+    unavailable); compiled on its first call (once per machine, then loaded from the disk
+    cache)."""
+    if generated_propagate(method, order) is None:
+        return None
+    return _BATCH[(method, order)]
 
 
 def _warm_up(fn: Callable, method: int, order: int) -> None:

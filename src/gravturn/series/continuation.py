@@ -30,10 +30,11 @@ import numpy as np
 
 from .._jit import inline_kernel, kernel
 from . import liftoff, method1, method2, method3
-from ..dynamics import I_ELL, I_RCOS, I_RSIN, I_RX, I_RZ, I_VSTAR, I_Z0
+from ..dynamics import I_ELL, I_RCOS, I_RSIN, I_RX, I_RZ, I_VSTAR, I_X0, I_Z0
 from .arithmetic import horner
+from .variables import to_series
 
-__all__ = ["propagate", "order_for_tol", "make_job", "DONE", "EVENT", "NONFINITE", "COLLAPSE", "MAX_STEPS",
+__all__ = ["propagate", "propagate_batch", "B_STATUS", "B_STEPS", "B_S", "B_X", "B_ERR", "B_COLUMNS", "order_for_tol", "make_job", "DONE", "EVENT", "NONFINITE", "COLLAPSE", "MAX_STEPS",
            "METHOD_I", "METHOD_II", "METHOD_III", "RAIL", "REST", "NWORK", "EV_ALTITUDE",
            "EV_VERTICAL_SPEED", "EV_PATH_ANGLE", "EV_SPEED_SIGN", "EV_SPEED", "EV_RAIL_DISTANCE"]
 
@@ -567,3 +568,81 @@ def propagate(method, y0, prm, job, ev):
             break
         s = s + hs
     return status, k, BLOCK[:k], s, y[0], y[1], y[2], y[3], EV[:n_ev]
+
+
+# Columns of the output of :func:`propagate_batch`.
+B_STATUS, B_STEPS, B_S, B_X, B_Z, B_U, B_W, B_ERR = range(8)
+B_COLUMNS = 8
+
+
+@kernel
+def cos_sin_deg(angle_deg):
+    """:func:`gravturn.model.cos_sin_deg` as a kernel (the same operations: exact at multiples
+    of 90 degrees, ``math.cos(math.radians(a))`` otherwise)."""
+    q, r = divmod(angle_deg, 90.0)
+    if r == 0.0:
+        k = int(q) % 4
+        if k == 0:
+            return 1.0, 0.0
+        if k == 1:
+            return 0.0, 1.0
+        if k == 2:
+            return -1.0, 0.0
+        return 0.0, -1.0
+    a = math.radians(angle_deg)
+    return math.cos(a), math.sin(a)
+
+
+@kernel
+def propagate_batch(method, X0, polar, PRM, GROUP, JOB, EV, OUT):
+    """:func:`propagate` for many initial states, to the end state only (the sweep kernel).
+
+    Row ``i`` starts from the physical state ``X0[i] = (x, z, u, w)`` -- or, with ``polar``,
+    ``(x, z, speed, gamma_deg)``, turned into ``u = speed cos(gamma)``, ``w = speed sin(gamma)``
+    exactly as :meth:`gravturn.Launch.from_speed` does -- with the parameters ``PRM[g]``, job
+    ``JOB[g]`` and linearised events ``EV[g]`` of its group ``g = GROUP[i]`` (trajectories that
+    share a vehicle share a group).  ``OUT[i]`` receives (status, number of steps, independent
+    variable reached, x, z, u, w, summed error estimate), the state converted to physical
+    variables with the same operations, in the same order, as the single-trajectory path of
+    :func:`gravturn.simulate`, so that a sweep reproduces one-at-a-time runs exactly.  No Python
+    object is touched: the loop runs without the GIL.
+    """
+    ys = np.empty(4)
+    phys = np.empty(4)
+    for i in range(X0.shape[0]):
+        g = GROUP[i]
+        prm = PRM[g]
+        phys[0] = X0[i, 0]
+        phys[1] = X0[i, 1]
+        if polar:
+            c, sn = cos_sin_deg(X0[i, 3])
+            phys[2] = X0[i, 2] * c
+            phys[3] = X0[i, 2] * sn
+        else:
+            phys[2] = X0[i, 2]
+            phys[3] = X0[i, 3]
+        to_series(method, phys, prm, ys)
+        st, n, BLOCK, s_end, x, z, u, w, EVR = propagate(method, ys, prm, JOB[g], EV[g])
+        if method != METHOD_III:
+            ell = prm[I_ELL]
+            vs = prm[I_VSTAR]
+            q0, q1, q2, q3 = x, z, u, w
+            x = prm[I_X0] + ell * q0
+            if method == METHOD_I:
+                z = prm[I_Z0] + ell * math.log(q1)
+                u = vs * q2
+            else:
+                z = prm[I_Z0] + (-ell) * math.log(q1)
+                u = -vs * q2
+            w = vs * q3 / q1
+        err = 0.0
+        for k in range(n):
+            err += BLOCK[k, 4, 2]
+        OUT[i, B_STATUS] = st
+        OUT[i, B_STEPS] = n
+        OUT[i, B_S] = s_end
+        OUT[i, B_X] = x
+        OUT[i, B_Z] = z
+        OUT[i, B_U] = u
+        OUT[i, B_W] = w
+        OUT[i, B_ERR] = err

@@ -1,0 +1,128 @@
+"""Batch throughput: gravturn.sweep against heyoka's batch integrator, and how cost grows.
+
+Run:  python benchmarks/bench_batch.py [--n 10000] [--tol 1e-12]
+
+(b) ``--n`` launch angles evenly spaced over 70..89 deg (paper-regular otherwise) to burn-out
+    at ``--tol``: gravturn.sweep on 1 and on all cores against heyoka's taylor_adaptive_batch
+    (one thread, SIMD batches of the recommended size) and heyoka's
+    ensemble_propagate_until_batch (all cores).  heyoka integrates every angle to t1 without an
+    event (a ground impact at low angles is not stopped), which favours it.
+(c) cost against tolerance (1e-6 .. 1e-15), burn time (the propellant mass scaled) and batch
+    size.
+
+Every figure is measured in this run; ratios are against heyoka measured in the same process.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import time
+
+import numpy as np
+
+import gravturn as gt
+
+import _heyoka
+
+
+def best(fn, repeat=3):
+    fn()
+    t_best = math.inf
+    for _ in range(repeat):
+        t = time.perf_counter()
+        fn()
+        t_best = min(t_best, time.perf_counter() - t)
+    return t_best
+
+
+def heyoka_batch(case, tol, angles):
+    sys_ = _heyoka.system(case)
+    if sys_ is None:
+        return None, None
+    import heyoka as hy
+    la = case.launch
+    bs = hy.recommended_simd_size()
+    n = angles.size
+    n_pad = -(-n // bs) * bs
+    g = np.radians(np.concatenate([angles, np.full(n_pad - n, angles[-1])]))
+    s0 = la.speed
+    Y0 = np.stack([np.full(n_pad, la.x0), np.full(n_pad, la.z0), s0 * np.cos(g), s0 * np.sin(g)])
+    ta = hy.taylor_adaptive_batch(sys_, Y0[:, :bs].copy(), time=np.full(bs, la.t0), tol=tol)
+
+    def serial():
+        out = np.empty((4, n_pad))
+        for j in range(0, n_pad, bs):
+            ta.set_time(np.full(bs, la.t0))
+            ta.state[:] = Y0[:, j:j + bs]
+            ta.propagate_until(np.full(bs, case.t1))
+            out[:, j:j + bs] = ta.state
+        return out
+
+    def ensemble():
+        def gen(ta_, i):
+            ta_.set_time(np.full(bs, la.t0))
+            ta_.state[:] = Y0[:, i * bs:(i + 1) * bs]
+            return ta_
+        return hy.ensemble_propagate_until_batch(ta, case.t1, n_pad // bs, gen)
+    return serial, ensemble
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--n", type=int, default=10_000)
+    ap.add_argument("--tol", type=float, default=1e-12)
+    args = ap.parse_args()
+    case = gt.preset("paper-regular")
+    angles = np.linspace(70.0, 89.0, args.n)
+    cpus = os.cpu_count() or 1
+    print(f"(b) {args.n} launch angles 70..89 deg, paper-regular, tol {args.tol:g}, "
+          f"{cpus} CPUs; best of 3")
+    rows = []
+    for wk in (1, cpus):
+        t = best(lambda wk=wk: gt.sweep(case, {"launch.gamma_deg": angles}, tol=args.tol,
+                                         workers=wk, progress=False))
+        rows.append((f"gravturn.sweep, {wk} thread(s)", t))
+    res = gt.sweep(case, {"launch.gamma_deg": angles}, tol=args.tol, progress=False)
+    print(f"    gravturn statuses: {res.counts()}")
+    serial, ensemble = heyoka_batch(case, args.tol, angles)
+    if serial is not None:
+        import heyoka as hy
+        rows.append((f"heyoka taylor_adaptive_batch (simd {hy.recommended_simd_size()}), 1 thread",
+                     best(serial)))
+        rows.append(("heyoka ensemble_propagate_until_batch, all cores", best(ensemble)))
+        ok = res.ok
+        Y = serial()[:, :args.n]
+        dev = np.max(np.abs(Y[0, ok] - res.x[ok]) / np.maximum(np.abs(res.x[ok]), 1.0))
+        print(f"    max relative difference of x1, gravturn vs heyoka (burn-out points): {dev:.2e}")
+    t_ref = rows[-1][1] if serial is not None else rows[0][1]
+    print(f"{'integrator':60s} {'total':>10s} {'per traj':>10s} {'traj/s':>10s} {'vs ensemble':>12s}")
+    for name, t in rows:
+        print(f"{name:60s} {t * 1e3:8.1f} ms {t / args.n * 1e6:7.2f} us {args.n / t:10.0f} "
+              f"{t_ref / t:11.2f}x")
+
+    print("\n(c) cost growth, gravturn.sweep of 2000 angles 80..89 deg on all cores")
+    a2 = np.linspace(80.0, 89.0, 2000)
+    print(f"{'tolerance':>10s} {'us/traj':>9s} {'steps':>7s}")
+    for tol in (1e-6, 1e-9, 1e-12, 1e-15):
+        t = best(lambda tol=tol: gt.sweep(case, {"launch.gamma_deg": a2}, tol=tol, progress=False))
+        r = gt.sweep(case, {"launch.gamma_deg": a2}, tol=tol, progress=False)
+        print(f"{tol:10.0e} {t / a2.size * 1e6:9.2f} {np.mean(r.n_steps):7.1f}")
+    print(f"{'burn time':>10s} {'us/traj':>9s} {'steps':>7s}")
+    for frac in (0.25, 0.5, 1.0):
+        c = gt.preset("paper-regular",
+                      [f"vehicle.propellant_mass={case.vehicle.propellant_mass * frac!r}"])
+        t = best(lambda c=c: gt.sweep(c, {"launch.gamma_deg": a2}, tol=args.tol, progress=False))
+        r = gt.sweep(c, {"launch.gamma_deg": a2}, tol=args.tol, progress=False)
+        print(f"{c.burn_time:8.1f} s {t / a2.size * 1e6:9.2f} {np.mean(r.n_steps):7.1f}")
+    print(f"{'batch':>10s} {'us/traj':>9s}")
+    for nb in (10, 100, 1000, 10_000):
+        ab = np.linspace(80.0, 89.0, nb)
+        t = best(lambda ab=ab: gt.sweep(case, {"launch.gamma_deg": ab}, tol=args.tol,
+                                         progress=False))
+        print(f"{nb:10d} {t / nb * 1e6:9.2f}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,1020 @@
+"""Batch sweeps and Monte Carlo dispersions: many trajectories of one case, to burn-out.
+
+``sweep(case, {"launch.gamma_deg": angles, "vehicle.alpha_deg": alphas}, tol=1e-12)`` runs every
+point of the grid (or, with ``grid=False``, of the zipped arrays) and returns a
+:class:`SweepResult`: arrays of the end state, status, steps and error estimate of each point,
+with the swept values beside them.  ``monte_carlo(case, {"vehicle.thrust": ("normal", 2e3)},
+samples=1000, seed=1)`` draws the points from dispersions and adds summary statistics.
+
+How a sweep runs
+----------------
+Keys are the ``section.key`` names of ``--set`` (``environment.*``, ``vehicle.*``, ``launch.*``,
+``stage.N.*``); a point is the case with those values applied, validated exactly as a case file
+is.  Points are cut into chunks; a chunk is a pure function of the case text and its values
+(:func:`run_chunk`), run on a thread pool of ``workers`` threads (the compiled kernels release
+the GIL), on a Dask cluster (``client=``), or one after the other.
+
+Inside a chunk, points that share everything but the launch velocity share one validated case
+and one packed parameter vector, and all points that fly the common case -- one stage, a
+regular start, a series method -- go through one compiled batch loop
+(:func:`gravturn.series.continuation.propagate_batch`) that calls the very kernel
+:func:`gravturn.simulate` calls, with the same inputs: a sweep equals the one-at-a-time runs
+bit for bit (tested).  Any other point (stages, a start from rest, a rail or kick, the
+``numeric`` method, or a flight that does not reach burn-out) is run by :func:`gravturn.simulate`
+itself.
+
+With ``resume_dir`` every finished chunk is written to that directory (atomically) with a
+manifest of the sweep; running the same sweep again loads the chunks already there and runs only
+the missing ones, so a killed sweep loses at most the chunks in flight.  Memory is bounded by the
+result arrays (about 80 bytes per point) plus one chunk per worker.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as cf
+import copy
+import hashlib
+import importlib
+import json
+import math
+import os
+import sys
+import threading
+import time
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Callable, Iterable, Mapping, Sequence
+
+import numpy as np
+
+from .caseio import SCHEMA, STAGE_KEYS, case_from_dict, case_to_dict, dumps_toml
+from .errors import GravturnError, InputError
+from .model import Case, cos_sin_deg
+from .trajectory import Status
+
+__all__ = ["sweep", "monte_carlo", "SweepResult", "run_chunk", "STATUS_CODES", "OUTPUTS",
+           "parse_values", "parse_dispersion"]
+
+#: Status names of a sweep row, indexed by the integer code stored in the results: the
+#: :class:`gravturn.Status` codes, then ``invalid_input`` for a point whose values are rejected.
+STATUS_CODES: tuple[str, ...] = tuple(s.code for s in Status) + ("invalid_input",)
+_CODE_OF = {name: i for i, name in enumerate(STATUS_CODES)}
+_INVALID = _CODE_OF["invalid_input"]
+_BURNOUT = _CODE_OF["burnout"]
+
+#: Output columns of a chunk (and of :class:`SweepResult`), with their units.
+OUTPUTS: tuple[tuple[str, str], ...] = (
+    ("status", ""), ("n_steps", ""), ("t", "s"), ("x", "m"), ("z", "m"), ("u", "m/s"),
+    ("w", "m/s"), ("mass", "kg"), ("error_estimate", ""))
+_C = {name: i for i, (name, _) in enumerate(OUTPUTS)}
+N_OUT = len(OUTPUTS)
+
+_VELOCITY = ("launch.speed", "launch.gamma_deg", "launch.u0", "launch.w0")
+_LIFTOFF_KEYS = ("rail_length", "rail_release_speed", "kick_time", "kick_speed", "kick_deg")
+
+
+# --------------------------------------------------------------------------------------------
+# the points
+
+
+def _check_key(key: Any, base: dict[str, Any]) -> None:
+    if not isinstance(key, str) or "." not in key:
+        raise InputError("sweep key", key, "section.key, e.g. launch.gamma_deg or vehicle.cd")
+    section, name = key.rsplit(".", 1)
+    if section.startswith("stage."):
+        n = len(base.get("stage", []))
+        idx = section.split(".", 1)[1]
+        if n == 0 or not idx.isdigit() or not 1 <= int(idx) <= n:
+            raise InputError(f"sweep key {key}", key,
+                             f"stage.N.key with 1 <= N <= {n} (the case's [[stage]] tables)")
+        if name not in STAGE_KEYS or name == "schedule":
+            raise InputError(f"sweep key {key}", key, "a numeric stage key: " +
+                             ", ".join(k for k in STAGE_KEYS if k != "schedule"))
+        return
+    if section not in SCHEMA or name not in SCHEMA[section]:
+        allowed = ", ".join(f"{s}.{k}" for s in SCHEMA for k in SCHEMA[s])
+        raise InputError(f"sweep key {key}", key, f"one of {allowed} or stage.N.key")
+    if section == "vehicle" and "stage" in base:
+        raise InputError(f"sweep key {key}", key,
+                         "stage.N.key: this case has [[stage]] tables, not a [vehicle]")
+
+
+def _as_values(key: str, v: Any) -> np.ndarray:
+    try:
+        a = np.asarray(v, dtype=float).ravel()
+    except (TypeError, ValueError):
+        raise InputError(f"sweep values of {key}", repr(v)[:60], "an array of real numbers") from None
+    if a.size == 0:
+        raise InputError(f"sweep values of {key}", "[]", "at least one value")
+    bad = ~np.isfinite(a)
+    if bad.any():
+        raise InputError(f"sweep values of {key}", float(a[bad][0]), "finite numbers")
+    return a
+
+
+def _points(params: Mapping[str, Any], grid: bool, base: dict[str, Any]):
+    if not isinstance(params, Mapping) or not params:
+        raise InputError("params", type(params).__name__,
+                         'a non-empty mapping {"section.key": values}')
+    names = tuple(params)
+    for k in names:
+        _check_key(k, base)
+    cols = [_as_values(k, params[k]) for k in names]
+    if grid:
+        shape = tuple(c.size for c in cols)
+        n = math.prod(shape)
+        if n > 50_000_000:
+            raise InputError("params", f"a grid of {n} points", "at most 5e7 points per sweep")
+        mesh = np.meshgrid(*cols, indexing="ij")
+        values = np.stack([m.ravel() for m in mesh], axis=1)
+        coords = {k: c for k, c in zip(names, cols)}
+        return names, values, shape, coords
+    sizes = {c.size for c in cols}
+    if len(sizes) != 1:
+        raise InputError("params", {k: c.size for k, c in zip(names, cols)},
+                         "arrays of one length when grid=False (zipped)")
+    return names, np.stack(cols, axis=1), None, None
+
+
+# --------------------------------------------------------------------------------------------
+# one chunk: a pure function of (case text, keys, values, tol, method, max_steps)
+
+
+_BASE_CACHE: dict[str, dict[str, Any]] = {}
+_BASE_LOCK = threading.Lock()
+
+
+def _base_dict(case_text: str) -> dict[str, Any]:
+    with _BASE_LOCK:
+        d = _BASE_CACHE.get(case_text)
+        if d is None:
+            if len(_BASE_CACHE) > 16:
+                _BASE_CACHE.clear()
+            d = _BASE_CACHE[case_text] = tomllib.loads(case_text)
+    return d
+
+
+def _apply(d: dict[str, Any], key: str, value: float) -> None:
+    section, name = key.rsplit(".", 1)
+    if section.startswith("stage."):
+        d["stage"][int(section.split(".", 1)[1]) - 1][name] = value
+    else:
+        d.setdefault(section, {})[name] = value
+
+
+def _point_dict(base: dict[str, Any], names: Sequence[str], row: Sequence[float]) -> dict[str, Any]:
+    d = copy.deepcopy(base)
+    for k, v in zip(names, row):
+        _apply(d, k, float(v))
+    return d
+
+
+def point_case(case: Case, names: Sequence[str], row: Sequence[float]) -> Case:
+    """The case of one sweep point: ``case`` with ``names[j] = row[j]`` applied and validated
+    (what a one-at-a-time run of that point flies)."""
+    return case_from_dict(_point_dict(case_to_dict(case), names, row), source=case.name)
+
+
+def _describe(names: Sequence[str], row: Sequence[float]) -> str:
+    return ", ".join(f"{k}={float(v):.10g}" for k, v in zip(names, row))
+
+
+def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: float, method: str,
+              max_steps: int) -> tuple[np.ndarray, dict[int, str]]:
+    """Run the points ``values`` (rows; columns in the order of ``names``) of the case given as
+    TOML text.
+
+    Returns the output array (one row per point, columns :data:`OUTPUTS`; the status as its
+    index in :data:`STATUS_CODES`) and the messages of the points that did not reach burn-out
+    (row index -> message).  Pure and picklable: the unit of work of local and distributed runs.
+    """
+    from .simulate import simulate
+    sim = importlib.import_module("gravturn.simulate")  # the module (the package exports the function)
+    values = np.asarray(values, dtype=float)
+    n = values.shape[0]
+    OUT = np.zeros((n, N_OUT))
+    messages: dict[int, str] = {}
+    base = _base_dict(case_text)
+    vel = [j for j, k in enumerate(names) if k in _VELOCITY]
+    struct = [j for j, k in enumerate(names) if k not in _VELOCITY]
+
+    def general(i: int) -> None:
+        """One point through the public API (validation and simulate)."""
+        row = values[i]
+        try:
+            c = case_from_dict(_point_dict(base, names, row))
+            tr = simulate(c, method, tol=tol, max_steps=max_steps)
+        except InputError as e:  # includes LaunchError (e.g. from rest off gamma*)
+            OUT[i, _C["status"]] = _INVALID
+            messages[i] = f"{_describe(names, row)}: {e}"
+            return
+        e = tr.end
+        est = tr.error_estimate
+        OUT[i] = (_CODE_OF[tr.status.code], tr.n_steps, e.t, e.x, e.z, e.u, e.w, e.mass,
+                  math.nan if est is None else est)
+        if tr.status is not Status.BURNOUT:
+            messages[i] = tr.message
+
+    # group the points by everything but the launch velocity (bit patterns, so that -0.0 and
+    # 0.0 stay apart), in order of first appearance
+    if struct:
+        bits = np.ascontiguousarray(values[:, struct]).view(np.int64)
+        _, first, inv = np.unique(bits, axis=0, return_index=True, return_inverse=True)
+        inv = inv.ravel()
+    else:
+        first, inv = np.zeros(1, dtype=np.int64), np.zeros(n, dtype=np.int64)
+    order_ = np.argsort(inv, kind="stable")
+    splits = np.cumsum(np.bincount(inv, minlength=len(first)))[:-1]
+    groups = np.split(order_, splits)
+
+    X0_parts: list[np.ndarray] = []
+    rows_parts: list[np.ndarray] = []
+    gid_parts: list[np.ndarray] = []
+    PRM: list[np.ndarray] = []
+    JOB: list[np.ndarray] = []
+    EVT: list[np.ndarray] = []
+    T1: list[float] = []
+    M1: list[float] = []
+    fast_method = method in ("III", "I", "II")
+    code = 0
+    vel_names = [names[j] for j in vel]
+    for rows in groups:
+        d = _point_dict(base, names, values[rows[0]])
+        launch = d.get("launch", {})
+        polar = "speed" in launch and not ("u0" in launch or "w0" in launch)
+        simple = fast_method and "stage" not in d and polar \
+            and not any(k in launch for k in _LIFTOFF_KEYS) \
+            and not ("launch.u0" in vel_names or "launch.w0" in vel_names)
+        gcase = None
+        if simple:
+            try:
+                gcase = case_from_dict(d)
+            except InputError:
+                gcase = None  # each point's own validation explains
+        if gcase is None:
+            for i in rows:
+                general(int(i))
+            continue
+        la = gcase.launch
+        code, _prop, _ys, prm, job, evt, _order, _y_a = sim._prepare(gcase, method, tol, max_steps)
+        S = np.full(rows.size, float(launch["speed"]))
+        gd0 = launch.get("gamma_deg")
+        GD = np.full(rows.size, math.nan if gd0 is None else float(gd0))
+        for j in vel:
+            (S if names[j] == "launch.speed" else GD)[:] = values[rows, j]
+        # the checks of Launch.from_speed for a regular start; other points: the general path
+        ok = (S > 0.0) & (S <= 1.0e5) & (GD > -180.0) & (GD <= 180.0)
+        for i in rows[~ok]:
+            general(int(i))
+        if not ok.any():
+            continue
+        g = len(PRM)
+        PRM.append(prm)
+        JOB.append(job)
+        EVT.append(evt)
+        T1.append(gcase.t1)
+        v = gcase.vehicle
+        M1.append(v.m0 - v.propellant_mass)
+        k = int(ok.sum())
+        X0_parts.append(np.column_stack([np.full(k, la.x0), np.full(k, la.z0), S[ok], GD[ok]]))
+        rows_parts.append(rows[ok])
+        gid_parts.append(np.full(k, g, dtype=np.int64))
+    if rows_parts:
+        from .series import codegen
+        from .series import continuation as cont
+        order = cont.order_for_tol(tol)
+        run = codegen.generated_batch(code, order) or cont.propagate_batch
+        n_ev = EVT[0].shape[0]
+        if any(e.shape != EVT[0].shape for e in EVT):  # pragma: no cover - one table per method
+            raise RuntimeError("sweep: event tables of different sizes")
+        rows_b = np.concatenate(rows_parts)
+        gidx = np.concatenate(gid_parts)
+        B = np.empty((rows_b.size, cont.B_COLUMNS))
+        run(code, np.concatenate(X0_parts), True, np.asarray(PRM), gidx, np.asarray(JOB),
+            np.asarray(EVT).reshape(len(EVT), n_ev, -1), B)
+        done = B[:, cont.B_STATUS] == cont.DONE
+        r, gd_ = rows_b[done], gidx[done]
+        OUT[r, _C["status"]] = _BURNOUT
+        OUT[r, _C["n_steps"]] = B[done, cont.B_STEPS]
+        OUT[r, _C["t"]] = np.asarray(T1)[gd_]
+        OUT[r, _C["x"]] = B[done, cont.B_X]
+        OUT[r, _C["z"]] = B[done, cont.B_Z]
+        OUT[r, _C["u"]] = B[done, cont.B_U]
+        OUT[r, _C["w"]] = B[done, cont.B_W]
+        OUT[r, _C["mass"]] = np.asarray(M1)[gd_]
+        OUT[r, _C["error_estimate"]] = B[done, cont.B_ERR]
+        for i in rows_b[~done]:
+            general(int(i))  # not burn-out: simulate gives the status with all its details
+    return OUT, messages
+
+
+# --------------------------------------------------------------------------------------------
+# the result
+
+
+@dataclass(frozen=True, eq=False)
+class SweepResult:
+    """Outcome of a sweep: one row per point.
+
+    Attributes
+    ----------
+    names : tuple of str
+        The swept keys (``section.key``).
+    inputs : ndarray, shape (n, len(names))
+        The values of each point.
+    status : ndarray of str
+        ``"burnout"`` when the point reached burn-out, else how it ended (a
+        :class:`gravturn.Status` code) or ``"invalid_input"``; ``messages`` says why.
+    t, x, z, u, w, mass : ndarray
+        End state of each point (burn-out, or where it stopped), SI units; NaN for invalid points.
+    n_steps : ndarray of int
+    error_estimate : ndarray
+        Summed error estimate of the series (NaN for the numeric method and invalid points).
+    messages : dict
+        Row index -> message, for every point that did not reach burn-out.
+    case, method, tol, max_steps
+        What was run.
+    shape, coords
+        Grid shape and the values along each axis (``grid=True``), else None.
+    dispersions, seed
+        The Monte Carlo specification, else None.
+    timing : dict
+        Wall time, points per second, chunks, retried chunks, chunks loaded from ``resume_dir``.
+    """
+
+    names: tuple[str, ...]
+    inputs: np.ndarray
+    status: np.ndarray
+    t: np.ndarray
+    x: np.ndarray
+    z: np.ndarray
+    u: np.ndarray
+    w: np.ndarray
+    mass: np.ndarray
+    n_steps: np.ndarray
+    error_estimate: np.ndarray
+    messages: dict[int, str]
+    case: Case
+    method: str
+    tol: float
+    max_steps: int
+    shape: tuple[int, ...] | None = None
+    coords: dict[str, np.ndarray] | None = None
+    dispersions: dict[str, dict[str, Any]] | None = None
+    seed: int | None = None
+    timing: dict[str, Any] = field(default_factory=dict)
+
+    def __len__(self) -> int:
+        return int(self.inputs.shape[0])
+
+    @property
+    def ok(self) -> np.ndarray:
+        """Mask of the points that reached burn-out."""
+        return self.status == "burnout"
+
+    @property
+    def speed(self) -> np.ndarray:
+        """End speed, m/s."""
+        return np.hypot(self.u, self.w)
+
+    @property
+    def gamma_deg(self) -> np.ndarray:
+        """End flight path angle, degrees."""
+        return np.degrees(np.arctan2(self.w, self.u))
+
+    def column(self, name: str) -> np.ndarray:
+        """An input (``launch.gamma_deg``) or output (``x``, ``speed``, ...) column by name."""
+        if name in self.names:
+            return self.inputs[:, self.names.index(name)]
+        if name in ("speed", "gamma_deg"):
+            return getattr(self, name)
+        if name in _C:
+            return getattr(self, name)
+        raise InputError("column", name, "one of " + ", ".join(self.names) + ", " +
+                         ", ".join(list(_C) + ["speed", "gamma_deg"]))
+
+    def counts(self) -> dict[str, int]:
+        """Number of points by status."""
+        names, counts = np.unique(self.status, return_counts=True)
+        return {str(k): int(v) for k, v in zip(names, counts)}
+
+    def summary(self) -> dict[str, Any]:
+        """Statistics of the end state over the points that reached burn-out: mean, standard
+        deviation, min, 5 / 50 / 95 % percentiles, max of x, z, u, w, speed, gamma_deg."""
+        ok = self.ok
+        out: dict[str, Any] = {"points": len(self), "counts": self.counts()}
+        stats = {}
+        for name, unit in (("x", "m"), ("z", "m"), ("u", "m/s"), ("w", "m/s"), ("speed", "m/s"),
+                           ("gamma_deg", "deg")):
+            a = self.column(name)[ok]
+            if a.size == 0:
+                continue
+            p5, p50, p95 = np.percentile(a, [5, 50, 95])
+            stats[name] = {"unit": unit, "mean": float(a.mean()),
+                           "std": float(a.std(ddof=1)) if a.size > 1 else 0.0,
+                           "min": float(a.min()), "p5": float(p5), "p50": float(p50),
+                           "p95": float(p95), "max": float(a.max())}
+        out["stats"] = stats
+        return out
+
+    # ---- exports ----------------------------------------------------------------------
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain data (JSON-ready; NaN as null) that :meth:`from_dict` reads back."""
+        def arr(a):
+            return [None if isinstance(v, float) and not math.isfinite(v) else v
+                    for v in np.asarray(a).tolist()]
+        return {
+            "kind": "gravturn.sweep", "version": 1,
+            "case": case_to_dict(self.case), "method": self.method, "tol": self.tol,
+            "max_steps": self.max_steps, "names": list(self.names),
+            "inputs": {k: arr(self.inputs[:, j]) for j, k in enumerate(self.names)},
+            "grid": None if self.shape is None else {
+                "shape": list(self.shape), "coords": {k: arr(v) for k, v in self.coords.items()}},
+            "dispersions": self.dispersions, "seed": self.seed,
+            "results": {"status": [str(s) for s in self.status], "t": arr(self.t),
+                        "x": arr(self.x), "z": arr(self.z), "u": arr(self.u), "w": arr(self.w),
+                        "mass": arr(self.mass), "n_steps": arr(self.n_steps),
+                        "error_estimate": arr(self.error_estimate)},
+            "messages": {str(k): v for k, v in sorted(self.messages.items())},
+            "summary": self.summary(), "timing": self.timing,
+        }
+
+    def to_json(self, path: str | os.PathLike | None = None) -> str:
+        """JSON text of :meth:`to_dict` (written to ``path`` if given)."""
+        text = json.dumps(self.to_dict(), indent=1, allow_nan=False)
+        if path is not None:
+            Path(path).write_text(text)
+        return text
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "SweepResult":
+        """Read back :meth:`to_dict` (e.g. a saved JSON file)."""
+        if not isinstance(d, Mapping) or d.get("kind") != "gravturn.sweep":
+            raise InputError("sweep JSON", type(d).__name__, 'an object with kind "gravturn.sweep"')
+
+        def f(a):
+            return np.array([math.nan if v is None else v for v in a], dtype=float)
+        names = tuple(d["names"])
+        r = d["results"]
+        grid = d.get("grid")
+        return cls(names=names, inputs=np.stack([f(d["inputs"][k]) for k in names], axis=1),
+                   status=np.array(r["status"], dtype=object),
+                   t=f(r["t"]), x=f(r["x"]), z=f(r["z"]), u=f(r["u"]), w=f(r["w"]),
+                   mass=f(r["mass"]), n_steps=f(r["n_steps"]).astype(np.int64),
+                   error_estimate=f(r["error_estimate"]),
+                   messages={int(k): v for k, v in d.get("messages", {}).items()},
+                   case=case_from_dict(copy.deepcopy(d["case"])), method=d["method"],
+                   tol=float(d["tol"]), max_steps=int(d["max_steps"]),
+                   shape=None if grid is None else tuple(grid["shape"]),
+                   coords=None if grid is None else {k: f(v) for k, v in grid["coords"].items()},
+                   dispersions=d.get("dispersions"), seed=d.get("seed"),
+                   timing=dict(d.get("timing") or {}))
+
+    @classmethod
+    def from_json(cls, text_or_path: str | os.PathLike) -> "SweepResult":
+        """Read a JSON text or file written by :meth:`to_json`."""
+        text = str(text_or_path)
+        if not text.lstrip().startswith("{"):
+            text = Path(text_or_path).read_text()
+        return cls.from_dict(json.loads(text))
+
+    def rerun(self, **kwargs: Any) -> "SweepResult":
+        """Run the same points again (zipped), e.g. after loading a saved result."""
+        params = {k: self.inputs[:, j] for j, k in enumerate(self.names)}
+        kw = dict(tol=self.tol, method=self.method, max_steps=self.max_steps)
+        kw.update(kwargs)
+        return sweep(self.case, params, grid=False, **kw)
+
+    def to_csv(self, path: str | os.PathLike | None = None) -> str:
+        """CSV text, one line per point: the swept values then the outputs; units in the
+        header; empty fields for values that do not exist (invalid points)."""
+        head = list(self.names) + [f"{n} [{u}]" if u else n for n, u in OUTPUTS] + \
+            ["speed [m/s]", "gamma_deg [deg]", "message"]
+        lines = [",".join(head)]
+        cols = [self.inputs[:, j] for j in range(len(self.names))] + \
+            [self.t, self.x, self.z, self.u, self.w, self.mass]
+        sp, gm = self.speed, self.gamma_deg
+
+        def num(v: float) -> str:
+            return repr(float(v)) if math.isfinite(v) else ""
+        for i in range(len(self)):
+            row = [num(c[i]) for c in cols[:len(self.names)]]
+            row += [str(self.status[i]), str(int(self.n_steps[i]))]
+            row += [num(c[i]) for c in cols[len(self.names):]]
+            row += [num(self.error_estimate[i]), num(sp[i]), num(gm[i])]
+            msg = self.messages.get(i, "").replace('"', "'")
+            row.append(f'"{msg}"' if msg else "")
+            lines.append(",".join(row))
+        text = "\n".join(lines) + "\n"
+        if path is not None:
+            Path(path).write_text(text)
+        return text
+
+    def to_xarray(self):
+        """An ``xarray.Dataset`` (needs the ``netcdf`` extra): on a grid, one dimension per key
+        with its values as coordinates; else a ``point`` dimension.  The status is stored as
+        integer flags with CF ``flag_values`` / ``flag_meanings``."""
+        try:
+            import xarray as xr
+        except ImportError:
+            raise InputError("netCDF export", "xarray not installed",
+                             "pip install 'gravturn[netcdf]'") from None
+        flags = np.array([_CODE_OF[str(s)] for s in self.status], dtype=np.int32)
+        data = {"status": flags, "n_steps": self.n_steps.astype(np.int32), "t": self.t,
+                "x": self.x, "z": self.z, "u": self.u, "w": self.w, "mass": self.mass,
+                "speed": self.speed, "gamma_deg": self.gamma_deg,
+                "error_estimate": self.error_estimate}
+        units = dict(OUTPUTS, speed="m/s", gamma_deg="deg")
+        if self.shape is not None:
+            dims = [k.replace(".", "_") for k in self.names]
+            coords = {dk: (dk, self.coords[k], {"long_name": k}) for dk, k in zip(dims, self.names)}
+            dvars = {k: (dims, np.asarray(v).reshape(self.shape)) for k, v in data.items()}
+        else:
+            dims = ["point"]
+            coords = {k.replace(".", "_"): ("point", self.inputs[:, j], {"long_name": k})
+                      for j, k in enumerate(self.names)}
+            dvars = {k: (dims, np.asarray(v)) for k, v in data.items()}
+        ds = xr.Dataset(dvars, coords=coords)
+        for k in ds.data_vars:
+            if units.get(k):
+                ds[k].attrs["units"] = units[k]
+        ds["status"].attrs.update(flag_values=np.arange(len(STATUS_CODES), dtype=np.int32),
+                                  flag_meanings=" ".join(STATUS_CODES))
+        ds.attrs.update(title="gravturn sweep", method=self.method, tol=self.tol,
+                        max_steps=self.max_steps, case_toml=dumps_toml(self.case),
+                        seed=-1 if self.seed is None else self.seed,
+                        dispersions=json.dumps(self.dispersions))
+        return ds
+
+    def to_netcdf(self, path: str | os.PathLike) -> None:
+        """Write :meth:`to_xarray` as netCDF (netCDF4 if installed, else netCDF3 via scipy)."""
+        ds = self.to_xarray()
+        try:
+            ds.to_netcdf(path)
+        except OSError as e:
+            raise InputError("netCDF path", str(path), "a writable file path", str(e)) from None
+
+    def report(self) -> str:
+        """Plain-text summary: counts by status, then the statistics of the end state."""
+        s = self.summary()
+        head = (f"sweep of {len(self)} points over {', '.join(self.names)} ({self.method}, "
+                f"tol {self.tol:g})")
+        t = self.timing
+        if t.get("seconds"):
+            head += f": {t['seconds']:.3g} s, {t['points_per_second']:.4g} points/s"
+        lines = [head, "status: " + ", ".join(f"{k} {v}" for k, v in s["counts"].items())]
+        if s["stats"]:
+            lines.append(f"{'burn-out':<10}{'mean':>16}{'std':>14}{'min':>16}{'p5':>16}"
+                         f"{'p50':>16}{'p95':>16}{'max':>16}")
+            for k, st in s["stats"].items():
+                lab = f"{k} [{st['unit']}]"
+                lines.append(f"{lab:<10}" + "".join(
+                    f"{st[q]:>{14 if q == 'std' else 16}.9g}"
+                    for q in ("mean", "std", "min", "p5", "p50", "p95", "max")))
+        for i, msg in list(sorted(self.messages.items()))[:5]:
+            lines.append(f"point {i}: {msg}")
+        if len(self.messages) > 5:
+            lines.append(f"... and {len(self.messages) - 5} more points that did not reach burn-out")
+        return "\n".join(lines)
+
+
+# --------------------------------------------------------------------------------------------
+# running
+
+
+def _progress(enabled: bool | None, total: int):
+    if enabled is None:
+        enabled = sys.stderr.isatty()
+    if not enabled:
+        return None
+    try:
+        from rich.progress import (BarColumn, MofNCompleteColumn, Progress, TextColumn,
+                                   TimeRemainingColumn)
+        from rich.console import Console
+    except ImportError:
+        return None
+    p = Progress(TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn(),
+                 console=Console(stderr=True), transient=True)
+    p.start()
+    task = p.add_task("sweep", total=total)
+    return p, task
+
+
+class _Store:
+    """Chunks written to a directory with a manifest (resumable sweeps)."""
+
+    def __init__(self, root: str | os.PathLike, manifest: dict[str, Any]):
+        self.root = Path(root)
+        try:
+            self.root.mkdir(parents=True, exist_ok=True)
+        except OSError as e:
+            raise InputError("resume_dir", str(root), "a writable directory", str(e)) from None
+        mpath = self.root / "manifest.json"
+        if mpath.exists():
+            try:
+                old = json.loads(mpath.read_text())
+            except (OSError, ValueError):
+                old = None
+            if old != manifest:
+                raise InputError("resume_dir", str(root),
+                                 "an empty directory or one holding this same sweep (its "
+                                 "manifest.json describes a different sweep)")
+        else:
+            tmp = mpath.with_suffix(".tmp")
+            tmp.write_text(json.dumps(manifest))
+            os.replace(tmp, mpath)
+
+    def path(self, k: int) -> Path:
+        return self.root / f"chunk-{k:07d}.npz"
+
+    def load(self, k: int, n: int) -> tuple[np.ndarray, dict[int, str]] | None:
+        p = self.path(k)
+        if not p.exists():
+            return None
+        try:
+            with np.load(p, allow_pickle=False) as z:
+                out = z["out"]
+                msg = json.loads(str(z["messages"]))
+        except (OSError, ValueError, KeyError):
+            return None  # a damaged chunk is run again
+        if out.shape != (n, N_OUT):
+            return None
+        return out, {int(a): b for a, b in msg.items()}
+
+    def save(self, k: int, out: np.ndarray, messages: dict[int, str]) -> None:
+        p = self.path(k)
+        tmp = p.with_name(p.name + ".tmp.npz")
+        np.savez(tmp, out=out, messages=np.array(json.dumps({str(a): b for a, b in messages.items()})))
+        os.replace(tmp, p)  # atomic: a chunk file is whole or absent
+
+
+#: Test hook: called with the chunk index before each chunk runs (fault injection).
+_before_chunk: Callable[[int], None] | None = None
+
+
+def _chunk_task(case_text, names, values, tol, method, max_steps, k):
+    if _before_chunk is not None:
+        _before_chunk(k)
+    return run_chunk(case_text, names, values, tol, method, max_steps)
+
+
+def sweep(case: Case, params: Mapping[str, Any], *, grid: bool = True, tol: float = 1e-12,
+          method: str = "III", max_steps: int = 100_000, workers: int | None = None,
+          chunk_size: int | None = None, progress: bool | None = None, client: Any = None,
+          resume_dir: str | os.PathLike | None = None, invalid: str = "raise",
+          retries: int = 2) -> SweepResult:
+    """Run many trajectories of ``case`` to burn-out.
+
+    Parameters
+    ----------
+    case : Case
+        The nominal case; each point overrides some of its values.
+    params : mapping of str to array_like
+        ``{"section.key": values}`` with the keys of ``--set`` (``launch.gamma_deg``,
+        ``vehicle.cd``, ``environment.rho0``, ``stage.2.thrust``, ...), SI units, degrees.
+    grid : bool
+        True: every combination (the Cartesian product, first key slowest).  False: the arrays
+        are zipped (equal lengths), one point per index.
+    tol, method, max_steps
+        As for :func:`gravturn.simulate`.
+    workers : int, optional
+        Threads of the local run (default: the number of CPUs).  1 runs in this thread.
+    chunk_size : int, optional
+        Points per chunk (the unit of parallel work, of resumption and of Dask tasks); default
+        about a quarter of the points per worker, between 64 and 4096.
+    progress : bool, optional
+        A rich progress bar on stderr; default: only when stderr is a terminal.
+    client : dask.distributed.Client, optional
+        Run the chunks on this Dask cluster instead of local threads; results stream back as
+        chunks finish, and a chunk whose worker is lost is run again (``retries`` times).
+    resume_dir : path, optional
+        Write each finished chunk there and skip chunks already written by an earlier run of
+        the same sweep.
+    invalid : {"raise", "mark"}
+        A point whose values the case validation rejects: raise :class:`InputError` naming the
+        point (default), or mark it ``"invalid_input"`` with the message and go on.
+    retries : int
+        Times a failed or lost chunk is submitted again (Dask runs).
+
+    Returns
+    -------
+    SweepResult
+        Equal, point for point and bit for bit, to ``gt.simulate`` of each point's case.
+    """
+    from .simulate import _check_args
+    if not isinstance(case, Case):
+        raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case or gt.preset)")
+    method, tol, max_steps, _ = _check_args(case, method, tol, max_steps, None)
+    if invalid not in ("raise", "mark"):
+        raise InputError("invalid", invalid, '"raise" or "mark"')
+    for name, v, lo in (("chunk_size", 1 if chunk_size is None else chunk_size, 1),
+                        ("retries", retries, 0)):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
+            raise InputError(name, v, f"an integer >= {lo}")
+    if workers is None:
+        workers = os.cpu_count() or 1
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+        raise InputError("workers", workers, "an integer >= 1")
+    base = case_to_dict(case)
+    names, values, shape, coords = _points(params, grid, base)
+    return _run(case, names, values, shape, coords, tol=tol, method=method, max_steps=max_steps,
+                workers=int(workers), chunk_size=chunk_size, progress=progress,
+                client=client, resume_dir=resume_dir, invalid=invalid, retries=int(retries))
+
+
+def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers, chunk_size,
+         progress, client, resume_dir, invalid, retries, dispersions=None, seed=None):
+    t_start = time.perf_counter()
+    case_text = dumps_toml(case)
+    n = values.shape[0]
+    if chunk_size is None:
+        chunk_size = min(4096, max(64, -(-n // (4 * (8 if client is not None else workers)))))
+    chunk_size = int(chunk_size)
+    bounds = [(a, min(a + chunk_size, n)) for a in range(0, n, chunk_size)]
+    OUT = np.empty((n, N_OUT))
+    messages: dict[int, str] = {}
+    store = None
+    loaded = 0
+    todo = list(range(len(bounds)))
+    if resume_dir is not None:
+        h = hashlib.sha256(values.tobytes()).hexdigest()
+        manifest = {"kind": "gravturn.sweep.chunks", "case": case_text, "names": list(names),
+                    "values_sha256": h, "n": n, "chunk_size": chunk_size, "tol": tol,
+                    "method": method, "max_steps": max_steps}
+        store = _Store(resume_dir, manifest)
+        todo = []
+        for k, (a, b) in enumerate(bounds):
+            got = store.load(k, b - a)
+            if got is None:
+                todo.append(k)
+            else:
+                OUT[a:b] = got[0]
+                messages.update({a + i: m for i, m in got[1].items()})
+                loaded += 1
+    bar = _progress(progress, n)
+    done_points = [n - sum(bounds[k][1] - bounds[k][0] for k in todo)]
+    lock = threading.Lock()
+
+    def finish(k: int, res: tuple[np.ndarray, dict[int, str]]) -> None:
+        a, b = bounds[k]
+        out, msg = res
+        if invalid == "raise":
+            bad = np.nonzero(out[:, _C["status"]] == _INVALID)[0]
+            if bad.size:
+                i = int(bad[0])
+                where, inner = msg[i].split(": ", 1)
+                err = InputError(f"sweep point {a + i}", where, "values the case accepts", inner)
+                err.args = (f"sweep point {a + i} ({where}): {inner}",)  # the case's own words
+                raise err
+        with lock:
+            OUT[a:b] = out
+            messages.update({a + i: m for i, m in msg.items()})
+            if store is not None:
+                store.save(k, out, msg)
+            done_points[0] += b - a
+            if bar is not None:
+                bar[0].update(bar[1], completed=done_points[0])
+
+    def task(k):
+        a, b = bounds[k]
+        return _chunk_task(case_text, names, values[a:b], tol, method, max_steps, k)
+
+    retried = 0
+    try:
+        if client is not None and todo:
+            retried = _run_dask(client, todo, bounds, case_text, names, values, tol, method,
+                                max_steps, retries, finish)
+        elif workers > 1 and len(todo) > 1:
+            with cf.ThreadPoolExecutor(max_workers=workers) as ex:
+                futs = {ex.submit(task, k): k for k in todo}
+                try:
+                    for f in cf.as_completed(futs):
+                        finish(futs[f], f.result())
+                except BaseException:
+                    for f in futs:
+                        f.cancel()
+                    raise
+        else:
+            for k in todo:
+                finish(k, task(k))
+    finally:
+        if bar is not None:
+            bar[0].stop()
+    seconds = time.perf_counter() - t_start
+    codes = OUT[:, _C["status"]].astype(np.int64)
+    status = np.array(STATUS_CODES, dtype=object)[codes]
+    inv = codes == _INVALID
+    for j in range(2, N_OUT):
+        OUT[inv, j] = math.nan
+    timing = {"seconds": seconds, "points_per_second": n / seconds if seconds > 0 else math.inf,
+              "chunks": len(bounds), "chunks_loaded": loaded, "chunks_retried": retried,
+              "workers": "dask" if client is not None else workers}
+    return SweepResult(names=tuple(names), inputs=values, status=status, t=OUT[:, _C["t"]].copy(),
+                       x=OUT[:, _C["x"]].copy(), z=OUT[:, _C["z"]].copy(),
+                       u=OUT[:, _C["u"]].copy(), w=OUT[:, _C["w"]].copy(),
+                       mass=OUT[:, _C["mass"]].copy(),
+                       n_steps=OUT[:, _C["n_steps"]].astype(np.int64),
+                       error_estimate=OUT[:, _C["error_estimate"]].copy(), messages=messages,
+                       case=case, method=method, tol=tol, max_steps=max_steps, shape=shape,
+                       coords=coords, dispersions=dispersions, seed=seed, timing=timing)
+
+
+def _run_dask(client, todo, bounds, case_text, names, values, tol, method, max_steps, retries,
+              finish) -> int:
+    try:
+        from distributed import as_completed
+    except ImportError:
+        raise InputError("client", type(client).__name__,
+                         "a dask.distributed Client (pip install 'gravturn[dask]')") from None
+    attempts = {k: 0 for k in todo}
+    retried = 0
+
+    def submit(k):
+        a, b = bounds[k]
+        return client.submit(_chunk_task, case_text, list(names), values[a:b], tol, method,
+                             max_steps, k, pure=False, retries=retries)
+    futs = {}
+    for k in todo:
+        f = submit(k)
+        futs[f] = k
+    ac = as_completed(list(futs))
+    for f in ac:
+        k = futs.pop(f)
+        try:
+            res = f.result()
+        except GravturnError:
+            raise
+        except Exception as e:  # noqa: BLE001 - a lost worker (KilledWorker), a transport error
+            attempts[k] += 1
+            if attempts[k] > retries:
+                raise GravturnError(f"sweep: chunk {k} failed {attempts[k]} times on the "
+                                    f"cluster: {type(e).__name__}: {e}") from None
+            retried += 1
+            g = submit(k)
+            futs[g] = k
+            ac.add(g)
+            continue
+        finish(k, res)
+    return retried
+
+
+# --------------------------------------------------------------------------------------------
+# Monte Carlo
+
+
+def _nominal(base: dict[str, Any], key: str) -> float | None:
+    section, name = key.rsplit(".", 1)
+    if section.startswith("stage."):
+        t = base["stage"][int(section.split(".", 1)[1]) - 1]
+    else:
+        t = base.get(section, {})
+    v = t.get(name)
+    return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
+
+
+def parse_dispersion(key: str, spec: Any, nominal: float | None) -> dict[str, Any]:
+    """Normalise a dispersion spec: ``("normal", sigma)`` (about the nominal value),
+    ``("normal", mean, sigma)``, ``("uniform", low, high)``, the same as a dict
+    (``{"dist": "normal", "sigma": 0.5}``), or the CLI text ``normal:0.5`` /
+    ``normal:85:0.5`` / ``uniform:84:86``."""
+    field_ = f"dispersion of {key}"
+    if isinstance(spec, str):
+        parts = spec.split(":")
+        try:
+            spec = (parts[0].strip(),) + tuple(float(p) for p in parts[1:])
+        except ValueError:
+            raise InputError(field_, spec, "normal:SIGMA, normal:MEAN:SIGMA or uniform:LOW:HIGH") from None
+    if isinstance(spec, Mapping):
+        d = dict(spec)
+    elif isinstance(spec, (tuple, list)) and spec and isinstance(spec[0], str):
+        kind, nums = spec[0], list(spec[1:])
+        if kind not in ("normal", "uniform"):
+            raise InputError(f"{field_}: dist", kind, '"normal" or "uniform"')
+        if kind == "normal" and len(nums) == 1:
+            d = {"dist": "normal", "sigma": nums[0]}
+        elif kind == "normal" and len(nums) == 2:
+            d = {"dist": "normal", "mean": nums[0], "sigma": nums[1]}
+        elif kind == "uniform" and len(nums) == 2:
+            d = {"dist": "uniform", "low": nums[0], "high": nums[1]}
+        else:
+            raise InputError(field_, spec, "(\"normal\", sigma), (\"normal\", mean, sigma) or "
+                             "(\"uniform\", low, high)")
+    else:
+        raise InputError(field_, spec, "(\"normal\", sigma), (\"normal\", mean, sigma) or "
+                         "(\"uniform\", low, high)")
+    dist = d.get("dist")
+    allowed = {"normal": {"dist", "mean", "sigma"}, "uniform": {"dist", "low", "high"}}
+    if dist not in allowed:
+        raise InputError(f"{field_}: dist", dist, '"normal" or "uniform"')
+    extra = set(d) - allowed[dist]
+    if extra:
+        raise InputError(f"{field_}: {sorted(extra)[0]}", d[sorted(extra)[0]],
+                         "keys " + ", ".join(sorted(allowed[dist])))
+
+    def num(name: str) -> float:
+        v = d.get(name)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
+            raise InputError(f"{field_}: {name}", v, "a finite number")
+        return float(v)
+    if dist == "normal":
+        if "mean" not in d:
+            if nominal is None:
+                raise InputError(f"{field_}: mean", None,
+                                 "a mean: the case has no nominal value for this key")
+            d["mean"] = nominal
+        mean, sigma = num("mean"), num("sigma")
+        if sigma < 0:
+            raise InputError(f"{field_}: sigma", sigma, "sigma >= 0")
+        return {"dist": "normal", "mean": mean, "sigma": sigma}
+    lo, hi = num("low"), num("high")
+    if not lo <= hi:
+        raise InputError(f"{field_}: low/high", [lo, hi], "low <= high")
+    return {"dist": "uniform", "low": lo, "high": hi}
+
+
+def monte_carlo(case: Case, dispersions: Mapping[str, Any], *, samples: int, seed: int,
+                tol: float = 1e-12, method: str = "III", max_steps: int = 100_000,
+                workers: int | None = None, chunk_size: int | None = None,
+                progress: bool | None = None, client: Any = None, resume_dir: str | os.PathLike | None = None,
+                invalid: str = "mark", retries: int = 2) -> SweepResult:
+    """A sweep over sampled dispersions (Monte Carlo).
+
+    Parameters
+    ----------
+    dispersions : mapping of str to spec
+        ``{"vehicle.thrust": ("normal", 2000.0), "launch.gamma_deg": ("uniform", 84, 86)}``;
+        a normal spec without a mean is centred on the case's nominal value
+        (see :func:`parse_dispersion`).
+    samples : int
+        Number of points.
+    seed : int
+        Seed of :func:`numpy.random.default_rng`; the same seed gives the same points.  Keys
+        are sampled in the order given.
+    invalid : {"mark", "raise"}
+        A sample the case validation rejects (a negative drag coefficient from a wide normal,
+        say) is marked ``"invalid_input"`` by default and left out of the statistics.
+
+    Other parameters are those of :func:`sweep`.  ``result.summary()`` gives the statistics.
+    """
+    if not isinstance(case, Case):
+        raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case or gt.preset)")
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or \
+            not 1 <= samples <= 50_000_000:
+        raise InputError("samples", samples, "an integer, 1 <= samples <= 5e7")
+    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
+        raise InputError("seed", seed, "an integer >= 0")
+    if not isinstance(dispersions, Mapping) or not dispersions:
+        raise InputError("dispersions", type(dispersions).__name__,
+                         'a non-empty mapping {"section.key": spec}')
+    base = case_to_dict(case)
+    specs = {}
+    for k, spec in dispersions.items():
+        _check_key(k, base)
+        specs[k] = parse_dispersion(k, spec, _nominal(base, k))
+    rng = np.random.default_rng(int(seed))
+    cols = {}
+    for k, s in specs.items():
+        if s["dist"] == "normal":
+            cols[k] = rng.normal(s["mean"], s["sigma"], int(samples))
+        else:
+            cols[k] = rng.uniform(s["low"], s["high"], int(samples))
+    from .simulate import _check_args
+    method, tol, max_steps, _ = _check_args(case, method, tol, max_steps, None)
+    if invalid not in ("raise", "mark"):
+        raise InputError("invalid", invalid, '"raise" or "mark"')
+    if workers is None:
+        workers = os.cpu_count() or 1
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+        raise InputError("workers", workers, "an integer >= 1")
+    if chunk_size is not None and (isinstance(chunk_size, bool) or
+                                   not isinstance(chunk_size, (int, np.integer)) or chunk_size < 1):
+        raise InputError("chunk_size", chunk_size, "an integer >= 1")
+    names, values, _, _ = _points(cols, False, base)
+    return _run(case, names, values, None, None, tol=tol, method=method, max_steps=max_steps,
+                workers=int(workers), chunk_size=chunk_size, progress=progress,
+                client=client, resume_dir=resume_dir, invalid=invalid, retries=int(retries),
+                dispersions=specs, seed=int(seed))
+
+
+def parse_values(spec: str, field_: str = "--param") -> np.ndarray:
+    """Values of a CLI ``--param KEY=SPEC``: ``LO:HI:N`` (N evenly spaced values, ends
+    included), ``a,b,c`` (a list) or one number."""
+    text = spec.strip()
+    try:
+        if ":" in text:
+            parts = text.split(":")
+            if len(parts) != 3:
+                raise ValueError
+            lo, hi, k = float(parts[0]), float(parts[1]), int(parts[2])
+            if k < 1 or k > 50_000_000 or not (math.isfinite(lo) and math.isfinite(hi)):
+                raise ValueError
+            return np.linspace(lo, hi, k)
+        vals = np.array([float(p) for p in text.split(",")], dtype=float)
+        if not np.isfinite(vals).all():
+            raise ValueError
+        return vals
+    except ValueError:
+        raise InputError(field_, spec, "LO:HI:N (N >= 1 evenly spaced values), a,b,c or one "
+                         "finite number") from None
