@@ -4,9 +4,10 @@ Run:  python benchmarks/bench_batch.py [--n 10000] [--tol 1e-12]
 
 (b) ``--n`` launch angles evenly spaced over 70..89 deg (paper-regular otherwise) to burn-out
     at ``--tol``: gravturn.sweep on 1 and on all cores against heyoka's taylor_adaptive_batch
-    (one thread, SIMD batches of the recommended size) and heyoka's
-    ensemble_propagate_until_batch (all cores).  heyoka integrates every angle to t1 without an
-    event (a ground impact at low angles is not stopped), which favours it.
+    (one thread, SIMD batches of the recommended size).  heyoka integrates every angle to t1
+    without an event (a ground impact at low angles is not stopped), which favours it.
+    (heyoka's ensemble_propagate_until_batch is not used: it copies the integrator for every
+    batch, which costs more than the integration here.)
 (c) cost against tolerance (1e-6 .. 1e-15), burn time (the propellant mass scaled) and batch
     size.
 
@@ -40,7 +41,7 @@ def best(fn, repeat=3):
 def heyoka_batch(case, tol, angles):
     sys_ = _heyoka.system(case)
     if sys_ is None:
-        return None, None
+        return None
     import heyoka as hy
     la = case.launch
     bs = hy.recommended_simd_size()
@@ -60,13 +61,7 @@ def heyoka_batch(case, tol, angles):
             out[:, j:j + bs] = ta.state
         return out
 
-    def ensemble():
-        def gen(ta_, i):
-            ta_.set_time(np.full(bs, la.t0))
-            ta_.state[:] = Y0[:, i * bs:(i + 1) * bs]
-            return ta_
-        return hy.ensemble_propagate_until_batch(ta, case.t1, n_pad // bs, gen)
-    return serial, ensemble
+    return serial
 
 
 def main():
@@ -86,18 +81,24 @@ def main():
         rows.append((f"gravturn.sweep, {wk} thread(s)", t))
     res = gt.sweep(case, {"launch.gamma_deg": angles}, tol=args.tol, progress=False)
     print(f"    gravturn statuses: {res.counts()}")
-    serial, ensemble = heyoka_batch(case, args.tol, angles)
+    serial = heyoka_batch(case, args.tol, angles)
     if serial is not None:
         import heyoka as hy
         rows.append((f"heyoka taylor_adaptive_batch (simd {hy.recommended_simd_size()}), 1 thread",
                      best(serial)))
-        rows.append(("heyoka ensemble_propagate_until_batch, all cores", best(ensemble)))
         ok = res.ok
         Y = serial()[:, :args.n]
-        dev = np.max(np.abs(Y[0, ok] - res.x[ok]) / np.maximum(np.abs(res.x[ok]), 1.0))
-        print(f"    max relative difference of x1, gravturn vs heyoka (burn-out points): {dev:.2e}")
-    t_ref = rows[-1][1] if serial is not None else rows[0][1]
-    print(f"{'integrator':60s} {'total':>10s} {'per traj':>10s} {'traj/s':>10s} {'vs ensemble':>12s}")
+        G = np.stack([res.x, res.z, res.u, res.w])[:, ok]
+        H = Y[:, ok]
+        # positions relative to the distance flown, velocities to the speed (x1 passes through
+        # zero near 85.5 deg, where a plain relative difference means nothing)
+        r = np.hypot(H[0], H[1])
+        v = np.hypot(H[2], H[3])
+        dev = np.max(np.abs(G - H) / np.stack([r, r, v, v]), axis=0)
+        print(f"    difference of the burn-out state, gravturn vs heyoka (position / distance, "
+              f"velocity / speed): median {np.median(dev):.1e}, max {dev.max():.1e}")
+    t_ref = rows[-1][1]
+    print(f"{'integrator':60s} {'total':>10s} {'per traj':>10s} {'traj/s':>10s} {'vs heyoka':>12s}")
     for name, t in rows:
         print(f"{name:60s} {t * 1e3:8.1f} ms {t / args.n * 1e6:7.2f} us {args.n / t:10.0f} "
               f"{t_ref / t:11.2f}x")
