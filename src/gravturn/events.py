@@ -75,6 +75,8 @@ class Event:
             raise InputError("event.direction", self.direction, "one of " + ", ".join(_DIRECTIONS))
         if not isinstance(self.terminal, bool):
             raise InputError("event.terminal", self.terminal, "true or false")
+        if not isinstance(self.name, str):
+            raise InputError("event.name", self.name, "a str (empty: a name from the kind)")
         if self.kind == "apogee" and self.direction == "rising":
             raise InputError("event.apogee.direction", self.direction, "falling or both",
                              "an apogee is where w falls through 0")

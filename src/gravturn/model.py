@@ -79,6 +79,9 @@ def cos_sin_deg(angle_deg: float) -> tuple[float, float]:
     return math.cos(a), math.sin(a)
 
 
+#: Longest burn time accepted (s): beyond it the step counts, not the physics, are the limit.
+MAX_BURN_TIME = 1.0e7
+
 # A field's allowed range: (lo, hi, lo_open, hi_open, unit).
 _Range = tuple[float | None, float | None, bool, bool, str]
 
@@ -171,6 +174,12 @@ class Vehicle:
             raise InputError("vehicle.propellant_mass", self.propellant_mass,
                              f"0 < propellant_mass < m0 = {self.m0:g} (kg)",
                              "the burn-out mass m1 = m0 - propellant_mass must be positive")
+        if not self.propellant_mass / self.mass_flow <= MAX_BURN_TIME:
+            raise InputError("vehicle.mass_flow", self.mass_flow,
+                             f"mass_flow >= propellant_mass / {MAX_BURN_TIME:g} s = "
+                             f"{self.propellant_mass / MAX_BURN_TIME:.6g} (kg/s)",
+                             f"the burn time propellant_mass / mass_flow must be at most "
+                             f"{MAX_BURN_TIME:g} s")
 
     # eq (2b)
     def mass(self, t_since_ignition: float) -> float:
@@ -514,6 +523,8 @@ class Case:
             if not isinstance(getattr(self, fname), typ):
                 raise InputError(fname, type(getattr(self, fname)).__name__,
                                  f"a gravturn.{typ.__name__}")
+        if not isinstance(self.name, str):
+            raise InputError("name", self.name, "a str (the case's name)")
         stages = tuple(self.stages)
         if self.vehicle is not None and stages:
             if stages[0].vehicle != self.vehicle:
@@ -527,7 +538,7 @@ class Case:
             raise InputError("vehicle", None, "a gravturn.Vehicle (or stages)")
         for k, st in enumerate(stages):
             if not isinstance(st, Stage):
-                raise InputError(f"stage[{k + 1}]", type(st).__name__, "a gravturn.Stage")
+                raise InputError(f"stages[{k + 1}]", type(st).__name__, "a gravturn.Stage")
             if k > 0:
                 prev = stages[k - 1]
                 avail = prev.vehicle.m1 - prev.jettison_mass
