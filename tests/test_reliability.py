@@ -9,6 +9,7 @@ what they ran into ``FUZZ_COUNT`` and print it (``pytest -s``).
 from __future__ import annotations
 
 import dataclasses
+import importlib
 import math
 import os
 
@@ -324,3 +325,45 @@ def test_methods_agree_with_the_reference(case, method):
     y = np.array([r.end.x, r.end.z, r.end.u, r.end.w])
     scale = np.array([math.hypot(y[0], y[1])] * 2 + [math.hypot(y[2], y[3])] * 2)
     assert np.all(np.abs(x - y) <= 1e-8 * np.maximum(scale, 1.0))
+
+
+# ------------------------------------------------------------------------------------------
+# a step budget everywhere: refused when not a positive integer, reported when spent
+
+PAPER = gt.preset("paper-regular")
+
+
+@pytest.mark.parametrize("call", [
+    lambda ms: gt.simulate(PAPER, max_steps=ms),
+    lambda ms: gt.sweep(PAPER, {"vehicle.cd": [0.1]}, max_steps=ms),
+    lambda ms: gt.monte_carlo(PAPER, {"vehicle.cd": ("normal", 0.01)}, samples=2, seed=1,
+                              max_steps=ms),
+    lambda ms: gt.solve(PAPER, "u1=2000", "launch_angle=80:85", max_steps=ms, points=5),
+    lambda ms: gt.envelope(PAPER, "launch_angle=80:85", "u1", max_steps=ms, points=5),
+    lambda ms: importlib.import_module("gravturn.compare").compare(PAPER, max_steps=ms),
+], ids=["simulate", "sweep", "monte_carlo", "solve", "envelope", "compare"])
+@pytest.mark.parametrize("bad", [0, -3, 2.5, True, "10"])
+def test_max_steps_rejected_everywhere(call, bad):
+    with pytest.raises(InputError, match="max_steps"):
+        call(bad)
+
+
+def test_spent_step_budget_is_a_status_with_numbers():
+    tr = gt.simulate(PAPER, max_steps=3)
+    assert tr.status is gt.Status.MAX_STEPS and "after 3 steps" in tr.message
+    assert all(math.isfinite(v) for v in tr.end)
+    res = gt.sweep(PAPER, {"launch.gamma_deg": [80.0, 85.0]}, max_steps=3, progress=False)
+    assert res.status.tolist() == ["max_steps"] * 2 and "after 3 steps" in res.messages[0]
+    env = gt.envelope(PAPER, "launch_angle=80:85", "u1", max_steps=3, points=5)
+    assert env.min is None and env.notes  # no admissible trajectory, said in the notes
+    r = gt.solve(PAPER, "u1=2000", "launch_angle=80:85", max_steps=3, points=5)
+    assert r.status.name in ("INFEASIBLE", "NOT_CONVERGED") and r.verdict
+
+
+@pytest.mark.parametrize("cmd", [["simulate"], ["compare"], ["sweep", "--param", "vehicle.cd=0.1"],
+                                 ["solve", "--target", "u1=2000", "--free", "launch_angle=80:85"],
+                                 ["envelope", "--free", "launch_angle=80:85", "--quantity", "u1"]])
+def test_cli_max_steps_option(cmd, capsys):
+    assert main(cmd + ["--preset", "paper-regular", "--max-steps", "0"]) == 2
+    err = capsys.readouterr().err
+    assert "max_steps" in err and "Traceback" not in err

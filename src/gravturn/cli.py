@@ -106,6 +106,8 @@ def build_parser() -> argparse.ArgumentParser:
                       help="truncation orders of the global series (default 5,10,20,40)")
     cmp_.add_argument("--times", type=int, default=12, metavar="K",
                       help="evenly spaced times over the flight (plus some near the radius)")
+    cmp_.add_argument("--max-steps", type=int, default=100_000,
+                      help="step budget of each flight (default 100000)")
     cmp_.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     cmp_.add_argument("--plot", metavar="PATH", help="save the error-vs-time figure (matplotlib)")
 
@@ -130,6 +132,8 @@ def build_parser() -> argparse.ArgumentParser:
     sol.add_argument("--recipe", choices=["paper", "series"],
                      help="also print the paper's low-order recipe with these choices")
     sol.add_argument("--order", type=int, default=1, help="recipe polynomial degree N (default 1)")
+    sol.add_argument("--max-steps", type=int, default=100_000,
+                     help="step budget of each flight (default 100000)")
     sol.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     sol.add_argument("--plot", metavar="PATH", help="save the envelope and the matched series")
 
@@ -144,6 +148,8 @@ def build_parser() -> argparse.ArgumentParser:
     env.add_argument("--method", default="III", choices=["III", "I", "II", "numeric"],
                      help="method of the scan (default III)")
     env.add_argument("--tol", type=float, default=1e-12, help="tolerance (default 1e-12)")
+    env.add_argument("--max-steps", type=int, default=100_000,
+                     help="step budget of each flight (default 100000)")
     env.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     env.add_argument("--plot", metavar="PATH", help="save the envelope figure")
 
@@ -256,7 +262,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     except ValueError:
         raise InputError("--orders", args.orders, "comma-separated integers, e.g. 5,10,20") from None
     case = _load(args)
-    res = compare(case, tol=args.tol, orders=orders, n_times=args.times)
+    res = compare(case, tol=args.tol, orders=orders, n_times=args.times, max_steps=args.max_steps)
     if args.plot:
         from . import plots
         _save(plots, plots.plot_convergence(res), args.plot)
@@ -276,7 +282,8 @@ def _cmd_solve(args: argparse.Namespace) -> int:
     case = _load(args)
     recipe = {"order": args.order, "choices": args.recipe} if args.recipe else None
     res = tpbvp.solve(case, args.target, args.free, pair=args.pair, tol=args.tol,
-                      points=args.points, t2_frac=args.t2, recipe=recipe)
+                      points=args.points, t2_frac=args.t2, recipe=recipe,
+                      max_steps=args.max_steps)
     if args.plot:
         from . import plots
         _save(plots, plots.plot_solve(res), args.plot)
@@ -293,7 +300,7 @@ def _cmd_envelope(args: argparse.Namespace) -> int:
     from .report import envelope_report, to_json
     case = _load(args)
     env = tpbvp.envelope(case, args.free, args.quantity, method=args.method, tol=args.tol,
-                         points=args.points)
+                         points=args.points, max_steps=args.max_steps)
     if args.plot:
         from . import plots
         _save(plots, plots.plot_envelope(env), args.plot)

@@ -129,7 +129,7 @@ def _best_time(fn, repeat: int) -> float:
 
 
 def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10, 20, 40),
-            n_times: int = 12, repeat: int = 3) -> Comparison:
+            n_times: int = 12, repeat: int = 3, max_steps: int = 100_000) -> Comparison:
     """Compare methods I, II, III with the numerical reference on ``case`` (see module doc).
 
     Parameters
@@ -153,14 +153,14 @@ def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10,
         raise InputError("orders", orders, "integers 1 <= N <= 200")
     if not isinstance(n_times, (int, np.integer)) or not 2 <= n_times <= 1000:
         raise InputError("n_times", n_times, "an integer 2 <= n_times <= 1000")
-    ref = simulate(case, "numeric", tol=REFERENCE_TOL)
+    ref = simulate(case, "numeric", tol=REFERENCE_TOL, max_steps=max_steps)
     t0, t_end = case.launch.t0, ref.t_end
     ts_flight = np.linspace(t0, t_end, 41)
     y_ref_flight = ref(ts_flight).as_array()
     methods = []
     for m in ("III", "I", "II"):
-        traj = simulate(case, m, tol=tol)
-        dt = _best_time(lambda: simulate(case, m, tol=tol), repeat)
+        traj = simulate(case, m, tol=tol, max_steps=max_steps)
+        dt = _best_time(lambda: simulate(case, m, tol=tol, max_steps=max_steps), repeat)
         end_err = rel_error(traj.end.as_array(), ref.end.as_array()) \
             if abs(traj.end.t - ref.end.t) <= 1e-9 * max(1.0, abs(ref.end.t)) else math.inf
         tt = ts_flight[ts_flight <= min(traj.t_end, t_end)]
@@ -168,8 +168,8 @@ def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10,
                          for k, t in enumerate(tt))
         methods.append(MethodResult(m, traj.status.code, end_err, traj.n_steps, traj.order, dt,
                                     traj.error_estimate, flight_err))
-    dt_ref = _best_time(lambda: simulate(case, "numeric", tol=tol), repeat)
-    rn = simulate(case, "numeric", tol=tol)
+    dt_ref = _best_time(lambda: simulate(case, "numeric", tol=tol, max_steps=max_steps), repeat)
+    rn = simulate(case, "numeric", tol=tol, max_steps=max_steps)
     methods.append(MethodResult("numeric", rn.status.code,
                                 rel_error(rn.end.as_array(), ref.end.as_array()), rn.n_steps, 8,
                                 dt_ref, None,

@@ -36,7 +36,7 @@ def _frees(case: Case, free) -> tuple[FreeParameter, ...]:
 
 def solve(case: Case, target: str | Target | Sequence, free: str | FreeParameter | Sequence, *,
           pair: str = "III+II", tol: float = 1e-12, points: int = 201, t2_frac: float = 0.5,
-          check: bool = True, recipe: dict | None = None) -> TPBVPResult:
+          check: bool = True, recipe: dict | None = None, max_steps: int = 100_000) -> TPBVPResult:
     """Solve the two-point problem: from the case's launch, reach the target(s) at burn-out.
 
     Parameters
@@ -60,6 +60,8 @@ def solve(case: Case, target: str | Target | Sequence, free: str | FreeParameter
         Cross-check every root by shooting with the numerical integrator.
     recipe : dict, optional
         Also run the paper's low-order recipe (``{"order": 1, "choices": "paper"}``).
+    max_steps : int
+        Step budget of every flight of the scan, the matching and the shooting check.
 
     Returns
     -------
@@ -74,15 +76,16 @@ def solve(case: Case, target: str | Target | Sequence, free: str | FreeParameter
         from .recipe import recipe as _recipe
         _recipe(case, targets[0], pair=pair, **recipe)  # refuse bad recipe options first
     res = _solve(case, targets, _frees(case, free), pair=pair, tol=tol, points=points,
-                 t2_frac=t2_frac, check=check)
+                 t2_frac=t2_frac, check=check, max_steps=max_steps)
     if recipe is not None:
         res.recipe = _recipe(case, res.targets[0], pair=pair, **recipe)
     return res
 
 
 def envelope(case: Case, free: str | FreeParameter, quantity: str, *, method: str = "III",
-             tol: float = 1e-12, points: int = 201) -> Envelope:
-    """Range of a burn-out quantity over one free parameter (scan, then bounded refinement)."""
+             tol: float = 1e-12, points: int = 201, max_steps: int = 100_000) -> Envelope:
+    """Range of a burn-out quantity over one free parameter (scan, then bounded refinement);
+    ``max_steps`` is the step budget of each flight."""
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case")
     if quantity not in QUANTITIES:
@@ -98,4 +101,6 @@ def envelope(case: Case, free: str | FreeParameter, quantity: str, *, method: st
     if why:
         raise InputError("--free", fp.name, "a free parameter that acts on this case", why)
     _check_free_ranges(case, (fp,))
-    return _envelope(case, fp, quantity, method=method, tol=tol, points=points)
+    from .solver import check_max_steps
+    return _envelope(case, fp, quantity, method=method, tol=tol, points=points,
+                     max_steps=check_max_steps(max_steps))

@@ -61,11 +61,12 @@ class BurnoutMap:
     """
 
     def __init__(self, case: Case, free: Sequence[FreeParameter], *, method: str = "III",
-                 tol: float = 1e-12):
+                 tol: float = 1e-12, max_steps: int = 100_000):
         self.case = case
         self.free = tuple(free)
         self.method = method
         self.tol = tol
+        self.max_steps = max_steps
         self.t_powered = _powered_end(case)
         self._cut_traj: dict[tuple, Trajectory | None] = {}
         self.notes: list[str] = []
@@ -94,7 +95,7 @@ class BurnoutMap:
         if key in self._cut_traj:
             return self._cut_traj[key]
         try:
-            traj = simulate(c, self.method, tol=self.tol,
+            traj = simulate(c, self.method, tol=self.tol, max_steps=self.max_steps,
                             t_end=None if t_end >= c.t_final else t_end)
         except (LaunchError, InputError) as e:
             if not self.notes or str(e) not in self.notes[-1]:
@@ -310,13 +311,14 @@ def _envelope_from(scan: _Scan, fp: FreeParameter, name: str) -> Envelope:
 
 
 def envelope(case: Case, free: FreeParameter, name: str, *, method: str = "III",
-             tol: float = 1e-12, points: int = 201, bmap: BurnoutMap | None = None) -> Envelope:
+             tol: float = 1e-12, points: int = 201, bmap: BurnoutMap | None = None,
+             max_steps: int = 100_000) -> Envelope:
     """The range of burn-out quantity ``name`` over ``free``: a scan of ``points`` values, the
     edges of the admissible range located by bisection and every local extremum refined by a
     bounded optimiser."""
     if not isinstance(points, (int, np.integer)) or not 3 <= points <= 100_000:
         raise InputError("points", points, "an integer 3 <= points <= 100000")
-    bmap = bmap or BurnoutMap(case, [free], method=method, tol=tol)
+    bmap = bmap or BurnoutMap(case, [free], method=method, tol=tol, max_steps=max_steps)
     scan = _scan(bmap, free, name, points)
     env = _envelope_from(scan, free, name)
     env.notes = list(dict.fromkeys(env.notes + bmap.notes[:3]))
@@ -424,7 +426,7 @@ def match(bmap_asc: BurnoutMap, desc_method: str, targets: Sequence[Target], p0:
 
     def asc_state(pp, t2):
         c = bmap_asc.case_for(pp)
-        tr = simulate(c, bmap_asc.method, tol=tol, t_end=t2)
+        tr = simulate(c, bmap_asc.method, tol=tol, t_end=t2, max_steps=bmap_asc.max_steps)
         if tr.status is not Status.CUTOFF:
             return None, tr
         return tr.end.as_array(), tr
@@ -434,7 +436,7 @@ def match(bmap_asc: BurnoutMap, desc_method: str, targets: Sequence[Target], p0:
         if where is None:
             return None, None
         prm, code, _ = where
-        arc = run_arc(desc_method, prm, t1_of(pp), yy, t2, tol=tol, max_steps=100_000,
+        arc = run_arc(desc_method, prm, t1_of(pp), yy, t2, tol=tol, max_steps=bmap_asc.max_steps,
                       ground=False, code=code)
         if arc.status is not None:
             return None, arc
@@ -688,10 +690,18 @@ def _check_base_flight(case: Case, free: Sequence[FreeParameter], method: str, t
     simulate(case, method, tol=tol)  # raises LaunchError / InputError
 
 
+def check_max_steps(max_steps: object) -> int:
+    """``max_steps`` as an int >= 1, or an InputError naming it."""
+    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
+        raise InputError("max_steps", max_steps, "an integer >= 1 (the step budget of each flight)")
+    return int(max_steps)
+
+
 def solve(case: Case, targets: Sequence[Target], free: Sequence[FreeParameter], *,
           pair: str = "III+II", tol: float = 1e-12, points: int = 201, t2_frac: float = 0.5,
-          check: bool = True, grid: int = 9) -> TPBVPResult:
+          check: bool = True, grid: int = 9, max_steps: int = 100_000) -> TPBVPResult:
     """Solve the two-point problem (see :func:`gravturn.solve`)."""
+    check_max_steps(max_steps)
     targets = tuple(targets)
     free = tuple(free)
     if pair not in PAIRINGS:
@@ -723,8 +733,8 @@ def solve(case: Case, targets: Sequence[Target], free: Sequence[FreeParameter], 
     else:
         _check_free_ranges(case, free)
         _check_base_flight(case, free, asc_m, tol)
-    bmap = BurnoutMap(case, free, method=asc_m, tol=tol)
-    bmap_num = BurnoutMap(case, free, method="numeric", tol=2.3e-14)
+    bmap = BurnoutMap(case, free, method=asc_m, tol=tol, max_steps=max_steps)
+    bmap_num = BurnoutMap(case, free, method="numeric", tol=2.3e-14, max_steps=max_steps)
     env = None
     if len(free) == 1 and not inapplicable:
         env = envelope(case, free[0], targets[0].quantity, tol=tol, points=points, bmap=bmap)
