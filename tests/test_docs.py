@@ -145,3 +145,16 @@ def test_conventions_figure_script(tmp_path):
     out = tmp_path / "conventions.png"
     ns["main"](out)
     assert out.stat().st_size > 10_000
+
+
+def test_cli_page_help_blocks_are_current(monkeypatch, capsys):
+    """Every `$ gravturn ... --help` block of docs/cli.md is what the command prints (80 columns)."""
+    from gravturn.cli import main
+    text = (DOCS / "cli.md").read_text(encoding="utf-8")
+    blocks = re.findall(r"```text\n\$ gravturn ?(\w*) ?--help\n(.*?)\n```", text, re.S)
+    assert len(blocks) >= 6
+    monkeypatch.setenv("COLUMNS", "80")
+    for cmd, shown in blocks:
+        with pytest.raises(SystemExit):
+            main(([cmd] if cmd else []) + ["--help"])
+        assert capsys.readouterr().out.rstrip() == shown.rstrip(), f"gravturn {cmd} --help"

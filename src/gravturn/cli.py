@@ -191,6 +191,8 @@ def build_parser() -> argparse.ArgumentParser:
                      help="a point the validation rejects: stop with exit 2 (raise; default for "
                           "grids) or mark it invalid_input and go on (mark; default for Monte "
                           "Carlo)")
+    swp.add_argument("--plot", metavar="PATH", help="save burn-out z against the swept value "
+                     "(one key) or its histogram (Monte Carlo, grids)")
     swp.add_argument("--json", action="store_true",
                      help="print the summary as one JSON object (no progress bar)")
     swp.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -240,7 +242,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         d["case"] = case_to_dict(case)
         print(to_json(d))
     else:
-        print(simulate_report(traj))
+        from .richreport import emit, simulate_tables
+        emit(lambda: simulate_report(traj), lambda: simulate_tables(traj))
     for w in traj.warnings:
         print(f"gravturn: warning: {w}", file=sys.stderr)
     return EXIT_OK if traj.status.reached_end else EXIT_EARLY_END
@@ -290,7 +293,8 @@ def _cmd_solve(args: argparse.Namespace) -> int:
     if args.json:
         print(to_json(res.to_dict()))
     else:
-        print(solve_report(res))
+        from .richreport import emit, solve_tables
+        emit(lambda: solve_report(res), lambda: solve_tables(res))
     return {TPBVPStatus.SOLVED: EXIT_OK, TPBVPStatus.INFEASIBLE: EXIT_INFEASIBLE,
             TPBVPStatus.NOT_CONVERGED: EXIT_NOT_CONVERGED}[res.status]
 
@@ -311,7 +315,9 @@ def _cmd_envelope(args: argparse.Namespace) -> int:
         d["envelope"] = {k: d[k] for k in ("min", "max", "argmin", "argmax")}
         print(to_json(d))
     else:
-        print(envelope_report(env, tpbvp.physical_bound(case, args.quantity, env.free)))
+        from .richreport import emit, envelope_tables
+        bound = tpbvp.physical_bound(case, args.quantity, env.free)
+        emit(lambda: envelope_report(env, bound), lambda: envelope_tables(env, bound))
     return EXIT_OK
 
 
@@ -391,13 +397,17 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
                 res.to_netcdf(out)
         except OSError as e:
             raise InputError("--out", out, "a writable file path", e.strerror) from None
+    if args.plot:
+        from . import plots
+        _save(plots, plots.plot_sweep(res), args.plot)
     if args.json:
         d = res.summary()
         d.update(method=res.method, tol=res.tol, names=list(res.names), timing=res.timing,
                  seed=res.seed, dispersions=res.dispersions, out=out)
         print(to_json(d))
     else:
-        print(res.report())
+        from .richreport import emit, sweep_tables
+        emit(res.report, lambda: sweep_tables(res))
         if out is not None:
             print(f"wrote {len(res)} points to {out}")
     return EXIT_OK

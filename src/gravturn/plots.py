@@ -12,7 +12,7 @@ import numpy as np
 
 from .errors import GravturnError
 
-__all__ = ["plot_convergence", "plot_trajectory", "plot_histories", "plot_envelope",
+__all__ = ["plot_sweep", "plot_convergence", "plot_trajectory", "plot_histories", "plot_envelope",
            "plot_matching", "plot_solve", "save"]
 
 
@@ -66,9 +66,11 @@ def plot_convergence(comparison: Any, axes: Any = None) -> Any:
     axes[0].legend(fontsize=8, loc="upper left")
     for m in comparison.methods:
         if m.method == "III" and len(axes):
-            axes[-1].axhline(m.max_error_over_flight, color="g", lw=1)
-            axes[-1].text(times[0], m.max_error_over_flight * 3,
-                          "step-by-step III, whole flight", color="g", fontsize=8)
+            for ax in axes:  # the contrast on every panel, its label inside the axes
+                ax.axhline(m.max_error_over_flight, color="g", lw=1)
+                ax.text(0.98, m.max_error_over_flight * 3, "step-by-step III, whole flight",
+                        color="g", fontsize=8, ha="right", va="bottom",
+                        transform=ax.get_yaxis_transform())
     fig.suptitle(f"{comparison.case.name or 'case'}: the global series diverge beyond their radius")
     fig.tight_layout()
     return fig
@@ -112,8 +114,13 @@ def plot_histories(traj: Any, axes: Any = None, *, n: int = 400) -> Any:
     s = traj.sample(n, include_segment_ends=True)
     env, z0 = traj.case.environment, traj.case.launch.z0
     q = 0.5 * env.rho0 * np.exp(-(s.z - z0) / env.scale_height) * s.speed ** 2
+    # at speed zero (a start from rest) the direction is the launch direction, not atan2(0, 0)
+    gamma = np.where(s.speed > 0.0, s.gamma_deg, np.nan)
+    g_rest = traj.info.get("gamma_star_deg") if traj.case.launch.mode == "rest" else None
+    if g_rest is not None:
+        gamma = np.where(s.speed > 0.0, gamma, g_rest)
     panels = [(s.u, "u [m/s]"), (s.w, "w [m/s]"), (s.speed, "speed [m/s]"),
-              (s.gamma_deg, "flight path angle [deg]"), (s.mass / 1e3, "mass [t]"),
+              (gamma, "flight path angle [deg]"), (s.mass / 1e3, "mass [t]"),
               (q / 1e3, "dynamic pressure [kPa]")]
     for ax, (y, lab) in zip(axes, panels):
         ax.plot(s.t, y, lw=1.5)
@@ -141,8 +148,11 @@ def plot_envelope(env: Any, ax: Any = None, *, target: float | None = None,
     f = env.free
     ax.plot(env.p, env.q, lw=1.6, label=f"burn-out {env.quantity}")
     if env.max is not None:
-        ax.plot([env.argmax], [env.max], "^", color="C2", label=f"max {env.max:.5g}")
-        ax.plot([env.argmin], [env.min], "v", color="C3", label=f"min {env.min:.5g}")
+        u = QUANTITIES[env.quantity]
+        ax.plot([env.argmax], [env.max], "^", color="C2",
+                label=f"max {env.max:.6g} {u} at {env.argmax:.4g} {f.unit}")
+        ax.plot([env.argmin], [env.min], "v", color="C3",
+                label=f"min {env.min:.6g} {u} at {env.argmin:.4g} {f.unit}")
     if target is not None:
         ax.axhline(target, color="k", ls="--", lw=1, label=f"target {target:g}")
     for s in solutions:
@@ -209,4 +219,42 @@ def plot_solve(res: Any) -> Any:
     if has_sol:
         plot_matching(res.solutions[0], axes[1:])
     fig.tight_layout()
+    return fig
+
+
+def plot_sweep(res: Any, quantity: str = "z", ax: Any = None) -> Any:
+    """A burn-out quantity of a sweep: against the swept value (one key; points that ended
+    early marked by their status), or its histogram (Monte Carlo, several keys or a grid)."""
+    plt = _plt()
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6.4, 4.2))
+    else:
+        fig = ax.figure
+    units = {"x": "m", "z": "m", "u": "m/s", "w": "m/s", "speed": "m/s", "gamma_deg": "deg",
+             "t": "s", "mass": "kg"}
+    y = res.column(quantity)
+    lab = f"{quantity} at burn-out [{units.get(quantity, '')}]"
+    ok = res.ok
+    if len(res.names) == 1 and res.dispersions is None:
+        p = res.inputs[:, 0]
+        order = np.argsort(p)
+        ax.plot(p[order][ok[order]], y[order][ok[order]], ".-", ms=3, lw=1, label="burn-out")
+        for st in sorted(set(res.status.tolist()) - {"burnout"}):
+            m = res.status == st
+            ax.plot(p[m], y[m], "x", ms=5, label=f"{st} ({int(m.sum())}; end state)")
+        ax.set_xlabel(res.names[0])
+        ax.set_ylabel(lab)
+        ax.legend(fontsize=8)
+        ax.set_title(f"sweep of {len(res)} points ({res.method}, tol {res.tol:g})", fontsize=9)
+    else:
+        ax.hist(y[ok], bins=min(60, max(10, int(np.sqrt(ok.sum())))), color="C0", alpha=0.8)
+        st = res.summary()["stats"].get(quantity)
+        if st:
+            for q, ls in (("p5", ":"), ("p50", "--"), ("p95", ":")):
+                ax.axvline(st[q], color="k", ls=ls, lw=1)
+            ax.set_title(f"{int(ok.sum())} of {len(res)} points: mean {st['mean']:.6g}, "
+                         f"std {st['std']:.3g} (5 / 50 / 95 % dashed)", fontsize=9)
+        ax.set_xlabel(lab)
+        ax.set_ylabel("points")
+    ax.grid(True, alpha=0.3)
     return fig
