@@ -53,3 +53,25 @@ def test_generated_source_is_plain_python():
     src = codegen.source(3, 6)
     compile(src, "<generated>", "exec")
     assert "def coefficients(s_k, y, prm, C, W):" in src and "def propagate(" in src
+
+
+@pytest.mark.parametrize("method", ["III", "I"])
+def test_sweep_equals_simulate_with_generated_kernels(method, monkeypatch):
+    """The generated module is compiled with reassociation and contraction; the sweep's batch
+    loop still reproduces simulate bit for bit (the conversions are kernels of their own)."""
+    import importlib
+    sw = importlib.import_module("gravturn.sweep")
+    monkeypatch.setattr(codegen, "ENABLED", True)
+    case = gt.preset("paper-regular")
+    res = gt.sweep(case, {"launch.gamma_deg": np.linspace(66, 89, 9)}, method=method, tol=1e-12,
+                   progress=False, workers=2, chunk_size=4)
+    assert codegen._BATCH, "the generated batch loop was not used"
+    assert "ground_impact" in res.counts() and "burnout" in res.counts()
+    for i in range(len(res)):
+        tr = gt.simulate(sw.point_case(case, res.names, res.inputs[i]), method, tol=1e-12)
+        e = tr.end
+        assert (res.t[i], res.x[i], res.z[i], res.u[i], res.w[i], res.mass[i]) == \
+            (e.t, e.x, e.z, e.u, e.w, e.mass)
+        assert res.n_steps[i] == tr.n_steps and res.error_estimate[i] == tr.error_estimate
+    codegen._CACHE.clear()
+    codegen._BATCH.clear()

@@ -262,3 +262,23 @@ def test_cli_sweep(tmp_path, capsys):
         assert main(["sweep", "--preset", "paper-regular", "--no-progress"] + argv) == 2
         err = capsys.readouterr().err
         assert field in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("method", ["III", "I", "II"])
+def test_lean_ground_impact_agrees_with_the_general_path(method):
+    """simulate's lean path for a ground impact (one kernel call) and the general flight path
+    (forced by a user event that never fires) report the same end."""
+    case = gt.case_from_dict(truth.case_dict(alpha_deg=2.0, gamma_deg=65.0))
+    lean = gt.simulate(case, method, tol=1e-10)
+    full = gt.simulate(case, method, tol=1e-10, events=[gt.Event(kind="altitude", value=1e7)])
+    assert lean.status is full.status is gt.Status.GROUND_IMPACT
+    assert lean.n_steps == full.n_steps
+    a, b = np.array(lean.end), np.array(full.end)
+    assert np.all(np.abs(a - b) <= 1e-13 * np.maximum(np.abs(b), 1.0))
+    assert [e.name for e in lean.events] == [e.name for e in full.events] == ["ground_impact"]
+    assert lean.error_estimate == pytest.approx(full.error_estimate, rel=1e-12)
+    assert lean.phases[0].end == lean.end
+    # and the independent reference: the impact time and state
+    t_imp, y, impacted, _ = truth.integrate(truth.case_dict(alpha_deg=2.0, gamma_deg=65.0))
+    assert impacted and lean.end.t == pytest.approx(t_imp, rel=1e-9)
+    assert truth.rel_err(np.array([lean.end.x, lean.end.z, lean.end.u, lean.end.w]), y) < 1e-8

@@ -15,7 +15,7 @@ from typing import Any, Iterable
 import numpy as np
 
 from . import events as ev
-from .dynamics import pack
+from .dynamics import I_C as P_C, I_M0 as P_M0, I_T0 as P_T0, pack
 from .errors import InputError, IntegrationError
 from .flight import Piece, fly, run_arc
 from .model import Case
@@ -159,6 +159,9 @@ def _fast_path(case: Case, method: str, tol: float, max_steps: int) -> Trajector
     # (compiled kernels use numba's numpy error model: no floating-point exceptions to silence)
     st, n, BLOCK, s_end, x, z, u, w, EVR = prop(code, ys, prm, job, evt)
     if st != cont.DONE:
+        if st == cont.EVENT and EVR.shape[0] and int(EVR[-1, 0]) in (0, 1):
+            return _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end,
+                               (x, z, u, w), EVR)
         return None
     if code != cont.METHOD_III:
         ell, vs = prm[10], prm[13]
@@ -180,6 +183,37 @@ def _fast_path(case: Case, method: str, tol: float, max_steps: int) -> Trajector
                       t_start=la.t0, n_steps=n, order=order, pieces=[piece], phases=phases,
                       info=lambda: {"stage_burnouts": [end]},
                       error_estimate=lambda: _summed_error(BLOCK), burnout=end)
+
+
+def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EVR):
+    """The lean result of a flight ended by ground impact or speed zero (the two always-on
+    terminal events, rows 0 and 1 of the event table), with the conversions of the general
+    path (:func:`gravturn.flight.run_arc`)."""
+    from .series import variables as var
+    names, terminal, _ = ev.build((), series=True)
+    ye = np.empty(4)
+    var.to_physical(code, np.array(q), prm, ye)
+    t_end = float(var.time_of(code, s_end, prm))
+    stop = names[int(EVR[-1, 0])]
+    status = Status.GROUND_IMPACT if stop == ev.GROUND else Status.SPEED_ZERO
+    if status is Status.SPEED_ZERO:
+        ye[2:] = 0.0
+    mass = float(prm[P_M0] - prm[P_C] * (t_end - prm[P_T0]))
+    end = State(t_end, float(ye[0]), float(ye[1]), float(ye[2]), float(ye[3]), mass)
+    la = case.launch
+    piece = Piece(la.t0, t_end, "series", prm, code=code, BLOCK=BLOCK, order=order, y_a=y_a)
+    raw = [(float(var.time_of(code, EVR[k, 1], prm)), names[int(EVR[k, 0])],
+            bool(terminal[int(EVR[k, 0])])) for k in range(EVR.shape[0])]
+
+    def phases():
+        start = State(la.t0, la.x0, la.z0, la.u0, la.w0, case.vehicle.m0)
+        return (Phase("powered flight", "burn", method, start, end, n),)
+
+    return Trajectory(case=case, method=method, tol=tol, status=status,
+                      message=lambda: _message(status, end, n, stop, [piece]), end=end,
+                      t_start=la.t0, n_steps=n, order=order, pieces=[piece], phases=phases,
+                      raw_events=raw, info=lambda: {"stage_burnouts": []},
+                      error_estimate=lambda: _summed_error(BLOCK), burnout=None)
 
 
 def _summed_error(BLOCK: np.ndarray) -> float:

@@ -304,8 +304,36 @@ def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: flo
         OUT[r, _C["w"]] = B[done, cont.B_W]
         OUT[r, _C["mass"]] = np.asarray(M1)[gd_]
         OUT[r, _C["error_estimate"]] = B[done, cont.B_ERR]
-        for i in rows_b[~done]:
-            general(int(i))  # not burn-out: simulate gives the status with all its details
+        # ground impact or speed zero (rows 0 and 1 of the event table): what simulate's lean
+        # path gives, with the same conversions; anything else goes through simulate itself
+        evn = B[:, cont.B_EVENT]
+        hit = (B[:, cont.B_STATUS] == cont.EVENT) & ((evn == 0) | (evn == 1))
+        if hit.any():
+            from .dynamics import I_C, I_M0, I_T0
+            from .trajectory import State
+            r, gd_ = rows_b[hit], gidx[hit]
+            P = np.asarray(PRM)[gd_]
+            t_end = B[hit, cont.B_T]
+            zero = evn[hit] == 1
+            u_end = np.where(zero, 0.0, B[hit, cont.B_U])
+            w_end = np.where(zero, 0.0, B[hit, cont.B_W])
+            mass = P[:, I_M0] - P[:, I_C] * (t_end - P[:, I_T0])
+            OUT[r, _C["status"]] = np.where(zero, _CODE_OF["speed_zero"], _CODE_OF["ground_impact"])
+            OUT[r, _C["n_steps"]] = B[hit, cont.B_STEPS]
+            OUT[r, _C["t"]] = t_end
+            OUT[r, _C["x"]] = B[hit, cont.B_X]
+            OUT[r, _C["z"]] = B[hit, cont.B_Z]
+            OUT[r, _C["u"]] = u_end
+            OUT[r, _C["w"]] = w_end
+            OUT[r, _C["mass"]] = mass
+            OUT[r, _C["error_estimate"]] = B[hit, cont.B_ERR]
+            for k, i in enumerate(r.tolist()):
+                st_ = Status.SPEED_ZERO if zero[k] else Status.GROUND_IMPACT
+                end = State(float(t_end[k]), float(OUT[i, _C["x"]]), float(OUT[i, _C["z"]]),
+                            float(u_end[k]), float(w_end[k]), float(mass[k]))
+                messages[i] = sim._message(st_, end, int(OUT[i, _C["n_steps"]]), "", [])
+        for i in rows_b[~done & ~hit]:
+            general(int(i))  # any other end: simulate gives the status with all its details
     return OUT, messages
 
 

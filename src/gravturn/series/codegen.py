@@ -203,8 +203,8 @@ from gravturn.dynamics import (I_A, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, 
                                I_F11, I_F12, I_F21, I_F22, I_G, I_KA, I_M0, I_SAE, I_T, I_VSTAR,
                                I_X0, I_Z0)
 from gravturn.series.arithmetic import horner
-from gravturn.series.variables import to_series
-from gravturn.series.continuation import (cos_sin_deg, B_ERR, B_S, B_STATUS, B_STEPS, B_U, B_W, B_X, B_Z,
+from gravturn.series.variables import time_of, to_physical, to_series
+from gravturn.series.continuation import (burnout_physical, summed_error, cos_sin_deg, B_T, B_EVENT, B_ERR, B_S, B_STATUS, B_STEPS, B_U, B_W, B_X, B_Z,
                                           METHOD_I, METHOD_III, COLLAPSE, DONE, E_A0, E_A1, E_A2, E_A3, E_AW, E_C,
                                           E_DIR, E_LEVEL, E_POLY, E_TERM, E_TYPE, EVENT,
                                           J_FIRST, J_FLOOR,
@@ -213,7 +213,10 @@ from gravturn.series.continuation import (cos_sin_deg, B_ERR, B_S, B_STATUS, B_S
                                           _crossed, _event_poly, _event_value, _locate,
                                           _locate_poly, _no_root, _no_root_hp, _scales)
 
-_jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+# reassociation and contraction (FMA) only: no finite-math assumptions, NaN and inf still
+# propagate and are detected; results differ from the loop kernels by rounding only
+_jit = numba.njit(cache=True, nogil=True, error_model="numpy",
+                  fastmath=set(["reassoc", "contract", "nsz"]))
 
 
 @_jit

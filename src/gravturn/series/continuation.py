@@ -32,9 +32,9 @@ from .._jit import inline_kernel, kernel
 from . import liftoff, method1, method2, method3
 from ..dynamics import I_ELL, I_RCOS, I_RSIN, I_RX, I_RZ, I_VSTAR, I_X0, I_Z0
 from .arithmetic import horner
-from .variables import to_series
+from .variables import time_of, to_physical, to_series
 
-__all__ = ["propagate", "propagate_batch", "B_STATUS", "B_STEPS", "B_S", "B_X", "B_ERR", "B_COLUMNS", "order_for_tol", "make_job", "DONE", "EVENT", "NONFINITE", "COLLAPSE", "MAX_STEPS",
+__all__ = ["propagate", "propagate_batch", "burnout_physical", "summed_error", "cos_sin_deg", "B_STATUS", "B_STEPS", "B_S", "B_X", "B_ERR", "B_T", "B_EVENT", "B_COLUMNS", "order_for_tol", "make_job", "DONE", "EVENT", "NONFINITE", "COLLAPSE", "MAX_STEPS",
            "METHOD_I", "METHOD_II", "METHOD_III", "RAIL", "REST", "NWORK", "EV_ALTITUDE",
            "EV_VERTICAL_SPEED", "EV_PATH_ANGLE", "EV_SPEED_SIGN", "EV_SPEED", "EV_RAIL_DISTANCE"]
 
@@ -571,8 +571,8 @@ def propagate(method, y0, prm, job, ev):
 
 
 # Columns of the output of :func:`propagate_batch`.
-B_STATUS, B_STEPS, B_S, B_X, B_Z, B_U, B_W, B_ERR = range(8)
-B_COLUMNS = 8
+B_STATUS, B_STEPS, B_S, B_X, B_Z, B_U, B_W, B_ERR, B_T, B_EVENT = range(10)
+B_COLUMNS = 10
 
 
 @kernel
@@ -594,6 +594,34 @@ def cos_sin_deg(angle_deg):
 
 
 @kernel
+def burnout_physical(method, q0, q1, q2, q3, prm):
+    """The burn-out state in physical variables, with the operations (and their order) of the
+    single-trajectory path of :func:`gravturn.simulate`.  A kernel of its own, compiled without
+    fast-math flags, so that a fast-math caller cannot contract or reorder it."""
+    if method == METHOD_III:
+        return q0, q1, q2, q3
+    ell = prm[I_ELL]
+    vs = prm[I_VSTAR]
+    x = prm[I_X0] + ell * q0
+    if method == METHOD_I:
+        z = prm[I_Z0] + ell * math.log(q1)
+        u = vs * q2
+    else:
+        z = prm[I_Z0] + (-ell) * math.log(q1)
+        u = -vs * q2
+    return x, z, u, vs * q3 / q1
+
+
+@kernel
+def summed_error(BLOCK, n):
+    """Sum of the error estimates of the first ``n`` segments, left to right (no fast math)."""
+    err = 0.0
+    for k in range(n):
+        err += BLOCK[k, 4, 2]
+    return err
+
+
+@kernel
 def propagate_batch(method, X0, polar, PRM, GROUP, JOB, EV, OUT):
     """:func:`propagate` for many initial states, to the end state only (the sweep kernel).
 
@@ -602,13 +630,15 @@ def propagate_batch(method, X0, polar, PRM, GROUP, JOB, EV, OUT):
     exactly as :meth:`gravturn.Launch.from_speed` does -- with the parameters ``PRM[g]``, job
     ``JOB[g]`` and linearised events ``EV[g]`` of its group ``g = GROUP[i]`` (trajectories that
     share a vehicle share a group).  ``OUT[i]`` receives (status, number of steps, independent
-    variable reached, x, z, u, w, summed error estimate), the state converted to physical
-    variables with the same operations, in the same order, as the single-trajectory path of
-    :func:`gravturn.simulate`, so that a sweep reproduces one-at-a-time runs exactly.  No Python
-    object is touched: the loop runs without the GIL.
+    variable reached, x, z, u, w, summed error estimate, time reached, index of the terminal
+    event or -1): at burn-out the state converted as :func:`burnout_physical` does, after a
+    terminal event as :func:`~gravturn.series.variables.to_physical` does -- the operations of
+    the single-trajectory path of :func:`gravturn.simulate`, so that a sweep reproduces
+    one-at-a-time runs exactly.  No Python object is touched: the loop runs without the GIL.
     """
     ys = np.empty(4)
     phys = np.empty(4)
+    ye = np.empty(4)
     for i in range(X0.shape[0]):
         g = GROUP[i]
         prm = PRM[g]
@@ -622,22 +652,21 @@ def propagate_batch(method, X0, polar, PRM, GROUP, JOB, EV, OUT):
             phys[2] = X0[i, 2]
             phys[3] = X0[i, 3]
         to_series(method, phys, prm, ys)
-        st, n, BLOCK, s_end, x, z, u, w, EVR = propagate(method, ys, prm, JOB[g], EV[g])
-        if method != METHOD_III:
-            ell = prm[I_ELL]
-            vs = prm[I_VSTAR]
-            q0, q1, q2, q3 = x, z, u, w
-            x = prm[I_X0] + ell * q0
-            if method == METHOD_I:
-                z = prm[I_Z0] + ell * math.log(q1)
-                u = vs * q2
-            else:
-                z = prm[I_Z0] + (-ell) * math.log(q1)
-                u = -vs * q2
-            w = vs * q3 / q1
-        err = 0.0
-        for k in range(n):
-            err += BLOCK[k, 4, 2]
+        st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = propagate(method, ys, prm, JOB[g], EV[g])
+        event = -1
+        if st == DONE:
+            x, z, u, w = burnout_physical(method, q0, q1, q2, q3, prm)
+            t_end = math.nan  # the caller's burn-out time
+        else:
+            ys[0] = q0
+            ys[1] = q1
+            ys[2] = q2
+            ys[3] = q3
+            to_physical(method, ys, prm, ye)
+            x, z, u, w = ye[0], ye[1], ye[2], ye[3]
+            t_end = time_of(method, s_end, prm)
+            if st == EVENT and EVR.shape[0] > 0:
+                event = int(EVR[EVR.shape[0] - 1, 0])
         OUT[i, B_STATUS] = st
         OUT[i, B_STEPS] = n
         OUT[i, B_S] = s_end
@@ -645,4 +674,6 @@ def propagate_batch(method, X0, polar, PRM, GROUP, JOB, EV, OUT):
         OUT[i, B_Z] = z
         OUT[i, B_U] = u
         OUT[i, B_W] = w
-        OUT[i, B_ERR] = err
+        OUT[i, B_ERR] = summed_error(BLOCK, n)
+        OUT[i, B_T] = t_end
+        OUT[i, B_EVENT] = event
