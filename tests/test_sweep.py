@@ -282,3 +282,11 @@ def test_lean_ground_impact_agrees_with_the_general_path(method):
     t_imp, y, impacted, _ = truth.integrate(truth.case_dict(alpha_deg=2.0, gamma_deg=65.0))
     assert impacted and lean.end.t == pytest.approx(t_imp, rel=1e-9)
     assert truth.rel_err(np.array([lean.end.x, lean.end.z, lean.end.u, lean.end.w]), y) < 1e-8
+
+
+def test_sweep_carries_the_warnings_of_simulate():
+    res = gt.sweep(PAPER, {"launch.speed": [0.5, 50.0]}, tol=1e-9, progress=False)
+    tr = gt.simulate(sw.point_case(PAPER, res.names, res.inputs[0]), tol=1e-9)
+    assert tr.warnings and all(w in res.messages[0] for w in tr.warnings)
+    assert 1 not in res.messages
+    _same(res, 0, tr)

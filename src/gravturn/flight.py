@@ -123,6 +123,15 @@ class ArcResult:
     events: list                 # (t, name, terminal)
 
 
+def launch_warnings(la) -> list[str]:
+    """Warnings about the launch state itself (shared by every path of :func:`gravturn.simulate`)."""
+    if la.mode == "regular" and 0.0 < la.speed < 1.0:
+        return [f"the start speed {la.speed:g} m/s is nearly rest: the trajectory is very "
+                f"sensitive to the initial direction (solutions depart from gamma* as "
+                f"t^lambda); consider the analytic start from rest (speed = 0)"]
+    return []
+
+
 def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: float, *,
             tol: float, max_steps: int, user_events: tuple = (), extra: tuple = (),
             ground: bool = True, code: int | None = None, end_at: float | None = None,
@@ -489,10 +498,7 @@ def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | N
         first = pieces[0]
         phases.insert(0, Phase(what, mode, method, state(la.t0, first.y_a, first.prm),
                                state(t, y, pieces[-1].prm), acc["steps"]))
-    if la.mode == "regular" and 0.0 < la.speed < 1.0:
-        warnings.append(f"the start speed {la.speed:g} m/s is nearly rest: the trajectory is very "
-                        f"sensitive to the initial direction (solutions depart from gamma* as "
-                        f"t^lambda); consider the analytic start from rest (speed = 0)")
+    warnings.extend(launch_warnings(la))
     if status is None:
         status = Status.CUTOFF if (t_end is not None and t < case.t_final) else Status.BURNOUT
     recs.sort()

@@ -17,7 +17,7 @@ import numpy as np
 from . import events as ev
 from .dynamics import I_C as P_C, I_M0 as P_M0, I_T0 as P_T0, pack
 from .errors import InputError, IntegrationError
-from .flight import Piece, fly, run_arc
+from .flight import Piece, fly, launch_warnings, run_arc
 from .model import Case
 from .series import continuation as cont
 from .trajectory import Phase, State, Status, Trajectory
@@ -182,7 +182,8 @@ def _fast_path(case: Case, method: str, tol: float, max_steps: int) -> Trajector
                       message=lambda: f"burn-out at t = {end.t:.6f} s after {n} steps", end=end,
                       t_start=la.t0, n_steps=n, order=order, pieces=[piece], phases=phases,
                       info=lambda: {"stage_burnouts": [end]},
-                      error_estimate=lambda: _summed_error(BLOCK), burnout=end)
+                      error_estimate=lambda: _summed_error(BLOCK), burnout=end,
+                      warnings=tuple(launch_warnings(la)) if la.speed < 1.0 else ())
 
 
 def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EVR):
@@ -213,7 +214,8 @@ def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EV
                       message=lambda: _message(status, end, n, stop, [piece]), end=end,
                       t_start=la.t0, n_steps=n, order=order, pieces=[piece], phases=phases,
                       raw_events=raw, info=lambda: {"stage_burnouts": []},
-                      error_estimate=lambda: _summed_error(BLOCK), burnout=None)
+                      error_estimate=lambda: _summed_error(BLOCK), burnout=None,
+                      warnings=tuple(launch_warnings(la)))
 
 
 def _summed_error(BLOCK: np.ndarray) -> float:

@@ -187,7 +187,8 @@ def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: flo
 
     Returns the output array (one row per point, columns :data:`OUTPUTS`; the status as its
     index in :data:`STATUS_CODES`) and the messages of the points that did not reach burn-out
-    (row index -> message).  Pure and picklable: the unit of work of local and distributed runs.
+    (row index -> message; also the warnings of a point).  Pure and picklable: the unit of
+    work of local and distributed runs.
     """
     from .simulate import simulate
     sim = importlib.import_module("gravturn.simulate")  # the module (the package exports the function)
@@ -215,6 +216,9 @@ def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: flo
                   math.nan if est is None else est)
         if tr.status is not Status.BURNOUT:
             messages[i] = tr.message
+        if tr.warnings:  # e.g. a start at nearly rest: the point's message says so
+            w = "; ".join(f"warning: {x}" for x in tr.warnings)
+            messages[i] = f"{messages[i]}; {w}" if i in messages else w
 
     # group the points by everything but the launch velocity (bit patterns, so that -0.0 and
     # 0.0 stay apart), in order of first appearance
@@ -264,7 +268,8 @@ def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: flo
         for j in vel:
             (S if names[j] == "launch.speed" else GD)[:] = values[rows, j]
         # the checks of Launch.from_speed for a regular start; other points: the general path
-        ok = (S > 0.0) & (S <= 1.0e5) & (GD > -180.0) & (GD <= 180.0)
+        # (a start below 1 m/s is nearly rest: simulate warns, and so does the sweep)
+        ok = (S >= 1.0) & (S <= 1.0e5) & (GD > -180.0) & (GD <= 180.0)
         for i in rows[~ok]:
             general(int(i))
         if not ok.any():
@@ -360,7 +365,8 @@ class SweepResult:
     error_estimate : ndarray
         Summed error estimate of the series (NaN for the numeric method and invalid points).
     messages : dict
-        Row index -> message, for every point that did not reach burn-out.
+        Row index -> message, for every point that did not reach burn-out, and the warnings of
+        any point that had some (``"warning: ..."``, e.g. a start at nearly rest).
     case, method, tol, max_steps
         What was run.
     shape, coords
