@@ -57,8 +57,8 @@ def test_generated_source_is_plain_python():
 
 @pytest.mark.parametrize("method", ["III", "I"])
 def test_sweep_equals_simulate_with_generated_kernels(method, monkeypatch):
-    """The generated module is compiled with reassociation and contraction; the sweep's batch
-    loop still reproduces simulate bit for bit (the conversions are kernels of their own)."""
+    """The sweep's batch loop (the generated propagate inlined into a loop) reproduces simulate
+    (the generated propagate called alone) bit for bit, ground impacts included."""
     import importlib
     sw = importlib.import_module("gravturn.sweep")
     monkeypatch.setattr(codegen, "ENABLED", True)

@@ -91,11 +91,17 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
     Trajectory
     """
     method, tol, max_steps, t_end = _check_args(case, method, tol, max_steps, t_end)
-    if t_end is None and not events and method != "numeric" and case.launch.mode == "regular" \
-            and case.single_stage:
-        traj = _fast_path(case, method, tol, max_steps)
-        if traj is not None:
-            return traj
+    if t_end is None and not events and method != "numeric":
+        # the lean path of the common case, decided once per (case, method, tol, max_steps)
+        key = (method, tol, max_steps)
+        prep = case._fast.get(key)
+        if prep is None:
+            prep = case._fast[key] = _prepare(case, method, tol, max_steps) \
+                if case.launch.mode == "regular" and case.single_stage else False
+        if prep is not False:
+            traj = _fast_path(case, method, tol, prep)
+            if traj is not None:
+                return traj
     user = tuple(events)
     for e in user:
         if not isinstance(e, ev.Event):
@@ -143,19 +149,18 @@ def _prepare(case: Case, method: str, tol: float, max_steps: int):
     _, _, evt = ev.build((), series=True)
     evt = cont.linearize_events(evt, code, prm)
     prop = codegen.generated_propagate(code, order) or cont.propagate
-    return code, prop, ys, prm, job, evt, order, np.array([la.x0, la.z0, la.u0, la.w0])
+    v = case.vehicle
+    const = (la.t0, case.t1, v.m0 - v.propellant_mass, tuple(launch_warnings(la)),
+             State(la.t0, la.x0, la.z0, la.u0, la.w0, v.m0))
+    return code, prop, ys, prm, job, evt, order, np.array([la.x0, la.z0, la.u0, la.w0]), const
 
 
-def _fast_path(case: Case, method: str, tol: float, max_steps: int) -> Trajectory | None:
+def _fast_path(case: Case, method: str, tol: float, prep: tuple) -> Trajectory | None:
     """One stage, no schedule or coast, a regular start, no user events, to burn-out: one kernel
     call and a lean result (the common case of sweeps).  Returns None when the flight does not
     reach burn-out, so that the general path reports it with all its details (same kernel, same
     numbers)."""
-    key = (method, tol, max_steps)
-    prep = case._fast.get(key)
-    if prep is None:
-        prep = case._fast[key] = _prepare(case, method, tol, max_steps)
-    code, prop, ys, prm, job, evt, order, y_a = prep
+    code, prop, ys, prm, job, evt, order, y_a, const = prep
     # (compiled kernels use numba's numpy error model: no floating-point exceptions to silence)
     st, n, BLOCK, s_end, x, z, u, w, EVR = prop(code, ys, prm, job, evt)
     if st != cont.DONE:
@@ -170,20 +175,14 @@ def _fast_path(case: Case, method: str, tol: float, max_steps: int) -> Trajector
         z = prm[11] + (ell if code == cont.METHOD_I else -ell) * math.log(q1)
         u = vs * q2 if code == cont.METHOD_I else -vs * q2
         w = vs * q3 / q1
-    v = case.vehicle
-    end = State(case.t1, float(x), float(z), float(u), float(w), v.m0 - v.propellant_mass)
-    la = case.launch
-    piece = Piece(la.t0, case.t1, "series", prm, code=code, BLOCK=BLOCK, order=order, y_a=y_a)
-    def phases():
-        start = State(la.t0, la.x0, la.z0, la.u0, la.w0, v.m0)
-        return (Phase("powered flight", "burn", method, start, end, n),)
-
-    return Trajectory(case=case, method=method, tol=tol, status=Status.BURNOUT,
-                      message=lambda: f"burn-out at t = {end.t:.6f} s after {n} steps", end=end,
-                      t_start=la.t0, n_steps=n, order=order, pieces=[piece], phases=phases,
-                      info=lambda: {"stage_burnouts": [end]},
-                      error_estimate=lambda: _summed_error(BLOCK), burnout=end,
-                      warnings=tuple(launch_warnings(la)) if la.speed < 1.0 else ())
+    t0, t1, m1, warnings, start = const
+    end = State(t1, float(x), float(z), float(u), float(w), m1)
+    return Trajectory._lean(
+        case, method, tol, Status.BURNOUT,
+        lambda: f"burn-out at t = {t1:.6f} s after {n} steps", end, t0, n, order,
+        lambda: [Piece(t0, t1, "series", prm, code=code, BLOCK=BLOCK, order=order, y_a=y_a)],
+        lambda: (Phase("powered flight", "burn", method, start, end, n),),
+        lambda: {"stage_burnouts": [end]}, lambda: _summed_error(BLOCK), end, warnings)
 
 
 def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EVR):
@@ -205,17 +204,12 @@ def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EV
     piece = Piece(la.t0, t_end, "series", prm, code=code, BLOCK=BLOCK, order=order, y_a=y_a)
     raw = [(float(var.time_of(code, EVR[k, 1], prm)), names[int(EVR[k, 0])],
             bool(terminal[int(EVR[k, 0])])) for k in range(EVR.shape[0])]
-
-    def phases():
-        start = State(la.t0, la.x0, la.z0, la.u0, la.w0, case.vehicle.m0)
-        return (Phase("powered flight", "burn", method, start, end, n),)
-
-    return Trajectory(case=case, method=method, tol=tol, status=status,
-                      message=lambda: _message(status, end, n, stop, [piece]), end=end,
-                      t_start=la.t0, n_steps=n, order=order, pieces=[piece], phases=phases,
-                      raw_events=raw, info=lambda: {"stage_burnouts": []},
-                      error_estimate=lambda: _summed_error(BLOCK), burnout=None,
-                      warnings=tuple(launch_warnings(la)))
+    start = State(la.t0, la.x0, la.z0, la.u0, la.w0, case.vehicle.m0)
+    return Trajectory._lean(
+        case, method, tol, status, lambda: _message(status, end, n, stop, [piece]), end, la.t0,
+        n, order, [piece], lambda: (Phase("powered flight", "burn", method, start, end, n),),
+        lambda: {"stage_burnouts": []}, lambda: _summed_error(BLOCK), None,
+        tuple(launch_warnings(la)), raw)
 
 
 def _summed_error(BLOCK: np.ndarray) -> float:

@@ -261,7 +261,8 @@ def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: flo
                 general(int(i))
             continue
         la = gcase.launch
-        code, _prop, _ys, prm, job, evt, _order, _y_a = sim._prepare(gcase, method, tol, max_steps)
+        code, _prop, _ys, prm, job, evt, _order, _y_a, _c = sim._prepare(gcase, method, tol,
+                                                                   max_steps)
         S = np.full(rows.size, float(launch["speed"]))
         gd0 = launch.get("gamma_deg")
         GD = np.full(rows.size, math.nan if gd0 is None else float(gd0))

@@ -162,7 +162,7 @@ class Trajectory:
     """
 
     __slots__ = ("case", "method", "tol", "status", "_message", "end", "_error_estimate",
-                 "t_start", "n_steps", "order", "warnings", "pieces", "_phases", "_info",
+                 "t_start", "n_steps", "order", "warnings", "_pieces", "_phases", "_info",
                  "_burnout", "_segments", "_events", "_raw_events")
 
     def __init__(self, *, case: "Case", method: str, tol: float, status: Status,
@@ -182,7 +182,7 @@ class Trajectory:
         self.t_start = t_start
         self.n_steps = n_steps
         self.order = order
-        self.pieces = pieces
+        self._pieces = pieces
         self._phases = phases if callable(phases) else tuple(phases)
         self._error_estimate = error_estimate
         self._info = info if info is not None else {}
@@ -191,6 +191,39 @@ class Trajectory:
         self._raw_events = list(raw_events)
         self._segments: tuple[Segment, ...] | None = None
         self._events: tuple[Any, ...] | None = None
+
+    @classmethod
+    def _lean(cls, case, method, tol, status, message, end, t_start, n_steps, order, pieces,
+              phases, info, error_estimate, burnout, warnings, raw_events=None):
+        """The constructor of the lean single-kernel paths (no argument processing; ``pieces``,
+        ``phases``, ``info``, ``message`` and ``error_estimate`` may be callables)."""
+        self = object.__new__(cls)
+        self.case = case
+        self.method = method
+        self.tol = tol
+        self.status = status
+        self._message = message
+        self.end = end
+        self.t_start = t_start
+        self.n_steps = n_steps
+        self.order = order
+        self._pieces = pieces
+        self._phases = phases
+        self._error_estimate = error_estimate
+        self._info = info
+        self.warnings = warnings
+        self._burnout = burnout
+        self._raw_events = raw_events or []
+        self._segments = None
+        self._events = None
+        return self
+
+    @property
+    def pieces(self) -> list:
+        """The dense-output pieces of the flight (one per arc)."""
+        if callable(self._pieces):
+            self._pieces = self._pieces()
+        return self._pieces
 
     # --- results --------------------------------------------------------------------------
     @property

@@ -213,10 +213,10 @@ from gravturn.series.continuation import (burnout_physical, summed_error, cos_si
                                           _crossed, _event_poly, _event_value, _locate,
                                           _locate_poly, _no_root, _no_root_hp, _scales)
 
-# reassociation and contraction (FMA) only: no finite-math assumptions, NaN and inf still
-# propagate and are detected; results differ from the loop kernels by rounding only
-_jit = numba.njit(cache=True, nogil=True, error_model="numpy",
-                  fastmath=set(["reassoc", "contract", "nsz"]))
+# strict IEEE arithmetic (no fast-math flags): the same source gives the same bits wherever
+# LLVM inlines it, which the sweep's bit-equality with simulate relies on (fast math gained ~10%
+# and broke it: an inlined copy rounded an error estimate differently)
+_jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 
 
 @_jit
