@@ -88,3 +88,19 @@ def test_cli_plot_writes_an_image(argv, tmp_path, capsys):
     out = tmp_path / "fig.png"
     assert main(argv + ["--plot", str(out)]) == 0
     _png_ok(out)
+
+
+def test_gt_plot_functions_accept_axes():
+    traj = gt.simulate(PAPER, tol=1e-9)
+    for name in ("plot_trajectory", "plot_histories", "plot_convergence", "plot_envelope",
+                 "plot_matching", "plot_solve", "plot_sweep"):
+        assert getattr(gt, name) is getattr(plots, name)
+    fig, axes = plt.subplots(2, 3)
+    assert gt.plot_histories(traj, axes=axes) is fig
+    r = gt.solve(PAPER, "u1=2000", "launch_angle=78:86", points=15)
+    fig, axes = plt.subplots(1, 3)
+    assert gt.plot_solve(r, axes=axes) is fig
+    fig, ax = plt.subplots()
+    assert gt.plot_envelope(r.envelope, ax=ax, target=2000.0) is fig
+    with pytest.raises(AttributeError):
+        gt.plot_nothing  # noqa: B018

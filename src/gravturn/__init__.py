@@ -22,16 +22,29 @@ from .events import Event, EventRecord
 from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
 from .simulate import METHODS, simulate
 from .sweep import SweepResult, monte_carlo, sweep
+from .results import rerun
 from .tpbvp import envelope, solve
 from .trajectory import Phase, Segment, State, Status, Trajectory
 
 __version__ = "0.1.0"
 
+_PLOTS = ("plot_trajectory", "plot_histories", "plot_convergence", "plot_envelope",
+          "plot_matching", "plot_solve", "plot_sweep")
+
+
+def __getattr__(name: str):
+    """``gt.plot_*``: the figures of :mod:`gravturn.plots`, imported on first use (matplotlib
+    is an optional extra and never imported by the core)."""
+    if name in _PLOTS:
+        from . import plots
+        return getattr(plots, name)
+    raise AttributeError(f"module 'gravturn' has no attribute {name!r}")
+
 __all__ = [
     "Case", "Environment", "Vehicle", "Launch", "Stage", "ScheduleEntry", "Event", "EventRecord",
     "load_case", "loads_case", "preset", "preset_names", "case_from_dict", "case_to_dict",
     "dumps_toml",
-    "simulate", "METHODS", "solve", "envelope", "sweep", "monte_carlo", "SweepResult",
+    "simulate", "METHODS", "solve", "envelope", "sweep", "monte_carlo", "SweepResult", "rerun",
     "Trajectory", "State", "Segment", "Phase", "Status",
     "errors", "GravturnError", "InputError", "CaseFileError", "LaunchError", "IntegrationError",
     "__version__",

@@ -238,9 +238,10 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         _save(plots, plots.plot_trajectory(traj), args.plot)
         _save(plots, plots.plot_histories(traj), f"{root}-histories{ext or '.png'}")
     if args.json:
-        d = traj.to_dict()
-        d["case"] = case_to_dict(case)
-        print(to_json(d))
+        from .results import document
+        print(to_json(document("gravturn.simulate", case, {
+            "method": args.method, "tol": args.tol, "max_steps": args.max_steps,
+            "t_end": args.t_end}, traj.to_dict())))
     else:
         from .richreport import emit, simulate_tables
         emit(lambda: simulate_report(traj), lambda: simulate_tables(traj))
@@ -270,7 +271,10 @@ def _cmd_compare(args: argparse.Namespace) -> int:
         from . import plots
         _save(plots, plots.plot_convergence(res), args.plot)
     if args.json:
-        print(to_json(res.to_dict()))
+        from .results import document
+        print(to_json(document("gravturn.compare", case, {
+            "tol": args.tol, "orders": list(orders), "n_times": args.times,
+            "max_steps": args.max_steps}, res.to_dict())))
     else:
         print(res.report())
     for w in res.warnings:
@@ -291,7 +295,12 @@ def _cmd_solve(args: argparse.Namespace) -> int:
         from . import plots
         _save(plots, plots.plot_solve(res), args.plot)
     if args.json:
-        print(to_json(res.to_dict()))
+        from .results import document
+        print(to_json(document("gravturn.solve", case, {
+            "target": [f"{t.quantity}={t.value!r}" for t in res.targets],
+            "free": [f"{f.name}={f.lo!r}:{f.hi!r}" for f in res.free], "pair": args.pair,
+            "tol": args.tol, "points": args.points, "t2_frac": args.t2,
+            "max_steps": args.max_steps, "recipe": recipe}, res.to_dict())))
     else:
         from .richreport import emit, solve_tables
         emit(lambda: solve_report(res), lambda: solve_tables(res))
@@ -313,7 +322,12 @@ def _cmd_envelope(args: argparse.Namespace) -> int:
         d["bound"] = tpbvp.physical_bound(case, args.quantity, env.free)
         d["status"] = "ok" if env.min is not None else "no_admissible_trajectory"
         d["envelope"] = {k: d[k] for k in ("min", "max", "argmin", "argmax")}
-        print(to_json(d))
+        from .results import document
+        f = env.free
+        print(to_json(document("gravturn.envelope", case, {
+            "free": f"{f.name}={f.lo!r}:{f.hi!r}", "quantity": args.quantity,
+            "method": args.method, "tol": args.tol, "points": args.points,
+            "max_steps": args.max_steps}, d)))
     else:
         from .richreport import emit, envelope_tables
         bound = tpbvp.physical_bound(case, args.quantity, env.free)

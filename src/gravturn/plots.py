@@ -203,13 +203,21 @@ def plot_matching(solution: Any, axes: Any = None) -> Any:
     return fig
 
 
-def plot_solve(res: Any) -> Any:
-    """Envelope (with the target and solutions) and the first solution's matched series."""
+def plot_solve(res: Any, axes: Any = None) -> Any:
+    """Envelope (with the target and solutions) and the first solution's matched series; three
+    panels with a solution, one without (``axes`` of that many, or None for a new figure)."""
     plt = _plt()
     has_sol = bool(res.solutions)
-    fig, axes = plt.subplots(1, 3 if has_sol else 1, figsize=(16 if has_sol else 6.4, 4.2),
-                             squeeze=False)
-    axes = axes[0]
+    if axes is None:
+        fig, axes = plt.subplots(1, 3 if has_sol else 1, figsize=(16 if has_sol else 6.4, 4.2),
+                                 squeeze=False)
+        axes = axes[0]
+    else:
+        axes = np.atleast_1d(axes).ravel()
+        if len(axes) < (3 if has_sol else 1):
+            from .errors import InputError
+            raise InputError("axes", len(axes), f"{3 if has_sol else 1} axes for this result")
+        fig = axes[0].figure
     if res.envelope is not None:
         plot_envelope(res.envelope, axes[0], target=res.targets[0].value, solutions=res.solutions)
     else:
