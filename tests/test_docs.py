@@ -158,3 +158,32 @@ def test_cli_page_help_blocks_are_current(monkeypatch, capsys):
         with pytest.raises(SystemExit):
             main(([cmd] if cmd else []) + ["--help"])
         assert capsys.readouterr().out.rstrip() == shown.rstrip(), f"gravturn {cmd} --help"
+
+
+def _shell_commands():
+    """Every `gravturn ...` line of the docs' and README's bash blocks, with its expected exit
+    code (0, or the N of a trailing "# exit code N")."""
+    out = []
+    for page in PAGES + [ROOT / "README.md"]:
+        text = page.read_text(encoding="utf-8")
+        for block in re.findall(r"```bash\n(.*?)```", text, re.S):
+            for line in block.replace("\\\n", " ").splitlines():
+                line = line.strip()
+                if not line.startswith("gravturn "):
+                    continue
+                m = re.search(r"#\s*exit code (\d+)", line)
+                cmd = line.split("#", 1)[0].strip()
+                out.append(pytest.param(cmd, int(m.group(1)) if m else 0,
+                                        id=f"{page.name}: {cmd[:60]}"))
+    return out
+
+
+@pytest.mark.parametrize("cmd,code", _shell_commands())
+def test_docs_shell_commands_run(cmd, code, tmp_path, monkeypatch, capsys):
+    import shlex
+    import shutil
+    from gravturn.cli import main
+    shutil.copytree(ROOT / "examples", tmp_path / "examples")
+    monkeypatch.chdir(tmp_path)
+    argv = shlex.split(cmd)[1:]
+    assert main(argv) == code, capsys.readouterr().err
