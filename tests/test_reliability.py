@@ -22,6 +22,7 @@ from scipy.integrate import quad
 import gravturn as gt
 from gravturn.cli import main
 from gravturn.errors import InputError
+from gravturn.tpbvp.problem import FreeParameter, Target
 
 LONG = os.environ.get("HYPOTHESIS_PROFILE") == "long"
 K = 10 if LONG else 1
@@ -69,6 +70,11 @@ BAD = {
               "launch": ({"vehicle": gt.Vehicle(**VEH)}, 5.0, "Launch"),
               "stages": ({}, ("stage",), "Stage"),
               "name": ({"vehicle": gt.Vehicle(**VEH)}, 7, "str")},
+    Target: {"quantity": ({"value": 1.0}, "u9", "u1"),
+             "value": ({"quantity": "gamma1"}, 200.0, "-180 <= gamma1 <= 180")},
+    FreeParameter: {"name": ({"lo": 0.0, "hi": 1.0}, "thrust", "launch_angle"),
+                    "lo": ({"name": "cutoff", "hi": 1.0}, math.nan, "finite numbers"),
+                    "hi": ({"name": "cutoff", "lo": 2.0}, 1.0, "lo < hi")},
     gt.Event: {"kind": ({}, "perigee", "apogee"), "value": ({"kind": "altitude"}, math.nan, "finite"),
                "direction": ({"kind": "apogee"}, "up", "rising"),
                "terminal": ({"kind": "apogee"}, "yes", "true or false"),

@@ -50,13 +50,13 @@ class Target:
 
     def __post_init__(self) -> None:
         if self.quantity not in QUANTITIES:
-            raise InputError("target", self.quantity, "one of " + ", ".join(QUANTITIES))
+            raise InputError("target quantity", self.quantity, "one of " + ", ".join(QUANTITIES))
         if isinstance(self.value, bool) or not isinstance(self.value, (int, float)) \
                 or not math.isfinite(self.value):
-            raise InputError(f"target {self.quantity}", self.value, "a finite number")
+            raise InputError(f"target {self.quantity} value", self.value, "a finite number")
         if self.quantity == "gamma1":
             if not -180.0 <= self.value <= 180.0:
-                raise InputError("target gamma1", self.value, "-180 <= gamma1 <= 180 (deg)")
+                raise InputError("target gamma1 value", self.value, "-180 <= gamma1 <= 180 (deg)")
             if self.value == -180.0:
                 object.__setattr__(self, "value", 180.0)  # the same direction
 
@@ -78,7 +78,7 @@ class FreeParameter:
 
     def __post_init__(self) -> None:
         if self.name not in FREE_NAMES:
-            raise InputError("free", self.name, "one of " + ", ".join(FREE_NAMES))
+            raise InputError("free parameter name", self.name, "one of " + ", ".join(FREE_NAMES))
         for v in (self.lo, self.hi):
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
                 raise InputError(f"free {self.name} range", (self.lo, self.hi), "finite numbers lo:hi")
