@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 import gravturn as gt
-from gravturn.errors import GravturnError, InputError
+from gravturn.errors import InputError
 
 import truth
 

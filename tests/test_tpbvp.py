@@ -181,7 +181,6 @@ def test_unconverged_iterate_is_never_a_solution(monkeypatch, capsys):
     res = tpbvp.solve(gt.case_from_dict(_rail_case()), "u1=2000", "launch_angle=76:89")
     assert res.status is tsolver.TPBVPStatus.NOT_CONVERGED and res.solutions == []
     assert len(res.failures) == 2 and "forced for the test" in res.message
-    p = truth  # noqa: F841
     code = main(["solve", "--preset", "paper", "--set", "launch.gamma_deg=80", "--set",
                  "launch.rail_release_speed=30", "--target", "u1=2000", "--free",
                  "launch_angle=76:89", "--json"])

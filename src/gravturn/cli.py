@@ -223,7 +223,6 @@ def _save(plots, fig, path: str) -> None:
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from .report import simulate_report, to_json, trajectory_csv
     from .simulate import simulate
-    from .caseio import case_to_dict
 
     case = _load(args)
     traj = simulate(case, args.method, tol=args.tol, max_steps=args.max_steps, t_end=args.t_end)

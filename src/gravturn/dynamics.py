@@ -19,7 +19,7 @@ import numpy as np
 from ._jit import kernel
 from .model import Case, cos_sin_deg
 
-__all__ = ["pack", "pack_arc", "with_gamma_star", "rhs", "P"]
+__all__ = ["pack", "pack_arc", "with_gamma_star", "mass_of", "rhs", "P"]
 
 # Indices into the packed parameter vector shared by every kernel (module constants, so that the
 # compiled kernels see them as literals).
@@ -95,6 +95,12 @@ def pack_arc(env, *, thrust: float, mass_flow: float, m_start: float, t_start: f
         p[I_B11], p[I_B12], p[I_B21], p[I_B22] = b * cae, -b * sae, b * sae, b * cae
         p[I_F11], p[I_F12], p[I_F21], p[I_F22] = f * A, f * B, -f * B, f * A
     return p
+
+
+def mass_of(prm, t):
+    """Mass ``m0 - c (t - t0)`` of an arc, eq (2b), at time(s) ``t``; ``prm`` is one packed
+    vector or a stack of them (one row per ``t``)."""
+    return prm[..., I_M0] - prm[..., I_C] * (t - prm[..., I_T0])
 
 
 def with_gamma_star(prm: np.ndarray, gamma_star: float) -> np.ndarray:

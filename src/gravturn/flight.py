@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 
 from . import events as ev
-from .dynamics import (I_C, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ, I_T0, pack_arc,
+from .dynamics import (I_C, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ, mass_of, pack_arc,
                        with_gamma_star)
 from .errors import LaunchError
 from .model import Case, cos_sin_deg
@@ -26,7 +26,7 @@ from .series import continuation as cont
 from .series import liftoff
 from .series import radius
 from .series import variables as var
-from .trajectory import Phase, Segment, State, Status
+from .trajectory import Phase, State, Status
 
 __all__ = ["fly", "Piece", "run_arc", "last_arc", "GAMMA_STAR_TOL_DEG"]
 
@@ -108,7 +108,7 @@ class Piece:
         return np.asarray(self.sol(ts)).T.reshape(ts.shape[0], 4)
 
     def mass(self, ts: np.ndarray) -> np.ndarray:
-        return self.prm[I_M0] - self.prm[I_C] * (ts - self.prm[I_T0])
+        return mass_of(self.prm, ts)
 
 
 @dataclass
@@ -168,7 +168,6 @@ def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: flo
     with np.errstate(all="ignore"):
         st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = prop(code, ys, prm, job, evt)
     ye_s = np.array([q0, q1, q2, q3])
-    ERR = BLOCK[:, 4, 2]
     n_ev = EVR.shape[0]
     EV_IDX = EVR[:, 0].astype(np.int64)
     EV_S = EVR[:, 1]
@@ -197,7 +196,7 @@ def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: flo
     recs = [(float(var.time_of(code, EV_S[q], prm)), names[int(EV_IDX[q])],
              bool(terminal[int(EV_IDX[q])])) for q in range(n_ev)]
     recs = [r for r in recs if r[1] not in [x[0] for x in extra]]
-    return ArcResult(status, stop, t_end, y_end, piece, int(n), float(ERR.sum()), recs)
+    return ArcResult(status, stop, t_end, y_end, piece, int(n), cont.summed_error(BLOCK, n), recs)
 
 
 def _numeric_arc(prm, t0, y0, t_stop, tol, user_events, extra, ground, rail) -> ArcResult:
@@ -367,7 +366,7 @@ def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | N
 
     def state(tt, yy, prm):
         return State(float(tt), float(yy[0]), float(yy[1]), float(yy[2]), float(yy[3]),
-                     float(prm[I_M0] - prm[I_C] * (tt - prm[I_T0])))
+                     float(mass_of(prm, tt)))
 
     def run(*args, **kw):
         arc = run_arc(*args, tol=tol, max_steps=acc["left"], user_events=user_events,
@@ -393,7 +392,7 @@ def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | N
                            x_ref=la.x0, z_ref=la.z0)
             while t < min(t_to, t_limit) and status is None:
                 stop_at = min(t_to, t_limit)
-                m_now = float(prm[I_M0] - prm[I_C] * (t - prm[I_T0]))
+                m_now = float(mass_of(prm, t))
                 start = state(t, y, prm)
                 if mode in ("rail", "kick"):
                     gdeg = la.gamma_deg if mode == "rail" else 90.0

@@ -436,7 +436,7 @@ def global_series(case: Case, method: str = "III", order: int = 30) -> GlobalSer
     """The single expansion about launch of method III (in t), I (in tau) or II (in mu, the
     corrected (25)), to ``order``, with its estimated radius of convergence (Domb-Sykes or root
     test; see :mod:`gravturn.series.radius`).  A start from rest uses the analytic series."""
-    from .dynamics import I_GSTAR, pack, with_gamma_star
+    from .dynamics import pack, with_gamma_star
     from .flight import rest_direction
     from .series import continuation as cont
     from .series import radius as rad

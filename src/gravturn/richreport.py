@@ -52,7 +52,6 @@ def _table(**kw):
 
 
 def _state_table(title: str, s: Any):
-    from rich.table import Table
     t = _table(title=title, title_justify="left", show_header=True, header_style="bold")
     t.add_column("quantity")
     t.add_column("symbol")
@@ -70,7 +69,6 @@ def _state_table(title: str, s: Any):
 
 def simulate_tables(traj: Any) -> list:
     """Burn-out (or end) state, phases, events and the step table of a trajectory."""
-    from rich.table import Table
     from rich.text import Text
     case = traj.case
     out: list = [Text(f"gravturn simulate: {case.name or 'case'} (method {traj.method}, "
@@ -120,7 +118,6 @@ def simulate_tables(traj: Any) -> list:
 
 def sweep_tables(res: Any) -> list:
     """Counts by status and the statistics of the end state of a sweep."""
-    from rich.table import Table
     from rich.text import Text
     s = res.summary()
     head = f"sweep of {len(res)} points over {', '.join(res.names)} ({res.method}, tol {res.tol:g})"
@@ -149,7 +146,6 @@ def sweep_tables(res: Any) -> list:
 
 def envelope_tables(env: Any, bound: dict | None = None) -> list:
     """The envelope's extremes (and the physical bound)."""
-    from rich.table import Table
     from .tpbvp.problem import QUANTITIES
     u = QUANTITIES[env.quantity]
     f = env.free
@@ -175,7 +171,6 @@ def envelope_tables(env: Any, bound: dict | None = None) -> list:
 
 def solve_tables(res: Any) -> list:
     """The TPBVP verdict first, then one row per solution, then the envelope."""
-    from rich.table import Table
     from rich.text import Text
     style = "bold green" if res.status.name == "SOLVED" else "bold red"
     out: list = [Text(res.verdict, style=style),

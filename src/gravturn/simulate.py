@@ -15,7 +15,7 @@ from typing import Any, Iterable
 import numpy as np
 
 from . import events as ev
-from .dynamics import I_C as P_C, I_M0 as P_M0, I_T0 as P_T0, pack
+from .dynamics import mass_of, pack
 from .errors import InputError, IntegrationError
 from .flight import Piece, fly, launch_warnings, run_arc
 from .model import Case
@@ -168,13 +168,8 @@ def _fast_path(case: Case, method: str, tol: float, prep: tuple) -> Trajectory |
             return _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end,
                                (x, z, u, w), EVR)
         return None
-    if code != cont.METHOD_III:
-        ell, vs = prm[10], prm[13]
-        q0, q1, q2, q3 = x, z, u, w
-        x = prm[12] + ell * q0
-        z = prm[11] + (ell if code == cont.METHOD_I else -ell) * math.log(q1)
-        u = vs * q2 if code == cont.METHOD_I else -vs * q2
-        w = vs * q3 / q1
+    if code != cont.METHOD_III:  # (the conversion the sweep's batch loop makes, the same kernel)
+        x, z, u, w = cont.burnout_physical(code, x, z, u, w, prm)
     t0, t1, m1, warnings, start = const
     end = State(t1, float(x), float(z), float(u), float(w), m1)
     return Trajectory._lean(
@@ -182,7 +177,7 @@ def _fast_path(case: Case, method: str, tol: float, prep: tuple) -> Trajectory |
         lambda: f"burn-out at t = {t1:.6f} s after {n} steps", end, t0, n, order,
         lambda: [Piece(t0, t1, "series", prm, code=code, BLOCK=BLOCK, order=order, y_a=y_a)],
         lambda: (Phase("powered flight", "burn", method, start, end, n),),
-        lambda: {"stage_burnouts": [end]}, lambda: _summed_error(BLOCK), end, warnings)
+        lambda: {"stage_burnouts": [end]}, lambda: cont.summed_error(BLOCK, n), end, warnings)
 
 
 def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EVR):
@@ -198,7 +193,7 @@ def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EV
     status = Status.GROUND_IMPACT if stop == ev.GROUND else Status.SPEED_ZERO
     if status is Status.SPEED_ZERO:
         ye[2:] = 0.0
-    mass = float(prm[P_M0] - prm[P_C] * (t_end - prm[P_T0]))
+    mass = float(mass_of(prm, t_end))
     end = State(t_end, float(ye[0]), float(ye[1]), float(ye[2]), float(ye[3]), mass)
     la = case.launch
     piece = Piece(la.t0, t_end, "series", prm, code=code, BLOCK=BLOCK, order=order, y_a=y_a)
@@ -208,16 +203,8 @@ def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EV
     return Trajectory._lean(
         case, method, tol, status, lambda: _message(status, end, n, stop, [piece]), end, la.t0,
         n, order, [piece], lambda: (Phase("powered flight", "burn", method, start, end, n),),
-        lambda: {"stage_burnouts": []}, lambda: _summed_error(BLOCK), None,
+        lambda: {"stage_burnouts": []}, lambda: cont.summed_error(BLOCK, n), None,
         tuple(launch_warnings(la)), raw)
-
-
-def _summed_error(BLOCK: np.ndarray) -> float:
-    """Sum of the per-step error estimates, left to right (as the batch kernel sums them)."""
-    err = 0.0
-    for e in BLOCK[:, 4, 2].tolist():
-        err += e
-    return err
 
 
 def propagate_state(case: Case, method: str, t0: float, y0: np.ndarray, t_end: float, *,

@@ -44,14 +44,15 @@ import time
 import tomllib
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterable, Mapping, Sequence
+from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
 from .caseio import SCHEMA, STAGE_KEYS, case_from_dict, case_to_dict, dumps_toml
+from .dynamics import mass_of
 from .errors import GravturnError, InputError
-from .model import Case, cos_sin_deg
-from .trajectory import Status
+from .model import Case
+from .trajectory import State, Status
 
 __all__ = ["sweep", "monte_carlo", "SweepResult", "run_chunk", "STATUS_CODES", "OUTPUTS",
            "parse_values", "parse_dispersion"]
@@ -190,7 +191,6 @@ def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: flo
     (row index -> message; also the warnings of a point).  Pure and picklable: the unit of
     work of local and distributed runs.
     """
-    from .simulate import simulate
     sim = importlib.import_module("gravturn.simulate")  # the module (the package exports the function)
     values = np.asarray(values, dtype=float)
     n = values.shape[0]
@@ -205,7 +205,7 @@ def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: flo
         row = values[i]
         try:
             c = case_from_dict(_point_dict(base, names, row))
-            tr = simulate(c, method, tol=tol, max_steps=max_steps)
+            tr = sim.simulate(c, method, tol=tol, max_steps=max_steps)
         except InputError as e:  # includes LaunchError (e.g. from rest off gamma*)
             OUT[i, _C["status"]] = _INVALID
             messages[i] = f"{_describe(names, row)}: {e}"
@@ -299,47 +299,33 @@ def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: flo
         B = np.empty((rows_b.size, cont.B_COLUMNS))
         run(code, np.concatenate(X0_parts), True, np.asarray(PRM), gidx, np.asarray(JOB),
             np.asarray(EVT).reshape(len(EVT), n_ev, -1), B)
-        done = B[:, cont.B_STATUS] == cont.DONE
-        r, gd_ = rows_b[done], gidx[done]
-        OUT[r, _C["status"]] = _BURNOUT
-        OUT[r, _C["n_steps"]] = B[done, cont.B_STEPS]
-        OUT[r, _C["t"]] = np.asarray(T1)[gd_]
-        OUT[r, _C["x"]] = B[done, cont.B_X]
-        OUT[r, _C["z"]] = B[done, cont.B_Z]
-        OUT[r, _C["u"]] = B[done, cont.B_U]
-        OUT[r, _C["w"]] = B[done, cont.B_W]
-        OUT[r, _C["mass"]] = np.asarray(M1)[gd_]
-        OUT[r, _C["error_estimate"]] = B[done, cont.B_ERR]
-        # ground impact or speed zero (rows 0 and 1 of the event table): what simulate's lean
-        # path gives, with the same conversions; anything else goes through simulate itself
-        evn = B[:, cont.B_EVENT]
-        hit = (B[:, cont.B_STATUS] == cont.EVENT) & ((evn == 0) | (evn == 1))
-        if hit.any():
-            from .dynamics import I_C, I_M0, I_T0
-            from .trajectory import State
-            r, gd_ = rows_b[hit], gidx[hit]
-            P = np.asarray(PRM)[gd_]
-            t_end = B[hit, cont.B_T]
-            zero = evn[hit] == 1
-            u_end = np.where(zero, 0.0, B[hit, cont.B_U])
-            w_end = np.where(zero, 0.0, B[hit, cont.B_W])
-            mass = P[:, I_M0] - P[:, I_C] * (t_end - P[:, I_T0])
-            OUT[r, _C["status"]] = np.where(zero, _CODE_OF["speed_zero"], _CODE_OF["ground_impact"])
-            OUT[r, _C["n_steps"]] = B[hit, cont.B_STEPS]
-            OUT[r, _C["t"]] = t_end
-            OUT[r, _C["x"]] = B[hit, cont.B_X]
-            OUT[r, _C["z"]] = B[hit, cont.B_Z]
-            OUT[r, _C["u"]] = u_end
-            OUT[r, _C["w"]] = w_end
-            OUT[r, _C["mass"]] = mass
-            OUT[r, _C["error_estimate"]] = B[hit, cont.B_ERR]
-            for k, i in enumerate(r.tolist()):
-                st_ = Status.SPEED_ZERO if zero[k] else Status.GROUND_IMPACT
-                end = State(float(t_end[k]), float(OUT[i, _C["x"]]), float(OUT[i, _C["z"]]),
-                            float(u_end[k]), float(w_end[k]), float(mass[k]))
-                messages[i] = sim._message(st_, end, int(OUT[i, _C["n_steps"]]), "", [])
-        for i in rows_b[~done & ~hit]:
-            general(int(i))  # any other end: simulate gives the status with all its details
+        # burn-out, ground impact or speed zero (rows 0 and 1 of the event table): what
+        # simulate's lean path gives, with the same conversions; any other end goes through
+        # simulate itself
+        st, evn = B[:, cont.B_STATUS], B[:, cont.B_EVENT]
+        done = st == cont.DONE
+        take = done | ((st == cont.EVENT) & ((evn == 0) | (evn == 1)))
+        r, done, zero = rows_b[take], done[take], evn[take] == 1
+        Bt, P = B[take], np.asarray(PRM)[gidx[take]]
+        t_end = np.where(done, np.asarray(T1)[gidx[take]], Bt[:, cont.B_T])
+        OUT[r, _C["status"]] = np.where(done, _BURNOUT, np.where(
+            zero, _CODE_OF["speed_zero"], _CODE_OF["ground_impact"]))
+        OUT[r, _C["n_steps"]] = Bt[:, cont.B_STEPS]
+        OUT[r, _C["t"]] = t_end
+        OUT[r, _C["x"]] = Bt[:, cont.B_X]
+        OUT[r, _C["z"]] = Bt[:, cont.B_Z]
+        OUT[r, _C["u"]] = np.where(zero, 0.0, Bt[:, cont.B_U])
+        OUT[r, _C["w"]] = np.where(zero, 0.0, Bt[:, cont.B_W])
+        OUT[r, _C["mass"]] = np.where(done, np.asarray(M1)[gidx[take]], mass_of(P, t_end))
+        OUT[r, _C["error_estimate"]] = Bt[:, cont.B_ERR]
+        for i in r[~done].tolist():
+            o = OUT[i]
+            status = Status.SPEED_ZERO if o[_C["status"]] == _CODE_OF["speed_zero"] \
+                else Status.GROUND_IMPACT
+            end = State(*(float(o[_C[k]]) for k in ("t", "x", "z", "u", "w", "mass")))
+            messages[i] = sim._message(status, end, int(o[_C["n_steps"]]), "", [])
+        for i in rows_b[~take]:
+            general(int(i))
     return OUT, messages
 
 
@@ -738,25 +724,30 @@ def sweep(case: Case, params: Mapping[str, Any], *, grid: bool = True, tol: floa
     SweepResult
         Equal, point for point and bit for bit, to ``gt.simulate`` of each point's case.
     """
+    run = _settings(case, method, tol, max_steps, workers, chunk_size, invalid, retries)
+    names, values, shape, coords = _points(params, grid, case_to_dict(case))
+    return _run(case, names, values, shape, coords, progress=progress, client=client,
+                resume_dir=resume_dir, **run)
+
+
+def _settings(case, method, tol, max_steps, workers, chunk_size, invalid, retries) -> dict:
+    """The run settings shared by :func:`sweep` and :func:`monte_carlo`, checked and
+    normalised (an InputError names the first bad one)."""
     from .simulate import _check_args
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case or gt.preset)")
     method, tol, max_steps, _ = _check_args(case, method, tol, max_steps, None)
     if invalid not in ("raise", "mark"):
         raise InputError("invalid", invalid, '"raise" or "mark"')
-    for name, v, lo in (("chunk_size", 1 if chunk_size is None else chunk_size, 1),
-                        ("retries", retries, 0)):
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
-            raise InputError(name, v, f"an integer >= {lo}")
     if workers is None:
         workers = os.cpu_count() or 1
-    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
-        raise InputError("workers", workers, "an integer >= 1")
-    base = case_to_dict(case)
-    names, values, shape, coords = _points(params, grid, base)
-    return _run(case, names, values, shape, coords, tol=tol, method=method, max_steps=max_steps,
-                workers=int(workers), chunk_size=chunk_size, progress=progress,
-                client=client, resume_dir=resume_dir, invalid=invalid, retries=int(retries))
+    for name, v, lo in (("chunk_size", 1 if chunk_size is None else chunk_size, 1),
+                        ("retries", retries, 0), ("workers", workers, 1)):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
+            raise InputError(name, v, f"an integer >= {lo}")
+    return dict(method=method, tol=tol, max_steps=max_steps, workers=int(workers),
+                chunk_size=None if chunk_size is None else int(chunk_size), invalid=invalid,
+                retries=int(retries))
 
 
 def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers, chunk_size,
@@ -993,8 +984,7 @@ def monte_carlo(case: Case, dispersions: Mapping[str, Any], *, samples: int, see
 
     Other parameters are those of :func:`sweep`.  ``result.summary()`` gives the statistics.
     """
-    if not isinstance(case, Case):
-        raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case or gt.preset)")
+    run = _settings(case, method, tol, max_steps, workers, chunk_size, invalid, retries)
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or \
             not 1 <= samples <= 50_000_000:
         raise InputError("samples", samples, "an integer, 1 <= samples <= 5e7")
@@ -1015,22 +1005,9 @@ def monte_carlo(case: Case, dispersions: Mapping[str, Any], *, samples: int, see
             cols[k] = rng.normal(s["mean"], s["sigma"], int(samples))
         else:
             cols[k] = rng.uniform(s["low"], s["high"], int(samples))
-    from .simulate import _check_args
-    method, tol, max_steps, _ = _check_args(case, method, tol, max_steps, None)
-    if invalid not in ("raise", "mark"):
-        raise InputError("invalid", invalid, '"raise" or "mark"')
-    if workers is None:
-        workers = os.cpu_count() or 1
-    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
-        raise InputError("workers", workers, "an integer >= 1")
-    if chunk_size is not None and (isinstance(chunk_size, bool) or
-                                   not isinstance(chunk_size, (int, np.integer)) or chunk_size < 1):
-        raise InputError("chunk_size", chunk_size, "an integer >= 1")
     names, values, _, _ = _points(cols, False, base)
-    return _run(case, names, values, None, None, tol=tol, method=method, max_steps=max_steps,
-                workers=int(workers), chunk_size=chunk_size, progress=progress,
-                client=client, resume_dir=resume_dir, invalid=invalid, retries=int(retries),
-                dispersions=specs, seed=int(seed))
+    return _run(case, names, values, None, None, progress=progress, client=client,
+                resume_dir=resume_dir, dispersions=specs, seed=int(seed), **run)
 
 
 def parse_values(spec: str, field_: str = "--param") -> np.ndarray:

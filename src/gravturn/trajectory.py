@@ -173,31 +173,22 @@ class Trajectory:
                  burnout: State | None = None,
                  info: dict | Callable[[], dict] | None = None,
                  warnings: tuple[str, ...] = ()):
-        self.case = case
-        self.method = method
-        self.tol = tol
-        self.status = status
-        self._message = message
-        self.end = end
-        self.t_start = t_start
-        self.n_steps = n_steps
-        self.order = order
-        self._pieces = pieces
-        self._phases = phases if callable(phases) else tuple(phases)
-        self._error_estimate = error_estimate
-        self._info = info if info is not None else {}
-        self.warnings = warnings
-        self._burnout = burnout
-        self._raw_events = list(raw_events)
-        self._segments: tuple[Segment, ...] | None = None
-        self._events: tuple[Any, ...] | None = None
+        self._fill(case, method, tol, status, message, end, t_start, n_steps, order, pieces,
+                   phases if callable(phases) else tuple(phases),
+                   info if info is not None else {}, error_estimate, burnout, warnings,
+                   list(raw_events))
 
     @classmethod
-    def _lean(cls, case, method, tol, status, message, end, t_start, n_steps, order, pieces,
-              phases, info, error_estimate, burnout, warnings, raw_events=None):
-        """The constructor of the lean single-kernel paths (no argument processing; ``pieces``,
-        ``phases``, ``info``, ``message`` and ``error_estimate`` may be callables)."""
+    def _lean(cls, *args) -> "Trajectory":
+        """The constructor of the lean single-kernel paths: the positional arguments of
+        :meth:`_fill`, taken as they are (``pieces``, ``phases``, ``info``, ``message`` and
+        ``error_estimate`` may be callables, resolved on first use)."""
         self = object.__new__(cls)
+        self._fill(*args)
+        return self
+
+    def _fill(self, case, method, tol, status, message, end, t_start, n_steps, order, pieces,
+              phases, info, error_estimate, burnout, warnings, raw_events=()):
         self.case = case
         self.method = method
         self.tol = tol
@@ -213,10 +204,9 @@ class Trajectory:
         self._info = info
         self.warnings = warnings
         self._burnout = burnout
-        self._raw_events = raw_events or []
-        self._segments = None
-        self._events = None
-        return self
+        self._raw_events = raw_events
+        self._segments: tuple[Segment, ...] | None = None
+        self._events: tuple[Any, ...] | None = None
 
     @property
     def pieces(self) -> list:

@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from .._jit import inline_kernel, kernel
+from .._jit import kernel
 from . import liftoff, method1, method2, method3
 from ..dynamics import I_ELL, I_RCOS, I_RSIN, I_RX, I_RZ, I_VSTAR, I_X0, I_Z0
 from .arithmetic import horner

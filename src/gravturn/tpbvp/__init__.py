@@ -10,7 +10,7 @@ with the numerical integrator), and what range of burn-out values is achievable
 
 from __future__ import annotations
 
-from typing import Iterable, Sequence
+from typing import Sequence
 
 from ..errors import InputError
 from ..model import Case

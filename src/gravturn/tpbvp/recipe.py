@@ -195,7 +195,6 @@ def _series_XR(case: Case, n: int) -> tuple[list[float], list[float]]:
     from ..dynamics import pack, with_gamma_star
     from ..flight import rest_direction
     from ..series import continuation as cont
-    from ..series import variables as var
     la = case.launch
     if la.mode in ("rail", "kick"):
         raise InputError("recipe launch", la.mode, "a regular start or a start from rest at gamma*",

@@ -368,7 +368,6 @@ class TPBVPResult:
     @property
     def verdict(self) -> str:
         """The answer in one sentence."""
-        t = self.targets[0]
         if self.status is TPBVPStatus.SOLVED:
             n = len(self.solutions)
             return f"feasible: {n} solution{'s' if n != 1 else ''}"
