@@ -364,8 +364,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     if not disp and not params:
         raise InputError("--param", None, "at least one KEY=SPEC (or --disperse with --samples)")
     out = args.out
+    ext = None if out is None else os.path.splitext(out)[1].lower()
     if out is not None:
-        ext = os.path.splitext(out)[1].lower()
         if ext not in (".csv", ".json", ".nc"):
             raise InputError("--out", out, "a path ending in .csv, .json or .nc")
         if ext == ".nc":
@@ -401,7 +401,6 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             client.close()
     if out is not None:
         try:
-            ext = os.path.splitext(out)[1].lower()
             if ext == ".csv":
                 res.to_csv(out)
             elif ext == ".json":

@@ -14,6 +14,11 @@ __all__ = ["simulate_report", "trajectory_csv", "to_json", "jsonable", "paper_re
            "solve_report", "envelope_report"]
 
 
+#: How each lift-off mode (:attr:`gravturn.Launch.mode`) is named in reports.
+LIFTOFF_MODES = {"regular": "regular start", "rest": "analytic start from rest at gamma*",
+                 "rail": "launch rail", "kick": "vertical rise and pitch-over kick"}
+
+
 def jsonable(obj: Any) -> Any:
     """Replace non-finite floats by None (JSON has no NaN) and numpy scalars by Python ones."""
     if isinstance(obj, dict):
@@ -62,9 +67,7 @@ def simulate_report(traj: Trajectory, *, max_segments: int = 40) -> str:
                  f"speed = {l.speed:g} m/s, gamma = {g}, mass = {case.vehicle.m0:g} kg")
     lines.append(f"  burn time {case.burn_time:.6f} s (stage 1), ideal delta-v {case.ideal_delta_v:.3f} m/s")
     lines.append("")
-    mode = {"regular": "regular start", "rest": "analytic start from rest at gamma*",
-            "rail": "launch rail", "kick": "vertical rise and pitch-over kick"}[l.mode]
-    lines.append(f"  lift-off: {mode}")
+    lines.append(f"  lift-off: {LIFTOFF_MODES[l.mode]}")
     if "gamma_star_deg" in traj.info:
         lines.append(f"  gamma* = {traj.info['gamma_star_deg']:.6f} deg, lambda = "
                      f"{traj.info.get('lambda', float('nan')):.6f}, radius of the series from rest "

@@ -75,8 +75,8 @@ def simulate_tables(traj: Any) -> list:
                       f"tol {traj.tol:g})", style="bold")]
     la = case.launch
     g = "-" if la.gamma_deg is None else f"{la.gamma_deg:.6f} deg"
-    mode = {"regular": "regular start", "rest": "analytic start from rest at gamma*",
-            "rail": "launch rail", "kick": "vertical rise and pitch-over kick"}[la.mode]
+    from .report import LIFTOFF_MODES
+    mode = LIFTOFF_MODES[la.mode]
     line = (f"launch: t0 = {la.t0:g} s, x0 = {la.x0:g} m, z0 = {la.z0:g} m, speed = "
             f"{la.speed:g} m/s, gamma = {g}; {mode}")
     if "gamma_star_deg" in traj.info:

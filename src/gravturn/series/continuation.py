@@ -383,17 +383,6 @@ def propagate(method, y0, prm, job, ev):
     gpoly = np.empty(order + 1)
     hp = np.empty(order + 1)
     n_ev_types = ev.shape[0]
-    # the component of a linear event form that is its only nonzero coefficient (0..3: the
-    # state, 4: the speed series), or -1: its no-root bound then costs one product per order
-    single = np.full(max(n_ev_types, 1), -1, dtype=np.int64)
-    for e in range(n_ev_types):
-        nz = 0
-        for q in range(5):
-            if ev[e, E_A0 + q] != 0.0:
-                nz += 1
-                single[e] = q
-        if nz != 1 or ev[e, E_POLY] == 0.0:
-            single[e] = -1
     ev_cap = 8
     EV = np.empty((ev_cap, 2))
     n_ev = 0
@@ -477,20 +466,11 @@ def propagate(method, y0, prm, job, ev):
                 if not impact:
                     # proven no root: the variation over the step is below |g(0)|
                     bound = 0.0
-                    q1 = single[e]
-                    if q1 == 4:  # (the speed series has no term of the top order)
-                        for n in range(1, order):
-                            bound += abs((aw * W[2, n]) * hp[n])
-                    elif q1 >= 0:
-                        aq = ev[e, E_A0 + q1]
-                        for n in range(1, order + 1):
-                            bound += abs((aq * C[q1, n]) * hp[n])
-                    else:
-                        for n in range(1, order):
-                            bound += abs((a0 * C[0, n] + a1 * C[1, n] + a2 * C[2, n] +
-                                          a3 * C[3, n] + aw * W[2, n]) * hp[n])
-                        bound += abs((a0 * C[0, order] + a1 * C[1, order] + a2 * C[2, order] +
-                                      a3 * C[3, order]) * hp[order])
+                    for n in range(1, order):
+                        bound += abs((a0 * C[0, n] + a1 * C[1, n] + a2 * C[2, n] +
+                                      a3 * C[3, n] + aw * W[2, n]) * hp[n])
+                    bound += abs((a0 * C[0, order] + a1 * C[1, order] + a2 * C[2, order] +
+                                  a3 * C[3, order]) * hp[order])
                     if abs(g0) > bound:
                         continue
                 for n in range(order + 1):
