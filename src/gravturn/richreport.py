@@ -7,6 +7,7 @@ returns a list of rich renderables with the same numbers as the plain report.
 
 from __future__ import annotations
 
+import functools
 import sys
 from typing import Any, Callable
 
@@ -37,18 +38,24 @@ def emit(plain: Callable[[], str], tables: Callable[[], list]) -> None:
         print(plain())
 
 
-def _table(**kw):
-    """A rich Table whose headers and cells are literal text (units like "[m]" are not markup)."""
+@functools.cache
+def _literal_table_class():
+    """A rich Table subclass whose headers and cells are literal text (units like "[m]" are not
+    markup); made once, on first use (rich is an optional extra)."""
     from rich.markup import escape
     from rich.table import Table
 
-    class _Literal(Table):
+    class LiteralTable(Table):
         def add_column(self, header="", *a, **k):  # noqa: D102
             return super().add_column(escape(str(header)), *a, **k)
 
         def add_row(self, *cells, **k):  # noqa: D102
             return super().add_row(*(escape(str(c)) for c in cells), **k)
-    return _Literal(**kw)
+    return LiteralTable
+
+
+def _table(**kw):
+    return _literal_table_class()(**kw)
 
 
 def _state_table(title: str, s: Any):

@@ -33,6 +33,21 @@ _CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
 _SCIPY_MIN_RTOL = 2.3e-14
 
 
+def check_tol(tol: Any) -> float:
+    """``tol`` as a float in :data:`TOL_RANGE`, or an InputError naming it."""
+    if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not math.isfinite(tol) \
+            or not TOL_RANGE[0] <= tol <= TOL_RANGE[1]:
+        raise InputError("tol", tol, f"{TOL_RANGE[0]:g} <= tol <= {TOL_RANGE[1]:g}")
+    return float(tol)
+
+
+def check_max_steps(max_steps: Any) -> int:
+    """``max_steps`` as an int >= 1, or an InputError naming it (every API with a step budget)."""
+    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
+        raise InputError("max_steps", max_steps, "an integer >= 1 (the step budget of each flight)")
+    return int(max_steps)
+
+
 def _check_args(case: Any, method: Any, tol: Any, max_steps: Any,
                 t_end: Any) -> tuple[str, float, int, float | None]:
     if t_end is None and type(case) is Case and type(tol) is float and type(max_steps) is int \
@@ -42,11 +57,8 @@ def _check_args(case: Any, method: Any, tol: Any, max_steps: Any,
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case or gt.preset)")
     if method not in METHODS:
         raise InputError("method", method, "one of " + ", ".join(repr(m) for m in METHODS))
-    if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not math.isfinite(tol) \
-            or not TOL_RANGE[0] <= tol <= TOL_RANGE[1]:
-        raise InputError("tol", tol, f"{TOL_RANGE[0]:g} <= tol <= {TOL_RANGE[1]:g}")
-    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
-        raise InputError("max_steps", max_steps, "an integer >= 1")
+    check_tol(tol)
+    check_max_steps(max_steps)
     t0, t_fin = case.launch.t0, case.t_final
     if t_end is not None:
         if isinstance(t_end, bool) or not isinstance(t_end, (int, float)) \

@@ -91,16 +91,15 @@ def envelope(case: Case, free: str | FreeParameter, quantity: str, *, method: st
     if quantity not in QUANTITIES:
         raise InputError("quantity", quantity, "one of " + ", ".join(QUANTITIES))
     (fp,) = _frees(case, free)
-    from ..simulate import METHODS, TOL_RANGE
+    from ..simulate import METHODS, check_tol
     if method not in METHODS:
         raise InputError("method", method, "one of " + ", ".join(METHODS))
-    if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not TOL_RANGE[0] <= tol <= TOL_RANGE[1]:
-        raise InputError("tol", tol, f"{TOL_RANGE[0]:g} <= tol <= {TOL_RANGE[1]:g}")
+    check_tol(tol)
     from .solver import _applicable, _check_free_ranges
     why = _applicable(case, fp)
     if why:
         raise InputError("--free", fp.name, "a free parameter that acts on this case", why)
     _check_free_ranges(case, (fp,))
-    from .solver import check_max_steps
+    from ..simulate import check_max_steps
     return _envelope(case, fp, quantity, method=method, tol=tol, points=points,
                      max_steps=check_max_steps(max_steps))

@@ -689,17 +689,11 @@ def _check_base_flight(case: Case, free: Sequence[FreeParameter], method: str, t
     simulate(case, method, tol=tol)  # raises LaunchError / InputError
 
 
-def check_max_steps(max_steps: object) -> int:
-    """``max_steps`` as an int >= 1, or an InputError naming it."""
-    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
-        raise InputError("max_steps", max_steps, "an integer >= 1 (the step budget of each flight)")
-    return int(max_steps)
-
-
 def solve(case: Case, targets: Sequence[Target], free: Sequence[FreeParameter], *,
           pair: str = "III+II", tol: float = 1e-12, points: int = 201, t2_frac: float = 0.5,
           check: bool = True, grid: int = 9, max_steps: int = 100_000) -> TPBVPResult:
     """Solve the two-point problem (see :func:`gravturn.solve`)."""
+    from ..simulate import check_max_steps
     check_max_steps(max_steps)
     targets = tuple(targets)
     free = tuple(free)
@@ -712,10 +706,8 @@ def solve(case: Case, targets: Sequence[Target], free: Sequence[FreeParameter], 
         raise InputError("free", [f.name for f in free], "distinct free parameters")
     if not 0.0 < t2_frac < 1.0:
         raise InputError("t2_frac", t2_frac, "0 < t2_frac < 1 (fraction of the last arc)")
-    from ..simulate import TOL_RANGE
-    if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not math.isfinite(tol) \
-            or not TOL_RANGE[0] <= tol <= TOL_RANGE[1]:
-        raise InputError("tol", tol, f"{TOL_RANGE[0]:g} <= tol <= {TOL_RANGE[1]:g}")
+    from ..simulate import check_tol
+    check_tol(tol)
     if not isinstance(points, (int, np.integer)) or not 3 <= points <= 100_000:
         raise InputError("points", points, "an integer 3 <= points <= 100000")
     asc_m, desc_m = pair.split("+")
