@@ -75,3 +75,71 @@ def test_sweep_equals_simulate_with_generated_kernels(method, monkeypatch):
         assert res.n_steps[i] == tr.n_steps and res.error_estimate[i] == tr.error_estimate
     codegen._CACHE.clear()
     codegen._BATCH.clear()
+
+
+def _batch_inputs(method, n_rows):
+    """Inputs of propagate_batch for ``n_rows`` launch angles over three vehicle groups, with
+    the always-on events and nine recorded altitude crossings (a lane keeps 8 recorded
+    events: a trajectory that climbs past all nine is run alone, the REDO path)."""
+    import importlib
+    from gravturn import events as ev
+    from gravturn.series import continuation as cont
+    sim = importlib.import_module("gravturn.simulate")
+    user = [gt.Event(kind="altitude", value=1000.0 * (q + 1), direction="rising")
+            for q in range(9)]
+    PRM, JOB, EVT = [], [], []
+    for alpha in (2.0, -1.0, 4.0):
+        case = sw_point(gt.preset("paper-regular"), ["vehicle.alpha_deg"], [alpha])
+        code, _p, _y, prm, job, _e = sim._prepare(case, method, 1e-12, 100000)[:6]
+        _, _, table = ev.build(tuple(user), series=True)
+        PRM.append(prm)
+        JOB.append(job)
+        EVT.append(cont.linearize_events(table, code, prm))
+    rng = np.random.default_rng(7)
+    # runs of one group: 11 rows (a full lane group and a padded one), 1 row (run alone), ...
+    runs = [(0, 11), (1, 1), (2, 3), (0, 8), (1, 2), (2, 1), (0, n_rows)]
+    GROUP = np.concatenate([np.full(k, g) for g, k in runs])[:n_rows].astype(np.int64)
+    X0 = np.column_stack([np.zeros(n_rows), np.zeros(n_rows), np.full(n_rows, 50.0),
+                          rng.uniform(55.0, 89.0, n_rows)])
+    return code, X0, np.asarray(PRM), GROUP, np.asarray(JOB), np.asarray(EVT)
+
+
+def sw_point(case, names, row):
+    import importlib
+    return importlib.import_module("gravturn.sweep").point_case(case, names, row)
+
+
+@pytest.mark.parametrize("use_generated", [False, True])
+@pytest.mark.parametrize("method", ["III", "I", "II"])
+def test_lane_batch_equals_one_at_a_time(method, use_generated, monkeypatch):
+    """propagate_batch runs a group's consecutive rows LANES at a time in lock step (the
+    generated kernels compute their coefficients as SIMD vectors): every output bit equals
+    the row run alone (one row: the scalar propagate), padding, single rows, several groups
+    and the REDO path (more recorded events than a lane keeps) included."""
+    from gravturn.series import continuation as cont
+    monkeypatch.setattr(codegen, "ENABLED", use_generated)
+    code, X0, PRM, GROUP, JOB, EVT = _batch_inputs(method, 40)
+    order = int(JOB[0, cont.J_ORDER])
+    run = codegen.generated_batch(code, order) if use_generated else cont.propagate_batch
+    assert run is not None
+    OUT = np.empty((X0.shape[0], cont.B_COLUMNS))
+    run(code, X0, True, PRM, GROUP, JOB, EVT, OUT)
+    st = OUT[:, cont.B_STATUS]
+    assert (st == cont.DONE).any() and (st == cont.EVENT).any()  # burn-outs and impacts
+    # the lanes themselves: some climb past all nine altitudes and are handed back (REDO)
+    lanes = codegen._LANES[(code, order)] if use_generated else cont.propagate_lanes
+    YS = np.empty((cont.LANES, 4))
+    phys = np.empty(4)
+    for j in range(cont.LANES):
+        g = np.radians(X0[j, 3])
+        phys[:] = X0[j, 0], X0[j, 1], X0[j, 2] * np.cos(g), X0[j, 2] * np.sin(g)
+        cont.to_series(code, phys, PRM[0], YS[j])
+    R = np.empty((cont.LANES, 9))
+    lanes(code, YS, cont.LANES, PRM[0], JOB[0], EVT[0], R)
+    assert (R[:, cont.R_STATUS] == cont.REDO).any() and (R[:, cont.R_STATUS] != cont.REDO).any()
+    one = np.empty((1, cont.B_COLUMNS))
+    for i in range(X0.shape[0]):
+        run(code, X0[i:i + 1], True, PRM, GROUP[i:i + 1], JOB, EVT, one)
+        assert np.array_equal(OUT[i], one[0], equal_nan=True), (i, OUT[i] - one[0])
+    codegen._CACHE.clear()
+    codegen._BATCH.clear()

@@ -30,6 +30,7 @@ ENABLED = _jit.JIT_ENABLED and os.environ.get("GRAVTURN_NO_CODEGEN", "").strip()
 MAX_ORDER = 24
 _CACHE: dict[tuple[int, int], Callable] = {}
 _BATCH: dict[tuple[int, int], Callable] = {}
+_LANES: dict[tuple[int, int], Callable] = {}
 #: Wall time spent generating and compiling (first use on a machine) or loading (later), by key.
 compile_seconds: dict[tuple[int, int], float] = {}
 
@@ -38,42 +39,56 @@ compile_seconds: dict[tuple[int, int], float] = {}
 # unrolled series arithmetic as source text
 
 
+def _sum(terms: list[str]) -> str:
+    """The sum of ``terms`` as a balanced tree of additions, parenthesised.
+
+    A left-to-right chain of n additions costs n add latencies (the kernel is latency bound:
+    each Cauchy sum waits for the one before it); a balanced tree costs log2(n) and leaves the
+    additions independent, so the core overlaps them.  Strict IEEE still holds: the order is
+    fixed by the parentheses, the same bits wherever the code runs."""
+    if len(terms) == 1:
+        return terms[0]
+    h = len(terms) // 2
+    return f"({_sum(terms[:h])} + {_sum(terms[h:])})"
+
+
 def _mul(a: str, b: str, n: int) -> str:
-    return " + ".join(f"{a}{j}*{b}{n - j}" for j in range(n + 1))
+    return _sum([f"{a}{j}*{b}{n - j}" for j in range(n + 1)])
 
 
-def _square(a: str, n: int) -> str:
-    terms = [f"{a}{j}*{a}{n - j}" for j in range((n + 1) // 2)]
-    s = f"2.0*({' + '.join(terms)})" if terms else ""
+def _half_sum(a: str, b: str, lo: int, n: int) -> str:
+    """``sum_{j=lo}^{n-lo} a_j b_{n-j}`` for a symmetric product (a = b): the pairs j, n-j
+    counted once and doubled, the middle term once."""
+    terms = [f"{a}{j}*{b}{n - j}" for j in range(lo, (n + 1) // 2)]
+    s = f"2.0*{_sum(terms)}" if terms else ""
     if n % 2 == 0:
-        s = (s + " + " if s else "") + f"{a}{n // 2}*{a}{n // 2}"
+        s = (f"({s} + " if s else "") + f"{a}{n // 2}*{b}{n // 2}" + (")" if s else "")
     return s
 
 
-def _power_m_half(a: str, y: str, n: int) -> str:
-    # n a0 y_n = sum_{k=1}^{n} ((alpha+1) k - n) a_k y_{n-k},  alpha = -1/2
-    return "(" + " + ".join(f"{0.5 * k - n!r}*{a}{k}*{y}{n - k}" for k in range(1, n + 1)) + \
-        f") / ({n}.0*{a}0)"
+def _square(a: str, n: int) -> str:
+    return _half_sum(a, a, 0, n)
 
 
 def _sqrt(a: str, s: str, n: int) -> str:
-    rest = " + ".join(f"{s}{j}*{s}{n - j}" for j in range(1, n))
-    return f"({a}{n}" + (f" - ({rest})" if rest else "") + f") / (2.0*{s}0)"
+    rest = _half_sum(s, s, 1, n) if n > 1 else ""
+    return f"({a}{n}" + (f" - {rest}" if rest else "") + f") / (2.0*{s}0)"
 
 
 def _recip(a: str, r: str, n: int) -> str:
-    return "-(" + " + ".join(f"{a}{j}*{r}{n - j}" for j in range(1, n + 1)) + f") * {r}0"
+    return "-" + _sum([f"{a}{j}*{r}{n - j}" for j in range(1, n + 1)]) + f" * {r}0"
 
 
-def _exp_neg_over(z: str, e: str, n: int, scale: str) -> str:
-    # e = exp(-(z - z0)/scale): n e_n = sum k a_k e_{n-k}, a_k = -z_k/scale
-    return "-(" + " + ".join(f"{k}.0*{z}{k}*{e}{n - k}" for k in range(1, n + 1)) + \
-        f") / ({n}.0*{scale})"
+def _exp_neg_over(dz: str, e: str, n: int, scale: str) -> str:
+    # e = exp(-(z - z0)/scale): n e_n = -sum_{k=1}^{n} k z_k e_{n-k} / scale, and k z_k is the
+    # coefficient dz_{k-1} of z' (w for method III), used as it is
+    return "-" + _sum([f"{dz}{k - 1}*{e}{n - k}" for k in range(1, n + 1)]) + \
+        f" / ({n}.0*{scale})"
 
 
 def _div_acc(num: str, den: str, q: str, n: int) -> str:
-    rest = " + ".join(f"{den}{j}*{q}{n - j}" for j in range(1, n + 1))
-    return f"({num}" + (f" - ({rest})" if rest else "") + f") / {den}0"
+    rest = _sum([f"{den}{j}*{q}{n - j}" for j in range(1, n + 1)]) if n else ""
+    return f"({num}" + (f" - {rest}" if rest else "") + f") / {den}0"
 
 
 # ------------------------------------------------------------------------------------------
@@ -99,7 +114,7 @@ def _method3(p: int) -> list[str]:
         else:
             L.append(f"    v{n} = {_sqrt('V', 'v', n)}")
             L.append(f"    i{n} = {_recip('v', 'i', n)}")
-            L.append(f"    E{n} = {_exp_neg_over('z', 'E', n, 'ell')}")
+            L.append(f"    E{n} = {_exp_neg_over('w', 'E', n, 'ell')}")
         L.append(f"    D{n} = {_mul('E', 'v', n)}")
         L.append(f"    al{n} = Tca * i{n} - kAA * D{n}")     # alpha
         L.append(f"    bt{n} = Tsa * i{n} + kAB * D{n}")     # b = -beta
@@ -204,19 +219,25 @@ from gravturn.dynamics import (I_A, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, 
                                I_X0, I_Z0)
 from gravturn.series.arithmetic import horner
 from gravturn.series.variables import time_of, to_physical, to_series
+from gravturn.series.codegen import body as _body
+from gravturn.series.simd import lane_intrinsic
 from gravturn.series.continuation import (burnout_physical, summed_error, cos_sin_deg, B_T, B_EVENT, B_ERR, B_S, B_STATUS, B_STEPS, B_U, B_W, B_X, B_Z,
+                                          LANES, R_EVENT, R_ERR, R_Q0, R_S, R_STATUS, R_STEPS, REDO, RUNNING, _batch_row,
                                           METHOD_I, METHOD_III, COLLAPSE, DONE, E_A0, E_A1, E_A2, E_A3, E_AW, E_C,
                                           E_DIR, E_LEVEL, E_POLY, E_TERM, E_TYPE, EVENT,
                                           J_FIRST, J_FLOOR,
                                           J_MAX_STEPS, J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL,
                                           LOCAL_FRACTION, MAX_STEPS, NONFINITE, NWORK, _accept,
                                           _crossed, _event_poly, _event_value, _locate,
-                                          _locate_poly, _no_root, _no_root_hp, _scales)
+                                          _advance, _locate_poly, _no_root, _no_root_hp, _scales)
 
 # strict IEEE arithmetic (no fast-math flags): the same source gives the same bits wherever
 # LLVM inlines it, which the sweep's bit-equality with simulate relies on (fast math gained ~10%
 # and broke it: an inlined copy rounded an error estimate differently)
 _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
+
+# the recurrence below on LANES trajectories at once, as vector instructions (bit-identical)
+coefficients_lanes = lane_intrinsic(_body({method}, {order}), LANES)
 
 
 @_jit
@@ -231,21 +252,35 @@ def _function_source(fn, name: str) -> str:
     return "\n".join(lines[start:])
 
 
+def body(method: int, order: int) -> list[str]:
+    """The statements of the generated ``coefficients`` of ``method`` (1, 2, 3) at ``order``."""
+    return _method3(order) if method == 3 else _method12(order, method)
+
+
 def source(method: int, order: int) -> str:
     """Python source of the generated module for ``method`` (1, 2, 3) and ``order``: the
     unrolled recurrences, the step loop :func:`~gravturn.series.continuation.propagate` calling
-    them, and the batch loop :func:`~gravturn.series.continuation.propagate_batch` calling that
-    (copied from their source, so that they cannot drift apart)."""
+    them, its lock-step lane version :func:`~gravturn.series.continuation.propagate_lanes`
+    calling their SIMD form (:mod:`gravturn.series.simd`), and the batch loop
+    :func:`~gravturn.series.continuation.propagate_batch` calling both (copied from their
+    source, so that they cannot drift apart)."""
     from . import continuation
-    body = _method3(order) if method == 3 else _method12(order, method)
     prop = _function_source(continuation.propagate, "propagate")
+    lanes = _function_source(continuation.propagate_lanes, "propagate_lanes")
     batch = _function_source(continuation.propagate_batch, "propagate_batch")
-    call = "_coefficients(method, s, y, order, prm, C, W)"
-    if call not in prop:
-        raise RuntimeError("codegen: the step loop no longer calls _coefficients as expected")
-    prop = prop.replace(call, "coefficients(s, y, prm, C, W)")
-    return (_HEADER.format(method=method, order=order) + "\n".join(body) + "\n\n\n@_jit\n" +
-            prop + "\n\n\n@_jit\n" + batch + "\n")
+    for text, call, repl in ((prop, "_coefficients(method, s, y, order, prm, C, W)",
+                              "coefficients(s, y, prm, C, W)"),
+                             (lanes, "_coefficients_lanes(method, S, Y, order, prm, CL, WL)",
+                              "coefficients_lanes(S, Y, prm, CL, WL)")):
+        if call not in text:
+            raise RuntimeError(f"codegen: the step loop no longer calls {call.split('(')[0]} "
+                               "as expected")
+    prop = prop.replace("_coefficients(method, s, y, order, prm, C, W)",
+                        "coefficients(s, y, prm, C, W)")
+    lanes = lanes.replace("_coefficients_lanes(method, S, Y, order, prm, CL, WL)",
+                          "coefficients_lanes(S, Y, prm, CL, WL)")
+    return (_HEADER.format(method=method, order=order) + "\n".join(body(method, order)) +
+            "\n\n\n@_jit\n" + prop + "\n\n\n@_jit\n" + lanes + "\n\n\n@_jit\n" + batch + "\n")
 
 
 def generated_propagate(method: int, order: int) -> Callable | None:
@@ -276,6 +311,7 @@ def generated_propagate(method: int, order: int) -> Callable | None:
     _warm_up(fn, method, order)  # compile (first use on the machine) or load from the disk cache
     _CACHE[key] = fn
     _BATCH[key] = mod.propagate_batch
+    _LANES[key] = mod.propagate_lanes
     compile_seconds[key] = time.perf_counter() - t
     return fn
 

@@ -28,7 +28,7 @@ import math
 
 import numpy as np
 
-from .._jit import kernel
+from .._jit import inline_kernel, kernel
 from . import liftoff, method1, method2, method3
 from ..dynamics import I_ELL, I_RCOS, I_RSIN, I_RX, I_RZ, I_VSTAR, I_X0, I_Z0
 from .arithmetic import horner
@@ -78,7 +78,7 @@ def _coefficients(method, s, y, order, prm, C, W):
         liftoff.rest_coefficients(s, y, order, prm, C, W)
 
 
-@kernel
+@inline_kernel
 def _scales(method, y, floors, out):
     """Per-component error scales ``max(|y_i|, floor_i)`` in the method's variables."""
     if method >= 3:
@@ -331,6 +331,189 @@ J_S0, J_S1, J_TOL, J_ORDER, J_MAX_STEPS, J_SAMPLES, J_FIRST, J_FLOOR = range(8)
 JOB_SIZE = J_FLOOR + 4
 
 
+@inline_kernel
+def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, direction,
+             tol_root_0, tol_root_1, h_min, n_samples, floors, scale, y_new, gpoly, hp):
+    """One step of :func:`propagate` from ``s``, given the coefficients ``C``, ``W`` of the
+    segment there (``C`` is row ``k`` of the segment blocks: its row 4 receives the start,
+    step, error and radius): the step size, the events in the step, the state at its end
+    (written to ``y``).  :func:`propagate` and the SIMD-lane batch loop share it, so that both
+    take the same steps to the bit.
+
+    Returns ``(code, s, EV, n_ev)``: ``code`` -1 to go on from the new ``s``, or the status
+    that ends the flight (``NONFINITE``, ``COLLAPSE``: the segment is not kept; ``DONE``,
+    ``EVENT``: it is); ``EV``, ``n_ev`` the recorded events (``EV`` may have grown).
+    """
+    n_ev_before = n_ev
+    n_ev_types = ev.shape[0]
+    ev_cap = EV.shape[0]
+    # a non-finite value anywhere in the recurrence reaches the top orders; the state itself
+    # is column 0
+    finite = True
+    for i in range(4):
+        if not (math.isfinite(C[i, 0]) and math.isfinite(C[i, 1]) and
+                math.isfinite(C[i, order - 1]) and math.isfinite(C[i, order])):
+            finite = False
+    if not finite:
+        return NONFINITE, s, EV, n_ev
+    _scales(method, y, floors, scale)
+    # min over components i of (tol scale_i / |c_ij|)^(1/j) is (tol / max_i |c_ij|/scale_i)^(1/j)
+    h = math.inf
+    rho = math.inf
+    for j in range(order - 1, order + 1):
+        amax = 0.0
+        for i in range(4):
+            a = abs(C[i, j]) / scale[i]
+            if a > amax:
+                amax = a
+        if amax > 0.0:
+            r = amax ** (-1.0 / j)
+            if r < rho:
+                rho = r
+            hj = r * (tol_root_1 if j == order - 1 else tol_root_0)
+            if hj < h:
+                h = hj
+    remaining = abs(s_end - s)
+    last = False
+    if h >= remaining:
+        h = remaining
+        last = True
+    elif h < h_min or not math.isfinite(h):
+        return COLLAPSE, s, EV, n_ev
+    hs = direction * h
+    hp[0] = 1.0  # signed powers of the step
+    for n in range(1, order + 1):
+        hp[n] = hp[n - 1] * hs
+    # events: a polynomial whose variation over the step is below its value has no root in
+    # it; otherwise sample the step and locate the sign change by bisection
+    impact = False
+    h_stop = hs
+    i_stop = -1
+    for e in range(n_ev_types):
+        etype = int(ev[e, E_TYPE])
+        level = ev[e, E_LEVEL]
+        edir = ev[e, E_DIR]
+        poly = ev[e, E_POLY] != 0.0
+        if poly:
+            # the event polynomial, row by row, rows with a zero weight skipped (most events
+            # read one row: z, w, the speed), then the proof of no root: the variation over
+            # the step is below |g(0)|
+            for n in range(order + 1):
+                gpoly[n] = 0.0
+            for i in range(4):
+                a_i = ev[e, E_A0 + i]
+                if a_i != 0.0:
+                    for n in range(order + 1):
+                        gpoly[n] += a_i * C[i, n]
+            aw = ev[e, E_AW]
+            if aw != 0.0:
+                for n in range(order):
+                    gpoly[n] += aw * W[2, n]
+            gpoly[0] += ev[e, E_C]
+            if not impact:
+                bound = 0.0
+                for n in range(1, order + 1):
+                    bound += abs(gpoly[n] * hp[n])
+                if abs(gpoly[0]) > bound:
+                    continue
+                # or g moves away from the event's side through the whole step: along the step
+                # (sigma in [0, 1], g = sum g_n hs^n sigma^n) the derivative is at least
+                # g_1 hs - sum_{n>=2} n |g_n hs^n|, so it keeps the sign of g_1 hs (a flight
+                # climbing away from the ground needs no sampling)
+                d1 = gpoly[1] * hp[1]
+                dvar = 0.0
+                for n in range(2, order + 1):
+                    dvar += n * abs(gpoly[n] * hp[n])
+                if (edir < 0.0 and gpoly[0] >= 0.0 and d1 > dvar) or \
+                        (edir > 0.0 and gpoly[0] <= 0.0 and -d1 > dvar):
+                    continue
+            if impact and _no_root(gpoly, order, h_stop):
+                continue
+        if poly:
+            g_a = gpoly[0]
+        else:
+            g_a = _event_value(etype, level, method, C, W, order, 0.0, prm)
+        a = 0.0
+        for j in range(1, n_samples + 1):
+            b = hs * j / n_samples
+            if impact and abs(b) >= abs(h_stop):
+                b = h_stop  # sample up to the terminal event itself, then stop
+            if poly:
+                g_b = horner(gpoly, order, b)
+            else:
+                g_b = _event_value(etype, level, method, C, W, order, b, prm)
+            if _crossed(g_a, g_b, edir, first_arc and k == 0 and j == 1):
+                if poly:
+                    he = _locate_poly(gpoly, order, a, b)
+                else:
+                    he = _locate(etype, level, method, C, W, order, prm, a, b)
+                if not _accept(etype, level, method, C, order, he, prm):
+                    g_a = g_b
+                    a = b
+                    continue
+                if ev[e, E_TERM] != 0.0:
+                    if not impact or abs(he) < abs(h_stop):
+                        impact = True
+                        h_stop = he
+                        i_stop = e
+                    break
+                if n_ev == ev_cap:
+                    EV2 = np.empty((2 * ev_cap, 2))
+                    EV2[:ev_cap] = EV
+                    EV, ev_cap = EV2, 2 * ev_cap
+                EV[n_ev, 0] = e
+                EV[n_ev, 1] = s + he
+                n_ev += 1
+            g_a = g_b
+            a = b
+            if impact and b == h_stop:
+                break
+    if impact:
+        # drop recorded events beyond the terminal one (they belong to the same step)
+        keep = 0
+        for q in range(n_ev):
+            if q < n_ev_before or direction * (EV[q, 1] - (s + h_stop)) <= 0.0:
+                EV[keep, 0] = EV[q, 0]
+                EV[keep, 1] = EV[q, 1]
+                keep += 1
+        n_ev = keep
+        if n_ev == ev_cap:
+            EV2 = np.empty((2 * ev_cap, 2))
+            EV2[:ev_cap] = EV
+            EV, ev_cap = EV2, 2 * ev_cap
+        EV[n_ev, 0] = i_stop
+        EV[n_ev, 1] = s + h_stop
+        n_ev += 1
+        hs = h_stop
+    if impact:
+        for i in range(4):
+            y_new[i] = horner(C[i], order, hs)
+        ahp = abs(hs) ** order
+    else:
+        for i in range(4):
+            acc = C[i, 0]
+            for n in range(1, order + 1):
+                acc += C[i, n] * hp[n]
+            y_new[i] = acc
+        ahp = abs(hp[order])
+    err = 0.0
+    for i in range(4):
+        e_i = abs(C[i, order]) * ahp / scale[i]
+        if e_i > err:
+            err = e_i
+    C[4, 0] = s
+    C[4, 1] = hs
+    C[4, 2] = err
+    C[4, 3] = rho
+    for i in range(4):
+        y[i] = y_new[i]
+    if impact:
+        return EVENT, s + hs, EV, n_ev
+    if last:
+        return DONE, s_end, EV, n_ev
+    return -1, s + hs, EV, n_ev
+
+
 @kernel
 def propagate(method, y0, prm, job, ev):
     """Continue a series solution from ``s0`` to ``s_end`` (either direction).
@@ -382,9 +565,7 @@ def propagate(method, y0, prm, job, ev):
     y_new = np.empty(4)
     gpoly = np.empty(order + 1)
     hp = np.empty(order + 1)
-    n_ev_types = ev.shape[0]
-    ev_cap = 8
-    EV = np.empty((ev_cap, 2))
+    EV = np.empty((8, 2))
     n_ev = 0
     s = s0
     k = 0
@@ -404,169 +585,17 @@ def propagate(method, y0, prm, job, ev):
             B2[:cap] = BLOCK
             BLOCK, cap = B2, 2 * cap
         C = BLOCK[k]
-        n_ev_before = n_ev
         _coefficients(method, s, y, order, prm, C, W)
-        # a non-finite value anywhere in the recurrence reaches the top orders; the state itself
-        # is column 0
-        finite = True
-        for i in range(4):
-            if not (math.isfinite(C[i, 0]) and math.isfinite(C[i, 1]) and
-                    math.isfinite(C[i, order - 1]) and math.isfinite(C[i, order])):
-                finite = False
-        if not finite:
-            status = NONFINITE
+        code, s, EV, n_ev = _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc,
+                                     s_end, direction, tol_root_0, tol_root_1, h_min, n_samples,
+                                     floors, scale, y_new, gpoly, hp)
+        if code == NONFINITE or code == COLLAPSE:
+            status = code
             break
-        _scales(method, y, floors, scale)
-        # min over components i of (tol scale_i / |c_ij|)^(1/j) is (tol / max_i |c_ij|/scale_i)^(1/j)
-        h = math.inf
-        rho = math.inf
-        for j in range(order - 1, order + 1):
-            amax = 0.0
-            for i in range(4):
-                a = abs(C[i, j]) / scale[i]
-                if a > amax:
-                    amax = a
-            if amax > 0.0:
-                r = amax ** (-1.0 / j)
-                if r < rho:
-                    rho = r
-                hj = r * (tol_root_1 if j == order - 1 else tol_root_0)
-                if hj < h:
-                    h = hj
-        remaining = abs(s_end - s)
-        last = False
-        if h >= remaining:
-            h = remaining
-            last = True
-        elif h < h_min or not math.isfinite(h):
-            status = COLLAPSE
-            break
-        hs = direction * h
-        hp[0] = 1.0  # signed powers of the step
-        for n in range(1, order + 1):
-            hp[n] = hp[n - 1] * hs
-        # events: a polynomial whose variation over the step is below its value has no root in
-        # it; otherwise sample the step and locate the sign change by bisection
-        impact = False
-        h_stop = hs
-        i_stop = -1
-        for e in range(n_ev_types):
-            etype = int(ev[e, E_TYPE])
-            level = ev[e, E_LEVEL]
-            edir = ev[e, E_DIR]
-            poly = ev[e, E_POLY] != 0.0
-            if poly:
-                a0 = ev[e, E_A0]
-                a1 = ev[e, E_A1]
-                a2 = ev[e, E_A2]
-                a3 = ev[e, E_A3]
-                aw = ev[e, E_AW]
-                g0 = a0 * C[0, 0] + a1 * C[1, 0] + a2 * C[2, 0] + a3 * C[3, 0] + \
-                    aw * W[2, 0] + ev[e, E_C]
-                if not impact:
-                    # proven no root: the variation over the step is below |g(0)|
-                    bound = 0.0
-                    for n in range(1, order):
-                        bound += abs((a0 * C[0, n] + a1 * C[1, n] + a2 * C[2, n] +
-                                      a3 * C[3, n] + aw * W[2, n]) * hp[n])
-                    bound += abs((a0 * C[0, order] + a1 * C[1, order] + a2 * C[2, order] +
-                                  a3 * C[3, order]) * hp[order])
-                    if abs(g0) > bound:
-                        continue
-                for n in range(order + 1):
-                    gpoly[n] = a0 * C[0, n] + a1 * C[1, n] + a2 * C[2, n] + a3 * C[3, n]
-                for n in range(order):
-                    gpoly[n] += aw * W[2, n]
-                gpoly[0] += ev[e, E_C]
-                if impact and _no_root(gpoly, order, h_stop):
-                    continue
-            if poly:
-                g_a = gpoly[0]
-            else:
-                g_a = _event_value(etype, level, method, C, W, order, 0.0, prm)
-            a = 0.0
-            for j in range(1, n_samples + 1):
-                b = hs * j / n_samples
-                if impact and abs(b) >= abs(h_stop):
-                    b = h_stop  # sample up to the terminal event itself, then stop
-                if poly:
-                    g_b = horner(gpoly, order, b)
-                else:
-                    g_b = _event_value(etype, level, method, C, W, order, b, prm)
-                if _crossed(g_a, g_b, edir, first_arc and k == 0 and j == 1):
-                    if poly:
-                        he = _locate_poly(gpoly, order, a, b)
-                    else:
-                        he = _locate(etype, level, method, C, W, order, prm, a, b)
-                    if not _accept(etype, level, method, C, order, he, prm):
-                        g_a = g_b
-                        a = b
-                        continue
-                    if ev[e, E_TERM] != 0.0:
-                        if not impact or abs(he) < abs(h_stop):
-                            impact = True
-                            h_stop = he
-                            i_stop = e
-                        break
-                    if n_ev == ev_cap:
-                        EV2 = np.empty((2 * ev_cap, 2))
-                        EV2[:ev_cap] = EV
-                        EV, ev_cap = EV2, 2 * ev_cap
-                    EV[n_ev, 0] = e
-                    EV[n_ev, 1] = s + he
-                    n_ev += 1
-                g_a = g_b
-                a = b
-                if impact and b == h_stop:
-                    break
-        if impact:
-            # drop recorded events beyond the terminal one (they belong to the same step)
-            keep = 0
-            for q in range(n_ev):
-                if q < n_ev_before or direction * (EV[q, 1] - (s + h_stop)) <= 0.0:
-                    EV[keep, 0] = EV[q, 0]
-                    EV[keep, 1] = EV[q, 1]
-                    keep += 1
-            n_ev = keep
-            if n_ev == ev_cap:
-                EV2 = np.empty((2 * ev_cap, 2))
-                EV2[:ev_cap] = EV
-                EV, ev_cap = EV2, 2 * ev_cap
-            EV[n_ev, 0] = i_stop
-            EV[n_ev, 1] = s + h_stop
-            n_ev += 1
-            hs = h_stop
-        if impact:
-            for i in range(4):
-                y_new[i] = horner(C[i], order, hs)
-            ahp = abs(hs) ** order
-        else:
-            for i in range(4):
-                acc = C[i, 0]
-                for n in range(1, order + 1):
-                    acc += C[i, n] * hp[n]
-                y_new[i] = acc
-            ahp = abs(hp[order])
-        err = 0.0
-        for i in range(4):
-            e_i = abs(C[i, order]) * ahp / scale[i]
-            if e_i > err:
-                err = e_i
-        C[4, 0] = s
-        C[4, 1] = hs
-        C[4, 2] = err
-        C[4, 3] = rho
         k += 1
-        for i in range(4):
-            y[i] = y_new[i]
-        if impact:
-            s = s + hs
-            status = EVENT
+        if code >= 0:
+            status = code
             break
-        if last:
-            s = s_end
-            break
-        s = s + hs
     return status, k, BLOCK[:k], s, y[0], y[1], y[2], y[3], EV[:n_ev]
 
 
@@ -621,6 +650,147 @@ def summed_error(BLOCK, n):
     return err
 
 
+#: Trajectories advanced together by the batch loop (:func:`propagate_lanes`): the width of the
+#: generated SIMD coefficient kernel (:mod:`gravturn.series.simd`), 8 doubles (one AVX-512
+#: register, two AVX2 ones).
+LANES = 8
+
+# Columns of the lane results of :func:`propagate_lanes`.
+R_STATUS, R_STEPS, R_S, R_Q0, R_ERR, R_EVENT = 0, 1, 2, 3, 7, 8
+#: Lane status: the lane recorded more events than a lane keeps (8); run it with propagate.
+REDO = -2
+#: Lane status: still flying.
+RUNNING = -1
+
+
+@kernel
+def _coefficients_lanes(method, S, Y, order, prm, CL, WL):
+    """The coefficients of every lane, one after the other (the generated modules replace this
+    by the SIMD kernel of :mod:`gravturn.series.simd`, which gives the same bits)."""
+    for l in range(S.shape[0]):
+        _coefficients(method, S[l], Y[l], order, prm, CL[l], WL[l])
+
+
+@kernel
+def propagate_lanes(method, YS, m, prm, job, ev, R):
+    """:func:`propagate` for the first ``m`` of the ``LANES`` initial states ``YS[l]`` (the
+    method's variables) with one parameter vector, job and event table, in lock step: each
+    iteration computes the coefficients of all lanes at once, then takes each active lane's step
+    with :func:`_advance`, the step of :func:`propagate`, so that every lane takes the very
+    steps of a one-at-a-time run.  A lane that has ended is carried along (its coefficients are
+    computed and ignored); lanes ``m..LANES-1`` are padding.
+
+    ``R[l]`` receives (status, number of segments, independent variable reached, the state
+    reached (4 columns), summed error estimate, index of the last recorded event or -1); the
+    status is ``REDO`` for a lane that recorded more than 8 events (only non-terminal events
+    are recorded without ending the flight): the caller runs it with :func:`propagate`.
+    """
+    n_lanes = YS.shape[0]
+    s0 = job[J_S0]
+    s_end = job[J_S1]
+    tol = job[J_TOL]
+    order = int(job[J_ORDER])
+    max_steps = int(job[J_MAX_STEPS])
+    n_samples = int(job[J_SAMPLES])
+    first_arc = job[J_FIRST] != 0.0
+    floors = job[J_FLOOR:J_FLOOR + 4]
+    direction = 1.0 if s_end >= s0 else -1.0
+    span = abs(s_end - s0)
+    CL = np.empty((n_lanes, 5, order + 1))
+    WL = np.empty((n_lanes, NWORK, order + 1))
+    scale = np.empty(4)
+    y_new = np.empty(4)
+    gpoly = np.empty(order + 1)
+    hp = np.empty(order + 1)
+    Y = YS.copy()
+    S = np.full(n_lanes, s0)
+    K = np.zeros(n_lanes, np.int64)
+    NEV = np.zeros(n_lanes, np.int64)
+    ST = np.full(n_lanes, RUNNING, np.int64)
+    ERR = np.zeros(n_lanes)
+    EVL = np.empty((n_lanes, 8, 2))  # recorded events of each lane (see REDO)
+    tol_loc = tol * LOCAL_FRACTION
+    tol_root_0 = tol_loc ** (1.0 / order)
+    tol_root_1 = tol_loc ** (1.0 / (order - 1))
+    h_min = 1e-13 * span
+    active = 0
+    for l in range(n_lanes):
+        if l >= m:
+            ST[l] = DONE  # padding
+        elif span == 0.0:
+            ST[l] = DONE
+        else:
+            active += 1
+    while active > 0:
+        for l in range(n_lanes):
+            if ST[l] == RUNNING and K[l] >= max_steps:
+                ST[l] = MAX_STEPS
+                active -= 1
+        if active == 0:
+            break
+        _coefficients_lanes(method, S, Y, order, prm, CL, WL)
+        for l in range(n_lanes):
+            if ST[l] != RUNNING:
+                continue
+            C = CL[l]
+            code, s_l, EV, n_ev = _advance(method, S[l], Y[l], C, WL[l], order, prm, ev, EVL[l],
+                                           NEV[l], K[l], first_arc, s_end, direction,
+                                           tol_root_0, tol_root_1, h_min, n_samples, floors,
+                                           scale, y_new, gpoly, hp)
+            S[l] = s_l
+            NEV[l] = n_ev
+            if EV.shape[0] != EVL.shape[1]:
+                # more recorded events than a lane keeps: the caller runs it alone
+                ST[l] = REDO
+                active -= 1
+                continue
+            if code == NONFINITE or code == COLLAPSE:
+                ST[l] = code
+                active -= 1
+                continue
+            ERR[l] += C[4, 2]  # summed_error's order: segment by segment
+            K[l] += 1
+            if code >= 0:
+                ST[l] = code
+                active -= 1
+    for l in range(m):
+        R[l, R_STATUS] = ST[l]
+        R[l, R_STEPS] = K[l]
+        R[l, R_S] = S[l]
+        for i in range(4):
+            R[l, R_Q0 + i] = Y[l, i]
+        R[l, R_ERR] = ERR[l]
+        R[l, R_EVENT] = EVL[l, NEV[l] - 1, 0] if NEV[l] > 0 else -1.0
+
+
+@kernel
+def _batch_row(method, prm, st, n, s_end, q0, q1, q2, q3, err, event, OUT, i):
+    """Row ``i`` of the output of :func:`propagate_batch` from the end of one trajectory."""
+    if st == DONE:
+        x, z, u, w = burnout_physical(method, q0, q1, q2, q3, prm)
+        t_end = math.nan  # the caller's burn-out time
+    else:
+        ys = np.empty(4)
+        ye = np.empty(4)
+        ys[0] = q0
+        ys[1] = q1
+        ys[2] = q2
+        ys[3] = q3
+        to_physical(method, ys, prm, ye)
+        x, z, u, w = ye[0], ye[1], ye[2], ye[3]
+        t_end = time_of(method, s_end, prm)
+    OUT[i, B_STATUS] = st
+    OUT[i, B_STEPS] = n
+    OUT[i, B_S] = s_end
+    OUT[i, B_X] = x
+    OUT[i, B_Z] = z
+    OUT[i, B_U] = u
+    OUT[i, B_W] = w
+    OUT[i, B_ERR] = err
+    OUT[i, B_T] = t_end
+    OUT[i, B_EVENT] = event if st == EVENT else -1
+
+
 @kernel
 def propagate_batch(method, X0, polar, PRM, GROUP, JOB, EV, OUT):
     """:func:`propagate` for many initial states, to the end state only (the sweep kernel).
@@ -634,46 +804,47 @@ def propagate_batch(method, X0, polar, PRM, GROUP, JOB, EV, OUT):
     event or -1): at burn-out the state converted as :func:`burnout_physical` does, after a
     terminal event as :func:`~gravturn.series.variables.to_physical` does -- the operations of
     the single-trajectory path of :func:`gravturn.simulate`, so that a sweep reproduces
-    one-at-a-time runs exactly.  No Python object is touched: the loop runs without the GIL.
+    one-at-a-time runs exactly.  Consecutive rows of one group run ``LANES`` at a time in lock
+    step (:func:`propagate_lanes`, the same steps as :func:`propagate`); a row alone in its run
+    of a group goes through :func:`propagate` itself.  No Python object is touched: the loop
+    runs without the GIL.
     """
-    ys = np.empty(4)
     phys = np.empty(4)
-    ye = np.empty(4)
-    for i in range(X0.shape[0]):
+    YS = np.empty((LANES, 4))
+    R = np.empty((LANES, 9))
+    n_rows = X0.shape[0]
+    i = 0
+    while i < n_rows:
         g = GROUP[i]
         prm = PRM[g]
-        phys[0] = X0[i, 0]
-        phys[1] = X0[i, 1]
-        if polar:
-            c, sn = cos_sin_deg(X0[i, 3])
-            phys[2] = X0[i, 2] * c
-            phys[3] = X0[i, 2] * sn
-        else:
-            phys[2] = X0[i, 2]
-            phys[3] = X0[i, 3]
-        to_series(method, phys, prm, ys)
-        st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = propagate(method, ys, prm, JOB[g], EV[g])
-        event = -1
-        if st == DONE:
-            x, z, u, w = burnout_physical(method, q0, q1, q2, q3, prm)
-            t_end = math.nan  # the caller's burn-out time
-        else:
-            ys[0] = q0
-            ys[1] = q1
-            ys[2] = q2
-            ys[3] = q3
-            to_physical(method, ys, prm, ye)
-            x, z, u, w = ye[0], ye[1], ye[2], ye[3]
-            t_end = time_of(method, s_end, prm)
-            if st == EVENT and EVR.shape[0] > 0:
-                event = int(EVR[EVR.shape[0] - 1, 0])
-        OUT[i, B_STATUS] = st
-        OUT[i, B_STEPS] = n
-        OUT[i, B_S] = s_end
-        OUT[i, B_X] = x
-        OUT[i, B_Z] = z
-        OUT[i, B_U] = u
-        OUT[i, B_W] = w
-        OUT[i, B_ERR] = summed_error(BLOCK, n)
-        OUT[i, B_T] = t_end
-        OUT[i, B_EVENT] = event
+        m = 1
+        while m < LANES and i + m < n_rows and GROUP[i + m] == g:
+            m += 1
+        for j in range(m):
+            phys[0] = X0[i + j, 0]
+            phys[1] = X0[i + j, 1]
+            if polar:
+                c, sn = cos_sin_deg(X0[i + j, 3])
+                phys[2] = X0[i + j, 2] * c
+                phys[3] = X0[i + j, 2] * sn
+            else:
+                phys[2] = X0[i + j, 2]
+                phys[3] = X0[i + j, 3]
+            to_series(method, phys, prm, YS[j])
+        if m > 1:
+            for j in range(m, LANES):  # padding lanes: a copy of a real one
+                for c4 in range(4):
+                    YS[j, c4] = YS[0, c4]
+            propagate_lanes(method, YS, m, prm, JOB[g], EV[g], R)
+        for j in range(m):
+            if m > 1 and R[j, R_STATUS] != REDO:
+                _batch_row(method, prm, int(R[j, R_STATUS]), int(R[j, R_STEPS]), R[j, R_S],
+                           R[j, R_Q0], R[j, R_Q0 + 1], R[j, R_Q0 + 2], R[j, R_Q0 + 3],
+                           R[j, R_ERR], int(R[j, R_EVENT]), OUT, i + j)
+                continue
+            st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = propagate(method, YS[j], prm, JOB[g],
+                                                                 EV[g])
+            event = int(EVR[EVR.shape[0] - 1, 0]) if EVR.shape[0] > 0 else -1
+            _batch_row(method, prm, st, n, s_end, q0, q1, q2, q3, summed_error(BLOCK, n), event,
+                       OUT, i + j)
+        i += m
