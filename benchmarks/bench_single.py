@@ -103,5 +103,15 @@ def one_tolerance(case, tol, args):
         print(f"gravturn III / heyoka time ratio: {rows[1][2] / t_hy:.2f}")
 
 
+def compile_report():
+    """What the generated kernels cost to compile (first use on a machine) or to load from the
+    disk cache (later runs): not part of any time above."""
+    from gravturn.series import codegen
+    parts = ", ".join(f"{'/'.join(str(x) for x in k)}: {v:.2f} s"
+                      for k, v in sorted(codegen.compile_seconds.items(), key=str))
+    print(f"\nkernel compile or cache load (method/order[/batch]): {parts or 'none'}")
+
+
 if __name__ == "__main__":
     main()
+    compile_report()

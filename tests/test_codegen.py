@@ -143,3 +143,52 @@ def test_lane_batch_equals_one_at_a_time(method, use_generated, monkeypatch):
         assert np.array_equal(OUT[i], one[0], equal_nan=True), (i, OUT[i] - one[0])
     codegen._CACHE.clear()
     codegen._BATCH.clear()
+
+
+def _eval_tree(node, env):
+    import math
+    from gravturn import dynamics
+    kind = node[0]
+    if kind == "bin":
+        a, b = _eval_tree(node[2], env), _eval_tree(node[3], env)
+        return {"+": a + b, "-": a - b, "*": a * b, "/": a / b}[node[1]]
+    if kind == "neg":
+        return -_eval_tree(node[1], env)
+    if kind == "num":
+        return node[1]
+    if kind == "name":
+        return env[node[1]]
+    if kind == "sub":
+        i = getattr(dynamics, node[2][0]) if node[1] == "prm" else int(node[2][0])
+        return env[node[1]][i]
+    assert kind == "call"
+    return getattr(math, node[1].split(".")[1])(_eval_tree(node[2], env))
+
+
+@pytest.mark.parametrize("method", [1, 2, 3])
+def test_simd_parser_reads_the_statements_as_python_does(method):
+    """The SIMD kernel's expression trees (series/simd.py has its own parser) give, operation
+    by operation, the value Python's own evaluation of each generated statement gives."""
+    import math
+    from gravturn import dynamics
+    from gravturn.series import simd
+    rng = np.random.default_rng(method)
+    body = codegen.body(method, 12)
+    consts = {k: getattr(dynamics, k) for k in dir(dynamics) if k.startswith("I_")}
+    env = {"prm": rng.uniform(0.5, 2.0, dynamics.N_PARAMS), "y": rng.uniform(0.5, 2.0, 4),
+           "s_k": 0.3}
+    py_env = dict(env)
+    n_let = n_finite = 0
+    for (kind, target, tree), line in zip(simd._parse(body), body):
+        if kind != "let":
+            continue
+        name, expr = line.strip().split(" = ", 1)
+        assert name == target
+        with np.errstate(all="ignore"):
+            mine = _eval_tree(tree, env)
+            theirs = eval(expr, {"math": math, **consts}, py_env)
+        env[name], py_env[name] = mine, theirs
+        assert mine == theirs or (math.isnan(mine) and math.isnan(theirs)), line
+        n_let += 1
+        n_finite += math.isfinite(mine)
+    assert n_let > 100 and n_finite == n_let

@@ -31,8 +31,9 @@ MAX_ORDER = 24
 _CACHE: dict[tuple[int, int], Callable] = {}
 _BATCH: dict[tuple[int, int], Callable] = {}
 _LANES: dict[tuple[int, int], Callable] = {}
-#: Wall time spent generating and compiling (first use on a machine) or loading (later), by key.
-compile_seconds: dict[tuple[int, int], float] = {}
+#: Wall time spent generating and compiling (first use on a machine) or loading (later): by
+#: ``(method, order)`` the step loop, by ``(method, order, "batch")`` the sweep's batch loop.
+compile_seconds: dict[tuple, float] = {}
 
 
 # ------------------------------------------------------------------------------------------
@@ -322,20 +323,42 @@ def generated_batch(method: int, order: int) -> Callable | None:
     cache)."""
     if generated_propagate(method, order) is None:
         return None
-    return _BATCH[(method, order)]
+    key = (method, order)
+    fn = _BATCH[key]
+    if (method, order, "batch") not in compile_seconds:
+        t = time.perf_counter()
+        _warm_up_batch(fn, method, order)  # compile (first use on the machine) or load
+        compile_seconds[(method, order, "batch")] = time.perf_counter() - t
+    return fn
+
+
+def _tiny_problem(method: int, order: int):
+    import numpy as np
+    from ..dynamics import N_PARAMS
+    from .continuation import linearize_events, make_job
+    prm = np.zeros(N_PARAMS)
+    prm[0], prm[1], prm[2], prm[10], prm[13], prm[14] = 1.0, 1.0, 10.0, 1.0, 1.0, 1.0
+    prm[15] = prm[18] = 1.0
+    s0, s1 = (0.0, 0.1) if method != 2 else (1.0, 0.9)
+    ev = linearize_events(np.array([[3.0, 0.0, -1.0, 0.0]]), method, prm)  # speed sign, recorded
+    return prm, make_job(s0, s1, 1e-6, order, 3, np.ones(4)), ev
 
 
 def _warm_up(fn: Callable, method: int, order: int) -> None:
     """Call ``fn`` once on a small valid problem with the argument types of real calls."""
     import numpy as np
-    from ..dynamics import N_PARAMS
-    prm = np.zeros(N_PARAMS)
-    prm[0], prm[1], prm[2], prm[10], prm[13], prm[14] = 1.0, 1.0, 10.0, 1.0, 1.0, 1.0
-    prm[15] = prm[18] = 1.0
-    from .continuation import make_job
-    y = np.array([0.0, 1.0, 0.5, 0.5])
-    s0, s1 = (0.0, 0.1) if method != 2 else (1.0, 0.9)
-    from .continuation import linearize_events
-    ev = linearize_events(np.array([[3.0, 0.0, -1.0, 0.0]]), method, prm)  # speed sign, recorded
+    prm, job, ev = _tiny_problem(method, order)
     with np.errstate(all="ignore"):
-        fn(method, y, prm, make_job(s0, s1, 1e-6, order, 3, np.ones(4)), ev)
+        fn(method, np.array([0.0, 1.0, 0.5, 0.5]), prm, job, ev)
+
+
+def _warm_up_batch(fn: Callable, method: int, order: int) -> None:
+    """Call the batch loop ``fn`` once on two rows of one group (so that the lane loop is
+    compiled too) with the argument types of the sweep's calls."""
+    import numpy as np
+    from .continuation import B_COLUMNS
+    prm, job, ev = _tiny_problem(method, order)
+    X0 = np.array([[0.0, 1.0, 0.7, 45.0], [0.0, 1.0, 0.7, 40.0]])
+    with np.errstate(all="ignore"):
+        fn(method, X0, True, prm[None, :].copy(), np.zeros(2, dtype=np.int64), job[None, :].copy(),
+           ev[None].copy(), np.empty((2, B_COLUMNS)))

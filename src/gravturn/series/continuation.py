@@ -367,7 +367,7 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
             if a > amax:
                 amax = a
         if amax > 0.0:
-            r = amax ** (-1.0 / j)
+            r = math.exp(math.log(amax) * (-1.0 / j))
             if r < rho:
                 rho = r
             hj = r * (tol_root_1 if j == order - 1 else tol_root_0)

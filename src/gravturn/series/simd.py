@@ -22,26 +22,113 @@ float literals, ``prm[I_*]``, ``y[i]``, ``+ - * /``, unary minus, ``math.sqrt`` 
 
 from __future__ import annotations
 
-import ast
+import re
 
 from .. import dynamics
 
 __all__ = ["lane_intrinsic"]
 
 
+_TOKEN = re.compile(r"\s*(?:(\d+\.\d*(?:[eE][-+]?\d+)?|\d+(?:[eE][-+]?\d+)?)|"
+                    r"([A-Za-z_][A-Za-z_0-9.]*)|(.))")
+
+
+def _tokens(text: str) -> list[tuple[str, str]]:
+    out = []
+    for num, name, op in _TOKEN.findall(text):
+        if num:
+            out.append(("num", num))
+        elif name:
+            out.append(("name", name))
+        elif op.strip():
+            out.append(("op", op))
+    return out
+
+
+class _Parser:
+    """Python's precedence for the generated expressions: ``+ -`` below ``* /`` below unary
+    minus, left-associative; atoms are numbers, names, ``name[i, ...]``, ``f(x)`` and
+    parentheses.  (Not :mod:`ast`: its parser can fail with a SystemError when called from a
+    thread on CPython 3.11.7, gh-106905, and sweeps import generated modules from threads.)"""
+
+    def __init__(self, text: str) -> None:
+        self.t = _tokens(text)
+        self.i = 0
+
+    def peek(self):
+        return self.t[self.i] if self.i < len(self.t) else ("end", "")
+
+    def take(self, want=None):
+        tok = self.peek()
+        if want is not None and tok[1] != want:
+            raise ValueError(f"simd: expected {want!r}, found {tok[1]!r}")
+        self.i += 1
+        return tok
+
+    def expr(self):
+        node = self.term()
+        while self.peek() in (("op", "+"), ("op", "-")):
+            op = self.take()[1]
+            node = ("bin", op, node, self.term())
+        return node
+
+    def term(self):
+        node = self.unary()
+        while self.peek() in (("op", "*"), ("op", "/")):
+            op = self.take()[1]
+            node = ("bin", op, node, self.unary())
+        return node
+
+    def unary(self):
+        if self.peek() == ("op", "-"):
+            self.take()
+            return ("neg", self.unary())
+        return self.atom()
+
+    def atom(self):
+        kind, text = self.take()
+        if kind == "num":
+            return ("num", float(text))
+        if kind == "op" and text == "(":
+            node = self.expr()
+            self.take(")")
+            return node
+        if kind != "name":
+            raise ValueError(f"simd: unexpected {text!r}")
+        if self.peek() == ("op", "["):
+            self.take()
+            idx = [self.take()[1]]
+            while self.peek() == ("op", ","):
+                self.take()
+                idx.append(self.take()[1])
+            self.take("]")
+            return ("sub", text, tuple(idx))
+        if self.peek() == ("op", "("):
+            self.take()
+            arg = self.expr()
+            self.take(")")
+            return ("call", text, arg)
+        return ("name", text)
+
+    def whole(self):
+        node = self.expr()
+        if self.peek()[0] != "end":
+            raise ValueError(f"simd: trailing {self.peek()[1]!r}")
+        return node
+
+
 def _parse(body: list[str]):
-    """(kind, target, expr) for each generated statement: kind "let" or "store"."""
+    """(kind, target, expression tree) for each generated statement: kind "let" (a name) or
+    "store" (``C[i, n]`` or ``W[i, n]``)."""
     out = []
     for line in body:
-        node = ast.parse(line.strip()).body[0]
-        if not isinstance(node, ast.Assign) or len(node.targets) != 1:
-            raise ValueError(f"simd: not an assignment: {line!r}")
-        tgt = node.targets[0]
-        if isinstance(tgt, ast.Name):
-            out.append(("let", tgt.id, node.value))
-        elif isinstance(tgt, ast.Subscript) and isinstance(tgt.value, ast.Name):
-            idx = tuple(e.value for e in tgt.slice.elts)
-            out.append(("store", (tgt.value.id, idx), node.value))
+        target, _, expr = line.strip().partition(" = ")
+        tree = _Parser(expr).whole()
+        tgt = _Parser(target).whole()
+        if tgt[0] == "name":
+            out.append(("let", tgt[1], tree))
+        elif tgt[0] == "sub" and tgt[1] in ("C", "W"):
+            out.append(("store", (tgt[1], tuple(int(i) for i in tgt[2])), tree))
         else:
             raise ValueError(f"simd: unsupported target in {line!r}")
     return out
@@ -96,44 +183,35 @@ def lane_intrinsic(body: list[str], lanes: int):
             prm_cache: dict[int, object] = {}
 
             def ev(node):
-                if isinstance(node, ast.BinOp):
-                    a, b = ev(node.left), ev(node.right)
-                    op = type(node.op)
-                    if op is ast.Add:
-                        return builder.fadd(a, b)
-                    if op is ast.Sub:
-                        return builder.fsub(a, b)
-                    if op is ast.Mult:
-                        return builder.fmul(a, b)
-                    if op is ast.Div:
-                        return builder.fdiv(a, b)
-                    raise ValueError(f"simd: operator {op.__name__}")
-                if isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
-                    return builder.fneg(ev(node.operand))
-                if isinstance(node, ast.Constant):
-                    return ir.Constant(vty, [float(node.value)] * lanes)
-                if isinstance(node, ast.Name):
-                    return env[node.id]
-                if isinstance(node, ast.Subscript) and isinstance(node.value, ast.Name):
-                    if node.value.id == "prm":
-                        i = getattr(dynamics, node.slice.id)
-                        if i not in prm_cache:
-                            prm_cache[i] = splat(builder.load(ptr(2, a_p, i)))
-                        return prm_cache[i]
-                    if node.value.id == "y":
-                        return gather(1, a_y, (node.slice.value,))
-                if isinstance(node, ast.Call) and isinstance(node.func, ast.Attribute):
-                    arg = ev(node.args[0])
-                    if node.func.attr == "sqrt":
-                        return builder.call(sqrt_v, [arg])
-                    if node.func.attr == "exp":
-                        v = ir.Constant(vty, ir.Undefined)
-                        for j in range(lanes):
-                            jj = ir.Constant(ir.IntType(32), j)
-                            x = builder.call(exp_s, [builder.extract_element(arg, jj)])
-                            v = builder.insert_element(v, x, jj)
-                        return v
-                raise ValueError(f"simd: unsupported expression {ast.dump(node)}")
+                kind = node[0]
+                if kind == "bin":
+                    a, b = ev(node[2]), ev(node[3])
+                    return {"+": builder.fadd, "-": builder.fsub, "*": builder.fmul,
+                            "/": builder.fdiv}[node[1]](a, b)
+                if kind == "neg":
+                    return builder.fneg(ev(node[1]))
+                if kind == "num":
+                    return ir.Constant(vty, [node[1]] * lanes)
+                if kind == "name":
+                    return env[node[1]]
+                if kind == "sub" and node[1] == "prm":
+                    i = getattr(dynamics, node[2][0])
+                    if i not in prm_cache:
+                        prm_cache[i] = splat(builder.load(ptr(2, a_p, i)))
+                    return prm_cache[i]
+                if kind == "sub" and node[1] == "y":
+                    return gather(1, a_y, (int(node[2][0]),))
+                if kind == "call" and node[1] == "math.sqrt":
+                    return builder.call(sqrt_v, [ev(node[2])])
+                if kind == "call" and node[1] == "math.exp":
+                    arg = ev(node[2])
+                    v = ir.Constant(vty, ir.Undefined)
+                    for j in range(lanes):
+                        jj = ir.Constant(ir.IntType(32), j)
+                        x = builder.call(exp_s, [builder.extract_element(arg, jj)])
+                        v = builder.insert_element(v, x, jj)
+                    return v
+                raise ValueError(f"simd: unsupported expression {node!r}")
 
             for kind, tgt, expr in stmts:
                 val = ev(expr)
