@@ -246,6 +246,12 @@ def propagate_state(case: Case, method: str, t0: float, y0: np.ndarray, t_end: f
                       burnout=end if status is Status.BURNOUT else None)
 
 
+def impact_message(t: float, x: float, u: float, w: float) -> str:
+    """The message of a flight that hit the ground at ``t`` (s) at downrange ``x`` (m) with
+    velocity ``(u, w)`` (m/s)."""
+    return f"ground impact at t = {t:.6f} s, x = {x:.3f} m, u = {u:.3f} m/s, w = {w:.3f} m/s"
+
+
 def _message(status: Status, end: State, n: int, event: str, pieces: list) -> str:
     t = end.t
     where = (f"at t = {t:.6f} s (x = {end.x:.6g} m, z = {end.z:.6g} m, u = {end.u:.6g} m/s, "
@@ -255,8 +261,7 @@ def _message(status: Status, end: State, n: int, event: str, pieces: list) -> st
     if status is Status.CUTOFF:
         return f"cut-off at t = {t:.6f} s after {n} steps"
     if status is Status.GROUND_IMPACT:
-        return (f"ground impact at t = {t:.6f} s, x = {end.x:.3f} m, u = {end.u:.3f} m/s, "
-                f"w = {end.w:.3f} m/s")
+        return impact_message(t, end.x, end.u, end.w)
     if status is Status.SPEED_ZERO:
         return f"the speed reached zero {where}"
     if status is Status.EVENT:

@@ -318,12 +318,17 @@ def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: flo
         OUT[r, _C["w"]] = np.where(zero, 0.0, Bt[:, cont.B_W])
         OUT[r, _C["mass"]] = np.where(done, np.asarray(M1)[gidx[take]], mass_of(P, t_end))
         OUT[r, _C["error_estimate"]] = Bt[:, cont.B_ERR]
-        for i in r[~done].tolist():
+        ends = r[~done]
+        impact = OUT[ends, _C["status"]] == _CODE_OF["ground_impact"]
+        # ground impacts (the common end short of burn-out) straight from the numbers, in
+        # simulate's words; speed zero through simulate's message builder
+        cols = [_C[k] for k in ("t", "x", "u", "w")]
+        for i, t, x, u, w in zip(ends[impact].tolist(), *OUT[ends[impact]][:, cols].T.tolist()):
+            messages[i] = sim.impact_message(t, x, u, w)
+        for i in ends[~impact].tolist():
             o = OUT[i]
-            status = Status.SPEED_ZERO if o[_C["status"]] == _CODE_OF["speed_zero"] \
-                else Status.GROUND_IMPACT
             end = State(*(float(o[_C[k]]) for k in ("t", "x", "z", "u", "w", "mass")))
-            messages[i] = sim._message(status, end, int(o[_C["n_steps"]]), "", [])
+            messages[i] = sim._message(Status.SPEED_ZERO, end, int(o[_C["n_steps"]]), "", [])
         for i in rows_b[~take]:
             general(int(i))
     return OUT, messages
