@@ -28,6 +28,20 @@ import gravturn as gt
 import _heyoka
 
 
+def interleaved(fns, rounds):
+    """Times of each of ``fns`` over ``rounds`` rounds that call each once, in turn:
+    ``T[round, k]``."""
+    for fn in fns:
+        fn()
+    T = np.empty((rounds, len(fns)))
+    for r in range(rounds):
+        for k, fn in enumerate(fns):
+            t = time.perf_counter()
+            fn()
+            T[r, k] = time.perf_counter() - t
+    return T
+
+
 def best(fn, repeat=3):
     fn()
     t_best = math.inf
@@ -68,24 +82,30 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=10_000)
     ap.add_argument("--tol", type=float, default=1e-12)
+    ap.add_argument("--rounds", type=int, default=7)
     args = ap.parse_args()
     case = gt.preset("paper-regular")
     angles = np.linspace(70.0, 89.0, args.n)
     cpus = os.cpu_count() or 1
     print(f"(b) {args.n} launch angles 70..89 deg, paper-regular, tol {args.tol:g}, "
-          f"{cpus} CPUs; best of 3")
-    rows = []
+          f"{cpus} CPUs; best of {args.rounds} interleaved rounds")
+    contenders = []
     for wk in (1, cpus):
-        t = best(lambda wk=wk: gt.sweep(case, {"launch.gamma_deg": angles}, tol=args.tol,
-                                         workers=wk, progress=False))
-        rows.append((f"gravturn.sweep, {wk} thread(s)", t))
+        contenders.append((f"gravturn.sweep, {wk} thread(s)",
+                           lambda wk=wk: gt.sweep(case, {"launch.gamma_deg": angles},
+                                                  tol=args.tol, workers=wk, progress=False)))
     res = gt.sweep(case, {"launch.gamma_deg": angles}, tol=args.tol, progress=False)
     print(f"    gravturn statuses: {res.counts()}")
     serial = heyoka_batch(case, args.tol, angles)
     if serial is not None:
         import heyoka as hy
-        rows.append((f"heyoka taylor_adaptive_batch (simd {hy.recommended_simd_size()}), 1 thread",
-                     best(serial)))
+        contenders.append((f"heyoka taylor_adaptive_batch (simd {hy.recommended_simd_size()}), "
+                           "1 thread", serial))
+    # one timing of each contender per round, so that all of them see the same spells of a
+    # noisy machine; the best of the rounds for each
+    T = interleaved([fn for _, fn in contenders], args.rounds)
+    rows = [(name, t) for (name, _), t in zip(contenders, T.min(axis=0))]
+    if serial is not None:
         ok = res.ok
         Y = serial()[:, :args.n]
         G = np.stack([res.x, res.z, res.u, res.w])[:, ok]
@@ -102,6 +122,12 @@ def main():
     for name, t in rows:
         print(f"{name:60s} {t * 1e3:8.1f} ms {t / args.n * 1e6:7.2f} us {args.n / t:10.0f} "
               f"{t_ref / t:11.2f}x")
+    if serial is not None:
+        # the throughput ratio within each round (neighbours in time): its spread is the noise
+        q = T[:, -1:] / T[:, :-1]
+        for k, (name, _) in enumerate(rows[:-1]):
+            print(f"    {name} vs heyoka, round by round: median {np.median(q[:, k]):.2f}x "
+                  f"(range {q[:, k].min():.2f}-{q[:, k].max():.2f}x over {args.rounds} rounds)")
 
     print("\n(c) cost growth, gravturn.sweep of 2000 angles 80..89 deg on all cores")
     a2 = np.linspace(80.0, 89.0, 2000)

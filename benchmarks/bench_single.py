@@ -31,15 +31,20 @@ def rel_err(y):
     return float(np.max(np.abs(np.asarray(y) - REF) / np.maximum(np.abs(REF), 1.0)))
 
 
-def best_time(fn, repeat):
-    fn()  # warm-up (compilation, caches)
-    best = math.inf
-    for _ in range(5):
-        t = time.perf_counter()
-        for _ in range(repeat):
-            fn()
-        best = min(best, (time.perf_counter() - t) / repeat)
-    return best
+def round_times(contenders, rounds=5):
+    """Time per call of each ``(fn, repeat)`` in each of ``rounds`` rounds, each timing
+    ``repeat`` calls of every contender in turn, so that all of them see the same spells of a
+    noisy machine (after one warm-up call each: compilation, caches): ``T[round, k]``."""
+    for fn, _ in contenders:
+        fn()
+    T = np.empty((rounds, len(contenders)))
+    for r in range(rounds):
+        for k, (fn, repeat) in enumerate(contenders):
+            t = time.perf_counter()
+            for _ in range(repeat):
+                fn()
+            T[r, k] = (time.perf_counter() - t) / repeat
+    return T
 
 
 def heyoka_runner(case, tol):
@@ -72,7 +77,8 @@ def main():
 
 def one_tolerance(case, tol, args):
 
-    print(f"paper-regular to burn-out, tol {tol:g}; best of 5 x {args.repeat} runs")
+    print(f"paper-regular to burn-out, tol {tol:g}; best of 5 interleaved rounds of "
+          f"{args.repeat} runs")
     # DOP853 at equal accuracy (baseline)
     gt_err = rel_err(gt.simulate(case, "III", tol=tol).burnout.as_array())
     rtol = None
@@ -83,24 +89,35 @@ def one_tolerance(case, tol, args):
     if rtol is None:
         rtol = 2.3e-14
     dop = lambda: gt.simulate(case, "numeric", tol=rtol)  # noqa: E731
-    t_dop = best_time(dop, max(3, args.repeat // 50))
-    e_dop = rel_err(dop().end.as_array())
-    rows = [("scipy DOP853 (baseline)", f"rtol {rtol:.2e}", t_dop, e_dop)]
+    names = ["scipy DOP853 (baseline)"]
+    settings = [f"rtol {rtol:.2e}"]
+    contenders = [(dop, max(3, args.repeat // 50))]
+    errors = [rel_err(dop().end.as_array())]
     for m in ("III", "I", "II"):
         f = lambda m=m: gt.simulate(case, m, tol=tol)  # noqa: E731
-        rows.append((f"gravturn method {m}", f"tol {tol:g}", best_time(f, args.repeat),
-                     rel_err(f().burnout.as_array())))
+        names.append(f"gravturn method {m}")
+        settings.append(f"tol {tol:g}")
+        contenders.append((f, args.repeat))
+        errors.append(rel_err(f().burnout.as_array()))
     hy_run = heyoka_runner(case, tol)
     if hy_run is not None:
-        rows.append(("heyoka taylor_adaptive", f"tol {tol:g}", best_time(hy_run, args.repeat),
-                     rel_err(hy_run())))
+        names.append("heyoka taylor_adaptive")
+        settings.append(f"tol {tol:g}")
+        contenders.append((hy_run, args.repeat))
+        errors.append(rel_err(hy_run()))
+    T = round_times(contenders)
+    times = T.min(axis=0)
+    rows = list(zip(names, settings, times, errors))
+    t_dop = times[0]
     print(f"{'integrator':28s} {'setting':16s} {'time/traj':>12s} {'burn-out err':>13s} "
           f"{'DOP853/this':>12s}")
     for name, setting, t, e in rows:
         print(f"{name:28s} {setting:16s} {t * 1e6:10.1f} us {e:13.2e} {t_dop / t:11.1f}x")
     if hy_run is not None:
         t_hy = rows[-1][2]
-        print(f"gravturn III / heyoka time ratio: {rows[1][2] / t_hy:.2f}")
+        q = T[:, 1] / T[:, -1]
+        print(f"gravturn III / heyoka time ratio: {rows[1][2] / t_hy:.2f} (best against best); "
+              f"round by round: median {np.median(q):.2f}, range {q.min():.2f}-{q.max():.2f}")
 
 
 def compile_report():
