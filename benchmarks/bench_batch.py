@@ -151,6 +151,46 @@ def main():
         print(f"{nb:10d} {t / nb * 1e6:9.2f}")
 
 
+def lane_kernel(tol):
+    """(d) The coefficient recurrence of paper-regular's method III at ``tol``'s order: the
+    generated scalar kernel called for 8 states against the SIMD lane kernel on the same 8
+    (numba loops around both; None without the generated kernels)."""
+    import importlib
+    import sys
+    import numba
+    from gravturn.series import codegen
+    from gravturn.series import continuation as cont
+    sim = importlib.import_module("gravturn.simulate")
+    case = gt.preset("paper-regular")
+    code, _prop, ys, prm, _job, _evt, order = sim._prepare(case, "III", tol, 100_000)[:7]
+    if codegen.generated_batch(code, order) is None:
+        return None
+    mod = sys.modules[f"gravturn_generated_m{code}_p{order}"]
+    scalar, lanes = mod.coefficients, mod.coefficients_lanes
+    L = cont.LANES
+
+    @numba.njit(cache=True)
+    def run_scalar(n, S, Y, prm, C, W):
+        for _ in range(n):
+            for j in range(S.shape[0]):
+                scalar(S[j], Y[j], prm, C[j], W[j])
+
+    @numba.njit(cache=True)
+    def run_lanes(n, S, Y, prm, C, W):
+        for _ in range(n):
+            lanes(S, Y, prm, C, W)
+
+    S = np.linspace(0.0, 10.0, L)
+    Y = ys + np.outer(np.arange(L), [3.0, 5.0, -2.0, 1.5])
+    C1, C2 = np.empty((L, 5, order + 1)), np.empty((L, 5, order + 1))
+    W1, W2 = np.empty((L, cont.NWORK, order + 1)), np.empty((L, cont.NWORK, order + 1))
+    n = 2000
+    T = interleaved([lambda: run_scalar(n, S, Y, prm, C1, W1),
+                     lambda: run_lanes(n, S, Y, prm, C2, W2)], 7)
+    same = np.array_equal(C1[:, :4], C2[:, :4])
+    return T.min(axis=0) / (n * L), same, order
+
+
 def compile_report():
     """What the generated kernels cost to compile (first use on a machine) or to load from the
     disk cache (later runs): not part of any time above."""
@@ -162,4 +202,10 @@ def compile_report():
 
 if __name__ == "__main__":
     main()
+    got = lane_kernel(1e-12)
+    if got is not None:
+        (t_s, t_l), same, order = got
+        print(f"\n(d) coefficient recurrence, method III order {order}, per trajectory and step: "
+              f"scalar {t_s * 1e9:.0f} ns, SIMD lanes {t_l * 1e9:.0f} ns ({t_s / t_l:.2f}x); "
+              f"bit-identical: {same}")
     compile_report()
