@@ -514,6 +514,21 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
     return -1, s + hs, EV, n_ev
 
 
+@inline_kernel
+def _job_settings(job):
+    """The settings of :func:`propagate` and :func:`propagate_lanes` from a ``job`` vector:
+    start and end, order, step budget, event samples, first-arc flag, error floors, direction,
+    span, the tolerance roots of the step-size rule and the collapse threshold."""
+    s0 = job[J_S0]
+    s_end = job[J_S1]
+    order = int(job[J_ORDER])
+    tol_loc = job[J_TOL] * LOCAL_FRACTION
+    span = abs(s_end - s0)
+    return (s0, s_end, order, int(job[J_MAX_STEPS]), int(job[J_SAMPLES]), job[J_FIRST] != 0.0,
+            job[J_FLOOR:J_FLOOR + 4], 1.0 if s_end >= s0 else -1.0, span,
+            tol_loc ** (1.0 / order), tol_loc ** (1.0 / (order - 1)), 1e-13 * span)
+
+
 @kernel
 def propagate(method, y0, prm, job, ev):
     """Continue a series solution from ``s0`` to ``s_end`` (either direction).
@@ -546,16 +561,8 @@ def propagate(method, y0, prm, job, ev):
         variable and the state reached; the recorded events ``EV[q] = (event index, s)``.
         (Few returned arrays: numba boxes each one at a cost of ~0.3 us.)
     """
-    s0 = job[J_S0]
-    s_end = job[J_S1]
-    tol = job[J_TOL]
-    order = int(job[J_ORDER])
-    max_steps = int(job[J_MAX_STEPS])
-    n_samples = int(job[J_SAMPLES])
-    first_arc = job[J_FIRST] != 0.0
-    floors = job[J_FLOOR:J_FLOOR + 4]
-    direction = 1.0 if s_end >= s0 else -1.0
-    span = abs(s_end - s0)
+    (s0, s_end, order, max_steps, n_samples, first_arc, floors, direction, span, tol_root_0,
+     tol_root_1, h_min) = _job_settings(job)
     cap = 32
     # one block per segment: rows 0..3 the coefficients, row 4 (start, step, error, radius)
     BLOCK = np.empty((cap, 5, order + 1))
@@ -570,10 +577,6 @@ def propagate(method, y0, prm, job, ev):
     s = s0
     k = 0
     status = DONE
-    tol_loc = tol * LOCAL_FRACTION
-    tol_root_0 = tol_loc ** (1.0 / order)
-    tol_root_1 = tol_loc ** (1.0 / (order - 1))
-    h_min = 1e-13 * span
     while True:
         if span == 0.0:
             break
@@ -686,16 +689,8 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
     are recorded without ending the flight): the caller runs it with :func:`propagate`.
     """
     n_lanes = YS.shape[0]
-    s0 = job[J_S0]
-    s_end = job[J_S1]
-    tol = job[J_TOL]
-    order = int(job[J_ORDER])
-    max_steps = int(job[J_MAX_STEPS])
-    n_samples = int(job[J_SAMPLES])
-    first_arc = job[J_FIRST] != 0.0
-    floors = job[J_FLOOR:J_FLOOR + 4]
-    direction = 1.0 if s_end >= s0 else -1.0
-    span = abs(s_end - s0)
+    (s0, s_end, order, max_steps, n_samples, first_arc, floors, direction, span, tol_root_0,
+     tol_root_1, h_min) = _job_settings(job)
     CL = np.empty((n_lanes, 5, order + 1))
     WL = np.empty((n_lanes, NWORK, order + 1))
     scale = np.empty(4)
@@ -709,10 +704,6 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
     ST = np.full(n_lanes, RUNNING, np.int64)
     ERR = np.zeros(n_lanes)
     EVL = np.empty((n_lanes, 8, 2))  # recorded events of each lane (see REDO)
-    tol_loc = tol * LOCAL_FRACTION
-    tol_root_0 = tol_loc ** (1.0 / order)
-    tol_root_1 = tol_loc ** (1.0 / (order - 1))
-    h_min = 1e-13 * span
     active = 0
     for l in range(n_lanes):
         if l >= m:
