@@ -80,6 +80,10 @@ VEHICLE_BAD = [
     ("mass_flow", 0.0, "0 < mass_flow"), ("mass_flow", -2.0, "0 < mass_flow"),
     ("propellant_mass", 0.0, "0 < propellant_mass"), ("propellant_mass", 7.77e5, "< m0"),
     ("propellant_mass", 8e5, "< m0"),
+    # a subnormal propellant mass over a finite flow rounds to a burn time of 0 s (found by the
+    # fuzz test of the case loader)
+    ("propellant_mass", 5e-324, "propellant_mass >= mass_flow * 1e-06 s"),
+    ("propellant_mass", 1e-3, "propellant_mass >= mass_flow * 1e-06 s"),
     ("area", 0.0, "0 < area"), ("area", -1.0, "0 < area"),
     ("cd", -0.1, "0 <= cd"), ("cd", float("nan"), "cd"),
     ("cl", float("inf"), "cl"), ("cl", None, "cl"),

@@ -81,6 +81,9 @@ def cos_sin_deg(angle_deg: float) -> tuple[float, float]:
 
 #: Longest burn time accepted (s): beyond it the step counts, not the physics, are the limit.
 MAX_BURN_TIME = 1.0e7
+#: Shortest burn time accepted (s): a shorter one is not a flight (and a subnormal propellant
+#: mass over a finite flow rounds to a burn time of exactly 0).
+MIN_BURN_TIME = 1.0e-6
 
 # A field's allowed range: (lo, hi, lo_open, hi_open, unit).
 _Range = tuple[float | None, float | None, bool, bool, str]
@@ -174,6 +177,12 @@ class Vehicle:
             raise InputError("vehicle.propellant_mass", self.propellant_mass,
                              f"0 < propellant_mass < m0 = {self.m0:g} (kg)",
                              "the burn-out mass m1 = m0 - propellant_mass must be positive")
+        if not self.propellant_mass / self.mass_flow >= MIN_BURN_TIME:
+            raise InputError("vehicle.propellant_mass", self.propellant_mass,
+                             f"propellant_mass >= mass_flow * {MIN_BURN_TIME:g} s = "
+                             f"{self.mass_flow * MIN_BURN_TIME:.6g} (kg)",
+                             f"the burn time propellant_mass / mass_flow must be at least "
+                             f"{MIN_BURN_TIME:g} s")
         if not self.propellant_mass / self.mass_flow <= MAX_BURN_TIME:
             raise InputError("vehicle.mass_flow", self.mass_flow,
                              f"mass_flow >= propellant_mass / {MAX_BURN_TIME:g} s = "
