@@ -4,7 +4,6 @@
     z(t) = z0 + w0 (t - t0) + (T/c) [(t - t0) - (m(t)/c) ln(m0/m(t))] - g (t - t0)^2 / 2
 """
 
-import math
 
 import numpy as np
 import pytest

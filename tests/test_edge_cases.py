@@ -1,7 +1,6 @@
 """Edge cases found by review: epochs, the ground at the start, resonant starts, odd inputs."""
 
 import copy
-import json
 import math
 
 import numpy as np

@@ -176,7 +176,7 @@ def test_vertical_rise_and_kick(method, kick):
     d["launch"].update(kick, kick_deg=4.0)
     case = gt.case_from_dict(d)
     traj = gt.simulate(case, method, tol=1e-12)
-    env, veh, la = d["environment"], d["vehicle"], d["launch"]
+    env, veh = d["environment"], d["vehicle"]
     f_up = truth.arc_rhs(env, veh, 0.0, veh["m0"], 0.0, rail_gamma_deg=90.0)
     if "kick_time" in kick:
         s1 = truth.solve(f_up, 0.0, [0, 0, 0, 0], kick["kick_time"])

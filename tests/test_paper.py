@@ -199,7 +199,7 @@ def test_corrected_25_has_no_p_equals_1_expansion():
     (b11, b12), (b21, b22) = case.b_ij
     (f11, f12), (f21, f22) = case.f_ij
     det = f11 * f22 - f12 * f21
-    P0, Q0 = f12 / det, -f11 / det
+    Q0 = -f11 / det
     # lowest order of the corrected (25) with beta ~ P0 mu, xi ~ Q0 mu (H^(1/2) ~ |Q0|):
     # row 1: 0 = Q0^2 mu^2 [ (b11 (-Q0 P0 mu) + ...)/|Q0| ] - Q0 mu |Q0| (f11 (-Q0 P0 mu) + f12 Q0)
     lead1 = -Q0 * abs(Q0) * (f12 * Q0)          # the mu^1 term of the right-hand side, row 1

@@ -36,7 +36,6 @@ def _truth_burnout(d):
         return truth.integrate(d)[1]
     env, veh = d["environment"], d["vehicle"]
     g = la["gamma_deg"]
-    e = (math.cos(math.radians(g)), math.sin(math.radians(g)))
     f_rail = truth.arc_rhs(env, veh, 0.0, veh["m0"], 0.0, rail_gamma_deg=g)
 
     def rel(t, y):
