@@ -17,39 +17,14 @@ Every figure is measured in this run; ratios are against heyoka measured in the 
 from __future__ import annotations
 
 import argparse
-import math
 import os
-import time
 
 import numpy as np
 
 import gravturn as gt
 
 import _heyoka
-
-
-def interleaved(fns, rounds):
-    """Times of each of ``fns`` over ``rounds`` rounds that call each once, in turn:
-    ``T[round, k]``."""
-    for fn in fns:
-        fn()
-    T = np.empty((rounds, len(fns)))
-    for r in range(rounds):
-        for k, fn in enumerate(fns):
-            t = time.perf_counter()
-            fn()
-            T[r, k] = time.perf_counter() - t
-    return T
-
-
-def best(fn, repeat=3):
-    fn()
-    t_best = math.inf
-    for _ in range(repeat):
-        t = time.perf_counter()
-        fn()
-        t_best = min(t_best, time.perf_counter() - t)
-    return t_best
+from _timing import best, compile_report, interleaved
 
 
 def heyoka_batch(case, tol, angles):
@@ -103,7 +78,7 @@ def main():
                            "1 thread", serial))
     # one timing of each contender per round, so that all of them see the same spells of a
     # noisy machine; the best of the rounds for each
-    T = interleaved([fn for _, fn in contenders], args.rounds)
+    T = interleaved([(fn, 1) for _, fn in contenders], args.rounds)
     rows = [(name, t) for (name, _), t in zip(contenders, T.min(axis=0))]
     if serial is not None:
         ok = res.ok
@@ -185,19 +160,10 @@ def lane_kernel(tol):
     C1, C2 = np.empty((L, 5, order + 1)), np.empty((L, 5, order + 1))
     W1, W2 = np.empty((L, cont.NWORK, order + 1)), np.empty((L, cont.NWORK, order + 1))
     n = 2000
-    T = interleaved([lambda: run_scalar(n, S, Y, prm, C1, W1),
-                     lambda: run_lanes(n, S, Y, prm, C2, W2)], 7)
+    T = interleaved([(lambda: run_scalar(n, S, Y, prm, C1, W1), 1),
+                     (lambda: run_lanes(n, S, Y, prm, C2, W2), 1)], 7)
     same = np.array_equal(C1[:, :4], C2[:, :4])
     return T.min(axis=0) / (n * L), same, order
-
-
-def compile_report():
-    """What the generated kernels cost to compile (first use on a machine) or to load from the
-    disk cache (later runs): not part of any time above."""
-    from gravturn.series import codegen
-    parts = ", ".join(f"{'/'.join(str(x) for x in k)}: {v:.2f} s"
-                      for k, v in sorted(codegen.compile_seconds.items(), key=str))
-    print(f"\nkernel compile or cache load (method/order[/batch]): {parts or 'none'}")
 
 
 if __name__ == "__main__":

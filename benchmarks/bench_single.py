@@ -15,13 +15,13 @@ from __future__ import annotations
 
 import argparse
 import math
-import time
 
 import numpy as np
 
 import gravturn as gt
 
 import _heyoka
+from _timing import compile_report, interleaved
 
 REF = np.array([130546.852481893017725965195965, 71753.6983086151548534795844297,
                 2328.92531230849741625536371932, 777.415310518491126942893028537])
@@ -29,22 +29,6 @@ REF = np.array([130546.852481893017725965195965, 71753.6983086151548534795844297
 
 def rel_err(y):
     return float(np.max(np.abs(np.asarray(y) - REF) / np.maximum(np.abs(REF), 1.0)))
-
-
-def round_times(contenders, rounds=5):
-    """Time per call of each ``(fn, repeat)`` in each of ``rounds`` rounds, each timing
-    ``repeat`` calls of every contender in turn, so that all of them see the same spells of a
-    noisy machine (after one warm-up call each: compilation, caches): ``T[round, k]``."""
-    for fn, _ in contenders:
-        fn()
-    T = np.empty((rounds, len(contenders)))
-    for r in range(rounds):
-        for k, (fn, repeat) in enumerate(contenders):
-            t = time.perf_counter()
-            for _ in range(repeat):
-                fn()
-            T[r, k] = (time.perf_counter() - t) / repeat
-    return T
 
 
 def heyoka_runner(case, tol):
@@ -105,7 +89,7 @@ def one_tolerance(case, tol, args):
         settings.append(f"tol {tol:g}")
         contenders.append((hy_run, args.repeat))
         errors.append(rel_err(hy_run()))
-    T = round_times(contenders)
+    T = interleaved(contenders, 5)
     times = T.min(axis=0)
     rows = list(zip(names, settings, times, errors))
     t_dop = times[0]
@@ -118,15 +102,6 @@ def one_tolerance(case, tol, args):
         q = T[:, 1] / T[:, -1]
         print(f"gravturn III / heyoka time ratio: {rows[1][2] / t_hy:.2f} (best against best); "
               f"round by round: median {np.median(q):.2f}, range {q.min():.2f}-{q.max():.2f}")
-
-
-def compile_report():
-    """What the generated kernels cost to compile (first use on a machine) or to load from the
-    disk cache (later runs): not part of any time above."""
-    from gravturn.series import codegen
-    parts = ", ".join(f"{'/'.join(str(x) for x in k)}: {v:.2f} s"
-                      for k, v in sorted(codegen.compile_seconds.items(), key=str))
-    print(f"\nkernel compile or cache load (method/order[/batch]): {parts or 'none'}")
 
 
 if __name__ == "__main__":

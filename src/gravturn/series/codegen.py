@@ -23,7 +23,8 @@ from typing import Callable
 
 from .. import _jit
 
-__all__ = ["generated_propagate", "generated_batch", "source", "ENABLED", "compile_seconds", "MAX_ORDER"]
+__all__ = ["generated_propagate", "generated_batch", "source", "ENABLED", "compile_seconds",
+           "compile_summary", "MAX_ORDER"]
 
 ENABLED = _jit.JIT_ENABLED and os.environ.get("GRAVTURN_NO_CODEGEN", "").strip() in ("", "0")
 #: Orders above this use the loop kernels (the unrolled source grows as order^2).
@@ -254,6 +255,12 @@ def _function_source(fn, name: str) -> str:
     return "\n".join(lines[start:])
 
 
+def compile_summary() -> str:
+    """:data:`compile_seconds` as one line (``method/order[/batch]: seconds``), or "none"."""
+    return ", ".join(f"{'/'.join(str(x) for x in k)}: {v:.2f} s"
+                     for k, v in sorted(compile_seconds.items(), key=str)) or "none"
+
+
 def body(method: int, order: int) -> list[str]:
     """The statements of the generated ``coefficients`` of ``method`` (1, 2, 3) at ``order``."""
     return _method3(order) if method == 3 else _method12(order, method)
@@ -270,17 +277,16 @@ def source(method: int, order: int) -> str:
     prop = _function_source(continuation.propagate, "propagate")
     lanes = _function_source(continuation.propagate_lanes, "propagate_lanes")
     batch = _function_source(continuation.propagate_batch, "propagate_batch")
-    for text, call, repl in ((prop, "_coefficients(method, s, y, order, prm, C, W)",
-                              "coefficients(s, y, prm, C, W)"),
-                             (lanes, "_coefficients_lanes(method, S, Y, order, prm, CL, WL)",
-                              "coefficients_lanes(S, Y, prm, CL, WL)")):
+    def call_generated(text: str, call: str, generated: str) -> str:
         if call not in text:
             raise RuntimeError(f"codegen: the step loop no longer calls {call.split('(')[0]} "
                                "as expected")
-    prop = prop.replace("_coefficients(method, s, y, order, prm, C, W)",
-                        "coefficients(s, y, prm, C, W)")
-    lanes = lanes.replace("_coefficients_lanes(method, S, Y, order, prm, CL, WL)",
-                          "coefficients_lanes(S, Y, prm, CL, WL)")
+        return text.replace(call, generated)
+
+    prop = call_generated(prop, "_coefficients(method, s, y, order, prm, C, W)",
+                          "coefficients(s, y, prm, C, W)")
+    lanes = call_generated(lanes, "_coefficients_lanes(method, S, Y, order, prm, CL, WL)",
+                           "coefficients_lanes(S, Y, prm, CL, WL)")
     return (_HEADER.format(method=method, order=order) + "\n".join(body(method, order)) +
             "\n\n\n@_jit\n" + prop + "\n\n\n@_jit\n" + lanes + "\n\n\n@_jit\n" + batch + "\n")
 
