@@ -178,7 +178,7 @@ def _fast_path(case: Case, method: str, tol: float, prep: tuple) -> Trajectory |
     if st != cont.DONE:
         if st == cont.EVENT and EVR.shape[0] and int(EVR[-1, 0]) in (0, 1):
             return _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end,
-                               (x, z, u, w), EVR)
+                               (x, z, u, w), EVR, const)
         return None
     if code != cont.METHOD_III:  # (the conversion the sweep's batch loop makes, the same kernel)
         x, z, u, w = cont.burnout_physical(code, x, z, u, w, prm)
@@ -192,7 +192,7 @@ def _fast_path(case: Case, method: str, tol: float, prep: tuple) -> Trajectory |
         lambda: {"stage_burnouts": [end]}, lambda: cont.summed_error(BLOCK, n), end, warnings)
 
 
-def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EVR):
+def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EVR, const):
     """The lean result of a flight ended by ground impact or speed zero (the two always-on
     terminal events, rows 0 and 1 of the event table), with the conversions of the general
     path (:func:`gravturn.flight.run_arc`)."""
@@ -207,16 +207,14 @@ def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EV
         ye[2:] = 0.0
     mass = float(mass_of(prm, t_end))
     end = State(t_end, float(ye[0]), float(ye[1]), float(ye[2]), float(ye[3]), mass)
-    la = case.launch
-    piece = Piece(la.t0, t_end, "series", prm, code=code, BLOCK=BLOCK, order=order, y_a=y_a)
+    t0, _t1, _m1, warnings, start = const
+    piece = Piece(t0, t_end, "series", prm, code=code, BLOCK=BLOCK, order=order, y_a=y_a)
     raw = [(float(var.time_of(code, EVR[k, 1], prm)), names[int(EVR[k, 0])],
             bool(terminal[int(EVR[k, 0])])) for k in range(EVR.shape[0])]
-    start = State(la.t0, la.x0, la.z0, la.u0, la.w0, case.vehicle.m0)
     return Trajectory._lean(
-        case, method, tol, status, lambda: _message(status, end, n, stop, [piece]), end, la.t0,
+        case, method, tol, status, lambda: _message(status, end, n, stop, [piece]), end, t0,
         n, order, [piece], lambda: (Phase("powered flight", "burn", method, start, end, n),),
-        lambda: {"stage_burnouts": []}, lambda: cont.summed_error(BLOCK, n), None,
-        tuple(launch_warnings(la)), raw)
+        lambda: {"stage_burnouts": []}, lambda: cont.summed_error(BLOCK, n), None, warnings, raw)
 
 
 def propagate_state(case: Case, method: str, t0: float, y0: np.ndarray, t_end: float, *,

@@ -208,43 +208,42 @@ class Trajectory:
         self._segments: tuple[Segment, ...] | None = None
         self._events: tuple[Any, ...] | None = None
 
+    def _resolved(self, slot: str, convert: Callable | None = None) -> Any:
+        """The value in ``slot``: a callable left there by a lean constructor is called (and its
+        result, passed through ``convert``, stored) on first use."""
+        value = getattr(self, slot)
+        if callable(value):
+            value = value() if convert is None else convert(value())
+            setattr(self, slot, value)
+        return value
+
     @property
     def pieces(self) -> list:
         """The dense-output pieces of the flight (one per arc)."""
-        if callable(self._pieces):
-            self._pieces = self._pieces()
-        return self._pieces
+        return self._resolved("_pieces")
 
     # --- results --------------------------------------------------------------------------
     @property
     def phases(self) -> tuple[Phase, ...]:
         """The named parts of the flight (lift-off, stage burns, coasts), with start/end states."""
-        if callable(self._phases):
-            self._phases = tuple(self._phases())
-        return self._phases
+        return self._resolved("_phases", tuple)
 
     @property
     def info(self) -> dict:
         """Extra results: gamma*, lambda and the radius of the start from rest, the burn-out state
         of every stage, rail release and kick times."""
-        if callable(self._info):
-            self._info = self._info()
-        return self._info
+        return self._resolved("_info")
 
     @property
     def message(self) -> str:
         """What happened, with the numbers (time and state at the end)."""
-        if callable(self._message):
-            self._message = self._message()
-        return self._message
+        return self._resolved("_message")
 
     @property
     def error_estimate(self) -> float | None:
         """Sum over steps of the relative size of the last retained term (None for the numerical
         reference)."""
-        if callable(self._error_estimate):
-            self._error_estimate = self._error_estimate()
-        return self._error_estimate
+        return self._resolved("_error_estimate")
 
     @property
     def burnout(self) -> State | None:

@@ -332,6 +332,19 @@ JOB_SIZE = J_FLOOR + 4
 
 
 @inline_kernel
+def _record(EV, n_ev, e, s_e):
+    """Append the event record ``(e, s_e)`` to the first ``n_ev`` rows of ``EV``, doubling it
+    when full; returns ``(EV, n_ev + 1)``."""
+    if n_ev == EV.shape[0]:
+        EV2 = np.empty((2 * n_ev, 2))
+        EV2[:n_ev] = EV
+        EV = EV2
+    EV[n_ev, 0] = e
+    EV[n_ev, 1] = s_e
+    return EV, n_ev + 1
+
+
+@inline_kernel
 def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, direction,
              tol_root_0, tol_root_1, h_min, n_samples, floors, scale, y_new, gpoly, hp):
     """One step of :func:`propagate` from ``s``, given the coefficients ``C``, ``W`` of the
@@ -346,16 +359,12 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
     """
     n_ev_before = n_ev
     n_ev_types = ev.shape[0]
-    ev_cap = EV.shape[0]
     # a non-finite value anywhere in the recurrence reaches the top orders; the state itself
     # is column 0
-    finite = True
     for i in range(4):
         if not (math.isfinite(C[i, 0]) and math.isfinite(C[i, 1]) and
                 math.isfinite(C[i, order - 1]) and math.isfinite(C[i, order])):
-            finite = False
-    if not finite:
-        return NONFINITE, s, EV, n_ev
+            return NONFINITE, s, EV, n_ev
     _scales(method, y, floors, scale)
     # min over components i of (tol scale_i / |c_ij|)^(1/j) is (tol / max_i |c_ij|/scale_i)^(1/j)
     h = math.inf
@@ -457,13 +466,7 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
                         h_stop = he
                         i_stop = e
                     break
-                if n_ev == ev_cap:
-                    EV2 = np.empty((2 * ev_cap, 2))
-                    EV2[:ev_cap] = EV
-                    EV, ev_cap = EV2, 2 * ev_cap
-                EV[n_ev, 0] = e
-                EV[n_ev, 1] = s + he
-                n_ev += 1
+                EV, n_ev = _record(EV, n_ev, e, s + he)
             g_a = g_b
             a = b
             if impact and b == h_stop:
@@ -476,14 +479,7 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
                 EV[keep, 0] = EV[q, 0]
                 EV[keep, 1] = EV[q, 1]
                 keep += 1
-        n_ev = keep
-        if n_ev == ev_cap:
-            EV2 = np.empty((2 * ev_cap, 2))
-            EV2[:ev_cap] = EV
-            EV, ev_cap = EV2, 2 * ev_cap
-        EV[n_ev, 0] = i_stop
-        EV[n_ev, 1] = s + h_stop
-        n_ev += 1
+        EV, n_ev = _record(EV, keep, i_stop, s + h_stop)
         hs = h_stop
     if impact:
         for i in range(4):
@@ -704,20 +700,18 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
     ST = np.full(n_lanes, RUNNING, np.int64)
     ERR = np.zeros(n_lanes)
     EVL = np.empty((n_lanes, 8, 2))  # recorded events of each lane (see REDO)
-    active = 0
     for l in range(n_lanes):
-        if l >= m:
-            ST[l] = DONE  # padding
-        elif span == 0.0:
-            ST[l] = DONE
-        else:
-            active += 1
-    while active > 0:
+        if l >= m or span == 0.0:
+            ST[l] = DONE  # padding, or nothing to fly
+    while True:
+        running = False
         for l in range(n_lanes):
-            if ST[l] == RUNNING and K[l] >= max_steps:
-                ST[l] = MAX_STEPS
-                active -= 1
-        if active == 0:
+            if ST[l] == RUNNING:
+                if K[l] >= max_steps:
+                    ST[l] = MAX_STEPS
+                else:
+                    running = True
+        if not running:
             break
         _coefficients_lanes(method, S, Y, order, prm, CL, WL)
         for l in range(n_lanes):
@@ -733,17 +727,14 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
             if EV.shape[0] != EVL.shape[1]:
                 # more recorded events than a lane keeps: the caller runs it alone
                 ST[l] = REDO
-                active -= 1
                 continue
             if code == NONFINITE or code == COLLAPSE:
                 ST[l] = code
-                active -= 1
                 continue
             ERR[l] += C[4, 2]  # summed_error's order: segment by segment
             K[l] += 1
             if code >= 0:
                 ST[l] = code
-                active -= 1
     for l in range(m):
         R[l, R_STATUS] = ST[l]
         R[l, R_STEPS] = K[l]
@@ -755,14 +746,13 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
 
 
 @kernel
-def _batch_row(method, prm, st, n, s_end, q0, q1, q2, q3, err, event, OUT, i):
-    """Row ``i`` of the output of :func:`propagate_batch` from the end of one trajectory."""
+def _batch_row(method, prm, st, n, s_end, q0, q1, q2, q3, err, event, OUT, i, ys, ye):
+    """Row ``i`` of the output of :func:`propagate_batch` from the end of one trajectory
+    (``ys``, ``ye``: scratch vectors of 4)."""
     if st == DONE:
         x, z, u, w = burnout_physical(method, q0, q1, q2, q3, prm)
         t_end = math.nan  # the caller's burn-out time
     else:
-        ys = np.empty(4)
-        ye = np.empty(4)
         ys[0] = q0
         ys[1] = q1
         ys[2] = q2
@@ -801,6 +791,8 @@ def propagate_batch(method, X0, polar, PRM, GROUP, JOB, EV, OUT):
     runs without the GIL.
     """
     phys = np.empty(4)
+    ys = np.empty(4)
+    ye = np.empty(4)
     YS = np.empty((LANES, 4))
     R = np.empty((LANES, 9))
     n_rows = X0.shape[0]
@@ -831,11 +823,11 @@ def propagate_batch(method, X0, polar, PRM, GROUP, JOB, EV, OUT):
             if m > 1 and R[j, R_STATUS] != REDO:
                 _batch_row(method, prm, int(R[j, R_STATUS]), int(R[j, R_STEPS]), R[j, R_S],
                            R[j, R_Q0], R[j, R_Q0 + 1], R[j, R_Q0 + 2], R[j, R_Q0 + 3],
-                           R[j, R_ERR], int(R[j, R_EVENT]), OUT, i + j)
+                           R[j, R_ERR], int(R[j, R_EVENT]), OUT, i + j, ys, ye)
                 continue
             st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = propagate(method, YS[j], prm, JOB[g],
                                                                  EV[g])
             event = int(EVR[EVR.shape[0] - 1, 0]) if EVR.shape[0] > 0 else -1
             _batch_row(method, prm, st, n, s_end, q0, q1, q2, q3, summed_error(BLOCK, n), event,
-                       OUT, i + j)
+                       OUT, i + j, ys, ye)
         i += m

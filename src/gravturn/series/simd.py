@@ -166,18 +166,20 @@ def lane_intrinsic(body: list[str], lanes: int):
                 return cgutils.get_item_pointer(context, builder, tys[k], arr,
                                                 [ir.Constant(idx, i) for i in inds])
 
-            def splat(x):
+            lane = [ir.Constant(ir.IntType(32), j) for j in range(lanes)]
+
+            def pack(xs):
+                """The vector of the scalars ``xs`` (one per lane)."""
                 v = ir.Constant(vty, ir.Undefined)
-                for j in range(lanes):
-                    v = builder.insert_element(v, x, ir.Constant(ir.IntType(32), j))
+                for j, x in enumerate(xs):
+                    v = builder.insert_element(v, x, lane[j])
                 return v
 
+            def unpack(v):
+                return [builder.extract_element(v, lane[j]) for j in range(lanes)]
+
             def gather(k, arr, tail):
-                v = ir.Constant(vty, ir.Undefined)
-                for j in range(lanes):
-                    x = builder.load(ptr(k, arr, j, *tail))
-                    v = builder.insert_element(v, x, ir.Constant(ir.IntType(32), j))
-                return v
+                return pack([builder.load(ptr(k, arr, j, *tail)) for j in range(lanes)])
 
             env: dict[str, object] = {"s_k": gather(0, a_s, ())}
             prm_cache: dict[int, object] = {}
@@ -197,20 +199,14 @@ def lane_intrinsic(body: list[str], lanes: int):
                 if kind == "sub" and node[1] == "prm":
                     i = getattr(dynamics, node[2][0])
                     if i not in prm_cache:
-                        prm_cache[i] = splat(builder.load(ptr(2, a_p, i)))
+                        prm_cache[i] = pack([builder.load(ptr(2, a_p, i))] * lanes)
                     return prm_cache[i]
                 if kind == "sub" and node[1] == "y":
                     return gather(1, a_y, (int(node[2][0]),))
                 if kind == "call" and node[1] == "math.sqrt":
                     return builder.call(sqrt_v, [ev(node[2])])
                 if kind == "call" and node[1] == "math.exp":
-                    arg = ev(node[2])
-                    v = ir.Constant(vty, ir.Undefined)
-                    for j in range(lanes):
-                        jj = ir.Constant(ir.IntType(32), j)
-                        x = builder.call(exp_s, [builder.extract_element(arg, jj)])
-                        v = builder.insert_element(v, x, jj)
-                    return v
+                    return pack([builder.call(exp_s, [x]) for x in unpack(ev(node[2]))])
                 raise ValueError(f"simd: unsupported expression {node!r}")
 
             for kind, tgt, expr in stmts:
@@ -220,8 +216,7 @@ def lane_intrinsic(body: list[str], lanes: int):
                     continue
                 name, (i, n) = tgt
                 k, arr = (3, a_c) if name == "C" else (4, a_w)
-                for j in range(lanes):
-                    x = builder.extract_element(val, ir.Constant(ir.IntType(32), j))
+                for j, x in enumerate(unpack(val)):
                     builder.store(x, ptr(k, arr, j, i, n))
             return context.get_dummy_value()
 
