@@ -85,11 +85,12 @@ def _batch_inputs(method, n_rows):
     from gravturn import events as ev
     from gravturn.series import continuation as cont
     sim = importlib.import_module("gravturn.simulate")
+    sw = importlib.import_module("gravturn.sweep")
     user = [gt.Event(kind="altitude", value=1000.0 * (q + 1), direction="rising")
             for q in range(9)]
     PRM, JOB, EVT = [], [], []
     for alpha in (2.0, -1.0, 4.0):
-        case = sw_point(gt.preset("paper-regular"), ["vehicle.alpha_deg"], [alpha])
+        case = sw.point_case(gt.preset("paper-regular"), ["vehicle.alpha_deg"], [alpha])
         code, _p, _y, prm, job, _e = sim._prepare(case, method, 1e-12, 100000)[:6]
         _, _, table = ev.build(tuple(user), series=True)
         PRM.append(prm)
@@ -102,11 +103,6 @@ def _batch_inputs(method, n_rows):
     X0 = np.column_stack([np.zeros(n_rows), np.zeros(n_rows), np.full(n_rows, 50.0),
                           rng.uniform(55.0, 89.0, n_rows)])
     return code, X0, np.asarray(PRM), GROUP, np.asarray(JOB), np.asarray(EVT)
-
-
-def sw_point(case, names, row):
-    import importlib
-    return importlib.import_module("gravturn.sweep").point_case(case, names, row)
 
 
 @pytest.mark.parametrize("use_generated", [False, True])
