@@ -54,17 +54,33 @@ def _sum(terms: list[str]) -> str:
     return f"({_sum(terms[:h])} + {_sum(terms[h:])})"
 
 
+def _sum_late(old: list[str], new: list[str]) -> str:
+    """``old + new``: the terms made of coefficients of earlier orders summed first, those that
+    involve the coefficient of the order being computed (just produced, at the end of the
+    recurrence's dependency chain) added last, so that the chain waits for one multiplication
+    and two additions per sum instead of the whole tree."""
+    if not old or not new:
+        return _sum(old or new)
+    return f"({_sum(old)} + {_sum(new)})"
+
+
 def _mul(a: str, b: str, n: int) -> str:
-    return _sum([f"{a}{j}*{b}{n - j}" for j in range(n + 1)])
+    if n == 0:
+        return f"{a}0*{b}0"
+    return _sum_late([f"{a}{j}*{b}{n - j}" for j in range(1, n)], [f"{a}0*{b}{n}", f"{a}{n}*{b}0"])
 
 
 def _half_sum(a: str, b: str, lo: int, n: int) -> str:
     """``sum_{j=lo}^{n-lo} a_j b_{n-j}`` for a symmetric product (a = b): the pairs j, n-j
-    counted once and doubled, the middle term once."""
-    terms = [f"{a}{j}*{b}{n - j}" for j in range(lo, (n + 1) // 2)]
+    counted once and doubled, the middle term once; for lo = 0 the pair of the newest
+    coefficient (j = 0, n) added last."""
+    first = 1 if lo == 0 else lo
+    terms = [f"{a}{j}*{b}{n - j}" for j in range(first, (n + 1) // 2)]
     s = f"2.0*{_sum(terms)}" if terms else ""
-    if n % 2 == 0:
+    if n % 2 == 0 and n // 2 >= lo:
         s = (f"({s} + " if s else "") + f"{a}{n // 2}*{b}{n // 2}" + (")" if s else "")
+    if lo == 0 and n > 0:
+        s = (f"({s} + " if s else "") + f"2.0*{a}0*{b}{n}" + (")" if s else "")
     return s
 
 
@@ -72,25 +88,38 @@ def _square(a: str, n: int) -> str:
     return _half_sum(a, a, 0, n)
 
 
-def _sqrt(a: str, s: str, n: int) -> str:
+def _inv(n: int) -> str:
+    """The literal ``1/n`` (round-tripping repr): a multiplication instead of a division."""
+    return repr(1.0 / n)
+
+
+def _sqrt(a: str, s: str, n: int, half_inv: str) -> str:
+    # s_n = (a_n - sum_{j=1}^{n-1} s_j s_{n-j}) / (2 s_0), the division a multiplication by
+    # half_inv = 0.5 / s_0 (computed once: a division costs some 14 cycles of latency, and
+    # every order of the recurrence would wait for one)
     rest = _half_sum(s, s, 1, n) if n > 1 else ""
-    return f"({a}{n}" + (f" - {rest}" if rest else "") + f") / (2.0*{s}0)"
+    return f"({a}{n}" + (f" - {rest}" if rest else "") + f") * {half_inv}"
 
 
 def _recip(a: str, r: str, n: int) -> str:
-    return "-" + _sum([f"{a}{j}*{r}{n - j}" for j in range(1, n + 1)]) + f" * {r}0"
+    return "-" + _sum_late([f"{a}{j}*{r}{n - j}" for j in range(1, n)], [f"{a}{n}*{r}0"]) + \
+        f" * {r}0"
 
 
 def _exp_neg_over(dz: str, e: str, n: int, scale: str) -> str:
     # e = exp(-(z - z0)/scale): n e_n = -sum_{k=1}^{n} k z_k e_{n-k} / scale, and k z_k is the
     # coefficient dz_{k-1} of z' (w for method III), used as it is
-    return "-" + _sum([f"{dz}{k - 1}*{e}{n - k}" for k in range(1, n + 1)]) + \
-        f" / ({n}.0*{scale})"
+    # (scale is the name of -1/ell, computed once)
+    return _sum([f"{dz}{k - 1}*{e}{n - k}" for k in range(1, n + 1)]) + \
+        f" * ({scale} * {_inv(n)})"
 
 
 def _div_acc(num: str, den: str, q: str, n: int) -> str:
-    rest = _sum([f"{den}{j}*{q}{n - j}" for j in range(1, n + 1)]) if n else ""
-    return f"({num}" + (f" - {rest}" if rest else "") + f") / {den}0"
+    # q = num / den: q_n = (num_n - sum_{j=1}^{n} den_j q_{n-j}) / den_0, the division a
+    # multiplication by i{den}0 = 1 / den_0 (computed once)
+    rest = _sum_late([f"{den}{j}*{q}{n - j}" for j in range(1, n)],
+                     [f"{den}{n}*{q}0"]) if n else ""
+    return f"({num}" + (f" - {rest}" if rest else "") + f") * i{den}0"
 
 
 # ------------------------------------------------------------------------------------------
@@ -104,7 +133,8 @@ def _method3(p: int) -> list[str]:
     ``(alpha - i beta)(u + i w)``, done with Gauss's three real products."""
     L = ["    T = prm[I_T]", "    c = prm[I_C]", "    kA = prm[I_KA]", "    A = prm[I_A]",
          "    B = prm[I_B]", "    ca = prm[I_CAE]", "    sa = prm[I_SAE]", "    g = prm[I_G]",
-         "    ell = prm[I_ELL]", "    m_k = prm[I_M0] - c * s_k", "    im = 1.0 / m_k",
+         "    ell = prm[I_ELL]", "    nie = -1.0 / ell", "    m_k = prm[I_M0] - c * s_k",
+         "    im = 1.0 / m_k",
          "    Tca = T * ca", "    Tsa = T * sa", "    kAA = kA * A", "    kAB = kA * B",
          "    x0 = y[0]", "    z0 = y[1]", "    u0 = y[2]", "    w0 = y[3]"]
     for n in range(p):
@@ -112,11 +142,12 @@ def _method3(p: int) -> list[str]:
         if n == 0:
             L.append("    v0 = math.sqrt(V0)")
             L.append("    i0 = 1.0 / v0")
+            L.append("    hv0 = 0.5 * i0")
             L.append("    E0 = math.exp(-(z0 - prm[I_Z0]) / ell)")
         else:
-            L.append(f"    v{n} = {_sqrt('V', 'v', n)}")
+            L.append(f"    v{n} = {_sqrt('V', 'v', n, 'hv0')}")
             L.append(f"    i{n} = {_recip('v', 'i', n)}")
-            L.append(f"    E{n} = {_exp_neg_over('w', 'E', n, 'ell')}")
+            L.append(f"    E{n} = {_exp_neg_over('w', 'E', n, 'nie')}")
         L.append(f"    D{n} = {_mul('E', 'v', n)}")
         L.append(f"    al{n} = Tca * i{n} - kAA * D{n}")     # alpha
         L.append(f"    bt{n} = Tsa * i{n} + kAB * D{n}")     # b = -beta
@@ -129,10 +160,17 @@ def _method3(p: int) -> list[str]:
         grav = " - m_k * g" if n == 0 else (" + c * g" if n == 1 else "")
         L.append("    fx = k1 - k3")
         L.append(f"    fz = k1 + k2{grav}")
-        L.append(f"    u{n + 1} = (fx + c * {n}.0 * u{n}) * im / {n + 1}.0")
-        L.append(f"    w{n + 1} = (fz + c * {n}.0 * w{n}) * im / {n + 1}.0")
-        L.append(f"    x{n + 1} = u{n} / {n + 1}.0")
-        L.append(f"    z{n + 1} = w{n} / {n + 1}.0")
+        # (n + 1) u_{n+1} = (f_n + c n u_n) / m: the division by m and by n + 1 one
+        # multiplication by im_{n+1} = 1 / (m (n + 1)), off the recurrence's critical path
+        L.append(f"    im{n + 1} = im * {_inv(n + 1)}")
+        if n == 0:
+            L.append("    u1 = fx * im1")
+            L.append("    w1 = fz * im1")
+        else:
+            L.append(f"    u{n + 1} = (fx + c * {n}.0 * u{n}) * im{n + 1}")
+            L.append(f"    w{n + 1} = (fz + c * {n}.0 * w{n}) * im{n + 1}")
+        L.append(f"    x{n + 1} = u{n} * {_inv(n + 1)}")
+        L.append(f"    z{n + 1} = w{n} * {_inv(n + 1)}")
     for n in range(p + 1):
         L.append(f"    C[0, {n}] = x{n}")
         L.append(f"    C[1, {n}] = z{n}")
@@ -157,8 +195,9 @@ def _method12(p: int, which: int) -> list[str]:
         if n == 0:
             L.append("    sG0 = math.sqrt(G0)")
             L.append("    iG0 = 1.0 / sG0")
+            L.append("    hG0 = 0.5 * iG0")
         else:
-            L.append(f"    sG{n} = {_sqrt('G', 'sG', n)}")
+            L.append(f"    sG{n} = {_sqrt('G', 'sG', n, 'hG0')}")
             L.append(f"    iG{n} = {_recip('sG', 'iG', n)}")
         L.append(f"    e2{n} = {_square('Y', n)}")
         if which == 1:
@@ -177,6 +216,9 @@ def _method12(p: int, which: int) -> list[str]:
             L.append(f"    r2 = {r2}")
             L.append(f"    dA{n} = K0 * e3{n}" + (f" - e3{n - 1}" if n else ""))
             L.append(f"    dB{n} = K0 * e2{n}" + (f" - e2{n - 1}" if n else ""))
+            if n == 0:
+                L.append("    idA0 = 1.0 / dA0")
+                L.append("    idB0 = 1.0 / dB0")
             L.append(f"    d1{n} = {_div_acc('R1', 'dA', 'd1', n)}")
             L.append(f"    d2{n} = {_div_acc('r2', 'dB', 'd2', n)}")
         else:
@@ -194,12 +236,15 @@ def _method12(p: int, which: int) -> list[str]:
             L.append(f"    r2 = {r2}")
             L.append(f"    dA{n} = K0 * e2{n}" + (f" + e2{n - 1}" if n else ""))
             L.append(f"    dB{n} = K0 * Y{n}" + (f" + Y{n - 1}" if n else ""))
+            if n == 0:
+                L.append("    idA0 = 1.0 / dA0")
+                L.append("    idB0 = 1.0 / dB0")
             L.append(f"    d1{n} = {_div_acc('R1', 'dA', 'd1', n)}")
             L.append(f"    d2{n} = {_div_acc('r2', 'dB', 'd2', n)}")
-        L.append(f"    P{n + 1} = d1{n} / {n + 1}.0")
-        L.append(f"    Q{n + 1} = d2{n} / {n + 1}.0")
-        L.append(f"    X{n + 1} = P{n} / {n + 1}.0")
-        L.append(f"    Y{n + 1} = Q{n} / {n + 1}.0")
+        L.append(f"    P{n + 1} = d1{n} * {_inv(n + 1)}")
+        L.append(f"    Q{n + 1} = d2{n} * {_inv(n + 1)}")
+        L.append(f"    X{n + 1} = P{n} * {_inv(n + 1)}")
+        L.append(f"    Y{n + 1} = Q{n} * {_inv(n + 1)}")
     for n in range(p + 1):
         L.append(f"    C[0, {n}] = X{n}")
         L.append(f"    C[1, {n}] = Y{n}")
