@@ -9,8 +9,9 @@ the largest h for which the last two terms of every component are below the loca
 ``|c_{i,j}| h^j <= tol_loc * scale_i`` for ``j = p-1, p``, where ``scale_i = max(|y_i|, floor_i)``
 is a per-component relative scale with an absolute floor of 1 m or 1 m/s (expressed in the
 method's own variables).  The error estimate of a step is the size of its last retained term,
-``max_i |c_{i,p}| h^p / scale_i``; the radius estimate is the root test on the last two
-coefficients.  Dense output is the stored polynomial of each segment.
+``max_i |c_{i,p}| h^p / scale_i``.  Radius estimates of the segments are made from the stored
+coefficients when asked for (:mod:`gravturn.series.radius`).  Dense output is the stored
+polynomial of each segment.
 
 Events (ground impact, speed zero, apogee, altitude and flight-path-angle crossings) are sign
 changes of event functions evaluated on each step's polynomial: sampled at ``n_samples`` points
@@ -346,10 +347,10 @@ def _record(EV, n_ev, e, s_e):
 
 @inline_kernel
 def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, direction,
-             tol_root_0, tol_root_1, h_min, n_samples, floors, scale, y_new, gpoly, hp):
+             log_tol_root_0, log_tol_root_1, h_min, n_samples, floors, scale, y_new, gpoly, hp):
     """One step of :func:`propagate` from ``s``, given the coefficients ``C``, ``W`` of the
     segment there (``C`` is row ``k`` of the segment blocks: its row 4 receives the start,
-    step, error and radius): the step size, the events in the step, the state at its end
+    step and error): the step size, the events in the step, the state at its end
     (written to ``y``).  :func:`propagate` and the SIMD-lane batch loop share it, so that both
     take the same steps to the bit.
 
@@ -366,9 +367,9 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
                 math.isfinite(C[i, order - 1]) and math.isfinite(C[i, order])):
             return NONFINITE, s, EV, n_ev
     _scales(method, y, floors, scale)
-    # min over components i of (tol scale_i / |c_ij|)^(1/j) is (tol / max_i |c_ij|/scale_i)^(1/j)
-    h = math.inf
-    rho = math.inf
+    # min over components i of (tol scale_i / |c_ij|)^(1/j) is (tol / max_i |c_ij|/scale_i)^(1/j),
+    # the minimum over j = order - 1, order taken on the logarithms (one exp per step)
+    lh = math.inf
     for j in range(order - 1, order + 1):
         amax = 0.0
         for i in range(4):
@@ -376,12 +377,11 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
             if a > amax:
                 amax = a
         if amax > 0.0:
-            r = math.exp(math.log(amax) * (-1.0 / j))
-            if r < rho:
-                rho = r
-            hj = r * (tol_root_1 if j == order - 1 else tol_root_0)
-            if hj < h:
-                h = hj
+            lj = math.log(amax) * (-1.0 / j) + (log_tol_root_1 if j == order - 1
+                                                else log_tol_root_0)
+            if lj < lh:
+                lh = lj
+    h = math.exp(lh)
     remaining = abs(s_end - s)
     last = False
     if h >= remaining:
@@ -500,7 +500,6 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
     C[4, 0] = s
     C[4, 1] = hs
     C[4, 2] = err
-    C[4, 3] = rho
     for i in range(4):
         y[i] = y_new[i]
     if impact:
@@ -514,7 +513,8 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
 def _job_settings(job):
     """The settings of :func:`propagate` and :func:`propagate_lanes` from a ``job`` vector:
     start and end, order, step budget, event samples, first-arc flag, error floors, direction,
-    span, the tolerance roots of the step-size rule and the collapse threshold."""
+    span, the logarithms of the tolerance roots of the step-size rule and the collapse
+    threshold."""
     s0 = job[J_S0]
     s_end = job[J_S1]
     order = int(job[J_ORDER])
@@ -522,7 +522,7 @@ def _job_settings(job):
     span = abs(s_end - s0)
     return (s0, s_end, order, int(job[J_MAX_STEPS]), int(job[J_SAMPLES]), job[J_FIRST] != 0.0,
             job[J_FLOOR:J_FLOOR + 4], 1.0 if s_end >= s0 else -1.0, span,
-            tol_loc ** (1.0 / order), tol_loc ** (1.0 / (order - 1)), 1e-13 * span)
+            math.log(tol_loc) / order, math.log(tol_loc) / (order - 1), 1e-13 * span)
 
 
 @kernel
@@ -553,14 +553,14 @@ def propagate(method, y0, prm, job, ev):
     status, n, BLOCK, s_reached, y0, y1, y2, y3, EV
         Status code (``EVENT`` when a terminal event ended it: the last recorded event); number
         of segments; ``BLOCK[k]`` (5, order + 1): rows 0..3 the coefficients of the segment, row
-        4 starting with (start, signed step, error estimate, radius estimate); the independent
+        4 starting with (start, signed step, error estimate); the independent
         variable and the state reached; the recorded events ``EV[q] = (event index, s)``.
         (Few returned arrays: numba boxes each one at a cost of ~0.3 us.)
     """
-    (s0, s_end, order, max_steps, n_samples, first_arc, floors, direction, span, tol_root_0,
-     tol_root_1, h_min) = _job_settings(job)
+    (s0, s_end, order, max_steps, n_samples, first_arc, floors, direction, span, log_tol_root_0,
+     log_tol_root_1, h_min) = _job_settings(job)
     cap = 32
-    # one block per segment: rows 0..3 the coefficients, row 4 (start, step, error, radius)
+    # one block per segment: rows 0..3 the coefficients, row 4 (start, step, error)
     BLOCK = np.empty((cap, 5, order + 1))
     W = np.empty((NWORK, order + 1))
     scale = np.empty(4)
@@ -586,8 +586,8 @@ def propagate(method, y0, prm, job, ev):
         C = BLOCK[k]
         _coefficients(method, s, y, order, prm, C, W)
         code, s, EV, n_ev = _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc,
-                                     s_end, direction, tol_root_0, tol_root_1, h_min, n_samples,
-                                     floors, scale, y_new, gpoly, hp)
+                                     s_end, direction, log_tol_root_0, log_tol_root_1, h_min,
+                                     n_samples, floors, scale, y_new, gpoly, hp)
         if code == NONFINITE or code == COLLAPSE:
             status = code
             break
@@ -685,8 +685,8 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
     are recorded without ending the flight): the caller runs it with :func:`propagate`.
     """
     n_lanes = YS.shape[0]
-    (s0, s_end, order, max_steps, n_samples, first_arc, floors, direction, span, tol_root_0,
-     tol_root_1, h_min) = _job_settings(job)
+    (s0, s_end, order, max_steps, n_samples, first_arc, floors, direction, span, log_tol_root_0,
+     log_tol_root_1, h_min) = _job_settings(job)
     CL = np.empty((n_lanes, 5, order + 1))
     WL = np.empty((n_lanes, NWORK, order + 1))
     scale = np.empty(4)
@@ -720,7 +720,7 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
             C = CL[l]
             code, s_l, EV, n_ev = _advance(method, S[l], Y[l], C, WL[l], order, prm, ev, EVL[l],
                                            NEV[l], K[l], first_arc, s_end, direction,
-                                           tol_root_0, tol_root_1, h_min, n_samples, floors,
+                                           log_tol_root_0, log_tol_root_1, h_min, n_samples, floors,
                                            scale, y_new, gpoly, hp)
             S[l] = s_l
             NEV[l] = n_ev
