@@ -20,7 +20,7 @@ from .errors import InputError, IntegrationError
 from .flight import Piece, fly, launch_warnings, run_arc
 from .model import Case
 from .series import continuation as cont
-from .trajectory import Phase, State, Status, Trajectory
+from .trajectory import LATER, Phase, State, Status, Trajectory
 
 __all__ = ["simulate", "METHODS", "propagate_state", "TOL_RANGE"]
 
@@ -183,13 +183,32 @@ def _fast_path(case: Case, method: str, tol: float, prep: tuple) -> Trajectory |
     if code != cont.METHOD_III:  # (the conversion the sweep's batch loop makes, the same kernel)
         x, z, u, w = cont.burnout_physical(code, x, z, u, w, prm)
     t0, t1, m1, warnings, start = const
-    end = State(t1, float(x), float(z), float(u), float(w), m1)
+    # (the kernel returns Python floats; tuple.__new__ is NamedTuple's constructor without its
+    # keyword handling)
+    end = _new_tuple(State, (t1, x, z, u, w, m1))
     return Trajectory._lean(
-        case, method, tol, Status.BURNOUT,
-        lambda: f"burn-out at t = {t1:.6f} s after {n} steps", end, t0, n, order,
-        lambda: [Piece(t0, t1, "series", prm, code=code, BLOCK=BLOCK, order=order, y_a=y_a)],
-        lambda: (Phase("powered flight", "burn", method, start, end, n),),
-        lambda: {"stage_burnouts": [end]}, lambda: cont.summed_error(BLOCK, n), end, warnings)
+        case, method, tol, Status.BURNOUT, LATER, end, t0, n, order, LATER, LATER, LATER, LATER,
+        end, warnings, (), (_burnout_later, (method, code, prm, order, BLOCK, n, y_a, start, end)))
+
+
+_new_tuple = tuple.__new__
+
+
+def _burnout_later(data: tuple, slot: str) -> Any:
+    """The fields of a lean burn-out trajectory made on first use (``Trajectory._resolved``)."""
+    method, code, prm, order, BLOCK, n, y_a, start, end = data
+    if slot == "_message":
+        return f"burn-out at t = {end.t:.6f} s after {n} steps"
+    if slot == "_pieces":
+        return [Piece(start.t, end.t, "series", prm, code=code, BLOCK=BLOCK, order=order,
+                      y_a=y_a)]
+    if slot == "_phases":
+        return (Phase("powered flight", "burn", method, start, end, n),)
+    if slot == "_info":
+        return {"stage_burnouts": [end]}
+    if slot == "_error_estimate":
+        return cont.summed_error(BLOCK, n)
+    raise KeyError(slot)
 
 
 def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EVR, const):

@@ -154,6 +154,11 @@ class Phase:
                 "steps": self.steps, "start": self.start.to_dict(), "end": self.end.to_dict()}
 
 
+#: A field of a :class:`Trajectory` to be made on first use from the pair ``(make, data)``
+#: its lean constructor keeps (see ``Trajectory._resolved``).
+LATER = object()
+
+
 class Trajectory:
     """A computed flight: status, end state, phases, segments, events and dense output.
 
@@ -163,7 +168,7 @@ class Trajectory:
 
     __slots__ = ("case", "method", "tol", "status", "_message", "end", "_error_estimate",
                  "t_start", "n_steps", "order", "warnings", "_pieces", "_phases", "_info",
-                 "_burnout", "_segments", "_events", "_raw_events")
+                 "_burnout", "_segments", "_events", "_raw_events", "_later")
 
     def __init__(self, *, case: "Case", method: str, tol: float, status: Status,
                  message: str | Callable[[], str], end: State, t_start: float, n_steps: int,
@@ -182,13 +187,14 @@ class Trajectory:
     def _lean(cls, *args) -> "Trajectory":
         """The constructor of the lean single-kernel paths: the positional arguments of
         :meth:`_fill`, taken as they are (``pieces``, ``phases``, ``info``, ``message`` and
-        ``error_estimate`` may be callables, resolved on first use)."""
+        ``error_estimate`` may be callables or :data:`LATER`, resolved on first use)."""
         self = object.__new__(cls)
         self._fill(*args)
         return self
 
     def _fill(self, case, method, tol, status, message, end, t_start, n_steps, order, pieces,
-              phases, info, error_estimate, burnout, warnings, raw_events=()):
+              phases, info, error_estimate, burnout, warnings, raw_events=(), later=None):
+        self._later = later
         self.case = case
         self.method = method
         self.tol = tol
@@ -209,12 +215,22 @@ class Trajectory:
         self._events: tuple[Any, ...] | None = None
 
     def _resolved(self, slot: str, convert: Callable | None = None) -> Any:
-        """The value in ``slot``: a callable left there by a lean constructor is called (and its
-        result, passed through ``convert``, stored) on first use."""
+        """The value in ``slot``, made on first use (and, passed through ``convert``, stored)
+        when a lean constructor left there a callable, or :data:`LATER`: then
+        ``make(data, slot)`` of the pair ``(make, data)`` it gave as ``later`` (one tuple of
+        the kernel's outputs instead of a closure per field: the hot path of sweeps and
+        benchmarks makes a trajectory in a few microseconds)."""
         value = getattr(self, slot)
-        if callable(value):
-            value = value() if convert is None else convert(value())
-            setattr(self, slot, value)
+        if value is LATER:
+            make, data = self._later
+            value = make(data, slot)
+        elif callable(value):
+            value = value()
+        else:
+            return value
+        if convert is not None:
+            value = convert(value)
+        setattr(self, slot, value)
         return value
 
     @property
