@@ -157,12 +157,12 @@ def lane_kernel(tol):
 
     S = np.linspace(0.0, 10.0, L)
     Y = ys + np.outer(np.arange(L), [3.0, 5.0, -2.0, 1.5])
-    C1, C2 = np.empty((L, 5, order + 1)), np.empty((L, 5, order + 1))
-    W1, W2 = np.empty((L, cont.NWORK, order + 1)), np.empty((L, cont.NWORK, order + 1))
+    C1, C2 = np.empty((L, 5, order + 1)), np.empty((5, order + 1, L))  # lanes: lane-minor
+    W1, W2 = np.empty((L, cont.NWORK, order + 1)), np.empty((cont.NWORK, order + 1, L))
     n = 2000
     T = interleaved([(lambda: run_scalar(n, S, Y, prm, C1, W1), 1),
                      (lambda: run_lanes(n, S, Y, prm, C2, W2), 1)], 7)
-    same = np.array_equal(C1[:, :4], C2[:, :4])
+    same = np.array_equal(C1[:, :4], C2[:4].transpose(2, 0, 1))
     return T.min(axis=0) / (n * L), same, order
 
 

@@ -276,7 +276,7 @@ from gravturn.series.continuation import (burnout_physical, summed_error, cos_si
                                           J_MAX_STEPS, J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL,
                                           LOCAL_FRACTION, MAX_STEPS, NONFINITE, NWORK, _accept,
                                           _crossed, _event_poly, _event_value, _locate,
-                                          _advance, _job_settings, _locate_poly, _no_root, _no_root_hp,
+                                          _advance, _job_settings, _locate_poly, _no_root, _no_root_hp, _quiet_steps,
                                           _scales)
 
 # strict IEEE arithmetic (no fast-math flags): the same source gives the same bits wherever
@@ -330,8 +330,8 @@ def source(method: int, order: int) -> str:
 
     prop = call_generated(prop, "_coefficients(method, s, y, order, prm, C, W)",
                           "coefficients(s, y, prm, C, W)")
-    lanes = call_generated(lanes, "_coefficients_lanes(method, S, Y, order, prm, CL, WL)",
-                           "coefficients_lanes(S, Y, prm, CL, WL)")
+    lanes = call_generated(lanes, "_coefficients_lanes(method, S, Y, order, prm, CT, WT)",
+                           "coefficients_lanes(S, Y, prm, CT, WT)")
     return (_HEADER.format(method=method, order=order) + "\n".join(body(method, order)) +
             "\n\n\n@_jit\n" + prop + "\n\n\n@_jit\n" + lanes + "\n\n\n@_jit\n" + batch + "\n")
 

@@ -663,21 +663,142 @@ RUNNING = -1
 
 
 @kernel
-def _coefficients_lanes(method, S, Y, order, prm, CL, WL):
-    """The coefficients of every lane, one after the other (the generated modules replace this
-    by the SIMD kernel of :mod:`gravturn.series.simd`, which gives the same bits)."""
+def _coefficients_lanes(method, S, Y, order, prm, CT, WT):
+    """The coefficients of every lane, one after the other, into the lane-minor arrays
+    ``CT[i, n, l]``, ``WT[i, n, l]`` (the generated modules replace this by the SIMD kernel of
+    :mod:`gravturn.series.simd`, which gives the same bits)."""
+    C = np.empty((5, order + 1))
+    W = np.empty((NWORK, order + 1))
     for l in range(S.shape[0]):
-        _coefficients(method, S[l], Y[l], order, prm, CL[l], WL[l])
+        _coefficients(method, S[l], Y[l], order, prm, C, W)
+        for i in range(4):
+            for n in range(order + 1):
+                CT[i, n, l] = C[i, n]
+        for i in range(NWORK):
+            for n in range(order + 1):
+                WT[i, n, l] = W[i, n]
+
+
+@inline_kernel
+def _quiet_steps(method, S, Y, CT, WT, order, ev, ST, s_end, direction, log_tol_root_0,
+                 log_tol_root_1, h_min, floors, SC, HS, HP, G, BD, YN, EN, SN, LAST, OK):
+    """The step of every running lane whose step is quiet -- finite coefficients, no collapse,
+    every event proven absent from the step by the tests of :func:`_advance` (its polynomial's
+    variation below its value, or moving away from the event's side) -- with the operations of
+    :func:`_advance`, lane by lane in the same order, but laid out lane-minor so that the core
+    runs the lanes side by side (the loops over lanes are the innermost ones).
+
+    ``OK[l]`` says which lanes it took; for them ``SN[l]`` (the independent variable reached),
+    ``YN[:, l]`` (the state there), ``EN[l]`` (the error estimate) and ``LAST[l]`` (the end
+    was reached).  The other running lanes (an event to locate, a collapse, a non-finite
+    value) are left to :func:`_advance` itself, which then repeats the same first operations.
+    """
+    n_lanes = S.shape[0]
+    for l in range(n_lanes):
+        OK[l] = ST[l] == RUNNING
+        HS[l] = 0.0
+    for l in range(n_lanes):
+        for i in range(4):
+            if not (math.isfinite(CT[i, 0, l]) and math.isfinite(CT[i, 1, l]) and
+                    math.isfinite(CT[i, order - 1, l]) and math.isfinite(CT[i, order, l])):
+                OK[l] = False
+    # the step size (log and exp per lane)
+    for l in range(n_lanes):
+        if not OK[l]:
+            continue
+        _scales(method, Y[l], floors, SC[l])
+        lh = math.inf
+        for j in range(order - 1, order + 1):
+            amax = 0.0
+            for i in range(4):
+                a = abs(CT[i, j, l]) / SC[l, i]
+                if a > amax:
+                    amax = a
+            if amax > 0.0:
+                lj = math.log(amax) * (-1.0 / j) + (log_tol_root_1 if j == order - 1
+                                                    else log_tol_root_0)
+                if lj < lh:
+                    lh = lj
+        h = math.exp(lh)
+        remaining = abs(s_end - S[l])
+        LAST[l] = False
+        if h >= remaining:
+            h = remaining
+            LAST[l] = True
+        elif h < h_min or not math.isfinite(h):
+            OK[l] = False
+            continue
+        HS[l] = direction * h
+    for l in range(n_lanes):
+        HP[0, l] = 1.0
+    for n in range(1, order + 1):
+        for l in range(n_lanes):
+            HP[n, l] = HP[n - 1, l] * HS[l]
+    # events: the no-root tests of _advance on each event polynomial
+    for e in range(ev.shape[0]):
+        if ev[e, E_POLY] == 0.0:
+            for l in range(n_lanes):
+                OK[l] = False  # a sampled event: the scalar step
+            break
+        for n in range(order + 1):
+            for l in range(n_lanes):
+                G[n, l] = 0.0
+        for i in range(4):
+            a_i = ev[e, E_A0 + i]
+            if a_i != 0.0:
+                for n in range(order + 1):
+                    for l in range(n_lanes):
+                        G[n, l] += a_i * CT[i, n, l]
+        aw = ev[e, E_AW]
+        if aw != 0.0:
+            for n in range(order):
+                for l in range(n_lanes):
+                    G[n, l] += aw * WT[2, n, l]
+        c = ev[e, E_C]
+        for l in range(n_lanes):
+            G[0, l] += c
+            BD[l] = 0.0
+        for n in range(1, order + 1):
+            for l in range(n_lanes):
+                BD[l] += abs(G[n, l] * HP[n, l])
+        edir = ev[e, E_DIR]
+        for l in range(n_lanes):
+            if not OK[l] or abs(G[0, l]) > BD[l]:
+                continue
+            d1 = G[1, l] * HP[1, l]
+            dvar = 0.0
+            for n in range(2, order + 1):
+                dvar += n * abs(G[n, l] * HP[n, l])
+            if not ((edir < 0.0 and G[0, l] >= 0.0 and d1 > dvar) or
+                    (edir > 0.0 and G[0, l] <= 0.0 and -d1 > dvar)):
+                OK[l] = False
+    # the state at the end of the step and the error estimate
+    for i in range(4):
+        for l in range(n_lanes):
+            YN[i, l] = CT[i, 0, l]
+        for n in range(1, order + 1):
+            for l in range(n_lanes):
+                YN[i, l] += CT[i, n, l] * HP[n, l]
+    for l in range(n_lanes):
+        ahp = abs(HP[order, l])
+        err = 0.0
+        for i in range(4):
+            e_i = abs(CT[i, order, l]) * ahp / SC[l, i]
+            if e_i > err:
+                err = e_i
+        EN[l] = err
+        SN[l] = s_end if LAST[l] else S[l] + HS[l]
 
 
 @kernel
 def propagate_lanes(method, YS, m, prm, job, ev, R):
     """:func:`propagate` for the first ``m`` of the ``LANES`` initial states ``YS[l]`` (the
     method's variables) with one parameter vector, job and event table, in lock step: each
-    iteration computes the coefficients of all lanes at once, then takes each active lane's step
-    with :func:`_advance`, the step of :func:`propagate`, so that every lane takes the very
-    steps of a one-at-a-time run.  A lane that has ended is carried along (its coefficients are
-    computed and ignored); lanes ``m..LANES-1`` are padding.
+    iteration computes the coefficients of all lanes at once, then the quiet steps of all lanes
+    side by side (:func:`_quiet_steps`) and any other with :func:`_advance`, the step of
+    :func:`propagate`, so that every lane takes the very steps of a one-at-a-time run.  A lane
+    that has ended is carried along (its coefficients are computed and ignored); lanes
+    ``m..LANES-1`` are padding.
 
     ``R[l]`` receives (status, number of segments, independent variable reached, the state
     reached (4 columns), summed error estimate, index of the last recorded event or -1); the
@@ -687,8 +808,22 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
     n_lanes = YS.shape[0]
     (s0, s_end, order, max_steps, n_samples, first_arc, floors, direction, span, log_tol_root_0,
      log_tol_root_1, h_min) = _job_settings(job)
-    CL = np.empty((n_lanes, 5, order + 1))
-    WL = np.empty((n_lanes, NWORK, order + 1))
+    # coefficients lane-minor (CT[i, n, l]: the SIMD kernel stores whole vectors), and one
+    # lane's copy for the scalar step
+    CT = np.empty((5, order + 1, n_lanes))
+    WT = np.empty((NWORK, order + 1, n_lanes))
+    C = np.empty((5, order + 1))
+    W = np.empty((NWORK, order + 1))
+    SC = np.empty((n_lanes, 4))
+    HP = np.empty((order + 1, n_lanes))
+    G = np.empty((order + 1, n_lanes))
+    YN = np.empty((4, n_lanes))
+    HS = np.empty(n_lanes)
+    BD = np.empty(n_lanes)
+    EN = np.empty(n_lanes)
+    SN = np.empty(n_lanes)
+    LAST = np.empty(n_lanes, np.bool_)
+    OK = np.empty(n_lanes, np.bool_)
     scale = np.empty(4)
     y_new = np.empty(4)
     gpoly = np.empty(order + 1)
@@ -713,15 +848,31 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
                     running = True
         if not running:
             break
-        _coefficients_lanes(method, S, Y, order, prm, CL, WL)
+        _coefficients_lanes(method, S, Y, order, prm, CT, WT)
+        _quiet_steps(method, S, Y, CT, WT, order, ev, ST, s_end, direction, log_tol_root_0,
+                     log_tol_root_1, h_min, floors, SC, HS, HP, G, BD, YN, EN, SN, LAST, OK)
         for l in range(n_lanes):
             if ST[l] != RUNNING:
                 continue
-            C = CL[l]
-            code, s_l, EV, n_ev = _advance(method, S[l], Y[l], C, WL[l], order, prm, ev, EVL[l],
+            if OK[l]:
+                S[l] = SN[l]
+                for i in range(4):
+                    Y[l, i] = YN[i, l]
+                ERR[l] += EN[l]  # summed_error's order: segment by segment
+                K[l] += 1
+                if LAST[l]:
+                    ST[l] = DONE
+                continue
+            for i in range(5):
+                for n in range(order + 1):
+                    C[i, n] = CT[i, n, l]
+            for i in range(NWORK):
+                for n in range(order + 1):
+                    W[i, n] = WT[i, n, l]
+            code, s_l, EV, n_ev = _advance(method, S[l], Y[l], C, W, order, prm, ev, EVL[l],
                                            NEV[l], K[l], first_arc, s_end, direction,
-                                           log_tol_root_0, log_tol_root_1, h_min, n_samples, floors,
-                                           scale, y_new, gpoly, hp)
+                                           log_tol_root_0, log_tol_root_1, h_min, n_samples,
+                                           floors, scale, y_new, gpoly, hp)
             S[l] = s_l
             NEV[l] = n_ev
             if EV.shape[0] != EVL.shape[1]:

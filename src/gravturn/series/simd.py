@@ -17,7 +17,8 @@ results stay equal to one-at-a-time :func:`gravturn.simulate` runs.
 
 Only the statements the generator writes are understood: ``name = expression`` over names,
 float literals, ``prm[I_*]``, ``y[i]``, ``+ - * /``, unary minus, ``math.sqrt`` and
-``math.exp``; and the stores ``C[i, n] = name`` and ``W[i, n] = name``.
+``math.exp``; and the stores ``C[i, n] = name`` and ``W[i, n] = name`` (to the lane-minor
+``CT[i, n, :]`` and ``WT[i, n, :]``).
 """
 
 from __future__ import annotations
@@ -135,10 +136,12 @@ def _parse(body: list[str]):
 
 
 def lane_intrinsic(body: list[str], lanes: int):
-    """A numba intrinsic ``coefficients_lanes(s_k, Y, prm, CL, WL)`` that runs the generated
+    """A numba intrinsic ``coefficients_lanes(s_k, Y, prm, CT, WT)`` that runs the generated
     statements ``body`` (the body of a generated ``coefficients(s_k, y, prm, C, W)``) for
-    ``lanes`` trajectories: ``s_k[l]``, ``Y[l, :]`` in, ``CL[l]``, ``WL[l]`` out (all
-    C-contiguous float64 arrays)."""
+    ``lanes`` trajectories: ``s_k[l]``, ``Y[l, :]`` in; out, lane-minor, ``CT[i, n, l]`` for
+    the scalar kernel's ``C[i, n]`` and ``WT[i, n, l]`` for its ``W[i, n]``, each a whole
+    vector store (all C-contiguous float64 arrays, the last axis of ``CT`` and ``WT`` of
+    length ``lanes``)."""
     from llvmlite import ir
     from numba import types
     from numba.core import cgutils
@@ -149,8 +152,8 @@ def lane_intrinsic(body: list[str], lanes: int):
     vty = ir.VectorType(dbl, lanes)
 
     @intrinsic
-    def coefficients_lanes(typingctx, s_k, Y, prm, CL, WL):
-        sig = types.void(s_k, Y, prm, CL, WL)
+    def coefficients_lanes(typingctx, s_k, Y, prm, CT, WT):
+        sig = types.void(s_k, Y, prm, CT, WT)
 
         def codegen(context, builder, signature, args):
             tys = signature.args
@@ -216,8 +219,8 @@ def lane_intrinsic(body: list[str], lanes: int):
                     continue
                 name, (i, n) = tgt
                 k, arr = (3, a_c) if name == "C" else (4, a_w)
-                for j, x in enumerate(unpack(val)):
-                    builder.store(x, ptr(k, arr, j, i, n))
+                builder.store(val, builder.bitcast(ptr(k, arr, i, n, 0), vty.as_pointer()),
+                              align=8)
             return context.get_dummy_value()
 
         return sig, codegen
