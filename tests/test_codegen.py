@@ -188,3 +188,21 @@ def test_simd_parser_reads_the_statements_as_python_does(method):
         n_let += 1
         n_finite += math.isfinite(mine)
     assert n_let > 100 and n_finite == n_let
+
+
+def test_threads_asking_for_a_new_kernel_get_one_whole_kernel(monkeypatch, tmp_path):
+    """The sweep's threads ask for a kernel at the same time on its first use: one of them
+    writes, imports and compiles it, the others wait and get the same one.  (Before the lock,
+    two threads wrote the module file through the same temporary name and one imported a
+    truncated copy: "module has no attribute 'propagate'".)"""
+    from concurrent.futures import ThreadPoolExecutor
+    monkeypatch.setattr(codegen, "ENABLED", True)
+    monkeypatch.setattr(_jit, "CACHE_DIR", str(tmp_path))  # a new kernel file
+    for store in ("_CACHE", "_BATCH", "_LANES"):
+        monkeypatch.setattr(codegen, store, {})
+    with ThreadPoolExecutor(4) as pool:
+        got = list(pool.map(lambda _: codegen.generated_propagate(3, 5), range(4)))
+    assert got[0] is not None and all(fn is got[0] for fn in got)
+    assert [p.name for p in tmp_path.iterdir() if p.suffix == ".py"] == \
+        ["gravturn_generated_m3_p5.py"]
+    assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]

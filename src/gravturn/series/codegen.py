@@ -18,6 +18,7 @@ import inspect
 import os
 import sys
 import textwrap
+import threading
 import time
 from typing import Callable
 
@@ -35,6 +36,7 @@ _LANES: dict[tuple[int, int], Callable] = {}
 #: Wall time spent generating and compiling (first use on a machine) or loading (later): by
 #: ``(method, order)`` the step loop, by ``(method, order, "batch")`` the sweep's batch loop.
 compile_seconds: dict[tuple, float] = {}
+_LOCK = threading.RLock()  # one thread generates and compiles a kernel at a time
 
 
 # ------------------------------------------------------------------------------------------
@@ -337,12 +339,23 @@ def source(method: int, order: int) -> str:
 
 
 def generated_propagate(method: int, order: int) -> Callable | None:
-    """The compiled step loop specialised for ``method`` and ``order`` (None if unavailable)."""
+    """The compiled step loop specialised for ``method`` and ``order`` (None if unavailable).
+
+    Thread-safe: the sweep's threads ask for the same kernel at once on its first use; one
+    writes, imports and compiles it, the others wait for it."""
     key = (method, order)
     if key in _CACHE:
         return _CACHE[key]
     if not (ENABLED and _jit.JIT_ENABLED) or method not in (1, 2, 3) or not 4 <= order <= MAX_ORDER:
         return None
+    with _LOCK:
+        if key in _CACHE:
+            return _CACHE[key]
+        return _generate(method, order)
+
+
+def _generate(method: int, order: int) -> Callable | None:
+    key = (method, order)
     t = time.perf_counter()
     name = f"gravturn_generated_m{method}_p{order}"
     path = os.path.join(_jit.CACHE_DIR, name + ".py")
@@ -350,7 +363,7 @@ def generated_propagate(method: int, order: int) -> Callable | None:
     try:
         old = open(path).read() if os.path.exists(path) else None
         if old != src:
-            tmp = path + f".{os.getpid()}.tmp"
+            tmp = path + f".{os.getpid()}.{threading.get_ident()}.tmp"
             with open(tmp, "w") as fh:
                 fh.write(src)
             os.replace(tmp, path)  # atomic: concurrent processes see a whole file
@@ -378,9 +391,11 @@ def generated_batch(method: int, order: int) -> Callable | None:
     key = (method, order)
     fn = _BATCH[key]
     if (method, order, "batch") not in compile_seconds:
-        t = time.perf_counter()
-        _warm_up_batch(fn, method, order)  # compile (first use on the machine) or load
-        compile_seconds[(method, order, "batch")] = time.perf_counter() - t
+        with _LOCK:
+            if (method, order, "batch") not in compile_seconds:
+                t = time.perf_counter()
+                _warm_up_batch(fn, method, order)  # compile (first use on the machine) or load
+                compile_seconds[(method, order, "batch")] = time.perf_counter() - t
     return fn
 
 
