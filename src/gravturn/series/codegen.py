@@ -269,7 +269,7 @@ from gravturn.dynamics import (I_A, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, 
 from gravturn.series.arithmetic import horner
 from gravturn.series.variables import time_of, to_physical, to_series
 from gravturn.series.codegen import body as _body
-from gravturn.series.simd import lane_intrinsic
+from gravturn.series.simd import lane_intrinsic, quiet_intrinsics
 from gravturn.series.continuation import (burnout_physical, summed_error, cos_sin_deg, B_T, B_EVENT, B_ERR, B_S, B_STATUS, B_STEPS, B_U, B_W, B_X, B_Z,
                                           LANES, R_EVENT, R_ERR, R_Q0, R_S, R_STATUS, R_STEPS, REDO, RUNNING, _batch_row,
                                           METHOD_I, METHOD_III, COLLAPSE, DONE, E_A0, E_A1, E_A2, E_A3, E_AW, E_C,
@@ -278,7 +278,7 @@ from gravturn.series.continuation import (burnout_physical, summed_error, cos_si
                                           J_MAX_STEPS, J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL,
                                           LOCAL_FRACTION, MAX_STEPS, NONFINITE, NWORK, _accept,
                                           _crossed, _event_poly, _event_value, _locate,
-                                          _advance, _job_settings, _locate_poly, _no_root, _no_root_hp, _quiet_steps,
+                                          _advance, _job_settings, _locate_poly, _no_root, _no_root_hp,
                                           _scales)
 
 # strict IEEE arithmetic (no fast-math flags): the same source gives the same bits wherever
@@ -288,6 +288,9 @@ _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 
 # the recurrence below on LANES trajectories at once, as vector instructions (bit-identical)
 coefficients_lanes = lane_intrinsic(_body({method}, {order}), LANES)
+# the quiet steps' event tests and state update on LANES trajectories at once (bit-identical)
+quiet_event, quiet_state = quiet_intrinsics({order}, LANES)
+_jit_inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 
 
 @_jit
@@ -330,12 +333,18 @@ def source(method: int, order: int) -> str:
                                "as expected")
         return text.replace(call, generated)
 
+    quiet = _function_source(continuation._quiet_steps, "_quiet_steps")
     prop = call_generated(prop, "_coefficients(method, s, y, order, prm, C, W)",
                           "coefficients(s, y, prm, C, W)")
+    quiet = call_generated(quiet, "_quiet_event(CT, WT, HS, ev, e, order, G, QF)",
+                           "quiet_event(CT, WT, HS, ev, e, order, G, QF)")
+    quiet = call_generated(quiet, "_quiet_state(CT, HS, SC, order, YN, EN)",
+                           "quiet_state(CT, HS, SC, order, YN, EN)")
     lanes = call_generated(lanes, "_coefficients_lanes(method, S, Y, order, prm, CT, WT)",
                            "coefficients_lanes(S, Y, prm, CT, WT)")
     return (_HEADER.format(method=method, order=order) + "\n".join(body(method, order)) +
-            "\n\n\n@_jit\n" + prop + "\n\n\n@_jit\n" + lanes + "\n\n\n@_jit\n" + batch + "\n")
+            "\n\n\n@_jit\n" + prop + "\n\n\n@_jit_inline\n" + quiet + "\n\n\n@_jit\n" + lanes +
+            "\n\n\n@_jit\n" + batch + "\n")
 
 
 def generated_propagate(method: int, order: int) -> Callable | None:

@@ -680,13 +680,85 @@ def _coefficients_lanes(method, S, Y, order, prm, CT, WT):
 
 
 @inline_kernel
+def _quiet_event(CT, WT, HS, ev, e, order, G, QF):
+    """``QF[l]`` = 1.0 where event ``e`` (a polynomial one) is proven absent from lane ``l``'s
+    step ``HS[l]`` by the tests of :func:`_advance`, else 0.0: the polynomial built as there
+    (rows with a zero weight skipped), its variation below its value, or the derivative keeping
+    the sign that moves away from the event's side.  Loops over lanes innermost; the generated
+    modules use the SIMD form (:func:`gravturn.series.simd.quiet_intrinsics`), the same bits."""
+    n_lanes = HS.shape[0]
+    for n in range(order + 1):
+        for l in range(n_lanes):
+            G[n, l] = 0.0
+    for i in range(4):
+        a_i = ev[e, E_A0 + i]
+        if a_i != 0.0:
+            for n in range(order + 1):
+                for l in range(n_lanes):
+                    G[n, l] += a_i * CT[i, n, l]
+    aw = ev[e, E_AW]
+    if aw != 0.0:
+        for n in range(order):
+            for l in range(n_lanes):
+                G[n, l] += aw * WT[2, n, l]
+    c = ev[e, E_C]
+    edir = ev[e, E_DIR]
+    for l in range(n_lanes):
+        G[0, l] += c
+        hs = HS[l]
+        hp = 1.0
+        bound = 0.0
+        for n in range(1, order + 1):
+            hp = hp * hs
+            bound += abs(G[n, l] * hp)
+        if abs(G[0, l]) > bound:
+            QF[l] = 1.0
+            continue
+        hp = hs
+        d1 = G[1, l] * hp
+        dvar = 0.0
+        for n in range(2, order + 1):
+            hp = hp * hs
+            dvar += n * abs(G[n, l] * hp)
+        QF[l] = 1.0 if ((edir < 0.0 and G[0, l] >= 0.0 and d1 > dvar) or
+                        (edir > 0.0 and G[0, l] <= 0.0 and -d1 > dvar)) else 0.0
+
+
+@inline_kernel
+def _quiet_state(CT, HS, SC, order, YN, EN):
+    """The state at the end of each lane's step ``HS[l]`` (``YN[:, l]``) and its error estimate
+    (``EN[l]``), with the operations of :func:`_advance` (``SC[i, l]``: the error scales).
+    The generated modules use the SIMD form, the same bits."""
+    n_lanes = HS.shape[0]
+    for l in range(n_lanes):
+        hs = HS[l]
+        for i in range(4):
+            hp = 1.0
+            acc = CT[i, 0, l]
+            for n in range(1, order + 1):
+                hp = hp * hs
+                acc += CT[i, n, l] * hp
+            YN[i, l] = acc
+        hp = 1.0
+        for n in range(1, order + 1):
+            hp = hp * hs
+        ahp = abs(hp)
+        err = 0.0
+        for i in range(4):
+            e_i = abs(CT[i, order, l]) * ahp / SC[i, l]
+            if e_i > err:
+                err = e_i
+        EN[l] = err
+
+
+@inline_kernel
 def _quiet_steps(method, S, Y, CT, WT, order, ev, ST, s_end, direction, log_tol_root_0,
-                 log_tol_root_1, h_min, floors, SC, HS, HP, G, BD, YN, EN, SN, LAST, OK):
+                 log_tol_root_1, h_min, floors, SC, HS, G, QF, YN, EN, SN, LAST, OK, sc):
     """The step of every running lane whose step is quiet -- finite coefficients, no collapse,
     every event proven absent from the step by the tests of :func:`_advance` (its polynomial's
     variation below its value, or moving away from the event's side) -- with the operations of
-    :func:`_advance`, lane by lane in the same order, but laid out lane-minor so that the core
-    runs the lanes side by side (the loops over lanes are the innermost ones).
+    :func:`_advance`, lane by lane in the same order, the lanes side by side
+    (:func:`_quiet_event`, :func:`_quiet_state`: SIMD vectors in the generated modules).
 
     ``OK[l]`` says which lanes it took; for them ``SN[l]`` (the independent variable reached),
     ``YN[:, l]`` (the state there), ``EN[l]`` (the error estimate) and ``LAST[l]`` (the end
@@ -697,6 +769,8 @@ def _quiet_steps(method, S, Y, CT, WT, order, ev, ST, s_end, direction, log_tol_
     for l in range(n_lanes):
         OK[l] = ST[l] == RUNNING
         HS[l] = 0.0
+        for i in range(4):
+            SC[i, l] = 1.0
     for l in range(n_lanes):
         for i in range(4):
             if not (math.isfinite(CT[i, 0, l]) and math.isfinite(CT[i, 1, l]) and
@@ -706,12 +780,14 @@ def _quiet_steps(method, S, Y, CT, WT, order, ev, ST, s_end, direction, log_tol_
     for l in range(n_lanes):
         if not OK[l]:
             continue
-        _scales(method, Y[l], floors, SC[l])
+        _scales(method, Y[l], floors, sc)
+        for i in range(4):
+            SC[i, l] = sc[i]
         lh = math.inf
         for j in range(order - 1, order + 1):
             amax = 0.0
             for i in range(4):
-                a = abs(CT[i, j, l]) / SC[l, i]
+                a = abs(CT[i, j, l]) / sc[i]
                 if a > amax:
                     amax = a
             if amax > 0.0:
@@ -729,64 +805,19 @@ def _quiet_steps(method, S, Y, CT, WT, order, ev, ST, s_end, direction, log_tol_
             OK[l] = False
             continue
         HS[l] = direction * h
-    for l in range(n_lanes):
-        HP[0, l] = 1.0
-    for n in range(1, order + 1):
-        for l in range(n_lanes):
-            HP[n, l] = HP[n - 1, l] * HS[l]
     # events: the no-root tests of _advance on each event polynomial
     for e in range(ev.shape[0]):
         if ev[e, E_POLY] == 0.0:
             for l in range(n_lanes):
                 OK[l] = False  # a sampled event: the scalar step
             break
-        for n in range(order + 1):
-            for l in range(n_lanes):
-                G[n, l] = 0.0
-        for i in range(4):
-            a_i = ev[e, E_A0 + i]
-            if a_i != 0.0:
-                for n in range(order + 1):
-                    for l in range(n_lanes):
-                        G[n, l] += a_i * CT[i, n, l]
-        aw = ev[e, E_AW]
-        if aw != 0.0:
-            for n in range(order):
-                for l in range(n_lanes):
-                    G[n, l] += aw * WT[2, n, l]
-        c = ev[e, E_C]
+        _quiet_event(CT, WT, HS, ev, e, order, G, QF)
         for l in range(n_lanes):
-            G[0, l] += c
-            BD[l] = 0.0
-        for n in range(1, order + 1):
-            for l in range(n_lanes):
-                BD[l] += abs(G[n, l] * HP[n, l])
-        edir = ev[e, E_DIR]
-        for l in range(n_lanes):
-            if not OK[l] or abs(G[0, l]) > BD[l]:
-                continue
-            d1 = G[1, l] * HP[1, l]
-            dvar = 0.0
-            for n in range(2, order + 1):
-                dvar += n * abs(G[n, l] * HP[n, l])
-            if not ((edir < 0.0 and G[0, l] >= 0.0 and d1 > dvar) or
-                    (edir > 0.0 and G[0, l] <= 0.0 and -d1 > dvar)):
+            if QF[l] == 0.0:
                 OK[l] = False
     # the state at the end of the step and the error estimate
-    for i in range(4):
-        for l in range(n_lanes):
-            YN[i, l] = CT[i, 0, l]
-        for n in range(1, order + 1):
-            for l in range(n_lanes):
-                YN[i, l] += CT[i, n, l] * HP[n, l]
+    _quiet_state(CT, HS, SC, order, YN, EN)
     for l in range(n_lanes):
-        ahp = abs(HP[order, l])
-        err = 0.0
-        for i in range(4):
-            e_i = abs(CT[i, order, l]) * ahp / SC[l, i]
-            if e_i > err:
-                err = e_i
-        EN[l] = err
         SN[l] = s_end if LAST[l] else S[l] + HS[l]
 
 
@@ -814,12 +845,11 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
     WT = np.empty((NWORK, order + 1, n_lanes))
     C = np.empty((5, order + 1))
     W = np.empty((NWORK, order + 1))
-    SC = np.empty((n_lanes, 4))
-    HP = np.empty((order + 1, n_lanes))
+    SC = np.empty((4, n_lanes))
     G = np.empty((order + 1, n_lanes))
     YN = np.empty((4, n_lanes))
     HS = np.empty(n_lanes)
-    BD = np.empty(n_lanes)
+    QF = np.empty(n_lanes)
     EN = np.empty(n_lanes)
     SN = np.empty(n_lanes)
     LAST = np.empty(n_lanes, np.bool_)
@@ -850,7 +880,7 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
             break
         _coefficients_lanes(method, S, Y, order, prm, CT, WT)
         _quiet_steps(method, S, Y, CT, WT, order, ev, ST, s_end, direction, log_tol_root_0,
-                     log_tol_root_1, h_min, floors, SC, HS, HP, G, BD, YN, EN, SN, LAST, OK)
+                     log_tol_root_1, h_min, floors, SC, HS, G, QF, YN, EN, SN, LAST, OK, scale)
         for l in range(n_lanes):
             if ST[l] != RUNNING:
                 continue

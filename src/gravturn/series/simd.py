@@ -27,7 +27,7 @@ import re
 
 from .. import dynamics
 
-__all__ = ["lane_intrinsic"]
+__all__ = ["lane_intrinsic", "quiet_intrinsics"]
 
 
 _TOKEN = re.compile(r"\s*(?:(\d+\.\d*(?:[eE][-+]?\d+)?|\d+(?:[eE][-+]?\d+)?)|"
@@ -226,3 +226,140 @@ def lane_intrinsic(body: list[str], lanes: int):
         return sig, codegen
 
     return coefficients_lanes
+
+
+def quiet_intrinsics(order: int, lanes: int):
+    """The SIMD forms of :func:`gravturn.series.continuation._quiet_event` and
+    :func:`~gravturn.series.continuation._quiet_state` for ``order`` (same arguments, same
+    results to the bit): every loop over the orders unrolled, each operation one vector
+    operation on the ``lanes`` lanes of the lane-minor arrays.
+
+    A weight of an event that is zero is skipped exactly as the scalar step skips it (a vector
+    select on the uniform condition: the sum is left as it was, not added a zero); the tests'
+    comparisons are ordered (false on NaN) as the scalar ones are, and Python's ``!=`` on the
+    weights is unordered, as there.
+    """
+    from llvmlite import ir
+    from numba import types
+    from numba.core import cgutils
+    from numba.extending import intrinsic
+
+    from . import continuation as cont
+
+    dbl = ir.DoubleType()
+    vty = ir.VectorType(dbl, lanes)
+    i64 = ir.IntType(64)
+
+    def tools(context, builder, signature, args):
+        tys = signature.args
+        arrs = {}
+        for k, (t, a) in enumerate(zip(tys, args)):
+            if isinstance(t, types.Array):
+                arrs[k] = context.make_array(t)(context, builder, a)
+        fabs = cgutils.get_or_insert_function(builder.module, ir.FunctionType(vty, [vty]),
+                                              f"llvm.fabs.v{lanes}f64")
+
+        def ptr(k, *inds):
+            idx = [i if isinstance(i, ir.Value) else ir.Constant(i64, i) for i in inds]
+            return cgutils.get_item_pointer(context, builder, tys[k], arrs[k], idx)
+
+        def vload(k, *inds):
+            return builder.load(builder.bitcast(ptr(k, *inds, 0), vty.as_pointer()), align=8)
+
+        def vstore(v, k, *inds):
+            builder.store(v, builder.bitcast(ptr(k, *inds, 0), vty.as_pointer()), align=8)
+
+        def splat(x):
+            v = ir.Constant(vty, ir.Undefined)
+            for j in range(lanes):
+                v = builder.insert_element(v, x, ir.Constant(ir.IntType(32), j))
+            return v
+
+        def const(x):
+            return ir.Constant(vty, [float(x)] * lanes)
+
+        def powers(hs):
+            hp = [const(1.0)]
+            for _ in range(order):
+                hp.append(builder.fmul(hp[-1], hs))
+            return hp
+
+        return ptr, vload, vstore, splat, const, powers, lambda v: builder.call(fabs, [v])
+
+    @intrinsic
+    def quiet_event(typingctx, CT, WT, HS, ev, e, order_, G, QF):
+        sig = types.void(CT, WT, HS, ev, e, order_, G, QF)
+
+        def codegen(context, builder, signature, args):
+            ptr, vload, vstore, splat, const, powers, fabs = tools(context, builder, signature,
+                                                                   args)
+            e_idx = args[4]
+            hp = powers(vload(2))
+
+            def weight(col):
+                return builder.load(ptr(3, e_idx, col))
+
+            g = [const(0.0) for _ in range(order + 1)]
+            zero = ir.Constant(dbl, 0.0)
+            for i in range(4):
+                a = weight(cont.E_A0 + i)
+                nz = builder.fcmp_unordered("!=", a, zero)
+                av = splat(a)
+                for n in range(order + 1):
+                    g[n] = builder.select(nz, builder.fadd(g[n], builder.fmul(av, vload(0, i, n))),
+                                          g[n])
+            a = weight(cont.E_AW)
+            nz = builder.fcmp_unordered("!=", a, zero)
+            av = splat(a)
+            for n in range(order):
+                g[n] = builder.select(nz, builder.fadd(g[n], builder.fmul(av, vload(1, 2, n))),
+                                      g[n])
+            g[0] = builder.fadd(g[0], splat(weight(cont.E_C)))
+            edir = weight(cont.E_DIR)
+            bound = const(0.0)
+            for n in range(1, order + 1):
+                bound = builder.fadd(bound, fabs(builder.fmul(g[n], hp[n])))
+            quiet = builder.fcmp_ordered(">", fabs(g[0]), bound)
+            d1 = builder.fmul(g[1], hp[1])
+            dvar = const(0.0)
+            for n in range(2, order + 1):
+                dvar = builder.fadd(dvar, builder.fmul(const(n), fabs(builder.fmul(g[n], hp[n]))))
+            z = const(0.0)
+            away_down = builder.and_(builder.fcmp_ordered(">=", g[0], z),
+                                     builder.fcmp_ordered(">", d1, dvar))
+            away_up = builder.and_(builder.fcmp_ordered("<=", g[0], z),
+                                   builder.fcmp_ordered(">", builder.fneg(d1), dvar))
+            down = builder.fcmp_ordered("<", edir, zero)
+            up = builder.fcmp_ordered(">", edir, zero)
+            f = ir.Constant(ir.VectorType(ir.IntType(1), lanes), [0] * lanes)
+            quiet = builder.or_(quiet, builder.or_(builder.select(down, away_down, f),
+                                                   builder.select(up, away_up, f)))
+            vstore(builder.select(quiet, const(1.0), const(0.0)), 7)
+            return context.get_dummy_value()
+
+        return sig, codegen
+
+    @intrinsic
+    def quiet_state(typingctx, CT, HS, SC, order_, YN, EN):
+        sig = types.void(CT, HS, SC, order_, YN, EN)
+
+        def codegen(context, builder, signature, args):
+            ptr, vload, vstore, splat, const, powers, fabs = tools(context, builder, signature,
+                                                                   args)
+            hp = powers(vload(1))
+            for i in range(4):
+                acc = vload(0, i, 0)
+                for n in range(1, order + 1):
+                    acc = builder.fadd(acc, builder.fmul(vload(0, i, n), hp[n]))
+                vstore(acc, 4, i)
+            ahp = fabs(hp[order])
+            err = const(0.0)
+            for i in range(4):
+                e_i = builder.fdiv(builder.fmul(fabs(vload(0, i, order)), ahp), vload(2, i))
+                err = builder.select(builder.fcmp_ordered(">", e_i, err), e_i, err)
+            vstore(err, 5)
+            return context.get_dummy_value()
+
+        return sig, codegen
+
+    return quiet_event, quiet_state
