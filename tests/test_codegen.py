@@ -206,3 +206,54 @@ def test_threads_asking_for_a_new_kernel_get_one_whole_kernel(monkeypatch, tmp_p
     assert [p.name for p in tmp_path.iterdir() if p.suffix == ".py"] == \
         ["gravturn_generated_m3_p5.py"]
     assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
+
+
+@pytest.mark.parametrize("use_generated", [False, True])
+@pytest.mark.parametrize("method", ["III", "I"])
+def test_lanes_equal_propagate_with_sampled_events_and_backwards(method, use_generated,
+                                                                 monkeypatch):
+    """propagate_lanes against propagate lane by lane, every output bit: forward with a
+    path-angle event (sampled, not a polynomial, in method I: no step of the lanes is quiet)
+    and a terminal apogee, then backward (s_end < s0) from the states reached."""
+    import importlib
+    from gravturn import events as ev
+    from gravturn.series import continuation as cont
+    monkeypatch.setattr(codegen, "ENABLED", use_generated)
+    sim = importlib.import_module("gravturn.simulate")
+    case = gt.preset("paper-regular")
+    code, _p, _y, prm, job, _e, order = sim._prepare(case, method, 1e-12, 100000)[:7]
+    if use_generated:
+        assert codegen.generated_batch(code, order) is not None
+        lanes = codegen._LANES[(code, order)]
+        prop = codegen.generated_propagate(code, order)
+    else:
+        lanes, prop = cont.propagate_lanes, cont.propagate
+    user = (gt.Event(kind="path_angle", value=60.0), gt.Event(kind="apogee", terminal=True))
+    _, _, table = ev.build(user, series=True)
+    evt = cont.linearize_events(table, code, prm)
+    assert (evt[:, cont.E_POLY] == 0.0).any() == (method == "I")
+    YS = np.empty((cont.LANES, 4))
+    for j, gamma in enumerate(np.linspace(20.0, 89.0, cont.LANES)):
+        g = np.radians(gamma)
+        cont.to_series(code, np.array([0.0, 0.0, 50.0 * np.cos(g), 50.0 * np.sin(g)]), prm,
+                       YS[j])
+    back = job.copy()
+    back[cont.J_S0], back[cont.J_S1] = job[cont.J_S1], job[cont.J_S0]
+    for jb, first in ((job, True), (back, False)):
+        R = np.empty((cont.LANES, 9))
+        lanes(code, YS, cont.LANES, prm, jb, evt, R)
+        statuses = set()
+        for j in range(cont.LANES):
+            st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = prop(code, YS[j], prm, jb, evt)
+            statuses.add(st)
+            want = [st, n, s_end, q0, q1, q2, q3, cont.summed_error(BLOCK, n),
+                    EVR[-1, 0] if EVR.shape[0] else -1.0]
+            assert np.array_equal(R[j], np.array(want, float)), (j, R[j], want)
+        assert R[:, cont.R_STEPS].min() > 0
+        if first:
+            assert cont.EVENT in statuses  # apogee or ground impact ended some lanes
+            # the backward run starts from the states where the forward one stopped
+            YS = R[:, cont.R_Q0:cont.R_Q0 + 4].copy()
+            back[cont.J_S0] = float(np.min(R[:, cont.R_S]))
+    codegen._CACHE.clear()
+    codegen._BATCH.clear()
