@@ -121,3 +121,18 @@ def test_to_dict_is_complete():
     assert set(d["burnout"]) >= {"t", "x", "z", "u", "w"}
     e = gt.simulate(gt.case_from_dict(IMPACT["low_thrust_30deg"])).to_dict()
     assert e["status"] == "ground_impact" and "end" in e and "burnout" not in e
+
+
+def test_lean_trajectory_survives_copy_and_pickle():
+    """The lean burn-out trajectory makes some fields on first use; a copied or pickled one
+    (a Dask worker sends them back pickled) still makes them, equal to the original's."""
+    import copy
+    import pickle
+    traj = gt.simulate(gt.preset("paper-regular"), "III", tol=1e-9)
+    for other in (copy.deepcopy(traj), pickle.loads(pickle.dumps(traj)), copy.copy(traj)):
+        assert other.message == traj.message and other.message.startswith("burn-out at t = ")
+        assert other.error_estimate == traj.error_estimate
+        assert other.info["stage_burnouts"][0] == traj.burnout
+        assert other.phases[0].end == traj.end
+        assert np.array_equal(other(np.linspace(0.0, 140.0, 5)).as_array(),
+                              traj(np.linspace(0.0, 140.0, 5)).as_array())

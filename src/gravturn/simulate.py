@@ -183,9 +183,9 @@ def _fast_path(case: Case, method: str, tol: float, prep: tuple) -> Trajectory |
     if code != cont.METHOD_III:  # (the conversion the sweep's batch loop makes, the same kernel)
         x, z, u, w = cont.burnout_physical(code, x, z, u, w, prm)
     t0, t1, m1, warnings, start = const
-    # (the kernel returns Python floats; tuple.__new__ is NamedTuple's constructor without its
-    # keyword handling)
-    end = _new_tuple(State, (t1, x, z, u, w, m1))
+    # (tuple.__new__ is NamedTuple's constructor without its keyword handling; float() for
+    # the uncompiled kernels, which return numpy scalars)
+    end = _new_tuple(State, (t1, float(x), float(z), float(u), float(w), m1))
     return Trajectory._lean(
         case, method, tol, Status.BURNOUT, LATER, end, t0, n, order, LATER, LATER, LATER, LATER,
         end, warnings, (), (_burnout_later, (method, code, prm, order, BLOCK, n, y_a, start, end)))

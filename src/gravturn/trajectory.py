@@ -154,9 +154,22 @@ class Phase:
                 "steps": self.steps, "start": self.start.to_dict(), "end": self.end.to_dict()}
 
 
+class _Later:
+    """The type of :data:`LATER`: one instance, kept as itself by copy and pickle (a bare
+    ``object()`` would come back from them as a different object, no longer recognised)."""
+
+    __slots__ = ()
+
+    def __reduce__(self) -> str:
+        return "LATER"
+
+    def __repr__(self) -> str:
+        return "LATER"
+
+
 #: A field of a :class:`Trajectory` to be made on first use from the pair ``(make, data)``
 #: its lean constructor keeps (see ``Trajectory._resolved``).
-LATER = object()
+LATER = _Later()
 
 
 class Trajectory:
