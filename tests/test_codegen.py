@@ -197,7 +197,10 @@ def test_threads_asking_for_a_new_kernel_get_one_whole_kernel(monkeypatch, tmp_p
     truncated copy: "module has no attribute 'propagate'".)"""
     from concurrent.futures import ThreadPoolExecutor
     monkeypatch.setattr(codegen, "ENABLED", True)
-    monkeypatch.setattr(_jit, "CACHE_DIR", str(tmp_path))  # a new kernel file
+    import numba.core.config
+    # a new kernel file, compiled into a cache that goes away with the test
+    monkeypatch.setattr(_jit, "CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(numba.core.config, "CACHE_DIR", str(tmp_path / "numba"))
     for store in ("_CACHE", "_BATCH", "_LANES"):
         monkeypatch.setattr(codegen, store, {})
     with ThreadPoolExecutor(4) as pool:

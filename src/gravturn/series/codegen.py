@@ -109,9 +109,9 @@ def _recip(a: str, r: str, n: int) -> str:
 
 
 def _exp_neg_over(dz: str, e: str, n: int, scale: str) -> str:
-    # e = exp(-(z - z0)/scale): n e_n = -sum_{k=1}^{n} k z_k e_{n-k} / scale, and k z_k is the
-    # coefficient dz_{k-1} of z' (w for method III), used as it is
-    # (scale is the name of -1/ell, computed once)
+    # e = exp(-(z - z0)/ell): n e_n = -sum_{k=1}^{n} k z_k e_{n-k} / ell, and k z_k is the
+    # coefficient dz_{k-1} of z' (w for method III), used as it is; ``scale`` names -1/ell
+    # (computed once), so e_n = sum(...) * (scale * (1/n))
     return _sum([f"{dz}{k - 1}*{e}{n - k}" for k in range(1, n + 1)]) + \
         f" * ({scale} * {_inv(n)})"
 
@@ -320,7 +320,9 @@ def source(method: int, order: int) -> str:
     """Python source of the generated module for ``method`` (1, 2, 3) and ``order``: the
     unrolled recurrences, the step loop :func:`~gravturn.series.continuation.propagate` calling
     them, its lock-step lane version :func:`~gravturn.series.continuation.propagate_lanes`
-    calling their SIMD form (:mod:`gravturn.series.simd`), and the batch loop
+    calling their SIMD form (:mod:`gravturn.series.simd`) and a copy of its quiet lane steps
+    (``_quiet_steps``) calling the SIMD event tests and state update
+    (:func:`gravturn.series.simd.quiet_intrinsics`), and the batch loop
     :func:`~gravturn.series.continuation.propagate_batch` calling both (copied from their
     source, so that they cannot drift apart)."""
     from . import continuation
@@ -384,10 +386,10 @@ def _generate(method: int, order: int) -> Callable | None:
         return None
     fn = mod.propagate
     _warm_up(fn, method, order)  # compile (first use on the machine) or load from the disk cache
-    _CACHE[key] = fn
     _BATCH[key] = mod.propagate_batch
     _LANES[key] = mod.propagate_lanes
     compile_seconds[key] = time.perf_counter() - t
+    _CACHE[key] = fn  # last: the lock-free readers see a complete entry
     return fn
 
 
