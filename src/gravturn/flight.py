@@ -65,8 +65,8 @@ class Piece:
 
     @property
     def SEG(self):
-        """(start, signed step, error estimate, radius estimate) of each segment."""
-        return self.BLOCK[:, 4, :4]
+        """(start, signed step, error estimate) of each segment."""
+        return self.BLOCK[:, 4, :3]
 
     @property
     def COEF(self):

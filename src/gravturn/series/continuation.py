@@ -763,14 +763,22 @@ def _quiet_steps(method, S, Y, CT, WT, order, ev, ST, s_end, direction, log_tol_
     ``OK[l]`` says which lanes it took; for them ``SN[l]`` (the independent variable reached),
     ``YN[:, l]`` (the state there), ``EN[l]`` (the error estimate) and ``LAST[l]`` (the end
     was reached).  The other running lanes (an event to locate, a collapse, a non-finite
-    value) are left to :func:`_advance` itself, which then repeats the same first operations.
+    value) are left to :func:`_advance` itself, which then repeats the same first operations;
+    so are all lanes when the event table has an event without a polynomial form (it is
+    sampled at every step).
     """
     n_lanes = S.shape[0]
+    sampled = False
+    for e in range(ev.shape[0]):
+        if ev[e, E_POLY] == 0.0:
+            sampled = True
     for l in range(n_lanes):
-        OK[l] = ST[l] == RUNNING
+        OK[l] = ST[l] == RUNNING and not sampled
         HS[l] = 0.0
         for i in range(4):
             SC[i, l] = 1.0
+    if sampled:
+        return
     for l in range(n_lanes):
         for i in range(4):
             if not (math.isfinite(CT[i, 0, l]) and math.isfinite(CT[i, 1, l]) and
@@ -807,10 +815,6 @@ def _quiet_steps(method, S, Y, CT, WT, order, ev, ST, s_end, direction, log_tol_
         HS[l] = direction * h
     # events: the no-root tests of _advance on each event polynomial
     for e in range(ev.shape[0]):
-        if ev[e, E_POLY] == 0.0:
-            for l in range(n_lanes):
-                OK[l] = False  # a sampled event: the scalar step
-            break
         _quiet_event(CT, WT, HS, ev, e, order, G, QF)
         for l in range(n_lanes):
             if QF[l] == 0.0:
