@@ -20,7 +20,7 @@ import os
 import tempfile
 from pathlib import Path
 
-__all__ = ["kernel", "inline_kernel", "JIT_ENABLED", "CACHE_DIR"]
+__all__ = ["kernel", "inline_kernel", "JIT_ENABLED", "CACHE_DIR", "SVML"]
 
 JIT_ENABLED: bool = os.environ.get("GRAVTURN_NO_JIT", "").strip().lower() in ("", "0", "false", "no")
 
@@ -54,6 +54,12 @@ def _cache_dir() -> str:
 
 
 CACHE_DIR: str | None = None
+#: True when numba vectorises math functions with Intel's SVML (it does when the ``icc_rt``
+#: package is installed, unless ``NUMBA_DISABLE_INTEL_SVML=1``).  SVML's exp and log are not the
+#: C library's to the bit, and a loop over the lanes of the sweep's batch kernel could use them
+#: where the one-trajectory loop does not; sweeps then run every trajectory through the
+#: one-trajectory loop (slower, still bit-equal to simulate).
+SVML = False
 
 if JIT_ENABLED:
     import numba
@@ -61,6 +67,7 @@ if JIT_ENABLED:
 
     CACHE_DIR = _cache_dir()
     numba.core.config.CACHE_DIR = CACHE_DIR
+    SVML = bool(getattr(numba.core.config, "USING_SVML", False))
 
     def kernel(fn):
         """Compile ``fn`` with numba (nopython, disk cache, numpy error model)."""

@@ -48,6 +48,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
+from . import _jit
 from .caseio import SCHEMA, STAGE_KEYS, case_from_dict, case_to_dict, dumps_toml
 from .dynamics import mass_of
 from .errors import GravturnError, InputError
@@ -297,8 +298,16 @@ def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: flo
         rows_b = np.concatenate(rows_parts)
         gidx = np.concatenate(gid_parts)
         B = np.empty((rows_b.size, cont.B_COLUMNS))
-        run(code, np.concatenate(X0_parts), True, np.asarray(PRM), gidx, np.asarray(JOB),
-            np.asarray(EVT).reshape(len(EVT), n_ev, -1), B)
+        PRM_a, JOB_a = np.asarray(PRM), np.asarray(JOB)
+        EVT_a = np.asarray(EVT).reshape(len(EVT), n_ev, -1)
+        groups = gidx
+        if _jit.SVML:
+            # numba would vectorise exp and log across the lanes with SVML (not the C
+            # library's bits): one trajectory per group, so that every row takes the
+            # one-trajectory loop of simulate
+            PRM_a, JOB_a, EVT_a = PRM_a[gidx], JOB_a[gidx], EVT_a[gidx]
+            groups = np.arange(gidx.size, dtype=np.int64)
+        run(code, np.concatenate(X0_parts), True, PRM_a, groups, JOB_a, EVT_a, B)
         # burn-out, ground impact or speed zero (rows 0 and 1 of the event table): what
         # simulate's lean path gives, with the same conversions; any other end goes through
         # simulate itself
