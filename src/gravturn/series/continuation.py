@@ -346,6 +346,28 @@ def _record(EV, n_ev, e, s_e):
 
 
 @inline_kernel
+def _log_step(C, order, scale, log_tol_root_0, log_tol_root_1):
+    """The logarithm of the step size of a segment with coefficients ``C`` (rows 0..3) and
+    error scales ``scale`` (inf if its last two orders vanish): the largest h with
+    ``|c_ij| h^j <= tol scale_i`` for j = order - 1, order, i.e. the minimum over j of
+    ``log((tol / max_i |c_ij| / scale_i)^(1/j))``, taken on the logarithms (one exp per step).
+    Shared by :func:`_advance` and the quiet lane steps, so that both take the same steps."""
+    lh = math.inf
+    for j in range(order - 1, order + 1):
+        amax = 0.0
+        for i in range(4):
+            a = abs(C[i, j]) / scale[i]
+            if a > amax:
+                amax = a
+        if amax > 0.0:
+            lj = math.log(amax) * (-1.0 / j) + (log_tol_root_1 if j == order - 1
+                                                else log_tol_root_0)
+            if lj < lh:
+                lh = lj
+    return lh
+
+
+@inline_kernel
 def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, direction,
              log_tol_root_0, log_tol_root_1, h_min, n_samples, floors, scale, y_new, gpoly, hp):
     """One step of :func:`propagate` from ``s``, given the coefficients ``C``, ``W`` of the
@@ -367,21 +389,7 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
                 math.isfinite(C[i, order - 1]) and math.isfinite(C[i, order])):
             return NONFINITE, s, EV, n_ev
     _scales(method, y, floors, scale)
-    # min over components i of (tol scale_i / |c_ij|)^(1/j) is (tol / max_i |c_ij|/scale_i)^(1/j),
-    # the minimum over j = order - 1, order taken on the logarithms (one exp per step)
-    lh = math.inf
-    for j in range(order - 1, order + 1):
-        amax = 0.0
-        for i in range(4):
-            a = abs(C[i, j]) / scale[i]
-            if a > amax:
-                amax = a
-        if amax > 0.0:
-            lj = math.log(amax) * (-1.0 / j) + (log_tol_root_1 if j == order - 1
-                                                else log_tol_root_0)
-            if lj < lh:
-                lh = lj
-    h = math.exp(lh)
+    h = math.exp(_log_step(C, order, scale, log_tol_root_0, log_tol_root_1))
     remaining = abs(s_end - s)
     last = False
     if h >= remaining:
@@ -791,19 +799,7 @@ def _quiet_steps(method, S, Y, CT, WT, order, ev, ST, s_end, direction, log_tol_
         _scales(method, Y[l], floors, sc)
         for i in range(4):
             SC[i, l] = sc[i]
-        lh = math.inf
-        for j in range(order - 1, order + 1):
-            amax = 0.0
-            for i in range(4):
-                a = abs(CT[i, j, l]) / sc[i]
-                if a > amax:
-                    amax = a
-            if amax > 0.0:
-                lj = math.log(amax) * (-1.0 / j) + (log_tol_root_1 if j == order - 1
-                                                    else log_tol_root_0)
-                if lj < lh:
-                    lh = lj
-        h = math.exp(lh)
+        h = math.exp(_log_step(CT[:, :, l], order, sc, log_tol_root_0, log_tol_root_1))
         remaining = abs(s_end - S[l])
         LAST[l] = False
         if h >= remaining:
