@@ -130,12 +130,8 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
     if method == "numeric" and tol < _SCIPY_MIN_RTOL:
         warnings += (f"numeric: DOP853 cannot take rtol = {tol:g}; used {_SCIPY_MIN_RTOL:g}",)
     n_steps = out["n_steps"]
-    stop_name = out["stop_name"]
-
-    def message() -> str:
-        return _message(status, end, n_steps, stop_name, pieces)
-
-    traj = Trajectory(case=case, method=method, tol=tol, status=status, message=message,
+    traj = Trajectory(case=case, method=method, tol=tol, status=status, message=LATER,
+                      later=(_message_later, (status, end, n_steps, out["stop_name"], pieces)),
                       end=end, t_start=case.launch.t0, n_steps=n_steps,
                       order=8 if method == "numeric" else cont.order_for_tol(tol),
                       pieces=pieces, phases=out["phases"], raw_events=out["events"],
@@ -188,27 +184,35 @@ def _fast_path(case: Case, method: str, tol: float, prep: tuple) -> Trajectory |
     end = _new_tuple(State, (t1, float(x), float(z), float(u), float(w), m1))
     return Trajectory._lean(
         case, method, tol, Status.BURNOUT, LATER, end, t0, n, order, LATER, LATER, LATER, LATER,
-        end, warnings, (), (_burnout_later, (method, code, prm, order, BLOCK, n, y_a, start, end)))
+        end, warnings, (),
+        (_lean_later, (Status.BURNOUT, "", method, code, prm, order, BLOCK, n, y_a, start, end)))
 
 
 _new_tuple = tuple.__new__
 
 
-def _burnout_later(data: tuple, slot: str) -> Any:
-    """The fields of a lean burn-out trajectory made on first use (``Trajectory._resolved``)."""
-    method, code, prm, order, BLOCK, n, y_a, start, end = data
+def _lean_later(data: tuple, slot: str) -> Any:
+    """The fields of a lean trajectory (one kernel call from the launch state to burn-out,
+    ground impact or speed zero) made on first use (``Trajectory._resolved``)."""
+    status, stop, method, code, prm, order, BLOCK, n, y_a, start, end = data
     if slot == "_message":
-        return f"burn-out at t = {end.t:.6f} s after {n} steps"
+        return _message(status, end, n, stop, [])
     if slot == "_pieces":
         return [Piece(start.t, end.t, "series", prm, code=code, BLOCK=BLOCK, order=order,
                       y_a=y_a)]
     if slot == "_phases":
         return (Phase("powered flight", "burn", method, start, end, n),)
     if slot == "_info":
-        return {"stage_burnouts": [end]}
+        return {"stage_burnouts": [end] if status is Status.BURNOUT else []}
     if slot == "_error_estimate":
         return cont.summed_error(BLOCK, n)
     raise KeyError(slot)
+
+
+def _message_later(data: tuple, slot: str) -> str:
+    """The message of a trajectory of the general path, made on first use (the arguments of
+    :func:`_message`)."""
+    return _message(*data)
 
 
 def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EVR, const):
@@ -227,13 +231,12 @@ def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EV
     mass = float(mass_of(prm, t_end))
     end = State(t_end, float(ye[0]), float(ye[1]), float(ye[2]), float(ye[3]), mass)
     t0, _t1, _m1, warnings, start = const
-    piece = Piece(t0, t_end, "series", prm, code=code, BLOCK=BLOCK, order=order, y_a=y_a)
     raw = [(float(var.time_of(code, EVR[k, 1], prm)), names[int(EVR[k, 0])],
             bool(terminal[int(EVR[k, 0])])) for k in range(EVR.shape[0])]
     return Trajectory._lean(
-        case, method, tol, status, lambda: _message(status, end, n, stop, [piece]), end, t0,
-        n, order, [piece], lambda: (Phase("powered flight", "burn", method, start, end, n),),
-        lambda: {"stage_burnouts": []}, lambda: cont.summed_error(BLOCK, n), None, warnings, raw)
+        case, method, tol, status, LATER, end, t0, n, order, LATER, LATER, LATER, LATER, None,
+        warnings, raw, (_lean_later, (status, stop, method, code, prm, order, BLOCK, n, y_a,
+                                      start, end)))
 
 
 def propagate_state(case: Case, method: str, t0: float, y0: np.ndarray, t_end: float, *,
@@ -254,8 +257,8 @@ def propagate_state(case: Case, method: str, t0: float, y0: np.ndarray, t_end: f
     status = arc.status or (Status.BURNOUT if t_end == case.t1 else Status.CUTOFF)
     piece: Piece = arc.piece
     end = State(float(arc.t), *(float(v) for v in arc.y), float(piece.mass(np.array([arc.t]))[0]))
-    return Trajectory(case=case, method=method, tol=tol, status=status,
-                      message=lambda: _message(status, end, arc.n_steps, arc.stop_event, [piece]),
+    return Trajectory(case=case, method=method, tol=tol, status=status, message=LATER,
+                      later=(_message_later, (status, end, arc.n_steps, arc.stop_event, [piece])),
                       end=end, t_start=float(t0), n_steps=arc.n_steps,
                       order=8 if method == "numeric" else cont.order_for_tol(tol),
                       pieces=[piece], raw_events=arc.events,

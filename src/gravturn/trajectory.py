@@ -184,23 +184,20 @@ class Trajectory:
                  "_burnout", "_segments", "_events", "_raw_events", "_later")
 
     def __init__(self, *, case: "Case", method: str, tol: float, status: Status,
-                 message: str | Callable[[], str], end: State, t_start: float, n_steps: int,
-                 order: int, pieces: list, phases: tuple | Callable[[], tuple] = (),
-                 raw_events: list = (),
-                 error_estimate: float | None | Callable[[], float] = None,
-                 burnout: State | None = None,
-                 info: dict | Callable[[], dict] | None = None,
-                 warnings: tuple[str, ...] = ()):
+                 message: str | _Later, end: State, t_start: float, n_steps: int,
+                 order: int, pieces: list, phases: tuple = (), raw_events: list = (),
+                 error_estimate: float | None = None, burnout: State | None = None,
+                 info: dict | None = None, warnings: tuple[str, ...] = (),
+                 later: tuple[Callable[[Any, str], Any], Any] | None = None):
         self._fill(case, method, tol, status, message, end, t_start, n_steps, order, pieces,
-                   phases if callable(phases) else tuple(phases),
-                   info if info is not None else {}, error_estimate, burnout, warnings,
-                   list(raw_events))
+                   tuple(phases), info if info is not None else {}, error_estimate, burnout,
+                   warnings, list(raw_events), later)
 
     @classmethod
     def _lean(cls, *args) -> "Trajectory":
         """The constructor of the lean single-kernel paths: the positional arguments of
         :meth:`_fill`, taken as they are (``pieces``, ``phases``, ``info``, ``message`` and
-        ``error_estimate`` may be callables or :data:`LATER`, resolved on first use)."""
+        ``error_estimate`` may be :data:`LATER`, made on first use)."""
         self = object.__new__(cls)
         self._fill(*args)
         return self
@@ -228,19 +225,16 @@ class Trajectory:
         self._events: tuple[Any, ...] | None = None
 
     def _resolved(self, slot: str, convert: Callable | None = None) -> Any:
-        """The value in ``slot``, made on first use (and, passed through ``convert``, stored)
-        when a lean constructor left there a callable, or :data:`LATER`: then
-        ``make(data, slot)`` of the pair ``(make, data)`` it gave as ``later`` (one tuple of
-        the kernel's outputs instead of a closure per field: the hot path of sweeps and
-        benchmarks makes a trajectory in a few microseconds)."""
+        """The value in ``slot``; where the constructor left :data:`LATER`, it is made on first
+        use by ``make(data, slot)`` of the pair ``(make, data)`` given as ``later`` (one tuple
+        of the kernel's outputs instead of a closure per field: the hot path of sweeps and
+        benchmarks makes a trajectory in a few microseconds), passed through ``convert`` and
+        stored."""
         value = getattr(self, slot)
-        if value is LATER:
-            make, data = self._later
-            value = make(data, slot)
-        elif callable(value):
-            value = value()
-        else:
+        if value is not LATER:
             return value
+        make, data = self._later
+        value = make(data, slot)
         if convert is not None:
             value = convert(value)
         setattr(self, slot, value)
