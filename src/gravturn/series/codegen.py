@@ -76,10 +76,9 @@ def _half_sum(a: str, b: str, lo: int, n: int) -> str:
     """``sum_{j=lo}^{n-lo} a_j b_{n-j}`` for a symmetric product (a = b): the pairs j, n-j
     counted once and doubled, the middle term once; for lo = 0 the pair of the newest
     coefficient (j = 0, n) added last."""
-    first = 1 if lo == 0 else lo
-    terms = [f"{a}{j}*{b}{n - j}" for j in range(first, (n + 1) // 2)]
+    terms = [f"{a}{j}*{b}{n - j}" for j in range(max(lo, 1), (n + 1) // 2)]
     s = f"2.0*{_sum(terms)}" if terms else ""
-    if n % 2 == 0 and n // 2 >= lo:
+    if n % 2 == 0:
         s = (f"({s} + " if s else "") + f"{a}{n // 2}*{b}{n // 2}" + (")" if s else "")
     if lo == 0 and n > 0:
         s = (f"({s} + " if s else "") + f"2.0*{a}0*{b}{n}" + (")" if s else "")
@@ -266,6 +265,7 @@ import numpy as np
 from gravturn.dynamics import (I_A, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, I_CAE, I_ELL,
                                I_F11, I_F12, I_F21, I_F22, I_G, I_KA, I_M0, I_SAE, I_T, I_VSTAR,
                                I_X0, I_Z0)
+from gravturn._jit import inline_kernel
 from gravturn.series.arithmetic import horner
 from gravturn.series.variables import time_of, to_physical, to_series
 from gravturn.series.codegen import body as _body
@@ -290,7 +290,6 @@ _jit = numba.njit(cache=True, nogil=True, error_model="numpy")
 coefficients_lanes = lane_intrinsic(_body({method}, {order}), LANES)
 # the quiet steps' event tests and state update on LANES trajectories at once (bit-identical)
 quiet_event, quiet_state = quiet_intrinsics({order}, LANES)
-_jit_inline = numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")
 
 
 @_jit
@@ -338,14 +337,14 @@ def source(method: int, order: int) -> str:
     quiet = _function_source(continuation._quiet_steps, "_quiet_steps")
     prop = call_generated(prop, "_coefficients(method, s, y, order, prm, C, W)",
                           "coefficients(s, y, prm, C, W)")
-    quiet = call_generated(quiet, "_quiet_event(CT, WT, HS, ev, e, order, G, QF)",
-                           "quiet_event(CT, WT, HS, ev, e, order, G, QF)")
-    quiet = call_generated(quiet, "_quiet_state(CT, HS, SC, order, YN, EN)",
-                           "quiet_state(CT, HS, SC, order, YN, EN)")
+    quiet = call_generated(quiet, "_quiet_event(CT, WT, HS, ev, e, order, g, hp, QF)",
+                           "quiet_event(CT, WT, HS, ev, e, order, g, hp, QF)")
+    quiet = call_generated(quiet, "_quiet_state(CT, HS, SC, order, hp, YN, EN)",
+                           "quiet_state(CT, HS, SC, order, hp, YN, EN)")
     lanes = call_generated(lanes, "_coefficients_lanes(method, S, Y, order, prm, CT, WT)",
                            "coefficients_lanes(S, Y, prm, CT, WT)")
     return (_HEADER.format(method=method, order=order) + "\n".join(body(method, order)) +
-            "\n\n\n@_jit\n" + prop + "\n\n\n@_jit_inline\n" + quiet + "\n\n\n@_jit\n" + lanes +
+            "\n\n\n@_jit\n" + prop + "\n\n\n@inline_kernel\n" + quiet + "\n\n\n@_jit\n" + lanes +
             "\n\n\n@_jit\n" + batch + "\n")
 
 

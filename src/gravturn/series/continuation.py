@@ -205,7 +205,7 @@ def _no_root(g, order, h):
     return abs(g[0]) > bound
 
 
-@kernel
+@inline_kernel
 def _no_root_hp(g, order, hp):
     """:func:`_no_root` with the powers ``hp[n] = h^n`` precomputed for the step."""
     bound = 0.0
@@ -346,6 +346,72 @@ def _record(EV, n_ev, e, s_e):
 
 
 @inline_kernel
+def _powers(hs, order, hp):
+    """``hp[n] = hs^n`` for n = 0..order, by repeated multiplication (the signed step's
+    powers)."""
+    hp[0] = 1.0
+    for n in range(1, order + 1):
+        hp[n] = hp[n - 1] * hs
+
+
+@inline_kernel
+def _linear_event(ev, e, C, W, order, g):
+    """``g[0..order]``: the polynomial in the local step of event ``e`` of a linearised table
+    (:func:`linearize_events`), the weights ``E_A0..E_A3`` on rows 0..3 of ``C``, ``E_AW`` on the
+    speed row ``W[2]`` and the constant ``E_C``; rows with a zero weight skipped (most events
+    read one row: z, w, the speed)."""
+    for n in range(order + 1):
+        g[n] = 0.0
+    for i in range(4):
+        a_i = ev[e, E_A0 + i]
+        if a_i != 0.0:
+            for n in range(order + 1):
+                g[n] += a_i * C[i, n]
+    aw = ev[e, E_AW]
+    if aw != 0.0:
+        for n in range(order):
+            g[n] += aw * W[2, n]
+    g[0] += ev[e, E_C]
+
+
+@inline_kernel
+def _moves_away(g, order, hp, edir):
+    """True if the event polynomial ``g`` moves away from the side of an event of direction
+    ``edir`` through the whole step whose powers are ``hp``: along the step (sigma in [0, 1],
+    g = sum g_n hs^n sigma^n) the derivative is at least g_1 hs - sum_{n>=2} n |g_n hs^n|, so
+    it keeps the sign of g_1 hs (a flight climbing away from the ground needs no sampling)."""
+    d1 = g[1] * hp[1]
+    dvar = 0.0
+    for n in range(2, order + 1):
+        dvar += n * abs(g[n] * hp[n])
+    return (edir < 0.0 and g[0] >= 0.0 and d1 > dvar) or \
+        (edir > 0.0 and g[0] <= 0.0 and -d1 > dvar)
+
+
+@inline_kernel
+def _polynomial_end(C, order, hp, y_new):
+    """``y_new[i] = sum_n C[i, n] hp[n]`` for rows 0..3, summed from n = 0 up (the state at the
+    end of a step whose powers are ``hp``)."""
+    for i in range(4):
+        acc = C[i, 0]
+        for n in range(1, order + 1):
+            acc += C[i, n] * hp[n]
+        y_new[i] = acc
+
+
+@inline_kernel
+def _error_of(C, order, ahp, scale):
+    """The error estimate of a step of size ``|h|^order = ahp``: the largest scaled last
+    term, ``max_i |c_{i,order}| ahp / scale_i``."""
+    err = 0.0
+    for i in range(4):
+        e_i = abs(C[i, order]) * ahp / scale[i]
+        if e_i > err:
+            err = e_i
+    return err
+
+
+@inline_kernel
 def _log_step(C, order, scale, log_tol_root_0, log_tol_root_1):
     """The logarithm of the step size of a segment with coefficients ``C`` (rows 0..3) and
     error scales ``scale`` (inf if its last two orders vanish): the largest h with
@@ -398,9 +464,7 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
     elif h < h_min or not math.isfinite(h):
         return COLLAPSE, s, EV, n_ev
     hs = direction * h
-    hp[0] = 1.0  # signed powers of the step
-    for n in range(1, order + 1):
-        hp[n] = hp[n - 1] * hs
+    _powers(hs, order, hp)
     # events: a polynomial whose variation over the step is below its value has no root in
     # it; otherwise sample the step and locate the sign change by bisection
     impact = False
@@ -412,37 +476,12 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
         edir = ev[e, E_DIR]
         poly = ev[e, E_POLY] != 0.0
         if poly:
-            # the event polynomial, row by row, rows with a zero weight skipped (most events
-            # read one row: z, w, the speed), then the proof of no root: the variation over
-            # the step is below |g(0)|
-            for n in range(order + 1):
-                gpoly[n] = 0.0
-            for i in range(4):
-                a_i = ev[e, E_A0 + i]
-                if a_i != 0.0:
-                    for n in range(order + 1):
-                        gpoly[n] += a_i * C[i, n]
-            aw = ev[e, E_AW]
-            if aw != 0.0:
-                for n in range(order):
-                    gpoly[n] += aw * W[2, n]
-            gpoly[0] += ev[e, E_C]
+            # the event polynomial, then the proofs that the step holds no event
+            _linear_event(ev, e, C, W, order, gpoly)
             if not impact:
-                bound = 0.0
-                for n in range(1, order + 1):
-                    bound += abs(gpoly[n] * hp[n])
-                if abs(gpoly[0]) > bound:
-                    continue
-                # or g moves away from the event's side through the whole step: along the step
-                # (sigma in [0, 1], g = sum g_n hs^n sigma^n) the derivative is at least
-                # g_1 hs - sum_{n>=2} n |g_n hs^n|, so it keeps the sign of g_1 hs (a flight
-                # climbing away from the ground needs no sampling)
-                d1 = gpoly[1] * hp[1]
-                dvar = 0.0
-                for n in range(2, order + 1):
-                    dvar += n * abs(gpoly[n] * hp[n])
-                if (edir < 0.0 and gpoly[0] >= 0.0 and d1 > dvar) or \
-                        (edir > 0.0 and gpoly[0] <= 0.0 and -d1 > dvar):
+                # its variation over the step is below |g(0)|, or it moves away from the
+                # event's side
+                if _no_root_hp(gpoly, order, hp) or _moves_away(gpoly, order, hp, edir):
                     continue
             if impact and _no_root(gpoly, order, h_stop):
                 continue
@@ -494,17 +533,9 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
             y_new[i] = horner(C[i], order, hs)
         ahp = abs(hs) ** order
     else:
-        for i in range(4):
-            acc = C[i, 0]
-            for n in range(1, order + 1):
-                acc += C[i, n] * hp[n]
-            y_new[i] = acc
+        _polynomial_end(C, order, hp, y_new)
         ahp = abs(hp[order])
-    err = 0.0
-    for i in range(4):
-        e_i = abs(C[i, order]) * ahp / scale[i]
-        if e_i > err:
-            err = e_i
+    err = _error_of(C, order, ahp, scale)
     C[4, 0] = s
     C[4, 1] = hs
     C[4, 2] = err
@@ -688,80 +719,34 @@ def _coefficients_lanes(method, S, Y, order, prm, CT, WT):
 
 
 @inline_kernel
-def _quiet_event(CT, WT, HS, ev, e, order, G, QF):
+def _quiet_event(CT, WT, HS, ev, e, order, g, hp, QF):
     """``QF[l]`` = 1.0 where event ``e`` (a polynomial one) is proven absent from lane ``l``'s
-    step ``HS[l]`` by the tests of :func:`_advance`, else 0.0: the polynomial built as there
-    (rows with a zero weight skipped), its variation below its value, or the derivative keeping
-    the sign that moves away from the event's side.  Loops over lanes innermost; the generated
-    modules use the SIMD form (:func:`gravturn.series.simd.quiet_intrinsics`), the same bits."""
-    n_lanes = HS.shape[0]
-    for n in range(order + 1):
-        for l in range(n_lanes):
-            G[n, l] = 0.0
-    for i in range(4):
-        a_i = ev[e, E_A0 + i]
-        if a_i != 0.0:
-            for n in range(order + 1):
-                for l in range(n_lanes):
-                    G[n, l] += a_i * CT[i, n, l]
-    aw = ev[e, E_AW]
-    if aw != 0.0:
-        for n in range(order):
-            for l in range(n_lanes):
-                G[n, l] += aw * WT[2, n, l]
-    c = ev[e, E_C]
-    edir = ev[e, E_DIR]
-    for l in range(n_lanes):
-        G[0, l] += c
-        hs = HS[l]
-        hp = 1.0
-        bound = 0.0
-        for n in range(1, order + 1):
-            hp = hp * hs
-            bound += abs(G[n, l] * hp)
-        if abs(G[0, l]) > bound:
-            QF[l] = 1.0
-            continue
-        hp = hs
-        d1 = G[1, l] * hp
-        dvar = 0.0
-        for n in range(2, order + 1):
-            hp = hp * hs
-            dvar += n * abs(G[n, l] * hp)
-        QF[l] = 1.0 if ((edir < 0.0 and G[0, l] >= 0.0 and d1 > dvar) or
-                        (edir > 0.0 and G[0, l] <= 0.0 and -d1 > dvar)) else 0.0
+    step ``HS[l]`` by the tests of :func:`_advance` (:func:`_linear_event`,
+    :func:`_no_root_hp`, :func:`_moves_away`), else 0.0 (``g``, ``hp``: scratch vectors of order + 1).  The
+    generated modules use the SIMD form (:func:`gravturn.series.simd.quiet_intrinsics`), the
+    same operations on all lanes at once."""
+    for l in range(HS.shape[0]):
+        _powers(HS[l], order, hp)
+        _linear_event(ev, e, CT[:, :, l], WT[:, :, l], order, g)
+        QF[l] = 1.0 if (_no_root_hp(g, order, hp) or
+                        _moves_away(g, order, hp, ev[e, E_DIR])) else 0.0
 
 
 @inline_kernel
-def _quiet_state(CT, HS, SC, order, YN, EN):
+def _quiet_state(CT, HS, SC, order, hp, YN, EN):
     """The state at the end of each lane's step ``HS[l]`` (``YN[:, l]``) and its error estimate
-    (``EN[l]``), with the operations of :func:`_advance` (``SC[i, l]``: the error scales).
-    The generated modules use the SIMD form, the same bits."""
-    n_lanes = HS.shape[0]
-    for l in range(n_lanes):
-        hs = HS[l]
-        for i in range(4):
-            hp = 1.0
-            acc = CT[i, 0, l]
-            for n in range(1, order + 1):
-                hp = hp * hs
-                acc += CT[i, n, l] * hp
-            YN[i, l] = acc
-        hp = 1.0
-        for n in range(1, order + 1):
-            hp = hp * hs
-        ahp = abs(hp)
-        err = 0.0
-        for i in range(4):
-            e_i = abs(CT[i, order, l]) * ahp / SC[i, l]
-            if e_i > err:
-                err = e_i
-        EN[l] = err
+    (``EN[l]``) as :func:`_advance` makes them (:func:`_polynomial_end`, :func:`_error_of`;
+    ``SC[:, l]``: the error scales, ``hp``: a scratch vector).  The generated modules use the
+    SIMD form, the same operations on all lanes at once."""
+    for l in range(HS.shape[0]):
+        _powers(HS[l], order, hp)
+        _polynomial_end(CT[:, :, l], order, hp, YN[:, l])
+        EN[l] = _error_of(CT[:, :, l], order, abs(hp[order]), SC[:, l])
 
 
 @inline_kernel
 def _quiet_steps(method, S, Y, CT, WT, order, ev, ST, s_end, direction, log_tol_root_0,
-                 log_tol_root_1, h_min, floors, SC, HS, G, QF, YN, EN, SN, LAST, OK, sc):
+                 log_tol_root_1, h_min, floors, SC, HS, g, hp, QF, YN, EN, SN, LAST, OK, sc):
     """The step of every running lane whose step is quiet -- finite coefficients, no collapse,
     every event proven absent from the step by the tests of :func:`_advance` (its polynomial's
     variation below its value, or moving away from the event's side) -- with the operations of
@@ -776,17 +761,16 @@ def _quiet_steps(method, S, Y, CT, WT, order, ev, ST, s_end, direction, log_tol_
     sampled at every step).
     """
     n_lanes = S.shape[0]
-    sampled = False
     for e in range(ev.shape[0]):
         if ev[e, E_POLY] == 0.0:
-            sampled = True
+            for l in range(n_lanes):
+                OK[l] = False
+            return
     for l in range(n_lanes):
-        OK[l] = ST[l] == RUNNING and not sampled
+        OK[l] = ST[l] == RUNNING
         HS[l] = 0.0
         for i in range(4):
             SC[i, l] = 1.0
-    if sampled:
-        return
     for l in range(n_lanes):
         for i in range(4):
             if not (math.isfinite(CT[i, 0, l]) and math.isfinite(CT[i, 1, l]) and
@@ -811,12 +795,12 @@ def _quiet_steps(method, S, Y, CT, WT, order, ev, ST, s_end, direction, log_tol_
         HS[l] = direction * h
     # events: the no-root tests of _advance on each event polynomial
     for e in range(ev.shape[0]):
-        _quiet_event(CT, WT, HS, ev, e, order, G, QF)
+        _quiet_event(CT, WT, HS, ev, e, order, g, hp, QF)
         for l in range(n_lanes):
             if QF[l] == 0.0:
                 OK[l] = False
     # the state at the end of the step and the error estimate
-    _quiet_state(CT, HS, SC, order, YN, EN)
+    _quiet_state(CT, HS, SC, order, hp, YN, EN)
     for l in range(n_lanes):
         SN[l] = s_end if LAST[l] else S[l] + HS[l]
 
@@ -846,7 +830,6 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
     C = np.empty((5, order + 1))
     W = np.empty((NWORK, order + 1))
     SC = np.empty((4, n_lanes))
-    G = np.empty((order + 1, n_lanes))
     YN = np.empty((4, n_lanes))
     HS = np.empty(n_lanes)
     QF = np.empty(n_lanes)
@@ -880,7 +863,8 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
             break
         _coefficients_lanes(method, S, Y, order, prm, CT, WT)
         _quiet_steps(method, S, Y, CT, WT, order, ev, ST, s_end, direction, log_tol_root_0,
-                     log_tol_root_1, h_min, floors, SC, HS, G, QF, YN, EN, SN, LAST, OK, scale)
+                     log_tol_root_1, h_min, floors, SC, HS, gpoly, hp, QF, YN, EN, SN, LAST, OK,
+                     scale)
         for l in range(n_lanes):
             if ST[l] != RUNNING:
                 continue
@@ -893,7 +877,7 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
                 if LAST[l]:
                     ST[l] = DONE
                 continue
-            for i in range(5):
+            for i in range(4):  # (row 4 is written by _advance)
                 for n in range(order + 1):
                     C[i, n] = CT[i, n, l]
             for i in range(NWORK):

@@ -230,9 +230,10 @@ def lane_intrinsic(body: list[str], lanes: int):
 
 def quiet_intrinsics(order: int, lanes: int):
     """The SIMD forms of :func:`gravturn.series.continuation._quiet_event` and
-    :func:`~gravturn.series.continuation._quiet_state` for ``order`` (same arguments, same
-    results to the bit): every loop over the orders unrolled, each operation one vector
-    operation on the ``lanes`` lanes of the lane-minor arrays.
+    :func:`~gravturn.series.continuation._quiet_state` for ``order`` (same arguments, the
+    scratch vectors ``g`` and ``hp`` unused; same results to the bit): every loop over the
+    orders unrolled, each operation one vector operation on the ``lanes`` lanes of the
+    lane-minor arrays.
 
     A weight of an event that is zero is skipped exactly as the scalar step skips it (a vector
     select on the uniform condition: the sum is left as it was, not added a zero); the tests'
@@ -287,8 +288,8 @@ def quiet_intrinsics(order: int, lanes: int):
         return ptr, vload, vstore, splat, const, powers, lambda v: builder.call(fabs, [v])
 
     @intrinsic
-    def quiet_event(typingctx, CT, WT, HS, ev, e, order_, G, QF):
-        sig = types.void(CT, WT, HS, ev, e, order_, G, QF)
+    def quiet_event(typingctx, CT, WT, HS, ev, e, order_, g, hp, QF):
+        sig = types.void(CT, WT, HS, ev, e, order_, g, hp, QF)
 
         def codegen(context, builder, signature, args):
             ptr, vload, vstore, splat, const, powers, fabs = tools(context, builder, signature,
@@ -334,14 +335,14 @@ def quiet_intrinsics(order: int, lanes: int):
             f = ir.Constant(ir.VectorType(ir.IntType(1), lanes), [0] * lanes)
             quiet = builder.or_(quiet, builder.or_(builder.select(down, away_down, f),
                                                    builder.select(up, away_up, f)))
-            vstore(builder.select(quiet, const(1.0), const(0.0)), 7)
+            vstore(builder.select(quiet, const(1.0), const(0.0)), 8)
             return context.get_dummy_value()
 
         return sig, codegen
 
     @intrinsic
-    def quiet_state(typingctx, CT, HS, SC, order_, YN, EN):
-        sig = types.void(CT, HS, SC, order_, YN, EN)
+    def quiet_state(typingctx, CT, HS, SC, order_, hp, YN, EN):
+        sig = types.void(CT, HS, SC, order_, hp, YN, EN)
 
         def codegen(context, builder, signature, args):
             ptr, vload, vstore, splat, const, powers, fabs = tools(context, builder, signature,
@@ -351,13 +352,13 @@ def quiet_intrinsics(order: int, lanes: int):
                 acc = vload(0, i, 0)
                 for n in range(1, order + 1):
                     acc = builder.fadd(acc, builder.fmul(vload(0, i, n), hp[n]))
-                vstore(acc, 4, i)
+                vstore(acc, 5, i)
             ahp = fabs(hp[order])
             err = const(0.0)
             for i in range(4):
                 e_i = builder.fdiv(builder.fmul(fabs(vload(0, i, order)), ahp), vload(2, i))
                 err = builder.select(builder.fcmp_ordered(">", e_i, err), e_i, err)
-            vstore(err, 5)
+            vstore(err, 6)
             return context.get_dummy_value()
 
         return sig, codegen
