@@ -996,7 +996,15 @@ def monte_carlo(case: Case, dispersions: Mapping[str, Any], *, samples: int, see
         A sample the case validation rejects (a negative drag coefficient from a wide normal,
         say) is marked ``"invalid_input"`` by default and left out of the statistics.
 
-    Other parameters are those of :func:`sweep`.  ``result.summary()`` gives the statistics.
+    Other Parameters
+    ----------------
+    tol, method, max_steps, workers, chunk_size, progress, client, resume_dir, retries
+        As in :func:`sweep`.
+
+    Returns
+    -------
+    SweepResult
+        One row per sample; ``result.summary()`` gives the statistics.
     """
     run = _settings(case, method, tol, max_steps, workers, chunk_size, invalid, retries)
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or \
