@@ -207,7 +207,9 @@ def test_resume_after_a_killed_sweep(tmp_path, monkeypatch):
     # a damaged chunk file is run again; a different sweep in the same directory is refused
     (tmp_path / "chunk-0000002.npz").write_bytes(b"garbage")
     ran.clear()
-    res = gt.sweep(PAPER, params, tol=1e-8, chunk_size=5, progress=False, resume_dir=tmp_path)
+    with pytest.warns(RuntimeWarning, match="chunk-0000002.npz is not an .npz archive"):
+        res = gt.sweep(PAPER, params, tol=1e-8, chunk_size=5, progress=False,
+                       resume_dir=tmp_path)
     assert ran == [2] and np.array_equal(res.x, full.x)
     with pytest.raises(InputError, match="resume_dir"):
         gt.sweep(PAPER, params, tol=1e-9, chunk_size=5, progress=False, resume_dir=tmp_path)

@@ -23,15 +23,24 @@ bit for bit (tested).  Any other point (stages, a start from rest, a rail or kic
 ``numeric`` method, or a flight that does not reach burn-out) is run by :func:`gravturn.simulate`
 itself.
 
-With ``resume_dir`` every finished chunk is written to that directory (atomically) with a
-manifest of the sweep; running the same sweep again loads the chunks already there and runs only
-the missing ones, so a killed sweep loses at most the chunks in flight.  Memory is bounded by the
+With ``resume_dir`` every finished chunk is written to that directory with a manifest of the
+sweep; running the same sweep again loads the chunks already there and runs only the missing
+ones, so a killed sweep loses at most the chunks in flight.  Each chunk file carries the
+fingerprint of its sweep (a sha256 of the case text, the keys and points, tol, method,
+max_steps and the chunk's bounds) and a sha256 checksum of its content: a chunk that cannot be
+read, belongs to another sweep or does not verify is run again, with a ``RuntimeWarning``
+naming it and the reason, never used.  The worker count and the ``invalid`` policy do not enter
+the fingerprint, because the numbers do not depend on them: a resume with other workers takes
+the directory's chunk size, and ``invalid="raise"`` raises on a loaded rejected point what a
+fresh run raises.  Files are written atomically (a temporary file of a unique name, fsync,
+rename, fsync of the directory), so concurrent sweeps may share a directory.  Memory is bounded by the
 result arrays (about 80 bytes per point) plus one chunk per worker.
 """
 
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import copy
 import hashlib
 import importlib
@@ -39,9 +48,11 @@ import json
 import math
 import os
 import sys
+import tempfile
 import threading
 import time
 import tomllib
+import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Mapping, Sequence
@@ -637,52 +648,233 @@ def _progress(enabled: bool | None, total: int):
     return p, task
 
 
-class _Store:
-    """Chunks written to a directory with a manifest (resumable sweeps)."""
+#: Format of a resume directory (manifest and chunks); another format is not read.
+_FORMAT = "gravturn.sweep.chunks/2"
 
-    def __init__(self, root: str | os.PathLike, manifest: dict[str, Any]):
-        self.root = Path(root)
-        try:
-            self.root.mkdir(parents=True, exist_ok=True)
-        except OSError as e:
-            raise InputError("resume_dir", str(root), "a writable directory", str(e)) from None
-        mpath = self.root / "manifest.json"
-        if mpath.exists():
-            try:
-                old = json.loads(mpath.read_text())
-            except (OSError, ValueError):
-                old = None
-            if old != manifest:
-                raise InputError("resume_dir", str(root),
-                                 "an empty directory or one holding this same sweep (its "
-                                 "manifest.json describes a different sweep)")
+
+def _sha256(*parts: bytes | str) -> str:
+    h = hashlib.sha256()
+    for p in parts:
+        h.update(p.encode() if isinstance(p, str) else p)
+        h.update(b"\0")
+    return h.hexdigest()
+
+
+def _canonical(d: Mapping[str, Any]) -> str:
+    return json.dumps(d, sort_keys=True, separators=(",", ":"), allow_nan=False)
+
+
+def _fsync_dir(root: Path) -> None:
+    """Make a rename in ``root`` durable (where the platform can: not on Windows)."""
+    try:
+        fd = os.open(root, os.O_RDONLY)
+    except OSError:
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def _write_atomic(root: Path, name: str, write: Callable[[Any], None],
+                  replace: bool = True) -> bool:
+    """Write ``root/name`` whole or not at all: a temporary file of a unique name in ``root``,
+    flushed and fsynced, then renamed over ``name`` (``replace``) or linked to it only if
+    ``name`` does not exist yet (then False when it already did), and the directory fsynced.
+    Concurrent writers never share a temporary file."""
+    fd, tmp = tempfile.mkstemp(dir=root, prefix=f".{name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            write(f)
+            f.flush()
+            os.fsync(f.fileno())
+        if replace:
+            os.replace(tmp, root / name)
         else:
-            tmp = mpath.with_suffix(".tmp")
-            tmp.write_text(json.dumps(manifest))
-            os.replace(tmp, mpath)
+            try:
+                os.link(tmp, root / name)
+            except FileExistsError:
+                return False
+            finally:
+                os.unlink(tmp)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+        raise
+    _fsync_dir(root)
+    return True
+
+
+def _one_line(text: str, limit: int = 120) -> str:
+    text = " ".join(str(text).split())
+    return text if len(text) <= limit else text[:limit - 3] + "..."
+
+
+class _Store:
+    """Chunks written to a directory with a manifest (resumable sweeps).
+
+    The manifest describes the sweep; every chunk file carries, besides its results, the
+    fingerprint of its sweep and of its bounds, and a sha256 checksum of its content.  A chunk
+    is used only if it reads, verifies and holds plausible values (status codes and step
+    counts that exist, message keys that are rows of the chunk); any other chunk is run again,
+    with a :class:`RuntimeWarning` naming it and the reason.  Files are written atomically
+    (unique temporary file, fsync, rename, fsync of the directory), so that concurrent sweeps
+    on one directory never collide and a killed sweep leaves whole files or none.
+    """
+
+    def __init__(self, root: Path, manifest: dict[str, Any], old: dict[str, Any] | None):
+        self.root = root
+        self.fingerprint = manifest["fingerprint"]
+        data = json.dumps(manifest, indent=1).encode()
+        if old is None:
+            if not _write_atomic(root, "manifest.json", lambda f: f.write(data), replace=False):
+                # another sweep created it meanwhile: it must be this same sweep
+                _check_manifest(root, manifest, _read_manifest(root, warn=False))
+        elif old.get("fingerprint") != manifest["fingerprint"]:  # unreadable or an older format
+            _write_atomic(root, "manifest.json", lambda f: f.write(data))
 
     def path(self, k: int) -> Path:
         return self.root / f"chunk-{k:07d}.npz"
 
-    def load(self, k: int, n: int) -> tuple[np.ndarray, dict[int, str]] | None:
+    def chunk_fingerprint(self, k: int, a: int, b: int) -> str:
+        return _sha256(self.fingerprint, f"chunk {k}: rows {a}:{b}")
+
+    @staticmethod
+    def _checksum(fp: str, out: np.ndarray, msg_text: str) -> str:
+        return _sha256(fp, np.ascontiguousarray(out, dtype="<f8").tobytes(), msg_text)
+
+    def load(self, k: int, a: int, b: int) -> tuple[np.ndarray, dict[int, str]] | None:
+        """The chunk ``k`` (rows ``a:b``) if it is there and verifies, else None (with a
+        warning when a file was there but not used)."""
         p = self.path(k)
         if not p.exists():
             return None
-        try:
-            with np.load(p, allow_pickle=False) as z:
-                out = z["out"]
-                msg = json.loads(str(z["messages"]))
-        except (OSError, ValueError, KeyError):
-            return None  # a damaged chunk is run again
-        if out.shape != (n, N_OUT):
-            return None
-        return out, {int(a): b for a, b in msg.items()}
+        got, reason = self._read(p, self.chunk_fingerprint(k, a, b), b - a)
+        if got is None:
+            warnings.warn(f"resume_dir {self.root}: {p.name} {reason}; it is run again",
+                          RuntimeWarning, stacklevel=2)
+        return got
 
-    def save(self, k: int, out: np.ndarray, messages: dict[int, str]) -> None:
-        p = self.path(k)
-        tmp = p.with_name(p.name + ".tmp.npz")
-        np.savez(tmp, out=out, messages=np.array(json.dumps({str(a): b for a, b in messages.items()})))
-        os.replace(tmp, p)  # atomic: a chunk file is whole or absent
+    def _read(self, p: Path, fp: str, n: int):
+        try:
+            with open(p, "rb") as f:
+                if f.read(4) != b"PK\x03\x04":
+                    return None, "is not an .npz archive (empty, or another kind of file)"
+                f.seek(0)
+                with np.load(f, allow_pickle=False) as z:
+                    files = set(z.files)
+                    need = {"format", "fingerprint", "sha256", "out", "messages"}
+                    if not need <= files:
+                        return None, ("is not a chunk of this gravturn format (no " +
+                                      ", ".join(sorted(need - files)) + ")")
+                    fmt, fp_got = str(z["format"]), str(z["fingerprint"])
+                    sha, out, msg_text = str(z["sha256"]), z["out"], str(z["messages"])
+        except Exception as e:  # noqa: BLE001 - truncated, empty, bad CRC, not a zip, ...
+            return None, f"cannot be read ({type(e).__name__}: {_one_line(e, 80)})"
+        if fmt != _FORMAT:
+            return None, f"is of another format ({_one_line(fmt, 40)!r})"
+        if fp_got != fp:
+            return None, "belongs to another sweep or chunk (its fingerprint differs)"
+        if out.dtype != np.float64 or out.shape != (n, N_OUT):
+            return None, f"holds an array of the wrong shape or type ({out.dtype}, {out.shape})"
+        if self._checksum(fp, out, msg_text) != sha:
+            return None, "does not match its checksum (damaged)"
+        st, steps = out[:, _C["status"]], out[:, _C["n_steps"]]
+        if not (np.all((st >= 0) & (st < len(STATUS_CODES)) & (st == np.floor(st))) and
+                np.all((steps >= 0) & (steps == np.floor(steps)))):
+            return None, "holds status codes or step counts that do not exist"
+        try:
+            raw = json.loads(msg_text)
+            msg = {int(i): m for i, m in raw.items()}
+            if not all(type(i) is str and i == str(int(i)) for i in raw) or \
+                    not all(0 <= i < n and isinstance(m, str) for i, m in msg.items()):
+                raise ValueError
+        except (ValueError, TypeError, AttributeError, RecursionError):
+            return None, "holds messages that are not row -> text"
+        return (out, msg), None
+
+    def save(self, k: int, a: int, b: int, out: np.ndarray, messages: dict[int, str]) -> None:
+        fp = self.chunk_fingerprint(k, a, b)
+        out = np.ascontiguousarray(out, dtype="<f8")
+        msg_text = json.dumps({str(i): m for i, m in sorted(messages.items())})
+
+        def write(f):
+            np.savez(f, format=np.array(_FORMAT), fingerprint=np.array(fp),
+                     sha256=np.array(self._checksum(fp, out, msg_text)), out=out,
+                     messages=np.array(msg_text))
+        try:
+            _write_atomic(self.root, self.path(k).name, write)
+        except OSError as e:
+            raise InputError("resume_dir", str(self.root), "a writable directory",
+                             _one_line(e)) from None
+
+
+def _read_manifest(root: Path, warn: bool = True) -> dict[str, Any] | None:
+    """The manifest of ``root``: None if absent; ``{}`` if unreadable or of another format
+    (it is then replaced: the chunks verify by themselves)."""
+    p = root / "manifest.json"
+    try:
+        text = p.read_text()
+    except FileNotFoundError:
+        return None
+    except OSError as e:
+        raise InputError("resume_dir", str(root), "a readable directory", _one_line(e)) from None
+    try:
+        old = json.loads(text)
+        if not isinstance(old, dict) or old.get("format") != _FORMAT:
+            raise ValueError("another format")
+    except (ValueError, RecursionError):
+        if warn:
+            warnings.warn(f"resume_dir {root}: manifest.json is unreadable or of another "
+                          "format; it is replaced (each chunk is verified on its own)",
+                          RuntimeWarning, stacklevel=3)
+        return {}
+    return old
+
+
+def _check_manifest(root: Path, manifest: dict[str, Any], old: dict[str, Any] | None) -> None:
+    """Refuse, with the reason, a directory whose manifest describes another sweep."""
+    if not old or old.get("fingerprint") == manifest["fingerprint"]:
+        return
+    words = {"case": "the case", "names": "the swept keys", "values_sha256": "the points",
+             "n": "the number of points", "chunk_size": "chunk_size", "tol": "tol",
+             "method": "method", "max_steps": "max_steps"}
+    diff = [w for k, w in words.items() if old.get(k) != manifest.get(k)]
+    for k in ("chunk_size", "tol", "method", "max_steps"):
+        if k in diff:
+            diff[diff.index(k)] = f"{k} ({_one_line(repr(old.get(k)), 30)} there, " \
+                                  f"{manifest.get(k)!r} here)"
+    raise InputError("resume_dir", str(root),
+                     "an empty directory or one holding this same sweep",
+                     "its manifest.json describes another sweep; different: " +
+                     (", ".join(diff) if diff else "the fingerprint"))
+
+
+def _check_resume_dir(resume_dir: Any) -> Path | None:
+    if resume_dir is None:
+        return None
+    try:
+        path = os.fspath(resume_dir)
+    except TypeError:
+        path = None
+    if not isinstance(path, str) or not path.strip():
+        raise InputError("resume_dir", resume_dir if path is None else path,
+                         "the path of a directory (a non-empty str or os.PathLike)")
+    return Path(path)
+
+
+def _check_client(client: Any) -> None:
+    if client is None:
+        return
+    try:
+        from distributed import Client
+    except ImportError:
+        raise InputError("client", type(client).__name__,
+                         "a dask.distributed.Client (pip install 'gravturn[dask]')") from None
+    if not isinstance(client, Client):
+        raise InputError("client", type(client).__name__, "a dask.distributed.Client")
 
 
 #: Test hook: called with the chunk index before each chunk runs (fault injection).
@@ -739,6 +931,8 @@ def sweep(case: Case, params: Mapping[str, Any], *, grid: bool = True, tol: floa
         Equal, point for point and bit for bit, to ``gt.simulate`` of each point's case.
     """
     run = _settings(case, method, tol, max_steps, workers, chunk_size, invalid, retries)
+    _check_resume_dir(resume_dir)
+    _check_client(client)
     names, values, shape, coords = _points(params, grid, case_to_dict(case))
     return _run(case, names, values, shape, coords, progress=progress, client=client,
                 resume_dir=resume_dir, **run)
@@ -767,8 +961,22 @@ def _settings(case, method, tol, max_steps, workers, chunk_size, invalid, retrie
 def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers, chunk_size,
          progress, client, resume_dir, invalid, retries, dispersions=None, seed=None):
     t_start = time.perf_counter()
+    root = _check_resume_dir(resume_dir)
+    _check_client(client)
     case_text = dumps_toml(case)
     n = values.shape[0]
+    old = None
+    if root is not None:
+        try:
+            root.mkdir(parents=True, exist_ok=True)
+        except OSError as e:
+            raise InputError("resume_dir", str(root), "a writable directory", _one_line(e)) from None
+        old = _read_manifest(root)
+        if chunk_size is None and old and isinstance(old.get("chunk_size"), int) and \
+                old["chunk_size"] >= 1:
+            # the default chunk size depends on the worker count, the results do not: a
+            # resume with other workers takes the chunks of the directory
+            chunk_size = old["chunk_size"]
     if chunk_size is None:
         chunk_size = min(4096, max(64, -(-n // (4 * (8 if client is not None else workers)))))
     chunk_size = int(chunk_size)
@@ -778,41 +986,58 @@ def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers,
     store = None
     loaded = 0
     todo = list(range(len(bounds)))
-    if resume_dir is not None:
-        h = hashlib.sha256(values.tobytes()).hexdigest()
-        manifest = {"kind": "gravturn.sweep.chunks", "case": case_text, "names": list(names),
-                    "values_sha256": h, "n": n, "chunk_size": chunk_size, "tol": tol,
-                    "method": method, "max_steps": max_steps}
-        store = _Store(resume_dir, manifest)
+    lock = threading.Lock()
+
+    def check_invalid(a: int, out: np.ndarray, msg: dict[int, str]) -> None:
+        """invalid="raise": the InputError of the first rejected point of a chunk."""
+        if invalid != "raise":
+            return
+        bad = np.nonzero(out[:, _C["status"]] == _INVALID)[0]
+        if bad.size:
+            i = int(bad[0])
+            where, inner = msg[i].split(": ", 1) if ": " in msg.get(i, "") else \
+                (_describe(names, values[a + i]), msg.get(i, "rejected"))
+            err = InputError(f"sweep point {a + i}", where, "values the case accepts", inner)
+            err.args = (f"sweep point {a + i} ({where}): {inner}",)  # the case's own words
+            raise err
+
+    first_bad = None
+    if root is not None:
+        # everything a chunk's numbers depend on (not the workers, nor the invalid policy:
+        # that only decides whether a rejected point raises, on loaded chunks as on new ones)
+        spec = {"format": _FORMAT, "case": case_text, "names": list(names),
+                "values_sha256": _sha256(np.ascontiguousarray(values, dtype="<f8").tobytes()),
+                "n": n, "chunk_size": chunk_size, "tol": tol, "method": method,
+                "max_steps": max_steps}
+        manifest = dict(spec, fingerprint=_sha256(_canonical(spec)))
+        _check_manifest(root, manifest, old)
+        store = _Store(root, manifest, old)
         todo = []
         for k, (a, b) in enumerate(bounds):
-            got = store.load(k, b - a)
+            got = store.load(k, a, b)
             if got is None:
                 todo.append(k)
-            else:
-                OUT[a:b] = got[0]
-                messages.update({a + i: m for i, m in got[1].items()})
-                loaded += 1
+                continue
+            OUT[a:b] = got[0]
+            messages.update({a + i: m for i, m in got[1].items()})
+            loaded += 1
+            if first_bad is None and invalid == "raise" and \
+                    (got[0][:, _C["status"]] == _INVALID).any():
+                first_bad = k
+        if first_bad is not None:  # what a fresh run raises: chunks before it run first
+            todo = [k for k in todo if k < first_bad]
     bar = _progress(progress, n)
     done_points = [n - sum(bounds[k][1] - bounds[k][0] for k in todo)]
-    lock = threading.Lock()
 
     def finish(k: int, res: tuple[np.ndarray, dict[int, str]]) -> None:
         a, b = bounds[k]
         out, msg = res
-        if invalid == "raise":
-            bad = np.nonzero(out[:, _C["status"]] == _INVALID)[0]
-            if bad.size:
-                i = int(bad[0])
-                where, inner = msg[i].split(": ", 1)
-                err = InputError(f"sweep point {a + i}", where, "values the case accepts", inner)
-                err.args = (f"sweep point {a + i} ({where}): {inner}",)  # the case's own words
-                raise err
+        check_invalid(a, out, msg)
+        if store is not None:
+            store.save(k, a, b, out, msg)
         with lock:
             OUT[a:b] = out
             messages.update({a + i: m for i, m in msg.items()})
-            if store is not None:
-                store.save(k, out, msg)
             done_points[0] += b - a
             if bar is not None:
                 bar[0].update(bar[1], completed=done_points[0])
@@ -842,6 +1067,9 @@ def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers,
     finally:
         if bar is not None:
             bar[0].stop()
+    if first_bad is not None:
+        a, b = bounds[first_bad]
+        check_invalid(a, OUT[a:b], {i - a: m for i, m in messages.items() if a <= i < b})
     seconds = time.perf_counter() - t_start
     codes = OUT[:, _C["status"]].astype(np.int64)
     status = np.array(STATUS_CODES, dtype=object)[codes]
@@ -1007,6 +1235,8 @@ def monte_carlo(case: Case, dispersions: Mapping[str, Any], *, samples: int, see
         One row per sample; ``result.summary()`` gives the statistics.
     """
     run = _settings(case, method, tol, max_steps, workers, chunk_size, invalid, retries)
+    _check_resume_dir(resume_dir)
+    _check_client(client)
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or \
             not 1 <= samples <= 50_000_000:
         raise InputError("samples", samples, "an integer, 1 <= samples <= 5e7")
