@@ -9,6 +9,18 @@ DOP853 interpolant of the reference) to the integrator's accuracy.  Two events a
 
 User events are :class:`Event` objects passed to :func:`gravturn.simulate`; a recorded event
 appears in ``traj.events``, a terminal one also ends the flight with ``Status.EVENT``.
+
+An event is where its function changes sign, or reaches zero from a nonzero value, in the
+requested direction.  A function that is zero (to rounding) at the start of the flight -- or
+at the start of the free flight after a pitch-over kick or a rail release -- holds there: that
+is no crossing (not recorded, not terminal), whatever it does next.  So a launch from the ground
+is no ground impact, and ``Event(kind="path_angle", value=80)`` on a start at 80 deg fires only
+where gamma comes back through 80 deg.  The one exception is the ground: a flight that starts on
+it and moves below it hits it at once.  Across the instantaneous turn of a pitch-over kick an
+event whose function changes sign (or becomes zero) is located at the kick.  On a launch rail
+the path angle is the rail's: path-angle events never fire there.  (scipy's ``solve_ivp``
+reports a function that is zero at the start as an event at t0; the numeric method drops it,
+so that every method follows this convention.)  See docs/theory.md, "Events at the start".
 """
 
 from __future__ import annotations
@@ -20,7 +32,8 @@ from typing import Any, Iterable
 import numpy as np
 
 from .errors import InputError
-from .series.continuation import EV_ALTITUDE, EV_PATH_ANGLE, EV_SPEED_SIGN, EV_VERTICAL_SPEED
+from .series.continuation import (DIR_GROUND, EV_ALTITUDE, EV_PATH_ANGLE, EV_SPEED_SIGN,
+                                  EV_VERTICAL_SPEED)
 
 __all__ = ["Event", "EventRecord", "KINDS", "build", "GROUND", "SPEED_ZERO"]
 
@@ -52,7 +65,9 @@ class Event:
     direction : {"both", "rising", "falling"}
         Which crossings count (apogee is always "falling").
     terminal : bool
-        End the flight at the first such crossing (``Status.EVENT``).
+        End the flight at the first such crossing (``Status.EVENT``).  A function that is
+        zero at the start (e.g. ``path_angle`` at the launch angle, ``altitude`` at the launch
+        altitude) is no crossing there: neither recorded nor terminal (see the module notes).
     name : str
         Label in the results (defaults to the kind and value).
     """
@@ -138,7 +153,7 @@ def _build(events: tuple, series: bool):
     names = [GROUND]
     types = [EV_ALTITUDE]
     levels = [0.0]
-    dirs = [-1.0]
+    dirs = [DIR_GROUND]  # falling; a start on the ground moving below it is an impact
     term = [True]
     if series:
         names.append(SPEED_ZERO)
@@ -154,6 +169,49 @@ def _build(events: tuple, series: bool):
         term.append(e.terminal)
     return names, term, np.column_stack([np.array(types, float), levels, dirs,
                                          np.array(term, float)])
+
+
+#: A value within this many rounding units of the size of its terms is zero (at a start).
+START_ZERO_ULPS = 64.0
+
+
+def value(e: Event, y) -> tuple[float, float]:
+    """The event function of ``e`` at the physical state ``y = (x, z, u, w)`` (the functions of
+    :func:`scipy_functions`) and the size of its terms (its rounding scale)."""
+    lv = e.level
+    if e.kind == "altitude":
+        return float(y[1] - lv), abs(float(y[1])) + abs(lv)
+    if e.kind in ("apogee", "vertical_speed"):
+        return float(y[3] - lv), abs(float(y[3])) + abs(lv)
+    # (scaled by the speed: cos and sin of the level are rounded, cos(90 deg) = 6e-17)
+    cl, sl = math.cos(lv), math.sin(lv)
+    return float(y[3] * cl - y[2] * sl), abs(float(y[2])) + abs(float(y[3]))
+
+
+def holds(e: Event, y) -> bool:
+    """True if the function of ``e`` is zero to rounding at ``y``: at the start of a flight it
+    holds there, which is no crossing (module notes)."""
+    g, scale = value(e, y)
+    return abs(g) <= START_ZERO_ULPS * 2.220446049250313e-16 * scale
+
+
+def jump(user: Iterable[Event], y_a, y_b) -> list[Event]:
+    """The events of ``user`` crossed by an instantaneous change of the state from ``y_a`` to
+    ``y_b`` (a pitch-over kick): a sign change, or reaching zero from a nonzero value, in the
+    event's direction (values zero to rounding taken as zero); a path angle only on its branch
+    (gamma = value, not value + 180 deg)."""
+    out = []
+    for e in user:
+        g_a = 0.0 if holds(e, y_a) else value(e, y_a)[0]
+        g_b = 0.0 if holds(e, y_b) else value(e, y_b)[0]
+        d = e.sign
+        if not ((d <= 0.0 and g_a > 0.0 and g_b <= 0.0) or (d >= 0.0 and g_a < 0.0 and g_b >= 0.0)):
+            continue
+        if e.kind == "path_angle" and \
+                y_b[2] * math.cos(e.level) + y_b[3] * math.sin(e.level) <= 0.0:
+            continue
+        out.append(e)
+    return out
 
 
 def scipy_functions(user: Iterable[Event], v_min: float) -> list:

@@ -141,10 +141,13 @@ def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: flo
     ``method`` is "I", "II", "III" or "numeric"; ``code`` overrides the series kernel (rail,
     rest); ``extra`` holds arc-specific terminal events ``(name, type, level, direction)``.
     ``end_at`` is the exact end in the method's own variable (burn-out landing).
+    ``first_arc``: the arc starts a new state (the flight, or the free flight after a kick or a
+    rail release), where an event function that is zero to rounding holds and is no crossing
+    (:mod:`gravturn.events`).
     """
     if method == "numeric" and code != cont.REST:
         return _numeric_arc(prm, t0, y0, t_stop, tol, user_events, extra, ground,
-                            rail=code == cont.RAIL)
+                            rail=code == cont.RAIL, fresh=first_arc)
     if code is None:
         code = _CODE[method]
         if code != cont.METHOD_III and prm[I_C] == 0.0:
@@ -199,12 +202,21 @@ def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: flo
     return ArcResult(status, stop, t_end, y_end, piece, int(n), cont.summed_error(BLOCK, n), recs)
 
 
-def _numeric_arc(prm, t0, y0, t_stop, tol, user_events, extra, ground, rail) -> ArcResult:
+def _numeric_arc(prm, t0, y0, t_stop, tol, user_events, extra, ground, rail,
+                 fresh=True) -> ArcResult:
     from . import _reference
 
     rtol = max(tol, _SCIPY_MIN_RTOL)
     v_min = 1e-9 * max(1.0, float(np.hypot(y0[2], y0[3])))
     fns = ev.scipy_functions(user_events, v_min)
+    # scipy reports a function that is zero at t0 as an event at t0 (and stops there if it is
+    # terminal); here, as in the series methods, that is no crossing: such events are run
+    # non-terminal, their roots at the start dropped and terminality applied below
+    held = [fresh and ev.holds(e, y0) for e in user_events]
+    for j, h in enumerate(held):
+        if h:
+            fns[j + 1].terminal = False
+    t_near = t0 + 1e-9 * abs(t_stop - t0) * (1.0 if t_stop >= t0 else -1.0)
     if not ground:
         fns[0] = _never
     if rail:
@@ -224,6 +236,10 @@ def _numeric_arc(prm, t0, y0, t_stop, tol, user_events, extra, ground, rail) -> 
                 name, term = ev.GROUND, True
             elif j <= n_user:
                 e = user_events[j - 1]
+                if te == t0 or (held[j - 1] and (te - t_near) * (t_stop - t0) <= 0.0):
+                    continue  # zero at the start: it holds there (no crossing)
+                if rail and e.kind == "path_angle":
+                    continue  # the path angle on a rail is the rail's (as in the series)
                 if e.kind == "path_angle":
                     yy = sol(te)
                     if yy[2] * math.cos(e.level) + yy[3] * math.sin(e.level) <= 0.0:
@@ -368,9 +384,12 @@ def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | N
         return State(float(tt), float(yy[0]), float(yy[1]), float(yy[2]), float(yy[3]),
                      float(mass_of(prm, tt)))
 
+    fresh = [True]  # the next arc starts a new state (the flight, after a kick or a release)
+
     def run(*args, **kw):
         arc = run_arc(*args, tol=tol, max_steps=acc["left"], user_events=user_events,
-                      first_arc=not pieces, **kw)
+                      first_arc=fresh[0], **kw)
+        fresh[0] = False
         pieces.append(arc.piece)
         acc["steps"] += arc.n_steps
         acc["left"] -= arc.n_steps
@@ -416,6 +435,7 @@ def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | N
                         label = "launch rail" if mode == "rail" else "vertical rise"
                         phases.append(Phase(label, mode, method, start, state(t, y, prm),
                                             arc.n_steps))
+                        y_rise = y
                         if mode == "kick":
                             y = _turned(y, 90.0 - la.kick_deg)
                         name = "rail release" if mode == "rail" else "pitch-over kick"
@@ -424,6 +444,13 @@ def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | N
                         mode = "regular"
                         phase_start = state(t, y, prm)
                         phase_steps0 = acc["steps"]
+                        fresh[0] = True
+                        # an event crossed by the instantaneous turn of the kick is at the kick
+                        for e in ev.jump(user_events, y_rise, y):
+                            recs.append((t, e.name, e.terminal))
+                            if e.terminal:
+                                status, stop_name = Status.EVENT, e.name
+                                break
                     continue
                 if mode == "rest":
                     rprm = with_gamma_star(prm, rest_direction(case, p["thrust"], p["alpha_deg"],

@@ -248,19 +248,55 @@ def _accept(etype, level, method, C, order, h, prm):
     return u * math.cos(level) + w * math.sin(level) > 0.0
 
 
+#: Direction code of the ground event: falling (as -1), and a flight that starts exactly on the
+#: ground and moves below it hits it at its start (the one zero at the start that counts).
+DIR_GROUND = -2.0
+
+#: An event function within this many rounding units of its terms of zero at the start of an arc
+#: that starts a new state (the flight, or after a pitch-over kick or a rail release) holds there.
+START_ZERO_ULPS = 64.0
+
+
 @kernel
 def _crossed(g_a, g_b, direction, first):
-    """True if the sign change from g_a to g_b is an event of the given direction.
+    """True if the change from g_a to g_b is an event of the given direction: a sign change, or
+    reaching zero from a nonzero value.
 
-    At the very start of a flight (``first``) a function that starts at exactly zero counts only
-    if it then moves strictly to the event side (a launch from the ground that climbs is not an
-    impact).
+    A function that is zero at a sample and then moves away is not a crossing (it crossed, or
+    touched, at the sample before, or it held at the start of the arc, which is no crossing:
+    docs/theory.md, "Events at the start").  The one exception is the ground (``direction``
+    :data:`DIR_GROUND`): at the very start of a flight (``first``) a flight that starts on it
+    and moves below it hits it there.
     """
-    if direction <= 0.0 and ((g_a > 0.0 and g_b <= 0.0) or (first and g_a == 0.0 and g_b < 0.0)):
+    if direction <= 0.0 and g_a > 0.0 and g_b <= 0.0:
         return True
-    if direction >= 0.0 and ((g_a < 0.0 and g_b >= 0.0) or (first and g_a == 0.0 and g_b > 0.0)):
+    if direction >= 0.0 and g_a < 0.0 and g_b >= 0.0:
         return True
-    return False
+    return first and direction < -1.5 and g_a == 0.0 and g_b < 0.0
+
+
+@kernel
+def _start_scale(etype, level, method, C, W, order, prm, ev, e, poly):
+    """The size of the terms of event function ``e`` at local step 0 (its rounding scale): a
+    value within :data:`START_ZERO_ULPS` rounding units of it is a zero.  A path angle's
+    function ``v sin(gamma - level)`` is scaled by ``|u| + |w|`` (cos and sin of the level are
+    rounded: at 90 deg the cosine is 6e-17, not 0)."""
+    if poly and etype != EV_PATH_ANGLE:
+        sc = abs(ev[e, E_C])
+        for i in range(4):
+            sc += abs(ev[e, E_A0 + i] * C[i, 0])
+        return sc + abs(ev[e, E_AW] * W[2, 0])
+    if etype == EV_PATH_ANGLE or etype == EV_SPEED:
+        if method >= 3:
+            u = C[2, 0]
+            w = C[3, 0]
+        else:
+            u = prm[I_VSTAR] * C[2, 0]
+            w = prm[I_VSTAR] * C[3, 0] / C[1, 0]
+        if etype == EV_SPEED:
+            return math.sqrt(u * u + w * w) + abs(level)
+        return abs(u) + abs(w)
+    return 0.0
 
 
 @kernel
@@ -475,6 +511,8 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
         level = ev[e, E_LEVEL]
         edir = ev[e, E_DIR]
         poly = ev[e, E_POLY] != 0.0
+        if method == 4 and etype == EV_PATH_ANGLE:
+            continue  # on a rail the path angle is the rail's: it holds or never happens
         if poly:
             # the event polynomial, then the proofs that the step holds no event
             _linear_event(ev, e, C, W, order, gpoly)
@@ -489,6 +527,10 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
             g_a = gpoly[0]
         else:
             g_a = _event_value(etype, level, method, C, W, order, 0.0, prm)
+        start = first_arc and k == 0
+        if start and g_a != 0.0 and abs(g_a) <= START_ZERO_ULPS * 2.220446049250313e-16 * \
+                _start_scale(etype, level, method, C, W, order, prm, ev, e, poly):
+            g_a = 0.0  # zero to rounding at the start: it holds there (no crossing)
         a = 0.0
         for j in range(1, n_samples + 1):
             b = hs * j / n_samples
@@ -498,8 +540,10 @@ def _advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, 
                 g_b = horner(gpoly, order, b)
             else:
                 g_b = _event_value(etype, level, method, C, W, order, b, prm)
-            if _crossed(g_a, g_b, edir, first_arc and k == 0 and j == 1):
-                if poly:
+            if _crossed(g_a, g_b, edir, start and j == 1):
+                if g_a == 0.0:
+                    he = a  # the ground at the start of the flight (see _crossed)
+                elif poly:
                     he = _locate_poly(gpoly, order, a, b)
                 else:
                     he = _locate(etype, level, method, C, W, order, prm, a, b)
@@ -579,13 +623,14 @@ def propagate(method, y0, prm, job, ev):
     job : ndarray, shape (JOB_SIZE,)
         ``s0, s_end`` (independent variable at the start and the end: local t, tau or mu),
         ``tol`` (relative, with absolute floors), the series ``order``, the step budget, the
-        number of event samples per step, whether this is the first arc of a flight (an event
-        function starting at zero may fire at its first sample; on later arcs it was seen at the
-        end of the previous one), and the 4 absolute floors of the error scales.
+        number of event samples per step, whether this arc starts a new state (the flight, or
+        the free flight after a kick or a rail release: an event function zero to rounding at
+        its start holds there and is no crossing, except the ground, :data:`DIR_GROUND`), and
+        the 4 absolute floors of the error scales.
     ev : ndarray, shape (n_events, EV_COLUMNS)
         Events: type (EV_*), level (physical units, angles in rad), direction (+1 rising,
-        -1 falling, 0 both), terminal (1) or recorded (0), and the linear form of the event
-        function (:func:`linearize_events`).
+        -1 falling, 0 both, :data:`DIR_GROUND` the ground), terminal (1) or recorded (0), and
+        the linear form of the event function (:func:`linearize_events`).
 
     Returns
     -------
