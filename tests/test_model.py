@@ -159,3 +159,148 @@ def test_config_objects_are_frozen_and_keyword_only():
 def test_case_rejects_wrong_types():
     with pytest.raises(InputError, match="vehicle"):
         gt.Case(vehicle={"m0": 1.0})  # type: ignore[arg-type]
+
+
+# ------------------------------------------------------------------------------------------
+# issue 13: Case.replace, argument types, bounds that keep every derived quantity finite
+
+import itertools  # noqa: E402
+
+import numpy as np  # noqa: E402
+
+
+def test_replace_vehicle_of_a_single_vehicle_case():
+    c = gt.preset("paper-regular")
+    v = gt.Vehicle(**dict(GOOD_VEHICLE, cd=0.3))
+    r = c.replace(vehicle=v)
+    assert r.vehicle == v and r.stages == (gt.Stage(vehicle=v),) and r.single_stage
+    assert r.launch == c.launch and r.environment == c.environment and r.name == c.name
+    assert c.vehicle.cd == 0.15  # the original is untouched
+    assert gt.simulate(r).status.code == "burnout"
+
+
+def test_replace_vehicle_of_a_staged_case_keeps_the_stage_plan():
+    v = gt.Vehicle(**GOOD_VEHICLE)
+    st1 = gt.Stage(vehicle=v, jettison_mass=1.0e5, coast_time=2.0,
+                   schedule=(gt.ScheduleEntry(t=10.0, thrust=1.4e7),))
+    st2 = gt.Stage(vehicle=gt.Vehicle(m0=v.m1 - 1.0e5, thrust=3e6, mass_flow=1e3,
+                                      propellant_mass=2e5, area=10.0))
+    c = gt.Case(stages=(st1, st2), launch=gt.Launch.from_speed(speed=50.0, gamma_deg=80.0))
+    r = c.replace(vehicle=gt.Vehicle(**dict(GOOD_VEHICLE, cd=0.3)))
+    assert r.vehicle.cd == 0.3 and r.stages[0].schedule == st1.schedule
+    assert r.stages[0].coast_time == 2.0 and r.stages[1] == st2
+    # a first stage whose burn-out no longer feeds the second: the chain is checked
+    with pytest.raises(InputError, match="stage.2.m0"):
+        c.replace(vehicle=gt.Vehicle(**dict(GOOD_VEHICLE, propellant_mass=2.0e5)))
+    # stages= replaces the whole list, the vehicle follows
+    one = c.replace(stages=(gt.Stage(vehicle=v),))
+    assert one.single_stage and one.vehicle == v
+
+
+@pytest.mark.parametrize("kw,field", [
+    ({"vehicle": {"m0": 1.0}}, "vehicle"), ({"colour": "red"}, "colour"),
+    ({"stages": gt.Stage(vehicle=gt.Vehicle(**GOOD_VEHICLE))}, "stages"),
+])
+def test_replace_refuses_wrong_types(kw, field):
+    with pytest.raises(InputError, match=field):
+        gt.preset("paper-regular").replace(**kw)
+
+
+@pytest.mark.parametrize("kw,field", [
+    ({"stages": gt.Stage(vehicle=gt.Vehicle(**GOOD_VEHICLE))}, "stages"),
+    ({"stages": 5}, "stages"), ({"stages": None}, "stages"),
+    ({"stages": (gt.Vehicle(**GOOD_VEHICLE),)}, "stages[1]"),
+    ({"vehicle": gt.Vehicle(**GOOD_VEHICLE), "stages": ("x",)}, "stages[1]"),
+    ({"vehicle": 5, "stages": (gt.Stage(vehicle=gt.Vehicle(**GOOD_VEHICLE)),)}, "vehicle"),
+])
+def test_case_argument_types(kw, field):
+    with pytest.raises(InputError) as ei:
+        gt.Case(**kw)
+    assert ei.value.field == field, str(ei.value)
+
+
+@pytest.mark.parametrize("schedule", [5, None, gt.ScheduleEntry(t=1.0, thrust=1.0)])
+def test_stage_schedule_must_be_a_sequence(schedule):
+    with pytest.raises(InputError, match="stage.schedule"):
+        gt.Stage(vehicle=gt.Vehicle(**GOOD_VEHICLE), schedule=schedule)
+
+
+def test_denormal_velocity_components_are_refused():
+    with pytest.raises(InputError, match="launch.speed = 5e-324.*underflow"):
+        gt.Launch.from_speed(speed=5e-324, gamma_deg=80.0)
+    with pytest.raises(InputError, match="launch.w0"):
+        gt.Launch(u0=1.0, w0=-5e-324)
+    # straight up, the component is the speed itself: a subnormal one is refused too
+    with pytest.raises(InputError, match="launch.speed"):
+        gt.Launch.from_speed(speed=5e-324, gamma_deg=90.0)
+
+
+BOUNDS = {  # (smallest, largest) accepted value of every field that sets a derived quantity
+    "m0": (1e-3, 1e12), "thrust": (1e-6, 1e12), "mass_flow": (1e-9, 1e9),
+    "area": (5e-324, 1e6), "cd": (0.0, 1e3), "cl": (-1e3, 1e3),
+    "g": (0.0, 1e3), "rho0": (0.0, 1e3), "scale_height": (1e-3, 1e9),
+}
+
+
+@pytest.mark.parametrize("name", sorted(BOUNDS))
+def test_field_bounds_are_enforced_just_outside(name):
+    lo, hi = BOUNDS[name]
+    section = "environment" if name in ("g", "rho0", "scale_height") else "vehicle"
+    for bad in (hi * 1.0000001, 1e308) + ((lo * 0.999999,) if lo > 1e-300 else ()):
+        with pytest.raises(InputError, match=f"{section}.{name}"):
+            if section == "vehicle":
+                gt.Vehicle(**dict(GOOD_VEHICLE, **{name: bad}))
+            else:
+                gt.Environment(**{name: bad})
+
+
+def test_derived_quantities_are_finite_at_every_corner_of_the_box():
+    """Every combination of extreme accepted values gives finite derived parameters (Table 1,
+    the packed kernel parameters, exhaust velocity, thrust/weight)."""
+    from gravturn.dynamics import pack
+    n = 0
+    for m0, thrust, flow, area, cd, sh, g, rho0 in itertools.product(
+            BOUNDS["m0"], BOUNDS["thrust"], BOUNDS["mass_flow"], BOUNDS["area"], BOUNDS["cd"],
+            BOUNDS["scale_height"], (9.81, 1e3), BOUNDS["rho0"]):
+        for prop in (0.5 * m0, flow * 1e-6 * 1.01, min(flow * 1e7 * 0.99, 0.999 * m0)):
+            try:
+                v = gt.Vehicle(m0=m0, thrust=thrust, mass_flow=flow, propellant_mass=prop,
+                               area=area, cd=cd, cl=-1e3)
+            except InputError:
+                continue  # the burn time is out of range for this flow
+            c = gt.Case(vehicle=v, environment=gt.Environment(g=g, rho0=rho0, scale_height=sh),
+                        launch=gt.Launch.from_speed(speed=1e5, gamma_deg=45.0))
+            values = list(c.table1().values()) + [v.exhaust_velocity, v.thrust / (v.m0 * g),
+                                                  c.ideal_delta_v, c.t_final]
+            values += list(pack(c))
+            assert all(math.isfinite(x) for x in values), (m0, thrust, flow, area, sh, prop)
+            assert c.a > 0 and c.b > 0 and c.t_star > 0 and c.v_star > 0
+            n += 1
+    assert n > 100
+
+
+def test_launch_lift_off_values_are_bounded():
+    for kw, field in [({"rail_length": 1e300, "gamma_deg": 80.0}, "rail_length"),
+                      ({"rail_release_speed": 1e300, "gamma_deg": 80.0}, "rail_release_speed"),
+                      ({"kick_time": 1e300, "kick_deg": 2.0}, "kick_time"),
+                      ({"kick_speed": 1e300, "kick_deg": 2.0}, "kick_speed")]:
+        with pytest.raises(InputError, match=f"launch.{field}"):
+            gt.Launch(**kw)
+
+
+def test_schedule_values_are_bounded():
+    for kw, field in [({"t": 1e300, "thrust": 1.0}, "t"), ({"t": 1.0, "thrust": 1e300}, "thrust"),
+                      ({"t": 1.0, "mass_flow": 1e-300}, "mass_flow"),
+                      ({"t": 1.0, "mass_flow": 1e300}, "mass_flow")]:
+        with pytest.raises(InputError, match=f"schedule.{field}"):
+            gt.ScheduleEntry(**kw)
+
+
+@pytest.mark.parametrize("value", [np.int64(3), np.float32(2.5), np.float64(1.0), 7])
+def test_numpy_numbers_are_accepted_like_python_numbers(value):
+    la = gt.Launch(t0=value, u0=np.int64(1), w0=np.float32(1.0))
+    assert type(la.t0) is float and la.t0 == float(value) and type(la.u0) is float
+    with pytest.raises(InputError, match="launch.t0"):
+        gt.Launch(t0=np.bool_(False))
+    with pytest.raises(InputError, match="launch.t0"):
+        gt.Launch(t0=1 + 0j)

@@ -29,10 +29,12 @@ field, its value and the allowed range.  Nothing else runs in a constructor.
 from __future__ import annotations
 
 import math
+import numbers
+import sys
 from dataclasses import dataclass, field, fields
 from typing import Any
 
-from .errors import InputError
+from .errors import MISSING, InputError
 
 __all__ = ["Environment", "Vehicle", "Launch", "Stage", "ScheduleEntry", "Case", "cos_sin_deg"]
 
@@ -41,23 +43,42 @@ __all__ = ["Environment", "Vehicle", "Launch", "Stage", "ScheduleEntry", "Case",
 # validation helpers
 
 
+def is_real(value: Any) -> bool:
+    """True for a real number: a Python or numpy int or float (not a bool, not complex)."""
+    return isinstance(value, numbers.Real) and not isinstance(value, (bool, np_bool))
+
+
 def _check(section: str, name: str, value: Any, lo: float | None, hi: float | None,
-           lo_open: bool, hi_open: bool, unit: str) -> float:
-    """Return ``value`` as a float in the given range or raise an InputError naming it."""
+           lo_open: bool, hi_open: bool, unit: str, floor: float | None = None) -> float:
+    """Return ``value`` as a float in the given range or raise an InputError naming it.
+
+    ``floor`` is the smallest positive value accepted when ``lo`` is an open 0 (a smaller one
+    would make a derived parameter underflow to 0 or overflow to inf).
+    """
     allowed = _range_text(name, lo, hi, lo_open, hi_open, unit)
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
+    if not is_real(value):
         raise InputError(f"{section}.{name}", value, f"a finite number, {allowed}")
     try:
         v = float(value)
-    except OverflowError:
-        raise InputError(f"{section}.{name}", f"{str(value)[:20]}...", allowed) from None
+    except (OverflowError, TypeError, ValueError):
+        raise InputError(f"{section}.{name}", value, allowed) from None
     if not math.isfinite(v):
         raise InputError(f"{section}.{name}", value, f"a finite number, {allowed}")
     lo_ok = lo is None or (v > lo if lo_open else v >= lo)
     hi_ok = hi is None or (v < hi if hi_open else v <= hi)
     if not (lo_ok and hi_ok):
         raise InputError(f"{section}.{name}", value, allowed)
+    if floor is not None and v < floor:
+        raise InputError(f"{section}.{name}", value,
+                         _range_text(name, floor, hi, False, hi_open, unit),
+                         "too small: the model's derived parameters would underflow")
     return v
+
+
+try:  # numpy is a dependency, but the model itself does not need it
+    from numpy import bool_ as np_bool
+except ImportError:  # pragma: no cover
+    np_bool = bool
 
 
 def _range_text(name: str, lo: float | None, hi: float | None, lo_open: bool, hi_open: bool,
@@ -81,12 +102,31 @@ def cos_sin_deg(angle_deg: float) -> tuple[float, float]:
 
 #: Longest burn time accepted (s): beyond it the step counts, not the physics, are the limit.
 MAX_BURN_TIME = 1.0e7
+#: Longest coast of a stage accepted (s), bounded like the burn time (a coast of 1e14 s leaves
+#: no resolution in the flight's times and ends in a step collapse).
+MAX_COAST_TIME = MAX_BURN_TIME
+#: Largest speed accepted anywhere (launch speed, velocity components, release and kick
+#: speeds), m/s.
+MAX_SPEED = 1.0e5
+#: Smallest positive normal double: a nonzero velocity component below it is subnormal and has
+#: lost the precision of its direction.
+MIN_NORMAL = sys.float_info.min
 #: Shortest burn time accepted (s): a shorter one is not a flight (and a subnormal propellant
 #: mass over a finite flow rounds to a burn time of exactly 0).
 MIN_BURN_TIME = 1.0e-6
 
 # A field's allowed range: (lo, hi, lo_open, hi_open, unit).
 _Range = tuple[float | None, float | None, bool, bool, str]
+
+
+#: Smallest positive values of the fields that divide a derived parameter (by section).
+_FLOORS: dict[tuple[str, str], float] = {
+    ("vehicle", "m0"): 1.0e-3,
+    ("vehicle", "thrust"): 1.0e-6,
+    ("vehicle", "mass_flow"): 1.0e-9,
+    ("schedule", "mass_flow"): 1.0e-9,
+    ("environment", "scale_height"): 1.0e-3,
+}
 
 
 def _validate(obj: Any, section: str, ranges: dict[str, _Range]) -> None:
@@ -97,7 +137,8 @@ def _validate(obj: Any, section: str, ranges: dict[str, _Range]) -> None:
                 continue
             lo, hi, lo_open, hi_open, unit = ranges[f.name]
             object.__setattr__(obj, f.name,
-                               _check(section, f.name, value, lo, hi, lo_open, hi_open, unit))
+                               _check(section, f.name, value, lo, hi, lo_open, hi_open, unit,
+                                      _FLOORS.get((section, f.name))))
 
 
 # --------------------------------------------------------------------------------------------
@@ -133,7 +174,7 @@ class Environment:
 _ENV_RANGES: dict[str, _Range] = {
     "g": (0.0, 1.0e3, False, False, "m/s^2"),
     "rho0": (0.0, 1.0e3, False, False, "kg/m^3"),
-    "scale_height": (0.0, None, True, True, "m"),
+    "scale_height": (0.0, 1.0e9, True, False, "m"),
 }
 
 
@@ -222,14 +263,16 @@ class Vehicle:
         return cos_sin_deg(self.alpha_deg + self.eps_deg)
 
 
+# The bounds keep every derived parameter (a, b, f, t*, v*, T/c, burn time; the packed kernel
+# parameters) finite and nonzero in double precision: e.g. a = m0^2 g / (c^2 ell) <= 1e48.
 _VEH_RANGES: dict[str, _Range] = {
-    "m0": (0.0, None, True, True, "kg"),
-    "thrust": (0.0, None, True, True, "N"),
-    "mass_flow": (0.0, None, True, True, "kg/s"),
-    "propellant_mass": (0.0, None, True, True, "kg"),
-    "area": (0.0, None, True, True, "m^2"),
-    "cd": (0.0, None, False, True, ""),
-    "cl": (None, None, True, True, ""),
+    "m0": (0.0, 1.0e12, True, False, "kg"),
+    "thrust": (0.0, 1.0e12, True, False, "N"),
+    "mass_flow": (0.0, 1.0e9, True, False, "kg/s"),
+    "propellant_mass": (0.0, 1.0e12, True, False, "kg"),
+    "area": (0.0, 1.0e6, True, False, "m^2"),
+    "cd": (0.0, 1.0e3, False, False, ""),
+    "cl": (-1.0e3, 1.0e3, False, False, ""),
     "alpha_deg": (-90.0, 90.0, True, True, "deg"),
     "eps_deg": (-90.0, 90.0, True, True, "deg"),
 }
@@ -280,6 +323,12 @@ class Launch:
 
     def __post_init__(self) -> None:
         _validate(self, "launch", _LAUNCH_RANGES)
+        for k in ("u0", "w0"):
+            c = getattr(self, k)
+            if c != 0.0 and abs(c) < MIN_NORMAL:
+                raise InputError(f"launch.{k}", c, f"0 or {MIN_NORMAL:.4g} <= |{k}| <= "
+                                 f"{MAX_SPEED:g} (m/s)",
+                                 "a subnormal component has lost the precision of the direction")
         rail = self.rail_length is not None or self.rail_release_speed is not None
         kick = self.kick_time is not None or self.kick_speed is not None or self.kick_deg is not None
         if rail and kick:
@@ -293,7 +342,7 @@ class Launch:
                              "one of rail_length or rail_release_speed, not both")
         if rail:
             if self.gamma_deg is None:
-                raise InputError("launch.gamma_deg", None, "0 < gamma_deg < 180 (deg)",
+                raise InputError("launch.gamma_deg", MISSING, "0 < gamma_deg < 180 (deg)",
                                  "a launch rail needs its angle")
             if not 0.0 < self.gamma_deg < 180.0:
                 raise InputError("launch.gamma_deg", self.gamma_deg, "0 < gamma_deg < 180 (deg)",
@@ -306,7 +355,7 @@ class Launch:
                 raise InputError("launch.kick_time/kick_speed", [self.kick_time, self.kick_speed],
                                  "exactly one of kick_time (s after t0) or kick_speed (m/s)")
             if self.kick_deg is None:
-                raise InputError("launch.kick_deg", None, "-90 < kick_deg < 90 (deg)",
+                raise InputError("launch.kick_deg", MISSING, "-90 < kick_deg < 90 (deg)",
                                  "the pitch-over kick angle must be given")
             if self.speed != 0.0:
                 raise InputError("launch.speed", self.speed, "0 (m/s) with a pitch-over kick",
@@ -334,15 +383,23 @@ class Launch:
         ``lift_off`` takes the rail and kick keys (``rail_length``, ``rail_release_speed``,
         ``kick_time``, ``kick_speed``, ``kick_deg``).
         """
-        s = _check("launch", "speed", speed, 0.0, 1.0e5, False, False, "m/s")
+        s = _check("launch", "speed", speed, 0.0, MAX_SPEED, False, False, "m/s")
         if gamma_deg is None:
             if s > 0.0:
-                raise InputError("launch.gamma_deg", None, "-180 < gamma_deg <= 180 (deg)",
+                raise InputError("launch.gamma_deg", MISSING, "-180 < gamma_deg <= 180 (deg)",
                                  "a launch with positive speed needs its flight path angle")
             return cls(t0=t0, x0=x0, z0=z0, u0=0.0, w0=0.0, gamma_deg=None, **lift_off)
         gd = _check("launch", "gamma_deg", gamma_deg, -180.0, 180.0, True, False, "deg")
         c, sn = cos_sin_deg(gd)
-        return cls(t0=t0, x0=x0, z0=z0, u0=s * c, w0=s * sn, gamma_deg=gd, **lift_off)
+        u0, w0 = s * c, s * sn
+        if s > 0.0 and ((u0 == 0.0 and w0 == 0.0)
+                        or any(x != 0.0 and abs(x) < MIN_NORMAL for x in (u0, w0))):
+            raise InputError("launch.speed", speed,
+                             f"0, or a speed whose components speed cos(gamma), speed sin(gamma) "
+                             f"are 0 or at least {MIN_NORMAL:.4g} m/s",
+                             f"u0 = {u0!r}, w0 = {w0!r} m/s underflow and lose the direction "
+                             f"gamma_deg = {gd:g}")
+        return cls(t0=t0, x0=x0, z0=z0, u0=u0, w0=w0, gamma_deg=gd, **lift_off)
 
     @property
     def mode(self) -> str:
@@ -379,10 +436,10 @@ _LAUNCH_RANGES: dict[str, _Range] = {
     "u0": (-1.0e5, 1.0e5, False, False, "m/s"),
     "w0": (-1.0e5, 1.0e5, False, False, "m/s"),
     "gamma_deg": (-180.0, 180.0, True, False, "deg"),
-    "rail_length": (0.0, None, True, True, "m"),
-    "rail_release_speed": (0.0, None, True, True, "m/s"),
-    "kick_time": (0.0, None, True, True, "s after t0"),
-    "kick_speed": (0.0, None, True, True, "m/s"),
+    "rail_length": (0.0, 1.0e6, True, False, "m"),
+    "rail_release_speed": (0.0, MAX_SPEED, True, False, "m/s"),
+    "kick_time": (0.0, MAX_BURN_TIME, True, False, "s after t0"),
+    "kick_speed": (0.0, MAX_SPEED, True, False, "m/s"),
     "kick_deg": (-90.0, 90.0, True, True, "deg"),
 }
 
@@ -418,9 +475,9 @@ class ScheduleEntry:
 
 
 _SCHED_RANGES: dict[str, _Range] = {
-    "t": (0.0, None, True, True, "s after ignition"),
-    "thrust": (0.0, None, False, True, "N"),
-    "mass_flow": (0.0, None, True, True, "kg/s"),
+    "t": (0.0, MAX_BURN_TIME, True, False, "s after ignition"),
+    "thrust": (0.0, 1.0e12, False, False, "N"),
+    "mass_flow": (0.0, 1.0e9, True, False, "kg/s"),
     "alpha_deg": (-90.0, 90.0, True, True, "deg"),
     "eps_deg": (-90.0, 90.0, True, True, "deg"),
 }
@@ -450,19 +507,29 @@ class Stage:
     def __post_init__(self) -> None:
         if not isinstance(self.vehicle, Vehicle):
             raise InputError("stage.vehicle", type(self.vehicle).__name__, "a gravturn.Vehicle")
+        if not isinstance(self.schedule, (tuple, list)):
+            raise InputError("stage.schedule", type(self.schedule).__name__,
+                             "a tuple or list of gravturn.ScheduleEntry")
         object.__setattr__(self, "schedule", tuple(self.schedule))
         _validate(self, "stage", _STAGE_RANGES)
         prev = 0.0
-        for e in self.schedule:
+        for j, e in enumerate(self.schedule, 1):
             if not isinstance(e, ScheduleEntry):
-                raise InputError("stage.schedule", type(e).__name__, "ScheduleEntry items")
+                raise InputError(f"stage.schedule.{j}", type(e).__name__, "ScheduleEntry items")
             if e.t <= prev:
-                raise InputError("schedule.t", e.t, f"t > {prev:g} (s), entries in increasing time")
+                raise InputError(f"stage.schedule.{j}.t", e.t,
+                                 f"t > {prev:g} (s), entries in increasing time")
             prev = e.t
         t_exh = self.exhaust_time
         if self.schedule and self.schedule[-1].t >= t_exh:
-            raise InputError("schedule.t", self.schedule[-1].t,
+            raise InputError(f"stage.schedule.{len(self.schedule)}.t", self.schedule[-1].t,
                              f"0 < t < {t_exh:.6g} (s), before the propellant is exhausted")
+        if not t_exh <= MAX_BURN_TIME:
+            # only a schedule's smaller flow can lengthen the vehicle's (bounded) burn time
+            j = max(j for j, e in enumerate(self.schedule, 1) if e.mass_flow is not None)
+            raise InputError(f"stage.schedule.{j}.mass_flow", self.schedule[j - 1].mass_flow,
+                             f"a flow that burns the propellant within {MAX_BURN_TIME:g} s "
+                             f"of ignition", f"the propellant would last {t_exh:.6g} s")
         if self.jettison_mass >= self.vehicle.m1:
             raise InputError("stage.jettison_mass", self.jettison_mass,
                              f"0 <= jettison_mass < m1 = {self.vehicle.m1:g} (kg)")
@@ -506,7 +573,7 @@ class Stage:
 
 _STAGE_RANGES: dict[str, _Range] = {
     "jettison_mass": (0.0, None, False, True, "kg"),
-    "coast_time": (0.0, None, False, True, "s"),
+    "coast_time": (0.0, MAX_COAST_TIME, False, False, "s"),
 }
 
 
@@ -534,25 +601,34 @@ class Case:
                                  f"a gravturn.{typ.__name__}")
         if not isinstance(self.name, str):
             raise InputError("name", self.name, "a str (the case's name)")
+        try:
+            self.name.encode("utf-8")
+        except UnicodeEncodeError:
+            raise InputError("name", self.name, "Unicode text (no lone surrogates), the "
+                             "case's name as a case file can hold it") from None
+        if not isinstance(self.stages, (tuple, list)):
+            raise InputError("stages", type(self.stages).__name__,
+                             "a tuple or list of gravturn.Stage (one or more stages)")
         stages = tuple(self.stages)
+        for k, st in enumerate(stages):
+            if not isinstance(st, Stage):
+                raise InputError(f"stages[{k + 1}]", type(st).__name__, "a gravturn.Stage")
+        if self.vehicle is not None and not isinstance(self.vehicle, Vehicle):
+            raise InputError("vehicle", type(self.vehicle).__name__, "a gravturn.Vehicle")
         if self.vehicle is not None and stages:
             if stages[0].vehicle != self.vehicle:
                 raise InputError("vehicle/stages", "both given",
                                  "a single vehicle or a list of stages, not both")
         elif self.vehicle is not None:
-            if not isinstance(self.vehicle, Vehicle):
-                raise InputError("vehicle", type(self.vehicle).__name__, "a gravturn.Vehicle")
             stages = (Stage(vehicle=self.vehicle),)
         elif not stages:
-            raise InputError("vehicle", None, "a gravturn.Vehicle (or stages)")
+            raise InputError("vehicle", MISSING, "a gravturn.Vehicle (or stages)")
         for k, st in enumerate(stages):
-            if not isinstance(st, Stage):
-                raise InputError(f"stages[{k + 1}]", type(st).__name__, "a gravturn.Stage")
             if k > 0:
                 prev = stages[k - 1]
                 avail = prev.vehicle.m1 - prev.jettison_mass
                 if abs(st.vehicle.m0 - avail) > 1e-9 * avail:
-                    raise InputError(f"stage[{k + 1}].m0", st.vehicle.m0,
+                    raise InputError(f"stage.{k + 1}.m0", st.vehicle.m0,
                                      f"m1 - jettison_mass of stage {k} = {avail:.10g} (kg)",
                                      "the mass at ignition follows from the previous stage")
         object.__setattr__(self, "stages", stages)
@@ -659,6 +735,38 @@ class Case:
         }
 
     def replace(self, **sections: Any) -> "Case":
-        """A copy with whole sections replaced (``environment=``, ``vehicle=``, ``launch=``)."""
+        """A copy with whole sections replaced.
+
+        Parameters
+        ----------
+        **sections
+            Any of ``environment=``, ``launch=``, ``name=``, ``vehicle=`` (the vehicle of the
+            first stage; a single-vehicle case stays one, a staged case keeps its schedule,
+            jettison and coast and its later stages) and ``stages=`` (the whole list of stages;
+            the vehicle follows from the first).
+
+        Returns
+        -------
+        Case
+            The new case, validated like any other.
+
+        Raises
+        ------
+        InputError
+            For an unknown section, or a section that does not validate.
+        """
         import dataclasses
+        known = ("environment", "vehicle", "launch", "stages", "name")
+        for key in sections:
+            if key not in known:
+                raise InputError(f"Case.replace({key}=...)", sections[key],
+                                 "keyword arguments " + ", ".join(known))
+        if "vehicle" in sections and "stages" not in sections:
+            veh = sections["vehicle"]
+            if not isinstance(veh, Vehicle):
+                raise InputError("vehicle", type(veh).__name__, "a gravturn.Vehicle")
+            first = dataclasses.replace(self.stages[0], vehicle=veh)
+            sections["stages"] = (first,) + self.stages[1:]
+        elif "stages" in sections and "vehicle" not in sections:
+            sections["vehicle"] = None
         return dataclasses.replace(self, **sections)
