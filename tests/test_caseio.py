@@ -70,7 +70,7 @@ def test_missing_velocity():
 
 
 def test_wrong_type_names_field_and_range():
-    with pytest.raises(InputError, match=r"vehicle\.m0 = 'heavy' .*0 < m0 < inf \(kg\)"):
+    with pytest.raises(InputError, match=r"vehicle\.m0 = 'heavy' .*0 < m0 <= 1e\+12 \(kg\)"):
         gt.loads_case(PAPER_REGULAR_TOML.replace("m0 = 7.77e5", 'm0 = "heavy"'))
 
 
@@ -126,3 +126,242 @@ def test_paper_preset_is_from_rest():
     c = gt.preset("paper")
     assert c.launch.speed == 0.0 and c.launch.gamma_deg is None
     assert c.vehicle.alpha_deg == 2.0 and c.vehicle.eps_deg == 0.0
+
+
+# ------------------------------------------------------------------------------------------
+# issue 13: case files that crashed, API type checks, messages
+
+import math  # noqa: E402
+import os  # noqa: E402
+
+import numpy as np  # noqa: E402
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from gravturn.cli import main  # noqa: E402
+
+STAGED_TOML = """
+[[stage]]
+m0 = 7.77e5
+thrust = 1.555e7
+mass_flow = 2.029e3
+propellant_mass = 2.841e5
+area = 37.6
+jettison_mass = 1.0e5
+[[stage]]
+thrust = 3.0e6
+mass_flow = 1.0e3
+propellant_mass = 2.0e5
+area = 10.0
+[launch]
+speed = 50.0
+gamma_deg = 80.0
+"""
+
+
+def _one_line_input_error(text, field=None):
+    with pytest.raises(InputError) as ei:
+        gt.loads_case(text)
+    msg = str(ei.value)
+    assert "\n" not in msg and len(msg) < 600, msg
+    if field is not None:
+        assert field in msg, msg
+    return msg
+
+
+@pytest.mark.parametrize("text,needle", [
+    ("a = " + "[" * 600 + "]" * 600, "nested too deeply"),
+    ("a = " + "{b = " * 600 + "1" + "}" * 600, "nested too deeply"),
+    (PAPER_REGULAR_TOML.replace("m0 = 7.77e5", "m0 = " + "9" * 5000), "4300 digits"),
+])
+def test_parser_limits_are_case_file_errors(text, needle):
+    with pytest.raises(CaseFileError, match=needle):
+        gt.loads_case(text)
+
+
+@pytest.mark.parametrize("patch,field", [
+    (("m0 = 7.77e5", "m0 = 1e308"), "vehicle.m0"),
+    (("thrust = 1.555e7", "thrust = 1e308"), "vehicle.thrust"),
+    (("area = 37.6", "area = 1e308"), "vehicle.area"),
+    (("mass_flow = 2.029e3", "mass_flow = 1e-300"), "vehicle.mass_flow"),
+    (("scale_height = 2.6e4", "scale_height = 1e308"), "environment.scale_height"),
+    (("scale_height = 2.6e4", "scale_height = 5e-324"), "environment.scale_height"),
+    (("cd = 0.15", "cd = 1e300"), "vehicle.cd"),
+    (("cl = 0.10", "cl = -1e300"), "vehicle.cl"),
+    (("m0 = 7.77e5", "m0 = 1e-300\npropellant_mass = 5e-301"), "vehicle.m0"),
+])
+def test_huge_and_tiny_values_are_refused(patch, field):
+    text = PAPER_REGULAR_TOML.replace(*patch)
+    if "propellant_mass = 5e-301" in text:
+        text = text.replace("propellant_mass = 2.841e5\n", "")
+    _one_line_input_error(text, field)
+
+
+def test_schedule_flow_too_small_names_the_stage_and_entry():
+    text = STAGED_TOML.replace("jettison_mass = 1.0e5\n",
+                               "jettison_mass = 1.0e5\n[[stage.schedule]]\nt = 10.0\n"
+                               "mass_flow = 1e-300\n")
+    _one_line_input_error(text, "stage.1.schedule.1.mass_flow")
+    # a flow within its range that makes the propellant last beyond the longest burn time
+    text = text.replace("mass_flow = 1e-300", "mass_flow = 1e-8")
+    msg = _one_line_input_error(text, "stage.1.schedule.1.mass_flow")
+    assert "1e+07 s" in msg
+
+
+@pytest.mark.parametrize("patch,field", [
+    (("mass_flow = 1.0e3", "mass_flow = -1.0"), "stage.2.mass_flow"),
+    (("area = 10.0", "area = 0.0"), "stage.2.area"),
+    (("thrust = 3.0e6", "thrust = 3.0e6\ncoast_time = -1.0"), "stage.2.coast_time"),
+    (("jettison_mass = 1.0e5", "jettison_mass = 1.0e9"), "stage.1.jettison_mass"),
+    (("thrust = 3.0e6", "thrust = 3.0e6\nm0 = 3.0e5"), "stage.2.m0"),
+    (("area = 10.0", "area = 10.0\n[[stage.schedule]]\nt = -1.0\nthrust = 1.0"),
+     "stage.2.schedule.1.t"),
+    (("area = 10.0", "area = 10.0\n[[stage.schedule]]\nt = 1e6\nthrust = 1.0"),
+     "stage.2.schedule.1.t"),
+    (("area = 10.0", "area = 10.0\n[[stage.schedule]]\nt = 1.0\nthrust = 1.0\n"
+      "[[stage.schedule]]\nt = 0.5\nthrust = 2.0"), "stage.2.schedule.2.t"),
+    (("area = 10.0", "area = 10.0\n[[stage.schedule]]\nthrust = 1.0"), "stage.2.schedule.1.t"),
+])
+def test_stage_errors_name_the_stage_as_sweep_keys_do(patch, field):
+    msg = _one_line_input_error(STAGED_TOML.replace(*patch), field)
+    assert "stage[" not in msg
+
+
+def test_coast_time_is_bounded_like_the_burn_time():
+    from gravturn.model import MAX_BURN_TIME, MAX_COAST_TIME
+    assert MAX_COAST_TIME == MAX_BURN_TIME
+    text = STAGED_TOML.replace("jettison_mass = 1.0e5", "jettison_mass = 1.0e5\ncoast_time = 1e14")
+    _one_line_input_error(text, "stage.1.coast_time")
+    ok = gt.loads_case(text.replace("1e14", "1e7"))
+    assert ok.stages[0].coast_time == 1e7
+
+
+def test_empty_case_file_says_what_is_missing():
+    msg = _one_line_input_error("", "launch is missing")
+    assert "speed and gamma_deg" in msg and "u0 and w0" in msg and "None" not in msg
+    msg = _one_line_input_error("[launch]\n", "launch.speed is missing")
+    assert "None" not in msg
+    msg = _one_line_input_error(PAPER_REGULAR_TOML.replace("thrust = 1.555e7\n", ""),
+                                "vehicle.thrust is missing")
+    assert "None" not in msg
+
+
+def test_denormal_launch_speed_is_refused_truthfully():
+    msg = _one_line_input_error(PAPER_REGULAR_TOML.replace("speed = 50.0", "speed = 5e-324"),
+                                "launch.speed = 5e-324")
+    assert "90 deg" not in msg and "contradicts" not in msg and "underflow" in msg
+    _one_line_input_error(PAPER_REGULAR_TOML.replace("speed = 50.0", "u0 = 5e-324").replace(
+        "gamma_deg = 80.0", "w0 = 1.0"), "launch.u0")
+    # small but normal speeds keep their direction
+    c = gt.loads_case(PAPER_REGULAR_TOML.replace("speed = 50.0", "speed = 1e-300"))
+    assert c.launch.gamma_deg == 80.0
+
+
+def test_long_values_are_cut_in_messages():
+    msg = _one_line_input_error(PAPER_REGULAR_TOML.replace("m0 = 7.77e5", "m0 = -" + "9" * 400),
+                                "vehicle.m0")
+    assert "9" * 41 not in msg and "400 digits" in msg
+    msg = _one_line_input_error(PAPER_REGULAR_TOML.replace("cd = 0.15", 'cd = "' + "x" * 500 + '"'),
+                                "vehicle.cd")
+    assert "x" * 41 not in msg and "..." in msg
+
+
+def test_control_characters_in_keys_stay_on_one_line():
+    _one_line_input_error(PAPER_REGULAR_TOML.replace("[launch]", '[launch]\n"a\\nb" = 1'), "a\\nb")
+
+
+# --- files --------------------------------------------------------------------------------
+
+def test_case_file_size_is_capped(tmp_path):
+    from gravturn.caseio import MAX_CASE_BYTES
+    big = tmp_path / "big.toml"
+    big.write_bytes(b"#" * (MAX_CASE_BYTES + 1))
+    with pytest.raises(CaseFileError, match="larger than"):
+        gt.load_case(big)
+    with pytest.raises(CaseFileError, match="more than"):
+        gt.loads_case("#" * (MAX_CASE_BYTES + 1))
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="no /dev/zero")
+def test_devices_and_pipes_are_refused_without_reading(tmp_path):
+    with pytest.raises(CaseFileError, match="not a regular file"):
+        gt.load_case("/dev/zero")
+    fifo = tmp_path / "fifo.toml"
+    os.mkfifo(fifo)  # nobody writes: opening it for reading must not block
+    with pytest.raises(CaseFileError, match="not a regular file"):
+        gt.load_case(fifo)
+
+
+@pytest.mark.skipif(not os.path.exists("/dev/zero"), reason="no /dev/zero")
+def test_cli_exits_2_with_one_line_on_bad_case_files(tmp_path, capsys):
+    deep = tmp_path / "deep.toml"
+    deep.write_text("a = " + "[" * 600 + "]" * 600)
+    huge = tmp_path / "huge.toml"
+    huge.write_text(PAPER_REGULAR_TOML.replace("m0 = 7.77e5", "m0 = 1e308"))
+    for path in ("/dev/zero", deep, huge):
+        capsys.readouterr()
+        assert main(["simulate", str(path)]) == 2
+        err = capsys.readouterr().err.strip()
+        assert err and "\n" not in err and "Traceback" not in err, err
+
+
+# --- API argument types -------------------------------------------------------------------
+
+@pytest.mark.parametrize("call,field", [
+    (lambda: gt.loads_case(None), "text"),
+    (lambda: gt.loads_case(b"[vehicle]"), "text"),
+    (lambda: gt.loads_case(PAPER_REGULAR_TOML, None), "overrides"),
+    (lambda: gt.loads_case(PAPER_REGULAR_TOML, "vehicle.cd=0.2"), "overrides"),
+    (lambda: gt.load_case(0), "path"),
+    (lambda: gt.load_case(None), "path"),
+    (lambda: gt.load_case("x.toml", 5), "overrides"),
+    (lambda: gt.preset("paper", None), "overrides"),
+    (lambda: gt.preset("paper", 3), "overrides"),
+    (lambda: gt.preset(["paper"]), "preset"),
+    (lambda: gt.preset(None), "preset"),
+    (lambda: gt.preset("paper", [None]), "--set"),
+])
+def test_api_types_give_input_errors(call, field):
+    with pytest.raises(InputError) as ei:
+        call()
+    assert ei.value.field == field or str(ei.value).startswith(field), str(ei.value)
+    assert "\n" not in str(ei.value)
+
+
+# --- names: dumps_toml escapes them so that a case round-trips ----------------------------
+
+def test_name_with_newline_round_trips_and_sweeps():
+    c = gt.preset("paper-regular").replace(name="a\nb\t\"c\"\\d\x00\x7f\x1b")
+    again = gt.loads_case(gt.dumps_toml(c))
+    assert again.name == c.name and again == c
+    res = gt.sweep(c, {"launch.gamma_deg": [80.0, 81.0]}, workers=1, progress=False)
+    assert len(res) == 2
+
+
+def test_lone_surrogates_in_names_are_refused():
+    with pytest.raises(InputError, match="name"):
+        gt.preset("paper-regular").replace(name="a\ud800")
+
+
+@settings(max_examples=300, deadline=None, derandomize=True, database=None,
+          suppress_health_check=list(HealthCheck))
+@given(st.text())
+def test_any_name_round_trips(name):
+    c = gt.preset("paper-regular").replace(name=name)
+    text = gt.dumps_toml(c)
+    again = gt.loads_case(text, source="x.toml")
+    assert again.name == (name or "x")
+    assert again.environment == c.environment and again.vehicle == c.vehicle
+    assert again.launch == c.launch
+    text.encode("utf-8")  # what a file can hold
+
+
+@pytest.mark.parametrize("value", [np.float64(0.2), np.float32(0.25), np.int64(0), 1])
+def test_numpy_numbers_are_numbers(value):
+    v = gt.Vehicle(m0=7.77e5, thrust=1.555e7, mass_flow=2.029e3, propellant_mass=2.841e5,
+                   area=37.6, cd=value)
+    assert type(v.cd) is float and v.cd == float(value)
+    assert math.isfinite(v.cd)
+    with pytest.raises(InputError, match="vehicle.cd"):
+        gt.Vehicle(m0=7.77e5, thrust=1.555e7, mass_flow=2.029e3, propellant_mass=2.841e5,
+                   area=37.6, cd=np.bool_(True))

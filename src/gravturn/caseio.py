@@ -38,11 +38,13 @@ after the first, plus ``jettison_mass``, ``coast_time`` and ``[[stage.schedule]]
 from __future__ import annotations
 
 import math
+import os
+import stat
 import tomllib
 from pathlib import Path
 from typing import Any, Iterable
 
-from .errors import CaseFileError, InputError
+from .errors import MISSING, CaseFileError, InputError
 from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
 from .presets import PRESETS, preset_dict
 
@@ -66,6 +68,9 @@ STAGE_KEYS: dict[str, Any] = dict(SCHEMA["vehicle"], jettison_mass=0.0, coast_ti
                                   schedule=None)
 SCHEDULE_KEYS = ("t", "thrust", "mass_flow", "alpha_deg", "eps_deg")
 _TOP_LEVEL = {"name", "stage"}
+#: Largest case file read, bytes (a case file is a few hundred bytes; ``/dev/zero`` or a
+#: mistaken multi-gigabyte path must not be read until memory runs out).
+MAX_CASE_BYTES = 1 << 20
 
 
 def preset_names() -> tuple[str, ...]:
@@ -73,37 +78,162 @@ def preset_names() -> tuple[str, ...]:
     return tuple(PRESETS)
 
 
+def _overrides(overrides: Any) -> tuple[str, ...]:
+    """``overrides`` as a tuple of strings, or an InputError naming the argument."""
+    allowed = "a list or tuple of 'section.key=value' strings (e.g. ['vehicle.cd=0.2'])"
+    if isinstance(overrides, (str, bytes, dict)):
+        raise InputError("overrides", overrides, allowed)
+    try:
+        return tuple(overrides)
+    except TypeError:  # not iterable (None, a number)
+        raise InputError("overrides", overrides, allowed) from None
+
+
 def preset(name: str, overrides: Iterable[str] = ()) -> Case:
-    """A built-in case by name (see :mod:`gravturn.presets`), with optional ``--set`` overrides."""
-    if name not in PRESETS:
+    """A built-in case by name, with optional ``--set`` overrides.
+
+    Parameters
+    ----------
+    name : str
+        One of :func:`preset_names` (see :mod:`gravturn.presets`).
+    overrides : sequence of str, optional
+        ``section.key=value`` strings, as ``--set`` takes them.
+
+    Returns
+    -------
+    Case
+        The validated case.
+
+    Raises
+    ------
+    InputError
+        For an unknown name, overrides that are not a list of strings, or an invalid value.
+    """
+    if not isinstance(name, str) or name not in PRESETS:
         raise InputError("preset", name, "one of " + ", ".join(PRESETS))
+    overrides = _overrides(overrides)
     d = preset_dict(name)
     return case_from_dict(apply_overrides(d, overrides), source=f"preset {name}")
 
 
 def load_case(path: str | Path, overrides: Iterable[str] = ()) -> Case:
-    """Read a TOML case file, apply ``section.key=value`` overrides, validate, return a Case."""
+    """Read a TOML case file, apply ``section.key=value`` overrides, validate, return a Case.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        A regular file of UTF-8 TOML text, at most :data:`MAX_CASE_BYTES` (1 MiB).
+    overrides : sequence of str, optional
+        ``section.key=value`` strings, as ``--set`` takes them.
+
+    Returns
+    -------
+    Case
+        The validated case, named after the file unless it has a ``name``.
+
+    Raises
+    ------
+    CaseFileError
+        A file that is missing, not a regular file (a directory, a device, a pipe), larger than
+        the cap, not UTF-8, or not TOML.
+    InputError
+        A path or overrides of the wrong type, or a case that does not validate.
+    """
+    if not isinstance(path, (str, os.PathLike)) or isinstance(path, bytes):
+        raise InputError("path", path, "a str or os.PathLike path of a TOML case file")
+    overrides = _overrides(overrides)
     p = Path(path)
+    data = _read_capped(p)
     try:
-        text = p.read_bytes().decode("utf-8")
+        text = data.decode("utf-8")
+    except UnicodeDecodeError as e:
+        raise CaseFileError(str(p), f"not UTF-8 text ({e.reason} at byte {e.start})") from None
+    return loads_case(text, overrides, source=str(p))
+
+
+def _read_capped(p: Path) -> bytes:
+    """The bytes of a regular file of at most MAX_CASE_BYTES, or a CaseFileError.
+
+    The file is opened without blocking (a FIFO is refused, not waited on) and checked with
+    ``fstat`` on the open descriptor, so that what is read is what was checked.
+    """
+    try:
+        fd = os.open(p, os.O_RDONLY | getattr(os, "O_NONBLOCK", 0) | getattr(os, "O_BINARY", 0))
     except FileNotFoundError:
         raise CaseFileError(str(p), "no such file") from None
     except IsADirectoryError:
         raise CaseFileError(str(p), "is a directory, not a case file") from None
-    except UnicodeDecodeError as e:
-        raise CaseFileError(str(p), f"not UTF-8 text ({e.reason} at byte {e.start})") from None
+    except (OSError, ValueError) as e:  # ValueError: a NUL byte in the path
+        raise CaseFileError(str(p), getattr(e, "strerror", None) or str(e)) from None
+    try:
+        st = os.fstat(fd)
+        if stat.S_ISDIR(st.st_mode):
+            raise CaseFileError(str(p), "is a directory, not a case file")
+        if not stat.S_ISREG(st.st_mode):
+            raise CaseFileError(str(p), "not a regular file (a device, pipe or socket); "
+                                "a case file is a regular TOML file")
+        if st.st_size > MAX_CASE_BYTES:
+            raise CaseFileError(str(p), f"{st.st_size} bytes, larger than the "
+                                f"{MAX_CASE_BYTES} bytes a case file may have")
+        with os.fdopen(fd, "rb", closefd=False) as f:
+            data = f.read(MAX_CASE_BYTES + 1)  # the size may have changed since fstat
     except OSError as e:
         raise CaseFileError(str(p), e.strerror or str(e)) from None
-    return loads_case(text, overrides, source=str(p))
+    finally:
+        os.close(fd)
+    if len(data) > MAX_CASE_BYTES:
+        raise CaseFileError(str(p), f"larger than the {MAX_CASE_BYTES} bytes a case file may have")
+    return data
 
 
 def loads_case(text: str, overrides: Iterable[str] = (), *, source: str = "<string>") -> Case:
-    """Parse TOML text as a case (see :func:`load_case`)."""
+    """Parse TOML text as a case (see :func:`load_case`).
+
+    Parameters
+    ----------
+    text : str
+        The TOML text, at most :data:`MAX_CASE_BYTES` characters.
+    overrides : sequence of str, optional
+        ``section.key=value`` strings, as ``--set`` takes them.
+    source : str, optional
+        Where the text came from, for messages and the default name.
+
+    Returns
+    -------
+    Case
+        The validated case.
+
+    Raises
+    ------
+    CaseFileError
+        Text that is not TOML (including nesting deeper than the parser can follow and integers
+        of more than 4300 digits).
+    InputError
+        Arguments of the wrong type, or a case that does not validate.
+    """
+    if not isinstance(text, str):
+        raise InputError("text", text if text is None else type(text).__name__,
+                         "a str of TOML text (use load_case for a path)")
+    if not isinstance(source, str):
+        raise InputError("source", source, "a str naming where the text came from")
+    overrides = _overrides(overrides)
+    if len(text) > MAX_CASE_BYTES:
+        raise CaseFileError(source, f"{len(text)} characters, more than the {MAX_CASE_BYTES} "
+                            "a case file may have")
+    d = _parse_toml(text, source)
+    return case_from_dict(apply_overrides(d, overrides), source=source)
+
+
+def _parse_toml(text: str, source: str) -> dict[str, Any]:
     try:
-        d = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise CaseFileError(source, f"invalid TOML: {e}") from None
-    return case_from_dict(apply_overrides(d, overrides), source=source)
+    except RecursionError:
+        raise CaseFileError(source, "invalid case file: arrays or tables nested too deeply "
+                            "for the parser (a case file nests at most 3 levels)") from None
+    except ValueError as e:  # an integer of more than 4300 digits (int_max_str_digits)
+        raise CaseFileError(source, f"invalid TOML value: {str(e).split(':')[0]}") from None
 
 
 _REMOVE = object()
@@ -170,7 +300,7 @@ def _table(d: dict[str, Any], section: str) -> dict[str, Any]:
         if key in t:
             out[key] = t[key]
         elif default is REQUIRED and section == "vehicle":
-            raise InputError(f"{section}.{key}", None, "a value must be given (required key)")
+            raise InputError(f"{section}.{key}", MISSING, "a value (required key)")
         elif default is not None:
             out[key] = default
     return out
@@ -188,7 +318,7 @@ def case_from_dict(d: dict[str, Any], *, source: str = "<dict>") -> Case:
     if not isinstance(name, str):
         raise InputError("name", name, "a string")
     env = Environment(**_table(d, "environment"))
-    launch = _launch(_table(d, "launch"))
+    launch = _launch(_table(d, "launch"), has_table="launch" in d)
     if "stage" in d:
         if "vehicle" in d:
             raise InputError("vehicle/stage", "both given",
@@ -204,7 +334,7 @@ def _stages(raw: Any) -> tuple[Stage, ...]:
         raise InputError("stage", raw, "one or more [[stage]] tables")
     stages: list[Stage] = []
     for k, t in enumerate(raw):
-        label = f"stage[{k + 1}]"
+        label = f"stage.{k + 1}"  # the key syntax of --set and sweeps: stage.2.mass_flow
         for key in t:
             if key not in STAGE_KEYS:
                 raise InputError(f"{label}.{key}", t[key], "one of the keys " + ", ".join(STAGE_KEYS),
@@ -216,36 +346,47 @@ def _stages(raw: Any) -> tuple[Stage, ...]:
         for key, default in SCHEMA["vehicle"].items():
             if key not in vk:
                 if default is REQUIRED:
-                    raise InputError(f"{label}.{key}", None, "a value must be given (required key)")
+                    raise InputError(f"{label}.{key}", MISSING, "a value (required key)")
                 vk[key] = default
         try:
             veh = Vehicle(**vk)
         except InputError as e:
-            raise InputError(e.field.replace("vehicle.", f"{label}.", 1), e.value, e.allowed,
-                             e.reason) from None
+            raise _relabel(e, "vehicle.", f"{label}.") from None
         sched = []
         raw_sched = t.get("schedule") or []
         if not isinstance(raw_sched, list):
             raise InputError(f"{label}.schedule", raw_sched, "a list of [[stage.schedule]] tables")
         for j, entry in enumerate(raw_sched):
             if not isinstance(entry, dict):
-                raise InputError(f"{label}.schedule[{j + 1}]", entry,
+                raise InputError(f"{label}.schedule.{j + 1}", entry,
                                  "a table with t and any of thrust, mass_flow, alpha_deg, eps_deg")
             for key in entry:
                 if key not in SCHEDULE_KEYS:
-                    raise InputError(f"{label}.schedule[{j + 1}].{key}", entry[key],
+                    raise InputError(f"{label}.schedule.{j + 1}.{key}", entry[key],
                                      "one of the keys " + ", ".join(SCHEDULE_KEYS), "unknown key")
             if "t" not in entry:
-                raise InputError(f"{label}.schedule[{j + 1}].t", None,
+                raise InputError(f"{label}.schedule.{j + 1}.t", MISSING,
                                  "the time after ignition, s (required)")
-            sched.append(ScheduleEntry(**entry))
-        stages.append(Stage(vehicle=veh, schedule=tuple(sched),
-                            jettison_mass=t.get("jettison_mass", 0.0),
-                            coast_time=t.get("coast_time", 0.0)))
+            try:
+                sched.append(ScheduleEntry(**entry))
+            except InputError as e:
+                raise _relabel(e, "schedule", f"{label}.schedule.{j + 1}") from None
+        try:
+            stages.append(Stage(vehicle=veh, schedule=tuple(sched),
+                                jettison_mass=t.get("jettison_mass", 0.0),
+                                coast_time=t.get("coast_time", 0.0)))
+        except InputError as e:
+            raise _relabel(e, "stage.", f"{label}.") from None
     return tuple(stages)
 
 
-def _launch(t: dict[str, Any]) -> Launch:
+def _relabel(e: InputError, old: str, new: str) -> InputError:
+    """``e`` with the field's prefix ``old`` replaced by ``new`` (the stage's index)."""
+    field_ = new + e.field[len(old):] if e.field.startswith(old) else f"{new}: {e.field}"
+    return InputError(field_, e.value, e.allowed, e.reason)
+
+
+def _launch(t: dict[str, Any], has_table: bool = True) -> Launch:
     has_polar = "speed" in t or "gamma_deg" in t
     has_comp = "u0" in t or "w0" in t
     common = {k: t[k] for k in ("t0", "x0", "z0")}
@@ -261,13 +402,16 @@ def _launch(t: dict[str, Any]) -> Launch:
     if has_comp:
         for k in ("u0", "w0"):
             if k not in t:
-                raise InputError(f"launch.{k}", None, "u0 and w0 given together (m/s)")
+                raise InputError(f"launch.{k}", MISSING, "u0 and w0 given together (m/s)")
         return Launch(u0=t["u0"], w0=t["w0"], gamma_deg=None, **common)
     if "speed" not in t and ("rail_length" in t or "rail_release_speed" in t):
         t = dict(t, speed=0.0)
     if "speed" not in t:
-        raise InputError("launch.speed", None, "0 <= speed < inf (m/s), or u0 and w0",
-                         "the launch velocity must be given")
+        if not has_table:
+            raise InputError("launch", MISSING, "a [launch] table with speed and gamma_deg, "
+                             "or u0 and w0 (m/s, deg)")
+        raise InputError("launch.speed", MISSING, "speed (0 <= speed <= 1e5 m/s) and gamma_deg, "
+                         "or u0 and w0", "the launch velocity must be given")
     return Launch.from_speed(speed=t["speed"], gamma_deg=t.get("gamma_deg"), **common)
 
 
@@ -325,8 +469,18 @@ def _toml_value(v: Any) -> str:
             raise InputError("value", v, "a finite number")
         return repr(f)
     if isinstance(v, str):
-        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
-    raise TypeError(f"cannot write {type(v).__name__} to TOML")
+        return '"' + "".join(_TOML_ESCAPES.get(c) or (f"\\u{ord(c):04x}" if _is_control(c) else c)
+                             for c in v) + '"'
+    raise InputError("value", type(v).__name__, "a number, bool or str to write as TOML")
+
+
+_TOML_ESCAPES = {"\\": "\\\\", '"': '\\"', "\b": "\\b", "\t": "\\t", "\n": "\\n",
+                 "\f": "\\f", "\r": "\\r"}
+
+
+def _is_control(c: str) -> bool:
+    """True for the characters a TOML basic string must escape (U+0000-U+001F, U+007F)."""
+    return ord(c) < 0x20 or ord(c) == 0x7F
 
 
 def dumps_toml(case: Case) -> str:
