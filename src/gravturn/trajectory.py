@@ -309,16 +309,33 @@ class Trajectory:
         return np.clip(np.searchsorted(starts, ts, side="right") - 1, 0, len(self.pieces) - 1)
 
     def __call__(self, t: Any) -> State:
-        """State at time(s) ``t`` (s) from the dense output."""
-        scalar = np.ndim(t) == 0
-        ts = np.atleast_1d(np.asarray(t, dtype=float))
+        """State at time(s) ``t`` from the dense output.
+
+        Parameters
+        ----------
+        t : float or array_like of float
+            A time, or a 1-D sequence or array of times, s, within the span of the trajectory
+            (Python or numpy reals; bools, None, strings, complex and n-D arrays are refused).
+
+        Returns
+        -------
+        State
+            Floats for a scalar ``t``, arrays for a sequence.
+
+        Raises
+        ------
+        InputError
+            For a ``t`` of another type or shape, or a time that is not finite or outside the
+            span.
+        """
         lo, hi = sorted((self.t_start, self.t_end))
+        span = f"{lo:.15g} <= t <= {hi:.15g} (s), the span of this trajectory"
+        ts, scalar = _times(t, span)
         tol = 1e-12 * max(hi - lo, 1.0)
         bad = ~np.isfinite(ts) | (ts < lo - tol) | (ts > hi + tol)
         if np.any(bad):
             from .errors import InputError
-            raise InputError("t", float(ts[bad][0]),
-                             f"{lo:.15g} <= t <= {hi:.15g} (s), the span of this trajectory")
+            raise InputError("t", float(ts[bad][0]), span)
         ts = np.clip(ts, lo, hi)
         Y = np.empty((ts.shape[0], 4))
         mass = np.empty(ts.shape[0])
@@ -384,3 +401,22 @@ class Trajectory:
         return (f"<Trajectory method={self.method} status={self.status.code} t_end={e.t:.6g} s "
                 f"x={e.x:.6g} m z={e.z:.6g} m u={e.u:.6g} m/s w={e.w:.6g} m/s "
                 f"steps={self.n_steps}>")
+
+
+def _times(t: Any, span: str) -> tuple[np.ndarray, bool]:
+    """``t`` as a 1-D float array and whether it was a scalar, or an InputError naming ``t``."""
+    from .errors import InputError
+    allowed = f"a real time or a 1-D array of real times, {span}"
+    if t is None or isinstance(t, (bool, np.bool_, str, bytes)):
+        raise InputError("t", t, allowed)
+    try:
+        a = np.asarray(t)
+    except (TypeError, ValueError, OverflowError):  # ragged sequences, failing __array__
+        raise InputError("t", type(t).__name__, allowed) from None
+    if a.ndim > 1 or a.dtype.kind not in "iuf":
+        raise InputError("t", f"{a.dtype} array of shape {a.shape}" if a.ndim else t, allowed)
+    try:
+        ts = np.atleast_1d(a.astype(float))
+    except (TypeError, ValueError, OverflowError):
+        raise InputError("t", t, allowed) from None
+    return ts, a.ndim == 0
