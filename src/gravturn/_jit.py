@@ -10,14 +10,19 @@ numba invalidates a cached kernel when *its own* source file changes, but not wh
 calls (in another module) changes, which would silently run stale machine code.  The cache
 directory is therefore keyed by a hash of every kernel source file of the package
 (``<cache>/gravturn/numba-<hash>``; ``NUMBA_CACHE_DIR`` or ``GRAVTURN_CACHE_DIR`` override the
-base).  :data:`CACHE_DIR` tells where it is.
+base).  :data:`CACHE_DIR` tells where it is: when that directory is not writable, a private
+per-process directory (``tempfile.mkdtemp``, mode 0700), with a warning; ``None`` without a
+disk cache.
 """
 
 from __future__ import annotations
 
+import atexit
 import hashlib
 import os
+import shutil
 import tempfile
+import warnings
 from pathlib import Path
 
 __all__ = ["kernel", "inline_kernel", "JIT_ENABLED", "CACHE_DIR", "SVML"]
@@ -37,20 +42,46 @@ def _source_hash() -> str:
     return h.hexdigest()[:16]
 
 
-def _cache_dir() -> str:
-    base = os.environ.get("GRAVTURN_CACHE_DIR") or os.environ.get("NUMBA_CACHE_DIR")
-    if not base:
-        xdg = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-        base = os.path.join(xdg, "gravturn")
-    path = os.path.join(base, f"numba-{_source_hash()}")
+def _writable(path: str) -> bool:
     try:
         os.makedirs(path, exist_ok=True)
         with tempfile.NamedTemporaryFile(dir=path):
             pass
     except OSError:
-        path = os.path.join(tempfile.gettempdir(), f"gravturn-numba-{_source_hash()}")
-        os.makedirs(path, exist_ok=True)
-    return path
+        return False
+    return True
+
+
+def _cache_dir() -> str | None:
+    """The numba cache directory: the user's cache, else a private per-process directory.
+
+    When the user's cache (or the directory ``GRAVTURN_CACHE_DIR``/``NUMBA_CACHE_DIR`` names) is
+    not writable, the kernels are cached in a fresh directory made by :func:`tempfile.mkdtemp`
+    (mode 0700, removed at exit) -- never in a fixed, predictable directory of the world-writable
+    temporary directory, where another user could plant machine code to be loaded.  A one-line
+    warning says so (the kernels then compile in every process).  ``None`` when no directory
+    can be made at all: the kernels run without a disk cache.
+    """
+    base = os.environ.get("GRAVTURN_CACHE_DIR") or os.environ.get("NUMBA_CACHE_DIR")
+    if not base:
+        xdg = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+        base = os.path.join(xdg, "gravturn")
+    path = os.path.join(base, f"numba-{_source_hash()}")
+    if _writable(path):
+        return path
+    try:
+        private = tempfile.mkdtemp(prefix="gravturn-numba-")  # mode 0700, unpredictable name
+    except OSError:
+        private = None
+    if private is not None:
+        atexit.register(shutil.rmtree, private, ignore_errors=True)
+        where = f"a private temporary directory {private} for this process"
+    else:
+        where = "no disk cache"
+    warnings.warn(f"gravturn: the numba cache {path} is not writable; using {where} (set "
+                  f"GRAVTURN_CACHE_DIR to a writable directory to keep compiled kernels)",
+                  RuntimeWarning, stacklevel=2)
+    return private
 
 
 CACHE_DIR: str | None = None
@@ -66,19 +97,21 @@ if JIT_ENABLED:
     import numba.core.config
 
     CACHE_DIR = _cache_dir()
-    numba.core.config.CACHE_DIR = CACHE_DIR
+    if CACHE_DIR is not None:
+        numba.core.config.CACHE_DIR = CACHE_DIR
+    _CACHE = CACHE_DIR is not None
     SVML = bool(getattr(numba.core.config, "USING_SVML", False))
 
     def kernel(fn):
         """Compile ``fn`` with numba (nopython, disk cache, numpy error model)."""
         # error_model="numpy": a division by zero gives inf/nan instead of raising, so the step
         # loop can report a non-finite value with where it happened.
-        return numba.njit(cache=True, nogil=True, error_model="numpy")(fn)
+        return numba.njit(cache=_CACHE, nogil=True, error_model="numpy")(fn)
 
     def inline_kernel(fn):
         """Like :func:`kernel`, and inlined into its callers at numba IR level (small helpers
         called in the innermost loops: series arithmetic, Horner)."""
-        return numba.njit(cache=True, nogil=True, error_model="numpy", inline="always")(fn)
+        return numba.njit(cache=_CACHE, nogil=True, error_model="numpy", inline="always")(fn)
 else:
     def kernel(fn):
         """Identity: kernels run as plain Python (GRAVTURN_NO_JIT is set)."""
