@@ -42,10 +42,12 @@ from __future__ import annotations
 import concurrent.futures as cf
 import contextlib
 import copy
+import functools
 import hashlib
 import importlib
 import json
 import math
+import numbers
 import os
 import sys
 import tempfile
@@ -114,15 +116,39 @@ def _check_key(key: Any, base: dict[str, Any]) -> None:
 
 
 def _as_values(key: str, v: Any) -> np.ndarray:
+    """The values of a sweep key as a 1-d float array, or an InputError naming the key: real
+    numbers only (not bools, strings, complex numbers, dates or masked arrays), finite as
+    floats (10**400 is refused, not an OverflowError)."""
+    field_ = f"sweep values of {key}"
+    kinds = "an array of real numbers (not bools, strings, complex numbers or dates)"
+    if isinstance(v, np.ma.MaskedArray):
+        raise InputError(field_, "a masked array", kinds + "; fill or drop the masked values")
+    if isinstance(v, (str, bytes)):
+        raise InputError(field_, _one_line(repr(v), 60), kinds)
     try:
-        a = np.asarray(v, dtype=float).ravel()
+        a = v if isinstance(v, np.ndarray) else np.asarray(v, dtype=object)
+        if a.dtype.kind == "O":
+            flat = a.ravel()
+            for t in set(map(type, flat.tolist())):
+                if issubclass(t, (bool, np.bool_)) or not issubclass(t, (numbers.Real, np.number)) \
+                        or issubclass(t, (np.complexfloating, np.datetime64, np.timedelta64)):
+                    bad = next(x for x in flat if type(x) is t)
+                    raise InputError(field_, _one_line(repr(bad), 60), kinds)
+        elif a.dtype.kind not in "iuf":
+            raise InputError(field_, f"an array of dtype {a.dtype}", kinds)
+        a = np.asarray(a, dtype=float).ravel()
+    except InputError:
+        raise
+    except OverflowError:
+        raise InputError(field_, "a number beyond the float range", "finite numbers "
+                         "(|x| < 1.8e308)") from None
     except (TypeError, ValueError):
-        raise InputError(f"sweep values of {key}", repr(v)[:60], "an array of real numbers") from None
+        raise InputError(field_, _one_line(repr(v), 60), kinds) from None
     if a.size == 0:
-        raise InputError(f"sweep values of {key}", "[]", "at least one value")
+        raise InputError(field_, "[]", "at least one value")
     bad = ~np.isfinite(a)
     if bad.any():
-        raise InputError(f"sweep values of {key}", float(a[bad][0]), "finite numbers")
+        raise InputError(field_, float(a[bad][0]), "finite numbers")
     return a
 
 
@@ -168,8 +194,53 @@ def _base_dict(case_text: str) -> dict[str, Any]:
     return d
 
 
+@functools.lru_cache(maxsize=256)
+def _polar_of(u0: float, w0: float) -> tuple[float, float | None]:
+    """Speed and flight path angle of the launch velocity ``(u0, w0)``: the shortest decimals
+    from which :meth:`gravturn.Launch.from_speed` gives back exactly ``(u0, w0)`` (so that a
+    case written ``speed = 40.0, gamma_deg = 86.5`` and stored as components, because
+    ``hypot(u0, w0)`` is 39.99999999999999, is swept at speed 40 and 86.5 degrees), else
+    ``hypot`` and ``atan2``."""
+    from .model import Launch
+    s0, g0 = math.hypot(u0, w0), math.degrees(math.atan2(w0, u0))
+    if s0 == 0.0:
+        return 0.0, None
+    cands = [(ds + dg, float(f"{s0:.{ds}g}"), float(f"{g0:.{dg}g}"))
+             for ds in range(1, 18) for dg in range(1, 18)]
+    for _, sc, gc in sorted(cands, key=lambda c: c[0]):
+        try:
+            la = Launch.from_speed(speed=sc, gamma_deg=gc)
+        except InputError:
+            continue
+        if (la.u0, la.w0) == (u0, w0):
+            return sc, gc
+    return s0, g0
+
+
+def _launch_form(launch: dict[str, Any], name: str) -> None:
+    """Put the launch table in the form of the swept key ``launch.name``: speed and
+    gamma_deg for those keys, u0 and w0 for these, converting the velocity of the case
+    (whatever form :func:`gravturn.case_to_dict` wrote it in), so that a swept key overrides
+    the case's launch velocity instead of colliding with it."""
+    if name in ("speed", "gamma_deg") and ("u0" in launch or "w0" in launch):
+        s, g = _polar_of(float(launch.pop("u0", 0.0)), float(launch.pop("w0", 0.0)))
+        launch["speed"] = s
+        if g is not None:
+            launch["gamma_deg"] = g
+    elif name in ("u0", "w0") and ("speed" in launch or "gamma_deg" in launch):
+        from .model import Launch
+        s, g = launch.pop("speed", 0.0), launch.pop("gamma_deg", None)
+        u0 = w0 = 0.0
+        if g is not None and s > 0.0:
+            la = Launch.from_speed(speed=s, gamma_deg=g)
+            u0, w0 = la.u0, la.w0
+        launch["u0"], launch["w0"] = u0, w0
+
+
 def _apply(d: dict[str, Any], key: str, value: float) -> None:
     section, name = key.rsplit(".", 1)
+    if section == "launch" and name in ("speed", "gamma_deg", "u0", "w0"):
+        _launch_form(d.setdefault("launch", {}), name)
     if section.startswith("stage."):
         d["stage"][int(section.split(".", 1)[1]) - 1][name] = value
     else:
@@ -358,6 +429,13 @@ def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: flo
 # the result
 
 
+def _nc_int(v: int) -> int | str:
+    """An integer attribute for netCDF: as an int32 when it fits (netCDF3, the format written
+    without the netCDF4 library, has no 64-bit integers), else as its decimal text."""
+    v = int(v)
+    return v if -2 ** 31 <= v < 2 ** 31 else str(v)
+
+
 @dataclass(frozen=True, eq=False)
 class SweepResult:
     """Outcome of a sweep: one row per point.
@@ -418,6 +496,13 @@ class SweepResult:
     def ok(self) -> np.ndarray:
         """Mask of the points that reached burn-out."""
         return self.status == "burnout"
+
+    @property
+    def all_invalid(self) -> bool:
+        """True when every point was rejected by the case validation (status
+        ``"invalid_input"``): a sweep or Monte Carlo run that computed nothing, e.g. because
+        its values are outside what the case accepts (the CLI exits non-zero on it)."""
+        return bool(len(self)) and bool(np.all(self.status == "invalid_input"))
 
     @property
     def speed(self) -> np.ndarray:
@@ -496,35 +581,166 @@ class SweepResult:
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> "SweepResult":
-        """Read back :meth:`to_dict` (e.g. a saved JSON file)."""
+        """Read back :meth:`to_dict` (e.g. a saved JSON file).
+
+        Every field is checked: a document that is not one :meth:`to_dict` writes (ragged
+        arrays, an unknown status, a wrong type) raises :class:`InputError` naming the field.
+        """
         if not isinstance(d, Mapping) or d.get("kind") != "gravturn.sweep":
             raise InputError("sweep JSON", type(d).__name__, 'an object with kind "gravturn.sweep"')
+        try:
+            return cls._from_dict(d)
+        except GravturnError:
+            raise
+        except (RecursionError, MemoryError) as e:
+            raise InputError("sweep JSON", type(e).__name__, "a document of gravturn.sweep's "
+                             "shape (as written by to_dict)") from None
 
-        def f(a):
-            return np.array([math.nan if v is None else v for v in a], dtype=float)
-        names = tuple(d["names"])
-        r = d["results"]
-        grid = d.get("grid")
-        return cls(names=names, inputs=np.stack([f(d["inputs"][k]) for k in names], axis=1),
-                   status=np.array(r["status"], dtype=object),
-                   t=f(r["t"]), x=f(r["x"]), z=f(r["z"]), u=f(r["u"]), w=f(r["w"]),
-                   mass=f(r["mass"]), n_steps=f(r["n_steps"]).astype(np.int64),
-                   error_estimate=f(r["error_estimate"]),
-                   messages={int(k): v for k, v in d.get("messages", {}).items()},
-                   case=case_from_dict(copy.deepcopy(d["case"])), method=d["method"],
-                   tol=float(d["tol"]), max_steps=int(d["max_steps"]),
-                   shape=None if grid is None else tuple(grid["shape"]),
-                   coords=None if grid is None else {k: f(v) for k, v in grid["coords"].items()},
-                   dispersions=d.get("dispersions"), seed=d.get("seed"),
-                   timing=dict(d.get("timing") or {}))
+    @classmethod
+    def _from_dict(cls, d: Mapping[str, Any]) -> "SweepResult":
+        from .simulate import METHODS
+
+        def bad(name, value, allowed):
+            if isinstance(value, str):
+                shown = _one_line(value, 60)
+            elif isinstance(value, (int, float, type(None))) and not isinstance(value, bool):
+                shown = value if not isinstance(value, int) or abs(value) < 10 ** 30 else \
+                    _one_line(repr(value), 30)
+            else:
+                shown = _one_line(repr(value), 60)
+            return InputError(f"sweep JSON: {name}", shown, allowed)
+
+        def table(name, v, optional=False):
+            if v is None and optional:
+                return None
+            if not isinstance(v, Mapping):
+                raise bad(name, type(v).__name__, "an object")
+            return v
+
+        def floats(name, a, n=None, what="one per point"):
+            """A list of numbers (null for NaN) as a float array, of length n if given."""
+            if not isinstance(a, list):
+                raise bad(name, type(a).__name__, "a list of numbers (null for NaN)")
+            for t in set(map(type, a)):
+                if t not in (int, float, type(None)):
+                    raise bad(name, next(v for v in a if type(v) is t), "numbers or null")
+            try:
+                out = np.array([math.nan if v is None else v for v in a], dtype=float)
+            except OverflowError:
+                raise bad(name, "a number beyond the float range", "finite numbers") from None
+            if n is not None and out.size != n:
+                raise bad(name, f"{out.size} values", f"{n} values ({what})")
+            return out
+
+        names = d.get("names")
+        if not isinstance(names, list) or not names or \
+                not all(isinstance(k, str) and k for k in names) or len(set(names)) != len(names):
+            raise bad("names", names, "a non-empty list of distinct section.key strings")
+        names = tuple(names)
+        inputs = table("inputs", d.get("inputs"))
+        cols = []
+        for k in names:
+            if k not in inputs:
+                raise bad(f"inputs.{k}", None, "the values of every swept key")
+            cols.append(floats(f"inputs.{k}", inputs[k], cols[0].size if cols else None))
+        n = cols[0].size
+        if n == 0:
+            raise bad(f"inputs.{names[0]}", "[]", "at least one point")
+        r = table("results", d.get("results"))
+        status = r.get("status")
+        if not isinstance(status, list) or len(status) != n:
+            raise bad("results.status", type(status).__name__ if not isinstance(status, list)
+                      else f"{len(status)} values", f"a list of {n} status names")
+        unknown = [v for v in status if not isinstance(v, str) or v not in _CODE_OF]
+        if unknown:
+            raise bad("results.status", unknown[0], "one of " + ", ".join(STATUS_CODES))
+        out = {k: floats(f"results.{k}", r.get(k), n)
+               for k in ("t", "x", "z", "u", "w", "mass", "n_steps", "error_estimate")}
+        steps = out["n_steps"]
+        if not np.all((steps >= 0) & (steps == np.floor(steps)) & (steps < 2.0 ** 63)):
+            raise bad("results.n_steps", float(steps[~((steps >= 0) & (steps == np.floor(steps))
+                                                        & (steps < 2.0 ** 63))][0]),
+                      "integers >= 0")
+        msgs = table("messages", d.get("messages", {}))
+        messages = {}
+        for k, v in msgs.items():
+            if not (isinstance(k, str) and k.isdigit() and k.isascii() and int(k) < n) or \
+                    not isinstance(v, str):
+                raise bad(f"messages[{_one_line(repr(k), 20)}]", v if isinstance(v, str) else
+                          type(v).__name__, f"a point index 0..{n - 1} -> message text")
+            messages[int(k)] = v
+        method = d.get("method")
+        if not isinstance(method, str) or method not in METHODS:
+            raise bad("method", method, "one of " + ", ".join(METHODS))
+        tol = d.get("tol")
+        if isinstance(tol, bool) or not isinstance(tol, (int, float)) or \
+                not (math.isfinite(tol) and tol > 0):
+            raise bad("tol", tol, "a positive number")
+        max_steps = d.get("max_steps")
+        if isinstance(max_steps, bool) or not isinstance(max_steps, int) or \
+                not 1 <= max_steps < 2 ** 63:
+            raise bad("max_steps", max_steps, "an integer >= 1")
+        grid = table("grid", d.get("grid"), optional=True)
+        shape = coords = None
+        if grid is not None:
+            shape = grid.get("shape")
+            if not isinstance(shape, list) or len(shape) != len(names) or \
+                    not all(type(m) is int and m >= 1 for m in shape) or math.prod(shape) != n:
+                raise bad("grid.shape", shape, f"{len(names)} positive integers whose product "
+                          f"is the number of points, {n}")
+            shape = tuple(shape)
+            cgrid = table("grid.coords", grid.get("coords"))
+            coords = {}
+            for j, k in enumerate(names):
+                if k not in cgrid:
+                    raise bad(f"grid.coords.{k}", None, "the values along every swept key")
+                coords[k] = floats(f"grid.coords.{k}", cgrid[k], shape[j],
+                                   f"grid.shape[{j}], one per grid line")
+        dispersions = table("dispersions", d.get("dispersions"), optional=True)
+        if dispersions is not None:
+            for k, v in dispersions.items():
+                table(f"dispersions.{k}", v)
+            dispersions = {str(k): dict(v) for k, v in dispersions.items()}
+        seed = d.get("seed")
+        if seed is not None:
+            try:
+                _check_seed(seed)
+            except InputError:
+                raise bad("seed", seed, "null or an integer, 0 <= seed < 2**63") from None
+        timing = table("timing", d.get("timing"), optional=True)
+        case_d = table("case", d.get("case"))
+        try:
+            case = case_from_dict(copy.deepcopy(dict(case_d)))
+        except GravturnError:
+            raise
+        except Exception as e:  # noqa: BLE001 - a crafted case table: refuse it in one line
+            raise bad("case", type(e).__name__, "a case table as gravturn.case_to_dict "
+                      "writes it") from None
+        return cls(names=names, inputs=np.stack(cols, axis=1),
+                   status=np.array(status, dtype=object), t=out["t"], x=out["x"], z=out["z"],
+                   u=out["u"], w=out["w"], mass=out["mass"], n_steps=steps.astype(np.int64),
+                   error_estimate=out["error_estimate"], messages=messages, case=case,
+                   method=method, tol=float(tol), max_steps=max_steps, shape=shape,
+                   coords=coords, dispersions=dispersions,
+                   seed=None if seed is None else int(seed), timing=dict(timing or {}))
 
     @classmethod
     def from_json(cls, text_or_path: str | os.PathLike) -> "SweepResult":
-        """Read a JSON text or file written by :meth:`to_json`."""
+        """Read a JSON text or file written by :meth:`to_json` (an unreadable file or text
+        that is not JSON raises :class:`InputError`)."""
         text = str(text_or_path)
-        if not text.lstrip().startswith("{"):
-            text = Path(text_or_path).read_text()
-        return cls.from_dict(json.loads(text))
+        try:
+            if not text.lstrip().startswith("{"):
+                text = Path(text_or_path).read_text()
+            d = json.loads(text)
+        except OSError as e:
+            raise InputError("sweep JSON", str(text_or_path)[:80], "a readable JSON file",
+                             _one_line(e.strerror or e)) from None
+        except (ValueError, RecursionError) as e:  # JSONDecodeError, UnicodeDecodeError
+            raise InputError("sweep JSON", str(text_or_path)[:40] if isinstance(
+                text_or_path, os.PathLike) else "the text given", "JSON text",
+                _one_line(type(e).__name__)) from None
+        return cls.from_dict(d)
 
     def rerun(self, **kwargs: Any) -> "SweepResult":
         """Run the same points again (zipped), e.g. after loading a saved result."""
@@ -561,7 +777,9 @@ class SweepResult:
     def to_xarray(self):
         """An ``xarray.Dataset`` (needs the ``netcdf`` extra): on a grid, one dimension per key
         with its values as coordinates; else a ``point`` dimension.  The status is stored as
-        integer flags with CF ``flag_values`` / ``flag_meanings``."""
+        integer flags with CF ``flag_values`` / ``flag_meanings``.  The attributes ``seed`` and
+        ``max_steps`` are integers when they fit in 32 bits (netCDF3 has no wider ones), else
+        their decimal text; ``seed`` is -1 when there is none."""
         try:
             import xarray as xr
         except ImportError:
@@ -589,8 +807,8 @@ class SweepResult:
         ds["status"].attrs.update(flag_values=np.arange(len(STATUS_CODES), dtype=np.int32),
                                   flag_meanings=" ".join(STATUS_CODES))
         ds.attrs.update(title="gravturn sweep", method=self.method, tol=self.tol,
-                        max_steps=self.max_steps, case_toml=dumps_toml(self.case),
-                        seed=-1 if self.seed is None else self.seed,
+                        max_steps=_nc_int(self.max_steps), case_toml=dumps_toml(self.case),
+                        seed=-1 if self.seed is None else _nc_int(self.seed),
                         dispersions=json.dumps(self.dispersions))
         return ds
 
@@ -1202,7 +1420,42 @@ def parse_dispersion(key: str, spec: Any, nominal: float | None) -> dict[str, An
     return {"dist": "uniform", "low": lo, "high": hi}
 
 
-def monte_carlo(case: Case, dispersions: Mapping[str, Any], *, samples: int, seed: int,
+#: Seeds accepted by :func:`monte_carlo` (numpy's generators take any; netCDF and JSON readers
+#: take 64-bit integers): 0 <= seed < 2**63.
+SEED_LIMIT = 2 ** 63
+
+
+def _check_seed(seed: Any) -> None:
+    if isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)) or \
+            not 0 <= int(seed) < SEED_LIMIT:
+        shown = seed if isinstance(seed, (int, np.integer)) and abs(int(seed)) < 10 ** 30 \
+            else _one_line(repr(seed), 40)
+        raise InputError("seed", shown, "an integer, 0 <= seed < 2**63")
+
+
+def _dispersion_pairs(dispersions: Any) -> list[tuple[str, Any]]:
+    """The (key, spec) pairs of a mapping or of a sequence of pairs (the order and repeats of
+    a command line); a key given twice is refused, as a repeated ``--param`` is."""
+    shape = 'a non-empty mapping {"section.key": spec} or a sequence of (key, spec) pairs'
+    if isinstance(dispersions, Mapping):
+        pairs = list(dispersions.items())
+    elif isinstance(dispersions, (list, tuple)) and \
+            all(isinstance(p, (list, tuple)) and len(p) == 2 for p in dispersions):
+        pairs = [(k, spec) for k, spec in dispersions]
+    else:
+        raise InputError("dispersions", type(dispersions).__name__, shape)
+    if not pairs:
+        raise InputError("dispersions", "empty", shape)
+    seen = set()
+    for k, _ in pairs:
+        if isinstance(k, str) and k in seen:
+            raise InputError("dispersions", k, "each key once", "a repeated key")
+        if isinstance(k, str):
+            seen.add(k)
+    return pairs
+
+
+def monte_carlo(case: Case, dispersions: Mapping[str, Any] | Sequence[tuple[str, Any]], *, samples: int, seed: int,
                 tol: float = 1e-12, method: str = "III", max_steps: int = 100_000,
                 workers: int | None = None, chunk_size: int | None = None,
                 progress: bool | None = None, client: Any = None, resume_dir: str | os.PathLike | None = None,
@@ -1211,15 +1464,16 @@ def monte_carlo(case: Case, dispersions: Mapping[str, Any], *, samples: int, see
 
     Parameters
     ----------
-    dispersions : mapping of str to spec
+    dispersions : mapping of str to spec, or sequence of (str, spec) pairs
         ``{"vehicle.thrust": ("normal", 2000.0), "launch.gamma_deg": ("uniform", 84, 86)}``;
         a normal spec without a mean is centred on the case's nominal value
-        (see :func:`parse_dispersion`).
+        (see :func:`parse_dispersion`).  As pairs (e.g. the ``--disperse`` options in the
+        order given) a key given twice is refused.
     samples : int
         Number of points.
     seed : int
-        Seed of :func:`numpy.random.default_rng`; the same seed gives the same points.  Keys
-        are sampled in the order given.
+        Seed of :func:`numpy.random.default_rng`, ``0 <= seed < 2**63``; the same seed gives
+        the same points.  Keys are sampled in the order given.
     invalid : {"mark", "raise"}
         A sample the case validation rejects (a negative drag coefficient from a wide normal,
         say) is marked ``"invalid_input"`` by default and left out of the statistics.
@@ -1240,14 +1494,11 @@ def monte_carlo(case: Case, dispersions: Mapping[str, Any], *, samples: int, see
     if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or \
             not 1 <= samples <= 50_000_000:
         raise InputError("samples", samples, "an integer, 1 <= samples <= 5e7")
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)) or seed < 0:
-        raise InputError("seed", seed, "an integer >= 0")
-    if not isinstance(dispersions, Mapping) or not dispersions:
-        raise InputError("dispersions", type(dispersions).__name__,
-                         'a non-empty mapping {"section.key": spec}')
+    _check_seed(seed)
+    pairs = _dispersion_pairs(dispersions)
     base = case_to_dict(case)
     specs = {}
-    for k, spec in dispersions.items():
+    for k, spec in pairs:
         _check_key(k, base)
         specs[k] = parse_dispersion(k, spec, _nominal(base, k))
     rng = np.random.default_rng(int(seed))
