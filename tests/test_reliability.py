@@ -363,7 +363,8 @@ def test_spent_step_budget_is_a_status_with_numbers():
     env = gt.envelope(PAPER, "launch_angle=80:85", "u1", max_steps=3, points=5)
     assert env.min is None and env.notes  # no admissible trajectory, said in the notes
     r = gt.solve(PAPER, "u1=2000", "launch_angle=80:85", max_steps=3, points=5)
-    assert r.status.name in ("INFEASIBLE", "NOT_CONVERGED") and r.verdict
+    # issue 13: a spent step budget proves nothing (this asserted INFEASIBLE or NOT_CONVERGED)
+    assert r.status.name == "NOT_FOUND" and "max_steps" in r.verdict
 
 
 @pytest.mark.parametrize("cmd", [["simulate"], ["compare"], ["sweep", "--param", "vehicle.cd=0.1"],

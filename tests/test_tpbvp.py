@@ -372,3 +372,68 @@ def test_envelope_json_has_nested_envelope(capsys):
           "--points", "20", "--json"])
     d = json.loads(capsys.readouterr().out)
     assert d["status"] == "ok" and set(d["envelope"]) == {"min", "max", "argmin", "argmax"}
+
+
+# --- issue 13: "not found" is not "infeasible"; bad arguments are InputErrors -----------------
+
+def test_step_budget_is_not_found_not_infeasible():
+    """--max-steps 1 stops every flight of the scan: nothing is proven, so the verdict is
+    NOT_FOUND naming the step budget (it was INFEASIBLE: 'no trajectory reaches the end')."""
+    case = gt.preset("paper-regular")
+    res = tpbvp.solve(case, "u1=2000", "launch_angle=76:89", max_steps=1, points=5)
+    assert res.status is tsolver.TPBVPStatus.NOT_FOUND and not res.solutions
+    assert "max_steps" in res.message and "--max-steps" in res.message
+    assert res.verdict.startswith("not found: ") and res.to_dict()["status"] == "not_found"
+    two = tpbvp.solve(case, ["u1=2000", "z1=60000"], ["launch_angle=76:89", "alpha_deg=-3:3"],
+                      max_steps=1)
+    assert two.status is tsolver.TPBVPStatus.NOT_FOUND and "max_steps = 1" in two.message
+
+
+def test_k_parameter_search_that_finds_nothing_is_not_found_with_what_was_searched():
+    """Within the physical bound (z1 <= 328906 m), a grid and Newton find no solution: that
+    proves nothing (it was INFEASIBLE)."""
+    case = gt.preset("paper-regular")
+    res = tpbvp.solve(case, ["u1=2000", "z1=300000"], ["launch_angle=76:89", "alpha_deg=-3:3"])
+    assert res.status is tsolver.TPBVPStatus.NOT_FOUND and not res.solutions
+    for needle in ("9^2 grid", "launch_angle 76..89", "alpha_deg -3..3", "Newton",
+                   "not proven unreachable"):
+        assert needle in res.message, needle
+
+
+def test_a_proven_bound_is_still_infeasible_with_two_free_parameters():
+    case = gt.preset("paper-regular")
+    res = tpbvp.solve(case, ["u1=2000", "z1=1e6"], ["launch_angle=76:89", "alpha_deg=-3:3"])
+    assert res.status is tsolver.TPBVPStatus.INFEASIBLE and "bound" in res.message
+
+
+@pytest.mark.parametrize("targets", [["u1=2000", "u1=2000"], ["u1=2000", "u1=2100"],
+                                     [Target("z1", 5e4), "z1=5e4"]])
+def test_a_target_quantity_given_twice_is_bad_input(targets):
+    with pytest.raises(gt.InputError) as ei:
+        tpbvp.solve(gt.preset("paper-regular"), targets, ["launch_angle=76:89", "alpha_deg=-3:3"])
+    assert str(ei.value).startswith("targets = ") and "distinct" in str(ei.value)
+
+
+_CASE = gt.preset("paper-regular")
+
+
+@pytest.mark.parametrize("call,field", [
+    (lambda: tpbvp.solve(_CASE, None, "launch_angle=76:89"), "target"),
+    (lambda: tpbvp.solve(_CASE, 2000, "launch_angle=76:89"), "target"),
+    (lambda: tpbvp.solve(_CASE, ["u1=2000", None], ["launch_angle", "alpha_deg"]), "target"),
+    (lambda: tpbvp.solve(_CASE, "u1=2000", None), "free"),
+    (lambda: tpbvp.solve(_CASE, "u1=2000", 3.0), "free"),
+    (lambda: tpbvp.solve(_CASE, "u1=2000", "launch_angle=76:89", pair=["III+II"]), "pair"),
+    (lambda: tpbvp.solve(_CASE, "u1=2000", "launch_angle=76:89", t2_frac="0.5"), "t2_frac"),
+    (lambda: tpbvp.solve(_CASE, "u1=2000", "launch_angle=76:89", check="yes"), "check"),
+    (lambda: tpbvp.solve(_CASE, "u1=2000", "launch_angle=76:89", recipe=1), "recipe"),
+    (lambda: tpbvp.envelope(_CASE, "launch_angle=76:89", ["z1"]), "quantity"),
+    (lambda: tpbvp.envelope(_CASE, "launch_angle=76:89", None), "quantity"),
+    (lambda: tpbvp.envelope(_CASE, ["launch_angle=76:80", "alpha_deg=0:1"], "z1"), "free"),
+    (lambda: tpbvp.envelope(_CASE, None, "z1"), "free"),
+    (lambda: tpbvp.envelope(_CASE, "launch_angle=76:89", "z1", method=["III"]), "method"),
+])
+def test_tpbvp_entry_points_refuse_bad_argument_types_by_name(call, field):
+    with pytest.raises(gt.InputError) as ei:
+        call()
+    assert str(ei.value).startswith(f"{field} = ")

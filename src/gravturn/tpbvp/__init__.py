@@ -6,6 +6,12 @@ the envelope and a physical bound), what are the trajectories (every root in ran
 by matching an ascending and a descending piecewise series at t2 and cross-checked by shooting
 with the numerical integrator), and what range of burn-out values is achievable
 (``gt.envelope``).  The paper's own low-order recipe is in :mod:`gravturn.tpbvp.recipe`.
+
+Only a proven bound is INFEASIBLE: the target outside the physical bound, or outside the
+envelope of a complete scan of one free parameter.  A search that finds nothing without such a
+proof -- over several free parameters, or a scan in which the computation (the step budget, a
+step collapse, a non-finite value) ended flights -- is NOT_FOUND, with what was searched; a
+bracketed root that is not confirmed is NOT_CONVERGED.
 """
 
 from __future__ import annotations
@@ -24,13 +30,24 @@ __all__ = ["solve", "envelope", "Target", "FreeParameter", "TPBVPResult", "TPBVP
            "Solution", "Envelope", "PAIRINGS", "QUANTITIES", "FREE_NAMES", "physical_bound"]
 
 
+def _items(field: str, value, kinds: tuple, allowed: str) -> list:
+    """``value`` as a list: one item of ``kinds``, or a list or tuple of them."""
+    if isinstance(value, kinds):
+        return [value]
+    if isinstance(value, (list, tuple)) and all(isinstance(v, kinds) for v in value):
+        return list(value)
+    raise InputError(field, value, allowed)
+
+
 def _targets(case: Case, target) -> tuple[Target, ...]:
-    items = [target] if isinstance(target, (str, Target)) else list(target)
+    items = _items("target", target, (str, Target),
+                   "QUANTITY=VALUE (e.g. 'u1=2000'), a Target, or a list of them")
     return tuple(t if isinstance(t, Target) else parse_target(t) for t in items)
 
 
 def _frees(case: Case, free) -> tuple[FreeParameter, ...]:
-    items = [free] if isinstance(free, (str, FreeParameter)) else list(free)
+    items = _items("free", free, (str, FreeParameter),
+                   "NAME[=LO:HI] (e.g. 'launch_angle=76:89'), a FreeParameter, or a list of them")
     return tuple(f if isinstance(f, FreeParameter) else parse_free(f, case) for f in items)
 
 
@@ -66,12 +83,16 @@ def solve(case: Case, target: str | Target | Sequence, free: str | FreeParameter
     Returns
     -------
     TPBVPResult
-        ``status`` SOLVED / INFEASIBLE / NOT_CONVERGED, ``solutions`` (each with its free values,
+        ``status`` SOLVED / INFEASIBLE (proven: outside the envelope or a physical bound) /
+        NOT_CONVERGED (a root bracketed, not confirmed) / NOT_FOUND (a search found nothing,
+        nothing proves there is none), ``solutions`` (each with its free values,
         burn-out state and matched trajectory), ``envelope`` and ``bound``.
     """
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case")
     targets = _targets(case, target)
+    if recipe is not None and not isinstance(recipe, dict):
+        raise InputError("recipe", recipe, "a dict of recipe options (e.g. {'order': 1}) or None")
     if recipe is not None:
         from .recipe import recipe as _recipe
         _recipe(case, targets[0], pair=pair, **recipe)  # refuse bad recipe options first
@@ -88,11 +109,14 @@ def envelope(case: Case, free: str | FreeParameter, quantity: str, *, method: st
     ``max_steps`` is the step budget of each flight."""
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case")
-    if quantity not in QUANTITIES:
+    if not isinstance(quantity, str) or quantity not in QUANTITIES:
         raise InputError("quantity", quantity, "one of " + ", ".join(QUANTITIES))
+    if not isinstance(free, (str, FreeParameter)):
+        raise InputError("free", free, "one free parameter: NAME[=LO:HI] (e.g. "
+                         "'launch_angle=76:89') or a FreeParameter (an envelope is over one)")
     (fp,) = _frees(case, free)
     from ..simulate import METHODS, check_tol
-    if method not in METHODS:
+    if not isinstance(method, str) or method not in METHODS:
         raise InputError("method", method, "one of " + ", ".join(METHODS))
     check_tol(tol)
     from .solver import _applicable, _check_free_ranges

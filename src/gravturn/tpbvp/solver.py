@@ -42,6 +42,11 @@ class TPBVPStatus(enum.Enum):
     SOLVED = "solved: the target is reached"
     INFEASIBLE = "infeasible: the target is outside the range achievable over the free parameter"
     NOT_CONVERGED = "not converged: a root was bracketed but the solver did not converge"
+    #: The search found no solution and nothing proves there is none: a search over several
+    #: free parameters (a grid and Newton from its best points), or a scan in which flights
+    #: were ended by the computation (step budget, step collapse, non-finite values) rather
+    #: than by the physics, so that the envelope is not known.
+    NOT_FOUND = "not found: the search found no solution, and none is proven impossible"
 
     @property
     def code(self) -> str:
@@ -70,6 +75,9 @@ class BurnoutMap:
         self.t_powered = _powered_end(case)
         self._cut_traj: dict[tuple, Trajectory | None] = {}
         self.notes: list[str] = []
+        #: flights ended by the computation, not the physics (status name -> count): where
+        #: they are, the map is unknown, and no target is proven unreachable
+        self.unfinished: dict[str, int] = {}
 
     def case_for(self, p: Sequence[float]) -> Case:
         c = self.case
@@ -101,10 +109,27 @@ class BurnoutMap:
             if not self.notes or str(e) not in self.notes[-1]:
                 self.notes.append(f"no trajectory for {_pstr(self.free, p)}: {e}")
             traj = None
+        if traj is not None and traj.status in _UNFINISHED:
+            k = traj.status.name.lower()
+            self.unfinished[k] = self.unfinished.get(k, 0) + 1
         if len(self._cut_traj) > 4096:
             self._cut_traj.clear()
         self._cut_traj[key] = traj
         return traj
+
+    def unfinished_text(self) -> str:
+        """What ended flights early without a physical reason, e.g. "3 flights ended by
+        max_steps (the step budget max_steps = 1)"; empty if none."""
+        if not self.unfinished:
+            return ""
+        parts = []
+        for k, n in sorted(self.unfinished.items()):
+            why = {"max_steps": f"the step budget max_steps = {self.max_steps}",
+                   "step_collapse": "the step size collapsed",
+                   "nonfinite": "a non-finite value",
+                   "integrator_failed": "DOP853 failed"}.get(k, k)
+            parts.append(f"{n} flight{'s' if n != 1 else ''} ended by {k} ({why})")
+        return ", ".join(parts)
 
     def state(self, p: Sequence[float]) -> np.ndarray | None:
         t_cut = self.t_cut(p)
@@ -140,6 +165,11 @@ class BurnoutMap:
         if best is None:
             return None
         return best.prm, (cont.RAIL if best.rail else None), min(best.t_a, best.t_b)
+
+
+#: Ends of a flight made by the computation, not by the physics.
+_UNFINISHED = (Status.MAX_STEPS, Status.STEP_COLLAPSE, Status.NONFINITE,
+               Status.INTEGRATOR_FAILED)
 
 
 def _pstr(free, p) -> str:
@@ -373,6 +403,8 @@ class TPBVPResult:
             return f"feasible: {n} solution{'s' if n != 1 else ''}"
         if self.status is TPBVPStatus.NOT_CONVERGED:
             return f"not converged: {self.message}"
+        if self.status is TPBVPStatus.NOT_FOUND:
+            return f"not found: {self.message}"
         return f"infeasible: {self.message}"
 
     def to_dict(self) -> dict[str, Any]:
@@ -697,15 +729,24 @@ def solve(case: Case, targets: Sequence[Target], free: Sequence[FreeParameter], 
     check_max_steps(max_steps)
     targets = tuple(targets)
     free = tuple(free)
-    if pair not in PAIRINGS:
+    if not isinstance(pair, str) or pair not in PAIRINGS:
         raise InputError("pair", pair, "one of " + ", ".join(PAIRINGS))
     if len(targets) != len(free) or not targets:
         raise InputError("targets/free", f"{len(targets)} targets, {len(free)} free parameters",
                          "as many free parameters as targets (k >= 1)")
     if len({f.name for f in free}) != len(free):
         raise InputError("free", [f.name for f in free], "distinct free parameters")
-    if not 0.0 < t2_frac < 1.0:
+    if len({t.quantity for t in targets}) != len(targets):
+        raise InputError("targets", [str(t) for t in targets], "distinct target quantities",
+                         "a quantity given twice is one condition (or two contradictory ones), "
+                         "not two")
+    if isinstance(t2_frac, bool) or not isinstance(t2_frac, (int, float, np.floating)) \
+            or not 0.0 < t2_frac < 1.0:
         raise InputError("t2_frac", t2_frac, "0 < t2_frac < 1 (fraction of the last arc)")
+    if not isinstance(check, (bool, np.bool_)):
+        raise InputError("check", check, "true or false (cross-check every root by shooting)")
+    if isinstance(grid, bool) or not isinstance(grid, (int, np.integer)) or not 2 <= grid <= 101:
+        raise InputError("grid", grid, "an integer 2 <= grid <= 101 (points per free parameter)")
     from ..simulate import check_tol
     check_tol(tol)
     if not isinstance(points, (int, np.integer)) or not 3 <= points <= 100_000:
@@ -770,6 +811,14 @@ def _solve_1d(case, target, fp, bmap, bmap_num, env, bound, pair, desc_m, tol, t
     gamma = target.quantity == "gamma1"
     scan = env._scan
     brackets = _brackets(scan, target)
+    if not brackets and bmap.unfinished:
+        # the map is unknown where the computation stopped flights: nothing is proven
+        msg = (f"no solution of {target} found over {fp} on a scan of {scan.p.size} points "
+               f"({env.admissible} reached the end of the powered flight): "
+               f"{bmap.unfinished_text()}; the target is not proven unreachable"
+               + ("; raise max_steps (--max-steps)" if "max_steps" in bmap.unfinished else ""))
+        return TPBVPResult(TPBVPStatus.NOT_FOUND, (target,), (fp,), [], env, bound, pair, msg,
+                           notes=notes)
     if not brackets:
         if env.max is None:
             msg = f"no trajectory over {fp} reaches the end of the powered flight"
@@ -889,8 +938,17 @@ def _solve_kd(case, targets, free, bmap, bmap_num, bound, pair, desc_m, tol, t2_
     if sols:
         return TPBVPResult(TPBVPStatus.SOLVED, targets, free, sols, None, bound, pair,
                            f"{len(sols)} solution(s) of {names}", failures, notes)
+    # a grid and Newton from its best points prove nothing: not found, with what was searched
     best = cands[0][0] if cands else math.inf
-    return TPBVPResult(TPBVPStatus.INFEASIBLE, targets, free, [], None, bound, pair,
+    starts = min(len(cands), max(4, 2 * len(free) + 2))
+    unfinished = bmap.unfinished_text()
+    return TPBVPResult(TPBVPStatus.NOT_FOUND, targets, free, [], None, bound, pair,
                        f"{names}: no solution found over " + ", ".join(str(f) for f in free) +
-                       f" (smallest normalised target miss on a {grid}^{len(free)} grid: "
-                       f"{best:.3g})", failures, notes)
+                       f" by a {grid}^{len(free)} grid ({len(cands)} of {grid ** len(free)} "
+                       f"points reached the end of the powered flight"
+                       + (f"; {unfinished}" if unfinished else "")
+                       + (f"; smallest normalised target miss {best:.3g}" if cands else "") +
+                       f") and Newton from its {starts} best point(s); the target is not proven "
+                       f"unreachable"
+                       + ("; raise max_steps (--max-steps)" if "max_steps" in bmap.unfinished
+                          else ""), failures, notes)
