@@ -2,6 +2,7 @@
 
 import json
 import math
+from pathlib import Path
 
 import pytest
 
@@ -10,6 +11,8 @@ from gravturn.cli import main
 from gravturn.compare import compare
 
 from vehicles import REGULAR
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 
 
 def test_compare_paper_regular():
@@ -48,3 +51,43 @@ def test_compare_cli_json_and_plot(capsys, tmp_path):
 def test_compare_bad_orders(capsys):
     assert main(["compare", "--preset", "paper-regular", "--orders", "a,b"]) == 2
     assert "--orders" in capsys.readouterr().err
+
+
+# --- issue 13: the global-series claims say what the numbers show; a flight that does not fly --
+
+def test_short_flight_is_not_said_to_be_evaluated_beyond_the_radius():
+    """The flight hits the ground at ~0.19 s, well inside the radius (~1.7 s): no warning that
+    the series was evaluated beyond it (it said "up to t = 0.1942 s, beyond its radius")."""
+    case = gt.preset("paper-regular", ["launch.z0=10", "launch.gamma_deg=-80"])
+    res = compare(case, orders=(5, 10), n_times=4, repeat=1)
+    assert res.reference.status is gt.Status.GROUND_IMPACT and res.reference.t_end < 0.3
+    for g in res.global_series:
+        assert max(g.times) - case.launch.t0 <= g.radius_s
+    text = res.report() + " ".join(res.warnings)
+    assert "beyond" not in text
+
+
+def test_two_stage_global_series_claim_follows_the_numbers():
+    """From rest with a kick the global series about launch is the vertical rise (x = 0): after
+    the kick its x error is exactly 1 at every N, which is not "falls with N"."""
+    case = gt.load_case(str(EXAMPLES / "two_stage.toml"))
+    res = compare(case, orders=(5, 10, 20), n_times=6, repeat=1)
+    (g,) = res.global_series
+    t_kick = res.reference.info["pitch_over_kick_time"]
+    inside = [k for k, t in enumerate(g.times) if t - g.t0 <= g.radius_s]
+    after = [k for k in inside if g.times[k] > t_kick]
+    assert after and all(row[k] == 1.0 for row in g.errors for k in after)
+    claim = g.claim()
+    assert "the error falls with N;" not in claim and not claim.endswith("falls with N")
+    assert "1 of them only" in claim or "does not fall" in claim
+    assert "vertical rise" in claim
+    assert "beyond its radius" not in " ".join(res.warnings)
+
+
+def test_flight_that_ends_at_its_start_is_a_clean_refusal(capsys):
+    case = gt.preset("paper-regular", ["launch.gamma_deg=-10"])  # into the ground at t0
+    with pytest.raises(gt.InputError, match="ends at its start"):
+        compare(case, orders=(5,), n_times=2, repeat=1)
+    code = main(["compare", "--preset", "paper-regular", "--set", "launch.gamma_deg=-10"])
+    err = capsys.readouterr().err
+    assert code == 2 and "ends at its start" in err and len(err.strip().splitlines()) == 1

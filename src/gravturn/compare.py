@@ -66,11 +66,53 @@ class GlobalResult:
     times: list[float]
     errors: list[list[float]]      # [order][time]; inf where the series overflowed
 
+    t0: float = 0.0
+    #: end of the first phase of the flight plan (a rail, a vertical rise, a stage) when the
+    #: flight goes on past it: the global series about launch follows that phase only
+    follows_until: float | None = None
+    follows_what: str = ""
+
+    def claim(self) -> str:
+        """What the errors show, in one sentence: inside the radius, does the error fall with
+        N (from the lowest to the highest order, at each time)?  Beyond it, does it grow?  Only
+        what the numbers say."""
+        lo, hi = self.errors[0], self.errors[-1]
+        inside = [k for k, t in enumerate(self.times) if t - self.t0 <= self.radius_s]
+        beyond = [k for k in range(len(self.times)) if k not in inside]
+        rounding = [k for k in inside if max(lo[k], hi[k]) <= 1e-12]  # converged at every N
+        falls = [k for k in inside if math.isfinite(hi[k]) and hi[k] < lo[k] or k in rounding]
+        grows = [k for k in beyond if not math.isfinite(hi[k]) or hi[k] > lo[k]]
+        where = (f"inside the radius (t <= {self.t0 + self.radius_s:.3g} s, {len(inside)} of "
+                 f"{len(self.times)} times)")
+        if not inside:
+            text = f"no time is inside the radius (t <= {self.t0 + self.radius_s:.3g} s)"
+        elif len(self.orders) < 2:
+            text = f"{where} one order N only"
+        elif len(falls) == len(inside):
+            text = f"{where} the error falls with N" + (", to rounding" if rounding else "")
+        elif not falls:
+            text = f"{where} the error does not fall with N"
+        else:
+            text = f"{where} the error falls with N at {len(falls)} of them only"
+        if beyond and len(self.orders) >= 2:
+            if len(grows) == len(beyond):
+                text += "; beyond it the error grows with N (the series diverges)"
+            elif not grows:
+                text += "; beyond it the error does not grow with N"
+            else:
+                text += f"; beyond it the error grows with N at {len(grows)} of {len(beyond)} times"
+        if self.follows_until is not None:
+            text += (f"; the series about launch describes the {self.follows_what} only, which "
+                     f"ends at t = {self.follows_until:.4g} s: later errors are not the "
+                     f"series' convergence")
+        return text
+
     def to_dict(self) -> dict[str, Any]:
         return {"method": self.method, "radius_s": self.radius_s, "orders": self.orders,
                 "times": self.times,
                 "errors": [[e if math.isfinite(e) else None for e in row] for row in self.errors],
-                "diverged": [[not math.isfinite(e) for e in row] for row in self.errors]}
+                "diverged": [[not math.isfinite(e) for e in row] for row in self.errors],
+                "claim": self.claim()}
 
 
 @dataclass
@@ -112,10 +154,10 @@ class Comparison:
             for N, row in zip(g.orders, g.errors):
                 cells = "".join(f"{e:10.1e}" if math.isfinite(e) else "  diverged" for e in row)
                 lines.append(f"  {N:5d} {cells}")
-            inside = [t for t in g.times if abs(t - self.case.launch.t0) <= g.radius_s]
-            lines.append(f"    inside the radius (t <= {self.case.launch.t0 + g.radius_s:.3g} s, "
-                         f"{len(inside)} of {len(g.times)} times) the error falls with N; beyond "
-                         f"it the series diverges at every N")
+            lines.append(f"    {g.claim()}")
+            if g.times and g.times[-1] - g.t0 > g.radius_s:
+                lines.append("    (evaluated beyond its radius deliberately: the paper uses the "
+                             "global series over the whole burn)")
         return "\n".join(lines)
 
 
@@ -155,6 +197,10 @@ def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10,
         raise InputError("n_times", n_times, "an integer 2 <= n_times <= 1000")
     ref = simulate(case, "numeric", tol=REFERENCE_TOL, max_steps=max_steps)
     t0, t_end = case.launch.t0, ref.t_end
+    if not t_end > t0:
+        raise InputError("case", case.name or "case", "a flight that leaves its start",
+                         f"the reference flight ends at its start t = {t0:g} s "
+                         f"({ref.status.code}: {ref.message}): nothing to compare")
     ts_flight = np.linspace(t0, t_end, 41)
     y_ref_flight = ref(ts_flight).as_array()
     methods = []
@@ -190,8 +236,13 @@ def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10,
             continue
         r = gs.radius_s
         fr = np.array([0.1, 0.25, 0.5, 0.75, 0.9, 1.1, 1.5, 2.0])
-        times = np.unique(np.concatenate([t0 + r * fr, np.linspace(t0, t_end, n_times)[1:]]))
+        near = t0 + r * fr if math.isfinite(r) and r > 0.0 else np.empty(0)
+        times = np.unique(np.concatenate([near, np.linspace(t0, t_end, n_times)[1:]]))
         times = times[(times > t0) & (times <= t_end)]
+        if times.size == 0:
+            notes.append(f"global series of method {m} skipped: no evaluation time inside the "
+                         f"flight (t0 = {t0:g} s to {t_end:g} s)")
+            continue
         y_ref = ref(times).as_array()
         errs = []
         for N in orders:
@@ -202,8 +253,16 @@ def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10,
                     s = g(times)
             Y = s.as_array()
             errs.append([rel_error(Y[:, k], y_ref[:, k]) for k in range(times.size)])
-        globals_.append(GlobalResult(m, r, [int(n) for n in orders], times.tolist(), errs))
-        notes.append(f"global method {m} series evaluated up to t = {times.max():.4g} s, beyond "
-                     f"its radius of convergence {r:.4g} s (deliberately: the paper uses it over "
-                     f"the whole burn)")
+        globals_.append(GlobalResult(m, r, [int(n) for n in orders], times.tolist(), errs, t0,
+                                     *_first_phase(ref)))
     return Comparison(case, tol, ref, methods, globals_, notes)
+
+
+def _first_phase(ref: Trajectory) -> tuple[float | None, str]:
+    """End and name of the first phase of the flight plan that the global series about launch
+    follows (the lift-off from rest is part of the powered flight after it), when the flight
+    goes on after it; (None, "") otherwise."""
+    phases = [p for p in ref.phases if p.kind != "rest"]
+    if len(phases) < 2:
+        return None, ""
+    return float(phases[0].end.t), phases[0].name
