@@ -272,6 +272,23 @@ def impact_message(t: float, x: float, u: float, w: float) -> str:
     return f"ground impact at t = {t:.6f} s, x = {x:.3f} m, u = {u:.3f} m/s, w = {w:.3f} m/s"
 
 
+def _overflow_hint(pieces: list) -> str:
+    """The hint for a flight that method I or II could not continue (non-finite value, step
+    collapse): their series variables are exponentials of the altitude over the scale height
+    (eta = exp((z - z0)/ell), xi = exp(-(z - z0)/ell)), whose coefficients overflow where the
+    flight climbs many scale heights per unit of tau or mu; method III's (x, z in powers of t)
+    do not.  Empty for any other method."""
+    last = pieces[-1] if pieces else None
+    code = getattr(last, "code", None) if getattr(last, "kind", "") == "series" else None
+    if code not in (cont.METHOD_I, cont.METHOD_II):
+        return ""
+    m, var = ("I", "eta = exp((z - z0)/scale_height)") if code == cont.METHOD_I else \
+        ("II", "xi = exp(-(z - z0)/scale_height)")
+    return (f"; method {m}'s series variables ({var} and its series in "
+            f"{'tau' if m == 'I' else 'mu'}) overflow here: method III (series in t) may "
+            f"reach the end")
+
+
 def _message(status: Status, end: State, n: int, event: str, pieces: list) -> str:
     t = end.t
     where = (f"at t = {t:.6f} s (x = {end.x:.6g} m, z = {end.z:.6g} m, u = {end.u:.6g} m/s, "
@@ -287,11 +304,11 @@ def _message(status: Status, end: State, n: int, event: str, pieces: list) -> st
     if status is Status.EVENT:
         return f"terminal event {event} {where}"
     if status is Status.NONFINITE:
-        return f"non-finite value {where}"
+        return f"non-finite value {where}{_overflow_hint(pieces)}"
     if status is Status.STEP_COLLAPSE:
         segs = pieces[-1].segments if pieces else []
         last = abs(segs[-1][1] - segs[-1][0]) if segs else float("nan")
-        return f"step size collapsed {where}; last step {last:.3g} s"
+        return f"step size collapsed {where}; last step {last:.3g} s{_overflow_hint(pieces)}"
     if status is Status.INTEGRATOR_FAILED:
         return f"DOP853 failed {where}"
     return f"stopped after {n} steps {where}"
