@@ -88,7 +88,7 @@ def test_two_stage_matches_integration_stage_by_stage(method):
 def test_stage_mass_consistency_is_checked():
     d = copy.deepcopy(TWO_STAGE)
     d["stage"][1]["m0"] = 9.0e4
-    with pytest.raises(gt.InputError, match=r"stage\[2\]\.m0"):
+    with pytest.raises(gt.InputError, match=r"stage\.2\.m0"):
         gt.case_from_dict(d)
     d = copy.deepcopy(TWO_STAGE)
     d["stage"][0]["jettison_mass"] = 1.0e6
@@ -135,7 +135,7 @@ def test_schedule_errors():
         gt.case_from_dict(d)
     d = copy.deepcopy(SCHEDULED)
     d["stage"][0]["schedule"][0]["throttle"] = 0.5
-    with pytest.raises(gt.InputError, match=r"schedule\[1\]\.throttle"):
+    with pytest.raises(gt.InputError, match=r"stage\.1\.schedule\.1\.throttle"):
         gt.case_from_dict(d)
 
 
