@@ -23,7 +23,10 @@ A case file has three tables, SI units, angles in degrees::
     speed = 50.0          # m/s; alternatively u0 and w0
     gamma_deg = 80.0      # flight path angle at t0
 
-An optional top-level ``name`` (a string) labels the case.  Unknown tables or keys are errors.
+An optional top-level ``name`` (a string) labels the case; :func:`dumps_toml` escapes its control
+characters, so any name round-trips.  Unknown tables or keys are errors.  A case file is a regular
+file of at most 1 MiB (:data:`MAX_CASE_BYTES`); errors name stage keys as ``--set`` and sweeps
+do (``stage.2.mass_flow``, ``stage.1.schedule.2.t``).
 Missing keys take the defaults listed in :data:`SCHEMA` (``None`` marks a required key).
 
 Lift-off (``[launch]``): ``rail_length`` or ``rail_release_speed`` with ``gamma_deg`` for a launch

@@ -24,6 +24,20 @@ Positive alpha and positive lift both turn the velocity counter-clockwise.
 
 Every constructor validates its fields and raises :class:`gravturn.errors.InputError` naming the
 field, its value and the allowed range.  Nothing else runs in a constructor.
+
+Accepted ranges (Python or numpy reals, never bools), chosen so that every derived quantity --
+the Table 1 parameters, ``T/c``, ``T/(m0 g)`` (g > 0), the burn time, the packed kernel parameters --
+is finite and, where it must be, positive (e.g. ``a = m0^2 g/(c^2 ell) <= 1e48``):
+
+* ``m0``: 1e-3 to 1e12 kg; ``propellant_mass`` below it, with a burn time of 1e-6 to 1e7 s;
+* ``thrust``: 1e-6 to 1e12 N (a schedule's: 0 to 1e12 N); ``mass_flow``: 1e-9 to 1e9 kg/s;
+* ``area``: up to 1e6 m^2; ``cd``: 0 to 1e3; ``cl``: -1e3 to 1e3; angles within +-90 deg;
+* ``g``, ``rho0``: 0 to 1e3; ``scale_height``: 1e-3 to 1e9 m;
+* ``t0``: +-1e6 s; ``x0``: +-1e8 m; ``z0``: 0 to 1e6 m; ``rail_length``: up to 1e6 m;
+* speeds (``speed``, ``u0``, ``w0``, release and kick speeds): up to 1e5 m/s, and a nonzero
+  velocity component at least 2.2e-308 m/s (a subnormal one has lost its direction);
+* ``kick_time``, ``coast_time``, a schedule's ``t`` and a stage's burn with its schedule's
+  flows: at most 1e7 s (:data:`MAX_BURN_TIME`, :data:`MAX_COAST_TIME`).
 """
 
 from __future__ import annotations
