@@ -22,13 +22,16 @@ from .model import Case
 from .series import continuation as cont
 from .trajectory import LATER, Phase, State, Status, Trajectory
 
-__all__ = ["simulate", "METHODS", "propagate_state", "TOL_RANGE"]
+__all__ = ["simulate", "METHODS", "propagate_state", "TOL_RANGE", "MAX_STEPS"]
 
 #: Method names accepted by :func:`simulate`.
 METHODS = ("III", "I", "II", "numeric")
 
 #: Accepted tolerances.
 TOL_RANGE = (1e-15, 1e-3)
+#: The largest step budget accepted (a flight of the paper's vehicle takes tens of steps; the
+#: counters of the compiled kernels are int64, and a budget near 2**63 overflowed to none).
+MAX_STEPS = 10**9
 _CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
 _SCIPY_MIN_RTOL = 2.3e-14
 
@@ -42,16 +45,20 @@ def check_tol(tol: Any) -> float:
 
 
 def check_max_steps(max_steps: Any) -> int:
-    """``max_steps`` as an int >= 1, or an InputError naming it (every API with a step budget)."""
-    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) or max_steps < 1:
-        raise InputError("max_steps", max_steps, "an integer >= 1 (the step budget of each flight)")
+    """``max_steps`` as an int, 1 <= max_steps <= :data:`MAX_STEPS`, or an InputError naming it
+    (every API with a step budget)."""
+    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) \
+            or not 1 <= max_steps <= MAX_STEPS:
+        raise InputError("max_steps", max_steps, "an integer, 1 <= max_steps <= 1e9 (the step "
+                         "budget of each flight)")
     return int(max_steps)
 
 
 def _check_args(case: Any, method: Any, tol: Any, max_steps: Any,
                 t_end: Any) -> tuple[str, float, int, float | None]:
     if t_end is None and type(case) is Case and type(tol) is float and type(max_steps) is int \
-            and method in _CODE and TOL_RANGE[0] <= tol <= TOL_RANGE[1] and max_steps >= 1:
+            and method in _CODE and TOL_RANGE[0] <= tol <= TOL_RANGE[1] \
+            and 1 <= max_steps <= MAX_STEPS:
         return method, tol, max_steps, None  # the common, valid call
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case or gt.preset)")
