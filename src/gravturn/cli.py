@@ -51,6 +51,102 @@ class _Parser(argparse.ArgumentParser):
         raise SystemExit(EXIT_INPUT)
 
 
+#: Allowed extensions of each kind of output (the path is used exactly as given).
+PLOT_EXTENSIONS = (".png", ".pdf", ".svg")
+CSV_EXTENSIONS = (".csv",)
+OUT_EXTENSIONS = (".csv", ".json", ".nc")
+
+#: The largest step budget accepted (the library bound, gravturn.simulate.MAX_STEPS).
+MAX_STEPS = 10**9
+
+
+def _add_output_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--no-clobber", action="store_true",
+                   help="refuse to replace an output file that exists (default: replace it)")
+
+
+def _check_max_steps(args: argparse.Namespace) -> None:
+    v = getattr(args, "max_steps", None)
+    if v is not None and not 1 <= v <= MAX_STEPS:
+        raise InputError("--max-steps", v, f"an integer, 1 <= max_steps <= {MAX_STEPS:.0e}")
+
+
+def _same(a: str, b: str) -> bool:
+    """Whether two paths name one file (the same inode, or the same resolved path)."""
+    try:
+        if os.path.exists(a) and os.path.exists(b):
+            return os.path.samefile(a, b)
+    except OSError:
+        pass
+    return os.path.realpath(a) == os.path.realpath(b)
+
+
+def _inside(path: str, directory: str) -> bool:
+    d = os.path.realpath(directory)
+    return os.path.commonpath([os.path.realpath(path), d]) == d
+
+
+def _check_outputs(args: argparse.Namespace, outputs: Sequence[tuple[str, str | None, tuple]],
+                   resume: str | None = None) -> None:
+    """Refuse, before the run, every output path that could not be written as asked.
+
+    ``outputs`` are (option, path or None, allowed extensions).  A path is used exactly as given:
+    it must end in an allowed extension, name no directory, lie in an existing writable
+    directory, be no input of the run (the case file), no other output and not inside the
+    ``--resume`` directory; with ``--no-clobber`` it must not exist.
+    """
+    case = getattr(args, "case", None)
+    seen: list[tuple[str, str]] = []
+    if resume is not None:
+        if not resume.strip():
+            raise InputError("--resume", resume, "a directory path")
+        if os.path.exists(resume) and not os.path.isdir(resume):
+            raise InputError("--resume", resume, "a directory (this path is a file)")
+        if case and _same(resume, case):
+            raise InputError("--resume", resume, "a directory other than the case file")
+        top = os.path.abspath(resume)
+        while not os.path.exists(top):  # the nearest existing ancestor is made writable
+            top = os.path.dirname(top)
+        if not os.path.isdir(top) or not os.access(top, os.W_OK | os.X_OK):
+            raise InputError("--resume", resume, "a writable directory",
+                             f"{top} is not a writable directory")
+    for opt, path, allowed in outputs:
+        if path is None:
+            continue
+        if not path.strip():
+            raise InputError(opt, path, "a file path")
+        if path.endswith(os.sep) or os.path.isdir(path):
+            raise InputError(opt, path, "a file path, not a directory")
+        ext = os.path.splitext(path)[1].lower()
+        if ext not in allowed:
+            raise InputError(opt, path, "a path ending in " + ", ".join(allowed),
+                             "the path is used as given, no extension is added")
+        parent = os.path.dirname(os.path.abspath(path))
+        if not os.path.isdir(parent):
+            raise InputError(opt, path, "a path in an existing directory",
+                             f"no directory {parent}")
+        if not os.access(parent, os.W_OK | os.X_OK):
+            raise InputError(opt, path, "a path in a writable directory",
+                             f"{parent} is not writable")
+        if os.path.exists(path) and not os.access(path, os.W_OK):
+            raise InputError(opt, path, "a writable file", "the file is read-only")
+        if case and _same(path, case):
+            raise InputError(opt, path, "a path other than the case file (an input of the run)")
+        if resume is not None and _inside(path, resume):
+            raise InputError(opt, path, "a path outside the --resume directory")
+        for other_opt, other in seen:
+            if _same(path, other):
+                raise InputError(opt, path, f"a path other than that of {other_opt} "
+                                 "(two outputs, two files)")
+        if getattr(args, "no_clobber", False) and os.path.lexists(path):
+            raise InputError(opt, path, "a path that does not exist yet (--no-clobber)")
+        seen.append((opt, path))
+
+
+def _wrote(path: str, what: str = "") -> None:
+    print(f"gravturn: wrote {path}{what}", file=sys.stderr)
+
+
 def _add_case_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("case", nargs="?", metavar="CASE", help="TOML case file")
     p.add_argument("--preset", metavar="NAME", help="built-in case: paper, paper-regular")
@@ -81,9 +177,10 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--t-end", type=float, default=None, metavar="T",
                      help="engine cut-off time before burn-out, s")
     sim.add_argument("--json", action="store_true", help="print one JSON object on stdout")
-    sim.add_argument("--csv", metavar="PATH", help="write the time history as CSV")
-    sim.add_argument("--plot", metavar="PATH", help="save z(x) and the time histories "
-                     "(PATH and PATH with -histories before the extension; needs matplotlib)")
+    sim.add_argument("--csv", metavar="PATH", help="write the time history as CSV (.csv)")
+    sim.add_argument("--plot", metavar="PATH", help="save z(x) and the time histories in one "
+                     "figure (.png, .pdf or .svg; needs matplotlib)")
+    _add_output_args(sim)
 
     pap = sub.add_parser("paper", help="the paper's Tables 1-3 and errata, from its formulas",
                          description="Reproduce Tables 1-3 of the paper from its own formulas "
@@ -109,7 +206,9 @@ def build_parser() -> argparse.ArgumentParser:
     cmp_.add_argument("--max-steps", type=int, default=100_000,
                       help="step budget of each flight (default 100000)")
     cmp_.add_argument("--json", action="store_true", help="print one JSON object on stdout")
-    cmp_.add_argument("--plot", metavar="PATH", help="save the error-vs-time figure (matplotlib)")
+    cmp_.add_argument("--plot", metavar="PATH", help="save the error-vs-time figure (.png, "
+                      ".pdf or .svg; needs matplotlib)")
+    _add_output_args(cmp_)
 
     sol = sub.add_parser("solve", help="two-point problem: reach a burn-out condition",
                          description="From the case's launch, reach the target burn-out "
@@ -135,7 +234,9 @@ def build_parser() -> argparse.ArgumentParser:
     sol.add_argument("--max-steps", type=int, default=100_000,
                      help="step budget of each flight (default 100000)")
     sol.add_argument("--json", action="store_true", help="print one JSON object on stdout")
-    sol.add_argument("--plot", metavar="PATH", help="save the envelope and the matched series")
+    sol.add_argument("--plot", metavar="PATH", help="save the envelope and the matched series "
+                     "(.png, .pdf or .svg)")
+    _add_output_args(sol)
 
     env = sub.add_parser("envelope", help="range of a burn-out quantity over a free parameter",
                          description="Scan a free parameter and refine the extremes of a burn-out "
@@ -151,15 +252,18 @@ def build_parser() -> argparse.ArgumentParser:
     env.add_argument("--max-steps", type=int, default=100_000,
                      help="step budget of each flight (default 100000)")
     env.add_argument("--json", action="store_true", help="print one JSON object on stdout")
-    env.add_argument("--plot", metavar="PATH", help="save the envelope figure")
+    env.add_argument("--plot", metavar="PATH", help="save the envelope figure (.png, .pdf or "
+                     ".svg)")
+    _add_output_args(env)
 
     swp = sub.add_parser("sweep", help="many trajectories: a grid, zipped values or Monte Carlo",
                          description="Run the case to burn-out over a grid (or zipped lists) of "
                                      "values, or over sampled dispersions (Monte Carlo), on all "
                                      "cores or a Dask cluster; write every point as CSV, JSON or "
                                      "netCDF and print the statistics of the end state.",
-                         epilog=EXIT_CODES_TEXT + "\nA sweep that runs exits 0 whatever its points "
-                         "did; the status of each point is in the output.\n",
+                         epilog=EXIT_CODES_TEXT + "\nA sweep exits 0 when at least one point "
+                         "reached burn-out and 3 when none did; the status of each point is in "
+                         "the output.\n",
                          formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_case_args(swp)
     swp.add_argument("--param", action="append", default=[], metavar="KEY=SPEC",
@@ -192,7 +296,8 @@ def build_parser() -> argparse.ArgumentParser:
                           "grids) or mark it invalid_input and go on (mark; default for Monte "
                           "Carlo)")
     swp.add_argument("--plot", metavar="PATH", help="save burn-out z against the swept value "
-                     "(one key) or its histogram (Monte Carlo, grids)")
+                     "(one key) or its histogram (Monte Carlo, grids); .png, .pdf or .svg")
+    _add_output_args(swp)
     swp.add_argument("--json", action="store_true",
                      help="print the summary as one JSON object (no progress bar)")
     swp.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -216,26 +321,33 @@ def _save(plots, fig, path: str) -> None:
         plots.save(fig, path)
     except OSError as e:
         raise InputError("--plot", path, "a writable file path", e.strerror) from None
-    except ValueError as e:  # unknown image format
-        raise InputError("--plot", path, "a path ending in .png, .pdf or .svg", str(e)) from None
+    finally:
+        plots.close(fig)
+    _wrote(path)
+
+
+def _write_text(opt: str, path: str, text: str, what: str = "") -> None:
+    try:
+        Path(path).write_text(text, encoding="utf-8")
+    except OSError as e:
+        raise InputError(opt, path, "a writable file path", e.strerror) from None
+    _wrote(path, what)
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
     from .report import simulate_report, to_json, trajectory_csv
     from .simulate import simulate
 
+    _check_max_steps(args)
+    _check_outputs(args, [("--csv", args.csv, CSV_EXTENSIONS),
+                          ("--plot", args.plot, PLOT_EXTENSIONS)])
     case = _load(args)
     traj = simulate(case, args.method, tol=args.tol, max_steps=args.max_steps, t_end=args.t_end)
-    if args.csv:
-        try:
-            Path(args.csv).write_text(trajectory_csv(traj))
-        except OSError as e:
-            raise InputError("--csv", args.csv, "a writable file path", e.strerror) from None
-    if args.plot:
+    if args.csv is not None:
+        _write_text("--csv", args.csv, trajectory_csv(traj))
+    if args.plot is not None:
         from . import plots
-        root, ext = os.path.splitext(args.plot)
-        _save(plots, plots.plot_trajectory(traj), args.plot)
-        _save(plots, plots.plot_histories(traj), f"{root}-histories{ext or '.png'}")
+        _save(plots, plots.plot_simulation(traj), args.plot)
     if args.json:
         from .results import document
         print(to_json(document("gravturn.simulate", case, {
@@ -264,9 +376,11 @@ def _cmd_compare(args: argparse.Namespace) -> int:
         orders = tuple(int(v) for v in args.orders.split(","))
     except ValueError:
         raise InputError("--orders", args.orders, "comma-separated integers, e.g. 5,10,20") from None
+    _check_max_steps(args)
+    _check_outputs(args, [("--plot", args.plot, PLOT_EXTENSIONS)])
     case = _load(args)
     res = compare(case, tol=args.tol, orders=orders, n_times=args.times, max_steps=args.max_steps)
-    if args.plot:
+    if args.plot is not None:
         from . import plots
         _save(plots, plots.plot_convergence(res), args.plot)
     if args.json:
@@ -285,12 +399,14 @@ def _cmd_solve(args: argparse.Namespace) -> int:
     from . import tpbvp
     from .report import solve_report, to_json
     from .tpbvp.solver import TPBVPStatus
+    _check_max_steps(args)
+    _check_outputs(args, [("--plot", args.plot, PLOT_EXTENSIONS)])
     case = _load(args)
     recipe = {"order": args.order, "choices": args.recipe} if args.recipe else None
     res = tpbvp.solve(case, args.target, args.free, pair=args.pair, tol=args.tol,
                       points=args.points, t2_frac=args.t2, recipe=recipe,
                       max_steps=args.max_steps)
-    if args.plot:
+    if args.plot is not None:
         from . import plots
         _save(plots, plots.plot_solve(res), args.plot)
     if args.json:
@@ -310,10 +426,12 @@ def _cmd_solve(args: argparse.Namespace) -> int:
 def _cmd_envelope(args: argparse.Namespace) -> int:
     from . import tpbvp
     from .report import envelope_report, to_json
+    _check_max_steps(args)
+    _check_outputs(args, [("--plot", args.plot, PLOT_EXTENSIONS)])
     case = _load(args)
     env = tpbvp.envelope(case, args.free, args.quantity, method=args.method, tol=args.tol,
                          points=args.points, max_steps=args.max_steps)
-    if args.plot:
+    if args.plot is not None:
         from . import plots
         _save(plots, plots.plot_envelope(env), args.plot)
     if args.json:
@@ -338,8 +456,16 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     import importlib
     sw = importlib.import_module("gravturn.sweep")  # the module (the package exports the function)
     from .report import to_json
+    _check_max_steps(args)
+    _check_outputs(args, [("--out", args.out, OUT_EXTENSIONS),
+                          ("--plot", args.plot, PLOT_EXTENSIONS)], resume=args.resume)
+    if not 0 <= args.seed < 2**63:
+        raise InputError("--seed", args.seed, "an integer, 0 <= seed < 2**63")
+    if args.scheduler is not None and not args.scheduler.strip():
+        raise InputError("--scheduler", args.scheduler,
+                         "the address of a running Dask scheduler, e.g. tcp://127.0.0.1:8786")
     case = _load(args)
-    params = {}
+    params, specs = {}, {}
     for item in args.param:
         if "=" not in item:
             raise InputError("--param", item, "KEY=SPEC, e.g. launch.gamma_deg=70:89:20")
@@ -348,11 +474,14 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         if k in params:
             raise InputError("--param", item, "each key once")
         params[k] = sw.parse_values(spec, f"--param {k}")
+        specs[k] = spec
     disp = {}
     for item in args.disperse:
         if "=" not in item:
             raise InputError("--disperse", item, "KEY=DIST, e.g. vehicle.thrust=normal:2000")
         k, spec = item.split("=", 1)
+        if k.strip() in disp:
+            raise InputError("--disperse", item, "each key once")
         disp[k.strip()] = spec.strip()
     if args.samples is None and disp:
         raise InputError("--samples", None, "an integer >= 1 with --disperse (Monte Carlo)")
@@ -366,8 +495,6 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     out = args.out
     ext = None if out is None else os.path.splitext(out)[1].lower()
     if out is not None:
-        if ext not in (".csv", ".json", ".nc"):
-            raise InputError("--out", out, "a path ending in .csv, .json or .nc")
         if ext == ".nc":
             try:
                 import xarray  # noqa: F401
@@ -390,12 +517,13 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     kw = dict(tol=args.tol, method=args.method, max_steps=args.max_steps, workers=args.workers,
               chunk_size=args.chunk_size, progress=progress, client=client,
               resume_dir=args.resume)
+    invalid = args.invalid or ("mark" if disp else "raise")
     try:
         if disp:
             res = sw.monte_carlo(case, disp, samples=args.samples, seed=args.seed,
-                                 invalid=args.invalid or "mark", **kw)
+                                 invalid=invalid, **kw)
         else:
-            res = sw.sweep(case, params, grid=not args.zip, invalid=args.invalid or "raise", **kw)
+            res = sw.sweep(case, params, grid=not args.zip, invalid=invalid, **kw)
     finally:
         if client is not None:
             client.close()
@@ -409,19 +537,27 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
                 res.to_netcdf(out)
         except OSError as e:
             raise InputError("--out", out, "a writable file path", e.strerror) from None
-    if args.plot:
+        _wrote(out, f" ({len(res)} points)")
+    if args.plot is not None:
         from . import plots
         _save(plots, plots.plot_sweep(res), args.plot)
     if args.json:
+        from .results import document
         d = res.summary()
         d.update(method=res.method, tol=res.tol, names=list(res.names), timing=res.timing,
                  seed=res.seed, dispersions=res.dispersions, out=out)
-        print(to_json(d))
+        print(to_json(document("gravturn.sweep", case, {
+            "method": args.method, "tol": args.tol, "max_steps": args.max_steps,
+            "invalid": invalid, "param": specs or None, "grid": not args.zip,
+            "disperse": disp or None, "samples": args.samples,
+            "seed": args.seed if disp else None}, d)))
     else:
         from .richreport import emit, sweep_tables
         emit(res.report, lambda: sweep_tables(res))
-        if out is not None:
-            print(f"wrote {len(res)} points to {out}")
+    if len(res) and not res.ok.any():
+        counts = ", ".join(f"{k} {v}" for k, v in res.counts().items())
+        print(f"gravturn: error: no point of the sweep succeeded: {counts}", file=sys.stderr)
+        return EXIT_EARLY_END
     return EXIT_OK
 
 

@@ -6,14 +6,19 @@ Every function accepts ``ax=`` (or ``axes=``) to draw into existing axes and ret
 from __future__ import annotations
 
 import math
+import os
 from typing import Any
 
 import numpy as np
 
 from .errors import GravturnError
 
-__all__ = ["plot_sweep", "plot_convergence", "plot_trajectory", "plot_histories", "plot_envelope",
-           "plot_matching", "plot_solve", "save"]
+__all__ = ["plot_sweep", "plot_convergence", "plot_trajectory", "plot_histories",
+           "plot_simulation", "plot_envelope", "plot_matching", "plot_solve", "save", "close",
+           "FORMATS"]
+
+#: The file formats :func:`save` writes, by extension.
+FORMATS = (".png", ".pdf", ".svg")
 
 
 def _plt():
@@ -33,9 +38,22 @@ def _interactive() -> bool:
     return hasattr(sys, "ps1") or "ipykernel" in sys.modules
 
 
-def save(fig: Any, path: str) -> None:
-    """Save a figure; the format follows the file extension."""
-    fig.savefig(path, dpi=130, bbox_inches="tight")
+def save(fig: Any, path: str | os.PathLike) -> None:
+    """Save a figure to exactly ``path`` (one file; nothing is appended to the name); the format
+    is the extension, one of :data:`FORMATS`, or an InputError."""
+    ext = os.path.splitext(os.fspath(path))[1].lower()
+    if ext not in FORMATS:
+        from .errors import InputError
+        raise InputError("path", os.fspath(path), "a path ending in " + ", ".join(FORMATS))
+    fig.savefig(path, format=ext[1:], dpi=130, bbox_inches="tight")
+
+
+def close(fig: Any) -> None:
+    """Release a figure made by this module (pyplot keeps every figure until closed)."""
+    import sys
+    plt = sys.modules.get("matplotlib.pyplot")
+    if plt is not None:
+        plt.close(fig)
 
 
 def plot_convergence(comparison: Any, axes: Any = None) -> Any:
@@ -132,6 +150,19 @@ def plot_histories(traj: Any, axes: Any = None, *, n: int = 400) -> Any:
         ax.set_xlabel("t [s]")
     fig.suptitle(f"{traj.case.name or 'trajectory'} (method {traj.method})")
     fig.tight_layout()
+    return fig
+
+
+def plot_simulation(traj: Any, *, n: int = 400) -> Any:
+    """One figure of a flight: z(x) on top (:func:`plot_trajectory`) and the six time histories
+    below it (:func:`plot_histories`), so that one path holds the whole picture."""
+    plt = _plt()
+    fig = plt.figure(figsize=(12, 10.5))
+    grid = fig.add_gridspec(3, 3, height_ratios=(1.5, 1, 1))
+    plot_trajectory(traj, fig.add_subplot(grid[0, :]), n=n)
+    first = fig.add_subplot(grid[1, 0])
+    axes = [first] + [fig.add_subplot(grid[1 + k // 3, k % 3], sharex=first) for k in range(1, 6)]
+    plot_histories(traj, np.array(axes), n=n)
     return fig
 
 
