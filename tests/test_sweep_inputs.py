@@ -194,3 +194,40 @@ def test_the_document_as_written_reads_back(doc):
         gt.SweepResult.from_json("{not json")
     assert math.isnan(gt.SweepResult.from_dict(
         _edited(doc, ("results", "error_estimate"), [None] * 6)).error_estimate[0])
+
+
+# ---- finding 8: memory per point, and a cap by memory -------------------------------------
+
+
+def test_sweep_memory_per_point_is_the_documented_figure():
+    import tracemalloc
+    n = 100_000
+    gammas = np.linspace(80.0, 89.0, n)
+    gt.sweep(PAPER, {"launch.gamma_deg": gammas[:10]}, tol=1e-5, progress=False)  # warm
+    tracemalloc.start()
+    try:
+        res = gt.sweep(PAPER, {"launch.gamma_deg": gammas}, tol=1e-5, workers=2,
+                       progress=False)
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert res.counts() == {"burnout": n}
+    # documented: 88 + 24 per key bytes per point, and the chunks in flight (a few MB);
+    # it was about 245 bytes per point (every chunk's results held twice)
+    assert peak < n * (88 + 24) + 4e6, peak / n
+
+
+def test_a_sweep_larger_than_the_memory_is_refused_with_the_estimate(monkeypatch):
+    monkeypatch.setattr(sw, "_physical_memory", lambda: 1_000_000)  # a 1 MB machine
+    with pytest.raises(InputError, match=r"params = '10000 points'.*estimated 0.00112 GB"):
+        gt.sweep(PAPER, {"launch.gamma_deg": np.linspace(80.0, 89.0, 10_000)})
+    with pytest.raises(InputError, match=r"params = '10000 points'"):
+        gt.sweep(PAPER, {"launch.gamma_deg": np.linspace(80, 89, 100),
+                         "vehicle.cd": np.linspace(0, 0.2, 100)})
+    with pytest.raises(InputError, match=r"samples = '10000 points'.*GB"):
+        gt.monte_carlo(PAPER, DISP, samples=10_000, seed=1)
+    with pytest.raises(InputError, match=r"--param launch.gamma_deg = '10000 points'"):
+        sw.parse_values("80:89:10000", "--param launch.gamma_deg")
+    res = gt.sweep(PAPER, {"launch.gamma_deg": np.linspace(80.0, 89.0, 1000)}, tol=1e-5,
+                   progress=False)
+    assert len(res) == 1000

@@ -33,8 +33,17 @@ naming it and the reason, never used.  The worker count and the ``invalid`` poli
 the fingerprint, because the numbers do not depend on them: a resume with other workers takes
 the directory's chunk size, and ``invalid="raise"`` raises on a loaded rejected point what a
 fresh run raises.  Files are written atomically (a temporary file of a unique name, fsync,
-rename, fsync of the directory), so concurrent sweeps may share a directory.  Memory is bounded by the
-result arrays (about 80 bytes per point) plus one chunk per worker.
+rename, fsync of the directory), so concurrent sweeps may share a directory.
+
+Memory
+------
+A sweep holds its result arrays and its points: about 88 + 24 x (number of keys) bytes per
+point at its peak (measured for a 1e6-point sweep of one key: 105 bytes per point by
+tracemalloc, 111 by the peak RSS), plus about 210 bytes for each point that does not reach
+burn-out (its message), plus one chunk per worker.  Exports hold their whole text: ``to_json`` about 1.6 kB per point,
+``to_csv`` about 0.7 kB; netCDF writes the arrays.  A sweep whose estimate
+(``gravturn.sweep.memory_estimate``) exceeds half of the physical memory is refused before it runs, with
+the estimate in the message.
 """
 
 from __future__ import annotations
@@ -152,6 +161,61 @@ def _as_values(key: str, v: Any) -> np.ndarray:
     return a
 
 
+#: Memory of a sweep, bytes per point, as measured (peak, tracemalloc and RSS, 1e6 points of one
+#: key): the result arrays (the outputs 72, status 8, step counts 8) and the points (8 per key,
+#: and 16 per key while a grid is built).  A point that does not reach burn-out adds its
+#: message, about 210 bytes more.  See :func:`memory_estimate`.
+BYTES_PER_POINT = 88
+BYTES_PER_POINT_PER_KEY = 24
+#: Fraction of the physical memory (or of the cgroup limit, when lower) a sweep may take.
+MEMORY_FRACTION = 0.5
+#: The cap on the points of a sweep where the physical memory cannot be read.
+MAX_POINTS_UNKNOWN_MEMORY = 50_000_000
+
+
+def _physical_memory() -> int | None:
+    """Bytes of physical memory (the cgroup limit when lower), or None if unknown."""
+    ram = None
+    try:
+        ram = os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES")
+    except (AttributeError, ValueError, OSError):
+        pass
+    for p in ("/sys/fs/cgroup/memory.max", "/sys/fs/cgroup/memory/memory.limit_in_bytes"):
+        try:
+            lim = int(Path(p).read_text().strip())
+        except (OSError, ValueError):
+            continue
+        if lim > 0 and (ram is None or lim < ram):
+            ram = lim
+    return ram if ram and ram > 0 else None
+
+
+def memory_estimate(points: int, keys: int = 1) -> int:
+    """Estimated peak memory of a sweep of ``points`` points over ``keys`` keys, bytes: the
+    result arrays and the points (:data:`BYTES_PER_POINT`, :data:`BYTES_PER_POINT_PER_KEY`),
+    not the messages of points that do not reach burn-out (about 210 bytes each) nor the
+    exports (``to_json`` holds about 1.6 kB per point, ``to_csv`` about 0.7 kB)."""
+    return int(points) * (BYTES_PER_POINT + BYTES_PER_POINT_PER_KEY * int(keys))
+
+
+def _check_memory(field_: str, points: int, keys: int = 1) -> None:
+    """Refuse a sweep whose estimated memory exceeds :data:`MEMORY_FRACTION` of the physical
+    memory (or, where that cannot be read, more than :data:`MAX_POINTS_UNKNOWN_MEMORY`
+    points), with the estimate in the message."""
+    ram = _physical_memory()
+    est = memory_estimate(points, keys)
+    if ram is None:
+        if points > MAX_POINTS_UNKNOWN_MEMORY:
+            raise InputError(field_, f"{points} points", f"at most "
+                             f"{MAX_POINTS_UNKNOWN_MEMORY} points (the physical memory is unknown)")
+        return
+    if est > MEMORY_FRACTION * ram:
+        most = int(MEMORY_FRACTION * ram) // memory_estimate(1, keys)
+        raise InputError(field_, f"{points} points", f"at most {most} points on this machine",
+                         f"estimated {est / 1e9:.3g} GB, more than {MEMORY_FRACTION:g} of its "
+                         f"{ram / 1e9:.3g} GB of memory; split the sweep")
+
+
 def _points(params: Mapping[str, Any], grid: bool, base: dict[str, Any]):
     if not isinstance(params, Mapping) or not params:
         raise InputError("params", type(params).__name__,
@@ -163,8 +227,7 @@ def _points(params: Mapping[str, Any], grid: bool, base: dict[str, Any]):
     if grid:
         shape = tuple(c.size for c in cols)
         n = math.prod(shape)
-        if n > 50_000_000:
-            raise InputError("params", f"a grid of {n} points", "at most 5e7 points per sweep")
+        _check_memory("params", n, len(names))
         mesh = np.meshgrid(*cols, indexing="ij")
         values = np.stack([m.ravel() for m in mesh], axis=1)
         coords = {k: c for k, c in zip(names, cols)}
@@ -173,6 +236,7 @@ def _points(params: Mapping[str, Any], grid: bool, base: dict[str, Any]):
     if len(sizes) != 1:
         raise InputError("params", {k: c.size for k, c in zip(names, cols)},
                          "arrays of one length when grid=False (zipped)")
+    _check_memory("params", cols[0].size, len(names))
     return names, np.stack(cols, axis=1), None, None
 
 
@@ -1199,7 +1263,9 @@ def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers,
         chunk_size = min(4096, max(64, -(-n // (4 * (8 if client is not None else workers)))))
     chunk_size = int(chunk_size)
     bounds = [(a, min(a + chunk_size, n)) for a in range(0, n, chunk_size)]
-    OUT = np.empty((n, N_OUT))
+    # column-major: each output column is contiguous, and the result's arrays are views of it
+    # (no copy at the end: the peak memory is this array, the points and two index columns)
+    OUT = np.empty((n, N_OUT), order="F")
     messages: dict[int, str] = {}
     store = None
     loaded = 0
@@ -1271,10 +1337,12 @@ def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers,
                                 max_steps, retries, finish)
         elif workers > 1 and len(todo) > 1:
             with cf.ThreadPoolExecutor(max_workers=workers) as ex:
-                futs = {ex.submit(task, k): k for k in todo}
+                # each chunk is finished in its worker thread, so that no future holds its
+                # results (they would double the memory of the sweep until the end)
+                futs = {ex.submit(lambda k: finish(k, task(k)), k): k for k in todo}
                 try:
                     for f in cf.as_completed(futs):
-                        finish(futs[f], f.result())
+                        f.result()
                 except BaseException:
                     for f in futs:
                         f.cancel()
@@ -1289,22 +1357,22 @@ def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers,
         a, b = bounds[first_bad]
         check_invalid(a, OUT[a:b], {i - a: m for i, m in messages.items() if a <= i < b})
     seconds = time.perf_counter() - t_start
-    codes = OUT[:, _C["status"]].astype(np.int64)
+    codes = OUT[:, _C["status"]].astype(np.intp)
     status = np.array(STATUS_CODES, dtype=object)[codes]
     inv = codes == _INVALID
-    for j in range(2, N_OUT):
-        OUT[inv, j] = math.nan
+    del codes
+    if inv.any():
+        for j in range(2, N_OUT):
+            OUT[inv, j] = math.nan
+    del inv
     timing = {"seconds": seconds, "points_per_second": n / seconds if seconds > 0 else math.inf,
               "chunks": len(bounds), "chunks_loaded": loaded, "chunks_retried": retried,
               "workers": "dask" if client is not None else workers}
-    return SweepResult(names=tuple(names), inputs=values, status=status, t=OUT[:, _C["t"]].copy(),
-                       x=OUT[:, _C["x"]].copy(), z=OUT[:, _C["z"]].copy(),
-                       u=OUT[:, _C["u"]].copy(), w=OUT[:, _C["w"]].copy(),
-                       mass=OUT[:, _C["mass"]].copy(),
-                       n_steps=OUT[:, _C["n_steps"]].astype(np.int64),
-                       error_estimate=OUT[:, _C["error_estimate"]].copy(), messages=messages,
+    col = {k: OUT[:, _C[k]] for k in ("t", "x", "z", "u", "w", "mass", "error_estimate")}
+    return SweepResult(names=tuple(names), inputs=values, status=status,
+                       n_steps=OUT[:, _C["n_steps"]].astype(np.int64), messages=messages,
                        case=case, method=method, tol=tol, max_steps=max_steps, shape=shape,
-                       coords=coords, dispersions=dispersions, seed=seed, timing=timing)
+                       coords=coords, dispersions=dispersions, seed=seed, timing=timing, **col)
 
 
 def _run_dask(client, todo, bounds, case_text, names, values, tol, method, max_steps, retries,
@@ -1491,11 +1559,11 @@ def monte_carlo(case: Case, dispersions: Mapping[str, Any] | Sequence[tuple[str,
     run = _settings(case, method, tol, max_steps, workers, chunk_size, invalid, retries)
     _check_resume_dir(resume_dir)
     _check_client(client)
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or \
-            not 1 <= samples <= 50_000_000:
-        raise InputError("samples", samples, "an integer, 1 <= samples <= 5e7")
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
+        raise InputError("samples", samples, "an integer >= 1")
     _check_seed(seed)
     pairs = _dispersion_pairs(dispersions)
+    _check_memory("samples", int(samples), len(pairs))
     base = case_to_dict(case)
     specs = {}
     for k, spec in pairs:
@@ -1523,13 +1591,16 @@ def parse_values(spec: str, field_: str = "--param") -> np.ndarray:
             if len(parts) != 3:
                 raise ValueError
             lo, hi, k = float(parts[0]), float(parts[1]), int(parts[2])
-            if k < 1 or k > 50_000_000 or not (math.isfinite(lo) and math.isfinite(hi)):
+            if k < 1 or not (math.isfinite(lo) and math.isfinite(hi)):
                 raise ValueError
+            _check_memory(field_, k)
             return np.linspace(lo, hi, k)
         vals = np.array([float(p) for p in text.split(",")], dtype=float)
         if not np.isfinite(vals).all():
             raise ValueError
         return vals
+    except InputError:
+        raise
     except ValueError:
         raise InputError(field_, spec, "LO:HI:N (N >= 1 evenly spaced values), a,b,c or one "
                          "finite number") from None
