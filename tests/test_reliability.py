@@ -213,7 +213,7 @@ def test_fuzz_cli_arguments(argv):
     except SystemExit as e:  # argparse: --help / --version (0) or a usage error (2)
         assert e.code in (0, 2)
         return
-    assert code in (0, 2, 3, 4, 5), (argv, code)
+    assert code in (0, 2, 3, 4, 5, 6), (argv, code)
 
 
 def test_fuzz_counts():

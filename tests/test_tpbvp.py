@@ -389,6 +389,15 @@ def test_step_budget_is_not_found_not_infeasible():
     assert two.status is tsolver.TPBVPStatus.NOT_FOUND and "max_steps = 1" in two.message
 
 
+def test_cli_step_budget_exits_not_found(capsys):
+    """The CLI's verdict for a spent step budget is exit 6 (not found), not 4 (infeasible)."""
+    from gravturn.cli import EXIT_NOT_FOUND
+    code = main(["solve", "--preset", "paper-regular", "--target", "u1=2000", "--free",
+                 "launch_angle=76:89", "--points", "5", "--max-steps", "1"])
+    assert code == EXIT_NOT_FOUND == 6
+    assert "max-steps" in capsys.readouterr().out
+
+
 def test_k_parameter_search_that_finds_nothing_is_not_found_with_what_was_searched():
     """Within the physical bound (z1 <= 328906 m), a grid and Newton find no solution: that
     proves nothing (it was INFEASIBLE)."""

@@ -8,6 +8,8 @@ Exit codes (also printed by ``gravturn --help``)::
     3  the flight ended early: ground impact, non-finite value, step collapse, step budget
     4  two-point problem infeasible: the target is outside the achievable range
     5  two-point problem not converged: a root was bracketed but not solved
+    6  two-point problem not found: the search found no solution and nothing proves there is
+       none (a step budget that ended the flights, a k-parameter search that met no root)
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from . import __version__
 from .errors import GravturnError, InputError
 
 __all__ = ["main", "EXIT_OK", "EXIT_INTERNAL", "EXIT_INPUT", "EXIT_EARLY_END", "EXIT_INFEASIBLE",
-           "EXIT_NOT_CONVERGED"]
+           "EXIT_NOT_CONVERGED", "EXIT_NOT_FOUND"]
 
 EXIT_OK = 0
 EXIT_INTERNAL = 1
@@ -31,6 +33,7 @@ EXIT_INPUT = 2
 EXIT_EARLY_END = 3
 EXIT_INFEASIBLE = 4
 EXIT_NOT_CONVERGED = 5
+EXIT_NOT_FOUND = 6
 
 EXIT_CODES_TEXT = """exit codes:
   0  success
@@ -39,6 +42,7 @@ EXIT_CODES_TEXT = """exit codes:
   3  the flight ended early (ground impact, non-finite value, step collapse, step budget)
   4  two-point problem infeasible (the target is outside the achievable range)
   5  two-point problem not converged (a root was bracketed but not solved)
+  6  two-point problem not found (no solution found; nothing proves there is none)
 """
 
 
@@ -420,7 +424,8 @@ def _cmd_solve(args: argparse.Namespace) -> int:
         from .richreport import emit, solve_tables
         emit(lambda: solve_report(res), lambda: solve_tables(res))
     return {TPBVPStatus.SOLVED: EXIT_OK, TPBVPStatus.INFEASIBLE: EXIT_INFEASIBLE,
-            TPBVPStatus.NOT_CONVERGED: EXIT_NOT_CONVERGED}[res.status]
+            TPBVPStatus.NOT_CONVERGED: EXIT_NOT_CONVERGED,
+            TPBVPStatus.NOT_FOUND: EXIT_NOT_FOUND}[res.status]
 
 
 def _cmd_envelope(args: argparse.Namespace) -> int:
