@@ -426,6 +426,8 @@ def _vehicle_dict(v: Vehicle) -> dict[str, Any]:
 
 def case_to_dict(case: Case) -> dict[str, Any]:
     """The raw dict of a case, the inverse of :func:`case_from_dict` (round-trips)."""
+    if not isinstance(case, Case):
+        raise InputError("case", type(case).__name__, "a gravturn.Case")
     e, v, l = case.environment, case.vehicle, case.launch
     launch: dict[str, Any] = {"t0": l.t0, "x0": l.x0, "z0": l.z0}
     for k in ("rail_length", "rail_release_speed", "kick_time", "kick_speed", "kick_deg"):

@@ -31,6 +31,7 @@ from typing import Any, Iterable
 
 import numpy as np
 
+from . import _checks
 from .errors import InputError
 from .series.continuation import (DIR_GROUND, EV_ALTITUDE, EV_PATH_ANGLE, EV_SPEED_SIGN,
                                   EV_VERTICAL_SPEED)
@@ -79,15 +80,12 @@ class Event:
     name: str = ""
 
     def __post_init__(self) -> None:
-        if self.kind not in KINDS:
-            raise InputError("event.kind", self.kind, "one of " + ", ".join(KINDS))
-        if isinstance(self.value, bool) or not isinstance(self.value, (int, float)) \
-                or not math.isfinite(self.value):
-            raise InputError(f"event.{self.kind}.value", self.value, "a finite number")
+        _checks.choice("event.kind", self.kind, KINDS)
+        object.__setattr__(self, "value", _checks.real(f"event.{self.kind}.value", self.value,
+                                                       allowed="a finite number"))
         if self.kind == "path_angle" and not -180.0 <= self.value <= 180.0:
             raise InputError("event.path_angle.value", self.value, "-180 <= value <= 180 (deg)")
-        if self.direction not in _DIRECTIONS:
-            raise InputError("event.direction", self.direction, "one of " + ", ".join(_DIRECTIONS))
+        _checks.choice("event.direction", self.direction, _DIRECTIONS)
         if not isinstance(self.terminal, bool):
             raise InputError("event.terminal", self.terminal, "true or false")
         if not isinstance(self.name, str):

@@ -14,6 +14,7 @@ from typing import Any, Iterable
 
 import numpy as np
 
+from . import _checks
 from . import events as ev
 from .dynamics import mass_of, pack
 from .errors import InputError, IntegrationError
@@ -37,44 +38,57 @@ _SCIPY_MIN_RTOL = 2.3e-14
 
 
 def check_tol(tol: Any) -> float:
-    """``tol`` as a float in :data:`TOL_RANGE`, or an InputError naming it."""
-    if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not math.isfinite(tol) \
-            or not TOL_RANGE[0] <= tol <= TOL_RANGE[1]:
-        raise InputError("tol", tol, f"{TOL_RANGE[0]:g} <= tol <= {TOL_RANGE[1]:g}")
-    return float(tol)
+    """``tol`` as a float in :data:`TOL_RANGE`, or an InputError naming it (Python and numpy
+    numbers alike; bools, strings and arrays refused)."""
+    return _checks.real("tol", tol, TOL_RANGE[0], TOL_RANGE[1],
+                        allowed=f"{TOL_RANGE[0]:g} <= tol <= {TOL_RANGE[1]:g}")
 
 
 def check_max_steps(max_steps: Any) -> int:
     """``max_steps`` as an int, 1 <= max_steps <= :data:`MAX_STEPS`, or an InputError naming it
     (every API with a step budget)."""
-    if isinstance(max_steps, bool) or not isinstance(max_steps, (int, np.integer)) \
-            or not 1 <= max_steps <= MAX_STEPS:
-        raise InputError("max_steps", max_steps, "an integer, 1 <= max_steps <= 1e9 (the step "
-                         "budget of each flight)")
-    return int(max_steps)
+    return _checks.integer("max_steps", max_steps, 1, MAX_STEPS,
+                           allowed="an integer, 1 <= max_steps <= 1e9 (the step budget of "
+                           "each flight)")
+
+
+def check_method(method: Any) -> str:
+    """``method`` as one of :data:`METHODS`, or an InputError naming it."""
+    return _checks.choice("method", method, METHODS)
 
 
 def _check_args(case: Any, method: Any, tol: Any, max_steps: Any,
                 t_end: Any) -> tuple[str, float, int, float | None]:
     if t_end is None and type(case) is Case and type(tol) is float and type(max_steps) is int \
-            and method in _CODE and TOL_RANGE[0] <= tol <= TOL_RANGE[1] \
+            and type(method) is str and method in _CODE and TOL_RANGE[0] <= tol <= TOL_RANGE[1] \
             and 1 <= max_steps <= MAX_STEPS:
         return method, tol, max_steps, None  # the common, valid call
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case or gt.preset)")
-    if method not in METHODS:
-        raise InputError("method", method, "one of " + ", ".join(repr(m) for m in METHODS))
-    check_tol(tol)
-    check_max_steps(max_steps)
+    method = check_method(method)
+    tol = check_tol(tol)
+    max_steps = check_max_steps(max_steps)
     t0, t_fin = case.launch.t0, case.t_final
     if t_end is not None:
-        if isinstance(t_end, bool) or not isinstance(t_end, (int, float)) \
-                or not math.isfinite(t_end) or not t0 < t_end <= t_fin:
-            raise InputError("t_end", t_end,
-                             f"{t0:.15g} < t_end <= {t_fin:.15g} (s), i.e. within the flight plan")
+        t_end = _checks.real("t_end", t_end, t0, t_fin, lo_open=True,
+                             allowed=f"{t0:.15g} < t_end <= {t_fin:.15g} (s), i.e. within the "
+                             "flight plan")
         if t_end == t_fin:
             t_end = None
-    return method, float(tol), int(max_steps), (None if t_end is None else float(t_end))
+    return method, tol, max_steps, t_end
+
+
+def _as_events(events: Any) -> tuple:
+    """``events`` (one Event or an iterable of them) as a tuple; its items are checked later."""
+    if isinstance(events, ev.Event):
+        return (events,)
+    if isinstance(events, (str, bytes, dict)) or events is None:
+        raise InputError("events", type(events).__name__, "an iterable of gravturn.Event objects")
+    try:
+        return tuple(events)
+    except TypeError:
+        raise InputError("events", type(events).__name__,
+                         "an iterable of gravturn.Event objects") from None
 
 
 def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: int = 100_000,
@@ -110,6 +124,10 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
     Trajectory
     """
     method, tol, max_steps, t_end = _check_args(case, method, tol, max_steps, t_end)
+    if type(throw) is not bool:
+        throw = _checks.flag("throw", throw)
+    if type(events) is not tuple:
+        events = _as_events(events)
     if t_end is None and not events and method != "numeric":
         # the lean path of the common case, decided once per (case, method, tol, max_steps)
         key = (method, tol, max_steps)
@@ -121,7 +139,7 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
             traj = _fast_path(case, method, tol, prep)
             if traj is not None:
                 return traj
-    user = tuple(events)
+    user = events
     for e in user:
         if not isinstance(e, ev.Event):
             raise InputError("events", type(e).__name__, "gravturn.Event objects")

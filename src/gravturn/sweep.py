@@ -70,7 +70,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from . import _jit
+from . import _checks, _jit
 from .caseio import SCHEMA, STAGE_KEYS, case_from_dict, case_to_dict, dumps_toml
 from .dynamics import mass_of
 from .errors import GravturnError, InputError
@@ -913,6 +913,8 @@ class SweepResult:
 
 
 def _progress(enabled: bool | None, total: int):
+    if enabled is not None:
+        enabled = _checks.flag("progress", enabled)
     if enabled is None:
         enabled = sys.stderr.isatty()
     if not enabled:
@@ -1215,6 +1217,7 @@ def sweep(case: Case, params: Mapping[str, Any], *, grid: bool = True, tol: floa
     run = _settings(case, method, tol, max_steps, workers, chunk_size, invalid, retries)
     _check_resume_dir(resume_dir)
     _check_client(client)
+    grid = _checks.flag("grid", grid)
     names, values, shape, coords = _points(params, grid, case_to_dict(case))
     return _run(case, names, values, shape, coords, progress=progress, client=client,
                 resume_dir=resume_dir, **run)
@@ -1227,8 +1230,7 @@ def _settings(case, method, tol, max_steps, workers, chunk_size, invalid, retrie
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case or gt.preset)")
     method, tol, max_steps, _ = _check_args(case, method, tol, max_steps, None)
-    if invalid not in ("raise", "mark"):
-        raise InputError("invalid", invalid, '"raise" or "mark"')
+    _checks.choice("invalid", invalid, ("raise", "mark"))
     if workers is None:
         workers = os.cpu_count() or 1
     for name, v, lo in (("chunk_size", 1 if chunk_size is None else chunk_size, 1),
@@ -1468,10 +1470,7 @@ def parse_dispersion(key: str, spec: Any, nominal: float | None) -> dict[str, An
                          "keys " + ", ".join(sorted(allowed[dist])))
 
     def num(name: str) -> float:
-        v = d.get(name)
-        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v):
-            raise InputError(f"{field_}: {name}", v, "a finite number")
-        return float(v)
+        return _checks.real(f"{field_}: {name}", d.get(name), allowed="a finite number") + 0.0
     if dist == "normal":
         if "mean" not in d:
             if nominal is None:
@@ -1559,8 +1558,7 @@ def monte_carlo(case: Case, dispersions: Mapping[str, Any] | Sequence[tuple[str,
     run = _settings(case, method, tol, max_steps, workers, chunk_size, invalid, retries)
     _check_resume_dir(resume_dir)
     _check_client(client)
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 1:
-        raise InputError("samples", samples, "an integer >= 1")
+    samples = _checks.integer("samples", samples, 1, 2**62, allowed="an integer >= 1")
     _check_seed(seed)
     pairs = _dispersion_pairs(dispersions)
     _check_memory("samples", int(samples), len(pairs))

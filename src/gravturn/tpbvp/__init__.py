@@ -95,6 +95,10 @@ def solve(case: Case, target: str | Target | Sequence, free: str | FreeParameter
         raise InputError("recipe", recipe, "a dict of recipe options (e.g. {'order': 1}) or None")
     if recipe is not None:
         from .recipe import recipe as _recipe
+        unknown = sorted(set(recipe) - {"order", "choices"}, key=str)
+        if unknown:
+            raise InputError(f"recipe: {unknown[0]}", recipe[unknown[0]],
+                             "the recipe options order and choices")
         _recipe(case, targets[0], pair=pair, **recipe)  # refuse bad recipe options first
     res = _solve(case, targets, _frees(case, free), pair=pair, tol=tol, points=points,
                  t2_frac=t2_frac, check=check, max_steps=max_steps)
