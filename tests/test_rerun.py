@@ -313,3 +313,30 @@ def test_fuzz_crafted_documents(doc):
 @given(crafted())
 def test_fuzz_crafted_documents_long(doc):
     _only_gravturn_errors(doc, run=True)
+
+
+# --- SweepResult.rerun keeps what the run was (issue 13) ------------------------------------
+
+def test_saved_grid_reruns_as_the_same_grid():
+    case = gt.preset("paper-regular")
+    res = gt.sweep(case, {"launch.gamma_deg": [80.0, 82.0], "vehicle.cd": [0.1, 0.2, 0.3]},
+                   tol=1e-9, progress=False)
+    back = gt.SweepResult.from_dict(json.loads(res.to_json()))
+    again = back.rerun(progress=False)
+    assert again.shape == res.shape == (2, 3)
+    assert set(again.coords) == set(res.coords)
+    np.testing.assert_array_equal(again.inputs, res.inputs)
+    np.testing.assert_array_equal(again.z, res.z)   # a fresh run of the same points
+
+
+def test_saved_monte_carlo_with_invalid_samples_reruns_with_its_policy():
+    case = gt.preset("paper-regular")
+    mc = gt.monte_carlo(case, {"vehicle.cd": ("normal", 0.15, 0.2)}, samples=40, seed=3,
+                        tol=1e-9, progress=False)
+    assert mc.invalid == "mark" and "invalid_input" in set(mc.status)  # cd < 0 is refused
+    back = gt.SweepResult.from_dict(json.loads(mc.to_json()))
+    assert back.invalid == "mark"
+    again = back.rerun(progress=False)  # raised with invalid="raise" before
+    np.testing.assert_array_equal(again.status, mc.status)
+    np.testing.assert_array_equal(again.z, mc.z)
+    assert again.seed == 3 and again.dispersions == mc.dispersions

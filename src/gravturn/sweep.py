@@ -51,6 +51,7 @@ from __future__ import annotations
 import concurrent.futures as cf
 import contextlib
 import copy
+import dataclasses
 import functools
 import hashlib
 import importlib
@@ -500,6 +501,16 @@ def _nc_int(v: int) -> int | str:
     return v if -2 ** 31 <= v < 2 ** 31 else str(v)
 
 
+def _saved_invalid(d: Mapping[str, Any], status: Sequence[str]) -> str | None:
+    """The invalid-point policy a saved document records (None if it records none)."""
+    v = d.get("invalid")
+    if v is None:
+        return None
+    if v not in ("raise", "mark"):
+        raise InputError("invalid", v, '"raise" or "mark"')
+    return v
+
+
 @dataclass(frozen=True, eq=False)
 class SweepResult:
     """Outcome of a sweep: one row per point.
@@ -552,6 +563,7 @@ class SweepResult:
     dispersions: dict[str, dict[str, Any]] | None = None
     seed: int | None = None
     timing: dict[str, Any] = field(default_factory=dict)
+    invalid: str | None = None
 
     def __len__(self) -> int:
         return int(self.inputs.shape[0])
@@ -634,6 +646,7 @@ class SweepResult:
                         "error_estimate": arr(self.error_estimate)},
             "messages": {str(k): v for k, v in sorted(self.messages.items())},
             "summary": self.summary(), "timing": self.timing,
+            **({} if self.invalid is None else {"invalid": self.invalid}),
         }
 
     def to_json(self, path: str | os.PathLike | None = None) -> str:
@@ -786,7 +799,8 @@ class SweepResult:
                    error_estimate=out["error_estimate"], messages=messages, case=case,
                    method=method, tol=float(tol), max_steps=max_steps, shape=shape,
                    coords=coords, dispersions=dispersions,
-                   seed=None if seed is None else int(seed), timing=dict(timing or {}))
+                   seed=None if seed is None else int(seed), timing=dict(timing or {}),
+                   invalid=_saved_invalid(d, status))
 
     @classmethod
     def from_json(cls, text_or_path: str | os.PathLike) -> "SweepResult":
@@ -807,11 +821,21 @@ class SweepResult:
         return cls.from_dict(d)
 
     def rerun(self, **kwargs: Any) -> "SweepResult":
-        """Run the same points again (zipped), e.g. after loading a saved result."""
-        params = {k: self.inputs[:, j] for j, k in enumerate(self.names)}
-        kw = dict(tol=self.tol, method=self.method, max_steps=self.max_steps)
+        """Run the same points again, e.g. after loading a saved result: a grid as the same
+        grid, other points zipped, with the run's invalid-point policy (``invalid``, else
+        "mark" where the result holds invalid points or is a Monte Carlo run); ``kwargs``
+        override the settings."""
+        kw = dict(tol=self.tol, method=self.method, max_steps=self.max_steps,
+                  invalid=self.invalid or ("mark" if self.dispersions is not None or
+                                           "invalid_input" in set(self.status) else "raise"))
         kw.update(kwargs)
-        return sweep(self.case, params, grid=False, **kw)
+        if self.shape is not None and self.coords is not None:
+            params = {k: self.coords[k] for k in self.names}
+            res = sweep(self.case, params, grid=True, **kw)
+        else:
+            params = {k: self.inputs[:, j] for j, k in enumerate(self.names)}
+            res = sweep(self.case, params, grid=False, **kw)
+        return dataclasses.replace(res, dispersions=self.dispersions, seed=self.seed)
 
     def to_csv(self, path: str | os.PathLike | None = None) -> str:
         """CSV text, one line per point: the swept values then the outputs; units in the
@@ -1022,6 +1046,16 @@ class _Store:
     def path(self, k: int) -> Path:
         return self.root / f"chunk-{k:07d}.npz"
 
+    def check_places(self, nchunks: int) -> None:
+        """Refuse, before any computation, a directory in which a chunk cannot be written (a
+        directory or another non-file in a chunk's place)."""
+        for k in range(nchunks):
+            p = self.path(k)
+            if p.exists() and not p.is_file() and not p.is_symlink():
+                raise InputError("resume_dir", str(self.root), "a directory whose chunk files "
+                                 "can be written", f"{p.name} is a directory or a device; "
+                                 "remove it")
+
     def chunk_fingerprint(self, k: int, a: int, b: int) -> str:
         return _sha256(self.fingerprint, f"chunk {k}: rows {a}:{b}")
 
@@ -1095,18 +1129,27 @@ class _Store:
                              _one_line(e)) from None
 
 
+#: The largest manifest.json read (bytes): a real one is a few kB.
+_MANIFEST_MAX = 1 << 20
+
+
 def _read_manifest(root: Path, warn: bool = True) -> dict[str, Any] | None:
     """The manifest of ``root``: None if absent; ``{}`` if unreadable or of another format
     (it is then replaced: the chunks verify by themselves)."""
     p = root / "manifest.json"
     try:
-        text = p.read_text()
+        if p.exists() and not p.is_file():
+            raise IsADirectoryError(f"{p.name} is not a regular file")
+        with open(p, "rb") as f:
+            raw = f.read(_MANIFEST_MAX + 1)  # a manifest is a few kB; never read a device whole
     except FileNotFoundError:
         return None
     except OSError as e:
         raise InputError("resume_dir", str(root), "a readable directory", _one_line(e)) from None
     try:
-        old = json.loads(text)
+        if len(raw) > _MANIFEST_MAX:
+            raise ValueError("too large")
+        old = json.loads(raw.decode("utf-8"))
         if not isinstance(old, dict) or old.get("format") != _FORMAT:
             raise ValueError("another format")
     except (ValueError, RecursionError):
@@ -1298,6 +1341,7 @@ def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers,
         manifest = dict(spec, fingerprint=_sha256(_canonical(spec)))
         _check_manifest(root, manifest, old)
         store = _Store(root, manifest, old)
+        store.check_places(len(bounds))
         todo = []
         for k, (a, b) in enumerate(bounds):
             got = store.load(k, a, b)
@@ -1374,7 +1418,8 @@ def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers,
     return SweepResult(names=tuple(names), inputs=values, status=status,
                        n_steps=OUT[:, _C["n_steps"]].astype(np.int64), messages=messages,
                        case=case, method=method, tol=tol, max_steps=max_steps, shape=shape,
-                       coords=coords, dispersions=dispersions, seed=seed, timing=timing, **col)
+                       coords=coords, dispersions=dispersions, seed=seed, timing=timing,
+                       invalid=invalid, **col)
 
 
 def _run_dask(client, todo, bounds, case_text, names, values, tol, method, max_steps, retries,
