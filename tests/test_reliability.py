@@ -25,6 +25,7 @@ from gravturn.errors import InputError
 from gravturn.tpbvp.problem import FreeParameter, Target
 
 LONG = os.environ.get("HYPOTHESIS_PROFILE") == "long"
+ROOT_DIR = __import__("pathlib").Path(__file__).resolve().parent.parent
 K = 10 if LONG else 1
 
 
@@ -196,13 +197,36 @@ WORDS = ["simulate", "sweep", "paper", "solve", "envelope", "compare", "--preset
          "vehicle.cd=gauss:1", "--zip", "--target", "u1=2000", "x9=1", "--free", "cutoff",
          "launch_angle=89:76", "--points", "1", "--orders", "5,x", "--times", "2", "--out",
          "/nonexistent/dir/x.csv", "--csv", "--plot", "x.bmp", "--debug", "", "=", "--",
-         "--version", "-h", "missing.toml"]
+         "--version", "-h", "missing.toml",
+         # output paths (issue 13): the case file, one path twice, directories, no extension
+         "case.toml", "out.png", "out.csv", "out.json", "out", ".", "rdir", "--resume",
+         "--no-clobber", "--seed", "2147483648", "-1"]
+
+
+@pytest.fixture(scope="module")
+def cli_dir(tmp_path_factory):
+    """A working directory holding a case file (case.toml) that no run may change."""
+    d = tmp_path_factory.mktemp("cli-fuzz")
+    src = (ROOT_DIR / "examples" / "paper.toml").read_bytes()
+    (d / "case.toml").write_bytes(src)
+    old = os.getcwd()
+    os.chdir(d)
+    yield d, src
+    os.chdir(old)
 
 
 @_settings(4500)
-@given(st.lists(st.sampled_from(WORDS), min_size=0, max_size=7))
-def test_fuzz_cli_arguments(argv):
+@given(argv=st.lists(st.sampled_from(WORDS), min_size=0, max_size=7))
+def test_fuzz_cli_arguments(cli_dir, argv):
     FUZZ_COUNT["argv"] += 1
+    d, case_bytes = cli_dir
+    try:
+        _fuzz_cli_once(argv)
+    finally:  # the input is never overwritten, whatever the outputs asked for
+        assert (d / "case.toml").read_bytes() == case_bytes, argv
+
+
+def _fuzz_cli_once(argv):
     # bounded: no expensive command runs with its defaults
     if any(a in argv for a in ("solve", "envelope", "compare")) and "--points" not in argv:
         argv = argv + ["--points", "3"]
