@@ -187,7 +187,10 @@ def test_fuzz_monte_carlo_calls(case, data):
     if data.draw(st.booleans()):
         kw["dispersions"] = {"vehicle.cd": data.draw(st.sampled_from(
             [("normal", *WEIRD[:3]), ("uniform", 1e308, -1e308), ("uniform", -1e308, 1e308),
-             ("gauss", 1.0), ("normal",), ("normal", math.nan), *WEIRD]))}
+             ("uniform", -math.inf, 1.0), ("normal", 0.1, 1e308), ("normal", -0.0),
+             ("gauss", 1.0), ("normal",), ("normal", math.nan), ("uniform", 1.0),
+             {"dist": "normal", "sigma": 0.01}, {"dist": "uniform", "low": 0, "high": 1e400},
+             *WEIRD]))}
     _call("monte_carlo", gt.monte_carlo, case, **kw)
 
 

@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import gravturn as gt
+from gravturn.cli import main
 from gravturn.errors import InputError
 
 sw = importlib.import_module("gravturn.sweep")
@@ -231,3 +232,13 @@ def test_a_sweep_larger_than_the_memory_is_refused_with_the_estimate(monkeypatch
     res = gt.sweep(PAPER, {"launch.gamma_deg": np.linspace(80.0, 89.0, 1000)}, tol=1e-5,
                    progress=False)
     assert len(res) == 1000
+
+
+def test_uniform_wider_than_a_float_is_refused_not_an_overflow():
+    """--disperse vehicle.thrust=uniform:-1e308:1e308 was an OverflowError (exit 1)."""
+    with pytest.raises(InputError, match="finite width"):
+        gt.monte_carlo(gt.preset("paper-regular"),
+                       {"vehicle.thrust": ("uniform", -1e308, 1e308)}, samples=3, seed=0)
+    assert main(["sweep", "--preset", "paper-regular", "--disperse",
+                 "vehicle.thrust=uniform:-1e308:1e308", "--samples", "3",
+                 "--no-progress"]) == 2

@@ -1529,6 +1529,9 @@ def parse_dispersion(key: str, spec: Any, nominal: float | None) -> dict[str, An
     lo, hi = num("low"), num("high")
     if not lo <= hi:
         raise InputError(f"{field_}: low/high", [lo, hi], "low <= high")
+    if not math.isfinite(hi - lo):
+        raise InputError(f"{field_}: low/high", [lo, hi],
+                         "a finite width high - low (numpy cannot sample a wider interval)")
     return {"dist": "uniform", "low": lo, "high": hi}
 
 
