@@ -446,3 +446,24 @@ def test_tpbvp_entry_points_refuse_bad_argument_types_by_name(call, field):
     with pytest.raises(gt.InputError) as ei:
         call()
     assert str(ei.value).startswith(f"{field} = ")
+
+
+# --- issue 16: free parameters a case cannot vary are refused up front ---------------------
+
+def test_launch_angle_of_a_start_from_rest_is_refused_in_one_line(capsys):
+    """The from-rest paper preset leaves along gamma*: a scan over launch_angle ran 202 points
+    to find 1 and printed three 600-character notes."""
+    case = gt.preset("paper")
+    with pytest.raises(gt.InputError, match="from rest") as ei:
+        tpbvp.solve(case, "u1=2000", "launch_angle=76:89")
+    assert "\n" not in str(ei.value)
+    # (its envelope stays: one value, gamma*'s; test_launch_angle_from_rest_envelope_is_gamma_star)
+    code = main(["solve", "--preset", "paper", "--target", "u1=2000", "--free", "launch_angle"])
+    err = capsys.readouterr().err.strip()
+    assert code == 2 and len(err.splitlines()) == 1 and "launch_angle" in err
+
+
+def test_default_launch_angle_range_is_above_the_horizon():
+    from gravturn.tpbvp.problem import parse_free
+    fp = parse_free("launch_angle", gt.preset("paper-regular"))
+    assert (fp.lo, fp.hi) == (1.0, 179.0)

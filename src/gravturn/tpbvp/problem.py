@@ -116,7 +116,7 @@ def default_range(case: Case, name: str) -> tuple[float, float]:
         t_end = _powered_end(case)
         return la.t0 + 1e-6 * (t_end - la.t0), t_end
     if name == "launch_angle":
-        return (1.0, 179.0) if la.mode == "rail" else (-89.0, 179.0)
+        return 1.0, 179.0  # above the horizon (below it the flight starts into the ground)
     if name == "kick_deg":
         return -45.0, 45.0
     return -45.0, 45.0

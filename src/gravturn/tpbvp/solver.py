@@ -697,6 +697,15 @@ def _applicable(case: Case, fp: FreeParameter) -> str:
     return ""
 
 
+def _solvable(case: Case, fp: FreeParameter) -> str:
+    """Why a solve over the free parameter cannot find a root ('' if it can): besides
+    :func:`_applicable`, a launch angle from rest (its envelope is one value, gamma*'s)."""
+    if fp.name == "launch_angle" and case.launch.mode == "rest":
+        return ("launch_angle does not act on a start from rest: it leaves along gamma*, fixed "
+                "by the vehicle; give the launch a speed or a rail, or free another parameter")
+    return _applicable(case, fp)
+
+
 def _check_free_ranges(case: Case, free: Sequence[FreeParameter]) -> None:
     la = case.launch
     t_pow = _powered_end(case)
@@ -755,7 +764,7 @@ def solve(case: Case, targets: Sequence[Target], free: Sequence[FreeParameter], 
     bounds = {t.quantity: physical_bound(case, t.quantity, free) for t in targets}
     bound = bounds[targets[0].quantity]
     out_of_reach = [t for t in targets if outside_bound(bounds[t.quantity], t)]
-    inapplicable = [msg for msg in (_applicable(case, f) for f in free) if msg]
+    inapplicable = [msg for msg in (_solvable(case, f) for f in free) if msg]
     notes: list[str] = []
     if inapplicable:
         if not out_of_reach:
