@@ -36,6 +36,16 @@ pitch-over kick; ``speed = 0`` without ``gamma_deg`` for the analytic start from
 Several stages replace ``[vehicle]`` by ``[[stage]]`` tables (the vehicle keys, ``m0`` optional
 after the first, plus ``jettison_mass``, ``coast_time`` and ``[[stage.schedule]]`` entries with
 ``t`` (s after ignition) and any of ``thrust``, ``mass_flow``, ``alpha_deg``, ``eps_deg``).
+
+Events (:class:`gravturn.Event`) to locate on every flight of the case are ``[[event]]`` tables
+with ``kind`` (required: apogee, altitude, vertical_speed, path_angle) and any of ``value``,
+``direction`` (both, rising, falling), ``terminal`` (true/false) and ``name``; errors name them
+``event.N.key``::
+
+    [[event]]
+    kind = "altitude"
+    value = 10000.0
+    terminal = true
 """
 
 from __future__ import annotations
@@ -70,7 +80,9 @@ SCHEMA: dict[str, dict[str, Any]] = {
 STAGE_KEYS: dict[str, Any] = dict(SCHEMA["vehicle"], jettison_mass=0.0, coast_time=0.0,
                                   schedule=None)
 SCHEDULE_KEYS = ("t", "thrust", "mass_flow", "alpha_deg", "eps_deg")
-_TOP_LEVEL = {"name", "stage"}
+#: Keys of an ``[[event]]`` table (the fields of :class:`gravturn.Event`; ``kind`` required).
+EVENT_KEYS = ("kind", "value", "direction", "terminal", "name")
+_TOP_LEVEL = {"name", "stage", "event"}
 #: Largest case file read, bytes (a case file is a few hundred bytes; ``/dev/zero`` or a
 #: mistaken multi-gigabyte path must not be read until memory runs out).
 MAX_CASE_BYTES = 1 << 20
@@ -315,21 +327,48 @@ def case_from_dict(d: dict[str, Any], *, source: str = "<dict>") -> Case:
         raise InputError("case", type(d).__name__, "a table of tables")
     for key in d:
         if key not in SCHEMA and key not in _TOP_LEVEL:
-            raise InputError(key, d[key], "the tables " + ", ".join(SCHEMA) + " and the key name",
+            raise InputError(key, d[key], "the tables " + ", ".join(SCHEMA) + ", [[stage]], "
+                             "[[event]] and the key name",
                              "unknown table or top-level key")
     name = d.get("name", "")
     if not isinstance(name, str):
         raise InputError("name", name, "a string")
     env = Environment(**_table(d, "environment"))
     launch = _launch(_table(d, "launch"), has_table="launch" in d)
+    events = _events(d["event"]) if "event" in d else ()
     if "stage" in d:
         if "vehicle" in d:
             raise InputError("vehicle/stage", "both given",
                              "either a [vehicle] table or [[stage]] tables, not both")
         stages = _stages(d["stage"])
-        return Case(environment=env, stages=stages, launch=launch, name=name or Path(source).stem)
+        return Case(environment=env, stages=stages, launch=launch, name=name or Path(source).stem,
+                    events=events)
     veh = Vehicle(**_table(d, "vehicle"))
-    return Case(environment=env, vehicle=veh, launch=launch, name=name or Path(source).stem)
+    return Case(environment=env, vehicle=veh, launch=launch, name=name or Path(source).stem,
+                events=events)
+
+
+def _events(raw: Any) -> tuple:
+    """The ``[[event]]`` tables as :class:`gravturn.Event` objects (errors name ``event.N.key``)."""
+    from .events import Event
+    if not isinstance(raw, list) or not all(isinstance(t, dict) for t in raw):
+        raise InputError("event", raw if not isinstance(raw, (list, dict)) else type(raw).__name__,
+                         "[[event]] tables with kind and any of value, direction, terminal, name")
+    out = []
+    for k, t in enumerate(raw):
+        label = f"event.{k + 1}"
+        for key in t:
+            if key not in EVENT_KEYS:
+                raise InputError(f"{label}.{key}", t[key], "one of the keys " + ", ".join(EVENT_KEYS),
+                                 "unknown key")
+        if "kind" not in t:
+            raise InputError(f"{label}.kind", MISSING,
+                             "apogee, altitude, vertical_speed or path_angle (required)")
+        try:
+            out.append(Event(**t))
+        except InputError as e:
+            raise _relabel(e, "event.", f"{label}.") from None
+    return tuple(out)
 
 
 def _stages(raw: Any) -> tuple[Stage, ...]:
@@ -462,6 +501,9 @@ def case_to_dict(case: Case) -> dict[str, Any]:
                                   if getattr(en, k) is not None} for en in s_.schedule]
             stages.append(t)
         d["stage"] = stages
+    if case.events:
+        d["event"] = [{"kind": e.kind, "value": e.value, "direction": e.direction,
+                       "terminal": e.terminal, "name": e.name} for e in case.events]
     return d
 
 
@@ -493,6 +535,7 @@ def dumps_toml(case: Case) -> str:
     d = case_to_dict(case)
     lines = [f"name = {_toml_value(d.pop('name'))}"]
     stages = d.pop("stage", None)
+    events = d.pop("event", None)
     for section, table in d.items():
         lines.append(f"\n[{section}]")
         lines.extend(f"{k} = {_toml_value(v)}" for k, v in table.items())
@@ -503,4 +546,7 @@ def dumps_toml(case: Case) -> str:
         for en in sched or ():
             lines.append("[[stage.schedule]]")
             lines.extend(f"{k} = {_toml_value(v)}" for k, v in en.items())
+    for t in events or ():
+        lines.append("\n[[event]]")
+        lines.extend(f"{k} = {_toml_value(v)}" for k, v in t.items())
     return "\n".join(lines) + "\n"

@@ -603,6 +603,9 @@ class Case:
     launch: Launch = field(default_factory=Launch)
     stages: tuple[Stage, ...] = ()
     name: str = ""
+    #: Events located on every flight of the case (:class:`gravturn.Event`; ``[[event]]``
+    #: tables of a case file), before those passed to :func:`gravturn.simulate`.
+    events: tuple[Any, ...] = ()
     # kernel parameter vector, packed once on first use (see gravturn.dynamics.pack), and the
     # prepared kernel inputs of simulate's fast path, by (method, tol, max_steps)
     _packed: Any = field(default=None, init=False, repr=False, compare=False, hash=False)
@@ -647,6 +650,15 @@ class Case:
                                      "the mass at ignition follows from the previous stage")
         object.__setattr__(self, "stages", stages)
         object.__setattr__(self, "vehicle", stages[0].vehicle)
+        if self.events != ():
+            from .events import Event  # (events imports the kernels, which import this module)
+            if not isinstance(self.events, (tuple, list)):
+                raise InputError("events", type(self.events).__name__,
+                                 "a tuple or list of gravturn.Event")
+            for k, e in enumerate(self.events):
+                if not isinstance(e, Event):
+                    raise InputError(f"events[{k + 1}]", type(e).__name__, "a gravturn.Event")
+            object.__setattr__(self, "events", tuple(self.events))
 
     # --- Table 1, calculated parameters -------------------------------------------------------
     @property
@@ -754,7 +766,7 @@ class Case:
         Parameters
         ----------
         **sections
-            Any of ``environment=``, ``launch=``, ``name=``, ``vehicle=`` (the vehicle of the
+            Any of ``environment=``, ``launch=``, ``name=``, ``events=``, ``vehicle=`` (the vehicle of the
             first stage; a single-vehicle case stays one, a staged case keeps its schedule,
             jettison and coast and its later stages) and ``stages=`` (the whole list of stages;
             the vehicle follows from the first).
@@ -770,7 +782,7 @@ class Case:
             For an unknown section, or a section that does not validate.
         """
         import dataclasses
-        known = ("environment", "vehicle", "launch", "stages", "name")
+        known = ("environment", "vehicle", "launch", "stages", "name", "events")
         for key in sections:
             if key not in known:
                 raise InputError(f"Case.replace({key}=...)", sections[key],

@@ -1,0 +1,151 @@
+"""Events from case files ([[event]] tables) and from the command line (--event)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+import gravturn as gt
+from gravturn.cli import main
+from gravturn.dynamics import pack, rhs
+
+PAPER = gt.preset("paper-regular")
+EVENTS = """
+[[event]]
+kind = "altitude"
+value = 10000.0
+terminal = true
+
+[[event]]
+kind = "vertical_speed"
+value = 100.0
+direction = "rising"
+name = "w = 100"
+"""
+
+
+def _with_events(case: gt.Case, text: str = EVENTS) -> gt.Case:
+    return gt.loads_case(gt.dumps_toml(case) + text)
+
+
+def test_event_tables_are_read_validated_and_round_trip():
+    c = _with_events(PAPER)
+    assert c.events == (gt.Event(kind="altitude", value=10000.0, terminal=True),
+                        gt.Event(kind="vertical_speed", value=100.0, direction="rising",
+                                 name="w = 100"))
+    assert gt.loads_case(gt.dumps_toml(c)) == c
+    assert gt.case_from_dict(gt.case_to_dict(c)) == c
+    assert "event" not in gt.case_to_dict(PAPER)  # a case without events writes no table
+    assert c.replace(events=()) == PAPER
+
+
+@pytest.mark.parametrize("table, field", [
+    ('kind = "loop"', "event.1.kind"),
+    ("value = 3.0", "event.1.kind"),                     # kind is required
+    ('kind = "apogee"\nwhen = 3', "event.1.when"),        # unknown keys are errors
+    ('kind = "altitude"\nvalue = nan', "event.1.altitude.value"),
+    ('kind = "altitude"\nvalue = "high"', "event.1.altitude.value"),
+    ('kind = "path_angle"\nvalue = 200.0', "event.1.path_angle.value"),
+    ('kind = "apogee"\ndirection = "rising"', "event.1.apogee.direction"),
+    ('kind = "apogee"\ndirection = "up"', "event.1.direction"),
+    ('kind = "apogee"\nterminal = 1', "event.1.terminal"),
+    ('kind = "apogee"\nname = 3', "event.1.name"),
+])
+def test_bad_event_tables_name_their_key(table, field):
+    with pytest.raises(gt.InputError) as ei:
+        _with_events(PAPER, "\n[[event]]\n" + table + "\n")
+    assert ei.value.field == field
+    assert "\n" not in str(ei.value)
+
+
+def test_event_not_a_table_array():
+    with pytest.raises(gt.InputError) as ei:
+        gt.case_from_dict(dict(gt.case_to_dict(PAPER), event={"kind": "apogee"}))
+    assert ei.value.field == "event"
+    with pytest.raises(gt.InputError) as ei:
+        gt.Case(vehicle=PAPER.vehicle, launch=PAPER.launch, events=("apogee",))
+    assert ei.value.field == "events[1]"
+
+
+def _truth_crossing(case: gt.Case, g, t_hi: float) -> float:
+    """Time where g(y) crosses 0 along an independent DOP853 integration of the equations of
+    motion (gravturn.dynamics.rhs)."""
+    prm = pack(case)
+    la = case.launch
+
+    def f(t, y):
+        out = np.empty(4)
+        rhs(t, y, prm, out)
+        return out
+
+    ev = lambda t, y: g(y)  # noqa: E731
+    ev.terminal = True
+    sol = solve_ivp(f, (la.t0, t_hi), [la.x0, la.z0, la.u0, la.w0], method="DOP853",
+                    rtol=1e-13, atol=1e-9, events=ev)
+    return float(sol.t_events[0][0])
+
+
+def test_case_events_are_used_by_simulate_with_the_argument_events():
+    c = _with_events(PAPER)
+    tr = gt.simulate(c, events=[gt.Event(kind="apogee")])
+    t10 = _truth_crossing(PAPER, lambda y: y[1] - 10000.0, PAPER.t1)
+    t100 = _truth_crossing(PAPER, lambda y: y[3] - 100.0, PAPER.t1)
+    assert tr.status is gt.Status.EVENT
+    assert tr.end.t == pytest.approx(t10, rel=1e-10)
+    names = [e.name for e in tr.events]
+    assert names == ["w = 100", "altitude=10000"]  # the apogee is later than the stop
+    assert tr.events[0].t == pytest.approx(t100, rel=1e-10)
+    d = tr.to_dict()
+    assert [e["name"] for e in d["events"]] == names
+    # the fast path of an event-free case must not swallow the case's events
+    tr2 = gt.simulate(c.replace(events=c.events[1:]))
+    assert [e.name for e in tr2.events] == ["w = 100"] and tr2.status is gt.Status.BURNOUT
+
+
+def _run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def test_cli_event_option_json_and_report(capsys, tmp_path):
+    code, out, err = _run(capsys, "simulate", "--preset", "paper-regular", "--json",
+                          "--event", "altitude=10000:terminal", "--event",
+                          "vertical_speed=100:rising", "--event", "apogee")
+    assert code == 3, err  # a terminal event ends the flight early
+    d = json.loads(out)
+    assert [e["name"] for e in d["events"]] == ["vertical_speed=100", "altitude=10000"]
+    assert d["events"][1]["terminal"] is True
+    assert d["end"]["t"] == pytest.approx(_truth_crossing(PAPER, lambda y: y[1] - 1e4, 200.0),
+                                          rel=1e-10)
+    # the events are part of the case of the saved result: a rerun flies them again
+    assert [e["kind"] for e in d["case"]["event"]] == ["altitude", "vertical_speed", "apogee"]
+    saved = tmp_path / "r.json"
+    saved.write_text(out)
+    again = gt.rerun(str(saved))
+    assert again.status is gt.Status.EVENT and again.end.t == d["end"]["t"]
+    code, out, err = _run(capsys, "simulate", "--preset", "paper-regular",
+                          "--event", "vertical_speed=100:rising")
+    assert code == 0, err
+    assert "Events" in out and "vertical_speed=100" in out
+
+
+def test_cli_events_from_the_case_file(capsys, tmp_path):
+    p = tmp_path / "case.toml"
+    p.write_text(gt.dumps_toml(PAPER) + EVENTS)
+    code, out, err = _run(capsys, "simulate", str(p), "--json")
+    assert code == 3, err
+    assert [e["name"] for e in json.loads(out)["events"]] == ["w = 100", "altitude=10000"]
+
+
+@pytest.mark.parametrize("spec", ["altitude", "altitude=", "altitude=high", "loop=3",
+                                  "altitude=1e4:sometimes", "altitude=1e4:rising:terminal:x",
+                                  "apogee=0:rising", "path_angle=300", "altitude=nan"])
+def test_cli_bad_event_is_one_line_exit_2(capsys, spec):
+    code, out, err = _run(capsys, "simulate", "--preset", "paper-regular", "--event", spec)
+    assert code == 2
+    assert out == ""
+    assert err.count("\n") == 1 and err.startswith("gravturn: error: --event")
