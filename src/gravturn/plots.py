@@ -7,6 +7,7 @@ from __future__ import annotations
 
 import math
 import os
+import textwrap
 from typing import Any
 
 import numpy as np
@@ -15,10 +16,92 @@ from .errors import GravturnError
 
 __all__ = ["plot_sweep", "plot_convergence", "plot_trajectory", "plot_histories",
            "plot_simulation", "plot_envelope", "plot_matching", "plot_solve", "save", "close",
-           "FORMATS"]
+           "FORMATS", "DPI", "SWEEP_QUANTITIES", "unit_of", "axis_label"]
 
 #: The file formats :func:`save` writes, by extension.
 FORMATS = (".png", ".pdf", ".svg")
+#: Resolution of :func:`save`: an image is ``figsize * DPI`` pixels, whatever its content.
+DPI = 130
+
+#: The unit of every case key and result field, by its last dotted component (``launch.gamma_deg``
+#: -> ``gamma_deg``), as ``(unit shown, factor from SI)``: altitudes and ranges in km.  A key not
+#: listed takes the unit its suffix implies (``_deg``, ``_mass``, ``_time``, ``_speed``,
+#: ``_length``), else none.
+_UNITS: dict[str, tuple[str, float]] = {
+    # results
+    "x": ("km", 1e-3), "z": ("km", 1e-3), "u": ("m/s", 1.0), "w": ("m/s", 1.0),
+    "speed": ("m/s", 1.0), "gamma_deg": ("deg", 1.0), "t": ("s", 1.0), "mass": ("kg", 1.0),
+    "x1": ("km", 1e-3), "z1": ("km", 1e-3), "u1": ("m/s", 1.0), "w1": ("m/s", 1.0),
+    "v1": ("m/s", 1.0), "gamma1": ("deg", 1.0),
+    # environment
+    "g": ("m/s\u00b2", 1.0), "rho0": ("kg/m\u00b3", 1.0), "scale_height": ("km", 1e-3),
+    # vehicle and stages
+    "m0": ("kg", 1.0), "thrust": ("N", 1.0), "mass_flow": ("kg/s", 1.0),
+    "propellant_mass": ("kg", 1.0), "area": ("m\u00b2", 1.0), "cd": ("-", 1.0), "cl": ("-", 1.0),
+    "alpha_deg": ("deg", 1.0), "eps_deg": ("deg", 1.0), "jettison_mass": ("kg", 1.0),
+    "coast_time": ("s", 1.0),
+    # launch
+    "t0": ("s", 1.0), "x0": ("km", 1e-3), "z0": ("km", 1e-3), "u0": ("m/s", 1.0),
+    "w0": ("m/s", 1.0), "rail_length": ("m", 1.0), "rail_release_speed": ("m/s", 1.0),
+    "kick_time": ("s", 1.0), "kick_speed": ("m/s", 1.0), "kick_deg": ("deg", 1.0),
+    # free parameters of the two-point problem
+    "cutoff": ("s", 1.0), "launch_angle": ("deg", 1.0),
+}
+_SUFFIX_UNITS = (("_deg", ("deg", 1.0)), ("_mass", ("kg", 1.0)), ("_time", ("s", 1.0)),
+                 ("_speed", ("m/s", 1.0)), ("_length", ("m", 1.0)), ("_flow", ("kg/s", 1.0)))
+#: Burn-out quantities :func:`plot_sweep` draws.
+SWEEP_QUANTITIES = ("z", "x", "u", "w", "speed", "gamma_deg", "t", "mass")
+_WORDS = {"x": "downrange x", "z": "altitude z", "u": "horizontal velocity u",
+          "w": "vertical velocity w", "speed": "speed", "gamma_deg": "flight path angle",
+          "t": "time t", "mass": "mass"}
+
+
+def unit_of(key: str) -> tuple[str, float]:
+    """The unit a figure shows a case key or result field in, and the factor from SI.
+
+    Parameters
+    ----------
+    key : str
+        A sweep key (``launch.gamma_deg``, ``stage.2.thrust``), a result field (``z``,
+        ``speed``) or a two-point quantity (``z1``).
+
+    Returns
+    -------
+    (str, float)
+        The unit (``"deg"``, ``"km"``, ``"-"`` for a dimensionless key, ``""`` if unknown) and
+        the factor that converts the SI value to it (1e-3 for km).
+    """
+    name = str(key).rsplit(".", 1)[-1]
+    if name in _UNITS:
+        return _UNITS[name]
+    for suffix, unit in _SUFFIX_UNITS:
+        if name.endswith(suffix):
+            return unit
+    return ("", 1.0)
+
+
+def axis_label(key: str, what: str | None = None) -> str:
+    """``"launch.gamma_deg [deg]"``: a key (or ``what``) with the unit of :func:`unit_of`."""
+    unit = unit_of(key)[0]
+    return f"{what or key} [{unit}]" if unit else (what or key)
+
+
+def _wrap(text: str, fig: Any, fontsize: float = 10.0, share: float = 1.0) -> str:
+    """``text`` wrapped to lines that fit ``share`` of the figure's width at ``fontsize``."""
+    chars = max(20, int(share * fig.get_figwidth() * 72.0 / (0.55 * fontsize)))
+    return "\n".join(textwrap.wrap(str(text), chars, break_long_words=True)) or str(text)
+
+
+def _same_format(mean: float, std: float) -> tuple[str, str]:
+    """Mean and standard deviation with the same number of decimals (three significant
+    digits of the deviation), never in exponent notation for one and not the other."""
+    if math.isfinite(std) and std > 0:
+        d = min(10, max(0, 2 - math.floor(math.log10(std))))
+    else:
+        d = 6
+    if abs(mean) >= 1e9 or abs(std) >= 1e9:
+        return f"{mean:.4e}", f"{std:.3e}"
+    return f"{mean:.{d}f}", f"{std:.{d}f}"
 
 
 def _plt():
@@ -40,12 +123,15 @@ def _interactive() -> bool:
 
 def save(fig: Any, path: str | os.PathLike) -> None:
     """Save a figure to exactly ``path`` (one file; nothing is appended to the name); the format
-    is the extension, one of :data:`FORMATS`, or an InputError."""
+    is the extension, one of :data:`FORMATS`, or an InputError.  A PNG is the figure's size
+    times :data:`DPI` pixels."""
     ext = os.path.splitext(os.fspath(path))[1].lower()
     if ext not in FORMATS:
         from .errors import InputError
         raise InputError("path", os.fspath(path), "a path ending in " + ", ".join(FORMATS))
-    fig.savefig(path, format=ext[1:], dpi=130, bbox_inches="tight")
+    # the figure's own size (no bbox_inches="tight"): every figure keeps its text inside
+    # itself, so an image is figsize * DPI pixels whatever its titles say
+    fig.savefig(path, format=ext[1:], dpi=DPI)
 
 
 def close(fig: Any) -> None:
@@ -57,8 +143,24 @@ def close(fig: Any) -> None:
 
 
 def plot_convergence(comparison: Any, axes: Any = None) -> Any:
-    """Error of the global series vs time for several orders N, one panel per method, with the
-    radius of convergence marked and the step-by-step solution's error for contrast."""
+    """Error of the global series vs time for several orders N, one panel per method.
+
+    The radius of convergence is marked and the step-by-step solution's error is drawn for
+    contrast.  The errors are drawn as they are (no clipping): the log axis extends to the
+    largest finite error.  A series that overflowed (an infinite error, "diverged" in the
+    table) is marked by a triangle at the top edge, labelled "diverged"; an error of exactly
+    zero by a triangle at the bottom edge, labelled "0".
+
+    Parameters
+    ----------
+    comparison : gravturn.compare.Comparison
+    axes : sequence of matplotlib Axes, optional
+        One per method; a new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     plt = _plt()
     gl = comparison.global_series
     if axes is None:
@@ -69,27 +171,52 @@ def plot_convergence(comparison: Any, axes: Any = None) -> Any:
         axes = np.atleast_1d(axes)
         fig = axes[0].figure
     t0 = comparison.case.launch.t0
+    contrast = [m.max_error_over_flight for m in comparison.methods if m.method == "III"]
+    finite = [v for g in gl for row in g.errors for v in row if math.isfinite(v) and v > 0]
+    finite += [v for v in contrast if math.isfinite(v) and v > 0]
+    # the axis spans every finite error, with a band at the top and the bottom (a tenth of
+    # the span each) for the markers of the errors a log axis cannot show (inf, 0)
+    a, b = (math.log10(min(finite)), math.log10(max(finite))) if finite else (-17.0, 0.0)
+    pad = max(0.5, 0.12 * (b - a))
+    lo, hi = 10.0 ** (a - pad), 10.0 ** (b + pad)
     for ax, g in zip(axes, gl):
-        times = np.array(g.times)
+        times = np.array(g.times, dtype=float)
         for N, row in zip(g.orders, g.errors):
-            e = np.array([v if math.isfinite(v) else np.nan for v in row])
-            e = np.clip(e, 1e-17, 1e17)
-            ax.semilogy(times, e, marker="o", ms=3, label=f"N = {N}")
+            raw = np.array(row, dtype=float)
+            e = np.where(np.isfinite(raw) & (raw > 0), raw, np.nan)
+            (line,) = ax.semilogy(times, e, marker="o", ms=3, label=f"N = {N}")
+            over = ~np.isfinite(raw)
+            if over.any():  # diverged: at the top edge, in the line's colour
+                ax.plot(times[over], np.full(over.sum(), 0.97), "^", ms=7, color=line.get_color(),
+                        transform=ax.get_xaxis_transform(), clip_on=False,
+                        label=f"N = {N}: diverged (overflow)")
+            zero = raw == 0.0
+            if zero.any():
+                ax.plot(times[zero], np.full(zero.sum(), 0.03), "v", ms=7,
+                        color=line.get_color(), transform=ax.get_xaxis_transform(),
+                        clip_on=False, label=f"N = {N}: error 0")
+        ax.set_ylim(lo, hi)
+        panel = [(v, t) for row in g.errors for v, t in zip(row, times) if math.isfinite(v)]
+        if panel:  # the largest finite error, as the table prints it
+            v, t = max(panel)
+            ax.annotate(f"{v:.2g}", (t, v), xytext=(-5, 0), textcoords="offset points",
+                        ha="right", va="center", fontsize=7)
         ax.axvline(t0 + g.radius_s, color="k", ls="--", lw=1)
-        ax.text(t0 + g.radius_s, 1e-15, f"  radius {g.radius_s:.3g} s", fontsize=8)
-        ax.set_title(f"method {g.method}: one series about launch")
+        ax.text(t0 + g.radius_s, 0.12, f"  radius {g.radius_s:.3g} s", fontsize=8,
+                transform=ax.get_xaxis_transform())
+        ax.set_title(f"method {g.method}: one series about launch", fontsize=10)
         ax.set_xlabel("t [s]")
         ax.grid(True, which="both", alpha=0.3)
-    axes[0].set_ylabel("relative error vs reference")
-    axes[0].legend(fontsize=8, loc="upper left")
-    for m in comparison.methods:
-        if m.method == "III" and len(axes):
-            for ax in axes:  # the contrast on every panel, its label inside the axes
-                ax.axhline(m.max_error_over_flight, color="g", lw=1)
-                ax.text(0.98, m.max_error_over_flight * 3, "step-by-step III, whole flight",
-                        color="g", fontsize=8, ha="right", va="bottom",
-                        transform=ax.get_yaxis_transform())
-    fig.suptitle(f"{comparison.case.name or 'case'}: the global series diverge beyond their radius")
+        for v in contrast:  # the contrast on every panel, its label inside the axes
+            if math.isfinite(v) and v > 0:
+                ax.axhline(v, color="g", lw=1)
+                ax.text(0.98, v * 3, "step-by-step III, whole flight", color="g", fontsize=8,
+                        ha="right", va="bottom", transform=ax.get_yaxis_transform())
+        if ax is axes[0] or any(str(l.get_label()).count(":") for l in ax.lines):
+            ax.legend(fontsize=7, loc="upper left")  # every panel with an edge marker
+    axes[0].set_ylabel("relative error vs reference [-]")
+    fig.suptitle(_wrap(f"{comparison.case.name or 'case'}: the global series diverge beyond "
+                       f"their radius", fig, 12))
     fig.tight_layout()
     return fig
 
@@ -97,6 +224,7 @@ def plot_convergence(comparison: Any, axes: Any = None) -> Any:
 def plot_trajectory(traj: Any, ax: Any = None, *, n: int = 400) -> Any:
     """Altitude vs downrange, with burn-out, phase boundaries and events marked."""
     plt = _plt()
+    own = ax is None
     if ax is None:
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
     else:
@@ -115,9 +243,12 @@ def plot_trajectory(traj: Any, ax: Any = None, *, n: int = 400) -> Any:
             ax.plot(e.state.x / 1e3, e.state.z / 1e3, "o", mfc="none", ms=7, label=e.name)
     ax.set_xlabel("downrange x [km]")
     ax.set_ylabel("altitude z [km]")
-    ax.set_title(f"{traj.case.name or 'trajectory'}: {traj.status.value}", fontsize=9)
+    ax.set_title(_wrap(f"{traj.case.name or 'trajectory'}: {traj.status.value}", fig, 9,
+                       ax.get_position().width), fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
+    if own:
+        fig.tight_layout()
     return fig
 
 
@@ -169,40 +300,63 @@ def plot_simulation(traj: Any, *, n: int = 400) -> Any:
 def plot_envelope(env: Any, ax: Any = None, *, target: float | None = None,
                   solutions: Any = ()) -> Any:
     """A burn-out quantity over the free parameter, with the extremes, the target line and the
-    solutions."""
+    solutions.
+
+    Parameters
+    ----------
+    env : gravturn.tpbvp.Envelope
+    ax : matplotlib Axes, optional
+    target : float, optional
+        The target value, SI (m, m/s, deg), drawn as a dashed line.
+    solutions : sequence of gravturn.tpbvp.Solution
+        Circled on the curve.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Altitudes and ranges (``z1``, ``x1``) in km, speeds in m/s, angles in deg.
+    """
     plt = _plt()
-    from .tpbvp.problem import QUANTITIES
+    from .tpbvp.problem import quantity
+    own = ax is None
     if ax is None:
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
     else:
         fig = ax.figure
     f = env.free
-    ax.plot(env.p, env.q, lw=1.6, label=f"burn-out {env.quantity}")
+    u, k = unit_of(env.quantity)
+    ax.plot(env.p, np.asarray(env.q, dtype=float) * k, lw=1.6, label=f"burn-out {env.quantity}")
     if env.max is not None:
-        u = QUANTITIES[env.quantity]
-        ax.plot([env.argmax], [env.max], "^", color="C2",
-                label=f"max {env.max:.6g} {u} at {env.argmax:.4g} {f.unit}")
-        ax.plot([env.argmin], [env.min], "v", color="C3",
-                label=f"min {env.min:.6g} {u} at {env.argmin:.4g} {f.unit}")
+        ax.plot([env.argmax], [env.max * k], "^", color="C2",
+                label=f"max {env.max * k:.6g} {u} at {env.argmax:.4g} {f.unit}")
+        ax.plot([env.argmin], [env.min * k], "v", color="C3",
+                label=f"min {env.min * k:.6g} {u} at {env.argmin:.4g} {f.unit}")
     if target is not None:
-        ax.axhline(target, color="k", ls="--", lw=1, label=f"target {target:g}")
+        ax.axhline(target * k, color="k", ls="--", lw=1, label=f"target {target * k:g} {u}")
     for s in solutions:
         v = s.free[f.name]
-        from .tpbvp.problem import quantity
-        ax.plot([v], [quantity(env.quantity, s.burnout.as_array())], "o", mfc="none", ms=10,
+        ax.plot([v], [quantity(env.quantity, s.burnout.as_array()) * k], "o", mfc="none", ms=10,
                 color="k")
     if solutions:
         ax.plot([], [], "o", mfc="none", color="k", label=f"{len(solutions)} solution(s)")
     ax.set_xlabel(f"{f.name} [{f.unit}]")
-    ax.set_ylabel(f"{env.quantity} [{QUANTITIES[env.quantity]}]")
+    ax.set_ylabel(f"{env.quantity} at burn-out [{u}]")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
-    ax.set_title(f"performance envelope over {f}", fontsize=9)
+    ax.set_title(_wrap(f"performance envelope over {f}", fig, 9, ax.get_position().width),
+                 fontsize=9)
+    if own:
+        fig.tight_layout()
     return fig
 
 
+def _free_text(free: dict[str, float]) -> str:
+    return ", ".join(f"{k} = {v:.6g} {unit_of(k)[0]}" for k, v in free.items())
+
+
 def plot_matching(solution: Any, axes: Any = None) -> Any:
-    """The ascending and descending series of one solution meeting at t2: z(x) and u(t)."""
+    """The ascending and descending series of one solution meeting at t2: z(x) in km and the
+    velocities u(t), w(t) in m/s (two axes, or None for a new figure)."""
     plt = _plt()
     if axes is None:
         fig, axes = plt.subplots(1, 2, figsize=(11, 4))
@@ -217,8 +371,8 @@ def plot_matching(solution: Any, axes: Any = None) -> Any:
     axes[0].plot(d.x / 1e3, d.z / 1e3, lw=2, ls="--", label="descending (from burn-out)")
     m = traj(t2)
     axes[0].plot(m.x / 1e3, m.z / 1e3, "ko", label=f"match at t2 = {t2:.2f} s")
-    axes[0].set_xlabel("x [km]")
-    axes[0].set_ylabel("z [km]")
+    axes[0].set_xlabel("downrange x [km]")
+    axes[0].set_ylabel("altitude z [km]")
     axes[1].plot(a.t, a.u, lw=2, label="u ascending")
     axes[1].plot(d.t, d.u, lw=2, ls="--", label="u descending")
     axes[1].plot(a.t, a.w, lw=1.2, label="w ascending")
@@ -229,18 +383,52 @@ def plot_matching(solution: Any, axes: Any = None) -> Any:
     for ax in axes:
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=8)
-    fig.suptitle(f"{solution.pairing}: " + ", ".join(f"{k} = {v:.6g}" for k, v in solution.free.items()))
+    fig.suptitle(_wrap(f"{solution.pairing}: {_free_text(solution.free)}", fig, 12))
     fig.tight_layout()
     return fig
 
 
+def _plot_free_plane(res: Any, ax: Any) -> None:
+    """Two (or more) free parameters: the searched box of the first two and the solutions in
+    it, each labelled with its burn-out state."""
+    f1, f2 = res.free[0], res.free[1]
+    ax.plot([f1.lo, f1.hi, f1.hi, f1.lo, f1.lo], [f2.lo, f2.lo, f2.hi, f2.hi, f2.lo], color="0.5",
+            lw=1, label="searched range")
+    for k, s in enumerate(res.solutions):
+        ax.plot([s.free[f1.name]], [s.free[f2.name]], "o", color=f"C{k % 10}", ms=8,
+                label=f"solution {k + 1}: {_free_text(s.free)}")
+    ax.set_xlabel(f"{f1.name} [{f1.unit}]")
+    ax.set_ylabel(f"{f2.name} [{f2.unit}]")
+    ax.set_xlim(f1.lo - 0.05 * f1.width, f1.hi + 0.05 * f1.width)
+    ax.set_ylim(f2.lo - 0.05 * f2.width, f2.hi + 0.35 * f2.width)  # room for the legend
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=7, loc="upper left")
+
+
 def plot_solve(res: Any, axes: Any = None) -> Any:
-    """Envelope (with the target and solutions) and the first solution's matched series; three
-    panels with a solution, one without (``axes`` of that many, or None for a new figure)."""
+    """The answer of a two-point solve in one figure.
+
+    One free parameter: the envelope with the target and the solutions, then (with a solution)
+    the first solution's matched series (three panels).  Several free parameters: the searched
+    range of the first two with the solutions in it, then the matched series.  Without a
+    solution and without an envelope the one panel states the verdict (no empty axes).  The
+    title names the targets and free ranges with their units; long verdicts are wrapped, the
+    figure size never changes.
+
+    Parameters
+    ----------
+    res : gravturn.tpbvp.TPBVPResult
+    axes : sequence of matplotlib Axes, optional
+        Three with a solution, one without; a new figure when omitted.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+    """
     plt = _plt()
     has_sol = bool(res.solutions)
     if axes is None:
-        fig, axes = plt.subplots(1, 3 if has_sol else 1, figsize=(16 if has_sol else 6.4, 4.2),
+        fig, axes = plt.subplots(1, 3 if has_sol else 1, figsize=(16 if has_sol else 6.4, 4.6),
                                  squeeze=False)
         axes = axes[0]
     else:
@@ -249,51 +437,116 @@ def plot_solve(res: Any, axes: Any = None) -> Any:
             from .errors import InputError
             raise InputError("axes", len(axes), f"{3 if has_sol else 1} axes for this result")
         fig = axes[0].figure
+    width = axes[0].get_position().width
     if res.envelope is not None:
         plot_envelope(res.envelope, axes[0], target=res.targets[0].value, solutions=res.solutions)
+    elif has_sol and len(res.free) >= 2:
+        _plot_free_plane(res, axes[0])
     else:
-        axes[0].text(0.5, 0.5, "no envelope (several free parameters)", ha="center",
-                     transform=axes[0].transAxes)
-    axes[0].set_title(res.verdict, fontsize=9)
+        axes[0].set_axis_off()
+        axes[0].text(0.5, 0.5, _wrap(res.message, fig, 9, 0.9 * width), ha="center",
+                     va="center", fontsize=9, transform=axes[0].transAxes)
+    axes[0].set_title(_wrap(res.verdict, fig, 9, width), fontsize=9)
     if has_sol:
         plot_matching(res.solutions[0], axes[1:])
+    head = ("target " + ", ".join(str(t) for t in res.targets) + "; free " +
+            ", ".join(str(f) for f in res.free))
+    if has_sol:
+        head += f"; {res.solutions[0].pairing}: {_free_text(res.solutions[0].free)}"
+    fig.suptitle(_wrap(head, fig, 11), fontsize=11)
     fig.tight_layout()
     return fig
 
 
 def plot_sweep(res: Any, quantity: str = "z", ax: Any = None) -> Any:
-    """A burn-out quantity of a sweep: against the swept value (one key; points that ended
-    early marked by their status), or its histogram (Monte Carlo, several keys or a grid)."""
+    """A burn-out quantity of a sweep, drawn by the kind of sweep.
+
+    One key: the quantity against the swept value, points that ended early marked by their
+    status (their end state).  A grid over two keys: a map of the quantity over the two keys
+    (points that did not reach burn-out blank and crossed), with a colour bar.  A Monte Carlo
+    run, several zipped keys or a grid over more keys: the histogram, with the mean and the
+    standard deviation in one format and unit and the 5 / 50 / 95 % percentiles.
+
+    Parameters
+    ----------
+    res : gravturn.sweep.SweepResult
+    quantity : str
+        One of :data:`SWEEP_QUANTITIES`: ``z`` (default), ``x`` (km), ``u``, ``w``,
+        ``speed`` (m/s), ``gamma_deg`` (deg), ``t`` (s), ``mass`` (kg).
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Raises
+    ------
+    InputError
+        For a quantity not in :data:`SWEEP_QUANTITIES`.
+    """
+    from .errors import InputError
+    if quantity not in SWEEP_QUANTITIES:
+        raise InputError("quantity", quantity, "one of " + ", ".join(SWEEP_QUANTITIES))
     plt = _plt()
+    own = ax is None
     if ax is None:
         fig, ax = plt.subplots(figsize=(6.4, 4.2))
     else:
         fig = ax.figure
-    units = {"x": "m", "z": "m", "u": "m/s", "w": "m/s", "speed": "m/s", "gamma_deg": "deg",
-             "t": "s", "mass": "kg"}
-    y = res.column(quantity)
-    lab = f"{quantity} at burn-out [{units.get(quantity, '')}]"
+    unit, k = unit_of(quantity)
+    y = np.asarray(res.column(quantity), dtype=float) * k
+    lab = f"{_WORDS[quantity]} at burn-out [{unit}]"
     ok = res.ok
+    width = ax.get_position().width
     if len(res.names) == 1 and res.dispersions is None:
-        p = res.inputs[:, 0]
+        xu, xk = unit_of(res.names[0])
+        p = res.inputs[:, 0] * xk
         order = np.argsort(p)
         ax.plot(p[order][ok[order]], y[order][ok[order]], ".-", ms=3, lw=1, label="burn-out")
         for st in sorted(set(res.status.tolist()) - {"burnout"}):
             m = res.status == st
             ax.plot(p[m], y[m], "x", ms=5, label=f"{st} ({int(m.sum())}; end state)")
-        ax.set_xlabel(res.names[0])
+        ax.set_xlabel(axis_label(res.names[0]))
         ax.set_ylabel(lab)
         ax.legend(fontsize=8)
-        ax.set_title(f"sweep of {len(res)} points ({res.method}, tol {res.tol:g})", fontsize=9)
+        ax.set_title(_wrap(f"sweep of {len(res)} points ({res.method}, tol {res.tol:g})", fig,
+                           9, width), fontsize=9)
+    elif res.shape is not None and len(res.shape) == 2 and res.dispersions is None:
+        n1, n2 = res.names
+        c1 = np.asarray(res.coords[n1], dtype=float) * unit_of(n1)[1]
+        c2 = np.asarray(res.coords[n2], dtype=float) * unit_of(n2)[1]
+        Z = np.where(ok, y, np.nan).reshape(res.shape)  # [i along n1, j along n2]
+        mesh = ax.pcolormesh(c1, c2, np.ma.masked_invalid(Z.T), shading="nearest",
+                             cmap="viridis")
+        cb = fig.colorbar(mesh, ax=ax)
+        cb.set_label(lab)
+        bad = ~ok
+        title = (f"{_WORDS[quantity]} at burn-out over a {res.shape[0]} x {res.shape[1]} grid "
+                 f"({res.method}, tol {res.tol:g})")
+        if bad.any():
+            P = res.inputs
+            ax.plot(P[bad, 0] * unit_of(n1)[1], P[bad, 1] * unit_of(n2)[1], "x", color="r",
+                    ms=4, label="no burn-out")
+            title += f"; x: {int(bad.sum())} points without burn-out (blank)"
+        ax.set_xlabel(axis_label(n1))
+        ax.set_ylabel(axis_label(n2))
+        ax.set_title(_wrap(title, fig, 9, width), fontsize=9)
     else:
-        ax.hist(y[ok], bins=min(60, max(10, int(np.sqrt(ok.sum())))), color="C0", alpha=0.8)
-        st = res.summary()["stats"].get(quantity)
-        if st:
-            for q, ls in (("p5", ":"), ("p50", "--"), ("p95", ":")):
-                ax.axvline(st[q], color="k", ls=ls, lw=1)
-            ax.set_title(f"{int(ok.sum())} of {len(res)} points: mean {st['mean']:.6g}, "
-                         f"std {st['std']:.3g} (5 / 50 / 95 % dashed)", fontsize=9)
+        yy = y[ok & np.isfinite(y)]
+        ax.hist(yy, bins=min(60, max(10, int(np.sqrt(max(yy.size, 1))))), color="C0",
+                alpha=0.8)
+        if yy.size:
+            p5, p50, p95 = np.percentile(yy, [5, 50, 95])
+            for q, ls in ((p5, ":"), (p50, "--"), (p95, ":")):
+                ax.axvline(q, color="k", ls=ls, lw=1)
+            mean, std = _same_format(float(yy.mean()),
+                                     float(yy.std(ddof=1)) if yy.size > 1 else 0.0)
+            ax.set_title(_wrap(f"{int(ok.sum())} of {len(res)} points: {_WORDS[quantity]} mean "
+                               f"{mean} {unit}, std {std} {unit} (5 / 50 / 95 % dashed)", fig,
+                               9, width), fontsize=9)
         ax.set_xlabel(lab)
-        ax.set_ylabel("points")
+        ax.set_ylabel("points [-]")
     ax.grid(True, alpha=0.3)
+    if own:
+        fig.tight_layout()
     return fig
