@@ -11,20 +11,24 @@ Methods: ``"III"`` Taylor series in time, ``"I"`` series in the burned-mass frac
 ``"II"`` series in the residual-mass fraction mu (all continued step by step), and
 ``"numeric"`` (scipy DOP853, the reference).  The two-point problem: ``gt.solve``,
 ``gt.envelope`` (see :mod:`gravturn.tpbvp`); the paper's own formulas: :mod:`gravturn.paper`.
+Any start state, forward or backward in time: ``gt.propagate``.  Every method against the
+reference: ``gt.compare``.
 """
 
-from __future__ import annotations
-
+# (no ``from __future__ import annotations`` here: it would export ``gt.annotations``)
 from . import errors
 from .caseio import case_from_dict, case_to_dict, dumps_toml, load_case, loads_case, preset, preset_names
 from .errors import CaseFileError, GravturnError, InputError, IntegrationError, LaunchError
 from .events import Event, EventRecord
 from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
-from .simulate import METHODS, simulate
+from .simulate import METHODS, propagate, simulate
 from .sweep import SweepResult, monte_carlo, sweep
 from .results import rerun
 from .tpbvp import envelope, solve
 from .trajectory import Phase, Segment, State, Status, Trajectory
+# the function, not the module: imported here, the module is in sys.modules before anyone's
+# ``import gravturn.compare``, which therefore leaves this name alone (as for gt.sweep)
+from .compare import compare
 
 __version__ = "0.1.0"
 
@@ -44,7 +48,7 @@ __all__ = [
     "Case", "Environment", "Vehicle", "Launch", "Stage", "ScheduleEntry", "Event", "EventRecord",
     "load_case", "loads_case", "preset", "preset_names", "case_from_dict", "case_to_dict",
     "dumps_toml",
-    "simulate", "METHODS", "solve", "envelope", "sweep", "monte_carlo", "SweepResult", "rerun",
+    "simulate", "propagate", "compare", "METHODS", "solve", "envelope", "sweep", "monte_carlo", "SweepResult", "rerun",
     "Trajectory", "State", "Segment", "Phase", "Status",
     "errors", "GravturnError", "InputError", "CaseFileError", "LaunchError", "IntegrationError",
     "__version__",

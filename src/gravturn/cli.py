@@ -151,6 +151,56 @@ def _wrote(path: str, what: str = "") -> None:
     print(f"gravturn: wrote {path}{what}", file=sys.stderr)
 
 
+def _add_event_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--event", dest="events", action="append", default=[],
+                   metavar="KIND=VALUE[:DIR][:terminal]",
+                   help="locate an event (repeatable): apogee, altitude=M, vertical_speed=M/S, "
+                        "path_angle=DEG; DIR rising, falling or both (default); terminal ends "
+                        "the flight there, e.g. --event altitude=1e4:rising:terminal")
+
+
+_EVENT_SPEC = "KIND=VALUE[:DIRECTION][:terminal], e.g. altitude=1e4:rising:terminal or apogee"
+
+
+def parse_event(spec: str):
+    """An ``--event`` value as a :class:`gravturn.Event`: ``KIND=VALUE``, then optionally
+    ``:DIRECTION`` (rising, falling, both) and ``:terminal``; ``apogee`` needs no value."""
+    from .events import KINDS, Event
+    head, *mods = spec.split(":")
+    kind, eq, raw = (part.strip() for part in head.partition("="))
+    if kind not in KINDS:
+        raise InputError("--event", spec, _EVENT_SPEC + "; KIND one of " + ", ".join(KINDS))
+    if not eq and kind != "apogee":
+        raise InputError("--event", spec, _EVENT_SPEC, f"{kind} needs a value")
+    kw: dict = {"kind": kind}
+    if eq:
+        try:
+            kw["value"] = float(raw)
+        except ValueError:
+            raise InputError("--event", spec, _EVENT_SPEC, f"{raw!r} is not a number") from None
+    for m in (m.strip() for m in mods):
+        if m == "terminal" and "terminal" not in kw:
+            kw["terminal"] = True
+        elif m in ("rising", "falling", "both") and "direction" not in kw \
+                and "terminal" not in kw:
+            kw["direction"] = m
+        else:
+            raise InputError("--event", spec, _EVENT_SPEC, f"{m!r} is not expected there")
+    try:
+        return Event(**kw)
+    except InputError as e:
+        raise InputError("--event", spec, e.allowed, f"{e.field}: {e.reason}" if e.reason
+                         else e.field) from None
+
+
+def _with_events(args: argparse.Namespace, case):
+    """``case`` with the ``--event`` events added to its own (so that the saved case holds
+    them: a rerun flies them again)."""
+    if not args.events:
+        return case
+    return case.replace(events=case.events + tuple(parse_event(s) for s in args.events))
+
+
 def _add_case_args(p: argparse.ArgumentParser) -> None:
     p.add_argument("case", nargs="?", metavar="CASE", help="TOML case file")
     p.add_argument("--preset", metavar="NAME", help="built-in case: paper, paper-regular")
@@ -184,7 +234,31 @@ def build_parser() -> argparse.ArgumentParser:
     sim.add_argument("--csv", metavar="PATH", help="write the time history as CSV (.csv)")
     sim.add_argument("--plot", metavar="PATH", help="save z(x) and the time histories in one "
                      "figure (.png, .pdf or .svg; needs matplotlib)")
+    _add_event_args(sim)
     _add_output_args(sim)
+
+    prp = sub.add_parser("propagate", help="trajectory from any state, forward or backward",
+                         description="Propagate the case's vehicle (its stages, schedules and "
+                                     "coasts, every stage igniting on time) from the state "
+                                     "x,z,u,w at time t0 to --t-end, forward or backward in time; "
+                                     "the case's launch is not used.", epilog=EXIT_CODES_TEXT,
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
+    _add_case_args(prp)
+    prp.add_argument("--t0", type=float, required=True, metavar="T",
+                     help="time of the start state, s (within the flight plan)")
+    prp.add_argument("--state", required=True, metavar="X,Z,U,W",
+                     help="start state: x, z (m), u, w (m/s), comma-separated (a negative "
+                          "first value as --state=-1,...)")
+    prp.add_argument("--t-end", type=float, required=True, metavar="T",
+                     help="end time, s (before --t0: backward)")
+    prp.add_argument("--method", default="III", choices=["III", "I", "II", "numeric"],
+                     help="series method or the numerical reference (default III)")
+    prp.add_argument("--tol", type=float, default=1e-12, help="tolerance (default 1e-12)")
+    prp.add_argument("--max-steps", type=int, default=100_000, help="step budget (default 100000)")
+    prp.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    prp.add_argument("--csv", metavar="PATH", help="write the time history as CSV (.csv)")
+    _add_event_args(prp)
+    _add_output_args(prp)
 
     pap = sub.add_parser("paper", help="the paper's Tables 1-3 and errata, from its formulas",
                          description="Reproduce Tables 1-3 of the paper from its own formulas "
@@ -345,7 +419,9 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     _check_max_steps(args)
     _check_outputs(args, [("--csv", args.csv, CSV_EXTENSIONS),
                           ("--plot", args.plot, PLOT_EXTENSIONS)])
-    case = _load(args)
+    for spec in args.events:  # (before the case is read: every bad option refused up front)
+        parse_event(spec)
+    case = _with_events(args, _load(args))
     traj = simulate(case, args.method, tol=args.tol, max_steps=args.max_steps, t_end=args.t_end)
     if args.csv is not None:
         _write_text("--csv", args.csv, trajectory_csv(traj))
@@ -363,6 +439,89 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     for w in traj.warnings:
         print(f"gravturn: warning: {w}", file=sys.stderr)
     return EXIT_OK if traj.status.reached_end else EXIT_EARLY_END
+
+
+#: Option names of the arguments of gravturn.propagate, for its messages.
+_PROPAGATE_OPTIONS = {"t0": "--t0", "t_end": "--t-end", "state": "--state", "tol": "--tol",
+                      "max_steps": "--max-steps"}
+
+
+def _parse_state(text: str) -> tuple[float, ...]:
+    allowed = "four comma-separated numbers x,z,u,w (m, m, m/s, m/s), e.g. 0,0,8.7,49.2"
+    try:
+        vals = tuple(float(v) for v in text.split(","))
+    except ValueError:
+        raise InputError("--state", text, allowed) from None
+    if len(vals) != 4:
+        raise InputError("--state", text, allowed, f"{len(vals)} numbers given")
+    return vals
+
+
+def _cmd_propagate(args: argparse.Namespace) -> int:
+    from .report import to_json, trajectory_csv
+    from .simulate import propagate
+
+    _check_max_steps(args)
+    _check_outputs(args, [("--csv", args.csv, CSV_EXTENSIONS)])
+    state = _parse_state(args.state)
+    for spec in args.events:
+        parse_event(spec)
+    case = _with_events(args, _load(args))
+    try:
+        traj = propagate(case, args.t0, state, args.t_end, args.method, tol=args.tol,
+                         max_steps=args.max_steps)
+    except InputError as e:
+        head = e.field.split(".", 1)[0].split("/", 1)[0]
+        if head not in _PROPAGATE_OPTIONS:
+            raise
+        raise InputError(_PROPAGATE_OPTIONS[head] + e.field[len(head):], e.value, e.allowed,
+                         e.reason) from None
+    if args.csv is not None:
+        _write_text("--csv", args.csv, trajectory_csv(traj))
+    if args.json:
+        from .caseio import case_to_dict
+        d = {"kind": "gravturn.propagate", "case": case_to_dict(case), "settings": {
+            "t0": args.t0, "state": list(state), "t_end": args.t_end, "method": args.method,
+            "tol": args.tol, "max_steps": args.max_steps}}
+        d.update(traj.to_dict())
+        print(to_json(d))
+    else:
+        print(_propagate_report(traj, state))
+    for w in traj.warnings:
+        print(f"gravturn: warning: {w}", file=sys.stderr)
+    return EXIT_OK if traj.status.reached_end else EXIT_EARLY_END
+
+
+def _state_line(st) -> str:
+    return (f"t = {st.t:.6f} s  x = {st.x:.6f} m  z = {st.z:.6f} m  u = {st.u:.6f} m/s  "
+            f"w = {st.w:.6f} m/s  speed = {st.speed:.6f} m/s  gamma = {st.gamma_deg:.6f} deg  "
+            f"mass = {st.mass:.6g} kg")
+
+
+def _propagate_report(traj, state) -> str:
+    """Readable report of a propagation: start, end, phases, events, steps."""
+    way = "backward" if traj.t_end < traj.t_start else "forward"
+    lines = [f"gravturn propagate: {traj.case.name or 'case'}  ({way}, method {traj.method}, "
+             f"tol {traj.tol:g})", "", "Start", "  " + _state_line(traj(traj.t_start)),
+             "End" if traj.status.reached_end else f"End: {traj.status.value}",
+             "  " + _state_line(traj.end), f"  {traj.message}", ""]
+    if traj.phases:
+        lines.append("Phases")
+        for ph in traj.phases:
+            lines.append(f"  {ph.name:16s} {ph.start.t:12.6f} -> {ph.end.t:12.6f} s  "
+                         f"{ph.steps:6d} steps")
+        lines.append("")
+    if traj.events:
+        lines.append("Events")
+        for e in traj.events:
+            st = e.state
+            lines.append(f"  {e.name:22s} t = {e.t:12.6f} s  x = {st.x:12.3f} m  "
+                         f"z = {st.z:12.3f} m  gamma = {st.gamma_deg:10.4f} deg"
+                         f"{'  (terminal)' if e.terminal else ''}")
+        lines.append("")
+    est = "-" if traj.error_estimate is None else f"{traj.error_estimate:.2e}"
+    lines.append(f"Integration: {traj.n_steps} steps, order {traj.order}, error estimate {est}")
+    return "\n".join(lines)
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
@@ -566,7 +725,8 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
-_COMMANDS = {"sweep": _cmd_sweep, "simulate": _cmd_simulate, "paper": _cmd_paper, "compare": _cmd_compare,
+_COMMANDS = {"sweep": _cmd_sweep, "simulate": _cmd_simulate, "propagate": _cmd_propagate,
+             "paper": _cmd_paper, "compare": _cmd_compare,
              "solve": _cmd_solve, "envelope": _cmd_envelope}
 
 

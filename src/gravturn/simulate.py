@@ -16,14 +16,15 @@ import numpy as np
 
 from . import _checks
 from . import events as ev
-from .dynamics import mass_of, pack
+from .dynamics import I_C, I_M0, mass_of, pack, pack_arc
 from .errors import InputError, IntegrationError
-from .flight import Piece, fly, launch_warnings, run_arc
-from .model import Case
+from .flight import Piece, _mass_at, fly, launch_warnings, run_arc
+from .model import MAX_SPEED, MIN_NORMAL, Case
 from .series import continuation as cont
 from .trajectory import LATER, Phase, State, Status, Trajectory
 
-__all__ = ["simulate", "METHODS", "propagate_state", "TOL_RANGE", "MAX_STEPS"]
+__all__ = ["simulate", "propagate", "METHODS", "propagate_state", "TOL_RANGE", "MAX_STEPS",
+           "flight_plan_arcs"]
 
 #: Method names accepted by :func:`simulate`.
 METHODS = ("III", "I", "II", "numeric")
@@ -112,7 +113,8 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
         Engine cut-off time (s) before the end of the plan; the flight then ends with
         ``Status.CUTOFF``.
     events : iterable of Event
-        Extra events to locate (apogee, altitude, vertical speed, path angle), recorded in
+        Extra events to locate (apogee, altitude, vertical speed, path angle), after those of
+        the case (``case.events``, the ``[[event]]`` tables of a case file), recorded in
         ``traj.events``; a terminal one ends the flight.  Ground impact and speed zero are always
         located and end the flight.
     throw : bool
@@ -128,6 +130,8 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
         throw = _checks.flag("throw", throw)
     if type(events) is not tuple:
         events = _as_events(events)
+    if case.events:
+        events = case.events + events
     if t_end is None and not events and method != "numeric":
         # the lean path of the common case, decided once per (case, method, tol, max_steps)
         key = (method, tol, max_steps)
@@ -289,6 +293,236 @@ def propagate_state(case: Case, method: str, t0: float, y0: np.ndarray, t_end: f
                       pieces=[piece], raw_events=arc.events,
                       error_estimate=None if method == "numeric" else arc.err,
                       burnout=end if status is Status.BURNOUT else None)
+
+
+#: Accepted positions of a start state of :func:`propagate`, m.
+STATE_X_MAX = 1.0e9
+STATE_Z_MAX = 1.0e8
+
+
+def flight_plan_arcs(case: Case) -> list[tuple]:
+    """The constant-parameter arcs of the flight plan of ``case`` in time order, every stage
+    igniting on time: ``(t_a, t_b, prm, phase, kind, stage_end)`` with the packed parameters of
+    the arc (mass at ``t_a`` from the schedules and jettisons), the phase's name (as
+    :func:`simulate` names them), ``"burn"`` or ``"coast"``, and whether ``t_b`` is a stage's
+    burn-out.  The lift-off modes (rest, rail, kick) are not arcs: :func:`propagate` flies a
+    free gravity turn from any state."""
+    env, la = case.environment, case.launch
+    out = []
+    t = la.t0
+    n = len(case.stages)
+    for k, stage in enumerate(case.stages):
+        veh = stage.vehicle
+        name = f"stage {k + 1} burn" if n > 1 else "powered flight"
+        ivs = stage.intervals()
+        for j, (ta, tb, p) in enumerate(ivs):
+            prm = pack_arc(env, thrust=p["thrust"], mass_flow=p["mass_flow"],
+                           m_start=_mass_at(stage, ta), t_start=t + ta, area=veh.area,
+                           cd=veh.cd, cl=veh.cl, alpha_deg=p["alpha_deg"], eps_deg=p["eps_deg"],
+                           x_ref=la.x0, z_ref=la.z0)
+            out.append((t + ta, t + tb, prm, name, "burn", j == len(ivs) - 1))
+        t += stage.exhaust_time
+        if stage.coast_time > 0.0:
+            prm = pack_arc(env, thrust=0.0, mass_flow=0.0, m_start=veh.m1 - stage.jettison_mass,
+                           t_start=t, area=veh.area, cd=veh.cd, cl=veh.cl,
+                           alpha_deg=veh.alpha_deg, eps_deg=veh.eps_deg, x_ref=la.x0,
+                           z_ref=la.z0)
+            out.append((t, t + stage.coast_time, prm, f"coast {k + 1}", "coast", False))
+            t += stage.coast_time
+    return out
+
+
+class _Backward(ev.Event):
+    """An event flown backward in time: the kernels see crossings in the order of the
+    integration, so its direction is mirrored (a rising crossing in time is a falling one
+    along a backward integration)."""
+
+    @property
+    def sign(self) -> float:
+        return -ev.Event.sign.fget(self)
+
+
+def _backward(e: ev.Event) -> ev.Event:
+    return _Backward(kind=e.kind, value=e.value, direction=e.direction, terminal=e.terminal,
+                     name=e.name)
+
+
+def check_state(state: Any) -> tuple[float, float, float, float]:
+    """``state`` as (x, z, u, w) floats of a state in free flight, or an InputError naming it."""
+    allowed = ("four finite numbers x, z, u, w (m, m, m/s, m/s) with z >= 0 and a speed "
+               "0 < sqrt(u^2 + w^2) <= 1e5 m/s")
+    if isinstance(state, (str, bytes, dict)) or state is None:
+        raise InputError("state", state if state is None else type(state).__name__, allowed)
+    try:
+        items = tuple(np.asarray(state, dtype=object).ravel()) if isinstance(state, np.ndarray) \
+            else tuple(state)
+    except TypeError:
+        raise InputError("state", type(state).__name__, allowed) from None
+    if len(items) != 4:
+        raise InputError("state", f"{len(items)} values", allowed)
+    x = _checks.real("state.x", items[0], -STATE_X_MAX, STATE_X_MAX, unit="m")
+    z = _checks.real("state.z", items[1], 0.0, STATE_Z_MAX, unit="m, above the ground")
+    u = _checks.real("state.u", items[2], -MAX_SPEED, MAX_SPEED, unit="m/s")
+    w = _checks.real("state.w", items[3], -MAX_SPEED, MAX_SPEED, unit="m/s")
+    for name, c in (("u", u), ("w", w)):
+        if c != 0.0 and abs(c) < MIN_NORMAL:
+            raise InputError(f"state.{name}", c, f"0 or {MIN_NORMAL:.4g} <= |{name}| (m/s)",
+                             "a subnormal component has lost the precision of the direction")
+    speed = math.hypot(u, w)
+    if speed == 0.0:
+        raise InputError("state.u/w", (u, w), "a speed > 0 (m/s)",
+                         "the gravity turn is singular at rest: start from rest with simulate "
+                         "(launch speed = 0)")
+    if speed > MAX_SPEED:
+        raise InputError("state.u/w", (u, w), f"a speed <= {MAX_SPEED:g} m/s")
+    return x, z, u, w
+
+
+def propagate(case: Case, t0: float, state: Any, t_end: float, method: str = "III", *,
+              tol: float = 1e-12, max_steps: int = 100_000, events: Iterable[ev.Event] = (),
+              throw: bool = False) -> Trajectory:
+    """Trajectory from any state ``state`` at ``t0`` to ``t_end``, forward or backward in time,
+    with the vehicle, stages, schedules and coasts of ``case``.
+
+    The flight plan's arcs are those of :func:`simulate`, every stage igniting on time
+    (:func:`flight_plan_arcs`); the mass at ``t0`` follows from it (schedules and jettisons).
+    The flight is a free gravity turn from ``state``: the launch of the case (its state, its
+    rail, kick or start from rest) is not used.  At a staging time ``t0`` a forward flight
+    starts on the next arc (the new stage's mass), a backward one on the arc that ends there.
+
+    Parameters
+    ----------
+    case : Case
+        The vehicle (or stages) and environment (``gt.load_case``, ``gt.preset``).
+    t0 : float
+        Time of ``state``, s, within the flight plan: ``case.launch.t0 <= t0 <=
+        case.t_final``.
+    state : sequence of 4 floats
+        ``(x, z, u, w)`` at ``t0`` (m, m, m/s, m/s), with ``z >= 0`` and a nonzero speed
+        of at most 1e5 m/s.
+    t_end : float
+        End time, s, within the flight plan and other than ``t0``; before ``t0`` the flight is
+        propagated backward.
+    method : {"III", "I", "II", "numeric"}
+        As in :func:`simulate` (coasts use method III).
+    tol : float
+        Tolerance, as in :func:`simulate`.
+    max_steps : int
+        Step budget over the whole propagation.
+    events : iterable of Event
+        Events to locate, after those of the case (``case.events``).  Directions are in time
+        (``"rising"``: the function increases with t) in both directions of propagation; a
+        backward terminal event ends the flight at the first crossing met, the latest before
+        ``t0``.  Forward, ground impact and speed zero end the flight as in :func:`simulate`;
+        backward, only speed zero does (a backward flight may pass below z = 0: add an
+        altitude event at 0 to stop there).
+    throw : bool
+        Raise :class:`IntegrationError` instead of returning a trajectory that did not reach
+        ``t_end``.
+
+    Returns
+    -------
+    Trajectory
+        ``t_start`` is ``t0`` and ``end`` the state at ``t_end``; status ``BURNOUT`` for a
+        forward flight that passed the last stage's burn-out to the end of the plan (then
+        ``burnout`` is that state), else ``CUTOFF`` when ``t_end`` was reached.
+
+    Raises
+    ------
+    InputError
+        For an argument out of range: a state of other than 4 finite numbers, z < 0, speed
+        zero, ``t0`` or ``t_end`` outside the flight plan, ``t_end == t0``.
+    """
+    if not isinstance(case, Case):
+        raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case or gt.preset)")
+    method = check_method(method)
+    tol = check_tol(tol)
+    max_steps = check_max_steps(max_steps)
+    throw = _checks.flag("throw", throw)
+    ta, tf = case.launch.t0, case.t_final
+    plan = f"within the flight plan, {ta:.15g} <= t <= {tf:.15g} (s)"
+    t0 = _checks.real("t0", t0, ta, tf, allowed=f"a time {plan}")
+    y0 = np.array(check_state(state), dtype=float)
+    t_end = _checks.real("t_end", t_end, ta, tf, allowed=f"a time {plan}, other than t0")
+    if t_end == t0:
+        raise InputError("t_end", t_end, f"a time {plan}, other than t0 = {t0:.15g} s")
+    user = _as_events(events)
+    for e in user:
+        if not isinstance(e, ev.Event):
+            raise InputError("events", type(e).__name__, "gravturn.Event objects")
+    user = case.events + user
+    forward = t_end > t0
+    arcs = flight_plan_arcs(case)
+    if forward:
+        todo = [a for a in arcs if a[1] > t0 and a[0] < t_end]
+    else:
+        todo = [a for a in reversed(arcs) if a[0] < t0 and a[1] > t_end]
+        user = tuple(_backward(e) for e in user)
+    t, y = t0, y0
+    pieces: list[Piece] = []
+    phases: list[Phase] = []
+    recs: list[tuple[float, str, bool]] = []
+    burnouts: list[State] = []
+    steps, err, left = 0, 0.0, max_steps
+    status: Status | None = None
+    stop_name = ""
+    last_burnout = arcs[-1][1] if arcs[-1][4] == "burn" else arcs[-2][1]
+    for k, (a_t, b_t, prm, name, kind, stage_end) in enumerate(todo):
+        stop_at = min(b_t, t_end) if forward else max(a_t, t_end)
+        exact = None
+        if forward and stop_at == b_t and stage_end and method in ("I", "II"):
+            m_b = float(prm[I_M0]) - float(prm[I_C]) * (b_t - a_t)
+            exact = 1.0 - m_b / float(prm[I_M0]) if method == "I" else m_b / float(prm[I_M0])
+        start = State(float(t), *(float(v) for v in y), float(mass_of(prm, t)))
+        arc = run_arc(method, prm, t, y, stop_at, tol=tol, max_steps=left, user_events=user,
+                      ground=forward, end_at=exact, first_arc=k == 0)
+        pieces.append(arc.piece)
+        steps += arc.n_steps
+        left -= arc.n_steps
+        err += arc.err
+        recs.extend(arc.events)
+        t, y = arc.t, arc.y
+        end = State(float(t), *(float(v) for v in y), float(mass_of(prm, t)))
+        if phases and phases[-1].name == name:
+            p0 = phases.pop()
+            phases.append(Phase(name, kind, p0.method, p0.start, end, p0.steps + arc.n_steps))
+        else:
+            phases.append(Phase(name, kind, "III" if kind == "coast" and method != "numeric"
+                                else method, start, end, arc.n_steps))
+        if arc.status is not None:
+            status, stop_name = arc.status, arc.stop_event
+            break
+        if left <= 0 and t != stop_at:
+            status = Status.MAX_STEPS
+            break
+        if forward and stage_end and t == b_t:
+            burnouts.append(end)
+    if not forward:
+        pieces.reverse()
+    recs.sort()
+    end = State(float(t), *(float(v) for v in y),
+                float(pieces[-1 if forward else 0].mass(np.array([t]))[0]))
+    burnout = None
+    if status is None:
+        if forward and t_end == tf and burnouts and burnouts[-1].t == last_burnout:
+            status, burnout = Status.BURNOUT, burnouts[-1]
+        else:
+            status = Status.CUTOFF
+        way = "forward" if forward else "backward"
+        message: Any = (f"reached t_end = {t:.6f} s {way} from t0 = {t0:.6f} s after "
+                        f"{steps} steps")
+        later = None
+    else:
+        message, later = LATER, (_message_later, (status, end, steps, stop_name, pieces))
+    traj = Trajectory(case=case, method=method, tol=tol, status=status, message=message,
+                      later=later, end=end, t_start=t0, n_steps=steps,
+                      order=8 if method == "numeric" else cont.order_for_tol(tol),
+                      pieces=pieces, phases=tuple(phases), raw_events=recs,
+                      error_estimate=None if method == "numeric" else err, burnout=burnout,
+                      info={"stage_burnouts": burnouts})
+    if throw and not status.reached_end:
+        raise IntegrationError(f"{status.value}: {traj.message}", traj)
+    return traj
 
 
 def impact_message(t: float, x: float, u: float, w: float) -> str:
