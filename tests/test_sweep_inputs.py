@@ -242,3 +242,27 @@ def test_uniform_wider_than_a_float_is_refused_not_an_overflow():
     assert main(["sweep", "--preset", "paper-regular", "--disperse",
                  "vehicle.thrust=uniform:-1e308:1e308", "--samples", "3",
                  "--no-progress"]) == 2
+
+
+def test_sweep_text_table_columns_line_up():
+    """The statistics table's columns end at the same character on every line (the
+    gamma_deg [deg] label pushed its row out of line)."""
+    res = gt.sweep(gt.preset("paper-regular"), {"launch.gamma_deg": [80.0, 81.0, 82.0]},
+                   tol=1e-9, progress=False)
+    lines = res.report().splitlines()
+    start = next(i for i, ln in enumerate(lines) if ln.startswith("burn-out"))
+    table = lines[start:start + 1 + len(res.summary()["stats"])]
+    assert len(table) >= 7
+    assert len({len(ln) for ln in table}) == 1, table
+    ends = [[m.end() for m in __import__("re").finditer(r"\S+", ln)][-7:] for ln in table]
+    assert all(e == ends[0] for e in ends), table
+
+
+def test_monte_carlo_seed_defaults_to_the_clis():
+    """gt.monte_carlo required seed while `gravturn sweep --disperse` defaults it to 0."""
+    case = gt.preset("paper-regular")
+    a = gt.monte_carlo(case, {"vehicle.cd": ("normal", 0.01)}, samples=4, tol=1e-9,
+                       progress=False)
+    rng = np.random.default_rng(0)
+    np.testing.assert_array_equal(a.inputs[:, 0], rng.normal(case.vehicle.cd, 0.01, 4))
+    assert a.seed == 0

@@ -69,6 +69,11 @@ def _check(section: str, name: str, value: Any, lo: float | None, hi: float | No
     ``floor`` is the smallest positive value accepted when ``lo`` is an open 0 (a smaller one
     would make a derived parameter underflow to 0 or overflow to inf).
     """
+    if type(value) is float and -math.inf < value < math.inf \
+            and (lo is None or (value > lo if lo_open else value >= lo)) \
+            and (hi is None or (value < hi if hi_open else value <= hi)) \
+            and (floor is None or value >= floor):
+        return value  # the common case (sweeps validate every point): no text built
     allowed = _range_text(name, lo, hi, lo_open, hi_open, unit)
     if not is_real(value):
         raise InputError(f"{section}.{name}", value, f"a finite number, {allowed}")

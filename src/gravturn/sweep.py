@@ -23,6 +23,13 @@ bit for bit (tested).  Any other point (stages, a start from rest, a rail or kic
 ``numeric`` method, or a flight that does not reach burn-out) is run by :func:`gravturn.simulate`
 itself.
 
+Speed: a sweep over launch keys (``launch.gamma_deg``, ``launch.speed``, ...) shares one case
+and runs at a few microseconds per trajectory; a sweep or Monte Carlo over any other key
+(``vehicle.*``, ``environment.*``, ``stage.N.*``) builds, validates and packs a case for every
+point and costs 30 to 60 times more per point (about 150 us against 2.5 us on the project's
+2-core machine).  Issue 14's engine, with every key a runtime parameter of the compiled kernels,
+is to remove the difference.
+
 With ``resume_dir`` every finished chunk is written to that directory with a manifest of the
 sweep; running the same sweep again loads the chunks already there and runs only the missing
 ones, so a killed sweep loses at most the chunks in flight.  Each chunk file carries the
@@ -312,8 +319,21 @@ def _apply(d: dict[str, Any], key: str, value: float) -> None:
         d.setdefault(section, {})[name] = value
 
 
+def _tree_copy(v: Any) -> Any:
+    """A copy of a case dict (dicts and lists of scalars): what copy.deepcopy gives, at about
+    half its cost (measured 25 against 43 us; a sweep over a vehicle key copies the base case
+    for every point)."""
+    if type(v) is dict:
+        return {k: _tree_copy(x) for k, x in v.items()}
+    if type(v) is list:
+        return [_tree_copy(x) for x in v]
+    if isinstance(v, (dict, list, set, bytearray)):  # pragma: no cover - not in case dicts
+        return copy.deepcopy(v)
+    return v  # str, numbers, bools, None, tuples of those: immutable
+
+
 def _point_dict(base: dict[str, Any], names: Sequence[str], row: Sequence[float]) -> dict[str, Any]:
-    d = copy.deepcopy(base)
+    d = _tree_copy(base)
     for k, v in zip(names, row):
         _apply(d, k, float(v))
     return d
@@ -918,13 +938,12 @@ class SweepResult:
             head += f": {t['seconds']:.3g} s, {t['points_per_second']:.4g} points/s"
         lines = [head, "status: " + ", ".join(f"{k} {v}" for k, v in s["counts"].items())]
         if s["stats"]:
-            lines.append(f"{'burn-out':<10}{'mean':>16}{'std':>14}{'min':>16}{'p5':>16}"
-                         f"{'p50':>16}{'p95':>16}{'max':>16}")
+            labels = {k: f"{k} [{st['unit']}]" for k, st in s["stats"].items()}
+            w = max(len("burn-out"), *(len(v) for v in labels.values()))
+            cols = ("mean", "std", "min", "p5", "p50", "p95", "max")
+            lines.append(f"{'burn-out':<{w}}" + "".join(f"{q:>16}" for q in cols))
             for k, st in s["stats"].items():
-                lab = f"{k} [{st['unit']}]"
-                lines.append(f"{lab:<10}" + "".join(
-                    f"{st[q]:>{14 if q == 'std' else 16}.9g}"
-                    for q in ("mean", "std", "min", "p5", "p50", "p95", "max")))
+                lines.append(f"{labels[k]:<{w}}" + "".join(f"{st[q]:>16.9g}" for q in cols))
         for i, msg in list(sorted(self.messages.items()))[:5]:
             lines.append(f"point {i}: {msg}")
         if len(self.messages) > 5:
@@ -1570,7 +1589,8 @@ def _dispersion_pairs(dispersions: Any) -> list[tuple[str, Any]]:
     return pairs
 
 
-def monte_carlo(case: Case, dispersions: Mapping[str, Any] | Sequence[tuple[str, Any]], *, samples: int, seed: int,
+def monte_carlo(case: Case, dispersions: Mapping[str, Any] | Sequence[tuple[str, Any]], *,
+                samples: int, seed: int = 0,
                 tol: float = 1e-12, method: str = "III", max_steps: int = 100_000,
                 workers: int | None = None, chunk_size: int | None = None,
                 progress: bool | None = None, client: Any = None, resume_dir: str | os.PathLike | None = None,
@@ -1586,9 +1606,10 @@ def monte_carlo(case: Case, dispersions: Mapping[str, Any] | Sequence[tuple[str,
         order given) a key given twice is refused.
     samples : int
         Number of points.
-    seed : int
+    seed : int, default 0
         Seed of :func:`numpy.random.default_rng`, ``0 <= seed < 2**63``; the same seed gives
-        the same points.  Keys are sampled in the order given.
+        the same points (the CLI's ``--seed`` has the same default).  Keys are sampled in
+        the order given.
     invalid : {"mark", "raise"}
         A sample the case validation rejects (a negative drag coefficient from a wide normal,
         say) is marked ``"invalid_input"`` by default and left out of the statistics.
