@@ -149,3 +149,16 @@ def test_cli_bad_event_is_one_line_exit_2(capsys, spec):
     assert code == 2
     assert out == ""
     assert err.count("\n") == 1 and err.startswith("gravturn: error: --event")
+
+
+def test_a_sweep_flies_the_events_of_its_case():
+    # the sweep re-creates each point's case from its dict: the events come along, and its
+    # batch kernel hands a point stopped by a terminal event to simulate
+    c = PAPER.replace(events=(gt.Event(kind="altitude", value=1e4, terminal=True),))
+    res = gt.sweep(c, {"launch.gamma_deg": [70.0, 80.0]}, progress=False, workers=1)
+    one = [gt.simulate(c.replace(launch=gt.Launch.from_speed(speed=50.0, gamma_deg=g)))
+           for g in (70.0, 80.0)]
+    assert [t.status.code for t in one] == ["ground_impact", "event"]
+    assert res.counts() == {"ground_impact": 1, "event": 1}  # (was 1 burnout: events ignored)
+    d = res.to_dict()
+    assert d["case"]["event"][0]["terminal"] is True

@@ -183,7 +183,9 @@ def _prepare(case: Case, method: str, tol: float, max_steps: int):
     s1 = {cont.METHOD_III: case.burn_time, cont.METHOD_I: case.tau1, cont.METHOD_II: case.mu1}[code]
     s0 = 1.0 if code == cont.METHOD_II else 0.0
     job = cont.make_job(s0, s1, tol, order, max_steps, var.floors(code, prm), 8, True)
-    _, _, evt = ev.build((), series=True)
+    # the case's own events too: simulate's fast path has none, but the sweep's batch kernel
+    # is prepared here, and a point its terminal event stops goes to the general path there
+    _, _, evt = ev.build(case.events, series=True)
     evt = cont.linearize_events(evt, code, prm)
     prop = codegen.generated_propagate(code, order) or cont.propagate
     v = case.vehicle
