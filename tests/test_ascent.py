@@ -184,3 +184,61 @@ def test_notes_low_burnout_and_none_for_a_normal_flight():
     assert f"burn-out below 2 km (z1 = {low.burnout.z:.6g} m)" in low.notes
     assert not any("90 deg" in n for n in low.notes)
     assert gt.simulate(TWO_STAGE).notes == ()
+
+
+# --- the figures and notes in every report ----------------------------------------------------
+
+def test_text_report_and_csv_show_the_figures():
+    from gravturn.report import simulate_report, trajectory_csv
+    traj = gt.simulate(gt.preset("paper"))
+    text = simulate_report(traj)
+    assert f"{traj.max_q / 1e3:.6g} kPa at t = {traj.t_max_q:.6f} s" in text
+    assert f"{traj.max_accel_g:.4f} g" in text and "max Mach number" in text
+    for n in traj.notes:
+        assert f"note: {n}" in text
+    csv_text = trajectory_csv(traj, 11, comments=True)
+    head = [ln for ln in csv_text.splitlines() if ln.startswith("#")]
+    assert head[0] == f"# max_q [Pa] = {traj.max_q!r}" and "# max_mach = none" in head
+    assert sum(ln.startswith("# note: ") for ln in head) == len(traj.notes) == 2
+    header = csv_text.splitlines()[len(head)].split(",")
+    assert header[6] == "gamma_deg [deg]"  # the sweep CSV's (and the API's) name
+    # without comments the CSV starts with its header, as before
+    assert trajectory_csv(traj, 11).splitlines()[0].split(",")[0] == "t [s]"
+
+
+def test_repr_fits_a_screen_and_html_is_self_contained():
+    import html.parser
+
+    class Check(html.parser.HTMLParser):
+        def __init__(self):
+            super().__init__()
+            self.stack, self.srcs, self.text = [], [], []
+
+        def handle_starttag(self, tag, attrs):
+            if tag not in ("img", "br"):
+                self.stack.append(tag)
+            a = dict(attrs)
+            for k in ("src", "href"):
+                if k in a:
+                    self.srcs.append(a[k])
+
+        def handle_endtag(self, tag):
+            assert self.stack and self.stack.pop() == tag, tag
+
+        def handle_data(self, data):
+            self.text.append(data)
+
+    for case in (gt.preset("paper"), TWO_STAGE):
+        traj = gt.simulate(case)
+        lines = repr(traj).splitlines()
+        assert len(lines) <= 5 and max(map(len, lines)) <= 100
+        assert lines[0].startswith("<Trajectory") and lines[-1].endswith(">")
+        p = Check()
+        p.feed(traj._repr_html_())
+        p.close()
+        assert p.stack == []
+        assert all(s.startswith("data:image/png;base64,") for s in p.srcs)
+        text = " ".join(p.text)
+        assert f"{traj.max_q / 1e3:.6g} kPa" in text and f"{traj.burnout.z:.3f} m" in text
+        for n in traj.notes:
+            assert n in text

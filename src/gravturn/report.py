@@ -10,7 +10,7 @@ from typing import Any
 
 from .trajectory import State, Trajectory
 
-__all__ = ["simulate_report", "trajectory_csv", "to_json", "jsonable", "paper_report",
+__all__ = ["simulate_report", "trajectory_csv", "ascent_rows", "to_json", "jsonable", "paper_report",
            "solve_report", "envelope_report"]
 
 
@@ -84,6 +84,11 @@ def simulate_report(traj: Trajectory, *, max_segments: int = 40) -> str:
         lines.extend(_state_lines(traj.end))
     lines.append(f"  {traj.message}")
     lines.append("")
+    lines.append("Ascent")
+    lines.extend(f"  {name:24s} {value}" for name, value in ascent_rows(traj))
+    for n in traj.notes:
+        lines.append(f"  note: {n}")
+    lines.append("")
     if len(traj.phases) > 1:
         lines.append("Phases")
         lines.append("  phase                    t_start        t_end           z_end         "
@@ -116,14 +121,47 @@ def simulate_report(traj: Trajectory, *, max_segments: int = 40) -> str:
     return "\n".join(lines)
 
 
+def ascent_rows(traj: Trajectory) -> list[tuple[str, str]]:
+    """The ascent figures of ``traj`` as (label, value with unit) pairs, for every report."""
+    a = traj.ascent
+    mach = "- (no speed of sound in the exponential atmosphere)" if a.max_mach is None \
+        else f"{a.max_mach:.4f}"
+    return [("max dynamic pressure", f"{a.max_q / 1e3:.6g} kPa at t = {a.t_max_q:.6f} s, "
+             f"z = {a.z_max_q:.3f} m"),
+            ("max sensed acceleration", f"{a.max_accel_g:.4f} g at t = {a.t_max_accel_g:.6f} s"),
+            ("max axial acceleration", f"{a.max_axial_accel_g:.4f} g at t = "
+             f"{a.t_max_axial_accel_g:.6f} s"),
+            ("max Mach number", mach)]
+
+
+#: The columns of :func:`trajectory_csv` (``gamma_deg`` as in the sweep CSV and the API).
 CSV_HEADER = ["t [s]", "x [m]", "z [m]", "u [m/s]", "w [m/s]", "speed [m/s]",
-              "gamma [deg]", "mass [kg]"]
+              "gamma_deg [deg]", "mass [kg]"]
+
+#: The ascent figures of the CSV's comment lines, with their units.
+CSV_FIGURES = (("max_q", "Pa"), ("t_max_q", "s"), ("z_max_q", "m"), ("max_accel_g", "g"),
+               ("t_max_accel_g", "s"), ("max_axial_accel_g", "g"), ("t_max_axial_accel_g", "s"),
+               ("max_mach", ""))
 
 
-def trajectory_csv(traj: Trajectory, n: int = 701) -> str:
-    """Time history as CSV, time first, units in the header."""
+def trajectory_csv(traj: Trajectory, n: int = 701, *, comments: bool = False) -> str:
+    """Time history as CSV, time first, units in the header.
+
+    With ``comments``, '#' lines before the header give the ascent figures, one
+    ``# name [unit] = value`` each (names as :meth:`Trajectory.to_dict`; ``max_mach`` is
+    ``none`` without a speed of sound), then ``# note: ...`` lines; ``pandas.read_csv(path,
+    comment="#")`` reads the table under them.
+    """
     s = traj.sample(n, include_segment_ends=True)
     buf = io.StringIO()
+    if comments:
+        a = traj.ascent
+        for name, unit in CSV_FIGURES:
+            v = getattr(a, name)
+            buf.write(f"# {name}{f' [{unit}]' if unit else ''} = "
+                      f"{'none' if v is None else repr(float(v))}\n")
+        for note in traj.notes:
+            buf.write(f"# note: {note}\n")
     wr = csv.writer(buf, lineterminator="\n")
     wr.writerow(CSV_HEADER)
     for row in zip(s.t, s.x, s.z, s.u, s.w, s.speed, s.gamma_deg, s.mass):
