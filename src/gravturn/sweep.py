@@ -588,6 +588,16 @@ class SweepResult:
     def __len__(self) -> int:
         return int(self.inputs.shape[0])
 
+    def __repr__(self) -> str:
+        """At most 6 lines of 100 characters: points, keys, counts, burn-out z and speed."""
+        from .display import sweep_repr
+        return sweep_repr(self)
+
+    def _repr_html_(self) -> str:
+        """A compact table for Jupyter (:func:`gravturn.display.sweep_html`)."""
+        from .display import sweep_html
+        return sweep_html(self)
+
     @property
     def ok(self) -> np.ndarray:
         """Mask of the points that reached burn-out."""

@@ -200,6 +200,16 @@ class Envelope:
     def contains(self, value: float) -> bool:
         return self.min is not None and self.min <= value <= self.max
 
+    def __repr__(self) -> str:
+        """At most 6 lines of 100 characters: the quantity, the range, min and max."""
+        from ..display import envelope_repr
+        return envelope_repr(self)
+
+    def _repr_html_(self) -> str:
+        """A compact table for Jupyter (:func:`gravturn.display.envelope_html`)."""
+        from ..display import envelope_html
+        return envelope_html(self)
+
     def to_dict(self, *, samples: bool = False) -> dict[str, Any]:
         d = {"quantity": self.quantity, "free": self.free.name, "range": [self.free.lo, self.free.hi],
              "min": self.min, "max": self.max, "argmin": self.argmin, "argmax": self.argmax,
@@ -406,6 +416,16 @@ class TPBVPResult:
         if self.status is TPBVPStatus.NOT_FOUND:
             return f"not found: {self.message}"
         return f"infeasible: {self.message}"
+
+    def __repr__(self) -> str:
+        """At most 6 lines of 100 characters: the status, the verdict, the solutions."""
+        from ..display import solve_repr
+        return solve_repr(self)
+
+    def _repr_html_(self) -> str:
+        """A compact table for Jupyter (:func:`gravturn.display.solve_html`)."""
+        from ..display import solve_html
+        return solve_html(self)
 
     def to_dict(self) -> dict[str, Any]:
         env = self.envelope.to_dict() if self.envelope is not None else None
