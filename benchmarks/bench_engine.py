@@ -10,7 +10,11 @@ Prints, in one process:
   numba loop kernel) and the numba kernel that gravturn.series.codegen unrolls for order 15
   (today's fast path, the baseline of the ratios);
 - the first compile (or disk-cache load) of today's generated step loop in this process, for
-  comparison with the engine's compile times.
+  comparison with the engine's compile times;
+- the same engine kernel called from a numba function that receives it as a first-class
+  function argument (numba's WrapperAddressProtocol): that function is compiled (and cached)
+  once, and a kernel compiled later at a new address runs through it without recompiling --
+  the route by which one numba step loop can drive every generated kernel.
 
 Run: ``python benchmarks/bench_engine.py`` (numba, llvmlite; no heyoka needed).
 """
@@ -21,8 +25,9 @@ import ctypes
 import sys
 import time
 
+import numba.experimental.function_type  # noqa: F401 - registers typeof for WAP objects
 import numpy as np
-from numba import njit
+from numba import njit, types
 
 import gravturn as gt
 from gravturn.dynamics import P, pack
@@ -92,13 +97,45 @@ def main() -> None:
             acc += C[0, ORDER]
         return acc
 
+    sig = types.void(types.float64, types.CPointer(types.float64),
+                     types.CPointer(types.float64), types.int64, types.CPointer(types.float64))
+
+    class Kernel(types.WrapperAddressProtocol):
+        def __init__(self, address):
+            self._address = address
+
+        def __wrapper_address__(self):
+            return self._address
+
+        def signature(self):
+            return sig
+
+    @njit
+    def run_first_class(f, reps, y, p, S):
+        acc = 0.0
+        for r in range(reps):
+            f(1e-3 * r, y.ctypes, p.ctypes, ORDER, S.ctypes)
+            acc += S[0, ORDER]
+        return acc
+
     S = np.zeros((prog.nseries, ORDER + 1))
+    t = time.perf_counter()
+    run_first_class(Kernel(loop.address), 1, y, p, S)
+    t_first = time.perf_counter() - t
+    later = compile_program(prog, order=ORDER)  # a kernel at a new address
+    t = time.perf_counter()
+    run_first_class(Kernel(later.address), 1, y, p, S)
+    t_again = time.perf_counter() - t
+    print(f"numba driver taking the kernel as an argument: first call {t_first:.2f} s "
+          f"(compile), with a new kernel {t_again * 1e3:.2f} ms (no recompilation)")
     C = np.zeros((4, ORDER + 1))
     W = np.zeros((method3.NWORK, ORDER + 1))
     runs = {"engine, loop form": lambda r: run_loop(r, y, p, S),
             "engine, unrolled": lambda r: run_unrolled(r, y, p, S),
             "numba loop kernel (method3)": lambda r: run_numba_loop(r, y, prm, C, W),
-            "numba generated, unrolled": lambda r: run_generated(r, y, prm, C, W)}
+            "numba generated, unrolled": lambda r: run_generated(r, y, prm, C, W),
+            "engine unrolled, as argument": lambda r: run_first_class(Kernel(later.address),
+                                                                      r, y, p, S)}
     for fn in runs.values():
         fn(10)
     best = {k: np.inf for k in runs}
