@@ -238,10 +238,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_output_args(sim)
 
     prp = sub.add_parser("propagate", help="trajectory from any state, forward or backward",
-                         description="Propagate the case's vehicle (its stages, schedules and "
-                                     "coasts, every stage igniting on time) from the state "
-                                     "x,z,u,w at time t0 to --t-end, forward or backward in time; "
-                                     "the case's launch is not used.", epilog=EXIT_CODES_TEXT,
+                         description="Fly the case's stages from the state x,z,u,w at --t0 to "
+                                     "--t-end, forward or backward.", epilog=EXIT_CODES_TEXT,
                          formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_case_args(prp)
     prp.add_argument("--t0", type=float, required=True, metavar="T",
