@@ -59,7 +59,8 @@ def table_html(title: str | None, rows: Iterable[Sequence[Any]], *,
         Caption (bold), escaped.
     rows : iterable of sequences
         One row each; the cells are escaped (numbers are formatted by the caller).  A cell
-        that looks like a number is right-aligned in a monospace font.
+        that looks like a number is right-aligned in a monospace font in a table with a
+        ``header``.
     header : sequence of str, optional
         Column headings.
     note : str, optional
@@ -83,7 +84,9 @@ def table_html(title: str | None, rows: Iterable[Sequence[Any]], *,
         cells = []
         for k, c in enumerate(row):
             s = str(c)
-            style = _TDN if k and _numeric(s) else _TD
+            # numbers right-aligned in columns of a table with a header; a two-column
+            # (quantity, value) table reads better aligned left
+            style = _TDN if k and header and _numeric(s) else _TD
             cells.append(f'<td style="{style}">{_esc(s)}</td>')
         out.append("<tr>" + "".join(cells) + "</tr>")
     out.append("</tbody></table>")
