@@ -52,8 +52,10 @@ def test_csv(capsys, tmp_path):
     p = tmp_path / "out.csv"
     code, _, _ = run(capsys, "simulate", "--preset", "paper-regular", "--csv", str(p))
     assert code == 0
-    rows = list(csv.reader(p.open()))
+    rows = [r for r in csv.reader(p.open()) if not r[0].startswith("#")]  # ascent figures
     assert rows[0][0] == "t [s]" and rows[0][1] == "x [m]" and rows[0][3] == "u [m/s]"
+    comments = [ln for ln in p.read_text().splitlines() if ln.startswith("#")]
+    assert any(ln.startswith("# max_q [Pa] = ") for ln in comments), comments
     ts = [float(r[0]) for r in rows[1:]]
     assert ts[0] == 0.0 and ts == sorted(ts) and ts[-1] == pytest.approx(140.01971414489896)
     last = [float(v) for v in rows[-1][1:5]]

@@ -421,8 +421,8 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
         parse_event(spec)
     case = _with_events(args, _load(args))
     traj = simulate(case, args.method, tol=args.tol, max_steps=args.max_steps, t_end=args.t_end)
-    if args.csv is not None:
-        _write_text("--csv", args.csv, trajectory_csv(traj))
+    if args.csv is not None:  # the ascent figures and notes as '# ' lines above the header
+        _write_text("--csv", args.csv, trajectory_csv(traj, comments=True))
     if args.plot is not None:
         from . import plots
         _save(plots, plots.plot_simulation(traj), args.plot)
@@ -526,7 +526,11 @@ def _cmd_paper(args: argparse.Namespace) -> int:
     from . import paper
     from .report import paper_report, to_json
     d = paper.reproduce()
-    print(to_json(d) if args.json else paper_report(d))
+    if args.json:
+        print(to_json(d))
+    else:
+        from .richreport import emit, paper_tables
+        emit(lambda: paper_report(d), lambda: paper_tables(d))
     return EXIT_OK
 
 
@@ -550,7 +554,8 @@ def _cmd_compare(args: argparse.Namespace) -> int:
             "tol": args.tol, "orders": list(orders), "n_times": args.times,
             "max_steps": args.max_steps}, res.to_dict())))
     else:
-        print(res.report())
+        from .richreport import compare_tables, emit
+        emit(res.report, lambda: compare_tables(res))
     for w in res.warnings:
         print(f"gravturn: warning: {w}", file=sys.stderr)
     return EXIT_OK
