@@ -1,6 +1,7 @@
 """The paper's printed formulas (gravturn.paper): Tables 1-3, the errata, the global series."""
 
 import json
+import re
 import math
 import warnings
 
@@ -268,3 +269,347 @@ def test_cli_paper_text(capsys):
     assert main(["paper"]) == 0
     out = capsys.readouterr().out
     assert "Table 2" in out and "-184.811" in out and "1911.09" in out and "(22b)" in out
+
+
+# ------------------------------------------------------------------------------------------
+# The errata of issue 16: each number recomputed here without gravturn.paper's code (sympy,
+# mpmath, or the printed formula evaluated directly from Table 1's inputs), then compared with
+# what paper.errata() (and so `gravturn paper`) prints.
+
+def _errata():
+    return {e["equation"]: e["evidence"] for e in paper.errata()}
+
+
+@pytest.fixture(scope="module")
+def errs():
+    return _errata()
+
+
+def _table1_derived(d=None):
+    """Table 1's derived parameters from the inputs, written out again ((12a), (13), (14), (18a))."""
+    d = d or truth.case_dict(**{k: v for k, v in truth.CASE_A.items() if k != "burnout"})
+    e, v = d["environment"], d["vehicle"]
+    m0, c, ell, T = v["m0"], v["mass_flow"], e["scale_height"], v["thrust"]
+    out = {"m0": m0, "c": c, "ell": ell, "T": T, "g": e["g"], "vs": c * ell / m0,
+           "t_star": m0 / c, "a": m0 ** 2 * e["g"] / (c ** 2 * ell), "b": m0 * T / (c ** 2 * ell),
+           "f": e["rho0"] * v["area"] * ell / (2 * m0), "mu1": 1 - v["propellant_mass"] / m0,
+           "burn_time": v["propellant_mass"] / c}
+    return d, out
+
+
+def _launch_uw(d):
+    la = d["launch"]
+    g0 = math.radians(la["gamma_deg"])
+    return la["speed"] * math.cos(g0), la["speed"] * math.sin(g0)
+
+
+def test_erratum_8_10_third_derivatives_by_sympy(errs):
+    """(10) read as printed has the t^3 coefficient z''0/6; the true one is z'''0/6 (sympy's chain
+    rule on eq (1), independent of (80) and of the recurrences)."""
+    d, p = _table1_derived()
+    v, e = d["vehicle"], d["environment"]
+    t, z, u, w = sp.symbols("t z u w")
+    al, ae = sp.rad(sp.Float(v["alpha_deg"], 30)), sp.rad(sp.Float(v["alpha_deg"] + v["eps_deg"], 30))
+    Tm = sp.Float(v["thrust"], 30) * sp.Matrix([[sp.cos(ae), -sp.sin(ae)], [sp.sin(ae), sp.cos(ae)]])
+    Fm = sp.Matrix([[sp.cos(al), sp.sin(al)], [sp.sin(al), -sp.cos(al)]]) * \
+        sp.Matrix([[v["cd"], v["cl"]], [v["cl"], -v["cd"]]])
+    m = v["m0"] - v["mass_flow"] * t
+    sv = sp.sqrt(u ** 2 + w ** 2)
+    rho = e["rho0"] * sp.exp(-z / e["scale_height"])
+    acc = (Tm * sp.Matrix([u, w]) / sv - rho * v["area"] * sv / 2 * Fm * sp.Matrix([u, w])) / m
+    ax, az = acc[0], acc[1] - e["g"]
+    u0, w0 = _launch_uw(d)
+    at0 = {t: 0, z: 0, u: u0, w: w0}
+    jerk = [sp.diff(q, t) + sp.diff(q, z) * w + sp.diff(q, u) * ax + sp.diff(q, w) * az
+            for q in (ax, az)]
+    R2, S2 = float(ax.subs(at0)) / 2, float(az.subs(at0)) / 2
+    R3, S3 = float(jerk[0].subs(at0)) / 6, float(jerk[1].subs(at0)) / 6
+    ev = errs["(8)-(10)"]
+    assert ev["R2_over_3"] == pytest.approx(R2 / 3, rel=1e-12)
+    assert ev["S2_over_3"] == pytest.approx(S2 / 3, rel=1e-12)
+    assert ev["R3_eq80"] == pytest.approx(R3, rel=1e-10)
+    assert ev["S3_eq80"] == pytest.approx(S3, rel=1e-10)
+    assert abs(S2 / 3 - S3) > 1.0          # the double-dot reading is not a misprint of S3
+
+
+def test_erratum_19_printed_balance_by_sympy(errs):
+    """(19a,b) as printed, expanded by sympy with the true X2..Z3 (from the corrected (16), also
+    by sympy): the tau^1 coefficients are not zero, and (19a) solved for X3 is the printed (22a)."""
+    case = gt.preset("paper-regular")
+    X2, Z2, X3, Z3 = _sympy_low_orders(case)
+    la = case.launch
+    F = lambda q: sp.Float(q, 30)  # noqa: E731
+    tau, x3 = sp.symbols("tau x3")
+    vs, a = F(case.v_star), F(case.a)
+    (b11, b12), (b21, b22) = case.b_ij
+    (f11, f12), (f21, f22) = case.f_ij
+    u0, w0 = F(la.u0), F(la.w0)
+    eta = 1 + w0 * tau / vs
+    cp, ep = u0 / vs + 2 * X2 * tau, w0 / vs + 2 * Z2 * tau
+    G = ep ** 2 + eta ** 2 * cp ** 2                                  # (20), not truncated
+    lhs_a = (1 - tau) * eta ** 2 * (2 * X2 + 6 * x3 * tau)          # (19a) as printed
+    rhs_a = (G ** sp.Rational(-1, 2) * eta ** 3 * (b11 * cp + b12 * ep)
+             - G ** sp.Rational(1, 2) * (f11 * cp + f12 * ep))
+    lhs_b = (1 - tau) * (eta ** 2 * (2 * Z2 + 6 * Z3 * tau) - eta * ep ** 2 + a * eta ** 3)
+    rhs_b = (G ** sp.Rational(-1, 2) * eta ** 3 * (b21 * cp + b22 * ep)
+             - G ** sp.Rational(1, 2) * (f21 * cp + f22 * ep))
+    c1 = [float(sp.series(ex, tau, 0, 2).removeO().coeff(tau, 1))
+          for ex in ((lhs_a - rhs_a).subs(x3, X3), lhs_b - rhs_b)]
+    ev = errs["(19a), (19b)"]
+    assert ev["tau1_residual_printed"] == pytest.approx(c1, rel=1e-9)
+    assert min(abs(r) for r in c1) > 0.1
+    assert max(abs(r) for r in ev["tau1_residual_corrected"]) < 1e-10
+    x3_printed = sp.solve(sp.series(lhs_a - rhs_a, tau, 0, 2).removeO().coeff(tau, 1), x3)[0]
+    assert ev["X3_from_printed_19a"] == pytest.approx(float(x3_printed), rel=1e-10)
+    assert float(x3_printed) == pytest.approx(paper.method1_low_orders(case)["X3_printed"], rel=1e-10)
+    assert ev["X3_true"] == pytest.approx(X3, rel=1e-10) and ev["Z3_true"] == pytest.approx(Z3, rel=1e-10)
+
+
+def test_erratum_28_dchi_not_dx(errs):
+    d, p = _table1_derived()
+    u0, w0 = _launch_uw(d)
+    ev = errs["(28a), (28b)"]
+    assert ev["minus_dchi_dtau"] == pytest.approx(-u0 / p["vs"], rel=1e-13)
+    assert ev["minus_dx_dtau_m"] == pytest.approx(-p["m0"] * u0 / p["c"], rel=1e-13)
+    assert ev["minus_dx_dtau_m"] / ev["minus_dchi_dtau"] == pytest.approx(p["ell"], rel=1e-13)
+    assert ev["xi_prime_w0_over_vstar"] == pytest.approx(w0 / p["vs"], rel=1e-13)
+
+
+def _method2_4_terms(P0, P1, Q0, Q1, u0=0.0, w0=0.0, vs=None):
+    """P2, P3, Q2, Q3 from (38a,b), (39a,b) solved as two 2x2 linear systems (numpy)."""
+    M = np.array([[1.0, 1.0], [3.0, 4.0]])
+    P2, P3 = np.linalg.solve(M, [-P0 - P1, -u0 / vs - P0 - 2 * P1] if vs else [-P0 - P1, -P0 - 2 * P1])
+    Q2, Q3 = np.linalg.solve(M, [1 - Q0 - Q1, (w0 / vs if vs else 0.0) - Q0 - 2 * Q1])
+    return [P0, P1, P2, P3], [Q0, Q1, Q2, Q3]
+
+
+def test_erratum_38_39_basis(errs):
+    """P2, Q2 by (38)-(39) on either basis, from the sympy reference P0..Q1 (vectors.json)."""
+    ev = errs["(38)-(39)"]
+    P75, Q75 = _method2_4_terms(REF2["P0"], REF2["P1"], REF2["Q0"], REF2["Q1"])
+    P74, Q74 = _method2_4_terms(REF2["P0"], P1_FULL_74, REF2["Q0"], Q1_FULL_74)
+    assert ev["P2_38_39_with_75"] == pytest.approx(P75[2], rel=1e-11)
+    assert ev["Q2_38_39_with_75"] == pytest.approx(Q75[2], rel=1e-11)
+    assert ev["P2_38_39_with_74"] == pytest.approx(P74[2], rel=1e-11)
+    assert ev["Q2_38_39_with_74"] == pytest.approx(Q74[2], rel=1e-11)
+    # the formal series of the printed (25) has the (74) P1, Q1: that is the basis compared
+    P, Q, _ = paper.printed_25_series(gt.preset("paper"), order=6)
+    assert P[1] == pytest.approx(P1_FULL_74, rel=1e-10) and Q[1] == pytest.approx(Q1_FULL_74, rel=1e-10)
+
+
+def test_erratum_40_55b_burnout_under_ground(errs):
+    """I2 = sum Q_n mu1^(n+1) of the 4-term method II, in mpmath: > 1, so z1 < 0 (-62 km)."""
+    import mpmath as mp
+    mp.mp.dps = 30
+    _, p = _table1_derived()
+    ev = errs["(40), (55b)"]
+    for P1, Q1, key in ((REF2["P1"], REF2["Q1"], "z1_m_with_75"), (P1_FULL_74, Q1_FULL_74, "z1_m_with_74")):
+        _, Q = _method2_4_terms(REF2["P0"], P1, REF2["Q0"], Q1)
+        I2 = mp.fsum(mp.mpf(q) * mp.mpf(p["mu1"]) ** (n + 1) for n, q in enumerate(Q))
+        z1 = float(-p["ell"] * mp.log(I2))
+        assert ev[key] == pytest.approx(z1, rel=1e-10)
+        if key == "z1_m_with_75":
+            assert ev["I2_with_75"] == pytest.approx(float(I2), rel=1e-10)
+    assert ev["z1_m_with_75"] == pytest.approx(-62.36e3, abs=10.0)
+    assert ev["z1_m_true_from_rest_at_gamma_star"] > 0
+
+
+def test_erratum_53b_evaluated_on_the_true_trajectory(errs):
+    """(53b) as printed, -v* e^(z/ell) dxi/dmu, on the scipy trajectory of tests/truth.py at
+    burn-out (dxi/dmu by a central difference in mu): -w1, not w1."""
+    d, p = _table1_derived()
+    _, _, _, sol = truth.integrate(d)
+    t1, ell, vs = p["burn_time"], p["ell"], p["vs"]
+    xi = lambda mu: math.exp(-sol(p["t_star"] * (1 - mu))[1] / ell)  # noqa: E731
+    h = 1e-5
+    dxi = (xi(p["mu1"] + h) - xi(p["mu1"] - h)) / (2 * h)
+    w53b = -vs * math.exp(sol(t1)[1] / ell) * dxi
+    w1 = float(truth.CASE_A["burnout"][3])
+    assert w53b == pytest.approx(-w1, rel=1e-7)
+    ev = errs["(53b)"]
+    assert ev["w1_by_printed_53b"] == pytest.approx(w53b, rel=1e-7)
+    assert ev["w1_by_53b_with_plus"] == pytest.approx(w1, rel=1e-10)
+    assert ev["w1_true"] == pytest.approx(w1, rel=1e-10)
+
+
+def test_erratum_65_matching_time_outside_the_burn(errs):
+    """(65) with Table 2's sympy reference P0, P1 (75), X2 (73b) and I3 = u1/v*."""
+    _, p = _table1_derived()
+    tau2 = (REF2["P0"] + 2 * REF2["P1"]) / (2 * (REF2["P1"] - REF2["X2"]))
+    ev = errs["(65), (88)"]
+    assert ev["tau2"] == pytest.approx(tau2, rel=1e-12)
+    assert ev["t2_s"] == pytest.approx(tau2 * p["t_star"], rel=1e-12)
+    assert tau2 == pytest.approx(0.815, abs=5e-4) and tau2 * p["t_star"] == pytest.approx(312.1, abs=0.05)
+    assert ev["tau1"] == pytest.approx(1 - p["mu1"], rel=1e-13) and tau2 > 1 - p["mu1"]
+
+
+def test_erratum_69b_70_root_not_in_the_burn_range(errs):
+    """A1, A2 of (68) from the reference P1, X2, R3 and (38)-(39); numpy's roots for A0 < 0:
+    positive, but all beyond -A1/A2 > 1 > tau1."""
+    _, p = _table1_derived()
+    P, _ = _method2_4_terms(REF2["P0"], REF2["P1"], REF2["Q0"], REF2["Q1"])
+    X3 = REF2["R3"] * p["t_star"] ** 3 / p["ell"]
+    A1 = 2 * REF2["X2"] - 6 * P[2] - 2 * P[1]
+    A2 = 3 * (P[2] + X3)
+    ev = errs["(69b)-(70)"]
+    assert ev["A1"] == pytest.approx(A1, rel=1e-10) and ev["A2"] == pytest.approx(A2, rel=1e-10)
+    assert ev["tau2_lower_bound"] == pytest.approx(-A1 / A2, rel=1e-10)
+    tau1 = 1 - p["mu1"]
+    for A0 in (-1e-6, -1.0, -100.0, -1e4):
+        roots = np.roots([A2, A1, A0])
+        pos = [r.real for r in roots if abs(r.imag) < 1e-12 and r.real > 0]
+        assert len(pos) == 1 and pos[0] > -A1 / A2 - 1e-6 > 1.0 > tau1
+
+
+def test_erratum_74_75_cross_terms_by_sympy(errs):
+    """(74) solved by sympy: with b12 = b21 = 0 it is (75) identically; with them (mpmath, 30
+    digits) P1 and Q1 move by about 3 %."""
+    import mpmath as mp
+    b11, b12, b21, b22, f11, f12, f21, f22, P1, Q1 = sp.symbols("b11 b12 b21 b22 f11 f12 f21 f22 P1 Q1")
+    det = f11 * f22 - f12 * f21
+    P0, Q0 = f12 / det, -f11 / det
+    b = sp.Matrix([[b11, b12], [b21, b22]])
+    f = sp.Matrix([[f11, f12], [f21, f22]])
+    lhs = sp.Matrix([[-2 + 2 * Q0 * f11, 2 * Q0 * f12], [2 * Q0 * f21, 2 + 2 * Q0 * f22]]) * sp.Matrix([P1, Q1])
+    rhs = (b - 3 * Q1 * f) * sp.Matrix([P0, Q0])
+    sol = sp.solve(list(lhs - rhs), [P1, Q1], dict=True)[0]
+    den = 3 * f11 ** 2 - f12 * f21 + 3 * f11 * f22
+    P1_75 = f12 * (b11 * (f12 * f21 - 3 * f11 * f22) - 2 * b22 * f11 ** 2) / (2 * det * den)
+    Q1_75 = f11 * (b11 * f12 * f21 + b22 * (f11 ** 2 - f12 * f21 + f11 * f22)) / (det * den)
+    assert sp.simplify(sol[P1].subs({b12: 0, b21: 0}) - P1_75) == 0
+    assert sp.simplify(sol[Q1].subs({b12: 0, b21: 0}) - Q1_75) == 0
+    case = gt.preset("paper")
+    mp.mp.dps = 30
+    vals = dict(zip((b11, b12, b21, b22), map(mp.mpf, sum(case.b_ij, ()))))
+    vals.update(zip((f11, f12, f21, f22), map(mp.mpf, sum(case.f_ij, ()))))
+    full = {k: float(sp.N(sol[k].subs(vals), 30)) for k in (P1, Q1)}
+    ev = errs["(74)-(75)"]
+    assert ev["P1_74"] == pytest.approx(full[P1], rel=1e-12)
+    assert ev["Q1_74"] == pytest.approx(full[Q1], rel=1e-12)
+    assert ev["P1_75"] == pytest.approx(REF2["P1"], rel=1e-12)
+    assert ev["Q1_75"] == pytest.approx(REF2["Q1"], rel=1e-12)
+    assert ev["P1_74_without_b12_b21"] == pytest.approx(REF2["P1"], rel=1e-12)
+    assert ev["P1_change_percent"] == pytest.approx(100 * (REF2["P1"] / full[P1] - 1), rel=1e-9)
+    assert ev["Q1_change_percent"] == pytest.approx(100 * (REF2["Q1"] / full[Q1] - 1), rel=1e-9)
+    assert 2 < abs(ev["P1_change_percent"]) < 4 and 2 < abs(ev["Q1_change_percent"]) < 4
+
+
+def test_erratum_table1_heading_is_the_thrust_matrix(errs):
+    _, p = _table1_derived()
+    ev = errs["Table 1 (matrix heading)"]
+    assert ev["b11"] == pytest.approx(p["b"] * math.cos(math.radians(2.0)), rel=1e-13)
+    assert float(f"{ev['b11']:.3e}") == paper.TABLE1_PRINTED["b11"] == 112.8   # Table 1's b11
+
+
+def test_errata_section_5_3_labels(errs):
+    """u11 = u13 and u12 = u14 (the sympy reference of Table 2), and u12 != u13."""
+    ev = errs["Section 5.3 (u12 = u13)"]
+    assert ev["u11"] == pytest.approx(REF2["u11"], rel=1e-12) == ev["u13"]
+    assert ev["u13"] == pytest.approx(REF2["u13"], rel=1e-12)
+    assert abs(ev["u12"] - ev["u13"]) > 1e4
+    ev = errs["Section 5.3 (u14 != u11 (66b))"]
+    assert ev["u14"] == pytest.approx(REF2["u12"], rel=1e-12)
+    assert ev["u14"] == pytest.approx(ev["u12"], rel=1e-14)
+    assert ev["twoX2_vstar"] == pytest.approx(REF3["twoX2_vstar"], rel=1e-12)
+
+
+def test_erratum_106_109(errs):
+    """Table 2's P0..P3 summed in mpmath: sum_{n>=0} = 0 (27a), so sum_{n>=1} = -P0 != 0 (109a)."""
+    import mpmath as mp
+    mp.mp.dps = 30
+    P, _ = _method2_4_terms(REF2["P0"], REF2["P1"], REF2["Q0"], REF2["Q1"])
+    s0 = mp.fsum(map(mp.mpf, P))
+    s1 = mp.fsum(map(mp.mpf, P[1:]))
+    ev = errs["(106)-(109)"]
+    assert abs(float(s0)) < 1e-12 and abs(ev["sum_n_ge_0_P_n"]) < 1e-12
+    assert ev["sum_n_ge_1_P_n"] == pytest.approx(float(s1), rel=1e-12)
+    assert ev["P0"] == pytest.approx(REF2["P0"], rel=1e-13) == -ev["sum_n_ge_1_P_n"]
+
+
+# --- docs/errata.md and `gravturn paper` agree, entry by entry ----------------------------
+
+_NUM = re.compile(r"(?<![\w./^*+-])[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?(?![\w.(^*])")
+_EQREF = re.compile(r"\(\d+[a-z]?(?:,\s*[a-z\d]+)*\)")
+_ROUNDING = 1e-11  # below this a number is rounding-level: only its smallness is compared
+
+
+def _page_rows():
+    from pathlib import Path
+    text = (Path(__file__).resolve().parent.parent / "docs" / "errata.md").read_text(encoding="utf-8")
+    table = text.split("| equation |", 1)[1].split("\n\n", 1)[0]
+    rows = {}
+    for line in table.splitlines()[2:]:
+        cells = [c.strip() for c in line.strip().strip("|").split(" | ")]
+        assert len(cells) == 3, line
+        rows[cells[0].replace("\\*", "*")] = cells[2]
+    return rows
+
+
+def _numbers(text: str) -> list[str]:
+    text = re.sub(r"\\\(.*?\\\)", "", text)            # inline math is formulas, not numbers
+    text = _EQREF.sub("", text)                           # and (74), (19a,b) are equations
+    text = re.sub(r"\b(?:Tables?|Sections?) [\d.-]+", "", text)  # and Table 2 a name
+    return _NUM.findall(text)
+
+
+def _flat(v):
+    if isinstance(v, dict):
+        for x in v.values():
+            yield from _flat(x)
+    elif isinstance(v, (list, tuple)):
+        for x in v:
+            yield from _flat(x)
+    elif isinstance(v, (int, float)) and not isinstance(v, bool):
+        yield float(v)
+
+
+def _same(page: str, printed: float) -> bool:
+    """``printed`` rounds to the page's number (within half a unit of its last place: 358.279
+    and 358.28 both stand for 358.2787, 358.27 does not)."""
+    x = float(page)
+    if abs(x) < _ROUNDING:
+        return abs(printed) < _ROUNDING
+    mant, _, exp = page.lower().lstrip("+-").partition("e")
+    decimals = len(mant.partition(".")[2])
+    half_ulp = 0.5 * 10.0 ** (int(exp or 0) - decimals)
+    return abs(x - printed) <= half_ulp * (1 + 1e-9)
+
+
+def _text_blocks(out: str) -> dict[str, str]:
+    errata_text = out.split("\nErrata (", 1)[1]
+    blocks: dict[str, str] = {}
+    key = None
+    for line in errata_text.splitlines()[1:]:
+        if line.startswith("  ") and not line.startswith("      "):
+            key, _, rest = line[2:].partition(": ")
+            blocks[key] = rest
+        elif key is not None:
+            blocks[key] += "\n" + line
+    return blocks
+
+
+def test_errata_page_and_gravturn_paper_agree(capsys):
+    """Every erratum of docs/errata.md is printed by `gravturn paper` (text and --json) under the
+    same name, and every number of its last column is one `gravturn paper` prints for it (to the
+    page's 6 significant digits; rounding-level residuals only as such); and every erratum
+    `gravturn paper` prints is on the page."""
+    rows = _page_rows()
+    assert main(["paper", "--json"]) == 0
+    js = {e["equation"]: e for e in json.loads(capsys.readouterr().out)["errata"]}
+    assert main(["paper"]) == 0
+    blocks = _text_blocks(capsys.readouterr().out)
+    assert list(rows) == list(js), "the page's table and `gravturn paper --json` list different errata"
+    assert list(blocks) == list(js), "`gravturn paper` text and --json list different errata"
+    for name, cell in rows.items():
+        printed_json = list(_flat(js[name]["evidence"]))
+        printed_text = [float(x) for x in re.findall(r"[-+]?\d+(?:\.\d+)?(?:e[-+]?\d+)?", blocks[name])]
+        nums = _numbers(cell)
+        if js[name]["evidence"]:
+            assert nums, f"{name}: the page gives none of the numbers `gravturn paper` prints"
+        for x in nums:
+            assert any(_same(x, y) for y in printed_json), f"{name}: {x} not in --json {printed_json}"
+            assert any(_same(x, y) for y in printed_text), f"{name}: {x} not in the text output"
+        assert all(len(x.lower().partition("e")[0].replace("-", "").replace(".", "").lstrip("0"))
+                   <= 6 for x in nums), f"{name}: more digits than `gravturn paper` prints"
+        if not js[name]["evidence"]:
+            assert not nums, f"{name}: the page has numbers {nums} that `gravturn paper` does not print"
