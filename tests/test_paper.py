@@ -188,7 +188,7 @@ def test_printed_25_series_contradicts_38_39_and_has_a_tiny_radius():
     case = gt.preset("paper")
     P, Q, radius = paper.printed_25_series(case, order=30)
     assert P[1] == pytest.approx(P1_FULL_74, rel=1e-10) and Q[1] == pytest.approx(Q1_FULL_74, rel=1e-10)
-    assert P[2] == pytest.approx(2606.5, abs=0.1) and Q[2] == pytest.approx(866.3, abs=0.1)  # DESIGN.md
+    assert P[2] == pytest.approx(2606.5, abs=0.1) and Q[2] == pytest.approx(866.3, abs=0.1)  # docs/errata.md (38)-(39)
     full = paper.PrintedMethodII.from_case(case, simplified=False, u0=0.0, w0=0.0)
     assert abs(full.P[2] - P[2]) > 100.0 and abs(full.Q[2] - Q[2]) > 100.0
     assert radius < 0.02 and 1 - case.mu1 > 10 * radius
