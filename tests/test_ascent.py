@@ -223,6 +223,8 @@ def test_repr_fits_a_screen_and_html_is_self_contained():
                     self.srcs.append(a[k])
 
         def handle_endtag(self, tag):
+            if tag in ("img", "br"):  # void elements (<img/> reports an end tag too)
+                return
             assert self.stack and self.stack.pop() == tag, tag
 
         def handle_data(self, data):

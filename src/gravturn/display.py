@@ -138,25 +138,12 @@ def state_rows(s: Any) -> list[tuple[str, str]]:
 
 
 def ascent_rows(traj: Any) -> list[tuple[str, str]]:
-    """The ascent figures of a trajectory (``max_q`` ... when it has them, else no rows)."""
-    q = getattr(traj, "max_q", None)
-    if q is None:
+    """The ascent figures of a trajectory, as every report shows them
+    (:func:`gravturn.report.ascent_rows`)."""
+    if getattr(traj, "ascent", None) is None:  # not a Trajectory (or one without figures)
         return []
-    rows = [("max dynamic pressure", f"{num(q / 1e3)} kPa at t = "
-             f"{num(getattr(traj, 't_max_q', None), '.6f')} s, z = "
-             f"{num(getattr(traj, 'z_max_q', None), '.3f')} m")]
-    a = getattr(traj, "max_accel_g", None)
-    if a is not None:
-        rows.append(("max sensed acceleration", f"{num(a, '.4f')} g at t = "
-                     f"{num(getattr(traj, 't_max_accel_g', None), '.6f')} s"))
-    a = getattr(traj, "max_axial_accel_g", None)
-    if a is not None:
-        rows.append(("max axial acceleration", f"{num(a, '.4f')} g at t = "
-                     f"{num(getattr(traj, 't_max_axial_accel_g', None), '.6f')} s"))
-    m = getattr(traj, "max_mach", None)
-    rows.append(("max Mach number", "- (no speed of sound in the exponential atmosphere)"
-                 if m is None else num(m, ".4f")))
-    return rows
+    from .report import ascent_rows as rows
+    return rows(traj)
 
 
 # ---- trajectory ------------------------------------------------------------------------------
@@ -214,6 +201,9 @@ def trajectory_html(traj: Any, figure: bool = True) -> str:
     asc = ascent_rows(traj)
     if asc:
         parts.append(table_html("ascent", asc))
+    notes = [("note", n) for n in getattr(traj, "notes", ())]
+    if notes:
+        parts.append(table_html("notes", notes))
     parts.append(f'<div style="font-size:11px;color:#555;font-family:sans-serif;max-width:640px">'
                  f'{_esc(traj.message)}</div>')
     img = ""

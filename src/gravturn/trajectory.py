@@ -536,54 +536,12 @@ class Trajectory:
         return "\n".join(line[:100] for line in lines)
 
     def _repr_html_(self) -> str:
-        """A compact HTML table for Jupyter: status, the burn-out (or end) state with units,
-        the ascent figures and the notes; with matplotlib, a small inline PNG of z(x).  No
-        external resources."""
-        from html import escape
-        from .report import ascent_rows
-        s = self.burnout if self.burnout is not None else self.end
-        rows = [("status", self.status.value), ("method", f"{self.method}, tol {self.tol:g}, "
-                                                          f"{self.n_steps} steps")]
-        rows += [(f"{'burn-out' if self.burnout is not None else 'end'} {name}", value)
-                 for name, value in (
-                     ("time t", f"{s.t:.6f} s"), ("downrange x", f"{s.x:.3f} m"),
-                     ("altitude z", f"{s.z:.3f} m"), ("horizontal velocity u", f"{s.u:.6f} m/s"),
-                     ("vertical velocity w", f"{s.w:.6f} m/s"), ("speed v", f"{s.speed:.6f} m/s"),
-                     ("flight path angle gamma", f"{s.gamma_deg:.6f} deg"),
-                     ("mass m", f"{s.mass:.3f} kg"))]
-        rows += ascent_rows(self)
-        rows += [("note", n) for n in self.notes]
-        body = "".join(f"<tr><th style=\"text-align:left\">{escape(k)}</th>"
-                       f"<td style=\"text-align:left\">{escape(v)}</td></tr>" for k, v in rows)
-        title = escape(f"Trajectory: {self.case.name or 'case'}")
-        table = f"<table><caption>{title}</caption>{body}</table>"
-        img = _zx_png(self)
-        if img is None:
-            return f"<div>{table}</div>"
-        return (f"<div><div style=\"display:inline-block;vertical-align:top\">{table}</div>"
-                f"<img alt=\"altitude against downrange\" src=\"data:image/png;base64,{img}\">"
-                f"</div>")
+        """A compact HTML table for Jupyter (:func:`gravturn.display.trajectory_html`):
+        status, the burn-out (or end) state with units, the ascent figures and the notes;
+        with matplotlib, a small inline PNG of z(x).  No external resources."""
+        from .display import trajectory_html
+        return trajectory_html(self)
 
-
-def _zx_png(traj: "Trajectory") -> str | None:
-    """A small PNG of z(x) in km, base64, or None without matplotlib."""
-    try:
-        import matplotlib
-        from matplotlib.figure import Figure
-    except ImportError:
-        return None
-    import base64
-    del matplotlib
-    st = traj.sample(201, include_segment_ends=True)
-    fig = Figure(figsize=(3.2, 2.4), dpi=80)  # not pyplot: no global state, no window
-    ax = fig.add_subplot()
-    ax.plot(st.x / 1e3, st.z / 1e3)
-    ax.set_xlabel("x [km]")
-    ax.set_ylabel("z [km]")
-    fig.tight_layout()
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png")
-    return base64.b64encode(buf.getvalue()).decode("ascii")
 
 # --- ascent figures ------------------------------------------------------------------------
 #: Sample points per series segment (or numeric step) before the refinement: a segment is
