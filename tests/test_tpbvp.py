@@ -16,7 +16,7 @@ from gravturn.tpbvp.problem import Target
 import truth
 from vehicles import REGULAR, SOUNDING
 
-# DESIGN.md section 5: |v1| <= 4859.6 m/s for the paper's vehicle (rocket equation + gravity)
+# docs/theory.md (the two-point problem): |v1| <= 4859.6 m/s for the paper's vehicle (rocket equation + gravity)
 PAPER_BOUND = 4859.6
 # with alpha or eps free over a range containing alpha + eps = 0, cos(alpha+eps) -> 1:
 # ideal delta-v 3488.09 m/s (vectors.json dv_ideal) + g t1 = 9.81 * 140.0197 m/s
@@ -69,7 +69,7 @@ def test_paper_target_is_infeasible_for_every_free_parameter(free, capsys):
 def test_paper_target_infeasible_with_rail_too():
     res = tpbvp.solve(gt.case_from_dict(_rail_case()), "u1=5350", "launch_angle=76:89")
     assert res.status is tsolver.TPBVPStatus.INFEASIBLE
-    # DESIGN.md: the best above-ground forward burn-out velocity is ~2.39 km/s near 80.4 deg
+    # (shared design notes): the best above-ground forward burn-out velocity is ~2.39 km/s near 80.4 deg
     assert res.envelope.max == pytest.approx(2390.0, abs=10.0)
     assert res.envelope.argmax == pytest.approx(80.4, abs=0.1)
 

@@ -104,7 +104,8 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
     method : {"III", "I", "II", "numeric"}
         Series method (paper sections 2.1-2.3), continued step by step, or the numerical
         reference (scipy DOP853).  Coasts use method III (tau and mu need a propellant flow);
-        a start from rest uses the analytic series of the lift-off (section 4 of DESIGN.md).
+        a start from rest uses the analytic series of the lift-off (docs/theory.md,
+        "Lift-off from rest").
     tol : float
         Tolerance, relative with floors of 1 m and 1 m/s; the burn-out error is of this size.
     max_steps : int

@@ -1,6 +1,6 @@
 """Series for the lift-off phases: the analytic start from rest, and motion on a launch rail.
 
-From rest (DESIGN.md section 4)
+From rest (docs/theory.md, "Lift-off from rest")
 -------------------------------
 With the thrust tied to the velocity direction, eq (1) is singular at v = 0.  Near t0 the speed
 and flight path angle obey

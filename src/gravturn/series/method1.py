@@ -2,7 +2,8 @@
 
 Variables (eqs 11, 15a): ``tau = c (t - t0)/m0``, ``chi = (x - x0)/ell``,
 ``eta = exp((z - z0)/ell)``; primes are d/dtau.  The equation of motion is the CORRECTED eq (16)
-(the printed (16) is not equivalent to (12b); see DESIGN.md section 3 and the errata page)::
+(the printed (16) is not equivalent to (12b); derived in docs/theory.md, "Method I"; see the
+errata page)::
 
     (1 - tau) eta [chi'' eta^2 ; eta'' eta - eta'^2 + a eta^2]
         = eta^3 G^(-1/2) b [eta chi' ; eta'] - G^(1/2) f [eta chi' ; eta'],

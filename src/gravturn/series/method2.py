@@ -2,7 +2,7 @@
 
 Variables (eqs 23, 24): ``mu = m/m0 = 1 - tau``, ``beta(mu) = chi = (x - x0)/ell``,
 ``xi = exp(-(z - z0)/ell) = rho/rho0``; primes are d/dmu.  The equation of motion is the
-CORRECTED eq (25) (see DESIGN.md section 3 and the errata page)::
+CORRECTED eq (25) (derived in docs/theory.md, "Method II"; see the errata page)::
 
     mu [xi^2 beta'' ; -xi'' xi + xi'^2 + a xi^2]
         = xi^2 H^(-1/2) b [-xi beta' ; xi'] - xi H^(1/2) f [-xi beta' ; xi'],

@@ -3,7 +3,7 @@
 The paper's TPBVP (section 3): from fixed launch conditions, reach ONE specified condition at
 burn-out, ``N(x1, z1, u1, w1) = target`` (45).  With every parameter of the case fixed, the ODE
 fixes the burn-out state, so the problem needs a free parameter ``p`` with an allowed range; gravturn
-makes it explicit (DESIGN.md section 5):
+makes it explicit (docs/theory.md, "The two-point boundary-value problem"):
 
 =============  ==========================================================================
 free           meaning
