@@ -197,6 +197,10 @@ def test_cli_propagate_backward_json_and_csv(capsys, tmp_path):
     assert _rel([d["final"][k] for k in "xzuw"], _launch(PAPER)) < 1e-8
     assert [ev["name"] for ev in d["events"]] == ["altitude=5000"]
     assert d["case"]["event"][0]["kind"] == "altitude"
+    again = gt.rerun(d)  # a saved propagate re-runs (it was refused: an unknown kind)
+    assert again.status.code == "cutoff" and again.end.t == d["final"]["t"]
+    assert [again.end.x, again.end.z, again.end.u, again.end.w] == \
+        [d["final"][k] for k in "xzuw"]
     rows = csv.read_text().splitlines()
     assert rows[0].startswith("t [s],") and len(rows) > 100
     assert err == f"gravturn: wrote {csv}\n"

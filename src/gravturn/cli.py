@@ -477,12 +477,10 @@ def _cmd_propagate(args: argparse.Namespace) -> int:
     if args.csv is not None:
         _write_text("--csv", args.csv, trajectory_csv(traj))
     if args.json:
-        from .caseio import case_to_dict
-        d = {"kind": "gravturn.propagate", "case": case_to_dict(case), "settings": {
+        from .results import document
+        print(to_json(document("gravturn.propagate", case, {
             "t0": args.t0, "state": list(state), "t_end": args.t_end, "method": args.method,
-            "tol": args.tol, "max_steps": args.max_steps}}
-        d.update(traj.to_dict())
-        print(to_json(d))
+            "tol": args.tol, "max_steps": args.max_steps}, traj.to_dict())))
     else:
         print(_propagate_report(traj, state))
     for w in traj.warnings:

@@ -27,8 +27,8 @@ from .errors import GravturnError, InputError
 __all__ = ["rerun", "document", "read", "KINDS", "SETTINGS", "MAX_BYTES", "MAX_DEPTH"]
 
 #: The kinds of saved results :func:`rerun` reads.
-KINDS = ("gravturn.simulate", "gravturn.solve", "gravturn.envelope", "gravturn.compare",
-         "gravturn.sweep")
+KINDS = ("gravturn.simulate", "gravturn.propagate", "gravturn.solve", "gravturn.envelope",
+         "gravturn.compare", "gravturn.sweep")
 
 #: Largest document read (bytes); a longer file is refused unread.
 MAX_BYTES = 64 * 2**20
@@ -164,6 +164,8 @@ _SPEC = _dict(_str(max_len=1000), lo=1, hi=64)
 SETTINGS: dict[str, dict[str, Check]] = {
     "gravturn.simulate": {"method": _str(_METHODS), "tol": _TOL, "max_steps": _STEPS,
                           "t_end": _opt(_num())},
+    "gravturn.propagate": {"t0": _num(), "state": _list(_num(), 4, 4), "t_end": _num(),
+                           "method": _str(_METHODS), "tol": _TOL, "max_steps": _STEPS},
     "gravturn.solve": {"target": _list(_str(max_len=1000), 1, 16),
                        "free": _list(_str(max_len=1000), 1, 16), "pair": _str(max_len=100),
                        "tol": _TOL, "points": _int(3, 100_000), "t2_frac": _num(),
@@ -404,6 +406,10 @@ def rerun(source: str | os.PathLike | bytes | Mapping) -> Any:
         from .simulate import simulate
         return simulate(case, s["method"], tol=s["tol"], max_steps=s["max_steps"],
                         t_end=s["t_end"])
+    if kind == "gravturn.propagate":
+        from .simulate import propagate
+        return propagate(case, s["t0"], tuple(s["state"]), s["t_end"], s["method"],
+                         tol=s["tol"], max_steps=s["max_steps"])
     if kind == "gravturn.solve":
         from .tpbvp import solve
         return solve(case, s["target"], s["free"], pair=s["pair"], tol=s["tol"],
