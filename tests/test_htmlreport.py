@@ -93,3 +93,16 @@ def test_chromium_logs_no_console_error_and_no_request(page, tmp_path):
     net = [l for l in r.stderr.splitlines()
            if re.search(r"https?://", l) and "dbus" not in l.lower()]
     assert net == [], net
+
+
+def test_cli_report_writes_the_page_and_refuses_other_extensions(tmp_path, capsys):
+    from gravturn.cli import main
+    out = tmp_path / "r.html"
+    assert main(["report", "--preset", "paper-regular", "-o", str(out)]) == 0
+    assert capsys.readouterr().err.strip() == f"gravturn: wrote {out}"
+    page = out.read_text(encoding="utf-8")
+    assert page.lstrip().lower().startswith("<!doctype html")
+    assert "burn-out" in page and "max dynamic pressure" in page
+    assert main(["report", "--preset", "paper-regular", "-o", str(tmp_path / "r.png")]) == 2
+    assert not (tmp_path / "r.png").exists()
+    assert main(["report", "--preset", "paper-regular", "-o", str(out), "--no-clobber"]) == 2

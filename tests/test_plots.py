@@ -352,3 +352,26 @@ def test_flight_figures_stay_inside_their_canvas(tmp_path):
     _canvas_ok(plots.plot_trajectory(traj), (6.4, 4.2), tmp_path)
     _canvas_ok(plots.plot_histories(traj), (12, 6))
     _canvas_ok(plots.plot_simulation(traj), (12, 10.5))
+
+
+def test_cli_sweep_plot_draws_the_chosen_quantity(tmp_path, monkeypatch, capsys):
+    """--quantity chooses what --plot draws (the figure always showed z)."""
+    from gravturn import plots
+    from gravturn.cli import main
+    seen = {}
+    real = plots.plot_sweep
+
+    def spy(res, quantity="z", **kw):
+        fig = real(res, quantity=quantity, **kw)
+        seen["q"], seen["y"], seen["u"] = quantity, fig.axes[0].lines[0].get_ydata(), res.u
+        return fig
+    monkeypatch.setattr(plots, "plot_sweep", spy)
+    out = tmp_path / "s.png"
+    assert main(["sweep", "--preset", "paper-regular", "--param", "launch.gamma_deg=80:85:4",
+                 "--plot", str(out), "--quantity", "u", "--no-progress"]) == 0
+    assert out.is_file() and seen["q"] == "u"
+    np.testing.assert_allclose(seen["y"], seen["u"], rtol=1e-15)  # u in m/s, as drawn
+    with pytest.raises(SystemExit) as ei:  # argparse: a usage error, exit 2
+        main(["sweep", "--preset", "paper-regular", "--param", "launch.gamma_deg=80:85:4",
+              "--quantity", "zz"])
+    assert ei.value.code == 2

@@ -59,6 +59,7 @@ class _Parser(argparse.ArgumentParser):
 PLOT_EXTENSIONS = (".png", ".pdf", ".svg")
 CSV_EXTENSIONS = (".csv",)
 OUT_EXTENSIONS = (".csv", ".json", ".nc")
+HTML_EXTENSIONS = (".html", ".htm")
 
 #: The largest step budget accepted (the library bound, gravturn.simulate.MAX_STEPS).
 MAX_STEPS = 10**9
@@ -258,6 +259,23 @@ def build_parser() -> argparse.ArgumentParser:
     _add_event_args(prp)
     _add_output_args(prp)
 
+    rep = sub.add_parser("report", help="one self-contained HTML page of a trajectory",
+                         description="Fly the case to burn-out and write one self-contained HTML "
+                                     "page: the case, the burn-out state, the ascent figures, "
+                                     "the figures (embedded), the segment table, warnings and "
+                                     "notes.  The page loads nothing from elsewhere.",
+                         epilog=EXIT_CODES_TEXT,
+                         formatter_class=argparse.RawDescriptionHelpFormatter)
+    _add_case_args(rep)
+    rep.add_argument("-o", "--output", required=True, metavar="PATH",
+                     help="the page to write (.html)")
+    rep.add_argument("--method", default="III", choices=["III", "I", "II", "numeric"],
+                     help="series method or the numerical reference (default III)")
+    rep.add_argument("--tol", type=float, default=1e-12, help="tolerance (default 1e-12)")
+    rep.add_argument("--max-steps", type=int, default=100_000, help="step budget (default 100000)")
+    _add_event_args(rep)
+    _add_output_args(rep)
+
     pap = sub.add_parser("paper", help="the paper's Tables 1-3 and errata, from its formulas",
                          description="Reproduce Tables 1-3 of the paper from its own formulas "
                                      "(gamma0 = pi/4, simplified (75), I3 = J3 = u1/v*), with the "
@@ -371,8 +389,13 @@ def build_parser() -> argparse.ArgumentParser:
                      help="a point the validation rejects: stop with exit 2 (raise; default for "
                           "grids) or mark it invalid_input and go on (mark; default for Monte "
                           "Carlo)")
-    swp.add_argument("--plot", metavar="PATH", help="save burn-out z against the swept value "
-                     "(one key) or its histogram (Monte Carlo, grids); .png, .pdf or .svg")
+    swp.add_argument("--plot", metavar="PATH", help="save the end-state quantity against the "
+                     "swept value (one key), a map (two keys) or a histogram (Monte Carlo); "
+                     ".png, .pdf or .svg")
+    swp.add_argument("--quantity", default="z", metavar="Q",
+                     choices=["z", "x", "u", "w", "speed", "gamma_deg", "t", "mass"],
+                     help="the quantity --plot draws: z (default), x, u, w, speed, gamma_deg, "
+                          "t or mass")
     _add_output_args(swp)
     swp.add_argument("--json", action="store_true",
                      help="print the summary as one JSON object (no progress bar)")
@@ -518,6 +541,22 @@ def _propagate_report(traj, state) -> str:
     est = "-" if traj.error_estimate is None else f"{traj.error_estimate:.2e}"
     lines.append(f"Integration: {traj.n_steps} steps, order {traj.order}, error estimate {est}")
     return "\n".join(lines)
+
+
+def _cmd_report(args: argparse.Namespace) -> int:
+    from .htmlreport import report_html
+    from .simulate import simulate
+
+    _check_max_steps(args)
+    _check_outputs(args, [("--output", args.output, HTML_EXTENSIONS)])
+    for spec in args.events:
+        parse_event(spec)
+    case = _with_events(args, _load(args))
+    traj = simulate(case, args.method, tol=args.tol, max_steps=args.max_steps)
+    _write_text("--output", args.output, report_html(traj))
+    for w in traj.warnings:
+        print(f"gravturn: warning: {w}", file=sys.stderr)
+    return EXIT_OK if traj.status.reached_end else EXIT_EARLY_END
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
@@ -705,7 +744,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         _wrote(out, f" ({len(res)} points)")
     if args.plot is not None:
         from . import plots
-        _save(plots, plots.plot_sweep(res), args.plot)
+        _save(plots, plots.plot_sweep(res, quantity=args.quantity), args.plot)
     if args.json:
         from .results import document
         d = res.summary()
@@ -727,6 +766,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
 
 
 _COMMANDS = {"sweep": _cmd_sweep, "simulate": _cmd_simulate, "propagate": _cmd_propagate,
+             "report": _cmd_report,
              "paper": _cmd_paper, "compare": _cmd_compare,
              "solve": _cmd_solve, "envelope": _cmd_envelope}
 

@@ -30,7 +30,8 @@ def _esc(v: Any) -> str:
 def _case_rows(case: Any) -> list[tuple[str, str]]:
     la, env = case.launch, case.environment
     rows = [("name", case.name or "-"), ("stages", str(len(case.stages))),
-            ("gravity g", f"{num(env.g)} m/s\u00b2"), ("sea-level density rho0", f"{num(env.rho0)} kg/m\u00b3"),
+            ("gravity g", f"{num(env.g)} m/s\u00b2"),
+            ("density rho0 at the launch altitude z0", f"{num(env.rho0)} kg/m\u00b3"),
             ("scale height", f"{num(env.scale_height)} m"),
             ("launch t0, x0, z0", f"{num(la.t0)} s, {num(la.x0)} m, {num(la.z0)} m"),
             ("launch u0, w0", f"{num(la.u0)} m/s, {num(la.w0)} m/s"),
