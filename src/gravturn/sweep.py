@@ -526,7 +526,7 @@ def _saved_invalid(d: Mapping[str, Any], status: Sequence[str]) -> str | None:
     v = d.get("invalid")
     if v is None:
         return None
-    if v not in ("raise", "mark"):
+    if not isinstance(v, str) or v not in ("raise", "mark"):
         raise InputError("invalid", v, '"raise" or "mark"')
     return v
 
@@ -693,7 +693,8 @@ class SweepResult:
         Every field is checked: a document that is not one :meth:`to_dict` writes (ragged
         arrays, an unknown status, a wrong type) raises :class:`InputError` naming the field.
         """
-        if not isinstance(d, Mapping) or d.get("kind") != "gravturn.sweep":
+        if not isinstance(d, Mapping) or not isinstance(d.get("kind"), str) or \
+                d["kind"] != "gravturn.sweep":
             raise InputError("sweep JSON", type(d).__name__, 'an object with kind "gravturn.sweep"')
         try:
             return cls._from_dict(d)
