@@ -23,9 +23,13 @@ import time
 from typing import Callable
 
 from .. import _jit
+from .._announce import announce
 
 __all__ = ["generated_propagate", "generated_batch", "source", "ENABLED", "compile_seconds",
            "compile_summary", "MAX_ORDER"]
+
+#: The paper's names of the method codes.
+_NAMES = {1: "I", 2: "II", 3: "III"}
 
 ENABLED = _jit.JIT_ENABLED and os.environ.get("GRAVTURN_NO_CODEGEN", "").strip() in ("", "0")
 #: Orders above this use the loop kernels (the unrolled source grows as order^2).
@@ -384,7 +388,9 @@ def _generate(method: int, order: int) -> Callable | None:
     except OSError:
         return None
     fn = mod.propagate
-    _warm_up(fn, method, order)  # compile (first use on the machine) or load from the disk cache
+    with announce(f"compiling the kernels of method {_NAMES[method]}, order {order} (once per "
+                  "machine)"):
+        _warm_up(fn, method, order)  # compile (first use on the machine) or load from the cache
     _BATCH[key] = mod.propagate_batch
     _LANES[key] = mod.propagate_lanes
     compile_seconds[key] = time.perf_counter() - t
@@ -404,7 +410,9 @@ def generated_batch(method: int, order: int) -> Callable | None:
         with _LOCK:
             if (method, order, "batch") not in compile_seconds:
                 t = time.perf_counter()
-                _warm_up_batch(fn, method, order)  # compile (first use on the machine) or load
+                with announce(f"compiling the batch kernels of method {_NAMES[method]}, order "
+                              f"{order} (once per machine)"):
+                    _warm_up_batch(fn, method, order)  # compile (first use) or load
                 compile_seconds[(method, order, "batch")] = time.perf_counter() - t
     return fn
 
