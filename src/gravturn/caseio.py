@@ -77,8 +77,11 @@ SCHEMA: dict[str, dict[str, Any]] = {
 }
 #: Keys of a ``[[stage]]`` table: the vehicle's plus staging ones (``m0`` may be omitted after
 #: the first stage: it is the previous stage's burn-out mass less its jettisoned mass).
+#: A stage's own coast aerodynamics (None: the stage vehicle's; see gravturn.Stage).
+COAST_KEYS = ("coast_area", "coast_cd", "coast_cl", "coast_alpha_deg")
 STAGE_KEYS: dict[str, Any] = dict(SCHEMA["vehicle"], jettison_mass=0.0, coast_time=0.0,
-                                  schedule=None)
+                                  coast_area=None, coast_cd=None, coast_cl=None,
+                                  coast_alpha_deg=None, schedule=None)
 SCHEDULE_KEYS = ("t", "thrust", "mass_flow", "alpha_deg", "eps_deg")
 #: Keys of an ``[[event]]`` table (the fields of :class:`gravturn.Event`; ``kind`` required).
 EVENT_KEYS = ("kind", "value", "direction", "terminal", "name")
@@ -416,7 +419,8 @@ def _stages(raw: Any) -> tuple[Stage, ...]:
         try:
             stages.append(Stage(vehicle=veh, schedule=tuple(sched),
                                 jettison_mass=t.get("jettison_mass", 0.0),
-                                coast_time=t.get("coast_time", 0.0)))
+                                coast_time=t.get("coast_time", 0.0),
+                                **{k: t[k] for k in COAST_KEYS if k in t}))
         except InputError as e:
             raise _relabel(e, "stage.", f"{label}.") from None
     return tuple(stages)
@@ -488,7 +492,8 @@ def case_to_dict(case: Case) -> dict[str, Any]:
         "launch": launch,
     }
     st = case.stages
-    if len(st) == 1 and not st[0].schedule and not st[0].jettison_mass and not st[0].coast_time:
+    if len(st) == 1 and not st[0].schedule and not st[0].jettison_mass and not st[0].coast_time \
+            and all(getattr(st[0], k) is None for k in COAST_KEYS):
         d["vehicle"] = _vehicle_dict(v)
     else:
         stages = []
@@ -496,6 +501,7 @@ def case_to_dict(case: Case) -> dict[str, Any]:
             t = _vehicle_dict(s_.vehicle)
             t["jettison_mass"] = s_.jettison_mass
             t["coast_time"] = s_.coast_time
+            t.update({k: getattr(s_, k) for k in COAST_KEYS if getattr(s_, k) is not None})
             if s_.schedule:
                 t["schedule"] = [{k: getattr(en, k) for k in SCHEDULE_KEYS
                                   if getattr(en, k) is not None} for en in s_.schedule]

@@ -500,8 +500,7 @@ def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | N
         info["stage_burnouts"].append(burnout_state)
         if stage.coast_time > 0.0:
             prm = pack_arc(env, thrust=0.0, mass_flow=0.0, m_start=veh.m1 - stage.jettison_mass,
-                           t_start=t, area=veh.area, cd=veh.cd, cl=veh.cl,
-                           alpha_deg=veh.alpha_deg, eps_deg=veh.eps_deg, x_ref=la.x0, z_ref=la.z0)
+                           t_start=t, x_ref=la.x0, z_ref=la.z0, **stage.coast_aerodynamics())
             start = state(t, y, prm)
             arc = run(method, prm, t, y, min(t + stage.coast_time, t_limit))
             t, y = arc.t, arc.y

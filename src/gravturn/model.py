@@ -516,12 +516,32 @@ class Stage:
         Mass dropped at this stage's burn-out (its dry mass), kg.
     coast_time : float
         Unpowered flight after burn-out (and jettison) before the next stage ignites, s.
+    coast_area, coast_cd, coast_cl, coast_alpha_deg : float or None
+        The aerodynamics of that coast (reference area in m^2, drag and lift coefficients,
+        angle of attack in deg).  None (the default) keeps the stage's own: the coast flies
+        with the burned-out stage's ``area``, ``cd``, ``cl`` and its vehicle table's
+        ``alpha_deg`` (not the last schedule entry's), thrust zero.  See
+        :meth:`coast_aerodynamics`.
     """
 
     vehicle: Vehicle
     schedule: tuple[ScheduleEntry, ...] = ()
     jettison_mass: float = 0.0
     coast_time: float = 0.0
+    coast_area: float | None = None
+    coast_cd: float | None = None
+    coast_cl: float | None = None
+    coast_alpha_deg: float | None = None
+
+    def coast_aerodynamics(self) -> dict[str, float]:
+        """``area``, ``cd``, ``cl``, ``alpha_deg``, ``eps_deg`` of the coast after this stage:
+        the ``coast_*`` values where given, else the stage vehicle's own (the convention of
+        every coast: see the class docstring)."""
+        v = self.vehicle
+        pick = (lambda own, mine: own if mine is None else mine)
+        return {"area": pick(v.area, self.coast_area), "cd": pick(v.cd, self.coast_cd),
+                "cl": pick(v.cl, self.coast_cl),
+                "alpha_deg": pick(v.alpha_deg, self.coast_alpha_deg), "eps_deg": v.eps_deg}
 
     def __post_init__(self) -> None:
         if not isinstance(self.vehicle, Vehicle):
@@ -593,6 +613,10 @@ class Stage:
 _STAGE_RANGES: dict[str, _Range] = {
     "jettison_mass": (0.0, None, False, True, "kg"),
     "coast_time": (0.0, MAX_COAST_TIME, False, False, "s"),
+    "coast_area": _VEH_RANGES["area"],
+    "coast_cd": _VEH_RANGES["cd"],
+    "coast_cl": _VEH_RANGES["cl"],
+    "coast_alpha_deg": _VEH_RANGES["alpha_deg"],
 }
 
 

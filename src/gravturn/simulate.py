@@ -327,9 +327,7 @@ def flight_plan_arcs(case: Case) -> list[tuple]:
         t += stage.exhaust_time
         if stage.coast_time > 0.0:
             prm = pack_arc(env, thrust=0.0, mass_flow=0.0, m_start=veh.m1 - stage.jettison_mass,
-                           t_start=t, area=veh.area, cd=veh.cd, cl=veh.cl,
-                           alpha_deg=veh.alpha_deg, eps_deg=veh.eps_deg, x_ref=la.x0,
-                           z_ref=la.z0)
+                           t_start=t, x_ref=la.x0, z_ref=la.z0, **stage.coast_aerodynamics())
             out.append((t, t + stage.coast_time, prm, f"coast {k + 1}", "coast", False))
             t += stage.coast_time
     return out

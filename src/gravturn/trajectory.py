@@ -576,10 +576,13 @@ def _arc_alpha(case, prm) -> float:
     have = np.array([prm[I_A], prm[I_B], prm[I_CAE], prm[I_SAE]])
     for stage in case.stages:
         v = stage.vehicle
-        settings = [(p["alpha_deg"], p["eps_deg"]) for _, _, p in stage.intervals()]
-        for alpha_deg, eps_deg in settings + [(v.alpha_deg, v.eps_deg)]:
+        settings = [(p["alpha_deg"], p["eps_deg"], v.cd, v.cl) for _, _, p in stage.intervals()]
+        coast = stage.coast_aerodynamics()
+        settings += [(v.alpha_deg, v.eps_deg, v.cd, v.cl),
+                     (coast["alpha_deg"], coast["eps_deg"], coast["cd"], coast["cl"])]
+        for alpha_deg, eps_deg, cd, cl in settings:
             ca, sa = cos_sin_deg(alpha_deg)
-            want = np.array([v.cd * ca + v.cl * sa, v.cl * ca - v.cd * sa,
+            want = np.array([cd * ca + cl * sa, cl * ca - cd * sa,
                              *cos_sin_deg(alpha_deg + eps_deg)])
             if np.allclose(have, want, rtol=1e-12, atol=1e-14):
                 return math.radians(alpha_deg)

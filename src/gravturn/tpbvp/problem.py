@@ -177,14 +177,14 @@ def apply_free(case: Case, name: str, value: float) -> Case:
         else:
             new = Launch.from_speed(speed=la.speed, gamma_deg=float(value), t0=la.t0, x0=la.x0,
                                     z0=la.z0)
-        return Case(environment=case.environment, stages=case.stages, launch=new, name=case.name)
+        return case.replace(launch=new)
     if name == "kick_deg":
         new = dataclasses.replace(la, kick_deg=float(value))
-        return Case(environment=case.environment, stages=case.stages, launch=new, name=case.name)
-    stages = tuple(Stage(vehicle=dataclasses.replace(st.vehicle, **{name: float(value)}),
-                         schedule=st.schedule, jettison_mass=st.jettison_mass,
-                         coast_time=st.coast_time) for st in case.stages)
-    return Case(environment=case.environment, stages=stages, launch=case.launch, name=case.name)
+        return case.replace(launch=new)
+    stages = tuple(dataclasses.replace(st, vehicle=dataclasses.replace(st.vehicle,
+                                                                       **{name: float(value)}))
+                   for st in case.stages)
+    return case.replace(stages=stages)
 
 
 def physical_bound(case: Case, name: str, free: "FreeParameter | Sequence[FreeParameter] | None" = None
