@@ -467,3 +467,11 @@ def test_default_launch_angle_range_is_above_the_horizon():
     from gravturn.tpbvp.problem import parse_free
     fp = parse_free("launch_angle", gt.preset("paper-regular"))
     assert (fp.lo, fp.hi) == (1.0, 179.0)
+
+
+def test_free_parameters_keep_the_cases_events_and_coasts():
+    """apply_free rebuilt the Case and Stage field by field and dropped the case's events."""
+    from gravturn.tpbvp.problem import apply_free
+    case = gt.preset("paper-regular").replace(events=(gt.Event(kind="altitude", value=2e4),))
+    for name, value in (("launch_angle", 81.0), ("alpha_deg", 1.0), ("thrust", 1.5e7)):
+        assert apply_free(case, name, value).events == case.events, name
