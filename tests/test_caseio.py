@@ -365,3 +365,33 @@ def test_numpy_numbers_are_numbers(value):
     with pytest.raises(InputError, match="vehicle.cd"):
         gt.Vehicle(m0=7.77e5, thrust=1.555e7, mass_flow=2.029e3, propellant_mass=2.841e5,
                    area=37.6, cd=np.bool_(True))
+
+
+def test_set_with_an_empty_value_is_refused_not_a_silent_removal():
+    """--set vehicle.cd= dropped the key (cd 0.0 flown, exit 0): an empty shell variable."""
+    from gravturn.cli import main
+    for item in ("vehicle.cd=", "vehicle.cdx=", "launch.z0= "):
+        with pytest.raises(gt.InputError, match="empty value is refused"):
+            gt.preset("paper-regular", [item])
+    assert main(["simulate", "--preset", "paper-regular", "--set", "vehicle.cd="]) == 2
+
+
+def test_set_values_that_break_the_toml_reader_are_refused():
+    """A 5000-digit integer (ValueError) or 600 brackets (RecursionError) exited 1."""
+    from gravturn.cli import main
+    for raw in ("9" * 5000, "[" * 600, "[" * 200 + "]" * 200):
+        with pytest.raises(gt.InputError):
+            gt.preset("paper-regular", [f"vehicle.cd={raw}"])
+        assert main(["simulate", "--preset", "paper-regular", "--set", f"vehicle.cd={raw}"]) == 2
+
+
+def test_set_of_the_other_launch_form_converts_the_launch():
+    """--set launch.u0 on a speed/gamma case collided with it; now it switches the form, and
+    both forms at once are refused (the last would win)."""
+    case = gt.preset("paper-regular", ["launch.u0=10"])
+    assert case.launch.u0 == 10.0
+    assert case.launch.w0 == pytest.approx(50.0 * math.sin(math.radians(80.0)), rel=1e-15)
+    back = gt.preset("paper-regular", ["launch.gamma_deg=85"])
+    assert back.launch.gamma_deg == 85.0 and back.launch.speed == pytest.approx(50.0, rel=1e-15)
+    with pytest.raises(gt.InputError, match="one launch form"):
+        gt.preset("paper-regular", ["launch.u0=1", "launch.speed=30"])

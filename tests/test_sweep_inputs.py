@@ -266,3 +266,32 @@ def test_monte_carlo_seed_defaults_to_the_clis():
     rng = np.random.default_rng(0)
     np.testing.assert_array_equal(a.inputs[:, 0], rng.normal(case.vehicle.cd, 0.01, 4))
     assert a.seed == 0
+
+
+def test_keys_of_both_launch_forms_are_refused_before_the_run():
+    """--param launch.u0 with --param launch.speed: the last applied won, so the result
+    depended on the order of the keys (x1 -129271 m one way, -111250 m the other)."""
+    case = gt.preset("paper-regular")
+    for params in ({"launch.u0": [1.0, 3.0], "launch.speed": [30.0]},
+                   {"launch.speed": [30.0], "launch.u0": [1.0, 3.0]},
+                   {"launch.gamma_deg": [80.0], "launch.w0": [40.0]}):
+        with pytest.raises(InputError, match="one launch form"):
+            gt.sweep(case, params, progress=False)
+    with pytest.raises(InputError, match="one launch form"):
+        gt.monte_carlo(case, {"launch.u0": ("normal", 0.1), "launch.speed": ("normal", 1.0)},
+                       samples=3)
+
+
+@pytest.mark.parametrize("key, truth", [
+    ("launch.gamma_deg", 86.5), ("launch.speed", 40.0),
+    ("launch.u0", 40.0 * math.cos(math.radians(86.5))),
+    ("launch.w0", 40.0 * math.sin(math.radians(86.5)))])
+def test_a_dispersion_about_the_nominal_finds_it_in_either_launch_form(key, truth):
+    """A normal spec without a mean is centred on the case's value in the form asked for
+    (the case stores speed 40 / 86.5 deg as u0, w0; 'no nominal value' was the answer)."""
+    d = gt.case_to_dict(gt.preset("paper-regular"))
+    d["launch"] = {"speed": 40.0, "gamma_deg": 86.5}
+    case = gt.case_from_dict(d)
+    mc = gt.monte_carlo(case, {key: ("normal", 1e-9)}, samples=5, tol=1e-9, progress=False)
+    assert mc.dispersions[key]["mean"] == pytest.approx(truth, rel=1e-14)
+    assert np.all(mc.status == "burnout")

@@ -50,6 +50,7 @@ with ``kind`` (required: apogee, altitude, vertical_speed, path_angle) and any o
 
 from __future__ import annotations
 
+import functools
 import math
 import os
 import stat
@@ -254,14 +255,73 @@ def _parse_toml(text: str, source: str) -> dict[str, Any]:
         raise CaseFileError(source, f"invalid TOML value: {str(e).split(':')[0]}") from None
 
 
-_REMOVE = object()
+
+
+@functools.lru_cache(maxsize=256)
+def _polar_of(u0: float, w0: float) -> tuple[float, float | None]:
+    """Speed and flight path angle of the launch velocity ``(u0, w0)``: the shortest decimals
+    from which :meth:`gravturn.Launch.from_speed` gives back exactly ``(u0, w0)`` (so that a
+    case written ``speed = 40.0, gamma_deg = 86.5`` and stored as components, because
+    ``hypot(u0, w0)`` is 39.99999999999999, is swept at speed 40 and 86.5 degrees), else
+    ``hypot`` and ``atan2``."""
+    from .model import Launch
+    s0, g0 = math.hypot(u0, w0), math.degrees(math.atan2(w0, u0))
+    if s0 == 0.0:
+        return 0.0, None
+    cands = [(ds + dg, float(f"{s0:.{ds}g}"), float(f"{g0:.{dg}g}"))
+             for ds in range(1, 18) for dg in range(1, 18)]
+    for _, sc, gc in sorted(cands, key=lambda c: c[0]):
+        try:
+            la = Launch.from_speed(speed=sc, gamma_deg=gc)
+        except InputError:
+            continue
+        if (la.u0, la.w0) == (u0, w0):
+            return sc, gc
+    return s0, g0
+
+
+def launch_form(launch: dict[str, Any], name: str) -> None:
+    """Put the launch table in the form of the key ``launch.name`` (in place): speed and
+    gamma_deg for those keys, u0 and w0 for these, converting the velocity of the case
+    (whatever form the file or :func:`case_to_dict` wrote it in), so that a swept or
+    ``--set`` key overrides the case's launch velocity instead of colliding with it."""
+    if name in ("speed", "gamma_deg") and ("u0" in launch or "w0" in launch):
+        s, g = _polar_of(float(launch.pop("u0", 0.0)), float(launch.pop("w0", 0.0)))
+        launch["speed"] = s
+        if g is not None:
+            launch["gamma_deg"] = g
+    elif name in ("u0", "w0") and ("speed" in launch or "gamma_deg" in launch):
+        from .model import Launch
+        s, g = launch.pop("speed", 0.0), launch.pop("gamma_deg", None)
+        u0 = w0 = 0.0
+        if g is not None and s > 0.0:
+            la = Launch.from_speed(speed=s, gamma_deg=g)
+            u0, w0 = la.u0, la.w0
+        launch["u0"], launch["w0"] = u0, w0
+
+
+#: The two forms of the launch velocity (a case gives one of them).
+LAUNCH_FORMS = (("speed", "gamma_deg"), ("u0", "w0"))
+
+
+def check_one_launch_form(keys: Iterable[str], what: str) -> None:
+    """Refuse keys of both launch-velocity forms together (which one wins would depend on
+    their order): ``launch.speed``/``launch.gamma_deg`` with ``launch.u0``/``launch.w0``."""
+    keys = list(keys)
+    polar = [k for k in keys if k in ("launch.speed", "launch.gamma_deg")]
+    cart = [k for k in keys if k in ("launch.u0", "launch.w0")]
+    if polar and cart:
+        raise InputError(what, f"{polar[0]} and {cart[0]}",
+                         "keys of one launch form: speed and gamma_deg, or u0 and w0")
 
 
 def parse_override(item: str) -> tuple[str, str, Any]:
     """Split ``section.key=value`` into (section, key, value); the value is read as TOML.
 
-    ``stage.N.key=value`` addresses the N-th ``[[stage]]`` table (section ``"stage.N"``); an
-    empty value (``launch.gamma_deg=``) removes the key.
+    ``stage.N.key=value`` addresses the N-th ``[[stage]]`` table (section ``"stage.N"``).  An
+    empty value is refused (a shell variable that expanded to nothing must not silently drop a
+    key); a launch key of the other velocity form converts the launch to that form (see
+    :func:`launch_form`).
     """
     if not isinstance(item, str) or "=" not in item or "." not in item.split("=", 1)[0]:
         raise InputError("--set", item, "section.key=VALUE, e.g. vehicle.cd=0.2")
@@ -269,10 +329,14 @@ def parse_override(item: str) -> tuple[str, str, Any]:
     section, key = (part.strip() for part in lhs.rsplit(".", 1))
     raw = raw.strip()
     if raw == "":
-        return section, key, _REMOVE
+        raise InputError(f"--set {section}.{key}", raw,
+                         "a value: a number (1.5, 2e3), true/false or a quoted string (an "
+                         "empty value is refused; to drop a key, edit the case file)")
+    if len(raw) > 1000:
+        raise InputError(f"--set {section}.{key}", raw, "a value of at most 1000 characters")
     try:
         value = tomllib.loads(f"v = {raw}")["v"]
-    except tomllib.TOMLDecodeError:
+    except (tomllib.TOMLDecodeError, ValueError, RecursionError):
         raise InputError(f"--set {section}.{key}", raw,
                          "a TOML value: a number (1.5, 2e3), true/false or a quoted string") from None
     return section, key, value
@@ -280,27 +344,31 @@ def parse_override(item: str) -> tuple[str, str, Any]:
 
 def apply_overrides(d: dict[str, Any], overrides: Iterable[str]) -> dict[str, Any]:
     """Apply ``section.key=value`` strings to a raw case dict (in place) and return it."""
-    for item in overrides:
-        section, key, value = parse_override(item)
+    parsed = [parse_override(item) for item in overrides]
+    check_one_launch_form((f"{s_}.{k}" for s_, k, _ in parsed), "--set")
+    for section, key, value in parsed:
+        if section == "launch" and key in ("speed", "gamma_deg", "u0", "w0") and \
+                isinstance(d.get("launch"), dict):
+            try:
+                launch_form(d["launch"], key)
+            except (TypeError, ValueError, OverflowError):
+                pass  # the file's own launch values are bad: its validation names them
         if section.startswith("stage."):
             stages = d.get("stage")
             idx = section.split(".", 1)[1]
             if not isinstance(stages, list) or not idx.isdigit() or not 1 <= int(idx) <= len(stages):
                 n = len(stages) if isinstance(stages, list) else 0
-                raise InputError(f"--set {section}.{key}", value if value is not _REMOVE else "",
+                raise InputError(f"--set {section}.{key}", value,
                                  f"stage.N.key with 1 <= N <= {n} (the [[stage]] tables)")
             table = stages[int(idx) - 1]
         elif section not in SCHEMA:
-            raise InputError(f"--set {section}.{key}", value if value is not _REMOVE else "",
+            raise InputError(f"--set {section}.{key}", value,
                              "a key of one of the tables " + ", ".join(SCHEMA) + " or stage.N")
         else:
             table = d.setdefault(section, {})
         if not isinstance(table, dict):
             raise InputError(section, table, "a TOML table")
-        if value is _REMOVE:
-            table.pop(key, None)
-        else:
-            table[key] = value
+        table[key] = value
     return d
 
 

@@ -79,7 +79,8 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from . import _checks, _jit
-from .caseio import SCHEMA, STAGE_KEYS, case_from_dict, case_to_dict, dumps_toml
+from .caseio import (SCHEMA, STAGE_KEYS, case_from_dict, case_to_dict, check_one_launch_form,
+                     dumps_toml, launch_form)
 from .dynamics import mass_of
 from .errors import GravturnError, InputError
 from .model import Case
@@ -231,6 +232,7 @@ def _points(params: Mapping[str, Any], grid: bool, base: dict[str, Any]):
     names = tuple(params)
     for k in names:
         _check_key(k, base)
+    check_one_launch_form(names, "sweep keys")
     cols = [_as_values(k, params[k]) for k in names]
     if grid:
         shape = tuple(c.size for c in cols)
@@ -266,53 +268,10 @@ def _base_dict(case_text: str) -> dict[str, Any]:
     return d
 
 
-@functools.lru_cache(maxsize=256)
-def _polar_of(u0: float, w0: float) -> tuple[float, float | None]:
-    """Speed and flight path angle of the launch velocity ``(u0, w0)``: the shortest decimals
-    from which :meth:`gravturn.Launch.from_speed` gives back exactly ``(u0, w0)`` (so that a
-    case written ``speed = 40.0, gamma_deg = 86.5`` and stored as components, because
-    ``hypot(u0, w0)`` is 39.99999999999999, is swept at speed 40 and 86.5 degrees), else
-    ``hypot`` and ``atan2``."""
-    from .model import Launch
-    s0, g0 = math.hypot(u0, w0), math.degrees(math.atan2(w0, u0))
-    if s0 == 0.0:
-        return 0.0, None
-    cands = [(ds + dg, float(f"{s0:.{ds}g}"), float(f"{g0:.{dg}g}"))
-             for ds in range(1, 18) for dg in range(1, 18)]
-    for _, sc, gc in sorted(cands, key=lambda c: c[0]):
-        try:
-            la = Launch.from_speed(speed=sc, gamma_deg=gc)
-        except InputError:
-            continue
-        if (la.u0, la.w0) == (u0, w0):
-            return sc, gc
-    return s0, g0
-
-
-def _launch_form(launch: dict[str, Any], name: str) -> None:
-    """Put the launch table in the form of the swept key ``launch.name``: speed and
-    gamma_deg for those keys, u0 and w0 for these, converting the velocity of the case
-    (whatever form :func:`gravturn.case_to_dict` wrote it in), so that a swept key overrides
-    the case's launch velocity instead of colliding with it."""
-    if name in ("speed", "gamma_deg") and ("u0" in launch or "w0" in launch):
-        s, g = _polar_of(float(launch.pop("u0", 0.0)), float(launch.pop("w0", 0.0)))
-        launch["speed"] = s
-        if g is not None:
-            launch["gamma_deg"] = g
-    elif name in ("u0", "w0") and ("speed" in launch or "gamma_deg" in launch):
-        from .model import Launch
-        s, g = launch.pop("speed", 0.0), launch.pop("gamma_deg", None)
-        u0 = w0 = 0.0
-        if g is not None and s > 0.0:
-            la = Launch.from_speed(speed=s, gamma_deg=g)
-            u0, w0 = la.u0, la.w0
-        launch["u0"], launch["w0"] = u0, w0
-
-
 def _apply(d: dict[str, Any], key: str, value: float) -> None:
     section, name = key.rsplit(".", 1)
     if section == "launch" and name in ("speed", "gamma_deg", "u0", "w0"):
-        _launch_form(d.setdefault("launch", {}), name)
+        launch_form(d.setdefault("launch", {}), name)
     if section.startswith("stage."):
         d["stage"][int(section.split(".", 1)[1]) - 1][name] = value
     else:
@@ -1497,6 +1456,11 @@ def _run_dask(client, todo, bounds, case_text, names, values, tol, method, max_s
 
 def _nominal(base: dict[str, Any], key: str) -> float | None:
     section, name = key.rsplit(".", 1)
+    if section == "launch" and name in ("speed", "gamma_deg", "u0", "w0"):
+        launch = dict(base.get("launch", {}))
+        launch_form(launch, name)  # the nominal in the form asked for, whatever the case's
+        v = launch.get(name)
+        return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
     if section.startswith("stage."):
         t = base["stage"][int(section.split(".", 1)[1]) - 1]
     else:
