@@ -177,7 +177,8 @@ def test_overwrite_by_default_and_no_clobber(capsys, tmp_path, monkeypatch):
     p = tmp_path / "h.csv"
     p.write_text("old\n")
     code, _, err = run(capsys, *SIMULATE, "--csv", p)
-    assert code == 0 and p.read_text().startswith("t [s]")
+    first = next(ln for ln in p.read_text().splitlines() if not ln.startswith("#"))
+    assert code == 0 and first.startswith("t [s]")  # (ascent figures as '#' lines above)
     p.write_text("old\n")
     def trap(*a, **k):
         raise AssertionError("ran")
@@ -299,3 +300,19 @@ def test_sweep_with_some_points_ok_exits_0(capsys):
                        "vehicle.cd=uniform:-0.2:0.4", "--samples", "8", "--seed", "3",
                        "--no-progress", "--tol", "1e-8")
     assert code == 0 and "error" not in err
+
+
+def test_an_output_the_file_system_refuses_is_found_before_the_run(monkeypatch, capsys):
+    """os.access says yes to root everywhere: /sys refused the file only after the sweep ran."""
+    import importlib
+    from gravturn.cli import main
+    if not os.path.isdir("/sys/kernel"):
+        pytest.skip("no /sys here")
+    sw = importlib.import_module("gravturn.sweep")
+
+    def no_run(*a, **k):
+        raise AssertionError("the sweep ran before its output was found unwritable")
+    monkeypatch.setattr(sw, "_run", no_run)
+    code = main(["sweep", "--preset", "paper-regular", "--param", "launch.gamma_deg=70:89:400",
+                 "--method", "numeric", "--out", "/sys/kernel/r.csv", "--no-progress"])
+    assert code == 2 and "--out" in capsys.readouterr().err

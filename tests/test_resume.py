@@ -242,3 +242,28 @@ def test_a_chunk_with_a_valid_checksum_but_impossible_values_is_recomputed(tmp_p
         res, warned = _resumed(tmp_path)
         _assert_same(res, truth)
         assert [w for w in warned if "chunk-0000001.npz" in w]
+
+
+@pytest.mark.parametrize("forge", ["inf_steps", "zero_burnout"])
+def test_a_forged_chunk_with_a_valid_checksum_but_impossible_numbers_is_run_again(tmp_path, forge):
+    """The checksum is no signature: a chunk rewritten with a recomputed sha256 passed when its
+    step counts were inf (inf == floor(inf)) or its burn-outs were all-zero states of 0 steps."""
+    truth = _fresh()
+    _resumed(tmp_path)
+    p = _chunk(tmp_path, 1)
+    with np.load(p, allow_pickle=False) as z:
+        parts = {k: z[k] for k in z.files}
+    out = parts["out"].copy()
+    C = sw._C
+    if forge == "inf_steps":
+        out[0, C["n_steps"]] = np.inf
+    else:
+        out[:, :] = 0.0
+        out[:, C["status"]] = sw._BURNOUT
+    fp, msg = str(parts["fingerprint"]), str(parts["messages"])
+    parts["out"] = out
+    parts["sha256"] = np.array(sw._Store._checksum(fp, out, msg))
+    np.savez(p, **parts)
+    res, warned = _resumed(tmp_path)
+    assert any("chunk-0000001.npz" in w and "run again" in w for w in warned), warned
+    _assert_same(res, truth)

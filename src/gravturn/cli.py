@@ -145,7 +145,22 @@ def _check_outputs(args: argparse.Namespace, outputs: Sequence[tuple[str, str | 
                                  "(two outputs, two files)")
         if getattr(args, "no_clobber", False) and os.path.lexists(path):
             raise InputError(opt, path, "a path that does not exist yet (--no-clobber)")
+        _try_write(opt, path, parent)
         seen.append((opt, path))
+
+
+def _try_write(opt: str, path: str, parent: str) -> None:
+    """Create and remove a file beside ``path``: os.access says yes to root everywhere, and a
+    file system can refuse files anyway (/sys, /proc, read-only mounts); find it out before
+    the run, not after."""
+    import tempfile
+    try:
+        fd, tmp = tempfile.mkstemp(dir=parent, prefix=".gravturn-", suffix=".probe")
+        os.close(fd)
+        os.unlink(tmp)
+    except OSError as e:
+        raise InputError(opt, path, "a path in a directory where files can be written",
+                         e.strerror or str(e)) from None
 
 
 def _wrote(path: str, what: str = "") -> None:

@@ -1090,8 +1090,12 @@ class _Store:
             return None, "does not match its checksum (damaged)"
         st, steps = out[:, _C["status"]], out[:, _C["n_steps"]]
         if not (np.all((st >= 0) & (st < len(STATUS_CODES)) & (st == np.floor(st))) and
-                np.all((steps >= 0) & (steps == np.floor(steps)))):
+                np.all(np.isfinite(steps) & (steps >= 0) & (steps == np.floor(steps)))):
             return None, "holds status codes or step counts that do not exist"
+        done = st == _CODE_OF["burnout"]  # a burn-out is a finite state after >= 1 step
+        states = out[done][:, [_C[k] for k in ("t", "x", "z", "u", "w", "mass")]]
+        if not np.all(np.isfinite(states)) or np.any(out[done, _C["n_steps"]] < 1):
+            return None, "holds a burn-out with no step or a non-finite end state"
         try:
             raw = json.loads(msg_text)
             msg = {int(i): m for i, m in raw.items()}
