@@ -316,3 +316,27 @@ def test_an_output_the_file_system_refuses_is_found_before_the_run(monkeypatch, 
     code = main(["sweep", "--preset", "paper-regular", "--param", "launch.gamma_deg=70:89:400",
                  "--method", "numeric", "--out", "/sys/kernel/r.csv", "--no-progress"])
     assert code == 2 and "--out" in capsys.readouterr().err
+
+
+@pytest.mark.filterwarnings("default::RuntimeWarning")  # as a user's Python shows them
+def test_resume_warnings_are_one_line_each(tmp_path, capsys):
+    """A refused chunk printed two lines (sweep.py:1377: RuntimeWarning ... and its source)."""
+    from gravturn.cli import main
+    argv = ["sweep", "--preset", "paper-regular", "--param", "launch.gamma_deg=80:89:40",
+            "--chunk-size", "10", "--resume", str(tmp_path / "r"), "--no-progress"]
+    assert main(argv) == 0
+    capsys.readouterr()
+    for k in range(4):
+        (tmp_path / "r" / f"chunk-{k:07d}.npz").write_bytes(b"damaged")
+    assert main(argv) == 0
+    err = [ln for ln in capsys.readouterr().err.splitlines() if ln.strip()]
+    assert len(err) == 4 and all(ln.startswith("gravturn: warning: resume_dir") for ln in err), err
+
+
+def test_reports_escape_control_characters_of_the_case_name(capsys):
+    from gravturn.cli import main
+    case = gt.preset("paper-regular").replace(name="a\nb\x00c\x1b[31m")
+    assert case.display_name == "a\\nb\\x00c\\x1b[31m"
+    from gravturn.report import simulate_report
+    head = simulate_report(gt.simulate(case)).splitlines()[0]
+    assert "\x1b" not in head and "\x00" not in head and "a\\nb" in head

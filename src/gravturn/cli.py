@@ -18,6 +18,7 @@ import argparse
 import os
 import sys
 import traceback
+import warnings
 from pathlib import Path
 from typing import Sequence
 
@@ -535,7 +536,7 @@ def _state_line(st) -> str:
 def _propagate_report(traj, state) -> str:
     """Readable report of a propagation: start, end, phases, events, steps."""
     way = "backward" if traj.t_end < traj.t_start else "forward"
-    lines = [f"gravturn propagate: {traj.case.name or 'case'}  ({way}, method {traj.method}, "
+    lines = [f"gravturn propagate: {traj.case.display_name}  ({way}, method {traj.method}, "
              f"tol {traj.tol:g})", "", "Start", "  " + _state_line(traj(traj.t_start)),
              "End" if traj.status.reached_end else f"End: {traj.status.value}",
              "  " + _state_line(traj.end), f"  {traj.message}", ""]
@@ -793,6 +794,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     if not args.command:
         parser.print_help()
         return EXIT_INPUT
+    shown = warnings.showwarning
+    warnings.showwarning = _warning_line  # one line each, no source line of gravturn's
     try:
         return _COMMANDS[args.command](args)
     except InputError as e:
@@ -820,6 +823,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"gravturn: internal error: {type(e).__name__}: {e} (run with --debug for the "
               f"traceback)", file=sys.stderr)
         return EXIT_INTERNAL
+    finally:
+        warnings.showwarning = shown
+
+
+def _warning_line(message, category, filename, lineno, file=None, line=None) -> None:
+    """Python warnings as the CLI's other messages: one line, no file name or source line."""
+    text = " ".join(str(message).split())
+    print(f"gravturn: warning: {text}", file=file if file is not None else sys.stderr)
 
 
 if __name__ == "__main__":  # pragma: no cover

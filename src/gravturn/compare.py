@@ -136,7 +136,7 @@ class Comparison:
                 "warnings": self.warnings}
 
     def report(self) -> str:
-        lines = [f"gravturn compare: {self.case.name or 'case'}  (tol {self.tol:g}; reference "
+        lines = [f"gravturn compare: {self.case.display_name}  (tol {self.tol:g}; reference "
                  f"DOP853 at rtol {REFERENCE_TOL:g})", "",
                  "Step-by-step solutions: error at the end of the flight vs the reference",
                  "  method   status       end error   max error   steps  order   time/run"]

@@ -81,7 +81,7 @@ def report_html(traj: Any) -> str:
     """
     case = traj.case
     b = traj.burnout
-    title = f"gravturn report: {case.name or 'case'}"
+    title = f"gravturn report: {case.display_name}"
     head = [("status", f"{traj.status.value} ({traj.status.code})"),
             ("method", f"{traj.method}, tol {num(traj.tol, 'g')}"),
             ("steps", f"{traj.n_steps} (order {traj.order})"),

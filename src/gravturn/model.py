@@ -758,6 +758,15 @@ class Case:
         return t
 
     @property
+    def display_name(self) -> str:
+        """The name as reports print it: control characters escaped (a name may hold any
+        text; a newline or an ANSI escape must not reach a terminal raw), "case" if empty."""
+        if not self.name:
+            return "case"
+        return "".join(c if c.isprintable() else c.encode("unicode_escape").decode("ascii")
+                       for c in self.name)
+
+    @property
     def single_stage(self) -> bool:
         """True for one stage with no schedule and no coast (the paper's setting)."""
         st = self.stages

@@ -56,6 +56,11 @@ _WORDS = {"x": "downrange x", "z": "altitude z", "u": "horizontal velocity u",
           "t": "time t", "mass": "mass"}
 
 
+
+def _name(case) -> str:
+    """The case's name for a title (control characters escaped; see Case.display_name)."""
+    return getattr(case, "display_name", None) or getattr(case, "name", "") or "case"
+
 def unit_of(key: str) -> tuple[str, float]:
     """The unit a figure shows a case key or result field in, and the factor from SI.
 
@@ -215,7 +220,7 @@ def plot_convergence(comparison: Any, axes: Any = None) -> Any:
         if ax is axes[0] or any(str(l.get_label()).count(":") for l in ax.lines):
             ax.legend(fontsize=7, loc="upper left")  # every panel with an edge marker
     axes[0].set_ylabel("relative error vs reference [-]")
-    fig.suptitle(_wrap(f"{comparison.case.name or 'case'}: the global series diverge beyond "
+    fig.suptitle(_wrap(f"{_name(comparison.case)}: the global series diverge beyond "
                        f"their radius", fig, 12))
     fig.tight_layout()
     return fig
@@ -243,7 +248,7 @@ def plot_trajectory(traj: Any, ax: Any = None, *, n: int = 400) -> Any:
             ax.plot(e.state.x / 1e3, e.state.z / 1e3, "o", mfc="none", ms=7, label=e.name)
     ax.set_xlabel("downrange x [km]")
     ax.set_ylabel("altitude z [km]")
-    ax.set_title(_wrap(f"{traj.case.name or 'trajectory'}: {traj.status.value}", fig, 9,
+    ax.set_title(_wrap(f"{_name(traj.case)}: {traj.status.value}", fig, 9,
                        ax.get_position().width), fontsize=9)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
@@ -279,7 +284,7 @@ def plot_histories(traj: Any, axes: Any = None, *, n: int = 400) -> Any:
             ax.axvline(ph.end.t, color="0.6", lw=0.8, ls=":")
     for ax in axes[-3:]:
         ax.set_xlabel("t [s]")
-    fig.suptitle(f"{traj.case.name or 'trajectory'} (method {traj.method})")
+    fig.suptitle(f"{_name(traj.case)} (method {traj.method})")
     fig.tight_layout()
     return fig
 

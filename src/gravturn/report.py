@@ -58,7 +58,7 @@ def simulate_report(traj: Trajectory, *, max_segments: int = 40) -> str:
     """Readable burn-out report of one trajectory."""
     case = traj.case
     l = case.launch
-    lines = [f"gravturn simulate: {case.name or 'case'}  (method {traj.method}, tol {traj.tol:g})", ""]
+    lines = [f"gravturn simulate: {case.display_name}  (method {traj.method}, tol {traj.tol:g})", ""]
     if len(case.stages) > 1:
         lines.append(f"{len(case.stages)} stages")
     lines.append("Launch")

@@ -136,7 +136,7 @@ def simulate_tables(traj: Any, *, max_segments: int = 40) -> list:
     a trajectory (the numbers of :func:`gravturn.report.simulate_report`)."""
     from rich.text import Text
     case = traj.case
-    out: list = [Text(f"gravturn simulate: {case.name or 'case'} (method {traj.method}, "
+    out: list = [Text(f"gravturn simulate: {case.display_name} (method {traj.method}, "
                       f"tol {traj.tol:g})", style="bold")]
     la = case.launch
     g = "-" if la.gamma_deg is None else f"{la.gamma_deg:.6f} deg"
@@ -299,7 +299,7 @@ def compare_tables(cmp: Any) -> list:
     from rich.text import Text
 
     from .compare import REFERENCE_TOL
-    out: list = [Text(f"gravturn compare: {cmp.case.name or 'case'} (tol {cmp.tol:g}; reference "
+    out: list = [Text(f"gravturn compare: {cmp.case.display_name} (tol {cmp.tol:g}; reference "
                       f"DOP853 at rtol {REFERENCE_TOL:g})", style="bold")]
     out.append(_Columns(
         "Step-by-step solutions: error at the end of the flight vs the reference",

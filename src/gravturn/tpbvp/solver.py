@@ -330,7 +330,7 @@ def _rest_probe(case: Case) -> Case:
     """The case with no launch angle (gamma* is then computed, not checked)."""
     import dataclasses
     la = dataclasses.replace(case.launch, gamma_deg=None)
-    return Case(environment=case.environment, stages=case.stages, launch=la, name=case.name)
+    return case.replace(launch=la)
 
 
 def _envelope_from(scan: _Scan, fp: FreeParameter, name: str) -> Envelope:
