@@ -475,3 +475,18 @@ def test_free_parameters_keep_the_cases_events_and_coasts():
     case = gt.preset("paper-regular").replace(events=(gt.Event(kind="altitude", value=2e4),))
     for name, value in (("launch_angle", 81.0), ("alpha_deg", 1.0), ("thrust", 1.5e7)):
         assert apply_free(case, name, value).events == case.events, name
+
+
+def test_an_envelope_the_step_budget_emptied_says_so_and_exits_non_zero(capsys):
+    """envelope --max-steps 1 said 'no admissible trajectory' and exited 0."""
+    env = tpbvp.envelope(gt.preset("paper-regular"), "launch_angle=76:89", "z1", points=5,
+                         max_steps=1)
+    assert env.min is None and env.unfinished.get("max_steps") == 5
+    assert "max_steps = 1" in env.notes[0] and "--max-steps" in env.notes[0]
+    code = main(["envelope", "--preset", "paper-regular", "--free", "launch_angle=76:89",
+                 "--quantity", "z1", "--points", "5", "--max-steps", "1"])
+    err = capsys.readouterr().err.strip().splitlines()
+    assert code == 3 and len(err) == 1 and "max_steps = 1" in err[0]
+    main(["envelope", "--preset", "paper-regular", "--free", "launch_angle=76:89",
+          "--quantity", "z1", "--points", "5", "--max-steps", "1", "--json"])
+    assert json.loads(capsys.readouterr().out)["status"] == "not_found"

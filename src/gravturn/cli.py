@@ -657,7 +657,8 @@ def _cmd_envelope(args: argparse.Namespace) -> int:
     if args.json:
         d = env.to_dict(samples=True)
         d["bound"] = tpbvp.physical_bound(case, args.quantity, env.free)
-        d["status"] = "ok" if env.min is not None else "no_admissible_trajectory"
+        d["status"] = "ok" if env.min is not None else \
+            ("not_found" if env.unfinished else "no_admissible_trajectory")
         d["envelope"] = {k: d[k] for k in ("min", "max", "argmin", "argmax")}
         from .results import document
         f = env.free
@@ -669,6 +670,9 @@ def _cmd_envelope(args: argparse.Namespace) -> int:
         from .richreport import emit, envelope_tables
         bound = tpbvp.physical_bound(case, args.quantity, env.free)
         emit(lambda: envelope_report(env, bound), lambda: envelope_tables(env, bound))
+    if env.min is None and env.unfinished:  # an empty envelope the computation made
+        print(f"gravturn: error: {env.notes[0]}", file=sys.stderr)
+        return EXIT_EARLY_END
     return EXIT_OK
 
 

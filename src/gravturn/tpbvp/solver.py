@@ -192,6 +192,10 @@ class Envelope:
     p: np.ndarray
     q: np.ndarray
     notes: list[str] = field(default_factory=list)
+    #: flights of the scan ended by the computation (step budget, step collapse, non-finite
+    #: value), not by the physics: status name -> count; where there are any, an empty
+    #: envelope proves nothing
+    unfinished: dict[str, int] = field(default_factory=dict)
 
     @property
     def admissible(self) -> int:
@@ -361,6 +365,12 @@ def envelope(case: Case, free: FreeParameter, name: str, *, method: str = "III",
     bmap = bmap or BurnoutMap(case, [free], method=method, tol=tol, max_steps=max_steps)
     scan = _scan(bmap, free, name, points)
     env = _envelope_from(scan, free, name)
+    env.unfinished = dict(bmap.unfinished)
+    if env.min is None and bmap.unfinished:
+        env.notes.insert(0, f"no flight reached the end, and the computation ended some: "
+                         f"{bmap.unfinished_text()}; nothing is proven"
+                         + ("; raise max_steps (--max-steps)" if "max_steps" in bmap.unfinished
+                            else ""))
     env.notes = list(dict.fromkeys(env.notes + bmap.notes[:3]))
     env._scan = scan  # type: ignore[attr-defined]
     return env
