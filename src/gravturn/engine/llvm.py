@@ -71,25 +71,20 @@ def degrees(prog: Program) -> list[int]:
     return deg
 
 
-def emit(prog: Program, name: str = "taylor") -> str:
-    """The LLVM IR (text) of the coefficient function of ``prog``."""
-    mod = ir.Module(name=f"gravturn_{name}")
+def _begin(prog: Program, name: str, module: str):
+    """The function ``name`` of a new module, its entry builder, its arguments, the math
+    intrinsics, and the scalar slots (parameters loaded once, parameter-only subexpressions
+    computed once): what both emitters start with."""
+    mod = ir.Module(name=module)
     fnty = ir.FunctionType(ir.VoidType(), [_F64, _PTR, _PTR, _I64, _PTR])
     fn = ir.Function(mod, fnty, name=name)
-    t_k, y, prm, order, S = fn.args
     for a, nm in zip(fn.args, ("t_k", "y", "prm", "order", "S")):
         a.name = nm
-    for a in (y, prm, S):
+    for a in (fn.args[1], fn.args[2], fn.args[4]):
         a.add_attribute("noalias")
-    exp = mod.declare_intrinsic("llvm.exp", [_F64])
-    sqrt = mod.declare_intrinsic("llvm.sqrt", [_F64])
-    pow_ = mod.declare_intrinsic("llvm.pow", [_F64])
+    intr = tuple(mod.declare_intrinsic(f"llvm.{f}", [_F64]) for f in ("exp", "sqrt", "pow"))
     b = ir.IRBuilder(fn.append_basic_block("entry"))
-    zero, one = ir.Constant(_F64, 0.0), ir.Constant(_F64, 1.0)
-    stride = b.add(order, ir.Constant(_I64, 1), name="stride")
-    deg = degrees(prog)
-
-    # scalars: parameters, constants and the parameter-only subexpressions, once per call
+    prm = fn.args[2]
     params = [b.load(b.gep(prm, [ir.Constant(_I64, i)]), name=f"p_{p}")
               for i, p in enumerate(prog.system.params)]
     K: list = []
@@ -101,8 +96,17 @@ def emit(prog: Program, name: str = "taylor") -> str:
         return params[v] if kind == "p" else K[v]
 
     for op in prog.scalar_ops:
-        K.append(_apply0(b, op, scalar(op.a), None if op.b is None else scalar(op.b),
-                         exp, sqrt, pow_))
+        K.append(_apply0(b, op, scalar(op.a), None if op.b is None else scalar(op.b), *intr))
+    return mod, fn, b, intr, scalar
+
+
+def emit(prog: Program, name: str = "taylor") -> str:
+    """The LLVM IR (text) of the coefficient function of ``prog``."""
+    mod, fn, b, (exp, sqrt, pow_), scalar = _begin(prog, name, f"gravturn_{name}")
+    t_k, y, prm, order, S = fn.args
+    zero, one = ir.Constant(_F64, 0.0), ir.Constant(_F64, 1.0)
+    stride = b.add(order, ir.Constant(_I64, 1), name="stride")
+    deg = degrees(prog)
 
     row_base = [b.mul(ir.Constant(_I64, s), stride) for s in range(prog.nseries)]
 
@@ -318,30 +322,10 @@ def emit_unrolled(prog: Program, order: int, name: str = "taylor") -> str:
     unrolled into straight-line SSA code (only the state rows are written to ``S``; its
     ``order`` argument must equal ``order``).  Longer to compile than :func:`emit`, faster
     to run; the terms are summed in the same order, so both give the same numbers."""
-    mod = ir.Module(name=f"gravturn_{name}_o{order}")
-    fnty = ir.FunctionType(ir.VoidType(), [_F64, _PTR, _PTR, _I64, _PTR])
-    fn = ir.Function(mod, fnty, name=name)
+    mod, fn, b, (exp, sqrt, pow_), scalar = _begin(prog, name, f"gravturn_{name}_o{order}")
     t_k, y, prm, _order, S = fn.args
-    for a in (y, prm, S):
-        a.add_attribute("noalias")
-    exp = mod.declare_intrinsic("llvm.exp", [_F64])
-    sqrt = mod.declare_intrinsic("llvm.sqrt", [_F64])
-    pow_ = mod.declare_intrinsic("llvm.pow", [_F64])
-    b = ir.IRBuilder(fn.append_basic_block("entry"))
     zero, one = ir.Constant(_F64, 0.0), ir.Constant(_F64, 1.0)
     deg = degrees(prog)
-    params = [b.load(b.gep(prm, [ir.Constant(_I64, i)])) for i in range(len(prog.system.params))]
-    K: list = []
-
-    def scalar(o):
-        kind, v = o
-        if kind == "c":
-            return ir.Constant(_F64, v)
-        return params[v] if kind == "p" else K[v]
-
-    for op in prog.scalar_ops:
-        K.append(_apply0(b, op, scalar(op.a), None if op.b is None else scalar(op.b),
-                         exp, sqrt, pow_))
     V: list[list] = [[None] * (order + 1) for _ in range(prog.nseries)]
     for i in range(prog.nstate):
         V[i][0] = b.load(b.gep(y, [ir.Constant(_I64, i)]))

@@ -141,9 +141,9 @@ def coefficients(prog: Program, t_k: float, y: Sequence[float], prm: Sequence[fl
     With ``mp=mpmath`` (and mpmath numbers as inputs) the arithmetic is mpmath's, at its
     working precision: the exact coefficients, to test the double-precision kernels against.
     """
-    import math
+    import math as fmath
+    math = fmath if mp is None else mp  # mpmath has the same names (exp, sqrt)
     if mp is not None:
-        math = mp  # noqa: F811 - the same names (exp, sqrt) in mpmath
         S = np.array([[mp.mpf(0)] * (order + 1) for _ in range(prog.nseries)], dtype=object)
         K = np.array([mp.mpf(0)] * max(prog.nscalars, 1), dtype=object)
     else:
