@@ -375,3 +375,32 @@ def test_cli_sweep_plot_draws_the_chosen_quantity(tmp_path, monkeypatch, capsys)
         main(["sweep", "--preset", "paper-regular", "--param", "launch.gamma_deg=80:85:4",
               "--quantity", "zz"])
     assert ei.value.code == 2
+
+
+def test_two_parameter_envelope_is_a_map_in_km(tmp_path):
+    """The grid drawn cell by cell in the figure unit (z1 in km), the inadmissible cells blank,
+    the min and max marked where they are, the colour bar with its unit."""
+    env = gt.envelope(PAPER, ["launch_angle=78:86", "alpha_deg=-2:4"], "z1", points=7, tol=1e-9)
+    fig = plots.plot_envelope2(env)
+    _canvas_ok(fig, (6.4, 4.6), tmp_path)
+    ax = fig.axes[0]
+    mesh = ax.collections[0]
+    got = np.ma.filled(mesh.get_array().astype(float), np.nan).reshape(env.q.T.shape)
+    assert np.allclose(got, env.q.T * 1e-3, equal_nan=True, rtol=1e-15, atol=0)
+    assert np.isnan(got).sum() == 49 - env.admissible > 0
+    assert ax.get_xlabel() == "launch_angle [deg]" and ax.get_ylabel() == "alpha_deg [deg]"
+    assert fig.axes[1].get_ylabel() == "z1 at burn-out [km]"
+    marks = {l.get_label().split()[0]: l for l in ax.lines}
+    assert (marks["max"].get_xdata()[0], marks["max"].get_ydata()[0]) == env.argmax
+    assert (marks["min"].get_xdata()[0], marks["min"].get_ydata()[0]) == env.argmin
+    assert f"{env.max * 1e-3:.6g} km" in marks["max"].get_label()
+    assert "blank" in ax.get_title()
+
+
+def test_cli_envelope_with_two_free_parameters_plots_the_map(tmp_path, capsys):
+    out = tmp_path / "e2.png"
+    assert main(["envelope", "--preset", "paper-regular", "--free", "launch_angle=78:86",
+                 "--free", "alpha_deg=-2:4", "--quantity", "u1", "--points", "5", "--tol",
+                 "1e-9", "--plot", str(out)]) == 0
+    _png_ok(out, (round(6.4 * plots.DPI), round(4.6 * plots.DPI)))
+    assert f"wrote {out}" in capsys.readouterr().err

@@ -438,7 +438,8 @@ _CASE = gt.preset("paper-regular")
     (lambda: tpbvp.solve(_CASE, "u1=2000", "launch_angle=76:89", recipe=1), "recipe"),
     (lambda: tpbvp.envelope(_CASE, "launch_angle=76:89", ["z1"]), "quantity"),
     (lambda: tpbvp.envelope(_CASE, "launch_angle=76:89", None), "quantity"),
-    (lambda: tpbvp.envelope(_CASE, ["launch_angle=76:80", "alpha_deg=0:1"], "z1"), "free"),
+    (lambda: tpbvp.envelope(_CASE, ["launch_angle=76:80", "alpha_deg=0:1", "eps_deg=0:1"],
+                            "z1"), "free"),
     (lambda: tpbvp.envelope(_CASE, None, "z1"), "free"),
     (lambda: tpbvp.envelope(_CASE, "launch_angle=76:89", "z1", method=["III"]), "method"),
 ])

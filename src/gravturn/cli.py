@@ -350,20 +350,26 @@ def build_parser() -> argparse.ArgumentParser:
 
     env = sub.add_parser("envelope", help="range of a burn-out quantity over a free parameter",
                          description="Scan a free parameter and refine the extremes of a burn-out "
-                                     "quantity (the performance envelope).", epilog=EXIT_CODES_TEXT,
+                                     "quantity (the performance envelope); with two --free, a "
+                                     "grid over both, its interior extremes refined.",
+                         epilog=EXIT_CODES_TEXT,
                          formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_case_args(env)
-    env.add_argument("--free", required=True, metavar="NAME[=LO:HI]", help="free parameter")
+    env.add_argument("--free", action="append", required=True, metavar="NAME[=LO:HI]",
+                     help="free parameter: cutoff, launch_angle, kick_deg, alpha_deg, eps_deg; "
+                          "once or twice (a grid over two)")
     env.add_argument("--quantity", required=True, help="x1, z1, u1, w1, v1 or gamma1")
-    env.add_argument("--points", type=int, default=201, help="scan points (default 201)")
+    env.add_argument("--points", type=int, default=None,
+                     help="scan points (default 201), or with two --free grid points per "
+                          "axis (default 21)")
     env.add_argument("--method", default="III", choices=["III", "I", "II", "numeric"],
                      help="method of the scan (default III)")
     env.add_argument("--tol", type=float, default=1e-12, help="tolerance (default 1e-12)")
     env.add_argument("--max-steps", type=int, default=100_000,
                      help="step budget of each flight (default 100000)")
     env.add_argument("--json", action="store_true", help="print one JSON object on stdout")
-    env.add_argument("--plot", metavar="PATH", help="save the envelope figure (.png, .pdf or "
-                     ".svg)")
+    env.add_argument("--plot", metavar="PATH", help="save the envelope figure, a map with two "
+                     "--free (.png, .pdf or .svg)")
     _add_output_args(env)
 
     swp = sub.add_parser("sweep", help="many trajectories: a grid, zipped values or Monte Carlo",
@@ -646,11 +652,17 @@ def _cmd_solve(args: argparse.Namespace) -> int:
 def _cmd_envelope(args: argparse.Namespace) -> int:
     from . import tpbvp
     from .report import envelope_report, to_json
+    if len(args.free) > 2:
+        raise InputError("--free", f"given {len(args.free)} times", "once or twice (an envelope "
+                         "is over one free parameter, or a grid over two)")
+    if len(args.free) == 2:
+        return _cmd_envelope2(args)
     _check_max_steps(args)
     _check_outputs(args, [("--plot", args.plot, PLOT_EXTENSIONS)])
     case = _load(args)
-    env = tpbvp.envelope(case, args.free, args.quantity, method=args.method, tol=args.tol,
-                         points=args.points, max_steps=args.max_steps)
+    points = 201 if args.points is None else args.points
+    env = tpbvp.envelope(case, args.free[0], args.quantity, method=args.method, tol=args.tol,
+                         points=points, max_steps=args.max_steps)
     if args.plot is not None:
         from . import plots
         _save(plots, plots.plot_envelope(env), args.plot)
@@ -664,13 +676,44 @@ def _cmd_envelope(args: argparse.Namespace) -> int:
         f = env.free
         print(to_json(document("gravturn.envelope", case, {
             "free": f"{f.name}={f.lo!r}:{f.hi!r}", "quantity": args.quantity,
-            "method": args.method, "tol": args.tol, "points": args.points,
+            "method": args.method, "tol": args.tol, "points": points,
             "max_steps": args.max_steps}, d)))
     else:
         from .richreport import emit, envelope_tables
         bound = tpbvp.physical_bound(case, args.quantity, env.free)
         emit(lambda: envelope_report(env, bound), lambda: envelope_tables(env, bound))
     if env.min is None and env.unfinished:  # an empty envelope the computation made
+        print(f"gravturn: error: {env.notes[0]}", file=sys.stderr)
+        return EXIT_EARLY_END
+    return EXIT_OK
+
+
+def _cmd_envelope2(args: argparse.Namespace) -> int:
+    """``gravturn envelope --free A --free B``: the grid over two free parameters."""
+    from . import tpbvp
+    from .report import to_json
+    _check_max_steps(args)
+    _check_outputs(args, [("--plot", args.plot, PLOT_EXTENSIONS)])
+    case = _load(args)
+    points = 21 if args.points is None else args.points
+    env = tpbvp.envelope(case, list(args.free), args.quantity, method=args.method, tol=args.tol,
+                         points=points, max_steps=args.max_steps)
+    if args.plot is not None:
+        from . import plots
+        _save(plots, plots.plot_envelope2(env), args.plot)
+    if args.json:
+        d = env.to_dict(samples=True)
+        d["status"] = "ok" if env.min is not None else \
+            ("not_found" if env.unfinished else "no_admissible_trajectory")
+        d["envelope"] = {k: d[k] for k in ("min", "max", "argmin", "argmax")}
+        from .results import document
+        print(to_json(document("gravturn.envelope", case, {
+            "free": [f"{f.name}={f.lo!r}:{f.hi!r}" for f in env.free],
+            "quantity": args.quantity, "method": args.method, "tol": args.tol,
+            "points": points, "max_steps": args.max_steps}, d)))
+    else:
+        print(env.report())
+    if env.min is None and env.unfinished:  # an empty grid the computation made
         print(f"gravturn: error: {env.notes[0]}", file=sys.stderr)
         return EXIT_EARLY_END
     return EXIT_OK

@@ -15,7 +15,8 @@ import numpy as np
 from .errors import GravturnError
 
 __all__ = ["plot_sweep", "plot_convergence", "plot_trajectory", "plot_histories",
-           "plot_simulation", "plot_envelope", "plot_matching", "plot_solve", "save", "close",
+           "plot_simulation", "plot_envelope", "plot_envelope2", "plot_matching", "plot_solve",
+           "save", "close",
            "FORMATS", "DPI", "SWEEP_QUANTITIES", "unit_of", "axis_label"]
 
 #: The file formats :func:`save` writes, by extension.
@@ -354,6 +355,53 @@ def plot_envelope(env: Any, ax: Any = None, *, target: float | None = None,
         fig.tight_layout()
     return fig
 
+
+
+def plot_envelope2(env: Any, ax: Any = None) -> Any:
+    """A burn-out quantity over two free parameters: a map of the grid with a colour bar, the
+    inadmissible cells blank, the min and max marked.
+
+    Parameters
+    ----------
+    env : gravturn.tpbvp.Envelope2
+    ax : matplotlib Axes, optional
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The grid cell ``(a[i], b[j])`` coloured by ``q[i, j]`` (``pcolormesh``, one cell per
+        grid point) in the figure unit: km for ``z1``, ``x1``, m/s for speeds, deg for angles.
+    """
+    plt = _plt()
+    own = ax is None
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    else:
+        fig = ax.figure
+    fa, fb = env.free
+    u, k = unit_of(env.quantity)
+    Z = np.asarray(env.q, dtype=float) * k  # [i along a, j along b]
+    mesh = ax.pcolormesh(np.asarray(env.a, dtype=float), np.asarray(env.b, dtype=float),
+                         np.ma.masked_invalid(Z.T), shading="nearest", cmap="viridis")
+    cb = fig.colorbar(mesh, ax=ax)
+    cb.set_label(f"{env.quantity} at burn-out [{u}]")
+    if env.max is not None:
+        ax.plot([env.argmax[0]], [env.argmax[1]], "^", color="w", mec="k", ms=9,
+                label=f"max {env.max * k:.6g} {u}")
+        ax.plot([env.argmin[0]], [env.argmin[1]], "v", color="r", mec="k", ms=9,
+                label=f"min {env.min * k:.6g} {u}")
+        ax.legend(fontsize=8, framealpha=0.8)
+    n1, n2 = env.points
+    bad = n1 * n2 - env.admissible
+    title = f"{env.quantity} at burn-out over a {n1} x {n2} grid"
+    if bad:
+        title += f"; {bad} point(s) without an admissible flight (blank)"
+    ax.set_xlabel(f"{fa.name} [{fa.unit}]")
+    ax.set_ylabel(f"{fb.name} [{fb.unit}]")
+    ax.set_title(_wrap(title, fig, 9, ax.get_position().width), fontsize=9)
+    if own:
+        fig.tight_layout()
+    return fig
 
 def _free_text(free: dict[str, float]) -> str:
     return ", ".join(f"{k} = {v:.6g} {unit_of(k)[0]}" for k, v in free.items())

@@ -156,6 +156,17 @@ def _fields(d: Any, schema: Mapping[str, Check], where: str, *, optional: tuple 
     return out
 
 
+def _one_or_two(item: Check) -> Check:
+    """One value (as it is) or a list of two."""
+    two = _list(item, 2, 2)
+
+    def check(v: Any, field: str) -> Any:
+        if isinstance(v, (list, tuple)):
+            return two(v, field)
+        return item(v, field)
+    return check
+
+
 _TOL = _num(1e-15, 1e-3)
 _STEPS = _int(1, _MAX_STEPS)
 _SPEC = _dict(_str(max_len=1000), lo=1, hi=64)
@@ -170,7 +181,9 @@ SETTINGS: dict[str, dict[str, Check]] = {
                        "free": _list(_str(max_len=1000), 1, 16), "pair": _str(max_len=100),
                        "tol": _TOL, "points": _int(3, 100_000), "t2_frac": _num(),
                        "max_steps": _STEPS, "recipe": _opt(_recipe)},
-    "gravturn.envelope": {"free": _str(max_len=1000), "quantity": _str(max_len=100),
+    # free: one parameter (a string), or two (a list: the grid of a two-parameter envelope)
+    "gravturn.envelope": {"free": _one_or_two(_str(max_len=1000)),
+                          "quantity": _str(max_len=100),
                           "method": _str(_METHODS), "tol": _TOL, "points": _int(3, 100_000),
                           "max_steps": _STEPS},
     "gravturn.compare": {"tol": _TOL, "orders": _list(_int(1, 200), 1, 64),
@@ -384,7 +397,8 @@ def _int_key(n: int) -> Check:
 def rerun(source: str | os.PathLike | bytes | Mapping) -> Any:
     """Run a saved result again: a JSON file, JSON text or the parsed dict.
 
-    Returns the new result (a Trajectory, TPBVPResult, Envelope, Comparison or SweepResult).
+    Returns the new result (a Trajectory, TPBVPResult, Envelope, Envelope2, Comparison or
+    SweepResult).
     The document is checked first (:func:`read`); a saved Monte Carlo run, or a sweep with
     invalid points, re-runs with the invalid-point policy it had.
     """

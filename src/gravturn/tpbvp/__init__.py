@@ -5,7 +5,8 @@ paper's three questions: is the burn-out condition reachable (status SOLVED or I
 the envelope and a physical bound), what are the trajectories (every root in range, each solved
 by matching an ascending and a descending piecewise series at t2 and cross-checked by shooting
 with the numerical integrator), and what range of burn-out values is achievable
-(``gt.envelope``).  The paper's own low-order recipe is in :mod:`gravturn.tpbvp.recipe`.
+(``gt.envelope``: over one free parameter an :class:`Envelope`, over two an :class:`Envelope2` on a
+grid).  The paper's own low-order recipe is in :mod:`gravturn.tpbvp.recipe`.
 
 Only a proven bound is INFEASIBLE: the target outside the physical bound, or outside the
 envelope of a complete scan of one free parameter.  A search that finds nothing without such a
@@ -22,12 +23,14 @@ from ..errors import InputError
 from ..model import Case
 from .problem import (FREE_NAMES, QUANTITIES, FreeParameter, Target, parse_free, parse_target,
                       physical_bound)
-from .solver import PAIRINGS, Envelope, Solution, TPBVPResult, TPBVPStatus
+from .solver import PAIRINGS, Envelope, Envelope2, Solution, TPBVPResult, TPBVPStatus
 from .solver import envelope as _envelope
+from .solver import envelope2 as _envelope2
 from .solver import solve as _solve
 
 __all__ = ["solve", "envelope", "Target", "FreeParameter", "TPBVPResult", "TPBVPStatus",
-           "Solution", "Envelope", "PAIRINGS", "QUANTITIES", "FREE_NAMES", "physical_bound"]
+           "Solution", "Envelope", "Envelope2", "PAIRINGS", "QUANTITIES", "FREE_NAMES",
+           "physical_bound"]
 
 
 def _items(field: str, value, kinds: tuple, allowed: str) -> list:
@@ -107,27 +110,70 @@ def solve(case: Case, target: str | Target | Sequence, free: str | FreeParameter
     return res
 
 
-def envelope(case: Case, free: str | FreeParameter, quantity: str, *, method: str = "III",
-             tol: float = 1e-12, points: int = 201, max_steps: int = 100_000) -> Envelope:
-    """Range of a burn-out quantity over one free parameter (scan, then bounded refinement);
-    ``max_steps`` is the step budget of each flight."""
+def envelope(case: Case, free: str | FreeParameter | Sequence, quantity: str, *,
+             method: str = "III", tol: float = 1e-12, points: int | None = None,
+             max_steps: int = 100_000) -> Envelope | Envelope2:
+    """Range of a burn-out quantity over one or two free parameters.
+
+    Parameters
+    ----------
+    case : Case
+    free : str, FreeParameter, or a list of two of them
+        One free parameter (``"launch_angle=76:89"``): a scan, the edges of the admissible
+        range located by bisection and every local extremum refined.  A list of two
+        (``["launch_angle=78:86", "alpha_deg=-2:4"]``): a grid, each interior extremum refined
+        by a bounded optimiser.
+    quantity : str
+        x1, z1 (m), u1, w1, v1 (m/s) or gamma1 (deg) at burn-out.
+    method : str
+        Series method of every flight (III, I, II or numeric).
+    tol : float
+        Tolerance of every flight.
+    points : int, optional
+        Scan points (one free parameter, 3 to 100000, default 201) or grid points per axis
+        (two, 3 to 101, default 21: a 21 x 21 grid).
+    max_steps : int
+        Step budget of each flight.
+
+    Returns
+    -------
+    Envelope or Envelope2
+        One free parameter: an :class:`Envelope` (as before); two: an :class:`Envelope2` with
+        the grid, min and max and where they are.
+    """
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case")
     if not isinstance(quantity, str) or quantity not in QUANTITIES:
         raise InputError("quantity", quantity, "one of " + ", ".join(QUANTITIES))
-    if not isinstance(free, (str, FreeParameter)):
+    two = isinstance(free, (list, tuple))
+    if two:
+        if len(free) == 1:
+            free, two = free[0], False
+        elif len(free) != 2:
+            raise InputError("free", f"<{type(free).__name__} of {len(free)}>",
+                             "one or two free parameters (an envelope is over one, or a grid "
+                             "over two)")
+    if not two and not isinstance(free, (str, FreeParameter)):
         raise InputError("free", free, "one free parameter: NAME[=LO:HI] (e.g. "
-                         "'launch_angle=76:89') or a FreeParameter (an envelope is over one)")
-    (fp,) = _frees(case, free)
+                         "'launch_angle=76:89') or a FreeParameter, or a list of two")
+    fps = _frees(case, free)
+    if two and fps[0].name == fps[1].name:
+        raise InputError("free", fps[1].name, "two different free parameters")
     from ..simulate import METHODS, check_tol
     if not isinstance(method, str) or method not in METHODS:
         raise InputError("method", method, "one of " + ", ".join(METHODS))
     check_tol(tol)
-    from .solver import _applicable, _check_free_ranges
-    why = _applicable(case, fp)
-    if why:
-        raise InputError("--free", fp.name, "a free parameter that acts on this case", why)
-    _check_free_ranges(case, (fp,))
+    from .solver import _applicable, _check_free_ranges, _solvable
+    for fp in fps:
+        why = (_solvable if two else _applicable)(case, fp)
+        if why:
+            raise InputError("--free", fp.name, "a free parameter that acts on this case", why)
+    _check_free_ranges(case, fps)
     from ..simulate import check_max_steps
-    return _envelope(case, fp, quantity, method=method, tol=tol, points=points,
+    if two:
+        return _envelope2(case, fps, quantity, method=method, tol=tol,
+                          points=21 if points is None else points,
+                          max_steps=check_max_steps(max_steps))
+    return _envelope(case, fps[0], quantity, method=method, tol=tol,
+                     points=201 if points is None else points,
                      max_steps=check_max_steps(max_steps))

@@ -3,6 +3,8 @@
 * :class:`BurnoutMap` -- the burn-out state as a function of the free parameter(s), by any method.
 * :func:`envelope` -- the range of a burn-out quantity over one free parameter: a scan, then each
   extremum refined by a bounded optimiser (scipy ``minimize_scalar``).
+* :func:`envelope2` -- the same over two free parameters: a grid, then each interior extremum
+  refined by a bounded optimiser (scipy ``minimize``).
 * :func:`solve` -- all roots in range: brackets from the scan, Brent for each, then every root
   solved *by matching* an ascending and a descending piecewise series at t2 (Newton on the free
   burn-out components and p) and cross-checked by shooting with the numerical integrator.
@@ -29,8 +31,8 @@ from ..trajectory import Phase, State, Status, Trajectory
 from .problem import (FreeParameter, Target, _powered_end, apply_free, outside_bound,
                       physical_bound, quantity)
 
-__all__ = ["BurnoutMap", "Envelope", "envelope", "solve", "Solution", "TPBVPResult",
-           "TPBVPStatus", "PAIRINGS", "match"]
+__all__ = ["BurnoutMap", "Envelope", "envelope", "Envelope2", "envelope2", "solve", "Solution",
+           "TPBVPResult", "TPBVPStatus", "PAIRINGS", "match"]
 
 #: The paper's six pairings "ascending+descending".
 PAIRINGS = ("I+II", "II+I", "III+II", "II+III", "I+III", "III+I")
@@ -374,6 +376,218 @@ def envelope(case: Case, free: FreeParameter, name: str, *, method: str = "III",
     env.notes = list(dict.fromkeys(env.notes + bmap.notes[:3]))
     env._scan = scan  # type: ignore[attr-defined]
     return env
+
+
+
+#: Largest grid of a two-parameter envelope, points per axis (``points**2`` flights at most).
+MAX_GRID_POINTS = 101
+
+
+@dataclass(frozen=True, eq=False)
+class Envelope2:
+    """Range of a burn-out quantity over two free parameters, sampled on a grid.
+
+    Attributes
+    ----------
+    quantity : str
+        The burn-out quantity (x1, z1, u1, w1, v1, gamma1), SI units (m, m/s, deg).
+    free : tuple of FreeParameter
+        The two free parameters (a, b).
+    a, b : numpy.ndarray
+        The grid axes: ``points`` evenly spaced values of each range, ends included.
+    q : numpy.ndarray
+        ``q[i, j]`` is the quantity at ``(a[i], b[j])``; NaN where no admissible trajectory
+        reaches the end of the powered flight.
+    min, max : float or None
+        The smallest and largest value found (None if no grid point is admissible): the grid's
+        extremum, refined by a bounded optimiser where it is interior.
+    argmin, argmax : tuple of float or None
+        Where they are, ``(a, b)``.
+    refined : dict
+        ``{"min": bool, "max": bool}``: whether the extremum is the optimiser's (interior) or
+        a grid point's (on the edge of the range or of the admissible region).
+    notes : tuple of str
+    unfinished : dict
+        Flights ended by the computation (step budget, step collapse, non-finite value), not
+        by the physics: status name -> count; where there are any, an empty grid proves
+        nothing.
+    """
+
+    quantity: str
+    free: tuple
+    a: np.ndarray
+    b: np.ndarray
+    q: np.ndarray
+    min: float | None
+    max: float | None
+    argmin: tuple | None
+    argmax: tuple | None
+    refined: dict = field(default_factory=dict)
+    notes: tuple = ()
+    unfinished: dict = field(default_factory=dict)
+
+    @property
+    def points(self) -> tuple[int, int]:
+        """Grid points per axis, ``(len(a), len(b))``."""
+        return int(self.a.size), int(self.b.size)
+
+    @property
+    def admissible(self) -> int:
+        """Grid points whose flight reaches the end of the powered flight."""
+        return int(np.sum(np.isfinite(self.q)))
+
+    def contains(self, value: float) -> bool:
+        """Whether ``value`` lies between the smallest and largest value found."""
+        return self.min is not None and self.min <= value <= self.max
+
+    def _where(self, ab) -> str:
+        fa, fb = self.free
+        return f"{fa.name} = {ab[0]:.8g} {fa.unit}, {fb.name} = {ab[1]:.8g} {fb.unit}"
+
+    def report(self) -> str:
+        """The text report: the grid and its admissible count, max and min with where they are,
+        the notes."""
+        from .problem import QUANTITIES
+        u = QUANTITIES[self.quantity]
+        fa, fb = self.free
+        n1, n2 = self.points
+        lines = [f"envelope of {self.quantity} at burn-out [{u}] over {fa} and {fb}",
+                 f"  grid: {n1} x {n2} = {n1 * n2} points, {self.admissible} admissible"]
+        if self.max is not None:
+            for k in ("max", "min"):
+                how = "refined" if self.refined.get(k) else "grid point"
+                lines.append(f"  {k}: {getattr(self, k):.10g} {u} at "
+                             f"{self._where(getattr(self, 'arg' + k))} ({how})")
+        else:
+            lines.append("  no admissible grid point")
+        lines += [f"  note: {n}" for n in self.notes]
+        return "\n".join(lines)
+
+    def __repr__(self) -> str:
+        """At most 6 lines of 100 characters: the quantity, the grid, min and max."""
+        from ..display import _repr
+        from .problem import QUANTITIES
+        u = QUANTITIES[self.quantity]
+        fa, fb = self.free
+        n1, n2 = self.points
+        lines = [f"<Envelope2 of {self.quantity} [{u}] over {fa} x {fb}: {n1} x {n2} grid, "
+                 f"{self.admissible} admissible>"]
+        if self.max is not None:
+            lines.append(f"  max {self.max:.8g} {u} at {self._where(self.argmax)}")
+            lines.append(f"  min {self.min:.8g} {u} at {self._where(self.argmin)}")
+        if self.notes:
+            lines.append(f"  {len(self.notes)} note(s): {self.notes[0]}")
+        return _repr(lines)
+
+    def _repr_html_(self) -> str:
+        """A compact table for Jupyter (:func:`gravturn.display.table_html`)."""
+        from ..display import _esc, num, table_html
+        from .problem import QUANTITIES
+        u = QUANTITIES[self.quantity]
+        fa, fb = self.free
+        n1, n2 = self.points
+        rows = [("quantity", f"{self.quantity} at burn-out [{u}]"), ("free", f"{fa}; {fb}"),
+                ("grid", f"{n1} x {n2} points ({self.admissible} admissible)")]
+        if self.max is not None:
+            for k in ("max", "min"):
+                ab = getattr(self, "arg" + k)
+                rows.append((k, f"{num(getattr(self, k), '.8g')} {u} at {fa.name} = "
+                                f"{num(ab[0], '.8g')} {fa.unit}, {fb.name} = "
+                                f"{num(ab[1], '.8g')} {fb.unit}"))
+        else:
+            rows.append(("range", "no admissible point"))
+        out = table_html("gravturn envelope (two free parameters)", rows)
+        for n in self.notes:
+            out += (f'<div style="font-size:11px;color:#555;font-family:sans-serif">note: '
+                    f'{_esc(n)}</div>')
+        return f"<div>{out}</div>"
+
+    def to_dict(self, *, samples: bool = False) -> dict[str, Any]:
+        """A JSON-ready dict; with ``samples`` the grid axes and values (null where
+        inadmissible)."""
+        fa, fb = self.free
+        d = {"quantity": self.quantity, "free": [fa.name, fb.name],
+             "range": [[fa.lo, fa.hi], [fb.lo, fb.hi]], "min": self.min, "max": self.max,
+             "argmin": None if self.argmin is None else list(self.argmin),
+             "argmax": None if self.argmax is None else list(self.argmax),
+             "refined": dict(self.refined), "points": list(self.points),
+             "admissible_points": self.admissible, "notes": list(self.notes),
+             "unfinished": dict(self.unfinished)}
+        if samples:
+            d["samples"] = {"a": self.a.tolist(), "b": self.b.tolist(),
+                            "q": [[v if math.isfinite(v) else None for v in row]
+                                  for row in self.q.tolist()]}
+        return d
+
+
+def envelope2(case: Case, free: Sequence[FreeParameter], name: str, *, method: str = "III",
+              tol: float = 1e-12, points: int = 21, max_steps: int = 100_000) -> Envelope2:
+    """The range of burn-out quantity ``name`` over two free parameters: a ``points`` x
+    ``points`` grid, then each extremum that is interior (its 3 x 3 neighbourhood admissible)
+    refined by a bounded optimiser (scipy ``minimize``, Powell, within the neighbouring grid
+    cells); an extremum on an edge is the grid point's."""
+    from scipy.optimize import minimize
+
+    if isinstance(points, bool) or not isinstance(points, (int, np.integer)) \
+            or not 3 <= points <= MAX_GRID_POINTS:
+        raise InputError("points", points,
+                         f"an integer 3 <= points <= {MAX_GRID_POINTS} (per free parameter)")
+    fa, fb = free
+    bmap = BurnoutMap(case, [fa, fb], method=method, tol=tol, max_steps=max_steps)
+    a = np.linspace(fa.lo, fa.hi, int(points))
+    b = np.linspace(fb.lo, fb.hi, int(points))
+    q = np.array([[bmap.value([x, y], name) for y in b] for x in a], dtype=float)
+    ok = np.isfinite(q)
+    notes: list[str] = []
+    if name == "gamma1":
+        notes.append("gamma1 is the principal value (-180, 180] deg at each grid point")
+    ext: dict[str, tuple] = {}
+    refined: dict[str, bool] = {}
+    if not ok.any():
+        notes.append(f"no admissible trajectory reaches the end of the powered flight over "
+                     f"{fa} and {fb}")
+    else:
+        n1, n2 = q.shape
+        for kind, sense in (("min", 1.0), ("max", -1.0)):
+            qq = np.where(ok, sense * q, np.inf)
+            i, j = np.unravel_index(int(np.argmin(qq)), q.shape)
+            best = (float(q[i, j]), float(a[i]), float(b[j]))
+            interior = 0 < i < n1 - 1 and 0 < j < n2 - 1 and ok[i - 1:i + 2, j - 1:j + 2].all()
+            refined[kind] = False
+            if interior:
+                ref_q = best[0]
+
+                def f(p, s=sense):
+                    v = bmap.value(p, name)
+                    if not math.isfinite(v):
+                        return math.inf
+                    if name == "gamma1":
+                        v = ref_q + _wrap(v - ref_q)
+                    return s * v
+                r = minimize(f, [a[i], b[j]], method="Powell",
+                             bounds=[(a[i - 1], a[i + 1]), (b[j - 1], b[j + 1])],
+                             options={"xtol": 1e-10, "ftol": 1e-14, "maxfev": 400})
+                if math.isfinite(r.fun) and r.fun < sense * best[0]:
+                    x, y = (float(v) for v in np.clip(r.x, [a[i - 1], b[j - 1]],
+                                                      [a[i + 1], b[j + 1]]))
+                    v = bmap.value([x, y], name)
+                    if math.isfinite(v) and sense * v <= sense * best[0]:
+                        best, refined[kind] = (float(v), x, y), True
+            else:
+                where = ("on the edge of the range" if not (0 < i < n1 - 1 and 0 < j < n2 - 1)
+                         else "next to an inadmissible grid point")
+                notes.append(f"the {kind} is {where}: the grid point's value (not refined)")
+            ext[kind] = best
+    unfinished = dict(bmap.unfinished)
+    if not ext and unfinished:
+        notes.insert(0, f"no flight reached the end, and the computation ended some: "
+                        f"{bmap.unfinished_text()}; nothing is proven"
+                     + ("; raise max_steps (--max-steps)" if "max_steps" in unfinished else ""))
+    notes = list(dict.fromkeys(notes + bmap.notes[:3]))
+    mn, mx = ext.get("min"), ext.get("max")
+    return Envelope2(name, (fa, fb), a, b, q, None if mn is None else mn[0],
+                     None if mx is None else mx[0], None if mn is None else mn[1:],
+                     None if mx is None else mx[1:], refined, tuple(notes), unfinished)
 
 
 # ------------------------------------------------------------------------------------------
