@@ -32,8 +32,8 @@ from .compare import compare
 
 __version__ = "0.1.0"
 
-_PLOTS = ("plot_trajectory", "plot_histories", "plot_convergence", "plot_envelope",
-          "plot_matching", "plot_solve", "plot_sweep")
+_PLOTS = ("plot_trajectory", "plot_histories", "plot_simulation", "plot_convergence",
+          "plot_envelope", "plot_envelope2", "plot_matching", "plot_solve", "plot_sweep")
 
 
 def __getattr__(name: str):
