@@ -395,3 +395,49 @@ def test_set_of_the_other_launch_form_converts_the_launch():
     assert back.launch.gamma_deg == 85.0 and back.launch.speed == pytest.approx(50.0, rel=1e-15)
     with pytest.raises(gt.InputError, match="one launch form"):
         gt.preset("paper-regular", ["launch.u0=1", "launch.speed=30"])
+
+
+# ---- cold review: stage keys of --set -------------------------------------------------------
+
+SCHEDULED_TOML = STAGED_TOML.replace(
+    "area = 10.0\n", "area = 10.0\n[[stage.schedule]]\nt = 50.0\nthrust = 2.0e6\n")
+
+
+def test_a_stage_key_on_a_single_vehicle_case_says_to_use_vehicle_keys():
+    with pytest.raises(InputError) as ei:
+        gt.preset("paper-regular", ["stage.1.cd=0.1"])
+    msg = str(ei.value)
+    assert "vehicle.cd" in msg and "no [[stage]] tables" in msg, msg
+    assert "<= 0" not in msg and "\n" not in msg
+
+
+def test_set_a_schedule_entry_of_a_stage():
+    c = gt.loads_case(SCHEDULED_TOML, ["stage.2.schedule.1.t=20", "stage.2.schedule.1.mass_flow=900"])
+    e = c.stages[1].schedule[0]
+    assert (e.t, e.thrust, e.mass_flow) == (20.0, 2.0e6, 900.0)
+    assert c.stages[0].schedule == ()
+    # the same case written out by hand
+    by_hand = gt.loads_case(SCHEDULED_TOML.replace("t = 50.0\n", "t = 20.0\nmass_flow = 900.0\n"))
+    assert c.stages == by_hand.stages
+
+
+def test_a_set_schedule_value_is_validated_as_usual():
+    with pytest.raises(InputError, match=r"stage\.2\.schedule\.1\.t"):
+        gt.loads_case(SCHEDULED_TOML, ["stage.2.schedule.1.t=-5"])
+    with pytest.raises(InputError, match=r"stage\.2\.schedule\.1\.bogus.*unknown key"):
+        gt.loads_case(SCHEDULED_TOML, ["stage.2.schedule.1.bogus=1"])
+
+
+@pytest.mark.parametrize("item,needles", [
+    ("stage.2.schedule.2.t=20", ["1 <= M <= 1", "stage 2's [[stage.schedule]] entries"]),
+    ("stage.1.schedule.1.t=20", ["stage 1 has none", "stage.N.schedule.M.t of a stage with"]),
+    ("stage.3.cd=0.1", ["1 <= N <= 2"]),
+    ("stage.2.sched.1.t=20", ["stage.N.KEY or stage.N.schedule.M.KEY"]),
+])
+def test_a_schedule_entry_or_stage_out_of_range_is_named(item, needles):
+    with pytest.raises(InputError) as ei:
+        gt.loads_case(SCHEDULED_TOML, [item])
+    msg = str(ei.value)
+    assert "\n" not in msg
+    for n in needles:
+        assert n in msg, msg

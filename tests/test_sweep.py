@@ -98,7 +98,7 @@ def test_zip_grid_and_bad_input():
         gt.sweep(PAPER, {"launch.gamma_deg": [80, 85], "vehicle.cd": [0.1]}, grid=False)
     with pytest.raises(InputError, match="sweep key vehicle.mass"):
         gt.sweep(PAPER, {"vehicle.mass": [1.0]})
-    with pytest.raises(InputError, match="stage.N.key"):
+    with pytest.raises(InputError, match=r"vehicle\.thrust \(this case has no \[\[stage\]\]"):
         gt.sweep(PAPER, {"stage.1.thrust": [1.0]})
     with pytest.raises(InputError, match="finite numbers"):
         gt.sweep(PAPER, {"vehicle.cd": [0.1, math.nan]})

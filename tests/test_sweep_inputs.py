@@ -295,3 +295,216 @@ def test_a_dispersion_about_the_nominal_finds_it_in_either_launch_form(key, trut
     mc = gt.monte_carlo(case, {key: ("normal", 1e-9)}, samples=5, tol=1e-9, progress=False)
     assert mc.dispersions[key]["mean"] == pytest.approx(truth, rel=1e-14)
     assert np.all(mc.status == "burnout")
+
+
+# ---- cold review: the first invalid point, whatever the timing --------------------------------
+
+M0 = PAPER.vehicle.m0
+# propellant_mass >= m0 is refused by the case validation (a cross-field check, found as the
+# points are flown): points 6, 9 and 11 are invalid
+PROP = np.full(12, 2.841e5)
+PROP[[6, 9, 11]] = [8.0e5, 9.0e5, 7.9e5]
+FIRST_BAD = int(np.argmax(PROP >= M0))
+
+
+def _slow_chunk_of(i, chunk_size, monkeypatch, ran=None):
+    """Delay the chunk holding point ``i`` so that later chunks finish before it."""
+    import time
+
+    def hook(k):
+        if ran is not None:
+            ran.append(k)
+        if k == i // chunk_size:
+            time.sleep(0.3)
+    monkeypatch.setattr(sw, "_before_chunk", hook)
+
+
+@pytest.mark.parametrize("workers", [1, 2])
+@pytest.mark.parametrize("chunk_size", [1, 2, 4, 5, 12])
+def test_invalid_raise_reports_the_first_invalid_point(workers, chunk_size, monkeypatch):
+    assert FIRST_BAD == 6
+    _slow_chunk_of(FIRST_BAD, chunk_size, monkeypatch)
+    with pytest.raises(InputError) as ei:
+        gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, workers=workers,
+                 chunk_size=chunk_size, progress=False)
+    msg = str(ei.value)
+    assert msg.startswith(f"sweep point {FIRST_BAD} (vehicle.propellant_mass=800000): "), msg
+    assert "vehicle.propellant_mass" in msg and "\n" not in msg
+
+
+def test_invalid_raise_stops_the_chunks_after_a_rejected_one(monkeypatch):
+    prop = np.full(40, 2.841e5)
+    prop[3] = 8.0e5
+    ran = []
+    _slow_chunk_of(-1, 1, monkeypatch, ran)
+    monkeypatch.setattr(sw, "_before_chunk", lambda k: (ran.append(k), __import__("time").sleep(0.02)))
+    with pytest.raises(InputError, match="sweep point 3 "):
+        gt.sweep(PAPER, {"vehicle.propellant_mass": prop}, workers=2, chunk_size=1,
+                 progress=False)
+    assert set(range(4)) <= set(ran) and len(ran) < 15, ran
+
+
+@pytest.mark.parametrize("drop", [None, 1, 2, "all but 2"])
+def test_invalid_raise_on_a_resume_reports_the_first_invalid_point(tmp_path, drop, monkeypatch):
+    # a marked run writes every chunk (points 6, 9, 11 in chunks 1 and 2 of 4 points)
+    kw = dict(chunk_size=4, progress=False, resume_dir=tmp_path)
+    gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, workers=1, invalid="mark", **kw)
+    chunks = sorted(tmp_path.glob("chunk-*.npz"))
+    assert len(chunks) == 3
+    if drop == "all but 2":
+        chunks[0].unlink()
+        chunks[1].unlink()
+    elif drop is not None:
+        chunks[drop].unlink()
+    _slow_chunk_of(FIRST_BAD, 4, monkeypatch)
+    for workers in (1, 2):
+        with pytest.raises(InputError) as ei:
+            gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, workers=workers, **kw)
+        assert str(ei.value).startswith(f"sweep point {FIRST_BAD} "), str(ei.value)
+
+
+# ---- cold review: a point out of its key's range is refused before the sweep runs ------------
+
+
+def _refusal(i, message):
+    """The error of a run for point ``i`` whose message (as ``invalid="mark"`` keeps it) is
+    ``message``: ``"values: the case's words"``."""
+    where, inner = message.split(": ", 1)
+    return f"sweep point {i} ({where}): {inner}"
+
+
+def _no_run(monkeypatch):
+    def fail(*a, **k):
+        raise AssertionError("a chunk ran")
+    monkeypatch.setattr(sw, "run_chunk", fail)
+
+
+def test_an_out_of_range_value_is_refused_before_any_point_runs(monkeypatch):
+    vals = sw.parse_values("0.1:1000.5:400")
+    i = int(np.argmax(vals > 1000.0))  # cd is allowed in [0, 1000]
+    assert i == 399
+    # the words of a run of that point alone
+    alone = gt.sweep(PAPER, {"vehicle.cd": [vals[i]]}, invalid="mark", workers=1,
+                     progress=False).messages[0]
+    _no_run(monkeypatch)
+    for method in ("III", "numeric"):
+        with pytest.raises(InputError) as ei:
+            gt.sweep(PAPER, {"vehicle.cd": vals}, method=method, workers=2, progress=False)
+        assert str(ei.value) == _refusal(i, alone)
+        assert "0 <= cd <= 1000" in str(ei.value)
+
+
+@pytest.mark.parametrize("key,values,first", [
+    ("vehicle.alpha_deg", [0.0, 89.9, 90.0, -90.0], 2),        # open ends
+    ("vehicle.cd", [0.0, 1000.0, -1e-300], 2),                 # closed ends
+    ("vehicle.m0", [7.77e5, 5e-4], 1),                         # the floor of an open 0
+    ("environment.scale_height", [2.6e4, 0.0], 1),
+    ("launch.speed", [50.0, 1e5, 1.5e5], 2),
+    ("launch.gamma_deg", [80.0, -180.0], 1),
+    ("launch.z0", [0.0, -1.0], 1),
+])
+def test_each_key_is_checked_against_its_own_range(key, values, first, monkeypatch):
+    alone = gt.sweep(PAPER, {key: [values[first]]}, invalid="mark", workers=1,
+                     progress=False).messages[0]
+    _no_run(monkeypatch)
+    with pytest.raises(InputError) as ei:
+        gt.sweep(PAPER, {key: values}, grid=True, workers=1, progress=False)
+    assert str(ei.value) == _refusal(first, alone)
+
+
+def test_a_grid_refuses_its_first_out_of_range_point(monkeypatch):
+    params = {"vehicle.cd": [0.1, 0.2], "vehicle.cl": [0.0, 2e3, 0.5]}
+    first = 1  # (cd 0.1, cl 2e3): the grid's second point
+    alone = gt.sweep(PAPER, {"vehicle.cd": [0.1], "vehicle.cl": [2e3]}, invalid="mark",
+                     workers=1, progress=False).messages[0]
+    _no_run(monkeypatch)
+    with pytest.raises(InputError) as ei:
+        gt.sweep(PAPER, params, workers=1, progress=False)
+    assert str(ei.value) == _refusal(first, alone)
+
+
+def test_mark_and_cross_field_checks_still_run_the_points(monkeypatch):
+    _no_run(monkeypatch)
+    with pytest.raises(AssertionError, match="a chunk ran"):
+        gt.sweep(PAPER, {"vehicle.cd": [0.1, 2e3]}, invalid="mark", workers=1, progress=False)
+    with pytest.raises(AssertionError, match="a chunk ran"):  # propellant_mass > m0
+        gt.sweep(PAPER, {"vehicle.propellant_mass": [2e5, 9e5]}, workers=1, progress=False)
+
+
+def test_the_cli_refuses_an_out_of_range_sweep_before_it_runs(monkeypatch, capsys):
+    _no_run(monkeypatch)
+    assert main(["sweep", "--preset", "paper-regular", "--param", "vehicle.cd=0.1:1000.5:400",
+                 "--method", "numeric", "--invalid", "raise"]) == 2
+    err = capsys.readouterr().err
+    assert "sweep point 399 " in err and "0 <= cd <= 1000" in err
+
+
+# ---- cold review: stage keys ---------------------------------------------------------------
+
+
+STAGED = gt.loads_case("""
+[[stage]]
+m0 = 7.77e5
+thrust = 1.555e7
+mass_flow = 2.029e3
+propellant_mass = 2.841e5
+area = 37.6
+jettison_mass = 1.0e5
+[[stage.schedule]]
+t = 50.0
+thrust = 1.4e7
+[[stage]]
+thrust = 3.0e6
+mass_flow = 1.0e3
+propellant_mass = 2.0e5
+area = 10.0
+[launch]
+speed = 50.0
+gamma_deg = 80.0
+""")
+
+
+def test_a_stage_sweep_key_on_a_single_vehicle_case_says_to_use_vehicle_keys():
+    for key in ("stage.1.cd", "stage.cd"):
+        with pytest.raises(InputError) as ei:
+            gt.sweep(PAPER, {key: [0.1]}, progress=False)
+        msg = str(ei.value)
+        assert "vehicle.cd" in msg and "no [[stage]] tables" in msg and "<= 0" not in msg, msg
+
+
+def test_a_sweep_over_a_schedule_entry_equals_the_runs_of_its_cases():
+    ts = [20.0, 30.0, 120.0]
+    res = gt.sweep(STAGED, {"stage.1.schedule.1.t": ts}, tol=1e-9, workers=2, chunk_size=1,
+                   progress=False)
+    for i, t in enumerate(ts):
+        d = gt.case_to_dict(STAGED)
+        d["stage"][0]["schedule"][0]["t"] = t
+        _same(res, i, gt.simulate(gt.case_from_dict(d), tol=1e-9))
+    assert len(set(res.x.tolist())) == 3  # the entry's time changed each flight
+
+
+@pytest.mark.parametrize("key,needle", [
+    ("stage.1.schedule.2.t", "1 <= M <= 1"),
+    ("stage.2.schedule.1.t", "stage 2 has none; add them in the case file"),
+    ("stage.1.schedule.1.jettison_mass", "a schedule key"),
+    ("stage.3.cd", "1 <= N <= 2"),
+])
+def test_bad_schedule_sweep_keys_are_named(key, needle):
+    with pytest.raises(InputError) as ei:
+        gt.sweep(STAGED, {key: [1.0]}, progress=False)
+    assert needle in str(ei.value), str(ei.value)
+
+
+def test_stage_and_schedule_values_are_checked_before_the_run(monkeypatch):
+    for key, vals, first in (("stage.1.schedule.1.t", [20.0, 0.0], 1),
+                             ("stage.1.schedule.1.mass_flow", [900.0, 1e-10], 1),
+                             ("stage.1.jettison_mass", [1e5, -1.0], 1),
+                             ("stage.2.cd", [0.1, 0.2, 1001.0], 2)):
+        alone = gt.sweep(STAGED, {key: [vals[first]]}, invalid="mark", workers=1,
+                         progress=False).messages[0]
+        with monkeypatch.context() as mp:
+            _no_run(mp)
+            with pytest.raises(InputError) as ei:
+                gt.sweep(STAGED, {key: vals}, workers=1, progress=False)
+        assert str(ei.value) == _refusal(first, alone), key
+        assert key in str(ei.value)

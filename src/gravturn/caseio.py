@@ -63,7 +63,7 @@ from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
 from .presets import PRESETS, preset_dict
 
 __all__ = ["load_case", "preset", "case_from_dict", "case_to_dict", "dumps_toml",
-           "apply_overrides", "parse_override", "SCHEMA", "preset_names"]
+           "apply_overrides", "parse_override", "stage_table", "SCHEMA", "preset_names"]
 
 REQUIRED = None
 #: Allowed keys of each table with their defaults (``REQUIRED`` marks a key that must be given).
@@ -318,7 +318,8 @@ def check_one_launch_form(keys: Iterable[str], what: str) -> None:
 def parse_override(item: str) -> tuple[str, str, Any]:
     """Split ``section.key=value`` into (section, key, value); the value is read as TOML.
 
-    ``stage.N.key=value`` addresses the N-th ``[[stage]]`` table (section ``"stage.N"``).  An
+    ``stage.N.key=value`` addresses the N-th ``[[stage]]`` table (section ``"stage.N"``),
+    ``stage.N.schedule.M.key=value`` the M-th ``[[stage.schedule]]`` entry of it.  An
     empty value is refused (a shell variable that expanded to nothing must not silently drop a
     key); a launch key of the other velocity form converts the launch to that form (see
     :func:`launch_form`).
@@ -342,8 +343,67 @@ def parse_override(item: str) -> tuple[str, str, Any]:
     return section, key, value
 
 
+def stage_table(d: dict[str, Any], section: str, name: str, field_: str,
+                value: Any) -> dict[str, Any]:
+    """The table of a raw case dict that a ``stage.N`` or ``stage.N.schedule.M`` section names.
+
+    Parameters
+    ----------
+    d : dict
+        A raw case dict (as read from TOML).
+    section : str
+        ``"stage.N"`` (the N-th ``[[stage]]`` table) or ``"stage.N.schedule.M"`` (the M-th
+        ``[[stage.schedule]]`` entry of that stage), counted from 1.
+    name : str
+        The key to be set in that table (``"cd"``), for the messages.
+    field_, value
+        The field and value an error names (``"--set stage.2.cd"`` and the value given,
+        ``"sweep key stage.2.cd"`` and the key).
+
+    Returns
+    -------
+    dict
+        The table itself (not a copy), to set a key in.
+
+    Raises
+    ------
+    InputError
+        A case without ``[[stage]]`` tables (use ``vehicle.KEY``), an N or M out of range or
+        not a number, or a malformed section.
+    """
+    parts = section.split(".")
+    stages = d.get("stage")
+    if not isinstance(stages, list) or not stages:
+        raise InputError(field_, value, f"vehicle.{name}", "this case has no [[stage]] "
+                         "tables: its one stage is the [vehicle] table")
+    n = len(stages)
+    if len(parts) not in (2, 4) or (len(parts) == 4 and parts[2] != "schedule"):
+        raise InputError(field_, value, "stage.N.KEY or stage.N.schedule.M.KEY")
+    if not parts[1].isdigit() or not 1 <= int(parts[1]) <= n:
+        raise InputError(field_, value, f"stage.N.key with 1 <= N <= {n} (the case's "
+                         f"[[stage]] tables)")
+    table = stages[int(parts[1]) - 1]
+    if len(parts) == 2:
+        return table
+    sched = table.get("schedule") if isinstance(table, dict) else None
+    m = len(sched) if isinstance(sched, list) else 0
+    if m == 0:
+        raise InputError(field_, value, f"stage.N.schedule.M.{name} of a stage with "
+                         "[[stage.schedule]] entries", f"stage {parts[1]} has none; add them "
+                         "in the case file")
+    if not parts[3].isdigit() or not 1 <= int(parts[3]) <= m:
+        raise InputError(field_, value, f"stage.{parts[1]}.schedule.M.{name} with "
+                         f"1 <= M <= {m} (stage {parts[1]}'s [[stage.schedule]] entries)")
+    return sched[int(parts[3]) - 1]
+
+
 def apply_overrides(d: dict[str, Any], overrides: Iterable[str]) -> dict[str, Any]:
-    """Apply ``section.key=value`` strings to a raw case dict (in place) and return it."""
+    """Apply ``section.key=value`` strings to a raw case dict (in place) and return it.
+
+    Sections are the tables (``environment``, ``vehicle``, ``launch``), ``stage.N`` (the N-th
+    ``[[stage]]`` table) and ``stage.N.schedule.M`` (its M-th ``[[stage.schedule]]`` entry,
+    which must exist: an override changes an entry's key, it does not add entries).
+    """
     parsed = [parse_override(item) for item in overrides]
     check_one_launch_form((f"{s_}.{k}" for s_, k, _ in parsed), "--set")
     for section, key, value in parsed:
@@ -353,14 +413,8 @@ def apply_overrides(d: dict[str, Any], overrides: Iterable[str]) -> dict[str, An
                 launch_form(d["launch"], key)
             except (TypeError, ValueError, OverflowError):
                 pass  # the file's own launch values are bad: its validation names them
-        if section.startswith("stage."):
-            stages = d.get("stage")
-            idx = section.split(".", 1)[1]
-            if not isinstance(stages, list) or not idx.isdigit() or not 1 <= int(idx) <= len(stages):
-                n = len(stages) if isinstance(stages, list) else 0
-                raise InputError(f"--set {section}.{key}", value,
-                                 f"stage.N.key with 1 <= N <= {n} (the [[stage]] tables)")
-            table = stages[int(idx) - 1]
+        if section == "stage" or section.startswith("stage."):
+            table = stage_table(d, section, key, f"--set {section}.{key}", value)
         elif section not in SCHEMA:
             raise InputError(f"--set {section}.{key}", value,
                              "a key of one of the tables " + ", ".join(SCHEMA) + " or stage.N")

@@ -9,8 +9,12 @@ samples=1000, seed=1)`` draws the points from dispersions and adds summary stati
 How a sweep runs
 ----------------
 Keys are the ``section.key`` names of ``--set`` (``environment.*``, ``vehicle.*``, ``launch.*``,
-``stage.N.*``); a point is the case with those values applied, validated exactly as a case file
-is.  Points are cut into chunks; a chunk is a pure function of the case text and its values
+``stage.N.*``, ``stage.N.schedule.M.*`` for an existing schedule entry); a point is the case
+with those values applied, validated exactly as a case file is.  With ``invalid="raise"`` a
+value outside its key's own range (the model's range tables) is refused before any point
+runs, with the error a run of that point gives; cross-field checks (``propellant_mass <
+m0``) are met as the points run, and the error is always that of the first rejected point
+in point order, whatever the workers, chunk size or resume state.  Points are cut into chunks; a chunk is a pure function of the case text and its values
 (:func:`run_chunk`), run on a thread pool of ``workers`` threads (the compiled kernels release
 the GIL), on a Dask cluster (``client=``), or one after the other.
 
@@ -59,7 +63,6 @@ import concurrent.futures as cf
 import contextlib
 import copy
 import dataclasses
-import functools
 import hashlib
 import importlib
 import json
@@ -79,8 +82,8 @@ from typing import Any, Callable, Mapping, Sequence
 import numpy as np
 
 from . import _checks, _jit
-from .caseio import (SCHEMA, STAGE_KEYS, case_from_dict, case_to_dict, check_one_launch_form,
-                     dumps_toml, launch_form)
+from .caseio import (SCHEDULE_KEYS, SCHEMA, STAGE_KEYS, case_from_dict, case_to_dict,
+                     check_one_launch_form, dumps_toml, launch_form, stage_table)
 from .dynamics import mass_of
 from .errors import GravturnError, InputError
 from .model import Case
@@ -115,13 +118,13 @@ def _check_key(key: Any, base: dict[str, Any]) -> None:
     if not isinstance(key, str) or "." not in key:
         raise InputError("sweep key", key, "section.key, e.g. launch.gamma_deg or vehicle.cd")
     section, name = key.rsplit(".", 1)
-    if section.startswith("stage."):
-        n = len(base.get("stage", []))
-        idx = section.split(".", 1)[1]
-        if n == 0 or not idx.isdigit() or not 1 <= int(idx) <= n:
-            raise InputError(f"sweep key {key}", key,
-                             f"stage.N.key with 1 <= N <= {n} (the case's [[stage]] tables)")
-        if name not in STAGE_KEYS or name == "schedule":
+    if section == "stage" or section.startswith("stage."):
+        stage_table(base, section, name, f"sweep key {key}", key)  # the stage (and entry) exist
+        if ".schedule." in section:
+            if name not in SCHEDULE_KEYS:
+                raise InputError(f"sweep key {key}", key, "a schedule key: " +
+                                 ", ".join(SCHEDULE_KEYS))
+        elif name not in STAGE_KEYS or name == "schedule":
             raise InputError(f"sweep key {key}", key, "a numeric stage key: " +
                              ", ".join(k for k in STAGE_KEYS if k != "schedule"))
         return
@@ -273,7 +276,7 @@ def _apply(d: dict[str, Any], key: str, value: float) -> None:
     if section == "launch" and name in ("speed", "gamma_deg", "u0", "w0"):
         launch_form(d.setdefault("launch", {}), name)
     if section.startswith("stage."):
-        d["stage"][int(section.split(".", 1)[1]) - 1][name] = value
+        stage_table(d, section, name, key, value)[name] = value
     else:
         d.setdefault(section, {})[name] = value
 
@@ -1197,6 +1200,76 @@ def _check_client(client: Any) -> None:
         raise InputError("client", type(client).__name__, "a dask.distributed.Client")
 
 
+def _key_range(key: str):
+    """``(lo, hi, lo_open, hi_open, floor)`` of a sweep key's own allowed range, from the
+    model's range tables (what the case validation checks each value against), or None for a
+    key without one."""
+    from . import model as m
+    section, name = key.rsplit(".", 1)
+    if section.startswith("stage."):
+        if ".schedule." in section:
+            table, sec = m._SCHED_RANGES, "schedule"
+        elif name in SCHEMA["vehicle"]:
+            table, sec = m._VEH_RANGES, "vehicle"
+        else:
+            table, sec = m._STAGE_RANGES, "stage"
+    else:
+        sec = section
+        table = {"environment": m._ENV_RANGES, "vehicle": m._VEH_RANGES,
+                 "launch": dict(m._LAUNCH_RANGES,
+                                speed=(0.0, m.MAX_SPEED, False, False, "m/s"))}.get(section, {})
+    r = table.get(name)
+    if r is None:
+        return None
+    lo, hi, lo_open, hi_open, _unit = r
+    return lo, hi, lo_open, hi_open, m._FLOORS.get((sec, name))
+
+
+def _point_error(i: int, where: str, inner: str) -> InputError:
+    """The InputError of a rejected sweep point ``i``: its values and the case's own words."""
+    err = InputError(f"sweep point {i}", where, "values the case accepts", inner)
+    err.args = (f"sweep point {i} ({where}): {inner}",)
+    return err
+
+
+def _refuse_out_of_range(case_text: str, names: Sequence[str], values: np.ndarray) -> None:
+    """invalid="raise": refuse, before any point runs, the first point (in point order) with a
+    swept value outside its key's own range (:func:`_key_range`, open and closed ends and
+    floors as the model checks them), with the error the run would give for that point.
+
+    Cross-field checks (``propellant_mass < m0``, a schedule within the burn) are left to
+    the run.  A point the case accepts after all is left to the run too (never a refusal
+    the run would not make)."""
+    bad = np.zeros(values.shape[0], dtype=bool)
+    for j, k in enumerate(names):
+        r = _key_range(k)
+        if r is None:
+            continue
+        lo, hi, lo_open, hi_open, floor = r
+        col = values[:, j]
+        if lo is not None:
+            bad |= ~(col > lo) if lo_open else ~(col >= lo)
+        if hi is not None:
+            bad |= ~(col < hi) if hi_open else ~(col <= hi)
+        if floor is not None:
+            bad |= ~(col >= floor)
+    if not bad.any():
+        return
+    i = int(np.argmax(bad))
+    try:
+        case_from_dict(_point_dict(_base_dict(case_text), names, values[i]))
+    except InputError as e:  # the words of run_chunk for this point
+        raise _point_error(i, _describe(names, values[i]), str(e)) from None
+
+
+class _BadPoint(Exception):
+    """A chunk ``k`` with a rejected point under invalid="raise" (``err``: its InputError)."""
+
+    def __init__(self, k: int, err: InputError):
+        super().__init__(k, err)
+        self.k, self.err = k, err
+
+
 #: Test hook: called with the chunk index before each chunk runs (fault injection).
 _before_chunk: Callable[[int], None] | None = None
 
@@ -1220,7 +1293,8 @@ def sweep(case: Case, params: Mapping[str, Any], *, grid: bool = True, tol: floa
         The nominal case; each point overrides some of its values.
     params : mapping of str to array_like
         ``{"section.key": values}`` with the keys of ``--set`` (``launch.gamma_deg``,
-        ``vehicle.cd``, ``environment.rho0``, ``stage.2.thrust``, ...), SI units, degrees.
+        ``vehicle.cd``, ``environment.rho0``, ``stage.2.thrust``, ``stage.1.schedule.1.t``,
+        ...), SI units, degrees.
     grid : bool
         True: every combination (the Cartesian product, first key slowest).  False: the arrays
         are zipped (equal lengths), one point per index.
@@ -1241,7 +1315,10 @@ def sweep(case: Case, params: Mapping[str, Any], *, grid: bool = True, tol: floa
         the same sweep.
     invalid : {"raise", "mark"}
         A point whose values the case validation rejects: raise :class:`InputError` naming the
-        point (default), or mark it ``"invalid_input"`` with the message and go on.
+        point (default), or mark it ``"invalid_input"`` with the message and go on.  Under
+        ``"raise"`` the first point with a value outside its key's own range is refused
+        before any point runs; otherwise the error is that of the first rejected point in
+        point order (chunks after a rejecting one are cancelled, those before it finish).
     retries : int
         Times a failed or lost chunk is submitted again (Dask runs).
 
@@ -1284,6 +1361,8 @@ def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers,
     root = _check_resume_dir(resume_dir)
     _check_client(client)
     case_text = dumps_toml(case)
+    if invalid == "raise":
+        _refuse_out_of_range(case_text, names, values)
     n = values.shape[0]
     old = None
     if root is not None:
@@ -1310,18 +1389,17 @@ def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers,
     todo = list(range(len(bounds)))
     lock = threading.Lock()
 
-    def check_invalid(a: int, out: np.ndarray, msg: dict[int, str]) -> None:
+    def invalid_error(a: int, out: np.ndarray, msg: dict[int, str]) -> InputError | None:
         """invalid="raise": the InputError of the first rejected point of a chunk."""
         if invalid != "raise":
-            return
+            return None
         bad = np.nonzero(out[:, _C["status"]] == _INVALID)[0]
-        if bad.size:
-            i = int(bad[0])
-            where, inner = msg[i].split(": ", 1) if ": " in msg.get(i, "") else \
-                (_describe(names, values[a + i]), msg.get(i, "rejected"))
-            err = InputError(f"sweep point {a + i}", where, "values the case accepts", inner)
-            err.args = (f"sweep point {a + i} ({where}): {inner}",)  # the case's own words
-            raise err
+        if not bad.size:
+            return None
+        i = int(bad[0])
+        where, inner = msg[i].split(": ", 1) if ": " in msg.get(i, "") else \
+            (_describe(names, values[a + i]), msg.get(i, "rejected"))
+        return _point_error(a + i, where, inner)  # the case's own words
 
     first_bad = None
     if root is not None:
@@ -1355,7 +1433,9 @@ def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers,
     def finish(k: int, res: tuple[np.ndarray, dict[int, str]]) -> None:
         a, b = bounds[k]
         out, msg = res
-        check_invalid(a, out, msg)
+        err = invalid_error(a, out, msg)
+        if err is not None:
+            raise _BadPoint(k, err)
         if store is not None:
             store.save(k, a, b, out, msg)
         with lock:
@@ -1369,11 +1449,16 @@ def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers,
         a, b = bounds[k]
         return _chunk_task(case_text, names, values[a:b], tol, method, max_steps, k)
 
+    # invalid="raise" reports the first rejected point in point order, whatever the workers,
+    # chunk size or resume state: a chunk that rejects a point stops the chunks after it (not
+    # yet started ones are cancelled) while every chunk before it finishes, and the smallest
+    # rejecting chunk raises (within a chunk, its first rejected point)
+    bad: dict[int, InputError] = {}
     retried = 0
     try:
         if client is not None and todo:
             retried = _run_dask(client, todo, bounds, case_text, names, values, tol, method,
-                                max_steps, retries, finish)
+                                max_steps, retries, finish, bad)
         elif workers > 1 and len(todo) > 1:
             with cf.ThreadPoolExecutor(max_workers=workers) as ex:
                 # each chunk is finished in its worker thread, so that no future holds its
@@ -1381,20 +1466,36 @@ def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers,
                 futs = {ex.submit(lambda k: finish(k, task(k)), k): k for k in todo}
                 try:
                     for f in cf.as_completed(futs):
-                        f.result()
+                        if f.cancelled():
+                            continue
+                        try:
+                            f.result()
+                        except _BadPoint as e:
+                            bad[e.k] = e.err
+                            for g, j in futs.items():
+                                if j > e.k:
+                                    g.cancel()
                 except BaseException:
                     for f in futs:
                         f.cancel()
                     raise
         else:
             for k in todo:
-                finish(k, task(k))
+                try:
+                    finish(k, task(k))
+                except _BadPoint as e:
+                    bad[e.k] = e.err
+                    break
     finally:
         if bar is not None:
             bar[0].stop()
+    if bad:
+        raise bad[min(bad)]
     if first_bad is not None:
         a, b = bounds[first_bad]
-        check_invalid(a, OUT[a:b], {i - a: m for i, m in messages.items() if a <= i < b})
+        err = invalid_error(a, OUT[a:b], {i - a: m for i, m in messages.items() if a <= i < b})
+        if err is not None:
+            raise err
     seconds = time.perf_counter() - t_start
     codes = OUT[:, _C["status"]].astype(np.intp)
     status = np.array(STATUS_CODES, dtype=object)[codes]
@@ -1416,7 +1517,9 @@ def _run(case, names, values, shape, coords, *, tol, method, max_steps, workers,
 
 
 def _run_dask(client, todo, bounds, case_text, names, values, tol, method, max_steps, retries,
-              finish) -> int:
+              finish, bad) -> int:
+    """Run the chunks ``todo`` on a Dask cluster; a chunk that rejects a point (invalid=
+    "raise") is recorded in ``bad`` and cancels the chunks after it, as the local runs do."""
     try:
         from distributed import as_completed
     except ImportError:
@@ -1436,6 +1539,8 @@ def _run_dask(client, todo, bounds, case_text, names, values, tol, method, max_s
     ac = as_completed(list(futs))
     for f in ac:
         k = futs.pop(f)
+        if bad and k > min(bad):
+            continue  # cancelled: a chunk before it rejects a point
         try:
             res = f.result()
         except GravturnError:
@@ -1450,7 +1555,13 @@ def _run_dask(client, todo, bounds, case_text, names, values, tol, method, max_s
             futs[g] = k
             ac.add(g)
             continue
-        finish(k, res)
+        try:
+            finish(k, res)
+        except _BadPoint as e:
+            bad[e.k] = e.err
+            for g, j in futs.items():
+                if j > e.k:
+                    g.cancel()
     return retried
 
 
@@ -1466,7 +1577,7 @@ def _nominal(base: dict[str, Any], key: str) -> float | None:
         v = launch.get(name)
         return float(v) if isinstance(v, (int, float)) and not isinstance(v, bool) else None
     if section.startswith("stage."):
-        t = base["stage"][int(section.split(".", 1)[1]) - 1]
+        t = stage_table(base, section, name, key, key)
     else:
         t = base.get(section, {})
     v = t.get(name)
