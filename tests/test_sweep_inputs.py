@@ -8,6 +8,7 @@ import copy
 import importlib
 import json
 import math
+import time
 
 import numpy as np
 import pytest
@@ -336,12 +337,27 @@ def test_invalid_raise_stops_the_chunks_after_a_rejected_one(monkeypatch):
     prop = np.full(40, 2.841e5)
     prop[3] = 8.0e5
     ran = []
-    _slow_chunk_of(-1, 1, monkeypatch, ran)
-    monkeypatch.setattr(sw, "_before_chunk", lambda k: (ran.append(k), __import__("time").sleep(0.02)))
+
+    def hook(k):
+        ran.append(k)
+        time.sleep(0.02)
+    monkeypatch.setattr(sw, "_before_chunk", hook)
     with pytest.raises(InputError, match="sweep point 3 "):
         gt.sweep(PAPER, {"vehicle.propellant_mass": prop}, workers=2, chunk_size=1,
                  progress=False)
     assert set(range(4)) <= set(ran) and len(ran) < 15, ran
+
+
+def test_invalid_raise_on_dask_reports_the_first_invalid_point(monkeypatch):
+    distributed = pytest.importorskip("distributed")
+    _slow_chunk_of(FIRST_BAD, 2, monkeypatch)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        with pytest.raises(InputError) as ei:
+            gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, chunk_size=2, progress=False,
+                     client=client)
+    assert str(ei.value).startswith(f"sweep point {FIRST_BAD} "), str(ei.value)
 
 
 @pytest.mark.parametrize("drop", [None, 1, 2, "all but 2"])
