@@ -367,13 +367,22 @@ def test_numpy_numbers_are_numbers(value):
                    area=37.6, cd=np.bool_(True))
 
 
-def test_set_with_an_empty_value_is_refused_not_a_silent_removal():
-    """--set vehicle.cd= dropped the key (cd 0.0 flown, exit 0): an empty shell variable."""
+def test_set_with_an_empty_value_is_no_silent_removal(capsys):
+    """--set vehicle.cd= dropped the key silently (cd 0.0 flown, exit 0), and a misspelt
+    vehicle.cdx= passed: an empty shell variable.  A removal now says so, and an empty value
+    for a key the case does not have is refused."""
     from gravturn.cli import main
-    for item in ("vehicle.cd=", "vehicle.cdx=", "launch.z0= "):
-        with pytest.raises(gt.InputError, match="empty value is refused"):
+    with pytest.warns(UserWarning, match=r"removes vehicle\.cd"):
+        case = gt.preset("paper-regular", ["vehicle.cd="])
+    assert case.vehicle.cd == 0.0  # the documented default
+    for item in ("vehicle.cdx=", "launch.kick_speed= "):
+        with pytest.raises(gt.InputError, match="the case has no"):
             gt.preset("paper-regular", [item])
-    assert main(["simulate", "--preset", "paper-regular", "--set", "vehicle.cd="]) == 2
+    assert main(["simulate", "--preset", "paper-regular", "--set", "vehicle.cdx="]) == 2
+    capsys.readouterr()
+    assert main(["simulate", "--preset", "paper-regular", "--set", "vehicle.cd="]) == 0
+    err = capsys.readouterr().err
+    assert "gravturn: warning: --set vehicle.cd= removes vehicle.cd" in err
 
 
 def test_set_values_that_break_the_toml_reader_are_refused():

@@ -55,6 +55,7 @@ import math
 import os
 import stat
 import tomllib
+import warnings
 from pathlib import Path
 from typing import Any, Iterable
 
@@ -315,14 +316,19 @@ def check_one_launch_form(keys: Iterable[str], what: str) -> None:
                          "keys of one launch form: speed and gamma_deg, or u0 and w0")
 
 
+#: The value of ``--set section.key=`` (empty): remove the key.
+_REMOVE = type("_Remove", (), {"__repr__": lambda self: "''"})()
+
+
 def parse_override(item: str) -> tuple[str, str, Any]:
     """Split ``section.key=value`` into (section, key, value); the value is read as TOML.
 
     ``stage.N.key=value`` addresses the N-th ``[[stage]]`` table (section ``"stage.N"``),
     ``stage.N.schedule.M.key=value`` the M-th ``[[stage.schedule]]`` entry of it.  An
-    empty value is refused (a shell variable that expanded to nothing must not silently drop a
-    key); a launch key of the other velocity form converts the launch to that form (see
-    :func:`launch_form`).
+    empty value (``launch.kick_speed=``) removes a key the case has, with a warning that says
+    so (a shell variable that expanded to nothing must not drop a key silently), and is refused
+    for a key the case does not have; a launch key of the other velocity form converts the
+    launch to that form (see :func:`launch_form`).
     """
     if not isinstance(item, str) or "=" not in item or "." not in item.split("=", 1)[0]:
         raise InputError("--set", item, "section.key=VALUE, e.g. vehicle.cd=0.2")
@@ -330,9 +336,7 @@ def parse_override(item: str) -> tuple[str, str, Any]:
     section, key = (part.strip() for part in lhs.rsplit(".", 1))
     raw = raw.strip()
     if raw == "":
-        raise InputError(f"--set {section}.{key}", raw,
-                         "a value: a number (1.5, 2e3), true/false or a quoted string (an "
-                         "empty value is refused; to drop a key, edit the case file)")
+        return section, key, _REMOVE
     if len(raw) > 1000:
         raise InputError(f"--set {section}.{key}", raw, "a value of at most 1000 characters")
     try:
@@ -405,10 +409,10 @@ def apply_overrides(d: dict[str, Any], overrides: Iterable[str]) -> dict[str, An
     which must exist: an override changes an entry's key, it does not add entries).
     """
     parsed = [parse_override(item) for item in overrides]
-    check_one_launch_form((f"{s_}.{k}" for s_, k, _ in parsed), "--set")
+    check_one_launch_form((f"{s_}.{k}" for s_, k, v in parsed if v is not _REMOVE), "--set")
     for section, key, value in parsed:
         if section == "launch" and key in ("speed", "gamma_deg", "u0", "w0") and \
-                isinstance(d.get("launch"), dict):
+                value is not _REMOVE and isinstance(d.get("launch"), dict):
             try:
                 launch_form(d["launch"], key)
             except (TypeError, ValueError, OverflowError):
@@ -422,6 +426,15 @@ def apply_overrides(d: dict[str, Any], overrides: Iterable[str]) -> dict[str, An
             table = d.setdefault(section, {})
         if not isinstance(table, dict):
             raise InputError(section, table, "a TOML table")
+        if value is _REMOVE:
+            if key not in table:
+                raise InputError(f"--set {section}.{key}", "",
+                                 f"a value; an empty value removes a key, and the case has no "
+                                 f"{section}.{key}")
+            del table[key]
+            warnings.warn(f"--set {section}.{key}= removes {section}.{key} from the case "
+                          f"(its default applies, if it has one)", UserWarning, stacklevel=3)
+            continue
         table[key] = value
     return d
 
