@@ -524,3 +524,11 @@ def test_stage_and_schedule_values_are_checked_before_the_run(monkeypatch):
                 gt.sweep(STAGED, {key: vals}, workers=1, progress=False)
         assert str(ei.value) == _refusal(first, alone), key
         assert key in str(ei.value)
+
+
+@pytest.mark.parametrize("kw", [{"workers": 100_000}, {"workers": 0}, {"retries": 10**6},
+                                {"chunk_size": 10**12}])
+def test_thread_counts_and_chunk_sizes_are_bounded(kw):
+    """--workers 100000 was accepted and started that many threads."""
+    with pytest.raises(InputError, match=next(iter(kw))):
+        gt.sweep(gt.preset("paper-regular"), {"launch.gamma_deg": [80.0]}, progress=False, **kw)

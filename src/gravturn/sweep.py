@@ -1336,6 +1336,11 @@ def sweep(case: Case, params: Mapping[str, Any], *, grid: bool = True, tol: floa
                 resume_dir=resume_dir, **run)
 
 
+#: The most threads a sweep starts (a thread per core is the useful number; 100000 threads ran,
+#: twice as slowly, on the project's 2-core machine).
+MAX_WORKERS = 1024
+
+
 def _settings(case, method, tol, max_steps, workers, chunk_size, invalid, retries) -> dict:
     """The run settings shared by :func:`sweep` and :func:`monte_carlo`, checked and
     normalised (an InputError names the first bad one)."""
@@ -1346,10 +1351,9 @@ def _settings(case, method, tol, max_steps, workers, chunk_size, invalid, retrie
     _checks.choice("invalid", invalid, ("raise", "mark"))
     if workers is None:
         workers = os.cpu_count() or 1
-    for name, v, lo in (("chunk_size", 1 if chunk_size is None else chunk_size, 1),
-                        ("retries", retries, 0), ("workers", workers, 1)):
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
-            raise InputError(name, v, f"an integer >= {lo}")
+    for name, v, lo, hi in (("chunk_size", 1 if chunk_size is None else chunk_size, 1, 10**9),
+                            ("retries", retries, 0, 100), ("workers", workers, 1, MAX_WORKERS)):
+        _checks.integer(name, v, lo, hi)
     return dict(method=method, tol=tol, max_steps=max_steps, workers=int(workers),
                 chunk_size=None if chunk_size is None else int(chunk_size), invalid=invalid,
                 retries=int(retries))
