@@ -138,12 +138,19 @@ def state_rows(s: Any) -> list[tuple[str, str]]:
 
 
 def ascent_rows(traj: Any) -> list[tuple[str, str]]:
-    """The ascent figures of a trajectory, as every report shows them
-    (:func:`gravturn.report.ascent_rows`)."""
-    if getattr(traj, "ascent", None) is None:  # not a Trajectory (or one without figures)
+    """The ascent figures of ``traj`` as (label, value with unit) pairs, for every report (no
+    rows for an object without them)."""
+    a = getattr(traj, "ascent", None)
+    if a is None:
         return []
-    from .report import ascent_rows as rows
-    return rows(traj)
+    mach = "- (no speed of sound in the exponential atmosphere)" if a.max_mach is None \
+        else f"{a.max_mach:.4f}"
+    return [("max dynamic pressure", f"{a.max_q / 1e3:.6g} kPa at t = {a.t_max_q:.6f} s, "
+             f"z = {a.z_max_q:.3f} m"),
+            ("max sensed acceleration", f"{a.max_accel_g:.4f} g at t = {a.t_max_accel_g:.6f} s"),
+            ("max axial acceleration", f"{a.max_axial_accel_g:.4f} g at t = "
+             f"{a.t_max_axial_accel_g:.6f} s"),
+            ("max Mach number", mach)]
 
 
 # ---- trajectory ------------------------------------------------------------------------------

@@ -8,6 +8,7 @@ import json
 import math
 from typing import Any
 
+from .display import ascent_rows  # re-exported: every report shows the ascent figures
 from .trajectory import State, Trajectory
 
 __all__ = ["simulate_report", "trajectory_csv", "ascent_rows", "to_json", "jsonable", "paper_report",
@@ -119,19 +120,6 @@ def simulate_report(traj: Trajectory, *, max_segments: int = 40) -> str:
     for w in traj.warnings:
         lines.append(f"warning: {w}")
     return "\n".join(lines)
-
-
-def ascent_rows(traj: Trajectory) -> list[tuple[str, str]]:
-    """The ascent figures of ``traj`` as (label, value with unit) pairs, for every report."""
-    a = traj.ascent
-    mach = "- (no speed of sound in the exponential atmosphere)" if a.max_mach is None \
-        else f"{a.max_mach:.4f}"
-    return [("max dynamic pressure", f"{a.max_q / 1e3:.6g} kPa at t = {a.t_max_q:.6f} s, "
-             f"z = {a.z_max_q:.3f} m"),
-            ("max sensed acceleration", f"{a.max_accel_g:.4f} g at t = {a.t_max_accel_g:.6f} s"),
-            ("max axial acceleration", f"{a.max_axial_accel_g:.4f} g at t = "
-             f"{a.t_max_axial_accel_g:.6f} s"),
-            ("max Mach number", mach)]
 
 
 #: The columns of :func:`trajectory_csv` (``gamma_deg`` as in the sweep CSV and the API).

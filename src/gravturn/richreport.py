@@ -157,7 +157,7 @@ def simulate_tables(traj: Any, *, max_segments: int = 40) -> list:
         out.append(Text(f"End of flight: {traj.status.value}", style="bold red"))
         out.append(_state_table("End state", traj.end))
     out.append(Text(traj.message))
-    from .report import ascent_rows
+    from .display import ascent_rows
     t = _table(title="Ascent", title_justify="left", show_header=False)
     t.add_column("quantity")
     t.add_column("value")
