@@ -15,6 +15,7 @@ nav:
   - Errata of the paper: errata.md
   - Command line: cli.md
   - Python API: api.md
+  - Architecture: architecture.md
   - Benchmarks: benchmarks.md
 
 theme:

@@ -24,6 +24,7 @@ from typing import Sequence
 
 from . import __version__
 from .errors import GravturnError, InputError
+from .model import METHOD_NAMES
 
 __all__ = ["main", "EXIT_OK", "EXIT_INTERNAL", "EXIT_INPUT", "EXIT_EARLY_END", "EXIT_INFEASIBLE",
            "EXIT_NOT_CONVERGED", "EXIT_NOT_FOUND"]
@@ -240,7 +241,7 @@ def build_parser() -> argparse.ArgumentParser:
                                      "burn-out state.", epilog=EXIT_CODES_TEXT,
                          formatter_class=argparse.RawDescriptionHelpFormatter)
     _add_case_args(sim)
-    sim.add_argument("--method", default="III", choices=["III", "I", "II", "numeric"],
+    sim.add_argument("--method", default="III", choices=METHOD_NAMES,
                      help="series method (III: Taylor in t; I: in tau; II: in mu) or the "
                           "numerical reference (default III)")
     sim.add_argument("--tol", type=float, default=1e-12, help="tolerance (default 1e-12)")
@@ -266,7 +267,7 @@ def build_parser() -> argparse.ArgumentParser:
                           "first value as --state=-1,...)")
     prp.add_argument("--t-end", type=float, required=True, metavar="T",
                      help="end time, s (before --t0: backward)")
-    prp.add_argument("--method", default="III", choices=["III", "I", "II", "numeric"],
+    prp.add_argument("--method", default="III", choices=METHOD_NAMES,
                      help="series method or the numerical reference (default III)")
     prp.add_argument("--tol", type=float, default=1e-12, help="tolerance (default 1e-12)")
     prp.add_argument("--max-steps", type=int, default=100_000, help="step budget (default 100000)")
@@ -285,7 +286,7 @@ def build_parser() -> argparse.ArgumentParser:
     _add_case_args(rep)
     rep.add_argument("-o", "--output", required=True, metavar="PATH",
                      help="the page to write (.html)")
-    rep.add_argument("--method", default="III", choices=["III", "I", "II", "numeric"],
+    rep.add_argument("--method", default="III", choices=METHOD_NAMES,
                      help="series method or the numerical reference (default III)")
     rep.add_argument("--tol", type=float, default=1e-12, help="tolerance (default 1e-12)")
     rep.add_argument("--max-steps", type=int, default=100_000, help="step budget (default 100000)")
@@ -362,7 +363,7 @@ def build_parser() -> argparse.ArgumentParser:
     env.add_argument("--points", type=int, default=None,
                      help="scan points (default 201), or with two --free grid points per "
                           "axis (default 21)")
-    env.add_argument("--method", default="III", choices=["III", "I", "II", "numeric"],
+    env.add_argument("--method", default="III", choices=METHOD_NAMES,
                      help="method of the scan (default III)")
     env.add_argument("--tol", type=float, default=1e-12, help="tolerance (default 1e-12)")
     env.add_argument("--max-steps", type=int, default=100_000,
@@ -393,7 +394,7 @@ def build_parser() -> argparse.ArgumentParser:
     swp.add_argument("--disperse", action="append", default=[], metavar="KEY=DIST",
                      help="Monte Carlo dispersion: normal:SIGMA (about the nominal), "
                           "normal:MEAN:SIGMA or uniform:LOW:HIGH (repeatable)")
-    swp.add_argument("--method", default="III", choices=["III", "I", "II", "numeric"],
+    swp.add_argument("--method", default="III", choices=METHOD_NAMES,
                      help="method (default III)")
     swp.add_argument("--tol", type=float, default=1e-12, help="tolerance (default 1e-12)")
     swp.add_argument("--max-steps", type=int, default=100_000, help="step budget per trajectory")

@@ -621,6 +621,12 @@ _STAGE_RANGES: dict[str, _Range] = {
 }
 
 
+#: The methods, by the paper's names: series in t (III), in the burned-mass fraction tau (I), in
+#: the residual-mass fraction mu (II), and the DOP853 reference.  gravturn.simulate.METHODS, the
+#: CLI's --method choices and the saved-result schema read this one tuple.
+METHOD_NAMES = ("III", "I", "II", "numeric")
+
+
 # --------------------------------------------------------------------------------------------
 # events (the configuration; gravturn.events locates them)
 

@@ -23,6 +23,7 @@ from typing import Any, Callable, Mapping
 
 from .caseio import case_from_dict, case_to_dict
 from .errors import GravturnError, InputError
+from .model import METHOD_NAMES
 
 __all__ = ["rerun", "document", "read", "KINDS", "SETTINGS", "MAX_BYTES", "MAX_DEPTH"]
 
@@ -36,7 +37,7 @@ MAX_BYTES = 64 * 2**20
 #: Deepest nesting of lists and objects accepted (gravturn writes at most 6).
 MAX_DEPTH = 64
 
-_METHODS = ("III", "I", "II", "numeric")
+_METHODS = METHOD_NAMES
 _MAX_STEPS = 10**9
 _MAX_INT = 2**63 - 1
 

@@ -19,7 +19,7 @@ from . import events as ev
 from .dynamics import I_C, I_M0, mass_of, pack, pack_arc
 from .errors import InputError, IntegrationError
 from .flight import Piece, _mass_at, fly, launch_warnings, run_arc
-from .model import MAX_SPEED, MIN_NORMAL, Case
+from .model import MAX_SPEED, METHOD_NAMES, MIN_NORMAL, Case
 from .series import continuation as cont
 from .trajectory import LATER, Phase, State, Status, Trajectory
 
@@ -27,7 +27,7 @@ __all__ = ["simulate", "propagate", "METHODS", "propagate_state", "TOL_RANGE", "
            "flight_plan_arcs"]
 
 #: Method names accepted by :func:`simulate`.
-METHODS = ("III", "I", "II", "numeric")
+METHODS = METHOD_NAMES
 
 #: Accepted tolerances.
 TOL_RANGE = (1e-15, 1e-3)
