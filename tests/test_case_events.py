@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -162,3 +163,17 @@ def test_a_sweep_flies_the_events_of_its_case():
     assert res.counts() == {"ground_impact": 1, "event": 1}  # (was 1 burnout: events ignored)
     d = res.to_dict()
     assert d["case"]["event"][0]["terminal"] is True
+
+
+def test_event_values_are_required_or_refused_as_the_cli_does():
+    """[[event]] kind = "altitude" with no value flew an altitude=0 event (--event altitude is
+    refused); an apogee's value was stored and ignored; two events of one name were accepted."""
+    base = (Path(__file__).resolve().parent.parent / "examples" / "paper.toml").read_text()
+    with pytest.raises(gt.InputError, match=r"event\.1\.value"):
+        gt.loads_case(base + '\n[[event]]\nkind = "altitude"\n')
+    with pytest.raises(gt.InputError, match=r"apogee\.value"):
+        gt.Event(kind="apogee", value=5.0)
+    assert gt.Event(kind="apogee").value == 0.0
+    with pytest.raises(gt.InputError, match="name no other event"):
+        gt.loads_case(base + '\n[[event]]\nkind = "altitude"\nvalue = 1e3\nname = "a"\n'
+                             '\n[[event]]\nkind = "altitude"\nvalue = 2e3\nname = "a"\n')

@@ -194,3 +194,16 @@ def test_terminal_event_ends_flight(method):
     assert traj.status is gt.Status.EVENT
     assert traj.end.z == pytest.approx(8000.0, abs=1e-6)
     assert "altitude=8000" in traj.message
+
+
+def test_total_ideal_delta_v_sums_every_stage():
+    """The rocket equation over both stages of examples/two_stage.toml: 3000 ln(120/30) +
+    3125 ln(22/6) = 8219 m/s; ideal_delta_v is stage 1's alone (4158.88 m/s)."""
+    import math
+    from pathlib import Path
+    case = gt.load_case(Path(__file__).resolve().parent.parent / "examples" / "two_stage.toml")
+    truth = 3000.0 * math.log(120e3 / 30e3) + 3125.0 * math.log(22e3 / 6e3)
+    assert case.total_ideal_delta_v == pytest.approx(truth, rel=1e-14)
+    assert case.ideal_delta_v == pytest.approx(3000.0 * math.log(4.0), rel=1e-14)
+    from gravturn.report import simulate_report
+    assert f"all stages {truth:.3f} m/s" in simulate_report(gt.simulate(case, tol=1e-9))

@@ -491,3 +491,22 @@ def test_an_envelope_the_step_budget_emptied_says_so_and_exits_non_zero(capsys):
     main(["envelope", "--preset", "paper-regular", "--free", "launch_angle=76:89",
           "--quantity", "z1", "--points", "5", "--max-steps", "1", "--json"])
     assert json.loads(capsys.readouterr().out)["status"] == "not_found"
+
+
+def test_an_envelope_the_step_budget_cut_in_part_is_incomplete_not_ok(capsys):
+    """--max-steps 14 stopped 5 of 11 flights: the envelope printed a wrong range (max z1
+    106427 m, against 129840 m with the flights complete) as 'ok', exit 0."""
+    case = gt.preset("paper-regular")
+    full = tpbvp.envelope(case, "launch_angle=78:86", "z1", points=9)
+    cut = tpbvp.envelope(case, "launch_angle=78:86", "z1", points=9, max_steps=14)
+    assert not full.unfinished and cut.unfinished.get("max_steps", 0) > 0
+    assert cut.min is not None and cut.max < full.max  # the wrong range it would have given
+    assert cut.notes[0].startswith("incomplete: the computation ended") and \
+        "--max-steps" in cut.notes[0]
+    argv = ["envelope", "--preset", "paper-regular", "--free", "launch_angle=78:86",
+            "--quantity", "z1", "--points", "9", "--max-steps", "14"]
+    assert main(argv) == 3
+    assert "incomplete" in capsys.readouterr().err
+    main(argv + ["--json"])
+    assert json.loads(capsys.readouterr().out)["status"] == "incomplete"
+    assert main(argv[:-2]) == 0  # the same scan with the flights complete

@@ -60,7 +60,7 @@ from pathlib import Path
 from typing import Any, Iterable
 
 from .errors import MISSING, CaseFileError, InputError
-from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
+from .model import EVENT_KINDS, Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
 from .presets import PRESETS, preset_dict
 
 __all__ = ["load_case", "preset", "case_from_dict", "case_to_dict", "dumps_toml",
@@ -502,6 +502,10 @@ def _events(raw: Any) -> tuple:
         if "kind" not in t:
             raise InputError(f"{label}.kind", MISSING,
                              "apogee, altitude, vertical_speed or path_angle (required)")
+        if t["kind"] in EVENT_KINDS and t["kind"] != "apogee" and "value" not in t:
+            # (as --event KIND=VALUE requires it)
+            raise InputError(f"{label}.value", MISSING,
+                             f"the level the {t['kind']} crosses (m, m/s or deg; required)")
         try:
             out.append(Event(**t))
         except InputError as e:

@@ -650,6 +650,14 @@ def _cmd_solve(args: argparse.Namespace) -> int:
             TPBVPStatus.NOT_FOUND: EXIT_NOT_FOUND}[res.status]
 
 
+def _envelope_status(env) -> str:
+    """ok; incomplete (some flights ended by the computation: the range found is over the
+    others only); not_found (all of them); no_admissible_trajectory (the physics)."""
+    if env.unfinished:
+        return "incomplete" if env.min is not None else "not_found"
+    return "ok" if env.min is not None else "no_admissible_trajectory"
+
+
 def _cmd_envelope(args: argparse.Namespace) -> int:
     from . import tpbvp
     from .report import envelope_report, to_json
@@ -670,8 +678,7 @@ def _cmd_envelope(args: argparse.Namespace) -> int:
     if args.json:
         d = env.to_dict(samples=True)
         d["bound"] = tpbvp.physical_bound(case, args.quantity, env.free)
-        d["status"] = "ok" if env.min is not None else \
-            ("not_found" if env.unfinished else "no_admissible_trajectory")
+        d["status"] = _envelope_status(env)
         d["envelope"] = {k: d[k] for k in ("min", "max", "argmin", "argmax")}
         from .results import document
         f = env.free
@@ -683,7 +690,7 @@ def _cmd_envelope(args: argparse.Namespace) -> int:
         from .richreport import emit, envelope_tables
         bound = tpbvp.physical_bound(case, args.quantity, env.free)
         emit(lambda: envelope_report(env, bound), lambda: envelope_tables(env, bound))
-    if env.min is None and env.unfinished:  # an empty envelope the computation made
+    if env.unfinished:  # flights the computation ended: the range is not the envelope
         print(f"gravturn: error: {env.notes[0]}", file=sys.stderr)
         return EXIT_EARLY_END
     return EXIT_OK
@@ -704,8 +711,7 @@ def _cmd_envelope2(args: argparse.Namespace) -> int:
         _save(plots, plots.plot_envelope2(env), args.plot)
     if args.json:
         d = env.to_dict(samples=True)
-        d["status"] = "ok" if env.min is not None else \
-            ("not_found" if env.unfinished else "no_admissible_trajectory")
+        d["status"] = _envelope_status(env)
         d["envelope"] = {k: d[k] for k in ("min", "max", "argmin", "argmax")}
         from .results import document
         print(to_json(document("gravturn.envelope", case, {
@@ -714,7 +720,7 @@ def _cmd_envelope2(args: argparse.Namespace) -> int:
             "points": points, "max_steps": args.max_steps}, d)))
     else:
         print(env.report())
-    if env.min is None and env.unfinished:  # an empty grid the computation made
+    if env.unfinished:  # flights the computation ended: the map is not the envelope
         print(f"gravturn: error: {env.notes[0]}", file=sys.stderr)
         return EXIT_EARLY_END
     return EXIT_OK

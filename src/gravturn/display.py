@@ -199,7 +199,7 @@ def trajectory_html(traj: Any, figure: bool = True) -> str:
         Well-formed, self-contained HTML (a ``<div>``).
     """
     b = traj.burnout
-    head = [("status", f"{traj.status.code}: {traj.status.value}"),
+    head = [("status", f"{traj.status.value} ({traj.status.code})"),
             ("method", f"{traj.method}, tol {num(traj.tol, 'g')}")]
     state = state_rows(b if b is not None else traj.end)
     parts = [table_html("gravturn trajectory", head),

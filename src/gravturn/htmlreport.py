@@ -42,9 +42,22 @@ def _case_rows(case: Any) -> list[tuple[str, str]]:
         rows.append((f"stage {k}", f"m0 {num(v.m0)} kg, thrust {num(v.thrust)} N, mass flow "
                      f"{num(v.mass_flow)} kg/s, propellant {num(v.propellant_mass)} kg, area "
                      f"{num(v.area)} m\u00b2, cd {num(v.cd)}, cl {num(v.cl)}, alpha "
-                     f"{num(v.alpha_deg)} deg, eps {num(v.eps_deg)} deg"))
+                     f"{num(v.alpha_deg)} deg, eps {num(v.eps_deg)} deg"
+                     + (f", jettison {num(st.jettison_mass)} kg" if st.jettison_mass else "")
+                     + (f", then a coast of {num(st.coast_time)} s" if st.coast_time else "")
+                     + "".join(f", {k} {num(getattr(st, k))}" for k in
+                               ("coast_area", "coast_cd", "coast_cl", "coast_alpha_deg")
+                               if getattr(st, k) is not None)
+                     + (f", {len(st.schedule)} schedule entries" if st.schedule else "")))
+    la = case.launch
+    kick = [f"{k} {num(getattr(la, k))}" for k in ("rail_length", "rail_release_speed",
+                                                    "kick_time", "kick_speed", "kick_deg")
+            if getattr(la, k) is not None]
+    if kick:
+        rows.append(("lift-off settings", ", ".join(kick)))
     for label, attr, unit in (("burn time (stage 1)", "burn_time", "s"),
-                              ("ideal delta-v", "ideal_delta_v", "m/s")):
+                              ("ideal delta-v (stage 1)", "ideal_delta_v", "m/s"),
+                              ("ideal delta-v (all stages)", "total_ideal_delta_v", "m/s")):
         v = getattr(case, attr, None)
         if v is not None:
             rows.append((label, f"{num(v, '.6f')} {unit}"))

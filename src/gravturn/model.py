@@ -679,6 +679,10 @@ class Event:
             raise InputError("event.terminal", self.terminal, "true or false")
         if not isinstance(self.name, str):
             raise InputError("event.name", self.name, "a str (empty: a name from the kind)")
+        if self.kind == "apogee" and self.value != 0.0:
+            raise InputError("event.apogee.value", self.value, "0 or absent",
+                             "an apogee is where w falls through 0; for another level use "
+                             "vertical_speed")
         if self.kind == "apogee" and self.direction == "rising":
             raise InputError("event.apogee.direction", self.direction, "falling or both",
                              "an apogee is where w falls through 0")
@@ -763,9 +767,14 @@ class Case:
             if not isinstance(self.events, (tuple, list)):
                 raise InputError("events", type(self.events).__name__,
                                  "a tuple or list of gravturn.Event")
+            names: set[str] = set()
             for k, e in enumerate(self.events):
                 if not isinstance(e, Event):
                     raise InputError(f"events[{k + 1}]", type(e).__name__, "a gravturn.Event")
+                if e.name in names:  # results are looked up by name
+                    raise InputError(f"events[{k + 1}].name", e.name, "a name no other event "
+                                     "of the case has")
+                names.add(e.name)
             object.__setattr__(self, "events", tuple(self.events))
 
     # --- Table 1, calculated parameters -------------------------------------------------------
@@ -863,8 +872,23 @@ class Case:
 
     @property
     def ideal_delta_v(self) -> float:
-        """Ideal velocity increment ``(T/c) ln(m0/m1)`` (rocket equation), m/s."""
+        """Ideal velocity increment ``(T/c) ln(m0/m1)`` (rocket equation) of the first stage
+        (the paper's vehicle), m/s; :attr:`total_ideal_delta_v` sums every stage."""
         return self.vehicle.exhaust_velocity * math.log(self.vehicle.m0 / self.vehicle.m1)
+
+    @property
+    def total_ideal_delta_v(self) -> float:
+        """Ideal velocity increment of the whole vehicle, m/s: the rocket equation summed over
+        every stage and every constant-thrust interval of its schedule,
+        ``sum (T/c) ln(m_a/m_b)`` (no gravity, drag or steering losses)."""
+        dv = 0.0
+        for st in self.stages:
+            m = st.vehicle.m0
+            for ta, tb, p in st.intervals():
+                m_b = m - p["mass_flow"] * (tb - ta)
+                dv += p["thrust"] / p["mass_flow"] * math.log(m / m_b)
+                m = m_b
+        return dv
 
     def table1(self) -> dict[str, float]:
         """The calculated parameters of Table 1 as a flat dict keyed by the paper's symbols."""

@@ -66,7 +66,9 @@ def simulate_report(traj: Trajectory, *, max_segments: int = 40) -> str:
     g = "-" if l.gamma_deg is None else f"{l.gamma_deg:.6f} deg"
     lines.append(f"  t0 = {l.t0:g} s, x0 = {l.x0:g} m, z0 = {l.z0:g} m, "
                  f"speed = {l.speed:g} m/s, gamma = {g}, mass = {case.vehicle.m0:g} kg")
-    lines.append(f"  burn time {case.burn_time:.6f} s (stage 1), ideal delta-v {case.ideal_delta_v:.3f} m/s")
+    lines.append(f"  burn time {case.burn_time:.6f} s (stage 1), ideal delta-v {case.ideal_delta_v:.3f} m/s"
+                 + ("" if case.single_stage else
+                    f" (stage 1; all stages {case.total_ideal_delta_v:.3f} m/s)"))
     lines.append("")
     lines.append(f"  lift-off: {LIFTOFF_MODES[l.mode]}")
     if "gamma_star_deg" in traj.info:

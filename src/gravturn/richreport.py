@@ -148,7 +148,8 @@ def simulate_tables(traj: Any, *, max_segments: int = 40) -> list:
         line += f", gamma* = {traj.info['gamma_star_deg']:.6f} deg"
     out.append(Text(line))
     out.append(Text(f"burn time {case.burn_time:.6f} s (stage 1), ideal delta-v "
-                    f"{case.ideal_delta_v:.3f} m/s"))
+                    f"{case.ideal_delta_v:.3f} m/s" + ("" if case.single_stage else
+                    f" (stage 1; all stages {case.total_ideal_delta_v:.3f} m/s)")))
     if traj.burnout is not None:
         out.append(_state_table("Burn-out", traj.burnout))
         if traj.end.t != traj.burnout.t:

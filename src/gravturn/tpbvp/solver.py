@@ -368,11 +368,15 @@ def envelope(case: Case, free: FreeParameter, name: str, *, method: str = "III",
     scan = _scan(bmap, free, name, points)
     env = _envelope_from(scan, free, name)
     env.unfinished = dict(bmap.unfinished)
-    if env.min is None and bmap.unfinished:
-        env.notes.insert(0, f"no flight reached the end, and the computation ended some: "
-                         f"{bmap.unfinished_text()}; nothing is proven"
-                         + ("; raise max_steps (--max-steps)" if "max_steps" in bmap.unfinished
-                            else ""))
+    if bmap.unfinished:
+        raise_ = "; raise max_steps (--max-steps)" if "max_steps" in bmap.unfinished else ""
+        if env.min is None:
+            env.notes.insert(0, f"no flight reached the end, and the computation ended some: "
+                             f"{bmap.unfinished_text()}; nothing is proven" + raise_)
+        else:
+            env.notes.insert(0, f"incomplete: the computation ended {bmap.unfinished_text()}; "
+                             f"min and max are over the other flights only, and the edges "
+                             f"found need not be physical" + raise_)
     env.notes = list(dict.fromkeys(env.notes + bmap.notes[:3]))
     env._scan = scan  # type: ignore[attr-defined]
     return env
@@ -579,10 +583,12 @@ def envelope2(case: Case, free: Sequence[FreeParameter], name: str, *, method: s
                 notes.append(f"the {kind} is {where}: the grid point's value (not refined)")
             ext[kind] = best
     unfinished = dict(bmap.unfinished)
-    if not ext and unfinished:
-        notes.insert(0, f"no flight reached the end, and the computation ended some: "
-                        f"{bmap.unfinished_text()}; nothing is proven"
-                     + ("; raise max_steps (--max-steps)" if "max_steps" in unfinished else ""))
+    if unfinished:
+        raise_ = "; raise max_steps (--max-steps)" if "max_steps" in unfinished else ""
+        notes.insert(0, (f"no flight reached the end, and the computation ended some: "
+                         f"{bmap.unfinished_text()}; nothing is proven" if not ext else
+                         f"incomplete: the computation ended {bmap.unfinished_text()}; min and "
+                         f"max are over the other grid points only") + raise_)
     notes = list(dict.fromkeys(notes + bmap.notes[:3]))
     mn, mx = ext.get("min"), ext.get("max")
     return Envelope2(name, (fa, fb), a, b, q, None if mn is None else mn[0],
