@@ -300,13 +300,29 @@ def _envelope_rows(env: Any) -> list[tuple[str, str]]:
     return rows
 
 
+def _with_notes(title: str, rows: list[tuple[str, str]], notes: Iterable[str]) -> str:
+    """A table, then its notes as small lines below it."""
+    out = table_html(title, rows)
+    for n in notes:
+        out += f'<div style="font-size:11px;color:#555;font-family:sans-serif">note: {_esc(n)}</div>'
+    return f"<div>{out}</div>"
+
+
 def envelope_html(env: Any) -> str:
     """HTML of an :class:`~gravturn.tpbvp.Envelope`: the quantity, the free range, min and max
     with where they are, and the notes."""
-    out = table_html("gravturn envelope", _envelope_rows(env))
-    for n in env.notes:
-        out += f'<div style="font-size:11px;color:#555;font-family:sans-serif">note: {_esc(n)}</div>'
-    return f"<div>{out}</div>"
+    return _with_notes("gravturn envelope", _envelope_rows(env), env.notes)
+
+
+def _range_repr(head: str, env: Any, where: Any, u: str) -> str:
+    """``head``, then max and min with ``where(arg)``, then the first note: <= 6 lines."""
+    lines = [head]
+    if env.max is not None:
+        lines.append(f"  max {env.max:.8g} {u} at {where(env.argmax)}")
+        lines.append(f"  min {env.min:.8g} {u} at {where(env.argmin)}")
+    if env.notes:
+        lines.append(f"  {len(env.notes)} note(s): {env.notes[0]}")
+    return _repr(lines)
 
 
 def envelope_repr(env: Any) -> str:
@@ -314,14 +330,42 @@ def envelope_repr(env: Any) -> str:
     from .tpbvp.problem import QUANTITIES
     u = QUANTITIES.get(env.quantity, "")
     f = env.free
-    lines = [f"<Envelope of {env.quantity} [{u}] over {f}: {int(env.p.size)} points, "
-             f"{env.admissible} admissible>"]
+    return _range_repr(f"<Envelope of {env.quantity} [{u}] over {f}: {int(env.p.size)} points, "
+                       f"{env.admissible} admissible>", env,
+                       lambda p: f"{f.name} = {p:.8g} {f.unit}", u)
+
+
+def _where2(env: Any, ab: Any) -> str:
+    fa, fb = env.free
+    return (f"{fa.name} = {num(ab[0], '.8g')} {fa.unit}, "
+            f"{fb.name} = {num(ab[1], '.8g')} {fb.unit}")
+
+
+def envelope2_repr(env: Any) -> str:
+    """Short text of a two-parameter envelope: at most 6 lines of 100 characters."""
+    from .tpbvp.problem import QUANTITIES
+    u = QUANTITIES.get(env.quantity, "")
+    fa, fb = env.free
+    n1, n2 = env.points
+    return _range_repr(f"<Envelope2 of {env.quantity} [{u}] over {fa} x {fb}: {n1} x {n2} "
+                       f"grid, {env.admissible} admissible>", env, env._where, u)
+
+
+def envelope2_html(env: Any) -> str:
+    """HTML of a :class:`~gravturn.tpbvp.solver.Envelope2`: the quantity, the two free ranges,
+    the grid, min and max with where they are, and the notes."""
+    from .tpbvp.problem import QUANTITIES
+    u = QUANTITIES.get(env.quantity, "")
+    fa, fb = env.free
+    n1, n2 = env.points
+    rows = [("quantity", f"{env.quantity} at burn-out [{u}]"), ("free", f"{fa}; {fb}"),
+            ("grid", f"{n1} x {n2} points ({env.admissible} admissible)")]
     if env.max is not None:
-        lines.append(f"  max {env.max:.8g} {u} at {f.name} = {env.argmax:.8g} {f.unit}")
-        lines.append(f"  min {env.min:.8g} {u} at {f.name} = {env.argmin:.8g} {f.unit}")
-    if env.notes:
-        lines.append(f"  {len(env.notes)} note(s): {env.notes[0]}")
-    return _repr(lines)
+        rows += [(k, f"{num(getattr(env, k), '.8g')} {u} at "
+                     f"{_where2(env, getattr(env, 'arg' + k))}") for k in ("max", "min")]
+    else:
+        rows.append(("range", "no admissible point"))
+    return _with_notes("gravturn envelope (two free parameters)", rows, env.notes)
 
 
 def solve_html(res: Any) -> str:

@@ -469,42 +469,13 @@ class Envelope2:
 
     def __repr__(self) -> str:
         """At most 6 lines of 100 characters: the quantity, the grid, min and max."""
-        from ..display import _repr
-        from .problem import QUANTITIES
-        u = QUANTITIES[self.quantity]
-        fa, fb = self.free
-        n1, n2 = self.points
-        lines = [f"<Envelope2 of {self.quantity} [{u}] over {fa} x {fb}: {n1} x {n2} grid, "
-                 f"{self.admissible} admissible>"]
-        if self.max is not None:
-            lines.append(f"  max {self.max:.8g} {u} at {self._where(self.argmax)}")
-            lines.append(f"  min {self.min:.8g} {u} at {self._where(self.argmin)}")
-        if self.notes:
-            lines.append(f"  {len(self.notes)} note(s): {self.notes[0]}")
-        return _repr(lines)
+        from ..display import envelope2_repr
+        return envelope2_repr(self)
 
     def _repr_html_(self) -> str:
-        """A compact table for Jupyter (:func:`gravturn.display.table_html`)."""
-        from ..display import _esc, num, table_html
-        from .problem import QUANTITIES
-        u = QUANTITIES[self.quantity]
-        fa, fb = self.free
-        n1, n2 = self.points
-        rows = [("quantity", f"{self.quantity} at burn-out [{u}]"), ("free", f"{fa}; {fb}"),
-                ("grid", f"{n1} x {n2} points ({self.admissible} admissible)")]
-        if self.max is not None:
-            for k in ("max", "min"):
-                ab = getattr(self, "arg" + k)
-                rows.append((k, f"{num(getattr(self, k), '.8g')} {u} at {fa.name} = "
-                                f"{num(ab[0], '.8g')} {fa.unit}, {fb.name} = "
-                                f"{num(ab[1], '.8g')} {fb.unit}"))
-        else:
-            rows.append(("range", "no admissible point"))
-        out = table_html("gravturn envelope (two free parameters)", rows)
-        for n in self.notes:
-            out += (f'<div style="font-size:11px;color:#555;font-family:sans-serif">note: '
-                    f'{_esc(n)}</div>')
-        return f"<div>{out}</div>"
+        """A compact table for Jupyter (:func:`gravturn.display.envelope2_html`)."""
+        from ..display import envelope2_html
+        return envelope2_html(self)
 
     def to_dict(self, *, samples: bool = False) -> dict[str, Any]:
         """A JSON-ready dict; with ``samples`` the grid axes and values (null where
