@@ -528,42 +528,11 @@ def _cmd_propagate(args: argparse.Namespace) -> int:
             "t0": args.t0, "state": list(state), "t_end": args.t_end, "method": args.method,
             "tol": args.tol, "max_steps": args.max_steps}, traj.to_dict())))
     else:
-        print(_propagate_report(traj, state))
+        from .report import propagate_report
+        print(propagate_report(traj))
     for w in traj.warnings:
         print(f"gravturn: warning: {w}", file=sys.stderr)
     return EXIT_OK if traj.status.reached_end else EXIT_EARLY_END
-
-
-def _state_line(st) -> str:
-    return (f"t = {st.t:.6f} s  x = {st.x:.6f} m  z = {st.z:.6f} m  u = {st.u:.6f} m/s  "
-            f"w = {st.w:.6f} m/s  speed = {st.speed:.6f} m/s  gamma = {st.gamma_deg:.6f} deg  "
-            f"mass = {st.mass:.6g} kg")
-
-
-def _propagate_report(traj, state) -> str:
-    """Readable report of a propagation: start, end, phases, events, steps."""
-    way = "backward" if traj.t_end < traj.t_start else "forward"
-    lines = [f"gravturn propagate: {traj.case.display_name}  ({way}, method {traj.method}, "
-             f"tol {traj.tol:g})", "", "Start", "  " + _state_line(traj(traj.t_start)),
-             "End" if traj.status.reached_end else f"End: {traj.status.value}",
-             "  " + _state_line(traj.end), f"  {traj.message}", ""]
-    if traj.phases:
-        lines.append("Phases")
-        for ph in traj.phases:
-            lines.append(f"  {ph.name:16s} {ph.start.t:12.6f} -> {ph.end.t:12.6f} s  "
-                         f"{ph.steps:6d} steps")
-        lines.append("")
-    if traj.events:
-        lines.append("Events")
-        for e in traj.events:
-            st = e.state
-            lines.append(f"  {e.name:22s} t = {e.t:12.6f} s  x = {st.x:12.3f} m  "
-                         f"z = {st.z:12.3f} m  gamma = {st.gamma_deg:10.4f} deg"
-                         f"{'  (terminal)' if e.terminal else ''}")
-        lines.append("")
-    est = "-" if traj.error_estimate is None else f"{traj.error_estimate:.2e}"
-    lines.append(f"Integration: {traj.n_steps} steps, order {traj.order}, error estimate {est}")
-    return "\n".join(lines)
 
 
 def _cmd_report(args: argparse.Namespace) -> int:

@@ -11,7 +11,7 @@ from typing import Any
 from .display import ascent_rows  # re-exported: every report shows the ascent figures
 from .trajectory import State, Trajectory
 
-__all__ = ["simulate_report", "trajectory_csv", "ascent_rows", "to_json", "jsonable", "paper_report",
+__all__ = ["simulate_report", "propagate_report", "trajectory_csv", "ascent_rows", "to_json", "jsonable", "paper_report",
            "solve_report", "envelope_report"]
 
 
@@ -53,6 +53,18 @@ def _state_lines(s: State) -> list[str]:
         f"  flight path angle   gamma = {s.gamma_deg:14.6f} deg",
         f"  mass                    m = {s.mass:14.3f} kg",
     ]
+
+
+def _event_lines(traj: Trajectory) -> list[str]:
+    """The "Events" block of a report (nothing when there are none)."""
+    if not traj.events:
+        return []
+    lines = ["Events"]
+    for e in traj.events:
+        st = e.state
+        lines.append(f"  {e.name:22s} t = {e.t:12.6f} s  x = {st.x:12.3f} m  z = {st.z:12.3f} m"
+                     f"  gamma = {st.gamma_deg:10.4f} deg{'  (terminal)' if e.terminal else ''}")
+    return lines + [""]
 
 
 def simulate_report(traj: Trajectory, *, max_segments: int = 40) -> str:
@@ -101,13 +113,7 @@ def simulate_report(traj: Trajectory, *, max_segments: int = 40) -> str:
             lines.append(f"  {ph.name:20s} {ph.start.t:12.6f} {e.t:12.6f} {e.z:15.3f} "
                          f"{e.u:13.6f} {e.w:13.6f} {ph.steps:8d}")
         lines.append("")
-    if traj.events:
-        lines.append("Events")
-        for e in traj.events:
-            st = e.state
-            lines.append(f"  {e.name:22s} t = {e.t:12.6f} s  x = {st.x:12.3f} m  z = {st.z:12.3f} m"
-                         f"  gamma = {st.gamma_deg:10.4f} deg{'  (terminal)' if e.terminal else ''}")
-        lines.append("")
+    lines += _event_lines(traj)
     lines.append("Integration")
     est = "-" if traj.error_estimate is None else f"{traj.error_estimate:.2e} (relative, summed over steps)"
     lines.append(f"  steps {traj.n_steps}, order {traj.order}, error estimate {est}")
@@ -132,6 +138,31 @@ CSV_HEADER = ["t [s]", "x [m]", "z [m]", "u [m/s]", "w [m/s]", "speed [m/s]",
 CSV_FIGURES = (("max_q", "Pa"), ("t_max_q", "s"), ("z_max_q", "m"), ("max_accel_g", "g"),
                ("t_max_accel_g", "s"), ("max_axial_accel_g", "g"), ("t_max_axial_accel_g", "s"),
                ("max_mach", ""))
+
+
+def _state_line(st) -> str:
+    return (f"t = {st.t:.6f} s  x = {st.x:.6f} m  z = {st.z:.6f} m  u = {st.u:.6f} m/s  "
+            f"w = {st.w:.6f} m/s  speed = {st.speed:.6f} m/s  gamma = {st.gamma_deg:.6f} deg  "
+            f"mass = {st.mass:.6g} kg")
+
+
+def propagate_report(traj: Trajectory) -> str:
+    """Readable report of a propagation: start, end, phases, events, steps."""
+    way = "backward" if traj.t_end < traj.t_start else "forward"
+    lines = [f"gravturn propagate: {traj.case.display_name}  ({way}, method {traj.method}, "
+             f"tol {traj.tol:g})", "", "Start", "  " + _state_line(traj(traj.t_start)),
+             "End" if traj.status.reached_end else f"End: {traj.status.value}",
+             "  " + _state_line(traj.end), f"  {traj.message}", ""]
+    if traj.phases:
+        lines.append("Phases")
+        for ph in traj.phases:
+            lines.append(f"  {ph.name:16s} {ph.start.t:12.6f} -> {ph.end.t:12.6f} s  "
+                         f"{ph.steps:6d} steps")
+        lines.append("")
+    lines += _event_lines(traj)
+    est = "-" if traj.error_estimate is None else f"{traj.error_estimate:.2e}"
+    lines.append(f"Integration: {traj.n_steps} steps, order {traj.order}, error estimate {est}")
+    return "\n".join(lines)
 
 
 def trajectory_csv(traj: Trajectory, n: int = 701, *, comments: bool = False) -> str:
