@@ -65,21 +65,18 @@ def main() -> None:
     proto = ctypes.CFUNCTYPE(None, ctypes.c_double, dptr, dptr, ctypes.c_int64, dptr)
     f_loop, f_unr = proto(loop.address), proto(unrolled[ORDER].address)
 
-    @njit
-    def run_loop(reps, y, p, S):
-        acc = 0.0
-        for r in range(reps):
-            f_loop(1e-3 * r, y.ctypes, p.ctypes, ORDER, S.ctypes)
-            acc += S[0, ORDER]
-        return acc
+    def direct(f):
+        """A numba loop calling the ctypes function ``f`` (bound at compile time)."""
+        @njit
+        def run(reps, y, p, S):
+            acc = 0.0
+            for r in range(reps):
+                f(1e-3 * r, y.ctypes, p.ctypes, ORDER, S.ctypes)
+                acc += S[0, ORDER]
+            return acc
+        return run
 
-    @njit
-    def run_unrolled(reps, y, p, S):
-        acc = 0.0
-        for r in range(reps):
-            f_unr(1e-3 * r, y.ctypes, p.ctypes, ORDER, S.ctypes)
-            acc += S[0, ORDER]
-        return acc
+    run_loop, run_unrolled = direct(f_loop), direct(f_unr)
 
     @njit
     def run_numba_loop(reps, y, prm, C, W):

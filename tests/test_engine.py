@@ -174,10 +174,11 @@ def test_rhs_written_once_equals_the_kernel_rhs():
     assert np.allclose(got, out, rtol=1e-14, atol=0)
 
 
-def test_unrolled_and_loop_kernels_agree_and_compile_fast():
+def test_unrolled_and_loop_kernels_agree():
+    """The same operations in the same order: the same bits (compile times are measured by
+    benchmarks/bench_engine.py, not here)."""
     prog = decompose(method_iii())
     _, p, y = _case_iii()
     loop, unrolled = compile_program(prog), compile_program(prog, order=15)
     a, b = loop.coefficients(1.0, y, p, 15)[:4], unrolled.coefficients(1.0, y, p, 15)
-    assert np.array_equal(a, b[:4])  # the same operations in the same order
-    assert loop.seconds > 0 and unrolled.seconds > 0  # measured (benchmarks/bench_engine.py)
+    assert np.array_equal(a, b[:4])

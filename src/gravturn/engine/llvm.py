@@ -156,7 +156,7 @@ def emit(prog: Program, name: str = "taylor") -> str:
     tval = b.select(b.icmp_signed("==", n, c1), one, zero)
     store(tval, prog.time_slot, n)
 
-    def coef(o, idx_is_n=True):
+    def coef(o):
         if o[0] == "s":
             return load(o[1], n)
         return zero  # a scalar has no term of order n >= 1
