@@ -381,10 +381,7 @@ def _sweep_points(d: Mapping) -> dict:
     except (TypeError, ValueError, KeyError, AttributeError, IndexError, OverflowError) as e:
         raise InputError("sweep", f"<{type(e).__name__}>", "a document SweepResult.to_dict "
                          "wrote") from None
-    # the policy the run had: saved, or the only one under which its points can be
-    invalid = s.get("invalid") or ("mark" if "invalid_input" in status or
-                                   s.get("dispersions") is not None else "raise")
-    return {"result": result, "invalid": invalid}
+    return {"result": result, "invalid": result.policy}
 
 
 def _int_key(n: int) -> Check:

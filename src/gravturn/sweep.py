@@ -483,7 +483,7 @@ def _nc_int(v: int) -> int | str:
     return v if -2 ** 31 <= v < 2 ** 31 else str(v)
 
 
-def _saved_invalid(d: Mapping[str, Any], status: Sequence[str]) -> str | None:
+def _saved_invalid(d: Mapping[str, Any]) -> str | None:
     """The invalid-point policy a saved document records (None if it records none)."""
     v = d.get("invalid")
     if v is None:
@@ -549,6 +549,16 @@ class SweepResult:
 
     def __len__(self) -> int:
         return int(self.inputs.shape[0])
+
+    @property
+    def policy(self) -> str:
+        """The invalid-point policy of the run: the one it recorded, else the only one under
+        which its points can be (``"mark"`` for a Monte Carlo run or one holding invalid
+        points, ``"raise"`` otherwise)."""
+        if self.invalid is not None:
+            return self.invalid
+        return "mark" if self.dispersions is not None or \
+            "invalid_input" in set(self.status) else "raise"
 
     def __repr__(self) -> str:
         """At most 6 lines of 100 characters: points, keys, counts, burn-out z and speed."""
@@ -793,7 +803,7 @@ class SweepResult:
                    method=method, tol=float(tol), max_steps=max_steps, shape=shape,
                    coords=coords, dispersions=dispersions,
                    seed=None if seed is None else int(seed), timing=dict(timing or {}),
-                   invalid=_saved_invalid(d, status))
+                   invalid=_saved_invalid(d))
 
     @classmethod
     def from_json(cls, text_or_path: str | os.PathLike) -> "SweepResult":
@@ -819,8 +829,7 @@ class SweepResult:
         "mark" where the result holds invalid points or is a Monte Carlo run); ``kwargs``
         override the settings."""
         kw = dict(tol=self.tol, method=self.method, max_steps=self.max_steps,
-                  invalid=self.invalid or ("mark" if self.dispersions is not None or
-                                           "invalid_input" in set(self.status) else "raise"))
+                  invalid=self.policy)
         kw.update(kwargs)
         if self.shape is not None and self.coords is not None:
             params = {k: self.coords[k] for k in self.names}
