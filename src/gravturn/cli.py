@@ -24,7 +24,7 @@ from typing import Sequence
 
 from . import __version__
 from .errors import GravturnError, InputError
-from .model import METHOD_NAMES
+from .model import MAX_STEPS, METHOD_NAMES
 
 __all__ = ["main", "EXIT_OK", "EXIT_INTERNAL", "EXIT_INPUT", "EXIT_EARLY_END", "EXIT_INFEASIBLE",
            "EXIT_NOT_CONVERGED", "EXIT_NOT_FOUND"]
@@ -63,8 +63,6 @@ CSV_EXTENSIONS = (".csv",)
 OUT_EXTENSIONS = (".csv", ".json", ".nc")
 HTML_EXTENSIONS = (".html", ".htm")
 
-#: The largest step budget accepted (the library bound, gravturn.simulate.MAX_STEPS).
-MAX_STEPS = 10**9
 
 
 def _add_output_args(p: argparse.ArgumentParser) -> None:

@@ -626,6 +626,11 @@ _STAGE_RANGES: dict[str, _Range] = {
 #: CLI's --method choices and the saved-result schema read this one tuple.
 METHOD_NAMES = ("III", "I", "II", "numeric")
 
+#: The largest step budget accepted (a flight of the paper's vehicle takes tens of steps; the
+#: counters of the compiled kernels are int64, and a budget near 2**63 overflowed to none):
+#: simulate, the CLI's --max-steps and the saved-result schema read this one number.
+MAX_STEPS = 10**9
+
 
 # --------------------------------------------------------------------------------------------
 # events (the configuration; gravturn.events locates them)

@@ -23,7 +23,7 @@ from typing import Any, Callable, Mapping
 
 from .caseio import case_from_dict, case_to_dict
 from .errors import GravturnError, InputError
-from .model import METHOD_NAMES
+from .model import MAX_STEPS, METHOD_NAMES
 
 __all__ = ["rerun", "document", "read", "KINDS", "SETTINGS", "MAX_BYTES", "MAX_DEPTH"]
 
@@ -38,7 +38,7 @@ MAX_BYTES = 64 * 2**20
 MAX_DEPTH = 64
 
 _METHODS = METHOD_NAMES
-_MAX_STEPS = 10**9
+_MAX_STEPS = MAX_STEPS
 _MAX_INT = 2**63 - 1
 
 

@@ -19,7 +19,7 @@ from . import events as ev
 from .dynamics import I_C, I_M0, mass_of, pack, pack_arc
 from .errors import InputError, IntegrationError
 from .flight import Piece, _mass_at, fly, launch_warnings, run_arc
-from .model import MAX_SPEED, METHOD_NAMES, MIN_NORMAL, Case
+from .model import MAX_SPEED, MAX_STEPS, METHOD_NAMES, MIN_NORMAL, Case
 from .series import continuation as cont
 from .trajectory import LATER, Phase, State, Status, Trajectory
 
@@ -31,9 +31,6 @@ METHODS = METHOD_NAMES
 
 #: Accepted tolerances.
 TOL_RANGE = (1e-15, 1e-3)
-#: The largest step budget accepted (a flight of the paper's vehicle takes tens of steps; the
-#: counters of the compiled kernels are int64, and a budget near 2**63 overflowed to none).
-MAX_STEPS = 10**9
 _CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
 _SCIPY_MIN_RTOL = 2.3e-14
 
