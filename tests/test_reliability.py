@@ -64,6 +64,7 @@ BAD = {
                        "eps_deg": ({"t": 1.0}, -91.0, "eps_deg")},
     gt.Stage: {"vehicle": ({}, {"m0": 1.0}, "Vehicle"),
                "schedule": ({"vehicle": gt.Vehicle(**VEH)}, ("t=1",), "ScheduleEntry"),
+               "interpolate": ({"vehicle": gt.Vehicle(**VEH)}, "spline", '"step", "linear"'),
                "jettison_mass": ({"vehicle": gt.Vehicle(**VEH)}, -1.0, "jettison_mass"),
                "coast_time": ({"vehicle": gt.Vehicle(**VEH)}, -1.0, "coast_time"),
                "coast_area": ({"vehicle": gt.Vehicle(**VEH)}, 0.0, "coast_area"),
@@ -119,7 +120,8 @@ KEYS = {"environment": ["g", "rho0", "scale_height", "wind"],
         "vehicle": list(VEH) + ["mass"],
         "launch": ["t0", "x0", "z0", "speed", "gamma_deg", "u0", "w0", "rail_length",
                    "rail_release_speed", "kick_time", "kick_speed", "kick_deg", "spin"],
-        "stage": list(VEH) + ["jettison_mass", "coast_time"]}
+        "stage": list(VEH) + ["jettison_mass", "coast_time", "interpolate", "pitch",
+                              "pitch_angle"]}
 scalar = st.one_of(
     st.floats(allow_nan=True, allow_infinity=True), st.integers(-10**30, 10**30),
     st.sampled_from([0, 1, -1, 0.5, 89.999, 90, 180, -180, 1e308, 5e-324, 1e5, 1e6]),

@@ -32,8 +32,28 @@ class ReferenceResult:
 
 
 def _make_rhs(prm: np.ndarray):
+    from .dynamics import I_VARY, engine_at
     T, c, m0, t0, kA, A, B, ca, sa, g, ell, z0 = (float(prm[i]) for i in range(12))
     exp, sqrt = math.exp, math.sqrt
+    if prm[I_VARY]:
+        from .dynamics import I_DC
+        dc = float(prm[I_DC])
+        eng = engine_at.py_func if hasattr(engine_at, "py_func") else engine_at
+
+        def fv(t: float, y: np.ndarray) -> np.ndarray:
+            u = y[2]
+            w = y[3]
+            v = sqrt(u * u + w * w)
+            if v == 0.0:
+                return np.full(4, np.nan)
+            s = t - t0
+            m = m0 - (c + 0.5 * dc * s) * s
+            Tt, At, Bt, cat, sat = eng(prm, t)
+            k = kA * exp(-(y[1] - z0) / ell) * v
+            return np.array([u, w,
+                             (Tt * (cat * u - sat * w) / v - k * (At * u + Bt * w)) / m,
+                             (Tt * (sat * u + cat * w) / v - k * (At * w - Bt * u)) / m - g])
+        return fv
 
     def f(t: float, y: np.ndarray) -> np.ndarray:
         u = y[2]

@@ -204,7 +204,14 @@ def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10,
     ts_flight = np.linspace(t0, t_end, 41)
     y_ref_flight = ref(ts_flight).as_array()
     methods = []
+    notes: list[str] = []
+    from .simulate import check_method
     for m in ("III", "I", "II"):
+        try:
+            check_method(m, case)
+        except InputError as e:
+            notes.append(f"method {m} skipped: {e}")
+            continue
         traj = simulate(case, m, tol=tol, max_steps=max_steps)
         dt = _best_time(lambda: simulate(case, m, tol=tol, max_steps=max_steps), repeat)
         end_err = rel_error(traj.end.as_array(), ref.end.as_array()) \
@@ -222,7 +229,6 @@ def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10,
                                 max(rel_error(rn(t).as_array(), y_ref_flight[:, k])
                                     for k, t in enumerate(ts_flight[ts_flight <= rn.t_end]))))
     globals_ = []
-    notes: list[str] = []
     max_order = max(orders)
     for m in ("III", "I", "II"):
         if case.launch.speed == 0.0 and m != "III":

@@ -19,7 +19,7 @@ import numpy as np
 from ._jit import kernel
 from .model import Case, cos_sin_deg
 
-__all__ = ["pack", "pack_arc", "with_gamma_star", "mass_of", "rhs", "P"]
+__all__ = ["pack", "pack_arc", "with_gamma_star", "mass_of", "engine_at", "rhs", "P"]
 
 # Indices into the packed parameter vector shared by every kernel (module constants, so that the
 # compiled kernels see them as literals).
@@ -27,7 +27,11 @@ I_T, I_C, I_M0, I_T0, I_KA, I_A, I_B, I_CAE, I_SAE, I_G, I_ELL, I_Z0, I_X0, I_VS
 I_B11, I_B12, I_B21, I_B22, I_F11, I_F12, I_F21, I_F22 = range(15, 23)
 # lift-off phases: gamma* of the start from rest; rail direction and rail start point
 I_GSTAR, I_RCOS, I_RSIN, I_RX, I_RZ, I_GCOS, I_GSIN = range(23, 30)
-N_PARAMS = 30
+# linear schedules (gravturn.Stage interpolate = "linear"): I_VARY is 1.0 if a rate is not
+# zero; the rates of thrust (N/s) and flow (kg/s^2); alpha and alpha + eps at the arc start
+# (rad) and their rates (rad/s); cd and cl (to form A, B of eq 3b at any alpha)
+I_VARY, I_DT, I_DC, I_AL, I_DAL, I_AE, I_DAE, I_CD, I_CL = range(30, 39)
+N_PARAMS = 39
 
 
 class P:
@@ -36,6 +40,7 @@ class P:
     T, C, M0, T0, KA, A, B, CAE, SAE, G, ELL, Z0, X0, VSTAR, AW = range(15)
     B11, B12, B21, B22, F11, F12, F21, F22 = range(15, 23)
     GSTAR, RCOS, RSIN, RX, RZ, GCOS, GSIN = range(23, 30)
+    VARY, DT, DC, AL, DAL, AE, DAE, CD, CL = range(30, 39)
     SIZE = N_PARAMS
 
 
@@ -53,17 +58,26 @@ def pack(case: Case) -> np.ndarray:
 
 
 def _pack(case: Case) -> np.ndarray:
-    v, la = case.vehicle, case.launch
-    return pack_arc(case.environment, thrust=v.thrust, mass_flow=v.mass_flow, m_start=v.m0,
-                    t_start=la.t0, area=v.area, cd=v.cd, cl=v.cl, alpha_deg=v.alpha_deg,
-                    eps_deg=v.eps_deg, x_ref=la.x0, z_ref=la.z0)
+    # the first arc of the flight plan: the vehicle's values, and on a linear schedule the
+    # rates of its first interval (the global series about launch follow that arc)
+    st, la = case.stages[0], case.launch
+    v = st.vehicle
+    _, _, p = st.intervals()[0]
+    return pack_arc(case.environment, thrust=p["thrust"], mass_flow=p["mass_flow"], m_start=v.m0,
+                    t_start=la.t0, area=v.area, cd=v.cd, cl=v.cl, alpha_deg=p["alpha_deg"],
+                    eps_deg=p["eps_deg"], x_ref=la.x0, z_ref=la.z0, thrust_rate=p["thrust_rate"],
+                    mass_flow_rate=p["mass_flow_rate"], alpha_deg_rate=p["alpha_deg_rate"],
+                    eps_deg_rate=p["eps_deg_rate"])
 
 
 def pack_arc(env, *, thrust: float, mass_flow: float, m_start: float, t_start: float,
              area: float, cd: float, cl: float, alpha_deg: float, eps_deg: float,
-             x_ref: float, z_ref: float) -> np.ndarray:
-    """Parameters of one arc with constant engine and attitude, starting at ``t_start`` with
-    mass ``m_start``.
+             x_ref: float, z_ref: float, thrust_rate: float = 0.0,
+             mass_flow_rate: float = 0.0, alpha_deg_rate: float = 0.0,
+             eps_deg_rate: float = 0.0) -> np.ndarray:
+    """Parameters of one arc, starting at ``t_start`` with mass ``m_start``: constant engine
+    and attitude, or (nonzero ``*_rate``, in units per second) thrust, flow, alpha and eps
+    varying linearly from their values at ``t_start`` (a linear schedule).
 
     The dimensionless parameters of methods I and II (a, b_ij, f_ij, v*; eqs 12a, 13, 14, 18a)
     are formed with ``m_start`` in place of m0, so that ``tau = c (t - t_start)/m_start`` is the
@@ -87,6 +101,16 @@ def pack_arc(env, *, thrust: float, mass_flow: float, m_start: float, t_start: f
     p[I_ELL] = ell
     p[I_Z0] = z_ref
     p[I_X0] = x_ref
+    p[I_AL] = math.radians(alpha_deg)
+    p[I_AE] = math.radians(alpha_deg + eps_deg)
+    p[I_CD] = cd
+    p[I_CL] = cl
+    if thrust_rate or mass_flow_rate or alpha_deg_rate or eps_deg_rate:
+        p[I_VARY] = 1.0
+        p[I_DT] = thrust_rate
+        p[I_DC] = mass_flow_rate
+        p[I_DAL] = math.radians(alpha_deg_rate)
+        p[I_DAE] = math.radians(alpha_deg_rate + eps_deg_rate)
     if mass_flow > 0.0:
         b = m_start * thrust / (mass_flow ** 2 * ell)
         f = env.rho0 * area * ell / (2.0 * m_start)
@@ -98,9 +122,25 @@ def pack_arc(env, *, thrust: float, mass_flow: float, m_start: float, t_start: f
 
 
 def mass_of(prm, t):
-    """Mass ``m0 - c (t - t0)`` of an arc, eq (2b), at time(s) ``t``; ``prm`` is one packed
-    vector or a stack of them (one row per ``t``)."""
-    return prm[..., I_M0] - prm[..., I_C] * (t - prm[..., I_T0])
+    """Mass ``m0 - c (t - t0)`` of an arc, eq (2b), at time(s) ``t`` (less ``c' (t - t0)^2/2``
+    on an arc of a linear flow schedule); ``prm`` is one packed vector or a stack of them (one
+    row per ``t``)."""
+    s = t - prm[..., I_T0]
+    return prm[..., I_M0] - (prm[..., I_C] + 0.5 * prm[..., I_DC] * s) * s
+
+
+@kernel
+def engine_at(prm, t):
+    """``(T, A, B, cos(ae), sin(ae))`` of an arc at time ``t``: the packed constants, or on an
+    arc of a linear schedule their values at ``t`` (eq 3b with alpha(t), ae = alpha + eps)."""
+    if prm[I_VARY] == 0.0:
+        return prm[I_T], prm[I_A], prm[I_B], prm[I_CAE], prm[I_SAE]
+    s = t - prm[I_T0]
+    al = prm[I_AL] + prm[I_DAL] * s
+    ae = prm[I_AE] + prm[I_DAE] * s
+    ca, sa = math.cos(al), math.sin(al)
+    return (prm[I_T] + prm[I_DT] * s, prm[I_CD] * ca + prm[I_CL] * sa,
+            prm[I_CL] * ca - prm[I_CD] * sa, math.cos(ae), math.sin(ae))
 
 
 def with_gamma_star(prm: np.ndarray, gamma_star: float) -> np.ndarray:
@@ -119,13 +159,10 @@ def rhs(t, y, prm, out):
     u = y[2]
     w = y[3]
     v = math.sqrt(u * u + w * w)
-    m = prm[I_M0] - prm[I_C] * (t - prm[I_T0])
+    s = t - prm[I_T0]
+    m = prm[I_M0] - (prm[I_C] + 0.5 * prm[I_DC] * s) * s
     k = prm[I_KA] * math.exp(-(y[1] - prm[I_Z0]) / prm[I_ELL]) * v
-    A = prm[I_A]
-    B = prm[I_B]
-    T = prm[I_T]
-    ca = prm[I_CAE]
-    sa = prm[I_SAE]
+    T, A, B, ca, sa = engine_at(prm, t)
     out[0] = u
     out[1] = w
     out[2] = (T * (ca * u - sa * w) / v - k * (A * u + B * w)) / m

@@ -17,9 +17,9 @@ from typing import Any
 import numpy as np
 
 from . import events as ev
-from .dynamics import (I_C, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ, mass_of, pack_arc,
-                       with_gamma_star)
-from .errors import LaunchError
+from .dynamics import (I_C, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ, I_VARY, mass_of,
+                       pack_arc, with_gamma_star)
+from .errors import InputError, LaunchError
 from .model import Case, cos_sin_deg
 from .series import codegen
 from .series import continuation as cont
@@ -28,7 +28,7 @@ from .series import radius
 from .series import variables as var
 from .trajectory import Phase, State, Status
 
-__all__ = ["fly", "Piece", "run_arc", "last_arc", "GAMMA_STAR_TOL_DEG"]
+__all__ = ["fly", "Piece", "run_arc", "last_arc", "stage_arcs", "GAMMA_STAR_TOL_DEG"]
 
 #: A launch angle given for a start from rest is accepted if within this of gamma* (deg).
 GAMMA_STAR_TOL_DEG = 1e-3
@@ -165,7 +165,9 @@ def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: flo
     s0 = var.s_of(code, t0, prm)
     s1 = end_at if end_at is not None else var.s_of(code, t_stop, prm)
     steps = 1 if code == cont.REST else max_steps
-    prop = codegen.generated_propagate(code, order) or cont.propagate
+    # the unrolled kernels are those of constant parameters; an arc of a linear schedule runs
+    # the loop kernel (gravturn.series.method3._varying)
+    prop = (None if prm[I_VARY] else codegen.generated_propagate(code, order)) or cont.propagate
     job = cont.make_job(s0, s1, tol, order, steps, var.floors(code, prm), 8, first_arc)
     evt = cont.linearize_events(evt, code, prm)
     with np.errstate(all="ignore"):
@@ -403,16 +405,14 @@ def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | N
         phase_name = f"stage {k + 1} burn" if len(case.stages) > 1 else "powered flight"
         phase_start: State | None = None
         phase_steps0 = acc["steps"]
-        for (ta, tb, p) in stage.intervals():
+        for (_, tb, p, prm) in stage_arcs(case, stage, t_ign):
             t_to = t_ign + tb
-            prm = pack_arc(env, thrust=p["thrust"], mass_flow=p["mass_flow"],
-                           m_start=_mass_at(stage, ta), t_start=t_ign + ta, area=veh.area,
-                           cd=veh.cd, cl=veh.cl, alpha_deg=p["alpha_deg"], eps_deg=p["eps_deg"],
-                           x_ref=la.x0, z_ref=la.z0)
             while t < min(t_to, t_limit) and status is None:
                 stop_at = min(t_to, t_limit)
                 m_now = float(mass_of(prm, t))
                 start = state(t, y, prm)
+                if mode in ("rail", "kick", "rest") and prm[I_VARY]:
+                    _refuse_varying_liftoff(mode, k, t)
                 if mode in ("rail", "kick"):
                     gdeg = la.gamma_deg if mode == "rail" else 90.0
                     _check_rail(p, m_now, env.g, gdeg, float(math.hypot(y[2], y[3])))
@@ -478,8 +478,8 @@ def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | N
                 exact = None
                 if stop_at == t_to and tb == stage.exhaust_time and method in ("I", "II") \
                         and p["mass_flow"] > 0.0:
-                    exact = {"I": 1.0 - _mass_at(stage, tb) / float(prm[I_M0]),
-                             "II": _mass_at(stage, tb) / float(prm[I_M0])}[method]
+                    exact = {"I": 1.0 - stage.mass_at(tb) / float(prm[I_M0]),
+                             "II": stage.mass_at(tb) / float(prm[I_M0])}[method]
                 arc = run(method, prm, t, y, stop_at, end_at=exact)
                 t, y = arc.t, arc.y
                 if arc.status is not None:
@@ -532,36 +532,42 @@ def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | N
                 burnout=burnout_state if status is Status.BURNOUT else None, warnings=warnings)
 
 
-def _mass_at(stage, t_after_ignition: float) -> float:
-    """Mass of ``stage`` at ``t_after_ignition`` with its flow schedule."""
-    v = stage.vehicle
-    m = v.m0
-    t = 0.0
-    flow = v.mass_flow
-    for e in stage.schedule:
-        if e.t >= t_after_ignition:
-            break
-        m -= flow * (e.t - t)
-        t = e.t
-        if e.mass_flow is not None:
-            flow = e.mass_flow
-    return m - flow * (t_after_ignition - t)
+def stage_arcs(case: Case, stage, t_ign: float) -> list[tuple[float, float, dict, np.ndarray]]:
+    """The powered arcs of ``stage`` ignited at ``t_ign``: ``(t_a, t_b, params, prm)`` for each
+    interval of its schedule (:meth:`gravturn.Stage.intervals`, times after ignition), with
+    the packed parameters (rates included for a linear schedule)."""
+    env, la, veh = case.environment, case.launch, stage.vehicle
+    out = []
+    for ta, tb, p in stage.intervals():
+        prm = pack_arc(env, thrust=p["thrust"], mass_flow=p["mass_flow"], m_start=p["m_start"],
+                       t_start=t_ign + ta, area=veh.area, cd=veh.cd, cl=veh.cl,
+                       alpha_deg=p["alpha_deg"], eps_deg=p["eps_deg"], x_ref=la.x0,
+                       z_ref=la.z0, thrust_rate=p["thrust_rate"],
+                       mass_flow_rate=p["mass_flow_rate"], alpha_deg_rate=p["alpha_deg_rate"],
+                       eps_deg_rate=p["eps_deg_rate"])
+        out.append((ta, tb, p, prm))
+    return out
+
+
+def _refuse_varying_liftoff(mode: str, k: int, t: float) -> None:
+    what = {"rest": "a start from rest", "rail": "a launch rail",
+            "kick": "a vertical rise"}[mode]
+    raise InputError(f"stage.{k + 1}.interpolate", "linear",
+                     f"schedules that hold their values while {what} is flown",
+                     f"a scheduled quantity varies at t = {t:.6g} s, before the lift-off "
+                     f"phase ends (its series assume a constant engine and attitude); start "
+                     f"the ramp with an entry after lift-off, or use interpolate = \"step\"")
 
 
 def last_arc(case: Case) -> tuple[np.ndarray, float, float]:
     """Packed parameters, start and end time of the last powered constant-parameter arc of the
     flight plan (the last schedule interval of the last stage), assuming every stage ignites on
     time; the descending solutions of the two-point problem live there."""
-    env, la = case.environment, case.launch
+    la = case.launch
     t = la.t0
     for k, st in enumerate(case.stages):
         if k == len(case.stages) - 1:
-            ta, tb, p = st.intervals()[-1]
-            veh = st.vehicle
-            prm = pack_arc(env, thrust=p["thrust"], mass_flow=p["mass_flow"],
-                           m_start=_mass_at(st, ta), t_start=t + ta, area=veh.area, cd=veh.cd,
-                           cl=veh.cl, alpha_deg=p["alpha_deg"], eps_deg=p["eps_deg"],
-                           x_ref=la.x0, z_ref=la.z0)
+            ta, tb, _, prm = stage_arcs(case, st, t)[-1]
             return prm, t + ta, t + tb
         t += st.exhaust_time + st.coast_time
     raise AssertionError("a case has at least one stage")

@@ -46,7 +46,7 @@ import math
 import numbers
 import sys
 from dataclasses import dataclass, field, fields
-from typing import Any
+from typing import Any, Iterable
 
 from . import _checks
 from .errors import MISSING, InputError
@@ -466,10 +466,12 @@ _LAUNCH_RANGES: dict[str, _Range] = {
 
 @dataclass(frozen=True, kw_only=True, slots=True)
 class ScheduleEntry:
-    """A step change of the engine or attitude within a stage (piecewise-constant schedules).
+    """A change of the engine or attitude within a stage, at ``t`` seconds after ignition.
 
-    From ``t`` seconds after the stage's ignition on, the given values replace the vehicle's
-    (the paper's "step-by-step variation" after eq (10)).  Series segments never straddle a change.
+    With the stage's ``interpolate = "step"`` (the default) the given values replace the
+    vehicle's from ``t`` on (the paper's "step-by-step variation" after eq (10)); with
+    ``interpolate = "linear"`` they are knots of piecewise-linear schedules (see
+    :class:`Stage`).  Series segments never straddle an entry.
 
     Parameters
     ----------
@@ -489,10 +491,17 @@ class ScheduleEntry:
 
     def __post_init__(self) -> None:
         _validate(self, "schedule", _SCHED_RANGES)
-        if all(getattr(self, k) is None for k in ("thrust", "mass_flow", "alpha_deg", "eps_deg")):
+        if all(getattr(self, k) is None for k in SCHEDULE_QUANTITIES):
             raise InputError("schedule", f"t = {self.t:g}",
                              "at least one of thrust, mass_flow, alpha_deg, eps_deg")
 
+
+#: The quantities a schedule can change (the keys of a :class:`ScheduleEntry` besides ``t``).
+SCHEDULE_QUANTITIES = ("thrust", "mass_flow", "alpha_deg", "eps_deg")
+
+#: How a stage's schedule fills the time between its entries: "step" (piecewise-constant, each
+#: entry's values hold until the next) or "linear" (piecewise-linear through the entries).
+INTERPOLATIONS = ("step", "linear")
 
 _SCHED_RANGES: dict[str, _Range] = {
     "t": (0.0, MAX_BURN_TIME, True, False, "s after ignition"),
@@ -501,6 +510,48 @@ _SCHED_RANGES: dict[str, _Range] = {
     "alpha_deg": (-90.0, 90.0, True, True, "deg"),
     "eps_deg": (-90.0, 90.0, True, True, "deg"),
 }
+
+
+def pitch_program(table: Iterable[tuple[float, float]], *, angle: str = "alpha_deg",
+                  schedule: Iterable[ScheduleEntry] = ()) -> tuple[ScheduleEntry, ...]:
+    """A pitch program as schedule entries: ``angle`` (``"alpha_deg"`` or ``"eps_deg"``) given
+    as a table of ``(t, value)`` rows (s after ignition, deg), merged into ``schedule``.
+
+    A row at the time of an existing entry adds the angle to that entry (if that entry gives
+    the angle already, the two must agree).  The angle at ignition is the vehicle's own; rows
+    need ``t > 0``.  Fly it with the stage's ``interpolate = "linear"`` for a continuous
+    program, ``"step"`` for a staircase.
+
+    Raises
+    ------
+    InputError
+        ``pitch.N`` (a row that is not two numbers, or a conflict) or ``pitch_angle``.
+    """
+    if angle not in ("alpha_deg", "eps_deg"):
+        raise InputError("pitch_angle", angle, 'one of "alpha_deg", "eps_deg"')
+    by_t: dict[float, dict[str, Any]] = {}
+    for e in schedule:
+        by_t[e.t] = {k: getattr(e, k) for k in SCHEDULE_QUANTITIES}
+    for j, row in enumerate(table, 1):
+        if (isinstance(row, (str, bytes)) or not hasattr(row, "__len__") or len(row) != 2
+                or not all(is_real(v) for v in row)):
+            raise InputError(f"pitch.{j}", row, "a row [t, value] of two numbers (s, deg)")
+        t, value = float(row[0]), float(row[1])
+        have = by_t.setdefault(t, dict.fromkeys(SCHEDULE_QUANTITIES))
+        if have[angle] is not None and have[angle] != value:
+            raise InputError(f"pitch.{j}", row, f"a value that agrees with the schedule entry "
+                             f"at t = {t:g} s ({angle} = {have[angle]:g})")
+        have[angle] = value
+    out = []
+    for t in sorted(by_t):
+        try:
+            out.append(ScheduleEntry(t=t, **by_t[t]))
+        except InputError as err:
+            row = next((j for j, r in enumerate(table, 1) if float(r[0]) == t), None)
+            if row is None:
+                raise
+            raise InputError(f"pitch.{row}", [t, by_t[t][angle]], err.allowed) from None
+    return tuple(out)
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)
@@ -512,7 +563,17 @@ class Stage:
     vehicle : Vehicle
         The stage's mass at ignition (``m0``), engine, propellant and aerodynamics.
     schedule : tuple of ScheduleEntry
-        Piecewise-constant changes of thrust, flow, alpha, eps (times after ignition).
+        Changes of thrust, flow, alpha, eps (times after ignition).
+    interpolate : {"step", "linear"}
+        "step" (default): each entry's values hold from its time until the next entry that
+        changes them (piecewise-constant).  "linear": each quantity is piecewise-linear through
+        its knots -- the vehicle's value at ignition and every entry that gives it -- and holds
+        its last knot's value after it; so a thrust given at 60 s only ramps linearly from the
+        ignition value to it over 0..60 s (add an entry with the old value to hold it first).
+        The mass then falls quadratically within an interval of varying flow.  Linear schedules
+        fly with method III and the numeric reference; methods I and II, the two-point
+        problem, and a lift-off phase (start from rest, rail, vertical rise) flown while a
+        quantity varies are refused.
     jettison_mass : float
         Mass dropped at this stage's burn-out (its dry mass), kg.
     coast_time : float
@@ -527,6 +588,7 @@ class Stage:
 
     vehicle: Vehicle
     schedule: tuple[ScheduleEntry, ...] = ()
+    interpolate: str = "step"
     jettison_mass: float = 0.0
     coast_time: float = 0.0
     coast_area: float | None = None
@@ -551,6 +613,9 @@ class Stage:
             raise InputError("stage.schedule", type(self.schedule).__name__,
                              "a tuple or list of gravturn.ScheduleEntry")
         object.__setattr__(self, "schedule", tuple(self.schedule))
+        if not isinstance(self.interpolate, str) or self.interpolate not in INTERPOLATIONS:
+            raise InputError("stage.interpolate", self.interpolate,
+                             'one of "step", "linear"')
         _validate(self, "stage", _STAGE_RANGES)
         prev = 0.0
         for j, e in enumerate(self.schedule, 1):
@@ -560,7 +625,8 @@ class Stage:
                 raise InputError(f"stage.schedule.{j}.t", e.t,
                                  f"t > {prev:g} (s), entries in increasing time")
             prev = e.t
-        t_exh = self.exhaust_time
+        ivs = self.intervals()
+        t_exh = ivs[-1][1]
         if self.schedule and self.schedule[-1].t >= t_exh:
             raise InputError(f"stage.schedule.{len(self.schedule)}.t", self.schedule[-1].t,
                              f"0 < t < {t_exh:.6g} (s), before the propellant is exhausted")
@@ -574,41 +640,75 @@ class Stage:
             raise InputError("stage.jettison_mass", self.jettison_mass,
                              f"0 <= jettison_mass < m1 = {self.vehicle.m1:g} (kg)")
 
-    def intervals(self) -> list[tuple[float, float, dict[str, float]]]:
-        """Constant-parameter intervals ``(t_from, t_to, params)`` in s after ignition, up to
-        the exhaustion of the propellant."""
+    @property
+    def varies(self) -> bool:
+        """True if some scheduled quantity changes continuously (a linear schedule with an
+        entry that changes a value)."""
+        return any(p[k + "_rate"] != 0.0 for _, _, p in self.intervals()
+                   for k in SCHEDULE_QUANTITIES)
+
+    def _knots(self) -> dict[str, list[tuple[float, float]]]:
         v = self.vehicle
-        cur = {"thrust": v.thrust, "mass_flow": v.mass_flow, "alpha_deg": v.alpha_deg,
-               "eps_deg": v.eps_deg}
-        out = []
-        t = 0.0
-        left = v.propellant_mass
+        knots = {k: [(0.0, float(getattr(v, k)))] for k in SCHEDULE_QUANTITIES}
         for e in self.schedule:
-            out.append((t, e.t, dict(cur)))
-            left -= cur["mass_flow"] * (e.t - t)
-            t = e.t
-            for k in cur:
+            for k in SCHEDULE_QUANTITIES:
                 if getattr(e, k) is not None:
-                    cur[k] = getattr(e, k)
-        out.append((t, t + left / cur["mass_flow"], dict(cur)))
-        return out
+                    knots[k].append((e.t, float(getattr(e, k))))
+        return knots
+
+    def intervals(self) -> list[tuple[float, float, dict[str, float]]]:
+        """The schedule's intervals ``(t_from, t_to, params)`` in s after ignition, up to the
+        exhaustion of the propellant; the single source of a stage's engine and mass history.
+
+        ``params`` holds, at ``t_from``: ``thrust``, ``mass_flow``, ``alpha_deg``,
+        ``eps_deg``, their rates of change over the interval (``thrust_rate`` in N/s,
+        ``mass_flow_rate`` in kg/s^2, ``alpha_deg_rate``, ``eps_deg_rate`` in deg/s; zero for
+        a step schedule) and the mass ``m_start`` (kg).
+        """
+        knots = self._knots()
+        linear = self.interpolate == "linear"
+        edges = [0.0] + [e.t for e in self.schedule]
+        out = []
+        m = self.vehicle.m0
+        left = self.vehicle.propellant_mass
+        for j, ta in enumerate(edges):
+            p: dict[str, float] = {}
+            for k in SCHEDULE_QUANTITIES:
+                kn = knots[k]
+                i = max(i for i, (tk, _) in enumerate(kn) if tk <= ta)
+                if linear and i + 1 < len(kn):
+                    (t0, v0), (t1, v1) = kn[i], kn[i + 1]
+                    rate = (v1 - v0) / (t1 - t0)
+                    p[k], p[k + "_rate"] = v0 + rate * (ta - t0), rate
+                else:
+                    p[k], p[k + "_rate"] = kn[i][1], 0.0
+            p["m_start"] = m
+            c, r = p["mass_flow"], p["mass_flow_rate"]
+            tb = edges[j + 1] if j + 1 < len(edges) else math.inf
+            used = c * (tb - ta) + 0.5 * r * (tb - ta) ** 2 if tb < math.inf else math.inf
+            if used >= left:
+                # exhausted within: c s + r s^2/2 = left (the flow stays positive, so the
+                # root is real); the form without cancellation
+                s = 2.0 * left / (c + math.sqrt(max(c * c + 2.0 * r * left, 0.0)))
+                out.append((ta, ta + s, p))
+                return out
+            out.append((ta, tb, p))
+            m -= used
+            left -= used
+        raise AssertionError("the last interval is unbounded")
+
+    def mass_at(self, t_after_ignition: float) -> float:
+        """Mass of the stage at ``t_after_ignition`` (s) with its flow schedule, kg."""
+        for ta, tb, p in self.intervals():
+            if t_after_ignition <= tb:
+                s = t_after_ignition - ta
+                return p["m_start"] - p["mass_flow"] * s - 0.5 * p["mass_flow_rate"] * s * s
+        return self.vehicle.m1
 
     @property
     def exhaust_time(self) -> float:
         """Time after ignition when the propellant is exhausted (with the schedule), s."""
-        v = self.vehicle
-        t = 0.0
-        flow = v.mass_flow
-        left = v.propellant_mass
-        for e in self.schedule:
-            used = flow * (e.t - t)
-            if used >= left:
-                return t + left / flow
-            left -= used
-            t = e.t
-            if e.mass_flow is not None:
-                flow = e.mass_flow
-        return t + left / flow
+        return self.intervals()[-1][1]
 
 
 _STAGE_RANGES: dict[str, _Range] = {
@@ -884,15 +984,24 @@ class Case:
     @property
     def total_ideal_delta_v(self) -> float:
         """Ideal velocity increment of the whole vehicle, m/s: the rocket equation summed over
-        every stage and every constant-thrust interval of its schedule,
-        ``sum (T/c) ln(m_a/m_b)`` (no gravity, drag or steering losses)."""
+        every stage and every interval of its schedule, ``sum (T/c) ln(m_a/m_b)`` (no gravity,
+        drag or steering losses); on an interval of a varying linear schedule the integral of
+        ``T(t)/m(t)``, by Gauss-Legendre quadrature (8 panels of 16 points: the integrand is
+        analytic there, so this is exact to rounding)."""
         dv = 0.0
         for st in self.stages:
-            m = st.vehicle.m0
             for ta, tb, p in st.intervals():
-                m_b = m - p["mass_flow"] * (tb - ta)
-                dv += p["thrust"] / p["mass_flow"] * math.log(m / m_b)
-                m = m_b
+                m, c, r = p["m_start"], p["mass_flow"], p["mass_flow_rate"]
+                if p["thrust_rate"] == 0.0 and r == 0.0:
+                    dv += p["thrust"] / c * math.log(m / (m - c * (tb - ta)))
+                    continue
+                import numpy as np  # numpy's Gauss-Legendre rule; model imports it only here
+                x, wq = np.polynomial.legendre.leggauss(16)
+                for k in range(8):
+                    a, b = (tb - ta) * k / 8, (tb - ta) * (k + 1) / 8
+                    s_ = 0.5 * (b - a) * x + 0.5 * (a + b)
+                    dv += 0.5 * (b - a) * float(np.sum(
+                        wq * (p["thrust"] + p["thrust_rate"] * s_) / (m - (c + 0.5 * r * s_) * s_)))
         return dv
 
     def table1(self) -> dict[str, float]:

@@ -517,6 +517,8 @@ def global_series(case: Case, method: str = "III", order: int = 30) -> GlobalSer
     if method not in codes:
         from .errors import InputError
         raise InputError("method", method, "one of 'III', 'I', 'II'")
+    from .simulate import check_method
+    check_method(method, case)  # methods I and II refuse a varying linear schedule
     la = case.launch
     prm = pack(case).copy()
     code = codes[method]

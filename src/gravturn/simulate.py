@@ -16,9 +16,9 @@ import numpy as np
 
 from . import _checks
 from . import events as ev
-from .dynamics import I_C, I_M0, mass_of, pack, pack_arc
+from .dynamics import I_M0, mass_of, pack, pack_arc
 from .errors import InputError, IntegrationError
-from .flight import Piece, _mass_at, fly, launch_warnings, run_arc
+from .flight import Piece, fly, launch_warnings, run_arc, stage_arcs
 from .model import MAX_SPEED, MAX_STEPS, METHOD_NAMES, MIN_NORMAL, Case
 from .series import continuation as cont
 from .trajectory import LATER, Phase, State, Status, Trajectory
@@ -50,20 +50,31 @@ def check_max_steps(max_steps: Any) -> int:
                            "each flight)")
 
 
-def check_method(method: Any) -> str:
-    """``method`` as one of :data:`METHODS`, or an InputError naming it."""
-    return _checks.choice("method", method, METHODS)
+def check_method(method: Any, case: Case | None = None) -> str:
+    """``method`` as one of :data:`METHODS`, or an InputError naming it; with ``case``, also
+    refused if the method cannot fly that case (methods I and II, whose variables tau and mu
+    need a constant flow and thrust, on a stage whose linear schedule varies)."""
+    method = _checks.choice("method", method, METHODS)
+    if case is not None and method in ("I", "II"):
+        for k, st in enumerate(case.stages, 1):
+            if st.varies:
+                raise InputError("method", method, '"III" or "numeric" for a case with a '
+                                 'varying linear schedule',
+                                 f'stage.{k}.interpolate = "linear" changes its engine or '
+                                 f'attitude continuously, which method {method} (a series in '
+                                 f'the mass fraction of a constant engine) does not model')
+    return method
 
 
 def _check_args(case: Any, method: Any, tol: Any, max_steps: Any,
                 t_end: Any) -> tuple[str, float, int, float | None]:
     if t_end is None and type(case) is Case and type(tol) is float and type(max_steps) is int \
             and type(method) is str and method in _CODE and TOL_RANGE[0] <= tol <= TOL_RANGE[1] \
-            and 1 <= max_steps <= MAX_STEPS:
+            and 1 <= max_steps <= MAX_STEPS and (method == "III" or case.single_stage):
         return method, tol, max_steps, None  # the common, valid call
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case or gt.preset)")
-    method = check_method(method)
+    method = check_method(method, case)
     tol = check_tol(tol)
     max_steps = check_max_steps(max_steps)
     t0, t_fin = case.launch.t0, case.t_final
@@ -314,13 +325,9 @@ def flight_plan_arcs(case: Case) -> list[tuple]:
     for k, stage in enumerate(case.stages):
         veh = stage.vehicle
         name = f"stage {k + 1} burn" if n > 1 else "powered flight"
-        ivs = stage.intervals()
-        for j, (ta, tb, p) in enumerate(ivs):
-            prm = pack_arc(env, thrust=p["thrust"], mass_flow=p["mass_flow"],
-                           m_start=_mass_at(stage, ta), t_start=t + ta, area=veh.area,
-                           cd=veh.cd, cl=veh.cl, alpha_deg=p["alpha_deg"], eps_deg=p["eps_deg"],
-                           x_ref=la.x0, z_ref=la.z0)
-            out.append((t + ta, t + tb, prm, name, "burn", j == len(ivs) - 1))
+        arcs = stage_arcs(case, stage, t)
+        for j, (ta, tb, _, prm) in enumerate(arcs):
+            out.append((t + ta, t + tb, prm, name, "burn", j == len(arcs) - 1))
         t += stage.exhaust_time
         if stage.coast_time > 0.0:
             prm = pack_arc(env, thrust=0.0, mass_flow=0.0, m_start=veh.m1 - stage.jettison_mass,
@@ -433,7 +440,7 @@ def propagate(case: Case, t0: float, state: Any, t_end: float, method: str = "II
     """
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case or gt.preset)")
-    method = check_method(method)
+    method = check_method(method, case)
     tol = check_tol(tol)
     max_steps = check_max_steps(max_steps)
     throw = _checks.flag("throw", throw)
@@ -469,7 +476,7 @@ def propagate(case: Case, t0: float, state: Any, t_end: float, method: str = "II
         stop_at = min(b_t, t_end) if forward else max(a_t, t_end)
         exact = None
         if forward and stop_at == b_t and stage_end and method in ("I", "II"):
-            m_b = float(prm[I_M0]) - float(prm[I_C]) * (b_t - a_t)
+            m_b = float(mass_of(prm, b_t))
             exact = 1.0 - m_b / float(prm[I_M0]) if method == "I" else m_b / float(prm[I_M0])
         start = State(float(t), *(float(v) for v in y), float(mass_of(prm, t)))
         arc = run_arc(method, prm, t, y, stop_at, tol=tol, max_steps=left, user_events=user,

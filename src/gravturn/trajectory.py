@@ -567,36 +567,14 @@ def _piece_grid(pc) -> np.ndarray:
     return np.append(ts, hi)
 
 
-def _arc_alpha(case, prm) -> float:
-    """Angle of attack (rad) of the arc with packed parameters ``prm``: the one of the flight
-    plan's engine settings (every stage's schedule intervals and coasts) whose thrust matrix and
-    aerodynamic coefficients (A, B of eq 3b) are those of ``prm``; 0 if none is."""
-    from .dynamics import I_A, I_B, I_CAE, I_SAE
-    from .model import cos_sin_deg
-    have = np.array([prm[I_A], prm[I_B], prm[I_CAE], prm[I_SAE]])
-    for stage in case.stages:
-        v = stage.vehicle
-        settings = [(p["alpha_deg"], p["eps_deg"], v.cd, v.cl) for _, _, p in stage.intervals()]
-        coast = stage.coast_aerodynamics()
-        settings += [(v.alpha_deg, v.eps_deg, v.cd, v.cl),
-                     (coast["alpha_deg"], coast["eps_deg"], coast["cd"], coast["cl"])]
-        for alpha_deg, eps_deg, cd, cl in settings:
-            ca, sa = cos_sin_deg(alpha_deg)
-            want = np.array([cd * ca + cl * sa, cl * ca - cd * sa,
-                             *cos_sin_deg(alpha_deg + eps_deg)])
-            if np.allclose(have, want, rtol=1e-12, atol=1e-14):
-                return math.radians(alpha_deg)
-    return 0.0
-
-
 def _piece_figures(case, pc) -> Callable[[np.ndarray], np.ndarray]:
     """``f(ts) -> (3, n)``: dynamic pressure (Pa), sensed acceleration magnitude and its axial
     component (m/s^2) on one piece at times ``ts`` (NaN where undefined)."""
-    from .dynamics import I_ELL, I_G, I_GCOS, I_GSIN, I_RCOS, I_RSIN, I_Z0, rhs
+    from .dynamics import (I_AL, I_DAL, I_ELL, I_G, I_GCOS, I_GSIN, I_RCOS, I_RSIN, I_T0, I_Z0,
+                           rhs)
     prm = pc.prm
     rho0, ell, z0, g = case.environment.rho0, float(prm[I_ELL]), float(prm[I_Z0]), float(prm[I_G])
-    alpha = _arc_alpha(case, prm)
-    ca, sa = math.cos(alpha), math.sin(alpha)
+    al0, dal, t_arc = float(prm[I_AL]), float(prm[I_DAL]), float(prm[I_T0])
     if pc.rail:
         from ._reference import _make_rail_rhs
         rail_rhs = _make_rail_rhs(prm)
@@ -622,6 +600,8 @@ def _piece_figures(case, pc) -> Callable[[np.ndarray], np.ndarray]:
                 y = np.array([y[0], y[1], 1e-150 * eu, 1e-150 * ew])
             deriv(float(ts[i]), y, out)
             au, aw = out[2], out[3] + g  # the sensed acceleration: dv/dt less gravity
+            alpha = al0 + dal * (float(ts[i]) - t_arc)  # the arc's angle of attack at t
+            ca, sa = math.cos(alpha), math.sin(alpha)
             res[0, i] = 0.5 * rho0 * math.exp(-(Y[i, 1] - z0) / ell) * v * v
             res[1, i] = math.hypot(au, aw)
             res[2, i] = au * (ca * eu - sa * ew) + aw * (sa * eu + ca * ew)

@@ -93,6 +93,12 @@ def solve(case: Case, target: str | Target | Sequence, free: str | FreeParameter
     """
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case")
+    for k, st in enumerate(case.stages, 1):
+        if st.varies:
+            raise InputError(f"stage.{k}.interpolate", "linear", 'constant-parameter arcs '
+                             '(interpolate = "step") for the two-point problem',
+                             "its pairs match a series in the mass fraction (method I or II), "
+                             "which a continuously varying engine or attitude does not have")
     targets = _targets(case, target)
     if recipe is not None and not isinstance(recipe, dict):
         raise InputError("recipe", recipe, "a dict of recipe options (e.g. {'order': 1}) or None")
@@ -159,9 +165,8 @@ def envelope(case: Case, free: str | FreeParameter | Sequence, quantity: str, *,
     fps = _frees(case, free)
     if two and fps[0].name == fps[1].name:
         raise InputError("free", fps[1].name, "two different free parameters")
-    from ..simulate import METHODS, check_tol
-    if not isinstance(method, str) or method not in METHODS:
-        raise InputError("method", method, "one of " + ", ".join(METHODS))
+    from ..simulate import check_method, check_tol
+    check_method(method, case)
     check_tol(tol)
     from .solver import _applicable, _check_free_ranges, _solvable
     for fp in fps:

@@ -205,12 +205,11 @@ def physical_bound(case: Case, name: str, free: "FreeParameter | Sequence[FreePa
     dist = 0.0
     terms = []
     for k, st in enumerate(case.stages):
-        veh = st.vehicle
         # with a schedule the thrust and flow vary: bound each interval separately
         for (ta, tb, p) in st.intervals():
             dt = tb - ta
             c = p["mass_flow"]
-            m_a = veh.m0 - _burned(st, ta)
+            m_a = p["m_start"]
             m_b = m_a - c * dt
             a_lo = a_hi = p["alpha_deg"]
             e_lo = e_hi = p["eps_deg"]
@@ -236,19 +235,6 @@ def physical_bound(case: Case, name: str, free: "FreeParameter | Sequence[FreePa
     ref = case.launch.x0 if name == "x1" else case.launch.z0
     return {"quantity": name, "max_abs_change": dist, "reference": ref, "unit": "m",
             "formula": "|q1 - q0| <= integral of the speed bound over the flight"}
-
-
-def _burned(stage, t_after: float) -> float:
-    v = stage.vehicle
-    t, flow, used = 0.0, v.mass_flow, 0.0
-    for e in stage.schedule:
-        if e.t >= t_after:
-            break
-        used += flow * (e.t - t)
-        t = e.t
-        if e.mass_flow is not None:
-            flow = e.mass_flow
-    return used + flow * (t_after - t)
 
 
 def outside_bound(bound: dict[str, Any] | None, target: Target) -> bool:
