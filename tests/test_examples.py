@@ -29,7 +29,7 @@ def _listing() -> list[tuple[str, int]]:
 
 def test_the_examples_are_there():
     assert {p.name for p in CASES} >= {"paper.toml", "sounding_rocket.toml", "two_stage.toml",
-                                       "upper_stage.toml"}
+                                       "upper_stage.toml", "throttle_and_pitch.toml"}
     assert {p.name for p in SCRIPTS} >= {"simulate_paper.py", "solve_rail_launch.py",
                                          "compare_methods.py", "two_stage.py"}
 
@@ -74,7 +74,9 @@ def test_case_file_simulates_to_burnout(case, capsys):
 def test_case_file_methods_agree(case):
     c = gt.load_case(case)
     ref = gt.simulate(c, "numeric", tol=1e-13).burnout.as_array()
-    for method in ("III", "I", "II"):
+    # methods I and II refuse a varying linear schedule (tested in test_linear_schedules)
+    varies = any(st.varies for st in c.stages)
+    for method in ("III",) if varies else ("III", "I", "II"):
         b = gt.simulate(c, method, tol=1e-12).burnout.as_array()
         err = max(abs(x - r) / max(abs(r), 1.0) for x, r in zip(b, ref))
         assert err < 1e-9, (method, err)

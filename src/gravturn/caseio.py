@@ -36,6 +36,9 @@ pitch-over kick; ``speed = 0`` without ``gamma_deg`` for the analytic start from
 Several stages replace ``[vehicle]`` by ``[[stage]]`` tables (the vehicle keys, ``m0`` optional
 after the first, plus ``jettison_mass``, ``coast_time`` and ``[[stage.schedule]]`` entries with
 ``t`` (s after ignition) and any of ``thrust``, ``mass_flow``, ``alpha_deg``, ``eps_deg``).
+A stage's ``interpolate = "linear"`` makes its schedule piecewise-linear (default ``"step"``);
+``pitch = [[t, deg], ...]`` is a pitch program of ``pitch_angle`` (``"alpha_deg"``, the
+default, or ``"eps_deg"``), merged into the schedule (:func:`gravturn.model.pitch_program`).
 
 Events (:class:`gravturn.Event`) to locate on every flight of the case are ``[[event]]`` tables
 with ``kind`` (required: apogee, altitude, vertical_speed, path_angle) and any of ``value``,
@@ -60,7 +63,8 @@ from pathlib import Path
 from typing import Any, Iterable
 
 from .errors import MISSING, CaseFileError, InputError
-from .model import EVENT_KINDS, Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
+from .model import (EVENT_KINDS, Case, Environment, Launch, ScheduleEntry, Stage, Vehicle,
+                    pitch_program)
 from .presets import PRESETS, preset_dict
 
 __all__ = ["load_case", "preset", "case_from_dict", "case_to_dict", "dumps_toml",
@@ -83,7 +87,8 @@ SCHEMA: dict[str, dict[str, Any]] = {
 COAST_KEYS = ("coast_area", "coast_cd", "coast_cl", "coast_alpha_deg")
 STAGE_KEYS: dict[str, Any] = dict(SCHEMA["vehicle"], jettison_mass=0.0, coast_time=0.0,
                                   coast_area=None, coast_cd=None, coast_cl=None,
-                                  coast_alpha_deg=None, schedule=None)
+                                  coast_alpha_deg=None, schedule=None, interpolate="step",
+                                  pitch=None, pitch_angle="alpha_deg")
 SCHEDULE_KEYS = ("t", "thrust", "mass_flow", "alpha_deg", "eps_deg")
 #: Keys of an ``[[event]]`` table (the fields of :class:`gravturn.Event`; ``kind`` required).
 EVENT_KEYS = ("kind", "value", "direction", "terminal", "name")
@@ -555,14 +560,32 @@ def _stages(raw: Any) -> tuple[Stage, ...]:
                 sched.append(ScheduleEntry(**entry))
             except InputError as e:
                 raise _relabel(e, "schedule", f"{label}.schedule.{j + 1}") from None
+        if "pitch" in t:
+            try:
+                sched = list(pitch_program(_pitch_rows(t["pitch"], label),
+                                           angle=t.get("pitch_angle", "alpha_deg"),
+                                           schedule=sched))
+            except InputError as e:
+                raise _relabel(e, "pitch", f"{label}.pitch") from None
+        elif "pitch_angle" in t:
+            raise InputError(f"{label}.pitch_angle", t["pitch_angle"],
+                             "a pitch_angle only with a pitch table (pitch = [[t, deg], ...])")
         try:
             stages.append(Stage(vehicle=veh, schedule=tuple(sched),
+                                interpolate=t.get("interpolate", "step"),
                                 jettison_mass=t.get("jettison_mass", 0.0),
                                 coast_time=t.get("coast_time", 0.0),
                                 **{k: t[k] for k in COAST_KEYS if k in t}))
         except InputError as e:
             raise _relabel(e, "stage.", f"{label}.") from None
     return tuple(stages)
+
+
+def _pitch_rows(rows: Any, label: str) -> list:
+    if not isinstance(rows, list) or not rows:
+        raise InputError("pitch", rows, "a list of [t, deg] rows, e.g. "
+                         "pitch = [[10.0, 0.5], [60.0, 3.0]]")
+    return rows
 
 
 def _relabel(e: InputError, old: str, new: str) -> InputError:
@@ -641,6 +664,8 @@ def case_to_dict(case: Case) -> dict[str, Any]:
             t["jettison_mass"] = s_.jettison_mass
             t["coast_time"] = s_.coast_time
             t.update({k: getattr(s_, k) for k in COAST_KEYS if getattr(s_, k) is not None})
+            if s_.interpolate != "step":
+                t["interpolate"] = s_.interpolate
             if s_.schedule:
                 t["schedule"] = [{k: getattr(en, k) for k in SCHEDULE_KEYS
                                   if getattr(en, k) is not None} for en in s_.schedule]

@@ -1,0 +1,300 @@
+"""Linear schedules and pitch programs (gravturn.Stage interpolate = "linear"): the schedule's
+semantics, the case-file keys, the refusals, and the series of method III on a varying arc.
+
+The end-to-end accuracy against an independent integration is in
+tests/test_linear_schedule_reference.py; here the pieces are checked against closed forms and
+mpmath.
+"""
+
+from __future__ import annotations
+
+import math
+
+import mpmath as mp
+import numpy as np
+import pytest
+
+import gravturn as gt
+from gravturn.cli import main
+from gravturn.model import ScheduleEntry, Stage, Vehicle, pitch_program
+
+VEH = dict(m0=1.0e5, thrust=1.6e6, mass_flow=500.0, propellant_mass=7.0e4, area=5.0, cd=0.3,
+           cl=0.1, alpha_deg=1.0, eps_deg=0.0)
+ENV = dict(g=9.81, rho0=1.225, scale_height=8.5e3)
+LAUNCH = dict(speed=40.0, gamma_deg=87.0)
+
+
+def _stage(entries, interpolate="linear", **veh):
+    return Stage(vehicle=Vehicle(**dict(VEH, **veh)), interpolate=interpolate,
+                 schedule=tuple(ScheduleEntry(**e) for e in entries))
+
+
+def _case(stage):
+    return gt.Case(environment=gt.Environment(**ENV), launch=gt.Launch.from_speed(**LAUNCH),
+                   stages=(stage,))
+
+
+# ----------------------------------------------------------------------------------------------
+# semantics
+
+
+def test_knots_are_interpolated_and_held_after_the_last():
+    st = _stage([dict(t=20.0, thrust=1.2e6), dict(t=50.0, alpha_deg=-3.0)])
+    ivs = st.intervals()
+    assert [(a, b) for a, b, _ in ivs][:2] == [(0.0, 20.0), (20.0, 50.0)]
+    p0, p1, p2 = (p for _, _, p in ivs)
+    # thrust: knots (0, 1.6e6), (20, 1.2e6), then held
+    assert p0["thrust"] == 1.6e6 and p0["thrust_rate"] == pytest.approx(-2.0e4, rel=1e-15)
+    assert p1["thrust"] == pytest.approx(1.2e6, rel=1e-15) and p1["thrust_rate"] == 0.0
+    # alpha: knots (0, 1), (50, -3): one ramp across the thrust entry at 20 s
+    assert p0["alpha_deg_rate"] == pytest.approx(-0.08, rel=1e-14)
+    assert p1["alpha_deg"] == pytest.approx(1.0 - 0.08 * 20.0, rel=1e-14)
+    assert p1["alpha_deg_rate"] == pytest.approx(-0.08, rel=1e-14)
+    assert p2["alpha_deg"] == -3.0 and p2["alpha_deg_rate"] == 0.0
+    assert st.varies
+    # the same entries as steps: the values jump, nothing varies
+    step = _stage([dict(t=20.0, thrust=1.2e6), dict(t=50.0, alpha_deg=-3.0)], "step")
+    assert not step.varies
+    assert [p["thrust"] for _, _, p in step.intervals()] == [1.6e6, 1.2e6, 1.2e6]
+
+
+def test_a_linear_flow_gives_a_quadratic_mass_and_the_exhaustion_root():
+    # flow 500 -> 300 kg/s over 0..100 s, then held: burned(t) = 500 t - t^2 (t <= 100)
+    st = _stage([dict(t=100.0, mass_flow=300.0)])
+    for t in (0.0, 10.0, 55.5, 100.0):
+        assert st.mass_at(t) == pytest.approx(1.0e5 - (500.0 * t - t * t), rel=1e-15)
+    # 40,000 kg by 100 s; the other 30,000 kg at 300 kg/s: 100 s more
+    assert st.exhaust_time == pytest.approx(200.0, rel=1e-14)
+    assert st.mass_at(st.exhaust_time) == pytest.approx(3.0e4, rel=1e-14)
+
+
+def test_exhaustion_before_the_last_entry_is_refused():
+    # a ramp to 200 kg/s at 300 s: burned(t) = 500 t - t^2/2 reaches 7e4 kg at
+    # t = 500 - sqrt(500^2 - 1.4e5) = 168.338 s (closed form), before the entry
+    with pytest.raises(gt.InputError, match=r"stage.schedule.1.t .*0 < t < 168\.338 "):
+        _stage([dict(t=300.0, mass_flow=200.0)])
+
+
+def test_total_ideal_delta_v_is_the_integral_of_thrust_over_mass():
+    st = _stage([dict(t=40.0, thrust=1.1e6, mass_flow=450.0), dict(t=90.0, thrust=1.3e6)])
+    case = _case(st)
+    mp.mp.dps = 30
+    want = mp.mpf(0)
+    for ta, tb, p in st.intervals():
+        want += mp.quad(lambda s: (p["thrust"] + p["thrust_rate"] * s)
+                        / (p["m_start"] - (p["mass_flow"] + p["mass_flow_rate"] * s / 2) * s),
+                        [0, tb - ta])
+    assert case.total_ideal_delta_v == pytest.approx(float(want), rel=1e-13)
+
+
+def test_interpolate_is_validated():
+    with pytest.raises(gt.InputError, match=r"stage.interpolate .*one of \"step\", \"linear\""):
+        _stage([], "cubic")
+
+
+# ----------------------------------------------------------------------------------------------
+# pitch programs
+
+
+def test_pitch_program_merges_into_the_schedule():
+    sched = (ScheduleEntry(t=10.0, thrust=1.0e6), ScheduleEntry(t=30.0, eps_deg=0.5))
+    out = pitch_program([(10.0, 2.0), (20.0, 3.0), (30.0, 0.5)], angle="eps_deg",
+                        schedule=sched)
+    assert [(e.t, e.thrust, e.eps_deg) for e in out] == [(10.0, 1.0e6, 2.0), (20.0, None, 3.0),
+                                                         (30.0, None, 0.5)]
+    with pytest.raises(gt.InputError, match="pitch.3"):  # disagrees with the entry at 30 s
+        pitch_program([(10.0, 2.0), (20.0, 3.0), (30.0, 0.7)], angle="eps_deg", schedule=sched)
+    with pytest.raises(gt.InputError, match="pitch_angle"):
+        pitch_program([(10.0, 2.0)], angle="gamma_deg")
+    with pytest.raises(gt.InputError, match="pitch.2"):
+        pitch_program([(10.0, 2.0), (20.0,)])
+    with pytest.raises(gt.InputError, match="pitch.1"):
+        pitch_program([(0.0, 2.0)])  # t > 0: the value at ignition is the vehicle's
+
+
+CASE_TEXT = """
+[environment]
+g = 9.81
+rho0 = 1.225
+scale_height = 8.5e3
+[launch]
+speed = 40.0
+gamma_deg = 87.0
+[[stage]]
+m0 = 1.0e5
+thrust = 1.6e6
+mass_flow = 500.0
+propellant_mass = 7.0e4
+area = 5.0
+cd = 0.3
+interpolate = "linear"
+pitch = [[20.0, 2.0], [60.0, -1.0]]
+[[stage.schedule]]
+t = 20.0
+thrust = 1.4e6
+"""
+
+
+def test_case_file_keys_and_round_trip():
+    case = gt.loads_case(CASE_TEXT)
+    st = case.stages[0]
+    assert st.interpolate == "linear"
+    assert [(e.t, e.thrust, e.alpha_deg) for e in st.schedule] == [(20.0, 1.4e6, 2.0),
+                                                                   (60.0, None, -1.0)]
+    again = gt.loads_case(gt.dumps_toml(case))
+    assert again == case
+    traj = gt.simulate(case)
+    assert traj.status is gt.Status.BURNOUT
+
+
+@pytest.mark.parametrize("edit, field", [
+    ('interpolate = "linear"', None),
+    ('interpolate = "smooth"', "stage.1.interpolate"),
+    ('pitch = [[20.0, 2.0], [60.0]]', "stage.1.pitch.2"),
+    ('pitch = "up"', "stage.1.pitch"),
+    ('pitch_angle = "gamma"', "stage.1.pitch_angle"),
+])
+def test_case_file_errors_name_the_field(edit, field):
+    key = edit.split(" =")[0]
+    if key == "pitch_angle":  # a new key of the [[stage]] table, before its schedule
+        text = CASE_TEXT.replace("[[stage.schedule]]", edit + "\n[[stage.schedule]]", 1)
+    else:
+        line = next(ln for ln in CASE_TEXT.splitlines() if ln.startswith(key + " ="))
+        text = CASE_TEXT.replace(line, edit)
+    if field is None:
+        gt.loads_case(text)
+        return
+    with pytest.raises(gt.InputError) as err:
+        gt.loads_case(text)
+    assert err.value.field == field
+
+
+def test_pitch_angle_without_a_pitch_table_is_refused():
+    text = CASE_TEXT.replace('pitch = [[20.0, 2.0], [60.0, -1.0]]', 'pitch_angle = "eps_deg"')
+    with pytest.raises(gt.InputError) as err:
+        gt.loads_case(text)
+    assert err.value.field == "stage.1.pitch_angle"
+
+
+def test_set_overrides_the_interpolation(tmp_path, capsys):
+    path = tmp_path / "c.toml"
+    path.write_text(CASE_TEXT.replace('interpolate = "linear"\n', ""))
+    step = gt.load_case(path)
+    lin = gt.load_case(path, ['stage.1.interpolate="linear"'])
+    assert step.stages[0].interpolate == "step" and lin.stages[0].interpolate == "linear"
+    assert main(["simulate", str(path), "--set", 'stage.1.interpolate="linear"']) == 0
+    assert "Burn-out" in capsys.readouterr().out
+
+
+# ----------------------------------------------------------------------------------------------
+# refusals
+
+
+@pytest.mark.parametrize("method", ["I", "II"])
+def test_methods_i_and_ii_refuse_a_varying_schedule(method, capsys, tmp_path):
+    case = gt.loads_case(CASE_TEXT)
+    with pytest.raises(gt.InputError) as err:
+        gt.simulate(case, method)
+    assert err.value.field == "method" and "III" in str(err.value)
+    with pytest.raises(gt.InputError):
+        gt.propagate(case, 10.0, (0.0, 300.0, 5.0, 60.0), 30.0, method=method)
+    path = tmp_path / "c.toml"
+    path.write_text(CASE_TEXT)
+    assert main(["simulate", str(path), "--method", method]) == 2
+    err_text = capsys.readouterr().err
+    assert "method" in err_text and len(err_text.strip().splitlines()) == 1
+    # a linear schedule that changes nothing continuously is a step schedule: I and II fly it
+    flat = _case(_stage([dict(t=20.0, thrust=1.6e6)]))
+    assert not flat.stages[0].varies
+    assert gt.simulate(flat, method).status is gt.Status.BURNOUT
+
+
+def test_the_two_point_problem_refuses_a_varying_schedule():
+    case = gt.loads_case(CASE_TEXT)
+    with pytest.raises(gt.InputError) as err:
+        gt.solve(case, "v1=2500", "launch_angle=80:89")
+    assert err.value.field == "stage.1.interpolate"
+
+
+def test_compare_skips_methods_i_and_ii_with_a_note():
+    case = gt.loads_case(CASE_TEXT)
+    cmp = gt.compare(case, orders=(5,), repeat=1)
+    assert [m.method for m in cmp.methods] == ["III", "numeric"]
+    assert sum("method I skipped" in n or "method II skipped" in n for n in cmp.warnings) >= 2
+
+
+def test_a_ramp_during_a_lift_off_phase_is_refused_and_after_it_flies():
+    text = CASE_TEXT.replace("speed = 40.0\ngamma_deg = 87.0",
+                             "kick_speed = 60.0\nkick_deg = 2.0")
+    # the thrust ramps from ignition on (knots at 0 and 20 s): the vertical rise is flown
+    # while it varies
+    with pytest.raises(gt.InputError) as err:
+        gt.simulate(gt.loads_case(text))
+    assert err.value.field == "stage.1.interpolate" and "vertical rise" in str(err.value)
+    # hold the engine and attitude until 12 s (the rise ends near 9 s): then the ramps fly
+    held = text.replace("[[stage.schedule]]\nt = 20.0",
+                        "[[stage.schedule]]\nt = 12.0\nthrust = 1.6e6\nalpha_deg = 0.0\n"
+                        "[[stage.schedule]]\nt = 20.0")
+    case = gt.loads_case(held)
+    traj = gt.simulate(case)
+    assert traj.status is gt.Status.BURNOUT
+    assert traj.info["pitch_over_kick_time"] < 12.0
+    ref = gt.simulate(case, "numeric", tol=1e-13)
+    assert np.allclose(traj.burnout.as_array(), ref.burnout.as_array(), rtol=1e-10, atol=1e-4)
+
+
+# ----------------------------------------------------------------------------------------------
+# method III's series on a varying arc, against mpmath
+
+
+@pytest.mark.slow  # ~11 s: mpmath's ODE solver at 50 digits
+def test_varying_arc_series_are_the_taylor_coefficients_of_the_solution():
+    """The coefficients of method III on an arc where thrust, flow, alpha and eps all vary:
+    against the Taylor coefficients of the exact solution through the same state, from
+    mpmath's ODE solver (odefun at 50 digits) sampled at 21 points 0.01 s apart and fitted by
+    the interpolating polynomial of degree 20 (its coefficients of order <= 8 are those of the
+    Taylor series to far below 1e-11: the series' radius is seconds, the data good to 50
+    digits)."""
+    from gravturn.dynamics import pack_arc
+    from gravturn.series import method3
+
+    env = gt.Environment(**ENV)
+    T0, dT, c0, dc = 1.5e6, -4.0e3, 480.0, -1.2
+    al0, dal, ep0, dep = 2.0, -0.15, 0.5, 0.07  # deg, deg/s
+    m0, t_a, z_ref = 9.0e4, 3.0, 0.0
+    area, cd, cl = 5.0, 0.3, 0.1
+    prm = pack_arc(env, thrust=T0, mass_flow=c0, m_start=m0, t_start=t_a, area=area, cd=cd,
+                   cl=cl, alpha_deg=al0, eps_deg=ep0, x_ref=0.0, z_ref=z_ref,
+                   thrust_rate=dT, mass_flow_rate=dc, alpha_deg_rate=dal, eps_deg_rate=dep)
+    s_k = 7.0  # expansion point, s after the arc start
+    y = np.array([1.2e3, 4.5e3, 260.0, 610.0])
+    order = 8
+    C = np.zeros((4, order + 1))
+    W = np.zeros((method3.NWORK, order + 1))
+    method3.coefficients(s_k, y, order, prm, C, W)
+
+    mp.mp.dps = 50
+    rad = mp.pi / 180
+
+    def f(s, Y):  # s: time since the arc start
+        x, z, u, w = Y
+        T = T0 + dT * s
+        m = m0 - (c0 + dc * s / 2) * s
+        al = (al0 + dal * s) * rad
+        ae = al + (ep0 + dep * s) * rad
+        A = cd * mp.cos(al) + cl * mp.sin(al)
+        B = cl * mp.cos(al) - cd * mp.sin(al)
+        v = mp.sqrt(u * u + w * w)
+        q = mp.mpf(env.rho0) / 2 * area * mp.exp(-(z - z_ref) / env.scale_height) * v
+        return [u, w, (T * (mp.cos(ae) * u - mp.sin(ae) * w) / v - q * (A * u + B * w)) / m,
+                (T * (mp.sin(ae) * u + mp.cos(ae) * w) / v - q * (A * w - B * u)) / m - env.g]
+
+    sol = mp.odefun(f, s_k, [mp.mpf(float(v)) for v in y])
+    h, N = mp.mpf("0.01"), 20
+    V = mp.matrix([[(j * h) ** n for n in range(N + 1)] for j in range(N + 1)])
+    samples = [sol(s_k + j * h) for j in range(N + 1)]
+    for i in range(4):
+        want = mp.lu_solve(V, mp.matrix([samples[j][i] for j in range(N + 1)]))
+        for n in range(order + 1):
+            scale = abs(float(want[n])) + 1e-14 * abs(float(want[0])) * 0.5 ** n
+            assert abs(C[i, n] - float(want[n])) <= 1e-11 * scale, (i, n, C[i, n], want[n])
