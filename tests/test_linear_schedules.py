@@ -16,7 +16,7 @@ import pytest
 
 import gravturn as gt
 from gravturn.cli import main
-from gravturn.model import ScheduleEntry, Stage, Vehicle, pitch_program
+from gravturn.model import ScheduleEntry, Stage, Vehicle
 
 VEH = dict(m0=1.0e5, thrust=1.6e6, mass_flow=500.0, propellant_mass=7.0e4, area=5.0, cd=0.3,
            cl=0.1, alpha_deg=1.0, eps_deg=0.0)
@@ -96,20 +96,38 @@ def test_interpolate_is_validated():
 # pitch programs
 
 
-def test_pitch_program_merges_into_the_schedule():
-    sched = (ScheduleEntry(t=10.0, thrust=1.0e6), ScheduleEntry(t=30.0, eps_deg=0.5))
-    out = pitch_program([(10.0, 2.0), (20.0, 3.0), (30.0, 0.5)], angle="eps_deg",
-                        schedule=sched)
-    assert [(e.t, e.thrust, e.eps_deg) for e in out] == [(10.0, 1.0e6, 2.0), (20.0, None, 3.0),
-                                                         (30.0, None, 0.5)]
-    with pytest.raises(gt.InputError, match="pitch.3"):  # disagrees with the entry at 30 s
-        pitch_program([(10.0, 2.0), (20.0, 3.0), (30.0, 0.7)], angle="eps_deg", schedule=sched)
-    with pytest.raises(gt.InputError, match="pitch_angle"):
-        pitch_program([(10.0, 2.0)], angle="gamma_deg")
-    with pytest.raises(gt.InputError, match="pitch.2"):
-        pitch_program([(10.0, 2.0), (20.0,)])
-    with pytest.raises(gt.InputError, match="pitch.1"):
-        pitch_program([(0.0, 2.0)])  # t > 0: the value at ignition is the vehicle's
+def test_a_pitch_program_is_knots_of_its_angle():
+    st = Stage(vehicle=Vehicle(**VEH), interpolate="linear", pitch_angle="eps_deg",
+               pitch=((10.0, 2.0), (30.0, -1.0)),
+               schedule=(ScheduleEntry(t=20.0, thrust=1.4e6),))
+    ivs = st.intervals()
+    assert [a for a, _, _ in ivs] == [0.0, 10.0, 20.0, 30.0]
+    eps = [(p["eps_deg"], p["eps_deg_rate"]) for _, _, p in ivs]
+    assert eps[0] == (0.0, pytest.approx(0.2, rel=1e-15))      # 0 -> 2 deg over 0..10 s
+    assert eps[1][0] == pytest.approx(2.0, rel=1e-15) and eps[1][1] == pytest.approx(-0.15)
+    assert eps[2][0] == pytest.approx(0.5, rel=1e-14)            # halfway from 2 to -1
+    assert eps[3] == (-1.0, 0.0)                                 # held after the last row
+    # the thrust ramps from 1.6 MN at ignition to 1.4 MN at 20 s, across the row at 10 s
+    assert ivs[1][2]["thrust"] == pytest.approx(1.5e6, rel=1e-15)
+
+
+@pytest.mark.parametrize("kw, field", [
+    (dict(pitch=((10.0, 2.0), (5.0, 1.0))), "stage.pitch.2"),          # not increasing
+    (dict(pitch=((0.0, 2.0),)), "stage.pitch.1"),                       # t > 0
+    (dict(pitch=((10.0, 95.0),)), "stage.pitch.1"),                     # |angle| < 90
+    (dict(pitch=((10.0,),)), "stage.pitch.1"),                          # two numbers a row
+    (dict(pitch=((10.0, float("nan")),)), "stage.pitch.1"),
+    (dict(pitch=((10.0, 1.0), (500.0, 2.0))), "stage.pitch.2"),         # after burn-out
+    (dict(pitch="up"), "stage.pitch"),
+    (dict(pitch=((10.0, 1.0),), pitch_angle="gamma_deg"), "stage.pitch_angle"),
+    (dict(pitch=((10.0, 1.0),), schedule=(ScheduleEntry(t=5.0, alpha_deg=1.0),)),
+     "stage.schedule.1.alpha_deg"),                                     # the angle twice
+])
+def test_pitch_program_errors_name_the_field(kw, field):
+    with pytest.raises(gt.InputError) as err:
+        Stage(vehicle=Vehicle(**VEH), **kw)
+    assert err.value.field == field
+    assert "\n" not in str(err.value)
 
 
 CASE_TEXT = """
@@ -139,8 +157,8 @@ def test_case_file_keys_and_round_trip():
     case = gt.loads_case(CASE_TEXT)
     st = case.stages[0]
     assert st.interpolate == "linear"
-    assert [(e.t, e.thrust, e.alpha_deg) for e in st.schedule] == [(20.0, 1.4e6, 2.0),
-                                                                   (60.0, None, -1.0)]
+    assert [(e.t, e.thrust) for e in st.schedule] == [(20.0, 1.4e6)]
+    assert st.pitch == ((20.0, 2.0), (60.0, -1.0)) and st.pitch_angle == "alpha_deg"
     again = gt.loads_case(gt.dumps_toml(case))
     assert again == case
     traj = gt.simulate(case)
@@ -231,9 +249,12 @@ def test_a_ramp_during_a_lift_off_phase_is_refused_and_after_it_flies():
     with pytest.raises(gt.InputError) as err:
         gt.simulate(gt.loads_case(text))
     assert err.value.field == "stage.1.interpolate" and "vertical rise" in str(err.value)
-    # hold the engine and attitude until 12 s (the rise ends near 9 s): then the ramps fly
-    held = text.replace("[[stage.schedule]]\nt = 20.0",
-                        "[[stage.schedule]]\nt = 12.0\nthrust = 1.6e6\nalpha_deg = 0.0\n"
+    # hold the thrust until 12 s (the rise ends near 9 s; the pitch program's first knot is at
+    # 20 s, so alpha ramps from ignition: move it to after the rise too): then the ramps fly
+    held = text.replace("pitch = [[20.0, 2.0], [60.0, -1.0]]",
+                        "pitch = [[12.0, 0.0], [20.0, 2.0], [60.0, -1.0]]")
+    held = held.replace("[[stage.schedule]]\nt = 20.0",
+                        "[[stage.schedule]]\nt = 12.0\nthrust = 1.6e6\n"
                         "[[stage.schedule]]\nt = 20.0")
     case = gt.loads_case(held)
     traj = gt.simulate(case)

@@ -65,6 +65,8 @@ BAD = {
     gt.Stage: {"vehicle": ({}, {"m0": 1.0}, "Vehicle"),
                "schedule": ({"vehicle": gt.Vehicle(**VEH)}, ("t=1",), "ScheduleEntry"),
                "interpolate": ({"vehicle": gt.Vehicle(**VEH)}, "spline", '"step", "linear"'),
+               "pitch": ({"vehicle": gt.Vehicle(**VEH)}, ((-1.0, 2.0),), "increasing time"),
+               "pitch_angle": ({"vehicle": gt.Vehicle(**VEH)}, "gamma", '"alpha_deg", "eps_deg"'),
                "jettison_mass": ({"vehicle": gt.Vehicle(**VEH)}, -1.0, "jettison_mass"),
                "coast_time": ({"vehicle": gt.Vehicle(**VEH)}, -1.0, "coast_time"),
                "coast_area": ({"vehicle": gt.Vehicle(**VEH)}, 0.0, "coast_area"),

@@ -20,7 +20,7 @@ from . import errors
 from .caseio import case_from_dict, case_to_dict, dumps_toml, load_case, loads_case, preset, preset_names
 from .errors import CaseFileError, GravturnError, InputError, IntegrationError, LaunchError
 from .events import Event, EventRecord
-from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle, pitch_program
+from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
 from .simulate import METHODS, propagate, simulate
 from .sweep import SweepResult, monte_carlo, sweep
 from .results import rerun
@@ -45,8 +45,7 @@ def __getattr__(name: str):
     raise AttributeError(f"module 'gravturn' has no attribute {name!r}")
 
 __all__ = [
-    "Case", "Environment", "Vehicle", "Launch", "Stage", "ScheduleEntry", "pitch_program",
-    "Event", "EventRecord",
+    "Case", "Environment", "Vehicle", "Launch", "Stage", "ScheduleEntry", "Event", "EventRecord",
     "load_case", "loads_case", "preset", "preset_names", "case_from_dict", "case_to_dict",
     "dumps_toml",
     "simulate", "propagate", "compare", "METHODS", "solve", "envelope", "sweep", "monte_carlo", "SweepResult", "rerun",

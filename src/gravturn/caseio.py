@@ -38,7 +38,7 @@ after the first, plus ``jettison_mass``, ``coast_time`` and ``[[stage.schedule]]
 ``t`` (s after ignition) and any of ``thrust``, ``mass_flow``, ``alpha_deg``, ``eps_deg``).
 A stage's ``interpolate = "linear"`` makes its schedule piecewise-linear (default ``"step"``);
 ``pitch = [[t, deg], ...]`` is a pitch program of ``pitch_angle`` (``"alpha_deg"``, the
-default, or ``"eps_deg"``), merged into the schedule (:func:`gravturn.model.pitch_program`).
+default, or ``"eps_deg"``): knots of that angle (see :class:`gravturn.Stage`).
 
 Events (:class:`gravturn.Event`) to locate on every flight of the case are ``[[event]]`` tables
 with ``kind`` (required: apogee, altitude, vertical_speed, path_angle) and any of ``value``,
@@ -63,8 +63,7 @@ from pathlib import Path
 from typing import Any, Iterable
 
 from .errors import MISSING, CaseFileError, InputError
-from .model import (EVENT_KINDS, Case, Environment, Launch, ScheduleEntry, Stage, Vehicle,
-                    pitch_program)
+from .model import EVENT_KINDS, Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
 from .presets import PRESETS, preset_dict
 
 __all__ = ["load_case", "preset", "case_from_dict", "case_to_dict", "dumps_toml",
@@ -560,32 +559,20 @@ def _stages(raw: Any) -> tuple[Stage, ...]:
                 sched.append(ScheduleEntry(**entry))
             except InputError as e:
                 raise _relabel(e, "schedule", f"{label}.schedule.{j + 1}") from None
-        if "pitch" in t:
-            try:
-                sched = list(pitch_program(_pitch_rows(t["pitch"], label),
-                                           angle=t.get("pitch_angle", "alpha_deg"),
-                                           schedule=sched))
-            except InputError as e:
-                raise _relabel(e, "pitch", f"{label}.pitch") from None
-        elif "pitch_angle" in t:
+        if "pitch_angle" in t and "pitch" not in t:
             raise InputError(f"{label}.pitch_angle", t["pitch_angle"],
                              "a pitch_angle only with a pitch table (pitch = [[t, deg], ...])")
         try:
             stages.append(Stage(vehicle=veh, schedule=tuple(sched),
                                 interpolate=t.get("interpolate", "step"),
+                                pitch=t.get("pitch", ()),
+                                pitch_angle=t.get("pitch_angle", "alpha_deg"),
                                 jettison_mass=t.get("jettison_mass", 0.0),
                                 coast_time=t.get("coast_time", 0.0),
                                 **{k: t[k] for k in COAST_KEYS if k in t}))
         except InputError as e:
             raise _relabel(e, "stage.", f"{label}.") from None
     return tuple(stages)
-
-
-def _pitch_rows(rows: Any, label: str) -> list:
-    if not isinstance(rows, list) or not rows:
-        raise InputError("pitch", rows, "a list of [t, deg] rows, e.g. "
-                         "pitch = [[10.0, 0.5], [60.0, 3.0]]")
-    return rows
 
 
 def _relabel(e: InputError, old: str, new: str) -> InputError:
@@ -654,8 +641,8 @@ def case_to_dict(case: Case) -> dict[str, Any]:
         "launch": launch,
     }
     st = case.stages
-    if len(st) == 1 and not st[0].schedule and not st[0].jettison_mass and not st[0].coast_time \
-            and all(getattr(st[0], k) is None for k in COAST_KEYS):
+    if len(st) == 1 and not st[0].schedule and not st[0].pitch and not st[0].jettison_mass \
+            and not st[0].coast_time and all(getattr(st[0], k) is None for k in COAST_KEYS):
         d["vehicle"] = _vehicle_dict(v)
     else:
         stages = []
@@ -666,6 +653,9 @@ def case_to_dict(case: Case) -> dict[str, Any]:
             t.update({k: getattr(s_, k) for k in COAST_KEYS if getattr(s_, k) is not None})
             if s_.interpolate != "step":
                 t["interpolate"] = s_.interpolate
+            if s_.pitch:
+                t["pitch"] = [list(row) for row in s_.pitch]
+                t["pitch_angle"] = s_.pitch_angle
             if s_.schedule:
                 t["schedule"] = [{k: getattr(en, k) for k in SCHEDULE_KEYS
                                   if getattr(en, k) is not None} for en in s_.schedule]
@@ -685,6 +675,8 @@ def _toml_value(v: Any) -> str:
         if not math.isfinite(f):
             raise InputError("value", v, "a finite number")
         return repr(f)
+    if isinstance(v, list):  # a pitch table: rows of numbers
+        return "[" + ", ".join(_toml_value(x) for x in v) + "]"
     if isinstance(v, str):
         return '"' + "".join(_TOML_ESCAPES.get(c) or (f"\\u{ord(c):04x}" if _is_control(c) else c)
                              for c in v) + '"'

@@ -512,45 +512,31 @@ _SCHED_RANGES: dict[str, _Range] = {
 }
 
 
-def pitch_program(table: Iterable[tuple[float, float]], *, angle: str = "alpha_deg",
-                  schedule: Iterable[ScheduleEntry] = ()) -> tuple[ScheduleEntry, ...]:
-    """A pitch program as schedule entries: ``angle`` (``"alpha_deg"`` or ``"eps_deg"``) given
-    as a table of ``(t, value)`` rows (s after ignition, deg), merged into ``schedule``.
+#: The angles a pitch program can give (:class:`Stage` ``pitch_angle``).
+PITCH_ANGLES = ("alpha_deg", "eps_deg")
 
-    A row at the time of an existing entry adds the angle to that entry (if that entry gives
-    the angle already, the two must agree).  The angle at ignition is the vehicle's own; rows
-    need ``t > 0``.  Fly it with the stage's ``interpolate = "linear"`` for a continuous
-    program, ``"step"`` for a staircase.
 
-    Raises
-    ------
-    InputError
-        ``pitch.N`` (a row that is not two numbers, or a conflict) or ``pitch_angle``.
-    """
-    if angle not in ("alpha_deg", "eps_deg"):
-        raise InputError("pitch_angle", angle, 'one of "alpha_deg", "eps_deg"')
-    by_t: dict[float, dict[str, Any]] = {}
-    for e in schedule:
-        by_t[e.t] = {k: getattr(e, k) for k in SCHEDULE_QUANTITIES}
-    for j, row in enumerate(table, 1):
-        if (isinstance(row, (str, bytes)) or not hasattr(row, "__len__") or len(row) != 2
-                or not all(is_real(v) for v in row)):
-            raise InputError(f"pitch.{j}", row, "a row [t, value] of two numbers (s, deg)")
+def _pitch_rows(rows: Any, angle: str) -> tuple[tuple[float, float], ...]:
+    """A pitch table as a tuple of ``(t, value)`` floats, or an InputError naming the row."""
+    allowed = "a list of [t, deg] rows, e.g. pitch = [[10.0, 0.5], [60.0, 3.0]]"
+    if isinstance(rows, (str, bytes, dict)) or not isinstance(rows, Iterable):
+        raise InputError("stage.pitch", rows, allowed)
+    out: list[tuple[float, float]] = []
+    lo, hi = _SCHED_RANGES[angle][:2]
+    for j, row in enumerate(rows, 1):
+        if (isinstance(row, (str, bytes, dict)) or not isinstance(row, Iterable)
+                or len(row := tuple(row)) != 2 or not all(is_real(v) for v in row)
+                or not all(math.isfinite(float(v)) for v in row)):
+            raise InputError(f"stage.pitch.{j}", row, "a row [t, value] of two finite numbers "
+                             "(s after ignition, deg)")
         t, value = float(row[0]), float(row[1])
-        have = by_t.setdefault(t, dict.fromkeys(SCHEDULE_QUANTITIES))
-        if have[angle] is not None and have[angle] != value:
-            raise InputError(f"pitch.{j}", row, f"a value that agrees with the schedule entry "
-                             f"at t = {t:g} s ({angle} = {have[angle]:g})")
-        have[angle] = value
-    out = []
-    for t in sorted(by_t):
-        try:
-            out.append(ScheduleEntry(t=t, **by_t[t]))
-        except InputError as err:
-            row = next((j for j, r in enumerate(table, 1) if float(r[0]) == t), None)
-            if row is None:
-                raise
-            raise InputError(f"pitch.{row}", [t, by_t[t][angle]], err.allowed) from None
+        prev = out[-1][0] if out else 0.0
+        if not (prev < t <= MAX_BURN_TIME):
+            raise InputError(f"stage.pitch.{j}", list(row), f"t > {prev:g} (s): rows in "
+                             f"increasing time after ignition")
+        if not lo < value < hi:
+            raise InputError(f"stage.pitch.{j}", list(row), f"{lo:g} < {angle} < {hi:g} (deg)")
+        out.append((t, value))
     return tuple(out)
 
 
@@ -574,6 +560,13 @@ class Stage:
         fly with method III and the numeric reference; methods I and II, the two-point
         problem, and a lift-off phase (start from rest, rail, vertical rise) flown while a
         quantity varies are refused.
+    pitch : tuple of (t, value)
+        A pitch program: ``pitch_angle`` (deg) at times after ignition (s, > 0, increasing,
+        before the propellant is exhausted), as knots of that angle beside the vehicle's value
+        at ignition; interpolated as the schedule is (``interpolate``).  The schedule entries
+        then do not give that angle.
+    pitch_angle : {"alpha_deg", "eps_deg"}
+        The angle the pitch program gives: the angle of attack (default) or the thrust angle.
     jettison_mass : float
         Mass dropped at this stage's burn-out (its dry mass), kg.
     coast_time : float
@@ -589,6 +582,8 @@ class Stage:
     vehicle: Vehicle
     schedule: tuple[ScheduleEntry, ...] = ()
     interpolate: str = "step"
+    pitch: tuple[tuple[float, float], ...] = ()
+    pitch_angle: str = "alpha_deg"
     jettison_mass: float = 0.0
     coast_time: float = 0.0
     coast_area: float | None = None
@@ -616,6 +611,10 @@ class Stage:
         if not isinstance(self.interpolate, str) or self.interpolate not in INTERPOLATIONS:
             raise InputError("stage.interpolate", self.interpolate,
                              'one of "step", "linear"')
+        if not isinstance(self.pitch_angle, str) or self.pitch_angle not in PITCH_ANGLES:
+            raise InputError("stage.pitch_angle", self.pitch_angle,
+                             'one of "alpha_deg", "eps_deg"')
+        object.__setattr__(self, "pitch", _pitch_rows(self.pitch, self.pitch_angle))
         _validate(self, "stage", _STAGE_RANGES)
         prev = 0.0
         for j, e in enumerate(self.schedule, 1):
@@ -625,11 +624,20 @@ class Stage:
                 raise InputError(f"stage.schedule.{j}.t", e.t,
                                  f"t > {prev:g} (s), entries in increasing time")
             prev = e.t
+            if self.pitch and getattr(e, self.pitch_angle) is not None:
+                raise InputError(f"stage.schedule.{j}.{self.pitch_angle}",
+                                 getattr(e, self.pitch_angle),
+                                 f"no {self.pitch_angle} in the schedule of a stage whose "
+                                 f"pitch program gives it (pitch_angle)")
         ivs = self.intervals()
         t_exh = ivs[-1][1]
         if self.schedule and self.schedule[-1].t >= t_exh:
             raise InputError(f"stage.schedule.{len(self.schedule)}.t", self.schedule[-1].t,
                              f"0 < t < {t_exh:.6g} (s), before the propellant is exhausted")
+        if self.pitch and self.pitch[-1][0] >= t_exh:
+            raise InputError(f"stage.pitch.{len(self.pitch)}", list(self.pitch[-1]),
+                             f"rows with 0 < t < {t_exh:.6g} (s), before the propellant is "
+                             f"exhausted")
         if not t_exh <= MAX_BURN_TIME:
             # only a schedule's smaller flow can lengthen the vehicle's (bounded) burn time
             j = max(j for j, e in enumerate(self.schedule, 1) if e.mass_flow is not None)
@@ -654,6 +662,7 @@ class Stage:
             for k in SCHEDULE_QUANTITIES:
                 if getattr(e, k) is not None:
                     knots[k].append((e.t, float(getattr(e, k))))
+        knots[self.pitch_angle].extend(self.pitch)
         return knots
 
     def intervals(self) -> list[tuple[float, float, dict[str, float]]]:
@@ -667,7 +676,7 @@ class Stage:
         """
         knots = self._knots()
         linear = self.interpolate == "linear"
-        edges = [0.0] + [e.t for e in self.schedule]
+        edges = sorted({0.0, *(e.t for e in self.schedule), *(t for t, _ in self.pitch)})
         out = []
         m = self.vehicle.m0
         left = self.vehicle.propellant_mass
@@ -963,7 +972,8 @@ class Case:
     def single_stage(self) -> bool:
         """True for one stage with no schedule and no coast (the paper's setting)."""
         st = self.stages
-        return len(st) == 1 and not st[0].schedule and st[0].coast_time == 0.0
+        return (len(st) == 1 and not st[0].schedule and not st[0].pitch
+                and st[0].coast_time == 0.0)
 
     @property
     def mu1(self) -> float:
