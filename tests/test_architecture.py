@@ -62,3 +62,22 @@ def test_no_import_cycles():
         if v not in index:
             visit(v)
     assert not sccs, f"import cycles: {sccs}"
+
+
+def test_the_docs_table_of_methods_is_the_registry():
+    """docs/index.md's table of methods lists every method of gravturn.methods.METHODS, in
+    order, with where the paper gives it; the CLI's --method choices are the registry's."""
+    import re
+    from pathlib import Path
+
+    from gravturn.cli import build_parser
+    from gravturn.methods import METHODS
+
+    text = (Path(__file__).resolve().parent.parent / "docs" / "index.md").read_text()
+    rows = [ln for ln in text.splitlines() if re.match(r"\s*\| `[A-Za-z]+` \|", ln)]
+    assert [re.search(r"`([A-Za-z]+)`", r).group(1) for r in rows] == list(METHODS)
+    for row, m in zip(rows, METHODS.values()):
+        assert m.paper in row, (m.name, row)
+    sub = build_parser()._subparsers._group_actions[0].choices["simulate"]
+    method = next(a for a in sub._actions if a.dest == "method")
+    assert tuple(method.choices) == tuple(METHODS)

@@ -14,7 +14,11 @@ import numpy as np
 
 from .dynamics import pack
 
-__all__ = ["integrate", "ReferenceResult"]
+__all__ = ["integrate", "ReferenceResult", "MIN_RTOL"]
+
+#: The smallest rtol DOP853 takes (scipy refuses less than 100 machine epsilons): the floor of
+#: every numeric run (simulate, the comparison's reference, the two-point shooting check).
+MIN_RTOL = 2.3e-14
 
 
 @dataclass(frozen=True)

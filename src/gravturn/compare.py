@@ -18,6 +18,7 @@ from typing import Any
 
 import numpy as np
 
+from ._reference import MIN_RTOL
 from .errors import InputError
 from .model import Case
 from .simulate import simulate
@@ -25,7 +26,8 @@ from .trajectory import Trajectory
 
 __all__ = ["compare", "Comparison", "MethodResult", "GlobalResult", "rel_error"]
 
-REFERENCE_TOL = 2.3e-14
+#: The tolerance of the comparison's reference run (the DOP853 floor).
+REFERENCE_TOL = MIN_RTOL
 
 
 def rel_error(a: np.ndarray, b: np.ndarray) -> float:

@@ -50,6 +50,7 @@ from typing import Any, Iterable
 
 from . import _checks
 from .errors import MISSING, InputError
+from .methods import METHOD_NAMES  # noqa: F401  (re-exported: model.METHOD_NAMES)
 
 __all__ = ["Environment", "Vehicle", "Launch", "Stage", "ScheduleEntry", "Case", "cos_sin_deg"]
 
@@ -729,11 +730,6 @@ _STAGE_RANGES: dict[str, _Range] = {
     "coast_alpha_deg": _VEH_RANGES["alpha_deg"],
 }
 
-
-#: The methods, by the paper's names: series in t (III), in the burned-mass fraction tau (I), in
-#: the residual-mass fraction mu (II), and the DOP853 reference.  gravturn.simulate.METHODS, the
-#: CLI's --method choices and the saved-result schema read this one tuple.
-METHOD_NAMES = ("III", "I", "II", "numeric")
 
 #: The largest step budget accepted (a flight of the paper's vehicle takes tens of steps; the
 #: counters of the compiled kernels are int64, and a budget near 2**63 overflowed to none):

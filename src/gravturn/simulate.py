@@ -16,9 +16,11 @@ import numpy as np
 
 from . import _checks
 from . import events as ev
-from .dynamics import I_M0, mass_of, pack, pack_arc
+from ._reference import MIN_RTOL
+from .dynamics import I_M0, mass_of, pack
 from .errors import InputError, IntegrationError
-from .flight import Piece, fly, launch_warnings, run_arc, stage_arcs
+from .flight import Piece, SeriesPiece, fly, launch_warnings, plan, run_arc
+from .methods import METHODS as REGISTRY
 from .model import MAX_SPEED, MAX_STEPS, METHOD_NAMES, MIN_NORMAL, Case
 from .series import continuation as cont
 from .trajectory import LATER, Phase, State, Status, Trajectory
@@ -32,7 +34,6 @@ METHODS = METHOD_NAMES
 #: Accepted tolerances.
 TOL_RANGE = (1e-15, 1e-3)
 _CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
-_SCIPY_MIN_RTOL = 2.3e-14
 
 
 def check_tol(tol: Any) -> float:
@@ -55,7 +56,7 @@ def check_method(method: Any, case: Case | None = None) -> str:
     refused if the method cannot fly that case (methods I and II, whose variables tau and mu
     need a constant flow and thrust, on a stage whose linear schedule varies)."""
     method = _checks.choice("method", method, METHODS)
-    if case is not None and method in ("I", "II"):
+    if case is not None and not REGISTRY[method].varying_schedules:
         for k, st in enumerate(case.stages, 1):
             if st.varies:
                 raise InputError("method", method, '"III" or "numeric" for a case with a '
@@ -157,24 +158,24 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
         if not isinstance(e, ev.Event):
             raise InputError("events", type(e).__name__, "gravturn.Event objects")
     out = fly(case, method, tol=tol, max_steps=max_steps, t_end=t_end, user_events=user)
-    status: Status = out["status"]
-    pieces = out["pieces"]
-    y_end = out["y"]
-    t_reached = out["t"]
+    status: Status = out.status
+    pieces = out.pieces
+    y_end = out.y
+    t_reached = out.t
     last = pieces[-1]
     end = State(float(t_reached), *(float(v) for v in y_end),
                 float(last.mass(np.array([t_reached]))[0]))
-    warnings: tuple[str, ...] = tuple(out["warnings"])
-    if method == "numeric" and tol < _SCIPY_MIN_RTOL:
-        warnings += (f"numeric: DOP853 cannot take rtol = {tol:g}; used {_SCIPY_MIN_RTOL:g}",)
-    n_steps = out["n_steps"]
+    warnings: tuple[str, ...] = tuple(out.warnings)
+    if method == "numeric" and tol < MIN_RTOL:
+        warnings += (f"numeric: DOP853 cannot take rtol = {tol:g}; used {MIN_RTOL:g}",)
+    n_steps = out.n_steps
     traj = Trajectory(case=case, method=method, tol=tol, status=status, message=LATER,
-                      later=(_message_later, (status, end, n_steps, out["stop_name"], pieces)),
+                      later=(_message_later, (status, end, n_steps, out.stop_name, pieces)),
                       end=end, t_start=case.launch.t0, n_steps=n_steps,
                       order=8 if method == "numeric" else cont.order_for_tol(tol),
-                      pieces=pieces, phases=out["phases"], raw_events=out["events"],
-                      error_estimate=None if method == "numeric" else out["error_estimate"],
-                      burnout=out["burnout"], info=out["info"], warnings=warnings)
+                      pieces=pieces, phases=out.phases, raw_events=out.events,
+                      error_estimate=None if method == "numeric" else out.error_estimate,
+                      burnout=out.burnout, info=out.info, warnings=warnings)
     if throw and not status.reached_end:
         raise IntegrationError(f"{status.value}: {traj.message}", traj)
     return traj
@@ -238,8 +239,7 @@ def _lean_later(data: tuple, slot: str) -> Any:
     if slot == "_message":
         return _message(status, end, n, stop, [])
     if slot == "_pieces":
-        return [Piece(start.t, end.t, "series", prm, code=code, BLOCK=BLOCK, order=order,
-                      y_a=y_a)]
+        return [SeriesPiece(start.t, end.t, prm, code=code, BLOCK=BLOCK, order=order, y_a=y_a)]
     if slot == "_phases":
         return (Phase("powered flight", "burn", method, start, end, n),)
     if slot == "_info":
@@ -312,29 +312,12 @@ STATE_Z_MAX = 1.0e8
 
 
 def flight_plan_arcs(case: Case) -> list[tuple]:
-    """The constant-parameter arcs of the flight plan of ``case`` in time order, every stage
-    igniting on time: ``(t_a, t_b, prm, phase, kind, stage_end)`` with the packed parameters of
-    the arc (mass at ``t_a`` from the schedules and jettisons), the phase's name (as
-    :func:`simulate` names them), ``"burn"`` or ``"coast"``, and whether ``t_b`` is a stage's
-    burn-out.  The lift-off modes (rest, rail, kick) are not arcs: :func:`propagate` flies a
-    free gravity turn from any state."""
-    env, la = case.environment, case.launch
-    out = []
-    t = la.t0
-    n = len(case.stages)
-    for k, stage in enumerate(case.stages):
-        veh = stage.vehicle
-        name = f"stage {k + 1} burn" if n > 1 else "powered flight"
-        arcs = stage_arcs(case, stage, t)
-        for j, (ta, tb, _, prm) in enumerate(arcs):
-            out.append((t + ta, t + tb, prm, name, "burn", j == len(arcs) - 1))
-        t += stage.exhaust_time
-        if stage.coast_time > 0.0:
-            prm = pack_arc(env, thrust=0.0, mass_flow=0.0, m_start=veh.m1 - stage.jettison_mass,
-                           t_start=t, x_ref=la.x0, z_ref=la.z0, **stage.coast_aerodynamics())
-            out.append((t, t + stage.coast_time, prm, f"coast {k + 1}", "coast", False))
-            t += stage.coast_time
-    return out
+    """The arcs of the flight plan of ``case`` in time order (:func:`gravturn.flight.plan`),
+    every stage igniting on time: ``(t_a, t_b, prm, phase, kind, stage_end)`` with the packed
+    parameters of the arc, the phase's name (as :func:`simulate` names them), ``"burn"`` or
+    ``"coast"``, and whether ``t_b`` is a stage's burn-out.  The lift-off modes (rest, rail,
+    kick) are not arcs: :func:`propagate` flies a free gravity turn from any state."""
+    return [(a.t_a, a.t_b, a.prm, a.phase, a.kind, a.stage_end) for a in plan(case)]
 
 
 class _Backward(ev.Event):

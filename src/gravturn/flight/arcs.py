@@ -1,0 +1,211 @@
+"""One arc flown: a series method's continuation (:mod:`gravturn.series.continuation`) or the
+DOP853 reference between two times, with its events, as an :class:`ArcResult`."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .. import events as ev
+from .._reference import MIN_RTOL
+from ..dynamics import I_C, I_VARY
+from ..series import codegen
+from ..series import continuation as cont
+from ..series import variables as var
+from ..trajectory import Status
+from .pieces import NumericPiece, Piece, SeriesPiece
+
+__all__ = ["ArcResult", "run_arc"]
+
+_KERNEL_STATUS = {cont.NONFINITE: Status.NONFINITE, cont.COLLAPSE: Status.STEP_COLLAPSE,
+                  cont.MAX_STEPS: Status.MAX_STEPS}
+_CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
+
+
+@dataclass
+class ArcResult:
+    status: Status | None       # None: reached the arc's end
+    stop_event: str              # name of the terminal event, if any
+    t: float
+    y: np.ndarray
+    piece: Piece
+    n_steps: int
+    err: float
+    events: list                 # (t, name, terminal)
+
+
+def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: float, *,
+            tol: float, max_steps: int, user_events: tuple = (), extra: tuple = (),
+            ground: bool = True, code: int | None = None, end_at: float | None = None,
+            first_arc: bool = True) -> ArcResult:
+    """Integrate one arc from ``(t0, y0)`` (physical) towards ``t_stop``.
+
+    ``method`` is "I", "II", "III" or "numeric"; ``code`` overrides the series kernel (rail,
+    rest); ``extra`` holds arc-specific terminal events ``(name, type, level, direction)``.
+    ``end_at`` is the exact end in the method's own variable (burn-out landing).
+    ``first_arc``: the arc starts a new state (the flight, or the free flight after a kick or a
+    rail release), where an event function that is zero to rounding holds and is no crossing
+    (:mod:`gravturn.events`).
+    """
+    if method == "numeric" and code != cont.REST:
+        return _numeric_arc(prm, t0, y0, t_stop, tol, user_events, extra, ground,
+                            rail=code == cont.RAIL, fresh=first_arc)
+    if code is None:
+        code = _CODE[method]
+        if code != cont.METHOD_III and prm[I_C] == 0.0:
+            code = cont.METHOD_III  # tau and mu need a propellant flow: coasts use method III
+    order = cont.order_for_tol(tol)
+    names, terminal, evt = ev.build(user_events, series=True)
+    for name, etype, level, direction in extra:
+        names.append(name)
+        terminal.append(True)
+        evt = np.vstack([evt, [etype, level, direction, 1.0]])
+    if not ground:  # the descending solutions of the two-point problem fly below nothing
+        names, terminal, evt = names[1:], terminal[1:], evt[1:]
+    ys = np.empty(4)
+    var.to_series(code, y0, prm, ys)
+    s0 = var.s_of(code, t0, prm)
+    s1 = end_at if end_at is not None else var.s_of(code, t_stop, prm)
+    steps = 1 if code == cont.REST else max_steps
+    # the unrolled kernels are those of constant parameters; an arc of a linear schedule runs
+    # the loop kernel (gravturn.series.method3._varying)
+    prop = (None if prm[I_VARY] else codegen.generated_propagate(code, order)) or cont.propagate
+    job = cont.make_job(s0, s1, tol, order, steps, var.floors(code, prm), 8, first_arc)
+    evt = cont.linearize_events(evt, code, prm)
+    with np.errstate(all="ignore"):
+        st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = prop(code, ys, prm, job, evt)
+    ye_s = np.array([q0, q1, q2, q3])
+    n_ev = EVR.shape[0]
+    EV_IDX = EVR[:, 0].astype(np.int64)
+    EV_S = EVR[:, 1]
+    y_end = np.empty(4)
+    var.to_physical(code, ye_s, prm, y_end)
+    t_end = t_stop if st == cont.DONE else float(var.time_of(code, s_end, prm))
+    status: Status | None = None
+    stop = ""
+    if st == cont.EVENT:
+        stop = names[int(EV_IDX[n_ev - 1])]
+        if stop == ev.GROUND:
+            status = Status.GROUND_IMPACT
+        elif stop == ev.SPEED_ZERO:
+            status = Status.SPEED_ZERO
+            y_end[2:] = 0.0
+        elif stop in [x[0] for x in extra]:
+            status = None  # an arc-specific end (release, kick)
+        else:
+            status = Status.EVENT
+    elif st != cont.DONE and not (code == cont.REST and st == cont.MAX_STEPS):
+        status = _KERNEL_STATUS[st]
+    if code == cont.REST and st == cont.MAX_STEPS:
+        t_end = float(var.time_of(code, s_end, prm))
+    piece = SeriesPiece(t0, t_end, prm, code=code, BLOCK=BLOCK, order=order, y_a=y0.copy(),
+                        rail=code == cont.RAIL)
+    recs = [(float(var.time_of(code, EV_S[q], prm)), names[int(EV_IDX[q])],
+             bool(terminal[int(EV_IDX[q])])) for q in range(n_ev)]
+    recs = [r for r in recs if r[1] not in [x[0] for x in extra]]
+    return ArcResult(status, stop, t_end, y_end, piece, int(n), cont.summed_error(BLOCK, n), recs)
+
+
+def _numeric_arc(prm, t0, y0, t_stop, tol, user_events, extra, ground, rail,
+                 fresh=True) -> ArcResult:
+    from .. import _reference
+
+    fns, held, names_extra = _scipy_events(prm, y0, user_events, extra, ground, rail, fresh)
+    res = _reference.integrate_arc(prm, t0=t0, y0=y0, t_end=t_stop, rtol=max(tol, MIN_RTOL),
+                                   atol=tol, events=fns, rail=rail)
+    kept, stop = _scipy_records(res, t0, t_stop, user_events, held, names_extra, rail)
+    sol = res.sol
+    status: Status | None = None
+    stop_name = ""
+    if stop is not None:
+        t_end = stop[0]
+        y_end = np.asarray(sol(t_end), dtype=float)
+        stop_name = stop[1]
+        if stop[1] == ev.GROUND:
+            status = Status.GROUND_IMPACT
+            y_end[1] = 0.0
+        elif stop[1] == ev.SPEED_ZERO:
+            status = Status.SPEED_ZERO
+        elif stop[1] in names_extra:
+            status = None
+        else:
+            status = Status.EVENT
+    elif res.status == "done":
+        t_end, y_end = t_stop, np.asarray(res.y_end, dtype=float)
+    else:
+        t_end, y_end = res.t_end, np.asarray(res.y_end, dtype=float)
+        status = Status.NONFINITE if not np.all(np.isfinite(y_end)) else Status.INTEGRATOR_FAILED
+    ts = res.t_steps
+    ts = ts[(ts - t_end) * np.sign(t_stop - t0 or 1.0) <= 0]
+    if ts.size == 0 or ts[-1] != t_end:
+        ts = np.append(ts, t_end)
+    piece = NumericPiece(t0, t_end, prm, sol=sol, y_a=y0.copy(), rail=rail, steps=ts)
+    kept = [r for r in kept if r[1] not in names_extra]
+    return ArcResult(status, stop_name, t_end, y_end, piece, len(ts) - 1, 0.0, kept)
+
+
+def _scipy_events(prm, y0, user_events, extra, ground, rail, fresh):
+    """The scipy event functions of an arc: ground, the user's, speed zero, the arc's own.
+
+    scipy reports a function that is zero at t0 as an event at t0 (and stops there if it is
+    terminal); here, as in the series methods, that is no crossing: such events are run
+    non-terminal, their roots at the start dropped and terminality applied after
+    (:func:`_scipy_records`)."""
+    from .. import _reference
+
+    v_min = 1e-9 * max(1.0, float(np.hypot(y0[2], y0[3])))
+    fns = ev.scipy_functions(user_events, v_min)
+    held = [fresh and ev.holds(e, y0) for e in user_events]
+    for j, h in enumerate(held):
+        if h:
+            fns[j + 1].terminal = False
+    if not ground:
+        fns[0] = _never
+    if rail:
+        fns[-1] = _never  # the rail starts from rest: no speed-zero guard
+    names_extra = []
+    for name, etype, level, direction in extra:
+        fns.append(_reference.rail_event(etype, level, direction, prm))
+        names_extra.append(name)
+    return fns, held, names_extra
+
+
+def _scipy_records(res, t0, t_stop, user_events, held, names_extra, rail):
+    """The event records ``(t, name, terminal)`` of a scipy run up to the first terminal one,
+    and that one (or None)."""
+    t_near = t0 + 1e-9 * abs(t_stop - t0) * (1.0 if t_stop >= t0 else -1.0)
+    n_user = len(user_events)
+    recs: list[tuple[float, str, bool]] = []
+    for j, times in enumerate(res.t_events):
+        for te in times:
+            if j == 0:
+                name, term = ev.GROUND, True
+            elif j <= n_user:
+                e = user_events[j - 1]
+                if te == t0 or (held[j - 1] and (te - t_near) * (t_stop - t0) <= 0.0):
+                    continue  # zero at the start: it holds there (no crossing)
+                if rail and e.kind == "path_angle":
+                    continue  # the path angle on a rail is the rail's (as in the series)
+                if e.kind == "path_angle":
+                    yy = res.sol(te)
+                    if yy[2] * math.cos(e.level) + yy[3] * math.sin(e.level) <= 0.0:
+                        continue
+                name, term = e.name, e.terminal
+            elif j == n_user + 1:
+                name, term = ev.SPEED_ZERO, True
+            else:
+                name, term = names_extra[j - n_user - 2], True
+            recs.append((float(te), name, term))
+    recs.sort()
+    kept = []
+    for r in recs:
+        kept.append(r)
+        if r[2]:
+            return kept, r
+    return kept, None
+
+
+def _never(t, y):
+    return 1.0

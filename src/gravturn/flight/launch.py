@@ -1,0 +1,174 @@
+"""The lift-off phases: the launch forms (a regular start, the analytic start from rest, a launch
+rail, a vertical rise and pitch-over kick) as a tagged union, and what flying them needs (the
+direction gamma* from rest, the rail's parameters and checks, the kick's turn)."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..dynamics import I_RCOS, I_RSIN, I_RX, I_RZ
+from ..errors import InputError, LaunchError
+from ..model import Case, Launch, cos_sin_deg
+from ..series import liftoff
+from ..series import radius
+
+__all__ = ["Regular", "FromRest", "Rail", "Rise", "Liftoff", "liftoff_of", "until_text",
+           "rest_direction",
+           "rest_radius", "rail_prm", "check_rail", "turned", "launch_warnings",
+           "refuse_varying_liftoff", "GAMMA_STAR_TOL_DEG"]
+
+#: A launch angle given for a start from rest is accepted if within this of gamma* (deg).
+GAMMA_STAR_TOL_DEG = 1e-3
+
+
+@dataclass(frozen=True)
+class Regular:
+    """A start with a speed > 0 along its flight path angle: free flight from the first step."""
+
+    mode = "regular"
+
+
+@dataclass(frozen=True)
+class FromRest:
+    """The analytic start from rest along gamma* (one series segment, then free flight)."""
+
+    mode = "rest"
+
+
+@dataclass(frozen=True)
+class Rail:
+    """A launch rail at ``gamma_deg``, left at ``length`` (m along it) or ``release_speed``
+    (m/s), whichever is given."""
+
+    gamma_deg: float
+    length: float | None
+    release_speed: float | None
+    mode = "rail"
+    label = "launch rail"
+    event = "rail release"
+
+
+@dataclass(frozen=True)
+class Rise:
+    """A vertical rise from rest, ended by the pitch-over kick at ``kick_time`` (s after t0) or
+    ``kick_speed`` (m/s), which tilts the velocity ``kick_deg`` downrange."""
+
+    kick_time: float | None
+    kick_speed: float | None
+    kick_deg: float
+    gamma_deg = 90.0
+    mode = "kick"
+    label = "vertical rise"
+    event = "pitch-over kick"
+
+
+Liftoff = Regular | FromRest | Rail | Rise
+
+
+def liftoff_of(la: Launch) -> Liftoff:
+    """The lift-off form of a launch (decoded once from its optional fields)."""
+    mode = la.mode
+    if mode == "rail":
+        return Rail(la.gamma_deg, la.rail_length, la.rail_release_speed)
+    if mode == "kick":
+        return Rise(la.kick_time, la.kick_speed, la.kick_deg)
+    return FromRest() if mode == "rest" else Regular()
+
+
+def until_text(form: Rail | Rise) -> str:
+    """What ends a constrained lift-off phase, as the case gives it."""
+    if isinstance(form, Rail):
+        return (f"rail_release_speed = {form.release_speed:g} m/s" if form.release_speed
+                else f"rail_length = {form.length:g} m")
+    return (f"kick_speed = {form.kick_speed:g} m/s" if form.kick_speed
+            else f"kick_time = {form.kick_time:g} s")
+
+
+def launch_warnings(la) -> list[str]:
+    """Warnings about the launch state itself (shared by every path of :func:`gravturn.simulate`)."""
+    if la.mode == "regular" and 0.0 < la.speed < 1.0:
+        return [f"the start speed {la.speed:g} m/s is nearly rest: the trajectory is very "
+                f"sensitive to the initial direction (solutions depart from gamma* as "
+                f"t^lambda); consider the analytic start from rest (speed = 0)"]
+    return []
+
+
+def rest_direction(case: Case, thrust: float, alpha_deg: float, eps_deg: float) -> float:
+    """gamma* (rad) for a start from rest, or raise :class:`LaunchError` explaining why not."""
+    la, m0, g = case.launch, case.vehicle.m0, case.environment.g
+    cae, sae = cos_sin_deg(alpha_deg + eps_deg)
+    alternatives = ("start with a speed > 0 and its flight path angle, a launch rail "
+                    "([launch] gamma_deg with rail_length or rail_release_speed), or a vertical "
+                    "rise with a pitch-over kick ([launch] kick_time or kick_speed, kick_deg)")
+    if g == 0.0 and sae == 0.0:
+        if la.gamma_deg is None:
+            raise LaunchError("launch.gamma_deg", None, "-180 < gamma_deg <= 180 (deg)",
+                              "without gravity and with the thrust on the axis every direction "
+                              "from rest is consistent: give one")
+        return math.radians(la.gamma_deg)
+    gs = liftoff.gamma_star(thrust, m0, g, cae, sae)
+    if gs is None:
+        raise LaunchError(
+            "launch.speed", 0.0, "a start from rest with T sin(alpha+eps) <= m0 g and "
+            "T cos(alpha+eps) > m0 g sin(gamma*)",
+            f"no launch direction from rest is consistent for T = {thrust:g} N, m0 = {m0:g} kg, "
+            f"alpha+eps = {alpha_deg + eps_deg:g} deg; {alternatives}")
+    gstar, lam, a0 = gs
+    n_res = round(lam)
+    if n_res >= 1 and abs(lam - n_res) < 1e-9 and sae != 0.0:
+        raise LaunchError(
+            "launch.speed", 0.0, "a start from rest whose exponent lambda is not an integer",
+            f"lambda = g sin(gamma*) / [(T/m0) cos(alpha+eps) - g sin(gamma*)] = {lam:.12g} is "
+            f"resonant: the solution from rest has t^{n_res} log(t) terms and no power series; "
+            f"change T, m0 or alpha+eps slightly, or {alternatives}")
+    if la.gamma_deg is not None and abs(la.gamma_deg - math.degrees(gstar)) > GAMMA_STAR_TOL_DEG:
+        raise LaunchError(
+            "launch.gamma_deg", la.gamma_deg,
+            f"gamma* = {math.degrees(gstar):.6f} deg (within {GAMMA_STAR_TOL_DEG:g} deg) or absent "
+            "for a start from rest",
+            f"from rest the velocity direction must satisfy cos(gamma*) = T sin(alpha+eps)/(m0 g); "
+            f"any other direction has no unique trajectory (gamma* repels neighbouring solutions "
+            f"as t^{lam:.4f}); {alternatives}")
+    return gstar
+
+
+def rest_radius(prm: np.ndarray, y0: np.ndarray, order: int = 60) -> float:
+    C = liftoff.rest_series(prm, float(y0[0]), float(y0[1]), order)
+    return float(radius.estimate(C))
+
+
+def rail_prm(prm: np.ndarray, gamma_deg: float, x: float, z: float) -> np.ndarray:
+    prm = prm.copy()
+    c_r, s_r = cos_sin_deg(gamma_deg)
+    prm[I_RCOS], prm[I_RSIN], prm[I_RX], prm[I_RZ] = c_r, s_r, x, z
+    return prm
+
+
+def check_rail(p: dict, m: float, g: float, gamma_deg: float, v_along: float) -> None:
+    """Refuse a rail on which the vehicle starting at rest cannot accelerate."""
+    thrust_along = p["thrust"] * cos_sin_deg(p["alpha_deg"] + p["eps_deg"])[0]
+    weight_along = m * g * cos_sin_deg(gamma_deg)[1]
+    if v_along == 0.0 and thrust_along <= weight_along:
+        raise LaunchError("launch.gamma_deg", gamma_deg,
+                          "a rail angle with T cos(alpha+eps) > m g sin(gamma0)",
+                          f"the vehicle cannot accelerate on the rail: thrust along it "
+                          f"{thrust_along:.6g} N <= weight along it {weight_along:.6g} N")
+
+
+def turned(y: np.ndarray, gamma_deg: float) -> np.ndarray:
+    sp = math.hypot(y[2], y[3])
+    c, s = cos_sin_deg(gamma_deg)
+    return np.array([y[0], y[1], sp * c, sp * s])
+
+
+def refuse_varying_liftoff(mode: str, k: int, t: float) -> None:
+    what = {"rest": "a start from rest", "rail": "a launch rail",
+            "kick": "a vertical rise"}[mode]
+    raise InputError(f"stage.{k + 1}.interpolate", "linear",
+                     f"schedules that hold their values while {what} is flown",
+                     f"a scheduled quantity varies at t = {t:.6g} s, before the lift-off "
+                     f"phase ends (its series assume a constant engine and attitude); start "
+                     f"the ramp with an entry after lift-off, or use interpolate = \"step\"")
