@@ -12,9 +12,7 @@ from typing import Any
 
 import numpy as np
 
-from .dynamics import pack
-
-__all__ = ["integrate", "ReferenceResult", "MIN_RTOL"]
+__all__ = ["integrate_arc", "ReferenceResult", "MIN_RTOL"]
 
 #: The smallest rtol DOP853 takes (scipy refuses less than 100 machine epsilons): the floor of
 #: every numeric run (simulate, the comparison's reference, the two-point shooting check).
@@ -35,7 +33,7 @@ class ReferenceResult:
     t_events: list
 
 
-def _make_rhs(prm: np.ndarray):
+def make_rhs(prm: np.ndarray):
     from .dynamics import I_VARY, engine_at
     T, c, m0, t0, kA, A, B, ca, sa, g, ell, z0 = (float(prm[i]) for i in range(12))
     exp, sqrt = math.exp, math.sqrt
@@ -73,7 +71,7 @@ def _make_rhs(prm: np.ndarray):
     return f
 
 
-def _make_rail_rhs(prm: np.ndarray):
+def make_rail_rhs(prm: np.ndarray):
     """Constrained motion along e(gamma0) = (prm[RCOS], prm[RSIN]): the rate of the speed is the
     component along the rail of eq (1) with vhat = e(gamma0)."""
     from .dynamics import I_RCOS, I_RSIN
@@ -114,7 +112,7 @@ def integrate_arc(prm: np.ndarray, *, t0: float, y0: np.ndarray, t_end: float, r
     ta = float(prm[3])
     loc = prm.copy()
     loc[3] = 0.0
-    f = _make_rail_rhs(loc) if rail else _make_rhs(loc)
+    f = make_rail_rhs(loc) if rail else make_rhs(loc)
     ev = [_shifted(e, ta) for e in events] if events else None
     with np.errstate(all="ignore"):
         sol = solve_ivp(f, (t0 - ta, t_end - ta), np.asarray(y0, dtype=float), method="DOP853",
@@ -156,28 +154,3 @@ def _result(sol, ta: float = 0.0) -> ReferenceResult:
                            t_events)
 
 
-def integrate(case, *, t0: float, y0: np.ndarray, t_end: float, rtol: float,
-              atol: np.ndarray | float, events: list | None = None,
-              max_step: float = math.inf) -> ReferenceResult:
-    """Integrate eq (1) from ``(t0, y0)`` to ``t_end`` (either direction) with DOP853.
-
-    Parameters
-    ----------
-    case : gravturn.Case
-    t0, y0 : float, ndarray (4,)
-        Initial time (s) and state (x, z, u, w).
-    t_end : float
-        Final time (s).
-    rtol, atol : float
-        Tolerances passed to scipy.
-    events : list of callables, optional
-        scipy event functions ``g(t, y)`` with ``terminal`` and ``direction`` attributes.
-    """
-    from scipy.integrate import solve_ivp
-
-    f = _make_rhs(pack(case))
-    with np.errstate(all="ignore"):
-        sol = solve_ivp(f, (t0, t_end), np.asarray(y0, dtype=float), method="DOP853",
-                        rtol=rtol, atol=atol, dense_output=True, events=events or None,
-                        max_step=max_step)
-    return _result(sol)

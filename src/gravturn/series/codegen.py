@@ -281,7 +281,7 @@ from gravturn.series.continuation import (burnout_physical, summed_error, cos_si
                                           J_FIRST, J_FLOOR,
                                           J_MAX_STEPS, J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL,
                                           LOCAL_FRACTION, MAX_STEPS, NONFINITE, NWORK, _accept,
-                                          _crossed, _event_poly, _event_value, _locate,
+                                          _crossed, _event_value, _locate,
                                           _advance, _job_settings, _locate_poly, _log_step, _no_root, _no_root_hp,
                                           _scales)
 

@@ -138,62 +138,6 @@ def _event_value(etype, level, method, C, W, order, h, prm):
 
 
 @kernel
-def _event_poly(etype, level, method, C, W, order, prm, out):
-    """Fill ``out[0..order]`` with a polynomial in the local step whose sign is the event
-    function's (where it is a linear combination of the series rows); False if it is not."""
-    if etype == EV_SPEED_SIGN:
-        for n in range(order):
-            out[n] = W[2, n]
-        out[order] = 0.0
-        return True
-    if etype == EV_ALTITUDE:
-        if method >= 3:
-            sg = 1.0
-            lv = level
-        elif method == 1:
-            sg = 1.0
-            lv = math.exp((level - prm[I_Z0]) / prm[I_ELL])
-        else:
-            sg = -1.0
-            lv = math.exp(-(level - prm[I_Z0]) / prm[I_ELL])
-        for n in range(order + 1):
-            out[n] = sg * C[1, n]
-        out[0] -= sg * lv
-        return True
-    if etype == EV_VERTICAL_SPEED:
-        if method >= 3:
-            for n in range(order + 1):
-                out[n] = C[3, n]
-            out[0] -= level
-        else:  # w - level has the sign of y1' - (level/v*) y1 (y1 = eta or xi > 0)
-            r = level / prm[I_VSTAR]
-            for n in range(order + 1):
-                out[n] = C[3, n] - r * C[1, n]
-        return True
-    if etype == EV_RAIL_DISTANCE:
-        cr = prm[I_RCOS]
-        sr = prm[I_RSIN]
-        for n in range(order + 1):
-            out[n] = cr * C[0, n] + sr * C[1, n]
-        out[0] -= cr * prm[I_RX] + sr * prm[I_RZ] + level
-        return True
-    if etype == EV_SPEED and method == 4:  # on the rail the speed is the velocity along it
-        cr = prm[I_RCOS]
-        sr = prm[I_RSIN]
-        for n in range(order + 1):
-            out[n] = cr * C[2, n] + sr * C[3, n]
-        out[0] -= level
-        return True
-    if etype == EV_PATH_ANGLE and method >= 3:
-        cl = math.cos(level)
-        sl = math.sin(level)
-        for n in range(order + 1):
-            out[n] = cl * C[3, n] - sl * C[2, n]
-        return True
-    return False
-
-
-@kernel
 def _no_root(g, order, h):
     """True if ``sum g_n s^n`` cannot vanish for |s| <= |h|: |g_0| > sum_{n>=1} |g_n| |h|^n."""
     bound = 0.0

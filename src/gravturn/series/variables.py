@@ -22,7 +22,7 @@ from .._jit import kernel
 from ..dynamics import I_C, I_ELL, I_M0, I_T0, I_VSTAR, I_X0, I_Z0
 from .arithmetic import horner
 
-__all__ = ["to_series", "to_physical", "time_of", "s_of", "evaluate", "floors", "ground"]
+__all__ = ["to_series", "to_physical", "time_of", "s_of", "evaluate", "floors"]
 
 
 @kernel
@@ -96,16 +96,6 @@ def floors(method: int, prm: np.ndarray) -> np.ndarray:
         return np.ones(4)
     ell, vs = prm[I_ELL], prm[I_VSTAR]
     return np.array([1.0 / ell, 0.0, 1.0 / vs, 1.0 / vs])
-
-
-def ground(method: int, prm: np.ndarray, z_ground: float = 0.0) -> tuple[float, float]:
-    """(sign, level) of the ground event ``sign * (y1 - level) < 0`` for altitude ``z_ground``."""
-    if method >= 3:
-        return 1.0, z_ground
-    zeta = (z_ground - prm[I_Z0]) / prm[I_ELL]
-    if method == 1:
-        return 1.0, math.exp(zeta)
-    return -1.0, math.exp(-zeta)
 
 
 @kernel
