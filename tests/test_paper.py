@@ -10,9 +10,11 @@ import pytest
 import sympy as sp
 
 import gravturn as gt
+from gravturn import global_series as gt_global
 from gravturn import paper
 from gravturn.cli import main
 from gravturn.dynamics import pack
+from gravturn.global_series import BeyondRadiusWarning, global_series
 from gravturn.series import continuation as cont
 from gravturn.series import method1, method3
 
@@ -221,12 +223,12 @@ def test_eq83_is_not_the_from_rest_coefficient():
 def test_global_series_radius_and_warning():
     case = gt.preset("paper-regular")
     for m in ("III", "I", "II"):
-        gs = paper.global_series(case, m, 30)
+        gs = global_series(case, m, 30)
         assert gs.radius_s == pytest.approx(truth.RADIUS_CASE_A, rel=2e-3)
         with warnings.catch_warnings():
             warnings.simplefilter("error")
             gs(2.0)                                   # inside: no warning
-        with pytest.warns(paper.BeyondRadiusWarning, match="beyond its estimated radius"):
+        with pytest.warns(BeyondRadiusWarning, match="beyond its estimated radius"):
             gs(10.0)
         assert gs.warnings
 
@@ -235,12 +237,18 @@ def test_global_series_converge_inside_diverge_outside():
     case = gt.preset("paper-regular")
     d = truth.case_dict(alpha_deg=2.0)
     _, _, _, sol = truth.integrate(d)
-    gs = paper.global_series(case, "III", 40)
+    gs = global_series(case, "III", 40)
     inside = [truth.rel_err(gs.truncated(N)(3.0).as_array(), sol(3.0)) for N in (10, 20, 40)]
     assert inside[0] > inside[1] > inside[2] and inside[2] < 1e-11
-    with pytest.warns(paper.BeyondRadiusWarning):
+    with pytest.warns(BeyondRadiusWarning):
         outside = [truth.rel_err(gs.truncated(N)(30.0).as_array(), sol(30.0)) for N in (10, 20, 40)]
     assert outside[0] < outside[1] < outside[2] and outside[0] > 1.0
+
+
+def test_paper_re_exports_the_global_series():
+    """``gravturn.paper`` keeps the global series' names, now at home in gravturn.global_series."""
+    assert (paper.global_series, paper.GlobalSeries, paper.BeyondRadiusWarning) == \
+        (global_series, gt_global.GlobalSeries, BeyondRadiusWarning)
 
 
 def test_errata_list_has_the_numbers():

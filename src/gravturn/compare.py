@@ -190,7 +190,7 @@ def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10,
     -------
     Comparison
     """
-    from .paper import BeyondRadiusWarning, global_series
+    from .global_series import BeyondRadiusWarning, global_series
     if not orders or any((not isinstance(n, (int, np.integer))) or n < 1 or n > 200 for n in orders):
         raise InputError("orders", orders, "integers 1 <= N <= 200")
     if not isinstance(n_times, (int, np.integer)) or not 2 <= n_times <= 1000:

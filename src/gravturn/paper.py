@@ -14,7 +14,7 @@ Tables 1-3 and see what each formula gets right and wrong.  Equation numbers are
 * The residuals of (16) and (25), printed and corrected, for any state: :func:`residual_16`,
   :func:`residual_25`.
 * The global single expansion of each method about launch with its radius of convergence and a
-  warning beyond it: :func:`global_series`.
+  warning beyond it: :func:`global_series` (from :mod:`gravturn.global_series`).
 * Tables 1-3 and the errata: :func:`table1`, :func:`table2`, :func:`table3`, :func:`errata`,
   :func:`reproduce`.
 """
@@ -22,12 +22,12 @@ Tables 1-3 and see what each formula gets right and wrong.  Equation numbers are
 from __future__ import annotations
 
 import math
-import warnings as _warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
+from .global_series import BeyondRadiusWarning, GlobalSeries, global_series
 from .model import Case, cos_sin_deg
 
 __all__ = [
@@ -41,10 +41,6 @@ __all__ = [
 PAPER_U1 = 5350.0
 #: The launch angle used for Tables 2 and 3, eq (73a) (the Table 2 footnote's pi/2 is a typo).
 PAPER_GAMMA0 = math.pi / 4
-
-
-class BeyondRadiusWarning(UserWarning):
-    """A global series was evaluated outside its estimated radius of convergence."""
 
 
 def _mats(case: Case):
@@ -444,105 +440,6 @@ def residual_25(case: Case, t: float, state, acc, *, printed: bool = False) -> n
     rhs = x * x * H ** -0.5 * (bm @ vec) - x * H ** 0.5 * (fm @ vec)
     scale = np.maximum(np.abs(lhs), np.abs(rhs)).max()
     return (lhs - rhs) / scale
-
-
-
-
-# ------------------------------------------------------------------------------------------
-# Global single expansions
-
-
-@dataclass
-class GlobalSeries:
-    """One series about launch, as the paper uses it (eqs 10, 17, 26), with its radius.
-
-    Calling it at a time beyond the estimated radius of convergence emits a
-    :class:`BeyondRadiusWarning` and records it in :attr:`warnings`.
-    """
-
-    case: Case
-    method: str
-    order: int
-    coefficients: np.ndarray          # (4, order + 1) in the method's variables
-    radius_s: float                   # estimated radius, in seconds
-    code: int
-    prm: np.ndarray
-    warnings: list = field(default_factory=list)
-
-    def truncated(self, order: int) -> "GlobalSeries":
-        """The same series truncated at a lower order."""
-        return GlobalSeries(self.case, self.method, order,
-                            self.coefficients[:, :order + 1].copy(), self.radius_s, self.code,
-                            self.prm)
-
-    def __call__(self, t: Any) -> Any:
-        from .series import variables as var
-        from .trajectory import State
-        ts = np.atleast_1d(np.asarray(t, dtype=float))
-        t0 = self.case.launch.t0
-        beyond = np.abs(ts - t0) > self.radius_s
-        if np.any(beyond):
-            msg = (f"global method {self.method} series (order {self.order}) evaluated at "
-                   f"t = {ts[beyond].max():.6g} s, beyond its estimated radius of convergence "
-                   f"{self.radius_s:.4g} s about t0 = {t0:g} s: it diverges there")
-            self.warnings.append(msg)
-            _warnings.warn(msg, BeyondRadiusWarning, stacklevel=2)
-        s0 = var.s_of(self.code, t0, self.prm)
-        Y = np.empty((ts.size, 4))
-        ph = np.empty(4)
-        for q, tq in enumerate(ts):
-            h = var.s_of(self.code, tq, self.prm) - s0
-            y = np.array([np.polynomial.polynomial.polyval(h, self.coefficients[i])
-                          for i in range(4)])
-            with np.errstate(all="ignore"):
-                var.to_physical(self.code, y, self.prm, ph)
-            Y[q] = ph
-        v = self.case.vehicle
-        mass = v.m0 - v.mass_flow * (ts - t0)
-        if np.ndim(t) == 0:
-            return State(float(ts[0]), *(float(c) for c in Y[0]), float(mass[0]))
-        return State(ts, Y[:, 0], Y[:, 1], Y[:, 2], Y[:, 3], mass)
-
-
-def global_series(case: Case, method: str = "III", order: int = 30) -> GlobalSeries:
-    """The single expansion about launch of method III (in t), I (in tau) or II (in mu, the
-    corrected (25)), to ``order``, with its estimated radius of convergence (Domb-Sykes or root
-    test; see :mod:`gravturn.series.radius`).  A start from rest uses the analytic series."""
-    from .dynamics import pack, with_gamma_star
-    from .flight import rest_direction
-    from .series import continuation as cont
-    from .series import radius as rad
-    from .series import variables as var
-    codes = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
-    if method not in codes:
-        from .errors import InputError
-        raise InputError("method", method, "one of 'III', 'I', 'II'")
-    from .simulate import check_method
-    check_method(method, case)  # methods I and II refuse a varying linear schedule
-    la = case.launch
-    prm = pack(case).copy()
-    code = codes[method]
-    C = np.zeros((4, order + 1))
-    W = np.zeros((cont.NWORK, order + 2))
-    if la.speed == 0.0:
-        if method != "III":
-            from .errors import InputError
-            raise InputError("method", method, "'III' for a start from rest",
-                             "the series in tau and mu about a start from rest is not analytic "
-                             "in eta'/eta; use method III")
-        prm = with_gamma_star(prm, rest_direction(case, case.vehicle.thrust,
-                                                  case.vehicle.alpha_deg, case.vehicle.eps_deg))
-        code = cont.REST
-        cont._coefficients(code, 0.0, np.array([la.x0, la.z0, 0.0, 0.0]), order, prm, C, W)
-        code_eval = cont.METHOD_III
-    else:
-        y = np.empty(4)
-        var.to_series(code, np.array([la.x0, la.z0, la.u0, la.w0]), prm, y)
-        cont._coefficients(code, var.s_of(code, la.t0, prm), y, order, prm, C, W)
-        code_eval = code
-    dtds = 1.0 if code_eval == cont.METHOD_III else case.t_star
-    radius = float(rad.estimate(C)) * dtds
-    return GlobalSeries(case, method, order, C, radius, code_eval, prm)
 
 
 # ------------------------------------------------------------------------------------------
