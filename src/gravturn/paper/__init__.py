@@ -20,7 +20,7 @@ Tables 1-3 and see what each formula gets right and wrong.  Equation numbers are
 
 The modules: :mod:`~gravturn.paper.formulas` (methods I and III), :mod:`~gravturn.paper.method2`
 (method II as printed), :mod:`~gravturn.paper.residuals`, :mod:`~gravturn.paper.tables`,
-:mod:`~gravturn.paper.errata`.
+:mod:`~gravturn.paper.errata` with :mod:`~gravturn.paper.evidence`.
 """
 
 from __future__ import annotations
