@@ -227,6 +227,46 @@ def test_methods_i_and_ii_refuse_a_varying_schedule(method, capsys, tmp_path):
     assert gt.simulate(flat, method).status is gt.Status.BURNOUT
 
 
+def test_a_start_from_rest_needs_a_constant_first_interval():
+    # the paper's from-rest vehicle with a thrust ramp: from ignition (refused, naming the
+    # entry), and from an entry at 5 s on (flown: the rest series covers part of the constant
+    # first interval, free flight the rest; III against the reference)
+    base = gt.preset("paper")
+    v = base.vehicle
+    ramp = ScheduleEntry(t=60.0, thrust=0.9 * v.thrust)
+    early = gt.Case(environment=base.environment, launch=base.launch,
+                    stages=(Stage(vehicle=v, interpolate="linear", schedule=(ramp,)),))
+    with pytest.raises(gt.InputError) as err:
+        gt.simulate(early)
+    assert err.value.field == "stage.1.schedule.1.thrust" and "from rest" in str(err.value)
+    late = gt.Case(environment=base.environment, launch=base.launch, stages=(
+        Stage(vehicle=v, interpolate="linear",
+              schedule=(ScheduleEntry(t=5.0, thrust=v.thrust), ramp)),))
+    traj = gt.simulate(late)
+    ref = gt.simulate(late, "numeric", tol=1e-13)
+    assert traj.status is gt.Status.BURNOUT and traj.phases[0].kind == "rest"
+    assert np.allclose(traj.burnout.as_array(), ref.burnout.as_array(), rtol=1e-10, atol=1e-4)
+
+
+def test_pitch_angle_needs_a_pitch_program():
+    with pytest.raises(gt.InputError) as err:
+        Stage(vehicle=Vehicle(**VEH), pitch_angle="eps_deg")
+    assert err.value.field == "stage.pitch_angle"
+
+
+def test_ideal_delta_v_of_a_stage_follows_its_schedule():
+    # a thrust ramp at constant flow: stage 1's figure (the report's) is the integral of
+    # T(t)/m(t) (mpmath), and for one stage it is the total
+    st = _stage([dict(t=60.0, thrust=1.0e6)])
+    case = _case(st)
+    mp.mp.dps = 30
+    ta, tb, p = st.intervals()[0]
+    want = mp.quad(lambda t: (1.6e6 - 1.0e4 * t) / (1.0e5 - 500.0 * t), [0, 60])
+    want += 1.0e6 / 500.0 * mp.log((1.0e5 - 500.0 * 60) / (1.0e5 - 7.0e4))
+    assert case.ideal_delta_v == pytest.approx(float(want), rel=1e-13)
+    assert case.total_ideal_delta_v == case.ideal_delta_v
+
+
 def test_the_two_point_problem_refuses_a_varying_schedule():
     case = gt.loads_case(CASE_TEXT)
     with pytest.raises(gt.InputError) as err:
@@ -248,7 +288,9 @@ def test_a_ramp_during_a_lift_off_phase_is_refused_and_after_it_flies():
     # while it varies
     with pytest.raises(gt.InputError) as err:
         gt.simulate(gt.loads_case(text))
-    assert err.value.field == "stage.1.interpolate" and "vertical rise" in str(err.value)
+    # named: the knot the ramp runs to, the quantity, and how the rise ends
+    assert err.value.field == "stage.1.schedule.1.thrust"
+    assert "vertical rise (until kick_speed = 60 m/s)" in str(err.value)
     # hold the thrust until 12 s (the rise ends near 9 s; the pitch program's first knot is at
     # 20 s, so alpha ramps from ignition: move it to after the rise too): then the ramps fly
     held = text.replace("pitch = [[20.0, 2.0], [60.0, -1.0]]",

@@ -164,11 +164,28 @@ def turned(y: np.ndarray, gamma_deg: float) -> np.ndarray:
     return np.array([y[0], y[1], sp * c, sp * s])
 
 
-def refuse_varying_liftoff(mode: str, k: int, t: float) -> None:
-    what = {"rest": "a start from rest", "rail": "a launch rail",
-            "kick": "a vertical rise"}[mode]
-    raise InputError(f"stage.{k + 1}.interpolate", "linear",
-                     f"schedules that hold their values while {what} is flown",
-                     f"a scheduled quantity varies at t = {t:.6g} s, before the lift-off "
-                     f"phase ends (its series assume a constant engine and attitude); start "
-                     f"the ramp with an entry after lift-off, or use interpolate = \"step\"")
+def refuse_varying_liftoff(form: "Liftoff", case: Case, k: int, t_ign: float, t: float,
+                           settings: dict) -> None:
+    """Refuse a lift-off phase flown while a linear schedule varies, naming the knot that ends
+    the ramp (the schedule entry or pitch row), the quantity and how the phase ends."""
+    from ..model import SCHEDULE_QUANTITIES
+    stage = case.stages[k]
+    q = next(q for q in SCHEDULE_QUANTITIES if settings[q + "_rate"] != 0.0)
+    t_rel = t - t_ign
+    if stage.pitch and q == stage.pitch_angle:
+        j = next(j for j, (tk, _) in enumerate(stage.pitch, 1) if tk > t_rel)
+        field, value, t_knot = f"stage.{k + 1}.pitch.{j}", list(stage.pitch[j - 1]), \
+            stage.pitch[j - 1][0]
+    else:
+        j = next(j for j, e in enumerate(stage.schedule, 1)
+                 if e.t > t_rel and getattr(e, q) is not None)
+        field, value, t_knot = f"stage.{k + 1}.schedule.{j}.{q}", \
+            getattr(stage.schedule[j - 1], q), stage.schedule[j - 1].t
+    if isinstance(form, FromRest):
+        phase = "the start from rest (one series segment of constant engine and attitude)"
+    else:
+        phase = f"the {form.label} (until {until_text(form)})"
+    raise InputError(field, value, f"a knot that leaves {q} constant during {phase}",
+                     f"interpolate = \"linear\" ramps {q} towards this knot at {t_knot:g} s "
+                     f"after ignition, and the lift-off phase was still on at {t_rel:.6g} s; "
+                     f"hold {q} with a knot after lift-off, or use interpolate = \"step\"")

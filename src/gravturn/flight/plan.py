@@ -37,6 +37,8 @@ class PlannedArc:
         ``t_b`` is the plan's ``t_end`` (the flight stops there).
     m_end : float
         The mass at the (uncut) end by the schedule (kg).
+    t_ign : float
+        The ignition time of the arc's stage (s).
     """
 
     t_a: float
@@ -49,6 +51,7 @@ class PlannedArc:
     stage_end: bool
     cut: bool
     m_end: float
+    t_ign: float
 
 
 def stage_arcs(case: Case, stage: Stage, t_ign: float) -> list[tuple[float, float, dict, np.ndarray]]:
@@ -86,7 +89,7 @@ def plan(case: Case, t_end: float | None = None) -> list[PlannedArc]:
         for j, (ta, tb, p, prm) in enumerate(arcs):
             a = _cut(PlannedArc(t_a=t + ta, t_b=t + tb, prm=prm, kind="burn", stage=k,
                                 phase=name, settings=p, stage_end=j == len(arcs) - 1,
-                                cut=False, m_end=stage.mass_at(tb)), t_end)
+                                cut=False, m_end=stage.mass_at(tb), t_ign=t), t_end)
             out.append(a)
             if a.cut:
                 return out
@@ -97,7 +100,8 @@ def plan(case: Case, t_end: float | None = None) -> list[PlannedArc]:
                            z_ref=la.z0, **stage.coast_aerodynamics())
             a = _cut(PlannedArc(t_a=t, t_b=t + stage.coast_time, prm=prm, kind="coast",
                                 stage=k, phase=f"coast {k + 1}", settings={}, stage_end=False,
-                                cut=False, m_end=veh.m1 - stage.jettison_mass), t_end)
+                                cut=False, m_end=veh.m1 - stage.jettison_mass, t_ign=t),
+                     t_end)
             out.append(a)
             if a.cut:
                 return out

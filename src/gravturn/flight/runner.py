@@ -109,7 +109,8 @@ def _fly_burn(f: _Flight, arc: PlannedArc) -> None:
     while f.t < arc.t_b and f.status is None:
         if not isinstance(f.liftoff, Regular):
             if arc.prm[I_VARY]:
-                refuse_varying_liftoff(f.liftoff.mode, arc.stage, f.t)
+                refuse_varying_liftoff(f.liftoff, f.case, arc.stage, arc.t_ign, f.t,
+                                       arc.settings)
             if isinstance(f.liftoff, FromRest):
                 _fly_rest(f, arc)
             else:
