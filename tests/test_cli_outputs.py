@@ -16,7 +16,7 @@ from gravturn.cli import main
 # the modules whose entry points the CLI calls; replaced below by a trap, so that a refusal is
 # proven to come before the run
 SIM = sys.modules["gravturn.simulate"]
-SWEEP = sys.modules["gravturn.sweep"]
+SWEEP = sys.modules["gravturn.sweeps"]
 
 
 def run(capsys, *argv):
@@ -304,15 +304,13 @@ def test_sweep_with_some_points_ok_exits_0(capsys):
 
 def test_an_output_the_file_system_refuses_is_found_before_the_run(monkeypatch, capsys):
     """os.access says yes to root everywhere: /sys refused the file only after the sweep ran."""
-    import importlib
     from gravturn.cli import main
     if not os.path.isdir("/sys/kernel"):
         pytest.skip("no /sys here")
-    sw = importlib.import_module("gravturn.sweep")
 
     def no_run(*a, **k):
         raise AssertionError("the sweep ran before its output was found unwritable")
-    monkeypatch.setattr(sw, "_run", no_run)
+    monkeypatch.setattr(SWEEP, "sweep", no_run)
     code = main(["sweep", "--preset", "paper-regular", "--param", "launch.gamma_deg=70:89:400",
                  "--method", "numeric", "--out", "/sys/kernel/r.csv", "--no-progress"])
     assert code == 2 and "--out" in capsys.readouterr().err
@@ -320,7 +318,8 @@ def test_an_output_the_file_system_refuses_is_found_before_the_run(monkeypatch, 
 
 @pytest.mark.filterwarnings("default::RuntimeWarning")  # as a user's Python shows them
 def test_resume_warnings_are_one_line_each(tmp_path, capsys):
-    """A refused chunk printed two lines (sweep.py:1377: RuntimeWarning ... and its source)."""
+    """A refused chunk printed two lines (sweep.py:1377: RuntimeWarning ... and its source,
+    before the sweep became the package gravturn.sweeps)."""
     from gravturn.cli import main
     argv = ["sweep", "--preset", "paper-regular", "--param", "launch.gamma_deg=80:89:40",
             "--chunk-size", "10", "--resume", str(tmp_path / "r"), "--no-progress"]

@@ -59,8 +59,7 @@ def test_generated_source_is_plain_python():
 def test_sweep_equals_simulate_with_generated_kernels(method, monkeypatch):
     """The sweep's batch loop (the generated propagate inlined into a loop) reproduces simulate
     (the generated propagate called alone) bit for bit, ground impacts included."""
-    import importlib
-    sw = importlib.import_module("gravturn.sweep")
+    import gravturn.sweeps as sw
     monkeypatch.setattr(codegen, "ENABLED", True)
     case = gt.preset("paper-regular")
     res = gt.sweep(case, {"launch.gamma_deg": np.linspace(66, 89, 9)}, method=method, tol=1e-12,
@@ -85,7 +84,7 @@ def _batch_inputs(method, n_rows):
     from gravturn import events as ev
     from gravturn.series import continuation as cont
     sim = importlib.import_module("gravturn.simulate")
-    sw = importlib.import_module("gravturn.sweep")
+    import gravturn.sweeps as sw
     user = [gt.Event(kind="altitude", value=1000.0 * (q + 1), direction="rising")
             for q in range(9)]
     PRM, JOB, EVT = [], [], []

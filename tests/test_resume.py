@@ -4,7 +4,6 @@ The truth of every test is a fresh run of the same sweep without ``resume_dir``:
 must never return a number that run would not, whatever the directory holds (another sweep's
 chunks, damaged or forged files, the writes of concurrent sweeps)."""
 
-import importlib
 import io
 import json
 import shutil
@@ -17,7 +16,9 @@ import pytest
 import gravturn as gt
 from gravturn.errors import InputError
 
-sw = importlib.import_module("gravturn.sweep")
+import gravturn.sweeps as sw
+from gravturn.sweeps.outputs import BURNOUT, COLUMN
+from gravturn.sweeps.store import ChunkStore
 PAPER = gt.preset("paper-regular")
 PARAMS = {"launch.gamma_deg": np.linspace(80.0, 89.0, 20)}
 KW = dict(tol=1e-7, chunk_size=5, workers=1, progress=False)
@@ -235,7 +236,7 @@ def test_a_chunk_with_a_valid_checksum_but_impossible_values_is_recomputed(tmp_p
     # status code or a message key that cannot exist is still not used
     _resumed(tmp_path)
     truth = _fresh()
-    store = sw._Store(tmp_path, json.loads((tmp_path / "manifest.json").read_text()), None)
+    store = ChunkStore(tmp_path, json.loads((tmp_path / "manifest.json").read_text()), None)
     for out, msg in ((np.array([[99.0] + [0.0] * (len(sw.OUTPUTS) - 1)] * 5), {}),
                      (np.zeros((5, len(sw.OUTPUTS))), {7: "not a row of the chunk"})):
         store.save(1, 5, 10, out, msg)
@@ -254,15 +255,15 @@ def test_a_forged_chunk_with_a_valid_checksum_but_impossible_numbers_is_run_agai
     with np.load(p, allow_pickle=False) as z:
         parts = {k: z[k] for k in z.files}
     out = parts["out"].copy()
-    C = sw._C
+    C = COLUMN
     if forge == "inf_steps":
         out[0, C["n_steps"]] = np.inf
     else:
         out[:, :] = 0.0
-        out[:, C["status"]] = sw._BURNOUT
+        out[:, C["status"]] = BURNOUT
     fp, msg = str(parts["fingerprint"]), str(parts["messages"])
     parts["out"] = out
-    parts["sha256"] = np.array(sw._Store._checksum(fp, out, msg))
+    parts["sha256"] = np.array(ChunkStore.checksum(fp, out, msg))
     np.savez(p, **parts)
     res, warned = _resumed(tmp_path)
     assert any("chunk-0000001.npz" in w and "run again" in w for w in warned), warned

@@ -2,7 +2,6 @@
 chunks, a Dask cluster giving the same numbers, and the independent reference for the physics."""
 
 import copy
-import importlib
 import json
 import math
 
@@ -14,7 +13,7 @@ from gravturn.errors import InputError
 
 import truth
 
-sw = importlib.import_module("gravturn.sweep")
+import gravturn.sweeps as sw
 PAPER = gt.preset("paper-regular")
 TWO_STAGE = {
     "name": "two-stage",
@@ -181,7 +180,7 @@ def test_exports_round_trip(tmp_path):
         assert gt.loads_case(ds.attrs["case_toml"]) == PAPER
 
 
-def test_resume_after_a_killed_sweep(tmp_path, monkeypatch):
+def test_resume_after_a_killed_sweep(tmp_path):
     params = {"launch.gamma_deg": np.linspace(80, 89, 40)}
     full = gt.sweep(PAPER, params, tol=1e-8, chunk_size=5, workers=1, progress=False)
     ran = []
@@ -191,16 +190,14 @@ def test_resume_after_a_killed_sweep(tmp_path, monkeypatch):
         if k == 5:
             raise KeyboardInterrupt  # the sweep is killed while running chunk 5
 
-    monkeypatch.setattr(sw, "_before_chunk", die_at_5)
     with pytest.raises(KeyboardInterrupt):
         gt.sweep(PAPER, params, tol=1e-8, chunk_size=5, workers=1, progress=False,
-                 resume_dir=tmp_path)
+                 resume_dir=tmp_path, before_chunk=die_at_5)
     assert sorted(p.name for p in tmp_path.glob("chunk-*.npz")) == \
         [f"chunk-{k:07d}.npz" for k in range(5)]
     ran.clear()
-    monkeypatch.setattr(sw, "_before_chunk", ran.append)
     res = gt.sweep(PAPER, params, tol=1e-8, chunk_size=5, workers=2, progress=False,
-                   resume_dir=tmp_path)
+                   resume_dir=tmp_path, before_chunk=ran.append)
     assert sorted(ran) == [5, 6, 7] and res.timing["chunks_loaded"] == 5
     assert np.array_equal(res.x, full.x) and np.array_equal(res.inputs, full.inputs)
     assert res.status.tolist() == full.status.tolist()
@@ -209,28 +206,36 @@ def test_resume_after_a_killed_sweep(tmp_path, monkeypatch):
     ran.clear()
     with pytest.warns(RuntimeWarning, match="chunk-0000002.npz is not an .npz archive"):
         res = gt.sweep(PAPER, params, tol=1e-8, chunk_size=5, progress=False,
-                       resume_dir=tmp_path)
+                       resume_dir=tmp_path, before_chunk=ran.append)
     assert ran == [2] and np.array_equal(res.x, full.x)
     with pytest.raises(InputError, match="resume_dir"):
-        gt.sweep(PAPER, params, tol=1e-9, chunk_size=5, progress=False, resume_dir=tmp_path)
+        gt.sweep(PAPER, params, tol=1e-9, chunk_size=5, progress=False, resume_dir=tmp_path,
+                 before_chunk=ran.append)
 
 
-def test_dask_local_cluster_equals_local_run(monkeypatch):
+# the chunks whose first attempt failed: module level, because the hook travels to the Dask
+# workers pickled, and a module-level function is pickled by reference (the in-process workers
+# then call this very function, which changes this very list)
+_FAILED: list[int] = []
+
+
+def _flaky(k):  # the first attempt of chunk 3 fails, as a lost worker's chunk would
+    if k == 3 and not _FAILED:
+        _FAILED.append(k)
+        raise ConnectionResetError("worker lost")
+
+
+def test_dask_local_cluster_equals_local_run():
     distributed = pytest.importorskip("distributed")
     params = {"launch.gamma_deg": np.linspace(60, 89, 30), "vehicle.alpha_deg": [0.0, 1.0]}
     local = gt.sweep(PAPER, params, tol=1e-9, chunk_size=8, progress=False)
-    failed = []
-
-    def flaky(k):  # the first attempt of chunk 3 fails, as a lost worker's chunk would
-        if k == 3 and not failed:
-            failed.append(k)
-            raise ConnectionResetError("worker lost")
-
-    monkeypatch.setattr(sw, "_before_chunk", flaky)
+    failed = _FAILED
+    failed.clear()
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
-        res = gt.sweep(PAPER, params, tol=1e-9, chunk_size=8, progress=False, client=client)
+        res = gt.sweep(PAPER, params, tol=1e-9, chunk_size=8, progress=False, client=client,
+                       before_chunk=_flaky)
     assert failed == [3]
     assert res.timing["workers"] == "dask"
     for k in ("x", "z", "u", "w", "t", "mass", "n_steps", "error_estimate"):

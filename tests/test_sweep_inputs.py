@@ -5,7 +5,6 @@ Every expected number comes from an independent run: ``gt.simulate`` of a case b
 its own dict, or numpy's generator drawn here."""
 
 import copy
-import importlib
 import json
 import math
 import time
@@ -17,7 +16,8 @@ import gravturn as gt
 from gravturn.cli import main
 from gravturn.errors import InputError
 
-sw = importlib.import_module("gravturn.sweep")
+from gravturn.cli_values import parse_values
+from gravturn.sweeps import chunk, points
 PAPER = gt.preset("paper-regular")
 
 
@@ -220,7 +220,7 @@ def test_sweep_memory_per_point_is_the_documented_figure():
 
 
 def test_a_sweep_larger_than_the_memory_is_refused_with_the_estimate(monkeypatch):
-    monkeypatch.setattr(sw, "_physical_memory", lambda: 1_000_000)  # a 1 MB machine
+    monkeypatch.setattr(points, "physical_memory", lambda: 1_000_000)  # a 1 MB machine
     with pytest.raises(InputError, match=r"params = '10000 points'.*estimated 0.00112 GB"):
         gt.sweep(PAPER, {"launch.gamma_deg": np.linspace(80.0, 89.0, 10_000)})
     with pytest.raises(InputError, match=r"params = '10000 points'"):
@@ -229,7 +229,7 @@ def test_a_sweep_larger_than_the_memory_is_refused_with_the_estimate(monkeypatch
     with pytest.raises(InputError, match=r"samples = '10000 points'.*GB"):
         gt.monte_carlo(PAPER, DISP, samples=10_000, seed=1)
     with pytest.raises(InputError, match=r"--param launch.gamma_deg = '10000 points'"):
-        sw.parse_values("80:89:10000", "--param launch.gamma_deg")
+        parse_values("80:89:10000", "--param launch.gamma_deg")
     res = gt.sweep(PAPER, {"launch.gamma_deg": np.linspace(80.0, 89.0, 1000)}, tol=1e-5,
                    progress=False)
     assert len(res) == 1000
@@ -308,8 +308,9 @@ PROP[[6, 9, 11]] = [8.0e5, 9.0e5, 7.9e5]
 FIRST_BAD = int(np.argmax(PROP >= M0))
 
 
-def _slow_chunk_of(i, chunk_size, monkeypatch, ran=None):
-    """Delay the chunk holding point ``i`` so that later chunks finish before it."""
+def _slow_chunk_of(i, chunk_size, ran=None):
+    """A before_chunk hook that delays the chunk holding point ``i``, so that later chunks
+    finish before it."""
     import time
 
     def hook(k):
@@ -317,23 +318,23 @@ def _slow_chunk_of(i, chunk_size, monkeypatch, ran=None):
             ran.append(k)
         if k == i // chunk_size:
             time.sleep(0.3)
-    monkeypatch.setattr(sw, "_before_chunk", hook)
+    return hook
 
 
 @pytest.mark.parametrize("workers", [1, 2])
 @pytest.mark.parametrize("chunk_size", [1, 2, 4, 5, 12])
-def test_invalid_raise_reports_the_first_invalid_point(workers, chunk_size, monkeypatch):
+def test_invalid_raise_reports_the_first_invalid_point(workers, chunk_size):
     assert FIRST_BAD == 6
-    _slow_chunk_of(FIRST_BAD, chunk_size, monkeypatch)
+    hook = _slow_chunk_of(FIRST_BAD, chunk_size)
     with pytest.raises(InputError) as ei:
         gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, workers=workers,
-                 chunk_size=chunk_size, progress=False)
+                 chunk_size=chunk_size, progress=False, before_chunk=hook)
     msg = str(ei.value)
     assert msg.startswith(f"sweep point {FIRST_BAD} (vehicle.propellant_mass=800000): "), msg
     assert "vehicle.propellant_mass" in msg and "\n" not in msg
 
 
-def test_invalid_raise_stops_the_chunks_after_a_rejected_one(monkeypatch):
+def test_invalid_raise_stops_the_chunks_after_a_rejected_one():
     prop = np.full(40, 2.841e5)
     prop[3] = 8.0e5
     ran = []
@@ -341,27 +342,26 @@ def test_invalid_raise_stops_the_chunks_after_a_rejected_one(monkeypatch):
     def hook(k):
         ran.append(k)
         time.sleep(0.02)
-    monkeypatch.setattr(sw, "_before_chunk", hook)
     with pytest.raises(InputError, match="sweep point 3 "):
         gt.sweep(PAPER, {"vehicle.propellant_mass": prop}, workers=2, chunk_size=1,
-                 progress=False)
+                 progress=False, before_chunk=hook)
     assert set(range(4)) <= set(ran) and len(ran) < 15, ran
 
 
-def test_invalid_raise_on_dask_reports_the_first_invalid_point(monkeypatch):
+def test_invalid_raise_on_dask_reports_the_first_invalid_point():
     distributed = pytest.importorskip("distributed")
-    _slow_chunk_of(FIRST_BAD, 2, monkeypatch)
+    hook = _slow_chunk_of(FIRST_BAD, 2)  # it travels to the workers pickled: it only sleeps
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
         with pytest.raises(InputError) as ei:
             gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, chunk_size=2, progress=False,
-                     client=client)
+                     client=client, before_chunk=hook)
     assert str(ei.value).startswith(f"sweep point {FIRST_BAD} "), str(ei.value)
 
 
 @pytest.mark.parametrize("drop", [None, 1, 2, "all but 2"])
-def test_invalid_raise_on_a_resume_reports_the_first_invalid_point(tmp_path, drop, monkeypatch):
+def test_invalid_raise_on_a_resume_reports_the_first_invalid_point(tmp_path, drop):
     # a marked run writes every chunk (points 6, 9, 11 in chunks 1 and 2 of 4 points)
     kw = dict(chunk_size=4, progress=False, resume_dir=tmp_path)
     gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, workers=1, invalid="mark", **kw)
@@ -372,10 +372,11 @@ def test_invalid_raise_on_a_resume_reports_the_first_invalid_point(tmp_path, dro
         chunks[1].unlink()
     elif drop is not None:
         chunks[drop].unlink()
-    _slow_chunk_of(FIRST_BAD, 4, monkeypatch)
+    hook = _slow_chunk_of(FIRST_BAD, 4)
     for workers in (1, 2):
         with pytest.raises(InputError) as ei:
-            gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, workers=workers, **kw)
+            gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, workers=workers,
+                     before_chunk=hook, **kw)
         assert str(ei.value).startswith(f"sweep point {FIRST_BAD} "), str(ei.value)
 
 
@@ -392,11 +393,11 @@ def _refusal(i, message):
 def _no_run(monkeypatch):
     def fail(*a, **k):
         raise AssertionError("a chunk ran")
-    monkeypatch.setattr(sw, "run_chunk", fail)
+    monkeypatch.setattr(chunk, "run_chunk", fail)
 
 
 def test_an_out_of_range_value_is_refused_before_any_point_runs(monkeypatch):
-    vals = sw.parse_values("0.1:1000.5:400")
+    vals = parse_values("0.1:1000.5:400")
     i = int(np.argmax(vals > 1000.0))  # cd is allowed in [0, 1000]
     assert i == 399
     # the words of a run of that point alone

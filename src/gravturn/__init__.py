@@ -22,12 +22,12 @@ from .errors import CaseFileError, GravturnError, InputError, IntegrationError, 
 from .events import Event, EventRecord
 from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
 from .simulate import METHODS, propagate, simulate
-from .sweep import SweepResult, monte_carlo, sweep
+from .sweeps import SweepResult, monte_carlo, sweep
 from .results import rerun
 from .tpbvp import envelope, solve
 from .trajectory import Phase, Segment, State, Status, Trajectory
 # the function, not the module: imported here, the module is in sys.modules before anyone's
-# ``import gravturn.compare``, which therefore leaves this name alone (as for gt.sweep)
+# ``import gravturn.compare``, which therefore leaves this name alone
 from .compare import compare
 
 __version__ = "0.1.0"

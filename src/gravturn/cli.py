@@ -694,8 +694,8 @@ def _cmd_envelope2(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    import importlib
-    sw = importlib.import_module("gravturn.sweep")  # the module (the package exports the function)
+    from . import sweeps as sw
+    from .cli_values import parse_values
     from .report import to_json
     _check_max_steps(args)
     _check_outputs(args, [("--out", args.out, OUT_EXTENSIONS),
@@ -714,7 +714,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
         k = k.strip()
         if k in params:
             raise InputError("--param", item, "each key once")
-        params[k] = sw.parse_values(spec, f"--param {k}")
+        params[k] = parse_values(spec, f"--param {k}")
         specs[k] = spec
     disp = {}
     for item in args.disperse:

@@ -1,6 +1,6 @@
 """HTML snippets and short text forms of gravturn's results, for Jupyter.
 
-The ``_repr_html_`` of :class:`~gravturn.sweep.SweepResult`, :class:`~gravturn.tpbvp.TPBVPResult`
+The ``_repr_html_`` of :class:`~gravturn.sweeps.SweepResult`, :class:`~gravturn.tpbvp.TPBVPResult`
 and :class:`~gravturn.tpbvp.Envelope` (and of a trajectory, by :func:`trajectory_html`) are built
 here: compact tables, every value HTML-escaped, no external resources (no scripts, no links, no
 remote fonts; a figure is an inline base64 PNG).  The ``__repr__`` forms (``*_repr``) fit a
@@ -228,7 +228,7 @@ def trajectory_html(traj: Any, figure: bool = True) -> str:
 # ---- sweeps -----------------------------------------------------------------------------------
 
 def sweep_html(res: Any) -> str:
-    """HTML of a :class:`~gravturn.sweep.SweepResult`: what was swept, the counts by status and
+    """HTML of a :class:`~gravturn.sweeps.SweepResult`: what was swept, the counts by status and
     the statistics of the burn-out state (SI units)."""
     kind = "Monte Carlo" if res.dispersions is not None else (
         "grid " + " x ".join(str(n) for n in res.shape) if res.shape is not None else "zipped")

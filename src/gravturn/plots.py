@@ -522,7 +522,7 @@ def plot_sweep(res: Any, quantity: str = "z", ax: Any = None) -> Any:
 
     Parameters
     ----------
-    res : gravturn.sweep.SweepResult
+    res : gravturn.sweeps.SweepResult
     quantity : str
         One of :data:`SWEEP_QUANTITIES`: ``z`` (default), ``x`` (km), ``u``, ``w``,
         ``speed`` (m/s), ``gamma_deg`` (deg), ``t`` (s), ``mass`` (kg).

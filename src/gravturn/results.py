@@ -342,7 +342,7 @@ _COLUMNS = ("t", "x", "z", "u", "w", "mass", "n_steps", "error_estimate")
 
 def _sweep_points(d: Mapping) -> dict:
     """A SweepResult.to_dict document checked field by field, then read by from_dict."""
-    from .sweep import STATUS_CODES, SweepResult
+    from .sweeps import STATUS_CODES, SweepResult
     top = {"kind": _any, "version": _int(1, 1), "case": _object, "method": _str(_METHODS),
            "tol": _TOL, "max_steps": _STEPS, "names": _list(_str(max_len=200), 1, 64),
            "inputs": _object, "grid": _opt(_object), "dispersions": _opt(_dict(_object, hi=64)),
@@ -402,8 +402,8 @@ def rerun(source: str | os.PathLike | bytes | Mapping) -> Any:
     """
     kind, case, s = read(source)
     if kind == "gravturn.sweep":
-        import importlib
-        sw = importlib.import_module("gravturn.sweep")
+        from . import sweeps as sw
+        from .cli_values import parse_values
         if "result" in s:
             return s["result"].rerun(progress=False, invalid=s["invalid"])
         kw = dict(method=s["method"], tol=s["tol"], max_steps=s["max_steps"],
@@ -411,7 +411,7 @@ def rerun(source: str | os.PathLike | bytes | Mapping) -> Any:
         if s["disperse"] is not None:
             return sw.monte_carlo(case, dict(s["disperse"]), samples=s["samples"],
                                   seed=s["seed"], **kw)
-        params = {k: sw.parse_values(spec, f"settings.param.{k}")
+        params = {k: parse_values(spec, f"settings.param.{k}")
                   for k, spec in s["param"].items()}
         return sw.sweep(case, params, grid=s["grid"], **kw)
     if kind == "gravturn.simulate":

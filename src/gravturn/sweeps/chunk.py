@@ -1,0 +1,280 @@
+"""One chunk of a sweep: a pure function of (case text, keys, values, tol, method, max_steps),
+the unit of work of local and distributed runs.
+
+Points that share everything but the launch velocity share one validated case and one packed
+parameter vector; the points of the common case (one stage, a regular start, a series method)
+go through one compiled batch loop with the very inputs :func:`gravturn.simulate` gives its
+kernel; any other point is run by :func:`gravturn.simulate` itself.  What a chunk takes from
+the one-trajectory run path goes through one adapter, :func:`simulate_run_path`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Callable, NamedTuple, Sequence
+
+import numpy as np
+
+from .. import _jit
+from ..caseio import case_from_dict
+from ..dynamics import mass_of
+from ..errors import InputError
+from ..model import Case
+from ..trajectory import State, Status
+from .outputs import BURNOUT, CODE_OF, COLUMN, END_STATE, INVALID, N_OUT
+from .points import VELOCITY_KEYS, base_dict, describe, point_dict
+
+__all__ = ["run_chunk", "run_job", "ChunkJob", "RunPath", "simulate_run_path"]
+
+_LIFTOFF_KEYS = ("rail_length", "rail_release_speed", "kick_time", "kick_speed", "kick_deg")
+_FAST_METHODS = ("III", "I", "II")
+
+
+@dataclass(frozen=True)
+class ChunkJob:
+    """What every chunk of one sweep shares (picklable: a Dask task carries it)."""
+
+    case_text: str
+    names: tuple[str, ...]
+    tol: float
+    method: str
+    max_steps: int
+    #: Called with the chunk's index just before the chunk runs (see
+    #: :attr:`gravturn.sweeps.settings.RunSettings.before_chunk`).
+    before_chunk: Callable[[int], None] | None = None
+
+
+def run_job(job: ChunkJob, values: np.ndarray, k: int) -> tuple[np.ndarray, dict[int, str]]:
+    """Run chunk ``k`` of the job: its points ``values`` (:func:`run_chunk`)."""
+    if job.before_chunk is not None:
+        job.before_chunk(k)
+    return run_chunk(job.case_text, job.names, values, job.tol, job.method, job.max_steps)
+
+
+class RunPath(NamedTuple):
+    """What a chunk takes from the one-trajectory run path of :mod:`gravturn.simulate`."""
+
+    #: :func:`gravturn.simulate`, the run of a point off the batch loop.
+    simulate: Callable
+    #: ``(case, method, tol, max_steps) -> (code, prm, job, evt)``: the method code, packed
+    #: parameters, job vector and linearised event table simulate gives its kernel.
+    prepare: Callable
+    #: ``(t, x, u, w) -> str``: simulate's message of a ground impact.
+    impact_message: Callable
+    #: ``(end, n_steps) -> str``: simulate's message of a flight whose speed reached zero.
+    speed_zero_message: Callable
+
+
+def simulate_run_path() -> RunPath:
+    """The one adapter between a chunk and :mod:`gravturn.simulate`: its public ``simulate``
+    and ``impact_message``, and its private ``_prepare`` (the kernel inputs of a case) and
+    ``_message`` (the words of a stop).  A new run path replaces this function alone."""
+    from ..simulate import _message, _prepare, impact_message, simulate
+
+    def prepare(case: Case, method: str, tol: float, max_steps: int):
+        code, _prop, _ys, prm, job, evt = _prepare(case, method, tol, max_steps)[:6]
+        return code, prm, job, evt
+
+    def speed_zero_message(end: State, n_steps: int) -> str:
+        return _message(Status.SPEED_ZERO, end, n_steps, "", [])
+    return RunPath(simulate, prepare, impact_message, speed_zero_message)
+
+
+@dataclass
+class _Batch:
+    """The points of a chunk that go through the compiled batch loop, by group: the start
+    state of each row, its point index and group, and each group's kernel inputs."""
+
+    code: int = 0
+    x0: list[np.ndarray] = field(default_factory=list)
+    rows: list[np.ndarray] = field(default_factory=list)
+    gid: list[np.ndarray] = field(default_factory=list)
+    prm: list[np.ndarray] = field(default_factory=list)
+    job: list[np.ndarray] = field(default_factory=list)
+    evt: list[np.ndarray] = field(default_factory=list)
+    t1: list[float] = field(default_factory=list)
+    m1: list[float] = field(default_factory=list)
+
+
+def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: float, method: str,
+              max_steps: int) -> tuple[np.ndarray, dict[int, str]]:
+    """Run the points ``values`` (rows; columns in the order of ``names``) of the case given as
+    TOML text.
+
+    Returns the output array (one row per point, columns
+    :data:`~gravturn.sweeps.outputs.OUTPUTS`; the status as its index in
+    :data:`~gravturn.sweeps.outputs.STATUS_CODES`) and the messages of the points that did not
+    reach burn-out (row index -> message; also the warnings of a point).  Pure and picklable:
+    the unit of work of local and distributed runs.
+    """
+    run = _ChunkRun(case_text, names, values, tol, method, max_steps)
+    batch = _Batch()
+    for rows in run.groups():
+        run.add_group(rows, batch)
+    if batch.rows:
+        run.run_batch(batch)
+    return run.out, run.messages
+
+
+class _ChunkRun:
+    """The state of one :func:`run_chunk`: its inputs, output array and messages."""
+
+    def __init__(self, case_text: str, names: Sequence[str], values: np.ndarray, tol: float,
+                 method: str, max_steps: int):
+        self.path = simulate_run_path()
+        self.names, self.tol, self.method, self.max_steps = names, tol, method, max_steps
+        self.values = np.asarray(values, dtype=float)
+        self.out = np.zeros((self.values.shape[0], N_OUT))
+        self.messages: dict[int, str] = {}
+        self.base = base_dict(case_text)
+        self.vel = [j for j, k in enumerate(names) if k in VELOCITY_KEYS]
+
+    def general(self, i: int) -> None:
+        """One point through the public API (validation and simulate)."""
+        row, out, messages = self.values[i], self.out, self.messages
+        try:
+            c = case_from_dict(point_dict(self.base, self.names, row))
+            tr = self.path.simulate(c, self.method, tol=self.tol, max_steps=self.max_steps)
+        except InputError as e:  # includes LaunchError (e.g. from rest off gamma*)
+            out[i, COLUMN["status"]] = INVALID
+            messages[i] = f"{describe(self.names, row)}: {e}"
+            return
+        e = tr.end
+        est = tr.error_estimate
+        out[i] = (CODE_OF[tr.status.code], tr.n_steps, e.t, e.x, e.z, e.u, e.w, e.mass,
+                  math.nan if est is None else est)
+        if tr.status is not Status.BURNOUT:
+            messages[i] = tr.message
+        if tr.warnings:  # e.g. a start at nearly rest: the point's message says so
+            w = "; ".join(f"warning: {x}" for x in tr.warnings)
+            messages[i] = f"{messages[i]}; {w}" if i in messages else w
+
+    def groups(self) -> list[np.ndarray]:
+        """The point indices grouped by everything but the launch velocity (bit patterns, so
+        that -0.0 and 0.0 stay apart), in order of first appearance."""
+        n = self.values.shape[0]
+        struct = [j for j, k in enumerate(self.names) if k not in VELOCITY_KEYS]
+        if struct:
+            bits = np.ascontiguousarray(self.values[:, struct]).view(np.int64)
+            _, first, inv = np.unique(bits, axis=0, return_index=True, return_inverse=True)
+            inv = inv.ravel()
+        else:
+            first, inv = np.zeros(1, dtype=np.int64), np.zeros(n, dtype=np.int64)
+        order_ = np.argsort(inv, kind="stable")
+        splits = np.cumsum(np.bincount(inv, minlength=len(first)))[:-1]
+        return np.split(order_, splits)
+
+    def batch_case(self, d: dict) -> Case | None:
+        """The validated case of a group whose points the batch loop can fly, else None."""
+        launch = d.get("launch", {})
+        polar = "speed" in launch and not ("u0" in launch or "w0" in launch)
+        vel_names = [self.names[j] for j in self.vel]
+        simple = self.method in _FAST_METHODS and "stage" not in d and polar \
+            and not any(k in launch for k in _LIFTOFF_KEYS) \
+            and not ("launch.u0" in vel_names or "launch.w0" in vel_names)
+        if not simple:
+            return None
+        try:
+            return case_from_dict(d)
+        except InputError:
+            return None  # each point's own validation explains
+
+    def add_group(self, rows: np.ndarray, batch: _Batch) -> None:
+        """Add the points ``rows`` of one group to the batch, or run them by simulate."""
+        d = point_dict(self.base, self.names, self.values[rows[0]])
+        gcase = self.batch_case(d)
+        if gcase is None:
+            for i in rows:
+                self.general(int(i))
+            return
+        launch = d.get("launch", {})
+        la = gcase.launch
+        code, prm, job, evt = self.path.prepare(gcase, self.method, self.tol, self.max_steps)
+        S = np.full(rows.size, float(launch["speed"]))
+        gd0 = launch.get("gamma_deg")
+        GD = np.full(rows.size, math.nan if gd0 is None else float(gd0))
+        for j in self.vel:
+            (S if self.names[j] == "launch.speed" else GD)[:] = self.values[rows, j]
+        # the checks of Launch.from_speed for a regular start; other points: the general path
+        # (a start below 1 m/s is nearly rest: simulate warns, and so does the sweep)
+        ok = (S >= 1.0) & (S <= 1.0e5) & (GD > -180.0) & (GD <= 180.0)
+        for i in rows[~ok]:
+            self.general(int(i))
+        if not ok.any():
+            return
+        g = len(batch.prm)
+        batch.code = code
+        batch.prm.append(prm)
+        batch.job.append(job)
+        batch.evt.append(evt)
+        batch.t1.append(gcase.t1)
+        v = gcase.vehicle
+        batch.m1.append(v.m0 - v.propellant_mass)
+        k = int(ok.sum())
+        batch.x0.append(np.column_stack([np.full(k, la.x0), np.full(k, la.z0), S[ok], GD[ok]]))
+        batch.rows.append(rows[ok])
+        batch.gid.append(np.full(k, g, dtype=np.int64))
+
+    def run_batch(self, batch: _Batch) -> None:
+        """Fly the batch in the compiled batch loop and write its ends; a row that ends
+        otherwise than at burn-out, ground impact or speed zero goes through simulate."""
+        from ..series import codegen
+        from ..series import continuation as cont
+        order = cont.order_for_tol(self.tol)
+        run = codegen.generated_batch(batch.code, order) or cont.propagate_batch
+        n_ev = batch.evt[0].shape[0]
+        if any(e.shape != batch.evt[0].shape for e in batch.evt):  # pragma: no cover
+            raise RuntimeError("sweep: event tables of different sizes")  # one per method
+        rows_b = np.concatenate(batch.rows)
+        gidx = np.concatenate(batch.gid)
+        B = np.empty((rows_b.size, cont.B_COLUMNS))
+        PRM_a, JOB_a = np.asarray(batch.prm), np.asarray(batch.job)
+        EVT_a = np.asarray(batch.evt).reshape(len(batch.evt), n_ev, -1)
+        groups = gidx
+        if _jit.SVML:
+            # numba would vectorise exp and log across the lanes with SVML (not the C
+            # library's bits): one trajectory per group, so that every row takes the
+            # one-trajectory loop of simulate
+            PRM_a, JOB_a, EVT_a = PRM_a[gidx], JOB_a[gidx], EVT_a[gidx]
+            groups = np.arange(gidx.size, dtype=np.int64)
+        run(batch.code, np.concatenate(batch.x0), True, PRM_a, groups, JOB_a, EVT_a, B)
+        # burn-out, ground impact or speed zero (rows 0 and 1 of the event table): what
+        # simulate's lean path gives, with the same conversions; any other end goes through
+        # simulate itself
+        st, evn = B[:, cont.B_STATUS], B[:, cont.B_EVENT]
+        take = (st == cont.DONE) | ((st == cont.EVENT) & ((evn == 0) | (evn == 1)))
+        self.write_ends(batch, rows_b[take], gidx[take], B[take])
+        for i in rows_b[~take]:
+            self.general(int(i))
+
+    def write_ends(self, batch: _Batch, r: np.ndarray, gidx: np.ndarray,
+                   Bt: np.ndarray) -> None:
+        """Write the batch rows ``r`` that reached burn-out, the ground or speed zero (their
+        batch output ``Bt``, their groups ``gidx``), with simulate's conversions and words."""
+        from ..series import continuation as cont
+        OUT, C = self.out, COLUMN
+        done, zero = Bt[:, cont.B_STATUS] == cont.DONE, Bt[:, cont.B_EVENT] == 1
+        P = np.asarray(batch.prm)[gidx]
+        t_end = np.where(done, np.asarray(batch.t1)[gidx], Bt[:, cont.B_T])
+        OUT[r, C["status"]] = np.where(done, BURNOUT, np.where(
+            zero, CODE_OF["speed_zero"], CODE_OF["ground_impact"]))
+        OUT[r, C["n_steps"]] = Bt[:, cont.B_STEPS]
+        OUT[r, C["t"]] = t_end
+        OUT[r, C["x"]] = Bt[:, cont.B_X]
+        OUT[r, C["z"]] = Bt[:, cont.B_Z]
+        OUT[r, C["u"]] = np.where(zero, 0.0, Bt[:, cont.B_U])
+        OUT[r, C["w"]] = np.where(zero, 0.0, Bt[:, cont.B_W])
+        OUT[r, C["mass"]] = np.where(done, np.asarray(batch.m1)[gidx], mass_of(P, t_end))
+        OUT[r, C["error_estimate"]] = Bt[:, cont.B_ERR]
+        ends = r[~done]
+        impact = OUT[ends, C["status"]] == CODE_OF["ground_impact"]
+        # ground impacts (the common end short of burn-out) straight from the numbers, in
+        # simulate's words; speed zero through simulate's message builder
+        cols = [C[k] for k in ("t", "x", "u", "w")]
+        for i, t, x, u, w in zip(ends[impact].tolist(), *OUT[ends[impact]][:, cols].T.tolist()):
+            self.messages[i] = self.path.impact_message(t, x, u, w)
+        for i in ends[~impact].tolist():
+            o = OUT[i]
+            end = State(*(float(o[C[k]]) for k in END_STATE))
+            self.messages[i] = self.path.speed_zero_message(end, int(o[C["n_steps"]]))
