@@ -61,10 +61,6 @@ RANGES: dict[str, dict[str, Range]] = {
     "schedule": SCHEDULE_RANGES, "stage": STAGE_RANGES,
 }
 
-# the names the sweep read before the split (to be replaced by RANGES and FLOORS)
-_ENV_RANGES, _VEH_RANGES, _LAUNCH_RANGES = ENV_RANGES, VEHICLE_RANGES, LAUNCH_RANGES
-_SCHED_RANGES, _STAGE_RANGES, _FLOORS = SCHEDULE_RANGES, STAGE_RANGES, FLOORS
-
 __all__ = ["Environment", "Vehicle", "Launch", "Stage", "ScheduleEntry", "Case", "Event",
            "cos_sin_deg", "is_real", "EVENT_KINDS", "EVENT_DIRECTIONS", "SCHEDULE_QUANTITIES",
            "INTERPOLATIONS", "PITCH_ANGLES", "RANGES", "FLOORS", "MAX_BURN_TIME",
