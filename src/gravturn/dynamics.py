@@ -17,6 +17,7 @@ import math
 import numpy as np
 
 from ._jit import kernel
+from .memo import memo_of
 from .model import Case, cos_sin_deg
 
 __all__ = ["pack", "pack_arc", "with_gamma_star", "mass_of", "engine_at", "rhs", "P"]
@@ -48,12 +49,12 @@ def pack(case: Case) -> np.ndarray:
     """The physical and dimensionless parameters of ``case`` as a float64 vector (do not modify).
 
     The layout is given by :class:`P`; kernels index it with those constants.  Computed once per
-    case and kept on it.
+    case object (:mod:`gravturn.memo`).
     """
-    p = case._packed
+    memo = memo_of(case)
+    p = memo.get("packed")
     if p is None:
-        p = _pack(case)
-        object.__setattr__(case, "_packed", p)
+        p = memo["packed"] = _pack(case)
     return p
 
 

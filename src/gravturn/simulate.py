@@ -19,8 +19,10 @@ from . import events as ev
 from ._reference import MIN_RTOL
 from .dynamics import I_M0, mass_of, pack
 from .errors import InputError, IntegrationError
-from .flight import Piece, SeriesPiece, fly, launch_warnings, plan, run_arc
+from .flight import Piece, fly, plan, run_arc
+from .messages import message_later
 from .methods import METHODS as REGISTRY
+from .prepared import lean_run, run_prepared
 from .model import MAX_SPEED, MAX_STEPS, METHOD_NAMES, MIN_NORMAL, Case
 from .series import continuation as cont
 from .trajectory import LATER, Phase, State, Status, Trajectory
@@ -143,14 +145,10 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
     if case.events:
         events = case.events + events
     if t_end is None and not events and method != "numeric":
-        # the lean path of the common case, decided once per (case, method, tol, max_steps)
-        key = (method, tol, max_steps)
-        prep = case._fast.get(key)
-        if prep is None:
-            prep = case._fast[key] = _prepare(case, method, tol, max_steps) \
-                if case.launch.mode == "regular" and case.single_stage else False
-        if prep is not False:
-            traj = _fast_path(case, method, tol, prep)
+        # the lean path of the common case: one kernel call of the prepared run
+        run = lean_run(case, method, tol, max_steps)
+        if run is not None:
+            traj = run_prepared(run)
             if traj is not None:
                 return traj
     user = events
@@ -170,7 +168,7 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
         warnings += (f"numeric: DOP853 cannot take rtol = {tol:g}; used {MIN_RTOL:g}",)
     n_steps = out.n_steps
     traj = Trajectory(case=case, method=method, tol=tol, status=status, message=LATER,
-                      later=(_message_later, (status, end, n_steps, out.stop_name, pieces)),
+                      later=(message_later, (status, end, n_steps, out.stop_name, pieces)),
                       end=end, t_start=case.launch.t0, n_steps=n_steps,
                       order=8 if method == "numeric" else cont.order_for_tol(tol),
                       pieces=pieces, phases=out.phases, raw_events=out.events,
@@ -179,104 +177,6 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
     if throw and not status.reached_end:
         raise IntegrationError(f"{status.value}: {traj.message}", traj)
     return traj
-
-
-def _prepare(case: Case, method: str, tol: float, max_steps: int):
-    from .series import codegen
-    from .series import variables as var
-    code = _CODE[method]
-    prm = pack(case)
-    order = cont.order_for_tol(tol)
-    la = case.launch
-    ys = np.empty(4)
-    var.to_series(code, np.array([la.x0, la.z0, la.u0, la.w0]), prm, ys)
-    s1 = {cont.METHOD_III: case.burn_time, cont.METHOD_I: case.tau1, cont.METHOD_II: case.mu1}[code]
-    s0 = 1.0 if code == cont.METHOD_II else 0.0
-    job = cont.make_job(s0, s1, tol, order, max_steps, var.floors(code, prm), 8, True)
-    # the case's own events too: simulate's fast path has none, but the sweep's batch kernel
-    # is prepared here, and a point its terminal event stops goes to the general path there
-    _, _, evt = ev.build(case.events, series=True)
-    evt = cont.linearize_events(evt, code, prm)
-    prop = codegen.generated_propagate(code, order) or cont.propagate
-    v = case.vehicle
-    const = (la.t0, case.t1, v.m0 - v.propellant_mass, tuple(launch_warnings(la)),
-             State(la.t0, la.x0, la.z0, la.u0, la.w0, v.m0))
-    return code, prop, ys, prm, job, evt, order, np.array([la.x0, la.z0, la.u0, la.w0]), const
-
-
-def _fast_path(case: Case, method: str, tol: float, prep: tuple) -> Trajectory | None:
-    """One stage, no schedule or coast, a regular start, no user events, to burn-out: one kernel
-    call and a lean result (the common case of sweeps).  Returns None when the flight does not
-    reach burn-out, so that the general path reports it with all its details (same kernel, same
-    numbers)."""
-    code, prop, ys, prm, job, evt, order, y_a, const = prep
-    # (compiled kernels use numba's numpy error model: no floating-point exceptions to silence)
-    st, n, BLOCK, s_end, x, z, u, w, EVR = prop(code, ys, prm, job, evt)
-    if st != cont.DONE:
-        if st == cont.EVENT and EVR.shape[0] and int(EVR[-1, 0]) in (0, 1):
-            return _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end,
-                               (x, z, u, w), EVR, const)
-        return None
-    if code != cont.METHOD_III:  # (the conversion the sweep's batch loop makes, the same kernel)
-        x, z, u, w = cont.burnout_physical(code, x, z, u, w, prm)
-    t0, t1, m1, warnings, start = const
-    # (tuple.__new__ is NamedTuple's constructor without its keyword handling; float() for
-    # the uncompiled kernels, which return numpy scalars)
-    end = _new_tuple(State, (t1, float(x), float(z), float(u), float(w), m1))
-    return Trajectory._lean(
-        case, method, tol, Status.BURNOUT, LATER, end, t0, n, order, LATER, LATER, LATER, LATER,
-        end, warnings, (),
-        (_lean_later, (Status.BURNOUT, "", method, code, prm, order, BLOCK, n, y_a, start, end)))
-
-
-_new_tuple = tuple.__new__
-
-
-def _lean_later(data: tuple, slot: str) -> Any:
-    """The fields of a lean trajectory (one kernel call from the launch state to burn-out,
-    ground impact or speed zero) made on first use (``Trajectory._resolved``)."""
-    status, stop, method, code, prm, order, BLOCK, n, y_a, start, end = data
-    if slot == "_message":
-        return _message(status, end, n, stop, [])
-    if slot == "_pieces":
-        return [SeriesPiece(start.t, end.t, prm, code=code, BLOCK=BLOCK, order=order, y_a=y_a)]
-    if slot == "_phases":
-        return (Phase("powered flight", "burn", method, start, end, n),)
-    if slot == "_info":
-        return {"stage_burnouts": [end] if status is Status.BURNOUT else []}
-    if slot == "_error_estimate":
-        return cont.summed_error(BLOCK, n)
-    raise KeyError(slot)
-
-
-def _message_later(data: tuple, slot: str) -> str:
-    """The message of a trajectory of the general path, made on first use (the arguments of
-    :func:`_message`)."""
-    return _message(*data)
-
-
-def _fast_event(case, method, tol, code, prm, order, y_a, n, BLOCK, s_end, q, EVR, const):
-    """The lean result of a flight ended by ground impact or speed zero (the two always-on
-    terminal events, rows 0 and 1 of the event table), with the conversions of the general
-    path (:func:`gravturn.flight.run_arc`)."""
-    from .series import variables as var
-    names, terminal, _ = ev.build((), series=True)
-    ye = np.empty(4)
-    var.to_physical(code, np.array(q), prm, ye)
-    t_end = float(var.time_of(code, s_end, prm))
-    stop = names[int(EVR[-1, 0])]
-    status = Status.GROUND_IMPACT if stop == ev.GROUND else Status.SPEED_ZERO
-    if status is Status.SPEED_ZERO:
-        ye[2:] = 0.0
-    mass = float(mass_of(prm, t_end))
-    end = State(t_end, float(ye[0]), float(ye[1]), float(ye[2]), float(ye[3]), mass)
-    t0, _t1, _m1, warnings, start = const
-    raw = [(float(var.time_of(code, EVR[k, 1], prm)), names[int(EVR[k, 0])],
-            bool(terminal[int(EVR[k, 0])])) for k in range(EVR.shape[0])]
-    return Trajectory._lean(
-        case, method, tol, status, LATER, end, t0, n, order, LATER, LATER, LATER, LATER, None,
-        warnings, raw, (_lean_later, (status, stop, method, code, prm, order, BLOCK, n, y_a,
-                                      start, end)))
 
 
 def propagate_state(case: Case, method: str, t0: float, y0: np.ndarray, t_end: float, *,
@@ -298,7 +198,7 @@ def propagate_state(case: Case, method: str, t0: float, y0: np.ndarray, t_end: f
     piece: Piece = arc.piece
     end = State(float(arc.t), *(float(v) for v in arc.y), float(piece.mass(np.array([arc.t]))[0]))
     return Trajectory(case=case, method=method, tol=tol, status=status, message=LATER,
-                      later=(_message_later, (status, end, arc.n_steps, arc.stop_event, [piece])),
+                      later=(message_later, (status, end, arc.n_steps, arc.stop_event, [piece])),
                       end=end, t_start=float(t0), n_steps=arc.n_steps,
                       order=8 if method == "numeric" else cont.order_for_tol(tol),
                       pieces=[piece], raw_events=arc.events,
@@ -501,7 +401,7 @@ def propagate(case: Case, t0: float, state: Any, t_end: float, method: str = "II
                         f"{steps} steps")
         later = None
     else:
-        message, later = LATER, (_message_later, (status, end, steps, stop_name, pieces))
+        message, later = LATER, (message_later, (status, end, steps, stop_name, pieces))
     traj = Trajectory(case=case, method=method, tol=tol, status=status, message=message,
                       later=later, end=end, t_start=t0, n_steps=steps,
                       order=8 if method == "numeric" else cont.order_for_tol(tol),
@@ -511,51 +411,3 @@ def propagate(case: Case, t0: float, state: Any, t_end: float, method: str = "II
     if throw and not status.reached_end:
         raise IntegrationError(f"{status.value}: {traj.message}", traj)
     return traj
-
-
-def impact_message(t: float, x: float, u: float, w: float) -> str:
-    """The message of a flight that hit the ground at ``t`` (s) at downrange ``x`` (m) with
-    velocity ``(u, w)`` (m/s)."""
-    return f"ground impact at t = {t:.6f} s, x = {x:.3f} m, u = {u:.3f} m/s, w = {w:.3f} m/s"
-
-
-def _overflow_hint(pieces: list) -> str:
-    """The hint for a flight that method I or II could not continue (non-finite value, step
-    collapse): their series variables are exponentials of the altitude over the scale height
-    (eta = exp((z - z0)/ell), xi = exp(-(z - z0)/ell)), whose coefficients overflow where the
-    flight climbs many scale heights per unit of tau or mu; method III's (x, z in powers of t)
-    do not.  Empty for any other method."""
-    last = pieces[-1] if pieces else None
-    code = getattr(last, "code", None) if getattr(last, "kind", "") == "series" else None
-    if code not in (cont.METHOD_I, cont.METHOD_II):
-        return ""
-    m, var = ("I", "eta = exp((z - z0)/scale_height)") if code == cont.METHOD_I else \
-        ("II", "xi = exp(-(z - z0)/scale_height)")
-    return (f"; method {m}'s series variables ({var} and its series in "
-            f"{'tau' if m == 'I' else 'mu'}) overflow here: method III (series in t) may "
-            f"reach the end")
-
-
-def _message(status: Status, end: State, n: int, event: str, pieces: list) -> str:
-    t = end.t
-    where = (f"at t = {t:.6f} s (x = {end.x:.6g} m, z = {end.z:.6g} m, u = {end.u:.6g} m/s, "
-             f"w = {end.w:.6g} m/s, speed = {end.speed:.6g} m/s)")
-    if status is Status.BURNOUT:
-        return f"burn-out at t = {t:.6f} s after {n} steps"
-    if status is Status.CUTOFF:
-        return f"cut-off at t = {t:.6f} s after {n} steps"
-    if status is Status.GROUND_IMPACT:
-        return impact_message(t, end.x, end.u, end.w)
-    if status is Status.SPEED_ZERO:
-        return f"the speed reached zero {where}"
-    if status is Status.EVENT:
-        return f"terminal event {event} {where}"
-    if status is Status.NONFINITE:
-        return f"non-finite value {where}{_overflow_hint(pieces)}"
-    if status is Status.STEP_COLLAPSE:
-        segs = pieces[-1].segments if pieces else []
-        last = abs(segs[-1][1] - segs[-1][0]) if segs else float("nan")
-        return f"step size collapsed {where}; last step {last:.3g} s{_overflow_hint(pieces)}"
-    if status is Status.INTEGRATOR_FAILED:
-        return f"DOP853 failed {where}"
-    return f"stopped after {n} steps {where}"

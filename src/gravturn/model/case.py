@@ -15,7 +15,7 @@ from .stage import Stage
 from .vehicle import Vehicle
 
 
-@dataclass(frozen=True, kw_only=True, slots=True)
+@dataclass(frozen=True, kw_only=True, slots=True, weakref_slot=True)
 class Case:
     """One gravity-turn problem: environment, vehicle and launch state.
 
@@ -32,8 +32,6 @@ class Case:
     events: tuple[Any, ...] = ()
     # kernel parameter vector, packed once on first use (see gravturn.dynamics.pack), and the
     # prepared kernel inputs of simulate's fast path, by (method, tol, max_steps)
-    _packed: Any = field(default=None, init=False, repr=False, compare=False, hash=False)
-    _fast: dict = field(default_factory=dict, init=False, repr=False, compare=False, hash=False)
 
     def __post_init__(self) -> None:
         for fname, typ in (("environment", Environment), ("launch", Launch)):

@@ -67,18 +67,20 @@ class RunPath(NamedTuple):
 
 
 def simulate_run_path() -> RunPath:
-    """The one adapter between a chunk and :mod:`gravturn.simulate`: its public ``simulate``
-    and ``impact_message``, and its private ``_prepare`` (the kernel inputs of a case) and
-    ``_message`` (the words of a stop).  A new run path replaces this function alone."""
-    from ..simulate import _message, _prepare, impact_message, simulate
+    """The run path a chunk takes: :func:`gravturn.simulate`, the prepared run
+    (:func:`gravturn.prepared.prepare`: the very kernel inputs simulate's lean path runs) and
+    the stop messages (:mod:`gravturn.messages`)."""
+    from ..messages import impact_message, stop_message
+    from ..prepared import prepare
+    from ..simulate import simulate
 
-    def prepare(case: Case, method: str, tol: float, max_steps: int):
-        code, _prop, _ys, prm, job, evt = _prepare(case, method, tol, max_steps)[:6]
-        return code, prm, job, evt
+    def kernel_inputs(case: Case, method: str, tol: float, max_steps: int):
+        run = prepare(case, method, tol, max_steps)
+        return run.code, run.prm, run.job, run.events
 
     def speed_zero_message(end: State, n_steps: int) -> str:
-        return _message(Status.SPEED_ZERO, end, n_steps, "", [])
-    return RunPath(simulate, prepare, impact_message, speed_zero_message)
+        return stop_message(Status.SPEED_ZERO, end, n_steps, "", [])
+    return RunPath(simulate, kernel_inputs, impact_message, speed_zero_message)
 
 
 @dataclass

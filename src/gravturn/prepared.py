@@ -1,0 +1,196 @@
+"""The prepared run: the inputs of the one kernel call that flies a one-stage case from a
+regular start to burn-out, made once per (case, method, tol, max_steps) and reused, in the
+spirit of heyoka's reusable integrator object.
+
+:func:`gravturn.simulate` runs it for the common case (one stage, no schedule or coast, a
+regular start, no user events, no cut-off) and builds a lean trajectory whose details are made
+on first use; the sweep's batch loop (:mod:`gravturn.sweeps.chunk`) runs the very same kernel
+with the same inputs, so a sweep point equals its own simulate.  Any other flight goes through
+the flight plan (:func:`gravturn.flight.fly`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any, Callable
+
+import numpy as np
+
+from . import events as ev
+from .dynamics import mass_of, pack
+from .flight import SeriesPiece, launch_warnings
+from .memo import memo_of
+from .messages import stop_message
+from .model import Case
+from .series import continuation as cont
+from .trajectory import LATER, Phase, State, Status, Trajectory
+
+__all__ = ["PreparedRun", "prepare", "lean_run", "run_prepared", "CODE"]
+
+#: The kernel code of each series method.
+CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
+
+
+@dataclass(frozen=True, eq=False)
+class PreparedRun:
+    """The kernel inputs of a flight from the launch state to burn-out.
+
+    Attributes
+    ----------
+    case, method, tol, max_steps
+        What was prepared (a one-stage case with a regular start; a series method).
+    code, order : int
+        The kernel's method code and the series order of ``tol``.
+    prm : ndarray
+        The packed parameters (:func:`gravturn.dynamics.pack`).
+    ys : ndarray
+        The launch state in the method's variables.
+    job : ndarray
+        The job vector (span, tolerance, order, step budget, floors).
+    events : ndarray
+        The event table of the case's own events, linearised for the method.
+    y_a : ndarray
+        The launch state ``(x, z, u, w)``.
+    propagate : callable
+        The kernel (the order-specialised one where generated, else the loop kernel).
+    t0, t1, m1 : float
+        Launch and burn-out times (s), burn-out mass (kg).
+    warnings : tuple of str
+        The launch's warnings.
+    start : State
+        The launch state with its mass.
+    """
+
+    case: Case
+    method: str
+    tol: float
+    max_steps: int
+    code: int
+    order: int
+    prm: np.ndarray
+    ys: np.ndarray
+    job: np.ndarray
+    events: np.ndarray
+    y_a: np.ndarray
+    propagate: Callable = field(repr=False)
+    t0: float
+    t1: float
+    m1: float
+    warnings: tuple[str, ...]
+    start: State
+
+
+def prepare(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun:
+    """The prepared run of ``case`` (one stage, a regular start) by series ``method``, made
+    once per case object and arguments (arguments assumed valid: :func:`gravturn.simulate`
+    checks them)."""
+    memo = memo_of(case)
+    key = ("prepared", method, tol, max_steps)
+    run = memo.get(key)
+    if run is None:
+        run = memo[key] = _prepare(case, method, tol, max_steps)
+    return run
+
+
+def lean_run(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun | None:
+    """The prepared run of ``case`` if its flight is the common case (one stage without
+    schedule or coast, a regular start), else None; decided once per case object."""
+    memo = memo_of(case)
+    key = ("lean", method, tol, max_steps)
+    run = memo.get(key)
+    if run is None:
+        run = memo[key] = prepare(case, method, tol, max_steps) \
+            if case.launch.mode == "regular" and case.single_stage else False
+    return run or None
+
+
+def _prepare(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun:
+    from .series import codegen
+    from .series import variables as var
+    code = CODE[method]
+    prm = pack(case)
+    order = cont.order_for_tol(tol)
+    la = case.launch
+    y_a = np.array([la.x0, la.z0, la.u0, la.w0])
+    ys = np.empty(4)
+    var.to_series(code, y_a, prm, ys)
+    s1 = {cont.METHOD_III: case.burn_time, cont.METHOD_I: case.tau1,
+          cont.METHOD_II: case.mu1}[code]
+    s0 = 1.0 if code == cont.METHOD_II else 0.0
+    job = cont.make_job(s0, s1, tol, order, max_steps, var.floors(code, prm), 8, True)
+    # the case's own events too: simulate's lean path has none, but the sweep's batch kernel
+    # runs this, and a point its terminal event stops goes to the general path there
+    _, _, evt = ev.build(case.events, series=True)
+    evt = cont.linearize_events(evt, code, prm)
+    v = case.vehicle
+    return PreparedRun(case=case, method=method, tol=tol, max_steps=max_steps, code=code,
+                       order=order, prm=prm, ys=ys, job=job, events=evt, y_a=y_a,
+                       propagate=codegen.generated_propagate(code, order) or cont.propagate,
+                       t0=la.t0, t1=case.t1, m1=v.m0 - v.propellant_mass,
+                       warnings=tuple(launch_warnings(la)),
+                       start=State(la.t0, la.x0, la.z0, la.u0, la.w0, v.m0))
+
+
+def run_prepared(run: PreparedRun) -> Trajectory | None:
+    """Fly a prepared run: one kernel call and a lean trajectory, or None when the flight does
+    not reach burn-out, ground impact or speed zero (the general path then reports it with all
+    its details: same kernel, same numbers)."""
+    code, prm = run.code, run.prm
+    # (compiled kernels use numba's numpy error model: no floating-point exceptions to silence)
+    st, n, BLOCK, s_end, x, z, u, w, EVR = run.propagate(code, run.ys, prm, run.job, run.events)
+    if st != cont.DONE:
+        if st == cont.EVENT and EVR.shape[0] and int(EVR[-1, 0]) in (0, 1):
+            return _impact(run, n, BLOCK, s_end, (x, z, u, w), EVR)
+        return None
+    if code != cont.METHOD_III:  # (the conversion the sweep's batch loop makes, the same kernel)
+        x, z, u, w = cont.burnout_physical(code, x, z, u, w, prm)
+    # (tuple.__new__ is NamedTuple's constructor without its keyword handling; float() for
+    # the uncompiled kernels, which return numpy scalars)
+    end = _new_tuple(State, (run.t1, float(x), float(z), float(u), float(w), run.m1))
+    return Trajectory._lean(
+        run.case, run.method, run.tol, Status.BURNOUT, LATER, end, run.t0, n, run.order, LATER,
+        LATER, LATER, LATER, end, run.warnings, (),
+        (_lean_later, (Status.BURNOUT, "", run, BLOCK, n, end)))
+
+
+_new_tuple = tuple.__new__
+
+
+def _lean_later(data: tuple, slot: str) -> Any:
+    """The fields of a lean trajectory made on first use (``Trajectory._resolved``)."""
+    status, stop, run, BLOCK, n, end = data
+    if slot == "_message":
+        return stop_message(status, end, n, stop, [])
+    if slot == "_pieces":
+        return [SeriesPiece(run.start.t, end.t, run.prm, code=run.code, BLOCK=BLOCK,
+                            order=run.order, y_a=run.y_a)]
+    if slot == "_phases":
+        return (Phase("powered flight", "burn", run.method, run.start, end, n),)
+    if slot == "_info":
+        return {"stage_burnouts": [end] if status is Status.BURNOUT else []}
+    if slot == "_error_estimate":
+        return cont.summed_error(BLOCK, n)
+    raise KeyError(slot)
+
+
+def _impact(run: PreparedRun, n, BLOCK, s_end, q, EVR) -> Trajectory:
+    """The lean result of a flight ended by ground impact or speed zero (the two always-on
+    terminal events, rows 0 and 1 of the event table), with the conversions of the general
+    path (:func:`gravturn.flight.run_arc`)."""
+    from .series import variables as var
+    code, prm = run.code, run.prm
+    names, terminal, _ = ev.build((), series=True)
+    ye = np.empty(4)
+    var.to_physical(code, np.array(q), prm, ye)
+    t_end = float(var.time_of(code, s_end, prm))
+    stop = names[int(EVR[-1, 0])]
+    status = Status.GROUND_IMPACT if stop == ev.GROUND else Status.SPEED_ZERO
+    if status is Status.SPEED_ZERO:
+        ye[2:] = 0.0
+    mass = float(mass_of(prm, t_end))
+    end = State(t_end, float(ye[0]), float(ye[1]), float(ye[2]), float(ye[3]), mass)
+    raw = [(float(var.time_of(code, EVR[k, 1], prm)), names[int(EVR[k, 0])],
+            bool(terminal[int(EVR[k, 0])])) for k in range(EVR.shape[0])]
+    return Trajectory._lean(
+        run.case, run.method, run.tol, status, LATER, end, run.t0, n, run.order, LATER, LATER,
+        LATER, LATER, None, run.warnings, raw, (_lean_later, (status, stop, run, BLOCK, n, end)))
