@@ -202,6 +202,9 @@ def test_set_overrides_the_interpolation(tmp_path, capsys):
     assert step.stages[0].interpolate == "step" and lin.stages[0].interpolate == "linear"
     assert main(["simulate", str(path), "--set", 'stage.1.interpolate="linear"']) == 0
     assert "Burn-out" in capsys.readouterr().out
+    # unquoted, a word is no TOML value: the message says how to quote it
+    assert main(["simulate", str(path), "--set", "stage.1.interpolate=linear"]) == 2
+    assert """--set 'stage.1.interpolate="linear"'""" in capsys.readouterr().err
 
 
 # ----------------------------------------------------------------------------------------------
@@ -361,3 +364,12 @@ def test_varying_arc_series_are_the_taylor_coefficients_of_the_solution():
         for n in range(order + 1):
             scale = abs(float(want[n])) + 1e-14 * abs(float(want[0])) * 0.5 ** n
             assert abs(C[i, n] - float(want[n])) <= 1e-11 * scale, (i, n, C[i, n], want[n])
+
+
+def test_the_html_report_names_the_linear_schedule_and_the_pitch_program():
+    from gravturn.htmlreport import report_html
+    case = gt.loads_case(CASE_TEXT)
+    page = report_html(gt.simulate(case))
+    assert "1 schedule entries" in page or "1 schedule entr" in page
+    assert "a pitch program of alpha_deg (2 rows)" in page
+    assert "interpolated linearly" in page

@@ -48,7 +48,11 @@ def _case_rows(case: Any) -> list[tuple[str, str]]:
                      + "".join(f", {k} {num(getattr(st, k))}" for k in
                                ("coast_area", "coast_cd", "coast_cl", "coast_alpha_deg")
                                if getattr(st, k) is not None)
-                     + (f", {len(st.schedule)} schedule entries" if st.schedule else "")))
+                     + (f", {len(st.schedule)} schedule entries" if st.schedule else "")
+                     + (f", a pitch program of {st.pitch_angle} ({len(st.pitch)} rows)"
+                        if st.pitch else "")
+                     + (", interpolated linearly" if st.interpolate == "linear"
+                        and (st.schedule or st.pitch) else "")))
     la = case.launch
     kick = [f"{k} {num(getattr(la, k))}" for k in ("rail_length", "rail_release_speed",
                                                     "kick_time", "kick_speed", "kick_deg")

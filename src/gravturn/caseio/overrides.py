@@ -40,8 +40,11 @@ def parse_override(item: str) -> tuple[str, str, Any]:
     try:
         value = tomllib.loads(f"v = {raw}")["v"]
     except (tomllib.TOMLDecodeError, ValueError, RecursionError):
+        hint = (f"a word is a string: quote it, --set '{section}.{key}=\"{raw}\"'"
+                if raw.replace("_", "").isalnum() and not raw[0].isdigit() else None)
         raise InputError(f"--set {section}.{key}", raw,
-                         "a TOML value: a number (1.5, 2e3), true/false or a quoted string") from None
+                         "a TOML value: a number (1.5, 2e3), true/false or a quoted string",
+                         hint) from None
     return section, key, value
 
 
