@@ -50,7 +50,7 @@ for pair in tpbvp.PAIRINGS:
 bad = tpbvp.solve(case, target="u1=5350", free="launch_angle=76:89")
 print(bad.status.value)
 print(bad.message)
-print("bound:", bad.bound["formula"], "=", f"{bad.bound['max_abs']:.1f} m/s")
+print("bound:", bad.bound.formula, "=", f"{bad.bound.limit:.1f} m/s")
 fig = plots.plot_solve(bad)
 plots.save(fig, str(out / "rail-u1-5350.png"))
 plt.close(fig)

@@ -326,9 +326,9 @@ def test_envelope_reaches_the_edge_of_admissibility():
 
 def test_bound_uses_every_free_attitude_parameter():
     case = gt.case_from_dict(truth.case_dict(alpha_deg=40.0, cd=0.0, cl=0.0, rho0=0.0))
-    one = tpbvp.problem.physical_bound(case, "v1", [tpbvp.problem.parse_free("alpha_deg=-5:5", case)])
-    two = tpbvp.problem.physical_bound(case, "v1", [tpbvp.problem.parse_free("cutoff", case),
-                                                    tpbvp.problem.parse_free("alpha_deg=-5:5", case)])
+    one = tpbvp.physical_bound(case, "v1", [tpbvp.problem.parse_free("alpha_deg=-5:5", case)])
+    two = tpbvp.physical_bound(case, "v1", [tpbvp.problem.parse_free("cutoff", case),
+                                            tpbvp.problem.parse_free("alpha_deg=-5:5", case)])
     # v0 + (T/c) ln(m0/m1) + g t1 with cos(alpha + eps) = 1 inside the range
     assert one["max_abs"] == pytest.approx(two["max_abs"]) == pytest.approx(
         50.0 + (1.555e7 / 2029.0) * math.log(777000.0 / (777000.0 - 284100.0))

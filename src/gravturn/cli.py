@@ -591,7 +591,7 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 def _cmd_solve(args: argparse.Namespace) -> int:
     from . import tpbvp
     from .report import solve_report, to_json
-    from .tpbvp.solver import TPBVPStatus
+    from .tpbvp import TPBVPStatus
     _check_max_steps(args)
     _check_outputs(args, [("--plot", args.plot, PLOT_EXTENSIONS)])
     case = _load(args)
@@ -644,7 +644,8 @@ def _cmd_envelope(args: argparse.Namespace) -> int:
         _save(plots, plots.plot_envelope(env), args.plot)
     if args.json:
         d = env.to_dict(samples=True)
-        d["bound"] = tpbvp.physical_bound(case, args.quantity, env.free)
+        bound = tpbvp.physical_bound(case, args.quantity, env.free)
+        d["bound"] = None if bound is None else bound.to_dict()
         d["status"] = _envelope_status(env)
         d["envelope"] = {k: d[k] for k in ("min", "max", "argmin", "argmax")}
         from .results import document

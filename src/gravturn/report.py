@@ -226,7 +226,7 @@ def paper_report(d: dict[str, Any]) -> str:
     return "\n".join(lines)
 
 
-def envelope_report(env: Any, bound: dict[str, Any] | None = None) -> str:
+def envelope_report(env: Any, bound: Any = None) -> str:
     """Text form of an :class:`gravturn.tpbvp.Envelope`."""
     from .tpbvp.problem import QUANTITIES
     u = QUANTITIES[env.quantity]
@@ -239,10 +239,9 @@ def envelope_report(env: Any, bound: dict[str, Any] | None = None) -> str:
         lines.append(f"  min {env.quantity} = {env.min:.10g} {u} at {f.name} = {env.argmin:.10g} {f.unit}")
         lines.append(f"  max {env.quantity} = {env.max:.10g} {u} at {f.name} = {env.argmax:.10g} {f.unit}")
     if bound is not None:
-        lim = bound.get("max_abs", bound.get("max_abs_change"))
         q = env.quantity
-        lhs = f"|{q}|" if "reference" not in bound else f"|{q} - {q[0]}0|"
-        lines.append(f"  physical bound: {lhs} <= {lim:.6g} {u} ({bound['formula']})")
+        lhs = f"|{q}|" if bound.reference is None else f"|{q} - {q[0]}0|"
+        lines.append(f"  physical bound: {lhs} <= {bound.limit:.6g} {u} ({bound.formula})")
     for n in env.notes:
         lines.append(f"  note: {n}")
     return "\n".join(lines)
@@ -272,8 +271,7 @@ def solve_report(res: Any) -> str:
         lines.append("")
         lines.append(envelope_report(res.envelope, res.bound))
     elif res.bound is not None:
-        lim = res.bound.get("max_abs", res.bound.get("max_abs_change"))
-        lines.append(f"physical bound: {lim:.6g} ({res.bound['formula']})")
+        lines.append(f"physical bound: {res.bound.limit:.6g} ({res.bound.formula})")
     for n in res.notes:
         if res.envelope is None or n not in res.envelope.notes:
             lines.append(f"note: {n}")

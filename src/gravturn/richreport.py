@@ -218,7 +218,7 @@ def sweep_tables(res: Any) -> list:
     return out
 
 
-def envelope_tables(env: Any, bound: dict | None = None) -> list:
+def envelope_tables(env: Any, bound: Any = None) -> list:
     """The envelope's extremes (and the physical bound)."""
     from .tpbvp.problem import QUANTITIES
     u = QUANTITIES[env.quantity]
@@ -236,8 +236,7 @@ def envelope_tables(env: Any, bound: dict | None = None) -> list:
     if env.min is None:
         out.append(Text("no admissible trajectory", style="bold red"))
     if bound is not None:
-        lim = bound.get("max_abs", bound.get("max_abs_change"))
-        out.append(Text(f"physical bound: {lim:.6g} {u} ({bound['formula']})"))
+        out.append(Text(f"physical bound: {bound.limit:.6g} {u} ({bound.formula})"))
     for n in env.notes:
         out.append(Text(f"note: {n}"))
     return out

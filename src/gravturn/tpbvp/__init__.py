@@ -21,8 +21,8 @@ from typing import Sequence
 
 from ..errors import InputError
 from ..model import Case
-from .problem import (FREE_NAMES, QUANTITIES, FreeParameter, Target, parse_free, parse_target,
-                      physical_bound)
+from .bound import Bound, physical_bound
+from .problem import FREE_NAMES, QUANTITIES, FreeParameter, Target, parse_free, parse_target
 from .solver import PAIRINGS, Envelope, Envelope2, Solution, TPBVPResult, TPBVPStatus
 from .solver import envelope as _envelope
 from .solver import envelope2 as _envelope2
@@ -30,7 +30,7 @@ from .solver import solve as _solve
 
 __all__ = ["solve", "envelope", "Target", "FreeParameter", "TPBVPResult", "TPBVPStatus",
            "Solution", "Envelope", "Envelope2", "PAIRINGS", "QUANTITIES", "FREE_NAMES",
-           "physical_bound"]
+           "physical_bound", "Bound"]
 
 
 def _items(field: str, value, kinds: tuple, allowed: str) -> list:

@@ -24,15 +24,14 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
-from typing import Any, Sequence
 
 import numpy as np
 
 from ..errors import InputError
-from ..model import Case, Launch, Stage
+from ..model import Case, Launch
 
 __all__ = ["Target", "FreeParameter", "QUANTITIES", "FREE_NAMES", "parse_target", "parse_free",
-           "quantity", "apply_free", "physical_bound", "default_range"]
+           "quantity", "apply_free", "default_range"]
 
 #: Burn-out quantities that can be targeted (name: unit).
 QUANTITIES = {"x1": "m", "z1": "m", "u1": "m/s", "w1": "m/s", "v1": "m/s", "gamma1": "deg"}
@@ -185,62 +184,3 @@ def apply_free(case: Case, name: str, value: float) -> Case:
                                                                        **{name: float(value)}))
                    for st in case.stages)
     return case.replace(stages=stages)
-
-
-def physical_bound(case: Case, name: str, free: "FreeParameter | Sequence[FreeParameter] | None" = None
-                   ) -> dict[str, Any] | None:
-    """A bound on a burn-out quantity that no steering can beat (rocket equation plus gravity).
-
-    ``|v1| <= v0 + sum over stages [(T/c) cos(alpha+eps) ln(m0/m1) + g t_burn] + g t_coast``
-    bounds the speed and so |u1|, |w1|; integrating it over the flight bounds |x1 - x0| and
-    |z1 - z0|.  With alpha or eps free, cos(alpha+eps) takes its largest value over the range.
-    No bound is given for gamma1.
-    """
-    if name == "gamma1":
-        return None
-    frees = () if free is None else ((free,) if isinstance(free, FreeParameter) else tuple(free))
-    att = {f.name: f for f in frees if f.name in ("alpha_deg", "eps_deg")}
-    g = case.environment.g
-    v = case.launch.speed
-    dist = 0.0
-    terms = []
-    for k, st in enumerate(case.stages):
-        # with a schedule the thrust and flow vary: bound each interval separately
-        for (ta, tb, p) in st.intervals():
-            dt = tb - ta
-            c = p["mass_flow"]
-            m_a = p["m_start"]
-            m_b = m_a - c * dt
-            a_lo = a_hi = p["alpha_deg"]
-            e_lo = e_hi = p["eps_deg"]
-            if "alpha_deg" in att:
-                a_lo, a_hi = att["alpha_deg"].lo, att["alpha_deg"].hi
-            if "eps_deg" in att:
-                e_lo, e_hi = att["eps_deg"].lo, att["eps_deg"].hi
-            lo, hi = a_lo + e_lo, a_hi + e_hi  # the range of alpha + eps
-            cos_ae = 1.0 if lo <= 0.0 <= hi else max(math.cos(math.radians(lo)),
-                                                     math.cos(math.radians(hi)))
-            ce = p["thrust"] / c * cos_ae
-            dv = ce * math.log(m_a / m_b) + g * dt
-            # distance: integral of the speed bound over the interval (closed form)
-            dist += v * dt + ce * (dt - (m_b / c) * math.log(m_a / m_b)) + 0.5 * g * dt * dt
-            v += dv
-            terms.append(dv)
-        if k < len(case.stages) - 1 and st.coast_time:
-            dist += v * st.coast_time + 0.5 * g * st.coast_time ** 2
-            v += g * st.coast_time
-    if name in ("v1", "u1", "w1"):
-        return {"quantity": name, "max_abs": v, "unit": "m/s",
-                "formula": "|v1| <= v0 + sum (T/c) cos(alpha+eps) ln(m0/m1) + g (t1 - t0)"}
-    ref = case.launch.x0 if name == "x1" else case.launch.z0
-    return {"quantity": name, "max_abs_change": dist, "reference": ref, "unit": "m",
-            "formula": "|q1 - q0| <= integral of the speed bound over the flight"}
-
-
-def outside_bound(bound: dict[str, Any] | None, target: Target) -> bool:
-    """True if the target value cannot be reached by any steering."""
-    if bound is None:
-        return False
-    if "max_abs" in bound:
-        return abs(target.value) > bound["max_abs"]
-    return abs(target.value - bound["reference"]) > bound["max_abs_change"]

@@ -28,8 +28,8 @@ from ..flight import run_arc
 from ..model import Case
 from ..simulate import simulate
 from ..trajectory import Phase, State, Status, Trajectory
-from .problem import (FreeParameter, Target, _powered_end, apply_free, outside_bound,
-                      physical_bound, quantity)
+from .bound import Bound, physical_bound
+from .problem import FreeParameter, Target, _powered_end, apply_free, quantity
 
 __all__ = ["BurnoutMap", "Envelope", "envelope", "Envelope2", "envelope2", "solve", "Solution",
            "TPBVPResult", "TPBVPStatus", "PAIRINGS", "match"]
@@ -599,7 +599,7 @@ class TPBVPResult:
     free: tuple[FreeParameter, ...]
     solutions: list[Solution]
     envelope: Envelope | None
-    bound: dict[str, Any] | None
+    bound: Bound | None
     pairing: str
     message: str
     failures: list[dict[str, Any]] = field(default_factory=list)
@@ -635,7 +635,8 @@ class TPBVPResult:
                 "free": [{"name": f.name, "range": [f.lo, f.hi]} for f in self.free],
                 "pairing": self.pairing,
                 "solutions": [s.to_dict() for s in self.solutions],
-                "envelope": env, "bound": self.bound, "failures": self.failures,
+                "envelope": env, "bound": None if self.bound is None else self.bound.to_dict(),
+                "failures": self.failures,
                 "notes": self.notes,
                 "recipe": self.recipe.to_dict() if self.recipe is not None else None}
 
@@ -984,7 +985,8 @@ def solve(case: Case, targets: Sequence[Target], free: Sequence[FreeParameter], 
     asc_m, desc_m = pair.split("+")
     bounds = {t.quantity: physical_bound(case, t.quantity, free) for t in targets}
     bound = bounds[targets[0].quantity]
-    out_of_reach = [t for t in targets if outside_bound(bounds[t.quantity], t)]
+    out_of_reach = [t for t in targets
+                    if bounds[t.quantity] is not None and bounds[t.quantity].excludes(t.value)]
     inapplicable = [msg for msg in (_solvable(case, f) for f in free) if msg]
     notes: list[str] = []
     if inapplicable:
@@ -1003,8 +1005,7 @@ def solve(case: Case, targets: Sequence[Target], free: Sequence[FreeParameter], 
         notes.extend(env.notes)
     if out_of_reach:
         t = out_of_reach[0]
-        b = bounds[t.quantity]
-        lim = b.get("max_abs", b.get("max_abs_change"))
+        lim = bounds[t.quantity].limit
         extra = ""
         if env is not None and env.max is not None:
             extra = (f"; over {free[0]} the burn-out {t.quantity} ranges from {env.min:.6g} to "
