@@ -22,7 +22,8 @@ from typing import Sequence
 from ..errors import InputError
 from ..model import Case
 from .bound import Bound, physical_bound
-from .problem import FREE_NAMES, QUANTITIES, FreeParameter, Target, parse_free, parse_target
+from .problem import (FREE_NAMES, QUANTITIES, FreeParameter, Target, applicable,
+                      check_free_ranges, parse_free, parse_target, solvable)
 from .solver import PAIRINGS, Envelope, Envelope2, Solution, TPBVPResult, TPBVPStatus
 from .solver import envelope as _envelope
 from .solver import envelope2 as _envelope2
@@ -168,12 +169,11 @@ def envelope(case: Case, free: str | FreeParameter | Sequence, quantity: str, *,
     from ..simulate import check_method, check_tol
     check_method(method, case)
     check_tol(tol)
-    from .solver import _applicable, _check_free_ranges, _solvable
     for fp in fps:
-        why = (_solvable if two else _applicable)(case, fp)
+        why = (solvable if two else applicable)(case, fp)
         if why:
             raise InputError("--free", fp.name, "a free parameter that acts on this case", why)
-    _check_free_ranges(case, fps)
+    check_free_ranges(case, fps)
     from ..simulate import check_max_steps
     if two:
         return _envelope2(case, fps, quantity, method=method, tol=tol,

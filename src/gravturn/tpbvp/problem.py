@@ -1,4 +1,4 @@
-"""Targets, free parameters and the burn-out map of the two-point boundary-value problem.
+"""Targets and free parameters of the two-point boundary-value problem: what is asked, what may vary.
 
 The paper's TPBVP (section 3): from fixed launch conditions, reach ONE specified condition at
 burn-out, ``N(x1, z1, u1, w1) = target`` (45).  With every parameter of the case fixed, the ODE
@@ -17,6 +17,9 @@ eps_deg        the thrust-vector angle, deg (every stage)
 =============  ==========================================================================
 
 Targets: ``x1``, ``z1`` (m), ``u1``, ``w1``, ``v1`` (m/s), ``gamma1`` (deg) equal to a value.
+How far a burn-out state is from its targets is :func:`target_residual` (each miss by
+:meth:`Target.miss`, scaled by :attr:`Target.scale`): the one normalisation that the scan's
+brackets, the matching, the shooting check and the Newton iterations all use.
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 
@@ -31,7 +35,8 @@ from ..errors import InputError
 from ..model import Case, Launch
 
 __all__ = ["Target", "FreeParameter", "QUANTITIES", "FREE_NAMES", "parse_target", "parse_free",
-           "quantity", "apply_free", "default_range"]
+           "quantity", "apply_free", "default_range", "powered_end", "wrap_deg",
+           "target_residual", "applicable", "solvable", "check_free_ranges"]
 
 #: Burn-out quantities that can be targeted (name: unit).
 QUANTITIES = {"x1": "m", "z1": "m", "u1": "m/s", "w1": "m/s", "v1": "m/s", "gamma1": "deg"}
@@ -62,6 +67,15 @@ class Target:
     @property
     def unit(self) -> str:
         return QUANTITIES[self.quantity]
+
+    @property
+    def scale(self) -> float:
+        """What a miss is measured in: 180 deg for gamma1, else ``max(|value|, 1)``."""
+        return 180.0 if self.quantity == "gamma1" else max(abs(self.value), 1.0)
+
+    def miss(self, q: float) -> float:
+        """``q - value``, for gamma1 wrapped into [-180, 180) deg (the same direction)."""
+        return wrap_deg(q - self.value) if self.quantity == "gamma1" else q - self.value
 
     def __str__(self) -> str:
         return f"{self.quantity} = {self.value:g} {self.unit}"
@@ -112,7 +126,7 @@ def default_range(case: Case, name: str) -> tuple[float, float]:
     """The natural range of a free parameter when none is given."""
     la = case.launch
     if name == "cutoff":
-        t_end = _powered_end(case)
+        t_end = powered_end(case)
         return la.t0 + 1e-6 * (t_end - la.t0), t_end
     if name == "launch_angle":
         return 1.0, 179.0  # above the horizon (below it the flight starts into the ground)
@@ -139,7 +153,7 @@ def parse_free(text: str, case: Case) -> FreeParameter:
     return FreeParameter(name, lo, hi)
 
 
-def _powered_end(case: Case) -> float:
+def powered_end(case: Case) -> float:
     """End of the powered flight (the last stage's burn-out, coasts between stages included)."""
     t = case.launch.t0
     for k, st in enumerate(case.stages):
@@ -165,6 +179,16 @@ def quantity(name: str, state: np.ndarray) -> float:
     return float(math.degrees(math.atan2(w, u)))
 
 
+def wrap_deg(d: float) -> float:
+    """An angle difference wrapped into [-180, 180) deg."""
+    return (d + 180.0) % 360.0 - 180.0
+
+
+def target_residual(targets: Sequence[Target], state: np.ndarray) -> np.ndarray:
+    """The normalised misses of a burn-out state (x, z, u, w): ``miss / scale`` per target."""
+    return np.array([t.miss(quantity(t.quantity, state)) / t.scale for t in targets])
+
+
 def apply_free(case: Case, name: str, value: float) -> Case:
     """The case with the free parameter set (``cutoff`` is not a case change: returns ``case``)."""
     if name == "cutoff":
@@ -184,3 +208,42 @@ def apply_free(case: Case, name: str, value: float) -> Case:
                                                                        **{name: float(value)}))
                    for st in case.stages)
     return case.replace(stages=stages)
+
+
+def applicable(case: Case, fp: FreeParameter) -> str:
+    """Why the free parameter does not act on this case ('' if it does)."""
+    mode = case.launch.mode
+    if fp.name == "kick_deg" and mode != "kick":
+        return ("kick_deg needs a vertical rise with a pitch-over kick ([launch] kick_time or "
+                "kick_speed); this case has none")
+    if fp.name == "launch_angle" and mode == "kick":
+        return "launch_angle does not act on a vertical rise with a kick: free kick_deg instead"
+    return ""
+
+
+def solvable(case: Case, fp: FreeParameter) -> str:
+    """Why a solve over the free parameter cannot find a root ('' if it can): besides
+    :func:`applicable`, a launch angle from rest (its envelope is one value, gamma*'s)."""
+    if fp.name == "launch_angle" and case.launch.mode == "rest":
+        return ("launch_angle does not act on a start from rest: it leaves along gamma*, fixed "
+                "by the vehicle; give the launch a speed or a rail, or free another parameter")
+    return applicable(case, fp)
+
+
+def check_free_ranges(case: Case, free: Sequence[FreeParameter]) -> None:
+    """Refuse a free range the case cannot take (:class:`~gravturn.InputError`): a cut-off
+    outside the powered flight, an attitude or kick beyond +-90 deg, a launch angle beyond the
+    horizon."""
+    la = case.launch
+    t_pow = powered_end(case)
+    for fp in free:
+        if fp.name == "cutoff" and not (la.t0 <= fp.lo and fp.hi <= t_pow):
+            raise InputError("--free cutoff", f"{fp.lo:g}:{fp.hi:g}",
+                             f"{la.t0:g} <= lo < hi <= {t_pow:.10g} (s), within the powered flight")
+        if fp.name in ("alpha_deg", "eps_deg", "kick_deg") and not (-90.0 < fp.lo and fp.hi < 90.0):
+            raise InputError(f"--free {fp.name}", f"{fp.lo:g}:{fp.hi:g}", "-90 < lo < hi < 90 (deg)")
+        if fp.name == "launch_angle":
+            lo, hi = (0.0, 180.0) if la.mode == "rail" else (-180.0, 180.0)
+            if not (lo < fp.lo and fp.hi <= hi) or (la.mode == "rail" and fp.hi >= 180.0):
+                raise InputError("--free launch_angle", f"{fp.lo:g}:{fp.hi:g}",
+                                 f"{lo:g} < lo < hi {'<' if la.mode == 'rail' else '<='} {hi:g} (deg)")

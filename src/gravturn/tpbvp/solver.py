@@ -29,7 +29,8 @@ from ..model import Case
 from ..simulate import simulate
 from ..trajectory import Phase, State, Status, Trajectory
 from .bound import Bound, physical_bound
-from .problem import FreeParameter, Target, _powered_end, apply_free, quantity
+from .problem import (FreeParameter, Target, apply_free, check_free_ranges, powered_end,
+                      quantity, solvable, target_residual, wrap_deg)
 
 __all__ = ["BurnoutMap", "Envelope", "envelope", "Envelope2", "envelope2", "solve", "Solution",
            "TPBVPResult", "TPBVPStatus", "PAIRINGS", "match"]
@@ -74,7 +75,7 @@ class BurnoutMap:
         self.method = method
         self.tol = tol
         self.max_steps = max_steps
-        self.t_powered = _powered_end(case)
+        self.t_powered = powered_end(case)
         self._cut_traj: dict[tuple, Trajectory | None] = {}
         self.notes: list[str] = []
         #: flights ended by the computation, not the physics (status name -> count): where
@@ -226,10 +227,6 @@ class Envelope:
         return d
 
 
-def _wrap(d: float) -> float:
-    return (d + 180.0) % 360.0 - 180.0
-
-
 @dataclass
 class _Scan:
     """Samples of a burn-out quantity over a free parameter, with the admissible edges found
@@ -306,7 +303,7 @@ def _scan(bmap: BurnoutMap, fp: FreeParameter, name: str, points: int) -> _Scan:
                     if not math.isfinite(v):
                         return math.inf
                     if name == "gamma1":
-                        v = ref_q + _wrap(v - ref_q)
+                        v = ref_q + wrap_deg(v - ref_q)
                     return s * v
                 r = minimize_scalar(f, bounds=(ps[i - 1], ps[i + 1]), method="bounded",
                                     options={"xatol": 1e-12 * max(width, 1.0), "maxiter": 300})
@@ -537,7 +534,7 @@ def envelope2(case: Case, free: Sequence[FreeParameter], name: str, *, method: s
                     if not math.isfinite(v):
                         return math.inf
                     if name == "gamma1":
-                        v = ref_q + _wrap(v - ref_q)
+                        v = ref_q + wrap_deg(v - ref_q)
                     return s * v
                 r = minimize(f, [a[i], b[j]], method="Powell",
                              bounds=[(a[i - 1], a[i + 1]), (b[j - 1], b[j + 1])],
@@ -702,15 +699,7 @@ def match(bmap_asc: BurnoutMap, desc_method: str, targets: Sequence[Target], p0:
         d, _ = desc(pp, yy, t2)
         if a is None or d is None:
             return None, t2
-        r_match = (a - d) / _scale(d)
-        r_tgt = []
-        for tg in targets:
-            q = quantity(tg.quantity, yy)
-            if tg.quantity == "gamma1":
-                r_tgt.append(_wrap(q - tg.value) / 180.0)
-            else:
-                r_tgt.append((q - tg.value) / max(abs(tg.value), 1.0))
-        return np.concatenate([r_match, r_tgt]), t2
+        return np.concatenate([(a - d) / _scale(d), target_residual(targets, yy)]), t2
 
     r, t2 = residual(p, y1)
     if r is None:
@@ -784,7 +773,7 @@ def _combined(case: Case, asc: Trajectory, arc, t1: float, y1: np.ndarray, desc_
     phases = list(asc.phases) + [Phase(f"descending series (method {desc_method})", "descending",
                                        desc_method, start, end, arc.n_steps)]
     return Trajectory(case=case, method=f"{asc.method}+{desc_method}", tol=asc.tol,
-                      status=Status.BURNOUT if t1 >= _powered_end(case) - 1e-9 else Status.CUTOFF,
+                      status=Status.BURNOUT if t1 >= powered_end(case) - 1e-9 else Status.CUTOFF,
                       message=f"matched at t2 = {t2:.6f} s", end=end, t_start=asc.t_start,
                       n_steps=asc.n_steps + arc.n_steps, order=asc.order,
                       pieces=list(asc.pieces) + [piece], phases=phases,
@@ -804,7 +793,7 @@ def _shoot_1d(bmap_num: BurnoutMap, target: Target, a: float, b: float) -> float
         v = bmap_num.value([p], target.quantity)
         if not math.isfinite(v):
             raise ValueError
-        return _wrap(v - target.value) if target.quantity == "gamma1" else v - target.value
+        return target.miss(v)
     try:
         fa, fb = f(a), f(b)
         if fa == 0.0:
@@ -828,9 +817,7 @@ def _brackets(scan: _Scan, target: Target) -> list[tuple[float, float]]:
     pts.sort(key=lambda pq: pq[0])
     out: list[tuple[float, float]] = []
     tiny = 1e-12 * max(abs(target.value), 1.0)
-
-    def f(q):
-        return _wrap(q - target.value) if gamma else q - target.value
+    f = target.miss
     for e in scan.extrema:
         if abs(f(e[1])) <= tiny:
             out.append((e[0], e[0]))
@@ -863,14 +850,7 @@ def _newton_shoot(bmap: BurnoutMap, targets, p0, max_iter=50) -> tuple[np.ndarra
 
     def F(p):
         s = bmap.state(p)
-        if s is None:
-            return None
-        out = []
-        for tg in targets:
-            q = quantity(tg.quantity, s)
-            out.append((_wrap(q - tg.value) / 180.0) if tg.quantity == "gamma1"
-                       else (q - tg.value) / max(abs(tg.value), 1.0))
-        return np.array(out)
+        return None if s is None else target_residual(targets, s)
     p = np.array(p0, float)
     r = F(p)
     if r is None:
@@ -906,42 +886,6 @@ def _newton_shoot(bmap: BurnoutMap, targets, p0, max_iter=50) -> tuple[np.ndarra
 
 
 # ------------------------------------------------------------------------------------------
-
-
-def _applicable(case: Case, fp: FreeParameter) -> str:
-    """Why the free parameter does not act on this case ('' if it does)."""
-    mode = case.launch.mode
-    if fp.name == "kick_deg" and mode != "kick":
-        return ("kick_deg needs a vertical rise with a pitch-over kick ([launch] kick_time or "
-                "kick_speed); this case has none")
-    if fp.name == "launch_angle" and mode == "kick":
-        return "launch_angle does not act on a vertical rise with a kick: free kick_deg instead"
-    return ""
-
-
-def _solvable(case: Case, fp: FreeParameter) -> str:
-    """Why a solve over the free parameter cannot find a root ('' if it can): besides
-    :func:`_applicable`, a launch angle from rest (its envelope is one value, gamma*'s)."""
-    if fp.name == "launch_angle" and case.launch.mode == "rest":
-        return ("launch_angle does not act on a start from rest: it leaves along gamma*, fixed "
-                "by the vehicle; give the launch a speed or a rail, or free another parameter")
-    return _applicable(case, fp)
-
-
-def _check_free_ranges(case: Case, free: Sequence[FreeParameter]) -> None:
-    la = case.launch
-    t_pow = _powered_end(case)
-    for fp in free:
-        if fp.name == "cutoff" and not (la.t0 <= fp.lo and fp.hi <= t_pow):
-            raise InputError("--free cutoff", f"{fp.lo:g}:{fp.hi:g}",
-                             f"{la.t0:g} <= lo < hi <= {t_pow:.10g} (s), within the powered flight")
-        if fp.name in ("alpha_deg", "eps_deg", "kick_deg") and not (-90.0 < fp.lo and fp.hi < 90.0):
-            raise InputError(f"--free {fp.name}", f"{fp.lo:g}:{fp.hi:g}", "-90 < lo < hi < 90 (deg)")
-        if fp.name == "launch_angle":
-            lo, hi = (0.0, 180.0) if la.mode == "rail" else (-180.0, 180.0)
-            if not (lo < fp.lo and fp.hi <= hi) or (la.mode == "rail" and fp.hi >= 180.0):
-                raise InputError("--free launch_angle", f"{fp.lo:g}:{fp.hi:g}",
-                                 f"{lo:g} < lo < hi {'<' if la.mode == 'rail' else '<='} {hi:g} (deg)")
 
 
 def _check_base_flight(case: Case, free: Sequence[FreeParameter], method: str, tol: float) -> None:
@@ -987,7 +931,7 @@ def solve(case: Case, targets: Sequence[Target], free: Sequence[FreeParameter], 
     bound = bounds[targets[0].quantity]
     out_of_reach = [t for t in targets
                     if bounds[t.quantity] is not None and bounds[t.quantity].excludes(t.value)]
-    inapplicable = [msg for msg in (_solvable(case, f) for f in free) if msg]
+    inapplicable = [msg for msg in (solvable(case, f) for f in free) if msg]
     notes: list[str] = []
     if inapplicable:
         if not out_of_reach:
@@ -995,7 +939,7 @@ def solve(case: Case, targets: Sequence[Target], free: Sequence[FreeParameter], 
                              "acts on this case", "; ".join(inapplicable))
         notes.extend(inapplicable)
     else:
-        _check_free_ranges(case, free)
+        check_free_ranges(case, free)
         _check_base_flight(case, free, asc_m, tol)
     bmap = BurnoutMap(case, free, method=asc_m, tol=tol, max_steps=max_steps)
     bmap_num = BurnoutMap(case, free, method="numeric", tol=2.3e-14, max_steps=max_steps)
@@ -1069,8 +1013,7 @@ def _solve_1d(case, target, fp, bmap, bmap_num, env, bound, pair, desc_m, tol, t
                            notes=notes)
 
     def f(p):
-        v = bmap.value([p], target.quantity)
-        return _wrap(v - target.value) if gamma else v - target.value
+        return target.miss(bmap.value([p], target.quantity))
 
     sols: list[Solution] = []
     failures: list[dict[str, Any]] = []
@@ -1132,9 +1075,7 @@ def _solve_kd(case, targets, free, bmap, bmap_num, bound, pair, desc_m, tol, t2_
         s = bmap.state(pt)
         if s is None:
             continue
-        r = [((_wrap(quantity(t.quantity, s) - t.value) / 180.0) if t.quantity == "gamma1" else
-              (quantity(t.quantity, s) - t.value) / max(abs(t.value), 1.0)) for t in targets]
-        cands.append((float(np.max(np.abs(r))), pt))
+        cands.append((float(np.max(np.abs(target_residual(targets, s)))), pt))
     cands.sort(key=lambda c: c[0])
     found: list[np.ndarray] = []
     failures: list[dict[str, Any]] = []
