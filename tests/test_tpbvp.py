@@ -10,7 +10,10 @@ import pytest
 import gravturn as gt
 from gravturn import tpbvp
 from gravturn.cli import main
+from gravturn.tpbvp import TPBVPStatus
 from gravturn.tpbvp import solver as tsolver
+from gravturn.tpbvp.burnout_map import BurnoutMap
+from gravturn.tpbvp.matching import Match, match
 from gravturn.tpbvp.problem import Target
 
 import truth
@@ -54,7 +57,7 @@ def _truth_burnout(d):
                                   "alpha_deg=-5:5", "eps_deg=-5:5"])
 def test_paper_target_is_infeasible_for_every_free_parameter(free, capsys):
     res = tpbvp.solve(gt.preset("paper"), "u1=5350", free)
-    assert res.status is tsolver.TPBVPStatus.INFEASIBLE and not res.solutions
+    assert res.status is TPBVPStatus.INFEASIBLE and not res.solutions
     bound = PAPER_BOUND_FREE_ATTITUDE if free.startswith(("alpha", "eps")) else PAPER_BOUND
     assert res.bound["max_abs"] == pytest.approx(bound, abs=0.05)
     assert res.verdict.startswith("infeasible: u1 = 5350 m/s exceeds")
@@ -68,7 +71,7 @@ def test_paper_target_is_infeasible_for_every_free_parameter(free, capsys):
 
 def test_paper_target_infeasible_with_rail_too():
     res = tpbvp.solve(gt.case_from_dict(_rail_case()), "u1=5350", "launch_angle=76:89")
-    assert res.status is tsolver.TPBVPStatus.INFEASIBLE
+    assert res.status is TPBVPStatus.INFEASIBLE
     # (shared design notes): the best above-ground forward burn-out velocity is ~2.39 km/s near 80.4 deg
     assert res.envelope.max == pytest.approx(2390.0, abs=10.0)
     assert res.envelope.argmax == pytest.approx(80.4, abs=0.1)
@@ -96,7 +99,7 @@ FEASIBLE = [
 def test_feasible_solutions_meet_the_target_on_independent_integration(name, d, target, free):
     case = gt.case_from_dict(copy.deepcopy(d))
     res = tpbvp.solve(case, target, free, pair="III+II")
-    assert res.status is tsolver.TPBVPStatus.SOLVED and res.solutions
+    assert res.status is TPBVPStatus.SOLVED and res.solutions
     tg = tpbvp.problem.parse_target(target)
     fp = res.free[0]
     for s in res.solutions:
@@ -146,21 +149,21 @@ def test_answer_does_not_depend_on_t2(frac):
 def test_matching_newton_converges_from_a_perturbed_start():
     case = gt.case_from_dict(_rail_case())
     fp = tpbvp.problem.parse_free("launch_angle=76:89", case)
-    bmap = tsolver.BurnoutMap(case, [fp])
+    bmap = BurnoutMap(case, [fp])
     res = tpbvp.solve(case, "u1=2000", fp, check=False)
     root = res.solutions[1].free["launch_angle"]
-    m = tsolver.match(bmap, "II", [Target("u1", 2000.0)], [root + 0.4])
-    assert m["converged"] and m["iterations"] >= 2
-    assert m["p"][0] == pytest.approx(root, rel=1e-10)
-    bad = tsolver.match(bmap, "II", [Target("u1", 2000.0)], [root + 0.4], max_iter=1)
-    assert not bad["converged"]
+    m = match(bmap, "II", [Target("u1", 2000.0)], [root + 0.4])
+    assert m.converged and m.iterations >= 2
+    assert m.p[0] == pytest.approx(root, rel=1e-10)
+    bad = match(bmap, "II", [Target("u1", 2000.0)], [root + 0.4], max_iter=1)
+    assert not bad.converged
 
 
 def test_two_targets_two_free_parameters():
     d = copy.deepcopy(REGULAR["table1_alpha2"])
     case = gt.case_from_dict(d)
     res = tpbvp.solve(case, ["z1=40000", "gamma1=25"], ["launch_angle=75:85", "cutoff=60:140"])
-    assert res.status is tsolver.TPBVPStatus.SOLVED and res.solutions
+    assert res.status is TPBVPStatus.SOLVED and res.solutions
     for s in res.solutions:
         assert s.burnout.z == pytest.approx(40000.0, rel=1e-9)
         assert s.burnout.gamma_deg == pytest.approx(25.0, abs=1e-8)
@@ -174,11 +177,10 @@ def test_two_targets_two_free_parameters():
 
 def test_unconverged_iterate_is_never_a_solution(monkeypatch, capsys):
     def fail(*a, **k):
-        return {"converged": False, "reason": "forced for the test", "p": np.array([80.0]),
-                "residual": 1e-3}
+        return Match(False, "forced for the test", np.array([80.0]), residual=1e-3)
     monkeypatch.setattr(tsolver, "match", fail)
     res = tpbvp.solve(gt.case_from_dict(_rail_case()), "u1=2000", "launch_angle=76:89")
-    assert res.status is tsolver.TPBVPStatus.NOT_CONVERGED and res.solutions == []
+    assert res.status is TPBVPStatus.NOT_CONVERGED and res.solutions == []
     assert len(res.failures) == 2 and "forced for the test" in res.message
     code = main(["solve", "--preset", "paper", "--set", "launch.gamma_deg=80", "--set",
                  "launch.rail_release_speed=30", "--target", "u1=2000", "--free",
@@ -193,7 +195,7 @@ def test_envelope_extremes_match_a_dense_numeric_scan():
     case = gt.case_from_dict(_rail_case())
     env = tpbvp.envelope(case, "launch_angle=78:84", "u1", points=60)
     fp = tpbvp.problem.parse_free("launch_angle=78:84", case)
-    bm = tsolver.BurnoutMap(case, [fp], method="numeric", tol=1e-13)
+    bm = BurnoutMap(case, [fp], method="numeric", tol=1e-13)
     ps = np.linspace(78.0, 84.0, 2401)
     qs = np.array([bm.value([p], "u1") for p in ps])
     assert env.max == pytest.approx(qs.max(), rel=1e-6)
@@ -267,7 +269,7 @@ def test_cutoff_in_the_first_stage_of_two():
     d = copy.deepcopy(test_stages.TWO_STAGE)
     case = gt.case_from_dict(d)
     res = tpbvp.solve(case, "z1=30000", "cutoff=1:139")
-    assert res.status is tsolver.TPBVPStatus.SOLVED
+    assert res.status is TPBVPStatus.SOLVED
     (s,) = res.solutions
     assert s.reference_free["cutoff"] == pytest.approx(s.free["cutoff"], rel=1e-9)
     y = truth.integrate(_first_stage_dict(d), t_end=s.free["cutoff"])[1]
@@ -290,7 +292,7 @@ def test_cutoff_during_a_constrained_lift_off(launch, target, free, t_truth):
     d["launch"] = dict(t0=0.0, x0=0.0, z0=0.0, **launch)
     case = gt.case_from_dict(d)
     res = tpbvp.solve(case, target, free)
-    assert res.status is tsolver.TPBVPStatus.SOLVED
+    assert res.status is TPBVPStatus.SOLVED
     (s,) = res.solutions
     # on the rail (or the vertical rise) the altitude obeys the constrained equation
     g = launch.get("gamma_deg", 90.0)
@@ -305,7 +307,7 @@ def test_targets_just_inside_the_maximum_have_two_roots(below):
     case = gt.case_from_dict(_rail_case())
     env = tpbvp.envelope(case, "launch_angle=76:89", "u1")
     res = tpbvp.solve(case, f"u1={env.max - below!r}", "launch_angle=76:89")
-    assert res.status is tsolver.TPBVPStatus.SOLVED and len(res.solutions) == 2
+    assert res.status is TPBVPStatus.SOLVED and len(res.solutions) == 2
     a, b = sorted(s.free["launch_angle"] for s in res.solutions)
     assert a < env.argmax < b
 
@@ -318,7 +320,7 @@ def test_envelope_reaches_the_edge_of_admissibility():
     # altitude is approached at that edge (grazing), found by bisection, not at a scan point
     assert env.min < 1.0
     res = tpbvp.solve(case, "z1=100", "launch_angle=5:89", points=41)
-    assert res.status is tsolver.TPBVPStatus.SOLVED
+    assert res.status is TPBVPStatus.SOLVED
     dd = copy.deepcopy(d)
     dd["launch"]["gamma_deg"] = res.solutions[0].free["launch_angle"]
     assert truth.integrate(dd)[1][1] == pytest.approx(100.0, rel=1e-8)
@@ -381,12 +383,12 @@ def test_step_budget_is_not_found_not_infeasible():
     NOT_FOUND naming the step budget (it was INFEASIBLE: 'no trajectory reaches the end')."""
     case = gt.preset("paper-regular")
     res = tpbvp.solve(case, "u1=2000", "launch_angle=76:89", max_steps=1, points=5)
-    assert res.status is tsolver.TPBVPStatus.NOT_FOUND and not res.solutions
+    assert res.status is TPBVPStatus.NOT_FOUND and not res.solutions
     assert "max_steps" in res.message and "--max-steps" in res.message
     assert res.verdict.startswith("not found: ") and res.to_dict()["status"] == "not_found"
     two = tpbvp.solve(case, ["u1=2000", "z1=60000"], ["launch_angle=76:89", "alpha_deg=-3:3"],
                       max_steps=1)
-    assert two.status is tsolver.TPBVPStatus.NOT_FOUND and "max_steps = 1" in two.message
+    assert two.status is TPBVPStatus.NOT_FOUND and "max_steps = 1" in two.message
 
 
 def test_cli_step_budget_exits_not_found(capsys):
@@ -403,7 +405,7 @@ def test_k_parameter_search_that_finds_nothing_is_not_found_with_what_was_search
     proves nothing (it was INFEASIBLE)."""
     case = gt.preset("paper-regular")
     res = tpbvp.solve(case, ["u1=2000", "z1=300000"], ["launch_angle=76:89", "alpha_deg=-3:3"])
-    assert res.status is tsolver.TPBVPStatus.NOT_FOUND and not res.solutions
+    assert res.status is TPBVPStatus.NOT_FOUND and not res.solutions
     for needle in ("9^2 grid", "launch_angle 76..89", "alpha_deg -3..3", "Newton",
                    "not proven unreachable"):
         assert needle in res.message, needle
@@ -412,7 +414,7 @@ def test_k_parameter_search_that_finds_nothing_is_not_found_with_what_was_search
 def test_a_proven_bound_is_still_infeasible_with_two_free_parameters():
     case = gt.preset("paper-regular")
     res = tpbvp.solve(case, ["u1=2000", "z1=1e6"], ["launch_angle=76:89", "alpha_deg=-3:3"])
-    assert res.status is tsolver.TPBVPStatus.INFEASIBLE and "bound" in res.message
+    assert res.status is TPBVPStatus.INFEASIBLE and "bound" in res.message
 
 
 @pytest.mark.parametrize("targets", [["u1=2000", "u1=2000"], ["u1=2000", "u1=2100"],

@@ -352,7 +352,7 @@ def envelope2_repr(env: Any) -> str:
 
 
 def envelope2_html(env: Any) -> str:
-    """HTML of a :class:`~gravturn.tpbvp.solver.Envelope2`: the quantity, the two free ranges,
+    """HTML of a :class:`~gravturn.tpbvp.Envelope2`: the quantity, the two free ranges,
     the grid, min and max with where they are, and the notes."""
     from .tpbvp.problem import QUANTITIES
     u = QUANTITIES.get(env.quantity, "")

@@ -13,6 +13,10 @@ envelope of a complete scan of one free parameter.  A search that finds nothing 
 proof -- over several free parameters, or a scan in which the computation (the step budget, a
 step collapse, a non-finite value) ended flights -- is NOT_FOUND, with what was searched; a
 bracketed root that is not confirmed is NOT_CONVERGED.
+
+Its parts, a module a concept (docs/architecture.md): ``problem`` (targets, free parameters, the
+target residual), ``bound``, ``burnout_map``, ``scan``, ``envelopes``, ``newton``, ``matching``,
+``shooting``, ``result``, ``solver`` and ``recipe``.
 """
 
 from __future__ import annotations
@@ -21,17 +25,18 @@ from typing import Sequence
 
 from ..errors import InputError
 from ..model import Case
+from . import envelopes as _envelopes
+from . import solver as _solver
 from .bound import Bound, physical_bound
+from .envelopes import Envelope, Envelope2
+from .matching import PAIRINGS
 from .problem import (FREE_NAMES, QUANTITIES, FreeParameter, Target, applicable,
                       check_free_ranges, parse_free, parse_target, solvable)
-from .solver import PAIRINGS, Envelope, Envelope2, Solution, TPBVPResult, TPBVPStatus
-from .solver import envelope as _envelope
-from .solver import envelope2 as _envelope2
-from .solver import solve as _solve
+from .result import Failure, Solution, TPBVPResult, TPBVPStatus
 
 __all__ = ["solve", "envelope", "Target", "FreeParameter", "TPBVPResult", "TPBVPStatus",
-           "Solution", "Envelope", "Envelope2", "PAIRINGS", "QUANTITIES", "FREE_NAMES",
-           "physical_bound", "Bound"]
+           "Solution", "Failure", "Envelope", "Envelope2", "PAIRINGS", "QUANTITIES",
+           "FREE_NAMES", "physical_bound", "Bound"]
 
 
 def _items(field: str, value, kinds: tuple, allowed: str) -> list:
@@ -90,7 +95,13 @@ def solve(case: Case, target: str | Target | Sequence, free: str | FreeParameter
         ``status`` SOLVED / INFEASIBLE (proven: outside the envelope or a physical bound) /
         NOT_CONVERGED (a root bracketed, not confirmed) / NOT_FOUND (a search found nothing,
         nothing proves there is none), ``solutions`` (each with its free values,
-        burn-out state and matched trajectory), ``envelope`` and ``bound``.
+        burn-out state and matched trajectory), ``failures`` (a :class:`Failure` per root not
+        confirmed), ``envelope`` and ``bound`` (a :class:`Bound`, or None for gamma1).
+
+    Notes
+    -----
+    The keyword options (but ``recipe``) are checked once, into a frozen
+    :class:`~gravturn.tpbvp.solver.SolveOptions`.
     """
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case")
@@ -103,18 +114,18 @@ def solve(case: Case, target: str | Target | Sequence, free: str | FreeParameter
     targets = _targets(case, target)
     if recipe is not None and not isinstance(recipe, dict):
         raise InputError("recipe", recipe, "a dict of recipe options (e.g. {'order': 1}) or None")
+    rec = None
     if recipe is not None:
-        from .recipe import recipe as _recipe
+        from .recipe import recipe as paper_recipe
         unknown = sorted(set(recipe) - {"order", "choices"}, key=str)
         if unknown:
             raise InputError(f"recipe: {unknown[0]}", recipe[unknown[0]],
                              "the recipe options order and choices")
-        _recipe(case, targets[0], pair=pair, **recipe)  # refuse bad recipe options first
-    res = _solve(case, targets, _frees(case, free), pair=pair, tol=tol, points=points,
-                 t2_frac=t2_frac, check=check, max_steps=max_steps)
-    if recipe is not None:
-        res.recipe = _recipe(case, res.targets[0], pair=pair, **recipe)
-    return res
+        rec = paper_recipe(case, targets[0], pair=pair, **recipe)  # bad options refused first
+    frees = _frees(case, free)
+    options = _solver.SolveOptions(pair=pair, tol=tol, points=points, t2_frac=t2_frac,
+                                   check=check, max_steps=max_steps)
+    return _solver.solve(case, targets, frees, options, recipe=rec)
 
 
 def envelope(case: Case, free: str | FreeParameter | Sequence, quantity: str, *,
@@ -166,7 +177,7 @@ def envelope(case: Case, free: str | FreeParameter | Sequence, quantity: str, *,
     fps = _frees(case, free)
     if two and fps[0].name == fps[1].name:
         raise InputError("free", fps[1].name, "two different free parameters")
-    from ..simulate import check_method, check_tol
+    from ..simulate import check_max_steps, check_method, check_tol
     check_method(method, case)
     check_tol(tol)
     for fp in fps:
@@ -174,11 +185,10 @@ def envelope(case: Case, free: str | FreeParameter | Sequence, quantity: str, *,
         if why:
             raise InputError("--free", fp.name, "a free parameter that acts on this case", why)
     check_free_ranges(case, fps)
-    from ..simulate import check_max_steps
     if two:
-        return _envelope2(case, fps, quantity, method=method, tol=tol,
-                          points=21 if points is None else points,
-                          max_steps=check_max_steps(max_steps))
-    return _envelope(case, fps[0], quantity, method=method, tol=tol,
-                     points=201 if points is None else points,
-                     max_steps=check_max_steps(max_steps))
+        return _envelopes.envelope2(case, fps, quantity, method=method, tol=tol,
+                                    points=21 if points is None else points,
+                                    max_steps=check_max_steps(max_steps))
+    return _envelopes.envelope(case, fps[0], quantity, method=method, tol=tol,
+                               points=201 if points is None else points,
+                               max_steps=check_max_steps(max_steps))

@@ -1,0 +1,219 @@
+"""Matching (the paper's eq 42): an ascending and a descending piecewise series meet at t2 while
+the burn-out state meets the targets; Newton on the burn-out state and the free parameters.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, Sequence
+
+import numpy as np
+
+from ..flight import run_arc
+from ..simulate import simulate
+from ..trajectory import Phase, State, Status, Trajectory
+from .burnout_map import BurnoutMap
+from .problem import Target, powered_end, target_residual
+
+__all__ = ["PAIRINGS", "Match", "match", "matched_trajectory"]
+
+#: The paper's six pairings "ascending+descending".
+PAIRINGS = ("I+II", "II+I", "III+II", "II+III", "I+III", "III+I")
+
+_WHY = {"start": "the series failed at the starting point",
+        "derivative": "the series failed in a derivative",
+        "singular": "singular Jacobian",
+        "stalled": "the line search stalled"}
+
+
+@dataclass(frozen=True, eq=False)
+class Match:
+    """The outcome of :func:`match`.
+
+    Attributes
+    ----------
+    converged : bool
+    reason : str
+        Why it did not converge ('' if it did).
+    p : numpy.ndarray
+        The free parameters (of the last iterate).
+    y1 : numpy.ndarray or None
+        The burn-out state (x, z, u, w) of the last iterate.
+    t2 : float or None
+        The matching time.
+    iterations : int
+    residual : float or None
+        The largest normalised mismatch or target miss (None where the iteration could not
+        take a step).
+    ascending : Trajectory or None
+        Converged: the ascending flight, t0 to t2.
+    descending : object or None
+        Converged: the descending arc (:func:`gravturn.flight.run_arc`), t1 back to t2.
+    """
+
+    converged: bool
+    reason: str
+    p: np.ndarray
+    y1: np.ndarray | None = None
+    t2: float | None = None
+    iterations: int = 0
+    residual: float | None = None
+    ascending: Trajectory | None = None
+    descending: Any = None
+
+
+def _scale(y: np.ndarray) -> np.ndarray:
+    return np.maximum(np.abs(y), 1.0)
+
+
+class _Matching:
+    """The matching conditions of one problem: unknowns ``x = (Y1, p)``."""
+
+    def __init__(self, bmap: BurnoutMap, desc_method: str, targets: Sequence[Target],
+                 t2_frac: float, tol: float):
+        self.bmap = bmap
+        self.desc_method = desc_method
+        self.targets = tuple(targets)
+        self.t2_frac = t2_frac
+        self.tol = tol
+
+    def t2_for(self, p) -> float:
+        """A matching time inside the arc that contains t1 (after any lift-off constraint
+        change)."""
+        t1 = self.bmap.t_cut(p)
+        arc = self.bmap.arc_at(p, t1)
+        lo = self.bmap.case.launch.t0 if arc is None else arc[2]
+        return lo + self.t2_frac * (t1 - lo)
+
+    def ascending(self, p, t2: float):
+        """The ascending state at t2 (None if the flight stops before it) and its flight."""
+        bm = self.bmap
+        tr = simulate(bm.case_for(p), bm.method, tol=self.tol, t_end=t2, max_steps=bm.max_steps)
+        if tr.status is not Status.CUTOFF:
+            return None, tr
+        return tr.end.as_array(), tr
+
+    def descending(self, p, y1: np.ndarray, t2: float):
+        """The descending state at t2 from the burn-out state ``y1`` (None if the series
+        fails) and its arc."""
+        t1 = self.bmap.t_cut(p)
+        where = self.bmap.arc_at(p, t1)
+        if where is None:
+            return None, None
+        prm, code, _ = where
+        arc = run_arc(self.desc_method, prm, t1, y1, t2, tol=self.tol,
+                      max_steps=self.bmap.max_steps, ground=False, code=code)
+        if arc.status is not None:
+            return None, arc
+        return arc.y, arc
+
+    def residual(self, x: np.ndarray):
+        """(ascending minus descending at t2, scaled; the target misses), and t2."""
+        y1, p = np.array(x[:4]), np.array(x[4:])
+        t2 = self.t2_for(p)
+        a, _ = self.ascending(p, t2)
+        d, _ = self.descending(p, y1, t2)
+        if a is None or d is None:
+            return None, t2
+        return np.concatenate([(a - d) / _scale(d), target_residual(self.targets, y1)]), t2
+
+
+def match(bmap_asc: BurnoutMap, desc_method: str, targets: Sequence[Target], p0: Sequence[float],
+          *, t2_frac: float = 0.5, tol: float = 1e-12, max_iter: int = 40,
+          rtol: float = 1e-11) -> Match:
+    """Solve the matching conditions (42) plus the targets by Newton.
+
+    Unknowns: the burn-out state Y1 (4) and the free parameters p (k); equations: ascending minus
+    descending state at t2 (4) and the k targets.  Starts from ``p0`` and the ascending
+    burn-out state there.
+    """
+    free = bmap_asc.free
+    k = len(free)
+    p = np.array(p0, dtype=float)
+    traj0 = bmap_asc.trajectory(p, full=True)
+    s0 = bmap_asc.state(p)
+    if traj0 is None or s0 is None:
+        return Match(False, "no trajectory at the starting point", p)
+    y1 = s0.copy()
+    mt = _Matching(bmap_asc, desc_method, targets, t2_frac, tol)
+
+    def residual(pp, yy):
+        return mt.residual(np.concatenate([yy, pp]))
+
+    r, t2 = residual(p, y1)
+    if r is None:
+        return Match(False, _WHY["start"], p)
+    it = 0
+    for it in range(1, max_iter + 1):
+        if float(np.max(np.abs(r))) <= rtol and it > 1:
+            break
+        n = 4 + k
+        J = np.empty((n, n))
+        hy = 1e-7 * _scale(y1)
+        hp = np.array([1e-7 * max(fp.width, 1e-3) for fp in free])
+        for j in range(4):
+            yj = y1.copy()
+            yj[j] += hy[j]
+            rj, _ = residual(p, yj)
+            if rj is None:
+                return Match(False, _WHY["derivative"], p)
+            J[:, j] = (rj - r) / hy[j]
+        for j in range(k):
+            pj = p.copy()
+            step = hp[j] if pj[j] + hp[j] <= free[j].hi else -hp[j]
+            pj[j] += step
+            rj, _ = residual(pj, y1)
+            if rj is None:
+                return Match(False, _WHY["derivative"], p)
+            J[:, 4 + j] = (rj - r) / step
+        try:
+            delta = np.linalg.lstsq(J, -r, rcond=None)[0]
+        except np.linalg.LinAlgError:
+            return Match(False, _WHY["singular"], p)
+        lam = 1.0
+        norm0 = float(np.max(np.abs(r)))
+        accepted = False
+        for _ in range(30):
+            y_new = y1 + lam * delta[:4]
+            p_new = np.clip(p + lam * delta[4:], [f.lo for f in free], [f.hi for f in free])
+            r_new, t2_new = residual(p_new, y_new)
+            if r_new is not None and float(np.max(np.abs(r_new))) < norm0 * (1 - 1e-4 * lam) \
+                    or (r_new is not None and norm0 < 1e-300):
+                accepted = True
+                break
+            lam *= 0.5
+        if not accepted:
+            if norm0 <= rtol:  # already converged: rounding prevents any further decrease
+                break
+            return Match(False, _WHY["stalled"], p, y1, t2, it, norm0)
+        y1, p, r, t2 = y_new, p_new, r_new, t2_new
+        if float(np.max(np.abs(r))) <= rtol and float(np.max(np.abs(lam * delta[4:]))) <= \
+                1e-9 * max(max(f.width for f in free), 1.0):
+            break
+    res = float(np.max(np.abs(r)))
+    if res > max(rtol * 10, 1e-10):
+        return Match(False, f"residual {res:.3g} after {it} iterations", p, y1, t2, it, res)
+    _, asc = mt.ascending(p, t2)
+    _, arc = mt.descending(p, y1, t2)
+    return Match(True, "", p, y1, t2, it, res, asc, arc)
+
+
+def matched_trajectory(m: Match, bmap: BurnoutMap, desc_method: str) -> Trajectory:
+    """The ascending flight (t0..t2) and the descending arc (t2..t1) of a converged match as
+    one trajectory, ending at its burn-out (or cut-off) state."""
+    asc, arc, t2, y1 = m.ascending, m.descending, m.t2, m.y1
+    case = bmap.case_for(m.p)
+    t1 = bmap.t_cut(m.p)
+    piece = arc.piece
+    end = State(float(t1), *(float(v) for v in y1), float(piece.mass(np.array([t1]))[0]))
+    start = State(float(t2), *(float(v) for v in arc.y), float(piece.mass(np.array([t2]))[0]))
+    phases = list(asc.phases) + [Phase(f"descending series (method {desc_method})", "descending",
+                                       desc_method, start, end, arc.n_steps)]
+    return Trajectory(case=case, method=f"{asc.method}+{desc_method}", tol=asc.tol,
+                      status=Status.BURNOUT if t1 >= powered_end(case) - 1e-9 else Status.CUTOFF,
+                      message=f"matched at t2 = {t2:.6f} s", end=end, t_start=asc.t_start,
+                      n_steps=asc.n_steps + arc.n_steps, order=asc.order,
+                      pieces=list(asc.pieces) + [piece], phases=phases,
+                      raw_events=[(e.t, e.name, e.terminal) for e in asc.events if e.t <= t2],
+                      error_estimate=(asc.error_estimate or 0.0) + arc.err, burnout=end,
+                      info=dict(asc.info), warnings=asc.warnings)

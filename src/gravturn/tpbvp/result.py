@@ -1,0 +1,161 @@
+"""What :func:`gravturn.solve` returns: the status, the solutions, the roots it could not confirm
+(:class:`Failure`), the envelope, the physical bound and the paper's recipe.
+"""
+
+from __future__ import annotations
+
+import enum
+from dataclasses import dataclass, field
+from typing import Any
+
+from ..trajectory import State, Trajectory
+from .bound import Bound
+from .envelopes import Envelope
+from .problem import FreeParameter, Target
+from .recipe import Recipe
+
+__all__ = ["TPBVPStatus", "Solution", "Failure", "TPBVPResult"]
+
+
+class TPBVPStatus(enum.Enum):
+    """Outcome of a two-point problem; the value is the message."""
+
+    SOLVED = "solved: the target is reached"
+    INFEASIBLE = "infeasible: the target is outside the range achievable over the free parameter"
+    NOT_CONVERGED = "not converged: a root was bracketed but the solver did not converge"
+    #: The search found no solution and nothing proves there is none: a search over several
+    #: free parameters (a grid and Newton from its best points), or a scan in which flights
+    #: were ended by the computation (step budget, step collapse, non-finite values) rather
+    #: than by the physics, so that the envelope is not known.
+    NOT_FOUND = "not found: the search found no solution, and none is proven impossible"
+
+    @property
+    def code(self) -> str:
+        return self.name.lower()
+
+
+@dataclass
+class Solution:
+    """One solution of the two-point problem."""
+
+    free: dict[str, float]
+    burnout: State
+    trajectory: Trajectory
+    t2: float | None
+    pairing: str
+    iterations: int
+    matching_residual: float
+    reference_free: dict[str, float] | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"free": self.free, "burnout": self.burnout.to_dict(), "t2": self.t2,
+                "pairing": self.pairing, "iterations": self.iterations,
+                "matching_residual": self.matching_residual,
+                "reference_free": self.reference_free}
+
+
+def _listed(v: Any) -> Any:
+    return list(v) if isinstance(v, tuple) else v
+
+
+@dataclass(frozen=True)
+class Failure:
+    """A root that was bracketed (one free parameter) or started from (several) but not
+    confirmed.
+
+    Attributes
+    ----------
+    step : str
+        Where it was lost: ``"brent"`` (no root in the bracket), ``"matching"`` (the matching
+        did not converge) or ``"shooting"`` (the shooting reference found no root, or another).
+    reason : str
+    bracket : tuple of float or None
+        One free parameter: the bracket ``(a, b)`` of the scan.
+    start : float, tuple of float or None
+        Where the matching started.
+    residual : float or None
+        The matching's residual (one free parameter, ``step`` "matching").
+    matching, shooting : float, tuple of float or None
+        ``step`` "shooting": the matching solution and the shooting reference (None if it
+        found none).
+
+    ``str()`` of a failure is that of its :meth:`to_dict`.
+    """
+
+    step: str
+    reason: str
+    bracket: tuple | None = None
+    start: Any = None
+    residual: float | None = None
+    matching: Any = None
+    shooting: Any = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON form: ``bracket`` (one free parameter), ``start`` (past Brent),
+        ``matching`` and ``shooting`` (step "shooting"), ``reason``, ``residual`` (step
+        "matching", one free parameter)."""
+        d: dict[str, Any] = {}
+        if self.bracket is not None:
+            d["bracket"] = list(self.bracket)
+        if self.step != "brent":
+            d["start"] = _listed(self.start)
+        if self.step == "shooting":
+            d["matching"] = _listed(self.matching)
+            d["shooting"] = _listed(self.shooting)
+        d["reason"] = self.reason
+        if self.step == "matching" and self.bracket is not None:
+            d["residual"] = self.residual
+        return d
+
+    def __str__(self) -> str:
+        return str(self.to_dict())
+
+
+@dataclass
+class TPBVPResult:
+    """Outcome of :func:`gravturn.solve`: a status, the solutions, the envelope and the bound."""
+
+    status: TPBVPStatus
+    targets: tuple[Target, ...]
+    free: tuple[FreeParameter, ...]
+    solutions: list[Solution]
+    envelope: Envelope | None
+    bound: Bound | None
+    pairing: str
+    message: str
+    failures: list[Failure] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    recipe: Recipe | None = None
+
+    @property
+    def verdict(self) -> str:
+        """The answer in one sentence."""
+        if self.status is TPBVPStatus.SOLVED:
+            n = len(self.solutions)
+            return f"feasible: {n} solution{'s' if n != 1 else ''}"
+        if self.status is TPBVPStatus.NOT_CONVERGED:
+            return f"not converged: {self.message}"
+        if self.status is TPBVPStatus.NOT_FOUND:
+            return f"not found: {self.message}"
+        return f"infeasible: {self.message}"
+
+    def __repr__(self) -> str:
+        """At most 6 lines of 100 characters: the status, the verdict, the solutions."""
+        from ..display import solve_repr
+        return solve_repr(self)
+
+    def _repr_html_(self) -> str:
+        """A compact table for Jupyter (:func:`gravturn.display.solve_html`)."""
+        from ..display import solve_html
+        return solve_html(self)
+
+    def to_dict(self) -> dict[str, Any]:
+        env = self.envelope.to_dict() if self.envelope is not None else None
+        return {"status": self.status.code, "verdict": self.verdict, "message": self.message,
+                "targets": [{"quantity": t.quantity, "value": t.value} for t in self.targets],
+                "free": [{"name": f.name, "range": [f.lo, f.hi]} for f in self.free],
+                "pairing": self.pairing,
+                "solutions": [s.to_dict() for s in self.solutions],
+                "envelope": env, "bound": None if self.bound is None else self.bound.to_dict(),
+                "failures": [f.to_dict() for f in self.failures], "notes": self.notes,
+                "recipe": self.recipe.to_dict() if self.recipe is not None else None}
