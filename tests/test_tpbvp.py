@@ -512,3 +512,45 @@ def test_an_envelope_the_step_budget_cut_in_part_is_incomplete_not_ok(capsys):
     main(argv + ["--json"])
     assert json.loads(capsys.readouterr().out)["status"] == "incomplete"
     assert main(argv[:-2]) == 0  # the same scan with the flights complete
+
+
+# --- issue 15: the typed results and the one damped Newton ------------------------------------
+
+def test_the_one_newton_solves_within_bounds_and_says_why_it_stops():
+    from gravturn.tpbvp.newton import Newton
+
+    def F(x):  # a root at (sqrt 2, 1); the second unknown is free (unbounded)
+        return np.array([x[0] ** 2 - 2.0, x[1] - 1.0]), "extra"
+    lo, hi = np.array([0.0, -np.inf]), np.array([3.0, np.inf])
+    r = Newton(goal=1e-13, max_iter=50).solve(F, [2.9, 5.0], lo, hi)
+    assert r.converged and not r.failure and r.extra == "extra" and r.iterations >= 2
+    assert r.x[0] == pytest.approx(math.sqrt(2.0), rel=1e-13) and r.residual <= 1e-13
+    start = Newton(goal=1e-13, max_iter=50).solve(lambda x: (None, None), [1.0, 1.0], lo, hi)
+    assert start.failure == "start" and not start.converged and start.residual is None
+    # x**2 + 1 has no root: the line search stalls; strictly a failure, else judged by |r|
+    no_root = (lambda x: (np.array([x[0] ** 2 + 1.0]), None))
+    one = (np.array([-3.0]), np.array([3.0]))
+    assert Newton(goal=1e-13, max_iter=50).solve(no_root, [0.0], *one).failure == "stalled"
+    loose = Newton(goal=1e-13, max_iter=50, strict_stall=False).solve(no_root, [0.0], *one)
+    assert not loose.failure and not loose.converged and loose.residual == pytest.approx(1.0)
+
+
+def test_bound_and_failure_keep_their_json_form():
+    from gravturn.tpbvp import Bound, Failure
+    case = gt.preset("paper-regular")
+    speed, height = tpbvp.physical_bound(case, "u1"), tpbvp.physical_bound(case, "z1")
+    assert isinstance(speed, Bound) and speed.reference is None and speed.unit == "m/s"
+    assert list(speed.to_dict()) == ["quantity", "max_abs", "unit", "formula"]
+    assert list(height.to_dict()) == ["quantity", "max_abs_change", "reference", "unit", "formula"]
+    assert speed["max_abs"] == speed.limit and dict(height) == height.to_dict()
+    assert speed.excludes(speed.limit * 1.01) and not speed.excludes(-0.99 * speed.limit)
+    assert tpbvp.physical_bound(case, "gamma1") is None
+    f = Failure("shooting", "why", (1.0, 2.0), 1.5, matching=1.6, shooting=None)
+    assert f.to_dict() == {"bracket": [1.0, 2.0], "start": 1.5, "matching": 1.6,
+                           "shooting": None, "reason": "why"}
+    assert str(f) == str(f.to_dict())
+    assert list(Failure("matching", "r", (1.0, 2.0), 1.5, 0.1).to_dict()) == \
+        ["bracket", "start", "reason", "residual"]
+    assert Failure("matching", "r", start=(1.0, 2.0)).to_dict() == {"start": [1.0, 2.0],
+                                                                      "reason": "r"}
+    assert Failure("brent", "b", (1.0, 2.0)).to_dict() == {"bracket": [1.0, 2.0], "reason": "b"}

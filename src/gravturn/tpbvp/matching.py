@@ -13,6 +13,7 @@ from ..flight import run_arc
 from ..simulate import simulate
 from ..trajectory import Phase, State, Status, Trajectory
 from .burnout_map import BurnoutMap
+from .newton import Newton
 from .problem import Target, powered_end, target_residual
 
 __all__ = ["PAIRINGS", "Match", "match", "matched_trajectory"]
@@ -121,81 +122,35 @@ class _Matching:
 def match(bmap_asc: BurnoutMap, desc_method: str, targets: Sequence[Target], p0: Sequence[float],
           *, t2_frac: float = 0.5, tol: float = 1e-12, max_iter: int = 40,
           rtol: float = 1e-11) -> Match:
-    """Solve the matching conditions (42) plus the targets by Newton.
+    """Solve the matching conditions (42) plus the targets by damped Newton
+    (:class:`~gravturn.tpbvp.newton.Newton`).
 
     Unknowns: the burn-out state Y1 (4) and the free parameters p (k); equations: ascending minus
     descending state at t2 (4) and the k targets.  Starts from ``p0`` and the ascending
     burn-out state there.
     """
-    free = bmap_asc.free
-    k = len(free)
     p = np.array(p0, dtype=float)
     traj0 = bmap_asc.trajectory(p, full=True)
     s0 = bmap_asc.state(p)
     if traj0 is None or s0 is None:
         return Match(False, "no trajectory at the starting point", p)
-    y1 = s0.copy()
     mt = _Matching(bmap_asc, desc_method, targets, t2_frac, tol)
-
-    def residual(pp, yy):
-        return mt.residual(np.concatenate([yy, pp]))
-
-    r, t2 = residual(p, y1)
-    if r is None:
-        return Match(False, _WHY["start"], p)
-    it = 0
-    for it in range(1, max_iter + 1):
-        if float(np.max(np.abs(r))) <= rtol and it > 1:
-            break
-        n = 4 + k
-        J = np.empty((n, n))
-        hy = 1e-7 * _scale(y1)
-        hp = np.array([1e-7 * max(fp.width, 1e-3) for fp in free])
-        for j in range(4):
-            yj = y1.copy()
-            yj[j] += hy[j]
-            rj, _ = residual(p, yj)
-            if rj is None:
-                return Match(False, _WHY["derivative"], p)
-            J[:, j] = (rj - r) / hy[j]
-        for j in range(k):
-            pj = p.copy()
-            step = hp[j] if pj[j] + hp[j] <= free[j].hi else -hp[j]
-            pj[j] += step
-            rj, _ = residual(pj, y1)
-            if rj is None:
-                return Match(False, _WHY["derivative"], p)
-            J[:, 4 + j] = (rj - r) / step
-        try:
-            delta = np.linalg.lstsq(J, -r, rcond=None)[0]
-        except np.linalg.LinAlgError:
-            return Match(False, _WHY["singular"], p)
-        lam = 1.0
-        norm0 = float(np.max(np.abs(r)))
-        accepted = False
-        for _ in range(30):
-            y_new = y1 + lam * delta[:4]
-            p_new = np.clip(p + lam * delta[4:], [f.lo for f in free], [f.hi for f in free])
-            r_new, t2_new = residual(p_new, y_new)
-            if r_new is not None and float(np.max(np.abs(r_new))) < norm0 * (1 - 1e-4 * lam) \
-                    or (r_new is not None and norm0 < 1e-300):
-                accepted = True
-                break
-            lam *= 0.5
-        if not accepted:
-            if norm0 <= rtol:  # already converged: rounding prevents any further decrease
-                break
-            return Match(False, _WHY["stalled"], p, y1, t2, it, norm0)
-        y1, p, r, t2 = y_new, p_new, r_new, t2_new
-        if float(np.max(np.abs(r))) <= rtol and float(np.max(np.abs(lam * delta[4:]))) <= \
-                1e-9 * max(max(f.width for f in free), 1.0):
-            break
-    res = float(np.max(np.abs(r)))
-    if res > max(rtol * 10, 1e-10):
-        return Match(False, f"residual {res:.3g} after {it} iterations", p, y1, t2, it, res)
+    free = bmap_asc.free
+    lo = np.concatenate([np.full(4, -np.inf), [f.lo for f in free]])
+    hi = np.concatenate([np.full(4, np.inf), [f.hi for f in free]])
+    nr = Newton(goal=rtol, max_iter=max_iter).solve(mt.residual, np.concatenate([s0, p]), lo, hi)
+    y1, p, t2 = nr.x[:4], nr.x[4:], nr.extra
+    if nr.failure in ("start", "derivative", "singular"):
+        return Match(False, _WHY[nr.failure], p)
+    res = nr.residual
+    if nr.failure:
+        return Match(False, _WHY[nr.failure], p, y1, t2, nr.iterations, res)
+    if not nr.converged:
+        return Match(False, f"residual {res:.3g} after {nr.iterations} iterations", p, y1, t2,
+                     nr.iterations, res)
     _, asc = mt.ascending(p, t2)
     _, arc = mt.descending(p, y1, t2)
-    return Match(True, "", p, y1, t2, it, res, asc, arc)
+    return Match(True, "", p, y1, t2, nr.iterations, res, asc, arc)
 
 
 def matched_trajectory(m: Match, bmap: BurnoutMap, desc_method: str) -> Trajectory:

@@ -10,6 +10,7 @@ from typing import Callable, Sequence
 import numpy as np
 
 from .burnout_map import BurnoutMap
+from .newton import Newton, NewtonResult
 from .problem import Target, target_residual
 
 __all__ = ["brent", "shoot", "reference_1d", "agrees"]
@@ -71,49 +72,17 @@ def reference_1d(bmap: BurnoutMap, target: Target, bracket: tuple[float, float],
     return _refine_tangent(bmap, target, p, lo, hi)
 
 
-def shoot(bmap: BurnoutMap, targets: Sequence[Target], p0, max_iter=50
-          ) -> tuple[np.ndarray | None, float]:
-    """Damped Newton on the targets alone (k targets, k parameters) with FD Jacobian."""
+def shoot(bmap: BurnoutMap, targets: Sequence[Target], p0: Sequence[float]) -> NewtonResult:
+    """Damped Newton on the normalised target misses alone (k targets, k free parameters):
+    converged where the largest miss is at most 1e-10."""
     free = bmap.free
-    k = len(free)
-    lo = np.array([f.lo for f in free])
-    hi = np.array([f.hi for f in free])
 
     def F(p):
         s = bmap.state(p)
-        return None if s is None else target_residual(targets, s)
-    p = np.array(p0, float)
-    r = F(p)
-    if r is None:
-        return None, math.inf
-    for _ in range(max_iter):
-        if np.max(np.abs(r)) < 1e-13:
-            break
-        J = np.empty((k, k))
-        for j in range(k):
-            h = 1e-7 * max(free[j].width, 1e-3)
-            pj = p.copy()
-            pj[j] = pj[j] + h if pj[j] + h <= hi[j] else pj[j] - h
-            rj = F(pj)
-            if rj is None:
-                return None, math.inf
-            J[:, j] = (rj - r) / (pj[j] - p[j])
-        try:
-            d = np.linalg.solve(J, -r)
-        except np.linalg.LinAlgError:
-            return None, math.inf
-        lam, ok = 1.0, False
-        for _ in range(30):
-            pn = np.clip(p + lam * d, lo, hi)
-            rn = F(pn)
-            if rn is not None and np.max(np.abs(rn)) < np.max(np.abs(r)):
-                ok = True
-                break
-            lam *= 0.5
-        if not ok:
-            break
-        p, r = pn, rn
-    return p, float(np.max(np.abs(r)))
+        return (None if s is None else target_residual(targets, s)), None
+    lo = np.array([f.lo for f in free], dtype=float)
+    hi = np.array([f.hi for f in free], dtype=float)
+    return Newton(goal=1e-13, max_iter=50, strict_stall=False).solve(F, p0, lo, hi)
 
 
 def agrees(p: Sequence[float], ref: Sequence[float]) -> bool:

@@ -256,12 +256,13 @@ def _solve_kd(pb: _Problem) -> TPBVPResult:
     n_starts = max(4, 2 * len(free) + 2)
     found: list[np.ndarray] = []
     for _, pt in cands[:n_starts]:
-        p, res = shoot(bmap, targets, pt)
-        if p is None or res > 1e-10:
+        sh = shoot(bmap, targets, pt)
+        if not sh.converged:
             continue
-        if any(np.all(np.abs(p - q) <= 1e-6 * np.array([f.width for f in free])) for q in found):
+        if any(np.all(np.abs(sh.x - q) <= 1e-6 * np.array([f.width for f in free]))
+               for q in found):
             continue
-        found.append(p)
+        found.append(sh.x)
     sols: list[Solution] = []
     failures: list[Failure] = []
     for p in found:
@@ -285,8 +286,9 @@ def _root_kd(pb: _Problem, p: np.ndarray) -> Solution | Failure:
         return Failure("matching", m.reason, start=tuple(p.tolist()))
     ref = None
     if pb.options.check:
-        ref, rres = shoot(pb.bmap_num, pb.targets, m.p)
-        if ref is None or rres > 1e-10 or not agrees(m.p, ref):
+        sh = shoot(pb.bmap_num, pb.targets, m.p)
+        ref = None if sh.failure else sh.x
+        if ref is None or not sh.converged or not agrees(m.p, ref):
             return Failure("shooting", "the matching solution and the DOP853 shooting "
                            "reference disagree", start=tuple(p.tolist()),
                            matching=tuple(m.p.tolist()),
