@@ -161,21 +161,7 @@ def recipe(case: Case, target: Target, *, pair: str = "I+II", order: int = 1,
         scale = 1.0
     # in the paper's choices I3 = J3 = u1/v*: the condition is then u1-independent in part;
     # the polynomial whose roots are tau2 is L(tau) = A(tau) - u1/scale
-    L = A.copy()
-    L[0] -= u1 / scale
-    # coefficients at rounding level are zero (in I + III every tau term cancels by (102a) at
-    # every order: X_n v* = R_n (m0/c)^(n-1) ... the matching time is indeterminate, tau2 = 0/0)
-    size = max(float(np.max(np.abs(A))), abs(u1 / scale), 1e-300)
-    coeffs = np.where(np.abs(L) <= 1e-12 * size, 0.0, L)
-    while coeffs.size > 1 and coeffs[-1] == 0.0:
-        coeffs = coeffs[:-1]
-    if coeffs.size == 1:
-        roots = np.array([])
-        special = [{"tau2": None, "t2": None,
-                    "class": "indeterminate" if coeffs[0] == 0.0 else "none"}]
-    else:
-        roots = np.roots(coeffs[::-1])
-        special = []
+    coeffs, special, roots = _tau2_roots(A, u1 / scale)
     # extremes: u1 = scale * A(tau2) at tau2 = 0 and tau1 (N = 1, as (66), (89), (100)); for
     # N > 1 also its interior extremes over [0, tau1]
     vals = {extremes_names[0]: float(scale * np.polynomial.polynomial.polyval(0.0, A)),
@@ -188,6 +174,23 @@ def recipe(case: Case, target: Target, *, pair: str = "I+II", order: int = 1,
             vals[f"interior_{j + 1}"] = float(scale * np.polynomial.polynomial.polyval(c, A))
     return Recipe(pair, N, choices, target, [float(c) for c in coeffs],
                   special + _classify(roots, tau1, t_star, t0), vals, inputs, _EQS[fam])
+
+
+def _tau2_roots(A: np.ndarray, level: float) -> tuple[np.ndarray, list, np.ndarray]:
+    """The coefficients of ``L(tau) = A(tau) - level`` (those at rounding level zeroed, the
+    top zeros dropped), the special root of a constant L (indeterminate or none) and the roots."""
+    L = A.copy()
+    L[0] -= level
+    # coefficients at rounding level are zero (in I + III every tau term cancels by (102a) at
+    # every order: X_n v* = R_n (m0/c)^(n-1) ... the matching time is indeterminate, tau2 = 0/0)
+    size = max(float(np.max(np.abs(A))), abs(level), 1e-300)
+    coeffs = np.where(np.abs(L) <= 1e-12 * size, 0.0, L)
+    while coeffs.size > 1 and coeffs[-1] == 0.0:
+        coeffs = coeffs[:-1]
+    if coeffs.size == 1:
+        return coeffs, [{"tau2": None, "t2": None,
+                         "class": "indeterminate" if coeffs[0] == 0.0 else "none"}], np.array([])
+    return coeffs, [], np.roots(coeffs[::-1])
 
 
 def _series_XR(case: Case, n: int) -> tuple[list[float], list[float]]:
