@@ -80,17 +80,17 @@ def _batch_inputs(method, n_rows):
     """Inputs of propagate_batch for ``n_rows`` launch angles over three vehicle groups, with
     the always-on events and nine recorded altitude crossings (a lane keeps 8 recorded
     events: a trajectory that climbs past all nine is run alone, the REDO path)."""
-    import importlib
     from gravturn import events as ev
     from gravturn.series import continuation as cont
-    sim = importlib.import_module("gravturn.simulate")
+    from gravturn.prepared import prepare
     import gravturn.sweeps as sw
     user = [gt.Event(kind="altitude", value=1000.0 * (q + 1), direction="rising")
             for q in range(9)]
     PRM, JOB, EVT = [], [], []
     for alpha in (2.0, -1.0, 4.0):
         case = sw.point_case(gt.preset("paper-regular"), ["vehicle.alpha_deg"], [alpha])
-        code, _p, _y, prm, job, _e = sim._prepare(case, method, 1e-12, 100000)[:6]
+        run = prepare(case, method, 1e-12, 100000)
+        code, prm, job = run.code, run.prm, run.job
         _, _, table = ev.build(tuple(user), series=True)
         PRM.append(prm)
         JOB.append(job)
@@ -217,13 +217,13 @@ def test_lanes_equal_propagate_with_sampled_events_and_backwards(method, use_gen
     """propagate_lanes against propagate lane by lane, every output bit: forward with a
     path-angle event (sampled, not a polynomial, in method I: no step of the lanes is quiet)
     and a terminal apogee, then backward (s_end < s0) from the states reached."""
-    import importlib
     from gravturn import events as ev
     from gravturn.series import continuation as cont
     monkeypatch.setattr(codegen, "ENABLED", use_generated)
-    sim = importlib.import_module("gravturn.simulate")
+    from gravturn.prepared import prepare
     case = gt.preset("paper-regular")
-    code, _p, _y, prm, job, _e, order = sim._prepare(case, method, 1e-12, 100000)[:7]
+    run = prepare(case, method, 1e-12, 100000)
+    code, prm, job, order = run.code, run.prm, run.job, run.order
     if use_generated:
         assert codegen.generated_batch(code, order) is not None
         lanes = codegen._LANES[(code, order)]

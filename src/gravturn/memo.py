@@ -9,6 +9,7 @@ nothing; a case is never mutated).
 
 from __future__ import annotations
 
+import functools
 import weakref
 from typing import Any
 
@@ -24,11 +25,12 @@ def memo_of(obj: Any) -> dict:
     if entry is not None and entry[0]() is obj:
         return entry[1]
     table: dict = {}
-    _TABLES[key] = (weakref.ref(obj, lambda _ref, k=key: _drop(k, _ref)), table)
+    _TABLES[key] = (weakref.ref(obj, functools.partial(_drop, key)), table)
     return table
 
 
-def _drop(key: int, ref: weakref.ref) -> None:
-    entry = _TABLES.get(key)
+def _drop(key: int, ref: weakref.ref, tables: dict = _TABLES) -> None:
+    # ``tables`` bound at definition: at interpreter exit the module's globals may be gone
+    entry = tables.get(key)
     if entry is not None and entry[0] is ref:  # not a newer object at the same address
-        del _TABLES[key]
+        del tables[key]

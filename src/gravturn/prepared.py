@@ -37,8 +37,10 @@ class PreparedRun:
 
     Attributes
     ----------
-    case, method, tol, max_steps
-        What was prepared (a one-stage case with a regular start; a series method).
+    method, tol, max_steps
+        What was prepared (for a one-stage case with a regular start; a series method).  The
+        run holds no reference to its case: it lives in the case's memo table
+        (:mod:`gravturn.memo`), which a reference back would keep alive for ever.
     code, order : int
         The kernel's method code and the series order of ``tol``.
     prm : ndarray
@@ -61,7 +63,6 @@ class PreparedRun:
         The launch state with its mass.
     """
 
-    case: Case
     method: str
     tol: float
     max_steps: int
@@ -123,7 +124,7 @@ def _prepare(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun
     _, _, evt = ev.build(case.events, series=True)
     evt = cont.linearize_events(evt, code, prm)
     v = case.vehicle
-    return PreparedRun(case=case, method=method, tol=tol, max_steps=max_steps, code=code,
+    return PreparedRun(method=method, tol=tol, max_steps=max_steps, code=code,
                        order=order, prm=prm, ys=ys, job=job, events=evt, y_a=y_a,
                        propagate=codegen.generated_propagate(code, order) or cont.propagate,
                        t0=la.t0, t1=case.t1, m1=v.m0 - v.propellant_mass,
@@ -131,16 +132,16 @@ def _prepare(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun
                        start=State(la.t0, la.x0, la.z0, la.u0, la.w0, v.m0))
 
 
-def run_prepared(run: PreparedRun) -> Trajectory | None:
-    """Fly a prepared run: one kernel call and a lean trajectory, or None when the flight does
-    not reach burn-out, ground impact or speed zero (the general path then reports it with all
-    its details: same kernel, same numbers)."""
+def run_prepared(case: Case, run: PreparedRun) -> Trajectory | None:
+    """Fly the prepared run of ``case``: one kernel call and a lean trajectory, or None when
+    the flight does not reach burn-out, ground impact or speed zero (the general path then
+    reports it with all its details: same kernel, same numbers)."""
     code, prm = run.code, run.prm
     # (compiled kernels use numba's numpy error model: no floating-point exceptions to silence)
     st, n, BLOCK, s_end, x, z, u, w, EVR = run.propagate(code, run.ys, prm, run.job, run.events)
     if st != cont.DONE:
         if st == cont.EVENT and EVR.shape[0] and int(EVR[-1, 0]) in (0, 1):
-            return _impact(run, n, BLOCK, s_end, (x, z, u, w), EVR)
+            return _impact(case, run, n, BLOCK, s_end, (x, z, u, w), EVR)
         return None
     if code != cont.METHOD_III:  # (the conversion the sweep's batch loop makes, the same kernel)
         x, z, u, w = cont.burnout_physical(code, x, z, u, w, prm)
@@ -148,7 +149,7 @@ def run_prepared(run: PreparedRun) -> Trajectory | None:
     # the uncompiled kernels, which return numpy scalars)
     end = _new_tuple(State, (run.t1, float(x), float(z), float(u), float(w), run.m1))
     return Trajectory._lean(
-        run.case, run.method, run.tol, Status.BURNOUT, LATER, end, run.t0, n, run.order, LATER,
+        case, run.method, run.tol, Status.BURNOUT, LATER, end, run.t0, n, run.order, LATER,
         LATER, LATER, LATER, end, run.warnings, (),
         (_lean_later, (Status.BURNOUT, "", run, BLOCK, n, end)))
 
@@ -173,7 +174,7 @@ def _lean_later(data: tuple, slot: str) -> Any:
     raise KeyError(slot)
 
 
-def _impact(run: PreparedRun, n, BLOCK, s_end, q, EVR) -> Trajectory:
+def _impact(case: Case, run: PreparedRun, n, BLOCK, s_end, q, EVR) -> Trajectory:
     """The lean result of a flight ended by ground impact or speed zero (the two always-on
     terminal events, rows 0 and 1 of the event table), with the conversions of the general
     path (:func:`gravturn.flight.run_arc`)."""
@@ -192,5 +193,5 @@ def _impact(run: PreparedRun, n, BLOCK, s_end, q, EVR) -> Trajectory:
     raw = [(float(var.time_of(code, EVR[k, 1], prm)), names[int(EVR[k, 0])],
             bool(terminal[int(EVR[k, 0])])) for k in range(EVR.shape[0])]
     return Trajectory._lean(
-        run.case, run.method, run.tol, status, LATER, end, run.t0, n, run.order, LATER, LATER,
+        case, run.method, run.tol, status, LATER, end, run.t0, n, run.order, LATER, LATER,
         LATER, LATER, None, run.warnings, raw, (_lean_later, (status, stop, run, BLOCK, n, end)))

@@ -148,7 +148,7 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
         # the lean path of the common case: one kernel call of the prepared run
         run = lean_run(case, method, tol, max_steps)
         if run is not None:
-            traj = run_prepared(run)
+            traj = run_prepared(case, run)
             if traj is not None:
                 return traj
     user = events
