@@ -9,6 +9,7 @@ mpmath.
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import mpmath as mp
 import numpy as np
@@ -373,3 +374,13 @@ def test_the_html_report_names_the_linear_schedule_and_the_pitch_program():
     assert "1 schedule entries" in page or "1 schedule entr" in page
     assert "a pitch program of alpha_deg (2 rows)" in page
     assert "interpolated linearly" in page
+
+
+def test_a_free_attitude_that_a_schedule_gives_is_refused_up_front(capsys):
+    # the example's pitch program gives eps: a free eps_deg would move only its knot at
+    # ignition (and every such point would be refused as a ramp during the vertical rise)
+    example = str(Path(__file__).resolve().parent.parent / "examples" / "throttle_and_pitch.toml")
+    assert main(["envelope", example, "--free", "eps_deg=-1:1",
+                 "--quantity", "z1"]) == 2
+    err = capsys.readouterr().err
+    assert "eps_deg is scheduled on stage 1" in err and len(err.strip().splitlines()) == 1

@@ -218,6 +218,13 @@ def applicable(case: Case, fp: FreeParameter) -> str:
                 "kick_speed); this case has none")
     if fp.name == "launch_angle" and mode == "kick":
         return "launch_angle does not act on a vertical rise with a kick: free kick_deg instead"
+    if fp.name in ("alpha_deg", "eps_deg"):
+        for k, st in enumerate(case.stages, 1):
+            if (st.pitch and st.pitch_angle == fp.name) or any(
+                    getattr(e, fp.name) is not None for e in st.schedule):
+                return (f"{fp.name} is scheduled on stage {k} (its schedule or pitch program "
+                        f"gives it): a free {fp.name} would set only its value at ignition; "
+                        f"free another parameter")
     return ""
 
 
