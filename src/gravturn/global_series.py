@@ -19,9 +19,9 @@ from typing import Any
 
 import numpy as np
 
-from .dynamics import pack, with_gamma_star
+from .dynamics import pack
 from .errors import InputError
-from .flight import rest_direction
+from .flight import rest_prm
 from .model import Case
 from .series import continuation as cont
 from .series import liftoff, method1, method2, method3
@@ -110,8 +110,7 @@ def global_series(case: Case, method: str = "III", order: int = 30) -> GlobalSer
             raise InputError("method", method, "'III' for a start from rest",
                              "the series in tau and mu about a start from rest is not analytic "
                              "in eta'/eta; use method III")
-        prm = with_gamma_star(prm, rest_direction(case, case.vehicle.thrust,
-                                                  case.vehicle.alpha_deg, case.vehicle.eps_deg))
+        prm = rest_prm(case)
         RECURRENCES[cont.REST](0.0, np.array([la.x0, la.z0, 0.0, 0.0]), order, prm, C, W)
         code_eval = cont.METHOD_III
     else:

@@ -17,11 +17,11 @@ reference), :mod:`~gravturn.flight.pieces` (the dense output of an arc: series o
 
 from .arcs import ArcResult, run_arc
 from .launch import (GAMMA_STAR_TOL_DEG, FromRest, Liftoff, Rail, Regular, Rise,
-                     launch_warnings, liftoff_of, rest_direction)
+                     launch_warnings, liftoff_of, rest_direction, rest_prm)
 from .pieces import NumericPiece, Piece, SeriesPiece
 from .plan import PlannedArc, plan, stage_arcs
 from .runner import FlightRecord, fly
 
 __all__ = ["fly", "FlightRecord", "plan", "PlannedArc", "stage_arcs", "run_arc", "ArcResult",
            "Piece", "SeriesPiece", "NumericPiece", "Liftoff", "Regular", "FromRest", "Rail",
-           "Rise", "liftoff_of", "rest_direction", "launch_warnings", "GAMMA_STAR_TOL_DEG"]
+           "Rise", "liftoff_of", "rest_direction", "rest_prm", "launch_warnings", "GAMMA_STAR_TOL_DEG"]

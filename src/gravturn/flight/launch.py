@@ -16,7 +16,7 @@ from ..series import liftoff
 from ..series import radius
 
 __all__ = ["Regular", "FromRest", "Rail", "Rise", "Liftoff", "liftoff_of", "until_text",
-           "rest_direction",
+           "rest_direction", "rest_prm",
            "rest_radius", "rail_prm", "check_rail", "turned", "launch_warnings",
            "refuse_varying_liftoff", "GAMMA_STAR_TOL_DEG"]
 
@@ -133,6 +133,22 @@ def rest_direction(case: Case, thrust: float, alpha_deg: float, eps_deg: float) 
             f"any other direction has no unique trajectory (gamma* repels neighbouring solutions "
             f"as t^{lam:.4f}); {alternatives}")
     return gstar
+
+
+def rest_prm(case: Case) -> np.ndarray:
+    """A copy of the first arc's packed parameters (:func:`gravturn.dynamics.pack`) with the
+    direction gamma* of the case's start from rest: what every series about a start from rest
+    expands with (the flight's first segment, the global series, the paper's Table 2, the
+    recipe).  Refused (InputError) when that arc's linear schedule varies: the series from
+    rest assume a constant engine."""
+    from ..dynamics import I_VARY, pack, with_gamma_star
+    prm = pack(case)
+    if prm[I_VARY]:
+        raise InputError("stage.1.interpolate", "linear", "a constant first interval for a "
+                         "series about a start from rest",
+                         "the series from rest assume a constant engine and attitude")
+    v = case.vehicle
+    return with_gamma_star(prm, rest_direction(case, v.thrust, v.alpha_deg, v.eps_deg))
 
 
 def rest_radius(prm: np.ndarray, y0: np.ndarray, order: int = 60) -> float:

@@ -11,8 +11,8 @@ import math
 from typing import Any
 
 from ..caseio import preset
-from ..dynamics import I_GSTAR, pack, with_gamma_star
-from ..flight import rest_direction
+from ..dynamics import I_GSTAR
+from ..flight import rest_prm
 from ..model import Case
 from ..series import liftoff
 from .formulas import PAPER_GAMMA0, PAPER_U1, cubic_from_rest_82_83, matrices
@@ -136,9 +136,7 @@ _MEANING3 = {
 def true_from_rest(case: Case) -> dict[str, float]:
     """The true coefficients R2, S2, R3, S3 of a start from rest (which exists only along
     gamma*, the lift-off analysis) and gamma* in degrees, for the corrected Table 2."""
-    prm = pack(case).copy()
-    v = case.vehicle
-    prm = with_gamma_star(prm, rest_direction(case, v.thrust, v.alpha_deg, v.eps_deg))
+    prm = rest_prm(case)
     C = liftoff.rest_series(prm, case.launch.x0, case.launch.z0, 4)
     return {"R2": C[0, 2], "S2": C[1, 2], "R3": C[0, 3], "S3": C[1, 3],
             "gamma_star_deg": math.degrees(prm[I_GSTAR])}

@@ -195,8 +195,8 @@ def _tau2_roots(A: np.ndarray, level: float) -> tuple[np.ndarray, list, np.ndarr
 
 def _series_XR(case: Case, n: int) -> tuple[list[float], list[float]]:
     """X_0..X_n (method I, in tau) and R_0..R_n (method III, in t) about the actual launch."""
-    from ..dynamics import pack, with_gamma_star
-    from ..flight import rest_direction
+    from ..dynamics import pack
+    from ..flight import rest_prm
     from ..series import continuation as cont
     la = case.launch
     if la.mode in ("rail", "kick"):
@@ -206,8 +206,7 @@ def _series_XR(case: Case, n: int) -> tuple[list[float], list[float]]:
     C3 = np.zeros((4, n + 1))
     W = np.zeros((cont.NWORK, n + 2))
     if la.speed == 0.0:
-        v = case.vehicle
-        prm = with_gamma_star(prm, rest_direction(case, v.thrust, v.alpha_deg, v.eps_deg))
+        prm = rest_prm(case)
         cont._coefficients(cont.REST, 0.0, np.array([la.x0, la.z0, 0.0, 0.0]), n, prm, C3, W)
     else:
         cont._coefficients(cont.METHOD_III, 0.0, np.array([la.x0, la.z0, la.u0, la.w0]), n,
