@@ -191,6 +191,7 @@ def test_unconverged_iterate_is_never_a_solution(monkeypatch, capsys):
 
 # ---------------------------------------------------------------- envelope
 
+@pytest.mark.slow  # 2,401 reference flights, ~50 s: the fast twin below runs by default
 def test_envelope_extremes_match_a_dense_numeric_scan():
     case = gt.case_from_dict(_rail_case())
     env = tpbvp.envelope(case, "launch_angle=78:84", "u1", points=60)
@@ -202,6 +203,31 @@ def test_envelope_extremes_match_a_dense_numeric_scan():
     assert env.max >= qs.max() - 1e-6 * abs(qs.max())
     assert env.min == pytest.approx(qs.min(), rel=1e-6)
     assert env.argmax == pytest.approx(ps[np.argmax(qs)], abs=6.0 / 2400)
+
+
+def test_envelope_extremes_match_refined_numeric_extremes():
+    """The dense scan's check with ~150 reference flights: a 121-point numeric scan, each
+    extremum refined by scipy's bounded Brent search between its neighbours."""
+    from scipy.optimize import minimize_scalar
+    case = gt.case_from_dict(_rail_case())
+    env = tpbvp.envelope(case, "launch_angle=78:84", "u1", points=60)
+    fp = tpbvp.problem.parse_free("launch_angle=78:84", case)
+    bm = BurnoutMap(case, [fp], method="numeric", tol=1e-13)
+    ps = np.linspace(78.0, 84.0, 121)
+    qs = np.array([bm.value([p], "u1") for p in ps])
+    found = {}
+    for sign, name in ((-1.0, "max"), (1.0, "min")):
+        k = int(np.argmax(-sign * qs))
+        lo, hi = ps[max(k - 1, 0)], ps[min(k + 1, ps.size - 1)]
+        r = minimize_scalar(lambda p: sign * bm.value([p], "u1"), bounds=(lo, hi),
+                            method="bounded", options={"xatol": 1e-7})
+        refined = sign * r.fun
+        better = refined > qs[k] if name == "max" else refined < qs[k]
+        found[name] = (refined, r.x) if better else (qs[k], ps[k])
+    assert env.max == pytest.approx(found["max"][0], rel=1e-6)
+    assert env.max >= found["max"][0] - 1e-6 * abs(found["max"][0])
+    assert env.min == pytest.approx(found["min"][0], rel=1e-6)
+    assert env.argmax == pytest.approx(found["max"][1], abs=6.0 / 2400)
 
 
 def test_envelope_cli(capsys, tmp_path):
