@@ -95,7 +95,7 @@ def test_compare_and_paper_tables_fit_100_columns():
     import math
     from gravturn.compare import compare
     from gravturn.paper import reproduce
-    from gravturn.report import _fmt
+    from gravturn.report import table_number
     c = compare(PAPER, repeat=1)
     for width in (80, 100):
         text = _render_width(rr.compare_tables(c), width)
@@ -111,4 +111,4 @@ def test_compare_and_paper_tables_fit_100_columns():
     assert max(map(len, text.splitlines())) <= 100
     for table in ("table1", "table2", "table3"):
         for k, v in d[table].items():
-            assert _fmt(v["computed"]) in text
+            assert table_number(v["computed"]) in text

@@ -190,7 +190,8 @@ def trajectory_csv(traj: Trajectory, n: int = 701, *, comments: bool = False) ->
     return buf.getvalue()
 
 
-def _fmt(v: Any) -> str:
+def table_number(v: Any) -> str:
+    """A number of the paper's tables as the reports print it ("-" for none)."""
     v = jsonable(v)
     if v is None:
         return "-"
@@ -206,7 +207,7 @@ def paper_report(d: dict[str, Any]) -> str:
     lines.append("Table 1 (inputs and calculated parameters)")
     lines.append(f"  {'symbol':16s} {'paper':>12s} {'computed':>16s}  eq")
     for k, v in d["table1"].items():
-        lines.append(f"  {k:16s} {_fmt(v['paper']):>12s} {_fmt(v['computed']):>16s}  {v['equation']}")
+        lines.append(f"  {k:16s} {table_number(v['paper']):>12s} {table_number(v['computed']):>16s}  {v['equation']}")
     for name, title in (("table2", "Table 2 (I + II and III + II; gamma0 = pi/4, simplified (75), "
                                    "I3 = u1/v*, u1 = 5350 m/s)"),
                         ("table3", "Table 3 (I + III; J3 = u1/v*)")):
@@ -215,14 +216,14 @@ def paper_report(d: dict[str, Any]) -> str:
         lines.append(f"  {'symbol':16s} {'paper':>10s} {'computed':>14s} {'corrected':>14s}  "
                      f"{'eq':11s} meaning")
         for k, v in d[name].items():
-            lines.append(f"  {k:16s} {_fmt(v['paper']):>10s} {_fmt(v['computed']):>14s} "
-                         f"{_fmt(v['corrected']):>14s}  {v['equation']:11s} {v['meaning']}")
+            lines.append(f"  {k:16s} {table_number(v['paper']):>10s} {table_number(v['computed']):>14s} "
+                         f"{table_number(v['corrected']):>14s}  {v['equation']:11s} {v['meaning']}")
     lines.append("")
     lines.append("Errata (where the paper and the equations of motion disagree, the equations win)")
     for e in d["errata"]:
         lines.append(f"  {e['equation']}: {e['what']}")
         for k, v in e["evidence"].items():
-            lines.append(f"      {k} = {_fmt(v) if not isinstance(v, (list, dict)) else v}")
+            lines.append(f"      {k} = {table_number(v) if not isinstance(v, (list, dict)) else v}")
     return "\n".join(lines)
 
 

@@ -327,7 +327,7 @@ def paper_tables(d: dict) -> list:
     errata wrap to the terminal; the numbers do not)."""
     from rich.text import Text
 
-    from .report import _fmt
+    from .report import table_number
     out: list = [Text("gravturn paper: Tables 1-3 of 'The Two-Point Boundary-Value Problem for "
                       "Rocket Trajectories' from the paper's own formulas", style="bold")]
     t = _table(title="Table 1 (inputs and calculated parameters)", title_justify="left",
@@ -337,7 +337,7 @@ def paper_tables(d: dict) -> list:
     t.add_column("computed", justify="right", no_wrap=True)
     t.add_column("eq")
     for k, v in d["table1"].items():
-        t.add_row(k, _fmt(v["paper"]), _fmt(v["computed"]), v["equation"])
+        t.add_row(k, table_number(v["paper"]), table_number(v["computed"]), v["equation"])
     out.append(t)
     for name, title in (("table2", "Table 2 (I + II and III + II; gamma0 = pi/4, simplified "
                                    "(75), I3 = u1/v*, u1 = 5350 m/s)"),
@@ -348,7 +348,7 @@ def paper_tables(d: dict) -> list:
             t.add_column(c, justify="right", no_wrap=True)
         t.add_column("eq, meaning", ratio=1)
         for k, v in d[name].items():
-            t.add_row(k, _fmt(v["paper"]), _fmt(v["computed"]), _fmt(v["corrected"]),
+            t.add_row(k, table_number(v["paper"]), table_number(v["computed"]), table_number(v["corrected"]),
                       f"{v['equation']}: {v['meaning']}")
         out.append(t)
     out.append(Text("Errata (where the paper and the equations of motion disagree, the equations "
@@ -356,5 +356,5 @@ def paper_tables(d: dict) -> list:
     for e in d["errata"]:
         out.append(Text(f"{e['equation']}: {e['what']}"))
         for k, v in e["evidence"].items():
-            out.append(Text(f"    {k} = {_fmt(v) if not isinstance(v, (list, dict)) else v}"))
+            out.append(Text(f"    {k} = {table_number(v) if not isinstance(v, (list, dict)) else v}"))
     return out

@@ -44,10 +44,6 @@ __all__ = [
     "errata", "reproduce", "PAPER_U1", "PAPER_GAMMA0",
 ]
 
-#: The old private name of :func:`~gravturn.paper.tables.recipe_values`, which
-#: :mod:`gravturn.tpbvp.recipe` still calls; to be removed once it calls ``recipe_values``.
-_recipe_values = recipe_values
-
 
 def reproduce(case: Case | None = None) -> dict[str, Any]:
     """Everything ``gravturn paper --json`` prints: Tables 1-3 and the errata."""

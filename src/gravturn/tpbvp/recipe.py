@@ -119,7 +119,7 @@ def recipe(case: Case, target: Target, *, pair: str = "I+II", order: int = 1,
     N = order
     inputs: dict[str, Any] = {}
     if choices == "paper":
-        vals = pp._recipe_values(case, simplified=True, i3=u1 / vs, j3=u1 / vs)
+        vals = pp.recipe_values(case, simplified=True, i3=u1 / vs, j3=u1 / vs)
         X = [0.0, 0.0, vals["X2"]]                      # X_1 = u0/v* = 0 from rest
         R = [0.0, 0.0, vals["R2"], vals["R3"]]
         P = [vals["P0"], vals["P1"]]
