@@ -148,6 +148,32 @@ def close(fig: Any) -> None:
         plt.close(fig)
 
 
+def _figure_and_axes(ax: Any, figsize: tuple[float, float]) -> tuple[Any, Any, bool]:
+    """The figure of ``ax``, or (``ax`` None) a new figure of ``figsize`` with one axes; the
+    flag says the figure is new, to be laid out by the caller once drawn."""
+    plt = _plt()
+    if ax is None:
+        fig, ax = plt.subplots(figsize=figsize)
+        return fig, ax, True
+    return ax.figure, ax, False
+
+
+def _colour_map(ax: Any, a: Any, b: Any, Z: Any, label: str) -> None:
+    """``Z[i, j]`` over the grid ``(a[i], b[j])``, one cell a point, the NaN cells blank, with
+    a colour bar labelled ``label``."""
+    mesh = ax.pcolormesh(a, b, np.ma.masked_invalid(Z.T), shading="nearest", cmap="viridis")
+    cb = ax.figure.colorbar(mesh, ax=ax)
+    cb.set_label(label)
+
+
+def _axes_title(ax: Any, text: str, width: float | None = None) -> None:
+    """An axes title in 9 pt, wrapped to ``width`` (a share of the figure; default the axes'
+    width now)."""
+    if width is None:
+        width = ax.get_position().width
+    ax.set_title(_wrap(text, ax.figure, 9, width), fontsize=9)
+
+
 def plot_convergence(comparison: Any, axes: Any = None) -> Any:
     """Error of the global series vs time for several orders N, one panel per method.
 
@@ -176,50 +202,10 @@ def plot_convergence(comparison: Any, axes: Any = None) -> Any:
     else:
         axes = np.atleast_1d(axes)
         fig = axes[0].figure
-    t0 = comparison.case.launch.t0
     contrast = [m.max_error_over_flight for m in comparison.methods if m.method == "III"]
-    finite = [v for g in gl for row in g.errors for v in row if math.isfinite(v) and v > 0]
-    finite += [v for v in contrast if math.isfinite(v) and v > 0]
-    # the axis spans every finite error, with a band at the top and the bottom (a tenth of
-    # the span each) for the markers of the errors a log axis cannot show (inf, 0)
-    a, b = (math.log10(min(finite)), math.log10(max(finite))) if finite else (-17.0, 0.0)
-    pad = max(0.5, 0.12 * (b - a))
-    lo, hi = 10.0 ** (a - pad), 10.0 ** (b + pad)
+    ylim = _error_range(gl, contrast)
     for ax, g in zip(axes, gl):
-        times = np.array(g.times, dtype=float)
-        for N, row in zip(g.orders, g.errors):
-            raw = np.array(row, dtype=float)
-            e = np.where(np.isfinite(raw) & (raw > 0), raw, np.nan)
-            (line,) = ax.semilogy(times, e, marker="o", ms=3, label=f"N = {N}")
-            over = ~np.isfinite(raw)
-            if over.any():  # diverged: at the top edge, in the line's colour
-                ax.plot(times[over], np.full(over.sum(), 0.97), "^", ms=7, color=line.get_color(),
-                        transform=ax.get_xaxis_transform(), clip_on=False,
-                        label=f"N = {N}: diverged (overflow)")
-            zero = raw == 0.0
-            if zero.any():
-                ax.plot(times[zero], np.full(zero.sum(), 0.03), "v", ms=7,
-                        color=line.get_color(), transform=ax.get_xaxis_transform(),
-                        clip_on=False, label=f"N = {N}: error 0")
-        ax.set_ylim(lo, hi)
-        panel = [(v, t) for row in g.errors for v, t in zip(row, times) if math.isfinite(v)]
-        if panel:  # the largest finite error, as the table prints it
-            v, t = max(panel)
-            ax.annotate(f"{v:.2g}", (t, v), xytext=(-5, 0), textcoords="offset points",
-                        ha="right", va="center", fontsize=7)
-        ax.axvline(t0 + g.radius_s, color="k", ls="--", lw=1)
-        ax.text(t0 + g.radius_s, 0.12, f"  radius {g.radius_s:.3g} s", fontsize=8,
-                transform=ax.get_xaxis_transform())
-        ax.set_title(f"method {g.method}: one series about launch", fontsize=10)
-        ax.set_xlabel("t [s]")
-        ax.grid(True, which="both", alpha=0.3)
-        for v in contrast:  # the contrast on every panel, its label inside the axes
-            if math.isfinite(v) and v > 0:
-                ax.axhline(v, color="g", lw=1)
-                ax.text(0.98, v * 3, "step-by-step III, whole flight", color="g", fontsize=8,
-                        ha="right", va="bottom", transform=ax.get_yaxis_transform())
-        if ax is axes[0] or any(str(l.get_label()).count(":") for l in ax.lines):
-            ax.legend(fontsize=7, loc="upper left")  # every panel with an edge marker
+        _convergence_panel(ax, g, comparison.case.launch.t0, ylim, contrast, ax is axes[0])
     axes[0].set_ylabel("relative error vs reference [-]")
     fig.suptitle(_wrap(f"{_name(comparison.case)}: the global series diverge beyond "
                        f"their radius", fig, 12))
@@ -227,14 +213,60 @@ def plot_convergence(comparison: Any, axes: Any = None) -> Any:
     return fig
 
 
+def _error_range(gl: Any, contrast: list[float]) -> tuple[float, float]:
+    """The error axis: every finite error, with a band at the top and the bottom (a tenth of
+    the span each) for the markers of the errors a log axis cannot show (inf, 0)."""
+    finite = [v for g in gl for row in g.errors for v in row if math.isfinite(v) and v > 0]
+    finite += [v for v in contrast if math.isfinite(v) and v > 0]
+    a, b = (math.log10(min(finite)), math.log10(max(finite))) if finite else (-17.0, 0.0)
+    pad = max(0.5, 0.12 * (b - a))
+    return 10.0 ** (a - pad), 10.0 ** (b + pad)
+
+
+def _convergence_panel(ax: Any, g: Any, t0: float, ylim: tuple[float, float],
+                       contrast: list[float], first: bool) -> None:
+    """One method's panel: the error of each order, the largest finite error annotated, the
+    radius and the step-by-step contrast; a legend on the first panel and on any with an
+    edge marker."""
+    times = np.array(g.times, dtype=float)
+    for N, row in zip(g.orders, g.errors):
+        _order_errors(ax, times, N, np.array(row, dtype=float))
+    ax.set_ylim(*ylim)
+    panel = [(v, t) for row in g.errors for v, t in zip(row, times) if math.isfinite(v)]
+    if panel:  # the largest finite error, as the table prints it
+        v, t = max(panel)
+        ax.annotate(f"{v:.2g}", (t, v), xytext=(-5, 0), textcoords="offset points",
+                    ha="right", va="center", fontsize=7)
+    ax.axvline(t0 + g.radius_s, color="k", ls="--", lw=1)
+    ax.text(t0 + g.radius_s, 0.12, f"  radius {g.radius_s:.3g} s", fontsize=8,
+            transform=ax.get_xaxis_transform())
+    ax.set_title(f"method {g.method}: one series about launch", fontsize=10)
+    ax.set_xlabel("t [s]")
+    ax.grid(True, which="both", alpha=0.3)
+    for v in contrast:  # the contrast on every panel, its label inside the axes
+        if math.isfinite(v) and v > 0:
+            ax.axhline(v, color="g", lw=1)
+            ax.text(0.98, v * 3, "step-by-step III, whole flight", color="g", fontsize=8,
+                    ha="right", va="bottom", transform=ax.get_yaxis_transform())
+    if first or any(str(l.get_label()).count(":") for l in ax.lines):
+        ax.legend(fontsize=7, loc="upper left")  # every panel with an edge marker
+
+
+def _order_errors(ax: Any, times: np.ndarray, N: int, raw: np.ndarray) -> None:
+    """The errors of order ``N`` as they are; a diverged one (inf) as a triangle at the top
+    edge, an error of exactly zero as one at the bottom edge, in the line's colour."""
+    e = np.where(np.isfinite(raw) & (raw > 0), raw, np.nan)
+    (line,) = ax.semilogy(times, e, marker="o", ms=3, label=f"N = {N}")
+    for where, y, mark, what in ((~np.isfinite(raw), 0.97, "^", "diverged (overflow)"),
+                                 (raw == 0.0, 0.03, "v", "error 0")):
+        if where.any():
+            ax.plot(times[where], np.full(where.sum(), y), mark, ms=7, color=line.get_color(),
+                    transform=ax.get_xaxis_transform(), clip_on=False, label=f"N = {N}: {what}")
+
+
 def plot_trajectory(traj: Any, ax: Any = None, *, n: int = 400) -> Any:
     """Altitude vs downrange, with burn-out, phase boundaries and events marked."""
-    plt = _plt()
-    own = ax is None
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    else:
-        fig = ax.figure
+    fig, ax, own = _figure_and_axes(ax, (6.4, 4.2))
     s = traj.sample(n, include_segment_ends=True)
     ax.plot(s.x / 1e3, s.z / 1e3, lw=1.8, label=f"method {traj.method}")
     for ph in traj.phases[:-1]:
@@ -249,8 +281,7 @@ def plot_trajectory(traj: Any, ax: Any = None, *, n: int = 400) -> Any:
             ax.plot(e.state.x / 1e3, e.state.z / 1e3, "o", mfc="none", ms=7, label=e.name)
     ax.set_xlabel("downrange x [km]")
     ax.set_ylabel("altitude z [km]")
-    ax.set_title(_wrap(f"{_name(traj.case)}: {traj.status.value}", fig, 9,
-                       ax.get_position().width), fontsize=9)
+    _axes_title(ax, f"{_name(traj.case)}: {traj.status.value}")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
     if own:
@@ -322,13 +353,8 @@ def plot_envelope(env: Any, ax: Any = None, *, target: float | None = None,
     matplotlib.figure.Figure
         Altitudes and ranges (``z1``, ``x1``) in km, speeds in m/s, angles in deg.
     """
-    plt = _plt()
     from .tpbvp.problem import quantity
-    own = ax is None
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    else:
-        fig = ax.figure
+    fig, ax, own = _figure_and_axes(ax, (6.4, 4.2))
     f = env.free
     u, k = unit_of(env.quantity)
     ax.plot(env.p, np.asarray(env.q, dtype=float) * k, lw=1.6, label=f"burn-out {env.quantity}")
@@ -349,8 +375,7 @@ def plot_envelope(env: Any, ax: Any = None, *, target: float | None = None,
     ax.set_ylabel(f"{env.quantity} at burn-out [{u}]")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8)
-    ax.set_title(_wrap(f"performance envelope over {f}", fig, 9, ax.get_position().width),
-                 fontsize=9)
+    _axes_title(ax, f"performance envelope over {f}")
     if own:
         fig.tight_layout()
     return fig
@@ -372,19 +397,12 @@ def plot_envelope2(env: Any, ax: Any = None) -> Any:
         The grid cell ``(a[i], b[j])`` coloured by ``q[i, j]`` (``pcolormesh``, one cell per
         grid point) in the figure unit: km for ``z1``, ``x1``, m/s for speeds, deg for angles.
     """
-    plt = _plt()
-    own = ax is None
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(6.4, 4.6))
-    else:
-        fig = ax.figure
+    fig, ax, own = _figure_and_axes(ax, (6.4, 4.6))
     fa, fb = env.free
     u, k = unit_of(env.quantity)
     Z = np.asarray(env.q, dtype=float) * k  # [i along a, j along b]
-    mesh = ax.pcolormesh(np.asarray(env.a, dtype=float), np.asarray(env.b, dtype=float),
-                         np.ma.masked_invalid(Z.T), shading="nearest", cmap="viridis")
-    cb = fig.colorbar(mesh, ax=ax)
-    cb.set_label(f"{env.quantity} at burn-out [{u}]")
+    _colour_map(ax, np.asarray(env.a, dtype=float), np.asarray(env.b, dtype=float), Z,
+                f"{env.quantity} at burn-out [{u}]")
     if env.max is not None:
         ax.plot([env.argmax[0]], [env.argmax[1]], "^", color="w", mec="k", ms=9,
                 label=f"max {env.max * k:.6g} {u}")
@@ -398,7 +416,7 @@ def plot_envelope2(env: Any, ax: Any = None) -> Any:
         title += f"; {bad} point(s) without an admissible flight (blank)"
     ax.set_xlabel(f"{fa.name} [{fa.unit}]")
     ax.set_ylabel(f"{fb.name} [{fb.unit}]")
-    ax.set_title(_wrap(title, fig, 9, ax.get_position().width), fontsize=9)
+    _axes_title(ax, title)
     if own:
         fig.tight_layout()
     return fig
@@ -499,7 +517,7 @@ def plot_solve(res: Any, axes: Any = None) -> Any:
         axes[0].set_axis_off()
         axes[0].text(0.5, 0.5, _wrap(res.message, fig, 9, 0.9 * width), ha="center",
                      va="center", fontsize=9, transform=axes[0].transAxes)
-    axes[0].set_title(_wrap(res.verdict, fig, 9, width), fontsize=9)
+    _axes_title(axes[0], res.verdict, width)
     if has_sol:
         plot_matching(res.solutions[0], axes[1:])
     head = ("target " + ", ".join(str(t) for t in res.targets) + "; free " +
@@ -540,66 +558,80 @@ def plot_sweep(res: Any, quantity: str = "z", ax: Any = None) -> Any:
     from .errors import InputError
     if quantity not in SWEEP_QUANTITIES:
         raise InputError("quantity", quantity, "one of " + ", ".join(SWEEP_QUANTITIES))
-    plt = _plt()
-    own = ax is None
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(6.4, 4.2))
-    else:
-        fig = ax.figure
-    unit, k = unit_of(quantity)
-    y = np.asarray(res.column(quantity), dtype=float) * k
-    lab = f"{_WORDS[quantity]} at burn-out [{unit}]"
-    ok = res.ok
-    width = ax.get_position().width
+    fig, ax, own = _figure_and_axes(ax, (6.4, 4.2))
+    width = ax.get_position().width  # before a colour bar narrows the axes
     if len(res.names) == 1 and res.dispersions is None:
-        xu, xk = unit_of(res.names[0])
-        p = res.inputs[:, 0] * xk
-        order = np.argsort(p)
-        ax.plot(p[order][ok[order]], y[order][ok[order]], ".-", ms=3, lw=1, label="burn-out")
-        for st in sorted(set(res.status.tolist()) - {"burnout"}):
-            m = res.status == st
-            ax.plot(p[m], y[m], "x", ms=5, label=f"{st} ({int(m.sum())}; end state)")
-        ax.set_xlabel(axis_label(res.names[0]))
-        ax.set_ylabel(lab)
-        ax.legend(fontsize=8)
-        ax.set_title(_wrap(f"sweep of {len(res)} points ({res.method}, tol {res.tol:g})", fig,
-                           9, width), fontsize=9)
+        _sweep_over_one_key(res, quantity, ax, width)
     elif res.shape is not None and len(res.shape) == 2 and res.dispersions is None:
-        n1, n2 = res.names
-        c1 = np.asarray(res.coords[n1], dtype=float) * unit_of(n1)[1]
-        c2 = np.asarray(res.coords[n2], dtype=float) * unit_of(n2)[1]
-        Z = np.where(ok, y, np.nan).reshape(res.shape)  # [i along n1, j along n2]
-        mesh = ax.pcolormesh(c1, c2, np.ma.masked_invalid(Z.T), shading="nearest",
-                             cmap="viridis")
-        cb = fig.colorbar(mesh, ax=ax)
-        cb.set_label(lab)
-        bad = ~ok
-        title = (f"{_WORDS[quantity]} at burn-out over a {res.shape[0]} x {res.shape[1]} grid "
-                 f"({res.method}, tol {res.tol:g})")
-        if bad.any():
-            P = res.inputs
-            ax.plot(P[bad, 0] * unit_of(n1)[1], P[bad, 1] * unit_of(n2)[1], "x", color="r",
-                    ms=4, label="no burn-out")
-            title += f"; x: {int(bad.sum())} points without burn-out (blank)"
-        ax.set_xlabel(axis_label(n1))
-        ax.set_ylabel(axis_label(n2))
-        ax.set_title(_wrap(title, fig, 9, width), fontsize=9)
+        _sweep_map(res, quantity, ax, width)
     else:
-        yy = y[ok & np.isfinite(y)]
-        ax.hist(yy, bins=min(60, max(10, int(np.sqrt(max(yy.size, 1))))), color="C0",
-                alpha=0.8)
-        if yy.size:
-            p5, p50, p95 = np.percentile(yy, [5, 50, 95])
-            for q, ls in ((p5, ":"), (p50, "--"), (p95, ":")):
-                ax.axvline(q, color="k", ls=ls, lw=1)
-            mean, std = _same_format(float(yy.mean()),
-                                     float(yy.std(ddof=1)) if yy.size > 1 else 0.0)
-            ax.set_title(_wrap(f"{int(ok.sum())} of {len(res)} points: {_WORDS[quantity]} mean "
-                               f"{mean} {unit}, std {std} {unit} (5 / 50 / 95 % dashed)", fig,
-                               9, width), fontsize=9)
-        ax.set_xlabel(lab)
-        ax.set_ylabel("points [-]")
+        _sweep_histogram(res, quantity, ax, width)
     ax.grid(True, alpha=0.3)
     if own:
         fig.tight_layout()
     return fig
+
+
+def _burnout_values(res: Any, quantity: str) -> tuple[np.ndarray, str, str]:
+    """The quantity of every point in its figure unit, the unit, and the axis label."""
+    unit, k = unit_of(quantity)
+    y = np.asarray(res.column(quantity), dtype=float) * k
+    return y, unit, f"{_WORDS[quantity]} at burn-out [{unit}]"
+
+
+def _sweep_over_one_key(res: Any, quantity: str, ax: Any, width: float) -> None:
+    """One key: the quantity over the swept value, the points that ended early marked by
+    their status at their end state."""
+    y, _, lab = _burnout_values(res, quantity)
+    ok = res.ok
+    p = res.inputs[:, 0] * unit_of(res.names[0])[1]
+    order = np.argsort(p)
+    ax.plot(p[order][ok[order]], y[order][ok[order]], ".-", ms=3, lw=1, label="burn-out")
+    for st in sorted(set(res.status.tolist()) - {"burnout"}):
+        m = res.status == st
+        ax.plot(p[m], y[m], "x", ms=5, label=f"{st} ({int(m.sum())}; end state)")
+    ax.set_xlabel(axis_label(res.names[0]))
+    ax.set_ylabel(lab)
+    ax.legend(fontsize=8)
+    _axes_title(ax, f"sweep of {len(res)} points ({res.method}, tol {res.tol:g})", width)
+
+
+def _sweep_map(res: Any, quantity: str, ax: Any, width: float) -> None:
+    """A grid over two keys: the quantity as a map with a colour bar, the points that did
+    not reach burn-out blank and crossed."""
+    y, _, lab = _burnout_values(res, quantity)
+    ok = res.ok
+    n1, n2 = res.names
+    c1 = np.asarray(res.coords[n1], dtype=float) * unit_of(n1)[1]
+    c2 = np.asarray(res.coords[n2], dtype=float) * unit_of(n2)[1]
+    Z = np.where(ok, y, np.nan).reshape(res.shape)  # [i along n1, j along n2]
+    _colour_map(ax, c1, c2, Z, lab)
+    bad = ~ok
+    title = (f"{_WORDS[quantity]} at burn-out over a {res.shape[0]} x {res.shape[1]} grid "
+             f"({res.method}, tol {res.tol:g})")
+    if bad.any():
+        P = res.inputs
+        ax.plot(P[bad, 0] * unit_of(n1)[1], P[bad, 1] * unit_of(n2)[1], "x", color="r",
+                ms=4, label="no burn-out")
+        title += f"; x: {int(bad.sum())} points without burn-out (blank)"
+    ax.set_xlabel(axis_label(n1))
+    ax.set_ylabel(axis_label(n2))
+    _axes_title(ax, title, width)
+
+
+def _sweep_histogram(res: Any, quantity: str, ax: Any, width: float) -> None:
+    """Monte Carlo, zipped keys or a grid over more keys: the histogram of the points that
+    reached burn-out, the 5 / 50 / 95 % percentiles dashed, mean and deviation in the title."""
+    y, unit, lab = _burnout_values(res, quantity)
+    ok = res.ok
+    yy = y[ok & np.isfinite(y)]
+    ax.hist(yy, bins=min(60, max(10, int(np.sqrt(max(yy.size, 1))))), color="C0", alpha=0.8)
+    if yy.size:
+        p5, p50, p95 = np.percentile(yy, [5, 50, 95])
+        for q, ls in ((p5, ":"), (p50, "--"), (p95, ":")):
+            ax.axvline(q, color="k", ls=ls, lw=1)
+        mean, std = _same_format(float(yy.mean()), float(yy.std(ddof=1)) if yy.size > 1 else 0.0)
+        _axes_title(ax, f"{int(ok.sum())} of {len(res)} points: {_WORDS[quantity]} mean "
+                        f"{mean} {unit}, std {std} {unit} (5 / 50 / 95 % dashed)", width)
+    ax.set_xlabel(lab)
+    ax.set_ylabel("points [-]")
