@@ -276,7 +276,7 @@ def sweep_repr(res: Any) -> str:
     for k in ("z", "speed"):
         if k in st:
             s = st[k]
-            from .plots import _same_format  # one format for both (no matplotlib import)
+            from .plots.titles import same_format as _same_format  # one format (no matplotlib)
             mean, std = _same_format(s["mean"], s["std"])
             lo, hi = _same_format(s["min"], s["max"] - s["min"])[0], _same_format(s["max"], s["std"])[0]
             lines.append(f"  {k}: mean {mean} {s['unit']}, std {std} {s['unit']}, "

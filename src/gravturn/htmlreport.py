@@ -71,7 +71,7 @@ def _case_rows(case: Any) -> list[tuple[str, str]]:
 def _figures(traj: Any) -> str:
     try:
         from . import plots
-        plt = plots._plt()
+        plt = plots.pyplot()
     except Exception as e:  # noqa: BLE001 - no matplotlib: the page keeps its tables
         return f"<p>No figures: {_esc(e)}</p>"
     out = []
