@@ -276,9 +276,9 @@ def sweep_repr(res: Any) -> str:
     for k in ("z", "speed"):
         if k in st:
             s = st[k]
-            from .plots.titles import same_format as _same_format  # one format (no matplotlib)
-            mean, std = _same_format(s["mean"], s["std"])
-            lo, hi = _same_format(s["min"], s["max"] - s["min"])[0], _same_format(s["max"], s["std"])[0]
+            from .plots.titles import same_format  # one format (no matplotlib)
+            mean, std = same_format(s["mean"], s["std"])
+            lo, hi = same_format(s["min"], s["max"] - s["min"])[0], same_format(s["max"], s["std"])[0]
             lines.append(f"  {k}: mean {mean} {s['unit']}, std {std} {s['unit']}, "
                          f"min {lo} {s['unit']}, max {hi} {s['unit']}")
     return _repr(lines)
