@@ -22,9 +22,9 @@ import warnings
 from pathlib import Path
 from typing import Sequence
 
-from . import __version__
-from .errors import GravturnError, InputError
-from .model import MAX_STEPS, METHOD_NAMES
+from .. import __version__
+from ..errors import GravturnError, InputError
+from ..model import MAX_STEPS, METHOD_NAMES
 
 __all__ = ["main", "EXIT_OK", "EXIT_INTERNAL", "EXIT_INPUT", "EXIT_EARLY_END", "EXIT_INFEASIBLE",
            "EXIT_NOT_CONVERGED", "EXIT_NOT_FOUND"]
@@ -181,7 +181,7 @@ _EVENT_SPEC = "KIND=VALUE[:DIRECTION][:terminal], e.g. altitude=1e4:rising:termi
 def parse_event(spec: str):
     """An ``--event`` value as a :class:`gravturn.Event`: ``KIND=VALUE``, then optionally
     ``:DIRECTION`` (rising, falling, both) and ``:terminal``; ``apogee`` needs no value."""
-    from .events import KINDS, Event
+    from ..events import KINDS, Event
     head, *mods = spec.split(":")
     kind, eq, raw = (part.strip() for part in head.partition("="))
     if kind not in KINDS:
@@ -425,7 +425,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def _load(args: argparse.Namespace):
-    from .caseio import load_case, preset
+    from ..caseio import load_case, preset
     if args.case and args.preset:
         raise InputError("CASE/--preset", f"{args.case} and --preset {args.preset}",
                          "a case file or --preset NAME, not both")
@@ -455,8 +455,8 @@ def _write_text(opt: str, path: str, text: str, what: str = "") -> None:
 
 
 def _cmd_simulate(args: argparse.Namespace) -> int:
-    from .report import simulate_report, to_json, trajectory_csv
-    from .simulate import simulate
+    from ..report import simulate_report, to_json, trajectory_csv
+    from ..simulate import simulate
 
     _check_max_steps(args)
     _check_outputs(args, [("--csv", args.csv, CSV_EXTENSIONS),
@@ -468,15 +468,15 @@ def _cmd_simulate(args: argparse.Namespace) -> int:
     if args.csv is not None:  # the ascent figures and notes as '# ' lines above the header
         _write_text("--csv", args.csv, trajectory_csv(traj, comments=True))
     if args.plot is not None:
-        from . import plots
+        from .. import plots
         _save(plots, plots.plot_simulation(traj), args.plot)
     if args.json:
-        from .results import document
+        from ..results import document
         print(to_json(document("gravturn.simulate", case, {
             "method": args.method, "tol": args.tol, "max_steps": args.max_steps,
             "t_end": args.t_end}, traj.to_dict())))
     else:
-        from .richreport import emit, simulate_tables
+        from ..richreport import emit, simulate_tables
         emit(lambda: simulate_report(traj), lambda: simulate_tables(traj))
     for w in traj.warnings:
         print(f"gravturn: warning: {w}", file=sys.stderr)
@@ -500,8 +500,8 @@ def _parse_state(text: str) -> tuple[float, ...]:
 
 
 def _cmd_propagate(args: argparse.Namespace) -> int:
-    from .report import to_json, trajectory_csv
-    from .simulate import propagate
+    from ..report import to_json, trajectory_csv
+    from ..simulate import propagate
 
     _check_max_steps(args)
     _check_outputs(args, [("--csv", args.csv, CSV_EXTENSIONS)])
@@ -521,12 +521,12 @@ def _cmd_propagate(args: argparse.Namespace) -> int:
     if args.csv is not None:
         _write_text("--csv", args.csv, trajectory_csv(traj))
     if args.json:
-        from .results import document
+        from ..results import document
         print(to_json(document("gravturn.propagate", case, {
             "t0": args.t0, "state": list(state), "t_end": args.t_end, "method": args.method,
             "tol": args.tol, "max_steps": args.max_steps}, traj.to_dict())))
     else:
-        from .report import propagate_report
+        from ..report import propagate_report
         print(propagate_report(traj))
     for w in traj.warnings:
         print(f"gravturn: warning: {w}", file=sys.stderr)
@@ -534,8 +534,8 @@ def _cmd_propagate(args: argparse.Namespace) -> int:
 
 
 def _cmd_report(args: argparse.Namespace) -> int:
-    from .htmlreport import report_html
-    from .simulate import simulate
+    from ..htmlreport import report_html
+    from ..simulate import simulate
 
     _check_max_steps(args)
     _check_outputs(args, [("--output", args.output, HTML_EXTENSIONS)])
@@ -550,20 +550,20 @@ def _cmd_report(args: argparse.Namespace) -> int:
 
 
 def _cmd_paper(args: argparse.Namespace) -> int:
-    from . import paper
-    from .report import paper_report, to_json
+    from .. import paper
+    from ..report import paper_report, to_json
     d = paper.reproduce()
     if args.json:
         print(to_json(d))
     else:
-        from .richreport import emit, paper_tables
+        from ..richreport import emit, paper_tables
         emit(lambda: paper_report(d), lambda: paper_tables(d))
     return EXIT_OK
 
 
 def _cmd_compare(args: argparse.Namespace) -> int:
-    from .compare import compare
-    from .report import to_json
+    from ..compare import compare
+    from ..report import to_json
     try:
         orders = tuple(int(v) for v in args.orders.split(","))
     except ValueError:
@@ -573,15 +573,15 @@ def _cmd_compare(args: argparse.Namespace) -> int:
     case = _load(args)
     res = compare(case, tol=args.tol, orders=orders, n_times=args.times, max_steps=args.max_steps)
     if args.plot is not None:
-        from . import plots
+        from .. import plots
         _save(plots, plots.plot_convergence(res), args.plot)
     if args.json:
-        from .results import document
+        from ..results import document
         print(to_json(document("gravturn.compare", case, {
             "tol": args.tol, "orders": list(orders), "n_times": args.times,
             "max_steps": args.max_steps}, res.to_dict())))
     else:
-        from .richreport import compare_tables, emit
+        from ..richreport import compare_tables, emit
         emit(res.report, lambda: compare_tables(res))
     for w in res.warnings:
         print(f"gravturn: warning: {w}", file=sys.stderr)
@@ -589,9 +589,9 @@ def _cmd_compare(args: argparse.Namespace) -> int:
 
 
 def _cmd_solve(args: argparse.Namespace) -> int:
-    from . import tpbvp
-    from .report import solve_report, to_json
-    from .tpbvp.solver import TPBVPStatus
+    from .. import tpbvp
+    from ..report import solve_report, to_json
+    from ..tpbvp.solver import TPBVPStatus
     _check_max_steps(args)
     _check_outputs(args, [("--plot", args.plot, PLOT_EXTENSIONS)])
     case = _load(args)
@@ -600,17 +600,17 @@ def _cmd_solve(args: argparse.Namespace) -> int:
                       points=args.points, t2_frac=args.t2, recipe=recipe,
                       max_steps=args.max_steps)
     if args.plot is not None:
-        from . import plots
+        from .. import plots
         _save(plots, plots.plot_solve(res), args.plot)
     if args.json:
-        from .results import document
+        from ..results import document
         print(to_json(document("gravturn.solve", case, {
             "target": [f"{t.quantity}={t.value!r}" for t in res.targets],
             "free": [f"{f.name}={f.lo!r}:{f.hi!r}" for f in res.free], "pair": args.pair,
             "tol": args.tol, "points": args.points, "t2_frac": args.t2,
             "max_steps": args.max_steps, "recipe": recipe}, res.to_dict())))
     else:
-        from .richreport import emit, solve_tables
+        from ..richreport import emit, solve_tables
         emit(lambda: solve_report(res), lambda: solve_tables(res))
     return {TPBVPStatus.SOLVED: EXIT_OK, TPBVPStatus.INFEASIBLE: EXIT_INFEASIBLE,
             TPBVPStatus.NOT_CONVERGED: EXIT_NOT_CONVERGED,
@@ -626,8 +626,8 @@ def _envelope_status(env) -> str:
 
 
 def _cmd_envelope(args: argparse.Namespace) -> int:
-    from . import tpbvp
-    from .report import envelope_report, to_json
+    from .. import tpbvp
+    from ..report import envelope_report, to_json
     if len(args.free) > 2:
         raise InputError("--free", f"given {len(args.free)} times", "once or twice (an envelope "
                          "is over one free parameter, or a grid over two)")
@@ -640,21 +640,21 @@ def _cmd_envelope(args: argparse.Namespace) -> int:
     env = tpbvp.envelope(case, args.free[0], args.quantity, method=args.method, tol=args.tol,
                          points=points, max_steps=args.max_steps)
     if args.plot is not None:
-        from . import plots
+        from .. import plots
         _save(plots, plots.plot_envelope(env), args.plot)
     if args.json:
         d = env.to_dict(samples=True)
         d["bound"] = tpbvp.physical_bound(case, args.quantity, env.free)
         d["status"] = _envelope_status(env)
         d["envelope"] = {k: d[k] for k in ("min", "max", "argmin", "argmax")}
-        from .results import document
+        from ..results import document
         f = env.free
         print(to_json(document("gravturn.envelope", case, {
             "free": f"{f.name}={f.lo!r}:{f.hi!r}", "quantity": args.quantity,
             "method": args.method, "tol": args.tol, "points": points,
             "max_steps": args.max_steps}, d)))
     else:
-        from .richreport import emit, envelope_tables
+        from ..richreport import emit, envelope_tables
         bound = tpbvp.physical_bound(case, args.quantity, env.free)
         emit(lambda: envelope_report(env, bound), lambda: envelope_tables(env, bound))
     if env.unfinished:  # flights the computation ended: the range is not the envelope
@@ -665,8 +665,8 @@ def _cmd_envelope(args: argparse.Namespace) -> int:
 
 def _cmd_envelope2(args: argparse.Namespace) -> int:
     """``gravturn envelope --free A --free B``: the grid over two free parameters."""
-    from . import tpbvp
-    from .report import to_json
+    from .. import tpbvp
+    from ..report import to_json
     _check_max_steps(args)
     _check_outputs(args, [("--plot", args.plot, PLOT_EXTENSIONS)])
     case = _load(args)
@@ -674,13 +674,13 @@ def _cmd_envelope2(args: argparse.Namespace) -> int:
     env = tpbvp.envelope(case, list(args.free), args.quantity, method=args.method, tol=args.tol,
                          points=points, max_steps=args.max_steps)
     if args.plot is not None:
-        from . import plots
+        from .. import plots
         _save(plots, plots.plot_envelope2(env), args.plot)
     if args.json:
         d = env.to_dict(samples=True)
         d["status"] = _envelope_status(env)
         d["envelope"] = {k: d[k] for k in ("min", "max", "argmin", "argmax")}
-        from .results import document
+        from ..results import document
         print(to_json(document("gravturn.envelope", case, {
             "free": [f"{f.name}={f.lo!r}:{f.hi!r}" for f in env.free],
             "quantity": args.quantity, "method": args.method, "tol": args.tol,
@@ -694,9 +694,9 @@ def _cmd_envelope2(args: argparse.Namespace) -> int:
 
 
 def _cmd_sweep(args: argparse.Namespace) -> int:
-    from . import sweeps as sw
-    from .cli_values import parse_values
-    from .report import to_json
+    from .. import sweeps as sw
+    from ..cli_values import parse_values
+    from ..report import to_json
     _check_max_steps(args)
     _check_outputs(args, [("--out", args.out, OUT_EXTENSIONS),
                           ("--plot", args.plot, PLOT_EXTENSIONS)], resume=args.resume)
@@ -780,10 +780,10 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             raise InputError("--out", out, "a writable file path", e.strerror) from None
         _wrote(out, f" ({len(res)} points)")
     if args.plot is not None:
-        from . import plots
+        from .. import plots
         _save(plots, plots.plot_sweep(res, quantity=args.quantity), args.plot)
     if args.json:
-        from .results import document
+        from ..results import document
         d = res.summary()
         d.update(method=res.method, tol=res.tol, names=list(res.names), timing=res.timing,
                  seed=res.seed, dispersions=res.dispersions, out=out)
@@ -793,7 +793,7 @@ def _cmd_sweep(args: argparse.Namespace) -> int:
             "disperse": disp or None, "samples": args.samples,
             "seed": args.seed if disp else None}, d)))
     else:
-        from .richreport import emit, sweep_tables
+        from ..richreport import emit, sweep_tables
         emit(res.report, lambda: sweep_tables(res))
     if len(res) and not res.ok.any():
         counts = ", ".join(f"{k} {v}" for k, v in res.counts().items())
