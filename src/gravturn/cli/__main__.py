@@ -1,0 +1,7 @@
+"""``python -m gravturn.cli``: the ``gravturn`` command, as the console script runs it."""
+
+import sys
+
+from . import main
+
+sys.exit(main())
