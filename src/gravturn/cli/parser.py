@@ -15,6 +15,51 @@ __all__ = ["Parser", "build_parser"]
 _RAW = argparse.RawDescriptionHelpFormatter
 
 
+#: Each subcommand's line in ``gravturn --help``, its description and what its help adds after
+#: the exit codes.
+_ABOUT = {
+    "simulate": (
+        "trajectory from launch to burn-out",
+        "Integrate one case from launch to burn-out and report the burn-out state.", ""),
+    "propagate": (
+        "trajectory from any state, forward or backward",
+        "Fly the case's stages from the state x,z,u,w at --t0 to --t-end, forward or "
+        "backward.", ""),
+    "report": (
+        "one self-contained HTML page of a trajectory",
+        "Fly the case to burn-out and write one self-contained HTML page: the case, the "
+        "burn-out state, the ascent figures, the figures (embedded), the segment table, "
+        "warnings and notes.  The page loads nothing from elsewhere.", ""),
+    "paper": (
+        "the paper's Tables 1-3 and errata, from its formulas",
+        "Reproduce Tables 1-3 of the paper from its own formulas (gamma0 = pi/4, "
+        "simplified (75), I3 = J3 = u1/v*), with the corrected values beside them, and "
+        "list the errata with the numbers that show each.", ""),
+    "compare": (
+        "every method vs the numerical reference",
+        "Run methods I, II, III and the DOP853 reference on one case; report errors, "
+        "steps, orders and times, and the error of each method's global series vs "
+        "time and order N.", ""),
+    "solve": (
+        "two-point problem: reach a burn-out condition",
+        "From the case's launch, reach the target burn-out condition(s) by varying the "
+        "free parameter(s): feasibility, every solution with its trajectory, the "
+        "envelope and a physical bound.", ""),
+    "envelope": (
+        "range of a burn-out quantity over a free parameter",
+        "Scan a free parameter and refine the extremes of a burn-out quantity (the "
+        "performance envelope); with two --free, a grid over both, its interior "
+        "extremes refined.", ""),
+    "sweep": (
+        "many trajectories: a grid, zipped values or Monte Carlo",
+        "Run the case to burn-out over a grid (or zipped lists) of values, or over "
+        "sampled dispersions (Monte Carlo), on all cores or a Dask cluster; write every "
+        "point as CSV, JSON or netCDF and print the statistics of the end state.",
+        "\nA sweep exits 0 when at least one point reached burn-out and 3 when none did; "
+        "the status of each point is in the output.\n"),
+}
+
+
 class Parser(argparse.ArgumentParser):
     """argparse that reports usage errors as one line and exit code 2."""
 
@@ -34,18 +79,22 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--debug", action="store_true", help="show tracebacks of errors")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     for add in (_add_simulate, _add_propagate, _add_report, _add_paper, _add_compare,
-                _add_solve, _add_envelope, _add_sweep):
+                _add_solve, _add_envelope, _add_sweep):  # the order of ``gravturn --help``
         add(sub)
     return parser
 
 
 # ---- options several subcommands share ---------------------------------------------------
 
-def _command(sub, name: str, help: str, description: str,
-             epilog: str = EXIT_CODES_TEXT) -> argparse.ArgumentParser:
-    """A subcommand whose help ends with the exit codes."""
-    return sub.add_parser(name, help=help, description=description, epilog=epilog,
-                          formatter_class=_RAW)
+def _command(sub, name: str, case: bool = True) -> argparse.ArgumentParser:
+    """The subcommand ``name`` with its help and description from :data:`_ABOUT`, its help
+    ending with the exit codes; with ``case`` its first arguments are the case's."""
+    help, description, epilog = _ABOUT[name]
+    p = sub.add_parser(name, help=help, description=description,
+                       epilog=EXIT_CODES_TEXT + epilog, formatter_class=_RAW)
+    if case:
+        _add_case_args(p)
+    return p
 
 
 def _add_debug(p: argparse.ArgumentParser) -> None:
@@ -105,6 +154,13 @@ def _add_output_args(p: argparse.ArgumentParser) -> None:
                    help="refuse to replace an output file that exists (default: replace it)")
 
 
+def _add_json_plot(p: argparse.ArgumentParser, plot_help: str) -> None:
+    """``--json``, ``--plot`` and ``--no-clobber``, in that order."""
+    _add_json(p)
+    _add_plot(p, plot_help)
+    _add_output_args(p)
+
+
 _FREE_NAMES = "cutoff, launch_angle, kick_deg, alpha_deg, eps_deg"
 
 
@@ -116,9 +172,7 @@ def _add_free(p: argparse.ArgumentParser, how_many: str) -> None:
 # ---- one flight ------------------------------------------------------------------------------
 
 def _add_simulate(sub) -> None:
-    p = _command(sub, "simulate", "trajectory from launch to burn-out",
-                 "Integrate one case from launch to burn-out and report the burn-out state.")
-    _add_case_args(p)
+    p = _command(sub, "simulate")
     _add_run_options(p, method_help="series method (III: Taylor in t; I: in tau; II: in mu) or "
                                     "the numerical reference (default III)")
     p.add_argument("--t-end", type=float, default=None, metavar="T",
@@ -132,10 +186,7 @@ def _add_simulate(sub) -> None:
 
 
 def _add_propagate(sub) -> None:
-    p = _command(sub, "propagate", "trajectory from any state, forward or backward",
-                 "Fly the case's stages from the state x,z,u,w at --t0 to --t-end, forward or "
-                 "backward.")
-    _add_case_args(p)
+    p = _command(sub, "propagate")
     p.add_argument("--t0", type=float, required=True, metavar="T",
                    help="time of the start state, s (within the flight plan)")
     p.add_argument("--state", required=True, metavar="X,Z,U,W",
@@ -151,11 +202,7 @@ def _add_propagate(sub) -> None:
 
 
 def _add_report(sub) -> None:
-    p = _command(sub, "report", "one self-contained HTML page of a trajectory",
-                 "Fly the case to burn-out and write one self-contained HTML page: the case, the "
-                 "burn-out state, the ascent figures, the figures (embedded), the segment table, "
-                 "warnings and notes.  The page loads nothing from elsewhere.")
-    _add_case_args(p)
+    p = _command(sub, "report")
     p.add_argument("-o", "--output", required=True, metavar="PATH",
                    help="the page to write (.html)")
     _add_run_options(p)
@@ -166,39 +213,26 @@ def _add_report(sub) -> None:
 # ---- the paper and the methods compared ------------------------------------------------------
 
 def _add_paper(sub) -> None:
-    p = _command(sub, "paper", "the paper's Tables 1-3 and errata, from its formulas",
-                 "Reproduce Tables 1-3 of the paper from its own formulas (gamma0 = pi/4, "
-                 "simplified (75), I3 = J3 = u1/v*), with the corrected values beside them, and "
-                 "list the errata with the numbers that show each.")
+    p = _command(sub, "paper", case=False)
     _add_json(p)
     _add_debug(p)
 
 
 def _add_compare(sub) -> None:
-    p = _command(sub, "compare", "every method vs the numerical reference",
-                 "Run methods I, II, III and the DOP853 reference on one case; report errors, "
-                 "steps, orders and times, and the error of each method's global series vs "
-                 "time and order N.")
-    _add_case_args(p)
+    p = _command(sub, "compare")
     _add_tol(p)
     p.add_argument("--orders", default="5,10,20,40", metavar="N,N,...",
                    help="truncation orders of the global series (default 5,10,20,40)")
     p.add_argument("--times", type=int, default=12, metavar="K",
                    help="evenly spaced times over the flight (plus some near the radius)")
     _add_max_steps(p)
-    _add_json(p)
-    _add_plot(p, "save the error-vs-time figure (.png, .pdf or .svg; needs matplotlib)")
-    _add_output_args(p)
+    _add_json_plot(p, "save the error-vs-time figure (.png, .pdf or .svg; needs matplotlib)")
 
 
 # ---- the two-point problem -------------------------------------------------------------------
 
 def _add_solve(sub) -> None:
-    p = _command(sub, "solve", "two-point problem: reach a burn-out condition",
-                 "From the case's launch, reach the target burn-out condition(s) by varying the "
-                 "free parameter(s): feasibility, every solution with its trajectory, the "
-                 "envelope and a physical bound.")
-    _add_case_args(p)
+    p = _command(sub, "solve")
     p.add_argument("--target", action="append", required=True, metavar="QUANTITY=VALUE",
                    help="burn-out condition: x1, z1 (m), u1, w1, v1 (m/s), gamma1 (deg); "
                         "repeatable")
@@ -213,17 +247,11 @@ def _add_solve(sub) -> None:
                    help="also print the paper's low-order recipe with these choices")
     p.add_argument("--order", type=int, default=1, help="recipe polynomial degree N (default 1)")
     _add_max_steps(p)
-    _add_json(p)
-    _add_plot(p, "save the envelope and the matched series (.png, .pdf or .svg)")
-    _add_output_args(p)
+    _add_json_plot(p, "save the envelope and the matched series (.png, .pdf or .svg)")
 
 
 def _add_envelope(sub) -> None:
-    p = _command(sub, "envelope", "range of a burn-out quantity over a free parameter",
-                 "Scan a free parameter and refine the extremes of a burn-out quantity (the "
-                 "performance envelope); with two --free, a grid over both, its interior "
-                 "extremes refined.")
-    _add_case_args(p)
+    p = _command(sub, "envelope")
     _add_free(p, "; once or twice (a grid over two)")
     p.add_argument("--quantity", required=True, help="x1, z1, u1, w1, v1 or gamma1")
     p.add_argument("--points", type=int, default=None,
@@ -231,21 +259,13 @@ def _add_envelope(sub) -> None:
                         "axis (default 21)")
     _add_run_options(p, method_help="method of the scan (default III)",
                      steps_help="step budget of each flight (default 100000)")
-    _add_json(p)
-    _add_plot(p, "save the envelope figure, a map with two --free (.png, .pdf or .svg)")
-    _add_output_args(p)
+    _add_json_plot(p, "save the envelope figure, a map with two --free (.png, .pdf or .svg)")
 
 
 # ---- many trajectories -----------------------------------------------------------------------
 
 def _add_sweep(sub) -> None:
-    p = _command(sub, "sweep", "many trajectories: a grid, zipped values or Monte Carlo",
-                 "Run the case to burn-out over a grid (or zipped lists) of values, or over "
-                 "sampled dispersions (Monte Carlo), on all cores or a Dask cluster; write every "
-                 "point as CSV, JSON or netCDF and print the statistics of the end state.",
-                 epilog=EXIT_CODES_TEXT + "\nA sweep exits 0 when at least one point reached "
-                 "burn-out and 3 when none did; the status of each point is in the output.\n")
-    _add_case_args(p)
+    p = _command(sub, "sweep")
     _add_sweep_points(p)
     _add_run_options(p, method_help="method (default III)",
                      steps_help="step budget per trajectory")
