@@ -135,7 +135,7 @@ def lane_kernel(tol):
     import numba
     from gravturn.series import codegen
     from gravturn.series import continuation as cont
-    sim = importlib.import_module("gravturn.simulate")
+    sim = importlib.import_module("gravturn.simulation")
     case = gt.preset("paper-regular")
     code, _prop, ys, prm, _job, _evt, order = sim._prepare(case, "III", tol, 100_000)[:7]
     if codegen.generated_batch(code, order) is None:

@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 import gravturn as gt  # noqa: E402
 from gravturn import plots  # noqa: E402
-from gravturn.compare import compare  # noqa: E402
+from gravturn.comparison import compare  # noqa: E402
 
 out = Path(os.environ.get("GRAVTURN_EXAMPLE_DIR") or tempfile.mkdtemp(prefix="gravturn-"))
 out.mkdir(parents=True, exist_ok=True)

@@ -9,13 +9,13 @@ import sys
 import pytest
 
 import gravturn as gt
-import gravturn.compare  # noqa: F401 - imported before any trap (they bind simulate on import)
+import gravturn.comparison  # noqa: F401 - imported before any trap (they bind simulate on import)
 import gravturn.tpbvp  # noqa: F401
 from gravturn.cli import main
 
 # the modules whose entry points the CLI calls; replaced below by a trap, so that a refusal is
 # proven to come before the run
-SIM = sys.modules["gravturn.simulate"]
+SIM = sys.modules["gravturn.simulation"]
 SWEEP = sys.modules["gravturn.sweeps"]
 
 
@@ -42,7 +42,7 @@ def no_run(monkeypatch):
         raise AssertionError("the run started before the outputs were checked")
     for mod, name in ((SIM, "simulate"), (SWEEP, "sweep"), (SWEEP, "monte_carlo")):
         monkeypatch.setattr(mod, name, trap)
-    tp, cm = sys.modules["gravturn.tpbvp"], sys.modules["gravturn.compare"]
+    tp, cm = sys.modules["gravturn.tpbvp"], sys.modules["gravturn.comparison"]
     monkeypatch.setattr(tp, "solve", trap)
     monkeypatch.setattr(tp, "envelope", trap)
     monkeypatch.setattr(cm, "compare", trap)

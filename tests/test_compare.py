@@ -8,7 +8,7 @@ import pytest
 
 import gravturn as gt
 from gravturn.cli import main
-from gravturn.compare import compare
+from gravturn.comparison import compare
 
 from vehicles import REGULAR
 

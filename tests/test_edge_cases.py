@@ -155,7 +155,7 @@ def test_set_stage_keys(tmp_path):
 
 
 def test_backward_arc_segments_in_time_order():
-    from gravturn.simulate import propagate_state
+    from gravturn.simulation import propagate_state
     case = gt.preset("paper-regular")
     b = gt.simulate(case).burnout
     back = propagate_state(case, "II", b.t, b.as_array(), 0.0, tol=1e-12, ground=False)

@@ -119,7 +119,7 @@ def test_envelope_matching_and_sweep_figures():
 
 
 def test_convergence_figure():
-    cmp_ = importlib.import_module("gravturn.compare").compare(PAPER, tol=1e-9, orders=(5, 10),
+    cmp_ = importlib.import_module("gravturn.comparison").compare(PAPER, tol=1e-9, orders=(5, 10),
                                                                n_times=5, repeat=1)
     fig = plots.plot_convergence(cmp_)
     assert len(fig.axes) == 3 and all(len(ax.lines) >= 2 for ax in fig.axes)
@@ -168,7 +168,7 @@ def test_gt_plot_functions_accept_axes():
 def _synthetic_comparison():
     from types import SimpleNamespace as NS
 
-    from gravturn.compare import GlobalResult
+    from gravturn.comparison import GlobalResult
     times = [0.5, 1.0, 2.0, 5.0, 10.0, 35.0, 70.0, 140.0]
     g = [GlobalResult("III", 4.9, [5, 10], times,
                       [[1e-9, 1e-7, 1e-5, 1e-3, 0.2, 30.0, 1e10, 2.7e49],

@@ -242,8 +242,8 @@ def test_api_exports():
     assert callable(gt.propagate) and "propagate" in gt.__all__
     import sys
 
-    import gravturn.compare  # noqa: F401 - a submodule import must not replace the function
-    mod = sys.modules["gravturn.compare"]
+    import gravturn.comparison  # noqa: F401 - a submodule import must not replace the function
+    mod = sys.modules["gravturn.comparison"]
     assert gt.compare is mod.compare and gravturn.compare is mod.compare
-    from gravturn.compare import Comparison
+    from gravturn.comparison import Comparison
     assert isinstance(gt.compare(PAPER, tol=1e-8, orders=(5,), n_times=3, repeat=1), Comparison)

@@ -312,7 +312,7 @@ def test_mass_decreases_and_energy_balance(case, method):
 @given(cases(), st.sampled_from(["III", "I", "II"]))
 def test_forward_then_backward_recovers_the_start(case, method):
     import importlib
-    sim = importlib.import_module("gravturn.simulate")
+    sim = importlib.import_module("gravturn.simulation")
     fwd = gt.simulate(case, method, tol=1e-12)
     if not fwd.status.reached_end:
         return
@@ -379,7 +379,7 @@ PAPER = gt.preset("paper-regular")
                               max_steps=ms),
     lambda ms: gt.solve(PAPER, "u1=2000", "launch_angle=80:85", max_steps=ms, points=5),
     lambda ms: gt.envelope(PAPER, "launch_angle=80:85", "u1", max_steps=ms, points=5),
-    lambda ms: importlib.import_module("gravturn.compare").compare(PAPER, max_steps=ms),
+    lambda ms: importlib.import_module("gravturn.comparison").compare(PAPER, max_steps=ms),
 ], ids=["simulate", "sweep", "monte_carlo", "solve", "envelope", "compare"])
 @pytest.mark.parametrize("bad", [0, -3, 2.5, True, "10"])
 def test_max_steps_rejected_everywhere(call, bad):

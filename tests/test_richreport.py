@@ -93,7 +93,7 @@ def test_solve_tables_never_cut_a_number(width):
 
 def test_compare_and_paper_tables_fit_100_columns():
     import math
-    from gravturn.compare import compare
+    from gravturn.comparison import compare
     from gravturn.paper import reproduce
     from gravturn.report import table_number
     c = compare(PAPER, repeat=1)

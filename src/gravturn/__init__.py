@@ -21,14 +21,14 @@ from .caseio import case_from_dict, case_to_dict, dumps_toml, load_case, loads_c
 from .errors import CaseFileError, GravturnError, InputError, IntegrationError, LaunchError
 from .events import Event, EventRecord
 from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
-from .simulate import METHODS, propagate, simulate
+from .simulation import METHODS, propagate, simulate
 from .sweeps import SweepResult, monte_carlo, sweep
 from .results import rerun
 from .tpbvp import envelope, solve
 from .trajectory import Phase, Segment, State, Status, Trajectory
-# the function, not the module: imported here, the module is in sys.modules before anyone's
-# ``import gravturn.compare``, which therefore leaves this name alone
-from .compare import compare
+# no module is named after a function the package exports (gt.simulate, gt.compare, gt.sweep
+# are functions; their modules are simulation, comparison, sweeps)
+from .comparison import compare
 
 __version__ = "0.1.0"
 

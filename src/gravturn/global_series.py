@@ -3,7 +3,7 @@
 One expansion of method III (in t), I (in tau) or II (in mu) about the launch point, as the paper
 uses it, with its estimated radius of convergence; evaluated beyond that radius it warns
 (:class:`BeyondRadiusWarning`), since it diverges there.  :func:`gravturn.simulate` never uses it
-(it continues the series step by step); :mod:`gravturn.compare` tabulates its error and
+(it continues the series step by step); :mod:`gravturn.comparison` tabulates its error and
 :mod:`gravturn.paper` re-exports it.
 
 It sits beside the runs rather than in :mod:`gravturn.series` because it validates the method as
@@ -27,7 +27,7 @@ from .series import continuation as cont
 from .series import liftoff, method1, method2, method3
 from .series import radius as rad
 from .series import variables as var
-from .simulate import check_method
+from .simulation import check_method
 from .trajectory import State
 
 __all__ = ["GlobalSeries", "global_series", "BeyondRadiusWarning"]

@@ -170,7 +170,7 @@ def write_report(case: Any, path: str | os.PathLike, *, method: str = "III", tol
     pathlib.Path
         The path written.
     """
-    from .simulate import simulate
+    from .simulation import simulate
     traj = simulate(case, method, tol=tol, max_steps=max_steps)
     p = Path(path)
     p.write_text(report_html(traj), encoding="utf-8")

@@ -415,11 +415,11 @@ def rerun(source: str | os.PathLike | bytes | Mapping) -> Any:
                   for k, spec in s["param"].items()}
         return sw.sweep(case, params, grid=s["grid"], **kw)
     if kind == "gravturn.simulate":
-        from .simulate import simulate
+        from .simulation import simulate
         return simulate(case, s["method"], tol=s["tol"], max_steps=s["max_steps"],
                         t_end=s["t_end"])
     if kind == "gravturn.propagate":
-        from .simulate import propagate
+        from .simulation import propagate
         return propagate(case, s["t0"], tuple(s["state"]), s["t_end"], s["method"],
                          tol=s["tol"], max_steps=s["max_steps"])
     if kind == "gravturn.solve":
@@ -431,6 +431,6 @@ def rerun(source: str | os.PathLike | bytes | Mapping) -> Any:
         from .tpbvp import envelope
         return envelope(case, s["free"], s["quantity"], method=s["method"], tol=s["tol"],
                         points=s["points"], max_steps=s["max_steps"])
-    from .compare import compare
+    from .comparison import compare
     return compare(case, tol=s["tol"], orders=tuple(s["orders"]), n_times=s["n_times"],
                    max_steps=s["max_steps"])

@@ -292,13 +292,13 @@ def _free_unit(res: Any, name: str) -> str:
 
 
 def compare_tables(cmp: Any) -> list:
-    """The numbers of :meth:`gravturn.compare.Comparison.report` in tables that fit 80
+    """The numbers of :meth:`gravturn.comparison.Comparison.report` in tables that fit 80
     columns: the global series' errors with one row per time and one column per order N."""
     import math
 
     from rich.text import Text
 
-    from .compare import REFERENCE_TOL
+    from .comparison import REFERENCE_TOL
     out: list = [Text(f"gravturn compare: {cmp.case.display_name} (tol {cmp.tol:g}; reference "
                       f"DOP853 at rtol {REFERENCE_TOL:g})", style="bold")]
     out.append(_Columns(

@@ -29,7 +29,7 @@ def cmd_paper(args: argparse.Namespace) -> int:
 
 def cmd_compare(args: argparse.Namespace) -> int:
     """``gravturn compare``: every method and its global series against the reference."""
-    from ..compare import compare
+    from ..comparison import compare
     try:
         orders = tuple(int(v) for v in args.orders.split(","))
     except ValueError:

@@ -24,7 +24,7 @@ def _finish(traj) -> int:
 def cmd_simulate(args: argparse.Namespace) -> int:
     """``gravturn simulate``: one case from launch to burn-out (or ``--t-end``)."""
     from ..report import simulate_report, trajectory_csv
-    from ..simulate import simulate
+    from ..simulation import simulate
 
     check_max_steps(args)
     check_outputs(args, [("--csv", args.csv, CSV_EXTENSIONS),
@@ -65,7 +65,7 @@ def _parse_state(text: str) -> tuple[float, ...]:
 def cmd_propagate(args: argparse.Namespace) -> int:
     """``gravturn propagate``: the case's stages flown from a state at ``--t0`` to ``--t-end``."""
     from ..report import trajectory_csv
-    from ..simulate import propagate
+    from ..simulation import propagate
 
     check_max_steps(args)
     check_outputs(args, [("--csv", args.csv, CSV_EXTENSIONS)])
@@ -95,7 +95,7 @@ def cmd_propagate(args: argparse.Namespace) -> int:
 def cmd_report(args: argparse.Namespace) -> int:
     """``gravturn report``: the case flown to burn-out, written as one HTML page."""
     from ..htmlreport import report_html
-    from ..simulate import simulate
+    from ..simulation import simulate
 
     check_max_steps(args)
     check_outputs(args, [("--output", args.output, HTML_EXTENSIONS)])

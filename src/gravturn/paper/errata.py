@@ -15,7 +15,7 @@ from typing import Any, Callable
 
 from ..global_series import global_series
 from ..model import Case
-from ..simulate import simulate
+from ..simulation import simulate
 from .evidence import RESIDUAL_TIME_S, ErrataInputs
 from .formulas import PAPER_GAMMA0, PAPER_U1, cubic_from_rest_82_83
 from .formulas import eq19_order1, solve_eq19_order1

@@ -17,7 +17,7 @@ from ..dynamics import pack, rhs
 from ..model import Case
 from ..series import continuation as cont
 from ..series import method1, method3
-from ..simulate import simulate
+from ..simulation import simulate
 from .formulas import PAPER_GAMMA0, PAPER_U1, cubic_from_rest_82_83, matrices
 from .formulas import method1_low_orders, method3_cubic
 from .method2 import PrintedMethodII, printed_25_series

@@ -25,7 +25,7 @@ def plot_convergence(comparison: Any, axes: Any = None) -> Any:
 
     Parameters
     ----------
-    comparison : gravturn.compare.Comparison
+    comparison : gravturn.comparison.Comparison
     axes : sequence of matplotlib Axes, optional
         One per method; a new figure when omitted.
 

@@ -53,7 +53,7 @@ def run_job(job: ChunkJob, values: np.ndarray, k: int) -> tuple[np.ndarray, dict
 
 
 class RunPath(NamedTuple):
-    """What a chunk takes from the one-trajectory run path of :mod:`gravturn.simulate`."""
+    """What a chunk takes from the one-trajectory run path of :mod:`gravturn.simulation`."""
 
     #: :func:`gravturn.simulate`, the run of a point off the batch loop.
     simulate: Callable
@@ -72,7 +72,7 @@ def simulate_run_path() -> RunPath:
     the stop messages (:mod:`gravturn.messages`)."""
     from ..messages import impact_message, stop_message
     from ..prepared import prepare
-    from ..simulate import simulate
+    from ..simulation import simulate
 
     def kernel_inputs(case: Case, method: str, tol: float, max_steps: int):
         run = prepare(case, method, tol, max_steps)

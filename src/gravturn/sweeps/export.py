@@ -145,7 +145,7 @@ def _read_messages(d: Mapping[str, Any], n: int) -> dict[int, str]:
 
 def _read_run(d: Mapping[str, Any]) -> dict[str, Any]:
     """The method, tol and max_steps of a document."""
-    from ..simulate import METHODS
+    from ..simulation import METHODS
     method = d.get("method")
     if not isinstance(method, str) or method not in METHODS:
         raise _bad("method", method, "one of " + ", ".join(METHODS))

@@ -16,7 +16,7 @@ import numpy as np
 from .. import _checks
 from ..errors import InputError
 from ..model import Case
-from ..simulate import check_max_steps, check_method, check_tol
+from ..simulation import check_max_steps, check_method, check_tol
 from .points import one_line
 
 __all__ = ["RunSettings", "check_resume_dir", "check_client", "check_seed",

@@ -177,7 +177,7 @@ def envelope(case: Case, free: str | FreeParameter | Sequence, quantity: str, *,
     fps = _frees(case, free)
     if two and fps[0].name == fps[1].name:
         raise InputError("free", fps[1].name, "two different free parameters")
-    from ..simulate import check_max_steps, check_method, check_tol
+    from ..simulation import check_max_steps, check_method, check_tol
     check_method(method, case)
     check_tol(tol)
     for fp in fps:

@@ -11,7 +11,7 @@ import numpy as np
 
 from ..errors import InputError, LaunchError
 from ..model import Case
-from ..simulate import simulate
+from ..simulation import simulate
 from ..trajectory import Status, Trajectory
 from .problem import FreeParameter, apply_free, powered_end, quantity
 

@@ -10,7 +10,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..flight import run_arc
-from ..simulate import simulate
+from ..simulation import simulate
 from ..trajectory import Phase, State, Status, Trajectory
 from .burnout_map import BurnoutMap
 from .newton import Newton

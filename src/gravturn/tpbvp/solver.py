@@ -18,7 +18,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..model import Case
-from ..simulate import check_max_steps, check_tol, simulate
+from ..simulation import check_max_steps, check_tol, simulate
 from .bound import Bound, physical_bound
 from .burnout_map import BurnoutMap
 from .envelopes import Envelope, envelope_of

@@ -21,7 +21,7 @@ import numpy as np
 from ._reference import MIN_RTOL
 from .errors import InputError
 from .model import Case
-from .simulate import simulate
+from .simulation import simulate
 from .trajectory import Trajectory
 
 __all__ = ["compare", "Comparison", "MethodResult", "GlobalResult", "rel_error"]
@@ -207,7 +207,7 @@ def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10,
     y_ref_flight = ref(ts_flight).as_array()
     methods = []
     notes: list[str] = []
-    from .simulate import check_method
+    from .simulation import check_method
     for m in ("III", "I", "II"):
         try:
             check_method(m, case)
