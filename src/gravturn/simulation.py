@@ -10,6 +10,7 @@ is a :class:`gravturn.Trajectory` with a :class:`gravturn.Status`.
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import Any, Iterable
 
 import numpy as np
@@ -327,6 +328,16 @@ def propagate(case: Case, t0: float, state: Any, t_end: float, method: str = "II
     tol = check_tol(tol)
     max_steps = check_max_steps(max_steps)
     throw = _checks.flag("throw", throw)
+    t0, y0, t_end, user = _check_propagate(case, t0, state, t_end, events)
+    leg = _fly_from_state(case, method, tol, max_steps, t0, y0, t_end, user)
+    traj = _propagated(case, method, tol, t0, t_end, leg)
+    if throw and not traj.status.reached_end:
+        raise IntegrationError(f"{traj.status.value}: {traj.message}", traj)
+    return traj
+
+
+def _check_propagate(case: Case, t0: Any, state: Any, t_end: Any, events: Any):
+    """``(t0, y0, t_end, events)`` of :func:`propagate` checked (the case's events first)."""
     ta, tf = case.launch.t0, case.t_final
     plan = f"within the flight plan, {ta:.15g} <= t <= {tf:.15g} (s)"
     t0 = _checks.real("t0", t0, ta, tf, allowed=f"a time {plan}")
@@ -338,7 +349,28 @@ def propagate(case: Case, t0: float, state: Any, t_end: float, method: str = "II
     for e in user:
         if not isinstance(e, ev.Event):
             raise InputError("events", type(e).__name__, "gravturn.Event objects")
-    user = case.events + user
+    return t0, y0, t_end, case.events + user
+
+
+@dataclass
+class _Leg:
+    """What a propagation from a state flew (:func:`_fly_from_state`)."""
+
+    t: float
+    y: np.ndarray
+    pieces: list
+    phases: list
+    recs: list
+    burnouts: list
+    steps: int = 0
+    err: float = 0.0
+    status: Status | None = None
+    stop_name: str = ""
+
+
+def _fly_from_state(case: Case, method: str, tol: float, max_steps: int, t0: float,
+                    y0: np.ndarray, t_end: float, user: tuple) -> _Leg:
+    """The arcs of the flight plan from ``t0`` to ``t_end`` (either way), flown from ``y0``."""
     forward = t_end > t0
     arcs = flight_plan_arcs(case)
     if forward:
@@ -346,68 +378,74 @@ def propagate(case: Case, t0: float, state: Any, t_end: float, method: str = "II
     else:
         todo = [a for a in reversed(arcs) if a[0] < t0 and a[1] > t_end]
         user = tuple(_backward(e) for e in user)
-    t, y = t0, y0
-    pieces: list[Piece] = []
-    phases: list[Phase] = []
-    recs: list[tuple[float, str, bool]] = []
-    burnouts: list[State] = []
-    steps, err, left = 0, 0.0, max_steps
-    status: Status | None = None
-    stop_name = ""
-    last_burnout = arcs[-1][1] if arcs[-1][4] == "burn" else arcs[-2][1]
+    leg = _Leg(t0, y0, [], [], [], [])
     for k, (a_t, b_t, prm, name, kind, stage_end) in enumerate(todo):
         stop_at = min(b_t, t_end) if forward else max(a_t, t_end)
         exact = None
         if forward and stop_at == b_t and stage_end and method in ("I", "II"):
             m_b = float(mass_of(prm, b_t))
             exact = 1.0 - m_b / float(prm[I_M0]) if method == "I" else m_b / float(prm[I_M0])
-        start = State(float(t), *(float(v) for v in y), float(mass_of(prm, t)))
-        arc = run_arc(method, prm, t, y, stop_at, tol=tol, max_steps=left, user_events=user,
-                      ground=forward, end_at=exact, first_arc=k == 0)
-        pieces.append(arc.piece)
-        steps += arc.n_steps
-        left -= arc.n_steps
-        err += arc.err
-        recs.extend(arc.events)
-        t, y = arc.t, arc.y
-        end = State(float(t), *(float(v) for v in y), float(mass_of(prm, t)))
-        if phases and phases[-1].name == name:
-            p0 = phases.pop()
-            phases.append(Phase(name, kind, p0.method, p0.start, end, p0.steps + arc.n_steps))
-        else:
-            phases.append(Phase(name, kind, "III" if kind == "coast" and method != "numeric"
-                                else method, start, end, arc.n_steps))
+        start = State(float(leg.t), *(float(v) for v in leg.y), float(mass_of(prm, leg.t)))
+        arc = run_arc(method, prm, leg.t, leg.y, stop_at, tol=tol,
+                      max_steps=max_steps - leg.steps, user_events=user, ground=forward,
+                      end_at=exact, first_arc=k == 0)
+        leg.pieces.append(arc.piece)
+        leg.steps += arc.n_steps
+        leg.err += arc.err
+        leg.recs.extend(arc.events)
+        leg.t, leg.y = arc.t, arc.y
+        end = State(float(leg.t), *(float(v) for v in leg.y), float(mass_of(prm, leg.t)))
+        _add_phase(leg.phases, name, kind, method, start, end, arc.n_steps)
         if arc.status is not None:
-            status, stop_name = arc.status, arc.stop_event
+            leg.status, leg.stop_name = arc.status, arc.stop_event
             break
-        if left <= 0 and t != stop_at:
-            status = Status.MAX_STEPS
+        if max_steps - leg.steps <= 0 and leg.t != stop_at:
+            leg.status = Status.MAX_STEPS
             break
-        if forward and stage_end and t == b_t:
-            burnouts.append(end)
+        if forward and stage_end and leg.t == b_t:
+            leg.burnouts.append(end)
     if not forward:
-        pieces.reverse()
-    recs.sort()
+        leg.pieces.reverse()
+    leg.recs.sort()
+    return leg
+
+
+def _add_phase(phases: list, name: str, kind: str, method: str, start: State, end: State,
+               n: int) -> None:
+    """Extend the last phase if it has this name (an arc of the same phase), else add one."""
+    if phases and phases[-1].name == name:
+        p0 = phases.pop()
+        phases.append(Phase(name, kind, p0.method, p0.start, end, p0.steps + n))
+    else:
+        phases.append(Phase(name, kind, "III" if kind == "coast" and method != "numeric"
+                            else method, start, end, n))
+
+
+def _propagated(case: Case, method: str, tol: float, t0: float, t_end: float,
+                leg: _Leg) -> Trajectory:
+    """The trajectory of a propagation (:func:`propagate`) from what it flew."""
+    forward = t_end > t0
+    t, y = leg.t, leg.y
     end = State(float(t), *(float(v) for v in y),
-                float(pieces[-1 if forward else 0].mass(np.array([t]))[0]))
-    burnout = None
+                float(leg.pieces[-1 if forward else 0].mass(np.array([t]))[0]))
+    arcs = flight_plan_arcs(case)
+    last_burnout = arcs[-1][1] if arcs[-1][4] == "burn" else arcs[-2][1]
+    status, burnout, later = leg.status, None, None
     if status is None:
-        if forward and t_end == tf and burnouts and burnouts[-1].t == last_burnout:
-            status, burnout = Status.BURNOUT, burnouts[-1]
+        if forward and t_end == case.t_final and leg.burnouts \
+                and leg.burnouts[-1].t == last_burnout:
+            status, burnout = Status.BURNOUT, leg.burnouts[-1]
         else:
             status = Status.CUTOFF
         way = "forward" if forward else "backward"
         message: Any = (f"reached t_end = {t:.6f} s {way} from t0 = {t0:.6f} s after "
-                        f"{steps} steps")
-        later = None
+                        f"{leg.steps} steps")
     else:
-        message, later = LATER, (message_later, (status, end, steps, stop_name, pieces))
-    traj = Trajectory(case=case, method=method, tol=tol, status=status, message=message,
-                      later=later, end=end, t_start=t0, n_steps=steps,
+        message, later = LATER, (message_later, (status, end, leg.steps, leg.stop_name,
+                                                 leg.pieces))
+    return Trajectory(case=case, method=method, tol=tol, status=status, message=message,
+                      later=later, end=end, t_start=t0, n_steps=leg.steps,
                       order=8 if method == "numeric" else cont.order_for_tol(tol),
-                      pieces=pieces, phases=tuple(phases), raw_events=recs,
-                      error_estimate=None if method == "numeric" else err, burnout=burnout,
-                      info={"stage_burnouts": burnouts})
-    if throw and not status.reached_end:
-        raise IntegrationError(f"{status.value}: {traj.message}", traj)
-    return traj
+                      pieces=leg.pieces, phases=tuple(leg.phases), raw_events=leg.recs,
+                      error_estimate=None if method == "numeric" else leg.err, burnout=burnout,
+                      info={"stage_burnouts": leg.burnouts})
