@@ -192,7 +192,6 @@ def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10,
     -------
     Comparison
     """
-    from .global_series import BeyondRadiusWarning, global_series
     if not orders or any((not isinstance(n, (int, np.integer))) or n < 1 or n > 200 for n in orders):
         raise InputError("orders", orders, "integers 1 <= N <= 200")
     if not isinstance(n_times, (int, np.integer)) or not 2 <= n_times <= 1000:
@@ -204,10 +203,20 @@ def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10,
                          f"the reference flight ends at its start t = {t0:g} s "
                          f"({ref.status.code}: {ref.message}): nothing to compare")
     ts_flight = np.linspace(t0, t_end, 41)
+    notes: list[str] = []
+    methods = _method_results(case, ref, ts_flight, tol, repeat, max_steps, notes)
+    globals_ = _global_results(case, ref, orders, n_times, notes)
+    return Comparison(case, tol, ref, methods, globals_, notes)
+
+
+def _method_results(case: Case, ref: Trajectory, ts_flight: np.ndarray, tol: float,
+                    repeat: int, max_steps: int, notes: list[str]) -> list[MethodResult]:
+    """Each method (III, I, II, numeric) against the reference: end and flight errors, steps,
+    wall time; a method that cannot fly the case is skipped with a note."""
+    from .simulation import check_method
+    t_end = ref.t_end
     y_ref_flight = ref(ts_flight).as_array()
     methods = []
-    notes: list[str] = []
-    from .simulation import check_method
     for m in ("III", "I", "II"):
         try:
             check_method(m, case)
@@ -230,6 +239,15 @@ def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10,
                                 dt_ref, None,
                                 max(rel_error(rn(t).as_array(), y_ref_flight[:, k])
                                     for k, t in enumerate(ts_flight[ts_flight <= rn.t_end]))))
+    return methods
+
+
+def _global_results(case: Case, ref: Trajectory, orders: tuple[int, ...], n_times: int,
+                    notes: list[str]) -> list[GlobalResult]:
+    """The global series of each method about launch, truncated at each order, against the
+    reference at times spread over the flight and around the series' radius."""
+    from .global_series import BeyondRadiusWarning, global_series
+    t0, t_end = case.launch.t0, ref.t_end
     globals_ = []
     max_order = max(orders)
     for m in ("III", "I", "II"):
@@ -263,7 +281,7 @@ def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10,
             errs.append([rel_error(Y[:, k], y_ref[:, k]) for k in range(times.size)])
         globals_.append(GlobalResult(m, r, [int(n) for n in orders], times.tolist(), errs, t0,
                                      *_first_phase(ref)))
-    return Comparison(case, tol, ref, methods, globals_, notes)
+    return globals_
 
 
 def _first_phase(ref: Trajectory) -> tuple[float | None, str]:
