@@ -34,28 +34,22 @@ class ReferenceResult:
 
 
 def make_rhs(prm: np.ndarray):
-    from .dynamics import I_VARY, engine_at
+    """Eq (1) as a scipy right-hand side of the arc with packed parameters ``prm`` (the engine
+    and attitude constant, or at ``t`` on an arc of a linear schedule)."""
+    from .dynamics import I_DC, I_VARY, engine_at
     T, c, m0, t0, kA, A, B, ca, sa, g, ell, z0 = (float(prm[i]) for i in range(12))
+    dc = float(prm[I_DC])
     exp, sqrt = math.exp, math.sqrt
     if prm[I_VARY]:
-        from .dynamics import I_DC
-        dc = float(prm[I_DC])
-        eng = engine_at.py_func if hasattr(engine_at, "py_func") else engine_at
+        eng = getattr(engine_at, "py_func", engine_at)
 
-        def fv(t: float, y: np.ndarray) -> np.ndarray:
-            u = y[2]
-            w = y[3]
-            v = sqrt(u * u + w * w)
-            if v == 0.0:
-                return np.full(4, np.nan)
-            s = t - t0
-            m = m0 - (c + 0.5 * dc * s) * s
-            Tt, At, Bt, cat, sat = eng(prm, t)
-            k = kA * exp(-(y[1] - z0) / ell) * v
-            return np.array([u, w,
-                             (Tt * (cat * u - sat * w) / v - k * (At * u + Bt * w)) / m,
-                             (Tt * (sat * u + cat * w) / v - k * (At * w - Bt * u)) / m - g])
-        return fv
+        def engine(t):
+            return eng(prm, t)
+    else:
+        const = (T, A, B, ca, sa)
+
+        def engine(t):
+            return const
 
     def f(t: float, y: np.ndarray) -> np.ndarray:
         u = y[2]
@@ -63,11 +57,13 @@ def make_rhs(prm: np.ndarray):
         v = sqrt(u * u + w * w)
         if v == 0.0:
             return np.full(4, np.nan)
-        m = m0 - c * (t - t0)
+        s = t - t0
+        m = m0 - (c + 0.5 * dc * s) * s
+        Tt, At, Bt, cat, sat = engine(t)
         k = kA * exp(-(y[1] - z0) / ell) * v
         return np.array([u, w,
-                         (T * (ca * u - sa * w) / v - k * (A * u + B * w)) / m,
-                         (T * (sa * u + ca * w) / v - k * (A * w - B * u)) / m - g])
+                         (Tt * (cat * u - sat * w) / v - k * (At * u + Bt * w)) / m,
+                         (Tt * (sat * u + cat * w) / v - k * (At * w - Bt * u)) / m - g])
     return f
 
 

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import math
 
-from .._jit import kernel
+from .._jit import inline_kernel, kernel
 from ..dynamics import (I_A, I_AE, I_AL, I_B, I_C, I_CAE, I_CD, I_CL, I_DAE, I_DAL, I_DC, I_DT,
                         I_ELL, I_G, I_KA, I_M0, I_SAE, I_T, I_VARY, I_Z0)
 from .arithmetic import exp, mul, power, square
@@ -63,11 +63,6 @@ def coefficients(t_k, y, order, prm, C, W):
     z = C[1]
     u = C[2]
     w = C[3]
-    V2 = W[0]
-    iv = W[1]
-    v = W[2]
-    E = W[3]
-    D = W[4]
     pu = W[5]
     pw = W[6]
     du = W[7]
@@ -89,17 +84,7 @@ def coefficients(t_k, y, order, prm, C, W):
     w[0] = y[3]
     ea[0] = -(y[1] - prm[I_Z0]) / ell
     for n in range(order):
-        if n > 0:
-            ea[n] = -z[n] / ell
-        V2[n] = square(u, n) + square(w, n)
-        iv[n] = power(V2, iv, n, -0.5)
-        v[n] = mul(V2, iv, n)
-        E[n] = exp(ea, E, n)
-        D[n] = mul(E, v, n)
-        pu[n] = mul(iv, u, n)
-        pw[n] = mul(iv, w, n)
-        du[n] = mul(D, u, n)
-        dw[n] = mul(D, w, n)
+        _state_rows(n, C, W, ell)
         fx = T * (ca * pu[n] - sa * pw[n]) - kA * (A * du[n] + B * dw[n])
         fz = T * (sa * pu[n] + ca * pw[n]) - kA * (A * dw[n] - B * du[n])
         if n == 0:
@@ -148,11 +133,6 @@ def _varying(t_k, y, order, prm, C, W):
     z = C[1]
     u = C[2]
     w = C[3]
-    V2 = W[0]
-    iv = W[1]
-    v = W[2]
-    E = W[3]
-    D = W[4]
     pu = W[5]
     pw = W[6]
     du = W[7]
@@ -196,17 +176,7 @@ def _varying(t_k, y, order, prm, C, W):
     w[0] = y[3]
     ea[0] = -(y[1] - prm[I_Z0]) / ell
     for n in range(order):
-        if n > 0:
-            ea[n] = -z[n] / ell
-        V2[n] = square(u, n) + square(w, n)
-        iv[n] = power(V2, iv, n, -0.5)
-        v[n] = mul(V2, iv, n)
-        E[n] = exp(ea, E, n)
-        D[n] = mul(E, v, n)
-        pu[n] = mul(iv, u, n)
-        pw[n] = mul(iv, w, n)
-        du[n] = mul(D, u, n)
-        dw[n] = mul(D, w, n)
+        _state_rows(n, C, W, ell)
         fx = 0.0
         fz = 0.0
         for j in range(n + 1):
@@ -230,3 +200,24 @@ def _varying(t_k, y, order, prm, C, W):
         w[n + 1] = fz * inv
         x[n + 1] = u[n] / (n + 1)
         z[n + 1] = w[n] / (n + 1)
+
+
+@inline_kernel
+def _state_rows(n, C, W, ell):
+    """Order ``n`` of the series both kernels build from the state alone: ``V2 = u^2 + w^2``,
+    ``iv = V2^(-1/2)``, ``v``, ``E = exp(-(z - z0)/ell)``, ``D = E v``, ``pu = u iv``,
+    ``pw = w iv``, ``du = D u``, ``dw = D w`` into rows 0..8 of ``W`` (row 9: the exponent;
+    its order 0 is set by the caller)."""
+    u = C[2]
+    w = C[3]
+    if n > 0:
+        W[9, n] = -C[1, n] / ell
+    W[0, n] = square(u, n) + square(w, n)
+    W[1, n] = power(W[0], W[1], n, -0.5)
+    W[2, n] = mul(W[0], W[1], n)
+    W[3, n] = exp(W[9], W[3], n)
+    W[4, n] = mul(W[3], W[2], n)
+    W[5, n] = mul(W[1], u, n)
+    W[6, n] = mul(W[1], w, n)
+    W[7, n] = mul(W[4], u, n)
+    W[8, n] = mul(W[4], w, n)
