@@ -113,6 +113,7 @@ def test_lane_batch_equals_one_at_a_time(method, use_generated, monkeypatch):
     the row run alone (one row: the scalar propagate), padding, single rows, several groups
     and the REDO path (more recorded events than a lane keeps) included."""
     from gravturn.series import continuation as cont
+    from gravturn.series.variables import to_series
     monkeypatch.setattr(codegen, "ENABLED", use_generated)
     code, X0, PRM, GROUP, JOB, EVT = _batch_inputs(method, 40)
     order = int(JOB[0, cont.J_ORDER])
@@ -129,7 +130,7 @@ def test_lane_batch_equals_one_at_a_time(method, use_generated, monkeypatch):
     for j in range(cont.LANES):
         g = np.radians(X0[j, 3])
         phys[:] = X0[j, 0], X0[j, 1], X0[j, 2] * np.cos(g), X0[j, 2] * np.sin(g)
-        cont.to_series(code, phys, PRM[0], YS[j])
+        to_series(code, phys, PRM[0], YS[j])
     R = np.empty((cont.LANES, 9))
     lanes(code, YS, cont.LANES, PRM[0], JOB[0], EVT[0], R)
     assert (R[:, cont.R_STATUS] == cont.REDO).any() and (R[:, cont.R_STATUS] != cont.REDO).any()
@@ -221,6 +222,7 @@ def test_lanes_equal_propagate_with_sampled_events_and_backwards(method, use_gen
     import importlib
     from gravturn import events as ev
     from gravturn.series import continuation as cont
+    from gravturn.series.variables import to_series
     monkeypatch.setattr(codegen, "ENABLED", use_generated)
     sim = importlib.import_module("gravturn.simulate")
     case = gt.preset("paper-regular")
@@ -238,8 +240,7 @@ def test_lanes_equal_propagate_with_sampled_events_and_backwards(method, use_gen
     YS = np.empty((cont.LANES, 4))
     for j, gamma in enumerate(np.linspace(20.0, 89.0, cont.LANES)):
         g = np.radians(gamma)
-        cont.to_series(code, np.array([0.0, 0.0, 50.0 * np.cos(g), 50.0 * np.sin(g)]), prm,
-                       YS[j])
+        to_series(code, np.array([0.0, 0.0, 50.0 * np.cos(g), 50.0 * np.sin(g)]), prm, YS[j])
     back = job.copy()
     back[cont.J_S0], back[cont.J_S1] = job[cont.J_S1], job[cont.J_S0]
     for jb, first in ((job, True), (back, False)):

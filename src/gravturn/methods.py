@@ -4,7 +4,7 @@ what it can fly (like scipy.integrate's ``METHODS`` mapping names to solvers).
 :data:`METHODS` is the one source the CLI's ``--method`` choices, the argument checks of
 :func:`gravturn.simulate` (and every function that takes a method), the saved-result schema and
 the docs' table of methods read.  A new method is one more entry here, its recurrence in
-:mod:`gravturn.series` and its code in the continuation's dispatch.
+:mod:`gravturn.series` and its code in the dispatch of :mod:`gravturn.series.recurrence`.
 """
 
 from __future__ import annotations

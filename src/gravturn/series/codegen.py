@@ -3,7 +3,7 @@
 The loop kernels of :mod:`method1`, :mod:`method2`, :mod:`method3` handle any order.  For the
 orders the tolerances use, this module writes straight-line Python source -- every Cauchy sum
 unrolled, every index a constant -- for the coefficient recurrence of a method at a fixed order,
-together with a copy of the step loop :func:`gravturn.series.continuation.propagate` that calls
+together with a copy of the step loop :func:`gravturn.series.stepping.propagate` that calls
 it, into a module file in the kernel cache directory (:data:`gravturn._jit.CACHE_DIR`), and imports
 it; numba compiles it once per machine and caches it on disk like every other kernel.  The
 recurrences are the same as the loop kernels' (tested to agree to rounding).
@@ -16,6 +16,7 @@ from __future__ import annotations
 import importlib.util
 import inspect
 import os
+import re
 import sys
 import textwrap
 import threading
@@ -270,20 +271,10 @@ from gravturn.dynamics import (I_A, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, 
                                I_F11, I_F12, I_F21, I_F22, I_G, I_KA, I_M0, I_SAE, I_T, I_VSTAR,
                                I_X0, I_Z0)
 from gravturn._jit import inline_kernel
-from gravturn.series.arithmetic import horner
-from gravturn.series.variables import time_of, to_physical, to_series
+from gravturn.series.batch import LANES
 from gravturn.series.codegen import body as _body
 from gravturn.series.simd import lane_intrinsic, quiet_intrinsics
-from gravturn.series.continuation import (burnout_physical, summed_error, cos_sin_deg, B_T, B_EVENT, B_ERR, B_S, B_STATUS, B_STEPS, B_U, B_W, B_X, B_Z,
-                                          LANES, R_EVENT, R_ERR, R_Q0, R_S, R_STATUS, R_STEPS, REDO, RUNNING, _batch_row,
-                                          METHOD_I, METHOD_III, COLLAPSE, DONE, E_A0, E_A1, E_A2, E_A3, E_AW, E_C,
-                                          E_DIR, E_LEVEL, E_POLY, E_TERM, E_TYPE, EVENT,
-                                          J_FIRST, J_FLOOR,
-                                          J_MAX_STEPS, J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL,
-                                          LOCAL_FRACTION, MAX_STEPS, NONFINITE, NWORK, _accept,
-                                          _crossed, _event_value, _locate,
-                                          _advance, _job_settings, _locate_poly, _log_step, _no_root, _no_root_hp,
-                                          _scales)
+{imports}
 
 # strict IEEE arithmetic (no fast-math flags): the same source gives the same bits wherever
 # LLVM inlines it, which the sweep's bit-equality with simulate relies on (fast math gained ~10%
@@ -319,37 +310,74 @@ def body(method: int, order: int) -> list[str]:
     return _method3(order) if method == 3 else _method12(order, method)
 
 
+def _imports(copies) -> str:
+    """The import lines of the names the copied functions read from their modules' globals
+    (the kernels, tables and constants they call and index with), each from the module whose
+    ``__all__`` lists it.  ``copies``: pairs of a function and the text of its copy; a name
+    that the copy no longer reads (a call replaced by the generated kernel's) or that the
+    generated module defines itself (:data:`_DEFINED`) is left out."""
+    homes = [importlib.import_module(f"gravturn.series.{m}") for m in _HOMES]
+    by_home: dict[str, set[str]] = {}
+    for fn, text in copies:
+        py = getattr(fn, "py_func", fn)
+        code = text.replace(py.__doc__ or "", "")
+        for name in py.__code__.co_names:
+            if (name in _DEFINED or name not in py.__globals__ or
+                    inspect.ismodule(py.__globals__[name]) or
+                    not re.search(rf"\b{name}\b", code)):
+                continue
+            home = next((m.__name__ for m in homes if name in m.__all__), None)
+            if home is None:
+                raise RuntimeError(f"codegen: {name}, which the step loop uses, is in no "
+                                   "module's __all__")
+            by_home.setdefault(home, set()).add(name)
+    return "\n".join(textwrap.fill(f"from {home} import ({', '.join(sorted(names))})", 96,
+                                   subsequent_indent=" " * (len(home) + 14))
+                     for home, names in sorted(by_home.items()))
+
+
+#: The modules whose public names the copied step loops may use (see :func:`_imports`).
+_HOMES = ("job", "recurrence", "event_location", "stepping", "batch", "variables", "arithmetic")
+
+#: What the generated module defines or imports itself: its recurrence, the SIMD kernels, the
+#: copies, the lane width.
+_DEFINED = {"coefficients", "coefficients_lanes", "quiet_event", "quiet_state", "propagate",
+            "quiet_steps", "propagate_lanes", "propagate_batch", "LANES"}
+
+
 def source(method: int, order: int) -> str:
     """Python source of the generated module for ``method`` (1, 2, 3) and ``order``: the
-    unrolled recurrences, the step loop :func:`~gravturn.series.continuation.propagate` calling
-    them, its lock-step lane version :func:`~gravturn.series.continuation.propagate_lanes`
-    calling their SIMD form (:mod:`gravturn.series.simd`) and a copy of its quiet lane steps
-    (``_quiet_steps``) calling the SIMD event tests and state update
+    unrolled recurrences, the step loop :func:`~gravturn.series.stepping.propagate` calling
+    them, its lock-step lane version :func:`~gravturn.series.batch.propagate_lanes` calling
+    their SIMD form (:mod:`gravturn.series.simd`) and a copy of its quiet lane steps
+    (:func:`~gravturn.series.batch.quiet_steps`) calling the SIMD event tests and state update
     (:func:`gravturn.series.simd.quiet_intrinsics`), and the batch loop
-    :func:`~gravturn.series.continuation.propagate_batch` calling both (copied from their
-    source, so that they cannot drift apart)."""
-    from . import continuation
-    prop = _function_source(continuation.propagate, "propagate")
-    lanes = _function_source(continuation.propagate_lanes, "propagate_lanes")
-    batch = _function_source(continuation.propagate_batch, "propagate_batch")
+    :func:`~gravturn.series.batch.propagate_batch` calling both (copied from their source, so
+    that they cannot drift apart; the names they use imported from where they live)."""
+    from . import batch, stepping
+    fns = (stepping.propagate, batch.quiet_steps, batch.propagate_lanes, batch.propagate_batch)
+    prop, quiet, lanes, whole = (_function_source(fn, getattr(fn, "py_func", fn).__name__)
+                                 for fn in fns)
+
     def call_generated(text: str, call: str, generated: str) -> str:
         if call not in text:
             raise RuntimeError(f"codegen: the step loop no longer calls {call.split('(')[0]} "
                                "as expected")
         return text.replace(call, generated)
 
-    quiet = _function_source(continuation._quiet_steps, "_quiet_steps")
-    prop = call_generated(prop, "_coefficients(method, s, y, order, prm, C, W)",
+    prop = call_generated(prop, "method_coefficients(method, s, y, order, prm, C, W)",
                           "coefficients(s, y, prm, C, W)")
-    quiet = call_generated(quiet, "_quiet_event(CT, WT, HS, ev, e, order, g, hp, QF)",
+    quiet = call_generated(quiet, "quiet_event_by_lane(CT, WT, HS, ev, e, order, g, hp, QF)",
                            "quiet_event(CT, WT, HS, ev, e, order, g, hp, QF)")
-    quiet = call_generated(quiet, "_quiet_state(CT, HS, SC, order, hp, YN, EN)",
+    quiet = call_generated(quiet, "quiet_state_by_lane(CT, HS, SC, order, hp, YN, EN)",
                            "quiet_state(CT, HS, SC, order, hp, YN, EN)")
-    lanes = call_generated(lanes, "_coefficients_lanes(method, S, Y, order, prm, CT, WT)",
+    lanes = call_generated(lanes, "coefficients_by_lane(method, S, Y, order, prm, CT, WT)",
                            "coefficients_lanes(S, Y, prm, CT, WT)")
-    return (_HEADER.format(method=method, order=order) + "\n".join(body(method, order)) +
-            "\n\n\n@_jit\n" + prop + "\n\n\n@inline_kernel\n" + quiet + "\n\n\n@_jit\n" + lanes +
-            "\n\n\n@_jit\n" + batch + "\n")
+    imports = _imports(zip(fns, (prop, quiet, lanes, whole)))
+    return (_HEADER.format(method=method, order=order, imports=imports) +
+            "\n".join(body(method, order)) + "\n\n\n@_jit\n" + prop +
+            "\n\n\n@inline_kernel\n" + quiet + "\n\n\n@_jit\n" + lanes +
+            "\n\n\n@_jit\n" + whole + "\n")
 
 
 def generated_propagate(method: int, order: int) -> Callable | None:
@@ -420,7 +448,8 @@ def generated_batch(method: int, order: int) -> Callable | None:
 def _tiny_problem(method: int, order: int):
     import numpy as np
     from ..dynamics import N_PARAMS
-    from .continuation import linearize_events, make_job
+    from .event_location import linearize_events
+    from .job import make_job
     prm = np.zeros(N_PARAMS)
     prm[0], prm[1], prm[2], prm[10], prm[13], prm[14] = 1.0, 1.0, 10.0, 1.0, 1.0, 1.0
     prm[15] = prm[18] = 1.0
@@ -441,7 +470,7 @@ def _warm_up_batch(fn: Callable, method: int, order: int) -> None:
     """Call the batch loop ``fn`` once on two rows of one group (so that the lane loop is
     compiled too) with the argument types of the sweep's calls."""
     import numpy as np
-    from .continuation import B_COLUMNS
+    from .batch import B_COLUMNS
     prm, job, ev = _tiny_problem(method, order)
     X0 = np.array([[0.0, 1.0, 0.7, 45.0], [0.0, 1.0, 0.7, 40.0]])
     with np.errstate(all="ignore"):

@@ -229,8 +229,8 @@ def lane_intrinsic(body: list[str], lanes: int):
 
 
 def quiet_intrinsics(order: int, lanes: int):
-    """The SIMD forms of :func:`gravturn.series.continuation._quiet_event` and
-    :func:`~gravturn.series.continuation._quiet_state` for ``order`` (same arguments, the
+    """The SIMD forms of :func:`gravturn.series.batch.quiet_event_by_lane` and
+    :func:`~gravturn.series.batch.quiet_state_by_lane` for ``order`` (same arguments, the
     scratch vectors ``g`` and ``hp`` unused; same results to the bit): every loop over the
     orders unrolled, each operation one vector operation on the ``lanes`` lanes of the
     lane-minor arrays.
@@ -245,7 +245,7 @@ def quiet_intrinsics(order: int, lanes: int):
     from numba.core import cgutils
     from numba.extending import intrinsic
 
-    from . import continuation as cont
+    from . import event_location as evl
 
     dbl = ir.DoubleType()
     vty = ir.VectorType(dbl, lanes)
@@ -303,20 +303,20 @@ def quiet_intrinsics(order: int, lanes: int):
             g = [const(0.0) for _ in range(order + 1)]
             zero = ir.Constant(dbl, 0.0)
             for i in range(4):
-                a = weight(cont.E_A0 + i)
+                a = weight(evl.E_A0 + i)
                 nz = builder.fcmp_unordered("!=", a, zero)
                 av = splat(a)
                 for n in range(order + 1):
                     g[n] = builder.select(nz, builder.fadd(g[n], builder.fmul(av, vload(0, i, n))),
                                           g[n])
-            a = weight(cont.E_AW)
+            a = weight(evl.E_AW)
             nz = builder.fcmp_unordered("!=", a, zero)
             av = splat(a)
             for n in range(order):
                 g[n] = builder.select(nz, builder.fadd(g[n], builder.fmul(av, vload(1, 2, n))),
                                       g[n])
-            g[0] = builder.fadd(g[0], splat(weight(cont.E_C)))
-            edir = weight(cont.E_DIR)
+            g[0] = builder.fadd(g[0], splat(weight(evl.E_C)))
+            edir = weight(evl.E_DIR)
             bound = const(0.0)
             for n in range(1, order + 1):
                 bound = builder.fadd(bound, fabs(builder.fmul(g[n], hp[n])))

@@ -102,7 +102,7 @@ def floors(method: int, prm: np.ndarray) -> np.ndarray:
 def evaluate(method, BLOCK, order, prm, t_query, out):
     """Dense output: physical state at times ``t_query`` from stored segments.
 
-    ``BLOCK[k]`` is a segment as returned by :func:`gravturn.series.continuation.propagate`
+    ``BLOCK[k]`` is a segment as returned by :func:`gravturn.series.stepping.propagate`
     (rows 0..3 coefficients, row 4 start and step).  ``out`` has shape (len(t_query), 4).  Each
     time is evaluated on the segment that contains it (segments are ordered along the direction
     of integration); times outside the covered span are clamped by the caller.

@@ -1,0 +1,278 @@
+"""Events on a step's polynomial: the event types and the columns of the event table, the linear
+form of an event in a method's variables (:func:`linearize_events`), the event functions, the
+proofs that a step holds no root, the crossing rules and the location of a zero by bisection."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._jit import inline_kernel, kernel
+from ..dynamics import I_ELL, I_RCOS, I_RSIN, I_RX, I_RZ, I_VSTAR, I_Z0
+from .arithmetic import horner
+
+__all__ = ["EV_ALTITUDE", "EV_VERTICAL_SPEED", "EV_PATH_ANGLE", "EV_SPEED_SIGN", "EV_SPEED",
+           "EV_RAIL_DISTANCE", "E_TYPE", "E_LEVEL", "E_DIR", "E_TERM", "E_A0", "E_A1", "E_A2",
+           "E_A3", "E_AW", "E_C", "E_POLY", "EV_COLUMNS", "DIR_GROUND", "START_ZERO_ULPS",
+           "linearize_events", "event_value", "no_root", "no_root_hp", "locate_poly", "accept",
+           "crossed", "start_scale", "locate", "record_event", "linear_event", "moves_away"]
+
+# Event types (the value function whose sign change is the event)
+EV_ALTITUDE, EV_VERTICAL_SPEED, EV_PATH_ANGLE, EV_SPEED_SIGN, EV_SPEED, EV_RAIL_DISTANCE = range(6)
+
+
+# Columns of the event table given to :func:`~gravturn.series.stepping.propagate`: the event,
+# and, for events whose function is a linear functional of the series rows (sign-equivalent to
+# the event function), its weights on rows 0..3, on the speed row W[2] and a constant:
+# g = sum a_i C[i] + aw W[2] + c.
+E_TYPE, E_LEVEL, E_DIR, E_TERM, E_A0, E_A1, E_A2, E_A3, E_AW, E_C, E_POLY = range(11)
+EV_COLUMNS = 11
+
+
+#: Direction code of the ground event: falling (as -1), and a flight that starts exactly on the
+#: ground and moves below it hits it at its start (the one zero at the start that counts).
+DIR_GROUND = -2.0
+
+#: An event function within this many rounding units of its terms of zero at the start of an arc
+#: that starts a new state (the flight, or after a pitch-over kick or a rail release) holds there.
+START_ZERO_ULPS = 64.0
+
+
+def linearize_events(table: np.ndarray, method: int, prm: np.ndarray) -> np.ndarray:
+    """Extend an event table (type, level, direction, terminal) with the linear form of each
+    event in ``method``'s variables (see :data:`E_POLY`); events without one are sampled."""
+    n = table.shape[0]
+    out = np.zeros((n, EV_COLUMNS))
+    out[:, :4] = table[:, :4]
+    for e in range(n):
+        t, lv = int(table[e, 0]), table[e, 1]
+        a = out[e, E_A0:E_C + 1]  # a0..a3, aw, c (a view)
+        poly = True
+        if t == EV_SPEED_SIGN:
+            a[4] = 1.0
+        elif t == EV_ALTITUDE:
+            if method >= 3:
+                a[1], a[5] = 1.0, -lv
+            elif method == 1:
+                a[1], a[5] = 1.0, -math.exp((lv - prm[I_Z0]) / prm[I_ELL])
+            else:
+                a[1], a[5] = -1.0, math.exp(-(lv - prm[I_Z0]) / prm[I_ELL])
+        elif t == EV_VERTICAL_SPEED:
+            if method >= 3:
+                a[3], a[5] = 1.0, -lv
+            else:  # w - level has the sign of y1' - (level/v*) y1 (y1 = eta or xi > 0)
+                a[3], a[1] = 1.0, -lv / prm[I_VSTAR]
+        elif t == EV_RAIL_DISTANCE:
+            a[0], a[1] = prm[I_RCOS], prm[I_RSIN]
+            a[5] = -(prm[I_RCOS] * prm[I_RX] + prm[I_RSIN] * prm[I_RZ] + lv)
+        elif t == EV_SPEED and method == 4:  # on the rail the speed is the velocity along it
+            a[2], a[3], a[5] = prm[I_RCOS], prm[I_RSIN], -lv
+        elif t == EV_PATH_ANGLE and method >= 3:
+            a[2], a[3] = -math.sin(lv), math.cos(lv)
+        else:
+            poly = False
+        out[e, E_POLY] = 1.0 if poly else 0.0
+    return out
+
+
+@kernel
+def event_value(etype, level, method, C, W, order, h, prm):
+    """Value at local step ``h`` of an event function (its zero is the event).
+
+    EV_ALTITUDE: z - level (m).  EV_VERTICAL_SPEED: w - level (m/s).  EV_PATH_ANGLE:
+    w cos(level) - u sin(level), zero where gamma = level (rad), positive above it.
+    EV_SPEED_SIGN: the speed series (row 2 of the workspace, v times a positive factor), whose
+    zero is where the speed vanishes and the model becomes singular.
+    """
+    if etype == EV_SPEED_SIGN:
+        return horner(W[2], order - 1, h)
+    y1 = horner(C[1], order, h)
+    if etype == EV_RAIL_DISTANCE:
+        return ((horner(C[0], order, h) - prm[I_RX]) * prm[I_RCOS]
+                + (y1 - prm[I_RZ]) * prm[I_RSIN] - level)
+    if etype == EV_ALTITUDE:
+        if method >= 3:
+            z = y1
+        else:
+            # eta or xi = 1 + d near the reference altitude: log1p keeps d's digits
+            d = (C[1, 0] - 1.0) + h * horner(C[1, 1:], order - 1, h)
+            z = prm[I_Z0] + (prm[I_ELL] if method == 1 else -prm[I_ELL]) * math.log1p(d)
+        return z - level
+    dy1 = horner(C[3], order, h)
+    if method >= 3:
+        u = horner(C[2], order, h)
+        w = dy1
+    else:
+        u = prm[I_VSTAR] * horner(C[2], order, h)
+        if method == 2:
+            u = -u
+        w = prm[I_VSTAR] * dy1 / y1
+    if etype == EV_VERTICAL_SPEED:
+        return w - level
+    if etype == EV_SPEED:
+        return math.sqrt(u * u + w * w) - level
+    return w * math.cos(level) - u * math.sin(level)
+
+
+@kernel
+def no_root(g, order, h):
+    """True if ``sum g_n s^n`` cannot vanish for |s| <= |h|: |g_0| > sum_{n>=1} |g_n| |h|^n."""
+    bound = 0.0
+    hp = 1.0
+    ah = abs(h)
+    for n in range(1, order + 1):
+        hp *= ah
+        bound += abs(g[n]) * hp
+    return abs(g[0]) > bound
+
+
+@inline_kernel
+def no_root_hp(g, order, hp):
+    """:func:`no_root` with the powers ``hp[n] = h^n`` precomputed for the step."""
+    bound = 0.0
+    for n in range(1, order + 1):
+        bound += abs(g[n] * hp[n])
+    return abs(g[0]) > bound
+
+
+@kernel
+def locate_poly(g, order, lo, hi):
+    """Bisection for the zero of the polynomial ``g`` between local steps lo and hi."""
+    f_lo = horner(g, order, lo)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid == lo or mid == hi:
+            break
+        f_mid = horner(g, order, mid)
+        if f_mid == 0.0:
+            return mid
+        if (f_mid < 0.0) == (f_lo < 0.0):
+            lo = mid
+            f_lo = f_mid
+        else:
+            hi = mid
+    return hi
+
+
+@kernel
+def accept(etype, level, method, C, order, h, prm):
+    """A path-angle zero is at gamma = level or at level + 180 deg; keep the first only."""
+    if etype != EV_PATH_ANGLE:
+        return True
+    y1 = horner(C[1], order, h)
+    if method >= 3:
+        u = horner(C[2], order, h)
+        w = horner(C[3], order, h)
+    else:
+        u = horner(C[2], order, h) * (1.0 if method == 1 else -1.0)
+        w = horner(C[3], order, h) / y1
+    return u * math.cos(level) + w * math.sin(level) > 0.0
+
+
+@kernel
+def crossed(g_a, g_b, direction, first):
+    """True if the change from g_a to g_b is an event of the given direction: a sign change, or
+    reaching zero from a nonzero value.
+
+    A function that is zero at a sample and then moves away is not a crossing (it crossed, or
+    touched, at the sample before, or it held at the start of the arc, which is no crossing:
+    docs/theory.md, "Events at the start").  The one exception is the ground (``direction``
+    :data:`DIR_GROUND`): at the very start of a flight (``first``) a flight that starts on it
+    and moves below it hits it there.
+    """
+    if direction <= 0.0 and g_a > 0.0 and g_b <= 0.0:
+        return True
+    if direction >= 0.0 and g_a < 0.0 and g_b >= 0.0:
+        return True
+    return first and direction < -1.5 and g_a == 0.0 and g_b < 0.0
+
+
+@kernel
+def start_scale(etype, level, method, C, W, order, prm, ev, e, poly):
+    """The size of the terms of event function ``e`` at local step 0 (its rounding scale): a
+    value within :data:`START_ZERO_ULPS` rounding units of it is a zero.  A path angle's
+    function ``v sin(gamma - level)`` is scaled by ``|u| + |w|`` (cos and sin of the level are
+    rounded: at 90 deg the cosine is 6e-17, not 0)."""
+    if poly and etype != EV_PATH_ANGLE:
+        sc = abs(ev[e, E_C])
+        for i in range(4):
+            sc += abs(ev[e, E_A0 + i] * C[i, 0])
+        return sc + abs(ev[e, E_AW] * W[2, 0])
+    if etype == EV_PATH_ANGLE or etype == EV_SPEED:
+        if method >= 3:
+            u = C[2, 0]
+            w = C[3, 0]
+        else:
+            u = prm[I_VSTAR] * C[2, 0]
+            w = prm[I_VSTAR] * C[3, 0] / C[1, 0]
+        if etype == EV_SPEED:
+            return math.sqrt(u * u + w * w) + abs(level)
+        return abs(u) + abs(w)
+    return 0.0
+
+
+@kernel
+def locate(etype, level, method, C, W, order, prm, lo, hi):
+    """Bisection for the zero of an event function between local steps lo and hi."""
+    f_lo = event_value(etype, level, method, C, W, order, lo, prm)
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        if mid == lo or mid == hi:
+            break
+        f_mid = event_value(etype, level, method, C, W, order, mid, prm)
+        if f_mid == 0.0:
+            return mid
+        if (f_mid < 0.0) == (f_lo < 0.0):
+            lo = mid
+            f_lo = f_mid
+        else:
+            hi = mid
+    return hi
+
+
+@inline_kernel
+def record_event(EV, n_ev, e, s_e):
+    """Append the event record ``(e, s_e)`` to the first ``n_ev`` rows of ``EV``, doubling it
+    when full; returns ``(EV, n_ev + 1)``."""
+    if n_ev == EV.shape[0]:
+        EV2 = np.empty((2 * n_ev, 2))
+        EV2[:n_ev] = EV
+        EV = EV2
+    EV[n_ev, 0] = e
+    EV[n_ev, 1] = s_e
+    return EV, n_ev + 1
+
+
+@inline_kernel
+def linear_event(ev, e, C, W, order, g):
+    """``g[0..order]``: the polynomial in the local step of event ``e`` of a linearised table
+    (:func:`linearize_events`), the weights ``E_A0..E_A3`` on rows 0..3 of ``C``, ``E_AW`` on the
+    speed row ``W[2]`` and the constant ``E_C``; rows with a zero weight skipped (most events
+    read one row: z, w, the speed)."""
+    for n in range(order + 1):
+        g[n] = 0.0
+    for i in range(4):
+        a_i = ev[e, E_A0 + i]
+        if a_i != 0.0:
+            for n in range(order + 1):
+                g[n] += a_i * C[i, n]
+    aw = ev[e, E_AW]
+    if aw != 0.0:
+        for n in range(order):
+            g[n] += aw * W[2, n]
+    g[0] += ev[e, E_C]
+
+
+@inline_kernel
+def moves_away(g, order, hp, edir):
+    """True if the event polynomial ``g`` moves away from the side of an event of direction
+    ``edir`` through the whole step whose powers are ``hp``: along the step (sigma in [0, 1],
+    g = sum g_n hs^n sigma^n) the derivative is at least g_1 hs - sum_{n>=2} n |g_n hs^n|, so
+    it keeps the sign of g_1 hs (a flight climbing away from the ground needs no sampling)."""
+    d1 = g[1] * hp[1]
+    dvar = 0.0
+    for n in range(2, order + 1):
+        dvar += n * abs(g[n] * hp[n])
+    return (edir < 0.0 and g[0] >= 0.0 and d1 > dvar) or \
+        (edir > 0.0 and g[0] <= 0.0 and -d1 > dvar)

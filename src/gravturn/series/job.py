@@ -1,0 +1,73 @@
+"""What a continuation is asked to do and how it ends: the method codes, the ``job`` vector
+(its layout, :func:`make_job`, the settings the step loops read from it), the series order for a
+tolerance (Jorba and Zou), and the status codes of the step loops."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._jit import inline_kernel
+
+__all__ = ["DONE", "EVENT", "NONFINITE", "COLLAPSE", "MAX_STEPS", "METHOD_I", "METHOD_II",
+           "METHOD_III", "RAIL", "REST", "LOCAL_FRACTION", "J_S0", "J_S1", "J_TOL", "J_ORDER",
+           "J_MAX_STEPS", "J_SAMPLES", "J_FIRST", "J_FLOOR", "JOB_SIZE", "make_job",
+           "order_for_tol", "job_settings"]
+
+# Statuses of the step loops (mapped to :class:`gravturn.Status` by the caller): ``DONE``
+# reached ``s_end``; ``EVENT`` a terminal event ended it; ``NONFINITE`` a coefficient was not
+# finite (e.g. speed zero); ``COLLAPSE`` the step fell below ``1e-13`` of the span;
+# ``MAX_STEPS`` the step budget was spent.
+DONE, EVENT, NONFINITE, COLLAPSE, MAX_STEPS = 0, 1, 2, 3, 4
+
+# Method codes: the series methods I, II, III, the rail and the start from rest (codes 4 and 5
+# use the physical variables of method III).
+METHOD_I, METHOD_II, METHOD_III, RAIL, REST = 1, 2, 3, 4, 5
+
+
+# Local tolerance as a fraction of the requested one: the global error at burn-out is the sum of
+# some tens of local errors, each smaller than its estimate (the last retained term bounds the
+# neglected tail).  Calibrated so that the true burn-out error is close to, and not above, tol
+# (see tests/test_error_estimate.py).
+LOCAL_FRACTION = 1.0
+
+
+# Layout of the ``job`` vector of :func:`~gravturn.series.stepping.propagate` (few arguments:
+# numba's dispatch cost grows with each array argument, and one trajectory takes only
+# microseconds).
+J_S0, J_S1, J_TOL, J_ORDER, J_MAX_STEPS, J_SAMPLES, J_FIRST, J_FLOOR = range(8)
+JOB_SIZE = J_FLOOR + 4
+
+
+def make_job(s0: float, s1: float, tol: float, order: int, max_steps: int, floors,
+             n_samples: int = 8, first_arc: bool = True) -> np.ndarray:
+    """The ``job`` vector of :func:`~gravturn.series.stepping.propagate` (its parameters
+    tell what each entry is)."""
+    job = np.empty(JOB_SIZE)
+    job[J_S0], job[J_S1], job[J_TOL], job[J_ORDER] = s0, s1, tol, order
+    job[J_MAX_STEPS], job[J_SAMPLES] = max_steps, n_samples
+    job[J_FIRST] = 1.0 if first_arc else 0.0
+    job[J_FLOOR:J_FLOOR + 4] = floors
+    return job
+
+
+def order_for_tol(tol: float) -> int:
+    """Taylor order for a tolerance, Jorba-Zou: ``ceil(-ln(tol)/2 + 1)``, at least 4."""
+    return max(4, int(math.ceil(-math.log(tol) / 2.0 + 1.0)))
+
+
+@inline_kernel
+def job_settings(job):
+    """The settings of the step loops (:func:`~gravturn.series.stepping.propagate`,
+    :func:`~gravturn.series.batch.propagate_lanes`) from a ``job`` vector: start and end,
+    order, step budget, event samples, first-arc flag, error floors, direction, span, the
+    logarithms of the tolerance roots of the step-size rule and the collapse threshold."""
+    s0 = job[J_S0]
+    s_end = job[J_S1]
+    order = int(job[J_ORDER])
+    tol_loc = job[J_TOL] * LOCAL_FRACTION
+    span = abs(s_end - s0)
+    return (s0, s_end, order, int(job[J_MAX_STEPS]), int(job[J_SAMPLES]), job[J_FIRST] != 0.0,
+            job[J_FLOOR:J_FLOOR + 4], 1.0 if s_end >= s0 else -1.0, span,
+            math.log(tol_loc) / order, math.log(tol_loc) / (order - 1), 1e-13 * span)

@@ -1,0 +1,325 @@
+"""One step of a series solution and the step loop :func:`propagate` of one trajectory.
+
+Order and step follow Jorba and Zou (2005): the order is ``p = ceil(-ln(tol)/2 + 1)``
+(:func:`gravturn.series.job.order_for_tol`); the step is the largest h for which the last two
+terms of every component are below the local tolerance, ``|c_{i,j}| h^j <= tol_loc * scale_i``
+for ``j = p-1, p``, where ``scale_i = max(|y_i|, floor_i)`` is a per-component relative scale with
+an absolute floor of 1 m or 1 m/s (expressed in the method's own variables).  The error estimate
+of a step is the size of its last retained term, ``max_i |c_{i,p}| h^p / scale_i``.  Dense output
+is the stored polynomial of each segment.  The events of a step are found on its polynomial
+(:mod:`gravturn.series.event_location`).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .._jit import inline_kernel, kernel
+from ..dynamics import I_ELL, I_VSTAR, I_X0, I_Z0
+from .arithmetic import horner
+from .event_location import (E_DIR, E_LEVEL, E_POLY, E_TERM, E_TYPE, EV_PATH_ANGLE,
+                             START_ZERO_ULPS, accept, crossed, event_value, linear_event, locate,
+                             locate_poly, moves_away, no_root, no_root_hp, record_event,
+                             start_scale)
+from .job import COLLAPSE, DONE, EVENT, MAX_STEPS, METHOD_I, METHOD_III, NONFINITE, job_settings
+from .recurrence import NWORK, method_coefficients
+
+__all__ = ["scales", "powers", "polynomial_end", "error_of", "log_step", "advance", "propagate",
+           "summed_error", "burnout_physical"]
+
+@inline_kernel
+def scales(method, y, floors, out):
+    """Per-component error scales ``max(|y_i|, floor_i)`` in the method's variables."""
+    if method >= 3:
+        for i in range(4):
+            out[i] = max(abs(y[i]), floors[i])
+    else:
+        # y = (chi|beta, eta|xi, chi'|beta', eta'|xi'); eta, xi > 0 are controlled relatively
+        # (an absolute error in z/ell); the floor of eta'|xi' is 1 m/s in w = v* eta'/eta.
+        out[0] = max(abs(y[0]), floors[0])
+        out[1] = abs(y[1])
+        out[2] = max(abs(y[2]), floors[2])
+        out[3] = max(abs(y[3]), floors[3] * abs(y[1]))
+
+
+@inline_kernel
+def powers(hs, order, hp):
+    """``hp[n] = hs^n`` for n = 0..order, by repeated multiplication (the signed step's
+    powers)."""
+    hp[0] = 1.0
+    for n in range(1, order + 1):
+        hp[n] = hp[n - 1] * hs
+
+
+@inline_kernel
+def polynomial_end(C, order, hp, y_new):
+    """``y_new[i] = sum_n C[i, n] hp[n]`` for rows 0..3, summed from n = 0 up (the state at the
+    end of a step whose powers are ``hp``)."""
+    for i in range(4):
+        acc = C[i, 0]
+        for n in range(1, order + 1):
+            acc += C[i, n] * hp[n]
+        y_new[i] = acc
+
+
+@inline_kernel
+def error_of(C, order, ahp, scale):
+    """The error estimate of a step of size ``|h|^order = ahp``: the largest scaled last
+    term, ``max_i |c_{i,order}| ahp / scale_i``."""
+    err = 0.0
+    for i in range(4):
+        e_i = abs(C[i, order]) * ahp / scale[i]
+        if e_i > err:
+            err = e_i
+    return err
+
+
+@inline_kernel
+def log_step(C, order, scale, log_tol_root_0, log_tol_root_1):
+    """The logarithm of the step size of a segment with coefficients ``C`` (rows 0..3) and
+    error scales ``scale`` (inf if its last two orders vanish): the largest h with
+    ``|c_ij| h^j <= tol scale_i`` for j = order - 1, order, i.e. the minimum over j of
+    ``log((tol / max_i |c_ij| / scale_i)^(1/j))``, taken on the logarithms (one exp per step).
+    Shared by :func:`advance` and the quiet lane steps, so that both take the same steps."""
+    lh = math.inf
+    for j in range(order - 1, order + 1):
+        amax = 0.0
+        for i in range(4):
+            a = abs(C[i, j]) / scale[i]
+            if a > amax:
+                amax = a
+        if amax > 0.0:
+            lj = math.log(amax) * (-1.0 / j) + (log_tol_root_1 if j == order - 1
+                                                else log_tol_root_0)
+            if lj < lh:
+                lh = lj
+    return lh
+
+
+@inline_kernel
+def advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, direction,
+             log_tol_root_0, log_tol_root_1, h_min, n_samples, floors, scale, y_new, gpoly, hp):
+    """One step of :func:`propagate` from ``s``, given the coefficients ``C``, ``W`` of the
+    segment there (``C`` is row ``k`` of the segment blocks: its row 4 receives the start,
+    step and error): the step size, the events in the step, the state at its end
+    (written to ``y``).  :func:`propagate` and the SIMD-lane batch loop share it, so that both
+    take the same steps to the bit.
+
+    Returns ``(code, s, EV, n_ev)``: ``code`` -1 to go on from the new ``s``, or the status
+    that ends the flight (``NONFINITE``, ``COLLAPSE``: the segment is not kept; ``DONE``,
+    ``EVENT``: it is); ``EV``, ``n_ev`` the recorded events (``EV`` may have grown).
+    """
+    n_ev_before = n_ev
+    n_ev_types = ev.shape[0]
+    # a non-finite value anywhere in the recurrence reaches the top orders; the state itself
+    # is column 0
+    for i in range(4):
+        if not (math.isfinite(C[i, 0]) and math.isfinite(C[i, 1]) and
+                math.isfinite(C[i, order - 1]) and math.isfinite(C[i, order])):
+            return NONFINITE, s, EV, n_ev
+    scales(method, y, floors, scale)
+    h = math.exp(log_step(C, order, scale, log_tol_root_0, log_tol_root_1))
+    remaining = abs(s_end - s)
+    last = False
+    if h >= remaining:
+        h = remaining
+        last = True
+    elif h < h_min or not math.isfinite(h):
+        return COLLAPSE, s, EV, n_ev
+    hs = direction * h
+    powers(hs, order, hp)
+    # events: a polynomial whose variation over the step is below its value has no root in
+    # it; otherwise sample the step and locate the sign change by bisection
+    impact = False
+    h_stop = hs
+    i_stop = -1
+    for e in range(n_ev_types):
+        etype = int(ev[e, E_TYPE])
+        level = ev[e, E_LEVEL]
+        edir = ev[e, E_DIR]
+        poly = ev[e, E_POLY] != 0.0
+        if method == 4 and etype == EV_PATH_ANGLE:
+            continue  # on a rail the path angle is the rail's: it holds or never happens
+        if poly:
+            # the event polynomial, then the proofs that the step holds no event
+            linear_event(ev, e, C, W, order, gpoly)
+            if not impact:
+                # its variation over the step is below |g(0)|, or it moves away from the
+                # event's side
+                if no_root_hp(gpoly, order, hp) or moves_away(gpoly, order, hp, edir):
+                    continue
+            if impact and no_root(gpoly, order, h_stop):
+                continue
+        if poly:
+            g_a = gpoly[0]
+        else:
+            g_a = event_value(etype, level, method, C, W, order, 0.0, prm)
+        start = first_arc and k == 0
+        if start and g_a != 0.0 and abs(g_a) <= START_ZERO_ULPS * 2.220446049250313e-16 * \
+                start_scale(etype, level, method, C, W, order, prm, ev, e, poly):
+            g_a = 0.0  # zero to rounding at the start: it holds there (no crossing)
+        a = 0.0
+        for j in range(1, n_samples + 1):
+            b = hs * j / n_samples
+            if impact and abs(b) >= abs(h_stop):
+                b = h_stop  # sample up to the terminal event itself, then stop
+            if poly:
+                g_b = horner(gpoly, order, b)
+            else:
+                g_b = event_value(etype, level, method, C, W, order, b, prm)
+            if crossed(g_a, g_b, edir, start and j == 1):
+                if g_a == 0.0:
+                    he = a  # the ground at the start of the flight (see crossed)
+                elif poly:
+                    he = locate_poly(gpoly, order, a, b)
+                else:
+                    he = locate(etype, level, method, C, W, order, prm, a, b)
+                if not accept(etype, level, method, C, order, he, prm):
+                    g_a = g_b
+                    a = b
+                    continue
+                if ev[e, E_TERM] != 0.0:
+                    if not impact or abs(he) < abs(h_stop):
+                        impact = True
+                        h_stop = he
+                        i_stop = e
+                    break
+                EV, n_ev = record_event(EV, n_ev, e, s + he)
+            g_a = g_b
+            a = b
+            if impact and b == h_stop:
+                break
+    if impact:
+        # drop recorded events beyond the terminal one (they belong to the same step)
+        keep = 0
+        for q in range(n_ev):
+            if q < n_ev_before or direction * (EV[q, 1] - (s + h_stop)) <= 0.0:
+                EV[keep, 0] = EV[q, 0]
+                EV[keep, 1] = EV[q, 1]
+                keep += 1
+        EV, n_ev = record_event(EV, keep, i_stop, s + h_stop)
+        hs = h_stop
+    if impact:
+        for i in range(4):
+            y_new[i] = horner(C[i], order, hs)
+        ahp = abs(hs) ** order
+    else:
+        polynomial_end(C, order, hp, y_new)
+        ahp = abs(hp[order])
+    err = error_of(C, order, ahp, scale)
+    C[4, 0] = s
+    C[4, 1] = hs
+    C[4, 2] = err
+    for i in range(4):
+        y[i] = y_new[i]
+    if impact:
+        return EVENT, s + hs, EV, n_ev
+    if last:
+        return DONE, s_end, EV, n_ev
+    return -1, s + hs, EV, n_ev
+
+
+@kernel
+def propagate(method, y0, prm, job, ev):
+    """Continue a series solution from ``s0`` to ``s_end`` (either direction).
+
+    Parameters
+    ----------
+    method : int
+        1, 2 or 3 (methods I, II, III), 4 (rail), 5 (start from rest).
+    y0 : ndarray, shape (4,)
+        Initial state in the method's variables.
+    prm : ndarray
+        Packed parameters (:mod:`gravturn.dynamics`).
+    job : ndarray, shape (JOB_SIZE,)
+        (:func:`~gravturn.series.job.make_job`) ``s0, s_end`` (independent variable at the
+        start and the end: local t, tau or mu), ``tol`` (relative, with absolute floors), the
+        series ``order``, the step budget, the number of event samples per step, whether this
+        arc starts a new state (the flight, or the free flight after a kick or a rail release:
+        an event function zero to rounding at its start holds there and is no crossing, except
+        the ground, :data:`~gravturn.series.event_location.DIR_GROUND`), and the 4 absolute
+        floors of the error scales.
+    ev : ndarray, shape (n_events, EV_COLUMNS)
+        Events: type (EV_*), level (physical units, angles in rad), direction (+1 rising,
+        -1 falling, 0 both, ``DIR_GROUND`` the ground), terminal (1) or recorded (0), and the
+        linear form of the event function
+        (:func:`~gravturn.series.event_location.linearize_events`).
+
+    Returns
+    -------
+    status, n, BLOCK, s_reached, y0, y1, y2, y3, EV
+        Status code (``EVENT`` when a terminal event ended it: the last recorded event); number
+        of segments; ``BLOCK[k]`` (5, order + 1): rows 0..3 the coefficients of the segment, row
+        4 starting with (start, signed step, error estimate); the independent
+        variable and the state reached; the recorded events ``EV[q] = (event index, s)``.
+        (Few returned arrays: numba boxes each one at a cost of ~0.3 us.)
+    """
+    (s0, s_end, order, max_steps, n_samples, first_arc, floors, direction, span, log_tol_root_0,
+     log_tol_root_1, h_min) = job_settings(job)
+    cap = 32
+    # one block per segment: rows 0..3 the coefficients, row 4 (start, step, error)
+    BLOCK = np.empty((cap, 5, order + 1))
+    W = np.empty((NWORK, order + 1))
+    scale = np.empty(4)
+    y = y0.copy()
+    y_new = np.empty(4)
+    gpoly = np.empty(order + 1)
+    hp = np.empty(order + 1)
+    EV = np.empty((8, 2))
+    n_ev = 0
+    s = s0
+    k = 0
+    status = DONE
+    while True:
+        if span == 0.0:
+            break
+        if k >= max_steps:
+            status = MAX_STEPS
+            break
+        if k == cap:
+            B2 = np.empty((2 * cap, 5, order + 1))
+            B2[:cap] = BLOCK
+            BLOCK, cap = B2, 2 * cap
+        C = BLOCK[k]
+        method_coefficients(method, s, y, order, prm, C, W)
+        code, s, EV, n_ev = advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc,
+                                     s_end, direction, log_tol_root_0, log_tol_root_1, h_min,
+                                     n_samples, floors, scale, y_new, gpoly, hp)
+        if code == NONFINITE or code == COLLAPSE:
+            status = code
+            break
+        k += 1
+        if code >= 0:
+            status = code
+            break
+    return status, k, BLOCK[:k], s, y[0], y[1], y[2], y[3], EV[:n_ev]
+
+
+@kernel
+def summed_error(BLOCK, n):
+    """Sum of the error estimates of the first ``n`` segments, left to right (no fast math)."""
+    err = 0.0
+    for k in range(n):
+        err += BLOCK[k, 4, 2]
+    return err
+
+
+@kernel
+def burnout_physical(method, q0, q1, q2, q3, prm):
+    """The burn-out state in physical variables, with the operations (and their order) of the
+    single-trajectory path of :func:`gravturn.simulate`.  A kernel of its own, compiled without
+    fast-math flags, so that a fast-math caller cannot contract or reorder it."""
+    if method == METHOD_III:
+        return q0, q1, q2, q3
+    ell = prm[I_ELL]
+    vs = prm[I_VSTAR]
+    x = prm[I_X0] + ell * q0
+    if method == METHOD_I:
+        z = prm[I_Z0] + ell * math.log(q1)
+        u = vs * q2
+    else:
+        z = prm[I_Z0] + (-ell) * math.log(q1)
+        u = -vs * q2
+    return x, z, u, vs * q3 / q1
