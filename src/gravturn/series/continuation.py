@@ -28,11 +28,8 @@ from .batch import *  # noqa: F401,F403
 from .event_location import *  # noqa: F401,F403
 from .job import *  # noqa: F401,F403
 from .recurrence import *  # noqa: F401,F403
-from .recurrence import method_coefficients
 from .stepping import *  # noqa: F401,F403
 
 __all__ = [*job.__all__, *recurrence.__all__, *event_location.__all__, *stepping.__all__,
            *batch.__all__]
 
-#: The former name of :func:`method_coefficients`, for callers outside the series package.
-_coefficients = method_coefficients

@@ -207,9 +207,9 @@ def _series_XR(case: Case, n: int) -> tuple[list[float], list[float]]:
     W = np.zeros((cont.NWORK, n + 2))
     if la.speed == 0.0:
         prm = rest_prm(case)
-        cont._coefficients(cont.REST, 0.0, np.array([la.x0, la.z0, 0.0, 0.0]), n, prm, C3, W)
+        cont.method_coefficients(cont.REST, 0.0, np.array([la.x0, la.z0, 0.0, 0.0]), n, prm, C3, W)
     else:
-        cont._coefficients(cont.METHOD_III, 0.0, np.array([la.x0, la.z0, la.u0, la.w0]), n,
+        cont.method_coefficients(cont.METHOD_III, 0.0, np.array([la.x0, la.z0, la.u0, la.w0]), n,
                            prm, C3, W)
     R = [float(C3[0, k]) for k in range(n + 1)]
     ell, ts = case.environment.scale_height, case.t_star
