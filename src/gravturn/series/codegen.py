@@ -271,7 +271,7 @@ from gravturn.dynamics import (I_A, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, 
                                I_F11, I_F12, I_F21, I_F22, I_G, I_KA, I_M0, I_SAE, I_T, I_VSTAR,
                                I_X0, I_Z0)
 from gravturn._jit import inline_kernel
-from gravturn.series.batch import LANES
+from gravturn.series.lanes import LANES
 from gravturn.series.codegen import body as _body
 from gravturn.series.simd import lane_intrinsic, quiet_intrinsics
 {imports}
@@ -337,7 +337,8 @@ def _imports(copies) -> str:
 
 
 #: The modules whose public names the copied step loops may use (see :func:`_imports`).
-_HOMES = ("job", "recurrence", "event_location", "stepping", "batch", "variables", "arithmetic")
+_HOMES = ("job", "recurrence", "event_location", "stepping", "lanes", "batch", "variables",
+          "arithmetic")
 
 #: What the generated module defines or imports itself: its recurrence, the SIMD kernels, the
 #: copies, the lane width.
@@ -348,14 +349,14 @@ _DEFINED = {"coefficients", "coefficients_lanes", "quiet_event", "quiet_state", 
 def source(method: int, order: int) -> str:
     """Python source of the generated module for ``method`` (1, 2, 3) and ``order``: the
     unrolled recurrences, the step loop :func:`~gravturn.series.stepping.propagate` calling
-    them, its lock-step lane version :func:`~gravturn.series.batch.propagate_lanes` calling
+    them, its lock-step lane version :func:`~gravturn.series.lanes.propagate_lanes` calling
     their SIMD form (:mod:`gravturn.series.simd`) and a copy of its quiet lane steps
-    (:func:`~gravturn.series.batch.quiet_steps`) calling the SIMD event tests and state update
+    (:func:`~gravturn.series.lanes.quiet_steps`) calling the SIMD event tests and state update
     (:func:`gravturn.series.simd.quiet_intrinsics`), and the batch loop
     :func:`~gravturn.series.batch.propagate_batch` calling both (copied from their source, so
     that they cannot drift apart; the names they use imported from where they live)."""
-    from . import batch, stepping
-    fns = (stepping.propagate, batch.quiet_steps, batch.propagate_lanes, batch.propagate_batch)
+    from . import batch, lanes, stepping
+    fns = (stepping.propagate, lanes.quiet_steps, lanes.propagate_lanes, batch.propagate_batch)
     prop, quiet, lanes, whole = (_function_source(fn, getattr(fn, "py_func", fn).__name__)
                                  for fn in fns)
 

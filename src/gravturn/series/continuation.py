@@ -1,5 +1,5 @@
 """Step-by-step continuation of the series solutions (any of methods I, II, III): one import
-for the names of the step loop, which lives in five modules.
+for the names of the step loop, which lives in six modules.
 
 One series about the launch point converges only within a small radius (4.9 s for the seed vehicle
 started at 50 m/s and 80 deg, against a 140 s burn), so every method is used piecewise: expand
@@ -15,24 +15,26 @@ segments are made from the stored coefficients when asked for (:mod:`gravturn.se
   (:func:`linearize_events`), event functions, crossings and their location;
 - :mod:`gravturn.series.stepping`: one step, the step loop :func:`propagate`,
   :func:`summed_error`, :func:`burnout_physical`;
-- :mod:`gravturn.series.batch`: the lock-step lanes (:func:`propagate_lanes`) and the sweep
-  kernel :func:`propagate_batch`.
+- :mod:`gravturn.series.lanes`: ``LANES`` trajectories in lock step
+  (:func:`propagate_lanes`);
+- :mod:`gravturn.series.batch`: the sweep kernel :func:`propagate_batch`.
 
-``import gravturn.series.continuation as cont`` reaches every public name of the five.
+``import gravturn.series.continuation as cont`` reaches every public name of the six.
 """
 
 from __future__ import annotations
 
-from . import batch, event_location, job, recurrence, stepping
+from . import batch, event_location, job, lanes, recurrence, stepping
 from .batch import *  # noqa: F401,F403
 from .event_location import *  # noqa: F401,F403
 from .job import *  # noqa: F401,F403
+from .lanes import *  # noqa: F401,F403
 from .recurrence import *  # noqa: F401,F403
 from .recurrence import method_coefficients
 from .stepping import *  # noqa: F401,F403
 
 __all__ = [*job.__all__, *recurrence.__all__, *event_location.__all__, *stepping.__all__,
-           *batch.__all__]
+           *lanes.__all__, *batch.__all__]
 
 #: The former name of :func:`method_coefficients`, for callers outside the series package.
 _coefficients = method_coefficients

@@ -15,7 +15,7 @@ from .arithmetic import horner
 __all__ = ["EV_ALTITUDE", "EV_VERTICAL_SPEED", "EV_PATH_ANGLE", "EV_SPEED_SIGN", "EV_SPEED",
            "EV_RAIL_DISTANCE", "E_TYPE", "E_LEVEL", "E_DIR", "E_TERM", "E_A0", "E_A1", "E_A2",
            "E_A3", "E_AW", "E_C", "E_POLY", "EV_COLUMNS", "DIR_GROUND", "START_ZERO_ULPS",
-           "linearize_events", "event_value", "no_root", "no_root_hp", "locate_poly", "accept",
+           "linearize_events", "event_value", "no_root", "no_root_hp", "accept",
            "crossed", "start_scale", "locate", "record_event", "linear_event", "moves_away"]
 
 # Event types (the value function whose sign change is the event)
@@ -137,25 +137,6 @@ def no_root_hp(g, order, hp):
 
 
 @kernel
-def locate_poly(g, order, lo, hi):
-    """Bisection for the zero of the polynomial ``g`` between local steps lo and hi."""
-    f_lo = horner(g, order, lo)
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        if mid == lo or mid == hi:
-            break
-        f_mid = horner(g, order, mid)
-        if f_mid == 0.0:
-            return mid
-        if (f_mid < 0.0) == (f_lo < 0.0):
-            lo = mid
-            f_lo = f_mid
-        else:
-            hi = mid
-    return hi
-
-
-@kernel
 def accept(etype, level, method, C, order, h, prm):
     """A path-angle zero is at gamma = level or at level + 180 deg; keep the first only."""
     if etype != EV_PATH_ANGLE:
@@ -189,11 +170,12 @@ def crossed(g_a, g_b, direction, first):
 
 
 @kernel
-def start_scale(etype, level, method, C, W, order, prm, ev, e, poly):
-    """The size of the terms of event function ``e`` at local step 0 (its rounding scale): a
-    value within :data:`START_ZERO_ULPS` rounding units of it is a zero.  A path angle's
-    function ``v sin(gamma - level)`` is scaled by ``|u| + |w|`` (cos and sin of the level are
-    rounded: at 90 deg the cosine is 6e-17, not 0)."""
+def start_scale(efn, C, W, prm, ev, e):
+    """The size of the terms of event function ``e`` (``efn``: see :func:`locate`) at local
+    step 0 (its rounding scale): a value within :data:`START_ZERO_ULPS` rounding units of it is
+    a zero.  A path angle's function ``v sin(gamma - level)`` is scaled by ``|u| + |w|`` (cos
+    and sin of the level are rounded: at 90 deg the cosine is 6e-17, not 0)."""
+    etype, level, method, poly = efn
     if poly and etype != EV_PATH_ANGLE:
         sc = abs(ev[e, E_C])
         for i in range(4):
@@ -213,14 +195,19 @@ def start_scale(etype, level, method, C, W, order, prm, ev, e, poly):
 
 
 @kernel
-def locate(etype, level, method, C, W, order, prm, lo, hi):
-    """Bisection for the zero of an event function between local steps lo and hi."""
-    f_lo = event_value(etype, level, method, C, W, order, lo, prm)
+def locate(efn, C, W, g, order, prm, lo, hi):
+    """Bisection for the zero of the event function ``efn = (etype, level, method, poly)``
+    between local steps lo and hi: its polynomial ``g`` (a linearised event, ``poly``) or
+    :func:`event_value`."""
+    etype, level, method, poly = efn
+    f_lo = horner(g, order, lo) if poly else event_value(etype, level, method, C, W, order, lo,
+                                                         prm)
     for _ in range(200):
         mid = 0.5 * (lo + hi)
         if mid == lo or mid == hi:
             break
-        f_mid = event_value(etype, level, method, C, W, order, mid, prm)
+        f_mid = horner(g, order, mid) if poly else event_value(etype, level, method, C, W,
+                                                               order, mid, prm)
         if f_mid == 0.0:
             return mid
         if (f_mid < 0.0) == (f_lo < 0.0):

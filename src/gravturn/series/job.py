@@ -5,6 +5,7 @@ tolerance (Jorba and Zou), and the status codes of the step loops."""
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 import numpy as np
 
@@ -13,7 +14,7 @@ from .._jit import inline_kernel
 __all__ = ["DONE", "EVENT", "NONFINITE", "COLLAPSE", "MAX_STEPS", "METHOD_I", "METHOD_II",
            "METHOD_III", "RAIL", "REST", "LOCAL_FRACTION", "J_S0", "J_S1", "J_TOL", "J_ORDER",
            "J_MAX_STEPS", "J_SAMPLES", "J_FIRST", "J_FLOOR", "JOB_SIZE", "make_job",
-           "order_for_tol", "job_settings"]
+           "order_for_tol", "StepSettings", "job_settings"]
 
 # Statuses of the step loops (mapped to :class:`gravturn.Status` by the caller): ``DONE``
 # reached ``s_end``; ``EVENT`` a terminal event ended it; ``NONFINITE`` a coefficient was not
@@ -57,17 +58,28 @@ def order_for_tol(tol: float) -> int:
     return max(4, int(math.ceil(-math.log(tol) / 2.0 + 1.0)))
 
 
+#: The settings a step loop reads from its job vector (:func:`job_settings`): start and end,
+#: order, step budget, event samples per step, first-arc flag, the 4 error floors (a tuple),
+#: direction (+1 or -1), span, the logarithms of the tolerance roots of the step-size rule
+#: (``log(tol_loc)/order``, ``log(tol_loc)/(order - 1)``) and the collapse threshold.  One
+#: argument for the kernels instead of twelve; numbers only, so that passing it costs nothing
+#: (an array in a tuple is reference-counted each time the tuple is passed or read).
+StepSettings = namedtuple("StepSettings", ("s0", "s_end", "order", "max_steps", "n_samples",
+                                           "first_arc", "floors", "direction", "span",
+                                           "log_tol_root_0", "log_tol_root_1", "h_min"))
+
+
 @inline_kernel
 def job_settings(job):
-    """The settings of the step loops (:func:`~gravturn.series.stepping.propagate`,
-    :func:`~gravturn.series.batch.propagate_lanes`) from a ``job`` vector: start and end,
-    order, step budget, event samples, first-arc flag, error floors, direction, span, the
-    logarithms of the tolerance roots of the step-size rule and the collapse threshold."""
+    """The :class:`StepSettings` of the step loops (:func:`~gravturn.series.stepping.propagate`,
+    :func:`~gravturn.series.lanes.propagate_lanes`) from a ``job`` vector."""
     s0 = job[J_S0]
     s_end = job[J_S1]
     order = int(job[J_ORDER])
     tol_loc = job[J_TOL] * LOCAL_FRACTION
     span = abs(s_end - s0)
-    return (s0, s_end, order, int(job[J_MAX_STEPS]), int(job[J_SAMPLES]), job[J_FIRST] != 0.0,
-            job[J_FLOOR:J_FLOOR + 4], 1.0 if s_end >= s0 else -1.0, span,
-            math.log(tol_loc) / order, math.log(tol_loc) / (order - 1), 1e-13 * span)
+    return StepSettings(s0, s_end, order, int(job[J_MAX_STEPS]), int(job[J_SAMPLES]),
+                        job[J_FIRST] != 0.0,
+                        (job[J_FLOOR], job[J_FLOOR + 1], job[J_FLOOR + 2], job[J_FLOOR + 3]),
+                        1.0 if s_end >= s0 else -1.0, span, math.log(tol_loc) / order,
+                        math.log(tol_loc) / (order - 1), 1e-13 * span)

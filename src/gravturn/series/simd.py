@@ -229,8 +229,8 @@ def lane_intrinsic(body: list[str], lanes: int):
 
 
 def quiet_intrinsics(order: int, lanes: int):
-    """The SIMD forms of :func:`gravturn.series.batch.quiet_event_by_lane` and
-    :func:`~gravturn.series.batch.quiet_state_by_lane` for ``order`` (same arguments, the
+    """The SIMD forms of :func:`gravturn.series.lanes.quiet_event_by_lane` and
+    :func:`~gravturn.series.lanes.quiet_state_by_lane` for ``order`` (same arguments, the
     scratch vectors ``g`` and ``hp`` unused; same results to the bit): every loop over the
     orders unrolled, each operation one vector operation on the ``lanes`` lanes of the
     lane-minor arrays.

@@ -21,13 +21,14 @@ from ..dynamics import I_ELL, I_VSTAR, I_X0, I_Z0
 from .arithmetic import horner
 from .event_location import (E_DIR, E_LEVEL, E_POLY, E_TERM, E_TYPE, EV_PATH_ANGLE,
                              START_ZERO_ULPS, accept, crossed, event_value, linear_event, locate,
-                             locate_poly, moves_away, no_root, no_root_hp, record_event,
-                             start_scale)
-from .job import COLLAPSE, DONE, EVENT, MAX_STEPS, METHOD_I, METHOD_III, NONFINITE, job_settings
+                             moves_away, no_root, no_root_hp, record_event, start_scale)
+from .job import (COLLAPSE, DONE, EVENT, MAX_STEPS, METHOD_I, METHOD_III, NONFINITE, RAIL,
+                  job_settings)
 from .recurrence import NWORK, method_coefficients
 
-__all__ = ["scales", "powers", "polynomial_end", "error_of", "log_step", "advance", "propagate",
-           "summed_error", "burnout_physical"]
+__all__ = ["scales", "powers", "polynomial_end", "error_of", "log_step", "step_events",
+           "keep_to_stop", "advance", "propagate", "summed_error", "burnout_physical"]
+
 
 @inline_kernel
 def scales(method, y, floors, out):
@@ -99,48 +100,28 @@ def log_step(C, order, scale, log_tol_root_0, log_tol_root_1):
 
 
 @inline_kernel
-def advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, direction,
-             log_tol_root_0, log_tol_root_1, h_min, n_samples, floors, scale, y_new, gpoly, hp):
-    """One step of :func:`propagate` from ``s``, given the coefficients ``C``, ``W`` of the
-    segment there (``C`` is row ``k`` of the segment blocks: its row 4 receives the start,
-    step and error): the step size, the events in the step, the state at its end
-    (written to ``y``).  :func:`propagate` and the SIMD-lane batch loop share it, so that both
-    take the same steps to the bit.
+def step_events(method, s, C, W, prm, ev, EV, n_ev, start, settings, hs, gpoly, hp):
+    """The events in the step of signed size ``hs`` from ``s`` (``start``: the step starts the
+    arc, whose first state is new; ``settings``: the job's; ``hp``: the powers of ``hs``;
+    ``gpoly``: scratch).
 
-    Returns ``(code, s, EV, n_ev)``: ``code`` -1 to go on from the new ``s``, or the status
-    that ends the flight (``NONFINITE``, ``COLLAPSE``: the segment is not kept; ``DONE``,
-    ``EVENT``: it is); ``EV``, ``n_ev`` the recorded events (``EV`` may have grown).
+    A polynomial event whose variation over the step is below its value has no root in it, nor
+    one that moves away from the event's side; any other is sampled at ``n_samples`` points and
+    a sign change located by bisection.  A recorded event is appended to ``EV`` (the first
+    ``n_ev`` rows); the terminal event nearest the start ends the step.  Returns ``(i_stop,
+    h_stop, EV, n_ev)``: the index of that terminal event (-1 if none) and its local step.
     """
-    n_ev_before = n_ev
-    n_ev_types = ev.shape[0]
-    # a non-finite value anywhere in the recurrence reaches the top orders; the state itself
-    # is column 0
-    for i in range(4):
-        if not (math.isfinite(C[i, 0]) and math.isfinite(C[i, 1]) and
-                math.isfinite(C[i, order - 1]) and math.isfinite(C[i, order])):
-            return NONFINITE, s, EV, n_ev
-    scales(method, y, floors, scale)
-    h = math.exp(log_step(C, order, scale, log_tol_root_0, log_tol_root_1))
-    remaining = abs(s_end - s)
-    last = False
-    if h >= remaining:
-        h = remaining
-        last = True
-    elif h < h_min or not math.isfinite(h):
-        return COLLAPSE, s, EV, n_ev
-    hs = direction * h
-    powers(hs, order, hp)
-    # events: a polynomial whose variation over the step is below its value has no root in
-    # it; otherwise sample the step and locate the sign change by bisection
+    order = settings.order
+    n_samples = settings.n_samples
     impact = False
     h_stop = hs
     i_stop = -1
-    for e in range(n_ev_types):
+    for e in range(ev.shape[0]):
         etype = int(ev[e, E_TYPE])
         level = ev[e, E_LEVEL]
         edir = ev[e, E_DIR]
         poly = ev[e, E_POLY] != 0.0
-        if method == 4 and etype == EV_PATH_ANGLE:
+        if method == RAIL and etype == EV_PATH_ANGLE:
             continue  # on a rail the path angle is the rail's: it holds or never happens
         if poly:
             # the event polynomial, then the proofs that the step holds no event
@@ -152,30 +133,25 @@ def advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, d
                     continue
             if impact and no_root(gpoly, order, h_stop):
                 continue
-        if poly:
-            g_a = gpoly[0]
-        else:
-            g_a = event_value(etype, level, method, C, W, order, 0.0, prm)
-        start = first_arc and k == 0
+        efn = (etype, level, method, poly)
+        g_a = gpoly[0] if poly else event_value(etype, level, method, C, W, order, 0.0, prm)
         if start and g_a != 0.0 and abs(g_a) <= START_ZERO_ULPS * 2.220446049250313e-16 * \
-                start_scale(etype, level, method, C, W, order, prm, ev, e, poly):
+                start_scale(efn, C, W, prm, ev, e):
             g_a = 0.0  # zero to rounding at the start: it holds there (no crossing)
         a = 0.0
         for j in range(1, n_samples + 1):
             b = hs * j / n_samples
             if impact and abs(b) >= abs(h_stop):
                 b = h_stop  # sample up to the terminal event itself, then stop
+            # (not a helper taking the arrays: each call would count their references, at every
+            # sample)
             if poly:
                 g_b = horner(gpoly, order, b)
             else:
                 g_b = event_value(etype, level, method, C, W, order, b, prm)
             if crossed(g_a, g_b, edir, start and j == 1):
-                if g_a == 0.0:
-                    he = a  # the ground at the start of the flight (see crossed)
-                elif poly:
-                    he = locate_poly(gpoly, order, a, b)
-                else:
-                    he = locate(etype, level, method, C, W, order, prm, a, b)
+                # at the start of the flight the ground is hit where it is (see crossed)
+                he = a if g_a == 0.0 else locate(efn, C, W, gpoly, order, prm, a, b)
                 if not accept(etype, level, method, C, order, he, prm):
                     g_a = g_b
                     a = b
@@ -191,17 +167,63 @@ def advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, d
             a = b
             if impact and b == h_stop:
                 break
-    if impact:
-        # drop recorded events beyond the terminal one (they belong to the same step)
-        keep = 0
-        for q in range(n_ev):
-            if q < n_ev_before or direction * (EV[q, 1] - (s + h_stop)) <= 0.0:
-                EV[keep, 0] = EV[q, 0]
-                EV[keep, 1] = EV[q, 1]
-                keep += 1
-        EV, n_ev = record_event(EV, keep, i_stop, s + h_stop)
+    return i_stop, h_stop, EV, n_ev
+
+
+@inline_kernel
+def keep_to_stop(EV, n_ev_before, n_ev, i_stop, s_stop, direction):
+    """The records of a step ended by terminal event ``i_stop`` at ``s_stop``: the events
+    recorded in the step beyond it dropped (those of earlier steps, the first ``n_ev_before``,
+    kept), the terminal event appended; returns ``(EV, n_ev)``."""
+    keep = 0
+    for q in range(n_ev):
+        if q < n_ev_before or direction * (EV[q, 1] - s_stop) <= 0.0:
+            EV[keep, 0] = EV[q, 0]
+            EV[keep, 1] = EV[q, 1]
+            keep += 1
+    return record_event(EV, keep, i_stop, s_stop)
+
+
+@inline_kernel
+def advance(method, s, y, C, W, prm, ev, EV, n_ev, k, settings, scale, y_new, gpoly, hp):
+    """One step of :func:`propagate` from ``s``, given the coefficients ``C``, ``W`` of the
+    segment there (``C`` is row ``k`` of the segment blocks: its row 4 receives the start,
+    step and error): the step size, the events in the step (:func:`step_events`), the state at
+    its end (written to ``y``).  :func:`propagate` and the lanes (:mod:`gravturn.series.lanes`)
+    share it, so that both take the same steps to the bit.  ``settings``: the
+    :class:`~gravturn.series.job.StepSettings` of the job; ``scale``, ``y_new`` (4),
+    ``gpoly``, ``hp`` (order + 1): scratch vectors (arrays, not a tuple of them: numba counts
+    the references of an array each time a tuple holding it is passed or read).
+
+    Returns ``(code, s, EV, n_ev)``: ``code`` -1 to go on from the new ``s``, or the status
+    that ends the flight (``NONFINITE``, ``COLLAPSE``: the segment is not kept; ``DONE``,
+    ``EVENT``: it is); ``EV``, ``n_ev`` the recorded events (``EV`` may have grown).
+    """
+    order = settings.order
+    # a non-finite value anywhere in the recurrence reaches the top orders; the state itself
+    # is column 0
+    for i in range(4):
+        if not (math.isfinite(C[i, 0]) and math.isfinite(C[i, 1]) and
+                math.isfinite(C[i, order - 1]) and math.isfinite(C[i, order])):
+            return NONFINITE, s, EV, n_ev
+    scales(method, y, settings.floors, scale)
+    h = math.exp(log_step(C, order, scale, settings.log_tol_root_0, settings.log_tol_root_1))
+    remaining = abs(settings.s_end - s)
+    last = False
+    if h >= remaining:
+        h = remaining
+        last = True
+    elif h < settings.h_min or not math.isfinite(h):
+        return COLLAPSE, s, EV, n_ev
+    hs = settings.direction * h
+    powers(hs, order, hp)
+    n_ev_before = n_ev
+    i_stop, h_stop, EV, n_ev = step_events(method, s, C, W, prm, ev, EV, n_ev,
+                                           settings.first_arc and k == 0, settings, hs, gpoly,
+                                           hp)
+    if i_stop >= 0:
+        EV, n_ev = keep_to_stop(EV, n_ev_before, n_ev, i_stop, s + h_stop, settings.direction)
         hs = h_stop
-    if impact:
         for i in range(4):
             y_new[i] = horner(C[i], order, hs)
         ahp = abs(hs) ** order
@@ -214,10 +236,10 @@ def advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc, s_end, d
     C[4, 2] = err
     for i in range(4):
         y[i] = y_new[i]
-    if impact:
+    if i_stop >= 0:
         return EVENT, s + hs, EV, n_ev
     if last:
-        return DONE, s_end, EV, n_ev
+        return DONE, settings.s_end, EV, n_ev
     return -1, s + hs, EV, n_ev
 
 
@@ -256,8 +278,8 @@ def propagate(method, y0, prm, job, ev):
         variable and the state reached; the recorded events ``EV[q] = (event index, s)``.
         (Few returned arrays: numba boxes each one at a cost of ~0.3 us.)
     """
-    (s0, s_end, order, max_steps, n_samples, first_arc, floors, direction, span, log_tol_root_0,
-     log_tol_root_1, h_min) = job_settings(job)
+    settings = job_settings(job)
+    order = settings.order
     cap = 32
     # one block per segment: rows 0..3 the coefficients, row 4 (start, step, error)
     BLOCK = np.empty((cap, 5, order + 1))
@@ -269,13 +291,13 @@ def propagate(method, y0, prm, job, ev):
     hp = np.empty(order + 1)
     EV = np.empty((8, 2))
     n_ev = 0
-    s = s0
+    s = settings.s0
     k = 0
     status = DONE
     while True:
-        if span == 0.0:
+        if settings.span == 0.0:
             break
-        if k >= max_steps:
+        if k >= settings.max_steps:
             status = MAX_STEPS
             break
         if k == cap:
@@ -284,9 +306,8 @@ def propagate(method, y0, prm, job, ev):
             BLOCK, cap = B2, 2 * cap
         C = BLOCK[k]
         method_coefficients(method, s, y, order, prm, C, W)
-        code, s, EV, n_ev = advance(method, s, y, C, W, order, prm, ev, EV, n_ev, k, first_arc,
-                                     s_end, direction, log_tol_root_0, log_tol_root_1, h_min,
-                                     n_samples, floors, scale, y_new, gpoly, hp)
+        code, s, EV, n_ev = advance(method, s, y, C, W, prm, ev, EV, n_ev, k, settings, scale,
+                                    y_new, gpoly, hp)
         if code == NONFINITE or code == COLLAPSE:
             status = code
             break
