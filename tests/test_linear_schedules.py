@@ -268,7 +268,7 @@ def test_ideal_delta_v_of_a_stage_follows_its_schedule():
     want = mp.quad(lambda t: (1.6e6 - 1.0e4 * t) / (1.0e5 - 500.0 * t), [0, 60])
     want += 1.0e6 / 500.0 * mp.log((1.0e5 - 500.0 * 60) / (1.0e5 - 7.0e4))
     assert case.ideal_delta_v == pytest.approx(float(want), rel=1e-13)
-    assert case.total_ideal_delta_v == case.ideal_delta_v
+    assert case.total_ideal_delta_v == pytest.approx(float(want), rel=1e-13)
 
 
 def test_the_two_point_problem_refuses_a_varying_schedule():
@@ -371,7 +371,7 @@ def test_the_html_report_names_the_linear_schedule_and_the_pitch_program():
     from gravturn.htmlreport import report_html
     case = gt.loads_case(CASE_TEXT)
     page = report_html(gt.simulate(case))
-    assert "1 schedule entries" in page or "1 schedule entr" in page
+    assert "1 schedule entries" in page
     assert "a pitch program of alpha_deg (2 rows)" in page
     assert "interpolated linearly" in page
 

@@ -366,6 +366,7 @@ class _Leg:
     err: float = 0.0
     status: Status | None = None
     stop_name: str = ""
+    last_burnout: float = math.nan  # the plan's last burn-out time (s)
 
 
 def _fly_from_state(case: Case, method: str, tol: float, max_steps: int, t0: float,
@@ -379,6 +380,7 @@ def _fly_from_state(case: Case, method: str, tol: float, max_steps: int, t0: flo
         todo = [a for a in reversed(arcs) if a[0] < t0 and a[1] > t_end]
         user = tuple(_backward(e) for e in user)
     leg = _Leg(t0, y0, [], [], [], [])
+    leg.last_burnout = arcs[-1][1] if arcs[-1][4] == "burn" else arcs[-2][1]
     for k, (a_t, b_t, prm, name, kind, stage_end) in enumerate(todo):
         stop_at = min(b_t, t_end) if forward else max(a_t, t_end)
         exact = None
@@ -428,12 +430,10 @@ def _propagated(case: Case, method: str, tol: float, t0: float, t_end: float,
     t, y = leg.t, leg.y
     end = State(float(t), *(float(v) for v in y),
                 float(leg.pieces[-1 if forward else 0].mass(np.array([t]))[0]))
-    arcs = flight_plan_arcs(case)
-    last_burnout = arcs[-1][1] if arcs[-1][4] == "burn" else arcs[-2][1]
     status, burnout, later = leg.status, None, None
     if status is None:
         if forward and t_end == case.t_final and leg.burnouts \
-                and leg.burnouts[-1].t == last_burnout:
+                and leg.burnouts[-1].t == leg.last_burnout:
             status, burnout = Status.BURNOUT, leg.burnouts[-1]
         else:
             status = Status.CUTOFF

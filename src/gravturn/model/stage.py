@@ -267,14 +267,14 @@ class Stage:
         ``(T/c) ln(m_a/m_b)`` on each interval of constant thrust and flow, and on an interval
         of a varying linear schedule Gauss-Legendre quadrature (8 panels of 16 points: the
         integrand is analytic there, so this is exact to rounding)."""
+        import numpy as np  # numpy's Gauss-Legendre rule; the model imports it only here
+        x, wq = np.polynomial.legendre.leggauss(16)
         dv = 0.0
         for ta, tb, p in self.intervals():
             m, c, r = p["m_start"], p["mass_flow"], p["mass_flow_rate"]
             if p["thrust_rate"] == 0.0 and r == 0.0:
                 dv += p["thrust"] / c * math.log(m / (m - c * (tb - ta)))
                 continue
-            import numpy as np  # numpy's Gauss-Legendre rule; the model imports it only here
-            x, wq = np.polynomial.legendre.leggauss(16)
             for k in range(8):
                 a, b = (tb - ta) * k / 8, (tb - ta) * (k + 1) / 8
                 s_ = 0.5 * (b - a) * x + 0.5 * (a + b)
