@@ -29,7 +29,9 @@ def best(fn, rounds=3):
 
 
 def compile_report():
-    """What the generated kernels cost to compile (first use on a machine) or to load from the
+    """What the coefficient kernels cost to compile (first use on a machine) or to load from the
     disk cache (later runs) in this process: not part of any timing."""
-    from gravturn.series import codegen
-    print(f"\nkernel compile or cache load (method/order[/batch]): {codegen.compile_summary()}")
+    from gravturn.series import kernels
+    got = ", ".join(f"{c}/{o}/{lanes} lanes: {s:.2f} s"
+                    for (c, o, lanes), s in sorted(kernels.compile_seconds.items()))
+    print(f"\ncoefficient kernels compiled or loaded (method code/order/lanes): {got or 'none'}")

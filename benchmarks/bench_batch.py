@@ -128,32 +128,27 @@ def main():
 
 def lane_kernel(tol):
     """(d) The coefficient recurrence of paper-regular's method III at ``tol``'s order: the
-    generated scalar kernel called for 8 states against the SIMD lane kernel on the same 8
-    (numba loops around both; None without the generated kernels)."""
-    import importlib
-    import sys
+    generated scalar kernel called for 8 states against the 8-lane kernel on the same 8
+    (numba loops around both, calling them by address)."""
     import numba
-    from gravturn.series import codegen
+    from gravturn.prepared import prepare
     from gravturn.series import continuation as cont
-    sim = importlib.import_module("gravturn.simulation")
-    case = gt.preset("paper-regular")
-    code, _prop, ys, prm, _job, _evt, order = sim._prepare(case, "III", tol, 100_000)[:7]
-    if codegen.generated_batch(code, order) is None:
-        return None
-    mod = sys.modules[f"gravturn_generated_m{code}_p{order}"]
-    scalar, lanes = mod.coefficients, mod.coefficients_lanes
+    run = prepare(gt.preset("paper-regular"), "III", tol, 100_000)
+    order, prm, ys = run.order, run.prm, run.ys
+    scalar = cont.kernel_address(cont.METHOD_III, order)
+    lanes = cont.lane_kernel_address(cont.METHOD_III, order)
     L = cont.LANES
 
-    @numba.njit(cache=True)
+    @numba.njit
     def run_scalar(n, S, Y, prm, C, W):
         for _ in range(n):
             for j in range(S.shape[0]):
-                scalar(S[j], Y[j], prm, C[j], W[j])
+                cont.call_coefficients(scalar, S[j], Y[j], order, prm, C[j], W[j])
 
-    @numba.njit(cache=True)
+    @numba.njit
     def run_lanes(n, S, Y, prm, C, W):
         for _ in range(n):
-            lanes(S, Y, prm, C, W)
+            cont.call_lane_coefficients(lanes, S, Y, order, prm, C, W)
 
     S = np.linspace(0.0, 10.0, L)
     Y = ys + np.outer(np.arange(L), [3.0, 5.0, -2.0, 1.5])
@@ -168,10 +163,8 @@ def lane_kernel(tol):
 
 if __name__ == "__main__":
     main()
-    got = lane_kernel(1e-12)
-    if got is not None:
-        (t_s, t_l), same, order = got
-        print(f"\n(d) coefficient recurrence, method III order {order}, per trajectory and step: "
-              f"scalar {t_s * 1e9:.0f} ns, SIMD lanes {t_l * 1e9:.0f} ns ({t_s / t_l:.2f}x); "
-              f"bit-identical: {same}")
+    (t_s, t_l), same, order = lane_kernel(1e-12)
+    print(f"\n(d) coefficient recurrence, method III order {order}, per trajectory and step: "
+          f"scalar {t_s * 1e9:.0f} ns, 8 lanes {t_l * 1e9:.0f} ns ({t_s / t_l:.2f}x); "
+          f"bit-identical: {same}")
     compile_report()

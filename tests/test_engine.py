@@ -5,7 +5,8 @@ LLVM kernels generated from them, against independent truth.
   right-hand side (Lie derivatives), exact rational arithmetic, orders 0..6;
 - mpmath: the same recurrences at 50 digits, orders 0..25, the series summed at a step inside
   its radius (what an integrator uses);
-- the hand-written method III recurrences (gravturn.series.method3) on the paper's vehicle.
+- eq (1) as written in gravturn.series.formulations against gravturn.dynamics.rhs; the lane
+  form against the scalar one.
 """
 
 from __future__ import annotations
@@ -18,8 +19,8 @@ import pytest
 import sympy as sp
 
 from gravturn.engine import expr as E
-from gravturn.engine.formulations import METHOD_III_PARAMS, method_iii
 from gravturn.engine.llvm import compile_program
+from gravturn.series.formulations import method_i, method_ii, method_iii
 from gravturn.engine.taylor import System, coefficients, decompose
 
 
@@ -70,12 +71,13 @@ def synthetic():
 
 
 def _case_iii():
+    """The packed parameters of the paper's vehicle, the parameters of eq (1) in their order
+    (what the reference evaluators read), a state."""
     import gravturn as gt
-    from gravturn.dynamics import P, pack
+    from gravturn.dynamics import pack
     case = gt.preset("paper-regular")
     prm = pack(case)
-    names = ["T", "C", "M0", "KA", "A", "B", "CAE", "SAE", "G", "ELL", "Z0"]
-    p = np.array([prm[getattr(P, n)] for n in names])
+    p = np.array([prm[i] for i in method_iii().slots])
     y = np.array([120.0, 350.0, case.launch.u0 + 3.0, case.launch.w0 + 20.0])
     return prm, p, y
 
@@ -109,16 +111,16 @@ def test_coefficients_equal_sympy_lie_derivatives(which, order):
     against mpmath below."""
     if which == "synthetic":
         system, y, prm, t_k = synthetic(), [0.3, 0.7], [0.4, -0.25], 0.6
+        packed = prm
     else:
-        _, prm, y = _case_iii()
+        packed, prm, y = _case_iii()
         system, t_k = method_iii(), 2.5
     truth = lie_coefficients(system, y, prm, t_k, order)
     prog = decompose(system)
     ref = coefficients(prog, t_k, y, prm, order)[:len(y)]
-    loop = compile_program(prog).coefficients(t_k, y, prm, order)[:len(y)]
-    unrolled = compile_program(prog, order=order).coefficients(t_k, y, prm, order)[:len(y)]
+    kernel = compile_program(prog, order).coefficients(t_k, y, packed)
     scale = np.abs(truth).max(axis=1, keepdims=True)
-    for got in (ref, loop, unrolled):
+    for got in (ref, kernel):
         assert np.all(np.abs(got - truth) <= 1e-13 * np.abs(truth) + 1e-15 * scale), got - truth
 
 
@@ -128,8 +130,9 @@ def test_high_orders_against_mpmath(which):
     a step of half the radius must agree to 1e-14 of its size."""
     if which == "synthetic":
         system, y, prm, t_k, h = synthetic(), [0.3, 0.7], [0.4, -0.25], 0.6, 0.2
+        packed = prm
     else:
-        _, prm, y = _case_iii()
+        packed, prm, y = _case_iii()
         system, t_k, h = method_iii(), 2.5, 2.0
     order = 25
     prog = decompose(system)
@@ -142,24 +145,10 @@ def test_high_orders_against_mpmath(which):
                   for i in range(len(y))]
     hp = h ** np.arange(order + 1)
     for got in (coefficients(prog, t_k, y, prm, order),
-                compile_program(prog).coefficients(t_k, y, prm, order),
-                compile_program(prog, order=order).coefficients(t_k, y, prm, order)):
+                compile_program(prog, order).coefficients(t_k, y, packed)):
         for i in range(len(y)):
             err = abs(float(got[i] @ hp) - float(ex_sum[i]))
             assert err <= 1e-14 * float(ex_abs[i]), (which, i, err, float(ex_abs[i]))
-
-
-def test_method_iii_matches_the_hand_written_recurrences():
-    from gravturn.series import method3
-    prm_full, p, y = _case_iii()
-    order = 20
-    C = np.zeros((4, order + 1))
-    W = np.zeros((method3.NWORK, order + 1))
-    method3.coefficients(2.5, y, order, prm_full, C, W)
-    got = compile_program(decompose(method_iii())).coefficients(2.5, y, p, order)[:4]
-    h = 2.0 ** np.arange(order + 1)
-    assert np.allclose(got @ h, C @ h, rtol=1e-14, atol=0)
-    assert np.allclose(got[:, :4], C[:, :4], rtol=1e-12, atol=0)
 
 
 def test_rhs_written_once_equals_the_kernel_rhs():
@@ -167,18 +156,87 @@ def test_rhs_written_once_equals_the_kernel_rhs():
     from gravturn.dynamics import rhs
     prm_full, p, y = _case_iii()
     system = method_iii()
-    vals = dict(zip(system.state, y)) | dict(zip(METHOD_III_PARAMS, p))
+    vals = dict(zip(system.state, y)) | dict(zip(system.params, p))
     out = np.zeros(4)
     rhs(prm_full[3] + 2.5, y, prm_full, out)
     got = [E.evaluate(r, vals, 2.5) for r in system.rhs]
     assert np.allclose(got, out, rtol=1e-14, atol=0)
 
 
-def test_unrolled_and_loop_kernels_agree():
-    """The same operations in the same order: the same bits (compile times are measured by
-    benchmarks/bench_engine.py, not here)."""
+def test_lane_kernel_gives_the_scalar_kernels_numbers():
+    """The 8-lane form computes, lane by lane, the scalar function's operations (no fast-math):
+    the same coefficients on every lane, the speed row too (the lanes' states differ)."""
+    import ctypes
+    packed, _, y = _case_iii()
+    order, L = 15, 8
     prog = decompose(method_iii())
-    _, p, y = _case_iii()
-    loop, unrolled = compile_program(prog), compile_program(prog, order=15)
-    a, b = loop.coefficients(1.0, y, p, 15)[:4], unrolled.coefficients(1.0, y, p, 15)
-    assert np.array_equal(a, b[:4])
+    scalar = compile_program(prog, order)
+    lanes = compile_program(prog, order, "lanes", lanes=L)
+    Y = np.array([y + [10.0 * l, 3.0 * l, 0.5 * l, -0.25 * l] for l in range(L)])
+    S = 1.0 + 0.1 * np.arange(L)
+    CT = np.zeros((4, order + 1, L))
+    WT = np.zeros((3, order + 1, L))
+    p = ctypes.POINTER(ctypes.c_double)
+    f = ctypes.CFUNCTYPE(None, p, p, ctypes.c_int64, p, p, ctypes.c_int64, p,
+                         ctypes.c_int64)(lanes.address)
+    f(S.ctypes.data_as(p), Y.ctypes.data_as(p), order, packed.ctypes.data_as(p),
+      CT.ctypes.data_as(p), (order + 1) * L, WT.ctypes.data_as(p), (order + 1) * L)
+    for lane in range(L):
+        C, W = scalar.coefficients_and_outputs(S[lane], Y[lane], packed)
+        assert np.array_equal(CT[:, :, lane], C)
+        assert np.array_equal(WT[2, :order, lane], W[2, :order])
+
+
+def _launch_state(formulation):
+    """The independent variable, the state in the formulation's variables and the packed
+    parameters at the launch of the paper's regular start (eqs 15, 24: chi = beta = 0,
+    eta = xi = 1, chi' = u0/v*, eta' = w0/v*, beta' = -u0/v*, xi' = w0/v*)."""
+    import gravturn as gt
+    from gravturn.dynamics import pack
+    case = gt.preset("paper-regular")
+    la, vs = case.launch, case.v_star
+    return {method_i: (0.0, [0.0, 1.0, la.u0 / vs, la.w0 / vs]),
+            method_ii: (1.0, [0.0, 1.0, -la.u0 / vs, la.w0 / vs]),
+            method_iii: (2.0, [120.0, 350.0, la.u0 + 3.0, la.w0 + 20.0])}[formulation] + \
+        (pack(case),)
+
+
+@pytest.mark.parametrize("formulation", [method_i, method_ii, method_iii])
+def test_speed_output_is_the_speed_series(formulation):
+    """Row 2 of the workspace holds the series of the formulation's speed (what the event
+    functions read): its value is sqrt of the sum of squares the state gives."""
+    t, y, prm = _launch_state(formulation)
+    _, W = compile_program(decompose(formulation()), 6).coefficients_and_outputs(t, y, prm)
+    if formulation is method_iii:
+        v = math.hypot(y[2], y[3])
+    else:
+        v = math.hypot(y[3], y[1] * y[2])  # sqrt(Q^2 + (eta chi')^2)
+    assert W[2, 0] == pytest.approx(v, rel=1e-15)
+
+
+@pytest.mark.parametrize("formulation", [method_i, method_ii, method_iii])
+def test_loop_form_and_unrolled_kernel_against_mpmath(formulation):
+    """The loop form (the order a run-time argument; the global series' high orders) and the
+    unrolled kernel sum the same terms in other orders: against the recurrences at 50 digits,
+    the series summed at half the radius (root test on the exact coefficients) agree to 1e-13
+    of its size at orders 12 and (loop form) 40, the speed row's value too."""
+    t, y, prm = _launch_state(formulation)
+    prog = decompose(formulation())
+    loop = compile_program(prog, None, "loop")
+    p = [prm[s] for s in prog.system.slots]
+    for order in (12, 40):
+        with mpmath.workdps(50):
+            exact = coefficients(prog, mpmath.mpf(t), [mpmath.mpf(v) for v in y],
+                                 [mpmath.mpf(v) for v in p], order, mp=mpmath)[:4].astype(float)
+        rho = min(abs(exact[i, order]) ** (-1.0 / order) for i in range(4)
+                  if exact[i, order] != 0.0)
+        hp = (0.5 * rho) ** np.arange(order + 1)
+        got = [loop.coefficients_and_outputs(t, y, prm, order)]
+        if order == 12:
+            got.append(compile_program(prog, order).coefficients_and_outputs(t, y, prm))
+        for C, W in got:
+            err = np.abs((C - exact) @ hp)
+            assert np.all(err <= 1e-13 * (np.abs(exact) @ hp)), err
+            assert W[2, 0] == pytest.approx(
+                math.hypot(y[2], y[3]) if formulation is method_iii else
+                math.hypot(y[3], y[1] * y[2]), rel=1e-15)

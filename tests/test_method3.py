@@ -1,4 +1,5 @@
-"""Method III: the Taylor recurrences against sympy, the paper's cubic (7)-(10), convergence."""
+"""Method III: the Taylor coefficients of the kernel generated from eq (1)
+(gravturn.series.formulations) against sympy, the paper's cubic (7)-(10), convergence."""
 
 import math
 
@@ -9,7 +10,6 @@ import sympy as sp
 import gravturn as gt
 from gravturn.dynamics import pack
 from gravturn.series import continuation as cont
-from gravturn.series import method3
 
 import truth
 
@@ -17,7 +17,7 @@ import truth
 def _coeffs(case, t_k, y, order):
     C = np.zeros((4, order + 1))
     W = np.zeros((cont.NWORK, order + 1))
-    method3.coefficients(t_k, np.asarray(y, float), order, pack(case), C, W)
+    cont.method_coefficients(cont.METHOD_III, t_k, np.asarray(y, float), order, pack(case), C, W)
     return C
 
 

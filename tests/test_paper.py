@@ -16,7 +16,6 @@ from gravturn.cli import main
 from gravturn.dynamics import pack
 from gravturn.global_series import BeyondRadiusWarning, global_series
 from gravturn.series import continuation as cont
-from gravturn.series import method1, method3
 
 import truth
 
@@ -89,9 +88,11 @@ def test_method1_coefficients_are_method3_rescaled_at_every_order(name):
     C3 = np.zeros((4, N + 1))
     C1 = np.zeros((4, N + 1))
     W = np.zeros((cont.NWORK, N + 2))
-    method3.coefficients(0.0, np.array([la.x0, la.z0, la.u0, la.w0]), N, pack(case), C3, W)
+    cont.method_coefficients(cont.METHOD_III, 0.0, np.array([la.x0, la.z0, la.u0, la.w0]), N,
+                             pack(case), C3, W)
     vs = case.v_star
-    method1.coefficients(0.0, np.array([0.0, 1.0, la.u0 / vs, la.w0 / vs]), N, pack(case), C1, W)
+    cont.method_coefficients(cont.METHOD_I, 0.0, np.array([0.0, 1.0, la.u0 / vs, la.w0 / vs]), N,
+                             pack(case), C1, W)
     ell, k = case.environment.scale_height, case.t_star
     R = C3[0] * k ** np.arange(N + 1) / ell
     for n in range(1, N):
@@ -145,7 +146,8 @@ def test_eq22_printed_is_wrong_corrected_matches_sympy_and_recurrence(kw):
     C = np.zeros((4, 5))
     W = np.zeros((cont.NWORK, 6))
     vs = case.v_star
-    method1.coefficients(0.0, np.array([0.0, 1.0, la.u0 / vs, la.w0 / vs]), 4, pack(case), C, W)
+    cont.method_coefficients(cont.METHOD_I, 0.0, np.array([0.0, 1.0, la.u0 / vs, la.w0 / vs]), 4,
+                             pack(case), C, W)
     assert C[0, 3] == pytest.approx(m["X3"], rel=1e-10) and C[1, 3] == pytest.approx(m["Z3"], rel=1e-10)
     assert abs(m["X3_printed"] - m["X3"]) > 1e-4 * abs(m["X3"])
     assert abs(m["Z3_printed"] - m["Z3"]) > 1e-4 * abs(m["Z3"])

@@ -310,14 +310,12 @@ def test_sweep_with_svml_runs_one_trajectory_per_group_and_still_equals_simulate
     seen = []
     real = cont.propagate_batch
 
-    def spy(method, X0, polar, PRM, GROUP, JOB, EV, OUT):
+    def spy(kernel, lane_kernel, method, X0, polar, PRM, GROUP, JOB, EV, OUT):
         seen.append(GROUP.copy())
-        return real(method, X0, polar, PRM, GROUP, JOB, EV, OUT)
+        return real(kernel, lane_kernel, method, X0, polar, PRM, GROUP, JOB, EV, OUT)
 
     monkeypatch.setattr(_jit, "SVML", True)
     monkeypatch.setattr(cont, "propagate_batch", spy)
-    from gravturn.series import codegen
-    monkeypatch.setattr(codegen, "generated_batch", lambda method, order: None)
     one = gt.sweep(PAPER, values, tol=1e-10, workers=1, progress=False)
     assert seen and all(np.array_equal(g, np.arange(g.size)) for g in seen)
     for name in ("status", "t", "x", "z", "u", "w", "mass", "n_steps", "error_estimate"):

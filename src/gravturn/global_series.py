@@ -24,7 +24,6 @@ from .errors import InputError
 from .flight import rest_prm
 from .model import Case
 from .series import continuation as cont
-from .series import liftoff, method1, method2, method3
 from .series import radius as rad
 from .series import variables as var
 from .simulation import check_method
@@ -34,9 +33,6 @@ __all__ = ["GlobalSeries", "global_series", "BeyondRadiusWarning"]
 
 #: The method names of :func:`global_series` and the kernel codes of their series.
 CODES = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
-#: The coefficient recurrence of each kernel code used about launch.
-RECURRENCES = {cont.METHOD_III: method3.coefficients, cont.METHOD_I: method1.coefficients,
-               cont.METHOD_II: method2.coefficients, cont.REST: liftoff.rest_coefficients}
 
 
 class BeyondRadiusWarning(UserWarning):
@@ -111,12 +107,13 @@ def global_series(case: Case, method: str = "III", order: int = 30) -> GlobalSer
                              "the series in tau and mu about a start from rest is not analytic "
                              "in eta'/eta; use method III")
         prm = rest_prm(case)
-        RECURRENCES[cont.REST](0.0, np.array([la.x0, la.z0, 0.0, 0.0]), order, prm, C, W)
+        cont.method_coefficients(cont.REST, 0.0, np.array([la.x0, la.z0, 0.0, 0.0]), order, prm,
+                                 C, W)
         code_eval = cont.METHOD_III
     else:
         y = np.empty(4)
         var.to_series(code, np.array([la.x0, la.z0, la.u0, la.w0]), prm, y)
-        RECURRENCES[code](var.s_of(code, la.t0, prm), y, order, prm, C, W)
+        cont.method_coefficients(code, var.s_of(code, la.t0, prm), y, order, prm, C, W)
         code_eval = code
     dtds = 1.0 if code_eval == cont.METHOD_III else case.t_star
     radius = float(rad.estimate(C)) * dtds

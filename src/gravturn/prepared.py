@@ -12,7 +12,7 @@ the flight plan (:func:`gravturn.flight.fly`).
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -53,8 +53,9 @@ class PreparedRun:
         The event table of the case's own events, linearised for the method.
     y_a : ndarray
         The launch state ``(x, z, u, w)``.
-    propagate : callable
-        The kernel (the order-specialised one where generated, else the loop kernel).
+    kernel : int
+        The address of the method's coefficient kernel at ``order``
+        (:func:`gravturn.series.kernels.kernel_address`), which the step loop calls.
     t0, t1, m1 : float
         Launch and burn-out times (s), burn-out mass (kg).
     warnings : tuple of str
@@ -73,7 +74,7 @@ class PreparedRun:
     job: np.ndarray
     events: np.ndarray
     y_a: np.ndarray
-    propagate: Callable = field(repr=False)
+    kernel: int = field(repr=False)
     t0: float
     t1: float
     m1: float
@@ -106,7 +107,6 @@ def lean_run(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun
 
 
 def _prepare(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun:
-    from .series import codegen
     from .series import variables as var
     code = CODE[method]
     prm = pack(case)
@@ -126,10 +126,19 @@ def _prepare(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun
     v = case.vehicle
     return PreparedRun(method=method, tol=tol, max_steps=max_steps, code=code,
                        order=order, prm=prm, ys=ys, job=job, events=evt, y_a=y_a,
-                       propagate=codegen.generated_propagate(code, order) or cont.propagate,
+                       kernel=_kernel(code, order),
                        t0=la.t0, t1=case.t1, m1=v.m0 - v.propellant_mass,
                        warnings=tuple(launch_warnings(la)),
                        start=State(la.t0, la.x0, la.z0, la.u0, la.w0, v.m0))
+
+
+def _kernel(code: int, order: int) -> int:
+    """The coefficient kernel of ``code`` at ``order``, with the step loop ready to call it."""
+    from .series import continuation as cont
+    from .series import warmup
+    kernel = cont.kernel_address(code, order)
+    warmup.step_loop(order)
+    return kernel
 
 
 def run_prepared(case: Case, run: PreparedRun) -> Trajectory | None:
@@ -138,7 +147,8 @@ def run_prepared(case: Case, run: PreparedRun) -> Trajectory | None:
     reports it with all its details: same kernel, same numbers)."""
     code, prm = run.code, run.prm
     # (compiled kernels use numba's numpy error model: no floating-point exceptions to silence)
-    st, n, BLOCK, s_end, x, z, u, w, EVR = run.propagate(code, run.ys, prm, run.job, run.events)
+    st, n, BLOCK, s_end, x, z, u, w, EVR = cont.propagate(run.kernel, code, run.ys, prm, run.job,
+                                                          run.events)
     if st != cont.DONE:
         if st == cont.EVENT and EVR.shape[0] and int(EVR[-1, 0]) in (0, 1):
             return _impact(case, run, n, BLOCK, s_end, (x, z, u, w), EVR)

@@ -36,16 +36,30 @@ __all__ = ["System", "Op", "Program", "decompose"]
 
 @dataclass(frozen=True)
 class System:
-    """``d(state[i])/dt = rhs[i]``; ``params`` fixes the order of the runtime parameter vector."""
+    """``d(state[i])/dt = rhs[i]``; ``params`` fixes the order of the runtime parameter vector.
+
+    ``slots`` (optional): the index in the packed parameter vector a kernel reads of each
+    parameter (default ``0, 1, ...``); ``outputs``: pairs ``(row, expression)`` whose series a
+    kernel writes too (row ``row`` of its workspace), e.g. the speed that event functions read.
+    """
 
     state: tuple[str, ...]
     rhs: tuple[Expr, ...]
     params: tuple[str, ...]
+    slots: tuple[int, ...] | None = None
+    outputs: tuple[tuple[int, Expr], ...] = ()
+
+    @property
+    def output_rows(self) -> tuple[int, ...]:
+        return tuple(r for r, _ in self.outputs)
 
     def __post_init__(self):
         if len(self.state) != len(self.rhs):
             raise ValueError("one right-hand side per state variable")
-        names = {n.args[0] for n in walk(self.rhs) if n.op == "param"}
+        if self.slots is not None and len(self.slots) != len(self.params):
+            raise ValueError("one slot per parameter")
+        names = {n.args[0] for n in walk(self.rhs + tuple(e for _, e in self.outputs))
+                 if n.op == "param"}
         missing = names - set(self.params)
         if missing:
             raise ValueError(f"parameters not in the parameter list: {sorted(missing)}")
@@ -82,6 +96,7 @@ class Program:
     series_ops: tuple[Op, ...]
     derivative: tuple[tuple, ...]  # per state variable, an operand (series, scalar or constant)
     labels: tuple[str, ...] = field(default=())
+    outputs: tuple[tuple, ...] = field(default=())  # the operand of each System.outputs
 
     @property
     def nstate(self) -> int:
@@ -101,7 +116,7 @@ def decompose(system: System) -> Program:
     series_ops: list[Op] = []
     nseries, nscalars = nstate + 1, 0
     pindex = {name: i for i, name in enumerate(system.params)}
-    for node in walk(system.rhs):
+    for node in walk(system.rhs + tuple(e for _, e in system.outputs)):
         op = node.op
         if op == "var":
             slot[id(node)] = ("s", system.state.index(node.args[0]))
@@ -128,8 +143,9 @@ def decompose(system: System) -> Program:
             slot[id(node)] = ("k", nscalars)
             nscalars += 1
     derivative = tuple(slot[id(r)] for r in system.rhs)
+    outputs = tuple(slot[id(e)] for _, e in system.outputs)
     return Program(system, nseries, nscalars, tuple(scalar_ops), tuple(series_ops), derivative,
-                   tuple(labels))
+                   tuple(labels), outputs)
 
 
 def coefficients(prog: Program, t_k: float, y: Sequence[float], prm: Sequence[float],

@@ -11,9 +11,9 @@ import numpy as np
 from .. import events as ev
 from .._reference import MIN_RTOL
 from ..dynamics import I_C, I_VARY
-from ..series import codegen
 from ..series import continuation as cont
 from ..series import variables as var
+from ..series import warmup
 from ..trajectory import Status
 from .pieces import NumericPiece, Piece, SeriesPiece
 
@@ -69,13 +69,14 @@ def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: flo
     s0 = var.s_of(code, t0, prm)
     s1 = end_at if end_at is not None else var.s_of(code, t_stop, prm)
     steps = 1 if code == cont.REST else max_steps
-    # the unrolled kernels are those of constant parameters; an arc of a linear schedule runs
-    # the loop kernel (gravturn.series.method3._varying)
-    prop = (None if prm[I_VARY] else codegen.generated_propagate(code, order)) or cont.propagate
+    # the generated kernels are those of constant parameters; an arc of a linear schedule runs
+    # the hand-written one (gravturn.series.method3._varying)
+    kernel = cont.kernel_address(code, order, varying=bool(prm[I_VARY]))
+    warmup.step_loop(order)
     job = cont.make_job(s0, s1, tol, order, steps, var.floors(code, prm), 8, first_arc)
     evt = cont.linearize_events(evt, code, prm)
     with np.errstate(all="ignore"):
-        st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = prop(code, ys, prm, job, evt)
+        st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = cont.propagate(kernel, code, ys, prm, job, evt)
     ye_s = np.array([q0, q1, q2, q3])
     n_ev = EVR.shape[0]
     EV_IDX = EVR[:, 0].astype(np.int64)

@@ -16,7 +16,6 @@ import numpy as np
 from ..dynamics import pack, rhs
 from ..model import Case
 from ..series import continuation as cont
-from ..series import method1, method3
 from ..simulation import simulate
 from .formulas import PAPER_GAMMA0, PAPER_U1, cubic_from_rest_82_83, matrices
 from .formulas import method1_low_orders, method3_cubic
@@ -29,11 +28,11 @@ __all__ = ["ErrataInputs", "RESIDUAL_TIME_S"]
 RESIDUAL_TIME_S = 60.0
 
 
-def _coefficients(recurrence, case: Case, y0: np.ndarray) -> np.ndarray:
-    """The first five coefficients (order 4) of a method's series about launch."""
+def _coefficients(code: int, case: Case, y0: np.ndarray) -> np.ndarray:
+    """The first five coefficients (order 4) of a method's series about launch (its kernel)."""
     C = np.zeros((4, 5))
     W = np.zeros((cont.NWORK, 6))
-    recurrence(0.0, y0, 4, pack(case), C, W)
+    cont.method_coefficients(code, 0.0, y0, 4, pack(case), C, W)
     return C
 
 
@@ -65,14 +64,14 @@ class ErrataInputs:
     def coef1(self) -> np.ndarray:
         """X_n, Z_n (n <= 4) of gravturn's method I recurrence for the regular start."""
         la, vs = self.reg.launch, self.reg.v_star
-        return _coefficients(method1.coefficients, self.reg,
+        return _coefficients(cont.METHOD_I, self.reg,
                              np.array([0.0, 1.0, la.u0 / vs, la.w0 / vs]))
 
     @cached_property
     def s3_recurrence(self) -> float:
         """S3 of gravturn's method III recurrence for the regular start."""
         la = self.reg.launch
-        C = _coefficients(method3.coefficients, self.reg, np.array([la.x0, la.z0, la.u0, la.w0]))
+        C = _coefficients(cont.METHOD_III, self.reg, np.array([la.x0, la.z0, la.u0, la.w0]))
         return float(C[1, 3])
 
     @cached_property

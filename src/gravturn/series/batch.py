@@ -67,7 +67,7 @@ def batch_row(method, prm, end, ys, ye, row):
 
 
 @kernel
-def propagate_batch(method, X0, polar, PRM, GROUP, JOB, EV, OUT):
+def propagate_batch(kernel, lane_kernel, method, X0, polar, PRM, GROUP, JOB, EV, OUT):
     """:func:`~gravturn.series.stepping.propagate` for many initial states, to the end state
     only (the sweep kernel).
 
@@ -83,7 +83,8 @@ def propagate_batch(method, X0, polar, PRM, GROUP, JOB, EV, OUT):
     single-trajectory path of :func:`gravturn.simulate`, so that a sweep reproduces
     one-at-a-time runs exactly.  Consecutive rows of one group run ``LANES`` at a time in lock
     step (:func:`propagate_lanes`, the same steps as ``propagate``); a row alone in its run of
-    a group goes through ``propagate`` itself.  No Python object is touched: the loop runs
+    a group goes through ``propagate`` itself; ``kernel``, ``lane_kernel``: the addresses of
+    the method's coefficient kernels (:mod:`gravturn.series.kernels`).  No Python object is touched: the loop runs
     without the GIL.
     """
     phys = np.empty(4)
@@ -114,7 +115,7 @@ def propagate_batch(method, X0, polar, PRM, GROUP, JOB, EV, OUT):
             for j in range(m, LANES):  # padding lanes: a copy of a real one
                 for c4 in range(4):
                     YS[j, c4] = YS[0, c4]
-            propagate_lanes(method, YS, m, prm, JOB[g], EV[g], R)
+            propagate_lanes(kernel, lane_kernel, method, YS, m, prm, JOB[g], EV[g], R)
         for j in range(m):
             if m > 1 and R[j, R_STATUS] != REDO:
                 for c4 in range(4):
@@ -122,8 +123,8 @@ def propagate_batch(method, X0, polar, PRM, GROUP, JOB, EV, OUT):
                 end = (int(R[j, R_STATUS]), int(R[j, R_STEPS]), R[j, R_S], R[j, R_ERR],
                        int(R[j, R_EVENT]))
             else:
-                st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = propagate(method, YS[j], prm, JOB[g],
-                                                                     EV[g])
+                st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = propagate(kernel, method, YS[j], prm,
+                                                                     JOB[g], EV[g])
                 ys[0] = q0
                 ys[1] = q1
                 ys[2] = q2

@@ -10,7 +10,8 @@ segments are made from the stored coefficients when asked for (:mod:`gravturn.se
 
 - :mod:`gravturn.series.job`: the method and status codes, the ``job`` vector
   (:func:`make_job`) and :func:`order_for_tol`;
-- :mod:`gravturn.series.recurrence`: the coefficient recurrence of a method code;
+- :mod:`gravturn.series.kernels`: the compiled coefficient kernels the step loops call
+  (:func:`kernel_address`, generated from :mod:`gravturn.series.formulations`);
 - :mod:`gravturn.series.event_location`: event types, the event table
   (:func:`linearize_events`), event functions, crossings and their location;
 - :mod:`gravturn.series.stepping`: one step, the step loop :func:`propagate`,
@@ -24,14 +25,14 @@ segments are made from the stored coefficients when asked for (:mod:`gravturn.se
 
 from __future__ import annotations
 
-from . import batch, event_location, job, lanes, recurrence, stepping
+from . import batch, event_location, job, kernels, lanes, stepping
 from .batch import *  # noqa: F401,F403
 from .event_location import *  # noqa: F401,F403
 from .job import *  # noqa: F401,F403
+from .kernels import *  # noqa: F401,F403
 from .lanes import *  # noqa: F401,F403
-from .recurrence import *  # noqa: F401,F403
 from .stepping import *  # noqa: F401,F403
 
-__all__ = [*job.__all__, *recurrence.__all__, *event_location.__all__, *stepping.__all__,
-           *lanes.__all__, *batch.__all__]
+__all__ = [*job.__all__, *kernels.__all__, *event_location.__all__, *stepping.__all__,
+           *(n for n in lanes.__all__ if n != "LANES"), *batch.__all__]
 

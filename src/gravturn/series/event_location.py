@@ -224,7 +224,9 @@ def record_event(EV, n_ev, e, s_e):
     when full; returns ``(EV, n_ev + 1)``."""
     if n_ev == EV.shape[0]:
         EV2 = np.empty((2 * n_ev, 2))
-        EV2[:n_ev] = EV
+        for q in range(n_ev):  # (a loop: a slice assignment compiles numba's shape messages)
+            EV2[q, 0] = EV[q, 0]
+            EV2[q, 1] = EV[q, 1]
         EV = EV2
     EV[n_ev, 0] = e
     EV[n_ev, 1] = s_e

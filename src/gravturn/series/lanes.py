@@ -12,18 +12,13 @@ import numpy as np
 from .._jit import inline_kernel, kernel
 from .event_location import E_DIR, E_POLY, linear_event, moves_away, no_root_hp
 from .job import COLLAPSE, DONE, MAX_STEPS, NONFINITE, job_settings
-from .recurrence import NWORK, method_coefficients
+from .kernels import LANES, NWORK, call_coefficients, call_lane_coefficients
 from .stepping import advance, error_of, log_step, polynomial_end, powers, scales
 
 __all__ = ["LANES", "R_STATUS", "R_STEPS", "R_S", "R_Q0", "R_ERR", "R_EVENT", "REDO", "RUNNING",
            "coefficients_by_lane",
            "quiet_event_by_lane", "quiet_state_by_lane", "quiet_steps", "propagate_lanes",
            "lane_results"]
-
-#: Trajectories advanced together by the batch loop (:func:`propagate_lanes`): the width of the
-#: generated SIMD coefficient kernel (:mod:`gravturn.series.simd`), 8 doubles (one AVX-512
-#: register, two AVX2 ones).
-LANES = 8
 
 # Columns of the lane results of :func:`propagate_lanes`.
 R_STATUS, R_STEPS, R_S, R_Q0, R_ERR, R_EVENT = 0, 1, 2, 3, 7, 8
@@ -34,14 +29,14 @@ RUNNING = -1
 
 
 @kernel
-def coefficients_by_lane(method, S, Y, order, prm, CT, WT):
-    """The coefficients of every lane, one after the other, into the lane-minor arrays
-    ``CT[i, n, l]``, ``WT[i, n, l]`` (the generated modules replace this by the SIMD kernel of
-    :mod:`gravturn.series.simd`, which gives the same bits)."""
+def coefficients_by_lane(kernel, S, Y, order, prm, CT, WT):
+    """The coefficients of every lane by the scalar ``kernel``, one lane after the other, into
+    the lane-minor arrays ``CT[i, n, l]``, ``WT[i, n, l]`` (for a method without a lane
+    kernel)."""
     C = np.empty((5, order + 1))
     W = np.empty((NWORK, order + 1))
     for l in range(S.shape[0]):
-        method_coefficients(method, S[l], Y[l], order, prm, C, W)
+        call_coefficients(kernel, S[l], Y[l], order, prm, C, W)
         for i in range(4):
             for n in range(order + 1):
                 CT[i, n, l] = C[i, n]
@@ -55,9 +50,7 @@ def quiet_event_by_lane(CT, WT, HS, ev, e, order, g, hp, QF):
     """``QF[l]`` = 1.0 where event ``e`` (a polynomial one) is proven absent from lane ``l``'s
     step ``HS[l]`` by the tests of :func:`~gravturn.series.stepping.advance` (``linear_event``,
     ``no_root_hp``, ``moves_away`` of :mod:`gravturn.series.event_location`), else 0.0 (``g``,
-    ``hp``: scratch vectors of order + 1).  The generated modules use the SIMD form
-    (:func:`gravturn.series.simd.quiet_intrinsics`), the same operations on all lanes at
-    once."""
+    ``hp``: scratch vectors of order + 1)."""
     for l in range(HS.shape[0]):
         powers(HS[l], order, hp)
         linear_event(ev, e, CT[:, :, l], WT[:, :, l], order, g)
@@ -69,8 +62,7 @@ def quiet_event_by_lane(CT, WT, HS, ev, e, order, g, hp, QF):
 def quiet_state_by_lane(CT, HS, SC, order, hp, YN, EN):
     """The state at the end of each lane's step ``HS[l]`` (``YN[:, l]``) and its error estimate
     (``EN[l]``) as :func:`~gravturn.series.stepping.advance` makes them (``polynomial_end``,
-    ``error_of``; ``SC[:, l]``: the error scales, ``hp``: a scratch vector).  The generated
-    modules use the SIMD form, the same operations on all lanes at once."""
+    ``error_of``; ``SC[:, l]``: the error scales, ``hp``: a scratch vector)."""
     for l in range(HS.shape[0]):
         powers(HS[l], order, hp)
         polynomial_end(CT[:, :, l], order, hp, YN[:, l])
@@ -85,7 +77,7 @@ def quiet_steps(method, S, Y, CT, WT, ev, ST, settings, SC, HS, g, hp, QF, YN, E
     :func:`~gravturn.series.stepping.advance` (its polynomial's variation below its value, or
     moving away from the event's side) -- with the operations of ``advance``, lane by lane in
     the same order, the lanes side by side (:func:`quiet_event_by_lane`,
-    :func:`quiet_state_by_lane`: SIMD vectors in the generated modules).
+    :func:`quiet_state_by_lane`).
 
     ``OK[l]`` says which lanes it took; for them ``SN[l]`` (the independent variable reached),
     ``YN[:, l]`` (the state there), ``EN[l]`` (the error estimate) and ``LAST[l]`` (the end
@@ -159,10 +151,12 @@ def lane_results(m, ST, K, S, Y, ERR, EVL, NEV, R):
 
 
 @kernel
-def propagate_lanes(method, YS, m, prm, job, ev, R):
+def propagate_lanes(kernel, lane_kernel, method, YS, m, prm, job, ev, R):
     """:func:`~gravturn.series.stepping.propagate` for the first ``m`` of the ``LANES`` initial
     states ``YS[l]`` (the method's variables) with one parameter vector, job and event table,
-    in lock step: each iteration computes the coefficients of all lanes at once, then the quiet
+    in lock step: each iteration computes the coefficients of all lanes at once (the lane
+    kernel at address ``lane_kernel``, or lane by lane the scalar ``kernel`` if it is 0), then
+    the quiet
     steps of all lanes side by side (:func:`quiet_steps`) and any other with
     :func:`~gravturn.series.stepping.advance`, the step of ``propagate``, so that every lane
     takes the very steps of a one-at-a-time run.  A lane that has ended is carried along (its
@@ -176,7 +170,7 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
     n_lanes = YS.shape[0]
     settings = job_settings(job)
     s0, order, max_steps, span = settings.s0, settings.order, settings.max_steps, settings.span
-    # coefficients lane-minor (CT[i, n, l]: the SIMD kernel stores whole vectors), and one
+    # coefficients lane-minor (CT[i, n, l]: the lane kernel stores whole vectors), and one
     # lane's copy for the scalar step
     CT = np.empty((5, order + 1, n_lanes))
     WT = np.empty((NWORK, order + 1, n_lanes))
@@ -214,7 +208,10 @@ def propagate_lanes(method, YS, m, prm, job, ev, R):
                     running = True
         if not running:
             break
-        coefficients_by_lane(method, S, Y, order, prm, CT, WT)
+        if lane_kernel != 0:
+            call_lane_coefficients(lane_kernel, S, Y, order, prm, CT, WT)
+        else:
+            coefficients_by_lane(kernel, S, Y, order, prm, CT, WT)
         quiet_steps(method, S, Y, CT, WT, ev, ST, settings, SC, HS, gpoly, hp, QF, YN, EN, SN,
                     LAST, OK, scale)
         for l in range(n_lanes):

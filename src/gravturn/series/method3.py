@@ -1,16 +1,17 @@
-"""Method III (paper section 2.1): Taylor series of x(t), z(t) about any regular point t_k.
+"""Method III (paper section 2.1) on an arc of a linear schedule: the hand-written recurrence.
 
-The paper derives the first terms by hand, eqs (7)-(10) (the cubic); here the normalised Taylor
-coefficients ``y^[n] = y^(n)(t_k)/n!`` of (x, z, u, w) are generated to any order by series
-recurrences applied to eq (1):
+On an arc of constant parameters the coefficients come from the kernel the engine generates
+from eq (1) (:mod:`gravturn.series.formulations`).  On an arc where thrust, flow and angles
+vary linearly the known series below enter the recurrence; it is written by hand (the engine
+has no sine and cosine yet).  The normalised Taylor coefficients ``y^[n] = y^(n)(t_k)/n!`` of
+(x, z, u, w) follow from eq (1):
 
     V2 = u^2 + w^2,  iv = V2^(-1/2),  v = V2 iv,  E = exp(-(z - z0)/ell)       (series ops)
-    (m_k - c s) du/ds = T [cos(ae) u - sin(ae) w] iv - k E v (A u + B w)
-    (m_k - c s) dw/ds = T [sin(ae) u + cos(ae) w] iv - k E v (A w - B u) - (m_k - c s) g
+    m(s) du/ds = T(s) [cos(ae) u - sin(ae) w] iv - k E v (A(s) u + B(s) w)
+    m(s) dw/ds = T(s) [sin(ae) u + cos(ae) w] iv - k E v (A(s) w - B(s) u) - m(s) g
 
-with ``s = t - t_k`` (times local to the arc, ``t - prm[I_T0]``).  The mass factor is linear in s and is handled exactly:
-coefficient n of ``(m_k - c s) u'`` is ``m_k (n+1) u_{n+1} - c n u_n``, so no series of 1/m is
-needed.  The point must be regular (v > 0); at v = 0 the coefficients are not finite.
+with ``s = t - t_k`` (times local to the arc, ``t - prm[I_T0]``).  The point must be regular
+(v > 0); at v = 0 the coefficients are not finite.
 
 On an arc of a linear schedule (:class:`gravturn.Stage` ``interpolate = "linear"``, packed
 ``prm[I_VARY] = 1``) the thrust ``T(s) = T_k + T' s``, the flow ``c(s) = c_k + c' s``, the angle
@@ -18,7 +19,8 @@ of attack ``alpha(s)`` and ``ae(s) = alpha(s) + eps(s)`` vary linearly in ``s``.
 are known in closed form -- ``cos(a + b s)`` has coefficients ``b^n cos(a + n pi/2)/n!`` -- so
 ``A(s)``, ``B(s)`` (eq 3b) and the thrust components ``T cos(ae)``, ``T sin(ae)`` enter as known
 series, their products with ``pu``, ``pw``, ``du``, ``dw`` as Cauchy products, and the mass
-``m(s) = m_k - c_k s - c' s^2/2`` by its three coefficients (:func:`_varying`).
+``m(s) = m_k - c_k s - c' s^2/2`` by its three coefficients (its products with ``u'``,
+``w'`` exactly, so that no series of 1/m is needed).
 """
 
 from __future__ import annotations
@@ -26,76 +28,14 @@ from __future__ import annotations
 import math
 
 from .._jit import inline_kernel, kernel
-from ..dynamics import (I_A, I_AE, I_AL, I_B, I_C, I_CAE, I_CD, I_CL, I_DAE, I_DAL, I_DC, I_DT,
-                        I_ELL, I_G, I_KA, I_M0, I_SAE, I_T, I_VARY, I_Z0)
+from ..dynamics import (I_AE, I_AL, I_C, I_CD, I_CL, I_DAE, I_DAL, I_DC, I_DT, I_ELL, I_G, I_KA,
+                        I_M0, I_T, I_Z0)
 from .arithmetic import exp, mul, power, square
 
 __all__ = ["coefficients", "NWORK"]
 
-#: Rows of workspace the kernel needs (rows 10..13 on an arc of a linear schedule).
+#: Rows of workspace the kernel needs.
 NWORK = 14
-
-
-@kernel
-def coefficients(t_k, y, order, prm, C, W):
-    """Normalised Taylor coefficients of (x, z, u, w) about ``t_k``, orders ``0..order``.
-
-    Parameters
-    ----------
-    t_k : float
-        Expansion time, s, counted from the arc start ``prm[I_T0]`` (local time keeps full
-        precision whatever the absolute epoch).
-    y : ndarray, shape (4,)
-        State (x, z, u, w) at ``t_k`` in m and m/s; the speed must be positive.
-    order : int
-        Highest order computed (>= 1).
-    prm : ndarray
-        Packed parameters (:func:`gravturn.dynamics.pack`).
-    C : ndarray, shape (4, >= order + 1)
-        Output: ``C[i, n]`` is the coefficient of ``(t - t_k)^n`` of component i.
-    W : ndarray, shape (>= NWORK, >= order + 1)
-        Workspace.
-    """
-    if prm[I_VARY] != 0.0:
-        _varying(t_k, y, order, prm, C, W)
-        return
-    x = C[0]
-    z = C[1]
-    u = C[2]
-    w = C[3]
-    pu = W[5]
-    pw = W[6]
-    du = W[7]
-    dw = W[8]
-    ea = W[9]
-    T = prm[I_T]
-    c = prm[I_C]
-    kA = prm[I_KA]
-    A = prm[I_A]
-    B = prm[I_B]
-    ca = prm[I_CAE]
-    sa = prm[I_SAE]
-    g = prm[I_G]
-    ell = prm[I_ELL]
-    m_k = prm[I_M0] - c * t_k
-    x[0] = y[0]
-    z[0] = y[1]
-    u[0] = y[2]
-    w[0] = y[3]
-    ea[0] = -(y[1] - prm[I_Z0]) / ell
-    for n in range(order):
-        _state_rows(n, C, W, ell)
-        fx = T * (ca * pu[n] - sa * pw[n]) - kA * (A * du[n] + B * dw[n])
-        fz = T * (sa * pu[n] + ca * pw[n]) - kA * (A * dw[n] - B * du[n])
-        if n == 0:
-            fz -= m_k * g
-        elif n == 1:
-            fz += c * g
-        inv = 1.0 / (m_k * (n + 1))
-        u[n + 1] = (fx + c * n * u[n]) * inv
-        w[n + 1] = (fz + c * n * w[n]) * inv
-        x[n + 1] = u[n] / (n + 1)
-        z[n + 1] = w[n] / (n + 1)
 
 
 @kernel
@@ -125,10 +65,26 @@ def _cos_sin_series(a, b, order, cs, sn):
 
 
 @kernel
-def _varying(t_k, y, order, prm, C, W):
-    """:func:`coefficients` on an arc of a linear schedule (module docstring): the same rows
-    0..9 of ``W`` (``W[2]`` is the speed), rows 10..13 the known series ``T cos(ae)``,
-    ``T sin(ae)``, ``A``, ``B``."""
+def coefficients(t_k, y, order, prm, C, W):
+    """Normalised Taylor coefficients of (x, z, u, w) about ``t_k``, orders ``0..order``, on an
+    arc of a linear schedule (module docstring; constant values are the case of zero rates).
+
+    Parameters
+    ----------
+    t_k : float
+        Expansion time, s, counted from the arc start ``prm[I_T0]``.
+    y : ndarray, shape (4,)
+        State (x, z, u, w) at ``t_k`` in m and m/s; the speed must be positive.
+    order : int
+        Highest order computed (>= 1).
+    prm : ndarray
+        Packed parameters (:func:`gravturn.dynamics.pack`).
+    C : ndarray, shape (4, >= order + 1)
+        Output: ``C[i, n]`` is the coefficient of ``(t - t_k)^n`` of component i.
+    W : ndarray, shape (>= NWORK, >= order + 1)
+        Workspace: rows 0..9 the series of :func:`_state_rows` (``W[2]`` is the speed), rows
+        10..13 the known series ``T cos(ae)``, ``T sin(ae)``, ``A``, ``B``.
+    """
     x = C[0]
     z = C[1]
     u = C[2]
@@ -204,7 +160,7 @@ def _varying(t_k, y, order, prm, C, W):
 
 @inline_kernel
 def _state_rows(n, C, W, ell):
-    """Order ``n`` of the series both kernels build from the state alone: ``V2 = u^2 + w^2``,
+    """Order ``n`` of the series built from the state alone: ``V2 = u^2 + w^2``,
     ``iv = V2^(-1/2)``, ``v``, ``E = exp(-(z - z0)/ell)``, ``D = E v``, ``pu = u iv``,
     ``pw = w iv``, ``du = D u``, ``dw = D w`` into rows 0..8 of ``W`` (row 9: the exponent;
     its order 0 is set by the caller)."""

@@ -24,7 +24,7 @@ from .event_location import (E_DIR, E_LEVEL, E_POLY, E_TERM, E_TYPE, EV_PATH_ANG
                              moves_away, no_root, no_root_hp, record_event, start_scale)
 from .job import (COLLAPSE, DONE, EVENT, MAX_STEPS, METHOD_I, METHOD_III, NONFINITE, RAIL,
                   job_settings)
-from .recurrence import NWORK, method_coefficients
+from .kernels import NWORK, call_coefficients
 
 __all__ = ["scales", "powers", "polynomial_end", "error_of", "log_step", "step_events",
            "keep_to_stop", "advance", "propagate", "summed_error", "burnout_physical"]
@@ -244,11 +244,14 @@ def advance(method, s, y, C, W, prm, ev, EV, n_ev, k, settings, scale, y_new, gp
 
 
 @kernel
-def propagate(method, y0, prm, job, ev):
+def propagate(kernel, method, y0, prm, job, ev):
     """Continue a series solution from ``s0`` to ``s_end`` (either direction).
 
     Parameters
     ----------
+    kernel : int
+        The address of the coefficient kernel of the method at the job's order
+        (:func:`gravturn.series.kernels.kernel_address`).
     method : int
         1, 2 or 3 (methods I, II, III), 4 (rail), 5 (start from rest).
     y0 : ndarray, shape (4,)
@@ -302,10 +305,13 @@ def propagate(method, y0, prm, job, ev):
             break
         if k == cap:
             B2 = np.empty((2 * cap, 5, order + 1))
-            B2[:cap] = BLOCK
+            for q in range(cap):  # (a loop: a slice assignment compiles numba's shape messages)
+                for i in range(5):
+                    for n in range(order + 1):
+                        B2[q, i, n] = BLOCK[q, i, n]
             BLOCK, cap = B2, 2 * cap
         C = BLOCK[k]
-        method_coefficients(method, s, y, order, prm, C, W)
+        call_coefficients(kernel, s, y, order, prm, C, W)
         code, s, EV, n_ev = advance(method, s, y, C, W, prm, ev, EV, n_ev, k, settings, scale,
                                     y_new, gpoly, hp)
         if code == NONFINITE or code == COLLAPSE:

@@ -221,10 +221,12 @@ class _ChunkRun:
     def run_batch(self, batch: _Batch) -> None:
         """Fly the batch in the compiled batch loop and write its ends; a row that ends
         otherwise than at burn-out, ground impact or speed zero goes through simulate."""
-        from ..series import codegen
         from ..series import continuation as cont
+        from ..series import warmup
         order = cont.order_for_tol(self.tol)
-        run = codegen.generated_batch(batch.code, order) or cont.propagate_batch
+        kernel = cont.kernel_address(batch.code, order)
+        lane_kernel = cont.lane_kernel_address(batch.code, order)
+        warmup.batch_loop(order)
         n_ev = batch.evt[0].shape[0]
         if any(e.shape != batch.evt[0].shape for e in batch.evt):  # pragma: no cover
             raise RuntimeError("sweep: event tables of different sizes")  # one per method
@@ -240,7 +242,8 @@ class _ChunkRun:
             # one-trajectory loop of simulate
             PRM_a, JOB_a, EVT_a = PRM_a[gidx], JOB_a[gidx], EVT_a[gidx]
             groups = np.arange(gidx.size, dtype=np.int64)
-        run(batch.code, np.concatenate(batch.x0), True, PRM_a, groups, JOB_a, EVT_a, B)
+        cont.propagate_batch(kernel, lane_kernel, batch.code, np.concatenate(batch.x0), True,
+                             PRM_a, groups, JOB_a, EVT_a, B)
         # burn-out, ground impact or speed zero (rows 0 and 1 of the event table): what
         # simulate's lean path gives, with the same conversions; any other end goes through
         # simulate itself

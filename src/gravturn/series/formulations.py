@@ -1,0 +1,102 @@
+"""The equations of each series method, written once as expressions (:mod:`gravturn.engine`),
+over the packed parameters of :mod:`gravturn.dynamics` (each parameter names its slot).
+
+Every compiled coefficient kernel of the step loops is generated from these definitions
+(:mod:`gravturn.series.kernels`); each writes the series of the speed (in the method's own
+variables) to row :data:`SPEED_ROW` of its workspace, which the event functions read.
+
+- Method III (paper section 2.1, eq (1)) in the time ``t`` counted from the arc start, state
+  ``(x, z, u, w)``::
+
+      m = m0 - c t,   v = sqrt(u^2 + w^2),   rho/rho0 = exp(-(z - z0)/ell)          (2b), (4b)
+      du/dt = [T (cos(ae) u - sin(ae) w)/v - kA rho/rho0 v (A u + B w)] / m
+      dw/dt = [T (sin(ae) u + cos(ae) w)/v - kA rho/rho0 v (A w - B u)] / m - g      (1)
+
+  with ``kA = rho0 S / 2`` and ``A``, ``B`` the effective drag and lift coefficients (3b).
+- Method I (section 2.2) in the burned-mass fraction ``tau``, state ``(chi, eta, chi',
+  eta')``: the corrected eq (16) solved for the second derivatives (docs/theory.md, "Method
+  I")::
+
+      (1 - tau) eta^3 chi'' = R1,   (1 - tau) eta^2 eta'' = R2 + (1 - tau)(eta eta'^2 - a eta^3)
+      [R1; R2] = th b [E1; Q] - sG f [E1; Q],  E1 = eta chi', Q = eta',
+      G = Q^2 + E1^2,  sG = sqrt(G),  th = eta^3 / sG.
+
+- Method II (section 2.3) in the residual-mass fraction ``mu``, state ``(beta, xi, beta',
+  xi')``: the corrected eq (25)::
+
+      mu xi^2 beta'' = R1,   mu xi xi'' = mu (xi'^2 + a xi^2) - R2
+      [R1; R2] = th b [-E1; Q] - xs f [-E1; Q],  E1 = xi beta', Q = xi',
+      H = Q^2 + E1^2,  th = xi^2 / sqrt(H),  xs = xi sqrt(H).
+"""
+
+from __future__ import annotations
+
+from ..dynamics import (I_A, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, I_CAE, I_ELL, I_F11,
+                        I_F12, I_F21, I_F22, I_G, I_KA, I_M0, I_SAE, I_T, I_Z0)
+from ..engine.expr import exp, params, sqrt, state, time
+from ..engine.taylor import System
+from .job import METHOD_I, METHOD_II, METHOD_III
+
+__all__ = ["SPEED_ROW", "method_iii", "method_i", "method_ii", "FORMULATIONS"]
+
+#: The workspace row of the speed series (what :mod:`.event_location` reads).
+SPEED_ROW = 2
+
+_B_F = (I_B11, I_B12, I_B21, I_B22, I_F11, I_F12, I_F21, I_F22)
+
+
+def method_iii() -> System:
+    """Eq (1) in time (method III)."""
+    x, z, u, w = state("x z u w")
+    t = time()
+    slots = (I_T, I_C, I_M0, I_KA, I_A, I_B, I_CAE, I_SAE, I_G, I_ELL, I_Z0)
+    T, c, m0, kA, A, B, cae, sae, g, ell, z0 = params("T c m0 kA A B cae sae g ell z0")
+    m = m0 - c * t
+    v = sqrt(u * u + w * w)
+    drag = kA * exp(-(z - z0) / ell) * v
+    du = (T * (cae * u - sae * w) / v - drag * (A * u + B * w)) / m
+    dw = (T * (sae * u + cae * w) / v - drag * (A * w - B * u)) / m - g
+    return System(("x", "z", "u", "w"), (u, w, du, dw),
+                  ("T", "c", "m0", "kA", "A", "B", "cae", "sae", "g", "ell", "z0"), slots,
+                  ((SPEED_ROW, v),))
+
+
+def method_i() -> System:
+    """The corrected eq (16) in the burned-mass fraction (method I), divided through:
+    ``chi'' = [b1.(E1, Q)/sG - f1.(E1, Q) sG/eta^3]/(1 - tau)``,
+    ``eta'' = [b2.(E1, Q) eta/sG - f2.(E1, Q) sG/eta^2]/(1 - tau) + eta'^2/eta - a eta``
+    (``b1``, ``f1`` the first rows of b and f; the factor eta^3 of R1 cancelled, which keeps
+    the high orders' rounding 2-3 times smaller than the undivided form)."""
+    chi, eta, P, Q = state("chi eta P Q")
+    tau = time()
+    a, b11, b12, b21, b22, f11, f12, f21, f22 = params("a b11 b12 b21 b22 f11 f12 f21 f22")
+    E1 = eta * P
+    sG = sqrt(Q * Q + E1 * E1)
+    e2 = eta * eta
+    K = 1.0 - tau
+    dP = ((b11 * E1 + b12 * Q) / sG - (f11 * E1 + f12 * Q) * sG / (e2 * eta)) / K
+    dQ = ((b21 * E1 + b22 * Q) * eta / sG - (f21 * E1 + f22 * Q) * sG / e2) / K \
+        + Q * Q / eta - a * eta
+    return System(("chi", "eta", "P", "Q"), (P, Q, dP, dQ),
+                  ("a", "b11", "b12", "b21", "b22", "f11", "f12", "f21", "f22"),
+                  (I_AW,) + _B_F, ((SPEED_ROW, sG),))
+
+
+def method_ii() -> System:
+    """The corrected eq (25) in the residual-mass fraction (method II), divided through:
+    ``beta'' = [(-b11 E1 + b12 Q)/sH + (f11 E1 - f12 Q) sH/xi]/mu``,
+    ``xi'' = xi'^2/xi + a xi - [(-b21 E1 + b22 Q) xi/sH + (f21 E1 - f22 Q) sH]/mu``."""
+    beta, xi, P, Q = state("beta xi P Q")
+    mu = time()
+    a, b11, b12, b21, b22, f11, f12, f21, f22 = params("a b11 b12 b21 b22 f11 f12 f21 f22")
+    E1 = xi * P
+    sH = sqrt(Q * Q + E1 * E1)
+    dP = ((-b11 * E1 + b12 * Q) / sH + (f11 * E1 - f12 * Q) * sH / xi) / mu
+    dQ = Q * Q / xi + a * xi - ((-b21 * E1 + b22 * Q) * xi / sH + (f21 * E1 - f22 * Q) * sH) / mu
+    return System(("beta", "xi", "P", "Q"), (P, Q, dP, dQ),
+                  ("a", "b11", "b12", "b21", "b22", "f11", "f12", "f21", "f22"),
+                  (I_AW,) + _B_F, ((SPEED_ROW, sH),))
+
+
+#: The formulation of each method code that the engine generates.
+FORMULATIONS = {METHOD_III: method_iii, METHOD_I: method_i, METHOD_II: method_ii}

@@ -1,0 +1,67 @@
+"""The first call of each step loop in a process, on a tiny problem, said on stderr when it takes
+long: numba compiles the loop then (on the first use on a machine; later processes load it
+from the disk cache in a fraction of a second, and nothing is said)."""
+
+from __future__ import annotations
+
+import threading
+
+import numpy as np
+
+from .. import _jit
+from .._announce import announce
+from ..dynamics import I_A, I_C, I_CAE, I_ELL, I_KA, I_M0, I_T, N_PARAMS
+from .batch import B_COLUMNS, propagate_batch
+from .event_location import linearize_events
+from .job import METHOD_III, make_job
+from .kernels import kernel_address, lane_kernel_address
+from .stepping import propagate
+
+__all__ = ["step_loop", "batch_loop"]
+
+_LOCK = threading.Lock()
+_DONE: set[str] = set()
+
+
+def _tiny(order: int):
+    prm = np.zeros(N_PARAMS)
+    prm[I_T], prm[I_C], prm[I_M0], prm[I_KA], prm[I_A], prm[I_CAE], prm[I_ELL] = \
+        1.0, 1.0, 10.0, 1.0, 1.0, 1.0, 1.0
+    ev = linearize_events(np.array([[3.0, 0.0, -1.0, 0.0]]), METHOD_III, prm)  # speed sign
+    return prm, make_job(0.0, 0.1, 1e-6, order, 3, np.ones(4)), ev
+
+
+def _once(name: str, what: str, call) -> None:
+    """``call()`` the first time ``name`` is asked for in this process, announced as ``what``
+    if it takes long."""
+    if name in _DONE or not _jit.JIT_ENABLED:
+        return
+    with _LOCK:
+        if name in _DONE:
+            return
+        with announce(what), np.errstate(all="ignore"):
+            call()
+        _DONE.add(name)
+
+
+def step_loop(order: int) -> None:
+    """Make sure the one-trajectory loop is compiled (or loaded) in this process (with method
+    III's kernel at ``order``, which the caller is about to need)."""
+    def call():
+        prm, job, ev = _tiny(order)
+        propagate(kernel_address(METHOD_III, order), METHOD_III,
+                  np.array([0.0, 1.0, 0.5, 0.5]), prm, job, ev)
+    _once("step", "compiling the step loop (once per machine)", call)
+
+
+def batch_loop(order: int) -> None:
+    """Make sure the sweep's batch loop is compiled (or loaded) in this process: two rows of
+    one group, so that the lane loop is compiled too (method III's kernels at ``order``)."""
+    def call():
+        prm, job, ev = _tiny(order)
+        X0 = np.array([[0.0, 1.0, 0.7, 45.0], [0.0, 1.0, 0.7, 40.0]])
+        propagate_batch(kernel_address(METHOD_III, order),
+                        lane_kernel_address(METHOD_III, order), METHOD_III, X0, True,
+                        prm[None, :].copy(), np.zeros(2, dtype=np.int64), job[None, :].copy(),
+                        ev[None].copy(), np.empty((2, B_COLUMNS)))
+    _once("batch", "compiling the batch loop of sweeps (once per machine)", call)
