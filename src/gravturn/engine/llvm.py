@@ -515,7 +515,9 @@ class Compiled:
 
 def _object_cache(directory: str | None, key: str):
     """The (notify, getbuffer) pair of llvmlite's object cache, storing the machine code in
-    ``directory/<key>.o`` (written atomically); a list that says whether it was loaded."""
+    ``directory/<key>.o`` behind its sha256 (written atomically), and a list that says whether
+    it was loaded.  A file whose digest does not match (truncated, damaged) is not loaded: the
+    code is compiled again and the file rewritten."""
     loaded = [False]
     if directory is None:
         return None, None, loaded
@@ -526,21 +528,30 @@ def _object_cache(directory: str | None, key: str):
             os.makedirs(directory, exist_ok=True)
             tmp = f"{path}.{os.getpid()}.{threading.get_ident()}.tmp"
             with open(tmp, "wb") as fh:
-                fh.write(buffer)
+                fh.write(hashlib.sha256(buffer).digest() + buffer)
             os.replace(tmp, path)
         except OSError:
             pass  # no cache: the next process compiles again
 
     def getbuffer(_module):
-        try:
-            with open(path, "rb") as fh:
-                data = fh.read()
-        except OSError:
-            return None
-        loaded[0] = True
+        data = cached_object(path)
+        loaded[0] = data is not None
         return data
 
     return notify, getbuffer, loaded
+
+
+def cached_object(path: str) -> bytes | None:
+    """The machine code stored at ``path`` if its sha256 matches, else None."""
+    try:
+        with open(path, "rb") as fh:
+            data = fh.read()
+    except OSError:
+        return None
+    digest, code = data[:32], data[32:]
+    if len(data) <= 32 or hashlib.sha256(code).digest() != digest:
+        return None
+    return code
 
 
 def compile_program(prog: Program, order: int | None, name: str = "taylor", *, lanes: int = 1,
@@ -565,7 +576,7 @@ def compile_program(prog: Program, order: int | None, name: str = "taylor", *, l
     engine = llb.create_mcjit_compiler(mod, tm)
     if notify is not None:
         engine.set_object_cache(notify, getbuffer)
-    if getbuffer is None or not os.path.exists(os.path.join(cache_dir, key + ".o")):
+    if getbuffer is None or cached_object(os.path.join(cache_dir, key + ".o")) is None:
         pto = llb.create_pipeline_tuning_options(speed_level=3)
         pb = llb.create_pass_builder(_target_machine(), pto)
         pb.getModulePassManager().run(mod, pb)

@@ -184,7 +184,7 @@ def keep_to_stop(EV, n_ev_before, n_ev, i_stop, s_stop, direction):
     return record_event(EV, keep, i_stop, s_stop)
 
 
-@inline_kernel
+@kernel
 def advance(method, s, y, C, W, prm, ev, EV, n_ev, k, settings, scale, y_new, gpoly, hp):
     """One step of :func:`propagate` from ``s``, given the coefficients ``C``, ``W`` of the
     segment there (``C`` is row ``k`` of the segment blocks: its row 4 receives the start,
@@ -312,8 +312,9 @@ def propagate(kernel, method, y0, prm, job, ev):
             BLOCK, cap = B2, 2 * cap
         C = BLOCK[k]
         call_coefficients(kernel, s, y, order, prm, C, W)
-        code, s, EV, n_ev = advance(method, s, y, C, W, prm, ev, EV, n_ev, k, settings, scale,
-                                    y_new, gpoly, hp)
+        # (int64 counts: numba would otherwise compile advance once more for literal zeros)
+        code, s, EV, n_ev = advance(method, s, y, C, W, prm, ev, EV, np.int64(n_ev), np.int64(k),
+                                    settings, scale, y_new, gpoly, hp)
         if code == NONFINITE or code == COLLAPSE:
             status = code
             break

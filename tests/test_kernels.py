@@ -1,0 +1,150 @@
+"""The compiled coefficient kernels and the step loops that call them by address
+(gravturn.series.kernels): the lanes against one-at-a-time runs bit for bit, the kernel cache
+under threads, the machine-code cache on disk."""
+
+import numpy as np
+import pytest
+
+import gravturn as gt
+from gravturn import _jit
+from gravturn.series import continuation as cont
+
+pytestmark = pytest.mark.skipif(not _jit.JIT_ENABLED, reason="kernels by address need numba")
+
+
+def _batch_inputs(method, n_rows):
+    """Inputs of propagate_batch for ``n_rows`` launch angles over three vehicle groups, with
+    the always-on events and nine recorded altitude crossings (a lane keeps 8 recorded
+    events: a trajectory that climbs past all nine is run alone, the REDO path)."""
+    from gravturn import events as ev
+    from gravturn.prepared import prepare
+    import gravturn.sweeps as sw
+    user = [gt.Event(kind="altitude", value=1000.0 * (q + 1), direction="rising")
+            for q in range(9)]
+    PRM, JOB, EVT = [], [], []
+    for alpha in (2.0, -1.0, 4.0):
+        case = sw.point_case(gt.preset("paper-regular"), ["vehicle.alpha_deg"], [alpha])
+        run = prepare(case, method, 1e-12, 100000)
+        code, prm, job = run.code, run.prm, run.job
+        _, _, table = ev.build(tuple(user), series=True)
+        PRM.append(prm)
+        JOB.append(job)
+        EVT.append(cont.linearize_events(table, code, prm))
+    rng = np.random.default_rng(7)
+    # runs of one group: 11 rows (a full lane group and a padded one), 1 row (run alone), ...
+    runs = [(0, 11), (1, 1), (2, 3), (0, 8), (1, 2), (2, 1), (0, n_rows)]
+    GROUP = np.concatenate([np.full(k, g) for g, k in runs])[:n_rows].astype(np.int64)
+    X0 = np.column_stack([np.zeros(n_rows), np.zeros(n_rows), np.full(n_rows, 50.0),
+                          rng.uniform(55.0, 89.0, n_rows)])
+    return code, X0, np.asarray(PRM), GROUP, np.asarray(JOB), np.asarray(EVT)
+
+
+@pytest.mark.parametrize("lane_form", [True, False])
+@pytest.mark.parametrize("method", ["III", "I", "II"])
+def test_lane_batch_equals_one_at_a_time(method, lane_form):
+    """propagate_batch runs a group's consecutive rows LANES at a time in lock step (their
+    coefficients by the 8-lane kernel, or lane by lane by the scalar one): every output bit
+    equals the row run alone (one row: the scalar propagate), padding, single rows, several
+    groups and the REDO path (more recorded events than a lane keeps) included."""
+    from gravturn.series.variables import to_series
+    code, X0, PRM, GROUP, JOB, EVT = _batch_inputs(method, 40)
+    order = int(JOB[0, cont.J_ORDER])
+    kernel = cont.kernel_address(code, order)
+    lane = cont.lane_kernel_address(code, order) if lane_form else 0
+    OUT = np.empty((X0.shape[0], cont.B_COLUMNS))
+    cont.propagate_batch(kernel, lane, code, X0, True, PRM, GROUP, JOB, EVT, OUT)
+    st = OUT[:, cont.B_STATUS]
+    assert (st == cont.DONE).any() and (st == cont.EVENT).any()  # burn-outs and impacts
+    # the lanes themselves: some climb past all nine altitudes and are handed back (REDO)
+    YS = np.empty((cont.LANES, 4))
+    phys = np.empty(4)
+    for j in range(cont.LANES):
+        g = np.radians(X0[j, 3])
+        phys[:] = X0[j, 0], X0[j, 1], X0[j, 2] * np.cos(g), X0[j, 2] * np.sin(g)
+        to_series(code, phys, PRM[0], YS[j])
+    R = np.empty((cont.LANES, 9))
+    cont.propagate_lanes(kernel, lane, code, YS, cont.LANES, PRM[0], JOB[0], EVT[0], R)
+    assert (R[:, cont.R_STATUS] == cont.REDO).any() and (R[:, cont.R_STATUS] != cont.REDO).any()
+    one = np.empty((1, cont.B_COLUMNS))
+    for i in range(X0.shape[0]):
+        cont.propagate_batch(kernel, lane, code, X0[i:i + 1], True, PRM, GROUP[i:i + 1], JOB,
+                             EVT, one)
+        assert np.array_equal(OUT[i], one[0], equal_nan=True), (i, OUT[i] - one[0])
+
+
+@pytest.mark.parametrize("method", ["III", "I"])
+def test_lanes_equal_propagate_with_sampled_events_and_backwards(method):
+    """propagate_lanes against propagate lane by lane, every output bit: forward with a
+    path-angle event (sampled, not a polynomial, in method I: no step of the lanes is quiet)
+    and a terminal apogee, then backward (s_end < s0) from the states reached."""
+    from gravturn import events as ev
+    from gravturn.prepared import prepare
+    from gravturn.series.variables import to_series
+    case = gt.preset("paper-regular")
+    run = prepare(case, method, 1e-12, 100000)
+    code, prm, job, order = run.code, run.prm, run.job, run.order
+    kernel, lane = cont.kernel_address(code, order), cont.lane_kernel_address(code, order)
+    user = (gt.Event(kind="path_angle", value=60.0), gt.Event(kind="apogee", terminal=True))
+    _, _, table = ev.build(user, series=True)
+    evt = cont.linearize_events(table, code, prm)
+    assert (evt[:, cont.E_POLY] == 0.0).any() == (method == "I")
+    YS = np.empty((cont.LANES, 4))
+    for j, gamma in enumerate(np.linspace(20.0, 89.0, cont.LANES)):
+        g = np.radians(gamma)
+        to_series(code, np.array([0.0, 0.0, 50.0 * np.cos(g), 50.0 * np.sin(g)]), prm, YS[j])
+    back = job.copy()
+    back[cont.J_S0], back[cont.J_S1] = job[cont.J_S1], job[cont.J_S0]
+    for jb, first in ((job, True), (back, False)):
+        R = np.empty((cont.LANES, 9))
+        cont.propagate_lanes(kernel, lane, code, YS, cont.LANES, prm, jb, evt, R)
+        statuses = set()
+        for j in range(cont.LANES):
+            st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = cont.propagate(kernel, code, YS[j], prm,
+                                                                      jb, evt)
+            statuses.add(st)
+            want = [st, n, s_end, q0, q1, q2, q3, cont.summed_error(BLOCK, n),
+                    EVR[-1, 0] if EVR.shape[0] else -1.0]
+            assert np.array_equal(R[j], np.array(want, float)), (j, R[j], want)
+        assert R[:, cont.R_STEPS].min() > 0
+        if first:
+            assert cont.EVENT in statuses  # apogee or ground impact ended some lanes
+            # the backward run starts from the states where the forward one stopped
+            YS = R[:, cont.R_Q0:cont.R_Q0 + 4].copy()
+            back[cont.J_S0] = float(np.min(R[:, cont.R_S]))
+
+
+def test_threads_asking_for_a_new_kernel_get_one_kernel(monkeypatch):
+    """The sweep's threads ask for a kernel at the same time on its first use: one compiles
+    it, the others wait and get the same address."""
+    from concurrent.futures import ThreadPoolExecutor
+    from gravturn.series import kernels
+    for store in ("_KERNELS", "_ADDRESS", "compile_seconds"):
+        monkeypatch.setattr(kernels, store, {})
+    with ThreadPoolExecutor(4) as pool:
+        got = list(pool.map(lambda _: cont.kernel_address(cont.METHOD_III, 7), range(4)))
+    assert got[0] and all(a == got[0] for a in got)
+    assert list(kernels.compile_seconds) == [(cont.METHOD_III, 7, 1)]
+
+
+def test_machine_code_cache_is_verified(tmp_path):
+    """The kernel's machine code is kept on disk behind its sha256: a second compilation loads
+    it (same numbers); a damaged or truncated file is not loaded but compiled again and
+    rewritten."""
+    from gravturn.engine.llvm import compile_program
+    from gravturn.engine.taylor import decompose
+    from gravturn.series.formulations import method_iii
+    prm = __import__("gravturn.dynamics", fromlist=["pack"]).pack(gt.preset("paper-regular"))
+    y = [10.0, 20.0, 50.0, 60.0]
+    prog = decompose(method_iii())
+    first = compile_program(prog, 9, "cached", cache_dir=str(tmp_path))
+    assert not first.cached
+    [obj] = list(tmp_path.iterdir())
+    want = first.coefficients(1.0, y, prm)
+    again = compile_program(prog, 9, "cached", cache_dir=str(tmp_path))
+    assert again.cached and np.array_equal(again.coefficients(1.0, y, prm), want)
+    good = obj.read_bytes()
+    for damaged in (good[:len(good) // 2], good[:40] + bytes([good[40] ^ 1]) + good[41:], b""):
+        obj.write_bytes(damaged)
+        k = compile_program(prog, 9, "cached", cache_dir=str(tmp_path))
+        assert not k.cached and np.array_equal(k.coefficients(1.0, y, prm), want)
+        assert obj.read_bytes() == good  # rewritten whole
