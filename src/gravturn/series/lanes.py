@@ -10,14 +10,15 @@ import math
 import numpy as np
 
 from .._jit import inline_kernel, kernel
-from .event_location import E_DIR, E_POLY, linear_event, moves_away, no_root_hp
+from .event_location import E_A0, E_AW, E_C, E_DIR, E_POLY
 from .job import COLLAPSE, DONE, MAX_STEPS, NONFINITE, job_settings
 from .kernels import LANES, NWORK, call_coefficients, call_lane_coefficients
-from .stepping import advance, error_of, log_step, polynomial_end, powers, scales
+from .stepping import advance, log_step, scales
 
 __all__ = ["LANES", "R_STATUS", "R_STEPS", "R_S", "R_Q0", "R_ERR", "R_EVENT", "REDO", "RUNNING",
            "coefficients_by_lane",
-           "quiet_event_by_lane", "quiet_state_by_lane", "quiet_steps", "propagate_lanes",
+           "lane_powers", "quiet_event_by_lane", "quiet_state_by_lane", "quiet_steps",
+           "propagate_lanes",
            "lane_results"]
 
 # Columns of the lane results of :func:`propagate_lanes`.
@@ -46,32 +47,85 @@ def coefficients_by_lane(kernel, S, Y, order, prm, CT, WT):
 
 
 @inline_kernel
-def quiet_event_by_lane(CT, WT, HS, ev, e, order, g, hp, QF):
+def lane_powers(HS, order, HPL):
+    """``HPL[n, l] = HS[l]^n`` for n = 0..order, by repeated multiplication (the operations of
+    :func:`~gravturn.series.stepping.powers`, the lanes innermost)."""
+    n_lanes = HS.shape[0]
+    for l in range(n_lanes):
+        HPL[0, l] = 1.0
+    for n in range(1, order + 1):
+        for l in range(n_lanes):
+            HPL[n, l] = HPL[n - 1, l] * HS[l]
+
+
+@inline_kernel
+def quiet_event_by_lane(CT, WT, HPL, ev, e, order, GL, AUX, QF):
     """``QF[l]`` = 1.0 where event ``e`` (a polynomial one) is proven absent from lane ``l``'s
-    step ``HS[l]`` by the tests of :func:`~gravturn.series.stepping.advance` (``linear_event``,
-    ``no_root_hp``, ``moves_away`` of :mod:`gravturn.series.event_location`), else 0.0 (``g``,
-    ``hp``: scratch vectors of order + 1)."""
-    for l in range(HS.shape[0]):
-        powers(HS[l], order, hp)
-        linear_event(ev, e, CT[:, :, l], WT[:, :, l], order, g)
-        QF[l] = 1.0 if (no_root_hp(g, order, hp) or
-                        moves_away(g, order, hp, ev[e, E_DIR])) else 0.0
+    step (powers ``HPL[:, l]``) by the tests of :func:`~gravturn.series.stepping.advance`
+    (``linear_event``, ``no_root_hp``, ``moves_away`` of
+    :mod:`gravturn.series.event_location`), else 0.0: their operations in their order for
+    each lane, the lanes innermost so that the compiler keeps them in vector registers
+    (``GL``: scratch (order + 1, lanes), ``AUX``: (3, lanes))."""
+    n_lanes = QF.shape[0]
+    for n in range(order + 1):
+        for l in range(n_lanes):
+            GL[n, l] = 0.0
+    for i in range(4):
+        a_i = ev[e, E_A0 + i]
+        if a_i != 0.0:
+            for n in range(order + 1):
+                for l in range(n_lanes):
+                    GL[n, l] += a_i * CT[i, n, l]
+    aw = ev[e, E_AW]
+    if aw != 0.0:
+        for n in range(order):
+            for l in range(n_lanes):
+                GL[n, l] += aw * WT[2, n, l]
+    c = ev[e, E_C]
+    for l in range(n_lanes):
+        GL[0, l] += c
+        AUX[0, l] = 0.0  # no_root_hp's bound
+        AUX[1, l] = GL[1, l] * HPL[1, l]  # moves_away's d1
+        AUX[2, l] = 0.0  # moves_away's dvar
+    for n in range(1, order + 1):
+        for l in range(n_lanes):
+            AUX[0, l] += abs(GL[n, l] * HPL[n, l])
+    for n in range(2, order + 1):
+        for l in range(n_lanes):
+            AUX[2, l] += n * abs(GL[n, l] * HPL[n, l])
+    edir = ev[e, E_DIR]
+    for l in range(n_lanes):
+        g0, d1, dvar = GL[0, l], AUX[1, l], AUX[2, l]
+        away = (edir < 0.0 and g0 >= 0.0 and d1 > dvar) or \
+            (edir > 0.0 and g0 <= 0.0 and -d1 > dvar)
+        QF[l] = 1.0 if (abs(g0) > AUX[0, l] or away) else 0.0
 
 
 @inline_kernel
-def quiet_state_by_lane(CT, HS, SC, order, hp, YN, EN):
-    """The state at the end of each lane's step ``HS[l]`` (``YN[:, l]``) and its error estimate
-    (``EN[l]``) as :func:`~gravturn.series.stepping.advance` makes them (``polynomial_end``,
-    ``error_of``; ``SC[:, l]``: the error scales, ``hp``: a scratch vector)."""
-    for l in range(HS.shape[0]):
-        powers(HS[l], order, hp)
-        polynomial_end(CT[:, :, l], order, hp, YN[:, l])
-        EN[l] = error_of(CT[:, :, l], order, abs(hp[order]), SC[:, l])
+def quiet_state_by_lane(CT, HPL, SC, order, YN, EN):
+    """The state at the end of each lane's step (powers ``HPL[:, l]``; ``YN[:, l]``) and its
+    error estimate (``EN[l]``) with the operations of
+    :func:`~gravturn.series.stepping.advance` (``polynomial_end``, ``error_of``; ``SC[:, l]``:
+    the error scales), the lanes innermost."""
+    n_lanes = EN.shape[0]
+    for i in range(4):
+        for l in range(n_lanes):
+            YN[i, l] = CT[i, 0, l]
+        for n in range(1, order + 1):
+            for l in range(n_lanes):
+                YN[i, l] += CT[i, n, l] * HPL[n, l]
+    for l in range(n_lanes):
+        EN[l] = 0.0
+    for i in range(4):
+        for l in range(n_lanes):
+            e_i = abs(CT[i, order, l]) * abs(HPL[order, l]) / SC[i, l]
+            if e_i > EN[l]:
+                EN[l] = e_i
 
 
 @inline_kernel
-def quiet_steps(method, S, Y, CT, WT, ev, ST, settings, SC, HS, g, hp, QF, YN, EN, SN, LAST, OK,
-                sc):
+def quiet_steps(method, S, Y, CT, WT, ev, ST, settings, SC, HS, GL, HPL, AUX, QF, YN, EN, SN,
+                LAST, OK, sc):
     """The step of every running lane whose step is quiet -- finite coefficients, no collapse,
     every event proven absent from the step by the tests of
     :func:`~gravturn.series.stepping.advance` (its polynomial's variation below its value, or
@@ -125,13 +179,14 @@ def quiet_steps(method, S, Y, CT, WT, ev, ST, settings, SC, HS, g, hp, QF, YN, E
             continue
         HS[l] = direction * h
     # events: the no-root tests of advance on each event polynomial
+    lane_powers(HS, order, HPL)
     for e in range(ev.shape[0]):
-        quiet_event_by_lane(CT, WT, HS, ev, e, order, g, hp, QF)
+        quiet_event_by_lane(CT, WT, HPL, ev, e, order, GL, AUX, QF)
         for l in range(n_lanes):
             if QF[l] == 0.0:
                 OK[l] = False
     # the state at the end of the step and the error estimate
-    quiet_state_by_lane(CT, HS, SC, order, hp, YN, EN)
+    quiet_state_by_lane(CT, HPL, SC, order, YN, EN)
     for l in range(n_lanes):
         SN[l] = s_end if LAST[l] else S[l] + HS[l]
 
@@ -188,6 +243,9 @@ def propagate_lanes(kernel, lane_kernel, method, YS, m, prm, job, ev, R):
     y_new = np.empty(4)
     gpoly = np.empty(order + 1)
     hp = np.empty(order + 1)
+    GL = np.empty((order + 1, n_lanes))  # the quiet steps' lane-minor scratch
+    HPL = np.empty((order + 1, n_lanes))
+    AUX = np.empty((3, n_lanes))
     Y = YS.copy()
     S = np.full(n_lanes, s0)
     K = np.zeros(n_lanes, np.int64)
@@ -212,7 +270,7 @@ def propagate_lanes(kernel, lane_kernel, method, YS, m, prm, job, ev, R):
             call_lane_coefficients(lane_kernel, S, Y, order, prm, CT, WT)
         else:
             coefficients_by_lane(kernel, S, Y, order, prm, CT, WT)
-        quiet_steps(method, S, Y, CT, WT, ev, ST, settings, SC, HS, gpoly, hp, QF, YN, EN, SN,
+        quiet_steps(method, S, Y, CT, WT, ev, ST, settings, SC, HS, GL, HPL, AUX, QF, YN, EN, SN,
                     LAST, OK, scale)
         for l in range(n_lanes):
             if ST[l] != RUNNING:
