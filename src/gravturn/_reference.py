@@ -34,36 +34,16 @@ class ReferenceResult:
 
 
 def make_rhs(prm: np.ndarray):
-    """Eq (1) as a scipy right-hand side of the arc with packed parameters ``prm`` (the engine
-    and attitude constant, or at ``t`` on an arc of a linear schedule)."""
-    from .dynamics import I_DC, I_VARY, engine_at
-    T, c, m0, t0, kA, A, B, ca, sa, g, ell, z0 = (float(prm[i]) for i in range(12))
-    dc = float(prm[I_DC])
-    exp, sqrt = math.exp, math.sqrt
-    if prm[I_VARY]:
-        eng = getattr(engine_at, "py_func", engine_at)
-
-        def engine(t):
-            return eng(prm, t)
-    else:
-        const = (T, A, B, ca, sa)
-
-        def engine(t):
-            return const
+    """Eq (1) as a scipy right-hand side of the arc with packed parameters ``prm``: the one
+    right-hand side of the package, :func:`gravturn.dynamics.rhs` (a compiled kernel; the
+    engine and attitude constant, or at ``t`` on an arc of a linear schedule)."""
+    from .dynamics import rhs
+    p = np.ascontiguousarray(prm, dtype=np.float64)
 
     def f(t: float, y: np.ndarray) -> np.ndarray:
-        u = y[2]
-        w = y[3]
-        v = sqrt(u * u + w * w)
-        if v == 0.0:
-            return np.full(4, np.nan)
-        s = t - t0
-        m = m0 - (c + 0.5 * dc * s) * s
-        Tt, At, Bt, cat, sat = engine(t)
-        k = kA * exp(-(y[1] - z0) / ell) * v
-        return np.array([u, w,
-                         (Tt * (cat * u - sat * w) / v - k * (At * u + Bt * w)) / m,
-                         (Tt * (sat * u + cat * w) / v - k * (At * w - Bt * u)) / m - g])
+        out = np.empty(4)
+        rhs(t, y, p, out)
+        return out
     return f
 
 
