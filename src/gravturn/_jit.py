@@ -30,7 +30,7 @@ __all__ = ["kernel", "inline_kernel", "JIT_ENABLED", "CACHE_DIR", "SVML"]
 JIT_ENABLED: bool = os.environ.get("GRAVTURN_NO_JIT", "").strip().lower() in ("", "0", "false", "no")
 
 _HERE = Path(__file__).resolve().parent
-_KERNEL_SOURCES = ("_jit.py", "dynamics.py", "series/*.py", "batch*.py")
+_KERNEL_SOURCES = ("_jit.py", "layout.py", "dynamics.py", "series/*.py", "batch*.py")
 
 
 def _source_hash() -> str:

@@ -22,17 +22,10 @@ from .model import Case, cos_sin_deg
 
 __all__ = ["pack", "pack_arc", "with_gamma_star", "mass_of", "engine_at", "rhs", "P"]
 
-# Indices into the packed parameter vector shared by every kernel (module constants, so that the
-# compiled kernels see them as literals).
-I_T, I_C, I_M0, I_T0, I_KA, I_A, I_B, I_CAE, I_SAE, I_G, I_ELL, I_Z0, I_X0, I_VSTAR, I_AW = range(15)
-I_B11, I_B12, I_B21, I_B22, I_F11, I_F12, I_F21, I_F22 = range(15, 23)
-# lift-off phases: gamma* of the start from rest; rail direction and rail start point
-I_GSTAR, I_RCOS, I_RSIN, I_RX, I_RZ, I_GCOS, I_GSIN = range(23, 30)
-# linear schedules (gravturn.Stage interpolate = "linear"): I_VARY is 1.0 if a rate is not
-# zero; the rates of thrust (N/s) and flow (kg/s^2); alpha and alpha + eps at the arc start
-# (rad) and their rates (rad/s); cd and cl (to form A, B of eq 3b at any alpha)
-I_VARY, I_DT, I_DC, I_AL, I_DAL, I_AE, I_DAE, I_CD, I_CL = range(30, 39)
-N_PARAMS = 39
+# The slots of the packed parameter vector (gravturn.layout; re-exported here, where they are
+# filled)
+from .layout import *  # noqa: E402,F401,F403
+from .layout import N_PARAMS  # noqa: E402
 
 
 class P:

@@ -10,7 +10,8 @@ import math
 import numpy as np
 
 from .._jit import kernel
-from .job import DONE, EVENT
+from ..layout import (B_COLUMNS, B_ERR, B_EVENT, B_S, B_STATUS, B_STEPS, B_T, B_U, B_W, B_X, B_Z,
+                      DONE, EVENT)
 from .lanes import LANES, R_ERR, R_EVENT, R_Q0, R_S, R_STATUS, R_STEPS, REDO, propagate_lanes
 from .stepping import burnout_physical, propagate, summed_error
 from .variables import time_of, to_physical, to_series
@@ -18,9 +19,6 @@ from .variables import time_of, to_physical, to_series
 __all__ = ["B_STATUS", "B_STEPS", "B_S", "B_X", "B_Z", "B_U", "B_W", "B_ERR", "B_T", "B_EVENT",
            "B_COLUMNS", "cos_sin_deg", "batch_row", "propagate_batch"]
 
-# Columns of the output of :func:`propagate_batch`.
-B_STATUS, B_STEPS, B_S, B_X, B_Z, B_U, B_W, B_ERR, B_T, B_EVENT = range(10)
-B_COLUMNS = 10
 
 
 @kernel

@@ -9,7 +9,10 @@ import math
 import numpy as np
 
 from .._jit import inline_kernel, kernel
-from ..dynamics import I_ELL, I_RCOS, I_RSIN, I_RX, I_RZ, I_VSTAR, I_Z0
+from ..layout import (DIR_GROUND, E_A0, E_A1, E_A2, E_A3, E_AW, E_C, E_DIR, E_LEVEL, E_POLY,
+                      E_TERM, E_TYPE, EV_ALTITUDE, EV_COLUMNS, EV_PATH_ANGLE, EV_RAIL_DISTANCE,
+                      EV_SPEED, EV_SPEED_SIGN, EV_VERTICAL_SPEED, I_ELL, I_RCOS, I_RSIN, I_RX, I_RZ,
+                      I_VSTAR, I_Z0)
 from .arithmetic import horner
 
 __all__ = ["EV_ALTITUDE", "EV_VERTICAL_SPEED", "EV_PATH_ANGLE", "EV_SPEED_SIGN", "EV_SPEED",
@@ -17,22 +20,6 @@ __all__ = ["EV_ALTITUDE", "EV_VERTICAL_SPEED", "EV_PATH_ANGLE", "EV_SPEED_SIGN",
            "E_A3", "E_AW", "E_C", "E_POLY", "EV_COLUMNS", "DIR_GROUND", "START_ZERO_ULPS",
            "linearize_events", "event_value", "no_root", "no_root_hp", "accept",
            "crossed", "start_scale", "locate", "record_event", "linear_event", "moves_away"]
-
-# Event types (the value function whose sign change is the event)
-EV_ALTITUDE, EV_VERTICAL_SPEED, EV_PATH_ANGLE, EV_SPEED_SIGN, EV_SPEED, EV_RAIL_DISTANCE = range(6)
-
-
-# Columns of the event table given to :func:`~gravturn.series.stepping.propagate`: the event,
-# and, for events whose function is a linear functional of the series rows (sign-equivalent to
-# the event function), its weights on rows 0..3, on the speed row W[2] and a constant:
-# g = sum a_i C[i] + aw W[2] + c.
-E_TYPE, E_LEVEL, E_DIR, E_TERM, E_A0, E_A1, E_A2, E_A3, E_AW, E_C, E_POLY = range(11)
-EV_COLUMNS = 11
-
-
-#: Direction code of the ground event: falling (as -1), and a flight that starts exactly on the
-#: ground and moves below it hits it at its start (the one zero at the start that counts).
-DIR_GROUND = -2.0
 
 #: An event function within this many rounding units of its terms of zero at the start of an arc
 #: that starts a new state (the flight, or after a pitch-over kick or a rail release) holds there.

@@ -31,7 +31,7 @@ variables) to row :data:`SPEED_ROW` of its workspace, which the event functions 
 
 from __future__ import annotations
 
-from ..dynamics import (I_A, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, I_CAE, I_ELL, I_F11,
+from ..layout import (I_A, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, I_CAE, I_ELL, I_F11,
                         I_F12, I_F21, I_F22, I_G, I_KA, I_M0, I_SAE, I_T, I_Z0)
 from ..engine.expr import exp, params, sqrt, state, time
 from ..engine.taylor import System

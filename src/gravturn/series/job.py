@@ -10,35 +10,20 @@ from collections import namedtuple
 import numpy as np
 
 from .._jit import inline_kernel
+from ..layout import (COLLAPSE, DONE, EVENT, J_FIRST, J_FLOOR, J_MAX_STEPS, J_ORDER, J_S0, J_S1,
+                      J_SAMPLES, J_TOL, JOB_SIZE, MAX_STEPS, METHOD_I, METHOD_II, METHOD_III,
+                      NONFINITE, RAIL, REST)
 
 __all__ = ["DONE", "EVENT", "NONFINITE", "COLLAPSE", "MAX_STEPS", "METHOD_I", "METHOD_II",
            "METHOD_III", "RAIL", "REST", "LOCAL_FRACTION", "J_S0", "J_S1", "J_TOL", "J_ORDER",
            "J_MAX_STEPS", "J_SAMPLES", "J_FIRST", "J_FLOOR", "JOB_SIZE", "make_job",
            "order_for_tol", "StepSettings", "job_settings"]
 
-# Statuses of the step loops (mapped to :class:`gravturn.Status` by the caller): ``DONE``
-# reached ``s_end``; ``EVENT`` a terminal event ended it; ``NONFINITE`` a coefficient was not
-# finite (e.g. speed zero); ``COLLAPSE`` the step fell below ``1e-13`` of the span;
-# ``MAX_STEPS`` the step budget was spent.
-DONE, EVENT, NONFINITE, COLLAPSE, MAX_STEPS = 0, 1, 2, 3, 4
-
-# Method codes: the series methods I, II, III, the rail and the start from rest (codes 4 and 5
-# use the physical variables of method III).
-METHOD_I, METHOD_II, METHOD_III, RAIL, REST = 1, 2, 3, 4, 5
-
-
 # Local tolerance as a fraction of the requested one: the global error at burn-out is the sum of
 # some tens of local errors, each smaller than its estimate (the last retained term bounds the
 # neglected tail).  Calibrated so that the true burn-out error is close to, and not above, tol
 # (see tests/test_error_estimate.py).
 LOCAL_FRACTION = 1.0
-
-
-# Layout of the ``job`` vector of :func:`~gravturn.series.stepping.propagate` (few arguments:
-# numba's dispatch cost grows with each array argument, and one trajectory takes only
-# microseconds).
-J_S0, J_S1, J_TOL, J_ORDER, J_MAX_STEPS, J_SAMPLES, J_FIRST, J_FLOOR = range(8)
-JOB_SIZE = J_FLOOR + 4
 
 
 def make_job(s0: float, s1: float, tol: float, order: int, max_steps: int, floors,

@@ -32,7 +32,7 @@ import numpy as np
 
 from .. import _jit
 from .._announce import announce
-from ..dynamics import N_PARAMS
+from ..layout import N_PARAMS
 from .._jit import kernel
 from . import liftoff, method3
 from .job import METHOD_I, METHOD_II, METHOD_III, RAIL, REST

@@ -11,7 +11,9 @@ import numpy as np
 
 from .._jit import inline_kernel, kernel
 from .event_location import E_A0, E_AW, E_C, E_DIR, E_POLY
-from .job import COLLAPSE, DONE, MAX_STEPS, NONFINITE, job_settings
+from ..layout import (COLLAPSE, DONE, MAX_STEPS, NONFINITE, R_ERR, R_EVENT, R_Q0, R_S, R_STATUS,
+                      R_STEPS, REDO, RUNNING)
+from .job import job_settings
 from .kernels import LANES, NWORK, call_coefficients, call_lane_coefficients
 from .stepping import advance, log_step, scales
 
@@ -21,12 +23,6 @@ __all__ = ["LANES", "R_STATUS", "R_STEPS", "R_S", "R_Q0", "R_ERR", "R_EVENT", "R
            "propagate_lanes",
            "lane_results"]
 
-# Columns of the lane results of :func:`propagate_lanes`.
-R_STATUS, R_STEPS, R_S, R_Q0, R_ERR, R_EVENT = 0, 1, 2, 3, 7, 8
-#: Lane status: the lane recorded more events than a lane keeps (8); run it with propagate.
-REDO = -2
-#: Lane status: still flying.
-RUNNING = -1
 
 
 @kernel

@@ -36,7 +36,7 @@ import math
 import numpy as np
 
 from .._jit import kernel
-from ..dynamics import (I_A, I_B, I_C, I_CAE, I_ELL, I_G, I_GCOS, I_GSIN, I_KA, I_M0, I_RCOS,
+from ..layout import (I_A, I_B, I_C, I_CAE, I_ELL, I_G, I_GCOS, I_GSIN, I_KA, I_M0, I_RCOS,
                         I_RSIN, I_SAE, I_T, I_Z0)
 from .arithmetic import exp, mul, power, square
 

@@ -28,7 +28,7 @@ from __future__ import annotations
 import math
 
 from .._jit import inline_kernel, kernel
-from ..dynamics import (I_AE, I_AL, I_C, I_CD, I_CL, I_DAE, I_DAL, I_DC, I_DT, I_ELL, I_G, I_KA,
+from ..layout import (I_AE, I_AL, I_C, I_CD, I_CL, I_DAE, I_DAL, I_DC, I_DT, I_ELL, I_G, I_KA,
                         I_M0, I_T, I_Z0)
 from .arithmetic import exp, mul, power, square
 

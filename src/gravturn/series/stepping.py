@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from .._jit import inline_kernel, kernel
-from ..dynamics import I_ELL, I_VSTAR, I_X0, I_Z0
+from ..layout import I_ELL, I_VSTAR, I_X0, I_Z0
 from .arithmetic import horner
 from .event_location import (E_DIR, E_LEVEL, E_POLY, E_TERM, E_TYPE, EV_PATH_ANGLE,
                              START_ZERO_ULPS, accept, crossed, event_value, linear_event, locate,

@@ -19,7 +19,7 @@ import math
 import numpy as np
 
 from .._jit import kernel
-from ..dynamics import I_C, I_ELL, I_M0, I_T0, I_VSTAR, I_X0, I_Z0
+from ..layout import I_C, I_ELL, I_M0, I_T0, I_VSTAR, I_X0, I_Z0
 from .arithmetic import horner
 
 __all__ = ["to_series", "to_physical", "time_of", "s_of", "evaluate", "floors"]

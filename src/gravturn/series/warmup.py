@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import _jit
 from .._announce import announce
-from ..dynamics import I_A, I_C, I_CAE, I_ELL, I_KA, I_M0, I_T, N_PARAMS
+from ..layout import I_A, I_C, I_CAE, I_ELL, I_KA, I_M0, I_T, N_PARAMS
 from .batch import B_COLUMNS, propagate_batch
 from .event_location import linearize_events
 from .job import METHOD_III, make_job

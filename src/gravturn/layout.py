@@ -1,0 +1,64 @@
+"""The numbers every kernel and its callers agree on, in one module that imports nothing: the
+slots of the packed parameter vector, the method and status codes of the step loops, the
+layout of their job vector, the event types and the columns of the event table, and the
+columns of the lane and batch results.
+
+The kernels read these as module constants (numba compiles them as literals); the modules that
+define the meaning of each (:mod:`gravturn.dynamics` packs the parameters,
+:mod:`gravturn.series.job` makes the job, :mod:`gravturn.series.event_location` the event
+table) re-export them.
+"""
+
+# Slots of the packed parameter vector (gravturn.dynamics.pack): the arc's engine, mass and
+# aerodynamics, gravity, the atmosphere, the variables of methods I and II (eqs 11-15, 23-24)
+# and their matrices b_ij, f_ij (eq 13)
+I_T, I_C, I_M0, I_T0, I_KA, I_A, I_B, I_CAE, I_SAE, I_G, I_ELL, I_Z0, I_X0, I_VSTAR, I_AW = range(15)
+I_B11, I_B12, I_B21, I_B22, I_F11, I_F12, I_F21, I_F22 = range(15, 23)
+# lift-off phases: gamma* of the start from rest; rail direction and rail start point
+I_GSTAR, I_RCOS, I_RSIN, I_RX, I_RZ, I_GCOS, I_GSIN = range(23, 30)
+# linear schedules (gravturn.Stage interpolate = "linear"): I_VARY is 1.0 if a rate is not
+# zero; the rates of thrust (N/s) and flow (kg/s^2); alpha and alpha + eps at the arc start
+# (rad) and their rates (rad/s); cd and cl (to form A, B of eq 3b at any alpha)
+I_VARY, I_DT, I_DC, I_AL, I_DAL, I_AE, I_DAE, I_CD, I_CL = range(30, 39)
+N_PARAMS = 39
+
+# Statuses of the step loops (mapped to gravturn.Status by the caller): DONE reached s_end;
+# EVENT a terminal event ended it; NONFINITE a coefficient was not finite (e.g. speed zero);
+# COLLAPSE the step fell below 1e-13 of the span; MAX_STEPS the step budget was spent.
+DONE, EVENT, NONFINITE, COLLAPSE, MAX_STEPS = 0, 1, 2, 3, 4
+
+# Method codes: the series methods I, II, III, the rail and the start from rest (codes 4 and 5
+# use the physical variables of method III).
+METHOD_I, METHOD_II, METHOD_III, RAIL, REST = 1, 2, 3, 4, 5
+
+# The job vector of the step loops (gravturn.series.job.make_job): start and end of the
+# independent variable, tolerance, order, step budget, event samples per step, first-arc flag,
+# the 4 error floors.
+J_S0, J_S1, J_TOL, J_ORDER, J_MAX_STEPS, J_SAMPLES, J_FIRST, J_FLOOR = range(8)
+JOB_SIZE = J_FLOOR + 4
+
+# Event types (the value function whose sign change is the event)
+EV_ALTITUDE, EV_VERTICAL_SPEED, EV_PATH_ANGLE, EV_SPEED_SIGN, EV_SPEED, EV_RAIL_DISTANCE = range(6)
+
+# Columns of the event table given to the step loops: the event, and, for events whose
+# function is a linear functional of the series rows (sign-equivalent to the event function),
+# its weights on rows 0..3, on the speed row W[2] and a constant: g = sum a_i C[i] + aw W[2] + c.
+E_TYPE, E_LEVEL, E_DIR, E_TERM, E_A0, E_A1, E_A2, E_A3, E_AW, E_C, E_POLY = range(11)
+EV_COLUMNS = 11
+
+#: Direction code of the ground event: falling (as -1), and a flight that starts exactly on the
+#: ground and moves below it hits it at its start (the one zero at the start that counts).
+DIR_GROUND = -2.0
+
+# Columns of the lane results of gravturn.series.lanes.propagate_lanes; lane statuses beyond
+# the loops': REDO (the lane recorded more events than a lane keeps, 8: run it alone) and
+# RUNNING (still flying).
+R_STATUS, R_STEPS, R_S, R_Q0, R_ERR, R_EVENT = 0, 1, 2, 3, 7, 8
+REDO = -2
+RUNNING = -1
+
+# Columns of the output of gravturn.series.batch.propagate_batch.
+B_STATUS, B_STEPS, B_S, B_X, B_Z, B_U, B_W, B_ERR, B_T, B_EVENT = range(10)
+B_COLUMNS = 10
+
+__all__ = [n for n in dir() if n[:1].isupper()]
