@@ -1,161 +1,23 @@
-"""The result of a simulation: one trajectory type for every method, with a status.
-
-:class:`Trajectory` holds the status, the end (and burn-out) state, the list of series segments
-(order, step, error and radius estimates) and the dense output: ``traj(t)`` gives the state at any
-time of the flight from the stored coefficients.
-"""
+"""The one result type of a flight, :class:`Trajectory`: the status, the end (and burn-out)
+state, the phases, segments and events, the ascent figures, and the dense output --
+``traj(t)`` gives the state at any time of the flight from the stored coefficients."""
 
 from __future__ import annotations
 
-import enum
-import math
-from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any, Callable, NamedTuple
+from typing import TYPE_CHECKING, Any, Callable
 
 import numpy as np
 
-from .ascent import G0, NOTE_LOW_BURNOUT_M, NOTE_MAX_Q_PA, Ascent, ascent_of, notes_of
+from ..ascent import Ascent, ascent_of, notes_of
+from .dense import state_at, times_in_span
+from .parts import Phase, Segment
+from .state import State
+from .status import Status
 
 if TYPE_CHECKING:  # pragma: no cover
-    from .model import Case
+    from ..model import Case
 
-__all__ = ["Status", "State", "Segment", "Phase", "Ascent", "Trajectory", "G0",
-           "NOTE_MAX_Q_PA", "NOTE_LOW_BURNOUT_M"]
-
-
-
-class Status(enum.Enum):
-    """How a trajectory ended.  The value is the message a user reads."""
-
-    BURNOUT = "burn-out: the propellant is exhausted"
-    CUTOFF = "engine cut-off at the requested end time"
-    GROUND_IMPACT = "ground impact before burn-out"
-    SPEED_ZERO = ("the speed fell to zero: the gravity-turn model is singular there (thrust and "
-                  "drag follow the velocity direction)")
-    EVENT = "a terminal event ended the flight"
-    NONFINITE = "a non-finite value appeared (the speed reached zero or a value overflowed)"
-    STEP_COLLAPSE = "the step size collapsed (a singularity of the solution, e.g. speed near zero)"
-    MAX_STEPS = "the step budget (max_steps) was spent before the end"
-    INTEGRATOR_FAILED = "the numerical integrator failed"
-
-    @property
-    def code(self) -> str:
-        """Short machine-readable name, e.g. ``"burnout"``."""
-        return self.name.lower()
-
-    @property
-    def reached_end(self) -> bool:
-        """True when the flight reached the requested end (burn-out or cut-off)."""
-        return self in (Status.BURNOUT, Status.CUTOFF)
-
-    @property
-    def ended_early(self) -> bool:
-        """True for a flight that stopped before the requested end for any reason."""
-        return not self.reached_end
-
-
-class State(NamedTuple):
-    """A state of the flight (scalars, or arrays of equal length for several times).
-
-    An immutable named tuple (cheap to make: a sweep creates millions).
-
-    Attributes
-    ----------
-    t : time, s
-    x, z : downrange and altitude, m
-    u, w : horizontal and vertical velocity, m/s
-    mass : vehicle mass ``m0 - c (t - t0)``, kg
-    """
-
-    t: Any
-    x: Any
-    z: Any
-    u: Any
-    w: Any
-    mass: Any
-
-    @property
-    def speed(self) -> Any:
-        """Speed ``sqrt(u^2 + w^2)``, m/s."""
-        return np.hypot(self.u, self.w) if isinstance(self.u, np.ndarray) else math.hypot(self.u, self.w)
-
-    @property
-    def gamma(self) -> Any:
-        """Flight path angle ``atan2(w, u)``, rad."""
-        return np.arctan2(self.w, self.u) if isinstance(self.u, np.ndarray) else math.atan2(self.w, self.u)
-
-    @property
-    def gamma_deg(self) -> Any:
-        """Flight path angle, degrees."""
-        return np.degrees(self.gamma) if isinstance(self.u, np.ndarray) else math.degrees(self.gamma)
-
-    def as_array(self) -> np.ndarray:
-        """``(x, z, u, w)`` as a float array (shape (4,) or (4, n))."""
-        return np.array([self.x, self.z, self.u, self.w], dtype=float)
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dict: t, x, z, u, w, speed, gamma_deg, mass."""
-        conv = (lambda a: a.tolist()) if isinstance(self.u, np.ndarray) else float
-        return {"t": conv(self.t), "x": conv(self.x), "z": conv(self.z), "u": conv(self.u),
-                "w": conv(self.w), "speed": conv(self.speed), "gamma_deg": conv(self.gamma_deg),
-                "mass": conv(self.mass)}
-
-
-@dataclass(frozen=True, slots=True)
-class Segment:
-    """One piece of a piecewise solution.
-
-    Attributes
-    ----------
-    t_start, t_end : float
-        Time span of the segment, s.
-    order : int
-        Series order (8 for the DOP853 reference).
-    step : float
-        Step in the method's own independent variable (t in s, tau or mu).
-    error_estimate : float or None
-        Relative size of the last retained term (None for the numerical reference).
-    radius_estimate : float or None
-        Estimate of the radius of convergence about ``t_start`` (Domb-Sykes, or the root test
-        where it does not apply; see :mod:`gravturn.series.radius`), in seconds.
-    """
-
-    t_start: float
-    t_end: float
-    order: int
-    step: float
-    error_estimate: float | None
-    radius_estimate: float | None
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"t_start": self.t_start, "t_end": self.t_end, "order": self.order,
-                "step": self.step, "error_estimate": self.error_estimate,
-                "radius_estimate": self.radius_estimate}
-
-
-@dataclass(frozen=True, slots=True)
-class Phase:
-    """A named part of the flight (lift-off from rest, launch rail, vertical rise, a stage's
-    burn, a coast) with its start and end states."""
-
-    name: str
-    kind: str
-    method: str
-    start: State
-    end: State
-    steps: int
-
-    @property
-    def t_start(self) -> float:
-        return self.start.t
-
-    @property
-    def t_end(self) -> float:
-        return self.end.t
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"name": self.name, "kind": self.kind, "method": self.method,
-                "steps": self.steps, "start": self.start.to_dict(), "end": self.end.to_dict()}
+__all__ = ["Trajectory", "LATER"]
 
 
 class _Later:
@@ -289,7 +151,7 @@ class Trajectory:
     def segments(self) -> tuple[Segment, ...]:
         """The pieces of the solution, in time order."""
         if self._segments is None:
-            from .series import radius
+            from ..series import radius
             segs = []
             for pc in self.pieces:
                 for ta, tb, order, step, err, rad in pc.segments:
@@ -303,7 +165,7 @@ class Trajectory:
     def events(self) -> tuple[Any, ...]:
         """Located events (:class:`gravturn.EventRecord`), in time order."""
         if self._events is None:
-            from .events import EventRecord
+            from ..events import EventRecord
             out = []
             for te, name, term in self._raw_events:
                 st = self.end if (term and te == self.end.t) else self(te)
@@ -376,10 +238,6 @@ class Trajectory:
             self._notes = notes_of(self)
         return self._notes
 
-    def _piece_index(self, ts: np.ndarray) -> np.ndarray:
-        starts = np.array([min(p.t_a, p.t_b) for p in self.pieces])
-        return np.clip(np.searchsorted(starts, ts, side="right") - 1, 0, len(self.pieces) - 1)
-
     def __call__(self, t: Any) -> State:
         """State at time(s) ``t`` from the dense output.
 
@@ -400,30 +258,8 @@ class Trajectory:
             For a ``t`` of another type or shape, or a time that is not finite or outside the
             span.
         """
-        lo, hi = sorted((self.t_start, self.t_end))
-        span = f"{lo:.15g} <= t <= {hi:.15g} (s), the span of this trajectory"
-        ts, scalar = _times(t, span)
-        tol = 1e-12 * max(hi - lo, 1.0)
-        bad = ~np.isfinite(ts) | (ts < lo - tol) | (ts > hi + tol)
-        if np.any(bad):
-            from .errors import InputError
-            raise InputError("t", float(ts[bad][0]), span)
-        ts = np.clip(ts, lo, hi)
-        Y = np.empty((ts.shape[0], 4))
-        mass = np.empty(ts.shape[0])
-        if len(self.pieces) == 1:
-            Y[:] = self.pieces[0].evaluate(ts)
-            mass[:] = self.pieces[0].mass(ts)
-        else:
-            idx = self._piece_index(ts)
-            for k in np.unique(idx):
-                sel = idx == k
-                Y[sel] = self.pieces[k].evaluate(ts[sel])
-                mass[sel] = self.pieces[k].mass(ts[sel])
-        if scalar:
-            return State(float(ts[0]), float(Y[0, 0]), float(Y[0, 1]), float(Y[0, 2]),
-                         float(Y[0, 3]), float(mass[0]))
-        return State(ts, Y[:, 0].copy(), Y[:, 1].copy(), Y[:, 2].copy(), Y[:, 3].copy(), mass)
+        ts, scalar = times_in_span(t, self.t_start, self.t_end)
+        return state_at(self.pieces, ts, scalar)
 
     def sample(self, n: int = 201, *, include_segment_ends: bool = False) -> State:
         """States at ``n`` evenly spaced times over the flight (optionally plus segment ends)."""
@@ -470,7 +306,7 @@ class Trajectory:
         d["warnings"] = list(self.warnings)
         d.update(self.ascent.to_dict())
         d["notes"] = list(self.notes)
-        from . import __version__
+        from .. import __version__
         d["gravturn_version"] = __version__
         return d
 
@@ -491,24 +327,6 @@ class Trajectory:
         """A compact HTML table for Jupyter (:func:`gravturn.display.trajectory_html`):
         status, the burn-out (or end) state with units, the ascent figures and the notes;
         with matplotlib, a small inline PNG of z(x).  No external resources."""
-        from .display import trajectory_html
+        from ..display import trajectory_html
         return trajectory_html(self)
 
-
-def _times(t: Any, span: str) -> tuple[np.ndarray, bool]:
-    """``t`` as a 1-D float array and whether it was a scalar, or an InputError naming ``t``."""
-    from .errors import InputError
-    allowed = f"a real time or a 1-D array of real times, {span}"
-    if t is None or isinstance(t, (bool, np.bool_, str, bytes)):
-        raise InputError("t", t, allowed)
-    try:
-        a = np.asarray(t)
-    except (TypeError, ValueError, OverflowError):  # ragged sequences, failing __array__
-        raise InputError("t", type(t).__name__, allowed) from None
-    if a.ndim > 1 or a.dtype.kind not in "iuf":
-        raise InputError("t", f"{a.dtype} array of shape {a.shape}" if a.ndim else t, allowed)
-    try:
-        ts = np.atleast_1d(a.astype(float))
-    except (TypeError, ValueError, OverflowError):
-        raise InputError("t", t, allowed) from None
-    return ts, a.ndim == 0

@@ -1,0 +1,20 @@
+"""The result of a simulation: one trajectory type for every method, with a status.
+
+:class:`Trajectory` holds the status, the end (and burn-out) state, the list of series segments
+(order, step, error and radius estimates) and the dense output: ``traj(t)`` gives the state at any
+time of the flight from the stored coefficients.
+
+Modules: :mod:`~gravturn.trajectory.status` (:class:`Status`, how a flight ended),
+:mod:`~gravturn.trajectory.state` (:class:`State`), :mod:`~gravturn.trajectory.parts`
+(:class:`Segment`, :class:`Phase`), :mod:`~gravturn.trajectory.dense` (the dense output
+evaluated at given times) and :mod:`~gravturn.trajectory.result` (:class:`Trajectory`).
+"""
+
+from ..ascent import G0, NOTE_LOW_BURNOUT_M, NOTE_MAX_Q_PA, Ascent
+from .parts import Phase, Segment
+from .result import LATER, Trajectory
+from .state import State
+from .status import Status
+
+__all__ = ["Status", "State", "Segment", "Phase", "Ascent", "Trajectory", "G0",
+           "NOTE_MAX_Q_PA", "NOTE_LOW_BURNOUT_M"]
