@@ -150,11 +150,18 @@ def test_two_stage_against_dop853():
     assert rise_sensed(tk, rise(tk))[1] / G0 < traj.max_accel_g
 
 
-def test_figures_are_lazy_and_cached():
+def test_figures_are_lazy_and_cached(monkeypatch):
+    import gravturn.trajectory.result as result
+    calls = []
+    for name in ("ascent_of", "notes_of"):
+        real = getattr(result, name)
+        monkeypatch.setattr(result, name, lambda traj, real=real, name=name:
+                            calls.append(name) or real(traj))
     traj = gt.simulate(PAPER, tol=1e-10)
-    assert traj._ascent is None and traj._notes is None
+    assert calls == []  # neither the figures nor the notes made by simulate
     a = traj.ascent
     assert traj.ascent is a and traj.max_q == a.max_q
+    assert calls == ["ascent_of"]  # made once, on first use
 
 
 def test_to_dict_has_the_figures_and_notes():

@@ -6,7 +6,7 @@ from __future__ import annotations
 from .series import continuation as cont
 from .trajectory import State, Status
 
-__all__ = ["stop_message", "impact_message", "message_later"]
+__all__ = ["stop_message", "impact_message"]
 
 
 def impact_message(t: float, x: float, u: float, w: float) -> str:
@@ -58,8 +58,3 @@ def stop_message(status: Status, end: State, n: int, event: str, pieces: list) -
         return f"DOP853 failed {where}"
     return f"stopped after {n} steps {where}"
 
-
-def message_later(data: tuple, slot: str) -> str:
-    """The message of a trajectory of the general path, made on first use (the arguments of
-    :func:`stop_message`)."""
-    return stop_message(*data)

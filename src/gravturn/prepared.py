@@ -3,16 +3,17 @@ regular start to burn-out, made once per (case, method, tol, max_steps) and reus
 spirit of heyoka's reusable integrator object.
 
 :func:`gravturn.simulate` runs it for the common case (one stage, no schedule or coast, a
-regular start, no user events, no cut-off) and builds a lean trajectory whose details are made
-on first use; the sweep's batch loop (:mod:`gravturn.sweeps.chunk`) runs the very same kernel
-with the same inputs, so a sweep point equals its own simulate.  Any other flight goes through
+regular start, no user events, no cut-off): one kernel call, its output taken as the
+:class:`~gravturn.trajectory.FlightOutput` of one piece and one phase, the trajectory's details
+made from it on first use; the sweep's batch loop (:mod:`gravturn.sweeps.chunk`) runs the very
+same kernel with the same inputs, so a sweep point equals its own simulate.  Any other flight goes through
 the flight plan (:func:`gravturn.flight.fly`).
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Callable
 
 import numpy as np
 
@@ -20,10 +21,9 @@ from . import events as ev
 from .dynamics import mass_of, pack
 from .flight import SeriesPiece, launch_warnings
 from .memo import memo_of
-from .messages import stop_message
 from .model import Case
 from .series import continuation as cont
-from .trajectory import LATER, Phase, State, Status, Trajectory
+from .trajectory import FlightOutput, PhaseSpan, State, Status, Trajectory
 
 __all__ = ["PreparedRun", "prepare", "lean_run", "run_prepared", "CODE"]
 
@@ -145,33 +145,25 @@ def run_prepared(case: Case, run: PreparedRun) -> Trajectory | None:
         return None
     if code != cont.METHOD_III:  # (the conversion the sweep's batch loop makes, the same kernel)
         x, z, u, w = cont.burnout_physical(code, x, z, u, w, prm)
-    # (tuple.__new__ is NamedTuple's constructor without its keyword handling; float() for
-    # the uncompiled kernels, which return numpy scalars)
+    # (tuple.__new__ is a named tuple's constructor without its argument handling; float()
+    # for the uncompiled kernels, which return numpy scalars)
     end = _new_tuple(State, (run.t1, float(x), float(z), float(u), float(w), run.m1))
-    return Trajectory._lean(
-        case, run.method, run.tol, Status.BURNOUT, LATER, end, run.t0, n, run.order, LATER,
-        LATER, LATER, LATER, end, run.warnings, (),
-        (_lean_later, (Status.BURNOUT, "", run, BLOCK, n, end)))
+    return Trajectory(_output(run, _BURNOUT, end, n, BLOCK, (), end), case)
 
 
 _new_tuple = tuple.__new__
+_BURNOUT = (Status.BURNOUT, "")  # the stop of a flight that reached burn-out
 
 
-def _lean_later(data: tuple, slot: str) -> Any:
-    """The fields of a lean trajectory made on first use (``Trajectory._resolved``)."""
-    status, stop, run, BLOCK, n, end = data
-    if slot == "_message":
-        return stop_message(status, end, n, stop, [])
-    if slot == "_pieces":
-        return [SeriesPiece(run.start.t, end.t, run.prm, code=run.code, BLOCK=BLOCK,
-                            order=run.order, y_a=run.y_a)]
-    if slot == "_phases":
-        return (Phase("powered flight", "burn", run.method, run.start, end, n),)
-    if slot == "_info":
-        return {"stage_burnouts": [end] if status is Status.BURNOUT else []}
-    if slot == "_error_estimate":
-        return cont.summed_error(BLOCK, n)
-    raise KeyError(slot)
+def _output(run: PreparedRun, stop: tuple[Status, str], end: State, n: int,
+            BLOCK: np.ndarray, events: tuple, burnout: State | None) -> FlightOutput:
+    """What the one kernel call of ``run`` produced (``stop``: the status and the terminal
+    event's name): one piece, one phase."""
+    piece = SeriesPiece(run.t0, end.t, run.prm, run.code, BLOCK, run.order, run.y_a)
+    phase = _new_tuple(PhaseSpan, ("powered flight", "burn", run.method, run.start, end, n))
+    return _new_tuple(FlightOutput, (
+        run.method, run.tol, run.order, stop[0], stop[1], run.t0, end, n, (piece,), (phase,),
+        events, burnout, () if burnout is None else (burnout,), (), run.warnings, ""))
 
 
 def _impact(case: Case, run: PreparedRun, n, BLOCK, s_end, q, EVR) -> Trajectory:
@@ -190,8 +182,6 @@ def _impact(case: Case, run: PreparedRun, n, BLOCK, s_end, q, EVR) -> Trajectory
         ye[2:] = 0.0
     mass = float(mass_of(prm, t_end))
     end = State(t_end, float(ye[0]), float(ye[1]), float(ye[2]), float(ye[3]), mass)
-    raw = [(float(var.time_of(code, EVR[k, 1], prm)), names[int(EVR[k, 0])],
-            bool(terminal[int(EVR[k, 0])])) for k in range(EVR.shape[0])]
-    return Trajectory._lean(
-        case, run.method, run.tol, status, LATER, end, run.t0, n, run.order, LATER, LATER,
-        LATER, LATER, None, run.warnings, raw, (_lean_later, (status, stop, run, BLOCK, n, end)))
+    raw = tuple((float(var.time_of(code, EVR[k, 1], prm)), names[int(EVR[k, 0])],
+                 bool(terminal[int(EVR[k, 0])])) for k in range(EVR.shape[0]))
+    return Trajectory(_output(run, (status, stop), end, n, BLOCK, raw, None), case)

@@ -17,16 +17,14 @@ import numpy as np
 
 from . import _checks
 from . import events as ev
-from ._reference import MIN_RTOL
 from .dynamics import I_M0, mass_of, pack
 from .errors import InputError, IntegrationError
-from .flight import Piece, fly, plan, run_arc
-from .messages import message_later
+from .flight import Arc, Integration, Piece, fly, plan, run_arc
 from .methods import METHODS as REGISTRY
 from .prepared import lean_run, run_prepared
 from .model import MAX_SPEED, MAX_STEPS, METHOD_NAMES, MIN_NORMAL, Case
 from .series import continuation as cont
-from .trajectory import LATER, Phase, State, Status, Trajectory
+from .trajectory import FlightOutput, PhaseSpan, State, Status, Trajectory
 
 __all__ = ["simulate", "propagate", "METHODS", "propagate_state", "TOL_RANGE", "MAX_STEPS",
            "flight_plan_arcs"]
@@ -157,32 +155,14 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
         if not isinstance(e, ev.Event):
             raise InputError("events", type(e).__name__, "gravturn.Event objects")
     out = fly(case, method, tol=tol, max_steps=max_steps, t_end=t_end, user_events=user)
-    status: Status = out.status
-    pieces = out.pieces
-    y_end = out.y
-    t_reached = out.t
-    last = pieces[-1]
-    end = State(float(t_reached), *(float(v) for v in y_end),
-                float(last.mass(np.array([t_reached]))[0]))
-    warnings: tuple[str, ...] = tuple(out.warnings)
-    if method == "numeric" and tol < MIN_RTOL:
-        warnings += (f"numeric: DOP853 cannot take rtol = {tol:g}; used {MIN_RTOL:g}",)
-    n_steps = out.n_steps
-    traj = Trajectory(case=case, method=method, tol=tol, status=status, message=LATER,
-                      later=(message_later, (status, end, n_steps, out.stop_name, pieces)),
-                      end=end, t_start=case.launch.t0, n_steps=n_steps,
-                      order=8 if method == "numeric" else cont.order_for_tol(tol),
-                      pieces=pieces, phases=out.phases, raw_events=out.events,
-                      error_estimate=None if method == "numeric" else out.error_estimate,
-                      burnout=out.burnout, info=out.info, warnings=warnings)
-    if throw and not status.reached_end:
-        raise IntegrationError(f"{status.value}: {traj.message}", traj)
+    traj = Trajectory(out, case)
+    if throw and not out.status.reached_end:
+        raise IntegrationError(f"{out.status.value}: {traj.message}", traj)
     return traj
 
 
 def propagate_state(case: Case, method: str, t0: float, y0: np.ndarray, t_end: float, *,
-                    tol: float, max_steps: int = 100_000, ground: bool = True,
-                    events: tuple[ev.Event, ...] = ()) -> Trajectory:
+                    tol: float, max_steps: int = 100_000, ground: bool = True) -> Trajectory:
     """One arc of the first stage of ``case`` from the physical state ``y0 = (x, z, u, w)`` at
     ``t0`` to ``t_end`` (either direction), with the stage's constant parameters.
 
@@ -193,18 +173,19 @@ def propagate_state(case: Case, method: str, t0: float, y0: np.ndarray, t_end: f
     exact = None
     if t_end == case.t1 and method in ("I", "II"):
         exact = case.tau1 if method == "I" else case.mu1
-    arc = run_arc(method, prm, float(t0), np.asarray(y0, float), float(t_end), tol=tol,
-                  max_steps=max_steps, user_events=tuple(events), ground=ground, end_at=exact)
+    arc = run_arc(Integration(method, tol, ground=ground),
+                  Arc(prm, float(t0), np.asarray(y0, float), float(t_end), max_steps,
+                      end_at=exact))
     status = arc.status or (Status.BURNOUT if t_end == case.t1 else Status.CUTOFF)
     piece: Piece = arc.piece
     end = State(float(arc.t), *(float(v) for v in arc.y), float(piece.mass(np.array([arc.t]))[0]))
-    return Trajectory(case=case, method=method, tol=tol, status=status, message=LATER,
-                      later=(message_later, (status, end, arc.n_steps, arc.stop_event, [piece])),
-                      end=end, t_start=float(t0), n_steps=arc.n_steps,
-                      order=8 if method == "numeric" else cont.order_for_tol(tol),
-                      pieces=[piece], raw_events=arc.events,
-                      error_estimate=None if method == "numeric" else arc.err,
-                      burnout=end if status is Status.BURNOUT else None)
+    return Trajectory(FlightOutput(
+        method=method, tol=tol, order=8 if method == "numeric" else cont.order_for_tol(tol),
+        status=status, stop_name=arc.stop_event, t_start=float(t0), end=end,
+        n_steps=arc.n_steps, pieces=(piece,), phases=(), events=tuple(arc.events),
+        burnout=end if status is Status.BURNOUT else None,
+        stage_burnouts=(end,) if status is Status.BURNOUT else (), liftoff_figures=(),
+        warnings=(), message=""), case)
 
 
 #: Accepted positions of a start state of :func:`propagate`, m.
@@ -329,8 +310,13 @@ def propagate(case: Case, t0: float, state: Any, t_end: float, method: str = "II
     max_steps = check_max_steps(max_steps)
     throw = _checks.flag("throw", throw)
     t0, y0, t_end, user = _check_propagate(case, t0, state, t_end, events)
-    leg = _fly_from_state(case, method, tol, max_steps, t0, y0, t_end, user)
-    traj = _propagated(case, method, tol, t0, t_end, leg)
+    forward = t_end > t0
+    # the one record of the checked options (the events mirrored for a backward flight, which
+    # may pass below the ground)
+    req = Propagation(case, t0, y0, t_end, Integration(
+        method, tol, user if forward else tuple(_backward(e) for e in user), ground=forward),
+        max_steps)
+    traj = _propagated(req, _fly_from_state(req))
     if throw and not traj.status.reached_end:
         raise IntegrationError(f"{traj.status.value}: {traj.message}", traj)
     return traj
@@ -352,6 +338,26 @@ def _check_propagate(case: Case, t0: Any, state: Any, t_end: Any, events: Any):
     return t0, y0, t_end, case.events + user
 
 
+@dataclass(frozen=True)
+class Propagation:
+    """A propagation from a state as :func:`propagate` checked it: the ``case``, the state
+    ``y0`` (x, z, u, w) at ``t0``, the end ``t_end`` (before ``t0``: backward), how its arcs
+    are integrated (``how``: the method, the tolerance, the case's and the caller's events,
+    ground impact forward only) and the step budget ``max_steps`` of the whole flight."""
+
+    case: Case
+    t0: float
+    y0: np.ndarray
+    t_end: float
+    how: Integration
+    max_steps: int
+
+    @property
+    def forward(self) -> bool:
+        """The propagation runs forward in time."""
+        return self.t_end > self.t0
+
+
 @dataclass
 class _Leg:
     """What a propagation from a state flew (:func:`_fly_from_state`)."""
@@ -359,27 +365,24 @@ class _Leg:
     t: float
     y: np.ndarray
     pieces: list
-    phases: list
+    phases: list[PhaseSpan]
     recs: list
     burnouts: list
     steps: int = 0
-    err: float = 0.0
     status: Status | None = None
     stop_name: str = ""
     last_burnout: float = math.nan  # the plan's last burn-out time (s)
 
 
-def _fly_from_state(case: Case, method: str, tol: float, max_steps: int, t0: float,
-                    y0: np.ndarray, t_end: float, user: tuple) -> _Leg:
+def _fly_from_state(req: Propagation) -> _Leg:
     """The arcs of the flight plan from ``t0`` to ``t_end`` (either way), flown from ``y0``."""
-    forward = t_end > t0
-    arcs = flight_plan_arcs(case)
+    forward, t0, t_end, method = req.forward, req.t0, req.t_end, req.how.method
+    arcs = flight_plan_arcs(req.case)
     if forward:
         todo = [a for a in arcs if a[1] > t0 and a[0] < t_end]
     else:
         todo = [a for a in reversed(arcs) if a[0] < t0 and a[1] > t_end]
-        user = tuple(_backward(e) for e in user)
-    leg = _Leg(t0, y0, [], [], [], [])
+    leg = _Leg(t0, req.y0, [], [], [], [])
     leg.last_burnout = arcs[-1][1] if arcs[-1][4] == "burn" else arcs[-2][1]
     for k, (a_t, b_t, prm, name, kind, stage_end) in enumerate(todo):
         stop_at = min(b_t, t_end) if forward else max(a_t, t_end)
@@ -388,12 +391,10 @@ def _fly_from_state(case: Case, method: str, tol: float, max_steps: int, t0: flo
             m_b = float(mass_of(prm, b_t))
             exact = 1.0 - m_b / float(prm[I_M0]) if method == "I" else m_b / float(prm[I_M0])
         start = State(float(leg.t), *(float(v) for v in leg.y), float(mass_of(prm, leg.t)))
-        arc = run_arc(method, prm, leg.t, leg.y, stop_at, tol=tol,
-                      max_steps=max_steps - leg.steps, user_events=user, ground=forward,
-                      end_at=exact, first_arc=k == 0)
+        arc = run_arc(req.how, Arc(prm, leg.t, leg.y, stop_at, req.max_steps - leg.steps,
+                                   end_at=exact, fresh=k == 0))
         leg.pieces.append(arc.piece)
         leg.steps += arc.n_steps
-        leg.err += arc.err
         leg.recs.extend(arc.events)
         leg.t, leg.y = arc.t, arc.y
         end = State(float(leg.t), *(float(v) for v in leg.y), float(mass_of(prm, leg.t)))
@@ -401,7 +402,7 @@ def _fly_from_state(case: Case, method: str, tol: float, max_steps: int, t0: flo
         if arc.status is not None:
             leg.status, leg.stop_name = arc.status, arc.stop_event
             break
-        if max_steps - leg.steps <= 0 and leg.t != stop_at:
+        if req.max_steps - leg.steps <= 0 and leg.t != stop_at:
             leg.status = Status.MAX_STEPS
             break
         if forward and stage_end and leg.t == b_t:
@@ -417,35 +418,30 @@ def _add_phase(phases: list, name: str, kind: str, method: str, start: State, en
     """Extend the last phase if it has this name (an arc of the same phase), else add one."""
     if phases and phases[-1].name == name:
         p0 = phases.pop()
-        phases.append(Phase(name, kind, p0.method, p0.start, end, p0.steps + n))
+        phases.append(PhaseSpan(name, kind, p0.method, p0.start, end, p0.steps + n))
     else:
-        phases.append(Phase(name, kind, "III" if kind == "coast" and method != "numeric"
-                            else method, start, end, n))
+        phases.append(PhaseSpan(name, kind, "III" if kind == "coast" and method != "numeric"
+                                else method, start, end, n))
 
 
-def _propagated(case: Case, method: str, tol: float, t0: float, t_end: float,
-                leg: _Leg) -> Trajectory:
+def _propagated(req: Propagation, leg: _Leg) -> Trajectory:
     """The trajectory of a propagation (:func:`propagate`) from what it flew."""
-    forward = t_end > t0
+    forward, t0, method, tol = req.forward, req.t0, req.how.method, req.how.tol
     t, y = leg.t, leg.y
     end = State(float(t), *(float(v) for v in y),
                 float(leg.pieces[-1 if forward else 0].mass(np.array([t]))[0]))
-    status, burnout, later = leg.status, None, None
+    status, burnout, message = leg.status, None, ""
     if status is None:
-        if forward and t_end == case.t_final and leg.burnouts \
+        if forward and req.t_end == req.case.t_final and leg.burnouts \
                 and leg.burnouts[-1].t == leg.last_burnout:
             status, burnout = Status.BURNOUT, leg.burnouts[-1]
         else:
             status = Status.CUTOFF
         way = "forward" if forward else "backward"
-        message: Any = (f"reached t_end = {t:.6f} s {way} from t0 = {t0:.6f} s after "
-                        f"{leg.steps} steps")
-    else:
-        message, later = LATER, (message_later, (status, end, leg.steps, leg.stop_name,
-                                                 leg.pieces))
-    return Trajectory(case=case, method=method, tol=tol, status=status, message=message,
-                      later=later, end=end, t_start=t0, n_steps=leg.steps,
-                      order=8 if method == "numeric" else cont.order_for_tol(tol),
-                      pieces=leg.pieces, phases=tuple(leg.phases), raw_events=leg.recs,
-                      error_estimate=None if method == "numeric" else leg.err, burnout=burnout,
-                      info={"stage_burnouts": leg.burnouts})
+        message = f"reached t_end = {t:.6f} s {way} from t0 = {t0:.6f} s after {leg.steps} steps"
+    return Trajectory(FlightOutput(
+        method=method, tol=tol, order=8 if method == "numeric" else cont.order_for_tol(tol),
+        status=status, stop_name=leg.stop_name, t_start=t0, end=end, n_steps=leg.steps,
+        pieces=tuple(leg.pieces), phases=tuple(leg.phases), events=tuple(leg.recs),
+        burnout=burnout, stage_burnouts=tuple(leg.burnouts), liftoff_figures=(), warnings=(),
+        message=message), req.case)

@@ -1,5 +1,6 @@
 """One arc flown: a series method's continuation (:mod:`gravturn.series.continuation`) or the
-DOP853 reference between two times, with its events, as an :class:`ArcResult`."""
+DOP853 reference between two times, with its events, as an :class:`ArcResult`; what to fly is
+an :class:`Arc`, how to fly it the flight's :class:`Integration`."""
 
 from __future__ import annotations
 
@@ -17,11 +18,74 @@ from ..series import variables as var
 from ..trajectory import Status
 from .pieces import NumericPiece, Piece, SeriesPiece
 
-__all__ = ["ArcResult", "run_arc"]
+__all__ = ["Integration", "Arc", "ArcResult", "run_arc"]
 
 _KERNEL_STATUS = {cont.NONFINITE: Status.NONFINITE, cont.COLLAPSE: Status.STEP_COLLAPSE,
                   cont.MAX_STEPS: Status.MAX_STEPS}
 _CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
+
+
+@dataclass(frozen=True)
+class Integration:
+    """How every arc of one flight is integrated.
+
+    Attributes
+    ----------
+    method : {"III", "I", "II", "numeric"}
+        The series method, or the DOP853 reference.
+    tol : float
+        The tolerance.
+    events : tuple of Event
+        The events located besides ground impact and speed zero (the case's, then the
+        caller's).
+    ground : bool
+        Ground impact is located and ends the flight (False: the descending series of the
+        two-point problem, which fly below nothing).
+    """
+
+    method: str
+    tol: float
+    events: tuple = ()
+    ground: bool = True
+
+
+@dataclass(frozen=True)
+class Arc:
+    """One arc to fly, from the physical state ``y0`` at ``t0`` towards ``t_stop``.
+
+    Attributes
+    ----------
+    prm : ndarray
+        The arc's packed parameters (:func:`gravturn.dynamics.pack_arc`).
+    t0, t_stop : float
+        Start and end times, s (``t_stop < t0``: backward).
+    y0 : ndarray
+        ``(x, z, u, w)`` at ``t0``.
+    max_steps : int
+        The steps left in the flight's budget.
+    code : int or None
+        The series kernel, where not the method's own: ``RAIL`` (a launch rail or vertical
+        rise) or ``REST`` (the analytic start from rest).
+    stops : tuple of (str, int, float, float)
+        The arc's own terminal events ``(name, type, level, direction)`` (a rail release, a
+        kick): they end the arc, not the flight.
+    end_at : float or None
+        The exact end in the method's own variable (the burn-out of methods I and II).
+    fresh : bool
+        The arc starts a new state (the flight, or the free flight after a kick or a rail
+        release), where an event function that is zero to rounding holds and is no crossing
+        (:mod:`gravturn.events`).
+    """
+
+    prm: np.ndarray
+    t0: float
+    y0: np.ndarray
+    t_stop: float
+    max_steps: int
+    code: int | None = None
+    stops: tuple = ()
+    end_at: float | None = None
+    fresh: bool = True
 
 
 @dataclass
@@ -32,47 +96,35 @@ class ArcResult:
     y: np.ndarray
     piece: Piece
     n_steps: int
-    err: float
     events: list                 # (t, name, terminal)
 
 
-def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: float, *,
-            tol: float, max_steps: int, user_events: tuple = (), extra: tuple = (),
-            ground: bool = True, code: int | None = None, end_at: float | None = None,
-            first_arc: bool = True) -> ArcResult:
-    """Integrate one arc from ``(t0, y0)`` (physical) towards ``t_stop``.
-
-    ``method`` is "I", "II", "III" or "numeric"; ``code`` overrides the series kernel (rail,
-    rest); ``extra`` holds arc-specific terminal events ``(name, type, level, direction)``.
-    ``end_at`` is the exact end in the method's own variable (burn-out landing).
-    ``first_arc``: the arc starts a new state (the flight, or the free flight after a kick or a
-    rail release), where an event function that is zero to rounding holds and is no crossing
-    (:mod:`gravturn.events`).
-    """
-    if method == "numeric" and code != cont.REST:
-        return _numeric_arc(prm, t0, y0, t_stop, tol, user_events, extra, ground,
-                            rail=code == cont.RAIL, fresh=first_arc)
+def run_arc(how: Integration, arc: Arc) -> ArcResult:
+    """Integrate one arc (:class:`Arc`) as ``how`` says (:class:`Integration`)."""
+    if how.method == "numeric" and arc.code != cont.REST:
+        return _numeric_arc(how, arc)
+    prm, code = arc.prm, arc.code
     if code is None:
-        code = _CODE[method]
+        code = _CODE[how.method]
         if code != cont.METHOD_III and prm[I_C] == 0.0:
             code = cont.METHOD_III  # tau and mu need a propellant flow: coasts use method III
-    order = cont.order_for_tol(tol)
-    names, terminal, evt = ev.build(user_events, series=True)
-    for name, etype, level, direction in extra:
+    order = cont.order_for_tol(how.tol)
+    names, terminal, evt = ev.build(how.events, series=True)
+    for name, etype, level, direction in arc.stops:
         names.append(name)
         terminal.append(True)
         evt = np.vstack([evt, [etype, level, direction, 1.0]])
-    if not ground:  # the descending solutions of the two-point problem fly below nothing
+    if not how.ground:  # the descending solutions of the two-point problem fly below nothing
         names, terminal, evt = names[1:], terminal[1:], evt[1:]
     ys = np.empty(4)
-    var.to_series(code, y0, prm, ys)
-    s0 = var.s_of(code, t0, prm)
-    s1 = end_at if end_at is not None else var.s_of(code, t_stop, prm)
-    steps = 1 if code == cont.REST else max_steps
+    var.to_series(code, arc.y0, prm, ys)
+    s0 = var.s_of(code, arc.t0, prm)
+    s1 = arc.end_at if arc.end_at is not None else var.s_of(code, arc.t_stop, prm)
+    steps = 1 if code == cont.REST else arc.max_steps
     # the unrolled kernels are those of constant parameters; an arc of a linear schedule runs
     # the loop kernel (gravturn.series.method3._varying)
     prop = (None if prm[I_VARY] else codegen.generated_propagate(code, order)) or cont.propagate
-    job = cont.make_job(s0, s1, tol, order, steps, var.floors(code, prm), 8, first_arc)
+    job = cont.make_job(s0, s1, how.tol, order, steps, var.floors(code, prm), 8, arc.fresh)
     evt = cont.linearize_events(evt, code, prm)
     with np.errstate(all="ignore"):
         st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = prop(code, ys, prm, job, evt)
@@ -82,7 +134,8 @@ def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: flo
     EV_S = EVR[:, 1]
     y_end = np.empty(4)
     var.to_physical(code, ye_s, prm, y_end)
-    t_end = t_stop if st == cont.DONE else float(var.time_of(code, s_end, prm))
+    t_end = arc.t_stop if st == cont.DONE else float(var.time_of(code, s_end, prm))
+    own = [x[0] for x in arc.stops]
     status: Status | None = None
     stop = ""
     if st == cont.EVENT:
@@ -92,7 +145,7 @@ def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: flo
         elif stop == ev.SPEED_ZERO:
             status = Status.SPEED_ZERO
             y_end[2:] = 0.0
-        elif stop in [x[0] for x in extra]:
+        elif stop in own:
             status = None  # an arc-specific end (release, kick)
         else:
             status = Status.EVENT
@@ -100,22 +153,24 @@ def run_arc(method: str, prm: np.ndarray, t0: float, y0: np.ndarray, t_stop: flo
         status = _KERNEL_STATUS[st]
     if code == cont.REST and st == cont.MAX_STEPS:
         t_end = float(var.time_of(code, s_end, prm))
-    piece = SeriesPiece(t0, t_end, prm, code=code, BLOCK=BLOCK, order=order, y_a=y0.copy(),
-                        rail=code == cont.RAIL)
+    piece = SeriesPiece(arc.t0, t_end, prm, code, BLOCK, order, arc.y0.copy(),
+                        code == cont.RAIL)
     recs = [(float(var.time_of(code, EV_S[q], prm)), names[int(EV_IDX[q])],
              bool(terminal[int(EV_IDX[q])])) for q in range(n_ev)]
-    recs = [r for r in recs if r[1] not in [x[0] for x in extra]]
-    return ArcResult(status, stop, t_end, y_end, piece, int(n), cont.summed_error(BLOCK, n), recs)
+    recs = [r for r in recs if r[1] not in own]
+    return ArcResult(status, stop, t_end, y_end, piece, int(n), recs)
 
 
-def _numeric_arc(prm, t0, y0, t_stop, tol, user_events, extra, ground, rail,
-                 fresh=True) -> ArcResult:
+def _numeric_arc(how: Integration, arc: Arc) -> ArcResult:
     from .. import _reference
 
-    fns, held, names_extra = _scipy_events(prm, y0, user_events, extra, ground, rail, fresh)
-    res = _reference.integrate_arc(prm, t0=t0, y0=y0, t_end=t_stop, rtol=max(tol, MIN_RTOL),
-                                   atol=tol, events=fns, rail=rail)
-    kept, stop = _scipy_records(res, t0, t_stop, user_events, held, names_extra, rail)
+    rail = arc.code == cont.RAIL
+    t0, t_stop = arc.t0, arc.t_stop
+    fns, held, names_extra = _scipy_events(how, arc, rail)
+    res = _reference.integrate_arc(arc.prm, t0=t0, y0=arc.y0, t_end=t_stop,
+                                   rtol=max(how.tol, MIN_RTOL), atol=how.tol, events=fns,
+                                   rail=rail)
+    kept, stop = _scipy_records(res, how, arc, held, names_extra)
     sol = res.sol
     status: Status | None = None
     stop_name = ""
@@ -141,12 +196,12 @@ def _numeric_arc(prm, t0, y0, t_stop, tol, user_events, extra, ground, rail,
     ts = ts[(ts - t_end) * np.sign(t_stop - t0 or 1.0) <= 0]
     if ts.size == 0 or ts[-1] != t_end:
         ts = np.append(ts, t_end)
-    piece = NumericPiece(t0, t_end, prm, sol=sol, y_a=y0.copy(), rail=rail, steps=ts)
+    piece = NumericPiece(t0, t_end, arc.prm, sol=sol, y_a=arc.y0.copy(), rail=rail, steps=ts)
     kept = [r for r in kept if r[1] not in names_extra]
-    return ArcResult(status, stop_name, t_end, y_end, piece, len(ts) - 1, 0.0, kept)
+    return ArcResult(status, stop_name, t_end, y_end, piece, len(ts) - 1, kept)
 
 
-def _scipy_events(prm, y0, user_events, extra, ground, rail, fresh):
+def _scipy_events(how: Integration, arc: Arc, rail: bool):
     """The scipy event functions of an arc: ground, the user's, speed zero, the arc's own.
 
     scipy reports a function that is zero at t0 as an event at t0 (and stops there if it is
@@ -155,26 +210,29 @@ def _scipy_events(prm, y0, user_events, extra, ground, rail, fresh):
     (:func:`_scipy_records`)."""
     from .. import _reference
 
+    y0 = arc.y0
     v_min = 1e-9 * max(1.0, float(np.hypot(y0[2], y0[3])))
-    fns = ev.scipy_functions(user_events, v_min)
-    held = [fresh and ev.holds(e, y0) for e in user_events]
+    fns = ev.scipy_functions(how.events, v_min)
+    held = [arc.fresh and ev.holds(e, y0) for e in how.events]
     for j, h in enumerate(held):
         if h:
             fns[j + 1].terminal = False
-    if not ground:
+    if not how.ground:
         fns[0] = _never
     if rail:
         fns[-1] = _never  # the rail starts from rest: no speed-zero guard
     names_extra = []
-    for name, etype, level, direction in extra:
-        fns.append(_reference.rail_event(etype, level, direction, prm))
+    for name, etype, level, direction in arc.stops:
+        fns.append(_reference.rail_event(etype, level, direction, arc.prm))
         names_extra.append(name)
     return fns, held, names_extra
 
 
-def _scipy_records(res, t0, t_stop, user_events, held, names_extra, rail):
+def _scipy_records(res, how: Integration, arc: Arc, held: list, names_extra: list):
     """The event records ``(t, name, terminal)`` of a scipy run up to the first terminal one,
     and that one (or None)."""
+    t0, t_stop, user_events = arc.t0, arc.t_stop, how.events
+    rail = arc.code == cont.RAIL
     t_near = t0 + 1e-9 * abs(t_stop - t0) * (1.0 if t_stop >= t0 else -1.0)
     n_user = len(user_events)
     recs: list[tuple[float, str, bool]] = []

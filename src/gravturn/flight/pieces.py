@@ -6,6 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..dynamics import I_C, I_M0, mass_of
+from ..series import continuation as cont
 from ..series import variables as var
 
 __all__ = ["Piece", "SeriesPiece", "NumericPiece"]
@@ -41,6 +42,11 @@ class Piece:
         """(t_start, t_end, order, step, error estimate, (coefficients, dt/ds) | None)."""
         raise NotImplementedError
 
+    @property
+    def error_estimate(self) -> float:  # pragma: no cover - abstract
+        """Sum of the segments' error estimates, left to right (0 for the reference)."""
+        raise NotImplementedError
+
 
 class SeriesPiece(Piece):
     """The segments ``SEG`` and coefficient blocks ``COEF`` of series method ``code`` (order
@@ -49,9 +55,14 @@ class SeriesPiece(Piece):
     __slots__ = ("code", "BLOCK", "order")
     kind = "series"
 
-    def __init__(self, t_a: float, t_b: float, prm: np.ndarray, *, code: int,
-                 BLOCK: np.ndarray, order: int, y_a: np.ndarray, rail: bool = False):
-        super().__init__(t_a, t_b, prm, y_a, rail)
+    def __init__(self, t_a: float, t_b: float, prm: np.ndarray, code: int, BLOCK: np.ndarray,
+                 order: int, y_a: np.ndarray, rail: bool = False):
+        # the slots set here, not through Piece.__init__: simulate's lean path makes one a call
+        self.t_a = t_a
+        self.t_b = t_b
+        self.prm = prm
+        self.y_a = y_a
+        self.rail = rail
         self.code = code
         self.BLOCK = BLOCK
         self.order = order
@@ -82,6 +93,10 @@ class SeriesPiece(Piece):
                         self.order, float(hk), float(ek), (B[k, :4], abs(dtds))))
         return out
 
+    @property
+    def error_estimate(self) -> float:
+        return cont.summed_error(self.BLOCK, self.BLOCK.shape[0])
+
     def evaluate(self, ts: np.ndarray) -> np.ndarray:
         out = np.empty((ts.shape[0], 4))
         if self.BLOCK.shape[0] == 0:
@@ -108,6 +123,10 @@ class NumericPiece(Piece):
         ts = self._steps
         return [(float(ts[k]), float(ts[k + 1]), 8, float(ts[k + 1] - ts[k]), None, None)
                 for k in range(len(ts) - 1)]
+
+    @property
+    def error_estimate(self) -> float:
+        return 0.0
 
     def evaluate(self, ts: np.ndarray) -> np.ndarray:
         if self.sol is None:

@@ -1,47 +1,28 @@
 """The runner: the arcs of the flight plan folded, one after the other, into a
-:class:`FlightRecord`; the lift-off phase (rail, vertical rise, start from rest) is flown at the
-start of the first burn arcs."""
+:class:`~gravturn.trajectory.FlightOutput`; the lift-off phase (rail, vertical rise, start from
+rest) is flown at the start of the first burn arcs."""
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from .. import events as ev
+from .._reference import MIN_RTOL
 from ..dynamics import I_GSTAR, I_M0, I_VARY, mass_of, with_gamma_star
 from ..model import Case, cos_sin_deg
 from ..series import continuation as cont
 from ..series import liftoff as series_liftoff
-from ..trajectory import Phase, State, Status
-from .arcs import ArcResult, run_arc
+from ..trajectory import FlightOutput, PhaseSpan, State, Status
+from .arcs import Arc, ArcResult, Integration, run_arc
 from .launch import (FromRest, Rail, Regular, Rise, check_rail, launch_warnings, liftoff_of,
                      rail_prm, refuse_varying_liftoff, rest_direction, rest_radius, turned,
                      until_text)
 from .pieces import Piece
 from .plan import PlannedArc, plan
 
-__all__ = ["fly", "FlightRecord"]
-
-
-@dataclass(frozen=True)
-class FlightRecord:
-    """What :func:`fly` returns: the parts of a :class:`gravturn.Trajectory`."""
-
-    status: Status
-    stop_name: str
-    t: float
-    y: np.ndarray
-    pieces: list[Piece]
-    phases: list[Phase]
-    events: list[tuple[float, str, bool]]
-    n_steps: int
-    error_estimate: float
-    info: dict[str, Any]
-    burnout: State | None
-    warnings: list[str]
+__all__ = ["fly"]
 
 
 class _Flight:
@@ -50,13 +31,15 @@ class _Flight:
     def __init__(self, case: Case, method: str, tol: float, max_steps: int, user_events: tuple):
         la = case.launch
         self.case, self.method, self.tol, self.user_events = case, method, tol, user_events
+        self.how = Integration(method, tol, user_events)
         self.t = la.t0
         self.y = np.array([la.x0, la.z0, la.u0, la.w0], dtype=float)
-        self.left, self.steps, self.err = max_steps, 0, 0.0
+        self.left, self.steps = max_steps, 0
         self.pieces: list[Piece] = []
-        self.phases: list[Phase] = []
+        self.phases: list[PhaseSpan] = []
         self.recs: list[tuple[float, str, bool]] = []
-        self.info: dict[str, Any] = {"stage_burnouts": []}
+        self.stage_burnouts: list[State] = []
+        self.figures: list[tuple[str, float]] = []  # the lift-off's figures, in the order found
         self.status: Status | None = None
         self.stop_name = ""
         self.liftoff = liftoff_of(la)
@@ -72,14 +55,15 @@ class _Flight:
         return State(float(self.t), float(y[0]), float(y[1]), float(y[2]), float(y[3]),
                      float(mass_of(prm, self.t)))
 
-    def run(self, method: str, prm: np.ndarray, t_stop: float, **kw) -> ArcResult:
-        arc = run_arc(method, prm, self.t, self.y, t_stop, tol=self.tol, max_steps=self.left,
-                      user_events=self.user_events, first_arc=self.fresh, **kw)
+    def run(self, prm: np.ndarray, t_stop: float, *, code: int | None = None,
+            stops: tuple = (), end_at: float | None = None) -> ArcResult:
+        """Fly the next arc, from the current state to ``t_stop`` (see :class:`Arc`)."""
+        arc = run_arc(self.how, Arc(prm, self.t, self.y, t_stop, self.left, code, stops, end_at,
+                                    self.fresh))
         self.fresh = False
         self.pieces.append(arc.piece)
         self.steps += arc.n_steps
         self.left -= arc.n_steps
-        self.err += arc.err
         self.recs.extend(arc.events)
         self.t, self.y = arc.t, arc.y
         if arc.status is not None:
@@ -88,9 +72,10 @@ class _Flight:
 
 
 def fly(case: Case, method: str, *, tol: float, max_steps: int, t_end: float | None,
-        user_events: tuple) -> FlightRecord:
+        user_events: tuple) -> FlightOutput:
     """Fly the whole flight plan of ``case`` (:func:`gravturn.flight.plan`) to ``t_end`` (or
-    the end of the plan) by ``method``; the parts of a :class:`gravturn.Trajectory`."""
+    the end of the plan) by ``method``: what the flight produced, from which
+    :class:`gravturn.Trajectory` makes the rest."""
     f = _Flight(case, method, tol, max_steps, user_events)
     for arc in plan(case, t_end):
         if arc.kind == "burn":
@@ -122,18 +107,18 @@ def _fly_burn(f: _Flight, arc: PlannedArc) -> None:
         if arc.stage_end and f.method in ("I", "II") and arc.settings["mass_flow"] > 0.0:
             m0 = float(arc.prm[I_M0])
             exact = 1.0 - arc.m_end / m0 if f.method == "I" else arc.m_end / m0
-        f.run(f.method, arc.prm, arc.t_b, end_at=exact)
+        f.run(arc.prm, arc.t_b, end_at=exact)
         if f.status is None and f.left <= 0 and f.t < arc.t_b:
             f.status = Status.MAX_STEPS
     if not (arc.stage_end or arc.cut or f.status is not None):
         return
     end_prm = f.pieces[-1].prm
     if f.phase_start is not None:
-        f.phases.append(Phase(arc.phase, "burn", f.method, f.phase_start, f.state(end_prm),
-                              f.steps - f.phase_steps0))
+        f.phases.append(PhaseSpan(arc.phase, "burn", f.method, f.phase_start,
+                                  f.state(end_prm), f.steps - f.phase_steps0))
     if arc.stage_end and f.status is None:
         f.burnout = f.state(end_prm)
-        f.info["stage_burnouts"].append(f.burnout)
+        f.stage_burnouts.append(f.burnout)
 
 
 def _fly_constrained(f: _Flight, arc: PlannedArc, form: Rail | Rise) -> None:
@@ -144,26 +129,26 @@ def _fly_constrained(f: _Flight, arc: PlannedArc, form: Rail | Rise) -> None:
     rprm = rail_prm(arc.prm, form.gamma_deg, la.x0, la.z0)
     stop_at = arc.t_b
     if isinstance(form, Rail):
-        extra = ((form.event, cont.EV_SPEED, form.release_speed, 1.0),) \
+        stops = ((form.event, cont.EV_SPEED, form.release_speed, 1.0),) \
             if form.release_speed is not None \
             else ((form.event, cont.EV_RAIL_DISTANCE, form.length, 1.0),)
     elif form.kick_speed is not None:
-        extra = ((form.event, cont.EV_SPEED, form.kick_speed, 1.0),)
+        stops = ((form.event, cont.EV_SPEED, form.kick_speed, 1.0),)
     else:
-        extra = ()
+        stops = ()
         stop_at = min(stop_at, f.kick_at)
-    res = f.run(f.method, rprm, stop_at, extra=extra, code=cont.RAIL)
+    res = f.run(rprm, stop_at, stops=stops, code=cont.RAIL)
     if f.status is not None or not (res.stop_event or (isinstance(form, Rise)
                                                        and f.t >= f.kick_at)):
         return
     # released: the constrained phase ends here, free flight starts
-    f.phases.append(Phase(form.label, form.mode, f.method, _launch_state(f),
-                          f.state(arc.prm), f.steps))
+    f.phases.append(PhaseSpan(form.label, form.mode, f.method, _launch_state(f),
+                              f.state(arc.prm), f.steps))
     y_rise = f.y
     if isinstance(form, Rise):
         f.y = turned(f.y, 90.0 - form.kick_deg)
     f.recs.append((f.t, form.event, False))
-    f.info[form.event.replace(" ", "_").replace("-", "_") + "_time"] = f.t
+    f.figures.append((form.event.replace(" ", "_").replace("-", "_") + "_time", f.t))
     f.liftoff = Regular()
     f.phase_start = f.state(arc.prm)
     f.phase_steps0 = f.steps
@@ -184,25 +169,25 @@ def _fly_rest(f: _Flight, arc: PlannedArc) -> None:
     gs = series_liftoff.gamma_star(p["thrust"], float(mass_of(arc.prm, f.t)),
                                    f.case.environment.g,
                                    *cos_sin_deg(p["alpha_deg"] + p["eps_deg"]))
-    f.info["gamma_star_deg"] = math.degrees(rprm[I_GSTAR])
+    f.figures.append(("gamma_star_deg", math.degrees(rprm[I_GSTAR])))
     if gs is not None:
-        f.info["lambda"] = gs[1]
+        f.figures.append(("lambda", gs[1]))
     y0 = f.y
-    res = f.run("III", rprm, arc.t_b, code=cont.REST)
+    res = f.run(rprm, arc.t_b, code=cont.REST)
     # the radius of the series from rest, estimated at a high order (the step's own order
     # gives a rough value): ~102 s for the paper's vehicle
-    f.info["rest_radius_s"] = rest_radius(rprm, y0)
-    f.phases.append(Phase("lift-off from rest", "rest", "series", start, f.state(arc.prm),
-                          res.n_steps))
+    f.figures.append(("rest_radius_s", rest_radius(rprm, y0)))
+    f.phases.append(PhaseSpan("lift-off from rest", "rest", "series", start, f.state(arc.prm),
+                              res.n_steps))
     f.phase_steps0 = f.steps
     f.liftoff = Regular()
 
 
 def _fly_coast(f: _Flight, arc: PlannedArc) -> None:
     start = f.state(arc.prm)
-    res = f.run(f.method, arc.prm, arc.t_b)
-    f.phases.append(Phase(arc.phase, "coast", "numeric" if f.method == "numeric" else "III",
-                          start, f.state(arc.prm), res.n_steps))
+    res = f.run(arc.prm, arc.t_b)
+    f.phases.append(PhaseSpan(arc.phase, "coast", "numeric" if f.method == "numeric" else "III",
+                              start, f.state(arc.prm), res.n_steps))
 
 
 def _launch_state(f: _Flight) -> State:
@@ -213,22 +198,29 @@ def _launch_state(f: _Flight) -> State:
                  float(mass_of(first.prm, la.t0)))
 
 
-def _record(f: _Flight, t_end: float | None) -> FlightRecord:
+def _record(f: _Flight, t_end: float | None) -> FlightOutput:
+    """What the flight produced, from the state folded over its arcs."""
     warnings: list[str] = []
     form = f.liftoff
     if isinstance(form, (Rail, Rise)) and f.pieces:
         warnings.append(f"the {form.label} was never left ({until_text(form)} not reached): "
                         f"the flight was constrained to gamma0 until t = {f.t:.6f} s")
-        f.phases.insert(0, Phase(form.label, form.mode, f.method, _launch_state(f),
-                                 f.state(f.pieces[-1].prm), f.steps))
+        f.phases.insert(0, PhaseSpan(form.label, form.mode, f.method, _launch_state(f),
+                                     f.state(f.pieces[-1].prm), f.steps))
     warnings.extend(launch_warnings(f.case.launch))
+    if f.method == "numeric" and f.tol < MIN_RTOL:
+        warnings.append(f"numeric: DOP853 cannot take rtol = {f.tol:g}; used {MIN_RTOL:g}")
     status = f.status
     if status is None:
         status = Status.CUTOFF if (t_end is not None and f.t < f.case.t_final) \
             else Status.BURNOUT
     f.recs.sort()
-    return FlightRecord(status=status, stop_name=f.stop_name, t=f.t, y=f.y, pieces=f.pieces,
-                        phases=f.phases, events=f.recs, n_steps=f.steps,
-                        error_estimate=f.err, info=f.info,
-                        burnout=f.burnout if status is Status.BURNOUT else None,
-                        warnings=warnings)
+    end = State(float(f.t), *(float(v) for v in f.y),
+                float(f.pieces[-1].mass(np.array([f.t]))[0]))
+    return FlightOutput(
+        method=f.method, tol=f.tol, order=8 if f.method == "numeric" else cont.order_for_tol(f.tol),
+        status=status, stop_name=f.stop_name, t_start=f.case.launch.t0, end=end,
+        n_steps=f.steps, pieces=tuple(f.pieces), phases=tuple(f.phases), events=tuple(f.recs),
+        burnout=f.burnout if status is Status.BURNOUT else None,
+        stage_burnouts=tuple(f.stage_burnouts), liftoff_figures=tuple(f.figures),
+        warnings=tuple(warnings), message="")

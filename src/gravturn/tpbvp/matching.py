@@ -9,9 +9,9 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from ..flight import run_arc
+from ..flight import Arc, Integration, run_arc
 from ..simulation import simulate
-from ..trajectory import Phase, State, Status, Trajectory
+from ..trajectory import FlightOutput, PhaseSpan, State, Status, Trajectory
 from .burnout_map import BurnoutMap
 from .newton import Newton
 from .problem import Target, powered_end, target_residual
@@ -102,8 +102,8 @@ class _Matching:
         if where is None:
             return None, None
         prm, code, _ = where
-        arc = run_arc(self.desc_method, prm, t1, y1, t2, tol=self.tol,
-                      max_steps=self.bmap.max_steps, ground=False, code=code)
+        arc = run_arc(Integration(self.desc_method, self.tol, ground=False),
+                      Arc(prm, t1, y1, t2, self.bmap.max_steps, code))
         if arc.status is not None:
             return None, arc
         return arc.y, arc
@@ -162,13 +162,14 @@ def matched_trajectory(m: Match, bmap: BurnoutMap, desc_method: str) -> Trajecto
     piece = arc.piece
     end = State(float(t1), *(float(v) for v in y1), float(piece.mass(np.array([t1]))[0]))
     start = State(float(t2), *(float(v) for v in arc.y), float(piece.mass(np.array([t2]))[0]))
-    phases = list(asc.phases) + [Phase(f"descending series (method {desc_method})", "descending",
-                                       desc_method, start, end, arc.n_steps)]
-    return Trajectory(case=case, method=f"{asc.method}+{desc_method}", tol=asc.tol,
-                      status=Status.BURNOUT if t1 >= powered_end(case) - 1e-9 else Status.CUTOFF,
-                      message=f"matched at t2 = {t2:.6f} s", end=end, t_start=asc.t_start,
-                      n_steps=asc.n_steps + arc.n_steps, order=asc.order,
-                      pieces=list(asc.pieces) + [piece], phases=phases,
-                      raw_events=[(e.t, e.name, e.terminal) for e in asc.events if e.t <= t2],
-                      error_estimate=(asc.error_estimate or 0.0) + arc.err, burnout=end,
-                      info=dict(asc.info), warnings=asc.warnings)
+    out = asc.output
+    phases = out.phases + (PhaseSpan(f"descending series (method {desc_method})", "descending",
+                                     desc_method, start, end, arc.n_steps),)
+    status = Status.BURNOUT if t1 >= powered_end(case) - 1e-9 else Status.CUTOFF
+    return Trajectory(FlightOutput(
+        method=f"{asc.method}+{desc_method}", tol=asc.tol, order=asc.order, status=status,
+        stop_name="", t_start=asc.t_start, end=end, n_steps=asc.n_steps + arc.n_steps,
+        pieces=out.pieces + (piece,), phases=phases,
+        events=tuple((e.t, e.name, e.terminal) for e in asc.events if e.t <= t2), burnout=end,
+        stage_burnouts=out.stage_burnouts, liftoff_figures=out.liftoff_figures,
+        warnings=asc.warnings, message=f"matched at t2 = {t2:.6f} s"), case)

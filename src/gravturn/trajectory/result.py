@@ -4,12 +4,15 @@ state, the phases, segments and events, the ascent figures, and the dense output
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any, Callable
+from functools import cached_property
+from operator import attrgetter
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..ascent import Ascent, ascent_of, notes_of
 from .dense import state_at, times_in_span
+from .output import FlightOutput
 from .parts import Phase, Segment
 from .state import State
 from .status import Status
@@ -17,170 +20,116 @@ from .status import Status
 if TYPE_CHECKING:  # pragma: no cover
     from ..model import Case
 
-__all__ = ["Trajectory", "LATER"]
+__all__ = ["Trajectory"]
 
 
-class _Later:
-    """The type of :data:`LATER`: one instance, kept as itself by copy and pickle (a bare
-    ``object()`` would come back from them as a different object, no longer recognised)."""
-
-    __slots__ = ()
-
-    def __reduce__(self) -> str:
-        return "LATER"
-
-    def __repr__(self) -> str:
-        return "LATER"
-
-
-#: A field of a :class:`Trajectory` to be made on first use from the pair ``(make, data)``
-#: its lean constructor keeps (see ``Trajectory._resolved``).
-LATER = _Later()
+def _output(name: str, doc: str) -> property:
+    """A read-only attribute of the trajectory: the field ``name`` of its flight output."""
+    return property(attrgetter(f"output.{name}"), doc=doc)
 
 
 class Trajectory:
     """A computed flight: status, end state, phases, segments, events and dense output.
 
     Call it with a time (or an array of times) in the flight to get a :class:`State`.
-    Instances are made by :func:`gravturn.simulate`; treat them as read-only.
+    Instances are made by :func:`gravturn.simulate` (and :func:`gravturn.propagate`) from what
+    the flight produced; treat them as read-only.
+
+    Parameters
+    ----------
+    output : FlightOutput
+        What the flight produced (:class:`gravturn.trajectory.FlightOutput`); every other
+        field of the trajectory is made from it on first use.
+    case : Case
+        The case flown.
     """
 
-    __slots__ = ("case", "method", "tol", "status", "_message", "end", "_error_estimate",
-                 "t_start", "n_steps", "order", "warnings", "_pieces", "_phases", "_info",
-                 "_burnout", "_segments", "_events", "_raw_events", "_later", "_ascent",
-                 "_notes")
+    __slots__ = ("output", "case", "__dict__")  # the dict holds the fields made on first use
 
-    def __init__(self, *, case: "Case", method: str, tol: float, status: Status,
-                 message: str | _Later, end: State, t_start: float, n_steps: int,
-                 order: int, pieces: list, phases: tuple = (), raw_events: list = (),
-                 error_estimate: float | None = None, burnout: State | None = None,
-                 info: dict | None = None, warnings: tuple[str, ...] = (),
-                 later: tuple[Callable[[Any, str], Any], Any] | None = None):
-        self._fill(case, method, tol, status, message, end, t_start, n_steps, order, pieces,
-                   tuple(phases), info if info is not None else {}, error_estimate, burnout,
-                   warnings, list(raw_events), later)
-
-    @classmethod
-    def _lean(cls, *args) -> "Trajectory":
-        """The constructor of the lean single-kernel paths: the positional arguments of
-        :meth:`_fill`, taken as they are (``pieces``, ``phases``, ``info``, ``message`` and
-        ``error_estimate`` may be :data:`LATER`, made on first use)."""
-        self = object.__new__(cls)
-        self._fill(*args)
-        return self
-
-    def _fill(self, case, method, tol, status, message, end, t_start, n_steps, order, pieces,
-              phases, info, error_estimate, burnout, warnings, raw_events=(), later=None):
-        self._later = later
+    def __init__(self, output: FlightOutput, case: "Case") -> None:
+        self.output = output
         self.case = case
-        self.method = method
-        self.tol = tol
-        self.status = status
-        self._message = message
-        self.end = end
-        self.t_start = t_start
-        self.n_steps = n_steps
-        self.order = order
-        self._pieces = pieces
-        self._phases = phases
-        self._error_estimate = error_estimate
-        self._info = info
-        self.warnings = warnings
-        self._burnout = burnout
-        self._raw_events = raw_events
-        self._segments: tuple[Segment, ...] | None = None
-        self._events: tuple[Any, ...] | None = None
-        self._ascent: Ascent | None = None
-        self._notes: tuple[str, ...] | None = None
 
-    def _resolved(self, slot: str, convert: Callable | None = None) -> Any:
-        """The value in ``slot``; where the constructor left :data:`LATER`, it is made on first
-        use by ``make(data, slot)`` of the pair ``(make, data)`` given as ``later`` (one tuple
-        of the kernel's outputs instead of a closure per field: the hot path of sweeps and
-        benchmarks makes a trajectory in a few microseconds), passed through ``convert`` and
-        stored."""
-        value = getattr(self, slot)
-        if value is not LATER:
-            return value
-        make, data = self._later
-        value = make(data, slot)
-        if convert is not None:
-            value = convert(value)
-        setattr(self, slot, value)
-        return value
-
-    @property
-    def pieces(self) -> list:
-        """The dense-output pieces of the flight (one per arc)."""
-        return self._resolved("_pieces")
-
-    # --- results --------------------------------------------------------------------------
-    @property
-    def phases(self) -> tuple[Phase, ...]:
-        """The named parts of the flight (lift-off, stage burns, coasts), with start/end states."""
-        return self._resolved("_phases", tuple)
-
-    @property
-    def info(self) -> dict:
-        """Extra results: gamma*, lambda and the radius of the start from rest, the burn-out state
-        of every stage, rail release and kick times."""
-        return self._resolved("_info")
-
-    @property
-    def message(self) -> str:
-        """What happened, with the numbers (time and state at the end)."""
-        return self._resolved("_message")
-
-    @property
-    def error_estimate(self) -> float | None:
-        """Sum over steps of the relative size of the last retained term (None for the numerical
-        reference)."""
-        return self._resolved("_error_estimate")
-
-    @property
-    def burnout(self) -> State | None:
-        """The (last stage's) burn-out state, or None if the flight ended before burn-out."""
-        return self._burnout
+    method = _output("method", "The method that flew it.")
+    tol = _output("tol", "The tolerance asked for.")
+    order = _output("order", "The series order of ``tol`` (8 for the numerical reference).")
+    status = _output("status", "How the flight ended (:class:`Status`).")
+    end = _output("end", "The state at the end of the trajectory.")
+    t_start = _output("t_start", "Time at which the trajectory starts, s.")
+    n_steps = _output("n_steps", "Steps taken over the whole flight.")
+    warnings = _output("warnings", "Warnings about the flight (tuple of str).")
+    burnout = _output("burnout", "The (last stage's) burn-out state, or None if the flight "
+                                 "ended before burn-out.")
+    pieces = _output("pieces", "The dense-output pieces of the flight (one per arc).")
 
     @property
     def t_end(self) -> float:
         """Time at which the trajectory ends, s."""
-        return float(self.end.t)
+        return float(self.output.end.t)
 
-    @property
+    # --- results made on first use (sweeps make millions of trajectories) -------------------
+    @cached_property
+    def phases(self) -> tuple[Phase, ...]:
+        """The named parts of the flight (lift-off, stage burns, coasts), with start/end states."""
+        return tuple(Phase(*span) for span in self.output.phases)
+
+    @cached_property
+    def info(self) -> dict:
+        """Extra results: gamma*, lambda and the radius of the start from rest, the burn-out state
+        of every stage, rail release and kick times."""
+        out = self.output
+        return {"stage_burnouts": list(out.stage_burnouts), **dict(out.liftoff_figures)}
+
+    @cached_property
+    def message(self) -> str:
+        """What happened, with the numbers (time and state at the end)."""
+        out = self.output
+        if out.message:
+            return out.message
+        from ..messages import stop_message
+        return stop_message(out.status, out.end, out.n_steps, out.stop_name, list(out.pieces))
+
+    @cached_property
+    def error_estimate(self) -> float | None:
+        """Sum over steps of the relative size of the last retained term, in the order flown
+        (None for the numerical reference)."""
+        out = self.output
+        if out.method == "numeric":
+            return None
+        flown = out.pieces if out.end.t >= out.t_start else reversed(out.pieces)
+        err = 0.0
+        for pc in flown:
+            err += pc.error_estimate
+        return err
+
+    @cached_property
     def segments(self) -> tuple[Segment, ...]:
         """The pieces of the solution, in time order."""
-        if self._segments is None:
-            from ..series import radius
-            segs = []
-            for pc in self.pieces:
-                for ta, tb, order, step, err, rad in pc.segments:
-                    r = None if rad is None else float(radius.estimate(rad[0]) * rad[1])
-                    segs.append(Segment(ta, tb, order, step, err, r))
-            segs.sort(key=lambda g: min(g.t_start, g.t_end))  # time order, also for backward arcs
-            self._segments = tuple(segs)
-        return self._segments
+        from ..series import radius
+        segs = []
+        for pc in self.output.pieces:
+            for ta, tb, order, step, err, rad in pc.segments:
+                r = None if rad is None else float(radius.estimate(rad[0]) * rad[1])
+                segs.append(Segment(ta, tb, order, step, err, r))
+        segs.sort(key=lambda g: min(g.t_start, g.t_end))  # time order, also for backward arcs
+        return tuple(segs)
 
-    @property
+    @cached_property
     def events(self) -> tuple[Any, ...]:
         """Located events (:class:`gravturn.EventRecord`), in time order."""
-        if self._events is None:
-            from ..events import EventRecord
-            out = []
-            for te, name, term in self._raw_events:
-                st = self.end if (term and te == self.end.t) else self(te)
-                out.append(EventRecord(name, float(te), st, bool(term)))
-            self._events = tuple(out)
-        return self._events
+        from ..events import EventRecord
+        end, out = self.output.end, []
+        for te, name, term in self.output.events:
+            st = end if (term and te == end.t) else self(te)
+            out.append(EventRecord(name, float(te), st, bool(term)))
+        return tuple(out)
 
     # --- ascent figures and notes (made on first use: sweeps make millions of trajectories) --
-    @property
+    @cached_property
     def ascent(self) -> Ascent:
         """The ascent figures (max dynamic pressure, max sensed accelerations) of the flight,
         found from the dense output (see :class:`Ascent` and :func:`gravturn.ascent.ascent_of`)."""
-        if self._ascent is None:
-            self._ascent = ascent_of(self)
-        return self._ascent
+        return ascent_of(self)
 
     @property
     def max_q(self) -> float:
@@ -223,7 +172,7 @@ class Trajectory:
         """Max Mach number: None, the exponential atmosphere has no speed of sound."""
         return self.ascent.max_mach
 
-    @property
+    @cached_property
     def notes(self) -> tuple[str, ...]:
         """One-line notes on physically surprising results, each tested against a fixed
         threshold:
@@ -234,9 +183,7 @@ class Trajectory:
         * a max dynamic pressure above :data:`NOTE_MAX_Q_PA` (100 kPa; launchers are designed
           for about 30-60 kPa).
         """
-        if self._notes is None:
-            self._notes = notes_of(self)
-        return self._notes
+        return notes_of(self)
 
     def __call__(self, t: Any) -> State:
         """State at time(s) ``t`` from the dense output.
