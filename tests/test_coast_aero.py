@@ -14,7 +14,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import gravturn as gt
-from gravturn.dynamics import pack_arc, rhs
+from gravturn.dynamics import Aerodynamics, ArcEngine, pack_arc, rhs
 from gravturn.errors import InputError
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -31,8 +31,8 @@ def _coast_truth(traj, case, *, area, cd, cl, alpha_deg):
     coast = next(p for p in traj.phases if p.kind == "coast")
     b = coast.start
     st = case.stages[0]
-    prm = pack_arc(case.environment, thrust=0.0, mass_flow=0.0, m_start=b.mass, t_start=b.t,
-                   area=area, cd=cd, cl=cl, alpha_deg=alpha_deg, eps_deg=st.vehicle.eps_deg,
+    prm = pack_arc(case.environment, ArcEngine(0.0, 0.0, alpha_deg, st.vehicle.eps_deg),
+                   Aerodynamics(area, cd, cl), m_start=b.mass, t_start=b.t,
                    x_ref=case.launch.x0, z_ref=case.launch.z0)
 
     def f(t, y):

@@ -322,7 +322,7 @@ def test_varying_arc_series_are_the_taylor_coefficients_of_the_solution():
     the interpolating polynomial of degree 20 (its coefficients of order <= 8 are those of the
     Taylor series to far below 1e-11: the series' radius is seconds, the data good to 50
     digits)."""
-    from gravturn.dynamics import pack_arc
+    from gravturn.dynamics import Aerodynamics, ArcEngine, pack_arc
     from gravturn.series import method3
 
     env = gt.Environment(**ENV)
@@ -330,9 +330,10 @@ def test_varying_arc_series_are_the_taylor_coefficients_of_the_solution():
     al0, dal, ep0, dep = 2.0, -0.15, 0.5, 0.07  # deg, deg/s
     m0, t_a, z_ref = 9.0e4, 3.0, 0.0
     area, cd, cl = 5.0, 0.3, 0.1
-    prm = pack_arc(env, thrust=T0, mass_flow=c0, m_start=m0, t_start=t_a, area=area, cd=cd,
-                   cl=cl, alpha_deg=al0, eps_deg=ep0, x_ref=0.0, z_ref=z_ref,
-                   thrust_rate=dT, mass_flow_rate=dc, alpha_deg_rate=dal, eps_deg_rate=dep)
+    prm = pack_arc(env, ArcEngine(thrust=T0, mass_flow=c0, alpha_deg=al0, eps_deg=ep0,
+                                  thrust_rate=dT, mass_flow_rate=dc, alpha_deg_rate=dal,
+                                  eps_deg_rate=dep),
+                   Aerodynamics(area, cd, cl), m_start=m0, t_start=t_a, x_ref=0.0, z_ref=z_ref)
     s_k = 7.0  # expansion point, s after the arc start
     y = np.array([1.2e3, 4.5e3, 260.0, 610.0])
     order = 8

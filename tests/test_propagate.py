@@ -13,7 +13,7 @@ from scipy.integrate import solve_ivp
 
 import gravturn as gt
 from gravturn.cli import main
-from gravturn.dynamics import pack_arc, rhs
+from gravturn.dynamics import Aerodynamics, ArcEngine, pack_arc, rhs
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 PAPER = gt.preset("paper-regular")
@@ -29,16 +29,16 @@ def _arcs(case: gt.Case) -> list[tuple[float, float, np.ndarray]]:
     for st in case.stages:
         v = st.vehicle
         tb = v.propellant_mass / v.mass_flow
-        out.append((t, t + tb, pack_arc(env, thrust=v.thrust, mass_flow=v.mass_flow, m_start=v.m0,
-                                        t_start=t, area=v.area, cd=v.cd, cl=v.cl,
-                                        alpha_deg=v.alpha_deg, eps_deg=v.eps_deg, x_ref=la.x0,
-                                        z_ref=la.z0)))
+        aero = Aerodynamics(v.area, v.cd, v.cl)
+        out.append((t, t + tb, pack_arc(env, ArcEngine(v.thrust, v.mass_flow, v.alpha_deg,
+                                                       v.eps_deg), aero, m_start=v.m0,
+                                        t_start=t, x_ref=la.x0, z_ref=la.z0)))
         t += tb
         if st.coast_time:
             m = v.m0 - v.propellant_mass - st.jettison_mass
             out.append((t, t + st.coast_time, pack_arc(
-                env, thrust=0.0, mass_flow=0.0, m_start=m, t_start=t, area=v.area, cd=v.cd,
-                cl=v.cl, alpha_deg=v.alpha_deg, eps_deg=v.eps_deg, x_ref=la.x0, z_ref=la.z0)))
+                env, ArcEngine(0.0, 0.0, v.alpha_deg, v.eps_deg), aero, m_start=m, t_start=t,
+                x_ref=la.x0, z_ref=la.z0)))
             t += st.coast_time
     return out
 

@@ -13,6 +13,8 @@ with ``ae = alpha + eps``, ``k = rho0 S / 2``, ``rho/rho0 = exp(-(z - z0)/ell)``
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
+from typing import Mapping
 
 import numpy as np
 
@@ -20,7 +22,8 @@ from ._jit import kernel
 from .memo import memo_of
 from .model import Case, cos_sin_deg
 
-__all__ = ["pack", "pack_arc", "with_gamma_star", "mass_of", "engine_at", "rhs", "P"]
+__all__ = ["pack", "pack_arc", "ArcEngine", "Aerodynamics", "with_gamma_star", "mass_of",
+           "engine_at", "rhs", "P"]
 
 # Indices into the packed parameter vector shared by every kernel (module constants, so that the
 # compiled kernels see them as literals).
@@ -64,26 +67,74 @@ def _pack(case: Case) -> np.ndarray:
     st, la = case.stages[0], case.launch
     v = st.vehicle
     _, _, p = st.intervals()[0]
-    return pack_arc(case.environment, thrust=p["thrust"], mass_flow=p["mass_flow"], m_start=v.m0,
-                    t_start=la.t0, area=v.area, cd=v.cd, cl=v.cl, alpha_deg=p["alpha_deg"],
-                    eps_deg=p["eps_deg"], x_ref=la.x0, z_ref=la.z0, thrust_rate=p["thrust_rate"],
-                    mass_flow_rate=p["mass_flow_rate"], alpha_deg_rate=p["alpha_deg_rate"],
-                    eps_deg_rate=p["eps_deg_rate"])
+    return pack_arc(case.environment, ArcEngine.of(p), Aerodynamics(v.area, v.cd, v.cl),
+                    m_start=v.m0, t_start=la.t0, x_ref=la.x0, z_ref=la.z0)
 
 
-def pack_arc(env, *, thrust: float, mass_flow: float, m_start: float, t_start: float,
-             area: float, cd: float, cl: float, alpha_deg: float, eps_deg: float,
-             x_ref: float, z_ref: float, thrust_rate: float = 0.0,
-             mass_flow_rate: float = 0.0, alpha_deg_rate: float = 0.0,
-             eps_deg_rate: float = 0.0) -> np.ndarray:
-    """Parameters of one arc, starting at ``t_start`` with mass ``m_start``: constant engine
-    and attitude, or (nonzero ``*_rate``, in units per second) thrust, flow, alpha and eps
-    varying linearly from their values at ``t_start`` (a linear schedule).
+@dataclass(frozen=True)
+class ArcEngine:
+    """The engine and attitude of an arc at its start, and their rates over it.
+
+    Attributes
+    ----------
+    thrust : float
+        Thrust, N.
+    mass_flow : float
+        Propellant mass flow, kg/s.
+    alpha_deg, eps_deg : float
+        Angle of attack and thrust misalignment, deg.
+    thrust_rate, mass_flow_rate, alpha_deg_rate, eps_deg_rate : float
+        Their rates of change over the arc (N/s, kg/s^2, deg/s): nonzero on an interval of a
+        linear schedule, zero for a constant engine (a step schedule, a coast).
+    """
+
+    thrust: float
+    mass_flow: float
+    alpha_deg: float
+    eps_deg: float
+    thrust_rate: float = 0.0
+    mass_flow_rate: float = 0.0
+    alpha_deg_rate: float = 0.0
+    eps_deg_rate: float = 0.0
+
+    @classmethod
+    def of(cls, params: Mapping[str, float]) -> "ArcEngine":
+        """The engine of one interval of a stage's schedule (the ``params`` of
+        :meth:`gravturn.Stage.intervals`)."""
+        return cls(params["thrust"], params["mass_flow"], params["alpha_deg"],
+                   params["eps_deg"], params["thrust_rate"], params["mass_flow_rate"],
+                   params["alpha_deg_rate"], params["eps_deg_rate"])
+
+    @property
+    def varies(self) -> bool:
+        """A rate is not zero: the engine or the attitude changes over the arc."""
+        return bool(self.thrust_rate or self.mass_flow_rate or self.alpha_deg_rate
+                    or self.eps_deg_rate)
+
+
+@dataclass(frozen=True)
+class Aerodynamics:
+    """The body's aerodynamics on an arc: the reference area ``area`` (m^2) and the drag and
+    lift coefficients ``cd``, ``cl`` of eq (3)."""
+
+    area: float
+    cd: float
+    cl: float
+
+
+def pack_arc(env, engine: ArcEngine, aero: Aerodynamics, *, m_start: float, t_start: float,
+             x_ref: float, z_ref: float) -> np.ndarray:
+    """Parameters of one arc, starting at ``t_start`` with mass ``m_start``, with the
+    ``engine`` and attitude there (constant, or varying linearly at their rates: a linear
+    schedule) and the body's ``aero`` dynamics.
 
     The dimensionless parameters of methods I and II (a, b_ij, f_ij, v*; eqs 12a, 13, 14, 18a)
     are formed with ``m_start`` in place of m0, so that ``tau = c (t - t_start)/m_start`` is the
     burned fraction of the arc.  ``z_ref`` is the altitude where the density is ``env.rho0``.
     """
+    thrust, mass_flow = engine.thrust, engine.mass_flow
+    alpha_deg, eps_deg = engine.alpha_deg, engine.eps_deg
+    area, cd, cl = aero.area, aero.cd, aero.cl
     ca, sa = cos_sin_deg(alpha_deg)
     A, B = cd * ca + cl * sa, cl * ca - cd * sa
     cae, sae = cos_sin_deg(alpha_deg + eps_deg)
@@ -106,12 +157,12 @@ def pack_arc(env, *, thrust: float, mass_flow: float, m_start: float, t_start: f
     p[I_AE] = math.radians(alpha_deg + eps_deg)
     p[I_CD] = cd
     p[I_CL] = cl
-    if thrust_rate or mass_flow_rate or alpha_deg_rate or eps_deg_rate:
+    if engine.varies:
         p[I_VARY] = 1.0
-        p[I_DT] = thrust_rate
-        p[I_DC] = mass_flow_rate
-        p[I_DAL] = math.radians(alpha_deg_rate)
-        p[I_DAE] = math.radians(alpha_deg_rate + eps_deg_rate)
+        p[I_DT] = engine.thrust_rate
+        p[I_DC] = engine.mass_flow_rate
+        p[I_DAL] = math.radians(engine.alpha_deg_rate)
+        p[I_DAE] = math.radians(engine.alpha_deg_rate + engine.eps_deg_rate)
     if mass_flow > 0.0:
         b = m_start * thrust / (mass_flow ** 2 * ell)
         f = env.rho0 * area * ell / (2.0 * m_start)

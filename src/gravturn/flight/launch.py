@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..dynamics import I_RCOS, I_RSIN, I_RX, I_RZ
+from ..dynamics import I_RCOS, I_RSIN, I_RX, I_RZ, ArcEngine
 from ..errors import InputError, LaunchError
 from ..model import Case, Launch, cos_sin_deg
 from ..series import liftoff
@@ -163,9 +163,9 @@ def rail_prm(prm: np.ndarray, gamma_deg: float, x: float, z: float) -> np.ndarra
     return prm
 
 
-def check_rail(p: dict, m: float, g: float, gamma_deg: float, v_along: float) -> None:
+def check_rail(engine: ArcEngine, m: float, g: float, gamma_deg: float, v_along: float) -> None:
     """Refuse a rail on which the vehicle starting at rest cannot accelerate."""
-    thrust_along = p["thrust"] * cos_sin_deg(p["alpha_deg"] + p["eps_deg"])[0]
+    thrust_along = engine.thrust * cos_sin_deg(engine.alpha_deg + engine.eps_deg)[0]
     weight_along = m * g * cos_sin_deg(gamma_deg)[1]
     if v_along == 0.0 and thrust_along <= weight_along:
         raise LaunchError("launch.gamma_deg", gamma_deg,
@@ -181,12 +181,12 @@ def turned(y: np.ndarray, gamma_deg: float) -> np.ndarray:
 
 
 def refuse_varying_liftoff(form: "Liftoff", case: Case, k: int, t_ign: float, t: float,
-                           settings: dict) -> None:
+                           engine: ArcEngine) -> None:
     """Refuse a lift-off phase flown while a linear schedule varies, naming the knot that ends
     the ramp (the schedule entry or pitch row), the quantity and how the phase ends."""
     from ..model import SCHEDULE_QUANTITIES
     stage = case.stages[k]
-    q = next(q for q in SCHEDULE_QUANTITIES if settings[q + "_rate"] != 0.0)
+    q = next(q for q in SCHEDULE_QUANTITIES if getattr(engine, q + "_rate") != 0.0)
     t_rel = t - t_ign
     if stage.pitch and q == stage.pitch_angle:
         j = next(j for j, (tk, _) in enumerate(stage.pitch, 1) if tk > t_rel)

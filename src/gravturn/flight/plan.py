@@ -8,7 +8,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..dynamics import pack_arc
+from ..dynamics import Aerodynamics, ArcEngine, pack_arc
 from ..model import Case, Stage
 
 __all__ = ["PlannedArc", "plan", "stage_arcs"]
@@ -29,8 +29,9 @@ class PlannedArc:
         The stage's index (from 0).
     phase : str
         The phase's name as the reports give it ("powered flight", "stage 2 burn", "coast 1").
-    settings : dict
-        A burn's engine settings at ``t_a`` (:meth:`gravturn.Stage.intervals`); empty for a coast.
+    engine : ArcEngine
+        The engine and attitude at ``t_a`` and their rates (:meth:`gravturn.Stage.intervals`;
+        a coast's: no thrust, no flow, its attitude).
     stage_end : bool
         ``t_b`` is the stage's burn-out (a burn's last interval, not cut).
     cut : bool
@@ -47,27 +48,26 @@ class PlannedArc:
     kind: str
     stage: int
     phase: str
-    settings: dict = field(repr=False)
+    engine: ArcEngine = field(repr=False)
     stage_end: bool
     cut: bool
     m_end: float
     t_ign: float
 
 
-def stage_arcs(case: Case, stage: Stage, t_ign: float) -> list[tuple[float, float, dict, np.ndarray]]:
-    """The powered arcs of ``stage`` ignited at ``t_ign``: ``(t_a, t_b, params, prm)`` for each
+def stage_arcs(case: Case, stage: Stage,
+               t_ign: float) -> list[tuple[float, float, ArcEngine, np.ndarray]]:
+    """The powered arcs of ``stage`` ignited at ``t_ign``: ``(t_a, t_b, engine, prm)`` for each
     interval of its schedule (:meth:`gravturn.Stage.intervals`, times after ignition), with
     the packed parameters (rates included for a linear schedule)."""
     env, la, veh = case.environment, case.launch, stage.vehicle
+    aero = Aerodynamics(veh.area, veh.cd, veh.cl)
     out = []
     for ta, tb, p in stage.intervals():
-        prm = pack_arc(env, thrust=p["thrust"], mass_flow=p["mass_flow"], m_start=p["m_start"],
-                       t_start=t_ign + ta, area=veh.area, cd=veh.cd, cl=veh.cl,
-                       alpha_deg=p["alpha_deg"], eps_deg=p["eps_deg"], x_ref=la.x0,
-                       z_ref=la.z0, thrust_rate=p["thrust_rate"],
-                       mass_flow_rate=p["mass_flow_rate"], alpha_deg_rate=p["alpha_deg_rate"],
-                       eps_deg_rate=p["eps_deg_rate"])
-        out.append((ta, tb, p, prm))
+        engine = ArcEngine.of(p)
+        prm = pack_arc(env, engine, aero, m_start=p["m_start"], t_start=t_ign + ta, x_ref=la.x0,
+                       z_ref=la.z0)
+        out.append((ta, tb, engine, prm))
     return out
 
 
@@ -86,20 +86,22 @@ def plan(case: Case, t_end: float | None = None) -> list[PlannedArc]:
         veh = stage.vehicle
         name = f"stage {k + 1} burn" if n > 1 else "powered flight"
         arcs = stage_arcs(case, stage, t)
-        for j, (ta, tb, p, prm) in enumerate(arcs):
+        for j, (ta, tb, engine, prm) in enumerate(arcs):
             a = _cut(PlannedArc(t_a=t + ta, t_b=t + tb, prm=prm, kind="burn", stage=k,
-                                phase=name, settings=p, stage_end=j == len(arcs) - 1,
+                                phase=name, engine=engine, stage_end=j == len(arcs) - 1,
                                 cut=False, m_end=stage.mass_at(tb), t_ign=t), t_end)
             out.append(a)
             if a.cut:
                 return out
         t = t + arcs[-1][1]
         if stage.coast_time > 0.0:
-            prm = pack_arc(case.environment, thrust=0.0, mass_flow=0.0,
+            c = stage.coast_aerodynamics()
+            coast = ArcEngine(0.0, 0.0, c["alpha_deg"], c["eps_deg"])
+            prm = pack_arc(case.environment, coast, Aerodynamics(c["area"], c["cd"], c["cl"]),
                            m_start=veh.m1 - stage.jettison_mass, t_start=t, x_ref=la.x0,
-                           z_ref=la.z0, **stage.coast_aerodynamics())
+                           z_ref=la.z0)
             a = _cut(PlannedArc(t_a=t, t_b=t + stage.coast_time, prm=prm, kind="coast",
-                                stage=k, phase=f"coast {k + 1}", settings={}, stage_end=False,
+                                stage=k, phase=f"coast {k + 1}", engine=coast, stage_end=False,
                                 cut=False, m_end=veh.m1 - stage.jettison_mass, t_ign=t),
                      t_end)
             out.append(a)

@@ -95,7 +95,7 @@ def _fly_burn(f: _Flight, arc: PlannedArc) -> None:
         if not isinstance(f.liftoff, Regular):
             if arc.prm[I_VARY]:
                 refuse_varying_liftoff(f.liftoff, f.case, arc.stage, arc.t_ign, f.t,
-                                       arc.settings)
+                                       arc.engine)
             if isinstance(f.liftoff, FromRest):
                 _fly_rest(f, arc)
             else:
@@ -104,7 +104,7 @@ def _fly_burn(f: _Flight, arc: PlannedArc) -> None:
         if f.phase_start is None:
             f.phase_start = f.state(arc.prm)
         exact = None
-        if arc.stage_end and f.method in ("I", "II") and arc.settings["mass_flow"] > 0.0:
+        if arc.stage_end and f.method in ("I", "II") and arc.engine.mass_flow > 0.0:
             m0 = float(arc.prm[I_M0])
             exact = 1.0 - arc.m_end / m0 if f.method == "I" else arc.m_end / m0
         f.run(arc.prm, arc.t_b, end_at=exact)
@@ -123,8 +123,8 @@ def _fly_burn(f: _Flight, arc: PlannedArc) -> None:
 
 def _fly_constrained(f: _Flight, arc: PlannedArc, form: Rail | Rise) -> None:
     """On the launch rail or in the vertical rise, to the release, the kick or the arc's end."""
-    la, p = f.case.launch, arc.settings
-    check_rail(p, float(mass_of(arc.prm, f.t)), f.case.environment.g, form.gamma_deg,
+    la = f.case.launch
+    check_rail(arc.engine, float(mass_of(arc.prm, f.t)), f.case.environment.g, form.gamma_deg,
                float(math.hypot(f.y[2], f.y[3])))
     rprm = rail_prm(arc.prm, form.gamma_deg, la.x0, la.z0)
     stop_at = arc.t_b
@@ -163,12 +163,10 @@ def _fly_constrained(f: _Flight, arc: PlannedArc, form: Rail | Rise) -> None:
 
 def _fly_rest(f: _Flight, arc: PlannedArc) -> None:
     """The analytic start from rest along gamma*: one series segment, then free flight."""
-    p, start = arc.settings, f.state(arc.prm)
-    rprm = with_gamma_star(arc.prm, rest_direction(f.case, p["thrust"], p["alpha_deg"],
-                                                   p["eps_deg"]))
-    gs = series_liftoff.gamma_star(p["thrust"], float(mass_of(arc.prm, f.t)),
-                                   f.case.environment.g,
-                                   *cos_sin_deg(p["alpha_deg"] + p["eps_deg"]))
+    e, start = arc.engine, f.state(arc.prm)
+    rprm = with_gamma_star(arc.prm, rest_direction(f.case, e.thrust, e.alpha_deg, e.eps_deg))
+    gs = series_liftoff.gamma_star(e.thrust, float(mass_of(arc.prm, f.t)),
+                                   f.case.environment.g, *cos_sin_deg(e.alpha_deg + e.eps_deg))
     f.figures.append(("gamma_star_deg", math.degrees(rprm[I_GSTAR])))
     if gs is not None:
         f.figures.append(("lambda", gs[1]))
