@@ -7,7 +7,7 @@ import math
 import numbers
 import sys
 from dataclasses import fields
-from typing import Any
+from typing import Any, NamedTuple
 
 from ..errors import InputError
 
@@ -17,13 +17,27 @@ def is_real(value: Any) -> bool:
     return isinstance(value, numbers.Real) and not isinstance(value, (bool, np_bool))
 
 
-def check_field(section: str, name: str, value: Any, lo: float | None, hi: float | None,
-           lo_open: bool, hi_open: bool, unit: str, floor: float | None = None) -> float:
-    """Return ``value`` as a float in the given range or raise an InputError naming it.
+class FieldRange(NamedTuple):
+    """A field's rule: its allowed range ``lo`` .. ``hi`` (None: no bound on that side),
+    whether each end is open, and the unit the messages name.  The model's tables
+    (``VEHICLE_RANGES``, ...) hold these five in this order."""
+
+    lo: float | None
+    hi: float | None
+    lo_open: bool = False
+    hi_open: bool = False
+    unit: str = ""
+
+
+def check_field(section: str, name: str, value: Any, rule: FieldRange,
+                floor: float | None = None) -> float:
+    """Return ``value`` as a float in the range of ``rule`` or raise an InputError naming
+    ``section.name``.
 
     ``floor`` is the smallest positive value accepted when ``lo`` is an open 0 (a smaller one
     would make a derived parameter underflow to 0 or overflow to inf).
     """
+    lo, hi, lo_open, hi_open, unit = rule
     if type(value) is float and -math.inf < value < math.inf \
             and (lo is None or (value > lo if lo_open else value >= lo)) \
             and (hi is None or (value < hi if hi_open else value <= hi)) \
@@ -89,8 +103,8 @@ MIN_NORMAL = sys.float_info.min
 #: mass over a finite flow rounds to a burn time of exactly 0).
 MIN_BURN_TIME = 1.0e-6
 
-# A field's allowed range: (lo, hi, lo_open, hi_open, unit).
-Range = tuple[float | None, float | None, bool, bool, str]
+#: A field's allowed range, as the model's tables give it: ``(lo, hi, lo_open, hi_open, unit)``.
+Range = FieldRange
 
 
 #: Smallest positive values of the fields that divide a derived parameter (by section).
@@ -109,10 +123,8 @@ def validate(obj: Any, section: str, ranges: dict[str, Range]) -> None:
         if f.name in ranges:
             if value is None and f.default is None:
                 continue
-            lo, hi, lo_open, hi_open, unit = ranges[f.name]
-            object.__setattr__(obj, f.name,
-                               check_field(section, f.name, value, lo, hi, lo_open, hi_open, unit,
-                                      FLOORS.get((section, f.name))))
+            object.__setattr__(obj, f.name, check_field(section, f.name, value, ranges[f.name],
+                                                        FLOORS.get((section, f.name))))
 
 
 #: The largest step budget accepted (a flight of the paper's vehicle takes tens of steps; the

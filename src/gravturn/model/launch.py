@@ -8,7 +8,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from ..errors import MISSING, InputError
-from .checks import MAX_BURN_TIME, MAX_SPEED, MIN_NORMAL, Range, check_field, cos_sin_deg, validate
+from .checks import (MAX_BURN_TIME, MAX_SPEED, MIN_NORMAL, FieldRange, Range, check_field,
+                     cos_sin_deg, validate)
 
 
 @dataclass(frozen=True, kw_only=True, slots=True)
@@ -116,13 +117,13 @@ class Launch:
         ``lift_off`` takes the rail and kick keys (``rail_length``, ``rail_release_speed``,
         ``kick_time``, ``kick_speed``, ``kick_deg``).
         """
-        s = check_field("launch", "speed", speed, 0.0, MAX_SPEED, False, False, "m/s")
+        s = check_field("launch", "speed", speed, SPEED_RANGE)
         if gamma_deg is None:
             if s > 0.0:
                 raise InputError("launch.gamma_deg", MISSING, "-180 < gamma_deg <= 180 (deg)",
                                  "a launch with positive speed needs its flight path angle")
             return cls(t0=t0, x0=x0, z0=z0, u0=0.0, w0=0.0, gamma_deg=None, **lift_off)
-        gd = check_field("launch", "gamma_deg", gamma_deg, -180.0, 180.0, True, False, "deg")
+        gd = check_field("launch", "gamma_deg", gamma_deg, LAUNCH_RANGES["gamma_deg"])
         c, sn = cos_sin_deg(gd)
         u0, w0 = s * c, s * sn
         if s > 0.0 and ((u0 == 0.0 and w0 == 0.0)
@@ -158,6 +159,9 @@ class Launch:
 def wrap_deg(d: float) -> float:
     return (d + 180.0) % 360.0 - 180.0
 
+
+#: The range of the launch speed of :meth:`Launch.from_speed` (the case files' ``speed``).
+SPEED_RANGE = FieldRange(0.0, MAX_SPEED, False, False, "m/s")
 
 # Absolute times, positions and speeds are bounded so that double precision keeps the results
 # to ~1e-12: use mission-elapsed time (an epoch of 1e9 s leaves only ~1e-7 s resolution), and
