@@ -10,6 +10,7 @@ import pytest
 
 import gravturn as gt
 from gravturn.errors import InputError
+from gravturn.sweeps.settings import chunk_hook
 
 import truth
 
@@ -190,27 +191,28 @@ def test_resume_after_a_killed_sweep(tmp_path):
         if k == 5:
             raise KeyboardInterrupt  # the sweep is killed while running chunk 5
 
-    with pytest.raises(KeyboardInterrupt):
+    with pytest.raises(KeyboardInterrupt), chunk_hook(die_at_5):
         gt.sweep(PAPER, params, tol=1e-8, chunk_size=5, workers=1, progress=False,
-                 resume_dir=tmp_path, before_chunk=die_at_5)
+                 resume_dir=tmp_path)
     assert sorted(p.name for p in tmp_path.glob("chunk-*.npz")) == \
         [f"chunk-{k:07d}.npz" for k in range(5)]
     ran.clear()
-    res = gt.sweep(PAPER, params, tol=1e-8, chunk_size=5, workers=2, progress=False,
-                   resume_dir=tmp_path, before_chunk=ran.append)
+    with chunk_hook(ran.append):
+        res = gt.sweep(PAPER, params, tol=1e-8, chunk_size=5, workers=2, progress=False,
+                       resume_dir=tmp_path)
     assert sorted(ran) == [5, 6, 7] and res.timing["chunks_loaded"] == 5
     assert np.array_equal(res.x, full.x) and np.array_equal(res.inputs, full.inputs)
     assert res.status.tolist() == full.status.tolist()
     # a damaged chunk file is run again; a different sweep in the same directory is refused
     (tmp_path / "chunk-0000002.npz").write_bytes(b"garbage")
     ran.clear()
-    with pytest.warns(RuntimeWarning, match="chunk-0000002.npz is not an .npz archive"):
+    with pytest.warns(RuntimeWarning, match="chunk-0000002.npz is not an .npz archive"), \
+            chunk_hook(ran.append):
         res = gt.sweep(PAPER, params, tol=1e-8, chunk_size=5, progress=False,
-                       resume_dir=tmp_path, before_chunk=ran.append)
+                       resume_dir=tmp_path)
     assert ran == [2] and np.array_equal(res.x, full.x)
-    with pytest.raises(InputError, match="resume_dir"):
-        gt.sweep(PAPER, params, tol=1e-9, chunk_size=5, progress=False, resume_dir=tmp_path,
-                 before_chunk=ran.append)
+    with pytest.raises(InputError, match="resume_dir"), chunk_hook(ran.append):
+        gt.sweep(PAPER, params, tol=1e-9, chunk_size=5, progress=False, resume_dir=tmp_path)
 
 
 # the chunks whose first attempt failed: module level, because the hook travels to the Dask
@@ -233,9 +235,8 @@ def test_dask_local_cluster_equals_local_run():
     failed.clear()
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster, \
-            distributed.Client(cluster) as client:
-        res = gt.sweep(PAPER, params, tol=1e-9, chunk_size=8, progress=False, client=client,
-                       before_chunk=_flaky)
+            distributed.Client(cluster) as client, chunk_hook(_flaky):
+        res = gt.sweep(PAPER, params, tol=1e-9, chunk_size=8, progress=False, client=client)
     assert failed == [3]
     assert res.timing["workers"] == "dask"
     for k in ("x", "z", "u", "w", "t", "mass", "n_steps", "error_estimate"):

@@ -15,6 +15,7 @@ import pytest
 import gravturn as gt
 from gravturn.cli import main
 from gravturn.errors import InputError
+from gravturn.sweeps.settings import chunk_hook
 
 from gravturn.cli_values import parse_values
 from gravturn.sweeps import chunk, points
@@ -309,8 +310,8 @@ FIRST_BAD = int(np.argmax(PROP >= M0))
 
 
 def _slow_chunk_of(i, chunk_size, ran=None):
-    """A before_chunk hook that delays the chunk holding point ``i``, so that later chunks
-    finish before it."""
+    """A chunk hook (:func:`gravturn.sweeps.settings.chunk_hook`) that delays the chunk holding
+    point ``i``, so that later chunks finish before it."""
     import time
 
     def hook(k):
@@ -326,9 +327,9 @@ def _slow_chunk_of(i, chunk_size, ran=None):
 def test_invalid_raise_reports_the_first_invalid_point(workers, chunk_size):
     assert FIRST_BAD == 6
     hook = _slow_chunk_of(FIRST_BAD, chunk_size)
-    with pytest.raises(InputError) as ei:
+    with pytest.raises(InputError) as ei, chunk_hook(hook):
         gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, workers=workers,
-                 chunk_size=chunk_size, progress=False, before_chunk=hook)
+                 chunk_size=chunk_size, progress=False)
     msg = str(ei.value)
     assert msg.startswith(f"sweep point {FIRST_BAD} (vehicle.propellant_mass=800000): "), msg
     assert "vehicle.propellant_mass" in msg and "\n" not in msg
@@ -342,9 +343,9 @@ def test_invalid_raise_stops_the_chunks_after_a_rejected_one():
     def hook(k):
         ran.append(k)
         time.sleep(0.02)
-    with pytest.raises(InputError, match="sweep point 3 "):
+    with pytest.raises(InputError, match="sweep point 3 "), chunk_hook(hook):
         gt.sweep(PAPER, {"vehicle.propellant_mass": prop}, workers=2, chunk_size=1,
-                 progress=False, before_chunk=hook)
+                 progress=False)
     assert set(range(4)) <= set(ran) and len(ran) < 15, ran
 
 
@@ -354,9 +355,9 @@ def test_invalid_raise_on_dask_reports_the_first_invalid_point():
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster, \
             distributed.Client(cluster) as client:
-        with pytest.raises(InputError) as ei:
+        with pytest.raises(InputError) as ei, chunk_hook(hook):
             gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, chunk_size=2, progress=False,
-                     client=client, before_chunk=hook)
+                     client=client)
     assert str(ei.value).startswith(f"sweep point {FIRST_BAD} "), str(ei.value)
 
 
@@ -374,9 +375,8 @@ def test_invalid_raise_on_a_resume_reports_the_first_invalid_point(tmp_path, dro
         chunks[drop].unlink()
     hook = _slow_chunk_of(FIRST_BAD, 4)
     for workers in (1, 2):
-        with pytest.raises(InputError) as ei:
-            gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, workers=workers,
-                     before_chunk=hook, **kw)
+        with pytest.raises(InputError) as ei, chunk_hook(hook):
+            gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, workers=workers, **kw)
         assert str(ei.value).startswith(f"sweep point {FIRST_BAD} "), str(ei.value)
 
 

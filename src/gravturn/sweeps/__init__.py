@@ -74,7 +74,7 @@ status codes they share).  The text forms of the command line (``LO:HI:N``,
 from __future__ import annotations
 
 import os
-from typing import Any, Callable, Mapping
+from typing import Any, Mapping
 
 from .. import _checks
 from ..caseio import case_to_dict
@@ -95,7 +95,7 @@ def sweep(case: Case, params: Mapping[str, Any], *, grid: bool = True, tol: floa
           method: str = "III", max_steps: int = 100_000, workers: int | None = None,
           chunk_size: int | None = None, progress: bool | None = None, client: Any = None,
           resume_dir: str | os.PathLike | None = None, invalid: str = "raise",
-          retries: int = 2, before_chunk: Callable[[int], None] | None = None) -> SweepResult:
+          retries: int = 2) -> SweepResult:
     """Run many trajectories of ``case`` to burn-out.
 
     Parameters
@@ -132,11 +132,6 @@ def sweep(case: Case, params: Mapping[str, Any], *, grid: bool = True, tol: floa
         point order (chunks after a rejecting one are cancelled, those before it finish).
     retries : int
         Times a failed or lost chunk is submitted again (Dask runs).
-    before_chunk : callable, optional
-        Called with a chunk's index in its worker just before the chunk runs (fault injection,
-        timing, logging); an exception it raises is that chunk's failure.  On a Dask cluster it
-        travels with each chunk, so it must pickle: a closure reaches the workers as a copy, a
-        module-level function by its name.
 
     Returns
     -------
@@ -150,7 +145,6 @@ def sweep(case: Case, params: Mapping[str, Any], *, grid: bool = True, tol: floa
     """
     run = RunSettings(method=method, tol=tol, max_steps=max_steps, workers=workers,
                       chunk_size=chunk_size, invalid=invalid, retries=retries,
-                      progress=progress, client=client, resume_dir=resume_dir,
-                      before_chunk=before_chunk).checked(case)
+                      progress=progress, client=client, resume_dir=resume_dir).checked(case)
     grid = _checks.flag("grid", grid)
     return run_points(case, build_points(params, grid, case_to_dict(case)), run)

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 import os
-from typing import Any, Callable, Mapping, Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 
@@ -123,8 +123,7 @@ def monte_carlo(case: Case, dispersions: Mapping[str, Any] | Sequence[tuple[str,
                 workers: int | None = None, chunk_size: int | None = None,
                 progress: bool | None = None, client: Any = None,
                 resume_dir: str | os.PathLike | None = None, invalid: str = "mark",
-                retries: int = 2, before_chunk: Callable[[int], None] | None = None
-                ) -> SweepResult:
+                retries: int = 2) -> SweepResult:
     """A sweep over sampled dispersions (Monte Carlo).
 
     Parameters
@@ -146,7 +145,7 @@ def monte_carlo(case: Case, dispersions: Mapping[str, Any] | Sequence[tuple[str,
 
     Other Parameters
     ----------------
-    tol, method, max_steps, workers, chunk_size, progress, client, resume_dir, retries, before_chunk
+    tol, method, max_steps, workers, chunk_size, progress, client, resume_dir, retries
         As in :func:`gravturn.sweep`; checked into one
         :class:`~gravturn.sweeps.settings.RunSettings`.
 
@@ -157,8 +156,7 @@ def monte_carlo(case: Case, dispersions: Mapping[str, Any] | Sequence[tuple[str,
     """
     run = RunSettings(method=method, tol=tol, max_steps=max_steps, workers=workers,
                       chunk_size=chunk_size, invalid=invalid, retries=retries,
-                      progress=progress, client=client, resume_dir=resume_dir,
-                      before_chunk=before_chunk).checked(case)
+                      progress=progress, client=client, resume_dir=resume_dir).checked(case)
     samples = _checks.integer("samples", samples, 1, 2**62, allowed="an integer >= 1")
     check_seed(seed)
     pairs = dispersion_pairs(dispersions)

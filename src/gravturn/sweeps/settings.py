@@ -1,15 +1,17 @@
 """The settings of a sweep run, checked once: the frozen :class:`RunSettings` that
 :func:`gravturn.sweep` and :func:`gravturn.monte_carlo` build from their keyword options
 (:meth:`RunSettings.checked`) and that every part of the run reads, and the checks of a resume
-directory, a client and a seed."""
+directory, a client and a seed; :func:`chunk_hook`, the tests' seam into the chunks."""
 
 from __future__ import annotations
 
+import contextlib
+import contextvars
 import dataclasses
 import os
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, Callable
+from typing import Any, Callable, Iterator
 
 import numpy as np
 
@@ -19,7 +21,7 @@ from ..model import Case
 from ..simulation import check_max_steps, check_method, check_tol
 from .points import one_line
 
-__all__ = ["RunSettings", "check_resume_dir", "check_client", "check_seed",
+__all__ = ["RunSettings", "chunk_hook", "check_resume_dir", "check_client", "check_seed",
            "MAX_WORKERS", "SEED_LIMIT"]
 
 #: The most threads a sweep starts (a thread per core is the useful number; 100000 threads ran,
@@ -57,10 +59,11 @@ class RunSettings:
         The directory of finished chunks (resumable sweeps); any path-like before
         :meth:`checked`.
     before_chunk : callable or None
-        Called with a chunk's index in the worker just before that chunk runs; an exception
-        it raises is that chunk's failure (fault injection, timing, logging).  On a Dask
-        cluster it is sent to the workers with each chunk, so it must pickle (a closure
-        reaches them as a copy, a module-level function by its name).
+        The tests' seam into the chunks (no keyword of :func:`gravturn.sweep`: set it with
+        :func:`chunk_hook`): called with a chunk's index in the worker just before that chunk
+        runs; an exception it raises is that chunk's failure (fault injection, a slow chunk).
+        On a Dask cluster it is sent to the workers with each chunk, so it must pickle (a
+        closure reaches them as a copy, a module-level function by its name).
     """
 
     method: str = "III"
@@ -95,13 +98,35 @@ class RunSettings:
         progress = None if self.progress is None else _checks.flag("progress", self.progress)
         root = check_resume_dir(self.resume_dir)
         check_client(self.client)
-        if self.before_chunk is not None and not callable(self.before_chunk):
-            raise InputError("before_chunk", type(self.before_chunk).__name__,
+        hook = self.before_chunk if self.before_chunk is not None else _CHUNK_HOOK.get()
+        if hook is not None and not callable(hook):
+            raise InputError("before_chunk", type(hook).__name__,
                              "a callable of the chunk index, or None")
         return dataclasses.replace(
             self, method=method, tol=tol, max_steps=max_steps, workers=int(workers),
             chunk_size=None if chunk_size is None else int(chunk_size),
-            retries=int(self.retries), progress=progress, resume_dir=root)
+            retries=int(self.retries), progress=progress, resume_dir=root, before_chunk=hook)
+
+
+_CHUNK_HOOK: contextvars.ContextVar[Callable[[int], None] | None] = \
+    contextvars.ContextVar("gravturn_chunk_hook", default=None)
+
+
+@contextlib.contextmanager
+def chunk_hook(hook: Callable[[int], None]) -> Iterator[None]:
+    """Within the ``with`` block, every sweep and Monte Carlo run started in this thread (and
+    context) calls ``hook(k)`` in its worker just before chunk ``k`` runs
+    (:attr:`RunSettings.before_chunk`): the seam the tests use to kill a run at a chunk, delay
+    one, or fail its first attempt.  Not part of the sweep's API::
+
+        with chunk_hook(ran.append):
+            gt.sweep(case, params, chunk_size=5)
+    """
+    token = _CHUNK_HOOK.set(hook)
+    try:
+        yield
+    finally:
+        _CHUNK_HOOK.reset(token)
 
 
 def check_resume_dir(resume_dir: Any) -> Path | None:
