@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import gravturn as gt
+from gravturn import results
 from gravturn.cli import main
 from gravturn.errors import InputError
 
@@ -64,3 +65,24 @@ def test_sweep_json_reruns(tmp_path, capsys):
 def test_rerun_refuses_what_it_cannot_read(bad, field):
     with pytest.raises(InputError, match=field):
         gt.rerun(bad)
+
+
+def test_a_trajectory_document_carries_its_own_recipe():
+    """Trajectory.to_dict writes the head of the saved-result schema itself (kind, case with
+    the events given beside the case's, settings): gt.rerun reads it with no CLI involved."""
+    case = gt.preset("paper-regular")
+    lean = gt.simulate(case, "II", tol=1e-9)
+    apogee = gt.Event(kind="apogee", terminal=False)
+    cut = gt.simulate(case, "III", tol=1e-10, t_end=100.0, events=[apogee])
+    prop = gt.propagate(case, 60.0, (16290.999, 18487.167, 662.789, 513.362), 140.0, "I",
+                        tol=1e-10)
+    for traj, kind in ((lean, "gravturn.simulate"), (cut, "gravturn.simulate"),
+                       (prop, "gravturn.propagate")):
+        d = json.loads(json.dumps(traj.to_dict()))
+        assert list(d)[:3] == ["kind", "case", "settings"] and d["kind"] == kind
+        again = gt.rerun(d)
+        assert again.method == traj.method and again.tol == traj.tol
+        assert again.end == traj.end and again.status is traj.status
+    kind, saved_case, settings = results.read(cut.to_dict())
+    assert settings == {"method": "III", "tol": 1e-10, "max_steps": 100_000, "t_end": 100.0}
+    assert saved_case.events == (apogee,)  # the event given beside the case, saved with it

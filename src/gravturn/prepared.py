@@ -23,9 +23,9 @@ from .flight import SeriesPiece, launch_warnings
 from .memo import memo_of
 from .model import Case
 from .series import continuation as cont
-from .trajectory import FlightOutput, PhaseSpan, State, Status, Trajectory
+from .trajectory import FlightOutput, PhaseSpan, Recipe, State, Status, Trajectory
 
-__all__ = ["PreparedRun", "prepare", "lean_run", "run_prepared", "CODE"]
+__all__ = ["PreparedRun", "prepare", "lean_run", "run_prepared", "simulate_recipe", "CODE"]
 
 #: The kernel code of each series method.
 CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
@@ -61,6 +61,9 @@ class PreparedRun:
         The launch's warnings.
     start : State
         The launch state with its mass.
+    recipe : Recipe
+        The call ``simulate(case, method, tol=tol, max_steps=max_steps)`` its trajectories
+        carry (:class:`gravturn.trajectory.Recipe`).
     """
 
     method: str
@@ -79,6 +82,15 @@ class PreparedRun:
     m1: float
     warnings: tuple[str, ...]
     start: State
+    recipe: Recipe
+
+
+def simulate_recipe(method: str, tol: float, max_steps: int, t_end: float | None,
+                    events: tuple) -> Recipe:
+    """The recipe of ``simulate(case, method, tol=tol, max_steps=max_steps, t_end=t_end,
+    events=events)`` (the settings of ``gravturn.results.SETTINGS["gravturn.simulate"]``)."""
+    return Recipe("gravturn.simulate", (("method", method), ("tol", tol),
+                                        ("max_steps", max_steps), ("t_end", t_end)), events)
 
 
 def prepare(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun:
@@ -129,7 +141,8 @@ def _prepare(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun
                        propagate=codegen.generated_propagate(code, order) or cont.propagate,
                        t0=la.t0, t1=case.t1, m1=v.m0 - v.propellant_mass,
                        warnings=tuple(launch_warnings(la)),
-                       start=State(la.t0, la.x0, la.z0, la.u0, la.w0, v.m0))
+                       start=State(la.t0, la.x0, la.z0, la.u0, la.w0, v.m0),
+                       recipe=simulate_recipe(method, tol, max_steps, None, ()))
 
 
 def run_prepared(case: Case, run: PreparedRun) -> Trajectory | None:
@@ -148,7 +161,7 @@ def run_prepared(case: Case, run: PreparedRun) -> Trajectory | None:
     # (tuple.__new__ is a named tuple's constructor without its argument handling; float()
     # for the uncompiled kernels, which return numpy scalars)
     end = _new_tuple(State, (run.t1, float(x), float(z), float(u), float(w), run.m1))
-    return Trajectory(_output(run, _BURNOUT, end, n, BLOCK, (), end), case)
+    return Trajectory(_output(run, _BURNOUT, end, n, BLOCK, (), end), case, run.recipe)
 
 
 _new_tuple = tuple.__new__
@@ -184,4 +197,4 @@ def _impact(case: Case, run: PreparedRun, n, BLOCK, s_end, q, EVR) -> Trajectory
     end = State(t_end, float(ye[0]), float(ye[1]), float(ye[2]), float(ye[3]), mass)
     raw = tuple((float(var.time_of(code, EVR[k, 1], prm)), names[int(EVR[k, 0])],
                  bool(terminal[int(EVR[k, 0])])) for k in range(EVR.shape[0]))
-    return Trajectory(_output(run, (status, stop), end, n, BLOCK, raw, None), case)
+    return Trajectory(_output(run, (status, stop), end, n, BLOCK, raw, None), case, run.recipe)

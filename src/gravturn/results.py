@@ -1,16 +1,30 @@
-"""Saved results that re-run: every ``--json`` document of the CLI (and ``SweepResult.to_json``)
-carries its ``kind``, the whole ``case`` and the ``settings`` of the run, and :func:`rerun` runs
-it again from that alone::
+"""Saved results that re-run, read by their own schema.
+
+A saved result is a JSON object that says what it is and how it was made:
+
+* ``kind``: which call made it (:data:`KINDS`: ``gravturn.simulate``, ``gravturn.propagate``,
+  ``gravturn.solve``, ``gravturn.envelope``, ``gravturn.compare``, ``gravturn.sweep``);
+* ``case``: the case, as :func:`gravturn.case_to_dict` writes it (events included);
+* ``settings``: the other arguments of that call, exactly the keys :data:`SETTINGS` lists for
+  the kind, each checked for its type and range;
+
+then the result's own data.  A trajectory writes this head itself
+(:meth:`gravturn.Trajectory.to_dict`, from the recipe of the call that made it), so
+``gt.rerun(traj.to_dict())`` flies it again; every ``--json`` document of the CLI has it
+(:func:`document`, the one writer of the head for the results that do not write it
+themselves)::
 
     gravturn solve --preset paper-regular --target u1=2000 --free launch_angle=76:89 --json > r.json
     >>> res = gt.rerun("r.json")          # a TPBVPResult equal to the saved one
 
-The settings of each kind are fixed here (:data:`SETTINGS`): :func:`document` writes nothing
-else and :func:`rerun` reads nothing else.  A document is read defensively (it may come from
-anywhere): at most :data:`MAX_BYTES`, UTF-8 JSON nested at most :data:`MAX_DEPTH` deep, every
-field :func:`rerun` uses checked for its type and range; anything else is an
-:class:`~gravturn.errors.InputError` naming the field, and the text of a file that is not such
-a document is never shown.
+The one other form is that of :meth:`SweepResult.to_dict <gravturn.SweepResult.to_dict>`
+(kind ``gravturn.sweep``, no settings): the points themselves, with the case, the method,
+the tolerance and the invalid-point policy, which re-run point for point.  :func:`rerun` runs
+the call :data:`RERUN` names for the kind with the case and settings read, and nothing else.  A
+document is read defensively (it may come from anywhere): at most :data:`MAX_BYTES`, UTF-8 JSON
+nested at most :data:`MAX_DEPTH` deep, every field :func:`rerun` uses checked for its type and
+range; anything else is an :class:`~gravturn.errors.InputError` naming the field, and the text
+of a file that is not such a document is never shown.
 """
 
 from __future__ import annotations
@@ -25,7 +39,8 @@ from .caseio import case_from_dict, case_to_dict
 from .errors import GravturnError, InputError
 from .model import MAX_STEPS, METHOD_NAMES
 
-__all__ = ["rerun", "document", "read", "KINDS", "SETTINGS", "MAX_BYTES", "MAX_DEPTH"]
+__all__ = ["rerun", "document", "read", "KINDS", "SETTINGS", "RERUN", "MAX_BYTES",
+           "MAX_DEPTH"]
 
 #: The kinds of saved results :func:`rerun` reads.
 KINDS = ("gravturn.simulate", "gravturn.propagate", "gravturn.solve", "gravturn.envelope",
@@ -212,8 +227,10 @@ def _check_settings(kind: str, s: Any) -> dict:
 
 
 def document(kind: str, case: Any, settings: dict[str, Any], body: dict[str, Any]) -> dict:
-    """A saved result: ``body`` with ``kind``, ``case`` (the raw case dict) and ``settings``,
-    which must be those :data:`SETTINGS` lists for ``kind`` (what :func:`rerun` reads)."""
+    """A saved result: ``body`` with the head ``kind``, ``case`` (the raw case dict) and
+    ``settings``, which must be those :data:`SETTINGS` lists for ``kind`` (what :func:`rerun`
+    reads).  For the results whose ``to_dict`` does not write its head; a head the body
+    writes itself (:meth:`gravturn.Trajectory.to_dict`) gives way to this one."""
     if kind not in KINDS:
         raise InputError("kind", kind, "one of " + ", ".join(KINDS))
     settings = dict(settings)
@@ -329,12 +346,12 @@ def read(source: str | os.PathLike | bytes | Mapping) -> tuple[str, Any, dict]:
     kind = d.get("kind")
     if not isinstance(kind, str) or kind not in KINDS:
         raise InputError("saved result kind", _show(kind), "one of " + ", ".join(KINDS))
-    if kind == "gravturn.sweep" and "results" in d:
+    if "settings" in d:  # the head every saved result carries: kind, case, settings
+        settings = _check_settings(kind, d["settings"])
+        return kind, _case(d), settings
+    if kind == "gravturn.sweep" and "results" in d:  # SweepResult.to_dict: its points
         return kind, None, _sweep_points(d)
-    if "settings" not in d or "case" not in d:
-        raise InputError("saved result", kind, "a document with its case and settings")
-    settings = _check_settings(kind, d["settings"])
-    return kind, _case(d), settings
+    raise InputError("saved result", kind, "a document with its case and settings")
 
 
 _COLUMNS = ("t", "x", "z", "u", "w", "mass", "n_steps", "error_estimate")
@@ -392,6 +409,57 @@ def _int_key(n: int) -> Check:
     return check
 
 
+def _simulate(case: Any, s: dict) -> Any:
+    from .simulation import simulate
+    return simulate(case, s["method"], tol=s["tol"], max_steps=s["max_steps"], t_end=s["t_end"])
+
+
+def _propagate(case: Any, s: dict) -> Any:
+    from .simulation import propagate
+    return propagate(case, s["t0"], tuple(s["state"]), s["t_end"], s["method"], tol=s["tol"],
+                     max_steps=s["max_steps"])
+
+
+def _solve(case: Any, s: dict) -> Any:
+    from .tpbvp import solve
+    return solve(case, s["target"], s["free"], pair=s["pair"], tol=s["tol"], points=s["points"],
+                 t2_frac=s["t2_frac"], max_steps=s["max_steps"], recipe=s["recipe"])
+
+
+def _envelope(case: Any, s: dict) -> Any:
+    from .tpbvp import envelope
+    return envelope(case, s["free"], s["quantity"], method=s["method"], tol=s["tol"],
+                    points=s["points"], max_steps=s["max_steps"])
+
+
+def _compare(case: Any, s: dict) -> Any:
+    from .comparison import compare
+    return compare(case, tol=s["tol"], orders=tuple(s["orders"]), n_times=s["n_times"],
+                   max_steps=s["max_steps"])
+
+
+def _sweep(case: Any, s: dict) -> Any:
+    from . import sweeps as sw
+    from .cli_values import parse_values
+    if "result" in s:  # the points of a SweepResult.to_dict document
+        return s["result"].rerun(progress=False, invalid=s["invalid"])
+    kw = dict(method=s["method"], tol=s["tol"], max_steps=s["max_steps"], invalid=s["invalid"],
+              progress=False)
+    if s["disperse"] is not None:
+        return sw.monte_carlo(case, dict(s["disperse"]), samples=s["samples"], seed=s["seed"],
+                              **kw)
+    params = {k: parse_values(spec, f"settings.param.{k}") for k, spec in s["param"].items()}
+    return sw.sweep(case, params, grid=s["grid"], **kw)
+
+
+#: The call that re-runs each kind of saved result from its case and settings.
+RERUN: dict[str, Callable[[Any, dict], Any]] = {
+    "gravturn.simulate": _simulate, "gravturn.propagate": _propagate,
+    "gravturn.solve": _solve, "gravturn.envelope": _envelope, "gravturn.compare": _compare,
+    "gravturn.sweep": _sweep,
+}
+
+
 def rerun(source: str | os.PathLike | bytes | Mapping) -> Any:
     """Run a saved result again: a JSON file, JSON text or the parsed dict.
 
@@ -401,36 +469,4 @@ def rerun(source: str | os.PathLike | bytes | Mapping) -> Any:
     invalid points, re-runs with the invalid-point policy it had.
     """
     kind, case, s = read(source)
-    if kind == "gravturn.sweep":
-        from . import sweeps as sw
-        from .cli_values import parse_values
-        if "result" in s:
-            return s["result"].rerun(progress=False, invalid=s["invalid"])
-        kw = dict(method=s["method"], tol=s["tol"], max_steps=s["max_steps"],
-                  invalid=s["invalid"], progress=False)
-        if s["disperse"] is not None:
-            return sw.monte_carlo(case, dict(s["disperse"]), samples=s["samples"],
-                                  seed=s["seed"], **kw)
-        params = {k: parse_values(spec, f"settings.param.{k}")
-                  for k, spec in s["param"].items()}
-        return sw.sweep(case, params, grid=s["grid"], **kw)
-    if kind == "gravturn.simulate":
-        from .simulation import simulate
-        return simulate(case, s["method"], tol=s["tol"], max_steps=s["max_steps"],
-                        t_end=s["t_end"])
-    if kind == "gravturn.propagate":
-        from .simulation import propagate
-        return propagate(case, s["t0"], tuple(s["state"]), s["t_end"], s["method"],
-                         tol=s["tol"], max_steps=s["max_steps"])
-    if kind == "gravturn.solve":
-        from .tpbvp import solve
-        return solve(case, s["target"], s["free"], pair=s["pair"], tol=s["tol"],
-                     points=s["points"], t2_frac=s["t2_frac"], max_steps=s["max_steps"],
-                     recipe=s["recipe"])
-    if kind == "gravturn.envelope":
-        from .tpbvp import envelope
-        return envelope(case, s["free"], s["quantity"], method=s["method"], tol=s["tol"],
-                        points=s["points"], max_steps=s["max_steps"])
-    from .comparison import compare
-    return compare(case, tol=s["tol"], orders=tuple(s["orders"]), n_times=s["n_times"],
-                   max_steps=s["max_steps"])
+    return RERUN[kind](case, s)

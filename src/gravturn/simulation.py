@@ -21,10 +21,10 @@ from .dynamics import I_M0, mass_of, pack
 from .errors import InputError, IntegrationError
 from .flight import Arc, Integration, Piece, fly, plan, run_arc
 from .methods import METHODS as REGISTRY
-from .prepared import lean_run, run_prepared
+from .prepared import lean_run, run_prepared, simulate_recipe
 from .model import MAX_SPEED, MAX_STEPS, METHOD_NAMES, MIN_NORMAL, Case
 from .series import continuation as cont
-from .trajectory import FlightOutput, PhaseSpan, State, Status, Trajectory
+from .trajectory import FlightOutput, PhaseSpan, Recipe, State, Status, Trajectory
 
 __all__ = ["simulate", "propagate", "METHODS", "propagate_state", "TOL_RANGE", "MAX_STEPS",
            "flight_plan_arcs"]
@@ -141,6 +141,7 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
         throw = _checks.flag("throw", throw)
     if type(events) is not tuple:
         events = _as_events(events)
+    extra = events
     if case.events:
         events = case.events + events
     if t_end is None and not events and method != "numeric":
@@ -155,7 +156,7 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
         if not isinstance(e, ev.Event):
             raise InputError("events", type(e).__name__, "gravturn.Event objects")
     out = fly(case, method, tol=tol, max_steps=max_steps, t_end=t_end, user_events=user)
-    traj = Trajectory(out, case)
+    traj = Trajectory(out, case, simulate_recipe(method, tol, max_steps, t_end, extra))
     if throw and not out.status.reached_end:
         raise IntegrationError(f"{out.status.value}: {traj.message}", traj)
     return traj
@@ -309,21 +310,24 @@ def propagate(case: Case, t0: float, state: Any, t_end: float, method: str = "II
     tol = check_tol(tol)
     max_steps = check_max_steps(max_steps)
     throw = _checks.flag("throw", throw)
-    t0, y0, t_end, user = _check_propagate(case, t0, state, t_end, events)
-    forward = t_end > t0
+    t0, y0, t_end, extra = _check_propagate(case, t0, state, t_end, events)
+    user, forward = case.events + extra, t_end > t0
     # the one record of the checked options (the events mirrored for a backward flight, which
     # may pass below the ground)
     req = Propagation(case, t0, y0, t_end, Integration(
         method, tol, user if forward else tuple(_backward(e) for e in user), ground=forward),
         max_steps)
-    traj = _propagated(req, _fly_from_state(req))
+    recipe = Recipe("gravturn.propagate", (("t0", t0), ("state", tuple(y0.tolist())),
+                                           ("t_end", t_end), ("method", method), ("tol", tol),
+                                           ("max_steps", max_steps)), extra)
+    traj = _propagated(req, _fly_from_state(req), recipe)
     if throw and not traj.status.reached_end:
         raise IntegrationError(f"{traj.status.value}: {traj.message}", traj)
     return traj
 
 
 def _check_propagate(case: Case, t0: Any, state: Any, t_end: Any, events: Any):
-    """``(t0, y0, t_end, events)`` of :func:`propagate` checked (the case's events first)."""
+    """``(t0, y0, t_end, events)`` of :func:`propagate` checked (the events: the caller's)."""
     ta, tf = case.launch.t0, case.t_final
     plan = f"within the flight plan, {ta:.15g} <= t <= {tf:.15g} (s)"
     t0 = _checks.real("t0", t0, ta, tf, allowed=f"a time {plan}")
@@ -335,7 +339,7 @@ def _check_propagate(case: Case, t0: Any, state: Any, t_end: Any, events: Any):
     for e in user:
         if not isinstance(e, ev.Event):
             raise InputError("events", type(e).__name__, "gravturn.Event objects")
-    return t0, y0, t_end, case.events + user
+    return t0, y0, t_end, user
 
 
 @dataclass(frozen=True)
@@ -424,7 +428,7 @@ def _add_phase(phases: list, name: str, kind: str, method: str, start: State, en
                                 else method, start, end, n))
 
 
-def _propagated(req: Propagation, leg: _Leg) -> Trajectory:
+def _propagated(req: Propagation, leg: _Leg, recipe: Recipe) -> Trajectory:
     """The trajectory of a propagation (:func:`propagate`) from what it flew."""
     forward, t0, method, tol = req.forward, req.t0, req.how.method, req.how.tol
     t, y = leg.t, leg.y
@@ -444,4 +448,4 @@ def _propagated(req: Propagation, leg: _Leg) -> Trajectory:
         status=status, stop_name=leg.stop_name, t_start=t0, end=end, n_steps=leg.steps,
         pieces=tuple(leg.pieces), phases=tuple(leg.phases), events=tuple(leg.recs),
         burnout=burnout, stage_burnouts=tuple(leg.burnouts), liftoff_figures=(), warnings=(),
-        message=message), req.case)
+        message=message), req.case, recipe)

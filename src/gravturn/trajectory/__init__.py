@@ -8,17 +8,19 @@ Modules: :mod:`~gravturn.trajectory.status` (:class:`Status`, how a flight ended
 :mod:`~gravturn.trajectory.state` (:class:`State`), :mod:`~gravturn.trajectory.parts`
 (:class:`Segment`, :class:`Phase`), :mod:`~gravturn.trajectory.output` (:class:`FlightOutput`:
 what a flight produced, the one record every path of a flight gives),
-:mod:`~gravturn.trajectory.dense` (the dense output evaluated at given times) and
-:mod:`~gravturn.trajectory.result` (:class:`Trajectory`, made from a flight output and its case,
-everything else made on first use).
+:mod:`~gravturn.trajectory.recipe` (:class:`Recipe`: the call that made a trajectory, which its
+saved document carries), :mod:`~gravturn.trajectory.dense` (the dense output evaluated at given
+times) and :mod:`~gravturn.trajectory.result` (:class:`Trajectory`, made from a flight output,
+its case and its recipe, everything else made on first use).
 """
 
 from ..ascent import G0, NOTE_LOW_BURNOUT_M, NOTE_MAX_Q_PA, Ascent
-from .parts import Phase, Segment
 from .output import FlightOutput, PhaseSpan
+from .parts import Phase, Segment
+from .recipe import Recipe
 from .result import Trajectory
 from .state import State
 from .status import Status
 
 __all__ = ["Status", "State", "Segment", "Phase", "Ascent", "Trajectory", "FlightOutput",
-           "PhaseSpan", "G0", "NOTE_MAX_Q_PA", "NOTE_LOW_BURNOUT_M"]
+           "PhaseSpan", "Recipe", "G0", "NOTE_MAX_Q_PA", "NOTE_LOW_BURNOUT_M"]

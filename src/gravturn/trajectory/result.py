@@ -13,6 +13,7 @@ import numpy as np
 from ..ascent import Ascent, ascent_of, notes_of
 from .dense import state_at, times_in_span
 from .output import FlightOutput
+from .recipe import Recipe
 from .parts import Phase, Segment
 from .state import State
 from .status import Status
@@ -42,13 +43,18 @@ class Trajectory:
         field of the trajectory is made from it on first use.
     case : Case
         The case flown.
+    recipe : Recipe, optional
+        The call that made it (:class:`gravturn.trajectory.Recipe`), which :meth:`to_dict`
+        writes so that :func:`gravturn.rerun` runs it again; None for a trajectory that is a
+        part of another result (a matched two-point solution, a descending arc).
     """
 
-    __slots__ = ("output", "case", "__dict__")  # the dict holds the fields made on first use
+    __slots__ = ("output", "case", "recipe", "__dict__")  # the dict: the fields made on first use
 
-    def __init__(self, output: FlightOutput, case: "Case") -> None:
+    def __init__(self, output: FlightOutput, case: "Case", recipe: Recipe | None = None) -> None:
         self.output = output
         self.case = case
+        self.recipe = recipe
 
     method = _output("method", "The method that flew it.")
     tol = _output("tol", "The tolerance asked for.")
@@ -217,11 +223,15 @@ class Trajectory:
         return self(ts)
 
     def to_dict(self, *, include_segments: bool = True) -> dict[str, Any]:
-        """JSON-ready summary: status, method, tol, segments, phases, events, the end or
-        burn-out state, the ascent figures under their attribute names (``max_q``, ``t_max_q``,
-        ``z_max_q``, ``max_accel_g``, ``t_max_accel_g``, ``max_axial_accel_g``,
-        ``t_max_axial_accel_g``, ``max_mach``), ``notes`` and ``gravturn_version``."""
-        d: dict[str, Any] = {
+        """JSON-ready summary: first how it was made -- ``kind``, ``case`` and ``settings``, the
+        saved-result schema :func:`gravturn.rerun` reads (:data:`gravturn.results.SETTINGS`;
+        absent for a trajectory that is part of another result) -- then status, method, tol,
+        segments, phases, events, the end or burn-out state, the ascent figures under their
+        attribute names (``max_q``, ``t_max_q``, ``z_max_q``, ``max_accel_g``,
+        ``t_max_accel_g``, ``max_axial_accel_g``, ``t_max_axial_accel_g``, ``max_mach``),
+        ``notes`` and ``gravturn_version``."""
+        d: dict[str, Any] = {} if self.recipe is None else self.recipe.head(self.case)
+        d.update({
             "status": self.status.code,
             "status_message": self.status.value,
             "message": self.message,
@@ -231,7 +241,7 @@ class Trajectory:
             "steps": self.n_steps,
             "error_estimate": self.error_estimate,
             "t_start": self.t_start,
-        }
+        })
         if self.status is Status.BURNOUT:
             d["burnout"] = self.burnout.to_dict()
         else:
