@@ -7,24 +7,20 @@ ascent figures)."""
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Any, NamedTuple
 
+from .parts import Phase
 from .state import State
 from .status import Status
 
 __all__ = ["FlightOutput", "PhaseSpan"]
 
 
-class PhaseSpan(NamedTuple):
-    """A phase as a flight records it (the fields of :class:`~gravturn.Phase`, which the
-    trajectory makes from it on first use: a frozen dataclass costs ten times more to make)."""
-
-    name: str
-    kind: str
-    method: str
-    start: State
-    end: State
-    steps: int
+#: A phase as a flight records it: the fields of :class:`~gravturn.Phase`, in order, as a named
+#: tuple, which the trajectory makes a Phase on first use (a frozen dataclass costs ten times
+#: more to make, and simulate's lean path records one phase a call).
+PhaseSpan = NamedTuple("PhaseSpan", [(f.name, f.type) for f in dataclasses.fields(Phase)])
 
 
 class FlightOutput(NamedTuple):

@@ -29,6 +29,11 @@ def _output(name: str, doc: str) -> property:
     return property(attrgetter(f"output.{name}"), doc=doc)
 
 
+def _figure(name: str, doc: str) -> property:
+    """A read-only attribute of the trajectory: the ascent figure ``name`` (:class:`Ascent`)."""
+    return property(attrgetter(f"ascent.{name}"), doc=doc)
+
+
 class Trajectory:
     """A computed flight: status, end state, phases, segments, events and dense output.
 
@@ -137,46 +142,20 @@ class Trajectory:
         found from the dense output (see :class:`Ascent` and :func:`gravturn.ascent.ascent_of`)."""
         return ascent_of(self)
 
-    @property
-    def max_q(self) -> float:
-        """Max dynamic pressure ``rho v^2 / 2`` over the flight, Pa (:class:`Ascent`)."""
-        return self.ascent.max_q
-
-    @property
-    def t_max_q(self) -> float:
-        """Time of the max dynamic pressure, s."""
-        return self.ascent.t_max_q
-
-    @property
-    def z_max_q(self) -> float:
-        """Altitude of the max dynamic pressure, m."""
-        return self.ascent.z_max_q
-
-    @property
-    def max_accel_g(self) -> float:
-        """Max sensed acceleration ``|thrust + aerodynamic force| / m`` (the g load), in units
-        of :data:`G0` (:class:`Ascent`)."""
-        return self.ascent.max_accel_g
-
-    @property
-    def t_max_accel_g(self) -> float:
-        """Time of the max sensed acceleration, s."""
-        return self.ascent.t_max_accel_g
-
-    @property
-    def max_axial_accel_g(self) -> float:
-        """Max sensed acceleration along the rocket axis ``R(alpha) vhat``, in g."""
-        return self.ascent.max_axial_accel_g
-
-    @property
-    def t_max_axial_accel_g(self) -> float:
-        """Time of the max axial sensed acceleration, s."""
-        return self.ascent.t_max_axial_accel_g
-
-    @property
-    def max_mach(self) -> float | None:
-        """Max Mach number: None, the exponential atmosphere has no speed of sound."""
-        return self.ascent.max_mach
+    max_q = _figure("max_q", "Max dynamic pressure ``rho v^2 / 2`` over the flight, Pa "
+                              "(:class:`Ascent`).")
+    t_max_q = _figure("t_max_q", "Time of the max dynamic pressure, s.")
+    z_max_q = _figure("z_max_q", "Altitude of the max dynamic pressure, m.")
+    max_accel_g = _figure("max_accel_g", "Max sensed acceleration ``|thrust + aerodynamic "
+                                         "force| / m`` (the g load), in units of :data:`G0` "
+                                         "(:class:`Ascent`).")
+    t_max_accel_g = _figure("t_max_accel_g", "Time of the max sensed acceleration, s.")
+    max_axial_accel_g = _figure("max_axial_accel_g", "Max sensed acceleration along the rocket "
+                                                     "axis ``R(alpha) vhat``, in g.")
+    t_max_axial_accel_g = _figure("t_max_axial_accel_g",
+                                  "Time of the max axial sensed acceleration, s.")
+    max_mach = _figure("max_mach", "Max Mach number: None, the exponential atmosphere has no "
+                                   "speed of sound.")
 
     @cached_property
     def notes(self) -> tuple[str, ...]:
