@@ -105,6 +105,18 @@ def test_max_steps_status():
         gt.simulate(gt.preset("paper-regular"), "III", max_steps=3, throw=True)
 
 
+@pytest.mark.parametrize("method", ["III", "I", "II", "numeric"])
+def test_throw_raises_for_a_ground_impact_on_every_path(method):
+    """A one-stage regular start at a low angle hits the ground (the lean path of simulate
+    flies it): throw=True raises with the trajectory attached, as on the general path."""
+    low = truth.case_dict(gamma_deg=12.0, speed=50.0)
+    traj = gt.simulate(gt.case_from_dict(low), method)
+    assert traj.status is gt.Status.GROUND_IMPACT
+    with pytest.raises(gt.IntegrationError, match="ground") as ei:
+        gt.simulate(gt.case_from_dict(low), method, throw=True)
+    assert ei.value.trajectory.status is gt.Status.GROUND_IMPACT
+
+
 def test_step_collapse_when_speed_vanishes():
     # thrust below weight, straight up: the rocket stops (v -> 0) before burn-out
     d = truth.case_dict(thrust=5.0e6, gamma_deg=90.0, speed=50.0, cl=0.0, cd=0.0)

@@ -150,6 +150,8 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
         if run is not None:
             traj = run_prepared(case, run)
             if traj is not None:
+                if throw and not traj.status.reached_end:  # a ground impact, speed zero
+                    raise IntegrationError(f"{traj.status.value}: {traj.message}", traj)
                 return traj
     user = events
     for e in user:
