@@ -1,7 +1,8 @@
-"""The equation engine: the equations of motion written once, as expressions, and every kernel
-generated from them.
+"""The equation engine: the equations of motion written once, as expressions, and every
+coefficient kernel generated from them.
 
-Layers, bottom up (none imports a model, trajectory, event or flight module):
+Layers, bottom up (none imports a model, trajectory, event or flight module, nor anything else
+of gravturn: an import-linter contract):
 
 - :mod:`.expr`: expressions over the state variables, the independent variable and named
   runtime parameters (``+ - * /``, integer and real powers, ``exp``, ``sqrt``), with
@@ -9,12 +10,13 @@ Layers, bottom up (none imports a model, trajectory, event or flight module):
 - :mod:`.taylor`: the decomposition of a system ``y' = f(t, y; p)`` into elementary operations
   (one per distinct subexpression, as in Jorba and Zou's ``taylor`` and heyoka) and the
   recurrences of their normalised Taylor coefficients at any order (automatic differentiation
-  of power series), as a program of plain steps that every back end reads;
-- :mod:`.llvm`: that program as LLVM IR, compiled by llvmlite (installed with numba) into
-  machine code in a few tens of milliseconds, with the order and every parameter given at run
-  time.
+  of power series), in plain Python too (the reference back end, and with mpmath the exact
+  one);
+- :mod:`.irbuild`, :mod:`.unrolled`, :mod:`.looped`: that program as LLVM IR -- unrolled at one
+  order (scalar or 8 lanes) or with the order a loop;
+- :mod:`.llvm`: compiled by llvmlite (installed with numba) into machine code in a few tenths
+  of a second, kept in a disk cache behind its sha256, with every parameter given at run time.
 
-Status (see the closing notes of issue 14): this layer generates the Taylor coefficients of
-method III's equations, checked against a symbolic re-derivation and against the hand-written
-recurrences; the step loop, events and sweeps do not use it yet.
+The equations of gravturn's methods are written with it in :mod:`gravturn.series.formulations`;
+:mod:`gravturn.series.kernels` compiles them for the step loops.
 """

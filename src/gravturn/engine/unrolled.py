@@ -1,0 +1,147 @@
+"""The coefficient function of a decomposed system at one order, every order and every Cauchy
+sum unrolled into straight-line SSA code (scalar or lane form; the ABI of :mod:`.llvm`)."""
+
+from __future__ import annotations
+
+from llvmlite import ir
+
+from .irbuild import I64, degrees, prologue
+from .taylor import Program
+
+__all__ = ["emit"]
+
+
+def emit(prog: Program, order: int, name: str = "taylor", lanes: int = 1) -> str:
+    """The LLVM IR (text) of the coefficient function of ``prog`` at ``order``, unrolled
+    (module docstring; ``lanes > 1``: the lane form)."""
+    if order < 1:
+        raise ValueError("order must be at least 1")
+    system = prog.system
+    mod, fn, b, V, scalar = prologue(prog, name, lanes)
+    t_arg, y, _order, prm, C, cs, W, ws = fn.args
+    vec_ptr = V.ty.as_pointer()
+
+    def load_vec(ptr, index):
+        p = b.gep(ptr, [index])
+        return b.load(p) if lanes == 1 else b.load(b.bitcast(p, vec_ptr), align=8)
+
+    def store_vec(val, ptr, index):
+        p = b.gep(ptr, [index])
+        if lanes == 1:
+            b.store(val, p)
+        else:
+            b.store(val, b.bitcast(p, vec_ptr), align=8)
+
+    one = V.const(1.0)
+    deg = degrees(prog)
+    nst = prog.nstate
+    S: list[list] = [[None] * (order + 1) for _ in range(prog.nseries)]
+    if lanes == 1:
+        for i in range(nst):
+            S[i][0] = b.load(b.gep(y, [ir.Constant(I64, i)]))
+        tk = t_arg
+    else:  # Y[l * nstate + i]: gather each state variable's lanes
+        for i in range(nst):
+            v = ir.Constant(V.ty, ir.Undefined)
+            for lane in range(lanes):
+                x = b.load(b.gep(y, [ir.Constant(I64, lane * nst + i)]))
+                v = b.insert_element(v, x, ir.Constant(I64, lane))
+            S[i][0] = v
+        tk = load_vec(t_arg, ir.Constant(I64, 0))
+    ts = prog.time_slot
+    S[ts] = [tk, one] + [V.zero] * (order - 1)
+
+    def c(o, n):
+        if o[0] == "s":
+            return S[o[1]][n]
+        return scalar(o) if n == 0 else V.zero
+
+    inv0: dict[tuple, object] = {}  # 1 / b_0 of each series divisor (0.5 / c_0 of a root), once
+
+    for n in range(order):
+        for op in prog.series_ops:
+            S[op.out][n] = _coefficient(V, op, n, S, deg, scalar, inv0)
+        inv = V.const(1.0 / (n + 1))
+        for i, d in enumerate(prog.derivative):
+            S[i][n + 1] = b.fmul(c(d, n), inv)
+    # outputs are defined to orders < order (the last pass computes the operations of order
+    # order - 1), which is what the event functions read
+    step = ir.Constant(I64, lanes)
+    for i in range(nst):
+        base = b.mul(ir.Constant(I64, i), cs)
+        for n in range(order + 1):
+            store_vec(S[i][n], C, b.add(base, b.mul(ir.Constant(I64, n), step)))
+    for row, slot in zip(system.output_rows, prog.outputs):
+        base = b.mul(ir.Constant(I64, row), ws)
+        for n in range(order):
+            store_vec(c(slot, n), W, b.add(base, b.mul(ir.Constant(I64, n), step)))
+    b.ret_void()
+    return str(mod)
+
+
+def _coefficient(V, op, n: int, S: list, deg: list, scalar, inv0: dict):
+    """Coefficient ``n`` of the slot ``op`` makes (its operands' coefficients ``0..n`` and its
+    own ``0..n-1`` are in ``S``), as an IR value; ``inv0`` keeps the reciprocals of leading
+    coefficients computed once."""
+    b = V.b
+    one = V.const(1.0)
+    kind, a, bb, out = op.kind, op.a, op.b, op.out
+
+    def c(o, m):
+        if o[0] == "s":
+            return S[o[1]][m]
+        return scalar(o) if m == 0 else V.zero
+
+    if n == 0:
+        r = V.apply0(op, c(a, 0), None if bb is None else c(bb, 0))
+    elif kind == "add":
+        r = b.fadd(c(a, n), c(bb, n))
+    elif kind == "sub":
+        r = b.fsub(c(a, n), c(bb, n))
+    elif kind == "neg":
+        r = b.fneg(c(a, n))
+    elif kind == "mul":
+        if a[0] != "s":
+            r = b.fmul(scalar(a), S[bb[1]][n])
+        elif bb[0] != "s":
+            r = b.fmul(S[a[1]][n], scalar(bb))
+        else:
+            lo, hi = max(0, n - deg[bb[1]]), min(n, deg[a[1]])
+            js = range(lo, hi + 1)
+            r = V.total([b.fmul(S[a[1]][j], S[bb[1]][n - j]) for j in js if 0 < j < n],
+                        [b.fmul(S[a[1]][j], S[bb[1]][n - j]) for j in js
+                         if j in (0, n)])
+    elif kind == "div":
+        if bb[0] != "s":
+            r = b.fdiv(S[a[1]][n], scalar(bb))
+        else:
+            hi = min(n, deg[bb[1]])
+            s_ = V.total([b.fmul(S[bb[1]][j], S[out][n - j]) for j in range(1, hi + 1)],
+                         [])
+            key = ("div", bb[1])
+            if key not in inv0:
+                inv0[key] = b.fdiv(one, S[bb[1]][0])
+            r = b.fmul(b.fsub(c(a, n), s_), inv0[key])
+    elif kind == "exp":
+        hi = min(n, deg[a[1]])
+        terms = [b.fmul(b.fmul(V.const(float(j)), S[a[1]][j]), S[out][n - j])
+                 for j in range(1, hi + 1)]
+        late = terms[-1:] if hi == n else []
+        r = b.fmul(V.total(terms[:len(terms) - len(late)], late), V.const(1.0 / n))
+    elif kind == "sqrt":
+        s_ = V.total([b.fmul(S[out][j], S[out][n - j]) for j in range(1, n)], [])
+        key = ("sqrt", out)
+        if key not in inv0:
+            inv0[key] = b.fdiv(V.const(0.5), S[out][0])
+        r = b.fmul(b.fsub(S[a[1]][n], s_), inv0[key])
+    elif kind == "pow":
+        s_ = V.total([b.fmul(b.fmul(V.const(op.k * (n - j) - j), S[a[1]][n - j]),
+                             S[out][j]) for j in range(1, n)],
+                     [b.fmul(b.fmul(V.const(op.k * n), S[a[1]][n]), S[out][0])])
+        key = ("div", a[1])  # 1 / a_0, as for a divisor
+        if key not in inv0:
+            inv0[key] = b.fdiv(one, S[a[1]][0])
+        r = b.fmul(b.fmul(s_, V.const(1.0 / n)), inv0[key])
+    else:  # pragma: no cover
+        raise ValueError(kind)
+    return r
