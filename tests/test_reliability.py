@@ -1,9 +1,10 @@
 """Reliability: every config field's rejection, fuzzing of the case loader and the CLI, and
 physical properties of every trajectory over the valid input box (hypothesis).
 
-Profiles: the default ``ci`` profile (fixed seed, bounded examples; the whole file in well under
-five minutes); ``HYPOTHESIS_PROFILE=long`` runs ten times more examples.  The fuzz tests count
-what they ran into ``FUZZ_COUNT`` and print it (``pytest -s``).
+Profiles: fixed seed, no deadline.  The default set fuzzes a few hundred case files and
+command lines (a second or two each); their ``_full`` twins (``-m slow``) run 6,000 and 4,500;
+``HYPOTHESIS_PROFILE=long`` runs ten times more examples of each.  The fuzz tests count what they
+ran into ``FUZZ_COUNT`` and print it (``pytest -s``).
 """
 
 from __future__ import annotations
@@ -116,7 +117,10 @@ def test_field_rejection_message(cls, name):
 # ------------------------------------------------------------------------------------------
 # fuzzing: the case loader and the CLI argument parser
 
-FUZZ_COUNT = {"case_files": 0, "argv": 0}
+FUZZ_COUNT = {"case_files": 0, "argv": 0, "case_files_full": 0, "argv_full": 0}
+#: examples of each fuzz test: the default set's, and its full twin's (-m slow)
+FAST = {"case_files": 500, "argv": 300}
+FULL = {"case_files": 6000, "argv": 4500}
 
 KEYS = {"environment": ["g", "rho0", "scale_height", "wind"],
         "vehicle": list(VEH) + ["mass"],
@@ -183,10 +187,22 @@ def case_texts(draw):
     return "\n".join(lines)
 
 
-@_settings(6000)
+@_settings(FAST["case_files"])
 @given(case_texts())
 def test_fuzz_case_loader(text):
     FUZZ_COUNT["case_files"] += 1
+    _load_case_text(text)
+
+
+@pytest.mark.slow  # the full run; test_fuzz_case_loader is its fast twin (same strategy)
+@_settings(FULL["case_files"])
+@given(case_texts())
+def test_fuzz_case_loader_full(text):
+    FUZZ_COUNT["case_files_full"] += 1
+    _load_case_text(text)
+
+
+def _load_case_text(text):
     try:
         case = gt.loads_case(text)
     except InputError as e:
@@ -224,10 +240,25 @@ def cli_dir(tmp_path_factory):
     os.chdir(old)
 
 
-@_settings(4500)
-@given(argv=st.lists(st.sampled_from(WORDS), min_size=0, max_size=7))
+ARGV = st.lists(st.sampled_from(WORDS), min_size=0, max_size=7)
+
+
+@_settings(FAST["argv"])
+@given(argv=ARGV)
 def test_fuzz_cli_arguments(cli_dir, argv):
     FUZZ_COUNT["argv"] += 1
+    _fuzz_cli_keeping_the_input(cli_dir, argv)
+
+
+@pytest.mark.slow  # the full run; test_fuzz_cli_arguments is its fast twin (same strategy)
+@_settings(FULL["argv"])
+@given(argv=ARGV)
+def test_fuzz_cli_arguments_full(cli_dir, argv):
+    FUZZ_COUNT["argv_full"] += 1
+    _fuzz_cli_keeping_the_input(cli_dir, argv)
+
+
+def _fuzz_cli_keeping_the_input(cli_dir, argv):
     d, case_bytes = cli_dir
     try:
         _fuzz_cli_once(argv)
@@ -250,11 +281,22 @@ def _fuzz_cli_once(argv):
 
 
 def test_fuzz_counts():
-    """Runs after the fuzz tests (file order): at least 10,000 inputs in all."""
+    """Runs after the fast fuzz tests (file order): they ran (nearly) every example asked for,
+    as the full runs must (test_fuzz_counts_full: 10,000 of 10,500)."""
     total = FUZZ_COUNT["case_files"] + FUZZ_COUNT["argv"]
     print(f"fuzzed inputs: {FUZZ_COUNT}")
-    if not all(FUZZ_COUNT.values()):
+    if not (FUZZ_COUNT["case_files"] and FUZZ_COUNT["argv"]):
         pytest.skip("not every fuzz test ran in this session (-k?)")
+    assert total >= 10_000 / 10_500 * (FAST["case_files"] + FAST["argv"])
+
+
+@pytest.mark.slow
+def test_fuzz_counts_full():
+    """Runs after the full fuzz tests (file order): at least 10,000 inputs in all."""
+    total = FUZZ_COUNT["case_files_full"] + FUZZ_COUNT["argv_full"]
+    print(f"fuzzed inputs: {FUZZ_COUNT}")
+    if not (FUZZ_COUNT["case_files_full"] and FUZZ_COUNT["argv_full"]):
+        pytest.skip("not every full fuzz test ran in this session (-k?)")
     assert total >= 10_000
 
 
