@@ -1,5 +1,6 @@
 """The paper's printed formulas (gravturn.paper): Tables 1-3, the errata, the global series."""
 
+import functools
 import json
 import re
 import math
@@ -103,7 +104,20 @@ def test_method1_coefficients_are_method3_rescaled_at_every_order(name):
             assert C1[0, n] == pytest.approx(R[n], rel=1e-12), n
 
 
-def _sympy_low_orders(case):
+def _taylor_coefficient(expr, tau, k):
+    """The tau^k coefficient of ``expr`` at tau = 0: its k-th derivative there over k! (sympy;
+    the same number as ``sp.series(expr, tau, 0, k + 1).removeO().coeff(tau, k)``, twenty times
+    faster: test_taylor_coefficient_is_the_series_coefficient, in the slow set, checks it)."""
+    return sp.expand(sp.diff(expr, tau, k).subs(tau, 0) / math.factorial(k))
+
+
+def _series_coefficient(expr, tau, k):
+    """The tau^k coefficient of ``expr`` by sympy's series expansion."""
+    return sp.expand(sp.series(expr, tau, 0, k + 1).removeO()).coeff(tau, k)
+
+
+@functools.lru_cache(maxsize=None)
+def _sympy_low_orders(case, coefficient=_taylor_coefficient):
     """X2, Z2, X3, Z3 from the corrected (16) by sympy, with the case's numbers substituted
     (an independent derivation: sympy expands, gravturn's recurrences are not used)."""
     la = case.launch
@@ -121,10 +135,9 @@ def _sympy_low_orders(case):
     lhs = (1 - tau) * eta * sp.Matrix([sp.diff(chi, tau, 2) * eta ** 2,
                                        sp.diff(eta, tau, 2) * eta - ep ** 2 + a * eta ** 2])
     res = lhs - (eta ** 3 * G ** sp.Rational(-1, 2) * b * vec - G ** sp.Rational(1, 2) * f * vec)
-    ser = [sp.expand(sp.series(res[i], tau, 0, 2).removeO()) for i in range(2)]
-    s0 = sp.solve([ser[0].coeff(tau, 0), ser[1].coeff(tau, 0)], [X2, Z2], dict=True)[0]
-    s1 = sp.solve([ser[0].coeff(tau, 1).subs(s0), ser[1].coeff(tau, 1).subs(s0)], [X3, Z3],
-                  dict=True)[0]
+    c0, c1 = ([coefficient(res[i], tau, k) for i in range(2)] for k in (0, 1))
+    s0 = sp.solve(c0, [X2, Z2], dict=True)[0]
+    s1 = sp.solve([c.subs(s0) for c in c1], [X3, Z3], dict=True)[0]
     return float(s0[X2]), float(s0[Z2]), float(s1[X3]), float(s1[Z3])
 
 
@@ -149,6 +162,14 @@ def test_eq22_printed_is_wrong_corrected_matches_sympy_and_recurrence(kw):
     assert C[0, 3] == pytest.approx(m["X3"], rel=1e-10) and C[1, 3] == pytest.approx(m["Z3"], rel=1e-10)
     assert abs(m["X3_printed"] - m["X3"]) > 1e-4 * abs(m["X3"])
     assert abs(m["Z3_printed"] - m["Z3"]) > 1e-4 * abs(m["Z3"])
+
+
+@pytest.mark.slow
+def test_taylor_coefficient_is_the_series_coefficient():
+    """The derivatives at tau = 0 of the tests above give sympy's series coefficients."""
+    case = gt.preset("paper-regular")
+    by_series = _sympy_low_orders(case, _series_coefficient)
+    assert _sympy_low_orders(case) == pytest.approx(by_series, rel=1e-15)
 
 
 def test_eq22_reference_numbers():
@@ -361,13 +382,13 @@ def test_erratum_19_printed_balance_by_sympy(errs):
     lhs_b = (1 - tau) * (eta ** 2 * (2 * Z2 + 6 * Z3 * tau) - eta * ep ** 2 + a * eta ** 3)
     rhs_b = (G ** sp.Rational(-1, 2) * eta ** 3 * (b21 * cp + b22 * ep)
              - G ** sp.Rational(1, 2) * (f21 * cp + f22 * ep))
-    c1 = [float(sp.series(ex, tau, 0, 2).removeO().coeff(tau, 1))
+    c1 = [float(_taylor_coefficient(ex, tau, 1))
           for ex in ((lhs_a - rhs_a).subs(x3, X3), lhs_b - rhs_b)]
     ev = errs["(19a), (19b)"]
     assert ev["tau1_residual_printed"] == pytest.approx(c1, rel=1e-9)
     assert min(abs(r) for r in c1) > 0.1
     assert max(abs(r) for r in ev["tau1_residual_corrected"]) < 1e-10
-    x3_printed = sp.solve(sp.series(lhs_a - rhs_a, tau, 0, 2).removeO().coeff(tau, 1), x3)[0]
+    x3_printed = sp.solve(_taylor_coefficient(lhs_a - rhs_a, tau, 1), x3)[0]
     assert ev["X3_from_printed_19a"] == pytest.approx(float(x3_printed), rel=1e-10)
     assert float(x3_printed) == pytest.approx(paper.method1_low_orders(case)["X3_printed"], rel=1e-10)
     assert ev["X3_true"] == pytest.approx(X3, rel=1e-10) and ev["Z3_true"] == pytest.approx(Z3, rel=1e-10)
