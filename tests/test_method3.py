@@ -1,7 +1,9 @@
 """Method III: the Taylor recurrences against sympy, the paper's cubic (7)-(10), convergence."""
 
+import functools
 import math
 
+import mpmath
 import numpy as np
 import pytest
 import sympy as sp
@@ -25,33 +27,47 @@ def _case(**kw):
     return gt.case_from_dict(truth.case_dict(**kw))
 
 
-def _sympy_derivatives(case, t_k, y, n_max):
-    """d^n/dt^n of (u, w) at (t_k, y) by repeated total differentiation of eq (1) in sympy."""
+@functools.lru_cache(maxsize=None)
+def _symbolic_derivatives(n_max):
+    """d^n/dt^n of (u, w), n = 0..n_max, by repeated total differentiation of eq (1) in sympy,
+    with the case's numbers as symbols (derived once for every case), as one function of
+    (t, x, z, u, w, the case's numbers) that mpmath evaluates."""
     t, x, z, u, w = sp.symbols("t x z u w", real=True)
-    e, v = case.environment, case.vehicle
-    F = lambda q: sp.Float(q, 30)  # noqa: E731
-    al = sp.rad(F(v.alpha_deg))
-    ae = sp.rad(F(v.alpha_deg + v.eps_deg))
-    Tij = F(v.thrust) * sp.Matrix([[sp.cos(ae), -sp.sin(ae)], [sp.sin(ae), sp.cos(ae)]])
+    thrust, al, ae, cd, cl, m0, flow, t0, rho0, z0, ell, area, g = sp.symbols(
+        "thrust alpha alpha_eps cd cl m0 mass_flow t0 rho0 z0 ell area g", real=True)
+    Tij = thrust * sp.Matrix([[sp.cos(ae), -sp.sin(ae)], [sp.sin(ae), sp.cos(ae)]])
     Fij = sp.Matrix([[sp.cos(al), sp.sin(al)], [sp.sin(al), -sp.cos(al)]]) * \
-        sp.Matrix([[F(v.cd), F(v.cl)], [F(v.cl), -F(v.cd)]])
+        sp.Matrix([[cd, cl], [cl, -cd]])
     speed = sp.sqrt(u ** 2 + w ** 2)
-    m = F(v.m0) - F(v.mass_flow) * (t - F(case.launch.t0))
-    rho = F(e.rho0) * sp.exp(-(z - F(case.launch.z0)) / F(e.scale_height))
+    m = m0 - flow * (t - t0)
+    rho = rho0 * sp.exp(-(z - z0) / ell)
     vel = sp.Matrix([u, w])
-    acc = (Tij * vel / speed - F(0.5) * rho * F(v.area) * speed * Fij * vel) / m
-    fu, fw = acc[0], acc[1] - F(e.g)
+    acc = (Tij * vel / speed - sp.Rational(1, 2) * rho * area * speed * Fij * vel) / m
+    fu, fw = acc[0], acc[1] - g
 
     def D(ex):
         return (sp.diff(ex, t) + sp.diff(ex, x) * u + sp.diff(ex, z) * w
                 + sp.diff(ex, u) * fu + sp.diff(ex, w) * fw)
-    pt = {t: F(t_k), x: F(y[0]), z: F(y[1]), u: F(y[2]), w: F(y[3])}
     out = []
     eu, ew = u, w
     for _ in range(n_max + 1):
-        out.append((float(eu.subs(pt).evalf(25)), float(ew.subs(pt).evalf(25))))
+        out.append((eu, ew))
         eu, ew = D(eu), D(ew)
-    return out
+    args = (t, x, z, u, w, thrust, al, ae, cd, cl, m0, flow, t0, rho0, z0, ell, area, g)
+    return sp.lambdify(args, out, modules="mpmath")
+
+
+def _sympy_derivatives(case, t_k, y, n_max):
+    """d^n/dt^n of (u, w) at (t_k, y) by repeated total differentiation of eq (1) in sympy,
+    evaluated with 30 digits."""
+    e, v, la = case.environment, case.vehicle, case.launch
+    with mpmath.workdps(30):
+        F = mpmath.mpf
+        args = [F(t_k), *map(F, y), F(v.thrust), mpmath.radians(F(v.alpha_deg)),
+                mpmath.radians(F(v.alpha_deg + v.eps_deg)), F(v.cd), F(v.cl), F(v.m0),
+                F(v.mass_flow), F(la.t0), F(e.rho0), F(la.z0), F(e.scale_height), F(v.area),
+                F(e.g)]
+        return [(float(du), float(dw)) for du, dw in _symbolic_derivatives(n_max)(*args)]
 
 
 @pytest.mark.slow
