@@ -162,8 +162,9 @@ def test_cli_page_help_blocks_are_current(monkeypatch, capsys):
 
 def _shell_commands():
     """Every `gravturn ...` line of the docs' and README's bash blocks, with its expected exit
-    code (0, or the N of a trailing "# exit code N")."""
-    out = []
+    code (0, or the N of a trailing "# exit code N"); a command shown on several pages (the
+    tutorial repeats some of docs/cli.md) runs once, named after every page that shows it."""
+    pages: dict[tuple[str, int], list[str]] = {}
     for page in PAGES + [ROOT / "README.md"]:
         text = page.read_text(encoding="utf-8")
         for block in re.findall(r"```bash\n(.*?)```", text, re.S):
@@ -172,10 +173,12 @@ def _shell_commands():
                 if not line.startswith("gravturn "):
                     continue
                 m = re.search(r"#\s*exit code (\d+)", line)
-                cmd = line.split("#", 1)[0].strip()
-                out.append(pytest.param(cmd, int(m.group(1)) if m else 0,
-                                        id=f"{page.name}: {cmd[:60]}"))
-    return out
+                cmd = " ".join(line.split("#", 1)[0].split())
+                shown = pages.setdefault((cmd, int(m.group(1)) if m else 0), [])
+                if page.name not in shown:
+                    shown.append(page.name)
+    return [pytest.param(cmd, code, id=f"{', '.join(names)}: {cmd[:60]}")
+            for (cmd, code), names in pages.items()]
 
 
 @pytest.mark.parametrize("cmd,code", _shell_commands())

@@ -75,10 +75,16 @@ def test_chromium_shows_the_figures(page, tmp_path):
     img = imread(shot)
     assert img.shape[:2] == (2000, 1200)
     rgb = (img[..., :3] * 255).astype(np.uint8).reshape(-1, 3)
-    assert len(np.unique(rgb, axis=0)) > 500  # not blank
+    assert _colours(rgb) > 500  # not blank
     fig_area = (img[300:1400, :, :3] * 255).astype(np.uint8).reshape(-1, 3)  # the figures
-    assert len(np.unique(fig_area, axis=0)) > 200
+    assert _colours(fig_area) > 200
     assert (fig_area < 128).any()  # dark lines and text, not an empty page
+
+
+def _colours(rgb):
+    """How many distinct colours the (n, 3) uint8 rows hold (``len(np.unique(rgb, axis=0))``,
+    each row packed into one integer: a second less per call)."""
+    return len(np.unique(rgb.astype(np.uint32) @ np.array([1 << 16, 1 << 8, 1], np.uint32)))
 
 
 @pytest.mark.skipif(not CHROMIUM.exists(), reason="needs /usr/bin/chromium")
