@@ -24,6 +24,19 @@ def _run(case, method, tol):
     return gt.simulate(case, method, tol=tol)
 
 
+def _generated_batch_cases(methods):
+    """(method, use_generated) of the lane and batch tests: the loop kernels of every method;
+    the generated batch and lane loops of method III in the default set, of the others in the
+    slow set.  Each generated module costs some 13 s of compilation on a fresh machine; its
+    batch and lane loops are copies of the loop kernels' source for every method, the
+    method's own part (its unrolled recurrence and the SIMD form of it) is checked for every
+    method by test_generated_equals_loop_kernels and
+    test_simd_parser_reads_the_statements_as_python_does."""
+    return [pytest.param(m, g, id=f"{m}-{g}",
+                         marks=[pytest.mark.slow] if g and m != "III" else [])
+            for m in methods for g in (False, True)]
+
+
 @pytest.mark.parametrize("method", ["III", "I", "II"])
 def test_generated_equals_loop_kernels(method, monkeypatch):
     case_loop = gt.case_from_dict(REGULAR["lift_negative_alpha"])
@@ -55,7 +68,7 @@ def test_generated_source_is_plain_python():
     assert "def coefficients(s_k, y, prm, C, W):" in src and "def propagate(" in src
 
 
-@pytest.mark.parametrize("method", ["III", "I"])
+@pytest.mark.parametrize("method", ["III", pytest.param("I", marks=pytest.mark.slow)])
 def test_sweep_equals_simulate_with_generated_kernels(method, monkeypatch):
     """The sweep's batch loop (the generated propagate inlined into a loop) reproduces simulate
     (the generated propagate called alone) bit for bit, ground impacts included."""
@@ -104,8 +117,7 @@ def _batch_inputs(method, n_rows):
     return code, X0, np.asarray(PRM), GROUP, np.asarray(JOB), np.asarray(EVT)
 
 
-@pytest.mark.parametrize("use_generated", [False, True])
-@pytest.mark.parametrize("method", ["III", "I", "II"])
+@pytest.mark.parametrize("method,use_generated", _generated_batch_cases(["III", "I", "II"]))
 def test_lane_batch_equals_one_at_a_time(method, use_generated, monkeypatch):
     """propagate_batch runs a group's consecutive rows LANES at a time in lock step (the
     generated kernels compute their coefficients as SIMD vectors): every output bit equals
@@ -194,7 +206,19 @@ def test_threads_asking_for_a_new_kernel_get_one_whole_kernel(monkeypatch, tmp_p
     """The sweep's threads ask for a kernel at the same time on its first use: one of them
     writes, imports and compiles it, the others wait and get the same one.  (Before the lock,
     two threads wrote the module file through the same temporary name and one imported a
-    truncated copy: "module has no attribute 'propagate'".)"""
+    truncated copy: "module has no attribute 'propagate'".)  Here the kernel is not compiled
+    (10 s on every run: its cache is new): the race was in writing and importing the module;
+    the slow twin below compiles it too."""
+    monkeypatch.setattr(codegen, "_warm_up", lambda fn, method, order: None)
+    _threads_ask_for_a_new_kernel(monkeypatch, tmp_path)
+
+
+@pytest.mark.slow  # test_threads_asking_for_a_new_kernel_get_one_whole_kernel without compiling
+def test_threads_asking_for_a_new_kernel_get_one_whole_compiled_kernel(monkeypatch, tmp_path):
+    _threads_ask_for_a_new_kernel(monkeypatch, tmp_path)
+
+
+def _threads_ask_for_a_new_kernel(monkeypatch, tmp_path):
     from concurrent.futures import ThreadPoolExecutor
     monkeypatch.setattr(codegen, "ENABLED", True)
     import numba.core.config
@@ -211,8 +235,7 @@ def test_threads_asking_for_a_new_kernel_get_one_whole_kernel(monkeypatch, tmp_p
     assert not [p for p in tmp_path.iterdir() if p.name.endswith(".tmp")]
 
 
-@pytest.mark.parametrize("use_generated", [False, True])
-@pytest.mark.parametrize("method", ["III", "I"])
+@pytest.mark.parametrize("method,use_generated", _generated_batch_cases(["III", "I"]))
 def test_lanes_equal_propagate_with_sampled_events_and_backwards(method, use_generated,
                                                                  monkeypatch):
     """propagate_lanes against propagate lane by lane, every output bit: forward with a
