@@ -3,6 +3,7 @@ one InputError naming the field, never a foreign exception, never the text of th
 every --json of the CLI (sweep too) re-runs."""
 
 import copy
+import functools
 import json
 import os
 
@@ -204,7 +205,10 @@ def test_a_sweep_document_is_checked_before_from_dict(tmp_path):
 
 # ---- the fuzzer -------------------------------------------------------------------------------
 
+@functools.lru_cache(maxsize=None)
 def _base_documents():
+    """The documents the fuzzer mutates (made on its first draw, not when the file is
+    collected: a run that does not fuzz neither flies nor compiles anything for them)."""
     case = gt.preset("paper-regular")
     tr = gt.simulate(case, "III", tol=1e-8)
     sim = results.document("gravturn.simulate", case, {"method": "III", "tol": 1e-8,
@@ -225,8 +229,6 @@ def _base_documents():
     pts = gt.sweep(case, {"launch.gamma_deg": [80.0, 84.0]}, tol=1e-8, progress=False).to_dict()
     return [sim, env, sol, cmp_, swp, pts]
 
-
-BASE = _base_documents()
 
 ODD = st.one_of(
     st.none(), st.booleans(), st.integers(), st.integers(min_value=2**62, max_value=2**70),
@@ -249,7 +251,7 @@ def _paths(obj, prefix=()):
 
 @st.composite
 def crafted(draw):
-    d = copy.deepcopy(draw(st.sampled_from(BASE)))
+    d = copy.deepcopy(draw(st.sampled_from(_base_documents())))
     for _ in range(draw(st.integers(1, 3))):
         paths = [p for p in _paths(d) if p]
         if not paths:
