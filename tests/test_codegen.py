@@ -37,7 +37,11 @@ def _generated_batch_cases(methods):
             for m in methods for g in (False, True)]
 
 
-@pytest.mark.parametrize("method", ["III", "I", "II"])
+# Compiled, each generated module costs some 10 s on a fresh machine; its step loop is a copy of
+# the loop kernel's source for every method: the default set compiles method III's, and checks
+# the recurrence of every method, uncompiled, in test_generated_recurrence_equals_the_loop_one.
+@pytest.mark.parametrize("method", ["III", pytest.param("I", marks=pytest.mark.slow),
+                                    pytest.param("II", marks=pytest.mark.slow)])
 def test_generated_equals_loop_kernels(method, monkeypatch):
     case_loop = gt.case_from_dict(REGULAR["lift_negative_alpha"])
     loop = _run(case_loop, method, 1e-12)
@@ -50,16 +54,50 @@ def test_generated_equals_loop_kernels(method, monkeypatch):
     # the coefficients agree to rounding where they matter: each term c_n h^n of each step
     # (an accidentally small coefficient is judged against the size of the state)
     p1, p2 = loop.pieces[0], gen.pieces[0]
-    B1, B2 = p1.COEF, p2.COEF
-    h = np.abs(p1.SEG[:, 1])
+    assert _terms_agree(p1.COEF, p2.COEF, np.abs(p1.SEG[:, 1]))
+    ts = np.linspace(0.0, loop.t_end, 17)
+    assert np.allclose(gen(ts).as_array(), loop(ts).as_array(), rtol=1e-12, atol=1e-9)
+    codegen._CACHE.clear()
+
+
+def _terms_agree(B1, B2, h):
+    """Each term c_n h^n of each step of the coefficient blocks ``B1`` and ``B2`` agrees to
+    rounding (an accidentally small coefficient is judged against the size of the state)."""
     n = np.arange(B1.shape[2])
     terms1 = B1 * h[:, None, None] ** n
     terms2 = B2 * h[:, None, None] ** n
     size = np.maximum(np.abs(B1[:, :, :1]), 1e-3)
-    assert np.all(np.abs(terms1 - terms2) <= 1e-11 * size)  # rounding, accumulated over steps
-    ts = np.linspace(0.0, loop.t_end, 17)
-    assert np.allclose(gen(ts).as_array(), loop(ts).as_array(), rtol=1e-12, atol=1e-9)
-    codegen._CACHE.clear()
+    return np.all(np.abs(terms1 - terms2) <= 1e-11 * size)  # rounding, accumulated over steps
+
+
+def _uncompiled_module(method, order, tmp_path):
+    """The generated module of ``method`` and ``order`` imported from ``tmp_path`` and never
+    compiled: its kernels run as Python (numba's ``py_func``), to the bit what they compute
+    compiled (strict IEEE arithmetic, no fast math)."""
+    import importlib.util
+    path = tmp_path / f"uncompiled_m{method}_p{order}.py"
+    path.write_text(codegen.source(method, order))
+    spec = importlib.util.spec_from_file_location(path.stem, path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+@pytest.mark.parametrize("method", ["III", "I", "II"])
+def test_generated_recurrence_equals_the_loop_one(method, tmp_path):
+    """The generated, unrolled recurrence, run uncompiled from the state at the start of every
+    step of a flight of the loop kernels, gives that step's coefficients (the terms to the
+    rounding test_generated_equals_loop_kernels allows)."""
+    from gravturn.series.recurrence import NWORK
+    loop = _run(gt.case_from_dict(REGULAR["lift_negative_alpha"]), method, 1e-12)
+    p = loop.pieces[0]
+    coefficients = _uncompiled_module(p.code, p.order, tmp_path).coefficients.py_func
+    B1, B2 = p.COEF, np.zeros_like(p.COEF)
+    W = np.zeros((NWORK, p.order + 1))
+    for k in range(B1.shape[0]):
+        coefficients(p.SEG[k, 0], B1[k, :, 0].copy(), p.prm, B2[k], W)
+    assert B1.shape[0] > 10 and np.array_equal(B2[:, :, 0], B1[:, :, 0])
+    assert _terms_agree(B1, B2, np.abs(p.SEG[:, 1]))
 
 
 def test_generated_source_is_plain_python():
