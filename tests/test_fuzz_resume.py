@@ -5,7 +5,8 @@ raises anything else and never uses a damaged or foreign chunk.
 Each example fills a directory with a real sweep, then applies 1-4 drawn damages (truncation,
 bit flips, zero fill, random bytes, a chunk of another sweep, swapped or deleted chunks, a
 directory or a symlink to /dev/zero in a chunk's place, a damaged or foreign manifest,
-left-over temporary files) and resumes.  ``HYPOTHESIS_PROFILE=long`` runs ten times more.
+left-over temporary files) and resumes: 40 examples in the default set, 120 in the full run
+(``-m slow``); ``HYPOTHESIS_PROFILE=long`` runs ten times more of each.
 """
 
 from __future__ import annotations
@@ -28,7 +29,9 @@ PAPER = gt.preset("paper-regular")
 PARAMS = {"launch.gamma_deg": np.linspace(80.0, 89.0, 12)}
 KW = dict(tol=1e-7, chunk_size=4, workers=1, progress=False)
 NCHUNKS = 3
-COUNT = {"resumes": 0, "refused": 0, "damages": 0}
+COUNT = {"resumes": 0, "refused": 0, "damages": 0, "resumes_full": 0}
+#: examples of the fuzz test: the default set's, and its full twin's (-m slow)
+FAST, FULL = 40, 120
 
 
 def _run(d=None, case=PAPER):
@@ -115,16 +118,32 @@ def _damage(draw, d, foreign, kind):
         (d / f".chunk-{k:07d}.npz.{draw(st.integers(0, 99))}.tmp").write_bytes(b"partial")
 
 
-@settings(max_examples=120 * K, deadline=None, derandomize=True, database=None,
-          suppress_health_check=list(HealthCheck))
+def _settings(n):
+    return settings(max_examples=n * K, deadline=None, derandomize=True, database=None,
+                    suppress_health_check=list(HealthCheck))
+
+
+@_settings(FAST)
 @given(data=st.data())
 def test_fuzz_resume_directories(fixtures, data):
+    _damage_and_resume(fixtures, data.draw)
+
+
+@pytest.mark.slow  # the full run; test_fuzz_resume_directories is its fast twin (same damages)
+@_settings(FULL)
+@given(data=st.data())
+def test_fuzz_resume_directories_full(fixtures, data):
+    COUNT["resumes_full"] += 1
+    _damage_and_resume(fixtures, data.draw)
+
+
+def _damage_and_resume(fixtures, draw):
     truth, good, foreign, factory = fixtures
     d = factory.mktemp("fuzz")
     shutil.copytree(good, d, dirs_exist_ok=True)
-    kinds = data.draw(st.lists(st.sampled_from(DAMAGES), min_size=1, max_size=4))
+    kinds = draw(st.lists(st.sampled_from(DAMAGES), min_size=1, max_size=4))
     for kind in kinds:
-        _damage(data.draw, d, foreign, kind)
+        _damage(draw, d, foreign, kind)
         COUNT["damages"] += 1
     COUNT["resumes"] += 1
     try:
@@ -149,6 +168,15 @@ def test_fuzz_resume_directories(fixtures, data):
 
 def test_zz_fuzz_resume_counts():
     print(f"fuzzed resume directories: {COUNT}")
-    if not COUNT["resumes"]:
+    fast = COUNT["resumes"] - COUNT["resumes_full"]
+    if not fast:
         pytest.skip("the fuzz test did not run in this session (-k?)")
-    assert COUNT["resumes"] >= 120 * K
+    assert fast >= FAST * K
+
+
+@pytest.mark.slow
+def test_zz_fuzz_resume_counts_full():
+    print(f"fuzzed resume directories: {COUNT}")
+    if not COUNT["resumes_full"]:
+        pytest.skip("the full fuzz test did not run in this session (-k?)")
+    assert COUNT["resumes_full"] >= FULL * K
