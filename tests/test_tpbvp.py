@@ -123,11 +123,19 @@ def test_feasible_solutions_meet_the_target_on_independent_integration(name, d, 
         assert truth.rel_err(s.trajectory(s.burnout.t).as_array(), y) <= 1e-8
 
 
+@pytest.fixture(scope="module")
+def checked_rail_solve():
+    """The rail launch's u1 = 2000 solved by III+II and checked by the numeric reference (once
+    for the six pairings)."""
+    case = gt.case_from_dict(_rail_case())
+    return tpbvp.solve(case, "u1=2000", "launch_angle=76:89", pair="III+II", check=True)
+
+
 @pytest.mark.parametrize("pair", tpbvp.PAIRINGS)
-def test_six_pairings_agree(pair):
+def test_six_pairings_agree(pair, checked_rail_solve):
     case = gt.case_from_dict(_rail_case())
     res = tpbvp.solve(case, "u1=2000", "launch_angle=76:89", pair=pair, check=False)
-    ref = tpbvp.solve(case, "u1=2000", "launch_angle=76:89", pair="III+II", check=True)
+    ref = checked_rail_solve
     got = sorted(s.free["launch_angle"] for s in res.solutions)
     want = sorted(s.reference_free["launch_angle"] for s in ref.solutions)
     assert len(got) == len(want) == 2
@@ -205,15 +213,17 @@ def test_envelope_extremes_match_a_dense_numeric_scan():
     assert env.argmax == pytest.approx(ps[np.argmax(qs)], abs=6.0 / 2400)
 
 
-def test_envelope_extremes_match_refined_numeric_extremes():
+@pytest.mark.parametrize("scan", [41, pytest.param(121, marks=pytest.mark.slow)])
+def test_envelope_extremes_match_refined_numeric_extremes(scan):
     """The dense scan's check with ~150 reference flights: a 121-point numeric scan, each
-    extremum refined by scipy's bounded Brent search between its neighbours."""
+    extremum refined by scipy's bounded Brent search between its neighbours (the default set
+    scans 41 points, ~70 flights: the extrema are smooth and lie well inside their brackets)."""
     from scipy.optimize import minimize_scalar
     case = gt.case_from_dict(_rail_case())
     env = tpbvp.envelope(case, "launch_angle=78:84", "u1", points=60)
     fp = tpbvp.problem.parse_free("launch_angle=78:84", case)
     bm = BurnoutMap(case, [fp], method="numeric", tol=1e-13)
-    ps = np.linspace(78.0, 84.0, 121)
+    ps = np.linspace(78.0, 84.0, scan)
     qs = np.array([bm.value([p], "u1") for p in ps])
     found = {}
     for sign, name in ((-1.0, "max"), (1.0, "min")):
