@@ -338,10 +338,16 @@ def test_cutoff_during_a_constrained_lift_off(launch, target, free, t_truth):
     assert y[1] == pytest.approx(float(target.split("=")[1]), rel=1e-9)
 
 
+@pytest.fixture(scope="module")
+def rail_u1_envelope():
+    """The rail launch's u1 envelope over launch_angle=76:89 (once for the three targets)."""
+    return tpbvp.envelope(gt.case_from_dict(_rail_case()), "launch_angle=76:89", "u1")
+
+
 @pytest.mark.parametrize("below", [1e-6, 1e-3, 0.1])
-def test_targets_just_inside_the_maximum_have_two_roots(below):
+def test_targets_just_inside_the_maximum_have_two_roots(below, rail_u1_envelope):
     case = gt.case_from_dict(_rail_case())
-    env = tpbvp.envelope(case, "launch_angle=76:89", "u1")
+    env = rail_u1_envelope
     res = tpbvp.solve(case, f"u1={env.max - below!r}", "launch_angle=76:89")
     assert res.status is TPBVPStatus.SOLVED and len(res.solutions) == 2
     a, b = sorted(s.free["launch_angle"] for s in res.solutions)
