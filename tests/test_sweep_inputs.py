@@ -308,15 +308,15 @@ PROP[[6, 9, 11]] = [8.0e5, 9.0e5, 7.9e5]
 FIRST_BAD = int(np.argmax(PROP >= M0))
 
 
-def _slow_chunk_of(i, chunk_size, ran=None):
+def _slow_chunk_of(i, chunk_size, ran=None, workers=2):
     """A before_chunk hook that delays the chunk holding point ``i``, so that later chunks
-    finish before it."""
+    finish before it (one worker runs the chunks in order, one after the other: no delay)."""
     import time
 
     def hook(k):
         if ran is not None:
             ran.append(k)
-        if k == i // chunk_size:
+        if k == i // chunk_size and workers != 1:
             time.sleep(0.3)
     return hook
 
@@ -325,7 +325,7 @@ def _slow_chunk_of(i, chunk_size, ran=None):
 @pytest.mark.parametrize("chunk_size", [1, 2, 4, 5, 12])
 def test_invalid_raise_reports_the_first_invalid_point(workers, chunk_size):
     assert FIRST_BAD == 6
-    hook = _slow_chunk_of(FIRST_BAD, chunk_size)
+    hook = _slow_chunk_of(FIRST_BAD, chunk_size, workers=workers)
     with pytest.raises(InputError) as ei:
         gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, workers=workers,
                  chunk_size=chunk_size, progress=False, before_chunk=hook)
@@ -372,11 +372,10 @@ def test_invalid_raise_on_a_resume_reports_the_first_invalid_point(tmp_path, dro
         chunks[1].unlink()
     elif drop is not None:
         chunks[drop].unlink()
-    hook = _slow_chunk_of(FIRST_BAD, 4)
     for workers in (1, 2):
         with pytest.raises(InputError) as ei:
             gt.sweep(PAPER, {"vehicle.propellant_mass": PROP}, workers=workers,
-                     before_chunk=hook, **kw)
+                     before_chunk=_slow_chunk_of(FIRST_BAD, 4, workers=workers), **kw)
         assert str(ei.value).startswith(f"sweep point {FIRST_BAD} "), str(ei.value)
 
 
