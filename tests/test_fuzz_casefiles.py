@@ -221,7 +221,7 @@ def test_fuzz_case_documents(text):
     _run(text, _N[0])
 
 
-@pytest.mark.slow
+@pytest.mark.slow  # the full run; test_fuzz_case_documents is its fast twin (same documents)
 @_settings(6000)
 @given(documents())
 def test_fuzz_case_documents_long(text):

@@ -174,7 +174,7 @@ def test_zz_fuzz_resume_counts():
     assert fast >= FAST * K
 
 
-@pytest.mark.slow
+@pytest.mark.slow  # the count of the full run; test_zz_fuzz_resume_counts counts the fast one
 def test_zz_fuzz_resume_counts_full():
     print(f"fuzzed resume directories: {COUNT}")
     if not COUNT["resumes_full"]:

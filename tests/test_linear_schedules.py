@@ -314,7 +314,8 @@ def test_a_ramp_during_a_lift_off_phase_is_refused_and_after_it_flies():
 # method III's series on a varying arc, against mpmath
 
 
-@pytest.mark.slow  # ~11 s: mpmath's ODE solver at 50 digits
+@pytest.mark.slow  # ~11 s: mpmath's ODE solver at 50 digits; by default the varying arcs are
+# flown against a DOP853 reference of their own (test_linear_schedule_reference.py)
 def test_varying_arc_series_are_the_taylor_coefficients_of_the_solution():
     """The coefficients of method III on an arc where thrust, flow, alpha and eps all vary:
     against the Taylor coefficients of the exact solution through the same state, from

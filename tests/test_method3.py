@@ -70,7 +70,7 @@ def _sympy_derivatives(case, t_k, y, n_max):
         return [(float(du), float(dw)) for du, dw in _symbolic_derivatives(n_max)(*args)]
 
 
-@pytest.mark.slow
+@pytest.mark.slow  # sympy to order 5 takes minutes; test_recurrence_matches_sympy (order 3)
 def test_recurrence_matches_sympy_order5():
     case = _case(alpha_deg=-3.0, eps_deg=2.0, cl=0.2)
     t_k, y = 20.0, (3.0e3, 6.0e3, 300.0, 500.0)

@@ -164,7 +164,7 @@ def test_eq22_printed_is_wrong_corrected_matches_sympy_and_recurrence(kw):
     assert abs(m["Z3_printed"] - m["Z3"]) > 1e-4 * abs(m["Z3"])
 
 
-@pytest.mark.slow
+@pytest.mark.slow  # sp.series, 20x slower than the derivatives the tests above take
 def test_taylor_coefficient_is_the_series_coefficient():
     """The derivatives at tau = 0 of the tests above give sympy's series coefficients."""
     case = gt.preset("paper-regular")

@@ -290,7 +290,7 @@ def test_fuzz_counts():
     assert total >= 10_000 / 10_500 * (FAST["case_files"] + FAST["argv"])
 
 
-@pytest.mark.slow
+@pytest.mark.slow  # the count of the full runs; test_fuzz_counts counts the fast ones
 def test_fuzz_counts_full():
     """Runs after the full fuzz tests (file order): at least 10,000 inputs in all."""
     total = FUZZ_COUNT["case_files_full"] + FUZZ_COUNT["argv_full"]

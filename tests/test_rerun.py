@@ -310,7 +310,7 @@ def test_fuzz_crafted_documents(doc):
     _only_gravturn_errors(doc, run=True)
 
 
-@pytest.mark.slow
+@pytest.mark.slow  # the full run; test_fuzz_crafted_documents is its fast twin (200 examples)
 @settings(max_examples=20_000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(crafted())
 def test_fuzz_crafted_documents_long(doc):
