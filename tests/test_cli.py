@@ -1,7 +1,11 @@
-"""The command line, run in-process."""
+"""The command line, run in-process (and the installed console script, run as a user runs it:
+one success and one refusal, for its exit codes)."""
 
 import csv
 import json
+import subprocess
+import sys
+from pathlib import Path
 
 import pytest
 
@@ -106,3 +110,18 @@ def test_help_lists_exit_codes(capsys):
     assert ei.value.code == 0
     out = capsys.readouterr().out
     assert "exit codes" in out and "3  the flight ended early" in out
+
+
+CONSOLE_SCRIPT = Path(sys.executable).with_name("gravturn")
+
+
+@pytest.mark.skipif(not CONSOLE_SCRIPT.exists(), reason="the gravturn command is not installed")
+def test_the_console_script_prints_and_exits_as_main_returns(capsys):
+    """The rest of this file calls gravturn.cli.main in-process (a process costs ~1 s of
+    imports); here the ``gravturn`` command of [project.scripts] itself runs."""
+    for argv, code in ((["simulate", "--preset", "paper-regular"], 0),
+                       (["simulate", "--preset", "paper-regular", "--set", "vehicle.m0=-1"], 2)):
+        out = subprocess.run([str(CONSOLE_SCRIPT), *argv], capture_output=True, text=True,
+                             timeout=300)
+        assert out.returncode == code == main(argv), out.stderr
+        assert out.stdout == capsys.readouterr().out and "Traceback" not in out.stderr
