@@ -35,3 +35,28 @@ def compile_report():
     got = ", ".join(f"{c}/{o}/{lanes} lanes: {s:.2f} s"
                     for (c, o, lanes), s in sorted(kernels.compile_seconds.items()))
     print(f"\ncoefficient kernels compiled or loaded (method code/order/lanes): {got or 'none'}")
+
+
+def table(rows, T, n):
+    """Print contenders ``rows`` (names) with the best of their rounds ``T[:, k]`` (s per run of
+    ``n`` points): total, per point, points per second."""
+    print(f"{'contender':58s} {'total':>10s} {'per point':>10s} {'points/s':>10s}")
+    for name, t in zip(rows, T.min(axis=0)):
+        print(f"{name:58s} {t * 1e3:8.1f} ms {t / n * 1e6:7.2f} us {n / t:10.0f}")
+
+
+def ratio(T, k_gt, k_ref, what):
+    """Print and return the throughput of contender ``k_gt`` over that of ``k_ref``
+    (> 1: ``k_gt`` is faster): best against best, and round by round (neighbours in time; the
+    spread is this machine's noise)."""
+    b = T[:, k_ref].min() / T[:, k_gt].min()
+    q = T[:, k_ref] / T[:, k_gt]
+    print(f"  {what}: {b:.2f}x (best against best); round by round median {np.median(q):.2f}x, "
+          f"range {q.min():.2f}-{q.max():.2f}x over {T.shape[0]} rounds")
+    return b
+
+
+def load():
+    """The load averages (1, 5, 15 min) of this machine, as ``uptime`` prints them."""
+    import os
+    return "load average: " + ", ".join(f"{x:.2f}" for x in os.getloadavg())

@@ -1,17 +1,24 @@
 """Batch throughput: gravturn.sweep against heyoka's batch integrator, and how cost grows.
 
-Run:  python benchmarks/bench_batch.py [--n 10000] [--tol 1e-12]
+Run:  python benchmarks/bench_batch.py [--n 10000] [--tol 1e-12] [--rounds 9] [--workers 1,2]
 
 (b) ``--n`` launch angles evenly spaced over 70..89 deg (paper-regular otherwise) to burn-out
-    at ``--tol``: gravturn.sweep on 1 and on all cores against heyoka's taylor_adaptive_batch
-    (one thread, SIMD batches of the recommended size).  heyoka integrates every angle to t1
-    without an event (a ground impact at low angles is not stopped), which favours it.
+    at ``--tol``, like for like: gravturn.sweep with ``workers=k`` threads against heyoka's
+    ``taylor_adaptive_batch`` at SIMD widths 4, 8 and 16 in ``k`` processes (each process
+    integrates its share of the angles; the time is the wall time of the group), for each ``k``
+    of ``--workers``.  heyoka runs at the loosest tolerance whose burn-out errors (median and
+    maximum over a sample of the angles, against heyoka in extended precision at tol 1e-19)
+    are at most gravturn's.  heyoka integrates every angle to t1 without an event: no event
+    detection, and a ground impact (the lowest angles) flies on to t1 where gravturn stops.
     (heyoka's ensemble_propagate_until_batch is not used: it copies the integrator for every
     batch, which costs more than the integration here.)
 (c) cost against tolerance (1e-6 .. 1e-15), burn time (the propellant mass scaled) and batch
     size.
+(d) the 8-lane coefficient kernel against the scalar one.
 
-Every figure is measured in this run; ratios are against heyoka measured in the same process.
+All contenders of (b) are timed in interleaved rounds in this one process (the heyoka
+processes are driven from it), so every ratio compares runs that saw the same spells of a
+noisy machine.
 """
 
 from __future__ import annotations
@@ -24,87 +31,109 @@ import numpy as np
 import gravturn as gt
 
 import _heyoka
-from _timing import best, compile_report, interleaved
+from _timing import best, compile_report, interleaved, load, ratio, table
+
+WIDTHS = (4, 8, 16)
 
 
-def heyoka_batch(case, tol, angles):
-    sys_ = _heyoka.system(case)
-    if sys_ is None:
-        return None
-    import heyoka as hy
-    la = case.launch
-    bs = hy.recommended_simd_size()
-    n = angles.size
-    n_pad = -(-n // bs) * bs
-    g = np.radians(np.concatenate([angles, np.full(n_pad - n, angles[-1])]))
-    s0 = la.speed
-    Y0 = np.stack([np.full(n_pad, la.x0), np.full(n_pad, la.z0), s0 * np.cos(g), s0 * np.sin(g)])
-    ta = hy.taylor_adaptive_batch(sys_, Y0[:, :bs].copy(), time=np.full(bs, la.t0), tol=tol)
-
-    def serial():
-        out = np.empty((4, n_pad))
-        for j in range(0, n_pad, bs):
-            ta.set_time(np.full(bs, la.t0))
-            ta.state[:] = Y0[:, j:j + bs]
-            ta.propagate_until(np.full(bs, case.t1))
-            out[:, j:j + bs] = ta.state
-        return out
-
-    return serial
+def accuracy(case, angles, res, tol, sample):
+    """The heyoka tolerance of equal accuracy, from a sample of the angles gravturn flies to
+    burn-out: prints what was compared and returns that tolerance."""
+    idx = np.flatnonzero(res.ok)
+    idx = idx[np.linspace(0, idx.size - 1, sample).astype(int)]
+    Y0 = _heyoka.initial_states(case, angles[idx])
+    R = _heyoka.reference(case, Y0)
+    G = np.stack([res.x, res.z, res.u, res.w])[:, idx]
+    g_err = _heyoka.burnout_error(G, R)
+    tight = gt.sweep(case, {"launch.gamma_deg": angles[idx]}, tol=1e-15, progress=False)
+    t_err = _heyoka.burnout_error(np.stack([tight.x, tight.z, tight.u, tight.w]), R)
+    tols = [f * tol for f in (10, 5, 2, 1, 0.5, 0.2, 0.1, 0.05, 0.02, 0.01)]
+    hy_tol, h_err, tried = _heyoka.matching_tol(
+        lambda t: _heyoka.burnout_error(_heyoka.batch_runner(case, Y0, t, 4)(), R), g_err, tols)
+    print(f"    accuracy: {sample} of the angles that reach burn-out, burn-out state against "
+          f"heyoka in extended precision (long double, tol 1e-19); error = max(position error /"
+          f" distance, velocity error / speed)")
+    print(f"      gravturn tol {tol:g}: median {np.median(g_err):.2e}, max {g_err.max():.2e}"
+          f"  (gravturn tol 1e-15: median {np.median(t_err):.1e}, max {t_err.max():.1e})")
+    print("      heyoka tolerances tried (median, max): " + "; ".join(
+        f"{t:.0e}: {m:.2e}, {x:.2e}" for t, m, x in tried))
+    print(f"      -> heyoka at tol {hy_tol:.0e}: median {np.median(h_err):.2e}, "
+          f"max {h_err.max():.2e}")
+    return hy_tol, idx, R
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--n", type=int, default=10_000)
     ap.add_argument("--tol", type=float, default=1e-12)
-    ap.add_argument("--rounds", type=int, default=7)
+    ap.add_argument("--rounds", type=int, default=9)
+    ap.add_argument("--workers", default="1,2", help="thread / process counts, comma-separated")
+    ap.add_argument("--sample", type=int, default=48, help="angles of the accuracy check")
+    ap.add_argument("--parts", default="bcd", help="which parts to run (b, c, d)")
     args = ap.parse_args()
     case = gt.preset("paper-regular")
+    if "b" in args.parts:
+        batch(case, args)
+    if "c" in args.parts:
+        growth(case, args.tol)
+    if "d" in args.parts:
+        (t_s, t_l), same, order = lane_kernel(1e-12)
+        print(f"\n(d) coefficient recurrence, method III order {order}, per trajectory and "
+              f"step: scalar {t_s * 1e9:.0f} ns, 8 lanes {t_l * 1e9:.0f} ns "
+              f"({t_s / t_l:.2f}x); bit-identical: {same}; {load()}")
+
+
+def batch(case, args):
     angles = np.linspace(70.0, 89.0, args.n)
-    cpus = os.cpu_count() or 1
-    print(f"(b) {args.n} launch angles 70..89 deg, paper-regular, tol {args.tol:g}, "
-          f"{cpus} CPUs; best of {args.rounds} interleaved rounds")
-    contenders = []
-    for wk in (1, cpus):
-        contenders.append((f"gravturn.sweep, {wk} thread(s)",
-                           lambda wk=wk: gt.sweep(case, {"launch.gamma_deg": angles},
-                                                  tol=args.tol, workers=wk, progress=False)))
+    ks = [int(k) for k in args.workers.split(",")]
+    print(f"(b) {args.n} launch angles 70..89 deg, paper-regular, gravturn tol {args.tol:g}, "
+          f"{os.cpu_count()} CPUs, {load()}")
     res = gt.sweep(case, {"launch.gamma_deg": angles}, tol=args.tol, progress=False)
     print(f"    gravturn statuses: {res.counts()}")
-    serial = heyoka_batch(case, args.tol, angles)
-    if serial is not None:
-        import heyoka as hy
-        contenders.append((f"heyoka taylor_adaptive_batch (simd {hy.recommended_simd_size()}), "
-                           "1 thread", serial))
-    # one timing of each contender per round, so that all of them see the same spells of a
-    # noisy machine; the best of the rounds for each
-    T = interleaved([(fn, 1) for _, fn in contenders], args.rounds)
-    rows = [(name, t) for (name, _), t in zip(contenders, T.min(axis=0))]
-    if serial is not None:
+    names, fns, procs = [], [], []
+    for k in ks:
+        names.append(f"gravturn.sweep, {k} thread(s)")
+        fns.append(lambda k=k: gt.sweep(case, {"launch.gamma_deg": angles}, tol=args.tol,
+                                        workers=k, progress=False))
+    hy_tol = None
+    if _heyoka.available():
+        hy_tol, idx, R = accuracy(case, angles, res, args.tol, args.sample)
+        Y0 = _heyoka.initial_states(case, angles)
+        from _procs import Procs
+        for k in ks:
+            for wd in WIDTHS:
+                if k == 1:
+                    fn = _heyoka.batch_runner(case, Y0, hy_tol, wd)
+                    e = _heyoka.burnout_error(fn()[:, idx], R)
+                    print(f"      heyoka width {wd} (order {fn.order}): median "
+                          f"{np.median(e):.2e}, max {e.max():.2e}")
+                else:
+                    fn = Procs(k, case, Y0, hy_tol, wd)
+                    procs.append(fn)
+                names.append(f"heyoka batch, width {wd}, tol {hy_tol:.0e}, {k} process(es)")
+                fns.append(fn)
+    print(f"    best of {args.rounds} interleaved rounds of one run of each")
+    T = interleaved([(fn, 1) for fn in fns], args.rounds)
+    for p in procs:
+        p.close()
+    table(names, T, args.n)
+    if hy_tol is not None:
         ok = res.ok
-        Y = serial()[:, :args.n]
-        G = np.stack([res.x, res.z, res.u, res.w])[:, ok]
-        H = Y[:, ok]
-        # positions relative to the distance flown, velocities to the speed (x1 passes through
-        # zero near 85.5 deg, where a plain relative difference means nothing)
-        r = np.hypot(H[0], H[1])
-        v = np.hypot(H[2], H[3])
-        dev = np.max(np.abs(G - H) / np.stack([r, r, v, v]), axis=0)
-        print(f"    difference of the burn-out state, gravturn vs heyoka (position / distance, "
-              f"velocity / speed): median {np.median(dev):.1e}, max {dev.max():.1e}")
-    t_ref = rows[-1][1]
-    print(f"{'integrator':60s} {'total':>10s} {'per traj':>10s} {'traj/s':>10s} {'vs heyoka':>12s}")
-    for name, t in rows:
-        print(f"{name:60s} {t * 1e3:8.1f} ms {t / args.n * 1e6:7.2f} us {args.n / t:10.0f} "
-              f"{t_ref / t:11.2f}x")
-    if serial is not None:
-        # the throughput ratio within each round (neighbours in time): its spread is the noise
-        q = T[:, -1:] / T[:, :-1]
-        for k, (name, _) in enumerate(rows[:-1]):
-            print(f"    {name} vs heyoka, round by round: median {np.median(q[:, k]):.2f}x "
-                  f"(range {q[:, k].min():.2f}-{q[:, k].max():.2f}x over {args.rounds} rounds)")
+        H = _heyoka.batch_runner(case, Y0, hy_tol, 4)()[:, ok]
+        dev = _heyoka.burnout_error(np.stack([res.x, res.z, res.u, res.w])[:, ok], H)
+        print(f"    gravturn vs heyoka over all {ok.sum()} burn-outs: median {np.median(dev):.1e},"
+              f" max {dev.max():.1e}")
+        print(f"  throughput of gravturn over heyoka's at its best width, on as many cores "
+              f"({load()}):")
+        for i, k in enumerate(ks):
+            cols = [len(ks) + i * len(WIDTHS) + j for j in range(len(WIDTHS))]
+            kb = min(cols, key=lambda c: T[:, c].min())
+            ratio(T, i, kb, f"gravturn {k} thread(s) vs heyoka width "
+                  f"{WIDTHS[cols.index(kb)]}, {k} process(es)")
 
-    print("\n(c) cost growth, gravturn.sweep of 2000 angles 80..89 deg on all cores")
+
+def growth(case, tol_b):
+    print(f"\n(c) cost growth, gravturn.sweep of 2000 angles 80..89 deg on all cores ({load()})")
     a2 = np.linspace(80.0, 89.0, 2000)
     print(f"{'tolerance':>10s} {'us/traj':>9s} {'steps':>7s}")
     for tol in (1e-6, 1e-9, 1e-12, 1e-15):
@@ -115,13 +144,13 @@ def main():
     for frac in (0.25, 0.5, 1.0):
         c = gt.preset("paper-regular",
                       [f"vehicle.propellant_mass={case.vehicle.propellant_mass * frac!r}"])
-        t = best(lambda c=c: gt.sweep(c, {"launch.gamma_deg": a2}, tol=args.tol, progress=False))
-        r = gt.sweep(c, {"launch.gamma_deg": a2}, tol=args.tol, progress=False)
+        t = best(lambda c=c: gt.sweep(c, {"launch.gamma_deg": a2}, tol=tol_b, progress=False))
+        r = gt.sweep(c, {"launch.gamma_deg": a2}, tol=tol_b, progress=False)
         print(f"{c.burn_time:8.1f} s {t / a2.size * 1e6:9.2f} {np.mean(r.n_steps):7.1f}")
     print(f"{'batch':>10s} {'us/traj':>9s}")
     for nb in (10, 100, 1000, 10_000):
         ab = np.linspace(80.0, 89.0, nb)
-        t = best(lambda ab=ab: gt.sweep(case, {"launch.gamma_deg": ab}, tol=args.tol,
+        t = best(lambda ab=ab: gt.sweep(case, {"launch.gamma_deg": ab}, tol=tol_b,
                                          progress=False))
         print(f"{nb:10d} {t / nb * 1e6:9.2f}")
 
@@ -163,8 +192,4 @@ def lane_kernel(tol):
 
 if __name__ == "__main__":
     main()
-    (t_s, t_l), same, order = lane_kernel(1e-12)
-    print(f"\n(d) coefficient recurrence, method III order {order}, per trajectory and step: "
-          f"scalar {t_s * 1e9:.0f} ns, 8 lanes {t_l * 1e9:.0f} ns ({t_s / t_l:.2f}x); "
-          f"bit-identical: {same}")
     compile_report()
