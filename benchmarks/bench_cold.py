@@ -1,0 +1,166 @@
+"""Cold start: what the first run on a machine (an empty kernel cache) costs, against a warm run.
+
+Run:  python benchmarks/bench_cold.py [--reps 3] [--n 10000]
+
+Each repetition, in a fresh empty cache directory (``GRAVTURN_CACHE_DIR``, a new temporary
+directory, removed afterwards), runs as subprocesses, in this order:
+
+1. ``gravturn simulate --preset paper-regular``: cold (nothing compiled);
+2. the same again: warm;
+3. ``gravturn simulate --preset paper-regular --tol 1e-9``: a new tolerance (a new order: its
+   coefficient kernel is new, the step loop is cached);
+4. ``python -c`` running ``gt.sweep`` over ``--n`` launch angles (70..89 deg) in the same
+   directory: the first sweep after a simulate (the sweep's batch loop is new);
+5. the same sweep again: warm;
+6. the same sweep in another fresh directory: the first sweep on a machine (nothing compiled);
+
+and then heyoka's cold start: a subprocess that imports heyoka and builds
+``taylor_adaptive`` for the system at tol 1e-12 (order 15) twice (heyoka caches compiled
+code in memory only, so the first build of every process compiles).
+
+Times are the wall time of each subprocess (Python start-up and imports included) and its CPU
+time (user + system, from the children's resource usage); the machine is shared, so the CPU
+time is the steadier of the two.  The medians over the repetitions are printed, with the
+ratios cold/warm and new-tol/warm of the medians and the issue's targets (cold simulate at most
+4x warm, a new tolerance at most 1.5x warm, the first 10,000-point sweep at most 3 s).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import resource
+import shutil
+import subprocess
+import sys
+import tempfile
+import time
+
+import numpy as np
+
+from _timing import load
+
+SWEEP = ("import numpy as np, gravturn as gt; "
+         "r = gt.sweep(gt.preset('paper-regular'), {{'launch.gamma_deg': np.linspace(70, 89, {n})}}, "
+         "progress=False); print(r.counts())")
+HEYOKA = """
+import time
+t = time.perf_counter()
+import heyoka as hy
+import gravturn as gt
+import _heyoka
+case = gt.preset('paper-regular'); la = case.launch
+sys_ = _heyoka.system(case)
+t_import = time.perf_counter() - t
+builds = []
+for _ in range(2):
+    t = time.perf_counter()
+    ta = hy.taylor_adaptive(sys_, [la.x0, la.z0, la.u0, la.w0], time=la.t0, tol=1e-12)
+    builds.append(time.perf_counter() - t)
+t = time.perf_counter()
+ta.propagate_until(case.t1)
+print(t_import, builds[0], builds[1], time.perf_counter() - t, ta.order)
+"""
+
+
+def gravturn_cli():
+    """The ``gravturn`` console script next to this Python, else ``python -m gravturn.cli``."""
+    exe = shutil.which("gravturn", path=os.path.dirname(sys.executable))
+    return [exe] if exe else [sys.executable, "-m", "gravturn.cli"]
+
+
+def timed(cmd, cache, cwd=None):
+    """Run ``cmd`` with ``GRAVTURN_CACHE_DIR=cache``: (wall s, CPU s, stdout, stderr)."""
+    env = dict(os.environ, GRAVTURN_CACHE_DIR=cache)
+    env.pop("NUMBA_CACHE_DIR", None)
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t = time.perf_counter()
+    p = subprocess.run(cmd, env=env, cwd=cwd, capture_output=True, text=True)
+    wall = time.perf_counter() - t
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if p.returncode != 0:
+        raise RuntimeError(f"{cmd} failed ({p.returncode}):\n{p.stderr}")
+    cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+    return wall, cpu, p.stdout, p.stderr
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--reps", type=int, default=3)
+    ap.add_argument("--n", type=int, default=10_000)
+    args = ap.parse_args()
+    cli = gravturn_cli()
+    here = os.path.dirname(os.path.abspath(__file__))
+    where = subprocess.run([sys.executable, "-c", "import gravturn; print(gravturn.__file__)"],
+                           capture_output=True, text=True).stdout.strip()
+    print(f"cold start, {args.reps} repetitions; gravturn from {where}; CLI {' '.join(cli)}; "
+          f"{os.cpu_count()} CPUs, {load()}")
+    sim = cli + ["simulate", "--preset", "paper-regular"]
+    sweep = [sys.executable, "-c", SWEEP.format(n=args.n)]
+    steps = [("simulate, cold (empty cache)", sim, "a"),
+             ("simulate, warm", sim, "a"),
+             ("simulate --tol 1e-9, new tolerance", sim + ["--tol", "1e-9"], "a"),
+             (f"sweep {args.n}, first after simulate", sweep, "a"),
+             (f"sweep {args.n}, warm", sweep, "a"),
+             (f"sweep {args.n}, cold (empty cache)", sweep, "b"),
+             ("python -c 'import gravturn' (warm)", [sys.executable, "-c", "import gravturn"],
+              "a")]
+    W = {name: [] for name, _, _ in steps}
+    C = {name: [] for name, _, _ in steps}
+    notes = {}
+    for rep in range(args.reps):
+        dirs = {k: tempfile.mkdtemp(prefix="gravturn-cold-") for k in "ab"}
+        try:
+            for name, cmd, d in steps:
+                wall, cpu, _, err = timed(cmd, dirs[d], cwd=here)
+                W[name].append(wall)
+                C[name].append(cpu)
+                msgs = [ln.split("gravturn: ", 1)[-1] for ln in err.splitlines()
+                        if ": done in" in ln]
+                if msgs and rep == 0:
+                    notes[name] = msgs
+        finally:
+            for d in dirs.values():
+                shutil.rmtree(d, ignore_errors=True)
+        print(f"  repetition {rep + 1}: " + ", ".join(f"{W[n][-1]:.2f}" for n, _, _ in steps)
+              + f" s wall ({load()})")
+    med = {n: float(np.median(W[n])) for n in W}
+    medc = {n: float(np.median(C[n])) for n in C}
+    print(f"\n{'run':44s} {'wall (median)':>14s} {'range':>13s} {'CPU (median)':>13s}")
+    for name, _, _ in steps:
+        print(f"{name:44s} {med[name]:12.2f} s {min(W[name]):5.2f}-{max(W[name]):5.2f} s "
+              f"{medc[name]:11.2f} s")
+        for m in notes.get(name, []):
+            print(f"{'':6s}{m}")
+    s_cold, s_warm, s_tol = (med[steps[i][0]] for i in range(3))
+    c_cold, c_warm, c_tol = (medc[steps[i][0]] for i in range(3))
+    print(f"\nsimulate cold / warm: {s_cold / s_warm:.2f}x wall, {c_cold / c_warm:.2f}x CPU "
+          f"(target <= 4x)")
+    print(f"simulate new tol / warm: {s_tol / s_warm:.2f}x wall, {c_tol / c_warm:.2f}x CPU "
+          f"(target <= 1.5x)")
+    for i in (3, 5):
+        name = steps[i][0]
+        print(f"{name}: {med[name]:.2f} s wall, {med[name] / med[steps[4][0]]:.2f}x the warm "
+              f"sweep (target <= 3 s)")
+
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(
+        [here] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]))
+    rows = []
+    for _ in range(args.reps):
+        t = time.perf_counter()
+        p = subprocess.run([sys.executable, "-c", HEYOKA], env=env, capture_output=True,
+                           text=True)
+        wall = time.perf_counter() - t
+        if p.returncode != 0:
+            print(f"\nheyoka: not run ({p.stderr.strip().splitlines()[-1]})")
+            return
+        rows.append([wall] + [float(x) for x in p.stdout.split()])
+    R = np.median(np.array(rows), axis=0)
+    print(f"\nheyoka taylor_adaptive, tol 1e-12 (order {int(R[5])}), fresh process, median of "
+          f"{args.reps} ({load()}): process {R[0]:.2f} s wall; import heyoka + gravturn and the "
+          f"system {R[1]:.2f} s; first build {R[2]:.2f} s; second build in the same process "
+          f"{R[3] * 1e3:.1f} ms; one integration to burn-out {R[4] * 1e6:.0f} us")
+
+
+if __name__ == "__main__":
+    main()
