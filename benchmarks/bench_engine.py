@@ -26,7 +26,7 @@ from gravturn.series import continuation as cont
 from gravturn.series import method3
 from gravturn.series.formulations import method_iii
 
-from _timing import interleaved
+from _timing import interleaved, load
 
 ORDER = 15
 REPS = 200_000
@@ -95,7 +95,7 @@ def main() -> None:
         f(10)  # compile the numba drivers
     T = interleaved([(lambda f=f: f(REPS), 1) for f in runs.values()], 5).min(axis=0) / REPS
     print(f"\none set of method III coefficients at order {ORDER} (best of 5 rounds of "
-          f"{REPS} calls):")
+          f"{REPS} calls; {load()}):")
     for (name, _), t in zip(runs.items(), T):
         print(f"  {name:36s} {t * 1e9:6.0f} ns   {t / T[0]:5.2f}x the unrolled kernel")
 

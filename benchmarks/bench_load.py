@@ -17,6 +17,8 @@ import numpy as np
 
 import gravturn as gt
 
+from _timing import load
+
 
 def peak_mib() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
@@ -35,7 +37,8 @@ def main():
     t = time.perf_counter()
     res = gt.sweep(case, {"launch.gamma_deg": angles}, progress=False, resume_dir=root)
     dt = time.perf_counter() - t
-    print(f"{args.n} trajectories in {dt:.2f} s ({args.n / dt:.0f}/s), statuses {res.counts()}")
+    print(f"{args.n} trajectories in {dt:.2f} s ({args.n / dt:.0f}/s), statuses {res.counts()}; "
+          f"{load()}")
     print(f"peak RSS: {before:.0f} MiB before the sweep, {peak_mib():.0f} MiB after "
           f"(result arrays: {res.inputs.nbytes * 9 / 2**20:.1f} MiB)")
     t = time.perf_counter()

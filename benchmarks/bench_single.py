@@ -21,7 +21,7 @@ import numpy as np
 import gravturn as gt
 
 import _heyoka
-from _timing import compile_report, interleaved
+from _timing import compile_report, interleaved, load
 
 REF = np.array([130546.852481893017725965195965, 71753.6983086151548534795844297,
                 2328.92531230849741625536371932, 777.415310518491126942893028537])
@@ -62,7 +62,7 @@ def main():
 def one_tolerance(case, tol, args):
 
     print(f"paper-regular to burn-out, tol {tol:g}; best of 5 interleaved rounds of "
-          f"{args.repeat} runs")
+          f"{args.repeat} runs; {load()}")
     # DOP853 at equal accuracy (baseline)
     gt_err = rel_err(gt.simulate(case, "III", tol=tol).burnout.as_array())
     rtol = None
