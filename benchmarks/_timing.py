@@ -51,8 +51,9 @@ def ratio(T, k_gt, k_ref, what):
     spread is this machine's noise)."""
     b = T[:, k_ref].min() / T[:, k_gt].min()
     q = T[:, k_ref] / T[:, k_gt]
-    print(f"  {what}: {b:.2f}x (best against best); round by round median {np.median(q):.2f}x, "
-          f"range {q.min():.2f}-{q.max():.2f}x over {T.shape[0]} rounds")
+    slower = f" (the other is {1 / b:.3g} times faster)" if b < 1 else ""
+    print(f"  {what}: {b:.3g}x{slower} best against best; round by round median "
+          f"{np.median(q):.3g}x, range {q.min():.3g}-{q.max():.3g}x over {T.shape[0]} rounds")
     return b
 
 
