@@ -15,8 +15,9 @@ directory, removed afterwards), runs as subprocesses, in this order:
 6. the same sweep in another fresh directory: the first sweep on a machine (nothing compiled);
 
 and then heyoka's cold start: a subprocess that imports heyoka and builds
-``taylor_adaptive`` for the system at tol 1e-12 (order 15) twice (heyoka caches compiled
-code in memory only, so the first build of every process compiles).
+``taylor_adaptive`` for the system at tol 1e-12 (order 15) twice, the second time from its
+in-memory cache, with heyoka's on-disk cache (``llvm_state.set_diskcache_path``) in a fresh
+directory; then the same subprocess again with that directory (a build from the disk cache).
 
 Times are the wall time of each subprocess (Python start-up and imports included) and its CPU
 time (user + system, from the children's resource usage); the machine is shared, so the CPU
@@ -44,11 +45,12 @@ SWEEP = ("import numpy as np, gravturn as gt; "
          "r = gt.sweep(gt.preset('paper-regular'), {{'launch.gamma_deg': np.linspace(70, 89, {n})}}, "
          "progress=False); print(r.counts())")
 HEYOKA = """
-import time
+import sys, time
 t = time.perf_counter()
 import heyoka as hy
 import gravturn as gt
 import _heyoka
+hy.llvm_state.set_diskcache_path(sys.argv[1])
 case = gt.preset('paper-regular'); la = case.launch
 sys_ = _heyoka.system(case)
 t_import = time.perf_counter() - t
@@ -88,9 +90,17 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reps", type=int, default=3)
     ap.add_argument("--n", type=int, default=10_000)
+    ap.add_argument("--parts", default="gravturn,heyoka", help="gravturn, heyoka or both")
     args = ap.parse_args()
-    cli = gravturn_cli()
     here = os.path.dirname(os.path.abspath(__file__))
+    if "gravturn" in args.parts:
+        cold_gravturn(args, here)
+    if "heyoka" in args.parts:
+        cold_heyoka(args, here)
+
+
+def cold_gravturn(args, here):
+    cli = gravturn_cli()
     where = subprocess.run([sys.executable, "-c", "import gravturn; print(gravturn.__file__)"],
                            capture_output=True, text=True).stdout.strip()
     print(f"cold start, {args.reps} repetitions; gravturn from {where}; CLI {' '.join(cli)}; "
@@ -143,23 +153,35 @@ def main():
         print(f"{name}: {med[name]:.2f} s wall, {med[name] / med[steps[4][0]]:.2f}x the warm "
               f"sweep (target <= 3 s)")
 
+
+def cold_heyoka(args, here):
     env = dict(os.environ, PYTHONPATH=os.pathsep.join(
         [here] + [p for p in os.environ.get("PYTHONPATH", "").split(os.pathsep) if p]))
-    rows = []
+    rows = {"cold": [], "disk": []}
     for _ in range(args.reps):
-        t = time.perf_counter()
-        p = subprocess.run([sys.executable, "-c", HEYOKA], env=env, capture_output=True,
-                           text=True)
-        wall = time.perf_counter() - t
-        if p.returncode != 0:
-            print(f"\nheyoka: not run ({p.stderr.strip().splitlines()[-1]})")
-            return
-        rows.append([wall] + [float(x) for x in p.stdout.split()])
-    R = np.median(np.array(rows), axis=0)
-    print(f"\nheyoka taylor_adaptive, tol 1e-12 (order {int(R[5])}), fresh process, median of "
-          f"{args.reps} ({load()}): process {R[0]:.2f} s wall; import heyoka + gravturn and the "
-          f"system {R[1]:.2f} s; first build {R[2]:.2f} s; second build in the same process "
-          f"{R[3] * 1e3:.1f} ms; one integration to burn-out {R[4] * 1e6:.0f} us")
+        hdir = tempfile.mkdtemp(prefix="heyoka-cold-")
+        try:
+            for kind in ("cold", "disk"):
+                t = time.perf_counter()
+                p = subprocess.run([sys.executable, "-c", HEYOKA, hdir], env=env,
+                                   capture_output=True, text=True)
+                wall = time.perf_counter() - t
+                if p.returncode != 0:
+                    print(f"\nheyoka: not run ({p.stderr.strip().splitlines()[-1]})")
+                    return
+                rows[kind].append([wall] + [float(x) for x in p.stdout.split()])
+        finally:
+            shutil.rmtree(hdir, ignore_errors=True)
+    print(f"\nheyoka taylor_adaptive, tol 1e-12, median of {args.reps} ({load()}); heyoka keeps "
+          f"compiled code in memory and on disk (llvm_state's disk cache, here a fresh "
+          f"directory per repetition):")
+    for kind, what in (("cold", "fresh process, empty disk cache"),
+                       ("disk", "fresh process, the disk cache of the first")):
+        R = np.median(np.array(rows[kind]), axis=0)
+        print(f"  {what}: process {R[0]:.2f} s wall; import heyoka + gravturn and the system "
+              f"{R[1]:.2f} s; first build {R[2] * 1e3:.0f} ms; second build in the same "
+              f"process {R[3] * 1e3:.1f} ms; one integration to burn-out {R[4] * 1e6:.0f} us "
+              f"(order {int(R[5])})")
 
 
 if __name__ == "__main__":
