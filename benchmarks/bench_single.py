@@ -39,11 +39,14 @@ def heyoka_runner(case, tol):
     la = case.launch
     y0 = [la.x0, la.z0, la.u0, la.w0]
     ta = hy.taylor_adaptive(sys_, y0, time=la.t0, tol=tol)
+    # the end time taken once: Case.t1 is a property that costs about 5 us (the stage's burn
+    # time), which the timed run would otherwise charge to heyoka
+    t0, t1 = la.t0, case.t1
 
     def run():
-        ta.time = la.t0
+        ta.time = t0
         ta.state[:] = y0
-        ta.propagate_until(case.t1)
+        ta.propagate_until(t1)
         return ta.state
     return run
 
