@@ -62,6 +62,18 @@ def accuracy(case, Y0, P, res, tol, sample):
     return hy_tol, idx, R
 
 
+def _stats_text(text):
+    """pstats' table without its header lines, with the paths of gravturn and of the
+    interpreter's library shortened."""
+    src = os.path.dirname(os.path.dirname(os.path.abspath(gt.__file__))) + os.sep
+    lib = os.path.dirname(os.__file__) + os.sep
+    site = os.path.dirname(os.path.dirname(np.__file__)) + os.sep
+    return "\n".join(
+        line.replace(src, "").replace(site, "").replace(lib, "") for line in text.splitlines()
+        if line.strip() and not line.lstrip().startswith(("Ordered by", "List red"))
+        and "function calls" not in line)
+
+
 def profile(case, n, tol):
     gt.monte_carlo(case, dispersions(case), samples=64, seed=2, tol=tol, workers=1,
                    progress=False)
@@ -76,9 +88,7 @@ def profile(case, n, tol):
           f"{st.total_tt:.2f} s under the profiler, {st.total_tt / n * 1e6:.0f} us per sample; "
           f"statuses {res.counts()}")
     st.sort_stats("tottime").print_stats(15)
-    print("\n".join(line for line in s.getvalue().splitlines()
-                    if line.strip() and not line.lstrip().startswith(("Ordered by", "List red"))
-                    and "function calls" not in line))
+    print(_stats_text(s.getvalue()))
     by_file = {}
     for (file, _, _), (_, _, tt, _, _) in st.stats.items():
         key = file.split("/src/")[-1] if "/src/gravturn/" in file else (
@@ -91,9 +101,12 @@ def profile(case, n, tol):
     s.truncate()
     st.sort_stats("cumulative").print_stats(15)
     print("\nby cumulative time:")
-    print("\n".join(line for line in s.getvalue().splitlines()
-                    if line.strip() and not line.lstrip().startswith(("Ordered by", "List red"))
-                    and "function calls" not in line))
+    print(_stats_text(s.getvalue()))
+    s.seek(0)
+    s.truncate()
+    st.sort_stats("cumulative").print_callees(r"chunk.py:\d+\(add_group\)")
+    print("\nwhat the per-sample loop of a chunk (add_group) calls:")
+    print(_stats_text(s.getvalue()))
 
 
 def main():
