@@ -42,8 +42,8 @@ import numpy as np
 from _timing import load
 
 SWEEP = ("import numpy as np, gravturn as gt; "
-         "r = gt.sweep(gt.preset('paper-regular'), {{'launch.gamma_deg': np.linspace(70, 89, {n})}}, "
-         "progress=False); print(r.counts())")
+         "r = gt.sweep(gt.preset('paper-regular'), "
+         "{{'launch.gamma_deg': np.linspace(70, 89, {n})}}, progress=False); print(r.counts())")
 HEYOKA = """
 import sys, time
 t = time.perf_counter()
