@@ -21,7 +21,7 @@ import numpy as np
 import gravturn as gt
 
 import _heyoka
-from _timing import compile_report, interleaved
+from _timing import compile_report, interleaved, load
 
 REF = np.array([130546.852481893017725965195965, 71753.6983086151548534795844297,
                 2328.92531230849741625536371932, 777.415310518491126942893028537])
@@ -39,11 +39,14 @@ def heyoka_runner(case, tol):
     la = case.launch
     y0 = [la.x0, la.z0, la.u0, la.w0]
     ta = hy.taylor_adaptive(sys_, y0, time=la.t0, tol=tol)
+    # the end time taken once: Case.t1 is a property that costs about 5 us (the stage's burn
+    # time), which the timed run would otherwise charge to heyoka
+    t0, t1 = la.t0, case.t1
 
     def run():
-        ta.time = la.t0
+        ta.time = t0
         ta.state[:] = y0
-        ta.propagate_until(case.t1)
+        ta.propagate_until(t1)
         return ta.state
     return run
 
@@ -62,7 +65,7 @@ def main():
 def one_tolerance(case, tol, args):
 
     print(f"paper-regular to burn-out, tol {tol:g}; best of 5 interleaved rounds of "
-          f"{args.repeat} runs")
+          f"{args.repeat} runs; {load()}")
     # DOP853 at equal accuracy (baseline)
     gt_err = rel_err(gt.simulate(case, "III", tol=tol).burnout.as_array())
     rtol = None
