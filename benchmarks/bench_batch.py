@@ -31,9 +31,8 @@ import numpy as np
 import gravturn as gt
 
 import _heyoka
-from _timing import best, compile_report, interleaved, load, ratio, table
-
-WIDTHS = (4, 8, 16)
+from _timing import best, compile_report, interleaved, load
+from _versus import heyoka_contenders, race
 
 
 def accuracy(case, angles, res, tol, sample):
@@ -95,42 +94,14 @@ def batch(case, args):
         names.append(f"gravturn.sweep, {k} thread(s)")
         fns.append(lambda k=k: gt.sweep(case, {"launch.gamma_deg": angles}, tol=args.tol,
                                         workers=k, progress=False))
-    hy_tol = None
+    hy_tol = Y0 = None
     if _heyoka.available():
         hy_tol, idx, R = accuracy(case, angles, res, args.tol, args.sample)
         Y0 = _heyoka.initial_states(case, angles)
-        from _procs import Procs
-        for k in ks:
-            for wd in WIDTHS:
-                if k == 1:
-                    fn = _heyoka.batch_runner(case, Y0, hy_tol, wd)
-                    e = _heyoka.burnout_error(fn()[:, idx], R)
-                    print(f"      heyoka width {wd} (order {fn.order}): median "
-                          f"{np.median(e):.2e}, max {e.max():.2e}")
-                else:
-                    fn = Procs(k, case, Y0, hy_tol, wd)
-                    procs.append(fn)
-                names.append(f"heyoka batch, width {wd}, tol {hy_tol:.0e}, {k} process(es)")
-                fns.append(fn)
-    print(f"    best of {args.rounds} interleaved rounds of one run of each")
-    T = interleaved([(fn, 1) for fn in fns], args.rounds)
-    for p in procs:
-        p.close()
-    table(names, T, args.n)
-    if hy_tol is not None:
-        ok = res.ok
-        H = _heyoka.batch_runner(case, Y0, hy_tol, 4)()[:, ok]
-        dev = _heyoka.burnout_error(np.stack([res.x, res.z, res.u, res.w])[:, ok], H)
-        print(f"    gravturn vs heyoka over all {ok.sum()} burn-outs: median {np.median(dev):.1e},"
-              f" max {dev.max():.1e}")
-        print(f"  throughput of gravturn over heyoka's at its best width, on as many cores "
-              f"({load()}):")
-        for i, k in enumerate(ks):
-            cols = [len(ks) + i * len(WIDTHS) + j for j in range(len(WIDTHS))]
-            kb = min(cols, key=lambda c: T[:, c].min())
-            ratio(T, i, kb, f"gravturn {k} thread(s) vs heyoka width "
-                  f"{WIDTHS[cols.index(kb)]}, {k} process(es)")
-
+        hn, hf, procs = heyoka_contenders(case, Y0, hy_tol, idx, R, ks, "heyoka batch")
+        names += hn
+        fns += hf
+    race(names, fns, procs, args.rounds, args.n, ks, res, case, Y0, hy_tol)
 
 def growth(case, tol_b):
     print(f"\n(c) cost growth, gravturn.sweep of 2000 angles 80..89 deg on all cores ({load()})")

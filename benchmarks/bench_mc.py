@@ -31,9 +31,8 @@ import numpy as np
 import gravturn as gt
 
 import _heyoka
-from _timing import compile_report, interleaved, load, ratio, table
-
-WIDTHS = (4, 8, 16)
+from _timing import compile_report, load
+from _versus import heyoka_contenders, race
 
 
 def dispersions(case):
@@ -133,43 +132,15 @@ def main():
         names.append(f"gravturn.monte_carlo, {k} thread(s)")
         fns.append(lambda k=k: gt.monte_carlo(case, disp, samples=n, seed=1, tol=args.tol,
                                               workers=k, progress=False))
-    hy_tol = None
+    hy_tol = Y0 = P = None
     if _heyoka.available():
         P = np.ascontiguousarray(res.inputs.T)
         Y0 = np.repeat(_heyoka.initial_states(case, [case.launch.gamma_deg]), n, axis=1)
         hy_tol, idx, R = accuracy(case, Y0, P, res, args.tol, args.sample)
-        from _procs import Procs
-        for k in ks:
-            for wd in WIDTHS:
-                if k == 1:
-                    fn = _heyoka.batch_runner(case, Y0, hy_tol, wd, P)
-                    e = _heyoka.burnout_error(fn()[:, idx], R)
-                    print(f"      heyoka width {wd} (order {fn.order}): median "
-                          f"{np.median(e):.2e}, max {e.max():.2e}")
-                else:
-                    fn = Procs(k, case, Y0, hy_tol, wd, P)
-                    procs.append(fn)
-                names.append(f"heyoka batch + pars, width {wd}, tol {hy_tol:.0e}, "
-                             f"{k} process(es)")
-                fns.append(fn)
-    print(f"    best of {args.rounds} interleaved rounds of one run of each")
-    T = interleaved([(fn, 1) for fn in fns], args.rounds)
-    for p in procs:
-        p.close()
-    table(names, T, n)
-    if hy_tol is not None:
-        ok = res.ok
-        H = _heyoka.batch_runner(case, Y0, hy_tol, 4, P)()[:, ok]
-        dev = _heyoka.burnout_error(np.stack([res.x, res.z, res.u, res.w])[:, ok], H)
-        print(f"    gravturn vs heyoka over all {ok.sum()} burn-outs: median {np.median(dev):.1e},"
-              f" max {dev.max():.1e}")
-        print(f"  throughput of gravturn over heyoka's at its best width, on as many cores "
-              f"({load()}):")
-        for i, k in enumerate(ks):
-            cols = [len(ks) + i * len(WIDTHS) + j for j in range(len(WIDTHS))]
-            kb = min(cols, key=lambda c: T[:, c].min())
-            ratio(T, i, kb, f"gravturn {k} thread(s) vs heyoka width "
-                  f"{WIDTHS[cols.index(kb)]}, {k} process(es)")
+        hn, hf, procs = heyoka_contenders(case, Y0, hy_tol, idx, R, ks, "heyoka batch + pars", P)
+        names += hn
+        fns += hf
+    race(names, fns, procs, args.rounds, n, ks, res, case, Y0, hy_tol, P)
     if args.profile:
         profile(case, args.profile, args.tol)
 
