@@ -144,25 +144,22 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
     extra = events
     if case.events:
         events = case.events + events
+    traj = None
     if t_end is None and not events and method != "numeric":
-        # the lean path of the common case: one kernel call of the prepared run
+        # the lean path of the common case: one kernel call of the prepared run (None when the
+        # flight ends otherwise than at burn-out, the ground or speed zero)
         run = lean_run(case, method, tol, max_steps)
         if run is not None:
             traj = run_prepared(case, run)
-            if traj is not None:
-                if throw and not traj.status.reached_end:  # a ground impact, speed zero
-                    raise IntegrationError(f"{traj.status.value}: {traj.message}", traj)
-                return traj
-    user = events
-    for e in user:
-        if not isinstance(e, ev.Event):
-            raise InputError("events", type(e).__name__, "gravturn.Event objects")
-    out = fly(case, method, tol=tol, max_steps=max_steps, t_end=t_end, user_events=user)
-    traj = Trajectory(out, case, simulate_recipe(method, tol, max_steps, t_end, extra))
-    if throw and not out.status.reached_end:
-        raise IntegrationError(f"{out.status.value}: {traj.message}", traj)
+    if traj is None:
+        for e in events:
+            if not isinstance(e, ev.Event):
+                raise InputError("events", type(e).__name__, "gravturn.Event objects")
+        out = fly(case, method, tol=tol, max_steps=max_steps, t_end=t_end, user_events=events)
+        traj = Trajectory(out, case, simulate_recipe(method, tol, max_steps, t_end, extra))
+    if throw and not traj.status.reached_end:
+        raise IntegrationError(f"{traj.status.value}: {traj.message}", traj)
     return traj
-
 
 def propagate_state(case: Case, method: str, t0: float, y0: np.ndarray, t_end: float, *,
                     tol: float, max_steps: int = 100_000, ground: bool = True) -> Trajectory:
