@@ -109,19 +109,13 @@ class Compiled:
         return C, W
 
 
-def _object_cache(directory: str | None, key: str):
-    """The (notify, getbuffer) pair of llvmlite's object cache, storing the machine code in
-    ``directory/<key>.o`` behind its sha256 (written atomically), and a list that says whether
-    it was loaded.  A file whose digest does not match (truncated, damaged) is not loaded: the
-    code is compiled again and the file rewritten."""
-    loaded = [False]
-    if directory is None:
-        return None, None, loaded
-    path = os.path.join(directory, key + ".o")
-
+def _object_cache(path: str, code: bytes | None):
+    """The (notify, getbuffer) pair of llvmlite's object cache for the file ``path``: getbuffer
+    hands MCJIT ``code`` (the verified machine code read before, or None: compile), notify
+    stores newly compiled code behind its sha256, written atomically."""
     def notify(_module, buffer):
         try:
-            os.makedirs(directory, exist_ok=True)
+            os.makedirs(os.path.dirname(path), exist_ok=True)
             tmp = f"{path}.{os.getpid()}.{threading.get_ident()}.tmp"
             with open(tmp, "wb") as fh:
                 fh.write(hashlib.sha256(buffer).digest() + buffer)
@@ -130,11 +124,9 @@ def _object_cache(directory: str | None, key: str):
             pass  # no cache: the next process compiles again
 
     def getbuffer(_module):
-        data = cached_object(path)
-        loaded[0] = data is not None
-        return data
+        return code
 
-    return notify, getbuffer, loaded
+    return notify, getbuffer
 
 
 def cached_object(path: str) -> bytes | None:
@@ -166,17 +158,20 @@ def compile_program(prog: Program, order: int | None, name: str = "taylor", *, l
                                     llb.get_host_cpu_name(),
                                     llb.get_host_cpu_features().flatten()]).encode()
                          ).hexdigest()[:32]
-    notify, getbuffer, loaded = _object_cache(cache_dir, key)
+    # a file whose digest does not match (truncated, damaged) is not loaded: the code is
+    # compiled again and the file rewritten
+    path = os.path.join(cache_dir, key + ".o") if cache_dir is not None else None
+    code = cached_object(path) if path is not None else None
     mod = llb.parse_assembly(text)
     mod.verify()
     engine = llb.create_mcjit_compiler(mod, tm)
-    if notify is not None:
-        engine.set_object_cache(notify, getbuffer)
-    if getbuffer is None or cached_object(os.path.join(cache_dir, key + ".o")) is None:
+    if path is not None:
+        engine.set_object_cache(*_object_cache(path, code))
+    if code is None:
         pto = llb.create_pipeline_tuning_options(speed_level=3)
         pb = llb.create_pass_builder(_target_machine(), pto)
         pb.getModulePassManager().run(mod, pb)
     engine.finalize_object()
     address = engine.get_function_address(name)
     return Compiled(prog, order, lanes, address, SIGNATURE(address),
-                    _time.perf_counter() - t0, loaded[0], engine)
+                    _time.perf_counter() - t0, code is not None, engine)
