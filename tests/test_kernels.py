@@ -116,14 +116,23 @@ def test_lanes_equal_propagate_with_sampled_events_and_backwards(method):
 def test_threads_asking_for_a_new_kernel_get_one_kernel(monkeypatch):
     """The sweep's threads ask for a kernel at the same time on its first use: one compiles
     it, the others wait and get the same address."""
+    import time
     from concurrent.futures import ThreadPoolExecutor
     from gravturn.series import kernels
     for store in ("_KERNELS", "_ADDRESS", "compile_seconds"):
         monkeypatch.setattr(kernels, store, {})
+    made = []
+    engine = kernels._engine
+
+    def counted(*args):
+        made.append(args)
+        time.sleep(0.05)  # long enough for the other threads to ask meanwhile
+        return engine(*args)
+    monkeypatch.setattr(kernels, "_engine", counted)
     with ThreadPoolExecutor(4) as pool:
         got = list(pool.map(lambda _: cont.kernel_address(cont.METHOD_III, 7), range(4)))
     assert got[0] and all(a == got[0] for a in got)
-    assert list(kernels.compile_seconds) == [(cont.METHOD_III, 7, 1)]
+    assert made == [(cont.METHOD_III, 7, 1)]  # compiled once
 
 
 def test_machine_code_cache_is_verified(tmp_path):
