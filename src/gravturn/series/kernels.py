@@ -167,12 +167,12 @@ def _engine(code: int, order: int, lanes: int):
 
 
 def _python_caller(k, lanes: int):
-    """A Python function calling the compiled kernel ``k`` through ctypes (no numba)."""
+    """A Python function calling the compiled kernel ``k`` through ctypes (no numba): the
+    scalar form's prototype is the engine's, the lane form's takes a pointer first."""
     import ctypes
     p = ctypes.POINTER(ctypes.c_double)
-    first = ctypes.c_double if lanes == 1 else p
-    f = ctypes.CFUNCTYPE(None, first, p, ctypes.c_int64, p, p, ctypes.c_int64, p,
-                         ctypes.c_int64)(k.address)
+    f = k.cfunc if lanes == 1 else ctypes.CFUNCTYPE(
+        None, p, p, ctypes.c_int64, p, p, ctypes.c_int64, p, ctypes.c_int64)(k.address)
 
     def call(s, y, order, prm, C, W):
         s = float(s) if lanes == 1 else np.ascontiguousarray(s).ctypes.data_as(p)
@@ -188,11 +188,10 @@ def _make(code: int, order: int, lanes: int):
             return _ADDRESS[key]
         import time
         t = time.perf_counter()
-        what = (f"compiling the coefficient kernel of method {_NAMES[code]}, order {order}"
+        form = f"{lanes}-lane kernel" if lanes > 1 else "kernel"
+        what = (f"compiling the coefficient {form} of method {_NAMES[code]}, order {order}"
                 if code in (METHOD_I, METHOD_II, METHOD_III) else
                 f"compiling the series kernel of {_NAMES[code]} (once per machine)")
-        if lanes > 1:
-            what = what.replace("kernel", f"{lanes}-lane kernel")
         with announce(what):
             obj, addr = (_engine(code, order, lanes) if code in (METHOD_I, METHOD_II, METHOD_III)
                          else _hand(code))
@@ -231,5 +230,5 @@ def method_coefficients(code: int, s: float, y, order: int, prm, C, W,
     """The coefficients ``C[0..3, 0..order]`` at ``s`` of the state ``y`` by the kernel of
     method ``code`` (:func:`kernel_address`), for Python callers; ``W`` is a workspace of
     :data:`NWORK` rows (row 2: the speed series)."""
-    _trampoline(kernel_address(code, order, varying), float(s), np.ascontiguousarray(y, np.float64),
-          int(order), prm, C, W)
+    _trampoline(kernel_address(code, order, varying), float(s),
+                np.ascontiguousarray(y, np.float64), int(order), prm, C, W)
