@@ -154,9 +154,10 @@ def lane_kernel(tol):
     Y = ys + np.outer(np.arange(L), [3.0, 5.0, -2.0, 1.5])
     C1, C2 = np.empty((L, 5, order + 1)), np.empty((5, order + 1, L))  # lanes: lane-minor
     W1, W2 = np.empty((L, cont.NWORK, order + 1)), np.empty((cont.NWORK, order + 1, L))
+    PT = np.ascontiguousarray(np.tile(prm, (L, 1)).T)  # the lane form's parameters: lane-minor
     n = 2000
     T = interleaved([(lambda: run_scalar(n, S, Y, prm, C1, W1), 1),
-                     (lambda: run_lanes(n, S, Y, prm, C2, W2), 1)], 7)
+                     (lambda: run_lanes(n, S, Y, PT, C2, W2), 1)], 7)
     same = np.array_equal(C1[:, :4], C2[:4].transpose(2, 0, 1))
     return T.min(axis=0) / (n * L), same, order
 

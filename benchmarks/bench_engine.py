@@ -81,6 +81,7 @@ def main() -> None:
     L = cont.LANES
     S = np.zeros(L)
     Y = np.tile(y, (L, 1))
+    PT = np.ascontiguousarray(np.tile(prm, (L, 1)).T)  # lane-minor parameters
     CT = np.zeros((5, ORDER + 1, L))
     WT = np.zeros((cont.NWORK, ORDER + 1, L))
     runs = {
@@ -88,7 +89,7 @@ def main() -> None:
                                                                     ORDER, prm, C, W),
         "engine, loop form": lambda r: _by_address(r, loop.address, y, ORDER, prm, C, W),
         "engine, 8 lanes (per trajectory)": lambda r: _lanes_by_address(r // L, lanes.address, S,
-                                                                        Y, ORDER, prm, CT, WT),
+                                                                        Y, ORDER, PT, CT, WT),
         "hand-written numba (method3)": lambda r: _hand(r, y, ORDER, prm, C, W),
     }
     for f in runs.values():

@@ -165,7 +165,8 @@ def test_rhs_written_once_equals_the_kernel_rhs():
 
 def test_lane_kernel_gives_the_scalar_kernels_numbers():
     """The 8-lane form computes, lane by lane, the scalar function's operations (no fast-math):
-    the same coefficients on every lane, the speed row too (the lanes' states differ)."""
+    the coefficients of the scalar kernel on every lane, the speed row too -- each lane with a
+    state and a parameter vector of its own (lane-minor parameters: a sweep over any key)."""
     import ctypes
     packed, _, y = _case_iii()
     order, L = 15, 8
@@ -174,17 +175,21 @@ def test_lane_kernel_gives_the_scalar_kernels_numbers():
     lanes = compile_program(prog, order, "lanes", lanes=L)
     Y = np.array([y + [10.0 * l, 3.0 * l, 0.5 * l, -0.25 * l] for l in range(L)])
     S = 1.0 + 0.1 * np.arange(L)
+    PL = np.array([packed * (1.0 + 0.01 * l) for l in range(L)])  # every parameter moved
+    PT = np.ascontiguousarray(PL.T)  # lane-minor
     CT = np.zeros((4, order + 1, L))
     WT = np.zeros((3, order + 1, L))
     p = ctypes.POINTER(ctypes.c_double)
     f = ctypes.CFUNCTYPE(None, p, p, ctypes.c_int64, p, p, ctypes.c_int64, p,
                          ctypes.c_int64)(lanes.address)
-    f(S.ctypes.data_as(p), Y.ctypes.data_as(p), order, packed.ctypes.data_as(p),
+    f(S.ctypes.data_as(p), Y.ctypes.data_as(p), order, PT.ctypes.data_as(p),
       CT.ctypes.data_as(p), (order + 1) * L, WT.ctypes.data_as(p), (order + 1) * L)
     for lane in range(L):
-        C, W = scalar.coefficients_and_outputs(S[lane], Y[lane], packed)
+        C, W = scalar.coefficients_and_outputs(S[lane], Y[lane], PL[lane])
         assert np.array_equal(CT[:, :, lane], C)
         assert np.array_equal(WT[2, :order, lane], W[2, :order])
+    C0, _ = scalar.coefficients_and_outputs(S[1], Y[1], PL[0])
+    assert not np.array_equal(CT[:, :, 1], C0)  # lane 1 did read its own parameters
 
 
 def _launch_state(formulation):

@@ -52,7 +52,8 @@ def test_lane_batch_equals_one_at_a_time(method, lane_form):
     kernel = cont.kernel_address(code, order)
     lane = cont.lane_kernel_address(code, order) if lane_form else 0
     OUT = np.empty((X0.shape[0], cont.B_COLUMNS))
-    cont.propagate_batch(kernel, lane, code, X0, True, PRM, GROUP, JOB, EVT, OUT)
+    spec = cont.batch_spec(kernel, lane, code, True)
+    cont.propagate_batch(spec, X0, PRM, GROUP, JOB, EVT, OUT)
     st = OUT[:, cont.B_STATUS]
     assert (st == cont.DONE).any() and (st == cont.EVENT).any()  # burn-outs and impacts
     # the lanes themselves: some climb past all nine altitudes and are handed back (REDO)
@@ -63,12 +64,52 @@ def test_lane_batch_equals_one_at_a_time(method, lane_form):
         phys[:] = X0[j, 0], X0[j, 1], X0[j, 2] * np.cos(g), X0[j, 2] * np.sin(g)
         to_series(code, phys, PRM[0], YS[j])
     R = np.empty((cont.LANES, 9))
-    cont.propagate_lanes(kernel, lane, code, YS, cont.LANES, PRM[0], JOB[0], EVT[0], R)
+    L = cont.LANES
+    cont.propagate_lanes(spec, YS, L, np.tile(PRM[0], (L, 1)), np.tile(JOB[0], (L, 1)),
+                         np.tile(EVT[0], (L, 1, 1)), R)
     assert (R[:, cont.R_STATUS] == cont.REDO).any() and (R[:, cont.R_STATUS] != cont.REDO).any()
     one = np.empty((1, cont.B_COLUMNS))
     for i in range(X0.shape[0]):
-        cont.propagate_batch(kernel, lane, code, X0[i:i + 1], True, PRM, GROUP[i:i + 1], JOB,
-                             EVT, one)
+        cont.propagate_batch(spec, X0[i:i + 1], PRM, GROUP[i:i + 1], JOB, EVT, one)
+        assert np.array_equal(OUT[i], one[0], equal_nan=True), (i, OUT[i] - one[0])
+
+
+@pytest.mark.parametrize("method", ["III", "I", "II"])
+def test_lanes_of_different_vehicles_equal_one_at_a_time(method):
+    """Every row a vehicle of its own (thrust, flow, propellant, drag, scale height: different burn
+    times, so that each lane has its own end and parameters): the lanes give every output bit
+    of the row run alone, burn-outs and ground impacts among them."""
+    from gravturn.prepared import prepare
+    rng = np.random.default_rng(11)
+    base = gt.preset("paper-regular")
+    keys = ["vehicle.thrust", "vehicle.mass_flow", "vehicle.propellant_mass", "vehicle.cd",
+            "environment.scale_height", "launch.gamma_deg"]
+    PRM, JOB, EVT, X0 = [], [], [], []
+    n = 21
+    for k in range(n):
+        row = [rng.uniform(1.2e7, 1.7e7), rng.uniform(1800.0, 2300.0),
+               rng.uniform(2.5e5, 3.0e5), rng.uniform(0.1, 0.3),
+               rng.uniform(2.0e4, 3.0e4), rng.uniform(20.0, 89.0) if k % 4 else 3.0]
+        import gravturn.sweeps as sw
+        case = sw.point_case(base, keys, row)
+        run = prepare(case, method, 1e-10, 100000)
+        PRM.append(run.prm)
+        JOB.append(run.job)
+        EVT.append(run.events)
+        X0.append([0.0, 0.0, case.launch.speed, row[-1]])
+    code, order = run.code, run.order
+    PRM, JOB, EVT, X0 = map(np.asarray, (PRM, JOB, EVT, X0))
+    assert len(set(JOB[:, cont.J_S1])) == n  # every lane its own end
+    spec = cont.batch_spec(cont.kernel_address(code, order), cont.lane_kernel_address(code, order),
+                           code, True)
+    OUT = np.empty((n, cont.B_COLUMNS))
+    cont.propagate_batch(spec, X0, PRM, np.arange(n), JOB, EVT, OUT)
+    st = OUT[:, cont.B_STATUS]
+    assert (st == cont.DONE).any() and (st == cont.EVENT).any()
+    one = np.empty((1, cont.B_COLUMNS))
+    for i in range(n):
+        cont.propagate_batch(spec, X0[i:i + 1], PRM[i:i + 1], np.zeros(1, np.int64),
+                             JOB[i:i + 1], EVT[i:i + 1], one)
         assert np.array_equal(OUT[i], one[0], equal_nan=True), (i, OUT[i] - one[0])
 
 
@@ -96,7 +137,10 @@ def test_lanes_equal_propagate_with_sampled_events_and_backwards(method):
     back[cont.J_S0], back[cont.J_S1] = job[cont.J_S1], job[cont.J_S0]
     for jb, first in ((job, True), (back, False)):
         R = np.empty((cont.LANES, 9))
-        cont.propagate_lanes(kernel, lane, code, YS, cont.LANES, prm, jb, evt, R)
+        L = cont.LANES
+        cont.propagate_lanes(cont.batch_spec(kernel, lane, code, False), YS, L,
+                             np.tile(prm, (L, 1)), np.tile(jb, (L, 1)), np.tile(evt, (L, 1, 1)),
+                             R)
         statuses = set()
         for j in range(cont.LANES):
             st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = cont.propagate(kernel, code, YS[j], prm,

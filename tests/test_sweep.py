@@ -302,8 +302,8 @@ def test_sweep_carries_the_warnings_of_simulate():
 
 def test_sweep_with_svml_runs_one_trajectory_per_group_and_still_equals_simulate(monkeypatch):
     """Where numba uses Intel's SVML (exp and log not the C library's to the bit), the sweep
-    gives every row its own group, so that none runs in the lane loop: the results stay equal
-    to simulate (and, here without SVML, to the lane loop's)."""
+    runs every row alone (lane width 1), so that none runs in the lane loop: the results stay
+    equal to simulate (and, here without SVML, to the lane loop's)."""
     from gravturn import _jit
     from gravturn.series import continuation as cont
     values = {"launch.gamma_deg": np.linspace(60, 89, 11), "vehicle.alpha_deg": [0.0, 1.5]}
@@ -311,14 +311,14 @@ def test_sweep_with_svml_runs_one_trajectory_per_group_and_still_equals_simulate
     seen = []
     real = cont.propagate_batch
 
-    def spy(kernel, lane_kernel, method, X0, polar, PRM, GROUP, JOB, EV, OUT):
-        seen.append(GROUP.copy())
-        return real(kernel, lane_kernel, method, X0, polar, PRM, GROUP, JOB, EV, OUT)
+    def spy(spec, X0, PRM, GROUP, JOB, EV, OUT):
+        seen.append(int(spec[cont.K_WIDTH]))
+        return real(spec, X0, PRM, GROUP, JOB, EV, OUT)
 
     monkeypatch.setattr(_jit, "SVML", True)
     monkeypatch.setattr(cont, "propagate_batch", spy)
     one = gt.sweep(PAPER, values, tol=1e-10, workers=1, progress=False)
-    assert seen and all(np.array_equal(g, np.arange(g.size)) for g in seen)
+    assert seen and all(w == 1 for w in seen)
     for name in ("status", "t", "x", "z", "u", "w", "mass", "n_steps", "error_estimate"):
         np.testing.assert_array_equal(getattr(one, name), getattr(lanes, name), err_msg=name)
     for i in range(len(one)):

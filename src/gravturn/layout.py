@@ -57,6 +57,13 @@ R_STATUS, R_STEPS, R_S, R_Q0, R_ERR, R_EVENT = 0, 1, 2, 3, 7, 8
 REDO = -2
 RUNNING = -1
 
+# The spec vector (int64) of the lane and batch loops (gravturn.series.batch.batch_spec): the
+# addresses of the method's coefficient kernel and of its lane kernel (0: none), the method
+# code, the lane width (1: every row alone) and whether the batch's start states are polar
+# (x, z, speed, gamma_deg).
+K_KERNEL, K_LANE_KERNEL, K_METHOD, K_WIDTH, K_POLAR = range(5)
+K_SIZE = 5
+
 # Columns of the output of gravturn.series.batch.propagate_batch.
 B_STATUS, B_STEPS, B_S, B_X, B_Z, B_U, B_W, B_ERR, B_T, B_EVENT = range(10)
 B_COLUMNS = 10

@@ -1,6 +1,6 @@
 """The building blocks of the generated kernels' LLVM IR (:mod:`.unrolled`, :mod:`.looped`):
 the value types, the polynomial degree of every series slot, a builder of values that are a
-double or a vector of doubles, the function of the kernel ABI with its parameters loaded, and a
+double or a vector of doubles, the function of the kernel ABI with its parameters loaded (per lane in the lane form), and a
 counted loop."""
 
 from __future__ import annotations
@@ -124,8 +124,13 @@ def prologue(prog: Program, name: str, lanes: int):
     b = ir.IRBuilder(fn.append_basic_block("entry"))
     V = Values(b, mod, lanes)
     slots = system.slots or tuple(range(len(system.params)))
-    params = [V.splat(b.load(b.gep(prm, [ir.Constant(I64, s)]), name=f"p_{p}"))
-              for s, p in zip(slots, system.params)]
+    if lanes == 1:
+        params = [b.load(b.gep(prm, [ir.Constant(I64, s)]), name=f"p_{p}")
+                  for s, p in zip(slots, system.params)]
+    else:  # lane-minor: parameter j of lane l at prm[slot_j * lanes + l]
+        vp = V.ty.as_pointer()
+        params = [b.load(b.bitcast(b.gep(prm, [ir.Constant(I64, s * lanes)]), vp), align=8,
+                         name=f"p_{p}") for s, p in zip(slots, system.params)]
     K: list = []
 
     def scalar(o):

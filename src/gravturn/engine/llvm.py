@@ -20,8 +20,9 @@ The *lane* form (``lanes=L``) computes ``L`` expansions at once, one per SIMD la
            double *CT, int64_t c_stride, double *WT, int64_t w_stride)
 
 with ``t_k[l]``, ``Y[l * nstate + i]`` and the lane-minor outputs
-``CT[i * c_stride + n * L + l]``, ``WT[row * w_stride + n * L + l]``; the parameters are
-shared.  Each vector operation is, lane by lane, the scalar function's operation, so a lane
+``CT[i * c_stride + n * L + l]``, ``WT[row * w_stride + n * L + l]``, and the parameters
+lane-minor too, parameter ``j`` of lane ``l`` at ``prm[slot_j * L + l]`` (every lane may fly a
+vehicle of its own: a sweep or Monte Carlo over any case key).  Each vector operation is, lane by lane, the scalar function's operation, so a lane
 gives the numbers of the scalar kernel (``exp`` and ``sqrt`` per lane).
 
 The arithmetic is plain IEEE (no fast-math: nothing is reassociated or contracted); sums are

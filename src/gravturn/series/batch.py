@@ -1,5 +1,5 @@
-"""The sweep kernel :func:`propagate_batch`: many trajectories to their end states, the
-consecutive rows of one vehicle ``LANES`` at a time through
+"""The sweep kernel :func:`propagate_batch`: many trajectories to their end states, each with
+its own vehicle or sharing one, ``LANES`` consecutive rows at a time through
 :func:`gravturn.series.lanes.propagate_lanes`, a row alone through
 :func:`gravturn.series.stepping.propagate`, bit for bit as one-at-a-time runs."""
 
@@ -9,15 +9,16 @@ import math
 
 import numpy as np
 
-from .._jit import kernel
+from .._jit import inline_kernel, kernel
 from ..layout import (B_COLUMNS, B_ERR, B_EVENT, B_S, B_STATUS, B_STEPS, B_T, B_U, B_W, B_X, B_Z,
-                      DONE, EVENT)
+                      DONE, EVENT, K_KERNEL, K_LANE_KERNEL, K_METHOD, K_POLAR, K_SIZE, K_WIDTH)
 from .lanes import LANES, R_ERR, R_EVENT, R_Q0, R_S, R_STATUS, R_STEPS, REDO, propagate_lanes
 from .stepping import burnout_physical, propagate, summed_error
 from .variables import time_of, to_physical, to_series
 
 __all__ = ["B_STATUS", "B_STEPS", "B_S", "B_X", "B_Z", "B_U", "B_W", "B_ERR", "B_T", "B_EVENT",
-           "B_COLUMNS", "cos_sin_deg", "batch_row", "propagate_batch"]
+           "B_COLUMNS", "K_KERNEL", "K_LANE_KERNEL", "K_METHOD", "K_WIDTH", "K_POLAR", "K_SIZE",
+           "cos_sin_deg", "batch_row", "batch_spec", "start_row", "copy_row", "propagate_batch"]
 
 
 
@@ -64,56 +65,87 @@ def batch_row(method, prm, end, ys, ye, row):
     row[B_EVENT] = event if st == EVENT else -1
 
 
+def batch_spec(kernel: int, lane_kernel: int, method: int, polar: bool,
+               width: int = LANES) -> np.ndarray:
+    """The ``spec`` of :func:`propagate_batch` and :func:`propagate_lanes`: the addresses of the
+    coefficient kernel and the lane kernel (0: lane by lane by the scalar one), the method
+    code, whether the start states are polar, and the lane width (1: every row alone)."""
+    spec = np.zeros(K_SIZE, dtype=np.int64)
+    spec[K_KERNEL], spec[K_LANE_KERNEL], spec[K_METHOD] = kernel, lane_kernel, method
+    spec[K_WIDTH], spec[K_POLAR] = width, 1 if polar else 0
+    return spec
+
+
 @kernel
-def propagate_batch(kernel, lane_kernel, method, X0, polar, PRM, GROUP, JOB, EV, OUT):
+def start_row(polar, x0, prm, method, phys, ys):
+    """The start ``ys`` (the method's variables) of a batch row whose physical start is
+    ``x0 = (x, z, u, w)`` or, ``polar``, ``(x, z, speed, gamma_deg)``, turned into ``u = speed
+    cos(gamma)``, ``w = speed sin(gamma)`` exactly as :meth:`gravturn.Launch.from_speed`
+    does (``phys``: a scratch vector of 4)."""
+    phys[0] = x0[0]
+    phys[1] = x0[1]
+    if polar:
+        c, sn = cos_sin_deg(x0[3])
+        phys[2] = x0[2] * c
+        phys[3] = x0[2] * sn
+    else:
+        phys[2] = x0[2]
+        phys[3] = x0[3]
+    to_series(method, phys, prm, ys)
+
+
+@inline_kernel
+def copy_row(A, g, B, j):
+    """``B[j] = A[g]`` for rows of 2-D arrays (a loop: numba's slice assignment costs more)."""
+    for c in range(A.shape[1]):
+        B[j, c] = A[g, c]
+
+
+@kernel
+def propagate_batch(spec, X0, PRM, GROUP, JOB, EV, OUT):
     """:func:`~gravturn.series.stepping.propagate` for many initial states, to the end state
     only (the sweep kernel).
 
-    Row ``i`` starts from the physical state ``X0[i] = (x, z, u, w)`` -- or, with ``polar``,
-    ``(x, z, speed, gamma_deg)``, turned into ``u = speed cos(gamma)``, ``w = speed sin(gamma)``
-    exactly as :meth:`gravturn.Launch.from_speed` does -- with the parameters ``PRM[g]``, job
-    ``JOB[g]`` and linearised events ``EV[g]`` of its group ``g = GROUP[i]`` (trajectories that
-    share a vehicle share a group).  ``OUT[i]`` receives (status, number of steps, independent
+    Row ``i`` starts from the physical state ``X0[i]`` (:func:`start_row`; ``spec`` of
+    :func:`batch_spec` says whether it is polar) with the parameters ``PRM[g]``, job
+    ``JOB[g]`` and linearised events ``EV[g]`` of its group ``g = GROUP[i]`` (trajectories
+    that share a vehicle may share a group; every row may have a group of its own: a Monte
+    Carlo over vehicle keys).  ``OUT[i]`` receives (status, number of steps, independent
     variable reached, x, z, u, w, summed error estimate, time reached, index of the terminal
     event or -1): at burn-out the state converted as
     :func:`~gravturn.series.stepping.burnout_physical` does, after a terminal event as
     :func:`~gravturn.series.variables.to_physical` does -- the operations of the
     single-trajectory path of :func:`gravturn.simulate`, so that a sweep reproduces
-    one-at-a-time runs exactly.  Consecutive rows of one group run ``LANES`` at a time in lock
-    step (:func:`propagate_lanes`, the same steps as ``propagate``); a row alone in its run of
-    a group goes through ``propagate`` itself; ``kernel``, ``lane_kernel``: the addresses of
-    the method's coefficient kernels (:mod:`gravturn.series.kernels`).  No Python object is touched: the loop runs
-    without the GIL.
+    one-at-a-time runs exactly.  Consecutive rows run ``spec[K_WIDTH]`` (at most ``LANES``)
+    at a time in lock step (:func:`propagate_lanes`, the same steps as ``propagate``), each
+    lane with its row's parameters, job and events; a row alone goes through ``propagate``
+    itself.  No Python object is touched: the loop runs without the GIL.
     """
-    phys = np.empty(4)
+    kernel, method = spec[K_KERNEL], spec[K_METHOD]
+    polar = spec[K_POLAR] != 0
+    width = min(spec[K_WIDTH], LANES)
     ys = np.empty(4)
     ye = np.empty(4)
+    phys = np.empty(4)
     YS = np.empty((LANES, 4))
+    PL = np.empty((LANES, PRM.shape[1]))
+    JL = np.empty((LANES, JOB.shape[1]))
+    EL = np.empty((LANES, EV.shape[1], EV.shape[2]))
     R = np.empty((LANES, 9))
     n_rows = X0.shape[0]
     i = 0
     while i < n_rows:
-        g = GROUP[i]
-        prm = PRM[g]
-        m = 1
-        while m < LANES and i + m < n_rows and GROUP[i + m] == g:
-            m += 1
-        for j in range(m):
-            phys[0] = X0[i + j, 0]
-            phys[1] = X0[i + j, 1]
-            if polar:
-                c, sn = cos_sin_deg(X0[i + j, 3])
-                phys[2] = X0[i + j, 2] * c
-                phys[3] = X0[i + j, 2] * sn
-            else:
-                phys[2] = X0[i + j, 2]
-                phys[3] = X0[i + j, 3]
-            to_series(method, phys, prm, YS[j])
+        m = min(width, n_rows - i)
+        for j in range(LANES if m > 1 else 1):  # lanes m.. (padding): copies of the first
+            g = GROUP[i + j] if j < m else GROUP[i]
+            copy_row(PRM, g, PL, j)
+            copy_row(JOB, g, JL, j)
+            for e in range(EV.shape[1]):
+                for c in range(EV.shape[2]):
+                    EL[j, e, c] = EV[g, e, c]
+            start_row(polar, X0[i + j] if j < m else X0[i], PL[j], method, phys, YS[j])
         if m > 1:
-            for j in range(m, LANES):  # padding lanes: a copy of a real one
-                for c4 in range(4):
-                    YS[j, c4] = YS[0, c4]
-            propagate_lanes(kernel, lane_kernel, method, YS, m, prm, JOB[g], EV[g], R)
+            propagate_lanes(spec, YS, m, PL, JL, EL, R)
         for j in range(m):
             if m > 1 and R[j, R_STATUS] != REDO:
                 for c4 in range(4):
@@ -121,13 +153,13 @@ def propagate_batch(kernel, lane_kernel, method, X0, polar, PRM, GROUP, JOB, EV,
                 end = (int(R[j, R_STATUS]), int(R[j, R_STEPS]), R[j, R_S], R[j, R_ERR],
                        int(R[j, R_EVENT]))
             else:
-                st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = propagate(kernel, method, YS[j], prm,
-                                                                     JOB[g], EV[g])
+                st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = propagate(kernel, method, YS[j], PL[j],
+                                                                     JL[j], EL[j])
                 ys[0] = q0
                 ys[1] = q1
                 ys[2] = q2
                 ys[3] = q3
                 event = int(EVR[EVR.shape[0] - 1, 0]) if EVR.shape[0] > 0 else -1
                 end = (st, n, s_end, summed_error(BLOCK, n), event)
-            batch_row(method, prm, end, ys, ye, OUT[i + j])
+            batch_row(method, PL[j], end, ys, ye, OUT[i + j])
         i += m

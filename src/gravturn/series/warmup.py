@@ -11,7 +11,7 @@ import numpy as np
 from .. import _jit
 from .._announce import announce
 from ..layout import I_A, I_C, I_CAE, I_ELL, I_KA, I_M0, I_T, N_PARAMS
-from .batch import B_COLUMNS, propagate_batch
+from .batch import B_COLUMNS, batch_spec, propagate_batch
 from .event_location import linearize_events
 from .job import METHOD_III, make_job
 from .kernels import kernel_address, lane_kernel_address
@@ -60,8 +60,8 @@ def batch_loop(order: int) -> None:
     def call():
         prm, job, ev = _tiny(order)
         X0 = np.array([[0.0, 1.0, 0.7, 45.0], [0.0, 1.0, 0.7, 40.0]])
-        propagate_batch(kernel_address(METHOD_III, order),
-                        lane_kernel_address(METHOD_III, order), METHOD_III, X0, True,
-                        prm[None, :].copy(), np.zeros(2, dtype=np.int64), job[None, :].copy(),
-                        ev[None].copy(), np.empty((2, B_COLUMNS)))
+        spec = batch_spec(kernel_address(METHOD_III, order),
+                          lane_kernel_address(METHOD_III, order), METHOD_III, True)
+        propagate_batch(spec, X0, prm[None, :].copy(), np.zeros(2, dtype=np.int64),
+                        job[None, :].copy(), ev[None].copy(), np.empty((2, B_COLUMNS)))
     _once("batch", "compiling the batch loop of sweeps (once per machine)", call)

@@ -235,15 +235,11 @@ class _ChunkRun:
         B = np.empty((rows_b.size, cont.B_COLUMNS))
         PRM_a, JOB_a = np.asarray(batch.prm), np.asarray(batch.job)
         EVT_a = np.asarray(batch.evt).reshape(len(batch.evt), n_ev, -1)
-        groups = gidx
-        if _jit.SVML:
-            # numba would vectorise exp and log across the lanes with SVML (not the C
-            # library's bits): one trajectory per group, so that every row takes the
-            # one-trajectory loop of simulate
-            PRM_a, JOB_a, EVT_a = PRM_a[gidx], JOB_a[gidx], EVT_a[gidx]
-            groups = np.arange(gidx.size, dtype=np.int64)
-        cont.propagate_batch(kernel, lane_kernel, batch.code, np.concatenate(batch.x0), True,
-                             PRM_a, groups, JOB_a, EVT_a, B)
+        # numba would vectorise exp and log across the lanes with SVML (not the C library's
+        # bits): then every row runs alone, the one-trajectory loop of simulate
+        spec = cont.batch_spec(kernel, lane_kernel, batch.code, True,
+                               1 if _jit.SVML else cont.LANES)
+        cont.propagate_batch(spec, np.concatenate(batch.x0), PRM_a, gidx, JOB_a, EVT_a, B)
         # burn-out, ground impact or speed zero (rows 0 and 1 of the event table): what
         # simulate's lean path gives, with the same conversions; any other end goes through
         # simulate itself
