@@ -124,46 +124,71 @@ def pack_arc(env, engine: ArcEngine, aero: Aerodynamics, *, m_start: float, t_st
     The dimensionless parameters of methods I and II (a, b_ij, f_ij, v*; eqs 12a, 13, 14, 18a)
     are formed with ``m_start`` in place of m0, so that ``tau = c (t - t_start)/m_start`` is the
     burned fraction of the arc.  ``z_ref`` is the altitude where the density is ``env.rho0``.
+
+    Any number of ``env``, ``engine`` (but its rates), ``aero`` and ``m_start`` may be a numpy
+    array (one value per point of a sweep): the result is then one row per point, each row the
+    very bits the scalar call gives (the same operations; trigonometry by
+    :func:`gravturn.model.cos_sin_deg` on each distinct angle).
     """
     thrust, mass_flow = engine.thrust, engine.mass_flow
     alpha_deg, eps_deg = engine.alpha_deg, engine.eps_deg
     area, cd, cl = aero.area, aero.cd, aero.cl
-    ca, sa = cos_sin_deg(alpha_deg)
+    ca, sa = _cos_sin_deg(alpha_deg)
     A, B = cd * ca + cl * sa, cl * ca - cd * sa
-    cae, sae = cos_sin_deg(alpha_deg + eps_deg)
-    ell = env.scale_height
-    p = np.zeros(N_PARAMS)
-    p[I_T] = thrust
-    p[I_C] = mass_flow
-    p[I_M0] = m_start
-    p[I_T0] = t_start
-    p[I_KA] = 0.5 * env.rho0 * area
-    p[I_A] = A
-    p[I_B] = B
-    p[I_CAE] = cae
-    p[I_SAE] = sae
-    p[I_G] = env.g
-    p[I_ELL] = ell
-    p[I_Z0] = z_ref
-    p[I_X0] = x_ref
-    p[I_AL] = math.radians(alpha_deg)
-    p[I_AE] = math.radians(alpha_deg + eps_deg)
-    p[I_CD] = cd
-    p[I_CL] = cl
+    cae, sae = _cos_sin_deg(alpha_deg + eps_deg)
+    ell, g, rho0 = env.scale_height, env.g, env.rho0
+    shape = np.broadcast(thrust, mass_flow, m_start, A, B, cae, ell, g, rho0, area).shape
+    p = np.zeros(shape + (N_PARAMS,))
+    p[..., I_T] = thrust
+    p[..., I_C] = mass_flow
+    p[..., I_M0] = m_start
+    p[..., I_T0] = t_start
+    p[..., I_KA] = 0.5 * rho0 * area
+    p[..., I_A] = A
+    p[..., I_B] = B
+    p[..., I_CAE] = cae
+    p[..., I_SAE] = sae
+    p[..., I_G] = g
+    p[..., I_ELL] = ell
+    p[..., I_Z0] = z_ref
+    p[..., I_X0] = x_ref
+    p[..., I_AL] = alpha_deg * _RADIANS  # math.radians' operation
+    p[..., I_AE] = (alpha_deg + eps_deg) * _RADIANS
+    p[..., I_CD] = cd
+    p[..., I_CL] = cl
     if engine.varies:
-        p[I_VARY] = 1.0
-        p[I_DT] = engine.thrust_rate
-        p[I_DC] = engine.mass_flow_rate
-        p[I_DAL] = math.radians(engine.alpha_deg_rate)
-        p[I_DAE] = math.radians(engine.alpha_deg_rate + engine.eps_deg_rate)
-    if mass_flow > 0.0:
+        p[..., I_VARY] = 1.0
+        p[..., I_DT] = engine.thrust_rate
+        p[..., I_DC] = engine.mass_flow_rate
+        p[..., I_DAL] = math.radians(engine.alpha_deg_rate)
+        p[..., I_DAE] = math.radians(engine.alpha_deg_rate + engine.eps_deg_rate)
+    flowing = np.asarray(mass_flow > 0.0)
+    if flowing.all():
         b = m_start * thrust / (mass_flow ** 2 * ell)
-        f = env.rho0 * area * ell / (2.0 * m_start)
-        p[I_VSTAR] = mass_flow * ell / m_start
-        p[I_AW] = m_start ** 2 * env.g / (mass_flow ** 2 * ell)
-        p[I_B11], p[I_B12], p[I_B21], p[I_B22] = b * cae, -b * sae, b * sae, b * cae
-        p[I_F11], p[I_F12], p[I_F21], p[I_F22] = f * A, f * B, -f * B, f * A
+        f = rho0 * area * ell / (2.0 * m_start)
+        p[..., I_VSTAR] = mass_flow * ell / m_start
+        p[..., I_AW] = m_start ** 2 * g / (mass_flow ** 2 * ell)
+        p[..., I_B11], p[..., I_B12], p[..., I_B21], p[..., I_B22] = \
+            b * cae, -b * sae, b * sae, b * cae
+        p[..., I_F11], p[..., I_F12], p[..., I_F21], p[..., I_F22] = f * A, f * B, -f * B, f * A
+    elif flowing.any():
+        raise ValueError("pack_arc: points with and without a mass flow in one call")
     return p
+
+
+#: ``math.radians(x)`` is ``x * (pi / 180)``, this very double.
+_RADIANS = math.pi / 180.0
+
+
+def _cos_sin_deg(angle_deg):
+    """:func:`gravturn.model.cos_sin_deg` of an angle, or of each element of an array (each
+    distinct value once)."""
+    if np.ndim(angle_deg) == 0:
+        return cos_sin_deg(angle_deg)
+    values, where = np.unique(angle_deg, return_inverse=True)
+    cs = np.array([cos_sin_deg(float(a)) for a in values])
+    shape = np.shape(angle_deg)
+    return cs[where, 0].reshape(shape), cs[where, 1].reshape(shape)
 
 
 def mass_of(prm, t):

@@ -23,6 +23,7 @@ from ..errors import InputError
 from ..model import Case
 from ..trajectory import State, Status
 from .outputs import BURNOUT, CODE_OF, COLUMN, END_STATE, INVALID, N_OUT
+from .family import FamilyInputs, accepted, family_fields, family_inputs, is_family_key
 from .points import VELOCITY_KEYS, base_dict, describe, point_dict
 
 __all__ = ["run_chunk", "run_job", "ChunkJob", "RunPath", "simulate_run_path"]
@@ -85,18 +86,32 @@ def simulate_run_path() -> RunPath:
 
 @dataclass
 class _Batch:
-    """The points of a chunk that go through the compiled batch loop, by group: the start
-    state of each row, its point index and group, and each group's kernel inputs."""
+    """The points of a chunk that go through the compiled batch loop, by block: the start
+    state of each row, its point index and group, and the kernel inputs of each group (a
+    block of groups: one for the points that share a vehicle, one per point of a family)."""
 
     code: int = 0
+    n_groups: int = 0
     x0: list[np.ndarray] = field(default_factory=list)
     rows: list[np.ndarray] = field(default_factory=list)
     gid: list[np.ndarray] = field(default_factory=list)
     prm: list[np.ndarray] = field(default_factory=list)
     job: list[np.ndarray] = field(default_factory=list)
     evt: list[np.ndarray] = field(default_factory=list)
-    t1: list[float] = field(default_factory=list)
-    m1: list[float] = field(default_factory=list)
+    t1: list[np.ndarray] = field(default_factory=list)
+    m1: list[np.ndarray] = field(default_factory=list)
+
+    def add(self, code: int, inputs: FamilyInputs, x0: np.ndarray, rows: np.ndarray,
+            gid: np.ndarray) -> None:
+        """Add the groups ``inputs`` (one row each) and the points ``rows`` flying them (start
+        states ``x0``, groups ``gid`` counted within ``inputs``)."""
+        self.code = code
+        for store, block in zip((self.prm, self.job, self.evt, self.t1, self.m1), inputs):
+            store.append(block)
+        self.x0.append(x0)
+        self.rows.append(rows)
+        self.gid.append(gid + self.n_groups)
+        self.n_groups += inputs.prm.shape[0]
 
 
 def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: float, method: str,
@@ -112,8 +127,9 @@ def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: flo
     """
     run = _ChunkRun(case_text, names, values, tol, method, max_steps)
     batch = _Batch()
-    for rows in run.groups():
-        run.add_group(rows, batch)
+    if not run.add_family(batch):
+        for rows in run.groups():
+            run.add_group(rows, batch)
     if batch.rows:
         run.run_batch(batch)
     return run.out, run.messages
@@ -182,6 +198,48 @@ class _ChunkRun:
         except InputError:
             return None  # each point's own validation explains
 
+    def starts(self, rows: np.ndarray, launch: dict) -> tuple[np.ndarray, np.ndarray]:
+        """The polar start ``(speed, gamma_deg)`` of the points ``rows`` (their launch
+        velocity keys over the case's ``launch`` table) and the points the batch loop can
+        start: the checks of Launch.from_speed for a regular start; other points take the
+        general path (a start below 1 m/s is nearly rest: simulate warns, and so does the
+        sweep)."""
+        S = np.full(rows.size, float(launch["speed"]))
+        gd0 = launch.get("gamma_deg")
+        GD = np.full(rows.size, math.nan if gd0 is None else float(gd0))
+        for j in self.vel:
+            (S if self.names[j] == "launch.speed" else GD)[:] = self.values[rows, j]
+        ok = (S >= 1.0) & (S <= 1.0e5) & (GD > -180.0) & (GD <= 180.0)
+        return np.column_stack([S, GD]), ok
+
+    def add_family(self, batch: _Batch) -> bool:
+        """Add every point to the batch at once when the keys other than the launch velocity
+        are vehicle and environment numbers (:mod:`.family`) of a case the batch loop flies:
+        validated and packed on arrays; a point the checks reject takes the general path (its
+        message).  False (nothing done) for any other sweep."""
+        struct = [k for k in self.names if k not in VELOCITY_KEYS]
+        if not struct or not all(is_family_key(k) for k in struct):
+            return False
+        gcase = self.batch_case(self.base)
+        if gcase is None:
+            return False
+        n = self.values.shape[0]
+        fields = family_fields(gcase, self.names, self.values)
+        rows = np.arange(n)
+        polar, ok = self.starts(rows, self.base.get("launch", {}))
+        ok &= accepted(fields, n)
+        for i in rows[~ok]:
+            self.general(int(i))
+        take = rows[ok]
+        if take.size:
+            code, _, job, _ = self.path.prepare(gcase, self.method, self.tol, self.max_steps)
+            la = gcase.launch
+            x0 = np.column_stack([np.full(take.size, la.x0), np.full(take.size, la.z0),
+                                  polar[take]])
+            batch.add(code, family_inputs(gcase, fields, take, code, job), x0, take,
+                      np.arange(take.size, dtype=np.int64))
+        return True
+
     def add_group(self, rows: np.ndarray, batch: _Batch) -> None:
         """Add the points ``rows`` of one group to the batch, or run them by simulate."""
         d = point_dict(self.base, self.names, self.values[rows[0]])
@@ -190,33 +248,19 @@ class _ChunkRun:
             for i in rows:
                 self.general(int(i))
             return
-        launch = d.get("launch", {})
         la = gcase.launch
-        code, prm, job, evt = self.path.prepare(gcase, self.method, self.tol, self.max_steps)
-        S = np.full(rows.size, float(launch["speed"]))
-        gd0 = launch.get("gamma_deg")
-        GD = np.full(rows.size, math.nan if gd0 is None else float(gd0))
-        for j in self.vel:
-            (S if self.names[j] == "launch.speed" else GD)[:] = self.values[rows, j]
-        # the checks of Launch.from_speed for a regular start; other points: the general path
-        # (a start below 1 m/s is nearly rest: simulate warns, and so does the sweep)
-        ok = (S >= 1.0) & (S <= 1.0e5) & (GD > -180.0) & (GD <= 180.0)
+        polar, ok = self.starts(rows, d.get("launch", {}))
         for i in rows[~ok]:
             self.general(int(i))
         if not ok.any():
             return
-        g = len(batch.prm)
-        batch.code = code
-        batch.prm.append(prm)
-        batch.job.append(job)
-        batch.evt.append(evt)
-        batch.t1.append(gcase.t1)
+        code, prm, job, evt = self.path.prepare(gcase, self.method, self.tol, self.max_steps)
         v = gcase.vehicle
-        batch.m1.append(v.m0 - v.propellant_mass)
+        inputs = FamilyInputs(prm[None], job[None], evt[None], np.array([gcase.t1]),
+                              np.array([v.m0 - v.propellant_mass]))
         k = int(ok.sum())
-        batch.x0.append(np.column_stack([np.full(k, la.x0), np.full(k, la.z0), S[ok], GD[ok]]))
-        batch.rows.append(rows[ok])
-        batch.gid.append(np.full(k, g, dtype=np.int64))
+        x0 = np.column_stack([np.full(k, la.x0), np.full(k, la.z0), polar[ok]])
+        batch.add(code, inputs, x0, rows[ok], np.zeros(k, dtype=np.int64))
 
     def run_batch(self, batch: _Batch) -> None:
         """Fly the batch in the compiled batch loop and write its ends; a row that ends
@@ -227,14 +271,13 @@ class _ChunkRun:
         kernel = cont.kernel_address(batch.code, order)
         lane_kernel = cont.lane_kernel_address(batch.code, order)
         warmup.batch_loop(order)
-        n_ev = batch.evt[0].shape[0]
-        if any(e.shape != batch.evt[0].shape for e in batch.evt):  # pragma: no cover
+        if any(e.shape[1:] != batch.evt[0].shape[1:] for e in batch.evt):  # pragma: no cover
             raise RuntimeError("sweep: event tables of different sizes")  # one per method
         rows_b = np.concatenate(batch.rows)
         gidx = np.concatenate(batch.gid)
         B = np.empty((rows_b.size, cont.B_COLUMNS))
-        PRM_a, JOB_a = np.asarray(batch.prm), np.asarray(batch.job)
-        EVT_a = np.asarray(batch.evt).reshape(len(batch.evt), n_ev, -1)
+        PRM_a, JOB_a = np.concatenate(batch.prm), np.concatenate(batch.job)
+        EVT_a = np.concatenate(batch.evt)
         # numba would vectorise exp and log across the lanes with SVML (not the C library's
         # bits): then every row runs alone, the one-trajectory loop of simulate
         spec = cont.batch_spec(kernel, lane_kernel, batch.code, True,
@@ -256,8 +299,8 @@ class _ChunkRun:
         from ..series import continuation as cont
         OUT, C = self.out, COLUMN
         done, zero = Bt[:, cont.B_STATUS] == cont.DONE, Bt[:, cont.B_EVENT] == 1
-        P = np.asarray(batch.prm)[gidx]
-        t_end = np.where(done, np.asarray(batch.t1)[gidx], Bt[:, cont.B_T])
+        P = np.concatenate(batch.prm)[gidx]
+        t_end = np.where(done, np.concatenate(batch.t1)[gidx], Bt[:, cont.B_T])
         OUT[r, C["status"]] = np.where(done, BURNOUT, np.where(
             zero, CODE_OF["speed_zero"], CODE_OF["ground_impact"]))
         OUT[r, C["n_steps"]] = Bt[:, cont.B_STEPS]
@@ -266,7 +309,7 @@ class _ChunkRun:
         OUT[r, C["z"]] = Bt[:, cont.B_Z]
         OUT[r, C["u"]] = np.where(zero, 0.0, Bt[:, cont.B_U])
         OUT[r, C["w"]] = np.where(zero, 0.0, Bt[:, cont.B_W])
-        OUT[r, C["mass"]] = np.where(done, np.asarray(batch.m1)[gidx], mass_of(P, t_end))
+        OUT[r, C["mass"]] = np.where(done, np.concatenate(batch.m1)[gidx], mass_of(P, t_end))
         OUT[r, C["error_estimate"]] = Bt[:, cont.B_ERR]
         ends = r[~done]
         impact = OUT[ends, C["status"]] == CODE_OF["ground_impact"]

@@ -1,0 +1,145 @@
+"""The points of a sweep that differ in vehicle and environment numbers (and the launch
+velocity) validated and packed all at once: the case checks and the packing of the kernel
+inputs (:func:`gravturn.dynamics.pack_arc`, the job, the event table) written on arrays for
+one family of cases -- one stage without schedule, a regular start, a series method -- so
+that a sweep or a Monte Carlo over ``vehicle.thrust``, ``vehicle.cd``,
+``environment.scale_height``, ... runs on the batch loop at the cost of a sweep over launch
+angles, without a case object per point.
+
+Every accepted point gets the very kernel inputs :func:`gravturn.simulate` of that point
+would use (the same operations, element by element; tests/test_sweep_family.py checks bit
+equality and that the accepted points are exactly those the case accepts).  A point the
+checks reject is left to the caller, which runs it through the case's own validation for its
+message.
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple, Sequence
+
+import numpy as np
+
+from .. import events as ev
+from ..dynamics import Aerodynamics, ArcEngine, pack_arc
+from ..layout import I_ELL, I_VSTAR, J_FLOOR, J_S1, METHOD_I, METHOD_II, METHOD_III
+from ..model import Case
+from ..model.checks import FLOORS, MAX_BURN_TIME, MIN_BURN_TIME
+from ..model.environment import ENV_RANGES
+from ..model.vehicle import VEHICLE_RANGES
+from ..series import continuation as cont
+
+__all__ = ["FAMILY_RANGES", "is_family_key", "FamilyInputs", "family_fields", "accepted",
+           "family_inputs"]
+
+#: The sections and fields whose values the family packs on arrays, with their ranges.
+FAMILY_RANGES = {"vehicle": VEHICLE_RANGES, "environment": ENV_RANGES}
+
+
+def is_family_key(key: str) -> bool:
+    """True for a ``section.field`` key of :data:`FAMILY_RANGES`."""
+    section, _, name = key.partition(".")
+    return name in FAMILY_RANGES.get(section, ())
+
+
+def family_fields(case: Case, names: Sequence[str], values: np.ndarray) -> dict[str, dict]:
+    """The fields of every point, by section: the column of ``values`` for a swept key (a
+    float array, one value per point), the case's own value (a float) otherwise."""
+    out = {sec: {f: float(getattr(getattr(case, sec), f)) for f in ranges}
+           for sec, ranges in FAMILY_RANGES.items()}
+    for j, key in enumerate(names):
+        if is_family_key(key):
+            section, _, name = key.partition(".")
+            out[section][name] = np.asarray(values[:, j], dtype=float)
+    return out
+
+
+def _in_range(v, rule, floor) -> np.ndarray:
+    """The points whose value passes :func:`gravturn.model.checks.check_field` (finite, in
+    the rule's range, at least the floor)."""
+    lo, hi, lo_open, hi_open, _ = rule
+    ok = np.isfinite(v)
+    with np.errstate(invalid="ignore"):
+        if lo is not None:
+            ok &= (v > lo) if lo_open else (v >= lo)
+        if hi is not None:
+            ok &= (v < hi) if hi_open else (v <= hi)
+        if floor is not None:
+            ok &= v >= floor
+    return ok
+
+
+def accepted(fields: dict[str, dict], n: int) -> np.ndarray:
+    """The points (of ``n``) whose vehicle and environment the case accepts: every field's
+    range (:data:`FAMILY_RANGES`, :data:`~gravturn.model.checks.FLOORS`) and the vehicle's
+    own checks (propellant below the mass at ignition, burn time within
+    ``MIN_BURN_TIME .. MAX_BURN_TIME``)."""
+    ok = np.ones(n, dtype=bool)
+    for section, ranges in FAMILY_RANGES.items():
+        for name, rule in ranges.items():
+            ok &= _in_range(np.asarray(fields[section][name], dtype=float), rule,
+                            FLOORS.get((section, name)))
+    v = fields["vehicle"]
+    with np.errstate(all="ignore"):
+        ok &= np.asarray(v["propellant_mass"] < v["m0"])
+        burn = np.asarray(v["propellant_mass"] / v["mass_flow"])
+        ok &= (burn >= MIN_BURN_TIME) & (burn <= MAX_BURN_TIME)
+    return np.broadcast_to(ok, (n,)).copy()
+
+
+class FamilyInputs(NamedTuple):
+    """The batch loop's inputs of the accepted points: one row each."""
+
+    prm: np.ndarray  # (k, N_PARAMS) packed parameters
+    job: np.ndarray  # (k, JOB_SIZE) job vectors
+    events: np.ndarray  # (k, n_events, EV_COLUMNS) linearised event tables
+    t1: np.ndarray  # (k,) burn-out times, s
+    m1: np.ndarray  # (k,) burn-out masses, kg
+
+
+def family_inputs(case: Case, fields: dict[str, dict], rows: np.ndarray, code: int,
+                  job: np.ndarray) -> FamilyInputs:
+    """The kernel inputs of the points ``rows`` (accepted ones) of the family of ``case``,
+    with the operations of :func:`gravturn.prepared.prepare` (``job``: the case's own job
+    vector, the template whose end and floors each point replaces)."""
+    v = {k: _take(x, rows) for k, x in fields["vehicle"].items()}
+    e = {k: _take(x, rows) for k, x in fields["environment"].items()}
+    k = rows.size
+    la = case.launch
+
+    class Env(NamedTuple):
+        g: object
+        rho0: object
+        scale_height: object
+
+    prm = pack_arc(Env(e["g"], e["rho0"], e["scale_height"]),
+                   ArcEngine(v["thrust"], v["mass_flow"], v["alpha_deg"], v["eps_deg"]),
+                   Aerodynamics(v["area"], v["cd"], v["cl"]),
+                   m_start=v["m0"], t_start=la.t0, x_ref=la.x0, z_ref=la.z0)
+    prm = np.broadcast_to(prm, (k, prm.shape[-1])).copy()
+    m0, left, c = v["m0"], v["propellant_mass"], v["mass_flow"]
+    # Stage.intervals' exhaustion time of a constant flow: the same operations
+    burn = 0.0 + 2.0 * left / (c + np.sqrt(np.maximum(c * c + 2.0 * 0.0 * left, 0.0)))
+    s1 = {METHOD_III: burn, METHOD_I: left / m0, METHOD_II: (m0 - left) / m0}[code]
+    JOB = np.tile(job, (k, 1))
+    JOB[:, J_S1] = s1
+    if code != METHOD_III:  # gravturn.series.variables.floors
+        ell, vs = prm[:, I_ELL], prm[:, I_VSTAR]
+        JOB[:, J_FLOOR] = 1.0 / ell
+        JOB[:, J_FLOOR + 1] = 0.0
+        JOB[:, J_FLOOR + 2] = 1.0 / vs
+        JOB[:, J_FLOOR + 3] = 1.0 / vs
+    _, _, table = ev.build(case.events, series=True)
+    if code == METHOD_III:  # method III's linear forms read no parameter
+        one = cont.linearize_events(table, code, prm[0])
+        EVT = np.broadcast_to(one, (k,) + one.shape).copy()
+    else:
+        EVT = np.array([cont.linearize_events(table, code, p) for p in prm])
+    t1 = la.t0 + np.broadcast_to(burn, (k,))
+    m1 = np.broadcast_to(m0 - left, (k,)).astype(float)
+    return FamilyInputs(prm, JOB, EVT, t1, m1)
+
+
+def _take(x, rows: np.ndarray):
+    """The values of ``rows`` of a swept field (an array), or the case's scalar."""
+    return x[rows] if isinstance(x, np.ndarray) else x
+
