@@ -303,50 +303,22 @@ def propagate(case: Case, t0: float, state: Any, t_end: float, method: str = "II
         For an argument out of range: a state of other than 4 finite numbers, z < 0, speed
         zero, ``t0`` or ``t_end`` outside the flight plan, ``t_end == t0``.
     """
-    if not isinstance(case, Case):
-        raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case or gt.preset)")
-    method = check_method(method, case)
-    tol = check_tol(tol)
-    max_steps = check_max_steps(max_steps)
-    throw = _checks.flag("throw", throw)
-    t0, y0, t_end, extra = _check_propagate(case, t0, state, t_end, events)
-    user, forward = case.events + extra, t_end > t0
-    # the one record of the checked options (the events mirrored for a backward flight, which
-    # may pass below the ground)
-    req = Propagation(case, t0, y0, t_end, Integration(
-        method, tol, user if forward else tuple(_backward(e) for e in user), ground=forward),
-        max_steps)
-    recipe = Recipe("gravturn.propagate", (("t0", t0), ("state", tuple(y0.tolist())),
-                                           ("t_end", t_end), ("method", method), ("tol", tol),
-                                           ("max_steps", max_steps)), extra)
-    traj = _propagated(req, _fly_from_state(req), recipe)
-    if throw and not traj.status.reached_end:
+    req = Propagation.checked(case, t0, state, t_end, method, tol=tol, max_steps=max_steps,
+                              events=events, throw=throw)
+    traj = _propagated(req, _fly_from_state(req), req.recipe)
+    if req.throw and not traj.status.reached_end:
         raise IntegrationError(f"{traj.status.value}: {traj.message}", traj)
     return traj
 
 
-def _check_propagate(case: Case, t0: Any, state: Any, t_end: Any, events: Any):
-    """``(t0, y0, t_end, events)`` of :func:`propagate` checked (the events: the caller's)."""
-    ta, tf = case.launch.t0, case.t_final
-    plan = f"within the flight plan, {ta:.15g} <= t <= {tf:.15g} (s)"
-    t0 = _checks.real("t0", t0, ta, tf, allowed=f"a time {plan}")
-    y0 = np.array(check_state(state), dtype=float)
-    t_end = _checks.real("t_end", t_end, ta, tf, allowed=f"a time {plan}, other than t0")
-    if t_end == t0:
-        raise InputError("t_end", t_end, f"a time {plan}, other than t0 = {t0:.15g} s")
-    user = _as_events(events)
-    for e in user:
-        if not isinstance(e, ev.Event):
-            raise InputError("events", type(e).__name__, "gravturn.Event objects")
-    return t0, y0, t_end, user
-
-
 @dataclass(frozen=True)
 class Propagation:
-    """A propagation from a state as :func:`propagate` checked it: the ``case``, the state
-    ``y0`` (x, z, u, w) at ``t0``, the end ``t_end`` (before ``t0``: backward), how its arcs
-    are integrated (``how``: the method, the tolerance, the case's and the caller's events,
-    ground impact forward only) and the step budget ``max_steps`` of the whole flight."""
+    """A propagation from a state as :func:`propagate` checked it, in one place
+    (:meth:`checked`): the ``case``, the state ``y0`` (x, z, u, w) at ``t0``, the end ``t_end``
+    (before ``t0``: backward), how its arcs are integrated (``how``: the method, the tolerance,
+    the case's and the caller's events, ground impact forward only), the step budget
+    ``max_steps`` of the whole flight, the caller's own events ``extra`` (which the saved case
+    holds after its own) and ``throw``."""
 
     case: Case
     t0: float
@@ -354,11 +326,54 @@ class Propagation:
     t_end: float
     how: Integration
     max_steps: int
+    extra: tuple = ()
+    throw: bool = False
+
+    @classmethod
+    def checked(cls, case: Any, t0: Any, state: Any, t_end: Any, method: Any,
+                **options: Any) -> "Propagation":
+        """The arguments of :func:`propagate` checked, ``options`` its four keyword options
+        (``tol``, ``max_steps``, ``events``, ``throw``, all given), in its order (the case, the
+        method, the tolerance, the budget, ``throw``, the times and the state, the events), or
+        an InputError naming the first refused; the caller's events are mirrored for a
+        backward flight (which may pass below the ground)."""
+        tol, max_steps, events, throw = (options[k] for k in ("tol", "max_steps", "events",
+                                                               "throw"))
+        if not isinstance(case, Case):
+            raise InputError("case", type(case).__name__,
+                             "a gravturn.Case (gt.load_case or gt.preset)")
+        method = check_method(method, case)
+        tol = check_tol(tol)
+        max_steps = check_max_steps(max_steps)
+        throw = _checks.flag("throw", throw)
+        ta, tf = case.launch.t0, case.t_final
+        plan_ = f"within the flight plan, {ta:.15g} <= t <= {tf:.15g} (s)"
+        t0 = _checks.real("t0", t0, ta, tf, allowed=f"a time {plan_}")
+        y0 = np.array(check_state(state), dtype=float)
+        t_end = _checks.real("t_end", t_end, ta, tf, allowed=f"a time {plan_}, other than t0")
+        if t_end == t0:
+            raise InputError("t_end", t_end, f"a time {plan_}, other than t0 = {t0:.15g} s")
+        extra = _as_events(events)
+        for e in extra:
+            if not isinstance(e, ev.Event):
+                raise InputError("events", type(e).__name__, "gravturn.Event objects")
+        user, forward = case.events + extra, t_end > t0
+        how = Integration(method, tol, user if forward else tuple(_backward(e) for e in user),
+                          ground=forward)
+        return cls(case, t0, y0, t_end, how, max_steps, extra, throw)
 
     @property
     def forward(self) -> bool:
         """The propagation runs forward in time."""
         return self.t_end > self.t0
+
+    @property
+    def recipe(self) -> Recipe:
+        """The call, as the trajectory's saved document records it."""
+        return Recipe("gravturn.propagate", (
+            ("t0", self.t0), ("state", tuple(self.y0.tolist())), ("t_end", self.t_end),
+            ("method", self.how.method), ("tol", self.how.tol), ("max_steps", self.max_steps)),
+            self.extra)
 
 
 @dataclass
