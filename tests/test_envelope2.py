@@ -164,8 +164,9 @@ def test_cli_json_reruns(env_z1, capsys, tmp_path):
     path.write_text(json.dumps(d))
     r = gt.rerun(path)
     assert isinstance(r, tpbvp.Envelope2)
+    # the re-run's own document is the saved one: its head (kind, case, settings) included
     assert r.to_dict(samples=True) == {k: v for k, v in d.items()
-                                       if k not in ("kind", "case", "settings", "status",
+                                       if k not in ("status",
                                                     "envelope", "gravturn_version", "version")}
 
 

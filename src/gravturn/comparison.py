@@ -22,7 +22,7 @@ from ._reference import MIN_RTOL
 from .errors import InputError
 from .model import Case
 from .simulation import simulate
-from .trajectory import Trajectory
+from .trajectory import Recipe, Trajectory
 
 __all__ = ["compare", "Comparison", "MethodResult", "GlobalResult", "rel_error"]
 
@@ -127,15 +127,21 @@ class Comparison:
     methods: list[MethodResult]
     global_series: list[GlobalResult]
     warnings: list[str] = field(default_factory=list)
+    #: the call of :func:`compare` (the head of :meth:`to_dict`), None when made otherwise
+    call: Recipe | None = None
 
     def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready dict; made by :func:`compare`, its head (``kind``, ``case`` -- the case
+        itself, else its name --, ``settings``) says how, and :func:`gravturn.rerun` compares
+        again from it."""
         ref = self.reference
-        return {"case": self.case.name, "tol": self.tol,
+        body = {"case": self.case.name, "tol": self.tol,
                 "reference": {"method": "numeric (DOP853)", "tol": REFERENCE_TOL,
                               "status": ref.status.code, "end": ref.end.to_dict()},
                 "methods": [m.to_dict() for m in self.methods],
                 "global_series": [g.to_dict() for g in self.global_series],
                 "warnings": self.warnings}
+        return body if self.call is None else self.call.document(self.case, body)
 
     def report(self) -> str:
         lines = [f"gravturn compare: {self.case.display_name}  (tol {self.tol:g}; reference "
@@ -206,7 +212,9 @@ def compare(case: Case, *, tol: float = 1e-12, orders: tuple[int, ...] = (5, 10,
     notes: list[str] = []
     methods = _method_results(case, ref, ts_flight, tol, repeat, max_steps, notes)
     globals_ = _global_results(case, ref, orders, n_times, notes)
-    return Comparison(case, tol, ref, methods, globals_, notes)
+    call = Recipe("gravturn.compare", (("tol", float(tol)), ("orders", [int(n) for n in orders]),
+                                       ("n_times", int(n_times)), ("max_steps", int(max_steps))))
+    return Comparison(case, tol, ref, methods, globals_, notes, call)
 
 
 def _method_results(case: Case, ref: Trajectory, ts_flight: np.ndarray, tol: float,

@@ -5,26 +5,28 @@ A saved result is a JSON object that says what it is and how it was made:
 * ``kind``: which call made it (:data:`KINDS`: ``gravturn.simulate``, ``gravturn.propagate``,
   ``gravturn.solve``, ``gravturn.envelope``, ``gravturn.compare``, ``gravturn.sweep``);
 * ``case``: the case, as :func:`gravturn.case_to_dict` writes it (events included);
-* ``settings``: the other arguments of that call, exactly the keys :data:`SETTINGS` lists for
-  the kind, each checked for its type and range;
+* ``settings``: the other arguments of that call, the keys :data:`SETTINGS` lists for the kind
+  (those of :data:`OPTIONAL` only where not at their default), each checked for its type and
+  range;
 
-then the result's own data.  A trajectory writes this head itself
-(:meth:`gravturn.Trajectory.to_dict`, from the recipe of the call that made it), so
-``gt.rerun(traj.to_dict())`` flies it again; every ``--json`` document of the CLI has it
-(:func:`document`, the one writer of the head for the results that do not write it
-themselves)::
+then the result's own data.  Every result writes this head itself, from the call that made it
+(:meth:`gravturn.Trajectory.to_dict`, ``TPBVPResult.to_dict``, ``Envelope.to_dict``,
+``Envelope2.to_dict``, ``Comparison.to_dict``, :meth:`SweepResult.to_dict
+<gravturn.SweepResult.to_dict>`), so ``gt.rerun(res.to_dict())`` runs it again; every
+``--json`` document of the CLI has it too (:func:`document`, which writes the head from the
+command's own arguments)::
 
     gravturn solve --preset paper-regular --target u1=2000 --free launch_angle=76:89 --json > r.json
     >>> res = gt.rerun("r.json")          # a TPBVPResult equal to the saved one
 
-The one other form is that of :meth:`SweepResult.to_dict <gravturn.SweepResult.to_dict>`
-(kind ``gravturn.sweep``, no settings): the points themselves, with the case, the method,
-the tolerance and the invalid-point policy, which re-run point for point.  :func:`rerun` runs
-the call :data:`RERUN` names for the kind with the case and settings read, and nothing else.  A
-document is read defensively (it may come from anywhere): at most :data:`MAX_BYTES`, UTF-8 JSON
-nested at most :data:`MAX_DEPTH` deep, every field :func:`rerun` uses checked for its type and
-range; anything else is an :class:`~gravturn.errors.InputError` naming the field, and the text
-of a file that is not such a document is never shown.
+A sweep's document also holds its points, which are checked field by field; one written
+before it had its head (kind ``gravturn.sweep``, no settings) re-runs point for point, with
+the case, the method, the tolerance and the invalid-point policy it records.  :func:`rerun`
+runs the call :data:`RERUN` names for the kind with the case and settings read, and nothing
+else.  A document is read defensively (it may come from anywhere): at most :data:`MAX_BYTES`,
+UTF-8 JSON nested at most :data:`MAX_DEPTH` deep, every field :func:`rerun` uses checked for
+its type and range; anything else is an :class:`~gravturn.errors.InputError` naming the
+field, and the text of a file that is not such a document is never shown.
 """
 
 from __future__ import annotations
@@ -39,7 +41,7 @@ from .caseio import case_from_dict, case_to_dict
 from .errors import GravturnError, InputError
 from .model import MAX_STEPS, METHOD_NAMES
 
-__all__ = ["rerun", "document", "read", "KINDS", "SETTINGS", "RERUN", "MAX_BYTES",
+__all__ = ["rerun", "document", "read", "KINDS", "SETTINGS", "OPTIONAL", "RERUN", "MAX_BYTES",
            "MAX_DEPTH"]
 
 #: The kinds of saved results :func:`rerun` reads.
@@ -186,6 +188,8 @@ def _one_or_two(item: Check) -> Check:
 _TOL = _num(1e-15, 1e-3)
 _STEPS = _int(1, _MAX_STEPS)
 _SPEC = _dict(_str(max_len=1000), lo=1, hi=64)
+# a swept key's values: LO:HI:N, or the list a,b,c (a zipped sweep saves every point's value)
+_VALUES = _dict(_str(max_len=MAX_BYTES), lo=1, hi=64)
 
 #: The settings of each kind of saved result: exactly these keys, each with its check.
 SETTINGS: dict[str, dict[str, Check]] = {
@@ -196,7 +200,7 @@ SETTINGS: dict[str, dict[str, Check]] = {
     "gravturn.solve": {"target": _list(_str(max_len=1000), 1, 16),
                        "free": _list(_str(max_len=1000), 1, 16), "pair": _str(max_len=100),
                        "tol": _TOL, "points": _int(3, 100_000), "t2_frac": _num(),
-                       "max_steps": _STEPS, "recipe": _opt(_recipe)},
+                       "max_steps": _STEPS, "recipe": _opt(_recipe), "check": _bool},
     # free: one parameter (a string), or two (a list: the grid of a two-parameter envelope)
     "gravturn.envelope": {"free": _one_or_two(_str(max_len=1000)),
                           "quantity": _str(max_len=100),
@@ -207,14 +211,19 @@ SETTINGS: dict[str, dict[str, Check]] = {
     # the CLI's `gravturn sweep --json`: a grid (param, grid) or a Monte Carlo run (disperse,
     # samples, seed); a SweepResult.to_dict document has its points instead (see _sweep_points)
     "gravturn.sweep": {"method": _str(_METHODS), "tol": _TOL, "max_steps": _STEPS,
-                       "invalid": _str(("raise", "mark")), "param": _opt(_SPEC),
+                       "invalid": _str(("raise", "mark")), "param": _opt(_VALUES),
                        "grid": _bool, "disperse": _opt(_SPEC),
                        "samples": _opt(_int(1, 50_000_000)), "seed": _opt(_int(0, _MAX_INT))},
 }
 
 
+#: The settings a document may leave out, each with the value it then has (a call with it at
+#: its default does not write it).
+OPTIONAL: dict[str, dict[str, Any]] = {"gravturn.solve": {"check": True}}
+
+
 def _check_settings(kind: str, s: Any) -> dict:
-    s = _fields(s, SETTINGS[kind], "settings")
+    s = _fields(s, SETTINGS[kind], "settings", optional=tuple(OPTIONAL.get(kind, ())))
     if kind == "gravturn.sweep":
         if (s["param"] is None) == (s["disperse"] is None):
             raise InputError("settings.param/settings.disperse", "both" if s["param"] else "none",
@@ -346,11 +355,13 @@ def read(source: str | os.PathLike | bytes | Mapping) -> tuple[str, Any, dict]:
     kind = d.get("kind")
     if not isinstance(kind, str) or kind not in KINDS:
         raise InputError("saved result kind", _show(kind), "one of " + ", ".join(KINDS))
+    if kind == "gravturn.sweep" and "results" in d:  # SweepResult.to_dict: its points
+        points = _sweep_points(d)  # checked, whether or not the head says how to run them
+        if "settings" not in d:  # a document written before SweepResult.to_dict had its head
+            return kind, None, points
     if "settings" in d:  # the head every saved result carries: kind, case, settings
         settings = _check_settings(kind, d["settings"])
         return kind, _case(d), settings
-    if kind == "gravturn.sweep" and "results" in d:  # SweepResult.to_dict: its points
-        return kind, None, _sweep_points(d)
     raise InputError("saved result", kind, "a document with its case and settings")
 
 
@@ -364,9 +375,10 @@ def _sweep_points(d: Mapping) -> dict:
            "tol": _TOL, "max_steps": _STEPS, "names": _list(_str(max_len=200), 1, 64),
            "inputs": _object, "grid": _opt(_object), "dispersions": _opt(_dict(_object, hi=64)),
            "seed": _opt(_int(0, _MAX_INT)), "results": _object, "messages": _object,
-           "summary": _any, "timing": _opt(_object), "invalid": _str(("raise", "mark"))}
+           "summary": _any, "timing": _opt(_object), "invalid": _str(("raise", "mark")),
+           "settings": _any}
     s = _fields(d, top, "sweep", optional=("version", "grid", "dispersions", "seed", "messages",
-                                          "summary", "timing", "invalid"))
+                                          "summary", "timing", "invalid", "settings"))
     names = s["names"]
     if len(set(names)) != len(names):
         raise InputError("sweep.names", "a repeated name", "each swept key once")
@@ -423,7 +435,8 @@ def _propagate(case: Any, s: dict) -> Any:
 def _solve(case: Any, s: dict) -> Any:
     from .tpbvp import solve
     return solve(case, s["target"], s["free"], pair=s["pair"], tol=s["tol"], points=s["points"],
-                 t2_frac=s["t2_frac"], max_steps=s["max_steps"], recipe=s["recipe"])
+                 t2_frac=s["t2_frac"], max_steps=s["max_steps"], recipe=s["recipe"],
+                 check=s.get("check", OPTIONAL["gravturn.solve"]["check"]))
 
 
 def _envelope(case: Any, s: dict) -> Any:

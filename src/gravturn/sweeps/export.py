@@ -18,7 +18,8 @@ from .outputs import CODE_OF, OUTPUTS, STATUS_CODES
 from .points import one_line
 from .settings import check_seed
 
-__all__ = ["to_dict", "to_json", "from_dict", "from_json", "to_csv", "to_xarray", "to_netcdf"]
+__all__ = ["to_dict", "to_json", "from_dict", "from_json", "to_csv", "to_xarray", "to_netcdf",
+           "settings", "values_text"]
 
 _RESULTS = ("t", "x", "z", "u", "w", "mass", "n_steps", "error_estimate")
 
@@ -28,12 +29,55 @@ def _finite_or_none(a: Any) -> list:
             for v in np.asarray(a).tolist()]
 
 
+def values_text(values: Any) -> str:
+    """The text of a sweep key's values that :func:`gravturn.cli_values.parse_values` reads
+    back to them, bit for bit: ``LO:HI:N`` where they are that linspace, else ``a,b,c``."""
+    v = np.asarray(values, dtype=float)
+    if v.size >= 2 and np.array_equal(np.linspace(v[0], v[-1], v.size), v):
+        return f"{float(v[0])!r}:{float(v[-1])!r}:{v.size}"
+    return ",".join(repr(float(x)) for x in v)
+
+
+def _dispersions_text(res: Any) -> dict[str, str] | None:
+    """The normalised dispersions of a Monte Carlo run as the text the CLI takes
+    (``normal:MEAN:SIGMA``, ``uniform:LOW:HIGH``); None for other points (or dispersions not
+    as :func:`gravturn.monte_carlo` writes them: the points are then zipped)."""
+    if res.dispersions is None or res.seed is None:
+        return None
+    out = {}
+    for k, spec in res.dispersions.items():
+        keys = {"normal": ("mean", "sigma"), "uniform": ("low", "high")}.get(spec.get("dist"))
+        if keys is None or not all(isinstance(spec.get(q), (int, float)) for q in keys):
+            return None
+        out[k] = ":".join([spec["dist"]] + [repr(float(spec[q])) for q in keys])
+    return out
+
+
+def settings(res: Any) -> dict[str, Any]:
+    """The settings of the call that runs the points of ``res`` again, as a saved document's
+    head records them (``gravturn.results.SETTINGS["gravturn.sweep"]``): a Monte Carlo run by
+    its dispersions, samples and seed; a grid by its axes; other points zipped."""
+    disperse = _dispersions_text(res)
+    mc = disperse is not None
+    if mc:
+        param = None
+    elif res.shape is not None and res.coords is not None:
+        param = {k: values_text(res.coords[k]) for k in res.names}
+    else:
+        param = {k: values_text(res.inputs[:, j]) for j, k in enumerate(res.names)}
+    return {"method": res.method, "tol": res.tol, "max_steps": res.max_steps,
+            "invalid": res.policy, "param": param,
+            "grid": mc or res.shape is not None, "disperse": disperse,
+            "samples": len(res) if mc else None, "seed": res.seed if mc else None}
+
+
 def to_dict(res: Any) -> dict[str, Any]:
-    """:meth:`SweepResult.to_dict <gravturn.SweepResult.to_dict>`: plain data, NaN as null."""
+    """:meth:`SweepResult.to_dict <gravturn.SweepResult.to_dict>`: plain data, NaN as null; the
+    head (``kind``, ``case``, ``settings``: :func:`settings`) re-runs it."""
     arr = _finite_or_none
     return {
-        "kind": "gravturn.sweep", "version": 1,
-        "case": case_to_dict(res.case), "method": res.method, "tol": res.tol,
+        "kind": "gravturn.sweep", "case": case_to_dict(res.case), "settings": settings(res),
+        "version": 1, "method": res.method, "tol": res.tol,
         "max_steps": res.max_steps, "names": list(res.names),
         "inputs": {k: arr(res.inputs[:, j]) for j, k in enumerate(res.names)},
         "grid": None if res.shape is None else {

@@ -21,6 +21,7 @@ target residual), ``bound``, ``burnout_map``, ``scan``, ``envelopes``, ``newton`
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Sequence
 
 from ..errors import InputError
@@ -49,6 +50,16 @@ def _items(field: str, value, kinds: tuple, allowed: str) -> list:
 
 
 def _targets(case: Case, target) -> tuple[Target, ...]:
+    """The targets of :func:`solve`, for a case of constant-parameter arcs (what its pairs
+    match)."""
+    if not isinstance(case, Case):
+        raise InputError("case", type(case).__name__, "a gravturn.Case")
+    for k, st in enumerate(case.stages, 1):
+        if st.varies:
+            raise InputError(f"stage.{k}.interpolate", "linear", 'constant-parameter arcs '
+                             '(interpolate = "step") for the two-point problem',
+                             "its pairs match a series in the mass fraction (method I or II), "
+                             "which a continuously varying engine or attitude does not have")
     items = _items("target", target, (str, Target),
                    "QUANTITY=VALUE (e.g. 'u1=2000'), a Target, or a list of them")
     return tuple(t if isinstance(t, Target) else parse_target(t) for t in items)
@@ -103,29 +114,27 @@ def solve(case: Case, target: str | Target | Sequence, free: str | FreeParameter
     The keyword options (but ``recipe``) are checked once, into a frozen
     :class:`~gravturn.tpbvp.solver.SolveOptions`.
     """
-    if not isinstance(case, Case):
-        raise InputError("case", type(case).__name__, "a gravturn.Case")
-    for k, st in enumerate(case.stages, 1):
-        if st.varies:
-            raise InputError(f"stage.{k}.interpolate", "linear", 'constant-parameter arcs '
-                             '(interpolate = "step") for the two-point problem',
-                             "its pairs match a series in the mass fraction (method I or II), "
-                             "which a continuously varying engine or attitude does not have")
     targets = _targets(case, target)
-    if recipe is not None and not isinstance(recipe, dict):
-        raise InputError("recipe", recipe, "a dict of recipe options (e.g. {'order': 1}) or None")
-    rec = None
-    if recipe is not None:
-        from .recipe import recipe as paper_recipe
-        unknown = sorted(set(recipe) - {"order", "choices"}, key=str)
-        if unknown:
-            raise InputError(f"recipe: {unknown[0]}", recipe[unknown[0]],
-                             "the recipe options order and choices")
-        rec = paper_recipe(case, targets[0], pair=pair, **recipe)  # bad options refused first
+    rec = _paper_recipe(case, targets[0], pair, recipe)
     frees = _frees(case, free)
     options = _solver.SolveOptions(pair=pair, tol=tol, points=points, t2_frac=t2_frac,
                                    check=check, max_steps=max_steps)
-    return _solver.solve(case, targets, frees, options, recipe=rec)
+    res = _solver.solve(case, targets, frees, options, recipe=rec)
+    return dataclasses.replace(res, case=case, call=options.call(targets, frees, recipe))
+
+
+def _paper_recipe(case: Case, target: Target, pair: str, recipe: dict | None):
+    """The paper's recipe of :func:`solve` (None without ``recipe``), its options checked."""
+    if recipe is not None and not isinstance(recipe, dict):
+        raise InputError("recipe", recipe, "a dict of recipe options (e.g. {'order': 1}) or None")
+    if recipe is None:
+        return None
+    from .recipe import recipe as paper_recipe
+    unknown = sorted(set(recipe) - {"order", "choices"}, key=str)
+    if unknown:
+        raise InputError(f"recipe: {unknown[0]}", recipe[unknown[0]],
+                         "the recipe options order and choices")
+    return paper_recipe(case, target, pair=pair, **recipe)  # bad options refused first
 
 
 def envelope(case: Case, free: str | FreeParameter | Sequence, quantity: str, *,
@@ -185,10 +194,13 @@ def envelope(case: Case, free: str | FreeParameter | Sequence, quantity: str, *,
         if why:
             raise InputError("--free", fp.name, "a free parameter that acts on this case", why)
     check_free_ranges(case, fps)
+    points = (21 if two else 201) if points is None else points
+    max_steps = check_max_steps(max_steps)
     if two:
-        return _envelopes.envelope2(case, fps, quantity, method=method, tol=tol,
-                                    points=21 if points is None else points,
-                                    max_steps=check_max_steps(max_steps))
-    return _envelopes.envelope(case, fps[0], quantity, method=method, tol=tol,
-                               points=201 if points is None else points,
-                               max_steps=check_max_steps(max_steps))
+        env = _envelopes.envelope2(case, fps, quantity, method=method, tol=tol, points=points,
+                                   max_steps=max_steps)
+    else:
+        env = _envelopes.envelope(case, fps[0], quantity, method=method, tol=tol,
+                                  points=points, max_steps=max_steps)
+    return dataclasses.replace(env, case=case, call=_envelopes.envelope_call(
+        fps, quantity, method, tol, points, max_steps))

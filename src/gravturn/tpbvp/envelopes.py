@@ -12,11 +12,13 @@ import numpy as np
 
 from ..errors import InputError
 from ..model import Case
+from ..trajectory import Recipe
 from .burnout_map import BurnoutMap
 from .problem import QUANTITIES, FreeParameter
 from .scan import Scan, check_points, objective, scan
 
-__all__ = ["Envelope", "envelope", "envelope_of", "Envelope2", "envelope2", "MAX_GRID_POINTS"]
+__all__ = ["Envelope", "envelope", "envelope_of", "Envelope2", "envelope2", "MAX_GRID_POINTS",
+           "envelope_call"]
 
 #: Largest grid of a two-parameter envelope, points per axis (``points**2`` flights at most).
 MAX_GRID_POINTS = 101
@@ -39,6 +41,10 @@ class Envelope:
     #: value), not by the physics: status name -> count; where there are any, an empty
     #: envelope proves nothing
     unfinished: dict[str, int] = field(default_factory=dict)
+    #: the case and the call of :func:`gravturn.envelope` (the head of :meth:`to_dict`), None
+    #: for the envelope of a solve
+    case: Case | None = None
+    call: Recipe | None = None
 
     @property
     def admissible(self) -> int:
@@ -58,13 +64,15 @@ class Envelope:
         return envelope_html(self)
 
     def to_dict(self, *, samples: bool = False) -> dict[str, Any]:
+        """A JSON-ready dict (with ``samples`` the scan's values, null where inadmissible); made
+        by :func:`gravturn.envelope`, its head (``kind``, ``case``, ``settings``) says how."""
         d = {"quantity": self.quantity, "free": self.free.name, "range": [self.free.lo, self.free.hi],
              "min": self.min, "max": self.max, "argmin": self.argmin, "argmax": self.argmax,
              "points": int(self.p.size), "admissible_points": self.admissible, "notes": self.notes}
         if samples:
             d["samples"] = {"p": self.p.tolist(),
                             "q": [None if not math.isfinite(v) else v for v in self.q]}
-        return d
+        return d if self.call is None else self.call.document(self.case, d)
 
 
 def _unfinished_note(bmap: BurnoutMap, empty: bool, others: str) -> str:
@@ -153,6 +161,8 @@ class Envelope2:
     refined: dict = field(default_factory=dict)
     notes: tuple = ()
     unfinished: dict = field(default_factory=dict)
+    case: Case | None = None
+    call: Recipe | None = None
 
     @property
     def points(self) -> tuple[int, int]:
@@ -202,7 +212,8 @@ class Envelope2:
 
     def to_dict(self, *, samples: bool = False) -> dict[str, Any]:
         """A JSON-ready dict; with ``samples`` the grid axes and values (null where
-        inadmissible)."""
+        inadmissible); made by :func:`gravturn.envelope`, its head (``kind``, ``case``,
+        ``settings``) says how."""
         fa, fb = self.free
         d = {"quantity": self.quantity, "free": [fa.name, fb.name],
              "range": [[fa.lo, fa.hi], [fb.lo, fb.hi]], "min": self.min, "max": self.max,
@@ -215,7 +226,18 @@ class Envelope2:
             d["samples"] = {"a": self.a.tolist(), "b": self.b.tolist(),
                             "q": [[v if math.isfinite(v) else None for v in row]
                                   for row in self.q.tolist()]}
-        return d
+        return d if self.call is None else self.call.document(self.case, d)
+
+
+def envelope_call(free: Sequence[FreeParameter], quantity: str, method: str, tol: float,
+                  points: int, max_steps: int) -> Recipe:
+    """The call of :func:`gravturn.envelope` over ``free`` (one or two parameters), as its
+    saved document records it (``gravturn.results.SETTINGS["gravturn.envelope"]``)."""
+    specs = [f.spec for f in free]
+    return Recipe("gravturn.envelope", (
+        ("free", specs[0] if len(specs) == 1 else specs), ("quantity", quantity),
+        ("method", method), ("tol", float(tol)), ("points", int(points)),
+        ("max_steps", int(max_steps))))
 
 
 def envelope2(case: Case, free: Sequence[FreeParameter], name: str, *, method: str = "III",

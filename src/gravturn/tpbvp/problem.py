@@ -77,6 +77,12 @@ class Target:
         """``q - value``, for gamma1 wrapped into [-180, 180) deg (the same direction)."""
         return wrap_deg(q - self.value) if self.quantity == "gamma1" else q - self.value
 
+    @property
+    def spec(self) -> str:
+        """The text :func:`parse_target` reads back to this target, exactly
+        (``"u1=2000.0"``)."""
+        return f"{self.quantity}={float(self.value)!r}"
+
     def __str__(self) -> str:
         return f"{self.quantity} = {self.value:g} {self.unit}"
 
@@ -105,6 +111,12 @@ class FreeParameter:
     @property
     def width(self) -> float:
         return self.hi - self.lo
+
+    @property
+    def spec(self) -> str:
+        """The text :func:`parse_free` reads back to this parameter, exactly
+        (``"launch_angle=78.0:86.0"``)."""
+        return f"{self.name}={float(self.lo)!r}:{float(self.hi)!r}"
 
     def __str__(self) -> str:
         return f"{self.name} {self.lo:g}..{self.hi:g} {self.unit}"

@@ -8,6 +8,8 @@ import enum
 from dataclasses import dataclass, field
 from typing import Any
 
+from ..model import Case
+from ..trajectory import Recipe as Call
 from ..trajectory import State, Trajectory
 from .bound import Bound
 from .envelopes import Envelope
@@ -126,6 +128,11 @@ class TPBVPResult:
     failures: list[Failure] = field(default_factory=list)
     notes: list[str] = field(default_factory=list)
     recipe: Recipe | None = None
+    #: the case solved and the call of :func:`gravturn.solve` (a
+    #: :class:`gravturn.trajectory.Recipe`), the head of :meth:`to_dict`; None when the result
+    #: was made otherwise
+    case: Case | None = None
+    call: Call | None = None
 
     @property
     def verdict(self) -> str:
@@ -150,8 +157,10 @@ class TPBVPResult:
         return solve_html(self)
 
     def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready dict; made by :func:`gravturn.solve`, its head (``kind``, ``case``,
+        ``settings``) says how, and :func:`gravturn.rerun` solves it again from it."""
         env = self.envelope.to_dict() if self.envelope is not None else None
-        return {"status": self.status.code, "verdict": self.verdict, "message": self.message,
+        body = {"status": self.status.code, "verdict": self.verdict, "message": self.message,
                 "targets": [{"quantity": t.quantity, "value": t.value} for t in self.targets],
                 "free": [{"name": f.name, "range": [f.lo, f.hi]} for f in self.free],
                 "pairing": self.pairing,
@@ -159,3 +168,4 @@ class TPBVPResult:
                 "envelope": env, "bound": None if self.bound is None else self.bound.to_dict(),
                 "failures": [f.to_dict() for f in self.failures], "notes": self.notes,
                 "recipe": self.recipe.to_dict() if self.recipe is not None else None}
+        return body if self.call is None else self.call.document(self.case, body)

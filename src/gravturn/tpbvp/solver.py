@@ -19,6 +19,7 @@ import numpy as np
 from ..errors import InputError
 from ..model import Case
 from ..simulation import check_max_steps, check_tol, simulate
+from ..trajectory import Recipe as Call
 from .bound import Bound, physical_bound
 from .burnout_map import BurnoutMap
 from .envelopes import Envelope, envelope_of
@@ -66,6 +67,18 @@ class SolveOptions:
             raise InputError("grid", g, "an integer 2 <= grid <= 101 (points per free parameter)")
         check_tol(self.tol)
         check_points(self.points)
+
+    def call(self, targets: Sequence[Target], free: Sequence[FreeParameter],
+             recipe: dict | None) -> Call:
+        """The call of :func:`gravturn.solve` with these options, as its saved document records
+        it (``gravturn.results.SETTINGS["gravturn.solve"]``; ``check`` only when off)."""
+        rec = None if recipe is None else {"order": recipe.get("order", 1),
+                                           "choices": recipe.get("choices", "paper")}
+        settings = (("target", [t.spec for t in targets]), ("free", [f.spec for f in free]),
+                    ("pair", self.pair), ("tol", float(self.tol)), ("points", int(self.points)),
+                    ("t2_frac", float(self.t2_frac)), ("max_steps", int(self.max_steps)),
+                    ("recipe", rec))
+        return Call("gravturn.solve", settings + ((("check", False),) if not self.check else ()))
 
     @property
     def methods(self) -> tuple[str, str]:

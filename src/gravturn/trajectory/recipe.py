@@ -1,5 +1,6 @@
-"""How a trajectory was asked for: :class:`Recipe`, the call that made it, which its saved
-document carries (``kind``, ``case``, ``settings``: the schema :func:`gravturn.rerun` reads,
+"""How a result was asked for: :class:`Recipe`, the call that made it (a trajectory, a two-point
+solve, an envelope, a comparison), which its saved document carries as its head (``kind``,
+``case``, ``settings``: the schema :func:`gravturn.rerun` reads,
 :data:`gravturn.results.SETTINGS`)."""
 
 from __future__ import annotations
@@ -10,15 +11,18 @@ __all__ = ["Recipe"]
 
 
 class Recipe(NamedTuple):
-    """The call that made a trajectory.
+    """The call that made a result.
 
     Attributes
     ----------
     kind : str
-        ``"gravturn.simulate"`` or ``"gravturn.propagate"``.
+        One of :data:`gravturn.results.KINDS`: ``"gravturn.simulate"`` or
+        ``"gravturn.propagate"`` (a trajectory), ``"gravturn.solve"``, ``"gravturn.envelope"``,
+        ``"gravturn.compare"``, ``"gravturn.sweep"``.
     settings : tuple of (str, value)
         Its arguments besides the case, exactly the keys of ``gravturn.results.SETTINGS[kind]``
-        in their order (a tuple: one recipe is shared by every trajectory of a prepared run).
+        in their order (a tuple: one recipe is shared by every trajectory of a prepared run);
+        a key the schema makes optional is left out where it has its default.
     events : tuple of Event
         The events given to the call beside the case's own; the saved case holds them after
         its own, so that a re-run flies them again.
@@ -42,3 +46,11 @@ class Recipe(NamedTuple):
             except InputError:
                 return {}
         return {"kind": self.kind, "case": case_to_dict(case), "settings": dict(self.settings)}
+
+    def document(self, case: Any, body: dict[str, Any]) -> dict[str, Any]:
+        """The saved document of a result of ``case`` made by this call: :meth:`head`, then the
+        keys of ``body`` the head does not hold (the head's ``case`` is the case itself, not a
+        body's name of it)."""
+        d = self.head(case)
+        d.update({k: v for k, v in body.items() if k not in d})
+        return d
