@@ -534,3 +534,40 @@ def test_thread_counts_and_chunk_sizes_are_bounded(kw):
     """--workers 100000 was accepted and started that many threads."""
     with pytest.raises(InputError, match=next(iter(kw))):
         gt.sweep(gt.preset("paper-regular"), {"launch.gamma_deg": [80.0]}, progress=False, **kw)
+
+
+#: A refused value of every RunSettings field, with the range its message names.
+RUN_SETTINGS_REFUSED = {
+    "method": ("IV", "one of 'III', 'I', 'II', 'numeric'"),
+    "tol": (0.1, "1e-15 <= tol <= 0.001"),
+    "max_steps": (0, "1 <= max_steps <= 1e9"),
+    "workers": (0, "1 <= workers <= 1024"),
+    "chunk_size": (0, "1 <= chunk_size <= 1000000000"),
+    "invalid": ("skip", "one of 'raise', 'mark'"),
+    "retries": (-1, "0 <= retries <= 100"),
+    "progress": ("yes", "True or False"),
+    "client": (object(), "a dask.distributed.Client"),
+    "resume_dir": ("", "the path of a directory"),
+    "before_chunk": (5, "a callable of the chunk index, or None"),
+}
+
+
+@pytest.mark.parametrize("field", sorted(RUN_SETTINGS_REFUSED))
+def test_every_run_setting_is_refused_by_name_and_range(field):
+    """The keyword options of gt.sweep and gt.monte_carlo are checked in one place,
+    RunSettings.checked: each field's refusal names the field and its allowed range (a field
+    added without an entry here fails)."""
+    import dataclasses
+
+    from gravturn.sweeps.settings import RunSettings
+    assert set(RUN_SETTINGS_REFUSED) == {f.name for f in dataclasses.fields(RunSettings)}
+    value, allowed = RUN_SETTINGS_REFUSED[field]
+    with pytest.raises(InputError) as ei:
+        RunSettings(**{field: value}).checked(PAPER)
+    assert str(ei.value).startswith(f"{field} = ") and allowed in str(ei.value)
+    if field != "before_chunk":  # no keyword of the public calls (the tests' seam)
+        with pytest.raises(InputError, match=f"^{field} = "):
+            gt.sweep(PAPER, {"vehicle.cd": [0.1]}, **{field: value})
+        with pytest.raises(InputError, match=f"^{field} = "):
+            gt.monte_carlo(PAPER, {"vehicle.cd": ("normal", 0.01)}, samples=2,
+                           **{field: value})

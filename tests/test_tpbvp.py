@@ -596,3 +596,34 @@ def test_bound_and_failure_keep_their_json_form():
     assert Failure("matching", "r", start=(1.0, 2.0)).to_dict() == {"start": [1.0, 2.0],
                                                                       "reason": "r"}
     assert Failure("brent", "b", (1.0, 2.0)).to_dict() == {"bracket": [1.0, 2.0], "reason": "b"}
+
+
+#: A refused value of every SolveOptions field, with the range its message names.
+SOLVE_OPTIONS_REFUSED = {
+    "pair": ("X+Y", "one of I+II, II+I, III+II, II+III, I+III, III+I"),
+    "tol": (0.1, "1e-15 <= tol <= 0.001"),
+    "points": (2, "3 <= points <= 100000"),
+    "t2_frac": (1.0, "0 < t2_frac < 1"),
+    "check": ("yes", "true or false"),
+    "grid": (1, "2 <= grid <= 101"),
+    "max_steps": (0, "1 <= max_steps <= 1e9"),
+}
+
+
+@pytest.mark.parametrize("field", sorted(SOLVE_OPTIONS_REFUSED))
+def test_every_solve_option_is_refused_by_name_and_range(field):
+    """gt.solve's keyword options are checked in one place, the frozen SolveOptions: each
+    field's refusal names the field and its allowed range (a field added without an entry here
+    fails); the public call refuses the same (grid is no keyword of it)."""
+    import dataclasses
+
+    from gravturn.errors import InputError
+    assert set(SOLVE_OPTIONS_REFUSED) == {f.name for f in dataclasses.fields(tsolver.SolveOptions)}
+    value, allowed = SOLVE_OPTIONS_REFUSED[field]
+    with pytest.raises(InputError) as ei:
+        tsolver.SolveOptions(**{field: value})
+    assert str(ei.value).startswith(f"{field} = ") and allowed in str(ei.value)
+    if field != "grid":
+        with pytest.raises(InputError, match=f"^{field} = "):
+            gt.solve(gt.preset("paper-regular"), "u1=2000", "launch_angle=78:86",
+                     **{field: value})
