@@ -43,8 +43,8 @@ def cmd_solve(args: argparse.Namespace) -> int:
         save_plot(plots.plot_solve(res), args.plot)
     if args.json:
         print_document("gravturn.solve", case, {
-            "target": [f"{t.quantity}={t.value!r}" for t in res.targets],
-            "free": [f"{f.name}={f.lo!r}:{f.hi!r}" for f in res.free], "pair": args.pair,
+            "target": [t.spec for t in res.targets],
+            "free": [f.spec for f in res.free], "pair": args.pair,
             "tol": args.tol, "points": args.points, "t2_frac": args.t2,
             "max_steps": args.max_steps, "recipe": recipe}, res.to_dict())
     else:
@@ -98,9 +98,7 @@ def cmd_envelope(args: argparse.Namespace) -> int:
 
 def _envelope_settings(args: argparse.Namespace, env, points: int, grid: bool) -> dict:
     """The settings of an envelope's JSON document (``free`` a list over a grid)."""
-    def spec(f) -> str:
-        return f"{f.name}={f.lo!r}:{f.hi!r}"
-    return {"free": [spec(f) for f in env.free] if grid else spec(env.free),
+    return {"free": [f.spec for f in env.free] if grid else env.free.spec,
             "quantity": args.quantity, "method": args.method, "tol": args.tol,
             "points": points, "max_steps": args.max_steps}
 
