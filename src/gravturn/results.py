@@ -344,9 +344,10 @@ def _case(d: Mapping) -> Any:
 def read(source: str | os.PathLike | bytes | Mapping) -> tuple[str, Any, dict]:
     """A saved result checked, without running it: ``(kind, case, settings)``.
 
-    For a :meth:`SweepResult.to_dict <gravturn.SweepResult.to_dict>` document the settings are
-    ``{"result": SweepResult, "invalid": policy}``.  Raises InputError naming the first field
-    that is not as gravturn writes it.
+    A :meth:`SweepResult.to_dict <gravturn.SweepResult.to_dict>` document has its points
+    checked too; for one written without its head the settings are ``{"result": SweepResult,
+    "invalid": policy}``.  Raises InputError naming the first field that is not as gravturn
+    writes it.
     """
     d = _load(source)
     _check_depth(d)

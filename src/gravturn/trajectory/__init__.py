@@ -8,9 +8,9 @@ Modules: :mod:`~gravturn.trajectory.status` (:class:`Status`, how a flight ended
 :mod:`~gravturn.trajectory.state` (:class:`State`), :mod:`~gravturn.trajectory.parts`
 (:class:`Segment`, :class:`Phase`), :mod:`~gravturn.trajectory.output` (:class:`FlightOutput`:
 what a flight produced, the one record every path of a flight gives),
-:mod:`~gravturn.trajectory.recipe` (:class:`Recipe`: the call that made a trajectory, which its
-saved document carries), :mod:`~gravturn.trajectory.dense` (the dense output evaluated at given
-times) and :mod:`~gravturn.trajectory.result` (:class:`Trajectory`, made from a flight output,
+:mod:`~gravturn.trajectory.recipe` (:class:`Recipe`: the call that made a trajectory -- or a
+solve, an envelope, a comparison -- which its saved document carries),
+:mod:`~gravturn.trajectory.dense` (the dense output evaluated at given times) and :mod:`~gravturn.trajectory.result` (:class:`Trajectory`, made from a flight output,
 its case and its recipe, everything else made on first use).
 """
 
