@@ -97,15 +97,11 @@ MAX_PARAMETERS = 8
 #: src/gravturn), each with its reason.  An entry whose function has come within the limits may
 #: stay until the next clean-up of this list; a new function over a limit fails the test.
 NOT_YET = {
-    # the numba step-loop kernels: a compiled loop takes its state as flat arguments (numba
-    # has no cheap record type); the lead is restructuring them
-    "series/lanes.py::quiet_event_by_lane": "numba step-loop kernel (the lead restructures it)",
-    "series/lanes.py::quiet_steps": "numba step-loop kernel (the lead restructures it)",
-    "series/lanes.py::lane_results": "numba step-loop kernel (the lead restructures it)",
-    "series/lanes.py::propagate_lanes": "numba step-loop kernel (the lead restructures it)",
-    "series/stepping.py::step_events": "numba step-loop kernel (the lead restructures it)",
-    "series/stepping.py::advance": "numba step-loop kernel (the lead restructures it)",
-    "series/batch.py::propagate_batch": "numba step-loop kernel (the lead restructures it)",
+    # the scalar step of the compiled loops: numba has no cheap record type (a tuple holding
+    # arrays is reference-counted each time it is passed or read, measured 10% of the loop),
+    # so its state stays flat arguments until the step loop is generated like the kernels
+    "series/stepping.py::step_events": "numba step kernel: flat arguments (no cheap record)",
+    "series/stepping.py::advance": "numba step kernel: flat arguments (no cheap record)",
     # the hand-written recurrences, which another developer is replacing by generated kernels
     "series/liftoff.py::rest_coefficients": "hand-written recurrence (being replaced/split)",
     "series/method3.py::coefficients": "hand-written recurrence (being replaced/split)",
@@ -206,6 +202,25 @@ def test_the_house_rules_hold():
     imported from outside its package -- but for the listed exceptions, each with its
     reason."""
     assert not house_rule_violations(), "\n".join(house_rule_violations())
+
+
+def test_every_exception_is_still_needed():
+    """An exception of :data:`NOT_YET` whose function now keeps the rules (or is gone) is
+    taken off the list, so that the list says what is left."""
+    import re
+    stale = []
+    for key in NOT_YET:
+        rel, name = key.split("::")
+        path = SRC / rel
+        tree = ast.parse(path.read_text(encoding="utf-8")) if path.exists() else None
+        fns = [] if tree is None else [
+            f for f in ast.walk(tree)
+            if isinstance(f, (ast.FunctionDef, ast.AsyncFunctionDef)) and f.name == name]
+        if not any(f.end_lineno - f.lineno + 1 > MAX_FUNCTION_LINES or
+                   _parameters(f) > MAX_PARAMETERS for f in fns):
+            stale.append(key)
+    assert not stale, f"no longer needed: {stale}"
+    assert all(re.fullmatch(r"[\w/]+\.py::\w+", k) for k in NOT_YET)
 
 
 def test_the_house_rules_catch_a_new_breach(tmp_path):

@@ -25,7 +25,8 @@ from .stepping import advance, log_step, scales
 
 __all__ = ["LANES", "R_STATUS", "R_STEPS", "R_S", "R_Q0", "R_ERR", "R_EVENT", "REDO", "RUNNING",
            "coefficients_by_lane", "lane_powers", "quiet_event_by_lane", "quiet_state_by_lane",
-           "quiet_steps", "start_lanes", "propagate_lanes", "lane_results"]
+           "quiet_steps", "start_lanes", "lane_inputs", "any_running", "take_quiet", "lane_copy",
+           "propagate_lanes", "lane_results"]
 
 # rows of the lanes' floats F: the independent variable, the quiet step's signed size, its
 # no-event flag, error estimate and end, the summed error, the job's end, direction and
@@ -239,6 +240,61 @@ def start_lanes(m, JL, F, N):
         N[N_NEV, l] = 0
 
 
+@inline_kernel
+def lane_inputs(PL, EL, PT, EW):
+    """The lanes' parameters ``PT[j, l] = PL[l, j]`` and event tables ``EW[e, j, l] =
+    EL[l, e, j]`` lane-minor (the lane kernel loads whole vectors); returns False if an event
+    has no polynomial form (sampled at every step: no step is quiet)."""
+    quiet = True
+    for l in range(PL.shape[0]):
+        for j in range(PL.shape[1]):
+            PT[j, l] = PL[l, j]
+        for e in range(EL.shape[1]):
+            for j in range(EL.shape[2]):
+                EW[e, j, l] = EL[l, e, j]
+            if EL[l, e, E_POLY] == 0.0:
+                quiet = False
+    return quiet
+
+
+@inline_kernel
+def any_running(N, max_steps):
+    """True while a lane flies; a lane that has spent its step budget ends ``MAX_STEPS``."""
+    running = False
+    for l in range(N.shape[1]):
+        if N[N_ST, l] == RUNNING:
+            if N[N_K, l] >= max_steps:
+                N[N_ST, l] = MAX_STEPS
+            else:
+                running = True
+    return running
+
+
+@inline_kernel
+def take_quiet(l, F, N, Y):
+    """Lane ``l`` takes its quiet step (:func:`quiet_steps`): its end, state, summed error
+    (segment by segment, :func:`~gravturn.series.stepping.summed_error`'s order) and count."""
+    F[F_S, l] = F[F_SN, l]
+    for i in range(4):
+        Y[l, i] = F[F_YN + i, l]
+    F[F_ERR, l] += F[F_EN, l]
+    N[N_K, l] += 1
+    if F[F_LAST, l] != 0.0:
+        N[N_ST, l] = DONE
+
+
+@inline_kernel
+def lane_copy(CT, WT, l, C, W):
+    """Lane ``l``'s coefficients as the scalar step's ``C`` (rows 0..3; advance writes row 4)
+    and ``W``."""
+    for i in range(4):
+        for n in range(CT.shape[1]):
+            C[i, n] = CT[i, n, l]
+    for i in range(WT.shape[0]):
+        for n in range(WT.shape[1]):
+            W[i, n] = WT[i, n, l]
+
+
 @kernel
 def propagate_lanes(spec, YS, m, PL, JL, EL, R):
     """:func:`~gravturn.series.stepping.propagate` for the first ``m`` of the ``LANES`` initial
@@ -265,18 +321,9 @@ def propagate_lanes(spec, YS, m, PL, JL, EL, R):
     F = np.empty((F_ROWS, n_lanes))
     N = np.empty((3, n_lanes), np.int64)
     start_lanes(m, JL, F, N)
-    # parameters and event weights lane-minor (the lane kernel loads whole vectors)
     PT = np.empty((PL.shape[1], n_lanes))
     EW = np.empty((EL.shape[1], EL.shape[2], n_lanes))
-    quiet = True
-    for l in range(n_lanes):
-        for j in range(PL.shape[1]):
-            PT[j, l] = PL[l, j]
-        for e in range(EL.shape[1]):
-            for j in range(EL.shape[2]):
-                EW[e, j, l] = EL[l, e, j]
-            if EL[l, e, E_POLY] == 0.0:
-                quiet = False  # an event sampled at every step: no step is quiet
+    quiet = lane_inputs(PL, EL, PT, EW)
     # coefficients lane-minor (CT[i, n, l]: the lane kernel stores whole vectors), and one
     # lane's copy for the scalar step
     CT = np.empty((5, order + 1, n_lanes))
@@ -290,43 +337,20 @@ def propagate_lanes(spec, YS, m, PL, JL, EL, R):
     hp = np.empty(order + 1)
     Y = YS.copy()
     EVL = np.empty((n_lanes, 8, 2))  # recorded events of each lane (see REDO)
-    while True:
-        running = False
-        for l in range(n_lanes):
-            if N[N_ST, l] == RUNNING:
-                if N[N_K, l] >= max_steps:
-                    N[N_ST, l] = MAX_STEPS
-                else:
-                    running = True
-        if not running:
-            break
+    while any_running(N, max_steps):
         if lane_kernel != 0:
             call_lane_coefficients(lane_kernel, F[F_S], Y, order, PT, CT, WT)
         else:
             coefficients_by_lane(kernel, F[F_S], Y, order, PL, CT, WT)
         if quiet:
             quiet_steps(method, Y, CT, WT, EW, N, F, P2)
-        else:
-            for l in range(n_lanes):
-                F[F_OK, l] = 0.0
         for l in range(n_lanes):
             if N[N_ST, l] != RUNNING:
                 continue
-            if F[F_OK, l] != 0.0:
-                F[F_S, l] = F[F_SN, l]
-                for i in range(4):
-                    Y[l, i] = F[F_YN + i, l]
-                F[F_ERR, l] += F[F_EN, l]  # summed_error's order: segment by segment
-                N[N_K, l] += 1
-                if F[F_LAST, l] != 0.0:
-                    N[N_ST, l] = DONE
+            if quiet and F[F_OK, l] != 0.0:
+                take_quiet(l, F, N, Y)
                 continue
-            for i in range(4):  # (row 4 is written by advance)
-                for n in range(order + 1):
-                    C[i, n] = CT[i, n, l]
-            for i in range(NWORK):
-                for n in range(order + 1):
-                    W[i, n] = WT[i, n, l]
+            lane_copy(CT, WT, l, C, W)
             code, s_l, EV, n_ev = advance(method, F[F_S, l], Y[l], C, W, PL[l], EL[l], EVL[l],
                                           N[N_NEV, l], N[N_K, l], job_settings(JL[l]), scale,
                                           y_new, gpoly, hp)
@@ -335,12 +359,11 @@ def propagate_lanes(spec, YS, m, PL, JL, EL, R):
             if EV.shape[0] != EVL.shape[1]:
                 # more recorded events than a lane keeps: the caller runs it alone
                 N[N_ST, l] = REDO
-                continue
-            if code == NONFINITE or code == COLLAPSE:
+            elif code == NONFINITE or code == COLLAPSE:
                 N[N_ST, l] = code
-                continue
-            F[F_ERR, l] += C[4, 2]  # summed_error's order: segment by segment
-            N[N_K, l] += 1
-            if code >= 0:
-                N[N_ST, l] = code
+            else:
+                F[F_ERR, l] += C[4, 2]  # summed_error's order: segment by segment
+                N[N_K, l] += 1
+                if code >= 0:
+                    N[N_ST, l] = code
     lane_results(m, N, F, Y, EVL, R)
