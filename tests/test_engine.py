@@ -166,7 +166,7 @@ def test_rhs_written_once_equals_the_kernel_rhs():
 def test_lane_kernel_gives_the_scalar_kernels_numbers():
     """The 8-lane form computes, lane by lane, the scalar function's operations (no fast-math):
     the same coefficients on every lane, the speed row too (the lanes' states differ)."""
-    import ctypes
+    from lanecall import call_lanes
     packed, _, y = _case_iii()
     order, L = 15, 8
     prog = decompose(method_iii())
@@ -176,11 +176,7 @@ def test_lane_kernel_gives_the_scalar_kernels_numbers():
     S = 1.0 + 0.1 * np.arange(L)
     CT = np.zeros((4, order + 1, L))
     WT = np.zeros((3, order + 1, L))
-    p = ctypes.POINTER(ctypes.c_double)
-    f = ctypes.CFUNCTYPE(None, p, p, ctypes.c_int64, p, p, ctypes.c_int64, p,
-                         ctypes.c_int64)(lanes.address)
-    f(S.ctypes.data_as(p), Y.ctypes.data_as(p), order, packed.ctypes.data_as(p),
-      CT.ctypes.data_as(p), (order + 1) * L, WT.ctypes.data_as(p), (order + 1) * L)
+    call_lanes(lanes, S, Y, order, packed, CT, WT)
     for lane in range(L):
         C, W = scalar.coefficients_and_outputs(S[lane], Y[lane], packed)
         assert np.array_equal(CT[:, :, lane], C)

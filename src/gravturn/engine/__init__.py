@@ -5,8 +5,8 @@ Layers, bottom up (none imports a model, trajectory, event or flight module, nor
 of gravturn: an import-linter contract):
 
 - :mod:`.expr`: expressions over the state variables, the independent variable and named
-  runtime parameters (``+ - * /``, integer and real powers, ``exp``, ``sqrt``), with
-  structural sharing of equal subexpressions;
+  runtime parameters (``+ - * /``, integer and real powers, ``exp``, ``sqrt``, ``sin``,
+  ``cos``), with structural sharing of equal subexpressions;
 - :mod:`.taylor`: the decomposition of a system ``y' = f(t, y; p)`` into elementary operations
   (one per distinct subexpression, as in Jorba and Zou's ``taylor`` and heyoka) and the
   recurrences of their normalised Taylor coefficients at any order (automatic differentiation

@@ -2,7 +2,7 @@
 
 An :class:`Expr` is an immutable node; equal nodes are one object (hash-consing), so a
 subexpression written twice is computed once by every back end.  Build them with Python's
-operators and :func:`exp`, :func:`sqrt`::
+operators and :func:`exp`, :func:`sqrt`, :func:`sin`, :func:`cos`::
 
     x, z, u, w = state("x z u w")
     t = time()
@@ -19,7 +19,7 @@ from __future__ import annotations
 import math
 from typing import Iterable
 
-__all__ = ["Expr", "state", "time", "params", "const", "exp", "sqrt", "evaluate"]
+__all__ = ["Expr", "state", "time", "params", "const", "exp", "sqrt", "sin", "cos", "evaluate"]
 
 _TABLE: dict[tuple, "Expr"] = {}
 
@@ -30,7 +30,7 @@ class Expr:
     Leaves: ``("var", name)`` a state variable, ``("time",)`` the independent variable,
     ``("param", name)`` a runtime parameter, ``("const", value)`` a number.  Operations:
     ``add``, ``sub``, ``mul``, ``div``, ``neg``, ``pow`` (``args[1]`` a constant exponent),
-    ``exp``, ``sqrt``.
+    ``exp``, ``sqrt``, ``sin``, ``cos``.
     """
 
     __slots__ = ("op", "args", "_key", "__weakref__")
@@ -176,16 +176,29 @@ def const(value: float) -> Expr:
     return Expr("const", float(value))
 
 
+def _unary(op: str, a) -> Expr:
+    a = _as_expr(a)
+    return const(getattr(math, op)(a.args[0])) if a.is_const else Expr(op, a)
+
+
 def exp(a) -> Expr:
     """``exp(a)``."""
-    a = _as_expr(a)
-    return const(math.exp(a.args[0])) if a.is_const else Expr("exp", a)
+    return _unary("exp", a)
 
 
 def sqrt(a) -> Expr:
     """``sqrt(a)``."""
-    a = _as_expr(a)
-    return const(math.sqrt(a.args[0])) if a.is_const else Expr("sqrt", a)
+    return _unary("sqrt", a)
+
+
+def sin(a) -> Expr:
+    """``sin(a)``."""
+    return _unary("sin", a)
+
+
+def cos(a) -> Expr:
+    """``cos(a)``."""
+    return _unary("cos", a)
 
 
 def walk(roots: Iterable[Expr]) -> list[Expr]:
@@ -232,10 +245,8 @@ def evaluate(e: Expr, values: dict[str, float], t: float = 0.0) -> float:
             r = -a[0]
         elif op == "pow":
             r = a[0] ** a[1]
-        elif op == "exp":
-            r = math.exp(a[0])
-        elif op == "sqrt":
-            r = math.sqrt(a[0])
+        elif op in ("exp", "sqrt", "sin", "cos"):
+            r = getattr(math, op)(a[0])
         else:  # pragma: no cover
             raise ValueError(op)
         memo[id(n)] = r

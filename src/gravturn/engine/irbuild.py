@@ -51,9 +51,19 @@ class Values:
         unary = ir.FunctionType(self.ty, [self.ty])
         self.exp = ir.Function(mod, unary, name=f"llvm.exp.{suffix}")
         self.sqrt = ir.Function(mod, unary, name=f"llvm.sqrt.{suffix}")
+        self._mod, self._unary, self._suffix = mod, unary, suffix
         self.pow = ir.Function(mod, ir.FunctionType(self.ty, [self.ty, self.ty]),
                                name=f"llvm.pow.{suffix}")
         self.zero = self.const(0.0)
+
+    def __getattr__(self, kind: str):
+        """``sin`` and ``cos``: declared on first use (the IR of a system without them, and so
+        its cache key, stays what it was)."""
+        if kind not in ("sin", "cos"):
+            raise AttributeError(kind)
+        fn = ir.Function(self._mod, self._unary, name=f"llvm.{kind}.{self._suffix}")
+        setattr(self, kind, fn)
+        return fn
 
     def const(self, v: float):
         if self.lanes == 1:
@@ -98,10 +108,8 @@ class Values:
             return b.fdiv(a, c)
         if kind == "neg":
             return b.fneg(a)
-        if kind == "exp":
-            return b.call(self.exp, [a])
-        if kind == "sqrt":
-            return b.call(self.sqrt, [a])
+        if kind in ("exp", "sqrt", "sin", "cos"):
+            return b.call(getattr(self, kind), [a])
         if kind == "pow":
             return b.call(self.pow, [a, self.const(op.k)])
         raise ValueError(kind)  # pragma: no cover

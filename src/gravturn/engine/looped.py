@@ -4,9 +4,12 @@ non-zero (the ABI of :mod:`.llvm`, scalar form; for the high orders of the globa
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from typing import Callable
+
 from llvmlite import ir
 
-from .irbuild import F64, I64, INF_DEG, counted_loop, degrees, prologue
+from .irbuild import F64, I64, INF_DEG, Values, counted_loop, degrees, prologue
 from .taylor import Program
 
 __all__ = ["emit_loop"]
@@ -45,8 +48,8 @@ def emit_loop(prog: Program, name: str = "taylor") -> str:
     def v0(o):
         return val0[o[1]] if o[0] == "s" else scalar(o)
 
-    for op in prog.series_ops:
-        r = V.apply0(op, v0(op.a), None if op.b is None else v0(op.b))
+    for op in prog.series_ops:  # (the b of a sine or cosine is its partner: not an operand)
+        r = V.apply0(op, v0(op.a), None if op.b is None or op.kind in _PAIRED else v0(op.b))
         val0[op.out] = r
         store(r, op.out, c0)
     with b.if_then(b.icmp_signed(">", order, c0)):
@@ -58,8 +61,9 @@ def emit_loop(prog: Program, name: str = "taylor") -> str:
         nf = b.sitofp(n, F64, name="nf")
         store(b.select(b.icmp_signed("==", n, c1), one, zero), prog.time_slot, n)
 
+        at = _Order(fn, V, n, nf, load, scalar, deg, val0)
         for op in prog.series_ops:
-            store(_loop_coefficient(fn, V, op, n, nf, load, scalar, deg, val0), op.out, n)
+            store(_loop_coefficient(at, op), op.out, n)
         n1 = b.add(n, c1)
         inv = b.fdiv(one, b.sitofp(n1, F64))
         for i, d in enumerate(prog.derivative):
@@ -79,76 +83,95 @@ def emit_loop(prog: Program, name: str = "taylor") -> str:
     return str(mod)
 
 
-def _loop_coefficient(fn, V, op, n, nf, load, scalar, deg: list, val0: dict):
-    """Coefficient ``n`` (an i64 value; ``nf`` as a double) of the slot ``op`` makes, from the
-    coefficients ``load(slot, j)`` of the slots before it and of its own lower orders, as an
-    IR value (``val0``: the order-0 values)."""
-    b = V.b
-    kind, a, bb, out = op.kind, op.a, op.b, op.out
-    zero = V.const(0.0)
-    c0, c1 = ir.Constant(I64, 0), ir.Constant(I64, 1)
+_PAIRED = ("sin", "cos")
 
-    def coef(o):
-        return load(o[1], n) if o[0] == "s" else zero
 
-    def cauchy(lo, hi, term):
+@dataclass(frozen=True)
+class _Order:
+    """What the coefficients of one order ``n`` (an i64 value; ``nf`` as a double) are emitted
+    from: the function and its value builder, ``load(slot, j)`` (the coefficients of the slots
+    before and of a slot's own lower orders), ``scalar(operand)``, the polynomial degree of
+    every slot and ``val0`` (the order-0 values)."""
+
+    fn: ir.Function
+    V: Values
+    n: ir.Value
+    nf: ir.Value
+    load: Callable
+    scalar: Callable
+    deg: list
+    val0: dict
+
+    def coef(self, o):
+        """Coefficient n of the operand ``o`` (a scalar has none beyond order 0)."""
+        return self.load(o[1], self.n) if o[0] == "s" else self.V.const(0.0)
+
+    def cauchy(self, lo, hi, term):
         """sum_{j=lo}^{hi} term(j) for i64 bounds (inclusive); 0 if empty."""
-        return counted_loop(b, fn, lo, b.add(hi, c1), lambda j, acc: b.fadd(acc, term(j)),
-                             zero)
+        b = self.V.b
+        return counted_loop(b, self.fn, lo, b.add(hi, ir.Constant(I64, 1)),
+                            lambda j, acc: b.fadd(acc, term(j)), self.V.const(0.0))
 
-    def imin(x, y_):
-        return b.select(b.icmp_signed("<", x, y_), x, y_)
+    def top(self, slot: int):
+        """``min(n, degree of slot)``: the last j whose coefficient of ``slot`` can be non-zero."""
+        d, b = self.deg[slot], self.V.b
+        if d >= INF_DEG:
+            return self.n
+        return b.select(b.icmp_signed("<", self.n, ir.Constant(I64, d)), self.n,
+                        ir.Constant(I64, d))
 
-    def imax(x, y_):
-        return b.select(b.icmp_signed(">", x, y_), x, y_)
+    def bottom(self, slot: int):
+        """``max(0, n - degree of slot)``: the first j with coefficient ``n - j`` of ``slot``
+        possibly non-zero."""
+        d, b = self.deg[slot], self.V.b
+        c0 = ir.Constant(I64, 0)
+        if d >= INF_DEG:
+            return c0
+        x = b.sub(self.n, ir.Constant(I64, d))
+        return b.select(b.icmp_signed(">", c0, x), c0, x)
 
-    def bound(d):
-        return ir.Constant(I64, d)
+    def product(self, x: int, y: int, lo):
+        """``sum_{j=lo}^{top(x)} x_j y_{n-j}`` (series slots ``x``, ``y``)."""
+        b, n = self.V.b, self.n
+        return self.cauchy(lo, self.top(x),
+                           lambda j: b.fmul(self.load(x, j), self.load(y, b.sub(n, j))))
 
-    if kind == "add":
-        r = b.fadd(coef(a), coef(bb))
-    elif kind == "sub":
-        r = b.fsub(coef(a), coef(bb))
-    elif kind == "neg":
-        r = b.fneg(coef(a))
-    elif kind == "mul":
+
+def _loop_coefficient(at: _Order, op):
+    """Coefficient ``n`` of the slot ``op`` makes (:class:`_Order`), as an IR value."""
+    b, V, n, load = at.V.b, at.V, at.n, at.load
+    kind, a, bb, out = op.kind, op.a, op.b, op.out
+    c1 = ir.Constant(I64, 1)
+    if kind in ("add", "sub"):
+        return (b.fadd if kind == "add" else b.fsub)(at.coef(a), at.coef(bb))
+    if kind == "neg":
+        return b.fneg(at.coef(a))
+    if kind == "mul":
         if a[0] != "s":
-            r = b.fmul(scalar(a), load(bb[1], n))
-        elif bb[0] != "s":
-            r = b.fmul(load(a[1], n), scalar(bb))
-        else:
-            da, db = deg[a[1]], deg[bb[1]]
-            lo = imax(c0, b.sub(n, bound(db))) if db < INF_DEG else c0
-            hi = imin(n, bound(da)) if da < INF_DEG else n
-            r = cauchy(lo, hi, lambda j, a=a, bb=bb: b.fmul(load(a[1], j),
-                                                            load(bb[1], b.sub(n, j))))
-    elif kind == "div":
+            return b.fmul(at.scalar(a), load(bb[1], n))
         if bb[0] != "s":
-            r = b.fdiv(load(a[1], n), scalar(bb))
-        else:
-            db = deg[bb[1]]
-            hi = imin(n, bound(db)) if db < INF_DEG else n
-            s_ = cauchy(c1, hi, lambda j, bb=bb, out=out: b.fmul(load(bb[1], j),
-                                                                 load(out, b.sub(n, j))))
-            r = b.fdiv(b.fsub(coef(a), s_), val0[bb[1]])
-    elif kind == "exp":
-        da = deg[a[1]]
-        hi = imin(n, bound(da)) if da < INF_DEG else n
-        s_ = cauchy(c1, hi, lambda j, a=a, out=out: b.fmul(
-            b.fmul(b.sitofp(j, F64), load(a[1], j)), load(out, b.sub(n, j))))
-        r = b.fdiv(s_, nf)
-    elif kind == "sqrt":
-        s_ = cauchy(c1, b.sub(n, c1), lambda j, out=out: b.fmul(load(out, j),
-                                                                load(out, b.sub(n, j))))
-        r = b.fdiv(b.fsub(load(a[1], n), s_), b.fmul(V.const(2.0), val0[out]))
-    elif kind == "pow":
+            return b.fmul(load(a[1], n), at.scalar(bb))
+        return at.product(a[1], bb[1], at.bottom(bb[1]))
+    if kind == "div":
+        if bb[0] != "s":
+            return b.fdiv(load(a[1], n), at.scalar(bb))
+        s_ = at.product(bb[1], out, c1)
+        return b.fdiv(b.fsub(at.coef(a), s_), at.val0[bb[1]])
+    if kind in ("exp",) + _PAIRED:  # c_n = (1/n) sum j a_j p_{n-j}: p itself, or the partner
+        p = out if kind == "exp" else bb[1]
+        s_ = at.cauchy(c1, at.top(a[1]), lambda j: b.fmul(
+            b.fmul(b.sitofp(j, F64), load(a[1], j)), load(p, b.sub(n, j))))
+        return b.fdiv(b.fneg(s_) if kind == "cos" else s_, at.nf)
+    if kind == "sqrt":
+        s_ = at.cauchy(c1, b.sub(n, c1), lambda j: b.fmul(load(out, j),
+                                                          load(out, b.sub(n, j))))
+        return b.fdiv(b.fsub(load(a[1], n), s_), b.fmul(V.const(2.0), at.val0[out]))
+    if kind == "pow":
         k = V.const(op.k)
 
-        def term(j, a=a, out=out, k=k):
+        def term(j):
             w = b.fsub(b.fmul(k, b.sitofp(b.sub(n, j), F64)), b.sitofp(j, F64))
             return b.fmul(b.fmul(w, load(a[1], b.sub(n, j))), load(out, j))
-        s_ = cauchy(c0, b.sub(n, c1), term)
-        r = b.fdiv(s_, b.fmul(nf, val0[a[1]]))
-    else:  # pragma: no cover
-        raise ValueError(kind)
-    return r
+        s_ = at.cauchy(ir.Constant(I64, 0), b.sub(n, c1), term)
+        return b.fdiv(s_, b.fmul(at.nf, at.val0[a[1]]))
+    raise ValueError(kind)  # pragma: no cover

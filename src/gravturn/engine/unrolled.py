@@ -122,12 +122,14 @@ def _coefficient(V, op, n: int, S: list, deg: list, scalar, inv0: dict):
             if key not in inv0:
                 inv0[key] = b.fdiv(one, S[bb[1]][0])
             r = b.fmul(b.fsub(c(a, n), s_), inv0[key])
-    elif kind == "exp":
+    elif kind in ("exp", "sin", "cos"):  # exp: c' = c a'; sin, cos: s' = k a', k' = -s a'
+        p = S[out] if kind == "exp" else S[bb[1]]  # itself, or the partner
         hi = min(n, deg[a[1]])
-        terms = [b.fmul(b.fmul(V.const(float(j)), S[a[1]][j]), S[out][n - j])
+        terms = [b.fmul(b.fmul(V.const(float(j)), S[a[1]][j]), p[n - j])
                  for j in range(1, hi + 1)]
         late = terms[-1:] if hi == n else []
-        r = b.fmul(V.total(terms[:len(terms) - len(late)], late), V.const(1.0 / n))
+        r = b.fmul(V.total(terms[:len(terms) - len(late)], late),
+                   V.const((-1.0 if kind == "cos" else 1.0) / n))
     elif kind == "sqrt":
         s_ = V.total([b.fmul(S[out][j], S[out][n - j]) for j in range(1, n)], [])
         key = ("sqrt", out)
