@@ -7,8 +7,9 @@ Prints, in one process:
 - the time of one set of method III coefficients at order 15 (the order of the paper case at
   tol 1e-12), each called by address from a numba loop (200,000 calls, 5 interleaved rounds,
   best round): the unrolled kernel (what the step loop calls; the baseline of the ratios),
-  the loop form, the 8-lane kernel per trajectory, and the hand-written numba recurrence of
-  linear schedules (gravturn.series.method3.coefficients) on the same constant arc.
+  the loop form, the 8-lane kernel per trajectory, and the engine's kernel of linear schedules
+  (gravturn.series.formulations.method_iii_linear: thrust, flow and angles linear in time,
+  sine and cosine series of the angles) on the same constant arc.
 
 Run: ``python benchmarks/bench_engine.py`` (numba, llvmlite; no heyoka needed).
 """
@@ -23,8 +24,7 @@ from gravturn.dynamics import pack
 from gravturn.engine.llvm import compile_program
 from gravturn.engine.taylor import decompose
 from gravturn.series import continuation as cont
-from gravturn.series import method3
-from gravturn.series.formulations import method_iii
+from gravturn.series.formulations import method_iii, method_iii_linear
 
 from _timing import interleaved, load
 
@@ -51,15 +51,6 @@ def _lanes_by_address(reps, kernel, S, Y, order, prm, CT, WT):
     return acc
 
 
-@njit
-def _hand(reps, y, order, prm, C, W):
-    acc = 0.0
-    for r in range(reps):
-        method3.coefficients(1e-3 * r, y, order, prm, C, W)
-        acc += C[0, order]
-    return acc
-
-
 def main() -> None:
     prog = decompose(method_iii())
     print(f"method III: {len(prog.series_ops)} series operations, "
@@ -72,6 +63,8 @@ def main() -> None:
     print(f"compile, 8 lanes, order {ORDER}: {lanes.seconds * 1e3:.0f} ms")
     loop = compile_program(prog, None, "loop")
     print(f"compile, loop form (any order): {loop.seconds * 1e3:.0f} ms")
+    linear = compile_program(decompose(method_iii_linear()), ORDER, "linear")
+    print(f"compile, linear schedules, unrolled order {ORDER}: {linear.seconds * 1e3:.0f} ms")
 
     case = gt.preset("paper-regular")
     prm = pack(case)
@@ -89,7 +82,8 @@ def main() -> None:
         "engine, loop form": lambda r: _by_address(r, loop.address, y, ORDER, prm, C, W),
         "engine, 8 lanes (per trajectory)": lambda r: _lanes_by_address(r // L, lanes.address, S,
                                                                         Y, ORDER, prm, CT, WT),
-        "hand-written numba (method3)": lambda r: _hand(r, y, ORDER, prm, C, W),
+        "engine, linear schedules (unrolled)": lambda r: _by_address(r, linear.address, y,
+                                                                     ORDER, prm, C, W),
     }
     for f in runs.values():
         f(10)  # compile the numba drivers

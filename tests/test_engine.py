@@ -16,47 +16,12 @@ import math
 import mpmath
 import numpy as np
 import pytest
-import sympy as sp
 
 from gravturn.engine import expr as E
 from gravturn.engine.llvm import compile_program
 from gravturn.series.formulations import method_i, method_ii, method_iii
 from gravturn.engine.taylor import System, coefficients, decompose
-
-
-def to_sympy(e, syms, t):
-    """An engine expression as a sympy expression (state and parameter names -> symbols)."""
-    memo = {}
-    for n in E.walk([e]):
-        a = [memo[id(x)] if isinstance(x, E.Expr) else x for x in n.args]
-        op = n.op
-        r = {"var": lambda: syms[a[0]], "param": lambda: syms[a[0]], "time": lambda: t,
-             "const": lambda: sp.Rational(a[0]),
-             "add": lambda: a[0] + a[1], "sub": lambda: a[0] - a[1],
-             "mul": lambda: a[0] * a[1], "div": lambda: a[0] / a[1], "neg": lambda: -a[0],
-             "pow": lambda: a[0] ** sp.Rational(a[1]),
-             "exp": lambda: sp.exp(a[0]), "sqrt": lambda: sp.sqrt(a[0])}[op]()
-        memo[id(n)] = r
-    return memo[id(e)]
-
-
-def lie_coefficients(system, point, prm, t_k, order):
-    """y_i^(n)(t_k)/n! by sympy: D f = df/dt + sum_j df/dy_j f_j, evaluated exactly."""
-    t = sp.Symbol("t")
-    syms = {n: sp.Symbol(n) for n in system.state + system.params}
-    psubs = {syms[n]: sp.Rational(v) for n, v in zip(system.params, prm)}  # exact binary
-    f = [to_sympy(r, syms, t).subs(psubs) for r in system.rhs]
-    subs = {syms[n]: sp.Rational(v) for n, v in zip(system.state, point)}
-    subs[t] = sp.Rational(t_k)
-    out = np.zeros((len(system.state), order + 1))
-    for i, name in enumerate(system.state):
-        g = syms[name]
-        for n in range(order + 1):
-            out[i, n] = float(sp.N(g.subs(subs), 30)) / math.factorial(n)
-            if n < order:
-                g = sp.diff(g, t) + sum(sp.diff(g, syms[s]) * fj
-                                        for s, fj in zip(system.state, f))
-    return out
+from lie import lie_coefficients
 
 
 def synthetic():

@@ -324,7 +324,7 @@ def test_varying_arc_series_are_the_taylor_coefficients_of_the_solution():
     Taylor series to far below 1e-11: the series' radius is seconds, the data good to 50
     digits)."""
     from gravturn.dynamics import Aerodynamics, ArcEngine, pack_arc
-    from gravturn.series import method3
+    from gravturn.series import continuation as cont
 
     env = gt.Environment(**ENV)
     T0, dT, c0, dc = 1.5e6, -4.0e3, 480.0, -1.2
@@ -339,8 +339,8 @@ def test_varying_arc_series_are_the_taylor_coefficients_of_the_solution():
     y = np.array([1.2e3, 4.5e3, 260.0, 610.0])
     order = 8
     C = np.zeros((4, order + 1))
-    W = np.zeros((method3.NWORK, order + 1))
-    method3.coefficients(s_k, y, order, prm, C, W)
+    W = np.zeros((cont.NWORK, order + 1))
+    cont.method_coefficients(cont.METHOD_III, s_k, y, order, prm, C, W, varying=True)
 
     mp.mp.dps = 50
     rad = mp.pi / 180

@@ -121,8 +121,8 @@ def run_arc(how: Integration, arc: Arc) -> ArcResult:
     s0 = var.s_of(code, arc.t0, prm)
     s1 = arc.end_at if arc.end_at is not None else var.s_of(code, arc.t_stop, prm)
     steps = 1 if code == cont.REST else arc.max_steps
-    # the generated kernels are those of constant parameters; an arc of a linear schedule runs
-    # the hand-written one (gravturn.series.method3)
+    # an arc of a linear schedule runs method III's kernel of linear schedules
+    # (gravturn.series.formulations.method_iii_linear)
     kernel = cont.kernel_address(code, order, varying=bool(prm[I_VARY]))
     warmup.step_loop(order)
     job = cont.make_job(s0, s1, how.tol, order, steps, var.floors(code, prm), 8, arc.fresh)

@@ -27,37 +27,99 @@ variables) to row :data:`SPEED_ROW` of its workspace, which the event functions 
       mu xi^2 beta'' = R1,   mu xi xi'' = mu (xi'^2 + a xi^2) - R2
       [R1; R2] = th b [-E1; Q] - xs f [-E1; Q],  E1 = xi beta', Q = xi',
       H = Q^2 + E1^2,  th = xi^2 / sqrt(H),  xs = xi sqrt(H).
+
+- Method III on an arc of a linear schedule (code :data:`VARYING`): eq (1) with the thrust
+  ``T + T' t``, the mass ``m0 - (c + c' t / 2) t``, ``alpha(t) = alpha + alpha' t`` and
+  ``ae(t) = ae + ae' t`` (``ae = alpha + eps``), ``A``, ``B`` formed from ``cd``, ``cl`` at
+  ``alpha(t)`` (eq 3b), as :func:`gravturn.dynamics.engine_at` does.
+- The rail (code ``RAIL``; ``e = (cos gamma0, sin gamma0)`` the rail direction): the speed
+  along it ``v = e . (u, w)`` obeys ``m dv/dt = T cos(ae) - kA rho/rho0 A v^2 - m g sin
+  gamma0`` (lift taken by the rail), and ``(u, w)' = e dv/dt``; row :data:`SPEED_ROW` holds
+  ``v`` (signed).
+
+The start from rest is not the Taylor expansion of an ODE about a regular point (a 2x2 linear
+solve per order at the singular point v = 0): it stays hand-written, in :mod:`.liftoff`.
 """
 
 from __future__ import annotations
 
-from ..layout import (I_A, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, I_CAE, I_ELL, I_F11,
-                        I_F12, I_F21, I_F22, I_G, I_KA, I_M0, I_SAE, I_T, I_Z0)
-from ..engine.expr import exp, params, sqrt, state, time
+from ..layout import (I_A, I_AE, I_AL, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, I_CAE,
+                      I_CD, I_CL, I_DAE, I_DAL, I_DC, I_DT, I_ELL, I_F11, I_F12, I_F21, I_F22,
+                      I_G, I_KA, I_M0, I_RCOS, I_RSIN, I_SAE, I_T, I_Z0)
+from ..engine.expr import Expr, cos, exp, params, sin, sqrt, state, time
 from ..engine.taylor import System
-from .job import METHOD_I, METHOD_II, METHOD_III
+from .job import METHOD_I, METHOD_II, METHOD_III, RAIL
 
-__all__ = ["SPEED_ROW", "method_iii", "method_i", "method_ii", "FORMULATIONS"]
+__all__ = ["SPEED_ROW", "VARYING", "method_iii", "method_iii_linear", "rail", "method_i",
+           "method_ii", "FORMULATIONS"]
 
 #: The workspace row of the speed series (what :mod:`.event_location` reads).
 SPEED_ROW = 2
 
+#: The pseudo-method code of method III on an arc of a linear schedule.
+VARYING = -3
+
 _B_F = (I_B11, I_B12, I_B21, I_B22, I_F11, I_F12, I_F21, I_F22)
+_STATE = ("x", "z", "u", "w")
+
+
+def _density_ratio() -> Expr:
+    """``rho/rho0 = exp(-(z - z0)/ell)`` (4b)."""
+    z, = state("z")
+    ell, z0 = params("ell z0")
+    return exp(-(z - z0) / ell)
+
+
+def _eq1(m: Expr, T: Expr, cae: Expr, sae: Expr, A: Expr, B: Expr):
+    """The right-hand sides of eq (1) in time and the speed, for the mass ``m``, the thrust
+    ``T``, ``cos``, ``sin`` of ``ae`` and the coefficients ``A``, ``B`` given as expressions
+    (constants of the arc, or series in t)."""
+    x, z, u, w = state("x z u w")
+    kA, g = params("kA g")
+    v = sqrt(u * u + w * w)
+    drag = kA * _density_ratio() * v
+    du = (T * (cae * u - sae * w) / v - drag * (A * u + B * w)) / m
+    dw = (T * (sae * u + cae * w) / v - drag * (A * w - B * u)) / m - g
+    return (u, w, du, dw), v
 
 
 def method_iii() -> System:
-    """Eq (1) in time (method III)."""
+    """Eq (1) in time (method III), constant parameters on the arc."""
+    t = time()
+    T, c, m0, A, B, cae, sae = params("T c m0 A B cae sae")
+    rhs, v = _eq1(m0 - c * t, T, cae, sae, A, B)
+    return System(_STATE, rhs, ("T", "c", "m0", "kA", "A", "B", "cae", "sae", "g", "ell", "z0"),
+                  (I_T, I_C, I_M0, I_KA, I_A, I_B, I_CAE, I_SAE, I_G, I_ELL, I_Z0),
+                  ((SPEED_ROW, v),))
+
+
+def method_iii_linear() -> System:
+    """Eq (1) in time on an arc of a linear schedule (method III, code :data:`VARYING`):
+    thrust, flow, alpha and ae linear in t (module docstring); the constant arc is the case
+    of zero rates."""
+    t = time()
+    T, dT, c, dc, m0, cd, cl, al, dal, ae, dae = params("T dT c dc m0 cd cl al dal ae dae")
+    alpha, ae_t = al + dal * t, ae + dae * t
+    ca, sa = cos(alpha), sin(alpha)
+    rhs, v = _eq1(m0 - (c + 0.5 * dc * t) * t, T + dT * t, cos(ae_t), sin(ae_t),
+                  cd * ca + cl * sa, cl * ca - cd * sa)
+    return System(_STATE, rhs, ("T", "dT", "c", "dc", "m0", "kA", "cd", "cl", "al", "dal", "ae",
+                                "dae", "g", "ell", "z0"),
+                  (I_T, I_DT, I_C, I_DC, I_M0, I_KA, I_CD, I_CL, I_AL, I_DAL, I_AE, I_DAE, I_G,
+                   I_ELL, I_Z0), ((SPEED_ROW, v),))
+
+
+def rail() -> System:
+    """Motion along a launch rail (code ``RAIL``, module docstring): ``v = e . (u, w)``,
+    ``dv/dt = (T cos(ae) - kA rho/rho0 A v^2)/m - g sin gamma0``, ``(u, w)' = e dv/dt``."""
     x, z, u, w = state("x z u w")
     t = time()
-    slots = (I_T, I_C, I_M0, I_KA, I_A, I_B, I_CAE, I_SAE, I_G, I_ELL, I_Z0)
-    T, c, m0, kA, A, B, cae, sae, g, ell, z0 = params("T c m0 kA A B cae sae g ell z0")
-    m = m0 - c * t
-    v = sqrt(u * u + w * w)
-    drag = kA * exp(-(z - z0) / ell) * v
-    du = (T * (cae * u - sae * w) / v - drag * (A * u + B * w)) / m
-    dw = (T * (sae * u + cae * w) / v - drag * (A * w - B * u)) / m - g
-    return System(("x", "z", "u", "w"), (u, w, du, dw),
-                  ("T", "c", "m0", "kA", "A", "B", "cae", "sae", "g", "ell", "z0"), slots,
+    T, c, m0, kA, A, cae, g, cr, sr = params("T c m0 kA A cae g cr sr")
+    v = cr * u + sr * w
+    dv = (T * cae - kA * A * _density_ratio() * (v * v)) / (m0 - c * t) - g * sr
+    return System(_STATE, (u, w, cr * dv, sr * dv),
+                  ("T", "c", "m0", "kA", "A", "cae", "g", "cr", "sr", "ell", "z0"),
+                  (I_T, I_C, I_M0, I_KA, I_A, I_CAE, I_G, I_RCOS, I_RSIN, I_ELL, I_Z0),
                   ((SPEED_ROW, v),))
 
 
@@ -98,5 +160,7 @@ def method_ii() -> System:
                   (I_AW,) + _B_F, ((SPEED_ROW, sH),))
 
 
-#: The formulation of each method code that the engine generates.
-FORMULATIONS = {METHOD_III: method_iii, METHOD_I: method_i, METHOD_II: method_ii}
+#: The formulation of each kernel code that the engine generates (all but the start from
+#: rest, :data:`gravturn.layout.REST`).
+FORMULATIONS = {METHOD_III: method_iii, METHOD_I: method_i, METHOD_II: method_ii, RAIL: rail,
+                VARYING: method_iii_linear}
