@@ -51,18 +51,20 @@ class Values:
         unary = ir.FunctionType(self.ty, [self.ty])
         self.exp = ir.Function(mod, unary, name=f"llvm.exp.{suffix}")
         self.sqrt = ir.Function(mod, unary, name=f"llvm.sqrt.{suffix}")
-        self._mod, self._unary, self._suffix = mod, unary, suffix
+        self._mod, self._fnty, self._suffix = mod, unary, suffix
+        self._unary = {"exp": self.exp, "sqrt": self.sqrt}
         self.pow = ir.Function(mod, ir.FunctionType(self.ty, [self.ty, self.ty]),
                                name=f"llvm.pow.{suffix}")
         self.zero = self.const(0.0)
 
-    def __getattr__(self, kind: str):
-        """``sin`` and ``cos``: declared on first use (the IR of a system without them, and so
+    def unary(self, kind: str) -> ir.Function:
+        """The intrinsic ``llvm.<kind>`` of this type: ``exp`` and ``sqrt`` are declared with
+        the module, ``sin`` and ``cos`` on first use (the IR of a system without them, and so
         its cache key, stays what it was)."""
-        if kind not in ("sin", "cos"):
-            raise AttributeError(kind)
-        fn = ir.Function(self._mod, self._unary, name=f"llvm.{kind}.{self._suffix}")
-        setattr(self, kind, fn)
+        fn = self._unary.get(kind)
+        if fn is None:
+            fn = ir.Function(self._mod, self._fnty, name=f"llvm.{kind}.{self._suffix}")
+            self._unary[kind] = fn
         return fn
 
     def const(self, v: float):
@@ -109,7 +111,7 @@ class Values:
         if kind == "neg":
             return b.fneg(a)
         if kind in ("exp", "sqrt", "sin", "cos"):
-            return b.call(getattr(self, kind), [a])
+            return b.call(self.unary(kind), [a])
         if kind == "pow":
             return b.call(self.pow, [a, self.const(op.k)])
         raise ValueError(kind)  # pragma: no cover
