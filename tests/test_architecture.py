@@ -102,10 +102,6 @@ NOT_YET = {
     # so its state stays flat arguments until the step loop is generated like the kernels
     "series/stepping.py::step_events": "numba step kernel: flat arguments (no cheap record)",
     "series/stepping.py::advance": "numba step kernel: flat arguments (no cheap record)",
-    # the hand-written recurrences, which another developer is replacing by generated kernels
-    "series/liftoff.py::rest_coefficients": "hand-written recurrence (being replaced/split)",
-    "series/method3.py::coefficients": "hand-written recurrence (being replaced/split)",
-    "engine/looped.py::_loop_coefficient": "IR builder of the looped recurrence (being split)",
 }
 
 #: Public API functions that keep their documented options (over 8 parameters) because they

@@ -16,47 +16,12 @@ import math
 import mpmath
 import numpy as np
 import pytest
-import sympy as sp
 
 from gravturn.engine import expr as E
 from gravturn.engine.llvm import compile_program
 from gravturn.series.formulations import method_i, method_ii, method_iii
 from gravturn.engine.taylor import System, coefficients, decompose
-
-
-def to_sympy(e, syms, t):
-    """An engine expression as a sympy expression (state and parameter names -> symbols)."""
-    memo = {}
-    for n in E.walk([e]):
-        a = [memo[id(x)] if isinstance(x, E.Expr) else x for x in n.args]
-        op = n.op
-        r = {"var": lambda: syms[a[0]], "param": lambda: syms[a[0]], "time": lambda: t,
-             "const": lambda: sp.Rational(a[0]),
-             "add": lambda: a[0] + a[1], "sub": lambda: a[0] - a[1],
-             "mul": lambda: a[0] * a[1], "div": lambda: a[0] / a[1], "neg": lambda: -a[0],
-             "pow": lambda: a[0] ** sp.Rational(a[1]),
-             "exp": lambda: sp.exp(a[0]), "sqrt": lambda: sp.sqrt(a[0])}[op]()
-        memo[id(n)] = r
-    return memo[id(e)]
-
-
-def lie_coefficients(system, point, prm, t_k, order):
-    """y_i^(n)(t_k)/n! by sympy: D f = df/dt + sum_j df/dy_j f_j, evaluated exactly."""
-    t = sp.Symbol("t")
-    syms = {n: sp.Symbol(n) for n in system.state + system.params}
-    psubs = {syms[n]: sp.Rational(v) for n, v in zip(system.params, prm)}  # exact binary
-    f = [to_sympy(r, syms, t).subs(psubs) for r in system.rhs]
-    subs = {syms[n]: sp.Rational(v) for n, v in zip(system.state, point)}
-    subs[t] = sp.Rational(t_k)
-    out = np.zeros((len(system.state), order + 1))
-    for i, name in enumerate(system.state):
-        g = syms[name]
-        for n in range(order + 1):
-            out[i, n] = float(sp.N(g.subs(subs), 30)) / math.factorial(n)
-            if n < order:
-                g = sp.diff(g, t) + sum(sp.diff(g, syms[s]) * fj
-                                        for s, fj in zip(system.state, f))
-    return out
+from lie import lie_coefficients
 
 
 def synthetic():
@@ -167,7 +132,7 @@ def test_lane_kernel_gives_the_scalar_kernels_numbers():
     """The 8-lane form computes, lane by lane, the scalar function's operations (no fast-math):
     the coefficients of the scalar kernel on every lane, the speed row too -- each lane with a
     state and a parameter vector of its own (lane-minor parameters: a sweep over any key)."""
-    import ctypes
+    from lanecall import call_lanes
     packed, _, y = _case_iii()
     order, L = 15, 8
     prog = decompose(method_iii())
@@ -176,14 +141,9 @@ def test_lane_kernel_gives_the_scalar_kernels_numbers():
     Y = np.array([y + [10.0 * l, 3.0 * l, 0.5 * l, -0.25 * l] for l in range(L)])
     S = 1.0 + 0.1 * np.arange(L)
     PL = np.array([packed * (1.0 + 0.01 * l) for l in range(L)])  # every parameter moved
-    PT = np.ascontiguousarray(PL.T)  # lane-minor
     CT = np.zeros((4, order + 1, L))
     WT = np.zeros((3, order + 1, L))
-    p = ctypes.POINTER(ctypes.c_double)
-    f = ctypes.CFUNCTYPE(None, p, p, ctypes.c_int64, p, p, ctypes.c_int64, p,
-                         ctypes.c_int64)(lanes.address)
-    f(S.ctypes.data_as(p), Y.ctypes.data_as(p), order, PT.ctypes.data_as(p),
-      CT.ctypes.data_as(p), (order + 1) * L, WT.ctypes.data_as(p), (order + 1) * L)
+    call_lanes(lanes, S, Y, order, PL, CT, WT)
     for lane in range(L):
         C, W = scalar.coefficients_and_outputs(S[lane], Y[lane], PL[lane])
         assert np.array_equal(CT[:, :, lane], C)
