@@ -16,33 +16,71 @@ reference: ``gt.compare``.
 """
 
 # (no ``from __future__ import annotations`` here: it would export ``gt.annotations``)
-from . import errors
-from .caseio import case_from_dict, case_to_dict, dumps_toml, load_case, loads_case, preset, preset_names
-from .errors import CaseFileError, GravturnError, InputError, IntegrationError, LaunchError
-from .events import Event, EventRecord
-from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
-from .simulation import METHODS, propagate, simulate
-from .sweeps import SweepResult, monte_carlo, sweep
-from .results import rerun
-from .tpbvp import envelope, solve
-from .trajectory import Phase, Segment, State, Status, Trajectory
-# no module is named after a function the package exports (gt.simulate, gt.compare, gt.sweep
-# are functions; their modules are simulation, comparison, sweeps)
-from .comparison import compare
+from typing import TYPE_CHECKING
+
+# The public names are imported on first use (PEP 562), so that ``import gravturn`` loads no
+# kernel module: the ``gravturn`` command decides how its step loops run (compiled by numba,
+# or interpreted for a one-trajectory command) before they are imported (gravturn._jit).  The
+# imports below are what a static reader (type checkers, the API docs) sees.
+if TYPE_CHECKING:
+    from . import errors
+    from .caseio import (case_from_dict, case_to_dict, dumps_toml, load_case, loads_case,
+                         preset, preset_names)
+    from .errors import CaseFileError, GravturnError, InputError, IntegrationError, LaunchError
+    from .events import Event, EventRecord
+    from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
+    from .simulation import METHODS, propagate, simulate
+    from .sweeps import SweepResult, monte_carlo, sweep
+    from .results import rerun
+    from .tpbvp import envelope, solve
+    from .trajectory import Phase, Segment, State, Status, Trajectory
+    # no module is named after a function the package exports (gt.simulate, gt.compare,
+    # gt.sweep are functions; their modules are simulation, comparison, sweeps)
+    from .comparison import compare
 
 __version__ = "0.1.0"
+
+#: The module of each public name (imported on first use).
+_HOME = {
+    **dict.fromkeys(("case_from_dict", "case_to_dict", "dumps_toml", "load_case", "loads_case",
+                     "preset", "preset_names"), "caseio"),
+    **dict.fromkeys(("CaseFileError", "GravturnError", "InputError", "IntegrationError",
+                     "LaunchError"), "errors"),
+    **dict.fromkeys(("Event", "EventRecord"), "events"),
+    **dict.fromkeys(("Case", "Environment", "Launch", "ScheduleEntry", "Stage", "Vehicle"),
+                    "model"),
+    **dict.fromkeys(("METHODS", "propagate", "simulate"), "simulation"),
+    **dict.fromkeys(("SweepResult", "monte_carlo", "sweep"), "sweeps"),
+    "rerun": "results",
+    **dict.fromkeys(("envelope", "solve"), "tpbvp"),
+    **dict.fromkeys(("Phase", "Segment", "State", "Status", "Trajectory"), "trajectory"),
+    "compare": "comparison",
+}
 
 _PLOTS = ("plot_trajectory", "plot_histories", "plot_simulation", "plot_convergence",
           "plot_envelope", "plot_envelope2", "plot_matching", "plot_solve", "plot_sweep")
 
 
 def __getattr__(name: str):
-    """``gt.plot_*``: the figures of :mod:`gravturn.plots`, imported on first use (matplotlib
-    is an optional extra and never imported by the core)."""
-    if name in _PLOTS:
-        from . import plots
-        return getattr(plots, name)
-    raise AttributeError(f"module 'gravturn' has no attribute {name!r}")
+    """A public name, imported from its module on first use; ``gt.plot_*``: the figures of
+    :mod:`gravturn.plots` (matplotlib is an optional extra and never imported by the core)."""
+    import importlib
+    if name in _HOME:
+        value = getattr(importlib.import_module(f".{_HOME[name]}", __name__), name)
+    elif name in _PLOTS:
+        value = getattr(importlib.import_module(".plots", __name__), name)
+    elif name == "errors":
+        value = importlib.import_module(".errors", __name__)
+    else:
+        raise AttributeError(f"module 'gravturn' has no attribute {name!r}")
+    if name not in _PLOTS:
+        globals()[name] = value  # later uses find it directly
+    return value
+
+
+def __dir__():
+    return sorted(set(globals()) | set(__all__) | set(_PLOTS))
+
 
 __all__ = [
     "Case", "Environment", "Vehicle", "Launch", "Stage", "ScheduleEntry", "Event", "EventRecord",

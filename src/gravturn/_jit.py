@@ -4,13 +4,14 @@ Kernels are plain Python functions over floats and numpy arrays, decorated with 
 By default they are compiled by numba in nopython mode and cached on disk (``cache=True``), so a
 machine pays the compilation once.  Set the environment variable ``GRAVTURN_NO_JIT=1`` before
 importing gravturn to run every kernel as plain Python (for debugging and for the uncompiled test
-path); :data:`JIT_ENABLED` tells which mode is active.
+path); :data:`JIT_ENABLED` tells which mode is active.  The ``gravturn`` command sets it for
+the commands that fly a handful of trajectories (:mod:`gravturn.cli`): there the interpreted
+step loops, calling the same compiled coefficient kernels, give the same numbers without
+numba's import and compilation.
 
-numba invalidates a cached kernel when *its own* source file changes, but not when a kernel it
-calls (in another module) changes, which would silently run stale machine code.  The cache
-directory is therefore keyed by a hash of every kernel source file of the package
+The cache directory is keyed by a hash of every kernel source file of the package
 (``<cache>/gravturn/numba-<hash>``; ``NUMBA_CACHE_DIR`` or ``GRAVTURN_CACHE_DIR`` override the
-base).  :data:`CACHE_DIR` tells where it is: when that directory is not writable, a private
+base; :mod:`gravturn._cachepath`).  :data:`CACHE_DIR` tells where it is: when that directory is not writable, a private
 per-process directory (``tempfile.mkdtemp``, mode 0700), with a warning; ``None`` without a
 disk cache.
 """
@@ -18,28 +19,16 @@ disk cache.
 from __future__ import annotations
 
 import atexit
-import hashlib
 import os
 import shutil
 import tempfile
 import warnings
-from pathlib import Path
 
 __all__ = ["kernel", "inline_kernel", "JIT_ENABLED", "CACHE_DIR", "SVML"]
 
+from ._cachepath import kernel_cache_path, source_hash as _source_hash  # noqa: F401
+
 JIT_ENABLED: bool = os.environ.get("GRAVTURN_NO_JIT", "").strip().lower() in ("", "0", "false", "no")
-
-_HERE = Path(__file__).resolve().parent
-_KERNEL_SOURCES = ("_jit.py", "layout.py", "dynamics.py", "series/*.py", "batch*.py")
-
-
-def _source_hash() -> str:
-    h = hashlib.sha256()
-    for pattern in _KERNEL_SOURCES:
-        for p in sorted(_HERE.glob(pattern)):
-            h.update(p.name.encode())
-            h.update(p.read_bytes())
-    return h.hexdigest()[:16]
 
 
 def _writable(path: str) -> bool:
@@ -62,11 +51,7 @@ def _cache_dir() -> str | None:
     warning says so (the kernels then compile in every process).  ``None`` when no directory
     can be made at all: the kernels run without a disk cache.
     """
-    base = os.environ.get("GRAVTURN_CACHE_DIR") or os.environ.get("NUMBA_CACHE_DIR")
-    if not base:
-        xdg = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
-        base = os.path.join(xdg, "gravturn")
-    path = os.path.join(base, f"numba-{_source_hash()}")
+    path = kernel_cache_path()
     if _writable(path):
         return path
     try:

@@ -40,7 +40,7 @@ from .stderr import error, warning_line
 from .sweep import cmd_sweep
 from .twopoint import cmd_envelope, cmd_solve
 
-__all__ = ["main", "build_parser", "parse_event", "EXIT_OK", "EXIT_INTERNAL", "EXIT_INPUT",
+__all__ = ["main", "run", "choose_step_loops", "build_parser", "parse_event", "EXIT_OK", "EXIT_INTERNAL", "EXIT_INPUT",
            "EXIT_EARLY_END", "EXIT_INFEASIBLE", "EXIT_NOT_CONVERGED", "EXIT_NOT_FOUND",
            "EXIT_CODES_TEXT"]
 
@@ -48,6 +48,15 @@ __all__ = ["main", "build_parser", "parse_event", "EXIT_OK", "EXIT_INTERNAL", "E
 COMMANDS = {"simulate": cmd_simulate, "propagate": cmd_propagate, "report": cmd_report,
             "paper": cmd_paper, "compare": cmd_compare,
             "solve": cmd_solve, "envelope": cmd_envelope, "sweep": cmd_sweep}
+
+
+def run() -> int:
+    """The ``gravturn`` console script (and ``python -m gravturn.cli``): the process's step
+    loops chosen for its command (:func:`choose_step_loops`), then :func:`main`."""
+    command = next((a for a in sys.argv[1:] if a in COMMANDS), None)
+    if command is not None:
+        choose_step_loops(command)
+    return main()
 
 
 def main(argv: Sequence[str] | None = None) -> int:
@@ -85,6 +94,30 @@ def main(argv: Sequence[str] | None = None) -> int:
         return EXIT_INTERNAL
     finally:
         warnings.showwarning = shown
+
+
+#: The commands that fly a handful of trajectories: their step loops run interpreted (numba is
+#: neither imported nor compiling; the coefficient kernels are the same compiled ones, the
+#: numbers the same).  Measured on this project's machine (docs/benchmarks.md, "Cold start"):
+#: ``simulate`` 0.9 s interpreted against 1.5 s compiled and cached, 13 s compiling.
+INTERPRETED = ("simulate", "propagate", "report", "paper", "compare")
+#: The commands that fly tens to hundreds of trajectories: compiled loops if they are in this
+#: machine's cache already, else interpreted (a one-off command does not wait for numba).
+CACHED_OR_INTERPRETED = ("solve", "envelope")
+
+
+def choose_step_loops(command: str) -> None:
+    """Choose how the step loops of ``command`` run: interpreted (``GRAVTURN_NO_JIT=1`` for
+    this process) for :data:`INTERPRETED`, and for :data:`CACHED_OR_INTERPRETED` unless this
+    machine's cache holds the compiled loop; compiled (numba, once per machine) otherwise --
+    ``sweep``, whose batch loop runs thousands of trajectories.  Nothing is chosen when the
+    user set ``GRAVTURN_NO_JIT`` or the kernels are imported already (``main`` called in a
+    Python session): the choice made then stays."""
+    if os.environ.get("GRAVTURN_NO_JIT", "").strip() or "gravturn._jit" in sys.modules:
+        return
+    from .._cachepath import loops_cached
+    if command in INTERPRETED or (command in CACHED_OR_INTERPRETED and not loops_cached()):
+        os.environ["GRAVTURN_NO_JIT"] = "1"
 
 
 def _traceback(args) -> None:

@@ -10,6 +10,7 @@ import numpy as np
 
 from .. import _jit
 from .._announce import announce
+from .._cachepath import loop_marker
 from ..layout import I_A, I_C, I_CAE, I_ELL, I_KA, I_M0, I_T, N_PARAMS
 from .batch import B_COLUMNS, batch_spec, propagate_batch
 from .event_location import linearize_events
@@ -42,6 +43,19 @@ def _once(name: str, what: str, call) -> None:
         with announce(what), np.errstate(all="ignore"):
             call()
         _DONE.add(name)
+        _mark(name)
+
+
+def _mark(name: str) -> None:
+    """Leave the file that says the loop ``name`` is in the disk cache (what the ``gravturn``
+    command reads to choose between the compiled and the interpreted loops)."""
+    if _jit.CACHE_DIR is None:
+        return
+    try:
+        with open(loop_marker(_jit.CACHE_DIR, name), "a"):
+            pass
+    except OSError:
+        pass  # no marker: the command keeps the interpreted loops
 
 
 def step_loop(order: int) -> None:
