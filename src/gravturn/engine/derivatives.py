@@ -1,0 +1,160 @@
+"""Symbolic differentiation of engine expressions with respect to a state variable, the
+independent variable or a runtime parameter, as engine expressions again (hash-consed, so the
+derivative shares every subexpression with the expression it came from).
+
+One rule per operation (:data:`RULES`); zeros and ones are folded as the derivative is built
+(``0 * a``, ``a + 0``, ``0 / b``, ``1 * a``, two constants), so that the derivative of an expression that does
+not depend on the variable is the constant 0 and the variational systems built from these stay
+small.  An operation without a rule raises :class:`NotImplementedError` naming it; a new
+operation adds its rule to :data:`RULES` (``rule(node, da, db) -> Expr``).
+"""
+
+from __future__ import annotations
+
+from typing import Callable, Iterable, Sequence
+
+from .expr import Expr, const, walk
+
+__all__ = ["RULES", "diff", "gradient", "jacobian", "is_zero", "add", "sub", "mul", "div",
+           "total"]
+
+_ZERO = const(0.0)
+_ONE = const(1.0)
+
+
+def is_zero(e: Expr) -> bool:
+    """Whether ``e`` is the constant 0."""
+    return e.is_const and e.args[0] == 0.0
+
+
+def _both_const(a: Expr, b: Expr) -> bool:
+    return a.is_const and b.is_const
+
+
+def add(a: Expr, b: Expr) -> Expr:
+    """``a + b``, folding zeros and two constants."""
+    return const(a.args[0] + b.args[0]) if _both_const(a, b) else a + b
+
+
+def sub(a: Expr, b: Expr) -> Expr:
+    """``a - b``, folding zeros and two constants."""
+    return const(a.args[0] - b.args[0]) if _both_const(a, b) else a - b
+
+
+def mul(a: Expr, b: Expr) -> Expr:
+    """``a * b``, folding a zero or a unit factor and two constants."""
+    if is_zero(a) or is_zero(b):
+        return _ZERO
+    return const(a.args[0] * b.args[0]) if _both_const(a, b) else a * b
+
+
+def div(a: Expr, b: Expr) -> Expr:
+    """``a / b``, folding a zero numerator, a unit denominator and two constants."""
+    if is_zero(a):
+        return _ZERO
+    return const(a.args[0] / b.args[0]) if _both_const(a, b) else a / b
+
+
+def total(terms: Iterable[Expr]) -> Expr:
+    """The sum of ``terms`` without its zeros (0 if none is left)."""
+    out = _ZERO
+    for t in terms:
+        if not is_zero(t):
+            out = t if is_zero(out) else add(out, t)
+    return out
+
+
+def _d_add(node, da, db):
+    return add(da, db)
+
+
+def _d_sub(node, da, db):
+    return sub(da, db)
+
+
+def _d_neg(node, da, db):
+    return -da
+
+
+def _d_mul(node, da, db):
+    a, b = node.args
+    return total((mul(da, b), mul(a, db)))
+
+
+def _d_div(node, da, db):
+    # (a / b)' = (a' - (a / b) b') / b: the quotient itself is reused
+    _, b = node.args
+    return div(sub(da, mul(node, db)), b)
+
+
+def _d_exp(node, da, db):
+    return mul(node, da)
+
+
+def _d_sqrt(node, da, db):
+    return div(mul(const(0.5), da), node)
+
+
+def _d_pow(node, da, db):
+    a, k = node.args
+    return mul(mul(const(k), a ** (k - 1.0)), da)
+
+
+#: The derivative of each operation, from the node and the derivatives of its operands (``db``
+#: is None for a unary operation).
+RULES: dict[str, Callable[[Expr, Expr, Expr | None], Expr]] = {
+    "add": _d_add, "sub": _d_sub, "neg": _d_neg, "mul": _d_mul, "div": _d_div,
+    "exp": _d_exp, "sqrt": _d_sqrt, "pow": _d_pow,
+}
+
+
+def _leaf_derivative(node: Expr, wrt: Expr) -> Expr:
+    return _ONE if node is wrt else _ZERO
+
+
+def _check_variable(wrt: Expr) -> None:
+    if not isinstance(wrt, Expr) or wrt.op not in ("var", "param", "time"):
+        raise TypeError(f"differentiate with respect to a state variable, the time or a "
+                        f"parameter, not {wrt!r}")
+
+
+def gradient(roots: Sequence[Expr], wrt: Expr) -> tuple[Expr, ...]:
+    """``d(root)/d(wrt)`` of every root (``wrt`` a leaf: ``state``, ``time`` or ``params``),
+    one pass over the nodes under all of them, so that shared subexpressions are
+    differentiated once.  Partial derivatives: the other leaves are held fixed.
+
+    Raises
+    ------
+    NotImplementedError
+        For an operation without a rule in :data:`RULES` (the message names it).
+    """
+    _check_variable(wrt)
+    d: dict[int, Expr] = {}
+    for node in walk(roots):
+        if node.op in ("var", "param", "time", "const"):
+            d[id(node)] = _leaf_derivative(node, wrt)
+            continue
+        rule = RULES.get(node.op)
+        if rule is None:
+            raise NotImplementedError(
+                f"no derivative rule for the operation {node.op!r} (gravturn.engine."
+                f"derivatives.RULES has {', '.join(sorted(RULES))})")
+        args = [a for a in node.args if isinstance(a, Expr)]
+        da = d[id(args[0])]
+        db = d[id(args[1])] if len(args) > 1 else None
+        if is_zero(da) and (db is None or is_zero(db)):
+            d[id(node)] = _ZERO
+        else:
+            d[id(node)] = rule(node, da, db)
+    return tuple(d[id(r)] for r in roots)
+
+
+def diff(e: Expr, wrt: Expr) -> Expr:
+    """``de/d(wrt)``, a partial derivative (:func:`gradient` of one root)."""
+    return gradient([e], wrt)[0]
+
+
+def jacobian(roots: Sequence[Expr], wrt: Sequence[Expr]) -> tuple[tuple[Expr, ...], ...]:
+    """``J[i][j] = d(roots[i])/d(wrt[j])``."""
+    cols = [gradient(roots, w) for w in wrt]
+    return tuple(tuple(col[i] for col in cols) for i in range(len(roots)))
