@@ -11,6 +11,7 @@ import sympy as sp
 
 from gravturn.engine import expr as E
 from gravturn.engine.derivatives import RULES, diff, gradient, jacobian
+from gravturn.engine.folding import is_scalar
 from gravturn.series.formulations import method_iii
 from test_engine import synthetic, to_sympy
 
@@ -67,7 +68,22 @@ def test_zeros_and_ones_are_folded_and_nodes_shared():
     g = E.exp(x * y)
     assert diff(g, x) is g * y                    # the node exp(x y) itself, times y
     q = x / (y + 1.0)
-    assert diff(q, y) is (-q) / (y + 1.0)         # (0 - q * 1) / (y + 1): q reused
+    assert diff(q, y) is -(q / (y + 1.0))         # (0 - q * 1) / (y + 1): q reused
+
+
+def test_parameter_factors_are_gathered_in_front():
+    """Constants fold through products (0.5 (2 u) is u), and a parameter-only factor moves out
+    of a product of series, so that the z and kA derivatives of eq (1)'s drag share their
+    product of series."""
+    u, v, z = E.state("u v z")
+    k, ell = E.params("k ell")
+    assert diff(E.sqrt(u * u + v * v), u) is u / E.sqrt(u * u + v * v)
+    drag = k * E.exp(-z / ell) * E.sqrt(u * u + v * v)
+    ev = E.exp(-z / ell) * E.sqrt(u * u + v * v)
+    by_k, by_z = diff(drag, k), diff(drag, z)
+    assert by_k is ev
+    assert by_z.op == "mul" and by_z.args[1] is ev and is_scalar(by_z.args[0])
+    assert not is_scalar(ev) and is_scalar(k / ell)
 
 
 def test_method_iii_jacobian_is_small():

@@ -2,66 +2,25 @@
 independent variable or a runtime parameter, as engine expressions again (hash-consed, so the
 derivative shares every subexpression with the expression it came from).
 
-One rule per operation (:data:`RULES`); zeros and ones are folded as the derivative is built
-(``0 * a``, ``a + 0``, ``0 / b``, ``1 * a``, two constants), so that the derivative of an expression that does
-not depend on the variable is the constant 0 and the variational systems built from these stay
-small.  An operation without a rule raises :class:`NotImplementedError` naming it; a new
-operation adds its rule to :data:`RULES` (``rule(node, da, db) -> Expr``).
+One rule per operation (:data:`RULES`), each building its result with :mod:`.folding` (zeros,
+ones and constants folded, parameter-only factors pulled out of series products), so that the
+derivative of an expression that does not depend on the variable is the constant 0 and the
+variational systems built from these stay small.  An operation without a rule raises
+:class:`NotImplementedError` naming it; a new operation (``sin``, ``cos``) adds its rule to
+:data:`RULES` (``rule(node, da, db) -> Expr``, ``db`` None for a unary operation).
 """
 
 from __future__ import annotations
 
-from typing import Callable, Iterable, Sequence
+from typing import Callable, Sequence
 
 from .expr import Expr, const, walk
+from .folding import add, div, is_zero, mul, sub, total
 
-__all__ = ["RULES", "diff", "gradient", "jacobian", "is_zero", "add", "sub", "mul", "div",
-           "total"]
+__all__ = ["RULES", "diff", "gradient", "jacobian"]
 
 _ZERO = const(0.0)
 _ONE = const(1.0)
-
-
-def is_zero(e: Expr) -> bool:
-    """Whether ``e`` is the constant 0."""
-    return e.is_const and e.args[0] == 0.0
-
-
-def _both_const(a: Expr, b: Expr) -> bool:
-    return a.is_const and b.is_const
-
-
-def add(a: Expr, b: Expr) -> Expr:
-    """``a + b``, folding zeros and two constants."""
-    return const(a.args[0] + b.args[0]) if _both_const(a, b) else a + b
-
-
-def sub(a: Expr, b: Expr) -> Expr:
-    """``a - b``, folding zeros and two constants."""
-    return const(a.args[0] - b.args[0]) if _both_const(a, b) else a - b
-
-
-def mul(a: Expr, b: Expr) -> Expr:
-    """``a * b``, folding a zero or a unit factor and two constants."""
-    if is_zero(a) or is_zero(b):
-        return _ZERO
-    return const(a.args[0] * b.args[0]) if _both_const(a, b) else a * b
-
-
-def div(a: Expr, b: Expr) -> Expr:
-    """``a / b``, folding a zero numerator, a unit denominator and two constants."""
-    if is_zero(a):
-        return _ZERO
-    return const(a.args[0] / b.args[0]) if _both_const(a, b) else a / b
-
-
-def total(terms: Iterable[Expr]) -> Expr:
-    """The sum of ``terms`` without its zeros (0 if none is left)."""
-    out = _ZERO
-    for t in terms:
-        if not is_zero(t):
-            out = t if is_zero(out) else add(out, t)
-    return out
 
 
 def _d_add(node, da, db):
@@ -78,6 +37,8 @@ def _d_neg(node, da, db):
 
 def _d_mul(node, da, db):
     a, b = node.args
+    if a is b:  # a square: 2 a a'
+        return mul(const(2.0), mul(a, da))
     return total((mul(da, b), mul(a, db)))
 
 

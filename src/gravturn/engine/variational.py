@@ -23,7 +23,8 @@ from typing import Sequence
 
 import numpy as np
 
-from .derivatives import gradient, jacobian, mul, total
+from .derivatives import gradient, jacobian
+from .folding import mul, total
 from .expr import Expr, const, params, state
 from .taylor import System
 
