@@ -16,6 +16,10 @@ of gravturn: an import-linter contract):
   order (scalar or 8 lanes) or with the order a loop;
 - :mod:`.llvm`: compiled by llvmlite (installed with numba) into machine code in a few tenths
   of a second, kept in a disk cache behind its sha256, with every parameter given at run time.
+- :mod:`.folding`, :mod:`.derivatives`, :mod:`.variational`: symbolic derivatives of the
+  expressions (built small: zeros, ones and constants folded) and the system augmented with
+  its first-order variational equations, ``S_j' = (df/dy) S_j + df/dq_j``, from the one
+  definition of the equations (the groundwork of the sensitivities, issue 18).
 
 The equations of gravturn's methods are written with it in :mod:`gravturn.series.formulations`;
 :mod:`gravturn.series.kernels` compiles them for the step loops.
