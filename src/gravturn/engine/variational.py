@@ -136,7 +136,7 @@ def variational(system: System, wrt: Sequence[str], *, first_row: int | None = N
     for q, init in zip(wrt, initial):
         S = state(" ".join(sensitivity_name(v, q, init) for v in system.state))
         forcing = zero if init else gradient(system.rhs, params(q)[0])
-        names += [sensitivity_name(v, q, init) for v in system.state]
+        names += [s.args[0] for s in S]
         rhs += _tangent(J, S, forcing)
         sens.append((q, init, S))
     base_rows = system.output_rows
