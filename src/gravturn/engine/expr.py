@@ -17,6 +17,7 @@ Constants are folded where both operands are numbers; ``x * 1``, ``x + 0`` and `
 from __future__ import annotations
 
 import math
+import operator
 from typing import Iterable
 
 __all__ = ["Expr", "state", "time", "params", "const", "exp", "sqrt", "sin", "cos", "evaluate"]
@@ -129,11 +130,16 @@ def _as_expr(v) -> Expr:
     raise TypeError(f"not an expression or a number: {v!r}")
 
 
+_FOLD = {"add": operator.add, "sub": operator.sub, "mul": operator.mul,
+         "div": operator.truediv}
+
+
 def _binary(op: str, a, b) -> Expr:
     a, b = _as_expr(a), _as_expr(b)
-    if a.is_const and b.is_const:
-        x, y = a.args[0], b.args[0]
-        return const({"add": x + y, "sub": x - y, "mul": x * y, "div": x / y}[op])
+    if a.is_const and b.is_const and not (op == "div" and b.args[0] == 0.0):
+        # the one operation asked for (a division by a zero constant is left to the kernel:
+        # IEEE inf or nan there, not Python's ZeroDivisionError here)
+        return const(_FOLD[op](a.args[0], b.args[0]))
     if op == "add":
         if a.is_const and a.args[0] == 0.0:
             return b
