@@ -10,6 +10,8 @@ import pytest
 
 import gravturn as gt
 import gravturn.comparison  # noqa: F401 - imported before any trap (they bind simulate on import)
+import gravturn.simulation  # noqa: F401
+import gravturn.sweeps  # noqa: F401
 import gravturn.tpbvp  # noqa: F401
 from gravturn.cli import main
 

@@ -63,14 +63,16 @@ _PLOTS = ("plot_trajectory", "plot_histories", "plot_simulation", "plot_converge
 
 def __getattr__(name: str):
     """A public name, imported from its module on first use; ``gt.plot_*``: the figures of
-    :mod:`gravturn.plots` (matplotlib is an optional extra and never imported by the core)."""
+    :mod:`gravturn.plots` (matplotlib is an optional extra and never imported by the core); a
+    submodule (``gt.sweeps``, ``gt.errors``), imported."""
     import importlib
+    import importlib.util
     if name in _HOME:
         value = getattr(importlib.import_module(f".{_HOME[name]}", __name__), name)
     elif name in _PLOTS:
         value = getattr(importlib.import_module(".plots", __name__), name)
-    elif name == "errors":
-        value = importlib.import_module(".errors", __name__)
+    elif not name.startswith("__") and importlib.util.find_spec(f"{__name__}.{name}"):
+        return importlib.import_module(f".{name}", __name__)  # a submodule: gt.sweeps, ...
     else:
         raise AttributeError(f"module 'gravturn' has no attribute {name!r}")
     if name not in _PLOTS:
