@@ -96,12 +96,9 @@ MAX_PARAMETERS = 8
 #: Functions over the limits that are not for this test to fix, "path::name" (the path under
 #: src/gravturn), each with its reason.  An entry whose function has come within the limits may
 #: stay until the next clean-up of this list; a new function over a limit fails the test.
-NOT_YET = {
-    # the scalar step of the compiled loops: numba has no cheap record type (a tuple holding
-    # arrays is reference-counted each time it is passed or read, measured 10% of the loop),
-    # so its state stays flat arguments until the step loop is generated like the kernels
-    "series/stepping.py::step_events": "numba step kernel: flat arguments (no cheap record)",
-    "series/stepping.py::advance": "numba step kernel: flat arguments (no cheap record)",
+NOT_YET: dict[str, str] = {
+    # (empty: every function keeps the rules; an entry needs its reason, and the test below
+    # takes an entry off once its function keeps them)
 }
 
 #: Public API functions that keep their documented options (over 8 parameters) because they

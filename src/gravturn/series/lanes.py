@@ -21,7 +21,7 @@ from ..layout import (COLLAPSE, DONE, K_KERNEL, K_LANE_KERNEL, K_METHOD, MAX_STE
                       R_ERR, R_EVENT, R_Q0, R_S, R_STATUS, R_STEPS, REDO, RUNNING)
 from .job import job_settings
 from .kernels import LANES, NWORK, call_coefficients, call_lane_coefficients
-from .stepping import advance, log_step, scales
+from .stepping import SCR_Y, StepAt, advance, log_step, scales, scratch
 
 __all__ = ["LANES", "R_STATUS", "R_STEPS", "R_S", "R_Q0", "R_ERR", "R_EVENT", "REDO", "RUNNING",
            "coefficients_by_lane", "lane_powers", "quiet_event_by_lane", "quiet_state_by_lane",
@@ -331,10 +331,7 @@ def propagate_lanes(spec, YS, m, PL, JL, EL, R):
     C = np.empty((5, order + 1))
     W = np.empty((NWORK, order + 1))
     P2 = np.empty((2, order + 1, n_lanes))
-    scale = np.empty(4)
-    y_new = np.empty(4)
-    gpoly = np.empty(order + 1)
-    hp = np.empty(order + 1)
+    SCR = scratch(order)
     Y = YS.copy()
     EVL = np.empty((n_lanes, 8, 2))  # recorded events of each lane (see REDO)
     while any_running(N, max_steps):
@@ -351,9 +348,12 @@ def propagate_lanes(spec, YS, m, PL, JL, EL, R):
                 take_quiet(l, F, N, Y)
                 continue
             lane_copy(CT, WT, l, C, W)
-            code, s_l, EV, n_ev = advance(method, F[F_S, l], Y[l], C, W, PL[l], EL[l], EVL[l],
-                                          N[N_NEV, l], N[N_K, l], job_settings(JL[l]), scale,
-                                          y_new, gpoly, hp)
+            for i in range(4):
+                SCR[SCR_Y, i] = Y[l, i]
+            code, s_l, EV, n_ev = advance(StepAt(method, F[F_S, l], N[N_NEV, l], N[N_K, l]), C, W,
+                                          PL[l], EL[l], EVL[l], job_settings(JL[l]), SCR)
+            for i in range(4):
+                Y[l, i] = SCR[SCR_Y, i]
             F[F_S, l] = s_l
             N[N_NEV, l] = n_ev
             if EV.shape[0] != EVL.shape[1]:

@@ -13,6 +13,7 @@ is the stored polynomial of each segment.  The events of a step are found on its
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 import numpy as np
 
@@ -26,8 +27,27 @@ from .job import (COLLAPSE, DONE, EVENT, MAX_STEPS, METHOD_I, METHOD_III, NONFIN
                   job_settings)
 from .kernels import NWORK, call_coefficients
 
-__all__ = ["scales", "powers", "polynomial_end", "error_of", "log_step", "step_events",
+__all__ = ["StepAt", "EventStep", "SCR_Y", "SCR_SCALE", "SCR_YNEW", "SCR_GPOLY", "SCR_HP",
+           "scratch", "scales", "powers", "polynomial_end", "error_of", "log_step", "step_events",
            "keep_to_stop", "advance", "propagate", "summed_error", "burnout_physical"]
+
+
+#: Where a step starts (:func:`advance`): the method code, the independent variable, the
+#: number of events recorded so far and the step's index (numbers only: free to pass).
+StepAt = namedtuple("StepAt", ("method", "s", "n_ev", "k"))
+#: The step whose events :func:`step_events` finds: the method, its start, the events
+#: recorded so far, whether it starts the arc, and its signed size.
+EventStep = namedtuple("EventStep", ("method", "s", "n_ev", "start", "hs"))
+
+# rows of the stepper's scratch (:func:`scratch`): the state, its error scales, the state at
+# the step's end (the first 4 entries of each), an event polynomial, the powers of the step
+SCR_Y, SCR_SCALE, SCR_YNEW, SCR_GPOLY, SCR_HP = range(5)
+
+
+@inline_kernel
+def scratch(order):
+    """The stepper's scratch rows ``SCR_*`` for a series of ``order``."""
+    return np.empty((5, order + 1))
 
 
 @inline_kernel
@@ -100,10 +120,11 @@ def log_step(C, order, scale, log_tol_root_0, log_tol_root_1):
 
 
 @inline_kernel
-def step_events(method, s, C, W, prm, ev, EV, n_ev, start, settings, hs, gpoly, hp):
-    """The events in the step of signed size ``hs`` from ``s`` (``start``: the step starts the
-    arc, whose first state is new; ``settings``: the job's; ``hp``: the powers of ``hs``;
-    ``gpoly``: scratch).
+def step_events(q, C, W, prm, ev, EV, settings, SCR):
+    """The events in the step ``q`` (an :data:`EventStep`: the method, the start ``s`` of the
+    step, the count of recorded events, whether the step starts the arc -- whose first state
+    is new -- and its signed size ``hs``); ``settings``: the job's; ``SCR``: the stepper's
+    scratch rows (:data:`SCR_HP` the powers of ``hs``, :data:`SCR_GPOLY` an event polynomial).
 
     A polynomial event whose variation over the step is below its value has no root in it, nor
     one that moves away from the event's side; any other is sampled at ``n_samples`` points and
@@ -111,6 +132,8 @@ def step_events(method, s, C, W, prm, ev, EV, n_ev, start, settings, hs, gpoly, 
     ``n_ev`` rows); the terminal event nearest the start ends the step.  Returns ``(i_stop,
     h_stop, EV, n_ev)``: the index of that terminal event (-1 if none) and its local step.
     """
+    method, s, n_ev, start, hs = q
+    gpoly, hp = SCR[SCR_GPOLY], SCR[SCR_HP]
     order = settings.order
     n_samples = settings.n_samples
     impact = False
@@ -185,20 +208,23 @@ def keep_to_stop(EV, n_ev_before, n_ev, i_stop, s_stop, direction):
 
 
 @kernel
-def advance(method, s, y, C, W, prm, ev, EV, n_ev, k, settings, scale, y_new, gpoly, hp):
-    """One step of :func:`propagate` from ``s``, given the coefficients ``C``, ``W`` of the
-    segment there (``C`` is row ``k`` of the segment blocks: its row 4 receives the start,
-    step and error): the step size, the events in the step (:func:`step_events`), the state at
-    its end (written to ``y``).  :func:`propagate` and the lanes (:mod:`gravturn.series.lanes`)
-    share it, so that both take the same steps to the bit.  ``settings``: the
-    :class:`~gravturn.series.job.StepSettings` of the job; ``scale``, ``y_new`` (4),
-    ``gpoly``, ``hp`` (order + 1): scratch vectors (arrays, not a tuple of them: numba counts
-    the references of an array each time a tuple holding it is passed or read).
+def advance(at, C, W, prm, ev, EV, settings, SCR):
+    """One step of :func:`propagate` from ``at`` (a :data:`StepAt`: the method, the start ``s``,
+    the count of recorded events and the step's index ``k``), given the coefficients ``C``,
+    ``W`` of the segment there (``C`` is row ``k`` of the segment blocks: its row 4 receives
+    the start, step and error) and the state ``SCR[SCR_Y, :4]``: the step size, the events in
+    the step (:func:`step_events`), the state at its end (written to ``SCR[SCR_Y]``).
+    :func:`propagate` and the lanes (:mod:`gravturn.series.lanes`) share it, so that both take
+    the same steps to the bit.  ``settings``: the :class:`~gravturn.series.job.StepSettings` of
+    the job; ``SCR``: the stepper's scratch rows (:func:`scratch`; one array, not several or a
+    tuple of them: numba counts the references of each array passed).
 
     Returns ``(code, s, EV, n_ev)``: ``code`` -1 to go on from the new ``s``, or the status
     that ends the flight (``NONFINITE``, ``COLLAPSE``: the segment is not kept; ``DONE``,
     ``EVENT``: it is); ``EV``, ``n_ev`` the recorded events (``EV`` may have grown).
     """
+    method, s, n_ev, k = at
+    y, scale, y_new, hp = SCR[SCR_Y], SCR[SCR_SCALE], SCR[SCR_YNEW], SCR[SCR_HP]
     order = settings.order
     # a non-finite value anywhere in the recurrence reaches the top orders; the state itself
     # is column 0
@@ -218,9 +244,9 @@ def advance(method, s, y, C, W, prm, ev, EV, n_ev, k, settings, scale, y_new, gp
     hs = settings.direction * h
     powers(hs, order, hp)
     n_ev_before = n_ev
-    i_stop, h_stop, EV, n_ev = step_events(method, s, C, W, prm, ev, EV, n_ev,
-                                           settings.first_arc and k == 0, settings, hs, gpoly,
-                                           hp)
+    i_stop, h_stop, EV, n_ev = step_events(
+        EventStep(method, s, n_ev, settings.first_arc and k == 0, hs), C, W, prm, ev, EV,
+        settings, SCR)
     if i_stop >= 0:
         EV, n_ev = keep_to_stop(EV, n_ev_before, n_ev, i_stop, s + h_stop, settings.direction)
         hs = h_stop
@@ -287,11 +313,10 @@ def propagate(kernel, method, y0, prm, job, ev):
     # one block per segment: rows 0..3 the coefficients, row 4 (start, step, error)
     BLOCK = np.empty((cap, 5, order + 1))
     W = np.empty((NWORK, order + 1))
-    scale = np.empty(4)
-    y = y0.copy()
-    y_new = np.empty(4)
-    gpoly = np.empty(order + 1)
-    hp = np.empty(order + 1)
+    SCR = scratch(order)
+    y = SCR[SCR_Y]
+    for i in range(4):
+        y[i] = y0[i]
     EV = np.empty((8, 2))
     n_ev = 0
     s = settings.s0
@@ -313,8 +338,8 @@ def propagate(kernel, method, y0, prm, job, ev):
         C = BLOCK[k]
         call_coefficients(kernel, s, y, order, prm, C, W)
         # (int64 counts: numba would otherwise compile advance once more for literal zeros)
-        code, s, EV, n_ev = advance(method, s, y, C, W, prm, ev, EV, np.int64(n_ev), np.int64(k),
-                                    settings, scale, y_new, gpoly, hp)
+        code, s, EV, n_ev = advance(StepAt(method, s, np.int64(n_ev), np.int64(k)), C, W, prm,
+                                    ev, EV, settings, SCR)
         if code == NONFINITE or code == COLLAPSE:
             status = code
             break
