@@ -5,7 +5,8 @@ Run:  python benchmarks/bench_cold.py [--reps 3] [--n 10000]
 Each repetition, in a fresh empty cache directory (``GRAVTURN_CACHE_DIR``, a new temporary
 directory, removed afterwards), runs as subprocesses, in this order:
 
-1. ``gravturn simulate --preset paper-regular``: cold (nothing compiled);
+1. ``gravturn simulate --preset paper-regular``: cold (nothing compiled; the command
+   interprets its step loops, gravturn.cli.choose_step_loops);
 2. the same again: warm;
 3. ``gravturn simulate --preset paper-regular --tol 1e-9``: a new tolerance (a new order: its
    coefficient kernel is new, the step loop is cached);
@@ -13,6 +14,9 @@ directory, removed afterwards), runs as subprocesses, in this order:
    directory: the first sweep after a simulate (the sweep's batch loop is new);
 5. the same sweep again: warm;
 6. the same sweep in another fresh directory: the first sweep on a machine (nothing compiled);
+7. ``python -c 'import gravturn'``;
+8. ``gravturn simulate`` with ``GRAVTURN_NO_JIT=0`` (the compiled step loop) in a third fresh
+   directory, then again: what a compiled first run costs, for comparison;
 
 and then heyoka's cold start: a subprocess that imports heyoka and builds
 ``taylor_adaptive`` for the system at tol 1e-12 (order 15) twice, the second time from its
@@ -71,10 +75,13 @@ def gravturn_cli():
     return [exe] if exe else [sys.executable, "-m", "gravturn.cli"]
 
 
-def timed(cmd, cache, cwd=None):
-    """Run ``cmd`` with ``GRAVTURN_CACHE_DIR=cache``: (wall s, CPU s, stdout, stderr)."""
-    env = dict(os.environ, GRAVTURN_CACHE_DIR=cache)
+def timed(cmd, cache, cwd=None, extra=None):
+    """Run ``cmd`` with ``GRAVTURN_CACHE_DIR=cache`` (and the environment variables ``extra``):
+    (wall s, CPU s, stdout, stderr)."""
+    env = dict(os.environ, GRAVTURN_CACHE_DIR=cache, **(extra or {}))
     env.pop("NUMBA_CACHE_DIR", None)
+    if not extra or "GRAVTURN_NO_JIT" not in extra:
+        env.pop("GRAVTURN_NO_JIT", None)  # the command's own choice
     r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
     t = time.perf_counter()
     p = subprocess.run(cmd, env=env, cwd=cwd, capture_output=True, text=True)
@@ -107,22 +114,25 @@ def cold_gravturn(args, here):
           f"{os.cpu_count()} CPUs, {load()}")
     sim = cli + ["simulate", "--preset", "paper-regular"]
     sweep = [sys.executable, "-c", SWEEP.format(n=args.n)]
-    steps = [("simulate, cold (empty cache)", sim, "a"),
-             ("simulate, warm", sim, "a"),
-             ("simulate --tol 1e-9, new tolerance", sim + ["--tol", "1e-9"], "a"),
-             (f"sweep {args.n}, first after simulate", sweep, "a"),
-             (f"sweep {args.n}, warm", sweep, "a"),
-             (f"sweep {args.n}, cold (empty cache)", sweep, "b"),
+    compiled = {"GRAVTURN_NO_JIT": "0"}
+    steps = [("simulate, cold (empty cache)", sim, "a", None),
+             ("simulate, warm", sim, "a", None),
+             ("simulate --tol 1e-9, new tolerance", sim + ["--tol", "1e-9"], "a", None),
+             (f"sweep {args.n}, first after simulate", sweep, "a", None),
+             (f"sweep {args.n}, warm", sweep, "a", None),
+             (f"sweep {args.n}, cold (empty cache)", sweep, "b", None),
              ("python -c 'import gravturn' (warm)", [sys.executable, "-c", "import gravturn"],
-              "a")]
-    W = {name: [] for name, _, _ in steps}
-    C = {name: [] for name, _, _ in steps}
+              "a", None),
+             ("simulate, loop compiled (NO_JIT=0), cold", sim, "c", compiled),
+             ("simulate, loop compiled (NO_JIT=0), warm", sim, "c", compiled)]
+    W = {name: [] for name, *_ in steps}
+    C = {name: [] for name, *_ in steps}
     notes = {}
     for rep in range(args.reps):
-        dirs = {k: tempfile.mkdtemp(prefix="gravturn-cold-") for k in "ab"}
+        dirs = {k: tempfile.mkdtemp(prefix="gravturn-cold-") for k in "abc"}
         try:
-            for name, cmd, d in steps:
-                wall, cpu, _, err = timed(cmd, dirs[d], cwd=here)
+            for name, cmd, d, extra in steps:
+                wall, cpu, _, err = timed(cmd, dirs[d], cwd=here, extra=extra)
                 W[name].append(wall)
                 C[name].append(cpu)
                 msgs = [ln.split("gravturn: ", 1)[-1] for ln in err.splitlines()
@@ -132,12 +142,12 @@ def cold_gravturn(args, here):
         finally:
             for d in dirs.values():
                 shutil.rmtree(d, ignore_errors=True)
-        print(f"  repetition {rep + 1}: " + ", ".join(f"{W[n][-1]:.2f}" for n, _, _ in steps)
+        print(f"  repetition {rep + 1}: " + ", ".join(f"{W[n][-1]:.2f}" for n, *_ in steps)
               + f" s wall ({load()})")
     med = {n: float(np.median(W[n])) for n in W}
     medc = {n: float(np.median(C[n])) for n in C}
     print(f"\n{'run':44s} {'wall (median)':>14s} {'range':>13s} {'CPU (median)':>13s}")
-    for name, _, _ in steps:
+    for name, *_ in steps:
         print(f"{name:44s} {med[name]:12.2f} s {min(W[name]):5.2f}-{max(W[name]):5.2f} s "
               f"{medc[name]:11.2f} s")
         for m in notes.get(name, []):

@@ -105,13 +105,7 @@ def family_inputs(case: Case, fields: dict[str, dict], rows: np.ndarray, code: i
     e = {k: _take(x, rows) for k, x in fields["environment"].items()}
     k = rows.size
     la = case.launch
-
-    class Env(NamedTuple):
-        g: object
-        rho0: object
-        scale_height: object
-
-    prm = pack_arc(Env(e["g"], e["rho0"], e["scale_height"]),
+    prm = pack_arc(_Env(e["g"], e["rho0"], e["scale_height"]),
                    ArcEngine(v["thrust"], v["mass_flow"], v["alpha_deg"], v["eps_deg"]),
                    Aerodynamics(v["area"], v["cd"], v["cl"]),
                    m_start=v["m0"], t_start=la.t0, x_ref=la.x0, z_ref=la.z0)
@@ -137,6 +131,14 @@ def family_inputs(case: Case, fields: dict[str, dict], rows: np.ndarray, code: i
     t1 = la.t0 + np.broadcast_to(burn, (k,))
     m1 = np.broadcast_to(m0 - left, (k,)).astype(float)
     return FamilyInputs(prm, JOB, EVT, t1, m1)
+
+
+class _Env(NamedTuple):
+    """The environment fields pack_arc reads, one value or one per point."""
+
+    g: object
+    rho0: object
+    scale_height: object
 
 
 def _take(x, rows: np.ndarray):
