@@ -24,7 +24,7 @@ import shutil
 import tempfile
 import warnings
 
-__all__ = ["kernel", "inline_kernel", "JIT_ENABLED", "CACHE_DIR", "SVML"]
+__all__ = ["kernel", "inline_kernel", "kmath", "JIT_ENABLED", "CACHE_DIR", "SVML"]
 
 from ._cachepath import kernel_cache_path, source_hash as _source_hash  # noqa: F401
 
@@ -69,7 +69,9 @@ def _cache_dir() -> str | None:
     return private
 
 
-CACHE_DIR: str | None = None
+#: The kernel cache directory: numba's step loops, and (``<CACHE_DIR>/engine``) the machine
+#: code of the generated coefficient kernels, which the interpreted step loops call too.
+CACHE_DIR: str | None = _cache_dir()
 #: True when numba vectorises math functions with Intel's SVML (it does when the ``icc_rt``
 #: package is installed, unless ``NUMBA_DISABLE_INTEL_SVML=1``).  SVML's exp and log are not the
 #: C library's to the bit, and a loop over the lanes of the sweep's batch kernel could use them
@@ -81,7 +83,6 @@ if JIT_ENABLED:
     import numba
     import numba.core.config
 
-    CACHE_DIR = _cache_dir()
     if CACHE_DIR is not None:
         numba.core.config.CACHE_DIR = CACHE_DIR
     _CACHE = CACHE_DIR is not None
@@ -103,3 +104,50 @@ else:
         return fn
 
     inline_kernel = kernel
+
+
+def _ieee_math():
+    """The math functions of the kernels as numba's numpy error model computes them: the C
+    library's value wherever Python's math module returns one, and -inf, inf or nan where it
+    would raise (a logarithm of 0 or of a negative number, an overflowing exponential, ...),
+    so that the interpreted kernels reach the same non-finite values, and statuses, as the
+    compiled ones."""
+    import math as _m
+    import types
+    inf, nan = _m.inf, _m.nan
+    ns = types.SimpleNamespace(**{k: getattr(_m, k) for k in dir(_m) if not k.startswith("_")})
+
+    def log(x):
+        return _m.log(x) if x > 0.0 else (-inf if x == 0.0 else nan)
+
+    def log1p(x):
+        return _m.log1p(x) if x > -1.0 else (-inf if x == -1.0 else nan)
+
+    def sqrt(x):
+        return _m.sqrt(x) if x >= 0.0 else nan
+
+    def exp(x):
+        try:
+            return _m.exp(x)
+        except OverflowError:
+            return inf
+
+    def acos(x):
+        return _m.acos(x) if -1.0 <= x <= 1.0 else nan
+
+    def cos(x):
+        return _m.cos(x) if _m.isfinite(x) else nan
+
+    def sin(x):
+        return _m.sin(x) if _m.isfinite(x) else nan
+
+    ns.log, ns.log1p, ns.sqrt, ns.exp, ns.acos, ns.cos, ns.sin = log, log1p, sqrt, exp, acos, cos, sin
+    return ns
+
+
+if JIT_ENABLED:
+    import math as kmath
+else:
+    #: What the kernels call ``math`` (``from .._jit import kmath as math``): Python's math
+    #: module for numba to compile, or, interpreted, its functions with numba's error model.
+    kmath = _ieee_math()

@@ -12,13 +12,13 @@ with ``ae = alpha + eps``, ``k = rho0 S / 2``, ``rho/rho0 = exp(-(z - z0)/ell)``
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Mapping
 
 import numpy as np
 
 from ._jit import kernel
+from ._jit import kmath as math
 from .memo import memo_of
 from .model import Case, cos_sin_deg
 

@@ -118,6 +118,11 @@ def choose_step_loops(command: str) -> None:
     from .._cachepath import loops_cached
     if command in INTERPRETED or (command in CACHED_OR_INTERPRETED and not loops_cached()):
         os.environ["GRAVTURN_NO_JIT"] = "1"
+        # the interpreted kernels follow numba's numpy error model: a division by zero or an
+        # overflow gives inf or nan (whose status the step loop reports), silently, as
+        # compiled (their math functions: gravturn._jit.kmath)
+        import numpy as np
+        np.seterr(all="ignore")
 
 
 def _traceback(args) -> None:

@@ -11,9 +11,9 @@ All functions are compiled kernels (see :mod:`gravturn._jit`); they take and ret
 
 from __future__ import annotations
 
-import math
 
 from .._jit import inline_kernel as kernel
+from .._jit import kmath as math
 
 __all__ = ["mul", "square", "div", "recip", "sqrt", "power", "exp", "horner", "horner_d"]
 

@@ -5,11 +5,11 @@ its own vehicle or sharing one, ``LANES`` consecutive rows at a time through
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
-from .._jit import inline_kernel, kernel
+from .._jit import JIT_ENABLED, inline_kernel, kernel
+from .._jit import kmath as math
 from ..layout import (B_COLUMNS, B_ERR, B_EVENT, B_S, B_STATUS, B_STEPS, B_T, B_U, B_W, B_X, B_Z,
                       DONE, EVENT, K_KERNEL, K_LANE_KERNEL, K_METHOD, K_POLAR, K_SIZE, K_WIDTH)
 from .lanes import LANES, R_ERR, R_EVENT, R_Q0, R_S, R_STATUS, R_STEPS, REDO, propagate_lanes
@@ -70,7 +70,8 @@ def batch_spec(kernel: int, lane_kernel: int, method: int, polar: bool,
     """The ``spec`` of :func:`propagate_batch` and :func:`propagate_lanes`: the addresses of the
     coefficient kernel and the lane kernel (0: lane by lane by the scalar one), the method
     code, whether the start states are polar, and the lane width (1: every row alone)."""
-    spec = np.zeros(K_SIZE, dtype=np.int64)
+    # (interpreted, GRAVTURN_NO_JIT, the kernels are Python callables: an object array)
+    spec = np.zeros(K_SIZE, dtype=np.int64 if JIT_ENABLED else object)
     spec[K_KERNEL], spec[K_LANE_KERNEL], spec[K_METHOD] = kernel, lane_kernel, method
     spec[K_WIDTH], spec[K_POLAR] = width, 1 if polar else 0
     return spec

@@ -4,11 +4,11 @@ proofs that a step holds no root, the crossing rules and the location of a zero 
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
 from .._jit import inline_kernel, kernel
+from .._jit import kmath as math
 from ..layout import (DIR_GROUND, E_A0, E_A1, E_A2, E_A3, E_AW, E_C, E_DIR, E_LEVEL, E_POLY,
                       E_TERM, E_TYPE, EV_ALTITUDE, EV_COLUMNS, EV_PATH_ANGLE, EV_RAIL_DISTANCE,
                       EV_SPEED, EV_SPEED_SIGN, EV_VERTICAL_SPEED, I_ELL, I_RCOS, I_RSIN, I_RX, I_RZ,

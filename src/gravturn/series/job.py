@@ -4,12 +4,12 @@ tolerance (Jorba and Zou), and the status codes of the step loops."""
 
 from __future__ import annotations
 
-import math
 from collections import namedtuple
 
 import numpy as np
 
 from .._jit import inline_kernel
+from .._jit import kmath as math
 from ..layout import (COLLAPSE, DONE, EVENT, J_FIRST, J_FLOOR, J_MAX_STEPS, J_ORDER, J_S0, J_S1,
                       J_SAMPLES, J_TOL, JOB_SIZE, MAX_STEPS, METHOD_I, METHOD_II, METHOD_III,
                       NONFINITE, RAIL, REST)

@@ -11,11 +11,11 @@ rows (an event polynomial, the step's powers)."""
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
 from .._jit import inline_kernel, kernel
+from .._jit import kmath as math
 from .event_location import E_A0, E_AW, E_C, E_DIR, E_POLY
 from ..layout import (COLLAPSE, DONE, K_KERNEL, K_LANE_KERNEL, K_METHOD, MAX_STEPS, NONFINITE,
                       R_ERR, R_EVENT, R_Q0, R_S, R_STATUS, R_STEPS, REDO, RUNNING)

@@ -35,11 +35,11 @@ rest without difficulty; its kernel is generated from
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
 from .._jit import inline_kernel, kernel
+from .._jit import kmath as math
 from ..layout import (I_A, I_B, I_C, I_CAE, I_ELL, I_G, I_GCOS, I_GSIN, I_KA, I_M0, I_SAE, I_T,
                       I_Z0)
 from .arithmetic import exp, mul, power, square

@@ -12,12 +12,12 @@ is the stored polynomial of each segment.  The events of a step are found on its
 
 from __future__ import annotations
 
-import math
 from collections import namedtuple
 
 import numpy as np
 
 from .._jit import inline_kernel, kernel
+from .._jit import kmath as math
 from ..layout import I_ELL, I_VSTAR, I_X0, I_Z0
 from .arithmetic import horner
 from .event_location import (E_DIR, E_LEVEL, E_POLY, E_TERM, E_TYPE, EV_PATH_ANGLE,

@@ -14,11 +14,11 @@ Codes 4 (rail) and 5 (start from rest) use the physical variables of method III.
 
 from __future__ import annotations
 
-import math
 
 import numpy as np
 
 from .._jit import kernel
+from .._jit import kmath as math
 from ..layout import I_C, I_ELL, I_M0, I_T0, I_VSTAR, I_X0, I_Z0
 from .arithmetic import horner
 
