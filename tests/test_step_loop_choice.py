@@ -33,6 +33,8 @@ def _command(argv, **env):
     ["simulate", "--preset", "paper-regular", "--json"],
     ["simulate", "--preset", "paper-regular", "--method", "I", "--tol", "1e-9", "--json"],
     ["simulate", "--preset", "paper", "--json"],  # from rest: the hand-written kernel
+    # the global series beyond its radius: logarithms of negative numbers, nan both ways
+    ["compare", "--preset", "paper-regular", "--json"],
 ])
 def test_one_trajectory_commands_interpret_the_loops_with_the_compiled_numbers(argv):
     """simulate imports no numba, and its document equals the compiled loops' to the bit."""
@@ -42,9 +44,13 @@ def test_one_trajectory_commands_interpret_the_loops_with_the_compiled_numbers(a
     assert code_c == 0 and numba_c
 
     def numbers(t):
-        d = json.loads(t)
-        d.pop("timing", None)
-        return d
+        def strip(x):  # the timings of the runs differ, and nan is not nan
+            if isinstance(x, dict):
+                return {k: strip(v) for k, v in x.items() if k not in ("timing", "time_s")}
+            if isinstance(x, list):
+                return [strip(v) for v in x]
+            return "nan" if isinstance(x, float) and x != x else x
+        return strip(json.loads(t))
     assert numbers(text) == numbers(text_c)
 
 
