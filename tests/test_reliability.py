@@ -44,7 +44,12 @@ VEH = dict(m0=7.77e5, thrust=1.555e7, mass_flow=2.029e3, propellant_mass=2.841e5
 # class -> field -> (keyword arguments around the bad value, bad value, text of the range)
 BAD = {
     gt.Environment: {"g": ({}, -1.0, "0 <= g"), "rho0": ({}, -1.0, "0 <= rho0"),
-                     "scale_height": ({}, 0.0, "0 < scale_height")},
+                     "scale_height": ({}, 0.0, "0 < scale_height"),
+                     "earth": ({}, "oblate", '"flat" or "round"'),
+                     "mu": ({"earth": "round"}, 0.0, "0 < mu <= 1e+21"),
+                     "radius": ({"earth": "round"}, 0.5, "1 <= radius <= 1e+09"),
+                     "rotation_rate": ({"earth": "round"}, 0.1,
+                                       "-0.01 <= rotation_rate <= 0.01")},
     gt.Vehicle: {"m0": (VEH, 0.0, "0 < m0"), "thrust": (VEH, -1.0, "0 < thrust"),
                  "mass_flow": (VEH, 0.0, "0 < mass_flow"),
                  "propellant_mass": (VEH, 8e5, "< m0"), "area": (VEH, 0.0, "0 < area"),

@@ -8,6 +8,8 @@ The right-hand side in first-order form, for the state ``y = (x, z, u, w)``::
 
 with ``ae = alpha + eps``, ``k = rho0 S / 2``, ``rho/rho0 = exp(-(z - z0)/ell)`` (4b), and
 ``A``, ``B`` the effective drag and lift coefficients of eq (3b) (see :mod:`gravturn.model`).
+On a round earth (``prm[I_MU]`` not 0) gravity and the terms of the rotating local frame
+replace ``- g`` (:func:`rhs_round`).
 """
 
 from __future__ import annotations
@@ -23,7 +25,7 @@ from .memo import memo_of
 from .model import Case, cos_sin_deg
 
 __all__ = ["pack", "pack_arc", "ArcEngine", "Aerodynamics", "with_gamma_star", "mass_of",
-           "engine_at", "rhs", "P"]
+           "engine_at", "rhs", "rhs_round", "P"]
 
 # The slots of the packed parameter vector (gravturn.layout; re-exported here, where they are
 # filled)
@@ -38,6 +40,7 @@ class P:
     B11, B12, B21, B22, F11, F12, F21, F22 = range(15, 23)
     GSTAR, RCOS, RSIN, RX, RZ, GCOS, GSIN = range(23, 30)
     VARY, DT, DC, AL, DAL, AE, DAE, CD, CL = range(30, 39)
+    MU, RAD, OM = range(39, 42)
     SIZE = N_PARAMS
 
 
@@ -156,6 +159,8 @@ def pack_arc(env, engine: ArcEngine, aero: Aerodynamics, *, m_start: float, t_st
     p[..., I_AE] = (alpha_deg + eps_deg) * _RADIANS
     p[..., I_CD] = cd
     p[..., I_CL] = cl
+    if getattr(env, "round", False):  # (the sweep family's environments are flat)
+        p[..., I_MU], p[..., I_RAD], p[..., I_OM] = env.mu, env.radius, env.rotation_rate
     if engine.varies:
         p[..., I_VARY] = 1.0
         p[..., I_DT] = engine.thrust_rate
@@ -233,7 +238,27 @@ def rhs(t, y, prm, out):
     m = prm[I_M0] - (prm[I_C] + 0.5 * prm[I_DC] * s) * s
     k = prm[I_KA] * math.exp(-(y[1] - prm[I_Z0]) / prm[I_ELL]) * v
     T, A, B, ca, sa = engine_at(prm, t)
+    if prm[I_MU] != 0.0:  # the round earth, in its rotating local frame
+        rhs_round(y, prm, (T * (ca * u - sa * w) / v - k * (A * u + B * w)) / m,
+                  (T * (sa * u + ca * w) / v - k * (-B * u + A * w)) / m, out)
+        return
     out[0] = u
     out[1] = w
     out[2] = (T * (ca * u - sa * w) / v - k * (A * u + B * w)) / m
     out[3] = (T * (sa * u + ca * w) / v - k * (-B * u + A * w)) / m - prm[I_G]
+
+
+@kernel
+def rhs_round(y, prm, fu, fw, out):
+    """The round earth's time derivative of ``y = (x, z, u, w)`` (docs/theory.md, "Round and
+    rotating earth") for the specific force ``(fu, fw)`` of thrust and air along the local
+    horizontal and vertical: ``r = R + z``, ``x' = u R/r``, ``u' = fu - u w/r - 2 Om w``,
+    ``w' = fw + u^2/r + 2 Om u + Om^2 r - mu/r^2``."""
+    u = y[2]
+    w = y[3]
+    R, om = prm[I_RAD], prm[I_OM]
+    r = R + y[1]
+    out[0] = u * (R / r)
+    out[1] = w
+    out[2] = fu - u * w / r - 2.0 * om * w
+    out[3] = fw + u * u / r + 2.0 * om * u + om * om * r - prm[I_MU] / (r * r)

@@ -20,7 +20,10 @@ I_GSTAR, I_RCOS, I_RSIN, I_RX, I_RZ, I_GCOS, I_GSIN = range(23, 30)
 # zero; the rates of thrust (N/s) and flow (kg/s^2); alpha and alpha + eps at the arc start
 # (rad) and their rates (rad/s); cd and cl (to form A, B of eq 3b at any alpha)
 I_VARY, I_DT, I_DC, I_AL, I_DAL, I_AE, I_DAE, I_CD, I_CL = range(30, 39)
-N_PARAMS = 39
+# the round earth (gravturn.Environment earth = "round"): its gravitational parameter (0 on a
+# flat earth, which the kernels test), radius and rotation rate
+I_MU, I_RAD, I_OM = range(39, 42)
+N_PARAMS = 42
 
 # Statuses of the step loops (mapped to gravturn.Status by the caller): DONE reached s_end;
 # EVENT a terminal event ended it; NONFINITE a coefficient was not finite (e.g. speed zero);

@@ -107,13 +107,15 @@ def prepare(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun:
 
 def lean_run(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun | None:
     """The prepared run of ``case`` if its flight is the common case (one stage without
-    schedule or coast, a regular start), else None; decided once per case object."""
+    schedule or coast, a regular start, the flat earth), else None; decided once per case
+    object."""
     memo = memo_of(case)
     key = ("lean", method, tol, max_steps)
     run = memo.get(key)
     if run is None:
         run = memo[key] = prepare(case, method, tol, max_steps) \
-            if case.launch.mode == "regular" and case.single_stage else False
+            if case.launch.mode == "regular" and case.single_stage \
+            and not case.environment.round else False
     return run or None
 
 

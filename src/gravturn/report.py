@@ -52,7 +52,8 @@ def _state_lines(s: State) -> list[str]:
         f"  speed                   v = {s.speed:14.6f} m/s",
         f"  flight path angle   gamma = {s.gamma_deg:14.6f} deg",
         f"  mass                    m = {s.mass:14.3f} kg",
-    ]
+    ] + [f"  {name:{24 - len(sym)}s}{sym} = {v:14{fmt}} {unit}" for name, sym, v, unit, fmt
+         in s.orbit_rows()]
 
 
 def _event_lines(traj: Trajectory) -> list[str]:

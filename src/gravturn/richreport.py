@@ -111,7 +111,7 @@ def _state_table(title: str, s: Any):
             ("altitude", "z", s.z, "m", ".3f"), ("horizontal velocity", "u", s.u, "m/s", ".6f"),
             ("vertical velocity", "w", s.w, "m/s", ".6f"), ("speed", "v", s.speed, "m/s", ".6f"),
             ("flight path angle", "gamma", s.gamma_deg, "deg", ".6f"),
-            ("mass", "m", s.mass, "kg", ".3f")):
+            ("mass", "m", s.mass, "kg", ".3f"), *s.orbit_rows()):
         t.add_row(name, sym, format(v, fmt), unit)
     return t
 

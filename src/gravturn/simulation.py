@@ -57,6 +57,11 @@ def check_method(method: Any, case: Case | None = None) -> str:
     refused if the method cannot fly that case (methods I and II, whose variables tau and mu
     need a constant flow and thrust, on a stage whose linear schedule varies)."""
     method = _checks.choice("method", method, METHODS)
+    if case is not None and case.environment.round and method in ("I", "II"):
+        raise InputError("method", method, '"III" or "numeric" for a case with '
+                         'environment.earth = "round"',
+                         f"method {method}'s variables are those of the paper's flat earth "
+                         "(uniform g)")
     if case is not None and not REGISTRY[method].varying_schedules:
         for k, st in enumerate(case.stages, 1):
             if st.varies:
@@ -72,7 +77,8 @@ def _check_args(case: Any, method: Any, tol: Any, max_steps: Any,
                 t_end: Any) -> tuple[str, float, int, float | None]:
     if t_end is None and type(case) is Case and type(tol) is float and type(max_steps) is int \
             and type(method) is str and method in _CODE and TOL_RANGE[0] <= tol <= TOL_RANGE[1] \
-            and 1 <= max_steps <= MAX_STEPS and (method == "III" or case.single_stage):
+            and 1 <= max_steps <= MAX_STEPS \
+            and (method == "III" or case.single_stage and not case.environment.round):
         return method, tol, max_steps, None  # the common, valid call
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case or gt.preset)")

@@ -28,7 +28,7 @@ def case_from_dict(d: dict[str, Any], *, source: str = "<dict>") -> Case:
     name = d.get("name", "")
     if not isinstance(name, str):
         raise InputError("name", name, "a string")
-    env = Environment(**_table(d, "environment"))
+    env = _environment(d)
     launch = launch_from_table(_table(d, "launch"), has_table="launch" in d)
     events = _events(d["event"]) if "event" in d else ()
     if "stage" in d:
@@ -59,6 +59,18 @@ def _table(d: dict[str, Any], section: str) -> dict[str, Any]:
         elif default is not None:
             out[key] = default
     return out
+
+
+def _environment(d: dict[str, Any]) -> Environment:
+    """The ``[environment]`` table as an Environment: ``g`` refused with a round earth (its
+    gravity is ``mu / r^2``), whatever its value."""
+    t = _table(d, "environment")
+    raw = d.get("environment", {})
+    if t["earth"] == "round" and "g" in raw:
+        raise InputError("environment.g", raw["g"], 'no g with environment.earth = "round"',
+                         "gravity is mu / r^2 there: give mu and radius; --set "
+                         "environment.g= removes it")
+    return Environment(**t)
 
 
 def _refuse_unknown(t: dict[str, Any], allowed: Any, label: str) -> None:

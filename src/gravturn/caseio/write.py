@@ -39,6 +39,15 @@ def _stage_dict(s_: Stage) -> dict[str, Any]:
     return t
 
 
+def _environment_dict(e) -> dict[str, Any]:
+    """The ``[environment]`` table: the flat earth's as it always was, the round earth's with
+    its own keys (and no ``g``)."""
+    if not e.round:
+        return {"g": e.g, "rho0": e.rho0, "scale_height": e.scale_height}
+    return {"earth": e.earth, "rho0": e.rho0, "scale_height": e.scale_height, "mu": e.mu,
+            "radius": e.radius, "rotation_rate": e.rotation_rate}
+
+
 def case_to_dict(case: Case) -> dict[str, Any]:
     """The raw dict of a case, the inverse of :func:`~gravturn.caseio.case_from_dict`
     (round-trips)."""
@@ -47,7 +56,7 @@ def case_to_dict(case: Case) -> dict[str, Any]:
     e = case.environment
     d: dict[str, Any] = {
         "name": case.name,
-        "environment": {"g": e.g, "rho0": e.rho0, "scale_height": e.scale_height},
+        "environment": _environment_dict(e),
         "launch": launch_to_table(case.launch),
     }
     st = case.stages

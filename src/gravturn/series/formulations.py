@@ -37,6 +37,11 @@ variables) to row :data:`SPEED_ROW` of its workspace, which the event functions 
   gamma0`` (lift taken by the rail), and ``(u, w)' = e dv/dt``; row :data:`SPEED_ROW` holds
   ``v`` (signed).
 
+- Method III on a round and rotating earth (codes :data:`ROUND`, :data:`ROUND_VARYING`;
+  docs/theory.md, "Round and rotating earth"): with ``r = R + z``, the same thrust and air
+  forces ``(fu, fw)`` per unit mass, ``x' = u R/r``, ``u' = fu - u w/r - 2 Om w``,
+  ``w' = fw + u^2/r + 2 Om u + Om^2 r - mu/r^2``.
+
 The start from rest is not the Taylor expansion of an ODE about a regular point (a 2x2 linear
 solve per order at the singular point v = 0): it stays hand-written, in :mod:`.liftoff`.
 """
@@ -45,19 +50,23 @@ from __future__ import annotations
 
 from ..layout import (I_A, I_AE, I_AL, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, I_CAE,
                       I_CD, I_CL, I_DAE, I_DAL, I_DC, I_DT, I_ELL, I_F11, I_F12, I_F21, I_F22,
-                      I_G, I_KA, I_M0, I_RCOS, I_RSIN, I_SAE, I_T, I_Z0)
+                      I_G, I_KA, I_M0, I_MU, I_OM, I_RAD, I_RCOS, I_RSIN, I_SAE, I_T, I_Z0)
 from ..engine.expr import Expr, cos, exp, params, sin, sqrt, state, time
 from ..engine.taylor import System
 from .job import METHOD_I, METHOD_II, METHOD_III, RAIL
 
-__all__ = ["SPEED_ROW", "VARYING", "method_iii", "method_iii_linear", "rail", "method_i",
-           "method_ii", "FORMULATIONS"]
+__all__ = ["SPEED_ROW", "VARYING", "ROUND", "ROUND_VARYING", "method_iii", "method_iii_linear",
+           "method_iii_round", "method_iii_linear_round", "rail", "method_i", "method_ii",
+           "FORMULATIONS"]
 
 #: The workspace row of the speed series (what :mod:`.event_location` reads).
 SPEED_ROW = 2
 
 #: The pseudo-method code of method III on an arc of a linear schedule.
 VARYING = -3
+#: The pseudo-method codes of method III on a round earth: constant parameters on the arc, and
+#: on an arc of a linear schedule.
+ROUND, ROUND_VARYING = -6, -7
 
 _B_F = (I_B11, I_B12, I_B21, I_B22, I_F11, I_F12, I_F21, I_F22)
 _STATE = ("x", "z", "u", "w")
@@ -70,43 +79,71 @@ def _density_ratio() -> Expr:
     return exp(-(z - z0) / ell)
 
 
-def _eq1(m: Expr, T: Expr, cae: Expr, sae: Expr, A: Expr, B: Expr):
+def _eq1(m: Expr, T: Expr, cae: Expr, sae: Expr, A: Expr, B: Expr, round_earth: bool = False):
     """The right-hand sides of eq (1) in time and the speed, for the mass ``m``, the thrust
     ``T``, ``cos``, ``sin`` of ``ae`` and the coefficients ``A``, ``B`` given as expressions
-    (constants of the arc, or series in t)."""
+    (constants of the arc, or series in t); ``round_earth``: gravity ``mu/r^2`` and the terms
+    of the rotating local frame (module docstring) in place of ``- g``."""
     x, z, u, w = state("x z u w")
     kA, g = params("kA g")
     v = sqrt(u * u + w * w)
     drag = kA * _density_ratio() * v
-    du = (T * (cae * u - sae * w) / v - drag * (A * u + B * w)) / m
-    dw = (T * (sae * u + cae * w) / v - drag * (A * w - B * u)) / m - g
-    return (u, w, du, dw), v
+    fu = (T * (cae * u - sae * w) / v - drag * (A * u + B * w)) / m
+    fw = (T * (sae * u + cae * w) / v - drag * (A * w - B * u)) / m
+    if not round_earth:
+        return (u, w, fu, fw - g), v
+    mu, R, om = params("mu R om")
+    r = R + z
+    return (u * (R / r), w, fu - u * w / r - 2.0 * om * w,
+            fw + u * u / r + 2.0 * om * u + om * om * r - mu / (r * r)), v
 
 
-def method_iii() -> System:
-    """Eq (1) in time (method III), constant parameters on the arc."""
+def _earth_params(names: tuple, slots: tuple, round_earth: bool) -> tuple[tuple, tuple]:
+    """The parameter names and slots of a formulation of eq (1): as given on a flat earth; on
+    a round one without ``g`` and with the earth's ``mu``, ``R`` and ``om``."""
+    if not round_earth:
+        return names, slots
+    kept = [(n, k) for n, k in zip(names, slots) if n != "g"]
+    kept += [("mu", I_MU), ("R", I_RAD), ("om", I_OM)]
+    return tuple(n for n, _ in kept), tuple(k for _, k in kept)
+
+
+def method_iii(round_earth: bool = False) -> System:
+    """Eq (1) in time (method III), constant parameters on the arc (``round_earth``: code
+    :data:`ROUND`)."""
     t = time()
     T, c, m0, A, B, cae, sae = params("T c m0 A B cae sae")
-    rhs, v = _eq1(m0 - c * t, T, cae, sae, A, B)
-    return System(_STATE, rhs, ("T", "c", "m0", "kA", "A", "B", "cae", "sae", "g", "ell", "z0"),
-                  (I_T, I_C, I_M0, I_KA, I_A, I_B, I_CAE, I_SAE, I_G, I_ELL, I_Z0),
-                  ((SPEED_ROW, v),))
+    rhs, v = _eq1(m0 - c * t, T, cae, sae, A, B, round_earth)
+    names = ("T", "c", "m0", "kA", "A", "B", "cae", "sae", "g", "ell", "z0")
+    slots = (I_T, I_C, I_M0, I_KA, I_A, I_B, I_CAE, I_SAE, I_G, I_ELL, I_Z0)
+    return System(_STATE, rhs, *_earth_params(names, slots, round_earth), ((SPEED_ROW, v),))
 
 
-def method_iii_linear() -> System:
-    """Eq (1) in time on an arc of a linear schedule (method III, code :data:`VARYING`):
-    thrust, flow, alpha and ae linear in t (module docstring); the constant arc is the case
-    of zero rates."""
+def method_iii_linear(round_earth: bool = False) -> System:
+    """Eq (1) in time on an arc of a linear schedule (method III, code :data:`VARYING`;
+    ``round_earth``: :data:`ROUND_VARYING`): thrust, flow, alpha and ae linear in t (module
+    docstring); the constant arc is the case of zero rates."""
     t = time()
     T, dT, c, dc, m0, cd, cl, al, dal, ae, dae = params("T dT c dc m0 cd cl al dal ae dae")
     alpha, ae_t = al + dal * t, ae + dae * t
     ca, sa = cos(alpha), sin(alpha)
     rhs, v = _eq1(m0 - (c + 0.5 * dc * t) * t, T + dT * t, cos(ae_t), sin(ae_t),
-                  cd * ca + cl * sa, cl * ca - cd * sa)
-    return System(_STATE, rhs, ("T", "dT", "c", "dc", "m0", "kA", "cd", "cl", "al", "dal", "ae",
-                                "dae", "g", "ell", "z0"),
-                  (I_T, I_DT, I_C, I_DC, I_M0, I_KA, I_CD, I_CL, I_AL, I_DAL, I_AE, I_DAE, I_G,
-                   I_ELL, I_Z0), ((SPEED_ROW, v),))
+                  cd * ca + cl * sa, cl * ca - cd * sa, round_earth)
+    names = ("T", "dT", "c", "dc", "m0", "kA", "cd", "cl", "al", "dal", "ae", "dae", "g", "ell",
+             "z0")
+    slots = (I_T, I_DT, I_C, I_DC, I_M0, I_KA, I_CD, I_CL, I_AL, I_DAL, I_AE, I_DAE, I_G,
+             I_ELL, I_Z0)
+    return System(_STATE, rhs, *_earth_params(names, slots, round_earth), ((SPEED_ROW, v),))
+
+
+def method_iii_round() -> System:
+    """Method III on a round and rotating earth (code :data:`ROUND`, module docstring)."""
+    return method_iii(round_earth=True)
+
+
+def method_iii_linear_round() -> System:
+    """Method III on a round earth on an arc of a linear schedule (:data:`ROUND_VARYING`)."""
+    return method_iii_linear(round_earth=True)
 
 
 def rail() -> System:
@@ -163,4 +200,5 @@ def method_ii() -> System:
 #: The formulation of each kernel code that the engine generates (all but the start from
 #: rest, :data:`gravturn.layout.REST`).
 FORMULATIONS = {METHOD_III: method_iii, METHOD_I: method_i, METHOD_II: method_ii, RAIL: rail,
-                VARYING: method_iii_linear}
+                VARYING: method_iii_linear, ROUND: method_iii_round,
+                ROUND_VARYING: method_iii_linear_round}

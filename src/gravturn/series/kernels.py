@@ -33,10 +33,10 @@ import numpy as np
 
 from .. import _jit
 from .._announce import announce
-from ..layout import N_PARAMS
+from ..layout import I_MU, N_PARAMS
 from .._jit import kernel
 from . import liftoff
-from .formulations import FORMULATIONS, VARYING
+from .formulations import FORMULATIONS, ROUND, ROUND_VARYING, VARYING
 from .job import METHOD_I, METHOD_II, METHOD_III, RAIL, REST
 
 __all__ = ["LANES", "NWORK", "call_coefficients", "call_lane_coefficients", "kernel_address",
@@ -53,7 +53,8 @@ MAX_UNROLLED = 25
 
 _NAMES = {METHOD_I: "method I", METHOD_II: "method II", METHOD_III: "method III",
           RAIL: "the rail", REST: "the start from rest",
-          VARYING: "method III on linear schedules"}
+          VARYING: "method III on linear schedules", ROUND: "method III on a round earth",
+          ROUND_VARYING: "method III on linear schedules on a round earth"}
 _LOCK = threading.RLock()
 _KERNELS: dict[tuple[int, int, int], object] = {}  # (code, order, lanes) -> Compiled / cfunc
 _ADDRESS: dict[tuple[int, int, int], object] = {}
@@ -188,12 +189,12 @@ def _make(code: int, order: int, lanes: int):
         return addr
 
 
-def kernel_address(code: int, order: int, varying: bool = False):
+def kernel_address(code: int, order: int, varying: bool = False, round_earth: bool = False):
     """The address of the coefficient kernel of method ``code`` (a code of :mod:`.job`) at
-    ``order`` (``varying``: method III on an arc of a linear schedule); a Python function
-    without numba."""
-    if code == METHOD_III and varying:
-        code = VARYING
+    ``order`` (``varying``: method III on an arc of a linear schedule; ``round_earth``:
+    method III on a round earth); a Python function without numba."""
+    if code == METHOD_III and (varying or round_earth):
+        code = (ROUND_VARYING if varying else ROUND) if round_earth else VARYING
     key = (code, order if code in FORMULATIONS else 0, 1)
     addr = _ADDRESS.get(key)
     return addr if addr is not None else _make(*key)
@@ -216,6 +217,7 @@ def method_coefficients(code: int, s: float, y, order: int, prm, C, W,
                         varying: bool = False) -> None:
     """The coefficients ``C[0..3, 0..order]`` at ``s`` of the state ``y`` by the kernel of
     method ``code`` (:func:`kernel_address`), for Python callers; ``W`` is a workspace of
-    :data:`NWORK` rows (row 2: the speed series)."""
-    _trampoline(kernel_address(code, order, varying), float(s),
+    :data:`NWORK` rows (row 2: the speed series); on a round earth (``prm``'s ``mu`` not 0)
+    method III's kernel is the round earth's."""
+    _trampoline(kernel_address(code, order, varying, bool(prm[I_MU])), float(s),
                 np.ascontiguousarray(y, np.float64), int(order), prm, C, W)

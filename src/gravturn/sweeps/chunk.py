@@ -188,7 +188,9 @@ class _ChunkRun:
         launch = d.get("launch", {})
         polar = "speed" in launch and not ("u0" in launch or "w0" in launch)
         vel_names = [self.names[j] for j in self.vel]
-        simple = self.method in _FAST_METHODS and "stage" not in d and polar \
+        flat = not isinstance(d.get("environment"), dict) \
+            or d["environment"].get("earth", "flat") == "flat"
+        simple = self.method in _FAST_METHODS and "stage" not in d and polar and flat \
             and not any(k in launch for k in _LIFTOFF_KEYS) \
             and not ("launch.u0" in vel_names or "launch.w0" in vel_names)
         if not simple:

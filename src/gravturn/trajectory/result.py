@@ -15,7 +15,7 @@ from .dense import state_at, times_in_span
 from .output import FlightOutput
 from .recipe import Recipe
 from .parts import Phase, Segment
-from .state import State
+from .state import State, on_earth
 from .status import Status
 
 if TYPE_CHECKING:  # pragma: no cover
@@ -27,6 +27,17 @@ __all__ = ["Trajectory"]
 def _output(name: str, doc: str) -> property:
     """A read-only attribute of the trajectory: the field ``name`` of its flight output."""
     return property(attrgetter(f"output.{name}"), doc=doc)
+
+
+def _on_earth(name: str, doc: str) -> property:
+    """A read-only state of the trajectory: the field ``name`` of its flight output, on a
+    round earth as a :class:`~gravturn.trajectory.state.RoundState` (its inertial velocity
+    and orbit)."""
+    def get(self):
+        return on_earth(getattr(self.output, name), self.case.environment)
+    return property(get, doc=doc + "  On a round earth, a ``RoundState`` (with "
+                    "``speed_inertial``, ``gamma_inertial_deg``, ``apoapsis_alt``, "
+                    "``periapsis_alt``, ``energy``; None on a flat earth).")
 
 
 def _figure(name: str, doc: str) -> property:
@@ -65,12 +76,12 @@ class Trajectory:
     tol = _output("tol", "The tolerance asked for.")
     order = _output("order", "The series order of ``tol`` (8 for the numerical reference).")
     status = _output("status", "How the flight ended (:class:`Status`).")
-    end = _output("end", "The state at the end of the trajectory.")
+    end = _on_earth("end", "The state at the end of the trajectory.")
     t_start = _output("t_start", "Time at which the trajectory starts, s.")
     n_steps = _output("n_steps", "Steps taken over the whole flight.")
     warnings = _output("warnings", "Warnings about the flight (tuple of str).")
-    burnout = _output("burnout", "The (last stage's) burn-out state, or None if the flight "
-                                 "ended before burn-out.")
+    burnout = _on_earth("burnout", "The (last stage's) burn-out state, or None if the flight "
+                                   "ended before burn-out.")
     pieces = _output("pieces", "The dense-output pieces of the flight (one per arc).")
 
     @property
@@ -89,7 +100,9 @@ class Trajectory:
         """Extra results: gamma*, lambda and the radius of the start from rest, the burn-out state
         of every stage, rail release and kick times."""
         out = self.output
-        return {"stage_burnouts": list(out.stage_burnouts), **dict(out.liftoff_figures)}
+        env = self.case.environment
+        return {"stage_burnouts": [on_earth(b, env) for b in out.stage_burnouts],
+                **dict(out.liftoff_figures)}
 
     @cached_property
     def message(self) -> str:

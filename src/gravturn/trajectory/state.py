@@ -1,4 +1,5 @@
-"""A state of the flight: :class:`State` (time, position, velocity, mass), scalars or arrays."""
+"""A state of the flight: :class:`State` (time, position, velocity, mass), scalars or arrays;
+:class:`RoundState`, a state over a round earth, with its inertial velocity and orbit."""
 
 from __future__ import annotations
 
@@ -7,7 +8,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-__all__ = ["State"]
+__all__ = ["State", "RoundState", "Earth", "on_earth"]
 
 
 class State(NamedTuple):
@@ -45,6 +46,14 @@ class State(NamedTuple):
         """Flight path angle, degrees."""
         return np.degrees(self.gamma) if isinstance(self.u, np.ndarray) else math.degrees(self.gamma)
 
+    # the inertial velocity and the orbit: None on the paper's flat earth (RoundState's)
+    speed_inertial = gamma_inertial_deg = apoapsis_alt = periapsis_alt = energy = None
+
+    def orbit_rows(self) -> list[tuple[str, str, float, str, str]]:
+        """The inertial velocity and orbit as report rows ``(quantity, symbol, value, unit,
+        format)``: none on a flat earth."""
+        return []
+
     def as_array(self) -> np.ndarray:
         """``(x, z, u, w)`` as a float array (shape (4,) or (4, n))."""
         return np.array([self.x, self.z, self.u, self.w], dtype=float)
@@ -55,3 +64,100 @@ class State(NamedTuple):
         return {"t": conv(self.t), "x": conv(self.x), "z": conv(self.z), "u": conv(self.u),
                 "w": conv(self.w), "speed": conv(self.speed), "gamma_deg": conv(self.gamma_deg),
                 "mass": conv(self.mass)}
+
+
+class Earth(NamedTuple):
+    """The round earth a :class:`RoundState` is over: ``mu`` (m^3/s^2), ``radius`` (m),
+    ``rotation_rate`` (rad/s)."""
+
+    mu: float
+    radius: float
+    rotation_rate: float
+
+
+class RoundState(State):
+    """A (scalar) state over a round, rotating earth (``earth``, an :class:`Earth`): ``x``
+    the arc length along the surface, ``z`` the altitude, ``u``, ``w`` the velocity relative
+    to the ground along the local horizontal and vertical; with the velocity in the
+    non-rotating frame and the Keplerian orbit through the state.  Equal to the
+    :class:`State` of the same numbers (a tuple of six); made by :func:`on_earth`."""
+
+    earth: Earth  # (in the instance's dict: a named tuple holds its six fields only)
+
+    @property
+    def _inertial(self) -> tuple[float, float, float]:
+        """``(r, u_i, w)``: the radius and the inertial velocity (local horizontal, vertical)."""
+        e = self.earth
+        r = e.radius + self.z
+        return r, self.u + e.rotation_rate * r, self.w
+
+    @property
+    def speed_inertial(self) -> float:
+        """Speed in the non-rotating frame, m/s."""
+        _, ui, wi = self._inertial
+        return math.hypot(ui, wi)
+
+    @property
+    def gamma_inertial_deg(self) -> float:
+        """Path angle of the inertial velocity against the local horizontal, degrees."""
+        _, ui, wi = self._inertial
+        return math.degrees(math.atan2(wi, ui))
+
+    @property
+    def energy(self) -> float:
+        """Specific orbital energy ``v_i^2/2 - mu/r``, J/kg."""
+        r, ui, wi = self._inertial
+        return 0.5 * (ui * ui + wi * wi) - self.earth.mu / r
+
+    @property
+    def _apsides(self) -> tuple[float, float]:
+        """The periapsis and apoapsis radii of the Keplerian orbit through the state (m;
+        apoapsis inf on an escape orbit)."""
+        r, ui, _ = self._inertial
+        mu, energy = self.earth.mu, self.energy
+        h = r * ui  # the angular momentum per unit mass
+        p = h * h / mu
+        e = math.sqrt(max(0.0, 1.0 + 2.0 * energy * p / mu))
+        r_p = p / (1.0 + e)
+        return r_p, (-mu / energy - r_p if energy < 0.0 else math.inf)
+
+    @property
+    def periapsis_alt(self) -> float:
+        """Altitude of the periapsis above the earth's radius, m (below ``-radius`` never:
+        a radial orbit's is ``-radius``)."""
+        return self._apsides[0] - self.earth.radius
+
+    @property
+    def apoapsis_alt(self) -> float:
+        """Altitude of the apoapsis above the earth's radius, m (inf on an escape orbit)."""
+        return self._apsides[1] - self.earth.radius
+
+    def orbit_rows(self) -> list[tuple[str, str, float, str, str]]:
+        """The inertial velocity and orbit as report rows ``(quantity, symbol, value, unit,
+        format)``."""
+        return [("inertial speed", "v_i", self.speed_inertial, "m/s", ".6f"),
+                ("inertial gamma", "gamma_i", self.gamma_inertial_deg, "deg", ".6f"),
+                ("apoapsis altitude", "z_a", self.apoapsis_alt, "m", ".3f"),
+                ("periapsis altitude", "z_p", self.periapsis_alt, "m", ".3f"),
+                ("orbital energy", "E", self.energy, "J/kg", ".3f")]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dict: those of :meth:`State.to_dict`, then ``speed_inertial``,
+        ``gamma_inertial_deg``, ``apoapsis_alt`` (null on an escape orbit),
+        ``periapsis_alt`` and ``energy``."""
+        d = State.to_dict(self)
+        apo = self.apoapsis_alt
+        d.update(speed_inertial=self.speed_inertial, gamma_inertial_deg=self.gamma_inertial_deg,
+                 apoapsis_alt=apo if math.isfinite(apo) else None,
+                 periapsis_alt=self.periapsis_alt, energy=self.energy)
+        return d
+
+
+def on_earth(state: State | None, environment: Any) -> State | None:
+    """``state`` as a :class:`RoundState` over the round earth of ``environment`` (a
+    :class:`gravturn.Environment`); ``state`` itself on a flat earth (or None)."""
+    if state is None or not environment.round:
+        return state
+    s = RoundState(*state)
+    s.earth = Earth(environment.mu, environment.radius, environment.rotation_rate)
+    return s
