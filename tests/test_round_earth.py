@@ -17,7 +17,9 @@ from gravturn.caseio import case_from_dict, case_to_dict, dumps_toml
 from gravturn.dynamics import Aerodynamics, ArcEngine, pack_arc, rhs
 from gravturn.engine.expr import evaluate
 from gravturn.errors import InputError
-from gravturn.series.formulations import FORMULATIONS, ROUND, ROUND_VARYING
+from gravturn._reference import make_rail_rhs
+from gravturn.flight.launch import rail_prm
+from gravturn.series.formulations import FORMULATIONS, ROUND, ROUND_RAIL, ROUND_VARYING
 
 OMEGA = 7.2921159e-5
 STILL = dict(earth="round")
@@ -77,17 +79,14 @@ def test_round_earth_keys_refused(table, field, allowed):
     assert ei.value.field == field and allowed in str(ei.value)
 
 
-def test_round_earth_refuses_methods_i_ii_and_other_liftoffs():
+def test_round_earth_refuses_methods_i_ii_and_the_start_from_rest():
     case = _on(gt.preset("paper-regular"), **STILL)
     for m in ("I", "II"):
         with pytest.raises(InputError, match='"III" or "numeric".*earth = "round"'):
             gt.simulate(case, m)
-    for launch, key in ((gt.Launch(), "launch.speed"),
-                        (gt.Launch(gamma_deg=80.0, rail_length=10.0), "launch.rail_length"),
-                        (gt.Launch(kick_speed=50.0, kick_deg=2.0), "launch.kick_deg")):
-        with pytest.raises(InputError) as ei:
-            dataclasses.replace(case, launch=launch)
-        assert ei.value.field == key and "regular start" in str(ei.value)
+    with pytest.raises(InputError) as ei:
+        dataclasses.replace(case, launch=gt.Launch())
+    assert ei.value.field == "launch.speed" and "from rest is not modelled" in str(ei.value)
 
 
 # --- the equations written once --------------------------------------------------------------
@@ -123,6 +122,31 @@ def test_formulation_equals_the_reference_rhs(code):
             assert abs(a - b) <= 1e-13 * s, (code, a, b)
 
 
+def test_rail_formulation_equals_the_reference_rail():
+    """The round earth's rail: the engine's formulation and the reference's right-hand side
+    agree to rounding on the rail (the velocity along it)."""
+    rng = np.random.default_rng(18)
+    system = FORMULATIONS[ROUND_RAIL]()
+    for _ in range(100):
+        env = gt.Environment(earth="round", mu=rng.uniform(1e14, 5e14),
+                             radius=rng.uniform(1e6, 7e6), rotation_rate=rng.uniform(-1e-3, 1e-3))
+        gamma = rng.uniform(30, 90)
+        prm = rail_prm(pack_arc(env, ArcEngine(rng.uniform(1e5, 1e7), rng.uniform(10, 3e3),
+                                               rng.uniform(-5, 5), 0.0),
+                                Aerodynamics(10.0, 0.3, 0.1), m_start=rng.uniform(5e5, 1e6),
+                                t_start=0.0, x_ref=0.0, z_ref=0.0), gamma, 0.0, 0.0)
+        v = rng.uniform(0, 300)
+        y = np.array([rng.uniform(0, 50), rng.uniform(0, 50), v * math.cos(math.radians(gamma)),
+                      v * math.sin(math.radians(gamma))])
+        t = rng.uniform(0, 10)
+        want = make_rail_rhs(prm)(t, y)
+        values = dict(zip(system.state, y))
+        values.update({n: float(prm[k]) for n, k in zip(system.params, system.slots)})
+        got = [evaluate(e, values, t) for e in system.rhs]
+        for a, b, sc in zip(got, want, [v, v, 50.0, 50.0]):
+            assert abs(a - b) <= 1e-13 * max(sc, 1.0), (a, b)
+
+
 # --- against an independent integration ------------------------------------------------------
 
 def _truth(case: gt.Case) -> dict[str, float]:
@@ -150,15 +174,13 @@ def _truth(case: gt.Case) -> dict[str, float]:
         acc = fu * eh + fw * ev - mu * P / r ** 3
         return np.concatenate([V, acc])
 
-    r0 = R + la.z0
-    th = la.x0 / R
-    ev0 = np.array([math.cos(th), math.sin(th)])
-    eh0 = np.array([-ev0[1], ev0[0]])
-    y = np.concatenate([r0 * ev0, (la.u0 + om * r0) * eh0 + la.w0 * ev0])
-    t = la.t0
+    t, y = (_rise(case) if la.mode == "kick" else
+            (la.t0, _cartesian(env, la.x0, la.z0, la.u0, la.w0, 0.0)))
     for k, st in enumerate(case.stages):
         v = st.vehicle
-        arcs = [(v.thrust, v.mass_flow, v.m0, v.propellant_mass / v.mass_flow, v)]
+        burn = v.propellant_mass / v.mass_flow - (t - la.t0 if k == 0 else 0.0)
+        m_now = v.m0 - v.mass_flow * (t - la.t0) if k == 0 else v.m0
+        arcs = [(v.thrust, v.mass_flow, m_now, burn, v)]
         if st.coast_time and k < len(case.stages) - 1:
             arcs.append((0.0, 0.0, v.m1 - st.jettison_mass, st.coast_time, v))
         for T, c, m0, dur, veh in arcs:
@@ -183,6 +205,45 @@ def _truth(case: gt.Case) -> dict[str, float]:
             "apoapsis_alt": a_ * (1 + e) - R, "periapsis_alt": a_ * (1 - e) - R}
 
 
+def _cartesian(env, x, z, u, w, t_rot):
+    """The inertial position and velocity of the ground-relative state ``(x, z, u, w)``, the
+    earth turned by ``t_rot`` seconds of rotation."""
+    r = env.radius + z
+    th = x / env.radius + env.rotation_rate * t_rot
+    ev = np.array([math.cos(th), math.sin(th)])
+    eh = np.array([-ev[1], ev[0]])
+    return np.concatenate([r * ev, (u + env.rotation_rate * r) * eh + w * ev])
+
+
+def _rise(case: gt.Case):
+    """The vertical rise to the kick speed, then the kick: ``(t, inertial state)``.  The body
+    turns with the earth (theta' = Om), so the radial equation in inertial polar coordinates,
+    r'' - r Om^2 = (T cos(ae) - kA rho/rho0 A r'^2)/m - mu/r^2, is the whole motion."""
+    env, la, v = case.environment, case.launch, case.vehicle
+    a = math.radians(v.alpha_deg)
+    A = v.cd * math.cos(a) + v.cl * math.sin(a)
+    cae = math.cos(math.radians(v.alpha_deg + v.eps_deg))
+    kA = 0.5 * env.rho0 * v.area
+
+    def f(t, y):
+        r, rd = y
+        m = v.m0 - v.mass_flow * (t - la.t0)
+        rho = math.exp(-(r - env.radius - la.z0) / env.scale_height)
+        return [rd, (v.thrust * cae - kA * rho * A * rd * rd) / m - env.mu / r ** 2
+                + env.rotation_rate ** 2 * r]
+
+    def kick(t, y):
+        return y[1] - la.kick_speed
+    kick.terminal = True
+    sol = solve_ivp(f, (la.t0, la.t0 + 100.0), [env.radius + la.z0, 0.0], method="DOP853",
+                    rtol=1e-13, atol=1e-9, events=kick)
+    t = float(sol.t_events[0][0])
+    gamma = math.radians(90.0 - la.kick_deg)
+    return t, _cartesian(env, la.x0, la.z0 + (sol.y_events[0][0][0] - env.radius - la.z0),
+                         la.kick_speed * math.cos(gamma), la.kick_speed * math.sin(gamma),
+                         t - la.t0)
+
+
 def _close(got, want, floor):
     return abs(got - want) <= 1e-9 * max(abs(want), floor)
 
@@ -194,6 +255,10 @@ CASES = {
                                           rotation_rate=-OMEGA),
     "two-stage round": lambda: _two_stage(**STILL),
     "two-stage rotating": lambda: _two_stage(**ROTATING),
+    "two-stage kick rotating": lambda: dataclasses.replace(
+        _two_stage(**ROTATING), launch=gt.Launch(kick_speed=60.0, kick_deg=2.0)),
+    "two-stage kick round": lambda: dataclasses.replace(
+        _two_stage(**STILL), launch=gt.Launch(kick_speed=60.0, kick_deg=2.0)),
 }
 
 

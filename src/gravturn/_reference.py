@@ -50,16 +50,36 @@ def make_rhs(prm: np.ndarray):
 def make_rail_rhs(prm: np.ndarray):
     """Constrained motion along e(gamma0) = (prm[RCOS], prm[RSIN]): the rate of the speed is the
     component along the rail of eq (1) with vhat = e(gamma0)."""
-    from .dynamics import I_RCOS, I_RSIN
+    from .dynamics import I_MU, I_RCOS, I_RSIN
     T, c, m0, t0, kA, A, B, ca, sa, g, ell, z0 = (float(prm[i]) for i in range(12))
     cr, sr = float(prm[I_RCOS]), float(prm[I_RSIN])
     exp = math.exp
+    if prm[I_MU] != 0.0:
+        return _round_rail_rhs(prm)
 
     def f(t: float, y: np.ndarray) -> np.ndarray:
         v = y[2] * cr + y[3] * sr
         m = m0 - c * (t - t0)
         a = (T * ca - kA * exp(-(y[1] - z0) / ell) * A * v * v) / m - g * sr
         return np.array([v * cr, v * sr, a * cr, a * sr])
+    return f
+
+
+def _round_rail_rhs(prm: np.ndarray):
+    """The rail on a round earth (:func:`gravturn.series.formulations.rail`): the along-rail
+    rate takes gravity and the centrifugal term, ``x' = u R/r``."""
+    from .dynamics import I_MU, I_OM, I_RAD, I_RCOS, I_RSIN
+    T, c, m0, t0, kA, A, B, ca, sa, g, ell, z0 = (float(prm[i]) for i in range(12))
+    cr, sr = float(prm[I_RCOS]), float(prm[I_RSIN])
+    mu, R, om = float(prm[I_MU]), float(prm[I_RAD]), float(prm[I_OM])
+
+    def f(t: float, y: np.ndarray) -> np.ndarray:
+        v = y[2] * cr + y[3] * sr
+        r = R + y[1]
+        m = m0 - c * (t - t0)
+        a = (T * ca - kA * math.exp(-(y[1] - z0) / ell) * A * v * v) / m \
+            + sr * (om * om * r - mu / (r * r))
+        return np.array([v * cr * (R / r), v * sr, a * cr, a * sr])
     return f
 
 

@@ -90,10 +90,10 @@ def _piece_grid(pc) -> np.ndarray:
 def _piece_figures(case, pc) -> Callable[[np.ndarray], np.ndarray]:
     """``f(ts) -> (3, n)``: dynamic pressure (Pa), sensed acceleration magnitude and its axial
     component (m/s^2) on one piece at times ``ts`` (NaN where undefined)."""
-    from .dynamics import (I_AL, I_DAL, I_ELL, I_G, I_GCOS, I_GSIN, I_RCOS, I_RSIN, I_T0, I_Z0,
-                           rhs)
+    from .dynamics import (I_AL, I_DAL, I_ELL, I_GCOS, I_GSIN, I_RCOS, I_RSIN, I_T0, I_Z0,
+                           frame_terms, rhs)
     prm = pc.prm
-    rho0, ell, z0, g = case.environment.rho0, float(prm[I_ELL]), float(prm[I_Z0]), float(prm[I_G])
+    rho0, ell, z0 = case.environment.rho0, float(prm[I_ELL]), float(prm[I_Z0])
     al0, dal, t_arc = float(prm[I_AL]), float(prm[I_DAL]), float(prm[I_T0])
     if pc.rail:
         from ._reference import make_rail_rhs
@@ -119,7 +119,9 @@ def _piece_figures(case, pc) -> Callable[[np.ndarray], np.ndarray]:
                 eu, ew = e_rest
                 y = np.array([y[0], y[1], 1e-150 * eu, 1e-150 * ew])
             deriv(float(ts[i]), y, out)
-            au, aw = out[2], out[3] + g  # the sensed acceleration: dv/dt less gravity
+            # the sensed acceleration: dv/dt less gravity (and the round earth's frame terms)
+            fu, fw = frame_terms(y, prm)
+            au, aw = out[2] - fu, out[3] - fw
             alpha = al0 + dal * (float(ts[i]) - t_arc)  # the arc's angle of attack at t
             ca, sa = math.cos(alpha), math.sin(alpha)
             res[0, i] = 0.5 * rho0 * math.exp(-(Y[i, 1] - z0) / ell) * v * v

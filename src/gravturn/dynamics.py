@@ -25,7 +25,7 @@ from .memo import memo_of
 from .model import Case, cos_sin_deg
 
 __all__ = ["pack", "pack_arc", "ArcEngine", "Aerodynamics", "with_gamma_star", "mass_of",
-           "engine_at", "rhs", "rhs_round", "P"]
+           "engine_at", "rhs", "rhs_round", "frame_terms", "P"]
 
 # The slots of the packed parameter vector (gravturn.layout; re-exported here, where they are
 # filled)
@@ -249,16 +249,28 @@ def rhs(t, y, prm, out):
 
 
 @kernel
-def rhs_round(y, prm, fu, fw, out):
-    """The round earth's time derivative of ``y = (x, z, u, w)`` (docs/theory.md, "Round and
-    rotating earth") for the specific force ``(fu, fw)`` of thrust and air along the local
-    horizontal and vertical: ``r = R + z``, ``x' = u R/r``, ``u' = fu - u w/r - 2 Om w``,
-    ``w' = fw + u^2/r + 2 Om u + Om^2 r - mu/r^2``."""
+def frame_terms(y, prm):
+    """The accelerations of ``y = (x, z, u, w)`` that are not thrust and air, along the local
+    horizontal and vertical: ``(0, -g)`` on the flat earth; on a round one (``r = R + z``)
+    gravity and the terms of the rotating local frame, ``(-u w/r - 2 Om w,
+    u^2/r + 2 Om u + Om^2 r - mu/r^2)`` (docs/theory.md, "Round and rotating earth")."""
+    if prm[I_MU] == 0.0:
+        return 0.0, -prm[I_G]
     u = y[2]
     w = y[3]
-    R, om = prm[I_RAD], prm[I_OM]
-    r = R + y[1]
-    out[0] = u * (R / r)
-    out[1] = w
-    out[2] = fu - u * w / r - 2.0 * om * w
-    out[3] = fw + u * u / r + 2.0 * om * u + om * om * r - prm[I_MU] / (r * r)
+    om = prm[I_OM]
+    r = prm[I_RAD] + y[1]
+    return (-(u * w / r) - 2.0 * om * w,
+            u * u / r + 2.0 * om * u + om * om * r - prm[I_MU] / (r * r))
+
+
+@kernel
+def rhs_round(y, prm, fu, fw, out):
+    """The round earth's time derivative of ``y = (x, z, u, w)`` for the specific force
+    ``(fu, fw)`` of thrust and air along the local horizontal and vertical: ``x' = u R/r``,
+    ``(u', w') = (fu, fw) + frame_terms``."""
+    au, aw = frame_terms(y, prm)
+    out[0] = y[2] * (prm[I_RAD] / (prm[I_RAD] + y[1]))
+    out[1] = y[3]
+    out[2] = fu + au
+    out[3] = fw + aw

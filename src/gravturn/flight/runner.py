@@ -124,7 +124,8 @@ def _fly_burn(f: _Flight, arc: PlannedArc) -> None:
 def _fly_constrained(f: _Flight, arc: PlannedArc, form: Rail | Rise) -> None:
     """On the launch rail or in the vertical rise, to the release, the kick or the arc's end."""
     la = f.case.launch
-    check_rail(arc.engine, float(mass_of(arc.prm, f.t)), f.case.environment.g, form.gamma_deg,
+    check_rail(arc.engine, float(mass_of(arc.prm, f.t)), f.case.environment.weight_at(la.z0),
+               form.gamma_deg,
                float(math.hypot(f.y[2], f.y[3])))
     rprm = rail_prm(arc.prm, form.gamma_deg, la.x0, la.z0)
     stop_at = arc.t_b

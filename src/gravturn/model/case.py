@@ -72,11 +72,11 @@ class Case:
                                      "the mass at ignition follows from the previous stage")
         object.__setattr__(self, "stages", stages)
         object.__setattr__(self, "vehicle", stages[0].vehicle)
-        if self.environment.round and self.launch.mode != "regular":
-            raise InputError(*_ROUND_LIFTOFF[self.launch.mode](self.launch),
-                             'a regular start (speed > 0, no rail, no kick) on a round earth',
-                             "a start from rest, a launch rail or a vertical rise is not "
-                             'modelled with environment.earth = "round" yet')
+        if self.environment.round and self.launch.mode == "rest":
+            raise InputError("launch.speed", self.launch.speed,
+                             "a speed > 0, a launch rail or a vertical rise on a round earth",
+                             "the analytic start from rest is not modelled with "
+                             'environment.earth = "round" yet')
         if self.events != ():
             if not isinstance(self.events, (tuple, list)):
                 raise InputError("events", type(self.events).__name__,
@@ -249,11 +249,3 @@ class Case:
             sections["vehicle"] = None
         return dataclasses.replace(self, **sections)
 
-
-#: The launch key (and its value) that asks for a lift-off form a round earth does not fly.
-_ROUND_LIFTOFF = {
-    "rest": lambda la: ("launch.speed", la.speed),
-    "rail": lambda la: (("launch.rail_length", la.rail_length) if la.rail_length is not None
-                        else ("launch.rail_release_speed", la.rail_release_speed)),
-    "kick": lambda la: ("launch.kick_deg", la.kick_deg),
-}

@@ -69,6 +69,14 @@ class Environment:
         """The earth is round (gravity ``mu / r^2``, the rotating local frame)."""
         return self.earth == "round"
 
+    def weight_at(self, z: float) -> float:
+        """The weight per unit mass of a body at rest on the ground at altitude ``z``, m/s^2:
+        ``g`` on the flat earth, ``mu/r^2 - Om^2 r`` (``r = radius + z``) on a round one."""
+        if not self.round:
+            return self.g
+        r = self.radius + z
+        return self.mu / (r * r) - self.rotation_rate ** 2 * r
+
     def density(self, z: float, z0: float = 0.0) -> float:
         """Density at altitude ``z`` for a launch altitude ``z0``, eq (4b), kg/m^3."""
         return self.rho0 * math.exp(-(z - z0) / self.scale_height)

@@ -40,7 +40,8 @@ variables) to row :data:`SPEED_ROW` of its workspace, which the event functions 
 - Method III on a round and rotating earth (codes :data:`ROUND`, :data:`ROUND_VARYING`;
   docs/theory.md, "Round and rotating earth"): with ``r = R + z``, the same thrust and air
   forces ``(fu, fw)`` per unit mass, ``x' = u R/r``, ``u' = fu - u w/r - 2 Om w``,
-  ``w' = fw + u^2/r + 2 Om u + Om^2 r - mu/r^2``.
+  ``w' = fw + u^2/r + 2 Om u + Om^2 r - mu/r^2``; the rail there (:data:`ROUND_RAIL`):
+  ``dv/dt`` with ``sin gamma0 (Om^2 r - mu/r^2)`` in place of ``- g sin gamma0``.
 
 The start from rest is not the Taylor expansion of an ODE about a regular point (a 2x2 linear
 solve per order at the singular point v = 0): it stays hand-written, in :mod:`.liftoff`.
@@ -55,9 +56,9 @@ from ..engine.expr import Expr, cos, exp, params, sin, sqrt, state, time
 from ..engine.taylor import System
 from .job import METHOD_I, METHOD_II, METHOD_III, RAIL
 
-__all__ = ["SPEED_ROW", "VARYING", "ROUND", "ROUND_VARYING", "method_iii", "method_iii_linear",
-           "method_iii_round", "method_iii_linear_round", "rail", "method_i", "method_ii",
-           "FORMULATIONS"]
+__all__ = ["SPEED_ROW", "VARYING", "ROUND", "ROUND_VARYING", "ROUND_RAIL", "method_iii",
+           "method_iii_linear", "method_iii_round", "method_iii_linear_round", "rail",
+           "rail_round", "method_i", "method_ii", "FORMULATIONS"]
 
 #: The workspace row of the speed series (what :mod:`.event_location` reads).
 SPEED_ROW = 2
@@ -67,6 +68,8 @@ VARYING = -3
 #: The pseudo-method codes of method III on a round earth: constant parameters on the arc, and
 #: on an arc of a linear schedule.
 ROUND, ROUND_VARYING = -6, -7
+#: The pseudo-method code of the launch rail (and vertical rise) on a round earth.
+ROUND_RAIL = -8
 
 _B_F = (I_B11, I_B12, I_B21, I_B22, I_F11, I_F12, I_F21, I_F22)
 _STATE = ("x", "z", "u", "w")
@@ -146,18 +149,34 @@ def method_iii_linear_round() -> System:
     return method_iii_linear(round_earth=True)
 
 
-def rail() -> System:
+def rail(round_earth: bool = False) -> System:
     """Motion along a launch rail (code ``RAIL``, module docstring): ``v = e . (u, w)``,
-    ``dv/dt = (T cos(ae) - kA rho/rho0 A v^2)/m - g sin gamma0``, ``(u, w)' = e dv/dt``."""
+    ``dv/dt = (T cos(ae) - kA rho/rho0 A v^2)/m - g sin gamma0``, ``(u, w)' = e dv/dt``.
+
+    ``round_earth`` (code :data:`ROUND_RAIL`): the rail keeps the ground-relative velocity
+    along ``e`` in the local frame; the rail takes the Coriolis and curvature terms (normal
+    to it: their components along ``e`` cancel), gravity and the centrifugal term act along it,
+    ``dv/dt = (...)/m + sin gamma0 (Om^2 r - mu/r^2)``, and ``x' = u R/r``."""
     x, z, u, w = state("x z u w")
     t = time()
     T, c, m0, kA, A, cae, g, cr, sr = params("T c m0 kA A cae g cr sr")
     v = cr * u + sr * w
-    dv = (T * cae - kA * A * _density_ratio() * (v * v)) / (m0 - c * t) - g * sr
-    return System(_STATE, (u, w, cr * dv, sr * dv),
-                  ("T", "c", "m0", "kA", "A", "cae", "g", "cr", "sr", "ell", "z0"),
-                  (I_T, I_C, I_M0, I_KA, I_A, I_CAE, I_G, I_RCOS, I_RSIN, I_ELL, I_Z0),
-                  ((SPEED_ROW, v),))
+    thrust_air = (T * cae - kA * A * _density_ratio() * (v * v)) / (m0 - c * t)
+    names = ("T", "c", "m0", "kA", "A", "cae", "g", "cr", "sr", "ell", "z0")
+    slots = (I_T, I_C, I_M0, I_KA, I_A, I_CAE, I_G, I_RCOS, I_RSIN, I_ELL, I_Z0)
+    if not round_earth:
+        dv = thrust_air - g * sr
+        return System(_STATE, (u, w, cr * dv, sr * dv), names, slots, ((SPEED_ROW, v),))
+    mu, R, om = params("mu R om")
+    r = R + z
+    dv = thrust_air + sr * (om * om * r - mu / (r * r))
+    return System(_STATE, (u * (R / r), w, cr * dv, sr * dv),
+                  *_earth_params(names, slots, True), ((SPEED_ROW, v),))
+
+
+def rail_round() -> System:
+    """The launch rail on a round earth (code :data:`ROUND_RAIL`)."""
+    return rail(round_earth=True)
 
 
 def method_i() -> System:
@@ -201,4 +220,4 @@ def method_ii() -> System:
 #: rest, :data:`gravturn.layout.REST`).
 FORMULATIONS = {METHOD_III: method_iii, METHOD_I: method_i, METHOD_II: method_ii, RAIL: rail,
                 VARYING: method_iii_linear, ROUND: method_iii_round,
-                ROUND_VARYING: method_iii_linear_round}
+                ROUND_VARYING: method_iii_linear_round, ROUND_RAIL: rail_round}

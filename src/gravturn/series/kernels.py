@@ -36,7 +36,7 @@ from .._announce import announce
 from ..layout import I_MU, N_PARAMS
 from .._jit import kernel
 from . import liftoff
-from .formulations import FORMULATIONS, ROUND, ROUND_VARYING, VARYING
+from .formulations import FORMULATIONS, ROUND, ROUND_RAIL, ROUND_VARYING, VARYING
 from .job import METHOD_I, METHOD_II, METHOD_III, RAIL, REST
 
 __all__ = ["LANES", "NWORK", "call_coefficients", "call_lane_coefficients", "kernel_address",
@@ -54,7 +54,8 @@ MAX_UNROLLED = 25
 _NAMES = {METHOD_I: "method I", METHOD_II: "method II", METHOD_III: "method III",
           RAIL: "the rail", REST: "the start from rest",
           VARYING: "method III on linear schedules", ROUND: "method III on a round earth",
-          ROUND_VARYING: "method III on linear schedules on a round earth"}
+          ROUND_VARYING: "method III on linear schedules on a round earth",
+          ROUND_RAIL: "the rail on a round earth"}
 _LOCK = threading.RLock()
 _KERNELS: dict[tuple[int, int, int], object] = {}  # (code, order, lanes) -> Compiled / cfunc
 _ADDRESS: dict[tuple[int, int, int], object] = {}
@@ -192,9 +193,11 @@ def _make(code: int, order: int, lanes: int):
 def kernel_address(code: int, order: int, varying: bool = False, round_earth: bool = False):
     """The address of the coefficient kernel of method ``code`` (a code of :mod:`.job`) at
     ``order`` (``varying``: method III on an arc of a linear schedule; ``round_earth``:
-    method III on a round earth); a Python function without numba."""
+    method III or the rail on a round earth); a Python function without numba."""
     if code == METHOD_III and (varying or round_earth):
         code = (ROUND_VARYING if varying else ROUND) if round_earth else VARYING
+    elif code == RAIL and round_earth:
+        code = ROUND_RAIL
     key = (code, order if code in FORMULATIONS else 0, 1)
     addr = _ADDRESS.get(key)
     return addr if addr is not None else _make(*key)
