@@ -37,6 +37,7 @@ if TYPE_CHECKING:
     # no module is named after a function the package exports (gt.simulate, gt.compare,
     # gt.sweep are functions; their modules are simulation, comparison, sweeps)
     from .comparison import compare
+    from .model_error import compare_models
 
 __version__ = "0.1.0"
 
@@ -55,6 +56,7 @@ _HOME = {
     **dict.fromkeys(("envelope", "solve"), "tpbvp"),
     **dict.fromkeys(("Phase", "Segment", "State", "Status", "Trajectory"), "trajectory"),
     "compare": "comparison",
+    "compare_models": "model_error",
 }
 
 _PLOTS = ("plot_trajectory", "plot_histories", "plot_simulation", "plot_convergence",
@@ -88,7 +90,7 @@ __all__ = [
     "Case", "Environment", "Vehicle", "Launch", "Stage", "ScheduleEntry", "Event", "EventRecord",
     "load_case", "loads_case", "preset", "preset_names", "case_from_dict", "case_to_dict",
     "dumps_toml",
-    "simulate", "propagate", "compare", "METHODS", "solve", "envelope", "sweep", "monte_carlo", "SweepResult", "rerun",
+    "simulate", "propagate", "compare", "compare_models", "METHODS", "solve", "envelope", "sweep", "monte_carlo", "SweepResult", "rerun",
     "Trajectory", "State", "Segment", "Phase", "Status",
     "errors", "GravturnError", "InputError", "CaseFileError", "LaunchError", "IntegrationError",
     "__version__",

@@ -46,7 +46,7 @@ __all__ = ["rerun", "document", "read", "KINDS", "SETTINGS", "OPTIONAL", "RERUN"
 
 #: The kinds of saved results :func:`rerun` reads.
 KINDS = ("gravturn.simulate", "gravturn.propagate", "gravturn.solve", "gravturn.envelope",
-         "gravturn.compare", "gravturn.sweep")
+         "gravturn.compare", "gravturn.compare_models", "gravturn.sweep")
 
 #: Largest document read (bytes); a longer file is refused unread.
 MAX_BYTES = 64 * 2**20
@@ -208,6 +208,8 @@ SETTINGS: dict[str, dict[str, Check]] = {
                           "max_steps": _STEPS},
     "gravturn.compare": {"tol": _TOL, "orders": _list(_int(1, 200), 1, 64),
                          "n_times": _int(2, 1000), "max_steps": _STEPS},
+    "gravturn.compare_models": {"method": _str(("III", "numeric")), "tol": _TOL,
+                                "max_steps": _STEPS},
     # the CLI's `gravturn sweep --json`: a grid (param, grid) or a Monte Carlo run (disperse,
     # samples, seed); a SweepResult.to_dict document has its points instead (see _sweep_points)
     "gravturn.sweep": {"method": _str(_METHODS), "tol": _TOL, "max_steps": _STEPS,
@@ -452,6 +454,11 @@ def _compare(case: Any, s: dict) -> Any:
                    max_steps=s["max_steps"])
 
 
+def _compare_models(case: Any, s: dict) -> Any:
+    from .model_error import compare_models
+    return compare_models(case, method=s["method"], tol=s["tol"], max_steps=s["max_steps"])
+
+
 def _sweep(case: Any, s: dict) -> Any:
     from . import sweeps as sw
     from .cli_values import parse_values
@@ -470,7 +477,7 @@ def _sweep(case: Any, s: dict) -> Any:
 RERUN: dict[str, Callable[[Any, dict], Any]] = {
     "gravturn.simulate": _simulate, "gravturn.propagate": _propagate,
     "gravturn.solve": _solve, "gravturn.envelope": _envelope, "gravturn.compare": _compare,
-    "gravturn.sweep": _sweep,
+    "gravturn.compare_models": _compare_models, "gravturn.sweep": _sweep,
 }
 
 

@@ -28,7 +28,10 @@ def cmd_paper(args: argparse.Namespace) -> int:
 
 
 def cmd_compare(args: argparse.Namespace) -> int:
-    """``gravturn compare``: every method and its global series against the reference."""
+    """``gravturn compare``: every method and its global series against the reference;
+    ``--model``: the case flown flat, round and round and rotating."""
+    if args.model:
+        return _compare_models(args)
     from ..comparison import compare
     try:
         orders = tuple(int(v) for v in args.orders.split(","))
@@ -50,4 +53,20 @@ def cmd_compare(args: argparse.Namespace) -> int:
         from ..richreport import compare_tables, emit
         emit(res.report, lambda: compare_tables(res))
     warn_each(res.warnings)
+    return EXIT_OK
+
+
+def _compare_models(args: argparse.Namespace) -> int:
+    """``gravturn compare --model``: the burn-out of the flat, round and rotating earths."""
+    from ..model_error import compare_models
+    check_max_steps(args)
+    if args.plot is not None:
+        raise InputError("--plot", args.plot, "no --plot with --model (a table, no figure)")
+    case = read_case(args)
+    res = compare_models(case, tol=args.tol, max_steps=args.max_steps)
+    if args.json:
+        print_document("gravturn.compare_models", case, {
+            "method": res.method, "tol": args.tol, "max_steps": args.max_steps}, res.to_dict())
+    else:
+        print(res.report())
     return EXIT_OK

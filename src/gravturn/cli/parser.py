@@ -39,7 +39,8 @@ _ABOUT = {
         "every method vs the numerical reference",
         "Run methods I, II, III and the DOP853 reference on one case; report errors, "
         "steps, orders and times, and the error of each method's global series vs "
-        "time and order N.", ""),
+        "time and order N.  With --model: the case flown on the flat, the round and the "
+        "round, rotating earth, and the burn-out differences.", ""),
     "solve": (
         "two-point problem: reach a burn-out condition",
         "From the case's launch, reach the target burn-out condition(s) by varying the "
@@ -225,6 +226,9 @@ def _add_compare(sub) -> None:
                    help="truncation orders of the global series (default 5,10,20,40)")
     p.add_argument("--times", type=int, default=12, metavar="K",
                    help="evenly spaced times over the flight (plus some near the radius)")
+    p.add_argument("--model", action="store_true",
+                   help="compare the earth models instead: the case flown flat, round and "
+                        "round and rotating (method III), and the burn-out differences")
     _add_max_steps(p)
     _add_json_plot(p, "save the error-vs-time figure (.png, .pdf or .svg; needs matplotlib)")
 

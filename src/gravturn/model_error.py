@@ -1,0 +1,147 @@
+"""The cost of the flat-earth model: one case flown flat, round, and round and rotating, and
+the burn-out differences (:func:`compare_models`, ``gravturn compare CASE --model``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+from typing import Any
+
+from .errors import InputError
+from .model import Case, Environment
+from .simulation import check_max_steps, check_method, check_tol, simulate
+from .trajectory import Recipe, State
+
+__all__ = ["compare_models", "ModelComparison", "ModelRun", "OMEGA_EARTH", "MODELS"]
+
+#: The earth's sidereal rotation rate, rad/s: the rotating model's rate for a case without one.
+OMEGA_EARTH = 7.2921159e-5
+#: The models flown, in order: the paper's flat earth, a round one, a round and rotating one.
+MODELS = ("flat", "round", "round, rotating")
+#: The burn-out quantities compared, with their units.
+QUANTITIES = (("x", "m"), ("z", "m"), ("u", "m/s"), ("w", "m/s"), ("speed", "m/s"),
+              ("gamma_deg", "deg"))
+
+
+@dataclass(frozen=True)
+class ModelRun:
+    """One model's flight of the case: its ``model`` (one of :data:`MODELS`), the case flown,
+    its status code and its burn-out (or end) ``state``; ``note`` says why it was not flown
+    (the lift-off form a round earth does not model), and ``state`` is then None."""
+
+    model: str
+    case: Case | None
+    status: str
+    state: State | None
+    note: str = ""
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready: model, status, the state (None if not flown) and the note."""
+        return {"model": self.model, "status": self.status,
+                "state": None if self.state is None else self.state.to_dict(),
+                "note": self.note}
+
+
+@dataclass(frozen=True)
+class ModelComparison:
+    """Outcome of :func:`compare_models`: one :class:`ModelRun` a model, flat first."""
+
+    case: Case
+    method: str
+    tol: float
+    runs: tuple[ModelRun, ...]
+    call: Recipe | None = None
+
+    def differences(self) -> dict[str, dict[str, float]]:
+        """The burn-out difference of each flown model from the flat earth's, by quantity
+        (``x``, ``z``, ``u``, ``w``, ``speed``, ``gamma_deg``)."""
+        flat = self.runs[0].state
+        if flat is None:
+            return {}
+        return {r.model: {q: float(getattr(r.state, q) - getattr(flat, q))
+                          for q, _ in QUANTITIES}
+                for r in self.runs[1:] if r.state is not None}
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready dict (made by :func:`compare_models`: its head says how, and
+        :func:`gravturn.rerun` compares again from it)."""
+        body = {"case": self.case.name, "method": self.method, "tol": self.tol,
+                "runs": [r.to_dict() for r in self.runs], "differences": self.differences()}
+        return body if self.call is None else self.call.document(self.case, body)
+
+    def report(self) -> str:
+        """The burn-out state of each model and its difference from the flat earth's."""
+        lines = [f"gravturn compare --model: {self.case.display_name}  (method {self.method}, "
+                 f"tol {self.tol:g})", "",
+                 "  model              status     " + "".join(f"{q:>14s}" for q, _ in QUANTITIES),
+                 "  " + " " * 30 + "".join(f"{'(' + u + ')':>14s}" for _, u in QUANTITIES)]
+        for r in self.runs:
+            cells = ("".join(f"{getattr(r.state, q):14.3f}" for q, _ in QUANTITIES)
+                     if r.state is not None else f"  not flown: {r.note}")
+            lines.append(f"  {r.model:18s} {r.status:10s} {cells}")
+        diffs = self.differences()
+        if diffs:
+            lines += ["", "Difference from the flat earth (the flat model's error)"]
+            for model, d in diffs.items():
+                lines.append(f"  {model:29s}" + "".join(f"{d[q]:+14.3f}" for q, _ in QUANTITIES))
+        return "\n".join(lines)
+
+
+def model_cases(case: Case) -> tuple[tuple[str, Environment], ...]:
+    """The environment of each model for ``case``: the flat earth (``g`` the case's, or
+    ``mu/radius^2`` for a round case), the round earth (the case's ``mu`` and ``radius``), and
+    the rotating one (the case's rate, or :data:`OMEGA_EARTH`)."""
+    e = case.environment
+    air = dict(rho0=e.rho0, scale_height=e.scale_height)
+    flat = e if not e.round else Environment(g=e.mu / e.radius ** 2, **air)
+    still = Environment(earth="round", mu=e.mu, radius=e.radius, **air)
+    rate = e.rotation_rate if e.rotation_rate != 0.0 else OMEGA_EARTH
+    return ((MODELS[0], flat), (MODELS[1], still),
+            (MODELS[2], Environment(earth="round", mu=e.mu, radius=e.radius,
+                                    rotation_rate=rate, **air)))
+
+
+def _run(model: str, case: Case, env: Environment, method: str, tol: float,
+         max_steps: int) -> ModelRun:
+    try:
+        flown = replace(case, environment=env)
+    except InputError as err:  # a lift-off form the round earth does not model
+        return ModelRun(model, None, "-", None, err.reason or str(err))
+    traj = simulate(flown, method, tol=tol, max_steps=max_steps)
+    state = traj.burnout if traj.burnout is not None else traj.end
+    return ModelRun(model, flown, traj.status.code, state)
+
+
+def compare_models(case: Case, *, method: str = "III", tol: float = 1e-12,
+                   max_steps: int = 100_000) -> ModelComparison:
+    """Fly ``case`` on the flat earth, a round one and a round, rotating one (the same
+    vehicle, atmosphere and launch; eastward rotation, ``rotation_rate`` the case's or the
+    earth's) and compare the burn-out states: what the paper's flat model costs on it.
+
+    Parameters
+    ----------
+    case : Case
+    method : {"III", "numeric"}
+        The method of every flight (methods I and II fly the flat earth only).
+    tol : float
+        Tolerance of every flight.
+    max_steps : int
+        Step budget of each flight.
+
+    Returns
+    -------
+    ModelComparison
+        A model the case's lift-off form has no round-earth model for (a start from rest) is
+        listed as not flown, with the reason.
+    """
+    if not isinstance(case, Case):
+        raise InputError("case", type(case).__name__, "a gravturn.Case")
+    if method not in ("III", "numeric"):
+        raise InputError("method", method, '"III" or "numeric" (the methods that fly a round '
+                         "earth)")
+    method, tol, max_steps = check_method(method), check_tol(tol), check_max_steps(max_steps)
+    runs = tuple(_run(model, case, env, method, tol, max_steps)
+                 for model, env in model_cases(case))
+    call = Recipe("gravturn.compare_models", (("method", method), ("tol", float(tol)),
+                                              ("max_steps", int(max_steps))))
+    return ModelComparison(case, method, tol, runs, call)
+

@@ -1,0 +1,50 @@
+"""gt.compare_models and `gravturn compare --model`: one case flown flat, round, and round and
+rotating; the burn-out differences, the JSON document and its re-run."""
+
+from __future__ import annotations
+
+import json
+
+import pytest
+
+import gravturn as gt
+from gravturn.cli import main
+from gravturn.errors import InputError
+from gravturn.model_error import MODELS, OMEGA_EARTH
+
+
+def test_compare_models_flies_each_model():
+    case = gt.preset("paper-regular")
+    res = gt.compare_models(case)
+    assert [r.model for r in res.runs] == list(MODELS)
+    flat, still, rot = res.runs
+    assert flat.state == gt.simulate(case).burnout  # the case itself, unchanged
+    assert still.case.environment.round and still.case.environment.rotation_rate == 0.0
+    assert rot.case.environment.rotation_rate == OMEGA_EARTH
+    for r in (still, rot):
+        assert r.state == gt.simulate(r.case).burnout and r.status == "burnout"
+    d = res.differences()
+    assert d["round"]["z"] == pytest.approx(still.state.z - flat.state.z, rel=1e-15)
+    assert d["round, rotating"]["w"] > d["round"]["w"] > 0.0  # both lift the burn-out
+    text = res.report()
+    assert "Difference from the flat earth" in text and "round, rotating" in text
+
+
+def test_compare_models_names_what_it_cannot_fly():
+    res = gt.compare_models(gt.preset("paper"))  # a start from rest: flat only
+    assert res.runs[0].state is not None
+    assert [r.state for r in res.runs[1:]] == [None, None]
+    assert "start from rest" in res.runs[1].note and res.differences() == {}
+    with pytest.raises(InputError, match="method"):
+        gt.compare_models(gt.preset("paper-regular"), method="I")
+
+
+def test_compare_model_cli_json_reruns(capsys):
+    assert main(["compare", "--preset", "paper-regular", "--model", "--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    assert doc["kind"] == "gravturn.compare_models"
+    again = gt.rerun(doc)
+    assert again.to_dict()["differences"] == doc["differences"]
+    assert main(["compare", "--preset", "paper-regular", "--model"]) == 0
+    assert "round, rotating" in capsys.readouterr().out
+    assert main(["compare", "--preset", "paper-regular", "--model", "--plot", "x.png"]) == 2
