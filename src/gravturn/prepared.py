@@ -107,15 +107,13 @@ def prepare(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun:
 
 def lean_run(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun | None:
     """The prepared run of ``case`` if its flight is the common case (one stage without
-    schedule or coast, a regular start, the flat earth), else None; decided once per case
-    object."""
+    schedule or coast, a regular start), else None; decided once per case object."""
     memo = memo_of(case)
     key = ("lean", method, tol, max_steps)
     run = memo.get(key)
     if run is None:
         run = memo[key] = prepare(case, method, tol, max_steps) \
-            if case.launch.mode == "regular" and case.single_stage \
-            and not case.environment.round else False
+            if case.launch.mode == "regular" and case.single_stage else False
     return run or None
 
 
@@ -139,18 +137,19 @@ def _prepare(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun
     v = case.vehicle
     return PreparedRun(method=method, tol=tol, max_steps=max_steps, code=code,
                        order=order, prm=prm, ys=ys, job=job, events=evt, y_a=y_a,
-                       kernel=_kernel(code, order),
+                       kernel=_kernel(code, order, case.environment.round),
                        t0=la.t0, t1=case.t1, m1=v.m0 - v.propellant_mass,
                        warnings=tuple(launch_warnings(la)),
                        start=State(la.t0, la.x0, la.z0, la.u0, la.w0, v.m0),
                        recipe=simulate_recipe(method, tol, max_steps, None, ()))
 
 
-def _kernel(code: int, order: int) -> int:
-    """The coefficient kernel of ``code`` at ``order``, with the step loop ready to call it."""
+def _kernel(code: int, order: int, round_earth: bool = False) -> int:
+    """The coefficient kernel of ``code`` at ``order`` (``round_earth``: method III's on a
+    round earth), with the step loop ready to call it."""
     from .series import continuation as cont
     from .series import warmup
-    kernel = cont.kernel_address(code, order)
+    kernel = cont.kernel_address(code, order, round_earth=round_earth)
     warmup.step_loop(order)
     return kernel
 
