@@ -5,7 +5,8 @@
 time of the flight from the stored coefficients.
 
 Modules: :mod:`~gravturn.trajectory.status` (:class:`Status`, how a flight ended),
-:mod:`~gravturn.trajectory.state` (:class:`State`), :mod:`~gravturn.trajectory.parts`
+:mod:`~gravturn.trajectory.state` (:class:`State`; :class:`RoundState`, a state over a
+round earth with its inertial velocity and orbit), :mod:`~gravturn.trajectory.parts`
 (:class:`Segment`, :class:`Phase`), :mod:`~gravturn.trajectory.output` (:class:`FlightOutput`:
 what a flight produced, the one record every path of a flight gives),
 :mod:`~gravturn.trajectory.recipe` (:class:`Recipe`: the call that made a trajectory -- or a
@@ -19,8 +20,8 @@ from .output import FlightOutput, PhaseSpan
 from .parts import Phase, Segment
 from .recipe import Recipe
 from .result import Trajectory
-from .state import State
+from .state import RoundState, State
 from .status import Status
 
-__all__ = ["Status", "State", "Segment", "Phase", "Ascent", "Trajectory", "FlightOutput",
+__all__ = ["Status", "State", "RoundState", "Segment", "Phase", "Ascent", "Trajectory", "FlightOutput",
            "PhaseSpan", "Recipe", "G0", "NOTE_MAX_Q_PA", "NOTE_LOW_BURNOUT_M"]
