@@ -48,3 +48,12 @@ def test_compare_model_cli_json_reruns(capsys):
     assert main(["compare", "--preset", "paper-regular", "--model"]) == 0
     assert "round, rotating" in capsys.readouterr().out
     assert main(["compare", "--preset", "paper-regular", "--model", "--plot", "x.png"]) == 2
+
+
+def test_the_two_point_problem_refuses_a_round_earth():
+    import dataclasses
+    case = gt.compare_models(gt.preset("paper-regular")).runs[1].case
+    assert dataclasses.replace(case).environment.round
+    with pytest.raises(InputError) as ei:
+        gt.solve(case, "z1=80000", "launch_angle=70:89")
+    assert ei.value.field == "environment.earth"

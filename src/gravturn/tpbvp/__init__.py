@@ -115,6 +115,9 @@ def solve(case: Case, target: str | Target | Sequence, free: str | FreeParameter
     :class:`~gravturn.tpbvp.solver.SolveOptions`.
     """
     targets = _targets(case, target)
+    if case.environment.round:  # (its descending series are methods I and II's)
+        raise InputError("environment.earth", "round", '"flat" for the two-point problem',
+                         "the two-point problem on a round earth is not modelled yet")
     rec = _paper_recipe(case, targets[0], pair, recipe)
     frees = _frees(case, free)
     options = _solver.SolveOptions(pair=pair, tol=tol, points=points, t2_frac=t2_frac,
