@@ -342,3 +342,17 @@ def test_round_earth_burnout_in_json_and_report():
     from gravturn.report import simulate_report
     text = simulate_report(traj)
     assert "inertial speed" in text and "apoapsis altitude" in text
+
+
+def test_round_earth_sweep_and_propagate_fly_the_round_kernels():
+    """A sweep over a round case runs each point's own flight (never the flat batch loop), and
+    propagate from the launch state reaches simulate's burn-out."""
+    case = _on(gt.preset("paper-regular"), **ROTATING)
+    res = gt.sweep(case, {"launch.gamma_deg": [75.0, 85.0]}, progress=False).to_dict()
+    for k, g in enumerate((75.0, 85.0)):
+        b = gt.simulate(dataclasses.replace(
+            case, launch=gt.Launch.from_speed(speed=50.0, gamma_deg=g))).burnout
+        assert (res["results"]["x"][k], res["results"]["z"][k]) == (b.x, b.z)
+    la, b = case.launch, gt.simulate(case).burnout
+    p = gt.propagate(case, la.t0, (la.x0, la.z0, la.u0, la.w0), b.t).end
+    assert _close(p.z, b.z, 1.0) and _close(p.w, b.w, 1.0) and _close(p.x, b.x, 1.0)
