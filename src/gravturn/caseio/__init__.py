@@ -29,6 +29,10 @@ file of at most 1 MiB (:data:`MAX_CASE_BYTES`); errors name stage keys as ``--se
 do (``stage.2.mass_flow``, ``stage.1.schedule.2.t``).
 Missing keys take the defaults listed in :data:`SCHEMA` (``None`` marks a required key).
 
+The earth (``[environment]``): ``earth = "flat"`` (default, uniform ``g``) or ``"round"``
+(gravity ``mu / r^2`` with ``mu`` and ``radius``; ``g`` refused there) turning at
+``rotation_rate`` (rad/s, round only; positive: the surface moves downrange, eastward).
+
 Lift-off (``[launch]``): ``rail_length`` or ``rail_release_speed`` with ``gamma_deg`` for a launch
 rail; ``kick_time`` or ``kick_speed`` with ``kick_deg`` for a vertical rise from rest and a
 pitch-over kick; ``speed = 0`` without ``gamma_deg`` for the analytic start from rest at gamma*.

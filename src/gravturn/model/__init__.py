@@ -5,7 +5,8 @@ degrees:
 
 * :class:`Environment` -- uniform gravity ``g`` and the isothermal exponential atmosphere
   ``rho(z) = rho0 exp(-(z - z0)/scale_height)`` (eq 4b); ``rho0`` is the density at the launch
-  altitude ``z0``.
+  altitude ``z0``.  Or, with ``earth = "round"``, a spherical earth (gravity ``mu / r^2``,
+  ``radius``) turning at ``rotation_rate`` (docs/theory.md, "Round and rotating earth").
 * :class:`Vehicle` -- lift-off mass, constant thrust and propellant flow (eq 2), propellant mass,
   reference area, drag and lift coefficients, angle of attack ``alpha`` and thrust-vector angle
   ``eps`` (eq 3).
