@@ -5,7 +5,8 @@ degrees:
 
 * :class:`Environment` -- uniform gravity ``g`` and the isothermal exponential atmosphere
   ``rho(z) = rho0 exp(-(z - z0)/scale_height)`` (eq 4b); ``rho0`` is the density at the launch
-  altitude ``z0``.
+  altitude ``z0``.  Or, with ``earth = "round"``, a spherical earth (gravity ``mu / r^2``,
+  ``radius``) turning at ``rotation_rate`` (docs/theory.md, "Round and rotating earth").
 * :class:`Vehicle` -- lift-off mass, constant thrust and propellant flow (eq 2), propellant mass,
   reference area, drag and lift coefficients, angle of attack ``alpha`` and thrust-vector angle
   ``eps`` (eq 3).
@@ -47,7 +48,7 @@ from ..methods import METHOD_NAMES
 from .case import Case
 from .checks import (FLOORS, MAX_BURN_TIME, MAX_COAST_TIME, MAX_SPEED, MAX_STEPS, MIN_BURN_TIME,
                      MIN_NORMAL, Range, cos_sin_deg, is_real)
-from .environment import ENV_RANGES, Environment
+from .environment import ENV_RANGES, ROUND_RANGES, Environment
 from .events import EVENT_DIRECTIONS, EVENT_KINDS, Event
 from .launch import LAUNCH_RANGES, Launch
 from .stage import (INTERPOLATIONS, PITCH_ANGLES, SCHEDULE_QUANTITIES, SCHEDULE_RANGES,
@@ -57,7 +58,7 @@ from .vehicle import VEHICLE_RANGES, Vehicle
 #: The accepted range of every numeric field, by section (``(lo, hi, lo_open, hi_open, unit)``):
 #: what a sweep checks its values against before it runs.
 RANGES: dict[str, dict[str, Range]] = {
-    "environment": ENV_RANGES, "vehicle": VEHICLE_RANGES, "launch": LAUNCH_RANGES,
+    "environment": {**ENV_RANGES, **ROUND_RANGES}, "vehicle": VEHICLE_RANGES, "launch": LAUNCH_RANGES,
     "schedule": SCHEDULE_RANGES, "stage": STAGE_RANGES,
 }
 

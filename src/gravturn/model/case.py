@@ -72,6 +72,11 @@ class Case:
                                      "the mass at ignition follows from the previous stage")
         object.__setattr__(self, "stages", stages)
         object.__setattr__(self, "vehicle", stages[0].vehicle)
+        if self.environment.round and self.launch.mode == "rest":
+            raise InputError("launch.speed", self.launch.speed,
+                             "a speed > 0, a launch rail or a vertical rise on a round earth",
+                             "the analytic start from rest is not modelled with "
+                             'environment.earth = "round" yet')
         if self.events != ():
             if not isinstance(self.events, (tuple, list)):
                 raise InputError("events", type(self.events).__name__,
@@ -243,3 +248,4 @@ class Case:
         elif "stages" in sections and "vehicle" not in sections:
             sections["vehicle"] = None
         return dataclasses.replace(self, **sections)
+
