@@ -331,7 +331,7 @@ def propagate_lanes(spec, YS, m, PL, JL, EL, R):
     C = np.empty((5, order + 1))
     W = np.empty((NWORK, order + 1))
     P2 = np.empty((2, order + 1, n_lanes))
-    SCR = scratch(order)
+    SCR = scratch(order, 4)
     Y = YS.copy()
     EVL = np.empty((n_lanes, 8, 2))  # recorded events of each lane (see REDO)
     while any_running(N, max_steps):

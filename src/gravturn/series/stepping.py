@@ -1,4 +1,5 @@
-"""One step of a series solution and the step loop :func:`propagate` of one trajectory.
+"""One step of a series solution and the step loop :func:`propagate` of one trajectory (and
+:func:`propagate_state`, the same loop for a state augmented with its sensitivities).
 
 Order and step follow Jorba and Zou (2005): the order is ``p = ceil(-ln(tol)/2 + 1)``
 (:func:`gravturn.series.job.order_for_tol`); the step is the largest h for which the last two
@@ -29,7 +30,8 @@ from .kernels import NWORK, call_coefficients
 
 __all__ = ["StepAt", "EventStep", "SCR_Y", "SCR_SCALE", "SCR_YNEW", "SCR_GPOLY", "SCR_HP",
            "scratch", "scales", "powers", "polynomial_end", "error_of", "log_step", "step_events",
-           "keep_to_stop", "advance", "propagate", "summed_error", "burnout_physical"]
+           "keep_to_stop", "advance", "step_loop", "propagate", "propagate_state", "summed_error",
+           "burnout_physical"]
 
 
 #: Where a step starts (:func:`advance`): the method code, the independent variable, the
@@ -40,14 +42,15 @@ StepAt = namedtuple("StepAt", ("method", "s", "n_ev", "k"))
 EventStep = namedtuple("EventStep", ("method", "s", "n_ev", "start", "hs"))
 
 # rows of the stepper's scratch (:func:`scratch`): the state, its error scales, the state at
-# the step's end (the first 4 entries of each), an event polynomial, the powers of the step
+# the step's end (the first nstate entries of each), an event polynomial, the powers of the step
 SCR_Y, SCR_SCALE, SCR_YNEW, SCR_GPOLY, SCR_HP = range(5)
 
 
 @inline_kernel
-def scratch(order):
-    """The stepper's scratch rows ``SCR_*`` for a series of ``order``."""
-    return np.empty((5, order + 1))
+def scratch(order, nstate):
+    """The stepper's scratch rows ``SCR_*`` for a series of ``order`` and ``nstate`` state rows
+    (4, or more for an augmented system: the state and the end state need ``nstate`` entries)."""
+    return np.empty((5, max(order + 1, nstate)))
 
 
 @inline_kernel
@@ -75,10 +78,10 @@ def powers(hs, order, hp):
 
 
 @inline_kernel
-def polynomial_end(C, order, hp, y_new):
-    """``y_new[i] = sum_n C[i, n] hp[n]`` for rows 0..3, summed from n = 0 up (the state at the
-    end of a step whose powers are ``hp``)."""
-    for i in range(4):
+def polynomial_end(C, order, hp, y_new, nstate):
+    """``y_new[i] = sum_n C[i, n] hp[n]`` for rows 0..nstate-1, summed from n = 0 up (the state
+    at the end of a step whose powers are ``hp``)."""
+    for i in range(nstate):
         acc = C[i, 0]
         for n in range(1, order + 1):
             acc += C[i, n] * hp[n]
@@ -211,9 +214,13 @@ def keep_to_stop(EV, n_ev_before, n_ev, i_stop, s_stop, direction):
 def advance(at, C, W, prm, ev, EV, settings, SCR):
     """One step of :func:`propagate` from ``at`` (a :data:`StepAt`: the method, the start ``s``,
     the count of recorded events and the step's index ``k``), given the coefficients ``C``,
-    ``W`` of the segment there (``C`` is row ``k`` of the segment blocks: its row 4 receives
-    the start, step and error) and the state ``SCR[SCR_Y, :4]``: the step size, the events in
-    the step (:func:`step_events`), the state at its end (written to ``SCR[SCR_Y]``).
+    ``W`` of the segment there (``C`` is row ``k`` of the segment blocks, ``nstate + 1`` rows:
+    its last row, ``nstate``, receives the start, step and error) and the state
+    ``SCR[SCR_Y, :nstate]``: the step size, the events in the step (:func:`step_events`), the
+    state at its end (written to ``SCR[SCR_Y]``).  The step size, its error estimate and the
+    events read the base rows 0..3 only; rows 4..nstate-1 of an augmented system (its
+    sensitivities) ride on the steps of the state, and move with it to the step's end (or to
+    the terminal event).
     :func:`propagate` and the lanes (:mod:`gravturn.series.lanes`) share it, so that both take
     the same steps to the bit.  ``settings``: the :class:`~gravturn.series.job.StepSettings` of
     the job; ``SCR``: the stepper's scratch rows (:func:`scratch`; one array, not several or a
@@ -226,9 +233,10 @@ def advance(at, C, W, prm, ev, EV, settings, SCR):
     method, s, n_ev, k = at
     y, scale, y_new, hp = SCR[SCR_Y], SCR[SCR_SCALE], SCR[SCR_YNEW], SCR[SCR_HP]
     order = settings.order
+    nstate = C.shape[0] - 1  # the segment's last row is its meta row
     # a non-finite value anywhere in the recurrence reaches the top orders; the state itself
     # is column 0
-    for i in range(4):
+    for i in range(nstate):
         if not (math.isfinite(C[i, 0]) and math.isfinite(C[i, 1]) and
                 math.isfinite(C[i, order - 1]) and math.isfinite(C[i, order])):
             return NONFINITE, s, EV, n_ev
@@ -250,23 +258,74 @@ def advance(at, C, W, prm, ev, EV, settings, SCR):
     if i_stop >= 0:
         EV, n_ev = keep_to_stop(EV, n_ev_before, n_ev, i_stop, s + h_stop, settings.direction)
         hs = h_stop
-        for i in range(4):
+        for i in range(nstate):
             y_new[i] = horner(C[i], order, hs)
         ahp = abs(hs) ** order
     else:
-        polynomial_end(C, order, hp, y_new)
+        polynomial_end(C, order, hp, y_new, nstate)
         ahp = abs(hp[order])
     err = error_of(C, order, ahp, scale)
-    C[4, 0] = s
-    C[4, 1] = hs
-    C[4, 2] = err
-    for i in range(4):
+    C[nstate, 0] = s
+    C[nstate, 1] = hs
+    C[nstate, 2] = err
+    for i in range(nstate):
         y[i] = y_new[i]
     if i_stop >= 0:
         return EVENT, s + hs, EV, n_ev
     if last:
         return DONE, settings.s_end, EV, n_ev
     return -1, s + hs, EV, n_ev
+
+
+@inline_kernel
+def step_loop(kernel, method, y0, prm, job, ev):
+    """The step loop of :func:`propagate` and :func:`propagate_state` (inlined into both):
+    ``nstate = len(y0)`` state rows (4, or more for a system augmented with its variational
+    equations), each segment a block of ``nstate + 1`` rows, its last the meta row.  Returns
+    ``(status, n, BLOCK, s_reached, y, EV)`` (``y`` the state reached, a view of scratch)."""
+    settings = job_settings(job)
+    order = settings.order
+    nstate = y0.shape[0]
+    cap = 32
+    # one block per segment: rows 0..nstate-1 the coefficients, row nstate (start, step, error)
+    BLOCK = np.empty((cap, nstate + 1, order + 1))
+    # the workspace: the speed series in row 2, an augmented system's output rows after it
+    W = np.empty((max(NWORK, nstate), order + 1))
+    SCR = scratch(order, nstate)
+    y = SCR[SCR_Y]
+    for i in range(nstate):
+        y[i] = y0[i]
+    EV = np.empty((8, 2))
+    n_ev = 0
+    s = settings.s0
+    k = 0
+    status = DONE
+    while True:
+        if settings.span == 0.0:
+            break
+        if k >= settings.max_steps:
+            status = MAX_STEPS
+            break
+        if k == cap:
+            B2 = np.empty((2 * cap, nstate + 1, order + 1))
+            for q in range(cap):  # (a loop: a slice assignment compiles numba's shape messages)
+                for i in range(nstate + 1):
+                    for n in range(order + 1):
+                        B2[q, i, n] = BLOCK[q, i, n]
+            BLOCK, cap = B2, 2 * cap
+        C = BLOCK[k]
+        call_coefficients(kernel, s, y, order, prm, C, W)
+        # (int64 counts: numba would otherwise compile advance once more for literal zeros)
+        code, s, EV, n_ev = advance(StepAt(method, s, np.int64(n_ev), np.int64(k)), C, W, prm,
+                                    ev, EV, settings, SCR)
+        if code == NONFINITE or code == COLLAPSE:
+            status = code
+            break
+        k += 1
+        if code >= 0:
+            status = code
+            break
+    return status, k, BLOCK[:k], s, y[:nstate], EV[:n_ev]
 
 
 @kernel
@@ -307,47 +366,25 @@ def propagate(kernel, method, y0, prm, job, ev):
         variable and the state reached; the recorded events ``EV[q] = (event index, s)``.
         (Few returned arrays: numba boxes each one at a cost of ~0.3 us.)
     """
-    settings = job_settings(job)
-    order = settings.order
-    cap = 32
-    # one block per segment: rows 0..3 the coefficients, row 4 (start, step, error)
-    BLOCK = np.empty((cap, 5, order + 1))
-    W = np.empty((NWORK, order + 1))
-    SCR = scratch(order)
-    y = SCR[SCR_Y]
-    for i in range(4):
-        y[i] = y0[i]
-    EV = np.empty((8, 2))
-    n_ev = 0
-    s = settings.s0
-    k = 0
-    status = DONE
-    while True:
-        if settings.span == 0.0:
-            break
-        if k >= settings.max_steps:
-            status = MAX_STEPS
-            break
-        if k == cap:
-            B2 = np.empty((2 * cap, 5, order + 1))
-            for q in range(cap):  # (a loop: a slice assignment compiles numba's shape messages)
-                for i in range(5):
-                    for n in range(order + 1):
-                        B2[q, i, n] = BLOCK[q, i, n]
-            BLOCK, cap = B2, 2 * cap
-        C = BLOCK[k]
-        call_coefficients(kernel, s, y, order, prm, C, W)
-        # (int64 counts: numba would otherwise compile advance once more for literal zeros)
-        code, s, EV, n_ev = advance(StepAt(method, s, np.int64(n_ev), np.int64(k)), C, W, prm,
-                                    ev, EV, settings, SCR)
-        if code == NONFINITE or code == COLLAPSE:
-            status = code
-            break
-        k += 1
-        if code >= 0:
-            status = code
-            break
-    return status, k, BLOCK[:k], s, y[0], y[1], y[2], y[3], EV[:n_ev]
+    status, k, BLOCK, s, y, EV = step_loop(kernel, method, y0, prm, job, ev)
+    return status, k, BLOCK, s, y[0], y[1], y[2], y[3], EV
+
+
+@kernel
+def propagate_state(kernel, method, y0, prm, job, ev):
+    """:func:`propagate` of a state of any number of rows ``nstate = len(y0)``: a system
+    augmented with its variational equations (the kernel of
+    :func:`gravturn.series.kernels.variational_kernel_address`), whose rows 0..3 are the
+    state and whose other rows ride on its steps (:func:`advance`).
+
+    Returns
+    -------
+    status, n, BLOCK, s_reached, y, EV
+        As :func:`propagate`, with ``BLOCK[k]`` of ``nstate + 1`` rows (the last the meta row:
+        start, signed step, error estimate) and ``y`` the whole state reached (``nstate``).
+    """
+    status, k, BLOCK, s, y, EV = step_loop(kernel, method, y0, prm, job, ev)
+    return status, k, BLOCK, s, y.copy(), EV
 
 
 @kernel
