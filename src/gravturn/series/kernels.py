@@ -40,7 +40,8 @@ from .formulations import FORMULATIONS, VARYING
 from .job import METHOD_I, METHOD_II, METHOD_III, RAIL, REST
 
 __all__ = ["LANES", "NWORK", "call_coefficients", "call_lane_coefficients", "kernel_address",
-           "lane_kernel_address", "method_coefficients", "compile_seconds", "VARYING"]
+           "lane_kernel_address", "variational_kernel_address", "method_coefficients",
+           "compile_seconds", "VARYING"]
 
 #: Rows of the workspace ``W`` of a kernel (the most any needs: the start from rest's).
 NWORK = liftoff.NWORK_REST
@@ -55,10 +56,12 @@ _NAMES = {METHOD_I: "method I", METHOD_II: "method II", METHOD_III: "method III"
           RAIL: "the rail", REST: "the start from rest",
           VARYING: "method III on linear schedules"}
 _LOCK = threading.RLock()
-_KERNELS: dict[tuple[int, int, int], object] = {}  # (code, order, lanes) -> Compiled / cfunc
-_ADDRESS: dict[tuple[int, int, int], object] = {}
-#: Wall seconds spent making each kernel in this process, by ``(code, order, lanes)``.
-compile_seconds: dict[tuple[int, int, int], float] = {}
+# (code, order, lanes) -> Compiled / cfunc; a variational kernel's key ends with its wrt names
+_KERNELS: dict[tuple, object] = {}
+_ADDRESS: dict[tuple, object] = {}
+#: Wall seconds spent making each kernel in this process, by ``(code, order, lanes)`` (and
+#: ``wrt`` for a variational kernel).
+compile_seconds: dict[tuple, float] = {}
 
 
 if _jit.JIT_ENABLED:
@@ -141,14 +144,20 @@ def _hand():
     return cf, cf.address
 
 
-def _engine(code: int, order: int, lanes: int):
-    """The engine's kernel of ``code`` at ``order`` (``lanes`` 1 or :data:`LANES`)."""
+def _engine(code: int, order: int, lanes: int, wrt: tuple[str, ...] = ()):
+    """The engine's kernel of ``code`` at ``order`` (``lanes`` 1 or :data:`LANES`), augmented
+    with the variational equations of ``wrt`` when it names any."""
     from ..engine.llvm import compile_program
     from ..engine.taylor import decompose
+    from ..engine.variational import variational
     cache = os.path.join(_jit.CACHE_DIR, "engine") if _jit.CACHE_DIR else None
-    k = compile_program(decompose(FORMULATIONS[code]()),
-                        order if order <= MAX_UNROLLED or lanes > 1 else None,
-                        f"m{code}_o{order}_l{lanes}", lanes=lanes, cache_dir=cache)
+    system = FORMULATIONS[code]()
+    name = f"m{code}_o{order}_l{lanes}"
+    if wrt:
+        system = variational(system, wrt).system
+        name += "_d_" + "_".join(wrt)
+    k = compile_program(decompose(system), order if order <= MAX_UNROLLED or lanes > 1 else None,
+                        name, lanes=lanes, cache_dir=cache)
     if not _jit.JIT_ENABLED:
         return k, _python_caller(k, lanes)
     return k, k.address
@@ -169,19 +178,25 @@ def _python_caller(k, lanes: int):
     return call
 
 
-def _make(code: int, order: int, lanes: int):
-    key = (code, order, lanes)
+def _make(code: int, order: int, lanes: int, wrt: tuple[str, ...] = ()):
+    key = (code, order, lanes) + ((wrt,) if wrt else ())
     with _LOCK:
         if key in _ADDRESS:
             return _ADDRESS[key]
         import time
         t = time.perf_counter()
         form = f"{lanes}-lane kernel" if lanes > 1 else "kernel"
+        if wrt:
+            form = f"variational {form} ({len(wrt)} sensitivities)"
         what = (f"compiling the coefficient {form} of {_NAMES[code]}, order {order}"
                 if code in FORMULATIONS else
                 f"compiling the series kernel of {_NAMES[code]} (once per machine)")
         with announce(what):
-            obj, addr = _engine(code, order, lanes) if code in FORMULATIONS else _hand()
+            if code not in FORMULATIONS:
+                obj, addr = _hand()
+            else:  # (the plain kernels called as before: the tests count these calls)
+                obj, addr = _engine(code, order, lanes, wrt) if wrt else \
+                    _engine(code, order, lanes)
         compile_seconds[key] = time.perf_counter() - t
         _KERNELS[key] = obj
         _ADDRESS[key] = addr  # last: lock-free readers see a complete entry
@@ -205,6 +220,22 @@ def lane_kernel_address(code: int, order: int):
     key = (code, order, LANES)
     addr = _ADDRESS.get(key)
     return addr if addr is not None else _make(*key)
+
+
+def variational_kernel_address(code: int, order: int, wrt: tuple[str, ...]):
+    """The address of the scalar coefficient kernel of method ``code`` (method III: the
+    constant arc) augmented with its first-order variational equations
+    (:func:`gravturn.engine.variational.variational`) for ``wrt``, a tuple of the
+    formulation's parameter names and state names (initial values), in order: state rows
+    0..3, then ``d(state)/d(wrt[j])`` in rows ``4 (1 + j) .. 4 (2 + j) - 1``; compiled once per
+    ``(code, order, wrt)`` and cached like the others.  For
+    :func:`gravturn.series.stepping.propagate_state`."""
+    if code != METHOD_III:
+        raise ValueError(f"no variational kernel of {_NAMES.get(code, code)} (method III only)")
+    wrt = tuple(wrt)
+    key = (code, order, 1, wrt)
+    addr = _ADDRESS.get(key)
+    return addr if addr is not None else _make(code, order, 1, wrt)
 
 
 @kernel

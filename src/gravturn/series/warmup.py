@@ -16,9 +16,9 @@ from .batch import B_COLUMNS, batch_spec, propagate_batch
 from .event_location import linearize_events
 from .job import METHOD_III, make_job
 from .kernels import kernel_address, lane_kernel_address
-from .stepping import propagate
+from .stepping import propagate, propagate_state
 
-__all__ = ["step_loop", "batch_loop"]
+__all__ = ["step_loop", "state_loop", "batch_loop"]
 
 _LOCK = threading.Lock()
 _DONE: set[str] = set()
@@ -66,6 +66,16 @@ def step_loop(order: int) -> None:
         propagate(kernel_address(METHOD_III, order), METHOD_III,
                   np.array([0.0, 1.0, 0.5, 0.5]), prm, job, ev)
     _once("step", "compiling the step loop (once per machine)", call)
+
+
+def state_loop(order: int) -> None:
+    """Make sure the step loop of an augmented state (:func:`~.stepping.propagate_state`, the
+    sensitivities' loop) is compiled (or loaded) in this process."""
+    def call():
+        prm, job, ev = _tiny(order)
+        propagate_state(kernel_address(METHOD_III, order), METHOD_III,
+                        np.array([0.0, 1.0, 0.5, 0.5]), prm, job, ev)
+    _once("state", "compiling the step loop of the sensitivities (once per machine)", call)
 
 
 def batch_loop(order: int) -> None:
