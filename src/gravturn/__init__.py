@@ -12,7 +12,8 @@ Methods: ``"III"`` Taylor series in time, ``"I"`` series in the burned-mass frac
 ``"numeric"`` (scipy DOP853, the reference).  The two-point problem: ``gt.solve``,
 ``gt.envelope`` (see :mod:`gravturn.tpbvp`); the paper's own formulas: :mod:`gravturn.paper`.
 Any start state, forward or backward in time: ``gt.propagate``.  Every method against the
-reference: ``gt.compare``.
+reference: ``gt.compare``.  Derivatives of the end of the flight with respect to case keys:
+``gt.sensitivity``.
 """
 
 # (no ``from __future__ import annotations`` here: it would export ``gt.annotations``)
@@ -32,6 +33,7 @@ if TYPE_CHECKING:
     from .simulation import METHODS, propagate, simulate
     from .sweeps import SweepResult, monte_carlo, sweep
     from .results import rerun
+    from .sensitivities import SensitivityResult, sensitivity
     from .tpbvp import envelope, solve
     from .trajectory import Phase, Segment, State, Status, Trajectory
     # no module is named after a function the package exports (gt.simulate, gt.compare,
@@ -52,6 +54,7 @@ _HOME = {
     **dict.fromkeys(("METHODS", "propagate", "simulate"), "simulation"),
     **dict.fromkeys(("SweepResult", "monte_carlo", "sweep"), "sweeps"),
     "rerun": "results",
+    **dict.fromkeys(("SensitivityResult", "sensitivity"), "sensitivities"),
     **dict.fromkeys(("envelope", "solve"), "tpbvp"),
     **dict.fromkeys(("Phase", "Segment", "State", "Status", "Trajectory"), "trajectory"),
     "compare": "comparison",
@@ -89,6 +92,7 @@ __all__ = [
     "load_case", "loads_case", "preset", "preset_names", "case_from_dict", "case_to_dict",
     "dumps_toml",
     "simulate", "propagate", "compare", "METHODS", "solve", "envelope", "sweep", "monte_carlo", "SweepResult", "rerun",
+    "sensitivity", "SensitivityResult",
     "Trajectory", "State", "Segment", "Phase", "Status",
     "errors", "GravturnError", "InputError", "CaseFileError", "LaunchError", "IntegrationError",
     "__version__",

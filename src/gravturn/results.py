@@ -3,7 +3,8 @@
 A saved result is a JSON object that says what it is and how it was made:
 
 * ``kind``: which call made it (:data:`KINDS`: ``gravturn.simulate``, ``gravturn.propagate``,
-  ``gravturn.solve``, ``gravturn.envelope``, ``gravturn.compare``, ``gravturn.sweep``);
+  ``gravturn.solve``, ``gravturn.envelope``, ``gravturn.compare``, ``gravturn.sweep``,
+  ``gravturn.sensitivity``);
 * ``case``: the case, as :func:`gravturn.case_to_dict` writes it (events included);
 * ``settings``: the other arguments of that call, the keys :data:`SETTINGS` lists for the kind
   (those of :data:`OPTIONAL` only where not at their default), each checked for its type and
@@ -46,7 +47,7 @@ __all__ = ["rerun", "document", "read", "KINDS", "SETTINGS", "OPTIONAL", "RERUN"
 
 #: The kinds of saved results :func:`rerun` reads.
 KINDS = ("gravturn.simulate", "gravturn.propagate", "gravturn.solve", "gravturn.envelope",
-         "gravturn.compare", "gravturn.sweep")
+         "gravturn.compare", "gravturn.sweep", "gravturn.sensitivity")
 
 #: Largest document read (bytes); a longer file is refused unread.
 MAX_BYTES = 64 * 2**20
@@ -214,6 +215,8 @@ SETTINGS: dict[str, dict[str, Check]] = {
                        "invalid": _str(("raise", "mark")), "param": _opt(_VALUES),
                        "grid": _bool, "disperse": _opt(_SPEC),
                        "samples": _opt(_int(1, 50_000_000)), "seed": _opt(_int(0, _MAX_INT))},
+    "gravturn.sensitivity": {"wrt": _list(_str(max_len=200), 1, 64), "method": _str(_METHODS),
+                             "tol": _TOL},
 }
 
 
@@ -466,19 +469,24 @@ def _sweep(case: Any, s: dict) -> Any:
     return sw.sweep(case, params, grid=s["grid"], **kw)
 
 
+def _sensitivity(case: Any, s: dict) -> Any:
+    from .sensitivities import sensitivity
+    return sensitivity(case, s["wrt"], method=s["method"], tol=s["tol"])
+
+
 #: The call that re-runs each kind of saved result from its case and settings.
 RERUN: dict[str, Callable[[Any, dict], Any]] = {
     "gravturn.simulate": _simulate, "gravturn.propagate": _propagate,
     "gravturn.solve": _solve, "gravturn.envelope": _envelope, "gravturn.compare": _compare,
-    "gravturn.sweep": _sweep,
+    "gravturn.sweep": _sweep, "gravturn.sensitivity": _sensitivity,
 }
 
 
 def rerun(source: str | os.PathLike | bytes | Mapping) -> Any:
     """Run a saved result again: a JSON file, JSON text or the parsed dict.
 
-    Returns the new result (a Trajectory, TPBVPResult, Envelope, Envelope2, Comparison or
-    SweepResult).
+    Returns the new result (a Trajectory, TPBVPResult, Envelope, Envelope2, Comparison,
+    SweepResult or SensitivityResult).
     The document is checked first (:func:`read`); a saved Monte Carlo run, or a sweep with
     invalid points, re-runs with the invalid-point policy it had.
     """

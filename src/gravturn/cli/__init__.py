@@ -13,7 +13,8 @@ Exit codes (also printed by ``gravturn --help``)::
 
 The package: :mod:`~gravturn.cli.parser` (the arguments of every subcommand),
 :mod:`~gravturn.cli.flights` (simulate, propagate, report), :mod:`~gravturn.cli.accuracy`
-(paper, compare), :mod:`~gravturn.cli.twopoint` (solve, envelope), :mod:`~gravturn.cli.sweep`;
+(paper, compare), :mod:`~gravturn.cli.twopoint` (solve, envelope), :mod:`~gravturn.cli.sweep`,
+:mod:`~gravturn.cli.sensitivity`;
 below them :mod:`~gravturn.cli.inputs` (the case, events, step budget),
 :mod:`~gravturn.cli.outputs` (output paths checked, files written),
 :mod:`~gravturn.cli.stderr` (one-line messages) and :mod:`~gravturn.cli.exits` (exit codes).
@@ -36,6 +37,7 @@ from .exits import (EXIT_CODES_TEXT, EXIT_EARLY_END, EXIT_INFEASIBLE, EXIT_INPUT
 from .flights import cmd_propagate, cmd_report, cmd_simulate
 from .inputs import parse_event
 from .parser import build_parser
+from .sensitivity import cmd_sensitivity
 from .stderr import error, warning_line
 from .sweep import cmd_sweep
 from .twopoint import cmd_envelope, cmd_solve
@@ -47,7 +49,8 @@ __all__ = ["main", "run", "choose_step_loops", "build_parser", "parse_event", "E
 #: The function of each subcommand: its parsed arguments in, its exit code out.
 COMMANDS = {"simulate": cmd_simulate, "propagate": cmd_propagate, "report": cmd_report,
             "paper": cmd_paper, "compare": cmd_compare,
-            "solve": cmd_solve, "envelope": cmd_envelope, "sweep": cmd_sweep}
+            "solve": cmd_solve, "envelope": cmd_envelope, "sweep": cmd_sweep,
+            "sensitivity": cmd_sensitivity}
 
 
 def run() -> int:
@@ -100,7 +103,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 #: neither imported nor compiling; the coefficient kernels are the same compiled ones, the
 #: numbers the same).  Measured on this project's machine (docs/benchmarks.md, "Cold start"):
 #: ``simulate`` 0.9 s interpreted against 1.5 s compiled and cached, 13 s compiling.
-INTERPRETED = ("simulate", "propagate", "report", "paper", "compare")
+INTERPRETED = ("simulate", "propagate", "report", "paper", "compare", "sensitivity")
 #: The commands that fly tens to hundreds of trajectories: compiled loops if they are in this
 #: machine's cache already, else interpreted (a one-off command does not wait for numba).
 CACHED_OR_INTERPRETED = ("solve", "envelope")

@@ -57,6 +57,13 @@ _ABOUT = {
         "point as CSV, JSON or netCDF and print the statistics of the end state.",
         "\nA sweep exits 0 when at least one point reached burn-out and 3 when none did; "
         "the status of each point is in the output.\n"),
+    "sensitivity": (
+        "derivatives of the end of the flight w.r.t. case keys",
+        "Fly the case (method III, one stage, a regular start) with the variational "
+        "equations in its series kernel and print the first derivatives of the end "
+        "quantities (at burn-out, or at ground impact) with respect to each --wrt key, in "
+        "the key's own unit (per degree for *_deg keys); total derivatives: the end moves "
+        "with the burn time or the impact time.", ""),
 }
 
 
@@ -79,7 +86,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--debug", action="store_true", help="show tracebacks of errors")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     for add in (_add_simulate, _add_propagate, _add_report, _add_paper, _add_compare,
-                _add_solve, _add_envelope, _add_sweep):  # the order of ``gravturn --help``
+                _add_solve, _add_envelope, _add_sweep,
+                _add_sensitivity):  # the order of ``gravturn --help``
         add(sub)
     return parser
 
@@ -312,3 +320,15 @@ def _add_sweep_execution(p: argparse.ArgumentParser) -> None:
                    help="a point the validation rejects: stop with exit 2 (raise; default for "
                         "grids) or mark it invalid_input and go on (mark; default for Monte "
                         "Carlo)")
+
+
+# ---- derivatives of a flight -----------------------------------------------------------------
+
+def _add_sensitivity(sub) -> None:
+    p = _command(sub, "sensitivity")
+    p.add_argument("--wrt", action="append", required=True, metavar="KEY",
+                   help="case key to differentiate by (repeatable), as for --set: "
+                        "launch.gamma_deg, launch.speed, vehicle.thrust, vehicle.mass_flow, "
+                        "vehicle.propellant_mass, vehicle.cd, environment.scale_height, ...")
+    _add_tol(p)
+    _add_json(p, "print the result as one JSON object (gt.rerun runs it again)")

@@ -1,0 +1,119 @@
+"""Derivatives of the flight: :func:`sensitivity`, the first derivatives of the end quantities
+of a flight with respect to case keys, carried through the series recurrences themselves (the
+variational equations of :mod:`gravturn.engine.variational`, compiled into method III's
+kernel) -- not finite differences.
+
+The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's quantities),
+:mod:`.endpoint` (the augmented flight and the total derivatives of its end),
+:mod:`.result` (:class:`SensitivityResult`).  This first slice covers method III on one-stage
+cases with a regular start (no schedule, coast, rail, kick or event of the case's own).
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, Sequence
+
+import numpy as np
+
+from ..errors import InputError, IntegrationError
+from ..model import Case
+from ..prepared import prepare
+from ..simulation import check_method, check_tol, simulate
+from ..trajectory import Status
+from .endpoint import QUANTITIES, QUANTITY_UNITS, end_jacobian
+from .keys import KEY_UNITS, chain_of, check_wrt, internal_wrt
+from .result import SensitivityResult
+
+__all__ = ["sensitivity", "SensitivityResult", "QUANTITIES", "QUANTITY_UNITS", "KEY_UNITS",
+           "check_case"]
+
+_STEPS = 100_000  # the step budget (simulate's default)
+_SCOPE = "method III on one stage with a regular start"
+
+
+def check_case(case: Any, method: Any) -> str:
+    """Refuse, with a one-line InputError, a case or method outside this slice of
+    :func:`sensitivity`: method III, one stage without schedule or coast, a regular start
+    (no rail or kick, a positive speed), no events of the case's own."""
+    if not isinstance(case, Case):
+        raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case, gt.preset)")
+    method = check_method(method)
+    if method != "III":
+        raise InputError("method", method, "III (sensitivities are computed in the series "
+                         "kernels of method III only)")
+    if len(case.stages) != 1:
+        raise InputError("stages", len(case.stages), f"1 ({_SCOPE})")
+    if not case.single_stage:
+        raise InputError("stage.1", "a schedule, pitch program or coast",
+                         f"a constant engine and no coast ({_SCOPE})")
+    mode = case.launch.mode
+    if mode != "regular":
+        what = {"rest": "a start from rest", "rail": "a launch rail",
+                "kick": "a pitch-over kick"}.get(mode, mode)
+        raise InputError("launch", what, f"a regular start: speed > 0, no rail or kick "
+                         f"({_SCOPE})")
+    if case.events:
+        raise InputError("event", f"{len(case.events)} event(s) of the case",
+                         "none (the end is burn-out or ground impact)")
+    return method
+
+
+def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
+                tol: float = 1e-12) -> SensitivityResult:
+    """The end of the flight of ``case`` and the first derivatives of its end quantities
+    with respect to the case keys ``wrt``.
+
+    Parameters
+    ----------
+    case : Case
+        One stage without schedule or coast, a regular start (speed > 0, no rail or kick), no
+        events of its own.
+    wrt : str or sequence of str
+        Numeric case keys, with the syntax of the sweeps: ``launch.t0``, ``launch.x0``,
+        ``launch.z0``, ``launch.speed`` and ``launch.gamma_deg`` (or ``launch.u0`` and
+        ``launch.w0``, not both forms), ``vehicle.m0``, ``vehicle.thrust``,
+        ``vehicle.mass_flow``, ``vehicle.propellant_mass``, ``vehicle.area``, ``vehicle.cd``,
+        ``vehicle.cl``, ``vehicle.alpha_deg``, ``vehicle.eps_deg``, ``environment.g``,
+        ``environment.rho0``, ``environment.scale_height`` (``stage.1.<key>`` for a case
+        written with a stage table).
+    method : {"III"}
+        The series method (the only one this slice differentiates).
+    tol : float
+        Tolerance of the flight and of its sensitivities (the steps are the state's).
+
+    Returns
+    -------
+    SensitivityResult
+        ``.value(q)``, ``.d(q, key)``, ``.jacobian`` (quantities x wrt) of the end quantities
+        t, x, z, u, w, speed, gamma_deg, mass at burn-out (or at ground impact where the flight
+        ends there); total derivatives, each per unit of its key (per degree for ``*_deg``).
+
+    Raises
+    ------
+    InputError
+        For another method, a case outside this slice, an unknown, non-numeric or repeated
+        key.
+    IntegrationError
+        When the flight ends neither at burn-out nor on the ground (speed zero, a non-finite
+        value, a step collapse or the step budget).
+    """
+    method = check_case(case, method)
+    tol = check_tol(tol)
+    keys, names = check_wrt(case, wrt)
+    traj = simulate(case, method, tol=tol, max_steps=_STEPS)
+    if traj.status not in (Status.BURNOUT, Status.GROUND_IMPACT):
+        raise IntegrationError(f"{traj.status.value}: {traj.message}; sensitivities are "
+                               f"taken at burn-out or ground impact", traj)
+    chains = chain_of(case, keys, names)
+    ground, jac = end_jacobian(prepare(case, method, tol, _STEPS), chains, internal_wrt(chains))
+    if ground != (traj.status is Status.GROUND_IMPACT):
+        raise IntegrationError("the flight with its sensitivities ended otherwise than the "
+                               "plain flight (an end within rounding of burn-out)", traj)
+    e = traj.end
+    values = np.array([e.t, e.x, e.z, e.u, e.w, math.hypot(e.u, e.w),
+                       math.degrees(math.atan2(e.w, e.u)), e.mass])
+    values.flags.writeable = False
+    jac.flags.writeable = False
+    return SensitivityResult(keys, tuple(ch.unit for ch in chains), values, jac, traj,
+                             method, tol)
