@@ -19,6 +19,7 @@ from typing import Any, Sequence
 
 from ..caseio import case_to_dict, check_one_launch_form
 from ..errors import InputError
+from ..memo import memo_of
 from ..model import Case, cos_sin_deg
 from ..sweeps.points import check_key
 
@@ -125,12 +126,20 @@ def check_wrt(case: Case, wrt: Any) -> tuple[tuple[str, ...], tuple[str, ...]]:
     keys = tuple(wrt)
     if len(set(keys)) != len(keys):
         raise InputError("wrt", list(keys), "each key once")
+    memo = memo_of(case)
+    names = memo.get(("wrt", keys))  # (the case dict costs ~50 us: checked once per case)
+    if names is None:
+        names = memo[("wrt", keys)] = _names(case, keys)
+    return keys, names
+
+
+def _names(case: Case, keys: tuple[str, ...]) -> tuple[str, ...]:
     base = case_to_dict(case)
     names = tuple(_canonical(k, base) for k in keys)
     if len(set(names)) != len(names):
         raise InputError("wrt", list(keys), "each key once (stage.1.X is vehicle.X)")
     check_one_launch_form(names, "wrt")
-    return keys, names
+    return names
 
 
 def chain_of(case: Case, keys: Sequence[str], names: Sequence[str]) -> tuple[KeyChain, ...]:
