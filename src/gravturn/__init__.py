@@ -32,7 +32,7 @@ if TYPE_CHECKING:
     from .model import Case, Environment, Launch, ScheduleEntry, Stage, Vehicle
     from .simulation import METHODS, propagate, simulate
     from .sweeps import SweepResult, monte_carlo, sweep
-    from .results import rerun
+    from .reruns import rerun
     from .sensitivities import SensitivityResult, sensitivity
     from .tpbvp import envelope, solve
     from .trajectory import Phase, Segment, State, Status, Trajectory
@@ -54,7 +54,7 @@ _HOME = {
                     "model"),
     **dict.fromkeys(("METHODS", "propagate", "simulate"), "simulation"),
     **dict.fromkeys(("SweepResult", "monte_carlo", "sweep"), "sweeps"),
-    "rerun": "results",
+    "rerun": "reruns",
     **dict.fromkeys(("SensitivityResult", "sensitivity"), "sensitivities"),
     **dict.fromkeys(("envelope", "solve"), "tpbvp"),
     **dict.fromkeys(("Phase", "Segment", "State", "Status", "Trajectory"), "trajectory"),

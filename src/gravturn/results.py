@@ -22,10 +22,10 @@ command's own arguments)::
 
 A sweep's document also holds its points, which are checked field by field; one written
 before it had its head (kind ``gravturn.sweep``, no settings) re-runs point for point, with
-the case, the method, the tolerance and the invalid-point policy it records.  :func:`rerun`
+the case, the method, the tolerance and the invalid-point policy it records.  :func:`gravturn.reruns.rerun`
 runs the call :data:`RERUN` names for the kind with the case and settings read, and nothing
 else.  A document is read defensively (it may come from anywhere): at most :data:`MAX_BYTES`,
-UTF-8 JSON nested at most :data:`MAX_DEPTH` deep, every field :func:`rerun` uses checked for
+UTF-8 JSON nested at most :data:`MAX_DEPTH` deep, every field :func:`gravturn.reruns.rerun` uses checked for
 its type and range; anything else is an :class:`~gravturn.errors.InputError` naming the
 field, and the text of a file that is not such a document is never shown.
 """
@@ -42,10 +42,9 @@ from .caseio import case_from_dict, case_to_dict
 from .errors import GravturnError, InputError
 from .model import MAX_STEPS, METHOD_NAMES
 
-__all__ = ["rerun", "document", "read", "KINDS", "SETTINGS", "OPTIONAL", "RERUN", "MAX_BYTES",
-           "MAX_DEPTH"]
+__all__ = ["document", "read", "KINDS", "SETTINGS", "OPTIONAL", "MAX_BYTES", "MAX_DEPTH"]
 
-#: The kinds of saved results :func:`rerun` reads.
+#: The kinds of saved results :func:`read` reads (and :func:`gravturn.reruns.rerun` re-runs).
 KINDS = ("gravturn.simulate", "gravturn.propagate", "gravturn.solve", "gravturn.envelope",
          "gravturn.compare", "gravturn.compare_models", "gravturn.sweep",
          "gravturn.sensitivity")
@@ -243,7 +242,7 @@ def _check_settings(kind: str, s: Any) -> dict:
 
 def document(kind: str, case: Any, settings: dict[str, Any], body: dict[str, Any]) -> dict:
     """A saved result: ``body`` with the head ``kind``, ``case`` (the raw case dict) and
-    ``settings``, which must be those :data:`SETTINGS` lists for ``kind`` (what :func:`rerun`
+    ``settings``, which must be those :data:`SETTINGS` lists for ``kind`` (what :func:`gravturn.reruns.rerun`
     reads).  For the results whose ``to_dict`` does not write its head; a head the body
     writes itself (:meth:`gravturn.Trajectory.to_dict`) gives way to this one."""
     if kind not in KINDS:
@@ -426,78 +425,3 @@ def _int_key(n: int) -> Check:
             raise InputError(field, _show(k), f"a row number 0 <= row < {n}")
         return k
     return check
-
-
-def _simulate(case: Any, s: dict) -> Any:
-    from .simulation import simulate
-    return simulate(case, s["method"], tol=s["tol"], max_steps=s["max_steps"], t_end=s["t_end"])
-
-
-def _propagate(case: Any, s: dict) -> Any:
-    from .simulation import propagate
-    return propagate(case, s["t0"], tuple(s["state"]), s["t_end"], s["method"], tol=s["tol"],
-                     max_steps=s["max_steps"])
-
-
-def _solve(case: Any, s: dict) -> Any:
-    from .tpbvp import solve
-    return solve(case, s["target"], s["free"], pair=s["pair"], tol=s["tol"], points=s["points"],
-                 t2_frac=s["t2_frac"], max_steps=s["max_steps"], recipe=s["recipe"],
-                 check=s.get("check", OPTIONAL["gravturn.solve"]["check"]))
-
-
-def _envelope(case: Any, s: dict) -> Any:
-    from .tpbvp import envelope
-    return envelope(case, s["free"], s["quantity"], method=s["method"], tol=s["tol"],
-                    points=s["points"], max_steps=s["max_steps"])
-
-
-def _compare(case: Any, s: dict) -> Any:
-    from .comparison import compare
-    return compare(case, tol=s["tol"], orders=tuple(s["orders"]), n_times=s["n_times"],
-                   max_steps=s["max_steps"])
-
-
-def _compare_models(case: Any, s: dict) -> Any:
-    from .model_error import compare_models
-    return compare_models(case, method=s["method"], tol=s["tol"], max_steps=s["max_steps"])
-
-
-def _sweep(case: Any, s: dict) -> Any:
-    from . import sweeps as sw
-    from .cli_values import parse_values
-    if "result" in s:  # the points of a SweepResult.to_dict document
-        return s["result"].rerun(progress=False, invalid=s["invalid"])
-    kw = dict(method=s["method"], tol=s["tol"], max_steps=s["max_steps"], invalid=s["invalid"],
-              progress=False)
-    if s["disperse"] is not None:
-        return sw.monte_carlo(case, dict(s["disperse"]), samples=s["samples"], seed=s["seed"],
-                              **kw)
-    params = {k: parse_values(spec, f"settings.param.{k}") for k, spec in s["param"].items()}
-    return sw.sweep(case, params, grid=s["grid"], **kw)
-
-
-def _sensitivity(case: Any, s: dict) -> Any:
-    from .sensitivities import sensitivity
-    return sensitivity(case, s["wrt"], method=s["method"], tol=s["tol"])
-
-
-#: The call that re-runs each kind of saved result from its case and settings.
-RERUN: dict[str, Callable[[Any, dict], Any]] = {
-    "gravturn.simulate": _simulate, "gravturn.propagate": _propagate,
-    "gravturn.solve": _solve, "gravturn.envelope": _envelope, "gravturn.compare": _compare,
-    "gravturn.compare_models": _compare_models, "gravturn.sweep": _sweep,
-    "gravturn.sensitivity": _sensitivity,
-}
-
-
-def rerun(source: str | os.PathLike | bytes | Mapping) -> Any:
-    """Run a saved result again: a JSON file, JSON text or the parsed dict.
-
-    Returns the new result (a Trajectory, TPBVPResult, Envelope, Envelope2, Comparison,
-    SweepResult or SensitivityResult).
-    The document is checked first (:func:`read`); a saved Monte Carlo run, or a sweep with
-    invalid points, re-runs with the invalid-point policy it had.
-    """
-    kind, case, s = read(source)
-    return RERUN[kind](case, s)
