@@ -69,7 +69,8 @@ def test_no_import_cycles():
 
 def test_the_docs_table_of_methods_is_the_registry():
     """docs/index.md's table of methods lists every method of gravturn.methods.METHODS, in
-    order, with where the paper gives it; the CLI's --method choices are the registry's."""
+    order, with where the paper gives it and what it can fly; the CLI's --method choices are
+    the registry's."""
     import re
     from pathlib import Path
 
@@ -81,6 +82,9 @@ def test_the_docs_table_of_methods_is_the_registry():
     assert [re.search(r"`([A-Za-z]+)`", r).group(1) for r in rows] == list(METHODS)
     for row, m in zip(rows, METHODS.values()):
         assert m.paper in row, (m.name, row)
+        flags = [c.strip() for c in row.split("|")[-4:-1]]  # the capability columns
+        assert flags == ["yes" if f else "no" for f in (m.varying_schedules, m.round_earth,
+                                                         m.sensitivities)], (m.name, flags)
     sub = build_parser()._subparsers._group_actions[0].choices["simulate"]
     method = next(a for a in sub._actions if a.dest == "method")
     assert tuple(method.choices) == tuple(METHODS)

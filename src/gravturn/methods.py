@@ -3,8 +3,8 @@ what it can fly (like scipy.integrate's ``METHODS`` mapping names to solvers).
 
 :data:`METHODS` is the one source the CLI's ``--method`` choices, the argument checks of
 :func:`gravturn.simulate` (and every function that takes a method), the saved-result schema and
-the docs' table of methods read.  A new method is one more entry here, its recurrence in
-:mod:`gravturn.series` and its code in the dispatch of :mod:`gravturn.series.recurrence`.
+the docs' table of methods read.  A new method is one more entry here, its equations in
+:mod:`gravturn.series.formulations` and its kernel code in :mod:`gravturn.series.kernels`.
 """
 
 from __future__ import annotations
@@ -33,6 +33,11 @@ class Method:
         Has a single expansion about launch (:func:`gravturn.paper.global_series`).
     two_point : bool
         Serves as the ascending or descending solution of the two-point problem.
+    round_earth : bool
+        Flies a round (and rotating) earth, ``environment.earth = "round"`` (methods I and II
+        are written in the paper's flat-earth variables, uniform g: they refuse it).
+    sensitivities : bool
+        Gives the derivatives of :func:`gravturn.sensitivity` (in its series kernels).
     """
 
     name: str
@@ -41,14 +46,17 @@ class Method:
     varying_schedules: bool
     global_series: bool
     two_point: bool
+    round_earth: bool
+    sensitivities: bool
 
 
 METHODS: dict[str, Method] = {m.name: m for m in (
-    Method("III", "time t", "section 2.1, eqs (7)-(10)", True, True, True),
-    Method("I", "burned-mass fraction tau", "section 2.2, corrected eq (16)", False, True, True),
+    Method("III", "time t", "section 2.1, eqs (7)-(10)", True, True, True, True, True),
+    Method("I", "burned-mass fraction tau", "section 2.2, corrected eq (16)", False, True, True,
+           False, False),
     Method("II", "residual-mass fraction mu", "section 2.3, corrected eq (25)", False, True,
-           True),
-    Method("numeric", "", "the independent reference", True, False, False),
+           True, False, False),
+    Method("numeric", "", "the independent reference", True, False, False, True, False),
 )}
 
 #: The method names, in the order of :data:`METHODS`.

@@ -57,8 +57,9 @@ def check_method(method: Any, case: Case | None = None) -> str:
     refused if the method cannot fly that case (methods I and II, whose variables tau and mu
     need a constant flow and thrust, on a stage whose linear schedule varies)."""
     method = _checks.choice("method", method, METHODS)
-    if case is not None and case.environment.round and method in ("I", "II"):
-        raise InputError("method", method, '"III" or "numeric" for a case with '
+    if case is not None and case.environment.round and not REGISTRY[method].round_earth:
+        able = " or ".join(f'"{m.name}"' for m in REGISTRY.values() if m.round_earth)
+        raise InputError("method", method, f'{able} for a case with '
                          'environment.earth = "round"',
                          f"method {method}'s variables are those of the paper's flat earth "
                          "(uniform g)")

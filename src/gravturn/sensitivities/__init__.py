@@ -17,6 +17,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..errors import InputError, IntegrationError
+from ..methods import METHODS
 from ..model import Case
 from ..prepared import prepare
 from ..simulation import check_method, check_tol, simulate
@@ -39,9 +40,10 @@ def check_case(case: Any, method: Any) -> str:
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case, gt.preset)")
     method = check_method(method)
-    if method != "III":
-        raise InputError("method", method, "III (sensitivities are computed in the series "
-                         "kernels of method III only)")
+    if not METHODS[method].sensitivities:
+        able = ", ".join(m.name for m in METHODS.values() if m.sensitivities)
+        raise InputError("method", method, f"{able} (sensitivities are computed in the series "
+                         f"kernels of that method only)")
     if len(case.stages) != 1:
         raise InputError("stages", len(case.stages), f"1 ({_SCOPE})")
     if not case.single_stage:
