@@ -91,7 +91,8 @@ def test_rail_equations_are_the_reference_rail():
     assert np.allclose(got, want, rtol=1e-14, atol=0)
 
 
-@pytest.mark.parametrize("code, order", [(VARYING, 3), (cont.RAIL, 5)])
+@pytest.mark.parametrize("code, order", [(VARYING, 3), (cont.RAIL, 3),
+                                         pytest.param(cont.RAIL, 5, marks=pytest.mark.slow)])
 def test_served_kernels_equal_sympy_lie_derivatives(code, order):
     """Exact Taylor coefficients (repeated total derivatives in sympy; 3 orders of the linear
     schedule's eq (1), whose sines and cosines make sympy's expressions grow fast)."""

@@ -31,8 +31,10 @@ def _command(argv, **env):
 @pytest.mark.skipif(not _jit.JIT_ENABLED, reason="the compiled loops need numba")
 @pytest.mark.parametrize("argv", [
     ["simulate", "--preset", "paper-regular", "--json"],
-    ["simulate", "--preset", "paper-regular", "--method", "I", "--tol", "1e-9", "--json"],
-    ["simulate", "--preset", "paper", "--json"],  # from rest: the hand-written kernel
+    pytest.param(["simulate", "--preset", "paper-regular", "--method", "I", "--tol", "1e-9",
+                  "--json"], marks=pytest.mark.slow),
+    # from rest: the hand-written kernel
+    pytest.param(["simulate", "--preset", "paper", "--json"], marks=pytest.mark.slow),
     # the global series beyond its radius: logarithms of negative numbers, nan both ways
     ["compare", "--preset", "paper-regular", "--json"],
 ])

@@ -170,10 +170,12 @@ def interior_state(v, n_base=4, seed=3):
     return y_aug
 
 
-def test_method_iii_coefficients_equal_sympys_variational_system():
-    """Orders 0..20 of the compiled kernel (and of the double reference) against the sympy
-    system's recurrences at 50 digits and against complex steps of the plain system's:
-    the state, every S_j, the speed and its sensitivities."""
+@pytest.mark.parametrize("order", [12, pytest.param(ORDER, marks=pytest.mark.slow)])
+def test_method_iii_coefficients_equal_sympys_variational_system(order):
+    """Orders 0..20 (12 in the default set) of the compiled kernel (and of the double
+    reference) against the sympy system's recurrences at 50 digits and against complex steps
+    of the plain system's: the state, every S_j, the speed and its sensitivities."""
+    ORDER = order
     _, packed, p = paper_case()
     base = method_iii()
     v = variational(base, WRT)
@@ -193,7 +195,8 @@ def test_method_iii_coefficients_equal_sympys_variational_system():
     assert_series_close(outs[1:], [row[:ORDER] for row in cs_out], h, 1e-13)
 
 
-@pytest.mark.parametrize("formulation", [method_i, method_ii])
+@pytest.mark.parametrize("formulation", [pytest.param(method_i, marks=pytest.mark.slow),
+                                         pytest.param(method_ii, marks=pytest.mark.slow)])
 def test_methods_i_and_ii_differentiate_and_compile(formulation):
     """The systems of methods I and II (in tau and mu, at the launch of the paper's regular
     start, eqs 15 and 24) with sensitivities to the Table 1 ratio, to a parameter of each
@@ -243,7 +246,7 @@ def taylor_propagate(kernel, y0, packed, t_end, steps, order):
 
 def test_a_whole_burn_against_dop853_of_the_sympy_variational_system():
     """From launch to burn-out (140 s), the state and its sensitivities to T, kA, ell and the
-    initial u and w: the compiled augmented kernel stepped at order 20 against scipy's DOP853
+    initial u and w: the compiled augmented kernel stepped at order 12 against scipy's DOP853
     at rtol 1e-13 of the sympy system, to 1e-10 relative (each S_j against its block's size;
     issue 18 asks for 1e-7, the two agree to about 1e-13)."""
     from scipy.integrate import solve_ivp
@@ -252,7 +255,7 @@ def test_a_whole_burn_against_dop853_of_the_sympy_variational_system():
     la = case.launch
     y0 = v.initial_state([la.x0, la.z0, la.u0, la.w0])
     t_end = case.burn_time
-    got = taylor_propagate(kernel_of(method_iii, WRT, ORDER), y0, packed, t_end, 280, ORDER)
+    got = taylor_propagate(kernel_of(method_iii, WRT, 12), y0, packed, t_end, 400, 12)
     sol = solve_ivp(sympy_rhs_function(WRT, p), (0.0, t_end), y0, method="DOP853",
                     rtol=1e-13, atol=1e-16)
     ref = sol.y[:, -1]
@@ -274,14 +277,18 @@ def call_lanes(address, *args):
         *[a.ctypes.data_as(ptr) if isinstance(a, np.ndarray) else a for a in values])
 
 
-def test_looped_and_lane_forms_at_dimension_44():
-    """Ten parameters: 44 state rows, 10 speed sensitivities.  The looped kernel agrees with
-    the unrolled one, and each lane of the 8-lane form is the scalar kernel's numbers."""
+@pytest.mark.parametrize("wrt", [
+    ("T", "kA", "ell"),
+    pytest.param(("T", "c", "m0", "kA", "A", "B", "cae", "sae", "g", "ell"),
+                 marks=pytest.mark.slow)])
+def test_looped_and_lane_forms_at_any_dimension(wrt):
+    """Ten parameters (three in the default set): 44 (16) state rows, 10 (3) speed
+    sensitivities.  The looped kernel agrees with the unrolled one, and each lane of the
+    8-lane form is the scalar kernel's numbers."""
     _, packed, _ = paper_case()
-    wrt = ("T", "c", "m0", "kA", "A", "B", "cae", "sae", "g", "ell")
     v = variational(method_iii(), wrt)
     nst, order, L = len(v.system.state), 8, 8
-    assert nst == 44 and v.output_rows[0] == tuple(range(3, 13))
+    assert nst == 4 * (1 + len(wrt)) and v.output_rows[0] == tuple(range(3, 3 + len(wrt)))
     scalar = kernel_of(method_iii, wrt, order)
     looped = kernel_of(method_iii, wrt, None)
     y = interior_state(v)
@@ -295,7 +302,7 @@ def test_looped_and_lane_forms_at_dimension_44():
     Y = np.array([y * (1.0 + 0.01 * lane) for lane in range(L)])
     S = 1.0 + 0.1 * np.arange(L)
     CT = np.zeros((nst, order + 1, L))
-    WT = np.zeros((13, order + 1, L))
+    WT = np.zeros((3 + len(wrt), order + 1, L))
     PT = np.ascontiguousarray(np.tile(packed, (L, 1)).T)  # lane-minor parameters
     call_lanes(lanes.address, S, Y, order, PT, CT, WT)
     for lane in range(L):
