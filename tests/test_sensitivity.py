@@ -253,6 +253,13 @@ def _with(d: dict, section: str, **kw) -> gt.Case:
     return gt.case_from_dict(d)
 
 
+def _round(d: dict) -> gt.Case:
+    d = json.loads(json.dumps(d))
+    env = {k: v for k, v in d.get("environment", {}).items() if k != "g"}
+    d["environment"] = {**env, "earth": "round", "rotation_rate": 7.2921159e-5}
+    return gt.case_from_dict(d)
+
+
 @pytest.mark.parametrize("call, field", [
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd", method="I"), "method"),
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd", method="numeric"),
@@ -269,6 +276,8 @@ def _with(d: dict, section: str, **kw) -> gt.Case:
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), []), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd", tol=1.0), "tol"),
     (lambda: gt.sensitivity("climber.toml", "vehicle.cd"), "case"),
+    # a round earth: the variational kernel is the flat earth's (it once answered silently)
+    (lambda: gt.sensitivity(_round(CLIMBER), "vehicle.cd"), "environment.earth"),
 ])
 def test_what_this_slice_does_not_cover_is_refused(call, field):
     with pytest.raises(InputError) as e:

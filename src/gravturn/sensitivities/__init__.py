@@ -35,8 +35,8 @@ _SCOPE = "method III on one stage with a regular start"
 
 def check_case(case: Any, method: Any) -> str:
     """Refuse, with a one-line InputError, a case or method outside this slice of
-    :func:`sensitivity`: method III, one stage without schedule or coast, a regular start
-    (no rail or kick, a positive speed), no events of the case's own."""
+    :func:`sensitivity`: method III, the flat earth, one stage without schedule or coast, a
+    regular start (no rail or kick, a positive speed), no events of the case's own."""
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case, gt.preset)")
     method = check_method(method)
@@ -44,6 +44,9 @@ def check_case(case: Any, method: Any) -> str:
         able = ", ".join(m.name for m in METHODS.values() if m.sensitivities)
         raise InputError("method", method, f"{able} (sensitivities are computed in the series "
                          f"kernels of that method only)")
+    if case.environment.round:  # the variational kernel is that of the flat earth's eq (1)
+        raise InputError("environment.earth", "round", f'"flat" ({_SCOPE}, on the flat earth: '
+                         f'sensitivities on a round earth are not computed yet)')
     if len(case.stages) != 1:
         raise InputError("stages", len(case.stages), f"1 ({_SCOPE})")
     if not case.single_stage:
