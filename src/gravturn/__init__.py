@@ -33,7 +33,7 @@ if TYPE_CHECKING:
     from .simulation import METHODS, propagate, simulate
     from .sweeps import SweepResult, monte_carlo, sweep
     from .reruns import rerun
-    from .sensitivities import SensitivityResult, sensitivity
+    from .sensitivities import CovarianceResult, SensitivityResult, covariance, sensitivity
     from .tpbvp import envelope, solve
     from .trajectory import Phase, Segment, State, Status, Trajectory
     # no module is named after a function the package exports (gt.simulate, gt.compare,
@@ -55,7 +55,8 @@ _HOME = {
     **dict.fromkeys(("METHODS", "propagate", "simulate"), "simulation"),
     **dict.fromkeys(("SweepResult", "monte_carlo", "sweep"), "sweeps"),
     "rerun": "reruns",
-    **dict.fromkeys(("SensitivityResult", "sensitivity"), "sensitivities"),
+    **dict.fromkeys(("SensitivityResult", "sensitivity", "CovarianceResult", "covariance"),
+                    "sensitivities"),
     **dict.fromkeys(("envelope", "solve"), "tpbvp"),
     **dict.fromkeys(("Phase", "Segment", "State", "Status", "Trajectory"), "trajectory"),
     "compare": "comparison",
@@ -94,7 +95,7 @@ __all__ = [
     "load_case", "loads_case", "preset", "preset_names", "case_from_dict", "case_to_dict",
     "dumps_toml",
     "simulate", "propagate", "compare", "compare_models", "METHODS", "solve", "envelope", "sweep", "monte_carlo", "SweepResult", "rerun",
-    "sensitivity", "SensitivityResult",
+    "sensitivity", "SensitivityResult", "covariance", "CovarianceResult",
     "Trajectory", "State", "Segment", "Phase", "Status",
     "errors", "GravturnError", "InputError", "CaseFileError", "LaunchError", "IntegrationError",
     "__version__",

@@ -66,12 +66,18 @@ def _sensitivity(case: Any, s: dict) -> Any:
     return sensitivity(case, s["wrt"], method=s["method"], tol=s["tol"])
 
 
+def _covariance(case: Any, s: dict) -> Any:
+    from .sensitivities import covariance
+    return covariance(case, dict(s["dispersions"]), order=s["order"], method=s["method"],
+                      tol=s["tol"])
+
+
 #: The call that re-runs each kind of saved result from its case and settings.
 RERUN: dict[str, Callable[[Any, dict], Any]] = {
     "gravturn.simulate": _simulate, "gravturn.propagate": _propagate,
     "gravturn.solve": _solve, "gravturn.envelope": _envelope, "gravturn.compare": _compare,
     "gravturn.compare_models": _compare_models, "gravturn.sweep": _sweep,
-    "gravturn.sensitivity": _sensitivity,
+    "gravturn.sensitivity": _sensitivity, "gravturn.covariance": _covariance,
 }
 
 

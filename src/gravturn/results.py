@@ -47,7 +47,7 @@ __all__ = ["document", "read", "KINDS", "SETTINGS", "OPTIONAL", "MAX_BYTES", "MA
 #: The kinds of saved results :func:`read` reads (and :func:`gravturn.reruns.rerun` re-runs).
 KINDS = ("gravturn.simulate", "gravturn.propagate", "gravturn.solve", "gravturn.envelope",
          "gravturn.compare", "gravturn.compare_models", "gravturn.sweep",
-         "gravturn.sensitivity")
+         "gravturn.sensitivity", "gravturn.covariance")
 
 #: Largest document read (bytes); a longer file is refused unread.
 MAX_BYTES = 64 * 2**20
@@ -219,6 +219,8 @@ SETTINGS: dict[str, dict[str, Check]] = {
                        "samples": _opt(_int(1, 50_000_000)), "seed": _opt(_int(0, _MAX_INT))},
     "gravturn.sensitivity": {"wrt": _list(_str(max_len=200), 1, 64), "method": _str(_METHODS),
                              "tol": _TOL},
+    "gravturn.covariance": {"dispersions": _SPEC, "order": _int(1, 1),
+                            "method": _str(_METHODS), "tol": _TOL},
 }
 
 

@@ -308,6 +308,9 @@ def _add_sweep_points(p: argparse.ArgumentParser) -> None:
     p.add_argument("--disperse", action="append", default=[], metavar="KEY=DIST",
                    help="Monte Carlo dispersion: normal:SIGMA (about the nominal), "
                         "normal:MEAN:SIGMA or uniform:LOW:HIGH (repeatable)")
+    p.add_argument("--linear", action="store_true",
+                   help="with --disperse: the linear covariance of the end state from its "
+                        "sensitivities (gt.covariance) instead of sampling; no --samples")
 
 
 def _add_sweep_execution(p: argparse.ArgumentParser) -> None:

@@ -12,7 +12,7 @@ from ..errors import InputError
 from .exits import EXIT_EARLY_END, EXIT_OK
 from .inputs import check_max_steps, read_case
 from .outputs import OUT_EXTENSIONS, PLOT_EXTENSIONS, check_outputs, print_document, save_plot
-from .stderr import error, wrote
+from .stderr import error, warn_each, wrote
 
 __all__ = ["cmd_sweep"]
 
@@ -41,6 +41,8 @@ def cmd_sweep(args: argparse.Namespace) -> int:
     if args.scheduler is not None and not args.scheduler.strip():
         raise InputError("--scheduler", args.scheduler, _SCHEDULER)
     case = read_case(args)
+    if args.linear:
+        return _linear(args, case)
     req = _request(args)
     out = args.out
     ext = None if out is None else os.path.splitext(out)[1].lower()
@@ -65,6 +67,35 @@ def cmd_sweep(args: argparse.Namespace) -> int:
         counts = ", ".join(f"{k} {v}" for k, v in res.counts().items())
         error(f"no point of the sweep succeeded: {counts}")
         return EXIT_EARLY_END
+    return EXIT_OK
+
+
+def _linear(args: argparse.Namespace, case) -> int:
+    """``gravturn sweep --disperse ... --linear``: the linear covariance (:func:`gravturn.
+    covariance`), printed as a table or (``--json``) as its re-runnable document; its
+    warnings on stderr."""
+    for flag, given in (("--param", args.param), ("--samples", args.samples is not None),
+                        ("--out", args.out), ("--plot", args.plot),
+                        ("--resume", args.resume)):
+        if given:
+            raise InputError(flag, "given with --linear", "--disperse KEY=DIST items only "
+                             "(the linear covariance samples nothing)")
+    if not args.disperse:
+        raise InputError("--disperse", None, "at least one KEY=DIST with --linear")
+    pairs = []
+    for item in args.disperse:
+        if "=" not in item:
+            raise InputError("--disperse", item, "KEY=DIST, e.g. vehicle.thrust=normal:2000")
+        k, spec = item.split("=", 1)
+        pairs.append((k.strip(), spec.strip()))
+    from ..sensitivities import covariance
+    cv = covariance(case, pairs, method=args.method, tol=args.tol)
+    if args.json:
+        from ..report import to_json
+        print(to_json(cv.to_dict()))
+    else:
+        print(cv.table())
+    warn_each(cv.warnings)
     return EXIT_OK
 
 

@@ -5,7 +5,8 @@ kernel) -- not finite differences.
 
 The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's quantities),
 :mod:`.endpoint` (the augmented flight and the total derivatives of its end),
-:mod:`.result` (:class:`SensitivityResult`).  This first slice covers method III on one-stage
+:mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance` (:func:`covariance`: linear
+covariance instead of Monte Carlo).  This first slice covers method III on one-stage
 cases with a regular start (no schedule, coast, rail, kick or event of the case's own).
 """
 
@@ -26,8 +27,8 @@ from .endpoint import QUANTITIES, QUANTITY_UNITS, end_jacobian
 from .keys import KEY_UNITS, chain_of, check_wrt, internal_wrt
 from .result import SensitivityResult
 
-__all__ = ["sensitivity", "SensitivityResult", "QUANTITIES", "QUANTITY_UNITS", "KEY_UNITS",
-           "check_case"]
+__all__ = ["sensitivity", "SensitivityResult", "covariance", "CovarianceResult", "QUANTITIES",
+           "QUANTITY_UNITS", "KEY_UNITS", "check_case"]
 
 _STEPS = 100_000  # the step budget (simulate's default)
 _SCOPE = "method III on one stage with a regular start"
@@ -122,3 +123,6 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     jac.flags.writeable = False
     return SensitivityResult(keys, tuple(ch.unit for ch in chains), values, jac, traj,
                              method, tol)
+
+
+from .covariance import CovarianceResult, covariance  # noqa: E402 (uses sensitivity)

@@ -1,0 +1,239 @@
+"""Linear covariance instead of Monte Carlo: :func:`covariance`, the mean and covariance of the
+end quantities of a flight whose case keys are dispersed, by first-order propagation of the
+input covariance through the sensitivities (:func:`gravturn.sensitivity`),
+``cov = J diag(var) J^T``, with the dispersion syntax of :func:`gravturn.monte_carlo`.
+
+The linear answer is checked, not assumed: every key is also flown at its two sigma points
+(mean -+ 2 sigma for a normal input, the two ends for a uniform one), one key at a time, and
+each quantity's actual change compared with the linear one: the miss, against the quantity's
+own 2-sigma band (``2 std``), is :attr:`CovarianceResult.nonlinearity` (the largest over the
+keys and their sigma points).  A miss above :data:`NONLINEARITY_LIMIT`, or a sigma-point flight
+that ends otherwise than the nominal one (the ground instead of burn-out), is named in
+:attr:`CovarianceResult.warnings`: the linear covariance cannot be trusted there, and a Monte
+Carlo run is needed.  Order 2 (the Hessian's bias and covariance terms) is not computed yet.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from ..caseio import case_to_dict
+from ..errors import InputError
+from ..simulation import simulate
+from ..sweeps.montecarlo import dispersion_pairs, nominal_value, parse_dispersion
+from ..sweeps.points import check_key, point_case
+from ..trajectory import Recipe, Status
+from .endpoint import QUANTITIES, QUANTITY_UNITS
+from .result import SensitivityResult
+
+__all__ = ["covariance", "CovarianceResult", "NONLINEARITY_LIMIT", "input_moments"]
+
+#: The largest miss of the linear change at a sigma point, as a fraction of the quantity's
+#: 2-sigma band, that the result accepts without a warning.  A quadratic term that misses by a
+#: quarter of the band adds about 1.5 % to the standard deviation and moves the mean by an
+#: eighth of it.
+NONLINEARITY_LIMIT = 0.25
+
+
+def input_moments(spec: Mapping[str, Any]) -> tuple[float, float, tuple[float, float]]:
+    """The mean, the variance and the two sigma points of a normalised dispersion
+    (:func:`gravturn.sweeps.montecarlo.parse_dispersion`): a normal's mean, sigma^2 and
+    mean -+ 2 sigma; a uniform's midpoint, (high - low)^2 / 12 and its two ends."""
+    if spec["dist"] == "normal":
+        m, s = spec["mean"], spec["sigma"]
+        return m, s * s, (m - 2.0 * s, m + 2.0 * s)
+    lo, hi = spec["low"], spec["high"]
+    return 0.5 * (lo + hi), (hi - lo) ** 2 / 12.0, (lo, hi)
+
+
+@dataclass(frozen=True, eq=False)
+class CovarianceResult:
+    """The linear mean and covariance of the end quantities.
+
+    Attributes
+    ----------
+    dispersions : dict
+        The normalised dispersion of each key (in the order given).
+    mean : ndarray, shape (8,)
+        The end quantities at the inputs' means (order 1: the mean of a linear model).
+    cov : ndarray, shape (8, 8)
+        ``J diag(var) J^T``.
+    sensitivity : SensitivityResult
+        The derivatives at the inputs' means.
+    nonlinearity : ndarray, shape (8,)
+        Per quantity, the largest miss of the linear change at a sigma point, as a fraction
+        of the quantity's 2-sigma band (0 for a quantity that does not vary).
+    warnings : tuple of str
+        One line for each key whose sigma points the linear model misses (or that end the
+        flight otherwise): Monte Carlo is needed there.
+    """
+
+    dispersions: dict
+    mean: np.ndarray
+    cov: np.ndarray
+    sensitivity: SensitivityResult
+    nonlinearity: np.ndarray
+    warnings: tuple[str, ...]
+
+    #: The end quantities, in the rows of :attr:`mean` and :attr:`cov`.
+    quantities = QUANTITIES
+
+    @property
+    def std(self) -> np.ndarray:
+        """The standard deviations, ``sqrt(diag(cov))``."""
+        return np.sqrt(np.diag(self.cov))
+
+    @property
+    def corr(self) -> np.ndarray:
+        """The correlation matrix (0 where a quantity does not vary)."""
+        s = self.std
+        with np.errstate(invalid="ignore", divide="ignore"):
+            c = self.cov / np.outer(s, s)
+        return np.where(np.outer(s, s) > 0.0, c, 0.0)
+
+    @property
+    def status(self) -> Status:
+        """How the flight at the means ended."""
+        return self.sensitivity.status
+
+    @property
+    def recipe(self) -> Recipe:
+        """The call that made it (the head of :meth:`to_dict`)."""
+        sens = self.sensitivity
+        return Recipe("gravturn.covariance", (
+            ("dispersions", {k: _spec_cli(s) for k, s in self.dispersions.items()}),
+            ("order", 1), ("method", sens.method), ("tol", sens.tol)))
+
+    def to_dict(self) -> dict[str, Any]:
+        """The saved document: the head (``kind`` ``gravturn.covariance``, ``case``,
+        ``settings``: what :func:`gravturn.rerun` reads), then the status, the means,
+        standard deviations, covariance, nonlinearity and warnings."""
+        q = list(QUANTITIES)
+        body = {"status": self.status.value, "quantities": q,
+                "units": {k: QUANTITY_UNITS[k] for k in q},
+                "mean": dict(zip(q, map(float, self.mean))),
+                "std": dict(zip(q, map(float, self.std))),
+                "cov": [[float(x) for x in row] for row in self.cov],
+                "nonlinearity": dict(zip(q, map(float, self.nonlinearity))),
+                "warnings": list(self.warnings)}
+        return self.recipe.document(self.sensitivity.case, body)
+
+    def table(self) -> str:
+        """Mean, standard deviation and nonlinearity of each quantity, and the warnings."""
+        head = f"{'quantity':10s} {'mean':>16s} {'std':>14s}  unit   nonlinearity"
+        rows = [f"{q:10s} {self.mean[i]:16.10g} {self.std[i]:14.6g}  {QUANTITY_UNITS[q]:5s}  "
+                f"{self.nonlinearity[i]:10.2e}" for i, q in enumerate(QUANTITIES)]
+        keys = ", ".join(f"{k} {_spec_text(s)}" for k, s in self.dispersions.items())
+        title = (f"linear covariance of {self.sensitivity.case.display_name} at the end of "
+                 f"the flight (method {self.sensitivity.method}, tol {self.sensitivity.tol:g});"
+                 f" {keys}")
+        return "\n".join([title, "", head] + rows +
+                         [f"warning: {w}" for w in self.warnings])
+
+
+def _spec_cli(s: Mapping[str, Any]) -> str:
+    """A normalised dispersion as the text ``--disperse`` takes (``normal:MEAN:SIGMA``,
+    ``uniform:LOW:HIGH``), which parses back to it."""
+    keys = ("mean", "sigma") if s["dist"] == "normal" else ("low", "high")
+    return ":".join([s["dist"]] + [repr(float(s[k])) for k in keys])
+
+
+def _spec_text(s: Mapping[str, Any]) -> str:
+    if s["dist"] == "normal":
+        return f"normal({s['mean']:.6g}, sigma {s['sigma']:.6g})"
+    return f"uniform({s['low']:.6g}, {s['high']:.6g})"
+
+
+def covariance(case, dispersions: Mapping[str, Any] | Sequence[tuple[str, Any]], *,
+               order: int = 1, method: str = "III", tol: float = 1e-12) -> CovarianceResult:
+    """The mean and covariance of the end quantities of ``case`` with its keys dispersed,
+    by linear propagation through the sensitivities, and a check of the linear model at the
+    inputs' sigma points.
+
+    Parameters
+    ----------
+    case : Case
+        What :func:`gravturn.sensitivity` takes (method III, one stage, flat earth, a
+        regular start).
+    dispersions : mapping or sequence of pairs
+        As in :func:`gravturn.monte_carlo`: ``{"vehicle.thrust": ("normal", 1.5e5),
+        "launch.gamma_deg": ("uniform", 79.5, 80.5)}`` (independent inputs).
+    order : {1}
+        First-order propagation (order 2 is not computed yet: refused).
+    method, tol
+        As in :func:`gravturn.sensitivity`.
+
+    Returns
+    -------
+    CovarianceResult
+        ``.mean``, ``.cov``, ``.std``, ``.corr``, ``.nonlinearity``, ``.warnings``.
+    """
+    from . import sensitivity
+    if order != 1 or isinstance(order, bool):
+        raise InputError("order", order, "1 (second-order propagation is not computed yet)")
+    base = case_to_dict(case)
+    specs: dict[str, dict] = {}
+    for k, spec in dispersion_pairs(dispersions):
+        check_key(k, base)
+        specs[k] = parse_dispersion(k, spec, nominal_value(base, k))
+    keys = list(specs)
+    moments = [input_moments(specs[k]) for k in keys]
+    means = [m for m, _, _ in moments]
+    at_mean = point_case(case, keys, means)
+    sens = sensitivity(at_mean, keys, method=method, tol=tol)
+    J = np.array(sens.jacobian)
+    var = np.array([v for _, v, _ in moments])
+    cov = (J * var) @ J.T
+    miss, warnings = _sigma_point_check(at_mean, sens, (keys, means, moments),
+                                        2.0 * np.sqrt(np.diag(cov)))
+    mean = np.array(sens.values)
+    for a in (mean, cov, miss):
+        a.flags.writeable = False
+    return CovarianceResult(specs, mean, cov, sens, miss, tuple(warnings))
+
+
+def _sigma_point_check(at_mean, sens: SensitivityResult, inputs: tuple,
+                       band: np.ndarray) -> tuple[np.ndarray, list[str]]:
+    """Fly each key at its two sigma points (the others at their means) and compare each
+    quantity's change with the linear one, against the quantity's 2-sigma ``band``: the
+    largest miss per quantity, and the warnings."""
+    keys, means, moments = inputs
+    nominal = np.array(sens.values)
+    varies = band > 1e-12 * np.maximum(np.abs(nominal), 1.0)
+    miss = np.zeros(len(QUANTITIES))
+    warnings = []
+    for j, k in enumerate(keys):
+        worst = 0.0
+        for point in moments[j][2]:
+            if point == means[j]:
+                continue  # a zero sigma
+            row = list(means)
+            row[j] = point
+            try:
+                tr = simulate(point_case(at_mean, keys, row), sens.method, tol=sens.tol)
+            except InputError as e:
+                warnings.append(f"{k} = {point:.6g} (a sigma point) is not a valid case "
+                                f"({e}): the dispersion reaches outside the model")
+                continue
+            if tr.status is not sens.status:
+                warnings.append(f"{k} = {point:.6g} (a sigma point) ends the flight "
+                                f"{tr.status.value}, the mean {sens.status.value}: the linear "
+                                f"covariance cannot be trusted; run a Monte Carlo")
+                continue
+            e = tr.end
+            actual = np.array([e.t, e.x, e.z, e.u, e.w, math.hypot(e.u, e.w),
+                               math.degrees(math.atan2(e.w, e.u)), e.mass]) - nominal
+            linear = sens.jacobian[:, j] * (point - means[j])
+            rel = np.where(varies, np.abs(actual - linear) / np.where(varies, band, 1.0), 0.0)
+            miss = np.maximum(miss, rel)
+            worst = max(worst, float(rel.max()))
+        if worst > NONLINEARITY_LIMIT:
+            warnings.append(f"{k}: at its sigma points an end quantity misses the linear "
+                            f"prediction by {worst:.0%} of its 2-sigma band (limit "
+                            f"{NONLINEARITY_LIMIT:.0%}): the linear covariance cannot be "
+                            f"trusted; run a Monte Carlo")
+    return miss, warnings
