@@ -404,3 +404,47 @@ def test_cli_envelope_with_two_free_parameters_plots_the_map(tmp_path, capsys):
                  "1e-9", "--plot", str(out)]) == 0
     _png_ok(out, (round(6.4 * plots.DPI), round(4.6 * plots.DPI)))
     assert f"wrote {out}" in capsys.readouterr().err
+
+
+def test_sensitivity_bars_are_the_relative_derivatives():
+    """One bar per key, each d(z)/d(key) * key / z (the percent change of z per percent of
+    the key); a key at 0 (an angle of 0 deg) drawn per unit and labelled so."""
+    case = gt.preset("paper-regular", ["vehicle.eps_deg=0"])
+    keys = ["vehicle.thrust", "vehicle.cd", "launch.gamma_deg", "vehicle.eps_deg"]
+    s = gt.sensitivity(case, keys)
+    fig = gt.plot_sensitivity(s, "z")
+    ax = fig.axes[0]
+    widths = [p.get_width() for p in ax.patches]
+    z = s.value("z")
+    want = [s.d("z", "vehicle.thrust") * case.vehicle.thrust / z,
+            s.d("z", "vehicle.cd") * case.vehicle.cd / z,
+            s.d("z", "launch.gamma_deg") * case.launch.gamma_deg / z,
+            s.d("z", "vehicle.eps_deg") / z]
+    assert np.allclose(widths, want, rtol=1e-12)
+    labels = [t.get_text() for t in ax.get_yticklabels()]
+    assert labels[:3] == keys[:3] and labels[3] == "vehicle.eps_deg (per deg)"
+    assert widths[1] < 0 < widths[0]  # more drag, lower burn-out; more thrust, higher
+    plt.close(fig)
+
+
+def test_covariance_ellipses_span_the_standard_deviations():
+    """The 1-sigma ellipse of two quantities reaches one standard deviation from the mean along
+    each axis (a property of the Gaussian's ellipse), the 3-sigma one three; with a Monte Carlo
+    run its points are drawn too."""
+    case = gt.preset("paper-regular")
+    disp = {"vehicle.thrust": ("normal", 1.5e5), "launch.gamma_deg": ("normal", 0.2)}
+    cv = gt.covariance(case, disp)
+    mc = gt.monte_carlo(case, disp, samples=500, seed=2, progress=False)
+    fig = gt.plot_covariance(cv, "x", "u", mc=mc)
+    ax = fig.axes[0]
+    i, j = cv.quantities.index("x"), cv.quantities.index("u")
+    kx = plots.unit_of("x")[1]
+    lines = {ln.get_label(): ln for ln in ax.get_lines()}
+    for n in (1, 3):
+        ln = lines[f"{n}-sigma (linear)"]
+        dx = np.abs(np.asarray(ln.get_xdata()) / kx - cv.mean[i]).max()
+        du = np.abs(np.asarray(ln.get_ydata()) - cv.mean[j]).max()
+        assert dx == pytest.approx(n * cv.std[i], rel=1e-3)
+        assert du == pytest.approx(n * cv.std[j], rel=1e-3)
+    assert lines["Monte Carlo (500 points)"].get_xdata().size == 500
+    plt.close(fig)

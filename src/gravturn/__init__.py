@@ -64,7 +64,8 @@ _HOME = {
 }
 
 _PLOTS = ("plot_trajectory", "plot_histories", "plot_simulation", "plot_convergence",
-          "plot_envelope", "plot_envelope2", "plot_matching", "plot_solve", "plot_sweep")
+          "plot_envelope", "plot_envelope2", "plot_matching", "plot_solve", "plot_sweep",
+          "plot_sensitivity", "plot_covariance")
 
 
 def __getattr__(name: str):

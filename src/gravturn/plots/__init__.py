@@ -5,7 +5,7 @@ Importing this package does not import matplotlib: each figure imports pyplot wh
 The figures by family: :mod:`~gravturn.plots.flight` (one flight),
 :mod:`~gravturn.plots.convergence` (the global series of a comparison),
 :mod:`~gravturn.plots.twopoint` (envelopes and solves), :mod:`~gravturn.plots.sweeps` (sweeps
-and Monte Carlo runs); what they share: :mod:`~gravturn.plots.units`,
+and Monte Carlo runs), :mod:`~gravturn.plots.derivatives` (sensitivities and covariances); what they share: :mod:`~gravturn.plots.units`,
 :mod:`~gravturn.plots.titles`, :mod:`~gravturn.plots.canvas`.
 """
 
@@ -16,8 +16,9 @@ from .convergence import plot_convergence
 from .flight import plot_trajectory, plot_histories, plot_simulation
 from .twopoint import plot_envelope, plot_envelope2, plot_matching, plot_solve
 from .sweeps import SWEEP_QUANTITIES, plot_sweep
+from .derivatives import plot_covariance, plot_sensitivity
 
-__all__ = ["plot_sweep", "plot_convergence", "plot_trajectory", "plot_histories",
+__all__ = ["plot_sweep", "plot_sensitivity", "plot_covariance", "plot_convergence", "plot_trajectory", "plot_histories",
            "plot_simulation", "plot_envelope", "plot_envelope2", "plot_matching", "plot_solve",
            "save", "close", "pyplot",
            "FORMATS", "DPI", "SWEEP_QUANTITIES", "unit_of", "axis_label"]
