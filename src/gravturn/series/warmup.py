@@ -58,24 +58,26 @@ def _mark(name: str) -> None:
         pass  # no marker: the command keeps the interpreted loops
 
 
+def _one_trajectory(loop, order: int) -> None:
+    """``loop`` (``propagate`` or ``propagate_state``) on a tiny one-trajectory problem, with
+    method III's kernel at ``order``."""
+    prm, job, ev = _tiny(order)
+    loop(kernel_address(METHOD_III, order), METHOD_III, np.array([0.0, 1.0, 0.5, 0.5]), prm,
+         job, ev)
+
+
 def step_loop(order: int) -> None:
     """Make sure the one-trajectory loop is compiled (or loaded) in this process (with method
     III's kernel at ``order``, which the caller is about to need)."""
-    def call():
-        prm, job, ev = _tiny(order)
-        propagate(kernel_address(METHOD_III, order), METHOD_III,
-                  np.array([0.0, 1.0, 0.5, 0.5]), prm, job, ev)
-    _once("step", "compiling the step loop (once per machine)", call)
+    _once("step", "compiling the step loop (once per machine)",
+          lambda: _one_trajectory(propagate, order))
 
 
 def state_loop(order: int) -> None:
     """Make sure the step loop of an augmented state (:func:`~.stepping.propagate_state`, the
     sensitivities' loop) is compiled (or loaded) in this process."""
-    def call():
-        prm, job, ev = _tiny(order)
-        propagate_state(kernel_address(METHOD_III, order), METHOD_III,
-                        np.array([0.0, 1.0, 0.5, 0.5]), prm, job, ev)
-    _once("state", "compiling the step loop of the sensitivities (once per machine)", call)
+    _once("state", "compiling the step loop of the sensitivities (once per machine)",
+          lambda: _one_trajectory(propagate_state, order))
 
 
 def batch_loop(order: int) -> None:
