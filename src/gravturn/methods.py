@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["Method", "METHODS", "METHOD_NAMES"]
+__all__ = ["Method", "METHODS", "METHOD_NAMES", "ROUND_METHODS"]
 
 
 @dataclass(frozen=True)
@@ -61,3 +61,5 @@ METHODS: dict[str, Method] = {m.name: m for m in (
 
 #: The method names, in the order of :data:`METHODS`.
 METHOD_NAMES = tuple(METHODS)
+#: The methods that fly a round earth (:attr:`Method.round_earth`).
+ROUND_METHODS = tuple(m.name for m in METHODS.values() if m.round_earth)

@@ -7,6 +7,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from .errors import InputError
+from .methods import ROUND_METHODS
 from .model import Case, Environment
 from .simulation import check_max_steps, check_method, check_tol, simulate
 from .trajectory import Recipe, State
@@ -135,9 +136,9 @@ def compare_models(case: Case, *, method: str = "III", tol: float = 1e-12,
     """
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case")
-    if method not in ("III", "numeric"):
-        raise InputError("method", method, '"III" or "numeric" (the methods that fly a round '
-                         "earth)")
+    if method not in ROUND_METHODS:
+        raise InputError("method", method, " or ".join(f'"{m}"' for m in ROUND_METHODS) +
+                         " (the methods that fly a round earth)")
     method, tol, max_steps = check_method(method), check_tol(tol), check_max_steps(max_steps)
     runs = tuple(_run(model, case, env, method, tol, max_steps)
                  for model, env in model_cases(case))

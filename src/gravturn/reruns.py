@@ -7,7 +7,7 @@ from __future__ import annotations
 import os
 from typing import Any, Callable, Mapping
 
-from .results import OPTIONAL, read
+from .results import read
 
 __all__ = ["RERUN", "rerun"]
 
@@ -27,7 +27,7 @@ def _solve(case: Any, s: dict) -> Any:
     from .tpbvp import solve
     return solve(case, s["target"], s["free"], pair=s["pair"], tol=s["tol"], points=s["points"],
                  t2_frac=s["t2_frac"], max_steps=s["max_steps"], recipe=s["recipe"],
-                 check=s.get("check", OPTIONAL["gravturn.solve"]["check"]))
+                 check=s["check"])
 
 
 def _envelope(case: Any, s: dict) -> Any:

@@ -3,8 +3,8 @@
 A saved result is a JSON object that says what it is and how it was made:
 
 * ``kind``: which call made it (:data:`KINDS`: ``gravturn.simulate``, ``gravturn.propagate``,
-  ``gravturn.solve``, ``gravturn.envelope``, ``gravturn.compare``, ``gravturn.sweep``,
-  ``gravturn.sensitivity``);
+  ``gravturn.solve``, ``gravturn.envelope``, ``gravturn.compare``, ``gravturn.compare_models``,
+  ``gravturn.sweep``, ``gravturn.sensitivity``, ``gravturn.covariance``);
 * ``case``: the case, as :func:`gravturn.case_to_dict` writes it (events included);
 * ``settings``: the other arguments of that call, the keys :data:`SETTINGS` lists for the kind
   (those of :data:`OPTIONAL` only where not at their default), each checked for its type and
@@ -40,14 +40,10 @@ from typing import Any, Callable, Mapping
 
 from .caseio import case_from_dict, case_to_dict
 from .errors import GravturnError, InputError
+from .methods import ROUND_METHODS
 from .model import MAX_STEPS, METHOD_NAMES
 
 __all__ = ["document", "read", "KINDS", "SETTINGS", "OPTIONAL", "MAX_BYTES", "MAX_DEPTH"]
-
-#: The kinds of saved results :func:`read` reads (and :func:`gravturn.reruns.rerun` re-runs).
-KINDS = ("gravturn.simulate", "gravturn.propagate", "gravturn.solve", "gravturn.envelope",
-         "gravturn.compare", "gravturn.compare_models", "gravturn.sweep",
-         "gravturn.sensitivity", "gravturn.covariance")
 
 #: Largest document read (bytes); a longer file is refused unread.
 MAX_BYTES = 64 * 2**20
@@ -209,7 +205,7 @@ SETTINGS: dict[str, dict[str, Check]] = {
                           "max_steps": _STEPS},
     "gravturn.compare": {"tol": _TOL, "orders": _list(_int(1, 200), 1, 64),
                          "n_times": _int(2, 1000), "max_steps": _STEPS},
-    "gravturn.compare_models": {"method": _str(("III", "numeric")), "tol": _TOL,
+    "gravturn.compare_models": {"method": _str(ROUND_METHODS), "tol": _TOL,
                                 "max_steps": _STEPS},
     # the CLI's `gravturn sweep --json`: a grid (param, grid) or a Monte Carlo run (disperse,
     # samples, seed); a SweepResult.to_dict document has its points instead (see _sweep_points)
@@ -224,13 +220,19 @@ SETTINGS: dict[str, dict[str, Check]] = {
 }
 
 
+#: The kinds of saved results :func:`read` reads (and :func:`gravturn.reruns.rerun` re-runs):
+#: those :data:`SETTINGS` describes.
+KINDS = tuple(SETTINGS)
+
+
 #: The settings a document may leave out, each with the value it then has (a call with it at
 #: its default does not write it).
 OPTIONAL: dict[str, dict[str, Any]] = {"gravturn.solve": {"check": True}}
 
 
 def _check_settings(kind: str, s: Any) -> dict:
-    s = _fields(s, SETTINGS[kind], "settings", optional=tuple(OPTIONAL.get(kind, ())))
+    defaults = OPTIONAL.get(kind, {})
+    s = {**defaults, **_fields(s, SETTINGS[kind], "settings", optional=tuple(defaults))}
     if kind == "gravturn.sweep":
         if (s["param"] is None) == (s["disperse"] is None):
             raise InputError("settings.param/settings.disperse", "both" if s["param"] else "none",

@@ -12,7 +12,6 @@ cases with a regular start (no schedule, coast, rail, kick or event of the case'
 
 from __future__ import annotations
 
-import math
 from typing import Any, Sequence
 
 import numpy as np
@@ -116,9 +115,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     if ground != (traj.status is Status.GROUND_IMPACT):
         raise IntegrationError("the flight with its sensitivities ended otherwise than the "
                                "plain flight (an end within rounding of burn-out)", traj)
-    e = traj.end
-    values = np.array([e.t, e.x, e.z, e.u, e.w, math.hypot(e.u, e.w),
-                       math.degrees(math.atan2(e.w, e.u)), e.mass])
+    values = np.array([getattr(traj.end, q) for q in QUANTITIES])
     values.flags.writeable = False
     jac.flags.writeable = False
     return SensitivityResult(keys, tuple(ch.unit for ch in chains), values, jac, traj,

@@ -15,7 +15,6 @@ Carlo run is needed.  Order 2 (the Hessian's bias and covariance terms) is not c
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
 
@@ -24,8 +23,8 @@ import numpy as np
 from ..caseio import case_to_dict
 from ..errors import InputError
 from ..simulation import simulate
-from ..sweeps.montecarlo import dispersion_pairs, nominal_value, parse_dispersion
-from ..sweeps.points import check_key, point_case
+from ..sweeps.montecarlo import dispersion_text, normalised_dispersions
+from ..sweeps.points import point_case
 from ..trajectory import Recipe, Status
 from .endpoint import QUANTITIES, QUANTITY_UNITS
 from .result import SensitivityResult
@@ -105,7 +104,7 @@ class CovarianceResult:
         """The call that made it (the head of :meth:`to_dict`)."""
         sens = self.sensitivity
         return Recipe("gravturn.covariance", (
-            ("dispersions", {k: _spec_cli(s) for k, s in self.dispersions.items()}),
+            ("dispersions", {k: dispersion_text(s) for k, s in self.dispersions.items()}),
             ("order", 1), ("method", sens.method), ("tol", sens.tol)))
 
     def to_dict(self) -> dict[str, Any]:
@@ -133,13 +132,6 @@ class CovarianceResult:
                  f" {keys}")
         return "\n".join([title, "", head] + rows +
                          [f"warning: {w}" for w in self.warnings])
-
-
-def _spec_cli(s: Mapping[str, Any]) -> str:
-    """A normalised dispersion as the text ``--disperse`` takes (``normal:MEAN:SIGMA``,
-    ``uniform:LOW:HIGH``), which parses back to it."""
-    keys = ("mean", "sigma") if s["dist"] == "normal" else ("low", "high")
-    return ":".join([s["dist"]] + [repr(float(s[k])) for k in keys])
 
 
 def _spec_text(s: Mapping[str, Any]) -> str:
@@ -175,11 +167,7 @@ def covariance(case, dispersions: Mapping[str, Any] | Sequence[tuple[str, Any]],
     from . import sensitivity
     if order != 1 or isinstance(order, bool):
         raise InputError("order", order, "1 (second-order propagation is not computed yet)")
-    base = case_to_dict(case)
-    specs: dict[str, dict] = {}
-    for k, spec in dispersion_pairs(dispersions):
-        check_key(k, base)
-        specs[k] = parse_dispersion(k, spec, nominal_value(base, k))
+    specs = normalised_dispersions(case_to_dict(case), dispersions)
     keys = list(specs)
     moments = [input_moments(specs[k]) for k in keys]
     means = [m for m, _, _ in moments]
@@ -224,9 +212,7 @@ def _sigma_point_check(at_mean, sens: SensitivityResult, inputs: tuple,
                                 f"{tr.status.value}, the mean {sens.status.value}: the linear "
                                 f"covariance cannot be trusted; run a Monte Carlo")
                 continue
-            e = tr.end
-            actual = np.array([e.t, e.x, e.z, e.u, e.w, math.hypot(e.u, e.w),
-                               math.degrees(math.atan2(e.w, e.u)), e.mass]) - nominal
+            actual = np.array([getattr(tr.end, q) for q in QUANTITIES]) - nominal
             linear = sens.jacobian[:, j] * (point - means[j])
             rel = np.where(varies, np.abs(actual - linear) / np.where(varies, band, 1.0), 0.0)
             miss = np.maximum(miss, rel)

@@ -42,6 +42,7 @@ def _dispersions_text(res: Any) -> dict[str, str] | None:
     """The normalised dispersions of a Monte Carlo run as the text the CLI takes
     (``normal:MEAN:SIGMA``, ``uniform:LOW:HIGH``); None for other points (or dispersions not
     as :func:`gravturn.monte_carlo` writes them: the points are then zipped)."""
+    from .montecarlo import dispersion_text
     if res.dispersions is None or res.seed is None:
         return None
     out = {}
@@ -49,7 +50,7 @@ def _dispersions_text(res: Any) -> dict[str, str] | None:
         keys = {"normal": ("mean", "sigma"), "uniform": ("low", "high")}.get(spec.get("dist"))
         if keys is None or not all(isinstance(spec.get(q), (int, float)) for q in keys):
             return None
-        out[k] = ":".join([spec["dist"]] + [repr(float(spec[q])) for q in keys])
+        out[k] = dispersion_text(spec)
     return out
 
 

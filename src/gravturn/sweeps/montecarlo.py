@@ -18,7 +18,8 @@ from .points import build_points, check_key, check_memory
 from .result import SweepResult
 from .settings import RunSettings, check_seed
 
-__all__ = ["monte_carlo", "parse_dispersion", "dispersion_pairs", "nominal_value", "draw"]
+__all__ = ["monte_carlo", "parse_dispersion", "dispersion_pairs", "dispersion_text",
+           "normalised_dispersions", "nominal_value", "draw"]
 
 
 def nominal_value(base: dict[str, Any], key: str) -> float | None:
@@ -95,6 +96,24 @@ def parse_dispersion(key: str, spec: Any, nominal: float | None) -> dict[str, An
     return {"dist": "uniform", "low": lo, "high": hi}
 
 
+def dispersion_text(spec: Mapping[str, Any]) -> str:
+    """A normalised dispersion (:func:`parse_dispersion`) as the text ``--disperse`` takes,
+    ``normal:MEAN:SIGMA`` or ``uniform:LOW:HIGH``, which parses back to it."""
+    keys = ("mean", "sigma") if spec["dist"] == "normal" else ("low", "high")
+    return ":".join([spec["dist"]] + [repr(float(spec[q])) for q in keys])
+
+
+def normalised_dispersions(base: dict[str, Any], dispersions: Any) -> dict[str, dict]:
+    """The dispersions of ``dispersions`` (a mapping or pairs, :func:`dispersion_pairs`) each
+    key checked against the case dict ``base`` and normalised (:func:`parse_dispersion`),
+    in the order given."""
+    specs = {}
+    for k, spec in dispersion_pairs(dispersions):
+        check_key(k, base)
+        specs[k] = parse_dispersion(k, spec, nominal_value(base, k))
+    return specs
+
+
 def dispersion_pairs(dispersions: Any) -> list[tuple[str, Any]]:
     """The (key, spec) pairs of a mapping or of a sequence of pairs (the order and repeats of
     a command line); a key given twice is refused, as a repeated ``--param`` is."""
@@ -159,13 +178,9 @@ def monte_carlo(case: Case, dispersions: Mapping[str, Any] | Sequence[tuple[str,
                       progress=progress, client=client, resume_dir=resume_dir).checked(case)
     samples = _checks.integer("samples", samples, 1, 2**62, allowed="an integer >= 1")
     check_seed(seed)
-    pairs = dispersion_pairs(dispersions)
-    check_memory("samples", int(samples), len(pairs))
+    check_memory("samples", int(samples), len(dispersion_pairs(dispersions)))
     base = case_to_dict(case)
-    specs = {}
-    for k, spec in pairs:
-        check_key(k, base)
-        specs[k] = parse_dispersion(k, spec, nominal_value(base, k))
+    specs = normalised_dispersions(base, dispersions)
     pts = build_points(draw(specs, int(samples), int(seed)), False, base)
     return run_points(case, pts, run, dispersions=specs, seed=int(seed))
 
