@@ -98,8 +98,8 @@ MAX_FUNCTION_LINES = 80
 MAX_PARAMETERS = 8
 
 #: Functions over the limits that are not for this test to fix, "path::name" (the path under
-#: src/gravturn), each with its reason.  An entry whose function has come within the limits may
-#: stay until the next clean-up of this list; a new function over a limit fails the test.
+#: src/gravturn), each with its reason.  An entry whose function has come within the limits is
+#: taken off (test_every_exception_is_still_needed); a new function over a limit fails.
 NOT_YET: dict[str, str] = {
     # (empty: every function keeps the rules; an entry needs its reason, and the test below
     # takes an entry off once its function keeps them)
@@ -201,14 +201,12 @@ def test_the_house_rules_hold():
     assert not house_rule_violations(), "\n".join(house_rule_violations())
 
 
-def test_every_exception_is_still_needed():
-    """An exception of :data:`NOT_YET` whose function now keeps the rules (or is gone) is
-    taken off the list, so that the list says what is left."""
-    import re
+def stale_exceptions(not_yet: dict, src: Path = SRC) -> list[str]:
+    """The entries of ``not_yet`` whose function keeps the house rules now (or is gone)."""
     stale = []
-    for key in NOT_YET:
+    for key in not_yet:
         rel, name = key.split("::")
-        path = SRC / rel
+        path = src / rel
         tree = ast.parse(path.read_text(encoding="utf-8")) if path.exists() else None
         fns = [] if tree is None else [
             f for f in ast.walk(tree)
@@ -216,8 +214,21 @@ def test_every_exception_is_still_needed():
         if not any(f.end_lineno - f.lineno + 1 > MAX_FUNCTION_LINES or
                    _parameters(f) > MAX_PARAMETERS for f in fns):
             stale.append(key)
-    assert not stale, f"no longer needed: {stale}"
+    return stale
+
+
+def test_every_exception_is_still_needed(tmp_path):
+    """An exception of :data:`NOT_YET` whose function now keeps the rules (or is gone) is
+    taken off the list, so that the list says what is left -- and the check finds one: on a
+    throw-away package, an entry for a function that keeps the rules and one for a function
+    that is gone are stale, one for a function of nine parameters is not."""
+    import re
+    assert not stale_exceptions(NOT_YET), f"no longer needed: {stale_exceptions(NOT_YET)}"
     assert all(re.fullmatch(r"[\w/]+\.py::\w+", k) for k in NOT_YET)
+    (tmp_path / "m.py").write_text("def ok(a):\n    pass\n"
+                                   "def many(a, b, c, d, e, f, g, h, i):\n    pass\n")
+    probe = {"m.py::ok": "", "m.py::gone": "", "m.py::many": ""}
+    assert stale_exceptions(probe, tmp_path) == ["m.py::ok", "m.py::gone"]
 
 
 def test_the_house_rules_catch_a_new_breach(tmp_path):

@@ -69,3 +69,25 @@ def test_refusals(kw, field):
     assert "\n" not in str(e.value)
     if field is not None:
         assert e.value.field == field
+
+
+def test_the_saved_document_reruns_and_the_command_prints_it(capsys):
+    """A covariance's document names its kind, case and settings; gt.rerun gives the same
+    covariance; ``gravturn sweep --disperse ... --linear --json`` prints that document, and
+    its warnings on stderr."""
+    import json
+    from gravturn.cli import main
+    disp = {"vehicle.thrust": ("normal", 1.5e5), "launch.gamma_deg": ("uniform", 79.5, 80.5)}
+    cv = gt.covariance(PAPER, disp)
+    d = json.loads(json.dumps(cv.to_dict()))
+    assert d["kind"] == "gravturn.covariance" and d["case"]["name"] == "paper-regular"
+    again = gt.rerun(d)
+    assert np.array_equal(again.cov, cv.cov) and np.array_equal(again.mean, cv.mean)
+    assert main(["sweep", "--preset", "paper-regular", "--disperse",
+                 "vehicle.thrust=normal:1.5e5", "--disperse", "launch.gamma_deg=uniform:79.5:80.5",
+                 "--linear", "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert out["settings"] == d["settings"] and out["std"] == d["std"]
+    assert main(["sweep", "--preset", "paper-regular", "--disperse",
+                 "launch.gamma_deg=uniform:3:30", "--linear"]) == 0
+    assert "gravturn: warning: launch.gamma_deg" in capsys.readouterr().err

@@ -8,6 +8,8 @@ import tempfile
 
 import pytest
 
+from gravturn._cachepath import source_hash
+
 import gravturn._jit as jit
 
 PROBE = """
@@ -38,7 +40,7 @@ def test_unwritable_cache_falls_back_to_a_private_directory(tmp_path):
         path_line, mode_line = out.stdout.strip().splitlines()
         path = eval(path_line)  # noqa: S307 - our own repr of a str
         assert mode_line == "0o700 True"
-        predictable = os.path.join(tempfile.gettempdir(), f"gravturn-numba-{jit._source_hash()}")
+        predictable = os.path.join(tempfile.gettempdir(), f"gravturn-numba-{source_hash()}")
         assert path != predictable and not path.startswith(str(blocker))
         warning = [ln for ln in out.stderr.splitlines() if "RuntimeWarning" in ln]
         assert len(warning) == 1 and "not writable" in warning[0]

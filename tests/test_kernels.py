@@ -31,7 +31,7 @@ def _batch_inputs(method, n_rows):
         JOB.append(job)
         EVT.append(cont.linearize_events(table, code, prm))
     rng = np.random.default_rng(7)
-    # runs of one group: 11 rows (a full lane group and a padded one), 1 row (run alone), ...
+    # the three vehicles mixed within lane groups (the lanes take any consecutive rows)
     runs = [(0, 11), (1, 1), (2, 3), (0, 8), (1, 2), (2, 1), (0, n_rows)]
     GROUP = np.concatenate([np.full(k, g) for g, k in runs])[:n_rows].astype(np.int64)
     X0 = np.column_stack([np.zeros(n_rows), np.zeros(n_rows), np.full(n_rows, 50.0),
@@ -42,12 +42,13 @@ def _batch_inputs(method, n_rows):
 @pytest.mark.parametrize("lane_form", [True, False])
 @pytest.mark.parametrize("method", ["III", "I", "II"])
 def test_lane_batch_equals_one_at_a_time(method, lane_form):
-    """propagate_batch runs a group's consecutive rows LANES at a time in lock step (their
-    coefficients by the 8-lane kernel, or lane by lane by the scalar one): every output bit
-    equals the row run alone (one row: the scalar propagate), padding, single rows, several
-    groups and the REDO path (more recorded events than a lane keeps) included."""
+    """propagate_batch runs consecutive rows LANES at a time in lock step (their coefficients
+    by the 8-lane kernel, or lane by lane by the scalar one), whatever vehicle each flies:
+    every output bit equals the row run alone (one row: the scalar propagate), the padded last
+    group (43 rows: 3 in the last), the whole batch at lane width 1, several vehicles within a
+    group and the REDO path (more recorded events than a lane keeps) included."""
     from gravturn.series.variables import to_series
-    code, X0, PRM, GROUP, JOB, EVT = _batch_inputs(method, 40)
+    code, X0, PRM, GROUP, JOB, EVT = _batch_inputs(method, 43)
     order = int(JOB[0, cont.J_ORDER])
     kernel = cont.kernel_address(code, order)
     lane = cont.lane_kernel_address(code, order) if lane_form else 0
@@ -72,6 +73,10 @@ def test_lane_batch_equals_one_at_a_time(method, lane_form):
     for i in range(X0.shape[0]):
         cont.propagate_batch(spec, X0[i:i + 1], PRM, GROUP[i:i + 1], JOB, EVT, one)
         assert np.array_equal(OUT[i], one[0], equal_nan=True), (i, OUT[i] - one[0])
+    alone = np.empty_like(OUT)  # lane width 1: every row through the scalar loop
+    cont.propagate_batch(cont.batch_spec(kernel, lane, code, True, 1), X0, PRM, GROUP, JOB,
+                         EVT, alone)
+    assert np.array_equal(OUT, alone, equal_nan=True)
 
 
 @pytest.mark.parametrize("method", ["III", "I", "II"])
@@ -176,7 +181,7 @@ def test_threads_asking_for_a_new_kernel_get_one_kernel(monkeypatch):
     with ThreadPoolExecutor(4) as pool:
         got = list(pool.map(lambda _: cont.kernel_address(cont.METHOD_III, 7), range(4)))
     assert got[0] and all(a == got[0] for a in got)
-    assert made == [(cont.METHOD_III, 7, 1)]  # compiled once
+    assert len(made) == 1 and made[0][:3] == (cont.METHOD_III, 7, 1)  # compiled once
 
 
 def test_machine_code_cache_is_verified(tmp_path):

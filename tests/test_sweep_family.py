@@ -18,14 +18,11 @@ from gravturn.sweeps.points import point_dict
 
 PAPER = gt.preset("paper-regular")
 
-FIELDS = ("status", "t", "x", "z", "u", "w", "mass", "n_steps", "error_estimate")
-
-
 def _same(res, i, tr):
     """Point ``i`` of the sweep equals the trajectory ``tr`` to the bit."""
     e = tr.end
     want = {"t": e.t, "x": e.x, "z": e.z, "u": e.u, "w": e.w, "mass": e.mass,
-            "n_steps": tr.n_steps}
+            "n_steps": tr.n_steps, "error_estimate": tr.error_estimate}
     for k, v in want.items():
         assert getattr(res, k)[i] == v, (i, k, getattr(res, k)[i], v)
     assert res.status[i] == tr.status.code

@@ -17,7 +17,7 @@ __all__ = ["KERNEL_SOURCES", "source_hash", "kernel_cache_path", "loop_marker", 
 
 _HERE = Path(__file__).resolve().parent
 #: The kernel source files (globs under the package), whose hash keys the cache directory.
-KERNEL_SOURCES = ("_jit.py", "layout.py", "dynamics.py", "series/*.py", "batch*.py")
+KERNEL_SOURCES = ("_jit.py", "layout.py", "dynamics.py", "series/*.py")
 
 
 def source_hash() -> str:

@@ -26,7 +26,7 @@ import warnings
 
 __all__ = ["kernel", "inline_kernel", "kmath", "JIT_ENABLED", "CACHE_DIR", "SVML"]
 
-from ._cachepath import kernel_cache_path, source_hash as _source_hash  # noqa: F401
+from ._cachepath import kernel_cache_path
 
 JIT_ENABLED: bool = os.environ.get("GRAVTURN_NO_JIT", "").strip().lower() in ("", "0", "false", "no")
 

@@ -12,7 +12,7 @@ import numpy as np
 from .errors import InputError
 from .sweeps.points import check_memory
 
-__all__ = ["parse_values", "dispersion_from_text"]
+__all__ = ["parse_values", "dispersion_from_text", "dispersion_text"]
 
 _DISPERSION_TEXT = "normal:SIGMA, normal:MEAN:SIGMA or uniform:LOW:HIGH"
 
@@ -51,3 +51,11 @@ def dispersion_from_text(spec: str, field_: str) -> tuple:
         return (parts[0].strip(),) + tuple(float(p) for p in parts[1:])
     except ValueError:
         raise InputError(field_, spec, _DISPERSION_TEXT) from None
+
+
+def dispersion_text(spec: dict) -> str:
+    """A normalised dispersion (:func:`gravturn.sweeps.montecarlo.parse_dispersion`) as the
+    text ``--disperse`` takes (the inverse of :func:`dispersion_from_text`),
+    ``normal:MEAN:SIGMA`` or ``uniform:LOW:HIGH``, which parses back to it."""
+    keys = ("mean", "sigma") if spec["dist"] == "normal" else ("low", "high")
+    return ":".join([spec["dist"]] + [repr(float(spec[q])) for q in keys])

@@ -147,7 +147,6 @@ def _prepare(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun
 def _kernel(code: int, order: int, round_earth: bool = False) -> int:
     """The coefficient kernel of ``code`` at ``order`` (``round_earth``: method III's on a
     round earth), with the step loop ready to call it."""
-    from .series import continuation as cont
     from .series import warmup
     kernel = cont.kernel_address(code, order, round_earth=round_earth)
     warmup.step_loop(order)

@@ -85,7 +85,7 @@ def rerun(source: str | os.PathLike | bytes | Mapping) -> Any:
     """Run a saved result again: a JSON file, JSON text or the parsed dict.
 
     Returns the new result (a Trajectory, TPBVPResult, Envelope, Envelope2, Comparison,
-    SweepResult or SensitivityResult).
+    ModelComparison, SweepResult, SensitivityResult or CovarianceResult).
     The document is checked first (:func:`read`); a saved Monte Carlo run, or a sweep with
     invalid points, re-runs with the invalid-point policy it had.
     """

@@ -7,7 +7,8 @@ The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's
 :mod:`.endpoint` (the augmented flight and the total derivatives of its end),
 :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance` (:func:`covariance`: linear
 covariance instead of Monte Carlo).  This first slice covers method III on one-stage
-cases with a regular start (no schedule, coast, rail, kick or event of the case's own).
+cases with a regular start on the flat earth (no schedule, coast, rail, kick or event of
+the case's own).
 """
 
 from __future__ import annotations

@@ -23,7 +23,8 @@ import numpy as np
 from ..caseio import case_to_dict
 from ..errors import InputError
 from ..simulation import simulate
-from ..sweeps.montecarlo import dispersion_text, normalised_dispersions
+from ..cli_values import dispersion_text
+from ..sweeps.montecarlo import normalised_dispersions
 from ..sweeps.points import point_case
 from ..trajectory import Recipe, Status
 from .endpoint import QUANTITIES, QUANTITY_UNITS

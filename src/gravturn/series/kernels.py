@@ -196,9 +196,8 @@ def _make(code: int, order: int, lanes: int, wrt: tuple[str, ...] = ()):
         with announce(what):
             if code not in FORMULATIONS:
                 obj, addr = _hand()
-            else:  # (the plain kernels called as before: the tests count these calls)
-                obj, addr = _engine(code, order, lanes, wrt) if wrt else \
-                    _engine(code, order, lanes)
+            else:
+                obj, addr = _engine(code, order, lanes, wrt)
         compile_seconds[key] = time.perf_counter() - t
         _KERNELS[key] = obj
         _ADDRESS[key] = addr  # last: lock-free readers see a complete entry

@@ -389,10 +389,13 @@ def propagate_state(kernel, method, y0, prm, job, ev):
 
 @kernel
 def summed_error(BLOCK, n):
-    """Sum of the error estimates of the first ``n`` segments, left to right (no fast math)."""
+    """Sum of the error estimates of the first ``n`` segments, left to right (no fast math);
+    a segment's meta row is its last (row 4 of a plain state, ``nstate`` of an augmented
+    one)."""
+    meta = BLOCK.shape[1] - 1
     err = 0.0
     for k in range(n):
-        err += BLOCK[k, 4, 2]
+        err += BLOCK[k, meta, 2]
     return err
 
 

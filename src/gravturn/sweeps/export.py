@@ -42,7 +42,7 @@ def _dispersions_text(res: Any) -> dict[str, str] | None:
     """The normalised dispersions of a Monte Carlo run as the text the CLI takes
     (``normal:MEAN:SIGMA``, ``uniform:LOW:HIGH``); None for other points (or dispersions not
     as :func:`gravturn.monte_carlo` writes them: the points are then zipped)."""
-    from .montecarlo import dispersion_text
+    from ..cli_values import dispersion_text
     if res.dispersions is None or res.seed is None:
         return None
     out = {}

@@ -18,8 +18,8 @@ from .points import build_points, check_key, check_memory
 from .result import SweepResult
 from .settings import RunSettings, check_seed
 
-__all__ = ["monte_carlo", "parse_dispersion", "dispersion_pairs", "dispersion_text",
-           "normalised_dispersions", "nominal_value", "draw"]
+__all__ = ["monte_carlo", "parse_dispersion", "dispersion_pairs", "normalised_dispersions",
+           "nominal_value", "draw"]
 
 
 def nominal_value(base: dict[str, Any], key: str) -> float | None:
@@ -94,13 +94,6 @@ def parse_dispersion(key: str, spec: Any, nominal: float | None) -> dict[str, An
         raise InputError(f"{field_}: low/high", [lo, hi],
                          "a finite width high - low (numpy cannot sample a wider interval)")
     return {"dist": "uniform", "low": lo, "high": hi}
-
-
-def dispersion_text(spec: Mapping[str, Any]) -> str:
-    """A normalised dispersion (:func:`parse_dispersion`) as the text ``--disperse`` takes,
-    ``normal:MEAN:SIGMA`` or ``uniform:LOW:HIGH``, which parses back to it."""
-    keys = ("mean", "sigma") if spec["dist"] == "normal" else ("low", "high")
-    return ":".join([spec["dist"]] + [repr(float(spec[q])) for q in keys])
 
 
 def normalised_dispersions(base: dict[str, Any], dispersions: Any) -> dict[str, dict]:

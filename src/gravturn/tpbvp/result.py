@@ -4,13 +4,12 @@
 
 from __future__ import annotations
 
-import enum
 from dataclasses import dataclass, field
 from typing import Any
 
 from ..model import Case
 from ..trajectory import Recipe as Call
-from ..trajectory import State, Trajectory
+from ..trajectory import MessageEnum, State, Trajectory
 from .bound import Bound
 from .envelopes import Envelope
 from .problem import FreeParameter, Target
@@ -19,7 +18,7 @@ from .recipe import Recipe
 __all__ = ["TPBVPStatus", "Solution", "Failure", "TPBVPResult"]
 
 
-class TPBVPStatus(enum.Enum):
+class TPBVPStatus(MessageEnum):
     """Outcome of a two-point problem; the value is the message."""
 
     SOLVED = "solved: the target is reached"
@@ -30,10 +29,6 @@ class TPBVPStatus(enum.Enum):
     #: were ended by the computation (step budget, step collapse, non-finite values) rather
     #: than by the physics, so that the envelope is not known.
     NOT_FOUND = "not found: the search found no solution, and none is proven impossible"
-
-    @property
-    def code(self) -> str:
-        return self.name.lower()
 
 
 @dataclass

@@ -21,7 +21,7 @@ from .parts import Phase, Segment
 from .recipe import Recipe
 from .result import Trajectory
 from .state import RoundState, State
-from .status import Status
+from .status import MessageEnum, Status
 
-__all__ = ["Status", "State", "RoundState", "Segment", "Phase", "Ascent", "Trajectory", "FlightOutput",
+__all__ = ["Status", "MessageEnum", "State", "RoundState", "Segment", "Phase", "Ascent", "Trajectory", "FlightOutput",
            "PhaseSpan", "Recipe", "G0", "NOTE_MAX_Q_PA", "NOTE_LOW_BURNOUT_M"]

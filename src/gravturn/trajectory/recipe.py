@@ -18,7 +18,8 @@ class Recipe(NamedTuple):
     kind : str
         One of :data:`gravturn.results.KINDS`: ``"gravturn.simulate"`` or
         ``"gravturn.propagate"`` (a trajectory), ``"gravturn.solve"``, ``"gravturn.envelope"``,
-        ``"gravturn.compare"``, ``"gravturn.sweep"``, ``"gravturn.sensitivity"``.
+        ``"gravturn.compare"``, ``"gravturn.compare_models"``, ``"gravturn.sweep"``,
+        ``"gravturn.sensitivity"``, ``"gravturn.covariance"``.
     settings : tuple of (str, value)
         Its arguments besides the case, exactly the keys of ``gravturn.results.SETTINGS[kind]``
         in their order (a tuple: one recipe is shared by every trajectory of a prepared run);

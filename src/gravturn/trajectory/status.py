@@ -4,10 +4,20 @@ from __future__ import annotations
 
 import enum
 
-__all__ = ["Status"]
+__all__ = ["Status", "MessageEnum"]
 
 
-class Status(enum.Enum):
+class MessageEnum(enum.Enum):
+    """An outcome whose value is the message a user reads, with a short machine-readable
+    :attr:`code` (the statuses of flights and of the two-point problem)."""
+
+    @property
+    def code(self) -> str:
+        """Short machine-readable name, e.g. ``"burnout"``."""
+        return self.name.lower()
+
+
+class Status(MessageEnum):
     """How a trajectory ended.  The value is the message a user reads."""
 
     BURNOUT = "burn-out: the propellant is exhausted"
@@ -20,11 +30,6 @@ class Status(enum.Enum):
     STEP_COLLAPSE = "the step size collapsed (a singularity of the solution, e.g. speed near zero)"
     MAX_STEPS = "the step budget (max_steps) was spent before the end"
     INTEGRATOR_FAILED = "the numerical integrator failed"
-
-    @property
-    def code(self) -> str:
-        """Short machine-readable name, e.g. ``"burnout"``."""
-        return self.name.lower()
 
     @property
     def reached_end(self) -> bool:
