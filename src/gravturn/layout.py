@@ -31,7 +31,13 @@ I_MU, I_RAD, I_OM = range(39, 42)
 I_ATM, I_RB, I_HB, I_ZB, I_K1, I_K2, I_LA, I_ER, I_XA, I_PA = range(42, 52)
 # the index of the arc's layer in the standard atmosphere's table
 I_LAYER = 52
-N_PARAMS = 53
+# where the tangent table of a column kernel starts (gravturn.engine.columns: the number of
+# tangent columns, then the parameter seeds of each); 0 for a flight without one
+I_TANGENTS = 53
+N_PARAMS = 54
+#: The column of a step loop segment's meta row (start, signed step, error, ...) that holds
+#: the index of the layer its coefficients were made in (gravturn.series.tangents).
+META_LAYER = 3
 # An arc in the standard atmosphere (I_ATM 2) carries the table of its layers after the
 # N_PARAMS slots, a row of L_COLUMNS each: the layer's bottom and top (geometric, m), its
 # density factor, base geopotential and geometric altitudes, k1, k2, a, the exponent of

@@ -9,7 +9,8 @@ from llvmlite import ir
 
 from .taylor import Op, Program
 
-__all__ = ["F64", "I64", "PTR", "INF_DEG", "degrees", "Values", "prologue", "counted_loop"]
+__all__ = ["F64", "I64", "PTR", "INF_DEG", "degrees", "Values", "kernel_function", "prologue",
+           "counted_loop"]
 
 F64 = ir.DoubleType()
 I64 = ir.IntType(64)
@@ -117,11 +118,9 @@ class Values:
         raise ValueError(kind)  # pragma: no cover
 
 
-def prologue(prog: Program, name: str, lanes: int):
-    """A module with the function ``name`` of the ABI, its entry builder, the value builder,
-    and the scalar slots (parameters loaded once, parameter-only subexpressions computed once):
-    what both emitters start with."""
-    system = prog.system
+def kernel_function(name: str, lanes: int):
+    """A module with the function ``name`` of the kernel ABI (:mod:`.llvm`), its entry
+    builder and the value builder: ``(mod, fn, b, V)``."""
     mod = ir.Module(name=f"gravturn_{name}")
     first = F64 if lanes == 1 else PTR
     fnty = ir.FunctionType(ir.VoidType(), [first, PTR, I64, PTR, PTR, I64, PTR, I64])
@@ -132,7 +131,16 @@ def prologue(prog: Program, name: str, lanes: int):
     for a in (y, prm, C, W) + ((t_arg,) if lanes > 1 else ()):
         a.add_attribute("noalias")
     b = ir.IRBuilder(fn.append_basic_block("entry"))
-    V = Values(b, mod, lanes)
+    return mod, fn, b, Values(b, mod, lanes)
+
+
+def prologue(prog: Program, name: str, lanes: int):
+    """A module with the function ``name`` of the ABI, its entry builder, the value builder,
+    and the scalar slots (parameters loaded once, parameter-only subexpressions computed once):
+    what both emitters start with."""
+    system = prog.system
+    mod, fn, b, V = kernel_function(name, lanes)
+    prm = fn.args[3]
     slots = system.slots or tuple(range(len(system.params)))
     if lanes == 1:
         params = [b.load(b.gep(prm, [ir.Constant(I64, s)]), name=f"p_{p}")

@@ -144,7 +144,8 @@ def cached_object(path: str) -> bytes | None:
 
 
 def compile_program(prog: Program, order: int | None, name: str = "taylor", *, lanes: int = 1,
-                    cache_dir: str | None = None, optimise: bool = True) -> Compiled:
+                    cache_dir: str | None = None, optimise: bool = True,
+                    text: str | None = None) -> Compiled:
     """Generate, optimise (LLVM -O3) and JIT-compile the coefficient function of ``prog`` at
     ``order`` (module docstring), or with the order a run-time argument (``order=None``,
     :func:`emit_loop`, scalar form).  With ``cache_dir``, the machine code is kept there, keyed
@@ -152,11 +153,13 @@ def compile_program(prog: Program, order: int | None, name: str = "taylor", *, l
     when present.  ``optimise=False``: LLVM -O0 (no pass pipeline, the fast register
     allocator), for the very large systems of second-order variational equations: their
     code generation at -O3 takes tens of seconds (measured: 22 s for 64 state rows at order
-    15, against 0.5 s at -O0, whose code runs about 6 times slower)."""
+    15, against 0.5 s at -O0, whose code runs about 6 times slower).  ``text``: IR of the same
+    ABI made by another emitter (e.g. :func:`.columns.emit_columns`) instead of :func:`emit`."""
     t0 = _time.perf_counter()
     if order is None and lanes != 1:
         raise ValueError("the loop form has no lanes")
-    text = emit_loop(prog, name) if order is None else emit(prog, order, name, lanes)
+    if text is None:
+        text = emit_loop(prog, name) if order is None else emit(prog, order, name, lanes)
     tm = _target_machine(3 if optimise else 0)
     key = hashlib.sha256("\n".join([text] + ([] if optimise else ["-O0"]) + [
                                     ".".join(map(str, llb.llvm_version_info)),

@@ -8,7 +8,7 @@ from llvmlite import ir
 from .irbuild import I64, degrees, prologue
 from .taylor import Program
 
-__all__ = ["emit"]
+__all__ = ["emit", "coefficient"]
 
 
 def emit(prog: Program, order: int, name: str = "taylor", lanes: int = 1) -> str:
@@ -60,7 +60,7 @@ def emit(prog: Program, order: int, name: str = "taylor", lanes: int = 1) -> str
 
     for n in range(order):
         for op in prog.series_ops:
-            S[op.out][n] = _coefficient(V, op, n, S, deg, scalar, inv0)
+            S[op.out][n] = coefficient(V, op, n, S, deg, scalar, inv0)
         inv = V.const(1.0 / (n + 1))
         for i, d in enumerate(prog.derivative):
             S[i][n + 1] = b.fmul(c(d, n), inv)
@@ -79,7 +79,7 @@ def emit(prog: Program, order: int, name: str = "taylor", lanes: int = 1) -> str
     return str(mod)
 
 
-def _coefficient(V, op, n: int, S: list, deg: list, scalar, inv0: dict):
+def coefficient(V, op, n: int, S: list, deg: list, scalar, inv0: dict):
     """Coefficient ``n`` of the slot ``op`` makes (its operands' coefficients ``0..n`` and its
     own ``0..n-1`` are in ``S``), as an IR value; ``inv0`` keeps the reciprocals of leading
     coefficients computed once."""

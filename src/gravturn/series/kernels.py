@@ -43,7 +43,8 @@ from .job import METHOD_I, METHOD_II, METHOD_III, RAIL, REST
 __all__ = ["LANES", "NWORK", "call_coefficients", "call_lane_coefficients", "kernel_address",
            "arc_kernel_address", "second_variational_kernel_address", "coefficients_by",
            "lane_kernel_address", "variational_kernel_address", "method_coefficients",
-           "compile_seconds", "VARYING"]
+           "compile_seconds", "VARYING", "column_kernel_address", "COLUMNS",
+           "arc_code"]
 
 #: Rows of the workspace ``W`` of a kernel (the most any needs: the start from rest's).
 NWORK = liftoff.NWORK_REST
@@ -149,6 +150,19 @@ def _hand():
     return cf, cf.address
 
 
+def _columns(code: int, order: int, cache: str | None):
+    """The column kernel of formulation ``code`` at ``order`` (:mod:`gravturn.engine.columns`:
+    the state and any number of tangent columns, each along its own parameter seeds)."""
+    from ..engine.columns import Columns, emit_columns, tangent_system
+    from ..engine.llvm import compile_program
+    from ..engine.taylor import decompose
+    base = FORMULATIONS[code]()
+    prog = decompose(tangent_system(base))
+    name = f"m{code}_o{order}_columns"
+    return compile_program(prog, order, name, cache_dir=cache,
+                           text=emit_columns(prog, Columns(base), order, name))
+
+
 def _engine(code: int, order: int, lanes: int, wrt: tuple[str, ...] = (),
             second: bool = False):
     """The engine's kernel of ``code`` at ``order`` (``lanes`` 1 or :data:`LANES`), augmented
@@ -159,6 +173,9 @@ def _engine(code: int, order: int, lanes: int, wrt: tuple[str, ...] = (),
     from ..engine.taylor import decompose
     from ..engine.variational import variational
     cache = os.path.join(_jit.CACHE_DIR, "engine") if _jit.CACHE_DIR else None
+    if wrt == COLUMNS:
+        k = _columns(code, order, cache)
+        return (k, _python_caller(k, 1)) if not _jit.JIT_ENABLED else (k, k.address)
     system = FORMULATIONS[code]()
     name = f"m{code}_o{order}_l{lanes}"
     if wrt:
@@ -197,7 +214,9 @@ def _make(code: int, order: int, lanes: int, wrt: tuple[str, ...] = (), second: 
         import time
         t = time.perf_counter()
         form = f"{lanes}-lane kernel" if lanes > 1 else "kernel"
-        if wrt:
+        if wrt == COLUMNS:
+            form = "tangent-column kernel"
+        elif wrt:
             form = (f"second-order variational {form} ({len(wrt)} quantities)" if second else
                     f"variational {form} ({len(wrt)} sensitivities)")
         what = (f"compiling the coefficient {form} of {_NAMES[code]}, order {order}"
@@ -227,12 +246,23 @@ def kernel_address(code: int, order: int, varying: bool = False, round_earth: bo
     return addr if addr is not None else _make(*key)
 
 
+def _arc_flags(prm, varying: bool | None) -> tuple:
+    """``(varying, round_earth, air)`` of an arc of packed parameters ``prm``: its schedule
+    (unless ``varying`` says), earth and atmosphere read from their slots."""
+    air = None if prm[I_ATM] == 0.0 else Air(prm[I_ATM] == 2.0, prm[I_XA] != 0.0)
+    return bool(prm[I_VARY]) if varying is None else varying, bool(prm[I_MU]), air
+
+
+def arc_code(code: int, prm, varying: bool | None = None) -> int:
+    """The formulation (:func:`~.formulations.kernel_code`) that flies an arc of method
+    ``code`` and packed parameters ``prm``."""
+    return kernel_code(code, *_arc_flags(prm, varying))
+
+
 def arc_kernel_address(code: int, order: int, prm, varying: bool | None = None):
     """:func:`kernel_address` for an arc of packed parameters ``prm``: its schedule (unless
     ``varying`` says), earth and atmosphere read from their slots."""
-    air = None if prm[I_ATM] == 0.0 else Air(prm[I_ATM] == 2.0, prm[I_XA] != 0.0)
-    return kernel_address(code, order, bool(prm[I_VARY]) if varying is None else varying,
-                          bool(prm[I_MU]), air)
+    return kernel_address(code, order, *_arc_flags(prm, varying))
 
 
 def lane_kernel_address(code: int, order: int):
@@ -285,6 +315,24 @@ def variational_kernel_address(code: int, order: int, wrt: tuple[str, ...]):
     key = (code, order, 1, wrt)
     addr = _ADDRESS.get(key)
     return addr if addr is not None else _make(code, order, 1, wrt)
+
+
+#: The ``wrt`` of a column kernel in the kernel table (any number of tangent columns).
+COLUMNS = ("<columns>",)
+
+
+def column_kernel_address(code: int, order: int):
+    """The address of the column kernel of formulation ``code`` (:func:`~.formulations.
+    kernel_code`: method III on any earth, schedule and air) at ``order``: the state, then
+    tangent columns of the state, their number and parameter seeds read from the parameter
+    vector's tangent table (:mod:`gravturn.engine.columns`); one kernel per formulation and
+    order, whatever the keys.  For :func:`gravturn.series.tangents.tangent_sweep`."""
+    if code not in FORMULATIONS or code in (METHOD_I, METHOD_II):
+        raise ValueError(f"no column kernel of {_NAMES.get(code, code)} (method III's "
+                         f"formulations)")
+    key = (code, order, 1, COLUMNS)
+    addr = _ADDRESS.get(key)
+    return addr if addr is not None else _make(code, order, 1, COLUMNS)
 
 
 @kernel

@@ -19,7 +19,7 @@ import numpy as np
 
 from .._jit import inline_kernel, kernel
 from .._jit import kmath as math
-from ..layout import E_SWITCH, I_ATM, I_ELL, I_VSTAR, I_X0, I_Z0
+from ..layout import E_SWITCH, I_ATM, I_ELL, I_LAYER, I_VSTAR, I_X0, I_Z0, META_LAYER
 from .arithmetic import horner
 from .event_location import (E_DIR, E_LEVEL, E_POLY, E_TERM, E_TYPE, EV_PATH_ANGLE,
                              START_ZERO_ULPS, accept, crossed, event_value, linear_event, locate,
@@ -327,6 +327,7 @@ def step_loop(kernel, method, y0, prm, job, ev):
         call_coefficients(kernel, s, y, order, prm, C, W)
         if prm[I_ATM] == 2.0 and leave_layer(prm, ev, C, settings.direction):
             call_coefficients(kernel, s, y, order, prm, C, W)  # (in the layer it moves into)
+        C[nstate, META_LAYER] = prm[I_LAYER]  # (the layer the segment flies: tangents.py)
         # (int64 counts: numba would otherwise compile advance once more for literal zeros)
         code, s, EV, n_ev = advance(StepAt(method, s, np.int64(n_ev), np.int64(k)), C, W, prm,
                                     ev, EV, settings, SCR)

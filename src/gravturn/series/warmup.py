@@ -11,14 +11,15 @@ import numpy as np
 from .. import _jit
 from .._announce import announce
 from .._cachepath import loop_marker
-from ..layout import I_A, I_C, I_CAE, I_ELL, I_KA, I_M0, I_T, N_PARAMS
+from ..layout import I_A, I_C, I_CAE, I_ELL, I_KA, I_M0, I_T, I_TANGENTS, N_PARAMS
 from .batch import B_COLUMNS, batch_spec, propagate_batch
 from .event_location import linearize_events
 from .job import METHOD_III, make_job
 from .kernels import kernel_address, lane_kernel_address
 from .stepping import propagate, propagate_state
+from .tangents import tangent_sweep
 
-__all__ = ["step_loop", "state_loop", "batch_loop"]
+__all__ = ["step_loop", "state_loop", "tangent_loop", "batch_loop"]
 
 _LOCK = threading.Lock()
 _DONE: set[str] = set()
@@ -71,6 +72,21 @@ def step_loop(order: int) -> None:
     III's kernel at ``order``, which the caller is about to need)."""
     _once("step", "compiling the step loop (once per machine)",
           lambda: _one_trajectory(propagate, order))
+
+
+def tangent_loop(order: int, kernel: int) -> None:
+    """Make sure the tangents' sweep over a flight's segments
+    (:func:`~.tangents.tangent_sweep`, the sensitivities' loop) is compiled (or loaded) in
+    this process (with the column kernel at ``kernel`` of ``order``, which the caller is about
+    to need; none of its columns)."""
+    def call():
+        prm, job, ev = _tiny(order)
+        prm[I_TANGENTS] = N_PARAMS
+        prm = np.concatenate((prm, [0.0]))
+        B = np.zeros((1, 5, order + 1))
+        B[0, :4, 0] = (0.0, 1.0, 0.5, 0.5)
+        tangent_sweep(kernel, B, 1, B[0, :4, 0].copy(), prm, order)
+    _once("tangent", "compiling the sensitivities' tangent loop (once per machine)", call)
 
 
 def state_loop(order: int) -> None:
