@@ -5,12 +5,13 @@ Run:  python benchmarks/bench_sensitivity.py [--tol 1e-12] [--rounds 7] [--repea
 
 Two levels, on the paper-regular case to burn-out (method III):
 
-- the step loop: ``propagate_state`` with the variational kernel of the keys' kernel quantities
-  (dimension 4 (1 + m), m the kernel quantities the keys move) against ``propagate`` with the
-  plain kernel (the one kernel call of ``gt.simulate``'s prepared run); then with the total
-  derivatives of the end (``end_jacobian``: the chain rule, the motion of the end);
-- the API: ``gt.sensitivity(case, keys)`` (its plain trajectory, the key checks, the chain
-  rule, the augmented loop) against ``gt.simulate(case)``.
+- the loops: the tangent sweep (``tangent_sweep``: the column kernel, one tangent column per
+  key, over the plain flight's stored segments) against the plain step loop ``propagate``
+  (the one kernel call of ``gt.simulate``'s prepared run); then the plain loop, the sweep and
+  the total derivatives of the end together (``flight_jacobians``: the motion of the end);
+- the API: ``gt.sensitivity(case, keys)`` (the key checks, its one plain flight, which gives
+  its trajectory too, the tangents, the end's derivatives, the result) against
+  ``gt.simulate(case)``.
 
 The issue's target is (1 + n) plain runs for n keys.
 """
@@ -19,14 +20,16 @@ from __future__ import annotations
 
 import argparse
 
+import numpy as np
+
 import gravturn as gt
-from gravturn.prepared import prepare
-from gravturn.sensitivities.endpoint import end_jacobian
-from gravturn.sensitivities.keys import chain_of, check_wrt, internal_wrt
-from gravturn.engine.variational import variational
+from gravturn.prepared import fly_prepared, prepare
+from gravturn.sensitivities.endpoint import flight_jacobians, plain_flight
+from gravturn.sensitivities.keys import chain_of, check_wrt
+from gravturn.sensitivities.tangent_flight import seeds_of, with_tangents
 from gravturn.series import continuation as cont
-from gravturn.series.formulations import method_iii
-from gravturn.series.kernels import variational_kernel_address
+from gravturn.series.kernels import arc_code, column_kernel_address
+from gravturn.series.tangents import tangent_sweep
 
 from _timing import interleaved, load
 
@@ -53,17 +56,20 @@ def main() -> None:
 
     contenders = [("plain step loop (propagate)", plain_loop),
                   ("gt.simulate", lambda: gt.simulate(case, tol=a.tol))]
+    flown = fly_prepared(run)
+    code = arc_code(run.code, run.prm)
     for n, keys in KEYS.items():
         chains = chain_of(case, *check_wrt(case, keys))
-        wrt = internal_wrt(chains)
-        kernel = variational_kernel_address(cont.METHOD_III, run.order, wrt)
-        y0 = variational(method_iii(), wrt).initial_state(run.y_a)
-        contenders.append((f"n={n:2d}: augmented step loop ({len(wrt)} kernel quantities, "
-                           f"dimension {4 * (1 + len(wrt))})",
-                           lambda k=kernel, y=y0: cont.propagate_state(
-                               k, run.code, y, run.prm, run.job, run.events)))
-        contenders.append((f"n={n:2d}: augmented loop + end derivatives",
-                           lambda c=chains, w=wrt: end_jacobian(run, c, w)))
+        seeds, dy0 = seeds_of(chains, code)
+        kernel = column_kernel_address(code, run.order)
+        prm_t = with_tangents(run.prm, seeds)
+        y0 = np.concatenate((run.y_a, dy0.ravel()))
+        contenders.append((f"n={n:2d}: tangent sweep over the plain loop's {flown[1]} segments",
+                           lambda k=kernel, y=y0, p=prm_t: tangent_sweep(
+                               k, flown[2], flown[1], y, p, run.order)))
+        contenders.append((f"n={n:2d}: plain loop + tangents + end derivatives",
+                           lambda c=chains: flight_jacobians(run, c, (), plain_flight(
+                               run, run.events))))
         contenders.append((f"n={n:2d}: gt.sensitivity", lambda k=keys: gt.sensitivity(
             case, k, tol=a.tol)))
     T = interleaved([(fn, a.repeat) for _, fn in contenders], a.rounds)

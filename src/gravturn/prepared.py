@@ -26,7 +26,8 @@ from .model import Case
 from .series import continuation as cont
 from .trajectory import FlightOutput, PhaseSpan, Recipe, State, Status, Trajectory
 
-__all__ = ["PreparedRun", "prepare", "lean_run", "run_prepared", "simulate_recipe", "CODE"]
+__all__ = ["PreparedRun", "prepare", "lean_run", "run_prepared", "fly_prepared", "trajectory_of",
+           "simulate_recipe", "CODE"]
 
 #: The kernel code of each series method.
 CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
@@ -159,12 +160,26 @@ def run_prepared(case: Case, run: PreparedRun) -> Trajectory | None:
     """Fly the prepared run of ``case``: one kernel call and a lean trajectory, or None when
     the flight does not reach burn-out, ground impact or speed zero (the general path then
     reports it with all its details: same kernel, same numbers)."""
-    code, prm, events = run.code, run.prm, run.events
+    return trajectory_of(case, run, fly_prepared(run))
+
+
+def fly_prepared(run: PreparedRun, events: np.ndarray | None = None) -> tuple:
+    """The one kernel call of ``run`` (with the event table ``events``, default the run's):
+    the step loop's ``(status, n, BLOCK, s_end, x, z, u, w, EVR)``
+    (:func:`gravturn.series.stepping.propagate`)."""
+    code, prm = run.code, run.prm
+    events = run.events if events is None else events
     if prm[I_ATM] == 2.0:  # (the step loop switches the layer of these copies)
         prm, events = prm.copy(), events.copy()
     # (compiled kernels use numba's numpy error model: no floating-point exceptions to silence)
-    st, n, BLOCK, s_end, x, z, u, w, EVR = cont.propagate(run.kernel, code, run.ys, prm, run.job,
-                                                          events)
+    return cont.propagate(run.kernel, code, run.ys, prm, run.job, events)
+
+
+def trajectory_of(case: Case, run: PreparedRun, flown: tuple) -> Trajectory | None:
+    """The lean trajectory of the kernel call ``flown`` of ``run`` (:func:`fly_prepared`, with
+    the run's own events), or None (:func:`run_prepared`)."""
+    code, prm = run.code, run.prm
+    st, n, BLOCK, s_end, x, z, u, w, EVR = flown
     if st != cont.DONE:
         if st == cont.EVENT and EVR.shape[0] and int(EVR[-1, 0]) in (0, 1):
             return _impact(case, run, n, BLOCK, s_end, (x, z, u, w), EVR)

@@ -29,10 +29,10 @@ from ..errors import InputError, IntegrationError
 from ..methods import METHODS
 from ..model import Case
 from ..flight import plan
-from ..prepared import prepare
+from ..prepared import fly_prepared, prepare, trajectory_of
 from ..simulation import check_method, check_tol, simulate
 from ..trajectory import Status
-from .endpoint import QUANTITIES, QUANTITY_UNITS, flight_jacobians
+from .endpoint import QUANTITIES, QUANTITY_UNITS, flight_jacobians, plain_flight
 from .event_sensitivity import GROUND_ROW, EventPoint, check_events, event_points
 from .keys import KEY_UNITS, LAUNCH_UNITS, chain_of, check_wrt, internal_wrt, key_table
 from .multiarc import arcs_jacobian
@@ -154,9 +154,18 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     keys, names = check_wrt(case, wrt)
     located = tuple(case.events) + extra
     order = _check_order(order, method, case, located)
+    if order == 1 and method == "III" and case.single_stage and not located:
+        return _lean(case, tol, keys, names)
+    return _general(case, (method, tol, order), (keys, names), (extra, located))
+
+
+def _general(case: Case, how: tuple, wrt: tuple, events: tuple) -> SensitivityResult:
+    """:func:`sensitivity` of any flight of the slice (``how = (method, tol, order)``,
+    ``wrt = (keys, names)``, ``events = (the caller's, all located)``): its plain flight
+    (:func:`gravturn.simulate`) and the derivatives by :func:`_jacobians`."""
+    (method, tol, _), (keys, _), (extra, located) = how, wrt, events
     traj = _plain_flight(case, method, tol, extra, located)
-    units, row, jac, points, hess = _jacobians(case, (method, tol, order), (keys, names),
-                                               located)
+    units, row, jac, points, hess = _jacobians(case, how, wrt, located)
     if _END_STATUS.get(min(row, 2), Status.EVENT) is not traj.status:
         raise IntegrationError("the flight with its sensitivities ended otherwise than the "
                                "plain flight (an end within rounding of burn-out)", traj)
@@ -167,6 +176,29 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
                                             len(keys))
     return SensitivityResult(keys, units, values, jac, traj, method, tol, found, ev_values,
                              ev_jac, hessian=hess)
+
+
+def _lean(case: Case, tol: float, keys: tuple, names: tuple) -> SensitivityResult:
+    """:func:`sensitivity` of a one-stage flight without events by method III: one plain
+    flight (simulate's own lean kernel call, which gives the trajectory too) and the keys'
+    tangents over its segments."""
+    run = prepare(case, "III", tol, _STEPS)
+    flown = fly_prepared(run)
+    traj = trajectory_of(case, run, flown)
+    if traj is None or traj.status not in (Status.BURNOUT, Status.GROUND_IMPACT):
+        _plain_flight(case, "III", tol, (), ())  # (the general path's error, with its details)
+    chains = chain_of(case, keys, names)
+    row, jac, points = flight_jacobians(run, chains, (), plain_flight(run, run.events, flown))
+    end = traj.end
+    values = np.array([end.t, end.x, end.z, end.u, end.w, end.speed, end.gamma_deg, end.mass])
+    values.flags.writeable = False
+    jac.flags.writeable = False
+    units = tuple(ch.unit for ch in chains)
+    if not points:
+        return SensitivityResult(keys, units, values, jac, traj, "III", tol)
+    found, ev_values, ev_jac = event_points(traj, (), points, QUANTITIES, len(keys))
+    return SensitivityResult(keys, units, values, jac, traj, "III", tol, found, ev_values,
+                             ev_jac)
 
 
 def _plain_flight(case: Case, method: str, tol: float, extra: tuple, located: tuple):
@@ -235,7 +267,7 @@ def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
             return units, GROUND_ROW if ground else -1, jac, \
                 [EventPoint(GROUND_ROW, jac)] if ground else []
         run = prepare(case, method, tol, _STEPS)
-        return (units,) + flight_jacobians(run, chains, internal_wrt(chains), events)
+        return (units,) + flight_jacobians(run, chains, events)
     if method == "numeric":
         raise InputError("method", method, '"III" for a case of several stages or a coast '
                          '(the numeric reference differentiates one stage)')

@@ -1,37 +1,37 @@
-"""The flight augmented with its sensitivities, flown to its end by the one-trajectory step
-loop, and the total derivatives of the end quantities: the sensitivities at the end time, plus
+"""The flight and its sensitivities -- the plain step loop's flight, the keys' tangents carried
+over its segments (:mod:`.tangent_flight`) -- and the total derivatives of the end quantities: the sensitivities at the end time, plus
 the motion of the end itself -- the burn time, or the ground-impact time
 ``dt_e/dp = -(dz/dp)/(dz/dt)`` or a terminal event's (:mod:`.event_sensitivity`) -- and of the
 launch time; the same at every event the flight locates.
 
-For the state ``y`` at the end ``tau`` (time since launch) of a flight of parameters ``q``,
-``dy/dk = S dq/dk + f(tau, y) dtau/dk`` (``S = dy/dq`` at fixed ``tau``, ``f`` eq (1)), with
-``dtau/dk`` the burn time's derivative at burn-out and ``-(S_z dq/dk)/w`` at the ground.
+For the state ``y`` at the end ``tau`` (time since launch) of a flight,
+``dy/dk = S_k + f(tau, y) dtau/dk`` (``S_k = dy/dk`` at fixed ``tau``, the key's tangent
+column; ``f`` eq (1)), with ``dtau/dk`` the burn time's derivative at burn-out and
+``-(S_k)_z/w`` at the ground.
 """
 
 from __future__ import annotations
 
 import functools
-import math
 from typing import Sequence
 
 import numpy as np
 
 from ..dynamics import rhs
 from ..errors import IntegrationError
-from ..layout import I_C, I_MU
-from ..prepared import PreparedRun
+from ..layout import I_C
+from ..prepared import PreparedRun, fly_prepared
 from ..series import continuation as cont
-from ..series import warmup
 from ..series.formulations import method_iii
-from ..series.formulations import ROUND
-from ..series.kernels import variational_kernel_address
+from ..series.tangents import end_rows as tangent_rows
 from .event_sensitivity import (GROUND_ROW, SPEED_ZERO_ROW, EventPoint, crossing_motion,
                                 crossings, event_table, row_gradient)
 from .keys import KeyChain
+from .tangent_flight import fly_tangents, split
 
 __all__ = ["QUANTITIES", "QUANTITY_UNITS", "columns_of", "end_jacobian", "end_row", "end_rows",
-           "flight_jacobians", "key_matrix", "on_ground", "point_jacobian", "total_jacobian",
+           "flight_jacobians", "key_matrix", "key_motion", "on_ground", "plain_flight", "point_jacobian",
+           "total_jacobian",
            "variational_of"]
 
 #: The end quantities, in the rows of a Jacobian.
@@ -88,32 +88,15 @@ def columns_of(var, Y: np.ndarray) -> np.ndarray:
     return np.column_stack([Y[list(var.rows(j))] for j in range(len(var.wrt))])
 
 
-def _fly(run: PreparedRun, wrt: tuple[str, ...], evt: np.ndarray):
-    """The augmented flight of ``run`` with the event table ``evt``: ``(status, n, BLOCK, tau,
-    Y, EVR)`` of the step loop, ``Y`` the augmented state at the end (the plain state's
-    rows only, and its plain loop, when ``wrt`` names nothing)."""
-    if not wrt:
-        st, n, B, tau, x, z, u, w, EVR = cont.propagate(run.kernel, run.code, run.ys, run.prm,
-                                                        run.job, evt)
-        return st, n, B, float(tau), np.array([x, z, u, w], dtype=float), EVR
-    var = variational_of(wrt)
-    # (method III's kernel on the earth of the arc: the same state rows either way)
-    kernel = variational_kernel_address(ROUND if run.prm[I_MU] else cont.METHOD_III,
-                                        run.order, wrt)
-    warmup.state_loop(run.order)
-    st, n, B, tau, Y, EVR = cont.propagate_state(kernel, run.code, var.initial_state(run.y_a),
-                                                 run.prm, run.job, evt)
-    return st, n, B, float(tau), Y, EVR
+def plain_flight(run: PreparedRun, evt: np.ndarray, flown: tuple | None = None) -> tuple:
+    """The plain flight of ``run`` with the event table ``evt`` (or its kernel call ``flown``,
+    :func:`gravturn.prepared.fly_prepared`, made already): ``(status, n, BLOCK, tau, y,
+    EVR)``, ``y`` the state at the end."""
+    st, n, B, tau, x, z, u, w, EVR = fly_prepared(run, evt) if flown is None else flown
+    return st, n, B, float(tau), np.array([x, z, u, w], dtype=float), EVR
 
 
-def _split(wrt: tuple[str, ...], Y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The state and ``S`` (4 x len(wrt)) of an augmented state ``Y`` (:func:`_fly`)."""
-    S = columns_of(variational_of(wrt), Y) if wrt else np.zeros((4, 0))
-    return np.array(Y[:4]), S
-
-
-def end_jacobian(run: PreparedRun, chains: Sequence[KeyChain], wrt: tuple[str, ...]
-                 ) -> tuple[bool, np.ndarray]:
+def end_jacobian(run: PreparedRun, chains: Sequence[KeyChain]) -> tuple[bool, np.ndarray]:
     """The end of the flight of ``run`` (method III, one stage, a regular start; no event
     besides the ground) and the total derivatives of :data:`QUANTITIES` with respect to the
     keys of ``chains``.
@@ -125,30 +108,35 @@ def end_jacobian(run: PreparedRun, chains: Sequence[KeyChain], wrt: tuple[str, .
     jacobian : ndarray, shape (8, len(chains))
         ``d(quantity)/d(key)``.
     """
-    row, jac, _ = flight_jacobians(run, chains, wrt, ())
+    row, jac, _ = flight_jacobians(run, chains, ())
     return row == GROUND_ROW, jac
 
 
-def flight_jacobians(run: PreparedRun, chains: Sequence[KeyChain], wrt: tuple[str, ...],
-                     events: Sequence) -> tuple[int, np.ndarray, list[EventPoint]]:
+def flight_jacobians(run: PreparedRun, chains: Sequence[KeyChain], events: Sequence,
+                     flight: tuple | None = None) -> tuple[int, np.ndarray, list[EventPoint]]:
     """:func:`end_jacobian` of the flight of ``run`` with ``events`` (the case's and the
     caller's :class:`gravturn.Event`): ``(end, jacobian, points)`` -- the event-table row of
     the terminal event that ended it (-1: burn-out), the total derivatives of the end, and
-    those at every located event (:mod:`.event_sensitivity`; the terminal one last)."""
-    # (the run's own table where it holds the always-on events only: the same rows, built once)
-    evt = run.events if not events and run.events.shape[0] == SPEED_ZERO_ROW + 1 else \
-        event_table(events, run.prm)
-    st, n, B, tau, Y, EVR = _fly(run, wrt, evt)
+    those at every located event (:mod:`.event_sensitivity`; the terminal one last).
+    ``flight``: the plain flight (:func:`plain_flight`) with these events, if flown already;
+    the keys' tangents ride on its segments (:mod:`.tangent_flight`)."""
+    if flight is None:
+        # (the run's own table where it holds the always-on events only: the same rows)
+        evt = run.events if not events and run.events.shape[0] == SPEED_ZERO_ROW + 1 else \
+            event_table(events, run.prm)
+        flight = plain_flight(run, evt)
+    st, n, B, tau, y, EVR = flight
     row = end_row(st, n, EVR)
-    y, S = _split(wrt, Y)
+    tg = fly_tangents(run.code, run.order, run.prm, (B, n), run.y_a, chains)
     grad = None if row < 0 else row_gradient(events, row, y)
-    jac = point_jacobian(run.t0, run.prm, chains, wrt, (tau, y, S), grad)
+    motion = key_motion(chains)
+    jac = point_jacobian(run.t0, run.prm, chains, (tau, y, tg.end), grad, motion)
     points = []
-    for c in crossings(B, EVR):
-        yc, Sc = _split(wrt, c.Y)
-        points.append(EventPoint(c.row, point_jacobian(run.t0, run.prm, chains, wrt,
-                                                       (c.s, yc, Sc),
-                                                       row_gradient(events, c.row, yc))))
+    for c in crossings(tg.block, EVR):
+        yc = c.Y[:4]
+        points.append(EventPoint(c.row, point_jacobian(
+            run.t0, run.prm, chains, (c.s, yc, split(c.Y[4:], len(chains))),
+            row_gradient(events, c.row, yc), motion)))
     return row, jac, points
 
 
@@ -156,37 +144,53 @@ def total_jacobian(t0: float, prm: np.ndarray, chains: Sequence[KeyChain],
                    wrt: tuple[str, ...], end: tuple) -> np.ndarray:
     """The total derivatives, shape (8, len(chains)), of :data:`QUANTITIES` at the ``end =
     (ground, tau, y, S)`` of a one-stage flight launched at ``t0`` with the packed parameters
-    ``prm`` (``S[:, i] = dy/d(wrt[i])`` at the fixed end time ``tau`` since launch): the
-    sensitivities plus the motion of the end and of the launch (module docstring)."""
+    ``prm`` (``S[:, i] = dy/d(wrt[i])`` at the fixed end time ``tau`` since launch, ``wrt``
+    the kernel's quantities): the sensitivities plus the motion of the end and of the launch
+    (module docstring)."""
     ground, tau, y, S = end
-    return point_jacobian(t0, prm, chains, wrt, (tau, y, S), _Z if ground else None)
+    return point_jacobian(t0, prm, chains, (tau, y, S @ key_matrix(chains, wrt)),
+                          _Z if ground else None)
 
 
-def point_jacobian(t0: float, prm: np.ndarray, chains: Sequence[KeyChain],
-                   wrt: tuple[str, ...], at: tuple, grad: np.ndarray | None) -> np.ndarray:
-    """:func:`total_jacobian` at ``at = (tau, y, S)``: the end of the burn (``grad`` None: the
-    burn time moves it) or the crossing of an event function of gradient ``grad`` (its time
-    moves by :func:`~.event_sensitivity.crossing_motion`)."""
-    tau, y, S = at
-    Q = key_matrix(chains, wrt)
-    dy = S @ Q  # at the fixed time
+def point_jacobian(t0: float, prm: np.ndarray, chains: Sequence[KeyChain], at: tuple,
+                   grad: np.ndarray | None, motion: tuple | None = None) -> np.ndarray:
+    """:func:`total_jacobian` at ``at = (tau, y, dy)``, ``dy[:, k] = dy/d(key k)`` at the
+    fixed time ``tau``: the end of the burn (``grad`` None: the burn time moves it) or the
+    crossing of an event function of gradient ``grad`` (its time moves by
+    :func:`~.event_sensitivity.crossing_motion`); ``motion``: :func:`key_motion` of
+    ``chains``, if made already."""
+    tau, y, dy = at
+    burn, start, d_m0, d_c = key_motion(chains) if motion is None else motion
     f = np.empty(4)
     rhs(t0 + tau, y, prm, f)
-    dtau = np.array([ch.burn for ch in chains]) if grad is None else crossing_motion(grad, dy, f)
-    dy = dy + np.outer(f, dtau)
-    row = {q: i for i, q in enumerate(wrt)}
-    d_m0 = Q[row["m0"]] if "m0" in row else 0.0
-    d_c = Q[row["c"]] if "c" in row else 0.0
-    c = float(prm[I_C])
-    return end_rows(np.array([ch.start for ch in chains]) + dtau, y, dy,
-                    d_m0 - tau * d_c - c * dtau)
+    dtau = burn if grad is None else crossing_motion(grad, dy, f)
+    return end_rows(start + dtau, y, dy + f[:, None] * dtau,
+                    d_m0 - tau * d_c - float(prm[I_C]) * dtau)
+
+
+def key_motion(chains: Sequence[KeyChain]) -> tuple[np.ndarray, ...]:
+    """``(burn, start, d_m0, d_c)``: for each key of ``chains`` the motion of the burn time
+    and of the launch time, and its derivatives of the launch mass and of the mass flow."""
+    return (np.array([ch.burn for ch in chains]), np.array([ch.start for ch in chains]),
+            np.array([_moved(ch, "m0") for ch in chains]),
+            np.array([_moved(ch, "c") for ch in chains]))
+
+
+def _moved(chain: KeyChain, name: str) -> float:
+    """``d(name)/d(key)`` of the key of ``chain`` (0 where it does not move ``name``)."""
+    return sum(d for q, d in chain.internal if q == name)
 
 
 def end_rows(dt: np.ndarray, y: np.ndarray, dy: np.ndarray, dmass) -> np.ndarray:
     """The rows of :data:`QUANTITIES` of a Jacobian: the end time's ``dt``, the state's
     ``dy`` (4 rows), the speed's and the path angle's from them at the end state ``y``, the
-    mass's ``dmass``."""
-    u, w = y[2], y[3]
-    v2 = u * u + w * w
-    return np.vstack([dt, dy, (u * dy[2] + w * dy[3]) / math.sqrt(v2),
-                      (u * dy[3] - w * dy[2]) / v2 * (180.0 / math.pi), dmass])
+    mass's ``dmass`` (:func:`gravturn.series.tangents.end_rows`, compiled)."""
+    k = dy.shape[1]
+    return tangent_rows(_vector(dt, k), np.asarray(y, dtype=np.float64),
+                        np.ascontiguousarray(dy, dtype=np.float64), _vector(dmass, k))
+
+
+def _vector(a, k: int) -> np.ndarray:
+    """``a`` (a number or ``k`` numbers) as a float64 array of ``k``."""
+    a = np.asarray(a, dtype=np.float64)
+    return a if a.shape == (k,) else np.broadcast_to(a, (k,)).copy()

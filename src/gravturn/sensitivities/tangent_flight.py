@@ -1,0 +1,94 @@
+"""The tangents of an arc's flight, one column per case key: each key's seeds (its chain to
+the formulation's parameters and to the initial state), the tangent table in a copy of the
+arc's parameters, and the sweep of the column kernel over the plain flight's segments
+(:func:`gravturn.series.tangents.tangent_sweep`).
+
+Column ``j`` is ``dy/dk_j`` at fixed time for key ``k_j``: it starts at ``dy0/dk_j`` and
+moves along the parameter direction ``dp/dk_j`` (the key's :class:`~.keys.KeyChain`), so no
+matrix from the kernel's quantities to the keys is formed afterwards, and the kernel is one
+per formulation and order whatever the keys (:mod:`gravturn.engine.columns`).
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import Sequence
+
+import numpy as np
+
+from ..layout import I_TANGENTS
+from ..series import warmup
+from ..series.formulations import FORMULATIONS
+from ..series.kernels import arc_code, column_kernel_address
+from ..series.tangents import tangent_sweep
+from .keys import KeyChain
+
+__all__ = ["STATE", "Tangents", "seeds_of", "with_tangents", "fly_tangents", "split"]
+
+#: The state rows of method III's formulations, whose initial values a key may move.
+STATE = ("x", "z", "u", "w")
+
+
+@functools.lru_cache(maxsize=None)
+def _params(code: int) -> dict[str, int]:
+    """The index of each parameter of formulation ``code`` (its seeds' order)."""
+    return {p: i for i, p in enumerate(FORMULATIONS[code]().params)}
+
+
+def seeds_of(chains: Sequence[KeyChain], code: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(seeds, dy0)`` of the keys of ``chains`` for formulation ``code``: ``seeds[j, i] =
+    d(param i)/d(key j)``, ``dy0[j, r] = d(state r at the start)/d(key j)``."""
+    index = _params(code)
+    seeds = np.zeros((len(chains), len(index)))
+    dy0 = np.zeros((len(chains), len(STATE)))
+    for j, ch in enumerate(chains):
+        for name, d in ch.internal:
+            if name in STATE:
+                dy0[j, STATE.index(name)] += d
+            else:  # (a key this formulation lacks is refused before: a KeyError is a bug)
+                seeds[j, index[name]] += d
+    return seeds, dy0
+
+
+def with_tangents(prm: np.ndarray, seeds: np.ndarray) -> np.ndarray:
+    """A copy of the packed parameters ``prm`` with the tangent table of ``seeds`` after them:
+    the number of columns, then each column's seeds (:func:`gravturn.engine.columns.
+    tangent_table`); its ``I_TANGENTS`` slot says where the table starts."""
+    n = prm.shape[0]
+    out = np.empty(n + 1 + seeds.size)
+    out[:n] = prm
+    out[n] = seeds.shape[0]
+    out[n + 1:] = seeds.ravel()
+    out[I_TANGENTS] = n
+    return out
+
+
+class Tangents:
+    """The tangents of a flight: ``block`` the dense output of the state and every column
+    (the segments of :func:`~gravturn.series.tangents.tangent_sweep`) and ``end`` the columns
+    at the flight's end, ``S[:, j] = dy/dk_j`` (4 x keys)."""
+
+    __slots__ = ("block", "end")
+
+    def __init__(self, block: np.ndarray, end: np.ndarray):
+        self.block, self.end = block, end
+
+
+def fly_tangents(code: int, order: int, prm: np.ndarray, flight: tuple, y0: np.ndarray,
+                 chains: Sequence[KeyChain]) -> Tangents:
+    """The tangents of the keys of ``chains`` over the plain flight ``flight = (BLOCK, n)``
+    (its segment blocks and their number) of an arc of method ``code`` (method III), series
+    ``order`` and packed parameters ``prm``, launched from the state ``y0``."""
+    block, n = flight
+    acode = arc_code(code, prm)
+    seeds, dy0 = seeds_of(chains, acode)
+    kernel = column_kernel_address(acode, order)
+    warmup.tangent_loop(order, kernel)
+    TB, yT = tangent_sweep(kernel, block, n, np.concatenate((y0, dy0.ravel())),
+                           with_tangents(prm, seeds), order)
+    return Tangents(TB, split(yT, len(chains)))
+
+
+def split(yT: np.ndarray, nkeys: int) -> np.ndarray:
+    """The columns ``S`` (4 x ``nkeys``) of the tangent rows ``yT`` (column after column)."""
+    return np.asarray(yT, dtype=float).reshape(nkeys, len(STATE)).T
