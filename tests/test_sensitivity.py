@@ -276,10 +276,12 @@ def _round(d: dict) -> gt.Case:
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), []), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd", tol=1.0), "tol"),
     (lambda: gt.sensitivity("climber.toml", "vehicle.cd"), "case"),
-    # a round earth by the numeric reference: its variational system is the flat earth's (it
-    # once answered silently; method III on a round earth: test_sensitivity_round.py)
-    (lambda: gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric"),
-     "environment.earth"),
+    # a round earth by the numeric reference is covered since (its own variational system:
+    # test_sensitivity_numeric_multi.py); events and second derivatives there are not
+    (lambda: gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric",
+                            events=gt.Event(kind="apogee")), "method"),
+    (lambda: gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric", order=2),
+     "order"),
 ])
 def test_what_this_slice_does_not_cover_is_refused(call, field):
     with pytest.raises(InputError) as e:

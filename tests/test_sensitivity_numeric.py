@@ -100,9 +100,15 @@ def test_methods_i_and_ii_are_still_refused(method):
 
 
 def test_numeric_keeps_the_slice_of_method_iii():
+    # (a round earth and several stages are covered since: test_sensitivity_numeric_multi.py;
+    # the events there are still method III's)
     with pytest.raises(InputError) as e:
-        gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric")
-    assert e.value.field == "environment.earth"
+        gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric", events="apogee")
+    assert e.value.field == "events"
+    with pytest.raises(InputError) as e:
+        gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric",
+                       events=gt.Event(kind="apogee"))
+    assert e.value.field == "method" and "\n" not in str(e.value)
     with pytest.raises(InputError) as e:
         gt.sensitivity(gt.preset("paper"), "vehicle.cd", method="numeric")
     assert e.value.field == "launch"

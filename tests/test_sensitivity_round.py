@@ -72,7 +72,9 @@ def test_two_stages_with_a_coast_on_a_round_rotating_earth():
 
 def test_what_the_round_earth_slice_does_not_cover_is_refused():
     case = _case()
-    for kw, field in ((dict(method="numeric"), "environment.earth"),
+    # (the numeric reference on a round earth is covered since: test_sensitivity_numeric_multi.py;
+    # not its events)
+    for kw, field in ((dict(method="numeric", events=gt.Event(kind="apogee")), "method"),
                       (dict(order=2), "order")):
         with pytest.raises(InputError) as ei:
             gt.sensitivity(case, ["vehicle.thrust"], **kw)

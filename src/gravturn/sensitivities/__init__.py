@@ -11,12 +11,13 @@ The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's
 :mod:`.stage_keys` and :mod:`.multiarc` (the same for a flight of several arcs: stages and
 coasts), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
-(and the numeric reference on one stage) on the flat earth -- or a round one, by method III --
-in the exponential atmosphere, one
-or more stages of constant engines (no schedule or pitch program) with coasts between them, a
-regular start (no rail or kick), with the events of the case and the caller located on the
-augmented flight (:mod:`.event_sensitivity`: the derivatives at each event, a terminal one
-ending the flight; method III).
+and the numeric reference on the flat or the round, rotating earth in the exponential
+atmosphere, one or more stages of constant engines (no schedule or pitch program) with coasts
+between them (the arcs composed one after the other by the one chain rule of
+:mod:`.multiarc`, each arc flown by method III's step loop or by DOP853), a regular start (no
+rail or kick), with the events of the case and the caller located on the augmented flight
+(:mod:`.event_sensitivity`: the derivatives at each event, a terminal one ending the flight;
+method III only, as are second derivatives).
 """
 
 from __future__ import annotations
@@ -36,7 +37,7 @@ from .endpoint import QUANTITIES, QUANTITY_UNITS, flight_jacobians
 from .event_sensitivity import GROUND_ROW, EventPoint, check_events, event_points
 from .keys import KEY_UNITS, LAUNCH_UNITS, chain_of, check_wrt, internal_wrt, key_table
 from .multiarc import arcs_jacobian
-from .reference import reference_jacobian
+from .reference import reference_arcs_jacobian, reference_jacobian
 from .second import end_hessian
 from .stage_keys import STAGE_KEY_UNITS, flight_chain, unit_of
 from .result import SensitivityResult
@@ -45,16 +46,16 @@ __all__ = ["sensitivity", "SensitivityResult", "covariance", "CovarianceResult",
            "QUANTITY_UNITS", "KEY_UNITS", "STAGE_KEY_UNITS", "check_case"]
 
 _STEPS = 100_000  # the step budget (simulate's default)
-_SCOPE = "method III on stages of constant engines with a regular start"
+_SCOPE = "stages of constant engines with a regular start"
 
 
 def check_case(case: Any, method: Any) -> str:
     """Refuse, with a one-line InputError, a case or method outside this slice of
-    :func:`sensitivity`: method III (the numeric reference: the flat earth, one stage), the
-    exponential atmosphere, stages of
-    constant engines (no schedule or pitch program, no exit area; coasts allowed), a regular
-    start (no rail or kick, a positive speed); events (the case's ``[[event]]`` tables too) by
-method III only."""
+    :func:`sensitivity`: method III or the numeric reference, the flat or the round earth, the
+    exponential atmosphere, stages of constant engines (no schedule or pitch program, no exit
+    area; coasts allowed), a regular start (no rail or kick, a positive speed).  (Events,
+    the case's ``[[event]]`` tables too, and second derivatives are method III's only:
+    refused by :func:`sensitivity`.)"""
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case, gt.preset)")
     method = check_method(method)
@@ -62,10 +63,6 @@ method III only."""
         able = ", ".join(m.name for m in METHODS.values() if m.sensitivities)
         raise InputError("method", method, f"{able} (the methods that differentiate the "
                          f"flight: its variational equations)")
-    if case.environment.round and method != "III":
-        # (the numeric reference differentiates the flat earth's eq (1))
-        raise InputError("environment.earth", "round", f'"flat" for method {method} (on a '
-                         f'round earth: method III)')
     if case.environment.us76:  # ... with eq (4b)'s density and a thrust that is constant
         raise InputError("environment.atmosphere", "us76", f'"exponential" ({_SCOPE}: '
                          f'sensitivities in the standard atmosphere are not computed yet)')
@@ -97,8 +94,8 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     ----------
     case : Case
         One or more stages of constant engines (no schedule or pitch program) with coasts
-        between them, a regular start (speed > 0, no rail or kick), the flat earth (or, by
-        method III, a round one: keys ``environment.mu``, ``radius``, ``rotation_rate``) and the
+        between them, a regular start (speed > 0, no rail or kick), the flat earth or a round,
+        rotating one (keys ``environment.mu``, ``radius``, ``rotation_rate``; no ``g``) and the
         exponential atmosphere.  Its own events (``[[event]]`` tables) are located as
         ``events`` are (method III).
     wrt : str or sequence of str
@@ -115,14 +112,15 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         ``m1 - jettison_mass``: refused, as is ``vehicle.<key>``, which names no stage).
     method : {"III", "numeric"}
         Method III (the variational equations in its series kernel) or the numeric reference
-        (the same equations integrated by scipy's DOP853, :mod:`.reference`; one stage, no
-        events).
+        (the same equations integrated by scipy's DOP853, :mod:`.reference`: one stage or the
+        arcs of several, either earth; no events).
     tol : float
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
     order : {1, 2}
         2: the second derivatives of the end too (``.d2``, ``.hessian``), by the second-order
-        variational equations in method III's kernel (one stage, no events: :mod:`.second`).
+        variational equations in method III's kernel (one stage, the flat earth, no events:
+        :mod:`.second`).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -143,7 +141,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     ------
     InputError
         For another method, a case outside this slice, an unknown, non-numeric or repeated
-        key, something that is not an event in ``events``.
+        key, a non-event in ``events``, events or ``order=2`` with the numeric reference.
     IntegrationError
         When the flight ends neither at burn-out nor on the ground nor at a terminal event
         (speed zero, a non-finite value, a step collapse or the step budget).
@@ -215,7 +213,7 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
     """``(units, end row, jacobian, event points, hessian or None)`` of the flight of
     ``case`` with ``events``, ``how = (method, tol, order)``, and the keys ``wrt = (keys,
     canonical names)``: one stage (method III or the numeric reference; order 2: the
-    second-order flight gives the first derivatives too) or the plan's arcs (method III)."""
+    second-order flight gives the first derivatives too) or the plan's arcs (either method)."""
     method, tol, order = how
     keys, names = wrt
     if order == 2:  # (one stage, no events: _check_order)
@@ -236,12 +234,11 @@ def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
                 [EventPoint(GROUND_ROW, jac)] if ground else []
         run = prepare(case, method, tol, _STEPS)
         return (units,) + flight_jacobians(run, chains, internal_wrt(chains), events)
-    if method == "numeric":
-        raise InputError("method", method, '"III" for a case of several stages or a coast '
-                         '(the numeric reference differentiates one stage)')
     arcs = plan(case)  # stages and coasts: the plan's arcs one after the other
     units = tuple(unit_of(n, LAUNCH_UNITS) for n in names)
     chain = flight_chain(case, names, arcs, key_table(case))
+    if method == "numeric":  # each arc by DOP853, composed as method III composes them
+        return (units,) + reference_arcs_jacobian(case, arcs, chain, tol)
     return (units,) + arcs_jacobian(case, arcs, chain, tol, _STEPS, events)
 
 

@@ -1,13 +1,17 @@
 """Sensitivities by the numeric reference (``method="numeric"``): the state and its first-order
-variational equations integrated together by scipy's DOP853 to the end of the flight.
+variational equations integrated together by scipy's DOP853 to the end of the flight, on the
+flat or the round earth, one stage or the arcs of several (stages, coasts).
 
 The right-hand side is the engine's augmented system, generated from the one definition of
-eq (1) (:func:`gravturn.engine.variational.variational` of method III's formulation) and
-compiled like method III's kernels: its coefficient kernel at order 1, whose coefficients of
-order 1 are the derivative (``y' = C[:, 1]``), called through ctypes.  The end is burn-out at
-``t0 + propellant_mass / mass_flow`` or the ground ``z = 0`` located by a DOP853 event; the
-total derivatives of the end quantities are those of method III
-(:func:`.endpoint.total_jacobian`).
+eq (1) (:func:`gravturn.engine.variational.variational` of method III's formulation on the
+case's earth) and compiled like method III's kernels: its coefficient kernel at order 1 (code
+``METHOD_III``, or :data:`~gravturn.series.formulations.ROUND` on a round earth), whose
+coefficients of order 1 are the derivative (``y' = C[:, 1]``), called through ctypes.  One
+stage ends at burn-out at ``t0 + propellant_mass / mass_flow`` or on the ground ``z = 0``
+located by a DOP853 event; the total derivatives of the end quantities are those of method III
+(:func:`.endpoint.total_jacobian`).  A flight of several arcs flies each arc of the plan in its
+local time the same way (:func:`fly_arc`, the ground ending the flight in any arc) and composes
+them arc to arc by :func:`.multiarc.compose_arcs`, as method III does.
 
 Tolerances: ``rtol = max(tol, MIN_RTOL)`` for every row, as the numeric flight; ``atol = tol``
 for the state rows (x, z, u, w in SI, as the numeric flight) and ``tol / max(|q_j|, 1)`` for
@@ -20,44 +24,58 @@ from __future__ import annotations
 
 import ctypes
 import functools
-from typing import Callable, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
 from .._reference import MIN_RTOL
-from ..dynamics import pack
+from ..dynamics import I_T0, pack
 from ..errors import IntegrationError
+from ..layout import I_MU
 from ..model import Case
-from ..series.formulations import method_iii
+from ..series.formulations import ROUND, method_iii
 from ..series.job import METHOD_III
 from ..engine.llvm import SIGNATURE
 from ..series.kernels import variational_kernel_address
 from .endpoint import total_jacobian
+from .event_sensitivity import GROUND_ROW, Crossing, EventPoint
 from .keys import KeyChain
+from .multiarc import ArcEnd, compose_arcs, kernel_wrt
+from .stage_keys import FlightChain
 
-__all__ = ["reference_jacobian", "augmented_rhs", "sensitivity_atol"]
+__all__ = ["reference_jacobian", "reference_arcs_jacobian", "augmented_rhs", "fly_arc",
+           "sensitivity_atol"]
 
 _P = ctypes.POINTER(ctypes.c_double)
 
 
 @functools.lru_cache(maxsize=64)
-def _system(wrt: tuple[str, ...]):
-    """``(system, variational or None)``: method III augmented with the variational equations
-    of ``wrt`` (the plain system when ``wrt`` names nothing)."""
+def _system(wrt: tuple[str, ...], round_earth: bool = False):
+    """``(system, variational or None)``: method III (on a round earth: its ``ROUND``
+    formulation) augmented with the variational equations of ``wrt`` (the plain system when
+    ``wrt`` names nothing)."""
+    base = method_iii(round_earth=round_earth)
     if not wrt:
-        return method_iii(), None
+        return base, None
     from ..engine.variational import variational
-    var = variational(method_iii(), wrt)
+    var = variational(base, wrt)
     return var.system, var
+
+
+def _is_round(prm: np.ndarray) -> bool:
+    """Whether the packed parameters ``prm`` are a round earth's (``mu`` not 0)."""
+    return bool(prm[I_MU] != 0.0)
 
 
 def augmented_rhs(prm: np.ndarray, wrt: tuple[str, ...]) -> Callable:
     """``f(tau, Y) -> Y'`` of method III augmented with the variational equations of ``wrt``
-    (quantities of :data:`.keys.INTERNAL`) for the packed parameters ``prm``, ``tau`` the time
-    since launch: the order-1 coefficients of the compiled variational kernel."""
-    system = _system(wrt)[0]
+    (quantities of :data:`.keys.INTERNAL`) for the packed parameters ``prm`` (a flat or a
+    round earth's), ``tau`` the time since the arc's start (the launch of one stage): the
+    order-1 coefficients of the compiled variational kernel."""
+    round_earth = _is_round(prm)
+    system = _system(wrt, round_earth)[0]
     n = len(system.state)
-    addr = variational_kernel_address(METHOD_III, 1, wrt)
+    addr = variational_kernel_address(ROUND if round_earth else METHOD_III, 1, wrt)
     p = np.array(prm, dtype=np.float64)  # (the kernel's own copy: a pointer is held to it)
     y = np.zeros(n)
     C = np.zeros((n, 2))
@@ -83,8 +101,8 @@ def sensitivity_atol(tol: float, prm: np.ndarray, y_a: np.ndarray,
                      wrt: tuple[str, ...]) -> np.ndarray:
     """The absolute tolerance of each row of the augmented state (module docstring): ``tol``
     for the state, ``tol / max(|q_j|, 1)`` for the sensitivities to ``wrt[j]`` (``q_j`` a
-    parameter's slot of ``prm``, or a component of the launch state ``y_a``)."""
-    base = _system(())[0]
+    parameter's slot of ``prm``, or a component of the initial state ``y_a``)."""
+    base = _system((), _is_round(prm))[0]
     value = {**dict(zip(base.params, (prm[i] for i in base.slots))), **dict(zip(base.state, y_a))}
     scale = [max(abs(float(value[q])), 1.0) for q in wrt]
     return np.concatenate([np.full(4, tol)] + [np.full(4, tol / s) for s in scale])
@@ -98,25 +116,34 @@ _ground.terminal = True
 _ground.direction = -1.0
 
 
-def _fly(case: Case, prm: np.ndarray, tol: float, wrt: tuple[str, ...]):
-    """The augmented flight of ``case`` by DOP853: ``(ground, tau, y, S)`` -- whether the
-    ground ended it, the time since launch at its end, the state there and ``S[:, i] =
-    dy/d(wrt[i])``."""
+def _integrate(prm: np.ndarray, wrt: tuple[str, ...], Y0: np.ndarray, length: float,
+               tol: float) -> tuple[bool, float, np.ndarray]:
+    """The augmented state ``Y0`` (of the variational equations of ``wrt``) carried by DOP853
+    over an arc of packed parameters ``prm`` for the local time ``length`` or to the ground:
+    ``(ground, tau, Y)`` -- whether the ground ended it, the local time and the augmented
+    state at its end."""
     from scipy.integrate import solve_ivp
-    la = case.launch
-    y_a = np.array([la.x0, la.z0, la.u0, la.w0], dtype=float)
-    var = _system(wrt)[1]
-    Y0 = var.initial_state(y_a) if var is not None else y_a
     with np.errstate(all="ignore"):
-        sol = solve_ivp(augmented_rhs(prm, wrt), (0.0, case.burn_time), Y0, method="DOP853",
-                        rtol=max(tol, MIN_RTOL), atol=sensitivity_atol(tol, prm, y_a, wrt),
+        sol = solve_ivp(augmented_rhs(prm, wrt), (0.0, length), Y0, method="DOP853",
+                        rtol=max(tol, MIN_RTOL), atol=sensitivity_atol(tol, prm, Y0[:4], wrt),
                         events=_ground)
     if sol.status not in (0, 1) or not np.all(np.isfinite(sol.y[:, -1])):
         raise IntegrationError(f"the flight with its sensitivities failed ({sol.message}): no "
                                f"derivatives of its end")
     ground = sol.status == 1
     tau = float(sol.t_events[0][0]) if ground else float(sol.t[-1])
-    Y = sol.y_events[0][0] if ground else sol.y[:, -1]
+    return ground, tau, np.array(sol.y_events[0][0] if ground else sol.y[:, -1])
+
+
+def _fly(case: Case, prm: np.ndarray, tol: float, wrt: tuple[str, ...]):
+    """The augmented flight of ``case`` by DOP853: ``(ground, tau, y, S)`` -- whether the
+    ground ended it, the time since launch at its end, the state there and ``S[:, i] =
+    dy/d(wrt[i])``."""
+    la = case.launch
+    y_a = np.array([la.x0, la.z0, la.u0, la.w0], dtype=float)
+    var = _system(wrt, _is_round(prm))[1]
+    Y0 = var.initial_state(y_a) if var is not None else y_a
+    ground, tau, Y = _integrate(prm, wrt, Y0, case.burn_time, tol)
     S = Y[4:].reshape(len(wrt), 4).T if wrt else np.zeros((4, 0))
     return ground, tau, np.array(Y[:4]), S
 
@@ -124,10 +151,30 @@ def _fly(case: Case, prm: np.ndarray, tol: float, wrt: tuple[str, ...]):
 def reference_jacobian(case: Case, tol: float, chains: Sequence[KeyChain],
                        wrt: tuple[str, ...]) -> tuple[bool, np.ndarray]:
     """:func:`.endpoint.end_jacobian` by the numeric reference: ``(ground, jacobian)``, whether
-    the flight of ``case`` (one stage, a regular start) ended on the ground (else at
-    burn-out) and the total derivatives, shape (8, len(chains)), of
+    the flight of ``case`` (one stage, a regular start, the flat or the round earth) ended on
+    the ground (else at burn-out) and the total derivatives, shape (8, len(chains)), of
     :data:`.endpoint.QUANTITIES` with respect to the keys of ``chains`` (``wrt``: the kernel
     quantities they move, :func:`.keys.internal_wrt`)."""
     prm = pack(case)
     end = _fly(case, prm, tol, wrt)
     return end[0], total_jacobian(case.launch.t0, prm, chains, wrt, end)
+
+
+def fly_arc(k: int, arc: Any, Y0: np.ndarray, *, wrt: tuple[str, ...],
+            tol: float) -> ArcEnd:
+    """The numeric reference's :data:`.multiarc.ArcFlyer`: arc ``k`` of the plan (its packed
+    parameters, its planned end) flown by DOP853 from the augmented state ``Y0`` with the
+    variational equations of ``wrt`` to its end or to the ground (the one event it locates)."""
+    ground, s, Y = _integrate(arc.prm, wrt, Y0, arc.t_b - arc.prm[I_T0], tol)
+    return ArcEnd(GROUND_ROW if ground else -1, s, Y,
+                  [Crossing(GROUND_ROW, s, Y)] if ground else [])
+
+
+def reference_arcs_jacobian(case: Case, arcs: Sequence, chain: FlightChain, tol: float
+                            ) -> tuple[int, np.ndarray, list[EventPoint]]:
+    """:func:`.multiarc.arcs_jacobian` by the numeric reference (no event but the ground):
+    the end of the flight of the planned ``arcs`` of ``case`` (the flat or the round earth),
+    each arc flown by :func:`fly_arc`, and the total derivatives of its end with respect to
+    the keys of ``chain``, composed arc to arc by :func:`.multiarc.compose_arcs`."""
+    fly = functools.partial(fly_arc, wrt=kernel_wrt(chain), tol=tol)
+    return compose_arcs(case, arcs, chain, fly)

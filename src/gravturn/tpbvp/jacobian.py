@@ -40,7 +40,7 @@ def scope(bmap: BurnoutMap, targets: Sequence[Target]) -> str:
     """Why the exact Jacobian of ``targets`` on ``bmap`` is not computed ('' if it is): a free
     parameter (``kick_deg``) or a target (the orbit of a round earth) the sensitivities do not
     differentiate, a method without them (I, II), a case outside their scope
-    (:func:`gravturn.sensitivities.check_case`: a round earth, a rail or a kick, ...)."""
+    (:func:`gravturn.sensitivities.check_case`: a rail or a kick, ...)."""
     for fp in bmap.free:
         if fp.name not in FREE:
             return f"free {fp.name}: no case key the sensitivities differentiate"
@@ -141,11 +141,8 @@ class ExactJacobian:
                     t_cut: float) -> list[np.ndarray]:
         """``d(x, z, u, w)/d(free)`` of each group of ``keys`` (summed over the group) at the
         end of the flight of ``case`` (which ends at ``t_cut``), by one sensitivity flight;
-        [] where the sensitivities refuse it (the numeric reference of several stages, a
-        flight that ends elsewhere)."""
+        [] where the sensitivities refuse it (a flight that ends elsewhere)."""
         bm = self.bmap
-        if bm.method == "numeric" and not case.single_stage:
-            return []  # (the reference differentiates one stage: refused after its flight)
         self.flights += 1
         bm.sensitivity_flights += 1
         try:
