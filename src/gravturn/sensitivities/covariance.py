@@ -164,8 +164,8 @@ def covariance(case, dispersions: Mapping[str, Any] | Sequence[tuple[str, Any]],
     Parameters
     ----------
     case : Case
-        What :func:`gravturn.sensitivity` takes (method III, stages of constant engines,
-        flat earth, a regular start).
+        What :func:`gravturn.sensitivity` takes (stages of constant engines, the flat or a
+        round earth, a regular start).
     dispersions : mapping or sequence of pairs
         As in :func:`gravturn.monte_carlo`: ``{"vehicle.thrust": ("normal", 1.5e5),
         "launch.gamma_deg": ("uniform", 79.5, 80.5)}`` (independent inputs).
