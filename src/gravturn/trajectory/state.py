@@ -8,7 +8,8 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-__all__ = ["State", "RoundState", "Earth", "on_earth", "ORBIT_QUANTITIES", "orbit_arrays"]
+__all__ = ["State", "RoundState", "Earth", "on_earth", "ORBIT_QUANTITIES", "orbit_arrays",
+           "orbit_formulas"]
 
 
 class State(NamedTuple):
@@ -81,23 +82,49 @@ ORBIT_QUANTITIES = {"speed_inertial": "m/s", "gamma_inertial_deg": "deg",
                     "apoapsis_alt": "m", "periapsis_alt": "m", "energy": "J/kg"}
 
 
+def orbit_formulas(mu, R, om, z, u, w, sqrt):
+    """The orbit formulas, written once over any arithmetic: numbers and numpy arrays
+    (:func:`orbit_arrays`, with ``sqrt`` guarded at 0) or the expressions of
+    :mod:`gravturn.engine` (whose symbolic derivatives give the sensitivities' orbit rows,
+    :mod:`gravturn.sensitivities.orbit_rows`).
+
+    ``r = R + z``, the inertial horizontal velocity ``u_i = u + om r``, the specific energy
+    ``E = (u_i^2 + w^2)/2 - mu/r``, the semi-latus rectum ``p = (r u_i)^2/mu`` and the
+    eccentricity ``e = sqrt(1 + 2 E p/mu)``.
+
+    Returns
+    -------
+    tuple
+        ``(u_i, E, p/(1 + e) - R, -mu/E - p/(1 + e) - R)``: the periapsis altitude and the
+        apoapsis altitude of the ellipse (the last meaningful for ``E < 0`` only; the
+        caller decides what an escape orbit's is).
+    """
+    r = R + z
+    ui = u + om * r
+    energy = 0.5 * (ui * ui + w * w) - mu / r
+    p = (r * ui) ** 2 / mu
+    e = sqrt(1.0 + 2.0 * energy * p / mu)
+    r_p = p / (1.0 + e)
+    return ui, energy, r_p - R, (-mu / energy - r_p) - R
+
+
+def _guarded_sqrt(a):
+    return np.sqrt(np.maximum(0.0, a))
+
+
 def orbit_arrays(earth: Earth, z, u, w) -> dict[str, np.ndarray]:
     """The :data:`ORBIT_QUANTITIES` of the states ``(z, u, w)`` (arrays, or numbers) over
     ``earth``: the inertial velocity ``(u + Om r, w)``, ``E = v_i^2/2 - mu/r``, the apsides of
-    the conic of angular momentum ``r u_i`` (:class:`RoundState`'s and a sweep's columns)."""
+    the conic of angular momentum ``r u_i`` (:func:`orbit_formulas`; :class:`RoundState`'s
+    and a sweep's columns); the apoapsis altitude inf on an escape orbit (``E >= 0``)."""
     z, u, w = (np.asarray(a, dtype=float) for a in (z, u, w))
-    r = earth.radius + z
-    ui = u + earth.rotation_rate * r
-    energy = 0.5 * (ui * ui + w * w) - earth.mu / r
-    p = (r * ui) ** 2 / earth.mu
-    e = np.sqrt(np.maximum(0.0, 1.0 + 2.0 * energy * p / earth.mu))
-    r_p = p / (1.0 + e)
     with np.errstate(divide="ignore", invalid="ignore"):
-        r_a = np.where(energy < 0.0, -earth.mu / energy - r_p, np.inf)
+        ui, energy, peri, apo = orbit_formulas(earth.mu, earth.radius, earth.rotation_rate,
+                                               z, u, w, _guarded_sqrt)
+        apo = np.where(energy < 0.0, apo, np.inf)[()]  # (a number for a number)
     return {"speed_inertial": np.hypot(ui, w),
             "gamma_inertial_deg": np.degrees(np.arctan2(w, ui)),
-            "apoapsis_alt": r_a - earth.radius, "periapsis_alt": r_p - earth.radius,
-            "energy": energy}
+            "apoapsis_alt": apo, "periapsis_alt": peri, "energy": energy}
 
 
 class RoundState(State):
