@@ -155,10 +155,12 @@ def test_rail_formulation_equals_the_reference_rail():
 
 # --- against an independent integration ------------------------------------------------------
 
-def _truth(case: gt.Case) -> dict[str, float]:
+def _truth(case: gt.Case, altitude: float | None = None) -> dict[str, float]:
     """The burn-out state of ``case`` (constant-thrust stages, coasts, a regular start) by an
     integration of the same model in Cartesian inertial coordinates (DOP853, rtol 1e-13),
-    converted to the round earth's coordinates and the orbit through it."""
+    converted to the round earth's coordinates and the orbit through it (the time, the
+    inertial speed, path angle and energy, the apsides from the eccentricity vector); with
+    ``altitude``, the state where the flight first rises through that altitude instead."""
     env, la = case.environment, case.launch
     mu, R, om = env.mu, env.radius, env.rotation_rate
 
@@ -182,7 +184,15 @@ def _truth(case: gt.Case) -> dict[str, float]:
 
     t, y = (_rise(case) if la.mode == "kick" else
             (la.t0, _cartesian(env, la.x0, la.z0, la.u0, la.w0, 0.0)))
+    rise = None
+    if altitude is not None:
+        def rise(t, y, *args):
+            return math.hypot(y[0], y[1]) - R - altitude
+        rise.terminal, rise.direction = True, 1.0
+    risen = False
     for k, st in enumerate(case.stages):
+        if risen:
+            break
         v = st.vehicle
         burn = v.propellant_mass / v.mass_flow - (t - la.t0 if k == 0 else 0.0)
         m_now = v.m0 - v.mass_flow * (t - la.t0) if k == 0 else v.m0
@@ -195,8 +205,11 @@ def _truth(case: gt.Case) -> dict[str, float]:
                     veh.cl * math.cos(a) - veh.cd * math.sin(a), math.cos(s), math.sin(s),
                     0.5 * env.rho0 * veh.area)
             sol = solve_ivp(f, (t, t + dur), y, method="DOP853", rtol=1e-13, atol=1e-9,
-                            args=args)
+                            args=args, events=rise)
             y, t = sol.y[:, -1], t + dur
+            if rise is not None and sol.t_events[0].size:  # (a terminal event: the end)
+                y, t, risen = sol.y_events[0][0], float(sol.t_events[0][0]), True
+                break
     P, V = y[:2], y[2:]
     r, ev, eh = frame(P)
     vrel = V - om * r * eh
@@ -208,7 +221,9 @@ def _truth(case: gt.Case) -> dict[str, float]:
     e = math.hypot(*e_vec)
     return {"x": R * theta, "z": r - R, "speed": math.hypot(u, w),
             "gamma_deg": math.degrees(math.atan2(w, u)), "speed_inertial": math.hypot(*V),
-            "apoapsis_alt": a_ * (1 + e) - R, "periapsis_alt": a_ * (1 - e) - R}
+            "apoapsis_alt": a_ * (1 + e) - R, "periapsis_alt": a_ * (1 - e) - R,
+            "t": t, "energy": energy,
+            "gamma_inertial_deg": math.degrees(math.atan2(V @ ev, V @ eh))}
 
 
 def _cartesian(env, x, z, u, w, t_rot):

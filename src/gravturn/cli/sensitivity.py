@@ -23,6 +23,7 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
         from ..report import to_json
         print(to_json(res.to_dict()))
     else:
-        print(res.table())
+        print(res.table(warnings=False))
     warn_each(res.trajectory.warnings)
+    warn_each(res.warnings)  # (an orbit quantity without derivatives: an escape orbit)
     return EXIT_OK

@@ -39,10 +39,12 @@ from .multiarc import arcs_jacobian
 from .reference import reference_jacobian
 from .second import end_hessian
 from .stage_keys import STAGE_KEY_UNITS, flight_chain, unit_of
-from .result import SensitivityResult
+from .orbit_rows import ORBIT_ROWS
+from .result import UNITS, SensitivityResult, quantities_of
 
 __all__ = ["sensitivity", "SensitivityResult", "covariance", "CovarianceResult", "QUANTITIES",
-           "QUANTITY_UNITS", "KEY_UNITS", "STAGE_KEY_UNITS", "check_case"]
+           "QUANTITY_UNITS", "ORBIT_ROWS", "UNITS", "KEY_UNITS", "STAGE_KEY_UNITS",
+           "check_case", "quantities_of"]
 
 _STEPS = 100_000  # the step budget (simulate's default)
 _SCOPE = "method III on stages of constant engines with a regular start"
@@ -133,11 +135,11 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     -------
     SensitivityResult
         ``.value(q)``, ``.d(q, key)``, ``.jacobian`` (quantities x wrt) of the end quantities
-        t, x, z, u, w, speed, gamma_deg, mass at burn-out of the last stage (the end of its
-        coast, if it has one), at ground impact or at a terminal event where the flight ends
-        there; total derivatives (the arcs' ends and the event times move with the keys), each
-        per unit of its key (per degree for ``*_deg``); ``.events`` and ``.event_d(name, q,
-        key)`` the same at every located event.
+        t, x, z, u, w, speed, gamma_deg, mass (round earth: and the orbit's, :mod:`.orbit_rows`,
+        ``.warnings`` naming a row without derivatives) at burn-out of the last stage (or its
+        coast's end), at ground impact or at a terminal event; total derivatives (the arcs'
+        ends and the event times move with the keys), per unit of each key (per degree for
+        ``*_deg``); ``.events`` and ``.event_d(name, q, key)`` the same at every event.
 
     Raises
     ------
@@ -160,11 +162,11 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     if _END_STATUS.get(min(row, 2), Status.EVENT) is not traj.status:
         raise IntegrationError("the flight with its sensitivities ended otherwise than the "
                                "plain flight (an end within rounding of burn-out)", traj)
-    values = np.array([getattr(traj.end, q) for q in QUANTITIES])
+    quantities = quantities_of(case.environment)  # (on a round earth with the orbit's)
+    values = np.array([getattr(traj.end, q) for q in quantities], dtype=float)
     values.flags.writeable = False
     jac.flags.writeable = False
-    found, ev_values, ev_jac = event_points(traj, located, points, QUANTITIES,
-                                            len(keys))
+    found, ev_values, ev_jac = event_points(traj, located, points, quantities, len(keys))
     return SensitivityResult(keys, units, values, jac, traj, method, tol, found, ev_values,
                              ev_jac, hessian=hess)
 

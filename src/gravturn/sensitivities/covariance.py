@@ -37,8 +37,7 @@ from ..simulation import simulate
 from ..cli_values import dispersion_text
 from ..sweeps.montecarlo import normalised_dispersions
 from ..trajectory import Recipe, Status
-from .endpoint import QUANTITIES, QUANTITY_UNITS
-from .result import SensitivityResult
+from .result import UNITS, SensitivityResult
 from .stage_keys import point_of  # (a later stage's m0 follows the stage before)
 
 __all__ = ["covariance", "CovarianceResult", "NONLINEARITY_LIMIT", "input_moments",
@@ -70,18 +69,21 @@ class CovarianceResult:
     ----------
     dispersions : dict
         The normalised dispersion of each key (in the order given).
-    mean : ndarray, shape (8,)
-        The end quantities at the inputs' means (order 1: the mean of a linear model).
-    cov : ndarray, shape (8, 8)
-        ``J diag(var) J^T``.
+    mean : ndarray, shape (n,)
+        The end quantities at the inputs' means (order 1: the mean of a linear model): the
+        sensitivity's :attr:`~SensitivityResult.quantities` (on a round earth with the orbit's).
+    cov : ndarray, shape (n, n)
+        ``J diag(var) J^T`` (nan in the row and column of a quantity without derivatives:
+        an escape orbit's apoapsis, :attr:`warnings`).
     sensitivity : SensitivityResult
         The derivatives at the inputs' means.
-    nonlinearity : ndarray, shape (8,)
+    nonlinearity : ndarray, shape (n,)
         Per quantity, the largest miss of the linear change at a sigma point, as a fraction
         of the quantity's 2-sigma band (0 for a quantity that does not vary).
     warnings : tuple of str
         One line for each key whose sigma points the linear model misses (or that end the
-        flight otherwise): Monte Carlo is needed there.
+        flight otherwise): Monte Carlo is needed there; and the sensitivity's own
+        (:attr:`SensitivityResult.warnings`).
     """
 
     dispersions: dict
@@ -91,8 +93,11 @@ class CovarianceResult:
     nonlinearity: np.ndarray
     warnings: tuple[str, ...]
 
-    #: The end quantities, in the rows of :attr:`mean` and :attr:`cov`.
-    quantities = QUANTITIES
+    @property
+    def quantities(self) -> tuple[str, ...]:
+        """The end quantities, in the rows of :attr:`mean` and :attr:`cov` (those of
+        :attr:`sensitivity`)."""
+        return self.sensitivity.quantities
 
     @property
     def std(self) -> np.ndarray:
@@ -124,9 +129,9 @@ class CovarianceResult:
         """The saved document: the head (``kind`` ``gravturn.covariance``, ``case``,
         ``settings``: what :func:`gravturn.rerun` reads), then the status, the means,
         standard deviations, covariance, nonlinearity and warnings."""
-        q = list(QUANTITIES)
+        q = list(self.quantities)
         body = {"status": self.status.value, "quantities": q,
-                "units": {k: QUANTITY_UNITS[k] for k in q},
+                "units": {k: UNITS[k] for k in q},
                 "mean": dict(zip(q, map(float, self.mean))),
                 "std": dict(zip(q, map(float, self.std))),
                 "cov": [[float(x) for x in row] for row in self.cov],
@@ -137,9 +142,10 @@ class CovarianceResult:
     def table(self, warnings: bool = True) -> str:
         """Mean, standard deviation and nonlinearity of each quantity, and (``warnings``) the
         warnings (the command prints them on stderr instead)."""
-        head = f"{'quantity':10s} {'mean':>16s} {'std':>14s}  unit   nonlinearity"
-        rows = [f"{q:10s} {self.mean[i]:16.10g} {self.std[i]:14.6g}  {QUANTITY_UNITS[q]:5s}  "
-                f"{self.nonlinearity[i]:10.2e}" for i, q in enumerate(QUANTITIES)]
+        w = max(10, max(map(len, self.quantities)))
+        head = f"{'quantity':{w}s} {'mean':>16s} {'std':>14s}  unit   nonlinearity"
+        rows = [f"{q:{w}s} {self.mean[i]:16.10g} {self.std[i]:14.6g}  {UNITS[q]:5s}  "
+                f"{self.nonlinearity[i]:10.2e}" for i, q in enumerate(self.quantities)]
         keys = ", ".join(f"{k} {_spec_text(s)}" for k, s in self.dispersions.items())
         kind = "linear" if self.sensitivity.order == 1 else "second-order"
         title = (f"{kind} covariance of {self.sensitivity.case.display_name} at the end of "
@@ -165,7 +171,7 @@ def covariance(case, dispersions: Mapping[str, Any] | Sequence[tuple[str, Any]],
     ----------
     case : Case
         What :func:`gravturn.sensitivity` takes (method III, stages of constant engines,
-        flat earth, a regular start).
+        a regular start; on a round earth the orbit quantities too, order 1).
     dispersions : mapping or sequence of pairs
         As in :func:`gravturn.monte_carlo`: ``{"vehicle.thrust": ("normal", 1.5e5),
         "launch.gamma_deg": ("uniform", 79.5, 80.5)}`` (independent inputs).
@@ -199,6 +205,7 @@ def covariance(case, dispersions: Mapping[str, Any] | Sequence[tuple[str, Any]],
         mean, cov = mean + d_mean, cov + d_cov
     miss, warnings = _sigma_point_check(at_mean, sens, (keys, means, moments),
                                         2.0 * np.sqrt(np.diag(cov)))
+    warnings = list(sens.warnings) + warnings  # (an orbit quantity without derivatives)
     for a in (mean, cov, miss):
         a.flags.writeable = False
     return CovarianceResult(specs, mean, cov, sens, miss, tuple(warnings))
@@ -225,7 +232,7 @@ def _sigma_point_check(at_mean, sens: SensitivityResult, inputs: tuple,
     keys, means, moments = inputs
     nominal = np.array(sens.values)
     varies = band > 1e-12 * np.maximum(np.abs(nominal), 1.0)
-    miss = np.zeros(len(QUANTITIES))
+    miss = np.zeros(len(sens.quantities))
     warnings = []
     for j, k in enumerate(keys):
         worst = 0.0
@@ -245,7 +252,9 @@ def _sigma_point_check(at_mean, sens: SensitivityResult, inputs: tuple,
                                 f"{tr.status.value}, the mean {sens.status.value}: the linear "
                                 f"covariance cannot be trusted; run a Monte Carlo")
                 continue
-            actual = np.array([getattr(tr.end, q) for q in QUANTITIES]) - nominal
+            with np.errstate(invalid="ignore"):  # (inf - inf: an escape orbit's apoapsis)
+                actual = np.array([getattr(tr.end, q) for q in sens.quantities],
+                                  dtype=float) - nominal
             step = point - means[j]
             linear = sens.jacobian[:, j] * step  # (order 2: the quadratic model's change)
             if sens.hessian is not None:

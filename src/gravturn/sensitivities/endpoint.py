@@ -29,6 +29,7 @@ from ..series.kernels import variational_kernel_address
 from .event_sensitivity import (GROUND_ROW, SPEED_ZERO_ROW, EventPoint, crossing_motion,
                                 crossings, event_table, row_gradient)
 from .keys import KeyChain
+from .orbit_rows import EARTH_PARAMS, with_orbit
 
 __all__ = ["QUANTITIES", "QUANTITY_UNITS", "columns_of", "end_jacobian", "end_row", "end_rows",
            "flight_jacobians", "key_matrix", "on_ground", "point_jacobian", "total_jacobian",
@@ -166,7 +167,8 @@ def point_jacobian(t0: float, prm: np.ndarray, chains: Sequence[KeyChain],
                    wrt: tuple[str, ...], at: tuple, grad: np.ndarray | None) -> np.ndarray:
     """:func:`total_jacobian` at ``at = (tau, y, S)``: the end of the burn (``grad`` None: the
     burn time moves it) or the crossing of an event function of gradient ``grad`` (its time
-    moves by :func:`~.event_sensitivity.crossing_motion`)."""
+    moves by :func:`~.event_sensitivity.crossing_motion`); on a round earth the rows of
+    :data:`~.orbit_rows.ORBIT_ROWS` below (:func:`~.orbit_rows.with_orbit`)."""
     tau, y, S = at
     Q = key_matrix(chains, wrt)
     dy = S @ Q  # at the fixed time
@@ -178,8 +180,11 @@ def point_jacobian(t0: float, prm: np.ndarray, chains: Sequence[KeyChain],
     d_m0 = Q[row["m0"]] if "m0" in row else 0.0
     d_c = Q[row["c"]] if "c" in row else 0.0
     c = float(prm[I_C])
-    return end_rows(np.array([ch.start for ch in chains]) + dtau, y, dy,
+    rows = end_rows(np.array([ch.start for ch in chains]) + dtau, y, dy,
                     d_m0 - tau * d_c - c * dtau)
+    # (on a round earth the orbit rows below: the earth keys move mu, R, om directly too)
+    d_earth = np.array([Q[row[p]] if p in row else np.zeros(len(chains)) for p in EARTH_PARAMS])
+    return with_orbit(rows, y, dy, prm, d_earth)
 
 
 def end_rows(dt: np.ndarray, y: np.ndarray, dy: np.ndarray, dmass) -> np.ndarray:

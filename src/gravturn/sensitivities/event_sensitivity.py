@@ -21,6 +21,7 @@ from ..errors import InputError, IntegrationError
 from ..simulation import check_events
 from ..model import Event
 from ..series import continuation as cont
+from ..trajectory.state import on_earth
 
 __all__ = ["GROUND_ROW", "SPEED_ZERO_ROW", "Crossing", "EventPoint", "check_events",
            "crossing_motion", "crossings", "dense_state", "event_points", "event_table",
@@ -114,7 +115,8 @@ def event_points(traj: Any, events: Sequence[Event], points: Sequence[EventPoint
                  quantities: Sequence[str], n_keys: int):
     """The fields of :class:`~.result.SensitivityResult` for the located events: ``(names and
     times, values, jacobians)`` -- the names, times and values of ``quantities`` of the plain
-    trajectory ``traj``'s event records (as the end values), the derivatives of the augmented
+    trajectory ``traj``'s event records (as the end values; on a round earth with the orbit
+    through each, :func:`gravturn.trajectory.state.on_earth`), the derivatives of the augmented
     flight's ``points`` (``n_keys`` columns); an IntegrationError where the two flights located other events."""
     names = [ev.GROUND, ev.SPEED_ZERO] + [e.name for e in events]
     located = tuple((r.name, float(r.t)) for r in traj.events)
@@ -122,8 +124,9 @@ def event_points(traj: Any, events: Sequence[Event], points: Sequence[EventPoint
         raise IntegrationError("the flight with its sensitivities located other events than "
                                "the plain flight (an event within rounding of an arc's end)",
                                traj)
-    values = np.array([[getattr(r.state, q) for q in quantities] for r in traj.events],
-                      dtype=float).reshape(len(located), len(quantities))
+    env = traj.case.environment  # (an event's state over a round earth: with its orbit)
+    values = np.array([[getattr(on_earth(r.state, env), q) for q in quantities]
+                       for r in traj.events], dtype=float).reshape(len(located), len(quantities))
     jac = np.array([p.jacobian for p in points], dtype=float).reshape(
         len(located), len(quantities), n_keys)
     values.flags.writeable = False

@@ -30,6 +30,7 @@ from ..series.formulations import ROUND
 from ..series.kernels import variational_kernel_address
 from .endpoint import columns_of, end_row, end_rows, variational_of
 from .event_sensitivity import EventPoint, crossing_motion, crossings, event_table, row_gradient
+from .orbit_rows import EARTH_PARAMS, with_orbit
 from .stage_keys import PARAMS, FlightChain
 
 __all__ = ["arcs_jacobian"]
@@ -60,8 +61,9 @@ class _ArcStart(NamedTuple):
 def _moved(var, a: _ArcStart, s: float, Y: np.ndarray, grad: np.ndarray | None):
     """The total derivatives at local time ``s`` of the arc ``a`` (augmented state ``Y``):
     the arc's end (``grad`` None: its length's chain moves it) or the crossing of an event of
-    gradient ``grad``.  Returns ``(rows, dy, ds)``: the rows of :data:`QUANTITIES`, the
-    state's and the local time's derivatives."""
+    gradient ``grad``.  Returns ``(rows, dy, ds)``: the rows of :data:`QUANTITIES` (and on a
+    round earth those of :data:`~.orbit_rows.ORBIT_ROWS`), the state's and the local time's
+    derivatives."""
     Phi = columns_of(var, Y)
     y = np.array(Y[:4])
     dy = Phi[:, :-4] @ a.dq + Phi[:, -4:] @ a.dy  # at the arc's fixed local time
@@ -71,7 +73,8 @@ def _moved(var, a: _ArcStart, s: float, Y: np.ndarray, grad: np.ndarray | None):
     dy = dy + np.outer(f, ds)
     c = float(a.arc.prm[I_C])
     d_m = a.chain.params[PARAMS.index("m0")] - s * a.chain.params[PARAMS.index("c")] - c * ds
-    return end_rows(a.dt + ds, y, dy, d_m), dy, ds
+    d_earth = a.chain.params[[PARAMS.index(p) for p in EARTH_PARAMS]]  # (the orbit rows')
+    return with_orbit(end_rows(a.dt + ds, y, dy, d_m), y, dy, a.arc.prm, d_earth), dy, ds
 
 
 def arcs_jacobian(case: Case, arcs: Sequence, chain: FlightChain, tol: float,

@@ -11,9 +11,22 @@ import numpy as np
 
 from ..errors import InputError
 from ..trajectory import Recipe, Status, Trajectory
+from ..trajectory.state import ORBIT_QUANTITIES
 from .endpoint import QUANTITIES, QUANTITY_UNITS
+from .orbit_rows import ORBIT_ROWS, orbit_warnings
 
-__all__ = ["SensitivityResult", "derivative_unit"]
+__all__ = ["SensitivityResult", "derivative_unit", "quantities_of", "UNITS"]
+
+#: The unit of every quantity a result can have: :data:`~.endpoint.QUANTITY_UNITS` and, on a
+#: round earth, those of the orbit (:data:`gravturn.trajectory.ORBIT_QUANTITIES`).
+UNITS = {**QUANTITY_UNITS, **ORBIT_QUANTITIES}
+
+
+def quantities_of(environment: Any) -> tuple[str, ...]:
+    """The end quantities of a flight in ``environment`` (a :class:`gravturn.Environment`):
+    :data:`~.endpoint.QUANTITIES`, and on a round earth the orbit's
+    (:data:`~.orbit_rows.ORBIT_ROWS`) after them."""
+    return QUANTITIES + ORBIT_ROWS if environment.round else QUANTITIES
 
 
 def derivative_unit(quantity_unit: str, key_unit: str) -> str:
@@ -36,12 +49,15 @@ class SensitivityResult:
         The case keys, as given.
     key_units : tuple of str
         The unit of each key.
-    values : ndarray, shape (8,)
-        The end quantities (:attr:`quantities`) of the plain flight, read-only.
-    jacobian : ndarray, shape (8, len(wrt))
+    values : ndarray, shape (n,)
+        The end quantities (:attr:`quantities`, ``n`` of them: 8, and 13 on a round earth)
+        of the plain flight, read-only (an escape orbit's ``apoapsis_alt`` is inf).
+    jacobian : ndarray, shape (n, len(wrt))
         ``jacobian[i, j] = d(quantities[i])/d(wrt[j])``, total derivatives (the end moves with
         the burn time or the ground-impact time), each per unit of its key (per degree for a
-        ``*_deg`` key); read-only.
+        ``*_deg`` key); read-only.  The rows of an orbit quantity that has no derivative are
+        nan: an escape orbit's ``apoapsis_alt`` (``energy >= 0``), a circular orbit's apsides
+        (:mod:`.orbit_rows`); :attr:`warnings` says so.
     trajectory : Trajectory
         The plain flight (:func:`gravturn.simulate` of the case, method, tolerance and
         events).
@@ -51,9 +67,9 @@ class SensitivityResult:
         The located events, in time order: ``(name, t)`` of each, as ``trajectory.events``
         (the case's and the caller's events, recorded or terminal, and the ground impact
         where the flight ends there); an event crossed several times once per crossing.
-    event_values : ndarray, shape (len(events), 8)
+    event_values : ndarray, shape (len(events), n)
         The quantities at each event (of the plain flight), read-only.
-    event_jacobians : ndarray, shape (len(events), 8, len(wrt))
+    event_jacobians : ndarray, shape (len(events), n, len(wrt))
         ``event_jacobians[e, i, j]``: the total derivative of ``quantities[i]`` at event ``e``
         with respect to ``wrt[j]`` (the event time moves with the keys); read-only.
     hessian : ndarray, shape (8, len(wrt), len(wrt)), or None
@@ -76,12 +92,32 @@ class SensitivityResult:
     hessian: np.ndarray | None = None
 
     def __post_init__(self) -> None:
+        n = len(self.quantities)
         if self.event_jacobians is None:  # no events: an empty array of the keys' width
-            object.__setattr__(self, "event_jacobians",
-                               np.zeros((0, len(QUANTITIES), len(self.wrt))))
+            object.__setattr__(self, "event_jacobians", np.zeros((0, n, len(self.wrt))))
+        if self.event_values.shape == (0, len(QUANTITIES)) != (0, n):  # (the default's)
+            object.__setattr__(self, "event_values", np.zeros((0, n)))
 
-    #: The end quantities, in the rows of :attr:`jacobian`.
-    quantities = QUANTITIES
+    @property
+    def quantities(self) -> tuple[str, ...]:
+        """The end quantities, in the rows of :attr:`jacobian`: t, x, z, u, w, speed,
+        gamma_deg, mass, and on a round earth speed_inertial, gamma_inertial_deg,
+        apoapsis_alt, periapsis_alt, energy (:func:`quantities_of`)."""
+        return quantities_of(self.case.environment)
+
+    @property
+    def warnings(self) -> tuple[str, ...]:
+        """One line for each point (the end, an event) where an orbit quantity's derivatives
+        are nan: an escape orbit's apoapsis, a circular orbit's apsides (:mod:`.orbit_rows`);
+        empty on a flat earth."""
+        if not self.case.environment.round:
+            return ()
+        points = [("the end", self.values, self.jacobian)] + [
+            (f"event {n} (t = {t:.10g} s)", self.event_values[e], self.event_jacobians[e])
+            for e, (n, t) in enumerate(self.events)]
+        q = self.quantities
+        return tuple(w for where, v, J in points for w in orbit_warnings(
+            where, dict(zip(q, map(float, v))), dict(zip(q, J))))
 
     @property
     def status(self) -> Status:
@@ -94,9 +130,10 @@ class SensitivityResult:
         return self.trajectory.case
 
     def _row(self, q: str) -> int:
-        if q not in QUANTITIES:
-            raise InputError("quantity", q, "one of " + ", ".join(QUANTITIES))
-        return QUANTITIES.index(q)
+        quantities = self.quantities
+        if q not in quantities:
+            raise InputError("quantity", q, "one of " + ", ".join(quantities))
+        return quantities.index(q)
 
     def value(self, q: str) -> float:
         """The end value of quantity ``q`` (one of :attr:`quantities`), in its unit
@@ -127,7 +164,7 @@ class SensitivityResult:
 
     def unit(self, q: str, key: str | None = None) -> str:
         """The unit of quantity ``q``, or with ``key`` that of ``d(q)/d(key)``."""
-        qu = QUANTITY_UNITS[QUANTITIES[self._row(q)]]
+        qu = UNITS[self.quantities[self._row(q)]]
         if key is None:
             return qu
         if key not in self.wrt:
@@ -190,12 +227,13 @@ class SensitivityResult:
         """The events of :meth:`to_dict` (none: no key, the document as before)."""
         if not self.events:
             return {}
+        quantities = self.quantities
         return {"events": [
             {"name": n, "t": float(t),
-             "values": {q: float(v) for q, v in zip(QUANTITIES, self.event_values[e])},
+             "values": {q: float(v) for q, v in zip(quantities, self.event_values[e])},
              "jacobian": {q: {k: float(self.event_jacobians[e, i, j])
                               for j, k in enumerate(self.wrt)}
-                          for i, q in enumerate(QUANTITIES)}}
+                          for i, q in enumerate(quantities)}}
             for e, (n, t) in enumerate(self.events)]}
 
     def _events_table(self) -> list[str]:
@@ -223,23 +261,28 @@ class SensitivityResult:
         """The saved document: the head (``kind`` ``gravturn.sensitivity``, ``case``,
         ``settings``: what :func:`gravturn.rerun` reads), then the status, the end values
         and the derivatives ``jacobian[quantity][key]`` with their units; where events were
-        located, ``events``: for each its ``name``, ``t``, ``values`` and ``jacobian``."""
+        located, ``events``: for each its ``name``, ``t``, ``values`` and ``jacobian``; where
+        an orbit quantity has no derivative, ``warnings`` (:attr:`warnings`; the JSON shows an
+        inf or nan as null)."""
+        quantities = self.quantities
         body = {
             "status": self.status.value,
-            "quantities": list(QUANTITIES),
+            "quantities": list(quantities),
             "wrt": list(self.wrt),
-            "values": {q: float(v) for q, v in zip(QUANTITIES, self.values)},
-            "units": {q: QUANTITY_UNITS[q] for q in QUANTITIES},
+            "values": {q: float(v) for q, v in zip(quantities, self.values)},
+            "units": {q: UNITS[q] for q in quantities},
             "key_units": dict(zip(self.wrt, self.key_units)),
             "jacobian": {q: {k: float(self.jacobian[i, j]) for j, k in enumerate(self.wrt)}
-                         for i, q in enumerate(QUANTITIES)},
+                         for i, q in enumerate(quantities)},
         }
         body.update(self._events_body())
+        if self.warnings:
+            body["warnings"] = list(self.warnings)
         if self.hessian is not None:
             body["hessian"] = {q: {k1: {k2: float(self.hessian[i, j1, j2])
                                         for j2, k2 in enumerate(self.wrt)}
                                    for j1, k1 in enumerate(self.wrt)}
-                               for i, q in enumerate(QUANTITIES)}
+                               for i, q in enumerate(self.quantities)}
         return self.recipe.document(self.case, body)
 
     def _grid(self, values: np.ndarray, jacobian: np.ndarray) -> list[str]:
@@ -248,18 +291,19 @@ class SensitivityResult:
         head = ["quantity", "value", "unit"] + [f"d/d {k} [per {u}]" if u != "1" else
                                                 f"d/d {k}" for k, u in
                                                 zip(self.wrt, self.key_units)]
-        rows = [[q, f"{values[i]:.10g}", QUANTITY_UNITS[q]] +
+        rows = [[q, f"{values[i]:.10g}", UNITS[q]] +
                 [f"{jacobian[i, j]:.8g}" for j in range(len(self.wrt))]
-                for i, q in enumerate(QUANTITIES)]
+                for i, q in enumerate(self.quantities)]
         widths = [max(len(r[c]) for r in [head] + rows) for c in range(len(head))]
         fmt = [(str.ljust if c in (0, 2) else str.rjust) for c in range(len(head))]
         return ["  ".join(fmt[c](r[c], widths[c]) for c in range(len(head))).rstrip()
                 for r in [head] + rows]
 
-    def table(self) -> str:
+    def table(self, warnings: bool = True) -> str:
         """The derivatives as a text table: a row per quantity (its end value and unit), a
         column per key (``d/d key``, per the key's unit); then the same at each recorded
-        event."""
+        event; and (``warnings``) the :attr:`warnings` (the command prints them on stderr
+        instead)."""
         t = self.trajectory
         end = {Status.BURNOUT: "burn-out", Status.GROUND_IMPACT: "ground impact"}.get(
             self.status) or f"event {self.events[-1][0]}"
@@ -267,7 +311,8 @@ class SensitivityResult:
                  f"(method {self.method}, tol {self.tol:g}); each derivative in the unit of "
                  f"its quantity per unit of its key")
         return "\n".join([title, ""] + self._grid(self.values, self.jacobian) +
-                         self._hessian_lines() + self._events_table())
+                         self._hessian_lines() + self._events_table() +
+                         [f"warning: {w}" for w in (self.warnings if warnings else ())])
 
     def _hessian_lines(self) -> list[str]:
         """With ``order=2``: a line per quantity of its second derivatives, a pair of keys
@@ -276,7 +321,7 @@ class SensitivityResult:
             return []
         out = ["", "second derivatives d2(quantity)/d(key1) d(key2):"]
         n = len(self.wrt)
-        for i, q in enumerate(QUANTITIES):
+        for i, q in enumerate(self.quantities):
             cells = [f"{self.wrt[a]},{self.wrt[b]} = {self.hessian[i, a, b] + 0.0:.8g}"
                      for a in range(n) for b in range(a, n)]
             out.append(f"  {q}: " + "; ".join(cells))
