@@ -221,3 +221,31 @@ def test_the_covariance_of_the_periapsis():
     assert d["units"]["energy"] == "J/kg" and d["quantities"] == list(cv.quantities)
     assert np.isfinite(cv.nonlinearity).all() and cv.warnings == ()
     assert "periapsis_alt" in cv.table()
+
+
+@pytest.mark.parametrize("state,earth", [
+    ((2.5e5, 6800.0, 800.0), (MU, RADIUS, OMEGA)),
+    ((8.0e4, 2200.0, 950.0), (MU, RADIUS, -OMEGA)),
+    ((3.0e5, 9500.0, 6000.0), (MU, RADIUS, OMEGA)),  # a hyperbola: no apoapsis
+])
+def test_the_partials_are_the_chain_rule_of_docs_theory(state, earth):
+    """The engine's partials of (u_i, E, z_p, z_a) equal the closed forms of docs/theory.md,
+    written here by hand, for each unit direction of (z, u, w, mu, R, om)."""
+    z, u, w = state
+    mu, R, om = earth
+    _, P = orbit_partials(earth, np.array([0.0, z, u, w]))
+    r = R + z
+    ui = u + om * r
+    E = 0.5 * (ui * ui + w * w) - mu / r
+    p = (r * ui) ** 2 / mu
+    e = math.sqrt(1.0 + 2.0 * E * p / mu)
+    for j, (dz, du, dw, dmu, dR, dom) in enumerate(np.eye(6)):
+        dr = dz + dR
+        dui = du + om * dr + r * dom
+        dE = ui * dui + w * dw + mu / r ** 2 * dr - dmu / r
+        dp = p * (2.0 * dr / r + 2.0 * dui / ui - dmu / mu)
+        de = (E * dp + p * dE) / (mu * e) - E * p * dmu / (mu ** 2 * e)
+        drp = dp / (1.0 + e) - p * de / (1.0 + e) ** 2
+        dza = -dmu / E + mu * dE / E ** 2 - drp - dR if E < 0.0 else math.nan
+        assert P[:, j] == pytest.approx([dui, dE, drp - dR, dza], rel=1e-12, abs=1e-300,
+                                        nan_ok=True), j

@@ -9,7 +9,7 @@ The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's
 :mod:`.event_sensitivity` (the same at the flight's events, from its dense output),
 :mod:`.reference` (the same by DOP853, ``method="numeric"``),
 :mod:`.stage_keys` and :mod:`.multiarc` (the same for a flight of several arcs: stages and
-coasts), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
+coasts), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
 (and the numeric reference on one stage) on the flat earth -- or a round one, by method III --
 in the exponential atmosphere, one
