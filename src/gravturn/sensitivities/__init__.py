@@ -9,7 +9,7 @@ The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's
 :mod:`.event_sensitivity` (the same at the flight's events, from its dense output),
 :mod:`.reference` (the same by DOP853, ``method="numeric"``),
 :mod:`.stage_keys` and :mod:`.multiarc` (the same for a flight of several arcs: stages and
-coasts), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
+coasts), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
 and the numeric reference on the flat or the round, rotating earth in the exponential
 atmosphere, one or more stages of constant engines (no schedule or pitch program) with coasts
@@ -40,10 +40,12 @@ from .multiarc import arcs_jacobian
 from .reference import reference_arcs_jacobian, reference_jacobian
 from .second import end_hessian
 from .stage_keys import STAGE_KEY_UNITS, flight_chain, unit_of
-from .result import SensitivityResult
+from .orbit_rows import ORBIT_ROWS
+from .result import UNITS, SensitivityResult, quantities_of
 
 __all__ = ["sensitivity", "SensitivityResult", "covariance", "CovarianceResult", "QUANTITIES",
-           "QUANTITY_UNITS", "KEY_UNITS", "STAGE_KEY_UNITS", "check_case"]
+           "QUANTITY_UNITS", "ORBIT_ROWS", "UNITS", "KEY_UNITS", "STAGE_KEY_UNITS",
+           "check_case", "quantities_of"]
 
 _STEPS = 100_000  # the step budget (simulate's default)
 _SCOPE = "stages of constant engines with a regular start"
@@ -131,11 +133,11 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     -------
     SensitivityResult
         ``.value(q)``, ``.d(q, key)``, ``.jacobian`` (quantities x wrt) of the end quantities
-        t, x, z, u, w, speed, gamma_deg, mass at burn-out of the last stage (the end of its
-        coast, if it has one), at ground impact or at a terminal event where the flight ends
-        there; total derivatives (the arcs' ends and the event times move with the keys), each
-        per unit of its key (per degree for ``*_deg``); ``.events`` and ``.event_d(name, q,
-        key)`` the same at every located event.
+        t, x, z, u, w, speed, gamma_deg, mass (round earth: and the orbit's, :mod:`.orbit_rows`,
+        ``.warnings`` naming a row without derivatives) at burn-out of the last stage (or its
+        coast's end), at ground impact or at a terminal event; total derivatives (the arcs'
+        ends and the event times move with the keys), per unit of each key (per degree for
+        ``*_deg``); ``.events`` and ``.event_d(name, q, key)`` the same at every event.
 
     Raises
     ------
@@ -167,13 +169,7 @@ def _general(case: Case, how: tuple, wrt: tuple, events: tuple) -> SensitivityRe
     if _END_STATUS.get(min(row, 2), Status.EVENT) is not traj.status:
         raise IntegrationError("the flight with its sensitivities ended otherwise than the "
                                "plain flight (an end within rounding of burn-out)", traj)
-    values = np.array([getattr(traj.end, q) for q in QUANTITIES])
-    values.flags.writeable = False
-    jac.flags.writeable = False
-    found, ev_values, ev_jac = event_points(traj, located, points, QUANTITIES,
-                                            len(keys))
-    return SensitivityResult(keys, units, values, jac, traj, method, tol, found, ev_values,
-                             ev_jac, hessian=hess)
+    return _result(traj, (method, tol), (keys, units), (jac, points, hess), located)
 
 
 def _lean(case: Case, tol: float, keys: tuple, names: tuple) -> SensitivityResult:
@@ -186,17 +182,27 @@ def _lean(case: Case, tol: float, keys: tuple, names: tuple) -> SensitivityResul
     if traj is None or traj.status not in (Status.BURNOUT, Status.GROUND_IMPACT):
         _plain_flight(case, "III", tol, (), ())  # (the general path's error, with its details)
     chains = chain_of(case, keys, names)
-    row, jac, points = flight_jacobians(run, chains, (), plain_flight(run, run.events, flown))
+    _, jac, points = flight_jacobians(run, chains, (), plain_flight(run, run.events, flown))
+    return _result(traj, ("III", tol), (keys, tuple(ch.unit for ch in chains)),
+                   (jac, points, None), ())
+
+
+def _result(traj, how: tuple, wrt: tuple, derivatives: tuple, located: tuple
+            ) -> SensitivityResult:
+    """The :class:`SensitivityResult` of the plain flight ``traj`` (``how = (method, tol)``,
+    ``wrt = (keys, their units)``) and its ``derivatives = (jacobian, event points, hessian
+    or None)``, ``located`` the events besides the always-on ones."""
+    (jac, points, hess), (keys, units) = derivatives, wrt
+    quantities = quantities_of(traj.case.environment)  # (on a round earth with the orbit's)
     end = traj.end
-    values = np.array([end.t, end.x, end.z, end.u, end.w, end.speed, end.gamma_deg, end.mass])
+    values = np.array([getattr(end, q) for q in quantities], dtype=float)
     values.flags.writeable = False
     jac.flags.writeable = False
-    units = tuple(ch.unit for ch in chains)
     if not points:
-        return SensitivityResult(keys, units, values, jac, traj, "III", tol)
-    found, ev_values, ev_jac = event_points(traj, (), points, QUANTITIES, len(keys))
-    return SensitivityResult(keys, units, values, jac, traj, "III", tol, found, ev_values,
-                             ev_jac)
+        return SensitivityResult(keys, units, values, jac, traj, *how, hessian=hess)
+    found, ev_values, ev_jac = event_points(traj, located, points, quantities, len(keys))
+    return SensitivityResult(keys, units, values, jac, traj, *how, found, ev_values, ev_jac,
+                             hessian=hess)
 
 
 def _plain_flight(case: Case, method: str, tol: float, extra: tuple, located: tuple):

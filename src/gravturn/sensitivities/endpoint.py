@@ -28,6 +28,7 @@ from .event_sensitivity import (GROUND_ROW, SPEED_ZERO_ROW, EventPoint, crossing
                                 crossings, event_table, row_gradient)
 from .keys import KeyChain
 from .tangent_flight import fly_tangents, split
+from .orbit_rows import EARTH_PARAMS, with_orbit
 
 __all__ = ["QUANTITIES", "QUANTITY_UNITS", "columns_of", "end_jacobian", "end_row", "end_rows",
            "flight_jacobians", "key_matrix", "key_motion", "on_ground", "plain_flight", "point_jacobian",
@@ -157,23 +158,30 @@ def point_jacobian(t0: float, prm: np.ndarray, chains: Sequence[KeyChain], at: t
     """:func:`total_jacobian` at ``at = (tau, y, dy)``, ``dy[:, k] = dy/d(key k)`` at the
     fixed time ``tau``: the end of the burn (``grad`` None: the burn time moves it) or the
     crossing of an event function of gradient ``grad`` (its time moves by
-    :func:`~.event_sensitivity.crossing_motion`); ``motion``: :func:`key_motion` of
-    ``chains``, if made already."""
+    :func:`~.event_sensitivity.crossing_motion`); on a round earth the rows of
+    :data:`~.orbit_rows.ORBIT_ROWS` below (:func:`~.orbit_rows.with_orbit`); ``motion``:
+    :func:`key_motion` of ``chains``, if made already."""
     tau, y, dy = at
-    burn, start, d_m0, d_c = key_motion(chains) if motion is None else motion
+    burn, start, d_m0, d_c, d_earth = key_motion(chains) if motion is None else motion
     f = np.empty(4)
     rhs(t0 + tau, y, prm, f)
     dtau = burn if grad is None else crossing_motion(grad, dy, f)
-    return end_rows(start + dtau, y, dy + f[:, None] * dtau,
-                    d_m0 - tau * d_c - float(prm[I_C]) * dtau)
+    dy = dy + f[:, None] * dtau
+    rows = end_rows(start + dtau, y, dy, d_m0 - tau * d_c - float(prm[I_C]) * dtau)
+    # (on a round earth the orbit rows below: the earth keys move mu, R, om directly too)
+    return with_orbit(rows, y, dy, prm, d_earth)
 
 
 def key_motion(chains: Sequence[KeyChain]) -> tuple[np.ndarray, ...]:
-    """``(burn, start, d_m0, d_c)``: for each key of ``chains`` the motion of the burn time
-    and of the launch time, and its derivatives of the launch mass and of the mass flow."""
+    """``(burn, start, d_m0, d_c, d_earth)``: for each key of ``chains`` the motion of the
+    burn time and of the launch time, its derivatives of the launch mass and of the mass
+    flow, and (3 rows) of the earth's ``mu``, ``R``, ``om``
+    (:data:`~.orbit_rows.EARTH_PARAMS`)."""
     return (np.array([ch.burn for ch in chains]), np.array([ch.start for ch in chains]),
             np.array([_moved(ch, "m0") for ch in chains]),
-            np.array([_moved(ch, "c") for ch in chains]))
+            np.array([_moved(ch, "c") for ch in chains]),
+            np.array([[_moved(ch, p) for ch in chains] for p in EARTH_PARAMS]).reshape(
+                len(EARTH_PARAMS), len(chains)))
 
 
 def _moved(chain: KeyChain, name: str) -> float:
