@@ -27,7 +27,7 @@ from ..series.tangents import end_rows as tangent_rows
 from .event_sensitivity import (GROUND_ROW, SPEED_ZERO_ROW, EventPoint, crossing_motion,
                                 crossings, event_table, row_gradient)
 from .keys import KeyChain
-from .tangent_flight import fly_tangents, split
+from .tangent_flight import fly_tangents, seeds_of, split
 from .orbit_rows import EARTH_PARAMS, with_orbit
 
 __all__ = ["QUANTITIES", "QUANTITY_UNITS", "columns_of", "end_jacobian", "end_row", "end_rows",
@@ -128,7 +128,8 @@ def flight_jacobians(run: PreparedRun, chains: Sequence[KeyChain], events: Seque
         flight = plain_flight(run, evt)
     st, n, B, tau, y, EVR = flight
     row = end_row(st, n, EVR)
-    tg = fly_tangents(run.code, run.order, run.prm, (B, n), run.y_a, chains)
+    tg = fly_tangents(run.code, run.order, run.prm, (B, n), run.y_a,
+                      lambda index: seeds_of(chains, index))
     grad = None if row < 0 else row_gradient(events, row, y)
     motion = key_motion(chains)
     jac = point_jacobian(run.t0, run.prm, chains, (tau, y, tg.end), grad, motion)

@@ -1,16 +1,20 @@
-"""The flight of several arcs (stages and coasts) augmented with its sensitivities, arc after
-arc, and the total derivatives of its end: the arc-to-arc composition that method III and the
-numeric reference share (:func:`compose_arcs`), each flying the arcs its own way (an
-:data:`ArcFlyer`: method III's step loop here, :class:`SeriesArcs`; DOP853 in
+"""The flight of several arcs (stages and coasts) with its sensitivities, arc after arc, and
+the total derivatives of its end: the arc-to-arc composition that method III and the numeric
+reference share (:func:`compose_arcs`), each flying the arcs its own way (an
+:data:`ArcFlyer`: method III's plain step loop and the keys' tangent columns over its
+segments here, :class:`SeriesArcs`; DOP853 with the variational equations in
 :mod:`.reference`).
 
 Each arc ``k`` of the plan (:func:`gravturn.flight.plan`) is flown in its local time
-``s = t - t_k`` by the variational equations of its parameters and of its initial state, which
-give at its end ``s_k`` the transition ``Phi_y = dy/dy_k`` and ``Phi_q = dy/dq_k`` at fixed
-``s``.  The arc is autonomous in ``s`` (its mass ``m0_k - c_k s``), so its start time's motion
-does not enter, and the total derivative of its end state is::
+``s = t - t_k``; the flyer gives, at any local time ``s`` of the arc, the state and its
+derivatives along each key at fixed ``s`` -- from the key's derivatives ``dy_k/dp`` of the
+arc's start state and ``dq_k/dp`` of its parameters (method III: one tangent column per key,
+seeded with both; the numeric reference: ``Phi_y dy_k/dp + Phi_q dq_k/dp`` from the
+transitions ``Phi_y = dy/dy_k``, ``Phi_q = dy/dq_k``).  The arc is autonomous in ``s`` (its
+mass ``m0_k - c_k s``), so its start time's motion does not enter, and the total derivative of
+its end state is::
 
-    dy_end/dp = Phi_y dy_k/dp + Phi_q dq_k/dp + f_k(s_k, y_end) ds_k/dp
+    dy_end/dp = (dy/dp at fixed s_k) + f_k(s_k, y_end) ds_k/dp
 
 with ``ds_k/dp`` the arc length's (burn time, coast time; :mod:`.stage_keys`) or, where the
 ground ends the arc, ``-(dz/dp)/(dz/dt)`` at fixed ``s`` (a terminal event's likewise,
@@ -26,18 +30,19 @@ from typing import Any, Callable, NamedTuple, Sequence
 import numpy as np
 
 from ..dynamics import I_C, I_T0, rhs
+from ..layout import I_ATM
 from ..model import Case
 from ..series import continuation as cont
 from ..series import warmup
-from ..series.formulations import ROUND
-from ..series.kernels import variational_kernel_address
-from .endpoint import columns_of, end_row, end_rows, variational_of
-from .event_sensitivity import (Crossing, EventPoint, crossing_motion, crossings, event_table,
-                                row_gradient)
+from ..series.kernels import arc_kernel_address
+from .endpoint import end_row, end_rows
+from .event_sensitivity import EventPoint, crossing_motion, crossings, event_table, row_gradient
 from .orbit_rows import EARTH_PARAMS, with_orbit
 from .stage_keys import PARAMS, FlightChain
+from .tangent_flight import fly_tangents, split
 
-__all__ = ["ArcEnd", "ArcFlyer", "SeriesArcs", "arcs_jacobian", "compose_arcs", "kernel_wrt"]
+__all__ = ["ArcEnd", "ArcPoint", "ArcStart", "ArcFlyer", "SeriesArcs", "arcs_jacobian",
+           "compose_arcs", "kernel_wrt"]
 
 _STATE = ("x", "z", "u", "w")
 
@@ -51,60 +56,31 @@ def kernel_wrt(chain: FlightChain) -> tuple[str, ...]:
     return tuple(p for p, m in zip(PARAMS, moved) if m) + _STATE
 
 
-class ArcEnd(NamedTuple):
-    """One arc flown with its variational equations (of :func:`kernel_wrt`'s quantities).
-
-    Attributes
-    ----------
-    row : int
-        The event-table row of the terminal event that ended the arc (the ground's,
-        :data:`~.event_sensitivity.GROUND_ROW`, or an event's); -1 at the arc's planned end.
-    s : float
-        The local time of the arc's end.
-    Y : ndarray
-        The augmented state there (the state, then its sensitivities).
-    crossings : list of Crossing
-        Every event located on the arc, in time order (the terminal one last).
-    """
+class ArcPoint(NamedTuple):
+    """A point of an arc's flight: the event-table ``row`` of the event located there (or
+    -1), the local time ``s``, the state ``y`` and ``dy[:, j]``, its derivative along key
+    ``j`` at fixed ``s``."""
 
     row: int
     s: float
-    Y: np.ndarray
-    crossings: list[Crossing]
+    y: np.ndarray
+    dy: np.ndarray
 
 
-#: ``fly(k, arc, Y0) -> ArcEnd``: arc ``k`` of the plan flown from the augmented initial state
-#: ``Y0`` with its variational equations, to its planned end or a terminal event.
-ArcFlyer = Callable[[int, Any, np.ndarray], ArcEnd]
+class ArcEnd(NamedTuple):
+    """One arc flown with its sensitivities: its ``end`` (an :class:`ArcPoint` whose row is
+    the terminal event's that ended the arc, the ground's or an event's, or -1 at its planned
+    end) and its ``crossings``, every event located on it in time order (the terminal one
+    last)."""
+
+    end: ArcPoint
+    crossings: list[ArcPoint]
 
 
-class SeriesArcs:
-    """Method III's :data:`ArcFlyer`: each arc by the one-trajectory step loop with the
-    compiled variational kernel of ``wrt`` on the case's earth, the events located in it, one
-    step budget ``max_steps`` for the whole flight."""
-
-    def __init__(self, case: Case, wrt: tuple[str, ...], tol: float, max_steps: int,
-                 events: Sequence = ()):
-        self.order = cont.order_for_tol(tol)
-        # (method III's kernel on the case's earth: the same state rows either way)
-        self.kernel = variational_kernel_address(
-            ROUND if case.environment.round else cont.METHOD_III, self.order, wrt)
-        warmup.state_loop(self.order)
-        self.tol, self.left, self.events = tol, max_steps, tuple(events)
-
-    def __call__(self, k: int, arc: Any, Y0: np.ndarray) -> ArcEnd:
-        job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], self.tol, self.order, self.left,
-                            np.ones(4), 8, k == 0)
-        st, n, B, s, Y, EVR = cont.propagate_state(self.kernel, cont.METHOD_III, Y0, arc.prm,
-                                                   job, event_table(self.events, arc.prm))
-        row = end_row(st, n, EVR)
-        self.left -= int(n)
-        return ArcEnd(row, float(s), Y, crossings(B, EVR))
-
-
-class _ArcStart(NamedTuple):
+class ArcStart(NamedTuple):
     """What the keys do at an arc's start: the arc, its chain, the derivatives ``dq`` of its
-    kernel parameters, ``dy`` of its initial state and ``dt`` of its start time."""
+    parameters (rows :data:`~.stage_keys.PARAMS`, a column per key), ``dy`` of its initial
+    state and ``dt`` of its start time."""
 
     arc: Any
     chain: Any
@@ -113,19 +89,60 @@ class _ArcStart(NamedTuple):
     dt: np.ndarray
 
 
-def _moved(var, a: _ArcStart, s: float, Y: np.ndarray, grad: np.ndarray | None):
-    """The total derivatives at local time ``s`` of the arc ``a`` (augmented state ``Y``):
-    the arc's end (``grad`` None: its length's chain moves it) or the crossing of an event of
-    gradient ``grad``.  Returns ``(rows, dy, ds)``: the rows of :data:`QUANTITIES` (and on a
-    round earth those of :data:`~.orbit_rows.ORBIT_ROWS`), the state's and the local time's
-    derivatives."""
-    Phi = columns_of(var, Y)
-    y = np.array(Y[:4])
-    dy = Phi[:, :-4] @ a.dq + Phi[:, -4:] @ a.dy  # at the arc's fixed local time
+#: ``fly(k, arc, y0, start) -> ArcEnd``: arc ``k`` of the plan flown from the state ``y0``
+#: with the derivatives of the keys (``start``, an :class:`ArcStart`), to its planned end or
+#: a terminal event.
+ArcFlyer = Callable[[int, Any, np.ndarray, ArcStart], ArcEnd]
+
+
+class SeriesArcs:
+    """Method III's :data:`ArcFlyer`: each arc by the one-trajectory step loop with the plain
+    kernel of its formulation (earth, air), the events located in it, one step budget
+    ``max_steps`` for the whole flight, then the keys' tangent columns over its segments
+    (:mod:`.tangent_flight`), seeded with the arc's ``dq`` and ``dy``."""
+
+    def __init__(self, tol: float, max_steps: int, events: Sequence = ()):
+        self.order = cont.order_for_tol(tol)
+        warmup.step_loop(self.order)
+        self.tol, self.left, self.events = tol, max_steps, tuple(events)
+
+    def __call__(self, k: int, arc: Any, y0: np.ndarray, start: ArcStart) -> ArcEnd:
+        job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], self.tol, self.order, self.left,
+                            np.ones(4), 8, k == 0)
+        prm, evt = arc.prm, event_table(self.events, arc.prm)
+        if prm[I_ATM] == 2.0:  # (the step loop switches the layer of its copy)
+            prm = prm.copy()
+        st, n, B, s, x, z, u, w, EVR = cont.propagate(
+            arc_kernel_address(cont.METHOD_III, self.order, prm), cont.METHOD_III, y0, prm,
+            job, evt)
+        row = end_row(st, n, EVR)
+        self.left -= int(n)
+        nk = start.dy.shape[1]
+
+        def seeds_for(index: dict[str, int]):
+            seeds = np.zeros((nk, len(index)))
+            for p, i in index.items():
+                if p in PARAMS:
+                    seeds[:, i] = start.dq[PARAMS.index(p)]
+            return seeds, start.dy.T
+
+        tg = fly_tangents(cont.METHOD_III, self.order, arc.prm, (B, n), y0, seeds_for)
+        points = [ArcPoint(c.row, c.s, c.Y[:4], split(c.Y[4:], nk))
+                  for c in crossings(tg.block, EVR)]
+        return ArcEnd(ArcPoint(row, float(s), np.array([x, z, u, w], dtype=float), tg.end),
+                      points)
+
+
+def _moved(a: ArcStart, at: ArcPoint, grad: np.ndarray | None):
+    """The total derivatives at the point ``at`` of the arc ``a``: the arc's end (``grad``
+    None: its length's chain moves it) or the crossing of an event of gradient ``grad``.
+    Returns ``(rows, dy, ds)``: the rows of :data:`QUANTITIES` (and on a round earth those of
+    :data:`~.orbit_rows.ORBIT_ROWS`), the state's and the local time's derivatives."""
+    s, y = at.s, at.y
     f = np.empty(4)
     rhs(a.arc.prm[I_T0] + s, y, a.arc.prm, f)
-    ds = a.chain.length if grad is None else crossing_motion(grad, dy, f)
-    dy = dy + np.outer(f, ds)
+    ds = a.chain.length if grad is None else crossing_motion(grad, at.dy, f)
+    dy = at.dy + f[:, None] * ds
     c = float(a.arc.prm[I_C])
     d_m = a.chain.params[PARAMS.index("m0")] - s * a.chain.params[PARAMS.index("c")] - c * ds
     d_earth = a.chain.params[[PARAMS.index(p) for p in EARTH_PARAMS]]  # (the orbit rows')
@@ -135,8 +152,8 @@ def _moved(var, a: _ArcStart, s: float, Y: np.ndarray, grad: np.ndarray | None):
 def compose_arcs(case: Case, arcs: Sequence, chain: FlightChain, fly: ArcFlyer,
                  events: Sequence = ()) -> tuple[int, np.ndarray, list[EventPoint]]:
     """The end of the flight of the planned ``arcs`` of ``case``, each flown by ``fly`` with
-    the variational equations of :func:`kernel_wrt` of ``chain`` (and ``events``: the case's
-    and the caller's), and the total derivatives of :data:`~.endpoint.QUANTITIES` with
+    the keys' derivatives (and ``events``: the case's and the caller's), and the total
+    derivatives of :data:`~.endpoint.QUANTITIES` with
     respect to the keys of ``chain``, composed arc to arc (module docstring).
 
     Returns
@@ -150,22 +167,18 @@ def compose_arcs(case: Case, arcs: Sequence, chain: FlightChain, fly: ArcFlyer,
     points : list of EventPoint
         The same at every located event, in time order (:mod:`.event_sensitivity`).
     """
-    wrt = kernel_wrt(chain)
-    rows = [PARAMS.index(p) for p in wrt[:-4]]
-    var = variational_of(wrt)
     la = case.launch
     y, dy = np.array([la.x0, la.z0, la.u0, la.w0], dtype=float), chain.y0
     dt = chain.start.copy()
     points: list[EventPoint] = []
     for k, (arc, ac) in enumerate(zip(arcs, chain.arcs)):
-        end = fly(k, arc, var.initial_state(y))
-        a = _ArcStart(arc, ac, ac.params[rows], dy, dt)
-        for c in end.crossings:
-            grad = row_gradient(events, c.row, c.Y[:4])
-            points.append(EventPoint(c.row, _moved(var, a, c.s, c.Y, grad)[0]))
-        y = np.array(end.Y[:4])
-        jac, dy, ds = _moved(var, a, end.s, end.Y, None if end.row < 0 else
-                             row_gradient(events, end.row, y))
+        a = ArcStart(arc, ac, ac.params, dy, dt)
+        flown = fly(k, arc, y, a)
+        for c in flown.crossings:
+            points.append(EventPoint(c.row, _moved(a, c, row_gradient(events, c.row, c.y))[0]))
+        end = flown.end
+        y = end.y
+        jac, dy, ds = _moved(a, end, None if end.row < 0 else row_gradient(events, end.row, y))
         dt = dt + ds
         if end.row >= 0 or k == len(arcs) - 1:
             return end.row, jac, points
@@ -179,5 +192,4 @@ def arcs_jacobian(case: Case, arcs: Sequence, chain: FlightChain, tol: float,
     planned ``arcs`` of ``case`` with ``events`` (the case's and the caller's), ``tol`` and
     the step budget ``max_steps``, and the total derivatives of its end and at every located
     event with respect to the keys of ``chain``."""
-    fly = SeriesArcs(case, kernel_wrt(chain), tol, max_steps, events)
-    return compose_arcs(case, arcs, chain, fly, events)
+    return compose_arcs(case, arcs, chain, SeriesArcs(tol, max_steps, events), events)

@@ -38,10 +38,10 @@ from ..series.job import METHOD_III
 from ..engine.llvm import SIGNATURE
 from ..series.kernels import variational_kernel_address
 from .endpoint import total_jacobian
-from .event_sensitivity import GROUND_ROW, Crossing, EventPoint
+from .event_sensitivity import GROUND_ROW, EventPoint
 from .keys import KeyChain
-from .multiarc import ArcEnd, compose_arcs, kernel_wrt
-from .stage_keys import FlightChain
+from .multiarc import ArcEnd, ArcPoint, ArcStart, compose_arcs, kernel_wrt
+from .stage_keys import PARAMS, FlightChain
 
 __all__ = ["reference_jacobian", "reference_arcs_jacobian", "augmented_rhs", "fly_arc",
            "sensitivity_atol"]
@@ -160,14 +160,20 @@ def reference_jacobian(case: Case, tol: float, chains: Sequence[KeyChain],
     return end[0], total_jacobian(case.launch.t0, prm, chains, wrt, end)
 
 
-def fly_arc(k: int, arc: Any, Y0: np.ndarray, *, wrt: tuple[str, ...],
+def fly_arc(k: int, arc: Any, y0: np.ndarray, start: ArcStart, *, wrt: tuple[str, ...],
             tol: float) -> ArcEnd:
     """The numeric reference's :data:`.multiarc.ArcFlyer`: arc ``k`` of the plan (its packed
-    parameters, its planned end) flown by DOP853 from the augmented state ``Y0`` with the
-    variational equations of ``wrt`` to its end or to the ground (the one event it locates)."""
+    parameters, its planned end) flown by DOP853 from the state ``y0`` with the variational
+    equations of ``wrt`` (:func:`.multiarc.kernel_wrt`: the parameters the keys move and the
+    initial state) to its end or to the ground (the one event it locates); the keys'
+    derivatives at fixed local time ``Phi_q dq + Phi_y dy`` from the transitions."""
+    Y0 = _system(wrt, _is_round(arc.prm))[1].initial_state(y0)
     ground, s, Y = _integrate(arc.prm, wrt, Y0, arc.t_b - arc.prm[I_T0], tol)
-    return ArcEnd(GROUND_ROW if ground else -1, s, Y,
-                  [Crossing(GROUND_ROW, s, Y)] if ground else [])
+    Phi = Y[4:].reshape(len(wrt), 4).T
+    rows = [PARAMS.index(p) for p in wrt[:-4]]
+    dy = Phi[:, :-4] @ start.dq[rows] + Phi[:, -4:] @ start.dy
+    end = ArcPoint(GROUND_ROW if ground else -1, s, np.array(Y[:4]), dy)
+    return ArcEnd(end, [end] if ground else [])
 
 
 def reference_arcs_jacobian(case: Case, arcs: Sequence, chain: FlightChain, tol: float

@@ -12,7 +12,7 @@ per formulation and order whatever the keys (:mod:`gravturn.engine.columns`).
 from __future__ import annotations
 
 import functools
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -23,22 +23,24 @@ from ..series.kernels import arc_code, column_kernel_address
 from ..series.tangents import tangent_sweep
 from .keys import KeyChain
 
-__all__ = ["STATE", "Tangents", "seeds_of", "with_tangents", "fly_tangents", "split"]
+__all__ = ["STATE", "Tangents", "params_of", "seeds_of", "with_tangents", "fly_tangents",
+           "split"]
 
 #: The state rows of method III's formulations, whose initial values a key may move.
 STATE = ("x", "z", "u", "w")
 
 
 @functools.lru_cache(maxsize=None)
-def _params(code: int) -> dict[str, int]:
+def params_of(code: int) -> dict[str, int]:
     """The index of each parameter of formulation ``code`` (its seeds' order)."""
     return {p: i for i, p in enumerate(FORMULATIONS[code]().params)}
 
 
-def seeds_of(chains: Sequence[KeyChain], code: int) -> tuple[np.ndarray, np.ndarray]:
-    """``(seeds, dy0)`` of the keys of ``chains`` for formulation ``code``: ``seeds[j, i] =
-    d(param i)/d(key j)``, ``dy0[j, r] = d(state r at the start)/d(key j)``."""
-    index = _params(code)
+def seeds_of(chains: Sequence[KeyChain], index: dict[str, int]
+             ) -> tuple[np.ndarray, np.ndarray]:
+    """``(seeds, dy0)`` of the keys of ``chains`` for a formulation of parameters ``index``
+    (:func:`params_of`): ``seeds[j, i] = d(param i)/d(key j)``, ``dy0[j, r] = d(state r at
+    the start)/d(key j)``."""
     seeds = np.zeros((len(chains), len(index)))
     dy0 = np.zeros((len(chains), len(STATE)))
     for j, ch in enumerate(chains):
@@ -75,18 +77,21 @@ class Tangents:
 
 
 def fly_tangents(code: int, order: int, prm: np.ndarray, flight: tuple, y0: np.ndarray,
-                 chains: Sequence[KeyChain]) -> Tangents:
-    """The tangents of the keys of ``chains`` over the plain flight ``flight = (BLOCK, n)``
-    (its segment blocks and their number) of an arc of method ``code`` (method III), series
-    ``order`` and packed parameters ``prm``, launched from the state ``y0``."""
+                 seeds_for: Callable[[dict[str, int]], tuple[np.ndarray, np.ndarray]]
+                 ) -> Tangents:
+    """The keys' tangents over the plain flight ``flight = (BLOCK, n)`` (its segment blocks
+    and their number) of an arc of method ``code`` (method III), series ``order`` and packed
+    parameters ``prm``, launched from the state ``y0``: ``seeds_for(index)`` gives the seeds
+    and initial tangents ``(seeds, dy0)`` of the keys for the arc's formulation of parameters
+    ``index`` (:func:`seeds_of`, :func:`params_of`)."""
     block, n = flight
     acode = arc_code(code, prm)
-    seeds, dy0 = seeds_of(chains, acode)
+    seeds, dy0 = seeds_for(params_of(acode))
     kernel = column_kernel_address(acode, order)
     warmup.tangent_loop(order, kernel)
     TB, yT = tangent_sweep(kernel, block, n, np.concatenate((y0, dy0.ravel())),
                            with_tangents(prm, seeds), order)
-    return Tangents(TB, split(yT, len(chains)))
+    return Tangents(TB, split(yT, seeds.shape[0]))
 
 
 def split(yT: np.ndarray, nkeys: int) -> np.ndarray:
