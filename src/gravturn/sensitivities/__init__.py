@@ -22,18 +22,20 @@ method III only, as are second derivatives).
 
 from __future__ import annotations
 
+import functools
 from typing import Any, Sequence
 
 import numpy as np
 
 from ..errors import InputError, IntegrationError
+from ..memo import memo_of
 from ..methods import METHODS
 from ..model import Case
 from ..flight import plan
 from ..prepared import fly_prepared, prepare, trajectory_of
 from ..simulation import check_method, check_tol, simulate
 from ..trajectory import Status
-from .endpoint import QUANTITIES, QUANTITY_UNITS, flight_jacobians, plain_flight
+from .endpoint import QUANTITIES, QUANTITY_UNITS, flight_jacobians, plain_flight, tangent_plan
 from .event_sensitivity import GROUND_ROW, EventPoint, check_events, event_points
 from .keys import KEY_UNITS, LAUNCH_UNITS, chain_of, check_wrt, internal_wrt, key_table
 from .multiarc import arcs_jacobian
@@ -148,15 +150,35 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         When the flight ends neither at burn-out nor on the ground nor at a terminal event
         (speed zero, a non-finite value, a step collapse or the step budget).
     """
-    method = check_case(case, method)
-    tol = check_tol(tol)
-    extra = check_events(events)
-    keys, names = check_wrt(case, wrt)
-    located = tuple(case.events) + extra
-    order = _check_order(order, method, case, located)
+    method, tol, (keys, names), (extra, located), order = _checked(case, wrt, method, tol,
+                                                                   order, events)
     if order == 1 and method == "III" and case.single_stage and not located:
         return _lean(case, tol, keys, names)
     return _general(case, (method, tol, order), (keys, names), (extra, located))
+
+
+def _checked(case: Any, wrt: Any, method: Any, tol: Any, order: Any, events: Any) -> tuple:
+    """:func:`sensitivity`'s arguments checked: ``(method, tol, (keys, names), (the caller's
+    events, all located), order)`` or an InputError; remembered per case for arguments that
+    can be (no events of the caller's, a key or a tuple of keys), checked once."""
+    try:
+        key = ("sensitivity arguments", wrt, method, tol, order) if events == () else None
+        hash(key)
+    except TypeError:  # (a list of keys, an array tolerance: checked every time)
+        key = None
+    memo = memo_of(case) if key is not None and isinstance(case, Case) else None
+    made = memo.get(key) if memo is not None else None
+    if made is None:
+        method = check_case(case, method)
+        tol = check_tol(tol)
+        extra = check_events(events)
+        keys, names = check_wrt(case, wrt)
+        located = tuple(case.events) + extra
+        made = (method, tol, (keys, names), (extra, located),
+                _check_order(order, method, case, located))
+        if memo is not None:
+            memo[key] = made
+    return made
 
 
 def _general(case: Case, how: tuple, wrt: tuple, events: tuple) -> SensitivityResult:
@@ -175,16 +197,23 @@ def _general(case: Case, how: tuple, wrt: tuple, events: tuple) -> SensitivityRe
 def _lean(case: Case, tol: float, keys: tuple, names: tuple) -> SensitivityResult:
     """:func:`sensitivity` of a one-stage flight without events by method III: one plain
     flight (simulate's own lean kernel call, which gives the trajectory too) and the keys'
-    tangents over its segments."""
-    run = prepare(case, "III", tol, _STEPS)
+    tangents over its segments; what does not change from call to call (the prepared run,
+    the keys' chains, seeds and units) made once per case, keys and tolerance."""
+    memo = memo_of(case)
+    made = memo.get(("lean sensitivity", tol, keys))
+    if made is None:
+        run = prepare(case, "III", tol, _STEPS)
+        chains = chain_of(case, keys, names)
+        made = memo[("lean sensitivity", tol, keys)] = (
+            run, chains, tangent_plan(run, chains), tuple(ch.unit for ch in chains))
+    run, chains, plan, units = made
     flown = fly_prepared(run)
     traj = trajectory_of(case, run, flown)
     if traj is None or traj.status not in (Status.BURNOUT, Status.GROUND_IMPACT):
         _plain_flight(case, "III", tol, (), ())  # (the general path's error, with its details)
-    chains = chain_of(case, keys, names)
-    _, jac, points = flight_jacobians(run, chains, (), plain_flight(run, run.events, flown))
-    return _result(traj, ("III", tol), (keys, tuple(ch.unit for ch in chains)),
-                   (jac, points, None), ())
+    _, jac, points = flight_jacobians(run, chains, (), plain_flight(run, run.events, flown),
+                                      plan)
+    return _result(traj, ("III", tol), (keys, units), (jac, points, None), ())
 
 
 def _result(traj, how: tuple, wrt: tuple, derivatives: tuple, located: tuple
@@ -199,10 +228,22 @@ def _result(traj, how: tuple, wrt: tuple, derivatives: tuple, located: tuple
     values.flags.writeable = False
     jac.flags.writeable = False
     if not points:
-        return SensitivityResult(keys, units, values, jac, traj, *how, hessian=hess)
+        return SensitivityResult(keys, units, values, jac, traj, *how, (),
+                                 _no_events(len(quantities), 0), _no_events(len(quantities),
+                                                                           len(keys)),
+                                 hessian=hess)
     found, ev_values, ev_jac = event_points(traj, located, points, quantities, len(keys))
     return SensitivityResult(keys, units, values, jac, traj, *how, found, ev_values, ev_jac,
                              hessian=hess)
+
+
+@functools.lru_cache(maxsize=64)
+def _no_events(nq: int, nk: int) -> np.ndarray:
+    """The read-only empty array of a result without events: ``(0, nq)`` values (``nk``
+    0) or ``(0, nq, nk)`` derivatives."""
+    a = np.zeros((0, nq) if nk == 0 else (0, nq, nk))
+    a.flags.writeable = False
+    return a
 
 
 def _plain_flight(case: Case, method: str, tol: float, extra: tuple, located: tuple):

@@ -27,11 +27,12 @@ from ..series.tangents import end_rows as tangent_rows
 from .event_sensitivity import (GROUND_ROW, SPEED_ZERO_ROW, EventPoint, crossing_motion,
                                 crossings, event_table, row_gradient)
 from .keys import KeyChain
-from .tangent_flight import fly_tangents, seeds_of, split
+from .tangent_flight import TangentPlan, seeds_of, split
 from .orbit_rows import EARTH_PARAMS, with_orbit
 
 __all__ = ["QUANTITIES", "QUANTITY_UNITS", "columns_of", "end_jacobian", "end_row", "end_rows",
            "flight_jacobians", "key_matrix", "key_motion", "on_ground", "plain_flight", "point_jacobian",
+           "tangent_plan",
            "total_jacobian",
            "variational_of"]
 
@@ -114,13 +115,15 @@ def end_jacobian(run: PreparedRun, chains: Sequence[KeyChain]) -> tuple[bool, np
 
 
 def flight_jacobians(run: PreparedRun, chains: Sequence[KeyChain], events: Sequence,
-                     flight: tuple | None = None) -> tuple[int, np.ndarray, list[EventPoint]]:
+                     flight: tuple | None = None, plan: tuple | None = None
+                     ) -> tuple[int, np.ndarray, list[EventPoint]]:
     """:func:`end_jacobian` of the flight of ``run`` with ``events`` (the case's and the
     caller's :class:`gravturn.Event`): ``(end, jacobian, points)`` -- the event-table row of
     the terminal event that ended it (-1: burn-out), the total derivatives of the end, and
     those at every located event (:mod:`.event_sensitivity`; the terminal one last).
     ``flight``: the plain flight (:func:`plain_flight`) with these events, if flown already;
-    the keys' tangents ride on its segments (:mod:`.tangent_flight`)."""
+    the keys' tangents ride on its segments (:mod:`.tangent_flight`); ``plan``: their
+    :func:`tangent_plan`, if made already."""
     if flight is None:
         # (the run's own table where it holds the always-on events only: the same rows)
         evt = run.events if not events and run.events.shape[0] == SPEED_ZERO_ROW + 1 else \
@@ -128,10 +131,9 @@ def flight_jacobians(run: PreparedRun, chains: Sequence[KeyChain], events: Seque
         flight = plain_flight(run, evt)
     st, n, B, tau, y, EVR = flight
     row = end_row(st, n, EVR)
-    tg = fly_tangents(run.code, run.order, run.prm, (B, n), run.y_a,
-                      lambda index: seeds_of(chains, index))
+    tplan, motion = tangent_plan(run, chains) if plan is None else plan
+    tg = tplan.sweep((B, n))
     grad = None if row < 0 else row_gradient(events, row, y)
-    motion = key_motion(chains)
     jac = point_jacobian(run.t0, run.prm, chains, (tau, y, tg.end), grad, motion)
     points = []
     for c in crossings(tg.block, EVR):
@@ -140,6 +142,13 @@ def flight_jacobians(run: PreparedRun, chains: Sequence[KeyChain], events: Seque
             run.t0, run.prm, chains, (c.s, yc, split(c.Y[4:], len(chains))),
             row_gradient(events, c.row, yc), motion)))
     return row, jac, points
+
+
+def tangent_plan(run: PreparedRun, chains: Sequence[KeyChain]) -> tuple:
+    """``(TangentPlan, key_motion)`` of the keys of ``chains`` on the flight of ``run``: what
+    :func:`flight_jacobians` makes before its sweep, to be made once for many flights."""
+    return (TangentPlan(run.code, run.order, run.prm, run.y_a,
+                        lambda index: seeds_of(chains, index)), key_motion(chains))
 
 
 def total_jacobian(t0: float, prm: np.ndarray, chains: Sequence[KeyChain],
@@ -168,7 +177,7 @@ def point_jacobian(t0: float, prm: np.ndarray, chains: Sequence[KeyChain], at: t
     rhs(t0 + tau, y, prm, f)
     dtau = burn if grad is None else crossing_motion(grad, dy, f)
     dy = dy + f[:, None] * dtau
-    rows = end_rows(start + dtau, y, dy, d_m0 - tau * d_c - float(prm[I_C]) * dtau)
+    rows = tangent_rows(start + dtau, y, dy, d_m0 - tau * d_c - float(prm[I_C]) * dtau)
     # (on a round earth the orbit rows below: the earth keys move mu, R, om directly too)
     return with_orbit(rows, y, dy, prm, d_earth)
 

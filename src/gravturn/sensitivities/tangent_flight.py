@@ -16,14 +16,14 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from ..layout import I_TANGENTS
+from ..layout import I_ATM, I_TANGENTS
 from ..series import warmup
 from ..series.formulations import FORMULATIONS
 from ..series.kernels import arc_code, column_kernel_address
 from ..series.tangents import tangent_sweep
 from .keys import KeyChain
 
-__all__ = ["STATE", "Tangents", "params_of", "seeds_of", "with_tangents", "fly_tangents",
+__all__ = ["STATE", "Tangents", "TangentPlan", "params_of", "seeds_of", "with_tangents", "fly_tangents",
            "split"]
 
 #: The state rows of method III's formulations, whose initial values a key may move.
@@ -76,6 +76,33 @@ class Tangents:
         self.block, self.end = block, end
 
 
+class TangentPlan:
+    """What a tangent sweep over an arc needs besides the plain flight, made once: the column
+    kernel of the arc's formulation, its parameters with the keys' tangent table, the state
+    and the keys' tangents at its start, the series order, the number of keys, and whether
+    the sweep switches layers (then it runs on a copy of the parameters)."""
+
+    __slots__ = ("kernel", "prm", "y0", "order", "nkeys", "layered")
+
+    def __init__(self, code: int, order: int, prm: np.ndarray, y0: np.ndarray,
+                 seeds_for: Callable[[dict[str, int]], tuple[np.ndarray, np.ndarray]]):
+        acode = arc_code(code, prm)
+        seeds, dy0 = seeds_for(params_of(acode))
+        self.kernel = column_kernel_address(acode, order)
+        warmup.tangent_loop(order, self.kernel)
+        self.prm = with_tangents(prm, seeds)
+        self.y0 = np.concatenate((y0, dy0.ravel()))
+        self.order, self.nkeys, self.layered = order, seeds.shape[0], prm[I_ATM] == 2.0
+
+    def sweep(self, flight: tuple) -> Tangents:
+        """The tangents over the plain flight ``flight = (BLOCK, n)`` (its segment blocks and
+        their number)."""
+        block, n = flight
+        prm = self.prm.copy() if self.layered else self.prm
+        TB, yT = tangent_sweep(self.kernel, block, n, self.y0, prm, self.order)
+        return Tangents(TB, split(yT, self.nkeys))
+
+
 def fly_tangents(code: int, order: int, prm: np.ndarray, flight: tuple, y0: np.ndarray,
                  seeds_for: Callable[[dict[str, int]], tuple[np.ndarray, np.ndarray]]
                  ) -> Tangents:
@@ -83,15 +110,8 @@ def fly_tangents(code: int, order: int, prm: np.ndarray, flight: tuple, y0: np.n
     and their number) of an arc of method ``code`` (method III), series ``order`` and packed
     parameters ``prm``, launched from the state ``y0``: ``seeds_for(index)`` gives the seeds
     and initial tangents ``(seeds, dy0)`` of the keys for the arc's formulation of parameters
-    ``index`` (:func:`seeds_of`, :func:`params_of`)."""
-    block, n = flight
-    acode = arc_code(code, prm)
-    seeds, dy0 = seeds_for(params_of(acode))
-    kernel = column_kernel_address(acode, order)
-    warmup.tangent_loop(order, kernel)
-    TB, yT = tangent_sweep(kernel, block, n, np.concatenate((y0, dy0.ravel())),
-                           with_tangents(prm, seeds), order)
-    return Tangents(TB, split(yT, seeds.shape[0]))
+    ``index`` (:func:`seeds_of`, :func:`params_of`); :class:`TangentPlan` made and swept."""
+    return TangentPlan(code, order, prm, y0, seeds_for).sweep(flight)
 
 
 def split(yT: np.ndarray, nkeys: int) -> np.ndarray:
