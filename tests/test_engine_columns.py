@@ -107,3 +107,22 @@ def test_no_column_is_the_plain_kernel():
     a = k.coefficients(0.7, np.concatenate((y, np.zeros(4))), P)[:4]
     b = plain.coefficients(0.7, y, prm)
     np.testing.assert_array_equal(a, b)  # the same recurrences, operation by operation
+
+
+def test_parameters_without_a_tangent_table_give_no_column():
+    # (the packed parameters' I_TANGENTS slot is 0: prm[0], the thrust, is no column count)
+    code, prm, y = _case("flat")
+    assert prm[I_TANGENTS] == 0.0
+    base = FORMULATIONS[code]()
+    prog = decompose(tangent_system(base))
+    k = compile_program(prog, ORDER, "cols_none", text=emit_columns(prog, Columns(base), ORDER,
+                                                                     "cols_none"))
+    C = np.full((8, ORDER + 1), 7.0)  # room for one column: it must stay untouched
+    W = np.zeros((8, ORDER + 1))
+    ptr = ctypes.POINTER(ctypes.c_double)
+    Y = np.concatenate((y, np.zeros(4)))
+    k.cfunc(0.7, Y.ctypes.data_as(ptr), ORDER, prm.ctypes.data_as(ptr), C.ctypes.data_as(ptr),
+            ORDER + 1, W.ctypes.data_as(ptr), ORDER + 1)
+    assert np.all(C[4:] == 7.0)
+    np.testing.assert_array_equal(C[:4], compile_program(decompose(base), ORDER, "plain_n")
+                                  .coefficients(0.7, y, prm))

@@ -16,8 +16,8 @@ seeds).  The tangent's right-hand side is the forward-mode derivative of the one
 Layout (the ABI of :mod:`.llvm`, scalar form): the state ``y`` is the base state, then
 ``S_0, S_1, ...`` of ``nbase`` rows each, and ``C`` the same rows; the number of columns and
 the seeds are read from the parameter vector's *tangent table*, which starts at
-``off = prm[I_TANGENTS]`` (:data:`gravturn.layout.I_TANGENTS`): ``prm[off]`` the number of
-columns, then for column ``j`` the seed of parameter ``i`` of the system (in
+``off = prm[I_TANGENTS]`` (:data:`gravturn.layout.I_TANGENTS`; 0, as packed, for none: no
+column): ``prm[off]`` the number of columns, then for column ``j`` the seed of parameter ``i`` of the system (in
 ``System.params`` order) at ``prm[off + 1 + j * nparams + i]`` (:func:`tangent_table`).  The
 system's outputs (the speed series) are written for the base only.
 
@@ -141,7 +141,10 @@ def emit_columns(prog: Program, cols: Columns, order: int, name: str = "columns"
             v = S[slot[1]][n] if slot[0] == "s" else (scalar(slot) if n == 0 else V.zero)
             b.store(v, b.gep(W, [b.add(base, ir.Constant(I64, n))]))
     off = b.fptosi(b.load(b.gep(prm, [ir.Constant(I64, I_TANGENTS)])), I64)
-    ncol = b.fptosi(b.load(b.gep(prm, [off])), I64)
+    # (no table -- the slot 0, as packed -- is no column: never prm[0] read as a count)
+    has = b.icmp_signed(">", off, ir.Constant(I64, 0))
+    ncol = b.select(has, b.fptosi(b.load(b.gep(prm, [b.select(has, off, ir.Constant(I64, 0))])),
+                                  I64), ir.Constant(I64, 0))
     base_inv = dict(inv0)
 
     def column(j, _acc):
