@@ -8,6 +8,16 @@ import numpy as np
 #: The vehicle and environment keys that :func:`system` can take as runtime parameters
 #: (``hy.par[i]`` in the order given), for Monte Carlo runs over them.
 PAR_KEYS = ("vehicle.thrust", "vehicle.cd", "environment.scale_height")
+#: Every constant of eq (1) that :func:`system` can take as a runtime parameter (``keys=``).
+EQ_KEYS = ("vehicle.m0", "vehicle.thrust", "vehicle.mass_flow", "vehicle.area", "vehicle.cd",
+           "vehicle.cl", "vehicle.alpha_deg", "vehicle.eps_deg", "environment.rho0",
+           "environment.g", "environment.scale_height")
+#: The launch keys :func:`runner` differentiates by seeding the variational state (they move
+#: the launch state ``u0 = speed cos(gamma)``, ``w0 = speed sin(gamma)``, not eq (1)).
+LAUNCH_KEYS = ("launch.gamma_deg", "launch.speed")
+#: Keys that move only the burn-out time ``t1 = t0 + propellant_mass / mass_flow``: their
+#: derivatives are ``f(t1) dt1/dkey`` (:func:`total_derivatives`), no integration.
+END_KEYS = ("vehicle.propellant_mass",)
 
 
 def available() -> bool:
@@ -18,31 +28,122 @@ def available() -> bool:
     return True
 
 
-def system(case, pars=False):
+def key_value(case, key):
+    """The value of the case key ``key`` (``section.name``) of a one-stage ``case``."""
+    section, name = key.split(".")
+    return float(getattr(getattr(case, section), name))
+
+
+def system(case, pars=False, keys=None):
     """heyoka ODE system ``[(x, u), (z, w), (u, du/dt), (w, dw/dt)]`` of the case's vehicle, or
-    None when heyoka is not installed.  ``pars=True``: the thrust, the drag coefficient and the
-    scale height are the runtime parameters ``hy.par[0..2]`` (:data:`PAR_KEYS`) instead of the
-    case's constants; everything else is the case's."""
+    None when heyoka is not installed.  ``keys`` (any of :data:`EQ_KEYS`): the runtime
+    parameters ``hy.par[0..]`` in that order instead of the case's constants; ``pars=True``
+    is ``keys=PAR_KEYS`` (the thrust, the drag coefficient and the scale height); everything
+    else is the case's."""
     if not available():
         return None
     import heyoka as hy
     from gravturn.model import cos_sin_deg
+    keys = PAR_KEYS if pars else tuple(keys or ())
+    bad = [k for k in keys if k not in EQ_KEYS]
+    if bad:
+        raise ValueError(f"not a constant of eq (1): {bad}; allowed: {EQ_KEYS}")
+    p = {k: hy.par[i] for i, k in enumerate(keys)}
+
+    def c(key):
+        return p.get(key, key_value(case, key))
+
     v, e, la = case.vehicle, case.environment, case.launch
     x, z, u, w = hy.make_vars("x", "z", "u", "w")
-    if pars:
-        thrust, cd, hs = hy.par[0], hy.par[1], hy.par[2]
+    cd, cl = c("vehicle.cd"), c("vehicle.cl")
+    if "vehicle.alpha_deg" in p:
+        rad = p["vehicle.alpha_deg"] * (np.pi / 180)
+        A, B = cd * hy.cos(rad) + cl * hy.sin(rad), cl * hy.cos(rad) - cd * hy.sin(rad)
+    elif "vehicle.cd" in p or "vehicle.cl" in p:
         ca_, sa_ = cos_sin_deg(v.alpha_deg)
-        A, B = cd * ca_ + v.cl * sa_, v.cl * ca_ - cd * sa_  # Vehicle.aero_AB
+        A, B = cd * ca_ + cl * sa_, cl * ca_ - cd * sa_  # Vehicle.aero_AB
     else:
-        thrust, hs = v.thrust, e.scale_height
         A, B = v.aero_AB
-    ca, sa = v.thrust_cos_sin
+    if "vehicle.alpha_deg" in p or "vehicle.eps_deg" in p:
+        rad = (c("vehicle.alpha_deg") + c("vehicle.eps_deg")) * (np.pi / 180)
+        ca, sa = hy.cos(rad), hy.sin(rad)
+    else:
+        ca, sa = v.thrust_cos_sin
+    thrust, hs = c("vehicle.thrust"), c("environment.scale_height")
     sp = hy.sqrt(u * u + w * w)
-    m = v.m0 - v.mass_flow * (hy.time - la.t0)
-    k = 0.5 * e.rho0 * v.area * hy.exp(-(z - la.z0) / hs) * sp
+    m = c("vehicle.m0") - c("vehicle.mass_flow") * (hy.time - la.t0)
+    k = 0.5 * c("environment.rho0") * c("vehicle.area") * hy.exp(-(z - la.z0) / hs) * sp
     return [(x, u), (z, w),
             (u, (thrust * (ca * u - sa * w) / sp - k * (A * u + B * w)) / m),
-            (w, (thrust * (sa * u + ca * w) / sp - k * (A * w - B * u)) / m - e.g)]
+            (w, (thrust * (sa * u + ca * w) / sp - k * (A * w - B * u)) / m - c("environment.g"))]
+
+
+def runner(case, tol, keys=(), compact_mode=False, **options):
+    """A function that integrates ``case`` from its launch state at ``case.launch.t0`` to
+    burn-out ``case.t1`` with one ``taylor_adaptive`` at ``tol`` (time and state re-set at
+    each call) and returns its final state.  ``keys`` (any of :data:`EQ_KEYS` and
+    :data:`LAUNCH_KEYS`): the first-order variational equations too (``var_ode_sys``), one
+    column of four rows (x, z, u, w) per key: the keys of eq (1) as runtime parameters, the
+    launch keys as parameters eq (1) does not contain whose columns start at the launch
+    state's derivatives (``state[4:].reshape(4, n)`` at the end: the fixed-time derivatives,
+    columns in the order of ``run.keys``, eq (1)'s first).  ``run.order``: heyoka's order;
+    ``run.steps()``: the number of steps of a run.  ``options``: more keywords of
+    ``taylor_adaptive``."""
+    import heyoka as hy
+    from gravturn.model import cos_sin_deg
+    eq = [k for k in keys if k in EQ_KEYS]
+    launch = [k for k in keys if k in LAUNCH_KEYS]
+    if len(eq) + len(launch) != len(keys):
+        raise ValueError(f"keys outside {EQ_KEYS + LAUNCH_KEYS}: {keys}")
+    la = case.launch
+    y0 = np.array([la.x0, la.z0, la.u0, la.w0])
+    sys_ = system(case, keys=eq)
+    pars = [key_value(case, k) for k in eq]
+    if keys:
+        n = len(keys)
+        seeds = np.zeros((4, n))
+        cg, sg = cos_sin_deg(la.gamma_deg)
+        for j, k in enumerate(launch, start=len(eq)):
+            seeds[2:, j] = ((-sg * la.speed * np.pi / 180, cg * la.speed * np.pi / 180)
+                            if k == "launch.gamma_deg" else (cg, sg))
+        y0 = np.concatenate((y0, seeds.ravel()))
+        sys_ = hy.var_ode_sys(sys_, [hy.par[i] for i in range(n)], order=1)
+    ta = hy.taylor_adaptive(sys_, y0, time=la.t0, tol=tol, pars=pars, compact_mode=compact_mode,
+                            **options)
+    # the end time taken once: Case.t1 is a property that costs about 5 us (the stage's burn
+    # time), which the timed run would otherwise charge to heyoka
+    t0, t1 = la.t0, case.t1
+
+    def run():
+        ta.time = t0
+        ta.state[:] = y0
+        ta.propagate_until(t1)
+        return ta.state
+
+    def steps():
+        ta.time = t0
+        ta.state[:] = y0
+        return ta.propagate_until(t1)[3]
+
+    run.order, run.keys, run.pars, run.steps = ta.order, tuple(eq + launch), np.array(pars), steps
+    return run
+
+
+def total_derivatives(case, run, keys):
+    """``(4, len(keys))`` derivatives of the burn-out state ``(x, z, u, w)`` of ``case`` with
+    respect to ``keys`` from the final state of ``run`` (:func:`runner` with the keys other
+    than :data:`END_KEYS`): its fixed-time columns plus the end's motion ``f(t1) dt1/dkey``
+    (``t1 = t0 + propellant_mass / mass_flow``) for the mass flow and the propellant mass."""
+    import heyoka as hy
+    state = run()
+    fixed = dict(zip(run.keys, state[4:].reshape(4, -1).T))
+    x, z, u, w = hy.make_vars("x", "z", "u", "w")
+    f = hy.cfunc([rhs for _, rhs in system(case, keys=run.keys[:len(run.pars)])], [x, z, u, w])
+    v = case.vehicle
+    f1 = f(state[:4], pars=run.pars, time=case.t1)
+    dt1 = {"vehicle.mass_flow": -v.propellant_mass / v.mass_flow ** 2,
+           "vehicle.propellant_mass": 1 / v.mass_flow}
+    return np.stack([fixed.get(k, 0.0) + f1 * dt1.get(k, 0.0) for k in keys], axis=1)
 
 
 def initial_states(case, angles_deg):

@@ -32,23 +32,9 @@ def rel_err(y):
 
 
 def heyoka_runner(case, tol):
-    sys_ = _heyoka.system(case)
-    if sys_ is None:
-        return None
-    import heyoka as hy
-    la = case.launch
-    y0 = [la.x0, la.z0, la.u0, la.w0]
-    ta = hy.taylor_adaptive(sys_, y0, time=la.t0, tol=tol)
-    # the end time taken once: Case.t1 is a property that costs about 5 us (the stage's burn
-    # time), which the timed run would otherwise charge to heyoka
-    t0, t1 = la.t0, case.t1
-
-    def run():
-        ta.time = t0
-        ta.state[:] = y0
-        ta.propagate_until(t1)
-        return ta.state
-    return run
+    """heyoka's run of ``case`` to burn-out at ``tol`` (:func:`_heyoka.runner`), or None when
+    heyoka is not installed."""
+    return _heyoka.runner(case, tol) if _heyoka.available() else None
 
 
 def main():
