@@ -8,8 +8,9 @@ On the paper-regular case to burn-out (method III), gravturn at two levels, and 
 
 - the loops: the tangent sweep (``tangent_sweep``: the column kernel, one tangent column per
   key, over the plain flight's stored segments) against the plain step loop ``propagate``
-  (the one kernel call of ``gt.simulate``'s prepared run); then the plain loop, the sweep and
-  the total derivatives of the end together (``flight_jacobians``: the motion of the end);
+  (the one kernel call of ``gt.simulate``'s prepared run); the plain loop then the sweep
+  (the two loops); then the plain loop, the sweep and the total derivatives of the end
+  together (``flight_jacobians``: the motion of the end);
 - the API: ``gt.sensitivity(case, keys)`` (the key checks, its one plain flight, which gives
   its trajectory too, the tangents, the end's derivatives, the result) against
   ``gt.simulate(case)``;
@@ -114,6 +115,9 @@ def gravturn_contenders(case, tol):
         out.append((f"n={n:2d}: tangent sweep over the plain loop's {flown[1]} segments",
                     lambda k=kernel, y=y0, p=prm_t: tangent_sweep(
                         k, flown[2], flown[1], y, p, run.order), loop))
+        out.append((f"n={n:2d}: plain loop, then the tangent sweep (the two loops)",
+                    lambda k=kernel, y=y0, p=prm_t: (plain_loop(), tangent_sweep(
+                        k, flown[2], flown[1], y, p, run.order)), loop))
         out.append((f"n={n:2d}: plain loop + tangents + end derivatives",
                     lambda c=chains: flight_jacobians(run, c, (), plain_flight(
                         run, run.events)), loop))
@@ -143,6 +147,8 @@ def summary(names, T):
         print(f"       heyoka var_ode_sys ({mode}) {best[var[mode]] / best[hp]:.2f} heyoka plain "
               f"runs (fast_math: {fm:.2f} of its plain runs)")
         ratio(T, sens, var[mode], f"gt.sensitivity's throughput / heyoka var_ode_sys's ({mode})")
+        ratio(T, k[f"n={n:2d}: plain loop, then the tangent sweep (the two loops)"], var[mode],
+              "gravturn's two loops / heyoka's")
         ratio(T, loops, var[mode], "gravturn's loop + tangents + end derivatives / heyoka's")
         ratio(T, sens, var["fast_math"], "gt.sensitivity / heyoka var_ode_sys fast_math")
 
