@@ -75,7 +75,8 @@ def heyoka_contenders(case, tol):
     ``gt.sensitivity``'s."""
     plain = {"": _heyoka.runner(case, tol), " fast_math": _heyoka.runner(case, tol,
                                                                          fast_math=True)}
-    print(f"heyoka tol {tol:g}: plain order {plain[''].order}, {plain[''].steps()} steps")
+    print(f"heyoka tol {tol:g}: plain order {plain[''].order}, {plain[''].steps()} steps; "
+          "d(x, z, u, w)/dkey at burn-out, largest difference over the column's largest:")
     out = [(f"heyoka plain{m}", run, f"heyoka plain{m}") for m, run in plain.items()]
     for n, keys in KEYS.items():
         hk = [k for k in keys if k not in _heyoka.END_KEYS]
@@ -85,10 +86,9 @@ def heyoka_contenders(case, tol):
             run = _heyoka.runner(case, tol, hk, **options)
             D = _heyoka.total_derivatives(case, run, keys)
             err = np.abs(D - G).max(axis=0) / np.abs(G).max(axis=0)
-            print(f"  n={n:2d} var_ode_sys, {name:11s}: {len(hk)} columns, dimension "
-                  f"{4 * (1 + len(hk))}, order {run.order}, {run.steps()} steps; d(x,z,u,w)/dkey "
-                  f"against gt.sensitivity: largest relative difference {err.max():.1e} "
-                  f"({keys[int(err.argmax())]})")
+            print(f"  n={n:2d} var_ode_sys, {name:11s}: {len(hk)} columns (dimension "
+                  f"{4 * (1 + len(hk))}), order {run.order}, {run.steps()} steps; against "
+                  f"gt.sensitivity {err.max():.1e} ({keys[int(err.argmax())]})")
             out.append((f"n={n:2d}: heyoka var_ode_sys, {name}", run,
                         "heyoka plain fast_math" if "fast_math" in options else "heyoka plain"))
     return out
