@@ -41,9 +41,9 @@ import numpy as np  # noqa: E402
 
 import gravturn as gt  # noqa: E402
 from gravturn.prepared import fly_prepared, prepare  # noqa: E402
-from gravturn.sensitivities.endpoint import flight_jacobians, plain_flight  # noqa: E402
+from gravturn.sensitivities.endpoint import flight_jacobians, plain_flight, tangent_plan  # noqa: E402
 from gravturn.sensitivities.keys import chain_of, check_wrt  # noqa: E402
-from gravturn.sensitivities.tangent_flight import seeds_of, with_tangents  # noqa: E402
+from gravturn.sensitivities.tangent_flight import params_of, seeds_of, with_tangents  # noqa: E402
 from gravturn.series import continuation as cont  # noqa: E402
 from gravturn.series.kernels import arc_code, column_kernel_address  # noqa: E402
 from gravturn.series.tangents import tangent_sweep  # noqa: E402
@@ -108,7 +108,7 @@ def gravturn_contenders(case, tol):
     code = arc_code(run.code, run.prm)
     for n, keys in KEYS.items():
         chains = chain_of(case, *check_wrt(case, keys))
-        seeds, dy0 = seeds_of(chains, code)
+        seeds, dy0 = seeds_of(chains, params_of(code))
         kernel = column_kernel_address(code, run.order)
         prm_t = with_tangents(run.prm, seeds)
         y0 = np.concatenate((run.y_a, dy0.ravel()))
@@ -118,9 +118,10 @@ def gravturn_contenders(case, tol):
         out.append((f"n={n:2d}: plain loop, then the tangent sweep (the two loops)",
                     lambda k=kernel, y=y0, p=prm_t: (plain_loop(), tangent_sweep(
                         k, flown[2], flown[1], y, p, run.order)), loop))
+        plan = tangent_plan(run, chains)
         out.append((f"n={n:2d}: plain loop + tangents + end derivatives",
-                    lambda c=chains: flight_jacobians(run, c, (), plain_flight(
-                        run, run.events)), loop))
+                    lambda c=chains, p=plan: flight_jacobians(run, c, (), plain_flight(
+                        run, run.events), p), loop))
         out.append((f"n={n:2d}: gt.sensitivity", lambda k=keys: gt.sensitivity(
             case, k, tol=tol), api))
     return out

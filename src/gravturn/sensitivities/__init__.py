@@ -161,8 +161,11 @@ def _checked(case: Any, wrt: Any, method: Any, tol: Any, order: Any, events: Any
     """:func:`sensitivity`'s arguments checked: ``(method, tol, (keys, names), (the caller's
     events, all located), order)`` or an InputError; remembered per case for arguments that
     can be (no events of the caller's, a key or a tuple of keys), checked once."""
+    # (the types in the key: True == 1 and 1 == 1.0 hash alike, and a refused type must be
+    # refused again, not found)
+    key = ("sensitivity arguments", wrt, type(wrt), method, type(method), tol, type(tol),
+           order, type(order)) if isinstance(events, tuple) and not events else None
     try:
-        key = ("sensitivity arguments", wrt, method, tol, order) if events == () else None
         hash(key)
     except TypeError:  # (a list of keys, an array tolerance: checked every time)
         key = None
@@ -211,6 +214,9 @@ def _lean(case: Case, tol: float, keys: tuple, names: tuple) -> SensitivityResul
     traj = trajectory_of(case, run, flown)
     if traj is None or traj.status not in (Status.BURNOUT, Status.GROUND_IMPACT):
         _plain_flight(case, "III", tol, (), ())  # (the general path's error, with its details)
+        how = traj.status.value if traj is not None else "neither burn-out nor the ground"
+        raise IntegrationError(f"the flight ended otherwise ({how}): no derivatives of its "
+                               f"end", traj)
     _, jac, points = flight_jacobians(run, chains, (), plain_flight(run, run.events, flown),
                                       plan)
     return _result(traj, ("III", tol), (keys, units), (jac, points, None), ())

@@ -30,11 +30,9 @@ from .keys import KeyChain
 from .tangent_flight import TangentPlan, seeds_of, split
 from .orbit_rows import EARTH_PARAMS, with_orbit
 
-__all__ = ["QUANTITIES", "QUANTITY_UNITS", "columns_of", "end_jacobian", "end_row", "end_rows",
-           "flight_jacobians", "key_matrix", "key_motion", "on_ground", "plain_flight", "point_jacobian",
-           "tangent_plan",
-           "total_jacobian",
-           "variational_of"]
+__all__ = ["QUANTITIES", "QUANTITY_UNITS", "end_row", "end_rows", "flight_jacobians",
+           "key_matrix", "key_motion", "on_ground", "plain_flight", "point_jacobian",
+           "tangent_plan", "total_jacobian", "variational_of"]
 
 #: The end quantities, in the rows of a Jacobian.
 QUANTITIES = ("t", "x", "z", "u", "w", "speed", "gamma_deg", "mass")
@@ -84,12 +82,6 @@ def on_ground(status: int, n: int, EVR: np.ndarray) -> bool:
     return end_row(status, n, EVR) == GROUND_ROW
 
 
-def columns_of(var, Y: np.ndarray) -> np.ndarray:
-    """``S[:, i] = dy/d(var.wrt[i])``, shape (4, len(var.wrt)), from the augmented state
-    ``Y`` of the variational system ``var``."""
-    return np.column_stack([Y[list(var.rows(j))] for j in range(len(var.wrt))])
-
-
 def plain_flight(run: PreparedRun, evt: np.ndarray, flown: tuple | None = None) -> tuple:
     """The plain flight of ``run`` with the event table ``evt`` (or its kernel call ``flown``,
     :func:`gravturn.prepared.fly_prepared`, made already): ``(status, n, BLOCK, tau, y,
@@ -98,27 +90,13 @@ def plain_flight(run: PreparedRun, evt: np.ndarray, flown: tuple | None = None) 
     return st, n, B, float(tau), np.array([x, z, u, w], dtype=float), EVR
 
 
-def end_jacobian(run: PreparedRun, chains: Sequence[KeyChain]) -> tuple[bool, np.ndarray]:
-    """The end of the flight of ``run`` (method III, one stage, a regular start; no event
-    besides the ground) and the total derivatives of :data:`QUANTITIES` with respect to the
-    keys of ``chains``.
-
-    Returns
-    -------
-    ground : bool
-        The flight ended on the ground (else at burn-out).
-    jacobian : ndarray, shape (8, len(chains))
-        ``d(quantity)/d(key)``.
-    """
-    row, jac, _ = flight_jacobians(run, chains, ())
-    return row == GROUND_ROW, jac
-
-
 def flight_jacobians(run: PreparedRun, chains: Sequence[KeyChain], events: Sequence,
                      flight: tuple | None = None, plan: tuple | None = None
                      ) -> tuple[int, np.ndarray, list[EventPoint]]:
-    """:func:`end_jacobian` of the flight of ``run`` with ``events`` (the case's and the
-    caller's :class:`gravturn.Event`): ``(end, jacobian, points)`` -- the event-table row of
+    """The end of the flight of ``run`` (method III, one stage, a regular start) with
+    ``events`` (the case's and the caller's :class:`gravturn.Event`) and the total
+    derivatives of its end quantities with respect to the keys of ``chains``: ``(end,
+    jacobian, points)`` -- the event-table row of
     the terminal event that ended it (-1: burn-out), the total derivatives of the end, and
     those at every located event (:mod:`.event_sensitivity`; the terminal one last).
     ``flight``: the plain flight (:func:`plain_flight`) with these events, if flown already;

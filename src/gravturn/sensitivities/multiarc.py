@@ -39,13 +39,10 @@ from .endpoint import end_row, end_rows
 from .event_sensitivity import EventPoint, crossing_motion, crossings, event_table, row_gradient
 from .orbit_rows import EARTH_PARAMS, with_orbit
 from .stage_keys import PARAMS, FlightChain
-from .tangent_flight import fly_tangents, split
+from .tangent_flight import STATE as _STATE, fly_tangents, split
 
 __all__ = ["ArcEnd", "ArcPoint", "ArcStart", "ArcFlyer", "SeriesArcs", "arcs_jacobian",
            "compose_arcs", "kernel_wrt"]
-
-_STATE = ("x", "z", "u", "w")
-
 
 def kernel_wrt(chain: FlightChain) -> tuple[str, ...]:
     """The parameters some key moves on some arc, in the kernel's order, and the four initial
@@ -121,9 +118,12 @@ class SeriesArcs:
 
         def seeds_for(index: dict[str, int]):
             seeds = np.zeros((nk, len(index)))
-            for p, i in index.items():
-                if p in PARAMS:
-                    seeds[:, i] = start.dq[PARAMS.index(p)]
+            for r, p in enumerate(PARAMS):
+                if p in index:
+                    seeds[:, index[p]] = start.dq[r]
+                elif np.any(start.dq[r]):  # (a key moving what this arc's kernel lacks)
+                    raise AssertionError(f"a key moves {p}, which arc {k + 1}'s "
+                                         f"formulation does not have")
             return seeds, start.dy.T
 
         tg = fly_tangents(cont.METHOD_III, self.order, arc.prm, (B, n), y0, seeds_for)

@@ -150,7 +150,8 @@ def _fly(case: Case, prm: np.ndarray, tol: float, wrt: tuple[str, ...]):
 
 def reference_jacobian(case: Case, tol: float, chains: Sequence[KeyChain],
                        wrt: tuple[str, ...]) -> tuple[bool, np.ndarray]:
-    """:func:`.endpoint.end_jacobian` by the numeric reference: ``(ground, jacobian)``, whether
+    """The end of a one-stage flight and its total derivatives by the numeric reference
+    (:func:`.endpoint.flight_jacobians` of method III): ``(ground, jacobian)``, whether
     the flight of ``case`` (one stage, a regular start, the flat or the round earth) ended on
     the ground (else at burn-out) and the total derivatives, shape (8, len(chains)), of
     :data:`.endpoint.QUANTITIES` with respect to the keys of ``chains`` (``wrt``: the kernel

@@ -53,15 +53,12 @@ def seeds_of(chains: Sequence[KeyChain], index: dict[str, int]
 
 
 def with_tangents(prm: np.ndarray, seeds: np.ndarray) -> np.ndarray:
-    """A copy of the packed parameters ``prm`` with the tangent table of ``seeds`` after them:
-    the number of columns, then each column's seeds (:func:`gravturn.engine.columns.
-    tangent_table`); its ``I_TANGENTS`` slot says where the table starts."""
-    n = prm.shape[0]
-    out = np.empty(n + 1 + seeds.size)
-    out[:n] = prm
-    out[n] = seeds.shape[0]
-    out[n + 1:] = seeds.ravel()
-    out[I_TANGENTS] = n
+    """A copy of the packed parameters ``prm`` with the tangent table of ``seeds``
+    (:func:`gravturn.engine.columns.tangent_table`) after them; its ``I_TANGENTS`` slot says
+    where the table starts."""
+    from ..engine.columns import tangent_table
+    out = np.concatenate((prm, tangent_table(seeds)))
+    out[I_TANGENTS] = prm.shape[0]
     return out
 
 

@@ -20,7 +20,7 @@ import numpy as np
 
 from .._jit import kernel
 from .._jit import kmath as math
-from ..layout import EV_COLUMNS, I_ATM, I_LAYER, META_LAYER
+from ..layout import EV_COLUMNS, I_ATM, I_LAYER, I_TANGENTS, META_LAYER
 from .arithmetic import horner
 from .kernels import NWORK, call_coefficients
 from .layer_switch import set_layer
@@ -60,6 +60,11 @@ def tangent_sweep(kernel, BLOCK, n, y0, prm, order):
         The tangent columns at the end of the last segment.
     """
     nstate = y0.shape[0]
+    if order < META_LAYER or prm[I_TANGENTS] <= 0.0 or \
+            nstate != 4 * (1 + int(prm[int(prm[I_TANGENTS])])):
+        # (the kernel writes 4 rows a column: a table of another count would write past TB)
+        raise ValueError("tangent_sweep: the state's rows are not 4 per tangent column of "
+                         "the parameters' tangent table (or the order is below 3)")
     TB = np.empty((n, nstate + 1, order + 1))
     W = np.empty((max(NWORK, nstate), order + 1))
     no_events = np.empty((0, EV_COLUMNS))
