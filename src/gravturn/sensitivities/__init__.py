@@ -32,17 +32,19 @@ from ..memo import memo_of
 from ..methods import METHODS
 from ..model import Case
 from ..flight import plan
-from ..prepared import fly_prepared, prepare, trajectory_of
+from ..prepared import prepare, trajectory_of
+from ..series import warmup
+from ..series.tangents import lean_tangents
 from ..simulation import check_method, check_tol, simulate
 from ..trajectory import Status
-from .endpoint import QUANTITIES, QUANTITY_UNITS, flight_jacobians, plain_flight, tangent_plan
+from .endpoint import QUANTITIES, QUANTITY_UNITS, flight_jacobians, tangent_plan
 from .event_sensitivity import GROUND_ROW, EventPoint, check_events, event_points
 from .keys import KEY_UNITS, LAUNCH_UNITS, chain_of, check_wrt, internal_wrt, key_table
 from .multiarc import arcs_jacobian
 from .reference import reference_arcs_jacobian, reference_jacobian
 from .second import end_hessian
 from .stage_keys import STAGE_KEY_UNITS, flight_chain, unit_of
-from .orbit_rows import ORBIT_ROWS
+from .orbit_rows import ORBIT_ROWS, with_orbit
 from .result import UNITS, SensitivityResult, quantities_of
 
 __all__ = ["sensitivity", "SensitivityResult", "covariance", "CovarianceResult", "QUANTITIES",
@@ -198,28 +200,42 @@ def _general(case: Case, how: tuple, wrt: tuple, events: tuple) -> SensitivityRe
 
 
 def _lean(case: Case, tol: float, keys: tuple, names: tuple) -> SensitivityResult:
-    """:func:`sensitivity` of a one-stage flight without events by method III: one plain
-    flight (simulate's own lean kernel call, which gives the trajectory too) and the keys'
-    tangents over its segments; what does not change from call to call (the prepared run,
-    the keys' chains, seeds and units) made once per case, keys and tolerance."""
-    memo = memo_of(case)
-    made = memo.get(("lean sensitivity", tol, keys))
-    if made is None:
-        run = prepare(case, "III", tol, _STEPS)
-        chains = chain_of(case, keys, names)
-        made = memo[("lean sensitivity", tol, keys)] = (
-            run, chains, tangent_plan(run, chains), tuple(ch.unit for ch in chains))
-    run, chains, plan, units = made
-    flown = fly_prepared(run)
+    """:func:`sensitivity` of a one-stage flight without events by method III in one compiled
+    call (:func:`gravturn.series.tangents.lean_tangents`): simulate's own plain flight, which
+    gives the trajectory too, the keys' tangents over its segments and the total derivatives
+    of its end; what does not change from call to call (the prepared run, the keys' chains,
+    the tangent plan, the units) made once per case, keys and tolerance."""
+    run, chains, (tp, motion), units = _lean_plan(case, tol, keys, names)
+    prm, evt = (run.prm.copy(), run.events.copy()) if tp.layered else (run.prm, run.events)
+    *flown, rows = lean_tangents((run.kernel, tp.kernel), run.code, run.ys, prm, run.job, evt,
+                                 (tp.prm.copy() if tp.layered else tp.prm, tp.y0),
+                                 motion[0])
     traj = trajectory_of(case, run, flown)
     if traj is None or traj.status not in (Status.BURNOUT, Status.GROUND_IMPACT):
         _plain_flight(case, "III", tol, (), ())  # (the general path's error, with its details)
         how = traj.status.value if traj is not None else "neither burn-out nor the ground"
         raise IntegrationError(f"the flight ended otherwise ({how}): no derivatives of its "
                                f"end", traj)
-    _, jac, points = flight_jacobians(run, chains, (), plain_flight(run, run.events, flown),
-                                      plan)
+    y = np.array(flown[4:8], dtype=float)
+    jac = with_orbit(rows, y, rows[1:5], run.prm, motion[1])
+    points = [EventPoint(GROUND_ROW, jac)] if traj.status is Status.GROUND_IMPACT else []
     return _result(traj, ("III", tol), (keys, units), (jac, points, None), ())
+
+
+def _lean_plan(case: Case, tol: float, keys: tuple, names: tuple) -> tuple:
+    """``(run, chains, (tangent plan, (motion rows, earth rows)), units)`` of :func:`_lean`,
+    made once per case, keys and tolerance (the case's memo)."""
+    memo = memo_of(case)
+    made = memo.get(("lean sensitivity", tol, keys))
+    if made is None:
+        run = prepare(case, "III", tol, _STEPS)
+        chains = chain_of(case, keys, names)
+        tp, motion = tangent_plan(run, chains)
+        warmup.lean_loop(run.order, (run.kernel, tp.kernel))
+        made = memo[("lean sensitivity", tol, keys)] = (
+            run, chains, (tp, (np.vstack(motion[:4]), motion[4])),
+            tuple(ch.unit for ch in chains))
+    return made
 
 
 def _result(traj, how: tuple, wrt: tuple, derivatives: tuple, located: tuple

@@ -18,14 +18,47 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._jit import kernel
+from .._jit import inline_kernel, kernel
 from .._jit import kmath as math
-from ..layout import EV_COLUMNS, I_ATM, I_LAYER, I_TANGENTS, META_LAYER
+from ..layout import (DONE, EV_COLUMNS, EVENT, I_ATM, I_C, I_LAYER, I_TANGENTS, J_ORDER,
+                      META_LAYER)
 from .arithmetic import horner
 from .kernels import NWORK, call_coefficients
+from .stepping import propagate
 from .layer_switch import set_layer
 
-__all__ = ["tangent_sweep", "end_rows"]
+__all__ = ["tangent_sweep", "lean_tangents", "sweep", "end_rows"]
+
+
+@inline_kernel
+def sweep(kernel, BLOCK, n, y0, prm, order):
+    """The body of :func:`tangent_sweep` (inlined there and in :func:`lean_tangents`)."""
+    nstate = y0.shape[0]
+    if order < META_LAYER or prm[I_TANGENTS] <= 0.0 or \
+            nstate != 4 * (1 + int(prm[int(prm[I_TANGENTS])])):
+        # (the kernel writes 4 rows a column: a table of another count would write past TB)
+        raise ValueError("tangent_sweep: the state's rows are not 4 per tangent column of "
+                         "the parameters' tangent table (or the order is below 3)")
+    TB = np.empty((n, nstate + 1, order + 1))
+    W = np.empty((max(NWORK, nstate), order + 1))
+    no_events = np.empty((0, EV_COLUMNS))
+    y = y0.copy()
+    layered = prm[I_ATM] == 2.0
+    for k in range(n):
+        for i in range(4):
+            y[i] = BLOCK[k, i, 0]
+        if layered and prm[I_LAYER] != BLOCK[k, 4, META_LAYER]:
+            set_layer(prm, no_events, int(BLOCK[k, 4, META_LAYER]))
+        C = TB[k]
+        call_coefficients(kernel, BLOCK[k, 4, 0], y, order, prm, C, W)
+        hs = BLOCK[k, 4, 1]
+        for i in range(4, nstate):
+            y[i] = horner(C[i], order, hs)
+        for m in range(order + 1):
+            C[nstate, m] = BLOCK[k, 4, m]
+    return TB, y[4:].copy()
+
+
 
 
 @kernel
@@ -59,30 +92,7 @@ def tangent_sweep(kernel, BLOCK, n, y0, prm, order):
     yT : ndarray, shape (4 ncol,)
         The tangent columns at the end of the last segment.
     """
-    nstate = y0.shape[0]
-    if order < META_LAYER or prm[I_TANGENTS] <= 0.0 or \
-            nstate != 4 * (1 + int(prm[int(prm[I_TANGENTS])])):
-        # (the kernel writes 4 rows a column: a table of another count would write past TB)
-        raise ValueError("tangent_sweep: the state's rows are not 4 per tangent column of "
-                         "the parameters' tangent table (or the order is below 3)")
-    TB = np.empty((n, nstate + 1, order + 1))
-    W = np.empty((max(NWORK, nstate), order + 1))
-    no_events = np.empty((0, EV_COLUMNS))
-    y = y0.copy()
-    layered = prm[I_ATM] == 2.0
-    for k in range(n):
-        for i in range(4):
-            y[i] = BLOCK[k, i, 0]
-        if layered and prm[I_LAYER] != BLOCK[k, 4, META_LAYER]:
-            set_layer(prm, no_events, int(BLOCK[k, 4, META_LAYER]))
-        C = TB[k]
-        call_coefficients(kernel, BLOCK[k, 4, 0], y, order, prm, C, W)
-        hs = BLOCK[k, 4, 1]
-        for i in range(4, nstate):
-            y[i] = horner(C[i], order, hs)
-        for m in range(order + 1):
-            C[nstate, m] = BLOCK[k, 4, m]
-    return TB, y[4:].copy()
+    return sweep(kernel, BLOCK, n, y0, prm, order)
 
 
 @kernel
@@ -107,3 +117,44 @@ def end_rows(dt, y, dy, dmass):
         out[6, j] = (u * dy[3, j] - w * dy[2, j]) * deg
         out[7, j] = dmass[j]
     return out
+
+
+@kernel
+def lean_tangents(kernels, method, ys, prm, job, ev, tangent, motion):
+    """A one-stage flight and its keys' total derivatives at its end in one compiled call:
+    the plain step loop (:func:`~.stepping.propagate`), the tangent sweep over its segments,
+    the right-hand side at the end (the plain kernel's order-1 coefficients there), the end's
+    motion (burn-out: the burn time's; the ground: ``-(S_k)_z / z'``) and :func:`end_rows`.
+
+    ``kernels = (plain, column)`` addresses; ``prm``, ``ev`` the plain flight's (switched in
+    place in the standard atmosphere: give copies); ``tangent = (prm_t, y0t)``: the
+    parameters with the tangent table and the start state with the keys' start tangents;
+    ``motion`` (4, keys): rows burn, start, d_m0, d_c (:func:`gravturn.sensitivities.
+    endpoint.key_motion`).  Returns the plain loop's ``(status, n, BLOCK, s, x, z, u, w,
+    EV)`` and the Jacobian's rows (8, keys) -- NaN where the flight ends neither at burn-out
+    nor on the ground (the caller refuses that end)."""
+    st, n, B, s, x, z, u, w, EV = propagate(kernels[0], method, ys, prm, job, ev)
+    prm_t, y0t = tangent
+    order = int(job[J_ORDER])
+    TB, yT = sweep(kernels[1], B, n, y0t, prm_t, order)
+    nk = motion.shape[1]
+    y = np.array([x, z, u, w])
+    C = np.empty((5, order + 1))
+    W = np.empty((NWORK, order + 1))
+    call_coefficients(kernels[0], s, y, order, prm, C, W)
+    ground = st == EVENT and EV.shape[0] > 0 and int(EV[EV.shape[0] - 1, 0]) == 0
+    dy = np.empty((4, nk))
+    dt = np.empty(nk)
+    dm = np.empty(nk)
+    for j in range(nk):
+        if st == DONE:
+            dtau = motion[0, j]
+        elif ground:
+            dtau = -yT[4 * j + 1] / C[1, 1]
+        else:
+            dtau = math.nan
+        for i in range(4):
+            dy[i, j] = yT[4 * j + i] + C[i, 1] * dtau
+        dt[j] = motion[1, j] + dtau
+        dm[j] = motion[2, j] - s * motion[3, j] - prm[I_C] * dtau
+    return st, n, B, s, x, z, u, w, EV, end_rows(dt, y, dy, dm)

@@ -17,9 +17,9 @@ from .event_location import linearize_events
 from .job import METHOD_III, make_job
 from .kernels import kernel_address, lane_kernel_address
 from .stepping import propagate, propagate_state
-from .tangents import tangent_sweep
+from .tangents import lean_tangents, tangent_sweep
 
-__all__ = ["step_loop", "state_loop", "tangent_loop", "batch_loop"]
+__all__ = ["step_loop", "state_loop", "tangent_loop", "lean_loop", "batch_loop"]
 
 _LOCK = threading.Lock()
 _DONE: set[str] = set()
@@ -87,6 +87,20 @@ def tangent_loop(order: int, kernel: int) -> None:
         B[0, :4, 0] = (0.0, 1.0, 0.5, 0.5)
         tangent_sweep(kernel, B, 1, B[0, :4, 0].copy(), prm, order)
     _once("tangent", "compiling the sensitivities' tangent loop (once per machine)", call)
+
+
+def lean_loop(order: int, kernels: tuple) -> None:
+    """Make sure the one-call flight with its tangents (:func:`~.tangents.lean_tangents`, the
+    one-stage sensitivities) is compiled (or loaded) in this process (with the plain and the
+    column kernels ``kernels`` of ``order``, which the caller is about to need)."""
+    def call():
+        prm, job, ev = _tiny(order)
+        prm[I_TANGENTS] = N_PARAMS
+        prm_t = np.concatenate((prm, [0.0]))
+        lean_tangents(kernels, METHOD_III, np.array([0.0, 1.0, 0.5, 0.5]), prm, job, ev,
+                      (prm_t, np.array([0.0, 1.0, 0.5, 0.5])), np.zeros((4, 0)))
+    _once("lean tangent", "compiling the sensitivities' one-stage loop (once per machine)",
+          call)
 
 
 def state_loop(order: int) -> None:
