@@ -293,9 +293,12 @@ def test_schedules_and_events_are_refused():
     # (stages and coasts are covered since: tests/test_sensitivity_stages.py)
     d = json.loads(json.dumps(CLIMBER))
     v = d.pop("vehicle")
-    sched = dict(d, stage=[dict(v, schedule=[dict(t=20.0, thrust=400000.0)])])
+    # (schedules are covered since: tests/test_sensitivity_schedules.py; the numeric
+    # reference still refuses a linear one)
+    sched = dict(d, stage=[dict(v, schedule=[dict(t=20.0, thrust=400000.0)],
+                                interpolate="linear")])
     with pytest.raises(InputError, match="stage.1"):
-        gt.sensitivity(gt.case_from_dict(sched), "stage.1.cd")
+        gt.sensitivity(gt.case_from_dict(sched), "stage.1.cd", method="numeric")
     one = gt.case_from_dict(dict(d, stage=[v]))  # stage.1.X: the key of its one stage
     assert gt.sensitivity(one, "stage.1.cd").d("z", "stage.1.cd") == pytest.approx(
         gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd").d("z", "vehicle.cd"),

@@ -309,12 +309,14 @@ def test_keys_a_flight_of_stages_cannot_take_are_refused(key):
     assert (e.value.field, REFUSED[key] in text, text.count("\n")) == ("wrt", True, 0)
 
 
-def test_a_schedule_in_a_later_stage_is_refused():
+def test_a_linear_schedule_in_a_later_stage_is_refused_by_the_numeric_reference():
+    # (schedules are covered by method III since: tests/test_sensitivity_schedules.py)
     d = json.loads(json.dumps(THREE))
     d["stage"][1]["schedule"] = [dict(t=10.0, thrust=2.0e5)]
+    d["stage"][1]["interpolate"] = "linear"
     with pytest.raises(InputError) as e:
-        gt.sensitivity(gt.case_from_dict(d), "stage.1.cd")
-    assert e.value.field == "stage.2" and "\n" not in str(e.value)
+        gt.sensitivity(gt.case_from_dict(d), "stage.1.cd", method="numeric")
+    assert e.value.field == "stage.2.interpolate" and "\n" not in str(e.value)
 
 
 def test_the_result_of_a_flight_of_stages():

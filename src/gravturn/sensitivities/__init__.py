@@ -12,9 +12,10 @@ The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's
 coasts), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
 and the numeric reference on the flat or the round, rotating earth in the exponential
-atmosphere, one or more stages of constant engines (no schedule or pitch program) with coasts
-between them (the arcs composed one after the other by the one chain rule of
-:mod:`.multiarc`, each arc flown by method III's step loop or by DOP853), a regular start (no
+atmosphere, one or more stages -- constant engines, step or linear schedules, pitch programs
+(:mod:`.schedule_keys`; the numeric reference: step ones) -- with coasts between them (the
+arcs composed one after the other by the one chain rule of :mod:`.multiarc`, each arc flown
+by method III's step loop or by DOP853), a regular start (no
 rail or kick), with the events of the case and the caller located on the augmented flight
 (:mod:`.event_sensitivity`: the derivatives at each event, a terminal one ending the flight;
 method III only, as are second derivatives).
@@ -50,14 +51,15 @@ __all__ = ["sensitivity", "SensitivityResult", "covariance", "CovarianceResult",
            "check_case", "quantities_of"]
 
 _STEPS = 100_000  # the step budget (simulate's default)
-_SCOPE = "stages of constant engines with a regular start"
+_SCOPE = "stages, with or without schedules, and a regular start"
 
 
 def check_case(case: Any, method: Any) -> str:
     """Refuse, with a one-line InputError, a case or method outside this slice of
     :func:`sensitivity`: method III or the numeric reference, the flat or the round earth, the
-    exponential atmosphere, stages of constant engines (no schedule or pitch program, no exit
-    area; coasts allowed), a regular start (no rail or kick, a positive speed).  (Events,
+    exponential atmosphere, stages of constant engines or with schedules and pitch programs
+    (step or linear; the numeric reference: step ones), no exit area, coasts allowed, a
+    regular start (no rail or kick, a positive speed).  (Events,
     the case's ``[[event]]`` tables too, and second derivatives are method III's only:
     refused by :func:`sensitivity`.)"""
     if not isinstance(case, Case):
@@ -76,10 +78,10 @@ def check_case(case: Any, method: Any) -> str:
             raise InputError(f"{where}.exit_area", st.vehicle.exit_area, f"0 ({_SCOPE}: "
                              f"sensitivities with thrust against ambient pressure are not "
                              f"computed yet)")
-        if st.schedule or st.pitch:
-            raise InputError(f"stage.{k}", "a schedule or pitch program",
-                             f"a constant engine ({_SCOPE}: coasts between stages are "
-                             f"covered, schedules not yet)")
+        if method == "numeric" and st.interpolate == "linear" and (st.schedule or st.pitch):
+            raise InputError(f"stage.{k}.interpolate", "linear", f'"step" with '
+                             f'method="numeric" (its variational equations are the constant '
+                             f'arc\'s: a linear schedule\'s sensitivities are method III\'s)')
     mode = case.launch.mode
     if mode != "regular":
         what = {"rest": "a start from rest", "rail": "a launch rail",
@@ -97,8 +99,9 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     Parameters
     ----------
     case : Case
-        One or more stages of constant engines (no schedule or pitch program) with coasts
-        between them, a regular start (speed > 0, no rail or kick), the flat earth or a round,
+        One or more stages (constant engines, or step or linear schedules and pitch
+        programs) with coasts between them, a regular start (speed > 0, no rail or kick), the
+        flat earth or a round,
         rotating one (keys ``environment.mu``, ``radius``, ``rotation_rate``; no ``g``) and the
         exponential atmosphere.  Its own events (``[[event]]`` tables) are located as
         ``events`` are (method III).
@@ -113,11 +116,14 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         ``stage.K.<key>``: the vehicle keys, ``jettison_mass``, ``coast_time`` (of a stage
         that coasts), ``coast_area``, ``coast_cd``, ``coast_cl``, ``coast_alpha_deg``, and
         ``m0`` of stage 1 only (a later stage's ``m0`` is the stage before's
-        ``m1 - jettison_mass``: refused, as is ``vehicle.<key>``, which names no stage).
+        ``m1 - jettison_mass``: refused, as is ``vehicle.<key>``, which names no stage); of a
+        schedule entry ``stage.K.schedule.N.<key>``: its time ``t`` and the values it gives
+        (``thrust``, ``mass_flow``, ``alpha_deg``, ``eps_deg``; a pitch program's rows have
+        no keys, its knot at ignition is the stage's own angle key).
     method : {"III", "numeric"}
         Method III (the variational equations in its series kernel) or the numeric reference
         (the same equations integrated by scipy's DOP853, :mod:`.reference`: one stage or the
-        arcs of several, either earth; no events).
+        arcs of several, either earth; no events, no linear schedule).
     tol : float
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).

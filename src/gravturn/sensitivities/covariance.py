@@ -170,8 +170,8 @@ def covariance(case, dispersions: Mapping[str, Any] | Sequence[tuple[str, Any]],
     Parameters
     ----------
     case : Case
-        What :func:`gravturn.sensitivity` takes (stages of constant engines, the flat or a
-        round earth, a regular start; on a round earth the orbit quantities too).
+        What :func:`gravturn.sensitivity` takes (stages with or without schedules, the flat
+        or a round earth, a regular start; on a round earth the orbit quantities too).
     dispersions : mapping or sequence of pairs
         As in :func:`gravturn.monte_carlo`: ``{"vehicle.thrust": ("normal", 1.5e5),
         "launch.gamma_deg": ("uniform", 79.5, 80.5)}`` (independent inputs).

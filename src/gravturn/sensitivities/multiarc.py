@@ -29,8 +29,8 @@ from typing import Any, Callable, NamedTuple, Sequence
 
 import numpy as np
 
-from ..dynamics import I_C, I_T0, rhs
-from ..layout import I_ATM
+from ..dynamics import I_C, I_DC, I_T0, rhs
+from ..layout import I_ATM, I_VARY
 from ..model import Case
 from ..series import continuation as cont
 from ..series import warmup
@@ -38,22 +38,40 @@ from ..series.kernels import arc_kernel_address
 from .endpoint import end_row, end_rows
 from .event_sensitivity import EventPoint, crossing_motion, crossings, event_table, row_gradient
 from .orbit_rows import EARTH_PARAMS, with_orbit
+from .schedule_keys import RATE_PARAMS, VARYING_PARAMS
 from .stage_keys import PARAMS, FlightChain
 from .tangent_flight import fly_tangents, split
 
 __all__ = ["ArcEnd", "ArcPoint", "ArcStart", "ArcFlyer", "SeriesArcs", "arcs_jacobian",
-           "compose_arcs", "kernel_wrt"]
+           "compose_arcs", "kernel_wrt", "tangent_prm"]
 
 _STATE = ("x", "z", "u", "w")
 
 
 def kernel_wrt(chain: FlightChain) -> tuple[str, ...]:
-    """The parameters some key moves on some arc, in the kernel's order, and the four initial
-    values (the transition of each arc's start state): one compiled kernel for every arc."""
+    """The parameters of the constant arc's formulation some key moves on some arc, in the
+    kernel's order, and the four initial values (the transition of each arc's start state):
+    one compiled kernel for every arc (the numeric reference's arcs are constant ones)."""
     moved = np.zeros(len(PARAMS), dtype=bool)
     for a in chain.arcs:
         moved |= np.any(a.params != 0.0, axis=1)
-    return tuple(p for p, m in zip(PARAMS, moved) if m) + _STATE
+    return tuple(p for p, m in zip(PARAMS, moved) if m and p not in VARYING_PARAMS) + _STATE
+
+
+#: The rows of :data:`~.stage_keys.PARAMS` of the rates of a linear schedule.
+_RATE_ROWS = [PARAMS.index(p) for p in RATE_PARAMS]
+
+
+def tangent_prm(prm: np.ndarray, dq: np.ndarray) -> np.ndarray:
+    """The packed parameters of an arc for its tangents: ``prm`` itself, or, on an arc of
+    constant parameters whose rates some key moves (``dq``, rows :data:`PARAMS`: a knot of a
+    linear schedule between two equal ones), a copy marked varying, so that the tangents are
+    the ``VARYING`` formulation's (its rates 0 there, its flight the same)."""
+    if prm[I_VARY] != 0.0 or not np.any(dq[_RATE_ROWS]):
+        return prm
+    out = prm.copy()
+    out[I_VARY] = 1.0
+    return out
 
 
 class ArcPoint(NamedTuple):
@@ -126,7 +144,8 @@ class SeriesArcs:
                     seeds[:, i] = start.dq[PARAMS.index(p)]
             return seeds, start.dy.T
 
-        tg = fly_tangents(cont.METHOD_III, self.order, arc.prm, (B, n), y0, seeds_for)
+        tg = fly_tangents(cont.METHOD_III, self.order, tangent_prm(arc.prm, start.dq), (B, n),
+                          y0, seeds_for)
         points = [ArcPoint(c.row, c.s, c.Y[:4], split(c.Y[4:], nk))
                   for c in crossings(tg.block, EVR)]
         return ArcEnd(ArcPoint(row, float(s), np.array([x, z, u, w], dtype=float), tg.end),
@@ -143,8 +162,10 @@ def _moved(a: ArcStart, at: ArcPoint, grad: np.ndarray | None):
     rhs(a.arc.prm[I_T0] + s, y, a.arc.prm, f)
     ds = a.chain.length if grad is None else crossing_motion(grad, at.dy, f)
     dy = at.dy + f[:, None] * ds
-    c = float(a.arc.prm[I_C])
-    d_m = a.chain.params[PARAMS.index("m0")] - s * a.chain.params[PARAMS.index("c")] - c * ds
+    c, dc = float(a.arc.prm[I_C]), float(a.arc.prm[I_DC])  # (m = m0 - (c + dc s/2) s)
+    q = a.chain.params
+    d_m = q[PARAMS.index("m0")] - s * q[PARAMS.index("c")] \
+        - 0.5 * s * s * q[PARAMS.index("dc")] - (c + dc * s) * ds
     d_earth = a.chain.params[[PARAMS.index(p) for p in EARTH_PARAMS]]  # (the orbit rows')
     return with_orbit(end_rows(a.dt + ds, y, dy, d_m), y, dy, a.arc.prm, d_earth), dy, ds
 

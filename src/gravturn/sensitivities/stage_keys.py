@@ -24,12 +24,15 @@ from ..caseio import case_from_dict, case_to_dict
 from ..errors import InputError
 from ..model import Case, cos_sin_deg
 from ..sweeps.points import check_key, point_dict
+from .schedule_keys import SCHEDULE_KEY_UNITS, VARYING_PARAMS, interval_chains, schedule_key
 
 __all__ = ["PARAMS", "STAGE_KEY_UNITS", "ArcChain", "FlightChain", "canonical", "flight_chain",
            "point_of", "unit_of"]
 
-#: The parameters of method III's kernel an arc's chain gives, in the kernel's order.
-PARAMS = ("T", "c", "m0", "kA", "A", "B", "cae", "sae", "g", "ell", "z0", "mu", "R", "om")
+#: The parameters of method III's kernel an arc's chain gives, in the kernel's order, then
+#: those of its formulation on an arc of a linear schedule (``VARYING``) besides them.
+PARAMS = ("T", "c", "m0", "kA", "A", "B", "cae", "sae", "g", "ell", "z0", "mu", "R",
+          "om") + VARYING_PARAMS
 
 #: The differentiable keys of a stage (``stage.K.<key>``) and their units.
 STAGE_KEY_UNITS = {
@@ -88,11 +91,14 @@ def canonical(key: str, base: dict[str, Any], case: Case, launch_units: dict[str
         raise InputError("wrt", key, f"stage.K.{name} with K = 1..{n} (this case flies {n} "
                          f"stage(s) from [[stage]] tables: name the stage)")
     allowed = ("a numeric key this slice differentiates: " + ", ".join(launch_units) +
-               ", stage.K." + ", stage.K.".join(STAGE_KEY_UNITS))
+               ", stage.K." + ", stage.K.".join(STAGE_KEY_UNITS) + ", stage.K.schedule.N." +
+               ", stage.K.schedule.N.".join(SCHEDULE_KEY_UNITS))
     try:
         check_key(key, base)
     except InputError:
         raise InputError("wrt", key, allowed) from None
+    if ".schedule." in key:  # (an entry that exists, a key of its table: check_key)
+        return schedule_key(key, case)
     if key in launch_units and not key.startswith("vehicle."):
         return key
     parts = key.split(".")
@@ -112,7 +118,8 @@ def canonical(key: str, base: dict[str, Any], case: Case, launch_units: dict[str
 def unit_of(name: str, launch_units: dict[str, str]) -> str:
     """The unit of the canonical key ``name``."""
     if name.startswith("stage."):
-        return STAGE_KEY_UNITS[name.rsplit(".", 1)[1]]
+        units = SCHEDULE_KEY_UNITS if ".schedule." in name else STAGE_KEY_UNITS
+        return units[name.rsplit(".", 1)[1]]
     return launch_units[name]
 
 
@@ -205,9 +212,15 @@ def flight_chain(case: Case, names: Sequence[str], arcs: Sequence[Any],
     for k, st in enumerate(case.stages[:-1]):
         s = f"stage.{k + 1}."
         m0.append(m0[k] - d(s + "propellant_mass") - d(s + "jettison_mass"))
-    out = []
+    out, scheduled = [], {}
     for arc in arcs:
-        q, length = (_burn if arc.kind == "burn" else _coast)(d, case, arc.stage, m0[arc.stage])
+        st = case.stages[arc.stage]
+        if arc.kind == "burn" and (st.schedule or st.pitch):  # an arc per interval, in order
+            q, length = scheduled.setdefault(arc.stage, interval_chains(
+                d, case, arc.stage, m0[arc.stage])).pop(0)
+        else:
+            q, length = (_burn if arc.kind == "burn" else _coast)(d, case, arc.stage,
+                                                                 m0[arc.stage])
         q.update(common)
         zero = np.zeros(n)
         out.append(ArcChain(np.array([q.get(p, zero) for p in PARAMS]), length))
