@@ -195,8 +195,8 @@ def test_the_numeric_reference_on_step_schedules():
 def test_exact_motions_of_the_end():
     """Burn-out of the last stage: its mass is m1 whatever the schedules (only the stages'
     masses move it), and the end time moves with the exhaustion: a flow entry's time moves
-    it by 1 - c_after/c_before (the propellant burned at the old flow over the moved time
-    is burned at the new one)."""
+    it by 1 - c_before/c_after (the propellant burned at the old flow over the moved time
+    is missing at the new one), the new flow by -(propellant left)/c_after^2."""
     d = STEP
     res = gt.sensitivity(gt.case_from_dict(d), ["stage.1.schedule.2.t",
                                                 "stage.1.schedule.2.mass_flow",
