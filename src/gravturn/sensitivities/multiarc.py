@@ -34,13 +34,13 @@ from ..layout import I_ATM, I_VARY
 from ..model import Case
 from ..series import continuation as cont
 from ..series import warmup
-from ..series.kernels import arc_kernel_address
+from ..series.kernels import arc_code, arc_kernel_address
 from .endpoint import end_row, end_rows
 from .event_sensitivity import EventPoint, crossing_motion, crossings, event_table, row_gradient
 from .orbit_rows import EARTH_PARAMS, with_orbit
 from .schedule_keys import RATE_PARAMS, VARYING_PARAMS
 from .stage_keys import PARAMS, FlightChain
-from .tangent_flight import STATE as _STATE, fly_tangents, split
+from .tangent_flight import STATE as _STATE, fly_tangents, params_of, split
 
 __all__ = ["ArcEnd", "ArcPoint", "ArcStart", "ArcFlyer", "SeriesArcs", "arcs_jacobian",
            "compose_arcs", "kernel_wrt", "tangent_prm"]
@@ -134,18 +134,23 @@ class SeriesArcs:
         self.left -= int(n)
         nk = start.dy.shape[1]
 
+        tprm = tangent_prm(arc.prm, start.dq)
+        # (the rows of the arc's formulation seed it; those of its constant or varying twin,
+        # which the chains give too, are the same keys written the other way; any other row
+        # would be a key moving what this arc's kernel lacks)
+        twins = {p for v in (False, True) for p in params_of(arc_code(cont.METHOD_III, tprm, v))}
+
         def seeds_for(index: dict[str, int]):
             seeds = np.zeros((nk, len(index)))
             for r, p in enumerate(PARAMS):
                 if p in index:
                     seeds[:, index[p]] = start.dq[r]
-                elif np.any(start.dq[r]):  # (a key moving what this arc's kernel lacks)
+                elif p not in twins and np.any(start.dq[r]):
                     raise AssertionError(f"a key moves {p}, which arc {k + 1}'s "
                                          f"formulation does not have")
             return seeds, start.dy.T
 
-        tg = fly_tangents(cont.METHOD_III, self.order, tangent_prm(arc.prm, start.dq), (B, n),
-                          y0, seeds_for)
+        tg = fly_tangents(cont.METHOD_III, self.order, tprm, (B, n), y0, seeds_for)
         points = [ArcPoint(c.row, c.s, c.Y[:4], split(c.Y[4:], nk))
                   for c in crossings(tg.block, EVR)]
         return ArcEnd(ArcPoint(row, float(s), np.array([x, z, u, w], dtype=float), tg.end),
