@@ -22,9 +22,10 @@ import numpy as np
 
 from ..caseio import case_from_dict, case_to_dict
 from ..errors import InputError
-from ..model import Case, cos_sin_deg
+from ..model import Case
 from ..sweeps.points import check_key, point_dict
-from .schedule_keys import SCHEDULE_KEY_UNITS, VARYING_PARAMS, interval_chains, schedule_key
+from .schedule_keys import (SCHEDULE_KEY_UNITS, VARYING_PARAMS, aero_chain, interval_chains,
+                            schedule_key)
 
 __all__ = ["PARAMS", "STAGE_KEY_UNITS", "ArcChain", "FlightChain", "canonical", "flight_chain",
            "point_of", "unit_of"]
@@ -146,26 +147,11 @@ class _Seeds:
         return self._of.get(name, self._zero)
 
 
-def _aero(d: _Seeds, env, area: float, cd: float, cl: float, alpha: float, eps: float,
-          dq: tuple[np.ndarray, ...]) -> dict[str, np.ndarray]:
-    """The derivatives of ``kA, A, B, cae, sae`` of an arc of these aerodynamics and
-    attitude, ``dq`` the derivatives of ``(area, cd, cl, alpha_deg, eps_deg)``."""
-    d_area, d_cd, d_cl, d_alpha, d_eps = dq
-    ca, sa = cos_sin_deg(alpha)
-    cae, sae = cos_sin_deg(alpha + eps)
-    A, B = cd * ca + cl * sa, cl * ca - cd * sa
-    d_ae = (d_alpha + d_eps) * _DEG
-    return {"kA": 0.5 * (env.rho0 * d_area + area * d("environment.rho0")),
-            "A": ca * d_cd + sa * d_cl + B * _DEG * d_alpha,
-            "B": ca * d_cl - sa * d_cd - A * _DEG * d_alpha,
-            "cae": -sae * d_ae, "sae": cae * d_ae}
-
-
 def _burn(d: _Seeds, case: Case, k: int, d_m0: np.ndarray) -> tuple[dict, np.ndarray]:
     """The chain of stage ``k``'s burn (its packed quantities, its length)."""
     v, s = case.stages[k].vehicle, f"stage.{k + 1}."
     dq = tuple(d(s + q) for q in ("area", "cd", "cl", "alpha_deg", "eps_deg"))
-    q = _aero(d, case.environment, v.area, v.cd, v.cl, v.alpha_deg, v.eps_deg, dq)
+    q = aero_chain(d, case.environment, (v.area, v.cd, v.cl), (v.alpha_deg, v.eps_deg), dq)
     q.update(T=d(s + "thrust"), c=d(s + "mass_flow"), m0=d_m0)
     tb = v.propellant_mass / v.mass_flow
     return q, d(s + "propellant_mass") / v.mass_flow - tb / v.mass_flow * d(s + "mass_flow")
@@ -180,8 +166,8 @@ def _coast(d: _Seeds, case: Case, k: int, d_m0: np.ndarray) -> tuple[dict, np.nd
            "alpha_deg": st.coast_alpha_deg}
     dq = tuple(d(s + "coast_" + q) + (d(s + q) if own[q] is None else 0.0)
                for q in ("area", "cd", "cl", "alpha_deg")) + (d(s + "eps_deg"),)
-    q = _aero(d, case.environment, c["area"], c["cd"], c["cl"], c["alpha_deg"], c["eps_deg"],
-              dq)
+    q = aero_chain(d, case.environment, (c["area"], c["cd"], c["cl"]),
+                   (c["alpha_deg"], c["eps_deg"]), dq)
     q["m0"] = d_m0 - d(s + "propellant_mass") - d(s + "jettison_mass")
     return q, d(s + "coast_time")
 
