@@ -48,6 +48,7 @@ class P:
     VARY, DT, DC, AL, DAL, AE, DAE, CD, CL = range(30, 39)
     MU, RAD, OM = range(39, 42)
     ATM, RB, HB, ZB, K1, K2, LA, ER, XA, PA, LAYER = range(42, 53)
+    PB = 54
     SIZE = N_PARAMS
 
 

@@ -34,7 +34,11 @@ I_LAYER = 52
 # where the tangent table of a column kernel starts (gravturn.engine.columns: the number of
 # tangent columns, then the parameter seeds of each); 0 for a flight without one
 I_TANGENTS = 53
-N_PARAMS = 54
+# the base pressure of the arc's layer in the standard atmosphere (Pa; I_PA = I_XA * I_PB:
+# the kernels of the layered air with a loss form that product themselves, so that a
+# derivative along the exit area is one constant seed on I_XA whatever the layer)
+I_PB = 54
+N_PARAMS = 55
 #: The column of a step loop segment's meta row (start, signed step, error, ...) that holds
 #: the index of the layer its coefficients were made in (gravturn.series.tangents).
 META_LAYER = 3

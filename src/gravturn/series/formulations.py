@@ -49,7 +49,9 @@ variables) to row :data:`SPEED_ROW` of its workspace, which the event functions 
   dH))``, ``dH = R0 z/(R0 + z) - Hb``, in place of eq (4b), and with an exit area the thrust
   ``T - Ae p_b e (1 + a dH)`` (the pressure ratio is the density's times the temperature's);
   in the exponential atmosphere with an exit area, eq (4b) and the thrust ``T - Ae p0 rho/rho0``
-  (``Ae p_b``: the slot ``pa``, 0 on a coast).  The arc's layer is switched in the step loop
+  (``Ae p0``: the slot ``pa``, 0 on a coast; in the standard atmosphere the kernel forms
+  ``Ae p_b`` itself from the slots ``xa``, the exit area, and ``pb``, the layer's base
+  pressure, so that the exit area is one parameter across every layer).  The arc's layer is switched in the step loop
   (:mod:`.layer_switch`).
 
 The start from rest is not the Taylor expansion of an ODE about a regular point (a 2x2 linear
@@ -64,7 +66,7 @@ from typing import NamedTuple
 from ..layout import (I_A, I_AE, I_AL, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_C, I_CAE,
                       I_CD, I_CL, I_DAE, I_DAL, I_DC, I_DT, I_ELL, I_ER, I_F11, I_F12,
                       I_F21, I_F22, I_G, I_HB, I_K1, I_K2, I_KA, I_LA, I_M0, I_MU, I_OM, I_PA,
-                      I_RAD, I_RB, I_RCOS, I_RSIN, I_SAE, I_T, I_Z0, I_ZB)
+                      I_PB, I_RAD, I_RB, I_RCOS, I_RSIN, I_SAE, I_T, I_XA, I_Z0, I_ZB)
 from ..layout import US76_R0 as R0
 from ..engine.expr import Expr, cos, exp, log, params, sin, sqrt, state, time
 from ..engine.taylor import System
@@ -129,8 +131,8 @@ def _air_terms(air: Air) -> tuple[Expr, Expr | None]:
     e = exp(-(k1 * dh) - k2 * (z - zb) + er * log(lin))
     if not air.loss:
         return rb * e, None
-    pa, = params("pa")
-    return rb * e, pa * (e * lin)
+    xa, pb = params("xa pb")  # (the kernel forms pa = xa pb, the very product of set_layer)
+    return rb * e, (xa * pb) * (e * lin)
 
 
 def _eq1(m: Expr, T: Expr, cae: Expr, sae: Expr, A: Expr, B: Expr, round_earth: bool = False,
@@ -173,8 +175,8 @@ def _earth_params(names: tuple, slots: tuple, round_earth: bool,
         kept += [("mu", I_MU), ("R", I_RAD), ("om", I_OM)]
     if us76:
         kept += list(_LAYER)
-    if air is not None and air.loss:
-        kept.append(("pa", I_PA))
+    if air is not None and air.loss:  # the standard's: the exit area and the layer's pressure
+        kept += [("xa", I_XA), ("pb", I_PB)] if us76 else [("pa", I_PA)]
     return tuple(n for n, _ in kept), tuple(k for _, k in kept)
 
 

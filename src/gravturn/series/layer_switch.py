@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from .._jit import inline_kernel
 from ..layout import (E_A1, E_C, E_DIR, E_LEVEL, E_SWITCH, E_TERM, I_ER, I_HB, I_K1,
-                      I_K2, I_LA, I_LAYER, I_PA, I_RB, I_XA, I_ZB, L_COLUMNS, L_ER, L_HB,
+                      I_K2, I_LA, I_LAYER, I_PA, I_PB, I_RB, I_XA, I_ZB, L_COLUMNS, L_ER, L_HB,
                       L_K1, L_K2, L_LA, L_PB, L_RB, L_ZB, L_ZHI, L_ZLO, N_PARAMS)
 
 __all__ = ["set_layer", "switch_layer", "leave_layer", "deflate"]
@@ -18,8 +18,8 @@ __all__ = ["set_layer", "switch_layer", "leave_layer", "deflate"]
 
 @inline_kernel
 def set_layer(prm, ev, i):
-    """Put layer ``i`` of the table in ``prm`` into its layer slots (``exit area x base
-    pressure`` in ``I_PA``) and the layer's bottom and top into the levels (and the linear
+    """Put layer ``i`` of the table in ``prm`` into its layer slots (its base pressure in
+    ``I_PB``, ``exit area x base pressure`` in ``I_PA``) and the layer's bottom and top into the levels (and the linear
     forms, ``z - level``) of the switching events of ``ev``; in place."""
     base = N_PARAMS + i * L_COLUMNS
     prm[I_LAYER] = i
@@ -30,7 +30,8 @@ def set_layer(prm, ev, i):
     prm[I_K2] = prm[base + L_K2]
     prm[I_LA] = prm[base + L_LA]
     prm[I_ER] = prm[base + L_ER]
-    prm[I_PA] = prm[I_XA] * prm[base + L_PB]
+    prm[I_PB] = prm[base + L_PB]
+    prm[I_PA] = prm[I_XA] * prm[I_PB]
     for e in range(ev.shape[0]):
         if ev[e, E_TERM] == E_SWITCH:
             lv = prm[base + L_ZLO] if ev[e, E_DIR] < 0.0 else prm[base + L_ZHI]
