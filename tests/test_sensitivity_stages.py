@@ -297,7 +297,7 @@ def test_central_differences_of_simulate_agree(d, key, h):
 #: Keys a flight of stages refuses, and a phrase of each refusal.
 REFUSED = {"stage.2.m0": "m1 - jettison_mass of the stage before",
            "vehicle.thrust": "stage.K.thrust with K = 1..3", "stage.3.coast_time": "no coast arc",
-           "stage.4.cd": "a numeric key", "stage.1.exit_area": "a numeric key",
+           "stage.4.cd": "a numeric key", "stage.1.exit_area": "stage 1 has exit_area = 0",
            "stage.1.schedule": "a numeric key"}
 
 

@@ -183,10 +183,8 @@ def _kick_case() -> gt.Case:
     return gt.load_case(EXAMPLES / "two_stage.toml")
 
 
-def test_out_of_scope_falls_back_to_differences_and_still_solves(monkeypatch):
-    """A free kick (no differentiable key) and the standard atmosphere (refused by the
-    sensitivities): scope() says why, no sensitivity flight is flown, and the solve finds the
-    root."""
+def _recording(monkeypatch) -> list:
+    """The burn-out maps the solver makes, recorded."""
     maps = []
 
     class Recording(BurnoutMap):
@@ -195,6 +193,13 @@ def test_out_of_scope_falls_back_to_differences_and_still_solves(monkeypatch):
             maps.append(self)
 
     monkeypatch.setattr(tsolver, "BurnoutMap", Recording)
+    return maps
+
+
+def test_out_of_scope_falls_back_to_differences_and_still_solves(monkeypatch):
+    """A free kick (no differentiable key): scope() says why, no sensitivity flight is flown,
+    and the solve finds the root."""
+    maps = _recording(monkeypatch)
     kick = _kick_case()
     kick_free = [parse_free(f, kick) for f in ("kick_deg=1.5:2.5", "cutoff=200:355")]
     assert "kick_deg" in scope(BurnoutMap(kick, kick_free), [parse_target("z1=1e5")])
@@ -204,18 +209,37 @@ def test_out_of_scope_falls_back_to_differences_and_still_solves(monkeypatch):
                         kick_free, tsolver.SolveOptions(pair="III"))
     assert res.status is TPBVPStatus.SOLVED
     assert res.solutions[0].free["kick_deg"] == pytest.approx(2.1, rel=1e-8)
+    assert maps and all(m.sensitivity_flights == 0 for m in maps)
+
+
+def test_the_standard_atmosphere_takes_the_exact_jacobian(monkeypatch):
+    """The standard atmosphere (in the sensitivities' scope since they differentiate it): the
+    exact Jacobian of a launch angle and a cut-off equals central differences of the flights
+    (the cut-off's column, the right-hand side at the cut, in the layer there), and the
+    solve with it finds the root."""
     d = _paper_regular()
     d["environment"] = {"atmosphere": "us76"}
     rnd = gt.case_from_dict(d)
     rnd_free = [parse_free(f, rnd) for f in ("launch_angle=78:84", "cutoff=100:140")]
-    assert "us76" in scope(BurnoutMap(rnd, rnd_free), [parse_target("z1=1e4")])
+    targets = [parse_target("z1=1e4"), parse_target("u1=1e3")]
+    bmap = BurnoutMap(rnd, rnd_free)
+    assert scope(bmap, targets) == ""
+    p = np.array([81.0, 120.0])  # (the cut at 120 s, in the fifth layer: 47-51 km)
+    J = ExactJacobian(bmap, targets)(p, np.zeros(2))
+    for j, h in enumerate((1e-4, 1e-3)):
+        dp = np.zeros(2)
+        dp[j] = h
+        up, dn = bmap.state(p + dp), bmap.state(p - dp)
+        fd = (up[[1, 2]] - dn[[1, 2]]) / (2 * h) / np.array([1e4, 1e3])
+        assert J[:, j] == pytest.approx(fd, rel=1e-6), j
+    maps = _recording(monkeypatch)
     end = gt.simulate(rnd.replace(launch=gt.Launch.from_speed(
         speed=rnd.launch.speed, gamma_deg=81.0)), "III", t_end=120.0).end
     res = tsolver.solve(rnd, [parse_target(f"z1={end.z!r}"), parse_target(f"u1={end.u!r}")],
                         rnd_free, tsolver.SolveOptions(pair="III"))
     assert res.status is TPBVPStatus.SOLVED
     assert res.solutions[0].free["launch_angle"] == pytest.approx(81.0, rel=1e-8)
-    assert maps and all(m.sensitivity_flights == 0 for m in maps)
+    assert maps and any(m.sensitivity_flights > 0 for m in maps)
 
 
 def test_orbit_targets_fall_back():

@@ -12,7 +12,11 @@ The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's
 coasts), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
 and the numeric reference on the flat or the round, rotating earth in the exponential
-atmosphere, one or more stages of constant engines (no schedule or pitch program) with coasts
+atmosphere (method III also in the 1976 standard atmosphere and with thrust against ambient
+pressure, an exit area: the keys ``vehicle.exit_area``, ``stage.K.exit_area`` and
+``environment.p0``, :mod:`.stage_keys`; a flight in the standard atmosphere, of one stage
+too, by :mod:`.multiarc`), one or more stages of constant engines (no schedule or pitch
+program) with coasts
 between them (the arcs composed one after the other by the one chain rule of
 :mod:`.multiarc`, each arc flown by method III's step loop or by DOP853), a regular start (no
 rail or kick), with the events of the case and the caller located on the augmented flight
@@ -53,11 +57,12 @@ _SCOPE = "stages of constant engines with a regular start"
 
 def check_case(case: Any, method: Any) -> str:
     """Refuse, with a one-line InputError, a case or method outside this slice of
-    :func:`sensitivity`: method III or the numeric reference, the flat or the round earth, the
-    exponential atmosphere, stages of constant engines (no schedule or pitch program, no exit
-    area; coasts allowed), a regular start (no rail or kick, a positive speed).  (Events,
-    the case's ``[[event]]`` tables too, and second derivatives are method III's only:
-    refused by :func:`sensitivity`.)"""
+    :func:`sensitivity`: method III or the numeric reference, the flat or the round earth,
+    stages of constant engines (no schedule or pitch program; coasts allowed), a regular start
+    (no rail or kick, a positive speed); the standard atmosphere and exit areas by method III
+    only (the numeric reference integrates the exponential atmosphere's variational system
+    without a loss).  (Events, the case's ``[[event]]`` tables too, and second derivatives are
+    method III's only: refused by :func:`sensitivity`.)"""
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case, gt.preset)")
     method = check_method(method)
@@ -65,15 +70,17 @@ def check_case(case: Any, method: Any) -> str:
         able = ", ".join(m.name for m in METHODS.values() if m.sensitivities)
         raise InputError("method", method, f"{able} (the methods that differentiate the "
                          f"flight: its variational equations)")
-    if case.environment.us76:  # ... with eq (4b)'s density and a thrust that is constant
-        raise InputError("environment.atmosphere", "us76", f'"exponential" ({_SCOPE}: '
-                         f'sensitivities in the standard atmosphere are not computed yet)')
+    numeric = method == "numeric"  # ... with eq (4b)'s density and a thrust that is constant
+    if numeric and case.environment.us76:
+        raise InputError("environment.atmosphere", "us76", '"exponential" with method '
+                         '"numeric" (its variational system is the exponential atmosphere\'s; '
+                         'method "III" differentiates the standard atmosphere)')
     for k, st in enumerate(case.stages, 1):
         where = "vehicle" if len(case.stages) == 1 else f"stage.{k}"
-        if st.vehicle.exit_area:
-            raise InputError(f"{where}.exit_area", st.vehicle.exit_area, f"0 ({_SCOPE}: "
-                             f"sensitivities with thrust against ambient pressure are not "
-                             f"computed yet)")
+        if numeric and st.vehicle.exit_area:
+            raise InputError(f"{where}.exit_area", st.vehicle.exit_area, '0 with method '
+                             '"numeric" (its variational system has no thrust lost to ambient '
+                             'pressure; method "III" differentiates it)')
         if st.schedule or st.pitch:
             raise InputError(f"stage.{k}", "a schedule or pitch program",
                              f"a constant engine ({_SCOPE}: coasts between stages are "
@@ -97,8 +104,9 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     case : Case
         One or more stages of constant engines (no schedule or pitch program) with coasts
         between them, a regular start (speed > 0, no rail or kick), the flat earth or a round,
-        rotating one (keys ``environment.mu``, ``radius``, ``rotation_rate``; no ``g``) and the
-        exponential atmosphere.  Its own events (``[[event]]`` tables) are located as
+        rotating one (keys ``environment.mu``, ``radius``, ``rotation_rate``; no ``g``), the
+        exponential atmosphere or (method III) the 1976 standard one, exit areas allowed
+        (method III).  Its own events (``[[event]]`` tables) are located as
         ``events`` are (method III).
     wrt : str or sequence of str
         Numeric case keys, with the syntax of the sweeps: ``launch.t0``, ``launch.x0``,
@@ -106,9 +114,12 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         ``launch.w0``, not both forms), ``environment.g``, ``environment.rho0``,
         ``environment.scale_height``; of a one-stage case ``vehicle.m0``, ``vehicle.thrust``,
         ``vehicle.mass_flow``, ``vehicle.propellant_mass``, ``vehicle.area``, ``vehicle.cd``,
-        ``vehicle.cl``, ``vehicle.alpha_deg``, ``vehicle.eps_deg`` (``stage.1.<key>`` for a
-        case written with a stage table).  A case of several stages or a coast names them
-        ``stage.K.<key>``: the vehicle keys, ``jettison_mass``, ``coast_time`` (of a stage
+        ``vehicle.cl``, ``vehicle.alpha_deg``, ``vehicle.eps_deg``, ``vehicle.exit_area`` (of
+        a vehicle with an exit area), ``environment.p0`` (the exponential atmosphere with an
+        exit area; in the standard atmosphere neither it nor ``rho0``, ``scale_height``)
+        (``stage.1.<key>`` for a case written with a stage table).  A case of several stages
+        or a coast names them ``stage.K.<key>``: the vehicle keys (``exit_area`` of a stage
+        with one), ``jettison_mass``, ``coast_time`` (of a stage
         that coasts), ``coast_area``, ``coast_cd``, ``coast_cl``, ``coast_alpha_deg``, and
         ``m0`` of stage 1 only (a later stage's ``m0`` is the stage before's
         ``m1 - jettison_mass``: refused, as is ``vehicle.<key>``, which names no stage).
@@ -154,7 +165,8 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     keys, names = check_wrt(case, wrt)
     located = tuple(case.events) + extra
     order = _check_order(order, method, case, located)
-    if order == 1 and method == "III" and case.single_stage and not located:
+    if order == 1 and method == "III" and case.single_stage and not located \
+            and not case.environment.us76:  # (us76: :mod:`.multiarc`'s layers, :func:`_first`)
         return _lean(case, tol, keys, names)
     return _general(case, (method, tol, order), (keys, names), (extra, located))
 
@@ -235,10 +247,10 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
     if order == 2 and (method != "III" or not case.single_stage or events
-                       or case.environment.round):
+                       or case.environment.round or case.layered_air):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
                          "method III on one stage of a constant engine, no coast, no events, "
-                         "the flat earth)")
+                         "the flat earth, the exponential atmosphere without an exit area)")
     return int(order)
 
 
@@ -261,9 +273,12 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
 
 def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
     """``(units, end row, jacobian, event points)`` of the first derivatives
-    (:func:`_jacobians`)."""
+    (:func:`_jacobians`): one stage by :mod:`.endpoint` (or :mod:`.reference`), several arcs
+    -- and one stage in the standard atmosphere, whose plain flight there needs the switching
+    events of its layers and whose end's motion the right-hand side in the end's layer -- by
+    :mod:`.multiarc`."""
     keys, names = wrt
-    if case.single_stage:
+    if case.single_stage and not case.environment.us76:
         chains = chain_of(case, keys, names)
         units = tuple(ch.unit for ch in chains)
         if method == "numeric":  # the variational equations integrated by DOP853
@@ -272,7 +287,10 @@ def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
                 [EventPoint(GROUND_ROW, jac)] if ground else []
         run = prepare(case, method, tol, _STEPS)
         return (units,) + flight_jacobians(run, chains, events)
-    arcs = plan(case)  # stages and coasts: the plan's arcs one after the other
+    # stages and coasts: the plan's arcs one after the other; one stage in the standard
+    # atmosphere too (its arc's right-hand side at a point is taken in that point's layer)
+    arcs = plan(case)
+    names = tuple(f"stage.1.{n[8:]}" if n.startswith("vehicle.") else n for n in names)
     units = tuple(unit_of(n, LAUNCH_UNITS) for n in names)
     chain = flight_chain(case, names, arcs, key_table(case))
     if method == "numeric":  # each arc by DOP853, composed as method III composes them

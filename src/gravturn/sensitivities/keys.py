@@ -11,6 +11,13 @@ of the one stage too.  Each differentiable key of a one-stage flight has a
 a flight of several arcs (stages, coasts) names its stages' keys ``stage.K.<key>``, checked
 and chained arc by arc in :mod:`.stage_keys`.  Derivatives are per unit of the key itself
 (per degree for a ``*_deg`` key).
+
+In the air beyond the paper's (:mod:`.stage_keys`' docstring): ``vehicle.exit_area`` moves
+the exponential atmosphere's ``pa = exit_area p0`` by ``p0`` and ``environment.p0`` moves it
+by the exit area; in the standard atmosphere the exit area is the kernel's ``xa`` and
+``vehicle.area`` moves ``kA = area/2`` by 1/2 (no ``rho0``), the launch altitude moves the
+state only (the layers are fixed in altitude: no ``z0``), and the keys that air has not are
+refused (:func:`~.stage_keys.check_air_key`).
 """
 
 from __future__ import annotations
@@ -24,7 +31,7 @@ from ..errors import InputError
 from ..memo import memo_of
 from ..model import Case, cos_sin_deg
 from ..sweeps.points import check_key
-from .stage_keys import canonical
+from .stage_keys import canonical, check_air_key
 
 __all__ = ["INTERNAL", "KEY_UNITS", "LAUNCH_UNITS", "KeyChain", "chain_of", "check_wrt",
            "internal_wrt", "key_table"]
@@ -32,7 +39,7 @@ __all__ = ["INTERNAL", "KEY_UNITS", "LAUNCH_UNITS", "KeyChain", "chain_of", "che
 #: The quantities of method III's variational kernel, in the kernel's order: its parameters
 #: (:func:`gravturn.series.formulations.method_iii`) and its state (initial values).
 INTERNAL = ("T", "c", "m0", "kA", "A", "B", "cae", "sae", "g", "ell", "z0", "mu", "R", "om",
-            "x", "z", "u", "w")
+            "pa", "xa", "x", "z", "u", "w")
 
 #: The differentiable keys and their units.
 KEY_UNITS = {
@@ -43,6 +50,7 @@ KEY_UNITS = {
     "vehicle.cl": "1", "vehicle.alpha_deg": "deg", "vehicle.eps_deg": "deg",
     "environment.g": "m/s^2", "environment.rho0": "kg/m^3", "environment.scale_height": "m",
     "environment.mu": "m^3/s^2", "environment.radius": "m", "environment.rotation_rate": "rad/s",
+    "vehicle.exit_area": "m^2", "environment.p0": "Pa",
 }
 
 #: The keys of the launch and the environment: those of a flight of several arcs besides its
@@ -85,10 +93,12 @@ def key_table(case: Case) -> dict[str, tuple]:
     A, B = v.cd * ca + v.cl * sa, v.cl * ca - v.cd * sa
     tb, c, V = case.burn_time, v.mass_flow, la.speed
     attitude = (("cae", -sae * _DEG), ("sae", cae * _DEG))
+    us76 = env.us76
     return {
         "launch.t0": ((), 0.0, 1.0),
         "launch.x0": ((("x", 1.0),), 0.0, 0.0),
-        "launch.z0": ((("z", 1.0), ("z0", 1.0)), 0.0, 0.0),  # the density's reference moves
+        # the density's reference moves (the standard's layers do not)
+        "launch.z0": ((("z", 1.0),) + (() if us76 else (("z0", 1.0),)), 0.0, 0.0),
         "launch.speed": ((("u", la.u0 / V), ("w", la.w0 / V)), 0.0, 0.0),
         "launch.gamma_deg": ((("u", -la.w0 * _DEG), ("w", la.u0 * _DEG)), 0.0, 0.0),
         "launch.u0": ((("u", 1.0),), 0.0, 0.0),
@@ -97,7 +107,7 @@ def key_table(case: Case) -> dict[str, tuple]:
         "vehicle.thrust": ((("T", 1.0),), 0.0, 0.0),
         "vehicle.mass_flow": ((("c", 1.0),), -tb / c, 0.0),
         "vehicle.propellant_mass": ((), 1.0 / c, 0.0),
-        "vehicle.area": ((("kA", 0.5 * env.rho0),), 0.0, 0.0),
+        "vehicle.area": ((("kA", 0.5 if us76 else 0.5 * env.rho0),), 0.0, 0.0),
         "vehicle.cd": ((("A", ca), ("B", -sa)), 0.0, 0.0),
         "vehicle.cl": ((("A", sa), ("B", ca)), 0.0, 0.0),
         "vehicle.alpha_deg": ((("A", B * _DEG), ("B", -A * _DEG)) + attitude, 0.0, 0.0),
@@ -109,12 +119,21 @@ def key_table(case: Case) -> dict[str, tuple]:
         "environment.mu": ((("mu", 1.0),), 0.0, 0.0),
         "environment.radius": ((("R", 1.0),), 0.0, 0.0),
         "environment.rotation_rate": ((("om", 1.0),), 0.0, 0.0),
+        # the thrust lost to ambient pressure (exp.: pa = exit_area p0; us76: xa, 1 per m^2)
+        "vehicle.exit_area": ((("xa", 1.0),) if us76 else (("pa", env.p0),), 0.0, 0.0),
+        "environment.p0": ((("pa", v.exit_area),), 0.0, 0.0),
     }
 
 
-def _canonical(key: str, base: dict[str, Any]) -> str:
-    """``key`` checked as a sweep key of the case dict ``base``, its ``stage.1.`` form (a
-    one-stage case written with a stage table) as the ``vehicle.`` key it stands for."""
+def _canonical(key: str, base: dict[str, Any], case: Case) -> str:
+    """``key`` checked as a sweep key of the case dict ``base`` (of ``case``), its
+    ``stage.1.`` form (a one-stage case written with a stage table) as the ``vehicle.`` key it
+    stands for, and as a key of the case's air (:func:`~.stage_keys.check_air_key`)."""
+    return check_air_key(_sweep_key(key, base), case, key)
+
+
+def _sweep_key(key: str, base: dict[str, Any]) -> str:
+    """:func:`_canonical` but the air's check."""
     allowed = "a numeric case key this slice differentiates: " + ", ".join(KEY_UNITS)
     section, _, name = key.rpartition(".")
     if section == "stage.1" and f"vehicle.{name}" in KEY_UNITS:
@@ -161,7 +180,7 @@ def check_wrt(case: Case, wrt: Any) -> tuple[tuple[str, ...], tuple[str, ...]]:
 def _names(case: Case, keys: tuple[str, ...]) -> tuple[str, ...]:
     base = case_to_dict(case)
     if case.single_stage:
-        names = tuple(_canonical(k, base) for k in keys)
+        names = tuple(_canonical(k, base, case) for k in keys)
     else:  # a flight of several arcs: its stages' keys by number
         names = tuple(canonical(k, base, case, LAUNCH_UNITS) for k in keys)
     if len(set(names)) != len(names):

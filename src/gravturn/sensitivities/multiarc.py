@@ -16,7 +16,8 @@ its end state is::
 
     dy_end/dp = (dy/dp at fixed s_k) + f_k(s_k, y_end) ds_k/dp
 
-with ``ds_k/dp`` the arc length's (burn time, coast time; :mod:`.stage_keys`) or, where the
+with ``ds_k/dp`` the arc length's (burn time, coast time; :mod:`.stage_keys`; ``f_k`` in the
+standard atmosphere with the numbers of the layer of ``y_end``) or, where the
 ground ends the arc, ``-(dz/dp)/(dz/dt)`` at fixed ``s`` (a terminal event's likewise,
 :mod:`.event_sensitivity`; the derivatives at every located event the same way).  That is
 the next arc's initial ``dy/dp`` -- the saltation ``dy+/dp = dy-/dp + (f- - f+) dt_s/dp`` of the switching time
@@ -29,7 +30,9 @@ from typing import Any, Callable, NamedTuple, Sequence
 
 import numpy as np
 
-from ..dynamics import I_C, I_T0, rhs
+from .. import events as ev
+from ..dynamics import I_C, I_T0, layered_prm, rhs
+from ..flight.layers import arc_event_table
 from ..layout import I_ATM
 from ..model import Case
 from ..series import continuation as cont
@@ -97,7 +100,9 @@ ArcFlyer = Callable[[int, Any, np.ndarray, ArcStart], ArcEnd]
 
 class SeriesArcs:
     """Method III's :data:`ArcFlyer`: each arc by the one-trajectory step loop with the plain
-    kernel of its formulation (earth, air), the events located in it, one step budget
+    kernel of its formulation (earth, air; in the standard atmosphere with the switching
+    events of its layers' boundaries, each step inside one layer), the events located in it,
+    one step budget
     ``max_steps`` for the whole flight, then the keys' tangent columns over its segments
     (:mod:`.tangent_flight`), seeded with the arc's ``dq`` and ``dy``."""
 
@@ -107,11 +112,14 @@ class SeriesArcs:
         self.tol, self.left, self.events = tol, max_steps, tuple(events)
 
     def __call__(self, k: int, arc: Any, y0: np.ndarray, start: ArcStart) -> ArcEnd:
-        job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], self.tol, self.order, self.left,
-                            np.ones(4), 8, k == 0)
+        length = arc.t_b - arc.prm[I_T0]
+        job = cont.make_job(0.0, length, self.tol, self.order, self.left, np.ones(4), 8, k == 0)
         prm, evt = arc.prm, event_table(self.events, arc.prm)
-        if prm[I_ATM] == 2.0:  # (the step loop switches the layer of its copy)
-            prm = prm.copy()
+        if prm[I_ATM] == 2.0:  # the standard atmosphere: the layers' switching events after
+            # the others, in a copy of the parameters in the start layer (as the plain
+            # flight's arc, gravturn.flight.arcs.run_arc; the step loop moves both)
+            prm, evt = arc_event_table(ev.build(self.events, series=True)[2],
+                                       cont.METHOD_III, prm, y0, 0.0, length)
         st, n, B, s, x, z, u, w, EVR = cont.propagate(
             arc_kernel_address(cont.METHOD_III, self.order, prm), cont.METHOD_III, y0, prm,
             job, evt)
@@ -138,9 +146,11 @@ def _moved(a: ArcStart, at: ArcPoint, grad: np.ndarray | None):
     None: its length's chain moves it) or the crossing of an event of gradient ``grad``.
     Returns ``(rows, dy, ds)``: the rows of :data:`QUANTITIES` (and on a round earth those of
     :data:`~.orbit_rows.ORBIT_ROWS`), the state's and the local time's derivatives."""
-    s, y = at.s, at.y
+    s, y, prm = at.s, at.y, a.arc.prm
+    if prm[I_ATM] == 2.0:  # (the standard atmosphere: the layer of the point, not the start's)
+        prm = layered_prm(prm, float(y[1]))
     f = np.empty(4)
-    rhs(a.arc.prm[I_T0] + s, y, a.arc.prm, f)
+    rhs(prm[I_T0] + s, y, prm, f)
     ds = a.chain.length if grad is None else crossing_motion(grad, at.dy, f)
     dy = at.dy + f[:, None] * ds
     c = float(a.arc.prm[I_C])

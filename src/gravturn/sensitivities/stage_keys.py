@@ -10,6 +10,16 @@ makes the cases of that convention).  An arc's quantities are those of
 :func:`gravturn.dynamics.pack_arc`; a burn lasts ``propellant_mass / mass_flow``, a coast
 ``coast_time`` and flies with the stage's aerodynamics unless its ``coast_*`` values are
 given (:meth:`gravturn.Stage.coast_aerodynamics`).
+
+The air beyond the paper's (:mod:`gravturn.model.atmosphere`): in the standard atmosphere
+``kA = area/2`` (the layer's density factor is the density itself) and a burn's thrust loses
+``xa pb e (1 + a dH)``, ``xa`` the stage's exit area (0 on a coast), ``pb`` the layer's base
+pressure (the kernel forms the product, so ``stage.K.exit_area`` moves ``xa`` by 1 in every
+layer); in the exponential atmosphere with an exit area the loss is ``pa rho/rho0``, ``pa =
+exit_area p0``.  :func:`check_air_key` refuses the keys the case's air has not (``rho0``,
+``scale_height`` and ``p0`` in the standard atmosphere; an exit area or ``p0`` where the
+stage, or every stage, has no exit area: its kernel has no loss term to carry the
+derivative).
 """
 
 from __future__ import annotations
@@ -25,18 +35,19 @@ from ..errors import InputError
 from ..model import Case, cos_sin_deg
 from ..sweeps.points import check_key, point_dict
 
-__all__ = ["PARAMS", "STAGE_KEY_UNITS", "ArcChain", "FlightChain", "canonical", "flight_chain",
-           "point_of", "unit_of"]
+__all__ = ["PARAMS", "STAGE_KEY_UNITS", "ArcChain", "FlightChain", "canonical", "check_air_key",
+           "flight_chain", "point_of", "unit_of"]
 
 #: The parameters of method III's kernel an arc's chain gives, in the kernel's order.
-PARAMS = ("T", "c", "m0", "kA", "A", "B", "cae", "sae", "g", "ell", "z0", "mu", "R", "om")
+PARAMS = ("T", "c", "m0", "kA", "A", "B", "cae", "sae", "g", "ell", "z0", "mu", "R", "om", "pa",
+          "xa")
 
 #: The differentiable keys of a stage (``stage.K.<key>``) and their units.
 STAGE_KEY_UNITS = {
     "m0": "kg", "thrust": "N", "mass_flow": "kg/s", "propellant_mass": "kg", "area": "m^2",
     "cd": "1", "cl": "1", "alpha_deg": "deg", "eps_deg": "deg", "jettison_mass": "kg",
     "coast_time": "s", "coast_area": "m^2", "coast_cd": "1", "coast_cl": "1",
-    "coast_alpha_deg": "deg",
+    "coast_alpha_deg": "deg", "exit_area": "m^2",
 }
 
 _DEG = math.pi / 180.0
@@ -94,7 +105,7 @@ def canonical(key: str, base: dict[str, Any], case: Case, launch_units: dict[str
     except InputError:
         raise InputError("wrt", key, allowed) from None
     if key in launch_units and not key.startswith("vehicle."):
-        return key
+        return check_air_key(key, case, key)
     parts = key.split(".")
     if len(parts) != 3 or parts[0] != "stage" or name not in STAGE_KEY_UNITS:
         raise InputError("wrt", key, allowed)
@@ -106,7 +117,32 @@ def canonical(key: str, base: dict[str, Any], case: Case, launch_units: dict[str
     if name == "coast_time" and case.stages[k - 1].coast_time == 0.0:
         raise InputError("wrt", key, f"the coast_time of a stage that coasts (stage {k} has "
                          f"no coast arc, so only a one-sided derivative at coast_time = 0)")
-    return f"stage.{k}.{name}"
+    return check_air_key(f"stage.{k}.{name}", case, key)
+
+
+def check_air_key(name: str, case: Case, key: str) -> str:
+    """The canonical key ``name`` (given as ``key``) if the air of ``case`` has it, else a
+    one-line InputError (module docstring): ``environment.rho0`` and ``scale_height`` are
+    the exponential atmosphere's, ``environment.p0`` the exponential atmosphere's with an
+    exit area, an exit area key that of a stage with an exit area."""
+    env = case.environment
+    section, _, field = name.rpartition(".")
+    if env.us76 and name in ("environment.rho0", "environment.scale_height",
+                             "environment.p0"):
+        raise InputError("wrt", key, "a key of the standard atmosphere's case: rho0, "
+                         "scale_height and p0 are the exponential atmosphere's (us76 fixes "
+                         "its density and pressure)")
+    if name == "environment.p0" and not any(st.vehicle.exit_area for st in case.stages):
+        raise InputError("wrt", key, "environment.p0 in a case with an exit_area (p0 acts "
+                         "only through the thrust lost to ambient pressure: none here)")
+    if field == "exit_area":
+        k = 1 if section == "vehicle" else int(section.split(".")[1])
+        if not case.stages[k - 1].vehicle.exit_area:
+            where = "this stage" if case.single_stage else f"stage {k}"
+            raise InputError("wrt", key, f"the exit_area of a stage with a nozzle exit area "
+                             f"({where} has exit_area = 0: its flight has no thrust-loss "
+                             f"term whose derivative the kernel carries)")
+    return name
 
 
 def unit_of(name: str, launch_units: dict[str, str]) -> str:
@@ -142,13 +178,15 @@ class _Seeds:
 def _aero(d: _Seeds, env, area: float, cd: float, cl: float, alpha: float, eps: float,
           dq: tuple[np.ndarray, ...]) -> dict[str, np.ndarray]:
     """The derivatives of ``kA, A, B, cae, sae`` of an arc of these aerodynamics and
-    attitude, ``dq`` the derivatives of ``(area, cd, cl, alpha_deg, eps_deg)``."""
+    attitude, ``dq`` the derivatives of ``(area, cd, cl, alpha_deg, eps_deg)`` (in the
+    standard atmosphere ``kA = area/2``: :func:`gravturn.dynamics.pack_arc`)."""
     d_area, d_cd, d_cl, d_alpha, d_eps = dq
     ca, sa = cos_sin_deg(alpha)
     cae, sae = cos_sin_deg(alpha + eps)
     A, B = cd * ca + cl * sa, cl * ca - cd * sa
     d_ae = (d_alpha + d_eps) * _DEG
-    return {"kA": 0.5 * (env.rho0 * d_area + area * d("environment.rho0")),
+    kA = 0.5 * d_area if env.us76 else 0.5 * (env.rho0 * d_area + area * d("environment.rho0"))
+    return {"kA": kA,
             "A": ca * d_cd + sa * d_cl + B * _DEG * d_alpha,
             "B": ca * d_cl - sa * d_cd - A * _DEG * d_alpha,
             "cae": -sae * d_ae, "sae": cae * d_ae}
@@ -160,6 +198,10 @@ def _burn(d: _Seeds, case: Case, k: int, d_m0: np.ndarray) -> tuple[dict, np.nda
     dq = tuple(d(s + q) for q in ("area", "cd", "cl", "alpha_deg", "eps_deg"))
     q = _aero(d, case.environment, v.area, v.cd, v.cl, v.alpha_deg, v.eps_deg, dq)
     q.update(T=d(s + "thrust"), c=d(s + "mass_flow"), m0=d_m0)
+    if case.environment.us76:  # the loss xa pb (...): the exit area itself
+        q["xa"] = d(s + "exit_area")
+    else:  # pa = exit_area p0 (a coast's: none)
+        q["pa"] = case.environment.p0 * d(s + "exit_area") + v.exit_area * d("environment.p0")
     tb = v.propellant_mass / v.mass_flow
     return q, d(s + "propellant_mass") / v.mass_flow - tb / v.mass_flow * d(s + "mass_flow")
 

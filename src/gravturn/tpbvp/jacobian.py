@@ -16,7 +16,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..dynamics import rhs
+from ..dynamics import I_ATM, layered_prm, rhs
 from ..errors import InputError, IntegrationError
 from ..methods import METHODS
 from ..model import Case
@@ -158,12 +158,17 @@ class ExactJacobian:
 
     def rate(self, p: Sequence[float], t_cut: float, y: np.ndarray) -> np.ndarray | None:
         """``f(t1, y)``: how the state at the cut moves with the cut-off time (the right-hand
-        side with the packed parameters of the arc flying at ``t1``)."""
+        side with the packed parameters of the arc flying at ``t1``; in the standard
+        atmosphere in the layer of ``y``)."""
         where = self.bmap.arc_at(p, t_cut)
         if where is None or where[1] is not None:
             return None  # (no arc, or a lift-off arc: not in the sensitivities' scope)
+        y = np.asarray(y, dtype=float)
+        prm = where[0]
+        if prm[I_ATM] == 2.0:  # (a piece's parameters are in the layer its flight ended in)
+            prm = layered_prm(prm, float(y[1]))
         f = np.empty(4)
-        rhs(t_cut, np.asarray(y, dtype=float), where[0], f)
+        rhs(t_cut, y, prm, f)
         return f
 
     def __call__(self, p: np.ndarray, r: np.ndarray) -> np.ndarray | None:
