@@ -88,7 +88,9 @@ def aero_chain(d: Seeds, env: Any, aero: tuple, attitude: tuple, dq: tuple
     cae, sae = cos_sin_deg(alpha + eps)
     A, B = cd * ca + cl * sa, cl * ca - cd * sa
     d_ae = (d_alpha + d_eps) * _DEG
-    return {"kA": 0.5 * (env.rho0 * d_area + area * d("environment.rho0")),
+    # (in the standard atmosphere kA = area/2: gravturn.dynamics.pack_arc)
+    kA = 0.5 * d_area if env.us76 else 0.5 * (env.rho0 * d_area + area * d("environment.rho0"))
+    return {"kA": kA,
             "A": ca * d_cd + sa * d_cl + B * _DEG * d_alpha,
             "B": ca * d_cl - sa * d_cd - A * _DEG * d_alpha,
             "cae": -sae * d_ae, "sae": cae * d_ae,

@@ -10,6 +10,16 @@ makes the cases of that convention).  An arc's quantities are those of
 :func:`gravturn.dynamics.pack_arc`; a burn lasts ``propellant_mass / mass_flow``, a coast
 ``coast_time`` and flies with the stage's aerodynamics unless its ``coast_*`` values are
 given (:meth:`gravturn.Stage.coast_aerodynamics`).
+
+The air beyond the paper's (:mod:`gravturn.model.atmosphere`): in the standard atmosphere
+``kA = area/2`` (the layer's density factor is the density itself) and a burn's thrust loses
+``xa pb e (1 + a dH)``, ``xa`` the stage's exit area (0 on a coast), ``pb`` the layer's base
+pressure (the kernel forms the product, so ``stage.K.exit_area`` moves ``xa`` by 1 in every
+layer); in the exponential atmosphere with an exit area the loss is ``pa rho/rho0``, ``pa =
+exit_area p0``.  :func:`check_air_key` refuses the keys the case's air has not (``rho0``,
+``scale_height`` and ``p0`` in the standard atmosphere; an exit area or ``p0`` where the
+stage, or every stage, has no exit area: its kernel has no loss term to carry the
+derivative).
 """
 
 from __future__ import annotations
@@ -27,20 +37,20 @@ from ..sweeps.points import check_key, point_dict
 from .schedule_keys import (SCHEDULE_KEY_UNITS, VARYING_PARAMS, aero_chain, interval_chains,
                             schedule_key)
 
-__all__ = ["PARAMS", "STAGE_KEY_UNITS", "ArcChain", "FlightChain", "canonical", "flight_chain",
-           "point_of", "unit_of"]
+__all__ = ["PARAMS", "STAGE_KEY_UNITS", "ArcChain", "FlightChain", "canonical", "check_air_key",
+           "flight_chain", "point_of", "unit_of"]
 
 #: The parameters of method III's kernel an arc's chain gives, in the kernel's order, then
 #: those of its formulation on an arc of a linear schedule (``VARYING``) besides them.
 PARAMS = ("T", "c", "m0", "kA", "A", "B", "cae", "sae", "g", "ell", "z0", "mu", "R",
-          "om") + VARYING_PARAMS
+          "om", "pa", "xa") + VARYING_PARAMS
 
 #: The differentiable keys of a stage (``stage.K.<key>``) and their units.
 STAGE_KEY_UNITS = {
     "m0": "kg", "thrust": "N", "mass_flow": "kg/s", "propellant_mass": "kg", "area": "m^2",
     "cd": "1", "cl": "1", "alpha_deg": "deg", "eps_deg": "deg", "jettison_mass": "kg",
     "coast_time": "s", "coast_area": "m^2", "coast_cd": "1", "coast_cl": "1",
-    "coast_alpha_deg": "deg",
+    "coast_alpha_deg": "deg", "exit_area": "m^2",
 }
 
 _DEG = math.pi / 180.0
@@ -101,7 +111,7 @@ def canonical(key: str, base: dict[str, Any], case: Case, launch_units: dict[str
     if ".schedule." in key:  # (an entry that exists, a key of its table: check_key)
         return schedule_key(key, case)
     if key in launch_units and not key.startswith("vehicle."):
-        return key
+        return check_air_key(key, case, key)
     parts = key.split(".")
     if len(parts) != 3 or parts[0] != "stage" or name not in STAGE_KEY_UNITS:
         raise InputError("wrt", key, allowed)
@@ -113,7 +123,32 @@ def canonical(key: str, base: dict[str, Any], case: Case, launch_units: dict[str
     if name == "coast_time" and case.stages[k - 1].coast_time == 0.0:
         raise InputError("wrt", key, f"the coast_time of a stage that coasts (stage {k} has "
                          f"no coast arc, so only a one-sided derivative at coast_time = 0)")
-    return f"stage.{k}.{name}"
+    return check_air_key(f"stage.{k}.{name}", case, key)
+
+
+def check_air_key(name: str, case: Case, key: str) -> str:
+    """The canonical key ``name`` (given as ``key``) if the air of ``case`` has it, else a
+    one-line InputError (module docstring): ``environment.rho0`` and ``scale_height`` are
+    the exponential atmosphere's, ``environment.p0`` the exponential atmosphere's with an
+    exit area, an exit area key that of a stage with an exit area."""
+    env = case.environment
+    section, _, field = name.rpartition(".")
+    if env.us76 and name in ("environment.rho0", "environment.scale_height",
+                             "environment.p0"):
+        raise InputError("wrt", key, "a key of the standard atmosphere's case: rho0, "
+                         "scale_height and p0 are the exponential atmosphere's (us76 fixes "
+                         "its density and pressure)")
+    if name == "environment.p0" and not any(st.vehicle.exit_area for st in case.stages):
+        raise InputError("wrt", key, "environment.p0 in a case with an exit_area (p0 acts "
+                         "only through the thrust lost to ambient pressure: none here)")
+    if field == "exit_area":
+        k = 1 if section == "vehicle" else int(section.split(".")[1])
+        if not case.stages[k - 1].vehicle.exit_area:
+            where = "this stage" if case.single_stage else f"stage {k}"
+            raise InputError("wrt", key, f"the exit_area of a stage with a nozzle exit area "
+                             f"({where} has exit_area = 0: its flight has no thrust-loss "
+                             f"term whose derivative the kernel carries)")
+    return name
 
 
 def unit_of(name: str, launch_units: dict[str, str]) -> str:
@@ -153,6 +188,10 @@ def _burn(d: _Seeds, case: Case, k: int, d_m0: np.ndarray) -> tuple[dict, np.nda
     dq = tuple(d(s + q) for q in ("area", "cd", "cl", "alpha_deg", "eps_deg"))
     q = aero_chain(d, case.environment, (v.area, v.cd, v.cl), (v.alpha_deg, v.eps_deg), dq)
     q.update(T=d(s + "thrust"), c=d(s + "mass_flow"), m0=d_m0)
+    if case.environment.us76:  # the loss xa pb (...): the exit area itself
+        q["xa"] = d(s + "exit_area")
+    else:  # pa = exit_area p0 (a coast's: none)
+        q["pa"] = case.environment.p0 * d(s + "exit_area") + v.exit_area * d("environment.p0")
     tb = v.propellant_mass / v.mass_flow
     return q, d(s + "propellant_mass") / v.mass_flow - tb / v.mass_flow * d(s + "mass_flow")
 
