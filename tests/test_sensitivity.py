@@ -265,8 +265,10 @@ def _round(d: dict) -> gt.Case:
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd", method="II"),
      "method"),  # (numeric differentiates: tests/test_sensitivity_numeric.py)
     (lambda: gt.sensitivity(gt.preset("paper"), "vehicle.cd"), "launch"),
-    (lambda: gt.sensitivity(_with(CLIMBER, "launch", rail_length=30.0), "vehicle.cd"),
-     "launch"),
+    # (a rail and a kick are covered since, by method III: tests/test_sensitivity_liftoff.py;
+    # not by the numeric reference)
+    (lambda: gt.sensitivity(_with(CLIMBER, "launch", rail_length=30.0), "vehicle.cd",
+                            method="numeric"), "method"),
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.name"), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "launch.rail_length"), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "stage.1.jettison_mass"), "wrt"),

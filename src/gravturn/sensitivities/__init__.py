@@ -38,6 +38,7 @@ from ..trajectory import Status
 from .endpoint import QUANTITIES, QUANTITY_UNITS, flight_jacobians, plain_flight, tangent_plan
 from .event_sensitivity import GROUND_ROW, EventPoint, check_events, event_points
 from .keys import KEY_UNITS, LAUNCH_UNITS, chain_of, check_wrt, internal_wrt, key_table
+from .liftoff_arcs import liftoff_jacobian
 from .multiarc import arcs_jacobian
 from .reference import reference_arcs_jacobian, reference_jacobian
 from .second import end_hessian
@@ -81,11 +82,13 @@ def check_case(case: Any, method: Any) -> str:
                              f"a constant engine ({_SCOPE}: coasts between stages are "
                              f"covered, schedules not yet)")
     mode = case.launch.mode
-    if mode != "regular":
-        what = {"rest": "a start from rest", "rail": "a launch rail",
-                "kick": "a pitch-over kick"}.get(mode, mode)
-        raise InputError("launch", what, f"a regular start: speed > 0, no rail or kick "
-                         f"({_SCOPE})")
+    if mode in ("rail", "kick") and method != "III":  # (method III's: .liftoff_arcs)
+        raise InputError("method", method, '"III" for a launch rail or a pitch-over kick (the '
+                         'numeric reference differentiates a regular start only)')
+    if mode not in ("regular", "rail", "kick"):
+        what = {"rest": "a start from rest"}.get(mode, mode)
+        raise InputError("launch", what, f"a regular start (speed > 0), a launch rail or a "
+                         f"vertical rise and pitch-over kick ({_SCOPE})")
     return method
 
 
@@ -152,7 +155,8 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     """
     method, tol, (keys, names), (extra, located), order = _checked(case, wrt, method, tol,
                                                                    order, events)
-    if order == 1 and method == "III" and case.single_stage and not located:
+    if order == 1 and method == "III" and case.single_stage and not located \
+            and case.launch.mode == "regular":
         return _lean(case, tol, keys, names)
     return _general(case, (method, tol, order), (keys, names), (extra, located))
 
@@ -276,10 +280,10 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
     if order == 2 and (method != "III" or not case.single_stage or events
-                       or case.environment.round):
+                       or case.environment.round or case.launch.mode != "regular"):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
                          "method III on one stage of a constant engine, no coast, no events, "
-                         "the flat earth)")
+                         "the flat earth, a regular start)")
     return int(order)
 
 
@@ -304,6 +308,8 @@ def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
     """``(units, end row, jacobian, event points)`` of the first derivatives
     (:func:`_jacobians`)."""
     keys, names = wrt
+    if case.launch.mode != "regular":  # a launch rail, a vertical rise and kick
+        return liftoff_jacobian(case, names, tol, _STEPS, events)
     if case.single_stage:
         chains = chain_of(case, keys, names)
         units = tuple(ch.unit for ch in chains)

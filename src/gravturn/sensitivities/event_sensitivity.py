@@ -18,19 +18,23 @@ import numpy as np
 
 from .. import events as ev
 from ..errors import InputError, IntegrationError
+from ..flight.launch import Rail, Rise
 from ..simulation import check_events
 from ..model import Event
 from ..series import continuation as cont
 from ..trajectory.state import on_earth
 
-__all__ = ["GROUND_ROW", "SPEED_ZERO_ROW", "Crossing", "EventPoint", "check_events",
-           "crossing_motion", "crossings", "dense_state", "event_points", "event_table",
-           "gradient", "row_gradient"]
+__all__ = ["GROUND_ROW", "SPEED_ZERO_ROW", "LIFTOFF_NAMES", "Crossing", "EventPoint",
+           "check_events", "crossing_motion", "crossings", "dense_state", "event_points",
+           "event_table", "gradient", "row_gradient"]
 
 #: The rows of the always-on events in the series event table (:func:`gravturn.events.build`);
 #: the events of the case and the caller follow, in that order.
 GROUND_ROW, SPEED_ZERO_ROW = 0, 1
 _USER_ROW = 2
+#: The records of the end of a lift-off phase (a rail release, a pitch-over kick), the rows
+#: after the events' (:mod:`.liftoff_arcs`).
+LIFTOFF_NAMES = (Rail.event, Rise.event)
 
 
 class Crossing(NamedTuple):
@@ -118,7 +122,7 @@ def event_points(traj: Any, events: Sequence[Event], points: Sequence[EventPoint
     trajectory ``traj``'s event records (as the end values; on a round earth with the orbit
     through each, :func:`gravturn.trajectory.state.on_earth`), the derivatives of the augmented
     flight's ``points`` (``n_keys`` columns); an IntegrationError where the two flights located other events."""
-    names = [ev.GROUND, ev.SPEED_ZERO] + [e.name for e in events]
+    names = [ev.GROUND, ev.SPEED_ZERO] + [e.name for e in events] + list(LIFTOFF_NAMES)
     located = tuple((r.name, float(r.t)) for r in traj.events)
     if [names[p.row] for p in points] != [n for n, _ in located]:
         raise IntegrationError("the flight with its sensitivities located other events than "

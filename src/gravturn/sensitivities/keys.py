@@ -24,6 +24,7 @@ from ..errors import InputError
 from ..memo import memo_of
 from ..model import Case, cos_sin_deg
 from ..sweeps.points import check_key
+from .liftoff_keys import liftoff_key
 from .stage_keys import canonical
 
 __all__ = ["INTERNAL", "KEY_UNITS", "LAUNCH_UNITS", "KeyChain", "chain_of", "check_wrt",
@@ -83,7 +84,7 @@ def key_table(case: Case) -> dict[str, tuple]:
     ca, sa = cos_sin_deg(v.alpha_deg)
     cae, sae = cos_sin_deg(v.alpha_deg + v.eps_deg)
     A, B = v.cd * ca + v.cl * sa, v.cl * ca - v.cd * sa
-    tb, c, V = case.burn_time, v.mass_flow, la.speed
+    tb, c, V = case.burn_time, v.mass_flow, la.speed or 1.0  # (at rest no speed key)
     attitude = (("cae", -sae * _DEG), ("sae", cae * _DEG))
     return {
         "launch.t0": ((), 0.0, 1.0),
@@ -160,10 +161,11 @@ def check_wrt(case: Case, wrt: Any) -> tuple[tuple[str, ...], tuple[str, ...]]:
 
 def _names(case: Case, keys: tuple[str, ...]) -> tuple[str, ...]:
     base = case_to_dict(case)
-    if case.single_stage:
-        names = tuple(_canonical(k, base) for k in keys)
+    if case.single_stage:  # (a rail's, a kick's own keys first: .liftoff_keys)
+        names = tuple(liftoff_key(k, case) or _canonical(k, base) for k in keys)
     else:  # a flight of several arcs: its stages' keys by number
-        names = tuple(canonical(k, base, case, LAUNCH_UNITS) for k in keys)
+        names = tuple(liftoff_key(k, case) or canonical(k, base, case, LAUNCH_UNITS)
+                      for k in keys)
     if len(set(names)) != len(names):
         raise InputError("wrt", list(keys), "each key once (stage.1.X is vehicle.X)")
     check_one_launch_form(names, "wrt")

@@ -41,8 +41,8 @@ from .orbit_rows import EARTH_PARAMS, with_orbit
 from .stage_keys import PARAMS, FlightChain
 from .tangent_flight import fly_tangents, split
 
-__all__ = ["ArcEnd", "ArcPoint", "ArcStart", "ArcFlyer", "SeriesArcs", "arcs_jacobian",
-           "compose_arcs", "kernel_wrt"]
+__all__ = ["ArcEnd", "ArcPoint", "ArcStart", "ArcFlyer", "SeriesArcs", "arc_seeds",
+           "arcs_jacobian", "compose_arcs", "kernel_wrt"]
 
 _STATE = ("x", "z", "u", "w")
 
@@ -59,12 +59,17 @@ def kernel_wrt(chain: FlightChain) -> tuple[str, ...]:
 class ArcPoint(NamedTuple):
     """A point of an arc's flight: the event-table ``row`` of the event located there (or
     -1), the local time ``s``, the state ``y`` and ``dy[:, j]``, its derivative along key
-    ``j`` at fixed ``s``."""
+    ``j`` at fixed ``s``; ``f`` the right-hand side there where it is not the arc's free
+    flight's (on a launch rail), ``ds[j]`` the motion of ``s`` where it is neither the arc
+    length's nor an event's of the table (a rail release, a pitch-over kick:
+    :mod:`.liftoff_arcs`)."""
 
     row: int
     s: float
     y: np.ndarray
     dy: np.ndarray
+    f: np.ndarray | None = None
+    ds: np.ndarray | None = None
 
 
 class ArcEnd(NamedTuple):
@@ -107,30 +112,56 @@ class SeriesArcs:
         self.tol, self.left, self.events = tol, max_steps, tuple(events)
 
     def __call__(self, k: int, arc: Any, y0: np.ndarray, start: ArcStart) -> ArcEnd:
-        job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], self.tol, self.order, self.left,
-                            np.ones(4), 8, k == 0)
-        prm, evt = arc.prm, event_table(self.events, arc.prm)
-        if prm[I_ATM] == 2.0:  # (the step loop switches the layer of its copy)
-            prm = prm.copy()
-        st, n, B, s, x, z, u, w, EVR = cont.propagate(
-            arc_kernel_address(cont.METHOD_III, self.order, prm), cont.METHOD_III, y0, prm,
-            job, evt)
+        return self.arc_end(arc, (y0, 0.0, k == 0), arc_seeds(start.dq, start.dy))
+
+    def arc_end(self, arc: Any, begin: tuple, seeds_for: Callable) -> ArcEnd:
+        """The free flight of ``arc`` (method III) from ``begin = (y0, s0, fresh)``, the state
+        at the local time ``s0`` (``fresh``: a new state, :class:`gravturn.flight.arcs.Arc`),
+        to its planned end or a terminal event, the keys' tangents seeded by ``seeds_for``
+        (:func:`arc_seeds`)."""
+        y0, s0, fresh = begin
+        st, n, s, y, EVR, tg = self.piece(cont.METHOD_III, arc.prm,
+                                          event_table(self.events, arc.prm),
+                                          (y0, s0, arc.t_b - arc.prm[I_T0], fresh), seeds_for)
         row = end_row(st, n, EVR)
-        self.left -= int(n)
-        nk = start.dy.shape[1]
-
-        def seeds_for(index: dict[str, int]):
-            seeds = np.zeros((nk, len(index)))
-            for p, i in index.items():
-                if p in PARAMS:
-                    seeds[:, i] = start.dq[PARAMS.index(p)]
-            return seeds, start.dy.T
-
-        tg = fly_tangents(cont.METHOD_III, self.order, arc.prm, (B, n), y0, seeds_for)
+        nk = tg.end.shape[1]
         points = [ArcPoint(c.row, c.s, c.Y[:4], split(c.Y[4:], nk))
                   for c in crossings(tg.block, EVR)]
-        return ArcEnd(ArcPoint(row, float(s), np.array([x, z, u, w], dtype=float), tg.end),
-                      points)
+        return ArcEnd(ArcPoint(row, s, y, tg.end), points)
+
+    def piece(self, code: int, prm: np.ndarray, evt: np.ndarray, span: tuple,
+              seeds_for: Callable) -> tuple:
+        """One piece of an arc by the plain step loop of formulation ``code`` (method III, the
+        rail) with the packed parameters ``prm`` and the event table ``evt``, over ``span =
+        (y0, s0, s1, fresh)``, then the keys' tangents over its segments: ``(status, steps,
+        s, y, EVR, Tangents)`` at its end (the budget ``max_steps`` spent by its steps)."""
+        y0, s0, s1, fresh = span
+        job = cont.make_job(s0, s1, self.tol, self.order, self.left, np.ones(4), 8, fresh)
+        run = prm.copy() if prm[I_ATM] == 2.0 else prm  # (the loop switches its copy's layer)
+        with np.errstate(all="ignore"):
+            st, n, B, s, x, z, u, w, EVR = cont.propagate(
+                arc_kernel_address(code, self.order, run), code, y0, run, job, evt)
+        self.left -= int(n)
+        tg = fly_tangents(code, self.order, prm, (B, n), y0, seeds_for)
+        return st, n, float(s), np.array([x, z, u, w], dtype=float), EVR, tg
+
+
+def arc_seeds(dq: np.ndarray, dy: np.ndarray, extra: dict | None = None) -> Callable:
+    """``seeds_for(index)`` (:func:`~.tangent_flight.fly_tangents`) of an arc whose
+    parameters of :data:`~.stage_keys.PARAMS` move by ``dq`` (a row each, a column per key)
+    and whose start state by ``dy`` (4 x keys); ``extra``: the rows of parameters of the
+    arc's formulation outside PARAMS (the rail's direction)."""
+    extra = extra or {}
+
+    def seeds_for(index: dict[str, int]):
+        seeds = np.zeros((dy.shape[1], len(index)))
+        for p, i in index.items():
+            if p in PARAMS:
+                seeds[:, i] = dq[PARAMS.index(p)]
+            elif p in extra:
+                seeds[:, i] = extra[p]
+        return seeds, dy.T
+    return seeds_for
 
 
 def _moved(a: ArcStart, at: ArcPoint, grad: np.ndarray | None):
@@ -139,9 +170,12 @@ def _moved(a: ArcStart, at: ArcPoint, grad: np.ndarray | None):
     Returns ``(rows, dy, ds)``: the rows of :data:`QUANTITIES` (and on a round earth those of
     :data:`~.orbit_rows.ORBIT_ROWS`), the state's and the local time's derivatives."""
     s, y = at.s, at.y
-    f = np.empty(4)
-    rhs(a.arc.prm[I_T0] + s, y, a.arc.prm, f)
-    ds = a.chain.length if grad is None else crossing_motion(grad, at.dy, f)
+    f = at.f
+    if f is None:
+        f = np.empty(4)
+        rhs(a.arc.prm[I_T0] + s, y, a.arc.prm, f)
+    ds = at.ds if at.ds is not None else \
+        a.chain.length if grad is None else crossing_motion(grad, at.dy, f)
     dy = at.dy + f[:, None] * ds
     c = float(a.arc.prm[I_C])
     d_m = a.chain.params[PARAMS.index("m0")] - s * a.chain.params[PARAMS.index("c")] - c * ds
@@ -175,10 +209,12 @@ def compose_arcs(case: Case, arcs: Sequence, chain: FlightChain, fly: ArcFlyer,
         a = ArcStart(arc, ac, ac.params, dy, dt)
         flown = fly(k, arc, y, a)
         for c in flown.crossings:
-            points.append(EventPoint(c.row, _moved(a, c, row_gradient(events, c.row, c.y))[0]))
+            grad = None if c.ds is not None else row_gradient(events, c.row, c.y)
+            points.append(EventPoint(c.row, _moved(a, c, grad)[0]))
         end = flown.end
         y = end.y
-        jac, dy, ds = _moved(a, end, None if end.row < 0 else row_gradient(events, end.row, y))
+        grad = None if end.row < 0 or end.ds is not None else row_gradient(events, end.row, y)
+        jac, dy, ds = _moved(a, end, grad)
         dt = dt + ds
         if end.row >= 0 or k == len(arcs) - 1:
             return end.row, jac, points
