@@ -235,8 +235,20 @@ def _truth(case: gt.Case, levels: tuple = ()) -> dict:
         if ts.size:
             out[lv] = on_rail(ts[0], ys[0])
     left = (ends and sol.t_events[0].size) or (not ends and t_end < t_b)
-    tau, Y = (float(sol.t_events[0][0]), sol.y_events[0][0]) if ends and left else \
-        (sol.t[-1], sol.y[:, -1])
+    tau, Y = sol.t[-1], sol.y[:, -1]
+    if ends and left:  # the release found by DOP853, polished by Newton steps on the
+        tau = float(sol.t_events[0][0])  # integration's end (not its dense output)
+        for _ in range(2):
+            Y = solve_ivp(rail, (0.0, tau), [0.0, 0.0, la.speed], method="DOP853",
+                          rtol=_RTOL, atol=_ATOL).y[:, -1]
+            dg = np.array(rail(tau, Y))
+            grad = np.array([e[0], e[1], 0.0]) if la.rail_length is not None else \
+                np.array([0.0, 0.0, 1.0])
+            tau -= ends[0](tau, Y) / float(grad @ dg)
+        Y = solve_ivp(rail, (0.0, tau), [0.0, 0.0, la.speed], method="DOP853", rtol=_RTOL,
+                      atol=_ATOL).y[:, -1]
+        if la.rail_length is not None and not case.environment.round:
+            Y[:2] = la.rail_length * e  # (on the flat earth: at the rail's end, exactly)
     if not left:  # (the rail never left: the end on it)
         out["end"] = on_rail(tau, Y)
         return out
