@@ -62,7 +62,8 @@ _ABOUT = {
     "sensitivity": (
         "derivatives of the end of the flight w.r.t. case keys",
         "Fly the case (method III: stages of constant engines with coasts, a regular "
-        "start, the flat or a round earth) with the variational equations in its series "
+        "start, a launch rail or a rise and kick, the flat or a round earth) with the "
+        "variational equations in its series "
         "kernel (or, "
         "with --method numeric, the same equations integrated by DOP853, one stage) and "
         "print the first derivatives of the end quantities (at burn-out, at ground impact "

@@ -8,14 +8,17 @@ The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's
 :mod:`.endpoint` (the augmented flight and the total derivatives of its end),
 :mod:`.event_sensitivity` (the same at the flight's events, from its dense output),
 :mod:`.reference` (the same by DOP853, ``method="numeric"``),
+:mod:`.liftoff_keys` and :mod:`.liftoff_arcs` (the same from a launch rail or a vertical rise
+and kick: the constrained phase, its moving end and the saltation into free flight),
 :mod:`.stage_keys` and :mod:`.multiarc` (the same for a flight of several arcs: stages and
 coasts), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
 and the numeric reference on the flat or the round, rotating earth in the exponential
 atmosphere, one or more stages of constant engines (no schedule or pitch program) with coasts
 between them (the arcs composed one after the other by the one chain rule of
-:mod:`.multiarc`, each arc flown by method III's step loop or by DOP853), a regular start (no
-rail or kick), with the events of the case and the caller located on the augmented flight
+:mod:`.multiarc`, each arc flown by method III's step loop or by DOP853), a regular start or
+(method III) a launch rail or a vertical rise and pitch-over kick, with the events of the case
+and the caller located on the augmented flight
 (:mod:`.event_sensitivity`: the derivatives at each event, a terminal one ending the flight;
 method III only, as are second derivatives).
 """
@@ -51,14 +54,15 @@ __all__ = ["sensitivity", "SensitivityResult", "covariance", "CovarianceResult",
            "check_case", "quantities_of"]
 
 _STEPS = 100_000  # the step budget (simulate's default)
-_SCOPE = "stages of constant engines with a regular start"
+_SCOPE = "stages of constant engines"
 
 
 def check_case(case: Any, method: Any) -> str:
     """Refuse, with a one-line InputError, a case or method outside this slice of
     :func:`sensitivity`: method III or the numeric reference, the flat or the round earth, the
     exponential atmosphere, stages of constant engines (no schedule or pitch program, no exit
-    area; coasts allowed), a regular start (no rail or kick, a positive speed).  (Events,
+    area; coasts allowed), a regular start (a positive speed) or, by method III, a launch rail
+    or a vertical rise and pitch-over kick (no start from rest).  (Events,
     the case's ``[[event]]`` tables too, and second derivatives are method III's only:
     refused by :func:`sensitivity`.)"""
     if not isinstance(case, Case):
@@ -101,7 +105,8 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     ----------
     case : Case
         One or more stages of constant engines (no schedule or pitch program) with coasts
-        between them, a regular start (speed > 0, no rail or kick), the flat earth or a round,
+        between them, a regular start (speed > 0) or, by method III, a launch rail or a
+        vertical rise and pitch-over kick (:mod:`.liftoff_arcs`), the flat earth or a round,
         rotating one (keys ``environment.mu``, ``radius``, ``rotation_rate``; no ``g``) and the
         exponential atmosphere.  Its own events (``[[event]]`` tables) are located as
         ``events`` are (method III).
@@ -117,17 +122,22 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         that coasts), ``coast_area``, ``coast_cd``, ``coast_cl``, ``coast_alpha_deg``, and
         ``m0`` of stage 1 only (a later stage's ``m0`` is the stage before's
         ``m1 - jettison_mass``: refused, as is ``vehicle.<key>``, which names no stage).
+        A launch rail adds its ``launch.rail_length`` or ``launch.rail_release_speed``, a
+        vertical rise ``launch.kick_time`` or ``launch.kick_speed`` and ``launch.kick_deg``
+        (whichever the case gives); their launch velocity is along the rail or zero, so
+        ``launch.u0``, ``launch.w0``, a rise's ``speed`` and ``gamma_deg`` and the speed of a
+        rail at rest are no keys (:mod:`.liftoff_keys`).
     method : {"III", "numeric"}
         Method III (the variational equations in its series kernel) or the numeric reference
         (the same equations integrated by scipy's DOP853, :mod:`.reference`: one stage or the
-        arcs of several, either earth; no events).
+        arcs of several, either earth, a regular start; no events).
     tol : float
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
     order : {1, 2}
         2: the second derivatives of the end too (``.d2``, ``.hessian``), by the second-order
-        variational equations in method III's kernel (one stage, the flat earth, no events:
-        :mod:`.second`).
+        variational equations in method III's kernel (one stage, the flat earth, a regular
+        start, no events: :mod:`.second`).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -142,7 +152,8 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         ``.warnings`` naming a row without derivatives) at burn-out of the last stage (or its
         coast's end), at ground impact or at a terminal event; total derivatives (the arcs'
         ends and the event times move with the keys), per unit of each key (per degree for
-        ``*_deg``); ``.events`` and ``.event_d(name, q, key)`` the same at every event.
+        ``*_deg``); ``.events`` and ``.event_d(name, q, key)`` the same at every event (and
+        at the ``"rail release"`` or ``"pitch-over kick"``, the state after the kick's turn).
 
     Raises
     ------

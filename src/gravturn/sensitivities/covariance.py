@@ -171,7 +171,8 @@ def covariance(case, dispersions: Mapping[str, Any] | Sequence[tuple[str, Any]],
     ----------
     case : Case
         What :func:`gravturn.sensitivity` takes (stages of constant engines, the flat or a
-        round earth, a regular start; on a round earth the orbit quantities too).
+        round earth, a regular start, a launch rail or a vertical rise and kick; on a round
+        earth the orbit quantities too).
     dispersions : mapping or sequence of pairs
         As in :func:`gravturn.monte_carlo`: ``{"vehicle.thrust": ("normal", 1.5e5),
         "launch.gamma_deg": ("uniform", 79.5, 80.5)}`` (independent inputs).
