@@ -158,7 +158,7 @@ class LiftoffArcs(SeriesArcs):
         f = np.empty(4)
         rhs(arc.prm[I_T0] + end.s, y, arc.prm, f)
         dy = dy - f[:, None] * ds  # (the saltation: the free flight's columns at fixed s)
-        at, stop = self._at_liftoff(end.s, end.y, ArcPoint(self.row, end.s, y, dy, f, ds))
+        at, stop = self._at_liftoff(end.y, ArcPoint(self.row, end.s, y, dy, f, ds))
         if stop is not None:  # a terminal event crossed by the kick's turn
             return ArcEnd(stop, points + at)
         t0 = arc.prm[I_T0]
@@ -195,7 +195,7 @@ class LiftoffArcs(SeriesArcs):
         row = -1 if released or kicked else end_row(st, n, EVR)
         return rprm, released or kicked, ArcPoint(row, s, y, tg.end, rail_f(s, y)), points
 
-    def _at_liftoff(self, s: float, y_before: np.ndarray, point: ArcPoint
+    def _at_liftoff(self, y_before: np.ndarray, point: ArcPoint
                     ) -> tuple[list[ArcPoint], ArcPoint | None]:
         """The points at the end of the lift-off phase: its own ``point`` and those of the
         events the kick's turn crosses from ``y_before`` (the kick's derivatives), in the
