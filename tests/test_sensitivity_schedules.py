@@ -226,14 +226,16 @@ REFUSED = [
     (STEP, "stage.2.pitch", {}, "wrt", "a numeric key"),
     (_linear_pitch_with_shared_time(), "stage.1.schedule.1.t", {}, "wrt",
      "no pitch row shares"),
-    (dict(STEP, launch=dict(speed=0.0, gamma_deg=85.0, rail_length=10.0)), "stage.1.cd", {}, "launch",
+    # (a rail with a step schedule is differentiated now, .liftoff_arcs; the start from rest
+    # is not)
+    (dict(STEP, launch=dict(speed=0.0, gamma_deg=90.0)), "stage.1.cd", {}, "launch",
      "a regular start"),
 ]
 
 
 @pytest.mark.parametrize("d, key, kw, field, phrase", REFUSED,
                          ids=["numeric-linear", "numeric-pitch", "no-such-value", "no-entry",
-                              "pitch-rows", "shared-time", "rail"])
+                              "pitch-rows", "shared-time", "rest"])
 def test_what_schedules_still_refuse(d, key, kw, field, phrase):
     with pytest.raises(InputError) as e:
         gt.sensitivity(gt.case_from_dict(d), key, **kw)

@@ -8,6 +8,8 @@ The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's
 :mod:`.endpoint` (the augmented flight and the total derivatives of its end),
 :mod:`.event_sensitivity` (the same at the flight's events, from its dense output),
 :mod:`.reference` (the same by DOP853, ``method="numeric"``),
+:mod:`.liftoff_keys` and :mod:`.liftoff_arcs` (the same from a launch rail or a vertical rise
+and kick: the constrained phase, its moving end and the saltation into free flight),
 :mod:`.stage_keys` and :mod:`.multiarc` (the same for a flight of several arcs: stages and
 coasts), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
@@ -17,8 +19,9 @@ pressure, an exit area: the keys ``vehicle.exit_area``, ``stage.K.exit_area`` an
 ``environment.p0``, :mod:`.stage_keys`), one or more stages -- constant engines, step or
 linear schedules, pitch programs (:mod:`.schedule_keys`; the numeric reference: step ones) --
 with coasts between them (the arcs composed one after the other by the one chain rule of
-:mod:`.multiarc`, each arc flown by method III's step loop or by DOP853), a regular start (no
-rail or kick), with the events of the case and the caller located on the augmented flight
+:mod:`.multiarc`, each arc flown by method III's step loop or by DOP853), a regular start or
+(method III) a launch rail or a vertical rise and pitch-over kick (:mod:`.liftoff_arcs`), with
+the events of the case and the caller located on the augmented flight
 (:mod:`.event_sensitivity`: the derivatives at each event, a terminal one ending the flight;
 method III only, as are second derivatives).
 """
@@ -43,6 +46,7 @@ from ..trajectory import Status
 from .endpoint import QUANTITIES, QUANTITY_UNITS, flight_jacobians, tangent_plan
 from .event_sensitivity import GROUND_ROW, EventPoint, check_events, event_points
 from .keys import KEY_UNITS, LAUNCH_UNITS, chain_of, check_wrt, internal_wrt, key_table
+from .liftoff_arcs import liftoff_jacobian
 from .multiarc import arcs_jacobian
 from .reference import reference_arcs_jacobian, reference_jacobian
 from .second import end_hessian
@@ -55,18 +59,19 @@ __all__ = ["sensitivity", "SensitivityResult", "covariance", "CovarianceResult",
            "check_case", "quantities_of"]
 
 _STEPS = 100_000  # the step budget (simulate's default)
-_SCOPE = "stages, with or without schedules, and a regular start"
+_SCOPE = "stages, with or without schedules, from a regular start, a rail or a kick"
 
 
 def check_case(case: Any, method: Any) -> str:
     """Refuse, with a one-line InputError, a case or method outside this slice of
     :func:`sensitivity`: method III or the numeric reference, the flat or the round earth,
     stages of constant engines or with schedules and pitch programs (step or linear; the
-    numeric reference: step ones), coasts allowed, a regular start (no rail or kick, a
-    positive speed); the standard atmosphere and exit areas by method III only (the numeric
-    reference integrates the exponential atmosphere's variational system without a loss).
-    (Events, the case's ``[[event]]`` tables too, and second derivatives are method III's
-    only: refused by :func:`sensitivity`.)"""
+    numeric reference: step ones), coasts allowed, a regular start (a positive speed) or, by
+    method III, a launch rail or a vertical rise and pitch-over kick (no start from rest); the
+    standard atmosphere and exit areas by method III only (the numeric reference integrates
+    the exponential atmosphere's variational system without a loss).  (Events, the case's
+    ``[[event]]`` tables too, and second derivatives are method III's only: refused by
+    :func:`sensitivity`.)"""
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case, gt.preset)")
     method = check_method(method)
@@ -90,11 +95,13 @@ def check_case(case: Any, method: Any) -> str:
                              f'method="numeric" (its variational equations are the constant '
                              f'arc\'s: a linear schedule\'s sensitivities are method III\'s)')
     mode = case.launch.mode
-    if mode != "regular":
-        what = {"rest": "a start from rest", "rail": "a launch rail",
-                "kick": "a pitch-over kick"}.get(mode, mode)
-        raise InputError("launch", what, f"a regular start: speed > 0, no rail or kick "
-                         f"({_SCOPE})")
+    if mode in ("rail", "kick") and method != "III":  # (method III's: .liftoff_arcs)
+        raise InputError("method", method, '"III" for a launch rail or a pitch-over kick (the '
+                         'numeric reference differentiates a regular start only)')
+    if mode not in ("regular", "rail", "kick"):
+        what = {"rest": "a start from rest"}.get(mode, mode)
+        raise InputError("launch", what, f"a regular start (speed > 0), a launch rail or a "
+                         f"vertical rise and pitch-over kick ({_SCOPE})")
     return method
 
 
@@ -107,12 +114,12 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     ----------
     case : Case
         One or more stages (constant engines, or step or linear schedules and pitch
-        programs) with coasts between them, a regular start (speed > 0, no rail or kick), the
-        flat earth or a round, rotating one (keys ``environment.mu``, ``radius``,
+        programs) with coasts between them, a regular start (speed > 0) or, by method III, a
+        launch rail or a vertical rise and pitch-over kick (:mod:`.liftoff_arcs`), the flat
+        earth or a round, rotating one (keys ``environment.mu``, ``radius``,
         ``rotation_rate``; no ``g``), the exponential atmosphere or (method III) the 1976
         standard one, exit areas allowed (method III).  Its own events (``[[event]]`` tables)
-        are located as
-        ``events`` are (method III).
+        are located as ``events`` are (method III).
     wrt : str or sequence of str
         Numeric case keys, with the syntax of the sweeps: ``launch.t0``, ``launch.x0``,
         ``launch.z0``, ``launch.speed`` and ``launch.gamma_deg`` (or ``launch.u0`` and
@@ -124,24 +131,28 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         exit area; in the standard atmosphere neither it nor ``rho0``, ``scale_height``)
         (``stage.1.<key>`` for a case written with a stage table).  A case of several stages
         or a coast names them ``stage.K.<key>``: the vehicle keys (``exit_area`` of a stage
-        with one), ``jettison_mass``, ``coast_time`` (of a stage
-        that coasts), ``coast_area``, ``coast_cd``, ``coast_cl``, ``coast_alpha_deg``, and
-        ``m0`` of stage 1 only (a later stage's ``m0`` is the stage before's
+        with one), ``jettison_mass``, ``coast_time`` (of a stage that coasts), ``coast_area``,
+        ``coast_cd``, ``coast_cl``, ``coast_alpha_deg``, and ``m0`` of stage 1 only (a later stage's ``m0`` is the stage before's
         ``m1 - jettison_mass``: refused, as is ``vehicle.<key>``, which names no stage); of a
         schedule entry ``stage.K.schedule.N.<key>``: its time ``t`` and the values it gives
         (``thrust``, ``mass_flow``, ``alpha_deg``, ``eps_deg``; a pitch program's rows have
         no keys, its knot at ignition is the stage's own angle key).
+        A launch rail adds its ``launch.rail_length`` or ``launch.rail_release_speed``, a
+        vertical rise ``launch.kick_time`` or ``launch.kick_speed`` and ``launch.kick_deg``
+        (whichever the case gives); their launch velocity is along the rail or zero, so
+        ``launch.u0``, ``launch.w0``, a rise's ``speed`` and ``gamma_deg`` and the speed of a
+        rail at rest are no keys (:mod:`.liftoff_keys`).
     method : {"III", "numeric"}
         Method III (the variational equations in its series kernel) or the numeric reference
         (the same equations integrated by scipy's DOP853, :mod:`.reference`: one stage or the
-        arcs of several, either earth; no events, no linear schedule).
+        arcs of several, either earth, a regular start; no events, no linear schedule).
     tol : float
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
     order : {1, 2}
         2: the second derivatives of the end too (``.d2``, ``.hessian``), by the second-order
-        variational equations in method III's kernel (one stage, the flat earth, no events:
-        :mod:`.second`).
+        variational equations in method III's kernel (one stage, the flat earth, a regular
+        start, no events: :mod:`.second`).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -156,7 +167,8 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         ``.warnings`` naming a row without derivatives) at burn-out of the last stage (or its
         coast's end), at ground impact or at a terminal event; total derivatives (the arcs'
         ends and the event times move with the keys), per unit of each key (per degree for
-        ``*_deg``); ``.events`` and ``.event_d(name, q, key)`` the same at every event.
+        ``*_deg``); ``.events`` and ``.event_d(name, q, key)`` the same at every event (and
+        at the ``"rail release"`` or ``"pitch-over kick"``, the state after the kick's turn).
 
     Raises
     ------
@@ -169,7 +181,8 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     """
     method, tol, (keys, names), (extra, located), order = _checked(case, wrt, method, tol,
                                                                    order, events)
-    if order == 1 and method == "III" and case.single_stage and not located:
+    if order == 1 and method == "III" and case.single_stage and not located \
+            and case.launch.mode == "regular":
         return _lean(case, tol, keys, names)
     return _general(case, (method, tol, order), (keys, names), (extra, located))
 
@@ -313,10 +326,12 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
     if order == 2 and (method != "III" or not case.single_stage or events
-                       or case.environment.round or case.layered_air):
+                       or case.environment.round or case.layered_air
+                       or case.launch.mode != "regular"):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
                          "method III on one stage of a constant engine, no coast, no events, "
-                         "the flat earth, the exponential atmosphere without an exit area)")
+                         "the flat earth, the exponential atmosphere without an exit area, a "
+                         "regular start)")
     return int(order)
 
 
@@ -344,6 +359,8 @@ def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
     events of its layers and whose end's motion the right-hand side in the end's layer -- by
     :mod:`.multiarc`."""
     keys, names = wrt
+    if case.launch.mode != "regular":  # a launch rail, a vertical rise and kick
+        return liftoff_jacobian(case, names, tol, _STEPS, events)
     if case.single_stage and not case.environment.us76:
         chains = chain_of(case, keys, names)
         units = tuple(ch.unit for ch in chains)

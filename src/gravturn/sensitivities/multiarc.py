@@ -45,8 +45,8 @@ from .schedule_keys import RATE_PARAMS, VARYING_PARAMS
 from .stage_keys import PARAMS, FlightChain
 from .tangent_flight import STATE as _STATE, fly_tangents, params_of, split
 
-__all__ = ["ArcEnd", "ArcPoint", "ArcStart", "ArcFlyer", "SeriesArcs", "arcs_jacobian",
-           "compose_arcs", "kernel_wrt", "tangent_prm"]
+__all__ = ["ArcEnd", "ArcPoint", "ArcStart", "ArcFlyer", "SeriesArcs", "arc_seeds",
+           "arcs_jacobian", "compose_arcs", "kernel_wrt", "tangent_prm"]
 
 def kernel_wrt(chain: FlightChain) -> tuple[str, ...]:
     """The parameters of the constant arc's formulation some key moves on some arc, in the
@@ -77,12 +77,17 @@ def tangent_prm(prm: np.ndarray, dq: np.ndarray) -> np.ndarray:
 class ArcPoint(NamedTuple):
     """A point of an arc's flight: the event-table ``row`` of the event located there (or
     -1), the local time ``s``, the state ``y`` and ``dy[:, j]``, its derivative along key
-    ``j`` at fixed ``s``."""
+    ``j`` at fixed ``s``; ``f`` the right-hand side there where it is not the arc's free
+    flight's (on a launch rail), ``ds[j]`` the motion of ``s`` where it is neither the arc
+    length's nor an event's of the table (a rail release, a pitch-over kick:
+    :mod:`.liftoff_arcs`)."""
 
     row: int
     s: float
     y: np.ndarray
     dy: np.ndarray
+    f: np.ndarray | None = None
+    ds: np.ndarray | None = None
 
 
 class ArcEnd(NamedTuple):
@@ -127,42 +132,80 @@ class SeriesArcs:
         self.tol, self.left, self.events = tol, max_steps, tuple(events)
 
     def __call__(self, k: int, arc: Any, y0: np.ndarray, start: ArcStart) -> ArcEnd:
+        tprm = tangent_prm(arc.prm, start.dq)
+        # (the rows of the arc's formulation seed it; those of its constant or varying twin,
+        # which the chains give too, are the same keys written the other way)
+        twins = {p for v in (False, True) for p in params_of(arc_code(cont.METHOD_III, tprm, v))}
+        return self.arc_end(arc, (y0, 0.0, k == 0),
+                            arc_seeds(start.dq, start.dy, twins=twins), start.dq)
+
+    def arc_end(self, arc: Any, begin: tuple, seeds_for: Callable,
+                dq: np.ndarray | None = None) -> ArcEnd:
+        """The free flight of ``arc`` (method III) from ``begin = (y0, s0, fresh)``, the state
+        at the local time ``s0`` (``fresh``: a new state, :class:`gravturn.flight.arcs.Arc`),
+        to its planned end or a terminal event, the keys' tangents seeded by ``seeds_for``
+        (:func:`arc_seeds`), in the varying formulation where the keys' ``dq`` move a rate
+        (:func:`tangent_prm`)."""
+        y0, s0, fresh = begin
         length = arc.t_b - arc.prm[I_T0]
-        job = cont.make_job(0.0, length, self.tol, self.order, self.left, np.ones(4), 8, k == 0)
         prm, evt = arc.prm, event_table(self.events, arc.prm)
         if prm[I_ATM] == 2.0:  # the standard atmosphere: the layers' switching events after
             # the others, in a copy of the parameters in the start layer (as the plain
             # flight's arc, gravturn.flight.arcs.run_arc; the step loop moves both)
             prm, evt = arc_event_table(ev.build(self.events, series=True)[2],
-                                       cont.METHOD_III, prm, y0, 0.0, length)
-        st, n, B, s, x, z, u, w, EVR = cont.propagate(
-            arc_kernel_address(cont.METHOD_III, self.order, prm), cont.METHOD_III, y0, prm,
-            job, evt)
+                                       cont.METHOD_III, prm, y0, s0, length)
+        st, n, s, y, EVR, tg = self.piece(cont.METHOD_III, prm, evt, (y0, s0, length, fresh),
+                                          seeds_for, None if dq is None else
+                                          tangent_prm(prm, dq))
         row = end_row(st, n, EVR)
-        self.left -= int(n)
-        nk = start.dy.shape[1]
-
-        tprm = tangent_prm(arc.prm, start.dq)
-        # (the rows of the arc's formulation seed it; those of its constant or varying twin,
-        # which the chains give too, are the same keys written the other way; any other row
-        # would be a key moving what this arc's kernel lacks)
-        twins = {p for v in (False, True) for p in params_of(arc_code(cont.METHOD_III, tprm, v))}
-
-        def seeds_for(index: dict[str, int]):
-            seeds = np.zeros((nk, len(index)))
-            for r, p in enumerate(PARAMS):
-                if p in index:
-                    seeds[:, index[p]] = start.dq[r]
-                elif p not in twins and np.any(start.dq[r]):
-                    raise AssertionError(f"a key moves {p}, which arc {k + 1}'s "
-                                         f"formulation does not have")
-            return seeds, start.dy.T
-
-        tg = fly_tangents(cont.METHOD_III, self.order, tprm, (B, n), y0, seeds_for)
+        nk = tg.end.shape[1]
         points = [ArcPoint(c.row, c.s, c.Y[:4], split(c.Y[4:], nk))
                   for c in crossings(tg.block, EVR)]
-        return ArcEnd(ArcPoint(row, float(s), np.array([x, z, u, w], dtype=float), tg.end),
-                      points)
+        return ArcEnd(ArcPoint(row, s, y, tg.end), points)
+
+    def piece(self, code: int, prm: np.ndarray, evt: np.ndarray, span: tuple,
+              seeds_for: Callable, tprm: np.ndarray | None = None) -> tuple:
+        """One piece of an arc by the plain step loop of formulation ``code`` (method III, the
+        rail) with the packed parameters ``prm`` and the event table ``evt``, over ``span =
+        (y0, s0, s1, fresh)``, then the keys' tangents over its segments (with ``tprm``,
+        default ``prm``): ``(status, steps, s, y, EVR, Tangents)`` at its end (the budget
+        ``max_steps`` spent by its steps)."""
+        y0, s0, s1, fresh = span
+        job = cont.make_job(s0, s1, self.tol, self.order, self.left, np.ones(4), 8, fresh)
+        run = prm.copy() if prm[I_ATM] == 2.0 else prm  # (the loop switches its copy's layer)
+        with np.errstate(all="ignore"):
+            st, n, B, s, x, z, u, w, EVR = cont.propagate(
+                arc_kernel_address(code, self.order, run), code, y0, run, job, evt)
+        self.left -= int(n)
+        tg = fly_tangents(code, self.order, prm if tprm is None else tprm, (B, n), y0,
+                          seeds_for)
+        return st, n, float(s), np.array([x, z, u, w], dtype=float), EVR, tg
+
+
+def arc_seeds(dq: np.ndarray, dy: np.ndarray, extra: dict | None = None,
+              twins: set | None = None) -> Callable:
+    """``seeds_for(index)`` (:func:`~.tangent_flight.fly_tangents`) of an arc whose
+    parameters of :data:`~.stage_keys.PARAMS` move by ``dq`` (a row each, a column per key)
+    and whose start state by ``dy`` (4 x keys); ``extra``: the rows of parameters of the
+    arc's formulation outside PARAMS (the rail's direction); ``twins``: the parameters of the
+    arc's constant and varying formulations, the rows a chain may give that the arc's kernel
+    lacks (any other moved row is a key the kernel cannot carry: an error, not dropped)."""
+    extra = extra or {}
+
+    def seeds_for(index: dict[str, int]):
+        seeds = np.zeros((dy.shape[1], len(index)))
+        for p, i in index.items():
+            if p in PARAMS:
+                seeds[:, i] = dq[PARAMS.index(p)]
+            elif p in extra:
+                seeds[:, i] = extra[p]
+        if twins is not None:
+            for r, p in enumerate(PARAMS):
+                if p not in index and p not in twins and np.any(dq[r]):
+                    raise AssertionError(f"a key moves {p}, which the arc's formulation "
+                                         f"does not have")
+        return seeds, dy.T
+    return seeds_for
 
 
 def _moved(a: ArcStart, at: ArcPoint, grad: np.ndarray | None):
@@ -171,11 +214,14 @@ def _moved(a: ArcStart, at: ArcPoint, grad: np.ndarray | None):
     Returns ``(rows, dy, ds)``: the rows of :data:`QUANTITIES` (and on a round earth those of
     :data:`~.orbit_rows.ORBIT_ROWS`), the state's and the local time's derivatives."""
     s, y, prm = at.s, at.y, a.arc.prm
-    if prm[I_ATM] == 2.0:  # (the standard atmosphere: the layer of the point, not the start's)
-        prm = layered_prm(prm, float(y[1]))
-    f = np.empty(4)
-    rhs(prm[I_T0] + s, y, prm, f)
-    ds = a.chain.length if grad is None else crossing_motion(grad, at.dy, f)
+    f = at.f
+    if f is None:
+        if prm[I_ATM] == 2.0:  # (the standard atmosphere: the layer of the point, not the
+            prm = layered_prm(prm, float(y[1]))  # start's)
+        f = np.empty(4)
+        rhs(prm[I_T0] + s, y, prm, f)
+    ds = at.ds if at.ds is not None else \
+        a.chain.length if grad is None else crossing_motion(grad, at.dy, f)
     dy = at.dy + f[:, None] * ds
     c, dc = float(a.arc.prm[I_C]), float(a.arc.prm[I_DC])  # (m = m0 - (c + dc s/2) s)
     q = a.chain.params
@@ -211,10 +257,12 @@ def compose_arcs(case: Case, arcs: Sequence, chain: FlightChain, fly: ArcFlyer,
         a = ArcStart(arc, ac, ac.params, dy, dt)
         flown = fly(k, arc, y, a)
         for c in flown.crossings:
-            points.append(EventPoint(c.row, _moved(a, c, row_gradient(events, c.row, c.y))[0]))
+            grad = None if c.ds is not None else row_gradient(events, c.row, c.y)
+            points.append(EventPoint(c.row, _moved(a, c, grad)[0]))
         end = flown.end
         y = end.y
-        jac, dy, ds = _moved(a, end, None if end.row < 0 else row_gradient(events, end.row, y))
+        grad = None if end.row < 0 or end.ds is not None else row_gradient(events, end.row, y)
+        jac, dy, ds = _moved(a, end, grad)
         dt = dt + ds
         if end.row >= 0 or k == len(arcs) - 1:
             return end.row, jac, points
