@@ -236,7 +236,7 @@ def _sigma_point_check(at_mean, sens: SensitivityResult, inputs: tuple,
     miss = np.zeros(len(sens.quantities))
     warnings = []
     for j, k in enumerate(keys):
-        worst = 0.0
+        worst, which = 0.0, ""
         for point in moments[j][2]:
             if point == means[j]:
                 continue  # a zero sigma
@@ -262,11 +262,12 @@ def _sigma_point_check(at_mean, sens: SensitivityResult, inputs: tuple,
                 linear = linear + 0.5 * sens.hessian[:, j, j] * step * step
             rel = np.where(varies, np.abs(actual - linear) / np.where(varies, band, 1.0), 0.0)
             miss = np.maximum(miss, rel)
-            worst = max(worst, float(rel.max()))
+            if float(rel.max()) > worst:
+                worst, which = float(rel.max()), sens.quantities[int(np.argmax(rel))]
         if worst > NONLINEARITY_LIMIT:
             model = "linear" if sens.hessian is None else "quadratic"
             kind = "linear" if sens.hessian is None else "second-order"
-            warnings.append(f"{k}: at its sigma points an end quantity misses the {model} "
+            warnings.append(f"{k}: at its sigma points the end's {which} misses the {model} "
                             f"prediction by {worst:.0%} of its 2-sigma band (limit "
                             f"{NONLINEARITY_LIMIT:.0%}): the {kind} covariance cannot be "
                             f"trusted; run a Monte Carlo")

@@ -25,7 +25,7 @@ from ..series import continuation as cont
 from ..series.formulations import method_iii
 from ..series.tangents import end_rows as tangent_rows
 from .event_sensitivity import (GROUND_ROW, SPEED_ZERO_ROW, EventPoint, crossing_motion,
-                                crossings, event_table, row_gradient)
+                                crossings, event_table, on_surface, row_gradient)
 from .keys import KeyChain
 from .tangent_flight import TangentPlan, seeds_of, split
 from .orbit_rows import EARTH_PARAMS, with_orbit
@@ -154,7 +154,7 @@ def point_jacobian(t0: float, prm: np.ndarray, chains: Sequence[KeyChain], at: t
     f = np.empty(4)
     rhs(t0 + tau, y, prm, f)
     dtau = burn if grad is None else crossing_motion(grad, dy, f)
-    dy = dy + f[:, None] * dtau
+    dy = on_surface(grad, dy + f[:, None] * dtau)
     rows = tangent_rows(start + dtau, y, dy, d_m0 - tau * d_c - float(prm[I_C]) * dtau)
     # (on a round earth the orbit rows below: the earth keys move mu, R, om directly too)
     return with_orbit(rows, y, dy, prm, d_earth)

@@ -25,7 +25,7 @@ from ..series import continuation as cont
 from ..trajectory.state import on_earth
 
 __all__ = ["GROUND_ROW", "SPEED_ZERO_ROW", "LIFTOFF_NAMES", "Crossing", "EventPoint",
-           "check_events", "crossing_motion", "crossings", "dense_state", "event_points",
+           "check_events", "crossing_motion", "on_surface", "crossings", "dense_state", "event_points",
            "event_table", "gradient", "row_gradient"]
 
 #: The rows of the always-on events in the series event table (:func:`gravturn.events.build`);
@@ -85,6 +85,18 @@ def row_gradient(events: Sequence[Event], row: int, y: np.ndarray) -> np.ndarray
     if row < _USER_ROW:
         raise IntegrationError("the flight reached zero speed: no derivatives there")
     return gradient(events[row - _USER_ROW].kind, y)
+
+
+def on_surface(grad: np.ndarray | None, dy: np.ndarray) -> np.ndarray:
+    """``dy`` (the total derivatives of the state at a crossing of gradient ``grad``, 4 x n)
+    with the component an event function of one state variable holds fixed -- the altitude
+    of an altitude event or of the ground, the vertical speed of an apogee -- exactly 0 (the
+    crossing motion makes it ``S_i + f_i (-S_i / f_i)``, zero to rounding); ``dy`` itself
+    where ``grad`` is None (no crossing) or mixes variables."""
+    if grad is not None and np.count_nonzero(grad) == 1:
+        dy = dy.copy()
+        dy[int(np.flatnonzero(grad)[0])] = 0.0
+    return dy
 
 
 def crossing_motion(grad: np.ndarray, dy: np.ndarray, f: np.ndarray) -> np.ndarray:

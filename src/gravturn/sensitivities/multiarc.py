@@ -39,7 +39,8 @@ from ..series import continuation as cont
 from ..series import warmup
 from ..series.kernels import arc_code, arc_kernel_address
 from .endpoint import end_row, end_rows
-from .event_sensitivity import EventPoint, crossing_motion, crossings, event_table, row_gradient
+from .event_sensitivity import (EventPoint, crossing_motion, crossings, event_table,
+                                on_surface, row_gradient)
 from .orbit_rows import EARTH_PARAMS, with_orbit
 from .schedule_keys import RATE_PARAMS, VARYING_PARAMS
 from .stage_keys import PARAMS, FlightChain
@@ -223,6 +224,8 @@ def _moved(a: ArcStart, at: ArcPoint, grad: np.ndarray | None):
     ds = at.ds if at.ds is not None else \
         a.chain.length if grad is None else crossing_motion(grad, at.dy, f)
     dy = at.dy + f[:, None] * ds
+    if at.ds is None:  # (a lift-off's level moves with keys of its own: not held fixed)
+        dy = on_surface(grad, dy)
     c, dc = float(a.arc.prm[I_C]), float(a.arc.prm[I_DC])  # (m = m0 - (c + dc s/2) s)
     q = a.chain.params
     d_m = q[PARAMS.index("m0")] - s * q[PARAMS.index("c")] \

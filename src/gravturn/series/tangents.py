@@ -155,6 +155,8 @@ def lean_tangents(kernels, method, ys, prm, job, ev, tangent, motion):
             dtau = math.nan
         for i in range(4):
             dy[i, j] = yT[4 * j + i] + C[i, 1] * dtau
+        if ground:
+            dy[1, j] = 0.0  # (on the ground to rounding: S_z - z' S_z / z')
         dt[j] = motion[1, j] + dtau
         dm[j] = motion[2, j] - s * motion[3, j] - prm[I_C] * dtau
     return st, n, B, s, x, z, u, w, EV, end_rows(dt, y, dy, dm)

@@ -81,7 +81,9 @@ def parse_dispersion(key: str, spec: Any, nominal: float | None) -> dict[str, An
         if "mean" not in d:
             if nominal is None:
                 raise InputError(f"{field_}: mean", None,
-                                 "a mean: the case has no nominal value for this key")
+                                 "a mean: the case gives no value for this key (a key of "
+                                 "another model, e.g. environment.mu on a flat earth, or one "
+                                 "this case does not use)")
             d["mean"] = nominal
         mean, sigma = num("mean"), num("sigma")
         if sigma < 0:
