@@ -48,7 +48,8 @@ from .endpoint import end_row
 from .event_sensitivity import LIFTOFF_NAMES, crossings
 from .keys import LAUNCH_UNITS, key_table
 from .liftoff_keys import LIFTOFF_UNITS, LiftoffChain, liftoff_chain
-from .multiarc import ArcEnd, ArcPoint, ArcStart, SeriesArcs, arc_seeds, compose_arcs
+from .multiarc import (RATE_ROWS, ArcEnd, ArcPoint, ArcStart, SeriesArcs, arc_seeds,
+                       compose_arcs)
 from .stage_keys import flight_chain, unit_of
 from .tangent_flight import split
 
@@ -144,6 +145,12 @@ class LiftoffArcs(SeriesArcs):
     def __call__(self, k: int, arc: Any, y0: np.ndarray, start: ArcStart) -> ArcEnd:
         if k > 0:
             return super().__call__(k, arc, y0, start)
+        if np.any(start.dq[RATE_ROWS]):
+            # (a knot that would ramp the engine under the lift-off phase: the flight itself
+            # refuses such a case, gravturn.flight.launch.refuse_varying_liftoff)
+            raise InputError("wrt", "a key that ramps the first arc's schedule",
+                             f"keys that keep the engine constant during the {self.form.label} "
+                             f"(a linear schedule may not vary before the lift-off ends)")
         rprm, left, end, points = self._constrained(arc, y0, start)
         if not left:
             if end.row < 0 and not self.alone:
@@ -162,7 +169,8 @@ class LiftoffArcs(SeriesArcs):
         if stop is not None:  # a terminal event crossed by the kick's turn
             return ArcEnd(stop, points + at)
         t0 = arc.prm[I_T0]
-        free = self.arc_end(arc, (y, (t0 + end.s) - t0, True), arc_seeds(start.dq, dy))
+        free = self.arc_end(arc, (y, (t0 + end.s) - t0, True), arc_seeds(start.dq, dy),
+                            start.dq)
         return ArcEnd(free.end, points + at + free.crossings)
 
     def _constrained(self, arc: Any, y0: np.ndarray, start: ArcStart) -> tuple:

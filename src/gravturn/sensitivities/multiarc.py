@@ -47,7 +47,7 @@ from .stage_keys import PARAMS, FlightChain
 from .tangent_flight import STATE as _STATE, fly_tangents, params_of, split
 
 __all__ = ["ArcEnd", "ArcPoint", "ArcStart", "ArcFlyer", "SeriesArcs", "arc_seeds",
-           "arcs_jacobian", "compose_arcs", "kernel_wrt", "tangent_prm"]
+           "arcs_jacobian", "compose_arcs", "kernel_wrt", "tangent_prm", "RATE_ROWS"]
 
 def kernel_wrt(chain: FlightChain) -> tuple[str, ...]:
     """The parameters of the constant arc's formulation some key moves on some arc, in the
@@ -60,7 +60,8 @@ def kernel_wrt(chain: FlightChain) -> tuple[str, ...]:
 
 
 #: The rows of :data:`~.stage_keys.PARAMS` of the rates of a linear schedule.
-_RATE_ROWS = [PARAMS.index(p) for p in RATE_PARAMS]
+#: The rows of :data:`~.stage_keys.PARAMS` that are a linear schedule's rates.
+RATE_ROWS = [PARAMS.index(p) for p in RATE_PARAMS]
 
 
 def tangent_prm(prm: np.ndarray, dq: np.ndarray) -> np.ndarray:
@@ -68,7 +69,7 @@ def tangent_prm(prm: np.ndarray, dq: np.ndarray) -> np.ndarray:
     constant parameters whose rates some key moves (``dq``, rows :data:`PARAMS`: a knot of a
     linear schedule between two equal ones), a copy marked varying, so that the tangents are
     the ``VARYING`` formulation's (its rates 0 there, its flight the same)."""
-    if prm[I_VARY] != 0.0 or not np.any(dq[_RATE_ROWS]):
+    if prm[I_VARY] != 0.0 or not np.any(dq[RATE_ROWS]):
         return prm
     out = prm.copy()
     out[I_VARY] = 1.0

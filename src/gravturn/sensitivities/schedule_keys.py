@@ -76,6 +76,15 @@ def schedule_key(key: str, case: Case) -> str:
     return canonical
 
 
+def loss_chain(d: Seeds, env: Any, exit_area: float, prefix: str) -> dict[str, np.ndarray]:
+    """The derivatives of a burn arc's thrust-loss parameters (the stage ``prefix``'s
+    ``exit_area``, ``environment.p0``): in the standard atmosphere the kernel's ``xa`` (its
+    loss is ``xa pb``, the layer's base pressure its own slot), else ``pa = exit_area p0``."""
+    if env.us76:
+        return {"xa": d(prefix + "exit_area")}
+    return {"pa": env.p0 * d(prefix + "exit_area") + exit_area * d("environment.p0")}
+
+
 def aero_chain(d: Seeds, env: Any, aero: tuple, attitude: tuple, dq: tuple
                ) -> dict[str, np.ndarray]:
     """The derivatives of an arc's aerodynamic and attitude parameters -- the constant arc's
@@ -160,7 +169,8 @@ def interval_chains(d: Seeds, case: Case, k: int, d_m0: np.ndarray
             d_len = (d_left - length * dc - 0.5 * length * length * ddc) / (c + r * length)
         q = aero_chain(d, case.environment, (v.area, v.cd, v.cl),
                        (p["alpha_deg"], p["eps_deg"]), d_aero + (dal, deps))
-        q.update(T=dT, c=dc, m0=dm, dT=ddT, dc=ddc, dal=ddal * _DEG, dae=(ddal + ddeps) * _DEG)
+        q.update(T=dT, c=dc, m0=dm, dT=ddT, dc=ddc, dal=ddal * _DEG, dae=(ddal + ddeps) * _DEG,
+                 **loss_chain(d, case.environment, v.exit_area, prefix))
         out.append((q, d_len))
         dm = dm - (dc * length + 0.5 * ddc * length * length + (c + r * length) * d_len)
     return out

@@ -35,7 +35,7 @@ from ..errors import InputError
 from ..model import Case
 from ..sweeps.points import check_key, point_dict
 from .schedule_keys import (SCHEDULE_KEY_UNITS, VARYING_PARAMS, aero_chain, interval_chains,
-                            schedule_key)
+                            loss_chain, schedule_key)
 
 __all__ = ["PARAMS", "STAGE_KEY_UNITS", "ArcChain", "FlightChain", "canonical", "check_air_key",
            "flight_chain", "point_of", "unit_of"]
@@ -187,11 +187,8 @@ def _burn(d: _Seeds, case: Case, k: int, d_m0: np.ndarray) -> tuple[dict, np.nda
     v, s = case.stages[k].vehicle, f"stage.{k + 1}."
     dq = tuple(d(s + q) for q in ("area", "cd", "cl", "alpha_deg", "eps_deg"))
     q = aero_chain(d, case.environment, (v.area, v.cd, v.cl), (v.alpha_deg, v.eps_deg), dq)
-    q.update(T=d(s + "thrust"), c=d(s + "mass_flow"), m0=d_m0)
-    if case.environment.us76:  # the loss xa pb (...): the exit area itself
-        q["xa"] = d(s + "exit_area")
-    else:  # pa = exit_area p0 (a coast's: none)
-        q["pa"] = case.environment.p0 * d(s + "exit_area") + v.exit_area * d("environment.p0")
+    q.update(T=d(s + "thrust"), c=d(s + "mass_flow"), m0=d_m0,
+             **loss_chain(d, case.environment, v.exit_area, s))  # (a coast's: none)
     tb = v.propellant_mass / v.mass_flow
     return q, d(s + "propellant_mass") / v.mass_flow - tb / v.mass_flow * d(s + "mass_flow")
 
