@@ -309,3 +309,12 @@ def test_the_command_with_events(tmp_path, capsys):
     assert "at event path_angle=82.2" in res.table().splitlines()[0]
     assert main(["sensitivity", str(path), "--wrt", "stage.1.thrust", "--event",
                  "altitude=3000", "--method", "numeric"]) == 2
+
+
+def test_the_command_says_when_an_event_is_never_located(capsys):
+    # (paper-regular climbs to burn-out: no apogee; an altitude it passes is located)
+    assert main(["sensitivity", "--preset", "paper-regular", "--wrt", "vehicle.thrust",
+                 "--event", "apogee", "--event", "altitude=20000"]) == 0
+    err = capsys.readouterr().err
+    assert "the event 'apogee' was not located" in err
+    assert "altitude=20000" not in err

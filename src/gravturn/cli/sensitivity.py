@@ -26,4 +26,7 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
         print(res.table(warnings=False))
     warn_each(res.trajectory.warnings)
     warn_each(res.warnings)  # (an orbit quantity without derivatives: an escape orbit)
+    located = {name for name, _ in res.events}
+    warn_each(f"the event {e.name!r} was not located: the flight never crosses it, so it has "
+              f"no derivatives" for e in case.events if e.name not in located)
     return EXIT_OK
