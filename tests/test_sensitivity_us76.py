@@ -63,6 +63,9 @@ CASES: dict[str, dict[str, Any]] = {
     # two stages and a coast at 55 km; seven boundaries, burn-out at 161 km
     "two stages": {"environment": dict(TURNING), "launch": {"speed": 60.0, "gamma_deg": 86.0},
                    "stage": [dict(STAGE1), dict(STAGE2)]},
+    # the two stages from a vertical rise and a pitch-over kick (the orbital preset's launch)
+    "kick": {"environment": dict(TURNING), "launch": {"kick_speed": 60.0, "kick_deg": 2.5},
+             "stage": [dict(STAGE1), dict(STAGE2)]},
     # up through 51 and 71 km and back down through both, a westward earth
     "lofted": {"environment": {"earth": "round", "rotation_rate": -OMEGA, **US76},
                "launch": {"z0": 4.0e4, "speed": 800.0, "gamma_deg": 45.0},
@@ -223,6 +226,15 @@ def test_two_stages_with_a_coast_and_different_exit_areas(keys):
     """Each stage's exit area acts on its own burn only (none on the coast between)."""
     _assert_separated(CASES["two stages"])
     _check("two stages", keys)
+
+
+@pytest.mark.parametrize("keys", [
+    ("launch.kick_deg", "launch.kick_speed", "stage.1.exit_area", "stage.2.thrust"),
+])
+def test_a_vertical_rise_and_kick_in_the_standard_atmosphere(keys):
+    """The rise's right-hand side and the free flight's after the kick in their own layers."""
+    _assert_separated(CASES["kick"])
+    _check("kick", keys)
 
 
 @pytest.mark.parametrize("name,keys", [

@@ -36,7 +36,8 @@ from typing import Any, Sequence
 import numpy as np
 
 from .. import events as ev
-from ..dynamics import I_RCOS, I_RSIN, I_RX, I_RZ, I_T0, rhs
+from ..dynamics import I_RCOS, I_RSIN, I_RX, I_RZ, I_T0, layered_prm, rhs
+from ..layout import I_ATM
 from ..errors import InputError
 from ..flight import plan
 from ..flight.launch import Rail, Rise, liftoff_of, rail_prm, turned, until_text
@@ -66,10 +67,6 @@ def liftoff_jacobian(case: Case, names: Sequence[str], tol: float, max_steps: in
     the canonical keys ``names`` (:func:`~.keys.check_wrt`), ``events`` the case's and the
     caller's: the plan's arcs composed by :func:`~.multiarc.compose_arcs`, the first flown by
     :class:`LiftoffArcs`."""
-    if case.environment.us76:
-        raise InputError("environment.atmosphere", "us76", '"exponential" for a launch rail '
-                         'or a pitch-over kick (their sensitivities in the standard atmosphere '
-                         'are not computed yet)')
     # (the one stage's vehicle keys are its stage's: the plan's chain names them so)
     staged = tuple("stage.1." + n[len("vehicle."):] if n.startswith("vehicle.") else n
                    for n in names)
@@ -163,7 +160,8 @@ class LiftoffArcs(SeriesArcs):
         if isinstance(self.form, Rise):
             y, dy = kick_map(y, dy, self.form.kick_deg, self.lift.d_kick_deg)
         f = np.empty(4)
-        rhs(arc.prm[I_T0] + end.s, y, arc.prm, f)
+        prm = layered_prm(arc.prm, float(y[1])) if arc.prm[I_ATM] == 2.0 else arc.prm
+        rhs(arc.prm[I_T0] + end.s, y, prm, f)
         dy = dy - f[:, None] * ds  # (the saltation: the free flight's columns at fixed s)
         at, stop = self._at_liftoff(end.y, ArcPoint(self.row, end.s, y, dy, f, ds))
         if stop is not None:  # a terminal event crossed by the kick's turn
@@ -194,7 +192,9 @@ class LiftoffArcs(SeriesArcs):
         kernel = arc_kernel_address(cont.RAIL, self.order, prm)
 
         def rail_f(s: float, y: np.ndarray) -> np.ndarray:
-            return coefficients_by(kernel, s, y, self.order, prm, 4)[:, 1]
+            # (the standard atmosphere: the right-hand side in the layer of the point)
+            at = layered_prm(prm, float(y[1])) if prm[I_ATM] == 2.0 else prm
+            return coefficients_by(kernel, s, y, self.order, at, 4)[:, 1]
         nk = tg.end.shape[1]
         points = [ArcPoint(c.row, c.s, c.Y[:4], split(c.Y[4:], nk), rail_f(c.s, c.Y[:4]))
                   for c in crossings(tg.block, EVR) if c.row != len(names)]
