@@ -319,10 +319,28 @@ class SensitivityResult:
         ``k1 <= k2`` each."""
         if self.hessian is None:
             return []
-        out = ["", "second derivatives d2(quantity)/d(key1) d(key2):"]
+        out = ["", "second derivatives d2(quantity)/d(key1) d(key2), in the quantity's unit "
+                   "per unit of each key:"]
         n = len(self.wrt)
         for i, q in enumerate(self.quantities):
-            cells = [f"{self.wrt[a]},{self.wrt[b]} = {self.hessian[i, a, b] + 0.0:.8g}"
+            cells = [f"{self.wrt[a]},{self.wrt[b]} = {self.hessian[i, a, b] + 0.0:.8g} "
+                     f"[{self.unit2(q, self.wrt[a], self.wrt[b])}]"
                      for a in range(n) for b in range(a, n)]
             out.append(f"  {q}: " + "; ".join(cells))
         return out
+
+    def unit2(self, q: str, key1: str, key2: str) -> str:
+        """The unit of ``d^2(q)/d(key1) d(key2)`` (:meth:`d2`): the quantity's per unit of
+        each key, e.g. ``m per (N)^2``, ``m per kg/s per N`` (a dimensionless key adds
+        nothing: ``m per N`` for thrust and cd)."""
+        units = [self.key_units[self.wrt.index(k)] for k in (key1, key2) if k in self.wrt]
+        if len(units) != 2:
+            bad = key1 if key1 not in self.wrt else key2
+            raise InputError("key", bad, "one of the keys asked for: " + ", ".join(self.wrt))
+        qu = UNITS[self.quantities[self._row(q)]]
+        per = [u for u in units if u != "1"]
+        if not per:
+            return qu
+        if len(per) == 2 and per[0] == per[1]:
+            return f"{qu} per ({per[0]})^2"
+        return f"{qu} per " + " per ".join(per)
