@@ -74,8 +74,10 @@ def test_what_the_round_earth_slice_does_not_cover_is_refused():
     case = _case()
     # (the numeric reference on a round earth is covered since: test_sensitivity_numeric_multi.py;
     # not its events)
+    # (second derivatives on a round earth are covered since: test_sensitivity_second_round.py;
+    # not with events)
     for kw, field in ((dict(method="numeric", events=gt.Event(kind="apogee")), "method"),
-                      (dict(order=2), "order")):
+                      (dict(order=2, events=gt.Event(kind="apogee")), "order")):
         with pytest.raises(InputError) as ei:
             gt.sensitivity(case, ["vehicle.thrust"], **kw)
         assert ei.value.field == field

@@ -151,8 +151,8 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
     order : {1, 2}
         2: the second derivatives of the end too (``.d2``, ``.hessian``), by the second-order
-        variational equations in method III's kernel (one stage, the flat earth, a regular
-        start, no events: :mod:`.second`).
+        variational equations in method III's kernel (one stage, the flat or a round earth
+        -- there the orbit quantities' too --, a regular start, no events: :mod:`.second`).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -326,12 +326,11 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
     if order == 2 and (method != "III" or not case.single_stage or events
-                       or case.environment.round or case.layered_air
-                       or case.launch.mode != "regular"):
+                       or case.layered_air or case.launch.mode != "regular"):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
                          "method III on one stage of a constant engine, no coast, no events, "
-                         "the flat earth, the exponential atmosphere without an exit area, a "
-                         "regular start)")
+                         "the flat or a round earth, the exponential atmosphere without an "
+                         "exit area, a regular start)")
     return int(order)
 
 

@@ -36,8 +36,8 @@ from ..engine.expr import Expr, evaluate, params, sqrt, state
 from ..layout import I_MU, I_OM, I_RAD
 from ..trajectory.state import ORBIT_QUANTITIES, orbit_formulas
 
-__all__ = ["ORBIT_ROWS", "EARTH_PARAMS", "orbit_partials", "orbit_block", "with_orbit",
-           "orbit_warnings"]
+__all__ = ["ORBIT_ROWS", "EARTH_PARAMS", "orbit_partials", "orbit_block", "orbit_block2",
+           "with_orbit", "orbit_warnings"]
 
 #: The orbit quantities, in the rows below :data:`~.endpoint.QUANTITIES` on a round earth.
 ORBIT_ROWS = tuple(ORBIT_QUANTITIES)
@@ -95,6 +95,52 @@ def orbit_block(y: np.ndarray, dy: np.ndarray, earth: tuple[float, float, float]
     v2 = ui * ui + w * w
     return np.vstack([(ui * dui + w * dy[3]) / math.sqrt(v2),
                       (ui * dy[3] - w * dui) / v2 * _DEG, dza, dzp, dE])
+
+
+@functools.lru_cache(maxsize=1)
+def _orbit_hessians() -> tuple[tuple[tuple[Expr, ...], ...], ...]:
+    """The second partials of ``(u_i, E, z_p, z_a)`` with respect to ``(z, u, w, mu, R,
+    om)``: ``[i][j][k]``, built once from the first (:func:`_orbit_expr`)."""
+    _, jac = _orbit_expr()
+    z, u, w = state("z u w")
+    mu, R, om = params("mu R om")
+    leaves = (z, u, w, mu, R, om)
+    return tuple(jacobian(row, leaves) for row in jac)
+
+
+def orbit_block2(y: np.ndarray, dy: np.ndarray, d2y: np.ndarray,
+                 earth: tuple[float, float, float], d_earth: np.ndarray) -> np.ndarray:
+    """The second derivatives (5 x k x k) of the orbit quantities of :data:`ORBIT_ROWS` at the
+    state ``y`` of total first and second derivatives ``dy`` (4 x k), ``d2y`` (4 x k x k)
+    over ``earth``, whose direct first derivatives are ``d_earth`` (3 x k; the earth keys
+    move the earth linearly: no second ones).  For each formula ``g`` of ``(u_i, E, z_p,
+    z_a)``: ``d2g = D^T G D + P d2D``, ``G`` its second partials; the inertial speed and path
+    angle by the chain rule of ``(u_i, w)`` (as the plain speed and path angle); nan where
+    :func:`orbit_partials` has nan (an escape orbit's apoapsis, a circular orbit's apsides)."""
+    ui, P = orbit_partials(earth, y)
+    G2 = _orbit_hessians()
+    at = dict(zip(_LEAVES, [float(v) for v in y[1:4]] + [float(v) for v in earth]))
+    D = np.vstack([dy[1:4], d_earth])  # (z, u, w, mu, R, om) by the keys
+    d2D = np.concatenate([d2y[1:4], np.zeros((3,) + d2y.shape[1:])])
+    with np.errstate(invalid="ignore"):
+        g2 = []
+        for i, Hi in enumerate(G2):
+            G = np.array([[_value(e, at) for e in row] for row in Hi])
+            if np.isnan(P[i]).any():
+                G[:] = math.nan
+            g2.append(D.T @ G @ D + np.einsum("l,lab->ab", P[i], d2D))
+        dui, dwi = P[0] @ D, dy[3]
+        d2ui, d2w = g2[0], d2y[3]
+        w = float(y[3])
+        v2 = ui * ui + w * w
+        v = math.sqrt(v2)
+        vd = ui * dui + w * dwi
+        speed = (np.outer(dui, dui) + np.outer(dwi, dwi) + ui * d2ui + w * d2w) / v \
+            - np.outer(vd, vd) / v ** 3
+        num = ui * dwi - w * dui
+        dnum = np.outer(dui, dwi) - np.outer(dwi, dui) + ui * d2w - w * d2ui
+        gamma = (dnum.T / v2 - 2.0 * np.outer(num, vd) / v2 ** 2) * _DEG
+    return np.stack([speed, gamma, g2[3], g2[2], g2[1]])
 
 
 def with_orbit(rows: np.ndarray, y: np.ndarray, dy: np.ndarray, prm: np.ndarray,

@@ -34,9 +34,11 @@ from ..series import continuation as cont
 from ..series import warmup
 from ..series.kernels import (coefficients_by, second_variational_kernel_address,
                               variational_kernel_address)
-from ..layout import I_C
+from ..layout import I_C, I_MU, I_OM, I_RAD
+from ..series.formulations import ROUND
 from .endpoint import end_rows, key_matrix, on_ground, variational_of
 from .keys import KeyChain
+from .orbit_rows import EARTH_PARAMS, orbit_block2, with_orbit
 
 __all__ = ["second_internal", "end_hessian"]
 
@@ -96,7 +98,7 @@ def _fly(run: PreparedRun, wrt: tuple[str, ...]):
     j]``."""
     v1, v2 = _second_system(wrt)
     n = len(wrt)
-    kernel = second_variational_kernel_address(cont.METHOD_III, run.order, wrt)
+    kernel = second_variational_kernel_address(_code(run), run.order, wrt)
     warmup.state_loop(run.order)
     y0 = v2.initial_state(v1.initial_state(run.y_a))
     st, steps, _, tau, y, EVR = cont.propagate_state(kernel, run.code, y0, run.prm, run.job,
@@ -118,11 +120,16 @@ def _rates(run: PreparedRun, wrt: tuple[str, ...], tau: float, Y1: np.ndarray):
     """``(f, f', S')`` at the end: the state's first and second time derivatives and the
     sensitivities' first, from the first-order kernel's coefficients there (order 1: the
     derivative; order 2: half the second)."""
-    kernel = variational_kernel_address(cont.METHOD_III, max(run.order, 2), wrt)
+    kernel = variational_kernel_address(_code(run), max(run.order, 2), wrt)
     C = coefficients_by(kernel, tau, Y1, max(run.order, 2), run.prm, len(Y1))
     n = len(wrt)
     St = np.column_stack([C[4 * (1 + i):4 * (2 + i), 1] for i in range(n)])
     return C[:4, 1].copy(), 2.0 * C[:4, 2], St
+
+
+def _code(run: PreparedRun) -> int:
+    """Method III's formulation on the earth of ``run`` (the same state rows either way)."""
+    return ROUND if run.prm[I_MU] else cont.METHOD_III
 
 
 def _tensor(pairs: dict, index: dict, shape: tuple) -> np.ndarray:
@@ -181,6 +188,11 @@ def end_hessian(run: PreparedRun, case: Case, chains: Sequence[KeyChain],
     start = np.array([ch.start for ch in chains])
     jac = end_rows(start + ta, y, dy, d_m0 - tau * d_c - c * ta)
     hess = _second_rows(tab, y, dy, d2y, -(np.outer(d_c, ta) + np.outer(ta, d_c)) - c * tab)
+    if run.prm[I_MU]:  # a round earth: the orbit quantities' rows below (.orbit_rows)
+        d_earth = np.array([Q[row[p]] if p in row else zero for p in EARTH_PARAMS])
+        jac = with_orbit(jac, y, dy, run.prm, d_earth)
+        earth = (float(run.prm[I_MU]), float(run.prm[I_RAD]), float(run.prm[I_OM]))
+        hess = np.concatenate([hess, orbit_block2(y, dy, d2y, earth, d_earth)])
     return ground, jac, 0.5 * (hess + hess.transpose(0, 2, 1))  # (sums in two orders)
 
 

@@ -280,8 +280,9 @@ def second_variational_kernel_address(code: int, order: int, wrt: tuple[str, ...
     those ``4 (1 + n)`` rows (``dy/dq_k``, ``d S_j / d q_k``); the second derivatives
     ``d^2 y/dq_j dq_k`` are the ``S_j`` block of the ``k``-th (compiled at -O0: such kernels
     are large)."""
-    if code != METHOD_III:
-        raise ValueError(f"no second-order kernel of {_NAMES.get(code, code)} (method III only)")
+    if code not in (METHOD_III, ROUND):
+        raise ValueError(f"no second-order kernel of {_NAMES.get(code, code)} (method III "
+                         f"only, on the flat or the round earth)")
     wrt = tuple(wrt)
     key = (code, order, 1, wrt, "d2")
     addr = _ADDRESS.get(key)
