@@ -87,5 +87,5 @@ def test_a_knot_ramping_the_engine_under_the_lift_off_is_refused():
     d["stage"][0]["schedule"] = [{"t": 20.0, "thrust": 1.8e6}, {"t": 50.0, "thrust": 1.5e6}]
     case = gt.case_from_dict(d)
     gt.simulate(case)  # (the nominal flight is a valid one)
-    with pytest.raises(InputError, match="ramps the first arc"):
+    with pytest.raises(InputError, match=r"stage.1.schedule.1.thrust.*ramp the engine before the lift-off"):
         gt.sensitivity(case, "stage.1.schedule.1.thrust")

@@ -138,10 +138,11 @@ def test_order_two_moves_the_mean_toward_the_monte_carlo_mean():
 def test_the_second_derivatives_print_their_units():
     res = gt.sensitivity(gt.preset("paper-regular"), ["vehicle.thrust", "vehicle.cd",
                                                       "vehicle.mass_flow"], order=2, tol=1e-9)
-    assert res.unit2("z", "vehicle.thrust", "vehicle.thrust") == "m per (N)^2"
+    assert res.unit2("z", "vehicle.thrust", "vehicle.thrust") == "m per N^2"
     assert res.unit2("z", "vehicle.thrust", "vehicle.cd") == "m per N"
     assert res.unit2("z", "vehicle.cd", "vehicle.cd") == "m"
-    assert res.unit2("u", "vehicle.mass_flow", "vehicle.thrust") == "m/s per kg/s per N"
-    assert "= " in res.table() and "[m per (N)^2]" in res.table()
+    assert res.unit2("u", "vehicle.mass_flow", "vehicle.thrust") == "m/s per (kg/s) per N"
+    assert res.unit2("u", "vehicle.mass_flow", "vehicle.mass_flow") == "m/s per (kg/s)^2"
+    assert "= " in res.table() and "[m per N^2]" in res.table()
     with pytest.raises(gt.InputError):
         res.unit2("z", "vehicle.area", "vehicle.cd")

@@ -15,7 +15,8 @@ from gravturn.sweeps.points import point_case
 from test_round_earth import OMEGA, _truth
 from test_sensitivity_round import _case
 
-ROWS = ("x", "z", "speed", "gamma_deg", "speed_inertial", "apoapsis_alt", "energy")
+ROWS = ("x", "z", "speed", "gamma_deg", "speed_inertial", "gamma_inertial_deg", "apoapsis_alt",
+        "periapsis_alt", "energy")
 
 
 def _mixed(case: gt.Case, a: tuple, b: tuple, rel_h: float) -> np.ndarray:
@@ -44,6 +45,8 @@ def _mixed(case: gt.Case, a: tuple, b: tuple, rel_h: float) -> np.ndarray:
     pytest.param(("launch.gamma_deg", 80.0), ("launch.gamma_deg", 80.0), marks=pytest.mark.slow),
     pytest.param(("environment.rotation_rate", OMEGA), ("vehicle.cd", 0.15),
                  marks=pytest.mark.slow),
+    # (the radius and the rotation enter the inertial velocity u + om (R + z) directly)
+    (("environment.radius", 6.378137e6), ("environment.rotation_rate", OMEGA)),
 ])
 def test_second_derivatives_on_a_round_earth_equal_differences_of_an_independent_flight(a, b):
     case = _case()

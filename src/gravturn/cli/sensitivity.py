@@ -27,6 +27,6 @@ def cmd_sensitivity(args: argparse.Namespace) -> int:
     warn_each(res.trajectory.warnings)
     warn_each(res.warnings)  # (an orbit quantity without derivatives: an escape orbit)
     located = {name for name, _ in res.events}
-    warn_each(f"the event {e.name!r} was not located: the flight never crosses it, so it has "
-              f"no derivatives" for e in case.events if e.name not in located)
+    warn_each(f"the event {e.name!r} was not located: the flight does not reach it (or ends "
+              f"before), so it has no derivatives" for e in case.events if e.name not in located)
     return EXIT_OK

@@ -75,6 +75,7 @@ def liftoff_jacobian(case: Case, names: Sequence[str], tol: float, max_steps: in
     chain = flight_chain(case, staged, arcs, table)
     fly = LiftoffArcs(case, liftoff_chain(case, staged), (tol, max_steps), events,
                       len(arcs) == 1)
+    fly.keys = staged  # (to name a key the lift-off cannot take)
     return (tuple(unit_of(n, _UNITS) for n in staged),) + compose_arcs(case, arcs, chain, fly,
                                                                        events)
 
@@ -135,6 +136,7 @@ class LiftoffArcs(SeriesArcs):
     def __init__(self, case: Case, lift: LiftoffChain, how: tuple, events: Sequence,
                  alone: bool):
         super().__init__(*how, events)
+        self.keys: tuple[str, ...] = ()
         self.launch, self.form, self.lift, self.alone = case.launch, liftoff_of(case.launch), \
             lift, alone
         self.row = 2 + len(self.events) + LIFTOFF_NAMES.index(self.form.event)
@@ -142,12 +144,15 @@ class LiftoffArcs(SeriesArcs):
     def __call__(self, k: int, arc: Any, y0: np.ndarray, start: ArcStart) -> ArcEnd:
         if k > 0:
             return super().__call__(k, arc, y0, start)
-        if np.any(start.dq[RATE_ROWS]):
+        ramping = np.flatnonzero(np.any(start.dq[RATE_ROWS] != 0.0, axis=0))
+        if ramping.size:
             # (a knot that would ramp the engine under the lift-off phase: the flight itself
             # refuses such a case, gravturn.flight.launch.refuse_varying_liftoff)
-            raise InputError("wrt", "a key that ramps the first arc's schedule",
+            raise InputError("wrt", [self.keys[j] for j in ramping] if self.keys else
+                             "a key that ramps the first arc's schedule",
                              f"keys that keep the engine constant during the {self.form.label} "
-                             f"(a linear schedule may not vary before the lift-off ends)")
+                             f"(each of these moves a knot of a linear schedule next to it, "
+                             f"which would ramp the engine before the lift-off ends)")
         rprm, left, end, points = self._constrained(arc, y0, start)
         if not left:
             if end.row < 0 and not self.alone:

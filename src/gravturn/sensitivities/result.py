@@ -72,7 +72,7 @@ class SensitivityResult:
     event_jacobians : ndarray, shape (len(events), n, len(wrt))
         ``event_jacobians[e, i, j]``: the total derivative of ``quantities[i]`` at event ``e``
         with respect to ``wrt[j]`` (the event time moves with the keys); read-only.
-    hessian : ndarray, shape (8, len(wrt), len(wrt)), or None
+    hessian : ndarray, shape (n, len(wrt), len(wrt)), or None
         With ``order=2``: ``hessian[i, j, k] = d^2(quantities[i])/d(wrt[j]) d(wrt[k])`` at the
         end (symmetric in ``j, k``), total second derivatives per unit of each key; read-only.
     """
@@ -331,16 +331,16 @@ class SensitivityResult:
 
     def unit2(self, q: str, key1: str, key2: str) -> str:
         """The unit of ``d^2(q)/d(key1) d(key2)`` (:meth:`d2`): the quantity's per unit of
-        each key, e.g. ``m per (N)^2``, ``m per kg/s per N`` (a dimensionless key adds
-        nothing: ``m per N`` for thrust and cd)."""
+        each key, e.g. ``m per N^2``, ``m/s per (kg/s) per N`` (a compound unit in
+        parentheses; a dimensionless key adds nothing: ``m per N`` for thrust and cd)."""
         units = [self.key_units[self.wrt.index(k)] for k in (key1, key2) if k in self.wrt]
         if len(units) != 2:
             bad = key1 if key1 not in self.wrt else key2
             raise InputError("key", bad, "one of the keys asked for: " + ", ".join(self.wrt))
         qu = UNITS[self.quantities[self._row(q)]]
-        per = [u for u in units if u != "1"]
+        per = [f"({u})" if "/" in u or "^" in u else u for u in units if u != "1"]
         if not per:
             return qu
         if len(per) == 2 and per[0] == per[1]:
-            return f"{qu} per ({per[0]})^2"
+            return f"{qu} per {per[0]}^2"
         return f"{qu} per " + " per ".join(per)

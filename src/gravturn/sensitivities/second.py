@@ -154,8 +154,10 @@ def end_hessian(run: PreparedRun, case: Case, chains: Sequence[KeyChain],
     -------
     ground : bool
         The flight ended on the ground (else at burn-out).
-    jacobian : ndarray, shape (8, nk)
-    hessian : ndarray, shape (8, nk, nk)
+    jacobian : ndarray, shape (nq, nk)
+        ``nq`` the quantities: :data:`~.endpoint.QUANTITIES`, on a round earth and the
+        orbit's (:data:`~.orbit_rows.ORBIT_ROWS`).
+    hessian : ndarray, shape (nq, nk, nk)
         ``hessian[q, a, b] = d^2 quantity / dk_a dk_b`` (symmetric in ``a, b``).
     """
     nk = len(chains)
@@ -193,7 +195,10 @@ def end_hessian(run: PreparedRun, case: Case, chains: Sequence[KeyChain],
         jac = with_orbit(jac, y, dy, run.prm, d_earth)
         earth = (float(run.prm[I_MU]), float(run.prm[I_RAD]), float(run.prm[I_OM]))
         hess = np.concatenate([hess, orbit_block2(y, dy, d2y, earth, d_earth)])
-    return ground, jac, 0.5 * (hess + hess.transpose(0, 2, 1))  # (sums in two orders)
+    hess = 0.5 * (hess + hess.transpose(0, 2, 1))  # (sums in two orders)
+    if ground:  # (on the ground the altitude stays 0: to rounding, exactly)
+        hess[2] = 0.0
+    return ground, jac, hess
 
 
 def _second_rows(d2t, y, dy, d2y, d2mass) -> np.ndarray:
