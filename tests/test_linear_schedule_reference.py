@@ -10,12 +10,8 @@ are written out again there from the stated model, and integrated with scipy's D
 rtol 1e-13, piece by piece between the knots (the integrator never straddles a kink of a
 schedule).
 
-Equations (flat earth, uniform g, exponential atmosphere), state (x, z, u, w, m) in SI:
-    m du/dt = T [cos(ae) u - sin(ae) w]/V - q (A u + B w)
-    m dw/dt = T [sin(ae) u + cos(ae) w]/V - q (A w - B u) - m g
-    dm/dt   = -c(t)
-with V = |(u, w)|, ae = alpha + eps, q = rho0 exp(-(z - z0)/ell) V S / 2,
-A = cd cos(alpha) + cl sin(alpha), B = cl cos(alpha) - cd sin(alpha).
+The equations: tests/schedule_truth.py's docstring (flat earth, uniform g, exponential
+atmosphere, state (x, z, u, w, m)).
 
 Every expected value below is computed by the tests' own code at test time (no stored
 numbers): ``schedule_truth.fly_reference`` (DOP853) for checks 1-4, ``mpmath.quad`` at 30

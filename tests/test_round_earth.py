@@ -20,6 +20,7 @@ from gravturn.errors import InputError
 from gravturn._reference import make_rail_rhs
 from gravturn.flight.launch import rail_prm
 from gravturn.series.formulations import FORMULATIONS, ROUND, ROUND_RAIL, ROUND_VARYING
+from gravturn.sweeps.points import point_case
 
 OMEGA = 7.2921159e-5
 STILL = dict(earth="round")
@@ -224,6 +225,27 @@ def _truth(case: gt.Case, altitude: float | None = None) -> dict[str, float]:
             "apoapsis_alt": a_ * (1 + e) - R, "periapsis_alt": a_ * (1 - e) - R,
             "t": t, "energy": energy,
             "gamma_inertial_deg": math.degrees(math.atan2(V @ ev, V @ eh))}
+
+
+def truth_jacobian(case: gt.Case, keys, values, quantities, rel_h: float = 1e-4, *,
+                   steps: dict | None = None, point=point_case,
+                   altitude: float | None = None) -> np.ndarray:
+    """``d(quantity)/d(key)`` of :func:`_truth` (its end, or where it first rises through
+    ``altitude``) by central differences at the steps ``h/2`` and ``h`` (``h = rel_h |value|``,
+    or ``steps[key] |value|``), Richardson-extrapolated; ``point(case, keys, values)`` makes
+    the perturbed case (``point_case``; ``stage_keys.point_of`` where a later stage's m0
+    follows the stage before).  The one differences helper of the round-earth sensitivity
+    tests."""
+    J = np.zeros((len(quantities), len(keys)))
+    for j, (k, v) in enumerate(zip(keys, values)):
+        h = (steps or {}).get(k, rel_h) * abs(v)
+
+        def D(step):
+            up = _truth(point(case, [k], [v + step]), altitude)
+            dn = _truth(point(case, [k], [v - step]), altitude)
+            return np.array([(up[q] - dn[q]) / (2.0 * step) for q in quantities])
+        J[:, j] = (4.0 * D(0.5 * h) - D(h)) / 3.0
+    return J
 
 
 def _cartesian(env, x, z, u, w, t_rot):

@@ -27,6 +27,7 @@ import gravturn as gt
 from gravturn.cli import main
 from gravturn.errors import InputError
 from gravturn.sweeps.points import point_case
+from refusals import assert_refused
 
 #: A case that climbs to burn-out, launched from a hill at t0 = 12.5 s (speed and angle form).
 CLIMBER = dict(name="climber", environment=dict(g=9.80665, rho0=1.1, scale_height=8500.0),
@@ -286,9 +287,7 @@ def _round(d: dict) -> gt.Case:
      "order"),
 ])
 def test_what_this_slice_does_not_cover_is_refused(call, field):
-    with pytest.raises(InputError) as e:
-        call()
-    assert e.value.field == field and "\n" not in str(e.value)
+    assert_refused(call, field)
 
 
 def test_schedules_and_events_are_refused():

@@ -28,6 +28,7 @@ import gravturn as gt
 from gravturn.cli import main
 from gravturn.errors import InputError
 from test_sensitivity_stages import FALL, THREE, reference_system
+from refusals import assert_refused
 
 QUANTITIES = ("t", "x", "z", "u", "w", "speed", "gamma_deg", "mass")
 
@@ -256,9 +257,7 @@ def test_the_result_of_a_flight_with_events():
                        (lambda: res.event_d("apogee", "z", "vehicle.cd"), "key"),
                        (lambda: res.event_d("apogee", "height", "stage.2.thrust"),
                         "quantity")):
-        with pytest.raises(InputError) as e:
-            bad()
-        assert e.value.field == field and "\n" not in str(e.value)
+        assert_refused(bad, field)
     with pytest.raises(InputError, match="max_q"):
         res.event_d("max_q", "z", "stage.2.thrust")
     doc = res.to_dict()
@@ -280,9 +279,7 @@ def test_events_are_refused_where_not_covered():
                        (lambda: gt.sensitivity(case, "stage.1.cd", events=[1.0]), "events"),
                        (lambda: gt.sensitivity(case, "stage.1.cd", method="numeric",
                                                events=E(kind="apogee")), "method")):
-        with pytest.raises(InputError) as e:
-            bad()
-        assert e.value.field == field and "\n" not in str(e.value)
+        assert_refused(bad, field)
     res = gt.sensitivity(case, "stage.1.cd")
     assert res.events == () and res.event_jacobians.shape == (0, 8, 1)
     assert "events" not in res.to_dict()

@@ -32,6 +32,7 @@ from scipy.integrate import solve_ivp
 import gravturn as gt
 from gravturn.errors import InputError
 from gravturn.sweeps.points import point_case
+from refusals import assert_refused
 
 QUANTITIES = ("t", "x", "z", "u", "w", "speed", "gamma_deg", "mass")
 OMEGA = 7.2921159e-5
@@ -450,9 +451,7 @@ def test_a_kick_on_a_round_rotating_earth():
         atmosphere="us76"))), "vehicle.cd", method="numeric"), "environment.atmosphere"),
 ])
 def test_what_the_liftoff_slice_does_not_cover_is_refused(call, field):
-    with pytest.raises(InputError) as e:
-        call()
-    assert e.value.field == field and "\n" not in str(e.value)
+    assert_refused(call, field)
 
 
 def test_a_rail_not_left_within_the_first_burn_of_several_stages_is_refused():

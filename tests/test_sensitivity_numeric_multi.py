@@ -29,7 +29,7 @@ import gravturn as gt
 from gravturn.cli import main
 from gravturn.errors import InputError
 from gravturn.sensitivities.stage_keys import point_of
-from test_round_earth import OMEGA, ROTATING, _truth, _two_stage
+from test_round_earth import OMEGA, ROTATING, _two_stage, truth_jacobian
 from test_sensitivity_round import _case as _round_one
 from test_sensitivity_stages import (COASTER, COASTER_KEYS, FALL, FALL_KEYS, THREE, THREE_KEYS,
                                      _misses, _scale, reference)
@@ -74,21 +74,6 @@ def test_numeric_on_stages_equals_the_independent_truth_and_method_iii(d, keys, 
 
 # ---- the round, rotating earth: differences of the independent inertial integration --------
 
-def _truth_jacobian(case: gt.Case, keys, values, rel_h: float = 3e-4) -> np.ndarray:
-    """``d(x, z, speed, gamma_deg)/d(key)`` at burn-out by central differences of the inertial
-    integration at steps h/2 and h, Richardson-extrapolated (later stages' m0 follow the stage
-    before: :func:`point_of`)."""
-    J = np.zeros((len(ROUND_QUANTITIES), len(keys)))
-    for j, (k, v) in enumerate(zip(keys, values)):
-        h = rel_h * abs(v)
-
-        def D(step):
-            up = _truth(point_of(case, [k], [v + step]))
-            dn = _truth(point_of(case, [k], [v - step]))
-            return np.array([(up[q] - dn[q]) / (2.0 * step) for q in ROUND_QUANTITIES])
-        J[:, j] = (4.0 * D(0.5 * h) - D(h)) / 3.0
-    return J
-
 
 def _scale_of(res: gt.SensitivityResult, values) -> np.ndarray:
     """The natural size of each derivative of ``res``: its quantity's size (at least one unit)
@@ -125,7 +110,7 @@ def test_numeric_on_a_round_earth_equals_differences_of_an_independent_integrati
     keys, values = tuple(table), tuple(table.values())
     res = _numeric(case, keys)
     assert res.status is gt.Status.BURNOUT and res.method == "numeric"
-    J = _truth_jacobian(case, keys, values)
+    J = truth_jacobian(case, keys, values, ROUND_QUANTITIES, 3e-4, point=point_of)
     rows = [res.quantities.index(q) for q in ROUND_QUANTITIES]
     floor = 1e-9 * _scale_of(res, values)[rows]
     assert _off(res.jacobian[rows], J, floor).max() <= 1.0, _off(res.jacobian[rows], J, floor)

@@ -18,8 +18,7 @@ import pytest
 import gravturn as gt
 from gravturn.cli import main
 from gravturn.sensitivities.orbit_rows import orbit_partials, orbit_warnings
-from gravturn.sweeps.points import point_case
-from test_round_earth import OMEGA, ROTATING, _truth, _two_stage
+from test_round_earth import OMEGA, ROTATING, _truth, _two_stage, truth_jacobian
 from test_sensitivity_round import _case
 
 ORBIT = ("speed_inertial", "gamma_inertial_deg", "apoapsis_alt", "periapsis_alt", "energy")
@@ -35,18 +34,8 @@ REL_H = {"launch.gamma_deg": 3e-5, "stage.1.coast_time": 1e-3}
 
 def _truth_jacobian(case: gt.Case, keys, values, quantities=ORBIT, altitude=None
                     ) -> np.ndarray:
-    """``d(quantity)/d(key)`` of the independent integration (at its end, or where it first
-    rises through ``altitude``): central differences, Richardson-extrapolated."""
-    J = np.zeros((len(quantities), len(keys)))
-    for j, (k, v) in enumerate(zip(keys, values)):
-        h = REL_H.get(k, 1e-4) * abs(v)
-
-        def D(step):
-            up = _truth(point_case(case, [k], [v + step]), altitude)
-            dn = _truth(point_case(case, [k], [v - step]), altitude)
-            return np.array([(up[q] - dn[q]) / (2.0 * step) for q in quantities])
-        J[:, j] = (4.0 * D(0.5 * h) - D(h)) / 3.0
-    return J
+    """:func:`test_round_earth.truth_jacobian` with this file's steps (:data:`REL_H`)."""
+    return truth_jacobian(case, keys, values, quantities, steps=REL_H, altitude=altitude)
 
 
 def _assert_close(got: np.ndarray, want: np.ndarray, values, rel: float = 1e-7) -> None:

@@ -13,8 +13,7 @@ import pytest
 
 import gravturn as gt
 from gravturn.errors import InputError
-from gravturn.sweeps.points import point_case
-from test_round_earth import OMEGA, ROTATING, _truth, _two_stage
+from test_round_earth import OMEGA, ROTATING, _two_stage, truth_jacobian
 
 QUANTITIES = ("x", "z", "speed", "gamma_deg")
 
@@ -24,19 +23,6 @@ def _case() -> gt.Case:
     return dataclasses.replace(c, environment=gt.Environment(
         earth="round", rotation_rate=OMEGA, rho0=c.environment.rho0,
         scale_height=c.environment.scale_height))
-
-
-def _truth_jacobian(case: gt.Case, keys, values, rel_h: float = 1e-4) -> np.ndarray:
-    J = np.zeros((len(QUANTITIES), len(keys)))
-    for j, (k, v) in enumerate(zip(keys, values)):
-        h = rel_h * abs(v)
-
-        def D(step):
-            up = _truth(point_case(case, [k], [v + step]))
-            dn = _truth(point_case(case, [k], [v - step]))
-            return np.array([(up[q] - dn[q]) / (2.0 * step) for q in QUANTITIES])
-        J[:, j] = (4.0 * D(0.5 * h) - D(h)) / 3.0
-    return J
 
 
 @pytest.mark.parametrize("keys,values", [
@@ -49,7 +35,7 @@ def test_round_earth_derivatives_equal_differences_of_an_independent_integration
                                                                                  values):
     case = _case()
     res = gt.sensitivity(case, list(keys), tol=1e-12)
-    J = _truth_jacobian(case, keys, values)
+    J = truth_jacobian(case, keys, values, QUANTITIES)
     rows = [res.quantities.index(q) for q in QUANTITIES]
     got = res.jacobian[rows]
     scale = np.abs(J).max(axis=1, keepdims=True)
@@ -64,7 +50,7 @@ def test_two_stages_with_a_coast_on_a_round_rotating_earth():
     keys = ("stage.2.thrust", "environment.rotation_rate", "launch.gamma_deg")
     values = (2.5e5, OMEGA, 88.0)
     res = gt.sensitivity(case, list(keys), tol=1e-12)
-    J = _truth_jacobian(case, keys, values)
+    J = truth_jacobian(case, keys, values, QUANTITIES)
     got = res.jacobian[[res.quantities.index(q) for q in QUANTITIES]]
     scale = np.abs(J).max(axis=1, keepdims=True)
     assert np.all(np.abs(got - J) <= 1e-7 * np.abs(J) + 1e-9 * scale), got - J

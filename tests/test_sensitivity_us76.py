@@ -23,7 +23,6 @@ from __future__ import annotations
 import copy
 import functools
 import json
-import math
 from typing import Any
 
 import numpy as np
@@ -33,6 +32,7 @@ import atmos_truth as at
 import gravturn as gt
 from gravturn.caseio import case_from_dict
 from gravturn.errors import InputError
+from refusals import assert_refused
 
 OMEGA = 7.2921159e-5
 PAPER = dict(m0=777000.0, thrust=15550000.0, mass_flow=2029.0, propellant_mass=284100.0,
@@ -250,15 +250,6 @@ def test_a_flight_through_several_boundaries_up_and_down(name, keys):
 
 # --- refusals ---------------------------------------------------------------------------------
 
-def _refused(call, field: str, *phrases: str) -> None:
-    with pytest.raises(InputError) as e:
-        call()
-    text = str(e.value)
-    assert e.value.field == field and "\n" not in text, text
-    for p in phrases:
-        assert p in text, (p, text)
-
-
 @pytest.mark.parametrize("name,field", [("flat", "environment.atmosphere"),
                                         ("exponential", "vehicle.exit_area"),
                                         ("two stages", "environment.atmosphere")])
@@ -266,20 +257,20 @@ def test_the_numeric_reference_refuses_the_new_air(name, field):
     """The numeric reference integrates the exponential atmosphere's variational system
     without a loss: it names the field (and method III, which takes it)."""
     d = copy.deepcopy(CASES[name])
-    _refused(lambda: gt.sensitivity(_case(d), "launch.speed", method="numeric"), field, '"III"')
+    assert_refused(lambda: gt.sensitivity(_case(d), "launch.speed", method="numeric"), field, '"III"')
 
 
 def test_a_stage_exit_area_is_refused_with_the_numeric_reference():
     d = copy.deepcopy(CASES["two stages"])
     d["environment"] = {"earth": "round", "rotation_rate": OMEGA}
     d["stage"][0]["exit_area"] = 0.0
-    _refused(lambda: gt.sensitivity(_case(d), "launch.speed", method="numeric"),
+    assert_refused(lambda: gt.sensitivity(_case(d), "launch.speed", method="numeric"),
              "stage.2.exit_area", '"III"')
 
 
 @pytest.mark.parametrize("name", ["flat", "exponential"])
 def test_second_derivatives_are_refused_in_the_new_air(name):
-    _refused(lambda: gt.sensitivity(_case(CASES[name]), "vehicle.thrust", order=2), "order")
+    assert_refused(lambda: gt.sensitivity(_case(CASES[name]), "vehicle.thrust", order=2), "order")
 
 
 def _no_nozzle(name: str) -> dict:
@@ -299,7 +290,7 @@ def _no_nozzle(name: str) -> dict:
     (_no_nozzle("exponential"), "stage.1.exit_area", "exit_area = 0"),
     (_no_nozzle("two stages"), "stage.2.exit_area", "stage 2 has exit_area = 0"),
 ])
-def test_keys_the_air_has_not_are_refused(d, key, phrase):
+def test_keys_the_air_has_not_areassert_refused(d, key, phrase):
     """A key the case's air has not (the standard atmosphere fixes rho0, scale_height and the
     pressure), or an exit area (or p0) where no loss term flies: a one-line error naming the
     key."""
