@@ -132,7 +132,7 @@ def _piece_figures(case, pc) -> Callable[[np.ndarray], np.ndarray]:
                 eu, ew = e_rest
                 y = np.array([y[0], y[1], 1e-150 * eu, 1e-150 * ew])
             # a series piece in the standard atmosphere crosses layers: each sample in its own
-            p = prm if not layered else layered_prm(prm, float(Y[i, 1]))
+            p = layered_prm(prm, float(Y[i, 1]))
             deriv(p, float(ts[i]), y, out)
             # the sensed acceleration: dv/dt less gravity (and the round earth's frame terms)
             fu, fw = frame_terms(y, prm)

@@ -30,26 +30,12 @@ from .series.layer_switch import set_layer
 
 __all__ = ["pack", "pack_arc", "ArcEngine", "Aerodynamics", "with_gamma_star",
            "layered_prm", "thrust_loss", "US76_TABLE",
-           "needs_air", "mass_of", "engine_at", "air_ratios", "rhs", "rhs_round", "frame_terms",
-           "P"]
+           "needs_air", "mass_of", "engine_at", "air_ratios", "rhs", "rhs_round", "frame_terms"]
 
 # The slots of the packed parameter vector (gravturn.layout; re-exported here, where they are
 # filled)
 from .layout import *  # noqa: E402,F401,F403
 from .layout import N_PARAMS  # noqa: E402
-
-
-class P:
-    """Named indices into the packed parameter vector (for Python callers)."""
-
-    T, C, M0, T0, KA, A, B, CAE, SAE, G, ELL, Z0, X0, VSTAR, AW = range(15)
-    B11, B12, B21, B22, F11, F12, F21, F22 = range(15, 23)
-    GSTAR, RCOS, RSIN, RX, RZ, GCOS, GSIN = range(23, 30)
-    VARY, DT, DC, AL, DAL, AE, DAE, CD, CL = range(30, 39)
-    MU, RAD, OM = range(39, 42)
-    ATM, RB, HB, ZB, K1, K2, LA, ER, XA, PA, LAYER = range(42, 53)
-    PB = 54
-    SIZE = N_PARAMS
 
 
 def pack(case: Case) -> np.ndarray:
@@ -250,12 +236,15 @@ def thrust_loss(prm: np.ndarray, z: float) -> float:
     area."""
     if prm[I_XA] == 0.0:
         return 0.0
-    return float(air_ratios(z, layered_prm(prm, z) if prm[I_ATM] == 2.0 else prm)[1])
+    return float(air_ratios(z, layered_prm(prm, z))[1])
 
 
 def layered_prm(prm: np.ndarray, z: float) -> np.ndarray:
-    """A copy of the packed ``prm`` of an arc in the standard atmosphere in the layer of the
-    altitude ``z`` (what the step loop switches to there)."""
+    """The packed ``prm`` of an arc at the altitude ``z``: in the standard atmosphere a copy in
+    the layer of ``z`` (what the step loop switches to there), else ``prm`` itself -- what a
+    right-hand side or air evaluated at one point takes."""
+    if prm[I_ATM] != 2.0:
+        return prm
     p = np.array(prm, dtype=float)
     set_layer(p, _NO_EVENTS, layer_index(z))
     return p

@@ -37,7 +37,6 @@ import numpy as np
 
 from .. import events as ev
 from ..dynamics import I_RCOS, I_RSIN, I_RX, I_RZ, I_T0, layered_prm, rhs
-from ..layout import I_ATM
 from ..errors import InputError
 from ..flight import plan
 from ..flight.launch import Rail, Rise, liftoff_of, rail_prm, turned, until_text
@@ -165,7 +164,7 @@ class LiftoffArcs(SeriesArcs):
         if isinstance(self.form, Rise):
             y, dy = kick_map(y, dy, self.form.kick_deg, self.lift.d_kick_deg)
         f = np.empty(4)
-        prm = layered_prm(arc.prm, float(y[1])) if arc.prm[I_ATM] == 2.0 else arc.prm
+        prm = layered_prm(arc.prm, float(y[1]))  # (the standard atmosphere: the point's layer)
         rhs(arc.prm[I_T0] + end.s, y, prm, f)
         dy = dy - f[:, None] * ds  # (the saltation: the free flight's columns at fixed s)
         at, stop = self._at_liftoff(end.y, ArcPoint(self.row, end.s, y, dy, f, ds))
@@ -198,7 +197,7 @@ class LiftoffArcs(SeriesArcs):
 
         def rail_f(s: float, y: np.ndarray) -> np.ndarray:
             # (the standard atmosphere: the right-hand side in the layer of the point)
-            at = layered_prm(prm, float(y[1])) if prm[I_ATM] == 2.0 else prm
+            at = layered_prm(prm, float(y[1]))
             return coefficients_by(kernel, s, y, self.order, at, 4)[:, 1]
         nk = tg.end.shape[1]
         points = [ArcPoint(c.row, c.s, c.Y[:4], split(c.Y[4:], nk), rail_f(c.s, c.Y[:4]))

@@ -218,8 +218,7 @@ def _moved(a: ArcStart, at: ArcPoint, grad: np.ndarray | None):
     s, y, prm = at.s, at.y, a.arc.prm
     f = at.f
     if f is None:
-        if prm[I_ATM] == 2.0:  # (the standard atmosphere: the layer of the point, not the
-            prm = layered_prm(prm, float(y[1]))  # start's)
+        prm = layered_prm(prm, float(y[1]))  # (the standard atmosphere: the point's layer)
         f = np.empty(4)
         rhs(prm[I_T0] + s, y, prm, f)
     ds = at.ds if at.ds is not None else \

@@ -37,7 +37,7 @@ from ..layout import I_MU, I_OM, I_RAD
 from ..trajectory.state import ORBIT_QUANTITIES, orbit_formulas
 
 __all__ = ["ORBIT_ROWS", "EARTH_PARAMS", "orbit_partials", "orbit_block", "orbit_block2",
-           "with_orbit", "orbit_warnings"]
+           "speed_angle_second", "with_orbit", "orbit_warnings"]
 
 #: The orbit quantities, in the rows below :data:`~.endpoint.QUANTITIES` on a round earth.
 ORBIT_ROWS = tuple(ORBIT_QUANTITIES)
@@ -129,18 +129,25 @@ def orbit_block2(y: np.ndarray, dy: np.ndarray, d2y: np.ndarray,
             if np.isnan(P[i]).any():
                 G[:] = math.nan
             g2.append(D.T @ G @ D + np.einsum("l,lab->ab", P[i], d2D))
-        dui, dwi = P[0] @ D, dy[3]
-        d2ui, d2w = g2[0], d2y[3]
-        w = float(y[3])
-        v2 = ui * ui + w * w
-        v = math.sqrt(v2)
-        vd = ui * dui + w * dwi
-        speed = (np.outer(dui, dui) + np.outer(dwi, dwi) + ui * d2ui + w * d2w) / v \
-            - np.outer(vd, vd) / v ** 3
-        num = ui * dwi - w * dui
-        dnum = np.outer(dui, dwi) - np.outer(dwi, dui) + ui * d2w - w * d2ui
-        gamma = (dnum.T / v2 - 2.0 * np.outer(num, vd) / v2 ** 2) * _DEG
+        speed, gamma = speed_angle_second((ui, float(y[3])), (P[0] @ D, dy[3]),
+                                          (g2[0], d2y[3]))
     return np.stack([speed, gamma, g2[3], g2[2], g2[1]])
+
+
+def speed_angle_second(v: tuple, dv: tuple, d2v: tuple) -> tuple[np.ndarray, np.ndarray]:
+    """The second derivatives (k x k each) of the speed ``sqrt(u^2 + w^2)`` and the path angle
+    ``atan2(w, u)`` (deg) of a velocity ``v = (u, w)`` from its first derivatives ``dv =
+    (du, dw)`` (k each) and second ``d2v = (d2u, d2w)`` (k x k each), by the chain rule: the
+    ground-relative velocity's (:mod:`.second`) and the inertial one's."""
+    (u, w), (du, dw), (d2u, d2w) = v, dv, d2v
+    v2 = u * u + w * w
+    sp = math.sqrt(v2)
+    vd = u * du + w * dw  # v dv
+    speed = (np.outer(du, du) + np.outer(dw, dw) + u * d2u + w * d2w) / sp \
+        - np.outer(vd, vd) / sp ** 3
+    num = u * dw - w * du  # v^2 dgamma
+    dnum = np.outer(du, dw) - np.outer(dw, du) + u * d2w - w * d2u  # d(num)_a/dk_b, [a, b]
+    return speed, (dnum.T / v2 - 2.0 * np.outer(num, vd) / v2 ** 2) * _DEG
 
 
 def with_orbit(rows: np.ndarray, y: np.ndarray, dy: np.ndarray, prm: np.ndarray,

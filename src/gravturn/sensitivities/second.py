@@ -38,7 +38,7 @@ from ..layout import I_C, I_MU, I_OM, I_RAD
 from ..series.formulations import ROUND
 from .endpoint import end_rows, key_matrix, on_ground, variational_of
 from .keys import KeyChain
-from .orbit_rows import EARTH_PARAMS, orbit_block2, with_orbit
+from .orbit_rows import EARTH_PARAMS, orbit_block2, speed_angle_second, with_orbit
 
 __all__ = ["second_internal", "end_hessian"]
 
@@ -203,16 +203,6 @@ def end_hessian(run: PreparedRun, case: Case, chains: Sequence[KeyChain],
 
 def _second_rows(d2t, y, dy, d2y, d2mass) -> np.ndarray:
     """The second derivatives of :data:`~.endpoint.QUANTITIES`: the end time's, the state's,
-    the speed's ``v = sqrt(u^2 + w^2)`` and the path angle's ``atan2(w, u)`` (deg) by the
-    chain rule from the state's first and second derivatives, the mass's."""
-    u, w = y[2], y[3]
-    v2 = u * u + w * w
-    v = math.sqrt(v2)
-    du, dw = dy[2], dy[3]
-    d2u, d2w = d2y[2], d2y[3]
-    vd = u * du + w * dw  # v dv
-    speed = (np.outer(du, du) + np.outer(dw, dw) + u * d2u + w * d2w) / v - np.outer(vd, vd) / v ** 3
-    num = u * dw - w * du  # v^2 dgamma
-    dnum = np.outer(du, dw) - np.outer(dw, du) + u * d2w - w * d2u  # d(num)_a/dk_b, [a, b]
-    gamma = (dnum.T / v2 - 2.0 * np.outer(num, vd) / v2 ** 2) * (180.0 / math.pi)
-    return np.stack([d2t, d2y[0], d2y[1], d2u, d2w, speed, gamma, d2mass])
+    the speed's and the path angle's (:func:`~.orbit_rows.speed_angle_second`), the mass's."""
+    speed, gamma = speed_angle_second((y[2], y[3]), (dy[2], dy[3]), (d2y[2], d2y[3]))
+    return np.stack([d2t, d2y[0], d2y[1], d2y[2], d2y[3], speed, gamma, d2mass])

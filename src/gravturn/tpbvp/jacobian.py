@@ -16,7 +16,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..dynamics import I_ATM, layered_prm, rhs
+from ..dynamics import layered_prm, rhs
 from ..errors import InputError, IntegrationError
 from ..methods import METHODS
 from ..model import Case
@@ -164,9 +164,8 @@ class ExactJacobian:
         if where is None or where[1] is not None:
             return None  # (no arc, or a lift-off arc: not in the sensitivities' scope)
         y = np.asarray(y, dtype=float)
-        prm = where[0]
-        if prm[I_ATM] == 2.0:  # (a piece's parameters are in the layer its flight ended in)
-            prm = layered_prm(prm, float(y[1]))
+        # (a piece's parameters are in the layer its flight ended in: the point's layer)
+        prm = layered_prm(where[0], float(y[1]))
         f = np.empty(4)
         rhs(t_cut, y, prm, f)
         return f

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import functools
+
 import math
 from typing import Any, NamedTuple
 
@@ -136,9 +138,9 @@ class RoundState(State):
 
     earth: Earth  # (in the instance's dict: a named tuple holds its six fields only)
 
-    @property
+    @functools.cached_property
     def _orbit(self) -> dict[str, np.ndarray]:
-        """The orbit quantities, by :func:`orbit_arrays` (one set of formulas)."""
+        """The orbit quantities, by :func:`orbit_arrays` (one set of formulas), made once."""
         return orbit_arrays(self.earth, self.z, self.u, self.w)
 
     @property
