@@ -31,8 +31,7 @@ from gravturn.errors import InputError
 from gravturn.sensitivities.stage_keys import point_of
 from test_round_earth import OMEGA, ROTATING, _two_stage, truth_jacobian
 from test_sensitivity_round import _case as _round_one
-from test_sensitivity_stages import (COASTER, COASTER_KEYS, FALL, FALL_KEYS, THREE, THREE_KEYS,
-                                     _misses, _scale, reference)
+from test_sensitivity_stages import STAGE_CASES, FALL, THREE, _misses, _scale, reference
 
 TOL = 1e-12
 MU, RADIUS = 3.986004418e14, 6.378137e6
@@ -45,10 +44,7 @@ def _numeric(case: gt.Case, keys) -> gt.SensitivityResult:
 
 # ---- the flat earth, several stages: the independent variational integration ---------------
 
-@pytest.mark.parametrize("d, keys, ends", [(THREE, THREE_KEYS, "burnout"),
-                                           (FALL, FALL_KEYS, "ground"),
-                                           (COASTER, COASTER_KEYS, "coast")],
-                         ids=["three-stages-coasts", "ground-in-stage-2", "final-coast"])
+@pytest.mark.parametrize("d, keys, ends", STAGE_CASES)
 def test_numeric_on_stages_equals_the_independent_truth_and_method_iii(d, keys, ends):
     case = gt.case_from_dict(d)
     res = _numeric(case, keys)

@@ -243,10 +243,14 @@ def _misses(got: np.ndarray, want: np.ndarray, floor: np.ndarray, keys) -> list:
     return [(QUANTITIES[i], keys[j], got[i, j], want[i, j]) for i, j in np.argwhere(off)]
 
 
-@pytest.mark.parametrize("d, keys, ends", [(THREE, THREE_KEYS, "burnout"),
-                                           (FALL, FALL_KEYS, "ground"),
-                                           (COASTER, COASTER_KEYS, "coast")],
-                         ids=["three-stages-coasts", "ground-in-stage-2", "final-coast"])
+#: The flat-earth flights of several arcs against the independent truth (shared with the
+#: numeric reference's tests).
+STAGE_CASES = [pytest.param(THREE, THREE_KEYS, "burnout", id="three-stages-coasts"),
+               pytest.param(FALL, FALL_KEYS, "ground", id="ground-in-stage-2"),
+               pytest.param(COASTER, COASTER_KEYS, "coast", id="final-coast")]
+
+
+@pytest.mark.parametrize("d, keys, ends", STAGE_CASES)
 def test_first_derivatives_equal_an_independent_variational_integration(d, keys, ends):
     case = gt.case_from_dict(d)
     values, jac, hit = reference(d, keys)

@@ -95,7 +95,10 @@ def test_exact_jacobian_is_the_central_differences_of_the_flown_end(name, make, 
         lo[name_j] -= h
         dq = (_end(d, hi) - _end(d, lo)) / (2 * h)
         want = np.array([dq[_ROW[t.quantity]] / t.scale for t in ts])
-        assert np.max(np.abs(J[:, j] - want)) <= 1e-6 * np.max(np.abs(want)), (name_j, J, want)
+        # (entry by entry: a column's rows differ by five orders of magnitude, so a bound of
+        # its largest entry alone would let the small rows be off entirely)
+        assert np.all(np.abs(J[:, j] - want) <= 1e-6 * np.abs(want)
+                      + 1e-10 * np.max(np.abs(want))), (name_j, J, want)
     assert bmap.sensitivity_flights == 1
 
 

@@ -1,7 +1,9 @@
 """The two-point problem on a round, rotating earth (issue 17): the orbit targets, the shooting
 pairing III, circular orbits (three conditions), and their refusals.  Every solution is checked
-against independent truth: the solved free values re-flown by the numerical integrator at
-tol 1e-13 meet the targets."""
+by re-flying the solved free values with gravturn's numeric reference (DOP853 at tol 1e-13):
+the targets are met by a flight of the other integrator -- the same equations of motion, which
+tests/test_round_earth.py and tests/test_atmosphere_reference.py check against integrations
+written independently; not an independent truth of its own."""
 
 from __future__ import annotations
 
