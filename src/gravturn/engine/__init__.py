@@ -19,7 +19,9 @@ of gravturn: an import-linter contract):
 - :mod:`.folding`, :mod:`.derivatives`, :mod:`.variational`: symbolic derivatives of the
   expressions (built small: zeros, ones and constants folded) and the system augmented with
   its first-order variational equations, ``S_j' = (df/dy) S_j + df/dq_j``, from the one
-  definition of the equations (the groundwork of the sensitivities, issue 18).
+  definition of the equations (the second derivatives' and the numeric reference's);
+- :mod:`.columns`: the column kernel, the state and a run-time number of tangent columns each
+  along its own parameter seeds (the first derivatives of :func:`gravturn.sensitivity`).
 
 The equations of gravturn's methods are written with it in :mod:`gravturn.series.formulations`;
 :mod:`gravturn.series.kernels` compiles them for the step loops.

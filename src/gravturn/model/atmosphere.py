@@ -13,8 +13,8 @@ z)``), density and pressure are::
 - an isothermal layer of the standard: ``k1 = g0 M0/(R* Tb)``, ``a = 0``;
 - above 86 km geometric (issue 17's continuation of the standard): ``k2 = 1/Hs``, ``Hs =
   R* T86/(M0 g86)``, ``g86 = g0 (R0/(R0 + 86 km))^2``;
-- the exponential atmosphere: one layer, ``k2 = 1/scale_height`` about the launch altitude
-  ``z0``, ``rho_b = rho0``, ``p_b = p0``.
+- (the exponential atmosphere, eq (4b), is not a layer of this form: the kernels read its
+  ``rho0``, ``scale_height`` and ``p0`` directly, :func:`gravturn.dynamics.air_ratios`).
 
 The standard's layers meet at fixed altitudes, where the density's derivative jumps: a flight
 that crosses one ends its series arc there and goes on in the next layer (like a change of a

@@ -131,7 +131,8 @@ def tangent_plan(run: PreparedRun, chains: Sequence[KeyChain]) -> tuple:
 
 def total_jacobian(t0: float, prm: np.ndarray, chains: Sequence[KeyChain],
                    wrt: tuple[str, ...], end: tuple) -> np.ndarray:
-    """The total derivatives, shape (8, len(chains)), of :data:`QUANTITIES` at the ``end =
+    """The total derivatives, shape (nq, len(chains)), of :data:`QUANTITIES` (on a round earth
+    and the orbit rows) at the ``end =
     (ground, tau, y, S)`` of a one-stage flight launched at ``t0`` with the packed parameters
     ``prm`` (``S[:, i] = dy/d(wrt[i])`` at the fixed end time ``tau`` since launch, ``wrt``
     the kernel's quantities): the sensitivities plus the motion of the end and of the launch

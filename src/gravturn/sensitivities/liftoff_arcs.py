@@ -73,8 +73,7 @@ def liftoff_jacobian(case: Case, names: Sequence[str], tol: float, max_steps: in
     table = dict(key_table(case), **{k: ((), 0.0, 0.0) for k in LIFTOFF_UNITS})
     chain = flight_chain(case, staged, arcs, table)
     fly = LiftoffArcs(case, liftoff_chain(case, staged), (tol, max_steps), events,
-                      len(arcs) == 1)
-    fly.keys = staged  # (to name a key the lift-off cannot take)
+                      len(arcs) == 1, staged)
     return (tuple(unit_of(n, _UNITS) for n in staged),) + compose_arcs(case, arcs, chain, fly,
                                                                        events)
 
@@ -130,12 +129,14 @@ class LiftoffArcs(SeriesArcs):
         The case's and the caller's events.
     alone : bool
         The first arc is the plan's only one (a rail never left may end the flight).
+    keys : sequence of str
+        The keys' canonical names, in the columns' order (to name one the lift-off refuses).
     """
 
     def __init__(self, case: Case, lift: LiftoffChain, how: tuple, events: Sequence,
-                 alone: bool):
+                 alone: bool, keys: Sequence[str] = ()):
         super().__init__(*how, events)
-        self.keys: tuple[str, ...] = ()
+        self.keys = tuple(keys)
         self.launch, self.form, self.lift, self.alone = case.launch, liftoff_of(case.launch), \
             lift, alone
         self.row = 2 + len(self.events) + LIFTOFF_NAMES.index(self.form.event)
@@ -147,8 +148,7 @@ class LiftoffArcs(SeriesArcs):
         if ramping.size:
             # (a knot that would ramp the engine under the lift-off phase: the flight itself
             # refuses such a case, gravturn.flight.launch.refuse_varying_liftoff)
-            raise InputError("wrt", [self.keys[j] for j in ramping] if self.keys else
-                             "a key that ramps the first arc's schedule",
+            raise InputError("wrt", [self.keys[j] for j in ramping],
                              f"keys that keep the engine constant during the {self.form.label} "
                              f"(each of these moves a knot of a linear schedule next to it, "
                              f"which would ramp the engine before the lift-off ends)")

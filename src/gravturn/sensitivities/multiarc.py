@@ -59,7 +59,6 @@ def kernel_wrt(chain: FlightChain) -> tuple[str, ...]:
     return tuple(p for p, m in zip(PARAMS, moved) if m and p not in VARYING_PARAMS) + _STATE
 
 
-#: The rows of :data:`~.stage_keys.PARAMS` of the rates of a linear schedule.
 #: The rows of :data:`~.stage_keys.PARAMS` that are a linear schedule's rates.
 RATE_ROWS = [PARAMS.index(p) for p in RATE_PARAMS]
 
@@ -247,7 +246,7 @@ def compose_arcs(case: Case, arcs: Sequence, chain: FlightChain, fly: ArcFlyer,
         The event-table row of the terminal event that ended the flight (the ground's,
         :data:`~.event_sensitivity.GROUND_ROW`, or an event's); -1 at the end of its last
         arc.
-    jacobian : ndarray, shape (8, n)
+    jacobian : ndarray, shape (nq, n)
         ``d(quantity)/d(key)``.
     points : list of EventPoint
         The same at every located event, in time order (:mod:`.event_sensitivity`).

@@ -153,7 +153,7 @@ def reference_jacobian(case: Case, tol: float, chains: Sequence[KeyChain],
     """The end of a one-stage flight and its total derivatives by the numeric reference
     (:func:`.endpoint.flight_jacobians` of method III): ``(ground, jacobian)``, whether
     the flight of ``case`` (one stage, a regular start, the flat or the round earth) ended on
-    the ground (else at burn-out) and the total derivatives, shape (8, len(chains)), of
+    the ground (else at burn-out) and the total derivatives, shape (nq, len(chains)), of
     :data:`.endpoint.QUANTITIES` with respect to the keys of ``chains`` (``wrt``: the kernel
     quantities they move, :func:`.keys.internal_wrt`)."""
     prm = pack(case)

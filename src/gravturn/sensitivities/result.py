@@ -121,7 +121,8 @@ class SensitivityResult:
 
     @property
     def status(self) -> Status:
-        """How the flight ended: ``Status.BURNOUT`` or ``Status.GROUND_IMPACT``."""
+        """How the flight ended: ``Status.BURNOUT``, ``Status.GROUND_IMPACT`` or, at a terminal
+        event, ``Status.EVENT``."""
         return self.trajectory.status
 
     @property

@@ -29,8 +29,8 @@ LOCAL_FRACTION = 1.0
 def make_job(s0: float, s1: float, tol: float, order: int, max_steps: int, floors,
              n_samples: int = 8, first_arc: bool = True) -> np.ndarray:
     """The ``job`` vector of :func:`~gravturn.series.stepping.propagate` (its parameters
-    tell what each entry is; ``order`` at least 4, as :func:`order_for_tol` gives: the
-    segments' meta row holds four numbers)."""
+    tell what each entry is; ``order`` at least 4, the least :func:`order_for_tol` gives --
+    the segments' meta row, four numbers, needs ``order + 1 >= 4`` columns)."""
     if order < 4:
         raise ValueError(f"a series order of at least 4, not {order}")
     job = np.empty(JOB_SIZE)

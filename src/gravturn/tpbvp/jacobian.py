@@ -91,8 +91,8 @@ class ExactJacobian:
         Why it is never computed for this problem ('' if it is).
     flights : int
         The sensitivity flights it flew (calls of :func:`gravturn.sensitivity`; each flies the
-        plain flight and the flight with its variational equations), also counted in the
-        map's ``sensitivity_flights``.
+        plain flight and carries the keys' tangent columns over its segments), also counted in
+        the map's ``sensitivity_flights``.
     refused : int
         The iterates it returned None for (finite differences instead).
     """
