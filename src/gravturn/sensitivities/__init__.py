@@ -48,7 +48,7 @@ from .event_sensitivity import GROUND_ROW, EventPoint, check_events, event_point
 from .keys import KEY_UNITS, LAUNCH_UNITS, chain_of, check_wrt, internal_wrt, key_table
 from .liftoff_arcs import liftoff_jacobian
 from .multiarc import arcs_jacobian
-from .reference import reference_arcs_jacobian, reference_jacobian
+from .reference import reference_arcs_jacobian
 from .second import end_hessian
 from .stage_keys import STAGE_KEY_UNITS, flight_chain, unit_of
 from .orbit_rows import ORBIT_ROWS, with_orbit
@@ -91,9 +91,9 @@ def check_case(case: Any, method: Any) -> str:
                              '"numeric" (its variational system has no thrust lost to ambient '
                              'pressure; method "III" differentiates it)')
         if numeric and st.interpolate == "linear" and (st.schedule or st.pitch):
-            raise InputError(f"stage.{k}.interpolate", "linear", f'"step" with '
-                             f'method="numeric" (its variational equations are the constant '
-                             f'arc\'s: a linear schedule\'s sensitivities are method III\'s)')
+            raise InputError(f"stage.{k}.interpolate", "linear", '"step" with '
+                             'method="numeric" (its variational equations are the constant '
+                             'arc\'s: a linear schedule\'s sensitivities are method III\'s)')
     mode = case.launch.mode
     if mode in ("rail", "kick") and method != "III":  # (method III's: .liftoff_arcs)
         raise InputError("method", method, '"III" for a launch rail or a pitch-over kick (the '
@@ -353,24 +353,21 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
 
 def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
     """``(units, end row, jacobian, event points)`` of the first derivatives
-    (:func:`_jacobians`): one stage by :mod:`.endpoint` (or :mod:`.reference`), several arcs
+    (:func:`_jacobians`): one stage by :mod:`.endpoint`, several arcs (and the numeric
+    reference's one)
     -- and one stage in the standard atmosphere, whose plain flight there needs the switching
     events of its layers and whose end's motion the right-hand side in the end's layer -- by
     :mod:`.multiarc`."""
     keys, names = wrt
     if case.launch.mode != "regular":  # a launch rail, a vertical rise and kick
         return liftoff_jacobian(case, names, tol, _STEPS, events)
-    if case.single_stage and not case.environment.us76:
+    if case.single_stage and not case.environment.us76 and method == "III":
         chains = chain_of(case, keys, names)
-        units = tuple(ch.unit for ch in chains)
-        if method == "numeric":  # the variational equations integrated by DOP853
-            ground, jac = reference_jacobian(case, tol, chains, internal_wrt(chains))
-            return units, GROUND_ROW if ground else -1, jac, \
-                [EventPoint(GROUND_ROW, jac)] if ground else []
         run = prepare(case, method, tol, _STEPS)
-        return (units,) + flight_jacobians(run, chains, events)
+        return (tuple(ch.unit for ch in chains),) + flight_jacobians(run, chains, events)
     # stages and coasts: the plan's arcs one after the other; one stage in the standard
-    # atmosphere too (its arc's right-hand side at a point is taken in that point's layer)
+    # atmosphere too (its arc's right-hand side at a point is taken in that point's layer),
+    # and the numeric reference's one stage (the composition of one arc)
     arcs = plan(case)
     names = tuple(f"stage.1.{n[8:]}" if n.startswith("vehicle.") else n for n in names)
     units = tuple(unit_of(n, LAUNCH_UNITS) for n in names)

@@ -32,7 +32,7 @@ from .orbit_rows import EARTH_PARAMS, with_orbit
 
 __all__ = ["QUANTITIES", "QUANTITY_UNITS", "end_row", "end_rows", "flight_jacobians",
            "key_matrix", "key_motion", "on_ground", "plain_flight", "point_jacobian",
-           "tangent_plan", "total_jacobian", "variational_of"]
+           "tangent_plan", "variational_of"]
 
 #: The end quantities, in the rows of a Jacobian.
 QUANTITIES = ("t", "x", "z", "u", "w", "speed", "gamma_deg", "mass")
@@ -129,22 +129,11 @@ def tangent_plan(run: PreparedRun, chains: Sequence[KeyChain]) -> tuple:
                         lambda index: seeds_of(chains, index)), key_motion(chains))
 
 
-def total_jacobian(t0: float, prm: np.ndarray, chains: Sequence[KeyChain],
-                   wrt: tuple[str, ...], end: tuple) -> np.ndarray:
-    """The total derivatives, shape (nq, len(chains)), of :data:`QUANTITIES` (on a round earth
-    and the orbit rows) at the ``end =
-    (ground, tau, y, S)`` of a one-stage flight launched at ``t0`` with the packed parameters
-    ``prm`` (``S[:, i] = dy/d(wrt[i])`` at the fixed end time ``tau`` since launch, ``wrt``
-    the kernel's quantities): the sensitivities plus the motion of the end and of the launch
-    (module docstring)."""
-    ground, tau, y, S = end
-    return point_jacobian(t0, prm, chains, (tau, y, S @ key_matrix(chains, wrt)),
-                          _Z if ground else None)
-
-
 def point_jacobian(t0: float, prm: np.ndarray, chains: Sequence[KeyChain], at: tuple,
                    grad: np.ndarray | None, motion: tuple | None = None) -> np.ndarray:
-    """:func:`total_jacobian` at ``at = (tau, y, dy)``, ``dy[:, k] = dy/d(key k)`` at the
+    """The total derivatives of :data:`QUANTITIES` (on a round earth and the orbit rows) of a
+    one-stage flight launched at ``t0`` with the packed parameters ``prm``, at ``at = (tau, y,
+    dy)``, ``dy[:, k] = dy/d(key k)`` at the
     fixed time ``tau``: the end of the burn (``grad`` None: the burn time moves it) or the
     crossing of an event function of gradient ``grad`` (its time moves by
     :func:`~.event_sensitivity.crossing_motion`); on a round earth the rows of

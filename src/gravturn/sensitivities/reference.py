@@ -6,12 +6,10 @@ The right-hand side is the engine's augmented system, generated from the one def
 eq (1) (:func:`gravturn.engine.variational.variational` of method III's formulation on the
 case's earth) and compiled like method III's kernels: its coefficient kernel at order 1 (code
 ``METHOD_III``, or :data:`~gravturn.series.formulations.ROUND` on a round earth), whose
-coefficients of order 1 are the derivative (``y' = C[:, 1]``), called through ctypes.  One
-stage ends at burn-out at ``t0 + propellant_mass / mass_flow`` or on the ground ``z = 0``
-located by a DOP853 event; the total derivatives of the end quantities are those of method III
-(:func:`.endpoint.total_jacobian`).  A flight of several arcs flies each arc of the plan in its
-local time the same way (:func:`fly_arc`, the ground ending the flight in any arc) and composes
-them arc to arc by :func:`.multiarc.compose_arcs`, as method III does.
+coefficients of order 1 are the derivative (``y' = C[:, 1]``), called through ctypes.  Each arc
+of the plan (one stage: one arc) is flown in its local time to its planned end (burn-out, a
+coast's end) or to the ground ``z = 0`` located by a DOP853 event (:func:`fly_arc`), and the
+arcs are composed by :func:`.multiarc.compose_arcs`, as method III's are.
 
 Tolerances: ``rtol = max(tol, MIN_RTOL)`` for every row, as the numeric flight; ``atol = tol``
 for the state rows (x, z, u, w in SI, as the numeric flight) and ``tol / max(|q_j|, 1)`` for
@@ -29,7 +27,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from .._reference import MIN_RTOL
-from ..dynamics import I_T0, pack
+from ..dynamics import I_T0
 from ..errors import IntegrationError
 from ..layout import I_MU
 from ..model import Case
@@ -37,14 +35,11 @@ from ..series.formulations import ROUND, method_iii
 from ..series.job import METHOD_III
 from ..engine.llvm import SIGNATURE
 from ..series.kernels import variational_kernel_address
-from .endpoint import total_jacobian
 from .event_sensitivity import GROUND_ROW, EventPoint
-from .keys import KeyChain
 from .multiarc import ArcEnd, ArcPoint, ArcStart, compose_arcs, kernel_wrt
 from .stage_keys import PARAMS, FlightChain
 
-__all__ = ["reference_jacobian", "reference_arcs_jacobian", "augmented_rhs", "fly_arc",
-           "sensitivity_atol"]
+__all__ = ["reference_arcs_jacobian", "augmented_rhs", "fly_arc", "sensitivity_atol"]
 
 _P = ctypes.POINTER(ctypes.c_double)
 
@@ -133,32 +128,6 @@ def _integrate(prm: np.ndarray, wrt: tuple[str, ...], Y0: np.ndarray, length: fl
     ground = sol.status == 1
     tau = float(sol.t_events[0][0]) if ground else float(sol.t[-1])
     return ground, tau, np.array(sol.y_events[0][0] if ground else sol.y[:, -1])
-
-
-def _fly(case: Case, prm: np.ndarray, tol: float, wrt: tuple[str, ...]):
-    """The augmented flight of ``case`` by DOP853: ``(ground, tau, y, S)`` -- whether the
-    ground ended it, the time since launch at its end, the state there and ``S[:, i] =
-    dy/d(wrt[i])``."""
-    la = case.launch
-    y_a = np.array([la.x0, la.z0, la.u0, la.w0], dtype=float)
-    var = _system(wrt, _is_round(prm))[1]
-    Y0 = var.initial_state(y_a) if var is not None else y_a
-    ground, tau, Y = _integrate(prm, wrt, Y0, case.burn_time, tol)
-    S = Y[4:].reshape(len(wrt), 4).T if wrt else np.zeros((4, 0))
-    return ground, tau, np.array(Y[:4]), S
-
-
-def reference_jacobian(case: Case, tol: float, chains: Sequence[KeyChain],
-                       wrt: tuple[str, ...]) -> tuple[bool, np.ndarray]:
-    """The end of a one-stage flight and its total derivatives by the numeric reference
-    (:func:`.endpoint.flight_jacobians` of method III): ``(ground, jacobian)``, whether
-    the flight of ``case`` (one stage, a regular start, the flat or the round earth) ended on
-    the ground (else at burn-out) and the total derivatives, shape (nq, len(chains)), of
-    :data:`.endpoint.QUANTITIES` with respect to the keys of ``chains`` (``wrt``: the kernel
-    quantities they move, :func:`.keys.internal_wrt`)."""
-    prm = pack(case)
-    end = _fly(case, prm, tol, wrt)
-    return end[0], total_jacobian(case.launch.t0, prm, chains, wrt, end)
 
 
 def fly_arc(k: int, arc: Any, y0: np.ndarray, start: ArcStart, *, wrt: tuple[str, ...],
