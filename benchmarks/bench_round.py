@@ -11,7 +11,8 @@ flight there: the flight plan, its arcs, the trajectory's records), the path of 
 cases, lift-off phases and events.  The round earth in the standard atmosphere (with the
 paper's vehicle, and with a 2 m^2 nozzle exit area) takes the lean path too: one kernel call,
 whose step loop switches the layer at each boundary it crosses (four here, each one step
-more); it is compared with the flat earth's lean path.
+more); it is compared with the flat earth's lean path in the exponential atmosphere and in the
+standard atmosphere (the same air: the round earth's own cost).
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ def main():
         earth="round", rotation_rate=7.2921159e-5, rho0=e.rho0, scale_height=e.scale_height))
     us76 = dataclasses.replace(flat, environment=gt.Environment(
         earth="round", rotation_rate=7.2921159e-5, atmosphere="us76"))
+    flat76 = dataclasses.replace(flat, environment=gt.Environment(atmosphere="us76"))
     us76x = dataclasses.replace(us76, vehicle=dataclasses.replace(flat.vehicle, exit_area=2.0),
                                 stages=())
     t_cut = float(np.nextafter(flat.t_final, -np.inf))  # just before the end: the general path
@@ -50,6 +52,7 @@ def main():
          lambda: gt.simulate(rnd, "III", tol=tol, t_end=t_cut)),
         ("round, rotating earth, us76", lambda: gt.simulate(us76, "III", tol=tol)),
         ("round, rotating, us76, exit area", lambda: gt.simulate(us76x, "III", tol=tol)),
+        ("flat earth, us76", lambda: gt.simulate(flat76, "III", tol=tol)),
     ]
     T = interleaved([(f, args.repeat) for _, f in contenders], args.rounds)
     best = T.min(axis=0)
@@ -61,7 +64,8 @@ def main():
                        (2, 3, "round / flat time, general path"),
                        (0, 4, "round us76 / flat time, lean paths"),
                        (0, 5, "round us76 with exit area / flat time, lean paths"),
-                       (1, 4, "round us76 / round exponential time, lean paths")):
+                       (1, 4, "round us76 / round exponential time, lean paths"),
+                       (6, 4, "round us76 / flat us76 time (the same air), lean paths")):
         q = T[:, j] / T[:, k]
         print(f"  {what}: {best[j] / best[k]:.2f}x best against best; "
               f"round by round median {np.median(q):.2f}x, range {q.min():.2f}-{q.max():.2f}x")
