@@ -1,5 +1,7 @@
 """Case files (TOML), presets and --set overrides."""
 
+from pathlib import Path
+
 import pytest
 
 import gravturn as gt
@@ -450,3 +452,17 @@ def test_a_schedule_entry_or_stage_out_of_range_is_named(item, needles):
     assert "\n" not in msg
     for n in needles:
         assert n in msg, msg
+
+
+def test_dumped_stages_take_an_override_of_an_earlier_stage_mass(tmp_path):
+    """A later stage's ``m0`` follows from the stage before (its burn-out mass less the
+    jettisoned mass): a dumped case leaves it out, so that the file read back with an override
+    of stage 1's ``m0`` is that case (stage 2 ignites 1e4 kg heavier), not a refused one."""
+    case = gt.load_case(Path(__file__).parents[1] / "examples" / "two_stage.toml")
+    path = tmp_path / "dumped.toml"
+    path.write_text(gt.dumps_toml(case))
+    assert gt.load_case(path) == case
+    heavier = gt.load_case(path, ["stage.1.m0=1.3e5"])
+    first = case.stages[0]
+    assert heavier.stages[1].vehicle.m0 == pytest.approx(
+        1.3e5 - first.vehicle.propellant_mass - first.jettison_mass, rel=1e-15)

@@ -23,9 +23,14 @@ def _vehicle_dict(v: Vehicle) -> dict[str, Any]:
             **({"exit_area": v.exit_area} if v.exit_area else {})}
 
 
-def _stage_dict(s_: Stage) -> dict[str, Any]:
-    """The ``[[stage]]`` table of a stage (with its ``[[stage.schedule]]`` entries)."""
+def _stage_dict(s_: Stage, prev: Stage | None) -> dict[str, Any]:
+    """The ``[[stage]]`` table of a stage (with its ``[[stage.schedule]]`` entries); a later
+    stage's without ``m0`` where it is the one that follows from the stage before ``prev``
+    (so that the table read back with an override of an earlier stage's masses is that case,
+    not a refused one)."""
     t = _vehicle_dict(s_.vehicle)
+    if prev is not None and t["m0"] == prev.vehicle.m1 - prev.jettison_mass:
+        del t["m0"]
     t["jettison_mass"] = s_.jettison_mass
     t["coast_time"] = s_.coast_time
     t.update({k: getattr(s_, k) for k in COAST_KEYS if getattr(s_, k) is not None})
@@ -72,7 +77,7 @@ def case_to_dict(case: Case) -> dict[str, Any]:
             and not st[0].coast_time and all(getattr(st[0], k) is None for k in COAST_KEYS):
         d["vehicle"] = _vehicle_dict(case.vehicle)
     else:
-        d["stage"] = [_stage_dict(s_) for s_ in st]
+        d["stage"] = [_stage_dict(s_, st[k - 1] if k else None) for k, s_ in enumerate(st)]
     if case.events:
         d["event"] = [{"kind": e.kind, "value": e.value, "direction": e.direction,
                        "terminal": e.terminal, "name": e.name} for e in case.events]
