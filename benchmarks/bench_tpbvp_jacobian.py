@@ -63,7 +63,7 @@ PROBLEMS = {
     "C: z1, gamma1, v1 over launch_angle, cutoff, alpha_deg (two stages)":
         (two_stage_regular, ["z1=336000", "gamma1=16", "v1=4670"],
          ["launch_angle=86:89.5", "cutoff=200:355", "alpha_deg=-1:2"], {"pair": "III"}),
-    "D: circular orbit over kick_deg, cutoff, alpha_deg (round earth: fallback)":
+    "D: circular orbit over kick_deg, cutoff, alpha_deg (round earth)":
         (round_orbit, ["periapsis1=120000", "apoapsis1=120000"],
          ["kick_deg=2:2.5", "cutoff=325:340", "alpha_deg=-1:0"], {"pair": "III", "tol": 1e-10}),
 }

@@ -199,20 +199,41 @@ def _recording(monkeypatch) -> list:
     return maps
 
 
-def test_out_of_scope_falls_back_to_differences_and_still_solves(monkeypatch):
-    """A free kick (no differentiable key): scope() says why, no sensitivity flight is flown,
-    and the solve finds the root."""
-    maps = _recording(monkeypatch)
+def test_a_free_kick_takes_the_exact_jacobian_and_solves(monkeypatch):
+    """A free pitch-over kick (``launch.kick_deg``, in the sensitivities' scope): the exact
+    Jacobian of the kick and the cut-off equals central differences of the map's flights, and
+    the solve with it finds the root, flying sensitivity flights."""
     kick = _kick_case()
     kick_free = [parse_free(f, kick) for f in ("kick_deg=1.5:2.5", "cutoff=200:355")]
-    assert "kick_deg" in scope(BurnoutMap(kick, kick_free), [parse_target("z1=1e5")])
+    targets = [parse_target("z1=1e5"), parse_target("u1=2e3")]
+    bmap = BurnoutMap(kick, kick_free)
+    assert scope(bmap, targets) == ""
+    p = np.array([2.0, 300.0])
+    J = ExactJacobian(bmap, targets)(p, np.zeros(2))
+    for j, h in enumerate((1e-4, 1e-3)):
+        dp = np.zeros(2)
+        dp[j] = h
+        up, dn = bmap.state(p + dp), bmap.state(p - dp)
+        fd = (up[[1, 2]] - dn[[1, 2]]) / (2 * h) / np.array([1e5, 2e3])
+        assert J[:, j] == pytest.approx(fd, rel=1e-6), j
+    maps = _recording(monkeypatch)
     end = gt.simulate(kick.replace(launch=dataclasses.replace(kick.launch, kick_deg=2.1)), "III",
                       t_end=300.0).end
     res = tsolver.solve(kick, [parse_target(f"z1={end.z!r}"), parse_target(f"u1={end.u!r}")],
                         kick_free, tsolver.SolveOptions(pair="III"))
     assert res.status is TPBVPStatus.SOLVED
     assert res.solutions[0].free["kick_deg"] == pytest.approx(2.1, rel=1e-8)
-    assert maps and all(m.sensitivity_flights == 0 for m in maps)
+    assert maps and any(m.sensitivity_flights > 0 for m in maps)
+
+
+def test_out_of_scope_falls_back_to_differences():
+    """A map whose method has no sensitivities (method I): scope() says why and the exact
+    Jacobian is None (the Newton iteration's forward differences instead)."""
+    case = gt.preset("paper-regular")
+    free = [parse_free("launch_angle=78:84", case)]
+    bmap = BurnoutMap(case, free, method="I")
+    assert "method I has no sensitivities" in scope(bmap, [parse_target("z1=1e5")])
+    assert ExactJacobian(bmap, [parse_target("z1=1e5")])(np.array([80.0]), np.zeros(1)) is None
 
 
 def test_the_standard_atmosphere_takes_the_exact_jacobian(monkeypatch):
@@ -245,15 +266,58 @@ def test_the_standard_atmosphere_takes_the_exact_jacobian(monkeypatch):
     assert maps and any(m.sensitivity_flights > 0 for m in maps)
 
 
-def test_orbit_targets_fall_back():
-    """The orbit targets have no sensitivities (differences); the ground-relative ones of a
-    round earth have (method III, one stage), equal to a central difference of the map."""
+def test_orbit_targets_take_the_exact_jacobian(monkeypatch):
+    """The orbit targets of a round earth (inertial speed and path angle, apoapsis,
+    periapsis) take the exact Jacobian (the orbit formulas' chain rule from the state's
+    derivatives): equal to central differences of the orbit of the map's flights (the
+    formulas written here: vis-viva and the angular momentum), and an insertion solve with
+    them finds its root, flying sensitivity flights."""
+    d = tomllib.loads((EXAMPLES / "two_stage.toml").read_text())  # (its kick launch)
+    d["environment"] = {"earth": "round", "rotation_rate": 7.2921159e-5}
+    rnd = gt.case_from_dict(d)
+    free = [parse_free(f, rnd) for f in ("kick_deg=1.5:2.5", "cutoff=300:355")]
+    names = ("vi1", "gammai1", "apoapsis1", "periapsis1")
+    targets = [parse_target(f"{n}={v}") for n, v in zip(names, (7e3, 10.0, 2e5, 1e5))]
+    scale = np.array([t.scale for t in targets])
+    bmap = BurnoutMap(rnd, free)
+    assert scope(bmap, targets) == ""
+    p = np.array([2.0, 340.0])
+    J = ExactJacobian(bmap, targets)(p, np.zeros(4))
+    e = rnd.environment
+
+    def orbit(y):
+        x, z, u, w = y
+        r = e.radius + z
+        ui = u + e.rotation_rate * r  # (the surface turns eastward, +x)
+        v2 = ui * ui + w * w
+        energy = v2 / 2 - e.mu / r
+        a = -e.mu / (2 * energy)
+        ecc = math.sqrt(max(0.0, 1 - (r * ui) ** 2 / (e.mu * a)))
+        return np.array([math.sqrt(v2), math.degrees(math.atan2(w, ui)),
+                         a * (1 + ecc) - e.radius, a * (1 - ecc) - e.radius])
+
+    for j, h in enumerate((1e-4, 1e-3)):
+        dp = np.zeros(2)
+        dp[j] = h
+        fd = (orbit(bmap.state(p + dp)) - orbit(bmap.state(p - dp))) / (2 * h) / scale
+        assert J[:, j] == pytest.approx(fd, rel=1e-5, abs=1e-9 * np.abs(fd).max()), j
+    # an insertion: the apoapsis and the periapsis of the orbit at (2.2 deg, 345 s)
+    goal = orbit(bmap.state(np.array([2.2, 345.0])))
+    maps = _recording(monkeypatch)
+    res = tsolver.solve(rnd, [parse_target(f"apoapsis1={float(goal[2])!r}"),
+                              parse_target(f"periapsis1={float(goal[3])!r}")], free,
+                        tsolver.SolveOptions(pair="III"))
+    assert res.status is TPBVPStatus.SOLVED
+    assert res.solutions[0].free["kick_deg"] == pytest.approx(2.2, rel=1e-7)
+    assert res.solutions[0].free["cutoff"] == pytest.approx(345.0, rel=1e-7)
+    assert maps and any(m.sensitivity_flights > 0 for m in maps)
+
+
+def test_round_earth_ground_relative_targets_take_the_exact_jacobian():
+    """The ground-relative targets of a round earth (method III, one stage) equal a central
+    difference of the map."""
     rnd = _round()
     free = [parse_free("launch_angle=78:84", rnd)]
-    assert "apoapsis1" in scope(BurnoutMap(gt.preset("paper-regular"), free),
-                                [parse_target("apoapsis1=1e5")])
-    assert ExactJacobian(BurnoutMap(rnd, free), [parse_target("apoapsis1=1e5")])(
-        np.array([80.0]), np.zeros(1)) is None
     bmap = BurnoutMap(rnd, free)
     J = ExactJacobian(bmap, [parse_target("z1=1e4")])(np.array([80.0]), np.zeros(1))
     h = 1e-4

@@ -3,10 +3,15 @@
 iteration's forward differences -- wherever a free parameter, a target or the case is outside
 their scope.
 
-A free parameter is a case key (``launch_angle``: ``launch.gamma_deg``; ``alpha_deg`` and
-``eps_deg``: the sum over every stage's key, since they set every stage) or the end of the
-flight (``cutoff``: the state moves with the right-hand side at the cut, ``dy/dt1 = f(t1,
-y)``).  The flight differentiated is the map's own, flown to its cut (:func:`cut_case`).
+A free parameter is a case key (``launch_angle``: ``launch.gamma_deg``; ``kick_deg``:
+``launch.kick_deg``, the pitch-over kick's; ``alpha_deg`` and ``eps_deg``: the sum over every
+stage's key, since they set every stage) or the end of the flight (``cutoff``: the state moves
+with the right-hand side at the cut, ``dy/dt1 = f(t1, y)``).  The flight differentiated is the
+map's own, flown to its cut (:func:`cut_case`).  A target is a row of the end state's
+derivatives: the ground-relative quantities' (:func:`~gravturn.sensitivities.endpoint.
+end_rows`) and, on a round earth, the orbit's (inertial speed and path angle, apoapsis,
+periapsis: :func:`~gravturn.sensitivities.orbit_rows.orbit_block`, the chain rule of the
+orbit's formulas from the same state derivatives).
 """
 
 from __future__ import annotations
@@ -22,25 +27,30 @@ from ..methods import METHODS
 from ..model import Case
 from ..sensitivities import check_case, sensitivity
 from ..sensitivities.endpoint import QUANTITIES, end_rows
+from ..sensitivities.orbit_rows import ORBIT_ROWS, orbit_block
 from .burnout_map import BurnoutMap
-from .problem import Target
+from .problem import ORBIT_QUANTITIES, Target
 
 __all__ = ["ExactJacobian", "ROWS", "cut_case", "scope"]
 
 #: The targets the sensitivities give: target -> quantity of
-#: :attr:`gravturn.SensitivityResult.quantities`.
-ROWS = {"x1": "x", "z1": "z", "u1": "u", "w1": "w", "v1": "speed", "gamma1": "gamma_deg"}
+#: :attr:`gravturn.SensitivityResult.quantities` (the orbit's on a round earth only: the
+#: problem refuses them on a flat one).
+ROWS = {"x1": "x", "z1": "z", "u1": "u", "w1": "w", "v1": "speed", "gamma1": "gamma_deg",
+        **ORBIT_QUANTITIES}
 #: The free parameters that set one key of every stage.
 STAGE_KEYED = ("alpha_deg", "eps_deg")
+#: The free parameters that are one launch key: free parameter -> key.
+LAUNCH_KEYED = {"launch_angle": "launch.gamma_deg", "kick_deg": "launch.kick_deg"}
 #: The free parameters the exact Jacobian takes.
-FREE = ("launch_angle", "cutoff") + STAGE_KEYED
+FREE = tuple(LAUNCH_KEYED) + ("cutoff",) + STAGE_KEYED
 
 
 def scope(bmap: BurnoutMap, targets: Sequence[Target]) -> str:
     """Why the exact Jacobian of ``targets`` on ``bmap`` is not computed ('' if it is): a free
-    parameter (``kick_deg``) or a target (the orbit of a round earth) the sensitivities do not
-    differentiate, a method without them (I, II), a case outside their scope
-    (:func:`gravturn.sensitivities.check_case`: a rail or a kick, ...)."""
+    parameter or a target the sensitivities do not differentiate, a method without them (I,
+    II), a case outside their scope (:func:`gravturn.sensitivities.check_case`: a start from
+    rest, ...)."""
     for fp in bmap.free:
         if fp.name not in FREE:
             return f"free {fp.name}: no case key the sensitivities differentiate"
@@ -107,7 +117,7 @@ class ExactJacobian:
     def keys(self, case: Case) -> list[tuple[str, ...]]:
         """The case keys of each free parameter but ``cutoff`` (its column is the rate)."""
         stages = range(1, len(case.stages) + 1)
-        return [("launch.gamma_deg",) if fp.name == "launch_angle" else
+        return [(LAUNCH_KEYED[fp.name],) if fp.name in LAUNCH_KEYED else
                 tuple(f"stage.{k}.{fp.name}" for k in stages)
                 for fp in self.bmap.free if fp.name != "cutoff"]
 
@@ -179,6 +189,16 @@ class ExactJacobian:
             self.refused += 1
             return None
         zero = np.zeros(dy.shape[1])  # (the end time's and mass's rows: not targets)
-        rows = end_rows(zero, np.asarray(y, dtype=float), dy, zero)
-        return np.array([rows[QUANTITIES.index(ROWS[t.quantity])] / t.scale
-                         for t in self.targets])
+        y = np.asarray(y, dtype=float)
+        rows = end_rows(zero, y, dy, zero)
+        names = QUANTITIES
+        env = self.bmap.case.environment
+        if env.round:  # (the free parameters move no parameter of the earth: d_earth 0)
+            rows = np.vstack([rows, orbit_block(y, dy, (env.mu, env.radius, env.rotation_rate),
+                                                np.zeros((3, dy.shape[1])))])
+            names = QUANTITIES + ORBIT_ROWS
+        J = np.array([rows[names.index(ROWS[t.quantity])] / t.scale for t in self.targets])
+        if not np.all(np.isfinite(J)):  # (a circular orbit's apsides, an escape's apoapsis)
+            self.refused += 1
+            return None
+        return J
