@@ -265,7 +265,9 @@ def _round(d: dict) -> gt.Case:
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd", method="I"), "method"),
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd", method="II"),
      "method"),  # (numeric differentiates: tests/test_sensitivity_numeric.py)
-    (lambda: gt.sensitivity(gt.preset("paper"), "vehicle.cd"), "launch"),
+    # (a start from rest is covered since, by method III: tests/test_sensitivity_rest.py;
+    # not its second derivatives)
+    (lambda: gt.sensitivity(gt.preset("paper"), "vehicle.cd", order=2), "order"),
     # (a rail and a kick are covered since, by method III: tests/test_sensitivity_liftoff.py;
     # not by the numeric reference)
     (lambda: gt.sensitivity(_with(CLIMBER, "launch", rail_length=30.0), "vehicle.cd",
@@ -325,7 +327,8 @@ def test_the_command(tmp_path, capsys):
     res = gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd")
     assert d["jacobian"]["z"]["vehicle.cd"] == res.d("z", "vehicle.cd")
     assert gt.rerun(d).d("z", "vehicle.cd") == res.d("z", "vehicle.cd")
-    assert main(["sensitivity", "--preset", "paper", "--wrt", "vehicle.cd"]) == 2
+    # (the paper's start from rest is differentiated since: its launch angle is no key)
+    assert main(["sensitivity", "--preset", "paper", "--wrt", "launch.gamma_deg"]) == 2
     assert main(["sensitivity", str(path), "--wrt", "vehicle.interpolate"]) == 2
     err = capsys.readouterr().err
     assert err.count("\n") == 2 and "wrt" in err

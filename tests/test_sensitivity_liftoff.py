@@ -437,7 +437,8 @@ def test_a_kick_on_a_round_rotating_earth():
     (lambda: gt.sensitivity(gt.case_from_dict(RISER), "vehicle.cd", method="numeric"),
      "method"),
     (lambda: gt.sensitivity(gt.case_from_dict(ROCKET), "vehicle.cd", order=2), "order"),
-    (lambda: gt.sensitivity(gt.preset("paper"), "vehicle.cd"), "launch"),  # (from rest)
+    # (from rest: method III differentiates it now, .rest_arcs; not the numeric reference)
+    (lambda: gt.sensitivity(gt.preset("paper"), "vehicle.cd", method="numeric"), "launch"),
     (lambda: gt.sensitivity(gt.case_from_dict(ROCKET), "launch.u0"), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(ROCKET), "launch.speed"), "wrt"),  # (at rest)
     (lambda: gt.sensitivity(gt.case_from_dict(ROCKET), "launch.kick_deg"), "wrt"),

@@ -226,9 +226,9 @@ REFUSED = [
     (STEP, "stage.2.pitch", {}, "wrt", "a numeric key"),
     (_linear_pitch_with_shared_time(), "stage.1.schedule.1.t", {}, "wrt",
      "no pitch row shares"),
-    # (a rail with a step schedule is differentiated now, .liftoff_arcs; the start from rest
-    # is not)
-    (dict(STEP, launch=dict(speed=0.0, gamma_deg=90.0)), "stage.1.cd", {}, "launch",
+    # (a rail with a step schedule is differentiated now, .liftoff_arcs, and so is the start
+    # from rest, .rest_arcs: its second derivatives are not)
+    (dict(STEP, launch=dict(speed=0.0, gamma_deg=90.0)), "stage.1.cd", dict(order=2), "order",
      "a regular start"),
 ]
 

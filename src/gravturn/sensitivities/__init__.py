@@ -49,6 +49,7 @@ from .keys import KEY_UNITS, LAUNCH_UNITS, chain_of, check_wrt, internal_wrt, ke
 from .liftoff_arcs import liftoff_jacobian
 from .multiarc import arcs_jacobian
 from .reference import reference_arcs_jacobian
+from .rest_arcs import rest_jacobian
 from .second import end_hessian
 from .stage_keys import STAGE_KEY_UNITS, flight_chain, unit_of
 from .orbit_rows import ORBIT_ROWS, with_orbit
@@ -59,7 +60,8 @@ __all__ = ["sensitivity", "SensitivityResult", "covariance", "CovarianceResult",
            "check_case", "quantities_of"]
 
 _STEPS = 100_000  # the step budget (simulate's default)
-_SCOPE = "stages, with or without schedules, from a regular start, a rail or a kick"
+_SCOPE = ("stages, with or without schedules, from a regular start, a rail, a kick or "
+          "rest")
 
 
 def check_case(case: Any, method: Any) -> str:
@@ -98,10 +100,12 @@ def check_case(case: Any, method: Any) -> str:
     if mode in ("rail", "kick") and method != "III":  # (method III's: .liftoff_arcs)
         raise InputError("method", method, '"III" for a launch rail or a pitch-over kick (the '
                          'numeric reference differentiates a regular start only)')
-    if mode not in ("regular", "rail", "kick"):
-        what = {"rest": "a start from rest"}.get(mode, mode)
-        raise InputError("launch", what, f"a regular start (speed > 0), a launch rail or a "
-                         f"vertical rise and pitch-over kick ({_SCOPE})")
+    if mode == "rest" and method != "III":  # (method III's: .rest_arcs)
+        raise InputError("launch", "a start from rest", 'a regular start (speed > 0) with '
+                         'method "numeric" (method "III" differentiates the start from rest)')
+    if mode not in ("regular", "rail", "kick", "rest"):
+        raise InputError("launch", mode, f"a regular start (speed > 0), a launch rail, a "
+                         f"vertical rise and pitch-over kick or a start from rest ({_SCOPE})")
     return method
 
 
@@ -359,6 +363,8 @@ def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
     events of its layers and whose end's motion the right-hand side in the end's layer -- by
     :mod:`.multiarc`."""
     keys, names = wrt
+    if case.launch.mode == "rest":  # the start from rest along gamma*
+        return rest_jacobian(case, names, tol, _STEPS, events)
     if case.launch.mode != "regular":  # a launch rail, a vertical rise and kick
         return liftoff_jacobian(case, names, tol, _STEPS, events)
     if case.single_stage and not case.environment.us76 and method == "III":

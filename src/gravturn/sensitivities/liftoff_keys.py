@@ -8,7 +8,8 @@ release key; a vertical rise (``kick_time`` or ``kick_speed``, ``kick_deg``) add
 two.  The velocity of a rail is along it and that of a rise is zero, so ``launch.u0`` and
 ``launch.w0`` are no keys of either, nor ``launch.speed`` at rest (speed 0 is the edge of its
 range: only a one-sided derivative there), nor ``launch.gamma_deg`` of a rise (90 deg by
-definition).
+definition).  A start from rest along gamma* (:mod:`.rest_arcs`) has none of the four: its
+velocity is zero and its direction follows from the thrust, mass, gravity and attitude.
 """
 
 from __future__ import annotations
@@ -32,6 +33,14 @@ LIFTOFF_KEYS = {"rail": ("launch.rail_length", "launch.rail_release_speed"),
 
 _DEG = math.pi / 180.0
 
+#: The launch keys a start from rest along gamma* fixes, and why.
+_REST_FIXED = {
+    "launch.speed": "its speed is zero, the edge of the range: only a one-sided derivative",
+    "launch.gamma_deg": "its direction is gamma*, cos gamma* = T sin(alpha+eps)/(m0 g): it "
+                        "moves with those keys, not with a launch angle of its own",
+    "launch.u0": "its velocity is zero, its direction gamma*",
+    "launch.w0": "its velocity is zero, its direction gamma*"}
+
 
 def _given(case: Case) -> tuple[str, ...]:
     """The lift-off keys ``case`` gives (its launch's fields that are not None)."""
@@ -45,6 +54,9 @@ def liftoff_key(key: str, case: Case) -> str | None:
     InputError if it is a launch key that its lift-off form fixes or does not give, else None
     (the key is checked as for any other launch: :mod:`.keys`, :mod:`.stage_keys`)."""
     la = case.launch
+    if la.mode == "rest" and key in _REST_FIXED:
+        raise InputError("wrt", key, f"a launch key of a start from rest: launch.t0, "
+                         f"launch.x0, launch.z0 ({_REST_FIXED[key]})")
     if la.mode not in LIFTOFF_KEYS or not key.startswith("launch."):
         return None
     given = _given(case)

@@ -1,0 +1,163 @@
+"""First-order jet transport through a hand-written series recurrence: the same kernel source
+run in Python with a dual scalar.
+
+A :class:`Jet` is a value and its first derivatives along ``n`` directions (``d``, an array of
+``n``).  :func:`generic` rebuilds a kernel (a numba dispatcher's ``py_func``, or the plain
+function when the kernels are interpreted) and every kernel it calls as Python functions whose
+``math`` is :data:`JET_MATH`, so that a recurrence written once for floats -- the start from
+rest of :mod:`.liftoff` -- runs unchanged over object arrays of jets and gives the derivatives
+of each coefficient together with its value: forward-mode differentiation of the recurrence
+itself, with no second copy of it to drift.
+"""
+
+from __future__ import annotations
+
+import functools
+import math as _m
+import types
+from typing import Any, Callable
+
+import numpy as np
+
+__all__ = ["Jet", "JET_MATH", "generic", "jet_array", "values_and_tangents"]
+
+
+class Jet:
+    """A number with its first derivatives: ``v`` the value, ``d`` the derivatives (an
+    ndarray, one entry per direction).  Arithmetic with floats and jets, ``abs``, a float
+    power and the comparisons (by value) are those of a first-order dual number."""
+
+    __slots__ = ("v", "d")
+    __array_priority__ = 1000.0
+
+    def __init__(self, v: float, d: np.ndarray):
+        self.v, self.d = float(v), d
+
+    def __add__(self, o: Any) -> "Jet":
+        return Jet(self.v + o.v, self.d + o.d) if isinstance(o, Jet) else Jet(self.v + o, self.d)
+
+    __radd__ = __add__
+
+    def __sub__(self, o: Any) -> "Jet":
+        return Jet(self.v - o.v, self.d - o.d) if isinstance(o, Jet) else Jet(self.v - o, self.d)
+
+    def __rsub__(self, o: Any) -> "Jet":
+        return Jet(o - self.v, -self.d)
+
+    def __neg__(self) -> "Jet":
+        return Jet(-self.v, -self.d)
+
+    def __mul__(self, o: Any) -> "Jet":
+        if isinstance(o, Jet):
+            return Jet(self.v * o.v, self.d * o.v + o.d * self.v)
+        return Jet(self.v * o, self.d * o)
+
+    __rmul__ = __mul__
+
+    def __truediv__(self, o: Any) -> "Jet":
+        if isinstance(o, Jet):
+            q = self.v / o.v
+            return Jet(q, (self.d - o.d * q) / o.v)
+        return Jet(self.v / o, self.d / o)
+
+    def __rtruediv__(self, o: Any) -> "Jet":
+        q = o / self.v
+        return Jet(q, -self.d * (q / self.v))
+
+    def __pow__(self, p: Any) -> "Jet":
+        if isinstance(p, Jet):
+            raise TypeError("a jet to a jet power")
+        return Jet(self.v ** p, self.d * (p * self.v ** (p - 1)))
+
+    def __abs__(self) -> "Jet":
+        return self if self.v >= 0.0 else -self
+
+    def __lt__(self, o: Any) -> bool:
+        return self.v < _value(o)
+
+    def __le__(self, o: Any) -> bool:
+        return self.v <= _value(o)
+
+    def __gt__(self, o: Any) -> bool:
+        return self.v > _value(o)
+
+    def __ge__(self, o: Any) -> bool:
+        return self.v >= _value(o)
+
+    def __repr__(self) -> str:
+        return f"Jet({self.v!r}, {self.d!r})"
+
+
+def _value(x: Any) -> float:
+    return x.v if isinstance(x, Jet) else x
+
+
+def _lift(f: Callable, df: Callable) -> Callable:
+    """``f`` of a float, and of a jet by the chain rule (``df`` its derivative)."""
+    def g(x):
+        if isinstance(x, Jet):
+            return Jet(f(x.v), x.d * df(x.v))
+        return f(x)
+    return g
+
+
+#: The ``math`` of the kernels for jets (and floats): the functions a recurrence calls, each
+#: with its derivative, and the constants.
+JET_MATH = types.SimpleNamespace(
+    exp=_lift(_m.exp, _m.exp), sqrt=_lift(_m.sqrt, lambda x: 0.5 / _m.sqrt(x)),
+    cos=_lift(_m.cos, lambda x: -_m.sin(x)), sin=_lift(_m.sin, _m.cos),
+    acos=_lift(_m.acos, lambda x: -1.0 / _m.sqrt(1.0 - x * x)),
+    log=_lift(_m.log, lambda x: 1.0 / x), nan=_m.nan, inf=_m.inf, pi=_m.pi,
+    isfinite=lambda x: _m.isfinite(_value(x)), copysign=lambda x, y: _m.copysign(x, _value(y)))
+
+
+@functools.lru_cache(maxsize=None)
+def generic(fn: Callable, math_ns: Any = JET_MATH) -> Callable:
+    """The kernel ``fn`` as a Python function of any scalar type: its source (a numba
+    dispatcher's ``py_func``) with ``math`` bound to ``math_ns`` and every gravturn kernel it
+    calls rebuilt the same way (made once per kernel and namespace)."""
+    return _rebuilt(fn, math_ns, {})
+
+
+def _rebuilt(fn: Callable, math_ns: Any, made: dict) -> Callable:
+    py = getattr(fn, "py_func", fn)
+    if id(py) in made:
+        return made[id(py)]
+    glb = dict(py.__globals__)
+    out = types.FunctionType(py.__code__, glb, py.__name__, py.__defaults__, py.__closure__)
+    made[id(py)] = out
+    glb["math"] = math_ns
+    for name in py.__code__.co_names:
+        obj = glb.get(name)
+        if _is_kernel(obj):
+            glb[name] = _rebuilt(obj, math_ns, made)
+    return out
+
+
+def _is_kernel(obj: Any) -> bool:
+    """A gravturn kernel: a compiled one (a dispatcher with its Python function) or, with the
+    kernels interpreted, a plain function of the package."""
+    py = getattr(obj, "py_func", obj)
+    return isinstance(py, types.FunctionType) and (py.__module__ or "").startswith("gravturn.")
+
+
+def jet_array(values: np.ndarray, tangents: dict[int, np.ndarray] | None = None
+              ) -> np.ndarray:
+    """An object array of ``values`` (floats), the entries ``i`` of ``tangents`` jets of the
+    derivatives ``tangents[i]`` (the others plain floats)."""
+    out = np.array([float(x) for x in np.ravel(values)], dtype=object).reshape(np.shape(values))
+    for i, d in (tangents or {}).items():
+        out[i] = Jet(float(values[i]), np.asarray(d, dtype=float))
+    return out
+
+
+def values_and_tangents(a: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
+    """``(values, derivatives)`` of an object array of jets and floats: the floats of its
+    shape, and of its shape and ``n`` more (a float's derivatives zero)."""
+    flat = a.ravel()
+    v = np.array([x.v if isinstance(x, Jet) else float(x) for x in flat])
+    d = np.zeros((flat.size, n))
+    for i, x in enumerate(flat):
+        if isinstance(x, Jet):
+            d[i] = x.d
+    return v.reshape(a.shape), d.reshape(a.shape + (n,))
