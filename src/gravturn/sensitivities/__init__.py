@@ -10,6 +10,7 @@ The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's
 :mod:`.reference` (the same by DOP853, ``method="numeric"``),
 :mod:`.liftoff_keys` and :mod:`.liftoff_arcs` (the same from a launch rail or a vertical rise
 and kick: the constrained phase, its moving end and the saltation into free flight),
+:mod:`.rest_arcs` (the same from rest along gamma*: the rest segment's coefficients by jets),
 :mod:`.stage_keys` and :mod:`.multiarc` (the same for a flight of several arcs: stages and
 coasts), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
@@ -20,7 +21,9 @@ pressure, an exit area: the keys ``vehicle.exit_area``, ``stage.K.exit_area`` an
 linear schedules, pitch programs (:mod:`.schedule_keys`; the numeric reference: step ones) --
 with coasts between them (the arcs composed one after the other by the one chain rule of
 :mod:`.multiarc`, each arc flown by method III's step loop or by DOP853), a regular start or
-(method III) a launch rail or a vertical rise and pitch-over kick (:mod:`.liftoff_arcs`), with
+(method III) a launch rail or a vertical rise and pitch-over kick (:mod:`.liftoff_arcs`) or
+the analytic start from rest along gamma* (:mod:`.rest_arcs`: its series segment
+differentiated by jets through its own recurrence), with
 the events of the case and the caller located on the augmented flight
 (:mod:`.event_sensitivity`: the derivatives at each event, a terminal one ending the flight;
 method III only, as are second derivatives).
@@ -69,7 +72,7 @@ def check_case(case: Any, method: Any) -> str:
     :func:`sensitivity`: method III or the numeric reference, the flat or the round earth,
     stages of constant engines or with schedules and pitch programs (step or linear; the
     numeric reference: step ones), coasts allowed, a regular start (a positive speed) or, by
-    method III, a launch rail or a vertical rise and pitch-over kick (no start from rest); the
+    method III, a launch rail, a vertical rise and pitch-over kick or a start from rest; the
     standard atmosphere and exit areas by method III only (the numeric reference integrates
     the exponential atmosphere's variational system without a loss).  (Events, the case's
     ``[[event]]`` tables too, and second derivatives are method III's only: refused by
@@ -119,7 +122,9 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     case : Case
         One or more stages (constant engines, or step or linear schedules and pitch
         programs) with coasts between them, a regular start (speed > 0) or, by method III, a
-        launch rail or a vertical rise and pitch-over kick (:mod:`.liftoff_arcs`), the flat
+        launch rail or a vertical rise and pitch-over kick (:mod:`.liftoff_arcs`) or the
+        start from rest along gamma* (flat earth, exponential atmosphere: :mod:`.rest_arcs`;
+        its ``launch.speed``, ``gamma_deg``, ``u0``, ``w0`` are no keys), the flat
         earth or a round, rotating one (keys ``environment.mu``, ``radius``,
         ``rotation_rate``; no ``g``), the exponential atmosphere or (method III) the 1976
         standard one, exit areas allowed (method III).  Its own events (``[[event]]`` tables)

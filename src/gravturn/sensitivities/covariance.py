@@ -171,7 +171,8 @@ def covariance(case, dispersions: Mapping[str, Any] | Sequence[tuple[str, Any]],
     ----------
     case : Case
         What :func:`gravturn.sensitivity` takes (stages with or without schedules, the flat
-        or a round earth, a regular start, a launch rail or a vertical rise and kick; on a
+        or a round earth, a regular start, a launch rail, a vertical rise and kick or a start
+        from rest (order 1); on a
         round earth the orbit quantities too).
     dispersions : mapping or sequence of pairs
         As in :func:`gravturn.monte_carlo`: ``{"vehicle.thrust": ("normal", 1.5e5),
