@@ -122,13 +122,10 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     case : Case
         One or more stages (constant engines, or step or linear schedules and pitch
         programs) with coasts between them, a regular start (speed > 0) or, by method III, a
-        launch rail or a vertical rise and pitch-over kick (:mod:`.liftoff_arcs`) or the
-        start from rest along gamma* (flat earth, exponential atmosphere: :mod:`.rest_arcs`;
-        its ``launch.speed``, ``gamma_deg``, ``u0``, ``w0`` are no keys), the flat
-        earth or a round, rotating one (keys ``environment.mu``, ``radius``,
+        launch rail, a vertical rise and kick (:mod:`.liftoff_arcs`) or rest (:mod:`.rest_arcs`,
+        flat), the flat earth or a round, rotating one (keys ``environment.mu``, ``radius``,
         ``rotation_rate``; no ``g``), the exponential atmosphere or (method III) the 1976
-        standard one, exit areas allowed (method III).  Its own events (``[[event]]`` tables)
-        are located as ``events`` are (method III).
+        standard one, exit areas (method III).  Its events (``[[event]]``) as ``events``.
     wrt : str or sequence of str
         Numeric case keys, with the syntax of the sweeps: ``launch.t0``, ``launch.x0``,
         ``launch.z0``, ``launch.speed`` and ``launch.gamma_deg`` (or ``launch.u0`` and
