@@ -10,6 +10,7 @@ The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's
 :mod:`.reference` (the same by DOP853, ``method="numeric"``),
 :mod:`.liftoff_keys` and :mod:`.liftoff_arcs` (the same from a launch rail or a vertical rise
 and kick: the constrained phase, its moving end and the saltation into free flight),
+:mod:`.rest_arcs` (the same from rest along gamma*: the rest segment's coefficients by jets),
 :mod:`.stage_keys` and :mod:`.multiarc` (the same for a flight of several arcs: stages and
 coasts), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
@@ -20,7 +21,9 @@ pressure, an exit area: the keys ``vehicle.exit_area``, ``stage.K.exit_area`` an
 linear schedules, pitch programs (:mod:`.schedule_keys`; the numeric reference: step ones) --
 with coasts between them (the arcs composed one after the other by the one chain rule of
 :mod:`.multiarc`, each arc flown by method III's step loop or by DOP853), a regular start or
-(method III) a launch rail or a vertical rise and pitch-over kick (:mod:`.liftoff_arcs`), with
+(method III) a launch rail or a vertical rise and pitch-over kick (:mod:`.liftoff_arcs`) or
+the analytic start from rest along gamma* (:mod:`.rest_arcs`: its series segment
+differentiated by jets through its own recurrence), with
 the events of the case and the caller located on the augmented flight
 (:mod:`.event_sensitivity`: the derivatives at each event, a terminal one ending the flight;
 method III only, as are second derivatives).
@@ -49,6 +52,7 @@ from .keys import KEY_UNITS, LAUNCH_UNITS, chain_of, check_wrt, internal_wrt, ke
 from .liftoff_arcs import liftoff_jacobian
 from .multiarc import arcs_jacobian
 from .reference import reference_arcs_jacobian
+from .rest_arcs import rest_jacobian
 from .second import end_hessian
 from .stage_keys import STAGE_KEY_UNITS, flight_chain, unit_of
 from .orbit_rows import ORBIT_ROWS, with_orbit
@@ -59,7 +63,8 @@ __all__ = ["sensitivity", "SensitivityResult", "covariance", "CovarianceResult",
            "check_case", "quantities_of"]
 
 _STEPS = 100_000  # the step budget (simulate's default)
-_SCOPE = "stages, with or without schedules, from a regular start, a rail or a kick"
+_SCOPE = ("stages, with or without schedules, from a regular start, a rail, a kick or "
+          "rest")
 
 
 def check_case(case: Any, method: Any) -> str:
@@ -67,7 +72,7 @@ def check_case(case: Any, method: Any) -> str:
     :func:`sensitivity`: method III or the numeric reference, the flat or the round earth,
     stages of constant engines or with schedules and pitch programs (step or linear; the
     numeric reference: step ones), coasts allowed, a regular start (a positive speed) or, by
-    method III, a launch rail or a vertical rise and pitch-over kick (no start from rest); the
+    method III, a launch rail, a vertical rise and pitch-over kick or a start from rest; the
     standard atmosphere and exit areas by method III only (the numeric reference integrates
     the exponential atmosphere's variational system without a loss).  (Events, the case's
     ``[[event]]`` tables too, and second derivatives are method III's only: refused by
@@ -98,10 +103,12 @@ def check_case(case: Any, method: Any) -> str:
     if mode in ("rail", "kick") and method != "III":  # (method III's: .liftoff_arcs)
         raise InputError("method", method, '"III" for a launch rail or a pitch-over kick (the '
                          'numeric reference differentiates a regular start only)')
-    if mode not in ("regular", "rail", "kick"):
-        what = {"rest": "a start from rest"}.get(mode, mode)
-        raise InputError("launch", what, f"a regular start (speed > 0), a launch rail or a "
-                         f"vertical rise and pitch-over kick ({_SCOPE})")
+    if mode == "rest" and method != "III":  # (method III's: .rest_arcs)
+        raise InputError("launch", "a start from rest", 'a regular start (speed > 0) with '
+                         'method "numeric" (method "III" differentiates the start from rest)')
+    if mode not in ("regular", "rail", "kick", "rest"):
+        raise InputError("launch", mode, f"a regular start (speed > 0), a launch rail, a "
+                         f"vertical rise and pitch-over kick or a start from rest ({_SCOPE})")
     return method
 
 
@@ -115,11 +122,10 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     case : Case
         One or more stages (constant engines, or step or linear schedules and pitch
         programs) with coasts between them, a regular start (speed > 0) or, by method III, a
-        launch rail or a vertical rise and pitch-over kick (:mod:`.liftoff_arcs`), the flat
-        earth or a round, rotating one (keys ``environment.mu``, ``radius``,
+        launch rail, a vertical rise and kick (:mod:`.liftoff_arcs`) or rest (:mod:`.rest_arcs`,
+        flat), the flat earth or a round, rotating one (keys ``environment.mu``, ``radius``,
         ``rotation_rate``; no ``g``), the exponential atmosphere or (method III) the 1976
-        standard one, exit areas allowed (method III).  Its own events (``[[event]]`` tables)
-        are located as ``events`` are (method III).
+        standard one, exit areas (method III).  Its events (``[[event]]``) as ``events``.
     wrt : str or sequence of str
         Numeric case keys, with the syntax of the sweeps: ``launch.t0``, ``launch.x0``,
         ``launch.z0``, ``launch.speed`` and ``launch.gamma_deg`` (or ``launch.u0`` and
@@ -359,6 +365,8 @@ def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
     events of its layers and whose end's motion the right-hand side in the end's layer -- by
     :mod:`.multiarc`."""
     keys, names = wrt
+    if case.launch.mode == "rest":  # the start from rest along gamma*
+        return rest_jacobian(case, names, tol, _STEPS, events)
     if case.launch.mode != "regular":  # a launch rail, a vertical rise and kick
         return liftoff_jacobian(case, names, tol, _STEPS, events)
     if case.single_stage and not case.environment.us76 and method == "III":
