@@ -280,9 +280,10 @@ def _round(d: dict) -> gt.Case:
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd", tol=1.0), "tol"),
     (lambda: gt.sensitivity("climber.toml", "vehicle.cd"), "case"),
     # a round earth by the numeric reference is covered since (its own variational system:
-    # test_sensitivity_numeric_multi.py); events and second derivatives there are not
+    # test_sensitivity_numeric_multi.py), and its events since (test_sensitivity_numeric_events.py:
+    # the refusal of a non-event stays); second derivatives there are not
     (lambda: gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric",
-                            events=gt.Event(kind="apogee")), "method"),
+                            events="apogee"), "events"),
     (lambda: gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric", order=2),
      "order"),
 ])
@@ -305,10 +306,11 @@ def test_schedules_and_events_are_refused():
         gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd").d("z", "vehicle.cd"),
         rel=1e-12)
     events = dict(CLIMBER, event=[dict(kind="apogee")])
-    # (method III locates the case's events since: tests/test_sensitivity_events.py; the
-    # numeric reference still refuses them)
-    with pytest.raises(InputError, match="event"):
-        gt.sensitivity(gt.case_from_dict(events), "vehicle.cd", method="numeric")
+    # (method III locates the case's events since: tests/test_sensitivity_events.py, the
+    # numeric reference too: tests/test_sensitivity_numeric_events.py; second derivatives
+    # with them are still refused)
+    with pytest.raises(InputError, match="order"):
+        gt.sensitivity(gt.case_from_dict(events), "vehicle.cd", method="numeric", order=2)
 
 
 # ---- the command ------------------------------------------------------------------------------

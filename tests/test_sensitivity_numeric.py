@@ -101,14 +101,14 @@ def test_methods_i_and_ii_are_still_refused(method):
 
 def test_numeric_keeps_the_slice_of_method_iii():
     # (a round earth and several stages are covered since: test_sensitivity_numeric_multi.py;
-    # the events there are still method III's)
+    # the events too since: test_sensitivity_numeric_events.py; not second derivatives)
     with pytest.raises(InputError) as e:
         gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric", events="apogee")
     assert e.value.field == "events"
     with pytest.raises(InputError) as e:
         gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric",
-                       events=gt.Event(kind="apogee"))
-    assert e.value.field == "method" and "\n" not in str(e.value)
+                       events=gt.Event(kind="apogee"), order=2)
+    assert e.value.field == "order" and "\n" not in str(e.value)
     with pytest.raises(InputError) as e:
         gt.sensitivity(gt.preset("paper"), "vehicle.cd", method="numeric")
     assert e.value.field == "launch"

@@ -158,7 +158,8 @@ def test_numeric_and_method_iii_agree_on_every_key_of_the_round_two_stages():
                          ids=["flat-stages", "round-stages"])
 def test_events_and_second_derivatives_stay_method_iii(make):
     case = make()
-    for kw, field in ((dict(events=gt.Event(kind="apogee")), "method"),
+    # (events are covered since: test_sensitivity_numeric_events.py; a non-event is refused)
+    for kw, field in ((dict(events="apogee"), "events"),
                       (dict(order=2), "order")):
         with pytest.raises(InputError) as e:
             gt.sensitivity(case, "stage.2.thrust", method="numeric", **kw)

@@ -59,10 +59,11 @@ def test_two_stages_with_a_coast_on_a_round_rotating_earth():
 def test_what_the_round_earth_slice_does_not_cover_is_refused():
     case = _case()
     # (the numeric reference on a round earth is covered since: test_sensitivity_numeric_multi.py;
-    # not its events)
+    # its events too since: test_sensitivity_numeric_events.py; not with second derivatives)
     # (second derivatives on a round earth are covered since: test_sensitivity_second_round.py;
     # not with events)
-    for kw, field in ((dict(method="numeric", events=gt.Event(kind="apogee")), "method"),
+    for kw, field in ((dict(method="numeric", events=gt.Event(kind="apogee"), order=2),
+                       "order"),
                       (dict(order=2, events=gt.Event(kind="apogee")), "order")):
         with pytest.raises(InputError) as ei:
             gt.sensitivity(case, ["vehicle.thrust"], **kw)

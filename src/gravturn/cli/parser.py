@@ -65,11 +65,11 @@ _ABOUT = {
         "regular start, a launch rail or a rise and kick, the flat or a round earth) with the "
         "variational equations in its series "
         "kernel (or, "
-        "with --method numeric, the same equations integrated by DOP853, one stage) and "
+        "with --method numeric, the same equations integrated by DOP853 arc by arc) and "
         "print the first derivatives of the end quantities (at burn-out, at ground impact "
         "or at a terminal event) with respect to each --wrt key (stage.K.KEY for a "
         "stage's), in the key's own unit (per degree for *_deg keys), then the same at each "
-        "recorded event (--event or the case's [[event]] tables; method III); total "
+        "recorded event (--event or the case's [[event]] tables); total "
         "derivatives: the end moves with the burn times, the coasts or the impact or event "
         "time.  --order 2 adds the second derivatives (one stage).", ""),
 }

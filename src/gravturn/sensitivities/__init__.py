@@ -23,7 +23,8 @@ with coasts between them (the arcs composed one after the other by the one chain
 (method III) a launch rail or a vertical rise and pitch-over kick (:mod:`.liftoff_arcs`), with
 the events of the case and the caller located on the augmented flight
 (:mod:`.event_sensitivity`: the derivatives at each event, a terminal one ending the flight;
-method III only, as are second derivatives).
+by either method, the numeric reference's located by DOP853 on its augmented flight,
+:mod:`.reference_events`; second derivatives are method III's only).
 """
 
 from __future__ import annotations
@@ -69,9 +70,8 @@ def check_case(case: Any, method: Any) -> str:
     numeric reference: step ones), coasts allowed, a regular start (a positive speed) or, by
     method III, a launch rail or a vertical rise and pitch-over kick (no start from rest); the
     standard atmosphere and exit areas by method III only (the numeric reference integrates
-    the exponential atmosphere's variational system without a loss).  (Events, the case's
-    ``[[event]]`` tables too, and second derivatives are method III's only: refused by
-    :func:`sensitivity`.)"""
+    the exponential atmosphere's variational system without a loss).  (Second derivatives
+    are method III's only, and without events: refused by :func:`sensitivity`.)"""
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case, gt.preset)")
     method = check_method(method)
@@ -145,7 +145,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     method : {"III", "numeric"}
         Method III (the variational equations in its series kernel) or the numeric reference
         (the same equations integrated by scipy's DOP853, :mod:`.reference`: one stage or the
-        arcs of several, either earth, a regular start; no events, no linear schedule).
+        arcs of several, either earth, a regular start, events; no linear schedule).
     tol : float
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
@@ -174,7 +174,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     ------
     InputError
         For another method, a case outside this slice, an unknown, non-numeric or repeated
-        key, a non-event in ``events``, events or ``order=2`` with the numeric reference.
+        key, a non-event in ``events``, ``order=2`` by numeric or with events.
     IntegrationError
         When the flight ends neither at burn-out nor on the ground nor at a terminal event
         (speed zero, a non-finite value, a step collapse or the step budget).
@@ -299,9 +299,6 @@ def _no_events(nq: int, nk: int) -> np.ndarray:
 def _plain_flight(case: Case, method: str, tol: float, extra: tuple, located: tuple):
     """The plain flight of ``case`` with the caller's events ``extra`` (``located``: with
     the case's), ended at burn-out, ground impact or a terminal event, or an error."""
-    if located and method == "numeric":
-        raise InputError("method", method, '"III" for a flight with events (the numeric '
-                         'reference locates none)')
     traj = simulate(case, method, tol=tol, max_steps=_STEPS, events=extra)
     if traj.status not in (Status.BURNOUT, Status.GROUND_IMPACT, Status.EVENT):
         raise IntegrationError(f"{traj.status.value}: {traj.message}; sensitivities are "
@@ -373,7 +370,7 @@ def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
     units = tuple(unit_of(n, LAUNCH_UNITS) for n in names)
     chain = flight_chain(case, names, arcs, key_table(case))
     if method == "numeric":  # each arc by DOP853, composed as method III composes them
-        return (units,) + reference_arcs_jacobian(case, arcs, chain, tol)
+        return (units,) + reference_arcs_jacobian(case, arcs, chain, tol, events)
     return (units,) + arcs_jacobian(case, arcs, chain, tol, _STEPS, events)
 
 

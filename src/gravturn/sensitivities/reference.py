@@ -35,8 +35,9 @@ from ..series.formulations import ROUND, method_iii
 from ..series.job import METHOD_III
 from ..engine.llvm import SIGNATURE
 from ..series.kernels import variational_kernel_address
-from .event_sensitivity import GROUND_ROW, EventPoint
+from .event_sensitivity import EventPoint
 from .multiarc import ArcEnd, ArcPoint, ArcStart, compose_arcs, kernel_wrt
+from .reference_events import event_crossings, scipy_events
 from .stage_keys import PARAMS, FlightChain
 
 __all__ = ["reference_arcs_jacobian", "augmented_rhs", "fly_arc", "sensitivity_atol"]
@@ -103,54 +104,58 @@ def sensitivity_atol(tol: float, prm: np.ndarray, y_a: np.ndarray,
     return np.concatenate([np.full(4, tol)] + [np.full(4, tol / s) for s in scale])
 
 
-def _ground(tau: float, Y: np.ndarray) -> float:
-    return Y[1]
-
-
-_ground.terminal = True
-_ground.direction = -1.0
-
-
 def _integrate(prm: np.ndarray, wrt: tuple[str, ...], Y0: np.ndarray, length: float,
-               tol: float) -> tuple[bool, float, np.ndarray]:
+               tol: float, located: tuple = ()) -> tuple[np.ndarray, Any]:
     """The augmented state ``Y0`` (of the variational equations of ``wrt``) carried by DOP853
-    over an arc of packed parameters ``prm`` for the local time ``length`` or to the ground:
-    ``(ground, tau, Y)`` -- whether the ground ended it, the local time and the augmented
-    state at its end."""
+    over an arc of packed parameters ``prm`` for the local time ``length``, the event
+    functions ``located`` (scipy's, of the state rows) located on it: ``(Y at the arc's
+    end, the solve_ivp solution)`` (its ``t_events``, ``y_events`` the crossings; a terminal
+    one ended it)."""
     from scipy.integrate import solve_ivp
     with np.errstate(all="ignore"):
         sol = solve_ivp(augmented_rhs(prm, wrt), (0.0, length), Y0, method="DOP853",
                         rtol=max(tol, MIN_RTOL), atol=sensitivity_atol(tol, prm, Y0[:4], wrt),
-                        events=_ground)
+                        events=list(located) or None)
     if sol.status not in (0, 1) or not np.all(np.isfinite(sol.y[:, -1])):
         raise IntegrationError(f"the flight with its sensitivities failed ({sol.message}): no "
                                f"derivatives of its end")
-    ground = sol.status == 1
-    tau = float(sol.t_events[0][0]) if ground else float(sol.t[-1])
-    return ground, tau, np.array(sol.y_events[0][0] if ground else sol.y[:, -1])
+    return np.array(sol.y[:, -1]), sol
 
 
 def fly_arc(k: int, arc: Any, y0: np.ndarray, start: ArcStart, *, wrt: tuple[str, ...],
-            tol: float) -> ArcEnd:
+            tol: float, events: Sequence = ()) -> ArcEnd:
     """The numeric reference's :data:`.multiarc.ArcFlyer`: arc ``k`` of the plan (its packed
     parameters, its planned end) flown by DOP853 from the state ``y0`` with the variational
     equations of ``wrt`` (:func:`.multiarc.kernel_wrt`: the parameters the keys move and the
-    initial state) to its end or to the ground (the one event it locates); the keys'
-    derivatives at fixed local time ``Phi_q dq + Phi_y dy`` from the transitions."""
+    initial state) to its end or to a terminal event, the always-on events and ``events``
+    (the case's and the caller's) located on it as the plain numeric flight locates them
+    (:mod:`.reference_events`); at each point the keys' derivatives at fixed local time
+    ``Phi_q dq + Phi_y dy`` from the transitions."""
     Y0 = _system(wrt, _is_round(arc.prm))[1].initial_state(y0)
-    ground, s, Y = _integrate(arc.prm, wrt, Y0, arc.t_b - arc.prm[I_T0], tol)
-    Phi = Y[4:].reshape(len(wrt), 4).T
+    fns, held = scipy_events(events, y0, k == 0)
+    length = arc.t_b - arc.prm[I_T0]
+    Y, sol = _integrate(arc.prm, wrt, Y0, length, tol, fns)
     rows = [PARAMS.index(p) for p in wrt[:-4]]
-    dy = Phi[:, :-4] @ start.dq[rows] + Phi[:, -4:] @ start.dy
-    end = ArcPoint(GROUND_ROW if ground else -1, s, np.array(Y[:4]), dy)
-    return ArcEnd(end, [end] if ground else [])
+
+    def point(row: int, s: float, Z: np.ndarray) -> ArcPoint:
+        Phi = Z[4:].reshape(len(wrt), 4).T
+        return ArcPoint(row, s, np.array(Z[:4]),
+                        Phi[:, :-4] @ start.dq[rows] + Phi[:, -4:] @ start.dy)
+
+    found = event_crossings(sol, events, held, length)
+    points = [point(row, s, Z) for row, s, Z, _ in found]
+    if points and found[-1][3]:  # a terminal event ended the arc
+        return ArcEnd(points[-1], points)
+    return ArcEnd(point(-1, length, Y), points)
 
 
-def reference_arcs_jacobian(case: Case, arcs: Sequence, chain: FlightChain, tol: float
+def reference_arcs_jacobian(case: Case, arcs: Sequence, chain: FlightChain, tol: float,
+                            events: Sequence = ()
                             ) -> tuple[int, np.ndarray, list[EventPoint]]:
-    """:func:`.multiarc.arcs_jacobian` by the numeric reference (no event but the ground):
-    the end of the flight of the planned ``arcs`` of ``case`` (the flat or the round earth),
-    each arc flown by :func:`fly_arc`, and the total derivatives of its end with respect to
-    the keys of ``chain``, composed arc to arc by :func:`.multiarc.compose_arcs`."""
-    fly = functools.partial(fly_arc, wrt=kernel_wrt(chain), tol=tol)
-    return compose_arcs(case, arcs, chain, fly)
+    """:func:`.multiarc.arcs_jacobian` by the numeric reference: the end of the flight of the
+    planned ``arcs`` of ``case`` (the flat or the round earth) with ``events`` (the case's
+    and the caller's), each arc flown by :func:`fly_arc`, and the total derivatives of its
+    end and at every located event with respect to the keys of ``chain``, composed arc to
+    arc by :func:`.multiarc.compose_arcs`."""
+    fly = functools.partial(fly_arc, wrt=kernel_wrt(chain), tol=tol, events=tuple(events))
+    return compose_arcs(case, arcs, chain, fly, events)
