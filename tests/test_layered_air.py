@@ -94,9 +94,11 @@ def test_methods_i_and_ii_the_start_from_rest_and_the_derivatives_refuse():
             with pytest.raises(InputError, match='"III" or "numeric"') as ei:
                 gt.simulate(case, m)
             assert ei.value.field == "method"
-        with pytest.raises(InputError) as ei:  # (method III's: tests/test_sensitivity_us76.py)
-            gt.sensitivity(case, ["vehicle.thrust"], method="numeric")
-        assert ei.value.field in ("environment.atmosphere", "vehicle.exit_area")
+        # (the numeric reference's first derivatives since: test_sensitivity_numeric_us76.py;
+        # its second ones stay refused)
+        with pytest.raises(InputError) as ei:
+            gt.sensitivity(case, ["vehicle.thrust"], method="numeric", order=2)
+        assert ei.value.field == "order"
     with pytest.raises(InputError, match="start from rest") as ei:
         dataclasses.replace(_case(), launch=gt.Launch(gamma_deg=80.0))
     assert ei.value.field == "launch.speed"

@@ -446,9 +446,11 @@ def test_a_kick_on_a_round_rotating_earth():
     (lambda: gt.sensitivity(gt.case_from_dict(RISER), "launch.speed"), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(RISER), "launch.kick_time"), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(RISER), "launch.rail_length"), "wrt"),
-    # (the standard atmosphere with a rise: method III differentiates it, not the numeric)
+    # (the standard atmosphere with a rise: method III differentiates it, not the numeric,
+    # which refused it naming environment.atmosphere and now, taking the standard
+    # atmosphere, names the rise's method)
     (lambda: gt.sensitivity(gt.case_from_dict(dict(RISER, environment=dict(
-        atmosphere="us76"))), "vehicle.cd", method="numeric"), "environment.atmosphere"),
+        atmosphere="us76"))), "vehicle.cd", method="numeric"), "method"),
 ])
 def test_what_the_liftoff_slice_does_not_cover_is_refused(call, field):
     assert_refused(call, field)

@@ -250,22 +250,27 @@ def test_a_flight_through_several_boundaries_up_and_down(name, keys):
 
 # --- refusals ---------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("name,field", [("flat", "environment.atmosphere"),
-                                        ("exponential", "vehicle.exit_area"),
-                                        ("two stages", "environment.atmosphere")])
-def test_the_numeric_reference_refuses_the_new_air(name, field):
-    """The numeric reference integrates the exponential atmosphere's variational system
-    without a loss: it names the field (and method III, which takes it)."""
+@pytest.mark.parametrize("name,field", [("flat", "order"), ("exponential", "order"),
+                                        ("kick", "method")])
+def test_the_numeric_reference_refuses_what_it_does_not_cover_in_the_new_air(name, field):
+    """(The numeric reference differentiates the new air since, a column per key:
+    tests/test_sensitivity_numeric_us76.py; it refused it, naming environment.atmosphere or
+    the exit_area.)  Its second derivatives and its lift-off stay refused, naming the field
+    (and method III, which takes the lift-off)."""
     d = copy.deepcopy(CASES[name])
-    assert_refused(lambda: gt.sensitivity(_case(d), "launch.speed", method="numeric"), field, '"III"')
+    order = 2 if field == "order" else 1
+    assert_refused(lambda: gt.sensitivity(_case(d), "launch.kick_speed" if name == "kick" else
+                                          "launch.speed", method="numeric", order=order),
+                   field)
 
 
-def test_a_stage_exit_area_is_refused_with_the_numeric_reference():
+def test_a_stage_exit_area_is_differentiated_by_the_numeric_reference():
+    # (it was refused, naming stage.2.exit_area: the numeric reference takes it since)
     d = copy.deepcopy(CASES["two stages"])
     d["environment"] = {"earth": "round", "rotation_rate": OMEGA}
     d["stage"][0]["exit_area"] = 0.0
-    assert_refused(lambda: gt.sensitivity(_case(d), "launch.speed", method="numeric"),
-             "stage.2.exit_area", '"III"')
+    res = gt.sensitivity(_case(d), "stage.2.exit_area", method="numeric")
+    assert res.d("z", "stage.2.exit_area") < 0.0  # (less thrust, a lower flight)
 
 
 @pytest.mark.parametrize("name", ["flat", "exponential"])

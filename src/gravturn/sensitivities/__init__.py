@@ -14,8 +14,9 @@ and kick: the constrained phase, its moving end and the saltation into free flig
 coasts), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
 and the numeric reference on the flat or the round, rotating earth in the exponential
-atmosphere (method III also in the 1976 standard atmosphere and with thrust against ambient
-pressure, an exit area: the keys ``vehicle.exit_area``, ``stage.K.exit_area`` and
+atmosphere and the 1976 standard one, with thrust against ambient pressure (an exit area;
+the numeric reference a column per key on the arc's formulation, layer by layer,
+:mod:`.reference_columns`): the keys ``vehicle.exit_area``, ``stage.K.exit_area`` and
 ``environment.p0``, :mod:`.stage_keys`), one or more stages -- constant engines, step or
 linear schedules, pitch programs (:mod:`.schedule_keys`; the numeric reference: step ones) --
 with coasts between them (the arcs composed one after the other by the one chain rule of
@@ -69,8 +70,7 @@ def check_case(case: Any, method: Any) -> str:
     stages of constant engines or with schedules and pitch programs (step or linear; the
     numeric reference: step ones), coasts allowed, a regular start (a positive speed) or, by
     method III, a launch rail or a vertical rise and pitch-over kick (no start from rest); the
-    standard atmosphere and exit areas by method III only (the numeric reference integrates
-    the exponential atmosphere's variational system without a loss).  (Second derivatives
+    exponential or the standard atmosphere, exit areas allowed.  (Second derivatives
     are method III's only, and without events: refused by :func:`sensitivity`.)"""
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case, gt.preset)")
@@ -79,17 +79,8 @@ def check_case(case: Any, method: Any) -> str:
         able = ", ".join(m.name for m in METHODS.values() if m.sensitivities)
         raise InputError("method", method, f"{able} (the methods that differentiate the "
                          f"flight: its variational equations)")
-    numeric = method == "numeric"  # ... with eq (4b)'s density and a thrust that is constant
-    if numeric and case.environment.us76:
-        raise InputError("environment.atmosphere", "us76", '"exponential" with method '
-                         '"numeric" (its variational system is the exponential atmosphere\'s; '
-                         'method "III" differentiates the standard atmosphere)')
+    numeric = method == "numeric"
     for k, st in enumerate(case.stages, 1):
-        where = "vehicle" if len(case.stages) == 1 else f"stage.{k}"
-        if numeric and st.vehicle.exit_area:
-            raise InputError(f"{where}.exit_area", st.vehicle.exit_area, '0 with method '
-                             '"numeric" (its variational system has no thrust lost to ambient '
-                             'pressure; method "III" differentiates it)')
         if numeric and st.interpolate == "linear" and (st.schedule or st.pitch):
             raise InputError(f"stage.{k}.interpolate", "linear", '"step" with '
                              'method="numeric" (its variational equations are the constant '
@@ -117,9 +108,9 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         programs) with coasts between them, a regular start (speed > 0) or, by method III, a
         launch rail or a vertical rise and pitch-over kick (:mod:`.liftoff_arcs`), the flat
         earth or a round, rotating one (keys ``environment.mu``, ``radius``,
-        ``rotation_rate``; no ``g``), the exponential atmosphere or (method III) the 1976
-        standard one, exit areas allowed (method III).  Its own events (``[[event]]`` tables)
-        are located as ``events`` are (method III).
+        ``rotation_rate``; no ``g``), the exponential atmosphere or the 1976 standard one,
+        exit areas allowed.  Its own events (``[[event]]`` tables) are located as
+        ``events`` are.
     wrt : str or sequence of str
         Numeric case keys, with the syntax of the sweeps: ``launch.t0``, ``launch.x0``,
         ``launch.z0``, ``launch.speed`` and ``launch.gamma_deg`` (or ``launch.u0`` and

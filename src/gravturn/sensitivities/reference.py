@@ -29,7 +29,7 @@ import numpy as np
 from .._reference import MIN_RTOL
 from ..dynamics import I_T0
 from ..errors import IntegrationError
-from ..layout import I_MU
+from ..layout import I_ATM, I_MU
 from ..model import Case
 from ..series.formulations import ROUND, method_iii
 from ..series.job import METHOD_III
@@ -37,6 +37,7 @@ from ..engine.llvm import SIGNATURE
 from ..series.kernels import variational_kernel_address
 from .event_sensitivity import EventPoint
 from .multiarc import ArcEnd, ArcPoint, ArcStart, compose_arcs, kernel_wrt
+from .reference_columns import fly_columns
 from .reference_events import event_crossings, scipy_events
 from .stage_keys import PARAMS, FlightChain
 
@@ -156,6 +157,11 @@ def reference_arcs_jacobian(case: Case, arcs: Sequence, chain: FlightChain, tol:
     planned ``arcs`` of ``case`` (the flat or the round earth) with ``events`` (the case's
     and the caller's), each arc flown by :func:`fly_arc`, and the total derivatives of its
     end and at every located event with respect to the keys of ``chain``, composed arc to
-    arc by :func:`.multiarc.compose_arcs`."""
-    fly = functools.partial(fly_arc, wrt=kernel_wrt(chain), tol=tol, events=tuple(events))
+    arc by :func:`.multiarc.compose_arcs`; in the standard atmosphere or with an exit area
+    each arc by :func:`.reference_columns.fly_columns` (a column per key, layer by
+    layer)."""
+    if any(arc.prm[I_ATM] != 0.0 for arc in arcs):  # the standard atmosphere, exit areas
+        fly = functools.partial(fly_columns, tol=tol, events=tuple(events))
+    else:
+        fly = functools.partial(fly_arc, wrt=kernel_wrt(chain), tol=tol, events=tuple(events))
     return compose_arcs(case, arcs, chain, fly, events)

@@ -41,24 +41,27 @@ def scipy_events(events: Sequence, y0: np.ndarray, fresh: bool) -> tuple[list, l
     return fns, held
 
 
-def _kept(e: Any, s: float, Z: np.ndarray, held: bool, near: float) -> bool:
+def _kept(e: Any, s: float, Z: np.ndarray, held: bool, start: tuple[float, float]) -> bool:
     """Whether the root at local time ``s`` (augmented state ``Z``) of the function of the
-    event ``e`` is a crossing: not at the arc's start, not where it holds at the start, a
-    path angle on its branch."""
-    if s == 0.0 or (held and s <= near):
+    event ``e`` is a crossing: not at the piece's start ``start[0]``, not before ``start[1]``
+    where it holds at the start, a path angle on its branch."""
+    if s == start[0] or (held and s <= start[1]):
         return False
     if e.kind == "path_angle":
         return bool(Z[2] * math.cos(e.level) + Z[3] * math.sin(e.level) > 0.0)
     return True
 
 
-def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: float
+def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: float,
+                    s0: float = 0.0, extra: int = 0
                     ) -> list[tuple[int, float, np.ndarray, bool]]:
-    """The crossings of the solve_ivp solution ``sol`` of one arc (local time, of planned
-    ``length``; its functions :func:`scipy_events`'s of ``events``) in time order up to the
-    first terminal one: ``(event-table row, local time, augmented state, terminal)``."""
+    """The crossings of the solve_ivp solution ``sol`` of one piece of an arc (local time
+    from ``s0`` to the arc's planned ``length``; its functions :func:`scipy_events`'s of
+    ``events``, then ``extra`` terminal ones of the arc's own, a layer's boundaries) in time
+    order up to the first terminal one: ``(event-table row, local time, augmented state,
+    terminal)``, the row of the arc's own ``b``-th function ``-1 - b``."""
     n = len(events)
-    near = 1e-9 * abs(length)
+    start = (s0, s0 + 1e-9 * abs(length - s0))  # (the plain flight's: flight.arcs)
     found = []
     for j, (times, states) in enumerate(zip(sol.t_events, sol.y_events)):
         for s, Z in zip(times, states):
@@ -67,11 +70,13 @@ def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: fl
                 found.append((s, GROUND_ROW, np.array(Z), True))
             elif j <= n:
                 e = events[j - 1]
-                if _kept(e, s, Z, held[j - 1], near):
+                if _kept(e, s, Z, held[j - 1], start):
                     found.append((s, _USER_ROW + j - 1, np.array(Z), bool(e.terminal)))
-            else:
+            elif j == n + 1:
                 found.append((s, SPEED_ZERO_ROW, np.array(Z), True))
-    found.sort(key=lambda c: (c[0], c[1]))
+            elif j - n - 2 < extra and s != s0:
+                found.append((s, n + 1 - j, np.array(Z), True))
+    found.sort(key=lambda c: c[0])
     out = []
     for s, row, Z, terminal in found:
         out.append((row, s, Z, terminal))

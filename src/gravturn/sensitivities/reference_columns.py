@@ -1,0 +1,159 @@
+"""The numeric reference's arcs in the standard atmosphere or with an exit area
+(:mod:`.reference`): the state and one tangent column per case key integrated by DOP853, the
+right-hand side the column kernel of the arc's formulation at order 1
+(:func:`gravturn.series.kernels.column_kernel_address`: its coefficients of order 1 are the
+derivative, ``S_j' = f_y S_j + f_p dp_j`` along the key's parameter direction ``dp_j``), the
+one definition of eq (1) with the arc's air (the layer's density and loss, or the exponential
+atmosphere's loss ``p_a rho/rho0``) that method III's tangents ride on.
+
+In the standard atmosphere an arc is flown layer by layer, as the plain numeric flight flies
+it (:func:`gravturn.flight.arcs.run_layers`): each piece with the packed parameters of its
+layer (:func:`gravturn.flight.layers.layer_stops`) to the first of its end, a terminal event
+or a boundary of its layer (a DOP853 event ``z = level``); there the columns take the
+saltation of the switching time ``dS = (f- - f+) ds_b``, ``ds_b = -S_z / f-_z`` (zero to
+rounding: the density and pressure are continuous at the boundaries), and the next piece
+starts in the layer crossed into.
+
+Tolerances: rtol as the state's; atol of column ``j`` ``tol * sum_i |dp_ij| / max(|p_i|, 1)``
+over the formulation's parameters and the initial state (``p_i`` its value, ``dp_ij`` the
+key's seed or initial tangent): the error budget the per-quantity rows of :mod:`.reference`
+give the same key (``tol`` for a column that moves nothing).
+"""
+
+from __future__ import annotations
+
+import ctypes
+from typing import Any, Callable, Sequence
+
+import numpy as np
+
+from .._reference import MIN_RTOL
+from ..dynamics import I_ATM, I_T0, rhs
+from ..engine.llvm import SIGNATURE
+from ..errors import IntegrationError
+from ..flight.layers import LAYER_EVENTS, layer_stops, start_layer
+from ..series.formulations import FORMULATIONS
+from ..series.job import METHOD_III
+from ..series.kernels import arc_code, column_kernel_address
+from .multiarc import ArcEnd, ArcPoint, ArcStart, arc_seeds
+from .reference_events import event_crossings, scipy_events
+from .tangent_flight import params_of, split, with_tangents
+
+__all__ = ["column_rhs", "column_atol", "fly_columns"]
+
+_P = ctypes.POINTER(ctypes.c_double)
+
+
+def column_rhs(prm: np.ndarray, seeds: np.ndarray) -> Callable:
+    """``f(s, Y) -> Y'`` of the arc of packed parameters ``prm`` (its formulation's column
+    kernel at order 1) with the tangent columns of ``seeds`` (keys x the formulation's
+    parameters): ``Y`` the state, then each key's column of four rows."""
+    code = arc_code(METHOD_III, prm)
+    addr = column_kernel_address(code, 1)
+    p = with_tangents(prm, seeds)  # (the kernel's own copy: a pointer is held to it)
+    n = 4 * (1 + seeds.shape[0])
+    y, C = np.zeros(n), np.zeros((n, 2))
+    W = np.zeros((max(FORMULATIONS[code]().output_rows, default=0) + 1, 2))
+    if callable(addr):  # GRAVTURN_NO_JIT: the kernel's Python caller
+        def f(s: float, Y: np.ndarray) -> np.ndarray:
+            y[:] = Y
+            addr(s, y, 1, p, C, W)
+            return C[:, 1].copy()
+        return f
+    fn = SIGNATURE(addr)
+    yp, pp, cp, wp = (a.ctypes.data_as(_P) for a in (y, p, C, W))
+
+    def f(s: float, Y: np.ndarray) -> np.ndarray:
+        y[:] = Y
+        fn(s, yp, 1, pp, cp, 2, wp, 2)
+        return C[:, 1].copy()
+    f.buffers = (p, y, C, W)  # (kept alive with the pointers)
+    return f
+
+
+def column_atol(tol: float, prm: np.ndarray, y0: np.ndarray, seeds: np.ndarray,
+                dy: np.ndarray) -> np.ndarray:
+    """The absolute tolerance of each row (module docstring): ``tol`` for the state, for key
+    ``j``'s column ``tol`` times its seeds ``seeds[j]`` and initial tangent ``dy[:, j]``
+    each over its quantity's size (at least one unit)."""
+    system = FORMULATIONS[arc_code(METHOD_III, prm)]()
+    slots = system.slots or range(len(system.params))
+    q = np.maximum(np.abs(np.concatenate([[prm[i] for i in slots], y0])), 1.0)
+    moved = (np.abs(np.hstack([seeds, dy.T])) / q).sum(axis=1)
+    per = np.where(moved > 0.0, tol * moved, tol)
+    return np.concatenate([np.full(4, tol)] + [np.full(4, a) for a in per])
+
+
+def _piece(prm: np.ndarray, seeds: np.ndarray, span: tuple, tol: float, fns: list,
+           atol: np.ndarray) -> Any:
+    """One piece of an arc by DOP853 over ``span = (s0, s1, Y0)`` with the event functions
+    ``fns``: the solve_ivp solution, or an IntegrationError."""
+    from scipy.integrate import solve_ivp
+    s0, s1, Y0 = span
+    with np.errstate(all="ignore"):
+        sol = solve_ivp(column_rhs(prm, seeds), (s0, s1), Y0, method="DOP853",
+                        rtol=max(tol, MIN_RTOL), atol=atol, events=fns)
+    if sol.status not in (0, 1) or not np.all(np.isfinite(sol.y[:, -1])):
+        raise IntegrationError(f"the flight with its sensitivities failed ({sol.message}): no "
+                               f"derivatives of its end")
+    return sol
+
+
+def _bound(level: float, direction: float) -> Callable:
+    """The DOP853 event of a layer boundary at ``level`` crossed in ``direction``."""
+    def g(s: float, Y: np.ndarray) -> float:
+        return Y[1] - level
+    g.terminal, g.direction = True, direction
+    return g
+
+
+def _layers(prm: np.ndarray, y0: np.ndarray, length: float) -> tuple[bool, int]:
+    """``(layered, the start layer)`` of an arc: in the standard atmosphere its layers are
+    flown one by one."""
+    layered = prm[I_ATM] == 2.0
+    return layered, start_layer(y0, 0.0, length) if layered else -1
+
+
+def _saltation(prms: tuple, s: float, y: np.ndarray, S: np.ndarray) -> np.ndarray:
+    """The columns ``S`` (4 x keys) across a layer boundary at local time ``s`` and state
+    ``y``, from the parameters ``prms = (before, after)`` (module docstring)."""
+    f = [np.empty(4), np.empty(4)]
+    for p, out in zip(prms, f):
+        rhs(p[I_T0] + s, y, p, out)
+    return S + np.outer(f[0] - f[1], -S[1] / f[0][1])
+
+
+def fly_columns(k: int, arc: Any, y0: np.ndarray, start: ArcStart, *, tol: float,
+                events: Sequence = ()) -> ArcEnd:
+    """:func:`.reference.fly_arc` for an arc of the standard atmosphere or of an exit area:
+    the state and a column per key (seeded with the arc's ``dq`` and ``dy``,
+    :func:`.multiarc.arc_seeds`) by DOP853, layer by layer in the standard atmosphere, the
+    events located as the plain numeric flight's (:mod:`.reference_events`)."""
+    code = arc_code(METHOD_III, arc.prm)
+    twins = {p for v in (False, True) for p in params_of(arc_code(METHOD_III, arc.prm, v))}
+    seeds, dyT = arc_seeds(start.dq, start.dy, twins=twins)(params_of(code))
+    length = arc.t_b - arc.prm[I_T0]
+    layered, i = _layers(arc.prm, y0, length)
+    prm, bounds = layer_stops(arc.prm, i) if layered else (arc.prm, ())
+    atol = column_atol(tol, arc.prm, y0, seeds, start.dy)
+    s, Y, points, fresh = 0.0, np.concatenate([y0, dyT.ravel()]), [], k == 0
+    nk = seeds.shape[0]
+    while True:
+        fns, held = scipy_events(events, Y[:4], fresh)
+        sol = _piece(prm, seeds, (s, length, Y), tol, fns + [_bound(b[2], b[3]) for b in bounds],
+                     atol)
+        found = event_crossings(sol, events, held, length, s0=s, extra=len(bounds))
+        points += [ArcPoint(row, t, np.array(Z[:4]), split(Z[4:], nk)) for row, t, Z, _ in found
+                   if row >= 0]
+        if found and found[-1][3] and found[-1][0] >= 0:  # a terminal event ended the arc
+            return ArcEnd(points[-1], points)
+        if not found or found[-1][0] >= 0:  # (no boundary crossed: the arc's planned end)
+            Y = sol.y[:, -1]
+            return ArcEnd(ArcPoint(-1, length, np.array(Y[:4]), split(Y[4:], nk)), points)
+        row, s, Z, _ = found[-1]  # a boundary: into the next layer
+        name = bounds[-row - 1][0]
+        i += 1 if name == LAYER_EVENTS[1] else -1
+        nxt, bounds = layer_stops(arc.prm, i)
+        S = _saltation((prm, nxt), s, Z[:4], split(Z[4:], nk))
+        prm, fresh = nxt, False
+        Y = np.concatenate([Z[:4], S.T.ravel()])
