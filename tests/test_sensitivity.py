@@ -296,11 +296,12 @@ def test_schedules_and_events_are_refused():
     d = json.loads(json.dumps(CLIMBER))
     v = d.pop("vehicle")
     # (schedules are covered since: tests/test_sensitivity_schedules.py; the numeric
-    # reference still refuses a linear one)
+    # reference refused a linear one, naming stage.1.interpolate: it takes it since,
+    # test_sensitivity_numeric_schedules.py; its second derivatives stay refused)
     sched = dict(d, stage=[dict(v, schedule=[dict(t=20.0, thrust=400000.0)],
                                 interpolate="linear")])
-    with pytest.raises(InputError, match="stage.1"):
-        gt.sensitivity(gt.case_from_dict(sched), "stage.1.cd", method="numeric")
+    with pytest.raises(InputError, match="order"):
+        gt.sensitivity(gt.case_from_dict(sched), "stage.1.cd", method="numeric", order=2)
     one = gt.case_from_dict(dict(d, stage=[v]))  # stage.1.X: the key of its one stage
     assert gt.sensitivity(one, "stage.1.cd").d("z", "stage.1.cd") == pytest.approx(
         gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd").d("z", "vehicle.cd"),

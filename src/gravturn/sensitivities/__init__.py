@@ -18,7 +18,8 @@ atmosphere and the 1976 standard one, with thrust against ambient pressure (an e
 the numeric reference a column per key on the arc's formulation, layer by layer,
 :mod:`.reference_columns`): the keys ``vehicle.exit_area``, ``stage.K.exit_area`` and
 ``environment.p0``, :mod:`.stage_keys`), one or more stages -- constant engines, step or
-linear schedules, pitch programs (:mod:`.schedule_keys`; the numeric reference: step ones) --
+linear schedules, pitch programs (:mod:`.schedule_keys`; the numeric reference's linear ones
+by a column per key, :mod:`.reference_columns`) --
 with coasts between them (the arcs composed one after the other by the one chain rule of
 :mod:`.multiarc`, each arc flown by method III's step loop or by DOP853), a regular start or
 (method III) a launch rail or a vertical rise and pitch-over kick (:mod:`.liftoff_arcs`), with
@@ -67,8 +68,8 @@ _SCOPE = "stages, with or without schedules, from a regular start, a rail or a k
 def check_case(case: Any, method: Any) -> str:
     """Refuse, with a one-line InputError, a case or method outside this slice of
     :func:`sensitivity`: method III or the numeric reference, the flat or the round earth,
-    stages of constant engines or with schedules and pitch programs (step or linear; the
-    numeric reference: step ones), coasts allowed, a regular start (a positive speed) or, by
+    stages of constant engines or with schedules and pitch programs (step or linear),
+    coasts allowed, a regular start (a positive speed) or, by
     method III, a launch rail or a vertical rise and pitch-over kick (no start from rest); the
     exponential or the standard atmosphere, exit areas allowed.  (Second derivatives
     are method III's only, and without events: refused by :func:`sensitivity`.)"""
@@ -79,12 +80,6 @@ def check_case(case: Any, method: Any) -> str:
         able = ", ".join(m.name for m in METHODS.values() if m.sensitivities)
         raise InputError("method", method, f"{able} (the methods that differentiate the "
                          f"flight: its variational equations)")
-    numeric = method == "numeric"
-    for k, st in enumerate(case.stages, 1):
-        if numeric and st.interpolate == "linear" and (st.schedule or st.pitch):
-            raise InputError(f"stage.{k}.interpolate", "linear", '"step" with '
-                             'method="numeric" (its variational equations are the constant '
-                             'arc\'s: a linear schedule\'s sensitivities are method III\'s)')
     mode = case.launch.mode
     if mode in ("rail", "kick") and method != "III":  # (method III's: .liftoff_arcs)
         raise InputError("method", method, '"III" for a launch rail or a pitch-over kick (the '
@@ -136,7 +131,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     method : {"III", "numeric"}
         Method III (the variational equations in its series kernel) or the numeric reference
         (the same equations integrated by scipy's DOP853, :mod:`.reference`: one stage or the
-        arcs of several, either earth, a regular start, events; no linear schedule).
+        arcs of several, either earth, either atmosphere, a regular start, events).
     tol : float
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).

@@ -29,14 +29,14 @@ import numpy as np
 from .._reference import MIN_RTOL
 from ..dynamics import I_T0
 from ..errors import IntegrationError
-from ..layout import I_ATM, I_MU
+from ..layout import I_ATM, I_MU, I_VARY
 from ..model import Case
 from ..series.formulations import ROUND, method_iii
 from ..series.job import METHOD_III
 from ..engine.llvm import SIGNATURE
 from ..series.kernels import variational_kernel_address
 from .event_sensitivity import EventPoint
-from .multiarc import ArcEnd, ArcPoint, ArcStart, compose_arcs, kernel_wrt
+from .multiarc import RATE_ROWS, ArcEnd, ArcPoint, ArcStart, compose_arcs, kernel_wrt
 from .reference_columns import fly_columns
 from .reference_events import event_crossings, scipy_events
 from .stage_keys import PARAMS, FlightChain
@@ -157,10 +157,11 @@ def reference_arcs_jacobian(case: Case, arcs: Sequence, chain: FlightChain, tol:
     planned ``arcs`` of ``case`` (the flat or the round earth) with ``events`` (the case's
     and the caller's), each arc flown by :func:`fly_arc`, and the total derivatives of its
     end and at every located event with respect to the keys of ``chain``, composed arc to
-    arc by :func:`.multiarc.compose_arcs`; in the standard atmosphere or with an exit area
-    each arc by :func:`.reference_columns.fly_columns` (a column per key, layer by
+    arc by :func:`.multiarc.compose_arcs`; in the standard atmosphere, with an exit area or
+    a linear schedule each arc by :func:`.reference_columns.fly_columns` (a column per key, layer by
     layer)."""
-    if any(arc.prm[I_ATM] != 0.0 for arc in arcs):  # the standard atmosphere, exit areas
+    if any(arc.prm[I_ATM] != 0.0 or arc.prm[I_VARY] != 0.0 or np.any(ac.params[RATE_ROWS])
+           for arc, ac in zip(arcs, chain.arcs)):  # the new air, exit areas, linear schedules
         fly = functools.partial(fly_columns, tol=tol, events=tuple(events))
     else:
         fly = functools.partial(fly_arc, wrt=kernel_wrt(chain), tol=tol, events=tuple(events))

@@ -1,5 +1,6 @@
-"""The numeric reference's arcs in the standard atmosphere or with an exit area
-(:mod:`.reference`): the state and one tangent column per case key integrated by DOP853, the
+"""The numeric reference's arcs in the standard atmosphere, with an exit area or of a linear
+schedule (:mod:`.reference`; the ``VARYING`` formulation where a key moves a rate,
+:func:`.multiarc.tangent_prm`): the state and one tangent column per case key integrated by DOP853, the
 right-hand side the column kernel of the arc's formulation at order 1
 (:func:`gravturn.series.kernels.column_kernel_address`: its coefficients of order 1 are the
 derivative, ``S_j' = f_y S_j + f_p dp_j`` along the key's parameter direction ``dp_j``), the
@@ -35,7 +36,7 @@ from ..flight.layers import LAYER_EVENTS, layer_stops, start_layer
 from ..series.formulations import FORMULATIONS
 from ..series.job import METHOD_III
 from ..series.kernels import arc_code, column_kernel_address
-from .multiarc import ArcEnd, ArcPoint, ArcStart, arc_seeds
+from .multiarc import ArcEnd, ArcPoint, ArcStart, arc_seeds, tangent_prm
 from .reference_events import event_crossings, scipy_events
 from .tangent_flight import params_of, split, with_tangents
 
@@ -129,13 +130,14 @@ def fly_columns(k: int, arc: Any, y0: np.ndarray, start: ArcStart, *, tol: float
     the state and a column per key (seeded with the arc's ``dq`` and ``dy``,
     :func:`.multiarc.arc_seeds`) by DOP853, layer by layer in the standard atmosphere, the
     events located as the plain numeric flight's (:mod:`.reference_events`)."""
-    code = arc_code(METHOD_III, arc.prm)
-    twins = {p for v in (False, True) for p in params_of(arc_code(METHOD_III, arc.prm, v))}
+    base = tangent_prm(arc.prm, start.dq)  # (varying where a key moves a rate)
+    code = arc_code(METHOD_III, base)
+    twins = {p for v in (False, True) for p in params_of(arc_code(METHOD_III, base, v))}
     seeds, dyT = arc_seeds(start.dq, start.dy, twins=twins)(params_of(code))
     length = arc.t_b - arc.prm[I_T0]
-    layered, i = _layers(arc.prm, y0, length)
-    prm, bounds = layer_stops(arc.prm, i) if layered else (arc.prm, ())
-    atol = column_atol(tol, arc.prm, y0, seeds, start.dy)
+    layered, i = _layers(base, y0, length)
+    prm, bounds = layer_stops(base, i) if layered else (base, ())
+    atol = column_atol(tol, base, y0, seeds, start.dy)
     s, Y, points, fresh = 0.0, np.concatenate([y0, dyT.ravel()]), [], k == 0
     nk = seeds.shape[0]
     while True:
@@ -153,7 +155,7 @@ def fly_columns(k: int, arc: Any, y0: np.ndarray, start: ArcStart, *, tol: float
         row, s, Z, _ = found[-1]  # a boundary: into the next layer
         name = bounds[-row - 1][0]
         i += 1 if name == LAYER_EVENTS[1] else -1
-        nxt, bounds = layer_stops(arc.prm, i)
+        nxt, bounds = layer_stops(base, i)
         S = _saltation((prm, nxt), s, Z[:4], split(Z[4:], nk))
         prm, fresh = nxt, False
         Y = np.concatenate([Z[:4], S.T.ravel()])
