@@ -313,14 +313,24 @@ def test_keys_a_flight_of_stages_cannot_take_are_refused(key):
     assert (e.value.field, REFUSED[key] in text, text.count("\n")) == ("wrt", True, 0)
 
 
-def test_a_linear_schedule_in_a_later_stage_is_refused_by_the_numeric_reference():
-    # (schedules are covered by method III since: tests/test_sensitivity_schedules.py)
+def test_a_linear_schedule_in_a_later_stage_by_the_numeric_reference():
+    # (schedules are covered by method III since: tests/test_sensitivity_schedules.py; the
+    # numeric reference refused a linear one, naming stage.2.interpolate, and takes it since:
+    # tests/test_sensitivity_numeric_schedules.py -- here as method III's; its second
+    # derivatives stay refused)
     d = json.loads(json.dumps(THREE))
     d["stage"][1]["schedule"] = [dict(t=10.0, thrust=2.0e5)]
     d["stage"][1]["interpolate"] = "linear"
+    case = gt.case_from_dict(d)
+    keys = ["stage.1.cd", "stage.2.schedule.1.thrust", "stage.2.schedule.1.t"]
+    res = gt.sensitivity(case, keys, method="numeric")
+    iii = gt.sensitivity(case, keys)
+    scale = np.maximum(np.abs(iii.values), 1.0)[:, None]
+    assert np.all(np.abs(res.jacobian - iii.jacobian) <= 1e-9 * np.abs(iii.jacobian)
+                  + 1e-11 * scale)
     with pytest.raises(InputError) as e:
-        gt.sensitivity(gt.case_from_dict(d), "stage.1.cd", method="numeric")
-    assert e.value.field == "stage.2.interpolate" and "\n" not in str(e.value)
+        gt.sensitivity(case, "stage.1.cd", method="numeric", order=2)
+    assert e.value.field == "order" and "\n" not in str(e.value)
 
 
 def test_the_result_of_a_flight_of_stages():
