@@ -282,9 +282,10 @@ def _round(d: dict) -> gt.Case:
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd", tol=1.0), "tol"),
     (lambda: gt.sensitivity("climber.toml", "vehicle.cd"), "case"),
     # a round earth by the numeric reference is covered since (its own variational system:
-    # test_sensitivity_numeric_multi.py); events and second derivatives there are not
+    # test_sensitivity_numeric_multi.py), and its events since (test_sensitivity_numeric_events.py:
+    # the refusal of a non-event stays); second derivatives there are not
     (lambda: gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric",
-                            events=gt.Event(kind="apogee")), "method"),
+                            events="apogee"), "events"),
     (lambda: gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric", order=2),
      "order"),
 ])
@@ -297,20 +298,22 @@ def test_schedules_and_events_are_refused():
     d = json.loads(json.dumps(CLIMBER))
     v = d.pop("vehicle")
     # (schedules are covered since: tests/test_sensitivity_schedules.py; the numeric
-    # reference still refuses a linear one)
+    # reference refused a linear one, naming stage.1.interpolate: it takes it since,
+    # test_sensitivity_numeric_schedules.py; its second derivatives stay refused)
     sched = dict(d, stage=[dict(v, schedule=[dict(t=20.0, thrust=400000.0)],
                                 interpolate="linear")])
-    with pytest.raises(InputError, match="stage.1"):
-        gt.sensitivity(gt.case_from_dict(sched), "stage.1.cd", method="numeric")
+    with pytest.raises(InputError, match="order"):
+        gt.sensitivity(gt.case_from_dict(sched), "stage.1.cd", method="numeric", order=2)
     one = gt.case_from_dict(dict(d, stage=[v]))  # stage.1.X: the key of its one stage
     assert gt.sensitivity(one, "stage.1.cd").d("z", "stage.1.cd") == pytest.approx(
         gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd").d("z", "vehicle.cd"),
         rel=1e-12)
     events = dict(CLIMBER, event=[dict(kind="apogee")])
-    # (method III locates the case's events since: tests/test_sensitivity_events.py; the
-    # numeric reference still refuses them)
-    with pytest.raises(InputError, match="event"):
-        gt.sensitivity(gt.case_from_dict(events), "vehicle.cd", method="numeric")
+    # (method III locates the case's events since: tests/test_sensitivity_events.py, the
+    # numeric reference too: tests/test_sensitivity_numeric_events.py; second derivatives
+    # with them are still refused)
+    with pytest.raises(InputError, match="order"):
+        gt.sensitivity(gt.case_from_dict(events), "vehicle.cd", method="numeric", order=2)
 
 
 # ---- the command ------------------------------------------------------------------------------

@@ -15,10 +15,12 @@ and kick: the constrained phase, its moving end and the saltation into free flig
 coasts), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
 and the numeric reference on the flat or the round, rotating earth in the exponential
-atmosphere (method III also in the 1976 standard atmosphere and with thrust against ambient
-pressure, an exit area: the keys ``vehicle.exit_area``, ``stage.K.exit_area`` and
+atmosphere and the 1976 standard one, with thrust against ambient pressure (an exit area;
+the numeric reference a column per key on the arc's formulation, layer by layer,
+:mod:`.reference_columns`): the keys ``vehicle.exit_area``, ``stage.K.exit_area`` and
 ``environment.p0``, :mod:`.stage_keys`), one or more stages -- constant engines, step or
-linear schedules, pitch programs (:mod:`.schedule_keys`; the numeric reference: step ones) --
+linear schedules, pitch programs (:mod:`.schedule_keys`; the numeric reference's linear ones
+by a column per key, :mod:`.reference_columns`) --
 with coasts between them (the arcs composed one after the other by the one chain rule of
 :mod:`.multiarc`, each arc flown by method III's step loop or by DOP853), a regular start or
 (method III) a launch rail or a vertical rise and pitch-over kick (:mod:`.liftoff_arcs`) or
@@ -26,7 +28,8 @@ the analytic start from rest along gamma* (:mod:`.rest_arcs`: its series segment
 differentiated by jets through its own recurrence), with
 the events of the case and the caller located on the augmented flight
 (:mod:`.event_sensitivity`: the derivatives at each event, a terminal one ending the flight;
-method III only, as are second derivatives).
+by either method, the numeric reference's located by DOP853 on its augmented flight,
+:mod:`.reference_events`; second derivatives are method III's only).
 """
 
 from __future__ import annotations
@@ -70,13 +73,11 @@ _SCOPE = ("stages, with or without schedules, from a regular start, a rail, a ki
 def check_case(case: Any, method: Any) -> str:
     """Refuse, with a one-line InputError, a case or method outside this slice of
     :func:`sensitivity`: method III or the numeric reference, the flat or the round earth,
-    stages of constant engines or with schedules and pitch programs (step or linear; the
-    numeric reference: step ones), coasts allowed, a regular start (a positive speed) or, by
-    method III, a launch rail, a vertical rise and pitch-over kick or a start from rest; the
-    standard atmosphere and exit areas by method III only (the numeric reference integrates
-    the exponential atmosphere's variational system without a loss).  (Events, the case's
-    ``[[event]]`` tables too, and second derivatives are method III's only: refused by
-    :func:`sensitivity`.)"""
+    stages of constant engines or with schedules and pitch programs (step or linear),
+    coasts allowed, a regular start (a positive speed) or, by method III, a launch rail, a
+    vertical rise and pitch-over kick or a start from rest; the exponential or the standard
+    atmosphere, exit areas allowed.  (Second derivatives are method III's only, and without
+    events: refused by :func:`sensitivity`.)"""
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case, gt.preset)")
     method = check_method(method)
@@ -84,21 +85,6 @@ def check_case(case: Any, method: Any) -> str:
         able = ", ".join(m.name for m in METHODS.values() if m.sensitivities)
         raise InputError("method", method, f"{able} (the methods that differentiate the "
                          f"flight: its variational equations)")
-    numeric = method == "numeric"  # ... with eq (4b)'s density and a thrust that is constant
-    if numeric and case.environment.us76:
-        raise InputError("environment.atmosphere", "us76", '"exponential" with method '
-                         '"numeric" (its variational system is the exponential atmosphere\'s; '
-                         'method "III" differentiates the standard atmosphere)')
-    for k, st in enumerate(case.stages, 1):
-        where = "vehicle" if len(case.stages) == 1 else f"stage.{k}"
-        if numeric and st.vehicle.exit_area:
-            raise InputError(f"{where}.exit_area", st.vehicle.exit_area, '0 with method '
-                             '"numeric" (its variational system has no thrust lost to ambient '
-                             'pressure; method "III" differentiates it)')
-        if numeric and st.interpolate == "linear" and (st.schedule or st.pitch):
-            raise InputError(f"stage.{k}.interpolate", "linear", '"step" with '
-                             'method="numeric" (its variational equations are the constant '
-                             'arc\'s: a linear schedule\'s sensitivities are method III\'s)')
     mode = case.launch.mode
     if mode in ("rail", "kick") and method != "III":  # (method III's: .liftoff_arcs)
         raise InputError("method", method, '"III" for a launch rail or a pitch-over kick (the '
@@ -124,8 +110,9 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         programs) with coasts between them, a regular start (speed > 0) or, by method III, a
         launch rail, a vertical rise and kick (:mod:`.liftoff_arcs`) or rest (:mod:`.rest_arcs`,
         flat), the flat earth or a round, rotating one (keys ``environment.mu``, ``radius``,
-        ``rotation_rate``; no ``g``), the exponential atmosphere or (method III) the 1976
-        standard one, exit areas (method III).  Its events (``[[event]]``) as ``events``.
+        ``rotation_rate``; no ``g``), the exponential atmosphere or the 1976 standard one,
+        exit areas allowed.  Its own events (``[[event]]`` tables) are located as ``events``
+        are.
     wrt : str or sequence of str
         Numeric case keys, with the syntax of the sweeps: ``launch.t0``, ``launch.x0``,
         ``launch.z0``, ``launch.speed`` and ``launch.gamma_deg`` (or ``launch.u0`` and
@@ -151,7 +138,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     method : {"III", "numeric"}
         Method III (the variational equations in its series kernel) or the numeric reference
         (the same equations integrated by scipy's DOP853, :mod:`.reference`: one stage or the
-        arcs of several, either earth, a regular start; no events, no linear schedule).
+        arcs of several, either earth, either atmosphere, a regular start, events).
     tol : float
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
@@ -180,7 +167,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     ------
     InputError
         For another method, a case outside this slice, an unknown, non-numeric or repeated
-        key, a non-event in ``events``, events or ``order=2`` with the numeric reference.
+        key, a non-event in ``events``, ``order=2`` by numeric or with events.
     IntegrationError
         When the flight ends neither at burn-out nor on the ground nor at a terminal event
         (speed zero, a non-finite value, a step collapse or the step budget).
@@ -305,9 +292,6 @@ def _no_events(nq: int, nk: int) -> np.ndarray:
 def _plain_flight(case: Case, method: str, tol: float, extra: tuple, located: tuple):
     """The plain flight of ``case`` with the caller's events ``extra`` (``located``: with
     the case's), ended at burn-out, ground impact or a terminal event, or an error."""
-    if located and method == "numeric":
-        raise InputError("method", method, '"III" for a flight with events (the numeric '
-                         'reference locates none)')
     traj = simulate(case, method, tol=tol, max_steps=_STEPS, events=extra)
     if traj.status not in (Status.BURNOUT, Status.GROUND_IMPACT, Status.EVENT):
         raise IntegrationError(f"{traj.status.value}: {traj.message}; sensitivities are "
@@ -381,7 +365,7 @@ def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
     units = tuple(unit_of(n, LAUNCH_UNITS) for n in names)
     chain = flight_chain(case, names, arcs, key_table(case))
     if method == "numeric":  # each arc by DOP853, composed as method III composes them
-        return (units,) + reference_arcs_jacobian(case, arcs, chain, tol)
+        return (units,) + reference_arcs_jacobian(case, arcs, chain, tol, events)
     return (units,) + arcs_jacobian(case, arcs, chain, tol, _STEPS, events)
 
 
