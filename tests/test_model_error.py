@@ -31,10 +31,10 @@ def test_compare_models_flies_each_model():
 
 
 def test_compare_models_names_what_it_cannot_fly():
-    res = gt.compare_models(gt.preset("paper"))  # a start from rest: flat only
-    assert res.runs[0].state is not None
-    assert [r.state for r in res.runs[1:]] == [None] * (len(MODELS) - 1)
-    assert "start from rest" in res.runs[1].note and res.differences() == {}
+    res = gt.compare_models(gt.preset("paper"))  # from rest: not in the standard atmosphere
+    assert all(r.state is not None for r in res.runs[:3])
+    assert [r.state for r in res.runs[3:]] == [None] * (len(MODELS) - 3)
+    assert "start from rest" in res.runs[3].note and set(res.differences()) == set(MODELS[1:3])
     with pytest.raises(InputError, match="method"):
         gt.compare_models(gt.preset("paper-regular"), method="I")
 

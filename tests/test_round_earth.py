@@ -86,14 +86,13 @@ def assert_environment_refused(table: dict, field: str, allowed: str) -> None:
     assert ei.value.field == field and allowed in str(ei.value)
 
 
-def test_round_earth_refuses_methods_i_ii_and_the_start_from_rest():
+def test_round_earth_refuses_methods_i_ii_from_a_regular_start_and_from_rest():
+    """(The start from rest itself is flown there: tests/test_rest_round.py.)"""
     case = _on(gt.preset("paper-regular"), **STILL)
-    for m in ("I", "II"):
-        with pytest.raises(InputError, match='"III" or "numeric".*earth = "round"'):
-            gt.simulate(case, m)
-    with pytest.raises(InputError) as ei:
-        dataclasses.replace(case, launch=gt.Launch())
-    assert ei.value.field == "launch.speed" and "from rest is not modelled" in str(ei.value)
+    for c in (case, dataclasses.replace(case, launch=gt.Launch())):
+        for m in ("I", "II"):
+            with pytest.raises(InputError, match='"III" or "numeric".*earth = "round"'):
+                gt.simulate(c, m)
 
 
 # --- the equations written once --------------------------------------------------------------

@@ -7,7 +7,7 @@ from __future__ import annotations
 from dataclasses import dataclass, replace
 from typing import Any
 
-from .errors import InputError
+from .errors import InputError, LaunchError
 from .methods import ROUND_METHODS
 from .model import Case, Environment
 from .simulation import check_max_steps, check_method, check_tol, simulate
@@ -131,7 +131,10 @@ def _run(model: str, case: Case, env: Environment | str, method: str, tol: float
         flown = replace(case, environment=env)
     except InputError as err:  # a lift-off form the round earth or the standard air refuses
         return ModelRun(model, None, "-", None, err.reason or str(err))
-    traj = simulate(flown, method, tol=tol, max_steps=max_steps)
+    try:
+        traj = simulate(flown, method, tol=tol, max_steps=max_steps)
+    except LaunchError as err:  # e.g. no direction from rest balances that model's gravity
+        return ModelRun(model, None, "-", None, err.reason or str(err))
     state = traj.burnout if traj.burnout is not None else traj.end
     return ModelRun(model, flown, traj.status.code, state)
 

@@ -12,11 +12,11 @@ import numpy as np
 from ..dynamics import I_RCOS, I_RSIN, I_RX, I_RZ, ArcEngine
 from ..errors import InputError, LaunchError
 from ..model import Case, Launch, cos_sin_deg
-from ..series import liftoff
+from ..series import liftoff, rest_round
 from ..series import radius
 
 __all__ = ["Regular", "FromRest", "Rail", "Rise", "Liftoff", "liftoff_of", "until_text",
-           "rest_direction", "rest_prm",
+           "rest_direction", "rest_balance", "rest_prm",
            "rest_radius", "rail_prm", "check_rail", "turned", "launch_warnings",
            "refuse_varying_liftoff", "GAMMA_STAR_TOL_DEG"]
 
@@ -107,9 +107,24 @@ def launch_warnings(la) -> list[str]:
     return []
 
 
+def rest_balance(case: Case, thrust: float) -> tuple[float, float]:
+    """What the order 0 of a start from rest balances: the thrust acting at the launch point,
+    ``thrust - p(z0) exit_area`` (N, as the kernels expand it), and the effective gravity there,
+    ``g`` on the flat earth, ``mu/r0^2 - Om^2 r0`` on a round one (m/s^2; the Coriolis term
+    vanishes at rest; docs/theory.md, "Lift-off from rest")."""
+    la, env = case.launch, case.environment
+    g = env.weight_at(la.z0)
+    if not case.layered_air:
+        return thrust, g
+    from ..dynamics import pack, thrust_loss
+    return thrust - thrust_loss(pack(case), la.z0), g
+
+
 def rest_direction(case: Case, thrust: float, alpha_deg: float, eps_deg: float) -> float:
-    """gamma* (rad) for a start from rest, or raise :class:`LaunchError` explaining why not."""
-    la, m0, g = case.launch, case.vehicle.m0, case.environment.g
+    """gamma* (rad) for a start from rest, or raise :class:`LaunchError` explaining why not
+    (the balance of :func:`rest_balance`: ``cos(gamma*) = Ta sin(alpha+eps) / (m0 g_eff)``)."""
+    la, m0 = case.launch, case.vehicle.m0
+    thrust, g = rest_balance(case, thrust)
     cae, sae = cos_sin_deg(alpha_deg + eps_deg)
     alternatives = ("start with a speed > 0 and its flight path angle, a launch rail "
                     "([launch] gamma_deg with rail_length or rail_release_speed), or a vertical "
@@ -163,7 +178,13 @@ def rest_prm(case: Case) -> np.ndarray:
 
 
 def rest_radius(prm: np.ndarray, y0: np.ndarray, order: int = 60) -> float:
-    C = liftoff.rest_series(prm, float(y0[0]), float(y0[1]), order)
+    """The radius of convergence (s) of the series from rest of ``prm`` at ``y0``, estimated at
+    ``order``: the paper's recurrence (:mod:`gravturn.series.liftoff`) on its flat earth and
+    air, else :mod:`gravturn.series.rest_round`'s."""
+    from ..dynamics import I_ATM, I_MU
+    series = rest_round.round_rest_series if prm[I_MU] != 0.0 or prm[I_ATM] != 0.0 \
+        else liftoff.rest_series
+    C = series(prm, float(y0[0]), float(y0[1]), order)
     return float(radius.estimate(C))
 
 

@@ -18,8 +18,8 @@ from ..series import liftoff as series_liftoff
 from ..trajectory import FlightOutput, PhaseSpan, State, Status
 from .arcs import Arc, ArcResult, Integration, run_layers
 from .launch import (FromRest, Rail, Regular, Rise, check_rail, launch_warnings, liftoff_of,
-                     rail_prm, refuse_varying_liftoff, rest_direction, rest_radius,
-                     thrust_warning, turned, until_text)
+                     rail_prm, refuse_varying_liftoff, rest_balance, rest_direction,
+                     rest_radius, thrust_warning, turned, until_text)
 from .pieces import Piece
 from .plan import PlannedArc, plan
 
@@ -187,8 +187,9 @@ def _fly_rest(f: _Flight, arc: PlannedArc) -> None:
     """The analytic start from rest along gamma*: one series segment, then free flight."""
     e, start = arc.engine, f.state(arc.prm)
     rprm = with_gamma_star(arc.prm, rest_direction(f.case, e.thrust, e.alpha_deg, e.eps_deg))
-    gs = series_liftoff.gamma_star(e.thrust, float(mass_of(arc.prm, f.t)),
-                                   f.case.environment.g, *cos_sin_deg(e.alpha_deg + e.eps_deg))
+    acting, g_eff = rest_balance(f.case, e.thrust)
+    gs = series_liftoff.gamma_star(acting, float(mass_of(arc.prm, f.t)), g_eff,
+                                   *cos_sin_deg(e.alpha_deg + e.eps_deg))
     f.figures.append(("gamma_star_deg", math.degrees(rprm[I_GSTAR])))
     if gs is not None:
         f.figures.append(("lambda", gs[1]))

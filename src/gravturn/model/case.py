@@ -72,11 +72,6 @@ class Case:
                                      "the mass at ignition follows from the previous stage")
         object.__setattr__(self, "stages", stages)
         object.__setattr__(self, "vehicle", stages[0].vehicle)
-        if self.environment.round and self.launch.mode == "rest":
-            raise InputError("launch.speed", self.launch.speed,
-                             "a speed > 0, a launch rail or a vertical rise on a round earth",
-                             "the analytic start from rest is not modelled with "
-                             'environment.earth = "round" yet')
         if self.layered_air and self.launch.mode == "rest":
             raise InputError("launch.speed", self.launch.speed,
                              "a speed > 0, a launch rail or a vertical rise with "

@@ -55,7 +55,9 @@ variables) to row :data:`SPEED_ROW` of its workspace, which the event functions 
   (:mod:`.layer_switch`).
 
 The start from rest is not the Taylor expansion of an ODE about a regular point (a 2x2 linear
-solve per order at the singular point v = 0): it stays hand-written, in :mod:`.liftoff`.
+solve per order at the singular point v = 0): it stays hand-written, in :mod:`.liftoff` (the
+paper's flat earth and air) and :mod:`.rest_round` (code :data:`REST_ROUND`: a round earth, an
+exit area, the standard atmosphere).
 """
 
 from __future__ import annotations
@@ -70,9 +72,9 @@ from ..layout import (I_A, I_AE, I_AL, I_AW, I_B, I_B11, I_B12, I_B21, I_B22, I_
 from ..layout import US76_R0 as R0
 from ..engine.expr import Expr, cos, exp, log, params, sin, sqrt, state, time
 from ..engine.taylor import System
-from .job import METHOD_I, METHOD_II, METHOD_III, RAIL
+from .job import METHOD_I, METHOD_II, METHOD_III, RAIL, REST
 
-__all__ = ["SPEED_ROW", "VARYING", "ROUND", "ROUND_VARYING", "ROUND_RAIL", "Air", "AIRS",
+__all__ = ["SPEED_ROW", "VARYING", "ROUND", "ROUND_VARYING", "ROUND_RAIL", "REST_ROUND", "Air", "AIRS",
            "AIR_CODES", "describe", "method_iii",
            "method_iii_linear", "method_iii_round", "method_iii_linear_round", "rail",
            "rail_round", "method_i", "method_ii", "FORMULATIONS", "kernel_code"]
@@ -87,6 +89,9 @@ VARYING = -3
 ROUND, ROUND_VARYING = -6, -7
 #: The pseudo-method code of the launch rail (and vertical rise) on a round earth.
 ROUND_RAIL = -8
+#: The pseudo-method code of the start from rest beyond the paper's model (a round earth, an
+#: exit area, the standard atmosphere): the hand-written recurrence of :mod:`.rest_round`.
+REST_ROUND = -5
 
 
 class Air(NamedTuple):
@@ -322,7 +327,10 @@ def kernel_code(code: int, varying: bool = False, round_earth: bool = False,
                 air: Air | None = None) -> int:
     """The formulation that flies an arc of method ``code`` (a code of :mod:`.job`): method
     III's and the rail's by the arc's schedule (``varying``), earth and air (:class:`Air`, or
-    None for the paper's); methods I and II, and the start from rest, as they are."""
+    None for the paper's); methods I and II as they are; the start from rest as it is on the
+    paper's flat earth and air (:mod:`.liftoff`), else :data:`REST_ROUND`."""
+    if code == REST:
+        return REST_ROUND if round_earth or air is not None else REST
     key = (code, bool(varying), bool(round_earth))
     if air is not None:
         return AIR_CODES.get(key + (air,), code)

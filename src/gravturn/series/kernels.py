@@ -35,9 +35,9 @@ from .. import _jit
 from .._announce import announce
 from ..layout import I_ATM, I_MU, I_VARY, I_XA, N_PARAMS
 from .._jit import kernel
-from . import liftoff
-from .formulations import (AIR_CODES, FORMULATIONS, ROUND, ROUND_RAIL, ROUND_VARYING, VARYING,
-                           Air, describe, kernel_code)
+from . import liftoff, rest_round
+from .formulations import (AIR_CODES, FORMULATIONS, REST_ROUND, ROUND, ROUND_RAIL, ROUND_VARYING,
+                           VARYING, Air, describe, kernel_code)
 from .job import METHOD_I, METHOD_II, METHOD_III, RAIL, REST
 
 __all__ = ["LANES", "NWORK", "call_coefficients", "call_lane_coefficients", "kernel_address",
@@ -57,6 +57,7 @@ MAX_UNROLLED = 25
 
 _NAMES = {METHOD_I: "method I", METHOD_II: "method II", METHOD_III: "method III",
           RAIL: "the rail", REST: "the start from rest",
+          REST_ROUND: "the start from rest on a round earth or in the layered air",
           VARYING: "method III on linear schedules", ROUND: "method III on a round earth",
           ROUND_VARYING: "method III on linear schedules on a round earth",
           ROUND_RAIL: "the rail on a round earth",
@@ -139,14 +140,23 @@ if _jit.JIT_ENABLED:
         liftoff.rest_coefficients(s, carray(y_p, (4,)), order, carray(prm_p, (N_PARAMS,)),
                                   carray(C_p, (4, cs)), carray(W_p, (NWORK, ws)))
 
+    def _round_rest_callback(s, y_p, order, prm_p, C_p, cs, W_p, ws):
+        rest_round.round_rest_coefficients(s, carray(y_p, (4,)), order,
+                                           carray(prm_p, (N_PARAMS,)), carray(C_p, (4, cs)),
+                                           carray(W_p, (NWORK, ws)))
 
-def _hand():
+
+def _hand(code: int = REST):
     """The hand-written recurrence of the start from rest as a kernel (a numba C callback,
-    compiled on first use and cached on disk)."""
+    compiled on first use and cached on disk): the paper's (code ``REST``, :mod:`.liftoff`) or
+    the one beyond it (:data:`REST_ROUND`, :mod:`.rest_round`)."""
     if not _jit.JIT_ENABLED:
-        return liftoff.rest_coefficients, liftoff.rest_coefficients
+        fn = rest_round.round_rest_coefficients if code == REST_ROUND \
+            else liftoff.rest_coefficients
+        return fn, fn
     from numba import cfunc
-    cf = cfunc(_SIG, nopython=True, cache=True, error_model="numpy")(_rest_callback)
+    cb = _round_rest_callback if code == REST_ROUND else _rest_callback
+    cf = cfunc(_SIG, nopython=True, cache=True, error_model="numpy")(cb)
     return cf, cf.address
 
 
@@ -224,7 +234,7 @@ def _make(code: int, order: int, lanes: int, wrt: tuple[str, ...] = (), second: 
                 f"compiling the series kernel of {_NAMES[code]} (once per machine)")
         with announce(what):
             if code not in FORMULATIONS:
-                obj, addr = _hand()
+                obj, addr = _hand(code)
             else:
                 obj, addr = _engine(code, order, lanes, wrt, second)
         compile_seconds[key] = time.perf_counter() - t
