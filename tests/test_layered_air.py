@@ -97,9 +97,10 @@ def test_methods_i_and_ii_the_start_from_rest_and_the_derivatives_refuse():
         with pytest.raises(InputError) as ei:  # (method III's: tests/test_sensitivity_us76.py)
             gt.sensitivity(case, ["vehicle.thrust"], method="numeric")
         assert ei.value.field in ("environment.atmosphere", "vehicle.exit_area")
-    with pytest.raises(InputError, match="start from rest") as ei:
-        dataclasses.replace(_case(), launch=gt.Launch(gamma_deg=80.0))
-    assert ei.value.field == "launch.speed"
+    # from rest (flown: tests/test_rest_round.py) a launch angle must be gamma*'s
+    with pytest.raises(InputError, match="gamma\\*") as ei:
+        gt.simulate(dataclasses.replace(_case(), launch=gt.Launch(gamma_deg=80.0)))
+    assert ei.value.field == "launch.gamma_deg"
     from gravturn.paper import global_series
     with pytest.raises(InputError) as ei:
         global_series(_case())

@@ -3,6 +3,7 @@ rotating; the burn-out differences, the JSON document and its re-run."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 
 import pytest
@@ -31,10 +32,14 @@ def test_compare_models_flies_each_model():
 
 
 def test_compare_models_names_what_it_cannot_fly():
-    res = gt.compare_models(gt.preset("paper"))  # from rest: not in the standard atmosphere
-    assert all(r.state is not None for r in res.runs[:3])
-    assert [r.state for r in res.runs[3:]] == [None] * (len(MODELS) - 3)
-    assert "start from rest" in res.runs[3].note and set(res.differences()) == set(MODELS[1:3])
+    paper = gt.preset("paper")  # from rest: every model flown
+    res = gt.compare_models(paper)
+    assert all(r.state is not None for r in res.runs) and set(res.differences()) == \
+        set(MODELS[1:])
+    res = gt.compare_models(dataclasses.replace(paper, environment=gt.Environment(
+        atmosphere="us76")))  # no exponential atmosphere to fly
+    assert [r.state for r in res.runs[:3]] == [None] * 3
+    assert "standard atmosphere" in res.runs[0].note and all(r.state for r in res.runs[3:])
     with pytest.raises(InputError, match="method"):
         gt.compare_models(gt.preset("paper-regular"), method="I")
 

@@ -150,6 +150,10 @@ CASES = {
     "round": lambda: _paper(_env("round")),
     "rotating": lambda: _paper(_env("round", OMEGA)),
     "westward": lambda: _paper(_env("round", -OMEGA)),
+    "flat, exit area": lambda: _paper(_env(), 0.5),
+    "rotating, exit area": lambda: _paper(_env("round", OMEGA), 3.0),
+    "flat, us76": lambda: _paper(_env(atmosphere="us76")),
+    "rotating, us76, exit area": lambda: _paper(_env("round", OMEGA, "us76"), 3.0),
     "two-stage round": lambda: _two_stage(_env("round")),
     "two-stage rotating": lambda: _two_stage(_env("round", OMEGA)),
 }

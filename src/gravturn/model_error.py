@@ -129,7 +129,7 @@ def _run(model: str, case: Case, env: Environment | str, method: str, tol: float
         return ModelRun(model, None, "-", None, env)
     try:
         flown = replace(case, environment=env)
-    except InputError as err:  # a lift-off form the round earth or the standard air refuses
+    except InputError as err:  # a case the model's environment refuses
         return ModelRun(model, None, "-", None, err.reason or str(err))
     try:
         traj = simulate(flown, method, tol=tol, max_steps=max_steps)
@@ -159,9 +159,9 @@ def compare_models(case: Case, *, method: str = "III", tol: float = 1e-12,
     Returns
     -------
     ModelComparison
-        A model the case's lift-off form has no model for (a start from rest on a round
-        earth or in the standard atmosphere), or the exponential atmosphere of a case that
-        gives the standard one, is listed as not flown, with the reason.
+        A model the case cannot be flown in (the exponential atmosphere of a case that gives
+        the standard one; a start from rest that no direction balances in that model's
+        gravity and thrust acting) is listed as not flown, with the reason.
     """
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case")

@@ -72,12 +72,6 @@ class Case:
                                      "the mass at ignition follows from the previous stage")
         object.__setattr__(self, "stages", stages)
         object.__setattr__(self, "vehicle", stages[0].vehicle)
-        if self.layered_air and self.launch.mode == "rest":
-            raise InputError("launch.speed", self.launch.speed,
-                             "a speed > 0, a launch rail or a vertical rise with "
-                             'environment.atmosphere = "us76" or an exit_area',
-                             "the analytic start from rest is written for the paper's "
-                             "exponential atmosphere and constant thrust")
         self._check_acting_thrust()
         if self.events != ():
             if not isinstance(self.events, (tuple, list)):

@@ -74,7 +74,8 @@ from ..engine.expr import Expr, cos, exp, log, params, sin, sqrt, state, time
 from ..engine.taylor import System
 from .job import METHOD_I, METHOD_II, METHOD_III, RAIL, REST
 
-__all__ = ["SPEED_ROW", "VARYING", "ROUND", "ROUND_VARYING", "ROUND_RAIL", "REST_ROUND", "Air", "AIRS",
+__all__ = ["SPEED_ROW", "VARYING", "ROUND", "ROUND_VARYING", "ROUND_RAIL", "REST_ROUND",
+           "Air", "AIRS",
            "AIR_CODES", "describe", "method_iii",
            "method_iii_linear", "method_iii_round", "method_iii_linear_round", "rail",
            "rail_round", "method_i", "method_ii", "FORMULATIONS", "kernel_code"]
