@@ -21,6 +21,7 @@ near 1 for the paper's vehicle, and a step of 1e-3 leaves a truncation of 1e-6.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 
@@ -342,3 +343,19 @@ def test_the_launch_velocity_of_a_start_from_rest_is_no_key(key, phrase):
                                        (dict(method="numeric"), "launch")])
 def test_second_derivatives_and_the_numeric_reference_from_rest_are_refused(kw, field):
     assert_refused(lambda: gt.sensitivity(gt.preset("paper"), "vehicle.cd", **kw), field)
+
+
+@pytest.mark.parametrize("environment, exit_area", [
+    (dict(earth="round"), 0.0), (dict(atmosphere="us76"), 0.0),
+    (dict(g=9.81, rho0=1.225, scale_height=2.6e4), 1.0)], ids=["round", "us76", "exit-area"])
+def test_a_start_from_rest_beyond_the_papers_model_is_refused(environment, exit_area):
+    """The jets run the paper's recurrence from rest: a start from rest on a round earth, in
+    the standard atmosphere or with an exit area (flown by its own recurrence,
+    series/rest_round.py) is refused, not differentiated by the wrong one (before the refusal,
+    the round earth's d z / d thrust came out 0.0520 m/N against 0.0485 by differences of the
+    flight)."""
+    paper = gt.preset("paper")
+    case = paper.replace(environment=gt.Environment(**environment),
+                         vehicle=dataclasses.replace(paper.vehicle, exit_area=exit_area))
+    assert_refused(lambda: gt.sensitivity(case, "vehicle.thrust"), "launch", "start from rest",
+                   "flat earth")

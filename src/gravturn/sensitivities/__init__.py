@@ -92,6 +92,14 @@ def check_case(case: Any, method: Any) -> str:
     if mode == "rest" and method != "III":  # (method III's: .rest_arcs)
         raise InputError("launch", "a start from rest", 'a regular start (speed > 0) with '
                          'method "numeric" (method "III" differentiates the start from rest)')
+    if mode == "rest" and (case.environment.round or case.layered_air):
+        # (the jets run the paper's recurrence from rest; the round earth's and the layered
+        # air's, series/rest_round.py, are not differentiated)
+        raise InputError("launch", "a start from rest", "a regular start (speed > 0), a rail "
+                         "or a kick for sensitivities on a round earth, in the standard "
+                         "atmosphere or with an exit area (a start from rest is "
+                         "differentiated on the flat earth in the exponential atmosphere "
+                         "only)")
     if mode not in ("regular", "rail", "kick", "rest"):
         raise InputError("launch", mode, f"a regular start (speed > 0), a launch rail, a "
                          f"vertical rise and pitch-over kick or a start from rest ({_SCOPE})")
