@@ -40,7 +40,9 @@ from .endpoint import end_rows, key_matrix, on_ground, variational_of
 from .keys import KeyChain
 from .orbit_rows import EARTH_PARAMS, orbit_block2, speed_angle_second, with_orbit
 
-__all__ = ["second_internal", "end_hessian"]
+__all__ = ["second_internal", "end_hessian", "end_rates", "fly_second", "ground_motion",
+           "moved_end", "pair_tensor", "second_rows", "launch_pairs", "body_pairs", "burn_pairs",
+           "indexed"]
 
 _DEG = math.pi / 180.0
 
@@ -57,52 +59,92 @@ def second_internal(case: Case, names: Sequence[str]) -> tuple[dict, dict]:
     """The second derivatives of the kernel's quantities with respect to pairs of the case
     keys ``names`` (canonical names, :func:`gravturn.sensitivities.keys.check_wrt`):
     ``{(a, b): ((quantity, value), ...)}`` for the key indices ``a <= b`` (the packing's
-    products: the launch velocity's polar form, ``kA = rho0 S/2``, ``A, B`` of eq (3b) at
-    ``alpha``, ``cos``, ``sin`` of ``alpha + eps``), and the burn time's
-    ``{(a, b): d^2 tau/dk_a dk_b}``."""
-    v, la = case.vehicle, case.launch
-    ca, sa = cos_sin_deg(v.alpha_deg)
-    cae, sae = cos_sin_deg(v.alpha_deg + v.eps_deg)
-    A, B = v.cd * ca + v.cl * sa, v.cl * ca - v.cd * sa
-    V, c, mp = la.speed, v.mass_flow, v.propellant_mass
+    products: the launch velocity's polar form, :func:`launch_pairs`, and the body's,
+    :func:`body_pairs`), and the burn time's ``{(a, b): d^2 tau/dk_a dk_b}``."""
+    v = case.vehicle
+    pairs = launch_pairs(case.launch)
+    pairs.update(body_pairs(_VEHICLE_KEYS, (v.cd, v.cl), (v.alpha_deg, v.eps_deg)))
+    return indexed(pairs, names), indexed(burn_pairs("vehicle.", v), names)
+
+
+#: The keys of the one stage's body quantities (:func:`body_pairs`).
+_VEHICLE_KEYS = {"area": ("vehicle.area",), "cd": ("vehicle.cd",), "cl": ("vehicle.cl",),
+                 "alpha": ("vehicle.alpha_deg",), "eps": ("vehicle.eps_deg",)}
+
+
+def launch_pairs(la) -> dict:
+    """``{(key, key): ((state, value), ...)}``: the second derivatives of the launch velocity
+    ``u0 = V cos gamma``, ``w0 = V sin gamma`` of the launch ``la`` in its polar keys."""
+    V = la.speed
+    return {("launch.speed", "launch.gamma_deg"): (("u", -la.w0 / V * _DEG),
+                                                   ("w", la.u0 / V * _DEG)),
+            ("launch.gamma_deg", "launch.gamma_deg"): (("u", -la.u0 * _DEG ** 2),
+                                                       ("w", -la.w0 * _DEG ** 2))}
+
+
+def body_pairs(keys: dict, coefficients: tuple, attitude: tuple) -> dict:
+    """``{(key, key): ((quantity, value), ...)}``: the second derivatives of an arc's packed
+    ``kA = rho0 S/2``, ``A, B`` of eq (3b) at ``alpha`` and ``cos``, ``sin`` of ``alpha +
+    eps`` for the body's ``coefficients = (cd, cl)`` and ``attitude = (alpha_deg,
+    eps_deg)``; ``keys``: the key names that move each of ``area``, ``cd``, ``cl``,
+    ``alpha``, ``eps`` (one per unit; a coast's value may be its own or the stage's)."""
+    (cd, cl), (alpha, eps) = coefficients, attitude
+    ca, sa = cos_sin_deg(alpha)
+    cae, sae = cos_sin_deg(alpha + eps)
+    A, B = cd * ca + cl * sa, cl * ca - cd * sa
     attitude2 = (("cae", -cae * _DEG ** 2), ("sae", -sae * _DEG ** 2))
-    pairs = {
-        ("launch.speed", "launch.gamma_deg"): (("u", -la.w0 / V * _DEG), ("w", la.u0 / V * _DEG)),
-        ("launch.gamma_deg", "launch.gamma_deg"): (("u", -la.u0 * _DEG ** 2),
-                                                   ("w", -la.w0 * _DEG ** 2)),
-        ("vehicle.area", "environment.rho0"): (("kA", 0.5),),
-        ("vehicle.cd", "vehicle.alpha_deg"): (("A", -sa * _DEG), ("B", -ca * _DEG)),
-        ("vehicle.cl", "vehicle.alpha_deg"): (("A", ca * _DEG), ("B", -sa * _DEG)),
-        ("vehicle.alpha_deg", "vehicle.alpha_deg"): (("A", -A * _DEG ** 2),
-                                                     ("B", -B * _DEG ** 2)) + attitude2,
-        ("vehicle.alpha_deg", "vehicle.eps_deg"): attitude2,
-        ("vehicle.eps_deg", "vehicle.eps_deg"): attitude2,
-    }
-    burn = {("vehicle.mass_flow", "vehicle.mass_flow"): 2.0 * mp / c ** 3,
-            ("vehicle.mass_flow", "vehicle.propellant_mass"): -1.0 / c ** 2}
-    internal, tau = {}, {}
+    table = (("area", "rho0", (("kA", 0.5),)),
+             ("cd", "alpha", (("A", -sa * _DEG), ("B", -ca * _DEG))),
+             ("cl", "alpha", (("A", ca * _DEG), ("B", -sa * _DEG))),
+             ("alpha", "alpha", (("A", -A * _DEG ** 2), ("B", -B * _DEG ** 2)) + attitude2),
+             ("alpha", "eps", attitude2), ("eps", "eps", attitude2))
+    keys = dict(keys, rho0=("environment.rho0",))
+    return {(k1, k2): entries for q1, q2, entries in table
+            for k1 in keys[q1] for k2 in keys[q2]}
+
+
+def burn_pairs(prefix: str, vehicle) -> dict:
+    """``{(key, key): d^2 tau/dk dk}`` of the burn time ``tau = m_p/c`` of ``vehicle``, its
+    keys named ``prefix + "mass_flow"``, ``prefix + "propellant_mass"``."""
+    c, mp = vehicle.mass_flow, vehicle.propellant_mass
+    return {(prefix + "mass_flow", prefix + "mass_flow"): 2.0 * mp / c ** 3,
+            (prefix + "mass_flow", prefix + "propellant_mass"): -1.0 / c ** 2}
+
+
+def indexed(table: dict, names: Sequence[str]) -> dict:
+    """``table`` (keyed by pairs of key names, either order) keyed by the index pairs ``(a,
+    b)``, ``a <= b``, of ``names``."""
+    out = {}
     for a in range(len(names)):
         for b in range(a, len(names)):
             pair = (names[a], names[b])
-            for table, out in ((pairs, internal), (burn, tau)):
-                got = table.get(pair, table.get(pair[::-1]))
-                if got is not None:
-                    out[(a, b)] = got
-    return internal, tau
+            got = table.get(pair, table.get(pair[::-1]))
+            if got is not None:
+                out[(a, b)] = got
+    return out
 
 
 def _fly(run: PreparedRun, wrt: tuple[str, ...]):
     """The flight of ``run`` with its first and second sensitivities to ``wrt``: ``(ground,
-    tau, Y1, S, H)``: whether the ground ended it, the time since launch at its end, the
-    first-order augmented state there (``y`` and the ``S_i``), ``S[:, i]`` and ``H[:, i,
-    j]``."""
+    tau, Y1, S, H)`` of :func:`fly_second`."""
+    return fly_second(_code(run), run.order, (run.y_a, run.prm, run.job, run.events), wrt)[:5]
+
+
+def fly_second(code: int, order: int, start: tuple, wrt: tuple[str, ...]) -> tuple:
+    """A flight (an arc) by the second-order variational kernel of formulation ``code``
+    (method III on either earth) at ``order``, from ``start = (y0, prm, job, events)``: the
+    state, the packed parameters, the step loop's job and event table.  Returns ``(ground,
+    tau, Y1, S, H, steps)``: whether the ground ended it, the (local) time at its end, the
+    first-order augmented state there (``y`` and the ``S_i``), ``S[:, i] = dy/dq_i`` and
+    ``H[:, i, j] = d^2y/dq_i dq_j`` for the quantities ``q = wrt``, and the steps taken."""
+    y_a, prm, job, events = start
     v1, v2 = _second_system(wrt)
     n = len(wrt)
-    kernel = second_variational_kernel_address(_code(run), run.order, wrt)
-    warmup.state_loop(run.order)
-    y0 = v2.initial_state(v1.initial_state(run.y_a))
-    st, steps, _, tau, y, EVR = cont.propagate_state(kernel, run.code, y0, run.prm, run.job,
-                                                     run.events)
+    kernel = second_variational_kernel_address(code, order, wrt)
+    warmup.state_loop(order)
+    y0 = v2.initial_state(v1.initial_state(y_a))
+    st, steps, _, tau, y, EVR = cont.propagate_state(kernel, cont.METHOD_III, y0, prm, job,
+                                                     events)
     ground = on_ground(st, steps, EVR)
     n1 = len(v1.system.state)
     S = np.column_stack([y[list(v1.rows(i))] for i in range(n)])
@@ -113,15 +155,23 @@ def _fly(run: PreparedRun, wrt: tuple[str, ...]):
             H[:, i, j] = block[list(v1.rows(i))]
     # d(S_i)/dq_j and d(S_j)/dq_i are the same second derivative by two recurrences, equal
     # to rounding: their mean, symmetric to the bit
-    return ground, float(tau), np.array(y[:n1]), S, 0.5 * (H + H.transpose(0, 2, 1))
+    return (ground, float(tau), np.array(y[:n1]), S, 0.5 * (H + H.transpose(0, 2, 1)),
+            int(steps))
 
 
 def _rates(run: PreparedRun, wrt: tuple[str, ...], tau: float, Y1: np.ndarray):
-    """``(f, f', S')`` at the end: the state's first and second time derivatives and the
-    sensitivities' first, from the first-order kernel's coefficients there (order 1: the
-    derivative; order 2: half the second)."""
-    kernel = variational_kernel_address(_code(run), max(run.order, 2), wrt)
-    C = coefficients_by(kernel, tau, Y1, max(run.order, 2), run.prm, len(Y1))
+    """:func:`end_rates` of the flight of ``run``."""
+    return end_rates((_code(run), run.order, run.prm), wrt, tau, Y1)
+
+
+def end_rates(how: tuple, wrt: tuple[str, ...], tau: float, Y1: np.ndarray) -> tuple:
+    """``(f, f', S')`` at the (local) time ``tau`` of the first-order augmented state ``Y1``
+    of a flight by ``how = (code, order, prm)``: the state's first and second time
+    derivatives and the sensitivities' first, from the first-order kernel's coefficients
+    there (order 1: the derivative; order 2: half the second)."""
+    code, order, prm = how
+    kernel = variational_kernel_address(code, max(order, 2), wrt)
+    C = coefficients_by(kernel, tau, Y1, max(order, 2), prm, len(Y1))
     n = len(wrt)
     St = np.column_stack([C[4 * (1 + i):4 * (2 + i), 1] for i in range(n)])
     return C[:4, 1].copy(), 2.0 * C[:4, 2], St
@@ -132,7 +182,7 @@ def _code(run: PreparedRun) -> int:
     return ROUND if run.prm[I_MU] else cont.METHOD_III
 
 
-def _tensor(pairs: dict, index: dict, shape: tuple) -> np.ndarray:
+def pair_tensor(pairs: dict, index: dict, shape: tuple) -> np.ndarray:
     """The symmetric array of the second derivatives ``pairs`` (``{(a, b): ((name, value),
     ...)}``, ``index``: name -> row), shape ``(rows, nk, nk)``."""
     R = np.zeros(shape)
@@ -168,20 +218,18 @@ def end_hessian(run: PreparedRun, case: Case, chains: Sequence[KeyChain],
     y = Y1[:4]
     f, f2, St = _rates(run, wrt, tau, Y1)
     Q = key_matrix(chains, wrt)
-    R = _tensor(internal, {q: i for i, q in enumerate(wrt)}, (len(wrt), nk, nk))
+    R = pair_tensor(internal, {q: i for i, q in enumerate(wrt)}, (len(wrt), nk, nk))
     Yk = S @ Q
     Ykk = np.einsum("rij,ia,jb->rab", H, Q, Q) + np.einsum("ri,iab->rab", S, R)
     Ytk = St @ Q
+    fixed = (Yk, Ykk, Ytk)
     if ground:
-        ta = -Yk[1] / f[1]
-        tab = -(Ykk[1] + np.outer(Ytk[1], ta) + np.outer(ta, Ytk[1])
-                + f2[1] * np.outer(ta, ta)) / f[1]
+        ta, tab = ground_motion(fixed, f, f2)
     else:
         ta = np.array([ch.burn for ch in chains])
-        tab = _tensor({k: (("tau", v),) for k, v in tau2.items()}, {"tau": 0}, (1, nk, nk))[0]
-    dy = Yk + np.outer(f, ta)
-    d2y = (Ykk + np.einsum("ra,b->rab", Ytk, ta) + np.einsum("rb,a->rab", Ytk, ta)
-           + np.einsum("r,a,b->rab", f2, ta, ta) + np.einsum("r,ab->rab", f, tab))
+        tab = pair_tensor({k: (("tau", v),) for k, v in tau2.items()}, {"tau": 0},
+                          (1, nk, nk))[0]
+    dy, d2y = moved_end(fixed, (f, f2), ta, tab)
     row = {q: i for i, q in enumerate(wrt)}
     zero = np.zeros(nk)
     d_m0 = Q[row["m0"]] if "m0" in row else zero
@@ -189,7 +237,7 @@ def end_hessian(run: PreparedRun, case: Case, chains: Sequence[KeyChain],
     c = float(run.prm[I_C])
     start = np.array([ch.start for ch in chains])
     jac = end_rows(start + ta, y, dy, d_m0 - tau * d_c - c * ta)
-    hess = _second_rows(tab, y, dy, d2y, -(np.outer(d_c, ta) + np.outer(ta, d_c)) - c * tab)
+    hess = second_rows(tab, y, dy, d2y, -(np.outer(d_c, ta) + np.outer(ta, d_c)) - c * tab)
     if run.prm[I_MU]:  # a round earth: the orbit quantities' rows below (.orbit_rows)
         d_earth = np.array([Q[row[p]] if p in row else zero for p in EARTH_PARAMS])
         jac = with_orbit(jac, y, dy, run.prm, d_earth)
@@ -201,7 +249,30 @@ def end_hessian(run: PreparedRun, case: Case, chains: Sequence[KeyChain],
     return ground, jac, hess
 
 
-def _second_rows(d2t, y, dy, d2y, d2mass) -> np.ndarray:
+def ground_motion(fixed: tuple, f: np.ndarray, f2: np.ndarray) -> tuple:
+    """``(tau_a, tau_ab)``: the first and second derivatives of the time where the ground
+    ``z = 0`` ends a flight whose state at a fixed time has the derivatives ``fixed = (Y_a,
+    Y_ab, Y_ta)`` (module docstring), ``f``, ``f'`` the state's time derivatives there."""
+    Yk, Ykk, Ytk = fixed
+    ta = -Yk[1] / f[1]
+    tab = -(Ykk[1] + np.outer(Ytk[1], ta) + np.outer(ta, Ytk[1])
+            + f2[1] * np.outer(ta, ta)) / f[1]
+    return ta, tab
+
+
+def moved_end(fixed: tuple, rates: tuple, ta: np.ndarray, tab: np.ndarray) -> tuple:
+    """``(dy/dk_a, d^2y/dk_a dk_b)``: the total derivatives of the state at an end that
+    moves by ``ta``, ``tab`` (first, second derivatives) from its derivatives at a fixed time
+    ``fixed = (Y_a, Y_ab, Y_ta)`` and the state's time derivatives ``rates = (f, f')``
+    (module docstring)."""
+    (Yk, Ykk, Ytk), (f, f2) = fixed, rates
+    dy = Yk + np.outer(f, ta)
+    d2y = (Ykk + np.einsum("ra,b->rab", Ytk, ta) + np.einsum("rb,a->rab", Ytk, ta)
+           + np.einsum("r,a,b->rab", f2, ta, ta) + np.einsum("r,ab->rab", f, tab))
+    return dy, d2y
+
+
+def second_rows(d2t, y, dy, d2y, d2mass) -> np.ndarray:
     """The second derivatives of :data:`~.endpoint.QUANTITIES`: the end time's, the state's,
     the speed's and the path angle's (:func:`~.orbit_rows.speed_angle_second`), the mass's."""
     speed, gamma = speed_angle_second((y[2], y[3]), (dy[2], dy[3]), (d2y[2], d2y[3]))
