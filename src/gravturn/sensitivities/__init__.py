@@ -50,6 +50,7 @@ from .liftoff_arcs import liftoff_jacobian
 from .multiarc import arcs_jacobian
 from .reference import reference_arcs_jacobian
 from .second import end_hessian
+from .second_arcs import arcs_hessian
 from .stage_keys import STAGE_KEY_UNITS, flight_chain, unit_of
 from .orbit_rows import ORBIT_ROWS, with_orbit
 from .result import UNITS, SensitivityResult, quantities_of
@@ -320,17 +321,31 @@ def _second(case: Case, tol: float, keys: tuple, names: tuple):
             [EventPoint(GROUND_ROW, jac)] if ground else [], hess)
 
 
+def _second_arcs(case: Case, tol: float, keys: tuple, names: tuple):
+    """``(units, end row, jacobian, event points, hessian)`` of the end of a flight of
+    several arcs (method III, stages of constant engines and coasts, no events:
+    :mod:`.second_arcs`), the Hessian read-only."""
+    arcs = plan(case)
+    names = tuple(f"stage.1.{n[8:]}" if n.startswith("vehicle.") else n for n in names)
+    chain = flight_chain(case, names, arcs, key_table(case))
+    ground, jac, hess = arcs_hessian(case, arcs, chain, names, tol, _STEPS)
+    hess.flags.writeable = False
+    return (tuple(unit_of(n, LAUNCH_UNITS) for n in names), GROUND_ROW if ground else -1, jac,
+            [EventPoint(GROUND_ROW, jac)] if ground else [], hess)
+
+
 def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
-    """``order`` 1 or 2 (second derivatives: method III on one stage, no events), or an
-    InputError."""
+    """``order`` 1 or 2 (second derivatives: method III on stages of constant engines,
+    coasts allowed, no events), or an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
-    if order == 2 and (method != "III" or not case.single_stage or events
-                       or case.layered_air or case.launch.mode != "regular"):
+    if order == 2 and (method != "III" or events or case.layered_air
+                       or case.launch.mode != "regular"
+                       or any(st.schedule or st.pitch for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
-                         "method III on one stage of a constant engine, no coast, no events, "
-                         "the flat or a round earth, the exponential atmosphere without an "
-                         "exit area, a regular start)")
+                         "method III on stages of constant engines, coasts allowed, no "
+                         "schedule or pitch program, no events, the flat or a round earth, "
+                         "the exponential atmosphere without an exit area, a regular start)")
     return int(order)
 
 
@@ -346,8 +361,9 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
     second-order flight gives the first derivatives too) or the plan's arcs (either method)."""
     method, tol, order = how
     keys, names = wrt
-    if order == 2:  # (one stage, no events: _check_order)
-        return _second(case, tol, keys, names)
+    if order == 2:  # (constant stages, no events: _check_order)
+        return _second(case, tol, keys, names) if case.single_stage else \
+            _second_arcs(case, tol, keys, names)
     return _first(case, method, tol, wrt, events) + (None,)
 
 

@@ -1,0 +1,173 @@
+"""Second derivatives of the end of a flight of several arcs (stages of constant engines and
+the coasts between them; ``gt.sensitivity(..., order=2)``): the one stage's second-order
+flight (:mod:`.second`) arc after arc, composed at second order as :mod:`.multiarc` composes
+the first derivatives.
+
+Each arc ``k`` of the plan is flown in its local time ``s`` by the second-order variational
+kernel of method III (either earth) with respect to ``q``: the parameters some key moves on
+some arc (the union, one compiled kernel for every arc) and the initial values ``z, u, w``
+(``x`` enters no right-hand side: ``dy/dx0 = e_x``, its second derivatives 0, added by hand).
+The arc is autonomous in ``s``, so its end ``y(s_k; y_k, q_k)`` is a function of the keys
+through its start state ``y_k``, its parameters ``q_k`` and its length ``s_k`` only; with
+``Q = dq/dk`` (the parameters' rows: the chain's, :class:`~.stage_keys.ArcChain`; the
+initial values': the incoming total ``dy_k/dk``) and ``R = d^2q/dk dk`` (the parameters':
+the packing's products on that arc's stage, :func:`arc_pairs`; the initial values': the
+incoming ``d^2y_k/dk dk``), the one stage's formulas give the arc end's total first and
+second derivatives (:func:`~.second.moved_end`), with ``s_k``'s own: a burn's ``m_p/c``
+(``s_cc = 2 m_p/c^3``, ``s_{c m_p} = -1/c^2``), a coast's ``coast_time`` (linear), or the
+ground's implicit ones (:func:`~.second.ground_motion`).  Those are the next arc's incoming
+derivatives; the end time is ``t0 + sum s_k`` (so are its derivatives), the mass of the last
+arc ``m0_k - c_k s`` (``d^2m = -(c_a s_b + c_b s_a) - c s_ab``, ``m0_k`` and ``c_k``
+linear in the keys).
+"""
+
+from __future__ import annotations
+
+from typing import NamedTuple, Sequence
+
+import numpy as np
+
+from ..layout import I_C, I_MU, I_OM, I_RAD, I_T0
+from ..model import Case
+from ..series import continuation as cont
+from ..series import variables as var
+from ..series.formulations import ROUND
+from .endpoint import end_rows
+from .event_sensitivity import event_table
+from .multiarc import kernel_wrt
+from .orbit_rows import EARTH_PARAMS, orbit_block2, with_orbit
+from .second import (body_pairs, burn_pairs, end_rates, fly_second, ground_motion, indexed,
+                     launch_pairs, moved_end, pair_tensor, second_rows)
+from .stage_keys import PARAMS, FlightChain
+
+__all__ = ["arc_pairs", "arcs_hessian"]
+
+_STATE = ("x", "z", "u", "w")
+
+
+class _Moving(NamedTuple):
+    """The state at an arc's start and its total derivatives (first ``dy``, 4 x k; second
+    ``d2y``, 4 x k x k), and those of the time since launch there (``dt``, ``d2t``)."""
+
+    y: np.ndarray
+    dy: np.ndarray
+    d2y: np.ndarray
+    dt: np.ndarray
+    d2t: np.ndarray
+
+
+def arc_pairs(case: Case, arc, names: Sequence[str]) -> tuple[dict, dict]:
+    """The second derivatives of the packed parameters of the planned ``arc`` of ``case``
+    (:func:`gravturn.flight.plan`: a constant burn or a coast) with respect to pairs of the
+    canonical keys ``names`` -- ``{(a, b): ((parameter, value), ...)}``, :func:`~.second.
+    body_pairs` of the arc's stage (a coast's body: its ``coast_*`` value where given, else
+    the stage's) -- and of its length, ``{(a, b): value}`` (a burn's ``m_p/c``; a coast's
+    length is linear in its key)."""
+    st, p = case.stages[arc.stage], f"stage.{arc.stage + 1}."
+    v = st.vehicle
+    if arc.kind == "burn":
+        keys = {q: (p + n,) for q, n in _BODY.items()}
+        pairs = body_pairs(keys, (v.cd, v.cl), (v.alpha_deg, v.eps_deg))
+        return indexed(pairs, names), indexed(burn_pairs(p, v), names)
+    c = st.coast_aerodynamics()
+    own = {"area": st.coast_area, "cd": st.coast_cd, "cl": st.coast_cl,
+           "alpha_deg": st.coast_alpha_deg}
+    keys = {q: (p + "coast_" + n,) + ((p + n,) if own[n] is None else ())
+            for q, n in _BODY.items() if n != "eps_deg"}
+    keys["eps"] = (p + "eps_deg",)
+    pairs = body_pairs(keys, (c["cd"], c["cl"]), (c["alpha_deg"], c["eps_deg"]))
+    return indexed(pairs, names), {}
+
+
+#: The body quantities of :func:`~.second.body_pairs` and the stage keys that give them.
+_BODY = {"area": "area", "cd": "cd", "cl": "cl", "alpha": "alpha_deg", "eps": "eps_deg"}
+
+
+def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence[str],
+                 tol: float, max_steps: int) -> tuple[bool, np.ndarray, np.ndarray]:
+    """The end of the flight of the planned ``arcs`` of ``case`` (constant burns and coasts,
+    a regular start, the exponential atmosphere) flown by method III's second-order kernel at
+    ``tol`` within ``max_steps`` steps, and the total first and second derivatives of its end
+    quantities with respect to the canonical keys ``names`` of ``chain`` (module docstring).
+
+    Returns
+    -------
+    ground : bool
+        The flight ended on the ground (else at the end of its last arc).
+    jacobian : ndarray, shape (nq, nk)
+        :data:`~.endpoint.QUANTITIES`, on a round earth and the orbit's
+        (:data:`~.orbit_rows.ORBIT_ROWS`).
+    hessian : ndarray, shape (nq, nk, nk)
+        ``hessian[q, a, b] = d^2 quantity / dk_a dk_b`` (symmetric in ``a, b``).
+    """
+    nk = len(names)
+    params = tuple(q for q in kernel_wrt(chain) if q not in _STATE)
+    wrt = params + _STATE[1:]
+    la = case.launch
+    d2y0 = pair_tensor(indexed(launch_pairs(la), names), {q: i for i, q in enumerate(_STATE)},
+                       (4, nk, nk))  # (a regular start: speed > 0)
+    at = _Moving(np.array([la.x0, la.z0, la.u0, la.w0], dtype=float), chain.y0.copy(), d2y0,
+                 chain.start.copy(), np.zeros((nk, nk)))
+    order, left = cont.order_for_tol(tol), max_steps
+    for k, (arc, ac) in enumerate(zip(arcs, chain.arcs)):
+        job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], tol, order, left,
+                            var.floors(cont.METHOD_III, arc.prm), 8, k == 0)
+        code = ROUND if arc.prm[I_MU] else cont.METHOD_III
+        flown = fly_second(code, order, (at.y, arc.prm, job, event_table((), arc.prm)), wrt)
+        left -= flown[5]
+        ground, s, end, last = _arc_end((code, order, arc.prm), flown, (params, wrt), ac,
+                                        (at, arc_pairs(case, arc, names)))
+        if ground or k == len(arcs) - 1:
+            jac, hess = _end_rows(arc.prm, ac, s, end, last)
+            if ground:  # (on the ground the altitude stays 0: to rounding, exactly)
+                hess[2] = 0.0
+            return ground, jac, hess
+        at = end
+    raise AssertionError("a flight plan has at least one arc")  # pragma: no cover
+
+
+def _arc_end(how: tuple, flown: tuple, quantities: tuple, ac, start: tuple) -> tuple:
+    """The end of one arc flown by ``how = (code, order, prm)`` (``flown``: its
+    :func:`~.second.fly_second`) with respect to ``quantities = (params, wrt)``, its chain
+    ``ac`` and ``start = (the incoming _Moving, its arc_pairs)``: ``(ground, s, the _Moving
+    at its end, (ds, d2s))``, ``s`` its length, ``ds``, ``d2s`` their derivatives."""
+    (params, wrt), (at, (internal, length2)) = quantities, start
+    ground, s, Y1, S, H, _ = flown
+    f, f2, St = end_rates(how, wrt, s, Y1)
+    nk = at.dy.shape[1]
+    Q = np.vstack([ac.params[[PARAMS.index(p) for p in params]].reshape(len(params), nk),
+                   at.dy[1:]])
+    R = np.concatenate([pair_tensor(internal, {p: i for i, p in enumerate(params)},
+                                    (len(params), nk, nk)), at.d2y[1:]])
+    Yk = S @ Q
+    Ykk = np.einsum("rij,ia,jb->rab", H, Q, Q) + np.einsum("ri,iab->rab", S, R)
+    Yk[0] += at.dy[0]  # (x enters no right-hand side: dy/dx0 = e_x, d2y/dx0 dq = 0)
+    Ykk[0] += at.d2y[0]
+    fixed = (Yk, Ykk, St @ Q)
+    if ground:
+        ds, d2s = ground_motion(fixed, f, f2)
+    else:
+        ds = ac.length
+        d2s = pair_tensor({ab: (("s", v),) for ab, v in length2.items()}, {"s": 0},
+                          (1, nk, nk))[0]
+    dy, d2y = moved_end(fixed, (f, f2), ds, d2s)
+    end = _Moving(Y1[:4].copy(), dy, d2y, at.dt + ds, at.d2t + d2s)
+    return ground, s, end, (ds, d2s)
+
+
+def _end_rows(prm: np.ndarray, ac, s: float, end: _Moving, last: tuple) -> tuple:
+    """``(jacobian, hessian)`` of the end quantities at the end ``end`` of the last arc
+    (packed parameters ``prm``, chain ``ac``, flown for ``s``; ``last = (ds, d2s)``: its
+    length's motion): the time's, the state's, the speed's and path angle's, the mass's
+    ``m0 - c s``, on a round earth the orbit quantities' below."""
+    ds, d2s = last
+    d_c, c = ac.params[PARAMS.index("c")], float(prm[I_C])
+    jac = end_rows(end.dt, end.y, end.dy, ac.params[PARAMS.index("m0")] - s * d_c - c * ds)
+    hess = second_rows(end.d2t, end.y, end.dy, end.d2y,
+                       -(np.outer(d_c, ds) + np.outer(ds, d_c)) - c * d2s)
+    if prm[I_MU]:  # a round earth: the orbit quantities' rows below (.orbit_rows)
+        d_earth = ac.params[[PARAMS.index(p) for p in EARTH_PARAMS]]
+        jac = with_orbit(jac, end.y, end.dy, prm, d_earth)
+        earth = (float(prm[I_MU]), float(prm[I_RAD]), float(prm[I_OM]))
+        hess = np.concatenate([hess, orbit_block2(end.y, end.dy, end.d2y, earth, d_earth)])
+    return jac, 0.5 * (hess + hess.transpose(0, 2, 1))  # (sums in two orders)
