@@ -71,7 +71,9 @@ _ABOUT = {
         "stage's), in the key's own unit (per degree for *_deg keys), then the same at each "
         "recorded event (--event or the case's [[event]] tables; method III); total "
         "derivatives: the end moves with the burn times, the coasts or the impact or event "
-        "time.  --order 2 adds the second derivatives (one stage).", ""),
+        "time.  --order 2 adds the second derivatives (method III: stages of constant "
+        "engines and their coasts, a regular start, the exponential atmosphere, no events).",
+        ""),
 }
 
 
@@ -325,7 +327,8 @@ def _add_sweep_points(p: argparse.ArgumentParser) -> None:
                         "sensitivities (gt.covariance) instead of sampling; no --samples")
     p.add_argument("--order", type=int, default=1, choices=(1, 2),
                    help="with --linear: 2 adds the second-order terms (the mean's bias, the "
-                        "covariance's quadratic part; method III, one stage)")
+                        "covariance's quadratic part; method III, constant stages and "
+                        "coasts)")
 
 
 def _add_sweep_execution(p: argparse.ArgumentParser) -> None:
@@ -356,7 +359,8 @@ def _add_sensitivity(sub) -> None:
                    help="III (the variational equations in its series kernel, default) or "
                         "numeric (the same equations integrated by DOP853)")
     p.add_argument("--order", type=int, default=1, choices=(1, 2),
-                   help="2: the second derivatives too (method III, one stage)")
+                   help="2: the second derivatives too (method III, constant stages and "
+                        "coasts, a regular start)")
     _add_tol(p)
     _add_event_args(p)
     _add_json(p, "print the result as one JSON object (gt.rerun runs it again)")

@@ -11,7 +11,7 @@ The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's
 :mod:`.liftoff_keys` and :mod:`.liftoff_arcs` (the same from a launch rail or a vertical rise
 and kick: the constrained phase, its moving end and the saltation into free flight),
 :mod:`.stage_keys` and :mod:`.multiarc` (the same for a flight of several arcs: stages and
-coasts), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
+coasts), :mod:`.second` and :mod:`.second_arcs` (``order=2``: one stage, several arcs), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
 and the numeric reference on the flat or the round, rotating earth in the exponential
 atmosphere (method III also in the 1976 standard atmosphere and with thrust against ambient
@@ -151,9 +151,9 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
     order : {1, 2}
-        2: the second derivatives of the end too (``.d2``, ``.hessian``), by the second-order
-        variational equations in method III's kernel (one stage, the flat or a round earth
-        -- there the orbit quantities' too --, a regular start, no events: :mod:`.second`).
+        2: the second derivatives too (``.d2``, ``.hessian``; method III: stages of constant
+        engines and coasts, :mod:`.second_arcs`, either earth -- the orbit rows too --, the
+        exponential air without exit areas, a regular start, no events).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -357,8 +357,9 @@ _END_STATUS = {-1: Status.BURNOUT, GROUND_ROW: Status.GROUND_IMPACT, 2: Status.E
 def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
     """``(units, end row, jacobian, event points, hessian or None)`` of the flight of
     ``case`` with ``events``, ``how = (method, tol, order)``, and the keys ``wrt = (keys,
-    canonical names)``: one stage (method III or the numeric reference; order 2: the
-    second-order flight gives the first derivatives too) or the plan's arcs (either method)."""
+    canonical names)``: one stage (method III or the numeric reference) or the plan's arcs
+    (either method); order 2: the second-order flight of the one stage or of the arcs gives
+    the first derivatives too."""
     method, tol, order = how
     keys, names = wrt
     if order == 2:  # (constant stages, no events: _check_order)

@@ -178,7 +178,9 @@ def covariance(case, dispersions: Mapping[str, Any] | Sequence[tuple[str, Any]],
         "launch.gamma_deg": ("uniform", 79.5, 80.5)}`` (independent inputs).
     order : {1, 2}
         First-order (linear) propagation, or with the second derivatives (method III on one
-        stage): the mean's bias and the covariance's second-order term (module docstring).
+        stage or on stages of constant engines and their coasts, :func:`gravturn.sensitivity`
+        ``order=2``): the mean's bias and the covariance's second-order term (module
+        docstring).
     method, tol
         As in :func:`gravturn.sensitivity`.
 
