@@ -17,7 +17,8 @@ off the first-order kernel's coefficients at the end); the burn time ``tau = m_p
 ``tau_cc = 2 m_p/c^3``, ``tau_{c m_p} = -1/c^2``; at the ground, ``z(tau) = 0`` differentiated
 twice gives ``tau_ab = -(Y_ab + Y_ta tau_b + Y_tb tau_a + f' tau_a tau_b)_z / f_z``.  The
 speed, the path angle and the mass follow by the chain rule of their formulas
-(docs/theory.md, "Second derivatives").
+(docs/theory.md, "Second derivatives").  The functions below serve one arc of a flight of
+several too (:mod:`.second_arcs`).
 """
 
 from __future__ import annotations
