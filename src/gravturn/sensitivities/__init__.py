@@ -12,7 +12,7 @@ The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's
 and kick: the constrained phase, its moving end and the saltation into free flight),
 :mod:`.rest_arcs` (the same from rest along gamma*: the rest segment's coefficients by jets),
 :mod:`.stage_keys` and :mod:`.multiarc` (the same for a flight of several arcs: stages and
-coasts), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
+coasts), :mod:`.second` and :mod:`.second_arcs` (``order=2``: one stage, several arcs), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
 and the numeric reference on the flat or the round, rotating earth in the exponential
 atmosphere and the 1976 standard one, with thrust against ambient pressure (an exit area;
@@ -57,6 +57,7 @@ from .multiarc import arcs_jacobian
 from .reference import reference_arcs_jacobian
 from .rest_arcs import rest_jacobian
 from .second import end_hessian
+from .second_arcs import arcs_hessian
 from .stage_keys import STAGE_KEY_UNITS, flight_chain, unit_of
 from .orbit_rows import ORBIT_ROWS, with_orbit
 from .result import UNITS, SensitivityResult, quantities_of
@@ -151,9 +152,9 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
     order : {1, 2}
-        2: the second derivatives of the end too (``.d2``, ``.hessian``), by the second-order
-        variational equations in method III's kernel (one stage, the flat or a round earth
-        -- there the orbit quantities' too --, a regular start, no events: :mod:`.second`).
+        2: the second derivatives too (``.d2``, ``.hessian``; method III: stages of constant
+        engines and coasts, :mod:`.second_arcs`, either earth -- the orbit rows too --, the
+        exponential air without exit areas, a regular start, no events).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -318,17 +319,31 @@ def _second(case: Case, tol: float, keys: tuple, names: tuple):
             [EventPoint(GROUND_ROW, jac)] if ground else [], hess)
 
 
+def _second_arcs(case: Case, tol: float, keys: tuple, names: tuple):
+    """``(units, end row, jacobian, event points, hessian)`` of the end of a flight of
+    several arcs (method III, stages of constant engines and coasts, no events:
+    :mod:`.second_arcs`), the Hessian read-only."""
+    arcs = plan(case)
+    names = tuple(f"stage.1.{n[8:]}" if n.startswith("vehicle.") else n for n in names)
+    chain = flight_chain(case, names, arcs, key_table(case))
+    ground, jac, hess = arcs_hessian(case, arcs, chain, names, tol, _STEPS)
+    hess.flags.writeable = False
+    return (tuple(unit_of(n, LAUNCH_UNITS) for n in names), GROUND_ROW if ground else -1, jac,
+            [EventPoint(GROUND_ROW, jac)] if ground else [], hess)
+
+
 def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
-    """``order`` 1 or 2 (second derivatives: method III on one stage, no events), or an
-    InputError."""
+    """``order`` 1 or 2 (second derivatives: method III on stages of constant engines,
+    coasts allowed, no events), or an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
-    if order == 2 and (method != "III" or not case.single_stage or events
-                       or case.layered_air or case.launch.mode != "regular"):
+    if order == 2 and (method != "III" or events or case.layered_air
+                       or case.launch.mode != "regular"
+                       or any(st.schedule or st.pitch for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
-                         "method III on one stage of a constant engine, no coast, no events, "
-                         "the flat or a round earth, the exponential atmosphere without an "
-                         "exit area, a regular start)")
+                         "method III on stages of constant engines, coasts allowed, no "
+                         "schedule or pitch program, no events, the flat or a round earth, "
+                         "the exponential atmosphere without an exit area, a regular start)")
     return int(order)
 
 
@@ -340,12 +355,14 @@ _END_STATUS = {-1: Status.BURNOUT, GROUND_ROW: Status.GROUND_IMPACT, 2: Status.E
 def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
     """``(units, end row, jacobian, event points, hessian or None)`` of the flight of
     ``case`` with ``events``, ``how = (method, tol, order)``, and the keys ``wrt = (keys,
-    canonical names)``: one stage (method III or the numeric reference; order 2: the
-    second-order flight gives the first derivatives too) or the plan's arcs (either method)."""
+    canonical names)``: one stage (method III or the numeric reference) or the plan's arcs
+    (either method); order 2: the second-order flight of the one stage or of the arcs gives
+    the first derivatives too."""
     method, tol, order = how
     keys, names = wrt
-    if order == 2:  # (one stage, no events: _check_order)
-        return _second(case, tol, keys, names)
+    if order == 2:  # (constant stages, no events: _check_order)
+        return _second(case, tol, keys, names) if case.single_stage else \
+            _second_arcs(case, tol, keys, names)
     return _first(case, method, tol, wrt, events) + (None,)
 
 
