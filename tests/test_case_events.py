@@ -11,7 +11,8 @@ from scipy.integrate import solve_ivp
 
 import gravturn as gt
 from gravturn.cli import main
-from gravturn.dynamics import pack, rhs
+from gravturn.dynamics import pack
+from eq1_truth import rhs
 
 PAPER = gt.preset("paper-regular")
 EVENTS = """
@@ -73,7 +74,7 @@ def test_event_not_a_table_array():
 
 def _truth_crossing(case: gt.Case, g, t_hi: float) -> float:
     """Time where g(y) crosses 0 along an independent DOP853 integration of the equations of
-    motion (gravturn.dynamics.rhs)."""
+    motion (eq1_truth.rhs (eq (1) by hand))."""
     prm = pack(case)
     la = case.launch
 

@@ -3,7 +3,7 @@ coast_alpha_deg; by default a coast flies with the burned-out stage's area, cd, 
 vehicle table's alpha_deg.
 
 Truth: the coast integrated by scipy's DOP853 (rtol 1e-13) from the stage's burn-out state, with
-the equations of motion (gravturn.dynamics.rhs) and the coast's parameters packed here."""
+the equations of motion (eq1_truth.rhs (eq (1) by hand)) and the coast's parameters packed here."""
 
 from __future__ import annotations
 
@@ -14,7 +14,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 import gravturn as gt
-from gravturn.dynamics import Aerodynamics, ArcEngine, pack_arc, rhs
+from gravturn.dynamics import Aerodynamics, ArcEngine, pack_arc
+from eq1_truth import rhs
 from gravturn.errors import InputError
 
 ROOT = Path(__file__).resolve().parent.parent

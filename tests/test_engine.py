@@ -5,7 +5,7 @@ LLVM kernels generated from them, against independent truth.
   right-hand side (Lie derivatives), exact rational arithmetic, orders 0..6;
 - mpmath: the same recurrences at 50 digits, orders 0..25, the series summed at a step inside
   its radius (what an integrator uses);
-- eq (1) as written in gravturn.series.formulations against gravturn.dynamics.rhs; the lane
+- eq (1) as written in gravturn.series.formulations against eq1_truth.rhs (eq (1) by hand); the lane
   form against the scalar one.
 """
 
@@ -117,8 +117,8 @@ def test_high_orders_against_mpmath(which):
 
 
 def test_rhs_written_once_equals_the_kernel_rhs():
-    """The expression of eq (1) evaluates to gravturn.dynamics.rhs."""
-    from gravturn.dynamics import rhs
+    """The expression of eq (1) evaluates to eq1_truth.rhs (eq (1) by hand)."""
+    from eq1_truth import rhs
     prm_full, p, y = _case_iii()
     system = method_iii()
     vals = dict(zip(system.state, y)) | dict(zip(system.params, p))

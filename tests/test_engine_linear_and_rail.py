@@ -1,7 +1,7 @@
 """The kernels of method III on an arc of a linear schedule (code VARYING) and of the rail,
 generated from gravturn.series.formulations and served by gravturn.series.kernels: their
-equations against the independent right-hand sides (gravturn.dynamics.rhs with engine_at, the
-scipy reference's rail), their coefficients against sympy and against the recurrences at 50
+equations against the independent right-hand sides (eq1_truth.rhs, eq (1) by hand, with
+engine_at, and eq1_truth's rail), their coefficients against sympy and against the recurrences at 50
 digits, and the kernel contract (the state rows, the speed row the event functions read)."""
 
 from __future__ import annotations
@@ -66,10 +66,11 @@ def test_both_are_served_by_the_engine():
     assert cont.VARYING == VARYING
 
 
-def test_linear_schedule_equations_are_the_dynamics_rhs():
-    """Eq (1) as written in method_iii_linear evaluates to gravturn.dynamics.rhs, which forms
-    T, A, B and the angles at t by engine_at (an independent hand-written kernel)."""
-    from gravturn.dynamics import rhs
+def test_linear_schedule_equations_are_the_hand_written_eq1():
+    """Eq (1) as written in method_iii_linear evaluates to eq1_truth.rhs (eq (1) by hand),
+    which forms T, A, B and the angles at t by engine_at (an independent hand-written
+    kernel)."""
+    from eq1_truth import rhs
     prm, y = _linear_arc()
     system = method_iii_linear()
     vals = dict(zip(system.state, y)) | {n: prm[s] for n, s in zip(system.params, system.slots)}
@@ -81,8 +82,8 @@ def test_linear_schedule_equations_are_the_dynamics_rhs():
 
 def test_rail_equations_are_the_reference_rail():
     """The rail as written in formulations.rail against the scipy reference's right-hand side
-    (gravturn._reference.make_rail_rhs)."""
-    from gravturn._reference import make_rail_rhs
+    (tests/eq1_truth.make_rail_rhs)."""
+    from eq1_truth import make_rail_rhs
     prm, y = _rail_arc()
     system = rail()
     vals = dict(zip(system.state, y)) | {n: prm[s] for n, s in zip(system.params, system.slots)}

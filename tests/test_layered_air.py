@@ -16,14 +16,15 @@ import pytest
 
 import gravturn as gt
 from gravturn.caseio import case_from_dict, case_to_dict, dumps_toml
-from gravturn.dynamics import I_ATM, Aerodynamics, ArcEngine, pack_arc, rhs
+from gravturn.dynamics import I_ATM, Aerodynamics, ArcEngine, pack_arc
+from eq1_truth import rhs
 from gravturn.layout import EV_COLUMNS
 from gravturn.series.layer_switch import set_layer
 from gravturn.engine.expr import evaluate
 from gravturn.errors import InputError
 from gravturn.model.atmosphere import US76_LAYERS, US76_TOP, layer_index, us76
 from gravturn.series.formulations import AIR_CODES, FORMULATIONS, RAIL
-from gravturn._reference import make_rail_rhs
+from eq1_truth import make_rail_rhs
 from gravturn.flight.launch import rail_prm
 
 OMEGA = 7.2921159e-5

@@ -1,6 +1,7 @@
 """gt.propagate: any start state, forward or backward, with the case's stages; and the
 ``gravturn propagate`` command.  The truth is an independent DOP853 integration (rtol 1e-13)
-of gravturn.dynamics.rhs over the flight plan's arcs, built here from the case's own numbers."""
+of eq1_truth.rhs (eq (1) by hand) over the flight plan's arcs, built here from the case's
+own numbers."""
 
 from __future__ import annotations
 
@@ -13,7 +14,8 @@ from scipy.integrate import solve_ivp
 
 import gravturn as gt
 from gravturn.cli import main
-from gravturn.dynamics import Aerodynamics, ArcEngine, pack_arc, rhs
+from gravturn.dynamics import Aerodynamics, ArcEngine, pack_arc
+from eq1_truth import rhs
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "examples"
 PAPER = gt.preset("paper-regular")

@@ -14,10 +14,11 @@ from scipy.integrate import solve_ivp
 
 import gravturn as gt
 from gravturn.caseio import case_from_dict, case_to_dict, dumps_toml
-from gravturn.dynamics import Aerodynamics, ArcEngine, pack_arc, rhs
+from gravturn.dynamics import Aerodynamics, ArcEngine, pack_arc
+from eq1_truth import rhs
 from gravturn.engine.expr import evaluate
 from gravturn.errors import InputError
-from gravturn._reference import make_rail_rhs
+from eq1_truth import make_rail_rhs
 from gravturn.flight.launch import rail_prm
 from gravturn.series.formulations import FORMULATIONS, ROUND, ROUND_RAIL, ROUND_VARYING
 from gravturn.sweeps.points import point_case
@@ -100,7 +101,7 @@ def test_round_earth_refuses_methods_i_ii_and_the_start_from_rest():
 
 @pytest.mark.parametrize("code", [ROUND, ROUND_VARYING])
 def test_formulation_equals_the_reference_rhs(code):
-    """The engine's round-earth formulation and dynamics.rhs agree to rounding at random
+    """The engine's round-earth formulation and tests/eq1_truth.rhs agree to rounding at random
     states, parameters and times (a linear schedule's rates for ROUND_VARYING)."""
     rng = np.random.default_rng(17)
     system = FORMULATIONS[code]()

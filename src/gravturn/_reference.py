@@ -1,6 +1,9 @@
 """The numerical reference: eq (1) integrated by scipy's DOP853, behind one private facade.
 
-Used as ``method="numeric"`` and as the independent check of the series methods.  Events are
+Used as ``method="numeric"`` and as the check of the series methods by another integrator:
+its right-hand side is generated from the same formulations as the series kernels (the order-1
+coefficients of the arc's kernel, :func:`make_rhs`), so it checks the series and the step
+control, not the equations (the tests hold those against eq (1) written by hand).  Events are
 scipy event functions built by :mod:`gravturn.events` (ground impact, speed zero, the user's).
 """
 
@@ -33,68 +36,16 @@ class ReferenceResult:
     t_events: list
 
 
-def make_rhs(prm: np.ndarray):
-    """Eq (1) as a scipy right-hand side of the arc with packed parameters ``prm``: the one
-    right-hand side of the package, :func:`gravturn.dynamics.rhs` (a compiled kernel; the
-    engine and attitude constant, or at ``t`` on an arc of a linear schedule)."""
-    from .dynamics import rhs
-    p = np.ascontiguousarray(prm, dtype=np.float64)
-
-    def f(t: float, y: np.ndarray) -> np.ndarray:
-        out = np.empty(4)
-        rhs(t, y, p, out)
-        return out
-    return f
-
-
-def make_rail_rhs(prm: np.ndarray):
-    """Constrained motion along e(gamma0) = (prm[RCOS], prm[RSIN]): the rate of the speed is the
-    component along the rail of eq (1) with vhat = e(gamma0)."""
-    from .dynamics import I_MU, I_RCOS, I_RSIN
-    T, c, m0, t0, kA, A, B, ca, sa, g, ell, z0 = (float(prm[i]) for i in range(12))
-    cr, sr = float(prm[I_RCOS]), float(prm[I_RSIN])
-    air = _air(prm)
-    if prm[I_MU] != 0.0:
-        return _round_rail_rhs(prm)
-
-    def f(t: float, y: np.ndarray) -> np.ndarray:
-        v = y[2] * cr + y[3] * sr
-        m = m0 - c * (t - t0)
-        ratio, loss = air(y[1])
-        a = ((T - loss) * ca - kA * ratio * A * v * v) / m - g * sr
-        return np.array([v * cr, v * sr, a * cr, a * sr])
-    return f
-
-
-def _air(prm: np.ndarray):
-    """``z -> (density ratio, thrust lost to ambient pressure)`` of an arc: eq (4b) and none,
-    or the layered atmosphere's (:func:`gravturn.dynamics.air_ratios`)."""
-    from .dynamics import I_ATM, air_ratios
-    z0, ell = float(prm[11]), float(prm[10])
-    if prm[I_ATM] == 0.0:
-        return lambda z: (math.exp(-(z - z0) / ell), 0.0)
-    p = np.ascontiguousarray(prm, dtype=np.float64)
-    return lambda z: air_ratios(float(z), p)
-
-
-def _round_rail_rhs(prm: np.ndarray):
-    """The rail on a round earth (:func:`gravturn.series.formulations.rail`): the along-rail
-    rate takes gravity and the centrifugal term, ``x' = u R/r``."""
-    from .dynamics import I_MU, I_OM, I_RAD, I_RCOS, I_RSIN
-    T, c, m0, t0, kA, A, B, ca, sa, g, ell, z0 = (float(prm[i]) for i in range(12))
-    cr, sr = float(prm[I_RCOS]), float(prm[I_RSIN])
-    mu, R, om = float(prm[I_MU]), float(prm[I_RAD]), float(prm[I_OM])
-    air = _air(prm)
-
-    def f(t: float, y: np.ndarray) -> np.ndarray:
-        v = y[2] * cr + y[3] * sr
-        r = R + y[1]
-        m = m0 - c * (t - t0)
-        ratio, loss = air(y[1])
-        a = ((T - loss) * ca - kA * ratio * A * v * v) / m \
-            + sr * (om * om * r - mu / (r * r))
-        return np.array([v * cr * (R / r), v * sr, a * cr, a * sr])
-    return f
+def make_rhs(prm: np.ndarray, rail: bool = False):
+    """Eq (1) as a scipy right-hand side ``f(s, y)`` of the arc with packed parameters
+    ``prm`` in its local time ``s`` (since ``prm``'s ``t0``): free flight, or on a launch rail
+    (``rail``: the motion along ``e(gamma0)``, the rate of the speed the component along it of
+    eq (1)).  Generated from the one definition of the equations, as every kernel is: the
+    order-1 coefficients of the arc's formulation
+    (:func:`gravturn.series.kernels.rate_function`)."""
+    from .series.job import METHOD_III, RAIL
+    from .series.kernels import rate_function
+    return rate_function(RAIL if rail else METHOD_III, prm)
 
 
 def rail_event(etype: int, level: float, direction: float, prm: np.ndarray):
@@ -126,7 +77,7 @@ def integrate_arc(prm: np.ndarray, *, t0: float, y0: np.ndarray, t_end: float, r
     ta = float(prm[3])
     loc = prm.copy()
     loc[3] = 0.0
-    f = make_rail_rhs(loc) if rail else make_rhs(loc)
+    f = make_rhs(loc, rail)
     ev = [_shifted(e, ta) for e in events] if events else None
     with np.errstate(all="ignore"):
         sol = solve_ivp(f, (t0 - ta, t_end - ta), np.asarray(y0, dtype=float), method="DOP853",

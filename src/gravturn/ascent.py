@@ -92,12 +92,23 @@ def _piece_grid(pc) -> np.ndarray:
     return np.append(ts, hi)
 
 
+def _without_forces(prm: np.ndarray) -> np.ndarray:
+    """A copy of the packed ``prm`` of an arc without thrust and air (its rate is gravity and
+    the round earth's frame terms alone), in the exponential atmosphere's slot layout."""
+    from .dynamics import I_ATM, I_DT, I_KA, I_PA, I_T, I_XA
+    p = np.array(prm, dtype=float)
+    p[[I_T, I_DT, I_KA, I_PA, I_XA, I_ATM]] = 0.0
+    return p
+
+
 def _piece_figures(case, pc) -> Callable[[np.ndarray], np.ndarray]:
     """``f(ts) -> (4, n)``: dynamic pressure (Pa), sensed acceleration magnitude and its axial
     component (m/s^2), Mach number (-inf without a speed of sound) on one piece at times
     ``ts`` (-inf where undefined)."""
     from .dynamics import (I_AL, I_ATM, I_DAL, I_GCOS, I_GSIN, I_RCOS, I_RSIN, I_T0,
-                           air_ratios, frame_terms, layered_prm, rhs)
+                           air_ratios, layered_prm)
+    from .series.job import METHOD_III, RAIL
+    from .series.kernels import rate
     prm = pc.prm
     # the density: rho_ref times the arc's density ratio (rho0, or 1 for the standard
     # atmosphere's layers, whose ratio is the density)
@@ -105,20 +116,10 @@ def _piece_figures(case, pc) -> Callable[[np.ndarray], np.ndarray]:
     layered = prm[I_ATM] == 2.0
     rho_ref = 1.0 if layered else env.rho0
     al0, dal, t_arc = float(prm[I_AL]), float(prm[I_DAL]), float(prm[I_T0])
-    if pc.rail:
-        from ._reference import make_rail_rhs
-        rail_rhs = make_rail_rhs(prm)
-        e_rest = (float(prm[I_RCOS]), float(prm[I_RSIN]))
-    else:
-        e_rest = (float(prm[I_GCOS]), float(prm[I_GSIN]))  # the start from rest: gamma*
-
-    def deriv(p, t, y, out):
-        """The time derivative with the parameters ``p`` (the piece's, or a sample's layer)."""
-        if pc.rail:
-            out[:] = (rail_rhs if p is prm else make_rail_rhs(p))(t, y)
-        else:
-            rhs(t, y, p, out)
-    out = np.empty(4)
+    code = RAIL if pc.rail else METHOD_III
+    e_rest = (float(prm[I_RCOS]), float(prm[I_RSIN])) if pc.rail else \
+        (float(prm[I_GCOS]), float(prm[I_GSIN]))  # (the rail's; the start from rest's gamma*)
+    unforced = _without_forces(prm)
 
     def f(ts: np.ndarray) -> np.ndarray:
         Y = pc.evaluate(ts)
@@ -133,10 +134,11 @@ def _piece_figures(case, pc) -> Callable[[np.ndarray], np.ndarray]:
                 y = np.array([y[0], y[1], 1e-150 * eu, 1e-150 * ew])
             # a series piece in the standard atmosphere crosses layers: each sample in its own
             p = layered_prm(prm, float(Y[i, 1]))
-            deriv(p, float(ts[i]), y, out)
-            # the sensed acceleration: dv/dt less gravity (and the round earth's frame terms)
-            fu, fw = frame_terms(y, prm)
-            au, aw = out[2] - fu, out[3] - fw
+            out = rate(code, float(ts[i]) - t_arc, y, p)
+            # the sensed acceleration: dv/dt less gravity and the round earth's frame terms
+            # (the free flight's rate with no thrust and no air)
+            frame = rate(METHOD_III, float(ts[i]) - t_arc, y, unforced)
+            au, aw = out[2] - frame[2], out[3] - frame[3]
             alpha = al0 + dal * (float(ts[i]) - t_arc)  # the arc's angle of attack at t
             ca, sa = math.cos(alpha), math.sin(alpha)
             res[0, i] = 0.5 * rho_ref * air_ratios(float(Y[i, 1]), p)[0] * v * v

@@ -1,6 +1,10 @@
-"""Equations of motion (1) as pure kernels, and the packing of a case into kernel parameters.
+"""The packing of a case into kernel parameters, and the model's pointwise quantities (mass,
+engine, air) as the kernels read them.
 
-The right-hand side in first-order form, for the state ``y = (x, z, u, w)``::
+The equations of motion (1) are written once, as the formulations of
+:mod:`gravturn.series.formulations`; every kernel and the numeric reference's right-hand side
+(:func:`gravturn.series.kernels.rate`) are generated from them.  In first-order form, for the
+state ``y = (x, z, u, w)``::
 
     m(t) = m0 - c (t - t0)                                             (2b)
     m du/dt = T [cos(ae) u - sin(ae) w]/v - k rho/rho0 v (A u + B w)
@@ -9,7 +13,7 @@ The right-hand side in first-order form, for the state ``y = (x, z, u, w)``::
 with ``ae = alpha + eps``, ``k = rho0 S / 2``, ``rho/rho0 = exp(-(z - z0)/ell)`` (4b), and
 ``A``, ``B`` the effective drag and lift coefficients of eq (3b) (see :mod:`gravturn.model`).
 On a round earth (``prm[I_MU]`` not 0) gravity and the terms of the rotating local frame
-replace ``- g`` (:func:`rhs_round`); with the layered atmosphere or an exit area
+replace ``- g``; with the layered atmosphere or an exit area
 (``prm[I_ATM]`` not 0) the layer's density replaces eq (4b) and the thrust loses ``p Ae``
 (:func:`air_ratios`, :mod:`gravturn.model.atmosphere`).
 """
@@ -30,7 +34,7 @@ from .series.layer_switch import set_layer
 
 __all__ = ["pack", "pack_arc", "ArcEngine", "Aerodynamics", "with_gamma_star",
            "layered_prm", "thrust_loss", "US76_TABLE",
-           "needs_air", "mass_of", "engine_at", "air_ratios", "rhs", "rhs_round", "frame_terms"]
+           "needs_air", "mass_of", "engine_at", "air_ratios"]
 
 # The slots of the packed parameter vector (gravturn.layout; re-exported here, where they are
 # filled)
@@ -296,53 +300,3 @@ def air_ratios(z, prm):
     lin = 1.0 + prm[I_LA] * dh
     e = math.exp(-(prm[I_K1] * dh) - prm[I_K2] * (z - prm[I_ZB]) + prm[I_ER] * math.log(lin))
     return prm[I_RB] * e, prm[I_PA] * (e * lin)
-
-
-@kernel
-def rhs(t, y, prm, out):
-    """Time derivative of ``y = (x, z, u, w)`` by eq (1), written into ``out``."""
-    u = y[2]
-    w = y[3]
-    v = math.sqrt(u * u + w * w)
-    s = t - prm[I_T0]
-    m = prm[I_M0] - (prm[I_C] + 0.5 * prm[I_DC] * s) * s
-    ratio, loss = air_ratios(y[1], prm)
-    k = prm[I_KA] * ratio * v
-    T, A, B, ca, sa = engine_at(prm, t)
-    T = T - loss
-    if prm[I_MU] != 0.0:  # the round earth, in its rotating local frame
-        rhs_round(y, prm, (T * (ca * u - sa * w) / v - k * (A * u + B * w)) / m,
-                  (T * (sa * u + ca * w) / v - k * (-B * u + A * w)) / m, out)
-        return
-    out[0] = u
-    out[1] = w
-    out[2] = (T * (ca * u - sa * w) / v - k * (A * u + B * w)) / m
-    out[3] = (T * (sa * u + ca * w) / v - k * (-B * u + A * w)) / m - prm[I_G]
-
-
-@kernel
-def frame_terms(y, prm):
-    """The accelerations of ``y = (x, z, u, w)`` that are not thrust and air, along the local
-    horizontal and vertical: ``(0, -g)`` on the flat earth; on a round one (``r = R + z``)
-    gravity and the terms of the rotating local frame, ``(-u w/r - 2 Om w,
-    u^2/r + 2 Om u + Om^2 r - mu/r^2)`` (docs/theory.md, "Round and rotating earth")."""
-    if prm[I_MU] == 0.0:
-        return 0.0, -prm[I_G]
-    u = y[2]
-    w = y[3]
-    om = prm[I_OM]
-    r = prm[I_RAD] + y[1]
-    return (-(u * w / r) - 2.0 * om * w,
-            u * u / r + 2.0 * om * u + om * om * r - prm[I_MU] / (r * r))
-
-
-@kernel
-def rhs_round(y, prm, fu, fw, out):
-    """The round earth's time derivative of ``y = (x, z, u, w)`` for the specific force
-    ``(fu, fw)`` of thrust and air along the local horizontal and vertical: ``x' = u R/r``,
-    ``(u', w') = (fu, fw) + frame_terms``."""
-    au, aw = frame_terms(y, prm)
-    out[0] = y[2] * (prm[I_RAD] / (prm[I_RAD] + y[1]))
-    out[1] = y[3]
-    out[2] = fu + au
-    out[3] = fw + aw

@@ -13,7 +13,9 @@ from functools import cached_property
 
 import numpy as np
 
-from ..dynamics import pack, rhs
+from ..dynamics import I_T0, pack
+from ..series.job import METHOD_III
+from ..series.kernels import rate
 from ..model import Case
 from ..series import continuation as cont
 from ..simulation import simulate
@@ -80,9 +82,8 @@ class ErrataInputs:
         t = RESIDUAL_TIME_S
         s = simulate(self.reg, "III", tol=1e-13)(t)
         y = np.array([s.x, s.z, s.u, s.w])
-        out = np.empty(4)
-        rhs(t, y, pack(self.reg), out)
-        return y, out[2:]
+        prm = pack(self.reg)
+        return y, rate(METHOD_III, t - float(prm[I_T0]), y, prm)[2:]
 
     @cached_property
     def series25(self) -> tuple[np.ndarray, np.ndarray, float]:

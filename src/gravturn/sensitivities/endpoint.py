@@ -17,12 +17,12 @@ from typing import Sequence
 
 import numpy as np
 
-from ..dynamics import rhs
 from ..errors import IntegrationError
 from ..layout import I_C
 from ..prepared import PreparedRun, fly_prepared
 from ..series import continuation as cont
 from ..series.formulations import method_iii
+from ..series.kernels import rate
 from ..series.tangents import end_rows as tangent_rows
 from .event_sensitivity import (GROUND_ROW, SPEED_ZERO_ROW, EventPoint, crossing_motion,
                                 crossings, event_table, on_surface, row_gradient)
@@ -141,8 +141,7 @@ def point_jacobian(t0: float, prm: np.ndarray, chains: Sequence[KeyChain], at: t
     :func:`key_motion` of ``chains``, if made already."""
     tau, y, dy = at
     burn, start, d_m0, d_c, d_earth = key_motion(chains) if motion is None else motion
-    f = np.empty(4)
-    rhs(t0 + tau, y, prm, f)
+    f = rate(cont.METHOD_III, tau, y, prm)
     dtau = burn if grad is None else crossing_motion(grad, dy, f)
     dy = on_surface(grad, dy + f[:, None] * dtau)
     rows = tangent_rows(start + dtau, y, dy, d_m0 - tau * d_c - float(prm[I_C]) * dtau)

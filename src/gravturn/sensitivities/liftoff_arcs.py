@@ -36,14 +36,14 @@ from typing import Any, Sequence
 import numpy as np
 
 from .. import events as ev
-from ..dynamics import I_RCOS, I_RSIN, I_RX, I_RZ, I_T0, layered_prm, rhs
+from ..dynamics import I_RCOS, I_RSIN, I_RX, I_RZ, I_T0, layered_prm
 from ..errors import InputError
 from ..flight import plan
 from ..flight.launch import Rail, Rise, liftoff_of, rail_prm, turned, until_text
 from ..flight.layers import arc_event_table
 from ..model import Case, cos_sin_deg
 from ..series import continuation as cont
-from ..series.kernels import arc_kernel_address, coefficients_by
+from ..series.kernels import arc_kernel_address, coefficients_by, rate
 from .endpoint import end_row
 from .event_sensitivity import LIFTOFF_NAMES, crossings
 from .keys import LAUNCH_UNITS, key_table
@@ -163,9 +163,8 @@ class LiftoffArcs(SeriesArcs):
         y, dy = end.y, end.dy + end.f[:, None] * ds
         if isinstance(self.form, Rise):
             y, dy = kick_map(y, dy, self.form.kick_deg, self.lift.d_kick_deg)
-        f = np.empty(4)
         prm = layered_prm(arc.prm, float(y[1]))  # (the standard atmosphere: the point's layer)
-        rhs(arc.prm[I_T0] + end.s, y, prm, f)
+        f = rate(cont.METHOD_III, end.s, y, prm)
         dy = dy - f[:, None] * ds  # (the saltation: the free flight's columns at fixed s)
         at, stop = self._at_liftoff(end.y, ArcPoint(self.row, end.s, y, dy, f, ds))
         if stop is not None:  # a terminal event crossed by the kick's turn

@@ -31,13 +31,13 @@ from typing import Any, Callable, NamedTuple, Sequence
 import numpy as np
 
 from .. import events as ev
-from ..dynamics import I_C, I_DC, I_T0, layered_prm, rhs
+from ..dynamics import I_C, I_DC, I_T0, layered_prm
 from ..flight.layers import arc_event_table
 from ..layout import I_ATM, I_VARY
 from ..model import Case
 from ..series import continuation as cont
 from ..series import warmup
-from ..series.kernels import arc_code, arc_kernel_address
+from ..series.kernels import arc_code, arc_kernel_address, rate
 from .endpoint import end_row, end_rows
 from .event_sensitivity import (EventPoint, crossing_motion, crossings, event_table,
                                 on_surface, row_gradient)
@@ -218,8 +218,7 @@ def _moved(a: ArcStart, at: ArcPoint, grad: np.ndarray | None):
     f = at.f
     if f is None:
         prm = layered_prm(prm, float(y[1]))  # (the standard atmosphere: the point's layer)
-        f = np.empty(4)
-        rhs(prm[I_T0] + s, y, prm, f)
+        f = rate(cont.METHOD_III, s, y, prm)
     ds = at.ds if at.ds is not None else \
         a.chain.length if grad is None else crossing_motion(grad, at.dy, f)
     dy = at.dy + f[:, None] * ds

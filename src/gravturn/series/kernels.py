@@ -44,7 +44,7 @@ __all__ = ["LANES", "NWORK", "call_coefficients", "call_lane_coefficients", "ker
            "arc_kernel_address", "second_variational_kernel_address", "coefficients_by",
            "lane_kernel_address", "variational_kernel_address", "method_coefficients",
            "compile_seconds", "VARYING", "column_kernel_address", "COLUMNS",
-           "arc_code"]
+           "arc_code", "rate", "rate_function"]
 
 #: Rows of the workspace ``W`` of a kernel (the most any needs: the start from rest's).
 NWORK = liftoff.NWORK_REST
@@ -298,6 +298,34 @@ def coefficients_by(kernel, s: float, y, order: int, prm, nrows: int) -> np.ndar
     _trampoline(kernel, float(s), np.ascontiguousarray(y, np.float64), int(order),
                 np.ascontiguousarray(prm, np.float64), C, W)
     return C[:nrows]
+
+
+def rate(code: int, s: float, y, prm) -> np.ndarray:
+    """The time derivative ``y'`` (4,) of the state ``y = (x, z, u, w)`` at the local time
+    ``s`` (since the arc's start, ``prm``'s ``t0``) of an arc of packed parameters ``prm``
+    flown by ``code`` (``METHOD_III``: free flight; ``RAIL``: on a launch rail): the order-1
+    coefficients of the arc's generated kernel, its schedule, earth and air read from
+    ``prm`` -- eq (1) from its one definition (:mod:`.formulations`), no right-hand side
+    written by hand.  In the standard atmosphere ``prm`` is in the layer of ``y``
+    (:func:`gravturn.dynamics.layered_prm`)."""
+    return coefficients_by(arc_kernel_address(code, 1, prm), s, y, 1, prm, 4)[:, 1].copy()
+
+
+def rate_function(code: int, prm):
+    """``f(s, y) -> y'``, :func:`rate` of the arc of ``prm`` flown by ``code`` as a scipy
+    right-hand side in its local time ``s`` (its arrays made once, the kernel at ``prm``'s own
+    copy)."""
+    addr = arc_kernel_address(code, 1, prm)
+    p = np.array(prm, dtype=np.float64)
+    y = np.zeros(4)
+    C = np.zeros((5, 2))
+    W = np.zeros((NWORK, 2))
+
+    def f(s: float, Y: np.ndarray) -> np.ndarray:
+        y[:] = Y
+        _trampoline(addr, float(s), y, 1, p, C, W)
+        return C[:4, 1].copy()
+    return f
 
 
 def variational_kernel_address(code: int, order: int, wrt: tuple[str, ...]):

@@ -21,7 +21,9 @@ from typing import Sequence
 
 import numpy as np
 
-from ..dynamics import layered_prm, rhs
+from ..dynamics import I_T0, layered_prm
+from ..series.job import METHOD_III
+from ..series.kernels import rate
 from ..errors import InputError, IntegrationError
 from ..methods import METHODS
 from ..model import Case
@@ -176,9 +178,7 @@ class ExactJacobian:
         y = np.asarray(y, dtype=float)
         # (a piece's parameters are in the layer its flight ended in: the point's layer)
         prm = layered_prm(where[0], float(y[1]))
-        f = np.empty(4)
-        rhs(t_cut, y, prm, f)
-        return f
+        return rate(METHOD_III, t_cut - float(prm[I_T0]), y, prm)
 
     def __call__(self, p: np.ndarray, r: np.ndarray) -> np.ndarray | None:
         if self.why:
