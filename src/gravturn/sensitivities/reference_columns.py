@@ -29,13 +29,13 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from .._reference import MIN_RTOL
-from ..dynamics import I_ATM, I_T0, rhs
+from ..dynamics import I_ATM
 from ..engine.llvm import SIGNATURE
 from ..errors import IntegrationError
 from ..flight.layers import LAYER_EVENTS, layer_stops, start_layer
 from ..series.formulations import FORMULATIONS
 from ..series.job import METHOD_III
-from ..series.kernels import arc_code, column_kernel_address
+from ..series.kernels import arc_code, column_kernel_address, rate
 from .multiarc import ArcEnd, ArcPoint, ArcStart, arc_seeds, tangent_prm
 from .reference_events import event_crossings, scipy_events
 from .tangent_flight import params_of, split, with_tangents
@@ -118,9 +118,7 @@ def _layers(prm: np.ndarray, y0: np.ndarray, length: float) -> tuple[bool, int]:
 def _saltation(prms: tuple, s: float, y: np.ndarray, S: np.ndarray) -> np.ndarray:
     """The columns ``S`` (4 x keys) across a layer boundary at local time ``s`` and state
     ``y``, from the parameters ``prms = (before, after)`` (module docstring)."""
-    f = [np.empty(4), np.empty(4)]
-    for p, out in zip(prms, f):
-        rhs(p[I_T0] + s, y, p, out)
+    f = [rate(METHOD_III, s, y, p) for p in prms]
     return S + np.outer(f[0] - f[1], -S[1] / f[0][1])
 
 
