@@ -17,7 +17,7 @@ from typing import Any, NamedTuple, Sequence
 import numpy as np
 
 from .. import events as ev
-from ..errors import InputError, IntegrationError
+from ..errors import IntegrationError
 from ..flight.launch import Rail, Rise
 from ..simulation import check_events
 from ..model import Event

@@ -29,7 +29,7 @@ from typing import Any, Callable, Sequence
 import numpy as np
 
 from .._reference import MIN_RTOL
-from ..dynamics import I_ATM
+from ..dynamics import I_ATM, I_T0
 from ..engine.llvm import SIGNATURE
 from ..errors import IntegrationError
 from ..flight.layers import LAYER_EVENTS, layer_stops, start_layer
