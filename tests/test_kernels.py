@@ -184,6 +184,31 @@ def test_threads_asking_for_a_new_kernel_get_one_kernel(monkeypatch):
     assert len(made) == 1 and made[0][:3] == (cont.METHOD_III, 7, 1)  # compiled once
 
 
+def test_a_stored_kernel_loads_without_emitting_its_ir(tmp_path, monkeypatch):
+    """A stored kernel is found by what its IR is made from (the program, order, name, lanes,
+    optimisation, the emitter's source and the machine) and loaded without emitting the IR
+    (seconds for the large second-order systems); another order, name or program is another
+    file, compiled (the same numbers as without a cache)."""
+    from gravturn.engine import llvm
+    from gravturn.engine.taylor import decompose
+    from gravturn.series.formulations import method_iii, method_iii_round
+    prm = __import__("gravturn.dynamics", fromlist=["pack"]).pack(gt.preset("paper-regular"))
+    y = [10.0, 20.0, 50.0, 60.0]
+    prog = decompose(method_iii())
+    want = llvm.compile_program(prog, 9, "k").coefficients(1.0, y, prm)  # (no cache)
+    assert not llvm.compile_program(prog, 9, "k", cache_dir=str(tmp_path)).cached
+
+    def no_emit(*a, **k):
+        raise AssertionError("the IR was emitted for a stored kernel")
+    monkeypatch.setattr(llvm, "emit", no_emit)
+    again = llvm.compile_program(prog, 9, "k", cache_dir=str(tmp_path))
+    assert again.cached and np.array_equal(again.coefficients(1.0, y, prm), want)
+    monkeypatch.undo()
+    for other in ((prog, 8, "k"), (prog, 9, "k2"), (decompose(method_iii_round()), 9, "k")):
+        assert not llvm.compile_program(*other, cache_dir=str(tmp_path)).cached, other
+    assert len(list(tmp_path.iterdir())) == 4
+
+
 def test_machine_code_cache_is_verified(tmp_path):
     """The kernel's machine code is kept on disk behind its sha256: a second compilation loads
     it (same numbers); a damaged or truncated file is not loaded but compiled again and

@@ -33,6 +33,7 @@ that involve the coefficient of the order being computed added last.
 from __future__ import annotations
 
 import ctypes
+import functools
 import hashlib
 import os
 import threading
@@ -110,6 +111,46 @@ class Compiled:
         return C, W
 
 
+def _machine() -> str:
+    """The LLVM version and the host CPU (name and features) the machine code is for."""
+    return "\n".join([".".join(map(str, llb.llvm_version_info)), llb.get_host_cpu_name(),
+                      llb.get_host_cpu_features().flatten()])
+
+
+@functools.lru_cache(maxsize=1)
+def _emitter_digest() -> str:
+    """A digest of the source of the modules that turn a program into IR (an edit of any of
+    them is another kernel: a stored one keyed by its program is not reused)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    h = hashlib.sha256()
+    for name in sorted(os.listdir(here)):
+        if name.endswith(".py"):
+            with open(os.path.join(here, name), "rb") as fh:
+                h.update(name.encode() + b"\0" + fh.read())
+    return h.hexdigest()
+
+
+def _program_key(prog: Program, form: tuple) -> str:
+    """The cache key of the kernel of ``prog`` in the ``form`` (order, name, lanes, optimise):
+    everything its IR is emitted from -- the program's operations, state derivatives,
+    outputs, parameter slots and output rows, the form, the emitter's source -- and the
+    machine."""
+    sysm = prog.system
+    what = repr((prog.nseries, prog.nscalars, prog.scalar_ops, prog.series_ops,
+                 prog.derivative, prog.outputs, prog.labels, tuple(sysm.state),
+                 tuple(sysm.slots or ()), tuple(sysm.output_rows), form))
+    return hashlib.sha256("\n".join([what, _emitter_digest(), _machine()]).encode()
+                          ).hexdigest()[:32]
+
+
+def _loaded(code: bytes, tm):
+    """An MCJIT engine holding the stored machine code ``code`` (no IR: an empty module)."""
+    engine = llb.create_mcjit_compiler(llb.parse_assembly(""), tm)
+    engine.add_object_file(llb.ObjectFileRef.from_data(code))
+    engine.finalize_object()
+    return engine
+
+
 def _object_cache(path: str, code: bytes | None):
     """The (notify, getbuffer) pair of llvmlite's object cache for the file ``path``: getbuffer
     hands MCJIT ``code`` (the verified machine code read before, or None: compile), notify
@@ -158,18 +199,31 @@ def compile_program(prog: Program, order: int | None, name: str = "taylor", *, l
     t0 = _time.perf_counter()
     if order is None and lanes != 1:
         raise ValueError("the loop form has no lanes")
+    tm = _target_machine(3 if optimise else 0)
+    path = None
+    if cache_dir is not None and text is None:
+        # keyed by what the IR is made from (the program, the form, the emitter's source):
+        # a stored kernel is loaded without emitting its IR, which for the large systems of
+        # second-order variational equations takes seconds (5 s, 25 MB of text, for 9
+        # quantities at order 15)
+        path = os.path.join(cache_dir, _program_key(prog, (order, name, lanes, optimise))
+                            + ".p.o")
+        code = cached_object(path)
+        if code is not None:
+            engine = _loaded(code, tm)
+            address = engine.get_function_address(name)
+            if address:
+                return Compiled(prog, order, lanes, address, SIGNATURE(address),
+                                _time.perf_counter() - t0, True, engine)
     if text is None:
         text = emit_loop(prog, name) if order is None else emit(prog, order, name, lanes)
-    tm = _target_machine(3 if optimise else 0)
-    key = hashlib.sha256("\n".join([text] + ([] if optimise else ["-O0"]) + [
-                                    ".".join(map(str, llb.llvm_version_info)),
-                                    llb.get_host_cpu_name(),
-                                    llb.get_host_cpu_features().flatten()]).encode()
-                         ).hexdigest()[:32]
+    if cache_dir is not None and path is None:
+        key = hashlib.sha256("\n".join([text] + ([] if optimise else ["-O0"]) + [
+                                        _machine()]).encode()).hexdigest()[:32]
+        path = os.path.join(cache_dir, key + ".o")
     # a file whose digest does not match (truncated, damaged) is not loaded: the code is
     # compiled again and the file rewritten
-    path = os.path.join(cache_dir, key + ".o") if cache_dir is not None else None
-    code = cached_object(path) if path is not None else None
+    code = cached_object(path) if path is not None and not path.endswith(".p.o") else None
     mod = llb.parse_assembly(text)
     mod.verify()
     engine = llb.create_mcjit_compiler(mod, tm)
