@@ -78,6 +78,13 @@ def system(case, pars=False, keys=None):
             (w, (thrust * (sa * u + ca * w) / sp - k * (A * w - B * u)) / m - c("environment.g"))]
 
 
+def ground_event():
+    """heyoka's terminal event of a ground impact, ``z = 0`` falling: the stop gravturn's
+    flights always look for (with the heyoka system's variable ``z``)."""
+    import heyoka as hy
+    return hy.t_event(hy.make_vars("z"), direction=hy.event_direction.negative)
+
+
 def runner(case, tol, keys=(), compact_mode=False, **options):
     """A function that integrates ``case`` from its launch state at ``case.launch.t0`` to
     burn-out ``case.t1`` with one ``taylor_adaptive`` at ``tol`` (time and state re-set at

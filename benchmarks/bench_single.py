@@ -5,6 +5,9 @@ Run:  python benchmarks/bench_single.py [--tol 1e-9,1e-12,1e-15] [--repeat 200]
 At tol 1e-15 DOP853 cannot reach the series' accuracy (its rtol floor is 2.3e-14); it is then
 run at that floor and its (larger) error is shown beside its time.
 
+heyoka runs twice: at its best (no event) and with the terminal ground event, the stop every
+gravturn flight looks for on every step (like for like with gravturn's flight).
+
 Every figure is measured in this one run and printed as a ratio to the DOP853 baseline measured
 in the same process, at equal accuracy: the DOP853 rtol is the loosest of a scan whose burn-out
 error does not exceed gravturn's.  Errors are against the 30-digit burn-out state of the
@@ -74,10 +77,15 @@ def one_tolerance(case, tol, args):
         errors.append(rel_err(f().burnout.as_array()))
     hy_run = heyoka_runner(case, tol)
     if hy_run is not None:
-        names.append("heyoka taylor_adaptive")
-        settings.append(f"tol {tol:g}")
-        contenders.append((hy_run, args.repeat))
-        errors.append(rel_err(hy_run()))
+        # heyoka without events (its best setting) and with the terminal ground event (the
+        # task gravturn's flight does: it always stops at a ground impact)
+        hy_ground = _heyoka.runner(case, tol, t_events=[_heyoka.ground_event()])
+        for run, what in ((hy_ground, "heyoka + ground event"),
+                          (hy_run, "heyoka taylor_adaptive")):
+            names.append(what)
+            settings.append(f"tol {tol:g}")
+            contenders.append((run, args.repeat))
+            errors.append(rel_err(run()))
     T = interleaved(contenders, 5)
     times = T.min(axis=0)
     rows = list(zip(names, settings, times, errors))
@@ -87,10 +95,11 @@ def one_tolerance(case, tol, args):
     for name, setting, t, e in rows:
         print(f"{name:28s} {setting:16s} {t * 1e6:10.1f} us {e:13.2e} {t_dop / t:11.1f}x")
     if hy_run is not None:
-        t_hy = rows[-1][2]
-        q = T[:, 1] / T[:, -1]
-        print(f"gravturn III / heyoka time ratio: {rows[1][2] / t_hy:.2f} (best against best); "
-              f"round by round: median {np.median(q):.2f}, range {q.min():.2f}-{q.max():.2f}")
+        for j, what in ((-1, "heyoka"), (-2, "heyoka with the ground event")):
+            q = T[:, 1] / T[:, j]
+            print(f"gravturn III / {what} time ratio: {rows[1][2] / rows[j][2]:.2f} (best "
+                  f"against best); round by round: median {np.median(q):.2f}, range "
+                  f"{q.min():.2f}-{q.max():.2f}")
 
 
 if __name__ == "__main__":
