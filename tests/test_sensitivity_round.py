@@ -61,10 +61,10 @@ def test_what_the_round_earth_slice_does_not_cover_is_refused():
     # (the numeric reference on a round earth is covered since: test_sensitivity_numeric_multi.py;
     # its events too since: test_sensitivity_numeric_events.py; not with second derivatives)
     # (second derivatives on a round earth are covered since: test_sensitivity_second_round.py;
-    # not with events)
+    # with events since: test_sensitivity_second_events.py; not by the numeric reference)
     for kw, field in ((dict(method="numeric", events=gt.Event(kind="apogee"), order=2),
                        "order"),
-                      (dict(order=2, events=gt.Event(kind="apogee")), "order")):
+                      (dict(method="numeric", order=2), "order")):
         with pytest.raises(InputError) as ei:
             gt.sensitivity(case, ["vehicle.thrust"], **kw)
         assert ei.value.field == field

@@ -287,11 +287,12 @@ def _kick() -> gt.Case:
     return gt.case_from_dict(d)
 
 
+# (events are covered since: test_sensitivity_second_events.py; not by the numeric reference)
 @pytest.mark.parametrize("make, kw", [
     (_scheduled, {}), (_us76, {}), (_kick, {}),
-    (lambda: gt.case_from_dict(TWO), dict(events=gt.Event(kind="apogee"))),
+    (lambda: gt.case_from_dict(TWO), dict(events=gt.Event(kind="apogee"), method="numeric")),
     (lambda: gt.case_from_dict(TWO), dict(method="numeric")),
-], ids=["schedule", "us76", "kick", "events", "numeric"])
+], ids=["schedule", "us76", "kick", "events-numeric", "numeric"])
 def test_what_second_derivatives_of_stages_still_refuse(make, kw):
     with pytest.raises(InputError) as e:
         gt.sensitivity(make(), "stage.2.thrust", order=2, **kw)

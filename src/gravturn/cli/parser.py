@@ -73,7 +73,8 @@ _ABOUT = {
         "recorded event (--event or the case's [[event]] tables); total "
         "derivatives: the end moves with the burn times, the coasts or the impact or event "
         "time.  --order 2 adds the second derivatives (method III: stages of constant "
-        "engines and their coasts, a regular start, the exponential atmosphere, no events).",
+        "engines and their coasts, a regular start, the exponential atmosphere; events "
+        "too).",
         ""),
 }
 

@@ -29,7 +29,8 @@ differentiated by jets through its own recurrence), with
 the events of the case and the caller located on the augmented flight
 (:mod:`.event_sensitivity`: the derivatives at each event, a terminal one ending the flight;
 by either method, the numeric reference's located by DOP853 on its augmented flight,
-:mod:`.reference_events`; second derivatives are method III's only).
+:mod:`.reference_events`; second derivatives are method III's only, a terminal event's time
+moving to second order).
 """
 
 from __future__ import annotations
@@ -77,8 +78,8 @@ def check_case(case: Any, method: Any) -> str:
     stages of constant engines or with schedules and pitch programs (step or linear),
     coasts allowed, a regular start (a positive speed) or, by method III, a launch rail, a
     vertical rise and pitch-over kick or a start from rest; the exponential or the standard
-    atmosphere, exit areas allowed.  (Second derivatives are method III's only, and without
-    events: refused by :func:`sensitivity`.)"""
+    atmosphere, exit areas allowed.  (Second derivatives are method III's only, on constant
+    stages: refused otherwise by :func:`sensitivity`.)"""
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case, gt.preset)")
     method = check_method(method)
@@ -154,7 +155,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     order : {1, 2}
         2: the second derivatives too (``.d2``, ``.hessian``; method III: stages of constant
         engines and coasts, :mod:`.second_arcs`, either earth -- the orbit rows too --, the
-        exponential air without exit areas, a regular start, no events).
+        exponential air without exit areas, a regular start; events too, :mod:`.second`).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -176,7 +177,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     ------
     InputError
         For another method, a case outside this slice, an unknown, non-numeric or repeated
-        key, a non-event in ``events``, ``order=2`` by numeric or with events.
+        key, a non-event in ``events``, ``order=2`` by numeric or outside its slice.
     IntegrationError
         When the flight ends neither at burn-out nor on the ground nor at a terminal event
         (speed zero, a non-finite value, a step collapse or the step budget).
@@ -308,41 +309,61 @@ def _plain_flight(case: Case, method: str, tol: float, extra: tuple, located: tu
     return traj
 
 
-def _second(case: Case, tol: float, keys: tuple, names: tuple):
+def _second(case: Case, tol: float, wrt: tuple, events: tuple):
     """``(units, end row, jacobian, event points, hessian)`` of the end (method III, one
-    stage, no events: :mod:`.second`), the Hessian read-only."""
+    stage: :mod:`.second`; ``wrt = (keys, canonical names)``, ``events`` the case's and the
+    caller's), the Hessian read-only; the event points of the flight's events (and their
+    first derivatives) those of order 1 (:func:`_first`)."""
+    keys, names = wrt
     chains = chain_of(case, keys, names)
-    ground, jac, hess = end_hessian(prepare(case, "III", tol, _STEPS), case, chains, names,
-                                    internal_wrt(chains))
+    row, jac, hess = end_hessian(prepare(case, "III", tol, _STEPS), case, chains, names,
+                                 internal_wrt(chains), events)
     hess.flags.writeable = False
-    return (tuple(ch.unit for ch in chains), GROUND_ROW if ground else -1, jac,
-            [EventPoint(GROUND_ROW, jac)] if ground else [], hess)
+    return _with_points(case, tol, wrt, events, (tuple(ch.unit for ch in chains), row, jac,
+                                                 hess))
 
 
-def _second_arcs(case: Case, tol: float, keys: tuple, names: tuple):
+def _second_arcs(case: Case, tol: float, wrt: tuple, events: tuple):
     """``(units, end row, jacobian, event points, hessian)`` of the end of a flight of
-    several arcs (method III, stages of constant engines and coasts, no events:
-    :mod:`.second_arcs`), the Hessian read-only."""
+    several arcs (method III, stages of constant engines and coasts: :mod:`.second_arcs`;
+    ``wrt = (keys, canonical names)``, ``events`` the case's and the caller's), the Hessian
+    read-only, the event points order 1's (:func:`_first`)."""
     arcs = plan(case)
-    names = tuple(f"stage.1.{n[8:]}" if n.startswith("vehicle.") else n for n in names)
+    names = tuple(f"stage.1.{n[8:]}" if n.startswith("vehicle.") else n for n in wrt[1])
     chain = flight_chain(case, names, arcs, key_table(case))
-    ground, jac, hess = arcs_hessian(case, arcs, chain, names, tol, _STEPS)
+    row, jac, hess = arcs_hessian(case, arcs, chain, names, (tol, _STEPS), events)
     hess.flags.writeable = False
-    return (tuple(unit_of(n, LAUNCH_UNITS) for n in names), GROUND_ROW if ground else -1, jac,
-            [EventPoint(GROUND_ROW, jac)] if ground else [], hess)
+    return _with_points(case, tol, wrt, events, (tuple(unit_of(n, LAUNCH_UNITS)
+                                                       for n in names), row, jac, hess))
+
+
+def _with_points(case: Case, tol: float, wrt: tuple, events: tuple, end: tuple):
+    """``(units, end row, jacobian, event points, hessian)`` of the second-order ``end =
+    (units, row, jacobian, hessian)``: the event points of a flight without events (the
+    ground's, at its end), or, with events, those of the first-order flight (:func:`_first`,
+    whose end must be the same)."""
+    units, row, jac, hess = end
+    if not events:
+        return units, row, jac, [EventPoint(GROUND_ROW, jac)] if row == GROUND_ROW else [], \
+            hess
+    _, first_row, _, points = _first(case, "III", tol, wrt, events)
+    if first_row != row:
+        raise IntegrationError("the second-order flight ended at another event than the "
+                               "first-order one (an event within rounding of an arc's end)")
+    return units, row, jac, points, hess
 
 
 def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     """``order`` 1 or 2 (second derivatives: method III on stages of constant engines,
-    coasts allowed, no events), or an InputError."""
+    coasts allowed, the ``events`` too), or an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
-    if order == 2 and (method != "III" or events or case.layered_air
+    if order == 2 and (method != "III" or case.layered_air
                        or case.launch.mode != "regular"
                        or any(st.schedule or st.pitch for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
-                         "method III on stages of constant engines, coasts allowed, no "
-                         "schedule or pitch program, no events, the flat or a round earth, "
+                         "method III on stages of constant engines, coasts allowed, events "
+                         "allowed, no schedule or pitch program, the flat or a round earth, "
                          "the exponential atmosphere without an exit area, a regular start)")
     return int(order)
 
@@ -359,10 +380,9 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
     (either method); order 2: the second-order flight of the one stage or of the arcs gives
     the first derivatives too."""
     method, tol, order = how
-    keys, names = wrt
-    if order == 2:  # (constant stages, no events: _check_order)
-        return _second(case, tol, keys, names) if case.single_stage else \
-            _second_arcs(case, tol, keys, names)
+    if order == 2:  # (constant stages: _check_order)
+        return _second(case, tol, wrt, events) if case.single_stage else \
+            _second_arcs(case, tol, wrt, events)
     return _first(case, method, tol, wrt, events) + (None,)
 
 

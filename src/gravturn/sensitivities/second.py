@@ -29,7 +29,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ..model import Case, cos_sin_deg
+from ..model import Case, Event, cos_sin_deg
 from ..prepared import PreparedRun
 from ..series import continuation as cont
 from ..series import warmup
@@ -37,7 +37,8 @@ from ..series.kernels import (coefficients_by, second_variational_kernel_address
                               variational_kernel_address)
 from ..layout import I_C, I_MU, I_OM, I_RAD
 from ..series.formulations import ROUND
-from .endpoint import end_rows, key_matrix, on_ground, variational_of
+from .endpoint import end_row, end_rows, key_matrix, on_ground, variational_of
+from .event_sensitivity import GROUND_ROW, event_table, row_gradient
 from .keys import KeyChain
 from .orbit_rows import EARTH_PARAMS, orbit_block2, speed_angle_second, with_orbit
 
@@ -125,10 +126,13 @@ def indexed(table: dict, names: Sequence[str]) -> dict:
     return out
 
 
-def _fly(run: PreparedRun, wrt: tuple[str, ...]):
-    """The flight of ``run`` with its first and second sensitivities to ``wrt``: ``(ground,
-    tau, Y1, S, H)`` of :func:`fly_second`."""
-    return fly_second(_code(run), run.order, (run.y_a, run.prm, run.job, run.events), wrt)[:5]
+def _fly(run: PreparedRun, wrt: tuple[str, ...], events: Sequence[Event]):
+    """The flight of ``run`` with its first and second sensitivities to ``wrt`` and the
+    ``events`` (the case's and the caller's; none: the run's own table): ``(row, tau, Y1, S,
+    H)`` of :func:`fly_second`, ``row`` the terminal event's (-1: burn-out)."""
+    evt = event_table(events, run.prm) if events else run.events
+    flown = fly_second(_code(run), run.order, (run.y_a, run.prm, run.job, evt), wrt)
+    return (flown[6],) + flown[1:5]
 
 
 def fly_second(code: int, order: int, start: tuple, wrt: tuple[str, ...]) -> tuple:
@@ -137,7 +141,9 @@ def fly_second(code: int, order: int, start: tuple, wrt: tuple[str, ...]) -> tup
     state, the packed parameters, the step loop's job and event table.  Returns ``(ground,
     tau, Y1, S, H, steps)``: whether the ground ended it, the (local) time at its end, the
     first-order augmented state there (``y`` and the ``S_i``), ``S[:, i] = dy/dq_i`` and
-    ``H[:, i, j] = d^2y/dq_i dq_j`` for the quantities ``q = wrt``, and the steps taken."""
+    ``H[:, i, j] = d^2y/dq_i dq_j`` for the quantities ``q = wrt``, the steps taken and the
+    event-table row of the terminal event that ended it (-1: the arc's end,
+    :func:`~.endpoint.end_row`)."""
     y_a, prm, job, events = start
     v1, v2 = _second_system(wrt)
     n = len(wrt)
@@ -157,7 +163,7 @@ def fly_second(code: int, order: int, start: tuple, wrt: tuple[str, ...]) -> tup
     # d(S_i)/dq_j and d(S_j)/dq_i are the same second derivative by two recurrences, equal
     # to rounding: their mean, symmetric to the bit
     return (ground, float(tau), np.array(y[:n1]), S, 0.5 * (H + H.transpose(0, 2, 1)),
-            int(steps))
+            int(steps), end_row(st, steps, EVR))
 
 
 def _rates(run: PreparedRun, wrt: tuple[str, ...], tau: float, Y1: np.ndarray):
@@ -196,15 +202,17 @@ def pair_tensor(pairs: dict, index: dict, shape: tuple) -> np.ndarray:
 
 
 def end_hessian(run: PreparedRun, case: Case, chains: Sequence[KeyChain],
-                names: Sequence[str], wrt: tuple[str, ...]) -> tuple[bool, np.ndarray, np.ndarray]:
-    """The end of the flight of ``run`` (method III, one stage, a regular start) and the
-    total first and second derivatives of :data:`~.endpoint.QUANTITIES` with respect to the
-    keys of ``chains`` (module docstring).
+                names: Sequence[str], wrt: tuple[str, ...], events: Sequence[Event] = ()
+                ) -> tuple[int, np.ndarray, np.ndarray]:
+    """The end of the flight of ``run`` (method III, one stage, a regular start) with
+    ``events`` (the case's and the caller's) and the total first and second derivatives of
+    :data:`~.endpoint.QUANTITIES` with respect to the keys of ``chains`` (module docstring).
 
     Returns
     -------
-    ground : bool
-        The flight ended on the ground (else at burn-out).
+    row : int
+        The event-table row of the terminal event that ended the flight (the ground's,
+        :data:`~.event_sensitivity.GROUND_ROW`, or an event's; -1: burn-out).
     jacobian : ndarray, shape (nq, nk)
         ``nq`` the quantities: :data:`~.endpoint.QUANTITIES`, on a round earth and the
         orbit's (:data:`~.orbit_rows.ORBIT_ROWS`).
@@ -215,7 +223,8 @@ def end_hessian(run: PreparedRun, case: Case, chains: Sequence[KeyChain],
     internal, tau2 = second_internal(case, names)
     if not wrt:  # no kernel quantity moves: only the end time and the launch time may
         wrt = ("T",)
-    ground, tau, Y1, S, H = _fly(run, wrt)
+    row_end, tau, Y1, S, H = _fly(run, wrt, events)
+    ground = row_end == GROUND_ROW
     y = Y1[:4]
     f, f2, St = _rates(run, wrt, tau, Y1)
     Q = key_matrix(chains, wrt)
@@ -226,6 +235,8 @@ def end_hessian(run: PreparedRun, case: Case, chains: Sequence[KeyChain],
     fixed = (Yk, Ykk, Ytk)
     if ground:
         ta, tab = ground_motion(fixed, f, f2)
+    elif row_end >= 0:  # a terminal event of the case or the caller's
+        ta, tab = event_motion(event_function(events, row_end, y), fixed, (f, f2))
     else:
         ta = np.array([ch.burn for ch in chains])
         tab = pair_tensor({k: (("tau", v),) for k, v in tau2.items()}, {"tau": 0},
@@ -245,9 +256,7 @@ def end_hessian(run: PreparedRun, case: Case, chains: Sequence[KeyChain],
         earth = (float(run.prm[I_MU]), float(run.prm[I_RAD]), float(run.prm[I_OM]))
         hess = np.concatenate([hess, orbit_block2(y, dy, d2y, earth, d_earth)])
     hess = 0.5 * (hess + hess.transpose(0, 2, 1))  # (sums in two orders)
-    if ground:  # (on the ground the altitude stays 0: to rounding, exactly)
-        hess[2] = 0.0
-    return ground, jac, hess
+    return row_end, jac, held(events, row_end, y, hess)
 
 
 def ground_motion(fixed: tuple, f: np.ndarray, f2: np.ndarray) -> tuple:
@@ -259,6 +268,53 @@ def ground_motion(fixed: tuple, f: np.ndarray, f2: np.ndarray) -> tuple:
     tab = -(Ykk[1] + np.outer(Ytk[1], ta) + np.outer(ta, Ytk[1])
             + f2[1] * np.outer(ta, ta)) / f[1]
     return ta, tab
+
+
+def event_function(events: Sequence[Event], row: int, y: np.ndarray) -> tuple:
+    """``(g_y, g_yy)``: the gradient and the Hessian in ``(x, z, u, w)`` of the function of
+    the event of table row ``row`` (:func:`~.event_sensitivity.row_gradient`) at ``y``: an
+    altitude's ``z - level`` and a vertical speed's ``w - level`` are linear (``g_yy = 0``);
+    the path angle's ``atan2(w, u) - level`` has ``g_uu = 2uw/v^4 = -g_ww``, ``g_uw = (w^2 -
+    u^2)/v^4``."""
+    grad = row_gradient(events, row, y)
+    curv = np.zeros((4, 4))
+    if np.count_nonzero(grad) > 1:  # the path angle
+        u, w = float(y[2]), float(y[3])
+        v4 = (u * u + w * w) ** 2
+        curv[2, 2], curv[3, 3] = 2.0 * u * w / v4, -2.0 * u * w / v4
+        curv[2, 3] = curv[3, 2] = (w * w - u * u) / v4
+    return grad, curv
+
+
+def event_motion(function: tuple, fixed: tuple, rates: tuple) -> tuple:
+    """``(t_a, t_ab)``: the first and second derivatives of the time where an event of
+    ``function = (g_y, g_yy)`` (:func:`event_function`) ends a flight whose state at a fixed
+    time has the derivatives ``fixed = (Y_a, Y_ab, Y_ta)``, ``rates = (f, f')`` there:
+    ``g(y(t_e)) = 0`` differentiated twice, ``t_ab = -(g_y . (Y_ab + Y_ta t_b + Y_tb t_a +
+    f' t_a t_b) + g_yy[dy_a, dy_b]) / (g_y . f)``, ``dy_a = Y_a + f t_a`` (docs/theory.md,
+    "Second derivatives")."""
+    (grad, curv), (Yk, Ykk, Ytk), (f, f2) = function, fixed, rates
+    gf = float(grad @ f)
+    ta = -(grad @ Yk) / gf
+    dy = Yk + np.outer(f, ta)
+    inner = (Ykk + np.einsum("ra,b->rab", Ytk, ta) + np.einsum("rb,a->rab", Ytk, ta)
+             + np.einsum("r,a,b->rab", f2, ta, ta))
+    tab = -(np.einsum("r,rab->ab", grad, inner)
+            + np.einsum("rs,ra,sb->ab", curv, dy, dy)) / gf
+    return ta, 0.5 * (tab + tab.T)
+
+
+def held(events: Sequence[Event], row: int, y: np.ndarray, hess: np.ndarray) -> np.ndarray:
+    """``hess`` (the second derivatives of the end quantities) with the row of the state
+    variable a terminal event of one variable holds fixed -- the altitude on the ground or at
+    an altitude event, the vertical speed at an apogee -- exactly 0 (to rounding, it is;
+    ``row``: the event table's, -1 none)."""
+    if row < 0:
+        return hess
+    grad = row_gradient(events, row, y)
+    if np.count_nonzero(grad) == 1:
+        hess[1 + int(np.flatnonzero(grad)[0])] = 0.0
+    return hess
 
 
 def moved_end(fixed: tuple, rates: tuple, ta: np.ndarray, tab: np.ndarray) -> tuple:

@@ -36,8 +36,9 @@ from .endpoint import end_rows
 from .event_sensitivity import event_table
 from .multiarc import kernel_wrt
 from .orbit_rows import EARTH_PARAMS, orbit_block2, with_orbit
-from .second import (body_pairs, burn_pairs, end_rates, fly_second, ground_motion, indexed,
-                     launch_pairs, moved_end, pair_tensor, second_rows)
+from .second import (body_pairs, burn_pairs, end_rates, event_function, event_motion,
+                     fly_second, ground_motion, held, indexed, launch_pairs, moved_end,
+                     pair_tensor, second_rows)
 from .stage_keys import PARAMS, FlightChain
 
 __all__ = ["arc_pairs", "arcs_hessian"]
@@ -84,16 +85,18 @@ _BODY = {"area": "area", "cd": "cd", "cl": "cl", "alpha": "alpha_deg", "eps": "e
 
 
 def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence[str],
-                 tol: float, max_steps: int) -> tuple[bool, np.ndarray, np.ndarray]:
+                 how: tuple, events: Sequence = ()) -> tuple[int, np.ndarray, np.ndarray]:
     """The end of the flight of the planned ``arcs`` of ``case`` (constant burns and coasts,
-    a regular start, the exponential atmosphere) flown by method III's second-order kernel at
-    ``tol`` within ``max_steps`` steps, and the total first and second derivatives of its end
-    quantities with respect to the canonical keys ``names`` of ``chain`` (module docstring).
+    a regular start, the exponential atmosphere) flown by method III's second-order kernel
+    with ``how = (tol, max_steps)`` and ``events`` (the case's and the caller's), and the
+    total first and second derivatives of its end quantities with respect to the canonical
+    keys ``names`` of ``chain`` (module docstring).
 
     Returns
     -------
-    ground : bool
-        The flight ended on the ground (else at the end of its last arc).
+    row : int
+        The event-table row of the terminal event that ended the flight (the ground's,
+        :data:`~.event_sensitivity.GROUND_ROW`, or an event's; -1: the end of its last arc).
     jacobian : ndarray, shape (nq, nk)
         :data:`~.endpoint.QUANTITIES`, on a round earth and the orbit's
         (:data:`~.orbit_rows.ORBIT_ROWS`).
@@ -108,31 +111,34 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
                        (4, nk, nk))  # (a regular start: speed > 0)
     at = _Moving(np.array([la.x0, la.z0, la.u0, la.w0], dtype=float), chain.y0.copy(), d2y0,
                  chain.start.copy(), np.zeros((nk, nk)))
-    order, left = cont.order_for_tol(tol), max_steps
+    tol, left = how
+    order = cont.order_for_tol(tol)
     for k, (arc, ac) in enumerate(zip(arcs, chain.arcs)):
         job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], tol, order, left,
                             var.floors(cont.METHOD_III, arc.prm), 8, k == 0)
         code = ROUND if arc.prm[I_MU] else cont.METHOD_III
-        flown = fly_second(code, order, (at.y, arc.prm, job, event_table((), arc.prm)), wrt)
+        flown = fly_second(code, order, (at.y, arc.prm, job, event_table(events, arc.prm)),
+                           wrt)
         left -= flown[5]
-        ground, s, end, last = _arc_end((code, order, arc.prm), flown, (params, wrt), ac,
-                                        (at, arc_pairs(case, arc, names)))
-        if ground or k == len(arcs) - 1:
+        row, s, end, last = _arc_end((code, order, arc.prm), flown, (params, wrt), ac,
+                                     (at, arc_pairs(case, arc, names)), events)
+        if row >= 0 or k == len(arcs) - 1:
             jac, hess = _end_rows(arc.prm, ac, s, end, last)
-            if ground:  # (on the ground the altitude stays 0: to rounding, exactly)
-                hess[2] = 0.0
-            return ground, jac, hess
+            # (on the ground the altitude stays 0, at an apogee the vertical speed: exactly)
+            return row, jac, held(events, row, end.y, hess)
         at = end
     raise AssertionError("a flight plan has at least one arc")  # pragma: no cover
 
 
-def _arc_end(how: tuple, flown: tuple, quantities: tuple, ac, start: tuple) -> tuple:
+def _arc_end(how: tuple, flown: tuple, quantities: tuple, ac, start: tuple,
+             events: Sequence = ()) -> tuple:
     """The end of one arc flown by ``how = (code, order, prm)`` (``flown``: its
     :func:`~.second.fly_second`) with respect to ``quantities = (params, wrt)``, its chain
-    ``ac`` and ``start = (the incoming _Moving, its arc_pairs)``: ``(ground, s, the _Moving
-    at its end, (ds, d2s))``, ``s`` its length, ``ds``, ``d2s`` their derivatives."""
+    ``ac`` and ``start = (the incoming _Moving, its arc_pairs)``, ``events`` the flight's:
+    ``(row, s, the _Moving at its end, (ds, d2s))``, ``row`` the terminal event's that ended
+    it (-1: none), ``s`` its length, ``ds``, ``d2s`` their derivatives."""
     (params, wrt), (at, (internal, length2)) = quantities, start
-    ground, s, Y1, S, H, _ = flown
+    ground, s, Y1, S, H, _, row = flown
     f, f2, St = end_rates(how, wrt, s, Y1)
     nk = at.dy.shape[1]
     Q = np.vstack([ac.params[[PARAMS.index(p) for p in params]].reshape(len(params), nk),
@@ -146,13 +152,15 @@ def _arc_end(how: tuple, flown: tuple, quantities: tuple, ac, start: tuple) -> t
     fixed = (Yk, Ykk, St @ Q)
     if ground:
         ds, d2s = ground_motion(fixed, f, f2)
+    elif row >= 0:  # a terminal event of the case or the caller's
+        ds, d2s = event_motion(event_function(events, row, Y1[:4]), fixed, (f, f2))
     else:
         ds = ac.length
         d2s = pair_tensor({ab: (("s", v),) for ab, v in length2.items()}, {"s": 0},
                           (1, nk, nk))[0]
     dy, d2y = moved_end(fixed, (f, f2), ds, d2s)
     end = _Moving(Y1[:4].copy(), dy, d2y, at.dt + ds, at.d2t + d2s)
-    return ground, s, end, (ds, d2s)
+    return row, s, end, (ds, d2s)
 
 
 def _end_rows(prm: np.ndarray, ac, s: float, end: _Moving, last: tuple) -> tuple:
