@@ -270,8 +270,11 @@ def test_the_command_on_a_case_file_of_two_stages(tmp_path, capsys):
 
 
 def _scheduled() -> gt.Case:
+    # (step schedules are covered since: test_sensitivity_second_schedules.py; linear ones
+    # are not)
     d = copy.deepcopy(TWO)
     d["stage"][1]["schedule"] = [dict(t=20.0, thrust=1.4e5)]
+    d["stage"][1]["interpolate"] = "linear"
     return gt.case_from_dict(d)
 
 

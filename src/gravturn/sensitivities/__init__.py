@@ -154,7 +154,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
     order : {1, 2}
         2: the second derivatives too (``.d2``, ``.hessian``; method III: stages of constant
-        engines and coasts, :mod:`.second_arcs`, either earth -- the orbit rows too --, the
+        engines or step schedules and pitch programs, and coasts, :mod:`.second_arcs`, either earth -- the orbit rows too --, the
         exponential air without exit areas, a regular start; events too, :mod:`.second`).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
@@ -354,17 +354,20 @@ def _with_points(case: Case, tol: float, wrt: tuple, events: tuple, end: tuple):
 
 
 def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
-    """``order`` 1 or 2 (second derivatives: method III on stages of constant engines,
-    coasts allowed, the ``events`` too), or an InputError."""
+    """``order`` 1 or 2 (second derivatives: method III on stages of constant engines or
+    step schedules and pitch programs, coasts allowed, the ``events`` too), or an
+    InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
     if order == 2 and (method != "III" or case.layered_air
                        or case.launch.mode != "regular"
-                       or any(st.schedule or st.pitch for st in case.stages)):
+                       or any((st.schedule or st.pitch) and st.interpolate == "linear"
+                              for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
-                         "method III on stages of constant engines, coasts allowed, events "
-                         "allowed, no schedule or pitch program, the flat or a round earth, "
-                         "the exponential atmosphere without an exit area, a regular start)")
+                         "method III on stages of constant engines or step schedules and "
+                         "pitch programs, coasts and events allowed, no linear schedule, the "
+                         "flat or a round earth, the exponential atmosphere without an exit "
+                         "area, a regular start)")
     return int(order)
 
 
@@ -380,9 +383,9 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
     (either method); order 2: the second-order flight of the one stage or of the arcs gives
     the first derivatives too."""
     method, tol, order = how
-    if order == 2:  # (constant stages: _check_order)
-        return _second(case, tol, wrt, events) if case.single_stage else \
-            _second_arcs(case, tol, wrt, events)
+    if order == 2:  # (constant stages, step schedules: _check_order)
+        one = case.single_stage and not (case.stages[0].schedule or case.stages[0].pitch)
+        return _second(case, tol, wrt, events) if one else _second_arcs(case, tol, wrt, events)
     return _first(case, method, tol, wrt, events) + (None,)
 
 

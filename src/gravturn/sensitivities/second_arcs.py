@@ -28,7 +28,7 @@ from typing import NamedTuple, Sequence
 import numpy as np
 
 from ..layout import I_C, I_MU, I_OM, I_RAD, I_T0
-from ..model import Case
+from ..model import Case, cos_sin_deg
 from ..series import continuation as cont
 from ..series import variables as var
 from ..series.formulations import ROUND
@@ -41,7 +41,7 @@ from .second import (body_pairs, burn_pairs, end_rates, event_function, event_mo
                      pair_tensor, second_rows)
 from .stage_keys import PARAMS, FlightChain
 
-__all__ = ["arc_pairs", "arcs_hessian"]
+__all__ = ["arc_pairs", "arcs_hessian", "step_arc_pairs"]
 
 _STATE = ("x", "z", "u", "w")
 
@@ -113,6 +113,7 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
                  chain.start.copy(), np.zeros((nk, nk)))
     tol, left = how
     order = cont.order_for_tol(tol)
+    d2m = np.zeros((nk, nk))  # (the second derivatives of a scheduled burn's mass, running)
     for k, (arc, ac) in enumerate(zip(arcs, chain.arcs)):
         job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], tol, order, left,
                             var.floors(cont.METHOD_III, arc.prm), 8, k == 0)
@@ -120,14 +121,75 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
         flown = fly_second(code, order, (at.y, arc.prm, job, event_table(events, arc.prm)),
                            wrt)
         left -= flown[5]
+        second, d2m = _arc_second(case, (arc, ac), names, params, d2m)
         row, s, end, last = _arc_end((code, order, arc.prm), flown, (params, wrt), ac,
-                                     (at, arc_pairs(case, arc, names)), events)
+                                     (at, second[:2]), events)
         if row >= 0 or k == len(arcs) - 1:
-            jac, hess = _end_rows(arc.prm, ac, s, end, last)
+            jac, hess = _end_rows(arc.prm, ac, s, end, last + second[2:])
             # (on the ground the altitude stays 0, at an apogee the vertical speed: exactly)
             return row, jac, held(events, row, end.y, hess)
         at = end
     raise AssertionError("a flight plan has at least one arc")  # pragma: no cover
+
+
+def _arc_second(case: Case, arc: tuple, names: Sequence[str], params: tuple,
+                d2m: np.ndarray) -> tuple:
+    """``((R, d2s, d2m0), d2m)`` of ``arc = (the planned arc, its chain)``: the second
+    derivatives of its packed ``params`` (``R``, len(params) x k x k), of its length and of
+    its initial mass, and ``d2m`` (the running second derivatives of a scheduled burn's mass
+    at the arc's start, 0 at each ignition) at its end: a constant stage's by
+    :func:`arc_pairs`, a step schedule's or pitch program's by :func:`step_arc_pairs`."""
+    (arc, ac), nk = arc, len(names)
+    st = case.stages[arc.stage]
+    if arc.kind == "burn" and (st.schedule or st.pitch):
+        mats, d2s, after = step_arc_pairs(case, arc, ac, names, d2m)
+        R = np.array([mats.get(p, np.zeros((nk, nk))) for p in params]).reshape(
+            len(params), nk, nk)
+        return (R, d2s, mats["m0"]), (np.zeros((nk, nk)) if arc.stage_end else after)
+    internal, length2 = arc_pairs(case, arc, names)
+    R = pair_tensor(internal, {p: i for i, p in enumerate(params)}, (len(params), nk, nk))
+    d2s = pair_tensor({ab: (("s", v),) for ab, v in length2.items()}, {"s": 0},
+                      (1, nk, nk))[0]
+    return (R, d2s, np.zeros((nk, nk))), np.zeros((nk, nk))
+
+
+def step_arc_pairs(case: Case, arc, ac, names: Sequence[str], d2m: np.ndarray) -> tuple:
+    """``(second derivatives of the packed parameters {name: k x k}, of the length, of the
+    mass at the next interval's start)`` of a burn ``arc`` of a step schedule or pitch
+    program (chain ``ac``; ``d2m`` its initial mass's): its thrust, flow and angles are
+    knots' values, linear in the keys (their first derivatives the chain's rows ``c``,
+    ``al``, ``ae``), so the packing's products (``kA``, ``A``, ``B``, ``cae``, ``sae`` of
+    the arc's angles) and the masses ``m_{j+1} = m_j - c_j L_j`` carry them (a length ``L_j``
+    between two edges is linear; the last, ``L = P/c`` with ``P = m_j - (m0 - m_p)``, has
+    ``L_ab = P_ab/c - (P_a c_b + c_a P_b)/c^2 + 2 P c_a c_b/c^3``, ``P_ab = m_j,ab``;
+    docs/theory.md, "Second derivatives")."""
+    st, nk = case.stages[arc.stage], len(names)
+    v, e = st.vehicle, arc.engine
+
+    def row(q):
+        return ac.params[PARAMS.index(q)]
+
+    def one(key):
+        return np.eye(nk)[list(names).index(key)] if key in names else np.zeros(nk)
+
+    def sym(a, b):
+        return np.outer(a, b) + np.outer(b, a)
+    d_al, d_ae, d_cd, d_cl = row("al"), row("ae"), row("cd"), row("cl")
+    ca, sa = cos_sin_deg(e.alpha_deg)
+    cae, sae = cos_sin_deg(e.alpha_deg + e.eps_deg)
+    A, B = v.cd * ca + v.cl * sa, v.cl * ca - v.cd * sa
+    mats = {"kA": 0.5 * sym(one("environment.rho0"), one(f"stage.{arc.stage + 1}.area")),
+            "A": sym(d_cd, -sa * d_al) + sym(d_cl, ca * d_al) - A * np.outer(d_al, d_al),
+            "B": sym(d_cd, -ca * d_al) + sym(d_cl, -sa * d_al) - B * np.outer(d_al, d_al),
+            "cae": -cae * np.outer(d_ae, d_ae), "sae": -sae * np.outer(d_ae, d_ae),
+            "m0": d2m}
+    c, L = float(arc.prm[I_C]), arc.t_b - arc.t_a
+    dc, dL = row("c"), ac.length
+    d2L = np.zeros((nk, nk))
+    if arc.stage_end:  # the propellant left burned: P = c L
+        dP = c * dL + L * dc
+        d2L = d2m / c - sym(dP, dc) / c ** 2 + 2.0 * c * L * np.outer(dc, dc) / c ** 3
+    return mats, d2L, d2m - sym(dc, dL) - c * d2L
 
 
 def _arc_end(how: tuple, flown: tuple, quantities: tuple, ac, start: tuple,
@@ -137,14 +199,13 @@ def _arc_end(how: tuple, flown: tuple, quantities: tuple, ac, start: tuple,
     ``ac`` and ``start = (the incoming _Moving, its arc_pairs)``, ``events`` the flight's:
     ``(row, s, the _Moving at its end, (ds, d2s))``, ``row`` the terminal event's that ended
     it (-1: none), ``s`` its length, ``ds``, ``d2s`` their derivatives."""
-    (params, wrt), (at, (internal, length2)) = quantities, start
+    (params, wrt), (at, (R_params, length2)) = quantities, start
     ground, s, Y1, S, H, _, row = flown
     f, f2, St = end_rates(how, wrt, s, Y1)
     nk = at.dy.shape[1]
     Q = np.vstack([ac.params[[PARAMS.index(p) for p in params]].reshape(len(params), nk),
                    at.dy[1:]])
-    R = np.concatenate([pair_tensor(internal, {p: i for i, p in enumerate(params)},
-                                    (len(params), nk, nk)), at.d2y[1:]])
+    R = np.concatenate([R_params, at.d2y[1:]])
     Yk = S @ Q
     Ykk = np.einsum("rij,ia,jb->rab", H, Q, Q) + np.einsum("ri,iab->rab", S, R)
     Yk[0] += at.dy[0]  # (x enters no right-hand side: dy/dx0 = e_x, d2y/dx0 dq = 0)
@@ -155,9 +216,7 @@ def _arc_end(how: tuple, flown: tuple, quantities: tuple, ac, start: tuple,
     elif row >= 0:  # a terminal event of the case or the caller's
         ds, d2s = event_motion(event_function(events, row, Y1[:4]), fixed, (f, f2))
     else:
-        ds = ac.length
-        d2s = pair_tensor({ab: (("s", v),) for ab, v in length2.items()}, {"s": 0},
-                          (1, nk, nk))[0]
+        ds, d2s = ac.length, length2
     dy, d2y = moved_end(fixed, (f, f2), ds, d2s)
     end = _Moving(Y1[:4].copy(), dy, d2y, at.dt + ds, at.d2t + d2s)
     return row, s, end, (ds, d2s)
@@ -165,14 +224,15 @@ def _arc_end(how: tuple, flown: tuple, quantities: tuple, ac, start: tuple,
 
 def _end_rows(prm: np.ndarray, ac, s: float, end: _Moving, last: tuple) -> tuple:
     """``(jacobian, hessian)`` of the end quantities at the end ``end`` of the last arc
-    (packed parameters ``prm``, chain ``ac``, flown for ``s``; ``last = (ds, d2s)``: its
-    length's motion): the time's, the state's, the speed's and path angle's, the mass's
-    ``m0 - c s``, on a round earth the orbit quantities' below."""
-    ds, d2s = last
+    (packed parameters ``prm``, chain ``ac``, flown for ``s``; ``last = (ds, d2s, d2m0)``:
+    its length's motion and its initial mass's second derivatives): the time's, the state's,
+    the speed's and path angle's, the mass's ``m0 - c s``, on a round earth the orbit
+    quantities' below."""
+    ds, d2s, d2m0 = last
     d_c, c = ac.params[PARAMS.index("c")], float(prm[I_C])
     jac = end_rows(end.dt, end.y, end.dy, ac.params[PARAMS.index("m0")] - s * d_c - c * ds)
     hess = second_rows(end.d2t, end.y, end.dy, end.d2y,
-                       -(np.outer(d_c, ds) + np.outer(ds, d_c)) - c * d2s)
+                       d2m0 - (np.outer(d_c, ds) + np.outer(ds, d_c)) - c * d2s)
     if prm[I_MU]:  # a round earth: the orbit quantities' rows below (.orbit_rows)
         d_earth = ac.params[[PARAMS.index(p) for p in EARTH_PARAMS]]
         jac = with_orbit(jac, end.y, end.dy, prm, d_earth)
