@@ -359,15 +359,15 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
-    if order == 2 and (method != "III" or case.layered_air
+    if order == 2 and (method != "III" or case.environment.us76
                        or case.launch.mode != "regular"
                        or any((st.schedule or st.pitch) and st.interpolate == "linear"
                               for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
                          "method III on stages of constant engines or step schedules and "
                          "pitch programs, coasts and events allowed, no linear schedule, the "
-                         "flat or a round earth, the exponential atmosphere without an exit "
-                         "area, a regular start)")
+                         "flat or a round earth, the exponential atmosphere (exit areas "
+                         "allowed; not the standard one), a regular start)")
     return int(order)
 
 
@@ -384,7 +384,8 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
     the first derivatives too."""
     method, tol, order = how
     if order == 2:  # (constant stages, step schedules: _check_order)
-        one = case.single_stage and not (case.stages[0].schedule or case.stages[0].pitch)
+        one = case.single_stage and not (case.stages[0].schedule or case.stages[0].pitch
+                                         or case.layered_air)
         return _second(case, tol, wrt, events) if one else _second_arcs(case, tol, wrt, events)
     return _first(case, method, tol, wrt, events) + (None,)
 

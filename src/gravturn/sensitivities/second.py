@@ -36,7 +36,7 @@ from ..series import warmup
 from ..series.kernels import (coefficients_by, second_variational_kernel_address,
                               variational_kernel_address)
 from ..layout import I_C, I_MU, I_OM, I_RAD
-from ..series.formulations import ROUND
+from ..series.formulations import FORMULATIONS, ROUND
 from .endpoint import end_row, end_rows, key_matrix, on_ground, variational_of
 from .event_sensitivity import GROUND_ROW, event_table, row_gradient
 from .keys import KeyChain
@@ -50,10 +50,12 @@ _DEG = math.pi / 180.0
 
 
 @functools.lru_cache(maxsize=32)
-def _second_system(wrt: tuple[str, ...]):
-    """The first-order variational system of method III and its own variational system."""
+def _second_system(code: int, wrt: tuple[str, ...]):
+    """The first-order variational system of method III's formulation ``code`` and its own
+    variational system (the paper's air on either earth: :func:`~.endpoint.variational_of`)."""
     from ..engine.variational import variational
-    v1 = variational_of(wrt)
+    v1 = variational_of(wrt) if code in (cont.METHOD_III, ROUND) else \
+        variational(FORMULATIONS[code](), wrt)
     return v1, variational(v1.system, wrt)
 
 
@@ -145,7 +147,7 @@ def fly_second(code: int, order: int, start: tuple, wrt: tuple[str, ...]) -> tup
     event-table row of the terminal event that ended it (-1: the arc's end,
     :func:`~.endpoint.end_row`)."""
     y_a, prm, job, events = start
-    v1, v2 = _second_system(wrt)
+    v1, v2 = _second_system(code, wrt)
     n = len(wrt)
     kernel = second_variational_kernel_address(code, order, wrt)
     warmup.state_loop(order)

@@ -31,7 +31,8 @@ from ..layout import I_C, I_MU, I_OM, I_RAD, I_T0
 from ..model import Case, cos_sin_deg
 from ..series import continuation as cont
 from ..series import variables as var
-from ..series.formulations import ROUND
+from ..series.formulations import Air, kernel_code
+from ..series.kernels import arc_code
 from .endpoint import end_rows
 from .event_sensitivity import event_table
 from .multiarc import kernel_wrt
@@ -69,6 +70,7 @@ def arc_pairs(case: Case, arc, names: Sequence[str]) -> tuple[dict, dict]:
     if arc.kind == "burn":
         keys = {q: (p + n,) for q, n in _BODY.items()}
         pairs = body_pairs(keys, (v.cd, v.cl), (v.alpha_deg, v.eps_deg))
+        pairs[(p + "exit_area", "environment.p0")] = (("pa", 1.0),)  # (pa = exit_area p0)
         return indexed(pairs, names), indexed(burn_pairs(p, v), names)
     c = st.coast_aerodynamics()
     own = {"area": st.coast_area, "cd": st.coast_cd, "cl": st.coast_cl,
@@ -117,7 +119,7 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
     for k, (arc, ac) in enumerate(zip(arcs, chain.arcs)):
         job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], tol, order, left,
                             var.floors(cont.METHOD_III, arc.prm), 8, k == 0)
-        code = ROUND if arc.prm[I_MU] else cont.METHOD_III
+        code = _code_of(arc.prm, params)
         flown = fly_second(code, order, (at.y, arc.prm, job, event_table(events, arc.prm)),
                            wrt)
         left -= flown[5]
@@ -130,6 +132,16 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
             return row, jac, held(events, row, end.y, hess)
         at = end
     raise AssertionError("a flight plan has at least one arc")  # pragma: no cover
+
+
+def _code_of(prm: np.ndarray, params: tuple) -> int:
+    """Method III's formulation of the arc of packed parameters ``prm`` (its earth and air);
+    where a key moves the thrust loss ``pa`` (the exponential air with an exit area), the
+    formulation with the loss on every arc, so that one set of quantities serves them all (a
+    coast's ``pa`` is 0: the same flight)."""
+    if "pa" in params:
+        return kernel_code(cont.METHOD_III, False, bool(prm[I_MU]), Air(False, True))
+    return arc_code(cont.METHOD_III, prm, False)
 
 
 def _arc_second(case: Case, arc: tuple, names: Sequence[str], params: tuple,
@@ -182,7 +194,8 @@ def step_arc_pairs(case: Case, arc, ac, names: Sequence[str], d2m: np.ndarray) -
             "A": sym(d_cd, -sa * d_al) + sym(d_cl, ca * d_al) - A * np.outer(d_al, d_al),
             "B": sym(d_cd, -ca * d_al) + sym(d_cl, -sa * d_al) - B * np.outer(d_al, d_al),
             "cae": -cae * np.outer(d_ae, d_ae), "sae": -sae * np.outer(d_ae, d_ae),
-            "m0": d2m}
+            "m0": d2m, "pa": sym(one(f"stage.{arc.stage + 1}.exit_area"),
+                                 one("environment.p0"))}
     c, L = float(arc.prm[I_C]), arc.t_b - arc.t_a
     dc, dL = row("c"), ac.length
     d2L = np.zeros((nk, nk))

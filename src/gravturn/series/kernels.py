@@ -283,6 +283,13 @@ def lane_kernel_address(code: int, order: int):
     return addr if addr is not None else _make(*key)
 
 
+#: The formulations with a second-order kernel: method III's constant arc on either earth in
+#: the exponential air, with or without thrust against ambient pressure (no layers, whose
+#: boundaries would need a second-order saltation).
+_SECOND_CODES = frozenset({METHOD_III, ROUND} | {
+    kernel_code(METHOD_III, False, r, Air(False, True)) for r in (False, True)})
+
+
 def second_variational_kernel_address(code: int, order: int, wrt: tuple[str, ...]):
     """The address of method III's kernel (:func:`variational_kernel_address`) augmented with
     the variational equations of its augmented system again, for ``wrt``: the state, its
@@ -290,9 +297,10 @@ def second_variational_kernel_address(code: int, order: int, wrt: tuple[str, ...
     those ``4 (1 + n)`` rows (``dy/dq_k``, ``d S_j / d q_k``); the second derivatives
     ``d^2 y/dq_j dq_k`` are the ``S_j`` block of the ``k``-th (compiled at -O0: such kernels
     are large)."""
-    if code not in (METHOD_III, ROUND):
+    if code not in _SECOND_CODES:
         raise ValueError(f"no second-order kernel of {_NAMES.get(code, code)} (method III "
-                         f"only, on the flat or the round earth)")
+                         f"only, on the flat or the round earth, the exponential air with or "
+                         f"without an exit area)")
     wrt = tuple(wrt)
     key = (code, order, 1, wrt, "d2")
     addr = _ADDRESS.get(key)
@@ -346,10 +354,12 @@ def variational_kernel_address(code: int, order: int, wrt: tuple[str, ...]):
     formulation's parameter names and state names (initial values), in order: state rows
     0..3, then ``d(state)/d(wrt[j])`` in rows ``4 (1 + j) .. 4 (2 + j) - 1``; compiled once per
     ``(code, order, wrt)`` and cached like the others.  For
-    :func:`gravturn.series.stepping.propagate_state`."""
-    if code not in (METHOD_III, ROUND):
+    :func:`gravturn.series.stepping.propagate_state` (and the formulations of
+    :func:`second_variational_kernel_address`: the exponential air with an exit area)."""
+    if code not in _SECOND_CODES:
         raise ValueError(f"no variational kernel of {_NAMES.get(code, code)} (method III "
-                         f"only, on the flat or the round earth)")
+                         f"only, on the flat or the round earth, the exponential air with or "
+                         f"without an exit area)")
     wrt = tuple(wrt)
     key = (code, order, 1, wrt)
     addr = _ADDRESS.get(key)
