@@ -28,19 +28,21 @@ from typing import NamedTuple, Sequence
 import numpy as np
 
 from ..layout import I_C, I_MU, I_OM, I_RAD, I_T0
-from ..model import Case
+from ..model import Case, cos_sin_deg
 from ..series import continuation as cont
 from ..series import variables as var
-from ..series.formulations import ROUND
+from ..series.formulations import Air, kernel_code
+from ..series.kernels import arc_code
 from .endpoint import end_rows
 from .event_sensitivity import event_table
 from .multiarc import kernel_wrt
 from .orbit_rows import EARTH_PARAMS, orbit_block2, with_orbit
-from .second import (body_pairs, burn_pairs, end_rates, fly_second, ground_motion, indexed,
-                     launch_pairs, moved_end, pair_tensor, second_rows)
+from .second import (body_pairs, burn_pairs, end_rates, event_function, event_motion,
+                     fly_second, ground_motion, held, indexed, launch_pairs, moved_end,
+                     pair_tensor, second_rows)
 from .stage_keys import PARAMS, FlightChain
 
-__all__ = ["arc_pairs", "arcs_hessian"]
+__all__ = ["arc_pairs", "arcs_hessian", "step_arc_pairs"]
 
 _STATE = ("x", "z", "u", "w")
 
@@ -68,6 +70,7 @@ def arc_pairs(case: Case, arc, names: Sequence[str]) -> tuple[dict, dict]:
     if arc.kind == "burn":
         keys = {q: (p + n,) for q, n in _BODY.items()}
         pairs = body_pairs(keys, (v.cd, v.cl), (v.alpha_deg, v.eps_deg))
+        pairs[(p + "exit_area", "environment.p0")] = (("pa", 1.0),)  # (pa = exit_area p0)
         return indexed(pairs, names), indexed(burn_pairs(p, v), names)
     c = st.coast_aerodynamics()
     own = {"area": st.coast_area, "cd": st.coast_cd, "cl": st.coast_cl,
@@ -84,16 +87,18 @@ _BODY = {"area": "area", "cd": "cd", "cl": "cl", "alpha": "alpha_deg", "eps": "e
 
 
 def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence[str],
-                 tol: float, max_steps: int) -> tuple[bool, np.ndarray, np.ndarray]:
+                 how: tuple, events: Sequence = ()) -> tuple[int, np.ndarray, np.ndarray]:
     """The end of the flight of the planned ``arcs`` of ``case`` (constant burns and coasts,
-    a regular start, the exponential atmosphere) flown by method III's second-order kernel at
-    ``tol`` within ``max_steps`` steps, and the total first and second derivatives of its end
-    quantities with respect to the canonical keys ``names`` of ``chain`` (module docstring).
+    a regular start, the exponential atmosphere) flown by method III's second-order kernel
+    with ``how = (tol, max_steps)`` and ``events`` (the case's and the caller's), and the
+    total first and second derivatives of its end quantities with respect to the canonical
+    keys ``names`` of ``chain`` (module docstring).
 
     Returns
     -------
-    ground : bool
-        The flight ended on the ground (else at the end of its last arc).
+    row : int
+        The event-table row of the terminal event that ended the flight (the ground's,
+        :data:`~.event_sensitivity.GROUND_ROW`, or an event's; -1: the end of its last arc).
     jacobian : ndarray, shape (nq, nk)
         :data:`~.endpoint.QUANTITIES`, on a round earth and the orbit's
         (:data:`~.orbit_rows.ORBIT_ROWS`).
@@ -108,37 +113,112 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
                        (4, nk, nk))  # (a regular start: speed > 0)
     at = _Moving(np.array([la.x0, la.z0, la.u0, la.w0], dtype=float), chain.y0.copy(), d2y0,
                  chain.start.copy(), np.zeros((nk, nk)))
-    order, left = cont.order_for_tol(tol), max_steps
+    tol, left = how
+    order = cont.order_for_tol(tol)
+    d2m = np.zeros((nk, nk))  # (the second derivatives of a scheduled burn's mass, running)
     for k, (arc, ac) in enumerate(zip(arcs, chain.arcs)):
         job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], tol, order, left,
                             var.floors(cont.METHOD_III, arc.prm), 8, k == 0)
-        code = ROUND if arc.prm[I_MU] else cont.METHOD_III
-        flown = fly_second(code, order, (at.y, arc.prm, job, event_table((), arc.prm)), wrt)
+        code = _code_of(arc.prm, params)
+        flown = fly_second(code, order, (at.y, arc.prm, job, event_table(events, arc.prm)),
+                           wrt)
         left -= flown[5]
-        ground, s, end, last = _arc_end((code, order, arc.prm), flown, (params, wrt), ac,
-                                        (at, arc_pairs(case, arc, names)))
-        if ground or k == len(arcs) - 1:
-            jac, hess = _end_rows(arc.prm, ac, s, end, last)
-            if ground:  # (on the ground the altitude stays 0: to rounding, exactly)
-                hess[2] = 0.0
-            return ground, jac, hess
+        second, d2m = _arc_second(case, (arc, ac), names, params, d2m)
+        row, s, end, last = _arc_end((code, order, arc.prm), flown, (params, wrt), ac,
+                                     (at, second[:2]), events)
+        if row >= 0 or k == len(arcs) - 1:
+            jac, hess = _end_rows(arc.prm, ac, s, end, last + second[2:])
+            # (on the ground the altitude stays 0, at an apogee the vertical speed: exactly)
+            return row, jac, held(events, row, end.y, hess)
         at = end
     raise AssertionError("a flight plan has at least one arc")  # pragma: no cover
 
 
-def _arc_end(how: tuple, flown: tuple, quantities: tuple, ac, start: tuple) -> tuple:
+def _code_of(prm: np.ndarray, params: tuple) -> int:
+    """Method III's formulation of the arc of packed parameters ``prm`` (its earth and air);
+    where a key moves the thrust loss ``pa`` (the exponential air with an exit area), the
+    formulation with the loss on every arc, so that one set of quantities serves them all (a
+    coast's ``pa`` is 0: the same flight)."""
+    if "pa" in params:
+        return kernel_code(cont.METHOD_III, False, bool(prm[I_MU]), Air(False, True))
+    return arc_code(cont.METHOD_III, prm, False)
+
+
+def _arc_second(case: Case, arc: tuple, names: Sequence[str], params: tuple,
+                d2m: np.ndarray) -> tuple:
+    """``((R, d2s, d2m0), d2m)`` of ``arc = (the planned arc, its chain)``: the second
+    derivatives of its packed ``params`` (``R``, len(params) x k x k), of its length and of
+    its initial mass, and ``d2m`` (the running second derivatives of a scheduled burn's mass
+    at the arc's start, 0 at each ignition) at its end: a constant stage's by
+    :func:`arc_pairs`, a step schedule's or pitch program's by :func:`step_arc_pairs`."""
+    (arc, ac), nk = arc, len(names)
+    st = case.stages[arc.stage]
+    if arc.kind == "burn" and (st.schedule or st.pitch):
+        mats, d2s, after = step_arc_pairs(case, arc, ac, names, d2m)
+        R = np.array([mats.get(p, np.zeros((nk, nk))) for p in params]).reshape(
+            len(params), nk, nk)
+        return (R, d2s, mats["m0"]), (np.zeros((nk, nk)) if arc.stage_end else after)
+    internal, length2 = arc_pairs(case, arc, names)
+    R = pair_tensor(internal, {p: i for i, p in enumerate(params)}, (len(params), nk, nk))
+    d2s = pair_tensor({ab: (("s", v),) for ab, v in length2.items()}, {"s": 0},
+                      (1, nk, nk))[0]
+    return (R, d2s, np.zeros((nk, nk))), np.zeros((nk, nk))
+
+
+def step_arc_pairs(case: Case, arc, ac, names: Sequence[str], d2m: np.ndarray) -> tuple:
+    """``(second derivatives of the packed parameters {name: k x k}, of the length, of the
+    mass at the next interval's start)`` of a burn ``arc`` of a step schedule or pitch
+    program (chain ``ac``; ``d2m`` its initial mass's): its thrust, flow and angles are
+    knots' values, linear in the keys (their first derivatives the chain's rows ``c``,
+    ``al``, ``ae``), so the packing's products (``kA``, ``A``, ``B``, ``cae``, ``sae`` of
+    the arc's angles) and the masses ``m_{j+1} = m_j - c_j L_j`` carry them (a length ``L_j``
+    between two edges is linear; the last, ``L = P/c`` with ``P = m_j - (m0 - m_p)``, has
+    ``L_ab = P_ab/c - (P_a c_b + c_a P_b)/c^2 + 2 P c_a c_b/c^3``, ``P_ab = m_j,ab``;
+    docs/theory.md, "Second derivatives")."""
+    st, nk = case.stages[arc.stage], len(names)
+    v, e = st.vehicle, arc.engine
+
+    def row(q):
+        return ac.params[PARAMS.index(q)]
+
+    def one(key):
+        return np.eye(nk)[list(names).index(key)] if key in names else np.zeros(nk)
+
+    def sym(a, b):
+        return np.outer(a, b) + np.outer(b, a)
+    d_al, d_ae, d_cd, d_cl = row("al"), row("ae"), row("cd"), row("cl")
+    ca, sa = cos_sin_deg(e.alpha_deg)
+    cae, sae = cos_sin_deg(e.alpha_deg + e.eps_deg)
+    A, B = v.cd * ca + v.cl * sa, v.cl * ca - v.cd * sa
+    mats = {"kA": 0.5 * sym(one("environment.rho0"), one(f"stage.{arc.stage + 1}.area")),
+            "A": sym(d_cd, -sa * d_al) + sym(d_cl, ca * d_al) - A * np.outer(d_al, d_al),
+            "B": sym(d_cd, -ca * d_al) + sym(d_cl, -sa * d_al) - B * np.outer(d_al, d_al),
+            "cae": -cae * np.outer(d_ae, d_ae), "sae": -sae * np.outer(d_ae, d_ae),
+            "m0": d2m, "pa": sym(one(f"stage.{arc.stage + 1}.exit_area"),
+                                 one("environment.p0"))}
+    c, L = float(arc.prm[I_C]), arc.t_b - arc.t_a
+    dc, dL = row("c"), ac.length
+    d2L = np.zeros((nk, nk))
+    if arc.stage_end:  # the propellant left burned: P = c L
+        dP = c * dL + L * dc
+        d2L = d2m / c - sym(dP, dc) / c ** 2 + 2.0 * c * L * np.outer(dc, dc) / c ** 3
+    return mats, d2L, d2m - sym(dc, dL) - c * d2L
+
+
+def _arc_end(how: tuple, flown: tuple, quantities: tuple, ac, start: tuple,
+             events: Sequence = ()) -> tuple:
     """The end of one arc flown by ``how = (code, order, prm)`` (``flown``: its
     :func:`~.second.fly_second`) with respect to ``quantities = (params, wrt)``, its chain
-    ``ac`` and ``start = (the incoming _Moving, its arc_pairs)``: ``(ground, s, the _Moving
-    at its end, (ds, d2s))``, ``s`` its length, ``ds``, ``d2s`` their derivatives."""
-    (params, wrt), (at, (internal, length2)) = quantities, start
-    ground, s, Y1, S, H, _ = flown
+    ``ac`` and ``start = (the incoming _Moving, its arc_pairs)``, ``events`` the flight's:
+    ``(row, s, the _Moving at its end, (ds, d2s))``, ``row`` the terminal event's that ended
+    it (-1: none), ``s`` its length, ``ds``, ``d2s`` their derivatives."""
+    (params, wrt), (at, (R_params, length2)) = quantities, start
+    ground, s, Y1, S, H, _, row = flown
     f, f2, St = end_rates(how, wrt, s, Y1)
     nk = at.dy.shape[1]
     Q = np.vstack([ac.params[[PARAMS.index(p) for p in params]].reshape(len(params), nk),
                    at.dy[1:]])
-    R = np.concatenate([pair_tensor(internal, {p: i for i, p in enumerate(params)},
-                                    (len(params), nk, nk)), at.d2y[1:]])
+    R = np.concatenate([R_params, at.d2y[1:]])
     Yk = S @ Q
     Ykk = np.einsum("rij,ia,jb->rab", H, Q, Q) + np.einsum("ri,iab->rab", S, R)
     Yk[0] += at.dy[0]  # (x enters no right-hand side: dy/dx0 = e_x, d2y/dx0 dq = 0)
@@ -146,25 +226,26 @@ def _arc_end(how: tuple, flown: tuple, quantities: tuple, ac, start: tuple) -> t
     fixed = (Yk, Ykk, St @ Q)
     if ground:
         ds, d2s = ground_motion(fixed, f, f2)
+    elif row >= 0:  # a terminal event of the case or the caller's
+        ds, d2s = event_motion(event_function(events, row, Y1[:4]), fixed, (f, f2))
     else:
-        ds = ac.length
-        d2s = pair_tensor({ab: (("s", v),) for ab, v in length2.items()}, {"s": 0},
-                          (1, nk, nk))[0]
+        ds, d2s = ac.length, length2
     dy, d2y = moved_end(fixed, (f, f2), ds, d2s)
     end = _Moving(Y1[:4].copy(), dy, d2y, at.dt + ds, at.d2t + d2s)
-    return ground, s, end, (ds, d2s)
+    return row, s, end, (ds, d2s)
 
 
 def _end_rows(prm: np.ndarray, ac, s: float, end: _Moving, last: tuple) -> tuple:
     """``(jacobian, hessian)`` of the end quantities at the end ``end`` of the last arc
-    (packed parameters ``prm``, chain ``ac``, flown for ``s``; ``last = (ds, d2s)``: its
-    length's motion): the time's, the state's, the speed's and path angle's, the mass's
-    ``m0 - c s``, on a round earth the orbit quantities' below."""
-    ds, d2s = last
+    (packed parameters ``prm``, chain ``ac``, flown for ``s``; ``last = (ds, d2s, d2m0)``:
+    its length's motion and its initial mass's second derivatives): the time's, the state's,
+    the speed's and path angle's, the mass's ``m0 - c s``, on a round earth the orbit
+    quantities' below."""
+    ds, d2s, d2m0 = last
     d_c, c = ac.params[PARAMS.index("c")], float(prm[I_C])
     jac = end_rows(end.dt, end.y, end.dy, ac.params[PARAMS.index("m0")] - s * d_c - c * ds)
     hess = second_rows(end.d2t, end.y, end.dy, end.d2y,
-                       -(np.outer(d_c, ds) + np.outer(ds, d_c)) - c * d2s)
+                       d2m0 - (np.outer(d_c, ds) + np.outer(ds, d_c)) - c * d2s)
     if prm[I_MU]:  # a round earth: the orbit quantities' rows below (.orbit_rows)
         d_earth = ac.params[[PARAMS.index(p) for p in EARTH_PARAMS]]
         jac = with_orbit(jac, end.y, end.dy, prm, d_earth)
