@@ -432,10 +432,13 @@ def test_a_kick_on_a_round_rotating_earth():
 # ---- what stays refused -----------------------------------------------------------------------
 
 @pytest.mark.parametrize("call, field", [
-    (lambda: gt.sensitivity(gt.case_from_dict(ROCKET), "vehicle.cd", method="numeric"),
-     "method"),
-    (lambda: gt.sensitivity(gt.case_from_dict(RISER), "vehicle.cd", method="numeric"),
-     "method"),
+    # (the numeric reference differentiates the rail and the kick since,
+    # tests/test_sensitivity_numeric_liftoff.py, and refused them naming the method: its
+    # second derivatives of them stay refused)
+    (lambda: gt.sensitivity(gt.case_from_dict(ROCKET), "vehicle.cd", method="numeric",
+                            order=2), "order"),
+    (lambda: gt.sensitivity(gt.case_from_dict(RISER), "vehicle.cd", method="numeric",
+                            order=2), "order"),
     (lambda: gt.sensitivity(gt.case_from_dict(ROCKET), "vehicle.cd", order=2), "order"),
     # (from rest: method III differentiates it now, .rest_arcs; not the numeric reference)
     (lambda: gt.sensitivity(gt.preset("paper"), "vehicle.cd", method="numeric"), "launch"),
@@ -447,11 +450,10 @@ def test_a_kick_on_a_round_rotating_earth():
     (lambda: gt.sensitivity(gt.case_from_dict(RISER), "launch.speed"), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(RISER), "launch.kick_time"), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(RISER), "launch.rail_length"), "wrt"),
-    # (the standard atmosphere with a rise: method III differentiates it, not the numeric,
-    # which refused it naming environment.atmosphere and now, taking the standard
-    # atmosphere, names the rise's method)
+    # (the standard atmosphere with a rise: both methods differentiate it now -- the numeric
+    # refused it naming environment.atmosphere, then the method --; not to second order)
     (lambda: gt.sensitivity(gt.case_from_dict(dict(RISER, environment=dict(
-        atmosphere="us76"))), "vehicle.cd", method="numeric"), "method"),
+        atmosphere="us76"))), "vehicle.cd", method="numeric", order=2), "order"),
 ])
 def test_what_the_liftoff_slice_does_not_cover_is_refused(call, field):
     assert_refused(call, field)

@@ -29,7 +29,8 @@ differentiated by jets through its own recurrence), with
 the events of the case and the caller located on the augmented flight
 (:mod:`.event_sensitivity`: the derivatives at each event, a terminal one ending the flight;
 by either method, the numeric reference's located by DOP853 on its augmented flight,
-:mod:`.reference_events`; second derivatives are method III's only).
+:mod:`.reference_events`; second derivatives are method III's only).  The numeric reference
+differentiates a launch rail and a vertical rise and kick too (:mod:`.reference_liftoff`).
 """
 
 from __future__ import annotations
@@ -55,6 +56,7 @@ from .keys import KEY_UNITS, LAUNCH_UNITS, chain_of, check_wrt, internal_wrt, ke
 from .liftoff_arcs import liftoff_jacobian
 from .multiarc import arcs_jacobian
 from .reference import reference_arcs_jacobian
+from .reference_liftoff import reference_liftoff_jacobian
 from .rest_arcs import rest_jacobian
 from .second import end_hessian
 from .second_arcs import arcs_hessian
@@ -75,8 +77,8 @@ def check_case(case: Any, method: Any) -> str:
     """Refuse, with a one-line InputError, a case or method outside this slice of
     :func:`sensitivity`: method III or the numeric reference, the flat or the round earth,
     stages of constant engines or with schedules and pitch programs (step or linear),
-    coasts allowed, a regular start (a positive speed) or, by method III, a launch rail, a
-    vertical rise and pitch-over kick or a start from rest; the exponential or the standard
+    coasts allowed, a regular start (a positive speed), a launch rail, a vertical rise and
+    pitch-over kick or, by method III, a start from rest; the exponential or the standard
     atmosphere, exit areas allowed.  (Second derivatives are method III's only, and without
     events: refused by :func:`sensitivity`.)"""
     if not isinstance(case, Case):
@@ -87,9 +89,6 @@ def check_case(case: Any, method: Any) -> str:
         raise InputError("method", method, f"{able} (the methods that differentiate the "
                          f"flight: its variational equations)")
     mode = case.launch.mode
-    if mode in ("rail", "kick") and method != "III":  # (method III's: .liftoff_arcs)
-        raise InputError("method", method, '"III" for a launch rail or a pitch-over kick (the '
-                         'numeric reference differentiates a regular start only)')
     if mode == "rest" and method != "III":  # (method III's: .rest_arcs)
         raise InputError("launch", "a start from rest", 'a regular start (speed > 0) with '
                          'method "numeric" (method "III" differentiates the start from rest)')
@@ -116,9 +115,9 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     ----------
     case : Case
         One or more stages (constant engines, or step or linear schedules and pitch
-        programs) with coasts between them, a regular start (speed > 0) or, by method III, a
-        launch rail, a vertical rise and kick (:mod:`.liftoff_arcs`) or rest (:mod:`.rest_arcs`,
-        flat), the flat earth or a round, rotating one (keys ``environment.mu``, ``radius``,
+        programs) with coasts between them, a regular start (speed > 0), a launch rail, a
+        vertical rise and kick (:mod:`.liftoff_arcs`) or, by method III, rest
+        (:mod:`.rest_arcs`, flat), the flat earth or a round, rotating one (keys ``environment.mu``, ``radius``,
         ``rotation_rate``; no ``g``), the exponential atmosphere or the 1976 standard one,
         exit areas allowed.  Its own events (``[[event]]`` tables) are located as ``events``
         are.
@@ -147,7 +146,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     method : {"III", "numeric"}
         Method III (the variational equations in its series kernel) or the numeric reference
         (the same equations integrated by scipy's DOP853, :mod:`.reference`: one stage or the
-        arcs of several, either earth, either atmosphere, a regular start, events).
+        arcs of several, either earth and atmosphere, any start but rest, events).
     tol : float
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
@@ -377,7 +376,8 @@ def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
     if case.launch.mode == "rest":  # the start from rest along gamma*
         return rest_jacobian(case, names, tol, _STEPS, events)
     if case.launch.mode != "regular":  # a launch rail, a vertical rise and kick
-        return liftoff_jacobian(case, names, tol, _STEPS, events)
+        return reference_liftoff_jacobian(case, names, tol, events) if method == "numeric" \
+            else liftoff_jacobian(case, names, tol, _STEPS, events)
     if case.single_stage and not case.environment.us76 and method == "III":
         chains = chain_of(case, keys, names)
         run = prepare(case, method, tol, _STEPS)

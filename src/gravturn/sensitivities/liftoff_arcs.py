@@ -31,7 +31,7 @@ within the first burn arc only (else refused).
 from __future__ import annotations
 
 import math
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -53,27 +53,30 @@ from .multiarc import (RATE_ROWS, ArcEnd, ArcPoint, ArcStart, SeriesArcs, arc_se
 from .stage_keys import flight_chain, unit_of
 from .tangent_flight import split
 
-__all__ = ["LiftoffArcs", "liftoff_jacobian", "release_motion", "kick_map"]
+__all__ = ["LiftoffFlyer", "LiftoffArcs", "liftoff_jacobian", "release_motion", "kick_map",
+           "stop_row"]
 
 _DEG = math.pi / 180.0
 _UNITS = {**LAUNCH_UNITS, **LIFTOFF_UNITS}
 
 
 def liftoff_jacobian(case: Case, names: Sequence[str], tol: float, max_steps: int,
-                     events: Sequence = ()) -> tuple:
+                     events: Sequence = (), flyer: Callable | None = None) -> tuple:
     """``(units, end row, jacobian, event points)`` of the flight of ``case`` (a launch rail
     or a vertical rise and kick, one stage or several) with the derivatives with respect to
     the canonical keys ``names`` (:func:`~.keys.check_wrt`), ``events`` the case's and the
-    caller's: the plan's arcs composed by :func:`~.multiarc.compose_arcs`, the first flown by
-    :class:`LiftoffArcs`."""
+    caller's: the plan's arcs composed by :func:`~.multiarc.compose_arcs`, flown by
+    ``flyer(case, lift, events, alone, keys)`` (a :class:`LiftoffFlyer`; default method III's
+    :class:`LiftoffArcs` of ``tol`` and ``max_steps``)."""
     # (the one stage's vehicle keys are its stage's: the plan's chain names them so)
     staged = tuple("stage.1." + n[len("vehicle."):] if n.startswith("vehicle.") else n
                    for n in names)
     arcs = plan(case)
     table = dict(key_table(case), **{k: ((), 0.0, 0.0) for k in LIFTOFF_UNITS})
     chain = flight_chain(case, staged, arcs, table)
-    fly = LiftoffArcs(case, liftoff_chain(case, staged), (tol, max_steps), events,
-                      len(arcs) == 1, staged)
+    lift = liftoff_chain(case, staged)
+    fly = flyer(case, lift, events, len(arcs) == 1, staged) if flyer is not None else \
+        LiftoffArcs(case, lift, (tol, max_steps), events, len(arcs) == 1, staged)
     return (tuple(unit_of(n, _UNITS) for n in staged),) + compose_arcs(case, arcs, chain, fly,
                                                                        events)
 
@@ -112,10 +115,12 @@ def kick_map(y: np.ndarray, dy: np.ndarray, kick_deg: float, d_kick_deg: np.ndar
     return turned(y, 90.0 - kick_deg), out
 
 
-class LiftoffArcs(SeriesArcs):
-    """Method III's :data:`~.multiarc.ArcFlyer` of a flight that lifts off from a rail or
-    rises to a kick: the first arc's constrained phase, its end and the free flight after it
-    (module docstring); every other arc as :class:`~.multiarc.SeriesArcs` flies it.
+class LiftoffFlyer:
+    """The :data:`~.multiarc.ArcFlyer` of a flight that lifts off from a rail or rises to a
+    kick, whatever flies its pieces: the first arc's constrained phase (:meth:`constrained`),
+    its end and the saltation into the free flight after it (module docstring; :meth:`free`
+    flies that), every other arc by :meth:`later`.  Method III's :class:`LiftoffArcs`, the
+    numeric reference's :class:`gravturn.sensitivities.reference_liftoff.ReferenceLiftoff`.
 
     Parameters
     ----------
@@ -123,8 +128,6 @@ class LiftoffArcs(SeriesArcs):
         The flight's case (its launch a rail or a rise).
     lift : LiftoffChain
         How the keys move the lift-off (:func:`~.liftoff_keys.liftoff_chain`).
-    how : tuple
-        ``(tol, max_steps)``: the tolerance and the step budget of the whole flight.
     events : sequence of Event
         The case's and the caller's events.
     alone : bool
@@ -133,17 +136,33 @@ class LiftoffArcs(SeriesArcs):
         The keys' canonical names, in the columns' order (to name one the lift-off refuses).
     """
 
-    def __init__(self, case: Case, lift: LiftoffChain, how: tuple, events: Sequence,
-                 alone: bool, keys: Sequence[str] = ()):
-        super().__init__(*how, events)
-        self.keys = tuple(keys)
+    def __init__(self, case: Case, lift: LiftoffChain, events: Sequence, alone: bool,
+                 keys: Sequence[str] = ()):
+        self.events, self.keys = tuple(events), tuple(keys)
         self.launch, self.form, self.lift, self.alone = case.launch, liftoff_of(case.launch), \
             lift, alone
         self.row = 2 + len(self.events) + LIFTOFF_NAMES.index(self.form.event)
 
+    def constrained(self, arc: Any, y0: np.ndarray, start: ArcStart) -> tuple:
+        """The rail (or rise) of the first arc from the launch state ``y0``, as the plain
+        flight flies it: ``(rail parameters, left, end, points)`` -- whether the phase ended
+        at its release or kick (else at the arc's end or a terminal event), its end as an
+        :class:`~.multiarc.ArcPoint` with the rail's right-hand side, and the events located
+        on it."""
+        raise NotImplementedError
+
+    def free(self, arc: Any, begin: tuple, dq: np.ndarray, dy: np.ndarray) -> ArcEnd:
+        """The free flight of the first arc from ``begin = (y, s)`` after the lift-off (a
+        new state), the keys' parameters moving by ``dq`` and the state's columns ``dy``."""
+        raise NotImplementedError
+
+    def later(self, k: int, arc: Any, y0: np.ndarray, start: ArcStart) -> ArcEnd:
+        """Arc ``k > 0`` of the plan, a free one."""
+        raise NotImplementedError
+
     def __call__(self, k: int, arc: Any, y0: np.ndarray, start: ArcStart) -> ArcEnd:
         if k > 0:
-            return super().__call__(k, arc, y0, start)
+            return self.later(k, arc, y0, start)
         ramping = np.flatnonzero(np.any(start.dq[RATE_ROWS] != 0.0, axis=0))
         if ramping.size:
             # (a knot that would ramp the engine under the lift-off phase: the flight itself
@@ -152,7 +171,7 @@ class LiftoffArcs(SeriesArcs):
                              f"keys that keep the engine constant during the {self.form.label} "
                              f"(each of these moves a knot of a linear schedule next to it, "
                              f"which would ramp the engine before the lift-off ends)")
-        rprm, left, end, points = self._constrained(arc, y0, start)
+        rprm, left, end, points = self.constrained(arc, y0, start)
         if not left:
             if end.row < 0 and not self.alone:
                 raise InputError("launch", until_text(self.form), f"a {self.form.label} left "
@@ -169,12 +188,49 @@ class LiftoffArcs(SeriesArcs):
         at, stop = self._at_liftoff(end.y, ArcPoint(self.row, end.s, y, dy, f, ds))
         if stop is not None:  # a terminal event crossed by the kick's turn
             return ArcEnd(stop, points + at)
-        t0 = arc.prm[I_T0]
-        free = self.arc_end(arc, (y, (t0 + end.s) - t0, True), arc_seeds(start.dq, dy),
-                            start.dq)
+        free = self.free(arc, (y, end.s), start.dq, dy)
         return ArcEnd(free.end, points + at + free.crossings)
 
-    def _constrained(self, arc: Any, y0: np.ndarray, start: ArcStart) -> tuple:
+    def _at_liftoff(self, y_before: np.ndarray, point: ArcPoint
+                    ) -> tuple[list[ArcPoint], ArcPoint | None]:
+        """The points at the end of the lift-off phase: its own ``point`` and those of the
+        events the kick's turn crosses from ``y_before`` (the kick's derivatives), in the
+        order of the plain trajectory's records (by name at one time), up to the first
+        terminal one; and that one (or None)."""
+        named = [(self.form.event, point)]
+        stop = None
+        if isinstance(self.form, Rise):
+            for e in ev.jump(self.events, y_before, point.y):
+                p = point._replace(row=2 + next(i for i, x in enumerate(self.events)
+                                                if x is e))
+                named.append((e.name, p))
+                if e.terminal:
+                    stop = p
+                    break
+        return [p for _, p in sorted(named, key=lambda q: q[0])], stop
+
+
+
+class LiftoffArcs(LiftoffFlyer, SeriesArcs):
+    """Method III's :class:`LiftoffFlyer`: the constrained phase by the step loop of the
+    rail's kernel with the keys' tangent columns, the free flight and the other arcs as
+    :class:`~.multiarc.SeriesArcs` flies them (``how = (tol, max_steps)``, the tolerance and
+    the step budget of the whole flight; the other parameters :class:`LiftoffFlyer`'s)."""
+
+    def __init__(self, case: Case, lift: LiftoffChain, how: tuple, events: Sequence,
+                 alone: bool, keys: Sequence[str] = ()):
+        SeriesArcs.__init__(self, *how, events)
+        LiftoffFlyer.__init__(self, case, lift, events, alone, keys)
+
+    def later(self, k: int, arc: Any, y0: np.ndarray, start: ArcStart) -> ArcEnd:
+        return SeriesArcs.__call__(self, k, arc, y0, start)
+
+    def free(self, arc: Any, begin: tuple, dq: np.ndarray, dy: np.ndarray) -> ArcEnd:
+        y, s = begin
+        t0 = arc.prm[I_T0]
+        return self.arc_end(arc, (y, (t0 + s) - t0, True), arc_seeds(dq, dy), dq)
+
+    def constrained(self, arc: Any, y0: np.ndarray, start: ArcStart) -> tuple:
         """The rail (or rise) of the first arc from the launch state ``y0``, as the plain
         flight flies it: ``(rail parameters, left, end, points)`` -- whether the phase ended
         at its release or kick (else at the arc's end or a terminal event), its end as an
@@ -183,7 +239,7 @@ class LiftoffArcs(SeriesArcs):
         form, la = self.form, self.launch
         rprm = rail_prm(arc.prm, form.gamma_deg, la.x0, la.z0)
         names, _, evt = ev.build(self.events, series=True)
-        stop = _stop_row(form)
+        stop = stop_row(form)
         t_stop = arc.t_b if stop is not None else min(arc.t_b, la.t0 + form.kick_time)
         if stop is not None:
             evt = np.vstack([evt, [*stop, 1.0, 1.0]])
@@ -206,26 +262,8 @@ class LiftoffArcs(SeriesArcs):
         row = -1 if released or kicked else end_row(st, n, EVR)
         return rprm, released or kicked, ArcPoint(row, s, y, tg.end, rail_f(s, y)), points
 
-    def _at_liftoff(self, y_before: np.ndarray, point: ArcPoint
-                    ) -> tuple[list[ArcPoint], ArcPoint | None]:
-        """The points at the end of the lift-off phase: its own ``point`` and those of the
-        events the kick's turn crosses from ``y_before`` (the kick's derivatives), in the
-        order of the plain trajectory's records (by name at one time), up to the first
-        terminal one; and that one (or None)."""
-        named = [(self.form.event, point)]
-        stop = None
-        if isinstance(self.form, Rise):
-            for e in ev.jump(self.events, y_before, point.y):
-                p = point._replace(row=2 + next(i for i, x in enumerate(self.events)
-                                                if x is e))
-                named.append((e.name, p))
-                if e.terminal:
-                    stop = p
-                    break
-        return [p for _, p in sorted(named, key=lambda q: q[0])], stop
 
-
-def _stop_row(form: Rail | Rise) -> tuple[int, float] | None:
+def stop_row(form: Rail | Rise) -> tuple[int, float] | None:
     """``(event type, level)`` of the event that ends the constrained phase ``form`` (the
     rail's distance or speed, the kick's speed), or None for a kick at a time."""
     if isinstance(form, Rail):

@@ -24,7 +24,7 @@ give the same key (``tol`` for a column that moves nothing).
 from __future__ import annotations
 
 import ctypes
-from typing import Any, Callable, Sequence
+from typing import Any, Callable, NamedTuple, Sequence
 
 import numpy as np
 
@@ -34,22 +34,23 @@ from ..engine.llvm import SIGNATURE
 from ..errors import IntegrationError
 from ..flight.layers import LAYER_EVENTS, layer_stops, start_layer
 from ..series.formulations import FORMULATIONS
-from ..series.job import METHOD_III
+from ..series.job import METHOD_III, RAIL
 from ..series.kernels import arc_code, column_kernel_address, rate
 from .multiarc import ArcEnd, ArcPoint, ArcStart, arc_seeds, tangent_prm
 from .reference_events import event_crossings, scipy_events
 from .tangent_flight import params_of, split, with_tangents
 
-__all__ = ["column_rhs", "column_atol", "fly_columns"]
+__all__ = ["column_rhs", "column_atol", "fly_columns", "fly_pieces", "Pieces"]
 
 _P = ctypes.POINTER(ctypes.c_double)
 
 
-def column_rhs(prm: np.ndarray, seeds: np.ndarray) -> Callable:
+def column_rhs(prm: np.ndarray, seeds: np.ndarray, method: int = METHOD_III) -> Callable:
     """``f(s, Y) -> Y'`` of the arc of packed parameters ``prm`` (its formulation's column
-    kernel at order 1) with the tangent columns of ``seeds`` (keys x the formulation's
-    parameters): ``Y`` the state, then each key's column of four rows."""
-    code = arc_code(METHOD_III, prm)
+    kernel at order 1; ``method`` ``METHOD_III``, free flight, or ``RAIL``, on a launch rail)
+    with the tangent columns of ``seeds`` (keys x the formulation's parameters): ``Y`` the
+    state, then each key's column of four rows."""
+    code = arc_code(method, prm)
     addr = column_kernel_address(code, 1)
     p = with_tangents(prm, seeds)  # (the kernel's own copy: a pointer is held to it)
     n = 4 * (1 + seeds.shape[0])
@@ -73,11 +74,11 @@ def column_rhs(prm: np.ndarray, seeds: np.ndarray) -> Callable:
 
 
 def column_atol(tol: float, prm: np.ndarray, y0: np.ndarray, seeds: np.ndarray,
-                dy: np.ndarray) -> np.ndarray:
+                dy: np.ndarray, method: int = METHOD_III) -> np.ndarray:
     """The absolute tolerance of each row (module docstring): ``tol`` for the state, for key
     ``j``'s column ``tol`` times its seeds ``seeds[j]`` and initial tangent ``dy[:, j]``
-    each over its quantity's size (at least one unit)."""
-    system = FORMULATIONS[arc_code(METHOD_III, prm)]()
+    each over its quantity's size (at least one unit); ``method`` as :func:`column_rhs`'s."""
+    system = FORMULATIONS[arc_code(method, prm)]()
     slots = system.slots or range(len(system.params))
     q = np.maximum(np.abs(np.concatenate([[prm[i] for i in slots], y0])), 1.0)
     moved = (np.abs(np.hstack([seeds, dy.T])) / q).sum(axis=1)
@@ -85,15 +86,32 @@ def column_atol(tol: float, prm: np.ndarray, y0: np.ndarray, seeds: np.ndarray,
     return np.concatenate([np.full(4, tol)] + [np.full(4, a) for a in per])
 
 
-def _piece(prm: np.ndarray, seeds: np.ndarray, span: tuple, tol: float, fns: list,
-           atol: np.ndarray) -> Any:
-    """One piece of an arc by DOP853 over ``span = (s0, s1, Y0)`` with the event functions
-    ``fns``: the solve_ivp solution, or an IntegrationError."""
+class Pieces(NamedTuple):
+    """How an arc's pieces are flown by :func:`fly_pieces`: the formulation ``method``
+    (``METHOD_III`` or ``RAIL``) and its packed parameters ``prm`` (before the layer's), the
+    keys' ``seeds``, the tolerance, the case's and the caller's ``events``, the arc's own
+    terminal ``stops`` (scipy functions of the state: a rail's release), and ``f_at(s, y)``
+    the right-hand side to record at each point where it is not the free flight's (or
+    None)."""
+
+    method: int
+    prm: np.ndarray
+    seeds: np.ndarray
+    tol: float
+    events: tuple
+    stops: tuple = ()
+    f_at: Callable | None = None
+
+
+def _piece(how: Pieces, prm: np.ndarray, span: tuple, fns: list, atol: np.ndarray) -> Any:
+    """One piece of an arc by DOP853 over ``span = (s0, s1, Y0)`` with the packed
+    parameters ``prm`` (its layer's) and the event functions ``fns``: the solve_ivp solution,
+    or an IntegrationError."""
     from scipy.integrate import solve_ivp
     s0, s1, Y0 = span
     with np.errstate(all="ignore"):
-        sol = solve_ivp(column_rhs(prm, seeds), (s0, s1), Y0, method="DOP853",
-                        rtol=max(tol, MIN_RTOL), atol=atol, events=fns)
+        sol = solve_ivp(column_rhs(prm, how.seeds, how.method), (s0, s1), Y0,
+                        method="DOP853", rtol=max(how.tol, MIN_RTOL), atol=atol, events=fns)
     if sol.status not in (0, 1) or not np.all(np.isfinite(sol.y[:, -1])):
         raise IntegrationError(f"the flight with its sensitivities failed ({sol.message}): no "
                                f"derivatives of its end")
@@ -108,52 +126,85 @@ def _bound(level: float, direction: float) -> Callable:
     return g
 
 
-def _layers(prm: np.ndarray, y0: np.ndarray, length: float) -> tuple[bool, int]:
-    """``(layered, the start layer)`` of an arc: in the standard atmosphere its layers are
-    flown one by one."""
-    layered = prm[I_ATM] == 2.0
-    return layered, start_layer(y0, 0.0, length) if layered else -1
+def _never(s: float, Y: np.ndarray) -> float:
+    """An event function that never crosses (the speed-zero guard and the path angles on a
+    rail, which the plain flight does not locate there)."""
+    return 1.0
 
 
-def _saltation(prms: tuple, s: float, y: np.ndarray, S: np.ndarray) -> np.ndarray:
+def _saltation(method: int, prms: tuple, s: float, y: np.ndarray, S: np.ndarray
+               ) -> np.ndarray:
     """The columns ``S`` (4 x keys) across a layer boundary at local time ``s`` and state
     ``y``, from the parameters ``prms = (before, after)`` (module docstring)."""
-    f = [rate(METHOD_III, s, y, p) for p in prms]
+    f = [rate(method, s, y, p) for p in prms]
     return S + np.outer(f[0] - f[1], -S[1] / f[0][1])
 
 
+def _functions(how: Pieces, y: np.ndarray, fresh: bool, bounds: tuple) -> tuple[list, list]:
+    """The scipy event functions of a piece from the state ``y`` (``fresh``: a new state)
+    and whether each of the events holds there (:func:`.reference_events.scipy_events`),
+    the arc's own stops and the layer's ``bounds`` after them; on a rail no speed-zero guard
+    and no path angle (the plain flight's, :mod:`gravturn.flight.arcs`)."""
+    fns, held = scipy_events(how.events, y, fresh)
+    if how.method == RAIL:
+        fns[-1] = _never
+        for j, e in enumerate(how.events):
+            if e.kind == "path_angle":
+                fns[j + 1] = _never
+    return fns + list(how.stops) + [_bound(b[2], b[3]) for b in bounds], held
+
+
+def fly_pieces(how: Pieces, begin: tuple, length: float) -> tuple[ArcPoint, list, bool]:
+    """An arc (or its constrained phase) by DOP853 with the keys' columns from ``begin = (s0,
+    y0, dyT, fresh)`` (the columns' rows ``dyT``, keys x 4) to the local time ``length``, a
+    terminal event or one of the arc's own ``how.stops``, layer by layer in the standard
+    atmosphere: ``(end, the events' points, whether an own stop ended it)``, the end's row
+    the terminal event's or -1."""
+    s, y0, dyT, fresh = begin
+    nk = how.seeds.shape[0]
+    layered = how.prm[I_ATM] == 2.0
+    i = start_layer(y0, s, length) if layered else -1
+    prm, bounds = layer_stops(how.prm, i) if layered else (how.prm, ())
+    atol = column_atol(how.tol, how.prm, y0, how.seeds, dyT.T, how.method)
+    Y, points, own = np.concatenate([y0, dyT.ravel()]), [], len(how.stops)
+
+    def at(row: int, t: float, Z: np.ndarray) -> ArcPoint:
+        f = None if how.f_at is None else how.f_at(t, np.array(Z[:4]))
+        return ArcPoint(row, t, np.array(Z[:4]), split(Z[4:], nk), f)
+    while True:
+        fns, held = _functions(how, Y[:4], fresh, bounds)
+        sol = _piece(how, prm, (s, length, Y), fns, atol)
+        found = event_crossings(sol, how.events, held, length, s0=s,
+                                extra=own + len(bounds))
+        points += [at(row, t, Z) for row, t, Z, _ in found if row >= 0]
+        if found and found[-1][3] and found[-1][0] >= 0:  # a terminal event ended the arc
+            return points[-1], points, False
+        if found and -own <= found[-1][0] < 0:  # an own stop (a rail's release)
+            return at(-1, found[-1][1], found[-1][2]), points, True
+        if not found or found[-1][0] >= 0:  # (no boundary crossed: the arc's planned end)
+            return at(-1, length, sol.y[:, -1]), points, False
+        row, s, Z, _ = found[-1]  # a boundary: into the next layer
+        name = bounds[-row - 1 - own][0]
+        i += 1 if name == LAYER_EVENTS[1] else -1
+        nxt, bounds = layer_stops(how.prm, i)
+        S = _saltation(how.method, (prm, nxt), s, Z[:4], split(Z[4:], nk))
+        prm, fresh = nxt, False
+        Y = np.concatenate([Z[:4], S.T.ravel()])
+
+
 def fly_columns(k: int, arc: Any, y0: np.ndarray, start: ArcStart, *, tol: float,
-                events: Sequence = ()) -> ArcEnd:
+                events: Sequence = (), s0: float = 0.0, fresh: bool | None = None) -> ArcEnd:
     """:func:`.reference.fly_arc` for an arc of the standard atmosphere or of an exit area:
     the state and a column per key (seeded with the arc's ``dq`` and ``dy``,
     :func:`.multiarc.arc_seeds`) by DOP853, layer by layer in the standard atmosphere, the
-    events located as the plain numeric flight's (:mod:`.reference_events`)."""
+    events located as the plain numeric flight's (:mod:`.reference_events`); from the local
+    time ``s0`` (a free flight after a lift-off, ``fresh`` there; default from the arc's
+    start, fresh on the first arc)."""
     base = tangent_prm(arc.prm, start.dq)  # (varying where a key moves a rate)
     code = arc_code(METHOD_III, base)
     twins = {p for v in (False, True) for p in params_of(arc_code(METHOD_III, base, v))}
     seeds, dyT = arc_seeds(start.dq, start.dy, twins=twins)(params_of(code))
-    length = arc.t_b - arc.prm[I_T0]
-    layered, i = _layers(base, y0, length)
-    prm, bounds = layer_stops(base, i) if layered else (base, ())
-    atol = column_atol(tol, base, y0, seeds, start.dy)
-    s, Y, points, fresh = 0.0, np.concatenate([y0, dyT.ravel()]), [], k == 0
-    nk = seeds.shape[0]
-    while True:
-        fns, held = scipy_events(events, Y[:4], fresh)
-        sol = _piece(prm, seeds, (s, length, Y), tol, fns + [_bound(b[2], b[3]) for b in bounds],
-                     atol)
-        found = event_crossings(sol, events, held, length, s0=s, extra=len(bounds))
-        points += [ArcPoint(row, t, np.array(Z[:4]), split(Z[4:], nk)) for row, t, Z, _ in found
-                   if row >= 0]
-        if found and found[-1][3] and found[-1][0] >= 0:  # a terminal event ended the arc
-            return ArcEnd(points[-1], points)
-        if not found or found[-1][0] >= 0:  # (no boundary crossed: the arc's planned end)
-            Y = sol.y[:, -1]
-            return ArcEnd(ArcPoint(-1, length, np.array(Y[:4]), split(Y[4:], nk)), points)
-        row, s, Z, _ = found[-1]  # a boundary: into the next layer
-        name = bounds[-row - 1][0]
-        i += 1 if name == LAYER_EVENTS[1] else -1
-        nxt, bounds = layer_stops(base, i)
-        S = _saltation((prm, nxt), s, Z[:4], split(Z[4:], nk))
-        prm, fresh = nxt, False
-        Y = np.concatenate([Z[:4], S.T.ravel()])
+    how = Pieces(METHOD_III, base, seeds, tol, tuple(events))
+    end, points, _ = fly_pieces(how, (s0, y0, dyT, k == 0 if fresh is None else fresh),
+                                arc.t_b - arc.prm[I_T0])
+    return ArcEnd(end, points)
