@@ -268,10 +268,11 @@ def _round(d: dict) -> gt.Case:
     # (a start from rest is covered since, by method III: tests/test_sensitivity_rest.py;
     # not its second derivatives)
     (lambda: gt.sensitivity(gt.preset("paper"), "vehicle.cd", order=2), "order"),
-    # (a rail and a kick are covered since, by method III: tests/test_sensitivity_liftoff.py;
-    # not by the numeric reference)
+    # (a rail and a kick are covered since, by method III: tests/test_sensitivity_liftoff.py,
+    # and by the numeric reference, refused naming the method:
+    # tests/test_sensitivity_numeric_liftoff.py; not to second order)
     (lambda: gt.sensitivity(_with(CLIMBER, "launch", rail_length=30.0), "vehicle.cd",
-                            method="numeric"), "method"),
+                            method="numeric", order=2), "order"),
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.name"), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "launch.rail_length"), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "stage.1.jettison_mass"), "wrt"),
@@ -283,11 +284,12 @@ def _round(d: dict) -> gt.Case:
     (lambda: gt.sensitivity("climber.toml", "vehicle.cd"), "case"),
     # a round earth by the numeric reference is covered since (its own variational system:
     # test_sensitivity_numeric_multi.py), and its events since (test_sensitivity_numeric_events.py:
-    # the refusal of a non-event stays); second derivatives there are not
+    # the refusal of a non-event stays); its second derivatives there too since
+    # (test_sensitivity_numeric_second.py; refused naming the order), not with events
     (lambda: gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric",
                             events="apogee"), "events"),
-    (lambda: gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric", order=2),
-     "order"),
+    (lambda: gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric", order=2,
+                            events=gt.Event(kind="apogee")), "order"),
 ])
 def test_what_this_slice_does_not_cover_is_refused(call, field):
     assert_refused(call, field)

@@ -98,8 +98,10 @@ def test_the_result_document_rerun_and_command(capsys):
     with pytest.raises(InputError) as ei:
         gt.sensitivity(case, ["vehicle.thrust"], order=3)
     assert ei.value.field == "order"
-    with pytest.raises(InputError) as ei:
-        gt.sensitivity(case, ["vehicle.thrust"], order=2, method="numeric")
+    with pytest.raises(InputError) as ei:  # (the numeric reference's second derivatives
+        # since, tests/test_sensitivity_numeric_second.py; not with events)
+        gt.sensitivity(case, ["vehicle.thrust"], order=2, method="numeric",
+                       events=gt.Event(kind="apogee"))
     assert ei.value.field == "order"
     assert main(["sensitivity", "--preset", "paper-regular", "--wrt", "vehicle.thrust",
                  "--wrt", "launch.gamma_deg", "--order", "2"]) == 0

@@ -290,7 +290,8 @@ def _kick() -> gt.Case:
 @pytest.mark.parametrize("make, kw", [
     (_scheduled, {}), (_us76, {}), (_kick, {}),
     (lambda: gt.case_from_dict(TWO), dict(events=gt.Event(kind="apogee"))),
-    (lambda: gt.case_from_dict(TWO), dict(method="numeric")),
+    # (the numeric reference's since, test_sensitivity_numeric_second.py: with events not)
+    (lambda: gt.case_from_dict(TWO), dict(method="numeric", events=gt.Event(kind="apogee"))),
 ], ids=["schedule", "us76", "kick", "events", "numeric"])
 def test_what_second_derivatives_of_stages_still_refuse(make, kw):
     with pytest.raises(InputError) as e:

@@ -72,7 +72,7 @@ _ABOUT = {
         "stage's), in the key's own unit (per degree for *_deg keys), then the same at each "
         "recorded event (--event or the case's [[event]] tables); total "
         "derivatives: the end moves with the burn times, the coasts or the impact or event "
-        "time.  --order 2 adds the second derivatives (method III: stages of constant "
+        "time.  --order 2 adds the second derivatives (either method: stages of constant "
         "engines and their coasts, a regular start, the exponential atmosphere, no events).",
         ""),
 }
@@ -360,8 +360,8 @@ def _add_sensitivity(sub) -> None:
                    help="III (the variational equations in its series kernel, default) or "
                         "numeric (the same equations integrated by DOP853)")
     p.add_argument("--order", type=int, default=1, choices=(1, 2),
-                   help="2: the second derivatives too (method III, constant stages and "
-                        "coasts, a regular start)")
+                   help="2: the second derivatives too (either method, constant stages "
+                        "and coasts, a regular start)")
     _add_tol(p)
     _add_event_args(p)
     _add_json(p, "print the result as one JSON object (gt.rerun runs it again)")

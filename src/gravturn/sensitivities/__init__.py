@@ -29,8 +29,9 @@ differentiated by jets through its own recurrence), with
 the events of the case and the caller located on the augmented flight
 (:mod:`.event_sensitivity`: the derivatives at each event, a terminal one ending the flight;
 by either method, the numeric reference's located by DOP853 on its augmented flight,
-:mod:`.reference_events`; second derivatives are method III's only).  The numeric reference
-differentiates a launch rail and a vertical rise and kick too (:mod:`.reference_liftoff`).
+:mod:`.reference_events`; second derivatives without events, the numeric reference's by
+:mod:`.reference_second`).  The numeric reference differentiates a launch rail and a vertical
+rise and kick too (:mod:`.reference_liftoff`).
 """
 
 from __future__ import annotations
@@ -57,6 +58,7 @@ from .liftoff_arcs import liftoff_jacobian
 from .multiarc import arcs_jacobian
 from .reference import reference_arcs_jacobian
 from .reference_liftoff import reference_liftoff_jacobian
+from .reference_second import reference_second_flyer
 from .rest_arcs import rest_jacobian
 from .second import end_hessian
 from .second_arcs import arcs_hessian
@@ -79,7 +81,7 @@ def check_case(case: Any, method: Any) -> str:
     stages of constant engines or with schedules and pitch programs (step or linear),
     coasts allowed, a regular start (a positive speed), a launch rail, a vertical rise and
     pitch-over kick or, by method III, a start from rest; the exponential or the standard
-    atmosphere, exit areas allowed.  (Second derivatives are method III's only, and without
+    atmosphere, exit areas allowed.  (Second derivatives by either method, without
     events: refused by :func:`sensitivity`.)"""
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case, gt.preset)")
@@ -151,9 +153,9 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
     order : {1, 2}
-        2: the second derivatives too (``.d2``, ``.hessian``; method III: stages of constant
-        engines and coasts, :mod:`.second_arcs`, either earth -- the orbit rows too --, the
-        exponential air without exit areas, a regular start, no events).
+        2: the second derivatives too (``.d2``, ``.hessian``; :mod:`.second_arcs`,
+        :mod:`.reference_second`: constant stages and coasts, either earth -- the orbit rows
+        too --, the exponential air without exit areas, a regular start, no events).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -175,7 +177,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     ------
     InputError
         For another method, a case outside this slice, an unknown, non-numeric or repeated
-        key, a non-event in ``events``, ``order=2`` by numeric or with events.
+        key, a non-event in ``events``, ``order=2`` with events (or outside its slice).
     IntegrationError
         When the flight ends neither at burn-out nor on the ground nor at a terminal event
         (speed zero, a non-finite value, a step collapse or the step budget).
@@ -318,14 +320,16 @@ def _second(case: Case, tol: float, keys: tuple, names: tuple):
             [EventPoint(GROUND_ROW, jac)] if ground else [], hess)
 
 
-def _second_arcs(case: Case, tol: float, keys: tuple, names: tuple):
+def _second_arcs(case: Case, tol: float, keys: tuple, names: tuple, method: str = "III"):
     """``(units, end row, jacobian, event points, hessian)`` of the end of a flight of
     several arcs (method III, stages of constant engines and coasts, no events:
-    :mod:`.second_arcs`), the Hessian read-only."""
+    :mod:`.second_arcs`; the numeric reference's arcs by DOP853, one stage one arc,
+    :mod:`.reference_second`), the Hessian read-only."""
     arcs = plan(case)
     names = tuple(f"stage.1.{n[8:]}" if n.startswith("vehicle.") else n for n in names)
     chain = flight_chain(case, names, arcs, key_table(case))
-    ground, jac, hess = arcs_hessian(case, arcs, chain, names, tol, _STEPS)
+    fly = reference_second_flyer(tol) if method == "numeric" else None
+    ground, jac, hess = arcs_hessian(case, arcs, chain, names, tol, _STEPS, fly)
     hess.flags.writeable = False
     return (tuple(unit_of(n, LAUNCH_UNITS) for n in names), GROUND_ROW if ground else -1, jac,
             [EventPoint(GROUND_ROW, jac)] if ground else [], hess)
@@ -336,7 +340,7 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     coasts allowed, no events), or an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
-    if order == 2 and (method != "III" or events or case.layered_air
+    if order == 2 and (method not in ("III", "numeric") or events or case.layered_air
                        or case.launch.mode != "regular"
                        or any(st.schedule or st.pitch for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
@@ -360,8 +364,8 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
     method, tol, order = how
     keys, names = wrt
     if order == 2:  # (constant stages, no events: _check_order)
-        return _second(case, tol, keys, names) if case.single_stage else \
-            _second_arcs(case, tol, keys, names)
+        return _second(case, tol, keys, names) if case.single_stage and method == "III" else \
+            _second_arcs(case, tol, keys, names, method)
     return _first(case, method, tol, wrt, events) + (None,)
 
 

@@ -41,7 +41,8 @@ from .reference_columns import fly_columns
 from .reference_events import event_crossings, scipy_events
 from .stage_keys import PARAMS, FlightChain
 
-__all__ = ["reference_arcs_jacobian", "augmented_rhs", "fly_arc", "sensitivity_atol"]
+__all__ = ["reference_arcs_jacobian", "augmented_rhs", "kernel_rhs", "fly_arc",
+           "sensitivity_atol"]
 
 _P = ctypes.POINTER(ctypes.c_double)
 
@@ -71,8 +72,15 @@ def augmented_rhs(prm: np.ndarray, wrt: tuple[str, ...]) -> Callable:
     order-1 coefficients of the compiled variational kernel."""
     round_earth = _is_round(prm)
     system = _system(wrt, round_earth)[0]
-    n = len(system.state)
     addr = variational_kernel_address(ROUND if round_earth else METHOD_III, 1, wrt)
+    return kernel_rhs(addr, system, prm)
+
+
+def kernel_rhs(addr: Any, system: Any, prm: np.ndarray) -> Callable:
+    """``f(tau, Y) -> Y'``: the order-1 coefficients of the compiled kernel at ``addr`` (its
+    address, or its Python caller under GRAVTURN_NO_JIT) of the formulation ``system`` (its
+    state, its output rows) for the packed parameters ``prm``, called through ctypes."""
+    n = len(system.state)
     p = np.array(prm, dtype=np.float64)  # (the kernel's own copy: a pointer is held to it)
     y = np.zeros(n)
     C = np.zeros((n, 2))

@@ -23,7 +23,7 @@ linear in the keys).
 
 from __future__ import annotations
 
-from typing import NamedTuple, Sequence
+from typing import Callable, NamedTuple, Sequence
 
 import numpy as np
 
@@ -84,11 +84,14 @@ _BODY = {"area": "area", "cd": "cd", "cl": "cl", "alpha": "alpha_deg", "eps": "e
 
 
 def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence[str],
-                 tol: float, max_steps: int) -> tuple[bool, np.ndarray, np.ndarray]:
+                 tol: float, max_steps: int, fly: Callable | None = None
+                 ) -> tuple[bool, np.ndarray, np.ndarray]:
     """The end of the flight of the planned ``arcs`` of ``case`` (constant burns and coasts,
     a regular start, the exponential atmosphere) flown by method III's second-order kernel at
     ``tol`` within ``max_steps`` steps, and the total first and second derivatives of its end
-    quantities with respect to the canonical keys ``names`` of ``chain`` (module docstring).
+    quantities with respect to the canonical keys ``names`` of ``chain`` (module docstring);
+    ``fly(code, (y0, prm, length, first), wrt)`` flies each arc instead where given (the
+    numeric reference's, :func:`.reference_second.fly_second`).
 
     Returns
     -------
@@ -113,7 +116,8 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
         job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], tol, order, left,
                             var.floors(cont.METHOD_III, arc.prm), 8, k == 0)
         code = ROUND if arc.prm[I_MU] else cont.METHOD_III
-        flown = fly_second(code, order, (at.y, arc.prm, job, event_table((), arc.prm)), wrt)
+        flown = fly_second(code, order, (at.y, arc.prm, job, event_table((), arc.prm)), wrt) \
+            if fly is None else fly(code, (at.y, arc.prm, arc.t_b - arc.prm[I_T0], k == 0), wrt)
         left -= flown[5]
         ground, s, end, last = _arc_end((code, order, arc.prm), flown, (params, wrt), ac,
                                         (at, arc_pairs(case, arc, names)))

@@ -1,0 +1,92 @@
+"""Second derivatives by the numeric reference (``gt.sensitivity(..., method="numeric",
+order=2)``): the second-order variational equations integrated by scipy's DOP853 arc by arc,
+composed as method III's arcs are (:func:`.second_arcs.arcs_hessian`, its formulas).
+
+The right-hand side is the engine's second-order augmented system -- the variational system
+of method III's first-order variational system for the kernel quantities ``q`` the keys move
+(:func:`gravturn.series.kernels.second_variational_kernel_address`, flat or ``ROUND``) -- at
+order 1: its coefficients of order 1 are the derivative of ``Y = (y, S_i = dy/dq_i, dY/dq_j)``
+whose ``S_i`` blocks of the ``j``-th are ``H_ij = d^2y/dq_i dq_j``.  Each arc is flown in its
+local time from its start state to its planned end or to the ground ``z = 0`` (a DOP853
+event, the plain numeric flight's function); :func:`fly_second` returns what method III's
+:func:`.second.fly_second` does, so that :func:`.second_arcs.arcs_hessian` composes either.
+
+Tolerances: rtol as the first-order reference's (``max(tol, MIN_RTOL)``); atol
+:func:`.reference.sensitivity_atol`'s on ``y`` and the ``S_i`` (``tol``, ``tol / max(|q_i|,
+1)``) and, on the block of ``d/dq_j``, that divided by ``max(|q_j|, 1)`` (``H_ij`` held to
+``tol / (max(|q_i|, 1) max(|q_j|, 1))``: the state's displacement ``q_i q_j H_ij`` under a
+change of both by their own size within the state's tolerance).
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import Callable
+
+import numpy as np
+
+from .._reference import MIN_RTOL
+from ..errors import IntegrationError
+from ..series.formulations import ROUND, method_iii
+from ..series.kernels import second_variational_kernel_address
+from .reference import kernel_rhs, sensitivity_atol
+from .reference_events import scipy_events
+
+__all__ = ["second_system", "second_atol", "fly_second", "reference_second_flyer"]
+
+
+@functools.lru_cache(maxsize=32)
+def second_system(wrt: tuple[str, ...], round_earth: bool) -> tuple:
+    """``(v1, v2)``: method III (its ``ROUND`` formulation on a round earth) augmented with
+    the variational equations of ``wrt``, and that system augmented with its own."""
+    from ..engine.variational import variational
+    v1 = variational(method_iii(round_earth=round_earth), wrt)
+    return v1, variational(v1.system, wrt)
+
+
+def second_atol(tol: float, prm: np.ndarray, y_a: np.ndarray, wrt: tuple[str, ...]
+                ) -> np.ndarray:
+    """The absolute tolerance of each row of the second-order augmented state (module
+    docstring)."""
+    first = sensitivity_atol(tol, prm, y_a, wrt)
+    scale = tol / first[4::4]  # (max(|q_j|, 1) of each quantity)
+    return np.concatenate([first] + [first / s for s in scale])
+
+
+def fly_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float) -> tuple:
+    """An arc by DOP853 on the second-order variational kernel of formulation ``code``
+    (method III's, flat or ``ROUND``) from ``start = (y0, prm, length, fresh)``: the state,
+    the packed parameters, the arc's local length and whether it starts the flight.  Returns
+    ``(ground, s, Y1, S, H, steps)`` as :func:`.second.fly_second`: whether the ground ended
+    it, the local time at its end, the first-order augmented state there, ``S[:, i] =
+    dy/dq_i``, ``H[:, i, j] = d^2y/dq_i dq_j`` (symmetric) and DOP853's steps."""
+    from scipy.integrate import solve_ivp
+    y_a, prm, length, fresh = start
+    v1, v2 = second_system(wrt, code == ROUND)
+    rhs = kernel_rhs(second_variational_kernel_address(code, 1, wrt), v2.system, prm)
+    Y0 = v2.initial_state(v1.initial_state(y_a))
+    ground = scipy_events((), np.asarray(y_a, dtype=float), fresh)[0][0]
+    with np.errstate(all="ignore"):
+        sol = solve_ivp(rhs, (0.0, length), Y0, method="DOP853", rtol=max(tol, MIN_RTOL),
+                        atol=second_atol(tol, prm, y_a, wrt), events=[ground])
+    if sol.status not in (0, 1) or not np.all(np.isfinite(sol.y[:, -1])):
+        raise IntegrationError(f"the flight with its second derivatives failed "
+                               f"({sol.message}): no derivatives of its end")
+    hit = sol.status == 1 and sol.t_events[0].size > 0
+    s, y = (float(sol.t_events[0][0]), sol.y_events[0][0]) if hit else (length, sol.y[:, -1])
+    n, n1 = len(wrt), len(v1.system.state)
+    S = np.column_stack([y[list(v1.rows(i))] for i in range(n)])
+    H = np.empty((4, n, n))
+    for j in range(n):
+        block = y[list(v2.rows(j))]  # d(first-order state)/d(wrt[j])
+        for i in range(n):
+            H[:, i, j] = block[list(v1.rows(i))]
+    return bool(hit), s, np.array(y[:n1]), S, 0.5 * (H + H.transpose(0, 2, 1)), len(sol.t) - 1
+
+
+def reference_second_flyer(tol: float) -> Callable:
+    """The arc flyer of :func:`.second_arcs.arcs_hessian` by the numeric reference:
+    ``fly(code, (y0, prm, length, fresh), wrt)`` -> :func:`fly_second` at ``tol``."""
+    def fly(code: int, start: tuple, wrt: tuple[str, ...]) -> tuple:
+        return fly_second(code, start, wrt, tol)
+    return fly
