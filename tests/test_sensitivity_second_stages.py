@@ -290,12 +290,13 @@ def _kick() -> gt.Case:
     return gt.case_from_dict(d)
 
 
-# (events are covered since: test_sensitivity_second_events.py; not by the numeric reference)
+# (events are covered since: test_sensitivity_second_events.py; not by the numeric reference;
+# the numeric reference without events: test_sensitivity_numeric_second.py)
 @pytest.mark.parametrize("make, kw", [
     (_scheduled, {}), (_us76, {}), (_kick, {}),
+    # (the numeric reference's since, test_sensitivity_numeric_second.py: with events not)
     (lambda: gt.case_from_dict(TWO), dict(events=gt.Event(kind="apogee"), method="numeric")),
-    (lambda: gt.case_from_dict(TWO), dict(method="numeric")),
-], ids=["schedule", "us76", "kick", "events-numeric", "numeric"])
+], ids=["schedule", "us76", "kick", "events-numeric"])
 def test_what_second_derivatives_of_stages_still_refuse(make, kw):
     with pytest.raises(InputError) as e:
         gt.sensitivity(make(), "stage.2.thrust", order=2, **kw)

@@ -29,8 +29,10 @@ differentiated by jets through its own recurrence), with
 the events of the case and the caller located on the augmented flight
 (:mod:`.event_sensitivity`: the derivatives at each event, a terminal one ending the flight;
 by either method, the numeric reference's located by DOP853 on its augmented flight,
-:mod:`.reference_events`; second derivatives are method III's only, a terminal event's time
-moving to second order).
+:mod:`.reference_events`; second derivatives by method III with events too, a terminal
+event's time moving to second order, and by the numeric reference without events,
+:mod:`.reference_second`).  The numeric reference differentiates a launch rail and a vertical
+rise and kick too (:mod:`.reference_liftoff`).
 """
 
 from __future__ import annotations
@@ -56,6 +58,8 @@ from .keys import KEY_UNITS, LAUNCH_UNITS, chain_of, check_wrt, internal_wrt, ke
 from .liftoff_arcs import liftoff_jacobian
 from .multiarc import arcs_jacobian
 from .reference import reference_arcs_jacobian
+from .reference_liftoff import reference_liftoff_jacobian
+from .reference_second import reference_second_flyer
 from .rest_arcs import rest_jacobian
 from .second import end_hessian
 from .second_arcs import arcs_hessian
@@ -76,10 +80,10 @@ def check_case(case: Any, method: Any) -> str:
     """Refuse, with a one-line InputError, a case or method outside this slice of
     :func:`sensitivity`: method III or the numeric reference, the flat or the round earth,
     stages of constant engines or with schedules and pitch programs (step or linear),
-    coasts allowed, a regular start (a positive speed) or, by method III, a launch rail, a
-    vertical rise and pitch-over kick or a start from rest; the exponential or the standard
-    atmosphere, exit areas allowed.  (Second derivatives are method III's only, on constant
-    stages: refused otherwise by :func:`sensitivity`.)"""
+    coasts allowed, a regular start (a positive speed), a launch rail, a vertical rise and
+    pitch-over kick or, by method III, a start from rest; the exponential or the standard
+    atmosphere, exit areas allowed.  (Second derivatives on a narrower slice: refused
+    otherwise by :func:`sensitivity`.)"""
     if not isinstance(case, Case):
         raise InputError("case", type(case).__name__, "a gravturn.Case (gt.load_case, gt.preset)")
     method = check_method(method)
@@ -88,9 +92,6 @@ def check_case(case: Any, method: Any) -> str:
         raise InputError("method", method, f"{able} (the methods that differentiate the "
                          f"flight: its variational equations)")
     mode = case.launch.mode
-    if mode in ("rail", "kick") and method != "III":  # (method III's: .liftoff_arcs)
-        raise InputError("method", method, '"III" for a launch rail or a pitch-over kick (the '
-                         'numeric reference differentiates a regular start only)')
     if mode == "rest" and method != "III":  # (method III's: .rest_arcs)
         raise InputError("launch", "a start from rest", 'a regular start (speed > 0) with '
                          'method "numeric" (method "III" differentiates the start from rest)')
@@ -116,13 +117,10 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     Parameters
     ----------
     case : Case
-        One or more stages (constant engines, or step or linear schedules and pitch
-        programs) with coasts between them, a regular start (speed > 0) or, by method III, a
-        launch rail, a vertical rise and kick (:mod:`.liftoff_arcs`) or rest (:mod:`.rest_arcs`,
-        flat), the flat earth or a round, rotating one (keys ``environment.mu``, ``radius``,
-        ``rotation_rate``; no ``g``), the exponential atmosphere or the 1976 standard one,
-        exit areas allowed.  Its own events (``[[event]]`` tables) are located as ``events``
-        are.
+        Stages (constant engines, step or linear schedules, pitch programs) and coasts, a
+        regular start, a rail, a vertical rise and kick (:mod:`.liftoff_arcs`) or (method
+        III) rest (:mod:`.rest_arcs`, flat), either earth (``environment.mu``, ``radius``,
+        ``rotation_rate``), either atmosphere, exit areas; its ``[[event]]`` tables too.
     wrt : str or sequence of str
         Numeric case keys, with the syntax of the sweeps: ``launch.t0``, ``launch.x0``,
         ``launch.z0``, ``launch.speed`` and ``launch.gamma_deg`` (or ``launch.u0`` and
@@ -135,8 +133,9 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         (``stage.1.<key>`` for a case written with a stage table).  A case of several stages
         or a coast names them ``stage.K.<key>``: the vehicle keys (``exit_area`` of a stage
         with one), ``jettison_mass``, ``coast_time`` (of a stage that coasts), ``coast_area``,
-        ``coast_cd``, ``coast_cl``, ``coast_alpha_deg``, and ``m0`` of stage 1 only (a later stage's ``m0`` is the stage before's
-        ``m1 - jettison_mass``: refused, as is ``vehicle.<key>``, which names no stage); of a
+        ``coast_cd``, ``coast_cl``, ``coast_alpha_deg``, and ``m0`` of stage 1 only (a later
+        stage's ``m0`` is the stage before's ``m1 - jettison_mass``: refused, as is
+        ``vehicle.<key>``, which names no stage); of a
         schedule entry ``stage.K.schedule.N.<key>``: its time ``t`` and the values it gives
         (``thrust``, ``mass_flow``, ``alpha_deg``, ``eps_deg``; a pitch program's rows have
         no keys, its knot at ignition is the stage's own angle key).
@@ -148,14 +147,16 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     method : {"III", "numeric"}
         Method III (the variational equations in its series kernel) or the numeric reference
         (the same equations integrated by scipy's DOP853, :mod:`.reference`: one stage or the
-        arcs of several, either earth, either atmosphere, a regular start, events).
+        arcs of several, either earth and atmosphere, any start but rest, events).
     tol : float
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
     order : {1, 2}
         2: the second derivatives too (``.d2``, ``.hessian``; method III: stages of constant
-        engines or step schedules and pitch programs, and coasts, :mod:`.second_arcs`, either earth -- the orbit rows too --, the
-        exponential air without exit areas, a regular start; events too, :mod:`.second`).
+        engines or step schedules and pitch programs, and coasts, :mod:`.second_arcs`, either
+        earth -- the orbit rows too --, the exponential air (exit areas allowed), a regular
+        start, events too, :mod:`.second`; the numeric reference: constant stages and coasts
+        without events or exit areas, :mod:`.reference_second`).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -177,7 +178,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     ------
     InputError
         For another method, a case outside this slice, an unknown, non-numeric or repeated
-        key, a non-event in ``events``, ``order=2`` by numeric or outside its slice.
+        key, a non-event in ``events``, ``order=2`` outside its slice.
     IntegrationError
         When the flight ends neither at burn-out nor on the ground nor at a terminal event
         (speed zero, a non-finite value, a step collapse or the step budget).
@@ -323,15 +324,17 @@ def _second(case: Case, tol: float, wrt: tuple, events: tuple):
                                                  hess))
 
 
-def _second_arcs(case: Case, tol: float, wrt: tuple, events: tuple):
+def _second_arcs(case: Case, tol: float, wrt: tuple, events: tuple, method: str = "III"):
     """``(units, end row, jacobian, event points, hessian)`` of the end of a flight of
-    several arcs (method III, stages of constant engines and coasts: :mod:`.second_arcs`;
-    ``wrt = (keys, canonical names)``, ``events`` the case's and the caller's), the Hessian
-    read-only, the event points order 1's (:func:`_first`)."""
+    several arcs (method III, stages of constant engines or step schedules and coasts:
+    :mod:`.second_arcs`; the numeric reference's arcs by DOP853, one stage one arc, without
+    events, :mod:`.reference_second`; ``wrt = (keys, canonical names)``, ``events`` the case's
+    and the caller's), the Hessian read-only, the event points order 1's (:func:`_first`)."""
     arcs = plan(case)
     names = tuple(f"stage.1.{n[8:]}" if n.startswith("vehicle.") else n for n in wrt[1])
     chain = flight_chain(case, names, arcs, key_table(case))
-    row, jac, hess = arcs_hessian(case, arcs, chain, names, (tol, _STEPS), events)
+    fly = reference_second_flyer(tol) if method == "numeric" else None
+    row, jac, hess = arcs_hessian(case, arcs, chain, names, (tol, _STEPS), events, fly)
     hess.flags.writeable = False
     return _with_points(case, tol, wrt, events, (tuple(unit_of(n, LAUNCH_UNITS)
                                                        for n in names), row, jac, hess))
@@ -359,15 +362,20 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
-    if order == 2 and (method != "III" or case.environment.us76
+    numeric = method == "numeric"
+    if order == 2 and (method not in ("III", "numeric") or case.environment.us76
+                       or (numeric and (events or case.layered_air))
                        or case.launch.mode != "regular"
-                       or any((st.schedule or st.pitch) and st.interpolate == "linear"
+                       or any((st.schedule or st.pitch)
+                              and (numeric or st.interpolate == "linear")
                               for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
                          "method III on stages of constant engines or step schedules and "
                          "pitch programs, coasts and events allowed, no linear schedule, the "
                          "flat or a round earth, the exponential atmosphere (exit areas "
-                         "allowed; not the standard one), a regular start)")
+                         "allowed; not the standard one), a regular start; the numeric "
+                         "reference on constant stages and coasts without events or exit "
+                         "areas)")
     return int(order)
 
 
@@ -384,9 +392,10 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
     the first derivatives too."""
     method, tol, order = how
     if order == 2:  # (constant stages, step schedules: _check_order)
-        one = case.single_stage and not (case.stages[0].schedule or case.stages[0].pitch
-                                         or case.layered_air)
-        return _second(case, tol, wrt, events) if one else _second_arcs(case, tol, wrt, events)
+        one = method == "III" and case.single_stage and not (
+            case.stages[0].schedule or case.stages[0].pitch or case.layered_air)
+        return _second(case, tol, wrt, events) if one else \
+            _second_arcs(case, tol, wrt, events, method)
     return _first(case, method, tol, wrt, events) + (None,)
 
 
@@ -401,7 +410,8 @@ def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
     if case.launch.mode == "rest":  # the start from rest along gamma*
         return rest_jacobian(case, names, tol, _STEPS, events)
     if case.launch.mode != "regular":  # a launch rail, a vertical rise and kick
-        return liftoff_jacobian(case, names, tol, _STEPS, events)
+        return reference_liftoff_jacobian(case, names, tol, events) if method == "numeric" \
+            else liftoff_jacobian(case, names, tol, _STEPS, events)
     if case.single_stage and not case.environment.us76 and method == "III":
         chains = chain_of(case, keys, names)
         run = prepare(case, method, tol, _STEPS)

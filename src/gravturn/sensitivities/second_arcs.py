@@ -23,7 +23,7 @@ linear in the keys).
 
 from __future__ import annotations
 
-from typing import NamedTuple, Sequence
+from typing import Callable, NamedTuple, Sequence
 
 import numpy as np
 
@@ -87,12 +87,15 @@ _BODY = {"area": "area", "cd": "cd", "cl": "cl", "alpha": "alpha_deg", "eps": "e
 
 
 def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence[str],
-                 how: tuple, events: Sequence = ()) -> tuple[int, np.ndarray, np.ndarray]:
+                 how: tuple, events: Sequence = (), fly: Callable | None = None
+                 ) -> tuple[int, np.ndarray, np.ndarray]:
     """The end of the flight of the planned ``arcs`` of ``case`` (constant burns and coasts,
     a regular start, the exponential atmosphere) flown by method III's second-order kernel
     with ``how = (tol, max_steps)`` and ``events`` (the case's and the caller's), and the
     total first and second derivatives of its end quantities with respect to the canonical
-    keys ``names`` of ``chain`` (module docstring).
+    keys ``names`` of ``chain`` (module docstring); ``fly(code, (y0, prm, length, first),
+    wrt)`` flies each arc instead where given (the numeric reference's,
+    :func:`.reference_second.fly_second`, without events).
 
     Returns
     -------
@@ -121,7 +124,8 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
                             var.floors(cont.METHOD_III, arc.prm), 8, k == 0)
         code = _code_of(arc.prm, params)
         flown = fly_second(code, order, (at.y, arc.prm, job, event_table(events, arc.prm)),
-                           wrt)
+                           wrt) if fly is None else \
+            fly(code, (at.y, arc.prm, arc.t_b - arc.prm[I_T0], k == 0), wrt)
         left -= flown[5]
         second, d2m = _arc_second(case, (arc, ac), names, params, d2m)
         row, s, end, last = _arc_end((code, order, arc.prm), flown, (params, wrt), ac,
