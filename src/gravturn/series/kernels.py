@@ -177,8 +177,8 @@ def _engine(code: int, order: int, lanes: int, wrt: tuple[str, ...] = (),
             second: bool = False):
     """The engine's kernel of ``code`` at ``order`` (``lanes`` 1 or :data:`LANES`), augmented
     with the variational equations of ``wrt`` when it names any (``second``: and with those
-    of that augmented system again, the second-order ones; compiled at -O0, see
-    :func:`gravturn.engine.llvm.compile_program`)."""
+    of that augmented system again, the second-order ones; in the loop form, the order a
+    run-time argument, compiled at -O0, see :func:`gravturn.engine.llvm.compile_program`)."""
     from ..engine.llvm import compile_program
     from ..engine.taylor import decompose
     from ..engine.variational import variational
@@ -194,8 +194,11 @@ def _engine(code: int, order: int, lanes: int, wrt: tuple[str, ...] = (),
     if second:
         system = variational(system, wrt).system
         name += "_d2"
-    k = compile_program(decompose(system), order if order <= MAX_UNROLLED or lanes > 1 else None,
-                        name, lanes=lanes, cache_dir=cache, optimise=not second)
+    # the second-order systems in the loop form at -O0: their unrolled IR takes 8 times as
+    # long to emit and compile (9 quantities: 21 s against 2.5 s) and runs no faster
+    looped = second or (order > MAX_UNROLLED and lanes == 1)
+    k = compile_program(decompose(system), None if looped else order, name, lanes=lanes,
+                        cache_dir=cache, optimise=not second)
     if not _jit.JIT_ENABLED:
         return k, _python_caller(k, lanes)
     return k, k.address
