@@ -147,6 +147,17 @@ def test_two_stages_and_a_coast_equal_differences_of_an_independent_integration(
         pytest.approx(-1.0 / 50.0 ** 2, rel=1e-12)
 
 
+def test_angle_keys_at_zero_angles_of_two_stages_equal_differences():
+    """At a zero angle of attack and thrust angle (cl 0) the packing's A, cos and sin of
+    alpha + eps have no first derivative along the angles but a second (-A, -cos, -sin): the
+    kernel carries them all the same (before, the flight of several arcs stopped with a
+    KeyError), and the second derivatives equal the independent differences."""
+    d = copy.deepcopy(TWO)
+    for st in d["stage"]:
+        st.update(alpha_deg=0.0, eps_deg=0.0, cl=0.0)
+    _check_flat(d, ("stage.2.alpha_deg", "stage.1.eps_deg"), gt.Status.BURNOUT)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("d, keys, status", [
     (TWO, MANY_KEYS, gt.Status.BURNOUT),

@@ -40,6 +40,7 @@ from .orbit_rows import EARTH_PARAMS, orbit_block2, with_orbit
 from .second import (body_pairs, burn_pairs, end_rates, event_function, event_motion,
                      fly_second, ground_motion, held, indexed, launch_pairs, moved_end,
                      pair_tensor, second_rows)
+from .schedule_keys import VARYING_PARAMS
 from .stage_keys import PARAMS, FlightChain
 
 __all__ = ["arc_pairs", "arcs_hessian", "step_arc_pairs"]
@@ -109,7 +110,11 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
         ``hessian[q, a, b] = d^2 quantity / dk_a dk_b`` (symmetric in ``a, b``).
     """
     nk = len(names)
-    params = tuple(q for q in kernel_wrt(chain) if q not in _STATE)
+    seconds, d2m = [], np.zeros((nk, nk))  # (d2m: a scheduled burn's mass's, running)
+    for arc_chain in zip(arcs, chain.arcs):
+        second, d2m = _arc_second(case, arc_chain, names, d2m)
+        seconds.append(second)
+    params = _kernel_params(chain, [sec[0] for sec in seconds])
     wrt = params + _STATE[1:]
     la = case.launch
     d2y0 = pair_tensor(indexed(launch_pairs(la), names), {q: i for i, q in enumerate(_STATE)},
@@ -118,7 +123,6 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
                  chain.start.copy(), np.zeros((nk, nk)))
     tol, left = how
     order = cont.order_for_tol(tol)
-    d2m = np.zeros((nk, nk))  # (the second derivatives of a scheduled burn's mass, running)
     for k, (arc, ac) in enumerate(zip(arcs, chain.arcs)):
         job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], tol, order, left,
                             var.floors(cont.METHOD_III, arc.prm), 8, k == 0)
@@ -127,11 +131,13 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
                            wrt) if fly is None else \
             fly(code, (at.y, arc.prm, arc.t_b - arc.prm[I_T0], k == 0), wrt)
         left -= flown[5]
-        second, d2m = _arc_second(case, (arc, ac), names, params, d2m)
+        mats, d2s, d2m0 = seconds[k]
+        R = np.array([mats.get(p, np.zeros((nk, nk))) for p in params]).reshape(
+            len(params), nk, nk)
         row, s, end, last = _arc_end((code, order, arc.prm), flown, (params, wrt), ac,
-                                     (at, second[:2]), events)
+                                     (at, (R, d2s)), events)
         if row >= 0 or k == len(arcs) - 1:
-            jac, hess = _end_rows(arc.prm, ac, s, end, last + second[2:])
+            jac, hess = _end_rows(arc.prm, ac, s, end, last + (d2m0,))
             # (on the ground the altitude stays 0, at an apogee the vertical speed: exactly)
             return row, jac, held(events, row, end.y, hess)
         at = end
@@ -148,25 +154,36 @@ def _code_of(prm: np.ndarray, params: tuple) -> int:
     return arc_code(cont.METHOD_III, prm, False)
 
 
-def _arc_second(case: Case, arc: tuple, names: Sequence[str], params: tuple,
-                d2m: np.ndarray) -> tuple:
-    """``((R, d2s, d2m0), d2m)`` of ``arc = (the planned arc, its chain)``: the second
-    derivatives of its packed ``params`` (``R``, len(params) x k x k), of its length and of
-    its initial mass, and ``d2m`` (the running second derivatives of a scheduled burn's mass
-    at the arc's start, 0 at each ignition) at its end: a constant stage's by
+def _kernel_params(chain: FlightChain, mats: Sequence[dict]) -> tuple[str, ...]:
+    """The kernel's parameter quantities: those some key moves on some arc at first order
+    (:func:`~.multiarc.kernel_wrt`) or at second (``mats``, each arc's ``{parameter: k x k}``:
+    at a zero angle of attack ``A`` has no first derivative along it but a second, ``-A``),
+    in the kernel's order."""
+    first = set(q for q in kernel_wrt(chain) if q not in _STATE)
+    second = {p for m in mats for p, M in m.items()
+              if p in PARAMS and p not in VARYING_PARAMS and np.any(M)}
+    moved = first | second
+    return tuple(p for p in PARAMS if p in moved)
+
+
+def _arc_second(case: Case, arc: tuple, names: Sequence[str], d2m: np.ndarray) -> tuple:
+    """``((mats, d2s, d2m0), d2m)`` of ``arc = (the planned arc, its chain)``: the second
+    derivatives of its packed parameters (``mats``: ``{parameter: k x k}``), of its length
+    and of its initial mass, and ``d2m`` (the running second derivatives of a scheduled
+    burn's mass at the arc's start, 0 at each ignition) at its end: a constant stage's by
     :func:`arc_pairs`, a step schedule's or pitch program's by :func:`step_arc_pairs`."""
     (arc, ac), nk = arc, len(names)
     st = case.stages[arc.stage]
     if arc.kind == "burn" and (st.schedule or st.pitch):
         mats, d2s, after = step_arc_pairs(case, arc, ac, names, d2m)
-        R = np.array([mats.get(p, np.zeros((nk, nk))) for p in params]).reshape(
-            len(params), nk, nk)
-        return (R, d2s, mats["m0"]), (np.zeros((nk, nk)) if arc.stage_end else after)
+        return (mats, d2s, mats["m0"]), (np.zeros((nk, nk)) if arc.stage_end else after)
     internal, length2 = arc_pairs(case, arc, names)
-    R = pair_tensor(internal, {p: i for i, p in enumerate(params)}, (len(params), nk, nk))
+    quantities = sorted({q for entries in internal.values() for q, _ in entries})
+    R = pair_tensor(internal, {q: i for i, q in enumerate(quantities)},
+                    (len(quantities), nk, nk))
     d2s = pair_tensor({ab: (("s", v),) for ab, v in length2.items()}, {"s": 0},
                       (1, nk, nk))[0]
-    return (R, d2s, np.zeros((nk, nk))), np.zeros((nk, nk))
+    return (dict(zip(quantities, R)), d2s, np.zeros((nk, nk))), np.zeros((nk, nk))
 
 
 def step_arc_pairs(case: Case, arc, ac, names: Sequence[str], d2m: np.ndarray) -> tuple:
