@@ -466,3 +466,21 @@ def test_dumped_stages_take_an_override_of_an_earlier_stage_mass(tmp_path):
     first = case.stages[0]
     assert heavier.stages[1].vehicle.m0 == pytest.approx(
         1.3e5 - first.vehicle.propellant_mass - first.jettison_mass, rel=1e-15)
+
+
+def test_a_later_stage_mass_equal_to_rounding_is_left_out_too():
+    """A Python-built stage 2 whose m0 is its stage 1's burn-out less jettison computed in
+    another order (22000.09999999999 against 22000.1) is written without it as well, so that
+    the file takes an override of stage 1's m0 (a new user's trial: it was refused)."""
+    s1 = gt.Stage(vehicle=gt.Vehicle(m0=120000.3, thrust=1.8e6, mass_flow=600.0,
+                                     propellant_mass=90000.1, area=4.9, cd=0.3),
+                  jettison_mass=8000.1)
+    m0 = 120000.3 - (90000.1 + 8000.1)
+    assert m0 != s1.vehicle.m1 - s1.jettison_mass  # (the two orders round apart)
+    s2 = gt.Stage(vehicle=gt.Vehicle(m0=m0, thrust=2.5e5, mass_flow=80.0,
+                                     propellant_mass=1.6e4, area=4.9, cd=0.3))
+    case = gt.preset("paper-regular").replace(vehicle=None, stages=(s1, s2))
+    text = gt.dumps_toml(case)
+    heavier = gt.loads_case(text, ["stage.1.m0=1.3e5"])
+    assert heavier.stages[1].vehicle.m0 == pytest.approx(1.3e5 - 90000.1 - 8000.1, rel=1e-14)
+

@@ -25,11 +25,12 @@ def _vehicle_dict(v: Vehicle) -> dict[str, Any]:
 
 def _stage_dict(s_: Stage, prev: Stage | None) -> dict[str, Any]:
     """The ``[[stage]]`` table of a stage (with its ``[[stage.schedule]]`` entries); a later
-    stage's without ``m0`` where it is the one that follows from the stage before ``prev``
-    (so that the table read back with an override of an earlier stage's masses is that case,
-    not a refused one)."""
+    stage's without ``m0`` where it is, to rounding, the one that follows from the stage
+    before ``prev`` (so that the table read back with an override of an earlier stage's
+    masses is that case, not a refused one)."""
     t = _vehicle_dict(s_.vehicle)
-    if prev is not None and t["m0"] == prev.vehicle.m1 - prev.jettison_mass:
+    derived = None if prev is None else prev.vehicle.m1 - prev.jettison_mass
+    if derived is not None and abs(t["m0"] - derived) <= 1e-12 * derived:  # (to rounding)
         del t["m0"]
     t["jettison_mass"] = s_.jettison_mass
     t["coast_time"] = s_.coast_time
