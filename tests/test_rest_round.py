@@ -326,3 +326,25 @@ def test_a_large_still_earth_tends_to_the_flat_one():
         for a, b in ((c1, c2), (z1, z2), (x1, x2)):
             assert 7.0 < a / b < 13.0, diffs
     assert max(diffs[-1]) < 1e-3, diffs
+
+
+def test_a_start_from_rest_near_resonance_warns():
+    """lambda within 1e-2 of an integer (the paper's vehicle on a round, rotating earth with
+    a 4 m^2 exit area: 1.0002, by the balance written here) flies, but says that the start
+    from rest hangs on the vehicle's numbers; the paper's own start (0.958) does not."""
+    from pathlib import Path
+    paper = gt.load_case(Path(__file__).resolve().parents[1] / "examples" / "paper.toml")
+    near = paper.replace(environment=gt.Environment(earth="round", rotation_rate=7.2921159e-5),
+                         vehicle=dataclasses.replace(paper.vehicle, exit_area=4.0))
+    e, v = near.environment, near.vehicle
+    g_eff = e.mu / e.radius ** 2 - e.rotation_rate ** 2 * e.radius
+    acting = v.thrust - 101325.0 * v.exit_area  # (at the surface)
+    ae = math.radians(v.alpha_deg + v.eps_deg)
+    gs = math.acos(acting * math.sin(ae) / (v.m0 * g_eff))
+    lam = g_eff * math.sin(gs) / (acting / v.m0 * math.cos(ae) - g_eff * math.sin(gs))
+    assert abs(lam - 1.0) < 1e-3
+    traj = gt.simulate(near)
+    assert traj.info["lambda"] == pytest.approx(lam, rel=1e-12)
+    assert any("near resonance" in w and f"{traj.info['lambda']:.9g}" in w
+               for w in traj.warnings)
+    assert not any("resonance" in w for w in gt.simulate(paper).warnings)

@@ -18,7 +18,7 @@ from ..series import radius
 __all__ = ["Regular", "FromRest", "Rail", "Rise", "Liftoff", "liftoff_of", "until_text",
            "rest_direction", "rest_balance", "rest_prm",
            "rest_radius", "rail_prm", "check_rail", "turned", "launch_warnings",
-           "refuse_varying_liftoff", "GAMMA_STAR_TOL_DEG"]
+           "refuse_varying_liftoff", "GAMMA_STAR_TOL_DEG", "near_resonance", "NEAR_RESONANCE"]
 
 #: A launch angle given for a start from rest is accepted if within this of gamma* (deg).
 GAMMA_STAR_TOL_DEG = 1e-3
@@ -118,6 +118,26 @@ def rest_balance(case: Case, thrust: float) -> tuple[float, float]:
         return thrust, g
     from ..dynamics import pack, thrust_loss
     return thrust - thrust_loss(pack(case), la.z0), g
+
+
+#: A start from rest whose exponent lambda is within this of an integer >= 1 gets a warning.
+NEAR_RESONANCE = 1e-2
+
+
+def near_resonance(lam: float) -> list[str]:
+    """The warning of a start from rest near resonance: ``lambda`` within
+    :data:`NEAR_RESONANCE` of an integer ``n >= 1`` (refused within 1e-9:
+    :func:`rest_direction`), where the series' order-``n`` coefficient grows as
+    ``1/(n - lambda)`` and the neighbouring solutions, departing as ``t^lambda``, are nearly
+    power series themselves: the analytic start is still the one power series, but a short
+    one, and the flight hangs on the vehicle's numbers."""
+    n = round(lam)
+    if n < 1 or abs(lam - n) >= NEAR_RESONANCE:
+        return []
+    return [f"the start from rest is near resonance: lambda = {lam:.9g} is within "
+            f"{abs(lam - n):.2g} of {n} (its series' order {n} grows as 1/({n} - lambda), its "
+            f"radius shrinks, and the flight from rest is very sensitive to T, m0 and "
+            f"alpha+eps); a launch rail or a vertical rise with a kick avoids it"]
 
 
 def rest_direction(case: Case, thrust: float, alpha_deg: float, eps_deg: float) -> float:

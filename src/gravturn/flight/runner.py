@@ -18,6 +18,7 @@ from ..series import liftoff as series_liftoff
 from ..trajectory import FlightOutput, PhaseSpan, State, Status
 from .arcs import Arc, ArcResult, Integration, run_layers
 from .launch import (FromRest, Rail, Regular, Rise, check_rail, launch_warnings, liftoff_of,
+                     near_resonance,
                      rail_prm, refuse_varying_liftoff, rest_balance, rest_direction,
                      rest_radius, thrust_warning, turned, until_text)
 from .pieces import Piece
@@ -193,6 +194,7 @@ def _fly_rest(f: _Flight, arc: PlannedArc) -> None:
     f.figures.append(("gamma_star_deg", math.degrees(rprm[I_GSTAR])))
     if gs is not None:
         f.figures.append(("lambda", gs[1]))
+        f.warnings += near_resonance(gs[1])
     y0 = f.y
     res = f.run(rprm, arc.t_b, code=cont.REST)
     # the radius of the series from rest, estimated at a high order (the step's own order
