@@ -28,14 +28,16 @@ class Ascent:
     ----------
     max_q : float
         Max dynamic pressure ``q = rho v^2 / 2`` over the flight, Pa, with the density of the
-        exponential atmosphere ``rho = rho0 exp(-(z - z0)/ell)`` (4b).
+        case's atmosphere (the exponential one's ``rho0 exp(-(z - z0)/ell)``, eq (4b), or the
+        standard atmosphere's at ``z``), ``v`` the speed relative to the air.
     t_max_q, z_max_q : float
         Its time (s) and altitude (m).
     max_accel_g : float
         Max magnitude of the sensed acceleration (the specific force an accelerometer on board
         measures, the "g load"), in units of the standard gravity :data:`G0` = 9.80665 m/s^2:
-        ``|dv/dt - g|`` with ``g = (0, -g)``, i.e. ``|thrust + aerodynamic force| / m`` in free
-        flight, eq (1); on a launch rail it includes the rail's reaction.
+        ``|dv/dt - g|`` with ``g`` gravity and, on a round earth, the rotating local frame's
+        terms (the free flight's rate without thrust and air), i.e. ``|thrust + aerodynamic
+        force| / m`` in free flight, eq (1); on a launch rail it includes the rail's reaction.
     t_max_accel_g : float
         Its time, s.
     max_axial_accel_g : float

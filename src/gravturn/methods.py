@@ -62,7 +62,7 @@ METHODS: dict[str, Method] = {m.name: m for m in (
            False, False, False),
     Method("II", "residual-mass fraction mu", "section 2.3, corrected eq (25)", False, True,
            True, False, False, False),
-    Method("numeric", "", "the independent reference", True, False, False, True, True, True),
+    Method("numeric", "", "the reference by another integrator", True, False, False, True, True, True),
 )}
 
 #: The method names, in the order of :data:`METHODS`.

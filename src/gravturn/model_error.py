@@ -93,7 +93,7 @@ class ModelComparison:
         diffs = self.differences()
         if diffs:
             base = self.baseline.model
-            lines += ["", "Difference from the flat earth (the flat model's error)"
+            lines += ["", "Difference from the flat earth (model - flat: what the flat model misses)"
                       if base == "flat" else f"Difference from the {base} model"]
             for model, d in diffs.items():
                 lines.append(f"  {model:33s}" + "".join(f"{d[q]:+14.3f}" for q, _ in QUANTITIES))

@@ -189,9 +189,11 @@ def compile_program(prog: Program, order: int | None, name: str = "taylor", *, l
                     text: str | None = None) -> Compiled:
     """Generate, optimise (LLVM -O3) and JIT-compile the coefficient function of ``prog`` at
     ``order`` (module docstring), or with the order a run-time argument (``order=None``,
-    :func:`emit_loop`, scalar form).  With ``cache_dir``, the machine code is kept there, keyed
-    by a hash of the IR, the LLVM version and the host CPU, and loaded instead of compiled
-    when present.  ``optimise=False``: LLVM -O0 (no pass pipeline, the fast register
+    :func:`emit_loop`, scalar form).  With ``cache_dir``, the machine code is kept there and
+    loaded instead of compiled when present: keyed by what the IR is made from (the program,
+    the form, the emitter's source: :func:`_program_key`), so that a stored kernel is loaded
+    without emitting its IR; IR made by another emitter (``text``) is keyed by its own hash;
+    both with the LLVM version and the host CPU.  ``optimise=False``: LLVM -O0 (no pass pipeline, the fast register
     allocator), for the very large systems of second-order variational equations: their
     code generation at -O3 takes tens of seconds (measured: 22 s for 64 state rows at order
     15, against 0.5 s at -O0, whose code runs about 6 times slower).  ``text``: IR of the same

@@ -167,7 +167,8 @@ def rest_direction(case: Case, thrust: float, alpha_deg: float, eps_deg: float) 
     if n_res >= 1 and abs(lam - n_res) < 1e-9 and sae != 0.0:
         raise LaunchError(
             "launch.speed", 0.0, "a start from rest whose exponent lambda is not an integer",
-            f"lambda = g sin(gamma*) / [(T/m0) cos(alpha+eps) - g sin(gamma*)] = {lam:.12g} is "
+            f"lambda = g sin(gamma*) / [(T/m0) cos(alpha+eps) - g sin(gamma*)] = {lam:.12g} (g "
+            f"the effective gravity, T the thrust acting at launch) is "
             f"resonant: the solution from rest has t^{n_res} log(t) terms and no power series; "
             f"change T, m0 or alpha+eps slightly, or {alternatives}")
     if la.gamma_deg is not None and abs(la.gamma_deg - math.degrees(gstar)) > GAMMA_STAR_TOL_DEG:

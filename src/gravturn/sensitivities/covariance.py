@@ -73,8 +73,9 @@ class CovarianceResult:
         The end quantities at the inputs' means (order 1: the mean of a linear model): the
         sensitivity's :attr:`~SensitivityResult.quantities` (on a round earth with the orbit's).
     cov : ndarray, shape (n, n)
-        ``J diag(var) J^T`` (nan in the row and column of a quantity without derivatives:
-        an escape orbit's apoapsis, :attr:`warnings`).
+        ``J diag(var) J^T`` at order 1, with the second-order term at order 2 (module
+        docstring); nan in the row and column of a quantity without derivatives (an escape
+        orbit's apoapsis, :attr:`warnings`).
     sensitivity : SensitivityResult
         The derivatives at the inputs' means.
     nonlinearity : ndarray, shape (n,)
@@ -178,10 +179,11 @@ def covariance(case, dispersions: Mapping[str, Any] | Sequence[tuple[str, Any]],
         As in :func:`gravturn.monte_carlo`: ``{"vehicle.thrust": ("normal", 1.5e5),
         "launch.gamma_deg": ("uniform", 79.5, 80.5)}`` (independent inputs).
     order : {1, 2}
-        First-order (linear) propagation, or with the second derivatives (method III on one
-        stage or on stages of constant engines and their coasts, :func:`gravturn.sensitivity`
-        ``order=2``): the mean's bias and the covariance's second-order term (module
-        docstring).
+        First-order (linear) propagation, or with the second derivatives (where
+        :func:`gravturn.sensitivity` takes ``order=2``: method III on stages of constant
+        engines or step schedules, coasts, events, exit areas; the numeric reference on
+        constant stages and coasts): the mean's bias and the covariance's second-order term
+        (module docstring).
     method, tol
         As in :func:`gravturn.sensitivity`.
 
