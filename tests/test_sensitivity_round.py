@@ -61,10 +61,10 @@ def test_what_the_round_earth_slice_does_not_cover_is_refused():
     # (the numeric reference on a round earth is covered since: test_sensitivity_numeric_multi.py;
     # its events too since: test_sensitivity_numeric_events.py; not with second derivatives)
     # (second derivatives on a round earth are covered since: test_sensitivity_second_round.py;
-    # with events since: test_sensitivity_second_events.py; not by the numeric reference)
+    # with events since: test_sensitivity_second_events.py; by the numeric reference since:
+    # test_sensitivity_numeric_second.py, not with events)
     for kw, field in ((dict(method="numeric", events=gt.Event(kind="apogee"), order=2),
-                       "order"),
-                      (dict(method="numeric", order=2), "order")):
+                       "order"),):
         with pytest.raises(InputError) as ei:
             gt.sensitivity(case, ["vehicle.thrust"], **kw)
         assert ei.value.field == field
