@@ -15,6 +15,8 @@ from typing import Any
 
 import numpy as np
 
+from .layout import I_RCOS, I_RSIN, I_RX, I_RZ, I_T0
+
 __all__ = ["integrate_arc", "ReferenceResult", "MIN_RTOL"]
 
 #: The smallest rtol DOP853 takes (scipy refuses less than 100 machine epsilons): the floor of
@@ -51,7 +53,6 @@ def make_rhs(prm: np.ndarray, rail: bool = False):
 def rail_event(etype: int, level: float, direction: float, prm: np.ndarray):
     """scipy event function for a rail release (speed or distance), a kick speed or an
     altitude (a layer boundary)."""
-    from .dynamics import I_RCOS, I_RSIN, I_RX, I_RZ
     from .series.continuation import EV_ALTITUDE, EV_SPEED
     cr, sr, x0, z0 = (float(prm[i]) for i in (I_RCOS, I_RSIN, I_RX, I_RZ))
     if etype == EV_SPEED:
@@ -73,10 +74,10 @@ def integrate_arc(prm: np.ndarray, *, t0: float, y0: np.ndarray, t_end: float, r
     """Integrate one arc with packed parameters ``prm`` (free flight or on a rail)."""
     from scipy.integrate import solve_ivp
 
-    # integrate in time local to the arc start prm[T0]: full precision at any epoch
-    ta = float(prm[3])
+    # integrate in time local to the arc start prm[I_T0]: full precision at any epoch
+    ta = float(prm[I_T0])
     loc = prm.copy()
-    loc[3] = 0.0
+    loc[I_T0] = 0.0
     f = make_rhs(loc, rail)
     ev = [_shifted(e, ta) for e in events] if events else None
     with np.errstate(all="ignore"):
