@@ -23,12 +23,25 @@ __all__ = ["Jet", "JET_MATH", "generic", "jet_array", "values_and_tangents"]
 
 
 class Jet:
-    """A number with its first derivatives: ``v`` the value, ``d`` the derivatives (an
-    ndarray, one entry per direction).  Arithmetic with floats and jets, ``abs``, a float
-    power and the comparisons (by value) are those of a first-order dual number."""
+    """A number with its first derivatives (a first-order dual number).
+
+    Arithmetic with floats and jets, ``abs`` and a float power carry the derivatives by the
+    chain rule.  Every comparison (``==``, ``!=``, ``<``, ``<=``, ``>``, ``>=``, with a float
+    or a jet) is by value alone, as the compiled kernel compares its floats, so that a
+    recurrence run over jets takes the branches the kernel takes.  Jets are unhashable
+    (equal by value, they may differ in their derivatives).
+
+    Parameters
+    ----------
+    v : float
+        The value.
+    d : ndarray, shape (n,)
+        Its derivatives, one per direction (not copied).
+    """
 
     __slots__ = ("v", "d")
     __array_priority__ = 1000.0
+    __hash__ = None  # type: ignore[assignment]
 
     def __init__(self, v: float, d: np.ndarray):
         self.v, self.d = float(v), d
@@ -71,6 +84,12 @@ class Jet:
 
     def __abs__(self) -> "Jet":
         return self if self.v >= 0.0 else -self
+
+    def __eq__(self, o: Any) -> bool:
+        return self.v == _value(o)
+
+    def __ne__(self, o: Any) -> bool:
+        return self.v != _value(o)
 
     def __lt__(self, o: Any) -> bool:
         return self.v < _value(o)
