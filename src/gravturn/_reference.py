@@ -26,7 +26,30 @@ MIN_RTOL = 2.3e-14
 
 @dataclass(frozen=True)
 class ReferenceResult:
-    """Outcome of a reference integration (times in s, states (x, z, u, w) in SI)."""
+    """Outcome of a reference integration (times in s, absolute; states (x, z, u, w) in m and
+    m/s).
+
+    Attributes
+    ----------
+    status : str
+        ``"done"`` (``t_end`` reached), ``"event"`` (a terminal event) or ``"failed"``
+        (scipy's failure, or a non-finite end state).
+    t_end : float
+        The time the integration stopped.
+    y_end : ndarray, shape (4,)
+        The state there.
+    sol : callable or None
+        The dense output ``sol(t) -> ndarray (4,)`` or ``(4, len(t))``, or None without a
+        completed step.
+    t_steps : ndarray
+        The times of the accepted steps, the start included.
+    message : str
+        scipy's message.
+    nfev : int
+        The right-hand side's evaluations.
+    t_events : list of ndarray
+        The times of each event function's roots, in the order of the ``events`` given.
+    """
 
     status: str           # "done" | "event" (a terminal event) | "failed"
     t_end: float
@@ -39,20 +62,56 @@ class ReferenceResult:
 
 
 def make_rhs(prm: np.ndarray, rail: bool = False):
-    """Eq (1) as a scipy right-hand side ``f(s, y)`` of the arc with packed parameters
-    ``prm`` in its local time ``s`` (since ``prm``'s ``t0``): free flight, or on a launch rail
-    (``rail``: the motion along ``e(gamma0)``, the rate of the speed the component along it of
-    eq (1)).  Generated from the one definition of the equations, as every kernel is: the
-    order-1 coefficients of the arc's formulation
-    (:func:`gravturn.series.kernels.rate_function`)."""
+    """Eq (1) as a scipy right-hand side of an arc, in its local time.
+
+    Generated from the one definition of the equations, as every kernel is: the order-1
+    coefficients of the arc's formulation (:func:`gravturn.series.kernels.rate_function`).
+
+    Parameters
+    ----------
+    prm : ndarray, shape (N_PARAMS,)
+        The arc's packed parameters (:func:`gravturn.dynamics.pack`); its earth, air and
+        schedule are read from their slots.
+    rail : bool
+        On a launch rail: the motion along ``e(gamma0)``, the rate of the speed the component
+        of eq (1) along it.  Default free flight (method III's formulation).
+
+    Returns
+    -------
+    f : callable
+        ``f(s, y) -> ndarray (4,)``: ``(x', z', u', w')`` (m/s, m/s^2) of the state ``y =
+        (x, z, u, w)`` at the local time ``s = t - t0`` (s, ``t0`` the slot ``I_T0`` of
+        ``prm``).
+    """
     from .series.job import METHOD_III, RAIL
     from .series.kernels import rate_function
     return rate_function(RAIL if rail else METHOD_III, prm)
 
 
 def rail_event(etype: int, level: float, direction: float, prm: np.ndarray):
-    """scipy event function for a rail release (speed or distance), a kick speed or an
-    altitude (a layer boundary)."""
+    """A terminal scipy event function of the end of a constrained phase or of a layer.
+
+    Parameters
+    ----------
+    etype : int
+        ``EV_SPEED`` (:mod:`gravturn.series.continuation`): the speed ``|v| = level``
+        (a release or kick speed); ``EV_ALTITUDE``: ``z = level`` (a boundary of the
+        standard atmosphere's layers); any other: the distance along the rail from its
+        foot, ``(x - x0, z - z0) . e(gamma0) = level`` (a release distance).
+    level : float
+        The level, m/s or m.
+    direction : float
+        scipy's crossing direction (``+1``: upward only, ``0``: either).
+    prm : ndarray, shape (N_PARAMS,)
+        Packed parameters with the rail's direction and foot (slots ``I_RCOS``, ``I_RSIN``,
+        ``I_RX``, ``I_RZ``: :func:`gravturn.flight.launch.rail_prm`).
+
+    Returns
+    -------
+    f : callable
+        ``f(t, y) -> float``, zero at the event, with ``terminal = True`` and ``direction``
+        set.
+    """
     from .series.continuation import EV_ALTITUDE, EV_SPEED
     cr, sr, x0, z0 = (float(prm[i]) for i in (I_RCOS, I_RSIN, I_RX, I_RZ))
     if etype == EV_SPEED:
@@ -71,7 +130,32 @@ def rail_event(etype: int, level: float, direction: float, prm: np.ndarray):
 
 def integrate_arc(prm: np.ndarray, *, t0: float, y0: np.ndarray, t_end: float, rtol: float,
                   atol: float, events: list | None = None, rail: bool = False) -> ReferenceResult:
-    """Integrate one arc with packed parameters ``prm`` (free flight or on a rail)."""
+    """Integrate one arc by DOP853 from ``t0`` to ``t_end`` or a terminal event.
+
+    The integration runs in the arc's local time (since its start, the slot ``I_T0`` of
+    ``prm``), for full precision at any epoch; the times given and returned are absolute.
+
+    Parameters
+    ----------
+    prm : ndarray, shape (N_PARAMS,)
+        The arc's packed parameters (:func:`gravturn.dynamics.pack`).
+    t0, t_end : float
+        The start and end times, s (absolute).
+    y0 : array_like, shape (4,)
+        The state ``(x, z, u, w)`` at ``t0``, m and m/s.
+    rtol, atol : float
+        DOP853's tolerances (``rtol`` not below :data:`MIN_RTOL`, which scipy refuses).
+    events : list of callable, optional
+        scipy event functions ``e(t, y)`` of the absolute time (their ``terminal`` and
+        ``direction`` attributes kept), e.g. :func:`gravturn.events.scipy_functions`'s.
+    rail : bool
+        The motion on a launch rail (:func:`make_rhs`).
+
+    Returns
+    -------
+    ReferenceResult
+        A failure is its status ``"failed"``, not an exception.
+    """
     from scipy.integrate import solve_ivp
 
     # integrate in time local to the arc start prm[I_T0]: full precision at any epoch

@@ -46,10 +46,25 @@ _P = ctypes.POINTER(ctypes.c_double)
 
 
 def column_rhs(prm: np.ndarray, seeds: np.ndarray, method: int = METHOD_III) -> Callable:
-    """``f(s, Y) -> Y'`` of the arc of packed parameters ``prm`` (its formulation's column
-    kernel at order 1; ``method`` ``METHOD_III``, free flight, or ``RAIL``, on a launch rail)
-    with the tangent columns of ``seeds`` (keys x the formulation's parameters): ``Y`` the
-    state, then each key's column of four rows."""
+    """The state and its tangent columns as a scipy right-hand side: the arc's formulation's
+    column kernel at order 1 (module docstring).
+
+    Parameters
+    ----------
+    prm : ndarray, shape (N_PARAMS,)
+        The arc's packed parameters (its earth, air and schedule read from their slots).
+    seeds : ndarray, shape (nk, np)
+        ``d(parameter i)/d(key j)`` in row ``j``, the parameters in the formulation's order
+        (:func:`~.tangent_flight.params_of`).
+    method : int
+        ``METHOD_III`` (free flight) or ``RAIL`` (on a launch rail).
+
+    Returns
+    -------
+    f : callable
+        ``f(s, Y) -> ndarray (4 (1 + nk),)``, ``Y'`` at the local time ``s``: ``Y`` the state
+        ``(x, z, u, w)``, then each key's column of four rows, key after key.
+    """
     code = arc_code(method, prm)
     addr = column_kernel_address(code, 1)
     p = with_tangents(prm, seeds)  # (the kernel's own copy: a pointer is held to it)
@@ -75,9 +90,29 @@ def column_rhs(prm: np.ndarray, seeds: np.ndarray, method: int = METHOD_III) -> 
 
 def column_atol(tol: float, prm: np.ndarray, y0: np.ndarray, seeds: np.ndarray,
                 dy: np.ndarray, method: int = METHOD_III) -> np.ndarray:
-    """The absolute tolerance of each row (module docstring): ``tol`` for the state, for key
-    ``j``'s column ``tol`` times its seeds ``seeds[j]`` and initial tangent ``dy[:, j]``
-    each over its quantity's size (at least one unit); ``method`` as :func:`column_rhs`'s."""
+    """The absolute tolerance of each row of :func:`column_rhs`'s ``Y`` (module docstring).
+
+    Parameters
+    ----------
+    tol : float
+        The state's tolerance.
+    prm : ndarray, shape (N_PARAMS,)
+        The arc's packed parameters (the sizes of the formulation's parameters).
+    y0 : ndarray, shape (4,)
+        The initial state (the sizes of the initial values).
+    seeds : ndarray, shape (nk, np)
+        As :func:`column_rhs`'s.
+    dy : ndarray, shape (4, nk)
+        The initial tangents, a column per key.
+    method : int
+        As :func:`column_rhs`'s.
+
+    Returns
+    -------
+    ndarray, shape (4 (1 + nk),)
+        ``tol`` on the state; on key ``j``'s column ``tol sum_i |dp_ij| / max(|p_i|, 1)``
+        over its seeds and initial tangent (``tol`` where it moves nothing).
+    """
     system = FORMULATIONS[arc_code(method, prm)]()
     slots = system.slots or range(len(system.params))
     q = np.maximum(np.abs(np.concatenate([[prm[i] for i in slots], y0])), 1.0)
@@ -87,12 +122,26 @@ def column_atol(tol: float, prm: np.ndarray, y0: np.ndarray, seeds: np.ndarray,
 
 
 class Pieces(NamedTuple):
-    """How an arc's pieces are flown by :func:`fly_pieces`: the formulation ``method``
-    (``METHOD_III`` or ``RAIL``) and its packed parameters ``prm`` (before the layer's), the
-    keys' ``seeds``, the tolerance, the case's and the caller's ``events``, the arc's own
-    terminal ``stops`` (scipy functions of the state: a rail's release), and ``f_at(s, y)``
-    the right-hand side to record at each point where it is not the free flight's (or
-    None)."""
+    """How an arc's pieces are flown by :func:`fly_pieces`.
+
+    Attributes
+    ----------
+    method : int
+        The formulation, ``METHOD_III`` or ``RAIL``.
+    prm : ndarray, shape (N_PARAMS,)
+        Its packed parameters (before the layer's, in the standard atmosphere).
+    seeds : ndarray, shape (nk, np)
+        The keys' seeds (:func:`column_rhs`).
+    tol : float
+        The tolerance (rtol ``max(tol, MIN_RTOL)``, atol :func:`column_atol`).
+    events : tuple of Event
+        The case's and the caller's events.
+    stops : tuple of callable
+        The arc's own terminal scipy functions of the state (a rail's release).
+    f_at : callable or None
+        ``f_at(s, y) -> ndarray (4,)``, the right-hand side recorded at each point where it
+        is not the free flight's (on a rail), or None.
+    """
 
     method: int
     prm: np.ndarray
@@ -155,11 +204,35 @@ def _functions(how: Pieces, y: np.ndarray, fresh: bool, bounds: tuple) -> tuple[
 
 
 def fly_pieces(how: Pieces, begin: tuple, length: float) -> tuple[ArcPoint, list, bool]:
-    """An arc (or its constrained phase) by DOP853 with the keys' columns from ``begin = (s0,
-    y0, dyT, fresh)`` (the columns' rows ``dyT``, keys x 4) to the local time ``length``, a
-    terminal event or one of the arc's own ``how.stops``, layer by layer in the standard
-    atmosphere: ``(end, the events' points, whether an own stop ended it)``, the end's row
-    the terminal event's or -1."""
+    """An arc (or its constrained phase) by DOP853 with the keys' columns, layer by layer in
+    the standard atmosphere, to its end, a terminal event or one of its own ``how.stops``.
+
+    Parameters
+    ----------
+    how : Pieces
+        The formulation, parameters, seeds, tolerance, events and stops.
+    begin : tuple
+        ``(s0, y0, dyT, fresh)``: the local start time (s), the state there, its tangents
+        (shape (nk, 4), a row per key) and whether it is a new state
+        (:func:`.reference_events.scipy_events`).
+    length : float
+        The local end time, s.
+
+    Returns
+    -------
+    end : ArcPoint
+        The point that ended it: its row the terminal event's, or -1 (the end, or an own
+        stop).
+    points : list of ArcPoint
+        Every event located, in time order (the terminal one last).
+    stopped : bool
+        Whether one of ``how.stops`` ended it.
+
+    Raises
+    ------
+    IntegrationError
+        DOP853 failed or the state became non-finite.
+    """
     s, y0, dyT, fresh = begin
     nk = how.seeds.shape[0]
     layered = how.prm[I_ATM] == 2.0
@@ -194,12 +267,41 @@ def fly_pieces(how: Pieces, begin: tuple, length: float) -> tuple[ArcPoint, list
 
 def fly_columns(k: int, arc: Any, y0: np.ndarray, start: ArcStart, *, tol: float,
                 events: Sequence = (), s0: float = 0.0, fresh: bool | None = None) -> ArcEnd:
-    """:func:`.reference.fly_arc` for an arc of the standard atmosphere or of an exit area:
-    the state and a column per key (seeded with the arc's ``dq`` and ``dy``,
-    :func:`.multiarc.arc_seeds`) by DOP853, layer by layer in the standard atmosphere, the
-    events located as the plain numeric flight's (:mod:`.reference_events`); from the local
-    time ``s0`` (a free flight after a lift-off, ``fresh`` there; default from the arc's
-    start, fresh on the first arc)."""
+    """:func:`.reference.fly_arc` for an arc of the standard atmosphere, of an exit area or
+    of a linear schedule: the state and a column per key by DOP853 (:func:`fly_pieces`),
+    the events located as the plain numeric flight's (:mod:`.reference_events`).
+
+    Parameters
+    ----------
+    k : int
+        The arc's index in the plan.
+    arc : PlannedArc
+        The arc (:func:`gravturn.flight.plan`).
+    y0 : ndarray, shape (4,)
+        The state at the local time ``s0``.
+    start : ArcStart
+        The keys' ``dq`` and ``dy`` at the arc's start, the columns' seeds
+        (:func:`.multiarc.arc_seeds`).
+    tol : float
+        The tolerance.
+    events : sequence of Event
+        The case's and the caller's events.
+    s0 : float
+        The local start time, s (after a lift-off: its release or kick); default the arc's
+        start.
+    fresh : bool, optional
+        Whether ``y0`` is a new state; default on the first arc only.
+
+    Returns
+    -------
+    ArcEnd
+        The arc's end and its events' points.
+
+    Raises
+    ------
+    IntegrationError
+        DOP853 failed.
+    """
     base = tangent_prm(arc.prm, start.dq)  # (varying where a key moves a rate)
     code = arc_code(METHOD_III, base)
     twins = {p for v in (False, True) for p in params_of(arc_code(METHOD_III, base, v))}

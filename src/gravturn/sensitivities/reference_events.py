@@ -27,11 +27,28 @@ _USER_ROW = SPEED_ZERO_ROW + 1
 
 
 def scipy_events(events: Sequence, y0: np.ndarray, fresh: bool) -> tuple[list, list[bool]]:
-    """The scipy event functions of an arc starting at the state ``y0`` (``fresh``: the start
-    of the flight): ``(functions, held)`` -- the ground, ``events``, speed zero
-    (:func:`gravturn.events.scipy_functions`, the plain flight's, with its speed floor) --
-    and, for each of ``events``, whether it holds at a fresh start (then not terminal, its
-    root there dropped by :func:`event_crossings`)."""
+    """The scipy event functions of a piece of an arc, as the plain numeric flight's.
+
+    Parameters
+    ----------
+    events : sequence of Event
+        The case's and the caller's events.
+    y0 : ndarray, shape (4,)
+        The state at the piece's start (its speed sets the speed-zero guard's floor,
+        ``1e-9 max(1, |v0|)`` m/s).
+    fresh : bool
+        The start of the flight (or a new state): an event that holds there
+        (:func:`gravturn.events.holds`) is then not terminal.
+
+    Returns
+    -------
+    functions : list of callable
+        :func:`gravturn.events.scipy_functions`'s: the ground, one per event of ``events``,
+        the speed-zero guard.
+    held : list of bool
+        For each of ``events``, whether it holds at a fresh start (its root there dropped by
+        :func:`event_crossings`).
+    """
     v_min = 1e-9 * max(1.0, float(np.hypot(y0[2], y0[3])))
     fns = ev.scipy_functions(events, v_min)
     held = [fresh and ev.holds(e, y0) for e in events]
@@ -55,11 +72,34 @@ def _kept(e: Any, s: float, Z: np.ndarray, held: bool, start: tuple[float, float
 def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: float,
                     s0: float = 0.0, extra: int = 0
                     ) -> list[tuple[int, float, np.ndarray, bool]]:
-    """The crossings of the solve_ivp solution ``sol`` of one piece of an arc (local time
-    from ``s0`` to the arc's planned ``length``; its functions :func:`scipy_events`'s of
-    ``events``, then ``extra`` terminal ones of the arc's own, a layer's boundaries) in time
-    order up to the first terminal one: ``(event-table row, local time, augmented state,
-    terminal)``, the row of the arc's own ``b``-th function ``-1 - b``."""
+    """The crossings of one piece of an arc, in time order up to the first terminal one.
+
+    Parameters
+    ----------
+    sol : OdeResult
+        The solve_ivp solution of the piece (in the arc's local time, from ``s0``), its event
+        functions :func:`scipy_events`'s of ``events`` followed by ``extra`` terminal ones
+        of the arc's own (a rail's release, a layer's boundaries).
+    events : sequence of Event
+        The events ``sol``'s functions were made from.
+    held : sequence of bool
+        :func:`scipy_events`'s ``held``.
+    length : float
+        The arc's planned local end, s.
+    s0 : float
+        The piece's local start, s (a root there is no crossing).
+    extra : int
+        The number of the arc's own functions after the speed-zero guard.
+
+    Returns
+    -------
+    list of (int, float, ndarray, bool)
+        ``(row, s, Z, terminal)``: the event-table row (the ground
+        :data:`~.event_sensitivity.GROUND_ROW`, speed zero
+        :data:`~.event_sensitivity.SPEED_ZERO_ROW`, the events after them; the arc's own
+        ``b``-th function ``-1 - b``), the local time, the augmented state there and whether
+        the crossing ends the piece.
+    """
     n = len(events)
     start = (s0, s0 + 1e-9 * abs(length - s0))  # (the plain flight's: flight.arcs)
     found = []

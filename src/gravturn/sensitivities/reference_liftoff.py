@@ -43,10 +43,40 @@ __all__ = ["ReferenceLiftoff", "reference_liftoff_jacobian"]
 
 def reference_liftoff_jacobian(case: Case, names: Sequence[str], tol: float,
                                events: Sequence = ()) -> tuple:
-    """:func:`.liftoff_arcs.liftoff_jacobian` by the numeric reference: ``(units, end row,
-    jacobian, event points)`` of the flight of ``case`` (a rail or a rise and kick) with the
-    derivatives along the canonical keys ``names``, ``events`` the case's and the caller's,
-    every arc flown by :class:`ReferenceLiftoff` at the tolerance ``tol``."""
+    """:func:`.liftoff_arcs.liftoff_jacobian` by the numeric reference, every arc flown by
+    :class:`ReferenceLiftoff`.
+
+    Parameters
+    ----------
+    case : Case
+        A launch from a rail, or a vertical rise and kick; one stage or several.
+    names : sequence of str
+        The canonical keys (:func:`~.keys.check_wrt`).
+    tol : float
+        DOP853's tolerance (module docstring).
+    events : sequence of Event
+        The case's and the caller's events.
+
+    Returns
+    -------
+    units : tuple of str
+        The unit of each key.
+    end : int
+        The event-table row of the terminal event that ended the flight, or -1.
+    jacobian : ndarray, shape (nq, len(names))
+        ``d(quantity)/d(key)`` of :data:`~.endpoint.QUANTITIES` (and on a round earth the
+        orbit rows) at the end.
+    points : list of EventPoint
+        The same at every located event, in time order.
+
+    Raises
+    ------
+    InputError
+        A key that ramps the engine during the lift-off, or a rail or rise not left within
+        the first burn of several arcs (:class:`~.liftoff_arcs.LiftoffFlyer`).
+    IntegrationError
+        DOP853 failed.
+    """
     def flyer(case: Case, lift: LiftoffChain, events: Sequence, alone: bool,
               keys: Sequence[str]) -> ReferenceLiftoff:
         return ReferenceLiftoff(case, lift, events, alone, keys, tol=tol)
@@ -54,9 +84,17 @@ def reference_liftoff_jacobian(case: Case, names: Sequence[str], tol: float,
 
 
 class ReferenceLiftoff(LiftoffFlyer):
-    """The numeric reference's :class:`~.liftoff_arcs.LiftoffFlyer` (module docstring):
-    the parameters :class:`~.liftoff_arcs.LiftoffFlyer`'s, ``tol`` the tolerance of
-    DOP853 (its rtol as the plain flight's)."""
+    """The numeric reference's :class:`~.liftoff_arcs.LiftoffFlyer` (module docstring): the
+    constrained phase by :func:`.reference_columns.fly_pieces`, the free flights by
+    :func:`.reference_columns.fly_columns`.
+
+    Parameters
+    ----------
+    case, lift, events, alone, keys
+        As :class:`~.liftoff_arcs.LiftoffFlyer`'s.
+    tol : float
+        DOP853's tolerance (its rtol as the plain flight's, ``max(tol, MIN_RTOL)``).
+    """
 
     def __init__(self, case: Case, lift: LiftoffChain, events: Sequence, alone: bool,
                  keys: Sequence[str] = (), *, tol: float):

@@ -38,8 +38,23 @@ __all__ = ["second_system", "second_atol", "fly_second", "reference_second_flyer
 
 @functools.lru_cache(maxsize=32)
 def second_system(wrt: tuple[str, ...], round_earth: bool) -> tuple:
-    """``(v1, v2)``: method III (its ``ROUND`` formulation on a round earth) augmented with
-    the variational equations of ``wrt``, and that system augmented with its own."""
+    """The first- and second-order variational systems of method III (made once per
+    ``(wrt, round_earth)``).
+
+    Parameters
+    ----------
+    wrt : tuple of str
+        The kernel quantities: the formulation's parameter names and state names (initial
+        values), in order.
+    round_earth : bool
+        Method III's ``ROUND`` formulation, else the flat earth's.
+
+    Returns
+    -------
+    v1, v2 : Variational
+        Method III augmented with the variational equations of ``wrt``, and ``v1.system``
+        augmented with its own (:func:`gravturn.engine.variational.variational`).
+    """
     from ..engine.variational import variational
     v1 = variational(method_iii(round_earth=round_earth), wrt)
     return v1, variational(v1.system, wrt)
@@ -48,20 +63,68 @@ def second_system(wrt: tuple[str, ...], round_earth: bool) -> tuple:
 def second_atol(tol: float, prm: np.ndarray, y_a: np.ndarray, wrt: tuple[str, ...]
                 ) -> np.ndarray:
     """The absolute tolerance of each row of the second-order augmented state (module
-    docstring)."""
+    docstring).
+
+    Parameters
+    ----------
+    tol : float
+        The state's tolerance.
+    prm : ndarray, shape (N_PARAMS,)
+        The arc's packed parameters (the sizes ``|q_i|`` of the parameters of ``wrt``).
+    y_a : ndarray, shape (4,)
+        The arc's start state (the sizes of the initial values of ``wrt``).
+    wrt : tuple of str
+        As :func:`second_system`'s (``n`` quantities).
+
+    Returns
+    -------
+    ndarray, shape (4 (1 + n) (1 + n),)
+        :func:`.reference.sensitivity_atol`'s rows, then for each ``wrt[j]`` those divided
+        by ``max(|q_j|, 1)``.
+    """
     first = sensitivity_atol(tol, prm, y_a, wrt)
     scale = tol / first[4::4]  # (max(|q_j|, 1) of each quantity)
     return np.concatenate([first] + [first / s for s in scale])
 
 
 def fly_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float) -> tuple:
-    """An arc by DOP853 on the second-order variational kernel of formulation ``code``
-    (method III's, flat or ``ROUND``) from ``start = (y0, prm, length, fresh)``: the state,
-    the packed parameters, the arc's local length and whether it starts the flight.  Returns
-    ``(ground, s, Y1, S, H, steps, row)`` as :func:`.second.fly_second`: whether the ground
-    ended it, the local time at its end, the first-order augmented state there, ``S[:, i] =
-    dy/dq_i``, ``H[:, i, j] = d^2y/dq_i dq_j`` (symmetric), DOP853's steps and the ground's
-    event-table row where it ended the arc (else -1)."""
+    """An arc by DOP853 on the second-order variational kernel, to its planned end or the
+    ground (what :func:`.second.fly_second` returns for method III).
+
+    Parameters
+    ----------
+    code : int
+        The formulation: method III's, flat or ``ROUND``.
+    start : tuple
+        ``(y0, prm, length, fresh)``: the start state (4,), the packed parameters, the arc's
+        local length (s) and whether it starts the flight.
+    wrt : tuple of str
+        The ``n`` kernel quantities (:func:`second_system`).
+    tol : float
+        The tolerance (module docstring).
+
+    Returns
+    -------
+    ground : bool
+        Whether the ground ended the arc.
+    s : float
+        The local time at its end, s.
+    Y1 : ndarray, shape (4 (1 + n),)
+        The first-order augmented state there (``y``, then each ``S_i``).
+    S : ndarray, shape (4, n)
+        ``S[:, i] = dy/dq_i``.
+    H : ndarray, shape (4, n, n)
+        ``H[:, i, j] = d^2y/dq_i dq_j``, symmetric in ``i, j``.
+    steps : int
+        DOP853's steps.
+    row : int
+        The ground's event-table row where it ended the arc, else -1.
+
+    Raises
+    ------
+    IntegrationError
+        DOP853 failed or the state became non-finite.
+    """
     from scipy.integrate import solve_ivp
     y_a, prm, length, fresh = start
     v1, v2 = second_system(wrt, code == ROUND)
@@ -88,8 +151,18 @@ def fly_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float) -> tup
 
 
 def reference_second_flyer(tol: float) -> Callable:
-    """The arc flyer of :func:`.second_arcs.arcs_hessian` by the numeric reference:
-    ``fly(code, (y0, prm, length, fresh), wrt)`` -> :func:`fly_second` at ``tol``."""
+    """The arc flyer of :func:`.second_arcs.arcs_hessian` by the numeric reference.
+
+    Parameters
+    ----------
+    tol : float
+        The tolerance of every arc.
+
+    Returns
+    -------
+    fly : callable
+        ``fly(code, (y0, prm, length, fresh), wrt)``: :func:`fly_second` at ``tol``.
+    """
     def fly(code: int, start: tuple, wrt: tuple[str, ...]) -> tuple:
         return fly_second(code, start, wrt, tol)
     return fly

@@ -55,10 +55,42 @@ SLOTS = {"T": I_T, "c": I_C, "m0": I_M0, "kA": I_KA, "A": I_A, "B": I_B, "cae": 
 
 def rest_jacobian(case: Case, names: Sequence[str], tol: float, max_steps: int,
                   events: Sequence = ()) -> tuple:
-    """``(units, end row, jacobian, event points)`` of the flight of ``case`` (a start from
-    rest, one stage or several) with the derivatives with respect to the canonical keys
-    ``names`` (:func:`~.keys.check_wrt`), ``events`` the case's and the caller's: the plan's
-    arcs composed by :func:`~.multiarc.compose_arcs`, the first flown by :class:`RestArcs`."""
+    """The end of a flight from rest and its derivatives along the keys (method III).
+
+    The plan's arcs are composed by :func:`~.multiarc.compose_arcs`, the first flown by
+    :class:`RestArcs` (module docstring).
+
+    Parameters
+    ----------
+    case : Case
+        A start from rest on the paper's flat earth, one stage or several.
+    names : sequence of str
+        The canonical keys (:func:`~.keys.check_wrt`); ``vehicle.*`` is read as
+        ``stage.1.*``.
+    tol : float
+        The flight's tolerance (its series order and step control).
+    max_steps : int
+        The step budget of the whole flight.
+    events : sequence of Event
+        The case's and the caller's events.
+
+    Returns
+    -------
+    units : tuple of str
+        The unit of each key, in the order of ``names``.
+    end : int
+        The event-table row of the terminal event that ended the flight, or -1.
+    jacobian : ndarray, shape (nq, len(names))
+        ``d(quantity)/d(key)`` of :data:`~.endpoint.QUANTITIES` at the end.
+    points : list of EventPoint
+        The same at every located event, in time order.
+
+    Raises
+    ------
+    InputError
+        Without gravity (``environment.g`` 0: the direction is not gamma*), or for a key that
+        moves a rate of a linear schedule on the rest segment (:class:`RestArcs`).
+    """
     if case.environment.g == 0.0:
         raise InputError("environment.g", 0.0, "g > 0 for the sensitivities of a start from "
                          "rest (without gravity its direction is the given gamma_deg, not "
@@ -74,9 +106,22 @@ def rest_jacobian(case: Case, names: Sequence[str], tol: float, max_steps: int,
 
 def direction_tangents(prm: np.ndarray, dprm: dict[int, np.ndarray]
                        ) -> tuple[np.ndarray, np.ndarray]:
-    """``(d cos gamma*, d sin gamma*)`` along the keys from the derivatives ``dprm`` of the
-    packed thrust, mass, gravity and ``sin(alpha + eps)`` (module docstring); ``prm`` with
-    the direction gamma* (:func:`gravturn.dynamics.with_gamma_star`)."""
+    """The derivatives of the direction of the start from rest, ``cos gamma* = T sin(alpha +
+    eps)/(m0 g)``, along the keys (module docstring).
+
+    Parameters
+    ----------
+    prm : ndarray, shape (N_PARAMS,)
+        Packed parameters with the direction gamma* (:func:`gravturn.dynamics.with_gamma_star`).
+    dprm : dict of int to ndarray
+        ``{slot: d prm[slot] / d key}``, each of shape (n,) (one entry per key), for at least
+        the slots ``I_T``, ``I_SAE``, ``I_M0`` and ``I_G``.
+
+    Returns
+    -------
+    d_cos, d_sin : ndarray, shape (n,)
+        ``d cos gamma*`` and ``d sin gamma*`` along each key.
+    """
     T, sae, m0, g = (float(prm[i]) for i in (I_T, I_SAE, I_M0, I_G))
     c, s = float(prm[I_GCOS]), float(prm[I_GSIN])
     d_c = (dprm[I_T] * sae + T * dprm[I_SAE]) / (m0 * g) \
@@ -106,6 +151,14 @@ class RestArcs(SeriesArcs):
         self.case, self.keys = case, tuple(keys)
 
     def __call__(self, k: int, arc: Any, y0: np.ndarray, start: ArcStart) -> ArcEnd:
+        """Arc ``k`` of the plan from the state ``y0`` (:data:`~.multiarc.ArcFlyer`): the
+        first with its rest segment, any other as :class:`~.multiarc.SeriesArcs` flies it.
+
+        Raises
+        ------
+        InputError
+            A key moves a rate of a linear schedule on the first arc (``wrt``).
+        """
         if k > 0:
             return super().__call__(k, arc, y0, start)
         moved = np.flatnonzero(np.any(start.dq[RATE_ROWS] != 0.0, axis=0))
