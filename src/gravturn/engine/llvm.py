@@ -22,8 +22,9 @@ The *lane* form (``lanes=L``) computes ``L`` expansions at once, one per SIMD la
 with ``t_k[l]``, ``Y[l * nstate + i]`` and the lane-minor outputs
 ``CT[i * c_stride + n * L + l]``, ``WT[row * w_stride + n * L + l]``, and the parameters
 lane-minor too, parameter ``j`` of lane ``l`` at ``prm[slot_j * L + l]`` (every lane may fly a
-vehicle of its own: a sweep or Monte Carlo over any case key).  Each vector operation is, lane by lane, the scalar function's operation, so a lane
-gives the numbers of the scalar kernel (``exp`` and ``sqrt`` per lane).
+vehicle of its own: a sweep or Monte Carlo over any case key).  Each vector operation is,
+lane by lane, the scalar function's operation, so a lane gives the numbers of the scalar
+kernel (``exp`` and ``sqrt`` per lane).
 
 The arithmetic is plain IEEE (no fast-math: nothing is reassociated or contracted); sums are
 balanced trees (a left-to-right chain waits one addition latency per term), with the terms
@@ -172,7 +173,19 @@ def _object_cache(path: str, code: bytes | None):
 
 
 def cached_object(path: str) -> bytes | None:
-    """The machine code stored at ``path`` if its sha256 matches, else None."""
+    """The machine code stored by the object cache (:func:`compile_program`).
+
+    Parameters
+    ----------
+    path : str
+        The cache file: the code's sha256 digest (32 bytes), then the code.
+
+    Returns
+    -------
+    bytes or None
+        The code if the file reads and its digest matches, else None (missing, truncated or
+        damaged: compile again).
+    """
     try:
         with open(path, "rb") as fh:
             data = fh.read()
@@ -187,27 +200,50 @@ def cached_object(path: str) -> bytes | None:
 def compile_program(prog: Program, order: int | None, name: str = "taylor", *, lanes: int = 1,
                     cache_dir: str | None = None, optimise: bool = True,
                     text: str | None = None) -> Compiled:
-    """Generate, optimise (LLVM -O3) and JIT-compile the coefficient function of ``prog`` at
-    ``order`` (module docstring), or with the order a run-time argument (``order=None``,
-    :func:`emit_loop`, scalar form).  With ``cache_dir``, the machine code is kept there and
-    loaded instead of compiled when present: keyed by what the IR is made from (the program,
-    the form, the emitter's source: :func:`_program_key`), so that a stored kernel is loaded
-    without emitting its IR; IR made by another emitter (``text``) is keyed by its own hash;
-    both with the LLVM version and the host CPU.  ``optimise=False``: LLVM -O0 (no pass pipeline, the fast register
-    allocator), for the very large systems of second-order variational equations: their
-    code generation at -O3 takes tens of seconds (measured: 22 s for 64 state rows at order
-    15, against 0.5 s at -O0, whose code runs about 6 times slower).  ``text``: IR of the same
-    ABI made by another emitter (e.g. :func:`.columns.emit_columns`) instead of :func:`emit`."""
+    """Generate, optimise and JIT-compile the coefficient function of ``prog`` (module
+    docstring), or load its machine code from the cache.
+
+    Parameters
+    ----------
+    prog : Program
+        The Taylor program (:func:`.taylor.decompose`).
+    order : int or None
+        The order it is unrolled for, or None: the order a run-time argument
+        (:func:`emit_loop`, scalar form only).
+    name : str
+        The function's symbol.
+    lanes : int
+        1 (the scalar form) or the lane form's SIMD lanes.
+    cache_dir : str, optional
+        Where the machine code is kept and loaded from, keyed by what the IR is made from
+        (the program, the form, the emitter's source; ``text`` by its hash) with the LLVM
+        version and the host CPU: a stored kernel loads without emitting its IR.
+    optimise : bool
+        LLVM -O3; False: -O0 (no pass pipeline, the fast register allocator), for the huge
+        second-order variational systems (64 state rows at order 15: 22 s at -O3, 0.5 s at
+        -O0, whose code runs about 6 times slower).
+    text : str, optional
+        IR of the same ABI made by another emitter (e.g. :func:`.columns.emit_columns`)
+        instead of :func:`emit`.
+
+    Returns
+    -------
+    Compiled
+        The function's address, its ctypes function and whether it came from the cache.
+
+    Raises
+    ------
+    ValueError
+        The loop form (``order=None``) with ``lanes`` other than 1.
+    """
     t0 = _time.perf_counter()
     if order is None and lanes != 1:
         raise ValueError("the loop form has no lanes")
     tm = _target_machine(3 if optimise else 0)
     path = None
     if cache_dir is not None and text is None:
-        # keyed by what the IR is made from (the program, the form, the emitter's source):
-        # a stored kernel is loaded without emitting its IR, which for the large systems of
-        # second-order variational equations takes seconds (5 s, 25 MB of text, for 9
-        # quantities at order 15)
+        # (keyed by the IR's sources, not its text: emitting the IR of a second-order
+        # system takes seconds, 5 s and 25 MB of text for 9 quantities at order 15)
         path = os.path.join(cache_dir, _program_key(prog, (order, name, lanes, optimise))
                             + ".p.o")
         code = cached_object(path)

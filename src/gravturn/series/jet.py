@@ -132,9 +132,23 @@ JET_MATH = types.SimpleNamespace(
 
 @functools.lru_cache(maxsize=None)
 def generic(fn: Callable, math_ns: Any = JET_MATH) -> Callable:
-    """The kernel ``fn`` as a Python function of any scalar type: its source (a numba
-    dispatcher's ``py_func``) with ``math`` bound to ``math_ns`` and every gravturn kernel it
-    calls rebuilt the same way (made once per kernel and namespace)."""
+    """The kernel ``fn`` as a Python function of any scalar type (made once per kernel and
+    namespace).
+
+    Parameters
+    ----------
+    fn : callable
+        A gravturn kernel: a numba dispatcher (its ``py_func`` is used) or, with the kernels
+        interpreted, the plain function.
+    math_ns : namespace
+        What ``math`` means inside it (default :data:`JET_MATH`).
+
+    Returns
+    -------
+    callable
+        ``fn``'s code with the same arguments, ``math`` bound to ``math_ns`` and every
+        gravturn kernel it calls by a global name rebuilt the same way.
+    """
     return _rebuilt(fn, math_ns, {})
 
 
@@ -162,8 +176,21 @@ def _is_kernel(obj: Any) -> bool:
 
 def jet_array(values: np.ndarray, tangents: dict[int, np.ndarray] | None = None
               ) -> np.ndarray:
-    """An object array of ``values`` (floats), the entries ``i`` of ``tangents`` jets of the
-    derivatives ``tangents[i]`` (the others plain floats)."""
+    """The object array of jets and floats a kernel is run over by :func:`generic`.
+
+    Parameters
+    ----------
+    values : ndarray, shape (m,)
+        The values (floats).
+    tangents : dict of int to array_like, optional
+        ``{i: d values[i] / d direction}``, each of shape (n,); default none.
+
+    Returns
+    -------
+    ndarray of object, shape (m,)
+        Entry ``i`` a :class:`Jet` of ``values[i]`` and ``tangents[i]`` where ``tangents``
+        has it, else the float ``values[i]``.
+    """
     out = np.array([float(x) for x in np.ravel(values)], dtype=object).reshape(np.shape(values))
     for i, d in (tangents or {}).items():
         out[i] = Jet(float(values[i]), np.asarray(d, dtype=float))
@@ -171,8 +198,23 @@ def jet_array(values: np.ndarray, tangents: dict[int, np.ndarray] | None = None
 
 
 def values_and_tangents(a: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """``(values, derivatives)`` of an object array of jets and floats: the floats of its
-    shape, and of its shape and ``n`` more (a float's derivatives zero)."""
+    """The values and derivatives of an object array of jets and floats (a kernel's output
+    run over jets).
+
+    Parameters
+    ----------
+    a : ndarray of object
+        Jets and floats, any shape.
+    n : int
+        The number of directions of its jets.
+
+    Returns
+    -------
+    values : ndarray, shape a.shape
+        The values.
+    derivatives : ndarray, shape a.shape + (n,)
+        The derivatives, zero for a float entry.
+    """
     flat = a.ravel()
     v = np.array([x.v if isinstance(x, Jet) else float(x) for x in flat])
     d = np.zeros((flat.size, n))

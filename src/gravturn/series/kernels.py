@@ -299,7 +299,14 @@ def second_variational_kernel_address(code: int, order: int, wrt: tuple[str, ...
     sensitivities ``S_j`` (rows ``4 (1 + j)``...), then for each ``wrt[k]`` the derivatives of
     those ``4 (1 + n)`` rows (``dy/dq_k``, ``d S_j / d q_k``); the second derivatives
     ``d^2 y/dq_j dq_k`` are the ``S_j`` block of the ``k``-th (compiled at -O0: such kernels
-    are large)."""
+    are large).
+
+    Raises
+    ------
+    ValueError
+        ``code`` has no second-order kernel (method III's constant arc only, either earth,
+        the exponential air with or without an exit area).
+    """
     if code not in _SECOND_CODES:
         raise ValueError(f"no second-order kernel of {_NAMES.get(code, code)} (method III "
                          f"only, on the flat or the round earth, the exponential air with or "
@@ -311,9 +318,29 @@ def second_variational_kernel_address(code: int, order: int, wrt: tuple[str, ...
 
 
 def coefficients_by(kernel, s: float, y, order: int, prm, nrows: int) -> np.ndarray:
-    """The coefficients ``0..order`` about ``s`` of the state ``y`` (``nrows`` rows: an
-    augmented one too) by the kernel at address ``kernel``, for Python callers (e.g. the
-    time derivatives of an augmented state: its order-1 row is ``y'``)."""
+    """The coefficients ``0..order`` of a state by a kernel, for Python callers (e.g. the
+    time derivative of an augmented state: its order-1 column is ``y'``).
+
+    Parameters
+    ----------
+    kernel : int or callable
+        A kernel's address (a Python function without numba), e.g. :func:`kernel_address`'s.
+    s : float
+        The expansion time, s (the arc's local time).
+    y : array_like, shape (nrows,)
+        The state (an augmented one too).
+    order : int
+        Highest order.
+    prm : array_like
+        The packed parameters the kernel reads.
+    nrows : int
+        The rows of the state.
+
+    Returns
+    -------
+    ndarray, shape (nrows, order + 1)
+        ``C[i, n]``, the normalised coefficient of ``(t - s)^n`` of row ``i``.
+    """
     C = np.zeros((nrows + 1, order + 1))
     W = np.zeros((max(NWORK, 2 * nrows), order + 1))
     _trampoline(kernel, float(s), np.ascontiguousarray(y, np.float64), int(order),
@@ -322,20 +349,45 @@ def coefficients_by(kernel, s: float, y, order: int, prm, nrows: int) -> np.ndar
 
 
 def rate(code: int, s: float, y, prm) -> np.ndarray:
-    """The time derivative ``y'`` (4,) of the state ``y = (x, z, u, w)`` at the local time
-    ``s`` (since the arc's start, ``prm``'s ``t0``) of an arc of packed parameters ``prm``
-    flown by ``code`` (``METHOD_III``: free flight; ``RAIL``: on a launch rail): the order-1
-    coefficients of the arc's generated kernel, its schedule, earth and air read from
-    ``prm`` -- eq (1) from its one definition (:mod:`.formulations`), no right-hand side
-    written by hand.  In the standard atmosphere ``prm`` is in the layer of ``y``
-    (:func:`gravturn.dynamics.layered_prm`)."""
+    """Eq (1)'s right-hand side from its one definition (:mod:`.formulations`): the order-1
+    coefficients of the arc's generated kernel, no right-hand side written by hand.
+
+    Parameters
+    ----------
+    code : int
+        ``METHOD_III`` (free flight) or ``RAIL`` (on a launch rail).
+    s : float
+        The local time, s (since the arc's start, the slot ``I_T0`` of ``prm``).
+    y : array_like, shape (4,)
+        The state ``(x, z, u, w)``, m and m/s.
+    prm : ndarray, shape (N_PARAMS,)
+        The arc's packed parameters (its schedule, earth and air read from their slots; in
+        the standard atmosphere those of the layer of ``y``,
+        :func:`gravturn.dynamics.layered_prm`).
+
+    Returns
+    -------
+    ndarray, shape (4,)
+        ``y' = (x', z', u', w')``, m/s and m/s^2.
+    """
     return coefficients_by(arc_kernel_address(code, 1, prm), s, y, 1, prm, 4)[:, 1].copy()
 
 
 def rate_function(code: int, prm):
-    """``f(s, y) -> y'``, :func:`rate` of the arc of ``prm`` flown by ``code`` as a scipy
-    right-hand side in its local time ``s`` (its arrays made once, the kernel at ``prm``'s own
-    copy)."""
+    """:func:`rate` as a scipy right-hand side (its arrays made once).
+
+    Parameters
+    ----------
+    code : int
+        As :func:`rate`'s.
+    prm : array_like, shape (N_PARAMS,)
+        The arc's packed parameters (copied: a later change of ``prm`` is not seen).
+
+    Returns
+    -------
+    f : callable
+        ``f(s, y) -> ndarray (4,)``, :func:`rate` at the local time ``s``.
+    """
     addr = arc_kernel_address(code, 1, prm)
     p = np.array(prm, dtype=np.float64)
     y = np.zeros(4)
@@ -358,7 +410,13 @@ def variational_kernel_address(code: int, order: int, wrt: tuple[str, ...]):
     0..3, then ``d(state)/d(wrt[j])`` in rows ``4 (1 + j) .. 4 (2 + j) - 1``; compiled once per
     ``(code, order, wrt)`` and cached like the others.  For
     :func:`gravturn.series.stepping.propagate_state` (and the formulations of
-    :func:`second_variational_kernel_address`: the exponential air with an exit area)."""
+    :func:`second_variational_kernel_address`: the exponential air with an exit area).
+
+    Raises
+    ------
+    ValueError
+        ``code`` is none of those.
+    """
     if code not in _SECOND_CODES:
         raise ValueError(f"no variational kernel of {_NAMES.get(code, code)} (method III "
                          f"only, on the flat or the round earth, the exponential air with or "
@@ -374,11 +432,30 @@ COLUMNS = ("<columns>",)
 
 
 def column_kernel_address(code: int, order: int):
-    """The address of the column kernel of formulation ``code`` (:func:`~.formulations.
-    kernel_code`: method III on any earth, schedule and air) at ``order``: the state, then
-    tangent columns of the state, their number and parameter seeds read from the parameter
-    vector's tangent table (:mod:`gravturn.engine.columns`); one kernel per formulation and
-    order, whatever the keys.  For :func:`gravturn.series.tangents.tangent_sweep`."""
+    """The column kernel of a formulation: the state, then any number of its tangent
+    columns, their number and parameter seeds read from the parameter vector's tangent table
+    (:mod:`gravturn.engine.columns`); one kernel per formulation and order, whatever the
+    keys.  For :func:`gravturn.series.tangents.tangent_sweep`.
+
+    Parameters
+    ----------
+    code : int
+        A formulation of method III on any earth, schedule and air
+        (:func:`~.formulations.kernel_code`), or the rail's.
+    order : int
+        The order it is generated for.
+
+    Returns
+    -------
+    int or callable
+        Its address (compiled once per ``(code, order)`` and cached); a Python function
+        without numba.
+
+    Raises
+    ------
+    ValueError
+        ``code`` is method I's or II's, or no formulation.
+    """
     if code not in FORMULATIONS or code in (METHOD_I, METHOD_II):
         raise ValueError(f"no column kernel of {_NAMES.get(code, code)} (method III's "
                          f"formulations)")

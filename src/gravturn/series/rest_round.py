@@ -54,9 +54,26 @@ NROWS = 27
 
 
 def rest_gravity(mu: float, radius: float, om: float, z0: float) -> float:
-    """The effective gravity at the launch point of a round earth, ``mu/r0^2 - Om^2 r0`` (m/s^2,
-    ``r0 = radius + z0``): gravity less the centrifugal acceleration of the rotating frame,
-    what the order 0 of the start from rest balances (the Coriolis term vanishes at rest)."""
+    """The effective gravity at the launch point of a round earth, ``mu/r0^2 - Om^2 r0``:
+    gravity less the centrifugal acceleration of the rotating frame, what the order 0 of the
+    start from rest balances (the Coriolis term vanishes at rest; module docstring).
+
+    Parameters
+    ----------
+    mu : float
+        The earth's gravitational parameter, m^3/s^2.
+    radius : float
+        Its radius, m.
+    om : float
+        Its rotation rate, rad/s.
+    z0 : float
+        The launch altitude, m (``r0 = radius + z0``).
+
+    Returns
+    -------
+    float
+        ``g_eff``, m/s^2.
+    """
     r = radius + z0
     return mu / (r * r) - om * om * r
 
@@ -265,8 +282,24 @@ def _rows(n, C, X, prm):
 
 
 def round_rest_series(prm: np.ndarray, x0: float, z0: float, order: int) -> np.ndarray:
-    """Coefficient block (4, order + 1) of the start from rest by
-    :func:`round_rest_coefficients` (gamma* in ``prm``)."""
+    """The coefficients of the start from rest about the arc's start by
+    :func:`round_rest_coefficients`.
+
+    Parameters
+    ----------
+    prm : ndarray, shape (N_PARAMS,)
+        Packed parameters with the direction gamma* (:func:`gravturn.dynamics.with_gamma_star`).
+    x0, z0 : float
+        The launch point, m.
+    order : int
+        Highest order (>= 1).
+
+    Returns
+    -------
+    ndarray, shape (4, order + 1)
+        ``C[i, n]`` the coefficient of ``s^n`` of ``(x, z, u, w)[i]`` (SI); non-finite from a
+        resonant order without a power series on (:func:`round_rest_coefficients`).
+    """
     C = np.zeros((4, order + 1))
     W = np.zeros((3, order + 2))
     round_rest_coefficients(0.0, np.array([x0, z0, 0.0, 0.0]), order, prm, C, W)
