@@ -23,12 +23,25 @@ __all__ = ["Jet", "JET_MATH", "generic", "jet_array", "values_and_tangents"]
 
 
 class Jet:
-    """A number with its first derivatives: ``v`` the value, ``d`` the derivatives (an
-    ndarray, one entry per direction).  Arithmetic with floats and jets, ``abs``, a float
-    power and the comparisons (by value) are those of a first-order dual number."""
+    """A number with its first derivatives (a first-order dual number).
+
+    Arithmetic with floats and jets, ``abs`` and a float power carry the derivatives by the
+    chain rule.  Every comparison (``==``, ``!=``, ``<``, ``<=``, ``>``, ``>=``, with a float
+    or a jet) is by value alone, as the compiled kernel compares its floats, so that a
+    recurrence run over jets takes the branches the kernel takes.  Jets are unhashable
+    (equal by value, they may differ in their derivatives).
+
+    Parameters
+    ----------
+    v : float
+        The value.
+    d : ndarray, shape (n,)
+        Its derivatives, one per direction (not copied).
+    """
 
     __slots__ = ("v", "d")
     __array_priority__ = 1000.0
+    __hash__ = None  # type: ignore[assignment]
 
     def __init__(self, v: float, d: np.ndarray):
         self.v, self.d = float(v), d
@@ -72,6 +85,12 @@ class Jet:
     def __abs__(self) -> "Jet":
         return self if self.v >= 0.0 else -self
 
+    def __eq__(self, o: Any) -> bool:
+        return self.v == _value(o)
+
+    def __ne__(self, o: Any) -> bool:
+        return self.v != _value(o)
+
     def __lt__(self, o: Any) -> bool:
         return self.v < _value(o)
 
@@ -113,9 +132,23 @@ JET_MATH = types.SimpleNamespace(
 
 @functools.lru_cache(maxsize=None)
 def generic(fn: Callable, math_ns: Any = JET_MATH) -> Callable:
-    """The kernel ``fn`` as a Python function of any scalar type: its source (a numba
-    dispatcher's ``py_func``) with ``math`` bound to ``math_ns`` and every gravturn kernel it
-    calls rebuilt the same way (made once per kernel and namespace)."""
+    """The kernel ``fn`` as a Python function of any scalar type (made once per kernel and
+    namespace).
+
+    Parameters
+    ----------
+    fn : callable
+        A gravturn kernel: a numba dispatcher (its ``py_func`` is used) or, with the kernels
+        interpreted, the plain function.
+    math_ns : namespace
+        What ``math`` means inside it (default :data:`JET_MATH`).
+
+    Returns
+    -------
+    callable
+        ``fn``'s code with the same arguments, ``math`` bound to ``math_ns`` and every
+        gravturn kernel it calls by a global name rebuilt the same way.
+    """
     return _rebuilt(fn, math_ns, {})
 
 
@@ -143,8 +176,21 @@ def _is_kernel(obj: Any) -> bool:
 
 def jet_array(values: np.ndarray, tangents: dict[int, np.ndarray] | None = None
               ) -> np.ndarray:
-    """An object array of ``values`` (floats), the entries ``i`` of ``tangents`` jets of the
-    derivatives ``tangents[i]`` (the others plain floats)."""
+    """The object array of jets and floats a kernel is run over by :func:`generic`.
+
+    Parameters
+    ----------
+    values : ndarray, shape (m,)
+        The values (floats).
+    tangents : dict of int to array_like, optional
+        ``{i: d values[i] / d direction}``, each of shape (n,); default none.
+
+    Returns
+    -------
+    ndarray of object, shape (m,)
+        Entry ``i`` a :class:`Jet` of ``values[i]`` and ``tangents[i]`` where ``tangents``
+        has it, else the float ``values[i]``.
+    """
     out = np.array([float(x) for x in np.ravel(values)], dtype=object).reshape(np.shape(values))
     for i, d in (tangents or {}).items():
         out[i] = Jet(float(values[i]), np.asarray(d, dtype=float))
@@ -152,8 +198,23 @@ def jet_array(values: np.ndarray, tangents: dict[int, np.ndarray] | None = None
 
 
 def values_and_tangents(a: np.ndarray, n: int) -> tuple[np.ndarray, np.ndarray]:
-    """``(values, derivatives)`` of an object array of jets and floats: the floats of its
-    shape, and of its shape and ``n`` more (a float's derivatives zero)."""
+    """The values and derivatives of an object array of jets and floats (a kernel's output
+    run over jets).
+
+    Parameters
+    ----------
+    a : ndarray of object
+        Jets and floats, any shape.
+    n : int
+        The number of directions of its jets.
+
+    Returns
+    -------
+    values : ndarray, shape a.shape
+        The values.
+    derivatives : ndarray, shape a.shape + (n,)
+        The derivatives, zero for a float entry.
+    """
     flat = a.ravel()
     v = np.array([x.v if isinstance(x, Jet) else float(x) for x in flat])
     d = np.zeros((flat.size, n))
