@@ -43,12 +43,13 @@ from .second import (body_pairs, burn_pairs, end_rates, event_function, event_mo
 from .schedule_keys import VARYING_PARAMS
 from .stage_keys import PARAMS, FlightChain
 
-__all__ = ["arc_pairs", "arcs_hessian", "step_arc_pairs"]
+__all__ = ["arc_pairs", "arcs_hessian", "step_arc_pairs", "Moving", "arc_end", "arc_fixed",
+           "code_of", "end_motion"]
 
 _STATE = ("x", "z", "u", "w")
 
 
-class _Moving(NamedTuple):
+class Moving(NamedTuple):
     """The state at an arc's start and its total derivatives (first ``dy``, 4 x k; second
     ``d2y``, 4 x k x k), and those of the time since launch there (``dt``, ``d2t``)."""
 
@@ -88,15 +89,18 @@ _BODY = {"area": "area", "cd": "cd", "cl": "cl", "alpha": "alpha_deg", "eps": "e
 
 
 def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence[str],
-                 how: tuple, events: Sequence = (), fly: Callable | None = None
-                 ) -> tuple[int, np.ndarray, np.ndarray]:
+                 how: tuple, events: Sequence = (), fly: Callable | None = None,
+                 first: Callable | None = None) -> tuple[int, np.ndarray, np.ndarray]:
     """The end of the flight of the planned ``arcs`` of ``case`` (constant burns and coasts,
     a regular start, the exponential atmosphere) flown by method III's second-order kernel
     with ``how = (tol, max_steps)`` and ``events`` (the case's and the caller's), and the
     total first and second derivatives of its end quantities with respect to the canonical
     keys ``names`` of ``chain`` (module docstring); ``fly(code, (y0, prm, length, first),
     wrt)`` flies each arc instead where given (the numeric reference's,
-    :func:`.reference_second.fly_second`, without events).
+    :func:`.reference_second.fly_second`, without events); ``first(arc, chain, start,
+    (params, wrt), (R, d2s), (order, steps left))`` flies the first arc instead where given
+    (a launch rail, a vertical rise and kick: :mod:`.second_liftoff`), returning ``((row, s,
+    end, (ds, d2s)), steps)`` as :func:`arc_end` does.
 
     Returns
     -------
@@ -117,25 +121,32 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
     params = _kernel_params(chain, [sec[0] for sec in seconds])
     wrt = params + _STATE[1:]
     la = case.launch
-    d2y0 = pair_tensor(indexed(launch_pairs(la), names), {q: i for i, q in enumerate(_STATE)},
-                       (4, nk, nk))  # (a regular start: speed > 0)
-    at = _Moving(np.array([la.x0, la.z0, la.u0, la.w0], dtype=float), chain.y0.copy(), d2y0,
+    # (a regular start: speed > 0; a rail at rest or a rise: the velocity 0 in the keys)
+    d2y0 = pair_tensor(indexed(launch_pairs(la) if la.speed > 0.0 else {}, names),
+                       {q: i for i, q in enumerate(_STATE)}, (4, nk, nk))
+    at = Moving(np.array([la.x0, la.z0, la.u0, la.w0], dtype=float), chain.y0.copy(), d2y0,
                  chain.start.copy(), np.zeros((nk, nk)))
     tol, left = how
     order = cont.order_for_tol(tol)
     for k, (arc, ac) in enumerate(zip(arcs, chain.arcs)):
-        job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], tol, order, left,
-                            var.floors(cont.METHOD_III, arc.prm), 8, k == 0)
-        code = _code_of(arc.prm, params)
-        flown = fly_second(code, order, (at.y, arc.prm, job, event_table(events, arc.prm)),
-                           wrt) if fly is None else \
-            fly(code, (at.y, arc.prm, arc.t_b - arc.prm[I_T0], k == 0), wrt)
-        left -= flown[5]
         mats, d2s, d2m0 = seconds[k]
         R = np.array([mats.get(p, np.zeros((nk, nk))) for p in params]).reshape(
             len(params), nk, nk)
-        row, s, end, last = _arc_end((code, order, arc.prm), flown, (params, wrt), ac,
-                                     (at, (R, d2s)), events)
+        if k == 0 and first is not None:
+            (row, s, end, last), steps = first(arc, ac, at, (params, wrt), (R, d2s),
+                                               (order, left))
+        else:
+            job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], tol, order, left,
+                                var.floors(cont.METHOD_III, arc.prm), 8, k == 0)
+            code = code_of(arc.prm, params)
+            flown = fly_second(code, order, (at.y, arc.prm, job,
+                                             event_table(events, arc.prm)), wrt) \
+                if fly is None else fly(code, (at.y, arc.prm, arc.t_b - arc.prm[I_T0], k == 0),
+                                        wrt)
+            steps = flown[5]
+            row, s, end, last = arc_end((code, order, arc.prm), flown, (params, wrt), ac,
+                                        (at, (R, d2s)), events)
+        left -= steps
         if row >= 0 or k == len(arcs) - 1:
             jac, hess = _end_rows(arc.prm, ac, s, end, last + (d2m0,))
             # (on the ground the altitude stays 0, at an apogee the vertical speed: exactly)
@@ -144,7 +155,7 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
     raise AssertionError("a flight plan has at least one arc")  # pragma: no cover
 
 
-def _code_of(prm: np.ndarray, params: tuple) -> int:
+def code_of(prm: np.ndarray, params: tuple) -> int:
     """Method III's formulation of the arc of packed parameters ``prm`` (its earth and air);
     where a key moves the thrust loss ``pa`` (the exponential air with an exit area), the
     formulation with the loss on every arc, so that one set of quantities serves them all (a
@@ -226,37 +237,57 @@ def step_arc_pairs(case: Case, arc, ac, names: Sequence[str], d2m: np.ndarray) -
     return mats, d2L, d2m - sym(dc, dL) - c * d2L
 
 
-def _arc_end(how: tuple, flown: tuple, quantities: tuple, ac, start: tuple,
-             events: Sequence = ()) -> tuple:
+def arc_end(how: tuple, flown: tuple, quantities: tuple, ac, start: tuple,
+            events: Sequence = ()) -> tuple:
     """The end of one arc flown by ``how = (code, order, prm)`` (``flown``: its
     :func:`~.second.fly_second`) with respect to ``quantities = (params, wrt)``, its chain
-    ``ac`` and ``start = (the incoming _Moving, its arc_pairs)``, ``events`` the flight's:
-    ``(row, s, the _Moving at its end, (ds, d2s))``, ``row`` the terminal event's that ended
+    ``ac`` and ``start = (the incoming Moving, its arc_pairs)``, ``events`` the flight's:
+    ``(row, s, the Moving at its end, (ds, d2s))``, ``row`` the terminal event's that ended
     it (-1: none), ``s`` its length, ``ds``, ``d2s`` their derivatives."""
-    (params, wrt), (at, (R_params, length2)) = quantities, start
-    ground, s, Y1, S, H, _, row = flown
-    f, f2, St = end_rates(how, wrt, s, Y1)
+    (params, _), (at, (R_params, length2)) = quantities, start
     nk = at.dy.shape[1]
-    Q = np.vstack([ac.params[[PARAMS.index(p) for p in params]].reshape(len(params), nk),
-                   at.dy[1:]])
+    Qp = ac.params[[PARAMS.index(p) for p in params]].reshape(len(params), nk)
+    rates, fixed = arc_fixed(how, flown, quantities[1], (Qp, R_params), at)
+    ground, s, Y1, row = flown[0], flown[1], flown[2], flown[6]
+    ds, d2s = end_motion((ground, row, Y1[:4]), fixed, rates, events, (ac.length, length2))
+    dy, d2y = moved_end(fixed, rates, ds, d2s)
+    end = Moving(Y1[:4].copy(), dy, d2y, at.dt + ds, at.d2t + d2s)
+    return row, s, end, (ds, d2s)
+
+
+def arc_fixed(how: tuple, flown: tuple, wrt: tuple, rows: tuple, at: Moving) -> tuple:
+    """``((f, f'), (Y_a, Y_ab, Y_ta))``: the state's time derivatives at the end of a piece
+    flown by ``how = (code, order, prm)`` (``flown``: its :func:`~.second.fly_second` with
+    respect to ``wrt``, its parameters then ``z, u, w``) and the total derivatives there at
+    a fixed time, ``rows = (Q, R)`` the parameters' first and second derivatives in the keys
+    (``len(wrt) - 3`` rows), ``at`` the incoming state's :class:`Moving`."""
+    _, s, Y1, S, H = flown[:5]
+    Q_params, R_params = rows
+    f, f2, St = end_rates(how, wrt, s, Y1)
+    Q = np.vstack([Q_params, at.dy[1:]])
     R = np.concatenate([R_params, at.d2y[1:]])
     Yk = S @ Q
     Ykk = np.einsum("rij,ia,jb->rab", H, Q, Q) + np.einsum("ri,iab->rab", S, R)
     Yk[0] += at.dy[0]  # (x enters no right-hand side: dy/dx0 = e_x, d2y/dx0 dq = 0)
     Ykk[0] += at.d2y[0]
-    fixed = (Yk, Ykk, St @ Q)
+    return (f, f2), (Yk, Ykk, St @ Q)
+
+
+def end_motion(end: tuple, fixed: tuple, rates: tuple, events: Sequence, length: tuple
+               ) -> tuple:
+    """``(ds, d2s)``: the motion of the end ``end = (ground, row, y)`` of a piece whose state
+    has the fixed-time derivatives ``fixed`` and the rates ``rates`` there: the ground's
+    (:func:`~.second.ground_motion`), a terminal event's of ``events``
+    (:func:`~.second.event_motion`), else the arc's planned ``length = (ds, d2s)``."""
+    ground, row, y = end
     if ground:
-        ds, d2s = ground_motion(fixed, f, f2)
-    elif row >= 0:  # a terminal event of the case or the caller's
-        ds, d2s = event_motion(event_function(events, row, Y1[:4]), fixed, (f, f2))
-    else:
-        ds, d2s = ac.length, length2
-    dy, d2y = moved_end(fixed, (f, f2), ds, d2s)
-    end = _Moving(Y1[:4].copy(), dy, d2y, at.dt + ds, at.d2t + d2s)
-    return row, s, end, (ds, d2s)
+        return ground_motion(fixed, *rates)
+    if row >= 0:  # a terminal event of the case or the caller's
+        return event_motion(event_function(events, row, y), fixed, rates)
+    return length
 
 
-def _end_rows(prm: np.ndarray, ac, s: float, end: _Moving, last: tuple) -> tuple:
+def _end_rows(prm: np.ndarray, ac, s: float, end: Moving, last: tuple) -> tuple:
     """``(jacobian, hessian)`` of the end quantities at the end ``end`` of the last arc
     (packed parameters ``prm``, chain ``ac``, flown for ``s``; ``last = (ds, d2s, d2m0)``:
     its length's motion and its initial mass's second derivatives): the time's, the state's,
