@@ -304,7 +304,9 @@ def _kick() -> gt.Case:
 # (events are covered since: test_sensitivity_second_events.py; not by the numeric reference;
 # the numeric reference without events: test_sensitivity_numeric_second.py)
 @pytest.mark.parametrize("make, kw", [
-    (_scheduled, {}), (_us76, {}), (_kick, {}),
+    # (method III's of a kick since, test_sensitivity_second_liftoff.py: the numeric
+    # reference's not)
+    (_scheduled, {}), (_us76, {}), (_kick, dict(method="numeric")),
     # (the numeric reference's since, test_sensitivity_numeric_second.py: with events not)
     (lambda: gt.case_from_dict(TWO), dict(events=gt.Event(kind="apogee"), method="numeric")),
 ], ids=["schedule", "us76", "kick", "events-numeric"])

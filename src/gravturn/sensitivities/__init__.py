@@ -12,7 +12,8 @@ The package: :mod:`.keys` (the keys and the chain rule from each to the kernel's
 and kick: the constrained phase, its moving end and the saltation into free flight),
 :mod:`.rest_arcs` (the same from rest along gamma*: the rest segment's coefficients by jets),
 :mod:`.stage_keys` and :mod:`.multiarc` (the same for a flight of several arcs: stages and
-coasts), :mod:`.second` and :mod:`.second_arcs` (``order=2``: one stage, several arcs), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
+coasts), :mod:`.second` and :mod:`.second_arcs` (``order=2``: one stage, several arcs; a
+rail or a kick, :mod:`.second_liftoff`), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
 and the numeric reference on the flat or the round, rotating earth in the exponential
 atmosphere and the 1976 standard one, with thrust against ambient pressure (an exit area;
@@ -63,6 +64,7 @@ from .reference_second import reference_second_flyer
 from .rest_arcs import rest_jacobian
 from .second import end_hessian
 from .second_arcs import arcs_hessian
+from .second_liftoff import liftoff_hessian
 from .stage_keys import STAGE_KEY_UNITS, flight_chain, unit_of
 from .orbit_rows import ORBIT_ROWS, with_orbit
 from .result import UNITS, SensitivityResult, quantities_of
@@ -155,7 +157,8 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         2: the second derivatives too (``.d2``, ``.hessian``; method III: stages of constant
         engines or step schedules and pitch programs, and coasts, :mod:`.second_arcs`, either
         earth -- the orbit rows too --, the exponential air (exit areas allowed), a regular
-        start, events too, :mod:`.second`; the numeric reference: constant stages and coasts
+        start, a launch rail or a vertical rise and kick (:mod:`.second_liftoff`), events too,
+        :mod:`.second`; the numeric reference: constant stages and coasts from a regular start
         without events or exit areas, :mod:`.reference_second`).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
@@ -340,13 +343,15 @@ def _second_arcs(case: Case, tol: float, wrt: tuple, events: tuple, method: str 
                                                        for n in names), row, jac, hess))
 
 
-def _with_points(case: Case, tol: float, wrt: tuple, events: tuple, end: tuple):
+def _with_points(case: Case, tol: float, wrt: tuple, events: tuple, end: tuple,
+                 always: bool = False):
     """``(units, end row, jacobian, event points, hessian)`` of the second-order ``end =
     (units, row, jacobian, hessian)``: the event points of a flight without events (the
-    ground's, at its end), or, with events, those of the first-order flight (:func:`_first`,
-    whose end must be the same)."""
+    ground's, at its end), or, with events (or ``always``: a lift-off, whose release or kick
+    is a point of its own), those of the first-order flight (:func:`_first`, whose end must
+    be the same)."""
     units, row, jac, hess = end
-    if not events:
+    if not events and not always:
         return units, row, jac, [EventPoint(GROUND_ROW, jac)] if row == GROUND_ROW else [], \
             hess
     _, first_row, _, points = _first(case, "III", tol, wrt, events)
@@ -358,14 +363,15 @@ def _with_points(case: Case, tol: float, wrt: tuple, events: tuple, end: tuple):
 
 def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     """``order`` 1 or 2 (second derivatives: method III on stages of constant engines or
-    step schedules and pitch programs, coasts allowed, the ``events`` too), or an
-    InputError."""
+    step schedules and pitch programs, coasts allowed, the ``events`` too, a regular start,
+    a rail or a kick), or an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
     numeric = method == "numeric"
     if order == 2 and (method not in ("III", "numeric") or case.environment.us76
                        or (numeric and (events or case.layered_air))
-                       or case.launch.mode != "regular"
+                       or case.launch.mode not in (("regular",) if numeric else
+                                                   ("regular", "rail", "kick"))
                        or any((st.schedule or st.pitch)
                               and (numeric or st.interpolate == "linear")
                               for st in case.stages)):
@@ -373,9 +379,9 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
                          "method III on stages of constant engines or step schedules and "
                          "pitch programs, coasts and events allowed, no linear schedule, the "
                          "flat or a round earth, the exponential atmosphere (exit areas "
-                         "allowed; not the standard one), a regular start; the numeric "
-                         "reference on constant stages and coasts without events or exit "
-                         "areas)")
+                         "allowed; not the standard one), a regular start, a launch rail or "
+                         "a vertical rise and kick; the numeric reference on constant stages "
+                         "and coasts without events or exit areas, a regular start)")
     return int(order)
 
 
@@ -391,6 +397,10 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
     (either method); order 2: the second-order flight of the one stage or of the arcs gives
     the first derivatives too."""
     method, tol, order = how
+    if order == 2 and case.launch.mode in ("rail", "kick"):  # (.second_liftoff)
+        units, row, jac, hess = liftoff_hessian(case, wrt[1], (tol, _STEPS), events)
+        hess.flags.writeable = False
+        return _with_points(case, tol, wrt, events, (units, row, jac, hess), True)
     if order == 2:  # (constant stages, step schedules: _check_order)
         one = method == "III" and case.single_stage and not (
             case.stages[0].schedule or case.stages[0].pitch or case.layered_air)

@@ -286,11 +286,13 @@ def lane_kernel_address(code: int, order: int):
     return addr if addr is not None else _make(*key)
 
 
-#: The formulations with a second-order kernel: method III's constant arc on either earth in
-#: the exponential air, with or without thrust against ambient pressure (no layers, whose
-#: boundaries would need a second-order saltation).
-_SECOND_CODES = frozenset({METHOD_III, ROUND} | {
-    kernel_code(METHOD_III, False, r, Air(False, True)) for r in (False, True)})
+#: The formulations with a second-order kernel: method III's constant arc and the launch
+#: rail's (a vertical rise: a rail at 90 deg) on either earth in the exponential air, with or
+#: without thrust against ambient pressure (no layers, whose boundaries would need a
+#: second-order saltation).
+_SECOND_CODES = frozenset({METHOD_III, ROUND, RAIL, ROUND_RAIL} | {
+    kernel_code(b, False, r, Air(False, True)) for b in (METHOD_III, RAIL)
+    for r in (False, True)})
 
 
 def second_variational_kernel_address(code: int, order: int, wrt: tuple[str, ...]):
@@ -302,8 +304,8 @@ def second_variational_kernel_address(code: int, order: int, wrt: tuple[str, ...
     are large)."""
     if code not in _SECOND_CODES:
         raise ValueError(f"no second-order kernel of {_NAMES.get(code, code)} (method III "
-                         f"only, on the flat or the round earth, the exponential air with or "
-                         f"without an exit area)")
+                         f"and the rail only, on the flat or the round earth, the exponential "
+                         f"air with or without an exit area)")
     wrt = tuple(wrt)
     key = (code, order, 1, wrt, "d2")
     addr = _ADDRESS.get(key)
@@ -361,8 +363,8 @@ def variational_kernel_address(code: int, order: int, wrt: tuple[str, ...]):
     :func:`second_variational_kernel_address`: the exponential air with an exit area)."""
     if code not in _SECOND_CODES:
         raise ValueError(f"no variational kernel of {_NAMES.get(code, code)} (method III "
-                         f"only, on the flat or the round earth, the exponential air with or "
-                         f"without an exit area)")
+                         f"and the rail only, on the flat or the round earth, the exponential "
+                         f"air with or without an exit area)")
     wrt = tuple(wrt)
     key = (code, order, 1, wrt)
     addr = _ADDRESS.get(key)

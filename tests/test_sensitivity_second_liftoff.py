@@ -1,0 +1,182 @@
+"""Second derivatives (``gt.sensitivity(..., order=2)``, method III) of flights that lift off
+from a launch rail or rise vertically to a pitch-over kick, against truth that shares none of
+their derivation: the four-point mixed central differences (the three-point second one for a
+key twice) of the end of the flight integrated by tests/test_sensitivity_liftoff.py's own
+physics (the motion along the rail, its release or the kick's turn, the free flight: DOP853 at
+rtol 1e-13, the release polished by Newton steps), at steps h and h/2, Richardson-extrapolated
+(error O(h^4)) -- to 1e-5 relative (the issue's bound; floor: 1e-7 of the entry's natural
+size, the quantity's over the two keys'); the first derivatives of order 2 equal to order 1's
+to 1e-9; the command on a shipped example with a kick; the refusals that stay.
+"""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import gravturn as gt
+from gravturn.cli import main
+from gravturn.sweeps.points import point_case
+from refusals import assert_refused
+from test_sensitivity_liftoff import (OMEGA, QUANTITIES, RISER, ROCKET, TOWER, _case, _round,
+                                     _truth)
+
+#: Relative steps of the differences where the default (2e-3 of the key's value) is not the
+#: best compromise of the truncation (O(h^4)) and the integration's noise (over h^2).
+STEPS = {"launch.kick_deg": 2e-2, "vehicle.cd": 5e-2, "vehicle.alpha_deg": 2e-2,
+         "launch.x0": 2e-1, "launch.t0": 2e-1}
+
+
+def _end(case: gt.Case, keys: list, values: list, at: str = "end") -> np.ndarray:
+    """The independent end (:data:`QUANTITIES`) of ``case`` with ``keys`` at ``values`` (or
+    its record ``at``: the lift-off's)."""
+    return _truth(point_case(case, keys, values))[at]
+
+
+def _mixed(case: gt.Case, a: tuple, b: tuple, at: str = "end") -> np.ndarray:
+    """``d2(end)/da db`` by the mixed central differences at steps ``h``, ``h/2`` (``h``:
+    :data:`STEPS` or 2e-3 of the key's value, of 1 for a key at 0), Richardson-extrapolated; ``a``, ``b``:
+    ``(key, value)``."""
+    (ka, va), (kb, vb) = a, b
+    ha, hb = STEPS.get(ka, 2e-3) * (abs(va) or 1.0), STEPS.get(kb, 2e-3) * (abs(vb) or 1.0)
+
+    def end(da, db):
+        if ka == kb:
+            return _end(case, [ka], [va + da + db], at)
+        return _end(case, [ka, kb], [va + da, vb + db], at)
+
+    def D(s):
+        if ka == kb:
+            return (end(s * ha, 0.0) - 2.0 * end(0.0, 0.0) + end(-s * ha, 0.0)) / (s * ha) ** 2
+        return (end(s * ha, s * hb) - end(s * ha, -s * hb) - end(-s * ha, s * hb)
+                + end(-s * ha, -s * hb)) / (4.0 * s * s * ha * hb)
+    return (4.0 * D(0.5) - D(1.0)) / 3.0
+
+
+def _check(case: gt.Case, keys: dict, status=gt.Status.BURNOUT, events=(), at="end") -> float:
+    """order 2 of ``case`` along ``keys`` (``{key: value}``, with ``events``) against the
+    differences of the truth's end (or its record ``at``) for every pair; the worst error in
+    units of the allowance."""
+    names = list(keys)
+    res = gt.sensitivity(case, names, tol=1e-12, order=2, events=events)
+    assert res.status is status
+    np.testing.assert_array_equal(res.hessian, res.hessian.transpose(0, 2, 1))
+    rows = [res.quantities.index(q) for q in QUANTITIES]
+    values = np.maximum(np.abs(np.asarray(res.values)[rows]), 1.0)
+    kscale = np.array([abs(v) or 1.0 for v in keys.values()])
+    one = gt.sensitivity(case, names, tol=1e-12, events=events)
+    first = one.jacobian
+    # (the events' points, the lift-off's among them, are the first-order flight's)
+    assert res.events == one.events
+    np.testing.assert_array_equal(res.event_jacobians, one.event_jacobians)
+    assert np.all(np.abs(res.jacobian - first) <= 1e-9 * np.abs(first)
+                  + 1e-9 * np.maximum(np.abs(np.asarray(res.values)), 1.0)[:, None] / kscale)
+    worst = 0.0
+    for ka, kb in [(p, q) for i, p in enumerate(names) for q in names[i:]]:
+        a, b = names.index(ka), names.index(kb)
+        got = res.hessian[rows, a, b]
+        want = _mixed(case, (ka, keys[ka]), (kb, keys[kb]), at)
+        allow = 1e-5 * np.abs(want) + 1e-7 * values / (kscale[a] * kscale[b])
+        units = np.abs(got - want) / allow
+        if status is gt.Status.GROUND_IMPACT:  # (the altitude stays 0: the truth's is noise)
+            assert got[QUANTITIES.index("z")] == 0.0
+            units[QUANTITIES.index("z")] = 0.0
+        assert np.all(units <= 1.0), (ka, kb, got, want, units)
+        worst = max(worst, float(units.max()))
+    return worst
+
+
+def test_a_rail_from_rest_equals_mixed_differences_of_the_independent_flight():
+    _check(gt.case_from_dict(ROCKET), {"launch.rail_length": 12.0, "launch.gamma_deg": 84.0,
+                                       "vehicle.thrust": 40.0e3})
+
+
+def test_a_vertical_rise_to_a_kick_at_a_speed_equals_mixed_differences():
+    _check(gt.case_from_dict(RISER), {"launch.kick_speed": 30.0, "launch.kick_deg": 3.0,
+                                      "vehicle.mass_flow": 120.0})
+
+
+def test_a_terminal_event_the_kicks_turn_crosses_ends_the_flight_at_the_kick():
+    """A kick at a time whose turn crosses a terminal path angle: the end is the state after
+    the kick, moving with the kick's time (linear) and the turn (its closed form)."""
+    case = _case(RISER, kick_speed=None, kick_time=4.0)
+    stop = gt.Event(kind="path_angle", value=88.0, terminal=True)
+    _check(case, {"launch.kick_time": 4.0, "launch.kick_deg": 3.0, "vehicle.thrust": 4.0e5},
+           gt.Status.EVENT, [stop], "pitch-over kick")
+
+
+def _two_stages() -> gt.Case:
+    d = json.loads(json.dumps(RISER))
+    v = d.pop("vehicle")
+    d["stage"] = [dict(v, jettison_mass=3000.0, coast_time=4.0),
+                  dict(thrust=1.0e5, mass_flow=30.0, propellant_mass=900.0, area=2.0,
+                       cd=0.3, alpha_deg=0.5)]
+    return gt.case_from_dict(d)
+
+
+def _low() -> gt.Case:
+    return gt.case_from_dict(dict(ROCKET, launch=dict(ROCKET["launch"], gamma_deg=25.0),
+                                  vehicle=dict(ROCKET["vehicle"], thrust=13.0e3)))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("make, keys, status", [
+    (lambda: _case(ROCKET, rail_length=None, rail_release_speed=35.0, speed=4.0),
+     {"launch.rail_release_speed": 35.0, "launch.speed": 4.0, "launch.gamma_deg": 84.0,
+      "vehicle.m0": 1000.0}, gt.Status.BURNOUT),
+    (lambda: gt.case_from_dict(ROCKET), {"launch.x0": 50.0, "launch.z0": 120.0,
+                                         "launch.t0": 3.0, "launch.gamma_deg": 84.0},
+     gt.Status.BURNOUT),
+    (lambda: gt.case_from_dict(TOWER), {"vehicle.cd": 0.4, "vehicle.alpha_deg": -10.0,
+                                        "environment.rho0": 1.225, "launch.gamma_deg": 80.0},
+     gt.Status.BURNOUT),
+    (lambda: _case(RISER, kick_speed=None, kick_time=4.0),
+     {"launch.kick_time": 4.0, "launch.kick_deg": 3.0, "launch.t0": 0.0,
+      "vehicle.thrust": 4.0e5}, gt.Status.BURNOUT),
+    (_two_stages, {"launch.kick_speed": 30.0, "launch.kick_deg": 3.0,
+                   "stage.1.coast_time": 4.0, "stage.2.thrust": 1.0e5}, gt.Status.BURNOUT),
+    (_low, {"launch.rail_length": 12.0, "launch.gamma_deg": 25.0, "vehicle.thrust": 13.0e3},
+     gt.Status.GROUND_IMPACT),
+    (lambda: _case(ROCKET, rail_length=1.0e4), {"vehicle.thrust": 40.0e3,
+                                                "launch.gamma_deg": 84.0,
+                                                "launch.rail_length": 1.0e4},
+     gt.Status.BURNOUT),
+    (lambda: _round(gt.case_from_dict(ROCKET)),
+     {"launch.rail_length": 12.0, "launch.gamma_deg": 84.0,
+      "environment.rotation_rate": OMEGA}, gt.Status.BURNOUT),
+    (lambda: _round(gt.case_from_dict(RISER)),
+     {"launch.kick_speed": 30.0, "launch.kick_deg": 3.0, "environment.mu": 3.986004418e14,
+      "vehicle.thrust": 4.0e5}, gt.Status.BURNOUT),
+], ids=["release-speed", "translations", "tower-air", "kick-time", "two-stages-and-a-coast",
+        "ground", "rail-never-left", "round-rail", "round-kick"])
+def test_second_derivatives_of_liftoffs(make, keys, status):
+    _check(make(), keys, status)
+
+
+def test_the_command_on_the_shipped_two_stage_example(capsys):
+    """examples/two_stage.toml (a rise to a kick, two stages and a coast) at --order 2."""
+    path = "examples/two_stage.toml"
+    keys = ["launch.kick_deg", "stage.2.thrust"]
+    args = ["sensitivity", path, "--wrt", keys[0], "--wrt", keys[1], "--order", "2"]
+    assert main(args + ["--json"]) == 0
+    doc = json.loads(capsys.readouterr().out)
+    case = gt.load_case(path)
+    res = gt.sensitivity(case, keys, order=2)
+    assert doc["hessian"]["z"][keys[0]][keys[1]] == res.d2("z", keys[0], keys[1])
+    first = gt.sensitivity(case, keys).jacobian
+    assert np.all(np.abs(res.jacobian - first) <= 1e-9 * np.abs(first) + 1e-12)
+    assert main(args) == 0
+    assert "second derivatives" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize("call", [
+    # (the numeric reference's second derivatives of a lift-off)
+    lambda: gt.sensitivity(gt.case_from_dict(RISER), "vehicle.cd", method="numeric", order=2),
+    # (the standard atmosphere: no second-order saltation at its layers' boundaries)
+    lambda: gt.sensitivity(gt.case_from_dict(dict(RISER, environment=dict(atmosphere="us76"))),
+                           "vehicle.cd", order=2),
+])
+def test_what_second_derivatives_of_liftoffs_still_refuse(call):
+    assert_refused(call, "order")
