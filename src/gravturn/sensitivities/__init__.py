@@ -157,9 +157,9 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         2: the second derivatives too (``.d2``, ``.hessian``; method III: stages of constant
         engines or step schedules and pitch programs, and coasts, :mod:`.second_arcs`, either
         earth -- the orbit rows too --, the exponential air (exit areas allowed), a regular
-        start, a launch rail or a vertical rise and kick (:mod:`.second_liftoff`), events too,
-        :mod:`.second`; the numeric reference: constant stages and coasts from a regular start
-        without events or exit areas, :mod:`.reference_second`).
+        start, a rail or a rise and kick (:mod:`.second_liftoff`), events too, :mod:`.second`;
+        the numeric reference: constant stages and coasts from a regular start without events
+        or exit areas, :mod:`.reference_second`).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
