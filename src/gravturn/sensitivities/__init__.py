@@ -155,11 +155,10 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
     order : {1, 2}
         2: the second derivatives too (``.d2``, ``.hessian``; method III: stages of constant
-        engines or step schedules and pitch programs, and coasts, :mod:`.second_arcs`, either
-        earth -- the orbit rows too --, the exponential air (exit areas allowed), a regular
-        start, a rail or a rise and kick (:mod:`.second_liftoff`), events too, :mod:`.second`;
-        the numeric reference: constant stages and coasts from a regular start without events
-        or exit areas, :mod:`.reference_second`).
+        engines or step schedules and pitch programs, coasts, :mod:`.second_arcs`, either
+        earth (the orbit rows too), the exponential air (exit areas too), a regular start, a
+        rail or a kick (:mod:`.second_liftoff`), events, :mod:`.second`; the numeric
+        reference: constant stages and coasts, no events or exit areas, a regular start).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
