@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 import gravturn as gt
+import test_sensitivity_liftoff as liftoff
 from gravturn.cli import main
 from gravturn.sweeps.points import point_case
 from refusals import assert_refused
@@ -32,7 +33,14 @@ STEPS = {"launch.kick_deg": 2e-2, "vehicle.cd": 5e-2, "vehicle.alpha_deg": 2e-2,
 def _end(case: gt.Case, keys: list, values: list, at: str = "end") -> np.ndarray:
     """The independent end (:data:`QUANTITIES`) of ``case`` with ``keys`` at ``values`` (or
     its record ``at``: the lift-off's)."""
-    return _truth(point_case(case, keys, values))[at]
+    moved = point_case(case, keys, values)
+    _LOSS["pa"] = moved.vehicle.exit_area * moved.environment.p0  # (test_..._exit_area's)
+    return _truth(moved)[at]
+
+
+#: ``Ae p0`` of the case the truth flies (:func:`test_a_kick_with_an_exit_area_equals_mixed_
+#: differences` makes its thrust ``T - Ae p0 rho/rho0``).
+_LOSS = {"pa": 0.0}
 
 
 def _mixed(case: gt.Case, a: tuple, b: tuple, at: str = "end") -> np.ndarray:
@@ -105,6 +113,22 @@ def test_a_terminal_event_the_kicks_turn_crosses_ends_the_flight_at_the_kick():
     stop = gt.Event(kind="path_angle", value=88.0, terminal=True)
     _check(case, {"launch.kick_time": 4.0, "launch.kick_deg": 3.0, "vehicle.thrust": 4.0e5},
            gt.Status.EVENT, [stop], "pitch-over kick")
+
+
+def test_a_kick_with_an_exit_area_equals_mixed_differences(monkeypatch):
+    """An exit area (the thrust against ambient pressure, ``T - Ae p0 rho/rho0`` in the
+    exponential air): the truth's thrust made so (on the rise and in free flight)."""
+    ae, p0, rho0 = 0.5, 101325.0, RISER["environment"]["rho0"]
+    force = liftoff._force
+
+    def with_loss(T, body, rho, v, vh):
+        return force(T - _LOSS["pa"] * rho / rho0 if T > 0.0 else T, body, rho, v, vh)
+    d = json.loads(json.dumps(RISER))
+    d["vehicle"]["exit_area"] = ae
+    case = gt.case_from_dict(d)
+    assert case.environment.p0 == p0
+    monkeypatch.setattr(liftoff, "_force", with_loss)
+    _check(case, {"vehicle.exit_area": ae, "launch.kick_deg": 3.0, "environment.p0": p0})
 
 
 def _two_stages() -> gt.Case:
