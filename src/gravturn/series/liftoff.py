@@ -48,7 +48,8 @@ from ..layout import (I_A, I_B, I_C, I_CAE, I_ELL, I_G, I_GCOS, I_GSIN, I_KA, I_
 from .arithmetic import exp, mul, power, square
 from .jet import generic, jet_array, values_and_tangents
 
-__all__ = ["gamma_star", "rest_coefficients", "rest_series", "rest_jet", "NWORK_REST"]
+__all__ = ["gamma_star", "rest_coefficients", "rest_series", "rest_jet", "NWORK_REST",
+           "resonant_solution"]
 
 #: Rows of workspace the start from rest needs (:func:`rest_coefficients`).
 NWORK_REST = 12
@@ -169,14 +170,14 @@ def _solve_order(n, prm, m0, R, W):
     m22 = m0 * (n + 1) - T * r22
     det = m11 * m22 - m12 * m21
     if abs(det) <= 1e-12 * (m0 * (n + 1)) ** 2:
-        Wu[n], Ww[n] = _resonant_solution(m11, m12, m21, m22, ru, rw)
+        Wu[n], Ww[n] = resonant_solution(m11, m12, m21, m22, ru, rw)
     else:
         Wu[n] = (ru * m22 - m12 * rw) / det
         Ww[n] = (m11 * rw - m21 * ru) / det
 
 
 @inline_kernel
-def _resonant_solution(m11, m12, m21, m22, ru, rw):
+def resonant_solution(m11, m12, m21, m22, ru, rw):
     """At a resonant order (lambda = n, the matrix singular) a power series exists only if the
     system is consistent (e.g. the vertical start, whose horizontal equation is 0 = 0): its
     minimum-norm solution (the t^lambda branch set to zero), else NaN."""

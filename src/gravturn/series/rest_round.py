@@ -39,6 +39,7 @@ from ..layout import (I_A, I_ATM, I_B, I_C, I_CAE, I_ELL, I_ER, I_G, I_GCOS, I_G
                       I_K1, I_K2, I_KA, I_LA, I_M0, I_MU, I_OM, I_PA, I_PB, I_RAD, I_RB,
                       I_SAE, I_T, I_XA, I_Z0, I_ZB, US76_R0)
 from .arithmetic import exp, mul, power, recip, square
+from .liftoff import resonant_solution
 
 __all__ = ["round_rest_coefficients", "round_rest_series", "rest_gravity", "NROWS"]
 
@@ -233,24 +234,10 @@ def _solve(n, prm, m0, R, X):
     m22 = m0 * (n + 1) - r22
     det = m11 * m22 - m12 * m21
     if abs(det) <= 1e-12 * (m0 * (n + 1)) ** 2:
-        Wu[n], Ww[n] = _consistent(m11, m12, m21, m22, ru, rw)
+        Wu[n], Ww[n] = resonant_solution(m11, m12, m21, m22, ru, rw)  # (the flat one's)
     else:
         Wu[n] = (ru * m22 - m12 * rw) / det
         Ww[n] = (m11 * rw - m21 * ru) / det
-
-
-@inline_kernel
-def _consistent(m11, m12, m21, m22, ru, rw):
-    """At a resonant order (the matrix singular) the minimum-norm solution if the system is
-    consistent (the vertical start: its horizontal equation is 0 = 0), else NaN (no power
-    series)."""
-    fro = m11 * m11 + m12 * m12 + m21 * m21 + m22 * m22
-    xu = (m11 * ru + m21 * rw) / fro
-    xw = (m12 * ru + m22 * rw) / fro
-    miss = abs(m11 * xu + m12 * xw - ru) + abs(m21 * xu + m22 * xw - rw)
-    if miss > 1e-9 * (abs(ru) + abs(rw)) + 1e-300:
-        return math.nan, math.nan
-    return xu, xw
 
 
 @kernel
