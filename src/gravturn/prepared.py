@@ -17,7 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import events as ev
-from .dynamics import I_ATM, I_T, mass_of, pack, thrust_loss
+from .dynamics import I_ATM, I_T, I_XA, mass_of, pack, thrust_loss
 from .flight import SeriesPiece, launch_warnings
 from .flight.launch import thrust_warning
 from .flight.layers import arc_event_table
@@ -213,6 +213,8 @@ def _thrust_warnings(run: PreparedRun, end: State) -> tuple[str, ...]:
     is negative (a flight sinking back into denser air: :func:`gravturn.flight.launch.
     thrust_warning`)."""
     prm = run.prm
+    if not prm[I_XA]:  # (no exit area: the thrust acting is the thrust, never negative)
+        return ()
     return tuple(thrust_warning(1, "the arc's end", end.t, end.z,
                                 prm[I_T] - thrust_loss(prm, end.z)))
 
