@@ -65,6 +65,7 @@ from .rest_arcs import rest_jacobian
 from .second import end_hessian
 from .second_arcs import arcs_hessian
 from .second_liftoff import liftoff_hessian
+from .second_rest import rest_hessian
 from .stage_keys import STAGE_KEY_UNITS, flight_chain, unit_of
 from .orbit_rows import ORBIT_ROWS, with_orbit
 from .result import UNITS, SensitivityResult, quantities_of
@@ -363,24 +364,25 @@ def _with_points(case: Case, tol: float, wrt: tuple, events: tuple, end: tuple,
 def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     """``order`` 1 or 2 (second derivatives: method III on stages of constant engines or
     step schedules and pitch programs, coasts allowed, the ``events`` too, a regular start,
-    a rail or a kick), or an InputError."""
+    a rail, a kick or a start from rest -- this one on constant stages), or an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
-    numeric = method == "numeric"
+    numeric, rest = method == "numeric", case.launch.mode == "rest"
     if order == 2 and (method not in ("III", "numeric") or case.environment.us76
                        or (numeric and (events or case.layered_air))
                        or case.launch.mode not in (("regular",) if numeric else
-                                                   ("regular", "rail", "kick"))
+                                                   ("regular", "rail", "kick", "rest"))
                        or any((st.schedule or st.pitch)
-                              and (numeric or st.interpolate == "linear")
+                              and (numeric or rest or st.interpolate == "linear")
                               for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
                          "method III on stages of constant engines or step schedules and "
                          "pitch programs, coasts and events allowed, no linear schedule, the "
                          "flat or a round earth, the exponential atmosphere (exit areas "
-                         "allowed; not the standard one), a regular start, a launch rail or "
-                         "a vertical rise and kick; the numeric reference on constant stages "
-                         "and coasts without events or exit areas, a regular start)")
+                         "allowed; not the standard one), a regular start, a launch rail, "
+                         "a vertical rise and kick or a start from rest (on constant stages); "
+                         "the numeric reference on constant stages and coasts without events "
+                         "or exit areas, a regular start)")
     return int(order)
 
 
@@ -400,6 +402,10 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
         units, row, jac, hess = liftoff_hessian(case, wrt[1], (tol, _STEPS), events)
         hess.flags.writeable = False
         return _with_points(case, tol, wrt, events, (units, row, jac, hess), True)
+    if order == 2 and case.launch.mode == "rest":  # (.second_rest)
+        units, row, jac, hess = rest_hessian(case, wrt[1], (tol, _STEPS), events)
+        hess.flags.writeable = False
+        return _with_points(case, tol, wrt, events, (units, row, jac, hess))
     if order == 2:  # (constant stages, step schedules: _check_order)
         one = method == "III" and case.single_stage and not (
             case.stages[0].schedule or case.stages[0].pitch or case.layered_air)

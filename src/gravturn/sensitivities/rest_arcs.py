@@ -171,7 +171,7 @@ class RestArcs(SeriesArcs):
         rprm = with_gamma_star(arc.prm, rest_direction(self.case, e.thrust, e.alpha_deg,
                                                        e.eps_deg))
         length = arc.t_b - arc.prm[I_T0]
-        st, n, block, s, y, EVR = self._segment(rprm, y0, length)
+        st, n, block, s, y, EVR = self.segment(rprm, y0, length)
         dprm = {slot: start.dq[PARAMS.index(p)] for p, slot in SLOTS.items()}
         dprm[I_GCOS], dprm[I_GSIN] = direction_tangents(rprm, dprm)
         _, dC = rest_jet(rprm, dprm, y0, start.dy, self.order)
@@ -187,7 +187,7 @@ class RestArcs(SeriesArcs):
         free = self.arc_end(arc, (y, s, False), arc_seeds(start.dq, dy), start.dq)
         return ArcEnd(free.end, points + free.crossings)
 
-    def _segment(self, rprm: np.ndarray, y0: np.ndarray, length: float) -> tuple:
+    def segment(self, rprm: np.ndarray, y0: np.ndarray, length: float) -> tuple:
         """The rest segment as the plain flight flies it (:func:`gravturn.flight.arcs.run_arc`
         with the code of the start from rest: one step from the arc's start, the events of
         the case and the caller located on it): ``(status, steps, its coefficients (4 x
