@@ -339,10 +339,10 @@ def test_the_launch_velocity_of_a_start_from_rest_is_no_key(key, phrase):
     assert_refused(lambda: gt.sensitivity(gt.preset("paper"), key), "wrt", phrase)
 
 
-@pytest.mark.parametrize("kw, field", [(dict(order=2), "order"),
-                                       (dict(method="numeric"), "launch")])
-def test_second_derivatives_and_the_numeric_reference_from_rest_are_refused(kw, field):
-    assert_refused(lambda: gt.sensitivity(gt.preset("paper"), "vehicle.cd", **kw), field)
+def test_the_numeric_reference_from_rest_is_refused():
+    # (second derivatives from rest: tests/test_sensitivity_rest_second.py)
+    assert_refused(lambda: gt.sensitivity(gt.preset("paper"), "vehicle.cd", method="numeric"),
+                   "launch")
 
 
 @pytest.mark.parametrize("environment, exit_area", [
