@@ -73,8 +73,8 @@ _ABOUT = {
         "recorded event (--event or the case's [[event]] tables); total "
         "derivatives: the end moves with the burn times, the coasts or the impact or event "
         "time.  --order 2 adds the second derivatives (method III: stages of constant "
-        "engines or step schedules and their coasts, a regular start, a rail or a kick, the "
-        "exponential atmosphere, events too; the numeric reference: constant stages and "
+        "engines or step schedules and their coasts, a regular start, a rail or a kick, a "
+        "start from rest on constant stages, the exponential atmosphere, events too; the numeric reference: constant stages and "
         "coasts, a regular start, no events).",
         ""),
 }
@@ -363,7 +363,8 @@ def _add_sensitivity(sub) -> None:
                         "numeric (the same equations integrated by DOP853)")
     p.add_argument("--order", type=int, default=1, choices=(1, 2),
                    help="2: the second derivatives too (method III: constant stages or step "
-                        "schedules, coasts, events, a regular start, a rail or a kick; "
+                        "schedules, coasts, events, a regular start, a rail or a kick, "
+                        "a start from rest on constant stages; "
                         "numeric: constant stages and coasts, a regular start)")
     _add_tol(p)
     _add_event_args(p)

@@ -155,11 +155,11 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
     order : {1, 2}
-        2: the second derivatives too (``.d2``, ``.hessian``; method III: stages of constant
-        engines or step schedules and pitch programs, coasts, :mod:`.second_arcs`, either
-        earth (the orbit rows too), the exponential air (exit areas too), a regular start, a
-        rail or a kick (:mod:`.second_liftoff`), events, :mod:`.second`; the numeric
-        reference: constant stages and coasts, no events or exit areas, a regular start).
+        2: the second derivatives too (``.d2``, ``.hessian``; method III, :mod:`.second_arcs`:
+        constant stages or step schedules and pitch programs, coasts, either earth, the
+        exponential air (exit areas too), a regular start, a rail, a kick, a start from rest
+        on constant stages, events; the numeric reference: constant stages and coasts, no
+        events or exit areas, a regular start).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
