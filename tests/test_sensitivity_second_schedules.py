@@ -4,13 +4,12 @@ of the end of the independent flight of tests/schedule_truth.py (its own right-h
 schedule interpolation, propellant root and sequencing, DOP853 at rtol 1e-13 knot to knot) at
 relative steps 2e-3 and 1e-3, Richardson-extrapolated (error O(h^4)), to 1e-5 relative (floor
 1e-7 of each entry's natural size: the quantity's over the two keys'); the closed-form burn
-time of a flow schedule; the first derivatives of order 2 equal to order 1's to 1e-9; what
-still refuses.
+time of a flow schedule; the first derivatives of order 2 equal to order 1's to 1e-9 (linear
+schedules: tests/test_sensitivity_second_linear.py).
 """
 
 from __future__ import annotations
 
-import copy
 import functools
 import json
 
@@ -18,9 +17,7 @@ import numpy as np
 import pytest
 
 import gravturn as gt
-from refusals import assert_refused
-from test_sensitivity_schedules import (ENV, LINEAR, QUANTITIES, STEP, _end, _perturbed,
-                                        _value)
+from test_sensitivity_schedules import ENV, QUANTITIES, STEP, _end, _perturbed, _value
 
 #: One stage: a flow and thrust change at 30 s, a step pitch program of alpha (2 deg at 15
 #: s, 0.5 deg at 50 s), burn-out at 30 + (25000 - 250*30)/200 = 117.5 s.
@@ -96,18 +93,3 @@ STEP_KEYS = ("stage.1.schedule.1.t", "stage.1.schedule.2.mass_flow", "stage.1.ma
 def test_two_stages_of_step_schedules_a_coast_and_a_pitch_program_of_eps():
     _check(STEP, STEP_KEYS, [(0, 1), (0, 0), (1, 2), (2, 2), (3, 0), (4, 5), (5, 2), (1, 1),
                              (6, 6), (6, 4), (7, 3), (7, 7)])
-
-
-def _linear() -> gt.Case:
-    return gt.case_from_dict(LINEAR)
-
-
-def _linear_pitch() -> gt.Case:
-    d = copy.deepcopy(ONE)
-    d["stage"][0]["interpolate"] = "linear"
-    return gt.case_from_dict(d)
-
-
-@pytest.mark.parametrize("make", [_linear, _linear_pitch], ids=["linear", "linear-pitch"])
-def test_what_second_derivatives_of_schedules_still_refuse(make):
-    assert_refused(lambda: gt.sensitivity(make(), "stage.1.thrust", order=2), "order")

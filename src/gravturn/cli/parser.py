@@ -73,9 +73,9 @@ _ABOUT = {
         "recorded event (--event or the case's [[event]] tables); total "
         "derivatives: the end moves with the burn times, the coasts or the impact or event "
         "time.  --order 2 adds the second derivatives (method III: stages of constant "
-        "engines or step schedules and their coasts, a regular start, a rail or a kick, the "
-        "exponential atmosphere, events too; the numeric reference: constant stages and "
-        "coasts, a regular start, no events).",
+        "engines, step schedules and their coasts, a regular start, a rail or a kick, linear "
+        "schedules from a regular start, the exponential atmosphere, events too; the numeric "
+        "reference: constant stages and coasts, a regular start, no events).",
         ""),
 }
 
@@ -363,8 +363,9 @@ def _add_sensitivity(sub) -> None:
                         "numeric (the same equations integrated by DOP853)")
     p.add_argument("--order", type=int, default=1, choices=(1, 2),
                    help="2: the second derivatives too (method III: constant stages or step "
-                        "schedules, coasts, events, a regular start, a rail or a kick; "
-                        "numeric: constant stages and coasts, a regular start)")
+                        "schedules, coasts, events, a regular start, a rail or a kick; linear "
+                        "schedules from a regular start; numeric: constant stages and coasts, "
+                        "a regular start)")
     _add_tol(p)
     _add_event_args(p)
     _add_json(p, "print the result as one JSON object (gt.rerun runs it again)")

@@ -363,7 +363,7 @@ def _with_points(case: Case, tol: float, wrt: tuple, events: tuple, end: tuple,
 def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     """``order`` 1 or 2 (second derivatives: method III on stages of constant engines or
     step schedules and pitch programs, coasts allowed, the ``events`` too, a regular start,
-    a rail or a kick), or an InputError."""
+    a rail or a kick; linear schedules from a regular start), or an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
     numeric = method == "numeric"
@@ -372,12 +372,13 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
                        or case.launch.mode not in (("regular",) if numeric else
                                                    ("regular", "rail", "kick"))
                        or any((st.schedule or st.pitch)
-                              and (numeric or st.interpolate == "linear")
+                              and (numeric or (st.interpolate == "linear"
+                                               and case.launch.mode != "regular"))
                               for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
                          "method III on stages of constant engines or step schedules and "
-                         "pitch programs, coasts and events allowed, no linear schedule, the "
-                         "flat or a round earth, the exponential atmosphere (exit areas "
+                         "pitch programs, coasts and events allowed, linear ones from a "
+                         "regular start only, the flat or a round earth, the exponential atmosphere (exit areas "
                          "allowed; not the standard one), a regular start, a launch rail or "
                          "a vertical rise and kick; the numeric reference on constant stages "
                          "and coasts without events or exit areas, a regular start)")

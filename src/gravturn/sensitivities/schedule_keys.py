@@ -36,7 +36,7 @@ from ..model import Case, cos_sin_deg
 from ..model.stage import SCHEDULE_QUANTITIES
 
 __all__ = ["SCHEDULE_KEY_UNITS", "RATE_PARAMS", "VARYING_PARAMS", "aero_chain",
-           "interval_chains", "schedule_key"]
+           "interval_chains", "schedule_key", "knots_of", "edge_motion"]
 
 #: The differentiable keys of a schedule entry (``stage.K.schedule.N.<key>``) and their units.
 SCHEDULE_KEY_UNITS = {"t": "s", "thrust": "N", "mass_flow": "kg/s", "alpha_deg": "deg",
@@ -106,7 +106,7 @@ def aero_chain(d: Seeds, env: Any, aero: tuple, attitude: tuple, dq: tuple
             "cd": d_cd, "cl": d_cl, "al": d_alpha * _DEG, "ae": d_ae}
 
 
-def _knots(d: Seeds, stage: Any, prefix: str) -> dict[str, list[tuple]]:
+def knots_of(d: Seeds, stage: Any, prefix: str) -> dict[str, list[tuple]]:
     """Each scheduled quantity's knots ``(t, v, dt, dv)`` in time order (as
     :meth:`gravturn.Stage.intervals` takes them): the stage's own value at 0, the entries
     that give it, the pitch rows of the pitch program's angle."""
@@ -122,7 +122,7 @@ def _knots(d: Seeds, stage: Any, prefix: str) -> dict[str, list[tuple]]:
     return knots
 
 
-def _edge_motion(d: Seeds, stage: Any, prefix: str) -> dict[float, np.ndarray]:
+def edge_motion(d: Seeds, stage: Any, prefix: str) -> dict[float, np.ndarray]:
     """``d(a)/d(key)`` of every edge ``a`` of the stage's intervals: an entry's time moves
     with its key; ignition and a pitch row's time are fixed."""
     out = {0.0: d(""), **{t: d("") for t, _ in stage.pitch}}
@@ -153,7 +153,7 @@ def interval_chains(d: Seeds, case: Case, k: int, d_m0: np.ndarray
     ``VARYING`` formulation's; module docstring)."""
     st, prefix = case.stages[k], f"stage.{k + 1}."
     v, linear = st.vehicle, st.interpolate == "linear"
-    knots, edges = _knots(d, st, prefix), _edge_motion(d, st, prefix)
+    knots, edges = knots_of(d, st, prefix), edge_motion(d, st, prefix)
     ivs = st.intervals()
     d_aero = tuple(d(prefix + q) for q in ("area", "cd", "cl"))
     dm, out = d_m0, []

@@ -27,7 +27,7 @@ from typing import Callable, NamedTuple, Sequence
 
 import numpy as np
 
-from ..layout import I_C, I_MU, I_OM, I_RAD, I_T0
+from ..layout import I_C, I_DC, I_MU, I_OM, I_RAD, I_T0, I_VARY
 from ..model import Case, cos_sin_deg
 from ..series import continuation as cont
 from ..series import variables as var
@@ -41,6 +41,7 @@ from .second import (body_pairs, burn_pairs, end_rates, event_function, event_mo
                      fly_second, ground_motion, held, indexed, launch_pairs, moved_end,
                      pair_tensor, second_rows)
 from .schedule_keys import VARYING_PARAMS
+from .second_linear import is_linear_burn, linear_stage_pairs
 from .stage_keys import PARAMS, FlightChain
 
 __all__ = ["arc_pairs", "arcs_hessian", "step_arc_pairs", "Moving", "arc_end", "arc_fixed",
@@ -114,12 +115,13 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
         ``hessian[q, a, b] = d^2 quantity / dk_a dk_b`` (symmetric in ``a, b``).
     """
     nk = len(names)
-    seconds, d2m = [], np.zeros((nk, nk))  # (d2m: a scheduled burn's mass's, running)
+    seconds, d2m, linear = [], np.zeros((nk, nk)), {}  # (d2m: a step schedule's mass's)
     for arc_chain in zip(arcs, chain.arcs):
-        second, d2m = _arc_second(case, arc_chain, names, d2m)
+        second, d2m = _arc_second(case, arc_chain, names, d2m, linear)
         seconds.append(second)
-    params = _kernel_params(chain, [sec[0] for sec in seconds])
-    wrt = params + _STATE[1:]
+    varying = [is_linear_burn(case, arc) for arc in arcs]  # (flown by VARYING)
+    sets = {v: _kernel_params(chain, [sec[0] for sec, w in zip(seconds, varying) if w == v],
+                              v) for v in set(varying)}
     la = case.launch
     # (a regular start: speed > 0; a rail at rest or a rise: the velocity 0 in the keys)
     d2y0 = pair_tensor(indexed(launch_pairs(la) if la.speed > 0.0 else {}, names),
@@ -130,6 +132,9 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
     order = cont.order_for_tol(tol)
     for k, (arc, ac) in enumerate(zip(arcs, chain.arcs)):
         mats, d2s, d2m0 = seconds[k]
+        params = sets[varying[k]]
+        wrt = params + _STATE[1:]
+        prm = _varying(arc.prm) if varying[k] else arc.prm
         R = np.array([mats.get(p, np.zeros((nk, nk))) for p in params]).reshape(
             len(params), nk, nk)
         if k == 0 and first is not None:
@@ -138,17 +143,16 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
         else:
             job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], tol, order, left,
                                 var.floors(cont.METHOD_III, arc.prm), 8, k == 0)
-            code = code_of(arc.prm, params)
-            flown = fly_second(code, order, (at.y, arc.prm, job,
-                                             event_table(events, arc.prm)), wrt) \
-                if fly is None else fly(code, (at.y, arc.prm, arc.t_b - arc.prm[I_T0], k == 0),
-                                        wrt)
+            code = code_of(prm, params)
+            flown = fly_second(code, order, (at.y, prm, job, event_table(events, prm)), wrt) \
+                if fly is None else fly(code, (at.y, prm, arc.t_b - arc.prm[I_T0], k == 0), wrt)
             steps = flown[5]
-            row, s, end, last = arc_end((code, order, arc.prm), flown, (params, wrt), ac,
+            row, s, end, last = arc_end((code, order, prm), flown, (params, wrt), ac,
                                         (at, (R, d2s)), events)
         left -= steps
         if row >= 0 or k == len(arcs) - 1:
-            jac, hess = _end_rows(arc.prm, ac, s, end, last + (d2m0,))
+            flow2 = tuple(mats.get(q, np.zeros((nk, nk))) for q in ("c", "dc"))
+            jac, hess = _end_rows(prm, ac, s, end, last + (d2m0,) + flow2)
             # (on the ground the altitude stays 0, at an apogee the vertical speed: exactly)
             return row, jac, held(events, row, end.y, hess)
         at = end
@@ -160,31 +164,65 @@ def code_of(prm: np.ndarray, params: tuple) -> int:
     where a key moves the thrust loss ``pa`` (the exponential air with an exit area), the
     formulation with the loss on every arc, so that one set of quantities serves them all (a
     coast's ``pa`` is 0: the same flight)."""
+    varying = bool(prm[I_VARY])  # (an arc of a linear schedule: the VARYING formulation)
     if "pa" in params:
-        return kernel_code(cont.METHOD_III, False, bool(prm[I_MU]), Air(False, True))
-    return arc_code(cont.METHOD_III, prm, False)
+        return kernel_code(cont.METHOD_III, varying, bool(prm[I_MU]), Air(False, True))
+    return arc_code(cont.METHOD_III, prm, varying)
 
 
-def _kernel_params(chain: FlightChain, mats: Sequence[dict]) -> tuple[str, ...]:
+def _varying(prm: np.ndarray) -> np.ndarray:
+    """The packed parameters of an arc of a linear schedule marked varying (a copy where an
+    interval of constant values is not): its flight the same, its formulation ``VARYING``,
+    whose rates the keys move (:func:`~.multiarc.tangent_prm`)."""
+    if prm[I_VARY]:
+        return prm
+    out = prm.copy()
+    out[I_VARY] = 1.0
+    return out
+
+
+#: The constant arc's parameters that the ``VARYING`` formulation lacks.
+_CONSTANT_ONLY = ("A", "B", "cae", "sae")
+
+
+def _kernel_params(chain: FlightChain, mats: Sequence[dict], varying: bool = False
+                   ) -> tuple[str, ...]:
     """The kernel's parameter quantities: those some key moves on some arc at first order
     (:func:`~.multiarc.kernel_wrt`) or at second (``mats``, each arc's ``{parameter: k x k}``:
     at a zero angle of attack ``A`` has no first derivative along it but a second, ``-A``),
-    in the kernel's order."""
-    first = set(q for q in kernel_wrt(chain) if q not in _STATE)
-    second = {p for m in mats for p, M in m.items()
-              if p in PARAMS and p not in VARYING_PARAMS and np.any(M)}
-    moved = first | second
+    in the kernel's order; ``varying``: the ``VARYING`` formulation's (an arc of a linear
+    schedule)."""
+    if varying:
+        lacks = _CONSTANT_ONLY
+        moved = np.zeros(len(PARAMS), dtype=bool)
+        for a in chain.arcs:
+            moved |= np.any(a.params != 0.0, axis=1)
+        first = {p for p, m in zip(PARAMS, moved) if m}
+    else:
+        lacks = VARYING_PARAMS
+        first = set(q for q in kernel_wrt(chain) if q not in _STATE)
+    second = {p for m in mats for p, M in m.items() if p in PARAMS and np.any(M)}
+    moved = {p for p in first | second if p not in lacks}
     return tuple(p for p in PARAMS if p in moved)
 
 
-def _arc_second(case: Case, arc: tuple, names: Sequence[str], d2m: np.ndarray) -> tuple:
+def _arc_second(case: Case, arc: tuple, names: Sequence[str], d2m: np.ndarray,
+                linear: dict) -> tuple:
     """``((mats, d2s, d2m0), d2m)`` of ``arc = (the planned arc, its chain)``: the second
     derivatives of its packed parameters (``mats``: ``{parameter: k x k}``), of its length
     and of its initial mass, and ``d2m`` (the running second derivatives of a scheduled
     burn's mass at the arc's start, 0 at each ignition) at its end: a constant stage's by
-    :func:`arc_pairs`, a step schedule's or pitch program's by :func:`step_arc_pairs`."""
+    :func:`arc_pairs`, a step schedule's or pitch program's by :func:`step_arc_pairs`, a
+    linear one's by :func:`~.second_linear.linear_stage_pairs` (``linear``: its intervals
+    not yet flown, by stage)."""
     (arc, ac), nk = arc, len(names)
     st = case.stages[arc.stage]
+    if is_linear_burn(case, arc):
+        if arc.stage not in linear:  # (the stage's first interval: its mass at ignition)
+            linear[arc.stage] = linear_stage_pairs(case, arc.stage, names,
+                                                   ac.params[PARAMS.index("m0")])
+        mats, d2s = linear[arc.stage].pop(0)
+        return (mats, d2s, mats["m0"]), np.zeros((nk, nk))
     if arc.kind == "burn" and (st.schedule or st.pitch):
         mats, d2s, after = step_arc_pairs(case, arc, ac, names, d2m)
         return (mats, d2s, mats["m0"]), (np.zeros((nk, nk)) if arc.stage_end else after)
@@ -235,6 +273,10 @@ def step_arc_pairs(case: Case, arc, ac, names: Sequence[str], d2m: np.ndarray) -
         dP = c * dL + L * dc
         d2L = d2m / c - sym(dP, dc) / c ** 2 + 2.0 * c * L * np.outer(dc, dc) / c ** 3
     return mats, d2L, d2m - sym(dc, dL) - c * d2L
+
+
+def _sym(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return np.outer(a, b) + np.outer(b, a)
 
 
 def arc_end(how: tuple, flown: tuple, quantities: tuple, ac, start: tuple,
@@ -289,15 +331,18 @@ def end_motion(end: tuple, fixed: tuple, rates: tuple, events: Sequence, length:
 
 def _end_rows(prm: np.ndarray, ac, s: float, end: Moving, last: tuple) -> tuple:
     """``(jacobian, hessian)`` of the end quantities at the end ``end`` of the last arc
-    (packed parameters ``prm``, chain ``ac``, flown for ``s``; ``last = (ds, d2s, d2m0)``:
-    its length's motion and its initial mass's second derivatives): the time's, the state's,
-    the speed's and path angle's, the mass's ``m0 - c s``, on a round earth the orbit
-    quantities' below."""
-    ds, d2s, d2m0 = last
+    (packed parameters ``prm``, chain ``ac``, flown for ``s``; ``last = (ds, d2s, d2m0, d2c,
+    d2r)``: its length's motion, its initial mass's, flow's and flow rate's second
+    derivatives): the time's, the state's, the speed's and path angle's, the mass's ``m0 -
+    c s - r s^2/2``, on a round earth the orbit quantities' below."""
+    ds, d2s, d2m0, d2c, d2r = last
     d_c, c = ac.params[PARAMS.index("c")], float(prm[I_C])
-    jac = end_rows(end.dt, end.y, end.dy, ac.params[PARAMS.index("m0")] - s * d_c - c * ds)
+    d_r, r = ac.params[PARAMS.index("dc")], float(prm[I_DC])  # (a linear flow's rate)
+    jac = end_rows(end.dt, end.y, end.dy, ac.params[PARAMS.index("m0")] - s * d_c - c * ds
+                   - 0.5 * s * s * d_r - r * s * ds)
     hess = second_rows(end.d2t, end.y, end.dy, end.d2y,
-                       d2m0 - (np.outer(d_c, ds) + np.outer(ds, d_c)) - c * d2s)
+                       d2m0 - s * d2c - _sym(d_c, ds) - c * d2s - 0.5 * s * s * d2r
+                       - s * _sym(d_r, ds) - r * (np.outer(ds, ds) + s * d2s))
     if prm[I_MU]:  # a round earth: the orbit quantities' rows below (.orbit_rows)
         d_earth = ac.params[[PARAMS.index(p) for p in EARTH_PARAMS]]
         jac = with_orbit(jac, end.y, end.dy, prm, d_earth)

@@ -286,13 +286,13 @@ def lane_kernel_address(code: int, order: int):
     return addr if addr is not None else _make(*key)
 
 
-#: The formulations with a second-order kernel: method III's constant arc and the launch
-#: rail's (a vertical rise: a rail at 90 deg) on either earth in the exponential air, with or
-#: without thrust against ambient pressure (no layers, whose boundaries would need a
-#: second-order saltation).
-_SECOND_CODES = frozenset({METHOD_III, ROUND, RAIL, ROUND_RAIL} | {
-    kernel_code(b, False, r, Air(False, True)) for b in (METHOD_III, RAIL)
-    for r in (False, True)})
+#: The formulations with a second-order kernel: method III's constant arc, its arc of a
+#: linear schedule (VARYING) and the launch rail's (a vertical rise: a rail at 90 deg) on
+#: either earth in the exponential air, with or without thrust against ambient pressure (no
+#: layers, whose boundaries would need a second-order saltation).
+_SECOND_CODES = frozenset({METHOD_III, ROUND, RAIL, ROUND_RAIL, VARYING, ROUND_VARYING} | {
+    kernel_code(b, v, r, Air(False, True)) for b, v in ((METHOD_III, False), (METHOD_III, True),
+                                                        (RAIL, False)) for r in (False, True)})
 
 
 def second_variational_kernel_address(code: int, order: int, wrt: tuple[str, ...]):
