@@ -5,8 +5,7 @@ nothing with gravturn: mixed central differences of the burn-out of tests/atmos_
 atmosphere, the pressure, the thrust ``T - p(z) Ae`` and the equations of motion written out
 again, DOP853 at rtol 1e-13) at relative steps 2e-3 and 1e-3, Richardson-extrapolated, to
 1e-5 relative (floor 1e-7 of each entry's natural size); the first derivatives of order 2
-equal to order 1's to 1e-9.  The standard atmosphere stays refused
-(tests/test_sensitivity_us76.py).
+equal to order 1's to 1e-9.  The standard atmosphere: tests/test_sensitivity_second_us76.py.
 """
 
 from __future__ import annotations

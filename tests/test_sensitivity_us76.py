@@ -273,11 +273,8 @@ def test_a_stage_exit_area_is_differentiated_by_the_numeric_reference():
     assert res.d("z", "stage.2.exit_area") < 0.0  # (less thrust, a lower flight)
 
 
-# (the exponential atmosphere with an exit area is covered since:
-# test_sensitivity_second_air.py; the standard atmosphere is not, on either earth)
-@pytest.mark.parametrize("name", ["flat", "round"])
-def test_second_derivatives_are_refused_in_the_new_air(name):
-    assert_refused(lambda: gt.sensitivity(_case(CASES[name]), "vehicle.thrust", order=2), "order")
+# (second derivatives in the new air: the exponential atmosphere with an exit area,
+# test_sensitivity_second_air.py; the standard atmosphere, test_sensitivity_second_us76.py)
 
 
 def _no_nozzle(name: str) -> dict:

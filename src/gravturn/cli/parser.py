@@ -74,8 +74,9 @@ _ABOUT = {
         "derivatives: the end moves with the burn times, the coasts or the impact or event "
         "time.  --order 2 adds the second derivatives (method III: stages of constant "
         "engines, step schedules and their coasts, a regular start, a rail or a kick, linear "
-        "schedules from a regular start, the exponential atmosphere, events too; the numeric "
-        "reference: constant stages and coasts, a regular start, no events).",
+        "schedules from a regular start, the exponential atmosphere or (from a regular "
+        "start) the standard one, events too; the numeric reference: constant stages and "
+        "coasts, a regular start, no events).",
         ""),
 }
 
@@ -364,8 +365,8 @@ def _add_sensitivity(sub) -> None:
     p.add_argument("--order", type=int, default=1, choices=(1, 2),
                    help="2: the second derivatives too (method III: constant stages or step "
                         "schedules, coasts, events, a regular start, a rail or a kick; linear "
-                        "schedules from a regular start; numeric: constant stages and coasts, "
-                        "a regular start)")
+                        "schedules and the standard atmosphere from a regular start; numeric: "
+                        "constant stages and coasts, a regular start)")
     _add_tol(p)
     _add_event_args(p)
     _add_json(p, "print the result as one JSON object (gt.rerun runs it again)")

@@ -363,11 +363,13 @@ def _with_points(case: Case, tol: float, wrt: tuple, events: tuple, end: tuple,
 def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     """``order`` 1 or 2 (second derivatives: method III on stages of constant engines or
     step schedules and pitch programs, coasts allowed, the ``events`` too, a regular start,
-    a rail or a kick; linear schedules from a regular start), or an InputError."""
+    a rail or a kick; linear schedules and the standard atmosphere from a regular start), or
+    an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
     numeric = method == "numeric"
-    if order == 2 and (method not in ("III", "numeric") or case.environment.us76
+    if order == 2 and (method not in ("III", "numeric")
+                       or (case.environment.us76 and (numeric or case.launch.mode != "regular"))
                        or (numeric and (events or case.layered_air))
                        or case.launch.mode not in (("regular",) if numeric else
                                                    ("regular", "rail", "kick"))
@@ -378,10 +380,11 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
         raise InputError("order", order, "1 for this case and method (second derivatives: "
                          "method III on stages of constant engines or step schedules and "
                          "pitch programs, coasts and events allowed, linear ones from a "
-                         "regular start only, the flat or a round earth, the exponential atmosphere (exit areas "
-                         "allowed; not the standard one), a regular start, a launch rail or "
-                         "a vertical rise and kick; the numeric reference on constant stages "
-                         "and coasts without events or exit areas, a regular start)")
+                         "regular start only, the flat or a round earth, the exponential "
+                         "atmosphere (exit areas allowed) or from a regular start the "
+                         "standard one, a regular start, a launch rail or a vertical rise and "
+                         "kick; the numeric reference on constant stages and coasts without "
+                         "events or exit areas, a regular start)")
     return int(order)
 
 

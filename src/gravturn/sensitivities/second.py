@@ -44,13 +44,13 @@ from .orbit_rows import EARTH_PARAMS, orbit_block2, speed_angle_second, with_orb
 
 __all__ = ["second_internal", "end_hessian", "end_rates", "fly_second", "ground_motion",
            "moved_end", "pair_tensor", "second_rows", "launch_pairs", "body_pairs", "burn_pairs",
-           "indexed"]
+           "indexed", "second_system", "second_blocks"]
 
 _DEG = math.pi / 180.0
 
 
 @functools.lru_cache(maxsize=32)
-def _second_system(code: int, wrt: tuple[str, ...]):
+def second_system(code: int, wrt: tuple[str, ...]):
     """The first-order variational system of method III's formulation ``code`` and its own
     variational system (the paper's air on either earth: :func:`~.endpoint.variational_of`)."""
     from ..engine.variational import variational
@@ -147,7 +147,7 @@ def fly_second(code: int, order: int, start: tuple, wrt: tuple[str, ...]) -> tup
     event-table row of the terminal event that ended it (-1: the arc's end,
     :func:`~.endpoint.end_row`)."""
     y_a, prm, job, events = start
-    v1, v2 = _second_system(code, wrt)
+    v1, v2 = second_system(code, wrt)
     n = len(wrt)
     kernel = second_variational_kernel_address(code, order, wrt)
     warmup.state_loop(order)
@@ -155,6 +155,15 @@ def fly_second(code: int, order: int, start: tuple, wrt: tuple[str, ...]) -> tup
     st, steps, _, tau, y, EVR = cont.propagate_state(kernel, cont.METHOD_III, y0, prm, job,
                                                      events)
     ground = on_ground(st, steps, EVR)
+    return (ground, float(tau)) + second_blocks((v1, v2), y, n) + (
+        int(steps), end_row(st, steps, EVR))
+
+
+def second_blocks(systems: tuple, y: np.ndarray, n: int) -> tuple:
+    """``(Y1, S, H)`` of the second-order augmented state ``y`` of ``systems = (v1, v2)``
+    (:func:`second_system`) for ``n`` quantities: the first-order augmented state, ``S[:, i]
+    = dy/dq_i``, ``H[:, i, j] = d^2y/dq_i dq_j``."""
+    v1, v2 = systems
     n1 = len(v1.system.state)
     S = np.column_stack([y[list(v1.rows(i))] for i in range(n)])
     H = np.empty((4, n, n))
@@ -164,8 +173,7 @@ def fly_second(code: int, order: int, start: tuple, wrt: tuple[str, ...]) -> tup
             H[:, i, j] = block[list(v1.rows(i))]
     # d(S_i)/dq_j and d(S_j)/dq_i are the same second derivative by two recurrences, equal
     # to rounding: their mean, symmetric to the bit
-    return (ground, float(tau), np.array(y[:n1]), S, 0.5 * (H + H.transpose(0, 2, 1)),
-            int(steps), end_row(st, steps, EVR))
+    return np.array(y[:n1]), S, 0.5 * (H + H.transpose(0, 2, 1))
 
 
 def _rates(run: PreparedRun, wrt: tuple[str, ...], tau: float, Y1: np.ndarray):

@@ -27,7 +27,7 @@ from typing import Callable, NamedTuple, Sequence
 
 import numpy as np
 
-from ..layout import I_C, I_DC, I_MU, I_OM, I_RAD, I_T0, I_VARY
+from ..layout import I_ATM, I_C, I_DC, I_MU, I_OM, I_RAD, I_T0, I_VARY
 from ..model import Case, cos_sin_deg
 from ..series import continuation as cont
 from ..series import variables as var
@@ -41,6 +41,7 @@ from .second import (body_pairs, burn_pairs, end_rates, event_function, event_mo
                      fly_second, ground_motion, held, indexed, launch_pairs, moved_end,
                      pair_tensor, second_rows)
 from .schedule_keys import VARYING_PARAMS
+from .second_layers import fly_layered
 from .second_linear import is_linear_burn, linear_stage_pairs
 from .stage_keys import PARAMS, FlightChain
 
@@ -143,9 +144,14 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
         else:
             job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], tol, order, left,
                                 var.floors(cont.METHOD_III, arc.prm), 8, k == 0)
-            code = code_of(prm, params)
-            flown = fly_second(code, order, (at.y, prm, job, event_table(events, prm)), wrt) \
-                if fly is None else fly(code, (at.y, prm, arc.t_b - arc.prm[I_T0], k == 0), wrt)
+            code, length = code_of(prm, params), arc.t_b - arc.prm[I_T0]
+            if prm[I_ATM] == 2.0:  # the standard atmosphere: layer by layer (.second_layers)
+                flown, prm = fly_layered(code, order, (at.y, prm, length, (tol, left, k == 0)),
+                                         wrt, events)
+            else:
+                flown = fly_second(code, order, (at.y, prm, job, event_table(events, prm)),
+                                   wrt) if fly is None else fly(code, (at.y, prm, length, k == 0),
+                                                                wrt)
             steps = flown[5]
             row, s, end, last = arc_end((code, order, prm), flown, (params, wrt), ac,
                                         (at, (R, d2s)), events)
@@ -165,8 +171,8 @@ def code_of(prm: np.ndarray, params: tuple) -> int:
     formulation with the loss on every arc, so that one set of quantities serves them all (a
     coast's ``pa`` is 0: the same flight)."""
     varying = bool(prm[I_VARY])  # (an arc of a linear schedule: the VARYING formulation)
-    if "pa" in params:
-        return kernel_code(cont.METHOD_III, varying, bool(prm[I_MU]), Air(False, True))
+    if "pa" in params or "xa" in params:  # (the standard atmosphere's loss: xa pb)
+        return kernel_code(cont.METHOD_III, varying, bool(prm[I_MU]), Air("xa" in params, True))
     return arc_code(cont.METHOD_III, prm, varying)
 
 

@@ -288,11 +288,14 @@ def lane_kernel_address(code: int, order: int):
 
 #: The formulations with a second-order kernel: method III's constant arc, its arc of a
 #: linear schedule (VARYING) and the launch rail's (a vertical rise: a rail at 90 deg) on
-#: either earth in the exponential air, with or without thrust against ambient pressure (no
-#: layers, whose boundaries would need a second-order saltation).
+#: either earth in the exponential air, with or without thrust against ambient pressure, and
+#: method III's in the standard atmosphere's layers (the saltation between them: the caller's).
 _SECOND_CODES = frozenset({METHOD_III, ROUND, RAIL, ROUND_RAIL, VARYING, ROUND_VARYING} | {
-    kernel_code(b, v, r, Air(False, True)) for b, v in ((METHOD_III, False), (METHOD_III, True),
-                                                        (RAIL, False)) for r in (False, True)})
+    kernel_code(b, v, r, a) for b, v, a in (
+        [(m, v, Air(False, True)) for m, v in ((METHOD_III, False), (METHOD_III, True),
+                                               (RAIL, False))]
+        + [(METHOD_III, v, a) for v in (False, True) for a in (Air(True, False), Air(True, True))])
+    for r in (False, True)})
 
 
 def second_variational_kernel_address(code: int, order: int, wrt: tuple[str, ...]):

@@ -1,0 +1,92 @@
+"""Second derivatives (``gt.sensitivity(..., order=2)``, method III) in the 1976 standard
+atmosphere: each arc flown layer by layer by its layered formulation's second-order kernel,
+the second-order saltation at every boundary (the density continuous, its slope not:
+docs/theory.md, "Second derivatives"), against truth that shares nothing with gravturn: the
+mixed central differences, Richardson-extrapolated, of test_sensitivity_second_air of the
+burn-out of tests/atmos_truth.py (its own us76, the thrust ``T - p(z) Ae``, staging, DOP853
+stopped at every layer boundary), to 1e-5 relative (floor 1e-7 of each entry's natural size);
+the first derivatives of order 2 equal to order 1's to 1e-9; what still refuses.
+"""
+
+from __future__ import annotations
+
+import functools
+import json
+
+import numpy as np
+import pytest
+
+import atmos_truth as at
+import gravturn as gt
+import test_sensitivity_second_air as air
+from refusals import assert_refused
+from test_sensitivity_second_air import FLAT_ROWS, _moved, _value
+from test_sensitivity_us76 import CASES
+
+
+#: The relative step h where 1e-2 is not the best: the path angle's and the thrust's truncation errors
+#: are larger (test_sensitivity_us76's REL_H), the exit area's and cd's effects are small beside the
+#: truth's noise.
+REL_H = {"launch.gamma_deg": 3e-3, "vehicle.exit_area": 4e-2, "vehicle.cd": 4e-2,
+         "stage.1.exit_area": 4e-2, "vehicle.thrust": 5e-3, "stage.2.thrust": 5e-3}
+
+
+@functools.lru_cache(maxsize=None)
+def _mixed(text: str, ka: str, kb: str, rows: tuple) -> np.ndarray:
+    """``d2(row)/dka dkb`` of the independent burn-out of case dict ``text``: the four-point
+    mixed difference (one key twice: the three-point one) at relative steps h, h/2 and h/4
+    (h = 1e-2, or :data:`REL_H`), two Richardson levels."""
+    d = json.loads(text)
+    va, vb = _value(d, ka), _value(d, kb)
+    ha, hb = REL_H.get(ka, 1e-2) * abs(va), REL_H.get(kb, 1e-2) * abs(vb)
+
+    def end(da, db):
+        moved = _moved(d, ka, va + da)
+        r = at.burnout(_moved(moved, kb, _value(moved, kb) + db))
+        return np.array([r[q] for q in rows])
+
+    def D(s):
+        if ka == kb:
+            return (end(s * ha, 0.0) - 2.0 * end(0.0, 0.0) + end(-s * ha, 0.0)) / (s * ha) ** 2
+        return (end(s * ha, s * hb) - end(s * ha, -s * hb) - end(-s * ha, s * hb)
+                + end(-s * ha, -s * hb)) / (4.0 * s * s * ha * hb)
+    d1, d2, d4 = D(1.0), D(0.5), D(0.25)
+    return (16.0 * (4.0 * d4 - d2) / 3.0 - (4.0 * d2 - d1) / 3.0) / 15.0
+
+
+def _check(name: str, keys: tuple, pairs: list, rows: tuple) -> gt.SensitivityResult:
+    """test_sensitivity_second_air's check with the differences above."""
+    saved, air._mixed = air._mixed, _mixed
+    try:
+        return air._check(name, keys, pairs, rows)
+    finally:
+        air._mixed = saved
+
+
+def test_the_paper_vehicle_with_a_nozzle_through_five_layer_boundaries():
+    keys = ("vehicle.exit_area", "vehicle.thrust", "vehicle.cd", "launch.gamma_deg")
+    _check("flat", keys, [(a, b) for i, a in enumerate(keys) for b in keys[i:]], FLAT_ROWS)
+
+
+@pytest.mark.slow
+def test_two_stages_and_a_coast_on_a_round_rotating_earth_through_seven_boundaries():
+    keys = ("stage.1.exit_area", "stage.2.thrust", "stage.1.coast_time", "launch.speed",
+            "stage.1.mass_flow")
+    _check("two stages", keys, [(keys[0], keys[1]), (keys[1], keys[1]), (keys[2], keys[0]),
+                                (keys[3], keys[3]), (keys[4], keys[1]), (keys[4], keys[4])],
+           FLAT_ROWS + ("speed_inertial", "apoapsis_alt"))
+
+
+@pytest.mark.slow
+def test_up_and_back_down_through_two_boundaries():
+    keys = ("vehicle.exit_area", "launch.gamma_deg", "vehicle.mass_flow")
+    _check("lofted", keys, [(a, b) for i, a in enumerate(keys) for b in keys[i:]],
+           FLAT_ROWS + ("speed_inertial",))
+
+
+def test_what_second_derivatives_in_the_standard_atmosphere_still_refuse():
+    # a vertical rise and kick in it; the numeric reference in it
+    kick = gt.case_from_dict(CASES["kick"])
+    assert_refused(lambda: gt.sensitivity(kick, "stage.2.thrust", order=2), "order")
+    assert_refused(lambda: gt.sensitivity(gt.case_from_dict(CASES["flat"]), "vehicle.thrust",
+                                          order=2, method="numeric"), "order")
