@@ -13,7 +13,8 @@ and kick: the constrained phase, its moving end and the saltation into free flig
 :mod:`.rest_arcs` (the same from rest along gamma*: the rest segment's coefficients by jets),
 :mod:`.stage_keys` and :mod:`.multiarc` (the same for a flight of several arcs: stages and
 coasts), :mod:`.second` and :mod:`.second_arcs` (``order=2``: one stage, several arcs; a
-rail or a kick, :mod:`.second_liftoff`), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
+rail or a kick, :mod:`.second_liftoff`; a linear schedule's intervals, :mod:`.second_linear`;
+the standard atmosphere's layers and their saltation, :mod:`.second_layers`), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
 and the numeric reference on the flat or the round, rotating earth in the exponential
 atmosphere and the 1976 standard one, with thrust against ambient pressure (an exit area;
@@ -157,8 +158,10 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         2: the second derivatives too (``.d2``, ``.hessian``; method III: stages of constant
         engines or step schedules and pitch programs, coasts, :mod:`.second_arcs`, either
         earth (the orbit rows too), the exponential air (exit areas too), a regular start, a
-        rail or a kick (:mod:`.second_liftoff`), events, :mod:`.second`; the numeric
-        reference: constant stages and coasts, no events or exit areas, a regular start).
+        rail or a kick (:mod:`.second_liftoff`), events, :mod:`.second`; from a regular
+        start linear schedules and pitch programs (:mod:`.second_linear`) and the standard
+        atmosphere (:mod:`.second_layers`); the numeric reference: constant stages and
+        coasts, no events or exit areas, a regular start).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
