@@ -155,12 +155,10 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
     order : {1, 2}
-        2: the second derivatives too (``.d2``, ``.hessian``; method III: stages of constant
-        engines or step schedules and pitch programs, coasts, :mod:`.second_arcs`, either
-        earth (the orbit rows too), the exponential air (exit areas too), a regular start, a
-        rail or a kick (:mod:`.second_liftoff`), events, :mod:`.second`; from a regular
-        start linear schedules and pitch programs (:mod:`.second_linear`) and the standard
-        atmosphere (:mod:`.second_layers`); the numeric reference: constant stages and
+        2: the second derivatives too (``.d2``, ``.hessian``; method III: constant stages,
+        step schedules, pitch programs, coasts, either earth, the exponential air, a regular
+        start, a rail or a kick, events; from a regular start linear schedules and the
+        standard atmosphere, :mod:`.second_arcs`; the numeric reference: constant stages and
         coasts, no events or exit areas, a regular start).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
