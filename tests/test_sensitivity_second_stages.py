@@ -282,16 +282,20 @@ def test_the_command_on_a_case_file_of_two_stages(tmp_path, capsys):
 
 def _scheduled() -> gt.Case:
     # (step schedules are covered since: test_sensitivity_second_schedules.py; linear ones
-    # are not)
+    # from a regular start since, test_sensitivity_second_linear.py: after a kick not)
     d = copy.deepcopy(TWO)
     d["stage"][1]["schedule"] = [dict(t=20.0, thrust=1.4e5)]
     d["stage"][1]["interpolate"] = "linear"
+    d["launch"] = dict(kick_speed=60.0, kick_deg=2.0)
     return gt.case_from_dict(d)
 
 
 def _us76() -> gt.Case:
+    # (the standard atmosphere from a regular start since, test_sensitivity_second_us76.py:
+    # after a kick not)
     d = copy.deepcopy(TWO)
     d["environment"] = dict(g=9.80665, atmosphere="us76")
+    d["launch"] = dict(kick_speed=60.0, kick_deg=2.0)
     return gt.case_from_dict(d)
 
 
