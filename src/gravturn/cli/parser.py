@@ -73,8 +73,10 @@ _ABOUT = {
         "recorded event (--event or the case's [[event]] tables); total "
         "derivatives: the end moves with the burn times, the coasts or the impact or event "
         "time.  --order 2 adds the second derivatives (method III: stages of constant "
-        "engines or step schedules and their coasts, a regular start, a rail or a kick, a "
-        "start from rest on constant stages, the exponential atmosphere, events too; the numeric reference: constant stages and "
+        "engines, step schedules and their coasts, a regular start, a rail or a kick, a "
+        "start from rest on constant stages, linear schedules from a regular start, the "
+        "exponential atmosphere or (from a regular start) the standard one, events too; the "
+        "numeric reference: constant stages and "
         "coasts, a regular start, no events).",
         ""),
 }
@@ -330,8 +332,8 @@ def _add_sweep_points(p: argparse.ArgumentParser) -> None:
                         "sensitivities (gt.covariance) instead of sampling; no --samples")
     p.add_argument("--order", type=int, default=1, choices=(1, 2),
                    help="with --linear: 2 adds the second-order terms (the mean's bias, the "
-                        "covariance's quadratic part; method III, constant stages and "
-                        "coasts)")
+                        "covariance's quadratic part; where `gravturn sensitivity --order 2` "
+                        "works)")
 
 
 def _add_sweep_execution(p: argparse.ArgumentParser) -> None:
@@ -363,9 +365,10 @@ def _add_sensitivity(sub) -> None:
                         "numeric (the same equations integrated by DOP853)")
     p.add_argument("--order", type=int, default=1, choices=(1, 2),
                    help="2: the second derivatives too (method III: constant stages or step "
-                        "schedules, coasts, events, a regular start, a rail or a kick, "
-                        "a start from rest on constant stages; "
-                        "numeric: constant stages and coasts, a regular start)")
+                        "schedules, coasts, events, a regular start, a rail or a kick, a "
+                        "start from rest on constant stages; linear schedules and the "
+                        "standard atmosphere from a regular start; numeric: constant stages "
+                        "and coasts, a regular start)")
     _add_tol(p)
     _add_event_args(p)
     _add_json(p, "print the result as one JSON object (gt.rerun runs it again)")

@@ -13,7 +13,8 @@ and kick: the constrained phase, its moving end and the saltation into free flig
 :mod:`.rest_arcs` (the same from rest along gamma*: the rest segment's coefficients by jets),
 :mod:`.stage_keys` and :mod:`.multiarc` (the same for a flight of several arcs: stages and
 coasts), :mod:`.second` and :mod:`.second_arcs` (``order=2``: one stage, several arcs; a
-rail or a kick, :mod:`.second_liftoff`), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
+rail or a kick, :mod:`.second_liftoff`; a linear schedule's intervals, :mod:`.second_linear`;
+the standard atmosphere's layers and their saltation, :mod:`.second_layers`), :mod:`.orbit_rows` (on a round earth, the rows of the orbit quantities), :mod:`.result` (:class:`SensitivityResult`), :mod:`.covariance`
 (:func:`covariance`: linear covariance instead of Monte Carlo).  This slice covers method III
 and the numeric reference on the flat or the round, rotating earth in the exponential
 atmosphere and the 1976 standard one, with thrust against ambient pressure (an exit area;
@@ -156,10 +157,11 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
     order : {1, 2}
         2: the second derivatives too (``.d2``, ``.hessian``; method III, :mod:`.second_arcs`:
-        constant stages or step schedules and pitch programs, coasts, either earth, the
+        constant stages, step schedules, pitch programs, coasts, either earth, the
         exponential air (exit areas too), a regular start, a rail, a kick, a start from rest
-        on constant stages, events; the numeric reference: constant stages and coasts, no
-        events or exit areas, a regular start).
+        on constant stages, events; from a regular start linear schedules and the standard
+        atmosphere; the numeric reference: constant stages and coasts, no events or exit
+        areas, a regular start).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -364,25 +366,29 @@ def _with_points(case: Case, tol: float, wrt: tuple, events: tuple, end: tuple,
 def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     """``order`` 1 or 2 (second derivatives: method III on stages of constant engines or
     step schedules and pitch programs, coasts allowed, the ``events`` too, a regular start,
-    a rail, a kick or a start from rest -- this one on constant stages), or an InputError."""
+    a rail, a kick or a start from rest -- this one on constant stages; linear schedules and
+    the standard atmosphere from a regular start), or an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
-    numeric, rest = method == "numeric", case.launch.mode == "rest"
-    if order == 2 and (method not in ("III", "numeric") or case.environment.us76
+    numeric, mode = method == "numeric", case.launch.mode
+    if order == 2 and (method not in ("III", "numeric")
+                       or (case.environment.us76 and (numeric or mode != "regular"))
                        or (numeric and (events or case.layered_air))
                        or case.launch.mode not in (("regular",) if numeric else
                                                    ("regular", "rail", "kick", "rest"))
                        or any((st.schedule or st.pitch)
-                              and (numeric or rest or st.interpolate == "linear")
+                              and (numeric or mode == "rest"
+                                   or (st.interpolate == "linear" and mode != "regular"))
                               for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
                          "method III on stages of constant engines or step schedules and "
-                         "pitch programs, coasts and events allowed, no linear schedule, the "
-                         "flat or a round earth, the exponential atmosphere (exit areas "
-                         "allowed; not the standard one), a regular start, a launch rail, "
-                         "a vertical rise and kick or a start from rest (on constant stages); "
-                         "the numeric reference on constant stages and coasts without events "
-                         "or exit areas, a regular start)")
+                         "pitch programs, coasts and events allowed, linear ones from a "
+                         "regular start only, the flat or a round earth, the exponential "
+                         "atmosphere (exit areas allowed) or from a regular start the "
+                         "standard one, a regular start, a launch rail, a vertical rise and "
+                         "kick or a start from rest (on constant stages); the numeric "
+                         "reference on constant stages and coasts without events or exit "
+                         "areas, a regular start)")
     return int(order)
 
 
