@@ -156,12 +156,9 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
     order : {1, 2}
-        2: the second derivatives too (``.d2``, ``.hessian``; method III, :mod:`.second_arcs`:
-        constant stages, step schedules, pitch programs, coasts, either earth, the
-        exponential air (exit areas too), a regular start, a rail, a kick, a start from rest
-        on constant stages, events; from a regular start linear schedules and the standard
-        atmosphere; the numeric reference: constant stages and coasts, no events or exit
-        areas, a regular start).
+        2: the second derivatives too (``.d2``, ``.hessian``): method III on stages, coasts,
+        events, either air, a rail, a kick, rest (the refusal names the exceptions); the
+        numeric reference on constant stages and coasts.
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
