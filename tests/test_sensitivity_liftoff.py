@@ -440,9 +440,7 @@ def test_a_kick_on_a_round_rotating_earth():
     (lambda: gt.sensitivity(gt.case_from_dict(RISER), "vehicle.cd", method="numeric",
                             order=2), "order"),
     # (method III's second derivatives of a rail since, test_sensitivity_second_liftoff.py;
-    # in the standard atmosphere not)
-    (lambda: gt.sensitivity(gt.case_from_dict(dict(ROCKET, environment=dict(
-        atmosphere="us76"))), "vehicle.cd", order=2), "order"),
+    # in the standard atmosphere too, within the launch layer: test_sensitivity_second_us76)
     # (from rest: method III differentiates it now, .rest_arcs; not the numeric reference)
     (lambda: gt.sensitivity(gt.preset("paper"), "vehicle.cd", method="numeric"), "launch"),
     (lambda: gt.sensitivity(gt.case_from_dict(ROCKET), "launch.u0"), "wrt"),

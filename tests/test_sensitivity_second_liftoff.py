@@ -198,9 +198,8 @@ def test_the_command_on_the_shipped_two_stage_example(capsys):
 @pytest.mark.parametrize("call", [
     # (the numeric reference's second derivatives of a lift-off)
     lambda: gt.sensitivity(gt.case_from_dict(RISER), "vehicle.cd", method="numeric", order=2),
-    # (the standard atmosphere: no second-order saltation at its layers' boundaries)
-    lambda: gt.sensitivity(gt.case_from_dict(dict(RISER, environment=dict(atmosphere="us76"))),
-                           "vehicle.cd", order=2),
+    # (a rise in the standard atmosphere across a layer boundary: test_sensitivity_second_us76;
+    # a key that ramps a linear schedule under the rise: test_sensitivity_second_liftoff_linear)
 ])
 def test_what_second_derivatives_of_liftoffs_still_refuse(call):
     assert_refused(call, "order")

@@ -60,10 +60,7 @@ def test_a_linear_pitch_program_with_entries_between_its_rows():
 
 
 def test_what_second_derivatives_of_linear_schedules_still_refuse():
-    # a launch rail before a linear schedule, the numeric reference on one
-    d = copy.deepcopy(ONE_LINEAR)
-    d["launch"].update(speed=0.0, gamma_deg=85.0, rail_length=30.0)
-    assert_refused(lambda: gt.sensitivity(gt.case_from_dict(d), "stage.1.thrust", order=2),
-                   "order")
+    # the numeric reference on one (a rail or a kick before one: test_sensitivity_second_
+    # liftoff_linear)
     assert_refused(lambda: gt.sensitivity(gt.case_from_dict(ONE_LINEAR), "stage.1.thrust",
                                           order=2, method="numeric"), "order")

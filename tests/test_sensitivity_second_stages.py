@@ -280,25 +280,6 @@ def test_the_command_on_a_case_file_of_two_stages(tmp_path, capsys):
     assert "second derivatives" in capsys.readouterr().out
 
 
-def _scheduled() -> gt.Case:
-    # (step schedules are covered since: test_sensitivity_second_schedules.py; linear ones
-    # from a regular start since, test_sensitivity_second_linear.py: after a kick not)
-    d = copy.deepcopy(TWO)
-    d["stage"][1]["schedule"] = [dict(t=20.0, thrust=1.4e5)]
-    d["stage"][1]["interpolate"] = "linear"
-    d["launch"] = dict(kick_speed=60.0, kick_deg=2.0)
-    return gt.case_from_dict(d)
-
-
-def _us76() -> gt.Case:
-    # (the standard atmosphere from a regular start since, test_sensitivity_second_us76.py:
-    # after a kick not)
-    d = copy.deepcopy(TWO)
-    d["environment"] = dict(g=9.80665, atmosphere="us76")
-    d["launch"] = dict(kick_speed=60.0, kick_deg=2.0)
-    return gt.case_from_dict(d)
-
-
 def _kick() -> gt.Case:
     d = copy.deepcopy(TWO)
     d["launch"] = dict(kick_speed=60.0, kick_deg=2.0)
@@ -308,12 +289,13 @@ def _kick() -> gt.Case:
 # (events are covered since: test_sensitivity_second_events.py; not by the numeric reference;
 # the numeric reference without events: test_sensitivity_numeric_second.py)
 @pytest.mark.parametrize("make, kw", [
-    # (method III's of a kick since, test_sensitivity_second_liftoff.py: the numeric
-    # reference's not)
-    (_scheduled, {}), (_us76, {}), (_kick, dict(method="numeric")),
+    # (method III's of a kick since, test_sensitivity_second_liftoff.py, followed by a linear
+    # schedule or in the standard atmosphere since, test_sensitivity_second_liftoff_linear.py
+    # and test_sensitivity_second_us76.py: the numeric reference's not)
+    (_kick, dict(method="numeric")),
     # (the numeric reference's since, test_sensitivity_numeric_second.py: with events not)
     (lambda: gt.case_from_dict(TWO), dict(events=gt.Event(kind="apogee"), method="numeric")),
-], ids=["schedule", "us76", "kick", "events-numeric"])
+], ids=["kick", "events-numeric"])
 def test_what_second_derivatives_of_stages_still_refuse(make, kw):
     with pytest.raises(InputError) as e:
         gt.sensitivity(make(), "stage.2.thrust", order=2, **kw)

@@ -21,7 +21,7 @@ import gravturn as gt
 import test_sensitivity_second_air as air
 from refusals import assert_refused
 from test_sensitivity_second_air import FLAT_ROWS, _moved, _value
-from test_sensitivity_us76 import CASES
+from test_sensitivity_us76 import CASES, US76
 
 
 #: The relative step h where 1e-2 is not the best: the path angle's and the thrust's truncation errors
@@ -84,9 +84,30 @@ def test_up_and_back_down_through_two_boundaries():
            FLAT_ROWS + ("speed_inertial",))
 
 
+#: One stage with a nozzle rising vertically from rest to a 3 deg kick at 40 m/s in the launch
+#: layer, then through the boundaries at 11, 20 and 32 km on a flat earth.
+KICK = {"environment": dict(US76, g=9.80665), "launch": {"kick_speed": 40.0, "kick_deg": 3.0},
+        "vehicle": dict(m0=1.2e5, thrust=2.2e6, mass_flow=600.0, propellant_mass=6.6e4,
+                        area=4.9, cd=0.3, exit_area=1.2)}
+
+
+def test_a_vertical_rise_and_kick_then_the_layers(monkeypatch):
+    """The rise by the rail's kernel in the launch layer, the kick's turn and saltation, then
+    the free flight layer by layer as from a regular start."""
+    monkeypatch.setitem(CASES, "one kick", KICK)
+    keys = ("vehicle.exit_area", "launch.kick_deg", "vehicle.thrust")
+    _check("one kick", keys, [(keys[0], keys[1]), (keys[1], keys[1]), (keys[2], keys[1]),
+                              (keys[2], keys[0])], FLAT_ROWS)
+
+
+def test_a_rise_that_leaves_the_launch_layer_is_refused():
+    # (a layer boundary crossed on the rise: its second-order saltation there is not composed)
+    d = dict(KICK, launch={"z0": 11000.0, "kick_speed": 40.0, "kick_deg": 3.0})
+    assert_refused(lambda: gt.sensitivity(gt.case_from_dict(d), "vehicle.thrust", order=2),
+                   "launch")
+
+
 def test_what_second_derivatives_in_the_standard_atmosphere_still_refuse():
-    # a vertical rise and kick in it; the numeric reference in it
-    kick = gt.case_from_dict(CASES["kick"])
-    assert_refused(lambda: gt.sensitivity(kick, "stage.2.thrust", order=2), "order")
+    # the numeric reference in it
     assert_refused(lambda: gt.sensitivity(gt.case_from_dict(CASES["flat"]), "vehicle.thrust",
                                           order=2, method="numeric"), "order")

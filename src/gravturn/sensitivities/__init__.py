@@ -364,25 +364,25 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     """``order`` 1 or 2 (second derivatives: method III on stages of constant engines or
     step schedules and pitch programs, coasts allowed, the ``events`` too, a regular start,
     a rail, a kick or a start from rest -- this one on constant stages; linear schedules and
-    the standard atmosphere from a regular start), or an InputError."""
+    the standard atmosphere not from rest), or an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
     numeric, mode = method == "numeric", case.launch.mode
     if order == 2 and (method not in ("III", "numeric")
-                       or (case.environment.us76 and (numeric or mode != "regular"))
+                       or (case.environment.us76 and (numeric or mode == "rest"))
                        or (numeric and (events or case.layered_air))
                        or case.launch.mode not in (("regular",) if numeric else
                                                    ("regular", "rail", "kick", "rest"))
                        or any((st.schedule or st.pitch)
                               and (numeric or mode == "rest"
-                                   or (st.interpolate == "linear" and mode != "regular"))
+                                   or (st.interpolate == "linear" and mode == "rest"))
                               for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
                          "method III on stages of constant engines or step schedules and "
-                         "pitch programs, coasts and events allowed, linear ones from a "
-                         "regular start only, the flat or a round earth, the exponential "
-                         "atmosphere (exit areas allowed) or from a regular start the "
-                         "standard one, a regular start, a launch rail, a vertical rise and "
+                         "pitch programs, coasts and events allowed, linear ones not from "
+                         "rest, the flat or a round earth, the exponential atmosphere (exit "
+                         "areas allowed) or, not from rest, the standard one, a regular "
+                         "start, a launch rail, a vertical rise and "
                          "kick or a start from rest (on constant stages); the numeric "
                          "reference on constant stages and coasts without events or exit "
                          "areas, a regular start)")

@@ -23,6 +23,7 @@ linear in the keys).
 
 from __future__ import annotations
 
+import dataclasses
 from typing import Callable, NamedTuple, Sequence
 
 import numpy as np
@@ -139,8 +140,9 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
         R = np.array([mats.get(p, np.zeros((nk, nk))) for p in params]).reshape(
             len(params), nk, nk)
         if k == 0 and first is not None:
-            (row, s, end, last), steps = first(arc, ac, at, (params, wrt), (R, d2s),
-                                               (order, left))
+            # (a linear schedule's first interval: its VARYING packing, as every arc's)
+            (row, s, end, last), steps = first(dataclasses.replace(arc, prm=prm), ac, at,
+                                               (params, wrt), (R, d2s), (order, left))
         else:
             job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], tol, order, left,
                                 var.floors(cont.METHOD_III, arc.prm), 8, k == 0)

@@ -42,11 +42,12 @@ __all__ = ["fly_layered", "saltation2"]
 
 
 def fly_layered(code: int, order: int, start: tuple, wrt: tuple[str, ...],
-                events: Sequence = ()) -> tuple:
+                events: Sequence = (), s0: float = 0.0) -> tuple:
     """:func:`~.second.fly_second` of an arc in the standard atmosphere, from ``start = (y0,
     prm, length, (tol, steps left, fresh))``, with the ``events`` (the case's and the
     caller's): each layer's piece to a boundary (a terminal altitude event of its own), the
-    saltation (:func:`saltation2`), the next layer.  Returns ``(fly_second's tuple, the
+    saltation (:func:`saltation2`), the next layer; ``s0`` the local time of ``y0`` (a free
+    flight after a lift-off, :mod:`.second_liftoff`; ``length`` the arc's end).  Returns ``(fly_second's tuple, the
     packed parameters in the end's layer)``."""
     y_a, prm, length, (tol, left, fresh) = start
     v1, v2 = second_system(code, wrt)
@@ -56,7 +57,7 @@ def fly_layered(code: int, order: int, start: tuple, wrt: tuple[str, ...],
     prm = np.array(prm, dtype=float)
     Y = v2.initial_state(v1.initial_state(y_a))
     set_layer(prm, event_table(events, prm), layer_index(float(y_a[1]), y_a[3] >= 0.0))
-    s, steps, user = 0.0, 0, len(tuple(events))
+    s, steps, user = float(s0), 0, len(tuple(events))
     while True:
         lay = US76_LAYERS[int(prm[I_LAYER])]
         bounds = [(z, d, m) for z, d, m in ((lay.z_hi, "rising", 1), (lay.z_lo, "falling", -1))
@@ -65,7 +66,7 @@ def fly_layered(code: int, order: int, start: tuple, wrt: tuple[str, ...],
                                                       terminal=True) for z, d, _ in bounds),
                           prm)
         job = cont.make_job(s, length, tol, order, left - steps,
-                            var.floors(cont.METHOD_III, prm), 8, fresh and s == 0.0)
+                            var.floors(cont.METHOD_III, prm), 8, fresh and s == s0)
         st, k, _, s, Y, EVR = cont.propagate_state(kernel, cont.METHOD_III, Y, prm, job, evt)
         steps += int(k)
         row = end_row(st, k, EVR)

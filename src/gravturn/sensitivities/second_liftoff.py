@@ -4,6 +4,12 @@ by the rail's second-order variational kernel, its end an implicit time moving t
 order, the kick's turn, the saltation into the free flight at second order, then the arcs of
 :mod:`.second_arcs` (which composes them; this module flies its first arc,
 :class:`LiftoffSecond`).  The first derivatives' counterpart: :mod:`.liftoff_arcs`.
+After the release or the kick the free flight's arcs go the way they go from a regular start:
+a linear schedule's intervals by the ``VARYING`` formulation (the rail, whose engine and
+attitude are constant, takes ``A`` and ``cae`` of the interval's angles: :func:`_rail_body`;
+keys that would ramp the engine under it are refused), the standard atmosphere's layers by
+:func:`~.second_layers.fly_layered` with its second-order saltation (the constrained piece in
+the launch layer: one that crosses a boundary is refused).
 
 On the rail (state ``(x, z, u, w)``, direction ``e = (cr, sr)``) the kernel's quantities are
 the rail formulation's parameters some key moves (``cr``, ``sr`` along ``launch.gamma_deg``:
@@ -35,11 +41,12 @@ from typing import Sequence
 import numpy as np
 
 from .. import events as ev
-from ..dynamics import I_MU, I_RCOS, I_RSIN, I_RX, I_RZ, I_T0
+from ..dynamics import I_MU, I_RCOS, I_RSIN, I_RX, I_RZ, I_T0, layered_prm
 from ..errors import InputError
 from ..flight import plan
 from ..flight.launch import Rail, Rise, liftoff_of, rail_prm, turned, until_text
 from ..flight.layers import arc_event_table
+from ..layout import I_ATM, I_LAYER, I_VARY
 from ..model import Case, cos_sin_deg
 from ..series import continuation as cont
 from ..series.formulations import FORMULATIONS, Air, kernel_code
@@ -47,8 +54,10 @@ from ..series.kernels import arc_code
 from .event_sensitivity import event_table
 from .keys import LAUNCH_UNITS, key_table
 from .liftoff_arcs import stop_row
+from .multiarc import RATE_ROWS
 from .liftoff_keys import LIFTOFF_UNITS, LiftoffChain, liftoff_chain
 from .second import end_rates, fly_second, moved_end
+from .second_layers import fly_layered
 from .second_arcs import Moving, arc_end, arc_fixed, arcs_hessian, code_of, end_motion
 from .stage_keys import PARAMS, flight_chain, unit_of
 
@@ -61,8 +70,8 @@ _STATE = ("z", "u", "w")
 def liftoff_hessian(case: Case, names: Sequence[str], how: tuple, events: Sequence = ()
                     ) -> tuple:
     """``(units, end row, jacobian, hessian)`` of the flight of ``case`` (a launch rail or a
-    vertical rise and kick; the exponential air, either earth, stages of constant engines or
-    step schedules and coasts) with respect to the canonical keys ``names``, ``how = (tol,
+    vertical rise and kick; either earth and air, stages of constant engines, step or linear
+    schedules and coasts) with respect to the canonical keys ``names``, ``how = (tol,
     max_steps)``, ``events`` the case's and the caller's: the plan's arcs by
     :func:`~.second_arcs.arcs_hessian`, the first flown by :class:`LiftoffSecond`."""
     staged = tuple("stage.1." + n[len("vehicle."):] if n.startswith("vehicle.") else n
@@ -159,6 +168,7 @@ class LiftoffSecond:
     def __init__(self, case: Case, lift: LiftoffChain, names: Sequence[str],
                  events: Sequence, tol: float):
         self.launch, self.form, self.lift = case.launch, liftoff_of(case.launch), lift
+        self.keys, self.vehicle = tuple(names), case.stages[0].vehicle
         self.events, self.tol, self.alone = tuple(events), tol, len(plan(case)) == 1
         rail = case.launch.mode == "rail" and "launch.gamma_deg" in names
         self.d_gamma = np.array([1.0 if rail and n == "launch.gamma_deg" else 0.0
@@ -167,19 +177,25 @@ class LiftoffSecond:
     def __call__(self, arc, ac, at: Moving, quantities: tuple, second: tuple,
                  budget: tuple) -> tuple:
         (params, wrt), (order, left), (R, length2) = quantities, budget, second
+        self._constant(ac)
+        # (a linear schedule's first interval: the rail's A and cae from its angles)
+        on_rail = _rail_body(self.vehicle, arc, ac, (params, R)) if arc.prm[I_VARY] else \
+            (params, R)
         rprm, evt, t_stop, rows = self._rail(arc, at, params)
-        code = kernel_code(cont.RAIL, False, bool(arc.prm[I_MU]), Air(False, True)) \
-            if "pa" in params else arc_code(cont.RAIL, rprm, False)
-        names = tuple(p for p in params if p in FORMULATIONS[code]().params)
+        launch_layer = int(rprm[I_LAYER])  # (the step loop moves it: in place)
+        code = kernel_code(cont.RAIL, False, bool(arc.prm[I_MU]), Air("xa" in params, True)) \
+            if "pa" in params or "xa" in params else arc_code(cont.RAIL, rprm, False)
+        names = tuple(p for p in on_rail[0] if p in FORMULATIONS[code]().params)
         extra = ("cr", "sr") if self.d_gamma.any() else ()
         rwrt = names + extra + _STATE
-        Qp, Rp = self._rail_rows(ac, (params, R), names, extra, rprm)
+        Qp, Rp = self._rail_rows(ac, on_rail, names, extra, rprm)
         la, T0 = self.launch, float(arc.prm[I_T0])
         job = cont.make_job(la.t0 - T0, t_stop - T0, self.tol, order, left, np.ones(4), 8,
                             True)
         flown = fly_second(code, order, (at.y, rprm, job, evt), rwrt)
         rates, fixed = arc_fixed((code, order, rprm), flown, rwrt, (Qp, Rp), at)
         ground, s, y, row = flown[0], flown[1], flown[2][:4], flown[6]
+        _one_layer(launch_layer, rprm, self.form)
         released = row == rows
         kicked = stop_row(self.form) is None and row < 0 and la.t0 + self.form.kick_time \
             <= arc.t_b
@@ -206,6 +222,17 @@ class LiftoffSecond:
         free = self._free(arc, ac, (after, (params, wrt), (R, length2)), (s, ds, d2s),
                           (order, left - flown[5]))
         return free[0], flown[5] + free[1]
+
+    def _constant(self, ac) -> None:
+        """Refuse keys that would ramp the engine under the constrained piece (a knot of a
+        linear schedule next to it; the rail's kernel has a constant engine), as the first
+        derivatives do (:class:`~.liftoff_arcs.LiftoffArcs`)."""
+        ramping = np.flatnonzero(np.any(ac.params[RATE_ROWS] != 0.0, axis=0))
+        if ramping.size:
+            raise InputError("wrt", [self.keys[j] for j in ramping],
+                             f"keys that keep the engine constant during the {self.form.label} "
+                             f"(each of these moves a knot of a linear schedule next to it, "
+                             f"which would ramp the engine before the lift-off ends)")
 
     def _rail(self, arc, at: Moving, params: tuple) -> tuple:
         """``(rail parameters, event table, t_stop, the release's row)`` of the first arc's
@@ -247,7 +274,8 @@ class LiftoffSecond:
         # the free flight's Jacobians at y+: its sensitivities' rates at S = [0 | e_z e_u e_w]
         S0 = np.zeros((4, len(wrt)))
         S0[1:, len(params):] = np.eye(3)
-        f, f2, J = end_rates((code, order, arc.prm), wrt, s,
+        here = layered_prm(arc.prm, float(after.y[1]))  # (the standard air: the kick's layer)
+        f, f2, J = end_rates((code, order, here), wrt, s,
                              np.concatenate([after.y, S0.T.ravel()]))
         Qp = ac.params[[PARAMS.index(p) for p in params]].reshape(len(params), nk)
         Y = after.dy - np.outer(f, ds)
@@ -255,9 +283,50 @@ class LiftoffSecond:
         Y2 = (after.d2y - np.einsum("ra,b->rab", Yt, ds) - np.einsum("rb,a->rab", Yt, ds)
               - np.einsum("r,a,b->rab", f2, ds, ds) - np.einsum("r,ab->rab", f, d2s))
         fixed = Moving(after.y, Y, Y2, after.dt - ds, after.d2t - d2s)
-        job = cont.make_job(s, arc.t_b - arc.prm[I_T0], self.tol, order, left, np.ones(4), 8,
-                            True)
-        flown = fly_second(code, order, (after.y, arc.prm, job, event_table(self.events,
-                                                                           arc.prm)), wrt)
-        return arc_end((code, order, arc.prm), flown, (params, wrt), ac, (fixed, second),
+        length = arc.t_b - arc.prm[I_T0]
+        if arc.prm[I_ATM] == 2.0:  # the standard atmosphere: layer by layer (.second_layers)
+            flown, here = fly_layered(code, order, (after.y, here, length, (self.tol, left,
+                                                                             True)),
+                                      wrt, self.events, s0=s)
+        else:
+            job = cont.make_job(s, length, self.tol, order, left, np.ones(4), 8, True)
+            flown = fly_second(code, order, (after.y, here, job, event_table(self.events,
+                                                                            here)), wrt)
+        return arc_end((code, order, here), flown, (params, wrt), ac, (fixed, second),
                        self.events), flown[5]
+
+
+def _rail_body(vehicle, arc, ac, moved: tuple) -> tuple:
+    """``moved = (params, R)`` of a ``VARYING`` arc with the rail's body quantities ``A =
+    cd cos(al) + cl sin(al)`` and ``cae = cos(al + eps)`` added (their first rows the chain's
+    ``ac``, their second from those of ``cd``, ``cl``, ``al``, ``ae``, constant over the
+    lift-off; :func:`~.second_arcs.step_arc_pairs`' products)."""
+    params, R = moved
+    nk = len(ac.length)
+
+    def first(q):
+        return ac.params[PARAMS.index(q)]
+
+    def second(q):
+        return R[params.index(q)] if q in params else np.zeros((nk, nk))
+    ca, sa = cos_sin_deg(arc.engine.alpha_deg)
+    cae, sae = cos_sin_deg(arc.engine.alpha_deg + arc.engine.eps_deg)
+    cd, cl = vehicle.cd, vehicle.cl
+    d_al, d_ae = first("al"), first("ae")
+    A = (_sym(first("cd"), -sa * d_al) + _sym(first("cl"), ca * d_al)
+         - (cd * ca + cl * sa) * np.outer(d_al, d_al) + ca * second("cd") + sa * second("cl")
+         + (cl * ca - cd * sa) * second("al"))
+    C = -cae * np.outer(d_ae, d_ae) - sae * second("ae")
+    keep = [q for q in params if q not in ("A", "cae")]
+    return tuple(keep) + ("A", "cae"), np.concatenate(
+        [np.array([second(q) for q in keep]).reshape(len(keep), nk, nk), [A, C]])
+
+
+def _one_layer(start: int, rprm: np.ndarray, form) -> None:
+    """Refuse a constrained piece in the standard atmosphere that ended in another layer than
+    its ``start`` (``rprm``'s layer, which the step loop moved there: a boundary's second-
+    order saltation on the rail is not composed)."""
+    if rprm[I_ATM] == 2.0 and int(rprm[I_LAYER]) != start:
+        raise InputError("launch", until_text(form), f"a {form.label} within the standard "
+                         f"atmosphere's launch layer, for its second derivatives (it crossed "
+                         f"a layer boundary)")

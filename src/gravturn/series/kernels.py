@@ -289,12 +289,14 @@ def lane_kernel_address(code: int, order: int):
 #: The formulations with a second-order kernel: method III's constant arc, its arc of a
 #: linear schedule (VARYING) and the launch rail's (a vertical rise: a rail at 90 deg) on
 #: either earth in the exponential air, with or without thrust against ambient pressure, and
-#: method III's in the standard atmosphere's layers (the saltation between them: the caller's).
+#: method III's and the rail's in the standard atmosphere's layers (the saltation between
+#: them: the caller's; a rail or rise within its launch layer).
 _SECOND_CODES = frozenset({METHOD_III, ROUND, RAIL, ROUND_RAIL, VARYING, ROUND_VARYING} | {
     kernel_code(b, v, r, a) for b, v, a in (
         [(m, v, Air(False, True)) for m, v in ((METHOD_III, False), (METHOD_III, True),
                                                (RAIL, False))]
-        + [(METHOD_III, v, a) for v in (False, True) for a in (Air(True, False), Air(True, True))])
+        + [(m, v, a) for m, v in ((METHOD_III, False), (METHOD_III, True), (RAIL, False))
+           for a in (Air(True, False), Air(True, True))])
     for r in (False, True)})
 
 
@@ -315,7 +317,7 @@ def second_variational_kernel_address(code: int, order: int, wrt: tuple[str, ...
     if code not in _SECOND_CODES:
         raise ValueError(f"no second-order kernel of {_NAMES.get(code, code)} (method III "
                          f"and the rail only, on the flat or the round earth, the exponential "
-                         f"air with or without an exit area)")
+                         f"or the standard air, with or without an exit area)")
     wrt = tuple(wrt)
     key = (code, order, 1, wrt, "d2")
     addr = _ADDRESS.get(key)
@@ -425,7 +427,7 @@ def variational_kernel_address(code: int, order: int, wrt: tuple[str, ...]):
     if code not in _SECOND_CODES:
         raise ValueError(f"no variational kernel of {_NAMES.get(code, code)} (method III "
                          f"and the rail only, on the flat or the round earth, the exponential "
-                         f"air with or without an exit area)")
+                         f"or the standard air, with or without an exit area)")
     wrt = tuple(wrt)
     key = (code, order, 1, wrt)
     addr = _ADDRESS.get(key)
