@@ -74,8 +74,8 @@ _ABOUT = {
         "derivatives: the end moves with the burn times, the coasts or the impact or event "
         "time.  --order 2 adds the second derivatives (method III: stages of constant "
         "engines, step schedules and their coasts, a regular start, a rail or a kick, a "
-        "start from rest on constant stages, linear schedules from a regular start, the "
-        "exponential atmosphere or (from a regular start) the standard one, events too; the "
+        "start from rest on constant stages, linear schedules (not from rest), the "
+        "exponential atmosphere or (not from rest) the standard one, events too; the "
         "numeric reference: constant stages and "
         "coasts, a regular start, no events).",
         ""),
@@ -367,7 +367,7 @@ def _add_sensitivity(sub) -> None:
                    help="2: the second derivatives too (method III: constant stages or step "
                         "schedules, coasts, events, a regular start, a rail or a kick, a "
                         "start from rest on constant stages; linear schedules and the "
-                        "standard atmosphere from a regular start; numeric: constant stages "
+                        "standard atmosphere not from rest; numeric: constant stages "
                         "and coasts, a regular start)")
     _add_tol(p)
     _add_event_args(p)
