@@ -19,10 +19,39 @@ from typing import Any, Callable
 
 import numpy as np
 
-__all__ = ["Jet", "JET_MATH", "generic", "jet_array", "values_and_tangents"]
+__all__ = ["ByValue", "Jet", "JET_MATH", "generic", "jet_array", "values_and_tangents"]
 
 
-class Jet:
+class ByValue:
+    """The comparisons of a number carrying derivatives (:class:`Jet`, :class:`.jet2.Jet2`):
+    by its value ``v`` alone, with a float or another such number, as the compiled kernel
+    compares its floats, so that a recurrence run over them takes the kernel's branches; such
+    numbers are unhashable (equal by value, they may differ in their derivatives)."""
+
+    __slots__ = ()
+    __hash__ = None  # type: ignore[assignment]
+    v: float
+
+    def __eq__(self, o: Any) -> bool:
+        return self.v == _value(o)
+
+    def __ne__(self, o: Any) -> bool:
+        return self.v != _value(o)
+
+    def __lt__(self, o: Any) -> bool:
+        return self.v < _value(o)
+
+    def __le__(self, o: Any) -> bool:
+        return self.v <= _value(o)
+
+    def __gt__(self, o: Any) -> bool:
+        return self.v > _value(o)
+
+    def __ge__(self, o: Any) -> bool:
+        return self.v >= _value(o)
+
+
+class Jet(ByValue):
     """A number with its first derivatives (a first-order dual number).
 
     Arithmetic with floats and jets, ``abs`` and a float power carry the derivatives by the
@@ -41,7 +70,6 @@ class Jet:
 
     __slots__ = ("v", "d")
     __array_priority__ = 1000.0
-    __hash__ = None  # type: ignore[assignment]
 
     def __init__(self, v: float, d: np.ndarray):
         self.v, self.d = float(v), d
@@ -85,30 +113,12 @@ class Jet:
     def __abs__(self) -> "Jet":
         return self if self.v >= 0.0 else -self
 
-    def __eq__(self, o: Any) -> bool:
-        return self.v == _value(o)
-
-    def __ne__(self, o: Any) -> bool:
-        return self.v != _value(o)
-
-    def __lt__(self, o: Any) -> bool:
-        return self.v < _value(o)
-
-    def __le__(self, o: Any) -> bool:
-        return self.v <= _value(o)
-
-    def __gt__(self, o: Any) -> bool:
-        return self.v > _value(o)
-
-    def __ge__(self, o: Any) -> bool:
-        return self.v >= _value(o)
-
     def __repr__(self) -> str:
         return f"Jet({self.v!r}, {self.d!r})"
 
 
 def _value(x: Any) -> float:
-    return x.v if isinstance(x, Jet) else x
+    return x.v if isinstance(x, ByValue) else x
 
 
 def _lift(f: Callable, df: Callable) -> Callable:

@@ -17,6 +17,8 @@ from typing import Any, Callable
 
 import numpy as np
 
+from .jet import ByValue
+
 __all__ = ["Jet2", "JET2_MATH", "jet2_array", "jet2_parts"]
 
 
@@ -25,7 +27,7 @@ def _sym(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return o + o.T
 
 
-class Jet2:
+class Jet2(ByValue):
     """A number with its first and second derivatives (a second-order jet).
 
     Arithmetic with floats and jets, ``abs`` and a float power carry the derivatives by the
@@ -45,7 +47,6 @@ class Jet2:
 
     __slots__ = ("v", "d", "h")
     __array_priority__ = 1000.0
-    __hash__ = None  # type: ignore[assignment]
 
     def __init__(self, v: float, d: np.ndarray, h: np.ndarray):
         self.v, self.d, self.h = float(v), d, h
@@ -93,24 +94,6 @@ class Jet2:
     def __abs__(self) -> "Jet2":
         return self if self.v >= 0.0 else -self
 
-    def __eq__(self, o: Any) -> bool:
-        return self.v == _value(o)
-
-    def __ne__(self, o: Any) -> bool:
-        return self.v != _value(o)
-
-    def __lt__(self, o: Any) -> bool:
-        return self.v < _value(o)
-
-    def __le__(self, o: Any) -> bool:
-        return self.v <= _value(o)
-
-    def __gt__(self, o: Any) -> bool:
-        return self.v > _value(o)
-
-    def __ge__(self, o: Any) -> bool:
-        return self.v >= _value(o)
-
     def __repr__(self) -> str:
         return f"Jet2({self.v!r}, {self.d!r}, {self.h!r})"
 
@@ -121,7 +104,7 @@ class Jet2:
 
 
 def _value(x: Any) -> float:
-    return x.v if isinstance(x, Jet2) else x
+    return x.v if isinstance(x, ByValue) else x
 
 
 def _recip(x: Jet2) -> Jet2:
