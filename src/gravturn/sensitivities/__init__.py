@@ -67,7 +67,7 @@ from .second import end_hessian
 from .second_arcs import arcs_hessian
 from .second_liftoff import liftoff_hessian
 from .second_rest import rest_hessian
-from .stage_keys import STAGE_KEY_UNITS, flight_chain, unit_of
+from .stage_keys import STAGE_KEY_UNITS, flight_chain, staged_names, unit_of
 from .orbit_rows import ORBIT_ROWS, with_orbit
 from .result import UNITS, SensitivityResult, quantities_of
 
@@ -333,7 +333,7 @@ def _second_arcs(case: Case, tol: float, wrt: tuple, events: tuple, method: str 
     events, :mod:`.reference_second`; ``wrt = (keys, canonical names)``, ``events`` the case's
     and the caller's), the Hessian read-only, the event points order 1's (:func:`_first`)."""
     arcs = plan(case)
-    names = tuple(f"stage.1.{n[8:]}" if n.startswith("vehicle.") else n for n in wrt[1])
+    names = staged_names(wrt[1])
     chain = flight_chain(case, names, arcs, key_table(case))
     fly = reference_second_flyer(tol) if method == "numeric" else None
     row, jac, hess = arcs_hessian(case, arcs, chain, names, (tol, _STEPS), events, fly)
@@ -438,7 +438,7 @@ def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
     # atmosphere too (its arc's right-hand side at a point is taken in that point's layer),
     # and the numeric reference's one stage (the composition of one arc)
     arcs = plan(case)
-    names = tuple(f"stage.1.{n[8:]}" if n.startswith("vehicle.") else n for n in names)
+    names = staged_names(names)
     units = tuple(unit_of(n, LAUNCH_UNITS) for n in names)
     chain = flight_chain(case, names, arcs, key_table(case))
     if method == "numeric":  # each arc by DOP853, composed as method III composes them

@@ -50,7 +50,7 @@ from .keys import LAUNCH_UNITS, key_table
 from .liftoff_keys import LIFTOFF_UNITS, LiftoffChain, liftoff_chain
 from .multiarc import (RATE_ROWS, ArcEnd, ArcPoint, ArcStart, SeriesArcs, arc_seeds,
                        compose_arcs)
-from .stage_keys import flight_chain, unit_of
+from .stage_keys import flight_chain, staged_names, unit_of
 from .tangent_flight import split
 
 __all__ = ["LiftoffFlyer", "LiftoffArcs", "liftoff_jacobian", "release_motion", "kick_map",
@@ -69,8 +69,7 @@ def liftoff_jacobian(case: Case, names: Sequence[str], tol: float, max_steps: in
     ``flyer(case, lift, events, alone, keys)`` (a :class:`LiftoffFlyer`; default method III's
     :class:`LiftoffArcs` of ``tol`` and ``max_steps``)."""
     # (the one stage's vehicle keys are its stage's: the plan's chain names them so)
-    staged = tuple("stage.1." + n[len("vehicle."):] if n.startswith("vehicle.") else n
-                   for n in names)
+    staged = staged_names(names)
     arcs = plan(case)
     table = dict(key_table(case), **{k: ((), 0.0, 0.0) for k in LIFTOFF_UNITS})
     chain = flight_chain(case, staged, arcs, table)

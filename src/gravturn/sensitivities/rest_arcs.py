@@ -43,14 +43,23 @@ from .endpoint import end_row
 from .keys import LAUNCH_UNITS, key_table
 from .multiarc import RATE_ROWS, ArcEnd, ArcPoint, ArcStart, SeriesArcs, arc_seeds, \
     compose_arcs
-from .stage_keys import PARAMS, flight_chain, unit_of
+from .stage_keys import PARAMS, flight_chain, staged_names, unit_of
 
-__all__ = ["RestArcs", "rest_jacobian", "direction_tangents"]
+__all__ = ["check_rest_gravity", "RestArcs", "rest_jacobian", "direction_tangents"]
 
 #: The packed slots of the parameters of :data:`~.stage_keys.PARAMS` the recurrence from rest
 #: reads (the others are a round earth's, an exit area's or a linear schedule's: none here).
 SLOTS = {"T": I_T, "c": I_C, "m0": I_M0, "kA": I_KA, "A": I_A, "B": I_B, "cae": I_CAE,
          "sae": I_SAE, "g": I_G, "ell": I_ELL, "z0": I_Z0}
+
+
+def check_rest_gravity(case: Case) -> None:
+    """Refuse (one-line InputError on ``environment.g``) the sensitivities of a start from
+    rest without gravity, whose direction is the given ``gamma_deg``, not gamma*."""
+    if case.environment.g == 0.0:
+        raise InputError("environment.g", 0.0, "g > 0 for the sensitivities of a start from "
+                         "rest (without gravity its direction is the given gamma_deg, not "
+                         "gamma*)")
 
 
 def rest_jacobian(case: Case, names: Sequence[str], tol: float, max_steps: int,
@@ -91,12 +100,8 @@ def rest_jacobian(case: Case, names: Sequence[str], tol: float, max_steps: int,
         Without gravity (``environment.g`` 0: the direction is not gamma*), or for a key that
         moves a rate of a linear schedule on the rest segment (:class:`RestArcs`).
     """
-    if case.environment.g == 0.0:
-        raise InputError("environment.g", 0.0, "g > 0 for the sensitivities of a start from "
-                         "rest (without gravity its direction is the given gamma_deg, not "
-                         "gamma*)")
-    staged = tuple("stage.1." + n[len("vehicle."):] if n.startswith("vehicle.") else n
-                   for n in names)
+    check_rest_gravity(case)
+    staged = staged_names(names)
     arcs = plan(case)
     chain = flight_chain(case, staged, arcs, key_table(case))
     fly = RestArcs(case, (tol, max_steps), events, staged)

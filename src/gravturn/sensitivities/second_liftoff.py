@@ -59,7 +59,7 @@ from .liftoff_keys import LIFTOFF_UNITS, LiftoffChain, liftoff_chain
 from .second import end_rates, fly_second, moved_end
 from .second_layers import fly_layered
 from .second_arcs import Moving, arc_end, arc_fixed, arcs_hessian, code_of, end_motion
-from .stage_keys import PARAMS, flight_chain, unit_of
+from .stage_keys import PARAMS, flight_chain, staged_names, unit_of
 
 __all__ = ["liftoff_hessian", "LiftoffSecond", "kick_map2", "release_motion2"]
 
@@ -74,8 +74,7 @@ def liftoff_hessian(case: Case, names: Sequence[str], how: tuple, events: Sequen
     schedules and coasts) with respect to the canonical keys ``names``, ``how = (tol,
     max_steps)``, ``events`` the case's and the caller's: the plan's arcs by
     :func:`~.second_arcs.arcs_hessian`, the first flown by :class:`LiftoffSecond`."""
-    staged = tuple("stage.1." + n[len("vehicle."):] if n.startswith("vehicle.") else n
-                   for n in names)
+    staged = staged_names(names)
     arcs = plan(case)
     table = dict(key_table(case), **{k: ((), 0.0, 0.0) for k in LIFTOFF_UNITS})
     chain = flight_chain(case, staged, arcs, table)

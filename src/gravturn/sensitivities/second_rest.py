@@ -29,7 +29,6 @@ from typing import Sequence
 import numpy as np
 
 from ..dynamics import I_G, I_GCOS, I_GSIN, I_M0, I_SAE, I_T, I_T0, with_gamma_star
-from ..errors import InputError
 from ..flight import plan, rest_direction
 from ..model import Case
 from ..series import continuation as cont
@@ -38,10 +37,10 @@ from ..series.liftoff import rest_jet2
 from .endpoint import end_row
 from .event_sensitivity import event_table
 from .keys import LAUNCH_UNITS, key_table
-from .rest_arcs import SLOTS, RestArcs
+from .rest_arcs import SLOTS, RestArcs, check_rest_gravity
 from .second import fly_second, moved_end
 from .second_arcs import Moving, arc_end, arcs_hessian, code_of, end_motion
-from .stage_keys import PARAMS, flight_chain, unit_of
+from .stage_keys import PARAMS, flight_chain, staged_names, unit_of
 
 __all__ = ["rest_hessian", "RestSecond", "direction_second", "series_at"]
 
@@ -59,12 +58,8 @@ def rest_hessian(case: Case, names: Sequence[str], how: tuple, events: Sequence 
     InputError
         Without gravity (``environment.g`` 0: the direction is not gamma*).
     """
-    if case.environment.g == 0.0:
-        raise InputError("environment.g", 0.0, "g > 0 for the sensitivities of a start from "
-                         "rest (without gravity its direction is the given gamma_deg, not "
-                         "gamma*)")
-    staged = tuple("stage.1." + n[len("vehicle."):] if n.startswith("vehicle.") else n
-                   for n in names)
+    check_rest_gravity(case)
+    staged = staged_names(names)
     arcs = plan(case)
     chain = flight_chain(case, staged, arcs, key_table(case))
     first = RestSecond(case, events, how[0])

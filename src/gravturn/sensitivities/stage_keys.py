@@ -38,6 +38,7 @@ from .schedule_keys import (SCHEDULE_KEY_UNITS, VARYING_PARAMS, aero_chain, inte
                             loss_chain, schedule_key)
 
 __all__ = ["PARAMS", "STAGE_KEY_UNITS", "ArcChain", "FlightChain", "canonical", "check_air_key",
+           "staged_names",
            "flight_chain", "point_of", "unit_of"]
 
 #: The parameters of method III's kernel an arc's chain gives, in the kernel's order, then
@@ -149,6 +150,13 @@ def check_air_key(name: str, case: Case, key: str) -> str:
                              f"({where} has exit_area = 0: its flight has no thrust-loss "
                              f"term whose derivative the kernel carries)")
     return name
+
+
+def staged_names(names: Sequence[str]) -> tuple[str, ...]:
+    """The canonical ``names`` with a one-stage case's ``vehicle.<key>`` written
+    ``stage.1.<key>``, as a flight of arcs names its stages' keys."""
+    return tuple(f"stage.1.{n[len('vehicle.'):]}" if n.startswith("vehicle.") else n
+                 for n in names)
 
 
 def unit_of(name: str, launch_units: dict[str, str]) -> str:
