@@ -231,3 +231,27 @@ def test_machine_code_cache_is_verified(tmp_path):
         k = compile_program(prog, 9, "cached", cache_dir=str(tmp_path))
         assert not k.cached and np.array_equal(k.coefficients(1.0, y, prm), want)
         assert obj.read_bytes() == good  # rewritten whole
+
+
+@pytest.mark.parametrize("method", ["III", "I", "II"])
+def test_a_full_event_table_mid_step_grows_and_the_step_is_taken_again(method):
+    """The step of the step loop records into a table it does not grow (it allocates nothing:
+    no reference counting, gravturn._jit.counted_free_kernel); a table full in the middle of a
+    step (8 rows, then 16, 32, ...) makes the loop grow it and take the same step again.  40
+    altitude crossings 500 m apart, several to a step: every one recorded once, in order, at
+    its level, at the times the numeric reference (DOP853, tol 1e-13) finds."""
+    case = gt.preset("paper-regular")
+    levels = [500.0 * (q + 1) for q in range(40)]
+    events = [gt.Event(kind="altitude", value=z, direction="rising") for z in levels]
+    tr = gt.simulate(case, events=events, method=method)
+    ref = gt.simulate(case, events=events, method="numeric", tol=1e-13)
+    assert [e.name for e in tr.events] == [e.name for e in ref.events] == \
+        [f"altitude={z:g}" for z in levels]
+    per_step = [sum(s.t_start < e.t <= s.t_end for e in tr.events) for s in tr.segments]
+    # the 9th, 17th and 33rd records each arrive in a step that already holds another
+    first = np.cumsum(per_step) - np.array(per_step)
+    assert any(f < k < f + n and n > 1 for k in (8, 16, 32)
+               for f, n in zip(first, per_step)), per_step
+    for e, r, z in zip(tr.events, ref.events, levels):
+        assert abs(e.t - r.t) <= 1e-9 * r.t
+        assert abs(e.state.z - z) <= 1e-9 * z

@@ -24,7 +24,8 @@ import shutil
 import tempfile
 import warnings
 
-__all__ = ["kernel", "inline_kernel", "kmath", "JIT_ENABLED", "CACHE_DIR", "SVML"]
+__all__ = ["kernel", "inline_kernel", "counted_free_kernel", "kmath", "JIT_ENABLED", "CACHE_DIR",
+           "SVML"]
 
 from ._cachepath import kernel_cache_path
 
@@ -98,12 +99,23 @@ if JIT_ENABLED:
         """Like :func:`kernel`, and inlined into its callers at numba IR level (small helpers
         called in the innermost loops: series arithmetic, Horner)."""
         return numba.njit(cache=_CACHE, nogil=True, error_model="numpy", inline="always")(fn)
+
+    def counted_free_kernel(fn):
+        """Like :func:`kernel`, compiled without numba's reference counting (``_nrt=False``),
+        for the step of the step loops (:func:`gravturn.series.stepping.advance`): every view
+        of an array and every array argument of a reference-counted function costs an atomic
+        increment and decrement (perf on the paper's flight: about a third of the plain step
+        loop's samples; the loop 8.5 us before, 7.3 us after).  Such a function allocates
+        nothing and returns no array (the caller owns every array it is given: an array
+        returned to a counted caller would be released once too often)."""
+        return numba.njit(cache=_CACHE, nogil=True, error_model="numpy", _nrt=False)(fn)
 else:
     def kernel(fn):
         """Identity: kernels run as plain Python (GRAVTURN_NO_JIT is set)."""
         return fn
 
     inline_kernel = kernel
+    counted_free_kernel = kernel
 
 
 def _ieee_math():

@@ -95,6 +95,9 @@ DIR_GROUND = -2.0
 R_STATUS, R_STEPS, R_S, R_Q0, R_ERR, R_EVENT = 0, 1, 2, 3, 7, 8
 REDO = -2
 RUNNING = -1
+#: The step's code (gravturn.series.stepping.advance) for a full table of recorded events:
+#: the step loop grows the table and takes the same step again (a lane: REDO).
+FULL = -3
 
 # The spec vector (int64) of the lane and batch loops (gravturn.series.batch.batch_spec): the
 # addresses of the method's coefficient kernel and of its lane kernel (0: none), the method

@@ -19,7 +19,7 @@ __all__ = ["EV_ALTITUDE", "EV_VERTICAL_SPEED", "EV_PATH_ANGLE", "EV_SPEED_SIGN",
            "EV_RAIL_DISTANCE", "E_TYPE", "E_LEVEL", "E_DIR", "E_TERM", "E_A0", "E_A1", "E_A2",
            "E_A3", "E_AW", "E_C", "E_POLY", "EV_COLUMNS", "DIR_GROUND", "START_ZERO_ULPS",
            "linearize_events", "event_value", "no_root", "no_root_hp", "accept",
-           "crossed", "start_scale", "locate", "record_event", "linear_event", "moves_away"]
+           "crossed", "start_scale", "locate", "put_event", "linear_event", "moves_away"]
 
 #: An event function within this many rounding units of its terms of zero at the start of an arc
 #: that starts a new state (the flight, or after a pitch-over kick or a rail release) holds there.
@@ -242,18 +242,16 @@ def locate(efn, C, W, g, order, prm, lo, hi):
 
 
 @inline_kernel
-def record_event(EV, n_ev, e, s_e):
-    """Append the event record ``(e, s_e)`` to the first ``n_ev`` rows of ``EV``, doubling it
-    when full; returns ``(EV, n_ev + 1)``."""
+def put_event(EV, n_ev, e, s_e):
+    """Append the event record ``(e, s_e)`` to the first ``n_ev`` rows of ``EV``; returns
+    ``n_ev + 1``, or -1 (nothing written) when ``EV`` is full: the step loop grows the table
+    and takes the step again (the step allocates nothing, :func:`~gravturn._jit.
+    counted_free_kernel`)."""
     if n_ev == EV.shape[0]:
-        EV2 = np.empty((2 * n_ev, 2))
-        for q in range(n_ev):  # (a loop: a slice assignment compiles numba's shape messages)
-            EV2[q, 0] = EV[q, 0]
-            EV2[q, 1] = EV[q, 1]
-        EV = EV2
+        return -1
     EV[n_ev, 0] = e
     EV[n_ev, 1] = s_e
-    return EV, n_ev + 1
+    return n_ev + 1
 
 
 @inline_kernel

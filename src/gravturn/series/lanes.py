@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._jit import inline_kernel, kernel
+from .._jit import counted_free_kernel, inline_kernel, kernel
 from .._jit import kmath as math
 from .event_location import E_A0, E_AW, E_C, E_DIR, E_POLY
-from ..layout import (COLLAPSE, DONE, K_KERNEL, K_LANE_KERNEL, K_METHOD, MAX_STEPS, NONFINITE,
+from ..layout import (COLLAPSE, DONE, FULL, K_KERNEL, K_LANE_KERNEL, K_METHOD, MAX_STEPS, NONFINITE,
                       R_ERR, R_EVENT, R_Q0, R_S, R_STATUS, R_STEPS, REDO, RUNNING)
 from .job import job_settings
 from .kernels import LANES, NWORK, call_coefficients, call_lane_coefficients
@@ -146,7 +146,7 @@ def quiet_state_by_lane(CT, F, HPL):
                 F[F_EN, l] = e_i
 
 
-@inline_kernel
+@counted_free_kernel
 def quiet_steps(method, Y, CT, WT, EW, N, F, P2):
     """The step of every running lane whose step is quiet -- finite coefficients, no collapse,
     every event proven absent from the step by the tests of
@@ -160,6 +160,8 @@ def quiet_steps(method, Y, CT, WT, EW, N, F, P2):
     reached), ``F_YN..`` (the state there), ``F_EN`` (the error estimate) and ``F_LAST`` (the
     end was reached).  The other running lanes (an event to locate, a collapse, a non-finite
     value) are left to ``advance`` itself, which then repeats the same first operations.
+    Compiled without reference counting, as ``advance`` (its views of the lanes' rows are
+    free): it allocates nothing and returns nothing.
     """
     n_lanes = F.shape[1]
     order = CT.shape[1] - 1
@@ -174,14 +176,12 @@ def quiet_steps(method, Y, CT, WT, EW, N, F, P2):
                     math.isfinite(CT[i, order - 1, l]) and math.isfinite(CT[i, order, l])):
                 F[F_OK, l] = 0.0
     # the step size (log and exp per lane)
-    sc = np.empty(4)
     for l in range(n_lanes):
         if F[F_OK, l] == 0.0:
             continue
+        sc = F[F_SC:F_SC + 4, l]
         scales(method, Y[l], (F[F_FLOOR, l], F[F_FLOOR + 1, l], F[F_FLOOR + 2, l],
                               F[F_FLOOR + 3, l]), sc)
-        for i in range(4):
-            F[F_SC + i, l] = sc[i]
         h = math.exp(log_step(CT[:, :, l], order, sc, F[F_LTR0, l], F[F_LTR1, l]))
         remaining = abs(F[F_SEND, l] - F[F_S, l])
         F[F_LAST, l] = 0.0
@@ -350,13 +350,13 @@ def propagate_lanes(spec, YS, m, PL, JL, EL, R):
             lane_copy(CT, WT, l, C, W)
             for i in range(4):
                 SCR[SCR_Y, i] = Y[l, i]
-            code, s_l, EV, n_ev = advance(StepAt(method, F[F_S, l], N[N_NEV, l], N[N_K, l]), C, W,
-                                          PL[l], EL[l], EVL[l], job_settings(JL[l]), SCR)
+            code, s_l, n_ev = advance(StepAt(method, F[F_S, l], N[N_NEV, l], N[N_K, l]), C, W,
+                                      PL[l], EL[l], EVL[l], job_settings(JL[l]), SCR)
             for i in range(4):
                 Y[l, i] = SCR[SCR_Y, i]
             F[F_S, l] = s_l
             N[N_NEV, l] = n_ev
-            if EV.shape[0] != EVL.shape[1]:
+            if code == FULL:
                 # more recorded events than a lane keeps: the caller runs it alone
                 N[N_ST, l] = REDO
             elif code == NONFINITE or code == COLLAPSE:

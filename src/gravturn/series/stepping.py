@@ -17,13 +17,13 @@ from collections import namedtuple
 
 import numpy as np
 
-from .._jit import inline_kernel, kernel
+from .._jit import counted_free_kernel, inline_kernel, kernel
 from .._jit import kmath as math
-from ..layout import E_SWITCH, I_ATM, I_ELL, I_LAYER, I_VSTAR, I_X0, I_Z0, META_LAYER
+from ..layout import E_SWITCH, FULL, I_ATM, I_ELL, I_LAYER, I_VSTAR, I_X0, I_Z0, META_LAYER
 from .arithmetic import horner
 from .event_location import (E_DIR, E_LEVEL, E_POLY, E_TERM, E_TYPE, EV_PATH_ANGLE,
                              START_ZERO_ULPS, accept, crossed, event_value, linear_event, locate,
-                             moves_away, no_root, no_root_hp, record_event, start_scale)
+                             moves_away, no_root, no_root_hp, put_event, start_scale)
 from .job import (COLLAPSE, DONE, EVENT, MAX_STEPS, METHOD_I, METHOD_III, NONFINITE, RAIL,
                   job_settings)
 from .kernels import NWORK, call_coefficients
@@ -31,8 +31,8 @@ from .layer_switch import deflate, leave_layer, switch_layer
 
 __all__ = ["StepAt", "EventStep", "SCR_Y", "SCR_SCALE", "SCR_YNEW", "SCR_GPOLY", "SCR_HP",
            "scratch", "scales", "powers", "polynomial_end", "error_of", "log_step", "step_events",
-           "keep_to_stop", "advance", "step_loop", "propagate", "propagate_state", "summed_error",
-           "burnout_physical"]
+           "keep_to_stop", "advance", "grown", "step_loop", "propagate", "propagate_state",
+           "summed_error", "burnout_physical"]
 
 
 #: Where a step starts (:func:`advance`): the method code, the independent variable, the
@@ -129,17 +129,15 @@ def step_events(q, C, W, prm, ev, EV, settings, SCR):
     step, the count of recorded events, whether the step starts the arc -- whose first state
     is new -- and its signed size ``hs``); ``settings``: the job's; ``SCR``: the stepper's
     scratch rows (:data:`SCR_HP` the powers of ``hs``, :data:`SCR_GPOLY` an event polynomial).
-
     A polynomial event whose variation over the step is below its value has no root in it, nor
     one that moves away from the event's side; any other is sampled at ``n_samples`` points and
     a sign change located by bisection.  A recorded event is appended to ``EV`` (the first
     ``n_ev`` rows); the terminal event nearest the start ends the step.  Returns ``(i_stop,
-    h_stop, EV, n_ev)``: the index of that terminal event (-1 if none) and its local step.
-    """
+    h_stop, n_ev)``: the index of that terminal event (-1 if none), its local step and the
+    count of recorded events (-1: ``EV`` is full, :func:`~.event_location.put_event`)."""
     method, s, n_ev, start, hs = q
     gpoly, hp = SCR[SCR_GPOLY], SCR[SCR_HP]
-    order = settings.order
-    n_samples = settings.n_samples
+    order, n_samples = settings.order, settings.n_samples
     impact = False
     h_stop = hs
     i_stop = -1
@@ -198,29 +196,31 @@ def step_events(q, C, W, prm, ev, EV, settings, SCR):
                         h_stop = he
                         i_stop = e
                     break
-                EV, n_ev = record_event(EV, n_ev, e, s + he)
+                n_ev = put_event(EV, n_ev, e, s + he)
+                if n_ev < 0:
+                    return i_stop, h_stop, n_ev
             g_a = g_b
             a = b
             if impact and b == h_stop:
                 break
-    return i_stop, h_stop, EV, n_ev
+    return i_stop, h_stop, n_ev
 
 
 @inline_kernel
 def keep_to_stop(EV, n_ev_before, n_ev, i_stop, s_stop, direction):
     """The records of a step ended by terminal event ``i_stop`` at ``s_stop``: the events
     recorded in the step beyond it dropped (those of earlier steps, the first ``n_ev_before``,
-    kept), the terminal event appended; returns ``(EV, n_ev)``."""
+    kept), the terminal event appended; returns the count of records (-1: ``EV`` is full)."""
     keep = 0
     for q in range(n_ev):
         if q < n_ev_before or direction * (EV[q, 1] - s_stop) <= 0.0:
             EV[keep, 0] = EV[q, 0]
             EV[keep, 1] = EV[q, 1]
             keep += 1
-    return record_event(EV, keep, i_stop, s_stop)
+    return put_event(EV, keep, i_stop, s_stop)
 
 
-@kernel
+@counted_free_kernel
 def advance(at, C, W, prm, ev, EV, settings, SCR):
     """One step of :func:`propagate` from ``at`` (a :data:`StepAt`: the method, the start ``s``,
     the count of recorded events and the step's index ``k``), given the coefficients ``C``,
@@ -236,9 +236,13 @@ def advance(at, C, W, prm, ev, EV, settings, SCR):
     the job; ``SCR``: the stepper's scratch rows (:func:`scratch`; one array, not several or a
     tuple of them: numba counts the references of each array passed).
 
-    Returns ``(code, s, EV, n_ev)``: ``code`` -1 to go on from the new ``s``, or the status
-    that ends the flight (``NONFINITE``, ``COLLAPSE``: the segment is not kept; ``DONE``,
-    ``EVENT``: it is); ``EV``, ``n_ev`` the recorded events (``EV`` may have grown).
+    Returns ``(code, s, n_ev)``: ``code`` -1 to go on from the new ``s``, the status that
+    ends the flight (``NONFINITE``, ``COLLAPSE``: the segment is not kept; ``DONE``,
+    ``EVENT``: it is), or ``FULL``: ``EV`` has no room for the step's records, the caller
+    grows it and takes the step again (nothing of the step is kept: the state, the segment's
+    meta row and the records before ``n_ev`` are as they were); ``n_ev`` the count of recorded
+    events in ``EV``.  Compiled without reference counting
+    (:func:`~gravturn._jit.counted_free_kernel`): it allocates nothing and returns no array.
     """
     method, s, n_ev, k = at
     y, scale, y_new, hp = SCR[SCR_Y], SCR[SCR_SCALE], SCR[SCR_YNEW], SCR[SCR_HP]
@@ -249,7 +253,7 @@ def advance(at, C, W, prm, ev, EV, settings, SCR):
     for i in range(nstate):
         if not (math.isfinite(C[i, 0]) and math.isfinite(C[i, 1]) and
                 math.isfinite(C[i, order - 1]) and math.isfinite(C[i, order])):
-            return NONFINITE, s, EV, n_ev
+            return NONFINITE, s, n_ev
     scales(method, y, settings.floors, scale)
     h = math.exp(log_step(C, order, scale, settings.log_tol_root_0, settings.log_tol_root_1))
     remaining = abs(settings.s_end - s)
@@ -258,15 +262,19 @@ def advance(at, C, W, prm, ev, EV, settings, SCR):
         h = remaining
         last = True
     elif h < settings.h_min or not math.isfinite(h):
-        return COLLAPSE, s, EV, n_ev
+        return COLLAPSE, s, n_ev
     hs = settings.direction * h
     powers(hs, order, hp)
     n_ev_before = n_ev
-    i_stop, h_stop, EV, n_ev = step_events(
+    i_stop, h_stop, n_ev = step_events(
         EventStep(method, s, n_ev, settings.first_arc and k == 0, hs), C, W, prm, ev, EV,
         settings, SCR)
+    if n_ev < 0:
+        return FULL, s, n_ev_before
     if i_stop >= 0:
-        EV, n_ev = keep_to_stop(EV, n_ev_before, n_ev, i_stop, s + h_stop, settings.direction)
+        n_ev = keep_to_stop(EV, n_ev_before, n_ev, i_stop, s + h_stop, settings.direction)
+        if n_ev < 0:
+            return FULL, s, n_ev_before
         hs = h_stop
         for i in range(nstate):
             y_new[i] = horner(C[i], order, hs)
@@ -281,10 +289,20 @@ def advance(at, C, W, prm, ev, EV, settings, SCR):
     for i in range(nstate):
         y[i] = y_new[i]
     if i_stop >= 0:
-        return EVENT, s + hs, EV, n_ev
+        return EVENT, s + hs, n_ev
     if last:
-        return DONE, settings.s_end, EV, n_ev
-    return -1, s + hs, EV, n_ev
+        return DONE, settings.s_end, n_ev
+    return -1, s + hs, n_ev
+
+
+@inline_kernel
+def grown(EV):
+    """The records ``EV`` in a table twice as long."""
+    EV2 = np.empty((2 * EV.shape[0], 2))
+    for q in range(EV.shape[0]):  # (a loop: a slice assignment compiles numba's shape messages)
+        EV2[q, 0] = EV[q, 0]
+        EV2[q, 1] = EV[q, 1]
+    return EV2
 
 
 @inline_kernel
@@ -329,7 +347,11 @@ def step_loop(kernel, method, y0, prm, job, ev):
             call_coefficients(kernel, s, y, order, prm, C, W)  # (in the layer it moves into)
         C[nstate, META_LAYER] = prm[I_LAYER]  # (the layer the segment flies: tangents.py)
         # (int64 counts: numba would otherwise compile advance once more for literal zeros)
-        code, s, EV, n_ev = advance(StepAt(method, s, np.int64(n_ev), np.int64(k)), C, W, prm,
+        code, s, n_ev = advance(StepAt(method, s, np.int64(n_ev), np.int64(k)), C, W, prm, ev,
+                                EV, settings, SCR)
+        while code == FULL:  # (the step again, with room for its records)
+            EV = grown(EV)
+            code, s, n_ev = advance(StepAt(method, s, np.int64(n_ev), np.int64(k)), C, W, prm,
                                     ev, EV, settings, SCR)
         if code == NONFINITE or code == COLLAPSE:
             status = code
