@@ -245,15 +245,18 @@ def _lean(case: Case, tol: float, keys: tuple, names: tuple) -> SensitivityResul
                                  (tp.prm.copy() if tp.layered else tp.prm, tp.y0),
                                  motion[0])
     traj = trajectory_of(case, run, flown)
-    if traj is None or traj.status not in (Status.BURNOUT, Status.GROUND_IMPACT):
+    status = traj.status if traj is not None else None
+    if status is not Status.BURNOUT and status is not Status.GROUND_IMPACT:
         _plain_flight(case, "III", tol, (), ())  # (the general path's error, with its details)
-        how = traj.status.value if traj is not None else "neither burn-out nor the ground"
+        how = status.value if status is not None else "neither burn-out nor the ground"
         raise IntegrationError(f"the flight ended otherwise ({how}): no derivatives of its "
                                f"end", traj)
     y = np.array(flown[4:8], dtype=float)
     jac = with_orbit(rows, y, rows[1:5], run.prm, motion[1])
-    points = [EventPoint(GROUND_ROW, jac)] if traj.status is Status.GROUND_IMPACT else []
-    return _result(traj, ("III", tol), (keys, units), (jac, points, None), ())
+    if status is Status.BURNOUT:
+        return SensitivityResult.at_burnout(traj, ("III", tol), (keys, units), jac)
+    return _result(traj, ("III", tol), (keys, units), (jac, [EventPoint(GROUND_ROW, jac)],
+                                                       None), ())
 
 
 def _lean_plan(case: Case, tol: float, keys: tuple, names: tuple) -> tuple:

@@ -4,6 +4,8 @@ document that :func:`gravturn.rerun` runs again."""
 
 from __future__ import annotations
 
+import functools
+import operator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -37,6 +39,20 @@ def derivative_unit(quantity_unit: str, key_unit: str) -> str:
     if "/" in key_unit or "/" in quantity_unit:
         return f"{quantity_unit} per {key_unit}"
     return f"{quantity_unit}/{key_unit}"
+
+
+@functools.lru_cache(maxsize=8)
+def _getter(quantities: tuple[str, ...]):
+    """The quantities' values of a :class:`~gravturn.trajectory.State`, as a tuple."""
+    return operator.attrgetter(*quantities)
+
+
+@functools.lru_cache(maxsize=64)
+def _empty(shape: tuple[int, ...]) -> np.ndarray:
+    """A read-only empty array of ``shape`` (the event rows of a result without events)."""
+    a = np.zeros(shape)
+    a.flags.writeable = False
+    return a
 
 
 @dataclass(frozen=True, eq=False)
@@ -97,6 +113,26 @@ class SensitivityResult:
             object.__setattr__(self, "event_jacobians", np.zeros((0, n, len(self.wrt))))
         if self.event_values.shape == (0, len(QUANTITIES)) != (0, n):  # (the default's)
             object.__setattr__(self, "event_values", np.zeros((0, n)))
+
+    @classmethod
+    def at_burnout(cls, trajectory: Trajectory, how: tuple, wrt: tuple,
+                   jacobian: np.ndarray) -> "SensitivityResult":
+        """The result of a flight that ends at burn-out without located events (no event
+        rows, no Hessian; ``how = (method, tol)``, ``wrt = (keys, their units)``):
+        :func:`gravturn.sensitivity`'s one-call path.  The fields as ``__init__`` sets them,
+        set at once (a frozen dataclass's ``__init__`` sets each through
+        ``object.__setattr__``: 2 us of a 30 us call)."""
+        quantities = quantities_of(trajectory.case.environment)
+        values = np.array(_getter(quantities)(trajectory.end), dtype=float)
+        values.flags.writeable = False
+        jacobian.flags.writeable = False
+        n, k = len(quantities), len(wrt[0])
+        self = object.__new__(cls)
+        self.__dict__.update(wrt=wrt[0], key_units=wrt[1], values=values, jacobian=jacobian,
+                             trajectory=trajectory, method=how[0], tol=how[1], events=(),
+                             event_values=_empty((0, n)), event_jacobians=_empty((0, n, k)),
+                             hessian=None)
+        return self
 
     @property
     def quantities(self) -> tuple[str, ...]:
