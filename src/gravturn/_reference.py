@@ -9,7 +9,6 @@ scipy event functions built by :mod:`gravturn.events` (ground impact, speed zero
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any
 
@@ -112,20 +111,12 @@ def rail_event(etype: int, level: float, direction: float, prm: np.ndarray):
         ``f(t, y) -> float``, zero at the event, with ``terminal = True`` and ``direction``
         set.
     """
-    from .series.continuation import EV_ALTITUDE, EV_SPEED
-    cr, sr, x0, z0 = (float(prm[i]) for i in (I_RCOS, I_RSIN, I_RX, I_RZ))
-    if etype == EV_SPEED:
-        def f(t, y):
-            return math.hypot(y[2], y[3]) - level
-    elif etype == EV_ALTITUDE:  # (a boundary of the standard atmosphere's layers)
-        def f(t, y):
-            return y[1] - level
-    else:
-        def f(t, y):
-            return (y[0] - x0) * cr + (y[1] - z0) * sr - level
-    f.terminal = True
-    f.direction = direction
-    return f
+    from .events import scipy_function
+    from .series.continuation import EV_ALTITUDE, EV_RAIL_DISTANCE, EV_SPEED
+    rail = tuple(float(prm[i]) for i in (I_RCOS, I_RSIN, I_RX, I_RZ))
+    # (the altitude: a boundary of the standard atmosphere's layers)
+    etype = etype if etype in (EV_SPEED, EV_ALTITUDE) else EV_RAIL_DISTANCE
+    return scipy_function(etype, level, True, direction, rail)
 
 
 def integrate_arc(prm: np.ndarray, *, t0: float, y0: np.ndarray, t_end: float, rtol: float,

@@ -25,7 +25,6 @@ so that every method follows this convention.)  See docs/theory.md, "Events at t
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any, Iterable
 
@@ -34,13 +33,22 @@ import numpy as np
 from .errors import InputError
 from .model import EVENT_KINDS as KINDS
 from .model import Event
-from .series.continuation import (DIR_GROUND, EV_ALTITUDE, EV_PATH_ANGLE, EV_SPEED_SIGN,
-                                  EV_VERTICAL_SPEED)
+from .series.continuation import (DIR_GROUND, EV_ALTITUDE, EV_PATH_ANGLE, EV_SPEED,
+                                  EV_SPEED_SIGN, EV_VERTICAL_SPEED)
+from .series.event_functions import on_branch, value_function
 
-__all__ = ["Event", "EventRecord", "KINDS", "build", "GROUND", "SPEED_ZERO"]
+__all__ = ["Event", "EventRecord", "KINDS", "build", "GROUND", "SPEED_ZERO", "type_of"]
 
 _TYPE = {"apogee": EV_VERTICAL_SPEED, "altitude": EV_ALTITUDE,
          "vertical_speed": EV_VERTICAL_SPEED, "path_angle": EV_PATH_ANGLE}
+
+
+
+def type_of(kind: str) -> int:
+    """The event type code (``EV_*``, :mod:`gravturn.series.event_functions`) of an event
+    ``kind``."""
+    return _TYPE[kind]
+
 
 GROUND = "ground_impact"
 SPEED_ZERO = "speed_zero"
@@ -109,16 +117,17 @@ START_ZERO_ULPS = 64.0
 
 
 def value(e: Event, y) -> tuple[float, float]:
-    """The event function of ``e`` at the physical state ``y = (x, z, u, w)`` (the functions of
-    :func:`scipy_functions`) and the size of its terms (its rounding scale)."""
+    """The event function of ``e`` at the physical state ``y = (x, z, u, w)`` (the one
+    definition, :data:`gravturn.series.event_functions.FUNCTIONS`, as :func:`scipy_functions`
+    evaluates it) and the size of its terms (its rounding scale)."""
     lv = e.level
+    g = float(value_function(_TYPE[e.kind])(y, lv))
     if e.kind == "altitude":
-        return float(y[1] - lv), abs(float(y[1])) + abs(lv)
+        return g, abs(float(y[1])) + abs(lv)
     if e.kind in ("apogee", "vertical_speed"):
-        return float(y[3] - lv), abs(float(y[3])) + abs(lv)
+        return g, abs(float(y[3])) + abs(lv)
     # (scaled by the speed: cos and sin of the level are rounded, cos(90 deg) = 6e-17)
-    cl, sl = math.cos(lv), math.sin(lv)
-    return float(y[3] * cl - y[2] * sl), abs(float(y[2])) + abs(float(y[3]))
+    return g, abs(float(y[2])) + abs(float(y[3]))
 
 
 def holds(e: Event, y) -> bool:
@@ -140,8 +149,7 @@ def jump(user: Iterable[Event], y_a, y_b) -> list[Event]:
         d = e.sign
         if not ((d <= 0.0 and g_a > 0.0 and g_b <= 0.0) or (d >= 0.0 and g_a < 0.0 and g_b >= 0.0)):
             continue
-        if e.kind == "path_angle" and \
-                y_b[2] * math.cos(e.level) + y_b[3] * math.sin(e.level) <= 0.0:
+        if not on_branch(_TYPE[e.kind], y_b, e.level):
             continue
         out.append(e)
     return out
@@ -149,36 +157,26 @@ def jump(user: Iterable[Event], y_a, y_b) -> list[Event]:
 
 def scipy_functions(user: Iterable[Event], v_min: float) -> list:
     """Event functions for scipy's solve_ivp, in the order of :func:`build` (series=False)
-    followed by the speed-zero guard."""
-    fns = []
-
-    def ground(t, y):
-        return y[1]
-    ground.terminal = True
-    ground.direction = -1.0
-    fns.append(ground)
+    followed by the speed-zero guard: the one definition's
+    (:func:`gravturn.series.event_functions.value_function`)."""
+    fns = [scipy_function(EV_ALTITUDE, 0.0, True, -1.0)]  # the ground
     for e in user:
-        lv = e.level
-        if e.kind == "altitude":
-            def f(t, y, lv=lv):
-                return y[1] - lv
-        elif e.kind in ("apogee", "vertical_speed"):
-            def f(t, y, lv=lv):
-                return y[3] - lv
-        else:
-            cl, sl = math.cos(lv), math.sin(lv)
-
-            def f(t, y, cl=cl, sl=sl):
-                return y[3] * cl - y[2] * sl
         # a path-angle function also vanishes at level + 180 deg: scipy must not stop there;
-        # the caller filters the roots and applies terminality
-        f.terminal = e.terminal and e.kind != "path_angle"
-        f.direction = e.sign
-        fns.append(f)
-
-    def speed_zero(t, y):
-        return math.hypot(y[2], y[3]) - v_min
-    speed_zero.terminal = True
-    speed_zero.direction = -1.0
-    fns.append(speed_zero)
+        # the caller filters the roots (on_branch) and applies terminality
+        fns.append(scipy_function(_TYPE[e.kind], e.level, e.terminal and e.kind != "path_angle",
+                                  e.sign))
+    fns.append(scipy_function(EV_SPEED, v_min, True, -1.0))
     return fns
+
+
+def scipy_function(etype: int, lv: float, terminal: bool, direction: float,
+                   rail: tuple = (0.0, 0.0, 0.0, 0.0)):
+    """The scipy event function ``f(t, y)`` of type ``etype`` at level ``lv`` (the rail's
+    ``(rcos, rsin, rx, rz)`` for a distance along it), with ``terminal`` and ``direction``."""
+    fn = value_function(etype)
+
+    def f(t, y):
+        return fn(y, lv, *rail)
+    f.terminal = terminal
+    f.direction = direction
+    return f

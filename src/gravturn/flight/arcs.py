@@ -5,7 +5,6 @@ an :class:`Arc`, how to fly it the flight's :class:`Integration`."""
 from __future__ import annotations
 
 import dataclasses
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -15,6 +14,7 @@ from .._reference import MIN_RTOL
 from ..dynamics import I_ATM, I_C
 from .layers import LAYER_EVENTS, arc_event_table, layer_stops, start_layer
 from ..series import continuation as cont
+from ..series.event_functions import on_branch
 from ..series import variables as var
 from ..series import warmup
 from ..trajectory import Status
@@ -253,10 +253,9 @@ def _scipy_records(res, how: Integration, arc: Arc, held: list, names_extra: lis
                     continue  # zero at the start: it holds there (no crossing)
                 if rail and e.kind == "path_angle":
                     continue  # the path angle on a rail is the rail's (as in the series)
-                if e.kind == "path_angle":
-                    yy = res.sol(te)
-                    if yy[2] * math.cos(e.level) + yy[3] * math.sin(e.level) <= 0.0:
-                        continue
+                if e.kind == "path_angle" and not on_branch(ev.type_of(e.kind), res.sol(te),
+                                                            e.level):
+                    continue
                 name, term = e.name, e.terminal
             elif j == n_user + 1:
                 name, term = ev.SPEED_ZERO, True

@@ -7,7 +7,8 @@ along ``p`` (the implicit function theorem) gives ``g_y . (S + f dt_e/dp) = 0``,
 at the fixed time ``t_e`` and ``f`` the right-hand side there: so
 ``dt_e/dp = -(g_y . S)/(g_y . f)`` and ``dy(t_e)/dp = S + f dt_e/dp``.  The gradients:
 altitude ``z - level`` (and the ground, level 0) ``e_z``; vertical speed ``w - level`` (and
-apogee) ``e_w``; path angle ``atan2(w, u) - level`` ``(-w, u)/v^2`` in ``(u, w)``.
+apogee) ``e_w``; path angle ``w cos(level) - u sin(level)`` ``(-sin, cos)(level)`` in ``(u, w)``
+(:mod:`gravturn.series.event_functions`, the one definition, differentiated by the engine).
 """
 
 from __future__ import annotations
@@ -22,11 +23,12 @@ from ..flight.launch import Rail, Rise
 from ..simulation import check_events
 from ..model import Event
 from ..series import continuation as cont
+from ..series import event_functions
 from ..trajectory.state import on_earth
 
 __all__ = ["GROUND_ROW", "SPEED_ZERO_ROW", "LIFTOFF_NAMES", "Crossing", "EventPoint",
            "check_events", "crossing_motion", "on_surface", "crossings", "dense_state", "event_points",
-           "event_table", "gradient", "row_gradient"]
+           "event_table", "gradient", "row_function", "row_gradient"]
 
 #: The rows of the always-on events in the series event table (:func:`gravturn.events.build`);
 #: the events of the case and the caller follow, in that order.
@@ -62,29 +64,27 @@ def event_table(events: Sequence[Event], prm: np.ndarray) -> np.ndarray:
     return cont.linearize_events(evt, cont.METHOD_III, prm)
 
 
-def gradient(kind: str, y: np.ndarray) -> np.ndarray:
-    """``g_y``, the gradient in ``(x, z, u, w)`` of the function of an event of ``kind`` at the
-    state ``y`` (module docstring)."""
-    g = np.zeros(4)
-    if kind == "altitude":
-        g[1] = 1.0
-    elif kind in ("apogee", "vertical_speed"):
-        g[3] = 1.0
-    else:  # path_angle: atan2(w, u) - level
-        u, w = float(y[2]), float(y[3])
-        v2 = u * u + w * w
-        g[2], g[3] = -w / v2, u / v2
-    return g
+def gradient(kind: str, y: np.ndarray, level: float = 0.0) -> np.ndarray:
+    """``g_y``, the gradient in ``(x, z, u, w)`` of the function of an event of ``kind`` and
+    ``level`` at the state ``y`` (module docstring)."""
+    return event_functions.gradient(ev.type_of(kind), y, level)
+
+
+def row_function(events: Sequence[Event], row: int) -> tuple[int, float]:
+    """``(type, level)`` of the event of table row ``row``: the ground's, or ``events[row -
+    2]``'s."""
+    if row == GROUND_ROW:
+        return cont.EV_ALTITUDE, 0.0
+    if row < _USER_ROW:
+        raise IntegrationError("the flight reached zero speed: no derivatives there")
+    e = events[row - _USER_ROW]
+    return ev.type_of(e.kind), e.level
 
 
 def row_gradient(events: Sequence[Event], row: int, y: np.ndarray) -> np.ndarray:
-    """:func:`gradient` of the event of table row ``row`` (the ground's, or ``events[row -
-    2]``'s) at ``y``."""
-    if row == GROUND_ROW:
-        return gradient("altitude", y)
-    if row < _USER_ROW:
-        raise IntegrationError("the flight reached zero speed: no derivatives there")
-    return gradient(events[row - _USER_ROW].kind, y)
+    """:func:`gradient` of the event of table row ``row`` (:func:`row_function`) at ``y``."""
+    etype, level = row_function(events, row)
+    return event_functions.gradient(etype, y, level)
 
 
 def on_surface(grad: np.ndarray | None, dy: np.ndarray) -> np.ndarray:

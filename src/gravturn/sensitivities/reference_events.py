@@ -12,12 +12,12 @@ from 2 on), which :func:`.multiarc.compose_arcs` composes as method III's.
 
 from __future__ import annotations
 
-import math
 from typing import Any, Sequence
 
 import numpy as np
 
 from .. import events as ev
+from ..series.event_functions import on_branch
 from .event_sensitivity import GROUND_ROW, SPEED_ZERO_ROW
 
 __all__ = ["scipy_events", "event_crossings"]
@@ -64,9 +64,7 @@ def _kept(e: Any, s: float, Z: np.ndarray, held: bool, start: tuple[float, float
     where it holds at the start, a path angle on its branch."""
     if s == start[0] or (held and s <= start[1]):
         return False
-    if e.kind == "path_angle":
-        return bool(Z[2] * math.cos(e.level) + Z[3] * math.sin(e.level) > 0.0)
-    return True
+    return on_branch(ev.type_of(e.kind), Z, e.level)
 
 
 def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: float,

@@ -38,7 +38,8 @@ from ..series.kernels import (coefficients_by, second_variational_kernel_address
 from ..layout import I_C, I_MU, I_OM, I_RAD
 from ..series.formulations import FORMULATIONS, ROUND
 from .endpoint import end_row, end_rows, key_matrix, on_ground, variational_of
-from .event_sensitivity import GROUND_ROW, event_table, row_gradient
+from ..series import event_functions
+from .event_sensitivity import GROUND_ROW, event_table, row_function, row_gradient
 from .keys import KeyChain
 from .orbit_rows import EARTH_PARAMS, orbit_block2, speed_angle_second, with_orbit
 
@@ -282,18 +283,13 @@ def ground_motion(fixed: tuple, f: np.ndarray, f2: np.ndarray) -> tuple:
 
 def event_function(events: Sequence[Event], row: int, y: np.ndarray) -> tuple:
     """``(g_y, g_yy)``: the gradient and the Hessian in ``(x, z, u, w)`` of the function of
-    the event of table row ``row`` (:func:`~.event_sensitivity.row_gradient`) at ``y``: an
-    altitude's ``z - level`` and a vertical speed's ``w - level`` are linear (``g_yy = 0``);
-    the path angle's ``atan2(w, u) - level`` has ``g_uu = 2uw/v^4 = -g_ww``, ``g_uw = (w^2 -
-    u^2)/v^4``."""
-    grad = row_gradient(events, row, y)
-    curv = np.zeros((4, 4))
-    if np.count_nonzero(grad) > 1:  # the path angle
-        u, w = float(y[2]), float(y[3])
-        v4 = (u * u + w * w) ** 2
-        curv[2, 2], curv[3, 3] = 2.0 * u * w / v4, -2.0 * u * w / v4
-        curv[2, 3] = curv[3, 2] = (w * w - u * u) / v4
-    return grad, curv
+    the event of table row ``row`` (:func:`~.event_sensitivity.row_function`) at ``y``, by
+    the engine's differentiation of the one definition
+    (:data:`gravturn.series.event_functions.FUNCTIONS`): the altitude's, the vertical speed's
+    and the path angle's (``w cos(level) - u sin(level)``) are linear (``g_yy = 0``).  (Any
+    function with the same zeros gives the same event-time derivatives.)"""
+    etype, level = row_function(events, row)
+    return event_functions.gradient(etype, y, level), event_functions.hessian(etype, y, level)
 
 
 def event_motion(function: tuple, fixed: tuple, rates: tuple) -> tuple:

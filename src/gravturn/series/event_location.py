@@ -14,6 +14,8 @@ from ..layout import (DIR_GROUND, E_A0, E_A1, E_A2, E_A3, E_AW, E_C, E_DIR, E_LE
                       EV_SPEED, EV_SPEED_SIGN, EV_VERTICAL_SPEED, I_ELL, I_RCOS, I_RSIN, I_RX, I_RZ,
                       I_VSTAR, I_Z0)
 from .arithmetic import horner
+from .event_functions import linear_form
+from .job import METHOD_III, RAIL
 
 __all__ = ["EV_ALTITUDE", "EV_VERTICAL_SPEED", "EV_PATH_ANGLE", "EV_SPEED_SIGN", "EV_SPEED",
            "EV_RAIL_DISTANCE", "E_TYPE", "E_LEVEL", "E_DIR", "E_TERM", "E_A0", "E_A1", "E_A2",
@@ -28,35 +30,37 @@ START_ZERO_ULPS = 64.0
 
 def linearize_events(table: np.ndarray, method: int, prm: np.ndarray) -> np.ndarray:
     """Extend an event table (type, level, direction, terminal) with the linear form of each
-    event in ``method``'s variables (see :data:`E_POLY`); events without one are sampled."""
+    event in ``method``'s variables (see :data:`E_POLY`); events without one are sampled.
+
+    In the physical variables (method III, the rail, the start from rest) the form is the
+    affine event function's own (:func:`~.event_functions.linear_form` of the one
+    definition, :data:`~.event_functions.FUNCTIONS`; on the rail
+    :data:`~.event_functions.ON_RAIL`); in methods I and II, whose state holds eta or xi and
+    their derivatives, a function of the same sign written in those variables; the speed's
+    sign is the speed series' (the workspace's row 2)."""
     n = table.shape[0]
     out = np.zeros((n, EV_COLUMNS))
     out[:, :4] = table[:, :4]
+    rail = (prm[I_RCOS], prm[I_RSIN], prm[I_RX], prm[I_RZ])
     for e in range(n):
         t, lv = int(table[e, 0]), table[e, 1]
         a = out[e, E_A0:E_C + 1]  # a0..a3, aw, c (a view)
         poly = True
         if t == EV_SPEED_SIGN:
             a[4] = 1.0
-        elif t == EV_ALTITUDE:
-            if method >= 3:
-                a[1], a[5] = 1.0, -lv
-            elif method == 1:
+        elif method >= METHOD_III or t == EV_RAIL_DISTANCE:
+            form = linear_form(t, lv, rail, on_rail=method == RAIL)
+            if form is None:
+                poly = False
+            else:
+                a[:4], a[5] = form[:4], form[4]
+        elif t == EV_ALTITUDE:  # eta = exp((z - z0)/ell) (method I), xi its inverse (II)
+            if method == 1:
                 a[1], a[5] = 1.0, -math.exp((lv - prm[I_Z0]) / prm[I_ELL])
             else:
                 a[1], a[5] = -1.0, math.exp(-(lv - prm[I_Z0]) / prm[I_ELL])
-        elif t == EV_VERTICAL_SPEED:
-            if method >= 3:
-                a[3], a[5] = 1.0, -lv
-            else:  # w - level has the sign of y1' - (level/v*) y1 (y1 = eta or xi > 0)
-                a[3], a[1] = 1.0, -lv / prm[I_VSTAR]
-        elif t == EV_RAIL_DISTANCE:
-            a[0], a[1] = prm[I_RCOS], prm[I_RSIN]
-            a[5] = -(prm[I_RCOS] * prm[I_RX] + prm[I_RSIN] * prm[I_RZ] + lv)
-        elif t == EV_SPEED and method == 4:  # on the rail the speed is the velocity along it
-            a[2], a[3], a[5] = prm[I_RCOS], prm[I_RSIN], -lv
-        elif t == EV_PATH_ANGLE and method >= 3:
-            a[2], a[3] = -math.sin(lv), math.cos(lv)
+        elif t == EV_VERTICAL_SPEED:  # w - level has the sign of y1' - (level/v*) y1 (y1 > 0)
+            a[3], a[1] = 1.0, -lv / prm[I_VSTAR]
         else:
             poly = False
         out[e, E_POLY] = 1.0 if poly else 0.0

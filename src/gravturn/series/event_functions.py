@@ -1,0 +1,161 @@
+"""The event functions, written once: each event type's function of the physical state
+``(x, z, u, w)``, zero at the event, as an expression of the equation engine
+(:mod:`gravturn.engine.expr`) in the state, the event's ``level`` and, for a launch rail,
+its direction and foot ``rcos, rsin, rx, rz`` (:func:`gravturn.flight.launch.rail_prm`).
+
+Everything else that needs an event's meaning is made from these definitions:
+
+- :func:`value_function`: the value as a Python function of the state (the numeric
+  reference's event functions for scipy's DOP853, :func:`gravturn.events.scipy_functions`,
+  :func:`gravturn._reference.rail_event`, and :func:`gravturn.events.value`), generated from
+  the expression;
+- :func:`gradient` and :func:`hessian`: its derivatives in the state, by the engine's
+  differentiation (the event times' first and second derivatives,
+  :mod:`gravturn.sensitivities`);
+- :func:`linear_form`: the coefficients of an affine function, the event polynomial of the
+  series step loops in method III's physical variables and on the rail
+  (:func:`~.event_location.linearize_events`);
+- :func:`on_branch`: the path angle's function also vanishes at ``level + 180 deg``; the
+  event is the zero where the velocity points along ``level``.
+
+The compiled step loops evaluate the events in each method's own variables
+(:func:`~.event_location.event_value`; methods I and II carry eta or xi and their
+derivatives, not z and w): that form is checked against these definitions at random states
+for every type and method (tests/test_event_functions.py).
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+
+from ..engine.derivatives import jacobian
+from ..engine.expr import Expr, cos, params, sin, sqrt, state, walk
+from ..layout import EV_ALTITUDE, EV_PATH_ANGLE, EV_RAIL_DISTANCE, EV_SPEED, EV_VERTICAL_SPEED
+
+__all__ = ["FUNCTIONS", "ON_RAIL", "BRANCH", "NO_RAIL", "value_function", "gradient",
+           "hessian", "linear_form", "on_branch", "python_source"]
+
+_STATE = state("x z u w")
+x, z, u, w = _STATE
+level, rcos, rsin, rx, rz = params("level rcos rsin rx rz")
+
+#: The function of each event type (its zero is the event): an altitude ``z = level`` (m,
+#: the ground at 0, a layer boundary of the standard atmosphere), a vertical speed ``w =
+#: level`` (m/s; an apogee at 0), a path angle ``gamma = level`` (rad: ``v sin(gamma -
+#: level)``, positive above it), a speed ``|v| = level`` (m/s: the speed-zero guard, a
+#: release or kick speed) and the distance along a rail from its foot.
+FUNCTIONS: dict[int, Expr] = {
+    EV_ALTITUDE: z - level,
+    EV_VERTICAL_SPEED: w - level,
+    EV_PATH_ANGLE: w * cos(level) - u * sin(level),
+    EV_SPEED: sqrt(u * u + w * w) - level,
+    EV_RAIL_DISTANCE: (x - rx) * rcos + (z - rz) * rsin - level,
+}
+
+#: On a rail the velocity is along the rail: the speed is its component there (affine, an
+#: event polynomial), where the free flight's is the norm.
+ON_RAIL: dict[int, Expr] = {**FUNCTIONS, EV_SPEED: u * rcos + w * rsin - level}
+
+#: Where a function has a second zero that is not the event: the event's zero is where this
+#: is positive (the path angle: the velocity along ``level``, not against it).
+BRANCH: dict[int, Expr] = {EV_PATH_ANGLE: u * cos(level) + w * sin(level)}
+
+#: The rail parameters of an event off a rail.
+NO_RAIL = (0.0, 0.0, 0.0, 0.0)
+
+_ARGS = "y, level, rcos=0.0, rsin=0.0, rx=0.0, rz=0.0"
+
+
+def python_source(e: Expr) -> str:
+    """``e`` as a Python expression in ``y[0..3]`` (x, z, u, w), the parameters by name and
+    ``_m`` (the math module)."""
+    if e.op == "var":
+        return f"y[{'xzuw'.index(e.args[0])}]"
+    if e.op == "param":
+        return e.args[0]
+    if e.op == "const":
+        return repr(float(e.args[0]))
+    a = [python_source(v) if isinstance(v, Expr) else repr(v) for v in e.args]
+    infix = {"add": "+", "sub": "-", "mul": "*", "div": "/", "pow": "**"}
+    if e.op in infix:
+        return f"({a[0]} {infix[e.op]} {a[1]})"
+    if e.op == "neg":
+        return f"(-{a[0]})"
+    if e.op in ("exp", "log", "sqrt", "sin", "cos"):
+        return f"_m.{e.op}({a[0]})"
+    raise ValueError(f"no Python form of the operation {e.op!r} of an event function")
+
+
+def _compiled(e: Expr):
+    return eval(f"lambda {_ARGS}: {python_source(e)}", {"_m": math})  # noqa: S307
+
+
+def _table(rail: bool) -> dict[int, Expr]:
+    return ON_RAIL if rail else FUNCTIONS
+
+
+@functools.lru_cache(maxsize=None)
+def value_function(etype: int, rail: bool = False):
+    """The function of event type ``etype`` (on a rail: :data:`ON_RAIL`'s) as a Python
+    function ``f(y, level, rcos=0, rsin=0, rx=0, rz=0)`` of the physical state ``y = (x, z,
+    u, w)``, generated from :data:`FUNCTIONS`."""
+    return _compiled(_table(rail)[etype])
+
+
+@functools.lru_cache(maxsize=None)
+def _derivatives(etype: int, rail: bool):
+    f = _table(rail)[etype]
+    g = jacobian([f], _STATE)[0]
+    H = jacobian(g, _STATE)
+    return tuple(_compiled(e) for e in g), tuple(tuple(_compiled(e) for e in row) for row in H)
+
+
+def gradient(etype: int, y, lv: float, rail: tuple = NO_RAIL, on_rail: bool = False
+             ) -> np.ndarray:
+    """``g_y``: the gradient in ``(x, z, u, w)`` of the function of ``etype`` at ``y``
+    (level ``lv``, the rail's ``(rcos, rsin, rx, rz)``)."""
+    return np.array([f(y, lv, *rail) for f in _derivatives(etype, on_rail)[0]], dtype=float)
+
+
+def hessian(etype: int, y, lv: float, rail: tuple = NO_RAIL, on_rail: bool = False
+            ) -> np.ndarray:
+    """``g_yy``: the Hessian in ``(x, z, u, w)`` of the function of ``etype`` at ``y``."""
+    return np.array([[f(y, lv, *rail) for f in row] for row in _derivatives(etype, on_rail)[1]],
+                    dtype=float)
+
+
+def linear_form(etype: int, lv: float, rail: tuple = NO_RAIL, on_rail: bool = False):
+    """``(a_x, a_z, a_u, a_w, c)`` with ``g = a . (x, z, u, w) + c`` where the function of
+    ``etype`` is affine in the state (its gradient holds no state variable), else None."""
+    parts = _affine(etype, on_rail)
+    if parts is None:
+        return None
+    return tuple(g(_ORIGIN, lv, *rail) for g in parts[0]) + (parts[1](_ORIGIN, lv, *rail),)
+
+
+_ORIGIN = (0.0, 0.0, 0.0, 0.0)
+
+
+@functools.lru_cache(maxsize=None)
+def _affine(etype: int, on_rail: bool):
+    """``(the gradient's functions, the function)`` of an affine event function, else None."""
+    f = _table(on_rail)[etype]
+    g = jacobian([f], _STATE)[0]
+    if any(n.op == "var" for n in walk(g)):
+        return None
+    return tuple(_compiled(e) for e in g), _compiled(f)
+
+
+def on_branch(etype: int, y, lv: float) -> bool:
+    """True where a zero of the function of ``etype`` at ``y`` is the event (:data:`BRANCH`;
+    every zero of a function without a second one)."""
+    b = BRANCH.get(etype)
+    return True if b is None else _branch(etype)(y, lv) > 0.0
+
+
+@functools.lru_cache(maxsize=None)
+def _branch(etype: int):
+    return _compiled(BRANCH[etype])
