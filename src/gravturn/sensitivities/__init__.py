@@ -45,6 +45,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..errors import InputError, IntegrationError
+from ..layout import I_MU
 from ..memo import memo_of
 from ..methods import METHODS
 from ..model import Case
@@ -251,8 +252,8 @@ def _lean(case: Case, tol: float, keys: tuple, names: tuple) -> SensitivityResul
         how = status.value if status is not None else "neither burn-out nor the ground"
         raise IntegrationError(f"the flight ended otherwise ({how}): no derivatives of its "
                                f"end", traj)
-    y = np.array(flown[4:8], dtype=float)
-    jac = with_orbit(rows, y, rows[1:5], run.prm, motion[1])
+    jac = with_orbit(rows, np.array(flown[4:8], dtype=float), rows[1:5], run.prm,
+                     motion[1]) if run.prm[I_MU] else rows
     if status is Status.BURNOUT:
         return SensitivityResult.at_burnout(traj, ("III", tol), (keys, units), jac)
     return _result(traj, ("III", tol), (keys, units), (jac, [EventPoint(GROUND_ROW, jac)],
