@@ -20,6 +20,7 @@ import pytest
 import atmos_truth as at
 import gravturn as gt
 from test_sensitivity_us76 import CASES
+from mixed_differences import mixed_difference
 
 
 def _value(d: dict, key: str) -> float:
@@ -51,12 +52,7 @@ def _mixed(text: str, ka: str, kb: str, rows: tuple) -> np.ndarray:
         r = at.burnout(_moved(moved, kb, _value(moved, kb) + db))
         return np.array([r[q] for q in rows])
 
-    def D(s):
-        if ka == kb:
-            return (end(s * ha, 0.0) - 2.0 * end(0.0, 0.0) + end(-s * ha, 0.0)) / (s * ha) ** 2
-        return (end(s * ha, s * hb) - end(s * ha, -s * hb) - end(-s * ha, s * hb)
-                + end(-s * ha, -s * hb)) / (4.0 * s * s * ha * hb)
-    return (4.0 * D(0.5) - D(1.0)) / 3.0
+    return mixed_difference(end, ha, hb, ka == kb)
 
 
 def _check(name: str, keys: tuple, pairs: list, rows: tuple) -> gt.SensitivityResult:

@@ -23,6 +23,7 @@ from gravturn.sweeps.points import point_case
 from refusals import assert_refused
 from test_sensitivity_liftoff import (OMEGA, QUANTITIES, RISER, ROCKET, TOWER, _case, _round,
                                      _truth)
+from mixed_differences import mixed_difference
 
 #: Relative steps of the differences where the default (2e-3 of the key's value) is not the
 #: best compromise of the truncation (O(h^4)) and the integration's noise (over h^2).
@@ -55,12 +56,7 @@ def _mixed(case: gt.Case, a: tuple, b: tuple, at: str = "end") -> np.ndarray:
             return _end(case, [ka], [va + da + db], at)
         return _end(case, [ka, kb], [va + da, vb + db], at)
 
-    def D(s):
-        if ka == kb:
-            return (end(s * ha, 0.0) - 2.0 * end(0.0, 0.0) + end(-s * ha, 0.0)) / (s * ha) ** 2
-        return (end(s * ha, s * hb) - end(s * ha, -s * hb) - end(-s * ha, s * hb)
-                + end(-s * ha, -s * hb)) / (4.0 * s * s * ha * hb)
-    return (4.0 * D(0.5) - D(1.0)) / 3.0
+    return mixed_difference(end, ha, hb, ka == kb)
 
 
 def _check(case: gt.Case, keys: dict, status=gt.Status.BURNOUT, events=(), at="end") -> float:

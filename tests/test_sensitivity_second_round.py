@@ -14,6 +14,7 @@ import gravturn as gt
 from gravturn.sweeps.points import point_case
 from test_round_earth import OMEGA, _truth
 from test_sensitivity_round import _case
+from mixed_differences import mixed_difference
 
 ROWS = ("x", "z", "speed", "gamma_deg", "speed_inertial", "gamma_inertial_deg", "apoapsis_alt",
         "periapsis_alt", "energy")
@@ -31,12 +32,7 @@ def _mixed(case: gt.Case, a: tuple, b: tuple, rel_h: float) -> np.ndarray:
         t = _truth(point_case(case, keys, vals))
         return np.array([t[q] for q in ROWS])
 
-    def D(s):
-        if ka == kb:
-            return (end(s * ha, 0.0) - 2.0 * end(0.0, 0.0) + end(-s * ha, 0.0)) / (s * ha) ** 2
-        return (end(s * ha, s * hb) - end(s * ha, -s * hb) - end(-s * ha, s * hb)
-                + end(-s * ha, -s * hb)) / (4.0 * s * s * ha * hb)
-    return (4.0 * D(0.5) - D(1.0)) / 3.0
+    return mixed_difference(end, ha, hb, ka == kb)
 
 
 @pytest.mark.parametrize("a, b", [

@@ -18,6 +18,7 @@ import pytest
 
 import gravturn as gt
 from test_sensitivity_schedules import ENV, QUANTITIES, STEP, _end, _perturbed, _value
+from mixed_differences import mixed_difference
 
 #: One stage: a flow and thrust change at 30 s, a step pitch program of alpha (2 deg at 15
 #: s, 0.5 deg at 50 s), burn-out at 30 + (25000 - 250*30)/200 = 117.5 s.
@@ -43,12 +44,7 @@ def _mixed(text: str, ka: str, kb: str) -> np.ndarray:
         moved = _perturbed(d, ka, va + da)
         return _end(_perturbed(moved, kb, _value(moved, kb) + db))
 
-    def D(s):
-        if ka == kb:
-            return (end(s * ha, 0.0) - 2.0 * end(0.0, 0.0) + end(-s * ha, 0.0)) / (s * ha) ** 2
-        return (end(s * ha, s * hb) - end(s * ha, -s * hb) - end(-s * ha, s * hb)
-                + end(-s * ha, -s * hb)) / (4.0 * s * s * ha * hb)
-    return (4.0 * D(0.5) - D(1.0)) / 3.0
+    return mixed_difference(end, ha, hb, ka == kb)
 
 
 def _check(d: dict, keys: tuple, pairs) -> gt.SensitivityResult:

@@ -32,6 +32,7 @@ from gravturn.errors import InputError
 from gravturn.sensitivities.stage_keys import point_of
 from test_round_earth import OMEGA, _truth
 from test_sensitivity_stages import COASTER, FALL, QUANTITIES, _flat, _scale
+from mixed_differences import mixed_difference
 
 ENV = dict(g=9.80665, rho0=1.2, scale_height=8000.0)
 
@@ -197,12 +198,7 @@ def _mixed(case: gt.Case, a: tuple, b: tuple, steps: dict) -> np.ndarray:
         t = _truth(point_of(case, keys, vals))
         return np.array([t[q] for q in ROWS])
 
-    def D(s):
-        if ka == kb:
-            return (end(s * ha, 0.0) - 2.0 * end(0.0, 0.0) + end(-s * ha, 0.0)) / (s * ha) ** 2
-        return (end(s * ha, s * hb) - end(s * ha, -s * hb) - end(-s * ha, s * hb)
-                + end(-s * ha, -s * hb)) / (4.0 * s * s * ha * hb)
-    return (4.0 * D(0.5) - D(1.0)) / 3.0
+    return mixed_difference(end, ha, hb, ka == kb)
 
 
 def _check_round(keys: tuple, pairs: list, steps: dict) -> None:

@@ -22,6 +22,7 @@ import test_sensitivity_second_air as air
 from refusals import assert_refused
 from test_sensitivity_second_air import FLAT_ROWS, _moved, _value
 from test_sensitivity_us76 import CASES, US76
+from mixed_differences import mixed_difference
 
 
 #: The relative step h where 1e-2 is not the best: the path angle's and the thrust's truncation errors
@@ -45,13 +46,7 @@ def _mixed(text: str, ka: str, kb: str, rows: tuple) -> np.ndarray:
         r = at.burnout(_moved(moved, kb, _value(moved, kb) + db))
         return np.array([r[q] for q in rows])
 
-    def D(s):
-        if ka == kb:
-            return (end(s * ha, 0.0) - 2.0 * end(0.0, 0.0) + end(-s * ha, 0.0)) / (s * ha) ** 2
-        return (end(s * ha, s * hb) - end(s * ha, -s * hb) - end(-s * ha, s * hb)
-                + end(-s * ha, -s * hb)) / (4.0 * s * s * ha * hb)
-    d1, d2, d4 = D(1.0), D(0.5), D(0.25)
-    return (16.0 * (4.0 * d4 - d2) / 3.0 - (4.0 * d2 - d1) / 3.0) / 15.0
+    return mixed_difference(end, ha, hb, ka == kb, levels=3)
 
 
 def _check(name: str, keys: tuple, pairs: list, rows: tuple) -> gt.SensitivityResult:
