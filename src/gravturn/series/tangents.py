@@ -31,15 +31,17 @@ __all__ = ["tangent_sweep", "lean_tangents", "sweep", "end_rows"]
 
 
 @inline_kernel
-def sweep(kernel, BLOCK, n, y0, prm, order):
-    """The body of :func:`tangent_sweep` (inlined there and in :func:`lean_tangents`)."""
+def sweep(kernel, BLOCK, n, y0, prm, order, keep=True):
+    """The body of :func:`tangent_sweep` (inlined there and in :func:`lean_tangents`);
+    ``keep`` False: the segments' coefficients are not kept (one buffer for all, the
+    returned ``TB`` its one block), only the tangents at the end."""
     nstate = y0.shape[0]
     if order < META_LAYER or prm[I_TANGENTS] <= 0.0 or \
             nstate != 4 * (1 + int(prm[int(prm[I_TANGENTS])])):
         # (the kernel writes 4 rows a column: a table of another count would write past TB)
         raise ValueError("tangent_sweep: the state's rows are not 4 per tangent column of "
                          "the parameters' tangent table (or the order is below 3)")
-    TB = np.empty((n, nstate + 1, order + 1))
+    TB = np.empty((n if keep else 1, nstate + 1, order + 1))
     W = np.empty((max(NWORK, nstate), order + 1))
     no_events = np.empty((0, EV_COLUMNS))
     y = y0.copy()
@@ -49,7 +51,7 @@ def sweep(kernel, BLOCK, n, y0, prm, order):
             y[i] = BLOCK[k, i, 0]
         if layered and prm[I_LAYER] != BLOCK[k, 4, META_LAYER]:
             set_layer(prm, no_events, int(BLOCK[k, 4, META_LAYER]))
-        C = TB[k]
+        C = TB[k if keep else 0]
         call_coefficients(kernel, BLOCK[k, 4, 0], y, order, prm, C, W)
         hs = BLOCK[k, 4, 1]
         for i in range(4, nstate):
@@ -136,7 +138,7 @@ def lean_tangents(kernels, method, ys, prm, job, ev, tangent, motion):
     st, n, B, s, x, z, u, w, EV = propagate(kernels[0], method, ys, prm, job, ev)
     prm_t, y0t = tangent
     order = int(job[J_ORDER])
-    TB, yT = sweep(kernels[1], B, n, y0t, prm_t, order)
+    _, yT = sweep(kernels[1], B, n, y0t, prm_t, order, False)
     nk = motion.shape[1]
     y = np.array([x, z, u, w])
     C = np.empty((5, order + 1))
