@@ -13,12 +13,15 @@ import pytest
 
 import gravturn as gt
 from gravturn import events as ev
-from gravturn.layout import (EV_ALTITUDE, EV_PATH_ANGLE, EV_RAIL_DISTANCE, EV_SPEED,
-                             EV_VERTICAL_SPEED)
+from gravturn import _reference
+from gravturn.layout import (E_A0, E_AW, E_C, E_POLY, EV_ALTITUDE, EV_PATH_ANGLE,
+                             EV_RAIL_DISTANCE, EV_SPEED, EV_VERTICAL_SPEED, I_RCOS, I_RSIN, I_RX,
+                             I_RZ)
 from gravturn.prepared import prepare
 from gravturn.series import event_functions as F
 from gravturn.series.event_location import accept, event_value, linearize_events
-from gravturn.series.variables import to_series
+from gravturn.series.arithmetic import horner
+from gravturn.series.variables import to_physical, to_series
 
 RAIL = (math.cos(1.2), math.sin(1.2), 3.0, -2.0)  # rcos, rsin, rx, rz
 
@@ -88,7 +91,6 @@ def test_the_event_polynomials_linear_forms(method):
                   1000)
     code = 4 if method == "rail" else run.code
     prm = run.prm.copy()
-    from gravturn.layout import I_RCOS, I_RSIN, I_RX, I_RZ
     prm[[I_RCOS, I_RSIN, I_RX, I_RZ]] = RAIL
     types = [EV_ALTITUDE, EV_VERTICAL_SPEED, EV_PATH_ANGLE, EV_SPEED, EV_RAIL_DISTANCE]
     table = np.array([[t, 0.3 if t == EV_PATH_ANGLE else 1500.0, 0.0, 0.0] for t in types])
@@ -97,10 +99,11 @@ def test_the_event_polynomials_linear_forms(method):
     for y in states(40, 7):
         to_series(code, y, prm, ys)
         for e, t in enumerate(types):
-            if lin[e, 10] == 0.0:  # no polynomial: sampled
+            assert lin[e, E_AW] == 0.0  # (the speed series' weight: the speed's sign only)
+            if lin[e, E_POLY] == 0.0:  # no polynomial: sampled
                 assert t == EV_SPEED and code != 4 or t == EV_PATH_ANGLE and code < 3
                 continue
-            g = lin[e, 4:8] @ ys + lin[e, 9]
+            g = lin[e, E_A0:E_A0 + 4] @ ys + lin[e, E_C]
             lv = table[e, 1]
             if code == 4 and t == EV_SPEED:  # on the rail: the velocity along it
                 want = y[2] * RAIL[0] + y[3] * RAIL[1] - lv
@@ -144,3 +147,48 @@ def test_the_numeric_references_event_functions_are_the_definitions():
                                                rel=1e-12, abs=1e-9)
         assert fns[4](0.0, y) == pytest.approx(math.hypot(y[2], y[3]) - 1e-3, rel=1e-14)
     assert fns[0].terminal and fns[0].direction == -1.0 and not fns[3].terminal
+
+
+@pytest.mark.parametrize("method", ["I", "II", "III"])
+def test_event_values_along_a_step_of_a_flight(method):
+    """event_value at points inside a real step (its polynomial, the method's variables) is
+    the definition's value at the state there (the same polynomial summed, turned physical)."""
+    case = gt.preset("paper-regular")
+    run = prepare(case, method, 1e-12, 1000)
+    tr = gt.simulate(case, method)
+    piece = tr.pieces[0]
+    C = np.ascontiguousarray(piece.BLOCK[3, :5])
+    W = np.zeros((8, C.shape[1]))
+    order = C.shape[1] - 1
+    hs = C[4, 1]
+    ys, y = np.empty(4), np.empty(4)
+    for frac in (0.0, 0.25, 0.5, 0.9):
+        h = frac * hs
+        for i in range(4):
+            ys[i] = horner(C[i], order, h)
+        to_physical(run.code, ys, run.prm, y)
+        for etype, lv in ((EV_ALTITUDE, 3000.0), (EV_VERTICAL_SPEED, 150.0),
+                          (EV_PATH_ANGLE, 1.1), (EV_SPEED, 400.0)):
+            g = event_value(etype, lv, run.code, C, W, order, h, run.prm)
+            assert g == pytest.approx(truth(etype, y, lv), rel=1e-9,
+                                      abs=1e-9 * (abs(lv) + np.abs(y).max()))
+
+
+def test_the_rail_distance_on_the_rail():
+    """The rail's distance along it from its foot, by the compiled form (physical variables on
+    the rail) and the numeric reference's rail stop, is the distance written out."""
+    run = prepare(gt.preset("paper-regular"), "III", 1e-12, 1000)
+    prm = run.prm.copy()
+    prm[[I_RCOS, I_RSIN, I_RX, I_RZ]] = RAIL
+    C = np.zeros((5, 2))
+    W = np.zeros((8, 2))
+    stop = _reference.rail_event(EV_RAIL_DISTANCE, 25.0, 1.0, prm)
+    speed = _reference.rail_event(EV_SPEED, 40.0, 1.0, prm)
+    for y in states(20, 11):
+        C[:4, 0] = y
+        want = truth(EV_RAIL_DISTANCE, y, 25.0)
+        assert event_value(EV_RAIL_DISTANCE, 25.0, 4, C, W, 1, 0.0, prm) == \
+            pytest.approx(want, rel=1e-12, abs=1e-9)
+        assert stop(0.0, y) == pytest.approx(want, rel=1e-12, abs=1e-9)
+        assert speed(0.0, y) == pytest.approx(math.hypot(y[2], y[3]) - 40.0, rel=1e-13)
+    assert stop.terminal and stop.direction == 1.0

@@ -248,10 +248,28 @@ def test_a_full_event_table_mid_step_grows_and_the_step_is_taken_again(method):
     assert [e.name for e in tr.events] == [e.name for e in ref.events] == \
         [f"altitude={z:g}" for z in levels]
     per_step = [sum(s.t_start < e.t <= s.t_end for e in tr.events) for s in tr.segments]
-    # the 9th, 17th and 33rd records each arrive in a step that already holds another
+    # one of the 9th, 17th and 33rd records (the table full: 8, 16, 32 rows) arrives in a step
+    # that already recorded another: the table was full in the middle of that step
     first = np.cumsum(per_step) - np.array(per_step)
-    assert any(f < k < f + n and n > 1 for k in (8, 16, 32)
-               for f, n in zip(first, per_step)), per_step
+    assert any(f < k < f + n for k in (8, 16, 32) for f, n in zip(first, per_step)), per_step
     for e, r, z in zip(tr.events, ref.events, levels):
         assert abs(e.t - r.t) <= 1e-9 * r.t
         assert abs(e.state.z - z) <= 1e-9 * z
+
+
+@pytest.mark.parametrize("method", ["III", "I", "II"])
+def test_a_terminal_event_that_finds_the_table_full(method):
+    """A terminal event after exactly 8 recorded ones (the table full when the step that ends
+    the flight appends it, stepping.keep_to_stop): the table grows, the step is taken again;
+    the records and the stop at their levels, at the numeric reference's times."""
+    case = gt.preset("paper-regular")
+    levels = [1000.0 * (q + 1) for q in range(8)]
+    events = [gt.Event(kind="altitude", value=z, direction="rising") for z in levels]
+    events.append(gt.Event(kind="altitude", value=8600.0, terminal=True, name="stop"))
+    tr = gt.simulate(case, events=events, method=method)
+    ref = gt.simulate(case, events=events, method="numeric", tol=1e-13)
+    assert tr.status is gt.Status.EVENT and ref.status is gt.Status.EVENT
+    assert [e.name for e in tr.events] == [e.name for e in ref.events] == \
+        [f"altitude={z:g}" for z in levels] + ["stop"]
+    for e, r, z in zip(tr.events, ref.events, levels + [8600.0]):
+        assert abs(e.t - r.t) <= 1e-9 * r.t and abs(e.state.z - z) <= 1e-9 * z

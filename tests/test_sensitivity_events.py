@@ -65,6 +65,12 @@ CASES = {
                            [dict(kind="altitude", value=2000.0)], "event"),
     "apogee-in-a-coast": (ARCH, ARCH_KEYS, (E(kind="apogee"), E(kind="altitude", value=3000.0),
                                             E(kind="path_angle", value=30.0)), [], "ground"),
+    # two crossings in one step (22.6-28.1 s), the later listed first: the step loop records
+    # them by their order in the table, the result lists them in time (a review found the
+    # sensitivities refusing this flight, "located other events than the plain flight")
+    "two-in-one-step": (ONE, ONE_KEYS[:6], (E(kind="altitude", value=2600.0),
+                                            E(kind="vertical_speed", value=205.0)), [],
+                        "burnout"),
     "terminal-in-stage-2": (THREE, THREE_KEYS, (E(kind="path_angle", value=30.0),),
                             [dict(kind="altitude", value=150000.0, terminal=True,
                                   name="150 km")], "event"),

@@ -92,13 +92,17 @@ if JIT_ENABLED:
     def kernel(fn):
         """Compile ``fn`` with numba (nopython, disk cache, numpy error model)."""
         # error_model="numpy": a division by zero gives inf/nan instead of raising, so the step
-        # loop can report a non-finite value with where it happened.
-        return numba.njit(cache=_CACHE, nogil=True, error_model="numpy")(fn)
+        # loop can report a non-finite value with where it happened.  _nrt=True said outright:
+        # numba compiles a kernel that does not say with the flag of its first caller, and a
+        # first caller without reference counting (counted_free_kernel) would leave it
+        # without, for every later caller.
+        return numba.njit(cache=_CACHE, nogil=True, error_model="numpy", _nrt=True)(fn)
 
     def inline_kernel(fn):
         """Like :func:`kernel`, and inlined into its callers at numba IR level (small helpers
         called in the innermost loops: series arithmetic, Horner)."""
-        return numba.njit(cache=_CACHE, nogil=True, error_model="numpy", inline="always")(fn)
+        return numba.njit(cache=_CACHE, nogil=True, error_model="numpy", inline="always",
+                          _nrt=True)(fn)
 
     def counted_free_kernel(fn):
         """Like :func:`kernel`, compiled without numba's reference counting (``_nrt=False``),

@@ -114,7 +114,9 @@ def rail_event(etype: int, level: float, direction: float, prm: np.ndarray):
     from .events import scipy_function
     from .series.continuation import EV_ALTITUDE, EV_RAIL_DISTANCE, EV_SPEED
     rail = tuple(float(prm[i]) for i in (I_RCOS, I_RSIN, I_RX, I_RZ))
-    # (the altitude: a boundary of the standard atmosphere's layers)
+    # (the altitude: a boundary of the standard atmosphere's layers; the speed: the norm of
+    # the velocity, which on the constrained rail is along it -- the series rail's
+    # along-rail speed, event_functions.ON_RAIL, while that is not negative)
     etype = etype if etype in (EV_SPEED, EV_ALTITUDE) else EV_RAIL_DISTANCE
     return scipy_function(etype, level, True, direction, rail)
 

@@ -43,7 +43,6 @@ _TYPE = {"apogee": EV_VERTICAL_SPEED, "altitude": EV_ALTITUDE,
          "vertical_speed": EV_VERTICAL_SPEED, "path_angle": EV_PATH_ANGLE}
 
 
-
 def type_of(kind: str) -> int:
     """The event type code (``EV_*``, :mod:`gravturn.series.event_functions`) of an event
     ``kind``."""

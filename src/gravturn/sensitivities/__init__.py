@@ -39,7 +39,6 @@ rise and kick too (:mod:`.reference_liftoff`).
 
 from __future__ import annotations
 
-import functools
 from typing import Any, Sequence
 
 import numpy as np
@@ -70,7 +69,7 @@ from .second_liftoff import liftoff_hessian
 from .second_rest import rest_hessian
 from .stage_keys import STAGE_KEY_UNITS, flight_chain, staged_names, unit_of
 from .orbit_rows import ORBIT_ROWS, with_orbit
-from .result import UNITS, SensitivityResult, quantities_of
+from .result import UNITS, SensitivityResult, empty_rows, quantities_of
 
 __all__ = ["sensitivity", "SensitivityResult", "covariance", "CovarianceResult", "QUANTITIES",
            "QUANTITY_UNITS", "ORBIT_ROWS", "UNITS", "KEY_UNITS", "STAGE_KEY_UNITS",
@@ -288,22 +287,12 @@ def _result(traj, how: tuple, wrt: tuple, derivatives: tuple, located: tuple
     values.flags.writeable = False
     jac.flags.writeable = False
     if not points:
-        return SensitivityResult(keys, units, values, jac, traj, *how, (),
-                                 _no_events(len(quantities), 0), _no_events(len(quantities),
-                                                                           len(keys)),
-                                 hessian=hess)
+        n = len(quantities)
+        return SensitivityResult(keys, units, values, jac, traj, *how, (), empty_rows((0, n)),
+                                 empty_rows((0, n, len(keys))), hessian=hess)
     found, ev_values, ev_jac = event_points(traj, located, points, quantities, len(keys))
     return SensitivityResult(keys, units, values, jac, traj, *how, found, ev_values, ev_jac,
                              hessian=hess)
-
-
-@functools.lru_cache(maxsize=64)
-def _no_events(nq: int, nk: int) -> np.ndarray:
-    """The read-only empty array of a result without events: ``(0, nq)`` values (``nk``
-    0) or ``(0, nq, nk)`` derivatives."""
-    a = np.zeros((0, nq) if nk == 0 else (0, nq, nk))
-    a.flags.writeable = False
-    return a
 
 
 def _plain_flight(case: Case, method: str, tol: float, extra: tuple, located: tuple):

@@ -25,7 +25,8 @@ from ..series.formulations import method_iii
 from ..series.kernels import rate
 from ..series.tangents import end_rows as tangent_rows
 from .event_sensitivity import (GROUND_ROW, SPEED_ZERO_ROW, EventPoint, crossing_motion,
-                                crossings, event_table, on_surface, row_gradient)
+                                crossings, event_table, on_surface, row_gradient,
+                                row_names)
 from .keys import KeyChain
 from .tangent_flight import TangentPlan, seeds_of, split
 from .orbit_rows import EARTH_PARAMS, with_orbit
@@ -114,7 +115,7 @@ def flight_jacobians(run: PreparedRun, chains: Sequence[KeyChain], events: Seque
     grad = None if row < 0 else row_gradient(events, row, y)
     jac = point_jacobian(run.t0, run.prm, chains, (tau, y, tg.end), grad, motion)
     points = []
-    for c in crossings(tg.block, EVR):
+    for c in crossings(tg.block, EVR, row_names(events)):
         yc = c.Y[:4]
         points.append(EventPoint(c.row, point_jacobian(
             run.t0, run.prm, chains, (c.s, yc, split(c.Y[4:], len(chains))),

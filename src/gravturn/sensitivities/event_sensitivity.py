@@ -28,7 +28,7 @@ from ..trajectory.state import on_earth
 
 __all__ = ["GROUND_ROW", "SPEED_ZERO_ROW", "LIFTOFF_NAMES", "Crossing", "EventPoint",
            "check_events", "crossing_motion", "on_surface", "crossings", "dense_state", "event_points",
-           "event_table", "gradient", "row_function", "row_gradient"]
+           "event_table", "row_function", "row_gradient", "row_names"]
 
 #: The rows of the always-on events in the series event table (:func:`gravturn.events.build`);
 #: the events of the case and the caller follow, in that order.
@@ -62,12 +62,6 @@ def event_table(events: Sequence[Event], prm: np.ndarray) -> np.ndarray:
     III with the packed parameters ``prm`` (as the plain flight's arcs build it)."""
     _, _, evt = ev.build(tuple(events), series=True)
     return cont.linearize_events(evt, cont.METHOD_III, prm)
-
-
-def gradient(kind: str, y: np.ndarray, level: float = 0.0) -> np.ndarray:
-    """``g_y``, the gradient in ``(x, z, u, w)`` of the function of an event of ``kind`` and
-    ``level`` at the state ``y`` (module docstring)."""
-    return event_functions.gradient(ev.type_of(kind), y, level)
 
 
 def row_function(events: Sequence[Event], row: int) -> tuple[int, float]:
@@ -121,10 +115,24 @@ def dense_state(BLOCK: np.ndarray, s: float) -> np.ndarray:
     return acc
 
 
-def crossings(BLOCK: np.ndarray, EVR: np.ndarray) -> list[Crossing]:
-    """Every event the step loop recorded (``EVR`` rows ``(event row, s)``, in time order)
-    with the augmented state there (:func:`dense_state`)."""
-    return [Crossing(int(r), float(s), dense_state(BLOCK, float(s))) for r, s in EVR]
+def crossings(BLOCK: np.ndarray, EVR: np.ndarray, names: Sequence[str] = ()
+              ) -> list[Crossing]:
+    """Every event the step loop recorded (``EVR`` rows ``(event row, s)``) with the augmented
+    state there (:func:`dense_state`), in time order, as the plain flight lists its records:
+    the step loop records the crossings of one step event by event, not in time (ties by the
+    rows' ``names``, as the plain flight sorts its records by time, then name)."""
+    direction = -1.0 if BLOCK.shape[0] and BLOCK[0, -1, 1] < 0.0 else 1.0
+    order = sorted(range(EVR.shape[0]), key=lambda q: (
+        direction * float(EVR[q, 1]), names[int(EVR[q, 0])] if int(EVR[q, 0]) < len(names)
+        else ""))
+    return [Crossing(int(EVR[q, 0]), float(EVR[q, 1]), dense_state(BLOCK, float(EVR[q, 1])))
+            for q in order]
+
+
+def row_names(events: Sequence[Event]) -> list[str]:
+    """The names of the event table's rows (:func:`event_table`): the ground, the speed
+    zero, ``events``, the lift-off's."""
+    return [ev.GROUND, ev.SPEED_ZERO] + [e.name for e in events] + list(LIFTOFF_NAMES)
 
 
 def event_points(traj: Any, events: Sequence[Event], points: Sequence[EventPoint],
@@ -134,7 +142,7 @@ def event_points(traj: Any, events: Sequence[Event], points: Sequence[EventPoint
     trajectory ``traj``'s event records (as the end values; on a round earth with the orbit
     through each, :func:`gravturn.trajectory.state.on_earth`), the derivatives of the augmented
     flight's ``points`` (``n_keys`` columns); an IntegrationError where the two flights located other events."""
-    names = [ev.GROUND, ev.SPEED_ZERO] + [e.name for e in events] + list(LIFTOFF_NAMES)
+    names = row_names(events)
     located = tuple((r.name, float(r.t)) for r in traj.events)
     if [names[p.row] for p in points] != [n for n, _ in located]:
         raise IntegrationError("the flight with its sensitivities located other events than "

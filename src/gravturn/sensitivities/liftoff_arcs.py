@@ -255,7 +255,7 @@ class LiftoffArcs(LiftoffFlyer, SeriesArcs):
             return coefficients_by(kernel, s, y, self.order, at, 4)[:, 1]
         nk = tg.end.shape[1]
         points = [ArcPoint(c.row, c.s, c.Y[:4], split(c.Y[4:], nk), rail_f(c.s, c.Y[:4]))
-                  for c in crossings(tg.block, EVR) if c.row != len(names)]
+                  for c in crossings(tg.block, EVR, names) if c.row != len(names)]
         released = st == cont.EVENT and EVR.shape[0] > 0 and int(EVR[-1, 0]) == len(names)
         kicked = stop is None and st == cont.DONE and la.t0 + form.kick_time <= arc.t_b
         row = -1 if released or kicked else end_row(st, n, EVR)

@@ -40,7 +40,7 @@ from ..series import warmup
 from ..series.kernels import arc_code, arc_kernel_address, rate
 from .endpoint import end_row, end_rows
 from .event_sensitivity import (EventPoint, crossing_motion, crossings, event_table,
-                                on_surface, row_gradient)
+                                on_surface, row_gradient, row_names)
 from .orbit_rows import EARTH_PARAMS, with_orbit
 from .schedule_keys import RATE_PARAMS, VARYING_PARAMS
 from .stage_keys import PARAMS, FlightChain
@@ -161,7 +161,7 @@ class SeriesArcs:
         row = end_row(st, n, EVR)
         nk = tg.end.shape[1]
         points = [ArcPoint(c.row, c.s, c.Y[:4], split(c.Y[4:], nk))
-                  for c in crossings(tg.block, EVR)]
+                  for c in crossings(tg.block, EVR, row_names(self.events))]
         return ArcEnd(ArcPoint(row, s, y, tg.end), points)
 
     def piece(self, code: int, prm: np.ndarray, evt: np.ndarray, span: tuple,

@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import events as ev
 from ..series.event_functions import on_branch
-from .event_sensitivity import GROUND_ROW, SPEED_ZERO_ROW
+from .event_sensitivity import GROUND_ROW, SPEED_ZERO_ROW, row_names
 
 __all__ = ["scipy_events", "event_crossings"]
 
@@ -114,7 +114,8 @@ def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: fl
                 found.append((s, SPEED_ZERO_ROW, np.array(Z), True))
             elif j - n - 2 < extra and s != s0:
                 found.append((s, n + 1 - j, np.array(Z), True))
-    found.sort(key=lambda c: c[0])
+    names = row_names(events)  # (ties by name, as the plain flight sorts its records)
+    found.sort(key=lambda c: (c[0], names[c[1]] if 0 <= c[1] < len(names) else ""))
     out = []
     for s, row, Z, terminal in found:
         out.append((row, s, Z, terminal))

@@ -17,7 +17,7 @@ from ..trajectory.state import ORBIT_QUANTITIES
 from .endpoint import QUANTITIES, QUANTITY_UNITS
 from .orbit_rows import ORBIT_ROWS, orbit_warnings
 
-__all__ = ["SensitivityResult", "derivative_unit", "quantities_of", "UNITS"]
+__all__ = ["SensitivityResult", "derivative_unit", "quantities_of", "empty_rows", "UNITS"]
 
 #: The unit of every quantity a result can have: :data:`~.endpoint.QUANTITY_UNITS` and, on a
 #: round earth, those of the orbit (:data:`gravturn.trajectory.ORBIT_QUANTITIES`).
@@ -48,7 +48,7 @@ def _getter(quantities: tuple[str, ...]):
 
 
 @functools.lru_cache(maxsize=64)
-def _empty(shape: tuple[int, ...]) -> np.ndarray:
+def empty_rows(shape: tuple[int, ...]) -> np.ndarray:
     """A read-only empty array of ``shape`` (the event rows of a result without events)."""
     a = np.zeros(shape)
     a.flags.writeable = False
@@ -130,7 +130,8 @@ class SensitivityResult:
         self = object.__new__(cls)
         self.__dict__.update(wrt=wrt[0], key_units=wrt[1], values=values, jacobian=jacobian,
                              trajectory=trajectory, method=how[0], tol=how[1], events=(),
-                             event_values=_empty((0, n)), event_jacobians=_empty((0, n, k)),
+                             event_values=empty_rows((0, n)),
+                             event_jacobians=empty_rows((0, n, k)),
                              hessian=None)
         return self
 

@@ -93,21 +93,23 @@ def _compiled(e: Expr):
     return eval(f"lambda {_ARGS}: {python_source(e)}", {"_m": math})  # noqa: S307
 
 
-def _table(rail: bool) -> dict[int, Expr]:
-    return ON_RAIL if rail else FUNCTIONS
+def _table(on_rail: bool) -> dict[int, Expr]:
+    return ON_RAIL if on_rail else FUNCTIONS
 
 
 @functools.lru_cache(maxsize=None)
-def value_function(etype: int, rail: bool = False):
-    """The function of event type ``etype`` (on a rail: :data:`ON_RAIL`'s) as a Python
+def value_function(etype: int, on_rail: bool = False):
+    """The function of event type ``etype`` (``on_rail``: :data:`ON_RAIL`'s) as a Python
     function ``f(y, level, rcos=0, rsin=0, rx=0, rz=0)`` of the physical state ``y = (x, z,
     u, w)``, generated from :data:`FUNCTIONS`."""
-    return _compiled(_table(rail)[etype])
+    if type(on_rail) is not bool:
+        raise TypeError("on_rail is a flag (the rail's parameters go to the function made)")
+    return _compiled(_table(on_rail)[etype])
 
 
 @functools.lru_cache(maxsize=None)
-def _derivatives(etype: int, rail: bool):
-    f = _table(rail)[etype]
+def _derivatives(etype: int, on_rail: bool):
+    f = _table(on_rail)[etype]
     g = jacobian([f], _STATE)[0]
     H = jacobian(g, _STATE)
     return tuple(_compiled(e) for e in g), tuple(tuple(_compiled(e) for e in row) for row in H)
