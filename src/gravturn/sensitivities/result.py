@@ -118,10 +118,25 @@ class SensitivityResult:
     def at_burnout(cls, trajectory: Trajectory, how: tuple, wrt: tuple,
                    jacobian: np.ndarray) -> "SensitivityResult":
         """The result of a flight that ends at burn-out without located events (no event
-        rows, no Hessian; ``how = (method, tol)``, ``wrt = (keys, their units)``):
-        :func:`gravturn.sensitivity`'s one-call path.  The fields as ``__init__`` sets them,
-        set at once (a frozen dataclass's ``__init__`` sets each through
-        ``object.__setattr__``: 2 us of a 30 us call)."""
+        rows, no Hessian): :func:`gravturn.sensitivity`'s one-call path, which users do not
+        call.  The fields as ``__init__`` sets them, set at once (a frozen dataclass's
+        ``__init__`` sets each through ``object.__setattr__``: 2 us of a 30 us call).
+
+        Parameters
+        ----------
+        trajectory : Trajectory
+            The plain flight, ended at burn-out.
+        how : tuple
+            ``(method, tol)``.
+        wrt : tuple
+            ``(keys, their units)``.
+        jacobian : ndarray, shape (n, len(keys))
+            The end's derivatives (made read-only here).
+
+        Returns
+        -------
+        SensitivityResult
+        """
         quantities = quantities_of(trajectory.case.environment)
         values = np.array(_getter(quantities)(trajectory.end), dtype=float)
         values.flags.writeable = False

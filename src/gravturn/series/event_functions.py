@@ -99,9 +99,21 @@ def _table(on_rail: bool) -> dict[int, Expr]:
 
 @functools.lru_cache(maxsize=None)
 def value_function(etype: int, on_rail: bool = False):
-    """The function of event type ``etype`` (``on_rail``: :data:`ON_RAIL`'s) as a Python
-    function ``f(y, level, rcos=0, rsin=0, rx=0, rz=0)`` of the physical state ``y = (x, z,
-    u, w)``, generated from :data:`FUNCTIONS`."""
+    """The function of event type ``etype`` as a Python function of the physical state,
+    generated from :data:`FUNCTIONS`.
+
+    Parameters
+    ----------
+    etype : int
+        An event type of :data:`FUNCTIONS` (``EV_*`` of :mod:`gravturn.layout`).
+    on_rail : bool
+        :data:`ON_RAIL`'s function (the speed along a rail).
+
+    Returns
+    -------
+    callable
+        ``f(y, level, rcos=0, rsin=0, rx=0, rz=0)``: its value at ``y = (x, z, u, w)``.
+    """
     if type(on_rail) is not bool:
         raise TypeError("on_rail is a flag (the rail's parameters go to the function made)")
     return _compiled(_table(on_rail)[etype])
@@ -117,21 +129,56 @@ def _derivatives(etype: int, on_rail: bool):
 
 def gradient(etype: int, y, lv: float, rail: tuple = NO_RAIL, on_rail: bool = False
              ) -> np.ndarray:
-    """``g_y``: the gradient in ``(x, z, u, w)`` of the function of ``etype`` at ``y``
-    (level ``lv``, the rail's ``(rcos, rsin, rx, rz)``)."""
+    """``g_y``: the gradient in ``(x, z, u, w)`` of the function of ``etype`` at ``y``.
+
+    Parameters
+    ----------
+    etype : int
+        An event type of :data:`FUNCTIONS`.
+    y : sequence of float
+        The physical state ``(x, z, u, w)``.
+    lv : float
+        The event's level.
+    rail : tuple of float
+        The rail's ``(rcos, rsin, rx, rz)`` (a distance along it).
+    on_rail : bool
+        :data:`ON_RAIL`'s function.
+
+    Returns
+    -------
+    ndarray, shape (4,)
+    """
     return np.array([f(y, lv, *rail) for f in _derivatives(etype, on_rail)[0]], dtype=float)
 
 
 def hessian(etype: int, y, lv: float, rail: tuple = NO_RAIL, on_rail: bool = False
             ) -> np.ndarray:
-    """``g_yy``: the Hessian in ``(x, z, u, w)`` of the function of ``etype`` at ``y``."""
+    """``g_yy``: the Hessian in ``(x, z, u, w)`` of the function of ``etype`` at ``y``
+    (the arguments as :func:`gradient`'s).
+
+    Returns
+    -------
+    ndarray, shape (4, 4)
+    """
     return np.array([[f(y, lv, *rail) for f in row] for row in _derivatives(etype, on_rail)[1]],
                     dtype=float)
 
 
 def linear_form(etype: int, lv: float, rail: tuple = NO_RAIL, on_rail: bool = False):
-    """``(a_x, a_z, a_u, a_w, c)`` with ``g = a . (x, z, u, w) + c`` where the function of
-    ``etype`` is affine in the state (its gradient holds no state variable), else None."""
+    """The coefficients of the function of ``etype`` where it is affine in the state (its
+    gradient holds no state variable).
+
+    Parameters
+    ----------
+    etype, lv, rail, on_rail
+        As for :func:`gradient`.
+
+    Returns
+    -------
+    tuple of float or None
+        ``(a_x, a_z, a_u, a_w, c)`` with ``g = a . (x, z, u, w) + c``; None where the
+        function is not affine (the speed off a rail).
+    """
     parts = _affine(etype, on_rail)
     if parts is None:
         return None
