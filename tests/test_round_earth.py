@@ -67,6 +67,10 @@ def test_round_earth_case_keys_round_trip():
 @pytest.mark.parametrize("table,field,allowed", [
     ({"earth": "round", "g": 9.81}, "environment.g", 'no g with environment.earth = "round"'),
     ({"rotation_rate": 1e-4}, "environment.rotation_rate", 'earth = "round" only'),
+    # (no effect on a flat earth: refused, not ignored; a fuzzed case file with mu = 1 on a
+    # flat earth came back from dumps_toml with the default mu)
+    ({"mu": 1.0}, "environment.mu", 'a mu with environment.earth = "round" only'),
+    ({"radius": 6.4e6}, "environment.radius", 'a radius with environment.earth = "round" only'),
     ({"earth": "sphere"}, "environment.earth", '"flat" or "round"'),
     ({"earth": "round", "mu": -1.0}, "environment.mu", "0 < mu <= 1e+21 (m^3/s^2)"),
     ({"earth": "round", "radius": 0.0}, "environment.radius", "1 <= radius <= 1e+09 (m)"),

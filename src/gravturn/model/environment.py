@@ -43,9 +43,11 @@ class Environment:
         The paper's flat earth (default), or a spherical earth whose gravity is ``mu / r^2``
         towards its centre (docs/theory.md, "Round and rotating earth").
     mu : float
-        Gravitational parameter of the round earth, m^3/s^2.
+        Gravitational parameter of the round earth, m^3/s^2 (refused on a flat earth if not
+        the default).
     radius : float
-        Radius of the round earth, m (the altitude ``z`` is counted from it).
+        Radius of the round earth, m (the altitude ``z`` is counted from it; refused on a flat
+        earth if not the default).
     rotation_rate : float
         Rotation rate of the round earth, rad/s (0 on a flat earth): the motion is in the
         equatorial plane, a positive rate moves the surface downrange (an eastward launch);
@@ -92,6 +94,12 @@ class Environment:
             raise InputError("environment.rotation_rate", self.rotation_rate,
                              'a rotation_rate with environment.earth = "round" only (0 on a '
                              'flat earth)')
+        for name, default in (("mu", MU_EARTH), ("radius", RADIUS_EARTH)):
+            if self.earth == "flat" and getattr(self, name) != default:
+                # (no effect on the flat earth: refused as a rotation_rate is, not ignored)
+                raise InputError(f"environment.{name}", getattr(self, name),
+                                 f'a {name} with environment.earth = "round" only',
+                                 "the flat earth's gravity is g")
 
     @property
     def round(self) -> bool:
