@@ -53,8 +53,8 @@ from .multiarc import (RATE_ROWS, ArcEnd, ArcPoint, ArcStart, SeriesArcs, arc_se
 from .stage_keys import flight_chain, staged_names, unit_of
 from .tangent_flight import split
 
-__all__ = ["LiftoffFlyer", "LiftoffArcs", "liftoff_jacobian", "release_motion", "kick_map",
-           "stop_row"]
+__all__ = ["LiftoffFlyer", "LiftoffArcs", "liftoff_jacobian", "refuse_ramping", "release_motion",
+           "kick_map", "stop_row"]
 
 _DEG = math.pi / 180.0
 _UNITS = {**LAUNCH_UNITS, **LIFTOFF_UNITS}
@@ -162,14 +162,7 @@ class LiftoffFlyer:
     def __call__(self, k: int, arc: Any, y0: np.ndarray, start: ArcStart) -> ArcEnd:
         if k > 0:
             return self.later(k, arc, y0, start)
-        ramping = np.flatnonzero(np.any(start.dq[RATE_ROWS] != 0.0, axis=0))
-        if ramping.size:
-            # (a knot that would ramp the engine under the lift-off phase: the flight itself
-            # refuses such a case, gravturn.flight.launch.refuse_varying_liftoff)
-            raise InputError("wrt", [self.keys[j] for j in ramping],
-                             f"keys that keep the engine constant during the {self.form.label} "
-                             f"(each of these moves a knot of a linear schedule next to it, "
-                             f"which would ramp the engine before the lift-off ends)")
+        refuse_ramping(start.dq, self.keys, self.form)
         rprm, left, end, points = self.constrained(arc, y0, start)
         if not left:
             if end.row < 0 and not self.alone:
@@ -260,6 +253,19 @@ class LiftoffArcs(LiftoffFlyer, SeriesArcs):
         kicked = stop is None and st == cont.DONE and la.t0 + form.kick_time <= arc.t_b
         row = -1 if released or kicked else end_row(st, n, EVR)
         return rprm, released or kicked, ArcPoint(row, s, y, tg.end, rail_f(s, y)), points
+
+
+def refuse_ramping(dq: np.ndarray, keys: Sequence[str], form) -> None:
+    """Refuse the keys whose kernel-quantity rows ``dq`` move an engine rate (a knot of a
+    linear schedule next to the lift-off phase of ``form``: the rail's kernel has a constant
+    engine; the flight itself refuses such a case, ``gravturn.flight.launch.
+    refuse_varying_liftoff``), at first and second order alike."""
+    ramping = np.flatnonzero(np.any(dq[RATE_ROWS] != 0.0, axis=0))
+    if ramping.size:
+        raise InputError("wrt", [keys[j] for j in ramping],
+                         f"keys that keep the engine constant during the {form.label} (each "
+                         f"of these moves a knot of a linear schedule next to it, which would "
+                         f"ramp the engine before the lift-off ends)")
 
 
 def stop_row(form: Rail | Rise) -> tuple[int, float] | None:

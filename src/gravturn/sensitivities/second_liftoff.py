@@ -53,8 +53,7 @@ from ..series.formulations import FORMULATIONS, Air, kernel_code
 from ..series.kernels import arc_code
 from .event_sensitivity import event_table
 from .keys import LAUNCH_UNITS, key_table
-from .liftoff_arcs import stop_row
-from .multiarc import RATE_ROWS
+from .liftoff_arcs import refuse_ramping, stop_row
 from .liftoff_keys import LIFTOFF_UNITS, LiftoffChain, liftoff_chain
 from .second import end_rates, fly_second, moved_end
 from .second_layers import fly_layered
@@ -176,7 +175,7 @@ class LiftoffSecond:
     def __call__(self, arc, ac, at: Moving, quantities: tuple, second: tuple,
                  budget: tuple) -> tuple:
         (params, wrt), (order, left), (R, length2) = quantities, budget, second
-        self._constant(ac)
+        refuse_ramping(ac.params, self.keys, self.form)
         # (a linear schedule's first interval: the rail's A and cae from its angles)
         on_rail = _rail_body(self.vehicle, arc, ac, (params, R)) if arc.prm[I_VARY] else \
             (params, R)
@@ -221,17 +220,6 @@ class LiftoffSecond:
         free = self._free(arc, ac, (after, (params, wrt), (R, length2)), (s, ds, d2s),
                           (order, left - flown[5]))
         return free[0], flown[5] + free[1]
-
-    def _constant(self, ac) -> None:
-        """Refuse keys that would ramp the engine under the constrained piece (a knot of a
-        linear schedule next to it; the rail's kernel has a constant engine), as the first
-        derivatives do (:class:`~.liftoff_arcs.LiftoffArcs`)."""
-        ramping = np.flatnonzero(np.any(ac.params[RATE_ROWS] != 0.0, axis=0))
-        if ramping.size:
-            raise InputError("wrt", [self.keys[j] for j in ramping],
-                             f"keys that keep the engine constant during the {self.form.label} "
-                             f"(each of these moves a knot of a linear schedule next to it, "
-                             f"which would ramp the engine before the lift-off ends)")
 
     def _rail(self, arc, at: Moving, params: tuple) -> tuple:
         """``(rail parameters, event table, t_stop, the release's row)`` of the first arc's
