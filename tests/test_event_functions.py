@@ -78,7 +78,11 @@ def test_the_step_loops_event_values_in_each_methods_variables(method, etype):
         g = event_value(etype, lv, run.code, C, W, 1, 0.0, run.prm)
         t = truth(etype, y, lv)
         assert g == pytest.approx(t, rel=1e-9, abs=1e-9 * (abs(lv) + np.abs(y).max()))
-        assert accept(etype, lv, run.code, C, 1, 0.0, run.prm) == F.on_branch(etype, y, lv)
+        # the branch: the velocity within 90 deg of the level (every zero of the others)
+        branch = math.cos(math.atan2(y[3], y[2]) - lv) > 0.0 if etype == EV_PATH_ANGLE \
+            else True
+        assert accept(etype, lv, run.code, C, 1, 0.0, run.prm) == branch
+        assert F.on_branch(etype, y, lv) == branch
     assert not F.on_branch(EV_PATH_ANGLE, (0.0, 0.0, -1.0, -1.0), math.radians(45.0))
 
 

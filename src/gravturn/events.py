@@ -35,7 +35,7 @@ from .model import EVENT_KINDS as KINDS
 from .model import Event
 from .series.continuation import (DIR_GROUND, EV_ALTITUDE, EV_PATH_ANGLE, EV_SPEED,
                                   EV_SPEED_SIGN, EV_VERTICAL_SPEED)
-from .series.event_functions import on_branch, value_function
+from .series.event_functions import NO_RAIL, on_branch, value_function
 
 __all__ = ["Event", "EventRecord", "KINDS", "build", "GROUND", "SPEED_ZERO", "type_of"]
 
@@ -169,7 +169,7 @@ def scipy_functions(user: Iterable[Event], v_min: float) -> list:
 
 
 def scipy_function(etype: int, lv: float, terminal: bool, direction: float,
-                   rail: tuple = (0.0, 0.0, 0.0, 0.0)):
+                   rail: tuple = NO_RAIL):
     """The scipy event function ``f(t, y)`` of type ``etype`` at level ``lv`` (the rail's
     ``(rcos, rsin, rx, rz)`` for a distance along it), with ``terminal`` and ``direction``."""
     fn = value_function(etype)

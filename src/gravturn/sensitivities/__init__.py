@@ -69,7 +69,7 @@ from .second_liftoff import liftoff_hessian
 from .second_rest import rest_hessian
 from .stage_keys import STAGE_KEY_UNITS, flight_chain, staged_names, unit_of
 from .orbit_rows import ORBIT_ROWS, with_orbit
-from .result import UNITS, SensitivityResult, empty_rows, quantities_of
+from .result import UNITS, SensitivityResult, empty_rows, end_values, quantities_of
 
 __all__ = ["sensitivity", "SensitivityResult", "covariance", "CovarianceResult", "QUANTITIES",
            "QUANTITY_UNITS", "ORBIT_ROWS", "UNITS", "KEY_UNITS", "STAGE_KEY_UNITS",
@@ -282,9 +282,7 @@ def _result(traj, how: tuple, wrt: tuple, derivatives: tuple, located: tuple
     or None)``, ``located`` the events besides the always-on ones."""
     (jac, points, hess), (keys, units) = derivatives, wrt
     quantities = quantities_of(traj.case.environment)  # (on a round earth with the orbit's)
-    end = traj.end
-    values = np.array([getattr(end, q) for q in quantities], dtype=float)
-    values.flags.writeable = False
+    values = end_values(traj, quantities)
     jac.flags.writeable = False
     if not points:
         n = len(quantities)

@@ -17,7 +17,8 @@ from ..trajectory.state import ORBIT_QUANTITIES
 from .endpoint import QUANTITIES, QUANTITY_UNITS
 from .orbit_rows import ORBIT_ROWS, orbit_warnings
 
-__all__ = ["SensitivityResult", "derivative_unit", "quantities_of", "empty_rows", "UNITS"]
+__all__ = ["SensitivityResult", "derivative_unit", "quantities_of", "empty_rows", "end_values",
+           "UNITS"]
 
 #: The unit of every quantity a result can have: :data:`~.endpoint.QUANTITY_UNITS` and, on a
 #: round earth, those of the orbit (:data:`gravturn.trajectory.ORBIT_QUANTITIES`).
@@ -45,6 +46,13 @@ def derivative_unit(quantity_unit: str, key_unit: str) -> str:
 def _getter(quantities: tuple[str, ...]):
     """The quantities' values of a :class:`~gravturn.trajectory.State`, as a tuple."""
     return operator.attrgetter(*quantities)
+
+
+def end_values(trajectory: Trajectory, quantities: tuple[str, ...]) -> np.ndarray:
+    """The values of ``quantities`` at the end of ``trajectory``, a read-only array."""
+    values = np.array(_getter(quantities)(trajectory.end), dtype=float)
+    values.flags.writeable = False
+    return values
 
 
 @functools.lru_cache(maxsize=64)
@@ -138,8 +146,7 @@ class SensitivityResult:
         SensitivityResult
         """
         quantities = quantities_of(trajectory.case.environment)
-        values = np.array(_getter(quantities)(trajectory.end), dtype=float)
-        values.flags.writeable = False
+        values = end_values(trajectory, quantities)
         jacobian.flags.writeable = False
         n, k = len(quantities), len(wrt[0])
         self = object.__new__(cls)
