@@ -43,11 +43,14 @@ from .event_sensitivity import GROUND_ROW, event_table, row_function, row_gradie
 from .keys import KeyChain
 from .orbit_rows import EARTH_PARAMS, orbit_block2, speed_angle_second, with_orbit
 
-__all__ = ["second_internal", "end_hessian", "end_rates", "fly_second", "ground_motion",
+__all__ = ["RATES_ORDER", "second_internal", "end_hessian", "end_rates", "fly_second", "ground_motion",
            "moved_end", "pair_tensor", "second_rows", "launch_pairs", "body_pairs", "burn_pairs",
            "indexed", "second_system", "second_blocks"]
 
 _DEG = math.pi / 180.0
+#: The order of the first-order variational kernel that gives the rates at an end or a layer
+#: boundary (:func:`end_rates`, :func:`.second_layers.saltation2`): 2, whatever the flight's.
+RATES_ORDER = 2
 
 
 @functools.lru_cache(maxsize=32)
@@ -186,10 +189,13 @@ def end_rates(how: tuple, wrt: tuple[str, ...], tau: float, Y1: np.ndarray) -> t
     """``(f, f', S')`` at the (local) time ``tau`` of the first-order augmented state ``Y1``
     of a flight by ``how = (code, order, prm)``: the state's first and second time
     derivatives and the sensitivities' first, from the first-order kernel's coefficients
-    there (order 1: the derivative; order 2: half the second)."""
-    code, order, prm = how
-    kernel = variational_kernel_address(code, max(order, 2), wrt)
-    C = coefficients_by(kernel, tau, Y1, max(order, 2), prm, len(Y1))
+    there (order 1: the derivative; order 2: half the second).  The kernel is the one of
+    order 2 whatever the flight's: a coefficient of order n is the same operations on the
+    same lower ones at any order the kernel is generated for (order 15 of the first-order
+    system of 12 quantities: 7 s to compile, order 2 a fraction of a second)."""
+    code, _order, prm = how
+    kernel = variational_kernel_address(code, RATES_ORDER, wrt)
+    C = coefficients_by(kernel, tau, Y1, RATES_ORDER, prm, len(Y1))
     n = len(wrt)
     St = np.column_stack([C[4 * (1 + i):4 * (2 + i), 1] for i in range(n)])
     return C[:4, 1].copy(), 2.0 * C[:4, 2], St

@@ -36,7 +36,7 @@ from ..series.kernels import (coefficients_by, second_variational_kernel_address
 from ..series.layer_switch import set_layer
 from .endpoint import end_row, on_ground
 from .event_sensitivity import event_table
-from .second import second_blocks, second_system
+from .second import RATES_ORDER, second_blocks, second_system
 
 __all__ = ["fly_layered", "saltation2"]
 
@@ -82,16 +82,17 @@ def fly_layered(code: int, order: int, start: tuple, wrt: tuple[str, ...],
 def saltation2(Y: np.ndarray, systems: tuple, how: tuple, crossing: tuple) -> None:
     """Add the second-order saltation (module docstring) to the second-order augmented state
     ``Y`` (of ``systems = (v1, v2)``, :func:`~.second.second_system`) at a layer boundary:
-    ``how = (code, order, wrt)``, ``crossing = (s, the packed parameters in the layer
+    ``how = (code, order, wrt)`` (the rates at the boundary from the kernel of order
+    :data:`~.second.RATES_ORDER`), ``crossing = (s, the packed parameters in the layer
     before, in the layer after)``; in place."""
-    (v1, v2), (code, order, wrt), (s, before, after) = systems, how, crossing
+    (v1, v2), (code, _order, wrt), (s, before, after) = systems, how, crossing
     n1, iz = len(v1.system.state), wrt.index("z")
-    k1 = variational_kernel_address(code, max(order, 2), wrt)
+    k1 = variational_kernel_address(code, RATES_ORDER, wrt)
     rz = list(v1.rows(iz))
     Y1 = np.array(Y[:n1], dtype=float)
     Y1[rz] = (0.0, 1.0, 0.0, 0.0)  # (S_z = e_z: its rate is J e_z, the z column of J)
-    C0 = coefficients_by(k1, s, Y1, max(order, 2), before, n1)
-    C1 = coefficients_by(k1, s, Y1, max(order, 2), after, n1)
+    C0 = coefficients_by(k1, s, Y1, RATES_ORDER, before, n1)
+    C1 = coefficients_by(k1, s, Y1, RATES_ORDER, after, n1)
     delta, zdot = C1[rz, 1] - C0[rz, 1], float(C0[1, 1])
     Sz = np.array([Y[list(v1.rows(i))][1] for i in range(len(wrt))])
     for j in range(len(wrt)):
