@@ -303,11 +303,13 @@ def test_schedules_and_events_are_refused():
     v = d.pop("vehicle")
     # (schedules are covered since: tests/test_sensitivity_schedules.py; the numeric
     # reference refused a linear one, naming stage.1.interpolate: it takes it since,
-    # test_sensitivity_numeric_schedules.py; its second derivatives stay refused)
+    # test_sensitivity_numeric_schedules.py, and its second derivatives since,
+    # test_sensitivity_numeric_second.py; from rest they stay refused)
     sched = dict(d, stage=[dict(v, schedule=[dict(t=20.0, thrust=400000.0)],
                                 interpolate="linear")])
     with pytest.raises(InputError, match="order"):
-        gt.sensitivity(gt.case_from_dict(sched), "stage.1.cd", method="numeric", order=2)
+        gt.sensitivity(gt.case_from_dict(dict(sched, launch=dict(speed=0.0))), "stage.1.cd",
+                       order=2)
     one = gt.case_from_dict(dict(d, stage=[v]))  # stage.1.X: the key of its one stage
     assert gt.sensitivity(one, "stage.1.cd").d("z", "stage.1.cd") == pytest.approx(
         gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd").d("z", "vehicle.cd"),

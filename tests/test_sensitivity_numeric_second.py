@@ -11,6 +11,11 @@ their derivation:
   tests/test_sensitivity_second_stages.py's truth and allowance);
 - two stages and a coast on a round, rotating earth: mixed central differences of the end of
   tests/test_round_earth.py's Cartesian inertial integration, the orbit rows too;
+- a step schedule and pitch program, a linear schedule (the ``VARYING`` formulation's
+  second-order system): mixed differences of the independent flight of
+  tests/schedule_truth.py (tests/test_sensitivity_second_schedules.py's check);
+- an exit area in the exponential atmosphere: mixed differences of the independent burn-out of
+  tests/atmos_truth.py (tests/test_sensitivity_second_air.py's check);
 
 all to 1e-5 relative (floor: 1e-7 of the entry's natural size); the first derivatives of order 2
 equal to order 1's (numeric) to 1e-9; and the numeric reference against method III on the same
@@ -26,6 +31,9 @@ import pytest
 
 import gravturn as gt
 import test_sensitivity_second as one
+import test_sensitivity_second_air as air
+import test_sensitivity_second_linear as linear
+import test_sensitivity_second_schedules as schedules
 import test_sensitivity_second_stages as arcs
 from test_sensitivity import CLIMBER, LOB, reference
 from test_sensitivity import _scale as one_scale
@@ -125,3 +133,38 @@ def test_two_stages_on_a_round_rotating_earth_equal_mixed_differences():
         # and method III's, the orbit rows too
         other = np.array([iii.d2(q, ka, kb) for q in arcs.ROWS])
         assert np.all(np.abs(got - other) <= 1e-8 * np.abs(other) + 1e-2 * floor)
+
+
+def _same_as_iii(res: gt.SensitivityResult, case: gt.Case, keys: tuple) -> None:
+    """The numeric reference's Jacobian and Hessian within 1e-8 relative of method III's on
+    the same flight (plus 1e-9 of the largest entry of each quantity's row)."""
+    iii = gt.sensitivity(case, list(keys), order=2)
+    for got, want in ((res.jacobian, iii.jacobian), (res.hessian, iii.hessian)):
+        scale = np.abs(want).reshape(len(want), -1).max(axis=1)
+        floor = 1e-9 * scale.reshape((-1,) + (1,) * (want.ndim - 1))
+        assert np.all(np.abs(got - want) <= 1e-8 * np.abs(want) + floor)
+
+
+def test_a_step_schedule_and_pitch_program_equals_mixed_differences():
+    pairs = [(a, b) for a in range(3) for b in range(a, 3)]
+    res = schedules._check(schedules.ONE, schedules.ONE_KEYS, pairs, method="numeric")
+    assert res.method == "numeric" and res.order == 2
+    # the burn time t1 + (m_p - c0 t1)/c1: d2/dc1^2 = 2 (m_p - c0 t1)/c1^3 exactly
+    assert res.hessian[0, 2, 2] == pytest.approx(2.0 * (25000.0 - 250.0 * 30.0) / 200.0 ** 3,
+                                                 rel=1e-12)
+    _same_as_iii(res, gt.case_from_dict(schedules.ONE), schedules.ONE_KEYS)
+
+
+def test_a_linear_schedule_equals_mixed_differences():
+    keys = linear.ONE_KEYS[:4]
+    res = schedules._check(linear.ONE_LINEAR, keys, [(0, 0), (0, 1), (1, 1), (1, 3), (2, 2),
+                                                     (3, 3)], method="numeric")
+    _same_as_iii(res, gt.case_from_dict(linear.ONE_LINEAR), keys)
+
+
+def test_an_exit_area_in_the_exponential_atmosphere_equals_mixed_differences():
+    keys = ("vehicle.exit_area", "environment.p0", "vehicle.thrust")
+    res = air._check("exponential", keys, [(a, b) for i, a in enumerate(keys) for b in keys[i:]],
+                     air.FLAT_ROWS, method="numeric")
+    assert res.d2("z", "vehicle.exit_area", "environment.p0") != 0.0
+    _same_as_iii(res, gt.case_from_dict(air.CASES["exponential"]), keys)

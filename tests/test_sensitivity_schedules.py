@@ -220,10 +220,12 @@ def _linear_pitch_with_shared_time() -> dict:
 
 REFUSED = [
     # (the numeric reference on a linear schedule or pitch program was refused, naming
-    # stage.1.interpolate: it differentiates them since, test_sensitivity_numeric_schedules.py;
-    # its second derivatives stay refused)
-    (LINEAR, "stage.1.cd", dict(method="numeric", order=2), "order", "1 for this case"),
-    (PITCH, "stage.1.cd", dict(method="numeric", order=2), "order", "1 for this case"),
+    # stage.1.interpolate: it differentiates them since, test_sensitivity_numeric_schedules.py,
+    # to second order too, test_sensitivity_numeric_second.py; with events that stays refused)
+    (LINEAR, "stage.1.cd", dict(method="numeric", order=2, events=gt.Event(kind="apogee")),
+     "order", "1 for this case"),
+    (PITCH, "stage.1.cd", dict(method="numeric", order=2, events=gt.Event(kind="apogee")),
+     "order", "1 for this case"),
     (STEP, "stage.1.schedule.1.mass_flow", {}, "wrt", "a value the entry gives"),
     (STEP, "stage.1.schedule.4.t", {}, "wrt", "a numeric key"),
     (STEP, "stage.2.pitch", {}, "wrt", "a numeric key"),

@@ -55,11 +55,12 @@ def _mixed(text: str, ka: str, kb: str, rows: tuple) -> np.ndarray:
     return mixed_difference(end, ha, hb, ka == kb)
 
 
-def _check(name: str, keys: tuple, pairs: list, rows: tuple) -> gt.SensitivityResult:
+def _check(name: str, keys: tuple, pairs: list, rows: tuple,
+           method: str = "III") -> gt.SensitivityResult:
     d = CASES[name]
     case = gt.case_from_dict(d)
-    res = gt.sensitivity(case, list(keys), order=2)
-    first = gt.sensitivity(case, list(keys))
+    res = gt.sensitivity(case, list(keys), order=2, method=method)
+    first = gt.sensitivity(case, list(keys), method=method)
     assert res.status is gt.Status.BURNOUT
     size = np.maximum(np.abs(res.values), 1.0)[:, None] / np.array(
         [abs(_value(d, k)) for k in keys])[None, :]

@@ -60,7 +60,8 @@ def test_a_linear_pitch_program_with_entries_between_its_rows():
 
 
 def test_what_second_derivatives_of_linear_schedules_still_refuse():
-    # the numeric reference on one (a rail or a kick before one: test_sensitivity_second_
-    # liftoff_linear)
+    # the numeric reference on one with an event (without: test_sensitivity_numeric_second;
+    # a rail or a kick before one, by method III: test_sensitivity_second_liftoff_linear)
     assert_refused(lambda: gt.sensitivity(gt.case_from_dict(ONE_LINEAR), "stage.1.thrust",
-                                          order=2, method="numeric"), "order")
+                                          order=2, method="numeric",
+                                          events=gt.Event(kind="apogee")), "order")

@@ -47,10 +47,10 @@ def _mixed(text: str, ka: str, kb: str) -> np.ndarray:
     return mixed_difference(end, ha, hb, ka == kb)
 
 
-def _check(d: dict, keys: tuple, pairs) -> gt.SensitivityResult:
+def _check(d: dict, keys: tuple, pairs, method: str = "III") -> gt.SensitivityResult:
     case = gt.case_from_dict(d)
-    res = gt.sensitivity(case, list(keys), order=2)
-    first = gt.sensitivity(case, list(keys))
+    res = gt.sensitivity(case, list(keys), order=2, method=method)
+    first = gt.sensitivity(case, list(keys), method=method)
     assert res.status is gt.Status.BURNOUT
     values = _end(d)
     kv = np.array([max(abs(_value(d, k)), 1.0) for k in keys])

@@ -316,8 +316,8 @@ def test_keys_a_flight_of_stages_cannot_take_are_refused(key):
 def test_a_linear_schedule_in_a_later_stage_by_the_numeric_reference():
     # (schedules are covered by method III since: tests/test_sensitivity_schedules.py; the
     # numeric reference refused a linear one, naming stage.2.interpolate, and takes it since:
-    # tests/test_sensitivity_numeric_schedules.py -- here as method III's; its second
-    # derivatives stay refused)
+    # tests/test_sensitivity_numeric_schedules.py -- here as method III's, and its second
+    # derivatives since, as method III's too: tests/test_sensitivity_numeric_second.py)
     d = json.loads(json.dumps(THREE))
     d["stage"][1]["schedule"] = [dict(t=10.0, thrust=2.0e5)]
     d["stage"][1]["interpolate"] = "linear"
@@ -328,9 +328,11 @@ def test_a_linear_schedule_in_a_later_stage_by_the_numeric_reference():
     scale = np.maximum(np.abs(iii.values), 1.0)[:, None]
     assert np.all(np.abs(res.jacobian - iii.jacobian) <= 1e-9 * np.abs(iii.jacobian)
                   + 1e-11 * scale)
-    with pytest.raises(InputError) as e:
-        gt.sensitivity(case, "stage.1.cd", method="numeric", order=2)
-    assert e.value.field == "order" and "\n" not in str(e.value)
+    two = gt.sensitivity(case, keys[1:], method="numeric", order=2)
+    iii2 = gt.sensitivity(case, keys[1:], order=2)
+    size = np.abs(iii2.hessian).reshape(len(iii2.hessian), -1).max(axis=1)[:, None, None]
+    assert np.all(np.abs(two.hessian - iii2.hessian) <= 1e-8 * np.abs(iii2.hessian)
+                  + 1e-9 * size)
 
 
 def test_the_result_of_a_flight_of_stages():

@@ -158,7 +158,8 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     order : {1, 2}
         2: the second derivatives too (``.d2``, ``.hessian``): method III on stages, coasts,
         events, either air, a rail, a kick, rest (the refusal names the exceptions); the
-        numeric reference on constant stages and coasts.
+        numeric reference on stages of constant engines or schedules and coasts, exit
+        areas, the exponential atmosphere, a regular start, without events.
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -353,30 +354,28 @@ def _with_points(case: Case, tol: float, wrt: tuple, events: tuple, end: tuple,
 
 def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     """``order`` 1 or 2 (second derivatives: method III on stages of constant engines or
-    step schedules and pitch programs, coasts allowed, the ``events`` too, a regular start,
-    a rail, a kick or a start from rest -- this one on constant stages; linear schedules and
-    the standard atmosphere not from rest), or an InputError."""
+    step or linear schedules and pitch programs, coasts allowed, the ``events`` too, a
+    regular start, a rail, a kick or a start from rest -- this one on constant stages; the
+    standard atmosphere not from rest; the numeric reference the same with a regular start,
+    no events, in the exponential atmosphere), or an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
     numeric, mode = method == "numeric", case.launch.mode
     if order == 2 and (method not in ("III", "numeric")
                        or (case.environment.us76 and (numeric or mode == "rest"))
-                       or (numeric and (events or case.layered_air))
+                       or (numeric and events)
                        or case.launch.mode not in (("regular",) if numeric else
                                                    ("regular", "rail", "kick", "rest"))
-                       or any((st.schedule or st.pitch)
-                              and (numeric or mode == "rest"
-                                   or (st.interpolate == "linear" and mode == "rest"))
+                       or any((st.schedule or st.pitch) and mode == "rest"
                               for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
-                         "method III on stages of constant engines or step schedules and "
-                         "pitch programs, coasts and events allowed, linear ones not from "
-                         "rest, the flat or a round earth, the exponential atmosphere (exit "
-                         "areas allowed) or, not from rest, the standard one, a regular "
-                         "start, a launch rail, a vertical rise and "
-                         "kick or a start from rest (on constant stages); the numeric "
-                         "reference on constant stages and coasts without events or exit "
-                         "areas, a regular start)")
+                         "method III on stages of constant engines or step or linear "
+                         "schedules and pitch programs, coasts and events allowed, the flat "
+                         "or a round earth, the exponential atmosphere (exit areas allowed) "
+                         "or, not from rest, the standard one, a regular start, a launch "
+                         "rail, a vertical rise and kick or a start from rest (on constant "
+                         "stages); the numeric reference the same with a regular start, "
+                         "without events, in the exponential atmosphere)")
     return int(order)
 
 

@@ -103,11 +103,12 @@ def kernel_rhs(addr: Any, system: Any, prm: np.ndarray) -> Callable:
 
 
 def sensitivity_atol(tol: float, prm: np.ndarray, y_a: np.ndarray,
-                     wrt: tuple[str, ...]) -> np.ndarray:
+                     wrt: tuple[str, ...], base: Any = None) -> np.ndarray:
     """The absolute tolerance of each row of the augmented state (module docstring): ``tol``
     for the state, ``tol / max(|q_j|, 1)`` for the sensitivities to ``wrt[j]`` (``q_j`` a
-    parameter's slot of ``prm``, or a component of the initial state ``y_a``)."""
-    base = _system((), _is_round(prm))[0]
+    parameter's slot of ``prm`` in the formulation ``base``, by default method III's on the
+    earth of ``prm``, or a component of the initial state ``y_a``)."""
+    base = _system((), _is_round(prm))[0] if base is None else base
     value = {**dict(zip(base.params, (prm[i] for i in base.slots))), **dict(zip(base.state, y_a))}
     scale = [max(abs(float(value[q])), 1.0) for q in wrt]
     return np.concatenate([np.full(4, tol)] + [np.full(4, tol / s) for s in scale])

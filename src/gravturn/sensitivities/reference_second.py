@@ -3,9 +3,10 @@ order=2)``): the second-order variational equations integrated by scipy's DOP853
 composed as method III's arcs are (:func:`.second_arcs.arcs_hessian`, its formulas).
 
 The right-hand side is the engine's second-order augmented system -- the variational system
-of method III's first-order variational system for the kernel quantities ``q`` the keys move
-(:func:`gravturn.series.kernels.second_variational_kernel_address`, flat or ``ROUND``) -- at
-order 1: its coefficients of order 1 are the derivative of ``Y = (y, S_i = dy/dq_i, dY/dq_j)``
+of the first-order variational system of the arc's formulation (method III on either earth,
+an arc of a linear schedule, a thrust loss in the exponential air: :func:`.second_arcs.code_of`)
+for the kernel quantities ``q`` the keys move
+(:func:`gravturn.series.kernels.second_variational_kernel_address`) -- at order 1: its coefficients of order 1 are the derivative of ``Y = (y, S_i = dy/dq_i, dY/dq_j)``
 whose ``S_i`` blocks of the ``j``-th are ``H_ij = d^2y/dq_i dq_j``.  Each arc is flown in its
 local time from its start state to its planned end or to the ground ``z = 0`` (a DOP853
 event, the plain numeric flight's function); :func:`fly_second` returns what method III's
@@ -20,48 +21,25 @@ change of both by their own size within the state's tolerance).
 
 from __future__ import annotations
 
-import functools
 from typing import Callable
 
 import numpy as np
 
 from .._reference import MIN_RTOL
 from ..errors import IntegrationError
-from ..series.formulations import ROUND, method_iii
+from ..engine.taylor import System
+from ..series.formulations import FORMULATIONS
 from ..series.kernels import second_variational_kernel_address
 from .event_sensitivity import GROUND_ROW
 from .reference import kernel_rhs, sensitivity_atol
 from .reference_events import scipy_events
+from .second import second_blocks, second_system
 
-__all__ = ["second_system", "second_atol", "fly_second", "reference_second_flyer"]
-
-
-@functools.lru_cache(maxsize=32)
-def second_system(wrt: tuple[str, ...], round_earth: bool) -> tuple:
-    """The first- and second-order variational systems of method III (made once per
-    ``(wrt, round_earth)``).
-
-    Parameters
-    ----------
-    wrt : tuple of str
-        The kernel quantities: the formulation's parameter names and state names (initial
-        values), in order.
-    round_earth : bool
-        Method III's ``ROUND`` formulation, else the flat earth's.
-
-    Returns
-    -------
-    v1, v2 : Variational
-        Method III augmented with the variational equations of ``wrt``, and ``v1.system``
-        augmented with its own (:func:`gravturn.engine.variational.variational`).
-    """
-    from ..engine.variational import variational
-    v1 = variational(method_iii(round_earth=round_earth), wrt)
-    return v1, variational(v1.system, wrt)
+__all__ = ["second_atol", "fly_second", "reference_second_flyer"]
 
 
-def second_atol(tol: float, prm: np.ndarray, y_a: np.ndarray, wrt: tuple[str, ...]
-                ) -> np.ndarray:
+def second_atol(tol: float, prm: np.ndarray, y_a: np.ndarray, wrt: tuple[str, ...],
+                base: System | None = None) -> np.ndarray:
     """The absolute tolerance of each row of the second-order augmented state (module
     docstring).
 
@@ -74,7 +52,10 @@ def second_atol(tol: float, prm: np.ndarray, y_a: np.ndarray, wrt: tuple[str, ..
     y_a : ndarray, shape (4,)
         The arc's start state (the sizes of the initial values of ``wrt``).
     wrt : tuple of str
-        As :func:`second_system`'s (``n`` quantities).
+        The ``n`` kernel quantities (:func:`.second.second_system`).
+    base : System, optional
+        The arc's formulation, whose parameter slots give the sizes (default method III's
+        on the earth of ``prm``).
 
     Returns
     -------
@@ -82,7 +63,7 @@ def second_atol(tol: float, prm: np.ndarray, y_a: np.ndarray, wrt: tuple[str, ..
         :func:`.reference.sensitivity_atol`'s rows, then for each ``wrt[j]`` those divided
         by ``max(|q_j|, 1)``.
     """
-    first = sensitivity_atol(tol, prm, y_a, wrt)
+    first = sensitivity_atol(tol, prm, y_a, wrt, base)
     scale = tol / first[4::4]  # (max(|q_j|, 1) of each quantity)
     return np.concatenate([first] + [first / s for s in scale])
 
@@ -94,12 +75,13 @@ def fly_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float) -> tup
     Parameters
     ----------
     code : int
-        The formulation: method III's, flat or ``ROUND``.
+        The formulation: method III's on either earth, of an arc of a linear schedule
+        (``VARYING``), with a thrust loss (:func:`~.second_arcs.code_of`).
     start : tuple
         ``(y0, prm, length, fresh)``: the start state (4,), the packed parameters, the arc's
         local length (s) and whether it starts the flight.
     wrt : tuple of str
-        The ``n`` kernel quantities (:func:`second_system`).
+        The ``n`` kernel quantities (:func:`.second.second_system`).
     tol : float
         The tolerance (module docstring).
 
@@ -127,27 +109,21 @@ def fly_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float) -> tup
     """
     from scipy.integrate import solve_ivp
     y_a, prm, length, fresh = start
-    v1, v2 = second_system(wrt, code == ROUND)
+    v1, v2 = second_system(code, wrt)
     rhs = kernel_rhs(second_variational_kernel_address(code, 1, wrt), v2.system, prm)
     Y0 = v2.initial_state(v1.initial_state(y_a))
     ground = scipy_events((), np.asarray(y_a, dtype=float), fresh)[0][0]
     with np.errstate(all="ignore"):
         sol = solve_ivp(rhs, (0.0, length), Y0, method="DOP853", rtol=max(tol, MIN_RTOL),
-                        atol=second_atol(tol, prm, y_a, wrt), events=[ground])
+                        atol=second_atol(tol, prm, y_a, wrt, FORMULATIONS[code]()),
+                        events=[ground])
     if sol.status not in (0, 1) or not np.all(np.isfinite(sol.y[:, -1])):
         raise IntegrationError(f"the flight with its second derivatives failed "
                                f"({sol.message}): no derivatives of its end")
     hit = sol.status == 1 and sol.t_events[0].size > 0
     s, y = (float(sol.t_events[0][0]), sol.y_events[0][0]) if hit else (length, sol.y[:, -1])
-    n, n1 = len(wrt), len(v1.system.state)
-    S = np.column_stack([y[list(v1.rows(i))] for i in range(n)])
-    H = np.empty((4, n, n))
-    for j in range(n):
-        block = y[list(v2.rows(j))]  # d(first-order state)/d(wrt[j])
-        for i in range(n):
-            H[:, i, j] = block[list(v1.rows(i))]
-    return (bool(hit), s, np.array(y[:n1]), S, 0.5 * (H + H.transpose(0, 2, 1)),
-            len(sol.t) - 1, GROUND_ROW if hit else -1)
+    return (bool(hit), s) + second_blocks((v1, v2), y, len(wrt)) + (
+        len(sol.t) - 1, GROUND_ROW if hit else -1)
 
 
 def reference_second_flyer(tol: float) -> Callable:
