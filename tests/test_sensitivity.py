@@ -286,12 +286,10 @@ def _round(d: dict) -> gt.Case:
     (lambda: gt.sensitivity("climber.toml", "vehicle.cd"), "case"),
     # a round earth by the numeric reference is covered since (its own variational system:
     # test_sensitivity_numeric_multi.py), and its events since (test_sensitivity_numeric_events.py:
-    # the refusal of a non-event stays); its second derivatives there too since
-    # (test_sensitivity_numeric_second.py; refused naming the order), not with events
+    # the refusal of a non-event stays); its second derivatives there too since, with events
+    # too (test_sensitivity_numeric_second.py)
     (lambda: gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric",
                             events="apogee"), "events"),
-    (lambda: gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric", order=2,
-                            events=gt.Event(kind="apogee")), "order"),
 ])
 def test_what_this_slice_does_not_cover_is_refused(call, field):
     assert_refused(call, field)
@@ -314,12 +312,9 @@ def test_schedules_and_events_are_refused():
     assert gt.sensitivity(one, "stage.1.cd").d("z", "stage.1.cd") == pytest.approx(
         gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd").d("z", "vehicle.cd"),
         rel=1e-12)
-    events = dict(CLIMBER, event=[dict(kind="apogee")])
     # (method III locates the case's events since: tests/test_sensitivity_events.py, the
-    # numeric reference too: tests/test_sensitivity_numeric_events.py; second derivatives
-    # with them are still refused)
-    with pytest.raises(InputError, match="order"):
-        gt.sensitivity(gt.case_from_dict(events), "vehicle.cd", method="numeric", order=2)
+    # numeric reference too: tests/test_sensitivity_numeric_events.py, to second order too:
+    # tests/test_sensitivity_numeric_second.py)
 
 
 # ---- the command ------------------------------------------------------------------------------

@@ -282,11 +282,9 @@ def test_the_result_of_a_flight_with_events():
 def test_events_are_refused_where_not_covered():
     case = gt.case_from_dict(ONE)
     for bad, field in ((lambda: gt.sensitivity(case, "stage.1.cd", events="apogee"), "events"),
-                       (lambda: gt.sensitivity(case, "stage.1.cd", events=[1.0]), "events"),
-                       # (the numeric reference locates events since:
-                       # test_sensitivity_numeric_events.py; not with second derivatives)
-                       (lambda: gt.sensitivity(case, "stage.1.cd", method="numeric",
-                                               events=E(kind="apogee"), order=2), "order")):
+                       (lambda: gt.sensitivity(case, "stage.1.cd", events=[1.0]), "events")):
+        # (the numeric reference locates events since: test_sensitivity_numeric_events.py;
+        # with second derivatives too since: test_sensitivity_numeric_second.py)
         assert_refused(bad, field)
     res = gt.sensitivity(case, "stage.1.cd")
     assert res.events == () and res.event_jacobians.shape == (0, 8, 1)
@@ -313,7 +311,8 @@ def test_the_command_with_events(tmp_path, capsys):
     assert gt.rerun(doc).d("z", "stage.1.thrust") == res.d("z", "stage.1.thrust")
     assert "at event path_angle=82.2" in res.table().splitlines()[0]
     assert main(["sensitivity", str(path), "--wrt", "stage.1.thrust", "--event",
-                 "altitude=3000", "--method", "numeric", "--order", "2"]) == 2
+                 "altitude=3000", "--method", "numeric", "--order", "2"]) == 0
+    assert "at event altitude=3000" in capsys.readouterr().out
 
 
 def test_the_command_says_when_an_event_is_never_located(capsys):

@@ -101,14 +101,11 @@ def test_methods_i_and_ii_are_still_refused(method):
 
 def test_numeric_keeps_the_slice_of_method_iii():
     # (a round earth and several stages are covered since: test_sensitivity_numeric_multi.py;
-    # the events too since: test_sensitivity_numeric_events.py; not second derivatives)
+    # the events too since: test_sensitivity_numeric_events.py, to second order too:
+    # test_sensitivity_numeric_second.py)
     with pytest.raises(InputError) as e:
         gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric", events="apogee")
     assert e.value.field == "events"
-    with pytest.raises(InputError) as e:
-        gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric",
-                       events=gt.Event(kind="apogee"), order=2)
-    assert e.value.field == "order" and "\n" not in str(e.value)
     with pytest.raises(InputError) as e:
         gt.sensitivity(gt.preset("paper"), "vehicle.cd", method="numeric")
     assert e.value.field == "launch"

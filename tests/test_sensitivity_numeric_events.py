@@ -137,12 +137,10 @@ def test_numeric_events_on_a_round_earth_equal_differences_of_an_independent_int
 
 def test_numeric_events_keep_the_refusals_that_still_hold():
     case = gt.case_from_dict(ONE)
-    # (second derivatives are method III's, and without events; a non-event is refused)
-    for bad, field in ((lambda: gt.sensitivity(case, "stage.1.cd", method="numeric",
-                                               events=E(kind="apogee"), order=2), "order"),
-                       (lambda: gt.sensitivity(case, "stage.1.cd", method="numeric",
-                                               events="apogee"), "events")):
-        assert_refused(bad, field)
+    # (second derivatives with events since: test_sensitivity_numeric_second.py; a non-event
+    # is refused)
+    assert_refused(lambda: gt.sensitivity(case, "stage.1.cd", method="numeric",
+                                          events="apogee"), "events")
 
 
 def test_the_command_with_method_numeric_and_events(tmp_path, capsys):

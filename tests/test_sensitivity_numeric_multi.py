@@ -159,9 +159,8 @@ def test_numeric_and_method_iii_agree_on_every_key_of_the_round_two_stages():
 def test_events_and_second_derivatives_stay_method_iii(make):
     case = make()
     # (events are covered since: test_sensitivity_numeric_events.py; a non-event is refused;
-    # second derivatives since, test_sensitivity_numeric_second.py, not with events)
-    for kw, field in ((dict(events="apogee"), "events"),
-                      (dict(order=2, events=gt.Event(kind="apogee")), "order")):
+    # second derivatives since, with events too, test_sensitivity_numeric_second.py)
+    for kw, field in ((dict(events="apogee"), "events"),):
         with pytest.raises(InputError) as e:
             gt.sensitivity(case, "stage.2.thrust", method="numeric", **kw)
         assert e.value.field == field and "\n" not in str(e.value)

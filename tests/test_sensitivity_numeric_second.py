@@ -16,6 +16,9 @@ their derivation:
   tests/schedule_truth.py (tests/test_sensitivity_second_schedules.py's check);
 - an exit area in the exponential atmosphere: mixed differences of the independent burn-out of
   tests/atmos_truth.py (tests/test_sensitivity_second_air.py's check);
+- events (a terminal path angle, a terminal apogee in a coast, recorded ones): central
+  differences of the independent variational integration with DOP853's own event finder
+  (tests/events_truth.py; tests/test_sensitivity_second_events.py's check);
 
 all to 1e-5 relative (floor: 1e-7 of the entry's natural size); the first derivatives of order 2
 equal to order 1's (numeric) to 1e-9; and the numeric reference against method III on the same
@@ -32,6 +35,7 @@ import pytest
 import gravturn as gt
 import test_sensitivity_second as one
 import test_sensitivity_second_air as air
+import test_sensitivity_second_events as with_events
 import test_sensitivity_second_linear as linear
 import test_sensitivity_second_schedules as schedules
 import test_sensitivity_second_stages as arcs
@@ -168,3 +172,26 @@ def test_an_exit_area_in_the_exponential_atmosphere_equals_mixed_differences():
                      air.FLAT_ROWS, method="numeric")
     assert res.d2("z", "vehicle.exit_area", "environment.p0") != 0.0
     _same_as_iii(res, gt.case_from_dict(air.CASES["exponential"]), keys)
+
+
+def test_a_terminal_path_angle_on_one_stage_equals_differences_of_an_independent_flight():
+    event = gt.Event(kind="path_angle", value=82.2, terminal=True)
+    res = with_events._check(with_events.ONE, with_events.ONE_KEYS, (event,), [],
+                             gt.Status.EVENT, method="numeric")
+    assert res.method == "numeric"
+    assert np.all(np.abs(res.hessian[QUANTITIES.index("gamma_deg")]) <= 1e-12)
+
+
+def test_a_terminal_apogee_in_a_coast_and_recorded_events():
+    keys = ("launch.w0", "stage.1.thrust", "stage.1.coast_time")
+    res = with_events._check(with_events.ARCH, keys, (gt.Event(kind="apogee", terminal=True),),
+                             [], gt.Status.EVENT, method="numeric")
+    assert not res.hessian[QUANTITIES.index("w")].any()  # (the apogee holds w = 0)
+    own = [dict(kind="vertical_speed", value=600.0)]
+    rec = with_events._check(with_events.ONE, with_events.ONE_KEYS,
+                             (gt.Event(kind="altitude", value=3000.0, direction="rising"),),
+                             own, gt.Status.BURNOUT, method="numeric")
+    plain = gt.sensitivity(gt.case_from_dict(with_events.ONE), list(with_events.ONE_KEYS),
+                           order=2, method="numeric")
+    assert len(rec.events) == 2
+    np.testing.assert_allclose(rec.hessian, plain.hessian, rtol=1e-12, atol=0.0)

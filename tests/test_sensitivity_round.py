@@ -62,12 +62,7 @@ def test_what_the_round_earth_slice_does_not_cover_is_refused():
     # its events too since: test_sensitivity_numeric_events.py; not with second derivatives)
     # (second derivatives on a round earth are covered since: test_sensitivity_second_round.py;
     # with events since: test_sensitivity_second_events.py; by the numeric reference since:
-    # test_sensitivity_numeric_second.py, not with events)
-    for kw, field in ((dict(method="numeric", events=gt.Event(kind="apogee"), order=2),
-                       "order"),):
-        with pytest.raises(InputError) as ei:
-            gt.sensitivity(case, ["vehicle.thrust"], **kw)
-        assert ei.value.field == field
+    # test_sensitivity_numeric_second.py, with events too)
     with pytest.raises(InputError) as ei:
         gt.sensitivity(case, ["environment.g"])  # no g on a round earth
     assert ei.value.field == "wrt"

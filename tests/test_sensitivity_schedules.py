@@ -221,11 +221,9 @@ def _linear_pitch_with_shared_time() -> dict:
 REFUSED = [
     # (the numeric reference on a linear schedule or pitch program was refused, naming
     # stage.1.interpolate: it differentiates them since, test_sensitivity_numeric_schedules.py,
-    # to second order too, test_sensitivity_numeric_second.py; with events that stays refused)
-    (LINEAR, "stage.1.cd", dict(method="numeric", order=2, events=gt.Event(kind="apogee")),
-     "order", "1 for this case"),
-    (PITCH, "stage.1.cd", dict(method="numeric", order=2, events=gt.Event(kind="apogee")),
-     "order", "1 for this case"),
+    # to second order too, test_sensitivity_numeric_second.py; after a rail that stays refused)
+    (dict(LINEAR, launch=dict(LINEAR["launch"], rail_length=20.0)), "stage.1.cd",
+     dict(method="numeric", order=2), "order", "1 for this case"),
     (STEP, "stage.1.schedule.1.mass_flow", {}, "wrt", "a value the entry gives"),
     (STEP, "stage.1.schedule.4.t", {}, "wrt", "a numeric key"),
     (STEP, "stage.2.pitch", {}, "wrt", "a numeric key"),
@@ -239,7 +237,7 @@ REFUSED = [
 
 
 @pytest.mark.parametrize("d, key, kw, field, phrase", REFUSED,
-                         ids=["numeric-linear", "numeric-pitch", "no-such-value", "no-entry",
+                         ids=["numeric-linear-rail", "no-such-value", "no-entry",
                               "pitch-rows", "shared-time", "rest"])
 def test_what_schedules_still_refuse(d, key, kw, field, phrase):
     with pytest.raises(InputError) as e:

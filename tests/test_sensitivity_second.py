@@ -98,11 +98,8 @@ def test_the_result_document_rerun_and_command(capsys):
     with pytest.raises(InputError) as ei:
         gt.sensitivity(case, ["vehicle.thrust"], order=3)
     assert ei.value.field == "order"
-    with pytest.raises(InputError) as ei:  # (the numeric reference's second derivatives
-        # since, tests/test_sensitivity_numeric_second.py; not with events)
-        gt.sensitivity(case, ["vehicle.thrust"], order=2, method="numeric",
-                       events=gt.Event(kind="apogee"))
-    assert ei.value.field == "order"
+    # (the numeric reference's second derivatives since, with events too:
+    # tests/test_sensitivity_numeric_second.py)
     assert main(["sensitivity", "--preset", "paper-regular", "--wrt", "vehicle.thrust",
                  "--wrt", "launch.gamma_deg", "--order", "2"]) == 0
     out = capsys.readouterr().out

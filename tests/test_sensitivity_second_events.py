@@ -67,14 +67,14 @@ def _truth(text: str, keys: tuple, events: tuple) -> np.ndarray:
     return H
 
 
-def _check(d: dict, keys: tuple, extra: tuple, own: list, status: gt.Status
-           ) -> gt.SensitivityResult:
+def _check(d: dict, keys: tuple, extra: tuple, own: list, status: gt.Status,
+           method: str = "III") -> gt.SensitivityResult:
     """order 2 of case dict ``d`` with its own ``[[event]]`` tables ``own`` and the caller's
-    ``extra`` events against the independent truth (module docstring)."""
+    ``extra`` events against the independent truth (module docstring), by ``method``."""
     full = dict(copy.deepcopy(d), event=own) if own else d
     case = gt.case_from_dict(full)
-    res = gt.sensitivity(case, list(keys), order=2, events=extra)
-    first = gt.sensitivity(case, list(keys), events=extra)
+    res = gt.sensitivity(case, list(keys), order=2, events=extra, method=method)
+    first = gt.sensitivity(case, list(keys), events=extra, method=method)
     assert res.status is status is first.status
     (values, jac, _), points = events_truth.reference(d, keys, tuple(case.events) + extra)
     kv = np.array([max(abs(_value_of(d, k)), 1.0) for k in keys])

@@ -60,8 +60,9 @@ def test_a_linear_pitch_program_with_entries_between_its_rows():
 
 
 def test_what_second_derivatives_of_linear_schedules_still_refuse():
-    # the numeric reference on one with an event (without: test_sensitivity_numeric_second;
-    # a rail or a kick before one, by method III: test_sensitivity_second_liftoff_linear)
-    assert_refused(lambda: gt.sensitivity(gt.case_from_dict(ONE_LINEAR), "stage.1.thrust",
-                                          order=2, method="numeric",
-                                          events=gt.Event(kind="apogee")), "order")
+    # the numeric reference on one after a rail (after a regular start:
+    # test_sensitivity_numeric_second; a rail or a kick before one, by method III:
+    # test_sensitivity_second_liftoff_linear)
+    rail = dict(ONE_LINEAR, launch=dict(ONE_LINEAR["launch"], rail_length=20.0))
+    assert_refused(lambda: gt.sensitivity(gt.case_from_dict(rail), "stage.1.thrust",
+                                          order=2, method="numeric"), "order")

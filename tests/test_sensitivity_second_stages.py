@@ -282,16 +282,18 @@ def _kick() -> gt.Case:
     return gt.case_from_dict(d)
 
 
-# (events are covered since: test_sensitivity_second_events.py; not by the numeric reference;
-# the numeric reference without events: test_sensitivity_numeric_second.py)
+# (events are covered since: test_sensitivity_second_events.py; by the numeric reference too:
+# test_sensitivity_numeric_second.py)
 @pytest.mark.parametrize("make, kw", [
     # (method III's of a kick since, test_sensitivity_second_liftoff.py, followed by a linear
     # schedule or in the standard atmosphere since, test_sensitivity_second_liftoff_linear.py
     # and test_sensitivity_second_us76.py: the numeric reference's not)
     (_kick, dict(method="numeric")),
-    # (the numeric reference's since, test_sensitivity_numeric_second.py: with events not)
-    (lambda: gt.case_from_dict(TWO), dict(events=gt.Event(kind="apogee"), method="numeric")),
-], ids=["kick", "events-numeric"])
+    # (the numeric reference's with events since, test_sensitivity_numeric_second.py; in the
+    # standard atmosphere not)
+    (lambda: gt.case_from_dict(dict(TWO, environment=dict(atmosphere="us76", g=9.80665))),
+     dict(method="numeric")),
+], ids=["kick", "us76-numeric"])
 def test_what_second_derivatives_of_stages_still_refuse(make, kw):
     with pytest.raises(InputError) as e:
         gt.sensitivity(make(), "stage.2.thrust", order=2, **kw)

@@ -159,7 +159,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         2: the second derivatives too (``.d2``, ``.hessian``): method III on stages, coasts,
         events, either air, a rail, a kick, rest (the refusal names the exceptions); the
         numeric reference on stages of constant engines or schedules and coasts, exit
-        areas, the exponential atmosphere, a regular start, without events.
+        areas, events, the exponential atmosphere, a regular start.
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -327,25 +327,26 @@ def _second_arcs(case: Case, tol: float, wrt: tuple, events: tuple, method: str 
     arcs = plan(case)
     names = staged_names(wrt[1])
     chain = flight_chain(case, names, arcs, key_table(case))
-    fly = reference_second_flyer(tol) if method == "numeric" else None
+    fly = reference_second_flyer(tol, events) if method == "numeric" else None
     row, jac, hess = arcs_hessian(case, arcs, chain, names, (tol, _STEPS), events, fly)
     hess.flags.writeable = False
     return _with_points(case, tol, wrt, events, (tuple(unit_of(n, LAUNCH_UNITS)
-                                                       for n in names), row, jac, hess))
+                                                       for n in names), row, jac, hess),
+                        method=method)
 
 
 def _with_points(case: Case, tol: float, wrt: tuple, events: tuple, end: tuple,
-                 always: bool = False):
+                 always: bool = False, method: str = "III"):
     """``(units, end row, jacobian, event points, hessian)`` of the second-order ``end =
     (units, row, jacobian, hessian)``: the event points of a flight without events (the
     ground's, at its end), or, with events (or ``always``: a lift-off, whose release or kick
-    is a point of its own), those of the first-order flight (:func:`_first`, whose end must
-    be the same)."""
+    is a point of its own), those of the first-order flight by the same ``method``
+    (:func:`_first`, whose end must be the same)."""
     units, row, jac, hess = end
     if not events and not always:
         return units, row, jac, [EventPoint(GROUND_ROW, jac)] if row == GROUND_ROW else [], \
             hess
-    _, first_row, _, points = _first(case, "III", tol, wrt, events)
+    _, first_row, _, points = _first(case, method, tol, wrt, events)
     if first_row != row:
         raise IntegrationError("the second-order flight ended at another event than the "
                                "first-order one (an event within rounding of an arc's end)")
@@ -357,13 +358,12 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     step or linear schedules and pitch programs, coasts allowed, the ``events`` too, a
     regular start, a rail, a kick or a start from rest -- this one on constant stages; the
     standard atmosphere not from rest; the numeric reference the same with a regular start,
-    no events, in the exponential atmosphere), or an InputError."""
+    in the exponential atmosphere), or an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
     numeric, mode = method == "numeric", case.launch.mode
     if order == 2 and (method not in ("III", "numeric")
                        or (case.environment.us76 and (numeric or mode == "rest"))
-                       or (numeric and events)
                        or case.launch.mode not in (("regular",) if numeric else
                                                    ("regular", "rail", "kick", "rest"))
                        or any((st.schedule or st.pitch) and mode == "rest"
@@ -375,7 +375,7 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
                          "or, not from rest, the standard one, a regular start, a launch "
                          "rail, a vertical rise and kick or a start from rest (on constant "
                          "stages); the numeric reference the same with a regular start, "
-                         "without events, in the exponential atmosphere)")
+                         "in the exponential atmosphere)")
     return int(order)
 
 

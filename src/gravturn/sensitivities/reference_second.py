@@ -8,8 +8,8 @@ an arc of a linear schedule, a thrust loss in the exponential air: :func:`.secon
 for the kernel quantities ``q`` the keys move
 (:func:`gravturn.series.kernels.second_variational_kernel_address`) -- at order 1: its coefficients of order 1 are the derivative of ``Y = (y, S_i = dy/dq_i, dY/dq_j)``
 whose ``S_i`` blocks of the ``j``-th are ``H_ij = d^2y/dq_i dq_j``.  Each arc is flown in its
-local time from its start state to its planned end or to the ground ``z = 0`` (a DOP853
-event, the plain numeric flight's function); :func:`fly_second` returns what method III's
+local time from its start state to its planned end, to the ground ``z = 0`` or to a terminal
+event (DOP853 events, the plain numeric flight's functions and crossings); :func:`fly_second` returns what method III's
 :func:`.second.fly_second` does, so that :func:`.second_arcs.arcs_hessian` composes either.
 
 Tolerances: rtol as the first-order reference's (``max(tol, MIN_RTOL)``); atol
@@ -21,7 +21,7 @@ change of both by their own size within the state's tolerance).
 
 from __future__ import annotations
 
-from typing import Callable
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -30,9 +30,9 @@ from ..errors import IntegrationError
 from ..engine.taylor import System
 from ..series.formulations import FORMULATIONS
 from ..series.kernels import second_variational_kernel_address
-from .event_sensitivity import GROUND_ROW
+from .event_sensitivity import GROUND_ROW, SPEED_ZERO_ROW
 from .reference import kernel_rhs, sensitivity_atol
-from .reference_events import scipy_events
+from .reference_events import event_crossings, scipy_events
 from .second import second_blocks, second_system
 
 __all__ = ["second_atol", "fly_second", "reference_second_flyer"]
@@ -68,9 +68,11 @@ def second_atol(tol: float, prm: np.ndarray, y_a: np.ndarray, wrt: tuple[str, ..
     return np.concatenate([first] + [first / s for s in scale])
 
 
-def fly_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float) -> tuple:
-    """An arc by DOP853 on the second-order variational kernel, to its planned end or the
-    ground (what :func:`.second.fly_second` returns for method III).
+def fly_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float,
+               events: Sequence = ()) -> tuple:
+    """An arc by DOP853 on the second-order variational kernel, to its planned end, the
+    ground or a terminal event of ``events`` (what :func:`.second.fly_second` returns for
+    method III).
 
     Parameters
     ----------
@@ -84,6 +86,9 @@ def fly_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float) -> tup
         The ``n`` kernel quantities (:func:`.second.second_system`).
     tol : float
         The tolerance (module docstring).
+    events : sequence of Event
+        The case's and the caller's events, located as the plain numeric flight locates them
+        (:func:`.reference_events.scipy_events`, :func:`.reference_events.event_crossings`).
 
     Returns
     -------
@@ -100,45 +105,52 @@ def fly_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float) -> tup
     steps : int
         DOP853's steps.
     row : int
-        The ground's event-table row where it ended the arc, else -1.
+        The event-table row of the terminal event that ended the arc (the ground's
+        :data:`~.event_sensitivity.GROUND_ROW`, an event's), else -1.
 
     Raises
     ------
     IntegrationError
-        DOP853 failed or the state became non-finite.
+        DOP853 failed, the state became non-finite or the speed reached zero.
     """
     from scipy.integrate import solve_ivp
     y_a, prm, length, fresh = start
     v1, v2 = second_system(code, wrt)
     rhs = kernel_rhs(second_variational_kernel_address(code, 1, wrt), v2.system, prm)
     Y0 = v2.initial_state(v1.initial_state(y_a))
-    ground = scipy_events((), np.asarray(y_a, dtype=float), fresh)[0][0]
+    fns, held = scipy_events(tuple(events), np.asarray(y_a, dtype=float), fresh)
     with np.errstate(all="ignore"):
         sol = solve_ivp(rhs, (0.0, length), Y0, method="DOP853", rtol=max(tol, MIN_RTOL),
                         atol=second_atol(tol, prm, y_a, wrt, FORMULATIONS[code]()),
-                        events=[ground])
+                        events=fns)
     if sol.status not in (0, 1) or not np.all(np.isfinite(sol.y[:, -1])):
         raise IntegrationError(f"the flight with its second derivatives failed "
                                f"({sol.message}): no derivatives of its end")
-    hit = sol.status == 1 and sol.t_events[0].size > 0
-    s, y = (float(sol.t_events[0][0]), sol.y_events[0][0]) if hit else (length, sol.y[:, -1])
-    return (bool(hit), s) + second_blocks((v1, v2), y, len(wrt)) + (
-        len(sol.t) - 1, GROUND_ROW if hit else -1)
+    found = event_crossings(sol, tuple(events), held, length)
+    row, s, y = (found[-1][:3] if found and found[-1][3] else (-1, length, sol.y[:, -1]))
+    if row == SPEED_ZERO_ROW:
+        raise IntegrationError(f"the speed reached zero at t = {s:.6g} s (local): no "
+                               f"derivatives of the flight's end")
+    return (row == GROUND_ROW, float(s)) + second_blocks((v1, v2), np.asarray(y), len(wrt)) \
+        + (len(sol.t) - 1, row)
 
 
-def reference_second_flyer(tol: float) -> Callable:
+def reference_second_flyer(tol: float, events: Sequence = ()) -> Callable:
     """The arc flyer of :func:`.second_arcs.arcs_hessian` by the numeric reference.
 
     Parameters
     ----------
     tol : float
         The tolerance of every arc.
+    events : sequence of Event
+        The flight's events (the case's and the caller's).
 
     Returns
     -------
     fly : callable
-        ``fly(code, (y0, prm, length, fresh), wrt)``: :func:`fly_second` at ``tol``.
+        ``fly(code, (y0, prm, length, fresh), wrt)``: :func:`fly_second` at ``tol`` with
+        ``events``.
     """
     def fly(code: int, start: tuple, wrt: tuple[str, ...]) -> tuple:
-        return fly_second(code, start, wrt, tol)
+        return fly_second(code, start, wrt, tol, events)
     return fly

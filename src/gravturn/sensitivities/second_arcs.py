@@ -100,7 +100,7 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
     total first and second derivatives of its end quantities with respect to the canonical
     keys ``names`` of ``chain`` (module docstring); ``fly(code, (y0, prm, length, first),
     wrt)`` flies each arc instead where given (the numeric reference's,
-    :func:`.reference_second.fly_second`, without events); ``first(arc, chain, start,
+    :func:`.reference_second.fly_second`, with the flight's events); ``first(arc, chain, start,
     (params, wrt), (R, d2s), (order, steps left))`` flies the first arc instead where given
     (a launch rail, a vertical rise and kick: :mod:`.second_liftoff`), returning ``((row, s,
     end, (ds, d2s)), steps)`` as :func:`arc_end` does.
