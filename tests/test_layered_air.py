@@ -96,12 +96,8 @@ def test_methods_i_and_ii_the_start_from_rest_and_the_derivatives_refuse():
                 gt.simulate(case, m)
             assert ei.value.field == "method"
         # (the numeric reference's first derivatives since: test_sensitivity_numeric_us76.py;
-        # its second ones in the standard atmosphere stay refused, with an exit area in the
-        # exponential one they are taken since: test_sensitivity_numeric_second.py)
-        if case.environment.us76:
-            with pytest.raises(InputError) as ei:
-                gt.sensitivity(case, ["vehicle.thrust"], method="numeric", order=2)
-            assert ei.value.field == "order"
+        # its second ones too since, test_sensitivity_numeric_second.py and
+        # test_sensitivity_second_us76.py)
     # from rest (flown: tests/test_rest_round.py) a launch angle must be gamma*'s
     with pytest.raises(InputError, match="gamma\\*") as ei:
         gt.simulate(dataclasses.replace(_case(), launch=gt.Launch(gamma_deg=80.0)))

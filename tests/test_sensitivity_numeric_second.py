@@ -160,9 +160,9 @@ def test_a_step_schedule_and_pitch_program_equals_mixed_differences():
 
 
 def test_a_linear_schedule_equals_mixed_differences():
-    keys = linear.ONE_KEYS[:4]
-    res = schedules._check(linear.ONE_LINEAR, keys, [(0, 0), (0, 1), (1, 1), (1, 3), (2, 2),
-                                                     (3, 3)], method="numeric")
+    keys = linear.ONE_KEYS[1:4]  # (the knot's time, flow and thrust: the rates' quantities)
+    res = schedules._check(linear.ONE_LINEAR, keys, [(0, 0), (0, 1), (1, 1), (0, 2), (2, 2)],
+                           method="numeric")
     _same_as_iii(res, gt.case_from_dict(linear.ONE_LINEAR), keys)
 
 

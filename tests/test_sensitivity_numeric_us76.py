@@ -107,13 +107,12 @@ def test_a_terminal_event_in_stage_2_in_the_standard_atmosphere_as_method_iii():
 def test_the_numeric_reference_keeps_the_refusals_that_still_hold_in_the_new_air():
     # (the standard atmosphere and exit areas by numeric were refused, naming
     # environment.atmosphere or the exit_area: covered now, and so is the lift-off, refused
-    # naming the method; second derivatives stay refused, but for an exit area in the
-    # exponential atmosphere: test_sensitivity_numeric_second.py)
+    # naming the method; second derivatives after a lift-off stay refused, after a regular
+    # start they are taken since: test_sensitivity_numeric_second.py,
+    # test_sensitivity_second_us76.py)
     kick = _case(CASES["kick"])
     assert_refused(lambda: gt.sensitivity(kick, "stage.2.thrust", method="numeric", order=2),
                    "order")
-    assert_refused(lambda: gt.sensitivity(_case(CASES["flat"]), "vehicle.thrust",
-                                          method="numeric", order=2), "order")
     from gravturn.sensitivities import check_case
     for name in ("flat", "exponential", "two stages"):
         assert check_case(_case(copy.deepcopy(CASES[name])), "numeric") == "numeric"

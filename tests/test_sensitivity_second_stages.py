@@ -289,11 +289,9 @@ def _kick() -> gt.Case:
     # schedule or in the standard atmosphere since, test_sensitivity_second_liftoff_linear.py
     # and test_sensitivity_second_us76.py: the numeric reference's not)
     (_kick, dict(method="numeric")),
-    # (the numeric reference's with events since, test_sensitivity_numeric_second.py; in the
-    # standard atmosphere not)
-    (lambda: gt.case_from_dict(dict(TWO, environment=dict(atmosphere="us76", g=9.80665))),
-     dict(method="numeric")),
-], ids=["kick", "us76-numeric"])
+    # (the numeric reference's with events since, test_sensitivity_numeric_second.py, in the
+    # standard atmosphere too, test_sensitivity_second_us76.py)
+], ids=["kick"])
 def test_what_second_derivatives_of_stages_still_refuse(make, kw):
     with pytest.raises(InputError) as e:
         gt.sensitivity(make(), "stage.2.thrust", order=2, **kw)

@@ -49,18 +49,34 @@ def _mixed(text: str, ka: str, kb: str, rows: tuple) -> np.ndarray:
     return mixed_difference(end, ha, hb, ka == kb, levels=3)
 
 
-def _check(name: str, keys: tuple, pairs: list, rows: tuple) -> gt.SensitivityResult:
+def _check(name: str, keys: tuple, pairs: list, rows: tuple,
+           method: str = "III") -> gt.SensitivityResult:
     """test_sensitivity_second_air's check with the differences above."""
     saved, air._mixed = air._mixed, _mixed
     try:
-        return air._check(name, keys, pairs, rows)
+        return air._check(name, keys, pairs, rows, method)
     finally:
         air._mixed = saved
 
 
+NOZZLE_KEYS = ("vehicle.exit_area", "vehicle.thrust", "vehicle.cd", "launch.gamma_deg")
+
+
 def test_the_paper_vehicle_with_a_nozzle_through_five_layer_boundaries():
-    keys = ("vehicle.exit_area", "vehicle.thrust", "vehicle.cd", "launch.gamma_deg")
-    _check("flat", keys, [(a, b) for i, a in enumerate(keys) for b in keys[i:]], FLAT_ROWS)
+    _check("flat", NOZZLE_KEYS, [(a, b) for i, a in enumerate(NOZZLE_KEYS)
+                                 for b in NOZZLE_KEYS[i:]], FLAT_ROWS)
+
+
+def test_the_numeric_reference_through_the_same_five_boundaries():
+    """The numeric reference layer by layer (DOP853 to each boundary, the same saltation):
+    the same differences, and within 1e-8 relative of method III's."""
+    pairs = [(a, b) for i, a in enumerate(NOZZLE_KEYS) for b in NOZZLE_KEYS[i:]]
+    res = _check("flat", NOZZLE_KEYS, pairs, FLAT_ROWS, method="numeric")
+    assert res.method == "numeric" and res.order == 2
+    iii = gt.sensitivity(gt.case_from_dict(CASES["flat"]), list(NOZZLE_KEYS), order=2)
+    scale = np.abs(iii.hessian).reshape(len(iii.hessian), -1).max(axis=1)[:, None, None]
+    assert np.all(np.abs(res.hessian - iii.hessian) <= 1e-7 * np.abs(iii.hessian)
+                  + 1e-8 * scale)
 
 
 @pytest.mark.slow
@@ -103,6 +119,7 @@ def test_a_rise_that_leaves_the_launch_layer_is_refused():
 
 
 def test_what_second_derivatives_in_the_standard_atmosphere_still_refuse():
-    # the numeric reference in it
-    assert_refused(lambda: gt.sensitivity(gt.case_from_dict(CASES["flat"]), "vehicle.thrust",
+    # the numeric reference after a vertical rise and kick in it (after a regular start:
+    # test_the_numeric_reference_through_the_same_five_boundaries)
+    assert_refused(lambda: gt.sensitivity(gt.case_from_dict(KICK), "vehicle.thrust",
                                           order=2, method="numeric"), "order")

@@ -250,14 +250,14 @@ def test_a_flight_through_several_boundaries_up_and_down(name, keys):
 
 # --- refusals ---------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("name,field", [("flat", "order"), ("kick", "order")])
+@pytest.mark.parametrize("name,field", [("kick", "order")])
 def test_the_numeric_reference_refuses_what_it_does_not_cover_in_the_new_air(name, field):
     """(The numeric reference differentiates the new air since, a column per key:
     tests/test_sensitivity_numeric_us76.py; it refused it, naming environment.atmosphere or
-    the exit_area.)  Its second derivatives stay refused, naming the field, in the standard
-    atmosphere and after a lift-off (its lift-off was, naming the method: it differentiates it
-    since, tests/test_sensitivity_numeric_liftoff.py; an exit area in the exponential
-    atmosphere to second order since, tests/test_sensitivity_numeric_second.py)."""
+    the exit_area.)  Its second derivatives stay refused after a lift-off, naming the field
+    (its lift-off was, naming the method: it differentiates it since,
+    tests/test_sensitivity_numeric_liftoff.py; to second order after a regular start, either
+    air, since: tests/test_sensitivity_numeric_second.py, tests/test_sensitivity_second_us76.py)."""
     d = copy.deepcopy(CASES[name])
     order = 2 if field == "order" else 1
     assert_refused(lambda: gt.sensitivity(_case(d), "launch.kick_speed" if name == "kick" else

@@ -338,15 +338,15 @@ def test_the_augmented_system_and_its_checks():
         v.initial_state([1.0, 2.0])
 
 
-@pytest.mark.parametrize("code, wrt", [("III", ("T", "c", "z", "u", "w")),
-                                       ("linear", ("T", "dT", "al", "dal", "z", "w"))])
+@pytest.mark.parametrize("code, wrt", [("III", ("T", "c", "w")),
+                                       ("linear", ("dT", "dal", "z"))])
 def test_the_rates_of_order_two_are_those_of_the_flights_order(code, wrt):
     """The second derivatives take the rates at an end or a boundary (orders 1 and 2) from
     the first-order variational kernel of order 2 (``second.RATES_ORDER``), not of the
     flight's order: a coefficient of order n is a function of the lower ones alone (the
-    recurrence), so a kernel generated for order 15 gives the same orders 0..2, here to the
-    bit, on the paper's vehicle at an interior state (method III, and its linear-schedule
-    arc, code -3)."""
+    recurrence), so a kernel generated for a higher order (8 here: order 15's compile takes
+    seconds) gives the same orders 0..2, here to the bit, on the paper's vehicle at an
+    interior state (method III, and its linear-schedule arc, code -3)."""
     from gravturn.sensitivities.second import RATES_ORDER
     from gravturn.series.kernels import coefficients_by, variational_kernel_address
     from gravturn.series.formulations import FORMULATIONS, VARYING
@@ -357,7 +357,7 @@ def test_the_rates_of_order_two_are_those_of_the_flights_order(code, wrt):
     y = interior_state(v)
     low = coefficients_by(variational_kernel_address(code, RATES_ORDER, wrt), 3.0, y,
                           RATES_ORDER, prm, len(y))
-    high = coefficients_by(variational_kernel_address(code, 15, wrt), 3.0, y, 15, prm, len(y))
+    high = coefficients_by(variational_kernel_address(code, 8, wrt), 3.0, y, 8, prm, len(y))
     assert RATES_ORDER == 2
     np.testing.assert_array_equal(low, high[:, :RATES_ORDER + 1])
     assert np.all(np.isfinite(low)) and np.any(low[4:, 2] != 0.0)

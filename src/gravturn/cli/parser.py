@@ -76,8 +76,8 @@ _ABOUT = {
         "engines, step schedules and their coasts, a regular start, a rail or a kick, a "
         "start from rest on constant stages, linear schedules (not from rest), the "
         "exponential atmosphere or (not from rest) the standard one, events too; the "
-        "numeric reference: the same stages, schedules, coasts and events, exit areas, a "
-        "regular start, the exponential atmosphere).",
+        "numeric reference: the same stages, schedules, coasts and events, exit areas, "
+        "either atmosphere, a regular start).",
         ""),
 }
 
@@ -368,7 +368,7 @@ def _add_sensitivity(sub) -> None:
                         "schedules, coasts, events, a regular start, a rail or a kick, a "
                         "start from rest on constant stages; linear schedules and the "
                         "standard atmosphere not from rest; numeric: the same with a "
-                        "regular start, the exponential atmosphere)")
+                        "regular start)")
     _add_tol(p)
     _add_event_args(p)
     _add_json(p, "print the result as one JSON object (gt.rerun runs it again)")

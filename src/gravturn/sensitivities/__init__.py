@@ -159,7 +159,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         2: the second derivatives too (``.d2``, ``.hessian``): method III on stages, coasts,
         events, either air, a rail, a kick, rest (the refusal names the exceptions); the
         numeric reference on stages of constant engines or schedules and coasts, exit
-        areas, events, the exponential atmosphere, a regular start.
+        areas, events, either air, a regular start.
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -357,13 +357,13 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     """``order`` 1 or 2 (second derivatives: method III on stages of constant engines or
     step or linear schedules and pitch programs, coasts allowed, the ``events`` too, a
     regular start, a rail, a kick or a start from rest -- this one on constant stages; the
-    standard atmosphere not from rest; the numeric reference the same with a regular start,
-    in the exponential atmosphere), or an InputError."""
+    standard atmosphere not from rest; the numeric reference the same with a regular
+    start), or an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
     numeric, mode = method == "numeric", case.launch.mode
     if order == 2 and (method not in ("III", "numeric")
-                       or (case.environment.us76 and (numeric or mode == "rest"))
+                       or (case.environment.us76 and mode == "rest")
                        or case.launch.mode not in (("regular",) if numeric else
                                                    ("regular", "rail", "kick", "rest"))
                        or any((st.schedule or st.pitch) and mode == "rest"
@@ -374,8 +374,7 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
                          "or a round earth, the exponential atmosphere (exit areas allowed) "
                          "or, not from rest, the standard one, a regular start, a launch "
                          "rail, a vertical rise and kick or a start from rest (on constant "
-                         "stages); the numeric reference the same with a regular start, "
-                         "in the exponential atmosphere)")
+                         "stages); the numeric reference the same with a regular start)")
     return int(order)
 
 

@@ -27,6 +27,7 @@ import numpy as np
 
 from .._reference import MIN_RTOL
 from ..errors import IntegrationError
+from ..layout import I_ATM
 from ..engine.taylor import System
 from ..series.formulations import FORMULATIONS
 from ..series.kernels import second_variational_kernel_address
@@ -34,8 +35,9 @@ from .event_sensitivity import GROUND_ROW, SPEED_ZERO_ROW
 from .reference import kernel_rhs, sensitivity_atol
 from .reference_events import event_crossings, scipy_events
 from .second import second_blocks, second_system
+from .second_layers import fly_layered
 
-__all__ = ["second_atol", "fly_second", "reference_second_flyer"]
+__all__ = ["second_atol", "fly_second", "numeric_piece", "reference_second_flyer"]
 
 
 def second_atol(tol: float, prm: np.ndarray, y_a: np.ndarray, wrt: tuple[str, ...],
@@ -113,26 +115,47 @@ def fly_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float,
     IntegrationError
         DOP853 failed, the state became non-finite or the speed reached zero.
     """
-    from scipy.integrate import solve_ivp
     y_a, prm, length, fresh = start
     v1, v2 = second_system(code, wrt)
-    rhs = kernel_rhs(second_variational_kernel_address(code, 1, wrt), v2.system, prm)
     Y0 = v2.initial_state(v1.initial_state(y_a))
-    fns, held = scipy_events(tuple(events), np.asarray(y_a, dtype=float), fresh)
-    with np.errstate(all="ignore"):
-        sol = solve_ivp(rhs, (0.0, length), Y0, method="DOP853", rtol=max(tol, MIN_RTOL),
-                        atol=second_atol(tol, prm, y_a, wrt, FORMULATIONS[code]()),
-                        events=fns)
-    if sol.status not in (0, 1) or not np.all(np.isfinite(sol.y[:, -1])):
-        raise IntegrationError(f"the flight with its second derivatives failed "
-                               f"({sol.message}): no derivatives of its end")
-    found = event_crossings(sol, tuple(events), held, length)
-    row, s, y = (found[-1][:3] if found and found[-1][3] else (-1, length, sol.y[:, -1]))
-    if row == SPEED_ZERO_ROW:
-        raise IntegrationError(f"the speed reached zero at t = {s:.6g} s (local): no "
-                               f"derivatives of the flight's end")
+    row, s, y, steps = numeric_piece(code, wrt, tol, y_a)(Y0, prm, (0.0, length), events,
+                                                          (0, fresh))
     return (row == GROUND_ROW, float(s)) + second_blocks((v1, v2), np.asarray(y), len(wrt)) \
-        + (len(sol.t) - 1, row)
+        + (steps, row)
+
+
+def numeric_piece(code: int, wrt: tuple[str, ...], tol: float, y_a: np.ndarray) -> Callable:
+    """A piece of an arc by DOP853 on the second-order variational kernel of ``code`` at
+    ``tol`` (the arc's start state ``y_a`` sizes its initial values' tolerances):
+    ``piece(Y, prm, (s, length), events, (steps left, fresh)) -> (row, s, Y, steps)`` from
+    local time ``s`` to ``length`` or the first terminal crossing of ``events`` (the ground
+    first, then ``events``, located as the plain numeric flight locates them), ``row`` its
+    event-table row (-1: the piece's end); the piece flyer of
+    :func:`.second_layers.fly_layered` too (``events`` the flight's then a layer's
+    boundaries)."""
+    from scipy.integrate import solve_ivp
+    _, v2 = second_system(code, wrt)
+    address = second_variational_kernel_address(code, 1, wrt)
+    base = FORMULATIONS[code]()
+
+    def piece(Y, prm, span, events, budget):
+        (s0, length), (_, fresh) = span, budget
+        events = tuple(events)
+        fns, held = scipy_events(events, np.asarray(Y[:4], dtype=float), fresh)
+        with np.errstate(all="ignore"):
+            sol = solve_ivp(kernel_rhs(address, v2.system, prm), (s0, length), Y,
+                            method="DOP853", rtol=max(tol, MIN_RTOL),
+                            atol=second_atol(tol, prm, y_a, wrt, base), events=fns)
+        if sol.status not in (0, 1) or not np.all(np.isfinite(sol.y[:, -1])):
+            raise IntegrationError(f"the flight with its second derivatives failed "
+                                   f"({sol.message}): no derivatives of its end")
+        found = event_crossings(sol, events, held, length, s0)
+        row, s, y = found[-1][:3] if found and found[-1][3] else (-1, length, sol.y[:, -1])
+        if row == SPEED_ZERO_ROW:
+            raise IntegrationError(f"the speed reached zero at t = {s:.6g} s (local): no "
+                                   f"derivatives of the flight's end")
+        return row, float(s), np.array(y), len(sol.t) - 1
+    return piece
 
 
 def reference_second_flyer(tol: float, events: Sequence = ()) -> Callable:
@@ -148,9 +171,16 @@ def reference_second_flyer(tol: float, events: Sequence = ()) -> Callable:
     Returns
     -------
     fly : callable
-        ``fly(code, (y0, prm, length, fresh), wrt)``: :func:`fly_second` at ``tol`` with
-        ``events``.
+        ``fly(code, (y0, prm, length, fresh), wrt) -> (flown, prm)``: :func:`fly_second` at
+        ``tol`` with ``events``, or in the standard atmosphere
+        :func:`.second_layers.fly_layered` with :func:`numeric_piece` (layer by layer, the
+        saltation at each boundary); ``prm`` the packed parameters in the end's layer.
     """
     def fly(code: int, start: tuple, wrt: tuple[str, ...]) -> tuple:
-        return fly_second(code, start, wrt, tol, events)
+        y_a, prm, length, fresh = start
+        if prm[I_ATM] != 2.0:
+            return fly_second(code, start, wrt, tol, events), prm
+        # (the order is method III's: none here, the pieces are DOP853's)
+        return fly_layered(code, 1, (y_a, prm, length, (tol, 0, fresh)), wrt, events,
+                           piece=numeric_piece(code, wrt, tol, y_a))
     return fly

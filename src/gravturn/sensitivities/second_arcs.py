@@ -99,8 +99,9 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
     with ``how = (tol, max_steps)`` and ``events`` (the case's and the caller's), and the
     total first and second derivatives of its end quantities with respect to the canonical
     keys ``names`` of ``chain`` (module docstring); ``fly(code, (y0, prm, length, first),
-    wrt)`` flies each arc instead where given (the numeric reference's,
-    :func:`.reference_second.fly_second`, with the flight's events); ``first(arc, chain, start,
+    wrt) -> (flown, prm in the end's layer)`` flies each arc instead where given (the
+    numeric reference's, :func:`.reference_second.reference_second_flyer`, with the flight's
+    events, layer by layer in the standard atmosphere); ``first(arc, chain, start,
     (params, wrt), (R, d2s), (order, steps left))`` flies the first arc instead where given
     (a launch rail, a vertical rise and kick: :mod:`.second_liftoff`), returning ``((row, s,
     end, (ds, d2s)), steps)`` as :func:`arc_end` does.
@@ -147,13 +148,14 @@ def arcs_hessian(case: Case, arcs: Sequence, chain: FlightChain, names: Sequence
             job = cont.make_job(0.0, arc.t_b - arc.prm[I_T0], tol, order, left,
                                 var.floors(cont.METHOD_III, arc.prm), 8, k == 0)
             code, length = code_of(prm, params), arc.t_b - arc.prm[I_T0]
-            if prm[I_ATM] == 2.0:  # the standard atmosphere: layer by layer (.second_layers)
+            if fly is not None:  # (the numeric reference's: its own layers too)
+                flown, prm = fly(code, (at.y, prm, length, k == 0), wrt)
+            elif prm[I_ATM] == 2.0:  # the standard atmosphere: layer by layer (.second_layers)
                 flown, prm = fly_layered(code, order, (at.y, prm, length, (tol, left, k == 0)),
                                          wrt, events)
             else:
                 flown = fly_second(code, order, (at.y, prm, job, event_table(events, prm)),
-                                   wrt) if fly is None else fly(code, (at.y, prm, length, k == 0),
-                                                                wrt)
+                                   wrt)
             steps = flown[5]
             row, s, end, last = arc_end((code, order, prm), flown, (params, wrt), ac,
                                         (at, (R, d2s)), events)

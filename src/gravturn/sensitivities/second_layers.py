@@ -21,7 +21,7 @@ docs/theory.md, "Second derivatives".
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -34,26 +34,28 @@ from ..series import warmup
 from ..series.kernels import (coefficients_by, second_variational_kernel_address,
                               variational_kernel_address)
 from ..series.layer_switch import set_layer
-from .endpoint import end_row, on_ground
-from .event_sensitivity import event_table
+from .endpoint import end_row
+from .event_sensitivity import GROUND_ROW, event_table
 from .second import RATES_ORDER, second_blocks, second_system
 
-__all__ = ["fly_layered", "saltation2"]
+__all__ = ["fly_layered", "series_piece", "saltation2"]
 
 
 def fly_layered(code: int, order: int, start: tuple, wrt: tuple[str, ...],
-                events: Sequence = (), s0: float = 0.0) -> tuple:
+                events: Sequence = (), s0: float = 0.0, piece: Callable | None = None
+                ) -> tuple:
     """:func:`~.second.fly_second` of an arc in the standard atmosphere, from ``start = (y0,
     prm, length, (tol, steps left, fresh))``, with the ``events`` (the case's and the
     caller's): each layer's piece to a boundary (a terminal altitude event of its own), the
     saltation (:func:`saltation2`), the next layer; ``s0`` the local time of ``y0`` (a free
-    flight after a lift-off, :mod:`.second_liftoff`; ``length`` the arc's end).  Returns ``(fly_second's tuple, the
-    packed parameters in the end's layer)``."""
+    flight after a lift-off, :mod:`.second_liftoff`; ``length`` the arc's end).  ``piece``
+    flies each layer's piece (default :func:`series_piece`'s, method III's step loop; the
+    numeric reference's: :func:`.reference_second.numeric_piece`).  Returns ``(fly_second's
+    tuple, the packed parameters in the end's layer)``."""
     y_a, prm, length, (tol, left, fresh) = start
     v1, v2 = second_system(code, wrt)
     n = len(wrt)
-    kernel = second_variational_kernel_address(code, order, wrt)
-    warmup.state_loop(order)
+    piece = series_piece(code, order, wrt, tol) if piece is None else piece
     prm = np.array(prm, dtype=float)
     Y = v2.initial_state(v1.initial_state(y_a))
     set_layer(prm, event_table(events, prm), layer_index(float(y_a[1]), y_a[3] >= 0.0))
@@ -62,21 +64,36 @@ def fly_layered(code: int, order: int, start: tuple, wrt: tuple[str, ...],
         lay = US76_LAYERS[int(prm[I_LAYER])]
         bounds = [(z, d, m) for z, d, m in ((lay.z_hi, "rising", 1), (lay.z_lo, "falling", -1))
                   if math.isfinite(z)]
-        evt = event_table(tuple(events) + tuple(Event(kind="altitude", value=z, direction=d,
-                                                      terminal=True) for z, d, _ in bounds),
-                          prm)
-        job = cont.make_job(s, length, tol, order, left - steps,
-                            var.floors(cont.METHOD_III, prm), 8, fresh and s == s0)
-        st, k, _, s, Y, EVR = cont.propagate_state(kernel, cont.METHOD_III, Y, prm, job, evt)
-        steps += int(k)
-        row = end_row(st, k, EVR)
+        layered = tuple(events) + tuple(Event(kind="altitude", value=z, direction=d,
+                                              terminal=True) for z, d, _ in bounds)
+        row, s, Y, k = piece(Y, prm, (s, length), layered, (left - steps, fresh and s == s0))
+        steps += k
         if row < 2 + user:  # (the arc's end, the ground, an event of the flight)
             break
         before = prm.copy()
-        set_layer(prm, evt, int(prm[I_LAYER]) + bounds[row - 2 - user][2])
+        set_layer(prm, event_table(layered, prm), int(prm[I_LAYER]) + bounds[row - 2 - user][2])
         saltation2(Y, (v1, v2), (code, order, wrt), (s, before, prm))
     Y1, S, H = second_blocks((v1, v2), Y, n)
-    return (on_ground(st, k, EVR), float(s), Y1, S, H, steps, row), prm
+    return (row == GROUND_ROW, float(s), Y1, S, H, steps, row), prm
+
+
+def series_piece(code: int, order: int, wrt: tuple[str, ...], tol: float) -> Callable:
+    """The piece flyer of :func:`fly_layered` by method III's second-order kernel of ``code``
+    at ``order``: ``piece(Y, prm, (s, length), events, (steps left, fresh)) -> (row, s, Y,
+    steps)``, the step loop from local time ``s`` toward ``length`` with the event table of
+    ``events`` (the flight's, then the layer's boundaries), ``row`` the terminal event's
+    that ended it (:func:`~.endpoint.end_row`)."""
+    kernel = second_variational_kernel_address(code, order, wrt)
+    warmup.state_loop(order)
+
+    def piece(Y, prm, span, events, budget):
+        (s, length), (left, fresh) = span, budget
+        job = cont.make_job(s, length, tol, order, left, var.floors(cont.METHOD_III, prm), 8,
+                            fresh)
+        st, k, _, s, Y, EVR = cont.propagate_state(kernel, cont.METHOD_III, Y, prm, job,
+                                                   event_table(events, prm))
+        return end_row(st, k, EVR), float(s), Y, int(k)
+    return piece
 
 
 def saltation2(Y: np.ndarray, systems: tuple, how: tuple, crossing: tuple) -> None:
