@@ -54,6 +54,8 @@ LANES = 8
 #: Orders above this get the loop form of a generated kernel (the unrolled code grows as the
 #: square of the order; the step loops use orders up to 19, a global series up to 200).
 MAX_UNROLLED = 25
+#: The order key of a kernel in the loop form for every order (the second-order ones).
+ANY_ORDER = 0
 
 _NAMES = {METHOD_I: "method I", METHOD_II: "method II", METHOD_III: "method III",
           RAIL: "the rail", REST: "the start from rest",
@@ -232,7 +234,8 @@ def _make(code: int, order: int, lanes: int, wrt: tuple[str, ...] = (), second: 
         elif wrt:
             form = (f"second-order variational {form} ({len(wrt)} quantities)" if second else
                     f"variational {form} ({len(wrt)} sensitivities)")
-        what = (f"compiling the coefficient {form} of {_NAMES[code]}, order {order}"
+        what = (f"compiling the coefficient {form} of {_NAMES[code]}, "
+                f"{'any order' if order == ANY_ORDER else f'order {order}'}"
                 if code in FORMULATIONS else
                 f"compiling the series kernel of {_NAMES[code]} (once per machine)")
         with announce(what):
@@ -306,7 +309,8 @@ def second_variational_kernel_address(code: int, order: int, wrt: tuple[str, ...
     sensitivities ``S_j`` (rows ``4 (1 + j)``...), then for each ``wrt[k]`` the derivatives of
     those ``4 (1 + n)`` rows (``dy/dq_k``, ``d S_j / d q_k``); the second derivatives
     ``d^2 y/dq_j dq_k`` are the ``S_j`` block of the ``k``-th (compiled at -O0: such kernels
-    are large).
+    are large).  Its form is the loop form, the order a run-time argument: one kernel for
+    every ``order`` (the numeric reference's order 1 and method III's flight, compiled once).
 
     Raises
     ------
@@ -319,9 +323,9 @@ def second_variational_kernel_address(code: int, order: int, wrt: tuple[str, ...
                          f"and the rail only, on the flat or the round earth, the exponential "
                          f"or the standard air, with or without an exit area)")
     wrt = tuple(wrt)
-    key = (code, order, 1, wrt, "d2")
+    key = (code, ANY_ORDER, 1, wrt, "d2")
     addr = _ADDRESS.get(key)
-    return addr if addr is not None else _make(code, order, 1, wrt, second=True)
+    return addr if addr is not None else _make(code, ANY_ORDER, 1, wrt, second=True)
 
 
 def coefficients_by(kernel, s: float, y, order: int, prm, nrows: int) -> np.ndarray:
