@@ -313,21 +313,35 @@ def test_keys_a_flight_of_stages_cannot_take_are_refused(key):
     assert (e.value.field, REFUSED[key] in text, text.count("\n")) == ("wrt", True, 0)
 
 
+def _later_linear() -> gt.Case:
+    d = json.loads(json.dumps(THREE))
+    d["stage"][1]["schedule"] = [dict(t=10.0, thrust=2.0e5)]
+    d["stage"][1]["interpolate"] = "linear"
+    return gt.case_from_dict(d)
+
+
+LATER_KEYS = ["stage.1.cd", "stage.2.schedule.1.thrust", "stage.2.schedule.1.t"]
+
+
 def test_a_linear_schedule_in_a_later_stage_by_the_numeric_reference():
     # (schedules are covered by method III since: tests/test_sensitivity_schedules.py; the
     # numeric reference refused a linear one, naming stage.2.interpolate, and takes it since:
     # tests/test_sensitivity_numeric_schedules.py -- here as method III's, and its second
-    # derivatives since, as method III's too: tests/test_sensitivity_numeric_second.py)
-    d = json.loads(json.dumps(THREE))
-    d["stage"][1]["schedule"] = [dict(t=10.0, thrust=2.0e5)]
-    d["stage"][1]["interpolate"] = "linear"
-    case = gt.case_from_dict(d)
-    keys = ["stage.1.cd", "stage.2.schedule.1.thrust", "stage.2.schedule.1.t"]
+    # derivatives since, as method III's too: below and tests/test_sensitivity_numeric_second.py)
+    case, keys = _later_linear(), LATER_KEYS
     res = gt.sensitivity(case, keys, method="numeric")
     iii = gt.sensitivity(case, keys)
     scale = np.maximum(np.abs(iii.values), 1.0)[:, None]
     assert np.all(np.abs(res.jacobian - iii.jacobian) <= 1e-9 * np.abs(iii.jacobian)
                   + 1e-11 * scale)
+
+
+@pytest.mark.slow
+def test_the_second_derivatives_of_a_later_linear_schedule_by_the_numeric_reference():
+    # (the default set checks the numeric reference's second derivatives of a linear schedule
+    # against independent truth: test_sensitivity_numeric_second.py; here three stages, as
+    # method III's)
+    case, keys = _later_linear(), LATER_KEYS
     two = gt.sensitivity(case, keys[1:], method="numeric", order=2)
     iii2 = gt.sensitivity(case, keys[1:], order=2)
     size = np.abs(iii2.hessian).reshape(len(iii2.hessian), -1).max(axis=1)[:, None, None]
