@@ -84,8 +84,9 @@ def test_coefficients_equal_sympy_lie_derivatives(which, order):
     prog = decompose(system)
     ref = coefficients(prog, t_k, y, prm, order)[:len(y)]
     kernel = compile_program(prog, order).coefficients(t_k, y, packed)
+    compact = _compact(prog).coefficients(t_k, y, packed, order)
     scale = np.abs(truth).max(axis=1, keepdims=True)
-    for got in (ref, kernel):
+    for got in (ref, kernel, compact):
         assert np.all(np.abs(got - truth) <= 1e-13 * np.abs(truth) + 1e-15 * scale), got - truth
 
 
@@ -110,10 +111,46 @@ def test_high_orders_against_mpmath(which):
                   for i in range(len(y))]
     hp = h ** np.arange(order + 1)
     for got in (coefficients(prog, t_k, y, prm, order),
-                compile_program(prog, order).coefficients(t_k, y, packed)):
+                compile_program(prog, order).coefficients(t_k, y, packed),
+                _compact(prog).coefficients(t_k, y, packed, order)):
         for i in range(len(y)):
             err = abs(float(got[i] @ hp) - float(ex_sum[i]))
             assert err <= 1e-14 * float(ex_abs[i]), (which, i, err, float(ex_abs[i]))
+
+
+def _compact(prog):
+    """``prog``'s kernel in the compact form (gravturn.engine.compact), the order a run-time
+    argument."""
+    from gravturn.engine.compact import emit_compact
+    return compile_program(prog, None, "compact", text=emit_compact(prog, "compact"))
+
+
+def test_the_compact_form_makes_the_loop_forms_coefficients():
+    """The compact form (the operations a table, read by one loop) and the loop form (a loop
+    per operation) make the same operations in the same order: the same coefficients and
+    outputs to the bit, at orders 1, 2 and 15, on method III's second-order variational system
+    (products, quotients, the sine and cosine pair, a square root) and on the synthetic
+    system (every operation); and the compact form's IR does not grow with the system."""
+    from gravturn.engine.compact import emit_compact
+    from gravturn.engine.variational import variational
+    packed, _, y4 = _case_iii()
+    wrt = ("T", "c", "w")
+    v1 = variational(method_iii(), wrt)
+    second = decompose(variational(v1.system, wrt).system)
+    rng = np.random.default_rng(5)
+    y2 = np.concatenate([y4, rng.uniform(-2.0, 2.0, second.nstate - 4)])
+    for prog, y, prm in ((second, y2, packed), (decompose(synthetic()), [0.3, 0.7], [0.4, -0.25])):
+        loop = compile_program(prog, None, "loop", optimise=False)
+        compact = _compact(prog)
+        for order in (1, 2, 15):
+            a = loop.coefficients_and_outputs(1.5, y, prm, order)
+            b = compact.coefficients_and_outputs(1.5, y, prm, order)
+            np.testing.assert_array_equal(a[0], b[0])
+            np.testing.assert_array_equal(a[1], b[1])
+    small = emit_compact(decompose(method_iii()), "f").count("\n")
+    large = emit_compact(second, "f").count("\n")
+    assert len(second.series_ops) > 20 * len(decompose(method_iii()).series_ops)
+    assert large < 2 * small, (small, large)
 
 
 def test_rhs_written_once_equals_the_kernel_rhs():

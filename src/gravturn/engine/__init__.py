@@ -12,8 +12,9 @@ of gravturn: an import-linter contract):
   recurrences of their normalised Taylor coefficients at any order (automatic differentiation
   of power series), in plain Python too (the reference back end, and with mpmath the exact
   one);
-- :mod:`.irbuild`, :mod:`.unrolled`, :mod:`.looped`: that program as LLVM IR -- unrolled at one
-  order (scalar or 8 lanes) or with the order a loop;
+- :mod:`.irbuild`, :mod:`.unrolled`, :mod:`.looped`, :mod:`.compact`: that program as LLVM
+  IR -- unrolled at one order (scalar or 8 lanes), with the order a loop, or with the order a
+  loop and the operations a table (for systems of thousands of operations);
 - :mod:`.llvm`: compiled by llvmlite (installed with numba) into machine code in a few tenths
   of a second, kept in a disk cache behind its sha256, with every parameter given at run time.
 - :mod:`.folding`, :mod:`.derivatives`, :mod:`.variational`: symbolic derivatives of the

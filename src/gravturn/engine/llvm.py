@@ -219,9 +219,9 @@ def compile_program(prog: Program, order: int | None, name: str = "taylor", *, l
         (the program, the form, the emitter's source; ``text`` by its hash) with the LLVM
         version and the host CPU: a stored kernel loads without emitting its IR.
     optimise : bool
-        LLVM -O3; False: -O0 (no pass pipeline, the fast register allocator), for the huge
-        second-order variational systems (64 state rows at order 15: 22 s at -O3, 0.5 s at
-        -O0, whose code runs about 6 times slower).
+        LLVM -O3; False: -O0 (no pass pipeline, the fast register allocator; code that runs
+        several times slower, for IR too large to optimise: the huge systems go to the
+        compact form instead, :mod:`.compact`).
     text : str, optional
         IR of the same ABI made by another emitter (e.g. :func:`.columns.emit_columns`)
         instead of :func:`emit`.

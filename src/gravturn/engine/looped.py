@@ -12,7 +12,7 @@ from llvmlite import ir
 from .irbuild import F64, I64, INF_DEG, Values, counted_loop, degrees, prologue
 from .taylor import Program
 
-__all__ = ["emit_loop"]
+__all__ = ["emit_loop", "order_context", "loop_coefficient"]
 
 
 def emit_loop(prog: Program, name: str = "taylor") -> str:
@@ -135,6 +135,32 @@ class _Order:
         b, n = self.V.b, self.n
         return self.cauchy(lo, self.top(x),
                            lambda j: b.fmul(self.load(x, j), self.load(y, b.sub(n, j))))
+
+
+class _Leading(dict):
+    """The order-0 coefficient of a slot, loaded where first asked for (for a function that
+    keeps them in memory only: :mod:`.compact`)."""
+
+    def __init__(self, load: Callable):
+        super().__init__()
+        self._load = load
+
+    def __missing__(self, slot: int):
+        v = self[slot] = self._load(slot, ir.Constant(I64, 0))
+        return v
+
+
+def order_context(fn: ir.Function, V: Values, n: tuple, load: Callable, scalar: Callable,
+                  deg: list) -> _Order:
+    """What :func:`loop_coefficient` emits coefficient ``n = (the order, as a double)`` from,
+    in a function that keeps every coefficient in memory (``load(slot, j)``): the order-0
+    coefficients loaded from it where a formula needs them."""
+    return _Order(fn, V, n[0], n[1], load, scalar, deg, _Leading(load))
+
+
+def loop_coefficient(at: _Order, op):
+    """Coefficient ``n`` of the slot ``op`` makes (:class:`_Order`), as an IR value."""
+    return _loop_coefficient(at, op)
 
 
 def _loop_coefficient(at: _Order, op):

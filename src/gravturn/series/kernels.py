@@ -196,11 +196,18 @@ def _engine(code: int, order: int, lanes: int, wrt: tuple[str, ...] = (),
     if second:
         system = variational(system, wrt).system
         name += "_d2"
-    # the second-order systems in the loop form at -O0: their unrolled IR takes 8 times as
-    # long to emit and compile (9 quantities: 21 s against 2.5 s) and runs no faster
-    looped = second or (order > MAX_UNROLLED and lanes == 1)
-    k = compile_program(decompose(system), None if looped else order, name, lanes=lanes,
-                        cache_dir=cache, optimise=not second)
+    if second:
+        # the second-order systems in the compact form (the order a run-time argument, the
+        # operations a table): their unrolled or loop-form IR grows with the system (12
+        # quantities: 8,456 operations, 6.1 s to emit and compile in the loop form at -O0,
+        # 0.3 s compact at -O3, whose calls are 7 times faster; the same coefficients)
+        from ..engine.compact import emit_compact
+        prog = decompose(system)
+        k = compile_program(prog, None, name, cache_dir=cache, text=emit_compact(prog, name))
+    else:
+        looped = order > MAX_UNROLLED and lanes == 1
+        k = compile_program(decompose(system), None if looped else order, name, lanes=lanes,
+                            cache_dir=cache)
     if not _jit.JIT_ENABLED:
         return k, _python_caller(k, lanes)
     return k, k.address
@@ -308,9 +315,10 @@ def second_variational_kernel_address(code: int, order: int, wrt: tuple[str, ...
     the variational equations of its augmented system again, for ``wrt``: the state, its
     sensitivities ``S_j`` (rows ``4 (1 + j)``...), then for each ``wrt[k]`` the derivatives of
     those ``4 (1 + n)`` rows (``dy/dq_k``, ``d S_j / d q_k``); the second derivatives
-    ``d^2 y/dq_j dq_k`` are the ``S_j`` block of the ``k``-th (compiled at -O0: such kernels
-    are large).  Its form is the loop form, the order a run-time argument: one kernel for
-    every ``order`` (the numeric reference's order 1 and method III's flight, compiled once).
+    ``d^2 y/dq_j dq_k`` are the ``S_j`` block of the ``k``-th.  Its form is the compact form
+    (:mod:`gravturn.engine.compact`: such systems are large), the order a run-time argument:
+    one kernel for every ``order`` (the numeric reference's order 1 and method III's flight,
+    compiled once).
 
     Raises
     ------
