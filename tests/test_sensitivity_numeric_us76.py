@@ -116,3 +116,32 @@ def test_the_numeric_reference_keeps_the_refusals_that_still_hold_in_the_new_air
     from gravturn.sensitivities import check_case
     for name in ("flat", "exponential", "two stages"):
         assert check_case(_case(copy.deepcopy(CASES[name])), "numeric") == "numeric"
+
+
+def test_an_event_at_a_layer_boundarys_level_is_one_crossing_each_way():
+    """An altitude event whose level is a layer boundary's: the numeric reference stops at the
+    boundary and starts the next layer there, where the event's function is zero to rounding;
+    each crossing is recorded once (it was recorded again 1e-14 s into the next layer, or lost
+    when the boundary's stop sorted first), as method III records it, and the derivatives at
+    both crossings, to first and second order, are method III's."""
+    from gravturn.model.atmosphere import US76_LAYERS
+    d = dict(environment=dict(atmosphere="us76", g=9.80665),
+             launch=dict(speed=50.0, gamma_deg=86.0),
+             stage=[dict(m0=1e4, thrust=2e5, mass_flow=80.0, propellant_mass=4000.0,
+                         area=0.5, cd=0.3, cl=0.02, alpha_deg=0.2, exit_area=0.3,
+                         coast_time=1000.0, coast_cd=0.4)])
+    case = gt.case_from_dict(d)
+    event = gt.Event(kind="altitude", value=US76_LAYERS[0].z_hi)
+    flights = [gt.simulate(case, m, events=event) for m in ("numeric", "III")]
+    names = [[r.name for r in f.events] for f in flights]
+    assert names[0] == names[1] == [event.name, event.name, "ground_impact"]
+    assert np.allclose([r.t for r in flights[0].events], [r.t for r in flights[1].events],
+                       rtol=0.0, atol=1e-6)
+    for order in (1, 2):
+        num = gt.sensitivity(case, ["stage.1.thrust"], method="numeric", order=order,
+                             events=event)
+        iii = gt.sensitivity(case, ["stage.1.thrust"], order=order, events=event)
+        assert [n for n, _ in num.events] == [n for n, _ in iii.events]
+        scale = np.abs(iii.event_jacobians).max(axis=1, keepdims=True)
+        assert np.all(np.abs(num.event_jacobians - iii.event_jacobians)
+                      <= 1e-7 * np.abs(iii.event_jacobians) + 1e-9 * scale)

@@ -214,13 +214,15 @@ def _scipy_events(how: Integration, arc: Arc, rail: bool):
     scipy reports a function that is zero at t0 as an event at t0 (and stops there if it is
     terminal); here, as in the series methods, that is no crossing: such events are run
     non-terminal, their roots at the start dropped and terminality applied after
-    (:func:`_scipy_records`)."""
+    (:func:`_scipy_records`) -- at a flight's start and at an arc's that continues one (a
+    layer boundary of the standard atmosphere where an event's level is the boundary's: the
+    arc before recorded the crossing, its root 1e-14 s into this one is the same)."""
     from .. import _reference
 
     y0 = arc.y0
     v_min = 1e-9 * max(1.0, float(np.hypot(y0[2], y0[3])))
     fns = ev.scipy_functions(how.events, v_min)
-    held = [arc.fresh and ev.holds(e, y0) for e in how.events]
+    held = [ev.holds(e, y0) for e in how.events]
     for j, h in enumerate(held):
         if h:
             fns[j + 1].terminal = False
@@ -262,7 +264,9 @@ def _scipy_records(res, how: Integration, arc: Arc, held: list, names_extra: lis
             else:
                 name, term = names_extra[j - n_user - 2], True
             recs.append((float(te), name, term))
-    recs.sort()
+    # (at one time the user's events before the arc's own stops: a layer boundary at an
+    # event's level ends the arc after recording the event)
+    recs.sort(key=lambda r: (r[0], r[1] in names_extra, r[1], r[2]))
     kept = []
     for r in recs:
         kept.append(r)

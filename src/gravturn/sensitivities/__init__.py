@@ -32,7 +32,7 @@ the events of the case and the caller located on the augmented flight
 (:mod:`.event_sensitivity`: the derivatives at each event, a terminal one ending the flight;
 by either method, the numeric reference's located by DOP853 on its augmented flight,
 :mod:`.reference_events`; second derivatives by method III with events too, a terminal
-event's time moving to second order, and by the numeric reference without events,
+event's time moving to second order, and by the numeric reference with events too,
 :mod:`.reference_second`).  The numeric reference differentiates a launch rail and a vertical
 rise and kick too (:mod:`.reference_liftoff`).
 """
@@ -320,10 +320,11 @@ def _second(case: Case, tol: float, wrt: tuple, events: tuple):
 
 def _second_arcs(case: Case, tol: float, wrt: tuple, events: tuple, method: str = "III"):
     """``(units, end row, jacobian, event points, hessian)`` of the end of a flight of
-    several arcs (method III, stages of constant engines or step schedules and coasts:
-    :mod:`.second_arcs`; the numeric reference's arcs by DOP853, one stage one arc, without
-    events, :mod:`.reference_second`; ``wrt = (keys, canonical names)``, ``events`` the case's
-    and the caller's), the Hessian read-only, the event points order 1's (:func:`_first`)."""
+    several arcs (method III, stages of constant engines or schedules and coasts:
+    :mod:`.second_arcs`; the numeric reference's arcs by DOP853, one stage one arc, with the
+    events, in the standard atmosphere layer by layer, :mod:`.reference_second`; ``wrt =
+    (keys, canonical names)``, ``events`` the case's and the caller's), the Hessian
+    read-only, the event points the same method's order 1's (:func:`_first`)."""
     arcs = plan(case)
     names = staged_names(wrt[1])
     chain = flight_chain(case, names, arcs, key_table(case))
@@ -398,7 +399,7 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
         units, row, jac, hess = rest_hessian(case, wrt[1], (tol, _STEPS), events)
         hess.flags.writeable = False
         return _with_points(case, tol, wrt, events, (units, row, jac, hess))
-    if order == 2:  # (constant stages, step schedules: _check_order)
+    if order == 2:  # (stages, schedules, coasts: _check_order)
         one = method == "III" and case.single_stage and not (
             case.stages[0].schedule or case.stages[0].pitch or case.layered_air)
         return _second(case, tol, wrt, events) if one else \

@@ -142,7 +142,7 @@ def fly_arc(k: int, arc: Any, y0: np.ndarray, start: ArcStart, *, wrt: tuple[str
     (:mod:`.reference_events`); at each point the keys' derivatives at fixed local time
     ``Phi_q dq + Phi_y dy`` from the transitions."""
     Y0 = _system(wrt, _is_round(arc.prm))[1].initial_state(y0)
-    fns, held = scipy_events(events, y0, k == 0)
+    fns, held = scipy_events(events, y0)
     length = arc.t_b - arc.prm[I_T0]
     Y, sol = _integrate(arc.prm, wrt, Y0, length, tol, fns)
     rows = [PARAMS.index(p) for p in wrt[:-4]]

@@ -189,12 +189,12 @@ def _saltation(method: int, prms: tuple, s: float, y: np.ndarray, S: np.ndarray
     return S + np.outer(f[0] - f[1], -S[1] / f[0][1])
 
 
-def _functions(how: Pieces, y: np.ndarray, fresh: bool, bounds: tuple) -> tuple[list, list]:
-    """The scipy event functions of a piece from the state ``y`` (``fresh``: a new state)
-    and whether each of the events holds there (:func:`.reference_events.scipy_events`),
+def _functions(how: Pieces, y: np.ndarray, bounds: tuple) -> tuple[list, list]:
+    """The scipy event functions of a piece from the state ``y`` and whether each of the
+    events holds there (:func:`.reference_events.scipy_events`),
     the arc's own stops and the layer's ``bounds`` after them; on a rail no speed-zero guard
     and no path angle (the plain flight's, :mod:`gravturn.flight.arcs`)."""
-    fns, held = scipy_events(how.events, y, fresh)
+    fns, held = scipy_events(how.events, y)
     if how.method == RAIL:
         fns[-1] = _never
         for j, e in enumerate(how.events):
@@ -245,7 +245,7 @@ def fly_pieces(how: Pieces, begin: tuple, length: float) -> tuple[ArcPoint, list
         f = None if how.f_at is None else how.f_at(t, np.array(Z[:4]))
         return ArcPoint(row, t, np.array(Z[:4]), split(Z[4:], nk), f)
     while True:
-        fns, held = _functions(how, Y[:4], fresh, bounds)
+        fns, held = _functions(how, Y[:4], bounds)
         sol = _piece(how, prm, (s, length, Y), fns, atol)
         found = event_crossings(sol, how.events, held, length, s0=s,
                                 extra=own + len(bounds))

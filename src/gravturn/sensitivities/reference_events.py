@@ -26,7 +26,7 @@ __all__ = ["scipy_events", "event_crossings"]
 _USER_ROW = SPEED_ZERO_ROW + 1
 
 
-def scipy_events(events: Sequence, y0: np.ndarray, fresh: bool) -> tuple[list, list[bool]]:
+def scipy_events(events: Sequence, y0: np.ndarray) -> tuple[list, list[bool]]:
     """The scipy event functions of a piece of an arc, as the plain numeric flight's.
 
     Parameters
@@ -36,9 +36,6 @@ def scipy_events(events: Sequence, y0: np.ndarray, fresh: bool) -> tuple[list, l
     y0 : ndarray, shape (4,)
         The state at the piece's start (its speed sets the speed-zero guard's floor,
         ``1e-9 max(1, |v0|)`` m/s).
-    fresh : bool
-        The start of the flight (or a new state): an event that holds there
-        (:func:`gravturn.events.holds`) is then not terminal.
 
     Returns
     -------
@@ -46,12 +43,15 @@ def scipy_events(events: Sequence, y0: np.ndarray, fresh: bool) -> tuple[list, l
         :func:`gravturn.events.scipy_functions`'s: the ground, one per event of ``events``,
         the speed-zero guard.
     held : list of bool
-        For each of ``events``, whether it holds at a fresh start (its root there dropped by
-        :func:`event_crossings`).
+        For each of ``events``, whether it holds at the piece's start
+        (:func:`gravturn.events.holds`): then not terminal, its roots there dropped by
+        :func:`event_crossings` (at the flight's start it holds, which is no crossing; at a
+        piece that continues one, a layer boundary at its level, the piece before recorded
+        it), as the plain numeric flight (:func:`gravturn.flight.arcs.run_arc`).
     """
     v_min = 1e-9 * max(1.0, float(np.hypot(y0[2], y0[3])))
     fns = ev.scipy_functions(events, v_min)
-    held = [fresh and ev.holds(e, y0) for e in events]
+    held = [ev.holds(e, y0) for e in events]
     for j, h in enumerate(held):
         if h:
             fns[j + 1].terminal = False
@@ -115,7 +115,9 @@ def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: fl
             elif j - n - 2 < extra and s != s0:
                 found.append((s, n + 1 - j, np.array(Z), True))
     names = row_names(events)  # (ties by name, as the plain flight sorts its records)
-    found.sort(key=lambda c: (c[0], names[c[1]] if 0 <= c[1] < len(names) else ""))
+    # (at one time the events before the arc's own stops, rows -1, -2, ...: a layer
+    # boundary at an event's level ends the piece after the event, as the plain flight)
+    found.sort(key=lambda c: (c[0], c[1] < 0, names[c[1]] if 0 <= c[1] < len(names) else ""))
     out = []
     for s, row, Z, terminal in found:
         out.append((row, s, Z, terminal))

@@ -139,9 +139,9 @@ def numeric_piece(code: int, wrt: tuple[str, ...], tol: float, y_a: np.ndarray) 
     base = FORMULATIONS[code]()
 
     def piece(Y, prm, span, events, budget):
-        (s0, length), (_, fresh) = span, budget
+        (s0, length) = span
         events = tuple(events)
-        fns, held = scipy_events(events, np.asarray(Y[:4], dtype=float), fresh)
+        fns, held = scipy_events(events, np.asarray(Y[:4], dtype=float))
         with np.errstate(all="ignore"):
             sol = solve_ivp(kernel_rhs(address, v2.system, prm), (s0, length), Y,
                             method="DOP853", rtol=max(tol, MIN_RTOL),
