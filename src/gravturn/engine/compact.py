@@ -31,23 +31,18 @@ WIDTH = 6
 _BIG = 1 << 40  # (a true series' degree in the table)
 
 
-def operation_table(prog: Program) -> tuple[list[int], list[tuple], list]:
+def operation_table(prog: Program) -> tuple[list[int], dict[tuple, int], list]:
     """``(table, scalar rows, special operations)``: the records of ``prog``'s series
-    operations (:data:`WIDTH` integers each, in order), the scalar operands given rows after
-    the series slots (in the order of their first use), the operations with a case of their
-    own."""
+    operations (:data:`WIDTH` integers each, in order), each scalar operand's row after the
+    series slots (in the order of first use), the operations with a case of their own."""
     deg = degrees(prog)
     rows: dict[tuple, int] = {}
-    scalars: list[tuple] = []
     special: list = []
 
     def row(o):
         if o[0] == "s":
             return o[1]
-        if o not in rows:
-            rows[o] = prog.nseries + len(scalars)
-            scalars.append(o)
-        return rows[o]
+        return rows.setdefault(o, prog.nseries + len(rows))
 
     def degree(o):
         d = deg[o[1]] if o[0] == "s" else 0
@@ -73,18 +68,18 @@ def operation_table(prog: Program) -> tuple[list[int], list[tuple], list]:
                   degree(op.b) if op.b is not None and code < SPECIAL else 0]
     for d in prog.derivative + tuple(prog.outputs):
         row(d)
-    return table, scalars, special
+    return table, rows, special
 
 
 def emit_compact(prog: Program, name: str = "taylor") -> str:
     """The LLVM IR (text) of the coefficient function of ``prog`` in the compact form (module
     docstring), the order a run-time argument."""
-    table, scalars, special = operation_table(prog)
+    table, rows, special = operation_table(prog)
     mod, fn, b, V, scalar = prologue(prog, name, 1)
     t_k, y, order, prm, C, cs, W, ws = fn.args
     c0, c1 = ir.Constant(I64, 0), ir.Constant(I64, 1)
     stride = b.add(order, c1, name="stride")
-    nrows = prog.nseries + len(scalars)
+    nrows = prog.nseries + len(rows)
     S = b.alloca(F64, b.mul(ir.Constant(I64, nrows), stride), name="S")
 
     def at(r, idx):
@@ -103,9 +98,8 @@ def emit_compact(prog: Program, name: str = "taylor") -> str:
         b.store(b.load(b.gep(y, [i])), at(i, c0))
     counted_loop(b, fn, c0, nst, state)
     b.store(t_k, at(const_row(prog.time_slot), c0))
-    for j, o in enumerate(scalars):
-        b.store(scalar(o), at(const_row(prog.nseries + j), c0))
-    rows = {o: prog.nseries + j for j, o in enumerate(scalars)}
+    for o, r in rows.items():
+        b.store(scalar(o), at(const_row(r), c0))
 
     def row_of(o):
         return o[1] if o[0] == "s" else rows[o]

@@ -63,7 +63,7 @@ def emit_loop(prog: Program, name: str = "taylor") -> str:
 
         at = _Order(fn, V, n, nf, load, scalar, deg, val0)
         for op in prog.series_ops:
-            store(_loop_coefficient(at, op), op.out, n)
+            store(loop_coefficient(at, op), op.out, n)
         n1 = b.add(n, c1)
         inv = b.fdiv(one, b.sitofp(n1, F64))
         for i, d in enumerate(prog.derivative):
@@ -159,11 +159,6 @@ def order_context(fn: ir.Function, V: Values, n: tuple, load: Callable, scalar: 
 
 
 def loop_coefficient(at: _Order, op):
-    """Coefficient ``n`` of the slot ``op`` makes (:class:`_Order`), as an IR value."""
-    return _loop_coefficient(at, op)
-
-
-def _loop_coefficient(at: _Order, op):
     """Coefficient ``n`` of the slot ``op`` makes (:class:`_Order`), as an IR value."""
     b, V, n, load = at.V.b, at.V, at.n, at.load
     kind, a, bb, out = op.kind, op.a, op.b, op.out

@@ -212,9 +212,9 @@ def fly_pieces(how: Pieces, begin: tuple, length: float) -> tuple[ArcPoint, list
     how : Pieces
         The formulation, parameters, seeds, tolerance, events and stops.
     begin : tuple
-        ``(s0, y0, dyT, fresh)``: the local start time (s), the state there, its tangents
-        (shape (nk, 4), a row per key) and whether it is a new state
-        (:func:`.reference_events.scipy_events`).
+        ``(s0, y0, dyT)``: the local start time (s), the state there, its tangents
+        (shape (nk, 4), a row per key); an event that holds at a piece's start is no crossing
+        there (:func:`.reference_events.scipy_events`).
     length : float
         The local end time, s.
 
@@ -233,7 +233,7 @@ def fly_pieces(how: Pieces, begin: tuple, length: float) -> tuple[ArcPoint, list
     IntegrationError
         DOP853 failed or the state became non-finite.
     """
-    s, y0, dyT, fresh = begin
+    s, y0, dyT = begin
     nk = how.seeds.shape[0]
     layered = how.prm[I_ATM] == 2.0
     i = start_layer(y0, s, length) if layered else -1
@@ -261,12 +261,12 @@ def fly_pieces(how: Pieces, begin: tuple, length: float) -> tuple[ArcPoint, list
         i += 1 if name == LAYER_EVENTS[1] else -1
         nxt, bounds = layer_stops(how.prm, i)
         S = _saltation(how.method, (prm, nxt), s, Z[:4], split(Z[4:], nk))
-        prm, fresh = nxt, False
+        prm = nxt
         Y = np.concatenate([Z[:4], S.T.ravel()])
 
 
 def fly_columns(k: int, arc: Any, y0: np.ndarray, start: ArcStart, *, tol: float,
-                events: Sequence = (), s0: float = 0.0, fresh: bool | None = None) -> ArcEnd:
+                events: Sequence = (), s0: float = 0.0) -> ArcEnd:
     """:func:`.reference.fly_arc` for an arc of the standard atmosphere, of an exit area or
     of a linear schedule: the state and a column per key by DOP853 (:func:`fly_pieces`),
     the events located as the plain numeric flight's (:mod:`.reference_events`).
@@ -289,8 +289,6 @@ def fly_columns(k: int, arc: Any, y0: np.ndarray, start: ArcStart, *, tol: float
     s0 : float
         The local start time, s (after a lift-off: its release or kick); default the arc's
         start.
-    fresh : bool, optional
-        Whether ``y0`` is a new state; default on the first arc only.
 
     Returns
     -------
@@ -307,6 +305,5 @@ def fly_columns(k: int, arc: Any, y0: np.ndarray, start: ArcStart, *, tol: float
     twins = {p for v in (False, True) for p in params_of(arc_code(METHOD_III, base, v))}
     seeds, dyT = arc_seeds(start.dq, start.dy, twins=twins)(params_of(code))
     how = Pieces(METHOD_III, base, seeds, tol, tuple(events))
-    end, points, _ = fly_pieces(how, (s0, y0, dyT, k == 0 if fresh is None else fresh),
-                                arc.t_b - arc.prm[I_T0])
+    end, points, _ = fly_pieces(how, (s0, y0, dyT), arc.t_b - arc.prm[I_T0])
     return ArcEnd(end, points)

@@ -107,7 +107,7 @@ class ReferenceLiftoff(LiftoffFlyer):
     def free(self, arc: Any, begin: tuple, dq: np.ndarray, dy: np.ndarray) -> ArcEnd:
         y, s = begin
         return fly_columns(0, arc, y, ArcStart(arc, None, dq, dy, None), tol=self.tol,
-                           events=self.events, s0=s, fresh=True)
+                           events=self.events, s0=s)
 
     def constrained(self, arc: Any, y0: np.ndarray, start: ArcStart) -> tuple:
         form, la, lift = self.form, self.launch, self.lift
@@ -123,6 +123,6 @@ class ReferenceLiftoff(LiftoffFlyer):
             # (the standard atmosphere: the right-hand side in the layer of the point)
             return rate(RAIL, s, y, layered_prm(rprm, float(y[1])))
         how = Pieces(RAIL, rprm, seeds, self.tol, self.events, stops, rail_f)
-        end, points, released = fly_pieces(how, (la.t0 - t0, y0, dyT, True), t_stop - t0)
+        end, points, released = fly_pieces(how, (la.t0 - t0, y0, dyT), t_stop - t0)
         kicked = stop is None and end.row < 0 and la.t0 + form.kick_time <= arc.t_b
         return rprm, released or kicked, end, points

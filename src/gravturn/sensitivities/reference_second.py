@@ -132,14 +132,16 @@ def numeric_piece(code: int, wrt: tuple[str, ...], tol: float, y_a: np.ndarray) 
     first, then ``events``, located as the plain numeric flight locates them), ``row`` its
     event-table row (-1: the piece's end); the piece flyer of
     :func:`.second_layers.fly_layered` too (``events`` the flight's then a layer's
-    boundaries)."""
+    boundaries).  The budget is method III's piece's (:func:`.second_layers.series_piece`):
+    DOP853 has no step budget here, and an event that holds at any piece's start is no
+    crossing there (:func:`.reference_events.scipy_events`), fresh or not."""
     from scipy.integrate import solve_ivp
     _, v2 = second_system(code, wrt)
     address = second_variational_kernel_address(code, 1, wrt)
     base = FORMULATIONS[code]()
 
-    def piece(Y, prm, span, events, budget):
-        (s0, length) = span
+    def piece(Y, prm, span, events, _budget):
+        s0, length = span
         events = tuple(events)
         fns, held = scipy_events(events, np.asarray(Y[:4], dtype=float))
         with np.errstate(all="ignore"):

@@ -72,7 +72,7 @@ def fly_layered(code: int, order: int, start: tuple, wrt: tuple[str, ...],
             break
         before = prm.copy()
         set_layer(prm, event_table(layered, prm), int(prm[I_LAYER]) + bounds[row - 2 - user][2])
-        saltation2(Y, (v1, v2), (code, order, wrt), (s, before, prm))
+        saltation2(Y, (v1, v2), (code, wrt), (s, before, prm))
     Y1, S, H = second_blocks((v1, v2), Y, n)
     return (row == GROUND_ROW, float(s), Y1, S, H, steps, row), prm
 
@@ -99,10 +99,10 @@ def series_piece(code: int, order: int, wrt: tuple[str, ...], tol: float) -> Cal
 def saltation2(Y: np.ndarray, systems: tuple, how: tuple, crossing: tuple) -> None:
     """Add the second-order saltation (module docstring) to the second-order augmented state
     ``Y`` (of ``systems = (v1, v2)``, :func:`~.second.second_system`) at a layer boundary:
-    ``how = (code, order, wrt)`` (the rates at the boundary from the kernel of order
+    ``how = (code, wrt)`` (the rates at the boundary from the kernel of order
     :data:`~.second.RATES_ORDER`), ``crossing = (s, the packed parameters in the layer
     before, in the layer after)``; in place."""
-    (v1, v2), (code, _order, wrt), (s, before, after) = systems, how, crossing
+    (v1, v2), (code, wrt), (s, before, after) = systems, how, crossing
     n1, iz = len(v1.system.state), wrt.index("z")
     k1 = variational_kernel_address(code, RATES_ORDER, wrt)
     rz = list(v1.rows(iz))
