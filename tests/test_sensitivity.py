@@ -272,9 +272,8 @@ def _round(d: dict) -> gt.Case:
      "launch"),
     # (a rail and a kick are covered since, by method III: tests/test_sensitivity_liftoff.py,
     # and by the numeric reference, refused naming the method:
-    # tests/test_sensitivity_numeric_liftoff.py; not to second order)
-    (lambda: gt.sensitivity(_with(CLIMBER, "launch", rail_length=30.0), "vehicle.cd",
-                            method="numeric", order=2), "order"),
+    # tests/test_sensitivity_numeric_liftoff.py; to second order by both since,
+    # tests/test_sensitivity_second_liftoff.py)
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.name"), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "launch.rail_length"), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "stage.1.jettison_mass"), "wrt"),

@@ -433,12 +433,8 @@ def test_a_kick_on_a_round_rotating_earth():
 
 @pytest.mark.parametrize("call, field", [
     # (the numeric reference differentiates the rail and the kick since,
-    # tests/test_sensitivity_numeric_liftoff.py, and refused them naming the method: its
-    # second derivatives of them stay refused)
-    (lambda: gt.sensitivity(gt.case_from_dict(ROCKET), "vehicle.cd", method="numeric",
-                            order=2), "order"),
-    (lambda: gt.sensitivity(gt.case_from_dict(RISER), "vehicle.cd", method="numeric",
-                            order=2), "order"),
+    # tests/test_sensitivity_numeric_liftoff.py, and refused them naming the method; to
+    # second order too since, tests/test_sensitivity_second_liftoff.py)
     # (method III's second derivatives of a rail since, test_sensitivity_second_liftoff.py;
     # in the standard atmosphere too, within the launch layer: test_sensitivity_second_us76)
     # (from rest: method III differentiates it now, .rest_arcs; not the numeric reference)
@@ -452,9 +448,8 @@ def test_a_kick_on_a_round_rotating_earth():
     (lambda: gt.sensitivity(gt.case_from_dict(RISER), "launch.kick_time"), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(RISER), "launch.rail_length"), "wrt"),
     # (the standard atmosphere with a rise: both methods differentiate it now -- the numeric
-    # refused it naming environment.atmosphere, then the method --; not to second order)
-    (lambda: gt.sensitivity(gt.case_from_dict(dict(RISER, environment=dict(
-        atmosphere="us76"))), "vehicle.cd", method="numeric", order=2), "order"),
+    # refused it naming environment.atmosphere, then the method --; to second order too,
+    # tests/test_sensitivity_second_us76.py)
 ])
 def test_what_the_liftoff_slice_does_not_cover_is_refused(call, field):
     assert_refused(call, field)

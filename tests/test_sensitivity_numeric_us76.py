@@ -19,7 +19,6 @@ import numpy as np
 import pytest
 
 import gravturn as gt
-from refusals import assert_refused
 from test_sensitivity_us76 import (CASES, FLAT_ROWS, ONE_STAGE_KEYS, ROUND_ROWS, _assert_close,
                                    _case, _truth, _truth_jacobian, _where)
 
@@ -107,12 +106,9 @@ def test_a_terminal_event_in_stage_2_in_the_standard_atmosphere_as_method_iii():
 def test_the_numeric_reference_keeps_the_refusals_that_still_hold_in_the_new_air():
     # (the standard atmosphere and exit areas by numeric were refused, naming
     # environment.atmosphere or the exit_area: covered now, and so is the lift-off, refused
-    # naming the method; second derivatives after a lift-off stay refused, after a regular
-    # start they are taken since: test_sensitivity_numeric_second.py,
-    # test_sensitivity_second_us76.py)
-    kick = _case(CASES["kick"])
-    assert_refused(lambda: gt.sensitivity(kick, "stage.2.thrust", method="numeric", order=2),
-                   "order")
+    # naming the method; second derivatives after a regular start are taken since,
+    # test_sensitivity_numeric_second.py, test_sensitivity_second_us76.py, and after a
+    # lift-off, test_sensitivity_second_liftoff.py)
     from gravturn.sensitivities import check_case
     for name in ("flat", "exponential", "two stages"):
         assert check_case(_case(copy.deepcopy(CASES[name])), "numeric") == "numeric"

@@ -221,9 +221,11 @@ def _linear_pitch_with_shared_time() -> dict:
 REFUSED = [
     # (the numeric reference on a linear schedule or pitch program was refused, naming
     # stage.1.interpolate: it differentiates them since, test_sensitivity_numeric_schedules.py,
-    # to second order too, test_sensitivity_numeric_second.py; after a rail that stays refused)
+    # to second order too, test_sensitivity_numeric_second.py, after a rail too; one that
+    # ramps the thrust on the rail is refused by both methods, naming the knot)
     (dict(LINEAR, launch=dict(LINEAR["launch"], rail_length=20.0)), "stage.1.cd",
-     dict(method="numeric", order=2), "order", "1 for this case"),
+     dict(method="numeric", order=2), "stage.1.schedule.1.thrust",
+     "leaves thrust constant during the launch rail"),
     (STEP, "stage.1.schedule.1.mass_flow", {}, "wrt", "a value the entry gives"),
     (STEP, "stage.1.schedule.4.t", {}, "wrt", "a numeric key"),
     (STEP, "stage.2.pitch", {}, "wrt", "a numeric key"),

@@ -6,7 +6,9 @@ physics (the motion along the rail, its release or the kick's turn, the free fli
 rtol 1e-13, the release polished by Newton steps), at steps h and h/2, Richardson-extrapolated
 (error O(h^4)) -- to 1e-5 relative (the issue's bound; floor: 1e-7 of the entry's natural
 size, the quantity's over the two keys'); the first derivatives of order 2 equal to order 1's
-to 1e-9; the command on a shipped example with a kick; the refusals that stay.
+to 1e-9; the command on a shipped example with a kick.  The numeric reference's second
+derivatives (``method="numeric"``: every piece by DOP853 on the second-order variational
+equations, the rail's too) against the same truth, and against method III's.
 """
 
 from __future__ import annotations
@@ -59,18 +61,19 @@ def _mixed(case: gt.Case, a: tuple, b: tuple, at: str = "end") -> np.ndarray:
     return mixed_difference(end, ha, hb, ka == kb)
 
 
-def _check(case: gt.Case, keys: dict, status=gt.Status.BURNOUT, events=(), at="end") -> float:
-    """order 2 of ``case`` along ``keys`` (``{key: value}``, with ``events``) against the
-    differences of the truth's end (or its record ``at``) for every pair; the worst error in
-    units of the allowance."""
+def _check(case: gt.Case, keys: dict, status=gt.Status.BURNOUT, events=(), at="end",
+           method="III") -> float:
+    """order 2 of ``case`` by ``method`` along ``keys`` (``{key: value}``, with ``events``)
+    against the differences of the truth's end (or its record ``at``) for every pair; the
+    worst error in units of the allowance."""
     names = list(keys)
-    res = gt.sensitivity(case, names, tol=1e-12, order=2, events=events)
+    res = gt.sensitivity(case, names, tol=1e-12, order=2, events=events, method=method)
     assert res.status is status
     np.testing.assert_array_equal(res.hessian, res.hessian.transpose(0, 2, 1))
     rows = [res.quantities.index(q) for q in QUANTITIES]
     values = np.maximum(np.abs(np.asarray(res.values)[rows]), 1.0)
     kscale = np.array([abs(v) or 1.0 for v in keys.values()])
-    one = gt.sensitivity(case, names, tol=1e-12, events=events)
+    one = gt.sensitivity(case, names, tol=1e-12, events=events, method=method)
     first = one.jacobian
     # (the events' points, the lift-off's among them, are the first-order flight's)
     assert res.events == one.events
@@ -92,23 +95,26 @@ def _check(case: gt.Case, keys: dict, status=gt.Status.BURNOUT, events=(), at="e
     return worst
 
 
-def test_a_rail_from_rest_equals_mixed_differences_of_the_independent_flight():
+@pytest.mark.parametrize("method", ["III", "numeric"])
+def test_a_rail_from_rest_equals_mixed_differences_of_the_independent_flight(method):
     _check(gt.case_from_dict(ROCKET), {"launch.rail_length": 12.0, "launch.gamma_deg": 84.0,
-                                       "vehicle.thrust": 40.0e3})
+                                       "vehicle.thrust": 40.0e3}, method=method)
 
 
-def test_a_vertical_rise_to_a_kick_at_a_speed_equals_mixed_differences():
+@pytest.mark.parametrize("method", ["III", "numeric"])
+def test_a_vertical_rise_to_a_kick_at_a_speed_equals_mixed_differences(method):
     _check(gt.case_from_dict(RISER), {"launch.kick_speed": 30.0, "launch.kick_deg": 3.0,
-                                      "vehicle.mass_flow": 120.0})
+                                      "vehicle.mass_flow": 120.0}, method=method)
 
 
-def test_a_terminal_event_the_kicks_turn_crosses_ends_the_flight_at_the_kick():
+@pytest.mark.parametrize("method", ["III", "numeric"])
+def test_a_terminal_event_the_kicks_turn_crosses_ends_the_flight_at_the_kick(method):
     """A kick at a time whose turn crosses a terminal path angle: the end is the state after
     the kick, moving with the kick's time (linear) and the turn (its closed form)."""
     case = _case(RISER, kick_speed=None, kick_time=4.0)
     stop = gt.Event(kind="path_angle", value=88.0, terminal=True)
     _check(case, {"launch.kick_time": 4.0, "launch.kick_deg": 3.0, "vehicle.thrust": 4.0e5},
-           gt.Status.EVENT, [stop], "pitch-over kick")
+           gt.Status.EVENT, [stop], "pitch-over kick", method)
 
 
 def test_a_kick_with_an_exit_area_equals_mixed_differences(monkeypatch):
@@ -142,6 +148,7 @@ def _low() -> gt.Case:
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("method", ["III", "numeric"])
 @pytest.mark.parametrize("make, keys, status", [
     (lambda: _case(ROCKET, rail_length=None, rail_release_speed=35.0, speed=4.0),
      {"launch.rail_release_speed": 35.0, "launch.speed": 4.0, "launch.gamma_deg": 84.0,
@@ -171,8 +178,8 @@ def _low() -> gt.Case:
       "vehicle.thrust": 4.0e5}, gt.Status.BURNOUT),
 ], ids=["release-speed", "translations", "tower-air", "kick-time", "two-stages-and-a-coast",
         "ground", "rail-never-left", "round-rail", "round-kick"])
-def test_second_derivatives_of_liftoffs(make, keys, status):
-    _check(make(), keys, status)
+def test_second_derivatives_of_liftoffs(make, keys, status, method):
+    _check(make(), keys, status, method=method)
 
 
 def test_the_command_on_the_shipped_two_stage_example(capsys):
@@ -191,11 +198,19 @@ def test_the_command_on_the_shipped_two_stage_example(capsys):
     assert "second derivatives" in capsys.readouterr().out
 
 
-@pytest.mark.parametrize("call", [
-    # (the numeric reference's second derivatives of a lift-off)
-    lambda: gt.sensitivity(gt.case_from_dict(RISER), "vehicle.cd", method="numeric", order=2),
-    # (a rise in the standard atmosphere across a layer boundary: test_sensitivity_second_us76;
-    # a key that ramps a linear schedule under the rise: test_sensitivity_second_liftoff_linear)
-])
-def test_what_second_derivatives_of_liftoffs_still_refuse(call):
-    assert_refused(call, "order")
+@pytest.mark.parametrize("case, keys, events", [
+    (gt.case_from_dict(ROCKET), ["vehicle.cd", "launch.rail_length"], ()),
+    (_two_stages(), ["launch.kick_speed", "stage.2.thrust"],
+     (gt.Event(kind="apogee", terminal=False), gt.Event(kind="altitude", value=200.0))),
+    (_low(), ["launch.gamma_deg", "vehicle.thrust"], ()),
+], ids=["rail", "two-stages-events", "ground"])
+def test_the_numeric_reference_and_method_iii_agree_on_liftoffs(case, keys, events):
+    """The two methods' second derivatives of a lift-off, each computed its own way (DOP853
+    on the second-order variational equations piece by piece, the series kernels), to 1e-8
+    of each quantity's largest entry; the located events the same."""
+    a = gt.sensitivity(case, keys, order=2, events=events)
+    b = gt.sensitivity(case, keys, order=2, events=events, method="numeric")
+    assert a.status is b.status and [e[0] for e in a.events] == [e[0] for e in b.events]
+    scale = np.abs(a.hessian).max(axis=(1, 2), keepdims=True) + 1e-300
+    assert np.all(np.abs(b.hessian - a.hessian) <= 1e-8 * scale)
+    assert np.max(np.abs(b.hessian - a.hessian) / scale) > 0.0  # (two computations)

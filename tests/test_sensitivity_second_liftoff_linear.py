@@ -1,6 +1,6 @@
-"""Second derivatives (``gt.sensitivity(..., order=2)``, method III) of a vertical rise and
-kick followed by a linear schedule and pitch program (the free flight's intervals flown by the
-``VARYING`` formulation as from a regular start), against truth that shares none of their
+"""Second derivatives (``gt.sensitivity(..., order=2)``, method III and the numeric
+reference) of a vertical rise and kick followed by a linear schedule and pitch program (the
+free flight's intervals flown by the ``VARYING`` formulation as from a regular start), against truth that shares none of their
 derivation: the vertical rise integrated in the speed (so the kick at its speed is exact),
 the kick's turn, then tests/schedule_truth.py's own linear interpolation, propellant root and
 right-hand side, DOP853 knot to knot; the mixed Richardson differences of
@@ -61,17 +61,19 @@ def _truth(case: gt.Case) -> dict:
     return {"end": _row(t, *y)}
 
 
-def test_a_kick_then_a_linear_schedule_equals_mixed_differences(monkeypatch):
+@pytest.mark.parametrize("method", ["III", "numeric"])
+def test_a_kick_then_a_linear_schedule_equals_mixed_differences(monkeypatch, method):
     monkeypatch.setattr(second, "_truth", _truth)
     second._check(gt.case_from_dict(KICK_LINEAR),
                   {"stage.1.schedule.2.thrust": 3.0e5, "stage.1.schedule.1.t": 6.0,
-                   "launch.kick_deg": 3.0, "stage.1.cd": 0.35})
+                   "launch.kick_deg": 3.0, "stage.1.cd": 0.35}, method=method)
 
 
-def test_a_key_that_would_ramp_the_engine_under_the_rise_is_refused():
+@pytest.mark.parametrize("method", ["III", "numeric"])
+def test_a_key_that_would_ramp_the_engine_under_the_rise_is_refused(method):
     # (stage.1.thrust moves the thrust's knot at ignition, ramping it towards the next)
     assert_refused(lambda: gt.sensitivity(gt.case_from_dict(KICK_LINEAR), "stage.1.thrust",
-                                          order=2), "wrt")
+                                          order=2, method=method), "wrt")
 
 
 @pytest.mark.parametrize("example,key", [("throttle_and_pitch", "stage.1.m0"),

@@ -59,10 +59,11 @@ def test_a_linear_pitch_program_with_entries_between_its_rows():
                                (4, 4), (5, 5), (5, 2), (6, 6), (6, 0)])
 
 
-def test_what_second_derivatives_of_linear_schedules_still_refuse():
-    # the numeric reference on one after a rail (after a regular start:
-    # test_sensitivity_numeric_second; a rail or a kick before one, by method III:
-    # test_sensitivity_second_liftoff_linear)
+@pytest.mark.parametrize("method", ["III", "numeric"])
+def test_a_linear_schedule_that_ramps_the_thrust_on_a_rail_is_refused(method):
+    # (either method: the rail's constrained motion takes a constant engine; a rail or a kick
+    # before a schedule that holds it, by method III: test_sensitivity_second_liftoff_linear)
     rail = dict(ONE_LINEAR, launch=dict(ONE_LINEAR["launch"], rail_length=20.0))
     assert_refused(lambda: gt.sensitivity(gt.case_from_dict(rail), "stage.1.thrust",
-                                          order=2, method="numeric"), "order")
+                                          order=2, method=method),
+                   "stage.1.schedule.1.thrust")

@@ -102,24 +102,22 @@ KICK = {"environment": dict(US76, g=9.80665), "launch": {"kick_speed": 40.0, "ki
                         area=4.9, cd=0.3, exit_area=1.2)}
 
 
-def test_a_vertical_rise_and_kick_then_the_layers(monkeypatch):
-    """The rise by the rail's kernel in the launch layer, the kick's turn and saltation, then
-    the free flight layer by layer as from a regular start."""
+@pytest.mark.parametrize("method", ["III", "numeric"])
+def test_a_vertical_rise_and_kick_then_the_layers(monkeypatch, method):
+    """The rise by the rail's kernel in the launch layer (the numeric reference: DOP853 on
+    its second-order equations), the kick's turn and saltation, then the free flight layer
+    by layer as from a regular start."""
     monkeypatch.setitem(CASES, "one kick", KICK)
     keys = ("vehicle.exit_area", "launch.kick_deg", "vehicle.thrust")
     _check("one kick", keys, [(keys[0], keys[1]), (keys[1], keys[1]), (keys[2], keys[1]),
-                              (keys[2], keys[0])], FLAT_ROWS)
+                              (keys[2], keys[0])], FLAT_ROWS, method)
 
 
-def test_a_rise_that_leaves_the_launch_layer_is_refused():
-    # (a layer boundary crossed on the rise: its second-order saltation there is not composed)
+@pytest.mark.parametrize("method", ["III", "numeric"])
+def test_a_rise_that_leaves_the_launch_layer_is_refused(method):
+    # (a layer boundary crossed on the rise: its second-order saltation there is not composed;
+    # method III's step loop ends the rise in the next layer, DOP853 flies it in the launch
+    # layer's air, and either is refused)
     d = dict(KICK, launch={"z0": 11000.0, "kick_speed": 40.0, "kick_deg": 3.0})
-    assert_refused(lambda: gt.sensitivity(gt.case_from_dict(d), "vehicle.thrust", order=2),
-                   "launch")
-
-
-def test_what_second_derivatives_in_the_standard_atmosphere_still_refuse():
-    # the numeric reference after a vertical rise and kick in it (after a regular start:
-    # test_the_numeric_reference_through_the_same_five_boundaries)
-    assert_refused(lambda: gt.sensitivity(gt.case_from_dict(KICK), "vehicle.thrust",
-                                          order=2, method="numeric"), "order")
+    assert_refused(lambda: gt.sensitivity(gt.case_from_dict(d), "vehicle.thrust", order=2,
+                                          method=method), "launch", "launch layer")

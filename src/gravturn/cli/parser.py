@@ -77,7 +77,7 @@ _ABOUT = {
         "start from rest on constant stages, linear schedules (not from rest), the "
         "exponential atmosphere or (not from rest) the standard one, events too; the "
         "numeric reference: the same stages, schedules, coasts and events, exit areas, "
-        "either atmosphere, a regular start).",
+        "either atmosphere, a regular start, a rail or a kick).",
         ""),
 }
 

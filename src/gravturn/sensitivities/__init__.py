@@ -34,7 +34,8 @@ by either method, the numeric reference's located by DOP853 on its augmented fli
 :mod:`.reference_events`; second derivatives by method III with events too, a terminal
 event's time moving to second order, and by the numeric reference with events too,
 :mod:`.reference_second`).  The numeric reference differentiates a launch rail and a vertical
-rise and kick too (:mod:`.reference_liftoff`).
+rise and kick too (:mod:`.reference_liftoff`; to second order, :mod:`.second_liftoff` with
+:func:`.reference_second.fly_rail_second`).
 """
 
 from __future__ import annotations
@@ -159,7 +160,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         2: the second derivatives too (``.d2``, ``.hessian``): method III on stages, coasts,
         events, either air, a rail, a kick, rest (the refusal names the exceptions); the
         numeric reference on stages of constant engines or schedules and coasts, exit
-        areas, events, either air, a regular start.
+        areas, events, either air, a regular start, a rail or a kick (not from rest).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -358,15 +359,15 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     """``order`` 1 or 2 (second derivatives: method III on stages of constant engines or
     step or linear schedules and pitch programs, coasts allowed, the ``events`` too, a
     regular start, a rail, a kick or a start from rest -- this one on constant stages; the
-    standard atmosphere not from rest; the numeric reference the same with a regular
-    start), or an InputError."""
+    standard atmosphere not from rest; the numeric reference the same but from rest), or an
+    InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
     numeric, mode = method == "numeric", case.launch.mode
     if order == 2 and (method not in ("III", "numeric")
                        or (case.environment.us76 and mode == "rest")
-                       or case.launch.mode not in (("regular",) if numeric else
-                                                   ("regular", "rail", "kick", "rest"))
+                       or case.launch.mode not in (("regular", "rail", "kick") if numeric
+                                                   else ("regular", "rail", "kick", "rest"))
                        or any((st.schedule or st.pitch) and mode == "rest"
                               for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
@@ -375,7 +376,7 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
                          "or a round earth, the exponential atmosphere (exit areas allowed) "
                          "or, not from rest, the standard one, a regular start, a launch "
                          "rail, a vertical rise and kick or a start from rest (on constant "
-                         "stages); the numeric reference the same with a regular start)")
+                         "stages); the numeric reference the same but from rest)")
     return int(order)
 
 
@@ -392,9 +393,10 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
     the first derivatives too."""
     method, tol, order = how
     if order == 2 and case.launch.mode in ("rail", "kick"):  # (.second_liftoff)
-        units, row, jac, hess = liftoff_hessian(case, wrt[1], (tol, _STEPS), events)
+        fly = reference_second_flyer(tol, events) if method == "numeric" else None
+        units, row, jac, hess = liftoff_hessian(case, wrt[1], (tol, _STEPS), events, fly)
         hess.flags.writeable = False
-        return _with_points(case, tol, wrt, events, (units, row, jac, hess), True)
+        return _with_points(case, tol, wrt, events, (units, row, jac, hess), True, method)
     if order == 2 and case.launch.mode == "rest":  # (.second_rest)
         units, row, jac, hess = rest_hessian(case, wrt[1], (tol, _STEPS), events)
         hess.flags.writeable = False

@@ -37,7 +37,8 @@ from .reference_events import event_crossings, scipy_events
 from .second import second_blocks, second_system
 from .second_layers import fly_layered
 
-__all__ = ["second_atol", "fly_second", "numeric_piece", "reference_second_flyer"]
+__all__ = ["second_atol", "fly_second", "fly_rail_second", "RELEASED", "numeric_piece",
+           "reference_second_flyer"]
 
 
 def second_atol(tol: float, prm: np.ndarray, y_a: np.ndarray, wrt: tuple[str, ...],
@@ -71,7 +72,7 @@ def second_atol(tol: float, prm: np.ndarray, y_a: np.ndarray, wrt: tuple[str, ..
 
 
 def fly_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float,
-               events: Sequence = ()) -> tuple:
+               events: Sequence = (), s0: float = 0.0) -> tuple:
     """An arc by DOP853 on the second-order variational kernel, to its planned end, the
     ground or a terminal event of ``events`` (what :func:`.second.fly_second` returns for
     method III).
@@ -91,6 +92,8 @@ def fly_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float,
     events : sequence of Event
         The case's and the caller's events, located as the plain numeric flight locates them
         (:func:`.reference_events.scipy_events`, :func:`.reference_events.event_crossings`).
+    s0 : float
+        The local time of ``y0`` (a free flight after a lift-off, :mod:`.second_liftoff`).
 
     Returns
     -------
@@ -118,13 +121,44 @@ def fly_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float,
     y_a, prm, length, fresh = start
     v1, v2 = second_system(code, wrt)
     Y0 = v2.initial_state(v1.initial_state(y_a))
-    row, s, y, steps = numeric_piece(code, wrt, tol, y_a)(Y0, prm, (0.0, length), events,
+    row, s, y, steps = numeric_piece(code, wrt, tol, y_a)(Y0, prm, (s0, length), events,
                                                           (0, fresh))
     return (row == GROUND_ROW, float(s)) + second_blocks((v1, v2), np.asarray(y), len(wrt)) \
         + (steps, row)
 
 
-def numeric_piece(code: int, wrt: tuple[str, ...], tol: float, y_a: np.ndarray) -> Callable:
+def fly_rail_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float,
+                    events: Sequence, stops: tuple) -> tuple:
+    """The constrained piece of a lift-off (a launch rail, a vertical rise: the rail's
+    formulation ``code``) by DOP853 on its second-order variational kernel, as the plain
+    numeric flight flies it (:func:`gravturn.flight.arcs.run_arc` on a rail): from ``start =
+    (y0, prm, (s0, s_stop))`` (local times) to ``s_stop``, the ground, a terminal event of
+    ``events`` (no path angle and no speed-zero guard on a rail) or the first of its own
+    ``stops`` (the release's or the kick speed's function,
+    :func:`gravturn._reference.rail_event`).  Returns :func:`fly_second`'s tuple, its row
+    :data:`RELEASED` where a stop ended it; ``prm`` in one layer of the standard atmosphere
+    (the caller refuses a piece that leaves it, as method III's)."""
+    y_a, prm, span = start
+    v1, v2 = second_system(code, wrt)
+    Y0 = v2.initial_state(v1.initial_state(y_a))
+    row, s, y, steps = numeric_piece(code, wrt, tol, y_a, rail=stops)(Y0, prm, span, events,
+                                                                       (0, True))
+    return (row == GROUND_ROW, float(s)) + second_blocks((v1, v2), np.asarray(y), len(wrt)) \
+        + (steps, row)
+
+
+#: The row of :func:`fly_rail_second`'s end at one of its own stops (a release, a kick speed).
+RELEASED = -2
+
+
+def _never(s: float, Y: np.ndarray) -> float:
+    """An event function that never crosses (the speed-zero guard and the path angles on a
+    rail, which the plain flight does not locate there)."""
+    return 1.0
+
+
+def numeric_piece(code: int, wrt: tuple[str, ...], tol: float, y_a: np.ndarray,
+                  rail: tuple | None = None) -> Callable:
     """A piece of an arc by DOP853 on the second-order variational kernel of ``code`` at
     ``tol`` (the arc's start state ``y_a`` sizes its initial values' tolerances):
     ``piece(Y, prm, (s, length), events, (steps left, fresh)) -> (row, s, Y, steps)`` from
@@ -134,7 +168,9 @@ def numeric_piece(code: int, wrt: tuple[str, ...], tol: float, y_a: np.ndarray) 
     :func:`.second_layers.fly_layered` too (``events`` the flight's then a layer's
     boundaries).  The budget is method III's piece's (:func:`.second_layers.series_piece`):
     DOP853 has no step budget here, and an event that holds at any piece's start is no
-    crossing there (:func:`.reference_events.scipy_events`), fresh or not."""
+    crossing there (:func:`.reference_events.scipy_events`), fresh or not.  ``rail``: a
+    constrained piece's own stop functions (:func:`fly_rail_second`; row :data:`RELEASED`
+    where one ends it), without the path angles and the speed-zero guard."""
     from scipy.integrate import solve_ivp
     _, v2 = second_system(code, wrt)
     address = second_variational_kernel_address(code, 1, wrt)
@@ -144,6 +180,9 @@ def numeric_piece(code: int, wrt: tuple[str, ...], tol: float, y_a: np.ndarray) 
         s0, length = span
         events = tuple(events)
         fns, held = scipy_events(events, np.asarray(Y[:4], dtype=float))
+        if rail is not None:  # (the plain flight's on a rail: reference_columns._functions)
+            fns = [_never if 0 < j <= len(events) and events[j - 1].kind == "path_angle"
+                   else f for j, f in enumerate(fns[:-1])] + [_never] + list(rail)
         with np.errstate(all="ignore"):
             sol = solve_ivp(kernel_rhs(address, v2.system, prm), (s0, length), Y,
                             method="DOP853", rtol=max(tol, MIN_RTOL),
@@ -151,8 +190,10 @@ def numeric_piece(code: int, wrt: tuple[str, ...], tol: float, y_a: np.ndarray) 
         if sol.status not in (0, 1) or not np.all(np.isfinite(sol.y[:, -1])):
             raise IntegrationError(f"the flight with its second derivatives failed "
                                    f"({sol.message}): no derivatives of its end")
-        found = event_crossings(sol, events, held, length, s0)
+        found = event_crossings(sol, events, held, length, s0, extra=len(rail or ()))
         row, s, y = found[-1][:3] if found and found[-1][3] else (-1, length, sol.y[:, -1])
+        if row < 0 and found and found[-1][3]:  # (an own stop: rows -1, -2, ...)
+            row = RELEASED
         if row == SPEED_ZERO_ROW:
             raise IntegrationError(f"the speed reached zero at t = {s:.6g} s (local): no "
                                    f"derivatives of the flight's end")
@@ -173,16 +214,17 @@ def reference_second_flyer(tol: float, events: Sequence = ()) -> Callable:
     Returns
     -------
     fly : callable
-        ``fly(code, (y0, prm, length, fresh), wrt) -> (flown, prm)``: :func:`fly_second` at
+        ``fly(code, (y0, prm, length, fresh), wrt, s0=0.0) -> (flown, prm)`` from local time
+        ``s0``: :func:`fly_second` at
         ``tol`` with ``events``, or in the standard atmosphere
         :func:`.second_layers.fly_layered` with :func:`numeric_piece` (layer by layer, the
         saltation at each boundary); ``prm`` the packed parameters in the end's layer.
     """
-    def fly(code: int, start: tuple, wrt: tuple[str, ...]) -> tuple:
+    def fly(code: int, start: tuple, wrt: tuple[str, ...], s0: float = 0.0) -> tuple:
         y_a, prm, length, fresh = start
         if prm[I_ATM] != 2.0:
-            return fly_second(code, start, wrt, tol, events), prm
+            return fly_second(code, start, wrt, tol, events, s0), prm
         # (the order is method III's: none here, the pieces are DOP853's)
-        return fly_layered(code, 1, (y_a, prm, length, (tol, 0, fresh)), wrt, events,
+        return fly_layered(code, 1, (y_a, prm, length, (tol, 0, fresh)), wrt, events, s0,
                            piece=numeric_piece(code, wrt, tol, y_a))
     return fly

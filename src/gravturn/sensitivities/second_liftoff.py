@@ -1,6 +1,8 @@
 """Second derivatives of the end of a flight that lifts off from a launch rail or rises
-vertically to a pitch-over kick (method III, ``order=2``): the first arc's constrained piece
-by the rail's second-order variational kernel, its end an implicit time moving to second
+vertically to a pitch-over kick (``order=2``; method III, or the numeric reference whose
+pieces DOP853 flies: :func:`.reference_second.fly_rail_second` the constrained one, its arc
+flyer the free flights): the first arc's constrained piece by the rail's second-order
+variational kernel, its end an implicit time moving to second
 order, the kick's turn, the saltation into the free flight at second order, then the arcs of
 :mod:`.second_arcs` (which composes them; this module flies its first arc,
 :class:`LiftoffSecond`).  The first derivatives' counterpart: :mod:`.liftoff_arcs`.
@@ -36,11 +38,12 @@ Jacobians at ``y+``) -- the second-order saltation (docs/theory.md, "Second deri
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
 from .. import events as ev
+from .._reference import rail_event
 from ..dynamics import I_MU, I_RCOS, I_RSIN, I_RX, I_RZ, I_T0, layered_prm
 from ..errors import InputError
 from ..flight import plan
@@ -56,6 +59,7 @@ from .keys import LAUNCH_UNITS, key_table
 from .liftoff_arcs import refuse_ramping, stop_row
 from .liftoff_keys import LIFTOFF_UNITS, LiftoffChain, liftoff_chain
 from .second import end_rates, fly_second, moved_end
+from .reference_second import RELEASED, fly_rail_second
 from .second_layers import fly_layered
 from .second_arcs import Moving, arc_end, arc_fixed, arcs_hessian, code_of, end_motion
 from .stage_keys import PARAMS, flight_chain, staged_names, unit_of
@@ -66,19 +70,22 @@ _DEG = math.pi / 180.0
 _STATE = ("z", "u", "w")
 
 
-def liftoff_hessian(case: Case, names: Sequence[str], how: tuple, events: Sequence = ()
-                    ) -> tuple:
+def liftoff_hessian(case: Case, names: Sequence[str], how: tuple, events: Sequence = (),
+                    fly: Callable | None = None) -> tuple:
     """``(units, end row, jacobian, hessian)`` of the flight of ``case`` (a launch rail or a
     vertical rise and kick; either earth and air, stages of constant engines, step or linear
     schedules and coasts) with respect to the canonical keys ``names``, ``how = (tol,
     max_steps)``, ``events`` the case's and the caller's: the plan's arcs by
-    :func:`~.second_arcs.arcs_hessian`, the first flown by :class:`LiftoffSecond`."""
+    :func:`~.second_arcs.arcs_hessian`, the first flown by :class:`LiftoffSecond`; ``fly``
+    the numeric reference's arc flyer (:func:`.reference_second.reference_second_flyer`:
+    every piece by DOP853, the constrained one by :func:`.reference_second.fly_rail_second`)
+    or None (method III's)."""
     staged = staged_names(names)
     arcs = plan(case)
     table = dict(key_table(case), **{k: ((), 0.0, 0.0) for k in LIFTOFF_UNITS})
     chain = flight_chain(case, staged, arcs, table)
-    first = LiftoffSecond(case, liftoff_chain(case, staged), staged, events, how[0])
-    row, jac, hess = arcs_hessian(case, arcs, chain, staged, how, events, first=first)
+    first = LiftoffSecond(case, liftoff_chain(case, staged), staged, events, how[0], fly)
+    row, jac, hess = arcs_hessian(case, arcs, chain, staged, how, events, fly, first)
     units = {**LAUNCH_UNITS, **LIFTOFF_UNITS}
     return tuple(unit_of(n, units) for n in staged), row, jac, hess
 
@@ -161,10 +168,13 @@ class LiftoffSecond:
         The case's and the caller's events.
     tol : float
         The flight's tolerance.
+    fly : callable, optional
+        The numeric reference's arc flyer (:func:`liftoff_hessian`), None for method III.
     """
 
     def __init__(self, case: Case, lift: LiftoffChain, names: Sequence[str],
-                 events: Sequence, tol: float):
+                 events: Sequence, tol: float, fly: Callable | None = None):
+        self.fly = fly
         self.launch, self.form, self.lift = case.launch, liftoff_of(case.launch), lift
         self.keys, self.vehicle = tuple(names), case.stages[0].vehicle
         self.events, self.tol, self.alone = tuple(events), tol, len(plan(case)) == 1
@@ -188,12 +198,21 @@ class LiftoffSecond:
         rwrt = names + extra + _STATE
         Qp, Rp = self._rail_rows(ac, on_rail, names, extra, rprm)
         la, T0 = self.launch, float(arc.prm[I_T0])
-        job = cont.make_job(la.t0 - T0, t_stop - T0, self.tol, order, left, np.ones(4), 8,
-                            True)
-        flown = fly_second(code, order, (at.y, rprm, job, evt), rwrt)
+        span = (la.t0 - T0, t_stop - T0)
+        if self.fly is None:
+            job = cont.make_job(*span, self.tol, order, left, np.ones(4), 8, True)
+            flown = fly_second(code, order, (at.y, rprm, job, evt), rwrt)
+        else:  # (the numeric reference's, its stop the plain numeric flight's)
+            stop = stop_row(self.form)
+            stops = () if stop is None else (rail_event(stop[0], stop[1], 1.0, rprm),)
+            flown = fly_rail_second(code, (at.y, rprm, span), rwrt, self.tol, self.events,
+                                    stops)
+            flown = flown[:6] + (rows if flown[6] == RELEASED else flown[6],)
         rates, fixed = arc_fixed((code, order, rprm), flown, rwrt, (Qp, Rp), at)
         ground, s, y, row = flown[0], flown[1], flown[2][:4], flown[6]
-        _one_layer(launch_layer, rprm, self.form)
+        # (method III's step loop moved rprm to the end's layer; DOP853 flew the launch's)
+        _one_layer(launch_layer, rprm if self.fly is None else layered_prm(rprm, float(y[1])),
+                   self.form)
         released = row == rows
         kicked = stop_row(self.form) is None and row < 0 and la.t0 + self.form.kick_time \
             <= arc.t_b
@@ -271,7 +290,9 @@ class LiftoffSecond:
               - np.einsum("r,a,b->rab", f2, ds, ds) - np.einsum("r,ab->rab", f, d2s))
         fixed = Moving(after.y, Y, Y2, after.dt - ds, after.d2t - d2s)
         length = arc.t_b - arc.prm[I_T0]
-        if arc.prm[I_ATM] == 2.0:  # the standard atmosphere: layer by layer (.second_layers)
+        if self.fly is not None:  # (the numeric reference's, from the lift-off's time s)
+            flown, here = self.fly(code, (after.y, here, length, True), wrt, s)
+        elif arc.prm[I_ATM] == 2.0:  # the standard atmosphere: layer by layer (.second_layers)
             flown, here = fly_layered(code, order, (after.y, here, length, (self.tol, left,
                                                                              True)),
                                       wrt, self.events, s0=s)
