@@ -164,12 +164,15 @@ def initial_states(case, angles_deg):
                      la.speed * cs[:, 1]])
 
 
-def batch_runner(case, Y0, tol, width, P=None):
+def batch_runner(case, Y0, tol, width, P=None, ground=False):
     """A function that integrates the states ``Y0`` (4, n) from ``case.launch.t0`` to
     ``case.t1`` with one ``taylor_adaptive_batch`` of SIMD width ``width`` (batches of
     ``width`` columns, the last one padded) and returns the ``(4, n)`` final states.  ``P``
     (3, n): the runtime parameters of each column (:func:`system` with ``pars=True``).
-    heyoka stops at no event: a ground impact flies on to ``t1``."""
+    ``ground`` False: heyoka stops at no event, a ground impact flies on to ``t1``; True:
+    with the terminal ground event (``z = 0`` falling, :func:`ground_event`'s, in batch
+    form), which stops a column there as gravturn stops it (its cooldowns reset before
+    each batch of columns)."""
     import heyoka as hy
     n = Y0.shape[1]
     n_pad = -(-n // width) * width
@@ -181,6 +184,9 @@ def batch_runner(case, Y0, tol, width, P=None):
     P = None if P is None else pad(np.asarray(P, dtype=float))
     t0, t1 = np.full(width, case.launch.t0), np.full(width, case.t1)
     kw = {} if P is None else {"pars": P[:, :width].copy()}
+    if ground:
+        kw["t_events"] = [hy.t_event_batch(hy.make_vars("z"),
+                                           direction=hy.event_direction.negative)]
     ta = hy.taylor_adaptive_batch(system(case, pars=P is not None), Y0[:, :width].copy(),
                                   time=t0, tol=tol, **kw)
 
@@ -191,12 +197,38 @@ def batch_runner(case, Y0, tol, width, P=None):
             ta.state[:] = Y0[:, j:j + width]
             if P is not None:
                 ta.pars[:] = P[:, j:j + width]
+            if ground:
+                out[:, j:j + width] = ground_batch(ta, t1)
+                continue
             ta.propagate_until(t1)
             out[:, j:j + width] = ta.state
         return out[:, :n]
 
     run.order = ta.order
     return run
+
+
+def ground_batch(ta, t1):
+    """Propagate the batch integrator ``ta`` (with the terminal ground event, event 0) to
+    ``t1`` column by column: heyoka's batch ``propagate_until`` returns as soon as one column's
+    terminal event fires (the others stopped where they are), and a column called again flies
+    on past its event; so each column whose event fired is taken there and parked at ``t1``
+    (its time set to it), and the batch is propagated again until every column is done.
+    Returns the ``(4, width)`` states: at the ground or at ``t1``."""
+    out = np.empty_like(ta.state)
+    ta.reset_cooldowns()
+    while True:
+        ta.propagate_until(t1)
+        times = np.array(ta.time)
+        for i, res in enumerate(ta.propagate_res):
+            if int(res[0]) == -1:  # (taylor_outcome of terminal event 0: -1)
+                out[:, i] = ta.state[:, i]
+                times[i] = t1[i]
+        if np.all(times == t1):
+            done = np.array(ta.time) == t1
+            out[:, done] = ta.state[:, done]
+            return out
+        ta.set_time(times)
 
 
 def reference(case, Y0, P=None, tol=1e-19):

@@ -15,9 +15,9 @@ import multiprocessing as mp
 import numpy as np
 
 
-def _serve(conn, case, Y0, P, tol, width):
+def _serve(conn, case, Y0, P, tol, width, ground):
     import _heyoka
-    run = _heyoka.batch_runner(case, Y0, tol, width, P)
+    run = _heyoka.batch_runner(case, Y0, tol, width, P, ground)
     run()  # warm-up
     conn.send(("ready", run.order))
     while True:
@@ -34,9 +34,10 @@ def _serve(conn, case, Y0, P, tol, width):
 
 class Procs:
     """``k`` processes, each integrating one of ``k`` consecutive shares of the columns of
-    ``Y0`` (and ``P``) with :func:`_heyoka.batch_runner` at ``tol`` and SIMD ``width``."""
+    ``Y0`` (and ``P``) with :func:`_heyoka.batch_runner` at ``tol`` and SIMD ``width`` (with
+    the terminal ground event if ``ground``)."""
 
-    def __init__(self, k, case, Y0, tol, width, P=None):
+    def __init__(self, k, case, Y0, tol, width, P=None, ground=False):
         ctx = mp.get_context("spawn")
         cuts = np.linspace(0, Y0.shape[1], k + 1).astype(int)
         self.conns, self.procs = [], []
@@ -45,7 +46,7 @@ class Procs:
             parent, child = ctx.Pipe()
             p = ctx.Process(target=_serve, daemon=True,
                             args=(child, case, Y0[:, a:b].copy(), None if P is None
-                                  else P[:, a:b].copy(), tol, width))
+                                  else P[:, a:b].copy(), tol, width, ground))
             p.start()
             self.conns.append(parent)
             self.procs.append(p)

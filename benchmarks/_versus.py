@@ -12,24 +12,31 @@ from _timing import interleaved, load, ratio, table
 WIDTHS = (4, 8, 16)
 
 
+#: heyoka's two settings: without events (its fastest: a ground impact flies on to t1), and
+#: with the terminal ground event every gravturn flight locates (the same job as gravturn's).
+SETTINGS = ((False, ""), (True, " + ground event"))
+
+
 def heyoka_contenders(case, Y0, hy_tol, idx, R, ks, label, P=None):
     """``(names, fns, procs)``: heyoka's batch runs of the states ``Y0`` (runtime parameters
-    ``P``) at each width in ``k`` processes for each ``k`` of ``ks``; the one-process runs
-    print their burn-out error on the accuracy sample ``idx`` against the reference ``R``."""
+    ``P``) in each of :data:`SETTINGS`, at each width in ``k`` processes for each ``k`` of
+    ``ks``; the one-process runs print their burn-out error on the accuracy sample ``idx``
+    against the reference ``R``."""
     from _procs import Procs
     names, fns, procs = [], [], []
-    for k in ks:
-        for wd in WIDTHS:
-            if k == 1:
-                fn = _heyoka.batch_runner(case, Y0, hy_tol, wd, P)
-                e = _heyoka.burnout_error(fn()[:, idx], R)
-                print(f"      heyoka width {wd} (order {fn.order}): median "
-                      f"{np.median(e):.2e}, max {e.max():.2e}")
-            else:
-                fn = Procs(k, case, Y0, hy_tol, wd, P)
-                procs.append(fn)
-            names.append(f"{label}, width {wd}, tol {hy_tol:.0e}, {k} process(es)")
-            fns.append(fn)
+    for ground, what in SETTINGS:
+        for k in ks:
+            for wd in WIDTHS:
+                if k == 1:
+                    fn = _heyoka.batch_runner(case, Y0, hy_tol, wd, P, ground)
+                    e = _heyoka.burnout_error(fn()[:, idx], R)
+                    print(f"      heyoka{what} width {wd} (order {fn.order}): median "
+                          f"{np.median(e):.2e}, max {e.max():.2e}")
+                else:
+                    fn = Procs(k, case, Y0, hy_tol, wd, P, ground)
+                    procs.append(fn)
+                names.append(f"{label}{what}, width {wd}, tol {hy_tol:.0e}, {k} process(es)")
+                fns.append(fn)
     return names, fns, procs
 
 
@@ -52,8 +59,10 @@ def race(names, fns, procs, rounds, n, ks, res=None, case=None, Y0=None, hy_tol=
           f" max {dev.max():.1e}")
     print(f"  throughput of gravturn over heyoka's at its best width, on as many cores "
           f"({load()}):")
-    for i, k in enumerate(ks):
-        cols = [len(ks) + i * len(WIDTHS) + j for j in range(len(WIDTHS))]
-        kb = min(cols, key=lambda c: T[:, c].min())
-        ratio(T, i, kb, f"gravturn {k} thread(s) vs heyoka width "
-              f"{WIDTHS[cols.index(kb)]}, {k} process(es)")
+    for s, (_, what) in enumerate(SETTINGS):
+        for i, k in enumerate(ks):
+            first = len(ks) + (s * len(ks) + i) * len(WIDTHS)
+            cols = [first + j for j in range(len(WIDTHS))]
+            kb = min(cols, key=lambda c: T[:, c].min())
+            ratio(T, i, kb, f"gravturn {k} thread(s) vs heyoka{what} width "
+                  f"{WIDTHS[cols.index(kb)]}, {k} process(es)")
