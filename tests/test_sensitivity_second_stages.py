@@ -28,7 +28,6 @@ import pytest
 import gravturn as gt
 import test_sensitivity_stages as stages
 from gravturn.cli import main
-from gravturn.errors import InputError
 from gravturn.sensitivities.stage_keys import point_of
 from test_round_earth import OMEGA, _truth
 from test_sensitivity_stages import COASTER, FALL, QUANTITIES, _flat, _scale
@@ -283,16 +282,14 @@ def _kick() -> gt.Case:
 
 
 # (events are covered since: test_sensitivity_second_events.py; by the numeric reference too:
-# test_sensitivity_numeric_second.py)
-@pytest.mark.parametrize("make, kw", [
-    # (method III's of a kick since, test_sensitivity_second_liftoff.py, followed by a linear
-    # schedule or in the standard atmosphere since, test_sensitivity_second_liftoff_linear.py
-    # and test_sensitivity_second_us76.py: the numeric reference's not)
-    (_kick, dict(method="numeric")),
-    # (the numeric reference's with events since, test_sensitivity_numeric_second.py, in the
-    # standard atmosphere too, test_sensitivity_second_us76.py)
-], ids=["kick"])
-def test_what_second_derivatives_of_stages_still_refuse(make, kw):
-    with pytest.raises(InputError) as e:
-        gt.sensitivity(make(), "stage.2.thrust", order=2, **kw)
-    assert e.value.field == "order" and "\n" not in str(e.value)
+# test_sensitivity_numeric_second.py, in the standard atmosphere too,
+# test_sensitivity_second_us76.py; a kick was refused by the numeric reference, naming the
+# order: it takes it since, checked against the lift-off truth in
+# test_sensitivity_second_liftoff.py)
+def test_the_numeric_reference_after_a_kick_agrees_with_method_iii():
+    keys = ["stage.2.thrust", "launch.kick_deg", "stage.1.mass_flow"]
+    iii = gt.sensitivity(_kick(), keys, order=2)
+    num = gt.sensitivity(_kick(), keys, order=2, method="numeric")
+    assert num.status is iii.status is gt.Status.BURNOUT
+    scale = np.abs(iii.hessian).max(axis=(1, 2), keepdims=True) + 1e-300
+    assert np.all(np.abs(num.hessian - iii.hessian) <= 1e-8 * scale)

@@ -250,19 +250,19 @@ def test_a_flight_through_several_boundaries_up_and_down(name, keys):
 
 # --- refusals ---------------------------------------------------------------------------------
 
-@pytest.mark.parametrize("name,field", [("kick", "order")])
-def test_the_numeric_reference_refuses_what_it_does_not_cover_in_the_new_air(name, field):
+def test_the_numeric_reference_takes_the_kick_in_the_new_air_to_second_order():
     """(The numeric reference differentiates the new air since, a column per key:
     tests/test_sensitivity_numeric_us76.py; it refused it, naming environment.atmosphere or
-    the exit_area.)  Its second derivatives stay refused after a lift-off, naming the field
-    (its lift-off was, naming the method: it differentiates it since,
-    tests/test_sensitivity_numeric_liftoff.py; to second order after a regular start, either
-    air, since: tests/test_sensitivity_numeric_second.py, tests/test_sensitivity_second_us76.py)."""
-    d = copy.deepcopy(CASES[name])
-    order = 2 if field == "order" else 1
-    assert_refused(lambda: gt.sensitivity(_case(d), "launch.kick_speed" if name == "kick" else
-                                          "launch.speed", method="numeric", order=order),
-                   field)
+    the exit_area; its second derivatives after a lift-off were refused, naming the order:
+    taken since, checked against atmos_truth in tests/test_sensitivity_second_us76.py.)  The
+    kick of this file, a round earth, by both methods' second derivatives: within 1e-8 of
+    each quantity's largest entry."""
+    case = _case(copy.deepcopy(CASES["kick"]))
+    keys = ["launch.kick_speed", "stage.2.thrust"]
+    iii = gt.sensitivity(case, keys, order=2)
+    num = gt.sensitivity(case, keys, method="numeric", order=2)
+    scale = np.abs(iii.hessian).max(axis=(1, 2), keepdims=True) + 1e-300
+    assert np.all(np.abs(num.hessian - iii.hessian) <= 1e-8 * scale)
 
 
 def test_a_stage_exit_area_is_differentiated_by_the_numeric_reference():
@@ -295,7 +295,7 @@ def _no_nozzle(name: str) -> dict:
     (_no_nozzle("exponential"), "stage.1.exit_area", "exit_area = 0"),
     (_no_nozzle("two stages"), "stage.2.exit_area", "stage 2 has exit_area = 0"),
 ])
-def test_keys_the_air_has_not_areassert_refused(d, key, phrase):
+def test_keys_the_air_has_not_are_refused(d, key, phrase):
     """A key the case's air has not (the standard atmosphere fixes rho0, scale_height and the
     pressure), or an exit area (or p0) where no loss term flies: a one-line error naming the
     key."""
