@@ -233,6 +233,21 @@ def test_the_result_and_its_saved_document():
         res.value("altitude")
 
 
+@pytest.mark.parametrize("make", [
+    lambda: gt.case_from_dict(CLIMBER), lambda: gt.preset("paper-regular"),
+    lambda: gt.case_from_dict(dict(CLIMBER, launch=dict(CLIMBER["launch"], gamma_deg=30.0))),
+    lambda: _round(CLIMBER)], ids=["climber", "paper", "ground", "round"])
+def test_the_end_values_are_the_end_states_own(make):
+    """``.values`` (made at once on the flat earth, by the State's formulas) are the end
+    state's attributes to the bit, at burn-out and at ground impact, flat or round, and
+    ``.value(q)`` reads them."""
+    res = gt.sensitivity(make(), ("vehicle.cd",))
+    end = res.trajectory.end
+    assert list(res.values) == [float(getattr(end, q)) for q in res.quantities]
+    assert res.value("gamma_deg") == end.gamma_deg and res.value("speed") == end.speed
+    assert not res.values.flags.writeable
+
+
 def test_the_augmented_loop_of_a_plain_state_is_the_plain_loop():
     from gravturn.prepared import prepare
     from gravturn.series import continuation as cont

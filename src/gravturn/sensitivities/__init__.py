@@ -239,31 +239,32 @@ def _lean(case: Case, tol: float, keys: tuple, names: tuple) -> SensitivityResul
     """:func:`sensitivity` of a one-stage flight without events by method III in one compiled
     call (:func:`gravturn.series.tangents.lean_tangents`): simulate's own plain flight, which
     gives the trajectory too, the keys' tangents over its segments and the total derivatives
-    of its end; what does not change from call to call (the prepared run, the keys' chains,
-    the tangent plan, the units) made once per case, keys and tolerance."""
-    run, chains, (tp, motion), units = _lean_plan(case, tol, keys, names)
-    prm, evt = (run.prm.copy(), run.events.copy()) if tp.layered else (run.prm, run.events)
-    *flown, rows = lean_tangents((run.kernel, tp.kernel), run.code, run.ys, prm, run.job, evt,
-                                 (tp.prm.copy() if tp.layered else tp.prm, tp.y0),
-                                 motion[0])
-    traj = trajectory_of(case, run, flown)
+    of its end; what does not change from call to call (the prepared run, the call's
+    arguments, the units) made once per case, keys and tolerance (:func:`_lean_plan`)."""
+    run, call, (layered, earth), (how, wrt) = _lean_plan(case, tol, keys, names)
+    if layered:  # (the step loop switches the layer of these copies)
+        (kernels, code, ys, prm, job, evt, (prm_t, y0t), motion) = call
+        call = (kernels, code, ys, prm.copy(), job, evt.copy(), (prm_t.copy(), y0t), motion)
+    out = lean_tangents(*call)
+    traj = trajectory_of(case, run, out[:9])
     status = traj.status if traj is not None else None
     if status is not Status.BURNOUT and status is not Status.GROUND_IMPACT:
         _plain_flight(case, "III", tol, (), ())  # (the general path's error, with its details)
         how = status.value if status is not None else "neither burn-out nor the ground"
         raise IntegrationError(f"the flight ended otherwise ({how}): no derivatives of its "
                                f"end", traj)
-    jac = with_orbit(rows, np.array(flown[4:8], dtype=float), rows[1:5], run.prm,
-                     motion[1]) if run.prm[I_MU] else rows
+    rows = out[9]
+    jac = rows if earth is None else with_orbit(rows, np.array(out[4:8], dtype=float),
+                                                rows[1:5], run.prm, earth)
     if status is Status.BURNOUT:
-        return SensitivityResult.at_burnout(traj, ("III", tol), (keys, units), jac)
-    return _result(traj, ("III", tol), (keys, units), (jac, [EventPoint(GROUND_ROW, jac)],
-                                                       None), ())
+        return SensitivityResult.at_burnout(traj, how, wrt, jac)
+    return _result(traj, how, wrt, (jac, [EventPoint(GROUND_ROW, jac)], None), ())
 
 
 def _lean_plan(case: Case, tol: float, keys: tuple, names: tuple) -> tuple:
-    """``(run, chains, (tangent plan, (motion rows, earth rows)), units)`` of :func:`_lean`,
-    made once per case, keys and tolerance (the case's memo)."""
+    """``(run, the arguments of lean_tangents, (layered, the earth rows of the keys' motion or
+    None on a flat earth), (("III", tol), (keys, units)))`` of :func:`_lean`, made once per
+    case, keys and tolerance (the case's memo)."""
     memo = memo_of(case)
     made = memo.get(("lean sensitivity", tol, keys))
     if made is None:
@@ -271,9 +272,11 @@ def _lean_plan(case: Case, tol: float, keys: tuple, names: tuple) -> tuple:
         chains = chain_of(case, keys, names)
         tp, motion = tangent_plan(run, chains)
         warmup.lean_loop(run.order, (run.kernel, tp.kernel))
+        call = ((run.kernel, tp.kernel), run.code, run.ys, run.prm, run.job, run.events,
+                (tp.prm, tp.y0), np.vstack(motion[:4]))
         made = memo[("lean sensitivity", tol, keys)] = (
-            run, chains, (tp, (np.vstack(motion[:4]), motion[4])),
-            tuple(ch.unit for ch in chains))
+            run, call, (tp.layered, motion[4] if run.prm[I_MU] else None),
+            (("III", tol), (keys, tuple(ch.unit for ch in chains))))
     return made
 
 

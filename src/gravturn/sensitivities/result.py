@@ -5,6 +5,7 @@ document that :func:`gravturn.rerun` runs again."""
 from __future__ import annotations
 
 import functools
+import math
 import operator
 from dataclasses import dataclass, field
 from typing import Any
@@ -43,6 +44,7 @@ def derivative_unit(quantity_unit: str, key_unit: str) -> str:
 
 
 @functools.lru_cache(maxsize=8)
+@functools.lru_cache(maxsize=8)
 def _getter(quantities: tuple[str, ...]):
     """The quantities' values of a :class:`~gravturn.trajectory.State`, as a tuple."""
     return operator.attrgetter(*quantities)
@@ -50,7 +52,13 @@ def _getter(quantities: tuple[str, ...]):
 
 def end_values(trajectory: Trajectory, quantities: tuple[str, ...]) -> np.ndarray:
     """The values of ``quantities`` at the end of ``trajectory``, a read-only array."""
-    values = np.array(_getter(quantities)(trajectory.end), dtype=float)
+    end = trajectory.end
+    if quantities is QUANTITIES:  # (the flat earth's, at once: the State's speed and gamma_deg)
+        u, w = end.u, end.w
+        values = np.array((end.t, end.x, end.z, u, w, math.hypot(u, w),
+                           math.degrees(math.atan2(w, u)), end.mass))
+    else:
+        values = np.array(_getter(quantities)(end), dtype=float)
     values.flags.writeable = False
     return values
 
