@@ -170,9 +170,13 @@ def batch_runner(case, Y0, tol, width, P=None, ground=False):
     ``width`` columns, the last one padded) and returns the ``(4, n)`` final states.  ``P``
     (3, n): the runtime parameters of each column (:func:`system` with ``pars=True``).
     ``ground`` False: heyoka stops at no event, a ground impact flies on to ``t1``; True:
-    with the terminal ground event (``z = 0`` falling, :func:`ground_event`'s, in batch
-    form), which stops a column there as gravturn stops it (its cooldowns reset before
-    each batch of columns)."""
+    the ground (``z = 0`` falling, :func:`ground_event`'s function) as a non-terminal batch
+    event whose callback takes the column's state there from the dense output: the impact
+    state, as gravturn's flight ends there (the column flies on underground to ``t1``, its
+    end discarded).  heyoka's fastest way to that result: a terminal event is slower here
+    (4.1 against 3.1 us a trajectory at width 16), because the batch's ``propagate_until``
+    returns at the first column's terminal event and must be called again for the others
+    (measured 2026-12-17, 10,000 angles of paper-regular)."""
     import heyoka as hy
     n = Y0.shape[1]
     n_pad = -(-n // width) * width
@@ -184,9 +188,16 @@ def batch_runner(case, Y0, tol, width, P=None, ground=False):
     P = None if P is None else pad(np.asarray(P, dtype=float))
     t0, t1 = np.full(width, case.launch.t0), np.full(width, case.t1)
     kw = {} if P is None else {"pars": P[:, :width].copy()}
+    hits = {}
     if ground:
-        kw["t_events"] = [hy.t_event_batch(hy.make_vars("z"),
-                                           direction=hy.event_direction.negative)]
+        def impact(ta, t, d_sgn, idx):  # (the first crossing of each column: its impact)
+            if idx not in hits:
+                times = np.array(ta.time, dtype=float)
+                times[idx] = t
+                ta.update_d_output(times)
+                hits[idx] = ta.d_output[:, idx].copy()
+        kw["nt_events"] = [hy.nt_event_batch(hy.make_vars("z"), impact,
+                                             direction=hy.event_direction.negative)]
     ta = hy.taylor_adaptive_batch(system(case, pars=P is not None), Y0[:, :width].copy(),
                                   time=t0, tol=tol, **kw)
 
@@ -197,38 +208,15 @@ def batch_runner(case, Y0, tol, width, P=None, ground=False):
             ta.state[:] = Y0[:, j:j + width]
             if P is not None:
                 ta.pars[:] = P[:, j:j + width]
-            if ground:
-                out[:, j:j + width] = ground_batch(ta, t1)
-                continue
+            hits.clear()
             ta.propagate_until(t1)
             out[:, j:j + width] = ta.state
+            for i, y in hits.items():
+                out[:, j + i] = y
         return out[:, :n]
 
     run.order = ta.order
     return run
-
-
-def ground_batch(ta, t1):
-    """Propagate the batch integrator ``ta`` (with the terminal ground event, event 0) to
-    ``t1`` column by column: heyoka's batch ``propagate_until`` returns as soon as one column's
-    terminal event fires (the others stopped where they are), and a column called again flies
-    on past its event; so each column whose event fired is taken there and parked at ``t1``
-    (its time set to it), and the batch is propagated again until every column is done.
-    Returns the ``(4, width)`` states: at the ground or at ``t1``."""
-    out = np.empty_like(ta.state)
-    ta.reset_cooldowns()
-    while True:
-        ta.propagate_until(t1)
-        times = np.array(ta.time)
-        for i, res in enumerate(ta.propagate_res):
-            if int(res[0]) == -1:  # (taylor_outcome of terminal event 0: -1)
-                out[:, i] = ta.state[:, i]
-                times[i] = t1[i]
-        if np.all(times == t1):
-            done = np.array(ta.time) == t1
-            out[:, done] = ta.state[:, done]
-            return out
-        ta.set_time(times)
 
 
 def reference(case, Y0, P=None, tol=1e-19):

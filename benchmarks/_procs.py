@@ -35,7 +35,7 @@ def _serve(conn, case, Y0, P, tol, width, ground):
 class Procs:
     """``k`` processes, each integrating one of ``k`` consecutive shares of the columns of
     ``Y0`` (and ``P``) with :func:`_heyoka.batch_runner` at ``tol`` and SIMD ``width`` (with
-    the terminal ground event if ``ground``)."""
+    the ground event if ``ground``)."""
 
     def __init__(self, k, case, Y0, tol, width, P=None, ground=False):
         ctx = mp.get_context("spawn")

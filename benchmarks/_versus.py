@@ -13,7 +13,8 @@ WIDTHS = (4, 8, 16)
 
 
 #: heyoka's two settings: without events (its fastest: a ground impact flies on to t1), and
-#: with the terminal ground event every gravturn flight locates (the same job as gravturn's).
+#: with the ground event every gravturn flight locates, the impact state taken there (the same
+#: job as gravturn's: ``_heyoka.batch_runner(..., ground=True)``).
 SETTINGS = ((False, ""), (True, " + ground event"))
 
 

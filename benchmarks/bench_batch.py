@@ -10,7 +10,8 @@ Run:  python benchmarks/bench_batch.py [--n 10000] [--tol 1e-12] [--rounds 9] [-
     maximum over a sample of the angles, against heyoka in extended precision at tol 1e-19)
     are at most gravturn's.  heyoka runs twice: without an event (its fastest: no event
     detection, a ground impact, the lowest angles, flies on to t1 where gravturn stops) and with
-    the terminal ground event gravturn always locates (the same job); ratios against both.
+    the ground event gravturn always locates, the impact state taken there (the same job;
+    ``_heyoka.batch_runner``'s fastest form of it); ratios against both.
     (heyoka's ensemble_propagate_until_batch is not used: it copies the integrator for every
     batch, which costs more than the integration here.)
 (c) cost against tolerance (1e-6 .. 1e-15), burn time (the propellant mass scaled) and batch

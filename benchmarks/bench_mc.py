@@ -12,8 +12,8 @@ three values as runtime parameters (``hy.par[0..2]``, ``pars=`` per batch: the v
 gravturn drew), in ``k`` processes, for each ``k`` of ``--workers``.  heyoka runs at the
 loosest tolerance whose burn-out errors (median and maximum over a sample, against heyoka in
 extended precision at tol 1e-19 with the same parameters) are at most gravturn's, without an
-event (its fastest) and with the terminal ground event gravturn always locates (the same
-job).  All contenders are timed in interleaved rounds driven from this one process.
+event (its fastest) and with the ground event gravturn always locates (the same job,
+``_heyoka.batch_runner``'s fastest form of it).  All contenders are timed in interleaved rounds driven from this one process.
 
 Then (``--profile N``, 0 to skip) cProfile of ``gt.monte_carlo`` of N samples on one thread:
 the 15 entries of most own time.
