@@ -26,7 +26,7 @@ so that every method follows this convention.)  See docs/theory.md, "Events at t
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any, Iterable
+from typing import Any, Iterable, Sequence
 
 import numpy as np
 
@@ -151,6 +151,37 @@ def jump(user: Iterable[Event], y_a, y_b) -> list[Event]:
         if not on_branch(_TYPE[e.kind], y_b, e.level):
             continue
         out.append(e)
+    return out
+
+
+#: How close (units of rounding of the time) a recorded event's root must be to a terminal
+#: stop of a numeric flight to be taken as the stop's own instant: scipy locates each root to
+#: 4 units of rounding (brentq's xtol and rtol), so equal functions' roots are within 8.
+TIE_ULPS = 16.0
+
+
+def reached_at_stop(user: Sequence[Event], before: tuple, stop: tuple,
+                    skip: Iterable[int]) -> list[int]:
+    """The indices of the recorded (non-terminal) events of ``user`` whose roots are at the
+    instant of a terminal event that ended a piece of a numeric flight, ``stop = (t, y)``:
+    on their side at ``before = (t, y)``, the last step's start, and at the stop within
+    :data:`TIE_ULPS` units of rounding of its time of zero (the function's secant slope over
+    the step times that span) -- roots that scipy drops when the terminal root sorts first
+    among equal ones (two events of one function, a recorded altitude at a terminal one's
+    level); the series methods keep such ties.  ``skip``: indices not to report (found
+    already, holding at the piece's start, or not located on a rail)."""
+    (t_p, y_p), (t_s, y_s) = before, stop
+    span = TIE_ULPS * 2.220446049250313e-16 * max(1.0, abs(t_s))
+    out = []
+    for j, e in enumerate(user):
+        if j in skip or e.terminal or t_s == t_p:
+            continue
+        g_p, g_s = value(e, y_p)[0], value(e, y_s)[0]
+        reach = abs(g_s - g_p) / abs(t_s - t_p) * span
+        if abs(g_s) <= reach and ((e.sign <= 0.0 and g_p > 0.0) or
+                                  (e.sign >= 0.0 and g_p < 0.0)) and \
+                on_branch(_TYPE[e.kind], y_s, e.level):
+            out.append(j)
     return out
 
 

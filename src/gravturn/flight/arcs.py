@@ -244,7 +244,7 @@ def _scipy_records(res, how: Integration, arc: Arc, held: list, names_extra: lis
     rail = arc.code == cont.RAIL
     t_near = t0 + 1e-9 * abs(t_stop - t0) * (1.0 if t_stop >= t0 else -1.0)
     n_user = len(user_events)
-    recs: list[tuple[float, str, bool]] = []
+    recs: list[tuple[float, str, bool, int]] = []  # (t, name, terminal, the user event's index)
     for j, times in enumerate(res.t_events):
         for te in times:
             if j == 0:
@@ -263,16 +263,42 @@ def _scipy_records(res, how: Integration, arc: Arc, held: list, names_extra: lis
                 name, term = ev.SPEED_ZERO, True
             else:
                 name, term = names_extra[j - n_user - 2], True
-            recs.append((float(te), name, term))
-    # (at one time the user's events before the arc's own stops: a layer boundary at an
-    # event's level ends the arc after recording the event)
-    recs.sort(key=lambda r: (r[0], r[1] in names_extra, r[1], r[2]))
+            recs.append((float(te), name, term, j - 1))
+    recs.sort(key=_record_order(names_extra))
     kept = []
     for r in recs:
         kept.append(r)
         if r[2]:
-            return kept, r
-    return kept, None
+            kept += _ties(res, how, arc, held, (r[0], kept))
+            return [q[:3] for q in sorted(kept, key=_record_order(names_extra))], r[:3]
+    return [q[:3] for q in kept], None
+
+
+def _record_order(names_extra: list):
+    """The order of an arc's records: by time, at one time the user's events before the arc's
+    own stops (a layer boundary at an event's level ends the arc after recording the event),
+    then by name, recorded before terminal."""
+    return lambda r: (r[0], r[1] in names_extra, r[1], r[2])
+
+
+def _ties(res, how: Integration, arc: Arc, held: list, stop: tuple) -> list:
+    """The records of the user's recorded events that reach zero at the very time of the
+    terminal ``stop = (t, the records so far)`` (:func:`gravturn.events.reached_at_stop`: ties
+    that scipy drops), as the series methods keep them."""
+    t_s, kept = stop
+    t0, direction = arc.t0, 1.0 if arc.t_stop >= arc.t0 else -1.0
+    before = res.t_steps[(res.t_steps - t_s) * direction < 0.0]
+    if before.size == 0:
+        return []
+    t_near = t0 + 1e-9 * abs(arc.t_stop - t0) * direction
+    # (not one found in the last step already: a root within rounding before the stop's)
+    skip = {q[3] for q in kept if (q[0] - before[-1]) * direction > 0.0} | {
+        j for j, e in enumerate(how.events)
+        if (arc.code == cont.RAIL and e.kind == "path_angle")
+        or (held[j] and (t_s - t_near) * direction <= 0.0)}
+    found = ev.reached_at_stop(how.events, (before[-1], res.sol(before[-1])),
+                               (t_s, res.sol(t_s)), skip)
+    return [(t_s, how.events[j].name, False, j) for j in found]
 
 
 def _never(t, y):

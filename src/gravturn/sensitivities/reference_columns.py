@@ -248,7 +248,7 @@ def fly_pieces(how: Pieces, begin: tuple, length: float) -> tuple[ArcPoint, list
         fns, held = _functions(how, Y[:4], bounds)
         sol = _piece(how, prm, (s, length, Y), fns, atol)
         found = event_crossings(sol, how.events, held, length, s0=s,
-                                extra=own + len(bounds))
+                                extra=own + len(bounds), rail=how.method == RAIL)
         points += [at(row, t, Z) for row, t, Z, _ in found if row >= 0]
         if found and found[-1][3] and found[-1][0] >= 0:  # a terminal event ended the arc
             return points[-1], points, False

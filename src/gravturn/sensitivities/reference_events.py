@@ -68,7 +68,7 @@ def _kept(e: Any, s: float, Z: np.ndarray, held: bool, start: tuple[float, float
 
 
 def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: float,
-                    s0: float = 0.0, extra: int = 0
+                    s0: float = 0.0, extra: int = 0, rail: bool = False
                     ) -> list[tuple[int, float, np.ndarray, bool]]:
     """The crossings of one piece of an arc, in time order up to the first terminal one.
 
@@ -88,6 +88,8 @@ def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: fl
         The piece's local start, s (a root there is no crossing).
     extra : int
         The number of the arc's own functions after the speed-zero guard.
+    rail : bool
+        Whether the piece is a lift-off's constrained one (no path angle there).
 
     Returns
     -------
@@ -96,7 +98,9 @@ def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: fl
         :data:`~.event_sensitivity.GROUND_ROW`, speed zero
         :data:`~.event_sensitivity.SPEED_ZERO_ROW`, the events after them; the arc's own
         ``b``-th function ``-1 - b``), the local time, the augmented state there and whether
-        the crossing ends the piece.
+        the crossing ends the piece; a recorded event whose root is the terminal one's instant
+        (:func:`gravturn.events.reached_at_stop`, which scipy drops) before it, as the plain
+        numeric flight and the series methods keep it.
     """
     n = len(events)
     start = (s0, s0 + 1e-9 * abs(length - s0))  # (the plain flight's: flight.arcs)
@@ -115,9 +119,23 @@ def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: fl
             elif j - n - 2 < extra and s != s0:
                 found.append((s, n + 1 - j, np.array(Z), True))
     names = row_names(events)  # (ties by name, as the plain flight sorts its records)
-    # (at one time the events before the arc's own stops, rows -1, -2, ...: a layer
-    # boundary at an event's level ends the piece after the event, as the plain flight)
-    found.sort(key=lambda c: (c[0], c[1] < 0, names[c[1]] if 0 <= c[1] < len(names) else ""))
+
+    def order(c):  # (at one time the events before the arc's own stops, rows -1, -2, ...: a
+        # layer boundary at an event's level ends the piece after the event, as the plain
+        # flight; then by name, recorded before terminal)
+        return c[0], c[1] < 0, names[c[1]] if 0 <= c[1] < len(names) else "", c[3]
+    found.sort(key=order)
+    stop = next((c for c in found if c[3]), None)
+    k = int(np.searchsorted(sol.t, stop[0])) - 1 if stop is not None else -1
+    if k >= 0:  # (the step that holds the stop starts at sol.t[k])
+        t_k = float(sol.t[k])
+        # (not one found in that step already: a root within rounding before the stop's)
+        skip = {c[1] - _USER_ROW for c in found if c[0] > t_k and c[1] >= _USER_ROW} | {
+            j for j, e in enumerate(events)
+            if (rail and e.kind == "path_angle") or (held[j] and stop[0] <= start[1])}
+        ties = ev.reached_at_stop(events, (t_k, sol.y[:4, k]), (stop[0], stop[2][:4]), skip)
+        found = sorted(found + [(stop[0], _USER_ROW + j, stop[2], False) for j in ties],
+                       key=order)
     out = []
     for s, row, Z, terminal in found:
         out.append((row, s, Z, terminal))

@@ -190,7 +190,8 @@ def numeric_piece(code: int, wrt: tuple[str, ...], tol: float, y_a: np.ndarray,
         if sol.status not in (0, 1) or not np.all(np.isfinite(sol.y[:, -1])):
             raise IntegrationError(f"the flight with its second derivatives failed "
                                    f"({sol.message}): no derivatives of its end")
-        found = event_crossings(sol, events, held, length, s0, extra=len(rail or ()))
+        found = event_crossings(sol, events, held, length, s0, extra=len(rail or ()),
+                                rail=rail is not None)
         row, s, y = found[-1][:3] if found and found[-1][3] else (-1, length, sol.y[:, -1])
         if row < 0 and found and found[-1][3]:  # (an own stop: rows -1, -2, ...)
             row = RELEASED

@@ -1,0 +1,82 @@
+"""Events at one instant: a recorded event whose function vanishes at the very time of a
+terminal one (two events of one function, a recorded altitude at a terminal altitude's
+level).  The definition (docs/theory.md, "Events at the start"; gravturn.events): an event is
+where its function changes sign or reaches zero in its direction, so the recorded one is
+recorded there and the terminal one ends the flight.  The series methods keep such ties (the
+step's records up to the stop, ties included); the numeric reference's DOP853 drops a root
+that sorts after the terminal one among equal roots, and now takes it back
+(gravturn.events.reached_at_stop).
+
+Independent truths: the physical meaning of the records (at an apogee the vertical speed is
+zero, at an altitude event the altitude is the level), and the two methods -- the series
+steps and DOP853 -- agreeing on the records, their times and their derivatives.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import gravturn as gt
+
+ENV = dict(g=9.81, rho0=1.225, scale_height=8400.0)
+VEH = dict(m0=1500.0, thrust=1.8e4, mass_flow=6.0, propellant_mass=300.0, area=0.12,
+           cd=0.45, cl=0.2, alpha_deg=2.0, eps_deg=-0.7)
+#: A low sounding flight that tops out before burn-out.
+LOW = dict(name="low", environment=ENV, launch=dict(z0=5.0, gamma_deg=40.0, speed=20.0),
+           vehicle=VEH)
+#: The same from a launch rail (a path angle is not located on it).
+RAIL = dict(LOW, launch=dict(z0=5.0, gamma_deg=40.0, rail_release_speed=20.0))
+
+APOGEES = (gt.Event(kind="apogee", terminal=True), gt.Event(kind="apogee", terminal=False))
+
+
+def _level() -> float:
+    """The altitude the flight reaches at 1.5 s (climbing), by method III."""
+    return float(gt.simulate(gt.case_from_dict(LOW))(1.5).z)
+
+
+def _altitudes() -> tuple:
+    z = _level()
+    return (gt.Event(kind="altitude", value=z, terminal=True),
+            gt.Event(kind="altitude", value=z, direction="rising"))
+
+
+@pytest.mark.parametrize("d", [LOW, RAIL], ids=["regular", "rail"])
+@pytest.mark.parametrize("make", [lambda: APOGEES, lambda: APOGEES[::-1], _altitudes],
+                         ids=["apogees", "apogees-reversed", "altitudes"])
+def test_a_recorded_event_at_a_terminal_ones_instant_is_recorded_by_both_methods(d, make):
+    events = make()
+    case = gt.case_from_dict(d)
+    flights = {m: gt.simulate(case, m, events=events) for m in ("III", "numeric")}
+    for m, traj in flights.items():
+        assert traj.status is gt.Status.EVENT, m
+        user = [r for r in traj.events if r.name == events[0].name]
+        assert [r.terminal for r in user] == [False, True], (m, traj.events)
+        assert user[0].t == user[1].t
+        if events[0].kind == "apogee":
+            assert abs(user[1].state.w) < 1e-9 * abs(user[1].state.u), m
+        else:
+            assert user[1].state.z == pytest.approx(events[0].value, rel=1e-12, abs=1e-9), m
+    iii, num = flights["III"], flights["numeric"]
+    assert [(r.name, r.terminal) for r in iii.events] == \
+        [(r.name, r.terminal) for r in num.events]
+    assert np.allclose([r.t for r in iii.events], [r.t for r in num.events], rtol=1e-9)
+
+
+@pytest.mark.parametrize("order", [1, 2])
+def test_the_sensitivities_keep_the_tie_too(order):
+    """Both methods' sensitivities record the tie where the plain flight does (they refused
+    the flight before, the numeric one locating other events than its plain flight), and its
+    derivatives are the terminal event's: one function, one point."""
+    case = gt.case_from_dict(LOW)
+    keys = ["vehicle.cd", "launch.gamma_deg"]
+    res = {m: gt.sensitivity(case, keys, events=APOGEES, order=order, method=m)
+           for m in ("III", "numeric")}
+    for m, r in res.items():
+        assert [e[0] for e in r.events] == ["apogee", "apogee"], m
+        np.testing.assert_array_equal(r.event_jacobians[0], r.event_jacobians[1])
+    a, b = res["III"].event_jacobians[0], res["numeric"].event_jacobians[0]
+    # (each quantity's largest entry; the vertical speed and the path angle at an apogee are
+    # zero to rounding, 1e-12 the floor)
+    assert np.all(np.abs(a - b) <= 1e-7 * np.abs(a).max(axis=1, keepdims=True) + 1e-12)
