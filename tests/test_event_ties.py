@@ -80,3 +80,25 @@ def test_the_sensitivities_keep_the_tie_too(order):
     # (each quantity's largest entry; the vertical speed and the path angle at an apogee are
     # zero to rounding, 1e-12 the floor)
     assert np.all(np.abs(a - b) <= 1e-7 * np.abs(a).max(axis=1, keepdims=True) + 1e-12)
+
+
+@pytest.mark.parametrize("launch", [dict(z0=5.0, kick_speed=20.0, kick_deg=6.0),
+                                    dict(z0=5.0, gamma_deg=90.0, rail_release_speed=20.0)],
+                         ids=["kick", "release"])
+@pytest.mark.parametrize("method", ["III", "numeric"])
+def test_an_event_at_the_instant_of_a_kick_or_a_release_has_no_derivatives(launch, method):
+    """A recorded vertical speed at the kick's (or the release's) speed is reached at the very
+    end of the rise (or the rail): the plain flight records it there; its derivatives are
+    one-sided (the kick turns the velocity, the release frees the motion), and the
+    sensitivities say so in one line naming the two, rather than pairing the value after the
+    kick with derivatives from before it."""
+    case = gt.case_from_dict(dict(LOW, launch=launch))
+    event = gt.Event(kind="vertical_speed", value=20.0)
+    traj = gt.simulate(case, method, events=[event])
+    at = [r for r in traj.events if r.name == event.name]
+    assert at and at[0].t == traj.events[0].t  # (the lift-off's own record, at one time)
+    with pytest.raises(gt.IntegrationError) as e:
+        gt.sensitivity(case, ["vehicle.thrust"], events=[event], method=method)
+    text = str(e.value)
+    assert "one instant" in text and event.name in text and "one-sided" in text
+    assert "\n" not in text

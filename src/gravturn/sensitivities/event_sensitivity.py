@@ -135,6 +135,29 @@ def row_names(events: Sequence[Event]) -> list[str]:
     return [ev.GROUND, ev.SPEED_ZERO] + [e.name for e in events] + list(LIFTOFF_NAMES)
 
 
+def _same_instant(points: Sequence[EventPoint], names: list, located: tuple) -> str:
+    """Where the sensitivities' ``points`` list the plain flight's records ``located`` (name,
+    time) in another order at one instant only (an event reached at the very end of a rise
+    or a rail, where the kick or the release is recorded too): that instant's names, else
+    ''.  The derivatives of such an event are one-sided (the motion changes there: the
+    kick's turn, the release from the rail)."""
+    got = [names[p.row] for p in points]
+    if len(got) != len(located) or sorted(got) == got == [n for n, _ in located]:
+        return ""
+    k, out = 0, ""
+    while k < len(located):
+        m = k
+        while m + 1 < len(located) and located[m + 1][1] == located[k][1]:
+            m += 1
+        want = [n for n, _ in located[k:m + 1]]
+        if sorted(got[k:m + 1]) != sorted(want):
+            return ""
+        if got[k:m + 1] != want:
+            out = f"{' and '.join(want)} at t = {located[k][1]:.9g} s"
+        k = m + 1
+    return out
+
+
 def event_points(traj: Any, events: Sequence[Event], points: Sequence[EventPoint],
                  quantities: Sequence[str], n_keys: int):
     """The fields of :class:`~.result.SensitivityResult` for the located events: ``(names and
@@ -145,6 +168,11 @@ def event_points(traj: Any, events: Sequence[Event], points: Sequence[EventPoint
     names = row_names(events)
     located = tuple((r.name, float(r.t)) for r in traj.events)
     if [names[p.row] for p in points] != [n for n, _ in located]:
+        tie = _same_instant(points, names, located)
+        if tie:
+            raise IntegrationError(f"events at one instant ({tie}): the motion changes "
+                                   f"there, so their derivatives are one-sided; move the "
+                                   f"event's level", traj)
         raise IntegrationError("the flight with its sensitivities located other events than "
                                "the plain flight (an event within rounding of an arc's end)",
                                traj)
