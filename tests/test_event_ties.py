@@ -1,6 +1,9 @@
-"""Events at one instant: a recorded event whose function vanishes at the very time of a
-terminal one (two events of one function, a recorded altitude at a terminal altitude's
-level).  The definition (docs/theory.md, "Events at the start"; gravturn.events): an event is
+"""Events at one instant, and at an arc's end.  At one instant: a recorded event whose
+function vanishes at the very time of a terminal one (two events of one function, a recorded
+altitude at a terminal altitude's level).  At an arc's end: an event whose level is the
+state there (the flight's burn-out, a stage's, a coast's end) is reached there, to rounding,
+and recorded once -- where the arc before took a value within rounding of zero at its end as
+not yet zero and the next one held it at its start, and the recording hung on the last bits.  The definition (docs/theory.md, "Events at the start"; gravturn.events): an event is
 where its function changes sign or reaches zero in its direction, so the recorded one is
 recorded there and the terminal one ends the flight.  The series methods keep such ties (the
 step's records up to the stop, ties included); the numeric reference's DOP853 drops a root
@@ -102,3 +105,62 @@ def test_an_event_at_the_instant_of_a_kick_or_a_release_has_no_derivatives(launc
     text = str(e.value)
     assert "one instant" in text and event.name in text and "one-sided" in text
     assert "\n" not in text
+
+
+def _phase_end(traj: gt.Trajectory, name: str) -> gt.State:
+    return next(p.end for p in traj.phases if p.name == name)
+
+
+@pytest.mark.parametrize("where", ["burn-out", "stage 1 burn", "coast 1"])
+@pytest.mark.parametrize("kind", ["altitude", "vertical_speed"])
+@pytest.mark.parametrize("method", ["III", "numeric"])
+def test_an_event_at_an_arcs_end_state_is_recorded_there_once(method, kind, where):
+    """examples/two_stage.toml (a rise and kick, two stages, a coast between): the level of an
+    event the state at the end of an arc, by the method's own flight; recorded once at that
+    time (the same level crossed earlier is recorded there too), and the terminal event ends
+    the flight at the first of those times."""
+    case = gt.load_case("examples/two_stage.toml")
+    plain = gt.simulate(case, method)
+    end = plain.end if where == "burn-out" else _phase_end(plain, where)
+    level = float(end.z if kind == "altitude" else end.w)
+    e = gt.Event(kind=kind, value=level)
+    traj = gt.simulate(case, method, events=[e])
+    mine = [r for r in traj.events if r.name == e.name]
+    assert len([r for r in mine if abs(r.t - end.t) <= 1e-9]) == 1, traj.events
+    assert all(r.t <= end.t + 1e-9 for r in mine) or where != "burn-out"
+    if where == "burn-out":
+        assert traj.status is gt.Status.BURNOUT
+    stop = gt.simulate(case, method, events=[gt.Event(kind=kind, value=level, terminal=True)])
+    assert stop.status is gt.Status.EVENT and stop.t_end == mine[0].t
+
+
+def test_a_sweep_point_whose_end_is_an_events_level_ends_as_simulate_ends_it():
+    """The sweep's lanes take the last step of a point whose terminal event's level is its own
+    burn-out altitude to the scalar step, which stops there as gt.simulate does."""
+    from gravturn.sweeps.points import point_case
+    case = gt.preset("paper-regular")
+    angles = np.linspace(80.0, 89.0, 37)
+    k = 11
+    level = gt.simulate(point_case(case, ["launch.gamma_deg"], [angles[k]])).end.z
+    d = gt.case_to_dict(case)
+    d["event"] = [dict(kind="altitude", value=float(level), terminal=True)]
+    with_event = gt.case_from_dict(d)
+    res = gt.sweep(with_event, {"launch.gamma_deg": angles}, progress=False)
+    for j in range(angles.size):
+        one = gt.simulate(point_case(with_event, ["launch.gamma_deg"], [angles[j]]))
+        assert res.status[j] == one.status.name.lower(), j
+        assert res.z[j] == pytest.approx(one.end.z, rel=1e-14), j
+    assert res.status[k] == "event"
+
+
+@pytest.mark.parametrize("method", ["III", "numeric"])
+def test_the_sensitivities_record_an_event_at_the_burn_out_state(method):
+    """A recorded altitude at the burn-out altitude: at burn-out in the sensitivities too, its
+    time's derivative the burn time's, its state's the end's."""
+    case = gt.preset("paper-regular")
+    level = gt.simulate(case, method).end.z
+    res = gt.sensitivity(case, ["vehicle.thrust", "vehicle.cd"],
+                         events=[gt.Event(kind="altitude", value=level)], method=method)
+    assert res.status is gt.Status.BURNOUT and [n for n, _ in res.events] == [
+        gt.Event(kind="altitude", value=level).name]
+    assert res.events[0][1] == res.value("t")

@@ -12,8 +12,9 @@ appears in ``traj.events``, a terminal one also ends the flight with ``Status.EV
 
 An event is where its function changes sign, or reaches zero from a nonzero value, in the
 requested direction.  A function that is zero (to rounding) at the start of the flight -- or
-at the start of the free flight after a pitch-over kick or a rail release -- holds there: that
-is no crossing (not recorded, not terminal), whatever it does next.  So a launch from the ground
+at the start of any arc: the free flight after a pitch-over kick or a rail release, a stage,
+a coast -- holds there: that is no crossing (not recorded, not terminal), whatever it does
+next; one that is zero (to rounding) at the end of an arc reaches it there, recorded once.  So a launch from the ground
 is no ground impact, and ``Event(kind="path_angle", value=80)`` on a start at 80 deg fires only
 where gamma comes back through 80 deg.  The one exception is the ground: a flight that starts on
 it and moves below it hits it at once.  Across the instantaneous turn of a pitch-over kick an

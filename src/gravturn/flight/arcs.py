@@ -264,13 +264,19 @@ def _scipy_records(res, how: Integration, arc: Arc, held: list, names_extra: lis
             else:
                 name, term = names_extra[j - n_user - 2], True
             recs.append((float(te), name, term, j - 1))
-    recs.sort(key=_record_order(names_extra))
+    order = _record_order(names_extra)
+    recs.sort(key=order)
     kept = []
     for r in recs:
         kept.append(r)
         if r[2]:
             kept += _ties(res, how, arc, held, (r[0], kept))
-            return [q[:3] for q in sorted(kept, key=_record_order(names_extra))], r[:3]
+            return [q[:3] for q in sorted(kept, key=order)], r[:3]
+    if res.status == "done":  # (the arc's end: an event reached there, to rounding)
+        kept = sorted(kept + _at_end(res, how, arc, held, kept), key=order)
+        stop = next((q for q in kept if q[2]), None)
+        if stop is not None:
+            return [q[:3] for q in kept[:kept.index(stop) + 1]], stop[:3]
     return [q[:3] for q in kept], None
 
 
@@ -279,6 +285,24 @@ def _record_order(names_extra: list):
     own stops (a layer boundary at an event's level ends the arc after recording the event),
     then by name, recorded before terminal."""
     return lambda r: (r[0], r[1] in names_extra, r[1], r[2])
+
+
+def _at_end(res, how: Integration, arc: Arc, held: list, kept: list) -> list:
+    """The records of the user's events that reach zero at the arc's planned end, to rounding
+    (:func:`gravturn.events.jump` from the last step's start to the end state, which takes a
+    value zero to rounding as zero): recorded there once, as the series methods record them,
+    the next arc holding them at its start."""
+    t_s, direction = arc.t_stop, 1.0 if arc.t_stop >= arc.t0 else -1.0
+    before = res.t_steps[(res.t_steps - t_s) * direction < 0.0]
+    if before.size == 0:
+        return []
+    t_near = arc.t0 + 1e-9 * abs(t_s - arc.t0) * direction
+    found = {q[3] for q in kept if (q[0] - before[-1]) * direction > 0.0}
+    y_a, y_b = res.sol(before[-1]), np.asarray(res.y_end, dtype=float)
+    return [(t_s, e.name, bool(e.terminal), j) for j, e in enumerate(how.events)
+            if j not in found and not (arc.code == cont.RAIL and e.kind == "path_angle")
+            and not (held[j] and (t_s - t_near) * direction <= 0.0)
+            and ev.jump((e,), y_a, y_b)]
 
 
 def _ties(res, how: Integration, arc: Arc, held: list, stop: tuple) -> list:

@@ -67,6 +67,21 @@ def _kept(e: Any, s: float, Z: np.ndarray, held: bool, start: tuple[float, float
     return on_branch(ev.type_of(e.kind), Z, e.level)
 
 
+def _at_end(sol: Any, events: Sequence, holding: tuple, found: list, rail: bool) -> list:
+    """The crossings at a piece's planned end of the events that reach zero there, to
+    rounding (:func:`gravturn.events.jump` from the last step's start to the end state), not
+    found in that step already, as the plain flight records them (:mod:`gravturn.flight.arcs`);
+    ``holding = (held, the start's window)``."""
+    held, start = holding
+    t_k, Z = float(sol.t[-2]), sol.y[:, -1]
+    seen = {c[1] - _USER_ROW for c in found if c[0] > t_k and c[1] >= _USER_ROW}
+    return [(float(sol.t[-1]), _USER_ROW + j, np.array(Z), bool(e.terminal))
+            for j, e in enumerate(events)
+            if j not in seen and not (rail and e.kind == "path_angle")
+            and not (held[j] and sol.t[-1] <= start[1])
+            and ev.jump((e,), sol.y[:4, -2], Z[:4])]
+
+
 def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: float,
                     s0: float = 0.0, extra: int = 0, rail: bool = False
                     ) -> list[tuple[int, float, np.ndarray, bool]]:
@@ -100,7 +115,8 @@ def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: fl
         ``b``-th function ``-1 - b``), the local time, the augmented state there and whether
         the crossing ends the piece; a recorded event whose root is the terminal one's instant
         (:func:`gravturn.events.reached_at_stop`, which scipy drops) before it, as the plain
-        numeric flight and the series methods keep it.
+        numeric flight and the series methods keep it; an event reached at the piece's planned
+        end, to rounding, there (:func:`_at_end`).
     """
     n = len(events)
     start = (s0, s0 + 1e-9 * abs(length - s0))  # (the plain flight's: flight.arcs)
@@ -136,6 +152,8 @@ def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: fl
         ties = ev.reached_at_stop(events, (t_k, sol.y[:4, k]), (stop[0], stop[2][:4]), skip)
         found = sorted(found + [(stop[0], _USER_ROW + j, stop[2], False) for j in ties],
                        key=order)
+    elif stop is None and sol.status == 0 and len(sol.t) > 1 and sol.t[-1] == length:
+        found = sorted(found + _at_end(sol, events, (held, start), found, rail), key=order)
     out = []
     for s, row, Z, terminal in found:
         out.append((row, s, Z, terminal))

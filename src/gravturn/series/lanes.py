@@ -16,7 +16,7 @@ import numpy as np
 
 from .._jit import counted_free_kernel, inline_kernel, kernel
 from .._jit import kmath as math
-from .event_location import E_A0, E_AW, E_C, E_DIR, E_POLY
+from .event_location import E_A0, E_AW, E_C, E_DIR, E_POLY, START_ZERO_ULPS
 from ..layout import (COLLAPSE, DONE, FULL, K_KERNEL, K_LANE_KERNEL, K_METHOD, MAX_STEPS, NONFINITE,
                       R_ERR, R_EVENT, R_Q0, R_S, R_STATUS, R_STEPS, REDO, RUNNING)
 from .job import job_settings
@@ -121,6 +121,30 @@ def quiet_event_by_lane(CT, WT, EW, e, F, P2):
         away = (edir < 0.0 and g0 >= 0.0 and d1 > dvar) or \
             (edir > 0.0 and g0 <= 0.0 and -d1 > dvar)
         F[F_QF, l] = 1.0 if (abs(g0) > F[F_AUX, l] or away) else 0.0
+    for l in range(n_lanes):
+        if F[F_LAST, l] != 0.0 and F[F_QF, l] != 0.0 and near_zero_at_end(CT, WT, EW, e, F, P2,
+                                                                          l):
+            F[F_QF, l] = 0.0  # (perhaps zero to rounding at the arc's end: advance decides)
+
+
+@inline_kernel
+def near_zero_at_end(CT, WT, EW, e, F, P2, l):
+    """Whether lane ``l``'s event polynomial ``P2[0][:, l]`` may be zero to rounding at the end
+    of the arc's last step (:func:`~gravturn.series.event_location.zero_at_end`, where
+    ``advance`` takes it as zero): a bound four times its rounding scale, plus the difference
+    of this sum and ``advance``'s Horner evaluation, so that every step ``advance`` would
+    take otherwise goes to it."""
+    GL, HPL = P2[0], P2[1]
+    order = CT.shape[1] - 1
+    g = GL[0, l]
+    for n in range(1, order + 1):
+        g += GL[n, l] * HPL[n, l]
+    sc = abs(EW[e, E_C, l]) + abs(EW[e, E_AW, l] * WT[2, 0, l])
+    for i in range(4):
+        sc += abs(EW[e, E_A0 + i, l] * CT[i, 0, l])
+    eps = 2.220446049250313e-16
+    return abs(g) <= 4.0 * START_ZERO_ULPS * eps * sc + \
+        4.0 * (order + 2) * eps * (abs(GL[0, l]) + F[F_AUX, l])
 
 
 @inline_kernel

@@ -23,7 +23,8 @@ from ..layout import E_SWITCH, FULL, I_ATM, I_ELL, I_LAYER, I_VSTAR, I_X0, I_Z0,
 from .arithmetic import horner
 from .event_location import (E_DIR, E_LEVEL, E_POLY, E_TERM, E_TYPE, EV_PATH_ANGLE,
                              START_ZERO_ULPS, accept, crossed, event_value, linear_event, locate,
-                             moves_away, no_root, no_root_hp, put_event, start_scale)
+                             moves_away, no_root, no_root_hp, put_event, start_scale,
+                             zero_at_end)
 from .job import (COLLAPSE, DONE, EVENT, MAX_STEPS, METHOD_I, METHOD_III, NONFINITE, RAIL,
                   job_settings)
 from .kernels import NWORK, call_coefficients
@@ -39,8 +40,10 @@ __all__ = ["StepAt", "EventStep", "SCR_Y", "SCR_SCALE", "SCR_YNEW", "SCR_GPOLY",
 #: number of events recorded so far and the step's index (numbers only: free to pass).
 StepAt = namedtuple("StepAt", ("method", "s", "n_ev", "k"))
 #: The step whose events :func:`step_events` finds: the method, its start, the events
-#: recorded so far, whether it starts the arc, and its signed size.
-EventStep = namedtuple("EventStep", ("method", "s", "n_ev", "start", "hs"))
+#: recorded so far, whether it starts the arc, whether it starts the flight (or the free
+#: flight after a lift-off: the ground's own rule), its signed size, and whether it ends the
+#: arc.
+EventStep = namedtuple("EventStep", ("method", "s", "n_ev", "start", "first", "hs", "end"))
 
 # rows of the stepper's scratch (:func:`scratch`): the state, its error scales, the state at
 # the step's end (the first nstate entries of each), an event polynomial, the powers of the step
@@ -125,17 +128,14 @@ def log_step(C, order, scale, log_tol_root_0, log_tol_root_1):
 
 @inline_kernel
 def step_events(q, C, W, prm, ev, EV, settings, SCR):
-    """The events in the step ``q`` (an :data:`EventStep`: the method, the start ``s`` of the
-    step, the count of recorded events, whether the step starts the arc -- whose first state
-    is new -- and its signed size ``hs``); ``settings``: the job's; ``SCR``: the stepper's
-    scratch rows (:data:`SCR_HP` the powers of ``hs``, :data:`SCR_GPOLY` an event polynomial).
-    A polynomial event whose variation over the step is below its value has no root in it, nor
-    one that moves away from the event's side; any other is sampled at ``n_samples`` points and
-    a sign change located by bisection.  A recorded event is appended to ``EV`` (the first
-    ``n_ev`` rows); the terminal event nearest the start ends the step.  Returns ``(i_stop,
-    h_stop, n_ev)``: the index of that terminal event (-1 if none), its local step and the
-    count of recorded events (-1: ``EV`` is full, :func:`~.event_location.put_event`)."""
-    method, s, n_ev, start, hs = q
+    """The events in the step ``q`` (:data:`EventStep`; at an arc's start a function zero to
+    rounding holds, at its end it is reached); ``settings``: the job's; ``SCR``: the scratch
+    rows (``SCR_HP``: the powers of ``hs``).  An event polynomial whose variation over the step
+    is below its value, or moving away from the event's side, has no root in it; any other is
+    sampled at ``n_samples`` points and a sign change located.  A recorded event is appended to
+    ``EV``; the terminal one nearest the start ends the step.  Returns ``(i_stop, h_stop,
+    n_ev)``: that event's index (-1: none), its local step, the records' count (-1: full)."""
+    method, s, n_ev, start, first, hs, end = q
     gpoly, hp = SCR[SCR_GPOLY], SCR[SCR_HP]
     order, n_samples = settings.order, settings.n_samples
     impact = False
@@ -149,22 +149,19 @@ def step_events(q, C, W, prm, ev, EV, settings, SCR):
         if method == RAIL and etype == EV_PATH_ANGLE:
             continue  # on a rail the path angle is the rail's: it holds or never happens
         if poly:
-            # the event polynomial, then the proofs that the step holds no event
             linear_event(ev, e, C, W, order, gpoly)
+        efn = (etype, level, method, poly)
+        zero_end = False
+        if end:  # (the arc's end: a value zero to rounding there is zero)
+            zero_end = zero_at_end(efn, C, W, gpoly, hs, prm, ev, e)
+        if poly and not zero_end:  # the proofs of no event: variation below |g(0)|, moving away
             if not impact:
-                # its variation over the step is below |g(0)|, or it moves away from the
-                # event's side
                 if no_root_hp(gpoly, order, hp) or moves_away(gpoly, order, hp, edir):
                     continue
             if impact and no_root(gpoly, order, h_stop):
                 continue
-        efn = (etype, level, method, poly)
         g_a = gpoly[0] if poly else event_value(etype, level, method, C, W, order, 0.0, prm)
-        if ev[e, E_TERM] == E_SWITCH:
-            # a layer's boundary at the step's start (just crossed; the loop has left a layer
-            # the flight moves out of, layer_switch.leave_layer): its root there is known, so
-            # the crossing to find is the deflated polynomial's, (g(h) - g(0))/|h|, not a
-            # sample's sign against a zero to rounding
+        if ev[e, E_TERM] == E_SWITCH:  # (a layer's boundary at the start: layer_switch.deflate)
             if abs(g_a) <= START_ZERO_ULPS * 2.220446049250313e-16 * \
                     start_scale(efn, C, W, prm, ev, e):
                 deflate(gpoly, order, 1.0 if hs > 0.0 else -1.0)
@@ -177,15 +174,16 @@ def step_events(q, C, W, prm, ev, EV, settings, SCR):
             b = hs * j / n_samples
             if impact and abs(b) >= abs(h_stop):
                 b = h_stop  # sample up to the terminal event itself, then stop
-            # (not a helper taking the arrays: each call would count their references, at every
-            # sample)
-            if poly:
+            if zero_end and b == hs:  # (inline, not a helper: its arrays' references counted)
+                g_b = 0.0
+            elif poly:
                 g_b = horner(gpoly, order, b)
             else:
                 g_b = event_value(etype, level, method, C, W, order, b, prm)
-            if crossed(g_a, g_b, edir, start and j == 1):
+            if crossed(g_a, g_b, edir, first and j == 1):
                 # at the start of the flight the ground is hit where it is (see crossed)
-                he = a if g_a == 0.0 else locate(efn, C, W, gpoly, order, prm, a, b)
+                he = a if g_a == 0.0 else (b if zero_end and b == hs else
+                                           locate(efn, C, W, gpoly, order, prm, a, b))
                 if not accept(etype, level, method, C, order, he, prm):
                     g_a = g_b
                     a = b
@@ -267,8 +265,8 @@ def advance(at, C, W, prm, ev, EV, settings, SCR):
     powers(hs, order, hp)
     n_ev_before = n_ev
     i_stop, h_stop, n_ev = step_events(
-        EventStep(method, s, n_ev, settings.first_arc and k == 0, hs), C, W, prm, ev, EV,
-        settings, SCR)
+        EventStep(method, s, n_ev, k == 0, settings.first_arc and k == 0, hs, last), C, W, prm,
+        ev, EV, settings, SCR)
     if n_ev < 0:
         return FULL, s, n_ev_before
     if i_stop >= 0:
@@ -390,9 +388,10 @@ def propagate(kernel, method, y0, prm, job, ev):
         start and the end: local t, tau or mu), ``tol`` (relative, with absolute floors), the
         series ``order``, the step budget, the number of event samples per step, whether this
         arc starts a new state (the flight, or the free flight after a kick or a rail release:
-        an event function zero to rounding at its start holds there and is no crossing, except
-        the ground, :data:`~gravturn.series.event_location.DIR_GROUND`), and the 4 absolute
-        floors of the error scales.
+        the ground is hit at once where the flight starts on it and moves below it,
+        :data:`~gravturn.series.event_location.DIR_GROUND`; at any arc's start an event
+        function zero to rounding holds there and is no crossing, at its end it is reached),
+        and the 4 absolute floors of the error scales.
     ev : ndarray, shape (n_events, EV_COLUMNS)
         Events: type (EV_*), level (physical units, angles in rad), direction (+1 rising,
         -1 falling, 0 both, ``DIR_GROUND`` the ground), terminal (1) or recorded (0), and the
