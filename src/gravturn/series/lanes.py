@@ -121,30 +121,39 @@ def quiet_event_by_lane(CT, WT, EW, e, F, P2):
         away = (edir < 0.0 and g0 >= 0.0 and d1 > dvar) or \
             (edir > 0.0 and g0 <= 0.0 and -d1 > dvar)
         F[F_QF, l] = 1.0 if (abs(g0) > F[F_AUX, l] or away) else 0.0
-    for l in range(n_lanes):
-        if F[F_LAST, l] != 0.0 and F[F_QF, l] != 0.0 and near_zero_at_end(CT, WT, EW, e, F, P2,
-                                                                          l):
-            F[F_QF, l] = 0.0  # (perhaps zero to rounding at the arc's end: advance decides)
+
+
+@kernel
+def near_zero_at_end(CT, WT, EW, l, HPL):
+    """Whether one of lane ``l``'s events may be zero to rounding at the end of the arc's last
+    step (powers ``HPL[:, l]``; :func:`~gravturn.series.event_location.zero_at_end`, where
+    ``advance`` takes it as zero, reached): a bound four times its rounding scale plus the
+    rounding of its value, so that every such step goes to ``advance``."""
+    for e in range(EW.shape[0]):
+        if lane_zero_at_end(CT, WT, EW, e, l, HPL):
+            return True
+    return False
 
 
 @inline_kernel
-def near_zero_at_end(CT, WT, EW, e, F, P2, l):
-    """Whether lane ``l``'s event polynomial ``P2[0][:, l]`` may be zero to rounding at the end
-    of the arc's last step (:func:`~gravturn.series.event_location.zero_at_end`, where
-    ``advance`` takes it as zero): a bound four times its rounding scale, plus the difference
-    of this sum and ``advance``'s Horner evaluation, so that every step ``advance`` would
-    take otherwise goes to it."""
-    GL, HPL = P2[0], P2[1]
+def lane_zero_at_end(CT, WT, EW, e, l, HPL):
+    """:func:`near_zero_at_end`'s test of event ``e``."""
     order = CT.shape[1] - 1
-    g = GL[0, l]
-    for n in range(1, order + 1):
-        g += GL[n, l] * HPL[n, l]
+    g = EW[e, E_C, l]
+    size = abs(g)
+    for n in range(order + 1):
+        c = EW[e, E_AW, l] * WT[2, n, l] if n < order else 0.0
+        terms = abs(c)
+        for i in range(4):
+            c += EW[e, E_A0 + i, l] * CT[i, n, l]
+            terms += abs(EW[e, E_A0 + i, l] * CT[i, n, l])
+        g += c * HPL[n, l]
+        size += terms * abs(HPL[n, l])
     sc = abs(EW[e, E_C, l]) + abs(EW[e, E_AW, l] * WT[2, 0, l])
     for i in range(4):
         sc += abs(EW[e, E_A0 + i, l] * CT[i, 0, l])
     eps = 2.220446049250313e-16
-    return abs(g) <= 4.0 * START_ZERO_ULPS * eps * sc + \
-        4.0 * (order + 2) * eps * (abs(GL[0, l]) + F[F_AUX, l])
+    return abs(g) <= 4.0 * START_ZERO_ULPS * eps * sc + 4.0 * (order + 2) * eps * size
 
 
 @inline_kernel
@@ -368,7 +377,10 @@ def propagate_lanes(spec, YS, m, PL, JL, EL, R):
         for l in range(n_lanes):
             if N[N_ST, l] != RUNNING:
                 continue
-            if quiet and F[F_OK, l] != 0.0:
+            # (a quiet last step with an event perhaps zero to rounding at the arc's end: advance
+            # decides, as it decides for simulate)
+            if quiet and F[F_OK, l] != 0.0 and not (F[F_LAST, l] != 0.0 and
+                                                    near_zero_at_end(CT, WT, EW, l, P2[1])):
                 take_quiet(l, F, N, Y)
                 continue
             lane_copy(CT, WT, l, C, W)

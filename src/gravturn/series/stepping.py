@@ -170,19 +170,20 @@ def step_events(q, C, W, prm, ev, EV, settings, SCR):
                 start_scale(efn, C, W, prm, ev, e):
             g_a = 0.0  # zero to rounding at the start: it holds there (no crossing)
         a = 0.0
+        b_zero = hs if zero_end else math.nan  # (the end's sample, where it is zero)
         for j in range(1, n_samples + 1):
             b = hs * j / n_samples
             if impact and abs(b) >= abs(h_stop):
                 b = h_stop  # sample up to the terminal event itself, then stop
-            if zero_end and b == hs:  # (inline, not a helper: its arrays' references counted)
-                g_b = 0.0
-            elif poly:
+            if poly:  # (inline, not a helper taking the arrays: their references counted)
                 g_b = horner(gpoly, order, b)
             else:
                 g_b = event_value(etype, level, method, C, W, order, b, prm)
+            if b == b_zero:
+                g_b = 0.0
             if crossed(g_a, g_b, edir, first and j == 1):
                 # at the start of the flight the ground is hit where it is (see crossed)
-                he = a if g_a == 0.0 else (b if zero_end and b == hs else
+                he = a if g_a == 0.0 else (b if b == b_zero else
                                            locate(efn, C, W, gpoly, order, prm, a, b))
                 if not accept(etype, level, method, C, order, he, prm):
                     g_a = g_b
