@@ -164,3 +164,51 @@ def test_the_sensitivities_record_an_event_at_the_burn_out_state(method):
     assert res.status is gt.Status.BURNOUT and [n for n, _ in res.events] == [
         gt.Event(kind="altitude", value=level).name]
     assert res.events[0][1] == res.value("t")
+
+
+@pytest.mark.parametrize("above", [0.0, 1e-12], ids=["at", "1e-12-above"])
+def test_an_event_at_the_end_of_the_start_from_rest_is_recorded_by_every_method(above):
+    """The start from rest is one series step (its budget's last): its end is an arc's end for
+    the rule too; the arc after it (in methods I and II the mass variables, whose zero window
+    is wider) records a level just above, as before the rule (found by the cold review)."""
+    case = gt.preset("paper")
+    z = gt.simulate(case).phases[0].end.z * (1.0 + above)
+    times = {}
+    for m in ("III", "I", "II", "numeric"):
+        e = gt.Event(kind="altitude", value=z)
+        traj = gt.simulate(case, m, events=[e])
+        times[m] = [r.t for r in traj.events if r.name == e.name]
+        assert len(times[m]) == 1, (m, traj.events)
+        stop = gt.simulate(case, m, events=[gt.Event(kind="altitude", value=z, terminal=True)])
+        assert stop.status is gt.Status.EVENT and stop.t_end == times[m][0], m
+    assert max(t[0] for t in times.values()) - min(t[0] for t in times.values()) < 1e-9
+
+
+@pytest.mark.parametrize("method", ["III", "I", "II", "numeric"])
+def test_a_level_the_flight_never_reaches_is_not_reached_at_its_end(method):
+    """The end's zero window is the size of the function's terms at the end, not at the last
+    step's start: a vertical speed falling from 56 m/s to 0.01 m/s over the last step never
+    reaches a level 6e-13 m/s below its end (found by the cold review: methods III and II
+    stopped there, the window taken from 56 m/s)."""
+    d = gt.case_to_dict(gt.load_case("examples/upper_stage.toml"))
+    d["launch"]["gamma_deg"] = 34.93656166615897
+    case = gt.case_from_dict(d)
+    w_end = gt.simulate(case, method).end.w
+    assert 0.0 < w_end < 0.02
+    e = gt.Event(kind="vertical_speed", value=w_end - 6e-13, terminal=True)
+    assert gt.simulate(case, method, events=[e]).status is gt.Status.BURNOUT
+
+
+def test_the_sensitivities_do_not_drop_the_plain_flights_events():
+    """A plain flight with events and an augmented one that located none: refused, not a
+    result without the events (found by the cold review: an event at a rounding distance of
+    burn-out, numeric)."""
+    from gravturn import sensitivities as sens
+    from gravturn.sensitivities.endpoint import QUANTITIES
+    case = gt.preset("paper-regular")
+    level = gt.simulate(case).end.z * 0.5
+    traj = gt.simulate(case, events=[gt.Event(kind="altitude", value=level)])
+    assert traj.events
+    with pytest.raises(gt.IntegrationError):
+        sens._result(traj, ("numeric", 1e-12), (("vehicle.cd",), ("1",)),
+                     (np.zeros((len(QUANTITIES), 1)), [], None), ())

@@ -289,7 +289,7 @@ def _result(traj, how: tuple, wrt: tuple, derivatives: tuple, located: tuple
     quantities = quantities_of(traj.case.environment)  # (on a round earth with the orbit's)
     values = end_values(traj, quantities)
     jac.flags.writeable = False
-    if not points:
+    if not points and not traj.events:  # (else event_points refuses the difference)
         n = len(quantities)
         return SensitivityResult(keys, units, values, jac, traj, *how, (), empty_rows((0, n)),
                                  empty_rows((0, n, len(keys))), hessian=hess)

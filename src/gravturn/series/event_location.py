@@ -20,7 +20,7 @@ from .job import METHOD_III, RAIL
 __all__ = ["EV_ALTITUDE", "EV_VERTICAL_SPEED", "EV_PATH_ANGLE", "EV_SPEED_SIGN", "EV_SPEED",
            "EV_RAIL_DISTANCE", "E_TYPE", "E_LEVEL", "E_DIR", "E_TERM", "E_A0", "E_A1", "E_A2",
            "E_A3", "E_AW", "E_C", "E_POLY", "EV_COLUMNS", "DIR_GROUND", "START_ZERO_ULPS",
-           "zero_at_end", "linearize_events", "event_value", "no_root", "no_root_hp", "accept",
+           "zero_at_end", "end_scale", "linearize_events", "event_value", "no_root", "no_root_hp", "accept",
            "crossed", "start_scale", "locate", "put_event", "linear_event", "moves_away"]
 
 #: An event function within this many rounding units of its terms of zero at the start of an arc
@@ -190,13 +190,39 @@ def zero_at_end(efn, C, W, gpoly, hs, prm, ev, e):
     """Whether event function ``e`` (``efn``: see :func:`locate`; ``gpoly`` its polynomial
     about the step's start if it has one) is zero to rounding at the end ``hs`` of the step
     with coefficients ``C``, ``W``: within :data:`START_ZERO_ULPS` rounding units of the size
-    of its terms at the step's start (:func:`start_scale`) -- the arc's last step, where such
-    a value is taken as zero as it is at a start (docs/theory.md, "Events at the start")."""
+    of its terms there (:func:`end_scale`) -- the arc's last step, where such a value is taken
+    as zero as it is at a start (docs/theory.md, "Events at the start")."""
     etype, level, method, poly = efn
     order = C.shape[1] - 1
     g = horner(gpoly, order, hs) if poly else event_value(etype, level, method, C, W, order, hs,
                                                           prm)
-    return abs(g) <= START_ZERO_ULPS * 2.220446049250313e-16 * start_scale(efn, C, W, prm, ev, e)
+    return abs(g) <= START_ZERO_ULPS * 2.220446049250313e-16 * end_scale(efn, C, W, hs, prm,
+                                                                          ev, e)
+
+
+@kernel
+def end_scale(efn, C, W, hs, prm, ev, e):
+    """:func:`start_scale` at local step ``hs`` instead of 0: the size of the terms of event
+    function ``e`` at the end of the step (the state and the speed series evaluated there)."""
+    etype, level, method, poly = efn
+    order = C.shape[1] - 1
+    if poly and etype != EV_PATH_ANGLE:
+        sc = abs(ev[e, E_C])
+        for i in range(4):
+            if ev[e, E_A0 + i] != 0.0:
+                sc += abs(ev[e, E_A0 + i] * horner(C[i], order, hs))
+        if ev[e, E_AW] != 0.0:
+            sc += abs(ev[e, E_AW] * horner(W[2], order - 1, hs))
+        return sc
+    if etype == EV_PATH_ANGLE or etype == EV_SPEED:
+        u = horner(C[2], order, hs)
+        w = horner(C[3], order, hs)
+        if method < 3:
+            u, w = prm[I_VSTAR] * u, prm[I_VSTAR] * w / horner(C[1], order, hs)
+        if etype == EV_SPEED:
+            return math.sqrt(u * u + w * w) + abs(level)
+        return abs(u) + abs(w)
+    return 0.0
 
 
 @inline_kernel

@@ -266,8 +266,13 @@ def advance(at, C, W, prm, ev, EV, settings, SCR):
     powers(hs, order, hp)
     n_ev_before = n_ev
     i_stop, h_stop, n_ev = step_events(
-        EventStep(method, s, n_ev, k == 0, settings.first_arc and k == 0, hs, last), C, W, prm,
-        ev, EV, settings, SCR)
+        # (the start holds a zero to rounding: a fresh arc's, and any arc's in the physical
+        # variables -- methods I and II's are of the mass variables, whose window is wider than
+        # the arc's before; the end: the arc's, or its budget's last step, the start from
+        # rest's one step)
+        EventStep(method, s, n_ev, k == 0 and (settings.first_arc or method >= METHOD_III),
+                  settings.first_arc and k == 0, hs, last or k + 1 >= settings.max_steps), C, W,
+        prm, ev, EV, settings, SCR)
     if n_ev < 0:
         return FULL, s, n_ev_before
     if i_stop >= 0:
