@@ -212,3 +212,28 @@ def test_the_sensitivities_do_not_drop_the_plain_flights_events():
     with pytest.raises(gt.IntegrationError):
         sens._result(traj, ("numeric", 1e-12), (("vehicle.cd",), ("1",)),
                      (np.zeros((len(QUANTITIES), 1)), [], None), ())
+
+
+def _round_two_stage() -> gt.Case:
+    d = gt.case_to_dict(gt.load_case("examples/two_stage.toml"))
+    d["environment"] = dict(earth="round", rho0=1.225, scale_height=8400.0)
+    return gt.case_from_dict(d)
+
+
+@pytest.mark.parametrize("make", [lambda: gt.load_case("examples/two_stage.toml"),
+                                  _round_two_stage,
+                                  lambda: gt.load_case("examples/circular_orbit.toml")],
+                         ids=["two-stage", "two-stage-round", "circular-orbit"])
+@pytest.mark.parametrize("method", ["III", "numeric"])
+def test_a_terminal_event_at_the_kicks_altitude_ends_the_flight_at_the_kick(make, method):
+    """The rise's own stop (the kick speed) and an altitude event at the kick's altitude tie:
+    the recorded one is recorded at the kick, and the terminal one ends the flight there
+    (it flew on to burn-out where the stop won the tie by an ulp: found by the cold review)."""
+    case = make()
+    z_kick = gt.simulate(case, method).phases[0].end.z
+    rec = gt.simulate(case, method, events=[gt.Event(kind="altitude", value=z_kick)])
+    kick = next(r.t for r in rec.events if r.name == "pitch-over kick")
+    assert [r.t for r in rec.events if r.name.startswith("altitude")][0] == kick
+    stop = gt.simulate(case, method, events=[gt.Event(kind="altitude", value=z_kick,
+                                                      terminal=True)])
+    assert stop.status is gt.Status.EVENT and stop.t_end == kick

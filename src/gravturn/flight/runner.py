@@ -176,8 +176,13 @@ def _fly_constrained(f: _Flight, arc: PlannedArc, form: Rail | Rise) -> None:
     f.phase_start = f.state(arc.prm)
     f.phase_steps0 = f.steps
     f.fresh = True
-    # an event crossed by the instantaneous turn of the kick is at the kick
-    for e in ev.jump(f.user_events, y_rise, f.y):
+    # an event crossed by the instantaneous turn of the kick is at the kick, and so is a
+    # terminal one reached at the very end of the constrained phase (its root within rounding
+    # of the stop's, which won the tie: its recorded twin is recorded there)
+    y_a = _first_state(f.pieces[0])
+    reached = [e for e in f.user_events if e.terminal and not (e.kind == "path_angle" and
+               isinstance(form, Rail)) and ev.holds(e, y_rise) and ev.jump((e,), y_a, y_rise)]
+    for e in reached + ev.jump(f.user_events, y_rise, f.y):
         f.recs.append((f.t, e.name, e.terminal))
         if e.terminal:
             f.status, f.stop_name = Status.EVENT, e.name
@@ -211,6 +216,11 @@ def _fly_coast(f: _Flight, arc: PlannedArc) -> None:
     res = f.run(arc.prm, arc.t_b)
     f.phases.append(PhaseSpan(arc.phase, "coast", "numeric" if f.method == "numeric" else "III",
                               start, f.state(arc.prm), res.n_steps))
+
+
+def _first_state(piece) -> np.ndarray:
+    """The state ``(x, z, u, w)`` at the start of the flight's first piece."""
+    return np.asarray(piece.y_a[:4], dtype=float)
 
 
 def _launch_state(f: _Flight) -> State:
