@@ -227,8 +227,9 @@ def _round_two_stage() -> gt.Case:
 @pytest.mark.parametrize("method", ["III", "numeric"])
 def test_a_terminal_event_at_the_kicks_altitude_ends_the_flight_at_the_kick(make, method):
     """The rise's own stop (the kick speed) and an altitude event at the kick's altitude tie:
-    the recorded one is recorded at the kick, and the terminal one ends the flight there
-    (it flew on to burn-out where the stop won the tie by an ulp: found by the cold review)."""
+    the recorded one is recorded at the kick, and the terminal one ends the flight there,
+    before the kick, whichever root sorts first (it flew on to burn-out where the stop won the
+    tie by an ulp: found by the cold review)."""
     case = make()
     z_kick = gt.simulate(case, method).phases[0].end.z
     rec = gt.simulate(case, method, events=[gt.Event(kind="altitude", value=z_kick)])
@@ -237,3 +238,4 @@ def test_a_terminal_event_at_the_kicks_altitude_ends_the_flight_at_the_kick(make
     stop = gt.simulate(case, method, events=[gt.Event(kind="altitude", value=z_kick,
                                                       terminal=True)])
     assert stop.status is gt.Status.EVENT and stop.t_end == kick
+    assert [r.name for r in stop.events] == [f"altitude={z_kick:g}"]  # (no kick: before it)

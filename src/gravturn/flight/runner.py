@@ -164,10 +164,19 @@ def _fly_constrained(f: _Flight, arc: PlannedArc, form: Rail | Rise) -> None:
     if f.status is not None or not (res.stop_event or (isinstance(form, Rise)
                                                        and f.t >= f.kick_at)):
         return
+    # a terminal event reached at the very end of the constrained phase (its root within
+    # rounding of the stop's, which won the tie; its recorded twin is recorded there) ends the
+    # flight there, before the release or the kick, as where its root sorts first
+    y_rise = f.y
+    for e in f.user_events:
+        if e.terminal and not (e.kind == "path_angle" and isinstance(form, Rail)) and \
+                ev.holds(e, y_rise) and ev.jump((e,), _first_state(f.pieces[0]), y_rise):
+            f.recs.append((f.t, e.name, True))
+            f.status, f.stop_name = Status.EVENT, e.name
+            return
     # released: the constrained phase ends here, free flight starts
     f.phases.append(PhaseSpan(form.label, form.mode, f.method, _launch_state(f),
                               f.state(arc.prm), f.steps))
-    y_rise = f.y
     if isinstance(form, Rise):
         f.y = turned(f.y, 90.0 - form.kick_deg)
     f.recs.append((f.t, form.event, False))
@@ -176,13 +185,8 @@ def _fly_constrained(f: _Flight, arc: PlannedArc, form: Rail | Rise) -> None:
     f.phase_start = f.state(arc.prm)
     f.phase_steps0 = f.steps
     f.fresh = True
-    # an event crossed by the instantaneous turn of the kick is at the kick, and so is a
-    # terminal one reached at the very end of the constrained phase (its root within rounding
-    # of the stop's, which won the tie: its recorded twin is recorded there)
-    y_a = _first_state(f.pieces[0])
-    reached = [e for e in f.user_events if e.terminal and not (e.kind == "path_angle" and
-               isinstance(form, Rail)) and ev.holds(e, y_rise) and ev.jump((e,), y_a, y_rise)]
-    for e in reached + ev.jump(f.user_events, y_rise, f.y):
+    # an event crossed by the instantaneous turn of the kick is at the kick
+    for e in ev.jump(f.user_events, y_rise, f.y):
         f.recs.append((f.t, e.name, e.terminal))
         if e.terminal:
             f.status, f.stop_name = Status.EVENT, e.name
