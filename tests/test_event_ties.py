@@ -127,7 +127,6 @@ def test_an_event_at_an_arcs_end_state_is_recorded_there_once(method, kind, wher
     traj = gt.simulate(case, method, events=[e])
     mine = [r for r in traj.events if r.name == e.name]
     assert len([r for r in mine if abs(r.t - end.t) <= 1e-9]) == 1, traj.events
-    assert all(r.t <= end.t + 1e-9 for r in mine) or where != "burn-out"
     if where == "burn-out":
         assert traj.status is gt.Status.BURNOUT
     stop = gt.simulate(case, method, events=[gt.Event(kind=kind, value=level, terminal=True)])

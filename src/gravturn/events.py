@@ -13,11 +13,12 @@ appears in ``traj.events``, a terminal one also ends the flight with ``Status.EV
 An event is where its function changes sign, or reaches zero from a nonzero value, in the
 requested direction.  A function that is zero (to rounding) at the start of the flight -- or
 at the start of any arc: the free flight after a pitch-over kick or a rail release, a stage,
-a coast -- holds there: that is no crossing (not recorded, not terminal), whatever it does
-next; one that is zero (to rounding) at the end of an arc reaches it there, recorded once.  So a launch from the ground
-is no ground impact, and ``Event(kind="path_angle", value=80)`` on a start at 80 deg fires only
-where gamma comes back through 80 deg.  The one exception is the ground: a flight that starts on
-it and moves below it hits it at once.  Across the instantaneous turn of a pitch-over kick an
+a coast (methods I and II: after a lift-off only) -- holds there: that is no crossing (not
+recorded, not terminal), whatever it does next; one that is zero (to rounding) at the end of
+an arc reaches it there, recorded once.  So a launch from the ground is no ground impact, and
+``Event(kind="path_angle", value=80)`` on a start at 80 deg fires only where gamma comes back
+through 80 deg.  The one exception is the ground: a flight that starts on it and moves below
+it hits it at once.  Across the instantaneous turn of a pitch-over kick an
 event whose function changes sign (or becomes zero) is located at the kick.  On a launch rail
 the path angle is the rail's: path-angle events never fire there.  (scipy's ``solve_ivp``
 reports a function that is zero at the start as an event at t0; the numeric method drops it,
@@ -184,6 +185,12 @@ def reached_at_stop(user: Sequence[Event], before: tuple, stop: tuple,
                 on_branch(_TYPE[e.kind], y_s, e.level):
             out.append(j)
     return out
+
+
+def never(t: float, y: Any) -> float:
+    """A scipy event function that never crosses (in place of one a flight does not locate:
+    the speed-zero guard and the path angles on a rail, the ground of a descending arc)."""
+    return 1.0
 
 
 def scipy_functions(user: Iterable[Event], v_min: float) -> list:

@@ -227,9 +227,9 @@ def _scipy_events(how: Integration, arc: Arc, rail: bool):
         if h:
             fns[j + 1].terminal = False
     if not how.ground:
-        fns[0] = _never
+        fns[0] = ev.never
     if rail:
-        fns[-1] = _never  # the rail starts from rest: no speed-zero guard
+        fns[-1] = ev.never  # the rail starts from rest: no speed-zero guard
     names_extra = []
     for name, etype, level, direction in arc.stops:
         fns.append(_reference.rail_event(etype, level, direction, arc.prm))
@@ -292,17 +292,13 @@ def _at_end(res, how: Integration, arc: Arc, held: list, kept: list) -> list:
     (:func:`gravturn.events.jump` from the last step's start to the end state, which takes a
     value zero to rounding as zero): recorded there once, as the series methods record them,
     the next arc holding them at its start."""
-    t_s, direction = arc.t_stop, 1.0 if arc.t_stop >= arc.t0 else -1.0
-    before = res.t_steps[(res.t_steps - t_s) * direction < 0.0]
-    if before.size == 0:
+    last = _last_step(res, arc, arc.t_stop)
+    if last is None:
         return []
-    t_near = arc.t0 + 1e-9 * abs(t_s - arc.t0) * direction
-    found = {q[3] for q in kept if (q[0] - before[-1]) * direction > 0.0}
-    y_a, y_b = res.sol(before[-1]), np.asarray(res.y_end, dtype=float)
-    return [(t_s, e.name, bool(e.terminal), j) for j, e in enumerate(how.events)
-            if j not in found and not (arc.code == cont.RAIL and e.kind == "path_angle")
-            and not (held[j] and (t_s - t_near) * direction <= 0.0)
-            and ev.jump((e,), y_a, y_b)]
+    skip = _not_reached(how, arc, held, kept, (last, arc.t_stop))
+    y_a, y_b = res.sol(last), np.asarray(res.y_end, dtype=float)
+    return [(arc.t_stop, e.name, bool(e.terminal), j) for j, e in enumerate(how.events)
+            if j not in skip and ev.jump((e,), y_a, y_b)]
 
 
 def _ties(res, how: Integration, arc: Arc, held: list, stop: tuple) -> list:
@@ -310,23 +306,33 @@ def _ties(res, how: Integration, arc: Arc, held: list, stop: tuple) -> list:
     terminal ``stop = (t, the records so far)`` (:func:`gravturn.events.reached_at_stop`: ties
     that scipy drops), as the series methods keep them."""
     t_s, kept = stop
-    t0, direction = arc.t0, 1.0 if arc.t_stop >= arc.t0 else -1.0
-    before = res.t_steps[(res.t_steps - t_s) * direction < 0.0]
-    if before.size == 0:
+    last = _last_step(res, arc, t_s)
+    if last is None:
         return []
-    t_near = t0 + 1e-9 * abs(arc.t_stop - t0) * direction
-    # (not one found in the last step already: a root within rounding before the stop's)
-    skip = {q[3] for q in kept if (q[0] - before[-1]) * direction > 0.0} | {
-        j for j, e in enumerate(how.events)
-        if (arc.code == cont.RAIL and e.kind == "path_angle")
-        or (held[j] and (t_s - t_near) * direction <= 0.0)}
-    found = ev.reached_at_stop(how.events, (before[-1], res.sol(before[-1])),
-                               (t_s, res.sol(t_s)), skip)
+    found = ev.reached_at_stop(how.events, (last, res.sol(last)), (t_s, res.sol(t_s)),
+                               _not_reached(how, arc, held, kept, (last, t_s)))
     return [(t_s, how.events[j].name, False, j) for j in found]
 
 
-def _never(t, y):
-    return 1.0
+def _last_step(res, arc: Arc, t_s: float) -> float | None:
+    """The start of the step that ends at ``t_s`` (None: the arc's first)."""
+    direction = 1.0 if arc.t_stop >= arc.t0 else -1.0
+    before = res.t_steps[(res.t_steps - t_s) * direction < 0.0]
+    return float(before[-1]) if before.size else None
+
+
+def _not_reached(how: Integration, arc: Arc, held: list, kept: list, step: tuple) -> set:
+    """The user events that cannot be reached at the end ``t_s`` of the last step ``step =
+    (its start, t_s)``: found in that step already (a root within rounding before), not
+    located on a rail (the path angle), holding at the arc's start still (within its
+    window)."""
+    last, t_s = step
+    direction = 1.0 if arc.t_stop >= arc.t0 else -1.0
+    t_near = arc.t0 + 1e-9 * abs(arc.t_stop - arc.t0) * direction
+    return {q[3] for q in kept if (q[0] - last) * direction > 0.0} | {
+        j for j, e in enumerate(how.events)
+        if (arc.code == cont.RAIL and e.kind == "path_angle")
+        or (held[j] and (t_s - t_near) * direction <= 0.0)}
 
 
 def run_layers(how: Integration, arc: Arc) -> list[ArcResult]:

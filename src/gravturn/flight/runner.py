@@ -170,7 +170,7 @@ def _fly_constrained(f: _Flight, arc: PlannedArc, form: Rail | Rise) -> None:
     y_rise = f.y
     for e in f.user_events:
         if e.terminal and not (e.kind == "path_angle" and isinstance(form, Rail)) and \
-                ev.holds(e, y_rise) and ev.jump((e,), _first_state(f.pieces[0]), y_rise):
+                ev.holds(e, y_rise) and ev.jump((e,), f.pieces[0].y_a, y_rise):
             f.recs.append((f.t, e.name, True))
             f.status, f.stop_name = Status.EVENT, e.name
             return
@@ -220,11 +220,6 @@ def _fly_coast(f: _Flight, arc: PlannedArc) -> None:
     res = f.run(arc.prm, arc.t_b)
     f.phases.append(PhaseSpan(arc.phase, "coast", "numeric" if f.method == "numeric" else "III",
                               start, f.state(arc.prm), res.n_steps))
-
-
-def _first_state(piece) -> np.ndarray:
-    """The state ``(x, z, u, w)`` at the start of the flight's first piece."""
-    return np.asarray(piece.y_a[:4], dtype=float)
 
 
 def _launch_state(f: _Flight) -> State:

@@ -142,7 +142,7 @@ def _same_instant(points: Sequence[EventPoint], names: list, located: tuple) -> 
     ''.  The derivatives of such an event are one-sided (the motion changes there: the
     kick's turn, the release from the rail)."""
     got = [names[p.row] for p in points]
-    if len(got) != len(located) or sorted(got) == got == [n for n, _ in located]:
+    if len(got) != len(located):
         return ""
     k, out = 0, ""
     while k < len(located):

@@ -37,7 +37,7 @@ from ..series.formulations import FORMULATIONS
 from ..series.job import METHOD_III, RAIL
 from ..series.kernels import arc_code, column_kernel_address, rate
 from .multiarc import ArcEnd, ArcPoint, ArcStart, arc_seeds, tangent_prm
-from .reference_events import event_crossings, scipy_events
+from .reference_events import event_crossings, on_rail, scipy_events
 from .tangent_flight import params_of, split, with_tangents
 
 __all__ = ["column_rhs", "column_atol", "fly_columns", "fly_pieces", "Pieces"]
@@ -175,12 +175,6 @@ def _bound(level: float, direction: float) -> Callable:
     return g
 
 
-def _never(s: float, Y: np.ndarray) -> float:
-    """An event function that never crosses (the speed-zero guard and the path angles on a
-    rail, which the plain flight does not locate there)."""
-    return 1.0
-
-
 def _saltation(method: int, prms: tuple, s: float, y: np.ndarray, S: np.ndarray
                ) -> np.ndarray:
     """The columns ``S`` (4 x keys) across a layer boundary at local time ``s`` and state
@@ -196,10 +190,7 @@ def _functions(how: Pieces, y: np.ndarray, bounds: tuple) -> tuple[list, list]:
     and no path angle (the plain flight's, :mod:`gravturn.flight.arcs`)."""
     fns, held = scipy_events(how.events, y)
     if how.method == RAIL:
-        fns[-1] = _never
-        for j, e in enumerate(how.events):
-            if e.kind == "path_angle":
-                fns[j + 1] = _never
+        fns = on_rail(fns, how.events)
     return fns + list(how.stops) + [_bound(b[2], b[3]) for b in bounds], held
 
 

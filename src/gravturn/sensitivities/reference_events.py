@@ -20,7 +20,7 @@ from .. import events as ev
 from ..series.event_functions import on_branch
 from .event_sensitivity import GROUND_ROW, SPEED_ZERO_ROW, row_names
 
-__all__ = ["scipy_events", "event_crossings"]
+__all__ = ["scipy_events", "event_crossings", "on_rail"]
 
 #: The first row of the case's and the caller's events in the event table.
 _USER_ROW = SPEED_ZERO_ROW + 1
@@ -58,6 +58,16 @@ def scipy_events(events: Sequence, y0: np.ndarray) -> tuple[list, list[bool]]:
     return fns, held
 
 
+def on_rail(fns: list, events: Sequence) -> list:
+    """:func:`scipy_events`'s functions ``fns`` of ``events`` for a lift-off's constrained
+    piece, as the plain flight locates them there: no path angle (the rail's) and no
+    speed-zero guard (a rail starts from rest)."""
+    out = [ev.never if 0 < j <= len(events) and events[j - 1].kind == "path_angle" else f
+           for j, f in enumerate(fns)]
+    out[-1] = ev.never
+    return out
+
+
 def _kept(e: Any, s: float, Z: np.ndarray, held: bool, start: tuple[float, float]) -> bool:
     """Whether the root at local time ``s`` (augmented state ``Z``) of the function of the
     event ``e`` is a crossing: not at the piece's start ``start[0]``, not before ``start[1]``
@@ -69,17 +79,25 @@ def _kept(e: Any, s: float, Z: np.ndarray, held: bool, start: tuple[float, float
 
 def _at_end(sol: Any, events: Sequence, holding: tuple, found: list, rail: bool) -> list:
     """The crossings at a piece's planned end of the events that reach zero there, to
-    rounding (:func:`gravturn.events.jump` from the last step's start to the end state), not
-    found in that step already, as the plain flight records them (:mod:`gravturn.flight.arcs`);
-    ``holding = (held, the start's window)``."""
-    held, start = holding
-    t_k, Z = float(sol.t[-2]), sol.y[:, -1]
-    seen = {c[1] - _USER_ROW for c in found if c[0] > t_k and c[1] >= _USER_ROW}
+    rounding (:func:`gravturn.events.jump` from the last step's start to the end state), as
+    the plain flight records them (:mod:`gravturn.flight.arcs`); ``holding = (held, the
+    start's window)``."""
+    Z = sol.y[:, -1]
+    skip = _not_reached(events, found, (float(sol.t[-2]), float(sol.t[-1])), rail, holding)
     return [(float(sol.t[-1]), _USER_ROW + j, np.array(Z), bool(e.terminal))
-            for j, e in enumerate(events)
-            if j not in seen and not (rail and e.kind == "path_angle")
-            and not (held[j] and sol.t[-1] <= start[1])
-            and ev.jump((e,), sol.y[:4, -2], Z[:4])]
+            for j, e in enumerate(events) if j not in skip and ev.jump((e,), sol.y[:4, -2], Z[:4])]
+
+
+def _not_reached(events: Sequence, found: list, step: tuple, rail: bool, holding: tuple
+                 ) -> set:
+    """The events that cannot be reached at the end of the last ``step = (its start, its
+    end)``: found in that step already (a root within rounding before the end), not located
+    on a rail (the path angle), holding at the piece's start still (``holding = (held, the
+    start's window)``)."""
+    (t_k, t_s), (held, start) = step, holding
+    return {c[1] - _USER_ROW for c in found if c[0] > t_k and c[1] >= _USER_ROW} | {
+        j for j, e in enumerate(events)
+        if (rail and e.kind == "path_angle") or (held[j] and t_s <= start[1])}
 
 
 def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: float,
@@ -145,10 +163,7 @@ def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: fl
     k = int(np.searchsorted(sol.t, stop[0])) - 1 if stop is not None else -1
     if k >= 0:  # (the step that holds the stop starts at sol.t[k])
         t_k = float(sol.t[k])
-        # (not one found in that step already: a root within rounding before the stop's)
-        skip = {c[1] - _USER_ROW for c in found if c[0] > t_k and c[1] >= _USER_ROW} | {
-            j for j, e in enumerate(events)
-            if (rail and e.kind == "path_angle") or (held[j] and stop[0] <= start[1])}
+        skip = _not_reached(events, found, (t_k, stop[0]), rail, (held, start))
         ties = ev.reached_at_stop(events, (t_k, sol.y[:4, k]), (stop[0], stop[2][:4]), skip)
         found = sorted(found + [(stop[0], _USER_ROW + j, stop[2], False) for j in ties],
                        key=order)

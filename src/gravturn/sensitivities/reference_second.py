@@ -33,7 +33,7 @@ from ..series.formulations import FORMULATIONS
 from ..series.kernels import second_variational_kernel_address
 from .event_sensitivity import GROUND_ROW, SPEED_ZERO_ROW
 from .reference import kernel_rhs, sensitivity_atol
-from .reference_events import event_crossings, scipy_events
+from .reference_events import event_crossings, on_rail, scipy_events
 from .second import second_blocks, second_system
 from .second_layers import fly_layered
 
@@ -151,12 +151,6 @@ def fly_rail_second(code: int, start: tuple, wrt: tuple[str, ...], tol: float,
 RELEASED = -2
 
 
-def _never(s: float, Y: np.ndarray) -> float:
-    """An event function that never crosses (the speed-zero guard and the path angles on a
-    rail, which the plain flight does not locate there)."""
-    return 1.0
-
-
 def numeric_piece(code: int, wrt: tuple[str, ...], tol: float, y_a: np.ndarray,
                   rail: tuple | None = None) -> Callable:
     """A piece of an arc by DOP853 on the second-order variational kernel of ``code`` at
@@ -180,9 +174,8 @@ def numeric_piece(code: int, wrt: tuple[str, ...], tol: float, y_a: np.ndarray,
         s0, length = span
         events = tuple(events)
         fns, held = scipy_events(events, np.asarray(Y[:4], dtype=float))
-        if rail is not None:  # (the plain flight's on a rail: reference_columns._functions)
-            fns = [_never if 0 < j <= len(events) and events[j - 1].kind == "path_angle"
-                   else f for j, f in enumerate(fns[:-1])] + [_never] + list(rail)
+        if rail is not None:
+            fns = on_rail(fns, events) + list(rail)
         with np.errstate(all="ignore"):
             sol = solve_ivp(kernel_rhs(address, v2.system, prm), (s0, length), Y,
                             method="DOP853", rtol=max(tol, MIN_RTOL),

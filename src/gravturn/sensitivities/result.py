@@ -5,7 +5,6 @@ document that :func:`gravturn.rerun` runs again."""
 from __future__ import annotations
 
 import functools
-import math
 import operator
 from dataclasses import dataclass, field
 from typing import Any
@@ -53,10 +52,9 @@ def _getter(quantities: tuple[str, ...]):
 def end_values(trajectory: Trajectory, quantities: tuple[str, ...]) -> np.ndarray:
     """The values of ``quantities`` at the end of ``trajectory``, a read-only array."""
     end = trajectory.end
-    if quantities is QUANTITIES:  # (the flat earth's, at once: the State's speed and gamma_deg)
-        u, w = end.u, end.w
-        values = np.array((end.t, end.x, end.z, u, w, math.hypot(u, w),
-                           math.degrees(math.atan2(w, u)), end.mass))
+    if quantities is QUANTITIES:  # (the flat earth's, at once)
+        values = np.array((end.t, end.x, end.z, end.u, end.w, end.speed, end.gamma_deg,
+                           end.mass))
     else:
         values = np.array(_getter(quantities)(end), dtype=float)
     values.flags.writeable = False

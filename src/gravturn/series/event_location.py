@@ -20,8 +20,9 @@ from .job import METHOD_III, RAIL
 __all__ = ["EV_ALTITUDE", "EV_VERTICAL_SPEED", "EV_PATH_ANGLE", "EV_SPEED_SIGN", "EV_SPEED",
            "EV_RAIL_DISTANCE", "E_TYPE", "E_LEVEL", "E_DIR", "E_TERM", "E_A0", "E_A1", "E_A2",
            "E_A3", "E_AW", "E_C", "E_POLY", "EV_COLUMNS", "DIR_GROUND", "START_ZERO_ULPS",
-           "zero_at_end", "end_scale", "linearize_events", "event_value", "no_root", "no_root_hp", "accept",
-           "crossed", "start_scale", "locate", "put_event", "linear_event", "moves_away"]
+           "zero_at_end", "term_scale", "linearize_events", "event_value", "no_root",
+           "no_root_hp", "accept", "crossed", "start_scale", "locate", "put_event", "linear_event",
+           "moves_away"]
 
 #: An event function within this many rounding units of its terms of zero at the start of an arc
 #: holds there (no crossing), and at the end of an arc's last step is zero there (reached).
@@ -164,25 +165,8 @@ def crossed(g_a, g_b, direction, first):
 def start_scale(efn, C, W, prm, ev, e):
     """The size of the terms of event function ``e`` (``efn``: see :func:`locate`) at local
     step 0 (its rounding scale): a value within :data:`START_ZERO_ULPS` rounding units of it is
-    a zero.  A path angle's function ``v sin(gamma - level)`` is scaled by ``|u| + |w|`` (cos
-    and sin of the level are rounded: at 90 deg the cosine is 6e-17, not 0)."""
-    etype, level, method, poly = efn
-    if poly and etype != EV_PATH_ANGLE:
-        sc = abs(ev[e, E_C])
-        for i in range(4):
-            sc += abs(ev[e, E_A0 + i] * C[i, 0])
-        return sc + abs(ev[e, E_AW] * W[2, 0])
-    if etype == EV_PATH_ANGLE or etype == EV_SPEED:
-        if method >= 3:
-            u = C[2, 0]
-            w = C[3, 0]
-        else:
-            u = prm[I_VSTAR] * C[2, 0]
-            w = prm[I_VSTAR] * C[3, 0] / C[1, 0]
-        if etype == EV_SPEED:
-            return math.sqrt(u * u + w * w) + abs(level)
-        return abs(u) + abs(w)
-    return 0.0
+    a zero (:func:`term_scale` there)."""
+    return term_scale(efn, C, W, 0.0, prm, ev, e)
 
 
 @inline_kernel
@@ -190,20 +174,22 @@ def zero_at_end(efn, C, W, gpoly, hs, prm, ev, e):
     """Whether event function ``e`` (``efn``: see :func:`locate`; ``gpoly`` its polynomial
     about the step's start if it has one) is zero to rounding at the end ``hs`` of the step
     with coefficients ``C``, ``W``: within :data:`START_ZERO_ULPS` rounding units of the size
-    of its terms there (:func:`end_scale`) -- the arc's last step, where such a value is taken
+    of its terms there (:func:`term_scale`) -- the arc's last step, where such a value is taken
     as zero as it is at a start (docs/theory.md, "Events at the start")."""
     etype, level, method, poly = efn
     order = C.shape[1] - 1
     g = horner(gpoly, order, hs) if poly else event_value(etype, level, method, C, W, order, hs,
                                                           prm)
-    return abs(g) <= START_ZERO_ULPS * 2.220446049250313e-16 * end_scale(efn, C, W, hs, prm,
+    return abs(g) <= START_ZERO_ULPS * 2.220446049250313e-16 * term_scale(efn, C, W, hs, prm,
                                                                           ev, e)
 
 
 @kernel
-def end_scale(efn, C, W, hs, prm, ev, e):
-    """:func:`start_scale` at local step ``hs`` instead of 0: the size of the terms of event
-    function ``e`` at the end of the step (the state and the speed series evaluated there)."""
+def term_scale(efn, C, W, hs, prm, ev, e):
+    """The size of the terms of event function ``e`` (``efn``: see :func:`locate`) at local
+    step ``hs`` of the segment ``C``, ``W`` (the state and the speed series evaluated there).
+    A path angle's function ``v sin(gamma - level)`` is scaled by ``|u| + |w|`` (cos and sin
+    of the level are rounded: at 90 deg the cosine is 6e-17, not 0)."""
     etype, level, method, poly = efn
     order = C.shape[1] - 1
     if poly and etype != EV_PATH_ANGLE:

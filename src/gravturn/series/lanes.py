@@ -152,7 +152,7 @@ def lane_zero_at_end(CT, WT, EW, F, at, HPL):
         g += c * HPL[n, l]
         size += terms * abs(HPL[n, l])
     # (its terms' size at the step's start and at its end, F_YN.. the state there: more than
-    # advance's scale at the end, end_scale; |u| + |w| bounds the speed)
+    # advance's scale at the end, term_scale; |u| + |w| bounds the speed)
     sc = abs(EW[e, E_C, l]) + abs(EW[e, E_AW, l]) * (
         abs(WT[2, 0, l]) + abs(F[F_YN + 2, l]) + abs(F[F_YN + 3, l]))
     for i in range(4):
