@@ -126,39 +126,31 @@ def quiet_event_by_lane(CT, WT, EW, e, F, P2):
 @kernel
 def near_zero_at_end(CT, WT, EW, F, l, HPL):
     """Whether one of lane ``l``'s events may be zero to rounding at the end of the arc's last
-    step (powers ``HPL[:, l]``; :func:`~gravturn.series.event_location.zero_at_end`, where
-    ``advance`` takes it as zero, reached): a bound four times its rounding scale plus the
+    step (powers ``HPL[:, l]``, rows ``F_YN..`` the state there;
+    :func:`~gravturn.series.event_location.zero_at_end`, where ``advance`` takes it as zero,
+    reached): a bound four times its rounding scale (the terms' size at the step's start and
+    at its end, more than ``advance``'s at the end; ``|u| + |w|`` bounds the speed) plus the
     rounding of its value, so that every such step goes to ``advance``."""
+    order = CT.shape[1] - 1
+    eps = 2.220446049250313e-16
     for e in range(EW.shape[0]):
-        if lane_zero_at_end(CT, WT, EW, F, (e, l), HPL):
+        g = EW[e, E_C, l]
+        size = abs(g)
+        for n in range(order + 1):
+            c = EW[e, E_AW, l] * WT[2, n, l] if n < order else 0.0
+            terms = abs(c)
+            for i in range(4):
+                c += EW[e, E_A0 + i, l] * CT[i, n, l]
+                terms += abs(EW[e, E_A0 + i, l] * CT[i, n, l])
+            g += c * HPL[n, l]
+            size += terms * abs(HPL[n, l])
+        sc = abs(EW[e, E_C, l]) + abs(EW[e, E_AW, l]) * (
+            abs(WT[2, 0, l]) + abs(F[F_YN + 2, l]) + abs(F[F_YN + 3, l]))
+        for i in range(4):
+            sc += abs(EW[e, E_A0 + i, l]) * (abs(CT[i, 0, l]) + abs(F[F_YN + i, l]))
+        if abs(g) <= 4.0 * START_ZERO_ULPS * eps * sc + 4.0 * (order + 2) * eps * size:
             return True
     return False
-
-
-@inline_kernel
-def lane_zero_at_end(CT, WT, EW, F, at, HPL):
-    """:func:`near_zero_at_end`'s test of event ``e`` on lane ``l``, ``at = (e, l)``; rows
-    ``F_YN..`` the lane's state at the step's end."""
-    e, l = at
-    order = CT.shape[1] - 1
-    g = EW[e, E_C, l]
-    size = abs(g)
-    for n in range(order + 1):
-        c = EW[e, E_AW, l] * WT[2, n, l] if n < order else 0.0
-        terms = abs(c)
-        for i in range(4):
-            c += EW[e, E_A0 + i, l] * CT[i, n, l]
-            terms += abs(EW[e, E_A0 + i, l] * CT[i, n, l])
-        g += c * HPL[n, l]
-        size += terms * abs(HPL[n, l])
-    # (its terms' size at the step's start and at its end, F_YN.. the state there: more than
-    # advance's scale at the end, term_scale; |u| + |w| bounds the speed)
-    sc = abs(EW[e, E_C, l]) + abs(EW[e, E_AW, l]) * (
-        abs(WT[2, 0, l]) + abs(F[F_YN + 2, l]) + abs(F[F_YN + 3, l]))
-    for i in range(4):
-        sc += abs(EW[e, E_A0 + i, l]) * (abs(CT[i, 0, l]) + abs(F[F_YN + i, l]))
-    eps = 2.220446049250313e-16
-    return abs(g) <= 4.0 * START_ZERO_ULPS * eps * sc + 4.0 * (order + 2) * eps * size
 
 
 @inline_kernel
