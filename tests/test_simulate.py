@@ -97,6 +97,22 @@ def test_simulate_argument_errors(kw, field):
     assert ei.value.field == field
 
 
+@pytest.mark.parametrize("kw,field", [
+    (dict(tol=True), "tol"), (dict(max_steps=True), "max_steps"), (dict(method="iii"), "method"),
+    (dict(tol="1e-12"), "tol"), (dict(throw=1), "throw"), (dict(events=None), "events"),
+])
+def test_repeated_call_still_checks_its_arguments(kw, field):
+    """A repeated call of one case takes its prepared run without the checks; a call whose
+    arguments differ in type (a bool, a string) or value is still checked and refused."""
+    case = gt.preset("paper-regular")
+    first = gt.simulate(case, "III", tol=1e-12)
+    again = gt.simulate(case, "III", tol=1e-12)
+    assert again.burnout == first.burnout and again.n_steps == first.n_steps
+    with pytest.raises(gt.InputError) as ei:
+        gt.simulate(case, **(dict(method="III", tol=1e-12) | kw))
+    assert ei.value.field == field
+
+
 def test_max_steps_status():
     traj = gt.simulate(gt.preset("paper-regular"), "III", max_steps=3)
     assert traj.status is gt.Status.MAX_STEPS and traj.n_steps == 3

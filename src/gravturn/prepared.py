@@ -26,7 +26,7 @@ from .model import Case
 from .series import continuation as cont
 from .trajectory import FlightOutput, PhaseSpan, Recipe, State, Status, Trajectory
 
-__all__ = ["PreparedRun", "prepare", "lean_run", "run_prepared", "fly_prepared", "trajectory_of",
+__all__ = ["PreparedRun", "prepare", "lean_hit", "lean_run", "run_prepared", "fly_prepared", "trajectory_of",
            "simulate_recipe", "CODE"]
 
 #: The kernel code of each series method.
@@ -86,6 +86,8 @@ class PreparedRun:
     warnings: tuple[str, ...]
     start: State
     recipe: Recipe
+    layered: bool = False  # the standard atmosphere (prm[I_ATM] == 2): the loop switches layers
+    exit_area: bool = False  # an engine exit area (prm[I_XA]): the thrust acting may be negative
 
 
 def simulate_recipe(method: str, tol: float, max_steps: int, t_end: float | None,
@@ -106,6 +108,15 @@ def prepare(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun:
     if run is None:
         run = memo[key] = _prepare(case, method, tol, max_steps)
     return run
+
+
+def lean_hit(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun | None:
+    """The prepared run :func:`lean_run` made before for these very arguments (of these
+    types: a str, a float, an int), else None: arguments :func:`gravturn.simulate` checked
+    when it made the run (the repeated call of one case skips the checks)."""
+    if type(tol) is float and type(max_steps) is int and type(method) is str:
+        return memo_of(case).get(("lean", method, tol, max_steps)) or None
+    return None
 
 
 def lean_run(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun | None:
@@ -144,7 +155,8 @@ def _prepare(case: Case, method: str, tol: float, max_steps: int) -> PreparedRun
                        t0=la.t0, t1=case.t1, m1=v.m0 - v.propellant_mass,
                        warnings=tuple(launch_warnings(la)),
                        start=State(la.t0, la.x0, la.z0, la.u0, la.w0, v.m0),
-                       recipe=simulate_recipe(method, tol, max_steps, None, ()))
+                       recipe=simulate_recipe(method, tol, max_steps, None, ()),
+                       layered=bool(prm[I_ATM] == 2.0), exit_area=bool(prm[I_XA]))
 
 
 def _kernel(code: int, order: int, prm: np.ndarray) -> int:
@@ -167,12 +179,12 @@ def fly_prepared(run: PreparedRun, events: np.ndarray | None = None) -> tuple:
     """The one kernel call of ``run`` (with the event table ``events``, default the run's):
     the step loop's ``(status, n, BLOCK, s_end, x, z, u, w, EVR)``
     (:func:`gravturn.series.stepping.propagate`)."""
-    code, prm = run.code, run.prm
+    prm = run.prm
     events = run.events if events is None else events
-    if prm[I_ATM] == 2.0:  # (the step loop switches the layer of these copies)
+    if run.layered:  # (the step loop switches the layer of these copies)
         prm, events = prm.copy(), events.copy()
     # (compiled kernels use numba's numpy error model: no floating-point exceptions to silence)
-    return cont.propagate(run.kernel, code, run.ys, prm, run.job, events)
+    return cont.propagate(run.kernel, run.code, run.ys, prm, run.job, events)
 
 
 def trajectory_of(case: Case, run: PreparedRun, flown: tuple) -> Trajectory | None:
@@ -186,9 +198,10 @@ def trajectory_of(case: Case, run: PreparedRun, flown: tuple) -> Trajectory | No
         return None
     if code != cont.METHOD_III:  # (the conversion the sweep's batch loop makes, the same kernel)
         x, z, u, w = cont.burnout_physical(code, x, z, u, w, prm)
-    # (tuple.__new__ is a named tuple's constructor without its argument handling; float()
-    # for the uncompiled kernels, which return numpy scalars)
-    end = _new_tuple(State, (run.t1, float(x), float(z), float(u), float(w), run.m1))
+    if type(x) is not float:  # (the uncompiled kernels return numpy scalars)
+        x, z, u, w = float(x), float(z), float(u), float(w)
+    # (tuple.__new__: a named tuple's constructor without its argument handling)
+    end = _new_tuple(State, (run.t1, x, z, u, w, run.m1))
     return Trajectory(_output(run, _BURNOUT, end, n, BLOCK, (), end), case, run.recipe)
 
 
@@ -205,7 +218,7 @@ def _output(run: PreparedRun, stop: tuple[Status, str], end: State, n: int,
     return _new_tuple(FlightOutput, (
         run.method, run.tol, run.order, stop[0], stop[1], run.t0, end, n, (piece,), (phase,),
         events, burnout, () if burnout is None else (burnout,), (),
-        run.warnings + _thrust_warnings(run, end), ""))
+        run.warnings + _thrust_warnings(run, end) if run.exit_area else run.warnings, ""))
 
 
 def _thrust_warnings(run: PreparedRun, end: State) -> tuple[str, ...]:
@@ -213,8 +226,6 @@ def _thrust_warnings(run: PreparedRun, end: State) -> tuple[str, ...]:
     is negative (a flight sinking back into denser air: :func:`gravturn.flight.launch.
     thrust_warning`)."""
     prm = run.prm
-    if not prm[I_XA]:  # (no exit area: the thrust acting is the thrust, never negative)
-        return ()
     return tuple(thrust_warning(1, "the arc's end", end.t, end.z,
                                 prm[I_T] - thrust_loss(prm, end.z)))
 

@@ -21,7 +21,7 @@ from .dynamics import I_M0, mass_of, pack
 from .errors import InputError, IntegrationError
 from .flight import Arc, Integration, Piece, fly, plan, run_arc, run_layers
 from .methods import METHODS as REGISTRY
-from .prepared import lean_run, run_prepared, simulate_recipe
+from .prepared import lean_hit, lean_run, run_prepared, simulate_recipe
 from .model import MAX_SPEED, MAX_STEPS, METHOD_NAMES, MIN_NORMAL, Case
 from .series import continuation as cont
 from .trajectory import FlightOutput, PhaseSpan, Recipe, State, Status, Trajectory
@@ -160,6 +160,17 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
     -------
     Trajectory
     """
+    hit = None
+    if t_end is None and throw is False and type(events) is tuple and not events \
+            and type(case) is Case and not case.events:
+        # the repeated common call: the run prepared for these arguments (checked when it was
+        # made), one kernel call (None when the flight ends otherwise than at burn-out, the
+        # ground or speed zero: the general path below reports it)
+        hit = lean_hit(case, method, tol, max_steps)
+        if hit is not None:
+            traj = run_prepared(case, hit)
+            if traj is not None:
+                return traj
     method, tol, max_steps, t_end = _check_args(case, method, tol, max_steps, t_end)
     if type(throw) is not bool:
         throw = _checks.flag("throw", throw)
@@ -169,7 +180,7 @@ def simulate(case: Case, method: str = "III", *, tol: float = 1e-12, max_steps: 
     if case.events:
         events = case.events + events
     traj = None
-    if t_end is None and not events and method != "numeric":
+    if hit is None and t_end is None and not events and method != "numeric":
         # the lean path of the common case: one kernel call of the prepared run (None when the
         # flight ends otherwise than at burn-out, the ground or speed zero)
         run = lean_run(case, method, tol, max_steps)
