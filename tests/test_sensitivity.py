@@ -281,10 +281,8 @@ def _round(d: dict) -> gt.Case:
     (lambda: gt.sensitivity(gt.case_from_dict(CLIMBER), "vehicle.cd", method="II"),
      "method"),  # (numeric differentiates: tests/test_sensitivity_numeric.py)
     # (a start from rest is covered since, by method III: tests/test_sensitivity_rest.py,
-    # its second derivatives too, tests/test_sensitivity_rest_second.py; not by the numeric
-    # reference, to either order)
-    (lambda: gt.sensitivity(gt.preset("paper"), "vehicle.cd", method="numeric", order=2),
-     "launch"),
+    # its second derivatives too, tests/test_sensitivity_rest_second.py; and by the numeric
+    # reference since, to either order, in the same files)
     # (a rail and a kick are covered since, by method III: tests/test_sensitivity_liftoff.py,
     # and by the numeric reference, refused naming the method:
     # tests/test_sensitivity_numeric_liftoff.py; to second order by both since,

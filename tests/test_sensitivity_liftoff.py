@@ -437,8 +437,8 @@ def test_a_kick_on_a_round_rotating_earth():
     # second order too since, tests/test_sensitivity_second_liftoff.py)
     # (method III's second derivatives of a rail since, test_sensitivity_second_liftoff.py;
     # in the standard atmosphere too, within the launch layer: test_sensitivity_second_us76)
-    # (from rest: method III differentiates it now, .rest_arcs; not the numeric reference)
-    (lambda: gt.sensitivity(gt.preset("paper"), "vehicle.cd", method="numeric"), "launch"),
+    # (from rest: method III differentiates it now, .rest_arcs, and the numeric reference
+    # since: tests/test_sensitivity_rest.py)
     (lambda: gt.sensitivity(gt.case_from_dict(ROCKET), "launch.u0"), "wrt"),
     (lambda: gt.sensitivity(gt.case_from_dict(ROCKET), "launch.speed"), "wrt"),  # (at rest)
     (lambda: gt.sensitivity(gt.case_from_dict(ROCKET), "launch.kick_deg"), "wrt"),

@@ -106,8 +106,12 @@ def test_numeric_keeps_the_slice_of_method_iii():
     with pytest.raises(InputError) as e:
         gt.sensitivity(_round(CLIMBER), "vehicle.cd", method="numeric", events="apogee")
     assert e.value.field == "events"
+    # (the start from rest is covered since, on the flat earth: test_sensitivity_rest.py; on a
+    # round earth, as method III's, it stays refused)
+    paper = gt.preset("paper")
     with pytest.raises(InputError) as e:
-        gt.sensitivity(gt.preset("paper"), "vehicle.cd", method="numeric")
+        gt.sensitivity(paper.replace(environment=gt.Environment(earth="round")), "vehicle.cd",
+                       method="numeric")
     assert e.value.field == "launch"
 
 

@@ -1,6 +1,6 @@
-"""gt.sensitivity of flights that start from rest along gamma* (method III), against truth that
-shares none of gravturn's derivation: Richardson-extrapolated central differences of a flight
-computed here from the physics --
+"""gt.sensitivity of flights that start from rest along gamma* (method III and the numeric
+reference), against truth that shares none of gravturn's derivation: Richardson-extrapolated
+central differences of a flight computed here from the physics --
 
 - from rest the motion is analytic in s = t - t0 only along gamma*; written as ``u = s P(s)``,
   ``w = s Q(s)``, eq (1) -- ``m (u, w)' = T R(alpha + eps) e + air - m g z^``, ``e = (P, Q)/|(P,
@@ -240,21 +240,27 @@ def _assert_close(got: np.ndarray, want: np.ndarray, what: str) -> float:
 
 
 def _check(case: gt.Case, keys: dict, s_a: float, levels=()) -> tuple:
-    """gt.sensitivity of ``case`` along ``keys`` (their values) against the truth at the end
-    and at each altitude level's first crossing; ``(result, worst error in allowances)``."""
+    """gt.sensitivity of ``case`` along ``keys`` (their values) by method III and by the
+    numeric reference against the truth at the end and at each altitude level's first
+    crossing; ``(method III's result, the numeric reference's, worst error in
+    allowances)``."""
     events = [gt.Event(kind="altitude", value=lv) for lv in levels]
-    res = gt.sensitivity(case, list(keys), tol=1e-12, events=events)
     truth = _truth(case, s_a, levels)
-    values = np.array([res.value(q) for q in QUANTITIES])
-    assert np.allclose(values, truth["end"], rtol=1e-9, atol=1e-6), (values, truth["end"])
     want = _truth_jacobians(case, tuple(keys), tuple(keys.values()), s_a, levels)
-    rows = [res.quantities.index(q) for q in QUANTITIES]
-    worst = _assert_close(res.jacobian[rows], want["end"], "end")
-    for lv in levels:
-        got = np.array([[res.event_d(f"altitude={lv:g}", q, k) for k in keys]
-                        for q in QUANTITIES])
-        worst = max(worst, _assert_close(got, want[lv], f"altitude {lv:g}"))
-    return res, worst
+    worst, results = 0.0, []
+    for method in ("III", "numeric"):
+        res = gt.sensitivity(case, list(keys), method=method, tol=1e-12, events=events)
+        assert res.trajectory.method == method
+        values = np.array([res.value(q) for q in QUANTITIES])
+        assert np.allclose(values, truth["end"], rtol=1e-9, atol=1e-6), (values, truth["end"])
+        rows = [res.quantities.index(q) for q in QUANTITIES]
+        worst = max(worst, _assert_close(res.jacobian[rows], want["end"], f"{method}: end"))
+        for lv in levels:
+            got = np.array([[res.event_d(f"altitude={lv:g}", q, k) for k in keys]
+                            for q in QUANTITIES])
+            worst = max(worst, _assert_close(got, want[lv], f"{method}: altitude {lv:g}"))
+        results.append(res)
+    return results[0], results[1], worst
 
 
 # ---- the paper's vehicle, several stages, the ground --------------------------------------------
@@ -262,8 +268,9 @@ def _check(case: gt.Case, keys: dict, s_a: float, levels=()) -> tuple:
 def test_the_paper_case_from_rest_at_burnout_and_at_events_on_and_after_the_rest_segment():
     # (200 m is crossed at t = 6.2 s, on the rest segment (to 8.7 s); 20 km in free flight)
     case = gt.load_case("examples/paper.toml")
-    res, worst = _check(case, PAPER_KEYS, 5.0, levels=(200.0, 2.0e4))
-    assert res.trajectory.phases[0].kind == "rest" and res.trajectory.phases[0].end.t > 6.3
+    res, num, worst = _check(case, PAPER_KEYS, 5.0, levels=(200.0, 2.0e4))
+    for r in (res, num):  # (the numeric flight's rest segment is the series', as simulate's)
+        assert r.trajectory.phases[0].kind == "rest" and r.trajectory.phases[0].end.t > 6.3
     assert worst <= 1.0
 
 
@@ -286,7 +293,7 @@ TWO_STAGE_KEYS = {"stage.1.thrust": 1.8e6, "stage.1.m0": 1.2e5, "stage.1.alpha_d
 
 
 def test_two_stages_with_a_coast_from_rest():
-    _, worst = _check(gt.case_from_dict(TWO_STAGE), TWO_STAGE_KEYS, 2.0)
+    *_, worst = _check(gt.case_from_dict(TWO_STAGE), TWO_STAGE_KEYS, 2.0)
     assert worst <= 1.0
 
 
@@ -304,8 +311,9 @@ def test_a_flight_from_rest_that_ends_on_the_ground():
             "stage.1.eps_deg": 5.0, "stage.1.cd": 0.3, "stage.1.area": 0.2,
             "environment.rho0": 1.225, "stage.1.propellant_mass": 200.0,
             "launch.z0": 50.0, "launch.t0": 2.0}
-    res, worst = _check(gt.case_from_dict(HOP), keys, 1.0, levels=(100.0,))
-    assert res.trajectory.status is Status.GROUND_IMPACT and worst <= 1.0
+    res, num, worst = _check(gt.case_from_dict(HOP), keys, 1.0, levels=(100.0,))
+    assert res.trajectory.status is num.trajectory.status is Status.GROUND_IMPACT
+    assert worst <= 1.0
 
 
 # ---- the command, the covariance, the refusals --------------------------------------------------
@@ -339,10 +347,17 @@ def test_the_launch_velocity_of_a_start_from_rest_is_no_key(key, phrase):
     assert_refused(lambda: gt.sensitivity(gt.preset("paper"), key), "wrt", phrase)
 
 
-def test_the_numeric_reference_from_rest_is_refused():
-    # (second derivatives from rest: tests/test_sensitivity_rest_second.py)
-    assert_refused(lambda: gt.sensitivity(gt.preset("paper"), "vehicle.cd", method="numeric"),
-                   "launch")
+def test_the_numeric_reference_from_rest_is_the_command_s_too(capsys):
+    """``--method numeric`` from rest: the plain numeric flight's rest segment (the series
+    from rest, as simulate flies it) then DOP853 with the variational equations; its
+    derivative equals the truth's like method III's (the tests above check both methods)."""
+    assert main(["sensitivity", "examples/paper.toml", "--wrt", "vehicle.cd", "--method",
+                 "numeric", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    case = gt.load_case("examples/paper.toml")
+    want = _truth_jacobians(case, ("vehicle.cd",), (0.15,), 5.0)["end"][:, 0]
+    got = np.array([d["jacobian"][q]["vehicle.cd"] for q in QUANTITIES])
+    _assert_close(got[:, None], want[:, None], "command, numeric")
 
 
 @pytest.mark.parametrize("environment, exit_area", [

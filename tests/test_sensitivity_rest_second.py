@@ -1,5 +1,5 @@
-"""gt.sensitivity(..., order=2) of flights that start from rest along gamma* (method III),
-against the independent flight of tests/test_sensitivity_rest.py (its own power series from
+"""gt.sensitivity(..., order=2) of flights that start from rest along gamma* (method III and
+the numeric reference), against the independent flight of tests/test_sensitivity_rest.py (its own power series from
 rest by a root finder on eq (1)'s orders, then DOP853 at rtol 1e-13: none of gravturn's
 recurrence, jets, kernels or variational equations): Richardson-extrapolated mixed central
 second differences of that flight,
@@ -60,15 +60,23 @@ def _truth_hessian(case: gt.Case, keys: dict, s_a: float, at="end", level=None) 
 
 
 def _check(case: gt.Case, keys: dict, s_a: float, level=None, terminal=False) -> float:
-    """Order 2 of ``case`` along ``keys`` against the truth (module docstring), at its end
-    (a terminal altitude event at ``level``: there); the worst error in allowances."""
+    """Order 2 of ``case`` along ``keys`` by method III and by the numeric reference against
+    the truth (module docstring), at its end (a terminal altitude event at ``level``:
+    there); the worst error in allowances."""
     events = [] if level is None else [gt.Event(kind="altitude", value=level,
                                                 terminal=terminal)]
-    r2 = gt.sensitivity(case, list(keys), tol=1e-12, order=2, events=events)
-    r1 = gt.sensitivity(case, list(keys), tol=1e-12, events=events)
+    want = _truth_hessian(case, keys, s_a, level if terminal else "end", level)
+    return max(_one_method(case, keys, events, want, method, terminal)
+               for method in ("III", "numeric"))
+
+
+def _one_method(case: gt.Case, keys: dict, events: list, want: np.ndarray, method: str,
+                terminal: bool) -> float:
+    r2 = gt.sensitivity(case, list(keys), method=method, tol=1e-12, order=2, events=events)
+    r1 = gt.sensitivity(case, list(keys), method=method, tol=1e-12, events=events)
+    assert r2.trajectory.method == method
     scale1 = np.abs(r1.jacobian).max(axis=0, keepdims=True)
     assert np.all(np.abs(r2.jacobian - r1.jacobian) <= 1e-9 * (np.abs(r1.jacobian) + scale1))
-    want = _truth_hessian(case, keys, s_a, level if terminal else "end", level)
     got = r2.hessian[[r2.quantities.index(q) for q in QUANTITIES]]
     terminal = terminal or r2.trajectory.status is gt.Status.GROUND_IMPACT
     if terminal:  # (the altitude held there: exactly 0; the truth's differences, rounding)
@@ -83,7 +91,7 @@ def _check(case: gt.Case, keys: dict, s_a: float, level=None, terminal=False) ->
     natural = values[:, None, None] / np.multiply.outer(kscale, kscale)
     units = np.abs(got - want) / (1e-5 * np.abs(want) + 1e-7 * natural)
     bad = np.argwhere(units > 1.0)
-    assert not bad.size, [(i, a, b, got[i, a, b], want[i, a, b]) for i, a, b in bad]
+    assert not bad.size, [(method, i, a, b, got[i, a, b], want[i, a, b]) for i, a, b in bad]
     return float(units.max())
 
 

@@ -77,7 +77,8 @@ _ABOUT = {
         "start from rest on constant stages, linear schedules (not from rest), the "
         "exponential atmosphere or (not from rest) the standard one, events too; the "
         "numeric reference: the same stages, schedules, coasts and events, exit areas, "
-        "either atmosphere, a regular start, a rail or a kick).",
+        "either atmosphere, a regular start, a rail or a kick, a start from rest as "
+        "method III's).",
         ""),
 }
 
@@ -367,8 +368,7 @@ def _add_sensitivity(sub) -> None:
                    help="2: the second derivatives too (method III: constant stages or step "
                         "schedules, coasts, events, a regular start, a rail or a kick, a "
                         "start from rest on constant stages; linear schedules and the "
-                        "standard atmosphere not from rest; numeric: the same with a "
-                        "regular start)")
+                        "standard atmosphere not from rest; numeric: the same)")
     _add_tol(p)
     _add_event_args(p)
     _add_json(p, "print the result as one JSON object (gt.rerun runs it again)")

@@ -86,7 +86,7 @@ def check_case(case: Any, method: Any) -> str:
     :func:`sensitivity`: method III or the numeric reference, the flat or the round earth,
     stages of constant engines or with schedules and pitch programs (step or linear),
     coasts allowed, a regular start (a positive speed), a launch rail, a vertical rise and
-    pitch-over kick or, by method III, a start from rest; the exponential or the standard
+    pitch-over kick or a start from rest; the exponential or the standard
     atmosphere, exit areas allowed.  (Second derivatives on a narrower slice: refused
     otherwise by :func:`sensitivity`.)"""
     if not isinstance(case, Case):
@@ -97,9 +97,6 @@ def check_case(case: Any, method: Any) -> str:
         raise InputError("method", method, f"{able} (the methods that differentiate the "
                          f"flight: its variational equations)")
     mode = case.launch.mode
-    if mode == "rest" and method != "III":  # (method III's: .rest_arcs)
-        raise InputError("launch", "a start from rest", 'a regular start (speed > 0) with '
-                         'method "numeric" (method "III" differentiates the start from rest)')
     if mode == "rest" and (case.environment.round or case.layered_air):
         # (the jets run the paper's recurrence from rest; the round earth's and the layered
         # air's, series/rest_round.py, are not differentiated)
@@ -123,8 +120,8 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     ----------
     case : Case
         Stages (constant engines, step or linear schedules, pitch programs) and coasts, a
-        regular start, a rail, a vertical rise and kick (:mod:`.liftoff_arcs`) or (method
-        III) rest (:mod:`.rest_arcs`, flat), either earth (``environment.mu``, ``radius``,
+        regular start, a rail, a vertical rise and kick (:mod:`.liftoff_arcs`) or rest
+        (:mod:`.rest_arcs`, flat), either earth (``environment.mu``, ``radius``,
         ``rotation_rate``), either atmosphere, exit areas; its ``[[event]]`` tables too.
     wrt : str or sequence of str
         Numeric case keys, with the syntax of the sweeps: ``launch.t0``, ``launch.x0``,
@@ -152,7 +149,8 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
     method : {"III", "numeric"}
         Method III (the variational equations in its series kernel) or the numeric reference
         (the same equations integrated by scipy's DOP853, :mod:`.reference`: one stage or the
-        arcs of several, either earth and atmosphere, any start but rest, events).
+        arcs of several, either earth and atmosphere, any start (from rest its series
+        segment, as the plain numeric flight's: :class:`.rest_arcs.ReferenceRest`), events).
     tol : float
         Tolerance of the flight and of its sensitivities (method III: the steps are the
         state's; numeric: DOP853's rtol, atol scaled for each row, :mod:`.reference`).
@@ -160,7 +158,7 @@ def sensitivity(case: Case, wrt: str | Sequence[str], *, method: str = "III",
         2: the second derivatives too (``.d2``, ``.hessian``): method III on stages, coasts,
         events, either air, a rail, a kick, rest (the refusal names the exceptions); the
         numeric reference on stages of constant engines or schedules and coasts, exit
-        areas, events, either air, a regular start, a rail or a kick (not from rest).
+        areas, events, either air, a regular start, a rail, a kick or rest (as method III).
     events : Event or iterable of Event
         Events to locate besides the case's own (as :func:`gravturn.simulate` takes them):
         altitude, apogee, vertical speed and path-angle crossings.  A recorded one gets its
@@ -362,15 +360,13 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     """``order`` 1 or 2 (second derivatives: method III on stages of constant engines or
     step or linear schedules and pitch programs, coasts allowed, the ``events`` too, a
     regular start, a rail, a kick or a start from rest -- this one on constant stages; the
-    standard atmosphere not from rest; the numeric reference the same but from rest), or an
-    InputError."""
+    standard atmosphere not from rest; the numeric reference the same), or an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
     numeric, mode = method == "numeric", case.launch.mode
     if order == 2 and (method not in ("III", "numeric")
                        or (case.environment.us76 and mode == "rest")
-                       or case.launch.mode not in (("regular", "rail", "kick") if numeric
-                                                   else ("regular", "rail", "kick", "rest"))
+                       or mode not in ("regular", "rail", "kick", "rest")
                        or any((st.schedule or st.pitch) and mode == "rest"
                               for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
@@ -379,7 +375,7 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
                          "or a round earth, the exponential atmosphere (exit areas allowed) "
                          "or, not from rest, the standard one, a regular start, a launch "
                          "rail, a vertical rise and kick or a start from rest (on constant "
-                         "stages); the numeric reference the same but from rest)")
+                         "stages); the numeric reference the same)")
     return int(order)
 
 
@@ -401,9 +397,10 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
         hess.flags.writeable = False
         return _with_points(case, tol, wrt, events, (units, row, jac, hess), True, method)
     if order == 2 and case.launch.mode == "rest":  # (.second_rest)
-        units, row, jac, hess = rest_hessian(case, wrt[1], (tol, _STEPS), events)
+        fly = reference_second_flyer(tol, events) if method == "numeric" else None
+        units, row, jac, hess = rest_hessian(case, wrt[1], (tol, _STEPS), events, fly)
         hess.flags.writeable = False
-        return _with_points(case, tol, wrt, events, (units, row, jac, hess))
+        return _with_points(case, tol, wrt, events, (units, row, jac, hess), method=method)
     if order == 2:  # (stages, schedules, coasts: _check_order)
         one = method == "III" and case.single_stage and not (
             case.stages[0].schedule or case.stages[0].pitch or case.layered_air)
@@ -421,7 +418,7 @@ def _first(case: Case, method: str, tol: float, wrt: tuple, events: tuple):
     :mod:`.multiarc`."""
     keys, names = wrt
     if case.launch.mode == "rest":  # the start from rest along gamma*
-        return rest_jacobian(case, names, tol, _STEPS, events)
+        return rest_jacobian(case, names, tol, _STEPS, events, method)
     if case.launch.mode != "regular":  # a launch rail, a vertical rise and kick
         return reference_liftoff_jacobian(case, names, tol, events) if method == "numeric" \
             else liftoff_jacobian(case, names, tol, _STEPS, events)

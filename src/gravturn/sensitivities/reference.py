@@ -41,7 +41,7 @@ from .reference_columns import fly_columns
 from .reference_events import event_crossings, scipy_events
 from .stage_keys import PARAMS, FlightChain
 
-__all__ = ["reference_arcs_jacobian", "augmented_rhs", "kernel_rhs", "fly_arc",
+__all__ = ["reference_arcs_jacobian", "arc_flyer", "augmented_rhs", "kernel_rhs", "fly_arc",
            "sensitivity_atol"]
 
 _P = ctypes.POINTER(ctypes.c_double)
@@ -169,9 +169,16 @@ def reference_arcs_jacobian(case: Case, arcs: Sequence, chain: FlightChain, tol:
     arc by :func:`.multiarc.compose_arcs`; in the standard atmosphere, with an exit area or
     a linear schedule each arc by :func:`.reference_columns.fly_columns` (a column per key, layer by
     layer)."""
+    return compose_arcs(case, arcs, chain, arc_flyer(arcs, chain, tol, events), events)
+
+
+def arc_flyer(arcs: Sequence, chain: FlightChain, tol: float, events: Sequence = ()) -> Any:
+    """The numeric reference's :data:`.multiarc.ArcFlyer` of the planned ``arcs`` (their
+    ``chain``) at ``tol`` with ``events``: :func:`fly_arc` (the variational equations of
+    every key the chain moves), or, where an arc flies the standard atmosphere, an exit area
+    or a linear schedule, :func:`.reference_columns.fly_columns` (a column per key, layer by
+    layer) for every arc."""
     if any(arc.prm[I_ATM] != 0.0 or arc.prm[I_VARY] != 0.0 or np.any(ac.params[RATE_ROWS])
            for arc, ac in zip(arcs, chain.arcs)):  # the new air, exit areas, linear schedules
-        fly = functools.partial(fly_columns, tol=tol, events=tuple(events))
-    else:
-        fly = functools.partial(fly_arc, wrt=kernel_wrt(chain), tol=tol, events=tuple(events))
-    return compose_arcs(case, arcs, chain, fly, events)
+        return functools.partial(fly_columns, tol=tol, events=tuple(events))
+    return functools.partial(fly_arc, wrt=kernel_wrt(chain), tol=tol, events=tuple(events))

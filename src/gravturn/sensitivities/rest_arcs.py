@@ -43,9 +43,12 @@ from .endpoint import end_row
 from .keys import LAUNCH_UNITS, key_table
 from .multiarc import RATE_ROWS, ArcEnd, ArcPoint, ArcStart, SeriesArcs, arc_seeds, \
     compose_arcs
+from .reference import arc_flyer
+from .reference_columns import fly_columns
 from .stage_keys import PARAMS, flight_chain, staged_names, unit_of
 
-__all__ = ["check_rest_gravity", "RestArcs", "rest_jacobian", "direction_tangents"]
+__all__ = ["check_rest_gravity", "RestArcs", "ReferenceRest", "rest_jacobian",
+           "direction_tangents"]
 
 #: The packed slots of the parameters of :data:`~.stage_keys.PARAMS` the recurrence from rest
 #: reads (the others are a round earth's, an exit area's or a linear schedule's: none here).
@@ -63,11 +66,13 @@ def check_rest_gravity(case: Case) -> None:
 
 
 def rest_jacobian(case: Case, names: Sequence[str], tol: float, max_steps: int,
-                  events: Sequence = ()) -> tuple:
-    """The end of a flight from rest and its derivatives along the keys (method III).
+                  events: Sequence = (), method: str = "III") -> tuple:
+    """The end of a flight from rest and its derivatives along the keys (method III, or the
+    numeric reference).
 
     The plan's arcs are composed by :func:`~.multiarc.compose_arcs`, the first flown by
-    :class:`RestArcs` (module docstring).
+    :class:`RestArcs` (module docstring), or by the numeric reference's
+    :class:`ReferenceRest`.
 
     Parameters
     ----------
@@ -82,6 +87,9 @@ def rest_jacobian(case: Case, names: Sequence[str], tol: float, max_steps: int,
         The step budget of the whole flight.
     events : sequence of Event
         The case's and the caller's events.
+    method : {"III", "numeric"}
+        Method III's tangents or the numeric reference's variational equations (DOP853)
+        after the rest segment.
 
     Returns
     -------
@@ -104,7 +112,8 @@ def rest_jacobian(case: Case, names: Sequence[str], tol: float, max_steps: int,
     staged = staged_names(names)
     arcs = plan(case)
     chain = flight_chain(case, staged, arcs, key_table(case))
-    fly = RestArcs(case, (tol, max_steps), events, staged)
+    fly = RestArcs(case, (tol, max_steps), events, staged) if method == "III" else \
+        ReferenceRest(case, (tol, max_steps), events, staged, arc_flyer(arcs, chain, tol, events))
     return (tuple(unit_of(n, LAUNCH_UNITS) for n in staged),) + compose_arcs(
         case, arcs, chain, fly, events)
 
@@ -189,8 +198,16 @@ class RestArcs(SeriesArcs):
         dy = at(s)[1]
         if st == cont.EVENT or st == cont.DONE:  # (a terminal event, or the arc's end)
             return ArcEnd(ArcPoint(end_row(st, n, EVR), s, y, dy), points)
-        free = self.arc_end(arc, (y, s, False), arc_seeds(start.dq, dy), start.dq)
+        free = self.free(arc, (y, s), start.dq, dy)
         return ArcEnd(free.end, points + free.crossings)
+
+    def free(self, arc: Any, begin: tuple, dq: np.ndarray, dy: np.ndarray) -> ArcEnd:
+        """The first arc's free flight from ``begin = (y, s1)``, the state at the rest
+        segment's end (a continued state, no new one), its keys' tangents seeded with the
+        parameters' ``dq`` and the state's ``dy`` there: by method III (the numeric
+        reference's: :class:`.reference_rest.ReferenceRest`)."""
+        y, s = begin
+        return self.arc_end(arc, (y, s, False), arc_seeds(dq, dy), dq)
 
     def segment(self, rprm: np.ndarray, y0: np.ndarray, length: float) -> tuple:
         """The rest segment as the plain flight flies it (:func:`gravturn.flight.arcs.run_arc`
@@ -206,3 +223,34 @@ class RestArcs(SeriesArcs):
         self.left -= int(n)
         return (st, n, np.ascontiguousarray(B[0, :4]), float(s),
                 np.array([x, z, u, w], dtype=float), EVR)
+
+
+class ReferenceRest(RestArcs):
+    """The numeric reference's :data:`~.multiarc.ArcFlyer` of a flight from rest: the first
+    arc's rest segment as :class:`RestArcs` flies it -- the plain numeric flight flies it so
+    too, one step of the series from rest, since the equations are singular at speed zero and
+    no integrator starts there -- then that arc's free flight by DOP853 with the keys'
+    columns from the segment's end ``s1`` (:func:`.reference_columns.fly_columns` from that
+    local time), every later arc by ``later`` (:func:`.reference.arc_flyer`).
+
+    Parameters
+    ----------
+    case, how, events, keys
+        As :class:`RestArcs`'s (``how = (tol, max_steps)``: the series' and DOP853's
+        tolerance, DOP853's rtol the plain flight's ``max(tol, MIN_RTOL)``).
+    later : ArcFlyer
+        The numeric reference's flyer of the arcs after the first.
+    """
+
+    def __init__(self, case: Case, how: tuple, events: Sequence, keys: Sequence[str],
+                 later: Any):
+        super().__init__(case, how, events, keys)
+        self.later = later
+
+    def __call__(self, k: int, arc: Any, y0: np.ndarray, start: ArcStart) -> ArcEnd:
+        return self.later(k, arc, y0, start) if k > 0 else super().__call__(k, arc, y0, start)
+
+    def free(self, arc: Any, begin: tuple, dq: np.ndarray, dy: np.ndarray) -> ArcEnd:
+        y, s = begin
+        return fly_columns(0, arc, y, ArcStart(arc, None, dq, dy, None), tol=self.tol,
+                           events=self.events, s0=s)

@@ -24,7 +24,7 @@ s^(n-1)``, ``f'`` and ``Y_ta`` likewise).
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -45,13 +45,15 @@ from .stage_keys import PARAMS, flight_chain, staged_names, unit_of
 __all__ = ["rest_hessian", "RestSecond", "direction_second", "series_at"]
 
 
-def rest_hessian(case: Case, names: Sequence[str], how: tuple, events: Sequence = ()
-                 ) -> tuple:
+def rest_hessian(case: Case, names: Sequence[str], how: tuple, events: Sequence = (),
+                 fly: Callable | None = None) -> tuple:
     """``(units, end row, jacobian, hessian)`` of the flight of ``case`` (a start from rest
     on the flat earth in the exponential air, stages of constant engines and coasts) with
     respect to the canonical keys ``names``, ``how = (tol, max_steps)``, ``events`` the
     case's and the caller's: the plan's arcs by :func:`~.second_arcs.arcs_hessian`, the
-    first flown by :class:`RestSecond`.
+    first flown by :class:`RestSecond`; ``fly``: the numeric reference's arc flyer
+    (:func:`.reference_second.reference_second_flyer`) of every free flight, the first
+    arc's after its rest segment too, or None (method III's).
 
     Raises
     ------
@@ -62,8 +64,8 @@ def rest_hessian(case: Case, names: Sequence[str], how: tuple, events: Sequence 
     staged = staged_names(names)
     arcs = plan(case)
     chain = flight_chain(case, staged, arcs, key_table(case))
-    first = RestSecond(case, events, how[0])
-    row, jac, hess = arcs_hessian(case, arcs, chain, staged, how, events, first=first)
+    first = RestSecond(case, events, how[0], fly)
+    row, jac, hess = arcs_hessian(case, arcs, chain, staged, how, events, fly, first)
     return tuple(unit_of(n, LAUNCH_UNITS) for n in staged), row, jac, hess
 
 
@@ -114,10 +116,14 @@ class RestSecond:
         The case's and the caller's events.
     tol : float
         The flight's tolerance.
+    fly : callable, optional
+        The numeric reference's arc flyer of the free flight after the rest segment
+        (:func:`.reference_second.reference_second_flyer`, from the segment's end ``s1``),
+        or None: method III's (:func:`~.second.fly_second`).
     """
 
-    def __init__(self, case: Case, events: Sequence, tol: float):
-        self.case, self.events, self.tol = case, tuple(events), tol
+    def __init__(self, case: Case, events: Sequence, tol: float, fly: Callable | None = None):
+        self.case, self.events, self.tol, self.fly = case, tuple(events), tol, fly
 
     def __call__(self, arc, ac, at: Moving, quantities: tuple, second: tuple,
                  budget: tuple) -> tuple:
@@ -147,8 +153,11 @@ class RestSecond:
             return (row, s, Moving(y, dy, d2y, at.dt + ds, at.d2t + d2s), (ds, d2s)), steps
         fixed = Moving(y, series_at(dC, s), series_at(d2C, s), at.dt, at.d2t)
         code = code_of(arc.prm, params)
-        job = cont.make_job(s, length, self.tol, order, left - steps, np.ones(4), 8, False)
-        flown = fly_second(code, order, (y, arc.prm, job, event_table(self.events, arc.prm)),
-                           wrt)
+        if self.fly is not None:  # (the numeric reference's, from the segment's end s1)
+            flown, _ = self.fly(code, (y, arc.prm, length, False), wrt, s)
+        else:
+            job = cont.make_job(s, length, self.tol, order, left - steps, np.ones(4), 8, False)
+            flown = fly_second(code, order, (y, arc.prm, job,
+                                             event_table(self.events, arc.prm)), wrt)
         return arc_end((code, order, arc.prm), flown, (params, wrt), ac, (fixed, (R, length2)),
                        self.events), steps + flown[5]
