@@ -107,6 +107,27 @@ def test_an_event_at_the_instant_of_a_kick_or_a_release_has_no_derivatives(launc
     assert "\n" not in text
 
 
+def test_a_terminal_level_at_the_top_of_a_rail_ends_both_flights_alike_or_says_so():
+    """A terminal altitude within a few units of rounding of the rail's top (the release
+    point): the numeric flight with its sensitivities ends where the plain one does, or, where
+    the rail's release and the level's root sort the other way by their last bits, refuses in
+    one line naming both ends and the time (it said "an end within rounding of burn-out")."""
+    case = gt.load_case("examples/sounding_rocket.toml")
+    top = gt.simulate(case, "numeric").phases[0].end.z
+    for k in range(-4, 5):
+        level = top + k * np.spacing(top)
+        events = [gt.Event(kind="altitude", value=level, terminal=True)]
+        plain = gt.simulate(case, "numeric", events=events)
+        try:
+            res = gt.sensitivity(case, "vehicle.thrust", method="numeric", events=events)
+        except gt.IntegrationError as e:
+            text = str(e)
+            assert "\n" not in text and f"the plain flight at {events[0].name}" in text, text
+            assert f"t = {plain.t_end:.9g} s" in text and "move the event's level" in text
+        else:
+            assert res.status is plain.status and res.value("t") == plain.t_end
+
+
 def _phase_end(traj: gt.Trajectory, name: str) -> gt.State:
     return next(p.end for p in traj.phases if p.name == name)
 

@@ -56,7 +56,7 @@ from ..series.tangents import lean_tangents
 from ..simulation import check_method, check_tol, simulate
 from ..trajectory import Status
 from .endpoint import QUANTITIES, QUANTITY_UNITS, flight_jacobians, tangent_plan
-from .event_sensitivity import GROUND_ROW, EventPoint, check_events, event_points
+from .event_sensitivity import GROUND_ROW, EventPoint, check_events, event_points, other_end
 from .keys import KEY_UNITS, LAUNCH_UNITS, chain_of, check_wrt, internal_wrt, key_table
 from .liftoff_arcs import liftoff_jacobian
 from .multiarc import arcs_jacobian
@@ -228,8 +228,7 @@ def _general(case: Case, how: tuple, wrt: tuple, events: tuple) -> SensitivityRe
     traj = _plain_flight(case, method, tol, extra, located)
     units, row, jac, points, hess = _jacobians(case, how, wrt, located)
     if _END_STATUS.get(min(row, 2), Status.EVENT) is not traj.status:
-        raise IntegrationError("the flight with its sensitivities ended otherwise than the "
-                               "plain flight (an end within rounding of burn-out)", traj)
+        raise IntegrationError(other_end(traj, row, located), traj)
     return _result(traj, (method, tol), (keys, units), (jac, points, hess), located)
 
 

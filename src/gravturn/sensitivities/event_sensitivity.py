@@ -26,7 +26,7 @@ from ..series import continuation as cont
 from ..series import event_functions
 from ..trajectory.state import on_earth
 
-__all__ = ["GROUND_ROW", "SPEED_ZERO_ROW", "LIFTOFF_NAMES", "Crossing", "EventPoint",
+__all__ = ["other_end", "GROUND_ROW", "SPEED_ZERO_ROW", "LIFTOFF_NAMES", "Crossing", "EventPoint",
            "check_events", "crossing_motion", "on_surface", "crossings", "dense_state", "event_points",
            "event_table", "row_function", "row_gradient", "row_names"]
 
@@ -133,6 +133,18 @@ def row_names(events: Sequence[Event]) -> list[str]:
     """The names of the event table's rows (:func:`event_table`): the ground, the speed
     zero, ``events``, the lift-off's."""
     return [ev.GROUND, ev.SPEED_ZERO] + [e.name for e in events] + list(LIFTOFF_NAMES)
+
+
+def other_end(traj: Any, row: int, events: Sequence[Event]) -> str:
+    """The one-line message of a flight with sensitivities that ended at event-table row
+    ``row`` (-1: the arcs' end) where the plain trajectory ``traj`` ended otherwise: both
+    ends named, with the plain one's time (two ends within rounding of each other: a level
+    at the very end of a rail, a rise or a burn)."""
+    aug = "at the end of its arcs" if row < 0 else f"at {row_names(events)[row]}"
+    plain = traj.output.stop_name or traj.status.value
+    return (f"the flight with its sensitivities ended {aug}, the plain flight at {plain} "
+            f"(t = {traj.t_end:.9g} s): two ends within rounding of each other (a level at "
+            f"the end of a rail, a rise or a burn); move the event's level")
 
 
 def _same_instant(points: Sequence[EventPoint], names: list, located: tuple) -> str:

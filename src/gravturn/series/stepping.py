@@ -172,7 +172,7 @@ def step_events(q, C, W, prm, ev, EV, settings, SCR):
         a = 0.0
         b_zero = hs if zero_end else math.nan  # (the end's sample, where it is zero)
         for j in range(1, n_samples + 1):
-            b = hs * j / n_samples
+            b = hs if j == n_samples else hs * j / n_samples  # (the end itself, any count)
             if impact and abs(b) >= abs(h_stop):
                 b = h_stop  # sample up to the terminal event itself, then stop
             if poly:  # (inline, not a helper taking the arrays: their references counted)
