@@ -67,6 +67,9 @@ class PreparedRun:
     recipe : Recipe
         The call ``simulate(case, method, tol=tol, max_steps=max_steps)`` its trajectories
         carry (:class:`gravturn.trajectory.Recipe`).
+    layered, exit_area : bool
+        Whether ``prm`` is the standard atmosphere's (the step loop switches the layers of a
+        copy) and has an engine exit area (the thrust acting may be negative).
     """
 
     method: str
@@ -86,8 +89,8 @@ class PreparedRun:
     warnings: tuple[str, ...]
     start: State
     recipe: Recipe
-    layered: bool = False  # the standard atmosphere (prm[I_ATM] == 2): the loop switches layers
-    exit_area: bool = False  # an engine exit area (prm[I_XA]): the thrust acting may be negative
+    layered: bool
+    exit_area: bool
 
 
 def simulate_recipe(method: str, tol: float, max_steps: int, t_end: float | None,

@@ -362,7 +362,7 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     standard atmosphere not from rest; the numeric reference the same), or an InputError."""
     if isinstance(order, bool) or order not in (1, 2):
         raise InputError("order", order, "1 (first derivatives) or 2 (and second ones)")
-    numeric, mode = method == "numeric", case.launch.mode
+    mode = case.launch.mode
     if order == 2 and (method not in ("III", "numeric")
                        or (case.environment.us76 and mode == "rest")
                        or mode not in ("regular", "rail", "kick", "rest")

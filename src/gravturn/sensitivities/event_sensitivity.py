@@ -140,11 +140,15 @@ def other_end(traj: Any, row: int, events: Sequence[Event]) -> str:
     ``row`` (-1: the arcs' end) where the plain trajectory ``traj`` ended otherwise: both
     ends named, with the plain one's time (two ends within rounding of each other: a level
     at the very end of a rail, a rise or a burn)."""
-    aug = "at the end of its arcs" if row < 0 else f"at {row_names(events)[row]}"
+    names = row_names(events)
+    aug = "at the end of its arcs" if row < 0 else f"at {names[row]}"
     plain = traj.output.stop_name or traj.status.value
+    user = {e.name for e in events}
+    advice = "; move the event's level" if plain in user or (row >= 0 and names[row] in user) \
+        else ""
     return (f"the flight with its sensitivities ended {aug}, the plain flight at {plain} "
             f"(t = {traj.t_end:.9g} s): two ends within rounding of each other (a level at "
-            f"the end of a rail, a rise or a burn); move the event's level")
+            f"the end of a rail, a rise or a burn){advice}")
 
 
 def _same_instant(points: Sequence[EventPoint], names: list, located: tuple) -> str:

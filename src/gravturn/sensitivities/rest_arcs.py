@@ -205,7 +205,7 @@ class RestArcs(SeriesArcs):
         """The first arc's free flight from ``begin = (y, s1)``, the state at the rest
         segment's end (a continued state, no new one), its keys' tangents seeded with the
         parameters' ``dq`` and the state's ``dy`` there: by method III (the numeric
-        reference's: :class:`.reference_rest.ReferenceRest`)."""
+        reference's: :class:`ReferenceRest`)."""
         y, s = begin
         return self.arc_end(arc, (y, s, False), arc_seeds(dq, dy), dq)
 
