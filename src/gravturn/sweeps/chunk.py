@@ -302,7 +302,6 @@ class _ChunkRun:
         from ..series import continuation as cont
         OUT, C = self.out, COLUMN
         done, zero = Bt[:, cont.B_STATUS] == cont.DONE, Bt[:, cont.B_EVENT] == 1
-        P = np.concatenate(batch.prm)[gidx]
         t_end = np.where(done, np.concatenate(batch.t1)[gidx], Bt[:, cont.B_T])
         OUT[r, C["status"]] = np.where(done, BURNOUT, np.where(
             zero, CODE_OF["speed_zero"], CODE_OF["ground_impact"]))
@@ -312,7 +311,11 @@ class _ChunkRun:
         OUT[r, C["z"]] = Bt[:, cont.B_Z]
         OUT[r, C["u"]] = np.where(zero, 0.0, Bt[:, cont.B_U])
         OUT[r, C["w"]] = np.where(zero, 0.0, Bt[:, cont.B_W])
-        OUT[r, C["mass"]] = np.where(done, np.concatenate(batch.m1)[gidx], mass_of(P, t_end))
+        mass = np.concatenate(batch.m1)[gidx]
+        if not done.all():  # (the mass at an end short of burn-out, from its group's packing)
+            short = ~done
+            mass[short] = mass_of(np.concatenate(batch.prm)[gidx[short]], t_end[short])
+        OUT[r, C["mass"]] = mass
         OUT[r, C["error_estimate"]] = Bt[:, cont.B_ERR]
         ends = r[~done]
         impact = OUT[ends, C["status"]] == CODE_OF["ground_impact"]

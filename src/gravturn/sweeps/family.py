@@ -112,7 +112,8 @@ def family_inputs(case: Case, fields: dict[str, dict], rows: np.ndarray, code: i
                    ArcEngine(v["thrust"], v["mass_flow"], v["alpha_deg"], v["eps_deg"]),
                    Aerodynamics(v["area"], v["cd"], v["cl"]),
                    m_start=v["m0"], t_start=la.t0, x_ref=la.x0, z_ref=la.z0)
-    prm = np.broadcast_to(prm, (k, prm.shape[-1])).copy()
+    if prm.shape != (k, prm.shape[-1]):  # (every field one value: one row for all points)
+        prm = np.broadcast_to(prm, (k, prm.shape[-1])).copy()
     m0, left, c = v["m0"], v["propellant_mass"], v["mass_flow"]
     # Stage.intervals' exhaustion time of a constant flow: the same operations
     burn = 0.0 + 2.0 * left / (c + np.sqrt(np.maximum(c * c + 2.0 * 0.0 * left, 0.0)))
