@@ -1,7 +1,8 @@
 """gt.sensitivity(..., order=2) of flights that start from rest along gamma* (method III and
-the numeric reference), against the independent flight of tests/test_sensitivity_rest.py (its own power series from
-rest by a root finder on eq (1)'s orders, then DOP853 at rtol 1e-13: none of gravturn's
-recurrence, jets, kernels or variational equations): Richardson-extrapolated mixed central
+the numeric reference), against the independent flight of tests/test_sensitivity_rest.py
+(its own power series from rest by a root finder on eq (1)'s orders, then DOP853 at rtol
+1e-13: none of gravturn's recurrence, jets, kernels or variational equations):
+Richardson-extrapolated mixed central
 second differences of that flight,
 
     H_aa = [F(+a) - 2 F + F(-a)]/h_a^2,

@@ -26,8 +26,8 @@ from .model import Case
 from .series import continuation as cont
 from .trajectory import FlightOutput, PhaseSpan, Recipe, State, Status, Trajectory
 
-__all__ = ["PreparedRun", "prepare", "lean_hit", "lean_run", "run_prepared", "fly_prepared", "trajectory_of",
-           "simulate_recipe", "CODE"]
+__all__ = ["PreparedRun", "prepare", "lean_hit", "lean_run", "run_prepared", "fly_prepared",
+           "trajectory_of", "simulate_recipe", "CODE"]
 
 #: The kernel code of each series method.
 CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
@@ -175,11 +175,7 @@ def run_prepared(case: Case, run: PreparedRun) -> Trajectory | None:
     """Fly the prepared run of ``case``: one kernel call and a lean trajectory, or None when
     the flight does not reach burn-out, ground impact or speed zero (the general path then
     reports it with all its details: same kernel, same numbers)."""
-    if run.layered:
-        return trajectory_of(case, run, fly_prepared(run))
-    # (fly_prepared's call, inlined: simulate's repeated call is a few microseconds)
-    return trajectory_of(case, run, cont.propagate(run.kernel, run.code, run.ys, run.prm,
-                                                   run.job, run.events))
+    return trajectory_of(case, run, fly_prepared(run))
 
 
 def fly_prepared(run: PreparedRun, events: np.ndarray | None = None) -> tuple:
@@ -198,12 +194,13 @@ def trajectory_of(case: Case, run: PreparedRun, flown: tuple) -> Trajectory | No
     """The lean trajectory of the kernel call ``flown`` of ``run`` (:func:`fly_prepared`, with
     the run's own events), or None (:func:`run_prepared`)."""
     st, n, BLOCK, s_end, x, z, u, w, EVR = flown
-    if st != _DONE:
+    if st != cont.DONE:
         if st == cont.EVENT and EVR.shape[0] and int(EVR[-1, 0]) in (0, 1):
             return _impact(case, run, n, BLOCK, s_end, (x, z, u, w), EVR)
         return None
-    if run.code != _III:  # (the conversion the sweep's batch loop makes, the same kernel)
-        x, z, u, w = cont.burnout_physical(run.code, x, z, u, w, run.prm)
+    code = run.code
+    if code != cont.METHOD_III:  # (the conversion the sweep's batch loop makes, the same kernel)
+        x, z, u, w = cont.burnout_physical(code, x, z, u, w, run.prm)
     if type(x) is not float:  # (the uncompiled kernels return numpy scalars)
         x, z, u, w = float(x), float(z), float(u), float(w)
     # (tuple.__new__: a named tuple's constructor without its argument handling)
@@ -212,7 +209,6 @@ def trajectory_of(case: Case, run: PreparedRun, flown: tuple) -> Trajectory | No
 
 
 _new_tuple = tuple.__new__
-_DONE, _III = cont.DONE, cont.METHOD_III
 _BURNOUT = (Status.BURNOUT, "")  # the stop of a flight that reached burn-out
 
 

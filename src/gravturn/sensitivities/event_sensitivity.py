@@ -26,9 +26,10 @@ from ..series import continuation as cont
 from ..series import event_functions
 from ..trajectory.state import on_earth
 
-__all__ = ["other_end", "GROUND_ROW", "SPEED_ZERO_ROW", "LIFTOFF_NAMES", "Crossing", "EventPoint",
-           "check_events", "crossing_motion", "on_surface", "crossings", "dense_state", "event_points",
-           "event_table", "row_function", "row_gradient", "row_names"]
+__all__ = ["GROUND_ROW", "SPEED_ZERO_ROW", "LIFTOFF_NAMES", "Crossing", "EventPoint",
+           "other_end", "check_events", "crossing_motion", "on_surface", "crossings",
+           "dense_state", "event_points", "event_table", "row_function", "row_gradient",
+           "row_names"]
 
 #: The rows of the always-on events in the series event table (:func:`gravturn.events.build`);
 #: the events of the case and the caller follow, in that order.
