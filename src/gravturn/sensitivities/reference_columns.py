@@ -40,7 +40,8 @@ from .multiarc import ArcEnd, ArcPoint, ArcStart, arc_seeds, tangent_prm
 from .reference_events import event_crossings, on_rail, scipy_events
 from .tangent_flight import params_of, split, with_tangents
 
-__all__ = ["column_rhs", "column_atol", "fly_columns", "fly_pieces", "Pieces"]
+__all__ = ["column_rhs", "column_atol", "fly_columns", "fly_after_liftoff", "fly_pieces",
+           "Pieces"]
 
 _P = ctypes.POINTER(ctypes.c_double)
 
@@ -298,3 +299,15 @@ def fly_columns(k: int, arc: Any, y0: np.ndarray, start: ArcStart, *, tol: float
     how = Pieces(METHOD_III, base, seeds, tol, tuple(events))
     end, points, _ = fly_pieces(how, (s0, y0, dyT), arc.t_b - arc.prm[I_T0])
     return ArcEnd(end, points)
+
+
+def fly_after_liftoff(arc: Any, begin: tuple, dq: np.ndarray, dy: np.ndarray, *, tol: float,
+                      events: Sequence = ()) -> ArcEnd:
+    """The first arc's free flight after its lift-off (a rail's release, a kick, the rest
+    segment's end) from ``begin = (y, s)``, the state at the local time ``s``: a continued
+    state whose columns are seeded with the parameters' ``dq`` and the state's ``dy`` there
+    (:func:`fly_columns` from ``s``; the ``free`` of the numeric reference's lift-off flyers,
+    :class:`.reference_liftoff.ReferenceLiftoff` and :class:`.rest_arcs.ReferenceRest`)."""
+    y, s = begin
+    return fly_columns(0, arc, y, ArcStart(arc, None, dq, dy, None), tol=tol, events=events,
+                       s0=s)

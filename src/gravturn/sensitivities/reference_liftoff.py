@@ -35,7 +35,7 @@ from ..series.kernels import arc_code, rate
 from .liftoff_arcs import LiftoffFlyer, liftoff_jacobian, stop_row
 from .liftoff_keys import LiftoffChain
 from .multiarc import ArcEnd, ArcStart, arc_seeds
-from .reference_columns import Pieces, fly_columns, fly_pieces
+from .reference_columns import Pieces, fly_after_liftoff, fly_columns, fly_pieces
 from .tangent_flight import params_of
 
 __all__ = ["ReferenceLiftoff", "reference_liftoff_jacobian"]
@@ -105,9 +105,7 @@ class ReferenceLiftoff(LiftoffFlyer):
         return fly_columns(k, arc, y0, start, tol=self.tol, events=self.events)
 
     def free(self, arc: Any, begin: tuple, dq: np.ndarray, dy: np.ndarray) -> ArcEnd:
-        y, s = begin
-        return fly_columns(0, arc, y, ArcStart(arc, None, dq, dy, None), tol=self.tol,
-                           events=self.events, s0=s)
+        return fly_after_liftoff(arc, begin, dq, dy, tol=self.tol, events=self.events)
 
     def constrained(self, arc: Any, y0: np.ndarray, start: ArcStart) -> tuple:
         form, la, lift = self.form, self.launch, self.lift

@@ -44,7 +44,7 @@ from .keys import LAUNCH_UNITS, key_table
 from .multiarc import RATE_ROWS, ArcEnd, ArcPoint, ArcStart, SeriesArcs, arc_seeds, \
     compose_arcs
 from .reference import arc_flyer
-from .reference_columns import fly_columns
+from .reference_columns import fly_after_liftoff
 from .stage_keys import PARAMS, flight_chain, staged_names, unit_of
 
 __all__ = ["check_rest_gravity", "RestArcs", "ReferenceRest", "rest_jacobian",
@@ -230,8 +230,8 @@ class ReferenceRest(RestArcs):
     arc's rest segment as :class:`RestArcs` flies it -- the plain numeric flight flies it so
     too, one step of the series from rest, since the equations are singular at speed zero and
     no integrator starts there -- then that arc's free flight by DOP853 with the keys'
-    columns from the segment's end ``s1`` (:func:`.reference_columns.fly_columns` from that
-    local time), every later arc by ``later`` (:func:`.reference.arc_flyer`).
+    columns from the segment's end ``s1`` (:func:`.reference_columns.fly_after_liftoff`, as
+    after a rail or a kick), every later arc by ``later`` (:func:`.reference.arc_flyer`).
 
     Parameters
     ----------
@@ -251,6 +251,4 @@ class ReferenceRest(RestArcs):
         return self.later(k, arc, y0, start) if k > 0 else super().__call__(k, arc, y0, start)
 
     def free(self, arc: Any, begin: tuple, dq: np.ndarray, dy: np.ndarray) -> ArcEnd:
-        y, s = begin
-        return fly_columns(0, arc, y, ArcStart(arc, None, dq, dy, None), tol=self.tol,
-                           events=self.events, s0=s)
+        return fly_after_liftoff(arc, begin, dq, dy, tol=self.tol, events=self.events)
