@@ -100,13 +100,15 @@ def test_simulate_argument_errors(kw, field):
 @pytest.mark.parametrize("kw,field", [
     (dict(tol=True), "tol"), (dict(max_steps=True), "max_steps"), (dict(method="iii"), "method"),
     (dict(tol="1e-12"), "tol"), (dict(throw=1), "throw"), (dict(events=None), "events"),
+    # (a float equal to the run's int: found in the memo but for its type, refused by the checks)
+    (dict(max_steps=100000.0), "max_steps"),
 ])
 def test_repeated_call_still_checks_its_arguments(kw, field):
     """A repeated call of one case takes its prepared run without the checks; a call whose
     arguments differ in type (a bool, a string) or value is still checked and refused."""
     case = gt.preset("paper-regular")
-    first = gt.simulate(case, "III", tol=1e-12)
-    again = gt.simulate(case, "III", tol=1e-12)
+    first = gt.simulate(case, "III", tol=1e-12, max_steps=100000)
+    again = gt.simulate(case, "III", tol=1e-12, max_steps=100000)
     assert again.burnout == first.burnout and again.n_steps == first.n_steps
     with pytest.raises(gt.InputError) as ei:
         gt.simulate(case, **(dict(method="III", tol=1e-12) | kw))
