@@ -36,9 +36,15 @@ def _gamma_deg(y):
     return math.degrees(math.atan2(y[3], y[2]))
 
 
+START_WINDOW = 1e-9  # s: a truth root this close after the start is the start itself
+
+
 def _after_start(sol, k, t0):
-    """The truth's roots of event k after the start itself (see the module notes)."""
-    return [t for t in sol.t_events[k] if t > t0]
+    """The truth's roots of event k after the start itself (see the module notes): a function
+    zero at the start only to rounding (6e-15 after a rail release, on one machine) may change
+    sign within the truth's first step, and scipy reports that as a root a few ulps after
+    ``t0``; roots within ``START_WINDOW`` of the start are the start."""
+    return [t for t in sol.t_events[k] if t > t0 + START_WINDOW]
 
 
 # --- regular start ----------------------------------------------------------------------------
