@@ -64,7 +64,7 @@ def lane_powers(F, HPL):
     """``HPL[n, l] = HS[l]^n`` (``HS``: row ``F_HS``) for n = 0..order, by repeated
     multiplication (the operations of :func:`~gravturn.series.stepping.powers`, the lanes
     innermost)."""
-    n_lanes = F.shape[1]
+    n_lanes = LANES  # (a constant: the lane loops unroll into whole vectors)
     for l in range(n_lanes):
         HPL[0, l] = 1.0
     for n in range(1, HPL.shape[0]):
@@ -83,7 +83,7 @@ def quiet_event_by_lane(CT, WT, EW, e, F, P2):
     row of weights zero on every lane is skipped, as ``linear_event`` skips it."""
     GL, HPL = P2[0], P2[1]
     order = CT.shape[1] - 1
-    n_lanes = F.shape[1]
+    n_lanes = LANES  # (a constant: the lane loops unroll into whole vectors)
     for n in range(order + 1):
         for l in range(n_lanes):
             GL[n, l] = 0.0
@@ -112,9 +112,16 @@ def quiet_event_by_lane(CT, WT, EW, e, F, P2):
     for n in range(1, order + 1):
         for l in range(n_lanes):
             F[F_AUX, l] += abs(GL[n, l] * HPL[n, l])
-    for n in range(2, order + 1):
-        for l in range(n_lanes):
-            F[F_AUX + 2, l] += n * abs(GL[n, l] * HPL[n, l])
+    # moves_away is asked only where the bound does not prove the step free (as advance asks
+    # it): its sum is skipped when every lane is proven by the bound alone
+    bounded = True
+    for l in range(n_lanes):
+        if not abs(GL[0, l]) > F[F_AUX, l]:
+            bounded = False
+    if not bounded:
+        for n in range(2, order + 1):
+            for l in range(n_lanes):
+                F[F_AUX + 2, l] += n * abs(GL[n, l] * HPL[n, l])
     for l in range(n_lanes):
         edir = EW[e, E_DIR, l]
         g0, d1, dvar = GL[0, l], F[F_AUX + 1, l], F[F_AUX + 2, l]
@@ -160,7 +167,7 @@ def quiet_state_by_lane(CT, F, HPL):
     :func:`~gravturn.series.stepping.advance` (``polynomial_end``, ``error_of``; rows
     ``F_SC..``: the error scales), the lanes innermost."""
     order = CT.shape[1] - 1
-    n_lanes = F.shape[1]
+    n_lanes = LANES  # (a constant: the lane loops unroll into whole vectors)
     for i in range(4):
         for l in range(n_lanes):
             F[F_YN + i, l] = CT[i, 0, l]
@@ -193,7 +200,7 @@ def quiet_steps(method, Y, CT, WT, EW, N, F, P2):
     Compiled without reference counting, as ``advance`` (its views of the lanes' rows are
     free): it allocates nothing and returns nothing.
     """
-    n_lanes = F.shape[1]
+    n_lanes = LANES  # (a constant: the lane loops unroll into whole vectors)
     order = CT.shape[1] - 1
     for l in range(n_lanes):
         F[F_OK, l] = 1.0 if N[N_ST, l] == RUNNING else 0.0
