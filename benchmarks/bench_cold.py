@@ -11,11 +11,20 @@ directory, removed afterwards), runs as subprocesses, in this order:
 3. ``gravturn simulate --preset paper-regular --tol 1e-9``: a new tolerance (a new order: its
    coefficient kernel is new, the step loop is cached);
 4. ``python -c`` running ``gt.sweep`` over ``--n`` launch angles (70..89 deg) in the same
-   directory: the first sweep after a simulate (the sweep's batch loop is new);
-5. the same sweep again: warm;
-6. the same sweep in another fresh directory: the first sweep on a machine (nothing compiled);
-7. ``python -c 'import gravturn'``;
-8. ``gravturn simulate`` with ``GRAVTURN_NO_JIT=0`` (the compiled step loop) in a third fresh
+   directory: the first sweep after a simulate (the command's simulate interprets its loops:
+   the sweep compiles the step loop and flies its rows one at a time, while a background
+   process compiles the batch loop, gravturn.series.warmup); the script then waits for that
+   process's marker in the cache and prints how long after the sweep it came;
+5. the same sweep again: warm (the batch loop);
+6. the same sweep in another fresh directory: the first sweep on a machine (nothing compiled;
+   the background compilation waited for as in 4);
+7. the same in a fresh directory with ``GRAVTURN_BACKGROUND_COMPILE=0``: the first sweep
+   compiling the batch loop itself (the behaviour before the background compilation);
+8. in a fresh directory, one ``python -c`` process: ``gt.simulate`` (its compiled step loop),
+   then the first sweep, timed inside the process (what a Python session's first sweep
+   waits for after a first simulate);
+9. ``python -c 'import gravturn'``;
+10. ``gravturn simulate`` with ``GRAVTURN_NO_JIT=0`` (the compiled step loop) in a third fresh
    directory, then again: what a compiled first run costs, for comparison;
 
 and then heyoka's cold start: a subprocess that imports heyoka and builds
@@ -48,6 +57,10 @@ from _timing import load
 SWEEP = ("import numpy as np, gravturn as gt; "
          "r = gt.sweep(gt.preset('paper-regular'), "
          "{{'launch.gamma_deg': np.linspace(70, 89, {n})}}, progress=False); print(r.counts())")
+SIM_SWEEP = ("import time, numpy as np, gravturn as gt; c = gt.preset('paper-regular'); "
+             "gt.simulate(c); t = time.perf_counter(); "
+             "r = gt.sweep(c, {{'launch.gamma_deg': np.linspace(70, 89, {n})}}, progress=False); "
+             "print('SWEEP_S', time.perf_counter() - t)")
 HEYOKA = """
 import sys, time
 t = time.perf_counter()
@@ -93,6 +106,19 @@ def timed(cmd, cache, cwd=None, extra=None):
     return wall, cpu, p.stdout, p.stderr
 
 
+def wait_for_batch_loop(cache, limit=300.0):
+    """Seconds until the background compilation's marker appears in ``cache`` (None if it
+    does not within ``limit``)."""
+    from gravturn._cachepath import kernel_cache_path, loop_marker
+    marker = loop_marker(kernel_cache_path(cache), "batch")
+    t = time.perf_counter()
+    while time.perf_counter() - t < limit:
+        if os.path.exists(marker):
+            return time.perf_counter() - t
+        time.sleep(0.1)
+    return None
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--reps", type=int, default=3)
@@ -115,12 +141,17 @@ def cold_gravturn(args, here):
     sim = cli + ["simulate", "--preset", "paper-regular"]
     sweep = [sys.executable, "-c", SWEEP.format(n=args.n)]
     compiled = {"GRAVTURN_NO_JIT": "0"}
+    bg = {"GRAVTURN_BACKGROUND_COMPILE": "1"}
     steps = [("simulate, cold (empty cache)", sim, "a", None),
              ("simulate, warm", sim, "a", None),
              ("simulate --tol 1e-9, new tolerance", sim + ["--tol", "1e-9"], "a", None),
-             (f"sweep {args.n}, first after simulate", sweep, "a", None),
-             (f"sweep {args.n}, warm", sweep, "a", None),
-             (f"sweep {args.n}, cold (empty cache)", sweep, "b", None),
+             (f"sweep {args.n}, first after simulate", sweep, "a", bg),
+             (f"sweep {args.n}, warm", sweep, "a", bg),
+             (f"sweep {args.n}, cold (empty cache)", sweep, "b", bg),
+             (f"sweep {args.n}, cold, no background", sweep, "d",
+              {"GRAVTURN_BACKGROUND_COMPILE": "0"}),
+             (f"simulate then sweep {args.n}, one process, cold",
+              [sys.executable, "-c", SIM_SWEEP.format(n=args.n)], "e", bg),
              ("python -c 'import gravturn' (warm)", [sys.executable, "-c", "import gravturn"],
               "a", None),
              ("simulate, loop compiled (NO_JIT=0), cold", sim, "c", compiled),
@@ -128,17 +159,24 @@ def cold_gravturn(args, here):
     W = {name: [] for name, *_ in steps}
     C = {name: [] for name, *_ in steps}
     notes = {}
+    inner, behind = [], []
     for rep in range(args.reps):
-        dirs = {k: tempfile.mkdtemp(prefix="gravturn-cold-") for k in "abc"}
+        dirs = {k: tempfile.mkdtemp(prefix="gravturn-cold-") for k in "abcde"}
         try:
             for name, cmd, d, extra in steps:
-                wall, cpu, _, err = timed(cmd, dirs[d], cwd=here, extra=extra)
+                wall, cpu, out, err = timed(cmd, dirs[d], cwd=here, extra=extra)
                 W[name].append(wall)
                 C[name].append(cpu)
                 msgs = [ln.split("gravturn: ", 1)[-1] for ln in err.splitlines()
-                        if ": done in" in ln]
+                        if ": done in" in ln or "background" in ln]
                 if msgs and rep == 0:
                     notes[name] = msgs
+                if "SWEEP_S" in out:
+                    inner.append(float(out.split("SWEEP_S")[1].split()[0]))
+                if extra is bg:  # (the background compilation done before the next run)
+                    late = wait_for_batch_loop(dirs[d])
+                    if d == "a" and "first" in name:
+                        behind.append(late)
         finally:
             for d in dirs.values():
                 shutil.rmtree(d, ignore_errors=True)
@@ -158,10 +196,16 @@ def cold_gravturn(args, here):
           f"(target <= 4x)")
     print(f"simulate new tol / warm: {s_tol / s_warm:.2f}x wall, {c_tol / c_warm:.2f}x CPU "
           f"(target <= 1.5x)")
-    for i in (3, 5):
+    for i in (3, 5, 6):
         name = steps[i][0]
         print(f"{name}: {med[name]:.2f} s wall, {med[name] / med[steps[4][0]]:.2f}x the warm "
               f"sweep (target <= 3 s)")
+    print(f"the first sweep after gt.simulate in one process: {np.median(inner):.2f} s inside "
+          f"the process (range {min(inner):.2f}-{max(inner):.2f} s; target <= 3 s)")
+    done = [b for b in behind if b is not None]
+    print(f"the background compilation of the batch loop ended {np.median(done):.1f} s after "
+          f"the first sweep (median of {len(done)}; {len(behind) - len(done)} not within "
+          f"300 s)" if done else "the background compilation did not end within 300 s")
 
 
 def cold_heyoka(args, here):

@@ -1,7 +1,9 @@
-"""The sweep kernel :func:`propagate_batch`: many trajectories to their end states, each with
-its own vehicle or sharing one, ``LANES`` consecutive rows at a time through
+"""The sweep kernels: :func:`propagate_batch` flies many trajectories to their end states, each
+with its own vehicle or sharing one, ``LANES`` consecutive rows at a time through
 :func:`gravturn.series.lanes.propagate_lanes`, a row alone through
-:func:`gravturn.series.stepping.propagate`, bit for bit as one-at-a-time runs."""
+:func:`gravturn.series.stepping.propagate`, bit for bit as one-at-a-time runs;
+:func:`propagate_rows` flies every row alone (the same outputs, a loop that compiles in a
+fraction of the time)."""
 
 from __future__ import annotations
 
@@ -18,7 +20,8 @@ from .variables import time_of, to_physical, to_series
 
 __all__ = ["B_STATUS", "B_STEPS", "B_S", "B_X", "B_Z", "B_U", "B_W", "B_ERR", "B_T", "B_EVENT",
            "B_COLUMNS", "K_KERNEL", "K_LANE_KERNEL", "K_METHOD", "K_WIDTH", "K_POLAR", "K_SIZE",
-           "cos_sin_deg", "batch_row", "batch_spec", "start_row", "copy_row", "propagate_batch"]
+           "cos_sin_deg", "batch_row", "batch_spec", "start_row", "copy_row", "fly_row",
+           "propagate_batch", "propagate_rows"]
 
 
 
@@ -102,6 +105,21 @@ def copy_row(A, g, B, j):
         B[j, c] = A[g, c]
 
 
+@inline_kernel
+def fly_row(kernel, method, y0, prm, job, ev, scr, row):
+    """One row alone: :func:`~gravturn.series.stepping.propagate` from ``y0`` (the method's
+    variables) and the output ``row`` of its end (:func:`batch_row`; ``scr``: a scratch
+    array of shape (2, 4))."""
+    ys, ye = scr[0], scr[1]
+    st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = propagate(kernel, method, y0, prm, job, ev)
+    ys[0] = q0
+    ys[1] = q1
+    ys[2] = q2
+    ys[3] = q3
+    event = int(EVR[EVR.shape[0] - 1, 0]) if EVR.shape[0] > 0 else -1
+    batch_row(method, prm, (st, n, s_end, summed_error(BLOCK, n), event), ys, ye, row)
+
+
 @kernel
 def propagate_batch(spec, X0, PRM, GROUP, JOB, EV, OUT):
     """:func:`~gravturn.series.stepping.propagate` for many initial states, to the end state
@@ -125,8 +143,8 @@ def propagate_batch(spec, X0, PRM, GROUP, JOB, EV, OUT):
     kernel, method = spec[K_KERNEL], spec[K_METHOD]
     polar = spec[K_POLAR] != 0
     width = min(spec[K_WIDTH], LANES)
-    ys = np.empty(4)
-    ye = np.empty(4)
+    SC = np.empty((2, 4))
+    ys, ye = SC[0], SC[1]
     phys = np.empty(4)
     YS = np.empty((LANES, 4))
     PL = np.empty((LANES, PRM.shape[1]))
@@ -153,14 +171,36 @@ def propagate_batch(spec, X0, PRM, GROUP, JOB, EV, OUT):
                     ys[c4] = R[j, R_Q0 + c4]
                 end = (int(R[j, R_STATUS]), int(R[j, R_STEPS]), R[j, R_S], R[j, R_ERR],
                        int(R[j, R_EVENT]))
+                batch_row(method, PL[j], end, ys, ye, OUT[i + j])
             else:
-                st, n, BLOCK, s_end, q0, q1, q2, q3, EVR = propagate(kernel, method, YS[j], PL[j],
-                                                                     JL[j], EL[j])
-                ys[0] = q0
-                ys[1] = q1
-                ys[2] = q2
-                ys[3] = q3
-                event = int(EVR[EVR.shape[0] - 1, 0]) if EVR.shape[0] > 0 else -1
-                end = (st, n, s_end, summed_error(BLOCK, n), event)
-            batch_row(method, PL[j], end, ys, ye, OUT[i + j])
+                fly_row(kernel, method, YS[j], PL[j], JL[j], EL[j], SC, OUT[i + j])
         i += m
+
+
+@kernel
+def propagate_rows(spec, X0, PRM, GROUP, JOB, EV, OUT):
+    """:func:`propagate_batch` with every row alone, through
+    :func:`~gravturn.series.stepping.propagate` (the step loop of :func:`gravturn.simulate`;
+    ``spec[K_WIDTH]`` is not read): the same ``OUT``, bit for bit.  It has no lane loop, so it
+    compiles in a fraction of the batch loop's time (measured: 1.6-2.8 s against 11-18 s, the
+    step loop compiled or not): the loop a sweep flies until the batch loop is in this
+    machine's cache (:func:`gravturn.series.warmup.sweep_lanes`).  Each row flies copies of
+    its group's parameters, job and events (the standard atmosphere switches layers in
+    them)."""
+    kernel, method = spec[K_KERNEL], spec[K_METHOD]
+    polar = spec[K_POLAR] != 0
+    SC = np.empty((2, 4))
+    phys = np.empty(4)
+    y0 = np.empty(4)
+    PL = np.empty((1, PRM.shape[1]))
+    JL = np.empty((1, JOB.shape[1]))
+    EL = np.empty((1, EV.shape[1], EV.shape[2]))
+    for i in range(X0.shape[0]):
+        g = GROUP[i]
+        copy_row(PRM, g, PL, 0)
+        copy_row(JOB, g, JL, 0)
+        for e in range(EV.shape[1]):
+            for c in range(EV.shape[2]):
+                EL[0, e, c] = EV[g, e, c]
+        start_row(polar, X0[i], PL[0], method, phys, y0)
+        fly_row(kernel, method, y0, PL[0], JL[0], EL[0], SC, OUT[i])

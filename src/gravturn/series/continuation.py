@@ -20,7 +20,8 @@ segments are made from the stored coefficients when asked for (:mod:`gravturn.se
   step loop (:func:`set_layer`);
 - :mod:`gravturn.series.lanes`: ``LANES`` trajectories in lock step
   (:func:`propagate_lanes`);
-- :mod:`gravturn.series.batch`: the sweep kernel :func:`propagate_batch`.
+- :mod:`gravturn.series.batch`: the sweep kernels :func:`propagate_batch` and
+  :func:`propagate_rows`.
 
 ``import gravturn.series.continuation as cont`` reaches every public name of the seven.
 """

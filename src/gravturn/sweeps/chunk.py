@@ -266,14 +266,16 @@ class _ChunkRun:
         batch.add(code, inputs, x0, rows[ok], np.zeros(k, dtype=np.int64))
 
     def run_batch(self, batch: _Batch) -> None:
-        """Fly the batch in the compiled batch loop and write its ends; a row that ends
-        otherwise than at burn-out, ground impact or speed zero goes through simulate."""
+        """Fly the batch in the compiled batch loop (or, until it is in this machine's cache,
+        one row at a time: :func:`gravturn.series.warmup.sweep_lanes`) and write its ends; a
+        row that ends otherwise than at burn-out, ground impact or speed zero goes through
+        simulate."""
         from ..series import continuation as cont
         from ..series import warmup
         order = cont.order_for_tol(self.tol)
         kernel = cont.kernel_address(batch.code, order)
         lane_kernel = cont.lane_kernel_address(batch.code, order)
-        warmup.batch_loop(order)
+        lanes = warmup.sweep_lanes(order)
         if any(e.shape[1:] != batch.evt[0].shape[1:] for e in batch.evt):  # pragma: no cover
             raise RuntimeError("sweep: event tables of different sizes")  # one per method
         rows_b = np.concatenate(batch.rows)
@@ -285,7 +287,9 @@ class _ChunkRun:
         # bits): then every row runs alone, the one-trajectory loop of simulate
         spec = cont.batch_spec(kernel, lane_kernel, batch.code, True,
                                1 if _jit.SVML else cont.LANES)
-        cont.propagate_batch(spec, np.concatenate(batch.x0), PRM_a, gidx, JOB_a, EVT_a, B)
+        # (until the batch loop is in this machine's cache, every row alone: the same bits)
+        loop = cont.propagate_batch if lanes else cont.propagate_rows
+        loop(spec, np.concatenate(batch.x0), PRM_a, gidx, JOB_a, EVT_a, B)
         # burn-out, ground impact or speed zero (rows 0 and 1 of the event table): what
         # simulate's lean path gives, with the same conversions; any other end goes through
         # simulate itself
