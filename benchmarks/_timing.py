@@ -2,9 +2,16 @@
 
 from __future__ import annotations
 
+import os
 import time
 
 import numpy as np
+
+# The scripts time the sweeps' batch loop: a first sweep compiles it in this process (what
+# GRAVTURN_BACKGROUND_COMPILE=0 does), before any timing, instead of flying its rows one at a
+# time while a background process compiles it (gravturn.series.warmup).  bench_cold.py sets
+# it for each of its runs.
+os.environ.setdefault("GRAVTURN_BACKGROUND_COMPILE", "0")
 
 
 def interleaved(contenders, rounds):
