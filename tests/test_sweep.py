@@ -302,23 +302,29 @@ def test_sweep_carries_the_warnings_of_simulate():
 
 def test_sweep_with_svml_runs_one_trajectory_per_group_and_still_equals_simulate(monkeypatch):
     """Where numba uses Intel's SVML (exp and log not the C library's to the bit), the sweep
-    runs every row alone (lane width 1), so that none runs in the lane loop: the results stay
-    equal to simulate (and, here without SVML, to the lane loop's)."""
+    runs every row alone (lane width 1 in the batch loop, or the one-row loop where the batch
+    loop is not in the cache), so that none runs in the lane loop: the results stay equal to
+    simulate (and, here without SVML, to the lane loop's)."""
     from gravturn import _jit
     from gravturn.series import continuation as cont
     values = {"launch.gamma_deg": np.linspace(60, 89, 11), "vehicle.alpha_deg": [0.0, 1.5]}
     lanes = gt.sweep(PAPER, values, tol=1e-10, workers=1, progress=False)
     seen = []
-    real = cont.propagate_batch
+    real, real_rows = cont.propagate_batch, cont.propagate_rows
 
     def spy(spec, X0, PRM, GROUP, JOB, EV, OUT):
         seen.append(int(spec[cont.K_WIDTH]))
         return real(spec, X0, PRM, GROUP, JOB, EV, OUT)
 
+    def spy_rows(*args):
+        seen.append("rows")
+        return real_rows(*args)
+
     monkeypatch.setattr(_jit, "SVML", True)
     monkeypatch.setattr(cont, "propagate_batch", spy)
+    monkeypatch.setattr(cont, "propagate_rows", spy_rows)
     one = gt.sweep(PAPER, values, tol=1e-10, workers=1, progress=False)
-    assert seen and all(w == 1 for w in seen)
+    assert seen and all(w in (1, "rows") for w in seen)
     for name in ("status", "t", "x", "z", "u", "w", "mass", "n_steps", "error_estimate"):
         np.testing.assert_array_equal(getattr(one, name), getattr(lanes, name), err_msg=name)
     for i in range(len(one)):

@@ -1,12 +1,14 @@
 """Which loop a sweep flies (gravturn.series.warmup.sweep_lanes): the 8-lane batch loop once it
 is in the machine's cache; before, every row alone (gravturn.series.batch.propagate_rows)
-while a background process compiles the batch loop.  The two loops give the same numbers to
-the bit (against each other, and against simulate), and the background entry point does
+while a background process compiles the batch loop (gravturn.series.background).  The two
+loops give the same numbers to the bit (against each other, and against simulate); the
+compiler is started once, of this gravturn, into this cache, leaves nothing to reap, and does
 nothing where there is nothing to do."""
 
 import os
 import subprocess
 import sys
+import time
 
 import numpy as np
 import pytest
@@ -15,7 +17,7 @@ import gravturn as gt
 from gravturn import _jit
 from gravturn import sweeps as sw
 from gravturn.series import continuation as cont
-from gravturn.series import warmup
+from gravturn.series import background, warmup
 
 pytestmark = pytest.mark.skipif(not _jit.JIT_ENABLED, reason="the compiled loops need numba")
 
@@ -104,76 +106,155 @@ def test_the_rows_loop_is_the_batch_kernel_with_every_row_alone():
         assert np.array_equal(OUT, outs[0], equal_nan=True)
 
 
+def _fresh_start(monkeypatch):
+    """The policy as on a machine without the batch loop in its cache, background allowed,
+    no compiler running, nothing started yet in this process; returns the recorded calls of
+    a fake ``subprocess.run``."""
+    started = []
+    monkeypatch.setenv("GRAVTURN_BACKGROUND_COMPILE", "1")
+    monkeypatch.setattr(warmup, "_batch_cached", lambda: False)
+    monkeypatch.setattr(background, "compiling", lambda: False)
+    monkeypatch.setattr(background, "_STARTED", [])
+    monkeypatch.setattr(background.subprocess, "run",
+                        lambda cmd, **kw: started.append((cmd, kw)))
+    if not background.allowed():
+        pytest.skip("no lasting kernel cache here")
+    return started
+
+
+def _spy_loops(monkeypatch):
+    calls = []
+    for name in ("rows", "batch"):
+        real = getattr(cont, f"propagate_{name}")
+        monkeypatch.setattr(cont, f"propagate_{name}",
+                            lambda *a, _r=real, _n=name: calls.append(_n) or _r(*a))
+    return calls
+
+
 def test_a_first_sweep_flies_rows_and_compiles_the_batch_loop_in_the_background(
         monkeypatch, capsys):
     """With the batch loop not in the cache, the sweep flies one row at a time and starts one
-    background process (``python -m gravturn.series.warmup batch ORDER``), once a process,
-    and says so on stderr; its numbers are simulate's."""
-    started = []
-
-    class Fake:
-        def __init__(self, cmd, **kw):
-            started.append((cmd, kw))
-
-        def poll(self):
-            return 0
-
-    monkeypatch.setenv("GRAVTURN_BACKGROUND_COMPILE", "1")
-    monkeypatch.setattr(warmup, "_batch_cached", lambda: False)
-    monkeypatch.setattr(warmup.subprocess, "Popen", Fake)
-    monkeypatch.setattr(warmup, "_SPAWNED", [])
-    if not warmup.background_allowed():
-        pytest.skip("no lasting kernel cache here")
-    flown = []
-    real = cont.propagate_rows
-    monkeypatch.setattr(cont, "propagate_rows", lambda *a: flown.append(1) or real(*a))
+    background compiler (through /bin/sh, of this gravturn, into this cache), once a process,
+    and says so once on stderr; its numbers are simulate's; once the batch loop is in the
+    cache the next sweep takes it."""
+    started = _fresh_start(monkeypatch)
+    calls = _spy_loops(monkeypatch)
     angles = {"launch.gamma_deg": [60.0, 75.0, 88.0]}
-    res = gt.sweep(PAPER, angles, tol=1e-9, workers=1, progress=False)
-    again = gt.sweep(PAPER, angles, tol=1e-9, workers=1, progress=False)
-    assert flown and len(started) == 1
+    res = gt.sweep(PAPER, angles, tol=1e-9, workers=2, progress=False)
+    again = gt.sweep(PAPER, angles, tol=1e-9, workers=2, progress=False)
+    assert calls and set(calls) == {"rows"} and len(started) == 1
     cmd, kw = started[0]
     order = cont.order_for_tol(1e-9)
-    assert cmd == [sys.executable, "-m", "gravturn.series.warmup", "batch", str(order)]
+    assert cmd == ["/bin/sh", "-c", '"$@" &', "sh", sys.executable, "-c", background.STUB,
+                   "batch", str(order), _jit.CACHE_DIR]
+    root = os.path.dirname(os.path.dirname(os.path.abspath(gt.__file__)))
+    assert kw["env"]["PYTHONPATH"].split(os.pathsep)[0] == root
     assert kw["start_new_session"] and kw["env"]["GRAVTURN_QUIET"] == "1"
-    assert "compiling the batch loop of sweeps in the background" in capsys.readouterr().err
+    assert capsys.readouterr().err.count("compiling the batch loop of sweeps in the "
+                                         "background") == 1
     for i, g in enumerate(angles["launch.gamma_deg"]):
         tr = gt.simulate(sw.point_case(PAPER, res.names, [g]), "III", tol=1e-9)
         assert res.x[i] == tr.end.x == again.x[i] and res.u[i] == tr.end.u
+    warmup.batch_loop(order)  # (what the compiler leaves: the batch loop in the cache)
+    monkeypatch.setattr(warmup, "_batch_cached", lambda: True)
+    later = gt.sweep(PAPER, angles, tol=1e-9, workers=1, progress=False)
+    assert calls[-1] == "batch" and np.array_equal(later.x, res.x)
+
+
+def test_no_compiler_where_nothing_would_keep_the_batch_loop_or_one_is_running(
+        monkeypatch, capsys):
+    """A private temporary cache (the machine's unwritable) or SVML: the rows one at a time
+    and no compiler; another process compiling: no second one, and a line saying so."""
+    started = _fresh_start(monkeypatch)
+    order = cont.order_for_tol(1e-9)
+    monkeypatch.setattr(background, "lasting_cache", lambda: False)
+    assert warmup.sweep_lanes(order) is False and not started
+    monkeypatch.undo()
+    started = _fresh_start(monkeypatch)
+    monkeypatch.setattr(_jit, "SVML", True)
+    assert warmup.sweep_lanes(order) is False and not started
+    monkeypatch.setattr(_jit, "SVML", False)
+    monkeypatch.setattr(background, "compiling", lambda: True)
+    gt.sweep(PAPER, {"launch.gamma_deg": [70.0, 80.0]}, tol=1e-9, workers=1, progress=False)
+    assert not started
+    err = capsys.readouterr().err
+    assert err.count("is being compiled in the background") == 1
 
 
 def test_background_compilation_can_be_turned_off(monkeypatch):
-    monkeypatch.setenv("GRAVTURN_BACKGROUND_COMPILE", "0")
-    assert not warmup.background_allowed()
+    for off in ("0", "false", "No", "off"):
+        monkeypatch.setenv("GRAVTURN_BACKGROUND_COMPILE", off)
+        assert not background.allowed()
     monkeypatch.setattr(warmup, "_batch_cached", lambda: False)
-    assert warmup.sweep_lanes(cont.order_for_tol(1e-9)) is True  # compiled here, as before
+    if background.lasting_cache():
+        assert warmup.sweep_lanes(cont.order_for_tol(1e-9)) is True  # compiled here, now
 
 
 def _entry(cache_base, *args):
     env = dict(os.environ, GRAVTURN_CACHE_DIR=str(cache_base))
     env.pop("NUMBA_CACHE_DIR", None)
-    return subprocess.run([sys.executable, "-m", "gravturn.series.warmup", *args], env=env,
+    return subprocess.run([sys.executable, "-c", background.STUB, *args], env=env,
                           capture_output=True, text=True, timeout=600)
 
 
-def test_the_background_entry_point_leaves_a_held_lock_and_bad_arguments_alone(tmp_path):
+def test_the_compiler_leaves_a_held_lock_another_cache_and_bad_arguments_alone(tmp_path):
     import fcntl
     from gravturn._cachepath import kernel_cache_path, loop_marker
     cache = kernel_cache_path(str(tmp_path))
     os.makedirs(cache)
-    with open(os.path.join(cache, "batch-loop.lock"), "a") as lock:
+    with open(os.path.join(cache, background.LOCK_NAME), "a") as lock:
         fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)  # another compiler holds it
-        p = _entry(tmp_path, "batch", "12")
-    assert p.returncode == 0 and not os.path.exists(loop_marker(cache, "batch"))
+        p = _entry(tmp_path, "batch", "12", cache)
+    assert p.returncode == 0 and "another process compiles" in p.stderr
+    assert not os.path.exists(loop_marker(cache, "batch"))
     assert not any(n.endswith(".nbi") for _, _, fs in os.walk(cache) for n in fs)
-    bad = _entry(tmp_path, "batch", "twelve")
+    other = _entry(tmp_path, "batch", "12", str(tmp_path / "elsewhere"))
+    assert other.returncode == 3 and "not compiling: this process's kernel cache is" in \
+        other.stderr
+    bad = _entry(tmp_path, "batch", "twelve", cache)
     assert bad.returncode == 2 and bad.stderr.strip() == \
-        "usage: python -m gravturn.series.warmup batch ORDER"
+        'usage: python -c "$STUB" batch ORDER CACHE (gravturn.series.background)'
+
+
+def test_a_real_start_leaves_no_child_and_the_compiler_finds_the_loop_cached(monkeypatch):
+    """The real start, in a fresh Python with ResourceWarnings as errors: the sweep flies its
+    rows and starts the compiler through /bin/sh (no child of the sweep's process is left to
+    reap or warn about at exit); the compiler, of the same gravturn and cache, finds the
+    batch loop there (compiled here first) and logs that it has nothing to do."""
+    monkeypatch.setenv("GRAVTURN_BACKGROUND_COMPILE", "1")
+    if not background.allowed():
+        pytest.skip("no lasting kernel cache here")
+    order = cont.order_for_tol(1e-9)
+    warmup.batch_loop(order)
+    log = os.path.join(_jit.CACHE_DIR, background.LOG_NAME)
+    before = open(log).read() if os.path.exists(log) else ""
+    script = ("import gravturn as gt; from gravturn.series import warmup; "
+              "warmup._batch_cached = lambda: False; "
+              "r = gt.sweep(gt.preset('paper-regular'), {'launch.gamma_deg': [70.0, 80.0]}, "
+              "tol=1e-9, progress=False); print(r.counts())")
+    env = dict(os.environ, GRAVTURN_CACHE_DIR=os.path.dirname(_jit.CACHE_DIR),
+               GRAVTURN_BACKGROUND_COMPILE="1")
+    env.pop("NUMBA_CACHE_DIR", None)
+    p = subprocess.run([sys.executable, "-X", "dev", "-W", "error::ResourceWarning", "-c",
+                        script], env=env, capture_output=True, text=True, timeout=600)
+    assert p.returncode == 0, p.stderr
+    assert "burnout" in p.stdout and "Warning" not in p.stderr, p.stderr
+    assert p.stderr.count("compiling the batch loop of sweeps in the background") == 1
+    for _ in range(600):  # the compiler's line, within a minute
+        now = open(log).read() if os.path.exists(log) else ""
+        if "the batch loop is in the cache" in now[len(before):]:
+            break
+        time.sleep(0.1)
+    else:
+        pytest.fail(f"the compiler logged nothing new: {now[len(before):]!r}")
 
 
 @pytest.mark.slow
-def test_the_background_entry_point_compiles_the_batch_loop_into_the_cache(tmp_path):
+def test_the_compiler_compiles_the_batch_loop_into_the_cache(tmp_path):
     from gravturn._cachepath import kernel_cache_path, loop_marker
-    p = _entry(tmp_path, "batch", "15")
+    cache = kernel_cache_path(str(tmp_path))
+    p = _entry(tmp_path, "batch", "15", cache)
     assert p.returncode == 0, p.stderr
-    assert os.path.exists(loop_marker(kernel_cache_path(str(tmp_path)), "batch"))
-    assert _entry(tmp_path, "batch", "15").returncode == 0  # there: nothing to do
+    assert os.path.exists(loop_marker(cache, "batch")) and "compiled the batch loop" in p.stderr
+    again = _entry(tmp_path, "batch", "15", cache)
+    assert again.returncode == 0 and "is in the cache" in again.stderr

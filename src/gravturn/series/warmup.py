@@ -5,26 +5,22 @@ from the disk cache in a fraction of a second, and nothing is said).
 Sweeps (:func:`sweep_lanes`): the 8-lane batch loop has twice the throughput of the step loop
 but takes 11-18 s to compile, which a first sweep of thousands of points would never win back
 (7 us a point: 2 million points).  Until it is in this machine's cache, a sweep flies its
-rows one at a time (:func:`~.batch.propagate_rows`, the same numbers bit for bit, 1.6-2.8 s
-to compile) while a background process compiles the batch loop into the cache
-(``python -m gravturn.series.warmup batch ORDER``, at low priority, one at a time per cache
-under a file lock); the next sweep, in this process or another, takes it.
-``GRAVTURN_BACKGROUND_COMPILE=0``: no background process, the first sweep compiles the batch
-loop itself, as before.
+rows one at a time (:func:`~.batch.propagate_rows`, the same numbers bit for bit, 2-4 s to
+compile) while a background process compiles the batch loop into the cache
+(:mod:`.background`); the next sweep, in this process or another, takes it.
 """
 
 from __future__ import annotations
 
 import os
-import subprocess
-import sys
 import threading
 
 import numpy as np
 
 from .. import _jit
 from .._announce import announce
-from .._cachepath import kernel_cache_path, loop_marker
+from .._cachepath import loop_marker
+from . import background
 from ..layout import I_A, I_C, I_CAE, I_ELL, I_KA, I_M0, I_T, I_TANGENTS, N_PARAMS
 from .batch import B_COLUMNS, batch_spec, propagate_batch, propagate_rows
 from .event_location import linearize_events
@@ -34,7 +30,7 @@ from .stepping import propagate, propagate_state
 from .tangents import lean_tangents, tangent_sweep
 
 __all__ = ["step_loop", "state_loop", "tangent_loop", "lean_loop", "batch_loop", "rows_loop",
-           "sweep_lanes", "background_allowed", "main"]
+           "sweep_lanes"]
 
 _LOCK = threading.Lock()
 _DONE: set[str] = set()
@@ -145,7 +141,7 @@ def batch_loop(order: int) -> None:
 def rows_loop(order: int) -> None:
     """Make sure the sweep's one-row-at-a-time loop (:func:`~.batch.propagate_rows`) is
     compiled (or loaded) in this process."""
-    _once("rows", "compiling the step loop of sweeps (once per machine)",
+    _once("rows", "compiling the one-row loop of sweeps (once per machine)",
           lambda: _two_rows(propagate_rows, order))
 
 
@@ -155,84 +151,26 @@ def _batch_cached() -> bool:
                                 os.path.exists(loop_marker(_jit.CACHE_DIR, "batch")))
 
 
-def background_allowed() -> bool:
-    """Whether a background process may compile the batch loop: not with
-    ``GRAVTURN_BACKGROUND_COMPILE=0``, nor without a lasting cache (a private temporary one
-    is this process's alone), nor where file locks are missing."""
-    if os.environ.get("GRAVTURN_BACKGROUND_COMPILE", "").strip().lower() in ("0", "false", "no"):
-        return False
-    try:
-        import fcntl  # noqa: F401
-    except ImportError:  # pragma: no cover - not POSIX
-        return False
-    return _jit.CACHE_DIR is not None and _jit.CACHE_DIR == kernel_cache_path()
-
-
-_SPAWNED: list = []
-
-
-def _spawn(order: int) -> None:
-    """Start the background compilation of the batch loop, once per process, and say so."""
-    with _LOCK:
-        if _SPAWNED:
-            return
-        try:
-            proc = subprocess.Popen(
-                [sys.executable, "-m", "gravturn.series.warmup", "batch", str(order)],
-                stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL,
-                stderr=subprocess.DEVNULL, start_new_session=True,
-                env={**os.environ, "GRAVTURN_QUIET": "1"})
-        except OSError:
-            proc = None  # no process: sweeps keep the step loop, the next one tries again
-        if proc is None:
-            return
-        _SPAWNED.append(proc)
-    if os.environ.get("GRAVTURN_QUIET", "").strip() in ("", "0"):
-        print("gravturn: compiling the batch loop of sweeps in the background (once per "
-              "machine); until it is ready, sweeps fly one trajectory at a time",
-              file=sys.stderr, flush=True)
-
-
 def sweep_lanes(order: int) -> bool:
-    """Whether a sweep flies its rows with the batch loop (True: loaded in this process) or
-    with :func:`~.batch.propagate_rows` (False: loaded, and the batch loop compiling in a
-    background process, module docstring).  True where the batch loop is loaded or cached,
-    where no background process may compile it (:func:`background_allowed`: then it is
-    compiled here, now) and interpreted (``GRAVTURN_NO_JIT``)."""
-    if _SPAWNED:
-        _SPAWNED[0].poll()  # (reaps the finished process)
-    if not _jit.JIT_ENABLED or _batch_cached() or not background_allowed():
+    """Whether a sweep flies its rows with the batch loop (True: it is loaded in this
+    process) or one at a time with :func:`~.batch.propagate_rows` (False: that is loaded).
+
+    The batch loop where it is loaded or in this machine's cache, and where it runs
+    interpreted (``GRAVTURN_NO_JIT``).  Else the rows one at a time: where the lanes would fly
+    every row alone anyway (numba with SVML, :data:`gravturn._jit.SVML`) or no lasting cache
+    would keep a compiled batch loop (every process would compile it again); and otherwise
+    while a background process compiles the batch loop (:mod:`.background`), or, where none
+    may (:func:`.background.allowed`: ``GRAVTURN_BACKGROUND_COMPILE=0``), the batch loop
+    compiled here, now.
+    """
+    if not _jit.JIT_ENABLED or _batch_cached():
         batch_loop(order)
         return True
+    kept = background.lasting_cache() and not _jit.SVML  # (a compiled batch loop would last)
+    if kept and not background.allowed():
+        batch_loop(order)
+        return True
+    if kept:
+        background.start(order)  # (first: it compiles on another core meanwhile)
     rows_loop(order)
-    _spawn(order)
     return False
-
-
-def main(argv: list[str] | None = None) -> int:
-    """``python -m gravturn.series.warmup batch ORDER``: compile the batch loop into this
-    machine's cache, at low priority; nothing to do (exit 0 at once) when it is there or
-    another process holds the cache's lock on it."""
-    import fcntl
-    args = sys.argv[1:] if argv is None else argv
-    if len(args) != 2 or args[0] != "batch" or not args[1].isdigit():
-        print("usage: python -m gravturn.series.warmup batch ORDER", file=sys.stderr)
-        return 2
-    if _jit.CACHE_DIR is None or _batch_cached():
-        return 0
-    try:
-        os.nice(10)
-    except OSError:  # pragma: no cover
-        pass
-    with open(os.path.join(_jit.CACHE_DIR, "batch-loop.lock"), "a") as lock:
-        try:
-            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
-        except OSError:
-            return 0  # another process compiles it
-        if not os.path.exists(loop_marker(_jit.CACHE_DIR, "batch")):
-            batch_loop(int(args[1]))
-    return 0
-
-
-if __name__ == "__main__":  # pragma: no cover - run as a process (tests/test_sweep_loops.py)
-    sys.exit(main())
