@@ -258,3 +258,45 @@ def test_the_compiler_compiles_the_batch_loop_into_the_cache(tmp_path):
     assert os.path.exists(loop_marker(cache, "batch")) and "compiled the batch loop" in p.stderr
     again = _entry(tmp_path, "batch", "15", cache)
     assert again.returncode == 0 and "is in the cache" in again.stderr
+
+
+def _variant(environment=None, **vehicle):
+    d = gt.case_to_dict(PAPER)
+    if environment:
+        d["environment"] = environment
+    d["vehicle"].update(vehicle)
+    return gt.case_from_dict(d)
+
+
+@pytest.mark.parametrize("environment", [{"earth": "round"}, {"atmosphere": "us76"},
+                                         {"earth": "round", "atmosphere": "us76"}])
+def test_a_round_earth_or_the_standard_atmosphere_flies_its_rows_and_equals_simulate(
+        monkeypatch, environment):
+    """One-stage cases the lanes do not fly (their kernels: a round earth, the layers of the
+    standard atmosphere, switched in each row's copies) go through the rows loop with their
+    own kernel, not point by point through simulate: every number, status and message is
+    simulate's, ground impacts and burn-outs, over launch angles and over a vehicle key (a
+    group per value); an exit area (its thrust warnings depend on the end) stays point by
+    point."""
+    calls = _spy_loops(monkeypatch)
+    case = _variant(environment)
+    res = gt.sweep(case, {"launch.gamma_deg": np.linspace(20.0, 89.5, 12),
+                          "vehicle.cd": [0.15, 0.4]}, tol=1e-11, workers=2, chunk_size=9,
+                   progress=False)
+    assert calls and set(calls) == {"rows"}
+    assert set(res.counts()) == {"burnout", "ground_impact"}
+    for i in range(len(res)):
+        tr = gt.simulate(sw.point_case(case, res.names, res.inputs[i]), "III", tol=1e-11)
+        e = tr.end
+        assert res.status[i] == tr.status.code and res.n_steps[i] == tr.n_steps
+        assert (res.t[i], res.x[i], res.z[i], res.u[i], res.w[i], res.mass[i],
+                res.error_estimate[i]) == (e.t, e.x, e.z, e.u, e.w, e.mass, tr.error_estimate)
+        assert res.messages.get(i, "") == ("" if tr.status is gt.Status.BURNOUT
+                                           else tr.message)
+    if case.environment.round:
+        assert res.orbit and np.isfinite(res.orbit["energy"]).all()
+    calls.clear()
+    nozzle = _variant(environment, exit_area=0.5)
+    gt.sweep(nozzle, {"launch.gamma_deg": [60.0, 85.0]}, tol=1e-11, workers=1,
+             progress=False)
+    assert calls == []

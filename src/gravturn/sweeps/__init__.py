@@ -21,19 +21,22 @@ compiled kernels release the GIL), on a Dask cluster (``client=``), or one after
 
 Inside a chunk, points that share everything but the launch velocity share one validated case
 and one packed parameter vector, and all points that fly the common case -- one stage, a
-regular start, a series method -- go through one compiled batch loop
-(:func:`gravturn.series.continuation.propagate_batch`) that calls the very kernel
+regular start, a series method -- go through one compiled loop that calls the very kernel
 :func:`gravturn.simulate` calls, with the same inputs: a sweep equals the one-at-a-time runs
-bit for bit (tested).  Any other point (stages, a start from rest, a rail or kick, the
-``numeric`` method, or a flight that does not reach burn-out) is run by :func:`gravturn.simulate`
-itself.
+bit for bit (tested).  On a flat earth in the exponential atmosphere that loop flies eight
+points side by side (:func:`gravturn.series.continuation.propagate_batch`; until it is in the
+machine's cache, one at a time: :func:`gravturn.series.warmup.sweep_lanes`); on a round earth
+or in the standard atmosphere, one at a time with the case's own kernel
+(:func:`gravturn.series.continuation.propagate_rows`).  Any other point (stages, a start from
+rest, a rail or kick, an engine with an exit area, the ``numeric`` method, or a flight that
+does not reach burn-out) is run by :func:`gravturn.simulate` itself.
 
-Speed: a sweep over launch keys (``launch.gamma_deg``, ``launch.speed``, ...) shares one case
-and runs at a few microseconds per trajectory; a sweep or Monte Carlo over any other key
-(``vehicle.*``, ``environment.*``, ``stage.N.*``) builds, validates and packs a case for every
-point and costs 30 to 60 times more per point (about 150 us against 2.5 us on the project's
-2-core machine).  Issue 14's engine, with every key a runtime parameter of the compiled kernels,
-is to remove the difference.
+Speed (docs/benchmarks.md): a sweep over launch keys (``launch.gamma_deg``, ``launch.speed``,
+...) shares one case and runs at a few microseconds per trajectory; so does a sweep or Monte
+Carlo over the numbers of ``[vehicle]`` and ``[environment]`` on a flat earth in the
+exponential atmosphere (:mod:`.family`: checked and packed on arrays).  Over other keys, or
+those keys on a round earth or in the standard atmosphere, every point builds, validates and
+packs a case of its own: about 300 us a point on this project's machine.
 
 With ``resume_dir`` every finished chunk is written to that directory with a manifest of the
 sweep; running the same sweep again loads the chunks already there and runs only the missing

@@ -58,8 +58,10 @@ class RunPath(NamedTuple):
 
     #: :func:`gravturn.simulate`, the run of a point off the batch loop.
     simulate: Callable
-    #: ``(case, method, tol, max_steps) -> (code, prm, job, evt)``: the method code, packed
-    #: parameters, job vector and linearised event table simulate gives its kernel.
+    #: ``(case, method, tol, max_steps) -> (code, prm, job, evt, kernel, plain)``: the method
+    #: code, packed parameters, job vector and linearised event table simulate gives its
+    #: kernel, that kernel's address, and whether its flight adds nothing to the end state
+    #: (no exit area, whose thrust warnings depend on the end; no warnings of the run).
     prepare: Callable
     #: ``(t, x, u, w) -> str``: simulate's message of a ground impact.
     impact_message: Callable
@@ -77,7 +79,8 @@ def simulate_run_path() -> RunPath:
 
     def kernel_inputs(case: Case, method: str, tol: float, max_steps: int):
         run = prepare(case, method, tol, max_steps)
-        return run.code, run.prm, run.job, run.events
+        return (run.code, run.prm, run.job, run.events, run.kernel,
+                not run.exit_area and not run.warnings)
 
     def speed_zero_message(end: State, n_steps: int) -> str:
         return stop_message(Status.SPEED_ZERO, end, n_steps, "", [])
@@ -91,6 +94,10 @@ class _Batch:
     block of groups: one for the points that share a vehicle, one per point of a family)."""
 
     code: int = 0
+    #: The coefficient kernel of every group (0: none yet), and whether the lanes may fly
+    #: them (a flat earth and the exponential atmosphere: the lane kernels' formulation).
+    kernel: int = 0
+    lanes: bool = True
     n_groups: int = 0
     x0: list[np.ndarray] = field(default_factory=list)
     rows: list[np.ndarray] = field(default_factory=list)
@@ -101,17 +108,29 @@ class _Batch:
     t1: list[np.ndarray] = field(default_factory=list)
     m1: list[np.ndarray] = field(default_factory=list)
 
+    def takes(self, code: int, kernel: int) -> bool:
+        """Whether groups of method ``code`` flown by ``kernel`` may join (one kernel a
+        batch)."""
+        return self.kernel == 0 or (self.kernel == kernel and self.code == code)
+
     def add(self, code: int, inputs: FamilyInputs, x0: np.ndarray, rows: np.ndarray,
-            gid: np.ndarray) -> None:
+            gid: np.ndarray, kernel: int, lanes: bool) -> None:
         """Add the groups ``inputs`` (one row each) and the points ``rows`` flying them (start
-        states ``x0``, groups ``gid`` counted within ``inputs``)."""
-        self.code = code
+        states ``x0``, groups ``gid`` counted within ``inputs``) with ``kernel``, the lanes
+        allowed or not."""
+        self.code, self.kernel, self.lanes = code, kernel, self.lanes and lanes
         for store, block in zip((self.prm, self.job, self.evt, self.t1, self.m1), inputs):
             store.append(block)
         self.x0.append(x0)
         self.rows.append(rows)
         self.gid.append(gid + self.n_groups)
         self.n_groups += inputs.prm.shape[0]
+
+
+def _lanes_fit(case: Case) -> bool:
+    """Whether the lanes fly ``case`` (their kernels' formulation: a flat earth, the
+    exponential atmosphere, no exit area); the rows one at a time fly the others."""
+    return not case.environment.round and not case.layered_air
 
 
 def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: float, method: str,
@@ -184,20 +203,19 @@ class _ChunkRun:
         return np.split(order_, splits)
 
     def batch_case(self, d: dict) -> Case | None:
-        """The validated case of a group whose points the batch loop can fly, else None."""
+        """The validated case of a group whose points the batch loop can fly (one stage, a
+        regular polar start, methods III, I, II; either earth and atmosphere: the lanes fly
+        only some of them, :func:`_lanes_fit`), else None."""
         launch = d.get("launch", {})
         polar = "speed" in launch and not ("u0" in launch or "w0" in launch)
         vel_names = [self.names[j] for j in self.vel]
-        flat = not isinstance(d.get("environment"), dict) \
-            or d["environment"].get("earth", "flat") == "flat"
-        simple = self.method in _FAST_METHODS and "stage" not in d and polar and flat \
+        simple = self.method in _FAST_METHODS and "stage" not in d and polar \
             and not any(k in launch for k in _LIFTOFF_KEYS) \
             and not ("launch.u0" in vel_names or "launch.w0" in vel_names)
         if not simple:
             return None
         try:
-            case = case_from_dict(d)
-            return None if case.layered_air else case  # (its kernels: each point alone)
+            return case_from_dict(d)
         except InputError:
             return None  # each point's own validation explains
 
@@ -224,7 +242,7 @@ class _ChunkRun:
         if not struct or not all(is_family_key(k) for k in struct):
             return False
         gcase = self.batch_case(self.base)
-        if gcase is None:
+        if gcase is None or not _lanes_fit(gcase):  # (the family packs a flat earth's)
             return False
         n = self.values.shape[0]
         fields = family_fields(gcase, self.names, self.values)
@@ -235,12 +253,13 @@ class _ChunkRun:
             self.general(int(i))
         take = rows[ok]
         if take.size:
-            code, _, job, _ = self.path.prepare(gcase, self.method, self.tol, self.max_steps)
+            code, _, job, _, kernel, _ = self.path.prepare(gcase, self.method, self.tol,
+                                                           self.max_steps)
             la = gcase.launch
             x0 = np.column_stack([np.full(take.size, la.x0), np.full(take.size, la.z0),
                                   polar[take]])
             batch.add(code, family_inputs(gcase, fields, take, code, job), x0, take,
-                      np.arange(take.size, dtype=np.int64))
+                      np.arange(take.size, dtype=np.int64), kernel, True)
         return True
 
     def add_group(self, rows: np.ndarray, batch: _Batch) -> None:
@@ -257,13 +276,19 @@ class _ChunkRun:
             self.general(int(i))
         if not ok.any():
             return
-        code, prm, job, evt = self.path.prepare(gcase, self.method, self.tol, self.max_steps)
+        code, prm, job, evt, kernel, plain = self.path.prepare(gcase, self.method, self.tol,
+                                                               self.max_steps)
+        if not plain or not batch.takes(code, kernel):  # (what the end adds; another kernel)
+            for i in rows[ok]:
+                self.general(int(i))
+            return
         v = gcase.vehicle
         inputs = FamilyInputs(prm[None], job[None], evt[None], np.array([gcase.t1]),
                               np.array([v.m0 - v.propellant_mass]))
         k = int(ok.sum())
         x0 = np.column_stack([np.full(k, la.x0), np.full(k, la.z0), polar[ok]])
-        batch.add(code, inputs, x0, rows[ok], np.zeros(k, dtype=np.int64))
+        batch.add(code, inputs, x0, rows[ok], np.zeros(k, dtype=np.int64), kernel,
+                  _lanes_fit(gcase))
 
     def run_batch(self, batch: _Batch) -> None:
         """Fly the batch in the compiled batch loop (or, until it is in this machine's cache,
@@ -273,9 +298,13 @@ class _ChunkRun:
         from ..series import continuation as cont
         from ..series import warmup
         order = cont.order_for_tol(self.tol)
-        kernel = cont.kernel_address(batch.code, order)
-        lane_kernel = cont.lane_kernel_address(batch.code, order)
-        lanes = warmup.sweep_lanes(order)
+        kernel = batch.kernel
+        if batch.lanes:
+            lane_kernel = cont.lane_kernel_address(batch.code, order)
+            lanes = warmup.sweep_lanes(order)
+        else:  # (a round earth, the layered air: every row alone, its own kernel)
+            lane_kernel, lanes = 0, False
+            warmup.rows_loop(order)
         if any(e.shape[1:] != batch.evt[0].shape[1:] for e in batch.evt):  # pragma: no cover
             raise RuntimeError("sweep: event tables of different sizes")  # one per method
         rows_b = np.concatenate(batch.rows)
