@@ -300,3 +300,37 @@ def test_a_round_earth_or_the_standard_atmosphere_flies_its_rows_and_equals_simu
     gt.sweep(nozzle, {"launch.gamma_deg": [60.0, 85.0]}, tol=1e-11, workers=1,
              progress=False)
     assert calls == []
+
+
+def test_the_orbit_of_each_point_is_over_its_own_swept_earth():
+    """A sweep over the earth's numbers: each point's orbit (apsides, energy, inertial
+    velocity) is over that point's earth, as its own trajectory's end state gives it."""
+    case = _variant({"earth": "round"})
+    res = gt.sweep(case, {"environment.mu": [3.986004418e14, 3.9e14],
+                          "environment.rotation_rate": [0.0, 7.2921159e-5],
+                          "environment.radius": [6.371e6, 6.0e6],
+                          "launch.gamma_deg": [80.0, 87.0]}, tol=1e-10, workers=1,
+                   progress=False)
+    assert len(res) == 16 and set(res.counts()) == {"burnout"}
+    for i in range(len(res)):
+        end = gt.simulate(sw.point_case(case, res.names, res.inputs[i]), "III",
+                          tol=1e-10).end
+        for q in ("speed_inertial", "gamma_inertial_deg", "apoapsis_alt", "periapsis_alt",
+                  "energy"):
+            assert res.orbit[q][i] == getattr(end, q), (i, q)
+
+
+def test_a_group_led_by_a_start_near_rest_still_flies_its_other_points_in_the_loops(
+        monkeypatch):
+    """The first point of a group starts at 0.5 m/s (simulate warns of it: that point goes
+    through simulate); the group's other points, at 50 m/s, still fly the compiled loops,
+    and every point equals simulate."""
+    calls = _spy_loops(monkeypatch)
+    res = gt.sweep(PAPER, {"launch.speed": [0.5, 50.0],
+                           "launch.gamma_deg": np.linspace(70.0, 89.0, 9)}, tol=1e-9,
+                   workers=1, progress=False)
+    assert calls
+    for i in range(len(res)):
+        tr = gt.simulate(sw.point_case(PAPER, res.names, res.inputs[i]), "III", tol=1e-9)
+        assert (res.status[i], res.x[i], res.w[i]) == (tr.status.code, tr.end.x, tr.end.w)
+        assert ("nearly rest" in res.messages.get(i, "")) == (res.inputs[i, 0] == 0.5)

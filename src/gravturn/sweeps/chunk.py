@@ -61,7 +61,7 @@ class RunPath(NamedTuple):
     #: ``(case, method, tol, max_steps) -> (code, prm, job, evt, kernel, plain)``: the method
     #: code, packed parameters, job vector and linearised event table simulate gives its
     #: kernel, that kernel's address, and whether its flight adds nothing to the end state
-    #: (no exit area, whose thrust warnings depend on the end; no warnings of the run).
+    #: (no exit area, whose thrust warnings depend on the end).
     prepare: Callable
     #: ``(t, x, u, w) -> str``: simulate's message of a ground impact.
     impact_message: Callable
@@ -79,8 +79,9 @@ def simulate_run_path() -> RunPath:
 
     def kernel_inputs(case: Case, method: str, tol: float, max_steps: int):
         run = prepare(case, method, tol, max_steps)
-        return (run.code, run.prm, run.job, run.events, run.kernel,
-                not run.exit_area and not run.warnings)
+        # (a run's warnings are its launch's, of a start below 1 m/s: no row the batch takes,
+        # starts() sends those to simulate)
+        return run.code, run.prm, run.job, run.events, run.kernel, not run.exit_area
 
     def speed_zero_message(end: State, n_steps: int) -> str:
         return stop_message(Status.SPEED_ZERO, end, n_steps, "", [])
@@ -276,6 +277,11 @@ class _ChunkRun:
             self.general(int(i))
         if not ok.any():
             return
+        lanes = _lanes_fit(gcase)
+        if not lanes and ok.sum() < 2:  # (one row alone: simulate costs no more)
+            for i in rows[ok]:
+                self.general(int(i))
+            return
         code, prm, job, evt, kernel, plain = self.path.prepare(gcase, self.method, self.tol,
                                                                self.max_steps)
         if not plain or not batch.takes(code, kernel):  # (what the end adds; another kernel)
@@ -287,8 +293,7 @@ class _ChunkRun:
                               np.array([v.m0 - v.propellant_mass]))
         k = int(ok.sum())
         x0 = np.column_stack([np.full(k, la.x0), np.full(k, la.z0), polar[ok]])
-        batch.add(code, inputs, x0, rows[ok], np.zeros(k, dtype=np.int64), kernel,
-                  _lanes_fit(gcase))
+        batch.add(code, inputs, x0, rows[ok], np.zeros(k, dtype=np.int64), kernel, lanes)
 
     def run_batch(self, batch: _Batch) -> None:
         """Fly the batch in the compiled batch loop (or, until it is in this machine's cache,

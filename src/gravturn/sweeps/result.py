@@ -124,13 +124,17 @@ class SweepResult:
         """On a round earth, the orbit through each end state (:data:`gravturn.trajectory.
         ORBIT_QUANTITIES`: ``speed_inertial``, ``gamma_inertial_deg``, ``apoapsis_alt``
         (inf on an escape orbit), ``periapsis_alt``, ``energy``); empty on a flat earth.
-        Computed once."""
+        Each point over its own earth: a swept or dispersed ``environment.mu``, ``radius`` or
+        ``rotation_rate`` is that point's value.  Computed once."""
         env = self.case.environment
         if not env.round:
             return {}
         from ..trajectory import Earth, orbit_arrays
-        return orbit_arrays(Earth(env.mu, env.radius, env.rotation_rate), self.z, self.u,
-                            self.w)
+        earth = {"mu": env.mu, "radius": env.radius, "rotation_rate": env.rotation_rate}
+        for key in earth:
+            if f"environment.{key}" in self.names:
+                earth[key] = self.column(f"environment.{key}").reshape(np.shape(self.z))
+        return orbit_arrays(Earth(**earth), self.z, self.u, self.w)
 
     def column(self, name: str) -> np.ndarray:
         """An input (``launch.gamma_deg``) or output (``x``, ``speed``, ...; on a round earth
