@@ -295,11 +295,42 @@ def test_a_round_earth_or_the_standard_atmosphere_flies_its_rows_and_equals_simu
                                            else tr.message)
     if case.environment.round:
         assert res.orbit and np.isfinite(res.orbit["energy"]).all()
-    calls.clear()
-    nozzle = _variant(environment, exit_area=0.5)
-    gt.sweep(nozzle, {"launch.gamma_deg": [60.0, 85.0]}, tol=1e-11, workers=1,
-             progress=False)
-    assert calls == []
+
+
+def _equal_simulate(case, res, tol):
+    for i in range(len(res)):
+        tr = gt.simulate(sw.point_case(case, res.names, res.inputs[i]), "III", tol=tol)
+        e = tr.end
+        assert res.status[i] == tr.status.code and res.n_steps[i] == tr.n_steps
+        assert (res.t[i], res.x[i], res.z[i], res.u[i], res.w[i], res.mass[i]) == \
+            (e.t, e.x, e.z, e.u, e.w, e.mass)
+        message = "" if tr.status is gt.Status.BURNOUT else tr.message
+        if tr.warnings:
+            w = "; ".join(f"warning: {x}" for x in tr.warnings)
+            message = f"{message}; {w}" if message else w
+        assert res.messages.get(i, "") == message
+
+
+@pytest.mark.parametrize("environment", [None, {"atmosphere": "us76"}])
+def test_an_exit_area_flies_its_rows_with_simulates_end_warnings(monkeypatch, environment):
+    """An engine with an exit area (the thrust against ambient pressure: the layered air's
+    kernels) flies its rows too, and each point's message carries simulate's warning where
+    the thrust acting at its end is negative (a launch at 5 km falling to the ground, where
+    the pressure exceeds the launch's: a 150 m^2 exit area wins over the thrust there)."""
+    calls = _spy_loops(monkeypatch)
+    d = gt.case_to_dict(PAPER)
+    if environment:
+        d["environment"] = environment
+    d["vehicle"]["exit_area"] = 150.0 if environment is None else 0.9
+    d["launch"]["z0"] = 5000.0
+    case = gt.case_from_dict(d)
+    res = gt.sweep(case, {"launch.gamma_deg": np.linspace(5.0, 89.0, 10),
+                          "launch.speed": [30.0, 60.0]}, tol=1e-10, workers=2, chunk_size=7,
+                   progress=False)
+    assert calls and set(calls) == {"rows"}
+    _equal_simulate(case, res, 1e-10)
+    warned = sum("warning: stage 1: the thrust acting" in m for m in res.messages.values())
+    assert (warned > 0) == (environment is None)
 
 
 def test_the_orbit_of_each_point_is_over_its_own_swept_earth():

@@ -225,12 +225,16 @@ def _output(run: PreparedRun, stop: tuple[Status, str], end: State, n: int,
 
 
 def _thrust_warnings(run: PreparedRun, end: State) -> tuple[str, ...]:
-    """The warning the general path gives where the thrust acting at the end of the flight
-    is negative (a flight sinking back into denser air: :func:`gravturn.flight.launch.
-    thrust_warning`)."""
-    prm = run.prm
-    return tuple(thrust_warning(1, "the arc's end", end.t, end.z,
-                                prm[I_T] - thrust_loss(prm, end.z)))
+    """:func:`end_thrust_warnings` of ``run``'s flight ended at ``end``."""
+    return end_thrust_warnings(run.prm, end.t, end.z)
+
+
+def end_thrust_warnings(prm: np.ndarray, t: float, z: float) -> tuple[str, ...]:
+    """The warning the general path gives where the thrust acting at the end (time ``t``,
+    altitude ``z``) of a one-stage flight of packed ``prm`` with an exit area is negative (a
+    flight sinking back into denser air: :func:`gravturn.flight.launch.thrust_warning`);
+    the sweeps' batch path gives it too."""
+    return tuple(thrust_warning(1, "the arc's end", t, z, prm[I_T] - thrust_loss(prm, z)))
 
 
 def _impact(case: Case, run: PreparedRun, n, BLOCK, s_end, q, EVR) -> Trajectory:

@@ -25,11 +25,12 @@ regular start, a series method -- go through one compiled loop that calls the ve
 :func:`gravturn.simulate` calls, with the same inputs: a sweep equals the one-at-a-time runs
 bit for bit (tested).  On a flat earth in the exponential atmosphere that loop flies eight
 points side by side (:func:`gravturn.series.continuation.propagate_batch`; until it is in the
-machine's cache, one at a time: :func:`gravturn.series.warmup.sweep_lanes`); on a round earth
-or in the standard atmosphere, one at a time with the case's own kernel
-(:func:`gravturn.series.continuation.propagate_rows`).  Any other point (stages, a start from
-rest, a rail or kick, an engine with an exit area, the ``numeric`` method, or a flight that
-does not reach burn-out) is run by :func:`gravturn.simulate` itself.
+machine's cache, one at a time: :func:`gravturn.series.warmup.sweep_lanes`); on a round earth,
+in the standard atmosphere or with an engine's exit area, one at a time with the case's own
+kernel (:func:`gravturn.series.continuation.propagate_rows`; an exit area's end warnings as
+simulate gives them).  Any other point (stages, a start from rest, a rail or kick, the
+``numeric`` method, or a flight that does not reach burn-out) is run by
+:func:`gravturn.simulate` itself.
 
 Speed (docs/benchmarks.md): a sweep over launch keys (``launch.gamma_deg``, ``launch.speed``,
 ...) shares one case and runs at a few microseconds per trajectory; so does a sweep or Monte

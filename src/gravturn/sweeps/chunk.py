@@ -58,15 +58,18 @@ class RunPath(NamedTuple):
 
     #: :func:`gravturn.simulate`, the run of a point off the batch loop.
     simulate: Callable
-    #: ``(case, method, tol, max_steps) -> (code, prm, job, evt, kernel, plain)``: the method
-    #: code, packed parameters, job vector and linearised event table simulate gives its
-    #: kernel, that kernel's address, and whether its flight adds nothing to the end state
-    #: (no exit area, whose thrust warnings depend on the end).
+    #: ``(case, method, tol, max_steps) -> (code, prm, job, evt, kernel, exit_area)``: the
+    #: method code, packed parameters, job vector and linearised event table simulate gives
+    #: its kernel, that kernel's address, and whether the engine has an exit area (whose
+    #: warnings depend on the end: :attr:`end_warnings`).
     prepare: Callable
     #: ``(t, x, u, w) -> str``: simulate's message of a ground impact.
     impact_message: Callable
     #: ``(end, n_steps) -> str``: simulate's message of a flight whose speed reached zero.
     speed_zero_message: Callable
+    #: ``(prm, t, z) -> tuple of str``: simulate's warnings at the end ``(t, z)`` of a flight
+    #: of packed ``prm`` with an exit area (the thrust acting negative there).
+    end_warnings: Callable
 
 
 def simulate_run_path() -> RunPath:
@@ -74,18 +77,19 @@ def simulate_run_path() -> RunPath:
     (:func:`gravturn.prepared.prepare`: the very kernel inputs simulate's lean path runs) and
     the stop messages (:mod:`gravturn.messages`)."""
     from ..messages import impact_message, stop_message
-    from ..prepared import prepare
+    from ..prepared import end_thrust_warnings, prepare
     from ..simulation import simulate
 
     def kernel_inputs(case: Case, method: str, tol: float, max_steps: int):
         run = prepare(case, method, tol, max_steps)
-        # (a run's warnings are its launch's, of a start below 1 m/s: no row the batch takes,
-        # starts() sends those to simulate)
-        return run.code, run.prm, run.job, run.events, run.kernel, not run.exit_area
+        # (a run's own warnings are its launch's, of a start below 1 m/s: no row the batch
+        # takes, starts() sends those to simulate)
+        return run.code, run.prm, run.job, run.events, run.kernel, run.exit_area
 
     def speed_zero_message(end: State, n_steps: int) -> str:
         return stop_message(Status.SPEED_ZERO, end, n_steps, "", [])
-    return RunPath(simulate, kernel_inputs, impact_message, speed_zero_message)
+    return RunPath(simulate, kernel_inputs, impact_message, speed_zero_message,
+                   end_thrust_warnings)
 
 
 @dataclass
@@ -108,6 +112,8 @@ class _Batch:
     evt: list[np.ndarray] = field(default_factory=list)
     t1: list[np.ndarray] = field(default_factory=list)
     m1: list[np.ndarray] = field(default_factory=list)
+    #: The groups whose engine has an exit area (their end warnings: write_ends).
+    xa: list[np.ndarray] = field(default_factory=list)
 
     def takes(self, code: int, kernel: int) -> bool:
         """Whether groups of method ``code`` flown by ``kernel`` may join (one kernel a
@@ -115,11 +121,12 @@ class _Batch:
         return self.kernel == 0 or (self.kernel == kernel and self.code == code)
 
     def add(self, code: int, inputs: FamilyInputs, x0: np.ndarray, rows: np.ndarray,
-            gid: np.ndarray, kernel: int, lanes: bool) -> None:
+            gid: np.ndarray, kernel: int, lanes: bool, exit_area: bool = False) -> None:
         """Add the groups ``inputs`` (one row each) and the points ``rows`` flying them (start
         states ``x0``, groups ``gid`` counted within ``inputs``) with ``kernel``, the lanes
-        allowed or not."""
+        allowed or not, the engine with an exit area or not."""
         self.code, self.kernel, self.lanes = code, kernel, self.lanes and lanes
+        self.xa.append(np.full(inputs.prm.shape[0], exit_area))
         for store, block in zip((self.prm, self.job, self.evt, self.t1, self.m1), inputs):
             store.append(block)
         self.x0.append(x0)
@@ -282,9 +289,9 @@ class _ChunkRun:
             for i in rows[ok]:
                 self.general(int(i))
             return
-        code, prm, job, evt, kernel, plain = self.path.prepare(gcase, self.method, self.tol,
-                                                               self.max_steps)
-        if not plain or not batch.takes(code, kernel):  # (what the end adds; another kernel)
+        code, prm, job, evt, kernel, exit_area = self.path.prepare(gcase, self.method,
+                                                                   self.tol, self.max_steps)
+        if not batch.takes(code, kernel):  # (another kernel than the batch's)
             for i in rows[ok]:
                 self.general(int(i))
             return
@@ -293,7 +300,8 @@ class _ChunkRun:
                               np.array([v.m0 - v.propellant_mass]))
         k = int(ok.sum())
         x0 = np.column_stack([np.full(k, la.x0), np.full(k, la.z0), polar[ok]])
-        batch.add(code, inputs, x0, rows[ok], np.zeros(k, dtype=np.int64), kernel, lanes)
+        batch.add(code, inputs, x0, rows[ok], np.zeros(k, dtype=np.int64), kernel, lanes,
+                  exit_area)
 
     def run_batch(self, batch: _Batch) -> None:
         """Fly the batch in the compiled batch loop (or, until it is in this machine's cache,
@@ -366,3 +374,16 @@ class _ChunkRun:
             o = OUT[i]
             end = State(*(float(o[C[k]]) for k in END_STATE))
             self.messages[i] = self.path.speed_zero_message(end, int(o[C["n_steps"]]))
+        xa = np.concatenate(batch.xa)[gidx]
+        if xa.any():  # (simulate's end warnings of an exit area, after its message)
+            self.end_warnings(r[xa], np.concatenate(batch.prm)[gidx[xa]])
+
+    def end_warnings(self, rows: np.ndarray, PRM: np.ndarray) -> None:
+        """Append to the messages of the batch ``rows`` (their packed parameters ``PRM``)
+        the warnings simulate gives at their ends, as :meth:`general` appends them."""
+        OUT, C = self.out, COLUMN
+        for i, prm in zip(rows.tolist(), PRM):
+            found = self.path.end_warnings(prm, float(OUT[i, C["t"]]), float(OUT[i, C["z"]]))
+            if found:
+                w = "; ".join(f"warning: {x}" for x in found)
+                self.messages[i] = f"{self.messages[i]}; {w}" if i in self.messages else w
