@@ -186,8 +186,8 @@ def test_background_compilation_can_be_turned_off(monkeypatch):
         monkeypatch.setenv("GRAVTURN_BACKGROUND_COMPILE", off)
         assert not background.allowed()
     monkeypatch.setattr(warmup, "_batch_cached", lambda: False)
-    if background.lasting_cache():
-        assert warmup.sweep_lanes(cont.order_for_tol(1e-9)) is True  # compiled here, now
+    monkeypatch.setattr(background, "lasting_cache", lambda: True)
+    assert warmup.sweep_lanes(cont.order_for_tol(1e-9)) is True  # compiled here, now
 
 
 def _entry(cache_base, *args):

@@ -221,12 +221,8 @@ def _output(run: PreparedRun, stop: tuple[Status, str], end: State, n: int,
     return _new_tuple(FlightOutput, (
         run.method, run.tol, run.order, stop[0], stop[1], run.t0, end, n, (piece,), (phase,),
         events, burnout, () if burnout is None else (burnout,), (),
-        run.warnings + _thrust_warnings(run, end) if run.exit_area else run.warnings, ""))
-
-
-def _thrust_warnings(run: PreparedRun, end: State) -> tuple[str, ...]:
-    """:func:`end_thrust_warnings` of ``run``'s flight ended at ``end``."""
-    return end_thrust_warnings(run.prm, end.t, end.z)
+        run.warnings + end_thrust_warnings(run.prm, end.t, end.z) if run.exit_area
+        else run.warnings, ""))
 
 
 def end_thrust_warnings(prm: np.ndarray, t: float, z: float) -> tuple[str, ...]:

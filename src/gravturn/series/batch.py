@@ -20,8 +20,8 @@ from .variables import time_of, to_physical, to_series
 
 __all__ = ["B_STATUS", "B_STEPS", "B_S", "B_X", "B_Z", "B_U", "B_W", "B_ERR", "B_T", "B_EVENT",
            "B_COLUMNS", "K_KERNEL", "K_LANE_KERNEL", "K_METHOD", "K_WIDTH", "K_POLAR", "K_SIZE",
-           "cos_sin_deg", "batch_row", "batch_spec", "start_row", "copy_row", "fly_row",
-           "propagate_batch", "propagate_rows"]
+           "cos_sin_deg", "batch_row", "batch_spec", "start_row", "copy_row", "copy_group",
+           "fly_row", "propagate_batch", "propagate_rows"]
 
 
 
@@ -106,6 +106,17 @@ def copy_row(A, g, B, j):
 
 
 @inline_kernel
+def copy_group(PRM, JOB, EV, g, PL, JL, EL, j):
+    """Row ``j`` of ``PL``, ``JL``, ``EL``: copies of group ``g``'s parameters, job and event
+    table (the step loop switches the layers of the standard atmosphere in them)."""
+    copy_row(PRM, g, PL, j)
+    copy_row(JOB, g, JL, j)
+    for e in range(EV.shape[1]):
+        for c in range(EV.shape[2]):
+            EL[j, e, c] = EV[g, e, c]
+
+
+@inline_kernel
 def fly_row(kernel, method, y0, prm, job, ev, scr, row):
     """One row alone: :func:`~gravturn.series.stepping.propagate` from ``y0`` (the method's
     variables) and the output ``row`` of its end (:func:`batch_row`; ``scr``: a scratch
@@ -156,12 +167,7 @@ def propagate_batch(spec, X0, PRM, GROUP, JOB, EV, OUT):
     while i < n_rows:
         m = min(width, n_rows - i)
         for j in range(LANES if m > 1 else 1):  # lanes m.. (padding): copies of the first
-            g = GROUP[i + j] if j < m else GROUP[i]
-            copy_row(PRM, g, PL, j)
-            copy_row(JOB, g, JL, j)
-            for e in range(EV.shape[1]):
-                for c in range(EV.shape[2]):
-                    EL[j, e, c] = EV[g, e, c]
+            copy_group(PRM, JOB, EV, GROUP[i + j] if j < m else GROUP[i], PL, JL, EL, j)
             start_row(polar, X0[i + j] if j < m else X0[i], PL[j], method, phys, YS[j])
         if m > 1:
             propagate_lanes(spec, YS, m, PL, JL, EL, R)
@@ -182,8 +188,8 @@ def propagate_rows(spec, X0, PRM, GROUP, JOB, EV, OUT):
     """:func:`propagate_batch` with every row alone, through
     :func:`~gravturn.series.stepping.propagate` (the step loop of :func:`gravturn.simulate`;
     ``spec[K_WIDTH]`` is not read): the same ``OUT``, bit for bit.  It has no lane loop, so it
-    compiles in a fraction of the batch loop's time (measured: 1.6-2.8 s against 11-18 s, the
-    step loop compiled or not): the loop a sweep flies until the batch loop is in this
+    compiles in a fraction of the batch loop's time (measured: 3.1-3.5 s against 11-18 s,
+    docs/benchmarks.md): the loop a sweep flies until the batch loop is in this
     machine's cache (:func:`gravturn.series.warmup.sweep_lanes`).  Each row flies copies of
     its group's parameters, job and events (the standard atmosphere switches layers in
     them)."""
@@ -196,11 +202,6 @@ def propagate_rows(spec, X0, PRM, GROUP, JOB, EV, OUT):
     JL = np.empty((1, JOB.shape[1]))
     EL = np.empty((1, EV.shape[1], EV.shape[2]))
     for i in range(X0.shape[0]):
-        g = GROUP[i]
-        copy_row(PRM, g, PL, 0)
-        copy_row(JOB, g, JL, 0)
-        for e in range(EV.shape[1]):
-            for c in range(EV.shape[2]):
-                EL[0, e, c] = EV[g, e, c]
+        copy_group(PRM, JOB, EV, GROUP[i], PL, JL, EL, 0)
         start_row(polar, X0[i], PL[0], method, phys, y0)
         fly_row(kernel, method, y0, PL[0], JL[0], EL[0], SC, OUT[i])

@@ -121,13 +121,14 @@ def state_loop(order: int) -> None:
           lambda: _one_trajectory(propagate_state, order))
 
 
-def _two_rows(loop, order: int) -> None:
+def _two_rows(loop, order: int, lanes: bool) -> None:
     """``loop`` (``propagate_batch`` or ``propagate_rows``) on two rows of one group, so that
-    the lane loop is compiled too (method III's kernels at ``order``)."""
+    the lane loop is compiled too (method III's kernels at ``order``; the 8-lane one only
+    for ``lanes``: the rows loop does not call it)."""
     prm, job, ev = _tiny(order)
     X0 = np.array([[0.0, 1.0, 0.7, 45.0], [0.0, 1.0, 0.7, 40.0]])
     spec = batch_spec(kernel_address(METHOD_III, order),
-                      lane_kernel_address(METHOD_III, order), METHOD_III, True)
+                      lane_kernel_address(METHOD_III, order) if lanes else 0, METHOD_III, True)
     loop(spec, X0, prm[None, :].copy(), np.zeros(2, dtype=np.int64), job[None, :].copy(),
          ev[None].copy(), np.empty((2, B_COLUMNS)))
 
@@ -135,14 +136,14 @@ def _two_rows(loop, order: int) -> None:
 def batch_loop(order: int) -> None:
     """Make sure the sweep's batch loop is compiled (or loaded) in this process."""
     _once("batch", "compiling the batch loop of sweeps (once per machine)",
-          lambda: _two_rows(propagate_batch, order))
+          lambda: _two_rows(propagate_batch, order, True))
 
 
 def rows_loop(order: int) -> None:
     """Make sure the sweep's one-row-at-a-time loop (:func:`~.batch.propagate_rows`) is
     compiled (or loaded) in this process."""
     _once("rows", "compiling the one-row loop of sweeps (once per machine)",
-          lambda: _two_rows(propagate_rows, order))
+          lambda: _two_rows(propagate_rows, order, False))
 
 
 def _batch_cached() -> bool:

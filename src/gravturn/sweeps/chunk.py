@@ -18,7 +18,7 @@ import numpy as np
 
 from .. import _jit
 from ..caseio import case_from_dict
-from ..dynamics import mass_of
+from ..dynamics import I_XA, mass_of
 from ..errors import InputError
 from ..model import Case
 from ..trajectory import State, Status
@@ -58,10 +58,9 @@ class RunPath(NamedTuple):
 
     #: :func:`gravturn.simulate`, the run of a point off the batch loop.
     simulate: Callable
-    #: ``(case, method, tol, max_steps) -> (code, prm, job, evt, kernel, exit_area)``: the
-    #: method code, packed parameters, job vector and linearised event table simulate gives
-    #: its kernel, that kernel's address, and whether the engine has an exit area (whose
-    #: warnings depend on the end: :attr:`end_warnings`).
+    #: ``(case, method, tol, max_steps) -> (code, prm, job, evt, kernel)``: the method code,
+    #: packed parameters, job vector and linearised event table simulate gives its kernel,
+    #: and that kernel's address.
     prepare: Callable
     #: ``(t, x, u, w) -> str``: simulate's message of a ground impact.
     impact_message: Callable
@@ -84,7 +83,7 @@ def simulate_run_path() -> RunPath:
         run = prepare(case, method, tol, max_steps)
         # (a run's own warnings are its launch's, of a start below 1 m/s: no row the batch
         # takes, starts() sends those to simulate)
-        return run.code, run.prm, run.job, run.events, run.kernel, run.exit_area
+        return run.code, run.prm, run.job, run.events, run.kernel
 
     def speed_zero_message(end: State, n_steps: int) -> str:
         return stop_message(Status.SPEED_ZERO, end, n_steps, "", [])
@@ -112,8 +111,6 @@ class _Batch:
     evt: list[np.ndarray] = field(default_factory=list)
     t1: list[np.ndarray] = field(default_factory=list)
     m1: list[np.ndarray] = field(default_factory=list)
-    #: The groups whose engine has an exit area (their end warnings: write_ends).
-    xa: list[np.ndarray] = field(default_factory=list)
 
     def takes(self, code: int, kernel: int) -> bool:
         """Whether groups of method ``code`` flown by ``kernel`` may join (one kernel a
@@ -121,12 +118,11 @@ class _Batch:
         return self.kernel == 0 or (self.kernel == kernel and self.code == code)
 
     def add(self, code: int, inputs: FamilyInputs, x0: np.ndarray, rows: np.ndarray,
-            gid: np.ndarray, kernel: int, lanes: bool, exit_area: bool = False) -> None:
+            gid: np.ndarray, kernel: int, lanes: bool) -> None:
         """Add the groups ``inputs`` (one row each) and the points ``rows`` flying them (start
         states ``x0``, groups ``gid`` counted within ``inputs``) with ``kernel``, the lanes
-        allowed or not, the engine with an exit area or not."""
+        allowed or not."""
         self.code, self.kernel, self.lanes = code, kernel, self.lanes and lanes
-        self.xa.append(np.full(inputs.prm.shape[0], exit_area))
         for store, block in zip((self.prm, self.job, self.evt, self.t1, self.m1), inputs):
             store.append(block)
         self.x0.append(x0)
@@ -191,9 +187,7 @@ class _ChunkRun:
                   math.nan if est is None else est)
         if tr.status is not Status.BURNOUT:
             messages[i] = tr.message
-        if tr.warnings:  # e.g. a start at nearly rest: the point's message says so
-            w = "; ".join(f"warning: {x}" for x in tr.warnings)
-            messages[i] = f"{messages[i]}; {w}" if i in messages else w
+        self.warn(i, tr.warnings)  # e.g. a start at nearly rest: the point's message says so
 
     def groups(self) -> list[np.ndarray]:
         """The point indices grouped by everything but the launch velocity (bit patterns, so
@@ -261,8 +255,8 @@ class _ChunkRun:
             self.general(int(i))
         take = rows[ok]
         if take.size:
-            code, _, job, _, kernel, _ = self.path.prepare(gcase, self.method, self.tol,
-                                                           self.max_steps)
+            code, _, job, _, kernel = self.path.prepare(gcase, self.method, self.tol,
+                                                        self.max_steps)
             la = gcase.launch
             x0 = np.column_stack([np.full(take.size, la.x0), np.full(take.size, la.z0),
                                   polar[take]])
@@ -289,8 +283,8 @@ class _ChunkRun:
             for i in rows[ok]:
                 self.general(int(i))
             return
-        code, prm, job, evt, kernel, exit_area = self.path.prepare(gcase, self.method,
-                                                                   self.tol, self.max_steps)
+        code, prm, job, evt, kernel = self.path.prepare(gcase, self.method, self.tol,
+                                                        self.max_steps)
         if not batch.takes(code, kernel):  # (another kernel than the batch's)
             for i in rows[ok]:
                 self.general(int(i))
@@ -300,8 +294,7 @@ class _ChunkRun:
                               np.array([v.m0 - v.propellant_mass]))
         k = int(ok.sum())
         x0 = np.column_stack([np.full(k, la.x0), np.full(k, la.z0), polar[ok]])
-        batch.add(code, inputs, x0, rows[ok], np.zeros(k, dtype=np.int64), kernel, lanes,
-                  exit_area)
+        batch.add(code, inputs, x0, rows[ok], np.zeros(k, dtype=np.int64), kernel, lanes)
 
     def run_batch(self, batch: _Batch) -> None:
         """Fly the batch in the compiled batch loop (or, until it is in this machine's cache,
@@ -313,11 +306,11 @@ class _ChunkRun:
         order = cont.order_for_tol(self.tol)
         kernel = batch.kernel
         if batch.lanes:
-            lane_kernel = cont.lane_kernel_address(batch.code, order)
             lanes = warmup.sweep_lanes(order)
         else:  # (a round earth, the layered air: every row alone, its own kernel)
-            lane_kernel, lanes = 0, False
+            lanes = False
             warmup.rows_loop(order)
+        lane_kernel = cont.lane_kernel_address(batch.code, order) if lanes else 0
         if any(e.shape[1:] != batch.evt[0].shape[1:] for e in batch.evt):  # pragma: no cover
             raise RuntimeError("sweep: event tables of different sizes")  # one per method
         rows_b = np.concatenate(batch.rows)
@@ -337,14 +330,15 @@ class _ChunkRun:
         # simulate itself
         st, evn = B[:, cont.B_STATUS], B[:, cont.B_EVENT]
         take = (st == cont.DONE) | ((st == cont.EVENT) & ((evn == 0) | (evn == 1)))
-        self.write_ends(batch, rows_b[take], gidx[take], B[take])
+        self.write_ends(batch, rows_b[take], gidx[take], B[take], PRM_a)
         for i in rows_b[~take]:
             self.general(int(i))
 
-    def write_ends(self, batch: _Batch, r: np.ndarray, gidx: np.ndarray,
-                   Bt: np.ndarray) -> None:
+    def write_ends(self, batch: _Batch, r: np.ndarray, gidx: np.ndarray, Bt: np.ndarray,
+                   PRM: np.ndarray) -> None:
         """Write the batch rows ``r`` that reached burn-out, the ground or speed zero (their
-        batch output ``Bt``, their groups ``gidx``), with simulate's conversions and words."""
+        batch output ``Bt``, their groups ``gidx``, the groups' packed parameters ``PRM``),
+        with simulate's conversions and words."""
         from ..series import continuation as cont
         OUT, C = self.out, COLUMN
         done, zero = Bt[:, cont.B_STATUS] == cont.DONE, Bt[:, cont.B_EVENT] == 1
@@ -360,7 +354,7 @@ class _ChunkRun:
         mass = np.concatenate(batch.m1)[gidx]
         if not done.all():  # (the mass at an end short of burn-out, from its group's packing)
             short = ~done
-            mass[short] = mass_of(np.concatenate(batch.prm)[gidx[short]], t_end[short])
+            mass[short] = mass_of(PRM[gidx[short]], t_end[short])
         OUT[r, C["mass"]] = mass
         OUT[r, C["error_estimate"]] = Bt[:, cont.B_ERR]
         ends = r[~done]
@@ -374,16 +368,13 @@ class _ChunkRun:
             o = OUT[i]
             end = State(*(float(o[C[k]]) for k in END_STATE))
             self.messages[i] = self.path.speed_zero_message(end, int(o[C["n_steps"]]))
-        xa = np.concatenate(batch.xa)[gidx]
-        if xa.any():  # (simulate's end warnings of an exit area, after its message)
-            self.end_warnings(r[xa], np.concatenate(batch.prm)[gidx[xa]])
+        xa = PRM[gidx, I_XA] != 0.0  # (an exit area: simulate's end warnings, after its message)
+        for i, prm in zip(r[xa].tolist(), PRM[gidx[xa]]):
+            self.warn(i, self.path.end_warnings(prm, float(OUT[i, C["t"]]),
+                                                float(OUT[i, C["z"]])))
 
-    def end_warnings(self, rows: np.ndarray, PRM: np.ndarray) -> None:
-        """Append to the messages of the batch ``rows`` (their packed parameters ``PRM``)
-        the warnings simulate gives at their ends, as :meth:`general` appends them."""
-        OUT, C = self.out, COLUMN
-        for i, prm in zip(rows.tolist(), PRM):
-            found = self.path.end_warnings(prm, float(OUT[i, C["t"]]), float(OUT[i, C["z"]]))
-            if found:
-                w = "; ".join(f"warning: {x}" for x in found)
-                self.messages[i] = f"{self.messages[i]}; {w}" if i in self.messages else w
+    def warn(self, i: int, warnings) -> None:
+        """Append ``warnings`` to point ``i``'s message (simulate's warnings of that point)."""
+        if warnings:
+            w = "; ".join(f"warning: {x}" for x in warnings)
+            self.messages[i] = f"{self.messages[i]}; {w}" if i in self.messages else w
