@@ -175,15 +175,19 @@ def test_a_sweep_point_whose_end_is_an_events_level_ends_as_simulate_ends_it():
 
 @pytest.mark.parametrize("method", ["III", "numeric"])
 def test_the_sensitivities_record_an_event_at_the_burn_out_state(method):
-    """A recorded altitude at the burn-out altitude: at burn-out in the sensitivities too, its
-    time's derivative the burn time's, its state's the end's."""
+    """A recorded altitude at the burn-out altitude: recorded at burn-out in the sensitivities
+    too, and its altitude is the level whatever the keys (its z derivatives zero: the level is
+    no key; its time moves as the crossing does, not with the fixed burn time)."""
     case = gt.preset("paper-regular")
     level = gt.simulate(case, method).end.z
-    res = gt.sensitivity(case, ["vehicle.thrust", "vehicle.cd"],
-                         events=[gt.Event(kind="altitude", value=level)], method=method)
-    assert res.status is gt.Status.BURNOUT and [n for n, _ in res.events] == [
-        gt.Event(kind="altitude", value=level).name]
+    event = gt.Event(kind="altitude", value=level)
+    keys = ["vehicle.thrust", "vehicle.cd"]
+    res = gt.sensitivity(case, keys, events=[event], method=method)
+    assert res.status is gt.Status.BURNOUT and [n for n, _ in res.events] == [event.name]
     assert res.events[0][1] == res.value("t")
+    for k in keys:
+        assert res.event_d(event.name, "z", k) == pytest.approx(
+            0.0, abs=1e-9 * abs(res.d("z", k)))
 
 
 @pytest.mark.parametrize("above", [0.0, 1e-12], ids=["at", "1e-12-above"])

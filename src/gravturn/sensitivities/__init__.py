@@ -365,7 +365,6 @@ def _check_order(order: Any, method: str, case: Case, events: tuple) -> int:
     mode = case.launch.mode
     if order == 2 and (method not in ("III", "numeric")
                        or (case.environment.us76 and mode == "rest")
-                       or mode not in ("regular", "rail", "kick", "rest")
                        or any((st.schedule or st.pitch) and mode == "rest"
                               for st in case.stages)):
         raise InputError("order", order, "1 for this case and method (second derivatives: "
@@ -390,16 +389,15 @@ def _jacobians(case: Case, how: tuple, wrt: tuple, events: tuple):
     (either method); order 2: the second-order flight of the one stage or of the arcs gives
     the first derivatives too."""
     method, tol, order = how
-    if order == 2 and case.launch.mode in ("rail", "kick"):  # (.second_liftoff)
+    mode = case.launch.mode
+    if order == 2 and mode in ("rail", "kick", "rest"):  # (.second_liftoff, .second_rest)
+        hessian = rest_hessian if mode == "rest" else liftoff_hessian
         fly = reference_second_flyer(tol, events) if method == "numeric" else None
-        units, row, jac, hess = liftoff_hessian(case, wrt[1], (tol, _STEPS), events, fly)
+        units, row, jac, hess = hessian(case, wrt[1], (tol, _STEPS), events, fly)
         hess.flags.writeable = False
-        return _with_points(case, tol, wrt, events, (units, row, jac, hess), True, method)
-    if order == 2 and case.launch.mode == "rest":  # (.second_rest)
-        fly = reference_second_flyer(tol, events) if method == "numeric" else None
-        units, row, jac, hess = rest_hessian(case, wrt[1], (tol, _STEPS), events, fly)
-        hess.flags.writeable = False
-        return _with_points(case, tol, wrt, events, (units, row, jac, hess), method=method)
+        # (a release or a kick is a point of its own; the rest segment's end is not)
+        return _with_points(case, tol, wrt, events, (units, row, jac, hess), mode != "rest",
+                            method)
     if order == 2:  # (stages, schedules, coasts: _check_order)
         one = method == "III" and case.single_stage and not (
             case.stages[0].schedule or case.stages[0].pitch or case.layered_air)
