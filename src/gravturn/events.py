@@ -187,6 +187,29 @@ def reached_at_stop(user: Sequence[Event], before: tuple, stop: tuple,
     return out
 
 
+#: The start window of a numeric arc, relative to its span: a root of a function that holds
+#: at the arc's start (zero there to rounding) found within it is the start itself.
+START_WINDOW = 1e-9
+
+
+def window_end(t0: float, t_stop: float) -> float:
+    """The end of the start window of a numeric arc from ``t0`` towards ``t_stop``."""
+    return t0 + START_WINDOW * abs(t_stop - t0) * (1.0 if t_stop >= t0 else -1.0)
+
+
+def not_reached(user: Sequence[Event], found: Iterable[int], rail: bool,
+                held: Sequence[bool], within_window: bool) -> set[int]:
+    """The indices of the events of ``user`` that cannot be reached at the end of a numeric
+    arc's last step (the ``skip`` of :func:`reached_at_stop` and of an arc's end): ``found``,
+    those found in that step already (a root within rounding before its end); the path
+    angles on a rail (not located there); and, while that end is ``within_window`` of the
+    arc's start, those holding there (``held``).  The plain numeric flight
+    (:mod:`gravturn.flight.arcs`) and the numeric sensitivities
+    (:mod:`gravturn.sensitivities.reference_events`) share the rule."""
+    return set(found) | {j for j, e in enumerate(user)
+                         if (rail and e.kind == "path_angle") or (held[j] and within_window)}
+
+
 def never(t: float, y: Any) -> float:
     """A scipy event function that never crosses (in place of one a flight does not locate:
     the speed-zero guard and the path angles on a rail, the ground of a descending arc)."""

@@ -242,7 +242,7 @@ def _scipy_records(res, how: Integration, arc: Arc, held: list, names_extra: lis
     and that one (or None)."""
     t0, t_stop, user_events = arc.t0, arc.t_stop, how.events
     rail = arc.code == cont.RAIL
-    t_near = t0 + 1e-9 * abs(t_stop - t0) * (1.0 if t_stop >= t0 else -1.0)
+    t_near = ev.window_end(t0, t_stop)
     n_user = len(user_events)
     recs: list[tuple[float, str, bool, int]] = []  # (t, name, terminal, the user event's index)
     for j, times in enumerate(res.t_events):
@@ -328,11 +328,9 @@ def _not_reached(how: Integration, arc: Arc, held: list, kept: list, step: tuple
     window)."""
     last, t_s = step
     direction = 1.0 if arc.t_stop >= arc.t0 else -1.0
-    t_near = arc.t0 + 1e-9 * abs(arc.t_stop - arc.t0) * direction
-    return {q[3] for q in kept if (q[0] - last) * direction > 0.0} | {
-        j for j, e in enumerate(how.events)
-        if (arc.code == cont.RAIL and e.kind == "path_angle")
-        or (held[j] and (t_s - t_near) * direction <= 0.0)}
+    return ev.not_reached(how.events, (q[3] for q in kept if (q[0] - last) * direction > 0.0),
+                          arc.code == cont.RAIL, held,
+                          (t_s - ev.window_end(arc.t0, arc.t_stop)) * direction <= 0.0)
 
 
 def run_layers(how: Integration, arc: Arc) -> list[ArcResult]:

@@ -95,9 +95,9 @@ def _not_reached(events: Sequence, found: list, step: tuple, rail: bool, holding
     on a rail (the path angle), holding at the piece's start still (``holding = (held, the
     start's window)``)."""
     (t_k, t_s), (held, start) = step, holding
-    return {c[1] - _USER_ROW for c in found if c[0] > t_k and c[1] >= _USER_ROW} | {
-        j for j, e in enumerate(events)
-        if (rail and e.kind == "path_angle") or (held[j] and t_s <= start[1])}
+    return ev.not_reached(events, (c[1] - _USER_ROW for c in found
+                                   if c[0] > t_k and c[1] >= _USER_ROW),
+                          rail, held, t_s <= start[1])
 
 
 def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: float,
@@ -137,7 +137,7 @@ def event_crossings(sol: Any, events: Sequence, held: Sequence[bool], length: fl
         end, to rounding, there (:func:`_at_end`).
     """
     n = len(events)
-    start = (s0, s0 + 1e-9 * abs(length - s0))  # (the plain flight's: flight.arcs)
+    start = (s0, s0 + ev.START_WINDOW * abs(length - s0))  # (the plain flight's: flight.arcs)
     found = []
     for j, (times, states) in enumerate(zip(sol.t_events, sol.y_events)):
         for s, Z in zip(times, states):
