@@ -43,22 +43,29 @@ def _case(which):
     return arc_code(METHOD_III, prm), prm, np.array([1200.0, 3500.0, 150.0, 420.0])
 
 
+def _column_kernel(code, name, width=4):
+    """``(base system, Columns, decomposed tangent system, compiled column kernel)`` of
+    formulation ``code`` at :data:`ORDER` (``width`` columns a group)."""
+    base = FORMULATIONS[code]()
+    cols = Columns(base)
+    prog = decompose(tangent_system(base))
+    return base, cols, prog, compile_program(
+        prog, ORDER, name, text=emit_columns(prog, cols, ORDER, name, width=width))
+
+
 def _mp_coefficients(prog, y, p_slots, order):
     with mpmath.workdps(60):
         return coefficients(prog, mpmath.mpf(0.7), [mpmath.mpf(v) for v in y],
                             [mpmath.mpf(v) for v in p_slots], order, mp=mpmath)
 
 
-@pytest.mark.parametrize("which", ["flat", "round", "us76"])
-def test_columns_are_the_directional_derivatives_of_the_base_coefficients(which):
+@pytest.mark.parametrize("which, ncol", [("flat", 5), ("round", 6), ("us76", 3)])
+def test_columns_are_the_directional_derivatives_of_the_base_coefficients(which, ncol):
+    # (5: a group of four lanes and one column alone; 6: two groups, the second padded; 3: a
+    # padded group)
     code, prm, y = _case(which)
-    base = FORMULATIONS[code]()
-    cols = Columns(base)
-    prog = decompose(tangent_system(base))
-    k = compile_program(prog, ORDER, f"cols_{which}",
-                        text=emit_columns(prog, cols, ORDER, f"cols_{which}"))
+    base, cols, prog, k = _column_kernel(code, f"cols_{which}")
     rng = np.random.default_rng(7)
-    ncol = 3
     slots = base.slots or tuple(range(len(base.params)))
     pvals = np.array([prm[s] for s in slots])
     seeds = rng.normal(size=(ncol, cols.nparams)) * np.where(pvals != 0.0, np.abs(pvals), 1.0)
@@ -68,10 +75,7 @@ def test_columns_are_the_directional_derivatives_of_the_base_coefficients(which)
     P[I_TANGENTS] = prm.shape[0]
     Y = np.concatenate((y, dy0.ravel()))
     C = np.zeros((4 * (1 + ncol), ORDER + 1))
-    W = np.zeros((8, ORDER + 1))
-    ptr = ctypes.POINTER(ctypes.c_double)
-    k.cfunc(0.7, Y.ctypes.data_as(ptr), ORDER, P.ctypes.data_as(ptr), C.ctypes.data_as(ptr),
-            ORDER + 1, W.ctypes.data_as(ptr), ORDER + 1)
+    _call(k, Y, P, C)
     plain = decompose(base)
     exact0 = _mp_coefficients(plain, y, pvals, ORDER)[:4]
     exact0 = np.array(exact0, dtype=float)
@@ -126,3 +130,36 @@ def test_parameters_without_a_tangent_table_give_no_column():
     assert np.all(C[4:] == 7.0)
     np.testing.assert_array_equal(C[:4], compile_program(decompose(base), ORDER, "plain_n")
                                   .coefficients(0.7, y, prm))
+
+
+def _call(k, Y, P, C):
+    """The column kernel ``k`` at ``t = 0.7`` from the state ``Y`` with parameters ``P``
+    into ``C`` (through ctypes)."""
+    W = np.zeros((8, ORDER + 1))
+    ptr = ctypes.POINTER(ctypes.c_double)
+    k.cfunc(0.7, Y.ctypes.data_as(ptr), ORDER, P.ctypes.data_as(ptr), C.ctypes.data_as(ptr),
+            ORDER + 1, W.ctypes.data_as(ptr), ORDER + 1)
+
+
+@pytest.mark.parametrize("which", ["flat", "round"])
+def test_a_column_in_a_group_of_lanes_is_the_column_alone(which):
+    """The columns computed four at a time (a vector's lanes, the last group padded) and
+    one at a time: the same operations in the same order, so the same bits, whatever the
+    count; the rows past the last column are not written."""
+    code, prm, y = _case(which)
+    _, cols, _, grouped = _column_kernel(code, f"grp_{which}")
+    alone = _column_kernel(code, f"one_{which}", width=1)[3]
+    rng = np.random.default_rng(11)
+    for ncol in range(11):
+        seeds = rng.normal(size=(ncol, cols.nparams))
+        P = np.concatenate((prm, tangent_table(seeds)))
+        P[I_TANGENTS] = prm.shape[0]
+        Y = np.concatenate((y, rng.normal(size=4 * ncol)))
+        out = []
+        for k in (grouped, alone):
+            C = np.full((4 * (1 + ncol) + 3, ORDER + 1), 7.0)
+            _call(k, Y, P, C)
+            assert np.all(C[4 * (1 + ncol):] == 7.0), (which, ncol)
+            assert np.all(np.isfinite(C)), (which, ncol)
+            out.append(C)
+        np.testing.assert_array_equal(out[0], out[1], err_msg=f"{which}, {ncol} columns")

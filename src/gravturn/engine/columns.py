@@ -21,6 +21,9 @@ column): ``prm[off]`` the number of columns, then for column ``j`` the seed of p
 ``System.params`` order) at ``prm[off + 1 + j * nparams + i]`` (:func:`tangent_table`).  The
 system's outputs (the speed series) are written for the base only.
 
+The columns go four at a time as the lanes of a vector (:data:`WIDTH`, :func:`emit_columns`):
+the same operations in each lane as in a column alone, so the same bits.
+
 Why columns: one compiled kernel per formulation and order whatever the keys, and code whose
 size does not grow with their number (measured on method III at order 15: the unrolled
 variational kernel of two quantities ran at half the speed per operation of the kernel of
@@ -35,7 +38,7 @@ from llvmlite import ir
 from ..layout import I_TANGENTS
 from .derivatives import directional
 from .expr import params, state
-from .irbuild import I64, counted_loop, degrees, kernel_function
+from .irbuild import F64, I64, Values, counted_loop, degrees, kernel_function
 from .taylor import Program, System
 from .unrolled import coefficient
 
@@ -101,9 +104,22 @@ def _partition(prog: Program, cols: Columns):
     return t_scalar, t_series
 
 
-def emit_columns(prog: Program, cols: Columns, order: int, name: str = "columns") -> str:
+#: The columns computed together, as the lanes of one vector (AVX2's four doubles): the
+#: tangent recurrences are linear in the columns and share the base series, so a group of
+#: columns costs little more than one (the base's coefficients broadcast to the lanes).
+WIDTH = 4
+
+
+def emit_columns(prog: Program, cols: Columns, order: int, name: str = "columns",
+                 width: int = WIDTH) -> str:
     """The LLVM IR (text) of the column kernel of ``prog`` (the decomposition of
-    :func:`tangent_system` of ``cols.base``) at ``order``, unrolled (module docstring)."""
+    :func:`tangent_system` of ``cols.base``) at ``order``, unrolled (module docstring).
+
+    The columns are computed ``width`` at a time as the lanes of a vector (a group; the last
+    one padded with copies of the last column, whose results are not stored) while two or
+    more remain, the last single one alone; every lane does a column's operations in the
+    scalar column's order, so a column's coefficients do not depend on its group
+    (``width`` 1: one at a time)."""
     if order < 1:
         raise ValueError("order must be at least 1")
     mod, fn, b, V = kernel_function(name, 1)
@@ -114,56 +130,165 @@ def emit_columns(prog: Program, cols: Columns, order: int, name: str = "columns"
     P: dict[int, object] = {i: b.load(b.gep(prm, [ir.Constant(I64, slots[i])]))
                             for i in range(npb)}
     K: dict[int, object] = {}
-
-    def scalar(o):
-        kind, v = o
-        if kind == "c":
-            return V.const(v)
-        return P[v] if kind == "p" else K[v]
-
-    def scalars(which):
-        for op in prog.scalar_ops:
-            if (op.out in t_scalar) == which:
-                K[op.out] = V.apply0(op, scalar(op.a), None if op.b is None else scalar(op.b))
-
     deg = degrees(prog)
     S: list[list] = [[None] * (order + 1) for _ in range(prog.nseries)]
     S[prog.time_slot] = [t_k, V.const(1.0)] + [V.zero] * (order - 1)
     inv0: dict[tuple, object] = {}
-    scalars(False)
+    base = _Base(prog, P, K, S, inv0, deg)
+    base.scalars(V, base.scalar, t_scalar, False)
     rows = [ir.Constant(I64, i) for i in range(nb)]
-    _series(V, prog, (S, deg, scalar, inv0), order, False, t_series,
+    _series(V, prog, (S, deg, base.scalar, inv0), order, False, t_series,
             [b.load(b.gep(y, [r])) for r in rows], range(nb))
     _store(b, C, cs, rows, [S[i] for i in range(nb)], order)
     for row, slot in zip(prog.system.output_rows, prog.outputs):
-        base = b.mul(ir.Constant(I64, row), ws)
+        at = b.mul(ir.Constant(I64, row), ws)
         for n in range(order):
-            v = S[slot[1]][n] if slot[0] == "s" else (scalar(slot) if n == 0 else V.zero)
-            b.store(v, b.gep(W, [b.add(base, ir.Constant(I64, n))]))
+            v = S[slot[1]][n] if slot[0] == "s" else (base.scalar(slot) if n == 0 else V.zero)
+            b.store(v, b.gep(W, [b.add(at, ir.Constant(I64, n))]))
     off = b.fptosi(b.load(b.gep(prm, [ir.Constant(I64, I_TANGENTS)])), I64)
     # (no table -- the slot 0, as packed -- is no column: never prm[0] read as a count)
     has = b.icmp_signed(">", off, ir.Constant(I64, 0))
     ncol = b.select(has, b.fptosi(b.load(b.gep(prm, [b.select(has, off, ir.Constant(I64, 0))])),
                                   I64), ir.Constant(I64, 0))
-    base_inv = dict(inv0)
-
-    def column(j, _acc):
-        first = b.add(b.add(off, ir.Constant(I64, 1)), b.mul(j, ir.Constant(I64, npb)))
-        for i in range(npb):
-            P[npb + i] = b.load(b.gep(prm, [b.add(first, ir.Constant(I64, i))]))
-        scalars(True)
-        at = [b.add(ir.Constant(I64, nb), b.add(b.mul(j, ir.Constant(I64, nb)), r))
-              for r in rows]
-        inv0.clear()
-        inv0.update(base_inv)
-        _series(V, prog, (S, deg, scalar, inv0), order, True, t_series,
-                [b.load(b.gep(y, [a])) for a in at], range(nb, 2 * nb))
-        _store(b, C, cs, at, [S[nb + i] for i in range(nb)], order)
-        return None
-
-    counted_loop(b, fn, ir.Constant(I64, 0), ncol, column)
+    group = _Group(base, cols, (t_scalar, t_series), order, (y, prm, C, cs, off, ncol))
+    start = ir.Constant(I64, 0)
+    if width > 1:  # the groups while two or more columns remain: (ncol + width - 2) // width
+        ngroups = b.sdiv(b.add(ncol, ir.Constant(I64, width - 2)), ir.Constant(I64, width))
+        V4 = Values(b, mod, width)
+        counted_loop(b, fn, start, ngroups,
+                     lambda g, _a: group.emit(V4, b.mul(g, ir.Constant(I64, width)), width))
+        start = b.select(b.icmp_signed("<", ncol, b.mul(ngroups, ir.Constant(I64, width))),
+                         ncol, b.mul(ngroups, ir.Constant(I64, width)))
+    counted_loop(b, fn, start, ncol, lambda j, _a: group.emit(V, j, 1))
     b.ret_void()
     return str(mod)
+
+
+class _Base:
+    """The base system's values in the kernel (parameters ``P``, scalar slots ``K``, series
+    ``S``, leading reciprocals ``inv0``) and their views as vectors of lanes."""
+
+    def __init__(self, prog, P, K, S, inv0, deg):
+        self.prog, self.P, self.K, self.S, self.inv0, self.deg = prog, P, K, S, inv0, deg
+
+    def scalar(self, o):
+        kind, v = o
+        if kind == "c":
+            return ir.Constant(F64, v)
+        return self.P[v] if kind == "p" else self.K[v]
+
+    def scalars(self, V, scalar, t_scalar, which):
+        """The scalar operations of the base (``which`` False) or of a column (True)."""
+        K = self.K
+        for op in self.prog.scalar_ops:
+            if (op.out in t_scalar) == which:
+                K[op.out] = V.apply0(op, scalar(op.a), None if op.b is None else scalar(op.b))
+
+
+class _Splat:
+    """A base series seen by a group's lanes: its coefficients broadcast on first use."""
+
+    def __init__(self, row, bcast):
+        self.row, self.bcast = row, bcast
+
+    def __getitem__(self, n):
+        return self.bcast(self.row[n])
+
+
+class _Group:
+    """The emitter of one group of columns (``width`` lanes, 1: a column alone)."""
+
+    def __init__(self, base: _Base, cols: Columns, parts, order: int, args):
+        self.base, self.cols, self.parts, self.order, self.args = base, cols, parts, order, args
+
+    def emit(self, V, j0, width: int):
+        """The columns ``j0 .. j0 + width - 1`` (those below the count: the others load the
+        last column and store nothing)."""
+        y, prm, C, cs, off, ncol = self.args
+        t_scalar, t_series = self.parts
+        bs, b = self.base, V.b
+        nb, npb = self.cols.nbase, self.cols.nparams
+        js = [b.add(j0, ir.Constant(I64, lane)) for lane in range(width)]
+        valid = [b.icmp_signed("<", j, ncol) for j in js]
+        last = b.sub(ncol, ir.Constant(I64, 1))
+        loads = [b.select(ok, j, last) for j, ok in zip(js, valid)] if width > 1 else js
+        bcast = _broadcaster(V)
+
+        def gather(index):  # one double of each lane's column: prm or y at index(j)
+            return _lanes(V, [b.load(index(j)) for j in loads])
+
+        seeds = {npb + i: gather(lambda j, i=i: b.gep(prm, [
+            b.add(b.add(b.add(off, ir.Constant(I64, 1)), b.mul(j, ir.Constant(I64, npb))),
+                  ir.Constant(I64, i))])) for i in range(npb)}
+        K: dict[int, object] = {}
+
+        def scalar(o):
+            kind, v = o
+            if kind == "c":
+                return V.const(v)
+            if kind == "p":
+                return seeds[v] if v >= npb else bcast(bs.P[v])
+            return K[v] if v in t_scalar else bcast(bs.K[v])
+
+        for op in bs.prog.scalar_ops:
+            if op.out in t_scalar:
+                K[op.out] = V.apply0(op, scalar(op.a), None if op.b is None else scalar(op.b))
+        S = [row if i in t_series else _Splat(row, bcast) for i, row in enumerate(bs.S)]
+        for i in t_series:
+            S[i] = [None] * (self.order + 1)
+        inv0 = {k: bcast(v) for k, v in bs.inv0.items()}
+        y0 = [gather(lambda j, r=r: b.gep(y, [b.add(ir.Constant(I64, nb + r),
+                                                    b.mul(j, ir.Constant(I64, nb)))]))
+              for r in range(nb)]
+        _series(V, bs.prog, (S, bs.deg, scalar, inv0), self.order, True, t_series, y0,
+                range(nb, 2 * nb))
+        for lane, (j, ok) in enumerate(zip(js, valid)):
+            with b.if_then(ok) if width > 1 else _nothing():
+                at = [b.add(ir.Constant(I64, nb), b.add(b.mul(j, ir.Constant(I64, nb)),
+                                                        ir.Constant(I64, r)))
+                      for r in range(nb)]
+                _store(b, C, cs, at, [[_lane(V, v, lane) for v in S[nb + r]]
+                                      for r in range(nb)], self.order)
+        return None
+
+
+def _broadcaster(V):
+    """A function broadcasting a base value (a double) to ``V``'s type, once each."""
+    if V.lanes == 1:
+        return lambda v: v
+    done: dict[int, object] = {}
+
+    def bcast(v):
+        if isinstance(v, ir.Constant):
+            return V.const(v.constant)
+        key = id(v)
+        if key not in done:
+            done[key] = (v, V.splat(v))
+        return done[key][1]
+    return bcast
+
+
+def _lanes(V, values: list):
+    """The doubles ``values`` as one value of ``V``'s type (lane ``l`` the ``l``-th)."""
+    if V.lanes == 1:
+        return values[0]
+    v = ir.Constant(V.ty, ir.Undefined)
+    for lane, x in enumerate(values):
+        v = V.b.insert_element(v, x, ir.Constant(I64, lane))
+    return v
+
+
+def _lane(V, v, lane: int):
+    """Lane ``lane`` of ``v`` (a value of ``V``'s type) as a double."""
+    return v if V.lanes == 1 else V.b.extract_element(v, ir.Constant(I64, lane))
+
+
+class _nothing:
+    def __enter__(self):
+        return None
+
+    def __exit__(self, *exc):
+        return False
 
 
 def _series(V, prog: Program, ctx: tuple, order: int, tangent: bool, t_series: set,
