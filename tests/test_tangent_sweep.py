@@ -48,3 +48,39 @@ def test_a_remembered_argument_check_still_refuses_what_it_refused():
             gt.sensitivity(case, "vehicle.thrust", **{"tol": 1e-9, "order": 1, **bad})
     with pytest.raises(InputError):
         gt.sensitivity(case, "vehicle.thrust", events=np.zeros(2))
+
+
+def _env_case(env, gamma_deg):
+    d = gt.case_to_dict(gt.preset("paper-regular"))
+    d["launch"]["gamma_deg"] = gamma_deg
+    if env != "flat":
+        d["environment"] = {"earth": "round", "rotation_rate": 7.2921159e-5}
+    if env == "us76":
+        d["environment"]["atmosphere"] = "us76"
+    return gt.case_from_dict(d)
+
+
+@pytest.mark.parametrize("env", ["flat", "round", "us76"])
+@pytest.mark.parametrize("gamma_deg", [83.0, 40.0], ids=["burn-out", "ground"])
+def test_the_one_call_flight_is_the_plain_flight_and_the_general_path(env, gamma_deg):
+    """gt.sensitivity's one-call path (the state and its tangent columns in one step loop)
+    against the plain flight (gt.simulate: the same steps, the same end) and the general
+    path (taken for a recorded event the flight never reaches: the tangents swept over the
+    plain flight's stored segments, or its arcs in the standard atmosphere) -- the same
+    derivatives to rounding (the end of a step is summed by powers in the one and by
+    Horner in the other)."""
+    case = _env_case(env, gamma_deg)
+    keys = ("vehicle.thrust", "vehicle.cd", "launch.gamma_deg", "vehicle.mass_flow",
+            "environment.scale_height" if env != "us76" else "vehicle.area", "launch.speed")
+    plain = gt.simulate(case, tol=1e-10)
+    assert plain.status is (gt.Status.BURNOUT if gamma_deg > 80 else gt.Status.GROUND_IMPACT)
+    never = gt.Event(kind="altitude", value=1e7, name="never")
+    for n in (1, 2, 6):
+        res = gt.sensitivity(case, keys[:n], tol=1e-10)
+        assert res.trajectory.n_steps == plain.n_steps
+        np.testing.assert_array_equal(np.array(res.trajectory.end), np.array(plain.end))
+        general = gt.sensitivity(case, keys[:n], tol=1e-10, events=(never,))
+        assert [name for name, _ in general.events] == [name for name, _ in res.events]
+        jac = general.jacobian
+        scale = np.max(np.abs(jac), axis=0)
+        assert np.all(np.abs(res.jacobian - jac) <= 1e-12 * scale), (env, n)

@@ -241,7 +241,7 @@ def _lean(case: Case, tol: float, keys: tuple, names: tuple) -> SensitivityResul
     run, call, (layered, earth), (how, wrt) = _lean_plan(case, tol, keys, names)
     if layered:  # (the step loop switches the layer of these copies)
         (kernels, code, ys, prm, job, evt, (prm_t, y0t), motion) = call
-        call = (kernels, code, ys, prm.copy(), job, evt.copy(), (prm_t.copy(), y0t), motion)
+        call = (kernels, code, ys, prm, job, evt.copy(), (prm_t.copy(), y0t), motion)
     out = lean_tangents(*call)
     traj = trajectory_of(case, run, out[:9])
     status = traj.status if traj is not None else None

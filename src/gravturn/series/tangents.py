@@ -24,7 +24,7 @@ from ..layout import (DONE, EV_COLUMNS, EVENT, I_ATM, I_C, I_LAYER, I_TANGENTS, 
                       META_LAYER)
 from .arithmetic import horner
 from .kernels import NWORK, call_coefficients
-from .stepping import propagate
+from .stepping import step_loop
 from .layer_switch import set_layer
 
 __all__ = ["tangent_sweep", "lean_tangents", "sweep", "end_rows"]
@@ -124,26 +124,41 @@ def end_rows(dt, y, dy, dmass):
 @kernel
 def lean_tangents(kernels, method, ys, prm, job, ev, tangent, motion):
     """A one-stage flight and its keys' total derivatives at its end in one compiled call:
-    the plain step loop (:func:`~.stepping.propagate`), the tangent sweep over its segments,
-    the right-hand side at the end (the plain kernel's order-1 coefficients there), the end's
-    motion (burn-out: the burn time's; the ground: ``-(S_k)_z / z'``) and :func:`end_rows`.
+    the step loop (:func:`~.stepping.step_loop`) of the state and its tangent columns, the
+    column kernel computing both at every step (the step size, its error and the events
+    read the state's rows only: the plain flight's steps, to the bit), the right-hand side
+    at the end (the plain kernel's order-1 coefficients there), the end's motion (burn-out:
+    the burn time's; the ground: ``-(S_k)_z / z'``) and :func:`end_rows`.
 
-    ``kernels = (plain, column)`` addresses; ``prm``, ``ev`` the plain flight's (switched in
-    place in the standard atmosphere: give copies); ``tangent = (prm_t, y0t)``: the
-    parameters with the tangent table and the start state with the keys' start tangents;
-    ``motion`` (4, keys): rows burn, start, d_m0, d_c (:func:`gravturn.sensitivities.
-    endpoint.key_motion`).  Returns the plain loop's ``(status, n, BLOCK, s, x, z, u, w,
-    EV)`` and the Jacobian's rows (8, keys) -- NaN where the flight ends neither at burn-out
-    nor on the ground (the caller refuses that end)."""
-    st, n, B, s, x, z, u, w, EV = propagate(kernels[0], method, ys, prm, job, ev)
+    ``kernels = (plain, column)`` addresses; ``ys`` the start state, ``prm`` the plain
+    flight's parameters (unused: the tangent table's copy flies), ``ev`` its events
+    (switched in place in the standard atmosphere: give copies); ``tangent = (prm_t, y0t)``:
+    the parameters with the tangent table (a copy, too, in the standard atmosphere) and the
+    start state with the keys' start tangents; ``motion`` (4, keys): rows burn, start, d_m0,
+    d_c (:func:`gravturn.sensitivities.endpoint.key_motion`).  Returns the plain flight's
+    ``(status, n, BLOCK, s, x, z, u, w, EV)`` (``BLOCK`` the state's rows and the meta row
+    of each segment, as :func:`~.stepping.propagate` returns them) and the Jacobian's rows
+    (8, keys) -- NaN where the flight ends neither at burn-out nor on the ground (the caller
+    refuses that end)."""
     prm_t, y0t = tangent
+    y0 = y0t.copy()
+    for i in range(4):
+        y0[i] = ys[i]
+    st, n, TB, s, yall, EV = step_loop(kernels[1], method, y0, prm_t, job, ev)
     order = int(job[J_ORDER])
-    _, yT = sweep(kernels[1], B, n, y0t, prm_t, order, False)
+    nstate = y0.shape[0]
+    B = np.empty((n, 5, order + 1))
+    for k in range(n):
+        for i in range(4):
+            for m in range(order + 1):
+                B[k, i, m] = TB[k, i, m]
+        for m in range(order + 1):
+            B[k, 4, m] = TB[k, nstate, m]
     nk = motion.shape[1]
-    y = np.array([x, z, u, w])
+    y = np.array([yall[0], yall[1], yall[2], yall[3]])
     C = np.empty((5, order + 1))
     W = np.empty((NWORK, order + 1))
-    call_coefficients(kernels[0], s, y, order, prm, C, W)
+    call_coefficients(kernels[0], s, y, order, prm_t, C, W)
     ground = st == EVENT and EV.shape[0] > 0 and int(EV[EV.shape[0] - 1, 0]) == 0
     dy = np.empty((4, nk))
     dt = np.empty(nk)
@@ -152,13 +167,13 @@ def lean_tangents(kernels, method, ys, prm, job, ev, tangent, motion):
         if st == DONE:
             dtau = motion[0, j]
         elif ground:
-            dtau = -yT[4 * j + 1] / C[1, 1]
+            dtau = -yall[4 + 4 * j + 1] / C[1, 1]
         else:
             dtau = math.nan
         for i in range(4):
-            dy[i, j] = yT[4 * j + i] + C[i, 1] * dtau
+            dy[i, j] = yall[4 + 4 * j + i] + C[i, 1] * dtau
         if ground:
             dy[1, j] = 0.0  # (on the ground to rounding: S_z - z' S_z / z')
         dt[j] = motion[1, j] + dtau
-        dm[j] = motion[2, j] - s * motion[3, j] - prm[I_C] * dtau
-    return st, n, B, s, x, z, u, w, EV, end_rows(dt, y, dy, dm)
+        dm[j] = motion[2, j] - s * motion[3, j] - prm_t[I_C] * dtau
+    return st, n, B, s, y[0], y[1], y[2], y[3], EV, end_rows(dt, y, dy, dm)
