@@ -54,10 +54,8 @@ def test_vehicle_and_environment_sweep_equals_simulate_point_by_point(method):
         _same(res, i, gt.simulate(case, method, tol=1e-10))
 
 
-def test_family_points_take_the_array_path(monkeypatch):
-    """A Monte Carlo over vehicle keys builds no case per point (the base case once a chunk),
-    and its
-    points equal simulate's."""
+def _count_cases(monkeypatch):
+    """A list that grows by one for every case a chunk builds from a dict."""
     from gravturn.sweeps import chunk
     calls = []
     real = chunk.case_from_dict
@@ -66,6 +64,14 @@ def test_family_points_take_the_array_path(monkeypatch):
         calls.append(1)
         return real(d, *a, **k)
     monkeypatch.setattr(chunk, "case_from_dict", counted)
+    return calls
+
+
+def test_family_points_take_the_array_path(monkeypatch):
+    """A Monte Carlo over vehicle keys builds no case per point (the base case once a chunk),
+    and its
+    points equal simulate's."""
+    calls = _count_cases(monkeypatch)
     res = gt.monte_carlo(PAPER, {"vehicle.thrust": ("normal", 1.555e7, 1.5e5),
                                  "vehicle.cd": ("uniform", 0.1, 0.2),
                                  "environment.scale_height": ("normal", 26000.0, 500.0)},
@@ -118,35 +124,107 @@ _RANGES = [(sec, name, rule) for sec, table in family.FAMILY_RANGES.items()
            for name, rule in table.items()]
 
 
+def _base(environment=None, z0=0.0, **vehicle):
+    d = case_to_dict(PAPER)
+    if environment:
+        d["environment"] = environment
+    d["vehicle"].update(vehicle)
+    d["launch"]["z0"] = z0
+    return case_from_dict(d)
+
+
+#: The families' cases: the paper's, on a round earth, in the standard atmosphere, with an
+#: exit area whose acting thrust at launch is near zero (p(z0) exit_area near the thrust).
+BASES = (PAPER, _base({"earth": "round"}), _base({"atmosphere": "us76"}),
+         _base(exit_area=150.0), _base({"atmosphere": "us76"}, 3000.0, exit_area=220.0))
+
+
 @st.composite
 def _point(draw):
-    """Up to four family fields of the paper case moved to edge values or ordinary ones."""
+    """A family's case and up to four of its family fields moved to edge values or ordinary
+    ones."""
+    case = draw(st.sampled_from(BASES))
     chosen = draw(st.lists(st.sampled_from(_RANGES), min_size=1, max_size=4,
                            unique_by=lambda r: r[:2]))
     names, row = [], []
     for sec, name, rule in chosen:
-        base = float(getattr(getattr(PAPER, sec), name))
+        base = float(getattr(getattr(case, sec), name))
         floor = family.FLOORS.get((sec, name))
         v = draw(st.one_of(st.sampled_from(_edges(name, rule[0], rule[1], floor)),
                            st.floats(0.0, 3.0).map(lambda f, b=base: b * f)))
         names.append(f"{sec}.{name}")
         row.append(v)
-    return names, row
+    return case, names, row
 
 
-@settings(max_examples=600, deadline=None)
+@settings(max_examples=800, deadline=None)
 @given(_point())
 def test_array_checks_accept_exactly_what_the_case_accepts(point):
-    """The array checks (field ranges, floors, the vehicle's own checks) accept a point if and
+    """The array checks (field ranges, floors, the vehicle's own checks, the acting thrust
+    at launch with an exit area; a key the environment refuses whatever its value, g on a
+    round earth, rho0 and scale_height in the standard atmosphere) accept a point if and
     only if the case built from it validates: no invalid point flies unchecked, no valid one
     is turned away."""
-    names, row = point
+    case, names, row = point
     values = np.array([row])
-    fields = family.family_fields(PAPER, names, values)
-    ok = bool(family.accepted(fields, 1)[0])
+    fields = family.family_fields(case, names, values)
+    ok = not family.refused_keys(case, names) and bool(family.accepted(fields, 1, case)[0])
     try:
-        case_from_dict(point_dict(case_to_dict(PAPER), names, row))
+        case_from_dict(point_dict(case_to_dict(case), names, row))
         valid = True
     except InputError:
         valid = False
     assert ok == valid, (names, row)
+
+
+def _message(tr):
+    """simulate's message of a point as a sweep carries it (warnings appended)."""
+    message = "" if tr.status is gt.Status.BURNOUT else tr.message
+    if tr.warnings:
+        w = "; ".join(f"warning: {x}" for x in tr.warnings)
+        message = f"{message}; {w}" if message else w
+    return message
+
+
+@pytest.mark.parametrize("environment, vehicle, z0", [
+    ({"earth": "round", "rotation_rate": 7.2921159e-5}, {}, 0.0),
+    ({"atmosphere": "us76"}, {}, 0.0),
+    ({"earth": "round", "atmosphere": "us76"}, {"exit_area": 0.9}, 0.0),
+    ({"atmosphere": "us76"}, {}, 11019.067832000108),  # (a launch on a layer boundary)
+    (None, {"exit_area": 120.0}, 5000.0),  # (the thrust warnings at a low end)
+], ids=["round", "us76", "round-us76-exit", "us76-boundary", "exit-area"])
+def test_a_family_on_a_round_earth_or_in_the_layers_packs_on_arrays(monkeypatch, environment,
+                                                                     vehicle, z0):
+    """A Monte Carlo over vehicle and environment keys of a case the lanes do not fly (a
+    round earth, the standard atmosphere, an exit area) is packed on arrays too, no case per
+    point, and each point equals its own gt.simulate to the bit (status, steps, end, error
+    estimate, message and warnings), launches up and down from a layer boundary too."""
+    calls = _count_cases(monkeypatch)
+    case = _base(environment, z0, **vehicle)
+    n = 24
+    rng = np.random.default_rng(17)
+    values = {"vehicle.thrust": rng.uniform(1.3e7, 1.7e7, n),
+              "vehicle.cd": rng.uniform(0.1, 0.4, n),
+              "vehicle.mass_flow": rng.uniform(1800.0, 2300.0, n),
+              ("environment.g" if case.environment.us76 and not case.environment.round
+               else "vehicle.area" if case.environment.us76 else
+               "environment.scale_height"): rng.uniform(0.9, 1.1, n) * (
+                   9.81 if case.environment.us76 and not case.environment.round else
+                   37.6 if case.environment.us76 else 26000.0),
+              "launch.gamma_deg": np.select([np.arange(n) % 4 == 0, np.arange(n) % 4 == 1],
+                                            [-30.0, 40.0], rng.uniform(80.0, 89.5, n))}
+    res = gt.sweep(case, values, grid=False, tol=1e-10, workers=1, progress=False)
+    assert len(calls) <= 2  # (the base case of the one chunk)
+    # (the exit area's: an acting thrust too low for any to reach burn-out; from the
+    # boundary at 11 km even the launches at 40 degrees reach it)
+    expected = {"burnout" if z0 != 5000.0 else "ground_impact",
+                "ground_impact" if z0 < 1e4 else "burnout"}
+    assert expected <= set(res.counts())
+    for i in range(n):
+        tr = gt.simulate(sw.point_case(case, res.names, res.inputs[i]), "III", tol=1e-10)
+        _same(res, i, tr)
+        assert res.messages.get(i, "") == _message(tr), i
+    if case.environment.round:
+        assert res.orbit and np.isfinite(res.orbit["energy"]).all()
+    warned = sum("warning: stage 1: the thrust acting" in m for m in res.messages.values())
+    assert (warned > 0) == (case.vehicle.exit_area == 120.0)

@@ -161,15 +161,17 @@ def pack_arc(env, engine: ArcEngine, aero: Aerodynamics, *, m_start: float, t_st
     p[..., I_AE] = (alpha_deg + eps_deg) * _RADIANS
     p[..., I_CD] = cd
     p[..., I_CL] = cl
-    if getattr(env, "round", False):  # (the sweep family's environments are flat)
+    if getattr(env, "round", False):
         p[..., I_MU], p[..., I_RAD], p[..., I_OM] = env.mu, env.radius, env.rotation_rate
-    if needs_air(env, engine):  # (the family's neither)
+    if needs_air(env, engine):
         p[..., I_ATM] = 2.0 if env.us76 else 1.0
-        p[..., I_XA] = engine.exit_area if thrust > 0.0 else 0.0
+        p[..., I_XA] = np.where(np.asarray(thrust) > 0.0, engine.exit_area, 0.0)
         if env.us76:  # the layers' table, which the step loop switches from
             p[..., I_KA] = 0.5 * area  # the layer's density factor is its density
-            p = np.concatenate([p, US76_TABLE.ravel()])
-            set_layer(p, _NO_EVENTS, layer_index(z_ref))
+            table = US76_TABLE.ravel()
+            p = np.concatenate([p, np.broadcast_to(table, shape + table.shape)], axis=-1)
+            for row in p.reshape(-1, p.shape[-1]):  # (views: each point's row in place)
+                set_layer(row, _NO_EVENTS, layer_index(z_ref))
         else:  # eq (4b)'s density; the pressure p0 at z0 falls with it
             p[..., I_RB], p[..., I_PA] = 1.0, p[..., I_XA] * env.p0
     if engine.varies:
@@ -210,7 +212,9 @@ def _cos_sin_deg(angle_deg):
 def needs_air(env, engine: ArcEngine) -> bool:
     """The arc needs the kernels of the layered atmosphere: the standard atmosphere, or thrust
     against ambient pressure (an exit area, while the engine burns)."""
-    return bool(getattr(env, "us76", False) or (engine.exit_area and engine.thrust > 0.0))
+    # (a sweep family's thrusts, an array, are all positive: the ranges' checks)
+    return bool(getattr(env, "us76", False) or
+                (engine.exit_area and np.all(np.asarray(engine.thrust) > 0.0)))
 
 
 def _layer_table() -> np.ndarray:

@@ -34,10 +34,11 @@ simulate gives them).  Any other point (stages, a start from rest, a rail or kic
 
 Speed (docs/benchmarks.md): a sweep over launch keys (``launch.gamma_deg``, ``launch.speed``,
 ...) shares one case and runs at a few microseconds per trajectory; so does a sweep or Monte
-Carlo over the numbers of ``[vehicle]`` and ``[environment]`` on a flat earth in the
-exponential atmosphere (:mod:`.family`: checked and packed on arrays).  Over other keys, or
-those keys on a round earth or in the standard atmosphere, every point builds, validates and
-packs a case of its own: about 300 us a point on this project's machine.
+Carlo over the numbers of ``[vehicle]`` and ``[environment]`` (:mod:`.family`: checked and
+packed on arrays), on either earth, in either atmosphere, with an exit area or none (the rows
+one at a time there: 20-40 us a point on this project's AMD machine).  Over other keys (the
+round earth's numbers, a stage table's, an exit area, ...) every point builds, validates and
+packs a case of its own: about 300 us a point.
 
 With ``resume_dir`` every finished chunk is written to that directory with a manifest of the
 sweep; running the same sweep again loads the chunks already there and runs only the missing

@@ -23,7 +23,8 @@ from ..errors import InputError
 from ..model import Case
 from ..trajectory import State, Status
 from .outputs import BURNOUT, CODE_OF, COLUMN, END_STATE, INVALID, N_OUT
-from .family import FamilyInputs, accepted, family_fields, family_inputs, is_family_key
+from .family import (FamilyInputs, accepted, family_fields, family_inputs, is_family_key,
+                     refused_keys)
 from .points import VELOCITY_KEYS, base_dict, describe, point_dict
 
 __all__ = ["run_chunk", "run_job", "ChunkJob", "RunPath", "simulate_run_path"]
@@ -244,13 +245,13 @@ class _ChunkRun:
         if not struct or not all(is_family_key(k) for k in struct):
             return False
         gcase = self.batch_case(self.base)
-        if gcase is None or not _lanes_fit(gcase):  # (the family packs a flat earth's)
+        if gcase is None or refused_keys(gcase, struct):
             return False
         n = self.values.shape[0]
         fields = family_fields(gcase, self.names, self.values)
         rows = np.arange(n)
         polar, ok = self.starts(rows, self.base.get("launch", {}))
-        ok &= accepted(fields, n)
+        ok &= accepted(fields, n, gcase)
         for i in rows[~ok]:
             self.general(int(i))
         take = rows[ok]
@@ -260,8 +261,9 @@ class _ChunkRun:
             la = gcase.launch
             x0 = np.column_stack([np.full(take.size, la.x0), np.full(take.size, la.z0),
                                   polar[take]])
-            batch.add(code, family_inputs(gcase, fields, take, code, job), x0, take,
-                      np.arange(take.size, dtype=np.int64), kernel, True)
+            batch.add(code, family_inputs(gcase, fields, take, code, job, polar[take]), x0,
+                      take,
+                      np.arange(take.size, dtype=np.int64), kernel, _lanes_fit(gcase))
         return True
 
     def add_group(self, rows: np.ndarray, batch: _Batch) -> None:

@@ -1,7 +1,8 @@
 """The points of a sweep that differ in vehicle and environment numbers (and the launch
 velocity) validated and packed all at once: the case checks and the packing of the kernel
 inputs (:func:`gravturn.dynamics.pack_arc`, the job, the event table) written on arrays for
-one family of cases -- one stage without schedule, a regular start, a series method -- so
+one family of cases -- one stage without schedule, a regular start, a series method, either
+earth, either atmosphere, an exit area or none -- so
 that a sweep or a Monte Carlo over ``vehicle.thrust``, ``vehicle.cd``,
 ``environment.scale_height``, ... runs on the batch loop at the cost of a sweep over launch
 angles, without a case object per point.
@@ -21,19 +22,21 @@ import numpy as np
 
 from .. import events as ev
 from ..dynamics import Aerodynamics, ArcEngine, pack_arc
+from ..flight.layers import switching_rows
 from ..layout import I_ELL, I_VSTAR, J_FLOOR, J_S1, METHOD_I, METHOD_II, METHOD_III
 from ..model import Case
-from ..model.checks import FLOORS, MAX_BURN_TIME, MIN_BURN_TIME
+from ..model.atmosphere import layer_index
+from ..model.checks import FLOORS, MAX_BURN_TIME, MIN_BURN_TIME, cos_sin_deg
 from ..model.environment import ENV_RANGES
 from ..model.vehicle import VEHICLE_RANGES
 from ..series import continuation as cont
 
 __all__ = ["FAMILY_RANGES", "is_family_key", "FamilyInputs", "family_fields", "accepted",
-           "family_inputs"]
+           "refused_keys", "family_inputs"]
 
 #: The sections and fields whose values the family packs on arrays, with their ranges.
-#: (not the exit area: thrust against ambient pressure flies the layered atmosphere's kernels,
-#: point by point)
+#: (not the exit area, whose value decides the kernel: thrust against ambient pressure flies
+#: the layered atmosphere's; a case's own exit area is packed for every point)
 FAMILY_RANGES = {"vehicle": {k: r for k, r in VEHICLE_RANGES.items() if k != "exit_area"},
                  "environment": ENV_RANGES}
 
@@ -71,11 +74,23 @@ def _in_range(v, rule, floor) -> np.ndarray:
     return ok
 
 
-def accepted(fields: dict[str, dict], n: int) -> np.ndarray:
+def refused_keys(case: Case, names: Sequence[str]) -> bool:
+    """Whether a key of ``names`` is one the environment of ``case`` refuses whatever its
+    value (``environment.g`` on a round earth; ``rho0``, ``scale_height`` in the standard
+    atmosphere: :func:`gravturn.case_from_dict`): the family does not take such a sweep, so
+    that each point's own case says why it is refused."""
+    env = case.environment
+    refused = ({"environment.g"} if env.round else set()) | \
+        ({"environment.rho0", "environment.scale_height"} if env.us76 else set())
+    return any(k in refused for k in names)
+
+
+def accepted(fields: dict[str, dict], n: int, case: Case) -> np.ndarray:
     """The points (of ``n``) whose vehicle and environment the case accepts: every field's
-    range (:data:`FAMILY_RANGES`, :data:`~gravturn.model.checks.FLOORS`) and the vehicle's
+    range (:data:`FAMILY_RANGES`, :data:`~gravturn.model.checks.FLOORS`), the vehicle's
     own checks (propellant below the mass at ignition, burn time within
-    ``MIN_BURN_TIME .. MAX_BURN_TIME``)."""
+    ``MIN_BURN_TIME .. MAX_BURN_TIME``) and, with an exit area, the case's (the thrust
+    acting at launch, ``thrust - p(z0) exit_area``, not negative; ``case`` the family's)."""
     ok = np.ones(n, dtype=bool)
     for section, ranges in FAMILY_RANGES.items():
         for name, rule in ranges.items():
@@ -86,6 +101,10 @@ def accepted(fields: dict[str, dict], n: int) -> np.ndarray:
         ok &= np.asarray(v["propellant_mass"] < v["m0"])
         burn = np.asarray(v["propellant_mass"] / v["mass_flow"])
         ok &= (burn >= MIN_BURN_TIME) & (burn <= MAX_BURN_TIME)
+        ae = case.vehicle.exit_area
+        if ae:  # (Case._check_acting_thrust's test, point by point)
+            p = case.environment.pressure(case.launch.z0, case.launch.z0)
+            ok &= ~np.asarray(v["thrust"] - p * ae < 0.0)
     return np.broadcast_to(ok, (n,)).copy()
 
 
@@ -100,16 +119,22 @@ class FamilyInputs(NamedTuple):
 
 
 def family_inputs(case: Case, fields: dict[str, dict], rows: np.ndarray, code: int,
-                  job: np.ndarray) -> FamilyInputs:
+                  job: np.ndarray, polar: np.ndarray) -> FamilyInputs:
     """The kernel inputs of the points ``rows`` (accepted ones) of the family of ``case``,
     with the operations of :func:`gravturn.prepared.prepare` (``job``: the case's own job
-    vector, the template whose end and floors each point replaces)."""
+    vector, the template whose end and floors each point replaces; ``polar``: the points'
+    launch speeds and path angles in degrees, two columns, whose vertical speed's sign decides
+    the layer of the standard atmosphere a launch exactly on a boundary starts in).  On either earth, in either atmosphere, with the case's
+    exit area (the round earth's, the standard atmosphere's and the exit area's kernels are
+    method III's)."""
     v = {k: _take(x, rows) for k, x in fields["vehicle"].items()}
     e = {k: _take(x, rows) for k, x in fields["environment"].items()}
     k = rows.size
-    la = case.launch
-    prm = pack_arc(_Env(e["g"], e["rho0"], e["scale_height"]),
-                   ArcEngine(v["thrust"], v["mass_flow"], v["alpha_deg"], v["eps_deg"]),
+    la, env = case.launch, case.environment
+    prm = pack_arc(_Env(e["g"], e["rho0"], e["scale_height"], env.round, env.mu, env.radius,
+                        env.rotation_rate, env.us76, env.p0),
+                   ArcEngine(v["thrust"], v["mass_flow"], v["alpha_deg"], v["eps_deg"],
+                             exit_area=case.vehicle.exit_area),
                    Aerodynamics(v["area"], v["cd"], v["cl"]),
                    m_start=v["m0"], t_start=la.t0, x_ref=la.x0, z_ref=la.z0)
     if prm.shape != (k, prm.shape[-1]):  # (every field one value: one row for all points)
@@ -127,14 +152,29 @@ def family_inputs(case: Case, fields: dict[str, dict], rows: np.ndarray, code: i
         JOB[:, J_FLOOR + 2] = 1.0 / vs
         JOB[:, J_FLOOR + 3] = 1.0 / vs
     _, _, table = ev.build(case.events, series=True)
+    if env.us76:  # (gravturn.flight.layers.arc_event_table's switching events)
+        table = np.vstack([table, switching_rows])
     if code == METHOD_III:  # method III's linear forms read no parameter
         one = cont.linearize_events(table, code, prm[0])
         EVT = np.broadcast_to(one, (k,) + one.shape).copy()
     else:
         EVT = np.array([cont.linearize_events(table, code, p) for p in prm])
+    if env.us76:
+        _start_layers(prm, EVT, la.z0, polar)
     t1 = la.t0 + np.broadcast_to(burn, (k,))
     m1 = np.broadcast_to(m0 - left, (k,)).astype(float)
     return FamilyInputs(prm, JOB, EVT, t1, m1)
+
+
+def _start_layers(prm: np.ndarray, EVT: np.ndarray, z0: float, polar: np.ndarray) -> None:
+    """Each point's parameters and events in the layer of the standard atmosphere its
+    launch at ``z0`` starts in (:func:`gravturn.flight.layers.start_layer`: on a boundary,
+    the one above for a launch upwards, ``w0 >= 0`` of :meth:`gravturn.Launch.from_speed`'s
+    ``w0``, the burn running forwards), in place."""
+    up, down = layer_index(z0, True), layer_index(z0, False)
+    for i in range(prm.shape[0]):
+        rising = up == down or polar[i, 0] * cos_sin_deg(polar[i, 1])[1] >= 0.0
+        cont.set_layer(prm[i], EVT[i], up if rising else down)
 
 
 class _Env(NamedTuple):
@@ -143,6 +183,12 @@ class _Env(NamedTuple):
     g: object
     rho0: object
     scale_height: object
+    round: bool
+    mu: float
+    radius: float
+    rotation_rate: float
+    us76: bool
+    p0: float
 
 
 def _take(x, rows: np.ndarray):
