@@ -340,9 +340,11 @@ def test_monte_carlo_title_has_one_format_and_a_unit(tmp_path):
     assert float(m.group(1)) == pytest.approx(z.mean(), abs=10 ** -len(m.group(2)))
     assert float(m.group(3)) == pytest.approx(z.std(ddof=1), abs=10 ** -len(m.group(4)))
     assert ax.get_xlabel() == "altitude z at burn-out [km]"
-    counts, edges = np.histogram(z, bins=len(ax.patches), range=(ax.patches[0].get_x(),
-                                 ax.patches[-1].get_x() + ax.patches[-1].get_width()))
+    # (the bins as the histogram makes them: the range of the values, not the patches'
+    # edges summed back, which move a value on an edge by a rounding)
+    counts, edges = np.histogram(z, bins=len(ax.patches))
     assert [p.get_height() for p in ax.patches] == list(counts)
+    assert ax.patches[0].get_x() == pytest.approx(edges[0], rel=1e-12)
     p50 = [l.get_xdata()[0] for l in ax.lines if l.get_linestyle() == "--"]
     assert p50 == [pytest.approx(np.percentile(z, 50))]
 

@@ -223,9 +223,10 @@ def test_event_derivatives_equal_an_independent_variational_integration(name):
         bad += _misses(res.event_jacobians[e], ev_jac, _floor(ev_values, d, keys), keys,
                        f"{ev_name} #{e}")
     assert bad == []
-    if ends == "event":  # the end is the terminal event: the derivatives are its own
-        assert np.array_equal(res.event_jacobians[-1], res.jacobian) or np.allclose(
-            res.event_jacobians[-1], res.jacobian, rtol=1e-12, atol=0.0)
+    if ends == "event":  # the end is the terminal event: the derivatives are its own (the
+        # same point by two paths, to rounding of each key's column)
+        scale = np.max(np.abs(res.jacobian), axis=0)
+        assert np.all(np.abs(res.event_jacobians[-1] - res.jacobian) <= 1e-12 * scale)
 
 
 def test_the_event_function_holds_at_the_moved_event():
@@ -254,7 +255,9 @@ def test_the_result_of_a_flight_with_events():
     crossings = [i for i, n in enumerate(names) if n == "altitude=3000"]
     assert res.event_d("altitude=3000", "t", "stage.1.coast_time", k=1) == \
         res.event_jacobians[crossings[1], 0, 0]
-    assert res.event_d("ground_impact", "x", "stage.2.thrust") == res.d("x", "stage.2.thrust")
+    # (the same point by two paths: the event's crossing and the end, to rounding)
+    assert res.event_d("ground_impact", "x", "stage.2.thrust") == pytest.approx(
+        res.d("x", "stage.2.thrust"), rel=1e-13)
     assert res.event_value("apogee", "w") == pytest.approx(0.0, abs=1e-6)
     assert res.event_jacobians.shape == (len(names), 8, 2)
     assert not res.event_jacobians.flags.writeable

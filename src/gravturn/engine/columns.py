@@ -40,7 +40,7 @@ from .derivatives import directional
 from .expr import params, state
 from .irbuild import F64, I64, Values, counted_loop, degrees, kernel_function
 from .taylor import Program, System
-from .unrolled import coefficient
+from .unrolled import coefficient, scalar_products
 
 __all__ = ["tangent_system", "tangent_table", "emit_columns", "Columns"]
 
@@ -301,9 +301,10 @@ def _series(V, prog: Program, ctx: tuple, order: int, tangent: bool, t_series: s
     for i, v in zip(state_rows, y0):
         S[i][0] = v
     ops = [op for op in prog.series_ops if (op.out in t_series) == tangent]
+    products = scalar_products(prog)
     for n in range(order):
         for op in ops:
-            S[op.out][n] = coefficient(V, op, n, S, deg, scalar, inv0)
+            S[op.out][n] = coefficient(V, op, n, S, deg, scalar, inv0, products)
         inv = V.const(1.0 / (n + 1))
         for i in state_rows:
             d = prog.derivative[i]

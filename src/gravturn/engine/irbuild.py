@@ -19,6 +19,7 @@ PTR = F64.as_pointer()
 INF_DEG = 1 << 30
 
 
+
 def degrees(prog: Program) -> list[int]:
     """The polynomial degree of every series slot (``INF_DEG`` for a true series)."""
     deg = [INF_DEG] * prog.nseries
@@ -96,6 +97,40 @@ class Values:
         if a is None:
             return self.zero if c is None else c
         return a if c is None else self.b.fadd(a, c)
+
+    def mad(self, a, b, c):
+        """``a b + c`` by ``llvm.fmuladd``: one rounding where the machine has a fused
+        multiply-add (then the same bits in the scalar and the lane forms: each lane's
+        instruction is the scalar one), else a product and a sum."""
+        fn = self._unary.get("fmuladd")
+        if fn is None:
+            fn = ir.Function(self._mod, ir.FunctionType(self.ty, [self.ty] * 3),
+                             name=f"llvm.fmuladd.{self._suffix}")
+            self._unary["fmuladd"] = fn
+        return self.b.call(fn, [a, b, c])
+
+    def dot(self, early: list, late: list):
+        """``sum(x y for x, y in early + late)`` for pairs of values (0 if both are empty):
+        ``early`` as :meth:`total`'s balanced tree whose leaves are pairs of products, each
+        pair one product and one multiply-add (an odd one out a multiply-add onto the tree of
+        the others); then each of ``late`` (a Cauchy sum's terms with the coefficient just
+        computed) one multiply-add onto it."""
+        b = self.b
+
+        def tree(ps):
+            if len(ps) == 1:
+                return b.fmul(*ps[0])
+            if len(ps) % 2:  # (an odd one out: onto the rest's tree)
+                return self.mad(ps[0][0], ps[0][1], tree(ps[1:]))
+            if len(ps) == 2:
+                return self.mad(ps[0][0], ps[0][1], b.fmul(*ps[1]))
+            h = len(ps) // 2
+            return b.fadd(tree(ps[:h]), tree(ps[h:]))
+
+        acc = tree(early) if early else None
+        for x, y in late:
+            acc = b.fmul(x, y) if acc is None else self.mad(x, y, acc)
+        return self.zero if acc is None else acc
 
     def apply0(self, op: Op, a, c):
         """Order-0 (plain value) form of an operation."""

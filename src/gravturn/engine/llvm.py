@@ -26,7 +26,11 @@ vehicle of its own: a sweep or Monte Carlo over any case key).  Each vector oper
 lane by lane, the scalar function's operation, so a lane gives the numbers of the scalar
 kernel (``exp`` and ``sqrt`` per lane).
 
-The arithmetic is plain IEEE (no fast-math: nothing is reassociated or contracted); sums are
+The arithmetic is IEEE without fast-math (nothing is reassociated by LLVM): the unrolled
+kernels fuse each product into a multiply-add where their IR says so (``llvm.fmuladd``,
+:meth:`.irbuild.Values.mad`: one rounding on a machine with FMA, the same instruction in the
+scalar and the lane forms; 12-13 % off the kernels' time on the AMD machine of
+docs/benchmarks.md), the loop and compact forms keep separate products and sums; sums are
 balanced trees (a left-to-right chain waits one addition latency per term), with the terms
 that involve the coefficient of the order being computed added last.
 """

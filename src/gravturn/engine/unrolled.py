@@ -8,7 +8,7 @@ from llvmlite import ir
 from .irbuild import I64, degrees, prologue
 from .taylor import Program
 
-__all__ = ["emit", "coefficient"]
+__all__ = ["emit", "coefficient", "scalar_products"]
 
 
 def emit(prog: Program, order: int, name: str = "taylor", lanes: int = 1) -> str:
@@ -57,10 +57,11 @@ def emit(prog: Program, order: int, name: str = "taylor", lanes: int = 1) -> str
         return scalar(o) if n == 0 else V.zero
 
     inv0: dict[tuple, object] = {}  # 1 / b_0 of each series divisor (0.5 / c_0 of a root), once
+    products = scalar_products(prog)
 
     for n in range(order):
         for op in prog.series_ops:
-            S[op.out][n] = coefficient(V, op, n, S, deg, scalar, inv0)
+            S[op.out][n] = coefficient(V, op, n, S, deg, scalar, inv0, products)
         inv = V.const(1.0 / (n + 1))
         for i, d in enumerate(prog.derivative):
             S[i][n + 1] = b.fmul(c(d, n), inv)
@@ -79,10 +80,24 @@ def emit(prog: Program, order: int, name: str = "taylor", lanes: int = 1) -> str
     return str(mod)
 
 
-def coefficient(V, op, n: int, S: list, deg: list, scalar, inv0: dict):
+def scalar_products(prog: Program) -> dict[int, tuple]:
+    """The series slots of ``prog`` that are a scalar times a series: ``slot -> (the scalar
+    operand, the series slot)``, whose sums and differences :func:`coefficient` fuses."""
+    out = {}
+    for op in prog.series_ops:
+        if op.kind == "mul" and (op.a[0] == "s") != (op.b[0] == "s"):
+            out[op.out] = (op.b, op.a[1]) if op.a[0] == "s" else (op.a, op.b[1])
+    return out
+
+
+def coefficient(V, op, n: int, S: list, deg: list, scalar, inv0: dict,
+                products: dict | None = None):
     """Coefficient ``n`` of the slot ``op`` makes (its operands' coefficients ``0..n`` and its
     own ``0..n-1`` are in ``S``), as an IR value; ``inv0`` keeps the reciprocals of leading
-    coefficients computed once."""
+    coefficients computed once.  Products go into multiply-adds (:meth:`~.irbuild.Values.
+    mad`): the Cauchy sums' terms (:meth:`~.irbuild.Values.dot`), and a sum or difference
+    of which an operand is one of ``products`` (:func:`scalar_products`) -- the same
+    operations in the scalar and the lane forms."""
     b = V.b
     one = V.const(1.0)
     kind, a, bb, out = op.kind, op.a, op.b, op.out
@@ -92,6 +107,20 @@ def coefficient(V, op, n: int, S: list, deg: list, scalar, inv0: dict):
             return S[o[1]][m]
         return scalar(o) if m == 0 else V.zero
 
+    def recip(key, num, lead):  # num / lead, once for each key (1 / b_0, 0.5 / c_0)
+        if key not in inv0:
+            inv0[key] = b.fdiv(num, lead)
+        return inv0[key]
+
+    def minus(o, s_):  # coefficient n of o less s_, one multiply-add where o is a product
+        if products and o[0] == "s" and o[1] in products:
+            p, sl = products[o[1]]
+            return V.mad(scalar(p), S[sl][n], b.fneg(s_))
+        return b.fsub(c(o, n), s_)
+
+    if products and kind in ("add", "sub") and (
+            (bb[0] == "s" and bb[1] in products) or (a[0] == "s" and a[1] in products)):
+        return _fused(V, op, n, c, scalar, products)
     if n == 0:
         r = V.apply0(op, c(a, 0), None if bb is None else c(bb, 0))
     elif kind == "add":
@@ -108,51 +137,50 @@ def coefficient(V, op, n: int, S: list, deg: list, scalar, inv0: dict):
         else:
             lo, hi = max(0, n - deg[bb[1]]), min(n, deg[a[1]])
             js = range(lo, hi + 1)
-            r = V.total([b.fmul(S[a[1]][j], S[bb[1]][n - j]) for j in js if 0 < j < n],
-                        [b.fmul(S[a[1]][j], S[bb[1]][n - j]) for j in js
-                         if j in (0, n)])
+            r = V.dot([(S[a[1]][j], S[bb[1]][n - j]) for j in js if 0 < j < n],
+                      [(S[a[1]][j], S[bb[1]][n - j]) for j in js if j in (0, n)])
     elif kind == "div":
         if bb[0] != "s":
             r = b.fdiv(S[a[1]][n], scalar(bb))
         else:
             hi = min(n, deg[bb[1]])
-            s_ = V.total([b.fmul(S[bb[1]][j], S[out][n - j]) for j in range(1, hi + 1)],
-                         [])
-            key = ("div", bb[1])
-            if key not in inv0:
-                inv0[key] = b.fdiv(one, S[bb[1]][0])
-            r = b.fmul(b.fsub(c(a, n), s_), inv0[key])
+            s_ = V.dot([(S[bb[1]][j], S[out][n - j]) for j in range(1, hi + 1)], [])
+            r = b.fmul(minus(a, s_), recip(("div", bb[1]), one, S[bb[1]][0]))
     elif kind in ("exp", "sin", "cos"):  # exp: c' = c a'; sin, cos: s' = k a', k' = -s a'
         p = S[out] if kind == "exp" else S[bb[1]]  # itself, or the partner
         hi = min(n, deg[a[1]])
-        terms = [b.fmul(b.fmul(V.const(float(j)), S[a[1]][j]), p[n - j])
-                 for j in range(1, hi + 1)]
+        terms = [(b.fmul(V.const(float(j)), S[a[1]][j]), p[n - j]) for j in range(1, hi + 1)]
         late = terms[-1:] if hi == n else []
-        r = b.fmul(V.total(terms[:len(terms) - len(late)], late),
+        r = b.fmul(V.dot(terms[:len(terms) - len(late)], late),
                    V.const((-1.0 if kind == "cos" else 1.0) / n))
     elif kind == "log":  # c_n = (a_n - (1/n) sum_{j=1}^{n-1} j c_j a_{n-j}) / a_0
         lo = max(1, n - deg[a[1]])
-        terms = [b.fmul(b.fmul(V.const(float(j)), S[out][j]), S[a[1]][n - j])
-                 for j in range(lo, n)]
-        s_ = b.fmul(V.total(terms, []), V.const(1.0 / n))
-        key = ("div", a[1])  # 1 / a_0, as for a divisor
-        if key not in inv0:
-            inv0[key] = b.fdiv(one, S[a[1]][0])
-        r = b.fmul(b.fsub(S[a[1]][n], s_), inv0[key])
+        terms = [(b.fmul(V.const(float(j)), S[out][j]), S[a[1]][n - j]) for j in range(lo, n)]
+        s_ = b.fmul(V.dot(terms, []), V.const(1.0 / n))
+        r = b.fmul(minus(a, s_), recip(("div", a[1]), one, S[a[1]][0]))  # (as a divisor's)
     elif kind == "sqrt":
-        s_ = V.total([b.fmul(S[out][j], S[out][n - j]) for j in range(1, n)], [])
-        key = ("sqrt", out)
-        if key not in inv0:
-            inv0[key] = b.fdiv(V.const(0.5), S[out][0])
-        r = b.fmul(b.fsub(S[a[1]][n], s_), inv0[key])
+        s_ = V.dot([(S[out][j], S[out][n - j]) for j in range(1, n)], [])
+        r = b.fmul(minus(a, s_), recip(("sqrt", out), V.const(0.5), S[out][0]))
     elif kind == "pow":
-        s_ = V.total([b.fmul(b.fmul(V.const(op.k * (n - j) - j), S[a[1]][n - j]),
-                             S[out][j]) for j in range(1, n)],
-                     [b.fmul(b.fmul(V.const(op.k * n), S[a[1]][n]), S[out][0])])
-        key = ("div", a[1])  # 1 / a_0, as for a divisor
-        if key not in inv0:
-            inv0[key] = b.fdiv(one, S[a[1]][0])
-        r = b.fmul(b.fmul(s_, V.const(1.0 / n)), inv0[key])
+        s_ = V.dot([(b.fmul(V.const(op.k * (n - j) - j), S[a[1]][n - j]), S[out][j])
+                    for j in range(1, n)],
+                   [(b.fmul(V.const(op.k * n), S[a[1]][n]), S[out][0])])
+        r = b.fmul(b.fmul(s_, V.const(1.0 / n)), recip(("div", a[1]), one, S[a[1]][0]))
     else:  # pragma: no cover
         raise ValueError(kind)
     return r
+
+
+def _fused(V, op, n: int, c, scalar, products: dict):
+    """Coefficient ``n`` of a sum or difference one of whose operands is a scalar times a
+    series (``products``), as one multiply-add: ``p s + x``, ``x - p s = (-p) s + x``,
+    ``p s - x = p s + (-x)`` (negations exact)."""
+    b = V.b
+    a, bb = op.a, op.b
+    if bb[0] == "s" and bb[1] in products:
+        p, sl = products[bb[1]]
+        k = scalar(p) if op.kind == "add" else b.fneg(scalar(p))
+        return V.mad(k, c(("s", sl), n), c(a, n))
+    p, sl = products[a[1]]
+    other = c(bb, n)
+    return V.mad(scalar(p), c(("s", sl), n), other if op.kind == "add" else b.fneg(other))
