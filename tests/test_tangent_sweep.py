@@ -84,3 +84,50 @@ def test_the_one_call_flight_is_the_plain_flight_and_the_general_path(env, gamma
         jac = general.jacobian
         scale = np.max(np.abs(jac), axis=0)
         assert np.all(np.abs(res.jacobian - jac) <= 1e-12 * scale), (env, n)
+
+
+def _lean_call(case, keys):
+    """The arguments of lean_tangents for ``keys`` of ``case`` (tol 1e-10), as
+    gt.sensitivity makes them."""
+    from gravturn.sensitivities.endpoint import tangent_plan
+    from gravturn.sensitivities.keys import chain_of, check_wrt
+    run = prepare(case, "III", 1e-10, 100_000)
+    tp, motion = tangent_plan(run, chain_of(case, *check_wrt(case, keys)))
+    return [(run.kernel, tp.kernel), run.code, run.ys, run.prm, run.job, run.events,
+            (tp.prm, tp.y0), np.vstack(motion[:4])]
+
+
+def test_the_one_call_flight_refuses_a_state_of_another_column_count():
+    from gravturn.series.tangents import lean_tangents
+    call = _lean_call(gt.preset("paper-regular"), ("vehicle.thrust", "vehicle.cd"))
+    prm_t, y0 = call[6]
+    call[6] = (prm_t, y0[:8].copy())  # (the table says 2 columns: 12 rows)
+    with pytest.raises(ValueError, match="4 per tangent column"):
+        lean_tangents(*call)
+
+
+def test_a_tangent_that_is_not_finite_takes_the_general_path(monkeypatch):
+    """A tangent column that overflows ends the one-call loop (its finiteness checks read
+    every row), not the plain flight: gt.sensitivity then takes the general path, whose
+    answer is the flight's (here the one-call loop is given an overflowing start tangent)."""
+    import gravturn.sensitivities as sens
+    from gravturn.layout import NONFINITE
+    real = sens.lean_tangents
+
+    def overflowing(*call):
+        prm_t, y0 = call[6]
+        y0 = y0.copy()
+        y0[4 + 2] = 1e300  # (the first column's u)
+        out = real(*call[:6], (prm_t, y0), call[7])
+        assert out[0] == NONFINITE  # (the loop ended)
+        ended.append(out[1])
+        return out
+    ended = []
+    case = gt.preset("paper-regular")
+    want = gt.sensitivity(case, ("vehicle.thrust", "vehicle.cd"), tol=1e-10)
+    monkeypatch.setattr(sens, "lean_tangents", overflowing)
+    got = gt.sensitivity(case, ("vehicle.thrust", "vehicle.cd"), tol=1e-10)
+    assert ended and got.status is gt.Status.BURNOUT
+    assert got.trajectory.n_steps == want.trajectory.n_steps > ended[0]
+    scale = np.max(np.abs(want.jacobian), axis=0)
+    assert np.all(np.abs(got.jacobian - want.jacobian) <= 1e-12 * scale)

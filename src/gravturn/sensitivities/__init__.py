@@ -246,10 +246,9 @@ def _lean(case: Case, tol: float, keys: tuple, names: tuple) -> SensitivityResul
     traj = trajectory_of(case, run, out[:9])
     status = traj.status if traj is not None else None
     if status is not Status.BURNOUT and status is not Status.GROUND_IMPACT:
-        _plain_flight(case, "III", tol, (), ())  # (the general path's error, with its details)
-        how = status.value if status is not None else "neither burn-out nor the ground"
-        raise IntegrationError(f"the flight ended otherwise ({how}): no derivatives of its "
-                               f"end", traj)
+        # (another end -- or a tangent that is not finite, which ends this loop and not the
+        # plain flight: the general path says which, with its details)
+        return _general(case, ("III", tol, 1), (keys, names), ((), ()))
     rows = out[9]
     jac = rows if earth is None else with_orbit(rows, np.array(out[4:8], dtype=float),
                                                 rows[1:5], run.prm, earth)

@@ -1,13 +1,16 @@
-"""The tangents of a flight carried over the steps of its plain step loop: jet transport at
-first order, after the flight.
+"""The tangents of a flight carried over the steps of its step loop: jet transport at first
+order.
 
-The plain loop (:func:`~.stepping.propagate`) chooses every step, locates every event and ends
-the flight; :func:`tangent_sweep` then walks its segments once more with the column kernel
-(:func:`~.kernels.column_kernel_address`: the state and its tangent columns, each along its
-own parameter seeds), from each segment's start state and over its stored signed step, and
-moves the tangent columns ``S_j = dy/dk_j`` to the segment's end.  The tangents ride on the
-state's steps exactly as an augmented step loop's rows would, without their cost in the loop
-(the event tests, the step control): the kernel runs in a loop of a few instructions.
+A one-stage flight (:func:`lean_tangents`, ``gt.sensitivity``'s one-call path) flies the
+state and its tangent columns ``S_j = dy/dk_j`` in one step loop
+(:func:`~.stepping.step_loop`) with the column kernel (:func:`~.kernels.
+column_kernel_address`: the state and its columns, each along its own parameter seeds): the
+step size, its error and the events read the state's rows only, so the steps are the plain
+flight's to the bit while the tangents stay finite.  For the other flights the plain loop
+(:func:`~.stepping.propagate`) chooses every step, locates every event and ends the flight;
+:func:`tangent_sweep` then walks its segments once more with the column kernel, from each
+segment's start state and over its stored signed step, and moves the columns to the
+segment's end: the tangents ride on the state's steps as the one-loop path's rows do.
 
 A segment in the standard atmosphere flies the layer the plain loop recorded for it (the
 meta row's column 3, :func:`~.stepping.step_loop`); the density is continuous across a
@@ -27,40 +30,17 @@ from .kernels import NWORK, call_coefficients
 from .stepping import step_loop
 from .layer_switch import set_layer
 
-__all__ = ["tangent_sweep", "lean_tangents", "sweep", "end_rows"]
+__all__ = ["tangent_sweep", "lean_tangents", "columns_fit", "end_rows"]
 
 
 @inline_kernel
-def sweep(kernel, BLOCK, n, y0, prm, order, keep=True):
-    """The body of :func:`tangent_sweep` (inlined there and in :func:`lean_tangents`);
-    ``keep`` False: the segments' coefficients are not kept (one buffer for all, the
-    returned ``TB`` its one block), only the tangents at the end."""
-    nstate = y0.shape[0]
-    if order < META_LAYER or prm[I_TANGENTS] <= 0.0 or \
-            nstate != 4 * (1 + int(prm[int(prm[I_TANGENTS])])):
-        # (the kernel writes 4 rows a column: a table of another count would write past TB)
-        raise ValueError("tangent_sweep: the state's rows are not 4 per tangent column of "
-                         "the parameters' tangent table (or the order is below 3)")
-    TB = np.empty((n if keep else 1, nstate + 1, order + 1))
-    W = np.empty((max(NWORK, nstate), order + 1))
-    no_events = np.empty((0, EV_COLUMNS))
-    y = y0.copy()
-    layered = prm[I_ATM] == 2.0
-    for k in range(n):
-        for i in range(4):
-            y[i] = BLOCK[k, i, 0]
-        if layered and prm[I_LAYER] != BLOCK[k, 4, META_LAYER]:
-            set_layer(prm, no_events, int(BLOCK[k, 4, META_LAYER]))
-        C = TB[k if keep else 0]
-        call_coefficients(kernel, BLOCK[k, 4, 0], y, order, prm, C, W)
-        hs = BLOCK[k, 4, 1]
-        for i in range(4, nstate):
-            y[i] = horner(C[i], order, hs)
-        for m in range(order + 1):
-            C[nstate, m] = BLOCK[k, 4, m]
-    return TB, y[4:].copy()
-
-
+def columns_fit(nstate, prm, order):
+    """Whether a state of ``nstate`` rows is 4 per tangent column of the parameters' tangent
+    table, at an order of 3 or more (the meta row's layer column): the column kernel writes
+    4 rows a column, so a table of another count would read and write past the arrays (the
+    callers raise ValueError)."""
+    return not (order < META_LAYER or prm[I_TANGENTS] <= 0.0 or
+                nstate != 4 * (1 + int(prm[int(prm[I_TANGENTS])])))
 
 
 @kernel
@@ -94,7 +74,28 @@ def tangent_sweep(kernel, BLOCK, n, y0, prm, order):
     yT : ndarray, shape (4 ncol,)
         The tangent columns at the end of the last segment.
     """
-    return sweep(kernel, BLOCK, n, y0, prm, order)
+    nstate = y0.shape[0]
+    if not columns_fit(nstate, prm, order):
+        raise ValueError("tangent_sweep: the state's rows are not 4 per tangent column of "
+                         "the parameters' tangent table (or the order is below 3)")
+    TB = np.empty((n, nstate + 1, order + 1))
+    W = np.empty((max(NWORK, nstate), order + 1))
+    no_events = np.empty((0, EV_COLUMNS))
+    y = y0.copy()
+    layered = prm[I_ATM] == 2.0
+    for k in range(n):
+        for i in range(4):
+            y[i] = BLOCK[k, i, 0]
+        if layered and prm[I_LAYER] != BLOCK[k, 4, META_LAYER]:
+            set_layer(prm, no_events, int(BLOCK[k, 4, META_LAYER]))
+        C = TB[k]
+        call_coefficients(kernel, BLOCK[k, 4, 0], y, order, prm, C, W)
+        hs = BLOCK[k, 4, 1]
+        for i in range(4, nstate):
+            y[i] = horner(C[i], order, hs)
+        for m in range(order + 1):
+            C[nstate, m] = BLOCK[k, 4, m]
+    return TB, y[4:].copy()
 
 
 @kernel
@@ -139,14 +140,18 @@ def lean_tangents(kernels, method, ys, prm, job, ev, tangent, motion):
     ``(status, n, BLOCK, s, x, z, u, w, EV)`` (``BLOCK`` the state's rows and the meta row
     of each segment, as :func:`~.stepping.propagate` returns them) and the Jacobian's rows
     (8, keys) -- NaN where the flight ends neither at burn-out nor on the ground (the caller
-    refuses that end)."""
+    takes the general path then: a tangent that is not finite ends this loop, not the plain
+    flight).  Raises ValueError where :func:`columns_fit` is False."""
     prm_t, y0t = tangent
+    order = int(job[J_ORDER])
+    nstate = y0t.shape[0]
+    if not columns_fit(nstate, prm_t, order):
+        raise ValueError("lean_tangents: the state's rows are not 4 per tangent column of "
+                         "the parameters' tangent table (or the order is below 3)")
     y0 = y0t.copy()
     for i in range(4):
         y0[i] = ys[i]
     st, n, TB, s, yall, EV = step_loop(kernels[1], method, y0, prm_t, job, ev)
-    order = int(job[J_ORDER])
-    nstate = y0.shape[0]
     B = np.empty((n, 5, order + 1))
     for k in range(n):
         for i in range(4):
