@@ -272,18 +272,17 @@ def _variant(environment=None, **vehicle):
                                          {"earth": "round", "atmosphere": "us76"}])
 def test_a_round_earth_or_the_standard_atmosphere_flies_its_rows_and_equals_simulate(
         monkeypatch, environment):
-    """One-stage cases the lanes do not fly (their kernels: a round earth, the layers of the
-    standard atmosphere, switched in each row's copies) go through the rows loop with their
-    own kernel, not point by point through simulate: every number, status and message is
-    simulate's, ground impacts and burn-outs, over launch angles and over a vehicle key (a
-    group per value); an exit area (its thrust warnings depend on the end) stays point by
-    point."""
+    """One-stage cases on a round earth fly the lanes with the round earth's 8-lane kernel;
+    in the standard atmosphere (whose layers the lanes do not switch: each row's copies
+    switch them) the rows loop with the case's own kernel -- not point by point through
+    simulate: every number, status and message is simulate's, ground impacts and burn-outs,
+    over launch angles and over a vehicle key."""
     calls = _spy_loops(monkeypatch)
     case = _variant(environment)
     res = gt.sweep(case, {"launch.gamma_deg": np.linspace(20.0, 89.5, 12),
                           "vehicle.cd": [0.15, 0.4]}, tol=1e-11, workers=2, chunk_size=9,
                    progress=False)
-    assert calls and set(calls) == {"rows"}
+    assert calls and set(calls) == {"rows" if case.environment.us76 else "batch"}
     assert set(res.counts()) == {"burnout", "ground_impact"}
     for i in range(len(res)):
         tr = gt.simulate(sw.point_case(case, res.names, res.inputs[i]), "III", tol=1e-11)
@@ -314,9 +313,10 @@ def _equal_simulate(case, res, tol):
 @pytest.mark.parametrize("environment", [None, {"atmosphere": "us76"}])
 def test_an_exit_area_flies_its_rows_with_simulates_end_warnings(monkeypatch, environment):
     """An engine with an exit area (the thrust against ambient pressure: the layered air's
-    kernels) flies its rows too, and each point's message carries simulate's warning where
-    the thrust acting at its end is negative (a launch at 5 km falling to the ground, where
-    the pressure exceeds the launch's: a 150 m^2 exit area wins over the thrust there)."""
+    kernels) flies the lanes in the exponential atmosphere and its rows in the standard one,
+    and each point's message carries simulate's warning where the thrust acting at its end
+    is negative (a launch at 5 km falling to the ground, where the pressure exceeds the
+    launch's: a 150 m^2 exit area wins over the thrust there)."""
     calls = _spy_loops(monkeypatch)
     d = gt.case_to_dict(PAPER)
     if environment:
@@ -327,7 +327,7 @@ def test_an_exit_area_flies_its_rows_with_simulates_end_warnings(monkeypatch, en
     res = gt.sweep(case, {"launch.gamma_deg": np.linspace(5.0, 89.0, 10),
                           "launch.speed": [30.0, 60.0]}, tol=1e-10, workers=2, chunk_size=7,
                    progress=False)
-    assert calls and set(calls) == {"rows"}
+    assert calls and set(calls) == {"rows" if environment else "batch"}
     _equal_simulate(case, res, 1e-10)
     warned = sum("warning: stage 1: the thrust acting" in m for m in res.messages.values())
     assert (warned > 0) == (environment is None)

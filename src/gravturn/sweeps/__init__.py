@@ -23,20 +23,21 @@ Inside a chunk, points that share everything but the launch velocity share one v
 and one packed parameter vector, and all points that fly the common case -- one stage, a
 regular start, a series method -- go through one compiled loop that calls the very kernel
 :func:`gravturn.simulate` calls, with the same inputs: a sweep equals the one-at-a-time runs
-bit for bit (tested).  On a flat earth in the exponential atmosphere that loop flies eight
-points side by side (:func:`gravturn.series.continuation.propagate_batch`; until it is in the
-machine's cache, one at a time: :func:`gravturn.series.warmup.sweep_lanes`); on a round earth,
-in the standard atmosphere or with an engine's exit area, one at a time with the case's own
-kernel (:func:`gravturn.series.continuation.propagate_rows`; an exit area's end warnings as
-simulate gives them).  Any other point (stages, a start from rest, a rail or kick, the
+bit for bit (tested).  In the exponential atmosphere, on either earth, with an exit area or
+none, that loop flies eight points side by side with the case's 8-lane kernel
+(:func:`gravturn.series.continuation.propagate_batch`; until it is in the machine's cache,
+one at a time: :func:`gravturn.series.warmup.sweep_lanes`); in the standard atmosphere one
+at a time with the case's own kernel (:func:`gravturn.series.continuation.propagate_rows`,
+which switches each row's layers); an exit area's end warnings as simulate gives them.  Any other point (stages, a start from rest, a rail or kick, the
 ``numeric`` method, or a flight that does not reach burn-out) is run by
 :func:`gravturn.simulate` itself.
 
 Speed (docs/benchmarks.md): a sweep over launch keys (``launch.gamma_deg``, ``launch.speed``,
 ...) shares one case and runs at a few microseconds per trajectory; so does a sweep or Monte
 Carlo over the numbers of ``[vehicle]`` and ``[environment]`` (:mod:`.family`: checked and
-packed on arrays), on either earth, in either atmosphere, with an exit area or none (the rows
-one at a time there: 20-40 us a point on this project's AMD machine).  Over other keys (the
+packed on arrays), on either earth, in either atmosphere, with an exit area or none (8 us a
+point on a round earth, 35 in the standard atmosphere's rows, on this project's AMD
+machine).  Over other keys (the
 round earth's numbers, a stage table's, an exit area, ...) every point builds, validates and
 packs a case of its own: about 300 us a point.
 

@@ -133,9 +133,10 @@ class _Batch:
 
 
 def _lanes_fit(case: Case) -> bool:
-    """Whether the lanes fly ``case`` (their kernels' formulation: a flat earth, the
-    exponential atmosphere, no exit area); the rows one at a time fly the others."""
-    return not case.environment.round and not case.layered_air
+    """Whether the lanes fly ``case``: either earth, the exponential atmosphere, with an exit
+    area or not (the lane kernel of the case's formulation); the rows one at a time fly the
+    standard atmosphere (whose layers the lanes do not switch)."""
+    return not case.environment.us76
 
 
 def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: float, method: str,
@@ -305,14 +306,17 @@ class _ChunkRun:
         simulate."""
         from ..series import continuation as cont
         from ..series import warmup
+        from ..series.kernels import arc_code
         order = cont.order_for_tol(self.tol)
         kernel = batch.kernel
         if batch.lanes:
             lanes = warmup.sweep_lanes(order)
-        else:  # (a round earth, the layered air: every row alone, its own kernel)
+        else:  # (the standard atmosphere's layers: every row alone, its own kernel)
             lanes = False
             warmup.rows_loop(order)
-        lane_kernel = cont.lane_kernel_address(batch.code, order) if lanes else 0
+        # (the lane kernel of the batch's formulation: its earth and air, as its kernel's)
+        lane_kernel = cont.lane_kernel_address(arc_code(batch.code, batch.prm[0][0], False),
+                                               order) if lanes else 0
         if any(e.shape[1:] != batch.evt[0].shape[1:] for e in batch.evt):  # pragma: no cover
             raise RuntimeError("sweep: event tables of different sizes")  # one per method
         rows_b = np.concatenate(batch.rows)
