@@ -144,7 +144,9 @@ def coefficient(V, op, n: int, S: list, deg: list, scalar, inv0: dict,
             r = b.fdiv(S[a[1]][n], scalar(bb))
         else:
             hi = min(n, deg[bb[1]])
-            s_ = V.dot([(S[bb[1]][j], S[out][n - j]) for j in range(1, hi + 1)], [])
+            terms = [(S[bb[1]][j], S[out][n - j]) for j in range(1, hi + 1)]
+            late = terms[-1:] if hi == n else []  # (b_n q_0: b_n just computed)
+            s_ = V.dot(terms[:len(terms) - len(late)], late)
             r = b.fmul(minus(a, s_), recip(("div", bb[1]), one, S[bb[1]][0]))
     elif kind in ("exp", "sin", "cos"):  # exp: c' = c a'; sin, cos: s' = k a', k' = -s a'
         p = S[out] if kind == "exp" else S[bb[1]]  # itself, or the partner
