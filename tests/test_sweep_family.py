@@ -228,3 +228,17 @@ def test_a_family_on_a_round_earth_or_in_the_layers_packs_on_arrays(monkeypatch,
         assert res.orbit and np.isfinite(res.orbit["energy"]).all()
     warned = sum("warning: stage 1: the thrust acting" in m for m in res.messages.values())
     assert (warned > 0) == (case.vehicle.exit_area == 120.0)
+
+
+@pytest.mark.parametrize("extra", [{}, {"vehicle.cd": [0.2, 0.2]}], ids=["group", "family"])
+def test_a_launch_whose_vertical_speed_is_subnormal_is_invalid_as_its_case_says(extra):
+    """gamma_deg = 1e-310 at 50 m/s: w0 = 50 sin(gamma) is subnormal, which the point's own
+    case refuses (Launch.from_speed); the sweep marks it invalid with that message instead of
+    flying it, on the launch-key group path and on the family path (found by a review)."""
+    values = {"launch.gamma_deg": [80.0, 1e-310], **extra}
+    res = gt.sweep(PAPER, values, grid=False, tol=1e-10, workers=1, progress=False,
+                   invalid="mark")
+    assert [str(s) for s in res.status] == ["burnout", "invalid_input"]
+    with pytest.raises(InputError) as err:
+        sw.point_case(PAPER, res.names, res.inputs[1])
+    assert str(err.value) in res.messages[1]

@@ -212,9 +212,10 @@ def _cos_sin_deg(angle_deg):
 def needs_air(env, engine: ArcEngine) -> bool:
     """The arc needs the kernels of the layered atmosphere: the standard atmosphere, or thrust
     against ambient pressure (an exit area, while the engine burns)."""
-    # (a sweep family's thrusts, an array, are all positive: the ranges' checks)
-    return bool(getattr(env, "us76", False) or
-                (engine.exit_area and np.all(np.asarray(engine.thrust) > 0.0)))
+    burning = np.asarray(engine.thrust) > 0.0
+    if engine.exit_area and burning.any() and not burning.all():  # (one kernel for all)
+        raise ValueError("needs_air: points with and without thrust against an exit area")
+    return bool(getattr(env, "us76", False) or (engine.exit_area and burning.all()))
 
 
 def _layer_table() -> np.ndarray:

@@ -100,8 +100,12 @@ class Values:
 
     def mad(self, a, b, c):
         """``a b + c`` by ``llvm.fmuladd``: one rounding where the machine has a fused
-        multiply-add (then the same bits in the scalar and the lane forms: each lane's
-        instruction is the scalar one), else a product and a sum."""
+        multiply-add, else a product and a sum.  The scalar and the lane forms give the same
+        bits because the code generator makes the same choice for a double and a vector of
+        them -- a property of the backend, which holds on x86 with FMA (and without: no
+        fusion in either) and on ARM64; the tests of lanes against rows and simulate, bit for
+        bit, would show a machine where it does not (``llvm.fma`` would pin it, at the price
+        of a library call per term on a machine without FMA)."""
         fn = self._unary.get("fmuladd")
         if fn is None:
             fn = ir.Function(self._mod, ir.FunctionType(self.ty, [self.ty] * 3),

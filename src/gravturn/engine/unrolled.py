@@ -144,16 +144,15 @@ def coefficient(V, op, n: int, S: list, deg: list, scalar, inv0: dict,
             r = b.fdiv(S[a[1]][n], scalar(bb))
         else:
             hi = min(n, deg[bb[1]])
-            terms = [(S[bb[1]][j], S[out][n - j]) for j in range(1, hi + 1)]
-            late = terms[-1:] if hi == n else []  # (b_n q_0: b_n just computed)
-            s_ = V.dot(terms[:len(terms) - len(late)], late)
+            # (b_n q_0 last: b_n is the coefficient just computed)
+            s_ = V.dot(*_early_late([(S[bb[1]][j], S[out][n - j]) for j in range(1, hi + 1)],
+                                    hi == n))
             r = b.fmul(minus(a, s_), recip(("div", bb[1]), one, S[bb[1]][0]))
     elif kind in ("exp", "sin", "cos"):  # exp: c' = c a'; sin, cos: s' = k a', k' = -s a'
         p = S[out] if kind == "exp" else S[bb[1]]  # itself, or the partner
         hi = min(n, deg[a[1]])
         terms = [(b.fmul(V.const(float(j)), S[a[1]][j]), p[n - j]) for j in range(1, hi + 1)]
-        late = terms[-1:] if hi == n else []
-        r = b.fmul(V.dot(terms[:len(terms) - len(late)], late),
+        r = b.fmul(V.dot(*_early_late(terms, hi == n)),
                    V.const((-1.0 if kind == "cos" else 1.0) / n))
     elif kind == "log":  # c_n = (a_n - (1/n) sum_{j=1}^{n-1} j c_j a_{n-j}) / a_0
         lo = max(1, n - deg[a[1]])
@@ -171,6 +170,12 @@ def coefficient(V, op, n: int, S: list, deg: list, scalar, inv0: dict,
     else:  # pragma: no cover
         raise ValueError(kind)
     return r
+
+
+def _early_late(terms: list, last: bool) -> tuple[list, list]:
+    """A Cauchy sum's terms split for :meth:`~.irbuild.Values.dot`: the last one apart when
+    ``last`` (it holds the coefficient just computed)."""
+    return (terms[:-1], terms[-1:]) if last and terms else (terms, [])
 
 
 def _fused(V, op, n: int, c, scalar, products: dict):

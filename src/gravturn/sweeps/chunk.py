@@ -20,7 +20,7 @@ from .. import _jit
 from ..caseio import case_from_dict
 from ..dynamics import I_XA, mass_of
 from ..errors import InputError
-from ..model import Case
+from ..model import MIN_NORMAL, Case, cos_sin_deg
 from ..trajectory import State, Status
 from .outputs import BURNOUT, CODE_OF, COLUMN, END_STATE, INVALID, N_OUT
 from .family import (FamilyInputs, accepted, family_fields, family_inputs, is_family_key,
@@ -235,6 +235,17 @@ class _ChunkRun:
         for j in self.vel:
             (S if self.names[j] == "launch.speed" else GD)[:] = self.values[rows, j]
         ok = (S >= 1.0) & (S <= 1.0e5) & (GD > -180.0) & (GD <= 180.0)
+        # from_speed's refusal of a velocity component nonzero and subnormal, on the few
+        # points where one is near it (numpy's trigonometry for the others: an ulp away from
+        # cos_sin_deg's, which cannot make 1e-300 subnormal)
+        with np.errstate(all="ignore"):
+            rad = np.radians(GD)
+            near = ok & ((np.abs(S * np.cos(rad)) < 1e-300) | (np.abs(S * np.sin(rad)) < 1e-300))
+        for i in np.flatnonzero(near):
+            c, sn = cos_sin_deg(float(GD[i]))
+            u, w = S[i] * c, S[i] * sn
+            if (u != 0.0 and abs(u) < MIN_NORMAL) or (w != 0.0 and abs(w) < MIN_NORMAL):
+                ok[i] = False
         return np.column_stack([S, GD]), ok
 
     def add_family(self, batch: _Batch) -> bool:
