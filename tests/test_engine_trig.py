@@ -169,3 +169,43 @@ def test_evaluate_and_folding():
     assert E.sin(E.const(0.5)).args == (math.sin(0.5),)
     assert E.cos(x) is E.cos(x)
     assert E.evaluate(E.sin(x) * E.cos(x), {"x": 0.3}) == math.sin(0.3) * math.cos(0.3)
+
+
+
+def test_the_generated_evaluator_gives_evaluate_s_numbers():
+    """gravturn.engine.expr.evaluator: one generated function for many roots (shared nodes
+    once) gives, root by root, evaluate's very numbers -- on the round earth's orbit
+    formulas and their first and second partials (what the sensitivities' orbit rows
+    evaluate) at random states, and on the method III right-hand side with its time -- and
+    raises where evaluate of a root raises (a division by zero), so that the caller can fall
+    back root by root."""
+    from gravturn.engine.derivatives import jacobian
+    from gravturn.series.formulations import FORMULATIONS, kernel_code
+    from gravturn.series.job import METHOD_III
+    from gravturn.trajectory.state import orbit_formulas
+    z, u, w = E.state("z u w")
+    mu, R, om = E.params("mu R om")
+    roots = orbit_formulas(mu, R, om, z, u, w, E.sqrt)
+    leaves = (z, u, w, mu, R, om)
+    first = [e for row in jacobian(roots, leaves) for e in row]
+    second = [e for row in jacobian(first[:12], leaves) for e in row]
+    exprs = list(roots) + first + second
+    f = E.evaluator(exprs, ("z", "u", "w", "mu", "R", "om"))
+    rng = np.random.default_rng(4)
+    for _ in range(25):
+        at = {"z": rng.uniform(0, 4e5), "u": rng.uniform(-8e3, 8e3), "w": rng.uniform(-3e3, 3e3),
+              "mu": 3.986004418e14, "R": rng.uniform(6.3e6, 6.4e6), "om": rng.uniform(0, 1e-4)}
+        got = f(*(at[k] for k in ("z", "u", "w", "mu", "R", "om")))
+        want = [E.evaluate(e, at) for e in exprs]
+        assert list(got) == want
+    system = FORMULATIONS[kernel_code(METHOD_III)]()
+    g = E.evaluator(system.rhs, system.state + system.params)
+    vals = [rng.uniform(0.5, 2.0) for _ in system.state + system.params]
+    at = dict(zip(system.state + system.params, vals))
+    assert list(g(*vals, t=0.7)) == [E.evaluate(r, at, 0.7) for r in system.rhs]
+    x = E.state("x")[0]
+    h = E.evaluator([x + 1.0, 1.0 / x], ("x",))
+    with pytest.raises(ZeroDivisionError):
+        h(0.0)
+    with pytest.raises(ZeroDivisionError):
+        E.evaluate(1.0 / x, {"x": 0.0})

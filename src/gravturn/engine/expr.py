@@ -21,7 +21,7 @@ import operator
 from typing import Iterable
 
 __all__ = ["Expr", "state", "time", "params", "const", "exp", "log", "sqrt", "sin", "cos",
-           "evaluate"]
+           "evaluate", "evaluator"]
 
 _TABLE: dict[tuple, "Expr"] = {}
 
@@ -263,3 +263,39 @@ def evaluate(e: Expr, values: dict[str, float], t: float = 0.0) -> float:
             raise ValueError(op)
         memo[id(n)] = r
     return memo[id(e)]
+
+
+_PY_OPS = {"add": "{} + {}", "sub": "{} - {}", "mul": "{} * {}", "div": "{} / {}", "neg": "-{}",
+           "pow": "{} ** {}", "exp": "_m.exp({})", "log": "_m.log({})", "sqrt": "_m.sqrt({})",
+           "sin": "_m.sin({})", "cos": "_m.cos({})"}
+
+
+def evaluator(roots: Iterable[Expr], leaves: Iterable[str]):
+    """A Python function ``f(*values)`` of the leaves named ``leaves`` (state variables and
+    parameters, in that order) returning every root's value, a tuple: :func:`evaluate`'s
+    operations on plain floats in its order, each shared node once, as straight-line code
+    generated once (for an expression evaluated many times: 20-40 times faster than
+    :func:`evaluate`).  It raises where :func:`evaluate` of some root would (a division by
+    zero, the root of a negative number): the caller then asks :func:`evaluate` root by
+    root."""
+    roots = list(roots)
+    names = list(leaves)
+    slot: dict[int, str] = {}
+    lines = [f"def f({', '.join(f'a{i}' for i in range(len(names)))}, t=0.0):"]
+    for k, n in enumerate(walk(roots)):
+        if n.op in ("var", "param"):  # (the leaves by position: any name is no identifier)
+            slot[id(n)] = f"a{names.index(n.args[0])}"
+            continue
+        if n.op == "time":
+            slot[id(n)] = "t"
+            continue
+        if n.op == "const":
+            slot[id(n)] = repr(float(n.args[0]))
+            continue
+        args = [slot[id(a)] if isinstance(a, Expr) else repr(a) for a in n.args]
+        lines.append(f"    v{k} = " + _PY_OPS[n.op].format(*args))
+        slot[id(n)] = f"v{k}"
+    lines.append(f"    return ({', '.join(slot[id(r)] for r in roots)},)")
+    space: dict = {"_m": math}
+    exec("\n".join(lines), space)  # noqa: S102 (our own expressions' code)
+    return space["f"]

@@ -32,7 +32,7 @@ import math
 import numpy as np
 
 from ..engine.derivatives import jacobian
-from ..engine.expr import Expr, evaluate, params, sqrt, state
+from ..engine.expr import Expr, evaluate, evaluator, params, sqrt, state
 from ..layout import I_MU, I_OM, I_RAD
 from ..trajectory.state import ORBIT_QUANTITIES, orbit_formulas
 
@@ -67,18 +67,40 @@ def _value(e: Expr, at: dict[str, float]) -> float:
         return math.nan
 
 
+@functools.lru_cache(maxsize=1)
+def _orbit_evaluator():
+    """``(the expressions, their generated function)``: ``(u_i, E)`` of :func:`_orbit_expr`
+    then its partials row by row, as one function of ``(z, u, w, mu, R, om)``
+    (:func:`gravturn.engine.expr.evaluator`)."""
+    roots, jac = _orbit_expr()
+    exprs = roots[:2] + tuple(e for row in jac for e in row)
+    return exprs, evaluator(exprs, _LEAVES)
+
+
+def _values(at: tuple, made: tuple) -> tuple:
+    """The values of the expressions at the leaves' values ``at`` (:data:`_LEAVES`' order)
+    by their generated function (``made = (exprs, function)``, one pass), or, where it raises
+    (an expression without a value), each by :func:`_value` (nan there)."""
+    exprs, fast = made
+    try:
+        return fast(*at)
+    except (ZeroDivisionError, ValueError, OverflowError):
+        where = dict(zip(_LEAVES, at))
+        return tuple(_value(e, where) for e in exprs)
+
+
 def orbit_partials(earth: tuple[float, float, float], y: np.ndarray
                    ) -> tuple[float, np.ndarray]:
     """``(u_i, P)`` at the state ``y = (x, z, u, w)`` over ``earth = (mu, R, om)``: the
     inertial horizontal velocity and ``P[i, j]``, the partial derivative of ``(u_i, E, z_p,
     z_a)[i]`` with respect to ``(z, u, w, mu, R, om)[j]``; the row of ``z_a`` nan on an
     escape orbit (``E >= 0``)."""
-    roots, jac = _orbit_expr()
-    at = dict(zip(_LEAVES, [float(v) for v in y[1:4]] + [float(v) for v in earth]))
-    P = np.array([[_value(e, at) for e in row] for row in jac])
-    if not _value(roots[1], at) < 0.0:  # E >= 0: no apoapsis
+    at = (float(y[1]), float(y[2]), float(y[3])) + tuple(float(v) for v in earth)
+    v = _values(at, _orbit_evaluator())
+    P = np.array(v[2:]).reshape(4, len(_LEAVES))
+    if not v[1] < 0.0:  # E >= 0: no apoapsis
         P[3] = math.nan
-    return _value(roots[0], at), P
+    return v[0], P
 
 
 def orbit_block(y: np.ndarray, dy: np.ndarray, earth: tuple[float, float, float],
@@ -88,13 +110,16 @@ def orbit_block(y: np.ndarray, dy: np.ndarray, earth: tuple[float, float, float]
     whose direct derivatives with respect to the keys are ``d_earth`` (3 x k; module
     docstring)."""
     ui, P = orbit_partials(earth, y)
-    D = np.vstack([dy[1:4], d_earth])  # (z, u, w, mu, R, om) by the keys
-    with np.errstate(invalid="ignore"):  # (a nan row stays nan)
-        dui, dE, dzp, dza = P @ D
+    D = np.concatenate((dy[1:4], d_earth))  # (z, u, w, mu, R, om) by the keys
     w = float(y[3])
     v2 = ui * ui + w * w
-    return np.vstack([(ui * dui + w * dy[3]) / math.sqrt(v2),
-                      (ui * dy[3] - w * dui) / v2 * _DEG, dza, dzp, dE])
+    out = np.empty((5, D.shape[1]))
+    with np.errstate(invalid="ignore"):  # (a nan row stays nan)
+        dui, dE, dzp, dza = P @ D
+        out[0] = (ui * dui + w * dy[3]) / math.sqrt(v2)
+        out[1] = (ui * dy[3] - w * dui) / v2 * _DEG
+    out[2], out[3], out[4] = dza, dzp, dE
+    return out
 
 
 @functools.lru_cache(maxsize=1)
@@ -119,19 +144,30 @@ def orbit_block2(y: np.ndarray, dy: np.ndarray, d2y: np.ndarray,
     :func:`orbit_partials` has nan (an escape orbit's apoapsis, a circular orbit's apsides)."""
     ui, P = orbit_partials(earth, y)
     G2 = _orbit_hessians()
-    at = dict(zip(_LEAVES, [float(v) for v in y[1:4]] + [float(v) for v in earth]))
+    at = (float(y[1]), float(y[2]), float(y[3])) + tuple(float(v) for v in earth)
     D = np.vstack([dy[1:4], d_earth])  # (z, u, w, mu, R, om) by the keys
     d2D = np.concatenate([d2y[1:4], np.zeros((3,) + d2y.shape[1:])])
+    H = np.array(_values(at, _hessian_evaluator())).reshape(len(G2), len(_LEAVES),
+                                                           len(_LEAVES))
     with np.errstate(invalid="ignore"):
         g2 = []
-        for i, Hi in enumerate(G2):
-            G = np.array([[_value(e, at) for e in row] for row in Hi])
+        for i, _ in enumerate(G2):
+            G = H[i].copy()
             if np.isnan(P[i]).any():
                 G[:] = math.nan
             g2.append(D.T @ G @ D + np.einsum("l,lab->ab", P[i], d2D))
         speed, gamma = speed_angle_second((ui, float(y[3])), (P[0] @ D, dy[3]),
                                           (g2[0], d2y[3]))
     return np.stack([speed, gamma, g2[3], g2[2], g2[1]])
+
+
+@functools.lru_cache(maxsize=1)
+def _hessian_evaluator():
+    """``(the expressions, their generated function)``: the second partials of
+    :func:`_orbit_hessians`, formula by formula and row by row, as one function of ``(z, u,
+    w, mu, R, om)``."""
+    exprs = tuple(e for Hi in _orbit_hessians() for row in Hi for e in row)
+    return exprs, evaluator(exprs, _LEAVES)
 
 
 def speed_angle_second(v: tuple, dv: tuple, d2v: tuple) -> tuple[np.ndarray, np.ndarray]:
