@@ -27,16 +27,15 @@ for every type and method (tests/test_event_functions.py).
 from __future__ import annotations
 
 import functools
-import math
 
 import numpy as np
 
 from ..engine.derivatives import jacobian
-from ..engine.expr import Expr, cos, params, sin, sqrt, state, walk
+from ..engine.expr import Expr, cos, evaluator, params, sin, sqrt, state, walk
 from ..layout import EV_ALTITUDE, EV_PATH_ANGLE, EV_RAIL_DISTANCE, EV_SPEED, EV_VERTICAL_SPEED
 
 __all__ = ["FUNCTIONS", "ON_RAIL", "BRANCH", "NO_RAIL", "value_function", "gradient",
-           "hessian", "linear_form", "on_branch", "python_source"]
+           "hessian", "linear_form", "on_branch"]
 
 _STATE = state("x z u w")
 x, z, u, w = _STATE
@@ -66,31 +65,18 @@ BRANCH: dict[int, Expr] = {EV_PATH_ANGLE: u * cos(level) + w * sin(level)}
 #: The rail parameters of an event off a rail.
 NO_RAIL = (0.0, 0.0, 0.0, 0.0)
 
-_ARGS = "y, level, rcos=0.0, rsin=0.0, rx=0.0, rz=0.0"
-
-
-def python_source(e: Expr) -> str:
-    """``e`` as a Python expression in ``y[0..3]`` (x, z, u, w), the parameters by name and
-    ``_m`` (the math module)."""
-    if e.op == "var":
-        return f"y[{'xzuw'.index(e.args[0])}]"
-    if e.op == "param":
-        return e.args[0]
-    if e.op == "const":
-        return repr(float(e.args[0]))
-    a = [python_source(v) if isinstance(v, Expr) else repr(v) for v in e.args]
-    infix = {"add": "+", "sub": "-", "mul": "*", "div": "/", "pow": "**"}
-    if e.op in infix:
-        return f"({a[0]} {infix[e.op]} {a[1]})"
-    if e.op == "neg":
-        return f"(-{a[0]})"
-    if e.op in ("exp", "log", "sqrt", "sin", "cos"):
-        return f"_m.{e.op}({a[0]})"
-    raise ValueError(f"no Python form of the operation {e.op!r} of an event function")
+#: The leaves of the functions, in the order of their generated code's arguments.
+_LEAVES = ("x", "z", "u", "w", "level", "rcos", "rsin", "rx", "rz")
 
 
 def _compiled(e: Expr):
-    return eval(f"lambda {_ARGS}: {python_source(e)}", {"_m": math})  # noqa: S307
+    """``e`` as ``f(y, level, rcos=0, rsin=0, rx=0, rz=0)``: the engine's generated code of
+    the expression (:func:`gravturn.engine.expr.evaluator`) at ``y = (x, z, u, w)``."""
+    f = evaluator([e], _LEAVES)
+
+    def value(y, level, rcos=0.0, rsin=0.0, rx=0.0, rz=0.0):
+        return f(y[0], y[1], y[2], y[3], level, rcos, rsin, rx, rz)[0]
+    return value
 
 
 def _table(on_rail: bool) -> dict[int, Expr]:
