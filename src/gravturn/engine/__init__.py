@@ -6,7 +6,9 @@ of gravturn: an import-linter contract):
 
 - :mod:`.expr`: expressions over the state variables, the independent variable and named
   runtime parameters (``+ - * /``, integer and real powers, ``exp``, ``sqrt``, ``sin``,
-  ``cos``), with structural sharing of equal subexpressions;
+  ``cos``), with structural sharing of equal subexpressions, and their values in Python
+  (``evaluate``, and ``evaluator``: straight-line code generated once for many
+  expressions, the event functions' and the orbit rows' Python forms);
 - :mod:`.taylor`: the decomposition of a system ``y' = f(t, y; p)`` into elementary operations
   (one per distinct subexpression, as in Jorba and Zou's ``taylor`` and heyoka) and the
   recurrences of their normalised Taylor coefficients at any order (automatic differentiation
@@ -22,7 +24,8 @@ of gravturn: an import-linter contract):
   its first-order variational equations, ``S_j' = (df/dy) S_j + df/dq_j``, from the one
   definition of the equations (the second derivatives' and the numeric reference's);
 - :mod:`.columns`: the column kernel, the state and a run-time number of tangent columns each
-  along its own parameter seeds (the first derivatives of :func:`gravturn.sensitivity`).
+  along its own parameter seeds, four at a time as vector lanes (the first derivatives of
+  :func:`gravturn.sensitivity`).
 
 The equations of gravturn's methods are written with it in :mod:`gravturn.series.formulations`;
 :mod:`gravturn.series.kernels` compiles them for the step loops.
