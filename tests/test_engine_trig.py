@@ -171,7 +171,6 @@ def test_evaluate_and_folding():
     assert E.evaluate(E.sin(x) * E.cos(x), {"x": 0.3}) == math.sin(0.3) * math.cos(0.3)
 
 
-
 def test_the_generated_evaluator_gives_evaluate_s_numbers():
     """gravturn.engine.expr.evaluator: one generated function for many roots (shared nodes
     once) gives, root by root, evaluate's very numbers -- on the round earth's orbit
@@ -204,6 +203,10 @@ def test_the_generated_evaluator_gives_evaluate_s_numbers():
     at = dict(zip(system.state + system.params, vals))
     assert list(g(*vals, t=0.7)) == [E.evaluate(r, at, 0.7) for r in system.rhs]
     x = E.state("x")[0]
+    for e in (x + E.const(math.inf), x * E.const(math.nan), x ** math.inf):
+        # (numbers without a Python literal: inf and nan)
+        assert repr(E.evaluator([e], ("x",))(0.5)[0]) == repr(E.evaluate(e, {"x": 0.5}))
+    assert E.evaluator([], ("x",))(1.0) == () and E.evaluator([E.const(2.0)], ())() == (2.0,)
     h = E.evaluator([x + 1.0, 1.0 / x], ("x",))
     with pytest.raises(ZeroDivisionError):
         h(0.0)

@@ -281,7 +281,15 @@ def evaluator(roots: Iterable[Expr], leaves: Iterable[str]):
     roots = list(roots)
     names = list(leaves)
     slot: dict[int, str] = {}
-    lines = [f"def f({', '.join(f'a{i}' for i in range(len(names)))}, t=0.0):"]
+    consts: list[float] = []  # (inf and nan by reference: they have no literal)
+
+    def number(v) -> str:
+        if math.isfinite(v):
+            return repr(float(v))
+        consts.append(float(v))
+        return f"_c[{len(consts) - 1}]"
+
+    lines = ["def f(" + "".join(f"a{i}, " for i in range(len(names))) + "t=0.0):"]
     for k, n in enumerate(walk(roots)):
         if n.op in ("var", "param"):  # (the leaves by position: any name is no identifier)
             slot[id(n)] = f"a{names.index(n.args[0])}"
@@ -290,12 +298,12 @@ def evaluator(roots: Iterable[Expr], leaves: Iterable[str]):
             slot[id(n)] = "t"
             continue
         if n.op == "const":
-            slot[id(n)] = repr(float(n.args[0]))
+            slot[id(n)] = number(n.args[0])
             continue
-        args = [slot[id(a)] if isinstance(a, Expr) else repr(a) for a in n.args]
+        args = [slot[id(a)] if isinstance(a, Expr) else number(a) for a in n.args]
         lines.append(f"    v{k} = " + _PY_OPS[n.op].format(*args))
         slot[id(n)] = f"v{k}"
-    lines.append(f"    return ({', '.join(slot[id(r)] for r in roots)},)")
-    space: dict = {"_m": math}
+    lines.append("    return (" + "".join(slot[id(r)] + ", " for r in roots) + ")")
+    space: dict = {"_m": math, "_c": tuple(consts)}
     exec("\n".join(lines), space)  # noqa: S102 (our own expressions' code)
     return space["f"]

@@ -116,8 +116,8 @@ def orbit_block(y: np.ndarray, dy: np.ndarray, earth: tuple[float, float, float]
     out = np.empty((5, D.shape[1]))
     with np.errstate(invalid="ignore"):  # (a nan row stays nan)
         dui, dE, dzp, dza = P @ D
-        out[0] = (ui * dui + w * dy[3]) / math.sqrt(v2)
-        out[1] = (ui * dy[3] - w * dui) / v2 * _DEG
+    out[0] = (ui * dui + w * dy[3]) / math.sqrt(v2)
+    out[1] = (ui * dy[3] - w * dui) / v2 * _DEG
     out[2], out[3], out[4] = dza, dzp, dE
     return out
 
