@@ -36,8 +36,8 @@ def _runs(monkeypatch, lanes):
     """Sweeps and a Monte Carlo flown with the batch loop (``lanes``) or one row at a time:
     launch angles down to ground impacts, 9 recorded altitude crossings (more than a lane
     keeps), a vehicle key that makes a group per point, methods I and II: every one through the
-    batch path (an exit area, a layered air, a round earth or stages are flown point by
-    point, by simulate)."""
+    batch path (the flat earth's exponential air here; stages are flown point by point, by
+    simulate)."""
     monkeypatch.setattr(warmup, "sweep_lanes", lambda order: lanes)
     calls = {"rows": 0, "batch": 0}
     for name, real in (("rows", cont.propagate_rows), ("batch", cont.propagate_batch)):
@@ -365,3 +365,20 @@ def test_a_group_led_by_a_start_near_rest_still_flies_its_other_points_in_the_lo
         tr = gt.simulate(sw.point_case(PAPER, res.names, res.inputs[i]), "III", tol=1e-9)
         assert (res.status[i], res.x[i], res.w[i]) == (tr.status.code, tr.end.x, tr.end.w)
         assert ("nearly rest" in res.messages.get(i, "")) == (res.inputs[i, 0] == 0.5)
+
+
+def test_groups_of_two_kernels_in_one_chunk_both_fly_the_loops(monkeypatch):
+    """A sweep over the exit area, 0 (the paper's kernel) and 0.5 m^2 (the layered air's), in
+    one chunk: each kernel's groups fly their own batch in the compiled loops, none point by
+    point through simulate, and every point equals its simulate."""
+    from gravturn.sweeps import chunk
+    general = []
+    real = chunk._ChunkRun.general
+    monkeypatch.setattr(chunk._ChunkRun, "general",
+                        lambda self, i: general.append(i) or real(self, i))
+    calls = _spy_loops(monkeypatch)
+    res = gt.sweep(PAPER, {"vehicle.exit_area": [0.0, 0.5],
+                           "launch.gamma_deg": np.linspace(75.0, 89.0, 9)}, tol=1e-10,
+                   workers=1, progress=False)
+    assert general == [] and calls.count("batch") == 2
+    _equal_simulate(PAPER, res, 1e-10)

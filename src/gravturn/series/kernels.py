@@ -290,7 +290,8 @@ def arc_kernel_address(code: int, order: int, prm, varying: bool | None = None):
 
 def lane_kernel_address(code: int, order: int):
     """The address of the :data:`LANES`-lane kernel of method ``code`` (1, 2 or 3, constant
-    parameters) at ``order``."""
+    parameters) or of a formulation of method III (:func:`arc_code`: another earth or air)
+    at ``order``."""
     key = (code, order, LANES)
     addr = _ADDRESS.get(key)
     return addr if addr is not None else _make(*key)

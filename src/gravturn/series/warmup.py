@@ -164,7 +164,7 @@ def sweep_lanes(order: int) -> bool:
     may (:func:`.background.allowed`: ``GRAVTURN_BACKGROUND_COMPILE=0``), the batch loop
     compiled here, now.
     """
-    if not _jit.JIT_ENABLED or _batch_cached():
+    if not _jit.JIT_ENABLED or (_batch_cached() and not _jit.SVML):
         batch_loop(order)
         return True
     kept = background.lasting_cache() and not _jit.SVML  # (a compiled batch loop would last)

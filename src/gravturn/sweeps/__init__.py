@@ -28,18 +28,20 @@ none, that loop flies eight points side by side with the case's 8-lane kernel
 (:func:`gravturn.series.continuation.propagate_batch`; until it is in the machine's cache,
 one at a time: :func:`gravturn.series.warmup.sweep_lanes`); in the standard atmosphere one
 at a time with the case's own kernel (:func:`gravturn.series.continuation.propagate_rows`,
-which switches each row's layers); an exit area's end warnings as simulate gives them.  Any other point (stages, a start from rest, a rail or kick, the
-``numeric`` method, or a flight that does not reach burn-out) is run by
-:func:`gravturn.simulate` itself.
+which switches each row's layers); an exit area's end warnings as simulate gives them.  The
+groups of each kernel fly a batch of their own.  Any other point (stages, a start from
+rest, a rail or kick, the ``numeric`` method, or a flight that does not reach burn-out) is
+run by :func:`gravturn.simulate` itself.
 
 Speed (docs/benchmarks.md): a sweep over launch keys (``launch.gamma_deg``, ``launch.speed``,
 ...) shares one case and runs at a few microseconds per trajectory; so does a sweep or Monte
 Carlo over the numbers of ``[vehicle]`` and ``[environment]`` (:mod:`.family`: checked and
 packed on arrays), on either earth, in either atmosphere, with an exit area or none (8 us a
 point on a round earth, 35 in the standard atmosphere's rows, on this project's AMD
-machine).  Over other keys (the
-round earth's numbers, a stage table's, an exit area, ...) every point builds, validates and
-packs a case of its own: about 300 us a point.
+machine).  Over the other keys of a one-stage case (the round earth's numbers, an exit
+area, ...) each distinct value builds, validates and packs a case of its own (a group, about
+250 us), whose points then fly the same loops; over a stage table's keys every point is a
+case of its own, flown by simulate (several hundred us a point).
 
 With ``resume_dir`` every finished chunk is written to that directory with a manifest of the
 sweep; running the same sweep again loads the chunks already there and runs only the missing

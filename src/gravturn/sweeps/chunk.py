@@ -16,9 +16,8 @@ from typing import Callable, NamedTuple, Sequence
 
 import numpy as np
 
-from .. import _jit
 from ..caseio import case_from_dict
-from ..dynamics import I_XA, mass_of
+from ..dynamics import I_ATM, I_XA, mass_of
 from ..errors import InputError
 from ..model import MIN_NORMAL, Case, cos_sin_deg
 from ..trajectory import State, Status
@@ -98,11 +97,9 @@ class _Batch:
     state of each row, its point index and group, and the kernel inputs of each group (a
     block of groups: one for the points that share a vehicle, one per point of a family)."""
 
+    #: The method and the coefficient kernel of every group (one kernel a batch).
     code: int = 0
-    #: The coefficient kernel of every group (0: none yet), and whether the lanes may fly
-    #: them (a flat earth and the exponential atmosphere: the lane kernels' formulation).
     kernel: int = 0
-    lanes: bool = True
     n_groups: int = 0
     x0: list[np.ndarray] = field(default_factory=list)
     rows: list[np.ndarray] = field(default_factory=list)
@@ -113,23 +110,27 @@ class _Batch:
     t1: list[np.ndarray] = field(default_factory=list)
     m1: list[np.ndarray] = field(default_factory=list)
 
-    def takes(self, code: int, kernel: int) -> bool:
-        """Whether groups of method ``code`` flown by ``kernel`` may join (one kernel a
-        batch)."""
-        return self.kernel == 0 or (self.kernel == kernel and self.code == code)
-
-    def add(self, code: int, inputs: FamilyInputs, x0: np.ndarray, rows: np.ndarray,
-            gid: np.ndarray, kernel: int, lanes: bool) -> None:
+    def add(self, inputs: FamilyInputs, x0: np.ndarray, rows: np.ndarray,
+            gid: np.ndarray) -> None:
         """Add the groups ``inputs`` (one row each) and the points ``rows`` flying them (start
-        states ``x0``, groups ``gid`` counted within ``inputs``) with ``kernel``, the lanes
-        allowed or not."""
-        self.code, self.kernel, self.lanes = code, kernel, self.lanes and lanes
+        states ``x0``, groups ``gid`` counted within ``inputs``)."""
         for store, block in zip((self.prm, self.job, self.evt, self.t1, self.m1), inputs):
             store.append(block)
         self.x0.append(x0)
         self.rows.append(rows)
         self.gid.append(gid + self.n_groups)
         self.n_groups += inputs.prm.shape[0]
+
+
+class _Batches(dict):
+    """A chunk's batches, one for each (method, coefficient kernel) its groups fly."""
+
+    def of(self, code: int, kernel: int) -> _Batch:
+        """The batch of the groups of method ``code`` flown by ``kernel``."""
+        batch = self.get((code, kernel))
+        if batch is None:
+            batch = self[(code, kernel)] = _Batch(code, kernel)
+        return batch
 
 
 def _lanes_fit(case: Case) -> bool:
@@ -151,13 +152,20 @@ def run_chunk(case_text: str, names: Sequence[str], values: np.ndarray, tol: flo
     the unit of work of local and distributed runs.
     """
     run = _ChunkRun(case_text, names, values, tol, method, max_steps)
-    batch = _Batch()
-    if not run.add_family(batch):
+    batches = _Batches()
+    if not run.add_family(batches):
         for rows in run.groups():
-            run.add_group(rows, batch)
-    if batch.rows:
+            run.add_group(rows, batches)
+    for batch in batches.values():
         run.run_batch(batch)
     return run.out, run.messages
+
+
+def _starts(la, polar: np.ndarray) -> np.ndarray:
+    """The batch rows' start states ``(x0, z0, speed, gamma_deg)``: the launch ``la``'s
+    position and each row's polar velocity ``polar``."""
+    k = polar.shape[0]
+    return np.column_stack([np.full(k, la.x0), np.full(k, la.z0), polar])
 
 
 class _ChunkRun:
@@ -248,7 +256,7 @@ class _ChunkRun:
                 ok[i] = False
         return np.column_stack([S, GD]), ok
 
-    def add_family(self, batch: _Batch) -> bool:
+    def add_family(self, batches: _Batches) -> bool:
         """Add every point to the batch at once when the keys other than the launch velocity
         are vehicle and environment numbers (:mod:`.family`) of a case the batch loop flies:
         validated and packed on arrays; a point the checks reject takes the general path (its
@@ -270,15 +278,12 @@ class _ChunkRun:
         if take.size:
             code, _, job, _, kernel = self.path.prepare(gcase, self.method, self.tol,
                                                         self.max_steps)
-            la = gcase.launch
-            x0 = np.column_stack([np.full(take.size, la.x0), np.full(take.size, la.z0),
-                                  polar[take]])
-            batch.add(code, family_inputs(gcase, fields, take, code, job, polar[take]), x0,
-                      take,
-                      np.arange(take.size, dtype=np.int64), kernel, _lanes_fit(gcase))
+            batches.of(code, kernel).add(
+                family_inputs(gcase, fields, take, code, job, polar[take]),
+                _starts(gcase.launch, polar[take]), take, np.arange(take.size, dtype=np.int64))
         return True
 
-    def add_group(self, rows: np.ndarray, batch: _Batch) -> None:
+    def add_group(self, rows: np.ndarray, batches: _Batches) -> None:
         """Add the points ``rows`` of one group to the batch, or run them by simulate."""
         d = point_dict(self.base, self.names, self.values[rows[0]])
         gcase = self.batch_case(d)
@@ -286,29 +291,22 @@ class _ChunkRun:
             for i in rows:
                 self.general(int(i))
             return
-        la = gcase.launch
         polar, ok = self.starts(rows, d.get("launch", {}))
         for i in rows[~ok]:
             self.general(int(i))
         if not ok.any():
             return
-        lanes = _lanes_fit(gcase)
-        if not lanes and ok.sum() < 2:  # (one row alone: simulate costs no more)
+        if not _lanes_fit(gcase) and ok.sum() < 2:  # (one row alone: simulate costs no more)
             for i in rows[ok]:
                 self.general(int(i))
             return
         code, prm, job, evt, kernel = self.path.prepare(gcase, self.method, self.tol,
                                                         self.max_steps)
-        if not batch.takes(code, kernel):  # (another kernel than the batch's)
-            for i in rows[ok]:
-                self.general(int(i))
-            return
         v = gcase.vehicle
         inputs = FamilyInputs(prm[None], job[None], evt[None], np.array([gcase.t1]),
                               np.array([v.m0 - v.propellant_mass]))
-        k = int(ok.sum())
-        x0 = np.column_stack([np.full(k, la.x0), np.full(k, la.z0), polar[ok]])
-        batch.add(code, inputs, x0, rows[ok], np.zeros(k, dtype=np.int64), kernel, lanes)
+        batches.of(code, kernel).add(inputs, _starts(gcase.launch, polar[ok]), rows[ok],
+                                     np.zeros(int(ok.sum()), dtype=np.int64))
 
     def run_batch(self, batch: _Batch) -> None:
         """Fly the batch in the compiled batch loop (or, until it is in this machine's cache,
@@ -319,14 +317,14 @@ class _ChunkRun:
         from ..series import warmup
         from ..series.kernels import arc_code
         order = cont.order_for_tol(self.tol)
-        kernel = batch.kernel
-        if batch.lanes:
+        kernel, prm0 = batch.kernel, batch.prm[0][0]
+        if prm0[I_ATM] != 2.0:  # (the lanes do not switch the standard atmosphere's layers)
             lanes = warmup.sweep_lanes(order)
-        else:  # (the standard atmosphere's layers: every row alone, its own kernel)
+        else:
             lanes = False
             warmup.rows_loop(order)
         # (the lane kernel of the batch's formulation: its earth and air, as its kernel's)
-        lane_kernel = cont.lane_kernel_address(arc_code(batch.code, batch.prm[0][0], False),
+        lane_kernel = cont.lane_kernel_address(arc_code(batch.code, prm0, False),
                                                order) if lanes else 0
         if any(e.shape[1:] != batch.evt[0].shape[1:] for e in batch.evt):  # pragma: no cover
             raise RuntimeError("sweep: event tables of different sizes")  # one per method
@@ -335,11 +333,10 @@ class _ChunkRun:
         B = np.empty((rows_b.size, cont.B_COLUMNS))
         PRM_a, JOB_a = np.concatenate(batch.prm), np.concatenate(batch.job)
         EVT_a = np.concatenate(batch.evt)
-        # numba would vectorise exp and log across the lanes with SVML (not the C library's
-        # bits): then every row runs alone, the one-trajectory loop of simulate
-        spec = cont.batch_spec(kernel, lane_kernel, batch.code, True,
-                               1 if _jit.SVML else cont.LANES)
-        # (until the batch loop is in this machine's cache, every row alone: the same bits)
+        spec = cont.batch_spec(kernel, lane_kernel, batch.code, True)
+        # (until the batch loop is in this machine's cache, or where numba would vectorise exp
+        # and log across the lanes with SVML, not the C library's bits: every row alone, the
+        # same bits)
         loop = cont.propagate_batch if lanes else cont.propagate_rows
         loop(spec, np.concatenate(batch.x0), PRM_a, gidx, JOB_a, EVT_a, B)
         # burn-out, ground impact or speed zero (rows 0 and 1 of the event table): what

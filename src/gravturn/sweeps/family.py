@@ -124,9 +124,9 @@ def family_inputs(case: Case, fields: dict[str, dict], rows: np.ndarray, code: i
     with the operations of :func:`gravturn.prepared.prepare` (``job``: the case's own job
     vector, the template whose end and floors each point replaces; ``polar``: the points'
     launch speeds and path angles in degrees, two columns, whose vertical speed's sign decides
-    the layer of the standard atmosphere a launch exactly on a boundary starts in).  On either earth, in either atmosphere, with the case's
-    exit area (the round earth's, the standard atmosphere's and the exit area's kernels are
-    method III's)."""
+    the layer of the standard atmosphere a launch exactly on a boundary starts in).  On
+    either earth, in either atmosphere, with the case's exit area (the round earth's, the
+    standard atmosphere's and the exit area's kernels are method III's)."""
     v = {k: _take(x, rows) for k, x in fields["vehicle"].items()}
     e = {k: _take(x, rows) for k, x in fields["environment"].items()}
     k = rows.size
