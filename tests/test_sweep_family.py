@@ -242,3 +242,25 @@ def test_a_launch_whose_vertical_speed_is_subnormal_is_invalid_as_its_case_says(
     with pytest.raises(InputError) as err:
         sw.point_case(PAPER, res.names, res.inputs[1])
     assert str(err.value) in res.messages[1]
+
+
+@pytest.mark.parametrize("z0", [11019.067832000108, 3000.0], ids=["on-boundary", "inside"])
+def test_the_family_packs_each_point_as_its_own_prepared_run(z0):
+    """In the standard atmosphere, launches up and down: the family's packed parameters and
+    event tables of each point (its start layer and switching levels among them) are the
+    very arrays gravturn.prepared.prepare makes for that point's own case."""
+    from gravturn.prepared import prepare
+    from gravturn.sweeps.chunk import simulate_run_path
+    case = _base({"atmosphere": "us76"}, z0)
+    names = ["vehicle.thrust", "launch.gamma_deg"]
+    values = np.array([[1.5e7, 80.0], [1.6e7, -30.0], [1.45e7, -0.0], [1.55e7, -89.0]])
+    fields = family.family_fields(case, names, values)
+    rows = np.arange(len(values))
+    code, _, job, _, _ = simulate_run_path().prepare(case, "III", 1e-10, 100_000)
+    polar = np.column_stack([np.full(len(values), 50.0), values[:, 1]])  # (the case's speed)
+    got = family.family_inputs(case, fields, rows, code, job, polar)
+    for i in rows:
+        run = prepare(sw.point_case(case, names, values[i]), "III", 1e-10, 100_000)
+        np.testing.assert_array_equal(got.prm[i], run.prm, err_msg=str(i))
+        np.testing.assert_array_equal(got.events[i], run.events, err_msg=str(i))
+        np.testing.assert_array_equal(got.job[i], run.job, err_msg=str(i))

@@ -124,10 +124,8 @@ class Launch:
                                  "a launch with positive speed needs its flight path angle")
             return cls(t0=t0, x0=x0, z0=z0, u0=0.0, w0=0.0, gamma_deg=None, **lift_off)
         gd = check_field("launch", "gamma_deg", gamma_deg, LAUNCH_RANGES["gamma_deg"])
-        c, sn = cos_sin_deg(gd)
-        u0, w0 = s * c, s * sn
-        if s > 0.0 and ((u0 == 0.0 and w0 == 0.0)
-                        or any(x != 0.0 and abs(x) < MIN_NORMAL for x in (u0, w0))):
+        u0, w0 = velocity_components(s, gd)
+        if direction_lost(s, u0, w0):
             raise InputError("launch.speed", speed,
                              f"0, or a speed whose components speed cos(gamma), speed sin(gamma) "
                              f"are 0 or at least {MIN_NORMAL:.4g} m/s",
@@ -179,3 +177,17 @@ LAUNCH_RANGES: dict[str, Range] = {
     "kick_speed": (0.0, MAX_SPEED, True, False, "m/s"),
     "kick_deg": (-90.0, 90.0, True, True, "deg"),
 }
+
+
+def velocity_components(speed: float, gamma_deg: float) -> tuple[float, float]:
+    """``(u0, w0) = speed (cos gamma, sin gamma)``, exact at multiples of 90 degrees (eq (6),
+    :meth:`Launch.from_speed`; the sweeps' batch starts)."""
+    c, sn = cos_sin_deg(gamma_deg)
+    return speed * c, speed * sn
+
+
+def direction_lost(speed: float, u0: float, w0: float) -> bool:
+    """Whether a positive ``speed``'s components ``u0``, ``w0`` have lost its direction: both
+    0, or one nonzero and subnormal (what :meth:`Launch.from_speed` refuses)."""
+    return speed > 0.0 and ((u0 == 0.0 and w0 == 0.0) or
+                            any(x != 0.0 and abs(x) < MIN_NORMAL for x in (u0, w0)))

@@ -19,7 +19,8 @@ import numpy as np
 from ..caseio import case_from_dict
 from ..dynamics import I_ATM, I_XA, mass_of
 from ..errors import InputError
-from ..model import MIN_NORMAL, Case, cos_sin_deg
+from ..model import Case
+from ..model.launch import direction_lost, velocity_components
 from ..trajectory import State, Status
 from .outputs import BURNOUT, CODE_OF, COLUMN, END_STATE, INVALID, N_OUT
 from .family import (FamilyInputs, accepted, family_fields, family_inputs, is_family_key,
@@ -250,10 +251,8 @@ class _ChunkRun:
             rad = np.radians(GD)
             near = ok & ((np.abs(S * np.cos(rad)) < 1e-300) | (np.abs(S * np.sin(rad)) < 1e-300))
         for i in np.flatnonzero(near):
-            c, sn = cos_sin_deg(float(GD[i]))
-            u, w = S[i] * c, S[i] * sn
-            if (u != 0.0 and abs(u) < MIN_NORMAL) or (w != 0.0 and abs(w) < MIN_NORMAL):
-                ok[i] = False
+            s = float(S[i])
+            ok[i] = not direction_lost(s, *velocity_components(s, float(GD[i])))
         return np.column_stack([S, GD]), ok
 
     def add_family(self, batches: _Batches) -> bool:

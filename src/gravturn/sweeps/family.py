@@ -22,11 +22,12 @@ import numpy as np
 
 from .. import events as ev
 from ..dynamics import Aerodynamics, ArcEngine, pack_arc
-from ..flight.layers import switching_rows
-from ..layout import I_ELL, I_VSTAR, J_FLOOR, J_S1, METHOD_I, METHOD_II, METHOD_III
+from ..flight.layers import start_layer, switching_rows
+from ..layout import I_ELL, I_LAYER, I_VSTAR, J_FLOOR, J_S1, METHOD_I, METHOD_II, METHOD_III
 from ..model import Case
 from ..model.atmosphere import layer_index
-from ..model.checks import FLOORS, MAX_BURN_TIME, MIN_BURN_TIME, cos_sin_deg
+from ..model.checks import FLOORS, MAX_BURN_TIME, MIN_BURN_TIME
+from ..model.launch import velocity_components
 from ..model.environment import ENV_RANGES
 from ..model.vehicle import VEHICLE_RANGES
 from ..series import continuation as cont
@@ -154,27 +155,34 @@ def family_inputs(case: Case, fields: dict[str, dict], rows: np.ndarray, code: i
     _, _, table = ev.build(case.events, series=True)
     if env.us76:  # (gravturn.flight.layers.arc_event_table's switching events)
         table = np.vstack([table, switching_rows])
+    t1 = la.t0 + np.broadcast_to(burn, (k,))
     if code == METHOD_III:  # method III's linear forms read no parameter
         one = cont.linearize_events(table, code, prm[0])
+        if env.us76:  # (the switching levels of pack_arc's layer, every point's but below)
+            cont.set_layer(prm[0].copy(), one, int(prm[0, I_LAYER]))
         EVT = np.broadcast_to(one, (k,) + one.shape).copy()
     else:
         EVT = np.array([cont.linearize_events(table, code, p) for p in prm])
     if env.us76:
-        _start_layers(prm, EVT, la.z0, polar)
-    t1 = la.t0 + np.broadcast_to(burn, (k,))
+        _start_layers(prm, EVT, la, (polar, t1))
     m1 = np.broadcast_to(m0 - left, (k,)).astype(float)
     return FamilyInputs(prm, JOB, EVT, t1, m1)
 
 
-def _start_layers(prm: np.ndarray, EVT: np.ndarray, z0: float, polar: np.ndarray) -> None:
-    """Each point's parameters and events in the layer of the standard atmosphere its
-    launch at ``z0`` starts in (:func:`gravturn.flight.layers.start_layer`: on a boundary,
-    the one above for a launch upwards, ``w0 >= 0`` of :meth:`gravturn.Launch.from_speed`'s
-    ``w0``, the burn running forwards), in place."""
-    up, down = layer_index(z0, True), layer_index(z0, False)
+def _start_layers(prm: np.ndarray, EVT: np.ndarray, la, ends: tuple) -> None:
+    """The points whose launch ``la`` starts in another layer of the standard atmosphere than
+    pack_arc's (``layer_index(z0)``: the one above a boundary) moved there, parameters and
+    events, in place: on a boundary, the launches downwards
+    (:func:`gravturn.flight.layers.start_layer` of each, ``ends = (polar, t1)``: the points'
+    launch speeds and angles, and burn-out times)."""
+    if layer_index(la.z0, True) == layer_index(la.z0, False):
+        return  # (not on a boundary: every point starts in pack_arc's layer)
+    polar, t1 = ends
     for i in range(prm.shape[0]):
-        rising = up == down or polar[i, 0] * cos_sin_deg(polar[i, 1])[1] >= 0.0
-        cont.set_layer(prm[i], EVT[i], up if rising else down)
+        u0, w0 = velocity_components(float(polar[i, 0]), float(polar[i, 1]))
+        layer = start_layer(np.array([la.x0, la.z0, u0, w0]), la.t0, float(t1[i]))
+        if layer != int(prm[i, I_LAYER]):
+            cont.set_layer(prm[i], EVT[i], layer)
 
 
 class _Env(NamedTuple):
