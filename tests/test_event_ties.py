@@ -188,6 +188,9 @@ def test_the_sensitivities_record_an_event_at_the_burn_out_state(method):
     for k in keys:
         assert res.event_d(event.name, "z", k) == pytest.approx(
             0.0, abs=1e-9 * abs(res.d("z", k)))
+        # (the crossing moves by -dz/dk / w: the altitude at the fixed end time over its rate)
+        assert res.event_d(event.name, "t", k) == pytest.approx(
+            -res.d("z", k) / res.value("w"), rel=1e-9)
 
 
 @pytest.mark.parametrize("above", [0.0, 1e-12], ids=["at", "1e-12-above"])

@@ -202,9 +202,9 @@ def test_central_differences_of_simulate_agree(d, key, h):
     section, name = key.rsplit(".", 1)
     v0 = d[section][name]
     ends = [gt.simulate(point_case(case, [key], [v0 + s * h]), tol=1e-13).end for s in (1, -1)]
-    # (the differences' noise: the flights' error at tol 1e-13 over the step, in position
-    # the scale of the flight -- what is left of an altitude of 0 at a ground impact)
-    noise = 1e-13 * max(abs(res.value("x")), abs(res.value("z"))) / h
+    # (the differences' noise: the rounding of the ends' positions over the step, in the
+    # flight's distance -- what is left of an altitude of 0 at a ground impact)
+    noise = 1e-15 * max(abs(res.value("x")), abs(res.value("z"))) / h
     for q in ("t", "x", "z", "u", "w", "mass"):
         fd = (getattr(ends[0], q) - getattr(ends[1], q)) / (2 * h)
         assert res.d(q, key) == pytest.approx(fd, rel=1e-5, abs=1e-9 * abs(res.value(q)) / h

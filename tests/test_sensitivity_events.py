@@ -225,8 +225,9 @@ def test_event_derivatives_equal_an_independent_variational_integration(name):
     assert bad == []
     if ends == "event":  # the end is the terminal event: the derivatives are its own (the
         # same point by two paths, to rounding of each key's column)
-        scale = np.max(np.abs(res.jacobian), axis=0)
-        assert np.all(np.abs(res.event_jacobians[-1] - res.jacobian) <= 1e-12 * scale)
+        floor = 1e-15 * np.max(np.abs(res.jacobian), axis=0)
+        assert np.all(np.abs(res.event_jacobians[-1] - res.jacobian)
+                      <= 1e-13 * np.abs(res.jacobian) + floor)
 
 
 def test_the_event_function_holds_at_the_moved_event():

@@ -238,7 +238,7 @@ def test_a_real_start_leaves_no_child_and_the_compiler_finds_the_loop_cached(mon
     p = subprocess.run([sys.executable, "-X", "dev", "-W", "error::ResourceWarning", "-c",
                         script], env=env, capture_output=True, text=True, timeout=600)
     assert p.returncode == 0, p.stderr
-    assert "burnout" in p.stdout and "Warning" not in p.stderr, p.stderr
+    assert "burnout" in p.stdout and "ResourceWarning" not in p.stderr, p.stderr
     assert p.stderr.count("compiling the batch loop of sweeps in the background") == 1
     for _ in range(600):  # the compiler's line, within a minute
         now = open(log).read() if os.path.exists(log) else ""

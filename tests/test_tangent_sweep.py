@@ -62,7 +62,8 @@ def _env_case(env, gamma_deg):
 
 @pytest.mark.parametrize("env", ["flat", "round", "us76"])
 @pytest.mark.parametrize("gamma_deg", [83.0, 40.0], ids=["burn-out", "ground"])
-def test_the_one_call_flight_is_the_plain_flight_and_the_general_path(env, gamma_deg):
+def test_the_one_call_flight_is_the_plain_flight_and_the_general_path(monkeypatch, env,
+                                                                       gamma_deg):
     """gt.sensitivity's one-call path (the state and its tangent columns in one step loop)
     against the plain flight (gt.simulate: the same steps, the same end) and the general
     path (taken for a recorded event the flight never reaches: the tangents swept over the
@@ -75,15 +76,23 @@ def test_the_one_call_flight_is_the_plain_flight_and_the_general_path(env, gamma
     plain = gt.simulate(case, tol=1e-10)
     assert plain.status is (gt.Status.BURNOUT if gamma_deg > 80 else gt.Status.GROUND_IMPACT)
     never = gt.Event(kind="altitude", value=1e7, name="never")
+    import gravturn.sensitivities as sens
+    lean = []
+    real = sens.lean_tangents
+    monkeypatch.setattr(sens, "lean_tangents", lambda *a: lean.append(1) or real(*a))
     for n in (1, 2, 6):
         res = gt.sensitivity(case, keys[:n], tol=1e-10)
+        assert len(lean) == 1  # (the one-call path flew it)
         assert res.trajectory.n_steps == plain.n_steps
         np.testing.assert_array_equal(np.array(res.trajectory.end), np.array(plain.end))
         general = gt.sensitivity(case, keys[:n], tol=1e-10, events=(never,))
+        assert len(lean) == 1  # (and not the general path)
+        lean.clear()
         assert [name for name, _ in general.events] == [name for name, _ in res.events]
+        # (element by element: each row to rounding of itself, a floor of its key's column)
         jac = general.jacobian
-        scale = np.max(np.abs(jac), axis=0)
-        assert np.all(np.abs(res.jacobian - jac) <= 1e-12 * scale), (env, n)
+        floor = 1e-15 * np.max(np.abs(jac), axis=0)
+        assert np.all(np.abs(res.jacobian - jac) <= 1e-12 * np.abs(jac) + floor), (env, n)
 
 
 def _lean_call(case, keys):
@@ -93,15 +102,15 @@ def _lean_call(case, keys):
     from gravturn.sensitivities.keys import chain_of, check_wrt
     run = prepare(case, "III", 1e-10, 100_000)
     tp, motion = tangent_plan(run, chain_of(case, *check_wrt(case, keys)))
-    return [(run.kernel, tp.kernel), run.code, run.ys, run.prm, run.job, run.events,
-            (tp.prm, tp.y0), np.vstack(motion[:4])]
+    return [(run.kernel, tp.kernel), run.code, run.job, run.events, (tp.prm, tp.y0),
+            np.vstack(motion[:4])]
 
 
 def test_the_one_call_flight_refuses_a_state_of_another_column_count():
     from gravturn.series.tangents import lean_tangents
     call = _lean_call(gt.preset("paper-regular"), ("vehicle.thrust", "vehicle.cd"))
-    prm_t, y0 = call[6]
-    call[6] = (prm_t, y0[:8].copy())  # (the table says 2 columns: 12 rows)
+    prm_t, y0 = call[4]
+    call[4] = (prm_t, y0[:8].copy())  # (the table says 2 columns: 12 rows)
     with pytest.raises(ValueError, match="4 per tangent column"):
         lean_tangents(*call)
 
@@ -115,10 +124,10 @@ def test_a_tangent_that_is_not_finite_takes_the_general_path(monkeypatch):
     real = sens.lean_tangents
 
     def overflowing(*call):
-        prm_t, y0 = call[6]
+        prm_t, y0 = call[4]
         y0 = y0.copy()
         y0[4 + 2] = 1e300  # (the first column's u)
-        out = real(*call[:6], (prm_t, y0), call[7])
+        out = real(*call[:4], (prm_t, y0), call[5])
         assert out[0] == NONFINITE  # (the loop ended)
         ended.append(out[1])
         return out
@@ -129,5 +138,5 @@ def test_a_tangent_that_is_not_finite_takes_the_general_path(monkeypatch):
     got = gt.sensitivity(case, ("vehicle.thrust", "vehicle.cd"), tol=1e-10)
     assert ended and got.status is gt.Status.BURNOUT
     assert got.trajectory.n_steps == want.trajectory.n_steps > ended[0]
-    scale = np.max(np.abs(want.jacobian), axis=0)
-    assert np.all(np.abs(got.jacobian - want.jacobian) <= 1e-12 * scale)
+    floor = 1e-15 * np.max(np.abs(want.jacobian), axis=0)
+    assert np.all(np.abs(got.jacobian - want.jacobian) <= 1e-12 * np.abs(want.jacobian) + floor)

@@ -234,14 +234,14 @@ def _general(case: Case, how: tuple, wrt: tuple, events: tuple) -> SensitivityRe
 
 def _lean(case: Case, tol: float, keys: tuple, names: tuple) -> SensitivityResult:
     """:func:`sensitivity` of a one-stage flight without events by method III in one compiled
-    call (:func:`gravturn.series.tangents.lean_tangents`): simulate's own plain flight, which
-    gives the trajectory too, the keys' tangents over its segments and the total derivatives
-    of its end; what does not change from call to call (the prepared run, the call's
-    arguments, the units) made once per case, keys and tolerance (:func:`_lean_plan`)."""
+    call (:func:`gravturn.series.tangents.lean_tangents`): the state and the keys' tangents
+    in one step loop, simulate's own steps (which give the trajectory too), and the total
+    derivatives of its end; what does not change from call to call (the prepared run, the
+    call's arguments, the units) made once per case, keys and tolerance (:func:`_lean_plan`)."""
     run, call, (layered, earth), (how, wrt) = _lean_plan(case, tol, keys, names)
     if layered:  # (the step loop switches the layer of these copies)
-        (kernels, code, ys, prm, job, evt, (prm_t, y0t), motion) = call
-        call = (kernels, code, ys, prm, job, evt.copy(), (prm_t.copy(), y0t), motion)
+        (kernels, code, job, evt, (prm_t, y0t), motion) = call
+        call = (kernels, code, job, evt.copy(), (prm_t.copy(), y0t), motion)
     out = lean_tangents(*call)
     traj = trajectory_of(case, run, out[:9])
     status = traj.status if traj is not None else None
@@ -268,8 +268,8 @@ def _lean_plan(case: Case, tol: float, keys: tuple, names: tuple) -> tuple:
         chains = chain_of(case, keys, names)
         tp, motion = tangent_plan(run, chains)
         warmup.lean_loop(run.order, (run.kernel, tp.kernel))
-        call = ((run.kernel, tp.kernel), run.code, run.ys, run.prm, run.job, run.events,
-                (tp.prm, tp.y0), np.vstack(motion[:4]))
+        call = ((run.kernel, tp.kernel), run.code, run.job, run.events, (tp.prm, tp.y0),
+                np.vstack(motion[:4]))
         made = memo[("lean sensitivity", tol, keys)] = (
             run, call, (tp.layered, motion[4] if run.prm[I_MU] else None),
             (("III", tol), (keys, tuple(ch.unit for ch in chains))))

@@ -123,34 +123,32 @@ def end_rows(dt, y, dy, dmass):
 
 
 @kernel
-def lean_tangents(kernels, method, ys, prm, job, ev, tangent, motion):
+def lean_tangents(kernels, method, job, ev, tangent, motion):
     """A one-stage flight and its keys' total derivatives at its end in one compiled call:
     the step loop (:func:`~.stepping.step_loop`) of the state and its tangent columns, the
     column kernel computing both at every step (the step size, its error and the events
-    read the state's rows only: the plain flight's steps, to the bit), the right-hand side
-    at the end (the plain kernel's order-1 coefficients there), the end's motion (burn-out:
-    the burn time's; the ground: ``-(S_k)_z / z'``) and :func:`end_rows`.
+    read the state's rows only: the plain flight's steps, to the bit, while the tangents
+    stay finite), the right-hand side at the end (the plain kernel's order-1 coefficients
+    there), the end's motion (burn-out: the burn time's; the ground: ``-(S_k)_z / z'``) and
+    :func:`end_rows`.
 
-    ``kernels = (plain, column)`` addresses; ``ys`` the start state, ``prm`` the plain
-    flight's parameters (unused: the tangent table's copy flies), ``ev`` its events
-    (switched in place in the standard atmosphere: give copies); ``tangent = (prm_t, y0t)``:
-    the parameters with the tangent table (a copy, too, in the standard atmosphere) and the
-    start state with the keys' start tangents; ``motion`` (4, keys): rows burn, start, d_m0,
-    d_c (:func:`gravturn.sensitivities.endpoint.key_motion`).  Returns the plain flight's
-    ``(status, n, BLOCK, s, x, z, u, w, EV)`` (``BLOCK`` the state's rows and the meta row
-    of each segment, as :func:`~.stepping.propagate` returns them) and the Jacobian's rows
-    (8, keys) -- NaN where the flight ends neither at burn-out nor on the ground (the caller
+    ``kernels = (plain, column)`` addresses; ``ev`` the plain flight's events; ``tangent =
+    (prm_t, y0t)``: the plain flight's packed parameters with the tangent table, and its start
+    state (method III's variables are the physical ones) with the keys' start tangents (the
+    step loop switches ``ev`` and ``prm_t`` in place in the standard atmosphere: give
+    copies); ``motion`` (4, keys): rows burn, start, d_m0, d_c
+    (:func:`gravturn.sensitivities.endpoint.key_motion`).  Returns the plain flight's
+    ``(status, n, BLOCK, s, x, z, u, w, EV)`` (``BLOCK`` the state's rows and the meta row of
+    each segment, as :func:`~.stepping.propagate` returns them) and the Jacobian's rows (8,
+    keys) -- NaN where the flight ends neither at burn-out nor on the ground (the caller
     takes the general path then: a tangent that is not finite ends this loop, not the plain
     flight).  Raises ValueError where :func:`columns_fit` is False."""
-    prm_t, y0t = tangent
+    prm_t, y0 = tangent
     order = int(job[J_ORDER])
-    nstate = y0t.shape[0]
+    nstate = y0.shape[0]
     if not columns_fit(nstate, prm_t, order):
         raise ValueError("lean_tangents: the state's rows are not 4 per tangent column of "
                          "the parameters' tangent table (or the order is below 3)")
-    y0 = y0t.copy()
-    for i in range(4):
-        y0[i] = ys[i]
     st, n, TB, s, yall, EV = step_loop(kernels[1], method, y0, prm_t, job, ev)
     B = np.empty((n, 5, order + 1))
     for k in range(n):

@@ -108,8 +108,8 @@ def lean_loop(order: int, kernels: tuple) -> None:
         prm, job, ev = _tiny(order)
         prm[I_TANGENTS] = N_PARAMS
         prm_t = np.concatenate((prm, [0.0]))
-        lean_tangents(kernels, METHOD_III, np.array([0.0, 1.0, 0.5, 0.5]), prm, job, ev,
-                      (prm_t, np.array([0.0, 1.0, 0.5, 0.5])), np.zeros((4, 0)))
+        lean_tangents(kernels, METHOD_III, job, ev, (prm_t, np.array([0.0, 1.0, 0.5, 0.5])),
+                      np.zeros((4, 0)))
     _once("lean tangent", "compiling the sensitivities' one-stage loop (once per machine)",
           call)
 
