@@ -32,6 +32,8 @@ one, its straight-line code past the instruction cache; a column is a loop over 
 
 from __future__ import annotations
 
+import contextlib
+
 import numpy as np
 from llvmlite import ir
 
@@ -135,7 +137,7 @@ def emit_columns(prog: Program, cols: Columns, order: int, name: str = "columns"
     S[prog.time_slot] = [t_k, V.const(1.0)] + [V.zero] * (order - 1)
     inv0: dict[tuple, object] = {}
     base = _Base(prog, P, K, S, inv0, deg)
-    base.scalars(V, base.scalar, t_scalar, False)
+    _scalar_ops(V, prog, base.scalar, K, False, t_scalar)
     rows = [ir.Constant(I64, i) for i in range(nb)]
     _series(V, prog, (S, deg, base.scalar, inv0), order, False, t_series,
             [b.load(b.gep(y, [r])) for r in rows], range(nb))
@@ -166,7 +168,7 @@ def emit_columns(prog: Program, cols: Columns, order: int, name: str = "columns"
 
 class _Base:
     """The base system's values in the kernel (parameters ``P``, scalar slots ``K``, series
-    ``S``, leading reciprocals ``inv0``) and their views as vectors of lanes."""
+    ``S``, leading reciprocals ``inv0``), which each group of columns reads."""
 
     def __init__(self, prog, P, K, S, inv0, deg):
         self.prog, self.P, self.K, self.S, self.inv0, self.deg = prog, P, K, S, inv0, deg
@@ -177,12 +179,13 @@ class _Base:
             return ir.Constant(F64, v)
         return self.P[v] if kind == "p" else self.K[v]
 
-    def scalars(self, V, scalar, t_scalar, which):
-        """The scalar operations of the base (``which`` False) or of a column (True)."""
-        K = self.K
-        for op in self.prog.scalar_ops:
-            if (op.out in t_scalar) == which:
-                K[op.out] = V.apply0(op, scalar(op.a), None if op.b is None else scalar(op.b))
+
+def _scalar_ops(V, prog: Program, scalar, K: dict, tangent: bool, t_scalar: set) -> None:
+    """The scalar operations of the base (``tangent`` False) or of a column (True) into
+    ``K``, their operands by ``scalar``."""
+    for op in prog.scalar_ops:
+        if (op.out in t_scalar) == tangent:
+            K[op.out] = V.apply0(op, scalar(op.a), None if op.b is None else scalar(op.b))
 
 
 class _Splat:
@@ -215,7 +218,7 @@ class _Group:
         bcast = _broadcaster(V)
 
         def gather(index):  # one double of each lane's column: prm or y at index(j)
-            return _lanes(V, [b.load(index(j)) for j in loads])
+            return V.pack([b.load(index(j)) for j in loads])
 
         seeds = {npb + i: gather(lambda j, i=i: b.gep(prm, [
             b.add(b.add(b.add(off, ir.Constant(I64, 1)), b.mul(j, ir.Constant(I64, npb))),
@@ -230,12 +233,9 @@ class _Group:
                 return seeds[v] if v >= npb else bcast(bs.P[v])
             return K[v] if v in t_scalar else bcast(bs.K[v])
 
-        for op in bs.prog.scalar_ops:
-            if op.out in t_scalar:
-                K[op.out] = V.apply0(op, scalar(op.a), None if op.b is None else scalar(op.b))
-        S = [row if i in t_series else _Splat(row, bcast) for i, row in enumerate(bs.S)]
-        for i in t_series:
-            S[i] = [None] * (self.order + 1)
+        _scalar_ops(V, bs.prog, scalar, K, True, t_scalar)
+        S = [[None] * (self.order + 1) if i in t_series else _Splat(row, bcast)
+             for i, row in enumerate(bs.S)]
         inv0 = {k: bcast(v) for k, v in bs.inv0.items()}
         y0 = [gather(lambda j, r=r: b.gep(y, [b.add(ir.Constant(I64, nb + r),
                                                     b.mul(j, ir.Constant(I64, nb)))]))
@@ -243,11 +243,11 @@ class _Group:
         _series(V, bs.prog, (S, bs.deg, scalar, inv0), self.order, True, t_series, y0,
                 range(nb, 2 * nb))
         for lane, (j, ok) in enumerate(zip(js, valid)):
-            with b.if_then(ok) if width > 1 else _nothing():
+            with b.if_then(ok) if width > 1 else contextlib.nullcontext():
                 at = [b.add(ir.Constant(I64, nb), b.add(b.mul(j, ir.Constant(I64, nb)),
                                                         ir.Constant(I64, r)))
                       for r in range(nb)]
-                _store(b, C, cs, at, [[_lane(V, v, lane) for v in S[nb + r]]
+                _store(b, C, cs, at, [[V.lane(v, lane) for v in S[nb + r]]
                                       for r in range(nb)], self.order)
         return None
 
@@ -266,29 +266,6 @@ def _broadcaster(V):
             done[key] = (v, V.splat(v))
         return done[key][1]
     return bcast
-
-
-def _lanes(V, values: list):
-    """The doubles ``values`` as one value of ``V``'s type (lane ``l`` the ``l``-th)."""
-    if V.lanes == 1:
-        return values[0]
-    v = ir.Constant(V.ty, ir.Undefined)
-    for lane, x in enumerate(values):
-        v = V.b.insert_element(v, x, ir.Constant(I64, lane))
-    return v
-
-
-def _lane(V, v, lane: int):
-    """Lane ``lane`` of ``v`` (a value of ``V``'s type) as a double."""
-    return v if V.lanes == 1 else V.b.extract_element(v, ir.Constant(I64, lane))
-
-
-class _nothing:
-    def __enter__(self):
-        return None
-
-    def __exit__(self, *exc):
-        return False
 
 
 def _series(V, prog: Program, ctx: tuple, order: int, tangent: bool, t_series: set,

@@ -84,19 +84,18 @@ class Values:
                                 ir.Constant(ir.VectorType(ir.IntType(32), self.lanes),
                                             [ir.Constant(ir.IntType(32), 0)] * self.lanes))
 
-    def total(self, early: list, late: list):
-        """``sum(early) + sum(late)``, each a balanced tree (0 if both are empty)."""
-        def tree(ts):
-            if not ts:
-                return None
-            if len(ts) == 1:
-                return ts[0]
-            h = len(ts) // 2
-            return self.b.fadd(tree(ts[:h]), tree(ts[h:]))
-        a, c = tree(early), tree(late)
-        if a is None:
-            return self.zero if c is None else c
-        return a if c is None else self.b.fadd(a, c)
+    def pack(self, values: list):
+        """The doubles ``values`` as one value of this type (lane ``l`` the ``l``-th)."""
+        if self.lanes == 1:
+            return values[0]
+        v = ir.Constant(self.ty, ir.Undefined)
+        for lane, x in enumerate(values):
+            v = self.b.insert_element(v, x, ir.Constant(I64, lane))
+        return v
+
+    def lane(self, v, lane: int):
+        """Lane ``lane`` of ``v`` (a value of this type) as a double."""
+        return v if self.lanes == 1 else self.b.extract_element(v, ir.Constant(I64, lane))
 
     def mad(self, a, b, c):
         """``a b + c`` by ``llvm.fmuladd``: one rounding where the machine has a fused
@@ -115,10 +114,10 @@ class Values:
 
     def dot(self, early: list, late: list):
         """``sum(x y for x, y in early + late)`` for pairs of values (0 if both are empty):
-        ``early`` as :meth:`total`'s balanced tree whose leaves are pairs of products, each
-        pair one product and one multiply-add (an odd one out a multiply-add onto the tree of
-        the others); then each of ``late`` (a Cauchy sum's terms with the coefficient just
-        computed) one multiply-add onto it."""
+        ``early`` as a balanced tree of sums (a left-to-right chain would wait one latency a
+        term) whose leaves are pairs of products, each pair one product and one multiply-add
+        (an odd one out a multiply-add onto the tree of the others); then each of ``late`` (a
+        Cauchy sum's terms with the coefficient just computed) one multiply-add onto it."""
         b = self.b
 
         def tree(ps):

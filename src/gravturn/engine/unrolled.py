@@ -42,11 +42,8 @@ def emit(prog: Program, order: int, name: str = "taylor", lanes: int = 1) -> str
         tk = t_arg
     else:  # Y[l * nstate + i]: gather each state variable's lanes
         for i in range(nst):
-            v = ir.Constant(V.ty, ir.Undefined)
-            for lane in range(lanes):
-                x = b.load(b.gep(y, [ir.Constant(I64, lane * nst + i)]))
-                v = b.insert_element(v, x, ir.Constant(I64, lane))
-            S[i][0] = v
+            S[i][0] = V.pack([b.load(b.gep(y, [ir.Constant(I64, lane * nst + i)]))
+                              for lane in range(lanes)])
         tk = load_vec(t_arg, ir.Constant(I64, 0))
     ts = prog.time_slot
     S[ts] = [tk, one] + [V.zero] * (order - 1)
@@ -90,8 +87,7 @@ def scalar_products(prog: Program) -> dict[int, tuple]:
     return out
 
 
-def coefficient(V, op, n: int, S: list, deg: list, scalar, inv0: dict,
-                products: dict | None = None):
+def coefficient(V, op, n: int, S: list, deg: list, scalar, inv0: dict, products: dict):
     """Coefficient ``n`` of the slot ``op`` makes (its operands' coefficients ``0..n`` and its
     own ``0..n-1`` are in ``S``), as an IR value; ``inv0`` keeps the reciprocals of leading
     coefficients computed once.  Products go into multiply-adds (:meth:`~.irbuild.Values.
@@ -112,15 +108,16 @@ def coefficient(V, op, n: int, S: list, deg: list, scalar, inv0: dict,
             inv0[key] = b.fdiv(num, lead)
         return inv0[key]
 
-    def minus(o, s_):  # coefficient n of o less s_, one multiply-add where o is a product
-        if products and o[0] == "s" and o[1] in products:
-            p, sl = products[o[1]]
-            return V.mad(scalar(p), S[sl][n], b.fneg(s_))
-        return b.fsub(c(o, n), s_)
+    def plus(o, addend, negate=False):  # coefficient n of (-)o plus addend
+        return _plus(V, (o, n, negate), addend, c, scalar, products)
 
-    if products and kind in ("add", "sub") and (
-            (bb[0] == "s" and bb[1] in products) or (a[0] == "s" and a[1] in products)):
-        return _fused(V, op, n, c, scalar, products)
+    def minus(o, s_):  # coefficient n of o less s_
+        return plus(o, b.fneg(s_))
+
+    if kind in ("add", "sub") and bb[0] == "s" and bb[1] in products:
+        return plus(bb, c(a, n), kind == "sub")
+    if kind in ("add", "sub") and a[0] == "s" and a[1] in products:
+        return plus(a, c(bb, n) if kind == "add" else b.fneg(c(bb, n)))
     if n == 0:
         r = V.apply0(op, c(a, 0), None if bb is None else c(bb, 0))
     elif kind == "add":
@@ -178,16 +175,13 @@ def _early_late(terms: list, last: bool) -> tuple[list, list]:
     return (terms[:-1], terms[-1:]) if last and terms else (terms, [])
 
 
-def _fused(V, op, n: int, c, scalar, products: dict):
-    """Coefficient ``n`` of a sum or difference one of whose operands is a scalar times a
-    series (``products``), as one multiply-add: ``p s + x``, ``x - p s = (-p) s + x``,
-    ``p s - x = p s + (-x)`` (negations exact)."""
+def _plus(V, at: tuple, addend, c, scalar, products: dict):
+    """Coefficient ``n`` of the operand ``o`` (``at = (o, n, negate)``; negated if asked)
+    plus ``addend``: one multiply-add where ``o`` is a scalar times a series (``products``:
+    ``p s + x``, ``(-p) s + x``, the negation exact), else a sum."""
+    o, n, negate = at
     b = V.b
-    a, bb = op.a, op.b
-    if bb[0] == "s" and bb[1] in products:
-        p, sl = products[bb[1]]
-        k = scalar(p) if op.kind == "add" else b.fneg(scalar(p))
-        return V.mad(k, c(("s", sl), n), c(a, n))
-    p, sl = products[a[1]]
-    other = c(bb, n)
-    return V.mad(scalar(p), c(("s", sl), n), other if op.kind == "add" else b.fneg(other))
+    if o[0] == "s" and o[1] in products:
+        p, sl = products[o[1]]
+        return V.mad(b.fneg(scalar(p)) if negate else scalar(p), c(("s", sl), n), addend)
+    return b.fsub(addend, c(o, n)) if negate else b.fadd(c(o, n), addend)
