@@ -207,6 +207,9 @@ def test_the_generated_evaluator_gives_evaluate_s_numbers():
         # (numbers without a Python literal: inf and nan)
         assert repr(E.evaluator([e], ("x",))(0.5)[0]) == repr(E.evaluate(e, {"x": 0.5}))
     assert E.evaluator([], ("x",))(1.0) == () and E.evaluator([E.const(2.0)], ())() == (2.0,)
+    # (another signature: the leaves read from the parameters where used, one value back)
+    k = E.evaluator([x * x - 3.0], ("x",), ("y, s=1.0", ("y[1]",), True))
+    assert k((None, 2.5)) == E.evaluate(x * x - 3.0, {"x": 2.5})
     h = E.evaluator([x + 1.0, 1.0 / x], ("x",))
     with pytest.raises(ZeroDivisionError):
         h(0.0)

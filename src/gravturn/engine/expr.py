@@ -270,29 +270,37 @@ _PY_OPS = {"add": "{} + {}", "sub": "{} - {}", "mul": "{} * {}", "div": "{} / {}
            "sin": "_m.sin({})", "cos": "_m.cos({})"}
 
 
-def evaluator(roots: Iterable[Expr], leaves: Iterable[str]):
+def evaluator(roots: Iterable[Expr], leaves: Iterable[str], form: tuple | None = None):
     """A Python function ``f(*values)`` of the leaves named ``leaves`` (state variables and
     parameters, in that order) returning every root's value, a tuple: :func:`evaluate`'s
     operations on plain floats in its order, each shared node once, as straight-line code
     generated once (for an expression evaluated many times: 20-40 times faster than
     :func:`evaluate`).  It raises where :func:`evaluate` of some root would (a division by
     zero, the root of a negative number): the caller then asks :func:`evaluate` root by
-    root."""
+    root.
+
+    ``form = (parameters, sources, single)``: another signature instead -- the function's
+    parameters as Python source (e.g. ``"y, level, rcos=0.0"``), each leaf's value as an
+    expression in them (e.g. ``"y[1]"``, read where the leaf is used), and whether it returns
+    the one root's value rather than a tuple (the event functions' form)."""
     roots = list(roots)
     names = list(leaves)
+    params, sources, single = form or (
+        "".join(f"a{i}, " for i in range(len(names))) + "t=0.0",
+        [f"a{i}" for i in range(len(names))], False)
     slot: dict[int, str] = {}
     consts: list[float] = []  # (inf and nan by reference: they have no literal)
 
     def number(v) -> str:
-        if math.isfinite(v):
-            return repr(float(v))
+        if math.isfinite(v):  # (a negative one in parentheses: -2.0 ** 2 is -(2.0 ** 2))
+            return repr(float(v)) if v >= 0.0 else f"({float(v)!r})"
         consts.append(float(v))
         return f"_c[{len(consts) - 1}]"
 
-    lines = ["def f(" + "".join(f"a{i}, " for i in range(len(names))) + "t=0.0):"]
+    lines = [f"def f({params}):"]
     for k, n in enumerate(walk(roots)):
         if n.op in ("var", "param"):  # (the leaves by position: any name is no identifier)
-            slot[id(n)] = f"a{names.index(n.args[0])}"
+            slot[id(n)] = sources[names.index(n.args[0])]
             continue
         if n.op == "time":
             slot[id(n)] = "t"
@@ -303,7 +311,8 @@ def evaluator(roots: Iterable[Expr], leaves: Iterable[str]):
         args = [slot[id(a)] if isinstance(a, Expr) else number(a) for a in n.args]
         lines.append(f"    v{k} = " + _PY_OPS[n.op].format(*args))
         slot[id(n)] = f"v{k}"
-    lines.append("    return (" + "".join(slot[id(r)] + ", " for r in roots) + ")")
+    lines.append("    return " + (slot[id(roots[0])] if single else
+                                   "(" + "".join(slot[id(r)] + ", " for r in roots) + ")"))
     space: dict = {"_m": math, "_c": tuple(consts)}
     exec("\n".join(lines), space)  # noqa: S102 (our own expressions' code)
     return space["f"]

@@ -89,14 +89,19 @@ def _values(at: tuple, made: tuple) -> tuple:
         return tuple(_value(e, where) for e in exprs)
 
 
+def _leaf_values(earth: tuple[float, float, float], y: np.ndarray) -> tuple:
+    """The values of :data:`_LEAVES`, ``(z, u, w, mu, R, om)``, at the state ``y = (x, z, u,
+    w)`` over ``earth``."""
+    return (float(y[1]), float(y[2]), float(y[3])) + tuple(float(v) for v in earth)
+
+
 def orbit_partials(earth: tuple[float, float, float], y: np.ndarray
                    ) -> tuple[float, np.ndarray]:
     """``(u_i, P)`` at the state ``y = (x, z, u, w)`` over ``earth = (mu, R, om)``: the
     inertial horizontal velocity and ``P[i, j]``, the partial derivative of ``(u_i, E, z_p,
     z_a)[i]`` with respect to ``(z, u, w, mu, R, om)[j]``; the row of ``z_a`` nan on an
     escape orbit (``E >= 0``)."""
-    at = (float(y[1]), float(y[2]), float(y[3])) + tuple(float(v) for v in earth)
-    v = _values(at, _orbit_evaluator())
+    v = _values(_leaf_values(earth, y), _orbit_evaluator())
     P = np.array(v[2:]).reshape(4, len(_LEAVES))
     if not v[1] < 0.0:  # E >= 0: no apoapsis
         P[3] = math.nan
@@ -143,19 +148,13 @@ def orbit_block2(y: np.ndarray, dy: np.ndarray, d2y: np.ndarray,
     angle by the chain rule of ``(u_i, w)`` (as the plain speed and path angle); nan where
     :func:`orbit_partials` has nan (an escape orbit's apoapsis, a circular orbit's apsides)."""
     ui, P = orbit_partials(earth, y)
-    G2 = _orbit_hessians()
-    at = (float(y[1]), float(y[2]), float(y[3])) + tuple(float(v) for v in earth)
     D = np.vstack([dy[1:4], d_earth])  # (z, u, w, mu, R, om) by the keys
     d2D = np.concatenate([d2y[1:4], np.zeros((3,) + d2y.shape[1:])])
-    H = np.array(_values(at, _hessian_evaluator())).reshape(len(G2), len(_LEAVES),
-                                                           len(_LEAVES))
+    n = len(_LEAVES)
+    H = np.array(_values(_leaf_values(earth, y), _hessian_evaluator())).reshape(4, n, n)
+    H[np.isnan(P).any(axis=1)] = math.nan  # (a formula without first partials: none)
     with np.errstate(invalid="ignore"):
-        g2 = []
-        for i, _ in enumerate(G2):
-            G = H[i].copy()
-            if np.isnan(P[i]).any():
-                G[:] = math.nan
-            g2.append(D.T @ G @ D + np.einsum("l,lab->ab", P[i], d2D))
+        g2 = [D.T @ H[i] @ D + np.einsum("l,lab->ab", P[i], d2D) for i in range(4)]
         speed, gamma = speed_angle_second((ui, float(y[3])), (P[0] @ D, dy[3]),
                                           (g2[0], d2y[3]))
     return np.stack([speed, gamma, g2[3], g2[2], g2[1]])

@@ -65,18 +65,18 @@ BRANCH: dict[int, Expr] = {EV_PATH_ANGLE: u * cos(level) + w * sin(level)}
 #: The rail parameters of an event off a rail.
 NO_RAIL = (0.0, 0.0, 0.0, 0.0)
 
-#: The leaves of the functions, in the order of their generated code's arguments.
+#: The leaves of the functions and their values in the generated functions' parameters
+#: ``y, level, rcos=0, rsin=0, rx=0, rz=0`` (``y = (x, z, u, w)``).
 _LEAVES = ("x", "z", "u", "w", "level", "rcos", "rsin", "rx", "rz")
+_SOURCES = ("y[0]", "y[1]", "y[2]", "y[3]", "level", "rcos", "rsin", "rx", "rz")
+_PARAMS = "y, level, rcos=0.0, rsin=0.0, rx=0.0, rz=0.0"
 
 
-def _compiled(e: Expr):
-    """``e`` as ``f(y, level, rcos=0, rsin=0, rx=0, rz=0)``: the engine's generated code of
-    the expression (:func:`gravturn.engine.expr.evaluator`) at ``y = (x, z, u, w)``."""
-    f = evaluator([e], _LEAVES)
-
-    def value(y, level, rcos=0.0, rsin=0.0, rx=0.0, rz=0.0):
-        return f(y[0], y[1], y[2], y[3], level, rcos, rsin, rx, rz)[0]
-    return value
+def _compiled(exprs, single: bool = False):
+    """``f(y, level, rcos=0, rsin=0, rx=0, rz=0)``: the engine's generated code
+    (:func:`gravturn.engine.expr.evaluator`) of the expressions ``exprs`` at ``y = (x, z,
+    u, w)``, their values a tuple, or the one's value (``single``)."""
+    return evaluator(exprs, _LEAVES, (_PARAMS, _SOURCES, single))
 
 
 def _table(on_rail: bool) -> dict[int, Expr]:
@@ -102,7 +102,7 @@ def value_function(etype: int, on_rail: bool = False):
     """
     if type(on_rail) is not bool:
         raise TypeError("on_rail is a flag (the rail's parameters go to the function made)")
-    return _compiled(_table(on_rail)[etype])
+    return _compiled([_table(on_rail)[etype]], True)
 
 
 @functools.lru_cache(maxsize=None)
@@ -110,7 +110,7 @@ def _derivatives(etype: int, on_rail: bool):
     f = _table(on_rail)[etype]
     g = jacobian([f], _STATE)[0]
     H = jacobian(g, _STATE)
-    return tuple(_compiled(e) for e in g), tuple(tuple(_compiled(e) for e in row) for row in H)
+    return _compiled(g), _compiled([e for row in H for e in row])
 
 
 def gradient(etype: int, y, lv: float, rail: tuple = NO_RAIL, on_rail: bool = False
@@ -134,7 +134,7 @@ def gradient(etype: int, y, lv: float, rail: tuple = NO_RAIL, on_rail: bool = Fa
     -------
     ndarray, shape (4,)
     """
-    return np.array([f(y, lv, *rail) for f in _derivatives(etype, on_rail)[0]], dtype=float)
+    return np.array(_derivatives(etype, on_rail)[0](y, lv, *rail), dtype=float)
 
 
 def hessian(etype: int, y, lv: float, rail: tuple = NO_RAIL, on_rail: bool = False
@@ -146,8 +146,7 @@ def hessian(etype: int, y, lv: float, rail: tuple = NO_RAIL, on_rail: bool = Fal
     -------
     ndarray, shape (4, 4)
     """
-    return np.array([[f(y, lv, *rail) for f in row] for row in _derivatives(etype, on_rail)[1]],
-                    dtype=float)
+    return np.array(_derivatives(etype, on_rail)[1](y, lv, *rail), dtype=float).reshape(4, 4)
 
 
 def linear_form(etype: int, lv: float, rail: tuple = NO_RAIL, on_rail: bool = False):
@@ -168,7 +167,7 @@ def linear_form(etype: int, lv: float, rail: tuple = NO_RAIL, on_rail: bool = Fa
     parts = _affine(etype, on_rail)
     if parts is None:
         return None
-    return tuple(g(_ORIGIN, lv, *rail) for g in parts[0]) + (parts[1](_ORIGIN, lv, *rail),)
+    return parts(_ORIGIN, lv, *rail)
 
 
 _ORIGIN = (0.0, 0.0, 0.0, 0.0)
@@ -176,12 +175,13 @@ _ORIGIN = (0.0, 0.0, 0.0, 0.0)
 
 @functools.lru_cache(maxsize=None)
 def _affine(etype: int, on_rail: bool):
-    """``(the gradient's functions, the function)`` of an affine event function, else None."""
+    """The function of ``(a_x, a_z, a_u, a_w, c)`` of an affine event function (its gradient
+    and, at the origin, its value), else None."""
     f = _table(on_rail)[etype]
     g = jacobian([f], _STATE)[0]
     if any(n.op == "var" for n in walk(g)):
         return None
-    return tuple(_compiled(e) for e in g), _compiled(f)
+    return _compiled(tuple(g) + (f,))
 
 
 def on_branch(etype: int, y, lv: float) -> bool:
@@ -193,4 +193,4 @@ def on_branch(etype: int, y, lv: float) -> bool:
 
 @functools.lru_cache(maxsize=None)
 def _branch(etype: int):
-    return _compiled(BRANCH[etype])
+    return _compiled([BRANCH[etype]], True)
