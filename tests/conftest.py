@@ -4,8 +4,8 @@ import sys
 # The suite compiles the sweeps' batch loop in its own processes, as without the background
 # compilation (gravturn.series.warmup): no detached compiler competes with the tests for the
 # cores or writes into a test's temporary cache after it is gone.  tests/test_sweep_loops.py
-# turns it on where it tests it.
-os.environ.setdefault("GRAVTURN_BACKGROUND_COMPILE", "0")
+# turns it on where it tests it (set whatever the shell says).
+os.environ["GRAVTURN_BACKGROUND_COMPILE"] = "0"
 
 # The tests import the package from src/ when it is not installed (an installed copy wins).
 _SRC = os.path.join(os.path.dirname(__file__), os.pardir, "src")

@@ -157,7 +157,7 @@ def _point(draw):
     return case, names, row
 
 
-@settings(max_examples=800, deadline=None)
+@settings(max_examples=1500, deadline=None)  # (300 a base case, as the paper's had 600)
 @given(_point())
 def test_array_checks_accept_exactly_what_the_case_accepts(point):
     """The array checks (field ranges, floors, the vehicle's own checks, the acting thrust

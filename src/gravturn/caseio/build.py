@@ -61,6 +61,13 @@ def _table(d: dict[str, Any], section: str) -> dict[str, Any]:
     return out
 
 
+#: The environment keys refused whatever their value, by the earth or atmosphere that makes
+#: them meaningless: ``g`` on a round earth (its gravity is ``mu / r^2``), ``rho0``,
+#: ``scale_height``, ``p0`` in the standard atmosphere.
+REFUSED_KEYS = {("earth", "round"): ("g",),
+                ("atmosphere", "us76"): ("rho0", "scale_height", "p0")}
+
+
 def _environment(d: dict[str, Any]) -> Environment:
     """The ``[environment]`` table as an Environment: ``g`` refused with a round earth (its
     gravity is ``mu / r^2``) and ``rho0``, ``scale_height``, ``p0`` with the standard
@@ -72,7 +79,7 @@ def _environment(d: dict[str, Any]) -> Environment:
                          "gravity is mu / r^2 there: give mu and radius; --set "
                          "environment.g= removes it")
     if t["atmosphere"] == "us76":  # given at all, even at its default value
-        for key in ("rho0", "scale_height", "p0"):
+        for key in REFUSED_KEYS[("atmosphere", "us76")]:
             if key in raw:
                 raise InputError(f"environment.{key}", raw[key],
                                  f'no {key} with environment.atmosphere = "us76"',

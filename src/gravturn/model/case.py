@@ -103,7 +103,7 @@ class Case:
         z0 = self.launch.z0
         thrust = st.intervals()[0][2]["thrust"]
         p = self.environment.pressure(z0, z0)
-        if thrust - p * ae < 0.0:
+        if acting_thrust_negative(thrust, p, ae):
             field = "vehicle.exit_area" if len(self.stages) == 1 else "stage.1.exit_area"
             raise InputError(field, ae, f"0 <= exit_area <= thrust / p(z0) = "
                              f"{thrust / p:.6g} (m^2)",
@@ -268,3 +268,9 @@ class Case:
             sections["vehicle"] = None
         return dataclasses.replace(self, **sections)
 
+
+
+def acting_thrust_negative(thrust, pressure: float, exit_area: float):
+    """Whether the thrust acting, ``thrust - pressure exit_area``, is negative (numbers, or
+    arrays of thrusts: the sweeps' family checks its points with it)."""
+    return thrust - pressure * exit_area < 0.0

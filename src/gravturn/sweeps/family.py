@@ -21,10 +21,12 @@ from typing import NamedTuple, Sequence
 import numpy as np
 
 from .. import events as ev
+from ..caseio.build import REFUSED_KEYS
 from ..dynamics import Aerodynamics, ArcEngine, pack_arc
 from ..flight.layers import start_layer, switching_rows
 from ..layout import I_ELL, I_LAYER, I_VSTAR, J_FLOOR, J_S1, METHOD_I, METHOD_II, METHOD_III
 from ..model import Case
+from ..model.case import acting_thrust_negative
 from ..model.atmosphere import layer_index
 from ..model.checks import FLOORS, MAX_BURN_TIME, MIN_BURN_TIME
 from ..model.launch import velocity_components
@@ -81,8 +83,8 @@ def refused_keys(case: Case, names: Sequence[str]) -> bool:
     atmosphere: :func:`gravturn.case_from_dict`): the family does not take such a sweep, so
     that each point's own case says why it is refused."""
     env = case.environment
-    refused = ({"environment.g"} if env.round else set()) | \
-        ({"environment.rho0", "environment.scale_height"} if env.us76 else set())
+    refused = {f"environment.{k}" for (field, value), keys in REFUSED_KEYS.items()
+               if getattr(env, field) == value for k in keys}
     return any(k in refused for k in names)
 
 
@@ -103,9 +105,9 @@ def accepted(fields: dict[str, dict], n: int, case: Case) -> np.ndarray:
         burn = np.asarray(v["propellant_mass"] / v["mass_flow"])
         ok &= (burn >= MIN_BURN_TIME) & (burn <= MAX_BURN_TIME)
         ae = case.vehicle.exit_area
-        if ae:  # (Case._check_acting_thrust's test, point by point)
+        if ae:  # (the case's test of the thrust acting at launch, point by point)
             p = case.environment.pressure(case.launch.z0, case.launch.z0)
-            ok &= ~np.asarray(v["thrust"] - p * ae < 0.0)
+            ok &= ~np.asarray(acting_thrust_negative(v["thrust"], p, ae))
     return np.broadcast_to(ok, (n,)).copy()
 
 
