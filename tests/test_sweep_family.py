@@ -264,3 +264,33 @@ def test_the_family_packs_each_point_as_its_own_prepared_run(z0):
         np.testing.assert_array_equal(got.prm[i], run.prm, err_msg=str(i))
         np.testing.assert_array_equal(got.events[i], run.events, err_msg=str(i))
         np.testing.assert_array_equal(got.job[i], run.job, err_msg=str(i))
+
+
+def test_pack_arc_on_arrays_is_each_scalar_packing_to_the_bit():
+    """pack_arc of arrays (the family's packing) and of each point's floats (the flight plan's)
+    give the same bits in every slot: 3,000 random vehicles and atmospheres.  (Squares written
+    ``x ** 2`` were the C library's pow for a float and a product for an array: an ulp apart
+    for about one value in a thousand, so a sweep over vehicle.m0 by method I had 4 of 3,000
+    points off their own simulate.)"""
+    from gravturn.dynamics import Aerodynamics, ArcEngine, pack_arc
+
+    class Env:
+        def __init__(self, g, rho0, scale_height):
+            self.g, self.rho0, self.scale_height = g, rho0, scale_height
+
+    rng = np.random.default_rng(11)
+    n = 3000
+    cols = {"thrust": rng.uniform(1e4, 2e7, n), "mass_flow": rng.uniform(1.0, 3e3, n),
+            "m0": rng.uniform(1e2, 1e6, n), "alpha": rng.uniform(-5.0, 5.0, n),
+            "cd": rng.uniform(0.0, 1.0, n), "g": rng.uniform(1.0, 20.0, n),
+            "rho0": rng.uniform(0.1, 2.0, n), "ell": rng.uniform(5e3, 3e4, n)}
+
+    def packed(i=None):
+        c = cols if i is None else {k: float(v[i]) for k, v in cols.items()}
+        return pack_arc(Env(c["g"], c["rho0"], c["ell"]),
+                        ArcEngine(c["thrust"], c["mass_flow"], c["alpha"], 0.5),
+                        Aerodynamics(3.0, c["cd"], 0.1), m_start=c["m0"], t_start=2.0,
+                        x_ref=0.0, z_ref=10.0)
+    P = packed()
+    for i in range(n):
+        np.testing.assert_array_equal(P[i], packed(i), err_msg=f"point {i}")

@@ -182,10 +182,12 @@ def pack_arc(env, engine: ArcEngine, aero: Aerodynamics, *, m_start: float, t_st
         p[..., I_DAE] = math.radians(engine.alpha_deg_rate + engine.eps_deg_rate)
     flowing = np.asarray(mass_flow > 0.0)
     if flowing.all():
-        b = m_start * thrust / (mass_flow ** 2 * ell)
+        # (squares as products: a Python float's x ** 2 is the C library's pow, which can be an
+        # ulp off numpy's x * x -- products keep a scalar packing and an array's the same bits)
+        b = m_start * thrust / (mass_flow * mass_flow * ell)
         f = rho0 * area * ell / (2.0 * m_start)
         p[..., I_VSTAR] = mass_flow * ell / m_start
-        p[..., I_AW] = m_start ** 2 * g / (mass_flow ** 2 * ell)
+        p[..., I_AW] = m_start * m_start * g / (mass_flow * mass_flow * ell)
         p[..., I_B11], p[..., I_B12], p[..., I_B21], p[..., I_B22] = \
             b * cae, -b * sae, b * sae, b * cae
         p[..., I_F11], p[..., I_F12], p[..., I_F21], p[..., I_F22] = f * A, f * B, -f * B, f * A
