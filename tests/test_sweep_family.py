@@ -15,6 +15,7 @@ from gravturn.caseio import case_from_dict, case_to_dict
 from gravturn.errors import InputError
 from gravturn.sweeps import family
 from gravturn.sweeps.points import point_dict
+from sweep_truth import sweep_message
 
 PAPER = gt.preset("paper-regular")
 
@@ -177,15 +178,6 @@ def test_array_checks_accept_exactly_what_the_case_accepts(point):
     assert ok == valid, (names, row)
 
 
-def _message(tr):
-    """simulate's message of a point as a sweep carries it (warnings appended)."""
-    message = "" if tr.status is gt.Status.BURNOUT else tr.message
-    if tr.warnings:
-        w = "; ".join(f"warning: {x}" for x in tr.warnings)
-        message = f"{message}; {w}" if message else w
-    return message
-
-
 @pytest.mark.parametrize("environment, vehicle, z0", [
     ({"earth": "round", "rotation_rate": 7.2921159e-5}, {}, 0.0),
     ({"atmosphere": "us76"}, {}, 0.0),
@@ -223,7 +215,7 @@ def test_a_family_on_a_round_earth_or_in_the_layers_packs_on_arrays(monkeypatch,
     for i in range(n):
         tr = gt.simulate(sw.point_case(case, res.names, res.inputs[i]), "III", tol=1e-10)
         _same(res, i, tr)
-        assert res.messages.get(i, "") == _message(tr), i
+        assert res.messages.get(i, "") == sweep_message(tr), i
     if case.environment.round:
         assert res.orbit and np.isfinite(res.orbit["energy"]).all()
     warned = sum("warning: stage 1: the thrust acting" in m for m in res.messages.values())

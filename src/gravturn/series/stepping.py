@@ -451,7 +451,7 @@ def burnout_physical(method, q0, q1, q2, q3, prm):
     """The burn-out state in physical variables, with the operations (and their order) of the
     single-trajectory path of :func:`gravturn.simulate`.  A kernel of its own, compiled without
     fast-math flags, so that a fast-math caller cannot contract or reorder it."""
-    if method == METHOD_III:
+    if method >= METHOD_III:  # physical variables (method III, the rail, the start from rest)
         return q0, q1, q2, q3
     ell = prm[I_ELL]
     vs = prm[I_VSTAR]

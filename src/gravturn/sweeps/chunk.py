@@ -4,7 +4,10 @@ the unit of work of local and distributed runs.
 Points that share everything but the launch velocity share one validated case and one packed
 parameter vector; the points of the common case (one stage, a regular start, a series method)
 go through one compiled batch loop with the very inputs :func:`gravturn.simulate` gives its
-kernel; any other point is run by :func:`gravturn.simulate` itself.  What a chunk takes from
+kernel; a sweep over the vehicle and environment numbers of such a case is packed on arrays
+(:mod:`.family`), and of a one-stage case with a lift-off phase flown as a chain of arcs
+(:mod:`.liftoff_family`, :mod:`.chain`); any other point is run by
+:func:`gravturn.simulate` itself.  What a chunk takes from
 the one-trajectory run path goes through one adapter, :func:`simulate_run_path`.
 """
 
@@ -19,16 +22,20 @@ import numpy as np
 from ..caseio import case_from_dict
 from ..dynamics import I_ATM, I_XA, mass_of
 from ..errors import InputError
+from ..layout import METHOD_I, METHOD_II, METHOD_III
 from ..model import Case
 from ..model.launch import direction_lost, velocity_components
 from ..trajectory import State, Status
 from .outputs import BURNOUT, CODE_OF, COLUMN, END_STATE, INVALID, N_OUT
-from .family import (FamilyInputs, accepted, family_fields, family_inputs, is_family_key,
-                     refused_keys)
+from . import liftoff_family
+from .chain import BURNT_OUT, GROUND, OTHER, SPEED_ZERO, ChainEnd, fly_chain
+from .family import (FamilyInputs, accepted, family_fields, family_inputs, fields_at,
+                     is_family_key, refused_keys)
 from .points import VELOCITY_KEYS, base_dict, describe, point_dict
 
 __all__ = ["run_chunk", "run_job", "ChunkJob", "RunPath", "simulate_run_path"]
 
+_CODE = {"III": METHOD_III, "I": METHOD_I, "II": METHOD_II}
 _LIFTOFF_KEYS = ("rail_length", "rail_release_speed", "kick_time", "kick_speed", "kick_deg")
 _FAST_METHODS = ("III", "I", "II")
 
@@ -264,7 +271,9 @@ class _ChunkRun:
         if not struct or not all(is_family_key(k) for k in struct):
             return False
         gcase = self.batch_case(self.base)
-        if gcase is None or refused_keys(gcase, struct):
+        if gcase is None or gcase.launch.mode == "rest":
+            return self.fly_liftoff_family(struct)
+        if refused_keys(gcase, struct):
             return False
         n = self.values.shape[0]
         fields = family_fields(gcase, self.names, self.values)
@@ -281,6 +290,70 @@ class _ChunkRun:
                 family_inputs(gcase, fields, take, code, job, polar[take]),
                 _starts(gcase.launch, polar[take]), take, np.arange(take.size, dtype=np.int64))
         return True
+
+    def fly_liftoff_family(self, struct: list[str]) -> bool:
+        """Fly every point now, as a chain of two arcs (:mod:`.liftoff_family`), when the case
+        is one with a lift-off phase that chain flies and the keys are its vehicle and
+        environment numbers; a point it does not fly takes the general path.  False (nothing
+        done) for any other sweep."""
+        if len(struct) != len(self.names) or self.method not in _FAST_METHODS \
+                or "stage" in self.base:
+            return False
+        try:
+            case = case_from_dict(self.base)
+        except InputError:
+            return False  # (each point's own validation explains)
+        if not liftoff_family.fits(case) or refused_keys(case, struct):
+            return False
+        from ..series import continuation as cont
+        from ..series import warmup
+        n = self.values.shape[0]
+        fields = family_fields(case, self.names, self.values)
+        take = np.flatnonzero(accepted(fields, n, case))
+        order = cont.order_for_tol(self.tol)
+        flights = liftoff_family.liftoff_links(case, *fields_at(fields, take),
+                                               _CODE[self.method], self.tol, order)
+        flown = take[flights.rows]
+        for i in np.setdiff1d(np.arange(n), flown):
+            self.general(int(i))
+        if flown.size:
+            lanes = warmup.sweep_lanes(order)
+            warmup.rows_loop(order)  # (the lift-off arcs fly row by row)
+            end = fly_chain(flights.links, flights.y0, case.launch.t0, self.max_steps, lanes)
+            self.write_chain(flown, end, flights.links)
+            for j, w in flights.warnings.items():
+                if end.how[j] != OTHER:  # (simulate's warnings of a point flown here)
+                    self.warn(int(flown[j]), w)
+        return True
+
+    def write_chain(self, r: np.ndarray, end: ChainEnd, links: list) -> None:
+        """Write the points ``r`` of a chain (:func:`.chain.fly_chain`'s ``end``) that reached
+        burn-out, the ground or zero speed, with simulate's words; any other through
+        simulate."""
+        OUT, C = self.out, COLUMN
+        fin = end.how != OTHER
+        prm = np.empty((r.size, links[0].prm.shape[1]))
+        for j, link in enumerate(links):  # (the mass from the arc flown last, its packing)
+            prm[end.last == j] = link.prm[end.last == j]
+        rf = r[fin]
+        OUT[rf, C["status"]] = np.select([end.how[fin] == BURNT_OUT, end.how[fin] == GROUND],
+                                         [BURNOUT, CODE_OF["ground_impact"]],
+                                         CODE_OF["speed_zero"])
+        OUT[rf, C["n_steps"]] = end.steps[fin]
+        OUT[rf, C["t"]] = end.t[fin]
+        for c, key in enumerate(("x", "z", "u", "w")):
+            OUT[rf, C[key]] = end.y[fin, c]
+        OUT[rf, C["mass"]] = mass_of(prm[fin], end.t[fin])
+        OUT[rf, C["error_estimate"]] = end.error[fin]
+        for i in np.flatnonzero(end.how == GROUND).tolist():
+            t, (x, _, u, w) = float(end.t[i]), end.y[i].tolist()
+            self.messages[int(r[i])] = self.path.impact_message(t, x, u, w)
+        for i in np.flatnonzero(end.how == SPEED_ZERO).tolist():
+            o = OUT[r[i]]
+            state = State(*(float(o[C[k]]) for k in END_STATE))
+            self.messages[int(r[i])] = self.path.speed_zero_message(state, int(end.steps[i]))
+        for i in r[~fin].tolist():
+            self.general(i)
 
     def add_group(self, rows: np.ndarray, batches: _Batches) -> None:
         """Add the points ``rows`` of one group to the batch, or run them by simulate."""

@@ -34,8 +34,8 @@ from ..model.environment import ENV_RANGES
 from ..model.vehicle import VEHICLE_RANGES
 from ..series import continuation as cont
 
-__all__ = ["FAMILY_RANGES", "is_family_key", "FamilyInputs", "family_fields", "accepted",
-           "refused_keys", "family_inputs"]
+__all__ = ["FAMILY_RANGES", "is_family_key", "FamilyInputs", "family_fields", "fields_at",
+           "accepted", "refused_keys", "family_inputs"]
 
 #: The sections and fields whose values the family packs on arrays, with their ranges.
 #: (not the exit area, whose value decides the kernel: thrust against ambient pressure flies
@@ -60,6 +60,13 @@ def family_fields(case: Case, names: Sequence[str], values: np.ndarray) -> dict[
             section, _, name = key.partition(".")
             out[section][name] = np.asarray(values[:, j], dtype=float)
     return out
+
+
+def fields_at(fields: dict[str, dict], rows: np.ndarray) -> tuple[dict, dict]:
+    """The vehicle's and the environment's fields at the points ``rows``: a swept field's
+    values there, the case's own value otherwise."""
+    return tuple({k: x[rows] if isinstance(x, np.ndarray) else x for k, x in
+                  fields[sec].items()} for sec in ("vehicle", "environment"))
 
 
 def _in_range(v, rule, floor) -> np.ndarray:
@@ -130,8 +137,7 @@ def family_inputs(case: Case, fields: dict[str, dict], rows: np.ndarray, code: i
     the layer of the standard atmosphere a launch exactly on a boundary starts in).  On
     either earth, in either atmosphere, with the case's exit area (the round earth's, the
     standard atmosphere's and the exit area's kernels are method III's)."""
-    v = {k: _take(x, rows) for k, x in fields["vehicle"].items()}
-    e = {k: _take(x, rows) for k, x in fields["environment"].items()}
+    v, e = fields_at(fields, rows)
     k = rows.size
     la, env = case.launch, case.environment
     prm = pack_arc(_Env(e["g"], e["rho0"], e["scale_height"], env.round, env.mu, env.radius,
@@ -199,9 +205,3 @@ class _Env(NamedTuple):
     rotation_rate: float
     us76: bool
     p0: float
-
-
-def _take(x, rows: np.ndarray):
-    """The values of ``rows`` of a swept field (an array), or the case's scalar."""
-    return x[rows] if isinstance(x, np.ndarray) else x
-

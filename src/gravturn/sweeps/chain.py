@@ -1,0 +1,210 @@
+"""A flight of several arcs for many points at once: the arcs one after the other, each
+flown for every point still flying by one call of the sweep's batch loops
+(:func:`gravturn.series.batch.propagate_batch` or
+:func:`~gravturn.series.batch.propagate_rows`), the state handed on between arcs as
+:func:`gravturn.flight.fly` hands it on (physical ``(x, z, u, w)`` at the time reached,
+the step budget left, the error estimates summed in the order flown).
+
+A :class:`Link` is one arc of every point: its method code, kernels, packed parameters,
+linearised events and job vectors (their start, step budget and first-arc flag filled in
+when the link is flown), the end it is planned to (the time at which it is done) and what
+ends it and lets the flight go on (its own terminal event, reaching its planned end, one
+segment of a start from rest).  :func:`fly_chain` flies the links and says, for each point,
+how the flight ended: at the last link's end (burn-out), on the ground, at zero speed, or
+in some other way, which the caller gives to :func:`gravturn.simulate` (one point at a time,
+for its message and figures).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..layout import (B_COLUMNS, B_ERR, B_EVENT, B_STATUS, B_STEPS, B_T, B_U, B_W, B_X, B_Z, DONE,
+                      EVENT, I_C, I_ELL, I_M0, I_T0, I_VSTAR, J_FIRST, J_FLOOR, J_MAX_STEPS,
+                      J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL, JOB_SIZE, MAX_STEPS)
+from ..model import cos_sin_deg
+from ..series import continuation as cont
+
+__all__ = ["Link", "ChainEnd", "jobs", "s_of", "fly_chain", "fly_link", "RUNNING", "BURNT_OUT",
+           "GROUND", "SPEED_ZERO", "OTHER"]
+
+#: What :func:`fly_chain` says of a point: still flying (only between links), at the last
+#: link's planned end, on the ground, at zero speed, or otherwise (the caller's to run).
+RUNNING, BURNT_OUT, GROUND, SPEED_ZERO, OTHER = range(5)
+
+
+@dataclass(frozen=True)
+class Link:
+    """One arc of every point of a chain (row ``i`` of each array: point ``i``'s).
+
+    Attributes
+    ----------
+    code : int
+        The method code of the arc (:mod:`gravturn.series.job`: 1, 2, 3, the rail, the start
+        from rest).
+    kernel, lane_kernel : int
+        The addresses of its coefficient kernel and of its lane kernel (0: every row alone,
+        :func:`~gravturn.series.batch.propagate_rows`).
+    prm : ndarray, shape (k, n_params)
+        Each point's packed parameters of the arc.
+    events : ndarray, shape (k, n_events, EV_COLUMNS)
+        Each point's event table linearised for the arc (row 0 the ground, row 1 the speed's
+        zero: :func:`gravturn.events.build`).
+    job : ndarray, shape (k, JOB_SIZE)
+        Each point's job vector (:func:`jobs`); the start ``J_S0`` and the step budget are
+        set by :func:`fly_chain` from where the flight is.
+    t_stop : ndarray, shape (k,)
+        The time at which the arc is done (its end ``J_S1`` as a time).
+    stop : int
+        The index of the arc's own terminal event (the release from the rail, the kick), the
+        end that lets the flight go on; -1 for none.
+    done_goes_on : bool
+        Whether the flight goes on after the arc is done at ``t_stop`` (a vertical rise ended
+        by a kick time); else being done ends the chain there (burn-out) if this is the last
+        link, and is any other end (the caller's) before it.
+    one_segment : bool
+        The start from rest: one series segment, whose end (the step budget of one) lets the
+        flight go on.
+    turn_deg : float or None
+        After the arc's own stop: the velocity turned to this flight path angle (deg), its
+        speed kept (:func:`gravturn.flight.launch.turned`: the pitch-over kick).
+    """
+
+    code: int
+    kernel: int
+    lane_kernel: int
+    prm: np.ndarray
+    events: np.ndarray
+    job: np.ndarray
+    t_stop: np.ndarray
+    stop: int = -1
+    done_goes_on: bool = False
+    one_segment: bool = False
+    turn_deg: float | None = None
+
+
+@dataclass
+class ChainEnd:
+    """How every point's flight ended (row ``i``: point ``i``'s)."""
+
+    how: np.ndarray       # RUNNING, BURNT_OUT, GROUND, SPEED_ZERO or OTHER
+    t: np.ndarray         # the time reached, s
+    y: np.ndarray         # (k, 4) the physical state reached
+    steps: np.ndarray     # the steps flown, all links
+    error: np.ndarray     # the summed error estimates, in the order flown
+    last: np.ndarray      # the index of the link flown last
+
+
+def s_of(code: int, t: np.ndarray, prm: np.ndarray) -> np.ndarray:
+    """:func:`gravturn.series.variables.s_of` of every row (the same operations)."""
+    if code >= 3:
+        return t - prm[:, I_T0]
+    tau = prm[:, I_C] * (t - prm[:, I_T0]) / prm[:, I_M0]
+    return tau if code == 1 else 1.0 - tau
+
+
+def jobs(code: int, prm: np.ndarray, s1: np.ndarray, tol: float, order: int,
+         first: bool) -> np.ndarray:
+    """The job vectors of an arc of method ``code`` to ``s1`` (one per row of ``prm``), as
+    :func:`gravturn.series.job.make_job` with :func:`gravturn.series.variables.floors` makes
+    them (eight event samples a step); the start and the step budget are :func:`fly_chain`'s."""
+    k = prm.shape[0]
+    job = np.zeros((k, JOB_SIZE))
+    job[:, J_S1], job[:, J_TOL], job[:, J_ORDER] = s1, tol, order
+    job[:, J_SAMPLES] = 8
+    job[:, J_FIRST] = 1.0 if first else 0.0
+    if code >= 3:
+        job[:, J_FLOOR:J_FLOOR + 4] = 1.0
+    else:
+        ell, vs = prm[:, I_ELL], prm[:, I_VSTAR]
+        job[:, J_FLOOR] = 1.0 / ell
+        job[:, J_FLOOR + 2] = 1.0 / vs
+        job[:, J_FLOOR + 3] = 1.0 / vs
+    return job
+
+
+def _turned(y: np.ndarray, gamma_deg: float) -> None:
+    """Every row's velocity turned to ``gamma_deg``, its speed kept, in place: the operations of
+    :func:`gravturn.flight.launch.turned` (``math.hypot``, not numpy's)."""
+    c, s = cos_sin_deg(gamma_deg)
+    for row in y:
+        sp = math.hypot(row[2], row[3])
+        row[2], row[3] = sp * c, sp * s
+
+
+def fly_chain(links: list[Link], y0: np.ndarray, t0: float, max_steps: int,
+              lanes: bool) -> ChainEnd:
+    """Fly ``links`` one after the other for every row, from the physical states ``y0`` (k, 4)
+    at ``t0``, within ``max_steps`` steps in all.
+
+    ``lanes``: whether a link with a lane kernel flies in the batch loop's lanes
+    (:func:`~gravturn.series.batch.propagate_batch`; the caller's choice,
+    :func:`gravturn.series.warmup.sweep_lanes`), else every row alone
+    (:func:`~gravturn.series.batch.propagate_rows`, the same numbers).  A row goes on to the
+    next link where its arc ended as the link says; it ends on the ground or at zero speed at
+    rows 0 and 1 of its events; anything else (the step budget spent, a non-finite value, a planned end where
+    none lets the flight go on) ends it as ``OTHER``.
+    """
+    k = y0.shape[0]
+    end = ChainEnd(np.full(k, RUNNING), np.full(k, float(t0)), np.array(y0, dtype=float),
+                   np.zeros(k, dtype=np.int64), np.zeros(k), np.zeros(k, dtype=np.int64))
+    for j, link in enumerate(links):
+        rows = np.flatnonzero(end.how == RUNNING)
+        if rows.size == 0:
+            break
+        left = max_steps - end.steps[rows]
+        short = left <= 0
+        end.how[rows[short]] = OTHER
+        rows, left = rows[~short], left[~short]
+        JOB = link.job[rows].copy()
+        JOB[:, J_S0] = s_of(link.code, end.t[rows], link.prm[rows])
+        JOB[:, J_MAX_STEPS] = 1 if link.one_segment else left
+        OUT = np.empty((rows.size, B_COLUMNS))
+        fly_link(link, rows, end.y[rows], JOB, OUT, lanes and link.lane_kernel != 0)
+        _fold(end, link, rows, OUT, j, last=j == len(links) - 1)
+    end.how[end.how == RUNNING] = OTHER  # (none should be: the last link ends every flight)
+    return end
+
+
+def fly_link(link: Link, rows: np.ndarray, X0: np.ndarray, JOB: np.ndarray, OUT: np.ndarray,
+             lanes: bool) -> None:
+    """The rows ``rows`` of ``link`` flown from the physical states ``X0`` with the jobs
+    ``JOB``, their ends written into ``OUT`` (the batch loops' output rows)."""
+    spec = cont.batch_spec(link.kernel, link.lane_kernel if lanes else 0, link.code, False)
+    loop = cont.propagate_batch if lanes else cont.propagate_rows
+    with np.errstate(all="ignore"):  # (the interpreted loops, GRAVTURN_NO_JIT, warn)
+        loop(spec, X0, link.prm[rows], np.arange(rows.size, dtype=np.int64), JOB,
+             link.events[rows], OUT)
+
+
+def _fold(end: ChainEnd, link: Link, rows: np.ndarray, OUT: np.ndarray, j: int,
+          last: bool) -> None:
+    """Where each of ``rows`` is after ``link`` (its batch output ``OUT``)."""
+    st, ev = OUT[:, B_STATUS], OUT[:, B_EVENT]
+    end.steps[rows] += OUT[:, B_STEPS].astype(np.int64)
+    end.error[rows] += OUT[:, B_ERR]
+    end.last[rows] = j
+    done = st == DONE
+    own = (st == EVENT) & (ev == link.stop) if link.stop >= 0 else np.zeros(rows.size, bool)
+    seg = (st == MAX_STEPS) if link.one_segment else np.zeros(rows.size, bool)
+    ground = (st == EVENT) & (ev == 0)
+    zero = (st == EVENT) & (ev == 1)
+    end.t[rows] = np.where(done, link.t_stop[rows], OUT[:, B_T])
+    end.y[rows] = OUT[:, [B_X, B_Z, B_U, B_W]]
+    end.y[rows[zero], 2:] = 0.0
+    done_on = done if link.done_goes_on else np.zeros(rows.size, bool)
+    how = np.full(rows.size, OTHER)
+    how[own | seg | done_on] = RUNNING
+    if last and not link.done_goes_on:
+        how[done] = BURNT_OUT
+    how[ground] = GROUND
+    how[zero] = SPEED_ZERO
+    end.how[rows] = how
+    if link.turn_deg is not None:
+        turn = rows[own | done_on]
+        sub = end.y[turn]
+        _turned(sub, link.turn_deg)
+        end.y[turn] = sub
