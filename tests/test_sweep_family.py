@@ -15,7 +15,7 @@ from gravturn.caseio import case_from_dict, case_to_dict
 from gravturn.errors import InputError
 from gravturn.sweeps import family
 from gravturn.sweeps.points import point_dict
-from sweep_truth import sweep_message
+from sweep_truth import count_cases, sweep_message
 
 PAPER = gt.preset("paper-regular")
 
@@ -55,24 +55,11 @@ def test_vehicle_and_environment_sweep_equals_simulate_point_by_point(method):
         _same(res, i, gt.simulate(case, method, tol=1e-10))
 
 
-def _count_cases(monkeypatch):
-    """A list that grows by one for every case a chunk builds from a dict."""
-    from gravturn.sweeps import chunk
-    calls = []
-    real = chunk.case_from_dict
-
-    def counted(d, *a, **k):
-        calls.append(1)
-        return real(d, *a, **k)
-    monkeypatch.setattr(chunk, "case_from_dict", counted)
-    return calls
-
-
 def test_family_points_take_the_array_path(monkeypatch):
     """A Monte Carlo over vehicle keys builds no case per point (the base case once a chunk),
     and its
     points equal simulate's."""
-    calls = _count_cases(monkeypatch)
+    calls = count_cases(monkeypatch)
     res = gt.monte_carlo(PAPER, {"vehicle.thrust": ("normal", 1.555e7, 1.5e5),
                                  "vehicle.cd": ("uniform", 0.1, 0.2),
                                  "environment.scale_height": ("normal", 26000.0, 500.0)},
@@ -191,7 +178,7 @@ def test_a_family_on_a_round_earth_or_in_the_layers_packs_on_arrays(monkeypatch,
     round earth, the standard atmosphere, an exit area) is packed on arrays too, no case per
     point, and each point equals its own gt.simulate to the bit (status, steps, end, error
     estimate, message and warnings), launches up and down from a layer boundary too."""
-    calls = _count_cases(monkeypatch)
+    calls = count_cases(monkeypatch)
     case = _base(environment, z0, **vehicle)
     n = 24
     rng = np.random.default_rng(17)

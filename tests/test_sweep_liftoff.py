@@ -1,7 +1,7 @@
 """Sweeps and Monte Carlo of a one-stage case with a lift-off phase (the start from rest, a
 launch rail, a vertical rise and pitch-over kick) over vehicle and environment keys: every
 point flies as a chain of two arcs on arrays (gravturn.sweeps.chain,
-gravturn.sweeps.liftoff_family) and still equals its own gt.simulate, to the bit, with
+gravturn.sweeps.plan_family) and still equals its own gt.simulate, to the bit, with
 simulate's status, message and warnings; the points the chain does not fly (refused
 lift-offs, kicks after burn-out, a spent step budget) take simulate itself."""
 
@@ -9,12 +9,10 @@ import numpy as np
 import pytest
 
 import gravturn as gt
-import gravturn.sweeps as sw
 from gravturn.caseio import case_from_dict, case_to_dict
 from gravturn.layout import METHOD_III, RAIL, REST
 from gravturn.series import continuation as cont
-from gravturn.sweeps import chain, chunk
-from sweep_truth import sweep_message
+from sweep_truth import equals_simulate, spy_paths
 
 PAPER = gt.preset("paper")  # the paper's launch: from rest
 
@@ -32,42 +30,6 @@ FORMS = {
     "kick speed": _with_launch({"kick_speed": 40.0, "kick_deg": 3.0}),
     "kick time": _with_launch({"kick_time": 5.0, "kick_deg": 3.0}),
 }
-
-
-def _spy(monkeypatch):
-    """Counts of the chains flown and of the points run through simulate one by one."""
-    seen = {"chains": 0, "general": 0}
-    fly, general = chain.fly_chain, chunk._ChunkRun.general
-
-    def flown(*a, **k):
-        seen["chains"] += 1
-        return fly(*a, **k)
-
-    def one(self, i):
-        seen["general"] += 1
-        return general(self, i)
-    monkeypatch.setattr(chunk, "fly_chain", flown)
-    monkeypatch.setattr(chunk._ChunkRun, "general", one)
-    return seen
-
-
-def _equals_simulate(res, case, method, tol, max_steps=100_000):
-    """Every point of ``res`` is its own simulate: values, steps, error estimate, status and
-    message, to the bit; the points simulate refuses are invalid with its words."""
-    for i in range(res.inputs.shape[0]):
-        try:
-            tr = gt.simulate(sw.point_case(case, res.names, res.inputs[i]), method, tol=tol,
-                             max_steps=max_steps)
-        except gt.InputError as e:
-            assert str(res.status[i]) == "invalid_input" and str(e) in res.messages[i], i
-            continue
-        e = tr.end
-        want = {"t": e.t, "x": e.x, "z": e.z, "u": e.u, "w": e.w, "mass": e.mass,
-                "n_steps": tr.n_steps, "error_estimate": tr.error_estimate}
-        for k, v in want.items():
-            assert getattr(res, k)[i] == v, (i, k, getattr(res, k)[i], v)
-        assert res.status[i] == tr.status.code, i
-        assert res.messages.get(i, "") == sweep_message(tr), i
 
 
 def _dispersed(case, n, seed):
@@ -88,7 +50,7 @@ def test_a_liftoff_sweep_is_simulate_point_by_point(monkeypatch, form, method):
     ground impacts and refused points (too little thrust to leave the rail, no direction from
     rest), each point its own simulate; the chain flew the points simulate accepts."""
     case = FORMS[form]
-    seen = _spy(monkeypatch)
+    seen = spy_paths(monkeypatch)
     res = gt.sweep(case, _dispersed(case, 40, 7), grid=False, tol=1e-10, method=method,
                    workers=1, progress=False, invalid="mark")
     assert seen["chains"] >= 1
@@ -97,59 +59,47 @@ def test_a_liftoff_sweep_is_simulate_point_by_point(monkeypatch, form, method):
     refused = statuses.count("invalid_input")
     # (simulate ran only the refused points, for their messages, and the rare others)
     assert seen["general"] <= refused + 2, (seen, statuses)
-    _equals_simulate(res, case, method, 1e-10)
+    equals_simulate(res, case, method, 1e-10)
 
 
 def test_a_liftoff_family_ends_on_the_ground_as_simulate_says(monkeypatch):
     """Low thrust off a steep rail: ground impacts in the chain, with simulate's words."""
     case = FORMS["rail length"]
-    seen = _spy(monkeypatch)
+    seen = spy_paths(monkeypatch)
     thrust = case.vehicle.thrust * np.linspace(0.75, 0.9, 12)
     res = gt.sweep(case, {"vehicle.thrust": thrust, "vehicle.cd": [0.0, 0.6]}, tol=1e-9,
                    workers=1, progress=False, invalid="mark")
     assert "ground_impact" in {str(s) for s in res.status} and seen["general"] == 0
-    _equals_simulate(res, case, "III", 1e-9)
+    equals_simulate(res, case, "III", 1e-9)
 
 
 def test_a_start_from_rest_near_resonance_carries_simulates_warning(monkeypatch):
     """The paper's vehicle departs from rest with lambda 0.96, 1.0 at 2 % less thrust: the
     thrusts where it is within 1e-2 of 1 are flown in the chain and carry simulate's
     near-resonance warning."""
-    seen = _spy(monkeypatch)
+    seen = spy_paths(monkeypatch)
     thrust = PAPER.vehicle.thrust * np.linspace(0.965, 0.995, 15)
     res = gt.sweep(PAPER, {"vehicle.thrust": thrust}, tol=1e-9, workers=1, progress=False)
     warned = [i for i, m in res.messages.items() if "near resonance" in m]
     assert 0 < len(warned) < 15 and seen["general"] == 0
-    _equals_simulate(res, PAPER, "III", 1e-9)
+    equals_simulate(res, PAPER, "III", 1e-9)
 
 
 def test_kicks_after_burn_out_and_spent_step_budgets_take_simulate(monkeypatch):
     """A kick time after burn-out (the rise never left: simulate's warning) and a step budget
     spent before burn-out are run by simulate itself, and equal it."""
     case = _with_launch({"kick_time": 5.0, "kick_deg": 3.0})
-    seen = _spy(monkeypatch)
+    seen = spy_paths(monkeypatch)
     # propellant for 3-8 s of burn (2029 kg/s): the kick at 5 s comes after some burn-outs
     res = gt.sweep(case, {"vehicle.propellant_mass": 2029.0 * np.linspace(3.0, 8.0, 6)},
                    tol=1e-9, workers=1, progress=False)
     assert 0 < seen["general"] < 6
-    _equals_simulate(res, case, "III", 1e-9)
+    equals_simulate(res, case, "III", 1e-9)
     seen["general"] = 0
     res = gt.sweep(FORMS["kick speed"], {"vehicle.cd": [0.1, 0.2]}, tol=1e-9, max_steps=3,
                    workers=1, progress=False)
     assert seen["general"] == 2 and {str(s) for s in res.status} == {"max_steps"}
-    _equals_simulate(res, FORMS["kick speed"], "III", 1e-9, max_steps=3)
-
-
-def test_a_liftoff_monte_carlo_is_deterministic_over_workers_and_chunks():
-    """The same samples whatever the threads and the chunk size."""
-    disp = {"vehicle.thrust": ("normal", PAPER.vehicle.thrust, 1e5),
-            "environment.scale_height": ("uniform", 7e3, 9e3)}
-    runs = [gt.monte_carlo(FORMS["kick speed"], disp, samples=300, seed=3, tol=1e-9,
-                           workers=w, chunk_size=c, progress=False)
-            for w, c in ((1, None), (2, 64), (2, 97))]
-    for other in runs[1:]:
-        for k in ("t", "x", "z", "u", "w", "mass", "n_steps", "error_estimate"):
-            np.testing.assert_array_equal(getattr(runs[0], k), getattr(other, k))
+    equals_simulate(res, FORMS["kick speed"], "III", 1e-9, max_steps=3)
 
 
 @pytest.mark.parametrize("code", [METHOD_III, RAIL, REST])

@@ -130,8 +130,8 @@ def pack_arc(env, engine: ArcEngine, aero: Aerodynamics, *, m_start: float, t_st
     are formed with ``m_start`` in place of m0, so that ``tau = c (t - t_start)/m_start`` is the
     burned fraction of the arc.  ``z_ref`` is the altitude where the density is ``env.rho0``.
 
-    Any number of ``env``, ``engine`` (but its rates), ``aero`` and ``m_start`` may be a numpy
-    array (one value per point of a sweep): the result is then one row per point, each row the
+    Any number of ``env``, ``engine`` (but its rates), ``aero``, ``m_start`` and ``t_start``
+    may be a numpy array (one value per point of a sweep): the result is then one row per point, each row the
     very bits the scalar call gives (the same operations; trigonometry by
     :func:`gravturn.model.cos_sin_deg` on each distinct angle).
     """
@@ -142,7 +142,8 @@ def pack_arc(env, engine: ArcEngine, aero: Aerodynamics, *, m_start: float, t_st
     A, B = cd * ca + cl * sa, cl * ca - cd * sa
     cae, sae = _cos_sin_deg(alpha_deg + eps_deg)
     ell, g, rho0 = env.scale_height, env.g, env.rho0
-    shape = np.broadcast(thrust, mass_flow, m_start, A, B, cae, ell, g, rho0, area).shape
+    shape = np.broadcast(thrust, mass_flow, m_start, A, B, cae, ell, g, rho0, area,
+                         t_start).shape
     p = np.zeros(shape + (N_PARAMS,))
     p[..., I_T] = thrust
     p[..., I_C] = mass_flow

@@ -62,9 +62,10 @@ class Link:
         The index of the arc's own terminal event (the release from the rail, the kick), the
         end that lets the flight go on; -1 for none.
     done_goes_on : bool
-        Whether the flight goes on after the arc is done at ``t_stop`` (a vertical rise ended
-        by a kick time); else being done ends the chain there (burn-out) if this is the last
-        link, and is any other end (the caller's) before it.
+        Whether the flight goes on after the arc is done at ``t_stop`` (a stage's burn or
+        coast with an arc after it, a vertical rise ended by a kick time); else being done
+        ends the chain there (burn-out) if this is the last link, and is any other end (the
+        caller's) before it.
     one_segment : bool
         The start from rest: one series segment, whose end (the step budget of one) lets the
         flight go on.
@@ -145,8 +146,8 @@ def fly_chain(links: list[Link], y0: np.ndarray, t0: float, max_steps: int,
     :func:`gravturn.series.warmup.sweep_lanes`), else every row alone
     (:func:`~gravturn.series.batch.propagate_rows`, the same numbers).  A row goes on to the
     next link where its arc ended as the link says; it ends on the ground or at zero speed at
-    rows 0 and 1 of its events; anything else (the step budget spent, a non-finite value, a planned end where
-    none lets the flight go on) ends it as ``OTHER``.
+    rows 0 and 1 of its events; anything else (the step budget spent, a non-finite value, a
+    planned end where none lets the flight go on) ends it as ``OTHER``.
     """
     k = y0.shape[0]
     end = ChainEnd(np.full(k, RUNNING), np.full(k, float(t0)), np.array(y0, dtype=float),

@@ -5,8 +5,8 @@ Points that share everything but the launch velocity share one validated case an
 parameter vector; the points of the common case (one stage, a regular start, a series method)
 go through one compiled batch loop with the very inputs :func:`gravturn.simulate` gives its
 kernel; a sweep over the vehicle and environment numbers of such a case is packed on arrays
-(:mod:`.family`), and of a one-stage case with a lift-off phase flown as a chain of arcs
-(:mod:`.liftoff_family`, :mod:`.chain`); any other point is run by
+(:mod:`.family`), and of a case of stages, coasts and a lift-off phase flown as a chain of
+arcs (:mod:`.plan_family`, :mod:`.chain`); any other point is run by
 :func:`gravturn.simulate` itself.  What a chunk takes from
 the one-trajectory run path goes through one adapter, :func:`simulate_run_path`.
 """
@@ -27,9 +27,9 @@ from ..model import Case
 from ..model.launch import direction_lost, velocity_components
 from ..trajectory import State, Status
 from .outputs import BURNOUT, CODE_OF, COLUMN, END_STATE, INVALID, N_OUT
-from . import liftoff_family
+from . import plan_checks, plan_family
 from .chain import BURNT_OUT, GROUND, OTHER, SPEED_ZERO, ChainEnd, fly_chain
-from .family import (FamilyInputs, accepted, family_fields, family_inputs, fields_at,
+from .family import (FamilyInputs, accepted, family_fields, family_inputs,
                      is_family_key, refused_keys)
 from .points import VELOCITY_KEYS, base_dict, describe, point_dict
 
@@ -268,11 +268,11 @@ class _ChunkRun:
         validated and packed on arrays; a point the checks reject takes the general path (its
         message).  False (nothing done) for any other sweep."""
         struct = [k for k in self.names if k not in VELOCITY_KEYS]
-        if not struct or not all(is_family_key(k) for k in struct):
+        if not struct:
             return False
-        gcase = self.batch_case(self.base)
+        gcase = self.batch_case(self.base) if all(is_family_key(k) for k in struct) else None
         if gcase is None or gcase.launch.mode == "rest":
-            return self.fly_liftoff_family(struct)
+            return self.fly_plan_family(struct)
         if refused_keys(gcase, struct):
             return False
         n = self.values.shape[0]
@@ -291,28 +291,28 @@ class _ChunkRun:
                 _starts(gcase.launch, polar[take]), take, np.arange(take.size, dtype=np.int64))
         return True
 
-    def fly_liftoff_family(self, struct: list[str]) -> bool:
-        """Fly every point now, as a chain of two arcs (:mod:`.liftoff_family`), when the case
-        is one with a lift-off phase that chain flies and the keys are its vehicle and
-        environment numbers; a point it does not fly takes the general path.  False (nothing
-        done) for any other sweep."""
+    def fly_plan_family(self, struct: list[str]) -> bool:
+        """Fly every point now, as a chain of arcs (:mod:`.plan_family`), when the case is one
+        of stages, coasts and a lift-off phase that chain flies and the keys are its vehicle,
+        stage and environment numbers; a point it does not fly takes the general path.  False
+        (nothing done) for any other sweep."""
         if len(struct) != len(self.names) or self.method not in _FAST_METHODS \
-                or "stage" in self.base:
+                or not all(plan_checks.is_plan_key(k, self.base) for k in struct):
             return False
         try:
             case = case_from_dict(self.base)
         except InputError:
             return False  # (each point's own validation explains)
-        if not liftoff_family.fits(case) or refused_keys(case, struct):
+        if not plan_family.fits(case) or refused_keys(case, struct):
             return False
         from ..series import continuation as cont
         from ..series import warmup
         n = self.values.shape[0]
-        fields = family_fields(case, self.names, self.values)
-        take = np.flatnonzero(accepted(fields, n, case))
+        stages, env = plan_checks.plan_fields(case, self.base, self.names, self.values)
+        take = np.flatnonzero(plan_checks.accepted(stages, env, n, case))
         order = cont.order_for_tol(self.tol)
-        flights = liftoff_family.liftoff_links(case, *fields_at(fields, take),
-                                               _CODE[self.method], self.tol, order)
+        flights = plan_family.plan_links(case, *plan_checks.fields_at(stages, env, take),
+                                         _CODE[self.method], self.tol, order)
         flown = take[flights.rows]
         for i in np.setdiff1d(np.arange(n), flown):
             self.general(int(i))

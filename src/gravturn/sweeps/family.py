@@ -35,7 +35,7 @@ from ..model.vehicle import VEHICLE_RANGES
 from ..series import continuation as cont
 
 __all__ = ["FAMILY_RANGES", "is_family_key", "FamilyInputs", "family_fields", "fields_at",
-           "accepted", "refused_keys", "family_inputs"]
+           "in_range", "accepted", "refused_keys", "family_inputs"]
 
 #: The sections and fields whose values the family packs on arrays, with their ranges.
 #: (not the exit area, whose value decides the kernel: thrust against ambient pressure flies
@@ -69,7 +69,7 @@ def fields_at(fields: dict[str, dict], rows: np.ndarray) -> tuple[dict, dict]:
                   fields[sec].items()} for sec in ("vehicle", "environment"))
 
 
-def _in_range(v, rule, floor) -> np.ndarray:
+def in_range(v, rule, floor) -> np.ndarray:
     """The points whose value passes :func:`gravturn.model.checks.check_field` (finite, in
     the rule's range, at least the floor)."""
     lo, hi, lo_open, hi_open, _ = rule
@@ -104,7 +104,7 @@ def accepted(fields: dict[str, dict], n: int, case: Case) -> np.ndarray:
     ok = np.ones(n, dtype=bool)
     for section, ranges in FAMILY_RANGES.items():
         for name, rule in ranges.items():
-            ok &= _in_range(np.asarray(fields[section][name], dtype=float), rule,
+            ok &= in_range(np.asarray(fields[section][name], dtype=float), rule,
                             FLOORS.get((section, name)))
     v = fields["vehicle"]
     with np.errstate(all="ignore"):

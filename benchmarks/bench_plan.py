@@ -1,15 +1,19 @@
-"""Monte Carlo of one-stage cases with a lift-off phase (the paper's start from rest, a launch
-rail, a vertical rise and pitch-over kick): the chain of arcs on arrays against each sample's
-case built and flown by gt.simulate, per sample, in one process (interleaved rounds).
+"""Monte Carlo of cases with a lift-off phase (the paper's start from rest, a launch rail, a
+vertical rise and pitch-over kick) and of several stages: the chain of arcs on arrays against
+each sample's case built and flown by gt.simulate, per sample, in one process (interleaved
+rounds).
 
-Run:  python benchmarks/bench_liftoff.py [--samples 10000] [--tol 1e-12] [--rounds 3]
-                                         [--workers 1,2]
+Run:  python benchmarks/bench_plan.py [--samples 10000] [--tol 1e-12] [--rounds 3]
+                                      [--workers 1,2]
 
-The vehicle is the paper's (``paper``: from rest; the same vehicle off an 85 deg rail 30 m
-long, and in a vertical rise kicked 3 deg at 40 m/s), with the thrust (normal, sigma 1 %),
-the drag coefficient (normal, sigma 0.01) and the scale height (normal, sigma 100 m)
-dispersed (seed 1), flown to burn-out at ``--tol`` by method III.  ``gt.monte_carlo`` with
-``workers=k`` threads (the chain: ``gravturn.sweeps.liftoff_family``) is timed against a loop
+The one-stage vehicle is the paper's (``paper``: from rest; the same vehicle off an 85 deg
+rail 30 m long, and in a vertical rise kicked 3 deg at 40 m/s), with the thrust (normal,
+sigma 1 %), the drag coefficient (normal, sigma 0.01) and the scale height (normal, sigma
+100 m) dispersed; the staged one ``examples/two_stage.toml`` (a rise and kick, stage 1's 5 s
+coast, stage 2), with both stages' thrusts (sigma 1 %), stage 1's drag coefficient and the
+scale height dispersed (seed 1), flown to the end at ``--tol`` by method III.
+``gt.monte_carlo`` with ``workers=k`` threads (the chain: ``gravturn.sweeps.plan_family``) is
+timed against a loop
 over the first 200 samples that builds each one's case (``gravturn.sweeps.point_case``) and
 flies it with ``gt.simulate`` (the path each sample took before: the flight plan, its arcs,
 the trajectory's records), on one thread; per sample, best of the rounds.
@@ -29,6 +33,7 @@ from _timing import compile_report, interleaved, load
 
 
 def _forms():
+    from pathlib import Path
     paper = gt.preset("paper")
 
     def launched(launch):
@@ -38,7 +43,20 @@ def _forms():
     return {"from rest (the paper's)": paper,
             "rail 30 m at 85 deg": launched({"gamma_deg": 85.0, "rail_length": 30.0}),
             "vertical rise, kick 3 deg at 40 m/s": launched({"kick_speed": 40.0,
-                                                             "kick_deg": 3.0})}
+                                                             "kick_deg": 3.0}),
+            "two stages, rise and kick, a coast": gt.load_case(
+                Path(__file__).resolve().parents[1] / "examples" / "two_stage.toml")}
+
+
+def _dispersions(case):
+    if len(case.stages) > 1:
+        return {"stage.1.thrust": ("normal", 0.01 * case.stages[0].vehicle.thrust),
+                "stage.2.thrust": ("normal", 0.01 * case.stages[1].vehicle.thrust),
+                "stage.1.cd": ("normal", 0.01),
+                "environment.scale_height": ("normal", 100.0)}
+    return {"vehicle.thrust": ("normal", 0.01 * case.vehicle.thrust),
+            "vehicle.cd": ("normal", 0.01),
+            "environment.scale_height": ("normal", 100.0)}
 
 
 def main():
@@ -53,9 +71,7 @@ def main():
     forms = _forms()
     contenders, sizes, labels = [], [], []
     for name, case in forms.items():
-        disp = {"vehicle.thrust": ("normal", 0.01 * case.vehicle.thrust),
-                "vehicle.cd": ("normal", 0.01),
-                "environment.scale_height": ("normal", 100.0)}
+        disp = _dispersions(case)
         res = gt.monte_carlo(case, disp, samples=n, seed=1, tol=tol, progress=False)
         rows = [res.inputs[i] for i in range(200)]
         for w in workers:
@@ -70,7 +86,7 @@ def main():
         print(f"{name}: {res.counts()}")
     T = interleaved([(f, 1) for f in contenders], args.rounds) / np.array(sizes)
     best = T.min(axis=0)
-    print(f"Monte Carlo of {n} samples (thrust, cd, scale height), method III, tol {tol:g}; "
+    print(f"Monte Carlo of {n} samples (thrusts, cd, scale height), method III, tol {tol:g}; "
           f"best of {args.rounds} interleaved rounds, per sample; {load()}")
     per = len(workers) + 1
     for i, name in enumerate(forms):

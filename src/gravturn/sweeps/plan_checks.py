@@ -1,0 +1,124 @@
+"""The points of a sweep of :mod:`.plan_family`'s family: the keys it takes, each stage's fields
+at every point (a swept key's values, the case's own otherwise, the mass at ignition that
+follows from the previous stage) and the checks of the case on arrays -- every field's range
+and floor, each vehicle's and each stage's own checks, the masses at ignition that follow
+from the previous stages -- so that the points accepted are exactly those the case accepts
+(tests/test_sweep_plan.py draws them with hypothesis).
+"""
+
+from __future__ import annotations
+
+from typing import Any, Sequence
+
+import numpy as np
+
+from ..model import Case
+from ..model.checks import FLOORS, MAX_BURN_TIME, MIN_BURN_TIME
+from ..model.environment import ENV_RANGES
+from ..model.stage import STAGE_RANGES
+from ..model.vehicle import VEHICLE_RANGES
+from .family import in_range
+
+__all__ = ["PLAN_VEHICLE_KEYS", "is_plan_key", "plan_fields", "fields_at", "accepted"]
+
+#: The vehicle fields of a stage the family sweeps (not the exit area: an engine with one
+#: flies the layered atmosphere's kernels, each point's case).
+PLAN_VEHICLE_KEYS = tuple(k for k in VEHICLE_RANGES if k != "exit_area")
+
+
+def is_plan_key(key: str, base: dict[str, Any]) -> bool:
+    """Whether ``key`` is one the family sweeps for the case dict ``base``: an environment
+    number of the exponential atmosphere, a vehicle number of a ``[vehicle]`` case, a vehicle
+    or stage number (``jettison_mass``, ``coast_time``, ``coast_cd``, ...) of a stage."""
+    section, _, name = key.rpartition(".")
+    if section == "environment":
+        return name in ENV_RANGES
+    if section == "vehicle":
+        return "stage" not in base and name in PLAN_VEHICLE_KEYS
+    if section.startswith("stage.") and section.count(".") == 1:
+        return name in PLAN_VEHICLE_KEYS or name in STAGE_RANGES
+    return False
+
+
+def plan_fields(case: Case, base: dict[str, Any], names: Sequence[str],
+                values: np.ndarray) -> tuple[list[dict], dict]:
+    """Each stage's fields (its vehicle's and its own) and the environment's at every point:
+    the column of ``values`` for a swept key, the case's own value otherwise; a later stage's
+    mass at ignition, where its table does not give it, the previous stage's burn-out mass
+    less its jettisoned mass (``gravturn.case_from_dict``'s, the same operations)."""
+    stages = []
+    for st in case.stages:
+        v = st.vehicle
+        d: dict[str, Any] = {k: float(getattr(v, k)) for k in PLAN_VEHICLE_KEYS}
+        d.update({k: getattr(st, k) for k in STAGE_RANGES})
+        stages.append(d)
+    env = {k: float(getattr(case.environment, k)) for k in ENV_RANGES}
+    for j, key in enumerate(names):
+        section, _, name = key.rpartition(".")
+        col = np.asarray(values[:, j], dtype=float)
+        if section == "environment":
+            env[name] = col
+        else:
+            stages[0 if section == "vehicle" else int(section.split(".")[1]) - 1][name] = col
+    tables = base.get("stage", [{}])
+    for j in range(1, len(stages)):
+        if "m0" not in tables[j] and f"stage.{j + 1}.m0" not in names:
+            prev = stages[j - 1]
+            stages[j]["m0"] = (prev["m0"] - prev["propellant_mass"]) - prev["jettison_mass"]
+    return stages, env
+
+
+def fields_at(stages: list[dict], env: dict, rows: np.ndarray) -> tuple[list[dict], dict]:
+    """The fields of :func:`plan_fields` at the points ``rows``."""
+    def at(d):
+        return {k: x[rows] if isinstance(x, np.ndarray) else x for k, x in d.items()}
+    return [at(st) for st in stages], at(env)
+
+
+def _vehicle_ok(st: dict, n: int) -> np.ndarray:
+    """:class:`gravturn.Vehicle`'s checks of every point: the fields' ranges and floors, the
+    propellant below the mass at ignition, the burn time within its limits."""
+    ok = np.ones(n, dtype=bool)
+    for name in PLAN_VEHICLE_KEYS:
+        ok &= in_range(np.asarray(st[name], dtype=float), VEHICLE_RANGES[name],
+                       FLOORS.get(("vehicle", name)))
+    with np.errstate(all="ignore"):
+        ok &= np.asarray(st["propellant_mass"] < st["m0"])
+        burn = np.asarray(st["propellant_mass"] / st["mass_flow"])
+        ok &= (burn >= MIN_BURN_TIME) & (burn <= MAX_BURN_TIME)
+    return ok
+
+
+def _stage_ok(st: dict, n: int) -> np.ndarray:
+    """:class:`gravturn.Stage`'s checks of every point (no schedule): its fields' ranges (a
+    coast's aerodynamics where given), the jettisoned mass below the burn-out mass, the
+    propellant exhausted within the burn-time limit (``Stage.intervals``' time)."""
+    ok = np.ones(n, dtype=bool)
+    for name, rule in STAGE_RANGES.items():
+        if st[name] is not None:
+            ok &= in_range(np.asarray(st[name], dtype=float), rule, None)
+    with np.errstate(all="ignore"):
+        ok &= np.asarray(st["jettison_mass"] < st["m0"] - st["propellant_mass"])
+        left, c = np.asarray(st["propellant_mass"]), np.asarray(st["mass_flow"])
+        ok &= 2.0 * left / (c + np.sqrt(np.maximum(c * c + 2.0 * 0.0 * left, 0.0))) \
+            <= MAX_BURN_TIME
+    return ok
+
+
+def accepted(stages: list[dict], env: dict, n: int, case: Case) -> np.ndarray:
+    """The points (of ``n``) whose stages and environment the case accepts, and whose coasts
+    are the case's (a coast time swept to or from zero changes the flight plan: not flown
+    here).  ``case`` is the family's."""
+    ok = np.ones(n, dtype=bool)
+    for name, rule in ENV_RANGES.items():
+        ok &= in_range(np.asarray(env[name], dtype=float), rule,
+                       FLOORS.get(("environment", name)))
+    for j, st in enumerate(stages):
+        ok &= _vehicle_ok(st, n) & _stage_ok(st, n)
+        ok &= np.asarray(st["coast_time"] > 0.0) == (case.stages[j].coast_time > 0.0)
+        if j > 0:  # (gravturn.Case: the mass at ignition follows from the previous stage)
+            prev = stages[j - 1]
+            with np.errstate(all="ignore"):
+                avail = (prev["m0"] - prev["propellant_mass"]) - prev["jettison_mass"]
+                ok &= ~np.asarray(abs(st["m0"] - avail) > 1e-9 * avail)
+    return np.broadcast_to(ok, (n,)).copy()

@@ -1,0 +1,283 @@
+"""The flight plan of a family of cases on arrays: stages, their coasts and a lift-off phase
+flown as one chain of arcs for every point (:mod:`.chain`), with the kernel inputs and the
+hand-over between arcs that :func:`gravturn.flight.fly` gives that point (the same
+operations, element by element: each stage's packing, burn time and burn-out mass, the
+coasts after the jettisons, the direction gamma* from rest, the rail's parameters, the kick's
+turn, the arcs' ends in each method's variable).
+
+The family: one stage or several without schedules or pitch programs, each with its coast or
+none, a regular start, a start from rest, a launch rail or a vertical rise and kick, a flat
+earth with the exponential atmosphere, no exit area, no events of the case's own; methods
+III, I and II; sweeps over the numbers of the vehicle or the stages (``vehicle.thrust``,
+``stage.2.cd``, ``stage.1.jettison_mass``, ``stage.1.coast_time``, ...) and of the
+environment, the launch as the case gives it.  The points' values are checked on arrays as
+the case checks them (:mod:`.plan_checks`); a point whose case would be refused, whose
+lift-off would be (no direction from rest, a rail the vehicle cannot climb), that never
+leaves the rail or the rise before burn-out, or whose coasts differ from the case's (a coast
+time swept to or from zero) is not flown here: the caller runs it through
+:func:`gravturn.simulate`, for its message.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from .. import events as ev
+from ..dynamics import (I_C, I_DC, I_GCOS, I_GSIN, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ,
+                        I_T0, Aerodynamics, ArcEngine, pack_arc)
+from ..flight.launch import (GAMMA_STAR_TOL_DEG, NEAR_RESONANCE, Rail, Rise, liftoff_of,
+                             near_resonance)
+from ..layout import EV_RAIL_DISTANCE, EV_SPEED, METHOD_III, RAIL, REST
+from ..model import Case, cos_sin_deg
+from ..series import continuation as cont
+from ..series.liftoff import gamma_star
+from .chain import Link, jobs, s_of
+
+__all__ = ["fits", "PlanFlights", "plan_links"]
+
+
+def fits(case: Case) -> bool:
+    """Whether the chain of this module flies ``case``'s points: stages without schedules or
+    pitch programs, a flat earth, the exponential atmosphere, no exit area, no events of its
+    own; a start from rest, on a rail, in a vertical rise, or a regular one of several stages
+    or coasts at 1 m/s or more (a slower one is warned about: simulate's; one stage without
+    a coast from a regular start is :mod:`.family`'s, simulate's lean path)."""
+    la = case.launch
+    if la.mode == "regular" and (case.single_stage or la.speed < 1.0):
+        return False  # (simulate's lean path, the family of .family; a warned start)
+    return (all(not st.schedule and not st.pitch for st in case.stages)
+            and not case.environment.round and not case.layered_air and not case.events)
+
+
+class PlanFlights(NamedTuple):
+    """The chain of the points flown (``rows``) and which of the points asked for they are."""
+
+    links: list[Link]
+    rows: np.ndarray   # the points (of those asked for) the chain flies
+    y0: np.ndarray     # (k, 4) their launch states
+    warnings: dict     # row (of those flown) -> the flight's warnings (simulate's), if any
+
+
+class _Env(NamedTuple):
+    """The flat earth's exponential atmosphere, one value or one per point (pack_arc's)."""
+
+    g: object
+    rho0: object
+    scale_height: object
+    round: bool = False
+    us76: bool = False
+
+
+def _col(x, k: int) -> np.ndarray:
+    """A field's values at the ``k`` points (a float array)."""
+    return np.broadcast_to(np.asarray(x, dtype=float), (k,))
+
+
+def _cos_sin(alpha, eps, k: int) -> tuple[list, list]:
+    """``cos_sin_deg(alpha + eps)`` of every point, as Python floats (the trigonometry once a
+    distinct angle)."""
+    angles, where = np.unique(_col(alpha, k) + _col(eps, k), return_inverse=True)
+    cs = np.array([cos_sin_deg(a) for a in angles.tolist()]).reshape(-1, 2)[where.ravel()]
+    return cs[:, 0].tolist(), cs[:, 1].tolist()
+
+
+def _stage_arcs(case: Case, st: dict, e: dict, t_ign: np.ndarray, k: int):
+    """One stage's burn: its packed parameters at ignition ``t_ign`` (one row a point), its
+    burn-out time and mass (:func:`gravturn.flight.plan.stage_arcs`, ``Stage.intervals`` and
+    ``Stage.mass_at`` of a constant engine: the same operations)."""
+    la = case.launch
+    prm = pack_arc(_Env(e["g"], e["rho0"], e["scale_height"]),
+                   ArcEngine(st["thrust"], st["mass_flow"], st["alpha_deg"], st["eps_deg"]),
+                   Aerodynamics(st["area"], st["cd"], st["cl"]),
+                   m_start=st["m0"], t_start=t_ign + 0.0, x_ref=la.x0, z_ref=la.z0)
+    prm = np.broadcast_to(prm, (k, prm.shape[-1])).copy() if prm.ndim == 1 else prm
+    m0, left, c = _col(st["m0"], k), _col(st["propellant_mass"], k), _col(st["mass_flow"], k)
+    burn = 0.0 + 2.0 * left / (c + np.sqrt(np.maximum(c * c + 2.0 * 0.0 * left, 0.0)))
+    return prm, t_ign + burn, m0 - c * burn - 0.5 * 0.0 * burn * burn
+
+
+def _coast_prm(case: Case, st: dict, e: dict, t: np.ndarray, k: int) -> np.ndarray:
+    """The packed parameters of the coast after a stage (from ``t``): its aerodynamics
+    (``Stage.coast_aerodynamics``: the ``coast_*`` values, else the vehicle's), no thrust, the
+    mass after the jettison (:func:`gravturn.flight.plan.plan`'s)."""
+    la = case.launch
+
+    def pick(own, mine):
+        return st[own] if st[mine] is None else st[mine]
+    prm = pack_arc(_Env(e["g"], e["rho0"], e["scale_height"]),
+                   ArcEngine(0.0, 0.0, pick("alpha_deg", "coast_alpha_deg"), st["eps_deg"]),
+                   Aerodynamics(pick("area", "coast_area"), pick("cd", "coast_cd"),
+                                pick("cl", "coast_cl")),
+                   m_start=(_col(st["m0"], k) - st["propellant_mass"]) - st["jettison_mass"],
+                   t_start=t, x_ref=la.x0, z_ref=la.z0)
+    return np.broadcast_to(prm, (k, prm.shape[-1])).copy() if prm.ndim == 1 else prm
+
+
+def _table(code: int, prm: np.ndarray, stop: tuple | None) -> np.ndarray:
+    """The arc's events (the ground, the speed's zero, the arc's own stop) linearised for
+    ``code``, one table a point (:func:`gravturn.flight.arcs.run_arc`'s)."""
+    _, _, table = ev.build((), series=True)
+    if stop is not None:
+        table = np.vstack([table, [stop[0], stop[1], stop[2], 1.0]])
+    if code >= METHOD_III:  # physical variables: the forms read only the rail's slots
+        one = cont.linearize_events(table, code, prm[0])
+        return np.broadcast_to(one, (prm.shape[0],) + one.shape).copy()
+    return np.array([cont.linearize_events(table, code, p) for p in prm])
+
+
+def _rest(case: Case, st: dict, e: dict, prm: np.ndarray) -> tuple:
+    """The start from rest's parameters (gamma* of each point,
+    :func:`gravturn.flight.launch.rest_direction` and
+    :func:`gravturn.dynamics.with_gamma_star`), the points it flies (not where gamma* is
+    refused) and their warnings (:func:`gravturn.flight.launch.near_resonance`, by point)."""
+    k = prm.shape[0]
+    rprm = prm.copy()
+    ok = np.ones(k, dtype=bool)
+    warnings: dict[int, list[str]] = {}
+    la = case.launch
+    GS = np.empty((k, 3))
+    for i, (t, m0, g, cae, sae) in enumerate(zip(
+            _col(st["thrust"], k).tolist(), _col(st["m0"], k).tolist(), _col(e["g"], k).tolist(),
+            *_cos_sin(st["alpha_deg"], st["eps_deg"], k))):
+        gs = None if g == 0.0 else gamma_star(t, m0, g, cae, sae)
+        if gs is None:
+            ok[i] = False
+            continue
+        gstar, lam, _ = gs
+        n = round(lam)
+        if n >= 1 and abs(lam - n) < 1e-9 and sae != 0.0 or (  # (resonant: refused)
+                la.gamma_deg is not None and
+                abs(la.gamma_deg - math.degrees(gstar)) > GAMMA_STAR_TOL_DEG):
+            ok[i] = False
+            continue
+        if n >= 1 and abs(lam - n) < NEAR_RESONANCE:
+            warnings[i] = near_resonance(lam)
+        c, s = math.cos(gstar), math.sin(gstar)
+        if abs(c) < 1e-15:
+            c, s = 0.0, math.copysign(1.0, s)
+        GS[i] = gstar, c, s
+    rprm[ok, I_GSTAR], rprm[ok, I_GCOS], rprm[ok, I_GSIN] = GS[ok].T
+    return rprm, ok, warnings
+
+
+def _climbs(case: Case, st: dict, e: dict, prm: np.ndarray, gamma_deg: float) -> np.ndarray:
+    """The points whose vehicle accelerates on the rail (or in the vertical rise) from its
+    launch state: :func:`gravturn.flight.launch.check_rail`'s test, the same operations."""
+    la = case.launch
+    k = prm.shape[0]
+    if math.hypot(la.u0, la.w0) != 0.0:
+        return np.ones(k, dtype=bool)
+    s = la.t0 - prm[:, I_T0]
+    m = prm[:, I_M0] - (prm[:, I_C] + 0.5 * prm[:, I_DC] * s) * s
+    along = _col(st["thrust"], k) * np.array(_cos_sin(st["alpha_deg"], st["eps_deg"], k)[0])
+    return along > m * _col(e["g"], k) * cos_sin_deg(gamma_deg)[1]
+
+
+def _stop(form: Rail | Rise) -> tuple | None:
+    """The rail's or the rise's own terminal event ``(type, level, direction)``, if any (a
+    kick at a time ends the rise at that time instead)."""
+    if isinstance(form, Rail):
+        return (EV_SPEED, form.release_speed, 1.0) if form.release_speed is not None \
+            else (EV_RAIL_DISTANCE, form.length, 1.0)
+    return (EV_SPEED, form.kick_speed, 1.0) if form.kick_speed is not None else None
+
+
+class _Liftoff(NamedTuple):
+    """The lift-off arc of every point (on the first stage's first arc) before the points it
+    does not fly are dropped."""
+
+    code: int
+    prm: np.ndarray
+    ok: np.ndarray
+    stop: tuple | None
+    t_stop: np.ndarray
+    goes_on: bool
+    turn: float | None
+    warnings: dict
+
+
+def _liftoff(case: Case, st: dict, e: dict, prm: np.ndarray, t1: np.ndarray) -> _Liftoff:
+    """The lift-off arc flown from the launch on the first stage's first arc (``prm``, its
+    burn-out at ``t1``): from rest (one segment along gamma*), on the rail or in the vertical
+    rise to the release, the kick speed or the kick time (a kick after burn-out: the rise is
+    never left, not flown here)."""
+    la = case.launch
+    form = liftoff_of(la)
+    if not isinstance(form, (Rail, Rise)):
+        lprm, ok, warned = _rest(case, st, e, prm)
+        return _Liftoff(REST, lprm, ok, None, t1, False, None, warned)
+    lprm = prm.copy()
+    cr, sr = cos_sin_deg(form.gamma_deg)
+    lprm[:, I_RCOS], lprm[:, I_RSIN], lprm[:, I_RX], lprm[:, I_RZ] = cr, sr, la.x0, la.z0
+    ok = _climbs(case, st, e, prm, form.gamma_deg)
+    t_stop, goes_on = t1, False
+    if isinstance(form, Rise) and form.kick_speed is None:
+        kick_at = la.t0 + form.kick_time
+        ok &= kick_at < t1  # (a kick after burn-out: the rise is never left)
+        t_stop, goes_on = np.minimum(t1, kick_at), True
+    turn = 90.0 - form.kick_deg if isinstance(form, Rise) else None
+    return _Liftoff(RAIL, lprm, ok, _stop(form), t_stop, goes_on, turn, {})
+
+
+def _link(code: int, prm: np.ndarray, s1: np.ndarray, t_stop: np.ndarray, first: bool,
+          tol: float, order: int, **how) -> Link:
+    """The link of an arc of ``code`` (its kernels, events and jobs) to ``s1`` (its time
+    ``t_stop``); ``how``: the link's own stop and hand-over (:class:`~.chain.Link`)."""
+    lanes = code in (1, 2, 3)  # (the lift-off arcs, the rail's and the rest's, have none)
+    stop = how.pop("stop_event", None)
+    return Link(code, cont.arc_kernel_address(code, order, prm[0]) if prm.shape[0] else 0,
+                cont.lane_kernel_address(code, order) if lanes and prm.shape[0] else 0,
+                prm, _table(code, prm, stop), jobs(code, prm, s1, tol, order, first), t_stop,
+                **how)
+
+
+def plan_links(case: Case, stages: list[dict], e: dict, code: int, tol: float,
+               order: int) -> PlanFlights:
+    """The links of the points whose stages ``stages`` (each stage's fields, one value or an
+    array: :func:`.plan_checks.plan_fields` at those points) and environment ``e`` are given,
+    flown by ``code`` at ``tol`` (series ``order``): the lift-off arc (if any), then each
+    stage's burn and coast."""
+    la = case.launch
+    k = max([np.size(x) for st in stages for x in st.values() if x is not None] +
+            [np.size(x) for x in e.values()])
+    t_ign = np.full(k, la.t0)
+    arcs = []  # (prm, t_b, m_end, is a burn) of every arc of the plan, for all points
+    for j, st in enumerate(stages):
+        prm, t_b, m_end = _stage_arcs(case, st, e, t_ign, k)
+        arcs.append((prm, t_b, m_end, True))
+        if case.stages[j].coast_time > 0.0:
+            arcs.append((_coast_prm(case, st, e, t_b, k), t_b + st["coast_time"], None, False))
+            t_ign = t_b + st["coast_time"]
+        else:
+            t_ign = t_b
+    lift = None if la.mode == "regular" else _liftoff(case, stages[0], e, arcs[0][0],
+                                                      arcs[0][1])
+    ok = np.ones(k, dtype=bool) if lift is None else lift.ok
+    rows = np.flatnonzero(ok)
+    links = []
+    if lift is not None:
+        lprm = lift.prm[rows]
+        links.append(_link(lift.code, lprm, s_of(lift.code, _col(lift.t_stop, k)[rows], lprm),
+                           _col(lift.t_stop, k)[rows], True, tol, order,
+                           stop=2 if lift.stop is not None else -1, stop_event=lift.stop,
+                           done_goes_on=lift.goes_on, one_segment=lift.code == REST,
+                           turn_deg=lift.turn))
+    first = lift is None or lift.code != REST  # (a new state after a release or a kick)
+    for j, (prm, t_b, m_end, burn) in enumerate(arcs):
+        prm, t_b = prm[rows], t_b[rows]
+        arc_code = code if burn else METHOD_III  # (coasts fly method III)
+        # a stage's end in tau or mu exactly at its burn-out mass, in t at its time
+        # (gravturn.flight.runner's end_at)
+        s1 = s_of(arc_code, t_b, prm) if arc_code == METHOD_III else \
+            (1.0 - m_end[rows] / prm[:, I_M0] if code == 1 else m_end[rows] / prm[:, I_M0])
+        links.append(_link(arc_code, prm, s1, t_b, first, tol, order,
+                           done_goes_on=j < len(arcs) - 1))  # (the next arc at its end)
+        first = False
+    position = np.cumsum(ok) - 1  # (a point's row among those flown)
+    warnings = {} if lift is None else {int(position[i]): w for i, w in lift.warnings.items()
+                                        if ok[i]}
+    y0 = np.tile([la.x0, la.z0, la.u0, la.w0], (rows.size, 1)).astype(float)
+    return PlanFlights(links, rows, y0, warnings)

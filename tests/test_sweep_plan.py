@@ -1,0 +1,195 @@
+"""Sweeps and Monte Carlo of cases of several stages (jettisons, coasts with their own
+aerodynamics, a lift-off phase or a regular start) over stage and environment keys: the
+points are checked on arrays (gravturn.sweeps.plan_checks) and fly as one chain of arcs
+(gravturn.sweeps.plan_family), and each still equals its own gt.simulate to the bit, with
+simulate's status, message and warnings; the points the array checks accept are exactly those
+the case accepts."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings, strategies as st
+
+import gravturn as gt
+from gravturn.caseio import case_from_dict, case_to_dict
+from gravturn.errors import InputError
+from gravturn.model.checks import FLOORS
+from gravturn.model.stage import STAGE_RANGES
+from gravturn.model.vehicle import VEHICLE_RANGES
+from gravturn.sweeps import plan_checks
+from gravturn.sweeps.points import point_dict
+from sweep_truth import count_cases, equals_simulate, spy_paths
+
+TWO = gt.load_case("examples/two_stage.toml")  # a rise and kick, stage 1's 5 s coast
+
+
+def _staged(launch=None, edit=None):
+    d = case_to_dict(TWO)
+    if launch is not None:
+        d["launch"] = launch
+    if edit is not None:
+        edit(d)
+    return case_from_dict(d)
+
+
+def _three(d):
+    """A third stage; stage 2 jettisons 2 t and coasts 3 s; stage 1's coast has its own
+    drag."""
+    d["stage"][1].update(jettison_mass=2000.0, coast_time=3.0)
+    d["stage"].append({"thrust": 5e4, "mass_flow": 15.0, "propellant_mass": 2000.0,
+                       "area": 2.0, "cd": 0.2})
+    d["stage"][0]["coast_cd"] = 0.5
+
+
+def _from_rest(d):
+    d["stage"][0].update(thrust=1.6e6, alpha_deg=1.0)
+
+
+CASES = {
+    "kick": TWO,
+    "regular": _staged({"speed": 100.0, "gamma_deg": 80.0}),
+    "rail": _staged({"gamma_deg": 85.0, "rail_length": 20.0}),
+    "three stages": _staged(edit=_three),
+    "from rest": _staged({"speed": 0.0}, _from_rest),
+}
+
+
+def _dispersed(case, n, seed):
+    rng = np.random.default_rng(seed)
+    s1, s2 = case.stages[0].vehicle, case.stages[1].vehicle
+    return {"stage.1.thrust": s1.thrust * rng.uniform(0.85, 1.15, n),
+            "stage.1.propellant_mass": s1.propellant_mass * rng.uniform(0.9, 1.05, n),
+            "stage.1.jettison_mass": rng.uniform(0.0, 1.2e4, n),
+            "stage.1.coast_time": rng.uniform(1.0, 8.0, n),
+            "stage.2.thrust": s2.thrust * rng.uniform(0.8, 1.2, n),
+            "stage.2.cd": rng.uniform(0.0, 1.0, n),
+            "environment.scale_height": rng.uniform(7e3, 9e3, n)}
+
+
+@pytest.mark.parametrize("method", ["III", "I", "II"])
+@pytest.mark.parametrize("name", list(CASES))
+def test_a_staged_sweep_is_simulate_point_by_point(monkeypatch, name, method):
+    """Seven stage and environment keys at once (thrusts, stage 1's propellant and so stage
+    2's mass at ignition, the jettisoned mass, the coast, a drag coefficient, the scale
+    height): burn-outs, ground impacts and points the case refuses, each its own simulate;
+    the chain flew every point simulate accepts."""
+    case = CASES[name]
+    values = _dispersed(case, 30, 5)
+    seen = spy_paths(monkeypatch)
+    res = gt.sweep(case, values, grid=False, tol=1e-10, method=method, workers=1,
+                   progress=False, invalid="mark")
+    statuses = [str(s) for s in res.status]
+    assert seen["chains"] >= 1 and seen["general"] <= statuses.count("invalid_input") + 2
+    equals_simulate(res, case, method, 1e-10)
+
+
+def test_a_coast_swept_to_or_from_zero_takes_simulate(monkeypatch):
+    """A point without the case's coast (coast time 0) or with one where the case has none
+    flies another plan: simulate runs it, and the sweep equals simulate."""
+    seen = spy_paths(monkeypatch)
+    res = gt.sweep(TWO, {"stage.1.coast_time": [0.0, 2.0, 5.0, 0.0]}, grid=False, tol=1e-9,
+                   workers=1, progress=False)
+    assert seen["general"] == 2
+    equals_simulate(res, TWO, "III", 1e-9)
+
+
+def test_a_staged_monte_carlo_builds_no_case_per_point(monkeypatch):
+    """A Monte Carlo over stage keys builds one case a chunk, not one per sample."""
+    calls = count_cases(monkeypatch)
+    disp = {"stage.1.thrust": ("normal", 1.8e4), "stage.2.cd": ("uniform", 0.2, 0.4),
+            "environment.scale_height": ("normal", 100.0)}
+    res = gt.monte_carlo(TWO, disp, samples=200, seed=5, tol=1e-9, workers=1,
+                         progress=False)
+    assert len(calls) <= 8 and set(res.counts()) <= {"burnout", "ground_impact"}
+    monkeypatch.undo()
+    equals_simulate(res, TWO, "III", 1e-9)
+
+
+@pytest.mark.parametrize("case, disp", [
+    (CASES["three stages"], {"stage.1.thrust": ("normal", 1.8e4),
+                             "stage.2.thrust": ("normal", 2.5e3)}),
+    (case_from_dict({**case_to_dict(gt.preset("paper")),
+                     "launch": {"kick_speed": 40.0, "kick_deg": 3.0}}),
+     {"vehicle.thrust": ("normal", 1e5), "environment.scale_height": ("uniform", 7e3, 9e3)}),
+], ids=["three stages", "one stage, rise and kick"])
+def test_a_chain_monte_carlo_is_deterministic_over_workers_and_chunks(case, disp):
+    """The same samples whatever the threads and the chunk size."""
+    runs = [gt.monte_carlo(case, disp, samples=200, seed=3, tol=1e-9, workers=w,
+                           chunk_size=c, progress=False)
+            for w, c in ((1, None), (2, 64), (2, 77))]
+    for other in runs[1:]:
+        for k in ("t", "x", "z", "u", "w", "mass", "n_steps", "error_estimate"):
+            np.testing.assert_array_equal(getattr(runs[0], k), getattr(other, k))
+
+
+# --- the array checks against the case's -------------------------------------------------
+
+_FIELDS = [(name, VEHICLE_RANGES[name], FLOORS.get(("vehicle", name)))
+           for name in plan_checks.PLAN_VEHICLE_KEYS] + \
+          [(name, rule, None) for name, rule in STAGE_RANGES.items()]
+
+
+def _limits(case, k, name):
+    """Values of a stage's field at the limits of its cross checks: propellant against the
+    mass at ignition, the burn time's limits, the jettison against the burn-out mass, a later
+    stage's given mass at ignition against what follows from the one before."""
+    from gravturn.model.checks import MAX_BURN_TIME, MIN_BURN_TIME
+    st = case.stages[k]
+    v = st.vehicle
+    out = {"m0": [v.propellant_mass, v.propellant_mass + st.jettison_mass],
+           "propellant_mass": [v.m0, v.m0 - st.jettison_mass, v.mass_flow * MIN_BURN_TIME,
+                               v.mass_flow * MAX_BURN_TIME],
+           "mass_flow": [v.propellant_mass / MAX_BURN_TIME, v.propellant_mass / MIN_BURN_TIME],
+           "jettison_mass": [v.m1]}.get(name, [])
+    if name == "m0" and k > 0:
+        prev = case.stages[k - 1]
+        avail = prev.vehicle.m1 - prev.jettison_mass
+        out += [avail * (1 + 1e-9), avail * (1 + 2e-9), avail * (1 - 1e-9)]
+    return out
+
+
+def _edges(case, k, name, rule, floor):
+    out = [0.0, -0.0, -1.0, 1.0, 0.5, 2.0e4, math.nan, math.inf, 1e-300, 1e300]
+    for b in (rule[0], rule[1], floor, *_limits(case, k, name)):
+        if b is not None:
+            out += [b, math.nextafter(b, -math.inf), math.nextafter(b, math.inf)]
+    return out
+
+
+@st.composite
+def _point(draw):
+    """A staged case and up to four stage fields moved to edge values or ordinary ones."""
+    case = draw(st.sampled_from([TWO, CASES["three stages"], CASES["regular"]]))
+    names, row = [], []
+    for _ in range(draw(st.integers(1, 4))):
+        k = draw(st.integers(0, len(case.stages) - 1))
+        name, rule, floor = draw(st.sampled_from(_FIELDS))
+        key = f"stage.{k + 1}.{name}"
+        if key in names:
+            continue
+        own = getattr(case.stages[k].vehicle, name, None)
+        own = getattr(case.stages[k], name, None) if own is None else own
+        ordinary = st.floats(0.0, 3.0).map(lambda f, b=float(own or 1.0): b * f)
+        names.append(key)
+        row.append(draw(st.one_of(st.sampled_from(_edges(case, k, name, rule, floor)),
+                                  ordinary)))
+    return case, names, row
+
+
+@settings(max_examples=600, deadline=None)
+@given(_point())
+def test_array_checks_accept_exactly_what_the_case_accepts(point):
+    """The array checks accept a point if and only if the case built from it validates
+    (coasts moved to or from zero aside: those points fly another plan, simulate's)."""
+    case, names, row = point
+    base = case_to_dict(case)
+    stages, env = plan_checks.plan_fields(case, base, names, np.array([row]))
+    ok = bool(plan_checks.accepted(stages, env, 1, case)[0])
+    try:
+        built = case_from_dict(point_dict(base, names, row))
+        valid = all((a.coast_time > 0.0) == (b.coast_time > 0.0)
+                    for a, b in zip(built.stages, case.stages))
+    except InputError:
+        valid = False
+    assert ok == valid, (names, row)
