@@ -123,6 +123,46 @@ def test_a_chain_monte_carlo_is_deterministic_over_workers_and_chunks(case, disp
             np.testing.assert_array_equal(getattr(runs[0], k), getattr(other, k))
 
 
+def _round(case, launch=None):
+    d = case_to_dict(case)
+    d["environment"] = {"earth": "round", "rotation_rate": 7.2921159e-5, "rho0": 1.225,
+                        "scale_height": 8400.0}
+    if launch is not None:
+        d["launch"] = launch
+    return case_from_dict(d)
+
+
+ROUND = {"two stages, kick": _round(TWO),
+         "two stages, regular": _round(TWO, {"speed": 100.0, "gamma_deg": 80.0}),
+         "paper, from rest": _round(gt.preset("paper")),
+         "paper, rail": _round(gt.preset("paper"), {"gamma_deg": 85.0, "rail_length": 30.0}),
+         "paper, kick time": _round(gt.preset("paper"), {"kick_time": 5.0, "kick_deg": 3.0})}
+
+
+@pytest.mark.parametrize("name", list(ROUND))
+def test_a_sweep_on_the_round_rotating_earth_is_simulate_point_by_point(monkeypatch, name):
+    """On the round, rotating earth (method III: its kernels; gamma* from rest and the rail's
+    check with the effective gravity there), stage or vehicle keys and the density at z0:
+    each point its own simulate, flown by the chain."""
+    case = ROUND[name]
+    rng = np.random.default_rng(8)
+    n = 24
+    if len(case.stages) > 1:
+        values = _dispersed(case, n, 8)
+    else:
+        v = case.vehicle
+        values = {"vehicle.thrust": v.thrust * rng.uniform(0.6, 1.4, n),
+                  "vehicle.cd": v.cd * rng.uniform(0.0, 3.0, n),
+                  "vehicle.alpha_deg": rng.uniform(-3.0, 3.0, n)}
+    values["environment.rho0"] = rng.uniform(1.0, 1.4, n)
+    seen = spy_paths(monkeypatch)
+    res = gt.sweep(case, values, grid=False, tol=1e-10, workers=1, progress=False,
+                   invalid="mark")
+    statuses = [str(s) for s in res.status]
+    assert seen["chains"] >= 1 and seen["general"] <= statuses.count("invalid_input") + 2
+    equals_simulate(res, case, "III", 1e-10)
+
+
 # --- the array checks against the case's -------------------------------------------------
 
 _FIELDS = [(name, VEHICLE_RANGES[name], FLOORS.get(("vehicle", name)))

@@ -6,8 +6,8 @@ coasts after the jettisons, the direction gamma* from rest, the rail's parameter
 turn, the arcs' ends in each method's variable).
 
 The family: one stage or several without schedules or pitch programs, each with its coast or
-none, a regular start, a start from rest, a launch rail or a vertical rise and kick, a flat
-earth with the exponential atmosphere, no exit area, no events of the case's own; methods
+none, a regular start, a start from rest, a launch rail or a vertical rise and kick, the flat
+or the round (rotating) earth with the exponential atmosphere, no exit area, no events of the case's own; methods
 III, I and II; sweeps over the numbers of the vehicle or the stages (``vehicle.thrust``,
 ``stage.2.cd``, ``stage.1.jettison_mass``, ``stage.1.coast_time``, ...) and of the
 environment, the launch as the case gives it.  The points' values are checked on arrays as
@@ -33,6 +33,7 @@ from ..flight.launch import (GAMMA_STAR_TOL_DEG, NEAR_RESONANCE, Rail, Rise, lif
 from ..layout import EV_RAIL_DISTANCE, EV_SPEED, METHOD_III, RAIL, REST
 from ..model import Case, cos_sin_deg
 from ..series import continuation as cont
+from ..series.kernels import arc_code
 from ..series.liftoff import gamma_star
 from .chain import Link, jobs, s_of
 
@@ -41,7 +42,7 @@ __all__ = ["fits", "PlanFlights", "plan_links"]
 
 def fits(case: Case) -> bool:
     """Whether the chain of this module flies ``case``'s points: stages without schedules or
-    pitch programs, a flat earth, the exponential atmosphere, no exit area, no events of its
+    pitch programs, either earth, the exponential atmosphere, no exit area, no events of its
     own; a start from rest, on a rail, in a vertical rise, or a regular one of several stages
     or coasts at 1 m/s or more (a slower one is warned about: simulate's; one stage without
     a coast from a regular start is :mod:`.family`'s, simulate's lean path)."""
@@ -49,7 +50,7 @@ def fits(case: Case) -> bool:
     if la.mode == "regular" and (case.single_stage or la.speed < 1.0):
         return False  # (simulate's lean path, the family of .family; a warned start)
     return (all(not st.schedule and not st.pitch for st in case.stages)
-            and not case.environment.round and not case.layered_air and not case.events)
+            and not case.layered_air and not case.events)
 
 
 class PlanFlights(NamedTuple):
@@ -62,13 +63,31 @@ class PlanFlights(NamedTuple):
 
 
 class _Env(NamedTuple):
-    """The flat earth's exponential atmosphere, one value or one per point (pack_arc's)."""
+    """The environment pack_arc reads: the exponential atmosphere's numbers, one value or one
+    per point, and the case's earth."""
 
     g: object
     rho0: object
     scale_height: object
-    round: bool = False
+    round: bool
+    mu: float
+    radius: float
+    rotation_rate: float
     us76: bool = False
+
+
+def _env(case: Case, e: dict) -> _Env:
+    """The environment of the points whose atmosphere numbers are ``e``."""
+    env = case.environment
+    return _Env(e["g"], e["rho0"], e["scale_height"], env.round, env.mu, env.radius,
+                env.rotation_rate)
+
+
+def _weight(case: Case, e: dict, k: int) -> np.ndarray:
+    """The weight per unit mass at the launch point of every point,
+    ``Environment.weight_at(z0)``: ``g`` on the flat earth, the round earth's own number."""
+    env = case.environment
+    return _col(env.weight_at(case.launch.z0) if env.round else e["g"], k)
 
 
 def _col(x, k: int) -> np.ndarray:
@@ -89,7 +108,7 @@ def _stage_arcs(case: Case, st: dict, e: dict, t_ign: np.ndarray, k: int):
     burn-out time and mass (:func:`gravturn.flight.plan.stage_arcs`, ``Stage.intervals`` and
     ``Stage.mass_at`` of a constant engine: the same operations)."""
     la = case.launch
-    prm = pack_arc(_Env(e["g"], e["rho0"], e["scale_height"]),
+    prm = pack_arc(_env(case, e),
                    ArcEngine(st["thrust"], st["mass_flow"], st["alpha_deg"], st["eps_deg"]),
                    Aerodynamics(st["area"], st["cd"], st["cl"]),
                    m_start=st["m0"], t_start=t_ign + 0.0, x_ref=la.x0, z_ref=la.z0)
@@ -107,7 +126,7 @@ def _coast_prm(case: Case, st: dict, e: dict, t: np.ndarray, k: int) -> np.ndarr
 
     def pick(own, mine):
         return st[own] if st[mine] is None else st[mine]
-    prm = pack_arc(_Env(e["g"], e["rho0"], e["scale_height"]),
+    prm = pack_arc(_env(case, e),
                    ArcEngine(0.0, 0.0, pick("alpha_deg", "coast_alpha_deg"), st["eps_deg"]),
                    Aerodynamics(pick("area", "coast_area"), pick("cd", "coast_cd"),
                                 pick("cl", "coast_cl")),
@@ -140,7 +159,8 @@ def _rest(case: Case, st: dict, e: dict, prm: np.ndarray) -> tuple:
     la = case.launch
     GS = np.empty((k, 3))
     for i, (t, m0, g, cae, sae) in enumerate(zip(
-            _col(st["thrust"], k).tolist(), _col(st["m0"], k).tolist(), _col(e["g"], k).tolist(),
+            _col(st["thrust"], k).tolist(), _col(st["m0"], k).tolist(),
+            _weight(case, e, k).tolist(),
             *_cos_sin(st["alpha_deg"], st["eps_deg"], k))):
         gs = None if g == 0.0 else gamma_star(t, m0, g, cae, sae)
         if gs is None:
@@ -173,7 +193,7 @@ def _climbs(case: Case, st: dict, e: dict, prm: np.ndarray, gamma_deg: float) ->
     s = la.t0 - prm[:, I_T0]
     m = prm[:, I_M0] - (prm[:, I_C] + 0.5 * prm[:, I_DC] * s) * s
     along = _col(st["thrust"], k) * np.array(_cos_sin(st["alpha_deg"], st["eps_deg"], k)[0])
-    return along > m * _col(e["g"], k) * cos_sin_deg(gamma_deg)[1]
+    return along > m * _weight(case, e, k) * cos_sin_deg(gamma_deg)[1]
 
 
 def _stop(form: Rail | Rise) -> tuple | None:
@@ -229,7 +249,8 @@ def _link(code: int, prm: np.ndarray, s1: np.ndarray, t_stop: np.ndarray, first:
     lanes = code in (1, 2, 3)  # (the lift-off arcs, the rail's and the rest's, have none)
     stop = how.pop("stop_event", None)
     return Link(code, cont.arc_kernel_address(code, order, prm[0]) if prm.shape[0] else 0,
-                cont.lane_kernel_address(code, order) if lanes and prm.shape[0] else 0,
+                cont.lane_kernel_address(arc_code(code, prm[0], False), order)
+                if lanes and prm.shape[0] else 0,
                 prm, _table(code, prm, stop), jobs(code, prm, s1, tol, order, first), t_stop,
                 **how)
 
