@@ -5,6 +5,8 @@ gravturn.sweeps.plan_family) and still equals its own gt.simulate, to the bit, w
 simulate's status, message and warnings; the points the chain does not fly (refused
 lift-offs, kicks after burn-out, a spent step budget) take simulate itself."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -108,3 +110,105 @@ def test_the_burn_out_state_of_a_physical_arc_is_its_own(code):
     III, the rail, the start from rest) unchanged (the chain's rail arc may end at its time)."""
     prm = np.full(60, 2.5)
     assert cont.burnout_physical(code, 1.0, 2.0, 3.0, 4.0, prm) == (1.0, 2.0, 3.0, 4.0)
+
+
+# --- the review's cases: chunks the chain flies no point of, and the points whose words or
+# refusal the chain must get right (each caught a plausible mistake the tests above missed)
+
+def _sweep_equals_simulate(case, values, method="III", **kw):
+    res = gt.sweep(case, values, tol=1e-9, method=method, workers=1, progress=False,
+                   invalid="mark", **kw)
+    equals_simulate(res, case, method, 1e-9)
+    return res
+
+
+def test_a_chunk_whose_points_the_chain_cannot_fly_takes_simulate():
+    """No direction from rest (alpha 80 deg), a kick after burn-out, every point refused by
+    the checks, a Monte Carlo in chunks of one: simulate answers for each point."""
+    assert [str(s) for s in _sweep_equals_simulate(
+        PAPER, {"vehicle.alpha_deg": [80.0]}).status] == ["invalid_input"]
+    late = _with_launch({"kick_time": 500.0, "kick_deg": 3.0})
+    res = _sweep_equals_simulate(late, {"vehicle.cd": [0.1, 0.2]})
+    assert all("never left" in m for m in res.messages.values()) and len(res.messages) == 2
+    _sweep_equals_simulate(PAPER, {"vehicle.m0": [1000.0, 2000.0]})
+    mc = gt.monte_carlo(PAPER, {"vehicle.alpha_deg": ("uniform", 0.0, 89.0)}, samples=12,
+                        seed=1, chunk_size=1, tol=1e-9, workers=1, progress=False,
+                        invalid="mark")
+    assert "invalid_input" in {str(s) for s in mc.status}
+    equals_simulate(mc, PAPER, "III", 1e-9)
+
+
+def test_a_flight_that_stalls_on_the_rail_has_simulates_warning():
+    """A rail start with a speed whose vehicle stalls on the rail: simulate says the rail was
+    never left; so does the sweep (the chain leaves such ends to simulate)."""
+    case = _with_launch({"speed": 10.0, "gamma_deg": 85.0, "rail_length": 300.0})
+    res = _sweep_equals_simulate(case, {"vehicle.thrust": [3e6, 5e6, 1.555e7]})
+    assert [str(s) for s in res.status][:2] == ["speed_zero", "speed_zero"]
+    assert "never left" in res.messages[0]
+
+
+@pytest.mark.parametrize("method", ["III", "I"])
+def test_refused_and_near_resonance_points_from_rest_keep_their_own_words(method):
+    """Points the checks refuse (propellant above the lift-off mass) between points near
+    resonance: each point's message and values are its own (not a neighbour's)."""
+    n = 12
+    thrust = PAPER.vehicle.thrust * np.linspace(0.965, 0.995, n)
+    prop = np.where(np.arange(n) % 3 == 0, 9.0e5, PAPER.vehicle.propellant_mass)
+    res = _sweep_equals_simulate(PAPER, {"vehicle.thrust": thrust,
+                                         "vehicle.propellant_mass": prop}, method,
+                                 grid=False)
+    statuses = [str(s) for s in res.status]
+    assert statuses.count("invalid_input") == 4
+    assert any("near resonance" in m for m in res.messages.values())
+
+
+def test_a_start_from_rest_with_a_launch_angle_refuses_the_points_off_gamma_star():
+    """A launch angle given for a start from rest must be gamma* within 1e-3 deg: the
+    thrusts that move gamma* further are refused, as simulate refuses them."""
+    from gravturn.flight.launch import rest_direction
+    v = PAPER.vehicle
+    gstar = math.degrees(rest_direction(PAPER, v.thrust, v.alpha_deg, v.eps_deg))
+    case = _with_launch({"speed": 0.0, "gamma_deg": gstar})
+    res = _sweep_equals_simulate(case, {"vehicle.thrust": v.thrust * np.array(
+        [1.0, 1.0 + 1e-7, 1.05, 0.95])})
+    assert [str(s) for s in res.status] == ["burnout", "burnout", "invalid_input",
+                                            "invalid_input"]
+
+
+@pytest.mark.parametrize("method", ["I", "II"])
+def test_a_kick_exactly_at_burn_out_takes_simulate(method):
+    """The kick time equal to the burn time, to the bit: the rise is never left (simulate's
+    words and numbers, which the chain would miss by ulps in tau or mu)."""
+    case = _with_launch({"kick_time": PAPER.burn_time, "kick_deg": 3.0})
+    res = _sweep_equals_simulate(case, {"vehicle.cd": [0.1, 0.2]}, method)
+    assert all("never left" in m for m in res.messages.values())
+
+
+def test_a_vertical_stall_in_a_coast_ends_at_zero_speed_exactly():
+    """Straight up from a regular start, a short first stage, a long coast: the speed's zero
+    ends the flight in the coast with u = w = 0 exactly, as simulate ends it."""
+    d = case_to_dict(gt.load_case("examples/two_stage.toml"))
+    d["launch"] = {"speed": 50.0, "gamma_deg": 90.0}
+    d["stage"][0]["coast_time"] = 400.0
+    case = case_from_dict(d)
+    res = _sweep_equals_simulate(case, {"stage.1.propellant_mass": [2e4, 3e4]})
+    assert [str(s) for s in res.status] == ["speed_zero", "speed_zero"]
+    assert np.all(res.u == 0.0) and np.all(res.w == 0.0)
+
+
+def test_a_resonant_start_from_rest_is_refused_and_its_neighbours_warned():
+    """The thrust whose lambda is 1 to within 1e-9 (found by bisection): refused, as simulate
+    refuses it; thrusts 1e-6 away are flown with the near-resonance warning."""
+    from gravturn.model import cos_sin_deg
+    from gravturn.series.liftoff import gamma_star
+    v, g = PAPER.vehicle, PAPER.environment.g
+    cae, sae = cos_sin_deg(v.alpha_deg + v.eps_deg)
+    lo, hi = 0.9 * v.thrust, 0.99 * v.thrust  # lambda > 1 at lo, < 1 at hi
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if gamma_star(mid, v.m0, g, cae, sae)[1] > 1.0 else (lo, mid)
+    assert abs(gamma_star(lo, v.m0, g, cae, sae)[1] - 1.0) < 1e-9
+    res = _sweep_equals_simulate(PAPER, {"vehicle.thrust": [lo, lo * (1 + 1e-6),
+                                                            lo * (1 - 1e-6)]})
+    assert str(res.status[0]) == "invalid_input"
+    assert all("near resonance" in res.messages[i] for i in (1, 2))

@@ -163,6 +163,70 @@ def test_a_sweep_on_the_round_rotating_earth_is_simulate_point_by_point(monkeypa
     equals_simulate(res, case, "III", 1e-10)
 
 
+def _edit(case, environment=None, launch=None, **stages):
+    d = case_to_dict(case)
+    if environment is not None:
+        d["environment"] = environment
+    if launch is not None:
+        d["launch"] = launch
+    for k, fields in stages.items():
+        (d["vehicle"] if k == "vehicle" else d["stage"][int(k[1:]) - 1]).update(fields)
+    return case_from_dict(d)
+
+
+LAYERED = {
+    "circular orbit": gt.load_case("examples/circular_orbit.toml"),
+    "two stages, exit areas": _edit(TWO, s1={"exit_area": 0.5}, s2={"exit_area": 0.3}),
+    "two stages, us76, rail": _edit(TWO, {"atmosphere": "us76"},
+                                    {"gamma_deg": 85.0, "rail_length": 20.0},
+                                    s1={"exit_area": 0.5}),
+    "paper, exit area, from rest": _edit(gt.preset("paper"), vehicle={"exit_area": 2.0}),
+    "paper, us76, kick": _edit(gt.preset("paper"), {"atmosphere": "us76"},
+                               {"kick_speed": 40.0, "kick_deg": 3.0}),
+}
+
+
+@pytest.mark.parametrize("name", list(LAYERED))
+def test_a_sweep_in_the_layered_air_is_simulate_point_by_point(monkeypatch, name):
+    """In the standard atmosphere (each arc starts in its state's layer; the step loop
+    switches them) and with thrust against ambient pressure (exit areas: gamma* from rest and
+    the rail's check with the thrust acting), on either earth: each point its own simulate,
+    flown by the chain."""
+    case = LAYERED[name]
+    rng = np.random.default_rng(9)
+    n = 20
+    if len(case.stages) > 1:
+        s1, s2 = case.stages[0].vehicle, case.stages[1].vehicle
+        values = {"stage.1.thrust": s1.thrust * rng.uniform(0.9, 1.1, n),
+                  "stage.1.propellant_mass": s1.propellant_mass * rng.uniform(0.9, 1.05, n),
+                  "stage.2.thrust": s2.thrust * rng.uniform(0.6, 1.2, n),
+                  "stage.2.cd": rng.uniform(0.0, 1.0, n)}
+    else:
+        v = case.vehicle
+        values = {"vehicle.thrust": v.thrust * rng.uniform(0.8, 1.3, n),
+                  "vehicle.cd": v.cd * rng.uniform(0.0, 3.0, n),
+                  "vehicle.alpha_deg": rng.uniform(-3.0, 3.0, n)}
+    seen = spy_paths(monkeypatch)
+    res = gt.sweep(case, values, grid=False, tol=1e-10, workers=1, progress=False,
+                   invalid="mark")
+    statuses = [str(s) for s in res.status]
+    assert seen["chains"] >= 1 and seen["general"] <= statuses.count("invalid_input") + 2
+    equals_simulate(res, case, "III", 1e-10)
+
+
+def test_a_negative_thrust_acting_takes_simulate_for_its_warning(monkeypatch):
+    """Stage 2's 3 m^2 nozzle at low altitude: the ambient pressure outweighs its thrust where
+    a short first stage leaves it falling back (simulate warns at the arc's end); those points
+    take simulate, the others fly the chain, and all equal simulate."""
+    case = _edit(TWO, s1={"coast_time": 20.0}, s2={"exit_area": 3.0})
+    seen = spy_paths(monkeypatch)
+    res = gt.sweep(case, {"stage.1.propellant_mass": [2e4, 3e4, 9e4, 8.5e4]}, tol=1e-9,
+                   workers=1, progress=False)
+    warned = [i for i, m in res.messages.items() if "thrust acting" in m]
+    assert sorted(warned) == [0, 1] and seen["general"] == 2
+    equals_simulate(res, case, "III", 1e-9)
+
+
 # --- the array checks against the case's -------------------------------------------------
 
 _FIELDS = [(name, VEHICLE_RANGES[name], FLOORS.get(("vehicle", name)))

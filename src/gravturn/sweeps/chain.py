@@ -6,8 +6,8 @@ flown for every point still flying by one call of the sweep's batch loops
 the step budget left, the error estimates summed in the order flown).
 
 A :class:`Link` is one arc of every point: its method code, kernels, packed parameters,
-linearised events and job vectors (their start, step budget and first-arc flag filled in
-when the link is flown), the end it is planned to (the time at which it is done) and what
+linearised events and job vectors (their start and step budget filled in when the link is
+flown), the end it is planned to (the time at which it is done) and what
 ends it and lets the flight go on (its own terminal event, reaching its planned end, one
 segment of a start from rest).  :func:`fly_chain` flies the links and says, for each point,
 how the flight ended: at the last link's end (burn-out), on the ground, at zero speed, or
@@ -25,10 +25,12 @@ import numpy as np
 from ..layout import (B_COLUMNS, B_ERR, B_EVENT, B_STATUS, B_STEPS, B_T, B_U, B_W, B_X, B_Z, DONE,
                       EVENT, I_C, I_ELL, I_M0, I_T0, I_VSTAR, J_FIRST, J_FLOOR, J_MAX_STEPS,
                       J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL, JOB_SIZE, MAX_STEPS)
+from ..dynamics import thrust_loss
+from ..flight.layers import start_layer
 from ..model import cos_sin_deg
 from ..series import continuation as cont
 
-__all__ = ["Link", "ChainEnd", "jobs", "s_of", "fly_chain", "fly_link", "RUNNING", "BURNT_OUT",
+__all__ = ["Link", "ChainEnd", "arc_jobs", "s_of", "fly_chain", "fly_link", "RUNNING", "BURNT_OUT",
            "GROUND", "SPEED_ZERO", "OTHER"]
 
 #: What :func:`fly_chain` says of a point: still flying (only between links), at the last
@@ -54,7 +56,7 @@ class Link:
         Each point's event table linearised for the arc (row 0 the ground, row 1 the speed's
         zero: :func:`gravturn.events.build`).
     job : ndarray, shape (k, JOB_SIZE)
-        Each point's job vector (:func:`jobs`); the start ``J_S0`` and the step budget are
+        Each point's job vector (:func:`arc_jobs`); the start ``J_S0`` and the step budget are
         set by :func:`fly_chain` from where the flight is.
     t_stop : ndarray, shape (k,)
         The time at which the arc is done (its end ``J_S1`` as a time).
@@ -72,6 +74,19 @@ class Link:
     turn_deg : float or None
         After the arc's own stop: the velocity turned to this flight path angle (deg), its
         speed kept (:func:`gravturn.flight.launch.turned`: the pitch-over kick).
+    ends_here : bool
+        Whether the flight may end in this arc, on the ground or at zero speed, with no word of
+        the caller's; not on a rail or in a vertical rise (simulate then warns that it was
+        never left: such a row ends as ``OTHER``).
+    layered : bool
+        The arc flies the standard atmosphere: each row starts in the layer its state moves
+        into (:func:`gravturn.flight.layers.start_layer`, set in its parameters and switching
+        events), every row alone (the lanes do not switch layers).
+    thrust : ndarray or None
+        The stage's thrust of each row where it has an exit area: a row whose thrust acting
+        (``thrust - exit_area p(z)``, :func:`gravturn.dynamics.thrust_loss`) is negative at
+        the stage's start (``check_start``) or at the arc's end (``check_end``) has
+        simulate's warning, and ends as ``OTHER`` (the caller's, for its words).
     """
 
     code: int
@@ -85,18 +100,40 @@ class Link:
     done_goes_on: bool = False
     one_segment: bool = False
     turn_deg: float | None = None
+    ends_here: bool = True
+    layered: bool = False
+    thrust: np.ndarray | None = None
+    check_start: bool = False
+    check_end: bool = False
 
 
 @dataclass
 class ChainEnd:
-    """How every point's flight ended (row ``i``: point ``i``'s)."""
+    """How every point's flight ended (row ``i``: point ``i``'s).
 
-    how: np.ndarray       # RUNNING, BURNT_OUT, GROUND, SPEED_ZERO or OTHER
-    t: np.ndarray         # the time reached, s
-    y: np.ndarray         # (k, 4) the physical state reached
-    steps: np.ndarray     # the steps flown, all links
-    error: np.ndarray     # the summed error estimates, in the order flown
-    last: np.ndarray      # the index of the link flown last
+    Attributes
+    ----------
+    ending : ndarray of int
+        ``RUNNING`` (only between links), ``BURNT_OUT``, ``GROUND``, ``SPEED_ZERO`` or
+        ``OTHER``.
+    t : ndarray
+        The time reached, s.
+    y : ndarray, shape (k, 4)
+        The physical state reached.
+    steps : ndarray of int
+        The steps flown, all links.
+    error : ndarray
+        The error estimates summed in the order flown.
+    last : ndarray of int
+        The index of the link flown last.
+    """
+
+    ending: np.ndarray
+    t: np.ndarray
+    y: np.ndarray
+    steps: np.ndarray
+    error: np.ndarray
+    last: np.ndarray
 
 
 def s_of(code: int, t: np.ndarray, prm: np.ndarray) -> np.ndarray:
@@ -107,7 +144,7 @@ def s_of(code: int, t: np.ndarray, prm: np.ndarray) -> np.ndarray:
     return tau if code == 1 else 1.0 - tau
 
 
-def jobs(code: int, prm: np.ndarray, s1: np.ndarray, tol: float, order: int,
+def arc_jobs(code: int, prm: np.ndarray, s1: np.ndarray, tol: float, order: int,
          first: bool) -> np.ndarray:
     """The job vectors of an arc of method ``code`` to ``s1`` (one per row of ``prm``), as
     :func:`gravturn.series.job.make_job` with :func:`gravturn.series.variables.floors` makes
@@ -153,21 +190,45 @@ def fly_chain(links: list[Link], y0: np.ndarray, t0: float, max_steps: int,
     end = ChainEnd(np.full(k, RUNNING), np.full(k, float(t0)), np.array(y0, dtype=float),
                    np.zeros(k, dtype=np.int64), np.zeros(k), np.zeros(k, dtype=np.int64))
     for j, link in enumerate(links):
-        rows = np.flatnonzero(end.how == RUNNING)
+        rows = np.flatnonzero(end.ending == RUNNING)
         if rows.size == 0:
             break
         left = max_steps - end.steps[rows]
         short = left <= 0
-        end.how[rows[short]] = OTHER
+        end.ending[rows[short]] = OTHER
         rows, left = rows[~short], left[~short]
+        if link.check_start:
+            rows, left = _acting(end, link, rows, left)
+        if link.layered:
+            _start_layers(link, rows, end.t[rows], end.y[rows])
         JOB = link.job[rows].copy()
         JOB[:, J_S0] = s_of(link.code, end.t[rows], link.prm[rows])
         JOB[:, J_MAX_STEPS] = 1 if link.one_segment else left
         OUT = np.empty((rows.size, B_COLUMNS))
         fly_link(link, rows, end.y[rows], JOB, OUT, lanes and link.lane_kernel != 0)
         _fold(end, link, rows, OUT, j, last=j == len(links) - 1)
-    end.how[end.how == RUNNING] = OTHER  # (none should be: the last link ends every flight)
+        if link.check_end:
+            _acting(end, link, rows, left)
+    end.ending[end.ending == RUNNING] = OTHER  # (none should be: the last link ends every flight)
     return end
+
+
+def _acting(end: ChainEnd, link: Link, rows: np.ndarray, left: np.ndarray) -> tuple:
+    """``rows`` (and their step budgets ``left``) but those whose thrust acting is negative
+    where they are, which end as ``OTHER``."""
+    bad = np.array([t - thrust_loss(link.prm[i], float(end.y[i, 1])) < 0.0
+                    for i, t in zip(rows.tolist(), link.thrust[rows].tolist())], dtype=bool)
+    end.ending[rows[bad]] = OTHER
+    return rows[~bad], left[~bad]
+
+
+def _start_layers(link: Link, rows: np.ndarray, t: np.ndarray, y: np.ndarray) -> None:
+    """Each row's parameters and switching events of ``link`` in the layer of the standard
+    atmosphere its state ``y`` at ``t`` moves into towards the link's planned end (what
+    :func:`gravturn.flight.layers.arc_event_table` does at an arc's start)."""
+    for i, ti, yi in zip(rows.tolist(), t.tolist(), y):
+        cont.set_layer(link.prm[i], link.events[i],
+                       start_layer(yi, ti, float(link.t_stop[i])))
 
 
 def fly_link(link: Link, rows: np.ndarray, X0: np.ndarray, JOB: np.ndarray, OUT: np.ndarray,
@@ -201,9 +262,10 @@ def _fold(end: ChainEnd, link: Link, rows: np.ndarray, OUT: np.ndarray, j: int,
     how[own | seg | done_on] = RUNNING
     if last and not link.done_goes_on:
         how[done] = BURNT_OUT
-    how[ground] = GROUND
-    how[zero] = SPEED_ZERO
-    end.how[rows] = how
+    if link.ends_here:
+        how[ground] = GROUND
+        how[zero] = SPEED_ZERO
+    end.ending[rows] = how
     if link.turn_deg is not None:
         turn = rows[own | done_on]
         sub = end.y[turn]

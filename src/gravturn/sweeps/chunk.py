@@ -303,7 +303,7 @@ class _ChunkRun:
             case = case_from_dict(self.base)
         except InputError:
             return False  # (each point's own validation explains)
-        if not plan_family.fits(case) or refused_keys(case, struct):
+        if not plan_family.chain_flies(case) or refused_keys(case, struct):
             return False
         from ..series import continuation as cont
         from ..series import warmup
@@ -312,7 +312,7 @@ class _ChunkRun:
         take = np.flatnonzero(plan_checks.accepted(stages, env, n, case))
         order = cont.order_for_tol(self.tol)
         flights = plan_family.plan_links(case, *plan_checks.fields_at(stages, env, take),
-                                         _CODE[self.method], self.tol, order)
+                                         take.size, _CODE[self.method], self.tol, order)
         flown = take[flights.rows]
         for i in np.setdiff1d(np.arange(n), flown):
             self.general(int(i))
@@ -322,7 +322,7 @@ class _ChunkRun:
             end = fly_chain(flights.links, flights.y0, case.launch.t0, self.max_steps, lanes)
             self.write_chain(flown, end, flights.links)
             for j, w in flights.warnings.items():
-                if end.how[j] != OTHER:  # (simulate's warnings of a point flown here)
+                if end.ending[j] != OTHER:  # (simulate's warnings of a point flown here)
                     self.warn(int(flown[j]), w)
         return True
 
@@ -331,12 +331,12 @@ class _ChunkRun:
         burn-out, the ground or zero speed, with simulate's words; any other through
         simulate."""
         OUT, C = self.out, COLUMN
-        fin = end.how != OTHER
+        fin = end.ending != OTHER
         prm = np.empty((r.size, links[0].prm.shape[1]))
         for j, link in enumerate(links):  # (the mass from the arc flown last, its packing)
             prm[end.last == j] = link.prm[end.last == j]
         rf = r[fin]
-        OUT[rf, C["status"]] = np.select([end.how[fin] == BURNT_OUT, end.how[fin] == GROUND],
+        OUT[rf, C["status"]] = np.select([end.ending[fin] == BURNT_OUT, end.ending[fin] == GROUND],
                                          [BURNOUT, CODE_OF["ground_impact"]],
                                          CODE_OF["speed_zero"])
         OUT[rf, C["n_steps"]] = end.steps[fin]
@@ -345,10 +345,10 @@ class _ChunkRun:
             OUT[rf, C[key]] = end.y[fin, c]
         OUT[rf, C["mass"]] = mass_of(prm[fin], end.t[fin])
         OUT[rf, C["error_estimate"]] = end.error[fin]
-        for i in np.flatnonzero(end.how == GROUND).tolist():
+        for i in np.flatnonzero(end.ending == GROUND).tolist():
             t, (x, _, u, w) = float(end.t[i]), end.y[i].tolist()
             self.messages[int(r[i])] = self.path.impact_message(t, x, u, w)
-        for i in np.flatnonzero(end.how == SPEED_ZERO).tolist():
+        for i in np.flatnonzero(end.ending == SPEED_ZERO).tolist():
             o = OUT[r[i]]
             state = State(*(float(o[C[k]]) for k in END_STATE))
             self.messages[int(r[i])] = self.path.speed_zero_message(state, int(end.steps[i]))

@@ -35,7 +35,7 @@ from ..model.vehicle import VEHICLE_RANGES
 from ..series import continuation as cont
 
 __all__ = ["FAMILY_RANGES", "is_family_key", "FamilyInputs", "family_fields", "fields_at",
-           "in_range", "accepted", "refused_keys", "family_inputs"]
+           "in_range", "accepted", "refused_keys", "family_inputs", "PackEnv", "pack_env"]
 
 #: The sections and fields whose values the family packs on arrays, with their ranges.
 #: (not the exit area, whose value decides the kernel: thrust against ambient pressure flies
@@ -140,8 +140,7 @@ def family_inputs(case: Case, fields: dict[str, dict], rows: np.ndarray, code: i
     v, e = fields_at(fields, rows)
     k = rows.size
     la, env = case.launch, case.environment
-    prm = pack_arc(_Env(e["g"], e["rho0"], e["scale_height"], env.round, env.mu, env.radius,
-                        env.rotation_rate, env.us76, env.p0),
+    prm = pack_arc(pack_env(case, e),
                    ArcEngine(v["thrust"], v["mass_flow"], v["alpha_deg"], v["eps_deg"],
                              exit_area=case.vehicle.exit_area),
                    Aerodynamics(v["area"], v["cd"], v["cl"]),
@@ -193,8 +192,9 @@ def _start_layers(prm: np.ndarray, EVT: np.ndarray, la, ends: tuple) -> None:
             cont.set_layer(prm[i], EVT[i], layer)
 
 
-class _Env(NamedTuple):
-    """The environment fields pack_arc reads, one value or one per point."""
+class PackEnv(NamedTuple):
+    """The environment fields pack_arc reads: the atmosphere's numbers, one value or one per
+    point, and the case's earth and air."""
 
     g: object
     rho0: object
@@ -205,3 +205,11 @@ class _Env(NamedTuple):
     rotation_rate: float
     us76: bool
     p0: float
+
+
+def pack_env(case: Case, e: dict) -> PackEnv:
+    """The environment of the points whose atmosphere numbers are ``e`` (``g``, ``rho0``,
+    ``scale_height``: one value or an array), the rest the case's."""
+    env = case.environment
+    return PackEnv(e["g"], e["rho0"], e["scale_height"], env.round, env.mu, env.radius,
+                   env.rotation_rate, env.us76, env.p0)

@@ -13,6 +13,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..model import Case
+from ..model.case import acting_thrust_negative
 from ..model.checks import FLOORS, MAX_BURN_TIME, MIN_BURN_TIME
 from ..model.environment import ENV_RANGES
 from ..model.stage import STAGE_RANGES
@@ -49,7 +50,7 @@ def plan_fields(case: Case, base: dict[str, Any], names: Sequence[str],
     stages = []
     for st in case.stages:
         v = st.vehicle
-        d: dict[str, Any] = {k: float(getattr(v, k)) for k in PLAN_VEHICLE_KEYS}
+        d: dict[str, Any] = {k: float(getattr(v, k)) for k in VEHICLE_RANGES}
         d.update({k: getattr(st, k) for k in STAGE_RANGES})
         stages.append(d)
     env = {k: float(getattr(case.environment, k)) for k in ENV_RANGES}
@@ -113,6 +114,10 @@ def accepted(stages: list[dict], env: dict, n: int, case: Case) -> np.ndarray:
     for name, rule in ENV_RANGES.items():
         ok &= in_range(np.asarray(env[name], dtype=float), rule,
                        FLOORS.get(("environment", name)))
+    ae = case.stages[0].vehicle.exit_area
+    if ae:  # (gravturn.Case: the first stage's thrust acting at launch not negative)
+        p = case.environment.pressure(case.launch.z0, case.launch.z0)
+        ok &= ~np.asarray(acting_thrust_negative(stages[0]["thrust"], p, ae))
     for j, st in enumerate(stages):
         ok &= _vehicle_ok(st, n) & _stage_ok(st, n)
         ok &= np.asarray(st["coast_time"] > 0.0) == (case.stages[j].coast_time > 0.0)

@@ -6,16 +6,17 @@ coasts after the jettisons, the direction gamma* from rest, the rail's parameter
 turn, the arcs' ends in each method's variable).
 
 The family: one stage or several without schedules or pitch programs, each with its coast or
-none, a regular start, a start from rest, a launch rail or a vertical rise and kick, the flat
-or the round (rotating) earth with the exponential atmosphere, no exit area, no events of the case's own; methods
-III, I and II; sweeps over the numbers of the vehicle or the stages (``vehicle.thrust``,
-``stage.2.cd``, ``stage.1.jettison_mass``, ``stage.1.coast_time``, ...) and of the
-environment, the launch as the case gives it.  The points' values are checked on arrays as
-the case checks them (:mod:`.plan_checks`); a point whose case would be refused, whose
-lift-off would be (no direction from rest, a rail the vehicle cannot climb), that never
-leaves the rail or the rise before burn-out, or whose coasts differ from the case's (a coast
-time swept to or from zero) is not flown here: the caller runs it through
-:func:`gravturn.simulate`, for its message.
+none, a regular start, a start from rest, a launch rail or a vertical rise and kick, either
+earth, either atmosphere, nozzle exit areas or none, no events of the case's own; methods
+III, I and II (the round earth's and the layered air's: III); sweeps over the numbers of the
+vehicle or the stages (``vehicle.thrust``, ``stage.2.cd``, ``stage.1.jettison_mass``,
+``stage.1.coast_time``, ...) and of the environment, the launch as the case gives it.  The
+points' values are checked on arrays as the case checks them (:mod:`.plan_checks`); a point
+whose case would be refused, whose lift-off would be (no direction from rest, a rail the
+vehicle cannot climb), that never leaves the rail or the rise, whose thrust acting turns
+negative (simulate's warning) or whose coasts differ from the case's (a coast time swept to
+or from zero) is not flown here: the caller runs it through :func:`gravturn.simulate`, for
+its message.
 """
 
 from __future__ import annotations
@@ -26,8 +27,9 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import events as ev
-from ..dynamics import (I_C, I_DC, I_GCOS, I_GSIN, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ,
-                        I_T0, Aerodynamics, ArcEngine, pack_arc)
+from ..dynamics import (I_ATM, I_C, I_DC, I_GCOS, I_GSIN, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX,
+                        I_RZ, I_T0, Aerodynamics, ArcEngine, pack_arc, thrust_loss)
+from ..flight.layers import switching_rows
 from ..flight.launch import (GAMMA_STAR_TOL_DEG, NEAR_RESONANCE, Rail, Rise, liftoff_of,
                              near_resonance)
 from ..layout import EV_RAIL_DISTANCE, EV_SPEED, METHOD_III, RAIL, REST
@@ -35,22 +37,22 @@ from ..model import Case, cos_sin_deg
 from ..series import continuation as cont
 from ..series.kernels import arc_code
 from ..series.liftoff import gamma_star
-from .chain import Link, jobs, s_of
+from .chain import Link, arc_jobs, s_of
+from .family import pack_env
 
-__all__ = ["fits", "PlanFlights", "plan_links"]
+__all__ = ["chain_flies", "PlanFlights", "plan_links"]
 
 
-def fits(case: Case) -> bool:
+def chain_flies(case: Case) -> bool:
     """Whether the chain of this module flies ``case``'s points: stages without schedules or
-    pitch programs, either earth, the exponential atmosphere, no exit area, no events of its
+    pitch programs, either earth, either atmosphere, exit areas or none, no events of its
     own; a start from rest, on a rail, in a vertical rise, or a regular one of several stages
     or coasts at 1 m/s or more (a slower one is warned about: simulate's; one stage without
     a coast from a regular start is :mod:`.family`'s, simulate's lean path)."""
     la = case.launch
     if la.mode == "regular" and (case.single_stage or la.speed < 1.0):
         return False  # (simulate's lean path, the family of .family; a warned start)
-    return (all(not st.schedule and not st.pitch for st in case.stages)
-            and not case.layered_air and not case.events)
+    return all(not st.schedule and not st.pitch for st in case.stages) and not case.events
 
 
 class PlanFlights(NamedTuple):
@@ -60,27 +62,6 @@ class PlanFlights(NamedTuple):
     rows: np.ndarray   # the points (of those asked for) the chain flies
     y0: np.ndarray     # (k, 4) their launch states
     warnings: dict     # row (of those flown) -> the flight's warnings (simulate's), if any
-
-
-class _Env(NamedTuple):
-    """The environment pack_arc reads: the exponential atmosphere's numbers, one value or one
-    per point, and the case's earth."""
-
-    g: object
-    rho0: object
-    scale_height: object
-    round: bool
-    mu: float
-    radius: float
-    rotation_rate: float
-    us76: bool = False
-
-
-def _env(case: Case, e: dict) -> _Env:
-    """The environment of the points whose atmosphere numbers are ``e``."""
-    env = case.environment
-    return _Env(e["g"], e["rho0"], e["scale_height"], env.round, env.mu, env.radius,
-                env.rotation_rate)
 
 
 def _weight(case: Case, e: dict, k: int) -> np.ndarray:
@@ -108,8 +89,9 @@ def _stage_arcs(case: Case, st: dict, e: dict, t_ign: np.ndarray, k: int):
     burn-out time and mass (:func:`gravturn.flight.plan.stage_arcs`, ``Stage.intervals`` and
     ``Stage.mass_at`` of a constant engine: the same operations)."""
     la = case.launch
-    prm = pack_arc(_env(case, e),
-                   ArcEngine(st["thrust"], st["mass_flow"], st["alpha_deg"], st["eps_deg"]),
+    prm = pack_arc(pack_env(case, e),
+                   ArcEngine(st["thrust"], st["mass_flow"], st["alpha_deg"], st["eps_deg"],
+                             exit_area=st["exit_area"]),
                    Aerodynamics(st["area"], st["cd"], st["cl"]),
                    m_start=st["m0"], t_start=t_ign + 0.0, x_ref=la.x0, z_ref=la.z0)
     prm = np.broadcast_to(prm, (k, prm.shape[-1])).copy() if prm.ndim == 1 else prm
@@ -126,7 +108,7 @@ def _coast_prm(case: Case, st: dict, e: dict, t: np.ndarray, k: int) -> np.ndarr
 
     def pick(own, mine):
         return st[own] if st[mine] is None else st[mine]
-    prm = pack_arc(_env(case, e),
+    prm = pack_arc(pack_env(case, e),
                    ArcEngine(0.0, 0.0, pick("alpha_deg", "coast_alpha_deg"), st["eps_deg"]),
                    Aerodynamics(pick("area", "coast_area"), pick("cd", "coast_cd"),
                                 pick("cl", "coast_cl")),
@@ -136,11 +118,15 @@ def _coast_prm(case: Case, st: dict, e: dict, t: np.ndarray, k: int) -> np.ndarr
 
 
 def _table(code: int, prm: np.ndarray, stop: tuple | None) -> np.ndarray:
-    """The arc's events (the ground, the speed's zero, the arc's own stop) linearised for
-    ``code``, one table a point (:func:`gravturn.flight.arcs.run_arc`'s)."""
+    """The arc's events (the ground, the speed's zero, the arc's own stop; in the standard
+    atmosphere its layer's switching events) linearised for ``code``, one table a point
+    (:func:`gravturn.flight.arcs.run_arc`'s and :func:`~gravturn.flight.layers.arc_event_table`'s;
+    the switching levels are the start layer's, set when the arc is flown)."""
     _, _, table = ev.build((), series=True)
     if stop is not None:
         table = np.vstack([table, [stop[0], stop[1], stop[2], 1.0]])
+    if prm[0, I_ATM] == 2.0:
+        table = np.vstack([table, switching_rows])
     if code >= METHOD_III:  # physical variables: the forms read only the rail's slots
         one = cont.linearize_events(table, code, prm[0])
         return np.broadcast_to(one, (prm.shape[0],) + one.shape).copy()
@@ -158,9 +144,11 @@ def _rest(case: Case, st: dict, e: dict, prm: np.ndarray) -> tuple:
     warnings: dict[int, list[str]] = {}
     la = case.launch
     GS = np.empty((k, 3))
+    thrust = _col(st["thrust"], k).tolist()
+    if case.layered_air:  # (rest_balance: the thrust acting at the launch point)
+        thrust = [t - thrust_loss(p, la.z0) for t, p in zip(thrust, prm)]
     for i, (t, m0, g, cae, sae) in enumerate(zip(
-            _col(st["thrust"], k).tolist(), _col(st["m0"], k).tolist(),
-            _weight(case, e, k).tolist(),
+            thrust, _col(st["m0"], k).tolist(), _weight(case, e, k).tolist(),
             *_cos_sin(st["alpha_deg"], st["eps_deg"], k))):
         gs = None if g == 0.0 else gamma_star(t, m0, g, cae, sae)
         if gs is None:
@@ -192,7 +180,10 @@ def _climbs(case: Case, st: dict, e: dict, prm: np.ndarray, gamma_deg: float) ->
         return np.ones(k, dtype=bool)
     s = la.t0 - prm[:, I_T0]
     m = prm[:, I_M0] - (prm[:, I_C] + 0.5 * prm[:, I_DC] * s) * s
-    along = _col(st["thrust"], k) * np.array(_cos_sin(st["alpha_deg"], st["eps_deg"], k)[0])
+    thrust = _col(st["thrust"], k)
+    if st["exit_area"]:  # (the engine's thrust less exit_area p(z) at the launch point)
+        thrust = thrust - st["exit_area"] * case.environment.pressure(la.z0, la.z0)
+    along = thrust * np.array(_cos_sin(st["alpha_deg"], st["eps_deg"], k)[0])
     return along > m * _weight(case, e, k) * cos_sin_deg(gamma_deg)[1]
 
 
@@ -246,31 +237,33 @@ def _link(code: int, prm: np.ndarray, s1: np.ndarray, t_stop: np.ndarray, first:
           tol: float, order: int, **how) -> Link:
     """The link of an arc of ``code`` (its kernels, events and jobs) to ``s1`` (its time
     ``t_stop``); ``how``: the link's own stop and hand-over (:class:`~.chain.Link`)."""
-    lanes = code in (1, 2, 3)  # (the lift-off arcs, the rail's and the rest's, have none)
+    # (the lift-off arcs, the rail's and the rest's, have no lanes, nor the standard
+    # atmosphere's, whose layers the lanes do not switch)
+    layered = prm[0, I_ATM] == 2.0
+    lanes = code in (1, 2, 3) and not layered
     stop = how.pop("stop_event", None)
-    return Link(code, cont.arc_kernel_address(code, order, prm[0]) if prm.shape[0] else 0,
-                cont.lane_kernel_address(arc_code(code, prm[0], False), order)
-                if lanes and prm.shape[0] else 0,
-                prm, _table(code, prm, stop), jobs(code, prm, s1, tol, order, first), t_stop,
-                **how)
+    return Link(code, cont.arc_kernel_address(code, order, prm[0]),
+                cont.lane_kernel_address(arc_code(code, prm[0], False), order) if lanes else 0,
+                prm, _table(code, prm, stop), arc_jobs(code, prm, s1, tol, order, first), t_stop,
+                layered=layered, **how)
 
 
-def plan_links(case: Case, stages: list[dict], e: dict, code: int, tol: float,
+def plan_links(case: Case, stages: list[dict], e: dict, k: int, code: int, tol: float,
                order: int) -> PlanFlights:
-    """The links of the points whose stages ``stages`` (each stage's fields, one value or an
-    array: :func:`.plan_checks.plan_fields` at those points) and environment ``e`` are given,
-    flown by ``code`` at ``tol`` (series ``order``): the lift-off arc (if any), then each
-    stage's burn and coast."""
+    """The links of the ``k`` points whose stages ``stages`` (each stage's fields, one value
+    or an array: :func:`.plan_checks.plan_fields` at those points) and environment ``e`` are
+    given, flown by ``code`` at ``tol`` (series ``order``): the lift-off arc (if any), then
+    each stage's burn and coast.  No link where no point is flown."""
     la = case.launch
-    k = max([np.size(x) for st in stages for x in st.values() if x is not None] +
-            [np.size(x) for x in e.values()])
+    if k == 0:
+        return PlanFlights([], np.zeros(0, dtype=np.int64), np.zeros((0, 4)), {})
     t_ign = np.full(k, la.t0)
     arcs = []  # (prm, t_b, m_end, is a burn) of every arc of the plan, for all points
     for j, st in enumerate(stages):
         prm, t_b, m_end = _stage_arcs(case, st, e, t_ign, k)
-        arcs.append((prm, t_b, m_end, True))
+        arcs.append((prm, t_b, m_end, j))
         if case.stages[j].coast_time > 0.0:
-            arcs.append((_coast_prm(case, st, e, t_b, k), t_b + st["coast_time"], None, False))
+            arcs.append((_coast_prm(case, st, e, t_b, k), t_b + st["coast_time"], None, None))
             t_ign = t_b + st["coast_time"]
         else:
             t_ign = t_b
@@ -278,24 +271,32 @@ def plan_links(case: Case, stages: list[dict], e: dict, code: int, tol: float,
                                                       arcs[0][1])
     ok = np.ones(k, dtype=bool) if lift is None else lift.ok
     rows = np.flatnonzero(ok)
+    if rows.size == 0:
+        return PlanFlights([], rows, np.zeros((0, 4)), {})
     links = []
-    if lift is not None:
+    if lift is not None:  # (on the first stage's first arc: the stage's start checked there)
         lprm = lift.prm[rows]
+        acting = {"thrust": _col(stages[0]["thrust"], k)[rows], "check_start": True} \
+            if stages[0]["exit_area"] else {}
         links.append(_link(lift.code, lprm, s_of(lift.code, _col(lift.t_stop, k)[rows], lprm),
                            _col(lift.t_stop, k)[rows], True, tol, order,
                            stop=2 if lift.stop is not None else -1, stop_event=lift.stop,
                            done_goes_on=lift.goes_on, one_segment=lift.code == REST,
-                           turn_deg=lift.turn))
+                           turn_deg=lift.turn, ends_here=lift.code == REST, **acting))
     first = lift is None or lift.code != REST  # (a new state after a release or a kick)
-    for j, (prm, t_b, m_end, burn) in enumerate(arcs):
+    for j, (prm, t_b, m_end, stage) in enumerate(arcs):
         prm, t_b = prm[rows], t_b[rows]
-        arc_code = code if burn else METHOD_III  # (coasts fly method III)
+        arc_code = code if stage is not None else METHOD_III  # (coasts fly method III)
         # a stage's end in tau or mu exactly at its burn-out mass, in t at its time
         # (gravturn.flight.runner's end_at)
         s1 = s_of(arc_code, t_b, prm) if arc_code == METHOD_III else \
             (1.0 - m_end[rows] / prm[:, I_M0] if code == 1 else m_end[rows] / prm[:, I_M0])
+        # the thrust acting checked at a stage's start and its burn's end (an exit area)
+        acting = {} if stage is None or not stages[stage]["exit_area"] else \
+            {"thrust": _col(stages[stage]["thrust"], k)[rows], "check_end": True,
+             "check_start": not (stage == 0 and links)}
         links.append(_link(arc_code, prm, s1, t_b, first, tol, order,
-                           done_goes_on=j < len(arcs) - 1))  # (the next arc at its end)
+                           done_goes_on=j < len(arcs) - 1, **acting))  # (the next arc)
         first = False
     position = np.cumsum(ok) - 1  # (a point's row among those flown)
     warnings = {} if lift is None else {int(position[i]): w for i, w in lift.warnings.items()
