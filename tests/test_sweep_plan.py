@@ -123,6 +123,17 @@ def test_a_chain_monte_carlo_is_deterministic_over_workers_and_chunks(case, disp
             np.testing.assert_array_equal(getattr(runs[0], k), getattr(other, k))
 
 
+def _flies_the_chain(monkeypatch, case, values):
+    """The sweep of ``values`` by method III flies the chain (simulate only for the points
+    it refuses and at most two others) and equals simulate point by point."""
+    seen = spy_paths(monkeypatch)
+    res = gt.sweep(case, values, grid=False, tol=1e-10, workers=1, progress=False,
+                   invalid="mark")
+    statuses = [str(s) for s in res.status]
+    assert seen["chains"] >= 1 and seen["general"] <= statuses.count("invalid_input") + 2
+    equals_simulate(res, case, "III", 1e-10)
+
+
 def _round(case, launch=None):
     d = case_to_dict(case)
     d["environment"] = {"earth": "round", "rotation_rate": 7.2921159e-5, "rho0": 1.225,
@@ -155,12 +166,7 @@ def test_a_sweep_on_the_round_rotating_earth_is_simulate_point_by_point(monkeypa
                   "vehicle.cd": v.cd * rng.uniform(0.0, 3.0, n),
                   "vehicle.alpha_deg": rng.uniform(-3.0, 3.0, n)}
     values["environment.rho0"] = rng.uniform(1.0, 1.4, n)
-    seen = spy_paths(monkeypatch)
-    res = gt.sweep(case, values, grid=False, tol=1e-10, workers=1, progress=False,
-                   invalid="mark")
-    statuses = [str(s) for s in res.status]
-    assert seen["chains"] >= 1 and seen["general"] <= statuses.count("invalid_input") + 2
-    equals_simulate(res, case, "III", 1e-10)
+    _flies_the_chain(monkeypatch, case, values)
 
 
 def _edit(case, environment=None, launch=None, **stages):
@@ -206,12 +212,7 @@ def test_a_sweep_in_the_layered_air_is_simulate_point_by_point(monkeypatch, name
         values = {"vehicle.thrust": v.thrust * rng.uniform(0.8, 1.3, n),
                   "vehicle.cd": v.cd * rng.uniform(0.0, 3.0, n),
                   "vehicle.alpha_deg": rng.uniform(-3.0, 3.0, n)}
-    seen = spy_paths(monkeypatch)
-    res = gt.sweep(case, values, grid=False, tol=1e-10, workers=1, progress=False,
-                   invalid="mark")
-    statuses = [str(s) for s in res.status]
-    assert seen["chains"] >= 1 and seen["general"] <= statuses.count("invalid_input") + 2
-    equals_simulate(res, case, "III", 1e-10)
+    _flies_the_chain(monkeypatch, case, values)
 
 
 def test_a_negative_thrust_acting_takes_simulate_for_its_warning(monkeypatch):
