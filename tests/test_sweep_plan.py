@@ -298,3 +298,48 @@ def test_array_checks_accept_exactly_what_the_case_accepts(point):
     except InputError:
         valid = False
     assert ok == valid, (names, row)
+
+
+# --- launch keys: the kick, the rail, a regular start's velocity --------------------------
+
+def _launched(case, launch):
+    d = case_to_dict(case)
+    d["launch"] = launch
+    return case_from_dict(d)
+
+
+_PAPER = gt.preset("paper")
+LAUNCH_SWEEPS = {
+    "kick angle, two stages": (TWO, {"launch.kick_deg": [-2.0, 0.5, 2.0, 4.0, 6.0]}),
+    "kick speed and angle": (_launched(_PAPER, {"kick_speed": 40.0, "kick_deg": 3.0}),
+                             {"launch.kick_speed": [1.0, 40.0, 150.0],
+                              "launch.kick_deg": [0.5, 3.0]}),
+    "kick time (some after burn-out)": (_launched(_PAPER, {"kick_time": 5.0, "kick_deg": 3.0}),
+                                        {"launch.kick_time": [0.0, 5.0, 60.0, 150.0]}),
+    "rail length and angle": (_launched(_PAPER, {"gamma_deg": 85.0, "rail_length": 30.0}),
+                              {"launch.rail_length": [-1.0, 0.0, 30.0, 300.0],
+                               "launch.gamma_deg": [20.0, 85.0, 179.0]}),
+    "rail release speed and start speed": (
+        _launched(_PAPER, {"gamma_deg": 80.0, "rail_release_speed": 30.0}),
+        {"launch.rail_release_speed": [3.0, 30.0, 90.0], "launch.speed": [0.0, 5.0]}),
+    "regular start, two stages": (_launched(TWO, {"speed": 100.0, "gamma_deg": 80.0}),
+                                  {"launch.speed": [0.5, 50.0, 250.0],
+                                   "launch.gamma_deg": [-10.0, 60.0, 89.0, 95.0]}),
+    "from rest, speed moved off zero": (_PAPER, {"launch.speed": [0.0, 0.5, 50.0],
+                                                 "vehicle.cd": [0.1, 0.3]}),
+}
+
+
+@pytest.mark.parametrize("method", ["III", "I"])
+@pytest.mark.parametrize("name", list(LAUNCH_SWEEPS))
+def test_a_sweep_over_launch_keys_is_simulate_point_by_point(monkeypatch, name, method):
+    """The kick's angle, speed or time, the rail's length, angle and release speed, a regular
+    start's velocity: each point's launch validated as its case's (refused values, a start
+    nearly at rest, a launch of another lift-off form, a kick after burn-out take simulate)
+    and flown by the chain; each point its own simulate, to the bit."""
+    case, values = LAUNCH_SWEEPS[name]
+    seen = spy_paths(monkeypatch)
+    res = gt.sweep(case, values, tol=1e-10, method=method, workers=1, progress=False,
+                   invalid="mark")
+    assert seen["chains"] >= 1
+    equals_simulate(res, case, method, 1e-10)

@@ -9,11 +9,12 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import MISSING, InputError
-from ..model import EVENT_KINDS, Case, Environment, Event, ScheduleEntry, Stage, Vehicle
+from ..model import (EVENT_KINDS, Case, Environment, Event, Launch, ScheduleEntry, Stage,
+                     Vehicle)
 from .launch import launch_from_table
 from .schema import COAST_KEYS, EVENT_KEYS, REQUIRED, SCHEDULE_KEYS, SCHEMA, STAGE_KEYS, TOP_LEVEL_KEYS
 
-__all__ = ["case_from_dict"]
+__all__ = ["case_from_dict", "launch_of"]
 
 
 def case_from_dict(d: dict[str, Any], *, source: str = "<dict>") -> Case:
@@ -29,7 +30,7 @@ def case_from_dict(d: dict[str, Any], *, source: str = "<dict>") -> Case:
     if not isinstance(name, str):
         raise InputError("name", name, "a string")
     env = _environment(d)
-    launch = launch_from_table(_table(d, "launch"), has_table="launch" in d)
+    launch = launch_of(d)
     events = _events(d["event"]) if "event" in d else ()
     if "stage" in d:
         if "vehicle" in d:
@@ -41,6 +42,12 @@ def case_from_dict(d: dict[str, Any], *, source: str = "<dict>") -> Case:
     veh = Vehicle(**_table(d, "vehicle"))
     return Case(environment=env, vehicle=veh, launch=launch, name=name or Path(source).stem,
                 events=events)
+
+
+def launch_of(d: dict[str, Any]) -> Launch:
+    """The validated Launch of a raw case dict (its ``[launch]`` table with the defaults
+    filled in), as :func:`case_from_dict` builds it."""
+    return launch_from_table(_table(d, "launch"), has_table="launch" in d)
 
 
 def _table(d: dict[str, Any], section: str) -> dict[str, Any]:

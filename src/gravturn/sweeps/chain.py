@@ -71,9 +71,9 @@ class Link:
     one_segment : bool
         The start from rest: one series segment, whose end (the step budget of one) lets the
         flight go on.
-    turn_deg : float or None
-        After the arc's own stop: the velocity turned to this flight path angle (deg), its
-        speed kept (:func:`gravturn.flight.launch.turned`: the pitch-over kick).
+    turn_deg : ndarray or None
+        After the arc's own stop: each row's velocity turned to this flight path angle (deg),
+        its speed kept (:func:`gravturn.flight.launch.turned`: the pitch-over kick).
     ends_here : bool
         Whether the flight may end in this arc, on the ground or at zero speed, with no word of
         the caller's; not on a rail or in a vertical rise (simulate then warns that it was
@@ -99,7 +99,7 @@ class Link:
     stop: int = -1
     done_goes_on: bool = False
     one_segment: bool = False
-    turn_deg: float | None = None
+    turn_deg: np.ndarray | None = None
     ends_here: bool = True
     layered: bool = False
     thrust: np.ndarray | None = None
@@ -164,13 +164,15 @@ def arc_jobs(code: int, prm: np.ndarray, s1: np.ndarray, tol: float, order: int,
     return job
 
 
-def _turned(y: np.ndarray, gamma_deg: float) -> None:
-    """Every row's velocity turned to ``gamma_deg``, its speed kept, in place: the operations of
-    :func:`gravturn.flight.launch.turned` (``math.hypot``, not numpy's)."""
-    c, s = cos_sin_deg(gamma_deg)
-    for row in y:
+def _turned(y: np.ndarray, gamma_deg: np.ndarray) -> None:
+    """Every row's velocity turned to its ``gamma_deg``, its speed kept, in place: the
+    operations of :func:`gravturn.flight.launch.turned` (``math.hypot``, not numpy's; the
+    trigonometry once a distinct angle)."""
+    angles, where = np.unique(gamma_deg, return_inverse=True)
+    cs = [cos_sin_deg(a) for a in angles.tolist()]
+    for row, w in zip(y, where.ravel().tolist()):
         sp = math.hypot(row[2], row[3])
-        row[2], row[3] = sp * c, sp * s
+        row[2], row[3] = sp * cs[w][0], sp * cs[w][1]
 
 
 def fly_chain(links: list[Link], y0: np.ndarray, t0: float, max_steps: int,
@@ -267,7 +269,7 @@ def _fold(end: ChainEnd, link: Link, rows: np.ndarray, OUT: np.ndarray, j: int,
         how[zero] = SPEED_ZERO
     end.ending[rows] = how
     if link.turn_deg is not None:
-        turn = rows[own | done_on]
-        sub = end.y[turn]
-        _turned(sub, link.turn_deg)
-        end.y[turn] = sub
+        turned = own | done_on
+        sub = end.y[rows[turned]]
+        _turned(sub, link.turn_deg[rows[turned]])
+        end.y[rows[turned]] = sub

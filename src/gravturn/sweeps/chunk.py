@@ -268,13 +268,11 @@ class _ChunkRun:
         validated and packed on arrays; a point the checks reject takes the general path (its
         message).  False (nothing done) for any other sweep."""
         struct = [k for k in self.names if k not in VELOCITY_KEYS]
-        if not struct:
-            return False
         gcase = self.batch_case(self.base) if all(is_family_key(k) for k in struct) else None
         if gcase is None or gcase.launch.mode == "rest":
-            return self.fly_plan_family(struct)
-        if refused_keys(gcase, struct):
-            return False
+            return self.fly_plan_family()
+        if not struct or refused_keys(gcase, struct):
+            return False  # (launch velocities only: the groups' batch, one case)
         n = self.values.shape[0]
         fields = family_fields(gcase, self.names, self.values)
         rows = np.arange(n)
@@ -291,13 +289,14 @@ class _ChunkRun:
                 _starts(gcase.launch, polar[take]), take, np.arange(take.size, dtype=np.int64))
         return True
 
-    def fly_plan_family(self, struct: list[str]) -> bool:
+    def fly_plan_family(self) -> bool:
         """Fly every point now, as a chain of arcs (:mod:`.plan_family`), when the case is one
         of stages, coasts and a lift-off phase that chain flies and the keys are its vehicle,
-        stage and environment numbers; a point it does not fly takes the general path.  False
-        (nothing done) for any other sweep."""
-        if len(struct) != len(self.names) or self.method not in _FAST_METHODS \
-                or not all(plan_checks.is_plan_key(k, self.base) for k in struct):
+        stage, environment and launch numbers; a point it does not fly takes the general path.
+        False (nothing done) for any other sweep."""
+        struct = [k for k in self.names if k not in VELOCITY_KEYS]
+        if self.method not in _FAST_METHODS \
+                or not all(plan_checks.is_plan_key(k, self.base) for k in self.names):
             return False
         try:
             case = case_from_dict(self.base)
@@ -309,10 +308,12 @@ class _ChunkRun:
         from ..series import warmup
         n = self.values.shape[0]
         stages, env = plan_checks.plan_fields(case, self.base, self.names, self.values)
-        take = np.flatnonzero(plan_checks.accepted(stages, env, n, case))
+        launch_ok, launch = plan_checks.launches(case, self.base, self.names, self.values)
+        take = np.flatnonzero(plan_checks.accepted(stages, env, n, case) & launch_ok)
         order = cont.order_for_tol(self.tol)
-        flights = plan_family.plan_links(case, *plan_checks.fields_at(stages, env, take),
-                                         take.size, _CODE[self.method], self.tol, order)
+        flights = plan_family.plan_links(
+            case, *plan_checks.fields_at(stages, env, take, launch), take.size,
+            _CODE[self.method], self.tol, order)
         flown = take[flights.rows]
         for i in np.setdiff1d(np.arange(n), flown):
             self.general(int(i))

@@ -12,6 +12,9 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from ..caseio.build import launch_of
+from ..errors import InputError
+from ..flight.launch import launch_warnings
 from ..model import Case
 from ..model.case import acting_thrust_negative
 from ..model.checks import FLOORS, MAX_BURN_TIME, MIN_BURN_TIME
@@ -19,21 +22,33 @@ from ..model.environment import ENV_RANGES
 from ..model.stage import STAGE_RANGES
 from ..model.vehicle import VEHICLE_RANGES
 from .family import in_range
+from .points import point_dict
 
-__all__ = ["PLAN_VEHICLE_KEYS", "is_plan_key", "plan_fields", "fields_at", "accepted"]
+__all__ = ["PLAN_VEHICLE_KEYS", "PLAN_LAUNCH_KEYS", "LAUNCH_FIELDS", "is_plan_key",
+           "plan_fields", "launches", "fields_at", "accepted"]
 
 #: The vehicle fields of a stage the family sweeps (not the exit area: an engine with one
 #: flies the layered atmosphere's kernels, each point's case).
 PLAN_VEHICLE_KEYS = tuple(k for k in VEHICLE_RANGES if k != "exit_area")
+#: The launch keys the family sweeps: a regular start's velocity and the lift-off's numbers
+#: (not the launch time and position).
+PLAN_LAUNCH_KEYS = ("speed", "gamma_deg", "u0", "w0", "rail_length", "rail_release_speed",
+                    "kick_time", "kick_speed", "kick_deg")
+#: The fields of a Launch each point's chain reads (:func:`launches`).
+LAUNCH_FIELDS = ("u0", "w0", "gamma_deg", "rail_length", "rail_release_speed", "kick_time",
+                 "kick_speed", "kick_deg")
 
 
 def is_plan_key(key: str, base: dict[str, Any]) -> bool:
     """Whether ``key`` is one the family sweeps for the case dict ``base``: an environment
     number of the exponential atmosphere, a vehicle number of a ``[vehicle]`` case, a vehicle
-    or stage number (``jettison_mass``, ``coast_time``, ``coast_cd``, ...) of a stage."""
+    or stage number (``jettison_mass``, ``coast_time``, ``coast_cd``, ...) of a stage, a
+    launch velocity or lift-off number (:data:`PLAN_LAUNCH_KEYS`)."""
     section, _, name = key.rpartition(".")
     if section == "environment":
         return name in ENV_RANGES
+    if section == "launch":
+        return name in PLAN_LAUNCH_KEYS
     if section == "vehicle":
         return "stage" not in base and name in PLAN_VEHICLE_KEYS
     if section.startswith("stage.") and section.count(".") == 1:
@@ -57,6 +72,8 @@ def plan_fields(case: Case, base: dict[str, Any], names: Sequence[str],
     for j, key in enumerate(names):
         section, _, name = key.rpartition(".")
         col = np.asarray(values[:, j], dtype=float)
+        if section == "launch":
+            continue  # (:func:`launches`)
         if section == "environment":
             env[name] = col
         else:
@@ -69,11 +86,42 @@ def plan_fields(case: Case, base: dict[str, Any], names: Sequence[str],
     return stages, env
 
 
-def fields_at(stages: list[dict], env: dict, rows: np.ndarray) -> tuple[list[dict], dict]:
-    """The fields of :func:`plan_fields` at the points ``rows``."""
+def launches(case: Case, base: dict[str, Any], names: Sequence[str],
+             values: np.ndarray) -> tuple[np.ndarray, dict]:
+    """Every point's launch, validated as its case validates it
+    (:func:`gravturn.caseio.build.launch_of` of the ``[launch]`` table with the point's launch
+    keys, once a distinct combination): which points have a valid one of the case's lift-off
+    form and no warning of its own (a regular start below 1 m/s: simulate's), and each
+    :data:`LAUNCH_FIELDS` field at every point (an array; NaN where the launch has none) or,
+    no launch key swept, the case's own."""
+    la = case.launch
+    n = values.shape[0]
+    keys = [j for j, k in enumerate(names) if k.startswith("launch.")]
+    if not keys:
+        return np.ones(n, dtype=bool), {f: getattr(la, f) for f in LAUNCH_FIELDS}
+    lnames = [names[j] for j in keys]
+    bits = np.ascontiguousarray(values[:, keys]).view(np.int64)  # (-0.0 apart from 0.0)
+    _, first, where = np.unique(bits, axis=0, return_index=True, return_inverse=True)
+    table = {"launch": base.get("launch", {})}
+    ok, got = np.zeros(first.size, dtype=bool), np.full((first.size, len(LAUNCH_FIELDS)), np.nan)
+    for u, i in enumerate(first.tolist()):
+        try:
+            lu = launch_of(point_dict(table, lnames, values[i, keys]))
+        except InputError:
+            continue
+        ok[u] = lu.mode == la.mode and not launch_warnings(lu)  # (a start nearly at rest)
+        got[u] = [np.nan if getattr(lu, f) is None else getattr(lu, f) for f in LAUNCH_FIELDS]
+    where = where.ravel()
+    return ok[where], {f: got[where, c] for c, f in enumerate(LAUNCH_FIELDS)}
+
+
+def fields_at(stages: list[dict], env: dict, rows: np.ndarray, launch: dict | None = None):
+    """The fields of :func:`plan_fields` (and of :func:`launches`, if given) at the points
+    ``rows``."""
     def at(d):
         return {k: x[rows] if isinstance(x, np.ndarray) else x for k, x in d.items()}
-    return [at(st) for st in stages], at(env)
+    out = ([at(st) for st in stages], at(env))
+    return out if launch is None else out + (at(launch),)
 
 
 def _vehicle_ok(st: dict, n: int) -> np.ndarray:

@@ -118,26 +118,35 @@ def _coast_prm(case: Case, st: dict, e: dict, t: np.ndarray, k: int) -> np.ndarr
 
 
 def _table(code: int, prm: np.ndarray, stop: tuple | None) -> np.ndarray:
-    """The arc's events (the ground, the speed's zero, the arc's own stop; in the standard
-    atmosphere its layer's switching events) linearised for ``code``, one table a point
-    (:func:`gravturn.flight.arcs.run_arc`'s and :func:`~gravturn.flight.layers.arc_event_table`'s;
-    the switching levels are the start layer's, set when the arc is flown)."""
+    """The arc's events (the ground, the speed's zero, the arc's own stop ``(type, levels,
+    direction)``, a level a point; in the standard atmosphere its layer's switching events)
+    linearised for ``code``, one table a point (:func:`gravturn.flight.arcs.run_arc`'s and
+    :func:`~gravturn.flight.layers.arc_event_table`'s; the switching levels are the start
+    layer's, set when the arc is flown).  In physical variables the forms read only the stop's
+    level and the rail's slots: one table a distinct pair."""
     _, _, table = ev.build((), series=True)
-    if stop is not None:
-        table = np.vstack([table, [stop[0], stop[1], stop[2], 1.0]])
-    if prm[0, I_ATM] == 2.0:
-        table = np.vstack([table, switching_rows])
-    if code >= METHOD_III:  # physical variables: the forms read only the rail's slots
-        one = cont.linearize_events(table, code, prm[0])
-        return np.broadcast_to(one, (prm.shape[0],) + one.shape).copy()
-    return np.array([cont.linearize_events(table, code, p) for p in prm])
+    k = prm.shape[0]
+    levels = np.zeros(k) if stop is None else _col(stop[1], k)
+    if code >= METHOD_III:
+        key = np.column_stack([levels, prm[:, [I_RCOS, I_RSIN, I_RX, I_RZ]]])
+        _, first, where = np.unique(key, axis=0, return_index=True, return_inverse=True)
+    else:
+        first, where = np.arange(k), np.arange(k)
+    out = []
+    for i in first.tolist():
+        t = table if stop is None else np.vstack([table, [stop[0], levels[i], stop[2], 1.0]])
+        if prm[0, I_ATM] == 2.0:
+            t = np.vstack([t, switching_rows])
+        out.append(cont.linearize_events(t, code, prm[i]))
+    return np.array(out)[where.ravel()]
 
 
-def _rest(case: Case, st: dict, e: dict, prm: np.ndarray) -> tuple:
+def _rest(case: Case, st: dict, e: dict, prm: np.ndarray, gamma_deg) -> tuple:
     """The start from rest's parameters (gamma* of each point,
     :func:`gravturn.flight.launch.rest_direction` and
-    :func:`gravturn.dynamics.with_gamma_star`), the points it flies (not where gamma* is
-    refused) and their warnings (:func:`gravturn.flight.launch.near_resonance`, by point)."""
+    :func:`gravturn.dynamics.with_gamma_star`; ``gamma_deg``: each point's launch angle, NaN
+    where none is given), the points it flies (not where gamma* is refused) and their warnings
+    (:func:`gravturn.flight.launch.near_resonance`, by point)."""
     k = prm.shape[0]
     rprm = prm.copy()
     ok = np.ones(k, dtype=bool)
@@ -147,9 +156,9 @@ def _rest(case: Case, st: dict, e: dict, prm: np.ndarray) -> tuple:
     thrust = _col(st["thrust"], k).tolist()
     if case.layered_air:  # (rest_balance: the thrust acting at the launch point)
         thrust = [t - thrust_loss(p, la.z0) for t, p in zip(thrust, prm)]
-    for i, (t, m0, g, cae, sae) in enumerate(zip(
+    for i, (t, m0, g, cae, sae, given) in enumerate(zip(
             thrust, _col(st["m0"], k).tolist(), _weight(case, e, k).tolist(),
-            *_cos_sin(st["alpha_deg"], st["eps_deg"], k))):
+            *_cos_sin(st["alpha_deg"], st["eps_deg"], k), _col(gamma_deg, k).tolist())):
         gs = None if g == 0.0 else gamma_star(t, m0, g, cae, sae)
         if gs is None:
             ok[i] = False
@@ -157,8 +166,7 @@ def _rest(case: Case, st: dict, e: dict, prm: np.ndarray) -> tuple:
         gstar, lam, _ = gs
         n = round(lam)
         if n >= 1 and abs(lam - n) < 1e-9 and sae != 0.0 or (  # (resonant: refused)
-                la.gamma_deg is not None and
-                abs(la.gamma_deg - math.degrees(gstar)) > GAMMA_STAR_TOL_DEG):
+                given == given and abs(given - math.degrees(gstar)) > GAMMA_STAR_TOL_DEG):
             ok[i] = False
             continue
         if n >= 1 and abs(lam - n) < NEAR_RESONANCE:
@@ -171,29 +179,31 @@ def _rest(case: Case, st: dict, e: dict, prm: np.ndarray) -> tuple:
     return rprm, ok, warnings
 
 
-def _climbs(case: Case, st: dict, e: dict, prm: np.ndarray, gamma_deg: float) -> np.ndarray:
+def _climbs(case: Case, st: dict, e: dict, prm: np.ndarray, launch: dict,
+            sin_rail: np.ndarray) -> np.ndarray:
     """The points whose vehicle accelerates on the rail (or in the vertical rise) from its
-    launch state: :func:`gravturn.flight.launch.check_rail`'s test, the same operations."""
+    launch state (``launch``'s velocity; ``sin_rail``: the sine of each point's rail angle):
+    :func:`gravturn.flight.launch.check_rail`'s test, the same operations."""
     la = case.launch
     k = prm.shape[0]
-    if math.hypot(la.u0, la.w0) != 0.0:
-        return np.ones(k, dtype=bool)
     s = la.t0 - prm[:, I_T0]
     m = prm[:, I_M0] - (prm[:, I_C] + 0.5 * prm[:, I_DC] * s) * s
     thrust = _col(st["thrust"], k)
     if st["exit_area"]:  # (the engine's thrust less exit_area p(z) at the launch point)
         thrust = thrust - st["exit_area"] * case.environment.pressure(la.z0, la.z0)
     along = thrust * np.array(_cos_sin(st["alpha_deg"], st["eps_deg"], k)[0])
-    return along > m * _weight(case, e, k) * cos_sin_deg(gamma_deg)[1]
+    moving = np.array([math.hypot(u, w) != 0.0 for u, w in
+                       zip(_col(launch["u0"], k).tolist(), _col(launch["w0"], k).tolist())])
+    return moving | (along > m * _weight(case, e, k) * sin_rail)
 
 
-def _stop(form: Rail | Rise) -> tuple | None:
-    """The rail's or the rise's own terminal event ``(type, level, direction)``, if any (a
-    kick at a time ends the rise at that time instead)."""
+def _stop(form: Rail | Rise, launch: dict) -> tuple | None:
+    """The rail's or the rise's own terminal event ``(type, levels, direction)`` (a level a
+    point, ``launch``'s), if any (a kick at a time ends the rise at that time instead)."""
     if isinstance(form, Rail):
-        return (EV_SPEED, form.release_speed, 1.0) if form.release_speed is not None \
-            else (EV_RAIL_DISTANCE, form.length, 1.0)
-    return (EV_SPEED, form.kick_speed, 1.0) if form.kick_speed is not None else None
+        return (EV_SPEED, launch["rail_release_speed"], 1.0) \
+            if form.release_speed is not None else (EV_RAIL_DISTANCE, launch["rail_length"], 1.0)
+    return (EV_SPEED, launch["kick_speed"], 1.0) if form.kick_speed is not None else None
 
 
 class _Liftoff(NamedTuple):
@@ -206,31 +216,33 @@ class _Liftoff(NamedTuple):
     stop: tuple | None
     t_stop: np.ndarray
     goes_on: bool
-    turn: float | None
+    turn: np.ndarray | None
     warnings: dict
 
 
-def _liftoff(case: Case, st: dict, e: dict, prm: np.ndarray, t1: np.ndarray) -> _Liftoff:
+def _liftoff(case: Case, st: dict, e: dict, prm: np.ndarray, t1: np.ndarray,
+             launch: dict) -> _Liftoff:
     """The lift-off arc flown from the launch on the first stage's first arc (``prm``, its
-    burn-out at ``t1``): from rest (one segment along gamma*), on the rail or in the vertical
-    rise to the release, the kick speed or the kick time (a kick after burn-out: the rise is
-    never left, not flown here)."""
+    burn-out at ``t1``; ``launch``: each point's launch fields): from rest (one segment along
+    gamma*), on the rail or in the vertical rise to the release, the kick speed or the kick
+    time (a kick after burn-out: the rise is never left, not flown here)."""
     la = case.launch
+    k = prm.shape[0]
     form = liftoff_of(la)
     if not isinstance(form, (Rail, Rise)):
-        lprm, ok, warned = _rest(case, st, e, prm)
+        lprm, ok, warned = _rest(case, st, e, prm, launch["gamma_deg"])
         return _Liftoff(REST, lprm, ok, None, t1, False, None, warned)
     lprm = prm.copy()
-    cr, sr = cos_sin_deg(form.gamma_deg)
+    cr, sr = (np.array(c) for c in _cos_sin(launch["gamma_deg"], 0.0, k))
     lprm[:, I_RCOS], lprm[:, I_RSIN], lprm[:, I_RX], lprm[:, I_RZ] = cr, sr, la.x0, la.z0
-    ok = _climbs(case, st, e, prm, form.gamma_deg)
+    ok = _climbs(case, st, e, prm, launch, sr)
     t_stop, goes_on = t1, False
     if isinstance(form, Rise) and form.kick_speed is None:
-        kick_at = la.t0 + form.kick_time
+        kick_at = la.t0 + _col(launch["kick_time"], k)
         ok &= kick_at < t1  # (a kick after burn-out: the rise is never left)
         t_stop, goes_on = np.minimum(t1, kick_at), True
-    turn = 90.0 - form.kick_deg if isinstance(form, Rise) else None
-    return _Liftoff(RAIL, lprm, ok, _stop(form), t_stop, goes_on, turn, {})
+    turn = 90.0 - _col(launch["kick_deg"], k) if isinstance(form, Rise) else None
+    return _Liftoff(RAIL, lprm, ok, _stop(form, launch), t_stop, goes_on, turn, {})
 
 
 def _link(code: int, prm: np.ndarray, s1: np.ndarray, t_stop: np.ndarray, first: bool,
@@ -248,12 +260,13 @@ def _link(code: int, prm: np.ndarray, s1: np.ndarray, t_stop: np.ndarray, first:
                 layered=layered, **how)
 
 
-def plan_links(case: Case, stages: list[dict], e: dict, k: int, code: int, tol: float,
-               order: int) -> PlanFlights:
+def plan_links(case: Case, stages: list[dict], e: dict, launch: dict, k: int, code: int,
+               tol: float, order: int) -> PlanFlights:
     """The links of the ``k`` points whose stages ``stages`` (each stage's fields, one value
-    or an array: :func:`.plan_checks.plan_fields` at those points) and environment ``e`` are
-    given, flown by ``code`` at ``tol`` (series ``order``): the lift-off arc (if any), then
-    each stage's burn and coast.  No link where no point is flown."""
+    or an array: :func:`.plan_checks.plan_fields` at those points), environment ``e`` and
+    launch fields ``launch`` (:func:`.plan_checks.launches`) are given, flown by ``code`` at
+    ``tol`` (series ``order``): the lift-off arc (if any), then each stage's burn and coast.
+    No link where no point is flown."""
     la = case.launch
     if k == 0:
         return PlanFlights([], np.zeros(0, dtype=np.int64), np.zeros((0, 4)), {})
@@ -268,7 +281,7 @@ def plan_links(case: Case, stages: list[dict], e: dict, k: int, code: int, tol: 
         else:
             t_ign = t_b
     lift = None if la.mode == "regular" else _liftoff(case, stages[0], e, arcs[0][0],
-                                                      arcs[0][1])
+                                                      arcs[0][1], launch)
     ok = np.ones(k, dtype=bool) if lift is None else lift.ok
     rows = np.flatnonzero(ok)
     if rows.size == 0:
@@ -282,7 +295,8 @@ def plan_links(case: Case, stages: list[dict], e: dict, k: int, code: int, tol: 
                            _col(lift.t_stop, k)[rows], True, tol, order,
                            stop=2 if lift.stop is not None else -1, stop_event=lift.stop,
                            done_goes_on=lift.goes_on, one_segment=lift.code == REST,
-                           turn_deg=lift.turn, ends_here=lift.code == REST, **acting))
+                           turn_deg=None if lift.turn is None else lift.turn[rows],
+                           ends_here=lift.code == REST, **acting))
     first = lift is None or lift.code != REST  # (a new state after a release or a kick)
     for j, (prm, t_b, m_end, stage) in enumerate(arcs):
         prm, t_b = prm[rows], t_b[rows]
@@ -301,5 +315,6 @@ def plan_links(case: Case, stages: list[dict], e: dict, k: int, code: int, tol: 
     position = np.cumsum(ok) - 1  # (a point's row among those flown)
     warnings = {} if lift is None else {int(position[i]): w for i, w in lift.warnings.items()
                                         if ok[i]}
-    y0 = np.tile([la.x0, la.z0, la.u0, la.w0], (rows.size, 1)).astype(float)
+    y0 = np.column_stack([np.full(k, la.x0), np.full(k, la.z0), _col(launch["u0"], k),
+                          _col(launch["w0"], k)])[rows]
     return PlanFlights(links, rows, y0, warnings)
