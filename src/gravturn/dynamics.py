@@ -266,6 +266,9 @@ def mass_of(prm, t):
     """Mass ``m0 - c (t - t0)`` of an arc, eq (2b), at time(s) ``t`` (less ``c' (t - t0)^2/2``
     on an arc of a linear flow schedule); ``prm`` is one packed vector or a stack of them (one
     row per ``t``)."""
+    if prm.ndim == 1:  # (plain indexing: ~15x faster than a 0-d view's arithmetic)
+        s = t - prm[I_T0]
+        return prm[I_M0] - (prm[I_C] + 0.5 * prm[I_DC] * s) * s
     s = t - prm[..., I_T0]
     return prm[..., I_M0] - (prm[..., I_C] + 0.5 * prm[..., I_DC] * s) * s
 
