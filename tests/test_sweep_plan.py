@@ -265,13 +265,14 @@ def _edges(case, k, name, rule, floor):
 @st.composite
 def _point(draw):
     """A staged case and up to four stage fields moved to edge values or ordinary ones."""
-    case = draw(st.sampled_from([TWO, CASES["three stages"], CASES["regular"]]))
+    case = draw(st.sampled_from([TWO, CASES["three stages"], CASES["regular"],
+                                 _staged(edit=_step_schedule)]))
     names, row = [], []
     for _ in range(draw(st.integers(1, 4))):
         k = draw(st.integers(0, len(case.stages) - 1))
         name, rule, floor = draw(st.sampled_from(_FIELDS))
         key = f"stage.{k + 1}.{name}"
-        if key in names:
+        if key in names or not plan_checks.is_plan_key(key, case_to_dict(case)):
             continue
         own = getattr(case.stages[k].vehicle, name, None)
         own = getattr(case.stages[k], name, None) if own is None else own
@@ -343,3 +344,63 @@ def test_a_sweep_over_launch_keys_is_simulate_point_by_point(monkeypatch, name, 
                    invalid="mark")
     assert seen["chains"] >= 1
     equals_simulate(res, case, method, 1e-10)
+
+
+# --- schedules and pitch programs ----------------------------------------------------------
+
+def _step_schedule(d):
+    d["stage"][0]["schedule"] = [{"t": 40.0, "thrust": 1.5e6, "mass_flow": 500.0},
+                                 {"t": 80.0, "thrust": 1.8e6, "mass_flow": 600.0,
+                                  "alpha_deg": 0.5}]
+
+
+def _stage2_pitch(d):
+    d["stage"][1].update(pitch=[[20.0, 1.0], [100.0, -1.0]], interpolate="linear")
+
+
+THROTTLE = gt.load_case("examples/throttle_and_pitch.toml")
+SCHEDULED = {
+    "throttle bucket and pitch program (linear), kick": (THROTTLE, ("III",)),
+    "the same from a regular start, a nozzle": (_edit(THROTTLE, None, {"speed": 100.0,
+                                                                         "gamma_deg": 85.0},
+                                                      s1={"exit_area": 0.4}), ("III",)),
+    "step schedule, two stages, kick": (_staged(edit=_step_schedule), ("III", "I")),
+    "stage 2's linear pitch program": (_staged(edit=_stage2_pitch), ("III",)),
+}
+
+
+@pytest.mark.parametrize("name", list(SCHEDULED))
+def test_a_sweep_of_scheduled_stages_is_simulate_point_by_point(monkeypatch, name):
+    """Stages with step or linear schedules and pitch programs (an arc an interval, method
+    III's kernel of linear schedules where they vary, the thrust acting checked with its
+    rate): masses, drag, the scale height and the kick swept; a propellant that runs out in
+    another interval than the case's, or before the schedule's last entry, takes simulate;
+    each point its own simulate."""
+    case, methods = SCHEDULED[name]
+    rng = np.random.default_rng(13)
+    n = 16
+    v = case.stages[0].vehicle
+    values = {"stage.1.cd": rng.uniform(0.0, 0.6, n),
+              "stage.1.propellant_mass": v.propellant_mass * rng.uniform(0.8, 1.05, n),
+              "stage.1.m0": v.m0 * rng.uniform(0.97, 1.03, n),
+              "environment.scale_height": rng.uniform(7e3, 9e3, n)}
+    if case.launch.mode == "kick":
+        values["launch.kick_deg"] = rng.uniform(1.0, 4.0, n)
+    for method in methods:
+        seen = spy_paths(monkeypatch)
+        res = gt.sweep(case, values, grid=False, tol=1e-10, method=method, workers=1,
+                       progress=False, invalid="mark")
+        statuses = [str(s) for s in res.status]
+        assert seen["chains"] >= 1 and seen["general"] <= statuses.count("invalid_input") + 2
+        equals_simulate(res, case, method, 1e-10)
+
+
+def test_a_scheduled_stages_engine_keys_take_simulate(monkeypatch):
+    """The vehicle's thrust of a stage with a schedule is its first knot (a linear schedule
+    ramps from it): each point's case, not the chain's; equal to simulate."""
+    case = _staged(edit=_step_schedule)
+    seen = spy_paths(monkeypatch)
+    res = gt.sweep(case, {"stage.1.thrust": [1.7e6, 1.9e6]}, tol=1e-9, workers=1,
+                   progress=False)
+    assert seen["chains"] == 0 and seen["general"] == 2
+    equals_simulate(res, case, "III", 1e-9)

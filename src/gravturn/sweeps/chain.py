@@ -82,11 +82,12 @@ class Link:
         The arc flies the standard atmosphere: each row starts in the layer its state moves
         into (:func:`gravturn.flight.layers.start_layer`, set in its parameters and switching
         events), every row alone (the lanes do not switch layers).
-    thrust : ndarray or None
-        The stage's thrust of each row where it has an exit area: a row whose thrust acting
-        (``thrust - exit_area p(z)``, :func:`gravturn.dynamics.thrust_loss`) is negative at
-        the stage's start (``check_start``) or at the arc's end (``check_end``) has
-        simulate's warning, and ends as ``OTHER`` (the caller's, for its words).
+    thrust, thrust_rate, t_a : ndarray, float, ndarray
+        The engine's thrust at the start ``t_a`` of the planned arc and its rate, where the
+        stage has an exit area: a row whose thrust acting (``thrust + thrust_rate (t - t_a) -
+        exit_area p(z)``, :func:`gravturn.dynamics.thrust_loss`) is negative at the planned
+        arc's start (``check_start``) or at its end (``check_end``) has simulate's warning,
+        and ends as ``OTHER`` (the caller's, for its words).
     """
 
     code: int
@@ -103,6 +104,8 @@ class Link:
     ends_here: bool = True
     layered: bool = False
     thrust: np.ndarray | None = None
+    thrust_rate: float = 0.0
+    t_a: np.ndarray | None = None
     check_start: bool = False
     check_end: bool = False
 
@@ -218,8 +221,10 @@ def fly_chain(links: list[Link], y0: np.ndarray, t0: float, max_steps: int,
 def _acting(end: ChainEnd, link: Link, rows: np.ndarray, left: np.ndarray) -> tuple:
     """``rows`` (and their step budgets ``left``) but those whose thrust acting is negative
     where they are, which end as ``OTHER``."""
-    bad = np.array([t - thrust_loss(link.prm[i], float(end.y[i, 1])) < 0.0
-                    for i, t in zip(rows.tolist(), link.thrust[rows].tolist())], dtype=bool)
+    r = link.thrust_rate
+    bad = np.array([t + r * (end.t[i] - ta) - thrust_loss(link.prm[i], float(end.y[i, 1])) < 0.0
+                    for i, t, ta in zip(rows.tolist(), link.thrust[rows].tolist(),
+                                        link.t_a[rows].tolist())], dtype=bool)
     end.ending[rows[bad]] = OTHER
     return rows[~bad], left[~bad]
 

@@ -302,8 +302,9 @@ class _ChunkRun:
             case = case_from_dict(self.base)
         except InputError:
             return False  # (each point's own validation explains)
-        if not plan_family.chain_flies(case) or refused_keys(case, struct):
-            return False
+        if not plan_family.chain_flies(case) or refused_keys(case, struct) or (
+                self.method != "III" and any(st.varies for st in case.stages)):
+            return False  # (methods I and II refuse a varying schedule: simulate's words)
         from ..series import continuation as cont
         from ..series import warmup
         n = self.values.shape[0]

@@ -19,10 +19,12 @@ from ..model import Case
 from ..model.case import acting_thrust_negative
 from ..model.checks import FLOORS, MAX_BURN_TIME, MIN_BURN_TIME
 from ..model.environment import ENV_RANGES
-from ..model.stage import STAGE_RANGES
+from ..model import Stage
+from ..model.stage import SCHEDULE_QUANTITIES, STAGE_RANGES
 from ..model.vehicle import VEHICLE_RANGES
 from .family import in_range
 from .points import point_dict
+from .stage_intervals import intervals_at
 
 __all__ = ["PLAN_VEHICLE_KEYS", "PLAN_LAUNCH_KEYS", "LAUNCH_FIELDS", "is_plan_key",
            "plan_fields", "launches", "fields_at", "accepted"]
@@ -52,6 +54,9 @@ def is_plan_key(key: str, base: dict[str, Any]) -> bool:
     if section == "vehicle":
         return "stage" not in base and name in PLAN_VEHICLE_KEYS
     if section.startswith("stage.") and section.count(".") == 1:
+        table = base["stage"][int(section.split(".")[1]) - 1]
+        if name in SCHEDULE_QUANTITIES and (table.get("schedule") or table.get("pitch")):
+            return False  # (the first knot of a schedule or pitch program: each point's case)
         return name in PLAN_VEHICLE_KEYS or name in STAGE_RANGES
     return False
 
@@ -138,19 +143,19 @@ def _vehicle_ok(st: dict, n: int) -> np.ndarray:
     return ok
 
 
-def _stage_ok(st: dict, n: int) -> np.ndarray:
-    """:class:`gravturn.Stage`'s checks of every point (no schedule): its fields' ranges (a
-    coast's aerodynamics where given), the jettisoned mass below the burn-out mass, the
-    propellant exhausted within the burn-time limit (``Stage.intervals``' time)."""
+def _stage_ok(stage: Stage, st: dict, n: int) -> np.ndarray:
+    """:class:`gravturn.Stage`'s checks of every point: its fields' ranges (a coast's
+    aerodynamics where given), the jettisoned mass below the burn-out mass, the propellant
+    exhausted after the schedule's and the pitch program's last entries (in the case's last
+    interval, :func:`.stage_intervals.intervals_at`) and within the burn-time limit."""
     ok = np.ones(n, dtype=bool)
     for name, rule in STAGE_RANGES.items():
         if st[name] is not None:
             ok &= in_range(np.asarray(st[name], dtype=float), rule, None)
     with np.errstate(all="ignore"):
         ok &= np.asarray(st["jettison_mass"] < st["m0"] - st["propellant_mass"])
-        left, c = np.asarray(st["propellant_mass"]), np.asarray(st["mass_flow"])
-        ok &= 2.0 * left / (c + np.sqrt(np.maximum(c * c + 2.0 * 0.0 * left, 0.0))) \
-            <= MAX_BURN_TIME
+        iv = intervals_at(stage, st, n)
+        ok &= iv.same & (iv.ends[-1] <= MAX_BURN_TIME)
     return ok
 
 
@@ -167,7 +172,7 @@ def accepted(stages: list[dict], env: dict, n: int, case: Case) -> np.ndarray:
         p = case.environment.pressure(case.launch.z0, case.launch.z0)
         ok &= ~np.asarray(acting_thrust_negative(stages[0]["thrust"], p, ae))
     for j, st in enumerate(stages):
-        ok &= _vehicle_ok(st, n) & _stage_ok(st, n)
+        ok &= _vehicle_ok(st, n) & _stage_ok(case.stages[j], st, n)
         ok &= np.asarray(st["coast_time"] > 0.0) == (case.stages[j].coast_time > 0.0)
         if j > 0:  # (gravturn.Case: the mass at ignition follows from the previous stage)
             prev = stages[j - 1]

@@ -5,7 +5,8 @@ operations, element by element: each stage's packing, burn time and burn-out mas
 coasts after the jettisons, the direction gamma* from rest, the rail's parameters, the kick's
 turn, the arcs' ends in each method's variable).
 
-The family: one stage or several without schedules or pitch programs, each with its coast or
+The family: one stage or several, with step or linear schedules and pitch programs or
+without (an arc a schedule's interval, :mod:`.stage_intervals`), each with its coast or
 none, a regular start, a start from rest, a launch rail or a vertical rise and kick, either
 earth, either atmosphere, nozzle exit areas or none, no events of the case's own; methods
 III, I and II (the round earth's and the layered air's: III); sweeps over the numbers of the
@@ -34,25 +35,31 @@ from ..flight.launch import (GAMMA_STAR_TOL_DEG, NEAR_RESONANCE, Rail, Rise, lif
                              near_resonance)
 from ..layout import EV_RAIL_DISTANCE, EV_SPEED, METHOD_III, RAIL, REST
 from ..model import Case, cos_sin_deg
+from ..model.stage import SCHEDULE_QUANTITIES
 from ..series import continuation as cont
 from ..series.kernels import arc_code
 from ..series.liftoff import gamma_star
 from .chain import Link, arc_jobs, s_of
 from .family import pack_env
+from .stage_intervals import intervals_at
 
 __all__ = ["chain_flies", "PlanFlights", "plan_links"]
 
 
 def chain_flies(case: Case) -> bool:
-    """Whether the chain of this module flies ``case``'s points: stages without schedules or
-    pitch programs, either earth, either atmosphere, exit areas or none, no events of its
+    """Whether the chain of this module flies ``case``'s points: stages (schedules and pitch
+    programs but a lift-off on a varying first interval, which simulate refuses), either
+    earth, either atmosphere, exit areas or none, no events of its
     own; a start from rest, on a rail, in a vertical rise, or a regular one of several stages
     or coasts at 1 m/s or more (a slower one is warned about: simulate's; one stage without
     a coast from a regular start is :mod:`.family`'s, simulate's lean path)."""
     la = case.launch
     if la.mode == "regular" and (case.single_stage or la.speed < 1.0):
         return False  # (simulate's lean path, the family of .family; a warned start)
-    return all(not st.schedule and not st.pitch for st in case.stages) and not case.events
+    first = case.stages[0].intervals()[0][2]
+    if la.mode != "regular" and any(first[q + "_rate"] for q in SCHEDULE_QUANTITIES):
+        return False  # (a lift-off on a varying interval: simulate refuses it)
+    return not case.events
 
 
 class PlanFlights(NamedTuple):
@@ -84,20 +91,35 @@ def _cos_sin(alpha, eps, k: int) -> tuple[list, list]:
     return cs[:, 0].tolist(), cs[:, 1].tolist()
 
 
-def _stage_arcs(case: Case, st: dict, e: dict, t_ign: np.ndarray, k: int):
-    """One stage's burn: its packed parameters at ignition ``t_ign`` (one row a point), its
-    burn-out time and mass (:func:`gravturn.flight.plan.stage_arcs`, ``Stage.intervals`` and
-    ``Stage.mass_at`` of a constant engine: the same operations)."""
+class _Arc(NamedTuple):
+    """One arc of the flight plan at every point: a stage's interval or a coast."""
+
+    prm: np.ndarray       # (k, n_params)
+    t_a: np.ndarray       # its start, s
+    t_b: np.ndarray       # its end, s
+    m_end: np.ndarray | None  # a stage's burn-out mass at its last interval's end
+    stage: int | None     # the stage of a burn, None for a coast
+    thrust: object        # the engine's thrust and its rate at the start (an exit area's check)
+    thrust_rate: float
+
+
+def _stage_arcs(case: Case, j: int, st: dict, e: dict, t_ign: np.ndarray, k: int):
+    """Stage ``j``'s burn: its intervals' arcs ignited at ``t_ign`` (one a point), the end of
+    the burn and the points whose propellant runs out in the case's last interval
+    (:func:`gravturn.flight.plan.stage_arcs`, ``Stage.intervals`` and ``Stage.mass_at``: the
+    same operations)."""
     la = case.launch
-    prm = pack_arc(pack_env(case, e),
-                   ArcEngine(st["thrust"], st["mass_flow"], st["alpha_deg"], st["eps_deg"],
-                             exit_area=st["exit_area"]),
-                   Aerodynamics(st["area"], st["cd"], st["cl"]),
-                   m_start=st["m0"], t_start=t_ign + 0.0, x_ref=la.x0, z_ref=la.z0)
-    prm = np.broadcast_to(prm, (k, prm.shape[-1])).copy() if prm.ndim == 1 else prm
-    m0, left, c = _col(st["m0"], k), _col(st["propellant_mass"], k), _col(st["mass_flow"], k)
-    burn = 0.0 + 2.0 * left / (c + np.sqrt(np.maximum(c * c + 2.0 * 0.0 * left, 0.0)))
-    return prm, t_ign + burn, m0 - c * burn - 0.5 * 0.0 * burn * burn
+    iv = intervals_at(case.stages[j], st, k)
+    out = []
+    for i, (ta, tb, p, m) in enumerate(zip(iv.starts, iv.ends, iv.params, iv.masses)):
+        prm = pack_arc(pack_env(case, e), ArcEngine.of(p, st["exit_area"]),
+                       Aerodynamics(st["area"], st["cd"], st["cl"]),
+                       m_start=m, t_start=t_ign + ta, x_ref=la.x0, z_ref=la.z0)
+        prm = np.broadcast_to(prm, (k, prm.shape[-1])).copy() if prm.ndim == 1 else prm
+        last = i == len(iv.starts) - 1
+        out.append(_Arc(prm, t_ign + ta, t_ign + tb, iv.m_end if last else None, j,
+                        p["thrust"], p["thrust_rate"]))
+    return out, out[-1].t_b, iv.same
 
 
 def _coast_prm(case: Case, st: dict, e: dict, t: np.ndarray, k: int) -> np.ndarray:
@@ -255,9 +277,20 @@ def _link(code: int, prm: np.ndarray, s1: np.ndarray, t_stop: np.ndarray, first:
     lanes = code in (1, 2, 3) and not layered
     stop = how.pop("stop_event", None)
     return Link(code, cont.arc_kernel_address(code, order, prm[0]),
-                cont.lane_kernel_address(arc_code(code, prm[0], False), order) if lanes else 0,
+                cont.lane_kernel_address(arc_code(code, prm[0]), order) if lanes else 0,
                 prm, _table(code, prm, stop), arc_jobs(code, prm, s1, tol, order, first), t_stop,
                 layered=layered, **how)
+
+
+def _acting(stages: list[dict], arc: _Arc, rows: np.ndarray, k: int, start: bool,
+            end: bool) -> dict:
+    """The checks of the thrust acting on a burn arc of a stage with an exit area, at its
+    start and its end (:class:`~.chain.Link`'s ``thrust``...; none for a coast or without an
+    exit area: the thrust acting is then the thrust)."""
+    if arc.stage is None or not stages[arc.stage]["exit_area"]:
+        return {}
+    return {"thrust": _col(arc.thrust, k)[rows], "thrust_rate": arc.thrust_rate,
+            "t_a": arc.t_a[rows], "check_start": start, "check_end": end}
 
 
 def plan_links(case: Case, stages: list[dict], e: dict, launch: dict, k: int, code: int,
@@ -271,46 +304,45 @@ def plan_links(case: Case, stages: list[dict], e: dict, launch: dict, k: int, co
     if k == 0:
         return PlanFlights([], np.zeros(0, dtype=np.int64), np.zeros((0, 4)), {})
     t_ign = np.full(k, la.t0)
-    arcs = []  # (prm, t_b, m_end, is a burn) of every arc of the plan, for all points
+    arcs: list[_Arc] = []
+    same = np.ones(k, dtype=bool)
     for j, st in enumerate(stages):
-        prm, t_b, m_end = _stage_arcs(case, st, e, t_ign, k)
-        arcs.append((prm, t_b, m_end, j))
+        burns, t_b, same_j = _stage_arcs(case, j, st, e, t_ign, k)
+        arcs += burns
+        same &= same_j
+        t_ign = t_b
         if case.stages[j].coast_time > 0.0:
-            arcs.append((_coast_prm(case, st, e, t_b, k), t_b + st["coast_time"], None, None))
             t_ign = t_b + st["coast_time"]
-        else:
-            t_ign = t_b
-    lift = None if la.mode == "regular" else _liftoff(case, stages[0], e, arcs[0][0],
-                                                      arcs[0][1], launch)
-    ok = np.ones(k, dtype=bool) if lift is None else lift.ok
+            arcs.append(_Arc(_coast_prm(case, st, e, t_b, k), t_b, t_ign, None, None, 0.0, 0.0))
+    lift = None if la.mode == "regular" else _liftoff(case, stages[0], e, arcs[0].prm,
+                                                      arcs[0].t_b, launch)
+    ok = same if lift is None else same & lift.ok
     rows = np.flatnonzero(ok)
     if rows.size == 0:
         return PlanFlights([], rows, np.zeros((0, 4)), {})
     links = []
-    if lift is not None:  # (on the first stage's first arc: the stage's start checked there)
+    if lift is not None:  # (on the first stage's first arc: the arc's start checked there)
         lprm = lift.prm[rows]
-        acting = {"thrust": _col(stages[0]["thrust"], k)[rows], "check_start": True} \
-            if stages[0]["exit_area"] else {}
         links.append(_link(lift.code, lprm, s_of(lift.code, _col(lift.t_stop, k)[rows], lprm),
                            _col(lift.t_stop, k)[rows], True, tol, order,
                            stop=2 if lift.stop is not None else -1, stop_event=lift.stop,
                            done_goes_on=lift.goes_on, one_segment=lift.code == REST,
                            turn_deg=None if lift.turn is None else lift.turn[rows],
-                           ends_here=lift.code == REST, **acting))
+                           ends_here=lift.code == REST,
+                           **_acting(stages, arcs[0], rows, k, start=True, end=False)))
     first = lift is None or lift.code != REST  # (a new state after a release or a kick)
-    for j, (prm, t_b, m_end, stage) in enumerate(arcs):
-        prm, t_b = prm[rows], t_b[rows]
-        arc_code = code if stage is not None else METHOD_III  # (coasts fly method III)
+    for j, arc in enumerate(arcs):
+        prm, t_b = arc.prm[rows], arc.t_b[rows]
+        arc_code = code if arc.stage is not None else METHOD_III  # (coasts fly method III)
         # a stage's end in tau or mu exactly at its burn-out mass, in t at its time
         # (gravturn.flight.runner's end_at)
-        s1 = s_of(arc_code, t_b, prm) if arc_code == METHOD_III else \
-            (1.0 - m_end[rows] / prm[:, I_M0] if code == 1 else m_end[rows] / prm[:, I_M0])
-        # the thrust acting checked at a stage's start and its burn's end (an exit area)
-        acting = {} if stage is None or not stages[stage]["exit_area"] else \
-            {"thrust": _col(stages[stage]["thrust"], k)[rows], "check_end": True,
-             "check_start": not (stage == 0 and links)}
+        s1 = s_of(arc_code, t_b, prm) if arc_code == METHOD_III or arc.m_end is None else \
+            (1.0 - arc.m_end[rows] / prm[:, I_M0] if code == 1 else
+             arc.m_end[rows] / prm[:, I_M0])
         links.append(_link(arc_code, prm, s1, t_b, first, tol, order,
-                           done_goes_on=j < len(arcs) - 1, **acting))  # (the next arc)
+                           done_goes_on=j < len(arcs) - 1,  # (the next arc at its end)
+                           **_acting(stages, arc, rows, k, start=not (j == 0 and links),
+                                     end=True)))
         first = False
     position = np.cumsum(ok) - 1  # (a point's row among those flown)
     warnings = {} if lift is None else {int(position[i]): w for i, w in lift.warnings.items()
