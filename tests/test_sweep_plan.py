@@ -67,6 +67,17 @@ def _dispersed(case, n, seed):
             "environment.scale_height": rng.uniform(7e3, 9e3, n)}
 
 
+def _flies_the_chain(monkeypatch, case, values, method="III"):
+    """The sweep of ``values`` by ``method`` flies the chain (simulate only for the points it
+    refuses and at most two others) and equals simulate point by point."""
+    seen = spy_paths(monkeypatch)
+    res = gt.sweep(case, values, grid=False, tol=1e-10, method=method, workers=1,
+                   progress=False, invalid="mark")
+    statuses = [str(s) for s in res.status]
+    assert seen["chains"] >= 1 and seen["general"] <= statuses.count("invalid_input") + 2
+    equals_simulate(res, case, method, 1e-10)
+
+
 @pytest.mark.parametrize("method", ["III", "I", "II"])
 @pytest.mark.parametrize("name", list(CASES))
 def test_a_staged_sweep_is_simulate_point_by_point(monkeypatch, name, method):
@@ -74,14 +85,7 @@ def test_a_staged_sweep_is_simulate_point_by_point(monkeypatch, name, method):
     2's mass at ignition, the jettisoned mass, the coast, a drag coefficient, the scale
     height): burn-outs, ground impacts and points the case refuses, each its own simulate;
     the chain flew every point simulate accepts."""
-    case = CASES[name]
-    values = _dispersed(case, 30, 5)
-    seen = spy_paths(monkeypatch)
-    res = gt.sweep(case, values, grid=False, tol=1e-10, method=method, workers=1,
-                   progress=False, invalid="mark")
-    statuses = [str(s) for s in res.status]
-    assert seen["chains"] >= 1 and seen["general"] <= statuses.count("invalid_input") + 2
-    equals_simulate(res, case, method, 1e-10)
+    _flies_the_chain(monkeypatch, CASES[name], _dispersed(CASES[name], 30, 5), method)
 
 
 def test_a_coast_swept_to_or_from_zero_takes_simulate(monkeypatch):
@@ -121,17 +125,6 @@ def test_a_chain_monte_carlo_is_deterministic_over_workers_and_chunks(case, disp
     for other in runs[1:]:
         for k in ("t", "x", "z", "u", "w", "mass", "n_steps", "error_estimate"):
             np.testing.assert_array_equal(getattr(runs[0], k), getattr(other, k))
-
-
-def _flies_the_chain(monkeypatch, case, values):
-    """The sweep of ``values`` by method III flies the chain (simulate only for the points
-    it refuses and at most two others) and equals simulate point by point."""
-    seen = spy_paths(monkeypatch)
-    res = gt.sweep(case, values, grid=False, tol=1e-10, workers=1, progress=False,
-                   invalid="mark")
-    statuses = [str(s) for s in res.status]
-    assert seen["chains"] >= 1 and seen["general"] <= statuses.count("invalid_input") + 2
-    equals_simulate(res, case, "III", 1e-10)
 
 
 def _round(case, launch=None):
@@ -387,12 +380,7 @@ def test_a_sweep_of_scheduled_stages_is_simulate_point_by_point(monkeypatch, nam
     if case.launch.mode == "kick":
         values["launch.kick_deg"] = rng.uniform(1.0, 4.0, n)
     for method in methods:
-        seen = spy_paths(monkeypatch)
-        res = gt.sweep(case, values, grid=False, tol=1e-10, method=method, workers=1,
-                       progress=False, invalid="mark")
-        statuses = [str(s) for s in res.status]
-        assert seen["chains"] >= 1 and seen["general"] <= statuses.count("invalid_input") + 2
-        equals_simulate(res, case, method, 1e-10)
+        _flies_the_chain(monkeypatch, case, values, method)
 
 
 def test_a_scheduled_stages_engine_keys_take_simulate(monkeypatch):
