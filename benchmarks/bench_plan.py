@@ -11,7 +11,11 @@ rail 30 m long, and in a vertical rise kicked 3 deg at 40 m/s), with the thrust 
 sigma 1 %), the drag coefficient (normal, sigma 0.01) and the scale height (normal, sigma
 100 m) dispersed; the staged one ``examples/two_stage.toml`` (a rise and kick, stage 1's 5 s
 coast, stage 2), with both stages' thrusts (sigma 1 %), stage 1's drag coefficient and the
-scale height dispersed (seed 1), flown to the end at ``--tol`` by method III.
+scale height dispersed; ``examples/throttle_and_pitch.toml`` (a linear throttle bucket and
+pitch program) with stage 1's drag coefficient, lift-off mass (sigma 200 kg) and the scale
+height; ``examples/circular_orbit.toml`` (round rotating earth, the standard atmosphere,
+nozzle exit areas, two stages) with both thrusts and stage 1's drag coefficient (seed 1),
+flown to the end at ``--tol`` by method III.
 ``gt.monte_carlo`` with ``workers=k`` threads (the chain: ``gravturn.sweeps.plan_family``) is
 timed against a loop
 over the first 200 samples that builds each one's case (``gravturn.sweeps.point_case``) and
@@ -34,6 +38,7 @@ from _timing import compile_report, interleaved, load
 
 def _forms():
     from pathlib import Path
+    examples = Path(__file__).resolve().parents[1] / "examples"
     paper = gt.preset("paper")
 
     def launched(launch):
@@ -44,11 +49,21 @@ def _forms():
             "rail 30 m at 85 deg": launched({"gamma_deg": 85.0, "rail_length": 30.0}),
             "vertical rise, kick 3 deg at 40 m/s": launched({"kick_speed": 40.0,
                                                              "kick_deg": 3.0}),
-            "two stages, rise and kick, a coast": gt.load_case(
-                Path(__file__).resolve().parents[1] / "examples" / "two_stage.toml")}
+            "two stages, rise and kick, a coast": gt.load_case(examples / "two_stage.toml"),
+            "throttle bucket and pitch program": gt.load_case(
+                examples / "throttle_and_pitch.toml"),
+            "circular orbit (round, us76, nozzles)": gt.load_case(
+                examples / "circular_orbit.toml")}
 
 
 def _dispersions(case):
+    if case.stages[0].schedule:  # (its engine keys are its schedule's first knot)
+        return {"stage.1.cd": ("normal", 0.01), "stage.1.m0": ("normal", 200.0),
+                "environment.scale_height": ("normal", 100.0)}
+    if case.environment.us76:  # (the standard atmosphere has no scale height)
+        return {"stage.1.thrust": ("normal", 0.01 * case.stages[0].vehicle.thrust),
+                "stage.2.thrust": ("normal", 0.01 * case.stages[1].vehicle.thrust),
+                "stage.1.cd": ("normal", 0.01)}
     if len(case.stages) > 1:
         return {"stage.1.thrust": ("normal", 0.01 * case.stages[0].vehicle.thrust),
                 "stage.2.thrust": ("normal", 0.01 * case.stages[1].vehicle.thrust),
