@@ -392,3 +392,28 @@ def test_a_scheduled_stages_engine_keys_take_simulate(monkeypatch):
                    progress=False)
     assert seen["chains"] == 0 and seen["general"] == 2
     equals_simulate(res, case, "III", 1e-9)
+
+
+# --- the second review's cases ---------------------------------------------------------------
+
+def test_a_launch_sweep_with_a_point_that_cannot_climb_takes_simulate_for_it(monkeypatch):
+    """A launch key swept (the stop levels one a point) and a point whose vehicle cannot
+    leave the rise (g = 20: thrust below weight): that point is invalid with simulate's
+    words, the other flies the chain (this crashed the sweep)."""
+    res = gt.sweep(TWO, {"launch.kick_deg": [2.0, 2.0], "environment.g": [9.81, 20.0]},
+                   grid=False, tol=1e-9, workers=1, progress=False, invalid="mark")
+    assert [str(s) for s in res.status] == ["burnout", "invalid_input"]
+    equals_simulate(res, TWO, "III", 1e-9)
+
+
+def test_each_lane_keeps_its_own_step_budget():
+    """After the first arc the points have spent different step counts: each lane of the
+    batch loop stops at its own budget (it read lane 0's, so a point flew past its budget to
+    burn-out), whatever the chunks; each point its own simulate."""
+    disp = {"stage.1.cd": ("uniform", 0.0, 0.4), "stage.2.thrust": ("normal", 2.5e3)}
+    runs = [gt.monte_carlo(TWO, disp, samples=96, seed=4, tol=1e-9, max_steps=24, workers=1,
+                           chunk_size=c, progress=False) for c in (None, 1)]
+    statuses = {str(s) for s in runs[0].status}
+    assert statuses == {"burnout", "max_steps"} and runs[0].n_steps.max() <= 24
+    np.testing.assert_array_equal(runs[0].n_steps, runs[1].n_steps)
+    equals_simulate(runs[0], TWO, "III", 1e-9, max_steps=24)

@@ -17,8 +17,9 @@ import numpy as np
 from .._jit import counted_free_kernel, inline_kernel, kernel
 from .._jit import kmath as math
 from .event_location import E_A0, E_AW, E_C, E_DIR, E_POLY, START_ZERO_ULPS
-from ..layout import (COLLAPSE, DONE, FULL, K_KERNEL, K_LANE_KERNEL, K_METHOD, MAX_STEPS, NONFINITE,
-                      R_ERR, R_EVENT, R_Q0, R_S, R_STATUS, R_STEPS, REDO, RUNNING)
+from ..layout import (COLLAPSE, DONE, FULL, J_MAX_STEPS, K_KERNEL, K_LANE_KERNEL, K_METHOD,
+                      MAX_STEPS, NONFINITE, R_ERR, R_EVENT, R_Q0, R_S, R_STATUS, R_STEPS, REDO,
+                      RUNNING)
 from .job import job_settings
 from .kernels import LANES, NWORK, call_coefficients, call_lane_coefficients
 from .stepping import SCR_Y, StepAt, advance, log_step, scales, scratch
@@ -295,12 +296,13 @@ def lane_inputs(PL, EL, PT, EW):
 
 
 @inline_kernel
-def any_running(N, max_steps):
-    """True while a lane flies; a lane that has spent its step budget ends ``MAX_STEPS``."""
+def any_running(N, JL):
+    """True while a lane flies; a lane that has spent its own step budget (its job ``JL[l]``:
+    the lanes of a chain of arcs have each their own) ends ``MAX_STEPS``."""
     running = False
     for l in range(N.shape[1]):
         if N[N_ST, l] == RUNNING:
-            if N[N_K, l] >= max_steps:
+            if N[N_K, l] >= JL[l, J_MAX_STEPS]:
                 N[N_ST, l] = MAX_STEPS
             else:
                 running = True
@@ -336,9 +338,10 @@ def lane_copy(CT, WT, l, C, W):
 def propagate_lanes(spec, YS, m, PL, JL, EL, R):
     """:func:`~gravturn.series.stepping.propagate` for the first ``m`` of the ``LANES`` initial
     states ``YS[l]`` (the method's variables), lane ``l`` with its parameter vector ``PL[l]``,
-    job ``JL[l]`` and event table ``EL[l]`` (the same order, step budget and event types on
-    every lane), in lock step: each iteration computes the coefficients of all lanes at once
-    (the lane kernel, or lane by lane the scalar kernel if its address is 0), then the quiet
+    job ``JL[l]`` and event table ``EL[l]`` (the same order and event types on every lane;
+    each its own start, end and step budget), in lock step: each iteration computes the
+    coefficients of all lanes at once (the lane kernel, or lane by lane the scalar kernel if
+    its address is 0), then the quiet
     steps of all lanes side by side (:func:`quiet_steps`) and any other with
     :func:`~gravturn.series.stepping.advance`, the step of ``propagate``, so that every lane
     takes the very steps of a one-at-a-time run.  A lane that has ended is carried along (its
@@ -353,8 +356,7 @@ def propagate_lanes(spec, YS, m, PL, JL, EL, R):
     """
     kernel, lane_kernel, method = spec[K_KERNEL], spec[K_LANE_KERNEL], spec[K_METHOD]
     n_lanes = YS.shape[0]
-    settings = job_settings(JL[0])
-    order, max_steps = settings.order, settings.max_steps
+    order = job_settings(JL[0]).order
     F = np.empty((F_ROWS, n_lanes))
     N = np.empty((3, n_lanes), np.int64)
     start_lanes(m, JL, F, N)
@@ -371,7 +373,7 @@ def propagate_lanes(spec, YS, m, PL, JL, EL, R):
     SCR = scratch(order, 4)
     Y = YS.copy()
     EVL = np.empty((n_lanes, 8, 2))  # recorded events of each lane (see REDO)
-    while any_running(N, max_steps):
+    while any_running(N, JL):
         if lane_kernel != 0:
             call_lane_coefficients(lane_kernel, F[F_S], Y, order, PT, CT, WT)
         else:

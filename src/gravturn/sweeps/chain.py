@@ -85,9 +85,11 @@ class Link:
     thrust, thrust_rate, t_a : ndarray, float, ndarray
         The engine's thrust at the start ``t_a`` of the planned arc and its rate, where the
         stage has an exit area: a row whose thrust acting (``thrust + thrust_rate (t - t_a) -
-        exit_area p(z)``, :func:`gravturn.dynamics.thrust_loss`) is negative at the planned
-        arc's start (``check_start``) or at its end (``check_end``) has simulate's warning,
-        and ends as ``OTHER`` (the caller's, for its words).
+        exit_area p(z)``, :func:`gravturn.dynamics.thrust_loss`) is negative where it is
+        checked has simulate's warning, and ends as ``OTHER`` (the caller's, for its words).
+    check_start, check_end : bool
+        Whether the thrust acting is checked where the link starts (the planned arc's start:
+        a stage's ignition, a schedule interval's start) and where it ends.
     """
 
     code: int
@@ -148,7 +150,7 @@ def s_of(code: int, t: np.ndarray, prm: np.ndarray) -> np.ndarray:
 
 
 def arc_jobs(code: int, prm: np.ndarray, s1: np.ndarray, tol: float, order: int,
-         first: bool) -> np.ndarray:
+             first: bool) -> np.ndarray:
     """The job vectors of an arc of method ``code`` to ``s1`` (one per row of ``prm``), as
     :func:`gravturn.series.job.make_job` with :func:`gravturn.series.variables.floors` makes
     them (eight event samples a step); the start and the step budget are :func:`fly_chain`'s."""

@@ -29,8 +29,8 @@ from .stage_intervals import intervals_at
 __all__ = ["PLAN_VEHICLE_KEYS", "PLAN_LAUNCH_KEYS", "LAUNCH_FIELDS", "is_plan_key",
            "plan_fields", "launches", "fields_at", "accepted"]
 
-#: The vehicle fields of a stage the family sweeps (not the exit area: an engine with one
-#: flies the layered atmosphere's kernels, each point's case).
+#: The vehicle fields of a stage the family sweeps (not the exit area: whether it is zero
+#: decides the arc's formulation, one kernel a link).
 PLAN_VEHICLE_KEYS = tuple(k for k in VEHICLE_RANGES if k != "exit_area")
 #: The launch keys the family sweeps: a regular start's velocity and the lift-off's numbers
 #: (not the launch time and position).

@@ -325,7 +325,9 @@ def plan_links(case: Case, stages: list[dict], e: dict, launch: dict, k: int, co
         lprm = lift.prm[rows]
         links.append(_link(lift.code, lprm, s_of(lift.code, _col(lift.t_stop, k)[rows], lprm),
                            _col(lift.t_stop, k)[rows], True, tol, order,
-                           stop=2 if lift.stop is not None else -1, stop_event=lift.stop,
+                           stop=2 if lift.stop is not None else -1,
+                           stop_event=None if lift.stop is None else
+                           (lift.stop[0], _col(lift.stop[1], k)[rows], lift.stop[2]),
                            done_goes_on=lift.goes_on, one_segment=lift.code == REST,
                            turn_deg=None if lift.turn is None else lift.turn[rows],
                            ends_here=lift.code == REST,
