@@ -417,3 +417,30 @@ def test_each_lane_keeps_its_own_step_budget():
     assert statuses == {"burnout", "max_steps"} and runs[0].n_steps.max() <= 24
     np.testing.assert_array_equal(runs[0].n_steps, runs[1].n_steps)
     equals_simulate(runs[0], TWO, "III", 1e-9, max_steps=24)
+
+
+def _pitched(d):
+    d["stage"][0].update(pitch=[[20.0, 1.0], [60.0, 0.0]], pitch_angle="eps_deg")
+
+
+def _thrust_steps(d):
+    d["stage"][0]["schedule"] = [{"t": 50.0, "thrust": 1.6e6}]
+
+
+@pytest.mark.parametrize("method", ["III", "I"])
+@pytest.mark.parametrize("edit, keys", [
+    (_pitched, ("stage.1.thrust", "stage.1.mass_flow", "stage.1.alpha_deg")),
+    (_thrust_steps, ("stage.1.mass_flow", "stage.1.alpha_deg", "stage.1.eps_deg")),
+], ids=["pitch program", "thrust steps"])
+def test_engine_keys_no_knot_gives_fly_the_chain(monkeypatch, edit, keys, method):
+    """A scheduled stage's engine quantity that no entry or pitch row gives (the thrust of a
+    stage with a pitch program, the flow of one whose schedule steps the thrust) holds the
+    vehicle's value over every interval: swept, it flies the chain, each point its own
+    simulate (the knot-bearing ones take simulate: the test above)."""
+    case = _staged(edit=edit)
+    rng = np.random.default_rng(14)
+    n = 12
+    v = case.stages[0].vehicle
+    values = {k: getattr(v, k.split(".")[-1]) + rng.uniform(-1.0, 1.0, n) *
+              (0.05 * getattr(v, k.split(".")[-1]) if "deg" not in k else 1.0) for k in keys}
+    _flies_the_chain(monkeypatch, case, values, method)

@@ -29,10 +29,10 @@ none, that loop flies eight points side by side with the case's 8-lane kernel
 one at a time: :func:`gravturn.series.warmup.sweep_lanes`); in the standard atmosphere one
 at a time with the case's own kernel (:func:`gravturn.series.continuation.propagate_rows`,
 which switches each row's layers); an exit area's end warnings as simulate gives them.  The
-groups of each kernel fly a batch of their own.  A case of several stages (jettisons,
-coasts, step or linear schedules and pitch programs) or with a lift-off phase (a start from
-rest, a rail, a vertical rise and kick), on either earth and in either atmosphere, flies as
-one chain of arcs for all its points (:mod:`.plan_family`, :mod:`.chain`): the lift-off arc
+groups of each kernel fly a batch of their own.  A case of several stages (jettisons, coasts),
+of stages with step or linear schedules and pitch programs, or with a lift-off phase (a start
+from rest, a rail, a vertical rise and kick), on either earth and in either atmosphere, flies
+as one chain of arcs for all its points (:mod:`.plan_family`, :mod:`.chain`): the lift-off arc
 row by row, each stage's intervals and coast in the same loops, the state handed on as
 :func:`gravturn.flight.fly` hands it on -- again each point its own simulate to the bit.  Any
 other point (the ``numeric`` method, a case with events of its own, a flight that ends
@@ -45,9 +45,9 @@ Carlo over the numbers of ``[vehicle]`` and ``[environment]`` (:mod:`.family`: c
 packed on arrays), on either earth, in either atmosphere, with an exit area or none (8 us a
 point on a round earth, 35 in the standard atmosphere's rows, on this project's AMD
 machine); a chain over the vehicle, stage, environment and lift-off numbers (checked on
-arrays, :mod:`.plan_checks`) at 9-18 us a sample from rest, off a rail, after a kick or on
-two stages, about 75 us with a throttle bucket and pitch program, about 170 us on the round
-earth in the standard atmosphere.  Over the other keys (the round earth's numbers, an exit
+arrays, :mod:`.plan_checks`) at 8-16 us a sample from rest, off a rail, after a kick or on
+two stages, 18-33 us with a throttle bucket and pitch program, 70-90 us on the round earth
+in the standard atmosphere with nozzles.  Over the other keys (the round earth's numbers, an exit
 area, a schedule's entries, the launch time or position) each distinct value builds,
 validates and packs a case of its own (a group, about 250 us), whose points then fly the same
 loops, or every point is a case of its own, flown by simulate (several hundred us to a few
@@ -79,16 +79,16 @@ memory is refused before it runs, with the estimate in the message.
 
 The modules
 -----------
-``points`` (keys, values, the table of points, the case of a point, memory), ``settings``
-(the frozen :class:`~gravturn.sweeps.settings.RunSettings`, checked once), ``chunk`` (one
-chunk, and the one adapter to the one-trajectory run path), ``family`` (one stage's points
-checked and packed on arrays), ``chain``, ``plan_family``, ``plan_checks`` and
-``stage_intervals`` (the chain of arcs of stages and lift-off phases), ``executors``
-(serial, threads, Dask; progress), ``store`` (the resume directory), ``driver`` (chunks, resume, the first
-rejected point, the result), ``result`` and ``export`` (:class:`SweepResult` and its saved
-forms), ``montecarlo`` (dispersions and :func:`monte_carlo`), ``outputs`` (the columns and
-status codes they share).  The text forms of the command line (``LO:HI:N``,
-``normal:SIGMA``) are read by :mod:`gravturn.cli_values`.
+``points`` (keys, values, the table of points, the case of a point, memory), ``settings`` (the
+frozen :class:`~gravturn.sweeps.settings.RunSettings`, checked once), ``chunk`` (one chunk, and
+the one adapter to the one-trajectory run path), ``family`` (one stage's points checked and
+packed on arrays), ``chain``, ``plan_family``, ``plan_checks`` and ``stage_intervals`` (the
+chain of arcs of stages and lift-off phases), ``executors`` (serial, threads, Dask; progress),
+``store`` (the resume directory), ``driver`` (chunks, resume, the first rejected point, the
+result), ``result`` and ``export`` (:class:`SweepResult` and its saved forms), ``montecarlo``
+(dispersions and :func:`monte_carlo`), ``outputs`` (the columns and status codes they share).
+The text forms of the command line (``LO:HI:N``, ``normal:SIGMA``) are read by
+:mod:`gravturn.cli_values`.
 """
 
 from __future__ import annotations

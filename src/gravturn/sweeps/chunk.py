@@ -304,7 +304,8 @@ class _ChunkRun:
             return False  # (each point's own validation explains)
         if not plan_family.chain_flies(case) or refused_keys(case, struct) or (
                 self.method != "III" and any(st.varies for st in case.stages)):
-            return False  # (methods I and II refuse a varying schedule: simulate's words)
+            return False  # (methods I and II refuse a varying schedule: gt.sweep refuses the
+            # whole run first, RunSettings.checked; a guard for run_chunk called directly)
         from ..series import continuation as cont
         from ..series import warmup
         n = self.values.shape[0]

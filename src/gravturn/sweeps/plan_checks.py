@@ -44,8 +44,9 @@ LAUNCH_FIELDS = ("u0", "w0", "gamma_deg", "rail_length", "rail_release_speed", "
 def is_plan_key(key: str, base: dict[str, Any]) -> bool:
     """Whether ``key`` is one the family sweeps for the case dict ``base``: an environment
     number of the exponential atmosphere, a vehicle number of a ``[vehicle]`` case, a vehicle
-    or stage number (``jettison_mass``, ``coast_time``, ``coast_cd``, ...) of a stage, a
-    launch velocity or lift-off number (:data:`PLAN_LAUNCH_KEYS`)."""
+    or stage number (``jettison_mass``, ``coast_time``, ``coast_cd``, ...) of a stage but an
+    engine quantity its schedule or pitch program gives knots of (the vehicle's value is the
+    first knot), a launch velocity or lift-off number (:data:`PLAN_LAUNCH_KEYS`)."""
     section, _, name = key.rpartition(".")
     if section == "environment":
         return name in ENV_RANGES
@@ -55,7 +56,9 @@ def is_plan_key(key: str, base: dict[str, Any]) -> bool:
         return "stage" not in base and name in PLAN_VEHICLE_KEYS
     if section.startswith("stage.") and section.count(".") == 1:
         table = base["stage"][int(section.split(".")[1]) - 1]
-        if name in SCHEDULE_QUANTITIES and (table.get("schedule") or table.get("pitch")):
+        pitched = table.get("pitch") and table.get("pitch_angle", "alpha_deg") == name
+        if name in SCHEDULE_QUANTITIES and (pitched or any(
+                name in e for e in table.get("schedule") or ())):
             return False  # (the first knot of a schedule or pitch program: each point's case)
         return name in PLAN_VEHICLE_KEYS or name in STAGE_RANGES
     return False

@@ -99,7 +99,7 @@ class _Arc(NamedTuple):
     t_b: np.ndarray       # its end, s
     m_end: np.ndarray | None  # a stage's burn-out mass at its last interval's end
     stage: int | None     # the stage of a burn, None for a coast
-    thrust: object        # the engine's thrust and its rate at the start (an exit area's check)
+    thrust: float | np.ndarray  # the thrust and its rate at the start (an exit area's check)
     thrust_rate: float
 
 

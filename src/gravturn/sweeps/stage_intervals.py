@@ -15,7 +15,7 @@ import numpy as np
 from ..model import Stage
 from ..model.stage import SCHEDULE_QUANTITIES
 
-__all__ = ["StageIntervals", "intervals_at"]
+__all__ = ["StageIntervals", "knot_free", "intervals_at"]
 
 
 class StageIntervals(NamedTuple):
@@ -47,36 +47,42 @@ class StageIntervals(NamedTuple):
     same: np.ndarray
 
 
+def knot_free(stage: Stage) -> tuple[str, ...]:
+    """The engine and attitude quantities of ``stage`` that no schedule entry or pitch program
+    gives: the vehicle's value holds over every interval (a point's own, where swept)."""
+    return tuple(q for q in SCHEDULE_QUANTITIES
+                 if all(getattr(e, q) is None for e in stage.schedule)
+                 and not (stage.pitch and q == stage.pitch_angle))
+
+
 def intervals_at(stage: Stage, st: dict, k: int) -> StageIntervals:
     """The intervals of ``stage`` (the case's: its schedule and its intervals' engines) at
     ``k`` points whose fields ``st`` are given (one value or an array: the masses at ignition
-    ``m0`` and the propellants; a stage without schedule or pitch program, its one interval's
-    engine too), as ``Stage.intervals`` and ``Stage.mass_at`` compute them."""
-    base = stage.intervals()
-    if not stage.schedule and not stage.pitch:  # (the engine the point's own)
-        base = [(0.0, math.inf, {**base[0][2], **{q: st[q] for q in SCHEDULE_QUANTITIES}})]
-    m0, left = st["m0"], st["propellant_mass"]
-    edges = sorted({0.0, *(e.t for e in stage.schedule), *(t for t, _ in stage.pitch)})
-    m = np.broadcast_to(np.asarray(m0, dtype=float), (k,))
-    left = np.broadcast_to(np.asarray(left, dtype=float), (k,))
+    ``m0``, the propellants, and the engine quantities no knot gives, :func:`knot_free`), as
+    ``Stage.intervals`` and ``Stage.mass_at`` compute them.  The case is valid, so its last
+    interval runs until the propellant is exhausted."""
+    own = {q: st[q] for q in knot_free(stage)}
+    m = np.broadcast_to(np.asarray(st["m0"], dtype=float), (k,))
+    left = np.broadcast_to(np.asarray(st["propellant_mass"], dtype=float), (k,))
     same = np.ones(k, dtype=bool)
     starts, ends, params, masses = [], [], [], []
+    base = stage.intervals()
     last = len(base) - 1
     with np.errstate(all="ignore"):
-        for j, (ta, _, p) in enumerate(base):
+        for j, (ta, tb, p) in enumerate(base):
+            p = {**p, **own}
             c, r = p["mass_flow"], p["mass_flow_rate"]
-            tb = edges[j + 1] if j + 1 < len(edges) else math.inf
-            # (Python floats: the operations of Stage.intervals, a square by pow)
-            used = c * (tb - ta) + 0.5 * r * (tb - ta) ** 2 if tb < math.inf else math.inf
             starts.append(ta)
             params.append(p)
             masses.append(m)
             if j < last:
+                # (Python floats where the flow has a knot: Stage.intervals' operations, a
+                # square by pow)
+                used = c * (tb - ta) + 0.5 * r * (tb - ta) ** 2
                 same &= ~(used >= left)  # (not exhausted before the case's last interval)
                 ends.append(tb)
                 m, left = m - used, left - used
                 continue
-            same &= used >= left
             s = 2.0 * left / (c + np.sqrt(np.maximum(c * c + 2.0 * r * left, 0.0)))
             t_exh = ta + s
             same &= t_exh > ta
