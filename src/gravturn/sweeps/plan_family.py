@@ -214,8 +214,8 @@ def _climbs(case: Case, st: dict, e: dict, prm: np.ndarray, launch: dict,
     if st["exit_area"]:  # (the engine's thrust less exit_area p(z) at the launch point)
         thrust = thrust - st["exit_area"] * case.environment.pressure(la.z0, la.z0)
     along = thrust * np.array(_cos_sin(st["alpha_deg"], st["eps_deg"], k)[0])
-    moving = np.array([math.hypot(u, w) != 0.0 for u, w in
-                       zip(_col(launch["u0"], k).tolist(), _col(launch["w0"], k).tolist())])
+    u0, w0 = _col(launch["u0"], k), _col(launch["w0"], k)
+    moving = (u0 != 0.0) | (w0 != 0.0)  # (check_rail's hypot(u0, w0) != 0, exactly)
     return moving | (along > m * _weight(case, e, k) * sin_rail)
 
 
