@@ -444,3 +444,19 @@ def test_engine_keys_no_knot_gives_fly_the_chain(monkeypatch, edit, keys, method
     values = {k: getattr(v, k.split(".")[-1]) + rng.uniform(-1.0, 1.0, n) *
               (0.05 * getattr(v, k.split(".")[-1]) if "deg" not in k else 1.0) for k in keys}
     _flies_the_chain(monkeypatch, case, values, method)
+
+
+def test_a_staged_sweep_on_dask_equals_the_local_run():
+    """The chain inside Dask tasks: the same numbers and words as the local threads."""
+    distributed = pytest.importorskip("distributed")
+    values = {"stage.1.thrust": [1.75e6, 1.8e6, 1.85e6], "launch.kick_deg": [1.5, 2.0, 2.5],
+              "stage.2.cd": [0.2, 0.4]}
+    local = gt.sweep(TWO, values, tol=1e-9, chunk_size=5, progress=False)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster, \
+            distributed.Client(cluster) as client:
+        res = gt.sweep(TWO, values, tol=1e-9, chunk_size=5, progress=False, client=client)
+    assert res.timing["workers"] == "dask"
+    for k in ("x", "z", "u", "w", "t", "mass", "n_steps", "error_estimate"):
+        assert np.array_equal(getattr(res, k), getattr(local, k), equal_nan=True)
+    assert res.status.tolist() == local.status.tolist() and res.messages == local.messages
