@@ -124,6 +124,28 @@ def test_round_trip_components():
     assert gt.loads_case(gt.dumps_toml(c)) == c
 
 
+@pytest.mark.parametrize("speed, gamma", [(5.0, 80.0), (12.3, 33.3), (0.7, 89.0)])
+def test_a_rail_launch_with_a_start_speed_round_trips(speed, gamma):
+    """A rail start with a speed whose speed and angle do not give back its components is
+    written as u0, w0 and the rail's gamma_deg (it was written without the angle, so the file,
+    a sweep's points and a saved result's rerun were refused: a rail needs its angle), and
+    reads back to the same launch; the components with an angle stay refused without a
+    rail."""
+    base = gt.case_to_dict(gt.preset("paper"))
+    base["launch"] = {"speed": speed, "gamma_deg": gamma, "rail_release_speed": 40.0}
+    c = gt.case_from_dict(base)
+    d = gt.case_to_dict(c)
+    assert gt.case_from_dict(d) == c and gt.loads_case(gt.dumps_toml(c)) == c
+    if "u0" in d["launch"]:
+        assert d["launch"]["gamma_deg"] == gamma
+        no_rail = {k: v for k, v in d["launch"].items() if k != "rail_release_speed"}
+        with pytest.raises(InputError, match="not both"):
+            gt.case_from_dict({**d, "launch": no_rail})
+    res = gt.sweep(c, {"vehicle.cd": [0.1, 0.2]}, tol=1e-9, workers=1, progress=False,
+                   invalid="mark")
+    assert "invalid_input" not in {str(s) for s in res.status}
+
+
 def test_paper_preset_is_from_rest():
     c = gt.preset("paper")
     assert c.launch.speed == 0.0 and c.launch.gamma_deg is None

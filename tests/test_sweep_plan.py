@@ -460,3 +460,49 @@ def test_a_staged_sweep_on_dask_equals_the_local_run():
     for k in ("x", "z", "u", "w", "t", "mass", "n_steps", "error_estimate"):
         assert np.array_equal(getattr(res, k), getattr(local, k), equal_nan=True)
     assert res.status.tolist() == local.status.tolist() and res.messages == local.messages
+
+
+_LIFTOFF_CASES = [_launched(_PAPER, {"kick_speed": 40.0, "kick_deg": 3.0}),
+                  _launched(_PAPER, {"kick_time": 5.0, "kick_deg": -2.0}),
+                  _launched(_PAPER, {"gamma_deg": 85.0, "rail_length": 30.0}),
+                  _launched(_PAPER, {"speed": 5.0, "gamma_deg": 80.0,
+                                     "rail_release_speed": 30.0})]
+
+
+@st.composite
+def _liftoff_point(draw):
+    """A lift-off case and its launch numbers moved to edge values or ordinary ones."""
+    from gravturn.model.launch import LAUNCH_RANGES
+    case = draw(st.sampled_from(_LIFTOFF_CASES))
+    given = [k for k in ("rail_length", "rail_release_speed", "kick_time", "kick_speed",
+                         "kick_deg") if getattr(case.launch, k) is not None]
+    names, row = [], []
+    for name in draw(st.lists(st.sampled_from(given), min_size=1, unique=True)):
+        lo, hi = LAUNCH_RANGES[name][:2]
+        edges = [0.0, -0.0, -1.0, 5.0, 4.999999999, math.nan, math.inf, -math.inf, lo, hi,
+                 math.nextafter(lo, math.inf), math.nextafter(hi, -math.inf),
+                 math.nextafter(hi, math.inf)]
+        names.append(f"launch.{name}")
+        row.append(draw(st.one_of(st.sampled_from(edges), st.floats(-100.0, 1e3))))
+    return case, names, row
+
+
+@settings(max_examples=300, deadline=None)
+@given(_liftoff_point())
+def test_lift_off_numbers_on_arrays_are_checked_as_the_launch_checks_them(point):
+    """The lift-off numbers checked on arrays (their ranges, the release speed above the
+    start speed) accept a point if and only if its launch builds, and give its fields."""
+    from gravturn.caseio.build import launch_of
+    case, names, row = point
+    base = case_to_dict(case)
+    ok, fields = plan_checks.launches(case, base, names, np.array([row]))
+    try:
+        la = launch_of(point_dict({"launch": base["launch"]}, names, row))
+        valid = True
+    except InputError:
+        valid = False
+    assert bool(ok[0]) == valid, (names, row)
+    if valid:
+        for name in names:
+            f = name.split(".")[1]
+            assert np.asarray(fields[f]).ravel()[0] == getattr(la, f)

@@ -100,15 +100,21 @@ def launch_from_table(t: dict[str, Any], has_table: bool = True) -> Launch:
     if "kick_deg" in t and not has_polar and not has_comp:
         t = dict(t, speed=0.0)
         has_polar = True
-    if has_polar and has_comp:
+    # (a rail's angle with the components of a start speed along it: the form a rail launch
+    # with a speed is written in when speed and angle would not give back its components)
+    rail_angle = has_comp and "speed" not in t and "gamma_deg" in t and (
+        "rail_length" in t or "rail_release_speed" in t)
+    if has_polar and has_comp and not rail_angle:
         given = [k for k in ("speed", "gamma_deg", "u0", "w0") if k in t]
         raise InputError("launch." + "/".join(given), [t[k] for k in given],
-                         "either speed (and gamma_deg) or u0 and w0, not both")
+                         "either speed (and gamma_deg) or u0 and w0, not both (but a rail's "
+                         "gamma_deg with u0 and w0 along it)")
     if has_comp:
         for k in ("u0", "w0"):
             if k not in t:
                 raise InputError(f"launch.{k}", MISSING, "u0 and w0 given together (m/s)")
-        return Launch(u0=t["u0"], w0=t["w0"], gamma_deg=None, **common)
+        return Launch(u0=t["u0"], w0=t["w0"], gamma_deg=t["gamma_deg"] if rail_angle else None,
+                      **common)
     if "speed" not in t and ("rail_length" in t or "rail_release_speed" in t):
         t = dict(t, speed=0.0)
     if "speed" not in t:
@@ -133,6 +139,8 @@ def launch_to_table(l: Launch) -> dict[str, Any]:
             launch.update(speed=l.speed, gamma_deg=l.gamma_deg)
         else:
             launch.update(u0=l.u0, w0=l.w0)
+            if l.mode == "rail":  # (the rail's angle: a rail launch needs it)
+                launch["gamma_deg"] = l.gamma_deg
     else:
         launch["speed"] = 0.0
         if l.gamma_deg is not None and l.kick_deg is None:

@@ -19,6 +19,7 @@ from ..model import Case
 from ..model.case import acting_thrust_negative
 from ..model.checks import FLOORS, MAX_BURN_TIME, MIN_BURN_TIME
 from ..model.environment import ENV_RANGES
+from ..model.launch import LAUNCH_RANGES
 from ..model import Stage
 from ..model.stage import SCHEDULE_QUANTITIES, STAGE_RANGES
 from ..model.vehicle import VEHICLE_RANGES
@@ -108,6 +109,9 @@ def launches(case: Case, base: dict[str, Any], names: Sequence[str],
     if not keys:
         return np.ones(n, dtype=bool), {f: getattr(la, f) for f in LAUNCH_FIELDS}
     lnames = [names[j] for j in keys]
+    given = {k for k, v in base.get("launch", {}).items() if v is not None}
+    if all(k.split(".")[1] in _RANGE_ONLY and k.split(".")[1] in given for k in lnames):
+        return _liftoff_numbers(la, lnames, values[:, keys])
     bits = np.ascontiguousarray(values[:, keys]).view(np.int64)  # (-0.0 apart from 0.0)
     _, first, where = np.unique(bits, axis=0, return_index=True, return_inverse=True)
     table = {"launch": base.get("launch", {})}
@@ -121,6 +125,27 @@ def launches(case: Case, base: dict[str, Any], names: Sequence[str],
         got[u] = [np.nan if getattr(lu, f) is None else getattr(lu, f) for f in LAUNCH_FIELDS]
     where = where.ravel()
     return ok[where], {f: got[where, c] for c, f in enumerate(LAUNCH_FIELDS)}
+
+
+#: The lift-off numbers a launch checks by their ranges alone (the case's own form given: the
+#: kick's, the rail's), and the release speed against the start speed.
+_RANGE_ONLY = ("rail_length", "rail_release_speed", "kick_time", "kick_speed", "kick_deg")
+
+
+def _liftoff_numbers(la, lnames: list[str], cols: np.ndarray) -> tuple[np.ndarray, dict]:
+    """:func:`launches` where only lift-off numbers the case's launch gives are swept: their
+    ranges on arrays (``gravturn.Launch``'s checks of them, :func:`.family.in_range`), the
+    release speed above the start speed; every other field the case's."""
+    ok = np.ones(cols.shape[0], dtype=bool)
+    fields = {f: getattr(la, f) for f in LAUNCH_FIELDS}
+    for j, key in enumerate(lnames):
+        name = key.split(".")[1]
+        col = np.asarray(cols[:, j], dtype=float)
+        ok &= in_range(col, LAUNCH_RANGES[name], None)
+        if name == "rail_release_speed":
+            ok &= ~(col <= la.speed)
+        fields[name] = col
+    return ok, fields
 
 
 def fields_at(stages: list[dict], env: dict, rows: np.ndarray, launch: dict | None = None):
