@@ -476,12 +476,14 @@ def _liftoff_point(draw):
     case = draw(st.sampled_from(_LIFTOFF_CASES))
     given = [k for k in ("rail_length", "rail_release_speed", "kick_time", "kick_speed",
                          "kick_deg") if getattr(case.launch, k) is not None]
+    if case.launch.mode == "rail":
+        given.append("gamma_deg")  # (the rail's angle; with a start speed, the builder's)
     names, row = [], []
     for name in draw(st.lists(st.sampled_from(given), min_size=1, unique=True)):
         lo, hi = LAUNCH_RANGES[name][:2]
         edges = [0.0, -0.0, -1.0, 5.0, 4.999999999, math.nan, math.inf, -math.inf, lo, hi,
                  math.nextafter(lo, math.inf), math.nextafter(hi, -math.inf),
-                 math.nextafter(hi, math.inf)]
+                 math.nextafter(hi, math.inf), 180.0, math.nextafter(180.0, 0.0), 90.0]
         names.append(f"launch.{name}")
         row.append(draw(st.one_of(st.sampled_from(edges), st.floats(-100.0, 1e3))))
     return case, names, row

@@ -110,7 +110,8 @@ def launches(case: Case, base: dict[str, Any], names: Sequence[str],
         return np.ones(n, dtype=bool), {f: getattr(la, f) for f in LAUNCH_FIELDS}
     lnames = [names[j] for j in keys]
     given = {k for k, v in base.get("launch", {}).items() if v is not None}
-    if all(k.split(".")[1] in _RANGE_ONLY and k.split(".")[1] in given for k in lnames):
+    only = _RANGE_ONLY + (("gamma_deg",) if la.mode == "rail" and la.speed == 0.0 else ())
+    if all(k.split(".")[1] in only and k.split(".")[1] in given for k in lnames):
         return _liftoff_numbers(la, lnames, values[:, keys])
     bits = np.ascontiguousarray(values[:, keys]).view(np.int64)  # (-0.0 apart from 0.0)
     _, first, where = np.unique(bits, axis=0, return_index=True, return_inverse=True)
@@ -128,7 +129,8 @@ def launches(case: Case, base: dict[str, Any], names: Sequence[str],
 
 
 #: The lift-off numbers a launch checks by their ranges alone (the case's own form given: the
-#: kick's, the rail's), and the release speed against the start speed.
+#: kick's, the rail's), and the release speed against the start speed; so is the angle of a
+#: rail from rest, against the rail's bounds too.
 _RANGE_ONLY = ("rail_length", "rail_release_speed", "kick_time", "kick_speed", "kick_deg")
 
 
@@ -144,6 +146,8 @@ def _liftoff_numbers(la, lnames: list[str], cols: np.ndarray) -> tuple[np.ndarra
         ok &= in_range(col, LAUNCH_RANGES[name], None)
         if name == "rail_release_speed":
             ok &= ~(col <= la.speed)
+        if name == "gamma_deg":  # (a rail from rest: Launch's 0 < gamma_deg < 180)
+            ok &= (col > 0.0) & (col < 180.0)
         fields[name] = col
     return ok, fields
 
