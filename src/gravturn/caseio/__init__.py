@@ -34,8 +34,10 @@ The earth (``[environment]``): ``earth = "flat"`` (default, uniform ``g``) or ``
 ``rotation_rate`` (rad/s, round only; positive: the surface moves downrange, eastward).
 
 Lift-off (``[launch]``): ``rail_length`` or ``rail_release_speed`` with ``gamma_deg`` for a launch
-rail; ``kick_time`` or ``kick_speed`` with ``kick_deg`` for a vertical rise from rest and a
-pitch-over kick; ``speed = 0`` without ``gamma_deg`` for the analytic start from rest at gamma*.
+rail (a start speed along it as ``speed``, or as ``u0`` and ``w0`` with the rail's ``gamma_deg``:
+the form a written case takes where speed and angle would not give back its components);
+``kick_time`` or ``kick_speed`` with ``kick_deg`` for a vertical rise from rest and a pitch-over
+kick; ``speed = 0`` without ``gamma_deg`` for the analytic start from rest at gamma*.
 
 Several stages replace ``[vehicle]`` by ``[[stage]]`` tables (the vehicle keys, ``m0`` optional
 after the first, plus ``jettison_mass``, ``coast_time`` and ``[[stage.schedule]]`` entries with
