@@ -146,6 +146,34 @@ def test_a_rail_launch_with_a_start_speed_round_trips(speed, gamma):
     assert "invalid_input" not in {str(s) for s in res.status}
 
 
+def test_the_rail_form_with_components_keeps_them_and_its_angle():
+    """A rail launch written as u0, w0 and the rail's gamma_deg: a key of the components form
+    leaves its components and angle alone (a Monte Carlo's nominal of launch.w0 is the case's,
+    not 0), one of the speed form converts them but keeps the rail's own angle."""
+    from gravturn.caseio import apply_overrides
+    from gravturn.sweeps.montecarlo import nominal_value
+    base = gt.case_to_dict(gt.preset("paper"))
+    base["launch"] = {"speed": 5.0, "gamma_deg": 80.0, "rail_release_speed": 40.0}
+    c = gt.case_from_dict(base)
+    d = gt.case_to_dict(c)
+    assert "u0" in d["launch"] and nominal_value(d, "launch.w0") == c.launch.w0
+    base["launch"] = {"u0": 1.0, "w0": 10.0, "gamma_deg": 84.289406863, "rail_length": 30.0}
+    c = gt.case_from_dict(base)
+    p = gt.case_from_dict(apply_overrides(gt.case_to_dict(c),
+                                          [f"launch.speed={c.launch.speed!r}"]))
+    assert p.launch.gamma_deg == c.launch.gamma_deg
+
+
+def test_a_burn_time_past_the_limit_by_rounding_is_an_input_error():
+    """A stage whose schedule gives no flow and whose exhaustion, computed interval by
+    interval, lands an ulp past the burn-time limit: an InputError naming the flow (it was a
+    ValueError from max() of nothing)."""
+    c, prop, ta = 587.9930255374159, 5879930255.374159, 8824789.243360575
+    v = gt.Vehicle(m0=prop * 2, thrust=c * 3000, mass_flow=c, propellant_mass=prop, area=1.0)
+    with pytest.raises(InputError, match="mass_flow"):
+        gt.Stage(vehicle=v, schedule=[gt.ScheduleEntry(t=ta, thrust=c * 2900)])
+
+
 def test_paper_preset_is_from_rest():
     c = gt.preset("paper")
     assert c.launch.speed == 0.0 and c.launch.gamma_deg is None

@@ -504,7 +504,9 @@ def test_lift_off_numbers_on_arrays_are_checked_as_the_launch_checks_them(point)
     except InputError:
         valid = False
     assert bool(ok[0]) == valid, (names, row)
-    if valid:
-        for name in names:
-            f = name.split(".")[1]
-            assert np.asarray(fields[f]).ravel()[0] == getattr(la, f)
+    if valid:  # (every field to the bit, the sign of a zero component too)
+        for f in plan_checks.LAUNCH_FIELDS:
+            got = float(np.asarray(fields[f], dtype=float).ravel()[0])
+            want = math.nan if getattr(la, f) is None else float(getattr(la, f))
+            assert np.array([got]).view(np.int64)[0] == np.array([want]).view(np.int64)[0] \
+                or (math.isnan(got) and math.isnan(want)), (f, got, want)

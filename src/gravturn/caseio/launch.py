@@ -46,13 +46,16 @@ def launch_form(launch: dict[str, Any], name: str) -> None:
     """Put the launch table in the form of the key ``launch.name`` (in place): speed and
     gamma_deg for those keys, u0 and w0 for these, converting the velocity of the case
     (whatever form the file or :func:`~gravturn.caseio.case_to_dict` wrote it in), so that a
-    swept or ``--set`` key overrides the case's launch velocity instead of colliding with it."""
-    if name in ("speed", "gamma_deg") and ("u0" in launch or "w0" in launch):
+    swept or ``--set`` key overrides the case's launch velocity instead of colliding with it.
+    A rail's ``gamma_deg`` beside its components (:func:`launch_to_table`'s form) is its angle:
+    kept in either conversion."""
+    comp = "u0" in launch or "w0" in launch
+    if name in ("speed", "gamma_deg") and comp:
         s, g = _polar_of(float(launch.pop("u0", 0.0)), float(launch.pop("w0", 0.0)))
         launch["speed"] = s
-        if g is not None:
+        if g is not None and "gamma_deg" not in launch:  # (a rail keeps its own angle)
             launch["gamma_deg"] = g
-    elif name in ("u0", "w0") and ("speed" in launch or "gamma_deg" in launch):
+    elif name in ("u0", "w0") and not comp and ("speed" in launch or "gamma_deg" in launch):
         s, g = launch.pop("speed", 0.0), launch.pop("gamma_deg", None)
         u0 = w0 = 0.0
         if g is not None and s > 0.0:

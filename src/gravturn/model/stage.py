@@ -193,8 +193,13 @@ class Stage:
                              f"rows with 0 < t < {t_exh:.6g} (s), before the propellant is "
                              f"exhausted")
         if not t_exh <= MAX_BURN_TIME:
-            # only a schedule's smaller flow can lengthen the vehicle's (bounded) burn time
-            j = max(j for j, e in enumerate(self.schedule, 1) if e.mass_flow is not None)
+            flows = [j for j, e in enumerate(self.schedule, 1) if e.mass_flow is not None]
+            if not flows:  # (the vehicle's own flow, its burn time at the limit to rounding)
+                raise InputError("stage.mass_flow", self.vehicle.mass_flow,
+                                 f"a flow that burns the propellant within {MAX_BURN_TIME:g} s "
+                                 f"of ignition", f"the propellant would last {t_exh:.17g} s")
+            # (else a schedule's smaller flow lengthens the vehicle's bounded burn time)
+            j = max(flows)
             raise InputError(f"stage.schedule.{j}.mass_flow", self.schedule[j - 1].mass_flow,
                              f"a flow that burns the propellant within {MAX_BURN_TIME:g} s "
                              f"of ignition", f"the propellant would last {t_exh:.6g} s")

@@ -19,7 +19,7 @@ from ..model import Case
 from ..model.case import acting_thrust_negative
 from ..model.checks import FLOORS, MAX_BURN_TIME, MIN_BURN_TIME
 from ..model.environment import ENV_RANGES
-from ..model.launch import LAUNCH_RANGES
+from ..model.launch import LAUNCH_RANGES, velocity_components
 from ..model import Stage
 from ..model.stage import SCHEDULE_QUANTITIES, STAGE_RANGES
 from ..model.vehicle import VEHICLE_RANGES
@@ -148,8 +148,20 @@ def _liftoff_numbers(la, lnames: list[str], cols: np.ndarray) -> tuple[np.ndarra
             ok &= ~(col <= la.speed)
         if name == "gamma_deg":  # (a rail from rest: Launch's 0 < gamma_deg < 180)
             ok &= (col > 0.0) & (col < 180.0)
+            fields["u0"], fields["w0"] = _at_rest(col, ok)
         fields[name] = col
     return ok, fields
+
+
+def _at_rest(gamma_deg: np.ndarray, ok: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The velocity components of a start from rest along each angle ``gamma_deg`` (NaN where
+    not ``ok``): ``Launch.from_speed``'s zeros, their signs the direction's (once a distinct
+    angle)."""
+    u0, w0 = np.full(gamma_deg.shape, np.nan), np.full(gamma_deg.shape, np.nan)
+    angles, where = np.unique(gamma_deg[ok], return_inverse=True)
+    uw = np.array([velocity_components(0.0, a) for a in angles.tolist()]).reshape(-1, 2)
+    u0[ok], w0[ok] = uw[where.ravel(), 0], uw[where.ravel(), 1]
+    return u0, w0
 
 
 def fields_at(stages: list[dict], env: dict, rows: np.ndarray, launch: dict | None = None):
