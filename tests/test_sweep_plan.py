@@ -221,6 +221,11 @@ def test_a_negative_thrust_acting_takes_simulate_for_its_warning(monkeypatch):
     equals_simulate(res, case, "III", 1e-9)
 
 
+#: Two stages with nozzles whose first, near its launch limit (thrust / p0 = 17.8 m^2).
+_NOZZLES = _staged(edit=lambda d: (d["stage"][0].update(exit_area=17.0),
+                                   d["stage"][1].update(exit_area=0.3)))
+
+
 # --- the array checks against the case's -------------------------------------------------
 
 _FIELDS = [(name, VEHICLE_RANGES[name], FLOORS.get(("vehicle", name)))
@@ -240,6 +245,8 @@ def _limits(case, k, name):
                                v.mass_flow * MAX_BURN_TIME],
            "mass_flow": [v.propellant_mass / MAX_BURN_TIME, v.propellant_mass / MIN_BURN_TIME],
            "jettison_mass": [v.m1]}.get(name, [])
+    if name == "exit_area" and k == 0 and v.exit_area:  # (the thrust acting at launch)
+        out += [v.thrust / 101325.0]
     if name == "m0" and k > 0:
         prev = case.stages[k - 1]
         avail = prev.vehicle.m1 - prev.jettison_mass
@@ -259,7 +266,7 @@ def _edges(case, k, name, rule, floor):
 def _point(draw):
     """A staged case and up to four stage fields moved to edge values or ordinary ones."""
     case = draw(st.sampled_from([TWO, CASES["three stages"], CASES["regular"],
-                                 _staged(edit=_step_schedule)]))
+                                 _staged(edit=_step_schedule), _NOZZLES]))
     names, row = [], []
     for _ in range(draw(st.integers(1, 4))):
         k = draw(st.integers(0, len(case.stages) - 1))
@@ -510,3 +517,22 @@ def test_lift_off_numbers_on_arrays_are_checked_as_the_launch_checks_them(point)
             want = math.nan if getattr(la, f) is None else float(getattr(la, f))
             assert np.array([got]).view(np.int64)[0] == np.array([want]).view(np.int64)[0] \
                 or (math.isnan(got) and math.isnan(want)), (f, got, want)
+
+
+@pytest.mark.parametrize("name, values", [
+    ("circular orbit", {"stage.1.exit_area": [0.0, 2.0, 5.0, 11.0],
+                        "stage.2.exit_area": [0.5, 1.5, 2.5, 3.0]}),
+    ("paper, exit area, from rest", {"vehicle.exit_area": [0.0, 1.0, 2.0, 150.0]}),
+    ("two stages, exit areas", {"stage.2.exit_area": [0.0, 0.1, 0.3, 3.0]}),
+])
+def test_a_sweep_over_exit_areas_flies_the_chain(monkeypatch, name, values):
+    """The nozzles' exit areas of a case that has them: each point's own thrust loss and
+    checks (the thrust acting at launch, on the rail, at each stage's start and end) in the
+    chain; an area of zero (another formulation) takes simulate; each point its own
+    simulate."""
+    case = LAYERED[name]
+    seen = spy_paths(monkeypatch)
+    res = gt.sweep(case, values, grid=False, tol=1e-10, workers=1, progress=False,
+                   invalid="mark")
+    assert seen["chains"] >= 1 and seen["general"] >= 1  # (the zero area)
+    equals_simulate(res, case, "III", 1e-10)

@@ -130,10 +130,11 @@ def pack_arc(env, engine: ArcEngine, aero: Aerodynamics, *, m_start: float, t_st
     are formed with ``m_start`` in place of m0, so that ``tau = c (t - t_start)/m_start`` is the
     burned fraction of the arc.  ``z_ref`` is the altitude where the density is ``env.rho0``.
 
-    Any number of ``env``, ``engine`` (but its rates), ``aero``, ``m_start`` and ``t_start``
-    may be a numpy array (one value per point of a sweep): the result is then one row per point, each row the
-    very bits the scalar call gives (the same operations; trigonometry by
-    :func:`gravturn.model.cos_sin_deg` on each distinct angle).
+    Any number of ``env``, ``engine`` (but its rates; its exit area nonzero at every point or
+    at none), ``aero``, ``m_start`` and ``t_start`` may be a numpy array (one value per point
+    of a sweep): the result is then one row per point, each row the very bits the scalar call
+    gives (the same operations; trigonometry by :func:`gravturn.model.cos_sin_deg` on each
+    distinct angle).
     """
     thrust, mass_flow = engine.thrust, engine.mass_flow
     alpha_deg, eps_deg = engine.alpha_deg, engine.eps_deg
@@ -216,9 +217,11 @@ def needs_air(env, engine: ArcEngine) -> bool:
     """The arc needs the kernels of the layered atmosphere: the standard atmosphere, or thrust
     against ambient pressure (an exit area, while the engine burns)."""
     burning = np.asarray(engine.thrust) > 0.0
-    if engine.exit_area and burning.any() and not burning.all():  # (one kernel for all)
+    nozzle = np.asarray(engine.exit_area) != 0.0  # (one value, or one a point of a sweep)
+    if nozzle.any() and (not nozzle.all() or burning.any() and not burning.all()):
+        # (one kernel for all the points)
         raise ValueError("needs_air: points with and without thrust against an exit area")
-    return bool(getattr(env, "us76", False) or (engine.exit_area and burning.all()))
+    return bool(getattr(env, "us76", False) or (nozzle.all() and burning.all()))
 
 
 def _layer_table() -> np.ndarray:

@@ -47,11 +47,11 @@ point on a round earth, 35 in the standard atmosphere's rows, on this project's 
 machine); a chain over the vehicle, stage, environment and lift-off numbers (checked on
 arrays, :mod:`.plan_checks`) at 8-16 us a sample from rest, off a rail, after a kick or on
 two stages, 18-33 us with a throttle bucket and pitch program, 70-90 us on the round earth
-in the standard atmosphere with nozzles.  Over the other keys (the round earth's numbers, an exit
-area, a schedule's entries, the launch time or position) each distinct value builds,
-validates and packs a case of its own (a group, about 250 us), whose points then fly the same
-loops, or every point is a case of its own, flown by simulate (several hundred us to a few
-ms a point).
+in the standard atmosphere with nozzles.  Over the other keys (the round earth's numbers, an
+exit area where the case has none, a schedule's entries, the launch time or position) each
+distinct value builds, validates and packs a case of its own (a group, about 250 us), whose
+points then fly the same loops, or every point is a case of its own, flown by simulate
+(several hundred us to a few ms a point).
 
 With ``resume_dir`` every finished chunk is written to that directory with a manifest of the
 sweep; running the same sweep again loads the chunks already there and runs only the missing

@@ -30,9 +30,9 @@ from .stage_intervals import intervals_at
 __all__ = ["PLAN_VEHICLE_KEYS", "PLAN_LAUNCH_KEYS", "LAUNCH_FIELDS", "is_plan_key",
            "plan_fields", "launches", "fields_at", "accepted"]
 
-#: The vehicle fields of a stage the family sweeps (not the exit area: whether it is zero
-#: decides the arc's formulation, one kernel a link).
-PLAN_VEHICLE_KEYS = tuple(k for k in VEHICLE_RANGES if k != "exit_area")
+#: The vehicle fields of a stage the family sweeps (the exit area too where the case's is not
+#: zero: whether it is zero decides the arc's formulation, one kernel a link).
+PLAN_VEHICLE_KEYS = tuple(VEHICLE_RANGES)
 #: The launch keys the family sweeps: a regular start's velocity and the lift-off's numbers
 #: (not the launch time and position).
 PLAN_LAUNCH_KEYS = ("speed", "gamma_deg", "u0", "w0", "rail_length", "rail_release_speed",
@@ -54,9 +54,12 @@ def is_plan_key(key: str, base: dict[str, Any]) -> bool:
     if section == "launch":
         return name in PLAN_LAUNCH_KEYS
     if section == "vehicle":
-        return "stage" not in base and name in PLAN_VEHICLE_KEYS
+        return "stage" not in base and name in PLAN_VEHICLE_KEYS and (
+            name != "exit_area" or bool(base["vehicle"].get("exit_area")))
     if section.startswith("stage.") and section.count(".") == 1:
         table = base["stage"][int(section.split(".")[1]) - 1]
+        if name == "exit_area" and not table.get("exit_area"):
+            return False  # (a nozzle where the case has none: another formulation)
         pitched = table.get("pitch") and table.get("pitch_angle", "alpha_deg") == name
         if name in SCHEDULE_QUANTITIES and (pitched or any(
                 name in e for e in table.get("schedule") or ())):
@@ -74,7 +77,7 @@ def plan_fields(case: Case, base: dict[str, Any], names: Sequence[str],
     stages = []
     for st in case.stages:
         v = st.vehicle
-        d: dict[str, Any] = {k: float(getattr(v, k)) for k in VEHICLE_RANGES}
+        d: dict[str, Any] = {k: float(getattr(v, k)) for k in PLAN_VEHICLE_KEYS}
         d.update({k: getattr(st, k) for k in STAGE_RANGES})
         stages.append(d)
     env = {k: float(getattr(case.environment, k)) for k in ENV_RANGES}
@@ -211,12 +214,14 @@ def accepted(stages: list[dict], env: dict, n: int, case: Case) -> np.ndarray:
     for name, rule in ENV_RANGES.items():
         ok &= in_range(np.asarray(env[name], dtype=float), rule,
                        FLOORS.get(("environment", name)))
-    ae = case.stages[0].vehicle.exit_area
-    if ae:  # (gravturn.Case: the first stage's thrust acting at launch not negative)
-        p = case.environment.pressure(case.launch.z0, case.launch.z0)
-        ok &= ~np.asarray(acting_thrust_negative(stages[0]["thrust"], p, ae))
+    if case.stages[0].vehicle.exit_area:  # (gravturn.Case: the first stage's thrust acting
+        p = case.environment.pressure(case.launch.z0, case.launch.z0)  # at launch >= 0)
+        ok &= ~np.asarray(acting_thrust_negative(stages[0]["thrust"], p,
+                                                 stages[0]["exit_area"]))
     for j, st in enumerate(stages):
         ok &= _vehicle_ok(st, n) & _stage_ok(case.stages[j], st, n)
+        # (a nozzle at every point or at none, as the case's: one formulation)
+        ok &= np.asarray(st["exit_area"] != 0.0) == bool(case.stages[j].vehicle.exit_area)
         ok &= np.asarray(st["coast_time"] > 0.0) == (case.stages[j].coast_time > 0.0)
         if j > 0:  # (gravturn.Case: the mass at ignition follows from the previous stage)
             prev = stages[j - 1]

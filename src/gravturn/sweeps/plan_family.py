@@ -211,7 +211,7 @@ def _climbs(case: Case, st: dict, e: dict, prm: np.ndarray, launch: dict,
     s = la.t0 - prm[:, I_T0]
     m = prm[:, I_M0] - (prm[:, I_C] + 0.5 * prm[:, I_DC] * s) * s
     thrust = _col(st["thrust"], k)
-    if st["exit_area"]:  # (the engine's thrust less exit_area p(z) at the launch point)
+    if np.any(st["exit_area"]):  # (the engine's thrust less exit_area p(z) at launch)
         thrust = thrust - st["exit_area"] * case.environment.pressure(la.z0, la.z0)
     along = thrust * np.array(_cos_sin(st["alpha_deg"], st["eps_deg"], k)[0])
     u0, w0 = _col(launch["u0"], k), _col(launch["w0"], k)
@@ -287,7 +287,7 @@ def _acting(stages: list[dict], arc: _Arc, rows: np.ndarray, k: int, start: bool
     """The checks of the thrust acting on a burn arc of a stage with an exit area, at its
     start and its end (:class:`~.chain.Link`'s ``thrust``...; none for a coast or without an
     exit area: the thrust acting is then the thrust)."""
-    if arc.stage is None or not stages[arc.stage]["exit_area"]:
+    if arc.stage is None or not np.any(stages[arc.stage]["exit_area"]):
         return {}
     return {"thrust": _col(arc.thrust, k)[rows], "thrust_rate": arc.thrust_rate,
             "t_a": arc.t_a[rows], "check_start": start, "check_end": end}
