@@ -273,3 +273,20 @@ def test_pack_arc_on_arrays_is_each_scalar_packing_to_the_bit():
     P = packed()
     for i in range(n):
         np.testing.assert_array_equal(P[i], packed(i), err_msg=f"point {i}")
+
+
+def test_pack_arc_of_an_array_of_exit_areas_alone_is_each_scalar_packing():
+    """An array of nozzle areas as pack_arc's only array (the shape counts it): one row a
+    point, each the scalar packing's bits."""
+    from gravturn.dynamics import Aerodynamics, ArcEngine, pack_arc
+    env = PAPER.environment
+    areas = np.array([0.5, 1.0, 7.25])
+
+    def packed(ae):
+        return pack_arc(env, ArcEngine(1.555e7, 2029.0, 2.0, 0.0, exit_area=ae),
+                        Aerodynamics(37.6, 0.15, 0.1), m_start=7.77e5, t_start=0.0,
+                        x_ref=0.0, z_ref=0.0)
+    P = packed(areas)
+    assert P.shape[0] == 3
+    for i, ae in enumerate(areas):
+        np.testing.assert_array_equal(P[i], packed(float(ae)))

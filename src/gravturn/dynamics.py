@@ -144,7 +144,7 @@ def pack_arc(env, engine: ArcEngine, aero: Aerodynamics, *, m_start: float, t_st
     cae, sae = _cos_sin_deg(alpha_deg + eps_deg)
     ell, g, rho0 = env.scale_height, env.g, env.rho0
     shape = np.broadcast(thrust, mass_flow, m_start, A, B, cae, ell, g, rho0, area,
-                         t_start).shape
+                         t_start, engine.exit_area).shape
     p = np.zeros(shape + (N_PARAMS,))
     p[..., I_T] = thrust
     p[..., I_C] = mass_flow
