@@ -209,6 +209,28 @@ def test_a_stored_kernel_loads_without_emitting_its_ir(tmp_path, monkeypatch):
     assert len(list(tmp_path.iterdir())) == 4
 
 
+def test_another_emitters_stored_kernel_loads_without_emitting(tmp_path):
+    """IR of another emitter given as a callable (the column kernel's, the compact form's) is
+    emitted only when its machine code is not stored: a second compilation loads it without
+    calling the emitter (the column kernel's IR took 0.45 s to emit in every process)."""
+    from gravturn.engine import llvm
+    from gravturn.engine.taylor import decompose
+    from gravturn.series.formulations import method_iii
+    prm = __import__("gravturn.dynamics", fromlist=["pack"]).pack(gt.preset("paper-regular"))
+    y = [10.0, 20.0, 50.0, 60.0]
+    prog = decompose(method_iii())
+    calls = []
+
+    def emitter():
+        calls.append(1)
+        return llvm.emit(prog, 9, "other")
+    first = llvm.compile_program(prog, 9, "other", cache_dir=str(tmp_path), text=emitter)
+    want = first.coefficients(1.0, y, prm)
+    again = llvm.compile_program(prog, 9, "other", cache_dir=str(tmp_path), text=emitter)
+    assert not first.cached and again.cached and calls == [1]
+    assert np.array_equal(again.coefficients(1.0, y, prm), want)
+
+
 def test_machine_code_cache_is_verified(tmp_path):
     """The kernel's machine code is kept on disk behind its sha256: a second compilation loads
     it (same numbers); a damaged or truncated file is not loaded but compiled again and

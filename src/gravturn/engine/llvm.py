@@ -44,6 +44,7 @@ import os
 import threading
 import time as _time
 from dataclasses import dataclass
+from typing import Callable
 
 from llvmlite import binding as llb
 
@@ -203,7 +204,7 @@ def cached_object(path: str) -> bytes | None:
 
 def compile_program(prog: Program, order: int | None, name: str = "taylor", *, lanes: int = 1,
                     cache_dir: str | None = None, optimise: bool = True,
-                    text: str | None = None) -> Compiled:
+                    text: str | Callable[[], str] | None = None) -> Compiled:
     """Generate, optimise and JIT-compile the coefficient function of ``prog`` (module
     docstring), or load its machine code from the cache.
 
@@ -226,9 +227,11 @@ def compile_program(prog: Program, order: int | None, name: str = "taylor", *, l
         LLVM -O3; False: -O0 (no pass pipeline, the fast register allocator; code that runs
         several times slower, for IR too large to optimise: the huge systems go to the
         compact form instead, :mod:`.compact`).
-    text : str, optional
+    text : str or callable, optional
         IR of the same ABI made by another emitter (e.g. :func:`.columns.emit_columns`)
-        instead of :func:`emit`.
+        instead of :func:`emit`; a callable returning it is called only when the machine code
+        is not in the cache (keyed, like :func:`emit`'s, by the program and the form: the
+        emitters' sources are in the key).
 
     Returns
     -------
@@ -245,7 +248,7 @@ def compile_program(prog: Program, order: int | None, name: str = "taylor", *, l
         raise ValueError("the loop form has no lanes")
     tm = _target_machine(3 if optimise else 0)
     path = None
-    if cache_dir is not None and text is None:
+    if cache_dir is not None and (text is None or callable(text)):
         # (keyed by the IR's sources, not its text: emitting the IR of a second-order
         # system takes seconds, 5 s and 25 MB of text for 9 quantities at order 15)
         path = os.path.join(cache_dir, _program_key(prog, (order, name, lanes, optimise))
@@ -257,7 +260,9 @@ def compile_program(prog: Program, order: int | None, name: str = "taylor", *, l
             if address:
                 return Compiled(prog, order, lanes, address, SIGNATURE(address),
                                 _time.perf_counter() - t0, True, engine)
-    if text is None:
+    if callable(text):
+        text = text()
+    elif text is None:
         text = emit_loop(prog, name) if order is None else emit(prog, order, name, lanes)
     if cache_dir is not None and path is None:
         key = hashlib.sha256("\n".join([text] + ([] if optimise else ["-O0"]) + [

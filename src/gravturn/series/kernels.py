@@ -171,8 +171,8 @@ def _columns(code: int, order: int, cache: str | None):
     base = FORMULATIONS[code]()
     prog = decompose(tangent_system(base))
     name = f"m{code}_o{order}_columns"
-    return compile_program(prog, order, name, cache_dir=cache,
-                           text=emit_columns(prog, Columns(base), order, name))
+    return compile_program(prog, order, name, cache_dir=cache,  # (emitted on a cache miss)
+                           text=lambda: emit_columns(prog, Columns(base), order, name))
 
 
 def _engine(code: int, order: int, lanes: int, wrt: tuple[str, ...] = (),
@@ -203,7 +203,8 @@ def _engine(code: int, order: int, lanes: int, wrt: tuple[str, ...] = (),
         # 0.3 s compact at -O3, whose calls are 7 times faster; the same coefficients)
         from ..engine.compact import emit_compact
         prog = decompose(system)
-        k = compile_program(prog, None, name, cache_dir=cache, text=emit_compact(prog, name))
+        k = compile_program(prog, None, name, cache_dir=cache,
+                            text=lambda: emit_compact(prog, name))  # (on a cache miss)
     else:
         looped = order > MAX_UNROLLED and lanes == 1
         k = compile_program(decompose(system), None if looped else order, name, lanes=lanes,
