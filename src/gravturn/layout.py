@@ -62,6 +62,8 @@ DONE, EVENT, NONFINITE, COLLAPSE, MAX_STEPS = 0, 1, 2, 3, 4
 # Method codes: the series methods I, II, III, the rail and the start from rest (codes 4 and 5
 # use the physical variables of method III).
 METHOD_I, METHOD_II, METHOD_III, RAIL, REST = 1, 2, 3, 4, 5
+#: The kernel code of each series method's name.
+SERIES_CODES = {"III": METHOD_III, "I": METHOD_I, "II": METHOD_II}
 
 # The job vector of the step loops (gravturn.series.job.make_job): start and end of the
 # independent variable, tolerance, order, step budget, event samples per step, first-arc flag,

@@ -21,6 +21,7 @@ from .dynamics import I_ATM, I_T, I_XA, mass_of, pack, thrust_loss
 from .flight import SeriesPiece, launch_warnings
 from .flight.launch import thrust_warning
 from .flight.layers import arc_event_table
+from .layout import SERIES_CODES
 from .memo import memo_of
 from .model import Case
 from .series import continuation as cont
@@ -30,7 +31,7 @@ __all__ = ["PreparedRun", "prepare", "lean_hit", "lean_run", "run_prepared", "fl
            "trajectory_of", "simulate_recipe", "CODE"]
 
 #: The kernel code of each series method.
-CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
+CODE = SERIES_CODES
 
 
 @dataclass(frozen=True, eq=False)

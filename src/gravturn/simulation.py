@@ -20,6 +20,7 @@ from . import events as ev
 from .dynamics import I_M0, mass_of, pack
 from .errors import InputError, IntegrationError
 from .flight import Arc, Integration, Piece, fly, plan, run_arc, run_layers
+from .layout import SERIES_CODES
 from .methods import METHODS as REGISTRY
 from .prepared import lean_hit, lean_run, run_prepared, simulate_recipe
 from .model import MAX_SPEED, MAX_STEPS, METHOD_NAMES, MIN_NORMAL, Case
@@ -34,7 +35,7 @@ METHODS = METHOD_NAMES
 
 #: Accepted tolerances.
 TOL_RANGE = (1e-15, 1e-3)
-_CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
+_CODE = SERIES_CODES
 
 
 def check_tol(tol: Any) -> float:

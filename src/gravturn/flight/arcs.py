@@ -13,6 +13,7 @@ from .. import events as ev
 from .._reference import MIN_RTOL
 from ..dynamics import I_ATM, I_C
 from .layers import LAYER_EVENTS, arc_event_table, layer_stops, start_layer
+from ..layout import SERIES_CODES
 from ..series import continuation as cont
 from ..series.event_functions import on_branch
 from ..series import variables as var
@@ -24,7 +25,7 @@ __all__ = ["Integration", "Arc", "ArcResult", "run_arc", "run_layers"]
 
 _KERNEL_STATUS = {cont.NONFINITE: Status.NONFINITE, cont.COLLAPSE: Status.STEP_COLLAPSE,
                   cont.MAX_STEPS: Status.MAX_STEPS}
-_CODE = {"III": cont.METHOD_III, "I": cont.METHOD_I, "II": cont.METHOD_II}
+_CODE = SERIES_CODES
 
 
 @dataclass(frozen=True)

@@ -22,7 +22,7 @@ import numpy as np
 from ..caseio import case_from_dict
 from ..dynamics import I_ATM, I_XA, mass_of
 from ..errors import InputError
-from ..layout import METHOD_I, METHOD_II, METHOD_III
+from ..layout import SERIES_CODES
 from ..model import Case
 from ..model.launch import direction_lost, velocity_components
 from ..trajectory import State, Status
@@ -35,7 +35,6 @@ from .points import VELOCITY_KEYS, base_dict, describe, point_dict
 
 __all__ = ["run_chunk", "run_job", "ChunkJob", "RunPath", "simulate_run_path"]
 
-_CODE = {"III": METHOD_III, "I": METHOD_I, "II": METHOD_II}
 _LIFTOFF_KEYS = ("rail_length", "rail_release_speed", "kick_time", "kick_speed", "kick_deg")
 _FAST_METHODS = ("III", "I", "II")
 
@@ -315,7 +314,7 @@ class _ChunkRun:
         order = cont.order_for_tol(self.tol)
         flights = plan_family.plan_links(
             case, *plan_checks.fields_at(stages, env, take, launch), take.size,
-            _CODE[self.method], self.tol, order)
+            SERIES_CODES[self.method], self.tol, order)
         flown = take[flights.rows]
         for i in np.setdiff1d(np.arange(n), flown):
             self.general(int(i))
