@@ -28,8 +28,8 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import events as ev
-from ..dynamics import (I_ATM, I_C, I_DC, I_GCOS, I_GSIN, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX,
-                        I_RZ, I_T0, Aerodynamics, ArcEngine, pack_arc, thrust_loss)
+from ..dynamics import (I_ATM, I_CAE, I_GCOS, I_GSIN, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ,
+                        I_SAE, Aerodynamics, ArcEngine, mass_of, pack_arc, thrust_loss)
 from ..flight.layers import switching_rows
 from ..flight.launch import (GAMMA_STAR_TOL_DEG, NEAR_RESONANCE, Rail, Rise, liftoff_of,
                              near_resonance)
@@ -83,10 +83,10 @@ def _col(x, k: int) -> np.ndarray:
     return np.broadcast_to(np.asarray(x, dtype=float), (k,))
 
 
-def _cos_sin(alpha, eps, k: int) -> tuple[list, list]:
-    """``cos_sin_deg(alpha + eps)`` of every point, as Python floats (the trigonometry once a
+def _cos_sin(angles, k: int) -> tuple[list, list]:
+    """``cos_sin_deg`` of every point's angle, as Python floats (the trigonometry once a
     distinct angle)."""
-    angles, where = np.unique(_col(alpha, k) + _col(eps, k), return_inverse=True)
+    angles, where = np.unique(_col(angles, k), return_inverse=True)
     cs = np.array([cos_sin_deg(a) for a in angles.tolist()]).reshape(-1, 2)[where.ravel()]
     return cs[:, 0].tolist(), cs[:, 1].tolist()
 
@@ -180,7 +180,7 @@ def _rest(case: Case, st: dict, e: dict, prm: np.ndarray, gamma_deg) -> tuple:
         thrust = [t - thrust_loss(p, la.z0) for t, p in zip(thrust, prm)]
     for i, (t, m0, g, cae, sae, given) in enumerate(zip(
             thrust, _col(st["m0"], k).tolist(), _weight(case, e, k).tolist(),
-            *_cos_sin(st["alpha_deg"], st["eps_deg"], k), _col(gamma_deg, k).tolist())):
+            prm[:, I_CAE].tolist(), prm[:, I_SAE].tolist(), _col(gamma_deg, k).tolist())):
         gs = None if g == 0.0 else gamma_star(t, m0, g, cae, sae)
         if gs is None:
             ok[i] = False
@@ -208,12 +208,11 @@ def _climbs(case: Case, st: dict, e: dict, prm: np.ndarray, launch: dict,
     :func:`gravturn.flight.launch.check_rail`'s test, the same operations."""
     la = case.launch
     k = prm.shape[0]
-    s = la.t0 - prm[:, I_T0]
-    m = prm[:, I_M0] - (prm[:, I_C] + 0.5 * prm[:, I_DC] * s) * s
+    m = mass_of(prm, la.t0)
     thrust = _col(st["thrust"], k)
     if np.any(st["exit_area"]):  # (the engine's thrust less exit_area p(z) at launch)
         thrust = thrust - st["exit_area"] * case.environment.pressure(la.z0, la.z0)
-    along = thrust * np.array(_cos_sin(st["alpha_deg"], st["eps_deg"], k)[0])
+    along = thrust * prm[:, I_CAE]  # (cos(alpha + eps), packed)
     u0, w0 = _col(launch["u0"], k), _col(launch["w0"], k)
     moving = (u0 != 0.0) | (w0 != 0.0)  # (check_rail's hypot(u0, w0) != 0, exactly)
     return moving | (along > m * _weight(case, e, k) * sin_rail)
@@ -255,7 +254,7 @@ def _liftoff(case: Case, st: dict, e: dict, prm: np.ndarray, t1: np.ndarray,
         lprm, ok, warned = _rest(case, st, e, prm, launch["gamma_deg"])
         return _Liftoff(REST, lprm, ok, None, t1, False, None, warned)
     lprm = prm.copy()
-    cr, sr = (np.array(c) for c in _cos_sin(launch["gamma_deg"], 0.0, k))
+    cr, sr = (np.array(c) for c in _cos_sin(launch["gamma_deg"], k))
     lprm[:, I_RCOS], lprm[:, I_RSIN], lprm[:, I_RX], lprm[:, I_RZ] = cr, sr, la.x0, la.z0
     ok = _climbs(case, st, e, prm, launch, sr)
     t_stop, goes_on = t1, False
