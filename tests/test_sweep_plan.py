@@ -287,14 +287,16 @@ def _point(draw):
 @given(_point())
 def test_array_checks_accept_exactly_what_the_case_accepts(point):
     """The array checks accept a point if and only if the case built from it validates
-    (coasts moved to or from zero aside: those points fly another plan, simulate's)."""
+    (coasts and nozzles moved to or from zero aside: those points fly another plan or
+    formulation, simulate's)."""
     case, names, row = point
     base = case_to_dict(case)
     stages, env = plan_checks.plan_fields(case, base, names, np.array([row]))
     ok = bool(plan_checks.accepted(stages, env, 1, case)[0])
     try:
         built = case_from_dict(point_dict(base, names, row))
-        valid = all((a.coast_time > 0.0) == (b.coast_time > 0.0)
+        valid = all((a.coast_time > 0.0) == (b.coast_time > 0.0) and
+                    bool(a.vehicle.exit_area) == bool(b.vehicle.exit_area)
                     for a, b in zip(built.stages, case.stages))
     except InputError:
         valid = False

@@ -229,9 +229,8 @@ def compile_program(prog: Program, order: int | None, name: str = "taylor", *, l
         compact form instead, :mod:`.compact`).
     text : str or callable, optional
         IR of the same ABI made by another emitter (e.g. :func:`.columns.emit_columns`)
-        instead of :func:`emit`; a callable returning it is called only when the machine code
-        is not in the cache (keyed, like :func:`emit`'s, by the program and the form: the
-        emitters' sources are in the key).
+        instead of :func:`emit`; a callable giving it is called only on a cache miss (keyed,
+        as :func:`emit`'s, by the program and the form).
 
     Returns
     -------
@@ -260,10 +259,9 @@ def compile_program(prog: Program, order: int | None, name: str = "taylor", *, l
             if address:
                 return Compiled(prog, order, lanes, address, SIGNATURE(address),
                                 _time.perf_counter() - t0, True, engine)
-    if callable(text):
-        text = text()
-    elif text is None:
+    if text is None:
         text = emit_loop(prog, name) if order is None else emit(prog, order, name, lanes)
+    text = text() if callable(text) else text
     if cache_dir is not None and path is None:
         key = hashlib.sha256("\n".join([text] + ([] if optimise else ["-O0"]) + [
                                         _machine()]).encode()).hexdigest()[:32]

@@ -208,8 +208,8 @@ def _stage_ok(stage: Stage, st: dict, n: int) -> np.ndarray:
 
 def accepted(stages: list[dict], env: dict, n: int, case: Case) -> np.ndarray:
     """The points (of ``n``) whose stages and environment the case accepts, and whose coasts
-    are the case's (a coast time swept to or from zero changes the flight plan: not flown
-    here).  ``case`` is the family's."""
+    and nozzles are the case's (a coast time or an exit area swept to or from zero changes the
+    flight plan or the formulation: not flown here).  ``case`` is the family's."""
     ok = np.ones(n, dtype=bool)
     for name, rule in ENV_RANGES.items():
         ok &= in_range(np.asarray(env[name], dtype=float), rule,
