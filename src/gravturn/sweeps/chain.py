@@ -23,8 +23,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..layout import (B_COLUMNS, B_ERR, B_EVENT, B_STATUS, B_STEPS, B_T, B_U, B_W, B_X, B_Z, DONE,
-                      EVENT, I_C, I_ELL, I_M0, I_T0, I_VSTAR, J_FIRST, J_FLOOR, J_MAX_STEPS,
-                      J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL, JOB_SIZE, MAX_STEPS)
+                      EVENT, I_ATM, I_C, I_ELL, I_M0, I_T0, I_VSTAR, J_FIRST, J_FLOOR,
+                      J_MAX_STEPS, J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL, JOB_SIZE, MAX_STEPS,
+                      RAIL, REST)
 from ..dynamics import thrust_loss
 from ..flight.layers import start_layer
 from ..model import cos_sin_deg
@@ -68,20 +69,9 @@ class Link:
         coast with an arc after it, a vertical rise ended by a kick time); else being done
         ends the chain there (burn-out) if this is the last link, and is any other end (the
         caller's) before it.
-    one_segment : bool
-        The start from rest: one series segment, whose end (the step budget of one) lets the
-        flight go on.
     turn_deg : ndarray or None
         After the arc's own stop: each row's velocity turned to this flight path angle (deg),
         its speed kept (:func:`gravturn.flight.launch.turned`: the pitch-over kick).
-    ends_here : bool
-        Whether the flight may end in this arc, on the ground or at zero speed, with no word of
-        the caller's; not on a rail or in a vertical rise (simulate then warns that it was
-        never left: such a row ends as ``OTHER``).
-    layered : bool
-        The arc flies the standard atmosphere: each row starts in the layer its state moves
-        into (:func:`gravturn.flight.layers.start_layer`, set in its parameters and switching
-        events), every row alone (the lanes do not switch layers).
     thrust, thrust_rate, t_a : ndarray, float, ndarray
         The engine's thrust at the start ``t_a`` of the planned arc and its rate, where the
         stage has an exit area: a row whose thrust acting (``thrust + thrust_rate (t - t_a) -
@@ -101,15 +91,32 @@ class Link:
     t_stop: np.ndarray
     stop: int = -1
     done_goes_on: bool = False
-    one_segment: bool = False
     turn_deg: np.ndarray | None = None
-    ends_here: bool = True
-    layered: bool = False
     thrust: np.ndarray | None = None
     thrust_rate: float = 0.0
     t_a: np.ndarray | None = None
     check_start: bool = False
     check_end: bool = False
+
+    @property
+    def one_segment(self) -> bool:
+        """The start from rest: one series segment, whose end (the step budget of one) lets
+        the flight go on."""
+        return self.code == REST
+
+    @property
+    def ends_here(self) -> bool:
+        """Whether the flight may end in this arc, on the ground or at zero speed, with no word
+        of the caller's; not on a rail or in a vertical rise (simulate then warns that it was
+        never left: such a row ends as ``OTHER``)."""
+        return self.code != RAIL
+
+    @property
+    def layered(self) -> bool:
+        """The arc flies the standard atmosphere: each row starts in the layer its state moves
+        into (:func:`gravturn.flight.layers.start_layer`, set in its parameters and switching
+        events), every row alone (the lanes do not switch layers)."""
+        return bool(self.prm.shape[0]) and self.prm[0, I_ATM] == 2.0
 
 
 @dataclass

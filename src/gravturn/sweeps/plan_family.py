@@ -267,18 +267,19 @@ def _liftoff(case: Case, st: dict, e: dict, prm: np.ndarray, t1: np.ndarray,
 
 
 def _link(code: int, prm: np.ndarray, s1: np.ndarray, t_stop: np.ndarray, first: bool,
-          tol: float, order: int, **how) -> Link:
+          series: tuple[float, int], stop_event: tuple | None = None, **how) -> Link:
     """The link of an arc of ``code`` (its kernels, events and jobs) to ``s1`` (its time
-    ``t_stop``); ``how``: the link's own stop and hand-over (:class:`~.chain.Link`)."""
+    ``t_stop``) at the series' ``(tol, order)``; ``stop_event``: its own terminal event
+    ``(type, levels, direction)``, if any (row 2 of its events); ``how``: its hand-over
+    (:class:`~.chain.Link`)."""
+    tol, order = series
     # (the lift-off arcs, the rail's and the rest's, have no lanes, nor the standard
     # atmosphere's, whose layers the lanes do not switch)
-    layered = prm[0, I_ATM] == 2.0
-    lanes = code in (1, 2, 3) and not layered
-    stop = how.pop("stop_event", None)
+    lanes = code in (1, 2, 3) and prm[0, I_ATM] != 2.0
     return Link(code, cont.arc_kernel_address(code, order, prm[0]),
                 cont.lane_kernel_address(arc_code(code, prm[0]), order) if lanes else 0,
-                prm, _table(code, prm, stop), arc_jobs(code, prm, s1, tol, order, first), t_stop,
-                layered=layered, **how)
+                prm, _table(code, prm, stop_event), arc_jobs(code, prm, s1, tol, order, first),
+                t_stop, stop=-1 if stop_event is None else 2, **how)
 
 
 def _acting(stages: list[dict], arc: _Arc, rows: np.ndarray, k: int, start: bool,
@@ -323,13 +324,11 @@ def plan_links(case: Case, stages: list[dict], e: dict, launch: dict, k: int, co
     if lift is not None:  # (on the first stage's first arc: the arc's start checked there)
         lprm = lift.prm[rows]
         links.append(_link(lift.code, lprm, s_of(lift.code, _col(lift.t_stop, k)[rows], lprm),
-                           _col(lift.t_stop, k)[rows], True, tol, order,
-                           stop=2 if lift.stop is not None else -1,
+                           _col(lift.t_stop, k)[rows], True, (tol, order),
                            stop_event=None if lift.stop is None else
                            (lift.stop[0], _col(lift.stop[1], k)[rows], lift.stop[2]),
-                           done_goes_on=lift.goes_on, one_segment=lift.code == REST,
+                           done_goes_on=lift.goes_on,
                            turn_deg=None if lift.turn is None else lift.turn[rows],
-                           ends_here=lift.code == REST,
                            **_acting(stages, arcs[0], rows, k, start=True, end=False)))
     first = lift is None or lift.code != REST  # (a new state after a release or a kick)
     for j, arc in enumerate(arcs):
@@ -340,7 +339,7 @@ def plan_links(case: Case, stages: list[dict], e: dict, launch: dict, k: int, co
         s1 = s_of(arc_code, t_b, prm) if arc_code == METHOD_III or arc.m_end is None else \
             (1.0 - arc.m_end[rows] / prm[:, I_M0] if code == 1 else
              arc.m_end[rows] / prm[:, I_M0])
-        links.append(_link(arc_code, prm, s1, t_b, first, tol, order,
+        links.append(_link(arc_code, prm, s1, t_b, first, (tol, order),
                            done_goes_on=j < len(arcs) - 1,  # (the next arc at its end)
                            **_acting(stages, arc, rows, k, start=not (j == 0 and links),
                                      end=True)))
