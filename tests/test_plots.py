@@ -342,7 +342,7 @@ def test_monte_carlo_title_has_one_format_and_a_unit(tmp_path):
     assert ax.get_xlabel() == "altitude z at burn-out [km]"
     # (the bins as the histogram makes them: the range of the values, not the patches'
     # edges summed back, which move a value on an edge by a rounding)
-    counts, edges = np.histogram(z, bins=len(ax.patches))
+    counts, edges = np.histogram(z, bins=min(60, max(10, int(np.sqrt(z.size)))))  # (10 here)
     assert [p.get_height() for p in ax.patches] == list(counts)
     assert ax.patches[0].get_x() == pytest.approx(edges[0], rel=1e-12)
     p50 = [l.get_xdata()[0] for l in ax.lines if l.get_linestyle() == "--"]

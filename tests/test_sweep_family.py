@@ -18,6 +18,9 @@ from gravturn.sweeps.points import point_dict
 from sweep_truth import count_cases, sweep_message
 
 PAPER = gt.preset("paper-regular")
+#: The geometric altitude of the standard atmosphere's 11 km geopotential boundary,
+#: z = r0 H / (r0 - H) with the standard's r0 = 6356766 m.
+_ON_BOUNDARY = 11000.0 * 6356766.0 / (6356766.0 - 11000.0)
 
 def _same(res, i, tr):
     """Point ``i`` of the sweep equals the trajectory ``tr`` to the bit."""
@@ -169,7 +172,7 @@ def test_array_checks_accept_exactly_what_the_case_accepts(point):
     ({"earth": "round", "rotation_rate": 7.2921159e-5}, {}, 0.0),
     ({"atmosphere": "us76"}, {}, 0.0),
     ({"earth": "round", "atmosphere": "us76"}, {"exit_area": 0.9}, 0.0),
-    ({"atmosphere": "us76"}, {}, 11019.067832000108),  # (a launch on a layer boundary)
+    ({"atmosphere": "us76"}, {}, _ON_BOUNDARY),  # (a launch on a layer boundary)
     (None, {"exit_area": 120.0}, 5000.0),  # (the thrust warnings at a low end)
 ], ids=["round", "us76", "round-us76-exit", "us76-boundary", "exit-area"])
 def test_a_family_on_a_round_earth_or_in_the_layers_packs_on_arrays(monkeypatch, environment,
@@ -223,7 +226,7 @@ def test_a_launch_whose_vertical_speed_is_subnormal_is_invalid_as_its_case_says(
     assert str(err.value) in res.messages[1]
 
 
-@pytest.mark.parametrize("z0", [11019.067832000108, 3000.0], ids=["on-boundary", "inside"])
+@pytest.mark.parametrize("z0", [_ON_BOUNDARY, 3000.0], ids=["on-boundary", "inside"])
 def test_the_family_packs_each_point_as_its_own_prepared_run(z0):
     """In the standard atmosphere, launches up and down: the family's packed parameters and
     event tables of each point (its start layer and switching levels among them) are the

@@ -95,7 +95,8 @@ def test_kicks_after_burn_out_and_spent_step_budgets_take_simulate(monkeypatch):
     # propellant for 3-8 s of burn (2029 kg/s): the kick at 5 s comes after some burn-outs
     res = gt.sweep(case, {"vehicle.propellant_mass": 2029.0 * np.linspace(3.0, 8.0, 6)},
                    tol=1e-9, workers=1, progress=False)
-    assert 0 < seen["general"] < 6
+    # (burns of 3, 4 and 5 s end at or before the kick at 5 s)
+    assert seen["general"] == int(np.count_nonzero(np.linspace(3.0, 8.0, 6) <= 5.0))
     equals_simulate(res, case, "III", 1e-9)
     seen["general"] = 0
     res = gt.sweep(FORMS["kick speed"], {"vehicle.cd": [0.1, 0.2]}, tol=1e-9, max_steps=3,
@@ -197,16 +198,14 @@ def test_a_vertical_stall_in_a_coast_ends_at_zero_speed_exactly():
 
 
 def test_a_resonant_start_from_rest_is_refused_and_its_neighbours_warned():
-    """The thrust whose lambda is 1 to within 1e-9 (found by bisection): refused, as simulate
-    refuses it; thrusts 1e-6 away are flown with the near-resonance warning."""
+    """The thrust whose lambda is 1 (closed form: lambda = g sin(gamma*)/a0 = 1 with
+    cos(gamma*) = T sin(ae)/(m0 g) gives T = 2 m0 g / sqrt(cos^2 ae + 4 sin^2 ae)): refused,
+    as simulate refuses it; thrusts 1e-6 away are flown with the near-resonance warning."""
     from gravturn.model import cos_sin_deg
     from gravturn.series.liftoff import gamma_star
     v, g = PAPER.vehicle, PAPER.environment.g
     cae, sae = cos_sin_deg(v.alpha_deg + v.eps_deg)
-    lo, hi = 0.9 * v.thrust, 0.99 * v.thrust  # lambda > 1 at lo, < 1 at hi
-    for _ in range(200):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if gamma_star(mid, v.m0, g, cae, sae)[1] > 1.0 else (lo, mid)
+    lo = 2.0 * v.m0 * g / math.sqrt(cae * cae + 4.0 * sae * sae)
     assert abs(gamma_star(lo, v.m0, g, cae, sae)[1] - 1.0) < 1e-9
     res = _sweep_equals_simulate(PAPER, {"vehicle.thrust": [lo, lo * (1 + 1e-6),
                                                             lo * (1 - 1e-6)]})

@@ -344,8 +344,15 @@ def test_a_sweep_over_launch_keys_is_simulate_point_by_point(monkeypatch, name, 
     seen = spy_paths(monkeypatch)
     res = gt.sweep(case, values, tol=1e-10, method=method, workers=1, progress=False,
                    invalid="mark")
-    assert seen["chains"] >= 1
+    refused = [str(s) for s in res.status].count("invalid_input")
+    assert seen["chains"] >= 1 and seen["general"] == refused + _VALID_OFF_CHAIN.get(name, 0)
     equals_simulate(res, case, method, 1e-10)
+
+
+#: The valid points of each launch sweep the chain leaves to simulate, by rule: a kick after
+#: burn-out (150 s against a 140 s burn), a regular start below 1 m/s (the four angles at
+#: 0.5 m/s, simulate's warning).
+_VALID_OFF_CHAIN = {"kick time (some after burn-out)": 1, "regular start, two stages": 4}
 
 
 # --- schedules and pitch programs ----------------------------------------------------------
@@ -490,9 +497,11 @@ def _liftoff_point(draw):
     names, row = [], []
     for name in draw(st.lists(st.sampled_from(given), min_size=1, unique=True)):
         lo, hi = LAUNCH_RANGES[name][:2]
-        edges = [0.0, -0.0, -1.0, 5.0, 4.999999999, math.nan, math.inf, -math.inf, lo, hi,
-                 math.nextafter(lo, math.inf), math.nextafter(hi, -math.inf),
-                 math.nextafter(hi, math.inf), 180.0, math.nextafter(180.0, 0.0), 90.0]
+        sp = case.launch.speed  # (a release speed at the start speed and an ulp either side)
+        edges = [0.0, -0.0, -1.0, sp, math.nextafter(sp, 0.0), math.nextafter(sp, math.inf),
+                 math.nan, math.inf, -math.inf, lo, hi, math.nextafter(lo, math.inf),
+                 math.nextafter(hi, -math.inf), math.nextafter(hi, math.inf), 180.0,
+                 math.nextafter(180.0, 0.0), 90.0]
         names.append(f"launch.{name}")
         row.append(draw(st.one_of(st.sampled_from(edges), st.floats(-100.0, 1e3))))
     return case, names, row
@@ -536,5 +545,10 @@ def test_a_sweep_over_exit_areas_flies_the_chain(monkeypatch, name, values):
     seen = spy_paths(monkeypatch)
     res = gt.sweep(case, values, grid=False, tol=1e-10, workers=1, progress=False,
                    invalid="mark")
-    assert seen["chains"] >= 1 and seen["general"] >= 1  # (the zero area)
+    zero = sum(np.count_nonzero(np.asarray(v) == 0.0) for v in values.values())
+    refused = [str(s) for s in res.status].count("invalid_input")
+    off = [i for i in range(len(res.status)) if all(np.asarray(v)[i] != 0.0
+                                                     for v in values.values())
+           and str(res.status[i]) == "invalid_input"]
+    assert seen["chains"] >= 1 and seen["general"] == zero + len(off) and refused >= len(off)
     equals_simulate(res, case, "III", 1e-10)
