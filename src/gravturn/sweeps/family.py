@@ -33,6 +33,7 @@ from ..model.launch import velocity_components
 from ..model.environment import ENV_RANGES
 from ..model.vehicle import VEHICLE_RANGES
 from ..series import continuation as cont
+from .stage_intervals import intervals_at
 
 __all__ = ["FAMILY_RANGES", "is_family_key", "FamilyInputs", "family_fields", "fields_at",
            "in_range", "accepted", "refused_keys", "family_inputs", "PackEnv", "pack_env"]
@@ -147,9 +148,8 @@ def family_inputs(case: Case, fields: dict[str, dict], rows: np.ndarray, code: i
                    m_start=v["m0"], t_start=la.t0, x_ref=la.x0, z_ref=la.z0)
     if prm.shape != (k, prm.shape[-1]):  # (every field one value: one row for all points)
         prm = np.broadcast_to(prm, (k, prm.shape[-1])).copy()
-    m0, left, c = v["m0"], v["propellant_mass"], v["mass_flow"]
-    # Stage.intervals' exhaustion time of a constant flow: the same operations
-    burn = 0.0 + 2.0 * left / (c + np.sqrt(np.maximum(c * c + 2.0 * 0.0 * left, 0.0)))
+    m0, left = v["m0"], v["propellant_mass"]
+    burn = intervals_at(case.stages[0], v, k).ends[-1]  # (Stage.intervals' exhaustion)
     s1 = {METHOD_III: burn, METHOD_I: left / m0, METHOD_II: (m0 - left) / m0}[code]
     JOB = np.tile(job, (k, 1))
     JOB[:, J_S1] = s1

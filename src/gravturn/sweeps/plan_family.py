@@ -104,10 +104,10 @@ class _Arc(NamedTuple):
 
 
 def _stage_arcs(case: Case, j: int, st: dict, e: dict, t_ign: np.ndarray, k: int):
-    """Stage ``j``'s burn: its intervals' arcs ignited at ``t_ign`` (one a point), the end of
-    the burn and the points whose propellant runs out in the case's last interval
-    (:func:`gravturn.flight.plan.stage_arcs`, ``Stage.intervals`` and ``Stage.mass_at``: the
-    same operations)."""
+    """Stage ``j``'s burn: its intervals' arcs ignited at ``t_ign`` (one a point) and the end
+    of the burn (:func:`gravturn.flight.plan.stage_arcs`, ``Stage.intervals`` and
+    ``Stage.mass_at``: the same operations; the points are accepted ones, whose propellant
+    runs out in the case's last interval, :func:`.plan_checks.accepted`)."""
     la = case.launch
     iv = intervals_at(case.stages[j], st, k)
     out = []
@@ -119,7 +119,7 @@ def _stage_arcs(case: Case, j: int, st: dict, e: dict, t_ign: np.ndarray, k: int
         last = i == len(iv.starts) - 1
         out.append(_Arc(prm, t_ign + ta, t_ign + tb, iv.m_end if last else None, j,
                         p["thrust"], p["thrust_rate"]))
-    return out, out[-1].t_b, iv.same
+    return out, out[-1].t_b
 
 
 def _coast_prm(case: Case, st: dict, e: dict, t: np.ndarray, k: int) -> np.ndarray:
@@ -295,8 +295,9 @@ def _acting(stages: list[dict], arc: _Arc, rows: np.ndarray, k: int, start: bool
 
 def plan_links(case: Case, stages: list[dict], e: dict, launch: dict, k: int, code: int,
                tol: float, order: int) -> PlanFlights:
-    """The links of the ``k`` points whose stages ``stages`` (each stage's fields, one value
-    or an array: :func:`.plan_checks.plan_fields` at those points), environment ``e`` and
+    """The links of the ``k`` points (accepted ones, :func:`.plan_checks.accepted`) whose
+    stages ``stages`` (each stage's fields, one value or an array:
+    :func:`.plan_checks.plan_fields` at those points), environment ``e`` and
     launch fields ``launch`` (:func:`.plan_checks.launches`) are given, flown by ``code`` at
     ``tol`` (series ``order``): the lift-off arc (if any), then each stage's burn and coast.
     No link where no point is flown."""
@@ -305,18 +306,16 @@ def plan_links(case: Case, stages: list[dict], e: dict, launch: dict, k: int, co
         return PlanFlights([], np.zeros(0, dtype=np.int64), np.zeros((0, 4)), {})
     t_ign = np.full(k, la.t0)
     arcs: list[_Arc] = []
-    same = np.ones(k, dtype=bool)
     for j, st in enumerate(stages):
-        burns, t_b, same_j = _stage_arcs(case, j, st, e, t_ign, k)
+        burns, t_b = _stage_arcs(case, j, st, e, t_ign, k)
         arcs += burns
-        same &= same_j
         t_ign = t_b
         if case.stages[j].coast_time > 0.0:
             t_ign = t_b + st["coast_time"]
             arcs.append(_Arc(_coast_prm(case, st, e, t_b, k), t_b, t_ign, None, None, 0.0, 0.0))
     lift = None if la.mode == "regular" else _liftoff(case, stages[0], e, arcs[0].prm,
                                                       arcs[0].t_b, launch)
-    ok = same if lift is None else same & lift.ok
+    ok = np.ones(k, dtype=bool) if lift is None else lift.ok
     rows = np.flatnonzero(ok)
     if rows.size == 0:
         return PlanFlights([], rows, np.zeros((0, 4)), {})
