@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import given, settings, strategies as st
+from hypothesis import example, given, settings, strategies as st
 
 import gravturn as gt
 from gravturn.caseio import case_from_dict, case_to_dict
@@ -285,6 +285,7 @@ def _point(draw):
 
 @settings(max_examples=600, deadline=None)
 @given(_point())
+@example((TWO, ["stage.1.m0", "stage.1.propellant_mass"], [math.inf, math.inf]))  # (inf - inf)
 def test_array_checks_accept_exactly_what_the_case_accepts(point):
     """The array checks accept a point if and only if the case built from it validates
     (coasts and nozzles moved to or from zero aside: those points fly another plan or

@@ -94,7 +94,8 @@ def plan_fields(case: Case, base: dict[str, Any], names: Sequence[str],
     for j in range(1, len(stages)):
         if "m0" not in tables[j] and f"stage.{j + 1}.m0" not in names:
             prev = stages[j - 1]
-            stages[j]["m0"] = (prev["m0"] - prev["propellant_mass"]) - prev["jettison_mass"]
+            with np.errstate(all="ignore"):  # (inf - inf: a NaN, which the checks refuse)
+                stages[j]["m0"] = (prev["m0"] - prev["propellant_mass"]) - prev["jettison_mass"]
     return stages, env
 
 
