@@ -4,18 +4,19 @@ each sample's case built and flown by gt.simulate, per sample, in one process (i
 rounds).
 
 Run:  python benchmarks/bench_plan.py [--samples 10000] [--tol 1e-12] [--rounds 3]
-                                      [--workers 1,2]
+                                      [--workers 1,2] [--only TEXT]
 
 The one-stage vehicle is the paper's (``paper``: from rest; the same vehicle off an 85 deg
 rail 30 m long, and in a vertical rise kicked 3 deg at 40 m/s), with the thrust (normal,
 sigma 1 %), the drag coefficient (normal, sigma 0.01) and the scale height (normal, sigma
 100 m) dispersed; the staged one ``examples/two_stage.toml`` (a rise and kick, stage 1's 5 s
 coast, stage 2), with both stages' thrusts (sigma 1 %), stage 1's drag coefficient and the
-scale height dispersed; ``examples/throttle_and_pitch.toml`` (a linear throttle bucket and
+scale height dispersed, and the same with events of its own (recorded: 20 km, the path angle
+falling through 45 deg, the apogee; terminal: 500 km, not reached); ``examples/throttle_and_pitch.toml`` (a linear throttle bucket and
 pitch program) with stage 1's drag coefficient, lift-off mass (sigma 200 kg) and the scale
 height; ``examples/circular_orbit.toml`` (round rotating earth, the standard atmosphere,
 nozzle exit areas, two stages) with both thrusts and stage 1's drag coefficient (seed 1),
-flown to the end at ``--tol`` by method III.
+flown to the end at ``--tol`` by method III.  ``--only``: the forms whose name holds TEXT.
 ``gt.monte_carlo`` with ``workers=k`` threads (the chain: ``gravturn.sweeps.plan_family``) is
 timed against a loop
 over the first 200 samples that builds each one's case (``gravturn.sweeps.point_case``) and
@@ -26,6 +27,7 @@ the trajectory's records), on one thread; per sample, best of the rounds.
 from __future__ import annotations
 
 import argparse
+import dataclasses
 
 import numpy as np
 
@@ -50,6 +52,12 @@ def _forms():
             "vertical rise, kick 3 deg at 40 m/s": launched({"kick_speed": 40.0,
                                                              "kick_deg": 3.0}),
             "two stages, rise and kick, a coast": gt.load_case(examples / "two_stage.toml"),
+            "two stages, with events": dataclasses.replace(
+                gt.load_case(examples / "two_stage.toml"), events=(
+                    gt.Event(kind="altitude", value=2e4),
+                    gt.Event(kind="path_angle", value=45.0, direction="falling"),
+                    gt.Event(kind="apogee"),
+                    gt.Event(kind="altitude", value=5e5, terminal=True))),
             "throttle bucket and pitch program": gt.load_case(
                 examples / "throttle_and_pitch.toml"),
             "circular orbit (round, us76, nozzles)": gt.load_case(
@@ -80,10 +88,11 @@ def main():
     ap.add_argument("--tol", type=float, default=1e-12)
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--workers", default="1,2")
+    ap.add_argument("--only", default="")
     args = ap.parse_args()
     workers = [int(w) for w in args.workers.split(",")]
     n, tol = args.samples, args.tol
-    forms = _forms()
+    forms = {k: c for k, c in _forms().items() if args.only in k}
     contenders, sizes, labels = [], [], []
     for name, case in forms.items():
         disp = _dispersions(case)

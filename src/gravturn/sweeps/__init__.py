@@ -34,10 +34,11 @@ of stages with step or linear schedules and pitch programs, or with a lift-off p
 from rest, a rail, a vertical rise and kick), on either earth and in either atmosphere, flies
 as one chain of arcs for all its points (:mod:`.plan_family`, :mod:`.chain`): the lift-off arc
 row by row, each stage's intervals and coast in the same loops, the state handed on as
-:func:`gravturn.flight.fly` hands it on -- again each point its own simulate to the bit.  Any
-other point (the ``numeric`` method, a case with events of its own, a flight that ends
-otherwise than at burn-out, the ground or zero speed, a point whose flight plan or warnings
-differ from the chain's) is run by :func:`gravturn.simulate` itself.
+:func:`gravturn.flight.fly` hands it on, with the case's events or none -- again each point
+its own simulate to the bit.  Any other point (the ``numeric`` method, a flight that ends
+otherwise than at burn-out, the ground or zero speed -- at a terminal event of the case's,
+say --, a point whose flight plan or warnings differ from the chain's) is run by
+:func:`gravturn.simulate` itself.
 
 Speed (docs/benchmarks.md): a sweep over launch keys (``launch.gamma_deg``, ``launch.speed``,
 ...) shares one case and runs at a few microseconds per trajectory; so does a sweep or Monte

@@ -26,6 +26,7 @@ from ..layout import (B_COLUMNS, B_ERR, B_EVENT, B_STATUS, B_STEPS, B_T, B_U, B_
                       EVENT, I_ATM, I_C, I_ELL, I_M0, I_T0, I_VSTAR, J_FIRST, J_FLOOR,
                       J_MAX_STEPS, J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL, JOB_SIZE, MAX_STEPS,
                       RAIL, REST)
+from .. import events as ev
 from ..dynamics import thrust_loss
 from ..flight.layers import start_layer
 from ..model import cos_sin_deg
@@ -72,6 +73,11 @@ class Link:
     turn_deg : ndarray or None
         After the arc's own stop: each row's velocity turned to this flight path angle (deg),
         its speed kept (:func:`gravturn.flight.launch.turned`: the pitch-over kick).
+    release_events : tuple of gravturn.Event
+        The case's terminal events checked where the arc lets the flight go on (a rail's or a
+        vertical rise's end, simulate's rules): a row where one holds there and was crossed
+        since the launch, or where one is crossed by the kick's turn, ends as ``OTHER``
+        (simulate's, for its event).
     thrust, thrust_rate, t_a : ndarray, float, ndarray
         The engine's thrust at the start ``t_a`` of the planned arc and its rate, where the
         stage has an exit area: a row whose thrust acting (``thrust + thrust_rate (t - t_a) -
@@ -92,6 +98,7 @@ class Link:
     stop: int = -1
     done_goes_on: bool = False
     turn_deg: np.ndarray | None = None
+    release_events: tuple = ()
     thrust: np.ndarray | None = None
     thrust_rate: float = 0.0
     t_a: np.ndarray | None = None
@@ -220,7 +227,9 @@ def fly_chain(links: list[Link], y0: np.ndarray, t0: float, max_steps: int,
         JOB[:, J_MAX_STEPS] = 1 if link.one_segment else left
         OUT = np.empty((rows.size, B_COLUMNS))
         fly_link(link, rows, end.y[rows], JOB, OUT, lanes and link.lane_kernel != 0)
-        _fold(end, link, rows, OUT, j, last=j == len(links) - 1)
+        going = _fold(end, link, rows, OUT, j, last=j == len(links) - 1)
+        if link.turn_deg is not None or link.release_events:
+            _release(end, link, rows[going], y0[rows[going]])
         if link.check_end:
             _acting(end, link, rows, left)
     end.ending[end.ending == RUNNING] = OTHER  # (none should be: the last link ends every flight)
@@ -259,8 +268,9 @@ def fly_link(link: Link, rows: np.ndarray, X0: np.ndarray, JOB: np.ndarray, OUT:
 
 
 def _fold(end: ChainEnd, link: Link, rows: np.ndarray, OUT: np.ndarray, j: int,
-          last: bool) -> None:
-    """Where each of ``rows`` is after ``link`` (its batch output ``OUT``)."""
+          last: bool) -> np.ndarray:
+    """Where each of ``rows`` is after ``link`` (its batch output ``OUT``); which of them go
+    on from the arc's own stop or from its planned end (a mask of ``rows``)."""
     st, ev = OUT[:, B_STATUS], OUT[:, B_EVENT]
     end.steps[rows] += OUT[:, B_STEPS].astype(np.int64)
     end.error[rows] += OUT[:, B_ERR]
@@ -282,8 +292,24 @@ def _fold(end: ChainEnd, link: Link, rows: np.ndarray, OUT: np.ndarray, j: int,
         how[ground] = GROUND
         how[zero] = SPEED_ZERO
     end.ending[rows] = how
+    return own | done_on
+
+
+def _release(end: ChainEnd, link: Link, rows: np.ndarray, y_launch: np.ndarray) -> None:
+    """The ``rows`` released from a rail or a vertical rise (``y_launch``: their launch
+    states), as :func:`gravturn.flight.fly` releases them: a row where a terminal event of
+    ``link.release_events`` holds at the release and was crossed since the launch ends as
+    ``OTHER``; the others' velocities turned by the kick (``link.turn_deg``), a row whose
+    turn crosses one of those events ending as ``OTHER`` too."""
+    y = end.y[rows]
+    stopped = np.array([any(ev.holds(e, yr) and ev.jump((e,), ya, yr)
+                            for e in link.release_events)
+                        for ya, yr in zip(y_launch, y)], dtype=bool)
     if link.turn_deg is not None:
-        turned = own | done_on
-        sub = end.y[rows[turned]]
-        _turned(sub, link.turn_deg[rows[turned]])
-        end.y[rows[turned]] = sub
+        before = y.copy()
+        _turned(y, link.turn_deg[rows])
+        end.y[rows] = y
+        if link.release_events:
+            stopped |= np.array([bool(ev.jump(link.release_events, a, b))
+                                 for a, b in zip(before, y)], dtype=bool)
+    end.ending[rows[stopped]] = OTHER

@@ -8,16 +8,16 @@ turn, the arcs' ends in each method's variable).
 The family: one stage or several, with step or linear schedules and pitch programs or
 without (an arc a schedule's interval, :mod:`.stage_intervals`), each with its coast or
 none, a regular start, a start from rest, a launch rail or a vertical rise and kick, either
-earth, either atmosphere, nozzle exit areas or none, no events of the case's own; methods
+earth, either atmosphere, nozzle exit areas or none, with the case's events or none; methods
 III, I and II (the round earth's and the layered air's: III); sweeps over the numbers of the
 vehicle or the stages (``vehicle.thrust``, ``stage.2.cd``, ``stage.1.jettison_mass``,
 ``stage.1.coast_time``, ...) and of the environment, the launch as the case gives it.  The
 points' values are checked on arrays as the case checks them (:mod:`.plan_checks`); a point
 whose case would be refused, whose lift-off would be (no direction from rest, a rail the
 vehicle cannot climb), that never leaves the rail or the rise, whose thrust acting turns
-negative (simulate's warning) or whose coasts differ from the case's (a coast time swept to
-or from zero) is not flown here: the caller runs it through :func:`gravturn.simulate`, for
-its message.
+negative (simulate's warning), that reaches a terminal event of the case's or whose coasts
+differ from the case's (a coast time swept to or from zero) is not flown here: the caller
+runs it through :func:`gravturn.simulate`, for its message and its events.
 """
 
 from __future__ import annotations
@@ -49,17 +49,17 @@ __all__ = ["chain_flies", "PlanFlights", "plan_links"]
 def chain_flies(case: Case) -> bool:
     """Whether the chain of this module flies ``case``'s points: stages (schedules and pitch
     programs but a lift-off on a varying first interval, which simulate refuses), either
-    earth, either atmosphere, exit areas or none, no events of its
-    own; a start from rest, on a rail, in a vertical rise, or a regular one of several stages
-    or coasts at 1 m/s or more (a slower one is warned about: simulate's; one stage without
-    a coast from a regular start is :mod:`.family`'s, simulate's lean path)."""
+    earth, either atmosphere, exit areas or none, events of the case's or none; a start from
+    rest, on a rail, in a vertical rise, or a regular one of several stages or coasts at
+    1 m/s or more (a slower one is warned about: simulate's; one stage without a coast from a
+    regular start is :mod:`.family`'s, simulate's lean path)."""
     la = case.launch
     if la.mode == "regular" and (case.single_stage or la.speed < 1.0):
         return False  # (simulate's lean path, the family of .family; a warned start)
     first = case.stages[0].intervals()[0][2]
     if la.mode != "regular" and any(first[q + "_rate"] for q in SCHEDULE_QUANTITIES):
         return False  # (a lift-off on a varying interval: simulate refuses it)
-    return not case.events
+    return True
 
 
 class PlanFlights(NamedTuple):
@@ -139,14 +139,14 @@ def _coast_prm(case: Case, st: dict, e: dict, t: np.ndarray, k: int) -> np.ndarr
     return np.broadcast_to(prm, (k, prm.shape[-1])).copy() if prm.ndim == 1 else prm
 
 
-def _table(code: int, prm: np.ndarray, stop: tuple | None) -> np.ndarray:
-    """The arc's events (the ground, the speed's zero, the arc's own stop ``(type, levels,
-    direction)``, a level a point; in the standard atmosphere its layer's switching events)
-    linearised for ``code``, one table a point (:func:`gravturn.flight.arcs.run_arc`'s and
+def _table(code: int, prm: np.ndarray, table: np.ndarray, stop: tuple | None) -> np.ndarray:
+    """The arc's events (``table``: the ground, the speed's zero and the case's events,
+    :func:`gravturn.events.build`; then the arc's own stop ``(type, levels, direction)``, a
+    level a point; in the standard atmosphere its layer's switching events) linearised for
+    ``code``, one table a point (:func:`gravturn.flight.arcs.run_arc`'s and
     :func:`~gravturn.flight.layers.arc_event_table`'s; the switching levels are the start
-    layer's, set when the arc is flown).  In physical variables the forms read only the stop's
-    level and the rail's slots: one table a distinct pair."""
-    _, _, table = ev.build((), series=True)
+    layer's, set when the arc is flown).  In physical variables the forms read only the
+    levels and the rail's slots: one table a distinct stop level and rail."""
     k = prm.shape[0]
     levels = np.zeros(k) if stop is None else _col(stop[1], k)
     if code >= METHOD_III:
@@ -227,6 +227,17 @@ def _stop(form: Rail | Rise, launch: dict) -> tuple | None:
     return (EV_SPEED, launch["kick_speed"], 1.0) if form.kick_speed is not None else None
 
 
+def _release_events(case: Case, form) -> tuple:
+    """The case's terminal events that simulate checks where a rail or a vertical rise ends
+    (:func:`gravturn.flight.runner`'s constrained phase: one that holds at the release and
+    was crossed since the launch ends the flight there; after a kick, one crossed by its
+    turn): on a rail, not the path angle's (the rail's own angle)."""
+    if not isinstance(form, (Rail, Rise)):
+        return ()
+    return tuple(e for e in case.events if e.terminal and not (
+        e.kind == "path_angle" and isinstance(form, Rail)))
+
+
 class _Liftoff(NamedTuple):
     """The lift-off arc of every point (on the first stage's first arc) before the points it
     does not fly are dropped."""
@@ -267,19 +278,21 @@ def _liftoff(case: Case, st: dict, e: dict, prm: np.ndarray, t1: np.ndarray,
 
 
 def _link(code: int, prm: np.ndarray, s1: np.ndarray, t_stop: np.ndarray, first: bool,
-          series: tuple[float, int], stop_event: tuple | None = None, **how) -> Link:
+          series: tuple, stop_event: tuple | None = None, **how) -> Link:
     """The link of an arc of ``code`` (its kernels, events and jobs) to ``s1`` (its time
-    ``t_stop``) at the series' ``(tol, order)``; ``stop_event``: its own terminal event
-    ``(type, levels, direction)``, if any (row 2 of its events); ``how``: its hand-over
-    (:class:`~.chain.Link`)."""
-    tol, order = series
+    ``t_stop``) with the series' ``(tol, order, event table)`` (the table:
+    :func:`gravturn.events.build` of the case's events); ``stop_event``: its own terminal
+    event ``(type, levels, direction)``, if any (the row after the table's); ``how``: its
+    hand-over (:class:`~.chain.Link`)."""
+    tol, order, table = series
     # (the lift-off arcs, the rail's and the rest's, have no lanes, nor the standard
     # atmosphere's, whose layers the lanes do not switch)
     lanes = code in (1, 2, 3) and prm[0, I_ATM] != 2.0
     return Link(code, cont.arc_kernel_address(code, order, prm[0]),
                 cont.lane_kernel_address(arc_code(code, prm[0]), order) if lanes else 0,
-                prm, _table(code, prm, stop_event), arc_jobs(code, prm, s1, tol, order, first),
-                t_stop, stop=-1 if stop_event is None else 2, **how)
+                prm, _table(code, prm, table, stop_event),
+                arc_jobs(code, prm, s1, tol, order, first), t_stop,
+                stop=-1 if stop_event is None else table.shape[0], **how)
 
 
 def _acting(stages: list[dict], arc: _Arc, rows: np.ndarray, k: int, start: bool,
@@ -320,14 +333,16 @@ def plan_links(case: Case, stages: list[dict], e: dict, launch: dict, k: int, co
     if rows.size == 0:
         return PlanFlights([], rows, np.zeros((0, 4)), {})
     links = []
+    series = (tol, order, ev.build(case.events, series=True)[2])
     if lift is not None:  # (on the first stage's first arc: the arc's start checked there)
         lprm = lift.prm[rows]
         links.append(_link(lift.code, lprm, s_of(lift.code, _col(lift.t_stop, k)[rows], lprm),
-                           _col(lift.t_stop, k)[rows], True, (tol, order),
+                           _col(lift.t_stop, k)[rows], True, series,
                            stop_event=None if lift.stop is None else
                            (lift.stop[0], _col(lift.stop[1], k)[rows], lift.stop[2]),
                            done_goes_on=lift.goes_on,
                            turn_deg=None if lift.turn is None else lift.turn[rows],
+                           release_events=_release_events(case, liftoff_of(la)),
                            **_acting(stages, arcs[0], rows, k, start=True, end=False)))
     first = lift is None or lift.code != REST  # (a new state after a release or a kick)
     for j, arc in enumerate(arcs):
@@ -338,7 +353,7 @@ def plan_links(case: Case, stages: list[dict], e: dict, launch: dict, k: int, co
         s1 = s_of(arc_code, t_b, prm) if arc_code == METHOD_III or arc.m_end is None else \
             (1.0 - arc.m_end[rows] / prm[:, I_M0] if code == 1 else
              arc.m_end[rows] / prm[:, I_M0])
-        links.append(_link(arc_code, prm, s1, t_b, first, (tol, order),
+        links.append(_link(arc_code, prm, s1, t_b, first, series,
                            done_goes_on=j < len(arcs) - 1,  # (the next arc at its end)
                            **_acting(stages, arc, rows, k, start=not (j == 0 and links),
                                      end=True)))

@@ -1,0 +1,136 @@
+"""Sweeps of cases with events of their own (``[[event]]``, ``case.events``) fly the chain of
+arcs (gravturn.sweeps.chain): recorded events leave a point's end alone, a point that reaches
+a terminal event goes to gt.simulate for its status and message (the chain hands over
+exactly those points), and every point equals its own simulate to the bit -- with the
+events at a release from a rail, crossed by a kick's turn, at a layer boundary of the
+standard atmosphere, from rest, by methods III, I and II."""
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+import gravturn as gt
+from gravturn.caseio import case_from_dict, case_to_dict
+from sweep_truth import equals_simulate, spy_paths
+
+E = gt.Event
+TWO = gt.load_case("examples/two_stage.toml")  # a rise to 60 m/s and a 2 deg kick
+
+
+def _launch(case, launch, **vehicle):
+    d = case_to_dict(case)
+    d["launch"] = launch
+    (d["stage"][0] if "stage" in d else d["vehicle"]).update(vehicle)
+    return case_from_dict(d)
+
+
+def _with(case, *events):
+    return dataclasses.replace(case, events=tuple(events))
+
+
+def _top(case, share=0.98):
+    """A terminal altitude a little below the case's own end: reached by some of the points
+    of a thrust dispersion, not by others."""
+    z = gt.simulate(case, "III", tol=1e-10).end.z
+    return E(kind="altitude", value=float(z) * share, direction="rising", terminal=True,
+             name="top")
+
+
+RAIL = _launch(TWO, {"gamma_deg": 85.0, "rail_length": 20.0})
+PAPER_KICK = _launch(gt.preset("paper"), {"kick_time": 5.0, "kick_deg": 3.0})
+REST = gt.preset("paper")  # from rest along gamma*
+ORBIT = gt.load_case("examples/circular_orbit.toml")  # round earth, us76, nozzles, a kick
+
+CASES = {
+    "kick, recorded and a top": _with(TWO, E(kind="altitude", value=2e4),
+                                      E(kind="path_angle", value=60.0, direction="falling"),
+                                      _top(TWO)),
+    "regular start, vertical speed": _with(
+        _launch(TWO, {"speed": 100.0, "gamma_deg": 80.0}),
+        E(kind="vertical_speed", value=500.0, direction="rising", terminal=True)),
+    # the rail's own angle never fires on the rail; an altitude at the release's height
+    "rail, its angle and its height": _with(
+        RAIL, E(kind="path_angle", value=85.0, terminal=True, name="rail angle"),
+        E(kind="altitude", value=20.0 * math.sin(math.radians(85.0)), direction="rising",
+          terminal=True, name="release height"), _top(RAIL, 0.99)),
+    "kick speed, crossed by the turn": _with(
+        TWO, E(kind="path_angle", value=89.0, direction="falling", terminal=True)),
+    "kick time, crossed by the turn or not": _with(
+        PAPER_KICK,
+        E(kind="path_angle", value=88.5, direction="falling", terminal=True, name="88.5 down"),
+        E(kind="path_angle", value=89.5, direction="rising", name="89.5 up")),
+    "from rest": _with(REST, E(kind="altitude", value=1e3), E(kind="apogee", terminal=True),
+                       _top(REST)),
+    "layered air, a layer boundary": _with(
+        ORBIT, E(kind="altitude", value=11000.0, name="11 km"),
+        E(kind="altitude", value=11000.0, direction="falling", terminal=True, name="down"),
+        _top(ORBIT, 0.995)),
+}
+
+
+def _thrusts(case, n, seed):
+    rng = np.random.default_rng(seed)
+    key = "vehicle" if len(case.stages) == 1 else "stage.1"
+    v = case.stages[0].vehicle
+    out = {f"{key}.thrust": v.thrust * rng.uniform(0.93, 1.07, n)}
+    if len(case.stages) > 1:
+        out["stage.2.cd"] = rng.uniform(0.0, 1.0, n)
+    return out
+
+
+def _sweep(monkeypatch, case, values, method="III"):
+    seen = spy_paths(monkeypatch)
+    res = gt.sweep(case, values, grid=False, tol=1e-10, method=method, workers=1,
+                   progress=False, invalid="mark")
+    return res, seen
+
+
+@pytest.mark.parametrize("name", list(CASES))
+def test_a_case_with_events_flies_the_chain_and_each_point_is_its_simulate(monkeypatch, name):
+    """The chain flies every point but those that end at one of the case's terminal events,
+    which are exactly the points simulate runs; each point is its own simulate."""
+    case = CASES[name]
+    res, seen = _sweep(monkeypatch, case, _thrusts(case, 30, 3))
+    statuses = [str(s) for s in res.status]
+    assert seen["chains"] >= 1
+    assert seen["general"] == statuses.count("event"), (seen, statuses)
+    equals_simulate(res, case, "III", 1e-10)
+
+
+def test_the_cases_reach_their_events_as_the_tests_say():
+    """The cases above do what their names say (else the test above proves less): the top
+    is reached by some points of the dispersion and not by others, the kick's turn crosses
+    the falling 88.5 deg (not the rising 89.5 deg, recorded later) and the 89 deg, the rail's angle never
+    ends a flight, and the layered flight records the 11 km boundary on its way up."""
+    def statuses(case):
+        return [str(s) for s in gt.sweep(case, _thrusts(case, 30, 3), grid=False, tol=1e-10,
+                                         workers=1, progress=False).status]
+    top = statuses(CASES["kick, recorded and a top"])
+    assert 0 < top.count("event") < len(top)
+    assert set(statuses(CASES["kick speed, crossed by the turn"])) == {"event"}
+    tr = gt.simulate(CASES["kick time, crossed by the turn or not"], "III", tol=1e-10)
+    names = [e.name for e in tr.events]
+    assert tr.status is gt.Status.EVENT and "88.5 down" in names and "89.5 up" not in names
+    tr = gt.simulate(CASES["rail, its angle and its height"], "III", tol=1e-10)
+    assert "rail angle" not in [e.name for e in tr.events]
+    tr = gt.simulate(CASES["layered air, a layer boundary"], "III", tol=1e-10)
+    assert [e.t for e in tr.events if e.name == "11 km"]
+
+
+@pytest.mark.parametrize("method", ["I", "II"])
+def test_methods_i_and_ii_with_events_on_three_stages(monkeypatch, method):
+    """Three stages with coasts by methods I and II (their event forms in tau and mu, the
+    coasts in t): each point its own simulate, the chain flying all but the event ends."""
+    d = case_to_dict(TWO)
+    d["stage"][1].update(jettison_mass=2000.0, coast_time=3.0)
+    d["stage"].append({"thrust": 5e4, "mass_flow": 15.0, "propellant_mass": 2000.0,
+                       "area": 2.0, "cd": 0.2})
+    case = case_from_dict(d)
+    case = _with(case, E(kind="altitude", value=5e4), _top(case, 0.995),
+                 E(kind="path_angle", value=30.0, direction="falling"))
+    res, seen = _sweep(monkeypatch, case, _thrusts(case, 24, 5), method)
+    statuses = [str(s) for s in res.status]
+    assert seen["chains"] >= 1 and seen["general"] == statuses.count("event")
+    equals_simulate(res, case, method, 1e-10)
