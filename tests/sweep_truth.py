@@ -1,5 +1,7 @@
 """What a sweep point must equal: its own gt.simulate (shared by the sweep tests)."""
 
+import math
+
 import gravturn as gt
 import gravturn.sweeps as sw
 from gravturn.sweeps import chain, chunk
@@ -32,9 +34,27 @@ def spy_paths(monkeypatch):
     return seen
 
 
+def same_point(res, i, tr):
+    """Point ``i`` of the sweep ``res`` is the trajectory ``tr``: end state, steps, error
+    estimate (NaN where simulate has none: the numeric method), status and message, to the
+    bit."""
+    e = tr.end
+    want = {"t": e.t, "x": e.x, "z": e.z, "u": e.u, "w": e.w, "mass": e.mass,
+            "n_steps": tr.n_steps}
+    for k, v in want.items():
+        assert getattr(res, k)[i] == v, (i, k, getattr(res, k)[i], v)
+    est = tr.error_estimate
+    if est is None:
+        assert math.isnan(res.error_estimate[i]), i
+    else:
+        assert res.error_estimate[i] == est, (i, res.error_estimate[i], est)
+    assert res.status[i] == tr.status.code, i
+    assert res.messages.get(i, "") == sweep_message(tr), i
+
+
 def equals_simulate(res, case, method, tol, max_steps=100_000):
-    """Every point of ``res`` is its own simulate: values, steps, error estimate, status and
-    message, to the bit; the points simulate refuses are invalid with its words."""
+    """Every point of ``res`` is its own simulate (:func:`same_point`); the points simulate
+    refuses are invalid with its words."""
     for i in range(res.inputs.shape[0]):
         try:
             tr = gt.simulate(sw.point_case(case, res.names, res.inputs[i]), method, tol=tol,
@@ -42,13 +62,7 @@ def equals_simulate(res, case, method, tol, max_steps=100_000):
         except gt.InputError as e:
             assert str(res.status[i]) == "invalid_input" and str(e) in res.messages[i], i
             continue
-        e = tr.end
-        want = {"t": e.t, "x": e.x, "z": e.z, "u": e.u, "w": e.w, "mass": e.mass,
-                "n_steps": tr.n_steps, "error_estimate": tr.error_estimate}
-        for k, v in want.items():
-            assert getattr(res, k)[i] == v, (i, k, getattr(res, k)[i], v)
-        assert res.status[i] == tr.status.code, i
-        assert res.messages.get(i, "") == sweep_message(tr), i
+        same_point(res, i, tr)
 
 
 def count_cases(monkeypatch):

@@ -13,6 +13,7 @@ from gravturn.errors import InputError
 from gravturn.sweeps.settings import chunk_hook
 
 import truth
+from sweep_truth import same_point
 
 import gravturn.sweeps as sw
 PAPER = gt.preset("paper-regular")
@@ -26,19 +27,6 @@ TWO_STAGE = {
 }
 
 
-def _same(res, i, traj):
-    e = traj.end
-    assert res.status[i] == traj.status.code
-    assert (res.t[i], res.x[i], res.z[i], res.u[i], res.w[i], res.mass[i]) == \
-        (e.t, e.x, e.z, e.u, e.w, e.mass)
-    assert res.n_steps[i] == traj.n_steps
-    est = traj.error_estimate
-    if est is None:
-        assert math.isnan(res.error_estimate[i])
-    else:
-        assert res.error_estimate[i] == est
-
-
 @pytest.mark.parametrize("method", ["III", "I", "II"])
 def test_sweep_equals_one_at_a_time_exactly(method):
     # 60..89 deg includes ground impacts (the general path) beside burn-outs (the batch kernel)
@@ -49,7 +37,7 @@ def test_sweep_equals_one_at_a_time_exactly(method):
     assert set(res.counts()) == {"burnout", "ground_impact"}
     for i in range(len(res)):
         traj = gt.simulate(sw.point_case(PAPER, res.names, res.inputs[i]), method, tol=1e-10)
-        _same(res, i, traj)
+        same_point(res, i, traj)
         if traj.status is not gt.Status.BURNOUT:
             assert res.messages[i] == traj.message
 
@@ -65,13 +53,13 @@ def test_sweep_general_path_stages_rest_and_numeric():
                 gt.simulate(c, tol=1e-9)
             assert res.status[i] == "invalid_input" and str(e.value) in res.messages[i]
         else:
-            _same(res, i, gt.simulate(c, tol=1e-9))
+            same_point(res, i, gt.simulate(c, tol=1e-9))
     with pytest.raises(InputError, match=r"sweep point 0 \(launch.speed=0\): launch.gamma_deg"):
         gt.sweep(case, {"launch.speed": [0.0]}, progress=False)  # raised, not marked, by default
     res = gt.sweep(PAPER, {"launch.gamma_deg": [80.0, 85.0]}, method="numeric", tol=1e-9,
                    progress=False)
     for i in range(len(res)):
-        _same(res, i, gt.simulate(sw.point_case(PAPER, res.names, res.inputs[i]), "numeric",
+        same_point(res, i, gt.simulate(sw.point_case(PAPER, res.names, res.inputs[i]), "numeric",
                                   tol=1e-9))
 
 
@@ -297,7 +285,7 @@ def test_sweep_carries_the_warnings_of_simulate():
     tr = gt.simulate(sw.point_case(PAPER, res.names, res.inputs[0]), tol=1e-9)
     assert tr.warnings and all(w in res.messages[0] for w in tr.warnings)
     assert 1 not in res.messages
-    _same(res, 0, tr)
+    same_point(res, 0, tr)
 
 
 def test_sweep_with_svml_runs_one_trajectory_per_group_and_still_equals_simulate(monkeypatch):
@@ -328,5 +316,5 @@ def test_sweep_with_svml_runs_one_trajectory_per_group_and_still_equals_simulate
     for name in ("status", "t", "x", "z", "u", "w", "mass", "n_steps", "error_estimate"):
         np.testing.assert_array_equal(getattr(one, name), getattr(lanes, name), err_msg=name)
     for i in range(len(one)):
-        _same(one, i, gt.simulate(sw.point_case(PAPER, one.names, one.inputs[i]), "III",
+        same_point(one, i, gt.simulate(sw.point_case(PAPER, one.names, one.inputs[i]), "III",
                                   tol=1e-10))

@@ -15,22 +15,12 @@ from gravturn.caseio import case_from_dict, case_to_dict
 from gravturn.errors import InputError
 from gravturn.sweeps import family
 from gravturn.sweeps.points import point_dict
-from sweep_truth import count_cases, sweep_message
+from sweep_truth import count_cases, same_point
 
 PAPER = gt.preset("paper-regular")
 #: The geometric altitude of the standard atmosphere's 11 km geopotential boundary,
 #: z = r0 H / (r0 - H) with the standard's r0 = 6356766 m.
 _ON_BOUNDARY = 11000.0 * 6356766.0 / (6356766.0 - 11000.0)
-
-def _same(res, i, tr):
-    """Point ``i`` of the sweep equals the trajectory ``tr`` to the bit."""
-    e = tr.end
-    want = {"t": e.t, "x": e.x, "z": e.z, "u": e.u, "w": e.w, "mass": e.mass,
-            "n_steps": tr.n_steps, "error_estimate": tr.error_estimate}
-    for k, v in want.items():
-        assert getattr(res, k)[i] == v, (i, k, getattr(res, k)[i], v)
-    assert res.status[i] == tr.status.code
-
 
 @pytest.mark.parametrize("method", ["III", "I", "II"])
 def test_vehicle_and_environment_sweep_equals_simulate_point_by_point(method):
@@ -55,7 +45,7 @@ def test_vehicle_and_environment_sweep_equals_simulate_point_by_point(method):
     assert "burnout" in statuses and "ground_impact" in statuses
     for i in range(n):
         case = sw.point_case(PAPER, res.names, res.inputs[i])
-        _same(res, i, gt.simulate(case, method, tol=1e-10))
+        same_point(res, i, gt.simulate(case, method, tol=1e-10))
 
 
 def test_family_points_take_the_array_path(monkeypatch):
@@ -70,7 +60,7 @@ def test_family_points_take_the_array_path(monkeypatch):
     assert len(calls) <= 8  # one base case per chunk, not one per point (200)
     for i in (0, 57, 199):
         case = sw.point_case(PAPER, res.names, res.inputs[i])
-        _same(res, i, gt.simulate(case, "III", tol=1e-9))
+        same_point(res, i, gt.simulate(case, "III", tol=1e-9))
 
 
 def test_rejected_points_of_a_family_get_the_cases_own_message():
@@ -204,8 +194,7 @@ def test_a_family_on_a_round_earth_or_in_the_layers_packs_on_arrays(monkeypatch,
     assert expected <= set(res.counts())
     for i in range(n):
         tr = gt.simulate(sw.point_case(case, res.names, res.inputs[i]), "III", tol=1e-10)
-        _same(res, i, tr)
-        assert res.messages.get(i, "") == sweep_message(tr), i
+        same_point(res, i, tr)
     if case.environment.round:
         assert res.orbit and np.isfinite(res.orbit["energy"]).all()
     warned = sum("warning: stage 1: the thrust acting" in m for m in res.messages.values())

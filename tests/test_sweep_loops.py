@@ -18,6 +18,7 @@ from gravturn import _jit
 from gravturn import sweeps as sw
 from gravturn.series import continuation as cont
 from gravturn.series import background, warmup
+from sweep_truth import equals_simulate
 
 pytestmark = pytest.mark.skipif(not _jit.JIT_ENABLED, reason="the compiled loops need numba")
 
@@ -296,20 +297,6 @@ def test_a_round_earth_or_the_standard_atmosphere_flies_its_rows_and_equals_simu
         assert res.orbit and np.isfinite(res.orbit["energy"]).all()
 
 
-def _equal_simulate(case, res, tol):
-    for i in range(len(res)):
-        tr = gt.simulate(sw.point_case(case, res.names, res.inputs[i]), "III", tol=tol)
-        e = tr.end
-        assert res.status[i] == tr.status.code and res.n_steps[i] == tr.n_steps
-        assert (res.t[i], res.x[i], res.z[i], res.u[i], res.w[i], res.mass[i]) == \
-            (e.t, e.x, e.z, e.u, e.w, e.mass)
-        message = "" if tr.status is gt.Status.BURNOUT else tr.message
-        if tr.warnings:
-            w = "; ".join(f"warning: {x}" for x in tr.warnings)
-            message = f"{message}; {w}" if message else w
-        assert res.messages.get(i, "") == message
-
-
 @pytest.mark.parametrize("environment", [None, {"atmosphere": "us76"}])
 def test_an_exit_area_flies_its_rows_with_simulates_end_warnings(monkeypatch, environment):
     """An engine with an exit area (the thrust against ambient pressure: the layered air's
@@ -328,7 +315,7 @@ def test_an_exit_area_flies_its_rows_with_simulates_end_warnings(monkeypatch, en
                           "launch.speed": [30.0, 60.0]}, tol=1e-10, workers=2, chunk_size=7,
                    progress=False)
     assert calls and set(calls) == {"rows" if environment else "batch"}
-    _equal_simulate(case, res, 1e-10)
+    equals_simulate(res, case, "III", 1e-10)
     warned = sum("warning: stage 1: the thrust acting" in m for m in res.messages.values())
     assert (warned > 0) == (environment is None)
 
@@ -381,4 +368,4 @@ def test_groups_of_two_kernels_in_one_chunk_both_fly_the_loops(monkeypatch):
                            "launch.gamma_deg": np.linspace(75.0, 89.0, 9)}, tol=1e-10,
                    workers=1, progress=False)
     assert general == [] and calls.count("batch") == 2
-    _equal_simulate(PAPER, res, 1e-10)
+    equals_simulate(res, PAPER, "III", 1e-10)
