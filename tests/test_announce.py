@@ -26,3 +26,29 @@ def test_quiet(capsys, monkeypatch):
     with announce("compiling", after=0.01):
         time.sleep(0.1)
     assert capsys.readouterr().err == ""
+
+
+def test_a_wait_for_what_the_cache_holds_says_loading_not_compiling(capsys, monkeypatch,
+                                                                     tmp_path):
+    """A step loop whose marker is in this machine's cache is announced as loaded (numba's
+    import and its machine code can take over half a second), one that is not as compiled
+    once per machine; the marker is left after the first."""
+    from gravturn import _jit
+    from gravturn._announce import compiling_or_loading
+    from gravturn._cachepath import loop_marker
+    from gravturn.series import warmup
+    assert compiling_or_loading("compiling the X loop (once per machine)", True) == \
+        "loading the X loop (compiled on this machine before)"
+    assert compiling_or_loading("compiling the X loop (once per machine)", False) == \
+        "compiling the X loop (once per machine)"
+    monkeypatch.setattr(_jit, "CACHE_DIR", str(tmp_path))
+    monkeypatch.setattr(warmup, "_DONE", set())
+    monkeypatch.setattr(_jit, "JIT_ENABLED", True)
+    slow = lambda: time.sleep(0.7)  # noqa: E731
+    warmup._once("new", "compiling the new loop (once per machine)", slow)
+    open(loop_marker(str(tmp_path), "old"), "w").close()
+    warmup._once("old", "compiling the old loop (once per machine)", slow)
+    err = capsys.readouterr().err.splitlines()
+    assert err[0] == "gravturn: compiling the new loop (once per machine)..."
+    assert err[2] == "gravturn: loading the old loop (compiled on this machine before)..."
+    assert (tmp_path / "new-loop.compiled").exists()

@@ -15,10 +15,20 @@ import time
 from contextlib import contextmanager
 from typing import Iterator
 
-__all__ = ["announce", "AFTER"]
+__all__ = ["announce", "compiling_or_loading", "AFTER"]
 
 #: Seconds a block may take before it is announced.
 AFTER = 0.5
+
+
+def compiling_or_loading(what: str, cached: bool) -> str:
+    """``what`` (``"compiling X (once per machine)"``) as it is said where X is already in
+    this machine's cache (``cached``): ``"loading X (compiled on this machine before)"`` --
+    importing numba and loading its machine code can take over half a second too."""
+    if not cached or not what.startswith("compiling "):
+        return what
+    return ("loading " + what[len("compiling "):].replace(" (once per machine)", "")
+            + " (compiled on this machine before)")
 
 
 @contextmanager

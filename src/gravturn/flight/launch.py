@@ -17,7 +17,7 @@ from ..series import radius
 
 __all__ = ["Regular", "FromRest", "Rail", "Rise", "Liftoff", "liftoff_of", "until_text",
            "rest_direction", "rest_balance", "rest_prm",
-           "rest_radius", "rail_prm", "check_rail", "turned", "launch_warnings",
+           "rest_radius", "rail_prm", "check_rail", "kick_speed", "turned", "launch_warnings",
            "refuse_varying_liftoff", "GAMMA_STAR_TOL_DEG", "near_resonance", "NEAR_RESONANCE"]
 
 #: A launch angle given for a start from rest is accepted if within this of gamma* (deg).
@@ -227,8 +227,18 @@ def check_rail(engine: ArcEngine, m: float, g: float, gamma_deg: float, v_along:
                           f"{thrust_along:.6g} N <= weight along it {weight_along:.6g} N")
 
 
+def kick_speed(u, w):
+    """The speed a pitch-over kick keeps, ``sqrt(u^2 + w^2)`` (floats or arrays): correctly
+    rounded from the same products and sum either way, so that a sweep's rows turned at once
+    and one flight's state agree to the bit (``math.hypot`` and numpy's differ in the last
+    bit)."""
+    return np.sqrt(u * u + w * w)
+
+
 def turned(y: np.ndarray, gamma_deg: float) -> np.ndarray:
-    sp = math.hypot(y[2], y[3])
+    """The state ``y`` with its velocity turned to the path angle ``gamma_deg`` at its speed
+    (:func:`kick_speed`): the pitch-over kick."""
+    sp = float(kick_speed(float(y[2]), float(y[3])))
     c, s = cos_sin_deg(gamma_deg)
     return np.array([y[0], y[1], sp * c, sp * s])
 

@@ -32,7 +32,8 @@ import threading
 import numpy as np
 
 from .. import _jit
-from .._announce import announce
+from .._announce import announce, compiling_or_loading
+from .._cachepath import loop_marker
 from ..layout import I_ATM, I_MU, I_VARY, I_XA, N_PARAMS
 from .._jit import kernel
 from . import liftoff, rest_round
@@ -214,6 +215,18 @@ def _engine(code: int, order: int, lanes: int, wrt: tuple[str, ...] = (),
     return k, k.address
 
 
+def _mark(marker: str | None) -> None:
+    """Leave ``marker``, the file that says a hand-written kernel is in numba's cache (for
+    the words of the next process's wait)."""
+    if marker is None or not _jit.JIT_ENABLED:
+        return
+    try:
+        with open(marker, "a"):
+            pass
+    except OSError:
+        pass  # (no marker: the next process says compiling)
+
+
 def _python_caller(k, lanes: int):
     """A Python function calling the compiled kernel ``k`` through ctypes (no numba): the
     scalar form's prototype is the engine's, the lane form's takes a pointer first."""
@@ -246,10 +259,13 @@ def _make(code: int, order: int, lanes: int, wrt: tuple[str, ...] = (), second: 
                 f"{'any order' if order == ANY_ORDER else f'order {order}'}"
                 if code in FORMULATIONS else
                 f"compiling the series kernel of {_NAMES[code]} (once per machine)")
-        with announce(what):
-            if code not in FORMULATIONS:
+        if code not in FORMULATIONS:  # (numba's cache: said as loading where it holds it)
+            marker = loop_marker(_jit.CACHE_DIR, f"rest{code}") if _jit.CACHE_DIR else None
+            with announce(compiling_or_loading(what, bool(marker and os.path.exists(marker)))):
                 obj, addr = _hand(code)
-            else:
+            _mark(marker)
+        else:
+            with announce(what):
                 obj, addr = _engine(code, order, lanes, wrt, second)
         compile_seconds[key] = time.perf_counter() - t
         _KERNELS[key] = obj

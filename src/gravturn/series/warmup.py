@@ -1,6 +1,7 @@
 """The first call of each step loop in a process, on a tiny problem, said on stderr when it takes
 long: numba compiles the loop then (on the first use on a machine; later processes load it
-from the disk cache in a fraction of a second, and nothing is said).
+from the disk cache, said as loading where that, with numba's import, takes over half a
+second).
 
 Sweeps (:func:`sweep_lanes`): the 8-lane batch loop has twice the throughput of the step loop
 but takes 11-18 s to compile, which a first sweep of thousands of points would never win back
@@ -18,7 +19,7 @@ import threading
 import numpy as np
 
 from .. import _jit
-from .._announce import announce
+from .._announce import announce, compiling_or_loading
 from .._cachepath import loop_marker
 from . import background
 from ..layout import I_A, I_C, I_CAE, I_ELL, I_KA, I_M0, I_T, I_TANGENTS, N_PARAMS
@@ -52,7 +53,8 @@ def _once(name: str, what: str, call) -> None:
     with _LOCK:
         if name in _DONE:
             return
-        with announce(what), np.errstate(all="ignore"):
+        cached = _jit.CACHE_DIR is not None and os.path.exists(loop_marker(_jit.CACHE_DIR, name))
+        with announce(compiling_or_loading(what, cached)), np.errstate(all="ignore"):
             call()
         _DONE.add(name)
         _mark(name)

@@ -17,7 +17,6 @@ for its message and figures).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -28,6 +27,7 @@ from ..layout import (B_COLUMNS, B_ERR, B_EVENT, B_STATUS, B_STEPS, B_T, B_U, B_
                       RAIL, REST)
 from .. import events as ev
 from ..dynamics import thrust_loss
+from ..flight.launch import kick_speed
 from ..flight.layers import start_layer
 from ..model import cos_sin_deg
 from ..series import continuation as cont
@@ -185,13 +185,12 @@ def arc_jobs(code: int, prm: np.ndarray, s1: np.ndarray, tol: float, order: int,
 
 def _turned(y: np.ndarray, gamma_deg: np.ndarray) -> None:
     """Every row's velocity turned to its ``gamma_deg``, its speed kept, in place: the
-    operations of :func:`gravturn.flight.launch.turned` (``math.hypot``, not numpy's; the
-    trigonometry once a distinct angle)."""
+    operations of :func:`gravturn.flight.launch.turned` on the rows (its
+    :func:`~gravturn.flight.launch.kick_speed`; the trigonometry once a distinct angle)."""
     angles, where = np.unique(gamma_deg, return_inverse=True)
-    cs = [cos_sin_deg(a) for a in angles.tolist()]
-    for row, w in zip(y, where.ravel().tolist()):
-        sp = math.hypot(row[2], row[3])
-        row[2], row[3] = sp * cs[w][0], sp * cs[w][1]
+    cs = np.array([cos_sin_deg(a) for a in angles.tolist()]).reshape(-1, 2)[where.ravel()]
+    sp = kick_speed(y[:, 2], y[:, 3])
+    y[:, 2], y[:, 3] = sp * cs[:, 0], sp * cs[:, 1]
 
 
 def fly_chain(links: list[Link], y0: np.ndarray, t0: float, max_steps: int,
@@ -302,9 +301,10 @@ def _release(end: ChainEnd, link: Link, rows: np.ndarray, y_launch: np.ndarray) 
     ``OTHER``; the others' velocities turned by the kick (``link.turn_deg``), a row whose
     turn crosses one of those events ending as ``OTHER`` too."""
     y = end.y[rows]
-    stopped = np.array([any(ev.holds(e, yr) and ev.jump((e,), ya, yr)
-                            for e in link.release_events)
-                        for ya, yr in zip(y_launch, y)], dtype=bool)
+    stopped = np.zeros(rows.size, dtype=bool)
+    if link.release_events:
+        stopped[:] = [any(ev.holds(e, yr) and ev.jump((e,), ya, yr)
+                          for e in link.release_events) for ya, yr in zip(y_launch, y)]
     if link.turn_deg is not None:
         before = y.copy()
         _turned(y, link.turn_deg[rows])
