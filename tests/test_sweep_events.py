@@ -13,6 +13,7 @@ import pytest
 
 import gravturn as gt
 from gravturn.caseio import case_from_dict, case_to_dict
+from gravturn import layout
 from sweep_truth import equals_simulate, spy_paths
 
 E = gt.Event
@@ -134,3 +135,47 @@ def test_methods_i_and_ii_with_events_on_three_stages(monkeypatch, method):
     statuses = [str(s) for s in res.status]
     assert seen["chains"] >= 1 and seen["general"] == statuses.count("event")
     equals_simulate(res, case, method, 1e-10)
+
+
+@pytest.mark.parametrize("launch", [{"kick_speed": 60.0, "kick_deg": 0.0},
+                                    {"speed": 100.0, "gamma_deg": 90.0}])
+def test_a_path_angle_event_at_90_deg_in_vertical_flight_ends_where_simulate_ends(
+        monkeypatch, launch):
+    """A flight straight up holds a path angle of 90 deg: its event function, v sin(gamma -
+    90 deg), is zero to rounding at every arc's end (cos 90 deg is 6e-17, not 0), which
+    simulate takes as reached there.  The lanes (several points side by side) must hand such
+    a last step to the step that decides it: every point its simulate, by the chain (two
+    stages, a kick of 0 deg) and by the one-stage family (a regular start at 90 deg)."""
+    d = case_to_dict(TWO)
+    if "speed" in launch:  # (stage 1 alone, no coast)
+        d["stage"] = [{k: v for k, v in d["stage"][0].items()
+                       if k not in ("coast_time", "jettison_mass")}]
+    d["launch"] = launch
+    case = _with(case_from_dict(d), E(kind="path_angle", value=90.0, terminal=True))
+    key = "stage.2.cd" if len(case.stages) > 1 else "vehicle.cd"
+    res, seen = _sweep(monkeypatch, case, {key: np.array([0.3, 0.0, 0.5, 1.0, 0.7, 0.2])})
+    assert set(str(s) for s in res.status) == {"event"}
+    equals_simulate(res, case, "III", 1e-10)
+
+
+@pytest.mark.parametrize("code", [layout.METHOD_III, layout.RAIL, layout.REST])
+def test_physical_event_forms_read_only_the_levels_and_the_rails_slots(code):
+    """The chain linearises one event table a distinct stop level and rail
+    (gravturn.sweeps.plan_family), which holds while the forms in physical variables read no
+    other parameter: random parameters with the same rail slots give the same table."""
+    from gravturn.dynamics import I_RCOS, I_RSIN, I_RX, I_RZ, N_PARAMS
+    from gravturn.events import build
+    from gravturn.series import continuation as cont
+    events = (E(kind="altitude", value=2e4), E(kind="apogee", terminal=True),
+              E(kind="vertical_speed", value=-5.0, direction="falling"),
+              E(kind="path_angle", value=60.0, direction="falling", terminal=True))
+    table = build(events, series=True)[2]
+    table = np.vstack([table, [cont.EV_SPEED, 40.0, 1.0, 1.0],
+                       [cont.EV_RAIL_DISTANCE, 20.0, 1.0, 1.0]])
+    rng = np.random.default_rng(4)
+    rail = [I_RCOS, I_RSIN, I_RX, I_RZ]
+    for _ in range(20):
+        a, b = rng.uniform(-3.0, 3.0, N_PARAMS), rng.uniform(-3.0, 3.0, N_PARAMS)
+        b[rail] = a[rail]
+        np.testing.assert_array_equal(cont.linearize_events(table, code, a),
+                                      cont.linearize_events(table, code, b))

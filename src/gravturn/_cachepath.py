@@ -13,7 +13,8 @@ import hashlib
 import os
 from pathlib import Path
 
-__all__ = ["KERNEL_SOURCES", "source_hash", "kernel_cache_path", "loop_marker", "loops_cached"]
+__all__ = ["KERNEL_SOURCES", "source_hash", "kernel_cache_path", "loop_marker", "loops_cached",
+           "marked", "mark"]
 
 _HERE = Path(__file__).resolve().parent
 #: The kernel source files (globs under the package), whose hash keys the cache directory.
@@ -45,6 +46,24 @@ def loop_marker(cache_dir: str, name: str) -> str:
     """The file that says the step loop ``name`` ("step", "batch") was compiled into the
     cache directory ``cache_dir``."""
     return os.path.join(cache_dir, f"{name}-loop.compiled")
+
+
+def marked(cache_dir: str | None, name: str) -> bool:
+    """True if the marker of the compiled code ``name`` is in ``cache_dir`` (None: no cache)."""
+    return cache_dir is not None and os.path.exists(loop_marker(cache_dir, name))
+
+
+def mark(cache_dir: str | None, name: str) -> None:
+    """Leave the marker that says the code ``name`` is compiled into ``cache_dir``: what the
+    ``gravturn`` command reads to choose between the compiled and the interpreted loops, and
+    the words of the next process's wait (none where it cannot be written)."""
+    if cache_dir is None:
+        return
+    try:
+        with open(loop_marker(cache_dir, name), "a"):
+            pass
+    except OSError:
+        pass  # (no marker: the command keeps the interpreted loops, a wait says compiling)
 
 
 def loops_cached(name: str = "step") -> bool:

@@ -17,7 +17,8 @@ from ..series import radius
 
 __all__ = ["Regular", "FromRest", "Rail", "Rise", "Liftoff", "liftoff_of", "until_text",
            "rest_direction", "rest_balance", "rest_prm",
-           "rest_radius", "rail_prm", "check_rail", "kick_speed", "turned", "launch_warnings",
+           "rest_radius", "rail_prm", "check_rail", "release_checks", "kick_speed", "turned",
+           "launch_warnings",
            "refuse_varying_liftoff", "GAMMA_STAR_TOL_DEG", "near_resonance", "NEAR_RESONANCE"]
 
 #: A launch angle given for a start from rest is accepted if within this of gamma* (deg).
@@ -225,6 +226,15 @@ def check_rail(engine: ArcEngine, m: float, g: float, gamma_deg: float, v_along:
                           "a rail angle with T cos(alpha+eps) > m g sin(gamma0)",
                           f"the vehicle cannot accelerate on the rail: thrust along it "
                           f"{thrust_along:.6g} N <= weight along it {weight_along:.6g} N")
+
+
+def release_checks(events, form) -> tuple:
+    """The events checked where a rail or a vertical rise ends (:func:`gravturn.flight.fly`:
+    one that holds at the release and was crossed since the launch ends the flight there,
+    before the release or the kick): the terminal ones, on a rail but the path angle's (the
+    rail's own angle)."""
+    return tuple(e for e in events if e.terminal and not (
+        e.kind == "path_angle" and isinstance(form, Rail)))
 
 
 def kick_speed(u, w):

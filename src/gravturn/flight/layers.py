@@ -14,7 +14,8 @@ from ..dynamics import E_SWITCH, EV_COLUMNS, I_ATM
 from ..model.atmosphere import US76_LAYERS, layer_index
 from ..series import continuation as cont
 
-__all__ = ["LAYER_EVENTS", "start_layer", "switching_rows", "layer_stops", "arc_event_table"]
+__all__ = ["LAYER_EVENTS", "start_layer", "switching_rows", "layer_stops", "with_switching",
+           "in_start_layer", "arc_event_table"]
 
 _NO_EVENTS = np.zeros((0, EV_COLUMNS))  # (the layer's slots set, no switching events)
 
@@ -51,17 +52,29 @@ def layer_stops(prm: np.ndarray, i: int) -> tuple[np.ndarray, tuple]:
     return lprm, tuple(bounds)
 
 
+def with_switching(evt: np.ndarray, prm: np.ndarray) -> np.ndarray:
+    """The event table ``evt`` (type, level, direction, terminal) of a series arc of packed
+    parameters ``prm``: in the standard atmosphere with :data:`switching_rows` after its own
+    events (their levels set by :func:`in_start_layer`), else as it is."""
+    return np.vstack([evt, switching_rows]) if prm[I_ATM] == 2.0 else evt
+
+
+def in_start_layer(prm: np.ndarray, evt: np.ndarray, y0: np.ndarray, t0: float,
+                   t_stop: float) -> None:
+    """Set ``prm`` and the switching events of the linearised table ``evt`` of a layered arc
+    from ``y0`` at ``t0`` towards ``t_stop``, in place, to the layer it starts in
+    (:func:`start_layer`)."""
+    cont.set_layer(prm, evt, start_layer(y0, t0, t_stop))
+
+
 def arc_event_table(evt: np.ndarray, code: int, prm: np.ndarray, y0: np.ndarray, t0: float,
                     t_stop: float) -> tuple[np.ndarray, np.ndarray]:
     """``(prm, event table)`` of a series arc from ``y0`` at ``t0`` towards ``t_stop``: its
     events ``evt`` (type, level, direction, terminal) linearised for ``code``; in the standard
     atmosphere with the switching events after them and a copy of ``prm`` in the arc's start
     layer (the step loop moves both from layer to layer)."""
-    layered = prm[I_ATM] == 2.0
-    if layered:
+    evt = cont.linearize_events(with_switching(evt, prm), code, prm)
+    if prm[I_ATM] == 2.0:
         prm = prm.copy()
-        evt = np.vstack([evt, switching_rows])
-    evt = cont.linearize_events(evt, code, prm)
-    if layered:
-        cont.set_layer(prm, evt, start_layer(y0, t0, t_stop))
+        in_start_layer(prm, evt, y0, t0, t_stop)
     return prm, evt

@@ -18,9 +18,9 @@ from ..series import liftoff as series_liftoff
 from ..trajectory import FlightOutput, PhaseSpan, State, Status
 from .arcs import Arc, ArcResult, Integration, run_layers
 from .launch import (FromRest, Rail, Regular, Rise, check_rail, launch_warnings, liftoff_of,
-                     near_resonance,
-                     rail_prm, refuse_varying_liftoff, rest_balance, rest_direction,
-                     rest_radius, thrust_warning, turned, until_text)
+                     near_resonance, rail_prm, refuse_varying_liftoff, release_checks,
+                     rest_balance, rest_direction, rest_radius, thrust_warning, turned,
+                     until_text)
 from .pieces import Piece
 from .plan import PlannedArc, plan
 
@@ -168,9 +168,8 @@ def _fly_constrained(f: _Flight, arc: PlannedArc, form: Rail | Rise) -> None:
     # rounding of the stop's, which won the tie; its recorded twin is recorded there) ends the
     # flight there, before the release or the kick, as where its root sorts first
     y_rise = f.y
-    for e in f.user_events:
-        if e.terminal and not (e.kind == "path_angle" and isinstance(form, Rail)) and \
-                ev.holds(e, y_rise) and ev.jump((e,), f.pieces[0].y_a, y_rise):
+    for e in release_checks(f.user_events, form):
+        if ev.holds(e, y_rise) and ev.jump((e,), f.pieces[0].y_a, y_rise):
             f.recs.append((f.t, e.name, True))
             f.status, f.stop_name = Status.EVENT, e.name
             return

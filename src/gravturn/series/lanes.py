@@ -16,7 +16,8 @@ import numpy as np
 
 from .._jit import counted_free_kernel, inline_kernel, kernel
 from .._jit import kmath as math
-from .event_location import E_A0, E_AW, E_C, E_DIR, E_POLY, START_ZERO_ULPS
+from .event_location import (E_A0, E_AW, E_C, E_DIR, E_POLY, E_TYPE, EV_PATH_ANGLE,
+                             START_ZERO_ULPS)
 from ..layout import (COLLAPSE, DONE, FULL, J_MAX_STEPS, K_KERNEL, K_LANE_KERNEL, K_METHOD,
                       MAX_STEPS, NONFINITE, R_ERR, R_EVENT, R_Q0, R_S, R_STATUS, R_STEPS, REDO,
                       RUNNING)
@@ -156,6 +157,9 @@ def near_zero_at_end(CT, WT, EW, F, l, HPL):
             abs(WT[2, 0, l]) + abs(F[F_YN + 2, l]) + abs(F[F_YN + 3, l]))
         for i in range(4):
             sc += abs(EW[e, E_A0 + i, l]) * (abs(CT[i, 0, l]) + abs(F[F_YN + i, l]))
+        if EW[e, E_TYPE, l] == EV_PATH_ANGLE:  # (term_scale's |u| + |w|: cos 90 deg is 6e-17)
+            for i in (2, 3):
+                sc += abs(CT[i, 0, l]) + abs(F[F_YN + i, l])
         if abs(g) <= 4.0 * START_ZERO_ULPS * eps * sc + 4.0 * (order + 2) * eps * size:
             return True
     return False
@@ -383,9 +387,10 @@ def propagate_lanes(spec, YS, m, PL, JL, EL, R):
         for l in range(n_lanes):
             if N[N_ST, l] != RUNNING:
                 continue
-            # (a quiet last step with an event perhaps zero to rounding at the arc's end: advance
-            # decides, as it decides for simulate)
-            if quiet and F[F_OK, l] != 0.0 and not (F[F_LAST, l] != 0.0 and
+            # (a quiet last step -- the arc's or its budget's -- with an event perhaps zero to
+            # rounding at its end: advance decides, as it decides for simulate)
+            last = F[F_LAST, l] != 0.0 or N[N_K, l] + 1 >= JL[l, J_MAX_STEPS]
+            if quiet and F[F_OK, l] != 0.0 and not (last and
                                                     near_zero_at_end(CT, WT, EW, F, l, P2[1])):
                 take_quiet(l, F, N, Y)
                 continue

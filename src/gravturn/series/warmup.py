@@ -20,7 +20,7 @@ import numpy as np
 
 from .. import _jit
 from .._announce import announce, compiling_or_loading
-from .._cachepath import loop_marker
+from .._cachepath import loop_marker, mark, marked
 from . import background
 from ..layout import I_A, I_C, I_CAE, I_ELL, I_KA, I_M0, I_T, I_TANGENTS, N_PARAMS
 from .batch import B_COLUMNS, batch_spec, propagate_batch, propagate_rows
@@ -53,23 +53,11 @@ def _once(name: str, what: str, call) -> None:
     with _LOCK:
         if name in _DONE:
             return
-        cached = _jit.CACHE_DIR is not None and os.path.exists(loop_marker(_jit.CACHE_DIR, name))
-        with announce(compiling_or_loading(what, cached)), np.errstate(all="ignore"):
+        with announce(compiling_or_loading(what, marked(_jit.CACHE_DIR, name))), \
+                np.errstate(all="ignore"):
             call()
         _DONE.add(name)
-        _mark(name)
-
-
-def _mark(name: str) -> None:
-    """Leave the file that says the loop ``name`` is in the disk cache (what the ``gravturn``
-    command reads to choose between the compiled and the interpreted loops)."""
-    if _jit.CACHE_DIR is None:
-        return
-    try:
-        with open(loop_marker(_jit.CACHE_DIR, name), "a"):
-            pass
-    except OSError:
-        pass  # no marker: the command keeps the interpreted loops
+        mark(_jit.CACHE_DIR, name)
 
 
 def _one_trajectory(loop, order: int) -> None:

@@ -28,7 +28,7 @@ from ..layout import (B_COLUMNS, B_ERR, B_EVENT, B_STATUS, B_STEPS, B_T, B_U, B_
 from .. import events as ev
 from ..dynamics import thrust_loss
 from ..flight.launch import kick_speed
-from ..flight.layers import start_layer
+from ..flight.layers import in_start_layer
 from ..model import cos_sin_deg
 from ..series import continuation as cont
 
@@ -251,8 +251,7 @@ def _start_layers(link: Link, rows: np.ndarray, t: np.ndarray, y: np.ndarray) ->
     atmosphere its state ``y`` at ``t`` moves into towards the link's planned end (what
     :func:`gravturn.flight.layers.arc_event_table` does at an arc's start)."""
     for i, ti, yi in zip(rows.tolist(), t.tolist(), y):
-        cont.set_layer(link.prm[i], link.events[i],
-                       start_layer(yi, ti, float(link.t_stop[i])))
+        in_start_layer(link.prm[i], link.events[i], yi, ti, float(link.t_stop[i]))
 
 
 def fly_link(link: Link, rows: np.ndarray, X0: np.ndarray, JOB: np.ndarray, OUT: np.ndarray,

@@ -23,7 +23,7 @@ import numpy as np
 from .. import events as ev
 from ..caseio.build import REFUSED_KEYS
 from ..dynamics import Aerodynamics, ArcEngine, pack_arc
-from ..flight.layers import start_layer, switching_rows
+from ..flight.layers import start_layer, with_switching
 from ..layout import I_ELL, I_LAYER, I_VSTAR, J_FLOOR, J_S1, METHOD_I, METHOD_II, METHOD_III
 from ..model import Case
 from ..model.case import acting_thrust_negative
@@ -159,9 +159,7 @@ def family_inputs(case: Case, fields: dict[str, dict], rows: np.ndarray, code: i
         JOB[:, J_FLOOR + 1] = 0.0
         JOB[:, J_FLOOR + 2] = 1.0 / vs
         JOB[:, J_FLOOR + 3] = 1.0 / vs
-    _, _, table = ev.build(case.events, series=True)
-    if env.us76:  # (gravturn.flight.layers.arc_event_table's switching events)
-        table = np.vstack([table, switching_rows])
+    table = with_switching(ev.build(case.events, series=True)[2], prm[0])
     t1 = la.t0 + np.broadcast_to(burn, (k,))
     if code == METHOD_III:  # method III's linear forms read no parameter
         one = cont.linearize_events(table, code, prm[0])

@@ -30,9 +30,9 @@ import numpy as np
 from .. import events as ev
 from ..dynamics import (I_ATM, I_CAE, I_GCOS, I_GSIN, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ,
                         I_SAE, Aerodynamics, ArcEngine, mass_of, pack_arc, thrust_loss)
-from ..flight.layers import switching_rows
+from ..flight.layers import with_switching
 from ..flight.launch import (GAMMA_STAR_TOL_DEG, NEAR_RESONANCE, Rail, Rise, liftoff_of,
-                             near_resonance)
+                             near_resonance, release_checks)
 from ..layout import EV_RAIL_DISTANCE, EV_SPEED, METHOD_III, RAIL, REST
 from ..model import Case, cos_sin_deg
 from ..model.stage import SCHEDULE_QUANTITIES
@@ -157,9 +157,7 @@ def _table(code: int, prm: np.ndarray, table: np.ndarray, stop: tuple | None) ->
     out = []
     for i in first.tolist():
         t = table if stop is None else np.vstack([table, [stop[0], levels[i], stop[2], 1.0]])
-        if prm[0, I_ATM] == 2.0:
-            t = np.vstack([t, switching_rows])
-        out.append(cont.linearize_events(t, code, prm[i]))
+        out.append(cont.linearize_events(with_switching(t, prm[i]), code, prm[i]))
     return np.array(out)[where.ravel()]
 
 
@@ -225,17 +223,6 @@ def _stop(form: Rail | Rise, launch: dict) -> tuple | None:
         return (EV_SPEED, launch["rail_release_speed"], 1.0) \
             if form.release_speed is not None else (EV_RAIL_DISTANCE, launch["rail_length"], 1.0)
     return (EV_SPEED, launch["kick_speed"], 1.0) if form.kick_speed is not None else None
-
-
-def _release_events(case: Case, form) -> tuple:
-    """The case's terminal events that simulate checks where a rail or a vertical rise ends
-    (:func:`gravturn.flight.runner`'s constrained phase: one that holds at the release and
-    was crossed since the launch ends the flight there; after a kick, one crossed by its
-    turn): on a rail, not the path angle's (the rail's own angle)."""
-    if not isinstance(form, (Rail, Rise)):
-        return ()
-    return tuple(e for e in case.events if e.terminal and not (
-        e.kind == "path_angle" and isinstance(form, Rail)))
 
 
 class _Liftoff(NamedTuple):
@@ -342,7 +329,8 @@ def plan_links(case: Case, stages: list[dict], e: dict, launch: dict, k: int, co
                            (lift.stop[0], _col(lift.stop[1], k)[rows], lift.stop[2]),
                            done_goes_on=lift.goes_on,
                            turn_deg=None if lift.turn is None else lift.turn[rows],
-                           release_events=_release_events(case, liftoff_of(la)),
+                           release_events=() if lift.code != RAIL else
+                           release_checks(case.events, liftoff_of(la)),
                            **_acting(stages, arcs[0], rows, k, start=True, end=False)))
     first = lift is None or lift.code != REST  # (a new state after a release or a kick)
     for j, arc in enumerate(arcs):
