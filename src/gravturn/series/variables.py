@@ -91,11 +91,14 @@ def to_physical(method, y, prm, out):
 
 
 def floors(method: int, prm: np.ndarray) -> np.ndarray:
-    """Absolute floors of the error scales (1 m, 1 m, 1 m/s, 1 m/s) in the method's variables."""
-    if method >= 3:
-        return np.ones(4)
-    ell, vs = prm[I_ELL], prm[I_VSTAR]
-    return np.array([1.0 / ell, 0.0, 1.0 / vs, 1.0 / vs])
+    """Absolute floors of the error scales (1 m, 1 m, 1 m/s, 1 m/s) in the method's variables:
+    shape (4,) for one arc's packed parameters ``prm``, (k, 4) for k rows of them."""
+    prm = np.asarray(prm)
+    out = np.ones(prm.shape[:-1] + (4,))
+    if method < 3:
+        ell, vs = prm[..., I_ELL], prm[..., I_VSTAR]
+        out[..., 0], out[..., 1], out[..., 2], out[..., 3] = 1.0 / ell, 0.0, 1.0 / vs, 1.0 / vs
+    return out
 
 
 @kernel

@@ -22,7 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..layout import (B_COLUMNS, B_ERR, B_EVENT, B_STATUS, B_STEPS, B_T, B_U, B_W, B_X, B_Z, DONE,
-                      EVENT, I_ATM, I_C, I_ELL, I_M0, I_T0, I_VSTAR, J_FIRST, J_FLOOR,
+                      EVENT, I_ATM, I_C, I_M0, I_T0, J_FIRST, J_FLOOR,
                       J_MAX_STEPS, J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL, JOB_SIZE, MAX_STEPS,
                       RAIL, REST)
 from .. import events as ev
@@ -31,6 +31,7 @@ from ..flight.launch import kick_speed
 from ..flight.layers import in_start_layer
 from ..model import cos_sin_deg
 from ..series import continuation as cont
+from ..series.variables import floors
 
 __all__ = ["Link", "ChainEnd", "arc_jobs", "s_of", "fly_chain", "fly_link", "RUNNING", "BURNT_OUT",
            "GROUND", "SPEED_ZERO", "OTHER"]
@@ -173,13 +174,7 @@ def arc_jobs(code: int, prm: np.ndarray, s1: np.ndarray, tol: float, order: int,
     job[:, J_S1], job[:, J_TOL], job[:, J_ORDER] = s1, tol, order
     job[:, J_SAMPLES] = 8
     job[:, J_FIRST] = 1.0 if first else 0.0
-    if code >= 3:
-        job[:, J_FLOOR:J_FLOOR + 4] = 1.0
-    else:
-        ell, vs = prm[:, I_ELL], prm[:, I_VSTAR]
-        job[:, J_FLOOR] = 1.0 / ell
-        job[:, J_FLOOR + 2] = 1.0 / vs
-        job[:, J_FLOOR + 3] = 1.0 / vs
+    job[:, J_FLOOR:J_FLOOR + 4] = floors(code, prm)
     return job
 
 

@@ -24,7 +24,7 @@ from .. import events as ev
 from ..caseio.build import REFUSED_KEYS
 from ..dynamics import Aerodynamics, ArcEngine, pack_arc
 from ..flight.layers import start_layer, with_switching
-from ..layout import I_ELL, I_LAYER, I_VSTAR, J_FLOOR, J_S1, METHOD_I, METHOD_II, METHOD_III
+from ..layout import I_LAYER, J_FLOOR, J_S1, METHOD_I, METHOD_II, METHOD_III
 from ..model import Case
 from ..model.case import acting_thrust_negative
 from ..model.atmosphere import layer_index
@@ -33,6 +33,7 @@ from ..model.launch import velocity_components
 from ..model.environment import ENV_RANGES
 from ..model.vehicle import VEHICLE_RANGES
 from ..series import continuation as cont
+from ..series.variables import floors
 from .stage_intervals import intervals_at
 
 __all__ = ["FAMILY_RANGES", "is_family_key", "FamilyInputs", "family_fields", "fields_at",
@@ -153,12 +154,7 @@ def family_inputs(case: Case, fields: dict[str, dict], rows: np.ndarray, code: i
     s1 = {METHOD_III: burn, METHOD_I: left / m0, METHOD_II: (m0 - left) / m0}[code]
     JOB = np.tile(job, (k, 1))
     JOB[:, J_S1] = s1
-    if code != METHOD_III:  # gravturn.series.variables.floors
-        ell, vs = prm[:, I_ELL], prm[:, I_VSTAR]
-        JOB[:, J_FLOOR] = 1.0 / ell
-        JOB[:, J_FLOOR + 1] = 0.0
-        JOB[:, J_FLOOR + 2] = 1.0 / vs
-        JOB[:, J_FLOOR + 3] = 1.0 / vs
+    JOB[:, J_FLOOR:J_FLOOR + 4] = floors(code, prm)
     table = with_switching(ev.build(case.events, series=True)[2], prm[0])
     t1 = la.t0 + np.broadcast_to(burn, (k,))
     if code == METHOD_III:  # method III's linear forms read no parameter
