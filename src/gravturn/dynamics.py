@@ -29,11 +29,11 @@ from ._jit import kernel
 from ._jit import kmath as math
 from .memo import memo_of
 from .model import Case, cos_sin_deg
-from .model.atmosphere import US76_LAYERS, layer_index
+from .model.atmosphere import US76_LAYERS, layer_index, layer_indices
 from .series.layer_switch import set_layer
 
 __all__ = ["pack", "pack_arc", "ArcEngine", "Aerodynamics", "with_gamma_star",
-           "layered_prm", "thrust_loss", "US76_TABLE",
+           "layered_prm", "thrust_loss", "thrust_losses", "US76_TABLE",
            "needs_air", "mass_of", "engine_at", "air_ratios"]
 
 # The slots of the packed parameter vector (gravturn.layout; re-exported here, where they are
@@ -252,6 +252,22 @@ def thrust_loss(prm: np.ndarray, z: float) -> float:
     if prm[I_XA] == 0.0:
         return 0.0
     return float(air_ratios(z, layered_prm(prm, z))[1])
+
+
+def thrust_losses(P: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """:func:`thrust_loss` of every row of packed parameters ``P`` at its altitude ``z``: the
+    same numbers, the layers found at once."""
+    out = np.zeros(P.shape[0])
+    rows = np.flatnonzero(P[:, I_XA] != 0.0)
+    if rows.size == 0:
+        return out
+    zs = np.broadcast_to(np.asarray(z, dtype=float), out.shape)[rows]
+    Q = P[rows].copy()  # (each in the layer of its z, as layered_prm)
+    layered = np.flatnonzero(Q[:, I_ATM] == 2.0)
+    for j, i in zip(layered.tolist(), layer_indices(zs[layered], True).tolist()):
+        set_layer(Q[j], _NO_EVENTS, i)
+    out[rows] = [float(air_ratios(zj, q)[1]) for zj, q in zip(zs.tolist(), Q)]
+    return out
 
 
 def layered_prm(prm: np.ndarray, z: float) -> np.ndarray:

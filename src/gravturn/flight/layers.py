@@ -11,11 +11,11 @@ from __future__ import annotations
 import numpy as np
 
 from ..dynamics import E_SWITCH, EV_COLUMNS, I_ATM
-from ..model.atmosphere import US76_LAYERS, layer_index
+from ..model.atmosphere import US76_LAYERS, layer_index, layer_indices
 from ..series import continuation as cont
 
-__all__ = ["LAYER_EVENTS", "start_layer", "switching_rows", "layer_stops", "with_switching",
-           "in_start_layer", "arc_event_table"]
+__all__ = ["LAYER_EVENTS", "start_layer", "start_layers", "switching_rows", "layer_stops",
+           "with_switching", "in_start_layer", "arc_event_table"]
 
 _NO_EVENTS = np.zeros((0, EV_COLUMNS))  # (the layer's slots set, no switching events)
 
@@ -28,6 +28,13 @@ def start_layer(y0: np.ndarray, t0: float, t_stop: float) -> int:
     ``t_stop`` starts in (on a boundary, the one it moves into)."""
     rising = (y0[3] >= 0.0) == (t_stop >= t0)  # z grows along the integration
     return layer_index(float(y0[1]), rising)
+
+
+def start_layers(Y: np.ndarray, t0, t_stop) -> np.ndarray:
+    """:func:`start_layer` of arcs from the states ``Y`` (k, 4) at ``t0`` towards ``t_stop``
+    (one value or one an arc), found at once: the same layers."""
+    rising = (Y[:, 3] >= 0.0) == (np.asarray(t_stop) >= np.asarray(t0))
+    return layer_indices(Y[:, 1], rising)
 
 
 #: The switching events of a series arc in the standard atmosphere (type, level, direction,

@@ -27,9 +27,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from ..layout import US76_R0
 
-__all__ = ["ATMOSPHERES", "Layer", "US76_LAYERS", "US76_TOP", "us76", "layer_index", "R0", "G0", "M0", "RSTAR", "P_SEA", "T_SEA", "H_SCALE_TOP"]
+__all__ = ["ATMOSPHERES", "Layer", "US76_LAYERS", "US76_TOP", "us76", "layer_index",
+           "layer_indices", "R0", "G0", "M0", "RSTAR", "P_SEA", "T_SEA", "H_SCALE_TOP"]
 
 #: The atmosphere models of ``[environment] atmosphere``.
 ATMOSPHERES = ("exponential", "us76")
@@ -124,6 +127,15 @@ def layer_index(z: float, rising: bool = True, layers: tuple[Layer, ...] = US76_
         if z < lay.z_hi or (z == lay.z_hi and not rising):
             return i
     return len(layers) - 1
+
+
+def layer_indices(z, rising, layers: tuple[Layer, ...] = US76_LAYERS) -> np.ndarray:
+    """:func:`layer_index` of every altitude of the array ``z`` (``rising``: one flag, or
+    one a point), found at once: the same layers (a NaN's the last, as there)."""
+    tops = np.array([lay.z_hi for lay in layers[:-1]])
+    z = np.asarray(z, dtype=float)
+    return np.where(np.broadcast_to(rising, z.shape), np.searchsorted(tops, z, side="right"),
+                    np.searchsorted(tops, z, side="left"))
 
 
 def us76(z: float) -> tuple[float, float, float]:

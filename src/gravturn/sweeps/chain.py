@@ -26,9 +26,9 @@ from ..layout import (B_COLUMNS, B_ERR, B_EVENT, B_STATUS, B_STEPS, B_T, B_U, B_
                       J_MAX_STEPS, J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL, JOB_SIZE, MAX_STEPS,
                       RAIL, REST)
 from .. import events as ev
-from ..dynamics import thrust_loss
+from ..dynamics import thrust_losses
 from ..flight.launch import kick_speed
-from ..flight.layers import in_start_layer
+from ..flight.layers import start_layers
 from ..model import cos_sin_deg
 from ..series import continuation as cont
 from ..series.variables import floors
@@ -82,7 +82,7 @@ class Link:
     thrust, thrust_rate, t_a : ndarray, float, ndarray
         The engine's thrust at the start ``t_a`` of the planned arc and its rate, where the
         stage has an exit area: a row whose thrust acting (``thrust + thrust_rate (t - t_a) -
-        exit_area p(z)``, :func:`gravturn.dynamics.thrust_loss`) is negative where it is
+        exit_area p(z)``, :func:`gravturn.dynamics.thrust_losses`) is negative where it is
         checked has simulate's warning, and ends as ``OTHER`` (the caller's, for its words).
     check_start, check_end : bool
         Whether the thrust acting is checked where the link starts (the planned arc's start:
@@ -233,10 +233,8 @@ def fly_chain(links: list[Link], y0: np.ndarray, t0: float, max_steps: int,
 def _acting(end: ChainEnd, link: Link, rows: np.ndarray, left: np.ndarray) -> tuple:
     """``rows`` (and their step budgets ``left``) but those whose thrust acting is negative
     where they are, which end as ``OTHER``."""
-    r = link.thrust_rate
-    bad = np.array([t + r * (end.t[i] - ta) - thrust_loss(link.prm[i], float(end.y[i, 1])) < 0.0
-                    for i, t, ta in zip(rows.tolist(), link.thrust[rows].tolist(),
-                                        link.t_a[rows].tolist())], dtype=bool)
+    loss = thrust_losses(link.prm[rows], end.y[rows, 1])
+    bad = link.thrust[rows] + link.thrust_rate * (end.t[rows] - link.t_a[rows]) - loss < 0.0
     end.ending[rows[bad]] = OTHER
     return rows[~bad], left[~bad]
 
@@ -245,8 +243,8 @@ def _start_layers(link: Link, rows: np.ndarray, t: np.ndarray, y: np.ndarray) ->
     """Each row's parameters and switching events of ``link`` in the layer of the standard
     atmosphere its state ``y`` at ``t`` moves into towards the link's planned end (what
     :func:`gravturn.flight.layers.arc_event_table` does at an arc's start)."""
-    for i, ti, yi in zip(rows.tolist(), t.tolist(), y):
-        in_start_layer(link.prm[i], link.events[i], yi, ti, float(link.t_stop[i]))
+    for i, layer in zip(rows.tolist(), start_layers(y, t, link.t_stop[rows]).tolist()):
+        cont.set_layer(link.prm[i], link.events[i], layer)
 
 
 def fly_link(link: Link, rows: np.ndarray, X0: np.ndarray, JOB: np.ndarray, OUT: np.ndarray,

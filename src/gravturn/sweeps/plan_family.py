@@ -29,7 +29,7 @@ import numpy as np
 
 from .. import events as ev
 from ..dynamics import (I_ATM, I_CAE, I_GCOS, I_GSIN, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ,
-                        I_SAE, Aerodynamics, ArcEngine, mass_of, pack_arc, thrust_loss)
+                        I_SAE, Aerodynamics, ArcEngine, mass_of, pack_arc, thrust_losses)
 from ..flight.layers import with_switching
 from ..flight.launch import (GAMMA_STAR_TOL_DEG, NEAR_RESONANCE, Rail, Rise, liftoff_of,
                              near_resonance, release_checks)
@@ -175,7 +175,7 @@ def _rest(case: Case, st: dict, e: dict, prm: np.ndarray, gamma_deg) -> tuple:
     GS = np.empty((k, 3))
     thrust = _col(st["thrust"], k).tolist()
     if case.layered_air:  # (rest_balance: the thrust acting at the launch point)
-        thrust = [t - thrust_loss(p, la.z0) for t, p in zip(thrust, prm)]
+        thrust = (np.asarray(thrust) - thrust_losses(prm, la.z0)).tolist()
     for i, (t, m0, g, cae, sae, given) in enumerate(zip(
             thrust, _col(st["m0"], k).tolist(), _weight(case, e, k).tolist(),
             prm[:, I_CAE].tolist(), prm[:, I_SAE].tolist(), _col(gamma_deg, k).tolist())):
