@@ -12,7 +12,8 @@ sigma 1 %), the drag coefficient (normal, sigma 0.01) and the scale height (norm
 100 m) dispersed; the staged one ``examples/two_stage.toml`` (a rise and kick, stage 1's 5 s
 coast, stage 2), with both stages' thrusts (sigma 1 %), stage 1's drag coefficient and the
 scale height dispersed, and the same with events of its own (recorded: 20 km, the path angle
-falling through 45 deg, the apogee; terminal: 500 km, not reached); ``examples/throttle_and_pitch.toml`` (a linear throttle bucket and
+falling through 45 deg, the apogee; terminal: 500 km, not reached) and with a terminal
+300 km that about half the samples reach (the flight ends there); ``examples/throttle_and_pitch.toml`` (a linear throttle bucket and
 pitch program) with stage 1's drag coefficient, lift-off mass (sigma 200 kg) and the scale
 height; ``examples/circular_orbit.toml`` (round rotating earth, the standard atmosphere,
 nozzle exit areas, two stages) with both thrusts and stage 1's drag coefficient (seed 1),
@@ -58,6 +59,10 @@ def _forms():
                     gt.Event(kind="path_angle", value=45.0, direction="falling"),
                     gt.Event(kind="apogee"),
                     gt.Event(kind="altitude", value=5e5, terminal=True))),
+            "two stages, a terminal 300 km that half reach": dataclasses.replace(
+                gt.load_case(examples / "two_stage.toml"), events=(
+                    gt.Event(kind="altitude", value=3.0e5, direction="rising",
+                             terminal=True),)),
             "throttle bucket and pitch program": gt.load_case(
                 examples / "throttle_and_pitch.toml"),
             "circular orbit (round, us76, nozzles)": gt.load_case(

@@ -1,7 +1,8 @@
 """Sweeps of cases with events of their own (``[[event]]``, ``case.events``) fly the chain of
 arcs (gravturn.sweeps.chain): recorded events leave a point's end alone, a point that reaches
-a terminal event goes to gt.simulate for its status and message (the chain hands over
-exactly those points), and every point equals its own simulate to the bit -- with the
+a terminal event in free flight ends there with simulate's status and message, one that
+reaches it in the lift-off phase goes to gt.simulate (the chain hands over exactly those
+points), and every point equals its own simulate to the bit -- with the
 events at a release from a rail, crossed by a kick's turn, at a layer boundary of the
 standard atmosphere, from rest, by methods III, I and II."""
 
@@ -12,7 +13,9 @@ import numpy as np
 import pytest
 
 import gravturn as gt
+import gravturn.sweeps as sw
 from gravturn.caseio import case_from_dict, case_to_dict
+from gravturn.flight.launch import Rail, Rise, liftoff_of
 from gravturn import layout
 from sweep_truth import equals_simulate, spy_paths
 
@@ -88,15 +91,31 @@ def _sweep(monkeypatch, case, values, method="III"):
     return res, seen
 
 
+def _handed(case, res, method="III"):
+    """The points of ``res`` whose flight ends at a terminal event of the case in its lift-off
+    phase -- on the rail or in the vertical rise, or where it is left (simulate's rules
+    there) --, which the chain hands to simulate; it ends the others itself."""
+    form = liftoff_of(case.launch)
+    n = 0
+    for i in range(len(res)):
+        tr = gt.simulate(sw.point_case(case, res.names, res.inputs[i]), method, tol=1e-10)
+        if tr.status is not gt.Status.EVENT:
+            continue
+        left = [e.t for e in tr.events if isinstance(form, (Rail, Rise)) and
+                e.name == form.event]
+        n += isinstance(form, (Rail, Rise)) and (not left or tr.end.t <= left[0])
+    return n
+
+
 @pytest.mark.parametrize("name", list(CASES))
 def test_a_case_with_events_flies_the_chain_and_each_point_is_its_simulate(monkeypatch, name):
-    """The chain flies every point but those that end at one of the case's terminal events,
-    which are exactly the points simulate runs; each point is its own simulate."""
+    """The chain flies every point, and ends those that reach a terminal event of the case in
+    free flight itself (simulate's status and words); it hands simulate exactly those that
+    end at one in the lift-off phase; each point is its own simulate."""
     case = CASES[name]
     res, seen = _sweep(monkeypatch, case, _thrusts(case, 30, 3))
-    statuses = [str(s) for s in res.status]
     assert seen["chains"] >= 1
-    assert seen["general"] == statuses.count("event"), (seen, statuses)
+    assert seen["general"] == _handed(case, res), seen
     equals_simulate(res, case, "III", 1e-10)
 
 
@@ -132,8 +151,8 @@ def test_methods_i_and_ii_with_events_on_three_stages(monkeypatch, method):
     case = _with(case, E(kind="altitude", value=5e4), _top(case, 0.995),
                  E(kind="path_angle", value=30.0, direction="falling"))
     res, seen = _sweep(monkeypatch, case, _thrusts(case, 24, 5), method)
-    statuses = [str(s) for s in res.status]
-    assert seen["chains"] >= 1 and seen["general"] == statuses.count("event")
+    assert seen["chains"] >= 1 and seen["general"] == _handed(case, res, method)
+    assert "event" in {str(s) for s in res.status}
     equals_simulate(res, case, method, 1e-10)
 
 
@@ -179,3 +198,26 @@ def test_physical_event_forms_read_only_the_levels_and_the_rails_slots(code):
         b[rail] = a[rail]
         np.testing.assert_array_equal(cont.linearize_events(table, code, a),
                                       cont.linearize_events(table, code, b))
+
+
+@pytest.mark.parametrize("method", ["III", "I", "II"])
+def test_a_one_stage_family_ends_at_the_cases_terminal_events_itself(monkeypatch, method):
+    """One stage from a regular start (the family of gravturn.sweeps.family, in lanes): a
+    point that reaches a terminal event of the case (an altitude some reach before burn-out,
+    a falling path angle) ends there in the batch loop with simulate's status and message;
+    none goes through simulate."""
+    case = gt.preset("paper-regular")
+    z1 = gt.simulate(case, "III", tol=1e-10).end.z
+    case = _with(case, E(kind="altitude", value=z1, direction="rising", terminal=True,
+                         name="z1"),
+                 E(kind="path_angle", value=20.0, direction="falling", terminal=True),
+                 E(kind="altitude", value=1e3))
+    rng = np.random.default_rng(6)
+    res, seen = _sweep(monkeypatch, case, {
+        "vehicle.thrust": case.vehicle.thrust * rng.uniform(0.9, 1.1, 24),
+        "launch.gamma_deg": rng.uniform(78.0, 88.0, 24)}, method)
+    statuses = [str(s) for s in res.status]
+    assert seen["general"] == 0 and 0 < statuses.count("event") < len(statuses)
+    assert {m.split(" at ")[0] for m in res.messages.values()} >= {
+        "terminal event z1", "terminal event path_angle=20"}
+    equals_simulate(res, case, method, 1e-10)

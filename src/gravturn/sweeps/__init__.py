@@ -35,10 +35,11 @@ from rest, a rail, a vertical rise and kick), on either earth and in either atmo
 as one chain of arcs for all its points (:mod:`.plan_family`, :mod:`.chain`): the lift-off arc
 row by row, each stage's intervals and coast in the same loops, the state handed on as
 :func:`gravturn.flight.fly` hands it on, with the case's events or none -- again each point
-its own simulate to the bit.  Any other point (the ``numeric`` method, a flight that ends
-otherwise than at burn-out, the ground or zero speed -- at a terminal event of the case's,
-say --, a point whose flight plan or warnings differ from the chain's) is run by
-:func:`gravturn.simulate` itself.
+its own simulate to the bit; a flight that ends at a terminal event of the case's ends there
+in the loops too, with simulate's status and words (but in a lift-off phase: simulate's).
+Any other point (the ``numeric`` method, a flight that ends otherwise than at burn-out, the
+ground, zero speed or such an event, a point whose flight plan or warnings differ from the
+chain's) is run by :func:`gravturn.simulate` itself.
 
 Speed (docs/benchmarks.md): a sweep over launch keys (``launch.gamma_deg``, ``launch.speed``,
 ...) shares one case and runs at a few microseconds per trajectory; so does a sweep or Monte

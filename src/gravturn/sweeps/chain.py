@@ -34,11 +34,12 @@ from ..series import continuation as cont
 from ..series.variables import floors
 
 __all__ = ["Link", "ChainEnd", "arc_jobs", "s_of", "fly_chain", "fly_link", "RUNNING", "BURNT_OUT",
-           "GROUND", "SPEED_ZERO", "OTHER"]
+           "GROUND", "SPEED_ZERO", "OTHER", "AT_EVENT"]
 
 #: What :func:`fly_chain` says of a point: still flying (only between links), at the last
-#: link's planned end, on the ground, at zero speed, or otherwise (the caller's to run).
-RUNNING, BURNT_OUT, GROUND, SPEED_ZERO, OTHER = range(5)
+#: link's planned end, on the ground, at zero speed, or otherwise (the caller's to run), or
+#: at one of the case's terminal events (``ChainEnd.event``: its row in the events).
+RUNNING, BURNT_OUT, GROUND, SPEED_ZERO, OTHER, AT_EVENT = range(6)
 
 
 @dataclass(frozen=True)
@@ -57,7 +58,7 @@ class Link:
         Each point's packed parameters of the arc.
     events : ndarray, shape (k, n_events, EV_COLUMNS)
         Each point's event table linearised for the arc (row 0 the ground, row 1 the speed's
-        zero: :func:`gravturn.events.build`).
+        zero, then the case's events: :func:`gravturn.events.build`).
     job : ndarray, shape (k, JOB_SIZE)
         Each point's job vector (:func:`arc_jobs`); the start ``J_S0`` and the step budget are
         set by :func:`fly_chain` from where the flight is.
@@ -74,6 +75,9 @@ class Link:
     turn_deg : ndarray or None
         After the arc's own stop: each row's velocity turned to this flight path angle (deg),
         its speed kept (:func:`gravturn.flight.launch.turned`: the pitch-over kick).
+    case_events : int
+        How many of the case's events follow rows 0 and 1 (a terminal one that ends an arc
+        the flight may end in ends it ``AT_EVENT``).
     release_events : tuple of gravturn.Event
         The case's terminal events checked where the arc lets the flight go on (a rail's or a
         vertical rise's end, simulate's rules): a row where one holds there and was crossed
@@ -99,6 +103,7 @@ class Link:
     stop: int = -1
     done_goes_on: bool = False
     turn_deg: np.ndarray | None = None
+    case_events: int = 0
     release_events: tuple = ()
     thrust: np.ndarray | None = None
     thrust_rate: float = 0.0
@@ -134,8 +139,8 @@ class ChainEnd:
     Attributes
     ----------
     ending : ndarray of int
-        ``RUNNING`` (only between links), ``BURNT_OUT``, ``GROUND``, ``SPEED_ZERO`` or
-        ``OTHER``.
+        ``RUNNING`` (only between links), ``BURNT_OUT``, ``GROUND``, ``SPEED_ZERO``,
+        ``AT_EVENT`` or ``OTHER``.
     t : ndarray
         The time reached, s.
     y : ndarray, shape (k, 4)
@@ -146,6 +151,8 @@ class ChainEnd:
         The error estimates summed in the order flown.
     last : ndarray of int
         The index of the link flown last.
+    event : ndarray of int
+        ``AT_EVENT``: the row of the case's terminal event in the events (2 the first).
     """
 
     ending: np.ndarray
@@ -154,6 +161,7 @@ class ChainEnd:
     steps: np.ndarray
     error: np.ndarray
     last: np.ndarray
+    event: np.ndarray
 
 
 def s_of(code: int, t: np.ndarray, prm: np.ndarray) -> np.ndarray:
@@ -198,12 +206,14 @@ def fly_chain(links: list[Link], y0: np.ndarray, t0: float, max_steps: int,
     :func:`gravturn.series.warmup.sweep_lanes`), else every row alone
     (:func:`~gravturn.series.batch.propagate_rows`, the same numbers).  A row goes on to the
     next link where its arc ended as the link says; it ends on the ground or at zero speed at
-    rows 0 and 1 of its events; anything else (the step budget spent, a non-finite value, a
-    planned end where none lets the flight go on) ends it as ``OTHER``.
+    rows 0 and 1 of its events, at a terminal event of the case's where the flight may end
+    (``AT_EVENT``); anything else (the step budget spent, a non-finite value, a planned end
+    where none lets the flight go on) ends it as ``OTHER``.
     """
     k = y0.shape[0]
     end = ChainEnd(np.full(k, RUNNING), np.full(k, float(t0)), np.array(y0, dtype=float),
-                   np.zeros(k, dtype=np.int64), np.zeros(k), np.zeros(k, dtype=np.int64))
+                   np.zeros(k, dtype=np.int64), np.zeros(k), np.zeros(k, dtype=np.int64),
+                   np.full(k, -1, dtype=np.int64))
     for j, link in enumerate(links):
         rows = np.flatnonzero(end.ending == RUNNING)
         if rows.size == 0:
@@ -271,6 +281,7 @@ def _fold(end: ChainEnd, link: Link, rows: np.ndarray, OUT: np.ndarray, j: int,
     seg = (st == MAX_STEPS) if link.one_segment else np.zeros(rows.size, bool)
     ground = (st == EVENT) & (ev == 0)
     zero = (st == EVENT) & (ev == 1)
+    case_event = (st == EVENT) & (ev >= 2) & (ev < 2 + link.case_events)
     end.t[rows] = np.where(done, link.t_stop[rows], OUT[:, B_T])
     end.y[rows] = OUT[:, [B_X, B_Z, B_U, B_W]]
     end.y[rows[zero], 2:] = 0.0
@@ -282,6 +293,8 @@ def _fold(end: ChainEnd, link: Link, rows: np.ndarray, OUT: np.ndarray, j: int,
     if link.ends_here:
         how[ground] = GROUND
         how[zero] = SPEED_ZERO
+        how[case_event] = AT_EVENT
+        end.event[rows[case_event]] = ev[case_event]
     end.ending[rows] = how
     return own | done_on
 
@@ -301,7 +314,9 @@ def _release(end: ChainEnd, link: Link, rows: np.ndarray, y_launch: np.ndarray) 
         before = y.copy()
         _turned(y, link.turn_deg[rows])
         end.y[rows] = y
-        if link.release_events:
-            stopped |= np.array([bool(ev.jump(link.release_events, a, b))
-                                 for a, b in zip(before, y)], dtype=bool)
+        # (a turn keeps the position: no altitude's function changes across it)
+        turning = tuple(e for e in link.release_events if e.kind != "altitude")
+        if turning:
+            stopped |= np.array([bool(ev.jump(turning, a, b)) for a, b in zip(before, y)],
+                                dtype=bool)
     end.ending[rows[stopped]] = OTHER

@@ -13,6 +13,7 @@ the one-trajectory run path goes through one adapter, :func:`simulate_run_path`.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import Callable, NamedTuple, Sequence
@@ -28,7 +29,7 @@ from ..model.launch import direction_lost, velocity_components
 from ..trajectory import State, Status
 from .outputs import BURNOUT, CODE_OF, COLUMN, END_STATE, INVALID, N_OUT
 from . import plan_checks, plan_family
-from .chain import BURNT_OUT, GROUND, OTHER, SPEED_ZERO, ChainEnd, fly_chain
+from .chain import AT_EVENT, BURNT_OUT, GROUND, OTHER, SPEED_ZERO, ChainEnd, fly_chain
 from .family import (FamilyInputs, accepted, family_fields, family_inputs,
                      is_family_key, refused_keys)
 from .points import VELOCITY_KEYS, base_dict, describe, point_dict
@@ -71,8 +72,9 @@ class RunPath(NamedTuple):
     prepare: Callable
     #: ``(t, x, u, w) -> str``: simulate's message of a ground impact.
     impact_message: Callable
-    #: ``(end, n_steps) -> str``: simulate's message of a flight whose speed reached zero.
-    speed_zero_message: Callable
+    #: ``(end, n_steps, event) -> str``: simulate's message of a flight that ended at zero
+    #: speed (``event`` empty) or at the terminal event named ``event``.
+    stop_message: Callable
     #: ``(prm, t, z) -> tuple of str``: simulate's warnings at the end ``(t, z)`` of a flight
     #: of packed ``prm`` with an exit area (the thrust acting negative there).
     end_warnings: Callable
@@ -92,9 +94,10 @@ def simulate_run_path() -> RunPath:
         # takes, starts() sends those to simulate)
         return run.code, run.prm, run.job, run.events, run.kernel
 
-    def speed_zero_message(end: State, n_steps: int) -> str:
-        return stop_message(Status.SPEED_ZERO, end, n_steps, "", [])
-    return RunPath(simulate, kernel_inputs, impact_message, speed_zero_message,
+    def stop_at(end: State, n_steps: int, event: str) -> str:
+        return stop_message(Status.EVENT if event else Status.SPEED_ZERO, end, n_steps, event,
+                            [])
+    return RunPath(simulate, kernel_inputs, impact_message, stop_at,
                    end_thrust_warnings)
 
 
@@ -205,6 +208,11 @@ class _ChunkRun:
         if tr.status is not Status.BURNOUT:
             messages[i] = tr.message
         self.warn(i, tr.warnings)  # e.g. a start at nearly rest: the point's message says so
+
+    @functools.cached_property
+    def event_names(self) -> list[str]:
+        """The names of the case's events (rows 2, 3, ... of every event table)."""
+        return [e.name for e in case_from_dict(self.base).events]
 
     def groups(self) -> list[np.ndarray]:
         """The point indices grouped by everything but the launch velocity (bit patterns, so
@@ -322,24 +330,25 @@ class _ChunkRun:
             lanes = warmup.sweep_lanes(order)
             warmup.rows_loop(order)  # (the lift-off arcs fly row by row)
             end = fly_chain(flights.links, flights.y0, case.launch.t0, self.max_steps, lanes)
-            self.write_chain(flown, end, flights.links)
+            self.write_chain(flown, end, flights.links, case.events)
             for j, w in flights.warnings.items():
                 if end.ending[j] != OTHER:  # (simulate's warnings of a point flown here)
                     self.warn(int(flown[j]), w)
         return True
 
-    def write_chain(self, r: np.ndarray, end: ChainEnd, links: list) -> None:
+    def write_chain(self, r: np.ndarray, end: ChainEnd, links: list, events: tuple) -> None:
         """Write the points ``r`` of a chain (:func:`.chain.fly_chain`'s ``end``) that reached
-        burn-out, the ground or zero speed, with simulate's words; any other through
-        simulate."""
+        burn-out, the ground, zero speed or a terminal event of the case's (``events``), with
+        simulate's words; any other through simulate."""
         OUT, C = self.out, COLUMN
         fin = end.ending != OTHER
         prm = np.empty((r.size, links[0].prm.shape[1]))
         for j, link in enumerate(links):  # (the mass from the arc flown last, its packing)
             prm[end.last == j] = link.prm[end.last == j]
         rf = r[fin]
-        OUT[rf, C["status"]] = np.select([end.ending[fin] == BURNT_OUT, end.ending[fin] == GROUND],
-                                         [BURNOUT, CODE_OF["ground_impact"]],
+        how = end.ending[fin]
+        OUT[rf, C["status"]] = np.select([how == BURNT_OUT, how == GROUND, how == AT_EVENT],
+                                         [BURNOUT, CODE_OF["ground_impact"], CODE_OF["event"]],
                                          CODE_OF["speed_zero"])
         OUT[rf, C["n_steps"]] = end.steps[fin]
         OUT[rf, C["t"]] = end.t[fin]
@@ -350,10 +359,11 @@ class _ChunkRun:
         for i in np.flatnonzero(end.ending == GROUND).tolist():
             t, (x, _, u, w) = float(end.t[i]), end.y[i].tolist()
             self.messages[int(r[i])] = self.path.impact_message(t, x, u, w)
-        for i in np.flatnonzero(end.ending == SPEED_ZERO).tolist():
+        for i in np.flatnonzero((end.ending == SPEED_ZERO) | (end.ending == AT_EVENT)).tolist():
             o = OUT[r[i]]
             state = State(*(float(o[C[k]]) for k in END_STATE))
-            self.messages[int(r[i])] = self.path.speed_zero_message(state, int(end.steps[i]))
+            name = events[end.event[i] - 2].name if end.ending[i] == AT_EVENT else ""
+            self.messages[int(r[i])] = self.path.stop_message(state, int(end.steps[i]), name)
         for i in r[~fin].tolist():
             self.general(i)
 
@@ -416,8 +426,9 @@ class _ChunkRun:
         # burn-out, ground impact or speed zero (rows 0 and 1 of the event table): what
         # simulate's lean path gives, with the same conversions; any other end goes through
         # simulate itself
-        st, evn = B[:, cont.B_STATUS], B[:, cont.B_EVENT]
-        take = (st == cont.DONE) | ((st == cont.EVENT) & ((evn == 0) | (evn == 1)))
+        # (rows 0 and 1 of the events, then the case's: no switching event ends a flight)
+        st = B[:, cont.B_STATUS]
+        take = (st == cont.DONE) | (st == cont.EVENT)
         self.write_ends(batch, rows_b[take], gidx[take], B[take], PRM_a)
         for i in rows_b[~take]:
             self.general(int(i))
@@ -429,10 +440,11 @@ class _ChunkRun:
         with simulate's conversions and words."""
         from ..series import continuation as cont
         OUT, C = self.out, COLUMN
-        done, zero = Bt[:, cont.B_STATUS] == cont.DONE, Bt[:, cont.B_EVENT] == 1
+        done, evn = Bt[:, cont.B_STATUS] == cont.DONE, Bt[:, cont.B_EVENT]
+        zero, at_event = ~done & (evn == 1), ~done & (evn >= 2)
         t_end = np.where(done, np.concatenate(batch.t1)[gidx], Bt[:, cont.B_T])
-        OUT[r, C["status"]] = np.where(done, BURNOUT, np.where(
-            zero, CODE_OF["speed_zero"], CODE_OF["ground_impact"]))
+        OUT[r, C["status"]] = np.select([done, zero, at_event], [
+            BURNOUT, CODE_OF["speed_zero"], CODE_OF["event"]], CODE_OF["ground_impact"])
         OUT[r, C["n_steps"]] = Bt[:, cont.B_STEPS]
         OUT[r, C["t"]] = t_end
         OUT[r, C["x"]] = Bt[:, cont.B_X]
@@ -452,10 +464,12 @@ class _ChunkRun:
         cols = [C[k] for k in ("t", "x", "u", "w")]
         for i, t, x, u, w in zip(ends[impact].tolist(), *OUT[ends[impact]][:, cols].T.tolist()):
             self.messages[i] = self.path.impact_message(t, x, u, w)
+        row = dict(zip(r.tolist(), Bt[:, cont.B_EVENT].astype(int).tolist()))  # (its event)
         for i in ends[~impact].tolist():
             o = OUT[i]
             end = State(*(float(o[C[k]]) for k in END_STATE))
-            self.messages[i] = self.path.speed_zero_message(end, int(o[C["n_steps"]]))
+            event = self.event_names[row[i] - 2] if row[i] >= 2 else ""
+            self.messages[i] = self.path.stop_message(end, int(o[C["n_steps"]]), event)
         xa = PRM[gidx, I_XA] != 0.0  # (an exit area: simulate's end warnings, after its message)
         for i, prm in zip(r[xa].tolist(), PRM[gidx[xa]]):
             self.warn(i, self.path.end_warnings(prm, float(OUT[i, C["t"]]),

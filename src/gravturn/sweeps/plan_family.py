@@ -15,9 +15,10 @@ vehicle or the stages (``vehicle.thrust``, ``stage.2.cd``, ``stage.1.jettison_ma
 points' values are checked on arrays as the case checks them (:mod:`.plan_checks`); a point
 whose case would be refused, whose lift-off would be (no direction from rest, a rail the
 vehicle cannot climb), that never leaves the rail or the rise, whose thrust acting turns
-negative (simulate's warning), that reaches a terminal event of the case's or whose coasts
-differ from the case's (a coast time swept to or from zero) is not flown here: the caller
-runs it through :func:`gravturn.simulate`, for its message and its events.
+negative (simulate's warning), that reaches a terminal event of the case's in its lift-off
+phase (on the rail, in the rise, at the release or the kick: simulate's rules there) or
+whose coasts differ from the case's (a coast time swept to or from zero) is not flown here:
+the caller runs it through :func:`gravturn.simulate`, for its message and its events.
 """
 
 from __future__ import annotations
@@ -279,7 +280,8 @@ def _link(code: int, prm: np.ndarray, s1: np.ndarray, t_stop: np.ndarray, first:
                 cont.lane_kernel_address(arc_code(code, prm[0]), order) if lanes else 0,
                 prm, _table(code, prm, table, stop_event),
                 arc_jobs(code, prm, s1, tol, order, first), t_stop,
-                stop=-1 if stop_event is None else table.shape[0], **how)
+                stop=-1 if stop_event is None else table.shape[0],
+                case_events=table.shape[0] - 2, **how)
 
 
 def _acting(stages: list[dict], arc: _Arc, rows: np.ndarray, k: int, start: bool,
