@@ -4,7 +4,7 @@ linear schedule (the mends of a review of the merged slices: the exit area's and
 were lost on a scheduled stage, a knot ramping the engine under the lift-off was accepted).
 
 Truth: Richardson-extrapolated central differences of gravturn's plain flight (`simulate`, tol
-1e-13) -- not independent of the equations, but of the derivative machinery under test (the
+1e-12) -- not independent of the equations, but of the derivative machinery under test (the
 tangent columns, the chains, the composition); the plain flight itself is checked against an
 independent integration of the standard atmosphere in tests/test_atmosphere_reference.py, of
 the schedules in tests/test_linear_schedule_reference.py and of the lift-off in
@@ -53,7 +53,7 @@ RAIL_EXIT = {
 
 def _end(d: dict, key: str, value: float) -> np.ndarray:
     case = gt.case_from_dict(point_dict(d, [key], [value]))
-    e = gt.simulate(case, tol=1e-13).end
+    e = gt.simulate(case, tol=1e-12).end
     return np.array([getattr(e, q) for q in Q])
 
 
@@ -73,7 +73,7 @@ def _differences(d: dict, key: str, value: float, rel: float = 1e-4) -> np.ndarr
     (RAIL_EXIT, "launch.rail_length", 200.0),
 ], ids=["us76-step-exit-area", "us76-step-knot", "rail-exit-area", "rail-p0", "rail-length"])
 def test_derivatives_where_the_slices_meet(d, key, value):
-    res = gt.sensitivity(gt.case_from_dict(copy.deepcopy(d)), key, tol=1e-13)
+    res = gt.sensitivity(gt.case_from_dict(copy.deepcopy(d)), key, tol=1e-12)
     got = np.array([res.d(q, key) for q in Q])
     truth = _differences(d, key, value)
     assert np.all(np.abs(truth) > 0.0)  # (the key moves the end: a 0 would be a lost chain)

@@ -73,7 +73,7 @@ def test_the_one_call_flight_is_the_plain_flight_and_the_general_path(monkeypatc
     case = _env_case(env, gamma_deg)
     keys = ("vehicle.thrust", "vehicle.cd", "launch.gamma_deg", "vehicle.mass_flow",
             "environment.scale_height" if env != "us76" else "vehicle.area", "launch.speed")
-    plain = gt.simulate(case, tol=1e-10)
+    plain = gt.simulate(case, tol=1e-12)
     assert plain.status is (gt.Status.BURNOUT if gamma_deg > 80 else gt.Status.GROUND_IMPACT)
     never = gt.Event(kind="altitude", value=1e7, name="never")
     import gravturn.sensitivities as sens
@@ -81,11 +81,11 @@ def test_the_one_call_flight_is_the_plain_flight_and_the_general_path(monkeypatc
     real = sens.lean_tangents
     monkeypatch.setattr(sens, "lean_tangents", lambda *a: lean.append(1) or real(*a))
     for n in (1, 2, 6):
-        res = gt.sensitivity(case, keys[:n], tol=1e-10)
+        res = gt.sensitivity(case, keys[:n], tol=1e-12)
         assert len(lean) == 1  # (the one-call path flew it)
         assert res.trajectory.n_steps == plain.n_steps
         np.testing.assert_array_equal(np.array(res.trajectory.end), np.array(plain.end))
-        general = gt.sensitivity(case, keys[:n], tol=1e-10, events=(never,))
+        general = gt.sensitivity(case, keys[:n], tol=1e-12, events=(never,))
         assert len(lean) == 1  # (and not the general path)
         lean.clear()
         assert [name for name, _ in general.events] == [name for name, _ in res.events]
@@ -133,9 +133,9 @@ def test_a_tangent_that_is_not_finite_takes_the_general_path(monkeypatch):
         return out
     ended = []
     case = gt.preset("paper-regular")
-    want = gt.sensitivity(case, ("vehicle.thrust", "vehicle.cd"), tol=1e-10)
+    want = gt.sensitivity(case, ("vehicle.thrust", "vehicle.cd"), tol=1e-12)
     monkeypatch.setattr(sens, "lean_tangents", overflowing)
-    got = gt.sensitivity(case, ("vehicle.thrust", "vehicle.cd"), tol=1e-10)
+    got = gt.sensitivity(case, ("vehicle.thrust", "vehicle.cd"), tol=1e-12)
     assert ended and got.status is gt.Status.BURNOUT
     assert got.trajectory.n_steps == want.trajectory.n_steps > ended[0]
     floor = 1e-15 * np.max(np.abs(want.jacobian), axis=0)
