@@ -55,6 +55,8 @@ def test_event_tables_are_read_validated_and_round_trip():
     ('kind = "apogee"\ndirection = "up"', "event.1.direction"),
     ('kind = "apogee"\nterminal = 1', "event.1.terminal"),
     ('kind = "apogee"\nname = 3', "event.1.name"),
+    ('kind = "altitude"\nvalue = 1e3\nname = "ground_impact"', "event.1.name"),
+    ('kind = "apogee"\nname = "pitch-over kick"', "event.1.name"),
 ])
 def test_bad_event_tables_name_their_key(table, field):
     with pytest.raises(gt.InputError) as ei:
@@ -178,3 +180,19 @@ def test_event_values_are_required_or_refused_as_the_cli_does():
     with pytest.raises(gt.InputError, match="name no other event"):
         gt.loads_case(base + '\n[[event]]\nkind = "altitude"\nvalue = 1e3\nname = "a"\n'
                              '\n[[event]]\nkind = "altitude"\nvalue = 2e3\nname = "a"\n')
+
+
+def test_the_reserved_event_names_are_gravturns_own_events():
+    """A case's event may not take the name of an event gravturn records of its own: a
+    flight it ends would read as ended by that one (simulate and the sweeps tell the ends
+    apart by name: an altitude event named "ground_impact" read as a ground impact, one
+    named "speed_zero" zeroed the velocity)."""
+    from gravturn import events as ev
+    from gravturn.flight.launch import Rail, Rise
+    from gravturn.flight.layers import LAYER_EVENTS
+    from gravturn.model.events import RESERVED_NAMES
+    assert set(RESERVED_NAMES) == {ev.GROUND, ev.SPEED_ZERO, Rail.event, Rise.event,
+                                   *LAYER_EVENTS}
+    for name in RESERVED_NAMES:
+        with pytest.raises(gt.InputError, match="event.name"):
+            gt.Event(kind="altitude", value=1e3, terminal=True, name=name)

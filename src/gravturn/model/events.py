@@ -19,6 +19,11 @@ EVENT_KINDS = {
     "path_angle": "flight path angle gamma crosses value (deg), e.g. 0 or 180 for a loop",
 }
 EVENT_DIRECTIONS = {"rising": 1.0, "falling": -1.0, "both": 0.0}
+#: The names of the events gravturn records of its own (the ground, zero speed, a launch
+#: rail's release, the pitch-over kick, the standard atmosphere's layer boundaries): no
+#: event of a case may take one (a flight it ends would read as ended by gravturn's).
+RESERVED_NAMES = ("ground_impact", "speed_zero", "rail release", "pitch-over kick",
+                  "layer boundary below", "layer boundary above")
 
 
 
@@ -59,6 +64,9 @@ class Event:
             raise InputError("event.terminal", self.terminal, "true or false")
         if not isinstance(self.name, str):
             raise InputError("event.name", self.name, "a str (empty: a name from the kind)")
+        if self.name in RESERVED_NAMES:
+            raise InputError("event.name", self.name, "a name other than those of gravturn's "
+                             "own events (" + ", ".join(RESERVED_NAMES) + ")")
         if self.kind == "apogee" and self.value != 0.0:
             raise InputError("event.apogee.value", self.value, "0 or absent",
                              "an apogee is where w falls through 0; for another level use "

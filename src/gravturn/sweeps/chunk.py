@@ -427,8 +427,8 @@ class _ChunkRun:
         # simulate's lean path gives, with the same conversions; any other end goes through
         # simulate itself
         # (rows 0 and 1 of the events, then the case's: no switching event ends a flight)
-        st = B[:, cont.B_STATUS]
-        take = (st == cont.DONE) | (st == cont.EVENT)
+        st, evn = B[:, cont.B_STATUS], B[:, cont.B_EVENT]
+        take = (st == cont.DONE) | ((st == cont.EVENT) & (evn < 2 + len(self.event_names)))
         self.write_ends(batch, rows_b[take], gidx[take], B[take], PRM_a)
         for i in rows_b[~take]:
             self.general(int(i))
