@@ -42,7 +42,15 @@ def _top(case, share=0.98):
              name="top")
 
 
-RAIL = _launch(TWO, {"gamma_deg": 85.0, "rail_length": 20.0})
+def _climb(case, share=0.98):
+    """A terminal vertical speed a little below the case's own at its end (rising)."""
+    w = gt.simulate(case, "III", tol=1e-10).end.w
+    return E(kind="vertical_speed", value=float(w) * share, direction="rising",
+             terminal=True, name="climb")
+
+
+RAIL = _launch(TWO, {"gamma_deg": 89.0, "rail_length": 200.0})
+REGULAR = _launch(TWO, {"speed": 100.0, "gamma_deg": 88.0})
 PAPER_KICK = _launch(gt.preset("paper"), {"kick_time": 5.0, "kick_deg": 3.0})
 REST = gt.preset("paper")  # from rest along gamma*
 ORBIT = gt.load_case("examples/circular_orbit.toml")  # round earth, us76, nozzles, a kick
@@ -51,14 +59,15 @@ CASES = {
     "kick, recorded and a top": _with(TWO, E(kind="altitude", value=2e4),
                                       E(kind="path_angle", value=60.0, direction="falling"),
                                       _top(TWO)),
-    "regular start, vertical speed": _with(
-        _launch(TWO, {"speed": 100.0, "gamma_deg": 80.0}),
-        E(kind="vertical_speed", value=500.0, direction="rising", terminal=True)),
+    "regular start, vertical speed": _with(REGULAR, _climb(REGULAR)),
     # the rail's own angle never fires on the rail; an altitude at the release's height
-    "rail, its angle and its height": _with(
-        RAIL, E(kind="path_angle", value=85.0, terminal=True, name="rail angle"),
-        E(kind="altitude", value=20.0 * math.sin(math.radians(85.0)), direction="rising",
-          terminal=True, name="release height"), _top(RAIL, 0.99)),
+    # (every point stops there: simulate's rule at a release)
+    "rail, its height": _with(
+        RAIL, E(kind="altitude", value=200.0 * math.sin(math.radians(89.0)),
+                direction="rising", terminal=True, name="release height")),
+    "rail, its angle and a top": _with(
+        RAIL, E(kind="path_angle", value=89.0, terminal=True, name="rail angle"),
+        _top(RAIL, 0.99)),
     "kick speed, crossed by the turn": _with(
         TWO, E(kind="path_angle", value=89.0, direction="falling", terminal=True)),
     "kick time, crossed by the turn or not": _with(
@@ -122,18 +131,22 @@ def test_a_case_with_events_flies_the_chain_and_each_point_is_its_simulate(monke
 def test_the_cases_reach_their_events_as_the_tests_say():
     """The cases above do what their names say (else the test above proves less): the top
     is reached by some points of the dispersion and not by others, the kick's turn crosses
-    the falling 88.5 deg (not the rising 89.5 deg, recorded later) and the 89 deg, the rail's angle never
-    ends a flight, and the layered flight records the 11 km boundary on its way up."""
+    the falling 88.5 deg (not the rising 89.5 deg, recorded later) and the 89 deg, every
+    flight off the rail stops at the release's height, the rail's angle never ends a
+    flight, and the layered flight records the 11 km boundary on its way up."""
     def statuses(case):
         return [str(s) for s in gt.sweep(case, _thrusts(case, 30, 3), grid=False, tol=1e-10,
                                          workers=1, progress=False).status]
-    top = statuses(CASES["kick, recorded and a top"])
-    assert 0 < top.count("event") < len(top)
+    for name in ("kick, recorded and a top", "regular start, vertical speed",
+                 "rail, its angle and a top", "from rest", "layered air, a layer boundary"):
+        got = statuses(CASES[name])
+        assert 0 < got.count("event") < len(got), (name, got)
+    assert set(statuses(CASES["rail, its height"])) == {"event"}
     assert set(statuses(CASES["kick speed, crossed by the turn"])) == {"event"}
     tr = gt.simulate(CASES["kick time, crossed by the turn or not"], "III", tol=1e-10)
     names = [e.name for e in tr.events]
     assert tr.status is gt.Status.EVENT and "88.5 down" in names and "89.5 up" not in names
-    tr = gt.simulate(CASES["rail, its angle and its height"], "III", tol=1e-10)
+    tr = gt.simulate(CASES["rail, its angle and a top"], "III", tol=1e-10)
     assert "rail angle" not in [e.name for e in tr.events]
     tr = gt.simulate(CASES["layered air, a layer boundary"], "III", tol=1e-10)
     assert [e.t for e in tr.events if e.name == "11 km"]
@@ -174,6 +187,7 @@ def test_a_path_angle_event_at_90_deg_in_vertical_flight_ends_where_simulate_end
     key = "stage.2.cd" if len(case.stages) > 1 else "vehicle.cd"
     res, seen = _sweep(monkeypatch, case, {key: np.array([0.3, 0.0, 0.5, 1.0, 0.7, 0.2])})
     assert set(str(s) for s in res.status) == {"event"}
+    assert seen["general"] == 0 and seen["chains"] == (1 if len(case.stages) > 1 else 0)
     equals_simulate(res, case, "III", 1e-10)
 
 
