@@ -37,17 +37,17 @@ def test_a_wait_for_what_the_cache_holds_says_loading_not_compiling(capsys, monk
     from gravturn._announce import compiling_or_loading
     from gravturn._cachepath import loop_marker
     from gravturn.series import warmup
-    assert compiling_or_loading("compiling the X loop (once per machine)", True) == \
+    assert compiling_or_loading("the X loop", True) == \
         "loading the X loop (compiled on this machine before)"
-    assert compiling_or_loading("compiling the X loop (once per machine)", False) == \
+    assert compiling_or_loading("the X loop", False) == \
         "compiling the X loop (once per machine)"
     monkeypatch.setattr(_jit, "CACHE_DIR", str(tmp_path))
     monkeypatch.setattr(warmup, "_DONE", set())
     monkeypatch.setattr(_jit, "JIT_ENABLED", True)
     slow = lambda: time.sleep(0.7)  # noqa: E731
-    warmup._once("new", "compiling the new loop (once per machine)", slow)
+    warmup._once("new", "the new loop", slow)
     open(loop_marker(str(tmp_path), "old"), "w").close()
-    warmup._once("old", "compiling the old loop (once per machine)", slow)
+    warmup._once("old", "the old loop", slow)
     err = capsys.readouterr().err.splitlines()
     assert err[0] == "gravturn: compiling the new loop (once per machine)..."
     assert err[2] == "gravturn: loading the old loop (compiled on this machine before)..."

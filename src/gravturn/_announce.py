@@ -21,14 +21,14 @@ __all__ = ["announce", "compiling_or_loading", "AFTER"]
 AFTER = 0.5
 
 
-def compiling_or_loading(what: str, cached: bool) -> str:
-    """``what`` (``"compiling X (once per machine)"``) as it is said where X is already in
-    this machine's cache (``cached``): ``"loading X (compiled on this machine before)"`` --
-    importing numba and loading its machine code can take over half a second too."""
-    if not cached or not what.startswith("compiling "):
-        return what
-    return ("loading " + what[len("compiling "):].replace(" (once per machine)", "")
-            + " (compiled on this machine before)")
+def compiling_or_loading(subject: str, cached: bool) -> str:
+    """What a wait for the compiled code ``subject`` ("the step loop") says: ``"compiling
+    the step loop (once per machine)"``, or where this machine's cache holds it (``cached``)
+    ``"loading the step loop (compiled on this machine before)"`` -- importing numba and
+    loading its machine code can take over half a second too."""
+    if cached:
+        return f"loading {subject} (compiled on this machine before)"
+    return f"compiling {subject} (once per machine)"
 
 
 @contextmanager

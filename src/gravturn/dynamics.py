@@ -34,7 +34,7 @@ from .series.layer_switch import set_layer
 
 __all__ = ["pack", "pack_arc", "ArcEngine", "Aerodynamics", "with_gamma_star",
            "layered_prm", "thrust_loss", "thrust_losses", "US76_TABLE",
-           "needs_air", "mass_of", "engine_at", "air_ratios"]
+           "needs_air", "mass_of", "engine_at", "air_ratios", "cos_sin_deg_each"]
 
 # The slots of the packed parameter vector (gravturn.layout; re-exported here, where they are
 # filled)
@@ -139,9 +139,9 @@ def pack_arc(env, engine: ArcEngine, aero: Aerodynamics, *, m_start: float, t_st
     thrust, mass_flow = engine.thrust, engine.mass_flow
     alpha_deg, eps_deg = engine.alpha_deg, engine.eps_deg
     area, cd, cl = aero.area, aero.cd, aero.cl
-    ca, sa = _cos_sin_deg(alpha_deg)
+    ca, sa = cos_sin_deg_each(alpha_deg)
     A, B = cd * ca + cl * sa, cl * ca - cd * sa
-    cae, sae = _cos_sin_deg(alpha_deg + eps_deg)
+    cae, sae = cos_sin_deg_each(alpha_deg + eps_deg)
     ell, g, rho0 = env.scale_height, env.g, env.rho0
     shape = np.broadcast(thrust, mass_flow, m_start, A, B, cae, ell, g, rho0, area,
                          t_start, engine.exit_area).shape
@@ -202,7 +202,7 @@ def pack_arc(env, engine: ArcEngine, aero: Aerodynamics, *, m_start: float, t_st
 _RADIANS = math.pi / 180.0
 
 
-def _cos_sin_deg(angle_deg):
+def cos_sin_deg_each(angle_deg):
     """:func:`gravturn.model.cos_sin_deg` of an angle, or of each element of an array (each
     distinct value once)."""
     if np.ndim(angle_deg) == 0:

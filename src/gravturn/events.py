@@ -34,6 +34,7 @@ import numpy as np
 
 from .errors import InputError
 from .model import EVENT_KINDS as KINDS
+from .model.events import GROUND_IMPACT as GROUND, SPEED_ZERO  # (the always-on events' names)
 from .model import Event
 from .series.continuation import (DIR_GROUND, EV_ALTITUDE, EV_PATH_ANGLE, EV_SPEED,
                                   EV_SPEED_SIGN, EV_VERTICAL_SPEED)
@@ -49,10 +50,6 @@ def type_of(kind: str) -> int:
     """The event type code (``EV_*``, :mod:`gravturn.series.event_functions`) of an event
     ``kind``."""
     return _TYPE[kind]
-
-
-GROUND = "ground_impact"
-SPEED_ZERO = "speed_zero"
 
 
 @dataclass(frozen=True, slots=True)

@@ -11,13 +11,13 @@ from typing import Any, Iterable
 from ..errors import MISSING, InputError
 from ..model import Launch
 
-__all__ = ["LAUNCH_FORMS", "launch_form", "check_one_launch_form", "launch_from_table",
-           "launch_to_table"]
+__all__ = ["LAUNCH_FORMS", "LIFTOFF_KEYS", "launch_form", "check_one_launch_form",
+           "launch_from_table", "launch_to_table"]
 
 #: The two forms of the launch velocity (a case gives one of them).
 LAUNCH_FORMS = (("speed", "gamma_deg"), ("u0", "w0"))
 #: The keys of the lift-off forms (launch rail, vertical rise and kick).
-_LIFTOFF_KEYS = ("rail_length", "rail_release_speed", "kick_time", "kick_speed", "kick_deg")
+LIFTOFF_KEYS = ("rail_length", "rail_release_speed", "kick_time", "kick_speed", "kick_deg")
 
 
 @functools.lru_cache(maxsize=256)
@@ -99,7 +99,7 @@ def launch_from_table(t: dict[str, Any], has_table: bool = True) -> Launch:
     has_polar = "speed" in t or "gamma_deg" in t
     has_comp = "u0" in t or "w0" in t
     common = {k: t[k] for k in ("t0", "x0", "z0")}
-    common.update({k: t[k] for k in _LIFTOFF_KEYS if k in t})
+    common.update({k: t[k] for k in LIFTOFF_KEYS if k in t})
     if "kick_deg" in t and not has_polar and not has_comp:
         t = dict(t, speed=0.0)
         has_polar = True
@@ -133,7 +133,7 @@ def launch_to_table(l: Launch) -> dict[str, Any]:
     """The ``[launch]`` table of a Launch, the inverse of :func:`launch_from_table`: speed and
     gamma_deg where they give back the launch's exact components, else u0 and w0."""
     launch: dict[str, Any] = {"t0": l.t0, "x0": l.x0, "z0": l.z0}
-    for k in _LIFTOFF_KEYS:
+    for k in LIFTOFF_KEYS:
         if getattr(l, k) is not None:
             launch[k] = getattr(l, k)
     if l.speed > 0.0:

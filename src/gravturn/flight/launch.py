@@ -12,6 +12,7 @@ import numpy as np
 from ..dynamics import I_RCOS, I_RSIN, I_RX, I_RZ, ArcEngine
 from ..errors import InputError, LaunchError
 from ..model import Case, Launch, cos_sin_deg
+from ..model.events import PITCH_OVER, RAIL_RELEASE
 from ..series import liftoff, rest_round
 from ..series import radius
 
@@ -49,7 +50,7 @@ class Rail:
     release_speed: float | None
     mode = "rail"
     label = "launch rail"
-    event = "rail release"
+    event = RAIL_RELEASE
 
 
 @dataclass(frozen=True)
@@ -63,7 +64,7 @@ class Rise:
     gamma_deg = 90.0
     mode = "kick"
     label = "vertical rise"
-    event = "pitch-over kick"
+    event = PITCH_OVER
 
 
 Liftoff = Regular | FromRest | Rail | Rise

@@ -11,16 +11,15 @@ from __future__ import annotations
 import numpy as np
 
 from ..dynamics import E_SWITCH, EV_COLUMNS, I_ATM
+from ..model.events import LAYER_EVENTS  # (the arc-ending events at the layers' boundaries)
 from ..model.atmosphere import US76_LAYERS, layer_index, layer_indices
 from ..series import continuation as cont
 
 __all__ = ["LAYER_EVENTS", "start_layer", "start_layers", "switching_rows", "layer_stops",
-           "with_switching", "in_start_layer", "arc_event_table"]
+           "with_switching", "arc_event_table"]
 
 _NO_EVENTS = np.zeros((0, EV_COLUMNS))  # (the layer's slots set, no switching events)
 
-#: The names of the arc-ending events at the boundaries of the standard atmosphere's layers.
-LAYER_EVENTS = ("layer boundary below", "layer boundary above")
 
 
 def start_layer(y0: np.ndarray, t0: float, t_stop: float) -> int:
@@ -62,16 +61,9 @@ def layer_stops(prm: np.ndarray, i: int) -> tuple[np.ndarray, tuple]:
 def with_switching(evt: np.ndarray, prm: np.ndarray) -> np.ndarray:
     """The event table ``evt`` (type, level, direction, terminal) of a series arc of packed
     parameters ``prm``: in the standard atmosphere with :data:`switching_rows` after its own
-    events (their levels set by :func:`in_start_layer`), else as it is."""
+    events (their levels set at the arc's start layer, :func:`arc_event_table`), else as it
+    is."""
     return np.vstack([evt, switching_rows]) if prm[I_ATM] == 2.0 else evt
-
-
-def in_start_layer(prm: np.ndarray, evt: np.ndarray, y0: np.ndarray, t0: float,
-                   t_stop: float) -> None:
-    """Set ``prm`` and the switching events of the linearised table ``evt`` of a layered arc
-    from ``y0`` at ``t0`` towards ``t_stop``, in place, to the layer it starts in
-    (:func:`start_layer`)."""
-    cont.set_layer(prm, evt, start_layer(y0, t0, t_stop))
 
 
 def arc_event_table(evt: np.ndarray, code: int, prm: np.ndarray, y0: np.ndarray, t0: float,
@@ -83,5 +75,5 @@ def arc_event_table(evt: np.ndarray, code: int, prm: np.ndarray, y0: np.ndarray,
     evt = cont.linearize_events(with_switching(evt, prm), code, prm)
     if prm[I_ATM] == 2.0:
         prm = prm.copy()
-        in_start_layer(prm, evt, y0, t0, t_stop)
+        cont.set_layer(prm, evt, start_layer(y0, t0, t_stop))
     return prm, evt

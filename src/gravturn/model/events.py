@@ -19,11 +19,16 @@ EVENT_KINDS = {
     "path_angle": "flight path angle gamma crosses value (deg), e.g. 0 or 180 for a loop",
 }
 EVENT_DIRECTIONS = {"rising": 1.0, "falling": -1.0, "both": 0.0}
-#: The names of the events gravturn records of its own (the ground, zero speed, a launch
-#: rail's release, the pitch-over kick, the standard atmosphere's layer boundaries): no
-#: event of a case may take one (a flight it ends would read as ended by gravturn's).
-RESERVED_NAMES = ("ground_impact", "speed_zero", "rail release", "pitch-over kick",
-                  "layer boundary below", "layer boundary above")
+#: The names of the events gravturn records of its own: the ground, zero speed
+#: (:mod:`gravturn.events`), a launch rail's release, the pitch-over kick
+#: (:mod:`gravturn.flight.launch`), the standard atmosphere's layer boundaries
+#: (:mod:`gravturn.flight.layers`), which take them from here.
+GROUND_IMPACT, SPEED_ZERO, RAIL_RELEASE, PITCH_OVER = ("ground_impact", "speed_zero",
+                                                       "rail release", "pitch-over kick")
+LAYER_EVENTS = ("layer boundary below", "layer boundary above")
+#: No event of a case may take one of them (a flight it ends would read as ended by
+#: gravturn's own).
+RESERVED_NAMES = (GROUND_IMPACT, SPEED_ZERO, RAIL_RELEASE, PITCH_OVER, *LAYER_EVENTS)
 
 
 

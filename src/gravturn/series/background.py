@@ -25,7 +25,7 @@ import threading
 import time
 
 from .. import _jit
-from .._cachepath import kernel_cache_path, loop_marker
+from .._cachepath import kernel_cache_path, marked
 
 __all__ = ["LOCK_NAME", "LOG_NAME", "lasting_cache", "allowed", "compiling", "start", "main"]
 
@@ -131,7 +131,7 @@ def main(args: list[str], compile_batch_loop) -> int:
         except OSError:
             _log("not compiling: another process compiles the batch loop")
             return 0
-        if os.path.exists(loop_marker(cache, "batch")):
+        if marked(cache, "batch"):
             _log("not compiling: the batch loop is in the cache")
             return 0
         t = time.perf_counter()

@@ -147,16 +147,16 @@ if _jit.JIT_ENABLED:
                                            carray(W_p, (NWORK, ws)))
 
 
-def _hand(code: int, what: str):
+def _hand(code: int, subject: str):
     """The hand-written recurrence of the start from rest as a kernel (a numba C callback,
-    compiled on first use and cached on disk, ``what`` said while it waits: as loading where
-    the cache holds it): the paper's (code ``REST``, :mod:`.liftoff`) or the one beyond it
+    compiled on first use and cached on disk, ``subject`` said while it waits: as loading
+    where the cache holds it): the paper's (code ``REST``, :mod:`.liftoff`) or the one beyond it
     (:data:`REST_ROUND`, :mod:`.rest_round`)."""
     if not _jit.JIT_ENABLED:
         fn = rest_round.round_rest_coefficients if code == REST_ROUND \
             else liftoff.rest_coefficients
         return fn, fn
-    with announce(compiling_or_loading(what, marked(_jit.CACHE_DIR, f"rest{code}"))):
+    with announce(compiling_or_loading(subject, marked(_jit.CACHE_DIR, f"rest{code}"))):
         from numba import cfunc
         cb = _round_rest_callback if code == REST_ROUND else _rest_callback
         cf = cfunc(_SIG, nopython=True, cache=True, error_model="numpy")(cb)
@@ -245,8 +245,7 @@ def _make(code: int, order: int, lanes: int, wrt: tuple[str, ...] = (), second: 
             form = (f"second-order variational {form} ({len(wrt)} quantities)" if second else
                     f"variational {form} ({len(wrt)} sensitivities)")
         if code not in FORMULATIONS:
-            obj, addr = _hand(code, f"compiling the series kernel of {_NAMES[code]} "
-                                    "(once per machine)")
+            obj, addr = _hand(code, f"the series kernel of {_NAMES[code]}")
         else:
             with announce(f"compiling the coefficient {form} of {_NAMES[code]}, "
                           f"{'any order' if order == ANY_ORDER else f'order {order}'}"):

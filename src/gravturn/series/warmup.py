@@ -13,14 +13,13 @@ compile) while a background process compiles the batch loop into the cache
 
 from __future__ import annotations
 
-import os
 import threading
 
 import numpy as np
 
 from .. import _jit
 from .._announce import announce, compiling_or_loading
-from .._cachepath import loop_marker, mark, marked
+from .._cachepath import mark, marked
 from . import background
 from ..layout import I_A, I_C, I_CAE, I_ELL, I_KA, I_M0, I_T, I_TANGENTS, N_PARAMS
 from .batch import B_COLUMNS, batch_spec, propagate_batch, propagate_rows
@@ -45,15 +44,15 @@ def _tiny(order: int):
     return prm, make_job(0.0, 0.1, 1e-6, order, 3, np.ones(4)), ev
 
 
-def _once(name: str, what: str, call) -> None:
-    """``call()`` the first time ``name`` is asked for in this process, announced as ``what``
-    if it takes long."""
+def _once(name: str, subject: str, call) -> None:
+    """``call()`` the first time ``name`` is asked for in this process, announced as compiling
+    or loading ``subject`` if it takes long."""
     if name in _DONE or not _jit.JIT_ENABLED:
         return
     with _LOCK:
         if name in _DONE:
             return
-        with announce(compiling_or_loading(what, marked(_jit.CACHE_DIR, name))), \
+        with announce(compiling_or_loading(subject, marked(_jit.CACHE_DIR, name))), \
                 np.errstate(all="ignore"):
             call()
         _DONE.add(name)
@@ -71,7 +70,7 @@ def _one_trajectory(loop, order: int) -> None:
 def step_loop(order: int) -> None:
     """Make sure the one-trajectory loop is compiled (or loaded) in this process (with method
     III's kernel at ``order``, which the caller is about to need)."""
-    _once("step", "compiling the step loop (once per machine)",
+    _once("step", "the step loop",
           lambda: _one_trajectory(propagate, order))
 
 
@@ -87,7 +86,7 @@ def tangent_loop(order: int, kernel: int) -> None:
         B = np.zeros((1, 5, order + 1))
         B[0, :4, 0] = (0.0, 1.0, 0.5, 0.5)
         tangent_sweep(kernel, B, 1, B[0, :4, 0].copy(), prm, order)
-    _once("tangent", "compiling the sensitivities' tangent loop (once per machine)", call)
+    _once("tangent", "the sensitivities' tangent loop", call)
 
 
 def lean_loop(order: int, kernels: tuple) -> None:
@@ -100,14 +99,14 @@ def lean_loop(order: int, kernels: tuple) -> None:
         prm_t = np.concatenate((prm, [0.0]))
         lean_tangents(kernels, METHOD_III, job, ev, (prm_t, np.array([0.0, 1.0, 0.5, 0.5])),
                       np.zeros((4, 0)))
-    _once("lean tangent", "compiling the sensitivities' one-stage loop (once per machine)",
+    _once("lean tangent", "the sensitivities' one-stage loop",
           call)
 
 
 def state_loop(order: int) -> None:
     """Make sure the step loop of an augmented state (:func:`~.stepping.propagate_state`, the
     sensitivities' loop) is compiled (or loaded) in this process."""
-    _once("state", "compiling the step loop of the sensitivities (once per machine)",
+    _once("state", "the step loop of the sensitivities",
           lambda: _one_trajectory(propagate_state, order))
 
 
@@ -125,21 +124,20 @@ def _two_rows(loop, order: int, lanes: bool) -> None:
 
 def batch_loop(order: int) -> None:
     """Make sure the sweep's batch loop is compiled (or loaded) in this process."""
-    _once("batch", "compiling the batch loop of sweeps (once per machine)",
+    _once("batch", "the batch loop of sweeps",
           lambda: _two_rows(propagate_batch, order, True))
 
 
 def rows_loop(order: int) -> None:
     """Make sure the sweep's one-row-at-a-time loop (:func:`~.batch.propagate_rows`) is
     compiled (or loaded) in this process."""
-    _once("rows", "compiling the one-row loop of sweeps (once per machine)",
+    _once("rows", "the one-row loop of sweeps",
           lambda: _two_rows(propagate_rows, order, False))
 
 
 def _batch_cached() -> bool:
     """True if the batch loop is loaded in this process or in this machine's cache."""
-    return "batch" in _DONE or (_jit.CACHE_DIR is not None and
-                                os.path.exists(loop_marker(_jit.CACHE_DIR, "batch")))
+    return "batch" in _DONE or marked(_jit.CACHE_DIR, "batch")
 
 
 def sweep_lanes(order: int) -> bool:

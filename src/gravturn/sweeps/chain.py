@@ -26,10 +26,9 @@ from ..layout import (B_COLUMNS, B_ERR, B_EVENT, B_STATUS, B_STEPS, B_T, B_U, B_
                       J_MAX_STEPS, J_ORDER, J_S0, J_S1, J_SAMPLES, J_TOL, JOB_SIZE, MAX_STEPS,
                       RAIL, REST)
 from .. import events as ev
-from ..dynamics import thrust_losses
+from ..dynamics import cos_sin_deg_each, thrust_losses
 from ..flight.launch import kick_speed
 from ..flight.layers import start_layers
-from ..model import cos_sin_deg
 from ..series import continuation as cont
 from ..series.variables import floors
 
@@ -190,10 +189,9 @@ def _turned(y: np.ndarray, gamma_deg: np.ndarray) -> None:
     """Every row's velocity turned to its ``gamma_deg``, its speed kept, in place: the
     operations of :func:`gravturn.flight.launch.turned` on the rows (its
     :func:`~gravturn.flight.launch.kick_speed`; the trigonometry once a distinct angle)."""
-    angles, where = np.unique(gamma_deg, return_inverse=True)
-    cs = np.array([cos_sin_deg(a) for a in angles.tolist()]).reshape(-1, 2)[where.ravel()]
+    c, s = cos_sin_deg_each(gamma_deg)
     sp = kick_speed(y[:, 2], y[:, 3])
-    y[:, 2], y[:, 3] = sp * cs[:, 0], sp * cs[:, 1]
+    y[:, 2], y[:, 3] = sp * c, sp * s
 
 
 def fly_chain(links: list[Link], y0: np.ndarray, t0: float, max_steps: int,

@@ -21,6 +21,7 @@ from typing import Callable, NamedTuple, Sequence
 import numpy as np
 
 from ..caseio import case_from_dict
+from ..caseio.launch import LIFTOFF_KEYS
 from ..dynamics import I_ATM, I_XA, mass_of
 from ..errors import InputError
 from ..layout import SERIES_CODES
@@ -36,7 +37,6 @@ from .points import VELOCITY_KEYS, base_dict, describe, point_dict
 
 __all__ = ["run_chunk", "run_job", "ChunkJob", "RunPath", "simulate_run_path"]
 
-_LIFTOFF_KEYS = ("rail_length", "rail_release_speed", "kick_time", "kick_speed", "kick_deg")
 _FAST_METHODS = ("III", "I", "II")
 
 
@@ -237,7 +237,7 @@ class _ChunkRun:
         polar = "speed" in launch and not ("u0" in launch or "w0" in launch)
         vel_names = [self.names[j] for j in self.vel]
         simple = self.method in _FAST_METHODS and "stage" not in d and polar \
-            and not any(k in launch for k in _LIFTOFF_KEYS) \
+            and not any(k in launch for k in LIFTOFF_KEYS) \
             and not ("launch.u0" in vel_names or "launch.w0" in vel_names)
         if not simple:
             return None
@@ -330,16 +330,16 @@ class _ChunkRun:
             lanes = warmup.sweep_lanes(order)
             warmup.rows_loop(order)  # (the lift-off arcs fly row by row)
             end = fly_chain(flights.links, flights.y0, case.launch.t0, self.max_steps, lanes)
-            self.write_chain(flown, end, flights.links, case.events)
+            self.write_chain(flown, end, flights.links)
             for j, w in flights.warnings.items():
                 if end.ending[j] != OTHER:  # (simulate's warnings of a point flown here)
                     self.warn(int(flown[j]), w)
         return True
 
-    def write_chain(self, r: np.ndarray, end: ChainEnd, links: list, events: tuple) -> None:
+    def write_chain(self, r: np.ndarray, end: ChainEnd, links: list) -> None:
         """Write the points ``r`` of a chain (:func:`.chain.fly_chain`'s ``end``) that reached
-        burn-out, the ground, zero speed or a terminal event of the case's (``events``), with
-        simulate's words; any other through simulate."""
+        burn-out, the ground, zero speed or a terminal event of the case's, with simulate's
+        words; any other through simulate."""
         OUT, C = self.out, COLUMN
         fin = end.ending != OTHER
         prm = np.empty((r.size, links[0].prm.shape[1]))
@@ -362,7 +362,7 @@ class _ChunkRun:
         for i in np.flatnonzero((end.ending == SPEED_ZERO) | (end.ending == AT_EVENT)).tolist():
             o = OUT[r[i]]
             state = State(*(float(o[C[k]]) for k in END_STATE))
-            name = events[end.event[i] - 2].name if end.ending[i] == AT_EVENT else ""
+            name = self.event_names[end.event[i] - 2] if end.ending[i] == AT_EVENT else ""
             self.messages[int(r[i])] = self.path.stop_message(state, int(end.steps[i]), name)
         for i in r[~fin].tolist():
             self.general(i)
@@ -464,11 +464,11 @@ class _ChunkRun:
         cols = [C[k] for k in ("t", "x", "u", "w")]
         for i, t, x, u, w in zip(ends[impact].tolist(), *OUT[ends[impact]][:, cols].T.tolist()):
             self.messages[i] = self.path.impact_message(t, x, u, w)
-        row = dict(zip(r.tolist(), Bt[:, cont.B_EVENT].astype(int).tolist()))  # (its event)
-        for i in ends[~impact].tolist():
+        rows = Bt[~done][~impact, cont.B_EVENT].astype(int).tolist()  # (their events' rows)
+        for i, e in zip(ends[~impact].tolist(), rows):
             o = OUT[i]
             end = State(*(float(o[C[k]]) for k in END_STATE))
-            event = self.event_names[row[i] - 2] if row[i] >= 2 else ""
+            event = self.event_names[e - 2] if e >= 2 else ""
             self.messages[i] = self.path.stop_message(end, int(o[C["n_steps"]]), event)
         xa = PRM[gidx, I_XA] != 0.0  # (an exit area: simulate's end warnings, after its message)
         for i, prm in zip(r[xa].tolist(), PRM[gidx[xa]]):

@@ -23,7 +23,7 @@ import numpy as np
 from .. import events as ev
 from ..caseio.build import REFUSED_KEYS
 from ..dynamics import Aerodynamics, ArcEngine, pack_arc
-from ..flight.layers import start_layer, with_switching
+from ..flight.layers import start_layers, with_switching
 from ..layout import I_LAYER, J_FLOOR, J_S1, METHOD_I, METHOD_II, METHOD_III
 from ..model import Case
 from ..model.case import acting_thrust_negative
@@ -174,14 +174,13 @@ def _start_layers(prm: np.ndarray, EVT: np.ndarray, la, ends: tuple) -> None:
     """The points whose launch ``la`` starts in another layer of the standard atmosphere than
     pack_arc's (``layer_index(z0)``: the one above a boundary) moved there, parameters and
     events, in place: on a boundary, the launches downwards
-    (:func:`gravturn.flight.layers.start_layer` of each, ``ends = (polar, t1)``: the points'
+    (:func:`gravturn.flight.layers.start_layers`, ``ends = (polar, t1)``: the points'
     launch speeds and angles, and burn-out times)."""
     if layer_index(la.z0, True) == layer_index(la.z0, False):
         return  # (not on a boundary: every point starts in pack_arc's layer)
     polar, t1 = ends
-    for i in range(prm.shape[0]):
-        u0, w0 = velocity_components(float(polar[i, 0]), float(polar[i, 1]))
-        layer = start_layer(np.array([la.x0, la.z0, u0, w0]), la.t0, float(t1[i]))
+    Y = np.array([(la.x0, la.z0, *velocity_components(float(s), float(g))) for s, g in polar])
+    for i, layer in enumerate(start_layers(Y, la.t0, t1).tolist()):
         if layer != int(prm[i, I_LAYER]):
             cont.set_layer(prm[i], EVT[i], layer)
 

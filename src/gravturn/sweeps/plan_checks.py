@@ -13,6 +13,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from ..caseio.build import launch_of
+from ..caseio.launch import LIFTOFF_KEYS
 from ..errors import InputError
 from ..flight.launch import launch_warnings
 from ..model import Case
@@ -114,7 +115,7 @@ def launches(case: Case, base: dict[str, Any], names: Sequence[str],
         return np.ones(n, dtype=bool), {f: getattr(la, f) for f in LAUNCH_FIELDS}
     lnames = [names[j] for j in keys]
     given = {k for k, v in base.get("launch", {}).items() if v is not None}
-    only = _RANGE_ONLY + (("gamma_deg",) if la.mode == "rail" and la.speed == 0.0 else ())
+    only = LIFTOFF_KEYS + (("gamma_deg",) if la.mode == "rail" and la.speed == 0.0 else ())
     if all(k.split(".")[1] in only and k.split(".")[1] in given for k in lnames):
         return _liftoff_numbers(la, lnames, values[:, keys])
     bits = np.ascontiguousarray(values[:, keys]).view(np.int64)  # (-0.0 apart from 0.0)
@@ -132,10 +133,9 @@ def launches(case: Case, base: dict[str, Any], names: Sequence[str],
     return ok[where], {f: got[where, c] for c, f in enumerate(LAUNCH_FIELDS)}
 
 
-#: The lift-off numbers a launch checks by their ranges alone (the case's own form given: the
-#: kick's, the rail's), and the release speed against the start speed; so is the angle of a
-#: rail from rest, against the rail's bounds too.
-_RANGE_ONLY = ("rail_length", "rail_release_speed", "kick_time", "kick_speed", "kick_deg")
+# (The lift-off numbers, caseio.launch.LIFTOFF_KEYS, a launch checks by their ranges alone, the
+# case's own form given: the kick's, the rail's, and the release speed against the start
+# speed; so is the angle of a rail from rest, against the rail's bounds too.)
 
 
 def _liftoff_numbers(la, lnames: list[str], cols: np.ndarray) -> tuple[np.ndarray, dict]:

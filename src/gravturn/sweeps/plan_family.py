@@ -29,13 +29,14 @@ from typing import NamedTuple
 import numpy as np
 
 from .. import events as ev
-from ..dynamics import (I_ATM, I_CAE, I_GCOS, I_GSIN, I_GSTAR, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ,
-                        I_SAE, Aerodynamics, ArcEngine, mass_of, pack_arc, thrust_losses)
+from ..dynamics import (I_ATM, I_CAE, I_M0, I_RCOS, I_RSIN, I_RX, I_RZ,
+                        I_SAE, Aerodynamics, ArcEngine, cos_sin_deg_each, mass_of,
+                        pack_arc, thrust_losses, with_gamma_star)
 from ..flight.layers import with_switching
-from ..flight.launch import (GAMMA_STAR_TOL_DEG, NEAR_RESONANCE, Rail, Rise, liftoff_of,
+from ..flight.launch import (GAMMA_STAR_TOL_DEG, Rail, Rise, liftoff_of,
                              near_resonance, release_checks)
 from ..layout import EV_RAIL_DISTANCE, EV_SPEED, METHOD_III, RAIL, REST
-from ..model import Case, cos_sin_deg
+from ..model import Case
 from ..model.stage import SCHEDULE_QUANTITIES
 from ..series import continuation as cont
 from ..series.kernels import arc_code
@@ -82,14 +83,6 @@ def _weight(case: Case, e: dict, k: int) -> np.ndarray:
 def _col(x, k: int) -> np.ndarray:
     """A field's values at the ``k`` points (a float array)."""
     return np.broadcast_to(np.asarray(x, dtype=float), (k,))
-
-
-def _cos_sin(angles, k: int) -> tuple[list, list]:
-    """``cos_sin_deg`` of every point's angle, as Python floats (the trigonometry once a
-    distinct angle)."""
-    angles, where = np.unique(_col(angles, k), return_inverse=True)
-    cs = np.array([cos_sin_deg(a) for a in angles.tolist()]).reshape(-1, 2)[where.ravel()]
-    return cs[:, 0].tolist(), cs[:, 1].tolist()
 
 
 class _Arc(NamedTuple):
@@ -173,7 +166,6 @@ def _rest(case: Case, st: dict, e: dict, prm: np.ndarray, gamma_deg) -> tuple:
     ok = np.ones(k, dtype=bool)
     warnings: dict[int, list[str]] = {}
     la = case.launch
-    GS = np.empty((k, 3))
     thrust = _col(st["thrust"], k).tolist()
     if case.layered_air:  # (rest_balance: the thrust acting at the launch point)
         thrust = (np.asarray(thrust) - thrust_losses(prm, la.z0)).tolist()
@@ -190,13 +182,9 @@ def _rest(case: Case, st: dict, e: dict, prm: np.ndarray, gamma_deg) -> tuple:
                 given == given and abs(given - math.degrees(gstar)) > GAMMA_STAR_TOL_DEG):
             ok[i] = False
             continue
-        if n >= 1 and abs(lam - n) < NEAR_RESONANCE:
-            warnings[i] = near_resonance(lam)
-        c, s = math.cos(gstar), math.sin(gstar)
-        if abs(c) < 1e-15:
-            c, s = 0.0, math.copysign(1.0, s)
-        GS[i] = gstar, c, s
-    rprm[ok, I_GSTAR], rprm[ok, I_GCOS], rprm[ok, I_GSIN] = GS[ok].T
+        if w := near_resonance(lam):
+            warnings[i] = w
+        rprm[i] = with_gamma_star(prm[i], gstar)
     return rprm, ok, warnings
 
 
@@ -253,7 +241,7 @@ def _liftoff(case: Case, st: dict, e: dict, prm: np.ndarray, t1: np.ndarray,
         lprm, ok, warned = _rest(case, st, e, prm, launch["gamma_deg"])
         return _Liftoff(REST, lprm, ok, None, t1, False, None, warned)
     lprm = prm.copy()
-    cr, sr = (np.array(c) for c in _cos_sin(launch["gamma_deg"], k))
+    cr, sr = cos_sin_deg_each(_col(launch["gamma_deg"], k))
     lprm[:, I_RCOS], lprm[:, I_RSIN], lprm[:, I_RX], lprm[:, I_RZ] = cr, sr, la.x0, la.z0
     ok = _climbs(case, st, e, prm, launch, sr)
     t_stop, goes_on = t1, False

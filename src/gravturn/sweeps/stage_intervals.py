@@ -7,7 +7,6 @@ another flight plan: not one of the family's."""
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 import numpy as np
