@@ -19,6 +19,7 @@ from gravturn.sweeps.settings import chunk_hook
 
 from gravturn.cli_values import parse_values
 from gravturn.sweeps import chunk, points
+from sweep_truth import same_point
 PAPER = gt.preset("paper-regular")
 
 
@@ -26,14 +27,6 @@ def _case(**launch):
     d = gt.case_to_dict(PAPER)
     d["launch"] = dict(launch)
     return gt.case_from_dict(d)
-
-
-def _same(res, i, traj):
-    e = traj.end
-    assert res.status[i] == traj.status.code
-    assert (res.t[i], res.x[i], res.z[i], res.u[i], res.w[i], res.mass[i]) == \
-        (e.t, e.x, e.z, e.u, e.w, e.mass)
-    assert res.n_steps[i] == traj.n_steps
 
 
 # ---- finding 4: seeds ----------------------------------------------------------------------
@@ -70,26 +63,26 @@ def test_sweeping_gamma_or_speed_of_a_case_stored_as_components():
     assert "u0" in gt.case_to_dict(case)["launch"]  # hypot gives 39.99999999999999
     res = gt.sweep(case, {"launch.gamma_deg": [80.0, 85.0, 88.0]}, tol=1e-9, progress=False)
     for i, g in enumerate([80.0, 85.0, 88.0]):
-        _same(res, i, gt.simulate(_case(speed=40.0, gamma_deg=g), tol=1e-9))
+        same_point(res, i, gt.simulate(_case(speed=40.0, gamma_deg=g), tol=1e-9))
     res = gt.sweep(case, {"launch.speed": [30.0, 50.0], "vehicle.cd": [0.1, 0.2]}, tol=1e-9,
                    progress=False)
     for i, (s, cd) in enumerate([(30.0, 0.1), (30.0, 0.2), (50.0, 0.1), (50.0, 0.2)]):
         d = gt.case_to_dict(_case(speed=s, gamma_deg=86.5))
         d["vehicle"]["cd"] = cd
-        _same(res, i, gt.simulate(gt.case_from_dict(d), tol=1e-9))
+        same_point(res, i, gt.simulate(gt.case_from_dict(d), tol=1e-9))
     mc = gt.monte_carlo(case, {"launch.gamma_deg": ("uniform", 84.0, 86.0)}, samples=20,
                         seed=3, tol=1e-8, progress=False)
     assert mc.counts() == {"burnout": 20} and not mc.all_invalid
     g = np.random.default_rng(3).uniform(84.0, 86.0, 20)
     for i in (0, 19):
-        _same(mc, i, gt.simulate(_case(speed=40.0, gamma_deg=g[i]), tol=1e-8))
+        same_point(mc, i, gt.simulate(_case(speed=40.0, gamma_deg=g[i]), tol=1e-8))
 
 
 def test_sweeping_a_velocity_component_of_a_polar_case():
     w0 = PAPER.launch.w0
     res = gt.sweep(PAPER, {"launch.u0": [5.0, 9.0]}, tol=1e-9, progress=False)
     for i, u in enumerate([5.0, 9.0]):
-        _same(res, i, gt.simulate(_case(u0=u, w0=w0), tol=1e-9))
+        same_point(res, i, gt.simulate(_case(u0=u, w0=w0), tol=1e-9))
 
 
 def test_a_run_in_which_no_point_is_valid_says_so():
@@ -497,7 +490,7 @@ def test_a_sweep_over_a_schedule_entry_equals_the_runs_of_its_cases():
     for i, t in enumerate(ts):
         d = gt.case_to_dict(STAGED)
         d["stage"][0]["schedule"][0]["t"] = t
-        _same(res, i, gt.simulate(gt.case_from_dict(d), tol=1e-9))
+        same_point(res, i, gt.simulate(gt.case_from_dict(d), tol=1e-9))
     assert len(set(res.x.tolist())) == 3  # the entry's time changed each flight
 
 
